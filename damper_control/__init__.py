@@ -1,0 +1,1 @@
+"""damper_control: semi-active damper control with optimized nonlinear damping curves."""

@@ -1,0 +1,44 @@
+"""Packaging for damper_control (ament_python layout, as the Jazzy demos do it)."""
+
+from glob import glob
+import os
+
+from setuptools import find_packages, setup
+
+package_name = 'damper_control'
+
+
+def _files(pattern):
+    return [p for p in glob(pattern) if os.path.isfile(p)]
+
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(include=['damper_control', 'damper_control.*',
+                                    'sim_plant', 'sim_plant.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', _files('config/*.yaml')),
+        ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')),
+        ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
+    ],
+    install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap'],
+    extras_require={
+        'jit': ['numba'],
+        'dask': ['dask[distributed]'],
+    },
+    zip_safe=True,
+    maintainer='damper_control developers',
+    maintainer_email='dev@damper-control.invalid',
+    description='Semi-active damper control with PSO-optimized nonlinear damping curves.',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'run_scenario = damper_control.run_scenario_cli:main',
+            'analyze_bag = damper_control.analyze_bag_cli:main',
+        ],
+    },
+)
