@@ -1,0 +1,12 @@
+# controller_node defaults (ROS 2 parameter file). The hard limits c_min / c_max come from
+# the curve file the node loads (config/curves/<model>_<grade>.yaml by default).
+controller_node:
+  ros__parameters:
+    mode: curve                   # curve, passive, skyhook, add, sh_add, groundhook
+    dampers: [qc]                 # damper names, as in /suspension/ride_height
+    passive_c: 1250.0             # N s/m, the coefficient of mode passive
+    failsafe_c: 1250.0            # N s/m, fixed medium-hard damping on a sensor fault
+    sensor_timeout: 0.02          # s without a valid sample before failsafe
+    # SH-ADD frequency selector (Savaresi & Spelta 2007), rad/s: 2 pi x 1.475 Hz, where the
+    # passive c_min and c_max body-acceleration responses of the quarter car cross.
+    sh_add_alpha: 9.27

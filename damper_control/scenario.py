@@ -1,0 +1,175 @@
+"""A run of the closed loop, described once and executed by any transport (no ROS here).
+
+A :class:`Scenario` names the model, road, strategy and timing. :func:`build_road` makes
+its road realization, :func:`strategy_law` its control law, :func:`run_inproc` runs it in
+this process with the batched kernel (the same step the DDS nodes use).
+"""
+
+from dataclasses import dataclass, replace
+import math
+
+import numpy as np
+
+from damper_control import curves, laws
+from damper_control.curves import read_node_params
+from damper_control.paths import config_path
+from sim_plant import road as roads
+from sim_plant.models import load_plant
+from sim_plant.simulate import simulate_batch
+
+STRATEGIES = ('passive', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
+              'groundhook', 'curve')
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One closed-loop run. SI units except speed_kmh; road 'sweep' uses the sweep_* fields."""
+
+    model: str = 'quarter_car'
+    strategy: str = 'curve'
+    passive_c: float = None
+    curve: str = None
+    road: str = 'iso'
+    road_grade: str = 'D'
+    speed_kmh: float = 50.0
+    duration: float = 50.0
+    seed: int = 1
+    dt: float = None
+    sweep_amplitude: float = 0.01
+    sweep_f_start: float = 0.5
+    sweep_f_end: float = 20.0
+
+    def __post_init__(self):
+        if self.strategy not in STRATEGIES:
+            raise ValueError(f'strategy {self.strategy!r}: expected one of {list(STRATEGIES)}')
+        if self.road not in ('iso', 'sweep'):
+            raise ValueError(f"road {self.road!r}: expected 'iso' or 'sweep'")
+        roads.gq(self.road_grade)
+        if not (self.speed_kmh > 0 and self.duration > 0):
+            raise ValueError('speed_kmh and duration must be > 0')
+        if self.dt is not None and not 0 < self.dt <= 0.01:
+            raise ValueError(f'dt {self.dt}: expected 0 < dt <= 0.01 s')
+        if self.strategy == 'passive' and self.passive_c is None:
+            raise ValueError('strategy passive needs passive_c (N s/m)')
+        if self.passive_c is not None and not (math.isfinite(self.passive_c)
+                                               and self.passive_c >= 0):
+            raise ValueError(f'passive_c {self.passive_c}: expected a finite value >= 0')
+
+    @property
+    def speed(self):
+        """Vehicle speed in m/s."""
+        return self.speed_kmh / 3.6
+
+    def with_defaults(self, plant_dt):
+        """Return a copy with dt filled from the model config where it was not given."""
+        return self if self.dt is not None else replace(self, dt=plant_dt)
+
+
+def default_curve_path(model, grade='D'):
+    """Return the shipped curve of a model: ``config/curves/<model>_<grade>.yaml``."""
+    return config_path('curves', f'{model}_{str(grade).upper()}.yaml')
+
+
+def controller_defaults():
+    """Return the controller_node parameters of config/controller.yaml."""
+    return read_node_params(config_path('controller.yaml'), 'controller_node')
+
+
+def load_scenario_plant(scn):
+    """Return ``(plant, scenario with dt filled)`` for a scenario."""
+    plant, dt = load_plant(scn.model)
+    return plant, scn.with_defaults(dt)
+
+
+def strategy_law(scn, plant):
+    """Return the law of a scenario: ``-> (law_code, params (n_p,), description dict)``."""
+    if scn.strategy in ('passive', 'passive_min', 'passive_max'):
+        c = {'passive_min': plant.c_min, 'passive_max': plant.c_max}.get(
+            scn.strategy, scn.passive_c)
+        c = float(min(max(c, plant.c_min), plant.c_max))
+        return laws.PASSIVE, np.array([c]), {'mode': 'passive', 'passive_c': c}
+    if scn.strategy == 'curve':
+        path = scn.curve or default_curve_path(scn.model)
+        curve, prov = curves.load_curve(path)
+        if curve.c_min < plant.c_min or curve.c_max > plant.c_max:
+            raise ValueError(f'{path}: curve limits [{curve.c_min}, {curve.c_max}] exceed the '
+                             f'damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
+        desc = {'mode': 'curve', 'curve_file': str(path), 'curve_id': curve.identity,
+                'curve_form': curve.form}
+        if prov.get('placeholder'):
+            desc['curve_placeholder'] = 'true'
+        return laws.CURVE, np.array(curve.packed), desc
+    if scn.strategy == 'sh_add':
+        alpha = float(controller_defaults()['sh_add_alpha'])
+        return laws.SH_ADD, np.array([alpha]), {'mode': 'sh_add', 'sh_add_alpha': alpha}
+    return laws.law_code(scn.strategy), np.zeros(1), {'mode': scn.strategy}
+
+
+def build_road(scn, plant):
+    """Return the road of a scenario: ``-> (N + 1, r)`` heights, N = duration / dt.
+
+    White-noise roads draw from ``numpy.random.default_rng(seed)``: same seed, same road.
+    """
+    n_steps = int(round(scn.duration / scn.dt))
+    if scn.road == 'sweep':
+        z = roads.sine_sweep(scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end,
+                             scn.duration, scn.dt)
+        track, pre = z, 0.0
+    else:
+        pre = max(plant.road_delays)
+        track = roads.white_noise_road(scn.road_grade, scn.speed, scn.duration, scn.dt,
+                                       np.random.default_rng(scn.seed), plant.road, pre)
+    wheels = roads.sample_delayed(track, [d / scn.speed for d in plant.road_delays]
+                                  if scn.road == 'iso' else plant.road_delays, scn.dt, pre)
+    return wheels[:n_steps + 1]
+
+
+def sensor_noise(scn, plant, n_steps):
+    """Return ride-height sensor noise ``(n_steps, m)`` for velocity and position (zeros if off).
+
+    Drawn from a generator seeded by (seed, 1) so that the road stays the same with or
+    without noise.
+    """
+    m = plant.n_dampers
+    rng = np.random.default_rng([scn.seed, 1])
+    v = rng.standard_normal((n_steps, m)) * plant.velocity_noise_std
+    p = rng.standard_normal((n_steps, m)) * plant.position_noise_std
+    return v, p
+
+
+@dataclass(frozen=True)
+class InprocRun:
+    """The outcome of :func:`run_inproc`.
+
+    The filled scenario, its plant and law, the batch result (P = 1) and the sensor noise
+    the law saw (v_noise, p_noise: (N, m)).
+    """
+
+    scenario: Scenario
+    plant: object
+    law: int
+    params: np.ndarray
+    description: dict
+    result: object
+    v_noise: np.ndarray
+    p_noise: np.ndarray
+
+
+def reference_for(plant, law, params):
+    """c_ref (1, m) of the exact part: the passive value itself, else mid-range.
+
+    Every transport must use the same value so that their series agree.
+    """
+    c = params[0] if law == laws.PASSIVE else 0.5 * (plant.c_min + plant.c_max)
+    return np.full((1, plant.n_dampers), float(c))
+
+
+def run_inproc(scn):
+    """Run a scenario in this process with the batched kernel: ``-> InprocRun``."""
+    plant, scn = load_scenario_plant(scn)
+    law, params, desc = strategy_law(scn, plant)
+    z = build_road(scn, plant)
+    v_noise, p_noise = sensor_noise(scn, plant, z.shape[0] - 1)
+    res = simulate_batch(plant, scn.dt, z, law, params[None, :], v_noise=v_noise,
+                         c_ref=reference_for(plant, law, params))
+    return InprocRun(scn, plant, law, params, desc, res, v_noise, p_noise)
