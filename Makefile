@@ -21,7 +21,7 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/damper_demo
+	$(PY) -m damper_control.demo
 
 test: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py

@@ -1,0 +1,73 @@
+"""damper_demo: the paper's comparison on its operating point (class D, 50 km/h, 50 s).
+
+Runs passive c_min, passive c_max, skyhook, ADD and the curve controller, keeps each bag
+under runs/demo/, and prints weighted RMS and jerk peak to peak with the changes against
+c_min and c_max, as the paper's Table 8 does for the truck.
+"""
+
+import argparse
+import os
+import sys
+import time
+
+from damper_control import analysis
+from damper_control.run_scenario_cli import run
+from damper_control.scenario import Scenario, strategy_law, load_scenario_plant
+
+STRATEGIES = ('passive_min', 'passive_max', 'skyhook', 'add', 'curve')
+LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
+          'skyhook': 'skyhook (SH)', 'add': 'ADD', 'curve': 'nonlinear curve'}
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog='damper_demo', description=__doc__.splitlines()[0])
+    p.add_argument('--out', default='runs/demo', help='directory for the bags')
+    p.add_argument('--transport', default='inproc', choices=['inproc', 'ros'])
+    p.add_argument('--duration', type=float, default=50.0)
+    p.add_argument('--seed', type=int, default=1)
+    p.add_argument('--road-grade', default='D')
+    p.add_argument('--speed-kmh', type=float, default=50.0)
+    return p
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    rows = []
+    notes = []
+    for strategy in STRATEGIES:
+        scn = Scenario(strategy=strategy, road_grade=args.road_grade,
+                       speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed)
+        if strategy == 'curve':
+            plant, filled = load_scenario_plant(scn)
+            desc = strategy_law(filled, plant)[2]
+            if desc.get('curve_placeholder'):
+                notes.append(f'curve: {desc["curve_file"]} is a PLACEHOLDER, not optimized')
+        out = os.path.join(args.out, strategy)
+        t0 = time.perf_counter()
+        print(f'[{len(rows) + 1}/{len(STRATEGIES)}] {LABELS[strategy]} ...', end='',
+              file=sys.stderr, flush=True)
+        m, _ = run(scn, out, transport=args.transport, overwrite=True)
+        print(f' {time.perf_counter() - t0:.1f} s', file=sys.stderr)
+        rows.append((strategy, m))
+    ref_min, ref_max = rows[0][1], rows[1][1]
+    print(f'\nClass {args.road_grade} road, {args.speed_kmh:g} km/h, {args.duration:g} s, '
+          f'seed {args.seed}, transport {args.transport}; bags in {args.out}/')
+    print(f'{"strategy":<17}{"weighted RMS":>13}{"vs c_min":>10}{"vs c_max":>10}'
+          f'{"jerk p-p":>10}{"vs c_min":>10}{"vs c_max":>10}')
+    print(f'{"":<17}{"(m/s^2)":>13}{"":>10}{"":>10}{"(m/s^3)":>10}')
+    for strategy, m in rows:
+        cells = [f'{LABELS[strategy]:<17}', f'{m["weighted_rms"]:>13.4f}']
+        for key in ('weighted_rms', 'jerk_p2p'):
+            if key == 'jerk_p2p':
+                cells.append(f'{m["jerk_p2p"]:>10.1f}')
+            for ref in (ref_min, ref_max):
+                cells.append(f'{analysis.relative_change(m[key], ref[key]):>+9.1f}%')
+        print(''.join(cells))
+    for note in notes:
+        print(f'note: {note}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,89 @@
+"""Write a simulated run as a rosbag2 bag (MCAP), with the topics the DDS nodes publish.
+
+Topic contract (the nodes, the recorder and analyze_bag share it):
+
+- ``/suspension/ride_height`` sensor_msgs/JointState: one name per damper, position =
+  damper deflection from static (m), velocity = v_d (m/s, extension positive), as measured
+  (with sensor noise when the model has it);
+- ``/suspension/damping_cmd`` sensor_msgs/JointState: effort = commanded damping
+  coefficient (N s/m), header stamp = the stamp of the sample it answers;
+- ``/suspension/body_accel`` geometry_msgs/AccelStamped: sprung heave acceleration
+  linear.z (m/s^2), roll angular.x and pitch angular.y (rad/s^2) where the model has them;
+- ``/suspension/body_motion`` sensor_msgs/JointState: names ``<damper>/sprung`` and
+  ``<damper>/unsprung``, velocity = absolute vertical velocity (m/s), effort = absolute
+  vertical acceleration (m/s^2), position 0 (what skyhook, ADD and groundhook need);
+- ``/clock`` rosgraph_msgs/Clock.
+
+Header stamps and log times are simulation time (sample k at k * dt), so the same scenario
+and seed give the same bytes.
+"""
+
+import json
+
+import numpy as np
+
+from damper_control import msg_codec
+from damper_control.bag import BagWriter
+
+TOPICS = (
+    ('/suspension/ride_height', 'sensor_msgs/msg/JointState', 'sensor'),
+    ('/suspension/damping_cmd', 'sensor_msgs/msg/JointState', 'reliable'),
+    ('/suspension/body_accel', 'geometry_msgs/msg/AccelStamped', 'sensor'),
+    ('/suspension/body_motion', 'sensor_msgs/msg/JointState', 'sensor'),
+    ('/clock', 'rosgraph_msgs/msg/Clock', 'reliable'),
+)
+
+
+def body_motion_names(damper_names):
+    """Return the names of /suspension/body_motion for dampers: ``(m,) -> (2m,)``."""
+    return tuple(f'{d}/{side}' for d in damper_names for side in ('sprung', 'unsprung'))
+
+
+def run_custom_data(run):
+    """Return the provenance strings stored in the bag's metadata (rosbag2 custom_data)."""
+    scn = run.scenario
+    data = {'damper_control.scenario': json.dumps(
+        {k: getattr(scn, k) for k in scn.__dataclass_fields__}, sort_keys=True),
+        'damper_control.law': json.dumps(run.description, sort_keys=True),
+        'damper_control.model': run.plant.name, 'damper_control.transport': 'inproc',
+        'damper_control.c_limits': json.dumps([run.plant.c_min, run.plant.c_max])}
+    return data
+
+
+def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
+    """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
+    plant = run.plant
+    res = run.result
+    names = plant.damper_names
+    n = res.t.shape[0]
+    dt_ns = int(round(res.dt * 1e9))
+    defl = res.deflection[0] + run.p_noise
+    v_d = res.v_d[0] + run.v_noise
+    cmd = res.command[0]
+    acc = res.body_accel[0]
+    xs, xds = res.x[0], res.xdot[0]
+    motion_v = np.empty((n, 2 * plant.n_dampers))
+    motion_a = np.empty_like(motion_v)
+    motion_v[:, 0::2] = xs @ plant.C_zs_vel.T
+    motion_v[:, 1::2] = xs @ plant.C_zu_vel.T
+    motion_a[:, 0::2] = xds @ plant.C_zs_vel.T
+    motion_a[:, 1::2] = xds @ plant.C_zu_vel.T
+    ride = msg_codec.JointStateEncoder(frame_id, names)
+    command = msg_codec.JointStateEncoder(frame_id, names, n_position=0, n_velocity=0,
+                                          n_effort=plant.n_dampers)
+    motion = msg_codec.JointStateEncoder(frame_id, body_motion_names(names),
+                                         n_position=0, n_effort=2 * plant.n_dampers)
+    zeros3 = np.zeros(3)
+    with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
+        for topic, msg_type, qos in TOPICS:
+            bag.add_topic(topic, msg_type, qos)
+        for k in range(n):
+            t = k * dt_ns
+            bag.write('/clock', t, msg_codec.encode_clock(t))
+            bag.write('/suspension/ride_height', t, ride.encode(t, defl[k], v_d[k]))
+            bag.write('/suspension/body_motion', t,
+                      motion.encode(t, (), motion_v[k], motion_a[k]))
+            bag.write('/suspension/body_accel', t, msg_codec.encode_accel_stamped(
+                t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
+            bag.write('/suspension/damping_cmd', t, command.encode(t, (), (), cmd[k]))
+    return out_dir

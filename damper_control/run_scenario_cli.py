@@ -1,0 +1,103 @@
+"""run_scenario: run one closed-loop scenario, record it as a rosbag2 bag, print its metrics.
+
+``--transport inproc`` simulates in this process; ``--transport ros`` runs plant, controller
+and recorder as separate ROS 2 processes over DDS.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+from damper_control import analysis
+from damper_control.bag import read_series
+from damper_control.scenario import run_inproc, Scenario, STRATEGIES
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog='run_scenario', description=__doc__.splitlines()[0])
+    p.add_argument('--model', default='quarter_car', choices=['quarter_car'])
+    p.add_argument('--strategy', default='curve', choices=STRATEGIES)
+    p.add_argument('--passive-c', type=float, help='N s/m, for --strategy passive')
+    p.add_argument('--curve', help="curve parameter file (default: the model's class D curve)")
+    p.add_argument('--road', default='iso', choices=['iso', 'sweep'])
+    p.add_argument('--road-grade', default='D', help='ISO 8608 class A..H')
+    p.add_argument('--speed-kmh', type=float, default=50.0)
+    p.add_argument('--duration', type=float, default=50.0, help='s')
+    p.add_argument('--seed', type=int, default=1)
+    p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
+    p.add_argument('--sweep-amplitude', type=float, default=0.01, help='m')
+    p.add_argument('--sweep-f-start', type=float, default=0.5, help='Hz')
+    p.add_argument('--sweep-f-end', type=float, default=20.0, help='Hz')
+    p.add_argument('--transport', default='inproc', choices=['inproc', 'ros'])
+    p.add_argument('--pace', default='lockstep', choices=['lockstep', 'realtime'],
+                   help='--transport ros only')
+    p.add_argument('--out', required=True, help='bag directory to create')
+    p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
+    p.add_argument('--json', action='store_true', help='print metrics as JSON')
+    return p
+
+
+def scenario_from_args(args):
+    return Scenario(model=args.model, strategy=args.strategy, passive_c=args.passive_c,
+                    curve=args.curve, road=args.road, road_grade=args.road_grade,
+                    speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed,
+                    dt=args.dt, sweep_amplitude=args.sweep_amplitude,
+                    sweep_f_start=args.sweep_f_start, sweep_f_end=args.sweep_f_end)
+
+
+def check_out(path, overwrite):
+    """Refuse, before any work, an output that exists or cannot be created."""
+    if os.path.exists(path) and not overwrite:
+        raise ValueError(f'--out {path}: exists (use --overwrite to replace it)')
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+        raise ValueError(f'--out {path}: parent directory {parent} is missing or not writable')
+
+
+def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progress=None):
+    """Run a scenario and record it: ``-> (metrics dict, run info dict)``."""
+    info = {'transport': transport, 'bag': os.path.abspath(out)}
+    if transport == 'inproc':
+        from damper_control.run_bag import write_run_bag
+        result = run_inproc(scn)
+        write_run_bag(out, result, overwrite=overwrite)
+        limits = (result.plant.c_min, result.plant.c_max)
+        info['law'] = result.description
+    else:
+        from damper_control.ros_transport import run_ros
+        summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
+        info.update(summary)
+        limits = summary.get('c_limits')
+    series = read_series(out)
+    return analysis.series_metrics(series, c_limits=limits), info
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        scn = scenario_from_args(args)
+        check_out(args.out, args.overwrite)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f'run_scenario: error: {exc}', file=sys.stderr)
+        return 2
+    try:
+        result, info = run(scn, args.out, transport=args.transport, pace=args.pace,
+                           overwrite=args.overwrite)
+    except (ValueError, FileNotFoundError, FloatingPointError, RuntimeError) as exc:
+        print(f'run_scenario: error: {exc}', file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print('run_scenario: interrupted', file=sys.stderr)
+        return 130
+    if args.json:
+        print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
+    else:
+        print(f'{scn.strategy}: weighted RMS {result["weighted_rms"]:.4f} m/s^2, '
+              f'jerk p-p {result["jerk_p2p"]:.1f} m/s^3, {result["samples"]} samples, '
+              f'bag {info["bag"]}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
