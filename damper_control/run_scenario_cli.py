@@ -11,7 +11,8 @@ import sys
 
 from damper_control import analysis
 from damper_control.bag import read_series
-from damper_control.scenario import run_inproc, Scenario, STRATEGIES
+from damper_control.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
+                                     strategy_law)
 
 
 def build_parser():
@@ -29,6 +30,9 @@ def build_parser():
     p.add_argument('--sweep-amplitude', type=float, default=0.01, help='m')
     p.add_argument('--sweep-f-start', type=float, default=0.5, help='Hz')
     p.add_argument('--sweep-f-end', type=float, default=20.0, help='Hz')
+    p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
+                   help='override a plant parameter of config/<model>.yaml, e.g. '
+                   'quarter_car.actuator_time_constant=0.01 (repeatable)')
     p.add_argument('--transport', default='inproc', choices=['inproc', 'ros'])
     p.add_argument('--pace', default='lockstep', choices=['lockstep', 'realtime'],
                    help='--transport ros only')
@@ -38,8 +42,22 @@ def build_parser():
     return p
 
 
+def _overrides(items):
+    out = []
+    for item in items:
+        key, sep, value = item.partition('=')
+        if not sep:
+            raise ValueError(f'--set {item!r}: expected SECTION.NAME=VALUE')
+        try:
+            out.append((key.strip(), float(value)))
+        except ValueError:
+            raise ValueError(f'--set {item!r}: {value!r} is not a number') from None
+    return tuple(out)
+
+
 def scenario_from_args(args):
-    return Scenario(model=args.model, strategy=args.strategy, passive_c=args.passive_c,
+    return Scenario(plant_overrides=_overrides(args.set), model=args.model,
+                    strategy=args.strategy, passive_c=args.passive_c,
                     curve=args.curve, road=args.road, road_grade=args.road_grade,
                     speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed,
                     dt=args.dt, sweep_amplitude=args.sweep_amplitude,
@@ -78,7 +96,10 @@ def main(argv=None):
     try:
         scn = scenario_from_args(args)
         check_out(args.out, args.overwrite)
-    except (ValueError, FileNotFoundError) as exc:
+        # Build plant and law now: a bad override or curve file fails before any work.
+        plant, filled = load_scenario_plant(scn)
+        strategy_law(filled, plant)
+    except (ValueError, OSError) as exc:
         print(f'run_scenario: error: {exc}', file=sys.stderr)
         return 2
     try:

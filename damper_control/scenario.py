@@ -38,6 +38,7 @@ class Scenario:
     sweep_amplitude: float = 0.01
     sweep_f_start: float = 0.5
     sweep_f_end: float = 20.0
+    plant_overrides: tuple = ()
 
     def __post_init__(self):
         if self.strategy not in STRATEGIES:
@@ -51,6 +52,12 @@ class Scenario:
             raise ValueError(f'dt {self.dt}: expected 0 < dt <= 0.01 s')
         if self.strategy == 'passive' and self.passive_c is None:
             raise ValueError('strategy passive needs passive_c (N s/m)')
+        try:
+            object.__setattr__(self, 'plant_overrides', tuple(
+                (str(k), float(v)) for k, v in self.plant_overrides))
+        except (TypeError, ValueError):
+            raise ValueError('plant_overrides: expected (dotted name, number) pairs, got '
+                             f'{self.plant_overrides!r}') from None
         if self.passive_c is not None and not (math.isfinite(self.passive_c)
                                                and self.passive_c >= 0):
             raise ValueError(f'passive_c {self.passive_c}: expected a finite value >= 0')
@@ -77,7 +84,7 @@ def controller_defaults():
 
 def load_scenario_plant(scn):
     """Return ``(plant, scenario with dt filled)`` for a scenario."""
-    plant, dt = load_plant(scn.model)
+    plant, dt = load_plant(scn.model, overrides=dict(scn.plant_overrides))
     return plant, scn.with_defaults(dt)
 
 

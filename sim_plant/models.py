@@ -171,6 +171,9 @@ def load_plant(model='quarter_car', path=None, overrides=None):
         section, _, name = key.partition('.')
         if not name or not isinstance(params.get(section), dict):
             raise ValueError(f'override {key!r}: unknown parameter section')
+        if name not in params[section]:
+            raise ValueError(f'override {key!r}: {section} has no parameter {name!r} '
+                             f'(known: {sorted(params[section])})')
         params[section] = dict(params[section], **{name: value})
     if params.get('model', model) != model:
         raise ValueError(f'{path}: model is {params.get("model")!r}, expected {model!r}')

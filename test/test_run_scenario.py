@@ -101,3 +101,20 @@ def test_sweep_road_runs_and_passive_max_beats_min_at_body_resonance(tmp_path):
     rms = [math.sqrt(np.mean(read_series(x)['accel_linear'][:, 2] ** 2)) for x in (a, b)]
     # Near the 1.1 Hz body mode more damping means less body acceleration.
     assert rms[1] < rms[0]
+
+
+def test_sensor_noise_and_plant_overrides(tmp_path):
+    quiet = _run(tmp_path, 'q', '--strategy', 'passive_min')
+    noisy = _run(tmp_path, 'n', '--strategy', 'passive_min', '--set',
+                 'quarter_car.velocity_noise_std=0.02', '--set',
+                 'quarter_car.position_noise_std=0.001')
+    a, b = read_series(quiet), read_series(noisy)
+    # Same road and plant (a passive law ignores the noise): only the measurement differs.
+    assert np.array_equal(a['accel_linear'], b['accel_linear'])
+    dv = (b['velocity'] - a['velocity'])[:, 0]
+    dp = (b['position'] - a['position'])[:, 0]
+    assert np.std(dv) == pytest.approx(0.02, rel=0.05)
+    assert np.std(dp) == pytest.approx(0.001, rel=0.05)
+    assert abs(np.corrcoef(dv[1:], dv[:-1])[0, 1]) < 0.05  # white
+    assert run_scenario_cli.main(['--set', 'quarter_car.bogus=1', '--out',
+                                  str(tmp_path / 'bad')]) == 2
