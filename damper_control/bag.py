@@ -2,7 +2,7 @@
 
 A bag is a directory ``<out_dir>/`` holding ``<basename>_0.mcap`` (basename = the directory's
 name) and ``metadata.yaml``, laid out as ROS 2 Jazzy's rosbag2 with the MCAP storage plugin
-writes them, so ``ros2 bag info/play``, rosbags, the mcap CLI and Foxglove open them:
+writes them, for any rosbag2 reader (checked in the tests with rosbags and mcap_ros2):
 
 - MCAP profile ``ros2``; one schema per message type, named ``pkg/msg/Name``, encoding
   ``ros2msg``, data = the complete message definition (:func:`message_definition`);
@@ -15,30 +15,29 @@ writes them, so ``ros2 bag info/play``, rosbags, the mcap CLI and Foxglove open 
 
 Topic contract of the project (header stamps are simulation time, in ns):
 
-================================ ============================= ==================================
-topic                            type                          fields
-================================ ============================= ==================================
-``/suspension/ride_height``      sensor_msgs/msg/JointState    name = damper names (m,);
-                                                               position = suspension deflection
-                                                               (m) per damper; velocity = damper
-                                                               relative velocity v_d (m/s)
-``/suspension/damping_cmd``      sensor_msgs/msg/JointState    name = damper names (m,); effort =
-                                                               commanded damping coefficient c
-                                                               (N s/m); position/velocity empty
-``/suspension/body_accel``       geometry_msgs/msg/AccelStamped linear (m/s^2), angular (rad/s^2)
-``/clock``                       rosgraph_msgs/msg/Clock       simulation clock
-================================ ============================= ==================================
+- ``/suspension/ride_height``, sensor_msgs/msg/JointState: name = damper names (m,);
+  position = suspension deflection per damper (m); velocity = damper relative velocity v_d
+  (m/s, extension positive); effort empty.
+- ``/suspension/damping_cmd``, sensor_msgs/msg/JointState: name = damper names (m,);
+  effort = commanded damping coefficient c (N s/m); position and velocity empty.
+- ``/suspension/body_accel``, geometry_msgs/msg/AccelStamped: linear (m/s^2), angular
+  (rad/s^2) of the body.
+- ``/clock``, rosgraph_msgs/msg/Clock: the simulation clock.
 
-The log time of each message is the time it was recorded (the simulation time for the inproc
-runner). :class:`BagReader` reads the MCAP in non-seeking stream mode and so also reads a
-file whose writer was killed (no summary, no footer, a truncated last chunk): every complete
-message record, even inside the cut chunk, is recovered, and :attr:`BagReader.stats` reports
-how many (a :class:`BagRecoveryWarning` is issued too). A killed writer loses only what was
-still in memory: at most one chunk (``chunk_size`` bytes); :meth:`BagWriter.flush` bounds it.
+A bag may hold other topics too (e.g. ``/suspension/body_motion``); :func:`read_series`
+decodes the three suspension topics above. The log time of each message is the time it was
+recorded (the simulation time for the inproc runner).
+
+:class:`BagReader` reads the MCAP in non-seeking stream mode and so also reads a file whose
+writer was killed (no summary, no footer, a truncated last chunk): every complete message
+record, even inside the cut chunk, is recovered, and :attr:`BagReader.stats` reports how many
+(a :class:`BagRecoveryWarning` is issued too). A killed writer loses only what was still in
+memory: at most one chunk (``chunk_size`` bytes); :meth:`BagWriter.flush` bounds it.
 """
 
 from __future__ import annotations
 
+from array import array
 import copy
 import dataclasses
 import json
@@ -54,7 +53,6 @@ from typing import Iterator, NamedTuple
 import warnings
 import zlib
 
-from array import array
 from mcap.data_stream import ReadDataStream, RecordBuilder
 from mcap.exceptions import EndOfFile, InvalidMagic, McapError, RecordLengthLimitExceeded
 from mcap.opcode import Opcode

@@ -342,6 +342,7 @@ def decode_joint_state(data) -> JointStateData:
     """Deserialize CDR bytes of a ``sensor_msgs/msg/JointState``."""
     data = _as_bytes_view(data)
     end = _check_header(data, 'JointState')
+    unpack_u32 = _U32.unpack_from
     try:
         if end < 16:
             raise _truncated('JointState', 'header.stamp', 4, 8, end)
@@ -350,17 +351,55 @@ def decode_joint_state(data) -> JointStateData:
         off += (-off) & 3
         if off + 4 > end:
             raise _truncated('JointState', 'name count', off, 4, end)
-        n_names = _U32.unpack_from(data, off)[0]
+        n_names = unpack_u32(data, off)[0]
         off += 4
         if 4 * n_names > end - off:
             raise _truncated('JointState', f'{n_names} names', off, 4 * n_names, end)
         names = []
-        for i in range(n_names):
-            name, off = _read_string(data, off + ((-off) & 3), end, 'JointState', 'name')
-            names.append(name)
-        position, off = _read_f8_seq(data, off, end, 'position')
-        velocity, off = _read_f8_seq(data, off, end, 'velocity')
-        effort, off = _read_f8_seq(data, off, end, 'effort')
+        for i in range(n_names):  # _read_string, inlined: this loop is the hot part
+            off += (-off) & 3
+            if off + 4 > end:
+                raise _truncated('JointState', f'name[{i}] length', off, 4, end)
+            n = unpack_u32(data, off)[0]
+            off += 4
+            if n == 0:
+                names.append('')
+                continue
+            stop = off + n
+            if stop > end:
+                raise _truncated('JointState', f'name[{i}]', off, n, end)
+            if data[stop - 1] != 0:
+                raise ValueError(f'JointState: name[{i}] is not a NUL-terminated CDR string')
+            try:
+                names.append(str(data[off:stop - 1], 'utf-8'))
+            except UnicodeDecodeError as exc:
+                raise ValueError(f'JointState: name[{i}] is not valid UTF-8 ({exc})') from None
+            off = stop
+        spans = []
+        for field in ('position', 'velocity', 'effort'):
+            off += (-off) & 3
+            if off + 4 > end:
+                raise _truncated('JointState', field + ' count', off, 4, end)
+            n = unpack_u32(data, off)[0]
+            off += 4
+            if n:
+                off += (4 - off) & 7
+                if 8 * n > end - off:
+                    raise _truncated('JointState', f'{field} ({n} float64)', off, 8 * n, end)
+                spans.append((off, n))
+                off += 8 * n
+            else:
+                spans.append(None)
+        # Every float64 array starts on the same 8-byte grid (origin 4): copy the grid once.
+        first = next((sp[0] for sp in spans if sp), None)
+        if first is None:
+            position = velocity = effort = _EMPTY_F8
+        else:
+            grid = np.frombuffer(data, dtype=_F8, count=(off - first) // 8, offset=first).copy()
+            grid.flags.writeable = False
+            position, velocity, effort = (
+                grid[(sp[0] - first) // 8:(sp[0] - first) // 8 + sp[1]] if sp else _EMPTY_F8
+                for sp in spans)
     except (struct.error, IndexError) as exc:  # not expected: bounds are checked above
         raise ValueError(f'malformed JointState CDR buffer: {exc}') from None
     return JointStateData(sec * NS_PER_S + nsec, frame_id, tuple(names),

@@ -391,3 +391,32 @@ def test_write_throughput(tmp_path):
     elapsed = time.perf_counter() - t0
     assert elapsed < 2.0, elapsed
     assert bag.BagReader(tmp_path / 'big').metadata['message_count'] == 150_000
+
+
+def test_reads_a_foreign_zstd_mcap(tmp_path):
+    # written by mcap_ros2's writer: its own CDR encoder, zstd chunks holding the schema
+    # and channel records; our reader and decoders must take it as it is
+    from mcap_ros2.writer import Writer as Ros2Writer
+    path = tmp_path / 'foreign.mcap'
+    with open(path, 'wb') as f:
+        w = Ros2Writer(f, chunk_size=2048)
+        js = w.register_msgdef(bag.JOINT_STATE, bag.message_definition(bag.JOINT_STATE))
+        for i in range(400):
+            w.write_message('/suspension/ride_height', js, {
+                'header': {'stamp': {'sec': i // 100, 'nanosec': (i % 100) * 10_000_000},
+                           'frame_id': 'base_link'},
+                'name': list(NAMES), 'position': [i * 0.001] * 4, 'velocity': [-1.0] * 4,
+                'effort': []}, log_time=i * 10_000_000)
+        w.finish()
+    got = list(bag.read_messages(path))
+    assert len(got) == 400 and {m.msg_type for m in got} == {bag.JOINT_STATE}
+    d = [mc.decode_joint_state(m.data) for m in got]
+    assert [x.stamp_ns for x in d] == [i * 10_000_000 for i in range(400)]
+    assert all(x.names == NAMES and x.frame_id == 'base_link' for x in d)
+    assert d[123].position.tolist() == [0.123] * 4 and d[5].velocity.tolist() == [-1.0] * 4
+    # cut inside the data: the complete zstd chunks before the cut are recovered
+    data = path.read_bytes()
+    (tmp_path / 'cut.mcap').write_bytes(data[:len(data) // 2])
+    with pytest.warns(bag.BagRecoveryWarning):
+        part = list(bag.read_messages(tmp_path / 'cut.mcap'))
+    assert 0 < len(part) < 400 and part == got[:len(part)]
