@@ -21,7 +21,9 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', _files('config/*.yaml')),
-        ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')),
+        ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')
+         + _files('config/curves/*.csv')),
+        ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap'],
@@ -39,6 +41,7 @@ setup(
         'console_scripts': [
             'run_scenario = damper_control.run_scenario_cli:main',
             'analyze_bag = damper_control.analyze_bag_cli:main',
+            'damper_demo = damper_control.demo:main',
         ],
     },
 )
