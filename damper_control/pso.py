@@ -1,0 +1,508 @@
+"""Particle swarm optimisation (the paper's "improved PSO", section IV.A) as a numeric core.
+
+Modelled on ``scipy.optimize``: one function, :func:`minimize`, that takes a vectorised
+objective and box bounds and returns a frozen :class:`PsoResult`.
+
+The update is the paper's eq. 26 with its misprint corrected (the social term uses ``c2``)::
+
+    v <- w(t) v + c1 r1 (pbest - x) + c2 r2 (gbest - x)      r1, r2 ~ U[0, 1) per component
+    v <- clip(v, -v_max, v_max)                              v_max = v_max_fraction (upper - lower)
+    x <- x + v, then the boundary rule (``PsoOptions.boundary``)
+
+``w(t)`` is an inertia schedule; :class:`ExponentialInertia` is the paper's eq. 27,
+:class:`LinearInertia` and :class:`ConstantInertia` are the classical alternatives.
+
+End conditions (paper section IV.A): the iteration budget (``'max_iter'``), the best cost
+unchanged over several iterations (``'stall'``), the swarm's spread within a tolerance
+(``'spread'``); and a stop requested by the callback (``'callback'``).
+
+Our improvement over the paper's algorithm is the restart rule, ``PsoOptions.restarts``:
+when the swarm has stalled (best cost improved by <= 0.1 % over 50 iterations) or collapsed
+(spread < 1e-6) before the budget is used, every particle but the one holding the global best
+is re-sampled uniformly in the box (their personal bests forgotten). :data:`IMPROVED_OPTIONS`
+is the option set we recommend: Table 4 plus restarts. In ``bench/bench_pso_schedules.py``
+(10-D, Table 4 budget, 100 seeds) it reaches the thresholds on Sphere in 100 % of runs
+(paper's schedule 92 %, linear 97 %), cuts the Rosenbrock 90 % quantile of the final cost from
+37 to 9, beats the paper's schedule and the constant one on Rastrigin and Rosenbrock (paired
+Wilcoxon p < 1e-3), ties with the linear schedule there (p > 0.2) while reaching the
+thresholds with 28-45 % fewer evaluations. The price: on Sphere the restarts stop the
+refinement at ~1e-12 instead of ~1e-19. Tried and not adopted (no gain outside the noise):
+reflect/random boundaries, re-starting the inertia schedule at a restart, re-sampling around
+the best, ring topology, guaranteed-convergence PSO, other w_des / T / c.
+:class:`PsoOptions` defaults are the paper's Table 4 (n = 10, c1 = c2 = 2, w 0.9 -> 0.4 with
+T = 25, 500 iterations) without restarts.
+
+Only numpy; randomness only through the ``numpy.random.Generator`` passed in.
+"""
+
+from dataclasses import dataclass, field
+import math
+import numbers
+import time
+from typing import Callable, Optional
+
+import numpy as np
+
+BOUNDARY_RULES = ('clip', 'reflect', 'random')
+REASONS = ('max_iter', 'stall', 'spread', 'callback')
+
+
+def _check_real(name, value, low=None, high=None, low_open=False, allow_inf=False):
+    """Raise ValueError unless ``value`` is a real number in the stated range."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f'{name} must be a real number, got {value!r}')
+    value = float(value)
+    if math.isnan(value) or (math.isinf(value) and not allow_inf):
+        raise ValueError(f'{name} must be finite, got {value!r}')
+    if low is not None and (value <= low if low_open else value < low):
+        raise ValueError(f'{name} must be {">" if low_open else ">="} {low}, got {value!r}')
+    if high is not None and value > high:
+        raise ValueError(f'{name} must be <= {high}, got {value!r}')
+
+
+def _check_int(name, value, low, allow_none=False):
+    """Raise ValueError unless ``value`` is an integer >= ``low`` (or None if allowed)."""
+    if value is None and allow_none:
+        return
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f'{name} must be an integer{" or None" if allow_none else ""}, '
+                         f'got {value!r}')
+    if value < low:
+        raise ValueError(f'{name} must be >= {low}, got {value!r}')
+
+
+# ---------------------------------------------------------------------------------------------
+# Inertia schedules: w(t), t = iteration index from 0.
+# ---------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ExponentialInertia:
+    """The paper's eq. 27: ``w = exp((t - 4T)/T) (w_des - w_ini) + w_ini`` for t <= 4T.
+
+    ``w_des`` afterwards. ``T`` (iterations) is a quarter of the time the inertia takes to go
+    from ~``w_ini`` (t = 0 gives 0.982 w_ini + 0.018 w_des) to exactly ``w_des`` (t = 4T).
+    The change is slow at first and fast near t = 4T ("inverted first-order lag").
+    """
+
+    w_ini: float = 0.9
+    w_des: float = 0.4
+    T: float = 25.0
+
+    def __post_init__(self):
+        _check_real('ExponentialInertia.w_ini', self.w_ini)
+        _check_real('ExponentialInertia.w_des', self.w_des)
+        _check_real('ExponentialInertia.T', self.T, low=0.0, low_open=True)
+
+    def __call__(self, t: int) -> float:
+        """Return the inertia weight for iteration ``t`` (>= 0)."""
+        if t > 4.0 * self.T:
+            return float(self.w_des)
+        return float(math.exp((t - 4.0 * self.T) / self.T) * (self.w_des - self.w_ini)
+                     + self.w_ini)
+
+
+@dataclass(frozen=True)
+class LinearInertia:
+    """Linear inertia: ``w_start`` at t = 0 to ``w_end`` at t = ``n_iter``, then held."""
+
+    w_start: float = 0.9
+    w_end: float = 0.4
+    n_iter: int = 500
+
+    def __post_init__(self):
+        _check_real('LinearInertia.w_start', self.w_start)
+        _check_real('LinearInertia.w_end', self.w_end)
+        _check_int('LinearInertia.n_iter', self.n_iter, 1)
+
+    def __call__(self, t: int) -> float:
+        """Return the inertia weight for iteration ``t`` (>= 0)."""
+        frac = min(max(t, 0), self.n_iter) / self.n_iter
+        return float(self.w_start + (self.w_end - self.w_start) * frac)
+
+
+@dataclass(frozen=True)
+class ConstantInertia:
+    """Constant inertia ``w`` (default 0.7298, Clerc's constriction value)."""
+
+    w: float = 0.7298
+
+    def __post_init__(self):
+        _check_real('ConstantInertia.w', self.w)
+
+    def __call__(self, t: int) -> float:
+        """Return the inertia weight (independent of ``t``)."""
+        return float(self.w)
+
+
+# ---------------------------------------------------------------------------------------------
+# Options, state snapshot, result.
+# ---------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PsoOptions:
+    """Settings of :func:`minimize`. Defaults: the paper's Table 4 (c2 = 2 assumed), no restarts.
+
+    n_particles: swarm size n (>= 1).
+    c1, c2: cognitive and social learning factors (>= 0).
+    max_iter: iteration budget (end condition 1, reason ``'max_iter'``); 0 evaluates only
+        the initial swarm.
+    inertia: callable ``t -> w`` (t = iteration index from 0), e.g. :class:`ExponentialInertia`.
+    v_max_fraction: per-dimension velocity clamp as a fraction of ``upper - lower`` (> 0).
+        Initial velocities are uniform in ``[-v_max, v_max]``.
+    boundary: what happens to a coordinate that leaves the box after the position update:
+        ``'clip'`` clamps it to the bound and zeroes that velocity component;
+        ``'reflect'`` mirrors it back into the box at the bound and reverses that velocity
+        component; ``'random'`` re-samples it uniformly in ``[lower, upper]`` and zeroes that
+        velocity component.
+    stall_iter, stall_tol: end condition 2 (reason ``'stall'``): the best cost improved over
+        the last ``stall_iter`` iterations by no more than
+        ``stall_tol * |best cost stall_iter iterations ago|`` (the window counts only
+        iterations since the last restart). None disables it.
+    spread_tol: end condition 3 (reason ``'spread'``): the swarm's spread, i.e. the max over
+        dimensions of ``(max - min of the personal-best positions) / (upper - lower)``, is
+        below ``spread_tol``. None disables it.
+    restarts: our improvement: at most this many restarts (0: the paper's algorithm).
+        A restart happens at the end of an iteration, if iterations remain, when
+
+        * the spread is below ``max(restart_spread, spread_tol or 0)``, or
+        * the best cost improved by no more than ``restart_stall_tol`` (relative) over the
+          last ``restart_stall_iter`` iterations since the last restart, or
+        * end condition 2 would stop the run.
+
+        All particles except the one holding the global best are re-sampled uniformly in the
+        box with fresh random velocities and their personal bests are replaced by the new
+        positions (``n_particles - 1`` extra evaluations in that iteration). The global best
+        particle keeps its position, velocity and personal best; the inertia schedule goes on
+        with the iteration index. While restarts remain, end conditions 2 and 3 restart
+        instead of stopping.
+    restart_spread: spread threshold of a restart (> 0).
+    restart_stall_iter: stall window of a restart (>= 1, or None for no stall trigger).
+    restart_stall_tol: relative improvement threshold of the stall trigger (>= 0).
+    """
+
+    n_particles: int = 10
+    c1: float = 2.0
+    c2: float = 2.0
+    max_iter: int = 500
+    inertia: Callable[[int], float] = field(default_factory=ExponentialInertia)
+    v_max_fraction: float = 0.2
+    boundary: str = 'clip'
+    stall_iter: Optional[int] = None
+    stall_tol: float = 1e-9
+    spread_tol: Optional[float] = None
+    restarts: int = 0
+    restart_spread: float = 1e-6
+    restart_stall_iter: Optional[int] = 50
+    restart_stall_tol: float = 1e-3
+
+    def __post_init__(self):
+        _check_int('n_particles', self.n_particles, 1)
+        _check_real('c1', self.c1, low=0.0)
+        _check_real('c2', self.c2, low=0.0)
+        _check_int('max_iter', self.max_iter, 0)
+        if not callable(self.inertia):
+            raise ValueError(f'inertia must be callable t -> w, got {self.inertia!r}')
+        _check_real('v_max_fraction', self.v_max_fraction, low=0.0, low_open=True)
+        if self.boundary not in BOUNDARY_RULES:
+            raise ValueError(f'boundary must be one of {BOUNDARY_RULES}, got {self.boundary!r}')
+        _check_int('stall_iter', self.stall_iter, 1, allow_none=True)
+        _check_real('stall_tol', self.stall_tol, low=0.0)
+        if self.spread_tol is not None:
+            _check_real('spread_tol', self.spread_tol, low=0.0, low_open=True)
+        _check_int('restarts', self.restarts, 0)
+        _check_real('restart_spread', self.restart_spread, low=0.0, low_open=True)
+        _check_int('restart_stall_iter', self.restart_stall_iter, 1, allow_none=True)
+        _check_real('restart_stall_tol', self.restart_stall_tol, low=0.0)
+
+
+# Our recommended option set: the paper's Table 4 plus restarts (effectively unlimited; the
+# stall window bounds them to about max_iter / restart_stall_iter). Figures in
+# bench/bench_pso_schedules.py and the module docstring.
+IMPROVED_OPTIONS = PsoOptions(restarts=1000)
+
+
+@dataclass(frozen=True, eq=False)
+class PsoState:
+    """Snapshot passed to the callback once per iteration (arrays are read-only copies).
+
+    iteration: number of completed iterations (1 after the first update).
+    best_cost: global best cost so far (+inf if every cost so far was non-finite).
+    best_x: (n_dims,) position of the global best; keep the last snapshot to recover the
+        best-so-far if the run is interrupted (e.g. KeyboardInterrupt, which propagates).
+    inertia: inertia weight used in this iteration.
+    nfev: objective evaluations (points) so far.
+    elapsed: wall-clock seconds since the start of :func:`minimize`.
+    spread: swarm spread (see ``PsoOptions.spread_tol``) after this iteration.
+    n_restarts: restarts done so far.
+    """
+
+    iteration: int
+    best_cost: float
+    best_x: np.ndarray
+    inertia: float
+    nfev: int
+    elapsed: float
+    spread: float
+    n_restarts: int
+
+
+@dataclass(frozen=True, eq=False)
+class PsoResult:
+    """Outcome of :func:`minimize` (arrays are read-only).
+
+    x: (n_dims,) best position found. fun: its cost (+inf if no finite cost was seen).
+    nit: iterations done. nfev: objective evaluations (points, not calls).
+    reason: one of ``REASONS``. history: (nit + 1,) best cost after the initial evaluation
+    and after each iteration. inertia_history: (nit,) inertia used in each iteration.
+    n_restarts: restarts done. success: True if ``fun`` is finite and the run ended by its own
+    end condition (not by the callback). message: human-readable reason.
+    """
+
+    x: np.ndarray
+    fun: float
+    nit: int
+    nfev: int
+    reason: str
+    history: np.ndarray
+    inertia_history: np.ndarray
+    n_restarts: int
+    success: bool
+    message: str
+
+
+_MESSAGES = {
+    'max_iter': 'maximum number of iterations reached',
+    'stall': 'best cost stalled (relative improvement <= stall_tol over stall_iter iterations)',
+    'spread': 'swarm spread below spread_tol',
+    'callback': 'stop requested by the callback',
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# Helpers.
+# ---------------------------------------------------------------------------------------------
+
+def _readonly(a):
+    a = np.array(a, dtype=float, copy=True)
+    a.setflags(write=False)
+    return a
+
+
+def _check_bounds(lower, upper):
+    lower = np.array(lower, dtype=float, copy=True)
+    upper = np.array(upper, dtype=float, copy=True)
+    if lower.ndim != 1 or lower.size == 0:
+        raise ValueError(f'lower must have shape (n_dims,) with n_dims >= 1, got {lower.shape}')
+    if upper.shape != lower.shape:
+        raise ValueError(f'upper shape {upper.shape} does not match lower shape {lower.shape}')
+    for name, b in (('lower', lower), ('upper', upper)):
+        bad = ~np.isfinite(b)
+        if bad.any():
+            raise ValueError(f'{name} must be finite; non-finite at dims '
+                             f'{np.flatnonzero(bad).tolist()}')
+    bad = ~(lower < upper)
+    if bad.any():
+        raise ValueError(f'lower must be < upper in every dim; violated at dims '
+                         f'{np.flatnonzero(bad).tolist()}')
+    return lower, upper
+
+
+def _check_x0(x0, lower, upper, n_particles):
+    x0 = np.array(x0, dtype=float, copy=True)
+    n_dims = lower.size
+    if x0.ndim == 1:
+        x0 = x0[None, :]
+    if x0.ndim != 2 or x0.shape[1] != n_dims:
+        raise ValueError(f'x0 must have shape ({n_dims},) or (k, {n_dims}), got {x0.shape}')
+    if x0.shape[0] > n_particles:
+        raise ValueError(f'x0 has {x0.shape[0]} rows but n_particles is {n_particles}')
+    if not np.isfinite(x0).all():
+        raise ValueError('x0 must be finite')
+    if ((x0 < lower) | (x0 > upper)).any():
+        raise ValueError('x0 must lie within [lower, upper]')
+    return x0
+
+
+def _evaluate(objective, x):
+    """Call the objective on a copy of ``x`` (m, n_dims) -> (m,); non-finite -> +inf."""
+    cost = np.asarray(objective(x.copy()))
+    if cost.shape != (x.shape[0],):
+        raise ValueError(f'objective must return shape ({x.shape[0]},) for input shape '
+                         f'{x.shape}, got {cost.shape}')
+    cost = np.array(cost, dtype=float, copy=True)
+    cost[~np.isfinite(cost)] = np.inf
+    return cost
+
+
+def _spread(pbest, span):
+    return float(np.max(np.ptp(pbest, axis=0) / span))
+
+
+def _stalled(old, new, tol):
+    """Return True if going from ``old`` to ``new`` improved by <= ``tol * |old|``."""
+    if old == new:
+        return True
+    if not math.isfinite(old):
+        return False
+    return old - new <= tol * abs(old)
+
+
+def _apply_boundary(rule, x, v, lower, upper, rng):
+    """Return (x, v) with every coordinate of x inside [lower, upper]; inputs not modified."""
+    low = x < lower
+    high = x > upper
+    out = low | high
+    if not out.any():
+        return x, v
+    x = x.copy()
+    v = v.copy()
+    if rule == 'clip':
+        x = np.clip(x, lower, upper)
+        v[out] = 0.0
+    elif rule == 'reflect':
+        span = upper - lower
+        y = np.mod(x - lower, 2.0 * span)
+        y = np.where(y > span, 2.0 * span - y, y)
+        x = np.where(out, lower + y, x)
+        v[out] = -v[out]
+    else:  # 'random'
+        u = lower + rng.random(x.shape) * (upper - lower)
+        x[out] = u[out]
+        v[out] = 0.0
+    return np.clip(x, lower, upper), v
+
+
+# ---------------------------------------------------------------------------------------------
+# The optimiser.
+# ---------------------------------------------------------------------------------------------
+
+def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callback=None):
+    """Minimise ``objective`` over the box ``[lower, upper]`` with particle swarm optimisation.
+
+    Parameters
+    ----------
+    objective : callable
+        Vectorised cost ``(m, n_dims) -> (m,)``; called with ``m = n_particles`` rows, except
+        on a restart (``m = n_particles - 1``). It receives a copy it may modify.
+        Non-finite costs count as +inf (never chosen as best).
+    lower, upper : array_like, (n_dims,)
+        Finite box bounds, ``lower < upper`` in every dim. Every evaluated position lies in
+        the closed box.
+    rng : numpy.random.Generator
+        The only source of randomness: the same seed and inputs give a bit-identical result.
+    options : PsoOptions
+    x0 : array_like, (n_dims,) or (k, n_dims), optional
+        Seed positions (inside the box, k <= n_particles) replacing the first k particles
+        of the uniform random initial swarm.
+    callback : callable, optional
+        ``callback(state: PsoState)`` once per iteration; a true return value stops the run
+        (reason ``'callback'``). Exceptions (e.g. KeyboardInterrupt) propagate; the last
+        snapshot's ``best_x`` / ``best_cost`` are the best so far.
+
+    Returns
+    -------
+    PsoResult
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise ValueError(f'rng must be a numpy.random.Generator, got {type(rng).__name__}')
+    if not isinstance(options, PsoOptions):
+        raise ValueError(f'options must be a PsoOptions, got {type(options).__name__}')
+    if not callable(objective):
+        raise ValueError('objective must be callable')
+    lower, upper = _check_bounds(lower, upper)
+    n = options.n_particles
+    if x0 is not None:
+        x0 = _check_x0(x0, lower, upper, n)
+    t_start = time.perf_counter()
+    n_dims = lower.size
+    span = upper - lower
+    v_max = options.v_max_fraction * span
+
+    def sample(m):
+        pos = lower + rng.random((m, n_dims)) * span
+        vel = (2.0 * rng.random((m, n_dims)) - 1.0) * v_max
+        return np.clip(pos, lower, upper), vel
+
+    x, v = sample(n)
+    if x0 is not None:
+        x[:x0.shape[0]] = x0
+    cost = _evaluate(objective, x)
+    nfev = n
+    pbest, pbest_cost = x.copy(), cost.copy()
+    g = int(np.argmin(pbest_cost))
+    history = [float(pbest_cost[g])]
+    inertia_history = []
+    reason = 'max_iter'
+    n_restarts = 0
+    last_restart_nit = 0   # iteration count at the last restart (stall window for restarts)
+    spread_stop = options.spread_tol
+    restart_spread = max(options.restart_spread, spread_stop or 0.0)
+
+    for it in range(options.max_iter):
+        w = float(options.inertia(it))
+        if not math.isfinite(w):
+            raise ValueError(f'inertia({it}) returned non-finite {w!r}')
+        inertia_history.append(w)
+        r1 = rng.random((n, n_dims))
+        r2 = rng.random((n, n_dims))
+        v = w * v + options.c1 * r1 * (pbest - x) + options.c2 * r2 * (pbest[g] - x)
+        v = np.clip(v, -v_max, v_max)
+        x, v = _apply_boundary(options.boundary, x + v, v, lower, upper, rng)
+        cost = _evaluate(objective, x)
+        nfev += n
+        better = cost < pbest_cost
+        pbest[better] = x[better]
+        pbest_cost[better] = cost[better]
+        g = int(np.argmin(pbest_cost))
+        nit = it + 1
+        spread = _spread(pbest, span)
+
+        # End conditions 2 and 3, then our restart rule (only if iterations remain).
+        best = float(pbest_cost[g])
+        since_restart = nit - last_restart_nit
+        stop = None
+        if (options.stall_iter is not None and since_restart >= options.stall_iter
+                and _stalled(history[-options.stall_iter], best, options.stall_tol)):
+            stop = 'stall'
+        if stop is None and spread_stop is not None and spread < spread_stop:
+            stop = 'spread'
+        want_restart = (stop is not None or spread < restart_spread
+                        or (options.restart_stall_iter is not None
+                            and since_restart >= options.restart_stall_iter
+                            and _stalled(history[-options.restart_stall_iter], best,
+                                         options.restart_stall_tol)))
+        if (want_restart and n_restarts < options.restarts and nit < options.max_iter
+                and n > 1):
+            others = np.flatnonzero(np.arange(n) != g)
+            xr, vr = sample(others.size)
+            cr = _evaluate(objective, xr)
+            nfev += others.size
+            x[others], v[others] = xr, vr
+            pbest[others], pbest_cost[others] = xr, cr
+            g = int(np.argmin(pbest_cost))
+            spread = _spread(pbest, span)
+            n_restarts += 1
+            last_restart_nit = nit
+            stop = None
+
+        history.append(float(pbest_cost[g]))
+        if callback is not None:
+            state = PsoState(iteration=nit, best_cost=history[-1], best_x=_readonly(pbest[g]),
+                             inertia=w, nfev=nfev, elapsed=time.perf_counter() - t_start,
+                             spread=spread, n_restarts=n_restarts)
+            if callback(state):
+                reason = 'callback'
+                break
+        if stop is not None:
+            reason = stop
+            break
+
+    fun = float(pbest_cost[g])
+    success = math.isfinite(fun) and reason != 'callback'
+    message = _MESSAGES[reason]
+    if not math.isfinite(fun):
+        message += '; no finite cost was found'
+    return PsoResult(x=_readonly(pbest[g]), fun=fun, nit=len(history) - 1, nfev=nfev,
+                     reason=reason, history=_readonly(history),
+                     inertia_history=_readonly(inertia_history), n_restarts=n_restarts,
+                     success=success, message=message)
