@@ -1,0 +1,464 @@
+"""optimize_curve: find a damping curve by PSO for a model, road and speed; write its file.
+
+The output is a ROS 2 parameter file (``controller_node --ros-args --params-file FILE``,
+``run_scenario --curve FILE``) carrying its provenance, with the convergence history as CSV
+beside it (``FILE`` without ``.yaml`` plus ``.history.csv``). Both are written atomically.
+
+Roads: ``--road-seeds K`` roads with the seeds ``seed, seed + 1, ..., seed + K - 1`` (the
+road ``run_scenario --seed S`` drives); the swarm draws from
+``numpy.random.default_rng([seed, 2])``. Same arguments, same file (but the date).
+
+The passive references (c_min, c_max, the best constant in [c_min, c_max]) are evaluated on
+the same roads, through the same kernel path as the curve (as flat curves), so that the
+gains in the provenance are differences of shape only.
+
+Exit codes: 0 done; 1 done but some curve misses its constraints (files still written,
+``feasible: false``); 2 bad argument or unwritable output (before any work); 130
+interrupted (Ctrl-C): the finished grades are complete, the running one's best so far is
+in ``FILE.partial.yaml`` (without ``.yaml``), no half file anywhere.
+"""
+
+import argparse
+import csv
+import dataclasses
+from datetime import datetime, timezone
+import io
+import math
+import os
+import shlex
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from damper_control import curves, objective as obj_mod, pso
+from sim_plant.models import MODELS
+from sim_plant.road import gq
+
+SCHEDULES = ('paper', 'linear', 'constant', 'ours')
+PSO_STREAM = 2
+HISTORY_COLUMNS = ('iteration', 'best_cost', 'feasible', 'inertia', 'nfev', 'spread',
+                   'restarts')
+
+
+class UsageError(ValueError):
+    """A bad argument or output path, reported before any work (exit code 2)."""
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog='optimize_curve', description=__doc__.splitlines()[0])
+    p.add_argument('--model', default='quarter_car', choices=list(MODELS))
+    p.add_argument('--form', default='multipoint', choices=list(curves.FORMS))
+    p.add_argument('--road-grade', default='D', help='ISO 8608 class A..H (default D)')
+    p.add_argument('--grades', help='comma-separated classes, one curve each, e.g. B,C,D,E '
+                   '(replaces --road-grade; --out may contain {grade})')
+    p.add_argument('--speed-kmh', type=float, default=50.0)
+    p.add_argument('--duration', type=float, default=50.0, help='s of road per evaluation')
+    p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
+    p.add_argument('--discard', type=float, default=obj_mod.DEFAULT_DISCARD_S,
+                   help='s of start-up transient left out of every figure (default 3)')
+    p.add_argument('--road-seeds', type=int, default=1,
+                   help='number of roads the figures are averaged over (default 1)')
+    p.add_argument('--iterations', type=int, default=500, help='PSO iteration budget')
+    p.add_argument('--particles', type=int, default=10)
+    p.add_argument('--seed', type=int, default=1, help='road and swarm seed')
+    p.add_argument('--schedule', default='paper', choices=SCHEDULES,
+                   help='inertia: paper (eq. 27: 0.9 -> 0.4, T = 25), linear (0.9 -> 0.4 '
+                   'over the budget), constant (0.7298), ours (pso.IMPROVED_OPTIONS)')
+    p.add_argument('--stall-iter', type=int,
+                   help='stop when the best cost has not improved over this many iterations')
+    p.add_argument('--spread-tol', type=float,
+                   help='stop when the swarm spread (fraction of the box) is below this')
+    p.add_argument('--max-travel-rms', type=float, help='m, suspension deflection RMS limit')
+    p.add_argument('--max-tyre-load-rms', type=float, help='N, dynamic tyre load RMS limit')
+    p.add_argument('--workers', type=int, help='evaluate in N local processes')
+    p.add_argument('--dask', metavar='SCHEDULER',
+                   help='evaluate on a dask.distributed cluster, e.g. tcp://127.0.0.1:8786')
+    p.add_argument('--out', required=True, help='curve parameter file (.yaml) to write')
+    p.add_argument('--quiet', action='store_true', help='no progress line')
+    return p
+
+
+# --- validation (all of it before any work) -----------------------------------------------
+
+def _grades(args):
+    raw = args.grades.split(',') if args.grades is not None else [args.road_grade]
+    out = []
+    for g in raw:
+        g = g.strip().upper()
+        try:
+            gq(g)
+        except ValueError:
+            raise UsageError(f'--grades/--road-grade: {g!r} is not an ISO 8608 class A..H') \
+                from None
+        if g in out:
+            raise UsageError(f'--grades: {g} given twice')
+        out.append(g)
+    return out
+
+
+def _stem(path):
+    return path[:-5] if path.endswith('.yaml') else path
+
+
+def output_paths(out, grade, n_grades):
+    """``-> (curve yaml, history csv, partial yaml)`` of one grade."""
+    if '{grade}' in out:
+        path = out.replace('{grade}', grade)
+    elif n_grades > 1:
+        root, ext = os.path.splitext(out)
+        path = f'{root}_{grade}{ext}'
+    else:
+        path = out
+    return path, _stem(path) + '.history.csv', _stem(path) + '.partial.yaml'
+
+
+def _check_writable(path):
+    if os.path.isdir(path):
+        raise UsageError(f'--out {path}: is a directory')
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise UsageError(f'--out {path}: directory {parent} does not exist')
+    try:
+        fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', dir=parent)
+    except OSError as exc:
+        raise UsageError(f'--out {path}: cannot write in {parent} ({exc.strerror})') from None
+    os.close(fd)
+    os.unlink(tmp)
+    if os.path.exists(path) and not os.access(path, os.W_OK):
+        raise UsageError(f'--out {path}: exists and is not writable')
+
+
+def validate(args):
+    """Check every argument and output path; ``-> (grades, {grade: paths})``."""
+    def need(ok, msg):
+        if not ok:
+            raise UsageError(msg)
+    fin = math.isfinite
+    need(fin(args.speed_kmh) and args.speed_kmh > 0, f'--speed-kmh {args.speed_kmh}: must be > 0')
+    need(fin(args.duration) and args.duration > 0, f'--duration {args.duration}: must be > 0')
+    need(fin(args.discard) and 0 <= args.discard < args.duration,
+         f'--discard {args.discard}: must be >= 0 and shorter than --duration {args.duration}')
+    need(args.dt is None or (fin(args.dt) and 0 < args.dt <= 0.01),
+         f'--dt {args.dt}: expected 0 < dt <= 0.01 s')
+    need(args.road_seeds >= 1, f'--road-seeds {args.road_seeds}: must be >= 1')
+    need(args.iterations >= 0, f'--iterations {args.iterations}: must be >= 0')
+    need(args.particles >= 1, f'--particles {args.particles}: must be >= 1')
+    need(args.seed >= 0, f'--seed {args.seed}: must be >= 0')
+    need(args.stall_iter is None or args.stall_iter >= 1,
+         f'--stall-iter {args.stall_iter}: must be >= 1')
+    need(args.spread_tol is None or (fin(args.spread_tol) and args.spread_tol > 0),
+         f'--spread-tol {args.spread_tol}: must be > 0')
+    for name in ('max_travel_rms', 'max_tyre_load_rms'):
+        val = getattr(args, name)
+        need(val is None or (fin(val) and val > 0),
+             f'--{name.replace("_", "-")} {val}: must be > 0')
+    need(args.workers is None or args.workers >= 1, f'--workers {args.workers}: must be >= 1')
+    need(args.workers is None or args.dask is None, '--workers and --dask: choose one')
+    if args.dask is not None and not obj_mod.dask_available():
+        raise UsageError('--dask needs the optional dependency dask.distributed: pip install '
+                         "'dask[distributed]'")
+    need(args.out.endswith('.yaml'), f'--out {args.out}: expected a .yaml file name')
+    grades = _grades(args)
+    paths = {g: output_paths(args.out, g, len(grades)) for g in grades}
+    names = [p[0] for p in paths.values()]
+    need(len(set(names)) == len(names), f'--out {args.out}: the grades would share one file')
+    for g in grades:
+        for path in paths[g]:
+            _check_writable(path)
+    return grades, paths
+
+
+def pso_options(args):
+    """Return the PSO settings of the arguments: ``-> PsoOptions``."""
+    if args.schedule == 'ours':
+        base = pso.IMPROVED_OPTIONS
+    else:
+        inertia = {'paper': pso.ExponentialInertia(0.9, 0.4, 25.0),
+                   'linear': pso.LinearInertia(0.9, 0.4, max(args.iterations, 1)),
+                   'constant': pso.ConstantInertia()}[args.schedule]
+        base = pso.PsoOptions(inertia=inertia)
+    return dataclasses.replace(base, n_particles=args.particles, max_iter=args.iterations,
+                               stall_iter=args.stall_iter, spread_tol=args.spread_tol)
+
+
+# --- output --------------------------------------------------------------------------------
+
+def _atomic_write_text(path, text):
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', suffix='.tmp', dir=directory)
+    try:
+        with os.fdopen(fd, 'w', encoding='utf-8', newline='') as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def history_csv(rows):
+    """CSV text of history rows (dicts keyed by :data:`HISTORY_COLUMNS`)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator='\n')
+    w.writerow(HISTORY_COLUMNS)
+    for r in rows:
+        w.writerow([_fmt(r.get(k, '')) for k in HISTORY_COLUMNS])
+    return buf.getvalue()
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return repr(v)
+    return v
+
+
+def _num(v):
+    """Return a ROS-parameter-safe number: a finite float, else its string."""
+    v = float(v)
+    return v if math.isfinite(v) else str(v)
+
+
+def _gain(a, b):
+    return _num(100.0 * (a / b - 1.0))
+
+
+class Progress:
+    """Throttled one-line progress on a stream (carriage return on a terminal)."""
+
+    def __init__(self, stream, label, max_iter, interval=None):
+        self.stream = stream
+        self.label = label
+        self.max_iter = max_iter
+        self.tty = bool(getattr(stream, 'isatty', lambda: False)())
+        self.interval = interval if interval is not None else (0.5 if self.tty else 5.0)
+        self._last = -math.inf
+
+    def line(self, s):
+        rate = s.iteration / s.elapsed if s.elapsed > 0 else float('nan')
+        left = (self.max_iter - s.iteration) / rate if rate > 0 else float('nan')
+        best = (f'{s.best_cost:.6g} m/s^2' if s.best_cost < obj_mod.INFEASIBLE_OFFSET
+                else f'infeasible (violation {s.best_cost - obj_mod.INFEASIBLE_OFFSET:.3g})')
+        return (f'{self.label} it {s.iteration}/{self.max_iter}  best {best}  '
+                f'w {s.inertia:.3f}  {rate:.1f} it/s  left {left:.0f} s')
+
+    def update(self, state, force=False):
+        now = time.monotonic()
+        if not force and now - self._last < self.interval:
+            return
+        self._last = now
+        end = '\r' if self.tty else '\n'
+        self.stream.write(self.line(state) + end)
+        self.stream.flush()
+
+    def close(self):
+        if self.tty:
+            self.stream.write('\n')
+            self.stream.flush()
+
+
+@dataclasses.dataclass
+class _Run:
+    """Mutable record of one grade's run (filled by the PSO callback)."""
+
+    grade: str
+    rows: list = dataclasses.field(default_factory=list)
+    last: object = None
+    scan: object = None
+    started: float = 0.0
+    dt: float = 0.0
+
+
+def provenance(args, problem, options, run, fig, result=None, command=None):
+    """Return the provenance mapping of a curve file (flat, ROS-parameter-safe values)."""
+    cons = obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms)
+    prov = {
+        'generator': 'optimize_curve',
+        'date': datetime.now(timezone.utc).replace(microsecond=0).isoformat(),
+        'command': command or '',
+        'complete': result is not None,
+        'model': problem.model,
+        'form': problem.form,
+        'road': f'ISO 8608 class {problem.road_grade} (eq. 4 filtered white noise)',
+        'road_grade': problem.road_grade,
+        'speed_kmh': float(problem.speed_kmh),
+        'duration_s': float(problem.duration),
+        'dt_s': float(run.dt),
+        'road_seeds': list(problem.road_seeds),
+        'discard_s': float(problem.discard_s),
+        'cost': obj_mod.COST_NAME,
+        'pso_schedule': args.schedule,
+        'pso_particles': options.n_particles,
+        'pso_iterations': options.max_iter,
+        'pso_c1': float(options.c1),
+        'pso_c2': float(options.c2),
+        'pso_inertia': repr(options.inertia),
+        'pso_boundary': options.boundary,
+        'pso_v_max_fraction': float(options.v_max_fraction),
+        'pso_restarts_allowed': options.restarts,
+        'pso_seed': args.seed,
+        'pso_rng': f'numpy.random.default_rng([{args.seed}, {PSO_STREAM}])',
+    }
+    if result is not None:
+        prov.update({'pso_nit': result.nit, 'pso_nfev': result.nfev,
+                     'pso_reason': result.reason, 'pso_restarts': result.n_restarts})
+    elif run.last is not None:
+        prov.update({'pso_nit': run.last.iteration, 'pso_nfev': run.last.nfev})
+    prov['wall_time_s'] = round(time.monotonic() - run.started, 3)
+    best = fig.row(0)
+    feasible = bool(cons.violation(fig)[0] == 0.0)
+    prov.update({'best_cost': _num(best['comfort']), 'travel_rms': _num(best['travel_rms']),
+                 'tyre_load_rms': _num(best['tyre_load_rms']), 'feasible': feasible})
+    if args.max_travel_rms is not None:
+        prov['max_travel_rms'] = float(args.max_travel_rms)
+    if args.max_tyre_load_rms is not None:
+        prov['max_tyre_load_rms'] = float(args.max_tyre_load_rms)
+    if cons.active:
+        prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
+    scan = run.scan
+    if scan is not None:
+        lo, hi = scan.c.min(), scan.c.max()
+        for name, c in (('c_min', lo), ('c_max', hi)):
+            f = scan.at(c)
+            prov.update({f'{name}': float(c), f'cost_{name}': _num(f['comfort']),
+                         f'travel_rms_{name}': _num(f['travel_rms']),
+                         f'tyre_load_rms_{name}': _num(f['tyre_load_rms'])})
+        bc = scan.figures.row(scan.best)
+        prov.update({'best_constant_c': scan.best_c,
+                     'best_constant_cost': _num(bc['comfort']),
+                     'best_constant_travel_rms': _num(bc['travel_rms']),
+                     'best_constant_tyre_load_rms': _num(bc['tyre_load_rms']),
+                     'best_constant_feasible': scan.feasible,
+                     'gain_vs_c_min_pct': _gain(best['comfort'], scan.at(lo)['comfort']),
+                     'gain_vs_c_max_pct': _gain(best['comfort'], scan.at(hi)['comfort']),
+                     'gain_vs_best_constant_pct': _gain(best['comfort'], bc['comfort']),
+                     'constants_note': 'passive references evaluated as flat curves on the '
+                     'same roads through the same kernel path; gains = 100 (curve / ref - 1)'})
+    return prov
+
+
+def _header(prov, history_name):
+    return (f'Damping curve found by optimize_curve ({prov["date"]}): {prov["model"]}, '
+            f'{prov["form"]}, {prov["road"]}, {prov["speed_kmh"]:g} km/h.\n'
+            f'Convergence history: {history_name}. Reproduce with:\n{prov["command"]}')
+
+
+# --- the run -------------------------------------------------------------------------------
+
+def optimize_grade(args, grade, paths, executor, command, err):
+    """Optimise and write one grade's curve; ``-> (provenance, feasible)``."""
+    path, hist_path, partial_path = paths
+    problem = obj_mod.CurveProblem(
+        model=args.model, form=args.form, road_grade=grade, speed_kmh=args.speed_kmh,
+        duration=args.duration, road_seeds=tuple(range(args.seed, args.seed + args.road_seeds)),
+        discard_s=args.discard, dt=args.dt)
+    options = pso_options(args)
+    run = _Run(grade, started=time.monotonic())
+    evaluator = obj_mod.build_evaluator(problem)
+    run.dt = evaluator.dt
+    objective = obj_mod.CurveObjective(
+        evaluator, obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms), executor)
+    lower, upper = objective.bounds
+    plant = evaluator.plant
+    progress = None if args.quiet else Progress(err, f'[{grade}]', options.max_iter)
+
+    def save(x, result, target, hist_target):
+        fig = objective.figures(np.asarray(x)[None, :])
+        curve = curves.from_vector(problem.form, x, plant.c_min, plant.c_max,
+                                   evaluator.velocities)
+        prov = provenance(args, problem, options, run, fig, result, command)
+        prov['history_csv'] = os.path.basename(hist_target)
+        _atomic_write_text(hist_target, history_csv(run.rows))
+        curves.save_curve(target, curve, prov, header=_header(prov, prov['history_csv']))
+        return prov
+
+    def callback(state):
+        run.last = state
+        run.rows.append({'iteration': state.iteration, 'best_cost': state.best_cost,
+                         'feasible': int(state.best_cost < obj_mod.INFEASIBLE_OFFSET),
+                         'inertia': state.inertia, 'nfev': state.nfev,
+                         'spread': state.spread, 'restarts': state.n_restarts})
+        if progress is not None:
+            progress.update(state, force=state.iteration == options.max_iter)
+
+    try:
+        run.scan = obj_mod.scan_constants(objective)
+        result = pso.minimize(objective, lower, upper,
+                              np.random.default_rng([args.seed, PSO_STREAM]), options,
+                              callback=callback)
+    except KeyboardInterrupt:
+        if progress is not None:
+            progress.close()
+        if run.last is None:
+            err.write(f'optimize_curve: interrupted (class {grade}) before the first '
+                      f'iteration; nothing saved for it\n')
+        else:
+            s = run.last
+            hist_partial = _stem(partial_path) + '.history.csv'
+            try:
+                save(np.array(s.best_x), None, partial_path, hist_partial)
+                where = f'saved to {partial_path}'
+            except BaseException as exc:  # a second Ctrl-C or a full disk: print the values
+                where = f'not saved ({type(exc).__name__})'
+            err.write(f'optimize_curve: interrupted (class {grade}) at iteration '
+                      f'{s.iteration}; best so far: cost {s.best_cost:.6g}, x = '
+                      f'{np.array(s.best_x).tolist()}, {where}\n')
+        raise
+    if progress is not None:
+        progress.close()
+    rows = [{'iteration': 0, 'best_cost': float(result.history[0]),
+             'feasible': int(result.history[0] < obj_mod.INFEASIBLE_OFFSET),
+             'nfev': options.n_particles, 'restarts': 0}] + run.rows
+    run.rows = rows
+    prov = save(result.x, result, path, hist_path)
+    for stale in (partial_path, _stem(partial_path) + '.history.csv'):
+        if os.path.exists(stale):
+            os.unlink(stale)
+    return prov, prov['feasible']
+
+
+def _summary(grade, prov, path):
+    s = (f'class {grade}: best cost {prov["best_cost"]:.6g} m/s^2 '
+         f'(travel RMS {prov["travel_rms"]:.4g} m, tyre load RMS {prov["tyre_load_rms"]:.4g} N)')
+    if 'cost_c_min' in prov:
+        s += (f'; c_min {prov["cost_c_min"]:.6g}, c_max {prov["cost_c_max"]:.6g}, best '
+              f'constant c = {prov["best_constant_c"]:.1f}: {prov["best_constant_cost"]:.6g}'
+              f'{"" if prov["best_constant_feasible"] else " (infeasible)"}; gain vs best '
+              f'constant {prov["gain_vs_best_constant_pct"]:+.2f}%')
+    if not prov['feasible']:
+        s += '; CONSTRAINTS NOT MET'
+    return s + f'; wrote {path}'
+
+
+def main(argv=None):
+    """Console entry point; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    err = sys.stderr
+    try:
+        grades, paths = validate(args)
+        executor = obj_mod.make_executor(args.workers, args.dask)
+    except (UsageError, obj_mod.ObjectiveError) as exc:
+        parser.print_usage(err)
+        err.write(f'optimize_curve: error: {exc}\n')
+        return 2
+    command = 'optimize_curve ' + ' '.join(
+        shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+    status = 0
+    try:
+        with executor:
+            for grade in grades:
+                prov, feasible = optimize_grade(args, grade, paths[grade], executor, command,
+                                                err)
+                print(_summary(grade, prov, paths[grade][0]))
+                sys.stdout.flush()
+                if not feasible:
+                    status = 1
+    except KeyboardInterrupt:
+        return 130
+    return status
+
+
+if __name__ == '__main__':
+    sys.exit(main())

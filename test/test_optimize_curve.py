@@ -1,0 +1,254 @@
+"""optimize_curve: the file it writes, its round trip into the law, its errors, Ctrl-C."""
+
+import csv
+import dataclasses
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from damper_control import curves, laws, metrics, objective as ob, optimize_curve_cli as cli
+from damper_control import pso
+from damper_control.scenario import run_inproc, Scenario
+
+FAST = ['--duration', '6', '--discard', '2', '--particles', '6']
+
+
+def _run(argv, capsys=None):
+    rc = cli.main(argv)
+    out = capsys.readouterr() if capsys is not None else None
+    return rc, out
+
+
+def _history(path):
+    with open(path, newline='') as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_path, capsys):
+    out = tmp_path / 'qc_D.yaml'
+    argv = FAST + ['--iterations', '12', '--seed', '3', '--out', str(out)]
+    rc, cap = _run(argv, capsys)
+    assert rc == 0, cap.err
+    assert 'wrote' in cap.out and 'it 12/12' in cap.err  # summary and final progress line
+    curve, prov = curves.load_curve(str(out))
+    assert curve.form == 'multipoint' and (curve.c_min, curve.c_max) == (500.0, 2000.0)
+    for key, val in (('model', 'quarter_car'), ('form', 'multipoint'), ('road_grade', 'D'),
+                     ('speed_kmh', 50.0), ('duration_s', 6.0), ('pso_seed', 3),
+                     ('road_seeds', [3]), ('pso_schedule', 'paper'), ('pso_particles', 6),
+                     ('pso_iterations', 12), ('pso_nit', 12), ('pso_nfev', 78),
+                     ('complete', True), ('feasible', True)):
+        assert prov[key] == val, key
+    for key in ('date', 'best_cost', 'cost_c_min', 'cost_c_max', 'best_constant_c',
+                'best_constant_cost', 'travel_rms', 'tyre_load_rms', 'command'):
+        assert key in prov, key
+
+    # Same arguments, same swarm: rerun the PSO here and compare with the file, exactly.
+    problem = ob.CurveProblem(duration=6.0, discard_s=2.0, road_seeds=(3,))
+    evaluator = ob.build_evaluator(problem)
+    objective = ob.CurveObjective(evaluator)
+    args = cli.build_parser().parse_args(argv)
+    res = pso.minimize(objective, *objective.bounds, np.random.default_rng([3, cli.PSO_STREAM]),
+                       cli.pso_options(args))
+    assert np.array_equal(curve.coefficients, res.x)
+    assert prov['best_cost'] == res.fun
+    # Round trip into the controller's law: the loaded curve is the optimizer's packed vector.
+    v = np.linspace(-0.6, 0.6, 2401)
+    packed = curves.pack_batch('multipoint', res.x[None, :])[0]
+    assert np.array_equal(
+        laws.evaluate(laws.CURVE, curve.packed, v, c_min=500.0, c_max=2000.0),
+        laws.evaluate(laws.CURVE, packed, v, c_min=500.0, c_max=2000.0))
+    # ... and run_scenario (inproc) on the same road measures the cost the file states.
+    run = run_inproc(Scenario(curve=str(out), duration=6.0, seed=3))
+    a_w = metrics.weighted_rms(run.result.sprung_accel[0], 1000.0, 'Wk', 2.0)
+    assert a_w == pytest.approx(prov['best_cost'], rel=1e-12)
+
+    # The history CSV beside it: one row per iteration plus the initial swarm, never rising.
+    rows = _history(tmp_path / 'qc_D.history.csv')
+    assert prov['history_csv'] == 'qc_D.history.csv'
+    assert [int(r['iteration']) for r in rows] == list(range(13))
+    best = [float(r['best_cost']) for r in rows]
+    assert np.all(np.diff(best) <= 0) and best[-1] == res.fun
+    assert np.array_equal(np.array(best), res.history)
+    assert int(rows[-1]['nfev']) == res.nfev
+    assert not os.path.exists(tmp_path / 'qc_D.partial.yaml')
+    assert sorted(os.listdir(tmp_path)) == ['qc_D.history.csv', 'qc_D.yaml']
+
+
+def test_training_road_no_worse_than_the_best_constant_far_better_than_c_max(tmp_path):
+    # The constants are inside the multipoint search space (flat curves); the figures of
+    # all of them are on the same training road, through the same kernel path.
+    out = tmp_path / 'c.yaml'
+    rc = cli.main(['--duration', '10', '--iterations', '60', '--seed', '1', '--quiet',
+                   '--out', str(out)])
+    assert rc == 0
+    _, prov = curves.load_curve(str(out))
+    assert prov['best_cost'] <= prov['best_constant_cost']
+    assert prov['best_cost'] < 0.8 * prov['cost_c_max']
+    assert prov['best_constant_cost'] <= min(prov['cost_c_min'], prov['cost_c_max'])
+
+
+@pytest.mark.parametrize('form', ['empirical', 'polynomial'])
+def test_other_forms_round_trip(tmp_path, form):
+    out = tmp_path / f'{form}.yaml'
+    assert cli.main(FAST + ['--form', form, '--iterations', '2', '--quiet',
+                            '--out', str(out)]) == 0
+    curve, prov = curves.load_curve(str(out))
+    assert curve.form == form and prov['form'] == form
+    evaluator = ob.build_evaluator(ob.CurveProblem(form=form, duration=6.0, discard_s=2.0))
+    assert evaluator.evaluate_packed(curve.packed).comfort[0] == prov['best_cost']
+
+
+def test_grades_one_file_each(tmp_path, capsys):
+    rc, cap = _run(FAST + ['--iterations', '2', '--grades', 'C,E', '--quiet',
+                           '--out', str(tmp_path / 'qc_{grade}.yaml')], capsys)
+    assert rc == 0, cap.err
+    costs = {}
+    for g in 'CE':
+        _, prov = curves.load_curve(str(tmp_path / f'qc_{g}.yaml'))
+        assert prov['road_grade'] == g
+        assert (tmp_path / f'qc_{g}.history.csv').is_file()
+        costs[g] = prov['cost_c_min']
+    # Class E has 4^2 = 16 times the road PSD of class C: 4 times the acceleration (linear).
+    assert costs['E'] / costs['C'] == pytest.approx(4.0, rel=0.15)
+    # Without {grade}, the class is appended to the name.
+    rc, cap = _run(FAST + ['--iterations', '1', '--grades', 'B,C', '--quiet',
+                           '--out', str(tmp_path / 'x.yaml')], capsys)
+    assert rc == 0 and (tmp_path / 'x_B.yaml').is_file() and (tmp_path / 'x_C.yaml').is_file()
+
+
+def test_binding_travel_constraint(tmp_path, capsys):
+    free = ob.build_evaluator(ob.CurveProblem(duration=6.0, discard_s=2.0))
+    travel_c_min = free.evaluate_constants([500.0]).travel_rms[0]
+    limit = 0.85 * travel_c_min
+    out = tmp_path / 'k.yaml'
+    rc, cap = _run(FAST + ['--iterations', '15', '--quiet', '--max-travel-rms', str(limit),
+                           '--out', str(out)], capsys)
+    assert rc == 0, cap.err
+    _, prov = curves.load_curve(str(out))
+    assert prov['feasible'] and prov['travel_rms'] <= limit
+    assert prov['max_travel_rms'] == limit and 'feasibility first' in prov['constraint_rule']
+    assert prov['best_constant_feasible'] and prov['best_constant_c'] > 500.0
+    assert prov['best_constant_travel_rms'] <= limit < prov['travel_rms_c_min']
+    # An impossible limit: the files are written, marked infeasible, exit code 1.
+    rc, cap = _run(FAST + ['--iterations', '2', '--quiet', '--max-travel-rms', '0.0001',
+                           '--out', str(out)], capsys)
+    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out
+    _, prov = curves.load_curve(str(out))
+    assert prov['feasible'] is False and prov['best_constant_feasible'] is False
+
+
+@pytest.mark.parametrize('extra, message', [
+    (['--road-grade', 'Z'], 'ISO 8608'),
+    (['--grades', 'B,X'], 'ISO 8608'),
+    (['--grades', 'B,B'], 'twice'),
+    (['--particles', '0'], '--particles'),
+    (['--iterations', '-1'], '--iterations'),
+    (['--speed-kmh', '0'], '--speed-kmh'),
+    (['--duration', '2', '--discard', '3'], '--discard'),
+    (['--dt', '0.5'], '--dt'),
+    (['--road-seeds', '0'], '--road-seeds'),
+    (['--workers', '0'], '--workers'),
+    (['--workers', '2', '--dask', 'tcp://127.0.0.1:1'], 'choose one'),
+    (['--max-travel-rms', '-1'], '--max-travel-rms'),
+    (['--max-tyre-load-rms', 'nan'], '--max-tyre-load-rms'),
+    (['--spread-tol', '0'], '--spread-tol'),
+])
+def test_bad_arguments_fail_before_any_work(tmp_path, capsys, monkeypatch, extra, message):
+    def no_work(*a, **k):
+        raise AssertionError('work started')
+    monkeypatch.setattr(ob, 'build_evaluator', no_work)
+    out = tmp_path / 'o.yaml'
+    rc, cap = _run(FAST + extra + ['--out', str(out)], capsys)
+    assert rc == 2
+    assert message in cap.err and 'optimize_curve: error:' in cap.err
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize('where', ['missing/dir/o.yaml', 'file.txt/o.yaml', 'isdir', 'o.txt'])
+def test_unwritable_output_fails_before_any_work(tmp_path, capsys, monkeypatch, where):
+    monkeypatch.setattr(ob, 'build_evaluator', lambda *a, **k: pytest.fail('work started'))
+    (tmp_path / 'file.txt').write_text('x')
+    (tmp_path / 'isdir').mkdir()
+    rc, cap = _run(FAST + ['--out', str(tmp_path / where)], capsys)
+    assert rc == 2 and '--out' in cap.err
+    assert sorted(os.listdir(tmp_path)) == ['file.txt', 'isdir']
+
+
+def test_dask_missing_is_an_argument_error(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, 'distributed', None)
+    rc, cap = _run(FAST + ['--dask', 'tcp://127.0.0.1:1', '--out', str(tmp_path / 'o.yaml')],
+                   capsys)
+    assert rc == 2 and "pip install 'dask[distributed]'" in cap.err
+
+
+def test_ctrl_c_leaves_no_half_file_and_saves_the_best_so_far(tmp_path, capsys, monkeypatch):
+    real = pso.minimize
+    seen = []
+
+    def interrupted(objective, lower, upper, rng, options, x0=None, callback=None):
+        def cb(state):
+            callback(state)
+            seen.append(state)
+            if state.iteration == 4:
+                raise KeyboardInterrupt
+        return real(objective, lower, upper, rng, options, x0=x0, callback=cb)
+    monkeypatch.setattr(pso, 'minimize', interrupted)
+    out = tmp_path / 'qc.yaml'
+    rc, cap = _run(FAST + ['--iterations', '50', '--out', str(out)], capsys)
+    assert rc == 130
+    assert not out.exists() and not (tmp_path / 'qc.history.csv').exists()
+    partial = tmp_path / 'qc.partial.yaml'
+    assert f'saved to {partial}' in cap.err and 'iteration 4' in cap.err
+    curve, prov = curves.load_curve(str(partial))
+    assert prov['complete'] is False and prov['pso_nit'] == 4
+    assert np.array_equal(curve.coefficients, seen[-1].best_x)
+    assert prov['best_cost'] == seen[-1].best_cost
+    assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
+
+
+def test_sigint_to_a_running_process(tmp_path):
+    # A real Ctrl-C: SIGINT to a running optimize_curve (default SIGINT handling restored,
+    # in case the test runner's parent ignores it).
+    out = tmp_path / 'qc.yaml'
+    argv = FAST + ['--iterations', '100000', '--out', str(out)]
+    code = textwrap.dedent(f'''
+        import signal, sys
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        from damper_control.optimize_curve_cli import main
+        sys.exit(main({argv!r}))
+    ''')
+    proc = subprocess.Popen([sys.executable, '-c', code], stderr=subprocess.PIPE, text=True,
+                            stdout=subprocess.DEVNULL)
+    try:
+        line = proc.stderr.readline()
+        assert ' it ' in line, line  # the first progress line: the PSO is running
+        proc.send_signal(signal.SIGINT)
+        rest = proc.stderr.read()
+        rc = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert rc == 130, rest
+    assert 'interrupted' in rest and 'qc.partial.yaml' in rest
+    assert not out.exists()
+    assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
+    curves.load_curve(str(tmp_path / 'qc.partial.yaml'))
+
+
+def test_schedules_map_to_pso_options():
+    parse = cli.build_parser().parse_args
+    base = ['--out', 'x.yaml', '--iterations', '40', '--particles', '7']
+    paper = cli.pso_options(parse(base))
+    assert paper.inertia == pso.ExponentialInertia(0.9, 0.4, 25.0)
+    assert (paper.n_particles, paper.max_iter, paper.c1, paper.c2) == (7, 40, 2.0, 2.0)
+    assert cli.pso_options(parse(base + ['--schedule', 'linear'])).inertia == \
+        pso.LinearInertia(0.9, 0.4, 40)
+    assert isinstance(cli.pso_options(parse(base + ['--schedule', 'constant'])).inertia,
+                      pso.ConstantInertia)
+    ours = cli.pso_options(parse(base + ['--schedule', 'ours']))
+    assert ours == dataclasses.replace(pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
