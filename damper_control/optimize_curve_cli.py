@@ -185,12 +185,20 @@ def pso_options(args):
 
 # --- output --------------------------------------------------------------------------------
 
+def _file_mode():
+    # What open() would give a new file (0o666 less the umask); mkstemp makes 0o600 files.
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def _atomic_write_text(path, text):
     directory = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', suffix='.tmp', dir=directory)
     try:
         with os.fdopen(fd, 'w', encoding='utf-8', newline='') as fh:
             fh.write(text)
+            os.fchmod(fh.fileno(), _file_mode())
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -371,6 +379,7 @@ def optimize_grade(args, grade, paths, executor, command, err):
         prov['history_csv'] = os.path.basename(hist_target)
         _atomic_write_text(hist_target, history_csv(run.rows))
         curves.save_curve(target, curve, prov, header=_header(prov, prov['history_csv']))
+        os.chmod(target, _file_mode())  # save_curve leaves mkstemp's 0o600
         return prov
 
     def callback(state):

@@ -77,6 +77,26 @@ def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_pat
     assert int(rows[-1]['nfev']) == res.nfev
     assert not os.path.exists(tmp_path / 'qc_D.partial.yaml')
     assert sorted(os.listdir(tmp_path)) == ['qc_D.history.csv', 'qc_D.yaml']
+    # Readable like any file the user creates (umask), not mkstemp's owner-only 0o600.
+    mask = os.umask(0o022)
+    os.umask(mask)
+    for name in ('qc_D.yaml', 'qc_D.history.csv'):
+        assert os.stat(tmp_path / name).st_mode & 0o777 == 0o666 & ~mask, name
+
+
+def test_the_file_is_a_ros2_parameter_file(tmp_path):
+    # What controller_node --params-file reads: rclpy's parser accepts every value.
+    rclpy_parameter = pytest.importorskip('rclpy.parameter')
+    out = tmp_path / 'p.yaml'
+    assert cli.main(FAST + ['--iterations', '1', '--quiet', '--max-tyre-load-rms', '5000',
+                            '--out', str(out)]) == 0
+    params = rclpy_parameter.parameter_dict_from_yaml_file(str(out))
+    assert 'curve.coefficients' in params and 'provenance.best_cost' in params
+    curve, prov = curves.load_curve(str(out))
+    got = params['curve.coefficients'].value.double_array_value
+    assert np.array_equal(np.array(got), curve.coefficients)
+    assert params['provenance.road_seeds'].value.integer_array_value.tolist() == [1]
+    assert len(params) > 40
 
 
 def test_training_road_no_worse_than_the_best_constant_far_better_than_c_max(tmp_path):
