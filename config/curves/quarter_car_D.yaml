@@ -1,6 +1,6 @@
-# PLACEHOLDER curve for the quarter car, class D: hand-shaped after the paper's Fig. 1
-# (hard at low relative speed, softer at high speed), NOT optimized.
-# Replaced by the output of optimize_curve (see README).
+# Damping curve found by optimize_curve (2026-12-13T19:51:34+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
+# Convergence history: quarter_car_D.history.csv. Reproduce with:
+# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
 controller_node:
   ros__parameters:
     mode: curve
@@ -9,5 +9,59 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [800.0, 1000.0, 1300.0, 1600.0, 1600.0, 1300.0, 1000.0, 800.0]
-    provenance: {placeholder: true, note: 'hand-shaped, NOT OPTIMIZED'}
+      coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 1145.6056913750906, 2000.0, 500.0]
+    provenance:
+      generator: optimize_curve
+      date: '2026-12-13T19:51:34+00:00'
+      command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
+        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+      complete: true
+      model: quarter_car
+      form: multipoint
+      road: ISO 8608 class D (eq. 4 filtered white noise)
+      road_grade: D
+      speed_kmh: 50.0
+      duration_s: 50.0
+      dt_s: 0.001
+      road_seeds: [1]
+      discard_s: 3.0
+      cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
+      pso_schedule: paper
+      pso_particles: 10
+      pso_iterations: 500
+      pso_c1: 2.0
+      pso_c2: 2.0
+      pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
+      pso_boundary: clip
+      pso_v_max_fraction: 0.2
+      pso_restarts_allowed: 0
+      pso_seed: 1
+      pso_rng: numpy.random.default_rng([1, 2])
+      pso_nit: 500
+      pso_nfev: 5010
+      pso_reason: max_iter
+      pso_restarts: 0
+      wall_time_s: 34.331
+      best_cost: 1.3427574176880475
+      travel_rms: 0.03386867239574608
+      tyre_load_rms: 2734.295865135864
+      feasible: true
+      c_min: 500.0
+      cost_c_min: 1.361794520501811
+      travel_rms_c_min: 0.03579655452253377
+      tyre_load_rms_c_min: 2785.7843719657276
+      c_max: 2000.0
+      cost_c_max: 1.9187142754252504
+      travel_rms_c_max: 0.016799340962956762
+      tyre_load_rms_c_max: 1656.7066377789115
+      best_constant_c: 546.875
+      best_constant_cost: 1.3590806766450403
+      best_constant_travel_rms: 0.03405063620336832
+      best_constant_tyre_load_rms: 2671.5443248453103
+      best_constant_feasible: true
+      gain_vs_c_min_pct: -1.397942386105977
+      gain_vs_c_max_pct: -30.017854409800115
+      gain_vs_best_constant_pct: -1.2010515076476214
+      constants_note: passive references evaluated as flat curves on the same roads through the same
+        kernel path; gains = 100 (curve / ref - 1)
+      history_csv: quarter_car_D.history.csv
