@@ -42,6 +42,7 @@ setup(
             'run_scenario = damper_control.run_scenario_cli:main',
             'analyze_bag = damper_control.analyze_bag_cli:main',
             'damper_demo = damper_control.demo:main',
+            'optimize_curve = damper_control.optimize_curve_cli:main',
         ],
     },
 )

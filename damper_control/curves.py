@@ -289,6 +289,10 @@ def save_curve(path, curve, provenance=None, node_name='controller_node', header
     directory = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix='.curve-', suffix='.yaml', dir=directory)
     try:
+        # mkstemp makes the file 0600: give it the mode a plain open() would.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)
         with os.fdopen(fd, 'w', encoding='utf-8') as fh:
             fh.write(text)
         os.replace(tmp, path)

@@ -379,7 +379,6 @@ def optimize_grade(args, grade, paths, executor, command, err):
         prov['history_csv'] = os.path.basename(hist_target)
         _atomic_write_text(hist_target, history_csv(run.rows))
         curves.save_curve(target, curve, prov, header=_header(prov, prov['history_csv']))
-        os.chmod(target, _file_mode())  # save_curve leaves mkstemp's 0o600
         return prov
 
     def callback(state):
