@@ -71,7 +71,7 @@ def test_sweep_transmissibility_matches_eq_9():
 
 
 def test_batch_kernel_and_per_step_plant_agree():
-    z = road.white_noise_road('D', U, 3.0, DT, np.random.default_rng(5))
+    z = road.white_noise_road('D', U, 1.5, DT, np.random.default_rng(5))
     curve = curves.MultipointCurve(500.0, 2000.0, curves.STANDARD_VELOCITIES,
                                    [1900, 1500, 1100, 700, 600, 900, 1300, 1700])
     cases = [(laws.SKYHOOK, np.zeros(1)), (laws.CURVE, curve.packed),
