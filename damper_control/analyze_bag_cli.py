@@ -9,14 +9,14 @@ import json
 import sys
 
 from damper_control import analysis
-from damper_control.bag import BagReader, read_series
+from damper_control.bag import BagReader, read_series, recover_bag
 
 
 def bag_metrics(path, discard_s=0.0):
     """Metrics of one bag directory (uses the command limits stored in its metadata)."""
     limits = None
     meta = BagReader(path).metadata
-    custom = (meta.get('rosbag2_bagfile_information', meta).get('custom_data') or {})
+    custom = meta.get('custom_data') or {}
     if 'damper_control.c_limits' in custom:
         limits = tuple(json.loads(custom['damper_control.c_limits']))
     return analysis.series_metrics(read_series(path), discard_s, limits)
@@ -26,6 +26,8 @@ def build_parser():
     p = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[0])
     p.add_argument('bags', nargs='+', help='bag directories (the first is the reference)')
     p.add_argument('--json', action='store_true', help='print JSON')
+    p.add_argument('--recover', metavar='OUT',
+                   help='rewrite the (unfinalized) bag whole into OUT, then analyse OUT')
     p.add_argument('--discard', type=float, default=0.0,
                    help='seconds dropped at the start before weighting (default 0)')
     return p
@@ -46,6 +48,17 @@ def format_table(rows):
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if args.recover:
+        if len(args.bags) != 1:
+            print('analyze_bag: --recover takes one bag', file=sys.stderr)
+            return 2
+        try:
+            n = recover_bag(args.bags[0], args.recover)
+        except (OSError, ValueError) as exc:
+            print(f'analyze_bag: {args.bags[0]}: {exc}', file=sys.stderr)
+            return 1
+        print(f'analyze_bag: recovered {n} messages into {args.recover}', file=sys.stderr)
+        args.bags = [args.recover]
     rows = []
     for path in args.bags:
         try:

@@ -118,3 +118,30 @@ def test_sensor_noise_and_plant_overrides(tmp_path):
     assert abs(np.corrcoef(dv[1:], dv[:-1])[0, 1]) < 0.05  # white
     assert run_scenario_cli.main(['--set', 'quarter_car.bogus=1', '--out',
                                   str(tmp_path / 'bad')]) == 2
+
+
+def test_killed_bag_is_analysed_and_recovered_whole(tmp_path, capsys):
+    import warnings
+    bag = _run(tmp_path, 'k', '--strategy', 'skyhook')
+    mcap = next(bag.glob('*.mcap'))
+    data = mcap.read_bytes()
+    cut = int(len(data) * 0.6)
+    # A writer killed mid-run: no metadata.yaml, the file ends inside a chunk.
+    (bag / 'metadata.yaml').unlink()
+    mcap.write_bytes(data[:cut])
+    capsys.readouterr()
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        assert analyze_bag_cli.main([str(bag), '--json']) == 0
+    partial = json.loads(capsys.readouterr().out)
+    # 60 % of the bytes hold about 60 % of the 4000 samples; nearly all must come back.
+    assert 0.99 * 0.6 * 4000 * 0.95 < partial['samples'] < 4000
+    out = tmp_path / 'recovered'
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        assert analyze_bag_cli.main([str(bag), '--recover', str(out), '--json']) == 0
+    assert json.loads(capsys.readouterr().out)['samples'] == partial['samples']
+    rosbags = pytest.importorskip('rosbags.rosbag2')
+    with rosbags.Reader(out) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts['/suspension/body_accel'] == partial['samples']
