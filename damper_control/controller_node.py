@@ -61,7 +61,7 @@ MODES = tuple(laws.LAW_CODES)
 CURVE_KEYS = ('curve.form', 'curve.velocities', 'curve.coefficients', 'curve.compression',
               'curve.rebound')
 # The executor main() uses; bench/bench_controller.py measures both (see its docstring).
-DEFAULT_EXECUTOR = 'single'
+DEFAULT_EXECUTOR = 'events'
 _LAT_SIZE = 8192  # ring of callback latencies (ns) for the diagnostics percentiles
 
 # Used when config/controller.yaml cannot be read (an odd install): the shipped values.
@@ -293,7 +293,9 @@ class ControllerNode(Node):
         self._wait_subs = self.get_parameter('wait_cmd_subscribers').value
         self._gate = None
         if self._wait_subs > 0:
-            self._gate = self.create_timer(0.01, self._check_gate)
+            # Steady clock: with use_sim_time the node clock stands still until /clock runs.
+            self._gate = self.create_timer(0.01, self._check_gate,
+                                           clock=Clock(clock_type=ClockType.STEADY_TIME))
         else:
             self._start_listening()
         self._watchdog = None
@@ -630,6 +632,7 @@ class ControllerNode(Node):
     def finish(self, timeout=2.0):
         """Before destroying: let the last commands reach every subscriber (bounded)."""
         from rclpy.duration import Duration
+        ros_msgs.emit('done', node=NODE_NAME, cpu_time=time.process_time(), **self.status())
         try:
             self.publish_diagnostics()
             self._cmd_pub.wait_for_all_acked(Duration(seconds=timeout))

@@ -1,0 +1,188 @@
+"""recorder_node: records every topic of a run into a rosbag2 MCAP bag.
+
+Subscribes with ``raw=True`` (no deserialization) to the run topics of
+:data:`damper_control.ros_msgs.RUN_TOPICS` and writes the serialized bytes through
+:class:`damper_control.bag.BagWriter`, the same format as ``--transport inproc``. The log
+time of each message is its header stamp (simulation time; Clock: its clock field), so a
+run gives the same bag times on every replay, and messages are written in (stamp, topic)
+order: a small reorder buffer holds each message until every high-rate topic has passed its
+stamp (/diagnostics does not hold the others back).
+
+Subscriptions are RELIABLE with a deep KEEP_LAST history (``qos_depth``), so that a burst
+does not overwrite unread samples. On SIGINT or SIGTERM it stops listening for new work,
+drains what DDS already delivered (until ``drain_idle`` s pass without a message, at most
+``drain_max`` s), writes the rest of the buffer and closes the bag (summary, footer,
+metadata.yaml). Status lines (JSON) on stdout: ``ready``, ``done`` (counts per topic).
+"""
+
+import heapq
+import sys
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from damper_control import ros_msgs
+from damper_control.bag import BagWriter
+
+NODE_NAME = 'recorder_node'
+DEFAULT_EXECUTOR = 'events'
+DEFAULT_DEPTH = 1000
+# Topics that hold back the reorder buffer (one message per sample each).
+_STREAMS = frozenset(t for t, _ in ros_msgs.RUN_TOPICS if t != ros_msgs.TOPIC_DIAGNOSTICS)
+_TYPES = dict(ros_msgs.RUN_TOPICS)
+_RANK = {t: i for i, (t, _) in enumerate(ros_msgs.RUN_TOPICS)}
+
+
+def _msg_class(msg_type):
+    import importlib
+    pkg, _, name = msg_type.split('/')
+    return getattr(importlib.import_module(f'{pkg}.msg'), name)
+
+
+def _descriptor(description, read_only=True):
+    from rcl_interfaces.msg import ParameterDescriptor
+    return ParameterDescriptor(description=description, read_only=read_only)
+
+
+class RecorderNode(Node):
+    """Writes the run topics to ``bag``; call :meth:`close` to finalize."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        bag = self.declare_parameter('bag', '', _descriptor(
+            'bag directory to write (must not exist or be empty unless overwrite)')).value
+        overwrite = self.declare_parameter('overwrite', False, _descriptor(
+            'replace an existing bag in that directory')).value
+        topics = self.declare_parameter('topics', [t for t, _ in ros_msgs.RUN_TOPICS],
+                                        _descriptor('topics to record')).value
+        depth = self.declare_parameter('qos_depth', DEFAULT_DEPTH, _descriptor(
+            'history depth of the reliable subscriptions')).value
+        custom = self.declare_parameter('custom_data', [''], _descriptor(
+            'key=value strings stored in metadata.yaml custom_data')).value
+        self.max_buffer = self.declare_parameter('max_buffer', 100000, _descriptor(
+            'reorder buffer bound (messages); beyond it the oldest is written')).value
+        if not bag:
+            bag = time.strftime('runs/bag_%Y%m%d_%H%M%S', time.gmtime())
+        unknown = [t for t in topics if t not in _TYPES]
+        if unknown:
+            raise ValueError(f'topics: {unknown} are not run topics ({sorted(_TYPES)})')
+        custom_data = {}
+        for item in custom:
+            if item:
+                key, sep, val = item.partition('=')
+                if not sep or not key:
+                    raise ValueError(f'custom_data: {item!r} is not key=value')
+                custom_data[key] = val
+        self.writer = BagWriter(bag, overwrite=overwrite, custom_data=custom_data or None)
+        self.path = str(self.writer.path)
+        qos = ros_msgs.qos_profile('reliable', depth)
+        self.counts = {t: 0 for t in topics}
+        # Every recorded stream must pass a stamp before it is written: deterministic order.
+        self._last = {t: -1 for t in topics if t in _STREAMS}
+        self._heap = []
+        self._seq = 0
+        self.out_of_order = 0
+        self.forced = 0
+        self._flushed = -1
+        self.last_rx = time.monotonic()
+        for t in topics:
+            offered = ros_msgs.bag_qos('reliable', 10 if t == ros_msgs.TOPIC_DIAGNOSTICS
+                                       else ros_msgs.DEFAULT_DEPTH)
+            self.writer.add_topic(t, _TYPES[t], offered)
+            self.create_subscription(_msg_class(_TYPES[t]), t, self._callback(t), qos,
+                                     raw=True)
+        self.get_logger().info(f'recording {len(topics)} topics to {self.path}')
+        ros_msgs.emit('ready', node=NODE_NAME, bag=self.path)
+
+    def _callback(self, topic):
+        rank = _RANK[topic]
+        stream = topic in _STREAMS
+        counts = self.counts
+        last = self._last
+
+        def on_message(data):
+            stamp = ros_msgs.stamp_of(data)
+            counts[topic] += 1
+            if stamp < self._flushed:
+                # Older than what is already written (a late diagnostics message, say).
+                self.out_of_order += 1
+                self.writer.write(topic, max(stamp, 0), data)
+                return
+            self._seq += 1
+            heapq.heappush(self._heap, (stamp, rank, self._seq, topic, data))
+            if stream:
+                last[topic] = stamp
+            self._flush()
+        return on_message
+
+    def _flush(self):
+        heap = self._heap
+        if not heap:
+            return
+        mark = min(self._last.values(), default=1 << 62)
+        while heap and (heap[0][0] <= mark or len(heap) > self.max_buffer):
+            if heap[0][0] > mark:
+                self.forced += 1
+            stamp, _, _, topic, data = heapq.heappop(heap)
+            self.writer.write(topic, max(stamp, 0), data)
+            self._flushed = stamp
+
+    def close(self):
+        """Write what is buffered and finalize the bag; returns the summary dict."""
+        while self._heap:
+            stamp, _, _, topic, data = heapq.heappop(self._heap)
+            self.writer.write(topic, max(stamp, 0), data)
+        self.writer.close()
+        return {'node': NODE_NAME, 'bag': self.path, 'counts': dict(self.counts),
+                'messages': self.writer.message_count, 'out_of_order': self.out_of_order,
+                'forced_by_buffer': self.forced, 'cpu_time': time.process_time()}
+
+
+def spin_and_drain(node, executor, stop, drain_idle=0.3, drain_max=5.0):
+    """Spin until a stop is requested, then until DDS has nothing more for us."""
+    while rclpy.ok() and not stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
+    end = time.monotonic() + drain_max
+    before = sum(node.counts.values())
+    idle_since = time.monotonic()
+    while rclpy.ok() and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.02)
+        now_count = sum(node.counts.values())
+        if now_count != before:
+            before = now_count
+            idle_since = time.monotonic()
+        elif time.monotonic() - idle_since >= drain_idle:
+            break
+
+
+def main(args=None):
+    """Console script ``recorder_node``: ``[--executor single|events] --ros-args -p bag:=DIR``."""
+    argv = sys.argv if args is None else args
+    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control bag recorder')
+    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = ros_msgs.StopFlag()
+    node = None
+    code = 0
+    try:
+        node = RecorderNode()
+        executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
+        executor.add_node(node)
+        spin_and_drain(node, executor, stop)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 130
+    except (ValueError, FileExistsError) as exc:
+        print(f'{NODE_NAME}: {exc}', file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            ros_msgs.emit('done', **node.close())
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,356 @@
+"""Run a scenario over DDS: plant, controller and recorder as three separate ROS 2 processes.
+
+:func:`run_ros` is what ``run_scenario --transport ros`` calls. It
+
+1. derives everything from the same :class:`~damper_control.scenario.Scenario` the inproc
+   runner uses (the law and its ``c_ref`` from :func:`scenario.strategy_law` /
+   :func:`scenario.reference_for`), writes one ROS parameter file per node;
+2. starts ``recorder_node``, ``controller_node`` and ``plant_node`` as
+   ``sys.executable -m <module>`` (works from the venv and from an install) on a free
+   ROS_DOMAIN_ID of their own with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST;
+3. follows the plant's status lines (progress, done, error) until the run ends;
+4. stops the controller, then the recorder (which drains and finalizes the bag) with SIGINT,
+   bounded waits, then SIGTERM and SIGKILL of the process group; the same clean-up runs on
+   every exit path (error, timeout, KeyboardInterrupt), and each child has
+   PR_SET_PDEATHSIG = SIGTERM so that not even a killed parent leaves orphans.
+
+QoS: in lockstep every subscription is RELIABLE (KEEP_LAST, depth 100; the recorder 1000):
+best effort lost samples in a lockstep loop (measured in bench/bench_lockstep.py: each loss
+costs a full command timeout and breaks the equality with inproc). Realtime runs use the
+sensor QoS (best effort) for the controller, as a vehicle would.
+"""
+
+import collections
+import ctypes
+import json
+import os
+from pathlib import Path
+import queue
+import random
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import yaml
+
+from damper_control import laws
+from damper_control.scenario import (load_scenario_plant, reference_for, strategy_law)
+
+PACES = ('lockstep', 'realtime')
+DOMAIN_RANGE = range(5, 96)  # the project's convention (CONVENTIONS.md)
+_PORT_BASE, _DOMAIN_GAIN, _UNICAST_OFFSET = 7400, 250, 10  # RTPS well-known ports
+
+
+class RosRunError(RuntimeError):
+    """A node failed or the run did not finish; the message names the node and the cause."""
+
+
+# ------------------------------------------------------------------------ domain ids
+
+def _port_free(port):
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        s.bind(('0.0.0.0', port))
+        return True
+    except OSError:
+        return False
+    finally:
+        s.close()
+
+
+def domain_in_use(domain_id, participants=4):
+    """Return whether a DDS participant on this host holds one of the domain's ports.
+
+    RTPS gives participant p of domain d the metatraffic port 7410 + 250 d + 2 p; with
+    discovery on LOCALHOST those are the sockets a running ROS 2 node keeps bound.
+    """
+    base = _PORT_BASE + _DOMAIN_GAIN * domain_id + _UNICAST_OFFSET
+    return not all(_port_free(base + 2 * p) and _port_free(base + 2 * p + 1)
+                   for p in range(participants))
+
+
+def pick_domain_id(rng=None):
+    """Return a ROS_DOMAIN_ID in 5..95 that no DDS participant here uses (random order)."""
+    ids = list(DOMAIN_RANGE)
+    (rng or random.Random(os.getpid() ^ time.monotonic_ns())).shuffle(ids)
+    for d in ids:
+        if not domain_in_use(d):
+            return d
+    raise RosRunError('no free ROS_DOMAIN_ID in 5..95 on this host')
+
+
+# ------------------------------------------------------------------------- processes
+
+def _pdeathsig():  # runs in the child between fork and exec
+    try:
+        ctypes.CDLL('libc.so.6', use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+class _Child:
+    """One node process: stdout parsed as JSON status lines, stderr to a log file."""
+
+    def __init__(self, name, module, args, env, log_dir, events):
+        self.name = name
+        self.log_path = Path(log_dir) / f'{name}.log'
+        self._log = open(self.log_path, 'w', encoding='utf-8')
+        self.lines = collections.deque(maxlen=50)
+        self.last = {}
+        cmd = [sys.executable, '-m', module] + list(args)
+        self.proc = subprocess.Popen(
+            cmd, stdout=subprocess.PIPE, stderr=self._log, stdin=subprocess.DEVNULL,
+            env=env, text=True, bufsize=1, start_new_session=True,
+            preexec_fn=_pdeathsig if sys.platform.startswith('linux') else None)
+        self._thread = threading.Thread(target=self._read, args=(events,), daemon=True,
+                                        name=f'{name}-stdout')
+        self._thread.start()
+
+    def _read(self, events):
+        for line in self.proc.stdout:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                ev = json.loads(line)
+            except ValueError:
+                self.lines.append(line)
+                continue
+            if isinstance(ev, dict) and 'event' in ev:
+                self.last[ev['event']] = ev
+                events.put((self.name, ev))
+            else:
+                self.lines.append(line)
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def stop(self, grace):
+        """SIGINT, wait ``grace`` s, SIGTERM the group, 3 s, SIGKILL the group; -> code."""
+        for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 3.0),
+                          (signal.SIGKILL, 5.0)):
+            if self.proc.poll() is not None:
+                break
+            try:
+                if sig == signal.SIGINT:
+                    self.proc.send_signal(sig)
+                else:
+                    os.killpg(self.proc.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                self.proc.wait(timeout=wait)
+            except subprocess.TimeoutExpired:
+                continue
+        code = self.proc.wait()
+        self._thread.join(timeout=2.0)
+        self._log.close()
+        return code
+
+    def tail(self, n=15):
+        try:
+            text = self.log_path.read_text(encoding='utf-8', errors='replace')
+        except OSError:
+            text = ''
+        lines = [ln for ln in text.splitlines() if ln.strip()][-n:] + list(self.lines)[-5:]
+        return '\n'.join(lines)
+
+
+def _write_params(path, node, values):
+    with open(path, 'w', encoding='utf-8') as fh:
+        yaml.safe_dump({node: {'ros__parameters': values}}, fh, sort_keys=False)
+    return str(path)
+
+
+def _env(domain_id):
+    env = dict(os.environ)
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env.pop('ROS_STATIC_PEERS', None)
+    env.pop('ROS_LOCALHOST_ONLY', None)
+    env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+    env['PYTHONUNBUFFERED'] = '1'
+    root = str(Path(__file__).resolve().parents[1])
+    env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH')) if p)
+    return env
+
+
+# -------------------------------------------------------------------------- the run
+
+def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
+    """Return the nodes' parameters for a scenario: ``-> (plant, controller, recorder, curve)``.
+
+    ``curve`` is the curve parameter file the controller loads first (None for other
+    modes). ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
+    """
+    law, params, desc = strategy_law(scn, plant)
+    c_ref = reference_for(plant, law, params)[0]
+    qos = qos or ('reliable' if pace == 'lockstep' else 'sensor')
+    plant_p = {
+        'model': scn.model, 'road': scn.road, 'road_grade': scn.road_grade,
+        'speed_kmh': float(scn.speed_kmh), 'duration': float(scn.duration),
+        'seed': int(scn.seed), 'dt': float(scn.dt),
+        'sweep_amplitude': float(scn.sweep_amplitude),
+        'sweep_f_start': float(scn.sweep_f_start), 'sweep_f_end': float(scn.sweep_f_end),
+        'pace': pace, 'reference_damping': [float(x) for x in c_ref],
+        'wait_ride_height_subscribers': 2, 'wait_record_subscribers': 1,
+        'progress_interval': 0.5, 'cmd_qos': 'reliable' if qos == 'reliable' else 'sensor',
+        'command_timeout': 1.0, 'max_consecutive_timeouts': 100,
+        'publish_first': 'body_motion' if laws.NEEDS_BODY[desc['mode']] else 'ride_height',
+    }
+    ctrl_p = {
+        'mode': desc['mode'], 'dampers': list(plant.damper_names),
+        # The plant's limits, as the inproc kernel clamps with them.
+        'c_min': float(plant.c_min), 'c_max': float(plant.c_max),
+        'qos': qos, 'wait_cmd_subscribers': 2, 'use_sim_time': True,
+    }
+    if law == laws.PASSIVE:
+        ctrl_p['passive_c'] = float(params[0])
+        ctrl_p['failsafe_c'] = float(params[0])
+    elif law == laws.SH_ADD:
+        ctrl_p['sh_add_alpha'] = float(params[0])
+    curve = desc.get('curve_file')
+    custom = {'transport': 'ros', 'pace': pace, 'model': scn.model, 'strategy': scn.strategy,
+              'road': scn.road, 'road_grade': scn.road_grade, 'speed_kmh': str(scn.speed_kmh),
+              'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt)}
+    custom.update({k: str(v) for k, v in desc.items()})
+    rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite),
+             'custom_data': [f'{k}={v}' for k, v in custom.items()]}
+    return plant_p, ctrl_p, rec_p, curve
+
+
+def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
+            domain_id=None, executor=None, overwrite=False, qos=None, keep_logs=False):
+    """Run ``scenario`` as three ROS 2 processes over DDS and record it to ``out_dir``.
+
+    ``pace``: 'lockstep' (deterministic, as fast as the loop allows; equals inproc) or
+    'realtime'. ``progress(k, n)`` is called with samples done / total (from the plant's
+    status lines, about twice a second). ``timeout``: wall-clock limit of the whole run, s
+    (None: no limit). ``domain_id``: force a ROS_DOMAIN_ID (default: a free one).
+    ``executor``: 'single'/'events' for all three nodes, or a dict by node ('plant',
+    'controller', 'recorder'); default: each node's own (the measured faster one).
+    ``overwrite``: replace an existing bag in ``out_dir``. ``qos``: the controller's
+    subscription QoS (default reliable in lockstep, sensor in realtime).
+
+    Returns a summary dict: ``bag`` (path), ``samples``, ``commands`` (received by the
+    plant), ``recorded`` (messages per topic in the bag), ``timeouts`` (lockstep answers
+    that did not come in time), ``late`` (realtime), ``wall_time`` (s, whole run incl.
+    start and stop), ``loop_time`` (s, the plant's loop), ``domain_id``, ``pace``,
+    ``plant``/``recorder`` (the nodes' own summaries). Raises FloatingPointError when the
+    plant diverges, :class:`RosRunError` when a node fails, TimeoutError past ``timeout``;
+    the processes are stopped in every case and the bag is finalized when possible.
+    """
+    if pace not in PACES:
+        raise ValueError(f'pace {pace!r}: expected one of {list(PACES)}')
+    t0 = time.perf_counter()
+    plant, scn = load_scenario_plant(scenario)
+    out_dir = Path(out_dir).absolute()
+    if out_dir.exists() and any(out_dir.iterdir()) and not overwrite:
+        raise FileExistsError(f'bag directory {out_dir} already exists and is not empty')
+    plant_p, ctrl_p, rec_p, curve = node_parameters(scn, plant, pace, out_dir,
+                                                    overwrite=overwrite, qos=qos)
+    domain = pick_domain_id() if domain_id is None else int(domain_id)
+    env = _env(domain)
+    log_dir = Path(tempfile.mkdtemp(prefix='damper_ros_run_'))
+    if not isinstance(executor, dict):
+        executor = dict.fromkeys(('plant', 'controller', 'recorder'), executor)
+
+    def ex_args(name):
+        return ['--executor', executor[name]] if executor.get(name) else []
+    events = queue.Queue()
+    children = {}
+    ok = False
+    try:
+        ros = ['--ros-args', '--log-level', 'warn', '--params-file']
+        rec_file = _write_params(log_dir / 'recorder.yaml', 'recorder_node', rec_p)
+        children['recorder'] = _Child('recorder_node', 'damper_control.recorder_node',
+                                      ex_args('recorder') + ros + [rec_file], env, log_dir,
+                                      events)
+        ctrl_files = ([curve, '--params-file'] if curve else []) + [
+            _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)]
+        children['controller'] = _Child('controller_node', 'damper_control.controller_node',
+                                        ex_args('controller') + ros + ctrl_files, env,
+                                        log_dir, events)
+        plant_file = _write_params(log_dir / 'plant.yaml', 'plant_node', plant_p)
+        children['plant'] = _Child('plant_node', 'sim_plant.plant_node',
+                                   ex_args('plant') + ros + [plant_file], env, log_dir,
+                                   events)
+        plant_done = _follow(children, events, progress, t0, timeout)
+        t_end = time.perf_counter()
+        ctrl_code = children['controller'].stop(grace=10.0)
+        rec_code = children['recorder'].stop(grace=20.0)
+        rec_done = children['recorder'].last.get('done')
+        if rec_done is None:
+            raise RosRunError(f'recorder_node exited ({rec_code}) without finalizing the '
+                              f'bag:\n{children["recorder"].tail()}')
+        if ctrl_code not in (0, -signal.SIGINT):
+            raise RosRunError(f'controller_node exited with {ctrl_code}:\n'
+                              f'{children["controller"].tail()}')
+        ok = True
+        counts = rec_done['counts']
+        return {
+            'bag': rec_done['bag'], 'transport': 'ros', 'pace': pace, 'domain_id': domain,
+            'samples': plant_done['samples'], 'commands': plant_done['commands'],
+            'timeouts': plant_done['timeouts'], 'late': plant_done['late'],
+            'recorded': counts, 'wall_time': time.perf_counter() - t0,
+            'startup_time': getattr(children['plant'], 'started_at', t0) - t0,
+            'shutdown_time': time.perf_counter() - t_end,
+            'loop_time': plant_done['wall_time'], 'plant': plant_done, 'recorder': rec_done,
+            'controller': children['controller'].last.get('done', {}),
+        }
+    finally:
+        for name in ('plant', 'controller', 'recorder'):  # no-op for those already stopped
+            if name in children:
+                children[name].stop(grace=10.0 if name == 'recorder' else 3.0)
+        if ok and not keep_logs:
+            shutil.rmtree(log_dir, ignore_errors=True)
+
+
+def _follow(children, events, progress, t0, timeout):
+    """Wait for the plant's end; returns its 'done' summary or raises (caller cleans up)."""
+    plant = children['plant']
+    while True:
+        if timeout is not None and time.perf_counter() - t0 > timeout:
+            raise TimeoutError(f'ROS run exceeded its timeout of {timeout} s '
+                               f'(plant at {plant.last.get("progress", {}).get("k", 0)} '
+                               'samples)')
+        try:
+            name, ev = events.get(timeout=0.2)
+        except queue.Empty:
+            name, ev = None, None
+        if ev is not None and name == 'plant_node':
+            if ev['event'] == 'progress' and progress is not None:
+                progress(ev['k'], ev['n'])
+            elif ev['event'] == 'started':
+                plant.started_at = time.perf_counter()
+        if not plant.alive():
+            plant._thread.join(timeout=2.0)  # its last status lines
+            return _plant_outcome(plant, progress)
+        for key in ('controller', 'recorder'):
+            child = children[key]
+            if not child.alive():
+                child._thread.join(timeout=2.0)
+                raise RosRunError(f'{child.name} exited early with code '
+                                  f'{child.proc.returncode}:\n{child.tail()}')
+
+
+def _plant_outcome(plant, progress):
+    code = plant.proc.wait()
+    done = plant.last.get('done')
+    err = plant.last.get('error')
+    if done is not None and done.get('state') == 'done' and code == 0:
+        if progress is not None:
+            progress(done['samples'], done['n_samples'])
+        return done
+    if err is not None:
+        if err.get('kind') == 'FloatingPointError':
+            raise FloatingPointError(err['message'])
+        raise RosRunError(f'plant_node: {err["message"]}')
+    state = done.get('state') if done else 'unknown'
+    raise RosRunError(f'plant_node exited with code {code} in state {state!r}:\n'
+                      f'{plant.tail()}')

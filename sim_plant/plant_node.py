@@ -1,0 +1,414 @@
+"""plant_node: plays a vehicle model from config/ on a road, over DDS (a thin adapter).
+
+The only module of sim_plant that imports rclpy (the numeric core stays ROS-free): it wraps
+:class:`sim_plant.simulate.PlantStepper` and the scenario helpers, so that a run over DDS
+produces exactly the series of ``--transport inproc`` (:func:`scenario.run_inproc`): the
+road is :func:`scenario.build_road`, the sensor noise :func:`scenario.sensor_noise`, the
+reference damping of the exact part the ``reference_damping`` parameter (run_ros passes
+:func:`scenario.reference_for` of the law).
+
+Each sample k (stamp ``round(k dt 1e9)`` ns) publishes ``/suspension/ride_height``,
+``/suspension/body_motion`` (the other way round with ``publish_first:=body_motion``),
+``/suspension/body_accel`` and ``/clock``, then
+
+- ``pace:=lockstep`` waits (at most ``command_timeout`` s) for the ``/suspension/damping_cmd``
+  that answers it (same stamp) and steps; a missing answer is counted, the latest command
+  received is held, and the run goes on;
+- ``pace:=realtime`` steps on the wall clock at 1/dt with the latest command, counting those
+  that were late (not the answer of the previous sample).
+
+It stops after ``duration`` (N = duration / dt samples), or with a clear error when the state
+diverges (NaN, absurd amplitude: PlantStepper's FloatingPointError, exit code 3). Before it
+starts it waits (at most ``startup_timeout`` s) until ``wait_ride_height_subscribers``
+readers (controller, recorder) and ``wait_record_subscribers`` readers of the other topics
+are matched, and in lockstep a command publisher. Status lines (JSON) go to stdout:
+``started``, ``progress``, ``done`` (with counts) or ``error``.
+"""
+
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from damper_control import ros_msgs
+from damper_control.msg_codec import encode_accel_stamped, encode_clock
+from damper_control.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
+from sim_plant.simulate import PlantStepper
+
+NODE_NAME = 'plant_node'
+PACES = ('lockstep', 'realtime')
+# Measured in bench/bench_lockstep.py (see the report there).
+DEFAULT_EXECUTOR = 'events'
+
+
+class Stopped(Exception):
+    """A stop was requested (SIGINT/SIGTERM) in the middle of a run."""
+
+
+def _descriptor(description, *, lo=None, hi=None, constraints='', read_only=True):
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    d = ParameterDescriptor(description=description, read_only=read_only,
+                            additional_constraints=constraints)
+    if isinstance(lo, float):
+        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
+    elif lo is not None:
+        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
+    return d
+
+
+class PlantNode(Node):
+    """The plant; build, then :meth:`run` with an executor holding it."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        p = self._declare()
+        self.pace = p['pace']
+        if self.pace not in PACES:
+            raise ValueError(f'pace: {self.pace!r} is not one of {list(PACES)}')
+        scn = Scenario(model=p['model'], road=p['road'], road_grade=p['road_grade'],
+                       speed_kmh=p['speed_kmh'], duration=p['duration'], seed=p['seed'],
+                       dt=p['dt'] if p['dt'] > 0 else None,
+                       sweep_amplitude=p['sweep_amplitude'], sweep_f_start=p['sweep_f_start'],
+                       sweep_f_end=p['sweep_f_end'])
+        plant, scn = load_scenario_plant(scn)
+        self.plant, self.scenario = plant, scn
+        m = plant.n_dampers
+        ref = list(p['reference_damping'])
+        if not ref:
+            c_ref = np.full((1, m), 0.5 * (plant.c_min + plant.c_max))
+        elif len(ref) in (1, m) and all(math.isfinite(x) and x >= 0 for x in ref):
+            c_ref = np.broadcast_to(np.asarray(ref, dtype=np.float64), (1, m)).copy()
+        else:
+            raise ValueError(f'reference_damping: expected [] or 1 or {m} values >= 0, '
+                             f'got {ref}')
+        road = build_road(scn, plant)
+        n_steps = road.shape[0] - 1
+        v_noise, p_noise = sensor_noise(scn, plant, n_steps)
+        self.stepper = PlantStepper(plant, scn.dt, road, c_ref=c_ref, v_noise=v_noise,
+                                    p_noise=p_noise)
+        self.n_samples = n_steps
+        self.dampers = tuple(plant.damper_names)
+        self.command_timeout = p['command_timeout']
+        self.startup_timeout = p['startup_timeout']
+        self.wait_ride = p['wait_ride_height_subscribers']
+        self.wait_record = p['wait_record_subscribers']
+        self.max_consecutive = p['max_consecutive_timeouts']
+        self.progress_interval = p['progress_interval']
+        if p['publish_first'] not in ('ride_height', 'body_motion'):
+            raise ValueError(f"publish_first: expected 'ride_height' or 'body_motion', got "
+                             f"{p['publish_first']!r}")
+        self.body_first = p['publish_first'] == 'body_motion'
+        depth = p['qos_depth']
+        pub_qos = ros_msgs.qos_profile('reliable', depth)
+        cmd_qos = ros_msgs.qos_profile(p['cmd_qos'], ros_msgs.SENSOR_DEPTH
+                                       if p['cmd_qos'] == 'sensor' else depth)
+
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import AccelStamped
+        from rosgraph_msgs.msg import Clock as ClockMsg
+        from sensor_msgs.msg import JointState
+        self._ride_pub = self.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, pub_qos)
+        self._body_pub = self.create_publisher(JointState, ros_msgs.TOPIC_BODY_MOTION, pub_qos)
+        self._accel_pub = self.create_publisher(AccelStamped, ros_msgs.TOPIC_BODY_ACCEL,
+                                                pub_qos)
+        self._clock_pub = self.create_publisher(ClockMsg, ros_msgs.TOPIC_CLOCK, pub_qos)
+        self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
+                                               ros_msgs.qos_profile('reliable', 10))
+        self._cmd_sub = self.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
+                                                 self._on_cmd, cmd_qos, raw=True)
+        self._ride = ros_msgs.JointLayout(self.dampers, m, m, 0)
+        self._body = ros_msgs.JointLayout(ros_msgs.body_motion_names(self.dampers),
+                                          2 * m, 2 * m, 2 * m)
+        self._cmd_layout = ros_msgs.JointLayout(self.dampers, 0, 0, m)
+        self._body_vals = np.zeros(6 * m)
+        self._cmd = np.full(m, float(plant.c_min))  # held until the first command
+        self._cmd_stamp = -1
+        self._expect = -1
+        self._got = False
+        self.k = 0
+        self.commands = 0
+        self.bad_commands = 0
+        self.timeouts = 0
+        self.late = 0
+        self.overruns = 0
+        self.t_publish = 0.0  # s spent measuring + publishing, and waiting for answers
+        self.t_wait = 0.0
+        self.state = 'waiting'
+        self.error = ''
+        self._t_start = None
+        self._diag_timer = self.create_timer(1.0, self.publish_diagnostics,
+                                             clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(
+            f'{scn.model}, road {scn.road} {scn.road_grade} at {scn.speed_kmh} km/h, seed '
+            f'{scn.seed}, dt {scn.dt} s, {self.n_samples} samples, pace {self.pace}')
+
+    def _declare(self):
+        specs = [
+            ('model', 'quarter_car', 'vehicle model: config/<model>.yaml', {}),
+            ('road', 'iso', 'road: iso (ISO 8608 random) or sweep (sine sweep)',
+             {'constraints': 'iso or sweep'}),
+            ('road_grade', 'D', 'ISO 8608 road class', {'constraints': 'A..H'}),
+            ('speed_kmh', 50.0, 'vehicle speed, km/h', {'lo': 0.1, 'hi': 500.0}),
+            ('duration', 50.0, 'simulated time, s', {'lo': 0.001, 'hi': 1.0e6}),
+            ('seed', 1, 'road and noise seed', {'lo': 0, 'hi': 2 ** 31 - 1}),
+            ('dt', 0.0, 'time step, s (0: the model config value)', {'lo': 0.0, 'hi': 0.01}),
+            ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', {'lo': 0.0, 'hi': 1.0}),
+            ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
+            ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
+            ('pace', 'lockstep', 'lockstep (wait for each answer) or realtime (1/dt clock)',
+             {'constraints': 'lockstep or realtime'}),
+            ('reference_damping', [-1.0], 'c_ref of the exact step per damper (or one for '
+             'all), N s/m; run_ros passes scenario.reference_for; negative: mid-range', {}),
+            ('command_timeout', 1.0, 'lockstep: longest wait for an answer, s (wall)',
+             {'lo': 0.0001, 'hi': 60.0}),
+            ('startup_timeout', 60.0, 'longest wait for the peers to match, s',
+             {'lo': 0.0, 'hi': 3600.0}),
+            ('wait_ride_height_subscribers', 1, 'ride_height readers to wait for',
+             {'lo': 0, 'hi': 100}),
+            ('wait_record_subscribers', 0, 'readers of every other topic to wait for',
+             {'lo': 0, 'hi': 100}),
+            ('max_consecutive_timeouts', 0, 'abort after this many missing answers in a row '
+             '(0: never)', {'lo': 0, 'hi': 10 ** 9}),
+            ('progress_interval', 0.0, 'seconds between progress lines on stdout (0: off)',
+             {'lo': 0.0, 'hi': 3600.0}),
+            ('qos_depth', ros_msgs.DEFAULT_DEPTH, 'publisher history depth',
+             {'lo': 1, 'hi': 100000}),
+            ('publish_first', 'ride_height', 'topic sent first each sample: ride_height, or '
+             'body_motion for the modes that need it (run_ros chooses)',
+             {'constraints': 'ride_height or body_motion'}),
+            ('cmd_qos', 'reliable', 'damping_cmd subscription QoS: reliable or sensor',
+             {'constraints': 'reliable or sensor'}),
+        ]
+        out = {}
+        for name, default, doc, opts in specs:
+            val = self.declare_parameter(name, default, _descriptor(doc, **opts)).value
+            out[name] = val
+        if any(x < 0 for x in out['reference_damping']):
+            out['reference_damping'] = []
+        if out['cmd_qos'] not in ('reliable', 'sensor'):
+            raise ValueError(f"cmd_qos: expected 'reliable' or 'sensor', got {out['cmd_qos']!r}")
+        return out
+
+    # -- commands
+    def _on_cmd(self, data):
+        r = self._cmd_layout.unpack(data)
+        if r is not None:
+            stamp = r[0]
+            vals = r[1]
+        else:
+            try:
+                stamp, _, _, vals = ros_msgs.read_joint_state(data, self.dampers)
+                if vals is None:
+                    raise ValueError('no effort')
+            except ValueError as exc:
+                self.bad_commands += 1
+                self.get_logger().warn(f'ignored damping_cmd: {exc}',
+                                       throttle_duration_sec=1.0)
+                return
+        self._cmd[:] = vals
+        self._cmd_stamp = stamp
+        self.commands += 1
+        if stamp == self._expect:
+            self._got = True
+
+    # -- the run
+    def _peers_ready(self):
+        if self._ride_pub.get_subscription_count() < self.wait_ride:
+            return False
+        for pub in (self._body_pub, self._accel_pub, self._clock_pub, self._diag_pub):
+            if pub.get_subscription_count() < self.wait_record:
+                return False
+        return self.pace != 'lockstep' or self._cmd_sub.get_publisher_count() >= 1
+
+    def wait_for_peers(self, executor, stop):
+        """Spin until the readers and (lockstep) a controller are matched, or raise."""
+        end = time.monotonic() + self.startup_timeout
+        while not self._peers_ready():
+            if stop.is_set():
+                raise Stopped()
+            if time.monotonic() > end:
+                raise TimeoutError(
+                    f'{NODE_NAME}: peers not matched within {self.startup_timeout} s: '
+                    f'ride_height has {self._ride_pub.get_subscription_count()} readers '
+                    f'(want {self.wait_ride}), clock {self._clock_pub.get_subscription_count()}'
+                    f' (want {self.wait_record}), damping_cmd '
+                    f'{self._cmd_sub.get_publisher_count()} writers (want 1 in lockstep)')
+            executor.spin_once(timeout_sec=0.02)
+
+    def _publish_sample(self, k):
+        s = self.stepper.sample()
+        stamp = ros_msgs.stamp_ns(k, self.scenario.dt)
+        m = len(self.dampers)
+        bv = self._body_vals
+        bv[2 * m:4 * m:2] = s.zs_dot
+        bv[2 * m + 1:4 * m:2] = s.zu_dot
+        bv[4 * m::2] = s.zs_ddot
+        # Unsprung acceleration: C_zu_vel x', from the stepper's x' of this very sample.
+        bv[4 * m + 1::2] = self.plant.C_zu_vel @ self.stepper._xdot
+        ride = self._ride.encode(stamp, s.deflection, s.v_d)
+        body = self._body.encode(stamp, bv[:2 * m], bv[2 * m:4 * m], bv[4 * m:])
+        # What the controller needs goes out first; the rest while it computes.
+        if self.body_first:
+            self._body_pub.publish(body)
+            self._ride_pub.publish(ride)
+        else:
+            self._ride_pub.publish(ride)
+            self._body_pub.publish(body)
+        lin, ang = ros_msgs.accel_vectors(s.body_accel)
+        self._accel_pub.publish(encode_accel_stamped(stamp, ros_msgs.BODY_FRAME_ID, lin, ang))
+        self._clock_pub.publish(encode_clock(stamp))
+        return stamp
+
+    def _wait_answer(self, stamp, executor, stop):
+        if self._cmd_stamp == stamp:
+            return True
+        self._expect = stamp
+        self._got = False
+        deadline = time.perf_counter() + self.command_timeout
+        while not self._got:
+            rem = deadline - time.perf_counter()
+            if rem <= 0.0:
+                return False
+            executor.spin_once(timeout_sec=rem)
+            if stop.is_set():
+                raise Stopped()
+        return True
+
+    def run(self, executor, stop):
+        """Play the whole run; returns the summary dict (raises on divergence/timeouts)."""
+        self.wait_for_peers(executor, stop)
+        time.sleep(0.1)  # let the last discovery handshakes settle
+        self.state = 'running'
+        ros_msgs.emit('started', node=NODE_NAME, samples=self.n_samples, pace=self.pace)
+        self._t_start = time.perf_counter()
+        next_progress = self._t_start + self.progress_interval
+        dt = self.scenario.dt
+        consecutive = 0
+        try:
+            for k in range(self.n_samples):
+                self.k = k
+                if self.pace == 'lockstep':
+                    t1 = time.perf_counter()
+                    stamp = self._publish_sample(k)
+                    t2 = time.perf_counter()
+                    answered = self._wait_answer(stamp, executor, stop)
+                    self.t_publish += t2 - t1
+                    self.t_wait += time.perf_counter() - t2
+                    if answered:
+                        consecutive = 0
+                    else:
+                        self.timeouts += 1
+                        consecutive += 1
+                        if self.max_consecutive and consecutive >= self.max_consecutive:
+                            raise TimeoutError(
+                                f'{NODE_NAME}: {consecutive} samples in a row without an '
+                                f'answer (last at t = {k * dt:.3f} s): is controller_node '
+                                'running?')
+                else:
+                    stamp = self._publish_sample(k)
+                    self._sleep_until(self._t_start + (k + 1) * dt, executor, stop)
+                    if self._cmd_stamp != stamp:
+                        self.late += 1
+                self.stepper.step(self._cmd)
+                if self.progress_interval and time.perf_counter() >= next_progress:
+                    next_progress += self.progress_interval
+                    ros_msgs.emit('progress', node=NODE_NAME, k=k + 1, n=self.n_samples,
+                                  timeouts=self.timeouts, late=self.late)
+            self.k = self.n_samples
+            self.state = 'done'
+        except FloatingPointError as exc:
+            self.state = 'diverged'
+            self.error = str(exc)
+            raise
+        except Stopped:
+            self.state = 'stopped'
+        return self.summary()
+
+    def _sleep_until(self, t, executor, stop):
+        now = time.perf_counter()
+        if now > t + self.scenario.dt:
+            self.overruns += 1
+        while now < t:
+            executor.spin_once(timeout_sec=t - now)
+            if stop.is_set():
+                raise Stopped()
+            now = time.perf_counter()
+
+    def summary(self):
+        """Return the counts of the run so far (dict of plain values)."""
+        wall = (time.perf_counter() - self._t_start) if self._t_start else 0.0
+        return {'node': NODE_NAME, 'state': self.state, 'pace': self.pace,
+                'samples': self.k, 'n_samples': self.n_samples, 'dt': self.scenario.dt,
+                'commands': self.commands, 'bad_commands': self.bad_commands,
+                'timeouts': self.timeouts, 'late': self.late, 'overruns': self.overruns,
+                'wall_time': wall, 'cpu_time': time.process_time(),
+                'publish_time': self.t_publish, 'wait_time': self.t_wait, 'error': self.error}
+
+    def publish_diagnostics(self):
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        msg = DiagnosticArray()
+        msg.header.stamp = ros_msgs.to_time(ros_msgs.stamp_ns(self.k, self.scenario.dt))
+        level = {'diverged': DiagnosticStatus.ERROR}.get(
+            self.state, DiagnosticStatus.WARN if self.timeouts or self.late
+            else DiagnosticStatus.OK)
+        st = DiagnosticStatus(name=f'{self.get_name()}: plant', hardware_id='damper_control',
+                              level=level, message=self.error or self.state)
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in self.summary().items()]
+        msg.status = [st]
+        self._diag_pub.publish(msg)
+
+    def finish(self, timeout=5.0):
+        """Publish the last diagnostics and wait (bounded) until every reader has it all."""
+        try:
+            self.publish_diagnostics()
+            for pub in (self._ride_pub, self._body_pub, self._accel_pub, self._clock_pub,
+                        self._diag_pub):
+                pub.wait_for_all_acked(Duration(seconds=timeout))
+        except Exception:  # context gone: nothing more can be delivered
+            pass
+
+
+def main(args=None):
+    """Console script ``plant_node``: ``[--executor single|events] [--ros-args ...]``."""
+    argv = sys.argv if args is None else args
+    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control plant node')
+    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = ros_msgs.StopFlag()
+    node = None
+    code = 0
+    try:
+        node = PlantNode()
+        executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
+        executor.add_node(node)
+        summary = node.run(executor, stop)
+        node.finish()
+        ros_msgs.emit('done', **summary)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 130
+    except FloatingPointError as exc:
+        node.get_logger().error(f'the plant diverged, run stopped: {exc}')
+        node.finish(timeout=1.0)
+        ros_msgs.emit('error', node=NODE_NAME, kind='FloatingPointError', message=str(exc),
+                      summary=node.summary())
+        code = 3
+    except (ValueError, TimeoutError) as exc:
+        print(f'{NODE_NAME}: {exc}', file=sys.stderr)
+        ros_msgs.emit('error', node=NODE_NAME, kind=type(exc).__name__, message=str(exc),
+                      summary=node.summary() if node is not None else {})
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())
