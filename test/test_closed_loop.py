@@ -1,0 +1,199 @@
+"""The closed loop over DDS: three processes, a bag, the same series as inproc.
+
+The truth is :func:`damper_control.scenario.run_inproc` (the batched kernel in this process)
+on the same scenario and seed. Every run gets its own free ROS_DOMAIN_ID from run_ros.
+DDS runs are short (20 s simulated for the no-loss claim, 3 s otherwise) to keep this file
+well under a minute on the shared 2-core machine.
+"""
+
+import json
+import os
+from pathlib import Path
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+from damper_control import ros_msgs, ros_transport  # noqa: E402
+from damper_control.bag import BagReader, read_series  # noqa: E402
+from damper_control.scenario import run_inproc, Scenario  # noqa: E402
+
+
+@pytest.fixture(scope='module')
+def curve_20s(tmp_path_factory):
+    scn = Scenario(strategy='curve', duration=20.0, seed=7)
+    out = tmp_path_factory.mktemp('ros') / 'curve_20s'
+    ticks = []
+    summary = ros_transport.run_ros(scn, out, progress=lambda k, n: ticks.append((k, n)),
+                                    timeout=240)
+    return scn, out, summary, ticks
+
+
+def test_lockstep_over_dds_equals_inproc(curve_20s):
+    scn, out, summary, _ = curve_20s
+    ref = run_inproc(scn).result
+    s = read_series(out)
+    n = ref.t.size
+    assert s['complete']
+    assert s['accel_linear'].shape == (n, 3)
+    assert np.max(np.abs(s['accel_linear'][:, 2] - ref.body_accel[0, :, 0])) <= 1e-9
+    assert np.array_equal(s['command'], ref.command[0])
+    assert np.max(np.abs(s['velocity'] - ref.v_d[0])) <= 1e-12
+    np.testing.assert_array_equal(s['t_ns'], np.round(np.arange(n) * scn.with_defaults(
+        0.001).dt * 1e9).astype(np.int64))
+
+
+def test_a_20_s_lockstep_run_loses_no_sample(curve_20s):
+    scn, out, summary, ticks = curve_20s
+    n = int(round(scn.duration / 0.001))
+    assert summary['samples'] == n and summary['timeouts'] == 0
+    assert summary['commands'] == n
+    s = read_series(out)
+    # Every sample exactly one command: the command stamps are the sample stamps, once each.
+    assert np.array_equal(s['cmd_stamp_ns'], s['t_ns'])
+    assert np.unique(s['cmd_stamp_ns']).size == n
+    for topic in (ros_msgs.TOPIC_RIDE_HEIGHT, ros_msgs.TOPIC_DAMPING_CMD,
+                  ros_msgs.TOPIC_BODY_ACCEL, ros_msgs.TOPIC_BODY_MOTION, ros_msgs.TOPIC_CLOCK):
+        assert summary['recorded'][topic] == n, topic
+    assert summary['recorded'][ros_msgs.TOPIC_DIAGNOSTICS] >= 2
+    assert ticks and ticks[-1] == (n, n)
+    assert all(a[0] <= b[0] for a, b in zip(ticks, ticks[1:]))
+
+
+def test_bag_is_rosbag2_mcap_in_stamp_order_with_sim_time_log_times(curve_20s):
+    _, out, summary, _ = curve_20s
+    reader = BagReader(out)
+    meta = reader.metadata
+    assert meta['storage_identifier'] == 'mcap' and reader.metadata_source == 'metadata.yaml'
+    assert meta['custom_data']['transport'] == 'ros'
+    assert set(reader.topics) == {t for t, _ in ros_msgs.RUN_TOPICS}
+    last = -1
+    order = 0
+    for msg in reader.messages():
+        if msg.topic != ros_msgs.TOPIC_DIAGNOSTICS:
+            assert msg.log_time_ns == ros_msgs.stamp_of(msg.data)
+        assert msg.log_time_ns >= last
+        last = msg.log_time_ns
+        order += 1
+    assert order == meta['message_count']
+    assert summary['recorder']['out_of_order'] == 0
+
+
+def test_body_mode_pairs_body_motion_by_stamp_and_equals_inproc(tmp_path):
+    scn = Scenario(strategy='sh_add', duration=3.0, seed=2)
+    summary = ros_transport.run_ros(scn, tmp_path / 'bag', timeout=120)
+    ref = run_inproc(scn).result
+    s = read_series(tmp_path / 'bag')
+    assert summary['timeouts'] == 0
+    assert np.max(np.abs(s['accel_linear'][:, 2] - ref.body_accel[0, :, 0])) <= 1e-9
+    assert np.array_equal(s['command'], ref.command[0])
+    assert summary['controller']['body_stale'] == '0'
+
+
+def test_realtime_pace_keeps_the_wall_clock(tmp_path):
+    scn = Scenario(strategy='passive_min', duration=1.0)
+    summary = ros_transport.run_ros(scn, tmp_path / 'rt', pace='realtime', timeout=120)
+    assert summary['samples'] == 1000
+    assert summary['loop_time'] >= 0.99
+    # Late answers are counted, not fatal; most answers arrive within the 1 ms step.
+    assert 0 <= summary['late'] < 500
+    assert summary['recorded'][ros_msgs.TOPIC_RIDE_HEIGHT] == 1000
+
+
+def _our_node_pids(domain):
+    pids = []
+    for d in Path('/proc').iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            cmd = (d / 'cmdline').read_bytes()
+            env = (d / 'environ').read_bytes()
+        except OSError:
+            continue
+        if b'_node' in cmd and f'ROS_DOMAIN_ID={domain}\0'.encode() in env:
+            pids.append(int(d.name))
+    return pids
+
+
+def test_a_timeout_stops_every_process(tmp_path):
+    domain = ros_transport.pick_domain_id()
+    with pytest.raises(TimeoutError, match='timeout'):
+        ros_transport.run_ros(Scenario(duration=50.0), tmp_path / 'bag', timeout=4.0,
+                              domain_id=domain)
+    assert _our_node_pids(domain) == []
+
+
+def test_pick_domain_id_skips_a_domain_in_use():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        d = next(d for d in ros_transport.DOMAIN_RANGE if not ros_transport.domain_in_use(d))
+        s.bind(('0.0.0.0', 7410 + 250 * d))
+        assert ros_transport.domain_in_use(d)
+    finally:
+        s.close()
+    assert not ros_transport.domain_in_use(d)
+
+
+def test_recorder_finalizes_the_bag_on_sigterm(tmp_path):
+    env = dict(os.environ, PYTHONPATH=str(Path(ros_transport.__file__).resolve().parents[1]))
+    env['ROS_DOMAIN_ID'] = str(ros_transport.pick_domain_id())
+    bag = tmp_path / 'rec'
+    p = subprocess.Popen([sys.executable, '-m', 'damper_control.recorder_node', '--ros-args',
+                          '-p', f'bag:={bag}'], stdout=subprocess.PIPE, text=True, env=env)
+    try:
+        assert json.loads(p.stdout.readline())['event'] == 'ready'
+        code = ('import rclpy, time\n'
+                'from sensor_msgs.msg import JointState\n'
+                'from damper_control import ros_msgs\n'
+                'rclpy.init(); n = rclpy.create_node("feeder")\n'
+                'pub = n.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,'
+                ' ros_msgs.qos_profile("reliable"))\n'
+                'lay = ros_msgs.JointLayout(("qc",))\n'
+                'while pub.get_subscription_count() < 1: time.sleep(0.02)\n'
+                'for k in range(200): pub.publish(lay.encode(k * 1000000, [0.0], [0.1 * k]))\n'
+                'pub.wait_for_all_acked(rclpy.duration.Duration(seconds=5))\n')
+        subprocess.run([sys.executable, '-c', code], env=env, timeout=60, check=True)
+        p.send_signal(signal.SIGTERM)
+        assert p.wait(timeout=20) == 0
+        done = json.loads(p.stdout.readline())
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert done['event'] == 'done'
+    assert done['counts'][ros_msgs.TOPIC_RIDE_HEIGHT] == 200
+    s = read_series(bag)
+    assert s['complete'] and (bag / 'metadata.yaml').is_file()
+    np.testing.assert_allclose(s['velocity'][:, 0], 0.1 * np.arange(200))
+
+
+def test_plant_stops_on_divergence_with_a_clear_error():
+    from rclpy.parameter import Parameter
+
+    from sim_plant.plant_node import PlantNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = None
+    try:
+        node = PlantNode(context=ctx, parameter_overrides=[
+            Parameter('duration', value=0.05),
+            Parameter('wait_ride_height_subscribers', value=0),
+            Parameter('pace', value='realtime')])
+        node.stepper.x[:] = [5e3, 0.0, 0.0, 0.0]  # an absurd state: 5 km of travel
+        ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        t0 = time.monotonic()
+        with pytest.raises(FloatingPointError, match='diverged at t = 0.001'):
+            node.run(ex, ros_msgs.StopFlag(signals=()))
+        assert node.summary()['state'] == 'diverged'
+        assert time.monotonic() - t0 < 10
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.shutdown(context=ctx)
