@@ -62,7 +62,8 @@ CURVE_KEYS = ('curve.form', 'curve.velocities', 'curve.coefficients', 'curve.com
               'curve.rebound')
 # The executor main() uses; bench/bench_controller.py measures both (see its docstring).
 DEFAULT_EXECUTOR = 'events'
-_LAT_SIZE = 8192  # ring of callback latencies (ns) for the diagnostics percentiles
+_LAT_SIZE = 1 << 16  # ring of callback latencies (ns): 65 s at 1 kHz
+_LAT_RECENT = 4096  # the 1 Hz diagnostics report the latest ones only (cheap, and current)
 
 # Used when config/controller.yaml cannot be read (an odd install): the shipped values.
 _FALLBACK = {'mode': 'curve', 'dampers': ['qc'], 'passive_c': 1250.0, 'failsafe_c': 1250.0,
@@ -585,18 +586,20 @@ class ControllerNode(Node):
             self._send_failsafe(self.get_clock().now().nanoseconds, self._state)
 
     # -- diagnostics
-    def latency_percentiles(self):
+    def latency_percentiles(self, last=_LAT_SIZE):
         """Return callback latency percentiles (us) of the last samples: p50/p90/p99/max."""
-        n = min(self._lat_n, _LAT_SIZE)
+        n = min(self._lat_n, _LAT_SIZE, last)
         if n == 0:
             return {}
-        lat = self._lat[:n] * 1e-3
+        end = self._lat_n & (_LAT_SIZE - 1)
+        idx = np.arange(end - n, end) & (_LAT_SIZE - 1)
+        lat = self._lat[idx] * 1e-3
         p50, p90, p99 = np.percentile(lat, [50, 90, 99])
         return {'p50': float(p50), 'p90': float(p90), 'p99': float(p99),
                 'max': float(lat.max())}
 
-    def status(self):
-        """Diagnostic key/values (str -> str)."""
+    def status(self, latency_window=_LAT_SIZE):
+        """Diagnostic key/values (str -> str); latencies over the last ``latency_window``."""
         st = self._state
         law = st.law
         out = {'mode': law.mode, 'law': law.identity,
@@ -609,7 +612,8 @@ class ControllerNode(Node):
                'executor': self._executor_name,
                'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
                else 'false'}
-        for k, v in self.latency_percentiles().items():
+        out['latency_samples'] = str(min(self._lat_n, _LAT_SIZE, latency_window))
+        for k, v in self.latency_percentiles(latency_window).items():
             out[f'callback_latency_{k}_us'] = f'{v:.1f}'
         return out
 
@@ -625,18 +629,17 @@ class ControllerNode(Node):
         else:
             status.level = DiagnosticStatus.OK
             status.message = f'{self._state.law.mode}: {self.handled} samples'
-        status.values = [KeyValue(key=k, value=v) for k, v in self.status().items()]
+        status.values = [KeyValue(key=k, value=v)
+                         for k, v in self.status(_LAT_RECENT).items()]
         msg.status = [status]
         self._diag_pub.publish(msg)
 
     def finish(self, timeout=2.0):
         """Before destroying: let the last commands reach every subscriber (bounded)."""
-        from rclpy.duration import Duration
         ros_msgs.emit('done', node=NODE_NAME, cpu_time=time.process_time(), **self.status())
         try:
             self.publish_diagnostics()
-            self._cmd_pub.wait_for_all_acked(Duration(seconds=timeout))
-            self._diag_pub.wait_for_all_acked(Duration(seconds=0.2))
+            ros_msgs.wait_acked((self._cmd_pub, self._diag_pub), timeout)
         except Exception:  # the context may already be gone; nothing more to deliver
             pass
 

@@ -38,6 +38,7 @@ uses ``'reliable'`` everywhere (see run_ros and the report in the README).
 import signal
 import struct
 import threading
+import time
 
 import numpy as np
 
@@ -331,6 +332,26 @@ class StopFlag:
     def is_set(self):
         """Return True once a stop was requested."""
         return self._event.is_set()
+
+
+def wait_acked(publishers, timeout):
+    """Wait until every reliable reader acknowledged all data of ``publishers`` (bounded).
+
+    Polls them together (Publisher.wait_for_all_acked with a zero timeout), so the wait is
+    the slowest one's, not the sum. Returns True when all were acknowledged in time.
+    """
+    from rclpy.duration import Duration
+    zero = Duration(seconds=0)
+    end = time.monotonic() + timeout
+    pending = list(publishers)
+    while pending:
+        pending = [p for p in pending if not p.wait_for_all_acked(zero)]
+        if not pending:
+            return True
+        if time.monotonic() > end:
+            return False
+        time.sleep(0.002)
+    return True
 
 
 def split_cli(argv, description, extra=None):

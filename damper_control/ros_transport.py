@@ -101,6 +101,8 @@ class _Child:
         self.log_path = Path(log_dir) / f'{name}.log'
         self._log = open(self.log_path, 'w', encoding='utf-8')
         self.lines = collections.deque(maxlen=50)
+        self._interrupted = False
+        self.times = {}  # event -> perf_counter() of its arrival
         self.last = {}
         cmd = [sys.executable, '-m', module] + list(args)
         self.proc = subprocess.Popen(
@@ -122,6 +124,7 @@ class _Child:
                 self.lines.append(line)
                 continue
             if isinstance(ev, dict) and 'event' in ev:
+                self.times[ev['event']] = time.perf_counter()
                 self.last[ev['event']] = ev
                 events.put((self.name, ev))
             else:
@@ -129,6 +132,15 @@ class _Child:
 
     def alive(self):
         return self.proc.poll() is None
+
+    def interrupt(self):
+        """Send SIGINT (a node's clean stop) without waiting."""
+        self._interrupted = True
+        if self.proc.poll() is None:
+            try:
+                self.proc.send_signal(signal.SIGINT)
+            except ProcessLookupError:
+                pass
 
     def stop(self, grace):
         """SIGINT, wait ``grace`` s, SIGTERM the group, 3 s, SIGKILL the group; -> code."""
@@ -138,7 +150,8 @@ class _Child:
                 break
             try:
                 if sig == signal.SIGINT:
-                    self.proc.send_signal(sig)
+                    if not self._interrupted:
+                        self.proc.send_signal(sig)
                 else:
                     os.killpg(self.proc.pid, sig)
             except ProcessLookupError:
@@ -167,8 +180,40 @@ def _write_params(path, node, values):
     return str(path)
 
 
-def _env(domain_id):
+# Fast DDS (2.14) participants announce themselves 5 times at 100 ms, then every 3 s: a node
+# whose participant comes up after that window (slow imports) waited up to 3 s to be
+# discovered. 100 initial announcements (10 s) make late joiners match in ~0.1 s.
+_FASTDDS_XML = '''<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com">
+  <profiles>
+    <participant profile_name="damper_control_run" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <initialAnnouncements>
+              <count>100</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+    <data_writer profile_name="damper_control_writer" is_default_profile="true">
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+  </profiles>
+</dds>
+'''
+
+
+def _env(domain_id, log_dir=None):
     env = dict(os.environ)
+    if log_dir is not None and not env.get('FASTRTPS_DEFAULT_PROFILES_FILE'):
+        xml = Path(log_dir) / 'fastdds_discovery.xml'
+        xml.write_text(_FASTDDS_XML, encoding='utf-8')
+        env['FASTRTPS_DEFAULT_PROFILES_FILE'] = str(xml)
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env.pop('ROS_STATIC_PEERS', None)
@@ -255,8 +300,8 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     plant_p, ctrl_p, rec_p, curve = node_parameters(scn, plant, pace, out_dir,
                                                     overwrite=overwrite, qos=qos)
     domain = pick_domain_id() if domain_id is None else int(domain_id)
-    env = _env(domain)
     log_dir = Path(tempfile.mkdtemp(prefix='damper_ros_run_'))
+    env = _env(domain, log_dir)
     if not isinstance(executor, dict):
         executor = dict.fromkeys(('plant', 'controller', 'recorder'), executor)
 
@@ -282,6 +327,10 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
                                    events)
         plant_done = _follow(children, events, progress, t0, timeout)
         t_end = time.perf_counter()
+        # Both at once: the controller keeps its writer until the recorder acknowledged its
+        # last messages, and the recorder drains until nothing more arrives.
+        for name in ('controller', 'recorder'):
+            children[name].interrupt()
         ctrl_code = children['controller'].stop(grace=10.0)
         rec_code = children['recorder'].stop(grace=20.0)
         rec_done = children['recorder'].last.get('done')
@@ -298,7 +347,9 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
             'samples': plant_done['samples'], 'commands': plant_done['commands'],
             'timeouts': plant_done['timeouts'], 'late': plant_done['late'],
             'recorded': counts, 'wall_time': time.perf_counter() - t0,
-            'startup_time': getattr(children['plant'], 'started_at', t0) - t0,
+            'startup_time': children['plant'].times.get('started', t0) - t0,
+            'ready_times': {c.name: c.times.get('ready', c.times.get('started', t0)) - t0
+                            for c in children.values()},
             'shutdown_time': time.perf_counter() - t_end,
             'loop_time': plant_done['wall_time'], 'plant': plant_done, 'recorder': rec_done,
             'controller': children['controller'].last.get('done', {}),
@@ -323,11 +374,9 @@ def _follow(children, events, progress, t0, timeout):
             name, ev = events.get(timeout=0.2)
         except queue.Empty:
             name, ev = None, None
-        if ev is not None and name == 'plant_node':
-            if ev['event'] == 'progress' and progress is not None:
-                progress(ev['k'], ev['n'])
-            elif ev['event'] == 'started':
-                plant.started_at = time.perf_counter()
+        if (ev is not None and name == 'plant_node' and ev['event'] == 'progress'
+                and progress is not None):
+            progress(ev['k'], ev['n'])
         if not plant.alive():
             plant._thread.join(timeout=2.0)  # its last status lines
             return _plant_outcome(plant, progress)

@@ -32,7 +32,6 @@ import time
 import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -93,6 +92,10 @@ class PlantNode(Node):
         v_noise, p_noise = sensor_noise(scn, plant, n_steps)
         self.stepper = PlantStepper(plant, scn.dt, road, c_ref=c_ref, v_noise=v_noise,
                                     p_noise=p_noise)
+        # Load the compiled step (numba cache) now rather than inside the first sample.
+        warm = PlantStepper(plant, scn.dt, road[:2], c_ref=c_ref)
+        warm.sample()
+        warm.step(np.full(m, float(plant.c_min)))
         self.n_samples = n_steps
         self.dampers = tuple(plant.damper_names)
         self.command_timeout = p['command_timeout']
@@ -368,9 +371,8 @@ class PlantNode(Node):
         """Publish the last diagnostics and wait (bounded) until every reader has it all."""
         try:
             self.publish_diagnostics()
-            for pub in (self._ride_pub, self._body_pub, self._accel_pub, self._clock_pub,
-                        self._diag_pub):
-                pub.wait_for_all_acked(Duration(seconds=timeout))
+            ros_msgs.wait_acked((self._ride_pub, self._body_pub, self._accel_pub,
+                                 self._clock_pub, self._diag_pub), timeout)
         except Exception:  # context gone: nothing more can be delivered
             pass
 
