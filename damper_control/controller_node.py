@@ -217,7 +217,7 @@ class _Buffers:
         self.ride_p = ros_msgs.JointLayout(dampers, m, 0, 0)
         self.cmd = ros_msgs.JointLayout(dampers, 0, 0, m)
         self.body_names = ros_msgs.body_motion_names(dampers)
-        self.body_layout = ros_msgs.JointLayout(self.body_names, 2 * m, 2 * m, 2 * m)
+        self.body_layout = ros_msgs.JointLayout(self.body_names, 0, 2 * m, 2 * m)
         self.estimator = VelocityEstimator(m, cutoff_hz)
 
 
@@ -522,10 +522,10 @@ class ControllerNode(Node):
         m = b.m
         if r is not None:
             stamp = r[0]
-            b.body[:] = r[1]
+            b.body[2 * m:] = r[1]
         else:
             try:
-                stamp, pos, vel, eff = ros_msgs.read_joint_state(data, b.body_names)
+                stamp, _, vel, eff = ros_msgs.read_joint_state(data, b.body_names)
                 if vel is None or eff is None:
                     raise ValueError('body_motion needs velocity and effort')
             except ValueError as exc:

@@ -24,7 +24,8 @@ topic                         type                             content
                                                                velocity = absolute vertical
                                                                velocity (m/s); effort = absolute
                                                                vertical acceleration (m/s^2, a
-                                                               documented reuse); position = 0
+                                                               documented reuse); position
+                                                               empty (all zero: not sent)
 ``/clock``                    rosgraph_msgs/msg/Clock          simulation time
 ``/diagnostics``              diagnostic_msgs/DiagnosticArray  1 Hz status of each node
 ============================= ================================ =================================
@@ -56,18 +57,18 @@ ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'
 CLOCK = 'rosgraph_msgs/msg/Clock'
 DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
 
-# Every topic of a run, in the order the recorder writes messages of equal stamp.
+# Every topic of a run, in the order the recorder (and the inproc bag writer, run_bag.py)
+# writes messages of equal stamp.
 RUN_TOPICS = (
     (TOPIC_CLOCK, CLOCK),
-    (TOPIC_BODY_MOTION, JOINT_STATE),
     (TOPIC_RIDE_HEIGHT, JOINT_STATE),
+    (TOPIC_BODY_MOTION, JOINT_STATE),
     (TOPIC_BODY_ACCEL, ACCEL_STAMPED),
     (TOPIC_DAMPING_CMD, JOINT_STATE),
     (TOPIC_DIAGNOSTICS, DIAGNOSTIC_ARRAY),
 )
 
-FRAME_ID = ''              # JointState: per-joint data, no frame
-BODY_FRAME_ID = 'base_link'  # AccelStamped: the sprung body
+FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)
 DEFAULT_DEPTH = 100        # publisher history (KEEP_LAST); lockstep has one sample in flight
 SENSOR_DEPTH = 5           # qos_profile_sensor_data's depth
 NS_PER_S = 1_000_000_000
@@ -265,7 +266,7 @@ def joint_arrays(msg):
             'effort': np.array(msg.effort, dtype=np.float64)}
 
 
-def accel_stamped_msg(stamp, body_accel, frame_id=BODY_FRAME_ID):
+def accel_stamped_msg(stamp, body_accel, frame_id=FRAME_ID):
     """Build an AccelStamped of body heave, roll, pitch accelerations ``(3,)`` (m/s^2, rad/s^2)."""
     from geometry_msgs.msg import AccelStamped
     a = np.asarray(body_accel, dtype=np.float64)

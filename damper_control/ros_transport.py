@@ -50,6 +50,10 @@ class RosRunError(RuntimeError):
     """A node failed or the run did not finish; the message names the node and the cause."""
 
 
+class RosRunTimeout(RosRunError, TimeoutError):
+    """The run exceeded run_ros's ``timeout`` (both a RosRunError and a TimeoutError)."""
+
+
 # ------------------------------------------------------------------------ domain ids
 
 def _port_free(port):
@@ -286,8 +290,10 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     plant), ``recorded`` (messages per topic in the bag), ``timeouts`` (lockstep answers
     that did not come in time), ``late`` (realtime), ``wall_time`` (s, whole run incl.
     start and stop), ``loop_time`` (s, the plant's loop), ``domain_id``, ``pace``,
-    ``plant``/``recorder`` (the nodes' own summaries). Raises FloatingPointError when the
-    plant diverges, :class:`RosRunError` when a node fails, TimeoutError past ``timeout``;
+    ``c_limits`` (the damper's (c_min, c_max), N s/m), ``startup_time``/``shutdown_time``,
+    ``plant``/``controller``/``recorder`` (the nodes' own summaries). Raises
+    FloatingPointError when the plant diverges, :class:`RosRunError` (a RuntimeError) when a
+    node fails, :class:`RosRunTimeout` (RosRunError and TimeoutError) past ``timeout``;
     the processes are stopped in every case and the bag is finalized when possible.
     """
     if pace not in PACES:
@@ -344,6 +350,7 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
         counts = rec_done['counts']
         return {
             'bag': rec_done['bag'], 'transport': 'ros', 'pace': pace, 'domain_id': domain,
+            'c_limits': (float(plant.c_min), float(plant.c_max)),
             'samples': plant_done['samples'], 'commands': plant_done['commands'],
             'timeouts': plant_done['timeouts'], 'late': plant_done['late'],
             'recorded': counts, 'wall_time': time.perf_counter() - t0,
@@ -367,9 +374,9 @@ def _follow(children, events, progress, t0, timeout):
     plant = children['plant']
     while True:
         if timeout is not None and time.perf_counter() - t0 > timeout:
-            raise TimeoutError(f'ROS run exceeded its timeout of {timeout} s '
-                               f'(plant at {plant.last.get("progress", {}).get("k", 0)} '
-                               'samples)')
+            raise RosRunTimeout(f'ROS run exceeded its timeout of {timeout} s '
+                                f'(plant at {plant.last.get("progress", {}).get("k", 0)} '
+                                'samples)')
         try:
             name, ev = events.get(timeout=0.2)
         except queue.Empty:

@@ -128,7 +128,7 @@ class PlantNode(Node):
                                                  self._on_cmd, cmd_qos, raw=True)
         self._ride = ros_msgs.JointLayout(self.dampers, m, m, 0)
         self._body = ros_msgs.JointLayout(ros_msgs.body_motion_names(self.dampers),
-                                          2 * m, 2 * m, 2 * m)
+                                          0, 2 * m, 2 * m)
         self._cmd_layout = ros_msgs.JointLayout(self.dampers, 0, 0, m)
         self._body_vals = np.zeros(6 * m)
         self._cmd = np.full(m, float(plant.c_min))  # held until the first command
@@ -256,7 +256,7 @@ class PlantNode(Node):
         # Unsprung acceleration: C_zu_vel x', from the stepper's x' of this very sample.
         bv[4 * m + 1::2] = self.plant.C_zu_vel @ self.stepper._xdot
         ride = self._ride.encode(stamp, s.deflection, s.v_d)
-        body = self._body.encode(stamp, bv[:2 * m], bv[2 * m:4 * m], bv[4 * m:])
+        body = self._body.encode(stamp, (), bv[2 * m:4 * m], bv[4 * m:])
         # What the controller needs goes out first; the rest while it computes.
         if self.body_first:
             self._body_pub.publish(body)
@@ -265,7 +265,7 @@ class PlantNode(Node):
             self._ride_pub.publish(ride)
             self._body_pub.publish(body)
         lin, ang = ros_msgs.accel_vectors(s.body_accel)
-        self._accel_pub.publish(encode_accel_stamped(stamp, ros_msgs.BODY_FRAME_ID, lin, ang))
+        self._accel_pub.publish(encode_accel_stamped(stamp, ros_msgs.FRAME_ID, lin, ang))
         self._clock_pub.publish(encode_clock(stamp))
         return stamp
 

@@ -66,6 +66,20 @@ def test_a_20_s_lockstep_run_loses_no_sample(curve_20s):
     assert all(a[0] <= b[0] for a, b in zip(ticks, ticks[1:]))
 
 
+def test_every_recorded_message_is_byte_identical_to_the_inproc_bag(curve_20s, tmp_path):
+    from damper_control.run_bag import write_run_bag
+    scn, out, _, _ = curve_20s
+    write_run_bag(tmp_path / 'inproc', run_inproc(scn))
+
+    def messages(bag):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(bag).messages()
+                if m.topic != ros_msgs.TOPIC_DIAGNOSTICS]
+    ros, inproc = messages(out), messages(tmp_path / 'inproc')
+    assert len(ros) == len(inproc) == 5 * 20000
+    bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
+    assert bad is None, (ros[bad][:2], inproc[bad][:2])
+
+
 def test_bag_is_rosbag2_mcap_in_stamp_order_with_sim_time_log_times(curve_20s):
     _, out, summary, _ = curve_20s
     reader = BagReader(out)
@@ -123,7 +137,7 @@ def _our_node_pids(domain):
 
 def test_a_timeout_stops_every_process(tmp_path):
     domain = ros_transport.pick_domain_id()
-    with pytest.raises(TimeoutError, match='timeout'):
+    with pytest.raises(ros_transport.RosRunTimeout, match='timeout'):
         ros_transport.run_ros(Scenario(duration=50.0), tmp_path / 'bag', timeout=4.0,
                               domain_id=domain)
     assert _our_node_pids(domain) == []

@@ -146,8 +146,7 @@ class _Rig:
         self.k += 1
         if body is not None:
             self.body.publish(ros_msgs.joint_state_msg(
-                stamp, ros_msgs.body_motion_names(names), [0.0] * 2 * len(names),
-                body[0], body[1]))
+                stamp, ros_msgs.body_motion_names(names), None, body[0], body[1]))
         self.ride.publish(ros_msgs.joint_state_msg(stamp, names, pos, v))
         n = len(self.cmds)
         self.spin_until(lambda: len(self.cmds) > n)

@@ -1,0 +1,83 @@
+"""The closed loop for ROS installs: plant_node, controller_node and recorder_node.
+
+    ros2 launch damper_control closed_loop.launch.py [pace:=lockstep] [mode:=curve]
+        [curve:=<params file>] [road_grade:=D] [speed_kmh:=50.0] [duration:=50.0]
+        [seed:=1] [bag:=runs/closed_loop] [passive_c:=1250.0]
+
+The same nodes and parameters as ``run_scenario --transport ros`` (damper_control.ros_transport)
+uses: lockstep subscriptions are reliable, the controller runs on simulation time, the plant
+waits for the controller and the recorder before its first sample, and the launch ends when
+the plant has played the whole duration (the recorder then finalizes the bag on SIGINT).
+Choose a free ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST yourself.
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction
+from launch.actions import RegisterEventHandler
+from launch.event_handlers import OnProcessExit
+from launch.events import Shutdown
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+ARGS = {
+    'pace': ('lockstep', 'lockstep or realtime'),
+    'mode': ('curve', 'curve, passive, skyhook, add, sh_add, groundhook'),
+    'curve': ('', 'curve parameter file (default: config/curves/quarter_car_D.yaml)'),
+    'passive_c': ('1250.0', 'damping of mode passive, N s/m'),
+    'model': ('quarter_car', 'vehicle model of config/'),
+    'road_grade': ('D', 'ISO 8608 road class'),
+    'speed_kmh': ('50.0', 'vehicle speed, km/h'),
+    'duration': ('50.0', 'simulated time, s'),
+    'seed': ('1', 'road seed'),
+    'bag': ('runs/closed_loop', 'bag directory (must not exist or be empty)'),
+}
+BODY_MODES = ('skyhook', 'add', 'sh_add', 'groundhook')
+
+
+def _nodes(context):
+    arg = {k: LaunchConfiguration(k).perform(context) for k in ARGS}
+    share = get_package_share_directory('damper_control')
+    curve = arg['curve'] or os.path.join(share, 'config', 'curves',
+                                         f'{arg["model"]}_D.yaml')
+    lockstep = arg['pace'] == 'lockstep'
+    qos = 'reliable' if lockstep else 'sensor'
+    passive_c = float(arg['passive_c'])
+    plant = Node(
+        package='damper_control', executable='plant_node', name='plant_node',
+        output='screen',
+        parameters=[{
+            'model': arg['model'], 'road_grade': arg['road_grade'],
+            'speed_kmh': float(arg['speed_kmh']), 'duration': float(arg['duration']),
+            'seed': int(arg['seed']), 'pace': arg['pace'],
+            # c_ref of the exact step as scenario.reference_for: the passive value, else
+            # mid-range (negative).
+            'reference_damping': [passive_c if arg['mode'] == 'passive' else -1.0],
+            'wait_ride_height_subscribers': 2, 'wait_record_subscribers': 1,
+            'cmd_qos': qos,
+            'publish_first': 'body_motion' if arg['mode'] in BODY_MODES else 'ride_height',
+        }])
+    controller = Node(
+        package='damper_control', executable='controller_node', name='controller_node',
+        output='screen',
+        parameters=[curve, {'mode': arg['mode'], 'passive_c': passive_c, 'qos': qos,
+                            'wait_cmd_subscribers': 2, 'use_sim_time': True}])
+    recorder = Node(
+        package='damper_control', executable='recorder_node', name='recorder_node',
+        output='screen',
+        parameters=[{'bag': arg['bag'],
+                     'custom_data': ['transport=ros', f'pace={arg["pace"]}',
+                                     f'mode={arg["mode"]}', 'launch=closed_loop.launch.py']}])
+    end = RegisterEventHandler(OnProcessExit(
+        target_action=plant,
+        on_exit=[EmitEvent(event=Shutdown(reason='plant_node finished the run'))]))
+    return [recorder, controller, plant, end]
+
+
+def generate_launch_description():
+    """Declare the arguments and the three nodes."""
+    return LaunchDescription(
+        [DeclareLaunchArgument(k, default_value=v, description=d) for k, (v, d) in ARGS.items()]
+        + [OpaqueFunction(function=_nodes)])
