@@ -43,6 +43,9 @@ setup(
             'analyze_bag = damper_control.analyze_bag_cli:main',
             'damper_demo = damper_control.demo:main',
             'optimize_curve = damper_control.optimize_curve_cli:main',
+            'controller_node = damper_control.controller_node:main',
+            'plant_node = sim_plant.plant_node:main',
+            'recorder_node = damper_control.recorder_node:main',
         ],
     },
 )
