@@ -13,7 +13,10 @@ by side:
 - CPU: the controller process (utime + stime from /proc) over the measured interval, % of
   one core, target <= 30 %;
 - dropped: samples without a command at the end (target 0), and stop: whether SIGINT ends
-  the process within 10 s.
+  the process within 10 s;
+- a probe of the failure reported for EventsExecutor: a node blocked in ``executor.spin()``
+  (as ``rclpy.spin`` does) echoing 100 messages, then SIGTERM. The package's nodes never
+  block in the executor (``spin_once(timeout_sec=0.1)`` loops, own signal handling).
 
 Usage: ``python bench/bench_controller.py [--duration 60] [--executors single,events]``.
 """
@@ -43,19 +46,21 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def _run(executor, duration, warmup):
+def _run(executor, duration, warmup, extra=()):
     domain = ros_transport.pick_domain_id()
     env = ros_transport._env(domain)
     os.environ['ROS_DOMAIN_ID'] = str(domain)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     ctrl = subprocess.Popen(
         [sys.executable, '-m', 'damper_control.controller_node', '--executor', executor,
-         '--ros-args', '--log-level', 'warn', '-p', f'dampers:=[{",".join(DAMPERS)}]'],
+         '--ros-args', '--log-level', 'warn', '-p', f'dampers:=[{",".join(DAMPERS)}]']
+        + [a for kv in extra for a in ('-p', kv)],
         stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)
     import rclpy
     from sensor_msgs.msg import JointState
     rclpy.init()
     node = rclpy.create_node('bench_sender', start_parameter_services=False)
+    ex = None
     try:
         assert json.loads(ctrl.stdout.readline())['event'] == 'ready'
         pub = node.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
@@ -82,6 +87,7 @@ def _run(executor, duration, warmup):
             assert time.monotonic() < end, 'controller did not match'
             ex.spin_once(timeout_sec=0.05)
         time.sleep(0.5)
+        ros_msgs.settle_heap()
         ride = ros_msgs.JointLayout(DAMPERS)
         rng = np.random.default_rng(0)
         v = rng.uniform(-0.4, 0.4, (n_total, len(DAMPERS)))
@@ -131,11 +137,81 @@ def _run(executor, duration, warmup):
             'stop on SIGINT': stop,
         }
     finally:
+        ros_msgs.shutdown_executor(ex)
         node.destroy_node()
         rclpy.shutdown()
         if ctrl.poll() is None:
             os.killpg(ctrl.pid, signal.SIGKILL)
             ctrl.wait()
+
+
+# An echo node that spins the way rclpy.spin does: executor.spin(), rclpy's own signal
+# handling. The nodes of this package never block in the executor: they call
+# spin_once(timeout_sec=0.1) in a loop with their own SIGINT/SIGTERM handling.
+_PROBE = '''
+import sys, rclpy
+from rclpy.executors import ExternalShutdownException
+from sensor_msgs.msg import JointState
+from damper_control import ros_msgs
+rclpy.init()
+node = rclpy.create_node('spin_probe')
+pub = node.create_publisher(JointState, '/probe/out', ros_msgs.qos_profile('reliable'))
+node.create_subscription(JointState, '/probe/in', pub.publish, ros_msgs.qos_profile('reliable'),
+                         raw=True)
+ex = ros_msgs.make_executor(sys.argv[1])
+ex.add_node(node)
+print('spinning', flush=True)
+try:
+    ex.spin()
+except (KeyboardInterrupt, ExternalShutdownException):
+    pass
+'''
+
+
+def _probe_blocking_spin(executor, n=100):
+    """Echo ``n`` messages through a node blocked in executor.spin(); then SIGTERM it."""
+    import rclpy
+    from sensor_msgs.msg import JointState
+    domain = ros_transport.pick_domain_id()
+    env = ros_transport._env(domain)
+    os.environ['ROS_DOMAIN_ID'] = str(domain)
+    p = subprocess.Popen([sys.executable, '-c', _PROBE, executor], stdout=subprocess.PIPE,
+                         stderr=subprocess.DEVNULL, text=True, env=env, start_new_session=True)
+    rclpy.init()
+    node = rclpy.create_node('probe_sender', start_parameter_services=False)
+    got = []
+    ex = None
+    try:
+        p.stdout.readline()
+        pub = node.create_publisher(JointState, '/probe/in', ros_msgs.qos_profile('reliable'))
+        node.create_subscription(JointState, '/probe/out', got.append,
+                                 ros_msgs.qos_profile('reliable'), raw=True)
+        ex = ros_msgs.make_executor('events')
+        ex.add_node(node)
+        end = time.monotonic() + 10
+        while pub.get_subscription_count() < 1 and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        lay = ros_msgs.JointLayout(DAMPERS)
+        for k in range(n):
+            pub.publish(lay.encode(k, [0.0] * 4, [0.0] * 4))
+            ex.spin_once(timeout_sec=0.002)
+        end = time.monotonic() + 2
+        while len(got) < n and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(timeout=5)
+            term = 'stops'
+        except subprocess.TimeoutExpired:
+            term = 'IGNORED (killed)'
+        return f'{len(got)}/{n} echoed, SIGTERM {term}'
+    finally:
+        ros_msgs.shutdown_executor(ex)
+        node.destroy_node()
+        rclpy.shutdown()
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
 
 
 def main():
@@ -144,19 +220,30 @@ def main():
     ap.add_argument('--duration', type=float, default=60.0, help='measured seconds (60)')
     ap.add_argument('--warmup', type=float, default=2.0)
     ap.add_argument('--executors', default='single,events')
+    ap.add_argument('-p', dest='params', action='append', default=[],
+                    help='extra controller parameter NAME:=VALUE (e.g. qos:=reliable)')
     args = ap.parse_args()
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
-    rows = [_run(e, args.duration, args.warmup) for e in args.executors.split(',')]
+    rows = [_run(e, args.duration, args.warmup, args.params)
+            for e in args.executors.split(',')]
+    for r in rows:
+        r['blocking spin() probe'] = _probe_blocking_spin(r['executor'])
     print(f'controller_node, {len(DAMPERS)} dampers per message, {RATE:g} Hz for '
-          f'{args.duration:g} s (load average {os.getloadavg()[0]:.2f})')
+          f'{args.duration:g} s, {" ".join(args.params) or "default parameters"} '
+          f'(load average {os.getloadavg()[0]:.2f})')
     width = max(len(k) for k in rows[0])
     print(' ' * width + ''.join(f'{r["executor"]:>16s}' for r in rows))
     for key in rows[0]:
         if key == 'executor':
             continue
+        if key == 'blocking spin() probe':
+            continue
         cells = ''.join(f'{r[key]:>16.1f}' if isinstance(r[key], float) else
                         f'{str(r[key]):>16s}' for r in rows)
         print(f'{key:<{width}s}{cells}')
+    for r in rows:
+        print(f'blocking executor.spin() + rclpy signal handling, {r["executor"]}: '
+              f'{r["blocking spin() probe"]}')
     print('targets: callback p99 <= 200 us, round trip p99 <= 1000 us, CPU <= 30 %, 0 dropped')
 
 

@@ -18,7 +18,8 @@ Parameters (each declared with a descriptor; ``ros2 param describe`` shows the r
   optimize_curve / shipped in config/curves/ (load with ``--ros-args --params-file``);
 - ``passive_c``, ``failsafe_c`` (N s/m, in [c_min, c_max]), ``sh_add_alpha`` (rad/s),
   ``sensor_timeout`` (s), ``velocity_cutoff_hz`` (the differentiator's corner, Hz);
-- ``qos`` (read-only): ``sensor`` (best effort, the default) or ``reliable`` (lockstep runs);
+- ``qos`` (read-only): ``sensor`` (best effort, the default; history ``sensor_depth`` = 20)
+  or ``reliable`` (lockstep runs; ``qos_depth``);
 - ``wait_cmd_subscribers`` (read-only): start listening only once the command topic has
   this many subscribers (run_ros: plant + recorder), so no early command is lost.
 
@@ -280,8 +281,8 @@ class ControllerNode(Node):
         self._lat_n = 0
         qos = self.get_parameter('qos').value
         depth = self.get_parameter('qos_depth').value
-        self._sub_qos = ros_msgs.qos_profile(qos, ros_msgs.SENSOR_DEPTH if qos == 'sensor'
-                                             else depth)
+        sub_depth = self.get_parameter('sensor_depth').value if qos == 'sensor' else depth
+        self._sub_qos = ros_msgs.qos_profile(qos, sub_depth)
         from diagnostic_msgs.msg import DiagnosticArray
         from sensor_msgs.msg import JointState
         self._JointState = JointState
@@ -354,7 +355,11 @@ class ControllerNode(Node):
             'subscription QoS: sensor (best effort) or reliable', read_only=True,
             constraints='sensor or reliable'))
         self.declare_parameter('qos_depth', ros_msgs.DEFAULT_DEPTH, _descriptor(
-            'history depth of the reliable QoS', read_only=True, lo=1, hi=100000))
+            'history depth of the reliable QoS (subscriptions and the command publisher)',
+            read_only=True, lo=1, hi=100000))
+        self.declare_parameter('sensor_depth', ros_msgs.SENSOR_DEPTH, _descriptor(
+            'history depth of the best-effort (sensor) subscriptions', read_only=True,
+            lo=1, hi=100000))
         self.declare_parameter('wait_cmd_subscribers', 0, _descriptor(
             'listen only once damping_cmd has this many subscribers', read_only=True,
             lo=0, hi=100))
@@ -652,10 +657,12 @@ def main(args=None):
     rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = ros_msgs.StopFlag()
     node = None
+    executor = None
     try:
         node = ControllerNode(executor_name)
         executor = ros_msgs.make_executor(executor_name)
         executor.add_node(node)
+        ros_msgs.settle_heap()
         while rclpy.ok() and not stop.is_set():
             executor.spin_once(timeout_sec=0.1)
         node.finish()
@@ -665,6 +672,7 @@ def main(args=None):
         print(f'controller_node: {exc}', file=sys.stderr)
         return 1
     finally:
+        ros_msgs.shutdown_executor(executor)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -165,11 +165,13 @@ def main(args=None):
     rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = ros_msgs.StopFlag()
     node = None
+    executor = None
     code = 0
     try:
         node = RecorderNode()
         executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
         executor.add_node(node)
+        ros_msgs.settle_heap()
         spin_and_drain(node, executor, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 130
@@ -177,6 +179,7 @@ def main(args=None):
         print(f'{NODE_NAME}: {exc}', file=sys.stderr)
         code = 2
     finally:
+        ros_msgs.shutdown_executor(executor)
         if node is not None:
             ros_msgs.emit('done', **node.close())
             node.destroy_node()

@@ -32,8 +32,9 @@ topic                         type                             content
 
 QoS: every publisher is RELIABLE, KEEP_LAST (depth ``DEFAULT_DEPTH``), VOLATILE, which
 matches both best-effort and reliable subscribers. Subscribers choose: ``'sensor'``
-(rclpy's ``qos_profile_sensor_data``: BEST_EFFORT, depth 5) or ``'reliable'``; a lockstep run
-uses ``'reliable'`` everywhere (see run_ros and the report in the README).
+(BEST_EFFORT, VOLATILE like rclpy's ``qos_profile_sensor_data``, but KEEP_LAST
+``SENSOR_DEPTH`` = 20 instead of 5) or ``'reliable'``; a lockstep run uses ``'reliable'``
+everywhere (see :mod:`damper_control.ros_transport`).
 """
 
 import signal
@@ -70,7 +71,9 @@ RUN_TOPICS = (
 
 FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)
 DEFAULT_DEPTH = 100        # publisher history (KEEP_LAST); lockstep has one sample in flight
-SENSOR_DEPTH = 5           # qos_profile_sensor_data's depth
+# Best-effort history depth. qos_profile_sensor_data has 5: at 1 kHz a 5 ms stall of the
+# taking thread then loses samples (bench_controller: 2-4 of 60000); 20 rides out 20 ms.
+SENSOR_DEPTH = 20
 NS_PER_S = 1_000_000_000
 
 _STAMP = struct.Struct('<iI')
@@ -353,6 +356,28 @@ def wait_acked(publishers, timeout):
             return False
         time.sleep(0.002)
     return True
+
+
+def settle_heap():
+    """Collect once, then freeze every object alive after start-up (gc.freeze).
+
+    With numba, rclpy and numpy loaded a full collection scans ~10^5 objects (30+ ms): a
+    pause that best-effort samples do not survive at 1 kHz. Frozen objects are never scanned
+    again, so the per-sample path only pays for the few objects it makes itself.
+    """
+    import gc
+    gc.collect()
+    gc.freeze()
+
+
+def shutdown_executor(executor):
+    """Shut an executor down before its nodes are destroyed (quietly, bounded)."""
+    if executor is None:
+        return
+    try:
+        executor.shutdown(timeout_sec=1.0)
+    except Exception:  # already shut down with the context: nothing left to release
+        pass
 
 
 def split_cli(argv, description, extra=None):

@@ -384,11 +384,13 @@ def main(args=None):
     rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = ros_msgs.StopFlag()
     node = None
+    executor = None
     code = 0
     try:
         node = PlantNode()
         executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
         executor.add_node(node)
+        ros_msgs.settle_heap()
         summary = node.run(executor, stop)
         node.finish()
         ros_msgs.emit('done', **summary)
@@ -406,6 +408,7 @@ def main(args=None):
                       summary=node.summary() if node is not None else {})
         code = 2
     finally:
+        ros_msgs.shutdown_executor(executor)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
