@@ -11,7 +11,7 @@ import sys
 import time
 
 from damper_control import analysis
-from damper_control.run_scenario_cli import run
+from damper_control.run_scenario_cli import ProgressLine, run
 from damper_control.scenario import Scenario, strategy_law, load_scenario_plant
 
 STRATEGIES = ('passive_min', 'passive_max', 'skyhook', 'add', 'curve')
@@ -22,7 +22,8 @@ LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
 def build_parser():
     p = argparse.ArgumentParser(prog='damper_demo', description=__doc__.splitlines()[0])
     p.add_argument('--out', default='runs/demo', help='directory for the bags')
-    p.add_argument('--transport', default='inproc', choices=['inproc', 'ros'])
+    p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
+                   help='ros (default): plant, controller, recorder over DDS in lockstep')
     p.add_argument('--duration', type=float, default=50.0)
     p.add_argument('--seed', type=int, default=1)
     p.add_argument('--road-grade', default='D')
@@ -45,10 +46,13 @@ def main(argv=None):
                 notes.append(f'curve: {desc["curve_file"]} is a PLACEHOLDER, not optimized')
         out = os.path.join(args.out, strategy)
         t0 = time.perf_counter()
-        print(f'[{len(rows) + 1}/{len(STRATEGIES)}] {LABELS[strategy]} ...', end='',
-              file=sys.stderr, flush=True)
-        m, _ = run(scn, out, transport=args.transport, overwrite=True)
-        print(f' {time.perf_counter() - t0:.1f} s', file=sys.stderr)
+        label = f'[{len(rows) + 1}/{len(STRATEGIES)}] {LABELS[strategy]}'
+        progress = ProgressLine(label) if args.transport == 'ros' else None
+        if progress is None:
+            print(f'{label} ...', end='', file=sys.stderr, flush=True)
+        m, _ = run(scn, out, transport=args.transport, overwrite=True, progress=progress)
+        print(f'{"" if progress else label} done in {time.perf_counter() - t0:.1f} s',
+              file=sys.stderr)
         rows.append((strategy, m))
     ref_min, ref_max = rows[0][1], rows[1][1]
     print(f'\nClass {args.road_grade} road, {args.speed_kmh:g} km/h, {args.duration:g} s, '

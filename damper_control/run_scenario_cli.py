@@ -8,6 +8,7 @@ import argparse
 import json
 import os
 import sys
+import time
 
 from damper_control import analysis
 from damper_control.bag import read_series
@@ -33,7 +34,9 @@ def build_parser():
     p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
                    help='override a plant parameter of config/<model>.yaml, e.g. '
                    'quarter_car.actuator_time_constant=0.01 (repeatable)')
-    p.add_argument('--transport', default='inproc', choices=['inproc', 'ros'])
+    p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
+                   help='ros: plant, controller and recorder as ROS 2 processes over DDS '
+                   '(default); inproc: one process, same step, same bag')
     p.add_argument('--pace', default='lockstep', choices=['lockstep', 'realtime'],
                    help='--transport ros only')
     p.add_argument('--out', required=True, help='bag directory to create')
@@ -85,10 +88,35 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     else:
         from damper_control.ros_transport import run_ros
         summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
-        info.update(summary)
+        if progress is not None and hasattr(progress, 'done'):
+            progress.done()
+        info.update({k: v for k, v in summary.items()
+                     if k in ('samples', 'commands', 'timeouts', 'late', 'wall_time',
+                              'domain_id', 'pace')})
         limits = summary.get('c_limits')
     series = read_series(out)
     return analysis.series_metrics(series, c_limits=limits), info
+
+
+class ProgressLine:
+    """A throttled one-line progress report on stderr for ROS runs: ``progress(k, n)``."""
+
+    def __init__(self, label, stream=None):
+        self.label = label
+        self.stream = sys.stderr if stream is None else stream
+        self.t0 = time.monotonic()
+
+    def __call__(self, k, n):
+        elapsed = time.monotonic() - self.t0
+        rate = k / elapsed if elapsed > 0 else 0.0
+        left = (n - k) / rate if rate > 0 else float('nan')
+        self.stream.write(f'\r{self.label}: {k}/{n} samples ({100.0 * k / max(n, 1):.0f} %), '
+                          f'{rate:.0f} samples/s, {left:.0f} s left ')
+        self.stream.flush()
+
+    def done(self):
+        self.stream.write('\n')
+        self.stream.flush()
 
 
 def main(argv=None):
@@ -96,6 +124,9 @@ def main(argv=None):
     try:
         scn = scenario_from_args(args)
         check_out(args.out, args.overwrite)
+        if args.set and args.transport == 'ros':
+            raise ValueError('--set is supported with --transport inproc only (plant_node '
+                             'takes its parameters from config/<model>.yaml)')
         # Build plant and law now: a bad override or curve file fails before any work.
         plant, filled = load_scenario_plant(scn)
         strategy_law(filled, plant)
@@ -104,7 +135,7 @@ def main(argv=None):
         return 2
     try:
         result, info = run(scn, args.out, transport=args.transport, pace=args.pace,
-                           overwrite=args.overwrite)
+                           overwrite=args.overwrite, progress=ProgressLine(scn.strategy))
     except (ValueError, FileNotFoundError, FloatingPointError, RuntimeError) as exc:
         print(f'run_scenario: error: {exc}', file=sys.stderr)
         return 1

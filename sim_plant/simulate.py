@@ -302,6 +302,7 @@ class Sample:
     zs_ddot: np.ndarray
     zu_dot: np.ndarray
     body_accel: np.ndarray
+    zu_ddot: np.ndarray = None
 
 
 class PlantStepper:
@@ -355,7 +356,7 @@ class PlantStepper:
         k = self.k
         return Sample(k, k * self.dt, pl.C_defl @ self.x + self._p_noise[k],
                       self._v + self._v_noise[k], self._zs.copy(), self._zsa.copy(),
-                      self._zu.copy(), pl.C_body @ self._xdot)
+                      self._zu.copy(), pl.C_body @ self._xdot, pl.C_zu_vel @ self._xdot)
 
     def step(self, command):
         """Apply ``command`` (m,) N s/m (clamped) and advance to the next sample."""
