@@ -59,10 +59,7 @@ def test_ament_index_marker_package_xml_and_config_are_installed(install):
 
 
 def test_installed_executable_runs_from_the_install_tree(install, tmp_path):
-    site = next((install / 'lib').glob('python3*/site-packages'))
-    env = dict(os.environ, PYTHONPATH=str(site),
-               AMENT_PREFIX_PATH=f'{install}{os.pathsep}{sys.prefix}')
-    env.pop('DAMPER_CONTROL_CONFIG', None)
+    env = _install_env(install)
     exe = install / 'lib' / 'damper_control' / 'run_scenario'
     res = subprocess.run([str(exe), '--transport', 'inproc', '--strategy', 'curve',
                           '--duration', '1', '--out', str(tmp_path / 'bag')], env=env,
@@ -72,3 +69,35 @@ def test_installed_executable_runs_from_the_install_tree(install, tmp_path):
     assert str(install) in subprocess.run(
         [sys.executable, '-c', 'import damper_control.paths as p; print(p.config_dir())'],
         env=env, cwd=tmp_path, capture_output=True, text=True).stdout
+
+
+def _install_env(install):
+    site = next((install / 'lib').glob('python3*/site-packages'))
+    env = dict(os.environ, PYTHONPATH=str(site),
+               AMENT_PREFIX_PATH=f'{install}{os.pathsep}{sys.prefix}')
+    env.pop('DAMPER_CONTROL_CONFIG', None)
+    return env
+
+
+def test_install_tree_starts_both_nodes(install, tmp_path):
+    import json
+    import signal
+    env = _install_env(install)
+    lib = install / 'lib' / 'damper_control'
+    ctrl = subprocess.Popen([str(lib / 'controller_node')], env=env, cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        first = json.loads(ctrl.stdout.readline())
+        assert first['event'] == 'ready'
+        ctrl.send_signal(signal.SIGINT)
+        assert ctrl.wait(timeout=30) == 0
+    finally:
+        if ctrl.poll() is None:
+            ctrl.kill()
+            ctrl.wait()
+    res = subprocess.run([str(lib / 'plant_node'), '--ros-args', '-p', 'duration:=0.05', '-p',
+                          'pace:=realtime', '-p', 'wait_ride_height_subscribers:=0'],
+                         env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    events = [json.loads(line) for line in res.stdout.splitlines() if line.startswith('{')]
+    assert any(e.get('state') == 'done' for e in events), res.stdout
