@@ -44,6 +44,9 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
             {'z': out['wk_rms'], 'roll': roll, 'pitch': pitch}))
     out['duration_s'] = float(t[-1] - t[0] + 1.0 / fs)
     out['samples'] = int(t.size)
+    # A bag with holes (a lossy recording) makes jerk and PSDs meaningless: say so.
+    steps = np.rint(np.diff(t) * fs)
+    out['samples_missing'] = int(np.sum(np.maximum(steps - 1, 0)))
     names = list(series.get('names', ()))
     pos = np.asarray(series.get('position', np.empty((0, 0))), dtype=np.float64)
     if pos.size:

@@ -231,6 +231,12 @@ def _env(domain_id, log_dir=None):
 
 # -------------------------------------------------------------------------- the run
 
+# Publisher and recorder histories (KEEP_LAST, reliable) deep enough for 10 s at 1 kHz: a
+# recorder that falls behind under CPU load (seen: 600 of 50 000 samples lost with depth
+# 100 while other work shared the 2 cores) then catches up instead of losing samples.
+RECORD_DEPTH = 10000
+
+
 def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     """Return the nodes' parameters for a scenario: ``-> (plant, controller, recorder, curve)``.
 
@@ -251,12 +257,14 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'progress_interval': 0.5, 'cmd_qos': 'reliable' if qos == 'reliable' else 'sensor',
         'command_timeout': 1.0, 'max_consecutive_timeouts': 100,
         'publish_first': 'body_motion' if laws.NEEDS_BODY[desc['mode']] else 'ride_height',
+        'qos_depth': RECORD_DEPTH,
     }
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names),
         # The plant's limits, as the inproc kernel clamps with them.
         'c_min': float(plant.c_min), 'c_max': float(plant.c_max),
         'qos': qos, 'wait_cmd_subscribers': 2, 'use_sim_time': True,
+        'qos_depth': RECORD_DEPTH,
     }
     if law == laws.PASSIVE:
         ctrl_p['passive_c'] = float(params[0])
@@ -268,7 +276,8 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
               'road': scn.road, 'road_grade': scn.road_grade, 'speed_kmh': str(scn.speed_kmh),
               'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt)}
     custom.update({k: str(v) for k, v in desc.items()})
-    rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite),
+    custom['damper_control.c_limits'] = json.dumps([float(plant.c_min), float(plant.c_max)])
+    rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite), 'qos_depth': RECORD_DEPTH,
              'custom_data': [f'{k}={v}' for k, v in custom.items()]}
     return plant_p, ctrl_p, rec_p, curve
 

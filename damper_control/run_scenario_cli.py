@@ -90,6 +90,12 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
         if progress is not None and hasattr(progress, 'done'):
             progress.done()
+        recorded = summary.get('recorded', {})
+        lost = {t: summary['samples'] - recorded.get(t, 0) for t in (
+            '/suspension/ride_height', '/suspension/damping_cmd', '/suspension/body_accel')}
+        if pace == 'lockstep' and any(v > 0 for v in lost.values()):
+            raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
+                               f'(bag {out})')
         info.update({k: v for k, v in summary.items()
                      if k in ('samples', 'commands', 'timeouts', 'late', 'wall_time',
                               'domain_id', 'pace')})
