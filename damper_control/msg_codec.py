@@ -186,6 +186,27 @@ def encode_joint_state(stamp_ns, frame_id, names, position=(), velocity=(), effo
     return bytes(buf)
 
 
+def joint_state_struct(block_end, sizes, unpack=False):
+    """Return the ``struct.Struct`` of a fixed JointState layout.
+
+    ``block_end``: offset where the header, frame id and names end; ``sizes``: the lengths
+    of position, velocity and effort. Packing takes (encapsulation, sec, nanosec, the name
+    block bytes, then each count and its values); with ``unpack`` the encapsulation and the
+    name block are skipped and unpacking yields (sec, nanosec, counts and values).
+    """
+    fmt = ['<4xiI' if unpack else '<4siI', f'{block_end - 12}{"x" if unpack else "s"}']
+    length = block_end
+    for n in sizes:
+        pad = (-length) % 4
+        fmt.append(f'{pad}xI')
+        length += pad + 4
+        if n:
+            pad = (4 - length) % 8  # 8-aligned relative to the CDR origin at offset 4
+            fmt.append(f'{pad}x{n}d')
+            length += pad + 8 * n
+    return struct.Struct(''.join(fmt))
+
+
 @dataclasses.dataclass(frozen=True)
 class JointStateEncoder:
     """A precompiled JointState layout for a fixed frame, joint set and array lengths.
@@ -217,17 +238,7 @@ class JointStateEncoder:
             object.__setattr__(self, field, n)
             sizes.append(n)
         block = _string_block(self.frame_id, names)
-        fmt = ['<4siI', f'{len(block) - 12}s']
-        length = len(block)
-        for n in sizes:
-            pad = (-length) % 4
-            fmt.append(f'{pad}xI')
-            length += pad + 4
-            if n:
-                pad = (4 - length) % 8
-                fmt.append(f'{pad}x{n}d')
-                length += pad + 8 * n
-        object.__setattr__(self, '_struct', struct.Struct(''.join(fmt)))
+        object.__setattr__(self, '_struct', joint_state_struct(len(block), sizes))
         object.__setattr__(self, '_block', bytes(block[12:]))
 
     def encode(self, stamp_ns, position=(), velocity=(), effort=()) -> bytes:

@@ -44,7 +44,8 @@ import time
 
 import numpy as np
 
-from damper_control.msg_codec import decode_joint_state, encode_joint_state, JointStateEncoder
+from damper_control.msg_codec import (decode_joint_state, encode_joint_state, joint_state_struct,
+                                      JointStateEncoder)
 
 TOPIC_RIDE_HEIGHT = '/suspension/ride_height'
 TOPIC_DAMPING_CMD = '/suspension/damping_cmd'
@@ -167,17 +168,7 @@ class JointLayout:
         probe = encode_joint_state(0, frame_id, self.names)
         block_end = _names_block_end(frame_id, self.names)
         self._block = probe[12:block_end]
-        fmt = ['<4xiI', f'{block_end - 12}x']
-        length = block_end
-        for n in sizes:
-            pad = (-length) % 4
-            fmt.append(f'{pad}xI')
-            length += pad + 4
-            if n:
-                pad = (4 - length) % 8
-                fmt.append(f'{pad}x{n}d')
-                length += pad + 8 * n
-        self._struct = struct.Struct(''.join(fmt))
+        self._struct = joint_state_struct(block_end, sizes, unpack=True)
         self.size = self._struct.size
         self._counts = sizes
 

@@ -42,7 +42,10 @@ from damper_control import laws
 from damper_control.scenario import (load_scenario_plant, reference_for, strategy_law)
 
 PACES = ('lockstep', 'realtime')
-DOMAIN_RANGE = range(5, 96)  # the project's convention (CONVENTIONS.md)
+# Runs take domains apart from the ones tests and users set (0 and 5..95): a node that
+# joined a run's domain by chance once fed the recorder a foreign sample. 232 is the
+# highest domain id the default RTPS port mapping allows.
+DOMAIN_RANGE = range(100, 233)
 _PORT_BASE, _DOMAIN_GAIN, _UNICAST_OFFSET = 7400, 250, 10  # RTPS well-known ports
 
 
@@ -79,13 +82,13 @@ def domain_in_use(domain_id, participants=4):
 
 
 def pick_domain_id(rng=None):
-    """Return a ROS_DOMAIN_ID in 5..95 that no DDS participant here uses (random order)."""
+    """Return a ROS_DOMAIN_ID in 100..232 that no DDS participant here uses (random order)."""
     ids = list(DOMAIN_RANGE)
     (rng or random.Random(os.getpid() ^ time.monotonic_ns())).shuffle(ids)
     for d in ids:
         if not domain_in_use(d):
             return d
-    raise RosRunError('no free ROS_DOMAIN_ID in 5..95 on this host')
+    raise RosRunError('no free ROS_DOMAIN_ID in 100..232 on this host')
 
 
 # ------------------------------------------------------------------------- processes
