@@ -16,8 +16,14 @@ Parameters (each declared with a descriptor; ``ros2 param describe`` shows the r
 - ``curve.form``, ``curve.velocities``, ``curve.coefficients`` (multipoint),
   ``curve.compression``, ``curve.rebound`` (empirical, polynomial): the curve, as written by
   optimize_curve / shipped in config/curves/ (load with ``--ros-args --params-file``);
-- ``passive_c``, ``failsafe_c`` (N s/m, in [c_min, c_max]), ``sh_add_alpha`` (rad/s),
-  ``sensor_timeout`` (s), ``velocity_cutoff_hz`` (the differentiator's corner, Hz);
+- ``passive_c``, ``failsafe_c`` (N s/m, in [c_min, c_max]; failsafe_c defaults to
+  config/controller.yaml's 1250 N s/m, mid-range of the shipped curves' [500, 2000]),
+  ``sh_add_alpha`` (rad/s), ``velocity_cutoff_hz`` (the differentiator's corner, Hz);
+- input checks: ``max_velocity`` (m/s, default 5: the plausible |v_d| and |body velocity|),
+  ``max_deflection`` (m, default 0.5: plausible |position|), ``max_accel`` (m/s^2, default
+  100: plausible |sprung acceleration| of body_motion);
+- watchdog: ``sensor_timeout`` (s, default 0.02), ``watchdog_period`` (s, default 0.005,
+  at most sensor_timeout), ``recovery_samples`` (default 10, the hysteresis);
 - ``qos`` (read-only): ``sensor`` (best effort, the default; history ``sensor_depth`` = 20)
   or ``reliable`` (lockstep runs; ``qos_depth``);
 - ``wait_cmd_subscribers`` (read-only): start listening only once the command topic has
@@ -32,15 +38,38 @@ two samples: the new law replaces the old one in a single assignment in the exec
 An invalid change is rejected with its reason (the old law stays). A curve change that
 alters lengths or the form must be sent in one ``set_parameters_atomically`` call.
 
-Failsafe: a sample with a NaN/inf value is rejected and answered with ``failsafe_c``; when no
-valid sample arrives for ``sensor_timeout`` (node clock: simulation time with use_sim_time)
-one ``failsafe_c`` command is published; the next valid sample ends the failsafe state.
+Faults (the per-sample checks; each is counted by cause in the diagnostics):
+
+- per damper: a NaN/inf or implausible value (beyond ``max_velocity`` / ``max_deflection``
+  / ``max_accel``), a damper name missing from the message or present twice: that damper
+  is answered with ``failsafe_c`` for that sample; the other dampers of the message are
+  served normally. Names the node does not know are counted and ignored;
+- whole message: undecodable CDR, arrays whose length is neither 0 nor the number of names,
+  no position and no velocity, a stamp not after the previous sample's: every damper gets
+  ``failsafe_c`` (answered with the message's stamp when it has one). A sensor clock that
+  restarts behind the old one is adopted after ``recovery_samples`` (at least 1)
+  consecutive samples increasing among themselves.
+
+A sample is *valid* when at least one damper of it is usable. Watchdog (a timer every
+``watchdog_period`` on the node clock, armed by the first valid sample): when no valid sample
+came for ``sensor_timeout`` every damper is commanded ``failsafe_c``, within one watchdog
+period of the timeout, and again at every watchdog period while no valid sample comes
+(those commands carry the node clock's stamp). The first ``recovery_samples`` valid samples
+after it are still answered with ``failsafe_c``; normal control resumes with the next one
+(an invalid sample restarts that count). /diagnostics is ERROR while any damper is in
+failsafe (watchdog or the latest sample), with the cause, WARN when faults happened since the
+last report. The per-sample checks are a few float comparisons on the fast path; the
+general decoder runs only for messages that are not the node's fixed layout.
+
+Whatever arrives, every command is the law's value clamped to [c_min, c_max] or
+``failsafe_c`` (validated within them); c_min and c_max are read-only.
 
 Ride height only: when the message carries positions but no velocities, v_d is estimated by
 :class:`VelocityEstimator` (a filtered differentiator).
 """
 
 import math
+import struct
 import sys
 import time
 
@@ -53,6 +82,7 @@ from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from damper_control import curves, laws, ros_msgs
+from damper_control.msg_codec import decode_joint_state
 from damper_control.paths import config_path
 
 NODE_NAME = 'controller_node'
@@ -68,7 +98,14 @@ _LAT_RECENT = 4096  # the 1 Hz diagnostics report the latest ones only (cheap, a
 
 # Used when config/controller.yaml cannot be read (an odd install): the shipped values.
 _FALLBACK = {'mode': 'curve', 'dampers': ['qc'], 'passive_c': 1250.0, 'failsafe_c': 1250.0,
-             'sensor_timeout': 0.02, 'sh_add_alpha': 9.27}
+             'sensor_timeout': 0.02, 'sh_add_alpha': 9.27, 'max_velocity': 5.0,
+             'max_deflection': 0.5, 'max_accel': 100.0, 'watchdog_period': 0.005,
+             'recovery_samples': 10}
+# Fault causes counted in the diagnostics (``fault.<cause>``; body_motion ones as
+# ``fault.body.<cause>``).
+FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
+                'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable')
+_STAMP_LIMIT = (1 << 31) * 1_000_000_000  # builtin_interfaces/Time: int32 seconds
 
 
 def default_curve_file():
@@ -84,6 +121,14 @@ def _defaults():
     out = dict(_FALLBACK)
     out.update({k: v for k, v in found.items() if k in _FALLBACK})
     return out
+
+
+def _readable_stamp(data):
+    """Return the stamp of a message too broken to decode (None without 12 bytes)."""
+    try:
+        return ros_msgs.stamp_of(data)
+    except (TypeError, ValueError, struct.error):
+        return None
 
 
 # ------------------------------------------------------------------------ pure parts
@@ -110,6 +155,10 @@ class VelocityEstimator:
     def reset(self):
         """Forget the history: the next update primes the filter."""
         self._t = None
+
+    def last_position(self, i):
+        """Return damper i's last position fed (m; 0 before the first update)."""
+        return float(self._x[i])
 
     def update(self, position, t_ns, out):
         """Feed positions ``(m,)`` (m) at stamp t_ns; write v ``(m,)`` (m/s) into out."""
@@ -201,6 +250,32 @@ def build_law(values):
     return ControlLaw(mode, params, c_min, c_max, dampers, curve)
 
 
+def fault_limits(values):
+    """Validate the input-check and watchdog parameters (name -> value; missing: defaults).
+
+    Returns ``(max_velocity, max_deflection, max_accel, sensor_timeout, watchdog_period,
+    recovery_samples)``; ValueError naming the parameter otherwise.
+    """
+    out = []
+    for key in ('max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
+                'watchdog_period'):
+        v = values.get(key)
+        v = _FALLBACK[key] if v is None else v
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
+                math.isfinite(v) and v > 0):
+            raise ValueError(f'{key}: expected a finite value > 0, got {v!r}')
+        out.append(float(v))
+    if out[4] > out[3]:
+        raise ValueError(f'watchdog_period: {out[4]} s must not exceed sensor_timeout '
+                         f'({out[3]} s)')
+    n = values.get('recovery_samples')
+    n = _FALLBACK['recovery_samples'] if n is None else n
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ValueError(f'recovery_samples: expected an integer >= 0, got {n!r}')
+    out.append(n)
+    return tuple(out)
+
+
 class _Buffers:
     """Per-sample scratch arrays and message layouts for m dampers (owned by one state)."""
 
@@ -220,17 +295,20 @@ class _Buffers:
         self.body_names = ros_msgs.body_motion_names(dampers)
         self.body_layout = ros_msgs.JointLayout(self.body_names, 0, 2 * m, 2 * m)
         self.estimator = VelocityEstimator(m, cutoff_hz)
+        self.names = tuple(dampers)
 
 
 class _State:
     """What the per-sample path reads: swapped as one object between two samples."""
 
-    __slots__ = ('law', 'buf', 'failsafe_c')
+    __slots__ = ('law', 'buf', 'failsafe_c', 'v_lim', 'p_lim', 'a_lim', 'recovery')
 
-    def __init__(self, law, buf, failsafe_c):
+    def __init__(self, law, buf, failsafe_c, limits):
         self.law = law
         self.buf = buf
         self.failsafe_c = float(failsafe_c)
+        self.v_lim, self.p_lim, self.a_lim = limits[:3]
+        self.recovery = limits[5]
 
 
 # ---------------------------------------------------------------------------- the node
@@ -257,10 +335,11 @@ class ControllerNode(Node):
         values = self._values()
         try:
             law = build_law(values)
+            limits = fault_limits(values)
         except ValueError as exc:
             raise ValueError(f'{NODE_NAME}: invalid parameters: {exc}') from None
         self._state = _State(law, _Buffers(law.dampers, values['velocity_cutoff_hz']),
-                             values['failsafe_c'])
+                             values['failsafe_c'], limits)
         self._pending = None
         self._warm_up()
         # Counters (executor thread only).
@@ -269,14 +348,32 @@ class ControllerNode(Node):
         self.failsafe_sent = 0
         self.body_stale = 0
         self.estimated = 0
-        self.failsafe = ''
+        self.failsafe_entries = 0
+        self.faults = dict.fromkeys(FAULT_CAUSES, 0)
+        self.faults.update(dict.fromkeys((f'body.{c}' for c in FAULT_CAUSES), 0))
+        self.damper_failsafe = {}  # damper name -> samples answered with failsafe_c for it
+        self.last_fault = ''
+        self._faults_reported = 0
+        self._faults_logged = 0
+        self._last_log = -math.inf
+        self._t_log0 = time.monotonic()
+        self._last_bad = ()  # names of the dampers in failsafe at the latest answer
         self._last_stamp = -1
         self._last_answer = -1
         self._body_stamp = -1
+        self._body_bad = None
         self._pending_stamp = None
-        self._rx = 0
+        self._pending_bad = None
+        self._back_stamp = -1  # stamps behind the sensor clock: a restarted clock?
+        self._back_run = 0
+        self._rx = 0  # valid samples
         self._rx_seen = 0
         self._quiet_ticks = 0
+        self._quiet_limit = 1
+        self._timed_out = False  # no valid sample for sensor_timeout (watchdog commands)
+        self._hold = False  # failsafe until recovery_samples valid samples came
+        self._good_run = 0
+        self._diag_due = False
         self._lat = np.zeros(_LAT_SIZE, dtype=np.int64)
         self._lat_n = 0
         qos = self.get_parameter('qos').value
@@ -301,7 +398,7 @@ class ControllerNode(Node):
         else:
             self._start_listening()
         self._watchdog = None
-        self._make_watchdog(values['sensor_timeout'])
+        self._make_watchdog(limits[3], limits[4])
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics,
                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.add_on_set_parameters_callback(self._on_set)
@@ -324,7 +421,7 @@ class ControllerNode(Node):
             'hard lower limit of the damping coefficient, N s/m', read_only=True)).value
         c_max = self.declare_parameter('c_max', curve.c_max, _descriptor(
             'hard upper limit of the damping coefficient, N s/m', read_only=True)).value
-        if not 0.0 <= c_min < c_max:
+        if not (0.0 <= c_min < c_max and math.isfinite(c_max)):
             raise ValueError(f'{NODE_NAME}: c_min, c_max: need 0 <= c_min < c_max, '
                              f'got {c_min}, {c_max}')
         given = curve.to_params()
@@ -346,6 +443,21 @@ class ControllerNode(Node):
             'fixed coefficient on a sensor fault, N s/m', lo=float(c_min), hi=float(c_max)))
         self.declare_parameter('sensor_timeout', float(d['sensor_timeout']), _descriptor(
             'time without a valid sample before failsafe, s (node clock)', lo=0.001, hi=10.0))
+        self.declare_parameter('watchdog_period', float(d['watchdog_period']), _descriptor(
+            'watchdog timer period, s (node clock); at most sensor_timeout', lo=0.0005,
+            hi=10.0))
+        self.declare_parameter('recovery_samples', int(d['recovery_samples']), _descriptor(
+            'valid samples still answered with failsafe_c after a sensor timeout', lo=0,
+            hi=1000000))
+        self.declare_parameter('max_velocity', float(d['max_velocity']), _descriptor(
+            'plausible |v_d| and |body velocity|, m/s; beyond: that damper in failsafe',
+            lo=0.001, hi=1.0e3))
+        self.declare_parameter('max_deflection', float(d['max_deflection']), _descriptor(
+            'plausible |deflection| (ride_height position), m; beyond: failsafe', lo=0.001,
+            hi=1.0e2))
+        self.declare_parameter('max_accel', float(d['max_accel']), _descriptor(
+            'plausible |sprung acceleration| (body_motion), m/s^2; beyond: failsafe',
+            lo=0.01, hi=1.0e5))
         self.declare_parameter('sh_add_alpha', float(d['sh_add_alpha']), _descriptor(
             'SH-ADD frequency selector alpha, rad/s', lo=0.0, hi=1.0e4))
         self.declare_parameter('velocity_cutoff_hz', 100.0, _descriptor(
@@ -369,7 +481,9 @@ class ControllerNode(Node):
 
     def _values(self):
         names = ('mode', 'dampers', 'c_min', 'c_max', 'passive_c', 'failsafe_c',
-                 'sensor_timeout', 'sh_add_alpha', 'velocity_cutoff_hz') + CURVE_KEYS
+                 'sensor_timeout', 'sh_add_alpha', 'velocity_cutoff_hz', 'watchdog_period',
+                 'recovery_samples', 'max_velocity', 'max_deflection',
+                 'max_accel') + CURVE_KEYS
         out = {}
         for p in self.get_parameters(names):
             out[p.name] = None if p.type_ == Parameter.Type.NOT_SET else p.value
@@ -385,17 +499,18 @@ class ControllerNode(Node):
             values[p.name] = p.value
         try:
             law = build_law(values)
+            limits = fault_limits(values)
             VelocityEstimator(1, values['velocity_cutoff_hz'])
         except (ValueError, TypeError) as exc:
             self.get_logger().warn(f'rejected parameter change: {exc}')
             return SetParametersResult(successful=False, reason=str(exc))
-        self._pending = (law, values)
+        self._pending = (law, values, limits)
         return SetParametersResult(successful=True)
 
     def _post_set(self, params):
         if self._pending is None:
             return
-        law, values = self._pending
+        law, values, limits = self._pending
         self._pending = None
         old = self._state
         buf = old.buf
@@ -403,12 +518,14 @@ class ControllerNode(Node):
         if law.dampers != old.law.dampers or 'velocity_cutoff_hz' in names:
             buf = _Buffers(law.dampers, values['velocity_cutoff_hz'])
             self._body_stamp = -1
+            self._body_bad = None
             self._pending_stamp = None
-        self._state = _State(law, buf, values['failsafe_c'])  # the one atomic swap
+            self._pending_bad = None
+        self._state = _State(law, buf, values['failsafe_c'], limits)  # the one atomic swap
         if self._ride_sub is not None:
             self._sync_body_sub(law)
-        if 'sensor_timeout' in names:
-            self._make_watchdog(values['sensor_timeout'])
+        if names & {'sensor_timeout', 'watchdog_period'}:
+            self._make_watchdog(limits[3], limits[4])
         if law.identity != old.law.identity or law.dampers != old.law.dampers:
             self.get_logger().info(f'law now {law.identity} (mode {law.mode}), dampers '
                                    f'{list(law.dampers)}')
@@ -451,11 +568,15 @@ class ControllerNode(Node):
             self._body_sub = None
             self._pending_stamp = None
 
-    def _make_watchdog(self, timeout):
+    def _make_watchdog(self, timeout, period):
         if self._watchdog is not None:
             self._watchdog.cancel()
             self.destroy_timer(self._watchdog)
-        self._watchdog = self.create_timer(0.5 * float(timeout), self._check_sensor)
+        # Quiet ticks before the timeout: >= timeout after the last valid sample, and at
+        # most one period more (the sample arrives anywhere between two ticks).
+        self._quiet_limit = max(1, math.ceil(timeout / period - 1e-9))
+        self.sensor_timeout = timeout
+        self._watchdog = self.create_timer(period, self._check_sensor)
 
     # -- per-sample path
     def _on_ride(self, data):
@@ -465,97 +586,292 @@ class ControllerNode(Node):
         if self._pending_stamp is not None:
             # The body data of the previous sample never came: answer it with what we have.
             self.body_stale += 1
-            self._answer(self._pending_stamp, st, t0)
+            self._answer(self._pending_stamp, st, t0, self._pending_bad)
         r = b.ride_pv.unpack(data)
-        if r is not None:
-            stamp = r[0]
-            b.v[:] = r[1][b.m:]
-        else:
-            stamp = self._parse_ride_slow(data, st)
-            if stamp is None:
-                return
-        if stamp <= self._last_stamp:
-            self._reject(f'sample stamp {stamp} ns not after the previous {self._last_stamp}')
+        if r is None:
+            self._on_ride_general(data, st, t0)
+            return
+        stamp, vals = r
+        if not self._last_stamp < stamp < _STAMP_LIMIT and self._bad_stamp(stamp, st):
             return
         self._last_stamp = stamp
-        if not math.isfinite(b.v.sum()):
-            self.rejected += 1
-            self._set_failsafe('invalid sample (NaN/inf)')
-            self._send_failsafe(stamp, st, t0)
+        if self._back_run:
+            self._back_run = 0
+            self._back_stamp = -1
+        m = b.m
+        vl = st.v_lim
+        pl = st.p_lim
+        bad = None
+        # NaN fails every comparison: one chained test per value catches NaN, inf, range.
+        for i in range(m):
+            if not (-pl <= vals[i] <= pl and -vl <= vals[m + i] <= vl):
+                bad = self._check_values(st, range(m), vals[:m], vals[m:])
+                break
+        b.v[:] = vals[m:]
+        self._accept(stamp, st, t0, bad)
+
+    def _accept(self, stamp, st, t0, bad):
+        """Handle a sample past the message checks; ``bad``: None or failsafe damper indices."""
+        if bad is not None and len(bad) >= st.buf.m:
+            self._invalid_sample()
+            self._answer(stamp, st, t0, bad)
             return
         self._rx += 1
-        if self.failsafe:
-            self.failsafe = ''
+        self._timed_out = False
+        if self._hold:
+            self._good_run += 1
+            if self._good_run > st.recovery:
+                self._hold = False
+                self._diag_due = True
+                self.get_logger().info(f'{self._good_run - 1} valid samples after the '
+                                       'sensor timeout: normal control resumes')
         if st.law.needs_body and self._body_stamp != stamp:
             self._pending_stamp = stamp
+            self._pending_bad = bad
             return
-        self._answer(stamp, st, t0)
+        self._answer(stamp, st, t0, bad)
 
-    def _parse_ride_slow(self, data, st):
+    def _invalid_sample(self):
+        self._good_run = 0
+
+    def _bad_stamp(self, stamp, st):
+        """Handle a stamp not after the previous one (or beyond Time): True if rejected."""
+        if stamp >= _STAMP_LIMIT:
+            self._whole_fault('undecodable', f'stamp {stamp} ns beyond builtin_interfaces/Time',
+                              None, st)
+            return True
+        if self._stamp_restart(stamp):
+            return False
+        self._whole_fault('stamp_not_increasing', f'sample stamp {stamp} ns not after the '
+                          f'previous {self._last_stamp}', stamp, st)
+        return True
+
+    def _stamp_restart(self, stamp):
+        """Whether a stamp behind the sensor clock starts a clock we now adopt."""
+        if stamp > self._back_stamp >= 0:
+            self._back_run += 1
+        else:
+            self._back_run = 1
+        self._back_stamp = stamp
+        if self._back_run > max(self._state.recovery, 1):
+            self.get_logger().warn(f'sample stamps restarted at {stamp} ns (were '
+                                   f'{self._last_stamp}): adopting the new clock')
+            self._back_run = 0
+            self._back_stamp = -1
+            self._last_answer = stamp - 1  # answers follow the new clock
+            self._pending_stamp = None
+            self._state.buf.estimator.reset()
+            if not self._hold:
+                self._hold = True  # the samples before were answered with failsafe_c
+                self.failsafe_entries += 1
+            self._good_run = 0
+            return True
+        return False
+
+    def _fault(self, cause, text):
+        self.faults[cause] += 1
+        self.last_fault = text
+        # Our own 1 s throttle: rclpy's inspects the caller's frame (~1 ms per call), far
+        # too slow for a sensor that is bad at every sample.
+        now = time.monotonic()
+        if now - self._last_log >= 1.0:
+            self._last_log = now
+            n = sum(self.faults.values()) - self._faults_logged
+            self._faults_logged += n
+            self.get_logger().warn(f'input fault: {text} ({n} faults in the last '
+                                   f'{min(now - self._t_log0, 1e9):.1f} s)')
+            self._t_log0 = now
+
+    def _whole_fault(self, cause, text, stamp, st):
+        """Count an unusable message and answer every damper with failsafe_c."""
+        self.rejected += 1
+        self._fault(cause, f'ride_height: {text}')
+        self._invalid_sample()
+        self._last_bad = st.buf.names
+        for name in st.buf.names:
+            self.damper_failsafe[name] = self.damper_failsafe.get(name, 0) + 1
+        if stamp is not None:
+            self._send_failsafe(stamp, st)
+
+    def _check_values(self, st, order, pos, vel):
+        """Per damper: ``order[i]`` = its index in pos/vel (-1: absent). -> bad list or None."""
+        bad = []
+        vl = st.v_lim
+        pl = st.p_lim
+        names = st.buf.names
+        for i, j in enumerate(order):
+            if j < 0:
+                bad.append(i)
+                continue
+            for what, arr, lim in (('position', pos, pl), ('velocity', vel, vl)):
+                if arr is None:
+                    continue
+                x = float(arr[j])
+                if not -lim <= x <= lim:
+                    cause = 'out_of_range' if math.isfinite(x) else 'nonfinite'
+                    self._fault(cause, f'ride_height {names[i]}: {what} {x} (limit {lim})')
+                    bad.append(i)
+                    break
+        return bad or None
+
+    def _on_ride_general(self, data, st, t0):
+        """Any other ride_height layout: names in another order, missing, extra or twice."""
         b = st.buf
         r = b.ride_p.unpack(data)
-        try:
-            if r is not None:
-                stamp, pos = r[0], r[1]
-                b.pos[:] = pos
-                vel = None
-            else:
-                stamp, pos, vel, _ = ros_msgs.read_joint_state(data, st.law.dampers)
-                if vel is None and pos is None:
-                    raise ValueError('ride_height carries neither position nor velocity')
-                if pos is not None:
-                    b.pos[:] = pos
-        except ValueError as exc:
-            self._reject(str(exc))
-            return None
+        if r is not None:
+            stamp, pos = r
+            names, vel = b.names, None
+        else:
+            try:
+                msg = decode_joint_state(data)
+            except (ValueError, TypeError) as exc:
+                self._whole_fault('undecodable', str(exc), _readable_stamp(data), st)
+                return
+            stamp, names = msg.stamp_ns, msg.names
+            pos, vel = msg.position, msg.velocity
+            n = len(names)
+            sizes = (pos.size, vel.size, msg.effort.size)
+        if not self._last_stamp < stamp < _STAMP_LIMIT and self._bad_stamp(stamp, st):
+            return
+        self._last_stamp = stamp
+        self._back_run = 0
+        self._back_stamp = -1
+        if r is None:
+            if any(k not in (0, n) for k in sizes):
+                self._whole_fault('wrong_length', f'arrays of lengths {sizes} (position, '
+                                  f'velocity, effort) for {n} names', stamp, st)
+                return
+            if not n or not (sizes[0] or sizes[1]):
+                self._whole_fault('no_data', f'{n} names, neither position nor velocity',
+                                  stamp, st)
+                return
+            pos = pos if sizes[0] else None
+            vel = vel if sizes[1] else None
+            order = self._resolve(names, b.names, 'ride_height')
+        else:
+            order = range(b.m)
+        bad = self._check_values(st, order, pos, vel)
+        bad_set = () if bad is None else bad
         if vel is not None:
-            b.v[:] = vel
+            for i, j in enumerate(order):
+                b.v[i] = vel[j] if i not in bad_set else 0.0
             b.estimator.reset()
         else:
-            if not math.isfinite(b.pos.sum()):
-                b.v.fill(math.nan)
+            # Position only: estimate v_d; a bad damper's estimator input is held.
+            for i, j in enumerate(order):
+                b.pos[i] = pos[j] if i not in bad_set else b.estimator.last_position(i)
+            b.estimator.update(b.pos, stamp, b.v)
+            self.estimated += 1
+            vl = st.v_lim
+            for i in range(b.m):
+                if i not in bad_set and not -vl <= b.v[i] <= vl:
+                    self._fault('out_of_range', f'ride_height {b.names[i]}: estimated '
+                                f'velocity {b.v[i]} (limit {vl})')
+                    bad = (bad or []) + [i]
+        self._accept(stamp, st, t0, bad)
+
+    def _resolve(self, names, wanted, topic, prefix=''):
+        """``-> order``: per wanted name its index in ``names``, -1 if absent or twice."""
+        index = {}
+        dup = set()
+        for j, n in enumerate(names):
+            if n in index:
+                dup.add(n)
+            index[n] = j
+        order = []
+        for w in wanted:
+            if w in dup:
+                self._fault(prefix + 'duplicate_name', f'{topic}: {w!r} appears twice')
+                order.append(-1)
+            elif w not in index:
+                self._fault(prefix + 'missing_name', f'{topic}: no {w!r} in {list(names)}')
+                order.append(-1)
             else:
-                b.estimator.update(b.pos, stamp, b.v)
-                self.estimated += 1
-        return stamp
+                order.append(index[w])
+        known = set(wanted)
+        unknown = [n for n in index if n not in known]
+        if unknown:
+            self._fault(prefix + 'unknown_name', f'{topic}: unknown names {unknown}')
+        return order
 
     def _on_body(self, data):
         t0 = time.perf_counter_ns()
         st = self._state
         b = st.buf
-        r = b.body_layout.unpack(data)
         m = b.m
+        r = b.body_layout.unpack(data)
+        bad = None
         if r is not None:
             stamp = r[0]
             b.body[2 * m:] = r[1]
         else:
             try:
-                stamp, _, vel, eff = ros_msgs.read_joint_state(data, b.body_names)
-                if vel is None or eff is None:
-                    raise ValueError('body_motion needs velocity and effort')
-            except ValueError as exc:
-                self._reject(f'body_motion: {exc}')
+                msg = decode_joint_state(data)
+            except (ValueError, TypeError) as exc:
+                self._fault('body.undecodable', f'body_motion: {exc}')
                 return
-            b.body[2 * m:4 * m] = vel
-            b.body[4 * m:] = eff
-        if not math.isfinite(b.body[2 * m:].sum()):
-            self._reject('body_motion: NaN/inf')
-            return
-        b.zs[:] = b.body[2 * m:4 * m:2]
-        b.zu[:] = b.body[2 * m + 1:4 * m:2]
-        b.zsa[:] = b.body[4 * m::2]
+            stamp, names = msg.stamp_ns, msg.names
+            n = len(names)
+            sizes = (msg.position.size, msg.velocity.size, msg.effort.size)
+            if any(k not in (0, n) for k in sizes) or not (sizes[1] and sizes[2]):
+                cause = 'body.no_data' if n and all(k in (0, n) for k in sizes) else \
+                    'body.wrong_length'
+                self._fault(cause, f'body_motion: arrays of lengths {sizes} for {n} names '
+                            '(velocity and effort needed)')
+                bad = list(range(m))
+            else:
+                order = self._resolve(names, b.body_names, 'body_motion', 'body.')
+                bad = []
+                for i in range(m):
+                    js, ju = order[2 * i], order[2 * i + 1]
+                    if js < 0 or ju < 0:
+                        bad.append(i)
+                        continue
+                    b.body[2 * m + 2 * i] = msg.velocity[js]
+                    b.body[2 * m + 2 * i + 1] = msg.velocity[ju]
+                    b.body[4 * m + 2 * i] = msg.effort[js]
+                    b.body[4 * m + 2 * i + 1] = msg.effort[ju]
+        vl = st.v_lim
+        al = st.a_lim
+        body = b.body
+        for i in range(m):
+            zs, zu, za = body[2 * m + 2 * i], body[2 * m + 2 * i + 1], body[4 * m + 2 * i]
+            if not (-vl <= zs <= vl and -vl <= zu <= vl and -al <= za <= al):
+                if bad is None:
+                    bad = []
+                if i not in bad:
+                    ok = math.isfinite(zs) and math.isfinite(zu) and math.isfinite(za)
+                    self._fault('body.out_of_range' if ok else 'body.nonfinite',
+                                f'body_motion {b.names[i]}: velocities {zs}, {zu}, '
+                                f'acceleration {za} (limits {vl}, {al})')
+                    bad.append(i)
+        b.zs[:] = body[2 * m:4 * m:2]
+        b.zu[:] = body[2 * m + 1:4 * m:2]
+        b.zsa[:] = body[4 * m::2]
         self._body_stamp = stamp
+        self._body_bad = bad or None
         if self._pending_stamp == stamp:
-            self._answer(stamp, st, t0)
+            self._answer(stamp, st, t0, self._pending_bad)
 
-    def _answer(self, stamp, st, t0):
+    def _answer(self, stamp, st, t0, bad):
         self._pending_stamp = None
         if stamp <= self._last_answer:
             return
         b = st.buf
         law = st.law
-        laws.commands(law.code, law.params, b.v, b.zs, b.zsa, b.zu, law.c_min, law.c_max,
-                      b.out)
+        if self._hold:
+            b.out.fill(st.failsafe_c)
+            self.failsafe_sent += 1
+            self._last_bad = b.names
+        else:
+            laws.commands(law.code, law.params, b.v, b.zs, b.zsa, b.zu, law.c_min,
+                          law.c_max, b.out)
+            if law.needs_body and self._body_bad is not None:
+                bad = sorted(set(bad or ()) | set(self._body_bad))
+            if bad is not None:
+                self._failsafe_dampers(st, bad)
+            elif self._last_bad:
+                self._last_bad = ()
         self._cmd_pub.publish(b.cmd.encode(stamp, (), (), b.out))
         self._last_answer = stamp
         self.handled += 1
@@ -563,32 +879,51 @@ class ControllerNode(Node):
         self._lat[n & (_LAT_SIZE - 1)] = time.perf_counter_ns() - t0
         self._lat_n = n + 1
 
-    def _send_failsafe(self, stamp, st, t0=None):
+    def _failsafe_dampers(self, st, bad):
         b = st.buf
+        fs = st.failsafe_c
+        for i in bad:
+            b.out[i] = fs
+            name = b.names[i]
+            self.damper_failsafe[name] = self.damper_failsafe.get(name, 0) + 1
+        self.failsafe_sent += 1
+        self.rejected += 1
+        self._last_bad = tuple(b.names[i] for i in bad)
+
+    def _send_failsafe(self, stamp, st):
+        """Command failsafe_c on every damper with ``stamp`` (not an answer: no bookkeeping)."""
+        b = st.buf
+        if not -_STAMP_LIMIT <= stamp < _STAMP_LIMIT:
+            return
         b.out.fill(st.failsafe_c)
         self._cmd_pub.publish(b.cmd.encode(stamp, (), (), b.out))
-        self._last_answer = max(self._last_answer, stamp)
         self.failsafe_sent += 1
 
-    def _set_failsafe(self, reason):
-        if self.failsafe != reason:
-            self.get_logger().warn(f'failsafe: {reason}; commanding failsafe_c',
-                                   throttle_duration_sec=1.0)
-        self.failsafe = reason
-
-    def _reject(self, reason):
-        self.rejected += 1
-        self.get_logger().warn(f'rejected sample: {reason}', throttle_duration_sec=1.0)
-
     def _check_sensor(self):
+        """Run the watchdog tick (every watchdog_period on the node clock)."""
+        if self._diag_due:
+            self._diag_due = False
+            self.publish_diagnostics()
         if self._rx != self._rx_seen or self._rx == 0:
             self._rx_seen = self._rx
             self._quiet_ticks = 0
             return
         self._quiet_ticks += 1
-        if self._quiet_ticks >= 2 and self.failsafe != 'sensor timeout':
-            self._set_failsafe('sensor timeout')
-            self._send_failsafe(self.get_clock().now().nanoseconds, self._state)
+        if self._quiet_ticks < self._quiet_limit:
+            return
+        st = self._state
+        if not self._timed_out:
+            self._timed_out = True
+            self._good_run = 0
+            if not self._hold:
+                self._hold = True
+                self.failsafe_entries += 1
+            self.get_logger().error(
+                f'failsafe: no valid sample for {self.sensor_timeout * 1e3:g} ms; commanding '
+                f'failsafe_c = {st.failsafe_c} N s/m on every damper')
+            self._diag_due = False
+            self.publish_diagnostics()
+        self._send_failsafe(self.get_clock().now().nanoseconds, st)
 
     # -- diagnostics
     def latency_percentiles(self, last=_LAT_SIZE):
@@ -603,41 +938,69 @@ class ControllerNode(Node):
         return {'p50': float(p50), 'p90': float(p90), 'p99': float(p99),
                 'max': float(lat.max())}
 
+    def failsafe_reason(self):
+        """Return why a damper is in failsafe now ('' when none is)."""
+        if self._hold:
+            if self._timed_out:
+                return (f'sensor timeout: no valid sample for more than '
+                        f'{self.sensor_timeout * 1e3:g} ms')
+            return (f'recovering from a sensor timeout: {self._good_run} of '
+                    f'{self._state.recovery} valid samples')
+        if self._last_bad:
+            return f'dampers {",".join(self._last_bad)}: {self.last_fault}'
+        return ''
+
     def status(self, latency_window=_LAT_SIZE):
         """Diagnostic key/values (str -> str); latencies over the last ``latency_window``."""
         st = self._state
         law = st.law
+        reason = self.failsafe_reason()
         out = {'mode': law.mode, 'law': law.identity,
                'curve_id': f'{law.curve.form}:{law.curve.identity}',
                'dampers': ','.join(law.dampers), 'samples_handled': str(self.handled),
                'samples_rejected': str(self.rejected),
-               'failsafe': 'true' if self.failsafe else 'false',
-               'failsafe_reason': self.failsafe, 'failsafe_commands': str(self.failsafe_sent),
+               'failsafe': 'true' if reason else 'false',
+               'failsafe_reason': reason, 'failsafe_commands': str(self.failsafe_sent),
+               'failsafe_entries': str(self.failsafe_entries),
+               'failsafe_dampers': ','.join(self._last_bad),
+               'failsafe_c': str(st.failsafe_c), 'last_fault': self.last_fault,
                'body_stale': str(self.body_stale), 'velocity_estimated': str(self.estimated),
                'executor': self._executor_name,
                'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
                else 'false'}
+        for cause, n in self.faults.items():
+            out[f'fault.{cause}'] = str(n)
+        for name, n in self.damper_failsafe.items():
+            out[f'failsafe_samples.{name}'] = str(n)
         out['latency_samples'] = str(min(self._lat_n, _LAT_SIZE, latency_window))
         for k, v in self.latency_percentiles(latency_window).items():
             out[f'callback_latency_{k}_us'] = f'{v:.1f}'
         return out
 
     def publish_diagnostics(self):
+        """Publish one DiagnosticArray: ERROR in failsafe, WARN after faults, else OK."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         msg = DiagnosticArray()
-        msg.header.stamp = ros_msgs.to_time(max(self._last_stamp, 0))
+        msg.header.stamp = ros_msgs.to_time(min(max(self._last_stamp, 0), _STAMP_LIMIT - 1))
         status = DiagnosticStatus(name=f'{self.get_name()}: damper control',
                                   hardware_id='damper_control')
-        if self.failsafe:
+        values = self.status(_LAT_RECENT)
+        n_faults = sum(self.faults.values())
+        if values['failsafe'] == 'true':
+            status.level = DiagnosticStatus.ERROR
+            status.message = f'failsafe: {values["failsafe_reason"]}'
+        elif n_faults != self._faults_reported:
             status.level = DiagnosticStatus.WARN
-            status.message = f'failsafe: {self.failsafe}'
+            status.message = (f'{n_faults - self._faults_reported} input faults since the '
+                              f'last report; last: {self.last_fault}')
         else:
             status.level = DiagnosticStatus.OK
             status.message = f'{self._state.law.mode}: {self.handled} samples'
-        status.values = [KeyValue(key=k, value=v)
-                         for k, v in self.status(_LAT_RECENT).items()]
+        self._faults_reported = n_faults
+        status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
         msg.status = [status]
         self._diag_pub.publish(msg)
+        return status
 
     def finish(self, timeout=2.0):
         """Before destroying: let the last commands reach every subscriber (bounded)."""

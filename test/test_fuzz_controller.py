@@ -1,0 +1,332 @@
+"""controller_node fuzzed: whatever arrives, it never raises and never leaves [c_min, c_max].
+
+Hypothesis drives the node's sample handlers directly, in this process (no DDS traffic: the
+command and diagnostics publishers are replaced by lists), with arbitrary JointState-like
+messages: any names (known, unknown, empty, twice, missing), arrays of any length, NaN, inf,
+huge and subnormal values, stamps forwards, backwards and anywhere in the Time range, cut
+and random bytes, interleaved watchdog ticks. The truth for a fully valid message is the
+curve itself (linear interpolation of its breakpoints, numpy.interp), and for a damper with
+a NaN/inf/implausible velocity it is failsafe_c. The longer run is bench/fuzz_controller.py.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+hypothesis = pytest.importorskip('hypothesis')
+
+from hypothesis import HealthCheck, given, settings, strategies as hs  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+
+from damper_control import controller_node as cn  # noqa: E402
+from damper_control.msg_codec import decode_joint_state, encode_joint_state  # noqa: E402
+
+DAMPERS = ('fl', 'fr', 'rl', 'rr')
+NAME_POOL = DAMPERS + ('xx', '', 'fl/sprung', 'FL', 'a' * 40, 'ü')
+STAMP_MAX = (1 << 31) * 1_000_000_000 - 1
+STAMP_MIN = -(1 << 31) * 1_000_000_000
+
+
+class FakePublisher:
+    """Stands in for an rclpy publisher: keeps what is published."""
+
+    def __init__(self):
+        self.sent = []
+        self.clock = 0  # the fuzzed sender's clock, ns
+
+    def publish(self, data):
+        self.sent.append(data)
+
+    def get_subscription_count(self):
+        return 1
+
+    def wait_for_all_acked(self, timeout=None):
+        return True
+
+
+def make_node(ctx, **params):
+    over = [Parameter('dampers', value=list(DAMPERS))]
+    over += [Parameter(k, value=v) for k, v in params.items()]
+    node = cn.ControllerNode(context=ctx, parameter_overrides=over)
+    node._cmd_pub = FakePublisher()
+    node._diag_pub = FakePublisher()
+    return node
+
+
+@pytest.fixture(scope='module')
+def ctx():
+    c = rclpy.Context()
+    rclpy.init(context=c)
+    yield c
+    rclpy.shutdown(context=c)
+
+
+@pytest.fixture(scope='module')
+def curve_node(ctx):
+    # A short hysteresis, so that the fuzz spends most samples outside the failsafe hold.
+    node = make_node(ctx, recovery_samples=2)
+    yield node
+    node.destroy_node()
+
+
+@pytest.fixture(scope='module')
+def body_node(ctx):
+    node = make_node(ctx, mode='skyhook', recovery_samples=2)
+    yield node
+    node.destroy_node()
+
+
+def _curve_value(node, v):
+    c = node._state.law.curve
+    return float(np.interp(v, c.velocities, c.coefficients))
+
+
+def check_commands(node, sent):
+    """Every command: the node's damper names, one effort each, all within the limits."""
+    law = node._state.law
+    for data in sent:
+        msg = decode_joint_state(data)
+        assert msg.names == DAMPERS
+        assert msg.effort.shape == (len(DAMPERS),)
+        assert msg.position.size == 0 and msg.velocity.size == 0
+        assert np.all(msg.effort >= law.c_min) and np.all(msg.effort <= law.c_max), msg.effort
+    return [decode_joint_state(d) for d in sent]
+
+
+# --------------------------------------------------------------------------- strategies
+
+any_float = hs.floats(allow_nan=True, allow_infinity=True, width=64)
+plausible = hs.floats(-0.6, 0.6)
+# The special values a fault injects (the background is plausible, see joint_state).
+value = hs.one_of(any_float, plausible, hs.sampled_from(
+    [math.nan, math.inf, -math.inf, 5.0, 5.000001, -5.0, 0.5, 0.500001, 1e308, -1e-320]))
+
+
+# Which arrays a message carries: n values (one per name), none, or any number.
+_SIZE_KINDS = (('n', 'n', '0'),) * 6 + (
+    ('n', '0', '0'), ('0', 'n', '0'), ('n', 'n', 'n'), ('0', '0', '0'), ('n', 'any', '0'),
+    ('any', 'n', '0'), ('n', 'n', 'any'), ('any', 'any', 'any'))
+# The sender's clock advances (95 %), a sample repeats or comes late (4 %), or one message
+# carries a glitched stamp anywhere in the Time range (1 %; the clock goes on after it).
+_STAMPS = hs.tuples(hs.integers(0, 99), hs.integers(1, 3_000_000),
+                    hs.integers(STAMP_MIN, STAMP_MAX))
+
+
+def _name_sets(valid):
+    v = list(valid)
+    return [v, v, v, v[::-1], v[1:] + v[:1], v[:-1], v + [v[0]], v + ['xx'], ['xx'] + v[1:],
+            [], v[:1], [v[0]] * len(v)]
+
+
+@hs.composite
+def joint_state(draw, names_pool=NAME_POOL, valid_names=DAMPERS):
+    """-> (stamp spec, names, position, velocity, effort) of one message.
+
+    Structure and the special values come from hypothesis; the plausible background values
+    from a numpy generator seeded by it (few draws per example: 10 000 examples in CI).
+    """
+    names = draw(hs.one_of(hs.sampled_from(_name_sets(valid_names)),
+                           hs.lists(hs.sampled_from(names_pool), max_size=7)))
+    n = len(names)
+    sizes = [n if k == 'n' else 0 if k == '0' else draw(hs.integers(0, 9))
+             for k in draw(hs.sampled_from(_SIZE_KINDS))]
+    rng = np.random.default_rng(draw(hs.integers(0, (1 << 32) - 1)))
+    vals = rng.uniform(-0.6, 0.6, sum(sizes))
+    for idx, x in draw(hs.lists(hs.tuples(hs.integers(0, 26), value), max_size=3)):
+        if vals.size:
+            vals[idx % vals.size] = x
+    parts = np.split(vals, np.cumsum(sizes)[:2])
+    return (draw(_STAMPS), names, *(p.tolist() for p in parts))
+
+
+def _stamp(node, spec):
+    """Return the next message's stamp from the sender's clock (kept on the publisher)."""
+    kind, delta, glitch = spec
+    clock = node._cmd_pub.clock
+    if kind == 0:
+        return glitch
+    if kind < 5:
+        return max(clock - delta, 0)
+    node._cmd_pub.clock = clock = min(clock + delta, STAMP_MAX)
+    return clock
+
+
+def _encode(node, spec, names, pos, vel, eff):
+    return encode_joint_state(_stamp(node, spec), 'base_link', names, pos, vel, eff)
+
+
+def _mangle(data, how, extra):
+    if how == 'cut':
+        return data[:extra % (len(data) + 1)]
+    if how == 'flip':
+        b = bytearray(data)
+        if b:
+            b[extra % len(b)] ^= 0xFF
+        return bytes(b)
+    return data
+
+
+@hs.composite
+def operation(draw):
+    """Draw one input event.
+
+    A ride_height message (5 % of them cut or with a byte flipped), random bytes (3 %) or
+    1..6 watchdog ticks (3 %).
+    """
+    kind = draw(hs.integers(0, 99))
+    if kind < 3:
+        return ('raw', draw(hs.binary(max_size=200)))
+    if kind < 6:
+        return ('tick', draw(hs.integers(1, 6)))
+    how = draw(hs.sampled_from(['none'] * 18 + ['cut', 'flip']))
+    return ('ride', draw(joint_state()), how, draw(hs.integers(0, 1 << 16)) if how != 'none'
+            else 0)
+
+
+def _is_valid_fast(names, vel, pos, node):
+    """Whether a message is fully valid by the documented rules (the oracle's view)."""
+    st = node._state
+    if sorted(names) != sorted(DAMPERS) or len(set(names)) != len(names):
+        return False
+    if len(vel) != len(names) or len(pos) not in (0, len(names)):
+        return False
+    return (all(-st.v_lim <= v <= st.v_lim for v in vel)
+            and all(-st.p_lim <= p <= st.p_lim for p in pos))
+
+
+def run_operation(node, op):
+    """Apply one operation to the node; return the commands it published (checked)."""
+    pub = node._cmd_pub
+    pub.sent.clear()
+    kind = op[0]
+    if kind == 'ride':
+        (spec, names, pos, vel, eff), how, extra = op[1], op[2], op[3]
+        stamp = _stamp(node, spec)
+        before = node._last_stamp
+        hold = node._hold
+        data = _mangle(encode_joint_state(stamp, 'base_link', names, pos, vel, eff), how,
+                       extra)
+        node._on_ride(data)
+        cmds = check_commands(node, pub.sent)
+        if how == 'none' and stamp > before:
+            assert len(cmds) == 1 and cmds[0].stamp_ns == stamp
+            if not node._hold and not hold and len(eff) in (0, len(names)):
+                # Per damper: failsafe_c for a bad velocity, the curve's value otherwise.
+                _check_served(node, names, pos, vel, cmds[0].effort)
+        elif how == 'none':
+            # A stamp not after the previous one: every damper failsafe (or a new clock).
+            assert len(cmds) == 1 and cmds[0].stamp_ns == stamp
+            if node._last_stamp == before:
+                assert np.all(cmds[0].effort == node._state.failsafe_c)
+    elif kind == 'raw':
+        node._on_ride(op[1])
+        check_commands(node, pub.sent)
+    else:
+        for _ in range(op[1]):
+            node._check_sensor()
+        check_commands(node, pub.sent)
+
+
+def _check_served(node, names, pos, vel, effort):
+    fs = node._state.failsafe_c
+    st = node._state
+    if len(set(names)) != len(names) or len(vel) != len(names) or \
+            len(pos) not in (0, len(names)):
+        return  # whole-message faults and duplicates: covered by the limits check
+    index = {n: i for i, n in enumerate(names)}
+    for k, d in enumerate(DAMPERS):
+        if d not in index:
+            assert effort[k] == fs
+            continue
+        v = vel[index[d]]
+        p = pos[index[d]] if pos else 0.0
+        if not (-st.v_lim <= v <= st.v_lim and -st.p_lim <= p <= st.p_lim):
+            assert effort[k] == fs, (d, v, p, effort)
+        else:
+            assert effort[k] == pytest.approx(_curve_value(node, v), abs=1e-9), (d, v)
+
+
+FUZZ = settings(max_examples=10000, deadline=None, database=None, derandomize=False,
+                suppress_health_check=list(HealthCheck))
+
+
+@FUZZ
+@given(op=operation())
+def test_fuzzed_ride_height_never_raises_and_stays_within_limits(curve_node, op):
+    run_operation(curve_node, op)
+
+
+@settings(max_examples=1000, deadline=None, database=None,
+          suppress_health_check=list(HealthCheck))
+@given(ops=hs.lists(hs.one_of(
+    operation(),
+    hs.tuples(hs.just('body'), joint_state(
+        names_pool=('fl/sprung', 'fl/unsprung', 'fr/sprung', 'rr/unsprung', 'xx', 'fl'),
+        valid_names=tuple(f'{d}/{p}' for d in DAMPERS for p in ('sprung', 'unsprung'))),
+        hs.booleans())), min_size=1, max_size=4))
+def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
+    node = body_node
+    law = node._state.law
+    for op in ops:
+        if op[0] != 'body':
+            if op[0] == 'ride':
+                op = (op[0], op[1], op[2] if op[2] != 'none' else 'cut', op[3])
+            node._cmd_pub.sent.clear()
+            kind = op[0]
+            if kind == 'ride':
+                (spec, names, pos, vel, eff), how, extra = op[1], op[2], op[3]
+                node._on_ride(_mangle(_encode(node, spec, names, pos, vel, eff), how, extra))
+            elif kind == 'raw':
+                node._on_ride(op[1])
+            else:
+                for _ in range(op[1]):
+                    node._check_sensor()
+            check_commands(node, node._cmd_pub.sent)
+            continue
+        (spec, names, pos, vel, eff), same_stamp = op[1], op[2]
+        if same_stamp and node._pending_stamp is not None:
+            stamp = node._pending_stamp
+        else:
+            stamp = _stamp(node, spec)
+        node._cmd_pub.sent.clear()
+        node._on_body(encode_joint_state(stamp, 'base_link', names, pos, vel, eff))
+        for msg in check_commands(node, node._cmd_pub.sent):
+            # Bang-bang laws: c_min, c_max or failsafe_c, nothing in between.
+            assert set(msg.effort.tolist()) <= {law.c_min, law.c_max, node._state.failsafe_c}
+
+
+@settings(max_examples=400, deadline=None, database=None,
+          suppress_health_check=list(HealthCheck))
+@given(changes=hs.lists(hs.tuples(
+    hs.sampled_from(['curve.coefficients', 'curve.velocities', 'failsafe_c', 'passive_c',
+                     'max_velocity', 'recovery_samples', 'sensor_timeout', 'watchdog_period',
+                     'mode', 'c_min', 'c_max']),
+    hs.one_of(any_float, hs.integers(-5, 5), hs.lists(any_float, max_size=9),
+              hs.lists(hs.floats(-1.0, 3000.0), min_size=8, max_size=8),
+              hs.sampled_from(['curve', 'passive', 'skyhook', 'turbo']))),
+    min_size=1, max_size=3), v=hs.lists(plausible, min_size=4, max_size=4))
+def test_fuzzed_parameter_changes_keep_the_limits_and_are_all_or_nothing(curve_node, changes,
+                                                                         v):
+    node = curve_node
+    before = node._state
+    names = sorted({k for k, _ in changes})
+    orig = {p.name: p.value for p in node.get_parameters(names)}
+    try:
+        res = node.set_parameters_atomically([Parameter(k, value=x) for k, x in changes])
+    except rclpy.exceptions.InvalidParameterTypeException:
+        res = None  # rclpy refuses a value of another type before asking the node
+    if res is None or not res.successful:
+        assert res is None or res.reason
+        assert node._state is before  # the running law, limits and curve untouched
+        assert {p.name: p.value for p in node.get_parameters(names)} == orig
+    st = node._state
+    assert (st.law.c_min, st.law.c_max) == (before.law.c_min, before.law.c_max)
+    node._cmd_pub.sent.clear()
+    stamp = _stamp(node, (50, 1_000_000, 0))
+    node._on_ride(encode_joint_state(stamp, 'base_link', DAMPERS, [0.0] * 4, v))
+    check_commands(node, node._cmd_pub.sent)
+    if res is not None and res.successful:  # back to the defaults for the next example
+        assert node.set_parameters_atomically(
+            [Parameter(k, value=x) for k, x in orig.items()]).successful
