@@ -13,11 +13,26 @@ does not overwrite unread samples. On SIGINT or SIGTERM it stops listening for n
 drains what DDS already delivered (until ``drain_idle`` s pass without a message, at most
 ``drain_max`` s), writes the rest of the buffer and closes the bag (summary, footer,
 metadata.yaml). Status lines (JSON) on stdout: ``ready``, ``done`` (counts per topic).
+
+Killed (SIGKILL, a crash, power kept): every ``flush_period`` s (steady clock, default
+0.05) the open MCAP chunk is closed and handed to the OS, so a killed recorder loses at most
+the last flush_period of messages (plus the few held for ordering); ``analyze_bag`` reads
+such a bag and ``analyze_bag DIR --recover OUT`` rewrites it whole.
+
+Counts of the run in metadata.yaml ``custom_data`` (on close): the plant's and the
+controller's latest /diagnostics values, ``plant.<key>`` for samples, n_samples, state,
+commands, timeouts (lockstep answers not in time), late (realtime commands that were not
+the answer of the previous sample when the plant stepped), missed (samples never answered),
+overruns, bad_commands; ``controller.<key>`` for samples_handled, samples_rejected,
+failsafe_commands, failsafe_entries; and ``recorder.unanswered_samples`` (ride_height
+samples without a damping_cmd of the same stamp in the bag), ``recorder.messages``.
 """
 
 import heapq
 import sys
 import time
+
+from rclpy.clock import Clock, ClockType
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -34,6 +49,13 @@ DEFAULT_DEPTH = 1000
 _STREAMS = frozenset(t for t, _ in ros_msgs.RUN_TOPICS if t != ros_msgs.TOPIC_DIAGNOSTICS)
 _TYPES = dict(ros_msgs.RUN_TOPICS)
 _RANK = {t: i for i, (t, _) in enumerate(ros_msgs.RUN_TOPICS)}
+# The /diagnostics values the recorder keeps in custom_data, by status name suffix.
+_DIAG_KEYS = {
+    ': plant': ('plant', ('samples', 'n_samples', 'state', 'commands', 'timeouts', 'late',
+                          'missed', 'overruns', 'bad_commands')),
+    ': damper control': ('controller', ('samples_handled', 'samples_rejected',
+                                        'failsafe_commands', 'failsafe_entries')),
+}
 
 
 def _msg_class(msg_type):
@@ -64,6 +86,11 @@ class RecorderNode(Node):
             'key=value strings stored in metadata.yaml custom_data')).value
         self.max_buffer = self.declare_parameter('max_buffer', 100000, _descriptor(
             'reorder buffer bound (messages); beyond it the oldest is written')).value
+        flush_period = self.declare_parameter('flush_period', 0.05, _descriptor(
+            'seconds (steady clock) between chunk flushes to the OS: what a killed recorder '
+            'can lose; 0: only on close')).value
+        if not (isinstance(flush_period, (int, float)) and 0 <= flush_period <= 3600):
+            raise ValueError(f'flush_period: expected 0..3600 s, got {flush_period!r}')
         if not bag:
             bag = time.strftime('runs/bag_%Y%m%d_%H%M%S', time.gmtime())
         unknown = [t for t in topics if t not in _TYPES]
@@ -88,12 +115,23 @@ class RecorderNode(Node):
         self.forced = 0
         self._flushed = -1
         self.last_rx = time.monotonic()
+        self.flushes = 0
+        self._written_at_flush = 0
+        self.diag_values = {}  # 'plant.late' -> '3', ... (latest /diagnostics of each node)
+        self.unanswered = 0
+        self._open_sample = None  # stamp of the last ride_height written, until answered
+        self._pair = (ros_msgs.TOPIC_RIDE_HEIGHT in topics
+                      and ros_msgs.TOPIC_DAMPING_CMD in topics)
         for t in topics:
             offered = ros_msgs.bag_qos('reliable', 10 if t == ros_msgs.TOPIC_DIAGNOSTICS
                                        else ros_msgs.DEFAULT_DEPTH)
             self.writer.add_topic(t, _TYPES[t], offered)
             self.create_subscription(_msg_class(_TYPES[t]), t, self._callback(t), qos,
                                      raw=True)
+        self._flush_timer = None
+        if flush_period > 0:
+            self._flush_timer = self.create_timer(
+                float(flush_period), self.flush, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f'recording {len(topics)} topics to {self.path}')
         ros_msgs.emit('ready', node=NODE_NAME, bag=self.path)
 
@@ -103,13 +141,17 @@ class RecorderNode(Node):
         counts = self.counts
         last = self._last
 
+        diagnostics = topic == ros_msgs.TOPIC_DIAGNOSTICS
+
         def on_message(data):
             stamp = ros_msgs.stamp_of(data)
             counts[topic] += 1
+            if diagnostics:
+                self._note_diagnostics(data)
             if stamp < self._flushed:
                 # Older than what is already written (a late diagnostics message, say).
                 self.out_of_order += 1
-                self.writer.write(topic, max(stamp, 0), data)
+                self._write(topic, stamp, data)
                 return
             self._seq += 1
             heapq.heappush(self._heap, (stamp, rank, self._seq, topic, data))
@@ -127,18 +169,70 @@ class RecorderNode(Node):
             if heap[0][0] > mark:
                 self.forced += 1
             stamp, _, _, topic, data = heapq.heappop(heap)
-            self.writer.write(topic, max(stamp, 0), data)
+            self._write(topic, stamp, data)
             self._flushed = stamp
+
+    def _write(self, topic, stamp, data):
+        """Write one message in stamp order; pair samples with their answers."""
+        self.writer.write(topic, max(stamp, 0), data)
+        if self._pair:
+            if topic == ros_msgs.TOPIC_RIDE_HEIGHT:
+                if self._open_sample is not None:
+                    self.unanswered += 1
+                self._open_sample = stamp
+            elif topic == ros_msgs.TOPIC_DAMPING_CMD and stamp == self._open_sample:
+                self._open_sample = None
+
+    def flush(self):
+        """Hand every message written so far to the OS (a new MCAP chunk starts)."""
+        n = self.writer.message_count
+        if n != self._written_at_flush and not self.writer.closed:
+            self.writer.flush()
+            self._written_at_flush = n
+            self.flushes += 1
+
+    def _note_diagnostics(self, data):
+        try:
+            from diagnostic_msgs.msg import DiagnosticArray
+            from rclpy.serialization import deserialize_message
+            msg = deserialize_message(bytes(data), DiagnosticArray)
+        except Exception:  # a foreign or broken message: recorded as it is, not read
+            return
+        for status in msg.status:
+            for suffix, (prefix, keys) in _DIAG_KEYS.items():
+                if status.name.endswith(suffix):
+                    values = {kv.key: kv.value for kv in status.values}
+                    for k in keys:
+                        if k in values:
+                            self.diag_values[f'{prefix}.{k}'] = str(values[k])
+
+    def run_counts(self):
+        """Return the counts stored in custom_data on close (str -> str)."""
+        out = dict(self.diag_values)
+        if self._pair:
+            out['recorder.unanswered_samples'] = str(
+                self.unanswered + (self._open_sample is not None))
+        out['recorder.messages'] = str(self.writer.message_count)
+        out['recorder.out_of_order'] = str(self.out_of_order)
+        return out
 
     def close(self):
         """Write what is buffered and finalize the bag; returns the summary dict."""
         while self._heap:
             stamp, _, _, topic, data = heapq.heappop(self._heap)
-            self.writer.write(topic, max(stamp, 0), data)
+            self._write(topic, stamp, data)
+        counts = self.run_counts()
+        # BagWriter takes custom_data when it is created; these counts exist only now.
+        update = getattr(self.writer, 'update_custom_data', None)
+        if update is not None:
+            update(counts)
+        else:
+            self.writer._custom.update(counts)
         self.writer.close()
         return {'node': NODE_NAME, 'bag': self.path, 'counts': dict(self.counts),
                 'messages': self.writer.message_count, 'out_of_order': self.out_of_order,
-                'forced_by_buffer': self.forced, 'cpu_time': time.process_time()}
+                'forced_by_buffer': self.forced, 'flushes': self.flushes, 'run': counts,
+                'cpu_time': time.process_time()}
 
 
 def spin_and_drain(node, executor, stop, drain_idle=0.3, drain_max=5.0):
