@@ -17,8 +17,14 @@ Each sample k (stamp ``round(k dt 1e9)`` ns) publishes ``/suspension/ride_height
 - ``pace:=realtime`` steps on the wall clock at 1/dt with the latest command, counting those
   that were late (not the answer of the previous sample).
 
+Counts (in the ``done`` line and on /diagnostics, which the recorder keeps in the bag's
+metadata): ``timeouts`` (lockstep answers that did not come in time), ``late`` (realtime: the
+command applied was not the answer of the previous sample), ``missed`` (samples no command
+answered at all by the end), ``overruns`` (realtime steps that started a period late).
+
 It stops after ``duration`` (N = duration / dt samples), or with a clear error when the state
-diverges (NaN, absurd amplitude: PlantStepper's FloatingPointError, exit code 3). Before it
+diverges (NaN, absurd amplitude: PlantStepper's FloatingPointError, exit code 3; the
+``inject_divergence_at`` parameter makes it happen at a given time, for tests). Before it
 starts it waits (at most ``startup_timeout`` s) until ``wait_ride_height_subscribers``
 readers (controller, recorder) and ``wait_record_subscribers`` readers of the other topics
 are matched, and in lockstep a command publisher. Status lines (JSON) go to stdout:
@@ -71,11 +77,22 @@ class PlantNode(Node):
         self.pace = p['pace']
         if self.pace not in PACES:
             raise ValueError(f'pace: {self.pace!r} is not one of {list(PACES)}')
+        overrides = []
+        for item in p['plant_overrides']:
+            if not item:
+                continue
+            key, sep, val = item.partition('=')
+            try:
+                overrides.append((key.strip(), float(val)))
+            except ValueError:
+                sep = ''
+            if not sep or not key.strip():
+                raise ValueError(f'plant_overrides: {item!r} is not SECTION.NAME=NUMBER')
         scn = Scenario(model=p['model'], road=p['road'], road_grade=p['road_grade'],
                        speed_kmh=p['speed_kmh'], duration=p['duration'], seed=p['seed'],
                        dt=p['dt'] if p['dt'] > 0 else None,
                        sweep_amplitude=p['sweep_amplitude'], sweep_f_start=p['sweep_f_start'],
-                       sweep_f_end=p['sweep_f_end'])
+                       sweep_f_end=p['sweep_f_end'], plant_overrides=tuple(overrides))
         plant, scn = load_scenario_plant(scn)
         self.plant, self.scenario = plant, scn
         m = plant.n_dampers
@@ -104,6 +121,8 @@ class PlantNode(Node):
         self.wait_record = p['wait_record_subscribers']
         self.max_consecutive = p['max_consecutive_timeouts']
         self.progress_interval = p['progress_interval']
+        t_div = p['inject_divergence_at']
+        self.diverge_at = int(round(t_div / scn.dt)) if t_div >= 0 else -1
         if p['publish_first'] not in ('ride_height', 'body_motion'):
             raise ValueError(f"publish_first: expected 'ride_height' or 'body_motion', got "
                              f"{p['publish_first']!r}")
@@ -135,6 +154,9 @@ class PlantNode(Node):
         self._cmd_stamp = -1
         self._expect = -1
         self._got = False
+        self._dt_ns = scn.dt * 1e9
+        self._answered = bytearray(self.n_samples)
+        self.answered = 0
         self.k = 0
         self.commands = 0
         self.bad_commands = 0
@@ -188,6 +210,10 @@ class PlantNode(Node):
              {'constraints': 'ride_height or body_motion'}),
             ('cmd_qos', 'reliable', 'damping_cmd subscription QoS: reliable or sensor',
              {'constraints': 'reliable or sensor'}),
+            ('plant_overrides', [''], 'SECTION.NAME=NUMBER overrides of config/<model>.yaml '
+             '(run_scenario --set)', {}),
+            ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
+             'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
         ]
         out = {}
         for name, default, doc, opts in specs:
@@ -220,6 +246,11 @@ class PlantNode(Node):
         self.commands += 1
         if stamp == self._expect:
             self._got = True
+        k = int(stamp / self._dt_ns + 0.5) if stamp >= 0 else -1
+        if 0 <= k < self.n_samples and not self._answered[k]:
+            if ros_msgs.stamp_ns(k, self.scenario.dt) == stamp:
+                self._answered[k] = 1
+                self.answered += 1
 
     # -- the run
     def _peers_ready(self):
@@ -319,6 +350,8 @@ class PlantNode(Node):
                     self._sleep_until(self._t_start + (k + 1) * dt, executor, stop)
                     if self._cmd_stamp != stamp:
                         self.late += 1
+                if k == self.diverge_at:
+                    self.stepper.x[:] = math.nan  # inject_divergence_at (a test's fault)
                 self.stepper.step(self._cmd)
                 if self.progress_interval and time.perf_counter() >= next_progress:
                     next_progress += self.progress_interval
@@ -326,6 +359,12 @@ class PlantNode(Node):
                                   timeouts=self.timeouts, late=self.late)
             self.k = self.n_samples
             self.state = 'done'
+            if self.pace == 'realtime':
+                # The last answer is still on its way: give it one more period or two.
+                end = time.perf_counter() + 5 * dt
+                last = ros_msgs.stamp_ns(self.n_samples - 1, dt)
+                while self._cmd_stamp != last and time.perf_counter() < end:
+                    executor.spin_once(timeout_sec=dt)
         except FloatingPointError as exc:
             self.state = 'diverged'
             self.error = str(exc)
@@ -350,7 +389,8 @@ class PlantNode(Node):
         return {'node': NODE_NAME, 'state': self.state, 'pace': self.pace,
                 'samples': self.k, 'n_samples': self.n_samples, 'dt': self.scenario.dt,
                 'commands': self.commands, 'bad_commands': self.bad_commands,
-                'timeouts': self.timeouts, 'late': self.late, 'overruns': self.overruns,
+                'timeouts': self.timeouts, 'late': self.late,
+                'missed': max(self.k - self.answered, 0), 'overruns': self.overruns,
                 'wall_time': wall, 'cpu_time': time.process_time(),
                 'publish_time': self.t_publish, 'wait_time': self.t_wait, 'error': self.error}
 
