@@ -261,6 +261,8 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'command_timeout': 1.0, 'max_consecutive_timeouts': 100,
         'publish_first': 'body_motion' if laws.NEEDS_BODY[desc['mode']] else 'ride_height',
         'qos_depth': RECORD_DEPTH,
+        # An empty list has no type in a parameter file: [''] means none.
+        'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
     }
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names),
@@ -286,7 +288,8 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
 
 
 def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
-            domain_id=None, executor=None, overwrite=False, qos=None, keep_logs=False):
+            domain_id=None, executor=None, overwrite=False, qos=None, keep_logs=False,
+            node_params=None):
     """Run ``scenario`` as three ROS 2 processes over DDS and record it to ``out_dir``.
 
     ``pace``: 'lockstep' (deterministic, as fast as the loop allows; equals inproc) or
@@ -296,17 +299,24 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     ``executor``: 'single'/'events' for all three nodes, or a dict by node ('plant',
     'controller', 'recorder'); default: each node's own (the measured faster one).
     ``overwrite``: replace an existing bag in ``out_dir``. ``qos``: the controller's
-    subscription QoS (default reliable in lockstep, sensor in realtime).
+    subscription QoS (default reliable in lockstep, sensor in realtime). ``node_params``:
+    extra ROS parameters by node (``{'plant': {'inject_divergence_at': 1.0}}``, keys
+    'plant', 'controller', 'recorder'), over the ones derived from the scenario.
 
     Returns a summary dict: ``bag`` (path), ``samples``, ``commands`` (received by the
     plant), ``recorded`` (messages per topic in the bag), ``timeouts`` (lockstep answers
-    that did not come in time), ``late`` (realtime), ``wall_time`` (s, whole run incl.
+    that did not come in time), ``late`` (realtime: commands that were not the answer of
+    the previous sample when the plant stepped), ``missed`` (samples never answered),
+    ``overruns`` (realtime steps started a period late), ``run_counts`` (what the bag's
+    metadata custom_data holds of them, see recorder_node), ``wall_time`` (s, whole run incl.
     start and stop), ``loop_time`` (s, the plant's loop), ``domain_id``, ``pace``,
     ``c_limits`` (the damper's (c_min, c_max), N s/m), ``startup_time``/``shutdown_time``,
     ``plant``/``controller``/``recorder`` (the nodes' own summaries). Raises
     FloatingPointError when the plant diverges, :class:`RosRunError` (a RuntimeError) when a
-    node fails, :class:`RosRunTimeout` (RosRunError and TimeoutError) past ``timeout``;
-    the processes are stopped in every case and the bag is finalized when possible.
+    node fails (the message names it and how it ended), :class:`RosRunTimeout` (RosRunError
+    and TimeoutError) past ``timeout``; the processes are stopped on every path (also
+    KeyboardInterrupt) and the bag is finalized up to that point when the recorder lives:
+    the error message says whether it was. :func:`summary_line` formats the counts.
     """
     if pace not in PACES:
         raise ValueError(f'pace {pace!r}: expected one of {list(PACES)}')
@@ -317,6 +327,14 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
         raise FileExistsError(f'bag directory {out_dir} already exists and is not empty')
     plant_p, ctrl_p, rec_p, curve = node_parameters(scn, plant, pace, out_dir,
                                                     overwrite=overwrite, qos=qos)
+    extra = dict(node_params or {})
+    unknown = set(extra) - {'plant', 'controller', 'recorder'}
+    if unknown:
+        raise ValueError(f'node_params: unknown nodes {sorted(unknown)} (plant, controller, '
+                         'recorder)')
+    plant_p.update(extra.get('plant', {}))
+    ctrl_p.update(extra.get('controller', {}))
+    rec_p.update(extra.get('recorder', {}))
     domain = pick_domain_id() if domain_id is None else int(domain_id)
     log_dir = Path(tempfile.mkdtemp(prefix='damper_ros_run_'))
     env = _env(domain, log_dir)
@@ -353,10 +371,10 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
         rec_code = children['recorder'].stop(grace=20.0)
         rec_done = children['recorder'].last.get('done')
         if rec_done is None:
-            raise RosRunError(f'recorder_node exited ({rec_code}) without finalizing the '
+            raise RosRunError(f'recorder_node {_exit_text(rec_code)} without finalizing the '
                               f'bag:\n{children["recorder"].tail()}')
         if ctrl_code not in (0, -signal.SIGINT):
-            raise RosRunError(f'controller_node exited with {ctrl_code}:\n'
+            raise RosRunError(f'controller_node {_exit_text(ctrl_code)} while stopping:\n'
                               f'{children["controller"].tail()}')
         ok = True
         counts = rec_done['counts']
@@ -365,6 +383,8 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
             'c_limits': (float(plant.c_min), float(plant.c_max)),
             'samples': plant_done['samples'], 'commands': plant_done['commands'],
             'timeouts': plant_done['timeouts'], 'late': plant_done['late'],
+            'missed': plant_done.get('missed', 0), 'overruns': plant_done.get('overruns', 0),
+            'run_counts': rec_done.get('run', {}),
             'recorded': counts, 'wall_time': time.perf_counter() - t0,
             'startup_time': children['plant'].times.get('started', t0) - t0,
             'ready_times': {c.name: c.times.get('ready', c.times.get('started', t0)) - t0
@@ -373,12 +393,53 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
             'loop_time': plant_done['wall_time'], 'plant': plant_done, 'recorder': rec_done,
             'controller': children['controller'].last.get('done', {}),
         }
+    except (RosRunError, FloatingPointError) as exc:
+        _stop_all(children)
+        note = _bag_note(children.get('recorder'), log_dir)
+        raise type(exc)(f'{exc}\n{note}') from None
     finally:
-        for name in ('plant', 'controller', 'recorder'):  # no-op for those already stopped
-            if name in children:
-                children[name].stop(grace=10.0 if name == 'recorder' else 3.0)
+        _stop_all(children)
         if ok and not keep_logs:
             shutil.rmtree(log_dir, ignore_errors=True)
+
+
+def _stop_all(children):
+    """Stop every child still running: the plant first, the recorder last (it drains)."""
+    for name in ('plant', 'controller'):
+        if name in children:
+            children[name].stop(grace=3.0)
+    if 'recorder' in children:
+        children['recorder'].stop(grace=20.0)
+
+
+def _bag_note(recorder, log_dir):
+    if recorder is None:
+        return f'(no recorder was started; logs in {log_dir})'
+    done = recorder.last.get('done')
+    if done is not None:
+        return (f'(bag {done["bag"]} finalized with {done["messages"]} messages up to this '
+                f'point; node logs in {log_dir})')
+    return (f'(the recorder did not finalize the bag: read it with analyze_bag or rewrite it '
+            f'with analyze_bag DIR --recover OUT; node logs in {log_dir})')
+
+
+def _exit_text(code):
+    """Describe a process's return code: 'exited with code 1', 'was killed by SIGKILL'."""
+    if code is not None and code < 0:
+        try:
+            return f'was killed by {signal.Signals(-code).name}'
+        except ValueError:
+            return f'was killed by signal {-code}'
+    return f'exited with code {code}'
+
+
+def summary_line(summary):
+    """One line of a run's counts: samples, commands, timeouts, late, missed, overruns."""
+    return (f'{summary["pace"]} run over DDS: {summary["samples"]} samples, '
+            f'{summary["commands"]} commands; lockstep timeouts {summary["timeouts"]}, late '
+            f'{summary["late"]}, missed {summary.get("missed", 0)}, overruns '
+            f'{summary.get("overruns", 0)}; wall {summary["wall_time"]:.1f} s, bag '
+            f'{summary["bag"]}')
 
 
 def _follow(children, events, progress, t0, timeout):
@@ -403,8 +464,10 @@ def _follow(children, events, progress, t0, timeout):
             child = children[key]
             if not child.alive():
                 child._thread.join(timeout=2.0)
-                raise RosRunError(f'{child.name} exited early with code '
-                                  f'{child.proc.returncode}:\n{child.tail()}')
+                raise RosRunError(f'{child.name} {_exit_text(child.proc.returncode)} in the '
+                                  f'middle of the run (plant at '
+                                  f'{plant.last.get("progress", {}).get("k", 0)} samples); '
+                                  f'its last output:\n{child.tail()}')
 
 
 def _plant_outcome(plant, progress):
@@ -420,5 +483,4 @@ def _plant_outcome(plant, progress):
             raise FloatingPointError(err['message'])
         raise RosRunError(f'plant_node: {err["message"]}')
     state = done.get('state') if done else 'unknown'
-    raise RosRunError(f'plant_node exited with code {code} in state {state!r}:\n'
-                      f'{plant.tail()}')
+    raise RosRunError(f'plant_node {_exit_text(code)} in state {state!r}:\n{plant.tail()}')
