@@ -130,9 +130,6 @@ def main(argv=None):
     try:
         scn = scenario_from_args(args)
         check_out(args.out, args.overwrite)
-        if args.set and args.transport == 'ros':
-            raise ValueError('--set is supported with --transport inproc only (plant_node '
-                             'takes its parameters from config/<model>.yaml)')
         # Build plant and law now: a bad override or curve file fails before any work.
         plant, filled = load_scenario_plant(scn)
         strategy_law(filled, plant)
