@@ -355,6 +355,7 @@ class ControllerNode(Node):
         self.last_fault = ''
         self._faults_reported = 0
         self._faults_logged = 0
+        self._log_queue = []
         self._last_log = -math.inf
         self._t_log0 = time.monotonic()
         self._last_bad = ()  # names of the dampers in failsafe at the latest answer
@@ -623,8 +624,8 @@ class ControllerNode(Node):
             if self._good_run > st.recovery:
                 self._hold = False
                 self._diag_due = True
-                self.get_logger().info(f'{self._good_run - 1} valid samples after the '
-                                       'sensor timeout: normal control resumes')
+                self._later('info', f'{self._good_run - 1} valid samples after the sensor '
+                            'timeout: normal control resumes')
         if st.law.needs_body and self._body_stamp != stamp:
             self._pending_stamp = stamp
             self._pending_bad = bad
@@ -654,8 +655,8 @@ class ControllerNode(Node):
             self._back_run = 1
         self._back_stamp = stamp
         if self._back_run > max(self._state.recovery, 1):
-            self.get_logger().warn(f'sample stamps restarted at {stamp} ns (were '
-                                   f'{self._last_stamp}): adopting the new clock')
+            self._later('warn', f'sample stamps restarted at {stamp} ns (were '
+                        f'{self._last_stamp}): adopting the new clock')
             self._back_run = 0
             self._back_stamp = -1
             self._last_answer = stamp - 1  # answers follow the new clock
@@ -678,9 +679,25 @@ class ControllerNode(Node):
             self._last_log = now
             n = sum(self.faults.values()) - self._faults_logged
             self._faults_logged += n
-            self.get_logger().warn(f'input fault: {text} ({n} faults in the last '
-                                   f'{min(now - self._t_log0, 1e9):.1f} s)')
+            self._later('warn', f'input fault: {text} ({n} faults in the last '
+                        f'{min(now - self._t_log0, 1e9):.1f} s)')
             self._t_log0 = now
+
+    def _later(self, level, text):
+        """Queue a log line: the watchdog tick writes it, after its own command."""
+        if len(self._log_queue) < 100:
+            self._log_queue.append((level, text))
+
+    def _write_logs(self):
+        queue, self._log_queue = self._log_queue, []
+        logger = self.get_logger()
+        for level, text in queue:  # one call site per level: rclpy insists
+            if level == 'error':
+                logger.error(text)
+            elif level == 'warn':
+                logger.warn(text)
+            else:
+                logger.info(text)
 
     def _whole_fault(self, cause, text, stamp, st):
         """Count an unusable message and answer every damper with failsafe_c."""
@@ -900,30 +917,34 @@ class ControllerNode(Node):
         self.failsafe_sent += 1
 
     def _check_sensor(self):
-        """Run the watchdog tick (every watchdog_period on the node clock)."""
-        if self._diag_due:
-            self._diag_due = False
-            self.publish_diagnostics()
+        """Run the watchdog tick (every watchdog_period on the node clock).
+
+        The failsafe command goes first; logging and diagnostics (each up to a millisecond
+        or more) come after it, here and not on the sample path.
+        """
         if self._rx != self._rx_seen or self._rx == 0:
             self._rx_seen = self._rx
             self._quiet_ticks = 0
-            return
-        self._quiet_ticks += 1
-        if self._quiet_ticks < self._quiet_limit:
-            return
-        st = self._state
-        if not self._timed_out:
-            self._timed_out = True
-            self._good_run = 0
-            if not self._hold:
-                self._hold = True
-                self.failsafe_entries += 1
-            self.get_logger().error(
-                f'failsafe: no valid sample for {self.sensor_timeout * 1e3:g} ms; commanding '
-                f'failsafe_c = {st.failsafe_c} N s/m on every damper')
+        else:
+            self._quiet_ticks += 1
+            if self._quiet_ticks >= self._quiet_limit:
+                st = self._state
+                self._send_failsafe(self.get_clock().now().nanoseconds, st)
+                if not self._timed_out:
+                    self._timed_out = True
+                    self._good_run = 0
+                    if not self._hold:
+                        self._hold = True
+                        self.failsafe_entries += 1
+                    self._diag_due = True
+                    self._later('error', f'failsafe: no valid sample for '
+                                f'{self.sensor_timeout * 1e3:g} ms; commanding failsafe_c = '
+                                f'{st.failsafe_c} N s/m on every damper')
+        if self._diag_due:
             self._diag_due = False
             self.publish_diagnostics()
-        self._send_failsafe(self.get_clock().now().nanoseconds, st)
+        if self._log_queue:
+            self._write_logs()
 
     # -- diagnostics
     def latency_percentiles(self, last=_LAT_SIZE):

@@ -39,6 +39,7 @@ everywhere (see :mod:`damper_control.ros_transport`).
 
 import signal
 import struct
+import sys
 import threading
 import time
 
@@ -354,9 +355,14 @@ def settle_heap():
 
     With numba, rclpy and numpy loaded a full collection scans ~10^5 objects (30+ ms): a
     pause that best-effort samples do not survive at 1 kHz. Frozen objects are never scanned
-    again, so the per-sample path only pays for the few objects it makes itself.
+    again, so the per-sample path only pays for the few objects it makes itself. Also warms
+    the module lookup rclpy's logging does on its first call.
     """
     import gc
+    import inspect
+    # rclpy's logger finds its caller with inspect, whose first call resolves the path of
+    # every loaded module (~15-50 ms): do it now, not in the first log of a fault.
+    inspect.getframeinfo(sys._getframe())
     gc.collect()
     gc.freeze()
 
