@@ -248,14 +248,29 @@ def test_realtime_late_and_missed_counts_are_in_the_summary_and_the_bag(tmp_path
 
 
 _CTRL_C = '''
-import sys
+import os, sys
 from damper_control.ros_transport import run_ros
 from damper_control.scenario import Scenario
+
+
+def children():  # live child processes of this one (not counting zombies)
+    out = []
+    for d in os.listdir('/proc'):
+        try:
+            fields = open(f'/proc/{d}/stat').read().rsplit(')', 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if int(fields[1]) == os.getpid() and fields[0] != 'Z':
+            out.append(int(d))
+    return out
+
+
 try:
     run_ros(Scenario(duration=60.0), sys.argv[1], domain_id=int(sys.argv[2]),
             progress=lambda k, n: print(k, flush=True))
 except KeyboardInterrupt:
-    print('interrupted', flush=True)
+    # Before this process exits (PR_SET_PDEATHSIG would stop the nodes then anyway).
+    print('interrupted, children left', len(children()), flush=True)
     sys.exit(130)
 '''
 
@@ -275,6 +290,6 @@ def test_ctrl_c_stops_every_child_and_finalizes_the_bag(tmp_path):
         if p.poll() is None:
             p.kill()
             p.wait()
-    assert p.returncode == 130 and 'interrupted' in out, errs[-2000:]
+    assert p.returncode == 130 and 'interrupted, children left 0' in out, errs[-2000:]
     assert _no_orphans(domain) == []
     assert read_series(tmp_path / 'bag')['complete']

@@ -121,7 +121,7 @@ def _name_sets(valid):
 
 
 @hs.composite
-def joint_state(draw, names_pool=NAME_POOL, valid_names=DAMPERS):
+def joint_state(draw, names_pool=NAME_POOL, valid_names=DAMPERS, kinds=_SIZE_KINDS):
     """-> (stamp spec, names, position, velocity, effort) of one message.
 
     Structure and the special values come from hypothesis; the plausible background values
@@ -131,7 +131,7 @@ def joint_state(draw, names_pool=NAME_POOL, valid_names=DAMPERS):
                            hs.lists(hs.sampled_from(names_pool), max_size=7)))
     n = len(names)
     sizes = [n if k == 'n' else 0 if k == '0' else draw(hs.integers(0, 9))
-             for k in draw(hs.sampled_from(_SIZE_KINDS))]
+             for k in draw(hs.sampled_from(kinds))]
     rng = np.random.default_rng(draw(hs.integers(0, (1 << 32) - 1)))
     vals = rng.uniform(-0.6, 0.6, sum(sizes))
     for idx, x in draw(hs.lists(hs.tuples(hs.integers(0, 26), value), max_size=3)):
@@ -258,41 +258,89 @@ def test_fuzzed_ride_height_never_raises_and_stays_within_limits(curve_node, op)
     run_operation(curve_node, op)
 
 
-@settings(max_examples=1000, deadline=None, database=None,
+BODY_NAMES = tuple(f'{d}/{p}' for d in DAMPERS for p in ('sprung', 'unsprung'))
+_BODY_KINDS = (('0', 'n', 'n'),) * 6 + (('0', 'n', '0'), ('n', 'n', 'n'), ('0', 'any', 'n'),
+                                        ('0', '0', '0'))
+
+
+@hs.composite
+def body_and_ride(draw):
+    """Draw a body_motion and a ride_height message of one sample, and which goes first."""
+    body = draw(joint_state(names_pool=('fl/sprung', 'fl/unsprung', 'fr/sprung', 'rr/unsprung',
+                                        'xx', 'fl'), valid_names=BODY_NAMES, kinds=_BODY_KINDS))
+    return ('pair', body, draw(joint_state()), draw(hs.booleans()))
+
+
+def _skyhook_want(node, ride, body):
+    """Per damper: the skyhook command of a fully valid pair, failsafe_c for a bad damper.
+
+    None when either message is not of the plain kind the oracle judges (the limits and the
+    bang-bang set are checked for every message anyway).
+    """
+    st = node._state
+    _, names, pos, vel, eff = ride
+    _, bnames, _, bvel, beff = body
+    if (len(set(names)) != len(names) or len(vel) != len(names) or len(pos) not in
+            (0, len(names)) or len(eff) not in (0, len(names))):
+        return None
+    if (len(set(bnames)) != len(bnames) or len(bvel) != len(bnames) or
+            len(beff) != len(bnames) or not bnames):
+        return None
+    ri = {n: i for i, n in enumerate(names)}
+    bi = {n: i for i, n in enumerate(bnames)}
+    want = []
+    for d in DAMPERS:
+        s_, u_ = f'{d}/sprung', f'{d}/unsprung'
+        if d not in ri or s_ not in bi or u_ not in bi:
+            want.append(st.failsafe_c)
+            continue
+        v = vel[ri[d]]
+        p = pos[ri[d]] if pos else 0.0
+        zs, zu, za = bvel[bi[s_]], bvel[bi[u_]], beff[bi[s_]]
+        if not (-st.v_lim <= v <= st.v_lim and -st.p_lim <= p <= st.p_lim and
+                -st.v_lim <= zs <= st.v_lim and -st.v_lim <= zu <= st.v_lim and
+                -st.a_lim <= za <= st.a_lim):
+            want.append(st.failsafe_c)
+        else:  # paper eq. 10
+            want.append(st.law.c_max if v * zs > 0.0 else st.law.c_min)
+    return want
+
+
+@settings(max_examples=600, deadline=None, database=None,
           suppress_health_check=list(HealthCheck))
-@given(ops=hs.lists(hs.one_of(
-    operation(),
-    hs.tuples(hs.just('body'), joint_state(
-        names_pool=('fl/sprung', 'fl/unsprung', 'fr/sprung', 'rr/unsprung', 'xx', 'fl'),
-        valid_names=tuple(f'{d}/{p}' for d in DAMPERS for p in ('sprung', 'unsprung'))),
-        hs.booleans())), min_size=1, max_size=4))
+@given(ops=hs.lists(hs.one_of(body_and_ride(), body_and_ride(), operation()), min_size=1,
+                    max_size=4))
 def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
     node = body_node
     law = node._state.law
     for op in ops:
-        if op[0] != 'body':
-            if op[0] == 'ride':
-                op = (op[0], op[1], op[2] if op[2] != 'none' else 'cut', op[3])
-            node._cmd_pub.sent.clear()
-            kind = op[0]
-            if kind == 'ride':
-                (spec, names, pos, vel, eff), how, extra = op[1], op[2], op[3]
-                node._on_ride(_mangle(_encode(node, spec, names, pos, vel, eff), how, extra))
-            elif kind == 'raw':
-                node._on_ride(op[1])
-            else:
-                for _ in range(op[1]):
-                    node._check_sensor()
-            check_commands(node, node._cmd_pub.sent)
-            continue
-        (spec, names, pos, vel, eff), same_stamp = op[1], op[2]
-        if same_stamp and node._pending_stamp is not None:
-            stamp = node._pending_stamp
-        else:
-            stamp = _stamp(node, spec)
         node._cmd_pub.sent.clear()
-        node._on_body(encode_joint_state(stamp, 'base_link', names, pos, vel, eff))
-        for msg in check_commands(node, node._cmd_pub.sent):
+        if op[0] == 'ride':
+            node._on_ride(_mangle(_encode(node, *op[1]), op[2], op[3]))
+            cmds = check_commands(node, node._cmd_pub.sent)
+        elif op[0] == 'raw':
+            node._on_ride(op[1])
+            cmds = check_commands(node, node._cmd_pub.sent)
+        elif op[0] == 'tick':
+            for _ in range(op[1]):
+                node._check_sensor()
+            cmds = check_commands(node, node._cmd_pub.sent)
+        else:
+            _, body, ride, body_first = op
+            stamp = _stamp(node, ride[0])
+            before, hold = node._last_stamp, node._hold
+            b = encode_joint_state(stamp, 'base_link', *body[1:])
+            r = encode_joint_state(stamp, 'base_link', *ride[1:])
+            for data, handler in ((b, node._on_body), (r, node._on_ride))[::1 if body_first
+                                                                          else -1]:
+                handler(data)
+            cmds = check_commands(node, node._cmd_pub.sent)
+            want = _skyhook_want(node, ride, body)
+            answers = [c for c in cmds if c.stamp_ns == stamp]
+            if stamp > before and not hold and not node._hold and want is not None:
+                assert len(answers) == 1, (cmds, stamp)
+                np.testing.assert_array_equal(answers[-1].effort, want)
+        for msg in cmds:
             # Bang-bang laws: c_min, c_max or failsafe_c, nothing in between.
             assert set(msg.effort.tolist()) <= {law.c_min, law.c_max, node._state.failsafe_c}
 

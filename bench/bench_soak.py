@@ -1,0 +1,386 @@
+"""Soak and load: controller_node for minutes at 1 kHz, four dampers, with a sensor dropout.
+
+A controller_node process (curve mode, dampers fl/fr/rl/rr, default parameters: sensor QoS,
+sensor_timeout 20 ms, watchdog_period 5 ms, recovery_samples 10, failsafe_c 1250 N s/m) and a
+recorder_node process (ride_height, damping_cmd, diagnostics into a temporary bag) on a
+fresh ROS_DOMAIN_ID; this process sends ride_height on the wall clock at ``--rate`` Hz for
+``--minutes`` (default 10) and receives every command. Clean input throughout, except once
+(at ``--fault-at`` s, default the middle): the stream stops for ``--gap`` s (100 ms), then
+resumes.
+
+Printed as a table, per minute: samples sent, dropped (no answer), failsafe answers outside
+the dropout, round trip p50/p99 (publish here -> command here), callback p99 (the node's own
+receive-to-publish, median of its 1 Hz reports), resident memory of both processes. Then
+the checks: no crash, RSS growth < 10 MB (minute 1 -> end), p99 within 20 % of minute 1's,
+zero failsafe entries on clean input (the node's failsafe_entries counts the dropout only),
+and the dropout: the first failsafe command within sensor_timeout + one watchdog period of
+the last sample, watchdog commands during the gap, and the hysteresis (recovery_samples
+answers still failsafe, then control) when the stream resumes.
+
+``--handler-cost N`` instead times the sample handler in this process (a node whose
+publisher keeps the bytes; no DDS): N clean four-damper samples through ``_on_ride``, per-call
+p50/p99/mean; ``--root DIR`` imports damper_control from another checkout (before/after).
+
+Usage: ``python bench/bench_soak.py [--minutes 10] [--fault-at S] [--no-recorder]``,
+``python bench/bench_soak.py --handler-cost 50000 [--root DIR]``.
+"""
+
+import argparse
+import json
+import os
+from pathlib import Path
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+DAMPERS = ('fl', 'fr', 'rl', 'rr')
+
+
+def _rss_mb(pid):
+    try:
+        for line in Path(f'/proc/{pid}/status').read_text().splitlines():
+            if line.startswith('VmRSS:'):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float('nan')
+
+
+def _cpu_seconds(pid):
+    fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+# ------------------------------------------------------------------- handler cost
+
+class _KeepPublisher:
+    def __init__(self):
+        self.n = 0
+
+    def publish(self, data):
+        self.n += 1
+
+
+def handler_cost(n, kind='clean'):
+    """Time n samples through ControllerNode._on_ride in-process -> dict of us.
+
+    ``kind``: 'clean' (the fixed layout), 'nan' (fr's velocity NaN in every sample),
+    'reordered' (names in another order: the general decoder).
+    """
+    import rclpy
+    from rclpy.parameter import Parameter
+
+    from damper_control import controller_node as cn
+    from damper_control import ros_msgs
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = cn.ControllerNode(context=ctx, parameter_overrides=[
+        Parameter('dampers', value=list(DAMPERS))])
+    node._cmd_pub = _KeepPublisher()
+    lay = ros_msgs.JointLayout(DAMPERS)
+    rng = np.random.default_rng(0)
+    v = rng.uniform(-0.4, 0.4, (n, len(DAMPERS)))
+    if kind == 'nan':
+        v[:, 1] = np.nan
+    if kind == 'reordered':
+        lay = ros_msgs.JointLayout(DAMPERS[::-1])
+    msgs = [lay.encode((k + 1) * 1_000_000, [0.0] * 4, v[k].tolist()) for k in range(n)]
+    lat = np.empty(n, dtype=np.int64)
+    clock = time.perf_counter_ns
+    handle = node._on_ride
+    import gc
+    gc.collect()
+    gc.freeze()
+    for k, data in enumerate(msgs):
+        t0 = clock()
+        handle(data)
+        lat[k] = clock() - t0
+    assert node._cmd_pub.n == n, (node._cmd_pub.n, n)
+    node.destroy_node()
+    rclpy.shutdown(context=ctx)
+    us = lat * 1e-3
+    return {'samples': n, 'p50 us': float(np.percentile(us, 50)),
+            'p99 us': float(np.percentile(us, 99)), 'mean us': float(us.mean()),
+            'source': str(Path(cn.__file__).resolve().parents[1])}
+
+
+# ---------------------------------------------------------------------------- soak
+
+def soak(minutes, rate, fault_at, gap, record, executor):
+    from damper_control import ros_msgs, ros_transport
+    from damper_control.curves import load_curve
+    from damper_control.scenario import default_curve_path
+    curve = load_curve(default_curve_path('quarter_car'))[0]
+    domain = ros_transport.pick_domain_id()
+    env = ros_transport._env(domain)
+    os.environ['ROS_DOMAIN_ID'] = str(domain)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    tmp = Path(tempfile.mkdtemp(prefix='bench_soak_'))
+    procs = {}
+    ctrl_cmd = [sys.executable, '-m', 'damper_control.controller_node', '--executor', executor,
+                '--ros-args', '--log-level', 'error', '-p', f'dampers:=[{",".join(DAMPERS)}]']
+    procs['controller'] = subprocess.Popen(ctrl_cmd, stdout=subprocess.PIPE, text=True,
+                                           env=env, start_new_session=True)
+    if record:
+        topics = ','.join((ros_msgs.TOPIC_RIDE_HEIGHT, ros_msgs.TOPIC_DAMPING_CMD,
+                           ros_msgs.TOPIC_DIAGNOSTICS))
+        procs['recorder'] = subprocess.Popen(
+            [sys.executable, '-m', 'damper_control.recorder_node', '--ros-args',
+             '--log-level', 'error', '-p', f'bag:={tmp / "bag"}', '-p', f'topics:=[{topics}]',
+             '-p', 'qos_depth:=10000'],
+            stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import JointState
+    rclpy.init()
+    node = rclpy.create_node('soak_sender', start_parameter_services=False)
+    ex = None
+    n_total = int(round(minutes * 60 * rate))
+    period = 1.0 / rate
+    fault_at = minutes * 30.0 if fault_at is None else fault_at
+    k_gap0 = int(round(fault_at * rate))
+    k_gap1 = k_gap0 + int(round(gap * rate))  # the first sample after the dropout
+    sent = np.zeros(n_total, dtype=np.int64)
+    got = np.zeros(n_total, dtype=np.int64)
+    failsafe = np.zeros(n_total, dtype=bool)
+    watchdog_cmds = []  # arrival times (perf_counter_ns) of commands that answer no sample
+    watchdog_stamps = []  # (arrival time.time_ns(), the command's stamp: the node's clock)
+    diag = []  # (perf_counter_ns, values dict)
+    rss = []  # (t, controller MB, recorder MB)
+    fs_c = 1250.0
+    try:
+        for name, p in procs.items():
+            line = p.stdout.readline()
+            assert json.loads(line)['event'] == 'ready', (name, line)
+        rng = np.random.default_rng(1)
+        v = rng.uniform(-0.4, 0.4, (n_total, len(DAMPERS)))
+        want = np.interp(v, curve.velocities, curve.coefficients)
+        cmd_layout = ros_msgs.JointLayout(DAMPERS, 0, 0, -1)
+
+        def on_cmd(data):
+            t = time.perf_counter_ns()
+            r = cmd_layout.unpack(data)
+            if r is None:
+                return
+            stamp, eff = r
+            k = stamp // 1_000_000 - 1
+            if stamp % 1_000_000 == 0 and 0 <= k < n_total:
+                if got[k] == 0:
+                    got[k] = t
+                    if np.any(np.abs(np.array(eff) - want[k]) > 1e-6):
+                        failsafe[k] = all(e == fs_c for e in eff)
+            else:
+                watchdog_cmds.append(t)
+                watchdog_stamps.append((time.time_ns(), stamp))
+
+        def on_diag(msg):
+            for st in msg.status:
+                if st.name.endswith('damper control'):
+                    diag.append((time.perf_counter_ns(), {kv.key: kv.value for kv in st.values}))
+        node.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD, on_cmd,
+                                 ros_msgs.qos_profile('reliable', 1000), raw=True)
+        node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, on_diag,
+                                 ros_msgs.qos_profile('reliable', 10))
+        pub = node.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
+                                    ros_msgs.qos_profile('reliable'))
+        ex = ros_msgs.make_executor('events')
+        ex.add_node(node)
+        end = time.monotonic() + 30
+        while pub.get_subscription_count() < (2 if record else 1) or node.count_publishers(
+                ros_msgs.TOPIC_DAMPING_CMD) < 1:
+            assert time.monotonic() < end, 'nodes did not match'
+            ex.spin_once(timeout_sec=0.05)
+        time.sleep(0.5)
+        ros_msgs.settle_heap()
+        ride = ros_msgs.JointLayout(DAMPERS)
+        pos = [0.0] * len(DAMPERS)
+        cpu0 = _cpu_seconds(procs['controller'].pid)
+        t0 = time.perf_counter()
+        next_rss = t0
+        print(f'soak: {minutes:g} min at {rate:g} Hz, dropout of {gap * 1e3:g} ms at '
+              f'{fault_at:g} s, domain {domain}, recorder {"on" if record else "off"}',
+              flush=True)
+        for k in range(n_total):
+            if k_gap0 <= k < k_gap1:
+                continue  # the dropout
+            deadline = t0 + k * period
+            while True:
+                now = time.perf_counter()
+                if now >= next_rss:
+                    rss.append((now - t0, _rss_mb(procs['controller'].pid),
+                                _rss_mb(procs['recorder'].pid) if record else float('nan')))
+                    next_rss += 10.0
+                rem = deadline - now
+                if rem <= 0:
+                    break
+                ex.spin_once(timeout_sec=rem)
+            sent[k] = time.perf_counter_ns()
+            pub.publish(ride.encode((k + 1) * 1_000_000, pos, v[k].tolist()))
+            if k % int(60 * rate) == 0 and k:
+                print(f'  minute {k // int(60 * rate)} done', flush=True)
+        wall = time.perf_counter() - t0
+        cpu = _cpu_seconds(procs['controller'].pid) - cpu0
+        end = time.monotonic() + 1.5
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        rss.append((time.perf_counter() - t0, _rss_mb(procs['controller'].pid),
+                    _rss_mb(procs['recorder'].pid) if record else float('nan')))
+        alive = {name: p.poll() is None for name, p in procs.items()}
+        codes = {}
+        for name, p in procs.items():
+            p.send_signal(signal.SIGINT)
+        for name, p in procs.items():
+            try:
+                codes[name] = p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                codes[name] = 'did not stop'
+        done = {}
+        for name, p in procs.items():
+            for line in p.stdout:
+                if line.startswith('{'):
+                    ev = json.loads(line)
+                    if ev.get('event') == 'done':
+                        done[name] = ev
+        return _report(locals())
+    finally:
+        ros_msgs.shutdown_executor(ex)
+        node.destroy_node()
+        rclpy.shutdown()
+        for p in procs.values():
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _report(c):
+    rate, n_total, sent, got, failsafe = c['rate'], c['n_total'], c['sent'], c['got'], \
+        c['failsafe']
+    k_gap0, k_gap1 = c['k_gap0'], c['k_gap1']
+    per_min = int(60 * rate)
+    n_min = max(1, int(np.ceil(n_total / per_min)))
+    in_fault = np.zeros(n_total, dtype=bool)
+    lo, hi = max(0, k_gap0 - int(rate)), min(n_total, k_gap1 + int(rate))
+    in_fault[lo:hi] = True  # latency stats leave out 1 s either side of the dropout
+    skipped = np.zeros(n_total, dtype=bool)
+    skipped[k_gap0:k_gap1] = True
+    t_start = sent[sent > 0].min()
+    diag = c['diag']
+    rows = []
+    for i in range(n_min):
+        sl = slice(i * per_min, min((i + 1) * per_min, n_total))
+        s, g = sent[sl], got[sl]
+        live = ~skipped[sl]
+        ok = (g > 0) & live & ~in_fault[sl]
+        rtt = (g[ok] - s[ok]) * 1e-3
+        t_a, t_b = t_start + i * 60e9, t_start + (i + 1) * 60e9
+        cb = [float(d['callback_latency_p99_us']) for t, d in diag
+              if t_a <= t < t_b and 'callback_latency_p99_us' in d]
+        rss_in = [r for r in c['rss'] if i * 60 <= r[0] < (i + 1) * 60] or c['rss'][-1:]
+        rows.append({
+            'minute': i + 1, 'sent': int(live.sum()),
+            'dropped': int(((g == 0) & live).sum()),
+            'failsafe answers': int((failsafe[sl] & ~in_fault[sl]).sum()),
+            'rtt p50 us': float(np.percentile(rtt, 50)) if rtt.size else float('nan'),
+            'rtt p99 us': float(np.percentile(rtt, 99)) if rtt.size else float('nan'),
+            'callback p99 us': float(np.median(cb)) if cb else float('nan'),
+            'ctrl RSS MB': rss_in[-1][1], 'rec RSS MB': rss_in[-1][2]})
+    keys = list(rows[0])
+    print()
+    print(f'soak, {len(DAMPERS)} dampers at {rate:g} Hz for {c["minutes"]:g} min '
+          f'(load average {os.getloadavg()[0]:.2f} at the end, {os.cpu_count()} cores)')
+    print(''.join(f'{k:>18s}' for k in keys))
+    for r in rows:
+        print(''.join(f'{r[k]:>18.1f}' if isinstance(r[k], float) else f'{r[k]:>18d}'
+                      for k in keys))
+    # Dropout.
+    t_last = sent[k_gap0 - 1]
+    wd = np.array([t for t in c['watchdog_cmds'] if t > t_last], dtype=np.int64)
+    wd_gap = wd[wd < sent[k_gap1]] if k_gap1 < n_total else wd
+    first_fs = (wd_gap[0] - t_last) * 1e-6 if wd_gap.size else float('nan')
+    after = failsafe[k_gap1:k_gap1 + 50]
+    held = int(np.argmin(after)) if not after.all() else after.size
+    # The node's counters as of the end of the stream (its end is a sensor timeout too).
+    before_end = [d for t, d in diag if t < sent[n_total - 1]]
+    last = before_end[-1] if before_end else {}
+    first_rss = rows[0]['ctrl RSS MB'], rows[0]['rec RSS MB']
+    end_rss = c['rss'][-1][1], c['rss'][-1][2]
+    p99_0 = rows[0]['rtt p99 us']
+    worst = max(r['rtt p99 us'] for r in rows)
+    clean_fs = sum(r['failsafe answers'] for r in rows)
+    cb_p99 = ', '.join(f'{r["callback p99 us"]:.0f}' for r in rows)
+    print()
+    print(f'no crash: controller {"alive" if c["alive"]["controller"] else "DIED"}, '
+          f'recorder {"alive" if c["alive"].get("recorder", True) else "DIED"}; exit codes '
+          f'{c["codes"]}')
+    print(f'RSS growth minute 1 -> end: controller {end_rss[0] - first_rss[0]:+.1f} MB, '
+          f'recorder {end_rss[1] - first_rss[1]:+.1f} MB (limit < 10 MB); from the start: '
+          f'controller {end_rss[0] - c["rss"][0][1]:+.1f} MB')
+    print(f'round trip p99: minute 1 {p99_0:.0f} us, worst minute {worst:.0f} us '
+          f'({100 * (worst / p99_0 - 1):+.0f} %, limit +20 %); callback p99 per minute '
+          f'{cb_p99} us')
+    print(f'failsafe on clean input: {clean_fs} answers; node failsafe_entries before the '
+          f'end of the stream {last.get("failsafe_entries", "?")} (1 = the dropout), '
+          f'samples_rejected '
+          f'{last.get("samples_rejected", "?")}; dropped outside the dropout '
+          f'{sum(r["dropped"] for r in rows)}')
+    print(f'dropout {1e3 * c["gap"]:g} ms: first failsafe command {first_fs:.1f} ms after the '
+          f'last sample (limit sensor_timeout + watchdog_period = 25 ms; + one sample period '
+          f'= 21 ms), {wd_gap.size} watchdog commands in the gap; after it {held} answers '
+          f'still failsafe (recovery_samples = 10), then control')
+    print(f'watchdog commands in the gap, ms after the last sample: '
+          f'{np.round((wd_gap - t_last) * 1e-6, 1).tolist()}')
+    ws = np.array(c['watchdog_stamps'][:len(wd_gap) + 0], dtype=np.int64)
+    if wd_gap.size and ws.size:
+        sel = [i for i, t in enumerate(c['watchdog_cmds']) if t in set(wd_gap.tolist())]
+        ws = np.array([c['watchdog_stamps'][i] for i in sel], dtype=np.int64)
+        print(f'  of which delivery (arrival here - the node clock stamp), ms: '
+              f'{np.round((ws[:, 0] - ws[:, 1]) * 1e-6, 2).tolist()}')
+    stray = np.array([t for t in c['watchdog_cmds'] if not t_last < t < sent[k_gap1]])
+    if stray.size:
+        print(f'watchdog commands outside the dropout, s into the run: '
+              f'{np.round((stray - t_start) * 1e-9, 3).tolist()[:20]}')
+    print(f'controller CPU {100 * c["cpu"] / c["wall"]:.1f} % of a core over {c["wall"]:.0f} s')
+    rec = c['done'].get('recorder', {})
+    if rec:
+        print(f'recorder: {rec.get("messages")} messages, {rec.get("flushes")} flushes, '
+              f'counts {rec.get("counts")}')
+    return rows
+
+
+def main():
+    """Run the soak (or the handler timing) and print the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--minutes', type=float, default=10.0)
+    ap.add_argument('--rate', type=float, default=1000.0)
+    ap.add_argument('--fault-at', type=float, default=None,
+                    help='seconds into the run of the dropout (default: the middle)')
+    ap.add_argument('--gap', type=float, default=0.1, help='dropout length, s (0.1)')
+    ap.add_argument('--no-recorder', action='store_true')
+    ap.add_argument('--executor', default='events', choices=('events', 'single'))
+    ap.add_argument('--handler-cost', type=int, default=0, metavar='N')
+    ap.add_argument('--root', default=str(ROOT), help='checkout to import damper_control from')
+    args = ap.parse_args()
+    sys.path.insert(0, str(Path(args.root).resolve()))
+    os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+    if args.handler_cost:
+        for kind in ('clean', 'nan', 'reordered'):
+            r = handler_cost(args.handler_cost, kind)
+            print(f'sample handler in-process ({r["source"]}): {r["samples"]} {kind} samples '
+                  f'of {len(DAMPERS)} dampers: p50 {r["p50 us"]:.2f} us, p99 '
+                  f'{r["p99 us"]:.2f} us, mean {r["mean us"]:.2f} us (load average '
+                  f'{os.getloadavg()[0]:.2f})', flush=True)
+        return
+    soak(args.minutes, args.rate, args.fault_at, args.gap, not args.no_recorder,
+         args.executor)
+
+
+if __name__ == '__main__':
+    main()
