@@ -343,10 +343,14 @@ def _report(c):
         ws = np.array([c['watchdog_stamps'][i] for i in sel], dtype=np.int64)
         print(f'  of which delivery (arrival here - the node clock stamp), ms: '
               f'{np.round((ws[:, 0] - ws[:, 1]) * 1e-6, 2).tolist()}')
-    stray = np.array([t for t in c['watchdog_cmds'] if not t_last < t < sent[k_gap1]])
-    if stray.size:
-        print(f'watchdog commands outside the dropout, s into the run: '
-              f'{np.round((stray - t_start) * 1e-9, 3).tolist()[:20]}')
+    t_end = sent[n_total - 1]
+    wds = np.array(c['watchdog_cmds'], dtype=np.int64)
+    stray = wds[(wds < t_end) & ~((wds > t_last) & (wds < sent[k_gap1]))]
+    tail = wds[wds > t_end]
+    print(f'watchdog commands during the run outside the dropout: {stray.size} (0 on clean '
+          f'input); after the stream ended: first {(tail[0] - t_end) * 1e-6:.1f} ms after '
+          f'the last sample, then {tail.size - 1} more' if tail.size else
+          f'watchdog commands during the run outside the dropout: {stray.size}')
     print(f'controller CPU {100 * c["cpu"] / c["wall"]:.1f} % of a core over {c["wall"]:.0f} s')
     rec = c['done'].get('recorder', {})
     if rec:
