@@ -6,7 +6,6 @@ import struct
 import subprocess
 import sys
 import textwrap
-import time
 import warnings
 import zlib
 
@@ -381,15 +380,13 @@ def test_custom_qos_yaml_round_trip(tmp_path):
     assert qos.durability.name == 'TRANSIENT_LOCAL' and qos.depth == 1
 
 
-def test_write_throughput(tmp_path):
+def test_large_bag_holds_every_message(tmp_path):
+    # Throughput is measured in bench/bench_bag.py, not here.
     data = mc.encode_joint_state(0, 'base_link', NAMES, np.ones(4), np.ones(4))
-    t0 = time.perf_counter()
     with bag.BagWriter(tmp_path / 'big') as w:
         w.add_topic(bag.TOPIC_RIDE_HEIGHT, bag.JOINT_STATE)
         for i in range(150_000):
             w.write(bag.TOPIC_RIDE_HEIGHT, i * 1000, data)
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 2.0, elapsed
     assert bag.BagReader(tmp_path / 'big').metadata['message_count'] == 150_000
 
 
