@@ -347,6 +347,15 @@ def _report(c):
     wds = np.array(c['watchdog_cmds'], dtype=np.int64)
     stray = wds[(wds < t_end) & ~((wds > t_last) & (wds < sent[k_gap1]))]
     tail = wds[wds > t_end]
+    # Was the input clean? The sender (this process) can stall too under CPU load; a gap in
+    # the stream of sensor_timeout or more is a real sensor dropout for the node.
+    live = np.flatnonzero(sent > 0)
+    gaps = np.diff(sent[live]) * 1e-6
+    gaps[np.searchsorted(live, k_gap1) - 1] = 0.0  # the injected dropout
+    stalls = gaps[gaps >= 20.0]
+    episodes = int(np.sum(np.diff(stray) > 50e6)) + 1 if stray.size else 0
+    print(f'sender stalls (stream gaps >= 20 ms besides the dropout): {stalls.size}, longest '
+          f'{gaps.max():.1f} ms; watchdog episodes outside the dropout: {episodes}')
     print(f'watchdog commands during the run outside the dropout: {stray.size} (0 on clean '
           f'input); after the stream ended: first {(tail[0] - t_end) * 1e-6:.1f} ms after '
           f'the last sample, then {tail.size - 1} more' if tail.size else
