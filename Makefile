@@ -10,7 +10,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo test lint bench clean venv
+.PHONY: demo test lint bench soak fuzz clean venv
 
 venv: $(STAMP)
 
@@ -28,7 +28,13 @@ test: $(STAMP)
 	$(PY) -m pytest -q test
 
 bench: $(STAMP)
-	for f in bench/bench_*.py; do $(PY) $$f || exit 1; done
+	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done
+
+soak: $(STAMP)
+	$(PY) bench/bench_soak.py --minutes 10
+
+fuzz: $(STAMP)
+	$(PY) bench/fuzz_controller.py
 
 clean:
 	rm -rf build install log runs .pytest_cache

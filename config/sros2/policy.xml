@@ -34,6 +34,7 @@
             <topic>suspension/ride_height</topic>
             <topic>suspension/body_accel</topic>
             <topic>suspension/body_motion</topic>
+            <topic>diagnostics</topic>
           </topics>
           <topics subscribe="ALLOW">
             <topic>suspension/damping_cmd</topic>
@@ -65,6 +66,7 @@
             <service>controller_node/get_parameters</service>
             <service>controller_node/list_parameters</service>
             <service>controller_node/describe_parameters</service>
+            <service>controller_node/get_parameter_types</service>
             <service>controller_node/set_parameters</service>
             <service>controller_node/set_parameters_atomically</service>
           </services>
