@@ -7,7 +7,9 @@ and differs only in what its name says:
     paper     ExponentialInertia(0.9, 0.4, T=25)   (eq. 27)
     linear    LinearInertia(0.9, 0.4, n_iter=500)
     constant  ConstantInertia(0.7298)              (with the paper's c1 = c2 = 2)
-    ours      pso.IMPROVED_OPTIONS                 (eq. 27 + restarts on stall or collapse)
+    ours      pso.IMPROVED_OPTIONS                 (eq. 27 + restarts on stall or collapse
+                                                   + L-BFGS-B polish on the last 20 % of the
+                                                   evaluations, same evaluation budget)
 
 Each configuration sees the same seeds (common random numbers). Per function and
 configuration: the share of runs whose best cost reached the threshold, the median number of

@@ -16,23 +16,34 @@ End conditions (paper section IV.A): the iteration budget (``'max_iter'``), the 
 unchanged over several iterations (``'stall'``), the swarm's spread within a tolerance
 (``'spread'``); and a stop requested by the callback (``'callback'``).
 
-Our improvement over the paper's algorithm is the restart rule, ``PsoOptions.restarts``:
-when the swarm has stalled (best cost improved by <= 0.1 % over 50 iterations) or collapsed
-(spread < 1e-6) before the budget is used, every particle but the one holding the global best
-is re-sampled uniformly in the box (their personal bests forgotten). :data:`IMPROVED_OPTIONS`
-is the option set we recommend: Table 4 plus restarts. In ``bench/bench_pso_schedules.py``
-(10-D, Table 4 budget, 100 seeds) it reaches the thresholds on Sphere in 100 % of runs
-(paper's schedule 92 %, linear 97 %), cuts the Rosenbrock 90 % quantile of the final cost from
-37 to 9, beats the paper's schedule and the constant one on Rastrigin and Rosenbrock (paired
-Wilcoxon p < 1e-3), ties with the linear schedule there (p > 0.2) while reaching the
-thresholds with 28-45 % fewer evaluations. The price: on Sphere the restarts stop the
-refinement at ~1e-12 instead of ~1e-19. Tried and not adopted (no gain outside the noise):
-reflect/random boundaries, re-starting the inertia schedule at a restart, re-sampling around
-the best, ring topology, guaranteed-convergence PSO, other w_des / T / c.
-:class:`PsoOptions` defaults are the paper's Table 4 (n = 10, c1 = c2 = 2, w 0.9 -> 0.4 with
-T = 25, 500 iterations) without restarts.
+Our improvements over the paper's algorithm, both off by default:
 
-Only numpy; randomness only through the ``numpy.random.Generator`` passed in.
+* restarts (``PsoOptions.restarts``): when the swarm has stalled (best cost improved by
+  <= 0.1 % over 50 iterations) or collapsed (spread < 1e-6) before the budget is used, every
+  particle but the one holding the global best is re-sampled uniformly in the box (their
+  personal bests forgotten);
+* a polish (``PsoOptions.polish``): the last 20 % of the evaluation budget goes to a bounded
+  L-BFGS-B local search from the global best, with forward-difference gradients evaluated
+  as one batch of ``n_dims + 1`` points per step. If it converges early, the swarm restarts
+  around the polished best with what is left. The budget then counts evaluations, restarts
+  included, so ours spends no more than the paper's ``n_particles * (max_iter + 1)``.
+
+:data:`IMPROVED_OPTIONS` (Table 4 plus both) is what ``optimize_curve`` uses by default. In
+``bench/bench_pso_schedules.py`` (10-D, Table 4 budget, 100 seeds) it reaches the Sphere
+threshold (1e-8) in 100 % of runs (paper's schedule 92 %, linear 97 %) and Rosenbrock's (4)
+in 100 % (paper 12 %, linear 20 %; median final cost 6e-7 against 6.4 for linear); on
+Rastrigin it ties the linear schedule (paired Wilcoxon p ~ 0.1, success 17 % against 19 %)
+and beats the paper's and the constant one. The price: the finite differences stop Sphere's
+refinement at ~1e-12 where the paper's schedule reaches ~1e-19. Tried and not adopted (no gain
+outside the noise, or worse): reflect/random boundaries, re-starting the inertia schedule at
+a restart, re-sampling around the best, fresh independent restarts, ring topology,
+guaranteed-convergence PSO, time-varying acceleration coefficients, Clerc's constriction
+values, 20 or 30 particles at the same budget, other w_des / T / c.
+:class:`PsoOptions` defaults are the paper's Table 4 (n = 10, c1 = c2 = 2, w 0.9 -> 0.4 with
+T = 25, 500 iterations) without restarts or polish.
+
+Only numpy (and scipy.optimize for the polish); randomness only through the
+``numpy.random.Generator`` passed in.
 """
 
 from dataclasses import dataclass, field
@@ -178,6 +189,17 @@ class PsoOptions:
     restart_spread: spread threshold of a restart (> 0).
     restart_stall_iter: stall window of a restart (>= 1, or None for no stall trigger).
     restart_stall_tol: relative improvement threshold of the stall trigger (>= 0).
+    polish: our second improvement: the fraction (in [0, 1)) of the evaluation budget
+        ``n_particles * (max_iter + 1)`` kept for a local search from the global best at the
+        end (0: none, the paper's algorithm). With ``polish > 0`` the budget counts
+        evaluations, restarts included: the swarm phase ends as soon as one more iteration
+        would eat into the reserve (or by end condition 2 or 3), then L-BFGS-B
+        (``scipy.optimize``, box-bounded) runs from the global best with forward-difference
+        gradients, one objective call of ``n_dims + 1`` points per step, until it converges
+        or the budget is spent. It never makes the result worse: the best point evaluated
+        is returned. The callback sees these steps as iterations with ``phase='polish'``.
+    polish_step: forward-difference step of the polish as a fraction of ``upper - lower``
+        (> 0); steps at the upper bound go inwards.
     """
 
     n_particles: int = 10
@@ -194,6 +216,8 @@ class PsoOptions:
     restart_spread: float = 1e-6
     restart_stall_iter: Optional[int] = 50
     restart_stall_tol: float = 1e-3
+    polish: float = 0.0
+    polish_step: float = 1e-7
 
     def __post_init__(self):
         _check_int('n_particles', self.n_particles, 1)
@@ -213,12 +237,16 @@ class PsoOptions:
         _check_real('restart_spread', self.restart_spread, low=0.0, low_open=True)
         _check_int('restart_stall_iter', self.restart_stall_iter, 1, allow_none=True)
         _check_real('restart_stall_tol', self.restart_stall_tol, low=0.0)
+        _check_real('polish', self.polish, low=0.0)
+        if self.polish >= 1.0:
+            raise ValueError(f'polish must be < 1, got {self.polish!r}')
+        _check_real('polish_step', self.polish_step, low=0.0, low_open=True)
 
 
 # Our recommended option set: the paper's Table 4 plus restarts (effectively unlimited; the
-# stall window bounds them to about max_iter / restart_stall_iter). Figures in
-# bench/bench_pso_schedules.py and the module docstring.
-IMPROVED_OPTIONS = PsoOptions(restarts=1000)
+# stall window bounds them to about max_iter / restart_stall_iter) plus the polish on the
+# last 20 % of the budget. Figures in bench/bench_pso_schedules.py and the module docstring.
+IMPROVED_OPTIONS = PsoOptions(restarts=1000, polish=0.2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -234,6 +262,8 @@ class PsoState:
     elapsed: wall-clock seconds since the start of :func:`minimize`.
     spread: swarm spread (see ``PsoOptions.spread_tol``) after this iteration.
     n_restarts: restarts done so far.
+    phase: ``'swarm'``, or ``'polish'`` in the local search (then ``inertia`` is NaN and
+        ``spread`` is the swarm's last spread).
     """
 
     iteration: int
@@ -244,6 +274,7 @@ class PsoState:
     elapsed: float
     spread: float
     n_restarts: int
+    phase: str = 'swarm'
 
 
 @dataclass(frozen=True, eq=False)
@@ -253,9 +284,11 @@ class PsoResult:
     x: (n_dims,) best position found. fun: its cost (+inf if no finite cost was seen).
     nit: iterations done. nfev: objective evaluations (points, not calls).
     reason: one of ``REASONS``. history: (nit + 1,) best cost after the initial evaluation
-    and after each iteration. inertia_history: (nit,) inertia used in each iteration.
-    n_restarts: restarts done. success: True if ``fun`` is finite and the run ended by its own
-    end condition (not by the callback). message: human-readable reason.
+    and after each iteration. inertia_history: (nit,) inertia used in each iteration (NaN for
+    the polish steps). n_restarts: restarts done. n_polish: polish steps (the last
+    ``n_polish`` iterations; ``polish_nfev`` evaluations). success: True if ``fun`` is finite
+    and the run ended by its own end condition (not by the callback). message:
+    human-readable reason (of the swarm phase; the polish adds how it ended).
     """
 
     x: np.ndarray
@@ -268,6 +301,8 @@ class PsoResult:
     n_restarts: int
     success: bool
     message: str
+    n_polish: int = 0
+    polish_nfev: int = 0
 
 
 _MESSAGES = {
@@ -438,71 +473,185 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
     spread_stop = options.spread_tol
     restart_spread = max(options.restart_spread, spread_stop or 0.0)
 
-    for it in range(options.max_iter):
-        w = float(options.inertia(it))
-        if not math.isfinite(w):
-            raise ValueError(f'inertia({it}) returned non-finite {w!r}')
-        inertia_history.append(w)
-        r1 = rng.random((n, n_dims))
-        r2 = rng.random((n, n_dims))
-        v = w * v + options.c1 * r1 * (pbest - x) + options.c2 * r2 * (pbest[g] - x)
-        v = np.clip(v, -v_max, v_max)
-        x, v = _apply_boundary(options.boundary, x + v, v, lower, upper, rng)
-        cost = _evaluate(objective, x)
-        nfev += n
-        better = cost < pbest_cost
-        pbest[better] = x[better]
-        pbest_cost[better] = cost[better]
+    budget = n * (options.max_iter + 1)
+    reserve = int(round(options.polish * budget)) if options.polish > 0 else None
+    n_iter = 0       # swarm iterations done: the inertia schedule's index
+    spread = _spread(pbest, span)
+    n_polish = polish_nfev = 0
+    polish_how = None
+
+    def room(extra):
+        # With a polish reserve the swarm phase must leave the reserve untouched.
+        return reserve is None or nfev + extra <= budget - reserve
+
+    def restart():
+        nonlocal g, spread, n_restarts, last_restart_nit, nfev
+        others = np.flatnonzero(np.arange(n) != g)
+        xr, vr = sample(others.size)
+        cr = _evaluate(objective, xr)
+        nfev += others.size
+        x[others], v[others] = xr, vr
+        pbest[others], pbest_cost[others] = xr, cr
         g = int(np.argmin(pbest_cost))
-        nit = it + 1
         spread = _spread(pbest, span)
+        n_restarts += 1
+        last_restart_nit = len(history) - 1
 
-        # End conditions 2 and 3, then our restart rule (only if iterations remain).
-        best = float(pbest_cost[g])
-        since_restart = nit - last_restart_nit
-        stop = None
-        if (options.stall_iter is not None and since_restart >= options.stall_iter
-                and _stalled(history[-options.stall_iter], best, options.stall_tol)):
-            stop = 'stall'
-        if stop is None and spread_stop is not None and spread < spread_stop:
-            stop = 'spread'
-        want_restart = (stop is not None or spread < restart_spread
-                        or (options.restart_stall_iter is not None
-                            and since_restart >= options.restart_stall_iter
-                            and _stalled(history[-options.restart_stall_iter], best,
-                                         options.restart_stall_tol)))
-        if (want_restart and n_restarts < options.restarts and nit < options.max_iter
-                and n > 1):
-            others = np.flatnonzero(np.arange(n) != g)
-            xr, vr = sample(others.size)
-            cr = _evaluate(objective, xr)
-            nfev += others.size
-            x[others], v[others] = xr, vr
-            pbest[others], pbest_cost[others] = xr, cr
+    while True:
+        # The swarm phase.
+        while n_iter < options.max_iter and room(n):
+            w = float(options.inertia(n_iter))
+            if not math.isfinite(w):
+                raise ValueError(f'inertia({n_iter}) returned non-finite {w!r}')
+            inertia_history.append(w)
+            r1 = rng.random((n, n_dims))
+            r2 = rng.random((n, n_dims))
+            v = w * v + options.c1 * r1 * (pbest - x) + options.c2 * r2 * (pbest[g] - x)
+            v = np.clip(v, -v_max, v_max)
+            x, v = _apply_boundary(options.boundary, x + v, v, lower, upper, rng)
+            cost = _evaluate(objective, x)
+            nfev += n
+            better = cost < pbest_cost
+            pbest[better] = x[better]
+            pbest_cost[better] = cost[better]
             g = int(np.argmin(pbest_cost))
+            n_iter += 1
+            nit = len(history)
             spread = _spread(pbest, span)
-            n_restarts += 1
-            last_restart_nit = nit
-            stop = None
 
-        history.append(float(pbest_cost[g]))
-        if callback is not None:
-            state = PsoState(iteration=nit, best_cost=history[-1], best_x=_readonly(pbest[g]),
-                             inertia=w, nfev=nfev, elapsed=time.perf_counter() - t_start,
-                             spread=spread, n_restarts=n_restarts)
-            if callback(state):
-                reason = 'callback'
+            # End conditions 2 and 3, then our restart rule (only if iterations remain).
+            best = float(pbest_cost[g])
+            since_restart = nit - last_restart_nit
+            stop = None
+            if (options.stall_iter is not None and since_restart >= options.stall_iter
+                    and _stalled(history[-options.stall_iter], best, options.stall_tol)):
+                stop = 'stall'
+            if stop is None and spread_stop is not None and spread < spread_stop:
+                stop = 'spread'
+            want_restart = (stop is not None or spread < restart_spread
+                            or (options.restart_stall_iter is not None
+                                and since_restart >= options.restart_stall_iter
+                                and _stalled(history[-options.restart_stall_iter], best,
+                                             options.restart_stall_tol)))
+            if (want_restart and n_restarts < options.restarts and n_iter < options.max_iter
+                    and n > 1 and room(2 * n - 1)):
+                history.append(best)   # restart() takes the window from here
+                restart()
+                history.pop()
+                stop = None
+
+            history.append(float(pbest_cost[g]))
+            if callback is not None:
+                state = PsoState(iteration=nit, best_cost=history[-1],
+                                 best_x=_readonly(pbest[g]), inertia=w, nfev=nfev,
+                                 elapsed=time.perf_counter() - t_start, spread=spread,
+                                 n_restarts=n_restarts)
+                if callback(state):
+                    reason = 'callback'
+                    break
+            if stop is not None:
+                reason = stop
                 break
-        if stop is not None:
-            reason = stop
+
+        if reserve is None or reason == 'callback' or not math.isfinite(pbest_cost[g]):
             break
 
+        # The polish phase, from the global best.
+        def on_step(x_now, f_now, used):
+            history.append(f_now)
+            inertia_history.append(math.nan)
+            if callback is None:
+                return False
+            return bool(callback(PsoState(
+                iteration=len(history) - 1, best_cost=f_now, best_x=_readonly(x_now),
+                inertia=math.nan, nfev=nfev + used, elapsed=time.perf_counter() - t_start,
+                spread=spread, n_restarts=n_restarts, phase='polish')))
+
+        px, pf, steps, used, polish_how = _polish(
+            objective, pbest[g].copy(), float(pbest_cost[g]), lower, upper, budget - nfev,
+            options.polish_step * span, on_step)
+        nfev += used
+        n_polish += steps
+        polish_nfev += used
+        if pf < pbest_cost[g]:
+            x[g] = pbest[g] = px
+            pbest_cost[g] = pf
+        if polish_how == 'callback':
+            reason = 'callback'
+            break
+        # Converged with budget left: back to the swarm (a restart around the polished best),
+        # keeping the same share of what is left for the next polish.
+        reserve = int(round(options.polish * (budget - nfev)))
+        if (polish_how.startswith('L-BFGS-B') and reason == 'max_iter' and n > 1
+                and n_restarts < options.restarts and n_iter < options.max_iter
+                and room(2 * n - 1)):
+            restart()
+            continue
+        break
+
     fun = float(pbest_cost[g])
-    success = math.isfinite(fun) and reason != 'callback'
     message = _MESSAGES[reason]
+    if polish_how is not None and reason != 'callback':
+        message += f'; then polish: {polish_how}'
+    success = math.isfinite(fun) and reason != 'callback'
     if not math.isfinite(fun):
         message += '; no finite cost was found'
     return PsoResult(x=_readonly(pbest[g]), fun=fun, nit=len(history) - 1, nfev=nfev,
                      reason=reason, history=_readonly(history),
                      inertia_history=_readonly(inertia_history), n_restarts=n_restarts,
-                     success=success, message=message)
+                     success=success, message=message, n_polish=n_polish,
+                     polish_nfev=polish_nfev)
+
+
+class _PolishEnd(Exception):
+    """Raised inside the polish objective to end L-BFGS-B (budget spent or callback)."""
+
+
+def _polish(objective, x0, f0, lower, upper, max_evals, h0, on_step):
+    """Bounded L-BFGS-B from ``x0`` with batched forward differences.
+
+    Every step evaluates ``x`` and ``x + h_i e_i`` (``n_dims + 1`` points) in one objective
+    call. ``on_step(best_x, best_cost, evaluations so far)`` runs after each step; a true
+    return ends the polish. ``-> (best x, best cost, steps, evaluations, how it ended)``;
+    the best is over every point evaluated, so it is never worse than ``(x0, f0)``.
+    """
+    from scipy.optimize import minimize as _lbfgsb  # only the polish needs scipy
+
+    d = x0.size
+    best = {'x': x0.copy(), 'f': float(f0), 'nfev': 0, 'steps': 0}
+    # Fixed pattern of offsets: +h_i inwards (-h_i where +h_i would leave the box).
+    eye = np.eye(d)
+
+    def fun_grad(x):
+        if best['nfev'] + d + 1 > max_evals:
+            raise _PolishEnd('budget')
+        x = np.clip(x, lower, upper)
+        h = np.where(x + h0 > upper, -h0, h0)
+        pts = x[None, :] + np.vstack((np.zeros(d), eye * h))
+        pts = np.clip(pts, lower, upper)
+        cost = _evaluate(objective, pts)
+        best['nfev'] += d + 1
+        best['steps'] += 1
+        i = int(np.argmin(cost))
+        if cost[i] < best['f']:
+            best['x'], best['f'] = pts[i].copy(), float(cost[i])
+        if on_step(best['x'], best['f'], best['nfev']):
+            raise _PolishEnd('callback')
+        if not math.isfinite(cost[0]):
+            # Outside the finite region: a huge value makes L-BFGS-B's line search back off.
+            return 1e300, np.zeros(d)
+        grad = (cost[1:] - cost[0]) / (pts[1:] - x).diagonal()
+        grad[~np.isfinite(grad)] = 0.0
+        return float(cost[0]), grad
+
+    if max_evals < d + 1:
+        return best['x'], best['f'], 0, 0, 'no budget left'
+    try:
+        res = _lbfgsb(fun_grad, x0, jac=True, method='L-BFGS-B',
+                      bounds=np.column_stack((lower, upper)),
+                      options={'maxfun': max_evals, 'maxiter': max_evals, 'ftol': 0.0,
+                               'gtol': 0.0})
+        how = f'L-BFGS-B ended ({res.message})'
+    except _PolishEnd as end:
+        how = 'budget spent' if str(end) == 'budget' else 'callback'
+    return best['x'], best['f'], best['steps'], best['nfev'], how

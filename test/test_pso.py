@@ -393,6 +393,98 @@ def test_improved_options_restart_but_keep_the_global_best():
 
 
 # ---------------------------------------------------------------------------------------------
+# The polish (local search at the end of the budget).
+# ---------------------------------------------------------------------------------------------
+
+def shifted_quadratic(x):
+    """Ill-conditioned quadratic, (m, 6) -> (m,); minimum 0 at (0.3, ..., 0.3), axes 1..1e4."""
+    scale = 10.0 ** np.linspace(0.0, 4.0, x.shape[1])
+    return np.sum(scale * (x - 0.3) ** 2, axis=1)
+
+
+def test_polish_reaches_the_closed_form_minimum_that_the_swarm_alone_misses():
+    lo, hi = box(2.0, d=6)
+    # Condition number 1e4 in 6-D: L-BFGS-B needs some 40 steps of 7 points.
+    swarm = dataclasses.replace(IMPROVED_OPTIONS, polish=0.0, max_iter=100)
+    polished = dataclasses.replace(IMPROVED_OPTIONS, polish=0.5, max_iter=100)
+    a = minimize(shifted_quadratic, lo, hi, np.random.default_rng(5), swarm)
+    b = minimize(shifted_quadratic, lo, hi, np.random.default_rng(5), polished)
+    assert a.fun > 1e-4
+    assert b.fun < 1e-7 and np.max(np.abs(b.x - 0.3)) < 1e-3
+    assert b.n_polish > 0 and b.polish_nfev == 7 * b.n_polish
+
+
+def test_polish_keeps_the_evaluation_budget_and_the_box():
+    # The minimum sits in the upper corner: the forward differences must step inwards.
+    lo, hi = box(1.0, d=4)
+    rec = Recorder(lambda x: -np.sum(x, axis=1))
+    opts = dataclasses.replace(IMPROVED_OPTIONS, max_iter=50, polish=0.5)
+    r = minimize(rec, lo, hi, np.random.default_rng(0), opts)
+    pts = rec.points
+    assert r.nfev == len(pts) <= 10 * 51
+    assert np.all(pts >= lo) and np.all(pts <= hi)
+    assert r.fun == pytest.approx(-4.0, abs=1e-9) and r.fun == np.concatenate(rec.costs).min()
+    # Polish steps evaluate n_dims + 1 points (swarm batches 10, restarts 9); they are the
+    # iterations with a NaN inertia.
+    assert sum(len(b) == 5 for b in rec.batches) == r.n_polish > 0
+    assert np.sum(np.isnan(r.inertia_history)) == r.n_polish
+    assert rec.batches[-1].shape == (5, 4)
+    assert r.history.shape == (r.nit + 1,) and np.all(np.diff(r.history) <= 0.0)
+
+
+def test_polish_budget_counts_restarts_too():
+    lo, hi = box(1.0, d=3)
+    rec = Recorder(lambda x: np.ones(len(x)))
+    opts = PsoOptions(max_iter=100, restarts=50, restart_stall_iter=5, polish=0.1)
+    states = []
+    r = minimize(rec, lo, hi, np.random.default_rng(0), opts, callback=states.append)
+    assert r.n_restarts > 5
+    assert r.nfev == len(rec.points) <= 10 * 101
+    # The first swarm phase left the reserve (101 evaluations) for the polish.
+    first = next(s for s in states if s.phase == 'polish')
+    assert first.nfev - 4 <= 10 * 101 - 101
+
+
+def test_polish_never_worse_and_callback_sees_its_steps():
+    lo, hi = box(5.12)
+    states = []
+    opts = dataclasses.replace(IMPROVED_OPTIONS, max_iter=100, polish=0.2)
+    r = minimize(rastrigin, lo, hi, np.random.default_rng(3), opts, callback=states.append)
+    phases = [s.phase for s in states]
+    first = phases.index('polish')
+    assert set(phases[:first]) == {'swarm'} and set(phases[first:]) == {'polish'}
+    assert r.fun <= states[first - 1].best_cost
+    assert [s.iteration for s in states] == list(range(1, r.nit + 1))
+    assert states[-1].nfev == r.nfev and math.isnan(states[-1].inertia)
+
+
+def test_callback_can_stop_the_polish():
+    lo, hi = box(2.0, d=6)
+    opts = dataclasses.replace(IMPROVED_OPTIONS, max_iter=40, polish=0.5)
+    r = minimize(shifted_quadratic, lo, hi, np.random.default_rng(0), opts,
+                 callback=lambda s: s.phase == 'polish')
+    assert (r.reason, r.n_polish, r.success) == ('callback', 1, False)
+
+
+def test_rosenbrock_10d_improved_options_reach_its_minima_at_table4_budget():
+    # The swarm alone ends in the valley at f ~ 6 (bench_pso_schedules); the polish walks it
+    # to the global minimum 0 at (1, ..., 1) or, from the wrong end of the valley, to the
+    # known local minimum near (-1, 1, ..., 1) of value 3.98662 (10-D).
+    lo, hi = np.full(D, -5.0), np.full(D, 10.0)
+    hits = 0
+    for seed in range(10):
+        r = minimize(rosenbrock, lo, hi, np.random.default_rng(seed), IMPROVED_OPTIONS)
+        assert r.nfev <= 10 * 501
+        if r.fun < 1e-5:
+            hits += 1
+            assert np.max(np.abs(r.x - 1.0)) < 1e-2
+        else:
+            assert r.fun == pytest.approx(3.98662, abs=1e-4)
+            assert r.x[0] == pytest.approx(-1.0, abs=0.01)
+    assert hits >= 8
+
+
+# ---------------------------------------------------------------------------------------------
 # Determinism.
 # ---------------------------------------------------------------------------------------------
 
@@ -438,6 +530,9 @@ def test_bad_bounds(lower, upper, match):
     ({'stall_iter': 0}, 'stall_iter'),
     ({'spread_tol': -1e-3}, 'spread_tol'),
     ({'restarts': -1}, 'restarts'),
+    ({'polish': 1.0}, 'polish'),
+    ({'polish': -0.1}, 'polish'),
+    ({'polish_step': 0.0}, 'polish_step'),
 ])
 def test_bad_options(kwargs, match):
     with pytest.raises(ValueError, match=match):
