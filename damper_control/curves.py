@@ -304,13 +304,30 @@ def save_curve(path, curve, provenance=None, node_name='controller_node', header
 
 # --- the search spaces the optimizer explores -------------------------------------------
 
+def _empirical_box():
+    """Table 2 as ``(signs (8,), log10 |lower| (8,), log10 |upper| (8,))``.
+
+    Every Table 2 interval keeps one sign, so ``beta = sign 10^z`` maps a box in ``z`` onto it.
+    """
+    b = np.array(EMPIRICAL_BOUNDS[0] + EMPIRICAL_BOUNDS[1])
+    signs = np.sign(b[:, 0])
+    mag = np.sort(np.abs(b), axis=1)
+    return signs, np.log10(mag[:, 0]), np.log10(mag[:, 1])
+
+
 def search_bounds(form, c_min, c_max, n_points=len(STANDARD_VELOCITIES)):
-    """Box of the optimizer's design vector for a form: ``-> (lower (d,), upper (d,))``."""
+    """Box of the optimizer's design vector for a form: ``-> (lower (d,), upper (d,))``.
+
+    multipoint: the 8 damping values, each in [c_min, c_max]. polynomial: a0..a3 per stroke
+    direction (:data:`POLYNOMIAL_TERM_BOUNDS`). empirical: ``z = log10 |beta|`` per parameter
+    (compression then rebound, the signs fixed by Table 2). Table 2 spans up to seven decades;
+    a swarm uniform in ``beta`` itself would almost never visit the small values.
+    """
     if form == 'multipoint':
         return np.full(n_points, float(c_min)), np.full(n_points, float(c_max))
     if form == 'empirical':
-        b = np.array(EMPIRICAL_BOUNDS[0] + EMPIRICAL_BOUNDS[1])
-        return b[:, 0].copy(), b[:, 1].copy()
+        _, lo, hi = _empirical_box()
+        return lo, hi
     if form == 'polynomial':
         hi = np.array([c_max] + list(POLYNOMIAL_TERM_BOUNDS[1:]), dtype=float)
         lo = np.array([c_min] + [-x for x in POLYNOMIAL_TERM_BOUNDS[1:]], dtype=float)
@@ -318,9 +335,23 @@ def search_bounds(form, c_min, c_max, n_points=len(STANDARD_VELOCITIES)):
     raise CurveError(f'curve.form: expected one of {list(FORMS)}, got {form!r}')
 
 
+def design_to_parameters(form, x):
+    """Curve parameters of design vectors: ``(P, d) -> (P, d)`` (a new array).
+
+    The identity but for the empirical form, where ``beta = sign 10^z`` (see
+    :func:`search_bounds`), clipped into Table 2 against rounding.
+    """
+    x = np.array(np.atleast_2d(x), dtype=np.float64)
+    if form != 'empirical':
+        return x
+    signs, lo, hi = _empirical_box()
+    b = np.array(EMPIRICAL_BOUNDS[0] + EMPIRICAL_BOUNDS[1])
+    return np.clip(signs * 10.0 ** np.clip(x, lo, hi), b[:, 0], b[:, 1])
+
+
 def pack_batch(form, x, velocities=STANDARD_VELOCITIES):
     """Packed law parameters for a batch of design vectors: ``(P, d) -> (P, n_packed)``."""
-    x = np.atleast_2d(np.asarray(x, dtype=np.float64))
+    x = design_to_parameters(form, x)
     n = x.shape[0]
     if form == 'multipoint':
         v = np.asarray(velocities, dtype=np.float64)
@@ -338,7 +369,8 @@ def from_vector(form, x, c_min, c_max, velocities=STANDARD_VELOCITIES):
     if form == 'multipoint':
         return MultipointCurve(c_min, c_max, velocities, np.clip(x, c_min, c_max))
     if form == 'empirical':
-        return EmpiricalCurve(c_min, c_max, x[:4], x[4:])
+        b = design_to_parameters(form, x)[0]
+        return EmpiricalCurve(c_min, c_max, b[:4], b[4:])
     if form == 'polynomial':
         return PolynomialCurve(c_min, c_max, x[:4], x[4:])
     raise CurveError(f'curve.form: expected one of {list(FORMS)}, got {form!r}')

@@ -136,5 +136,25 @@ def test_search_space_and_packing_round_trip():
     assert packed.shape == (2, 18)
     assert np.array_equal(packed[0], mp().packed)
     assert curves.from_vector('multipoint', x[0], C_MIN, C_MAX).identity == mp().identity
+
+
+def test_empirical_design_vector_is_log_scaled_onto_table_2():
     lo, hi = curves.search_bounds('empirical', C_MIN, C_MAX)
-    assert lo[0] == -1e6 and hi[4] == 1e6
+    # z = log10 |beta|: Table 2 spans [0.1, 1e6] (b0) and [0.1, 1e4] (the others).
+    assert np.array_equal(lo, np.full(8, -1.0))
+    assert np.array_equal(hi, [6, 4, 4, 4, 6, 4, 4, 4])
+    corners = curves.design_to_parameters('empirical', np.array([lo, hi]))
+    table2 = np.array(curves.EMPIRICAL_BOUNDS[0] + curves.EMPIRICAL_BOUNDS[1])
+    assert np.array_equal(np.sort(corners, axis=0), table2.T)
+    # The centre of the box is the geometric mean of each range, with Table 2's sign.
+    mid = curves.design_to_parameters('empirical', (lo + hi) / 2)[0]
+    assert mid == pytest.approx(np.sign(table2[:, 0]) * np.sqrt(np.prod(np.abs(table2), 1)))
+    # Every design vector in the box is a valid curve (Table 2 is checked on construction).
+    z = lo + np.random.default_rng(3).random((200, 8)) * (hi - lo)
+    for row in z[:20]:
+        curves.from_vector('empirical', row, C_MIN, C_MAX)
+    packed = curves.pack_batch('empirical', z)
+    assert packed.shape == (200, 9) and np.all(np.sign(packed[:, 1:]) == np.sign(table2[:, 0]))
+    # A uniform swarm visits every decade: |beta_0| < 1e2 in about 3/7 of the draws.
+    share = np.mean(np.abs(packed[:, 1]) < 1e2)
+    assert 0.3 < share < 0.57
