@@ -6,7 +6,7 @@ full         the paper's full budget through the tool (500 iterations x 10 parti
              quarter car at 1 kHz, class D, 50 km/h), wall time against the 60 s target;
 executors    serial vs --workers 2 vs a loopback dask cluster, 50 iterations of the same;
 forms        Fig. 6: best cost against iteration for multipoint, empirical, polynomial,
-             full budget each;
+             full budget each, with the paper's algorithm and with ours;
 proof        the multipoint curve against c_min, c_max and the best constant on the
              training road and on 10 fresh roads (seeds 101..110), and again at dt / 4 on
              fresh roads (the discretisation check);
@@ -91,23 +91,31 @@ def part_executors():
 
 
 def fig6():
+    """Fig. 6 for the paper's algorithm and ours: ``-> {(form, algorithm): PsoResult}``."""
     header('Fig. 6: best cost (m/s^2) against iteration, 500 x 10 x 50 s, class D, seed 1')
-    marks = [0, 1, 2, 5, 10, 20, 40, 60, 80, 100, 150, 200, 300, 400, 500]
+    marks = [0, 1, 2, 5, 10, 20, 40, 60, 80, 100, 150, 200, 300, 400]
+    algorithms = {'paper': pso.PsoOptions(), 'ours': pso.IMPROVED_OPTIONS}
     rows = {}
     for form in curves.FORMS:
         ev = ob.build_evaluator(ob.CurveProblem(form=form, duration=50.0))
         objective = ob.CurveObjective(ev)
-        with timed(f'{form:<11}'):
-            res = pso.minimize(objective, *objective.bounds,
-                               np.random.default_rng([1, cli.PSO_STREAM]), pso.PsoOptions())
-        rows[form] = res
-    print('iteration  ' + '  '.join(f'{f:>11}' for f in curves.FORMS))
+        for name, options in algorithms.items():
+            with timed(f'{form:<11} {name:<5}'):
+                res = pso.minimize(objective, *objective.bounds,
+                                   np.random.default_rng([1, cli.PSO_STREAM]), options)
+            rows[form, name] = res
+    keys = list(rows)
+    print('iteration  ' + '  '.join(f'{f[:5] + "/" + a:>11}' for f, a in keys))
     for m in marks:
-        print(f'{m:>9}  ' + '  '.join(f'{rows[f].history[m]:11.5f}' for f in curves.FORMS))
-    for f in curves.FORMS:
-        h = rows[f].history
+        print(f'{m:>9}  ' + '  '.join(f'{rows[k].history[min(m, rows[k].nit)]:11.5f}'
+                                      for k in keys))
+    print(f'{"final":>9}  ' + '  '.join(f'{rows[k].fun:11.5f}' for k in keys))
+    for (f, a), r in rows.items():
+        h = r.history
         settle = int(np.argmax(h <= h[-1] * (1 + 1e-3)))
-        print(f'{f}: final {h[-1]:.5f}, within 0.1 % of it from iteration {settle}')
+        print(f'{f} / {a}: final {h[-1]:.5f} after {r.nfev} evaluations ({r.nit} iterations, '
+              f'{r.n_polish} of them polish steps), within 0.1 % of it from iteration '
+              f'{settle}')
     return rows
 
 
@@ -139,9 +147,10 @@ def _optimize(constraints, iterations=500):
     objective = ob.CurveObjective(ev, constraints)
     scan = ob.scan_constants(objective)
     with timed('PSO 500 x 10 x 50 s'):
+        # The tool's default algorithm (ours), as the shipped curves were made.
         res = pso.minimize(objective, *objective.bounds,
                            np.random.default_rng([1, cli.PSO_STREAM]),
-                           pso.PsoOptions(max_iter=iterations))
+                           dataclasses.replace(pso.IMPROVED_OPTIONS, max_iter=iterations))
     return res, scan
 
 
@@ -230,7 +239,7 @@ def main(argv=None):
         if 'forms' in parts:
             forms = fig6()
         if 'proof' in parts:
-            part_proof(forms['multipoint'] if forms else None)
+            part_proof(forms['multipoint', 'ours'] if forms else None)
         if 'constrained' in parts:
             part_constrained()
         if 'schedules' in parts:

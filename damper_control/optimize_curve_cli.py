@@ -38,7 +38,7 @@ from sim_plant.road import gq
 
 SCHEDULES = ('paper', 'linear', 'constant', 'ours')
 PSO_STREAM = 2
-HISTORY_COLUMNS = ('iteration', 'best_cost', 'feasible', 'inertia', 'nfev', 'spread',
+HISTORY_COLUMNS = ('iteration', 'phase', 'best_cost', 'feasible', 'inertia', 'nfev', 'spread',
                    'restarts')
 
 
@@ -63,9 +63,11 @@ def build_parser():
     p.add_argument('--iterations', type=int, default=500, help='PSO iteration budget')
     p.add_argument('--particles', type=int, default=10)
     p.add_argument('--seed', type=int, default=1, help='road and swarm seed')
-    p.add_argument('--schedule', default='paper', choices=SCHEDULES,
-                   help='inertia: paper (eq. 27: 0.9 -> 0.4, T = 25), linear (0.9 -> 0.4 '
-                   'over the budget), constant (0.7298), ours (pso.IMPROVED_OPTIONS)')
+    p.add_argument('--schedule', default='ours', choices=SCHEDULES,
+                   help='ours (default, pso.IMPROVED_OPTIONS: eq. 27 + restarts + a final '
+                   'L-BFGS-B polish within the same evaluation budget); the plain swarm '
+                   'with inertia paper (eq. 27: 0.9 -> 0.4, T = 25), linear (0.9 -> 0.4 '
+                   'over the budget) or constant (0.7298)')
     p.add_argument('--stall-iter', type=int,
                    help='stop when the best cost has not improved over this many iterations')
     p.add_argument('--spread-tol', type=float,
@@ -233,23 +235,28 @@ def _gain(a, b):
 
 
 class Progress:
-    """Throttled one-line progress on a stream (carriage return on a terminal)."""
+    """Throttled one-line progress on a stream (carriage return on a terminal).
 
-    def __init__(self, stream, label, max_iter, interval=None):
+    ``budget``: the evaluation budget ``n_particles * (max_iter + 1)``; the rate and the
+    time left are in evaluations, which the swarm, its restarts and the polish all spend.
+    """
+
+    def __init__(self, stream, label, budget, interval=None):
         self.stream = stream
         self.label = label
-        self.max_iter = max_iter
+        self.budget = budget
         self.tty = bool(getattr(stream, 'isatty', lambda: False)())
         self.interval = interval if interval is not None else (0.5 if self.tty else 5.0)
         self._last = -math.inf
 
     def line(self, s):
-        rate = s.iteration / s.elapsed if s.elapsed > 0 else float('nan')
-        left = (self.max_iter - s.iteration) / rate if rate > 0 else float('nan')
+        rate = s.nfev / s.elapsed if s.elapsed > 0 else float('nan')
+        left = max(self.budget - s.nfev, 0) / rate if rate > 0 else float('nan')
         best = (f'{s.best_cost:.6g} m/s^2' if s.best_cost < obj_mod.INFEASIBLE_OFFSET
                 else f'infeasible (violation {s.best_cost - obj_mod.INFEASIBLE_OFFSET:.3g})')
-        return (f'{self.label} it {s.iteration}/{self.max_iter}  best {best}  '
-                f'w {s.inertia:.3f}  {rate:.1f} it/s  left {left:.0f} s')
+        step = 'polish' if s.phase == 'polish' else f'w {s.inertia:.3f}'
+        return (f'{self.label} it {s.iteration}  evals {s.nfev}/{self.budget}  best {best}  '
+                f'{step}  {rate:.0f} evals/s  left {left:.0f} s')
 
     def update(self, state, force=False):
         now = time.monotonic()
@@ -305,12 +312,15 @@ def provenance(args, problem, options, run, fig, result=None, command=None):
         'pso_boundary': options.boundary,
         'pso_v_max_fraction': float(options.v_max_fraction),
         'pso_restarts_allowed': options.restarts,
+        'pso_polish_fraction': float(options.polish),
         'pso_seed': args.seed,
         'pso_rng': f'numpy.random.default_rng([{args.seed}, {PSO_STREAM}])',
     }
     if result is not None:
         prov.update({'pso_nit': result.nit, 'pso_nfev': result.nfev,
-                     'pso_reason': result.reason, 'pso_restarts': result.n_restarts})
+                     'pso_reason': result.reason, 'pso_restarts': result.n_restarts,
+                     'pso_polish_steps': result.n_polish,
+                     'pso_polish_nfev': result.polish_nfev})
     elif run.last is not None:
         prov.update({'pso_nit': run.last.iteration, 'pso_nfev': run.last.nfev})
     prov['wall_time_s'] = round(time.monotonic() - run.started, 3)
@@ -369,7 +379,8 @@ def optimize_grade(args, grade, paths, executor, command, err):
         evaluator, obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms), executor)
     lower, upper = objective.bounds
     plant = evaluator.plant
-    progress = None if args.quiet else Progress(err, f'[{grade}]', options.max_iter)
+    budget = options.n_particles * (options.max_iter + 1)
+    progress = None if args.quiet else Progress(err, f'[{grade}]', budget)
 
     def save(x, result, target, hist_target):
         fig = objective.figures(np.asarray(x)[None, :])
@@ -383,12 +394,13 @@ def optimize_grade(args, grade, paths, executor, command, err):
 
     def callback(state):
         run.last = state
-        run.rows.append({'iteration': state.iteration, 'best_cost': state.best_cost,
+        run.rows.append({'iteration': state.iteration, 'phase': state.phase,
+                         'best_cost': state.best_cost,
                          'feasible': int(state.best_cost < obj_mod.INFEASIBLE_OFFSET),
                          'inertia': state.inertia, 'nfev': state.nfev,
                          'spread': state.spread, 'restarts': state.n_restarts})
         if progress is not None:
-            progress.update(state, force=state.iteration == options.max_iter)
+            progress.update(state)
 
     try:
         run.scan = obj_mod.scan_constants(objective)
@@ -414,8 +426,10 @@ def optimize_grade(args, grade, paths, executor, command, err):
                       f'{np.array(s.best_x).tolist()}, {where}\n')
         raise
     if progress is not None:
+        if run.last is not None:
+            progress.update(run.last, force=True)
         progress.close()
-    rows = [{'iteration': 0, 'best_cost': float(result.history[0]),
+    rows = [{'iteration': 0, 'phase': 'swarm', 'best_cost': float(result.history[0]),
              'feasible': int(result.history[0] < obj_mod.INFEASIBLE_OFFSET),
              'nfev': options.n_particles, 'restarts': 0}] + run.rows
     run.rows = rows

@@ -34,13 +34,14 @@ def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_pat
     argv = FAST + ['--iterations', '12', '--seed', '3', '--out', str(out)]
     rc, cap = _run(argv, capsys)
     assert rc == 0, cap.err
-    assert 'wrote' in cap.out and 'it 12/12' in cap.err  # summary and final progress line
+    # The summary, and a final progress line at the end of the budget (6 x 13 evaluations).
+    assert 'wrote' in cap.out and 'evals 78/78' in cap.err.splitlines()[-1]
     curve, prov = curves.load_curve(str(out))
     assert curve.form == 'multipoint' and (curve.c_min, curve.c_max) == (500.0, 2000.0)
     for key, val in (('model', 'quarter_car'), ('form', 'multipoint'), ('road_grade', 'D'),
                      ('speed_kmh', 50.0), ('duration_s', 6.0), ('pso_seed', 3),
-                     ('road_seeds', [3]), ('pso_schedule', 'paper'), ('pso_particles', 6),
-                     ('pso_iterations', 12), ('pso_nit', 12), ('pso_nfev', 78),
+                     ('road_seeds', [3]), ('pso_schedule', 'ours'), ('pso_particles', 6),
+                     ('pso_iterations', 12), ('pso_nfev', 78), ('pso_polish_fraction', 0.2),
                      ('complete', True), ('feasible', True)):
         assert prov[key] == val, key
     for key in ('date', 'best_cost', 'cost_c_min', 'cost_c_max', 'best_constant_c',
@@ -56,6 +57,7 @@ def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_pat
                        cli.pso_options(args))
     assert np.array_equal(curve.coefficients, res.x)
     assert prov['best_cost'] == res.fun
+    assert (prov['pso_nit'], prov['pso_polish_steps']) == (res.nit, res.n_polish)
     # Round trip into the controller's law: the loaded curve is the optimizer's packed vector.
     v = np.linspace(-0.6, 0.6, 2401)
     packed = curves.pack_batch('multipoint', res.x[None, :])[0]
@@ -70,7 +72,9 @@ def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_pat
     # The history CSV beside it: one row per iteration plus the initial swarm, never rising.
     rows = _history(tmp_path / 'qc_D.history.csv')
     assert prov['history_csv'] == 'qc_D.history.csv'
-    assert [int(r['iteration']) for r in rows] == list(range(13))
+    assert [int(r['iteration']) for r in rows] == list(range(res.nit + 1))
+    phases = [r['phase'] for r in rows]
+    assert phases.count('polish') == res.n_polish > 0 and phases[-1] == 'polish'
     best = [float(r['best_cost']) for r in rows]
     assert np.all(np.diff(best) <= 0) and best[-1] == res.fun
     assert np.array_equal(np.array(best), res.history)
@@ -263,7 +267,10 @@ def test_sigint_to_a_running_process(tmp_path):
 def test_schedules_map_to_pso_options():
     parse = cli.build_parser().parse_args
     base = ['--out', 'x.yaml', '--iterations', '40', '--particles', '7']
-    paper = cli.pso_options(parse(base))
+    assert cli.pso_options(parse(base)) == dataclasses.replace(
+        pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
+    paper = cli.pso_options(parse(base + ['--schedule', 'paper']))
+    assert paper.polish == 0.0 and paper.restarts == 0
     assert paper.inertia == pso.ExponentialInertia(0.9, 0.4, 25.0)
     assert (paper.n_particles, paper.max_iter, paper.c1, paper.c2) == (7, 40, 2.0, 2.0)
     assert cli.pso_options(parse(base + ['--schedule', 'linear'])).inertia == \

@@ -1,4 +1,4 @@
-# Damping curve found by optimize_curve (2026-12-13T19:50:23+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T04:47:52+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_B.history.csv. Reproduce with:
 # optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
 controller_node:
@@ -9,10 +9,10 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 500.0, 500.0, 2000.0, 784.307773702618, 744.5798888435035, 500.0, 500.0]
+      coefficients: [500.0, 500.0, 500.0, 2000.0, 784.3012010597329, 744.5829812595724, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-13T19:50:23+00:00'
+      date: '2026-12-15T04:47:52+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
         50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
       complete: true
@@ -26,7 +26,7 @@ controller_node:
       road_seeds: [1]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
-      pso_schedule: paper
+      pso_schedule: ours
       pso_particles: 10
       pso_iterations: 500
       pso_c1: 2.0
@@ -34,17 +34,20 @@ controller_node:
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
       pso_boundary: clip
       pso_v_max_fraction: 0.2
-      pso_restarts_allowed: 0
+      pso_restarts_allowed: 1000
+      pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 500
-      pso_nfev: 5010
+      pso_nit: 493
+      pso_nfev: 5006
       pso_reason: max_iter
-      pso_restarts: 0
-      wall_time_s: 36.956
-      best_cost: 0.3356883617176795
-      travel_rms: 0.008201517185294337
-      tyre_load_rms: 670.4846065795728
+      pso_restarts: 10
+      pso_polish_steps: 24
+      pso_polish_nfev: 216
+      wall_time_s: 38.067
+      best_cost: 0.3356883617176977
+      travel_rms: 0.008201515019614459
+      tyre_load_rms: 670.4844930861113
       feasible: true
       c_min: 500.0
       cost_c_min: 0.34044863012545273
@@ -59,9 +62,9 @@ controller_node:
       best_constant_travel_rms: 0.00851265905084208
       best_constant_tyre_load_rms: 667.8860812113276
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.3982339732191318
-      gain_vs_c_max_pct: -30.01806136178772
-      gain_vs_best_constant_pct: -1.2013436770086927
+      gain_vs_c_min_pct: -1.3982339732137805
+      gain_vs_c_max_pct: -30.01806136178392
+      gain_vs_best_constant_pct: -1.2013436770033414
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
       history_csv: quarter_car_B.history.csv

@@ -1,4 +1,4 @@
-# Damping curve found by optimize_curve (2026-12-13T19:51:00+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T04:48:33+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_C.history.csv. Reproduce with:
 # optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
 controller_node:
@@ -9,11 +9,11 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 682.6518270260758, 1115.5643097275745, 2000.0, 2000.0, 500.0, 1119.1938116795004,
+      coefficients: [500.0, 682.6509117627866, 1115.5643842243803, 2000.0, 2000.0, 500.0, 1119.1932716572949,
         500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-13T19:51:00+00:00'
+      date: '2026-12-15T04:48:33+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
         50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
       complete: true
@@ -27,7 +27,7 @@ controller_node:
       road_seeds: [1]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
-      pso_schedule: paper
+      pso_schedule: ours
       pso_particles: 10
       pso_iterations: 500
       pso_c1: 2.0
@@ -35,17 +35,20 @@ controller_node:
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
       pso_boundary: clip
       pso_v_max_fraction: 0.2
-      pso_restarts_allowed: 0
+      pso_restarts_allowed: 1000
+      pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 500
-      pso_nfev: 5010
+      pso_nit: 494
+      pso_nfev: 5009
       pso_reason: max_iter
-      pso_restarts: 0
-      wall_time_s: 36.592
-      best_cost: 0.6702146295010535
-      travel_rms: 0.0163903980200419
-      tyre_load_rms: 1333.3952904498058
+      pso_restarts: 10
+      pso_polish_steps: 31
+      pso_polish_nfev: 279
+      wall_time_s: 40.481
+      best_cost: 0.6702146295010672
+      travel_rms: 0.016390399870113845
+      tyre_load_rms: 1333.3953761358578
       feasible: true
       c_min: 500.0
       cost_c_min: 0.6808972602509055
@@ -60,9 +63,9 @@ controller_node:
       best_constant_travel_rms: 0.01702531810168416
       best_constant_tyre_load_rms: 1335.7721624226551
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.568904939625626
-      gain_vs_c_max_pct: -30.139193929485742
-      gain_vs_best_constant_pct: -1.3723554431643636
+      gain_vs_c_min_pct: -1.5689049396236054
+      gain_vs_c_max_pct: -30.13919392948431
+      gain_vs_best_constant_pct: -1.372355443162343
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
       history_csv: quarter_car_C.history.csv

@@ -1,4 +1,4 @@
-# Damping curve found by optimize_curve (2026-12-13T19:51:34+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T04:49:14+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_D.history.csv. Reproduce with:
 # optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
 controller_node:
@@ -9,10 +9,10 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 1145.6056913750906, 2000.0, 500.0]
+      coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 840.5042534257817, 2000.0, 515.5901425778169]
     provenance:
       generator: optimize_curve
-      date: '2026-12-13T19:51:34+00:00'
+      date: '2026-12-15T04:49:14+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
         50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
       complete: true
@@ -26,7 +26,7 @@ controller_node:
       road_seeds: [1]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
-      pso_schedule: paper
+      pso_schedule: ours
       pso_particles: 10
       pso_iterations: 500
       pso_c1: 2.0
@@ -34,17 +34,20 @@ controller_node:
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
       pso_boundary: clip
       pso_v_max_fraction: 0.2
-      pso_restarts_allowed: 0
+      pso_restarts_allowed: 1000
+      pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 500
-      pso_nfev: 5010
+      pso_nit: 504
+      pso_nfev: 5002
       pso_reason: max_iter
-      pso_restarts: 0
-      wall_time_s: 34.331
-      best_cost: 1.3427574176880475
-      travel_rms: 0.03386867239574608
-      tyre_load_rms: 2734.295865135864
+      pso_restarts: 7
+      pso_polish_steps: 111
+      pso_polish_nfev: 999
+      wall_time_s: 40.713
+      best_cost: 1.342548504097472
+      travel_rms: 0.03357419129596373
+      tyre_load_rms: 2715.1441078780795
       feasible: true
       c_min: 500.0
       cost_c_min: 1.361794520501811
@@ -59,9 +62,9 @@ controller_node:
       best_constant_travel_rms: 0.03405063620336832
       best_constant_tyre_load_rms: 2671.5443248453103
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.397942386105977
-      gain_vs_c_max_pct: -30.017854409800115
-      gain_vs_best_constant_pct: -1.2010515076476214
+      gain_vs_c_min_pct: -1.413283437008317
+      gain_vs_c_max_pct: -30.028742617244607
+      gain_vs_best_constant_pct: -1.2164231919166713
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
       history_csv: quarter_car_D.history.csv

@@ -1,4 +1,4 @@
-# Damping curve found by optimize_curve (2026-12-13T19:52:08+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T04:49:51+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_E.history.csv. Reproduce with:
 # optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
 controller_node:
@@ -9,10 +9,10 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 590.826105836946]
+      coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 590.8261062368208]
     provenance:
       generator: optimize_curve
-      date: '2026-12-13T19:52:08+00:00'
+      date: '2026-12-15T04:49:51+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
         50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
       complete: true
@@ -26,7 +26,7 @@ controller_node:
       road_seeds: [1]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
-      pso_schedule: paper
+      pso_schedule: ours
       pso_particles: 10
       pso_iterations: 500
       pso_c1: 2.0
@@ -34,17 +34,20 @@ controller_node:
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
       pso_boundary: clip
       pso_v_max_fraction: 0.2
-      pso_restarts_allowed: 0
+      pso_restarts_allowed: 1000
+      pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 500
-      pso_nfev: 5010
+      pso_nit: 494
+      pso_nfev: 5009
       pso_reason: max_iter
-      pso_restarts: 0
-      wall_time_s: 33.486
-      best_cost: 2.6956436135987323
-      travel_rms: 0.06740355661367751
-      tyre_load_rms: 5335.418626235581
+      pso_restarts: 10
+      pso_polish_steps: 31
+      pso_polish_nfev: 279
+      wall_time_s: 37.0
+      best_cost: 2.6956436135987514
+      travel_rms: 0.06740355659919298
+      tyre_load_rms: 5335.418625303676
       feasible: true
       c_min: 500.0
       cost_c_min: 2.723589041003622
@@ -59,9 +62,9 @@ controller_node:
       best_constant_travel_rms: 0.06810127240673663
       best_constant_tyre_load_rms: 5343.0886496906205
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.0260515439066364
-      gain_vs_c_max_pct: -29.753907391935975
-      gain_vs_best_constant_pct: -0.828418065178238
+      gain_vs_c_min_pct: -1.026051543905937
+      gain_vs_c_max_pct: -29.753907391935474
+      gain_vs_best_constant_pct: -0.8284180651775386
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
       history_csv: quarter_car_E.history.csv
