@@ -7,6 +7,12 @@ controller_node:
     passive_c: 1250.0             # N s/m, the coefficient of mode passive
     failsafe_c: 1250.0            # N s/m, fixed medium-hard damping on a sensor fault
     sensor_timeout: 0.02          # s without a valid sample before failsafe
+    watchdog_period: 0.005        # s between watchdog checks (<= sensor_timeout)
+    recovery_samples: 10          # valid samples in a row before control resumes
+    # Plausibility limits of a sample; beyond them that damper gets failsafe_c.
+    max_velocity: 5.0             # m/s, |v_d| and |body velocity|
+    max_deflection: 0.5           # m, |deflection from static|
+    max_accel: 100.0              # m/s^2, |body acceleration|
     # SH-ADD frequency selector (Savaresi & Spelta 2007), rad/s: 2 pi x 1.475 Hz, where the
     # passive c_min and c_max body-acceleration responses of the quarter car cross.
     sh_add_alpha: 9.27

@@ -619,6 +619,15 @@ class BagWriter:
         elif log > self._t_max:
             self._t_max = log
 
+    def update_custom_data(self, custom_data) -> None:
+        """Add or replace ``custom_data`` entries (str -> str) before the bag is closed.
+
+        For figures that exist only at the end of a run (a recorder's counts); they reach
+        metadata.yaml when the bag is closed. TypeError on a non-str entry, nothing changed.
+        """
+        self._check_open()
+        self._custom.update(_custom_data(custom_data))
+
     def flush(self) -> None:
         """Close the current chunk and hand everything written so far to the OS."""
         self._check_open()

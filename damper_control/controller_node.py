@@ -96,11 +96,11 @@ DEFAULT_EXECUTOR = 'events'
 _LAT_SIZE = 1 << 16  # ring of callback latencies (ns): 65 s at 1 kHz
 _LAT_RECENT = 4096  # the 1 Hz diagnostics report the latest ones only (cheap, and current)
 
-# Used when config/controller.yaml cannot be read (an odd install): the shipped values.
-_FALLBACK = {'mode': 'curve', 'dampers': ['qc'], 'passive_c': 1250.0, 'failsafe_c': 1250.0,
-             'sensor_timeout': 0.02, 'sh_add_alpha': 9.27, 'max_velocity': 5.0,
-             'max_deflection': 0.5, 'max_accel': 100.0, 'watchdog_period': 0.005,
-             'recovery_samples': 10}
+# The node's defaults: every one of these comes from config/controller.yaml (the one place
+# they are written down); the node refuses to start without them.
+DEFAULT_KEYS = ('mode', 'dampers', 'passive_c', 'failsafe_c', 'sensor_timeout',
+                'sh_add_alpha', 'max_velocity', 'max_deflection', 'max_accel',
+                'watchdog_period', 'recovery_samples')
 # Fault causes counted in the diagnostics (``fault.<cause>``; body_motion ones as
 # ``fault.body.<cause>``).
 FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
@@ -114,13 +114,16 @@ def default_curve_file():
 
 
 def _defaults():
+    """Return the defaults of config/controller.yaml; ValueError naming what is wrong."""
     try:
-        found = curves.read_node_params(config_path('controller.yaml'), NODE_NAME)
-    except (FileNotFoundError, curves.CurveError):
-        found = {}
-    out = dict(_FALLBACK)
-    out.update({k: v for k, v in found.items() if k in _FALLBACK})
-    return out
+        path = config_path('controller.yaml')
+        found = curves.read_node_params(path, NODE_NAME)
+    except (FileNotFoundError, curves.CurveError) as exc:
+        raise ValueError(f'the node defaults (config/controller.yaml): {exc}') from None
+    missing = [k for k in DEFAULT_KEYS if k not in found]
+    if missing:
+        raise ValueError(f'{path}: {NODE_NAME}.ros__parameters lacks {", ".join(missing)}')
+    return {k: found[k] for k in DEFAULT_KEYS}
 
 
 def _readable_stamp(data):
@@ -250,17 +253,22 @@ def build_law(values):
     return ControlLaw(mode, params, c_min, c_max, dampers, curve)
 
 
-def fault_limits(values):
-    """Validate the input-check and watchdog parameters (name -> value; missing: defaults).
+def fault_limits(values, defaults=None):
+    """Validate the input-check and watchdog parameters (name -> value).
+
+    A missing value is taken from ``defaults`` (default: config/controller.yaml).
 
     Returns ``(max_velocity, max_deflection, max_accel, sensor_timeout, watchdog_period,
     recovery_samples)``; ValueError naming the parameter otherwise.
     """
     out = []
-    for key in ('max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
-                'watchdog_period'):
+    keys = ('max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
+            'watchdog_period', 'recovery_samples')
+    if defaults is None and any(values.get(k) is None for k in keys):
+        defaults = _defaults()
+    for key in keys[:-1]:
         v = values.get(key)
-        v = _FALLBACK[key] if v is None else v
+        v = defaults[key] if v is None else v
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
                 math.isfinite(v) and v > 0):
             raise ValueError(f'{key}: expected a finite value > 0, got {v!r}')
@@ -269,7 +277,7 @@ def fault_limits(values):
         raise ValueError(f'watchdog_period: {out[4]} s must not exceed sensor_timeout '
                          f'({out[3]} s)')
     n = values.get('recovery_samples')
-    n = _FALLBACK['recovery_samples'] if n is None else n
+    n = defaults['recovery_samples'] if n is None else n
     if isinstance(n, bool) or not isinstance(n, int) or n < 0:
         raise ValueError(f'recovery_samples: expected an integer >= 0, got {n!r}')
     out.append(n)

@@ -222,12 +222,7 @@ class RecorderNode(Node):
             stamp, _, _, topic, data = heapq.heappop(self._heap)
             self._write(topic, stamp, data)
         counts = self.run_counts()
-        # BagWriter takes custom_data when it is created; these counts exist only now.
-        update = getattr(self.writer, 'update_custom_data', None)
-        if update is not None:
-            update(counts)
-        else:
-            self.writer._custom.update(counts)
+        self.writer.update_custom_data(counts)  # these counts exist only now
         self.writer.close()
         return {'node': NODE_NAME, 'bag': self.path, 'counts': dict(self.counts),
                 'messages': self.writer.message_count, 'out_of_order': self.out_of_order,

@@ -86,7 +86,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
-        from damper_control.ros_transport import run_ros
+        from damper_control.ros_transport import run_ros, summary_line
         summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
         if progress is not None and hasattr(progress, 'done'):
             progress.done()
@@ -97,8 +97,9 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
                                f'(bag {out})')
         info.update({k: v for k, v in summary.items()
-                     if k in ('samples', 'commands', 'timeouts', 'late', 'wall_time',
-                              'domain_id', 'pace')})
+                     if k in ('samples', 'commands', 'timeouts', 'late', 'missed',
+                              'overruns', 'wall_time', 'domain_id', 'pace')})
+        info['summary'] = summary_line(summary)
         limits = summary.get('c_limits')
     series = read_series(out)
     return analysis.series_metrics(series, c_limits=limits), info
@@ -148,6 +149,8 @@ def main(argv=None):
     if args.json:
         print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
     else:
+        if 'summary' in info:
+            print(info['summary'])  # the DDS run's counts: timeouts, late, missed, overruns
         print(f'{scn.strategy}: weighted RMS {result["weighted_rms"]:.4f} m/s^2, '
               f'jerk p-p {result["jerk_p2p"]:.1f} m/s^3, {result["samples"]} samples, '
               f'bag {info["bag"]}')

@@ -417,3 +417,20 @@ def test_reads_a_foreign_zstd_mcap(tmp_path):
     with pytest.warns(bag.BagRecoveryWarning):
         part = list(bag.read_messages(tmp_path / 'cut.mcap'))
     assert 0 < len(part) < 400 and part == got[:len(part)]
+
+
+def test_custom_data_added_at_the_end_reaches_metadata(tmp_path):
+    w = bag.BagWriter(tmp_path / 'b', custom_data={'scenario': 'x'})
+    w.add_topic('/clock', bag.CLOCK)
+    w.write('/clock', 0, mc.encode_clock(0))
+    w.update_custom_data({'recorder.messages': '1', 'scenario': 'y'})
+    with pytest.raises(TypeError, match='custom_data'):
+        w.update_custom_data({'late': 3})
+    w.close()
+    with pytest.raises(ValueError, match='closed'):
+        w.update_custom_data({'a': 'b'})
+    info = yaml.safe_load((tmp_path / 'b' / 'metadata.yaml').read_text())
+    assert info['rosbag2_bagfile_information']['custom_data'] == {
+        'scenario': 'y', 'recorder.messages': '1'}
+    with RosbagsReader(tmp_path / 'b') as r:  # still a bag an independent reader opens
+        assert r.message_count == 1

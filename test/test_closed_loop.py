@@ -122,6 +122,17 @@ def test_realtime_pace_keeps_the_wall_clock(tmp_path):
     assert summary['recorded'][ros_msgs.TOPIC_RIDE_HEIGHT] == 1000
 
 
+def test_run_scenario_prints_the_dds_counts(tmp_path, capsys):
+    from damper_control import run_scenario_cli
+    out = tmp_path / 'cli'
+    assert run_scenario_cli.main(['--strategy', 'passive_min', '--duration', '1',
+                                  '--out', str(out)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith('lockstep run over DDS: 1000 samples, 1000 commands; '
+                               'lockstep timeouts 0, late 0, missed 0, overruns 0; wall ')
+    assert lines[1].startswith('passive_min: weighted RMS ') and str(out) in lines[1]
+
+
 def _our_node_pids(domain):
     pids = []
     for d in Path('/proc').iterdir():

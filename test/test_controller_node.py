@@ -118,7 +118,11 @@ class _Rig:
     def __init__(self, overrides=()):
         self.ctx = rclpy.Context()
         rclpy.init(context=self.ctx)
-        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=list(overrides))
+        # A 10 s sensor timeout: on a loaded machine this process may pause for more than the
+        # 20 ms default between samples, and a watchdog failsafe would change the answers.
+        # The watchdog has its own tests (test_faults.py).
+        overrides = [Parameter('sensor_timeout', value=10.0)] + list(overrides)
+        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=overrides)
         self.peer = rclpy.create_node('controller_test_peer', context=self.ctx)
         qos = ros_msgs.qos_profile('reliable')
         self.ride = self.peer.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, qos)
