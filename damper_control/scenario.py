@@ -115,20 +115,32 @@ def strategy_law(scn, plant):
 def build_road(scn, plant):
     """Return the road of a scenario: ``-> (N + 1, r)`` heights, N = duration / dt.
 
-    White-noise roads draw from ``numpy.random.default_rng(seed)``: same seed, same road.
+    One track per distinct index of ``plant.road_tracks`` (the truck's left and right wheel
+    paths); a tyre ``d`` m behind the front axle sees its track ``d / speed`` s later
+    (:func:`sim_plant.road.sample_delayed`). White-noise tracks are independent, drawn in
+    index order from one ``numpy.random.default_rng(seed)``: same seed, same road, and
+    track 0 is drawn first exactly as a single-track model (the quarter car) draws its only
+    track. The sweep is a road profile too: every track is the same sweep, which reaches the
+    front axle at t = 0 and later axles after their delay (flat road, 0 m, before it).
     """
     n_steps = int(round(scn.duration / scn.dt))
+    delays = [d / scn.speed for d in plant.road_delays]
+    pre = max(delays)
+    rng = np.random.default_rng(scn.seed)
     if scn.road == 'sweep':
-        z = roads.sine_sweep(scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end,
-                             scn.duration, scn.dt)
-        track, pre = z, 0.0
-    else:
-        pre = max(plant.road_delays)
-        track = roads.white_noise_road(scn.road_grade, scn.speed, scn.duration, scn.dt,
-                                       np.random.default_rng(scn.seed), plant.road, pre)
-    wheels = roads.sample_delayed(track, [d / scn.speed for d in plant.road_delays]
-                                  if scn.road == 'iso' else plant.road_delays, scn.dt, pre)
-    return wheels[:n_steps + 1]
+        sweep = np.concatenate((np.zeros(int(round(pre / scn.dt))), roads.sine_sweep(
+            scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end, scn.duration, scn.dt)))
+    wheels = np.empty((n_steps + 1, plant.n_road))
+    for index in range(plant.n_tracks):
+        if scn.road == 'sweep':
+            track = sweep
+        else:
+            track = roads.white_noise_road(scn.road_grade, scn.speed, scn.duration, scn.dt,
+                                           rng, plant.road, pre)
+        cols = [i for i, t in enumerate(plant.road_tracks) if t == index]
+        wheels[:, cols] = roads.sample_delayed(track, [delays[i] for i in cols], scn.dt,
+                                               pre)[:n_steps + 1]
+    return wheels
 
 
 def sensor_noise(scn, plant, n_steps):

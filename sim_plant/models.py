@@ -4,9 +4,13 @@ Every model is ``x' = A x + B_road r + B_force F`` with one damper force per dam
 ``F_i = c_i v_d,i`` and ``v_d = C_vd x`` (extension positive). The damper pulls the sprung
 and unsprung masses together when extending: it acts as ``-F`` on the sprung side and ``+F``
 on the unsprung side. The road input ``r`` holds one height per tyre.
+
+Models: ``quarter_car`` (paper eq. 1-3, Table 1) and ``truck`` (the 12-DOF commercial
+vehicle of section IV.D, eq. 30-39, Table 5, with our geometry for the missing Table 6).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, MISSING
+import math
 import os
 
 import numpy as np
@@ -31,15 +35,33 @@ class QuarterCarParams:
     position_noise_std: float = 0.0
 
     def __post_init__(self):
-        for name in ('sprung_mass', 'unsprung_mass', 'spring_stiffness', 'tyre_stiffness'):
-            if not getattr(self, name) > 0:
-                raise ValueError(f'quarter_car.{name}: must be > 0, got {getattr(self, name)}')
-        if not 0 <= self.c_min < self.c_max:
-            raise ValueError(f'quarter_car.c_min, c_max: need 0 <= c_min < c_max, got '
-                             f'{self.c_min}, {self.c_max}')
-        for name in ('actuator_time_constant', 'velocity_noise_std', 'position_noise_std'):
-            if not getattr(self, name) >= 0:
-                raise ValueError(f'quarter_car.{name}: must be >= 0, got {getattr(self, name)}')
+        _check_params(self, 'quarter_car', positive=(
+            'sprung_mass', 'unsprung_mass', 'spring_stiffness', 'tyre_stiffness'))
+
+
+_OPTIONS = ('actuator_time_constant', 'velocity_noise_std', 'position_noise_std')
+
+
+def _check_params(p, section, positive, non_negative=()):
+    """Validate a model's parameter dataclass; ValueError naming ``<section>.<field>``.
+
+    Every field a finite number, ``positive`` > 0, ``non_negative`` and the sensor /
+    actuator options >= 0, and ``0 <= c_min < c_max``.
+    """
+    for name in p.__dataclass_fields__:
+        value = getattr(p, name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value):
+            raise ValueError(f'{section}.{name}: expected a finite number, got {value!r}')
+    for name in positive:
+        if not getattr(p, name) > 0:
+            raise ValueError(f'{section}.{name}: must be > 0, got {getattr(p, name)}')
+    for name in tuple(non_negative) + _OPTIONS:
+        if not getattr(p, name) >= 0:
+            raise ValueError(f'{section}.{name}: must be >= 0, got {getattr(p, name)}')
+    if not 0 <= p.c_min < p.c_max:
+        raise ValueError(f'{section}.c_min, c_max: need 0 <= c_min < c_max, got '
+                         f'{p.c_min}, {p.c_max}')
 
 
 @dataclass(frozen=True)
@@ -51,6 +73,11 @@ class LinearPlant:
     damper), C_body (3, n) maps x' to body heave, roll and pitch acceleration (zero rows
     where the model lacks the axis), C_tyre (r, n) and D_tyre (r,) give the dynamic tyre
     load ``C_tyre x + D_tyre * r`` (N, compression positive).
+
+    Road geometry, one entry per road input (r,): ``road_delays`` is the distance (m, >= 0)
+    of the tyre behind the front axle, ``road_tracks`` the index of the wheel path (track)
+    it rolls on; the indices are 0..n_tracks-1 (e.g. 0 left, 1 right). Tyres on one track
+    see the same profile, each with its delay (:func:`damper_control.scenario.build_road`).
     """
 
     name: str
@@ -69,6 +96,7 @@ class LinearPlant:
     c_min: float
     c_max: float
     road_delays: tuple = (0.0,)
+    road_tracks: tuple = (0,)
     actuator_time_constant: float = 0.0
     velocity_noise_std: float = 0.0
     position_noise_std: float = 0.0
@@ -90,6 +118,15 @@ class LinearPlant:
                                  f'expected {shape}')
         if len(self.road_delays) != r:
             raise ValueError(f'{self.name}: {r} road inputs but {len(self.road_delays)} delays')
+        if not all(math.isfinite(d) and d >= 0 for d in self.road_delays):
+            raise ValueError(f'{self.name}.road_delays: expected distances >= 0 m, got '
+                             f'{self.road_delays}')
+        tracks = tuple(self.road_tracks)
+        if len(tracks) != r or not all(isinstance(t, (int, np.integer)) and not isinstance(
+                t, bool) for t in tracks) or set(tracks) != set(range(len(set(tracks)))):
+            raise ValueError(f'{self.name}.road_tracks: expected {r} track indices covering '
+                             f'0..n_tracks-1, got {self.road_tracks}')
+        object.__setattr__(self, 'road_tracks', tuple(int(t) for t in tracks))
 
     @property
     def n_states(self):
@@ -105,6 +142,11 @@ class LinearPlant:
     def n_road(self):
         """Number of road inputs r (tyres)."""
         return self.B_road.shape[1]
+
+    @property
+    def n_tracks(self):
+        """Number of distinct road tracks (wheel paths)."""
+        return len(set(self.road_tracks))
 
     def closed_loop_A(self, c):
         """Return ``A + B_force diag(c) C_vd``, the state matrix for constant damping c (m,)."""
@@ -149,7 +191,187 @@ def quarter_car(p, road=RoadParams()):
     )
 
 
-MODELS = ('quarter_car',)
+@dataclass(frozen=True)
+class TruckParams:
+    """The 12-DOF commercial vehicle of section IV.D: Table 5 and our geometry, SI units.
+
+    Table 5 (per wheel / per mount where the paper indexes i): wheel mass ``m_w`` (kg), tyre
+    ``k_w`` (N/m), chassis mass ``m_f`` (kg) and roll / pitch inertias ``I_fxx``, ``I_fyy``
+    (kg m^2), chassis suspension ``k_s`` (N/m) and passive ``c_s`` (N s/m), cabin ``m_c``,
+    ``I_cxx``, ``I_cyy``, cabin mount spring ``k_c`` (N/m) and the semi-active cabin damper
+    range ``c_min``..``c_max`` (N s/m).
+
+    Geometry (m; Table 6 is missing from the paper, so these are ours, see config/truck.yaml):
+    axle positions ``x_axle_1 > x_axle_2 > x_axle_3`` (front to rear, from the chassis
+    centroid, x forward), wheel half-track ``y_wheel``, cabin centroid ``x_cab`` ahead of the
+    chassis centroid (on the centre line), cabin mounts at ``x = +-x_mount``,
+    ``y = +-y_mount`` from the cabin centroid. Plus the sensor / actuator options of the
+    quarter car (s, m/s, m).
+    """
+
+    m_w: float
+    k_w: float
+    m_f: float
+    I_fxx: float
+    I_fyy: float
+    k_s: float
+    c_s: float
+    m_c: float
+    I_cxx: float
+    I_cyy: float
+    k_c: float
+    c_min: float
+    c_max: float
+    x_axle_1: float
+    x_axle_2: float
+    x_axle_3: float
+    y_wheel: float
+    x_cab: float
+    x_mount: float
+    y_mount: float
+    actuator_time_constant: float = 0.0
+    velocity_noise_std: float = 0.0
+    position_noise_std: float = 0.0
+
+    def __post_init__(self):
+        _check_params(self, 'truck', positive=(
+            'm_w', 'k_w', 'm_f', 'I_fxx', 'I_fyy', 'k_s', 'm_c', 'I_cxx', 'I_cyy', 'k_c',
+            'y_wheel', 'x_mount', 'y_mount'), non_negative=('c_s',))
+        if not self.x_axle_1 > self.x_axle_2 > self.x_axle_3:
+            raise ValueError(f'truck.x_axle_1, x_axle_2, x_axle_3: need front to rear, '
+                             f'x_axle_1 > x_axle_2 > x_axle_3, got {self.x_axle_1}, '
+                             f'{self.x_axle_2}, {self.x_axle_3}')
+
+    @property
+    def wheel_xy(self):
+        """Tyre / chassis suspension points (x, y) from the chassis centroid ``-> (6, 2)``.
+
+        Order :data:`TRUCK_WHEELS`: axle 1 left, axle 1 right, axle 2 left, ... (y left).
+        """
+        return np.array([(x, s * self.y_wheel) for x in (self.x_axle_1, self.x_axle_2,
+                                                         self.x_axle_3) for s in (1, -1)])
+
+    @property
+    def mount_xy(self):
+        """Cabin mount points (x, y) from the cabin centroid ``-> (4, 2)``, order of dampers."""
+        return np.array([(sx * self.x_mount, sy * self.y_mount)
+                         for sx in (1, -1) for sy in (1, -1)])
+
+
+TRUCK_WHEELS = ('w1l', 'w1r', 'w2l', 'w2r', 'w3l', 'w3r')
+TRUCK_DAMPERS = ('cab_fl', 'cab_fr', 'cab_rl', 'cab_rr')
+TRUCK_DOFS = tuple(f'z_{w}' for w in TRUCK_WHEELS) + (
+    'z_f', 'alpha_f', 'gamma_f', 'z_c', 'alpha_c', 'gamma_c')
+
+
+def _point(body, x, y):
+    # d(point height)/dq of a point (x, y) of body 'f' or 'c': z + alpha y - gamma x.
+    row = np.zeros(len(TRUCK_DOFS))
+    i = TRUCK_DOFS.index(f'z_{body}')
+    row[i:i + 3] = (1.0, y, -x)
+    return row
+
+
+def _gram(rows, k):
+    # sum_i k row_i row_i^T (n, n), summed in row order: left and right neighbours are
+    # added next to each other, so mirror terms cancel exactly (no roll coupling in K, C).
+    out = np.zeros((rows.shape[1], rows.shape[1]))
+    for row in rows:
+        out += k * np.outer(row, row)
+    return out
+
+
+def truck(p, road=RoadParams()):
+    """Build the 12-DOF commercial vehicle (section IV.D, eq. 30-39) as a :class:`LinearPlant`.
+
+    Convention (ISO 8855 / ROS REP 103 body axes): x forward, y left, z up, from each
+    body's centroid. Roll alpha is right-handed about x (positive: left side up, right side
+    down), pitch gamma right-handed about y (positive: nose down), so that a point (x, y)
+    of a body is at ``z + alpha y - gamma x``, eq. 37-39 as printed. Degrees of freedom
+    :data:`TRUCK_DOFS` (6 wheels ``z_w``, chassis ``z_f, alpha_f, gamma_f``, cabin
+    ``z_c, alpha_c, gamma_c``; m and rad, from static equilibrium); states interleave
+    displacement and velocity, ``[q_0, q_0', q_1, q_1', ...]`` (24).
+
+    Equations: Lagrange's, from the potential and dissipation energies
+    ``V = 1/2 sum_i k_w (z_wi - r_i)^2 + 1/2 sum_i k_s (z_fi - z_wi)^2
+    + 1/2 sum_j k_c (z_cj - z_bj)^2`` and ``R = 1/2 sum_i c_s (z_fi' - z_wi')^2``
+    (z_fi chassis point over wheel i, z_bj / z_cj chassis / cabin point of mount j), so
+    ``M q'' + C q' + K q = K_r r - D^T F`` with M diagonal, K and C symmetric, and
+    ``v_d = D q'`` (cabin point minus chassis point, extension positive). Deviations from the
+    equations as printed:
+
+    - eq. 30: the damping term reads ``c_si (z_wi - z_fi')``; it is ``c_si (z_wi' - z_fi')``.
+    - eq. 33: with eq. 37-38 a vertical force F at x does the work ``-F x`` per unit pitch,
+      so both sums of eq. 33 take the minus that eq. 36 has:
+      ``I_fyy gamma_f'' = -sum_i (k_s (z_wi - z_fi) + c_s (..)) P_fxi
+      + sum_j (k_c (z_bj - z_cj) + f_j) P_bxj``. As printed (plus signs) the pitch row and
+      column of K would differ in sign: an unsymmetric, non-conservative coupling.
+    - eq. 31-36: the paper's f_j (cabin damper force on the cabin, up positive) is ``-F_j``
+      here (``F = c v_d`` acts as -F on the cabin and +F on the chassis).
+    - the text after eq. 36 calls m_f the cabin mass: it is m_c; Table 5's I_fvv and I_crr
+      are I_fyy and I_cxx.
+
+    Road: one input per tyre (order :data:`TRUCK_WHEELS`), left tyres on track 0 and right
+    tyres on track 1, delays = distance behind the front axle. Dampers
+    :data:`TRUCK_DAMPERS` at the cabin mounts; C_zs_vel is the cabin point's velocity,
+    C_zu_vel the chassis point's; C_body rows are cabin heave (m/s^2), roll and pitch
+    (rad/s^2) acceleration.
+    """
+    nq = len(TRUCK_DOFS)
+    mass = np.array([p.m_w] * 6 + [p.m_f, p.I_fxx, p.I_fyy, p.m_c, p.I_cxx, p.I_cyy])
+    wheels = np.eye(nq)[:6]
+    chassis_pts = np.array([_point('f', x, y) for x, y in p.wheel_xy])
+    cab_pts = np.array([_point('c', x, y) for x, y in p.mount_xy])
+    base_pts = np.array([_point('f', x + p.x_cab, y) for x, y in p.mount_xy])
+    susp = chassis_pts - wheels           # chassis suspension deflection rows (6, nq)
+    mounts = cab_pts - base_pts           # cabin mount deflection rows D (4, nq)
+    K = _gram(wheels, p.k_w) + _gram(susp, p.k_s) + _gram(mounts, p.k_c)
+    C = _gram(susp, p.c_s)
+    n = 2 * nq
+    pos, vel = slice(0, n, 2), slice(1, n, 2)
+    A = np.zeros((n, n))
+    A[pos, vel] = np.eye(nq)
+    A[vel, pos] = -K / mass[:, None]
+    A[vel, vel] = -C / mass[:, None]
+    B_road = np.zeros((n, 6))
+    B_road[vel] = p.k_w * wheels.T / mass[:, None]
+    B_force = np.zeros((n, 4))
+    B_force[vel] = -mounts.T / mass[:, None]
+
+    def on(rows, sl):
+        out = np.zeros((rows.shape[0], n))
+        out[:, sl] = rows
+        return out
+    body = np.zeros((3, n))
+    for row, dof in enumerate(('z_c', 'alpha_c', 'gamma_c')):
+        body[row, 2 * TRUCK_DOFS.index(dof) + 1] = 1.0
+    return LinearPlant(
+        name='truck',
+        state_names=tuple(f'{d}{suffix}' for d in TRUCK_DOFS for suffix in ('', '_dot')),
+        damper_names=TRUCK_DAMPERS,
+        A=A,
+        B_road=B_road,
+        B_force=B_force,
+        C_vd=on(mounts, vel),
+        C_defl=on(mounts, pos),
+        C_zs_vel=on(cab_pts, vel),
+        C_zu_vel=on(base_pts, vel),
+        C_body=body,
+        C_tyre=on(-p.k_w * wheels, pos),
+        D_tyre=np.full(6, p.k_w),
+        c_min=p.c_min,
+        c_max=p.c_max,
+        road_delays=tuple(float(p.x_axle_1 - x) for x, _ in p.wheel_xy),
+        road_tracks=tuple(0 if y > 0 else 1 for _, y in p.wheel_xy),
+        actuator_time_constant=p.actuator_time_constant,
+        velocity_noise_std=p.velocity_noise_std,
+        position_noise_std=p.position_noise_std,
+        road=road,
+    )
+
+
+MODELS = ('quarter_car', 'truck')
+_BUILDERS = {'quarter_car': (QuarterCarParams, quarter_car), 'truck': (TruckParams, truck)}
 
 
 def model_config_path(model):
@@ -178,9 +400,14 @@ def load_plant(model='quarter_car', path=None, overrides=None):
     if params.get('model', model) != model:
         raise ValueError(f'{path}: model is {params.get("model")!r}, expected {model!r}')
     road = RoadParams(**_section(params, 'road', path))
-    if model == 'quarter_car':
-        qc = QuarterCarParams(**_section(params, 'quarter_car', path))
-        plant = quarter_car(qc, road)
+    params_cls, build = _BUILDERS[model]
+    section = _section(params, model, path)
+    missing = [f.name for f in params_cls.__dataclass_fields__.values()
+               if f.name not in section and f.default is MISSING]
+    unknown = sorted(set(section) - set(params_cls.__dataclass_fields__))
+    if missing or unknown:
+        raise ValueError(f'{path}: {model}: missing parameters {missing}, unknown {unknown}')
+    plant = build(params_cls(**section), road)
     dt = float(params.get('dt', 0.001))
     if not dt > 0:
         raise ValueError(f'{path}: dt must be > 0, got {dt}')

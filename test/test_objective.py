@@ -127,7 +127,7 @@ def test_feasibility_first_rule():
 
 
 @pytest.mark.parametrize('kwargs, key', [
-    ({'model': 'truck'}, 'model'), ({'form': 'spline'}, 'form'),
+    ({'model': 'bus'}, 'model'), ({'form': 'spline'}, 'form'),
     ({'road_grade': 'Z'}, 'road grade'), ({'speed_kmh': 0.0}, 'speed_kmh'),
     ({'duration': -1.0}, 'duration'), ({'road_seeds': ()}, 'road_seeds'),
     ({'road_seeds': (1.5,)}, 'road_seeds'), ({'discard_s': 10.0, 'duration': 5.0},
