@@ -10,7 +10,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo test lint bench soak fuzz clean venv
+.PHONY: demo demo-truck test lint bench soak fuzz clean venv
 
 venv: $(STAMP)
 
@@ -22,6 +22,9 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py
 
 demo: $(STAMP)
 	$(PY) -m damper_control.demo
+
+demo-truck: $(STAMP)
+	$(PY) -m damper_control.demo --model truck
 
 test: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py

@@ -263,10 +263,16 @@ def load_curve(path, node_name=None):
     return curve, dict(prov) if isinstance(prov, dict) else {}
 
 
-def curve_document(curve, provenance=None, node_name='controller_node', mode='curve'):
-    """Return the parameter-file document (a dict) for a curve."""
-    body = {'mode': mode, 'c_min': curve.c_min, 'c_max': curve.c_max,
-            'curve': curve.to_params()}
+def curve_document(curve, provenance=None, node_name='controller_node', mode='curve',
+                   dampers=None):
+    """Return the parameter-file document (a dict) for a curve.
+
+    ``dampers``: the damper names the curve is for (the controller's ``dampers``), if given.
+    """
+    body = {'mode': mode}
+    if dampers is not None:
+        body['dampers'] = [str(d) for d in dampers]
+    body.update({'c_min': curve.c_min, 'c_max': curve.c_max, 'curve': curve.to_params()})
     if provenance:
         body['provenance'] = {str(k): _plain(v) for k, v in provenance.items()}
     return {node_name: {'ros__parameters': body}}
@@ -280,10 +286,11 @@ def _plain(v):
     return v
 
 
-def save_curve(path, curve, provenance=None, node_name='controller_node', header=None):
+def save_curve(path, curve, provenance=None, node_name='controller_node', header=None,
+               dampers=None):
     """Write a curve parameter file atomically (temp file + rename: never a half file)."""
-    text = yaml.safe_dump(curve_document(curve, provenance, node_name), sort_keys=False,
-                          default_flow_style=None, width=99)
+    text = yaml.safe_dump(curve_document(curve, provenance, node_name, dampers=dampers),
+                          sort_keys=False, default_flow_style=None, width=99)
     if header:
         text = ''.join(f'# {line}\n' for line in header.splitlines()) + text
     directory = os.path.dirname(os.path.abspath(path))

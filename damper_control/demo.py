@@ -1,8 +1,10 @@
 """damper_demo: the paper's comparison on its operating point (class D, 50 km/h, 50 s).
 
-Runs passive c_min, passive c_max, skyhook, ADD and the curve controller, keeps each bag
-under runs/demo/, and prints weighted RMS and jerk peak to peak with the changes against
-c_min and c_max, as the paper's Table 8 does for the truck.
+Runs passive c_min, passive c_max, skyhook, ADD and the curve controller on the quarter car
+(default) or the truck (``--model truck``, the paper's Table 8), keeps each bag under
+runs/demo/ (runs/demo_truck/), and prints the comfort figure (weighted RMS; for the truck
+the cabin's overall vibration total value) and jerk peak to peak with the changes against
+c_min and c_max, as the paper's Table 8 does.
 """
 
 import argparse
@@ -13,6 +15,7 @@ import time
 from damper_control import analysis
 from damper_control.run_scenario_cli import ProgressLine, run
 from damper_control.scenario import Scenario, strategy_law, load_scenario_plant
+from sim_plant.models import MODELS
 
 STRATEGIES = ('passive_min', 'passive_max', 'skyhook', 'add', 'curve')
 LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
@@ -21,7 +24,9 @@ LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
 
 def build_parser():
     p = argparse.ArgumentParser(prog='damper_demo', description=__doc__.splitlines()[0])
-    p.add_argument('--out', default='runs/demo', help='directory for the bags')
+    p.add_argument('--model', default='quarter_car', choices=list(MODELS))
+    p.add_argument('--out', help='directory for the bags (default runs/demo, or '
+                   'runs/demo_<model> for another model)')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
                    help='ros (default): plant, controller, recorder over DDS in lockstep')
     p.add_argument('--duration', type=float, default=50.0)
@@ -33,11 +38,13 @@ def build_parser():
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if args.out is None:
+        args.out = 'runs/demo' if args.model == 'quarter_car' else f'runs/demo_{args.model}'
     os.makedirs(args.out, exist_ok=True)
     rows = []
     notes = []
     for strategy in STRATEGIES:
-        scn = Scenario(strategy=strategy, road_grade=args.road_grade,
+        scn = Scenario(model=args.model, strategy=strategy, road_grade=args.road_grade,
                        speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed)
         if strategy == 'curve':
             plant, filled = load_scenario_plant(scn)
@@ -55,8 +62,9 @@ def main(argv=None):
               file=sys.stderr)
         rows.append((strategy, m))
     ref_min, ref_max = rows[0][1], rows[1][1]
-    print(f'\nClass {args.road_grade} road, {args.speed_kmh:g} km/h, {args.duration:g} s, '
-          f'seed {args.seed}, transport {args.transport}; bags in {args.out}/')
+    print(f'\n{args.model}, class {args.road_grade} road, {args.speed_kmh:g} km/h, '
+          f'{args.duration:g} s, seed {args.seed}, transport {args.transport}; bags in '
+          f'{args.out}/')
     print(f'{"strategy":<17}{"weighted RMS":>13}{"vs c_min":>10}{"vs c_max":>10}'
           f'{"jerk p-p":>10}{"vs c_min":>10}{"vs c_max":>10}')
     print(f'{"":<17}{"(m/s^2)":>13}{"":>10}{"":>10}{"(m/s^3)":>10}')

@@ -258,6 +258,20 @@ def overall_vtv(weighted_rms_by_axis, k_factors=SEAT_K_FACTORS):
     return np.sqrt(np.sum((k * aw) ** 2, axis=-1))
 
 
+def body_vtv(heave, roll, pitch, fs, discard_s=0.0):
+    """ISO 2631-1 overall vibration total value of a body (seat surface factors).
+
+    ``sqrt(a_wz^2 + (0.63 a_w,roll)^2 + (0.4 a_w,pitch)^2)`` with Wk on the heave
+    acceleration (m/s^2) and We on the roll and pitch accelerations (rad/s^2), each
+    ``(..., n)`` at ``fs`` Hz -> ``(...,)`` (m/s^2). Also returns the three weighted RMS
+    values: ``-> (vtv, a_wz, a_w_roll, a_w_pitch)``.
+    """
+    az = weighted_rms(heave, fs, 'Wk', discard_s)
+    ar = weighted_rms(roll, fs, 'We', discard_s)
+    ap = weighted_rms(pitch, fs, 'We', discard_s)
+    return overall_vtv({'z': az, 'roll': ar, 'pitch': ap}), az, ar, ap
+
+
 def jerk(a, fs):
     """Time derivative of acceleration by central differences: ``(..., n) -> (..., n)``.
 

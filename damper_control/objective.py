@@ -4,8 +4,10 @@ Cost. For each particle (a design vector of one curve form, see
 :func:`damper_control.curves.search_bounds`) the closed loop is simulated by
 :func:`sim_plant.simulate.simulate_batch` -- one call per particle batch and road, every
 particle of the batch on the same road -- and the cost is the ISO 2631-1 Wk-weighted RMS of
-the sprung-mass heave acceleration (m/s^2, :func:`damper_control.metrics.weighted_rms`).
-With several road seeds the figures are the means over the roads.
+the sprung-mass heave acceleration (m/s^2, :func:`damper_control.metrics.weighted_rms`);
+for a model whose body also rolls and pitches (the truck's cabin) it is the overall
+vibration total value (:func:`damper_control.metrics.body_vtv`: Wk heave, We roll and pitch,
+seat factors 0.63 and 0.4). With several road seeds the figures are the means over the roads.
 
 Common random numbers. The roads are built once, from their seeds, when the evaluator is
 built (:func:`damper_control.scenario.build_road`, the same realization ``run_scenario
@@ -52,10 +54,28 @@ from sim_plant.road import gq
 from sim_plant.simulate import simulate_batch
 
 DEFAULT_DISCARD_S = 3.0
+# Start-up transient dropped per model (see the module docstring): the truck's slowest mode,
+# the cabin roll (0.68 Hz, damping ratio 0.088 at c_min), settles its variance with a time
+# constant of 1.3 s, so 6 s leave e^-4.5 = 1 % of it.
+DISCARD_S_BY_MODEL = {'quarter_car': DEFAULT_DISCARD_S, 'truck': 6.0}
 INFEASIBLE_OFFSET = 1.0e6
 COST_NAME = 'ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2'
+COST_NAME_VTV = ('ISO 2631-1 overall vibration total value of the body (Wk heave, We roll and '
+                 'pitch, k = 0.63 and 0.4), m/s^2')
+
+
 CONSTRAINT_RULE = ('feasibility first (Deb 2000): cost = comfort if feasible, else '
                    f'{INFEASIBLE_OFFSET:g} + sum of relative violations max(0, value/limit - 1)')
+
+
+def has_rotation(plant):
+    """Return True if the plant's comfort body rolls or pitches (``C_body`` rows 1-2 != 0)."""
+    return bool(np.any(np.asarray(plant.C_body)[1:] != 0.0))
+
+
+def cost_name(plant):
+    """Return what the cost of a plant is: Wk heave RMS, or the overall VTV (roll, pitch)."""
+    return COST_NAME_VTV if has_rotation(plant) else COST_NAME
 
 
 class ObjectiveError(ValueError):
@@ -81,6 +101,8 @@ class CurveProblem:
     road_seeds: one road realization per seed (``numpy.random.default_rng(seed)``, as in
     :func:`damper_control.scenario.build_road`); the figures are means over them.
     dt: time step (s); None takes the model's config value.
+    discard_s: start-up transient left out of every figure (s); None takes the model's
+    :data:`DISCARD_S_BY_MODEL` value.
     """
 
     model: str = 'quarter_car'
@@ -89,7 +111,7 @@ class CurveProblem:
     speed_kmh: float = 50.0
     duration: float = 50.0
     road_seeds: Tuple[int, ...] = (1,)
-    discard_s: float = DEFAULT_DISCARD_S
+    discard_s: Optional[float] = None
     dt: Optional[float] = None
 
     def __post_init__(self):
@@ -109,6 +131,9 @@ class CurveProblem:
             raise ObjectiveError(f'road_seeds: expected one or more integers >= 0, got '
                                  f'{self.road_seeds!r}')
         object.__setattr__(self, 'road_seeds', tuple(int(s) for s in seeds))
+        if self.discard_s is None:
+            object.__setattr__(self, 'discard_s',
+                               DISCARD_S_BY_MODEL.get(self.model, DEFAULT_DISCARD_S))
         if isinstance(self.discard_s, bool) or not isinstance(self.discard_s, (int, float)) \
                 or not (math.isfinite(self.discard_s) and self.discard_s >= 0):
             raise ObjectiveError(f'discard_s: expected a finite value >= 0 s, got '
@@ -238,9 +263,16 @@ class CurveEvaluator:
         comfort = np.zeros(n_p)
         travel = np.zeros(n_p)
         tyre = np.zeros(n_p)
+        rotation = has_rotation(plant)
         for road in self.roads:
             res = simulate_batch(plant, self.dt, road, laws.CURVE, packed, c_ref=c_ref)
-            comfort += metrics.weighted_rms(res.sprung_accel, fs, 'Wk', self.problem.discard_s)
+            if rotation:
+                body = res.body_accel
+                comfort += metrics.body_vtv(body[..., 0], body[..., 1], body[..., 2], fs,
+                                            self.problem.discard_s)[0]
+            else:
+                comfort += metrics.weighted_rms(res.sprung_accel, fs, 'Wk',
+                                                self.problem.discard_s)
             travel += np.max(metrics.rms(res.deflection[:, n_drop:, :], axis=1), axis=1)
             tyre += np.max(metrics.rms(res.tyre_load[:, n_drop:, :], axis=1), axis=1)
         k = len(self.roads)

@@ -56,8 +56,9 @@ def build_parser():
     p.add_argument('--speed-kmh', type=float, default=50.0)
     p.add_argument('--duration', type=float, default=50.0, help='s of road per evaluation')
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
-    p.add_argument('--discard', type=float, default=obj_mod.DEFAULT_DISCARD_S,
-                   help='s of start-up transient left out of every figure (default 3)')
+    p.add_argument('--discard', type=float, default=None,
+                   help='s of start-up transient left out of every figure (default: 3 for '
+                   'the quarter car, 6 for the truck)')
     p.add_argument('--road-seeds', type=int, default=1,
                    help='number of roads the figures are averaged over (default 1)')
     p.add_argument('--iterations', type=int, default=500, help='PSO iteration budget')
@@ -140,7 +141,7 @@ def validate(args):
     fin = math.isfinite
     need(fin(args.speed_kmh) and args.speed_kmh > 0, f'--speed-kmh {args.speed_kmh}: must be > 0')
     need(fin(args.duration) and args.duration > 0, f'--duration {args.duration}: must be > 0')
-    need(fin(args.discard) and 0 <= args.discard < args.duration,
+    need(args.discard is None or (fin(args.discard) and 0 <= args.discard < args.duration),
          f'--discard {args.discard}: must be >= 0 and shorter than --duration {args.duration}')
     need(args.dt is None or (fin(args.dt) and 0 < args.dt <= 0.01),
          f'--dt {args.dt}: expected 0 < dt <= 0.01 s')
@@ -283,6 +284,7 @@ class _Run:
     scan: object = None
     started: float = 0.0
     dt: float = 0.0
+    cost: str = obj_mod.COST_NAME
 
 
 def provenance(args, problem, options, run, fig, result=None, command=None):
@@ -302,7 +304,7 @@ def provenance(args, problem, options, run, fig, result=None, command=None):
         'dt_s': float(run.dt),
         'road_seeds': list(problem.road_seeds),
         'discard_s': float(problem.discard_s),
-        'cost': obj_mod.COST_NAME,
+        'cost': run.cost,
         'pso_schedule': args.schedule,
         'pso_particles': options.n_particles,
         'pso_iterations': options.max_iter,
@@ -375,6 +377,7 @@ def optimize_grade(args, grade, paths, executor, command, err):
     run = _Run(grade, started=time.monotonic())
     evaluator = obj_mod.build_evaluator(problem)
     run.dt = evaluator.dt
+    run.cost = obj_mod.cost_name(evaluator.plant)
     objective = obj_mod.CurveObjective(
         evaluator, obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms), executor)
     lower, upper = objective.bounds
@@ -389,7 +392,8 @@ def optimize_grade(args, grade, paths, executor, command, err):
         prov = provenance(args, problem, options, run, fig, result, command)
         prov['history_csv'] = os.path.basename(hist_target)
         _atomic_write_text(hist_target, history_csv(run.rows))
-        curves.save_curve(target, curve, prov, header=_header(prov, prov['history_csv']))
+        curves.save_curve(target, curve, prov, header=_header(prov, prov['history_csv']),
+                          dampers=plant.damper_names)
         return prov
 
     def callback(state):

@@ -14,11 +14,12 @@ from damper_control import analysis
 from damper_control.bag import read_series
 from damper_control.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
                                      strategy_law)
+from sim_plant.models import MODELS
 
 
 def build_parser():
     p = argparse.ArgumentParser(prog='run_scenario', description=__doc__.splitlines()[0])
-    p.add_argument('--model', default='quarter_car', choices=['quarter_car'])
+    p.add_argument('--model', default='quarter_car', choices=list(MODELS))
     p.add_argument('--strategy', default='curve', choices=STRATEGIES)
     p.add_argument('--passive-c', type=float, help='N s/m, for --strategy passive')
     p.add_argument('--curve', help="curve parameter file (default: the model's class D curve)")

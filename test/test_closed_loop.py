@@ -110,6 +110,19 @@ def test_body_mode_pairs_body_motion_by_stamp_and_equals_inproc(tmp_path):
     assert summary['controller']['body_stale'] == '0'
 
 
+def test_truck_skyhook_over_dds_equals_inproc(tmp_path):
+    # Four cabin dampers, six wheels on two tracks: the same nodes, the model from config.
+    scn = Scenario(model='truck', strategy='skyhook', duration=2.0, seed=3)
+    summary = ros_transport.run_ros(scn, tmp_path / 'truck', timeout=180)
+    ref = run_inproc(scn).result
+    s = read_series(tmp_path / 'truck')
+    assert summary['timeouts'] == 0 and summary['samples'] == 2000
+    assert list(s['names']) == ['cab_fl', 'cab_fr', 'cab_rl', 'cab_rr']
+    assert np.max(np.abs(s['accel_linear'][:, 2] - ref.body_accel[0, :, 0])) <= 1e-9
+    assert np.max(np.abs(s['accel_angular'][:, :2] - ref.body_accel[0, :, 1:])) <= 1e-9
+    assert np.array_equal(s['command'], ref.command[0])
+
+
 def test_realtime_pace_keeps_the_wall_clock(tmp_path):
     scn = Scenario(strategy='passive_min', duration=1.0)
     summary = ros_transport.run_ros(scn, tmp_path / 'rt', pace='realtime', timeout=120)

@@ -330,3 +330,26 @@ def test_summarize_sine():
     assert step['rms'] == 1.0 and step['accel_p2p'] == 0.0   # only the kept second counts
     with pytest.raises(ValueError, match='1-D'):
         metrics.summarize(np.zeros((2, 100)), FS)
+
+
+def test_body_vtv_of_three_sinusoids_matches_the_analog_weightings():
+    # Heave at 5 Hz, roll at 1 Hz, pitch at 2 Hz, amplitudes 1, 0.5, 0.8: each weighted RMS
+    # is |W(f)| A / sqrt(2) from the analog ISO 2631-1 responses; the total uses k = 0.63
+    # (roll) and 0.4 (pitch).
+    fs, n = 1000.0, 40_000
+    t = np.arange(n) / fs
+    heave = np.sin(2 * np.pi * 5.0 * t)
+    roll = 0.5 * np.sin(2 * np.pi * 1.0 * t)
+    pitch = 0.8 * np.sin(2 * np.pi * 2.0 * t)
+    vtv, az, ar, ap = metrics.body_vtv(heave, roll, pitch, fs, discard_s=10.0)
+    wk = abs(metrics.weighting_response('Wk', np.array([5.0]))[0])
+    we = np.abs(metrics.weighting_response('We', np.array([1.0, 2.0])))
+    assert az == pytest.approx(wk / np.sqrt(2), rel=0.02)
+    assert ar == pytest.approx(0.5 * we[0] / np.sqrt(2), rel=0.02)
+    assert ap == pytest.approx(0.8 * we[1] / np.sqrt(2), rel=0.02)
+    assert vtv == pytest.approx(np.sqrt(az ** 2 + (0.63 * ar) ** 2 + (0.4 * ap) ** 2), rel=1e-12)
+    # Batched over leading axes: (2, n) -> (2,), the second row heave-only.
+    z = np.zeros_like(heave)
+    both = metrics.body_vtv(np.stack([heave, heave]), np.stack([roll, z]),
+                            np.stack([pitch, z]), fs, discard_s=10.0)[0]
+    assert both.shape == (2,) and both[0] == pytest.approx(vtv) and both[1] == pytest.approx(az)

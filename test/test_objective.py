@@ -223,3 +223,24 @@ def test_make_executor_rejects_both_and_bad_workers():
     with pytest.raises(ob.ObjectiveError, match='workers'):
         ob.make_executor(0)
     assert isinstance(ob.make_executor(), ob.SerialExecutor)
+
+
+def test_truck_cost_is_the_cabin_vibration_total_value_of_a_recorded_run(tmp_path):
+    # The objective's truck cost (kernel, mid-range c_ref) against the bag path: run the
+    # passive truck, write its bag, and take the comfort figure of the recorded series.
+    from damper_control.analysis import series_metrics
+    from damper_control.bag import read_series
+    from damper_control.run_bag import write_run_bag
+    from damper_control.scenario import run_inproc, Scenario
+    problem = ob.CurveProblem(model='truck', duration=12.0, road_seeds=(4,))
+    assert problem.discard_s == 6.0
+    ev = ob.build_evaluator(problem)
+    assert ob.cost_name(ev.plant) == ob.COST_NAME_VTV
+    fig = ev.evaluate_constants([800.0])
+    run = run_inproc(Scenario(model='truck', strategy='passive', passive_c=800.0,
+                              duration=12.0, seed=4))
+    write_run_bag(tmp_path / 'bag', run)
+    m = series_metrics(read_series(tmp_path / 'bag'), discard_s=6.0)
+    assert m['we_roll_rms'] > 0.1 * m['wk_rms']  # two tracks: the cabin rolls
+    assert fig.comfort[0] == pytest.approx(m['weighted_rms'], rel=2e-3)
+    assert fig.comfort[0] > m['wk_rms'] * 1.001  # roll and pitch count
