@@ -69,6 +69,9 @@ def build_parser():
                    'L-BFGS-B polish within the same evaluation budget); the plain swarm '
                    'with inertia paper (eq. 27: 0.9 -> 0.4, T = 25), linear (0.9 -> 0.4 '
                    'over the budget) or constant (0.7298)')
+    p.add_argument('--polish', type=float,
+                   help='share of the evaluation budget for the final L-BFGS-B polish, in '
+                   '[0, 1) (default 0.2 with ours, 0 otherwise; 0 turns it off)')
     p.add_argument('--stall-iter', type=int,
                    help='stop when the best cost has not improved over this many iterations')
     p.add_argument('--spread-tol', type=float,
@@ -151,6 +154,8 @@ def validate(args):
     need(args.seed >= 0, f'--seed {args.seed}: must be >= 0')
     need(args.stall_iter is None or args.stall_iter >= 1,
          f'--stall-iter {args.stall_iter}: must be >= 1')
+    need(args.polish is None or (fin(args.polish) and 0 <= args.polish < 1),
+         f'--polish {args.polish}: must be in [0, 1)')
     need(args.spread_tol is None or (fin(args.spread_tol) and args.spread_tol > 0),
          f'--spread-tol {args.spread_tol}: must be > 0')
     for name in ('max_travel_rms', 'max_tyre_load_rms'):
@@ -182,8 +187,10 @@ def pso_options(args):
                    'linear': pso.LinearInertia(0.9, 0.4, max(args.iterations, 1)),
                    'constant': pso.ConstantInertia()}[args.schedule]
         base = pso.PsoOptions(inertia=inertia)
+    polish = base.polish if args.polish is None else args.polish
     return dataclasses.replace(base, n_particles=args.particles, max_iter=args.iterations,
-                               stall_iter=args.stall_iter, spread_tol=args.spread_tol)
+                               stall_iter=args.stall_iter, spread_tol=args.spread_tol,
+                               polish=polish)
 
 
 # --- output --------------------------------------------------------------------------------

@@ -475,6 +475,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
 
     budget = n * (options.max_iter + 1)
     reserve = int(round(options.polish * budget)) if options.polish > 0 else None
+    polish_on = reserve is not None
     n_iter = 0       # swarm iterations done: the inertia schedule's index
     spread = _spread(pbest, span)
     n_polish = polish_nfev = 0
@@ -553,7 +554,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
                 reason = stop
                 break
 
-        if reserve is None or reason == 'callback' or not math.isfinite(pbest_cost[g]):
+        if not polish_on or reason == 'callback' or not math.isfinite(pbest_cost[g]):
             break
 
         # The polish phase, from the global best.
@@ -573,21 +574,31 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
         nfev += used
         n_polish += steps
         polish_nfev += used
+        improved = pf < pbest_cost[g] - 1e-12 * abs(pbest_cost[g])
         if pf < pbest_cost[g]:
             x[g] = pbest[g] = px
             pbest_cost[g] = pf
         if polish_how == 'callback':
             reason = 'callback'
             break
-        # Converged with budget left: back to the swarm (a restart around the polished best),
-        # keeping the same share of what is left for the next polish.
-        reserve = int(round(options.polish * (budget - nfev)))
-        if (polish_how.startswith('L-BFGS-B') and reason == 'max_iter' and n > 1
-                and n_restarts < options.restarts and n_iter < options.max_iter
-                and room(2 * n - 1)):
-            restart()
-            continue
-        break
+        if not polish_how.startswith('L-BFGS-B') or reason != 'max_iter':
+            break
+        if improved:
+            # Converged with budget left: back to the swarm, restarted around the polished
+            # best if restarts remain, keeping the same share of what is left for the next
+            # polish.
+            reserve = int(round(options.polish * (budget - nfev)))
+            if (n > 1 and n_restarts < options.restarts and n_iter < options.max_iter
+                    and room(2 * n - 1)):
+                restart()
+                continue
+        else:
+            # No gain (e.g. the best sits on a jump of a feasibility-first cost, where finite
+            # differences mean nothing): the swarm gets the rest of the budget, no more polish.
+            reserve = 0
+            polish_on = False
+        if n_iter >= options.max_iter or not room(n):
+            break
 
     fun = float(pbest_cost[g])
     message = _MESSAGES[reason]
@@ -650,7 +661,7 @@ def _polish(objective, x0, f0, lower, upper, max_evals, h0, on_step):
         res = _lbfgsb(fun_grad, x0, jac=True, method='L-BFGS-B',
                       bounds=np.column_stack((lower, upper)),
                       options={'maxfun': max_evals, 'maxiter': max_evals, 'ftol': 0.0,
-                               'gtol': 0.0})
+                               'gtol': 0.0, 'maxls': 8})
         how = f'L-BFGS-B ended ({res.message})'
     except _PolishEnd as end:
         how = 'budget spent' if str(end) == 'budget' else 'callback'

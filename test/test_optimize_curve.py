@@ -181,6 +181,7 @@ def test_binding_travel_constraint(tmp_path, capsys):
     (['--max-travel-rms', '-1'], '--max-travel-rms'),
     (['--max-tyre-load-rms', 'nan'], '--max-tyre-load-rms'),
     (['--spread-tol', '0'], '--spread-tol'),
+    (['--polish', '1'], '--polish'),
 ])
 def test_bad_arguments_fail_before_any_work(tmp_path, capsys, monkeypatch, extra, message):
     def no_work(*a, **k):
@@ -271,6 +272,8 @@ def test_schedules_map_to_pso_options():
         pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
     paper = cli.pso_options(parse(base + ['--schedule', 'paper']))
     assert paper.polish == 0.0 and paper.restarts == 0
+    assert cli.pso_options(parse(base + ['--polish', '0'])).polish == 0.0
+    assert cli.pso_options(parse(base + ['--schedule', 'paper', '--polish', '0.3'])).polish == 0.3
     assert paper.inertia == pso.ExponentialInertia(0.9, 0.4, 25.0)
     assert (paper.n_particles, paper.max_iter, paper.c1, paper.c2) == (7, 40, 2.0, 2.0)
     assert cli.pso_options(parse(base + ['--schedule', 'linear'])).inertia == \

@@ -428,7 +428,6 @@ def test_polish_keeps_the_evaluation_budget_and_the_box():
     # iterations with a NaN inertia.
     assert sum(len(b) == 5 for b in rec.batches) == r.n_polish > 0
     assert np.sum(np.isnan(r.inertia_history)) == r.n_polish
-    assert rec.batches[-1].shape == (5, 4)
     assert r.history.shape == (r.nit + 1,) and np.all(np.diff(r.history) <= 0.0)
 
 
@@ -555,3 +554,25 @@ def test_bad_schedules_and_other_arguments():
         minimize(sphere, lo, hi, np.random.default_rng(0), x0=np.zeros((11, 2)))
     with pytest.raises(ValueError, match='objective must return shape'):
         minimize(lambda x: np.sum(x), lo, hi, np.random.default_rng(0))
+
+
+def test_a_polish_without_gain_gives_the_rest_of_the_budget_back_to_the_swarm():
+    # Feasibility first with a flat feasible part (x0 <= 0.2 costs 0, beyond 1e6 + x0):
+    # nothing beats the best, L-BFGS-B gains nothing, and the swarm goes on without a
+    # restart until the evaluation budget is spent.
+    lo, hi = box(1.0, d=3)
+
+    def jump(x):
+        return np.where(x[:, 0] > 0.2, 1e6 + x[:, 0], 0.0)
+
+    rec = Recorder(jump)
+    opts = PsoOptions(max_iter=60, polish=0.2)
+    r = minimize(rec, lo, hi, np.random.default_rng(1), opts)
+    sizes = [len(b) for b in rec.batches]
+    first = sizes.index(4)
+    assert r.n_polish >= 1 and r.n_restarts == 0
+    # After the polish: swarm batches of 10 only, up to the budget of 10 * 61 evaluations.
+    tail = sizes[first + r.n_polish:]
+    assert tail and set(tail) == {10}
+    assert r.nfev == len(rec.points) <= 610 and r.nfev > 610 - 10
+    assert r.fun == np.concatenate(rec.costs).min() < 1e6
