@@ -13,7 +13,8 @@ proof        the multipoint curve against c_min, c_max and the best constant on 
 constrained  the same with a binding travel limit (below the travel RMS of c_min);
 schedules    paper / linear / constant / ours on the curve objective over 20 swarm seeds at a
              reduced budget (100 iterations x 10 particles x 10 s road): success rate and
-             median evaluations to reach within 0.1 % of the best cost any run found.
+             median evaluations to reach within 0.1 % of the best cost any run found;
+schedules_travel  the same under the travel limit, where the optimum is inside the box.
 
 Wall times depend on the machine's load (shared by several developers): the load average
 is printed with every timing.
@@ -190,11 +191,19 @@ def part_constrained():
              constant=scan.best_c)
 
 
-def part_schedules(n_seeds=20, iterations=100, duration=10.0):
-    header(f'schedules on the curve objective: {n_seeds} swarm seeds, {iterations} x 10 x '
-           f'{duration:g} s road (seed 1), reduced budget')
+def part_schedules(n_seeds=20, iterations=100, duration=10.0, constraints=None):
+    """``constraints``: None, or 'binding' for a travel limit at 85 % of c_min's travel."""
     ev = ob.build_evaluator(ob.CurveProblem(duration=duration))
-    objective = ob.CurveObjective(ev)
+    label = ''
+    cons = ob.Constraints()
+    if constraints == 'binding':
+        c_min_travel = float(ev.evaluate_constants([ev.plant.c_min]).travel_rms[0])
+        cons = ob.Constraints(max_travel_rms=0.85 * c_min_travel)
+        label = (f', travel RMS <= {cons.max_travel_rms:.4f} m (85 % of the '
+                 f'c_min travel {c_min_travel:.4f} m)')
+    header(f'schedules on the curve objective{label}: {n_seeds} swarm seeds, {iterations} x '
+           f'10 x {duration:g} s road (seed 1), reduced budget')
+    objective = ob.CurveObjective(ev, cons)
     base = pso.PsoOptions(max_iter=iterations)
     schedules = {
         'paper': base,
@@ -227,9 +236,11 @@ def part_schedules(n_seeds=20, iterations=100, duration=10.0):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument('--part', action='append',
-                   choices=['full', 'executors', 'forms', 'proof', 'constrained', 'schedules'])
+                   choices=['full', 'executors', 'forms', 'proof', 'constrained', 'schedules',
+                            'schedules_travel'])
     args = p.parse_args(argv)
-    parts = args.part or ['full', 'executors', 'forms', 'proof', 'constrained', 'schedules']
+    parts = args.part or ['full', 'executors', 'forms', 'proof', 'constrained', 'schedules',
+                          'schedules_travel']
     with tempfile.TemporaryDirectory() as tmp:
         forms = None
         if 'full' in parts:
@@ -244,6 +255,8 @@ def main(argv=None):
             part_constrained()
         if 'schedules' in parts:
             part_schedules()
+        if 'schedules_travel' in parts:
+            part_schedules(constraints='binding')
     return 0
 
 

@@ -76,6 +76,9 @@ def main(argv=None):
             for ref in (ref_min, ref_max):
                 cells.append(f'{analysis.relative_change(m[key], ref[key]):>+9.1f}%')
         print(''.join(cells))
+    if any('we_roll_rms' in m for _, m in rows):
+        print('weighted RMS here: the overall vibration total value of the body (ISO 2631-1: '
+              'Wk heave, We roll and pitch, k = 0.63 and 0.4)')
     for note in notes:
         print(f'note: {note}')
     return 0

@@ -419,9 +419,24 @@ def test_run_inproc_drives_the_truck(strategy):
     assert np.all(np.isfinite(run.result.x))
 
 
-def test_truck_curve_needs_its_curve_file():
-    with pytest.raises(FileNotFoundError, match='truck_D.yaml'):
-        run_inproc(Scenario(model='truck', strategy='curve', duration=1.0))
+def test_the_shipped_truck_curve_serves_the_four_cabin_dampers():
+    from damper_control import curves, objective as ob
+    from damper_control.paths import config_path
+    path = config_path('curves', 'truck_D.yaml')
+    curve, prov = curves.load_curve(str(path))
+    params = curves.read_node_params(str(path), 'controller_node')
+    assert params['dampers'] == ['cab_fl', 'cab_fr', 'cab_rl', 'cab_rr']
+    assert (curve.c_min, curve.c_max) == (500.0, 3000.0)
+    assert prov['model'] == 'truck' and prov['discard_s'] == 6.0
+    # On its training road it beats both passive settings, and the file holds what the
+    # objective scores for it, exactly.
+    assert prov['best_cost'] < min(prov['cost_c_min'], prov['cost_c_max'])
+    ev = ob.build_evaluator(ob.CurveProblem(model='truck', duration=prov['duration_s'],
+                                            road_seeds=tuple(prov['road_seeds'])))
+    assert ev.evaluate_packed(curve.packed).comfort[0] == prov['best_cost']
+    run = run_inproc(Scenario(model='truck', strategy='curve', duration=1.0))
+    cmd = run.result.command[0]
+    assert cmd.shape == (1000, 4) and np.all((cmd >= 500.0) & (cmd <= 3000.0))
 
 
 def test_bag_metrics_give_the_cabin_overall_vibration_total_value(tmp_path):

@@ -1,20 +1,21 @@
-# Damping curve found by optimize_curve (2026-12-15T04:47:52+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T05:28:41+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_B.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml' --quiet
 controller_node:
   ros__parameters:
     mode: curve
+    dampers: [qc]
     c_min: 500.0
     c_max: 2000.0
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 500.0, 500.0, 2000.0, 784.3012010597329, 744.5829812595724, 500.0, 500.0]
+      coefficients: [500.0, 500.0, 500.0, 2000.0, 784.302439050461, 744.5824125830183, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-15T04:47:52+00:00'
+      date: '2026-12-15T05:28:41+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
-        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml' --quiet
       complete: true
       model: quarter_car
       form: multipoint
@@ -38,16 +39,16 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 493
-      pso_nfev: 5006
+      pso_nit: 492
+      pso_nfev: 5004
       pso_reason: max_iter
-      pso_restarts: 10
-      pso_polish_steps: 24
-      pso_polish_nfev: 216
-      wall_time_s: 38.067
-      best_cost: 0.3356883617176977
-      travel_rms: 0.008201515019614459
-      tyre_load_rms: 670.4844930861113
+      pso_restarts: 9
+      pso_polish_steps: 7
+      pso_polish_nfev: 63
+      wall_time_s: 38.714
+      best_cost: 0.3356883617176877
+      travel_rms: 0.008201515412771915
+      tyre_load_rms: 670.4845137431658
       feasible: true
       c_min: 500.0
       cost_c_min: 0.34044863012545273
@@ -62,9 +63,9 @@ controller_node:
       best_constant_travel_rms: 0.00851265905084208
       best_constant_tyre_load_rms: 667.8860812113276
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.3982339732137805
-      gain_vs_c_max_pct: -30.01806136178392
-      gain_vs_best_constant_pct: -1.2013436770033414
+      gain_vs_c_min_pct: -1.3982339732167337
+      gain_vs_c_max_pct: -30.018061361786017
+      gain_vs_best_constant_pct: -1.2013436770062946
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
       history_csv: quarter_car_B.history.csv

@@ -1,9 +1,10 @@
-# Damping curve found by optimize_curve (2026-12-15T04:48:33+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T05:29:21+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_C.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml' --quiet
 controller_node:
   ros__parameters:
     mode: curve
+    dampers: [qc]
     c_min: 500.0
     c_max: 2000.0
     curve:
@@ -13,9 +14,9 @@ controller_node:
         500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-15T04:48:33+00:00'
+      date: '2026-12-15T05:29:21+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
-        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml' --quiet
       complete: true
       model: quarter_car
       form: multipoint
@@ -39,13 +40,13 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 494
-      pso_nfev: 5009
+      pso_nit: 492
+      pso_nfev: 5004
       pso_reason: max_iter
-      pso_restarts: 10
-      pso_polish_steps: 31
-      pso_polish_nfev: 279
-      wall_time_s: 40.481
+      pso_restarts: 9
+      pso_polish_steps: 7
+      pso_polish_nfev: 63
+      wall_time_s: 39.1
       best_cost: 0.6702146295010672
       travel_rms: 0.016390399870113845
       tyre_load_rms: 1333.3953761358578

@@ -1,9 +1,10 @@
-# Damping curve found by optimize_curve (2026-12-15T04:49:51+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T05:30:41+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: quarter_car_E.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+# optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml' --quiet
 controller_node:
   ros__parameters:
     mode: curve
+    dampers: [qc]
     c_min: 500.0
     c_max: 2000.0
     curve:
@@ -12,9 +13,9 @@ controller_node:
       coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 590.8261062368208]
     provenance:
       generator: optimize_curve
-      date: '2026-12-15T04:49:51+00:00'
+      date: '2026-12-15T05:30:41+00:00'
       command: optimize_curve --model quarter_car --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
-        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml'
+        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/quarter_car_{grade}.yaml' --quiet
       complete: true
       model: quarter_car
       form: multipoint
@@ -38,13 +39,13 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 494
-      pso_nfev: 5009
+      pso_nit: 492
+      pso_nfev: 5004
       pso_reason: max_iter
-      pso_restarts: 10
-      pso_polish_steps: 31
-      pso_polish_nfev: 279
-      wall_time_s: 37.0
+      pso_restarts: 9
+      pso_polish_steps: 7
+      pso_polish_nfev: 63
+      wall_time_s: 40.936
       best_cost: 2.6956436135987514
       travel_rms: 0.06740355659919298
       tyre_load_rms: 5335.418625303676
