@@ -24,9 +24,12 @@ Our improvements over the paper's algorithm, both off by default:
   personal bests forgotten);
 * a polish (``PsoOptions.polish``): the last 20 % of the evaluation budget goes to a bounded
   L-BFGS-B local search from the global best, with forward-difference gradients evaluated
-  as one batch of ``n_dims + 1`` points per step. If it converges early, the swarm restarts
-  around the polished best with what is left. The budget then counts evaluations, restarts
-  included, so ours spends no more than the paper's ``n_particles * (max_iter + 1)``.
+  as one batch of ``n_dims + 1`` points per step. If it converges early with a gain, the
+  swarm restarts around the polished best with what is left; without a gain (a best on the
+  jump of a feasibility-first cost) the swarm gets the rest as it was. The budget then
+  counts evaluations, restarts included, so ours spends no more than the paper's
+  ``n_particles * (max_iter + 1)``. Under a binding constraint at a short budget the polish
+  costs more than it gains (README, "Tuning a curve offline"): set ``polish=0`` there.
 
 :data:`IMPROVED_OPTIONS` (Table 4 plus both) is what ``optimize_curve`` uses by default. In
 ``bench/bench_pso_schedules.py`` (10-D, Table 4 budget, 100 seeds) it reaches the Sphere
@@ -196,8 +199,11 @@ class PsoOptions:
         would eat into the reserve (or by end condition 2 or 3), then L-BFGS-B
         (``scipy.optimize``, box-bounded) runs from the global best with forward-difference
         gradients, one objective call of ``n_dims + 1`` points per step, until it converges
-        or the budget is spent. It never makes the result worse: the best point evaluated
-        is returned. The callback sees these steps as iterations with ``phase='polish'``.
+        or the budget is spent. Converged with a gain and budget left: a restart (if any
+        remain) and the swarm goes on, the same share kept for a next polish; converged
+        without a gain: the swarm goes on as it was with the rest, no more polish. It never
+        makes the result worse: the best point evaluated is returned. The callback sees
+        these steps as iterations with ``phase='polish'``.
     polish_step: forward-difference step of the polish as a fraction of ``upper - lower``
         (> 0); steps at the upper bound go inwards.
     """

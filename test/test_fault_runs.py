@@ -248,7 +248,10 @@ def test_realtime_late_and_missed_counts_are_in_the_summary_and_the_bag(tmp_path
 
 
 _CTRL_C = '''
-import os, sys
+import os, signal, sys
+# A runner started in the background (make test &) ignores SIGINT, and Python keeps an
+# inherited SIG_IGN: restore the default so that Ctrl-C raises KeyboardInterrupt here.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 from damper_control.ros_transport import run_ros
 from damper_control.scenario import Scenario
 
