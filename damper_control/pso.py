@@ -491,7 +491,8 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
         # With a polish reserve the swarm phase must leave the reserve untouched.
         return reserve is None or nfev + extra <= budget - reserve
 
-    def restart():
+    def restart(at_nit):
+        # Re-sample every particle but the global best; the stall window starts at at_nit.
         nonlocal g, spread, n_restarts, last_restart_nit, nfev
         others = np.flatnonzero(np.arange(n) != g)
         xr, vr = sample(others.size)
@@ -502,7 +503,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
         g = int(np.argmin(pbest_cost))
         spread = _spread(pbest, span)
         n_restarts += 1
-        last_restart_nit = len(history) - 1
+        last_restart_nit = at_nit
 
     while True:
         # The swarm phase.
@@ -542,9 +543,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
                                              options.restart_stall_tol)))
             if (want_restart and n_restarts < options.restarts and n_iter < options.max_iter
                     and n > 1 and room(2 * n - 1)):
-                history.append(best)   # restart() takes the window from here
-                restart()
-                history.pop()
+                restart(nit)
                 stop = None
 
             history.append(float(pbest_cost[g]))
@@ -596,7 +595,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
             reserve = int(round(options.polish * (budget - nfev)))
             if (n > 1 and n_restarts < options.restarts and n_iter < options.max_iter
                     and room(2 * n - 1)):
-                restart()
+                restart(len(history) - 1)
                 continue
         else:
             # No gain (e.g. the best sits on a jump of a feasibility-first cost, where finite
