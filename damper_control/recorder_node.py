@@ -6,7 +6,9 @@ Subscribes with ``raw=True`` (no deserialization) to the run topics of
 time of each message is its header stamp (simulation time; Clock: its clock field), so a
 run gives the same bag times on every replay, and messages are written in (stamp, topic)
 order: a small reorder buffer holds each message until every high-rate topic has passed its
-stamp (/diagnostics does not hold the others back).
+stamp (/diagnostics does not hold the others back). A /diagnostics message that arrives after
+the streams have been written past its stamp is logged at the time already written (its
+header keeps the stamp; counted as ``retimed``), so the bag stays in log-time order.
 
 Subscriptions are RELIABLE with a deep KEEP_LAST history (``qos_depth``), so that a burst
 does not overwrite unread samples. On SIGINT or SIGTERM it stops listening for new work,
@@ -112,6 +114,7 @@ class RecorderNode(Node):
         self._heap = []
         self._seq = 0
         self.out_of_order = 0
+        self.retimed = 0
         self.forced = 0
         self._flushed = -1
         self.last_rx = time.monotonic()
@@ -149,7 +152,13 @@ class RecorderNode(Node):
             if diagnostics:
                 self._note_diagnostics(data)
             if stamp < self._flushed:
-                # Older than what is already written (a late diagnostics message, say).
+                if not stream:
+                    # A late /diagnostics (its publisher's clock lags the streams): log it
+                    # at the time already written, so the bag stays in log-time order.
+                    self.retimed += 1
+                    self._write(topic, self._flushed, data)
+                    return
+                # A stream older than what is already written: kept at its stamp, counted.
                 self.out_of_order += 1
                 self._write(topic, stamp, data)
                 return
@@ -214,6 +223,7 @@ class RecorderNode(Node):
                 self.unanswered + (self._open_sample is not None))
         out['recorder.messages'] = str(self.writer.message_count)
         out['recorder.out_of_order'] = str(self.out_of_order)
+        out['recorder.retimed'] = str(self.retimed)
         return out
 
     def close(self):
@@ -226,6 +236,7 @@ class RecorderNode(Node):
         self.writer.close()
         return {'node': NODE_NAME, 'bag': self.path, 'counts': dict(self.counts),
                 'messages': self.writer.message_count, 'out_of_order': self.out_of_order,
+                'retimed': self.retimed,
                 'forced_by_buffer': self.forced, 'flushes': self.flushes, 'run': counts,
                 'cpu_time': time.process_time()}
 

@@ -237,3 +237,34 @@ def test_plant_stops_on_divergence_with_a_clear_error():
         if node is not None:
             node.destroy_node()
         rclpy.shutdown(context=ctx)
+
+
+def test_a_late_diagnostics_message_keeps_the_bag_in_log_time_order(tmp_path):
+    # Its publisher's clock lags the streams: logged at the time already written, with its
+    # own header stamp kept in the message.
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
+    from damper_control.recorder_node import RecorderNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = RecorderNode(context=ctx, parameter_overrides=[
+            Parameter('bag', value=str(tmp_path / 'bag')), Parameter('flush_period', value=0.0),
+            Parameter('topics', value=[ros_msgs.TOPIC_RIDE_HEIGHT, ros_msgs.TOPIC_DIAGNOSTICS])])
+        ride = node._callback(ros_msgs.TOPIC_RIDE_HEIGHT)
+        diag = node._callback(ros_msgs.TOPIC_DIAGNOSTICS)
+        for k in (1, 2):
+            ride(serialize_message(ros_msgs.joint_state_msg(k * 10**9, ('qc',), [0.0], [0.0])))
+        late = DiagnosticArray()
+        late.header.stamp.sec, late.header.stamp.nanosec = 0, 500_000_000
+        diag(serialize_message(late))
+        summary = node.close()
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+    assert (summary['retimed'], summary['out_of_order']) == (1, 0)
+    msgs = list(BagReader(tmp_path / 'bag').messages())
+    assert [m.log_time_ns for m in msgs] == [10**9, 2 * 10**9, 2 * 10**9]
+    assert msgs[-1].topic == ros_msgs.TOPIC_DIAGNOSTICS
+    assert ros_msgs.stamp_of(msgs[-1].data) == 500_000_000
