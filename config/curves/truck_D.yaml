@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-15T05:35:14+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-15T06:14:12+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: truck_D.history.csv. Reproduce with:
-# optimize_curve --model truck --form multipoint --road-grade D --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out config/curves/truck_D.yaml --quiet
+# optimize_curve --model truck --form multipoint --grades B,C,D,E --speed-kmh 50 --duration 50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/truck_{grade}.yaml' --quiet
 controller_node:
   ros__parameters:
     mode: curve
@@ -14,9 +14,9 @@ controller_node:
         1356.4675072265482, 1320.8926030629352]
     provenance:
       generator: optimize_curve
-      date: '2026-12-15T05:35:14+00:00'
-      command: optimize_curve --model truck --form multipoint --road-grade D --speed-kmh 50 --duration
-        50 --iterations 500 --particles 10 --seed 1 --out config/curves/truck_D.yaml --quiet
+      date: '2026-12-15T06:14:12+00:00'
+      command: optimize_curve --model truck --form multipoint --grades B,C,D,E --speed-kmh 50 --duration
+        50 --iterations 500 --particles 10 --seed 1 --out 'config/curves/truck_{grade}.yaml' --quiet
       complete: true
       model: truck
       form: multipoint
@@ -47,7 +47,7 @@ controller_node:
       pso_restarts: 9
       pso_polish_steps: 7
       pso_polish_nfev: 63
-      wall_time_s: 271.967
+      wall_time_s: 396.519
       best_cost: 0.8280403653956923
       travel_rms: 0.03228554763509026
       tyre_load_rms: 14047.935323727275
