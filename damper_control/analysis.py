@@ -36,12 +36,10 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
     out = dict(metrics.summarize(lin[:, 2], fs, discard_s))
     out['wk_rms'] = out['weighted_rms']
     if np.any(ang[:, :2] != 0.0):
-        roll = float(metrics.weighted_rms(ang[:, 0], fs, 'We', discard_s))
-        pitch = float(metrics.weighted_rms(ang[:, 1], fs, 'We', discard_s))
-        out['we_roll_rms'] = roll
-        out['we_pitch_rms'] = pitch
-        out['weighted_rms'] = float(metrics.overall_vtv(
-            {'z': out['wk_rms'], 'roll': roll, 'pitch': pitch}))
+        vtv, _, roll, pitch = metrics.body_vtv(lin[:, 2], ang[:, 0], ang[:, 1], fs, discard_s)
+        out['we_roll_rms'] = float(roll)
+        out['we_pitch_rms'] = float(pitch)
+        out['weighted_rms'] = float(vtv)
     out['duration_s'] = float(t[-1] - t[0] + 1.0 / fs)
     out['samples'] = int(t.size)
     # A bag with holes (a lossy recording) makes jerk and PSDs meaningless: say so.
