@@ -253,10 +253,10 @@ def build_law(values):
     return ControlLaw(mode, params, c_min, c_max, dampers, curve)
 
 
-def fault_limits(values, defaults=None):
+def fault_limits(values):
     """Validate the input-check and watchdog parameters (name -> value).
 
-    A missing value is taken from ``defaults`` (default: config/controller.yaml).
+    A missing value is taken from config/controller.yaml.
 
     Returns ``(max_velocity, max_deflection, max_accel, sensor_timeout, watchdog_period,
     recovery_samples)``; ValueError naming the parameter otherwise.
@@ -264,8 +264,7 @@ def fault_limits(values, defaults=None):
     out = []
     keys = ('max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
             'watchdog_period', 'recovery_samples')
-    if defaults is None and any(values.get(k) is None for k in keys):
-        defaults = _defaults()
+    defaults = _defaults() if any(values.get(k) is None for k in keys) else None
     for key in keys[:-1]:
         v = values.get(key)
         v = defaults[key] if v is None else v

@@ -485,7 +485,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
     n_iter = 0       # swarm iterations done: the inertia schedule's index
     spread = _spread(pbest, span)
     n_polish = polish_nfev = 0
-    polish_how = None
+    polish_note = None   # how the last polish ended, for the message
 
     def room(extra):
         # With a polish reserve the swarm phase must leave the reserve untouched.
@@ -573,7 +573,7 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
                 inertia=math.nan, nfev=nfev + used, elapsed=time.perf_counter() - t_start,
                 spread=spread, n_restarts=n_restarts, phase='polish')))
 
-        px, pf, steps, used, polish_how = _polish(
+        px, pf, steps, used, ended, polish_note = _polish(
             objective, pbest[g].copy(), float(pbest_cost[g]), lower, upper, budget - nfev,
             options.polish_step * span, on_step)
         nfev += used
@@ -583,10 +583,10 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
         if pf < pbest_cost[g]:
             x[g] = pbest[g] = px
             pbest_cost[g] = pf
-        if polish_how == 'callback':
+        if ended == 'callback':
             reason = 'callback'
             break
-        if not polish_how.startswith('L-BFGS-B') or reason != 'max_iter':
+        if ended != 'converged' or reason != 'max_iter':
             break
         if improved:
             # Converged with budget left: back to the swarm, restarted around the polished
@@ -607,8 +607,8 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
 
     fun = float(pbest_cost[g])
     message = _MESSAGES[reason]
-    if polish_how is not None and reason != 'callback':
-        message += f'; then polish: {polish_how}'
+    if polish_note is not None and reason != 'callback':
+        message += f'; then polish: {polish_note}'
     success = math.isfinite(fun) and reason != 'callback'
     if not math.isfinite(fun):
         message += '; no finite cost was found'
@@ -628,8 +628,10 @@ def _polish(objective, x0, f0, lower, upper, max_evals, h0, on_step):
 
     Every step evaluates ``x`` and ``x + h_i e_i`` (``n_dims + 1`` points) in one objective
     call. ``on_step(best_x, best_cost, evaluations so far)`` runs after each step; a true
-    return ends the polish. ``-> (best x, best cost, steps, evaluations, how it ended)``;
-    the best is over every point evaluated, so it is never worse than ``(x0, f0)``.
+    return ends the polish. ``-> (best x, best cost, steps, evaluations, ended, note)``:
+    ``ended`` is 'converged' (L-BFGS-B stopped by itself), 'budget' or 'callback', ``note``
+    says it in words. The best is over every point evaluated, so it is never worse than
+    ``(x0, f0)``.
     """
     from scipy.optimize import minimize as _lbfgsb  # only the polish needs scipy
 
@@ -661,13 +663,14 @@ def _polish(objective, x0, f0, lower, upper, max_evals, h0, on_step):
         return float(cost[0]), grad
 
     if max_evals < d + 1:
-        return best['x'], best['f'], 0, 0, 'no budget left'
+        return best['x'], best['f'], 0, 0, 'budget', 'no budget left'
     try:
         res = _lbfgsb(fun_grad, x0, jac=True, method='L-BFGS-B',
                       bounds=np.column_stack((lower, upper)),
                       options={'maxfun': max_evals, 'maxiter': max_evals, 'ftol': 0.0,
                                'gtol': 0.0, 'maxls': 8})
-        how = f'L-BFGS-B ended ({res.message})'
+        ended, note = 'converged', f'L-BFGS-B ended ({res.message})'
     except _PolishEnd as end:
-        how = 'budget spent' if str(end) == 'budget' else 'callback'
-    return best['x'], best['f'], best['steps'], best['nfev'], how
+        ended = str(end)
+        note = 'budget spent' if ended == 'budget' else 'callback'
+    return best['x'], best['f'], best['steps'], best['nfev'], ended, note

@@ -370,8 +370,8 @@ def truck(p, road=RoadParams()):
     )
 
 
-MODELS = ('quarter_car', 'truck')
 _BUILDERS = {'quarter_car': (QuarterCarParams, quarter_car), 'truck': (TruckParams, truck)}
+MODELS = tuple(_BUILDERS)
 
 
 def model_config_path(model):
