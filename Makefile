@@ -21,10 +21,10 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(PY) -m damper_control.demo
+	$(PY) -m damper_control.cli.demo
 
 demo-truck: $(STAMP)
-	$(PY) -m damper_control.demo --model truck
+	$(PY) -m damper_control.cli.demo --model truck
 
 test: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py

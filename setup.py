@@ -39,13 +39,13 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'run_scenario = damper_control.run_scenario_cli:main',
-            'analyze_bag = damper_control.analyze_bag_cli:main',
-            'damper_demo = damper_control.demo:main',
-            'optimize_curve = damper_control.optimize_curve_cli:main',
-            'controller_node = damper_control.controller_node:main',
-            'plant_node = sim_plant.plant_node:main',
-            'recorder_node = damper_control.recorder_node:main',
+            'run_scenario = damper_control.cli.run_scenario:main',
+            'analyze_bag = damper_control.cli.analyze_bag:main',
+            'damper_demo = damper_control.cli.demo:main',
+            'optimize_curve = damper_control.cli.optimize_curve:main',
+            'controller_node = damper_control.ros.controller_node:main',
+            'plant_node = damper_control.ros.plant_node:main',
+            'recorder_node = damper_control.ros.recorder_node:main',
         ],
     },
 )

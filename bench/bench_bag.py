@@ -17,7 +17,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
 
 from damper_control import bag  # noqa: E402
-from damper_control import msg_codec as mc  # noqa: E402
+from damper_control.bag import cdr as mc  # noqa: E402
 
 NAMES = ('fl', 'fr', 'rl', 'rr')
 

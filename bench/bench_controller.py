@@ -35,7 +35,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from damper_control import ros_msgs, ros_transport  # noqa: E402
+from damper_control.ros import msgs as ros_msgs  # noqa: E402
+from damper_control.ros import transport as ros_transport  # noqa: E402
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
 RATE = 1000.0
@@ -52,7 +53,7 @@ def _run(executor, duration, warmup, extra=()):
     os.environ['ROS_DOMAIN_ID'] = str(domain)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     ctrl = subprocess.Popen(
-        [sys.executable, '-m', 'damper_control.controller_node', '--executor', executor,
+        [sys.executable, '-m', 'damper_control.ros.controller_node', '--executor', executor,
          '--ros-args', '--log-level', 'warn', '-p', f'dampers:=[{",".join(DAMPERS)}]']
         + [a for kv in extra for a in ('-p', kv)],
         stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)
@@ -152,7 +153,7 @@ _PROBE = '''
 import sys, rclpy
 from rclpy.executors import ExternalShutdownException
 from sensor_msgs.msg import JointState
-from damper_control import ros_msgs
+from damper_control.ros import msgs as ros_msgs
 rclpy.init()
 node = rclpy.create_node('spin_probe')
 pub = node.create_publisher(JointState, '/probe/out', ros_msgs.qos_profile('reliable'))

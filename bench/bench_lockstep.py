@@ -1,6 +1,6 @@
 """Bench the closed loop over DDS: a 50 s lockstep quarter-car run (target <= 30 s wall).
 
-Runs :func:`damper_control.ros_transport.run_ros` (three processes, bag recorded) on the
+Runs :func:`damper_control.ros.transport.run_ros` (three processes, bag recorded) on the
 default scenario (curve strategy, ISO class D at 50 km/h) and prints wall time (whole run:
 start, loop, stop), the plant's loop time, start-up and shut-down, timeouts and the CPU
 seconds of each node. Then, on shorter runs (``--compare-duration``, 10 s), side by side:
@@ -24,8 +24,8 @@ import tempfile
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from damper_control.ros_transport import run_ros  # noqa: E402
-from damper_control.scenario import Scenario  # noqa: E402
+from damper_control.ros.transport import run_ros  # noqa: E402
+from damper_control.tools.scenario import Scenario  # noqa: E402
 
 
 def _run(duration, **kw):

@@ -4,7 +4,7 @@ import time
 
 import numpy as np
 
-from damper_control import metrics
+from damper_control.core import metrics
 
 
 def main():

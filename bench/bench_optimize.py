@@ -30,7 +30,9 @@ import time
 
 import numpy as np
 
-from damper_control import curves, objective as ob, optimize_curve_cli as cli, pso
+from damper_control.cli import optimize_curve as cli
+from damper_control.core import curves
+from damper_control.optim import objective as ob, pso
 
 FRESH = tuple(range(101, 111))
 TRAVEL_LIMIT = 0.030  # m: the travel RMS of c_min on the training road is ~0.036 m

@@ -32,7 +32,7 @@ import time
 
 import numpy as np
 
-from damper_control import pso
+from damper_control.optim import pso
 
 
 def sphere(x):

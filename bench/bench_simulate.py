@@ -14,7 +14,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from damper_control import laws
+from damper_control.core import laws
 from sim_plant import road
 from sim_plant.models import load_plant
 from sim_plant.simulate import simulate_batch

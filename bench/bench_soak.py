@@ -77,8 +77,8 @@ def handler_cost(n, kind='clean'):
     import rclpy
     from rclpy.parameter import Parameter
 
-    from damper_control import controller_node as cn
-    from damper_control import ros_msgs
+    from damper_control.ros import controller_node as cn
+    from damper_control.ros import msgs as ros_msgs
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     node = cn.ControllerNode(context=ctx, parameter_overrides=[
@@ -114,9 +114,9 @@ def handler_cost(n, kind='clean'):
 # ---------------------------------------------------------------------------- soak
 
 def soak(minutes, rate, fault_at, gap, record, executor):
-    from damper_control import ros_msgs, ros_transport
-    from damper_control.curves import load_curve
-    from damper_control.scenario import default_curve_path
+    from damper_control.ros import msgs as ros_msgs, transport as ros_transport
+    from damper_control.core.curves import load_curve
+    from damper_control.tools.scenario import default_curve_path
     curve = load_curve(default_curve_path('quarter_car'))[0]
     domain = ros_transport.pick_domain_id()
     env = ros_transport._env(domain)
@@ -124,7 +124,7 @@ def soak(minutes, rate, fault_at, gap, record, executor):
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     tmp = Path(tempfile.mkdtemp(prefix='bench_soak_'))
     procs = {}
-    ctrl_cmd = [sys.executable, '-m', 'damper_control.controller_node', '--executor', executor,
+    ctrl_cmd = [sys.executable, '-m', 'damper_control.ros.controller_node', '--executor', executor,
                 '--ros-args', '--log-level', 'error', '-p', f'dampers:=[{",".join(DAMPERS)}]']
     procs['controller'] = subprocess.Popen(ctrl_cmd, stdout=subprocess.PIPE, text=True,
                                            env=env, start_new_session=True)
@@ -132,7 +132,7 @@ def soak(minutes, rate, fault_at, gap, record, executor):
         topics = ','.join((ros_msgs.TOPIC_RIDE_HEIGHT, ros_msgs.TOPIC_DAMPING_CMD,
                            ros_msgs.TOPIC_DIAGNOSTICS))
         procs['recorder'] = subprocess.Popen(
-            [sys.executable, '-m', 'damper_control.recorder_node', '--ros-args',
+            [sys.executable, '-m', 'damper_control.ros.recorder_node', '--ros-args',
              '--log-level', 'error', '-p', f'bag:={tmp / "bag"}', '-p', f'topics:=[{topics}]',
              '-p', 'qos_depth:=10000'],
             stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)

@@ -4,7 +4,7 @@
         [curve:=<params file>] [road_grade:=D] [speed_kmh:=50.0] [duration:=50.0]
         [seed:=1] [bag:=runs/closed_loop] [passive_c:=1250.0]
 
-The same nodes and parameters as ``run_scenario --transport ros`` (damper_control.ros_transport)
+The same nodes and parameters as ``run_scenario --transport ros`` (damper_control.ros.transport)
 uses: lockstep subscriptions are reliable, the controller runs on simulation time, the plant
 waits for the controller and the recorder before its first sample, and the launch ends when
 the plant has played the whole duration (the recorder then finalizes the bag on SIGINT).

@@ -15,8 +15,8 @@ import os
 
 import numpy as np
 
-from damper_control.curves import read_node_params
-from damper_control.paths import config_path
+from damper_control.core.curves import read_node_params
+from damper_control.core.paths import config_path
 from sim_plant.road import RoadParams
 
 

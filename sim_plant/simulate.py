@@ -27,8 +27,8 @@ import math
 import numpy as np
 from scipy.linalg import expm
 
-from damper_control import laws
-from damper_control._jit import njit, prange
+from damper_control.core import laws
+from damper_control.core.jit import njit, prange
 
 
 @dataclass(frozen=True)
@@ -249,7 +249,7 @@ def simulate_batch(plant, dt, road, law, params, *, v_noise=None, c_ref=None, x0
     """Simulate P copies of the closed loop on one road realization.
 
     road: ``(N + 1, r)`` heights (m) at t_0..t_N (a 1-D track is taken as r = 1);
-    law: integer code (:mod:`damper_control.laws`); params: ``(P, n_params)``, one law
+    law: integer code (:mod:`damper_control.core.laws`); params: ``(P, n_params)``, one law
     parameter vector per copy; v_noise: ``(N, m)`` added to the measured v_d; c_ref:
     ``(P, m)`` reference damping of the exact part (default :func:`reference_damping`).
     Returns a :class:`SimResult` with N samples.

@@ -18,7 +18,7 @@ from rosbags.typesys import get_typestore, Stores
 import yaml
 
 from damper_control import bag
-from damper_control import msg_codec as mc
+from damper_control.bag import cdr as mc
 
 REPO = Path(__file__).resolve().parents[1]
 NAMES = ('fl', 'fr', 'rl', 'rr')
@@ -265,7 +265,8 @@ def test_killed_writer_keeps_flushed_messages(tmp_path):
     script = textwrap.dedent(f'''
         import sys, time
         sys.path.insert(0, {str(REPO)!r})
-        from damper_control import bag, msg_codec as mc
+        from damper_control import bag
+        from damper_control.bag import cdr as mc
         w = bag.BagWriter({str(tmp_path / 'killed')!r}, chunk_size=8192)
         w.add_topic('/clock', 'rosgraph_msgs/msg/Clock')
         for i in range(2000):

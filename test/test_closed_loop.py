@@ -20,9 +20,10 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from damper_control import ros_msgs, ros_transport  # noqa: E402
+from damper_control.ros import msgs as ros_msgs  # noqa: E402
+from damper_control.ros import transport as ros_transport  # noqa: E402
 from damper_control.bag import BagReader, read_series  # noqa: E402
-from damper_control.scenario import run_inproc, Scenario  # noqa: E402
+from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
 
 
 @pytest.fixture(scope='module')
@@ -67,7 +68,7 @@ def test_a_20_s_lockstep_run_loses_no_sample(curve_20s):
 
 
 def test_every_recorded_message_is_byte_identical_to_the_inproc_bag(curve_20s, tmp_path):
-    from damper_control.run_bag import write_run_bag
+    from damper_control.bag.run_bag import write_run_bag
     scn, out, _, _ = curve_20s
     write_run_bag(tmp_path / 'inproc', run_inproc(scn))
 
@@ -136,7 +137,7 @@ def test_realtime_pace_keeps_the_wall_clock(tmp_path):
 
 
 def test_run_scenario_prints_the_dds_counts(tmp_path, capsys):
-    from damper_control import run_scenario_cli
+    from damper_control.cli import run_scenario as run_scenario_cli
     out = tmp_path / 'cli'
     assert run_scenario_cli.main(['--strategy', 'passive_min', '--duration', '1',
                                   '--out', str(out)]) == 0
@@ -184,13 +185,13 @@ def test_recorder_finalizes_the_bag_on_sigterm(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(Path(ros_transport.__file__).resolve().parents[1]))
     env['ROS_DOMAIN_ID'] = str(ros_transport.pick_domain_id())
     bag = tmp_path / 'rec'
-    p = subprocess.Popen([sys.executable, '-m', 'damper_control.recorder_node', '--ros-args',
+    p = subprocess.Popen([sys.executable, '-m', 'damper_control.ros.recorder_node', '--ros-args',
                           '-p', f'bag:={bag}'], stdout=subprocess.PIPE, text=True, env=env)
     try:
         assert json.loads(p.stdout.readline())['event'] == 'ready'
         code = ('import rclpy, time\n'
                 'from sensor_msgs.msg import JointState\n'
-                'from damper_control import ros_msgs\n'
+                'from damper_control.ros import msgs as ros_msgs\n'
                 'rclpy.init(); n = rclpy.create_node("feeder")\n'
                 'pub = n.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,'
                 ' ros_msgs.qos_profile("reliable"))\n'
@@ -216,7 +217,7 @@ def test_recorder_finalizes_the_bag_on_sigterm(tmp_path):
 def test_plant_stops_on_divergence_with_a_clear_error():
     from rclpy.parameter import Parameter
 
-    from sim_plant.plant_node import PlantNode
+    from damper_control.ros.plant_node import PlantNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     node = None
@@ -245,7 +246,7 @@ def test_a_late_diagnostics_message_keeps_the_bag_in_log_time_order(tmp_path):
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.parameter import Parameter
     from rclpy.serialization import serialize_message
-    from damper_control.recorder_node import RecorderNode
+    from damper_control.ros.recorder_node import RecorderNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     try:

@@ -67,7 +67,7 @@ def test_installed_executable_runs_from_the_install_tree(install, tmp_path):
     assert res.returncode == 0, res.stderr
     # The code ran from the install tree and found the installed config there.
     assert str(install) in subprocess.run(
-        [sys.executable, '-c', 'import damper_control.paths as p; print(p.config_dir())'],
+        [sys.executable, '-c', 'import damper_control.core.paths as p; print(p.config_dir())'],
         env=env, cwd=tmp_path, capture_output=True, text=True).stdout
 
 

@@ -2,7 +2,7 @@
 
 The node runs in this process on the test session's own ROS_DOMAIN_ID (conftest); samples
 go over DDS from a test node. Expected commands come from the curve values themselves
-(:class:`damper_control.curves.MultipointCurve` evaluated independently by interpolation).
+(:class:`damper_control.core.curves.MultipointCurve` evaluated independently by interpolation).
 """
 
 import json
@@ -21,9 +21,10 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
-from damper_control import controller_node as cn  # noqa: E402
-from damper_control import curves, ros_msgs  # noqa: E402
-from damper_control.scenario import default_curve_path  # noqa: E402
+from damper_control.ros import controller_node as cn  # noqa: E402
+from damper_control.core import curves  # noqa: E402
+from damper_control.ros import msgs as ros_msgs  # noqa: E402
+from damper_control.tools.scenario import default_curve_path  # noqa: E402
 
 DEFAULT = curves.load_curve(default_curve_path('quarter_car'))[0]
 
@@ -284,7 +285,7 @@ def _env():
 
 def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     code = ('import sys; import numba; base = {m for m in sys.modules if m.startswith("scipy")};'
-            'import damper_control.controller_node;'
+            'import damper_control.ros.controller_node;'
             'print(sorted(m for m in sys.modules if m.startswith("scipy") and m not in base))')
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                          env=_env(), timeout=60, check=True)
@@ -293,7 +294,7 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_process_starts_with_no_arguments_and_stops_on_a_signal(sig):
-    p = subprocess.Popen([sys.executable, '-m', 'damper_control.controller_node'],
+    p = subprocess.Popen([sys.executable, '-m', 'damper_control.ros.controller_node'],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     try:
         line = p.stdout.readline()

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import yaml
 
-from damper_control import curves, laws
+from damper_control.core import curves, laws
 
 C_MIN, C_MAX = 500.0, 2000.0
 V = curves.STANDARD_VELOCITIES

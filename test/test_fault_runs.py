@@ -18,9 +18,10 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from damper_control import ros_msgs, ros_transport  # noqa: E402
+from damper_control.ros import msgs as ros_msgs  # noqa: E402
+from damper_control.ros import transport as ros_transport  # noqa: E402
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series  # noqa: E402
-from damper_control.scenario import run_inproc, Scenario  # noqa: E402
+from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
 
 ROOT = Path(ros_transport.__file__).resolve().parents[1]
 
@@ -69,8 +70,8 @@ import sys, time
 import rclpy
 from geometry_msgs.msg import AccelStamped
 from sensor_msgs.msg import JointState
-from damper_control import ros_msgs
-from damper_control.msg_codec import encode_accel_stamped
+from damper_control.ros import msgs as ros_msgs
+from damper_control.bag.cdr import encode_accel_stamped
 rate, seconds = float(sys.argv[1]), float(sys.argv[2])
 rclpy.init()
 node = rclpy.create_node('feeder', start_parameter_services=False)
@@ -113,7 +114,8 @@ def _run_recorder(tmp_path, sig, seconds, rate=1000.0):
     env = _env(domain)
     bag = tmp_path / 'rec'
     rec = subprocess.Popen(
-        [sys.executable, '-m', 'damper_control.recorder_node', '--ros-args', '-p', f'bag:={bag}',
+        [sys.executable, '-m', 'damper_control.ros.recorder_node', '--ros-args',
+         '-p', f'bag:={bag}',
          '-p', f'topics:=[{ros_msgs.TOPIC_RIDE_HEIGHT},{ros_msgs.TOPIC_DAMPING_CMD},'
          f'{ros_msgs.TOPIC_BODY_ACCEL}]'],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env)
@@ -161,7 +163,7 @@ def test_a_sigkilled_recorder_leaves_99_percent_of_the_messages_readable(tmp_pat
     np.testing.assert_allclose(s['velocity'][:, 0], 0.001 * np.arange(n[0]))
     assert sum(n) >= 0.99 * 3 * published, (n, published)
     # analyze_bag reads the cut bag; --recover rewrites it whole, every message kept.
-    cli = [sys.executable, '-m', 'damper_control.analyze_bag_cli', str(bag), '--json']
+    cli = [sys.executable, '-m', 'damper_control.cli.analyze_bag', str(bag), '--json']
     out = subprocess.run(cli, capture_output=True, text=True, env=_env(0), timeout=60)
     assert out.returncode == 0, out.stderr
     m = json.loads(out.stdout)
@@ -195,7 +197,7 @@ def test_run_ros_names_a_crashed_controller_stops_everything_and_keeps_the_bag(t
 
     def kill_controller(k, n):
         if not killed and k >= 1000:
-            pid = _node_pid(domain, 'damper_control.controller_node')
+            pid = _node_pid(domain, 'damper_control.ros.controller_node')
             os.kill(pid, signal.SIGKILL)
             killed.append(k)
     with pytest.raises(ros_transport.RosRunError) as err:
@@ -252,8 +254,8 @@ import os, signal, sys
 # A runner started in the background (make test &) ignores SIGINT, and Python keeps an
 # inherited SIG_IGN: restore the default so that Ctrl-C raises KeyboardInterrupt here.
 signal.signal(signal.SIGINT, signal.default_int_handler)
-from damper_control.ros_transport import run_ros
-from damper_control.scenario import Scenario
+from damper_control.ros.transport import run_ros
+from damper_control.tools.scenario import Scenario
 
 
 def children():  # live child processes of this one (not counting zombies)

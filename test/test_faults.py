@@ -17,8 +17,8 @@ rclpy = pytest.importorskip('rclpy')
 
 from rclpy.parameter import Parameter  # noqa: E402
 
-from damper_control import controller_node as cn  # noqa: E402
-from damper_control.msg_codec import decode_joint_state, encode_joint_state  # noqa: E402
+from damper_control.ros import controller_node as cn  # noqa: E402
+from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
 FS = 1250.0
@@ -238,7 +238,7 @@ def test_position_only_sensor_with_one_bad_damper(rig):
 
 
 def test_a_bad_body_motion_value_puts_only_that_damper_in_failsafe(ctx):
-    from damper_control import ros_msgs
+    from damper_control.ros import msgs as ros_msgs
     r = Rig(ctx, mode='skyhook')
     try:
         names = ros_msgs.body_motion_names(DAMPERS)

@@ -20,8 +20,8 @@ hypothesis = pytest.importorskip('hypothesis')
 from hypothesis import HealthCheck, given, settings, strategies as hs  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
-from damper_control import controller_node as cn  # noqa: E402
-from damper_control.msg_codec import decode_joint_state, encode_joint_state  # noqa: E402
+from damper_control.ros import controller_node as cn  # noqa: E402
+from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
 NAME_POOL = DAMPERS + ('xx', '', 'fl/sprung', 'FL', 'a' * 40, 'ü')

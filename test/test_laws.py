@@ -4,7 +4,7 @@ from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
 
-from damper_control import laws
+from damper_control.core import laws
 
 C_MIN, C_MAX = 500.0, 2000.0
 

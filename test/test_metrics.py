@@ -1,4 +1,4 @@
-"""Tests of damper_control.metrics against ISO 2631-1 tables and closed forms."""
+"""Tests of damper_control.core.metrics against ISO 2631-1 tables and closed forms."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from damper_control import metrics
+from damper_control.core import metrics
 
 FS = 1000.0
 

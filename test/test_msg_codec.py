@@ -11,7 +11,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from damper_control import msg_codec as mc
+from damper_control.bag import cdr as mc
 
 NS = 1_000_000_000
 SETTINGS = settings(max_examples=150, deadline=None,

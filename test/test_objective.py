@@ -9,8 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from damper_control import objective as ob
-from damper_control.metrics import weighting_response
+from damper_control.optim import objective as ob
+from damper_control.core.metrics import weighting_response
 
 # Table 1 quarter car and the road of eq. 4, restated from the paper (not from config).
 MS, MU, KS, KT = 400.0, 50.0, 20000.0, 250000.0
@@ -228,10 +228,10 @@ def test_make_executor_rejects_both_and_bad_workers():
 def test_truck_cost_is_the_cabin_vibration_total_value_of_a_recorded_run(tmp_path):
     # The objective's truck cost (kernel, mid-range c_ref) against the bag path: run the
     # passive truck, write its bag, and take the comfort figure of the recorded series.
-    from damper_control.analysis import series_metrics
+    from damper_control.tools.analysis import series_metrics
     from damper_control.bag import read_series
-    from damper_control.run_bag import write_run_bag
-    from damper_control.scenario import run_inproc, Scenario
+    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.scenario import run_inproc, Scenario
     problem = ob.CurveProblem(model='truck', duration=12.0, road_seeds=(4,))
     assert problem.discard_s == 6.0
     ev = ob.build_evaluator(problem)

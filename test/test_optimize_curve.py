@@ -11,9 +11,11 @@ import textwrap
 import numpy as np
 import pytest
 
-from damper_control import curves, laws, metrics, objective as ob, optimize_curve_cli as cli
-from damper_control import pso
-from damper_control.scenario import run_inproc, Scenario
+from damper_control.cli import optimize_curve as cli
+from damper_control.core import curves, laws, metrics
+from damper_control.optim import objective as ob
+from damper_control.optim import pso
+from damper_control.tools.scenario import run_inproc, Scenario
 
 FAST = ['--duration', '6', '--discard', '2', '--particles', '6']
 
@@ -244,7 +246,7 @@ def test_sigint_to_a_running_process(tmp_path):
     code = textwrap.dedent(f'''
         import signal, sys
         signal.signal(signal.SIGINT, signal.default_int_handler)
-        from damper_control.optimize_curve_cli import main
+        from damper_control.cli.optimize_curve import main
         sys.exit(main({argv!r}))
     ''')
     proc = subprocess.Popen([sys.executable, '-c', code], stderr=subprocess.PIPE, text=True,

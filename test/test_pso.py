@@ -1,4 +1,4 @@
-"""Tests of damper_control.pso against closed forms, known optima and recorded evaluations."""
+"""Tests of damper_control.optim.pso: closed forms, known optima, recorded evaluations."""
 
 import dataclasses
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from damper_control.pso import (
+from damper_control.optim.pso import (
     ConstantInertia, ExponentialInertia, IMPROVED_OPTIONS, LinearInertia, minimize,
     PsoOptions, PsoResult, PsoState,
 )

@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from damper_control import analyze_bag_cli, metrics, run_scenario_cli
+from damper_control.cli import analyze_bag as analyze_bag_cli, run_scenario as run_scenario_cli
+from damper_control.core import metrics
 from damper_control.bag import read_series
 
 

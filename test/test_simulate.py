@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
-from damper_control import curves, laws, metrics
+from damper_control.core import curves, laws, metrics
 from sim_plant import road, simulate
 from sim_plant.models import load_plant, QuarterCarParams, quarter_car
 

@@ -13,11 +13,12 @@ import pytest
 from scipy.linalg import solve_continuous_lyapunov
 import yaml
 
-from damper_control import analysis, laws, metrics
+from damper_control.core import laws, metrics
+from damper_control.tools import analysis
 from damper_control.bag import read_series
-from damper_control.paths import config_path
-from damper_control.run_bag import write_run_bag
-from damper_control.scenario import build_road, run_inproc, Scenario
+from damper_control.core.paths import config_path
+from damper_control.bag.run_bag import write_run_bag
+from damper_control.tools.scenario import build_road, run_inproc, Scenario
 from sim_plant import road as roads
 from sim_plant import simulate
 from sim_plant.models import load_plant, TruckParams
@@ -420,8 +421,9 @@ def test_run_inproc_drives_the_truck(strategy):
 
 
 def test_the_shipped_truck_curve_serves_the_four_cabin_dampers():
-    from damper_control import curves, objective as ob
-    from damper_control.paths import config_path
+    from damper_control.core import curves
+    from damper_control.optim import objective as ob
+    from damper_control.core.paths import config_path
     path = config_path('curves', 'truck_D.yaml')
     curve, prov = curves.load_curve(str(path))
     params = curves.read_node_params(str(path), 'controller_node')

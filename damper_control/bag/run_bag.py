@@ -22,7 +22,7 @@ import json
 
 import numpy as np
 
-from damper_control import msg_codec
+from damper_control.bag import cdr as msg_codec
 from damper_control.bag import BagWriter
 
 TOPICS = (

@@ -5,7 +5,7 @@ No I/O here: the CLI reads the bag, this module turns its series into numbers.
 
 import numpy as np
 
-from damper_control import metrics
+from damper_control.core import metrics
 
 
 def sample_rate(t):

@@ -2,7 +2,7 @@
 
 A curve is an immutable value built once from validated parameters. ``curve(v)`` evaluates it
 for any array of relative velocities (m/s) through the same compiled code the simulator and
-the controller use (:func:`damper_control.laws.curve_raw`), clamped to [c_min, c_max].
+the controller use (:func:`damper_control.core.laws.curve_raw`), clamped to [c_min, c_max].
 
 Files are ROS 2 parameter YAML, the format ``controller_node --ros-args --params-file`` reads::
 
@@ -28,7 +28,7 @@ import tempfile
 import numpy as np
 import yaml
 
-from damper_control import laws
+from damper_control.core import laws
 
 FORMS = ('multipoint', 'empirical', 'polynomial')
 

@@ -38,8 +38,8 @@ import time
 
 import yaml
 
-from damper_control import laws
-from damper_control.scenario import (load_scenario_plant, reference_for, strategy_law)
+from damper_control.core import laws
+from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
 
 PACES = ('lockstep', 'realtime')
 # Runs take domains apart from the ones tests and users set (0 and 5..95): a node that
@@ -227,7 +227,7 @@ def _env(domain_id, log_dir=None):
     env.pop('ROS_LOCALHOST_ONLY', None)
     env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
     env['PYTHONUNBUFFERED'] = '1'
-    root = str(Path(__file__).resolve().parents[1])
+    root = str(Path(__file__).resolve().parents[2])
     env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH')) if p)
     return env
 
@@ -349,16 +349,16 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     try:
         ros = ['--ros-args', '--log-level', 'warn', '--params-file']
         rec_file = _write_params(log_dir / 'recorder.yaml', 'recorder_node', rec_p)
-        children['recorder'] = _Child('recorder_node', 'damper_control.recorder_node',
+        children['recorder'] = _Child('recorder_node', 'damper_control.ros.recorder_node',
                                       ex_args('recorder') + ros + [rec_file], env, log_dir,
                                       events)
         ctrl_files = ([curve, '--params-file'] if curve else []) + [
             _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)]
-        children['controller'] = _Child('controller_node', 'damper_control.controller_node',
+        children['controller'] = _Child('controller_node', 'damper_control.ros.controller_node',
                                         ex_args('controller') + ros + ctrl_files, env,
                                         log_dir, events)
         plant_file = _write_params(log_dir / 'plant.yaml', 'plant_node', plant_p)
-        children['plant'] = _Child('plant_node', 'sim_plant.plant_node',
+        children['plant'] = _Child('plant_node', 'damper_control.ros.plant_node',
                                    ex_args('plant') + ros + [plant_file], env, log_dir,
                                    events)
         plant_done = _follow(children, events, progress, t0, timeout)

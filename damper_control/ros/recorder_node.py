@@ -1,7 +1,7 @@
 """recorder_node: records every topic of a run into a rosbag2 MCAP bag.
 
 Subscribes with ``raw=True`` (no deserialization) to the run topics of
-:data:`damper_control.ros_msgs.RUN_TOPICS` and writes the serialized bytes through
+:data:`damper_control.ros.msgs.RUN_TOPICS` and writes the serialized bytes through
 :class:`damper_control.bag.BagWriter`, the same format as ``--transport inproc``. The log
 time of each message is its header stamp (simulation time; Clock: its clock field), so a
 run gives the same bag times on every replay, and messages are written in (stamp, topic)
@@ -41,7 +41,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from damper_control import ros_msgs
+from damper_control.ros import msgs as ros_msgs
 from damper_control.bag import BagWriter
 
 NODE_NAME = 'recorder_node'

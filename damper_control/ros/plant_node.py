@@ -42,9 +42,9 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from damper_control import ros_msgs
-from damper_control.msg_codec import encode_accel_stamped, encode_clock
-from damper_control.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
+from damper_control.ros import msgs as ros_msgs
+from damper_control.bag.cdr import encode_accel_stamped, encode_clock
+from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
 from sim_plant.simulate import PlantStepper
 
 NODE_NAME = 'plant_node'

@@ -10,10 +10,10 @@ import os
 import sys
 import time
 
-from damper_control import analysis
+from damper_control.tools import analysis
 from damper_control.bag import read_series
-from damper_control.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
-                                     strategy_law)
+from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
+                                           strategy_law)
 from sim_plant.models import MODELS
 
 
@@ -81,13 +81,13 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """Run a scenario and record it: ``-> (metrics dict, run info dict)``."""
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
-        from damper_control.run_bag import write_run_bag
+        from damper_control.bag.run_bag import write_run_bag
         result = run_inproc(scn)
         write_run_bag(out, result, overwrite=overwrite)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
-        from damper_control.ros_transport import run_ros, summary_line
+        from damper_control.ros.transport import run_ros, summary_line
         summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
         if progress is not None and hasattr(progress, 'done'):
             progress.done()

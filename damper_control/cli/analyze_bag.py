@@ -8,7 +8,7 @@ import argparse
 import json
 import sys
 
-from damper_control import analysis
+from damper_control.tools import analysis
 from damper_control.bag import BagReader, read_series, recover_bag
 
 

@@ -12,9 +12,9 @@ import os
 import sys
 import time
 
-from damper_control import analysis
-from damper_control.run_scenario_cli import ProgressLine, run
-from damper_control.scenario import Scenario, strategy_law, load_scenario_plant
+from damper_control.tools import analysis
+from damper_control.cli.run_scenario import ProgressLine, run
+from damper_control.tools.scenario import Scenario, strategy_law, load_scenario_plant
 from sim_plant.models import MODELS
 
 STRATEGIES = ('passive_min', 'passive_max', 'skyhook', 'add', 'curve')

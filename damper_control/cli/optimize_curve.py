@@ -32,7 +32,8 @@ import time
 
 import numpy as np
 
-from damper_control import curves, objective as obj_mod, pso
+from damper_control.core import curves
+from damper_control.optim import objective as obj_mod, pso
 from sim_plant.models import MODELS
 from sim_plant.road import gq
 

@@ -10,9 +10,9 @@ import math
 
 import numpy as np
 
-from damper_control import curves, laws
-from damper_control.curves import read_node_params
-from damper_control.paths import config_path
+from damper_control.core import curves, laws
+from damper_control.core.curves import read_node_params
+from damper_control.core.paths import config_path
 from sim_plant import road as roads
 from sim_plant.models import load_plant
 from sim_plant.simulate import simulate_batch

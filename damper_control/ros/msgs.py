@@ -34,7 +34,7 @@ QoS: every publisher is RELIABLE, KEEP_LAST (depth ``DEFAULT_DEPTH``), VOLATILE,
 matches both best-effort and reliable subscribers. Subscribers choose: ``'sensor'``
 (BEST_EFFORT, VOLATILE like rclpy's ``qos_profile_sensor_data``, but KEEP_LAST
 ``SENSOR_DEPTH`` = 20 instead of 5) or ``'reliable'``; a lockstep run uses ``'reliable'``
-everywhere (see :mod:`damper_control.ros_transport`).
+everywhere (see :mod:`damper_control.ros.transport`).
 """
 
 import signal
@@ -45,8 +45,8 @@ import time
 
 import numpy as np
 
-from damper_control.msg_codec import (decode_joint_state, encode_joint_state, joint_state_struct,
-                                      JointStateEncoder)
+from damper_control.bag.cdr import (decode_joint_state, encode_joint_state, joint_state_struct,
+                                    JointStateEncoder)
 
 TOPIC_RIDE_HEIGHT = '/suspension/ride_height'
 TOPIC_DAMPING_CMD = '/suspension/damping_cmd'

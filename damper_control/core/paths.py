@@ -14,7 +14,7 @@ def config_dir():
     env = os.environ.get('DAMPER_CONTROL_CONFIG')
     if env:
         return Path(env)
-    src = Path(__file__).resolve().parents[1] / 'config'
+    src = Path(__file__).resolve().parents[2] / 'config'
     if (src / 'quarter_car.yaml').is_file():
         return src
     try:

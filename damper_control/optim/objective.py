@@ -1,12 +1,12 @@
 """The damping-curve objective the PSO minimises (paper section IV.B), and its executors.
 
 Cost. For each particle (a design vector of one curve form, see
-:func:`damper_control.curves.search_bounds`) the closed loop is simulated by
+:func:`damper_control.core.curves.search_bounds`) the closed loop is simulated by
 :func:`sim_plant.simulate.simulate_batch` -- one call per particle batch and road, every
 particle of the batch on the same road -- and the cost is the ISO 2631-1 Wk-weighted RMS of
-the sprung-mass heave acceleration (m/s^2, :func:`damper_control.metrics.weighted_rms`);
+the sprung-mass heave acceleration (m/s^2, :func:`damper_control.core.metrics.weighted_rms`);
 for a model whose body also rolls and pitches (the truck's cabin) it is the overall
-vibration total value (:func:`damper_control.metrics.body_vtv`: Wk heave, We roll and pitch,
+vibration total value (:func:`damper_control.core.metrics.body_vtv`: Wk heave, We roll and pitch,
 seat factors 0.63 and 0.4). With several road seeds the figures are the means over the roads.
 
 Common random numbers. The roads are built once, from their seeds, when the evaluator is
@@ -47,8 +47,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from damper_control import curves, laws, metrics
-from damper_control.scenario import build_road, load_scenario_plant, Scenario
+from damper_control.core import curves, laws, metrics
+from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
 from sim_plant.models import MODELS
 from sim_plant.road import gq
 from sim_plant.simulate import simulate_batch

@@ -5,7 +5,7 @@ per damper), answers every sample with one ``/suspension/damping_cmd`` (JointSta
 damping coefficient in N s/m per damper, header stamp copied from the sample). All dampers
 travel in one message. In the body-measurement modes (skyhook, add, sh_add, groundhook) it
 also subscribes to ``/suspension/body_motion`` and pairs it with the ride-height sample of the
-same stamp. The law itself is :func:`damper_control.laws.commands` (numba-compiled, warmed
+same stamp. The law itself is :func:`damper_control.core.laws.commands` (numba-compiled, warmed
 up at start); nothing of it is written here.
 
 Parameters (each declared with a descriptor; ``ros2 param describe`` shows the ranges):
@@ -81,9 +81,10 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
-from damper_control import curves, laws, ros_msgs
-from damper_control.msg_codec import decode_joint_state
-from damper_control.paths import config_path
+from damper_control.core import curves, laws
+from damper_control.ros import msgs as ros_msgs
+from damper_control.bag.cdr import decode_joint_state
+from damper_control.core.paths import config_path
 
 NODE_NAME = 'controller_node'
 DEFAULT_MODEL = 'quarter_car'

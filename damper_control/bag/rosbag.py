@@ -63,13 +63,13 @@ from mcap.writer import LIBRARY_IDENTIFIER
 import numpy as np
 import yaml
 
-from damper_control.msg_codec import decode_accel_stamped_batch, decode_joint_state_batch
+from damper_control.bag.cdr import decode_accel_stamped_batch, decode_joint_state_batch
 
 __all__ = [
     'BagMessage', 'BagReader', 'BagRecoveryWarning', 'BagWriter', 'JOINT_STATE',
     'ACCEL_STAMPED', 'CLOCK', 'MessageDefinitionError', 'ReadStats', 'TOPIC_BODY_ACCEL',
     'TOPIC_CLOCK', 'TOPIC_DAMPING_CMD', 'TOPIC_RIDE_HEIGHT', 'TOPIC_TYPES',
-    'message_definition', 'qos_profiles', 'read_messages', 'read_series',
+    'message_definition', 'qos_profiles', 'read_messages', 'read_series', 'recover_bag',
     'type_description_hash',
 ]
 

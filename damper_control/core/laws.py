@@ -15,7 +15,7 @@ skyhook    1    [] -- c_max when v_d * zs_dot > 0 (paper eq. 10)
 add        2    [] -- c_max when v_d * zs_ddot > 0 (paper eq. 20)
 sh_add     3    [alpha] -- Savaresi & Spelta 2007 mixed SH-ADD, alpha in rad/s
 groundhook 4    [] -- c_max when v_d * zu_dot < 0
-curve      5    packed curve (see :mod:`damper_control.curves`)
+curve      5    packed curve (see :mod:`damper_control.core.curves`)
 ========== ==== =====================================================================
 
 ``command`` is scalar (per damper) and compiled; ``commands`` loops it over dampers or
@@ -24,7 +24,7 @@ particles: ``(n,) -> (n,)``.
 
 import numpy as np
 
-from damper_control._jit import njit
+from damper_control.core.jit import njit
 
 PASSIVE = 0
 SKYHOOK = 1

@@ -1,0 +1,1 @@
+"""Offline tuning: the improved PSO, the curve objective and its executors."""

@@ -1,0 +1,1 @@
+"""Tools over the plant: scenarios (one run, any transport) and the analysis of recorded runs."""
