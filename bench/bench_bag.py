@@ -85,7 +85,7 @@ def bench_bag(n_steps=50_000):
             t0 = time.perf_counter()
             with bag.BagWriter(out) as w:
                 for topic in (bag.TOPIC_RIDE_HEIGHT, bag.TOPIC_DAMPING_CMD, bag.TOPIC_BODY_ACCEL):
-                    w.add_topic(topic, bag.TOPIC_TYPES[topic])
+                    w.add_topic(topic, bag.SERIES_TOPICS[topic])
                 for topic, t, data in datas:
                     w.write(topic, t, data)
             best = min(best, time.perf_counter() - t0)

@@ -51,7 +51,7 @@ def make_samples(rng, n=N_STEPS):
 
 def write_bag(path, rows, **kw):
     with bag.BagWriter(path, **kw) as w:
-        for topic, msg_type in bag.TOPIC_TYPES.items():
+        for topic, msg_type in bag.SERIES_TOPICS.items():
             w.add_topic(topic, msg_type, qos='reliable' if topic == bag.TOPIC_CLOCK else 'sensor')
         for topic, _typ, t, data, _f in rows:
             w.write(topic, t, data)
@@ -88,8 +88,8 @@ def test_bag_directory_layout(sample):
     assert info['custom_data'] == {'scenario': 'class D, 50 km/h'}
     assert info['compression_format'] == '' and info['compression_mode'] == ''
     by_topic = {t['topic_metadata']['name']: t for t in info['topics_with_message_count']}
-    assert set(by_topic) == set(bag.TOPIC_TYPES)
-    for topic, msg_type in bag.TOPIC_TYPES.items():
+    assert set(by_topic) == set(bag.SERIES_TOPICS)
+    for topic, msg_type in bag.SERIES_TOPICS.items():
         meta = by_topic[topic]['topic_metadata']
         assert by_topic[topic]['message_count'] == N_STEPS
         assert meta['type'] == msg_type and meta['serialization_format'] == 'cdr'
@@ -107,7 +107,7 @@ def test_rosbags_reads_the_bag(sample):
     with RosbagsReader(path) as reader:
         assert reader.message_count == len(rows)
         assert reader.duration == (N_STEPS - 1) * DT_NS + 1  # rosbags counts inclusive
-        assert {c.topic: c.msgtype for c in reader.connections} == dict(bag.TOPIC_TYPES)
+        assert {c.topic: c.msgtype for c in reader.connections} == dict(bag.SERIES_TOPICS)
         for c in reader.connections:
             assert c.ext.offered_qos_profiles[0].depth == (10 if c.topic == '/clock' else 5)
         got = [(c.topic, t, raw) for c, t, raw in reader.messages()]
@@ -189,7 +189,7 @@ def test_our_reader_and_series(sample):
     assert got == [(r[0], r[1], r[2], r[3]) for r in rows]
     r = bag.BagReader(path)
     assert r.metadata_source == 'metadata.yaml'
-    assert r.topics == dict(bag.TOPIC_TYPES)
+    assert r.topics == dict(bag.SERIES_TOPICS)
     assert [m.topic for m in r.messages(bag.TOPIC_CLOCK)] == [bag.TOPIC_CLOCK] * N_STEPS
     assert r.recovered == N_STEPS and r.stats[0].complete and r.stats[0].truncated_at is None
 

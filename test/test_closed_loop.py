@@ -81,12 +81,28 @@ def test_every_recorded_message_is_byte_identical_to_the_inproc_bag(curve_20s, t
     assert bad is None, (ros[bad][:2], inproc[bad][:2])
 
 
+def test_provenance_keys_are_the_same_in_inproc_and_dds_bags(curve_20s, tmp_path):
+    from damper_control.bag.run_bag import write_run_bag
+    scn, out, _, _ = curve_20s
+    ros = BagReader(out).metadata['custom_data']
+    inproc = BagReader(write_run_bag(tmp_path / 'inproc', run_inproc(scn))).metadata[
+        'custom_data']
+    ours = {k: v for k, v in ros.items() if k.startswith('damper_control.')}
+    assert set(ours) == set(inproc) | {'damper_control.pace'}
+    assert ours['damper_control.pace'] == 'lockstep'
+    for key in inproc:
+        if key != 'damper_control.transport':
+            assert ours[key] == inproc[key], key
+    assert (ours['damper_control.transport'], inproc['damper_control.transport']) == (
+        'ros', 'inproc')
+
+
 def test_bag_is_rosbag2_mcap_in_stamp_order_with_sim_time_log_times(curve_20s):
     _, out, summary, _ = curve_20s
     reader = BagReader(out)
     meta = reader.metadata
     assert meta['storage_identifier'] == 'mcap' and reader.metadata_source == 'metadata.yaml'
-    assert meta['custom_data']['transport'] == 'ros'
+    assert meta['custom_data']['damper_control.transport'] == 'ros'
     assert set(reader.topics) == {t for t, _ in ros_msgs.RUN_TOPICS}
     last = -1
     order = 0

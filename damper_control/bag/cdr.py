@@ -44,15 +44,16 @@ import struct
 
 import numpy as np
 
+from damper_control.bag.topics import FRAME_ID, NS_PER_S
+
 __all__ = [
     'AccelStampedBatch', 'AccelStampedData', 'JointStateBatch', 'JointStateData',
     'JointStateEncoder', 'decode_accel_stamped', 'decode_accel_stamped_batch', 'decode_clock',
     'decode_joint_state', 'decode_joint_state_batch', 'encode_accel_stamped', 'encode_clock',
-    'encode_joint_state', 'split_stamp',
+    'encode_joint_state', 'JointLayout', 'read_joint_state', 'split_stamp',
 ]
 
 CDR_LE_HEADER = b'\x00\x01\x00\x00'
-NS_PER_S = 1_000_000_000
 
 _INT32_MIN = -(2 ** 31)
 _INT32_MAX = 2 ** 31 - 1
@@ -568,3 +569,86 @@ def decode_accel_stamped_batch(datas) -> AccelStampedBatch:
         both = np.array([np.concatenate((m.linear, m.angular)) for m in msgs])
         stamps = np.array([m.stamp_ns for m in msgs], dtype=np.int64)
     return AccelStampedBatch(stamps, first.frame_id, both[:, :3].copy(), both[:, 3:].copy())
+
+
+# -------------------------------------------------------------------- raw JointState
+
+class JointLayout:
+    """One fixed serialized JointState layout: frame, names and the three array lengths.
+
+    ``encode(stamp_ns, position, velocity, effort)`` -> bytes; ``unpack(data)`` -> a tuple
+    ``(stamp_ns, floats)`` with the position, velocity and effort values concatenated
+    (``(n_position + n_velocity + n_effort,)``), or None when ``data`` is not this layout
+    (other names, frame or lengths: use :func:`read_joint_state`). ``n_* = -1`` means m.
+    """
+
+    __slots__ = ('names', 'frame_id', 'n_position', 'n_velocity', 'n_effort', 'size',
+                 '_encoder', '_struct', '_block', '_counts')
+
+    def __init__(self, names, n_position=-1, n_velocity=-1, n_effort=0, frame_id=FRAME_ID):
+        self._encoder = JointStateEncoder(frame_id, tuple(names), n_position, n_velocity,
+                                          n_effort)
+        enc = self._encoder
+        self.names = enc.names
+        self.frame_id = frame_id
+        self.n_position, self.n_velocity, self.n_effort = (enc.n_position, enc.n_velocity,
+                                                           enc.n_effort)
+        sizes = (self.n_position, self.n_velocity, self.n_effort)
+        # The names block as the codec writes it: serialize once, then cut at the first count.
+        probe = encode_joint_state(0, frame_id, self.names)
+        block_end = _names_block_end(frame_id, self.names)
+        self._block = probe[12:block_end]
+        self._struct = joint_state_struct(block_end, sizes, unpack=True)
+        self.size = self._struct.size
+        self._counts = sizes
+
+    def encode(self, stamp, position=(), velocity=(), effort=()):
+        """Serialize one message (arrays of the layout's lengths) to CDR bytes."""
+        return self._encoder.encode(stamp, position, velocity, effort)
+
+    def unpack(self, data):
+        """``bytes -> (stamp_ns, values tuple)`` or None if the layout differs."""
+        if len(data) < self.size or not data.startswith(self._block, 12):
+            return None
+        vals = self._struct.unpack_from(data)
+        np_, nv, ne = self._counts
+        if vals[2] != np_ or vals[3 + np_] != nv or vals[4 + np_ + nv] != ne:
+            return None
+        return (vals[0] * NS_PER_S + vals[1],
+                vals[3:3 + np_] + vals[4 + np_:4 + np_ + nv] + vals[5 + np_ + nv:])
+
+
+def _names_block_end(frame_id, names):
+    """Return the offset where a JointState's frame id and name strings end (CDR rules)."""
+    end = 12 + 4 + len(frame_id.encode('utf-8')) + 1
+    end += (-end) % 4 + 4
+    for n in names:
+        end += (-end) % 4
+        end += 4 + len(n.encode('utf-8')) + 1
+    return end
+
+
+def read_joint_state(data, names):
+    """General decoder: serialized JointState -> ``(stamp_ns, position, velocity, effort)``.
+
+    Each array is ``(m,)`` in the order of ``names`` (m,), or None when the message leaves it
+    empty. Raises ValueError naming the problem (a name missing, a length mismatch, bad CDR).
+    """
+    msg = decode_joint_state(data)
+    index = {n: i for i, n in enumerate(msg.names)}
+    try:
+        order = [index[n] for n in names]
+    except KeyError as exc:
+        raise ValueError(f'JointState lacks joint {exc.args[0]!r} (has {list(msg.names)})') \
+            from None
+    out = []
+    for field in ('position', 'velocity', 'effort'):
+        arr = getattr(msg, field)
+        if arr.size == 0:
+            out.append(None)
+        elif arr.size != len(msg.names):
+            raise ValueError(f'JointState {field} has {arr.size} values for '
+                             f'{len(msg.names)} names')
+        else:
+            out.append(arr[order])
+    return (msg.stamp_ns, *out)

@@ -22,35 +22,41 @@ import json
 
 import numpy as np
 
-from damper_control.bag import cdr as msg_codec
-from damper_control.bag import BagWriter
+from damper_control.bag import cdr as msg_codec, topics
+from damper_control.bag.writer import BagWriter
 
 TOPICS = (
-    ('/suspension/ride_height', 'sensor_msgs/msg/JointState', 'sensor'),
-    ('/suspension/damping_cmd', 'sensor_msgs/msg/JointState', 'reliable'),
-    ('/suspension/body_accel', 'geometry_msgs/msg/AccelStamped', 'sensor'),
-    ('/suspension/body_motion', 'sensor_msgs/msg/JointState', 'sensor'),
-    ('/clock', 'rosgraph_msgs/msg/Clock', 'reliable'),
+    (topics.TOPIC_RIDE_HEIGHT, topics.JOINT_STATE, 'sensor'),
+    (topics.TOPIC_DAMPING_CMD, topics.JOINT_STATE, 'reliable'),
+    (topics.TOPIC_BODY_ACCEL, topics.ACCEL_STAMPED, 'sensor'),
+    (topics.TOPIC_BODY_MOTION, topics.JOINT_STATE, 'sensor'),
+    (topics.TOPIC_CLOCK, topics.CLOCK, 'reliable'),
 )
 
 
-def body_motion_names(damper_names):
-    """Return the names of /suspension/body_motion for dampers: ``(m,) -> (2m,)``."""
-    return tuple(f'{d}/{side}' for d in damper_names for side in ('sprung', 'unsprung'))
+def provenance(scenario, description, plant, transport, pace=None):
+    """Return the provenance strings of a run's bag (rosbag2 ``custom_data``), str -> str.
 
-
-def run_custom_data(run):
-    """Return the provenance strings stored in the bag's metadata (rosbag2 custom_data)."""
-    scn = run.scenario
+    The same keys for every transport: ``damper_control.scenario`` (the scenario's fields as
+    JSON), ``.law`` (the law's description as JSON), ``.model``, ``.transport`` (``inproc``
+    or ``ros``), ``.c_limits`` (JSON ``[c_min, c_max]``) and, over DDS, ``.pace``.
+    """
     data = {'damper_control.scenario': json.dumps(
-        {k: getattr(scn, k) for k in scn.__dataclass_fields__}, sort_keys=True),
-        'damper_control.law': json.dumps(run.description, sort_keys=True),
-        'damper_control.model': run.plant.name, 'damper_control.transport': 'inproc',
-        'damper_control.c_limits': json.dumps([run.plant.c_min, run.plant.c_max])}
+        {k: getattr(scenario, k) for k in scenario.__dataclass_fields__}, sort_keys=True),
+        'damper_control.law': json.dumps(description, sort_keys=True),
+        'damper_control.model': plant.name, 'damper_control.transport': transport,
+        'damper_control.c_limits': json.dumps([float(plant.c_min), float(plant.c_max)])}
+    if pace is not None:
+        data['damper_control.pace'] = pace
     return data
 
 
-def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
+def run_custom_data(run):
+    """Return the provenance of an inproc run (see :func:`provenance`)."""
+    return provenance(run.scenario, run.description, run.plant, 'inproc')
+
+
+def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID):
     """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
     plant = run.plant
     res = run.result
@@ -71,7 +77,7 @@ def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
     ride = msg_codec.JointStateEncoder(frame_id, names)
     command = msg_codec.JointStateEncoder(frame_id, names, n_position=0, n_velocity=0,
                                           n_effort=plant.n_dampers)
-    motion = msg_codec.JointStateEncoder(frame_id, body_motion_names(names),
+    motion = msg_codec.JointStateEncoder(frame_id, topics.body_motion_names(names),
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
     with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
@@ -79,11 +85,11 @@ def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
             bag.add_topic(topic, msg_type, qos)
         for k in range(n):
             t = k * dt_ns
-            bag.write('/clock', t, msg_codec.encode_clock(t))
-            bag.write('/suspension/ride_height', t, ride.encode(t, defl[k], v_d[k]))
-            bag.write('/suspension/body_motion', t,
+            bag.write(topics.TOPIC_CLOCK, t, msg_codec.encode_clock(t))
+            bag.write(topics.TOPIC_RIDE_HEIGHT, t, ride.encode(t, defl[k], v_d[k]))
+            bag.write(topics.TOPIC_BODY_MOTION, t,
                       motion.encode(t, (), motion_v[k], motion_a[k]))
-            bag.write('/suspension/body_accel', t, msg_codec.encode_accel_stamped(
+            bag.write(topics.TOPIC_BODY_ACCEL, t, msg_codec.encode_accel_stamped(
                 t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
-            bag.write('/suspension/damping_cmd', t, command.encode(t, (), (), cmd[k]))
+            bag.write(topics.TOPIC_DAMPING_CMD, t, command.encode(t, (), (), cmd[k]))
     return out_dir

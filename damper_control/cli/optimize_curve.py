@@ -33,6 +33,7 @@ import time
 import numpy as np
 
 from damper_control.core import curves
+from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import objective as obj_mod, pso
 from sim_plant.models import MODELS
 from sim_plant.road import gq
@@ -195,27 +196,6 @@ def pso_options(args):
 
 
 # --- output --------------------------------------------------------------------------------
-
-def _file_mode():
-    # What open() would give a new file (0o666 less the umask); mkstemp makes 0o600 files.
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-def _atomic_write_text(path, text):
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', suffix='.tmp', dir=directory)
-    try:
-        with os.fdopen(fd, 'w', encoding='utf-8', newline='') as fh:
-            fh.write(text)
-            os.fchmod(fh.fileno(), _file_mode())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
 
 def history_csv(rows):
     """CSV text of history rows (dicts keyed by :data:`HISTORY_COLUMNS`)."""
@@ -399,7 +379,8 @@ def optimize_grade(args, grade, paths, executor, command, err):
                                    evaluator.velocities)
         prov = provenance(args, problem, options, run, fig, result, command)
         prov['history_csv'] = os.path.basename(hist_target)
-        _atomic_write_text(hist_target, history_csv(run.rows))
+        atomic_write_text(hist_target, history_csv(run.rows), newline='',
+                          prefix='.optimize_curve-')
         curves.save_curve(target, curve, prov, header=_header(prov, prov['history_csv']),
                           dampers=plant.damper_names)
         return prov

@@ -11,7 +11,7 @@ import sys
 import time
 
 from damper_control.tools import analysis
-from damper_control.bag import read_series
+from damper_control.bag import read_series, topics
 from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
                                            strategy_law)
 from sim_plant.models import MODELS
@@ -93,7 +93,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             progress.done()
         recorded = summary.get('recorded', {})
         lost = {t: summary['samples'] - recorded.get(t, 0) for t in (
-            '/suspension/ride_height', '/suspension/damping_cmd', '/suspension/body_accel')}
+            topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_DAMPING_CMD, topics.TOPIC_BODY_ACCEL)}
         if pace == 'lockstep' and any(v > 0 for v in lost.values()):
             raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
                                f'(bag {out})')

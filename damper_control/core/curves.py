@@ -22,13 +22,12 @@ Files are ROS 2 parameter YAML, the format ``controller_node --ros-args --params
 from dataclasses import dataclass, field
 import hashlib
 import math
-import os
-import tempfile
 
 import numpy as np
 import yaml
 
 from damper_control.core import laws
+from damper_control.core.fileio import atomic_write_text
 
 FORMS = ('multipoint', 'empirical', 'polynomial')
 
@@ -293,20 +292,7 @@ def save_curve(path, curve, provenance=None, node_name='controller_node', header
                           sort_keys=False, default_flow_style=None, width=99)
     if header:
         text = ''.join(f'# {line}\n' for line in header.splitlines()) + text
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix='.curve-', suffix='.yaml', dir=directory)
-    try:
-        # mkstemp makes the file 0600: give it the mode a plain open() would.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
-        with os.fdopen(fd, 'w', encoding='utf-8') as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write_text(path, text, prefix='.curve-')
 
 
 # --- the search spaces the optimizer explores -------------------------------------------

@@ -76,13 +76,12 @@ import time
 import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.signals import SignalHandlerOptions
 
 from damper_control.core import curves, laws
-from damper_control.ros import msgs as ros_msgs
+from damper_control.ros import msgs as ros_msgs, node_main
+from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import decode_joint_state
 from damper_control.core.paths import config_path
 
@@ -321,18 +320,6 @@ class _State:
 
 # ---------------------------------------------------------------------------- the node
 
-def _descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False,
-                constraints=''):
-    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-    d = ParameterDescriptor(description=description, read_only=read_only,
-                            dynamic_typing=dynamic, additional_constraints=constraints)
-    if lo is not None and isinstance(lo, float):
-        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-    elif lo is not None:
-        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
-    return d
-
-
 class ControllerNode(Node):
     """The controller; ``executor_name`` is only reported in the diagnostics."""
 
@@ -395,7 +382,8 @@ class ControllerNode(Node):
         self._cmd_pub = self.create_publisher(JointState, ros_msgs.TOPIC_DAMPING_CMD,
                                               ros_msgs.qos_profile('reliable', depth))
         self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
-                                               ros_msgs.qos_profile('reliable', 10))
+                                               ros_msgs.qos_profile('reliable',
+                                                                    ros_msgs.DIAGNOSTICS_DEPTH))
         self._ride_sub = None
         self._body_sub = None
         self._wait_subs = self.get_parameter('wait_cmd_subscribers').value
@@ -421,20 +409,20 @@ class ControllerNode(Node):
         curve, prov = curves.load_curve(default_curve_file())
         # The shipped curve may be a marked placeholder: say so in the diagnostics.
         self._placeholder_id = curve.identity if prov.get('placeholder') else None
-        self.declare_parameter('mode', d['mode'], _descriptor(
+        self.declare_parameter('mode', d['mode'], descriptor(
             'control law', constraints='one of ' + ', '.join(MODES)))
-        self.declare_parameter('dampers', list(d['dampers']), _descriptor(
+        self.declare_parameter('dampers', list(d['dampers']), descriptor(
             'damper names, as in /suspension/ride_height (one command per name)',
             constraints='non-empty, unique, no "/"'))
-        c_min = self.declare_parameter('c_min', curve.c_min, _descriptor(
+        c_min = self.declare_parameter('c_min', curve.c_min, descriptor(
             'hard lower limit of the damping coefficient, N s/m', read_only=True)).value
-        c_max = self.declare_parameter('c_max', curve.c_max, _descriptor(
+        c_max = self.declare_parameter('c_max', curve.c_max, descriptor(
             'hard upper limit of the damping coefficient, N s/m', read_only=True)).value
         if not (0.0 <= c_min < c_max and math.isfinite(c_max)):
             raise ValueError(f'{NODE_NAME}: c_min, c_max: need 0 <= c_min < c_max, '
                              f'got {c_min}, {c_max}')
         given = curve.to_params()
-        self.declare_parameter('curve.form', given['form'], _descriptor(
+        self.declare_parameter('curve.form', given['form'], descriptor(
             'damping curve form', constraints='one of ' + ', '.join(curves.FORMS)))
         docs = {'velocities': 'multipoint breakpoints v_d, m/s, strictly increasing',
                 'coefficients': 'multipoint coefficients, N s/m, within [c_min, c_max]',
@@ -442,46 +430,46 @@ class ControllerNode(Node):
                 'rebound': 'empirical/polynomial coefficients for v_d >= 0 (4 values)'}
         for key, doc in docs.items():
             self.declare_parameter(f'curve.{key}', given.get(key),
-                                   _descriptor(doc, dynamic=True))
+                                   descriptor(doc, dynamic=True))
 
         def mid(v):
             return float(min(max(float(v), c_min), c_max))
-        self.declare_parameter('passive_c', mid(d['passive_c']), _descriptor(
+        self.declare_parameter('passive_c', mid(d['passive_c']), descriptor(
             'coefficient of mode passive, N s/m', lo=float(c_min), hi=float(c_max)))
-        self.declare_parameter('failsafe_c', mid(d['failsafe_c']), _descriptor(
+        self.declare_parameter('failsafe_c', mid(d['failsafe_c']), descriptor(
             'fixed coefficient on a sensor fault, N s/m', lo=float(c_min), hi=float(c_max)))
-        self.declare_parameter('sensor_timeout', float(d['sensor_timeout']), _descriptor(
+        self.declare_parameter('sensor_timeout', float(d['sensor_timeout']), descriptor(
             'time without a valid sample before failsafe, s (node clock)', lo=0.001, hi=10.0))
-        self.declare_parameter('watchdog_period', float(d['watchdog_period']), _descriptor(
+        self.declare_parameter('watchdog_period', float(d['watchdog_period']), descriptor(
             'watchdog timer period, s (node clock); at most sensor_timeout', lo=0.0005,
             hi=10.0))
-        self.declare_parameter('recovery_samples', int(d['recovery_samples']), _descriptor(
+        self.declare_parameter('recovery_samples', int(d['recovery_samples']), descriptor(
             'valid samples still answered with failsafe_c after a sensor timeout', lo=0,
             hi=1000000))
-        self.declare_parameter('max_velocity', float(d['max_velocity']), _descriptor(
+        self.declare_parameter('max_velocity', float(d['max_velocity']), descriptor(
             'plausible |v_d| and |body velocity|, m/s; beyond: that damper in failsafe',
             lo=0.001, hi=1.0e3))
-        self.declare_parameter('max_deflection', float(d['max_deflection']), _descriptor(
+        self.declare_parameter('max_deflection', float(d['max_deflection']), descriptor(
             'plausible |deflection| (ride_height position), m; beyond: failsafe', lo=0.001,
             hi=1.0e2))
-        self.declare_parameter('max_accel', float(d['max_accel']), _descriptor(
+        self.declare_parameter('max_accel', float(d['max_accel']), descriptor(
             'plausible |sprung acceleration| (body_motion), m/s^2; beyond: failsafe',
             lo=0.01, hi=1.0e5))
-        self.declare_parameter('sh_add_alpha', float(d['sh_add_alpha']), _descriptor(
+        self.declare_parameter('sh_add_alpha', float(d['sh_add_alpha']), descriptor(
             'SH-ADD frequency selector alpha, rad/s', lo=0.0, hi=1.0e4))
-        self.declare_parameter('velocity_cutoff_hz', 100.0, _descriptor(
+        self.declare_parameter('velocity_cutoff_hz', 100.0, descriptor(
             'corner frequency of the v_d estimator (used when velocity is absent), Hz',
             lo=1.0, hi=1.0e4))
-        self.declare_parameter('qos', 'sensor', _descriptor(
+        self.declare_parameter('qos', 'sensor', descriptor(
             'subscription QoS: sensor (best effort) or reliable', read_only=True,
             constraints='sensor or reliable'))
-        self.declare_parameter('qos_depth', ros_msgs.DEFAULT_DEPTH, _descriptor(
+        self.declare_parameter('qos_depth', ros_msgs.DEFAULT_DEPTH, descriptor(
             'history depth of the reliable QoS (subscriptions and the command publisher)',
             read_only=True, lo=1, hi=100000))
-        self.declare_parameter('sensor_depth', ros_msgs.SENSOR_DEPTH, _descriptor(
+        self.declare_parameter('sensor_depth', ros_msgs.SENSOR_DEPTH, descriptor(
             'history depth of the best-effort (sensor) subscriptions', read_only=True,
             lo=1, hi=100000))
-        self.declare_parameter('wait_cmd_subscribers', 0, _descriptor(
+        self.declare_parameter('wait_cmd_subscribers', 0, descriptor(
             'listen only once damping_cmd has this many subscribers', read_only=True,
             lo=0, hi=100))
         if self.get_parameter('qos').value not in ('sensor', 'reliable'):
@@ -1041,34 +1029,18 @@ class ControllerNode(Node):
             pass
 
 
+def _spin(node, executor, stop):
+    while rclpy.ok() and not stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
+    node.finish()
+
+
 def main(args=None):
     """Console script ``controller_node``: ``[--executor single|events] [--ros-args ...]``."""
-    argv = sys.argv if args is None else args
-    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control controller node')
-    executor_name = opts.executor or DEFAULT_EXECUTOR
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = ros_msgs.StopFlag()
-    node = None
-    executor = None
-    try:
-        node = ControllerNode(executor_name)
-        executor = ros_msgs.make_executor(executor_name)
-        executor.add_node(node)
-        ros_msgs.settle_heap()
-        while rclpy.ok() and not stop.is_set():
-            executor.spin_once(timeout_sec=0.1)
-        node.finish()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        print(f'controller_node: {exc}', file=sys.stderr)
-        return 1
-    finally:
-        ros_msgs.shutdown_executor(executor)
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return node_main.run_node(args, name='controller_node',
+                              description='damper_control controller node',
+                              make_node=ControllerNode, body=_spin,
+                              default_executor=DEFAULT_EXECUTOR)
 
 
 if __name__ == '__main__':

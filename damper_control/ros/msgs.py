@@ -1,122 +1,28 @@
-"""The topic contract in code: names, QoS, stamps and message <-> numpy conversions.
+"""ROS plumbing shared by the nodes: rclpy QoS profiles, message objects, executors, stops.
 
-Shared by ``controller_node``, ``plant_node`` and ``recorder_node`` (and their tests). The
-per-sample paths of the nodes exchange serialized CDR bytes (raw subscriptions, publishing
-bytes): :class:`JointLayout` packs and unpacks one fixed JointState layout with a single
-``struct`` call, :func:`read_joint_state` is the general (slower) decoder that reorders by
-name. The message-object helpers (:func:`joint_state_msg`, :func:`joint_arrays`, ...) serve
-tests and tools.
-
-Topics (header stamps are simulation time, sample k at ``round(k dt 1e9)`` ns):
-
-============================= ================================ =================================
-topic                         type                             content
-============================= ================================ =================================
-``/suspension/ride_height``   sensor_msgs/msg/JointState       name = dampers (m,); position =
-                                                               deflection from static (m);
-                                                               velocity = v_d (m/s, extension +)
-``/suspension/damping_cmd``   sensor_msgs/msg/JointState       name = dampers; effort = c (N s/m);
-                                                               stamp = the answered sample's
-``/suspension/body_accel``    geometry_msgs/msg/AccelStamped   linear.z heave (m/s^2), angular.x
-                                                               roll, angular.y pitch (rad/s^2)
-``/suspension/body_motion``   sensor_msgs/msg/JointState       names ``<d>/sprung``,
-                                                               ``<d>/unsprung`` per damper (2m,);
-                                                               velocity = absolute vertical
-                                                               velocity (m/s); effort = absolute
-                                                               vertical acceleration (m/s^2, a
-                                                               documented reuse); position
-                                                               empty (all zero: not sent)
-``/clock``                    rosgraph_msgs/msg/Clock          simulation time
-``/diagnostics``              diagnostic_msgs/DiagnosticArray  1 Hz status of each node
-============================= ================================ =================================
-
-QoS: every publisher is RELIABLE, KEEP_LAST (depth ``DEFAULT_DEPTH``), VOLATILE, which
-matches both best-effort and reliable subscribers. Subscribers choose: ``'sensor'``
-(BEST_EFFORT, VOLATILE like rclpy's ``qos_profile_sensor_data``, but KEEP_LAST
-``SENSOR_DEPTH`` = 20 instead of 5) or ``'reliable'``; a lockstep run uses ``'reliable'``
-everywhere (see :mod:`damper_control.ros.transport`).
+The topic contract itself (names, types, depths, stamps) lives in
+:mod:`damper_control.bag.topics` and the fixed-layout CDR codec (:class:`JointLayout`,
+:func:`read_joint_state`) in :mod:`damper_control.bag.cdr`, both ROS-free; they are
+re-exported here so that a node needs one import. The per-sample paths of the nodes exchange
+serialized CDR bytes (raw subscriptions, publishing bytes). The message-object helpers
+(:func:`joint_state_msg`, :func:`joint_arrays`, ...) serve tests and tools.
 """
 
+
 import signal
-import struct
 import sys
 import threading
 import time
 
 import numpy as np
 
-from damper_control.bag.cdr import (decode_joint_state, encode_joint_state, joint_state_struct,
-                                    JointStateEncoder)
-
-TOPIC_RIDE_HEIGHT = '/suspension/ride_height'
-TOPIC_DAMPING_CMD = '/suspension/damping_cmd'
-TOPIC_BODY_ACCEL = '/suspension/body_accel'
-TOPIC_BODY_MOTION = '/suspension/body_motion'
-TOPIC_CLOCK = '/clock'
-TOPIC_DIAGNOSTICS = '/diagnostics'
-
-JOINT_STATE = 'sensor_msgs/msg/JointState'
-ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'
-CLOCK = 'rosgraph_msgs/msg/Clock'
-DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
-
-# Every topic of a run, in the order the recorder (and the inproc bag writer, run_bag.py)
-# writes messages of equal stamp.
-RUN_TOPICS = (
-    (TOPIC_CLOCK, CLOCK),
-    (TOPIC_RIDE_HEIGHT, JOINT_STATE),
-    (TOPIC_BODY_MOTION, JOINT_STATE),
-    (TOPIC_BODY_ACCEL, ACCEL_STAMPED),
-    (TOPIC_DAMPING_CMD, JOINT_STATE),
-    (TOPIC_DIAGNOSTICS, DIAGNOSTIC_ARRAY),
-)
-
-FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)
-DEFAULT_DEPTH = 100        # publisher history (KEEP_LAST); lockstep has one sample in flight
-# Best-effort history depth. qos_profile_sensor_data has 5: at 1 kHz a 5 ms stall of the
-# taking thread then loses samples (bench_controller: 2-4 of 60000); 20 rides out 20 ms.
-SENSOR_DEPTH = 20
-NS_PER_S = 1_000_000_000
-
-_STAMP = struct.Struct('<iI')
-
-
-def stamp_ns(k, dt):
-    """Return the header stamp (int ns) of sample k at step dt (s): ``round(k * dt * 1e9)``."""
-    return int(round(k * dt * 1e9))
-
-
-def stamp_of(data):
-    """Return the header stamp (int ns) of serialized Header-first messages and of Clock.
-
-    JointState, AccelStamped, DiagnosticArray and Clock all start with a
-    builtin_interfaces/Time right after the 4-byte CDR header.
-    """
-    sec, nsec = _STAMP.unpack_from(data, 4)
-    return sec * NS_PER_S + nsec
-
-
-def body_motion_names(dampers):
-    """Return the body_motion joint names: ``(m,) -> (2m,)``, sprung then unsprung."""
-    out = []
-    for d in dampers:
-        out += [f'{d}/sprung', f'{d}/unsprung']
-    return tuple(out)
-
-
-def check_damper_names(names):
-    """Validate damper names (non-empty, unique, no '/'); returns them as a tuple."""
-    if isinstance(names, str):
-        raise ValueError('dampers: expected a list of names, got one string')
-    names = tuple(names)
-    if not names:
-        raise ValueError('dampers: need at least one damper name')
-    for n in names:
-        if not isinstance(n, str) or not n or '/' in n or '\x00' in n:
-            raise ValueError(f'dampers: invalid name {n!r} (non-empty, no "/")')
-    if len(set(names)) != len(names):
-        raise ValueError(f'dampers: names must be unique, got {list(names)}')
-    return names
+from damper_control.bag.cdr import JointLayout, read_joint_state  # noqa: F401
+from damper_control.bag.topics import (  # noqa: F401
+    ACCEL_STAMPED, bag_qos, body_motion_names, check_damper_names, CLOCK, DEFAULT_DEPTH,
+    DIAGNOSTIC_ARRAY, DIAGNOSTICS_DEPTH, FRAME_ID, JOINT_STATE, NS_PER_S, RECORDER_DEPTH,
+    RUN_DEPTH, RUN_TOPICS, SENSOR_DEPTH, stamp_ns, stamp_of, TOPIC_BODY_ACCEL,
+    TOPIC_BODY_MOTION, TOPIC_CLOCK, TOPIC_DAMPING_CMD, TOPIC_DIAGNOSTICS, TOPIC_RIDE_HEIGHT,
+    TOPIC_TYPES)
 
 
 # ------------------------------------------------------------------------------ QoS
@@ -130,99 +36,6 @@ def qos_profile(kind='reliable', depth=DEFAULT_DEPTH):
     rel = ReliabilityPolicy.BEST_EFFORT if kind == 'sensor' else ReliabilityPolicy.RELIABLE
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=int(depth), reliability=rel,
                       durability=DurabilityPolicy.VOLATILE)
-
-
-def bag_qos(kind='reliable', depth=DEFAULT_DEPTH):
-    """Return our publishers' offered QoS in rosbag2 metadata form (a list of one profile)."""
-    inf = {'sec': 9223372036, 'nsec': 854775807}
-    return [{'history': 'keep_last', 'depth': int(depth),
-             'reliability': 'best_effort' if kind == 'sensor' else 'reliable',
-             'durability': 'volatile', 'deadline': dict(inf), 'lifespan': dict(inf),
-             'liveliness': 'automatic', 'liveliness_lease_duration': dict(inf),
-             'avoid_ros_namespace_conventions': False}]
-
-
-# -------------------------------------------------------------------- raw JointState
-
-class JointLayout:
-    """One fixed serialized JointState layout: frame, names and the three array lengths.
-
-    ``encode(stamp_ns, position, velocity, effort)`` -> bytes; ``unpack(data)`` -> a tuple
-    ``(stamp_ns, floats)`` with the position, velocity and effort values concatenated
-    (``(n_position + n_velocity + n_effort,)``), or None when ``data`` is not this layout
-    (other names, frame or lengths: use :func:`read_joint_state`). ``n_* = -1`` means m.
-    """
-
-    __slots__ = ('names', 'frame_id', 'n_position', 'n_velocity', 'n_effort', 'size',
-                 '_encoder', '_struct', '_block', '_counts')
-
-    def __init__(self, names, n_position=-1, n_velocity=-1, n_effort=0, frame_id=FRAME_ID):
-        self._encoder = JointStateEncoder(frame_id, tuple(names), n_position, n_velocity,
-                                          n_effort)
-        enc = self._encoder
-        self.names = enc.names
-        self.frame_id = frame_id
-        self.n_position, self.n_velocity, self.n_effort = (enc.n_position, enc.n_velocity,
-                                                           enc.n_effort)
-        sizes = (self.n_position, self.n_velocity, self.n_effort)
-        # The names block as the codec writes it: serialize once, then cut at the first count.
-        probe = encode_joint_state(0, frame_id, self.names)
-        block_end = _names_block_end(frame_id, self.names)
-        self._block = probe[12:block_end]
-        self._struct = joint_state_struct(block_end, sizes, unpack=True)
-        self.size = self._struct.size
-        self._counts = sizes
-
-    def encode(self, stamp, position=(), velocity=(), effort=()):
-        """Serialize one message (arrays of the layout's lengths) to CDR bytes."""
-        return self._encoder.encode(stamp, position, velocity, effort)
-
-    def unpack(self, data):
-        """``bytes -> (stamp_ns, values tuple)`` or None if the layout differs."""
-        if len(data) < self.size or not data.startswith(self._block, 12):
-            return None
-        vals = self._struct.unpack_from(data)
-        np_, nv, ne = self._counts
-        if vals[2] != np_ or vals[3 + np_] != nv or vals[4 + np_ + nv] != ne:
-            return None
-        return (vals[0] * NS_PER_S + vals[1],
-                vals[3:3 + np_] + vals[4 + np_:4 + np_ + nv] + vals[5 + np_ + nv:])
-
-
-def _names_block_end(frame_id, names):
-    """Return the offset where a JointState's frame id and name strings end (CDR rules)."""
-    end = 12 + 4 + len(frame_id.encode('utf-8')) + 1
-    end += (-end) % 4 + 4
-    for n in names:
-        end += (-end) % 4
-        end += 4 + len(n.encode('utf-8')) + 1
-    return end
-
-
-def read_joint_state(data, names):
-    """General decoder: serialized JointState -> ``(stamp_ns, position, velocity, effort)``.
-
-    Each array is ``(m,)`` in the order of ``names`` (m,), or None when the message leaves it
-    empty. Raises ValueError naming the problem (a name missing, a length mismatch, bad CDR).
-    """
-    msg = decode_joint_state(data)
-    index = {n: i for i, n in enumerate(msg.names)}
-    try:
-        order = [index[n] for n in names]
-    except KeyError as exc:
-        raise ValueError(f'JointState lacks joint {exc.args[0]!r} (has {list(msg.names)})') \
-            from None
-    out = []
-    for field in ('position', 'velocity', 'effort'):
-        arr = getattr(msg, field)
-        if arr.size == 0:
-            out.append(None)
-        elif arr.size != len(msg.names):
-            raise ValueError(f'JointState {field} has {arr.size} values for '
-                             f'{len(msg.names)} names')
-        else:
-            out.append(arr[order])
-    return (msg.stamp_ns, *out)
 
 
 # ---------------------------------------------------------------- message objects

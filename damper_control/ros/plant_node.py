@@ -36,13 +36,11 @@ import sys
 import time
 
 import numpy as np
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 
-from damper_control.ros import msgs as ros_msgs
+from damper_control.ros import msgs as ros_msgs, node_main
+from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
 from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
 from sim_plant.simulate import PlantStepper
@@ -55,17 +53,6 @@ DEFAULT_EXECUTOR = 'events'
 
 class Stopped(Exception):
     """A stop was requested (SIGINT/SIGTERM) in the middle of a run."""
-
-
-def _descriptor(description, *, lo=None, hi=None, constraints='', read_only=True):
-    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-    d = ParameterDescriptor(description=description, read_only=read_only,
-                            additional_constraints=constraints)
-    if isinstance(lo, float):
-        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-    elif lo is not None:
-        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
-    return d
 
 
 class PlantNode(Node):
@@ -142,7 +129,8 @@ class PlantNode(Node):
                                                 pub_qos)
         self._clock_pub = self.create_publisher(ClockMsg, ros_msgs.TOPIC_CLOCK, pub_qos)
         self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
-                                               ros_msgs.qos_profile('reliable', 10))
+                                               ros_msgs.qos_profile('reliable',
+                                                                    ros_msgs.DIAGNOSTICS_DEPTH))
         self._cmd_sub = self.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
                                                  self._on_cmd, cmd_qos, raw=True)
         self._ride = ros_msgs.JointLayout(self.dampers, m, m, 0)
@@ -217,7 +205,8 @@ class PlantNode(Node):
         ]
         out = {}
         for name, default, doc, opts in specs:
-            val = self.declare_parameter(name, default, _descriptor(doc, **opts)).value
+            val = self.declare_parameter(name, default,
+                                         descriptor(doc, read_only=True, **opts)).value
             out[name] = val
         if any(x < 0 for x in out['reference_damping']):
             out['reference_damping'] = []
@@ -417,42 +406,37 @@ class PlantNode(Node):
             pass
 
 
-def main(args=None):
-    """Console script ``plant_node``: ``[--executor single|events] [--ros-args ...]``."""
-    argv = sys.argv if args is None else args
-    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control plant node')
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = ros_msgs.StopFlag()
-    node = None
-    executor = None
-    code = 0
+def _play(node, executor, stop):
+    """Run the scenario; a diverged plant or a peer that never came is reported, not raised."""
     try:
-        node = PlantNode()
-        executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
-        executor.add_node(node)
-        ros_msgs.settle_heap()
         summary = node.run(executor, stop)
-        node.finish()
-        ros_msgs.emit('done', **summary)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130
     except FloatingPointError as exc:
         node.get_logger().error(f'the plant diverged, run stopped: {exc}')
         node.finish(timeout=1.0)
         ros_msgs.emit('error', node=NODE_NAME, kind='FloatingPointError', message=str(exc),
                       summary=node.summary())
-        code = 3
-    except (ValueError, TimeoutError) as exc:
+        return node_main.EXIT_DIVERGED
+    except TimeoutError as exc:
         print(f'{NODE_NAME}: {exc}', file=sys.stderr)
-        ros_msgs.emit('error', node=NODE_NAME, kind=type(exc).__name__, message=str(exc),
-                      summary=node.summary() if node is not None else {})
-        code = 2
-    finally:
-        ros_msgs.shutdown_executor(executor)
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+        ros_msgs.emit('error', node=NODE_NAME, kind='TimeoutError', message=str(exc),
+                      summary=node.summary())
+        return node_main.EXIT_FAILURE
+    node.finish()
+    ros_msgs.emit('done', **summary)
+    return node_main.EXIT_OK
+
+
+def _report_startup_error(node, exc):
+    ros_msgs.emit('error', node=NODE_NAME, kind=type(exc).__name__, message=str(exc),
+                  summary=node.summary() if node is not None else {})
+
+
+def main(args=None):
+    """Console script ``plant_node``: ``[--executor single|events] [--ros-args ...]``."""
+    return node_main.run_node(args, name=NODE_NAME, description='damper_control plant node',
+                              make_node=lambda _executor: PlantNode(), body=_play,
+                              default_executor=DEFAULT_EXECUTOR,
+                              on_startup_error=_report_startup_error)
 
 
 if __name__ == '__main__':

@@ -37,16 +37,14 @@ import time
 from rclpy.clock import Clock, ClockType
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 
-from damper_control.ros import msgs as ros_msgs
+from damper_control.ros import msgs as ros_msgs, node_main
+from damper_control.ros.node_main import descriptor
 from damper_control.bag import BagWriter
 
 NODE_NAME = 'recorder_node'
 DEFAULT_EXECUTOR = 'events'
-DEFAULT_DEPTH = 1000
 # Topics that hold back the reorder buffer (one message per sample each).
 _STREAMS = frozenset(t for t, _ in ros_msgs.RUN_TOPICS if t != ros_msgs.TOPIC_DIAGNOSTICS)
 _TYPES = dict(ros_msgs.RUN_TOPICS)
@@ -66,31 +64,28 @@ def _msg_class(msg_type):
     return getattr(importlib.import_module(f'{pkg}.msg'), name)
 
 
-def _descriptor(description, read_only=True):
-    from rcl_interfaces.msg import ParameterDescriptor
-    return ParameterDescriptor(description=description, read_only=read_only)
-
-
 class RecorderNode(Node):
     """Writes the run topics to ``bag``; call :meth:`close` to finalize."""
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        bag = self.declare_parameter('bag', '', _descriptor(
-            'bag directory to write (must not exist or be empty unless overwrite)')).value
-        overwrite = self.declare_parameter('overwrite', False, _descriptor(
-            'replace an existing bag in that directory')).value
+        bag = self.declare_parameter('bag', '', descriptor(
+            'bag directory to write (must not exist or be empty unless overwrite)',
+            read_only=True)).value
+        overwrite = self.declare_parameter('overwrite', False, descriptor(
+            'replace an existing bag in that directory', read_only=True)).value
         topics = self.declare_parameter('topics', [t for t, _ in ros_msgs.RUN_TOPICS],
-                                        _descriptor('topics to record')).value
-        depth = self.declare_parameter('qos_depth', DEFAULT_DEPTH, _descriptor(
-            'history depth of the reliable subscriptions')).value
-        custom = self.declare_parameter('custom_data', [''], _descriptor(
-            'key=value strings stored in metadata.yaml custom_data')).value
-        self.max_buffer = self.declare_parameter('max_buffer', 100000, _descriptor(
-            'reorder buffer bound (messages); beyond it the oldest is written')).value
-        flush_period = self.declare_parameter('flush_period', 0.05, _descriptor(
+                                        descriptor('topics to record', read_only=True)).value
+        depth = self.declare_parameter('qos_depth', ros_msgs.RECORDER_DEPTH, descriptor(
+            'history depth of the reliable subscriptions', read_only=True)).value
+        custom = self.declare_parameter('custom_data', [''], descriptor(
+            'key=value strings stored in metadata.yaml custom_data', read_only=True)).value
+        self.max_buffer = self.declare_parameter('max_buffer', 100000, descriptor(
+            'reorder buffer bound (messages); beyond it the oldest is written',
+            read_only=True)).value
+        flush_period = self.declare_parameter('flush_period', 0.05, descriptor(
             'seconds (steady clock) between chunk flushes to the OS: what a killed recorder '
-            'can lose; 0: only on close')).value
+            'can lose; 0: only on close', read_only=True)).value
         if not (isinstance(flush_period, (int, float)) and 0 <= flush_period <= 3600):
             raise ValueError(f'flush_period: expected 0..3600 s, got {flush_period!r}')
         if not bag:
@@ -126,7 +121,8 @@ class RecorderNode(Node):
         self._pair = (ros_msgs.TOPIC_RIDE_HEIGHT in topics
                       and ros_msgs.TOPIC_DAMPING_CMD in topics)
         for t in topics:
-            offered = ros_msgs.bag_qos('reliable', 10 if t == ros_msgs.TOPIC_DIAGNOSTICS
+            offered = ros_msgs.bag_qos('reliable', ros_msgs.DIAGNOSTICS_DEPTH
+                                       if t == ros_msgs.TOPIC_DIAGNOSTICS
                                        else ros_msgs.DEFAULT_DEPTH)
             self.writer.add_topic(t, _TYPES[t], offered)
             self.create_subscription(_msg_class(_TYPES[t]), t, self._callback(t), qos,
@@ -258,33 +254,15 @@ def spin_and_drain(node, executor, stop, drain_idle=0.3, drain_max=5.0):
             break
 
 
+def _close(node):
+    ros_msgs.emit('done', **node.close())
+
+
 def main(args=None):
     """Console script ``recorder_node``: ``[--executor single|events] --ros-args -p bag:=DIR``."""
-    argv = sys.argv if args is None else args
-    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control bag recorder')
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = ros_msgs.StopFlag()
-    node = None
-    executor = None
-    code = 0
-    try:
-        node = RecorderNode()
-        executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
-        executor.add_node(node)
-        ros_msgs.settle_heap()
-        spin_and_drain(node, executor, stop)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130
-    except (ValueError, FileExistsError) as exc:
-        print(f'{NODE_NAME}: {exc}', file=sys.stderr)
-        code = 2
-    finally:
-        ros_msgs.shutdown_executor(executor)
-        if node is not None:
-            ros_msgs.emit('done', **node.close())
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return node_main.run_node(args, name=NODE_NAME, description='damper_control bag recorder',
+                              make_node=lambda _executor: RecorderNode(), body=spin_and_drain,
+                              default_executor=DEFAULT_EXECUTOR, close=_close)
 
 
 if __name__ == '__main__':

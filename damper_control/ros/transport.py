@@ -14,7 +14,7 @@
    every exit path (error, timeout, KeyboardInterrupt), and each child has
    PR_SET_PDEATHSIG = SIGTERM so that not even a killed parent leaves orphans.
 
-QoS: in lockstep every subscription is RELIABLE (KEEP_LAST, depth 100; the recorder 1000):
+QoS: in lockstep every subscription is RELIABLE (KEEP_LAST, depth RUN_DEPTH = 10 000):
 best effort lost samples in a lockstep loop (measured in bench/bench_lockstep.py: each loss
 costs a full command timeout and breaks the equality with inproc). Realtime runs use the
 sensor QoS (best effort) for the controller, as a vehicle would.
@@ -38,6 +38,8 @@ import time
 
 import yaml
 
+from damper_control.bag.run_bag import provenance
+from damper_control.bag.topics import RUN_DEPTH
 from damper_control.core import laws
 from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
 
@@ -234,10 +236,8 @@ def _env(domain_id, log_dir=None):
 
 # -------------------------------------------------------------------------- the run
 
-# Publisher and recorder histories (KEEP_LAST, reliable) deep enough for 10 s at 1 kHz: a
-# recorder that falls behind under CPU load (seen: 600 of 50 000 samples lost with depth
-# 100 while other work shared the 2 cores) then catches up instead of losing samples.
-RECORD_DEPTH = 10000
+# Publisher and recorder histories of a run (see bag.topics.RUN_DEPTH).
+RECORD_DEPTH = RUN_DEPTH
 
 
 def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
@@ -277,11 +277,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     elif law == laws.SH_ADD:
         ctrl_p['sh_add_alpha'] = float(params[0])
     curve = desc.get('curve_file')
-    custom = {'transport': 'ros', 'pace': pace, 'model': scn.model, 'strategy': scn.strategy,
-              'road': scn.road, 'road_grade': scn.road_grade, 'speed_kmh': str(scn.speed_kmh),
-              'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt)}
-    custom.update({k: str(v) for k, v in desc.items()})
-    custom['damper_control.c_limits'] = json.dumps([float(plant.c_min), float(plant.c_max)])
+    custom = provenance(scn, desc, plant, 'ros', pace)
     rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite), 'qos_depth': RECORD_DEPTH,
              'custom_data': [f'{k}={v}' for k, v in custom.items()]}
     return plant_p, ctrl_p, rec_p, curve

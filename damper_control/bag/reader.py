@@ -1,0 +1,460 @@
+"""Reading rosbag2 MCAP bags, finalized or cut short: :class:`BagReader`, :func:`read_series`."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+import struct
+from typing import Iterator, NamedTuple
+import warnings
+import zlib
+
+from mcap.data_stream import ReadDataStream
+from mcap.exceptions import EndOfFile, InvalidMagic, McapError, RecordLengthLimitExceeded
+from mcap.opcode import Opcode
+from mcap.records import (Channel, Chunk, Footer, Message, Schema)
+from mcap.stream_reader import StreamReader
+import numpy as np
+import yaml
+
+from damper_control.bag.cdr import decode_accel_stamped_batch, decode_joint_state_batch
+from damper_control.bag.topics import (ACCEL_STAMPED, JOINT_STATE, TOPIC_BODY_ACCEL,
+                                       TOPIC_DAMPING_CMD,
+                                       TOPIC_RIDE_HEIGHT)
+from damper_control.bag.format import (BagRecoveryWarning, MCAP_MAGIC, METADATA_FILE,
+                                       METADATA_VERSION, ROS_DISTRO)
+
+_OP_LEN = struct.Struct('<BQ')
+_MSG_HEAD = struct.Struct('<HIQQ')
+_CHUNK_HEAD = struct.Struct('<QQQII')
+_U64 = struct.Struct('<Q')
+
+
+# ----------------------------------------------------------------------------- reading
+
+class BagMessage(NamedTuple):
+    """One message of a bag: ``(topic, msg_type, log_time_ns, data)``."""
+
+    topic: str
+    msg_type: str
+    log_time_ns: int
+    data: bytes
+
+
+@dataclasses.dataclass(frozen=True)
+class ReadStats:
+    """What one pass over one MCAP file found.
+
+    ``messages``: messages yielded; ``complete``: the footer was reached; ``truncated_at``:
+    byte offset of the first incomplete record (None if complete); ``from_partial_chunk``:
+    messages salvaged from a cut chunk; ``unknown_channel``: messages skipped for lack of a
+    channel record.
+    """
+
+    path: str
+    file_size: int
+    messages: int
+    complete: bool
+    truncated_at: int | None
+    from_partial_chunk: int
+    unknown_channel: int
+
+
+class _ShortRead(Exception):
+    pass
+
+
+class _ExactReader:
+    """File wrapper for the mcap StreamReader: a short read means the file was cut."""
+
+    def __init__(self, f):
+        self._f = f
+        self.pos = 0
+
+    def read(self, n: int) -> bytes:
+        data = self._f.read(n)
+        self.pos += len(data)
+        if len(data) < n:
+            raise _ShortRead()
+        return data
+
+
+@dataclasses.dataclass
+class _ScanState:
+    path: Path
+    topics: frozenset | None
+    schemas: dict = dataclasses.field(default_factory=dict)
+    channels: dict = dataclasses.field(default_factory=dict)
+    messages: int = 0
+    complete: bool = False
+    truncated_at: int | None = None
+    from_partial: int = 0
+    unknown_channel: int = 0
+    file_size: int = 0
+
+    def stats(self) -> ReadStats:
+        return ReadStats(str(self.path), self.file_size, self.messages, self.complete,
+                         self.truncated_at, self.from_partial, self.unknown_channel)
+
+
+def _parse_record(cls, body):
+    try:
+        return cls.read(ReadDataStream(_BytesReader(body)))
+    except (EndOfFile, struct.error, UnicodeDecodeError) as exc:
+        raise ValueError(f'corrupt MCAP {cls.__name__} record: {exc!r}') from None
+
+
+class _BytesReader:
+    def __init__(self, data):
+        self._data = data
+        self._pos = 0
+
+    def read(self, n):
+        out = self._data[self._pos:self._pos + n]
+        self._pos += n
+        return bytes(out)
+
+
+def _iter_records(buf, off: int, end: int, state: _ScanState, partial: bool):
+    """Yield BagMessages from the records in ``buf[off:end]`` (a chunk's record area).
+
+    With ``partial`` the area was cut: stop quietly at the first incomplete record.
+    """
+    channels = state.channels
+    wanted = state.topics
+    while off + 9 <= end:
+        op, length = _OP_LEN.unpack_from(buf, off)
+        body = off + 9
+        stop = body + length
+        if stop > end:
+            if partial:
+                return
+            raise ValueError(f'{state.path}: corrupt chunk (record overruns it)')
+        if op == Opcode.MESSAGE:
+            if length < 22:
+                raise ValueError(f'{state.path}: corrupt message record ({length} bytes)')
+            ch_id, _seq, log, _pub = _MSG_HEAD.unpack_from(buf, body)
+            ch = channels.get(ch_id)
+            if ch is None:
+                state.unknown_channel += 1
+            elif wanted is None or ch[0] in wanted:
+                state.messages += 1
+                if partial:
+                    state.from_partial += 1
+                yield BagMessage(ch[0], ch[1], log, bytes(buf[body + 22:stop]))
+        elif op == Opcode.CHANNEL:
+            _add_channel(state, _parse_record(Channel, buf[body:stop]))
+        elif op == Opcode.SCHEMA:
+            s = _parse_record(Schema, buf[body:stop])
+            state.schemas[s.id] = s
+        off = stop
+
+
+def _add_channel(state: _ScanState, ch: Channel) -> None:
+    schema = state.schemas.get(ch.schema_id)
+    state.channels[ch.id] = (ch.topic, schema.name if schema else '', ch)
+
+
+def _chunk_bytes(chunk: Chunk, path: Path, offset: int) -> bytes:
+    if chunk.compression == '':
+        data = chunk.data
+    elif chunk.compression == 'zstd':
+        try:
+            import zstandard
+        except ImportError:
+            raise ValueError(f'{path}: zstd-compressed chunks need the zstandard package') \
+                from None
+        data = zstandard.decompress(chunk.data, chunk.uncompressed_size)
+    elif chunk.compression == 'lz4':
+        try:
+            import lz4.frame
+        except ImportError:
+            raise ValueError(f'{path}: lz4-compressed chunks need the lz4 package') from None
+        data = lz4.frame.decompress(chunk.data)
+    else:
+        raise ValueError(f'{path}: unsupported chunk compression {chunk.compression!r}')
+    if chunk.uncompressed_crc and zlib.crc32(data) != chunk.uncompressed_crc:
+        raise ValueError(f'{path}: the chunk at byte {offset} fails its CRC check '
+                         '(corrupt file)')
+    return data
+
+
+def _salvage(tail: bytes, state: _ScanState):
+    """Messages from a record cut short (``tail`` starts at its opcode)."""
+    if len(tail) < 9 + _CHUNK_HEAD.size or tail[0] != Opcode.CHUNK:
+        return
+    _t0, _t1, _usize, _crc, clen = _CHUNK_HEAD.unpack_from(tail, 9)
+    off = 9 + _CHUNK_HEAD.size
+    if clen != 0:  # a compressed chunk cannot be read in part
+        return
+    if off + 8 > len(tail):
+        return
+    (records_len,) = _U64.unpack_from(tail, off)
+    off += 8
+    yield from _iter_records(tail, off, min(len(tail), off + records_len), state, True)
+
+
+def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
+    """Stream every (wanted) message of one MCAP file, tolerating a cut end."""
+    with open(path, 'rb') as f:
+        state.file_size = os.fstat(f.fileno()).st_size
+        guard = _ExactReader(f)
+        records = StreamReader(guard, emit_chunks=True,
+                               record_size_limit=max(state.file_size, 1)).records
+        while True:
+            start = guard.pos
+            try:
+                rec = next(records)
+            except StopIteration:
+                return
+            except (_ShortRead, EndOfFile, RecordLengthLimitExceeded):
+                state.truncated_at = start
+                if start >= len(MCAP_MAGIC):
+                    f.seek(start)
+                    yield from _salvage(f.read(), state)
+                return
+            except InvalidMagic:
+                raise ValueError(f'{path} is not an MCAP file (bad magic)') from None
+            except (McapError, struct.error, UnicodeDecodeError) as exc:
+                raise ValueError(f'{path}: corrupt MCAP record at byte {start}: {exc!r}') \
+                    from None
+            if isinstance(rec, Chunk):
+                data = _chunk_bytes(rec, path, start)
+                yield from _iter_records(data, 0, len(data), state, False)
+            elif isinstance(rec, Schema):
+                state.schemas.setdefault(rec.id, rec)
+            elif isinstance(rec, Channel):
+                if rec.id not in state.channels:
+                    _add_channel(state, rec)
+            elif isinstance(rec, Message):  # an unchunked file
+                ch = state.channels.get(rec.channel_id)
+                if ch is None:
+                    state.unknown_channel += 1
+                elif state.topics is None or ch[0] in state.topics:
+                    state.messages += 1
+                    yield BagMessage(ch[0], ch[1], rec.log_time, rec.data)
+            elif isinstance(rec, Footer):
+                state.complete = True
+
+
+def _parse_qos_string(text: str):
+    if not text:
+        return []
+    try:
+        return yaml.safe_load(text) or []
+    except yaml.YAMLError:
+        return text
+
+
+class BagReader:
+    """Read a rosbag2 MCAP bag: a bag directory, or a single ``.mcap`` file.
+
+    ``metadata``: the ``rosbag2_bagfile_information`` mapping of metadata.yaml, or, when that
+    file is missing (writer killed), one rebuilt by scanning the MCAP
+    (``metadata_source == 'scan'``). ``stats``: per-file :class:`ReadStats` of the last
+    complete pass; ``recovered``: the number of messages it yielded.
+    """
+
+    def __init__(self, bag_dir):
+        p = Path(bag_dir)
+        self._meta = None
+        self.metadata_source = 'scan'
+        self.stats: tuple[ReadStats, ...] | None = None
+        if p.is_file():
+            if p.suffix != '.mcap':
+                raise ValueError(f'{p} is neither a bag directory nor an .mcap file')
+            self.path = p.parent
+            self.files = (p,)
+            return
+        if not p.is_dir():
+            raise FileNotFoundError(f'no bag at {p}')
+        self.path = p
+        meta_path = p / METADATA_FILE
+        if meta_path.is_file():
+            try:
+                doc = yaml.safe_load(meta_path.read_text('utf-8'))
+                info = doc['rosbag2_bagfile_information']
+                rel = info['relative_file_paths']
+            except (yaml.YAMLError, TypeError, KeyError) as exc:
+                raise ValueError(f'{meta_path} is not rosbag2 metadata: {exc!r}') from None
+            if info.get('storage_identifier') != 'mcap':
+                raise ValueError(f'{p}: storage {info.get("storage_identifier")!r} is not '
+                                 'supported (only mcap)')
+            self._meta = info
+            self.metadata_source = METADATA_FILE
+            self.files = tuple(p / Path(r).name for r in rel)
+            missing = [str(f) for f in self.files if not f.is_file()]
+            if missing:
+                raise FileNotFoundError(f'{p}: files listed in metadata.yaml are missing: '
+                                        f'{", ".join(missing)}')
+        else:
+            files = sorted(p.glob('*.mcap'), key=_split_index)
+            if not files:
+                raise FileNotFoundError(f'{p} holds neither metadata.yaml nor .mcap files')
+            self.files = tuple(files)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        return None
+
+    def __iter__(self) -> Iterator[BagMessage]:
+        return self.messages()
+
+    @property
+    def recovered(self) -> int | None:
+        """Messages yielded by the last complete pass (None before one)."""
+        return None if self.stats is None else sum(s.messages for s in self.stats)
+
+    def messages(self, topics=None) -> Iterator[BagMessage]:
+        """Yield :class:`BagMessage` in file order, optionally only of ``topics``."""
+        wanted = None if topics is None else frozenset(
+            [topics] if isinstance(topics, str) else topics)
+        stats = []
+        for path in self.files:
+            state = _ScanState(path, wanted)
+            yield from _scan_mcap(path, state)
+            stats.append(state.stats())
+            if not state.complete:
+                warnings.warn(
+                    f'{path}: MCAP file is incomplete (truncated at byte {state.truncated_at} '
+                    f'of {state.file_size}; writer killed?): recovered {state.messages} '
+                    'messages', BagRecoveryWarning, stacklevel=2)
+        self.stats = tuple(stats)
+
+    @property
+    def metadata(self) -> dict:
+        """The bag's ``rosbag2_bagfile_information`` (rebuilt by a scan if missing)."""
+        if self._meta is None:
+            self._meta = self._rebuild_metadata()
+        return self._meta
+
+    @property
+    def topics(self) -> dict[str, str]:
+        """Topic name -> message type."""
+        return {t['topic_metadata']['name']: t['topic_metadata']['type']
+                for t in self.metadata['topics_with_message_count']}
+
+    def _rebuild_metadata(self) -> dict:
+        counts: dict[str, int] = {}
+        t_min = t_max = None
+        channels = {}
+        files = []
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore', BagRecoveryWarning)
+            for path in self.files:
+                state = _ScanState(path, None)
+                f_min = f_max = None
+                n = 0
+                for msg in _scan_mcap(path, state):
+                    counts[msg.topic] = counts.get(msg.topic, 0) + 1
+                    n += 1
+                    t = msg.log_time_ns
+                    f_min = t if f_min is None or t < f_min else f_min
+                    f_max = t if f_max is None or t > f_max else f_max
+                for topic, msg_type, ch in state.channels.values():
+                    channels.setdefault(topic, (msg_type, ch))
+                files.append({'path': path.name,
+                              'starting_time': {'nanoseconds_since_epoch': f_min or 0},
+                              'duration': {'nanoseconds': (f_max - f_min) if n else 0},
+                              'message_count': n})
+                if n:
+                    t_min = f_min if t_min is None else min(t_min, f_min)
+                    t_max = f_max if t_max is None else max(t_max, f_max)
+        total = sum(counts.values())
+        return {
+            'version': METADATA_VERSION,
+            'storage_identifier': 'mcap',
+            'duration': {'nanoseconds': (t_max - t_min) if total else 0},
+            'starting_time': {'nanoseconds_since_epoch': t_min or 0},
+            'message_count': total,
+            'topics_with_message_count': [
+                {'topic_metadata': {
+                    'name': topic, 'type': msg_type,
+                    'serialization_format': ch.message_encoding,
+                    'offered_qos_profiles': _parse_qos_string(
+                        ch.metadata.get('offered_qos_profiles', '')),
+                    'type_description_hash': ch.metadata.get('topic_type_hash', '')},
+                 'message_count': counts.get(topic, 0)}
+                for topic, (msg_type, ch) in channels.items()],
+            'compression_format': '',
+            'compression_mode': '',
+            'relative_file_paths': [p.name for p in self.files],
+            'files': files,
+            'custom_data': None,
+            'ros_distro': ROS_DISTRO,
+        }
+
+
+def _split_index(path: Path):
+    stem = path.stem
+    head, _, idx = stem.rpartition('_')
+    return (int(idx), head) if idx.isdigit() else (-1, stem)
+
+
+def read_messages(bag_dir, topics=None) -> Iterator[BagMessage]:
+    """Yield ``(topic, msg_type, log_time_ns, data)`` of a bag (see :class:`BagReader`)."""
+    yield from BagReader(bag_dir).messages(topics)
+
+
+# ------------------------------------------------------------------------------ series
+
+def read_series(bag_dir) -> dict:
+    """Decode the project topics of a bag into arrays (n samples, m dampers).
+
+    Returns ``t`` ``(n,)`` s and ``t_ns`` ``(n,)`` int64 (ride_height header stamps),
+    ``names`` (m-tuple), ``position``, ``velocity`` ``(n, m)``; ``command`` ``(n_c, m)``
+    (damping_cmd effort, columns in ``names`` order), ``cmd_stamp_ns`` ``(n_c,)`` int64,
+    ``cmd_t`` ``(n_c,)`` s; ``accel_linear``, ``accel_angular`` ``(k, 3)``, ``accel_t``
+    ``(k,)`` s, ``accel_stamp_ns`` ``(k,)`` int64; ``complete`` (bool: no file was cut).
+    A field that is empty in every message comes out ``(n, 0)``.
+    """
+    reader = BagReader(bag_dir)
+    expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
+                TOPIC_BODY_ACCEL: ACCEL_STAMPED}
+    raw = {topic: [] for topic in expected}
+    for topic, msg_type, _log, data in reader.messages(tuple(expected)):
+        if msg_type != expected[topic]:
+            raise ValueError(f'{topic} has type {msg_type}, expected {expected[topic]}')
+        raw[topic].append(data)
+
+    def batch(topic, decode):
+        try:
+            return decode(raw[topic])
+        except ValueError as exc:
+            raise ValueError(f'{topic}: {exc}') from None
+
+    ride = batch(TOPIC_RIDE_HEIGHT, decode_joint_state_batch)
+    cmd = batch(TOPIC_DAMPING_CMD, decode_joint_state_batch)
+    acc = batch(TOPIC_BODY_ACCEL, decode_accel_stamped_batch)
+    names = ride.names if raw[TOPIC_RIDE_HEIGHT] else cmd.names
+    m = len(names)
+    for what, arr in (('position', ride.position), ('velocity', ride.velocity)):
+        if arr.shape[1] not in (0, m):
+            raise ValueError(f'{TOPIC_RIDE_HEIGHT}: {what} has {arr.shape[1]} values per '
+                             f'message, expected {m} (one per name)')
+    command = cmd.effort
+    if raw[TOPIC_DAMPING_CMD]:
+        if sorted(cmd.names) != sorted(names):
+            raise ValueError(f'{TOPIC_DAMPING_CMD} names {cmd.names} do not match '
+                             f'{TOPIC_RIDE_HEIGHT} names {names}')
+        if command.shape[1] not in (0, m):
+            raise ValueError(f'{TOPIC_DAMPING_CMD}: effort has {command.shape[1]} values per '
+                             f'message, expected {m} (one per name)')
+        if command.shape[1] and cmd.names != names:
+            command = command[:, [cmd.names.index(n) for n in names]]
+    else:
+        command = np.empty((0, m))
+    empty_m = np.empty((0, m))
+    has_ride = bool(raw[TOPIC_RIDE_HEIGHT])
+    return {
+        't': ride.stamp_ns / 1e9, 't_ns': ride.stamp_ns, 'names': names,
+        'position': ride.position if has_ride else empty_m,
+        'velocity': ride.velocity if has_ride else empty_m,
+        'command': command, 'cmd_stamp_ns': cmd.stamp_ns, 'cmd_t': cmd.stamp_ns / 1e9,
+        'accel_linear': acc.linear, 'accel_angular': acc.angular,
+        'accel_t': acc.stamp_ns / 1e9, 'accel_stamp_ns': acc.stamp_ns,
+        'complete': all(s.complete for s in reader.stats),
+    }

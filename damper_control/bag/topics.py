@@ -1,0 +1,141 @@
+"""The topic contract in one place: names, types, depths, stamps, damper names, bag QoS.
+
+Shared by the nodes (through :mod:`damper_control.ros.msgs`), the inproc bag writer, the
+reader and the tools; no ROS import.
+Topics (header stamps are simulation time, sample k at ``round(k dt 1e9)`` ns):
+
+============================= ================================ =================================
+topic                         type                             content
+============================= ================================ =================================
+``/suspension/ride_height``   sensor_msgs/msg/JointState       name = dampers (m,); position =
+                                                               deflection from static (m);
+                                                               velocity = v_d (m/s, extension +)
+``/suspension/damping_cmd``   sensor_msgs/msg/JointState       name = dampers; effort = c (N s/m);
+                                                               stamp = the answered sample's
+``/suspension/body_accel``    geometry_msgs/msg/AccelStamped   linear.z heave (m/s^2), angular.x
+                                                               roll, angular.y pitch (rad/s^2)
+``/suspension/body_motion``   sensor_msgs/msg/JointState       names ``<d>/sprung``,
+                                                               ``<d>/unsprung`` per damper (2m,);
+                                                               velocity = absolute vertical
+                                                               velocity (m/s); effort = absolute
+                                                               vertical acceleration (m/s^2, a
+                                                               documented reuse); position
+                                                               empty (all zero: not sent)
+``/clock``                    rosgraph_msgs/msg/Clock          simulation time
+``/diagnostics``              diagnostic_msgs/DiagnosticArray  1 Hz status of each node
+============================= ================================ =================================
+
+QoS: every publisher is RELIABLE, KEEP_LAST (depth ``DEFAULT_DEPTH``), VOLATILE, which
+matches both best-effort and reliable subscribers. Subscribers choose: ``'sensor'``
+(BEST_EFFORT, VOLATILE like rclpy's ``qos_profile_sensor_data``, but KEEP_LAST
+``SENSOR_DEPTH`` = 20 instead of 5) or ``'reliable'``; a lockstep run uses ``'reliable'``
+everywhere (see :mod:`damper_control.ros.transport`). Depths: ``DEFAULT_DEPTH`` (100) for
+a node's publishers and subscriptions, ``RECORDER_DEPTH`` (1000) for a recorder started on
+its own, ``RUN_DEPTH`` (10 000) for everything in a run started by ``run_scenario``.
+"""
+
+import struct
+from types import MappingProxyType
+
+TOPIC_RIDE_HEIGHT = '/suspension/ride_height'
+TOPIC_DAMPING_CMD = '/suspension/damping_cmd'
+TOPIC_BODY_ACCEL = '/suspension/body_accel'
+TOPIC_BODY_MOTION = '/suspension/body_motion'
+TOPIC_CLOCK = '/clock'
+TOPIC_DIAGNOSTICS = '/diagnostics'
+
+JOINT_STATE = 'sensor_msgs/msg/JointState'
+ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'
+CLOCK = 'rosgraph_msgs/msg/Clock'
+DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
+
+# Every topic of a run, in the order the recorder (and the inproc bag writer, run_bag.py)
+# writes messages of equal stamp.
+RUN_TOPICS = (
+    (TOPIC_CLOCK, CLOCK),
+    (TOPIC_RIDE_HEIGHT, JOINT_STATE),
+    (TOPIC_BODY_MOTION, JOINT_STATE),
+    (TOPIC_BODY_ACCEL, ACCEL_STAMPED),
+    (TOPIC_DAMPING_CMD, JOINT_STATE),
+    (TOPIC_DIAGNOSTICS, DIAGNOSTIC_ARRAY),
+)
+
+TOPIC_TYPES = MappingProxyType(dict(RUN_TOPICS))
+
+FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)
+DEFAULT_DEPTH = 100        # publisher history (KEEP_LAST); lockstep has one sample in flight
+# Best-effort history depth. qos_profile_sensor_data has 5: at 1 kHz a 5 ms stall of the
+# taking thread then loses samples (bench_controller: 2-4 of 60000); 20 rides out 20 ms.
+SENSOR_DEPTH = 20
+RECORDER_DEPTH = 1000      # recorder_node's subscriptions when started on its own
+DIAGNOSTICS_DEPTH = 10     # /diagnostics publishers (1 Hz)
+# Publisher and recorder histories (KEEP_LAST, reliable) of a run started by run_scenario,
+# deep enough for 10 s at 1 kHz: a recorder that falls behind under CPU load (seen: 600 of
+# 50 000 samples lost with depth 100 while other work shared the 2 cores) then catches up
+# instead of losing samples.
+RUN_DEPTH = 10000
+NS_PER_S = 1_000_000_000
+
+_STAMP = struct.Struct('<iI')
+
+
+def stamp_ns(k, dt):
+    """Return the header stamp (int ns) of sample k at step dt (s): ``round(k * dt * 1e9)``."""
+    return int(round(k * dt * 1e9))
+
+
+def stamp_of(data):
+    """Return the header stamp (int ns) of serialized Header-first messages and of Clock.
+
+    JointState, AccelStamped, DiagnosticArray and Clock all start with a
+    builtin_interfaces/Time right after the 4-byte CDR header.
+    """
+    sec, nsec = _STAMP.unpack_from(data, 4)
+    return sec * NS_PER_S + nsec
+
+
+def body_motion_names(dampers):
+    """Return the body_motion joint names: ``(m,) -> (2m,)``, sprung then unsprung."""
+    out = []
+    for d in dampers:
+        out += [f'{d}/sprung', f'{d}/unsprung']
+    return tuple(out)
+
+
+def check_damper_names(names):
+    """Validate damper names (non-empty, unique, no '/'); returns them as a tuple."""
+    if isinstance(names, str):
+        raise ValueError('dampers: expected a list of names, got one string')
+    names = tuple(names)
+    if not names:
+        raise ValueError('dampers: need at least one damper name')
+    for n in names:
+        if not isinstance(n, str) or not n or '/' in n or '\x00' in n:
+            raise ValueError(f'dampers: invalid name {n!r} (non-empty, no "/")')
+    if len(set(names)) != len(names):
+        raise ValueError(f'dampers: names must be unique, got {list(names)}')
+    return names
+
+
+# ------------------------------------------------------------------ QoS in a bag
+
+# RMW_DURATION_INFINITE as Jazzy records it in metadata.yaml
+INFINITE_DURATION = (9223372036, 854775807)
+
+
+def bag_qos(kind='reliable', depth=DEFAULT_DEPTH):
+    """Return an offered QoS in rosbag2 metadata form: a list of one profile (fresh dicts).
+
+    ``kind``: ``'sensor'`` (best effort) or ``'reliable'``; KEEP_LAST ``depth``, VOLATILE,
+    infinite deadline, lifespan and lease, as rclpy's profiles are recorded by Jazzy.
+    """
+    if kind not in ('sensor', 'reliable'):
+        raise ValueError(f"qos {kind!r}: expected 'sensor' or 'reliable'")
+
+    def inf():
+        return {'sec': INFINITE_DURATION[0], 'nsec': INFINITE_DURATION[1]}
+    return [{'history': 'keep_last', 'depth': int(depth),
+             'reliability': 'best_effort' if kind == 'sensor' else 'reliable',
+             'durability': 'volatile', 'deadline': inf(), 'lifespan': inf(),
+             'liveliness': 'automatic', 'liveliness_lease_duration': inf(),
+             'avoid_ros_namespace_conventions': False}]

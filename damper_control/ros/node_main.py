@@ -1,0 +1,128 @@
+"""One ``main()`` for the three nodes: start-up, spin, exit codes and the cleanup order.
+
+Exit codes of every node (the README states them):
+
+=====  ===================================================================================
+0      the node did its work, or was stopped by SIGINT / SIGTERM / an external shutdown
+       and shut down cleanly (the recorder finalized its bag, the controller sent its
+       fail-safe command)
+1      a failure while running (e.g. the plant waited too long for its peers)
+2      refused parameters or configuration at start-up, reported in one line
+3      plant_node only: the simulated plant diverged (the run was stopped, the bag is kept)
+130    a second SIGINT / SIGTERM (or Ctrl-C before the handlers were installed) cut the
+       shutdown short
+=====  ===================================================================================
+
+A first SIGINT or SIGTERM sets a :class:`~damper_control.ros.msgs.StopFlag`; the node's
+body sees it and returns, so cleanup always runs in the same order: the body's own finish,
+the executor, ``close`` (the recorder's bag), ``destroy_node()``, ``rclpy.try_shutdown()``.
+"""
+
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
+
+from damper_control.ros import msgs as ros_msgs
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_BAD_PARAMETERS = 2
+EXIT_DIVERGED = 3
+EXIT_INTERRUPTED = 130
+
+
+class StartupError(ValueError):
+    """A node's parameters or configuration cannot be used (exit code 2)."""
+
+
+def descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False,
+               constraints=''):
+    """Return a ``ParameterDescriptor``.
+
+    Parameters
+    ----------
+    description : str
+        What the parameter is, with its unit.
+    read_only : bool
+        True where the parameter must not change after start-up.
+    lo, hi : float or int, optional
+        Inclusive range: a float ``lo`` gives a floating-point range, an int an integer one.
+    dynamic : bool
+        Allow the type to change (``dynamic_typing``).
+    constraints : str
+        Free text shown by ``ros2 param describe``.
+    """
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    d = ParameterDescriptor(description=description, read_only=read_only,
+                            dynamic_typing=dynamic, additional_constraints=constraints)
+    if isinstance(lo, float):
+        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
+    elif lo is not None:
+        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
+    return d
+
+
+def _startup_errors():
+    from rclpy.exceptions import (InvalidParameterTypeException,
+                                  InvalidParameterValueException, ParameterException)
+    return (StartupError, ValueError, FileExistsError, InvalidParameterTypeException,
+            InvalidParameterValueException, ParameterException)
+
+
+def run_node(argv, *, name, description, make_node, body, default_executor, close=None,
+             on_startup_error=None):
+    """Run one node process; return its exit code (see the module docstring).
+
+    Parameters
+    ----------
+    argv : list of str or None
+        ``sys.argv`` when None: ``[--executor single|events] [--ros-args ...]``.
+    name : str
+        The node's name, the prefix of its one-line errors.
+    description : str
+        The argparse description.
+    make_node : callable
+        ``make_node(executor_name) -> Node``; raises a ValueError (or one of rclpy's
+        parameter exceptions) for refused parameters.
+    body : callable
+        ``body(node, executor, stop) -> int or None``: runs until done or ``stop.is_set()``;
+        returns an exit code (None means 0).
+    default_executor : str
+        ``'single'`` or ``'events'``.
+    close : callable, optional
+        ``close(node)``, called once after the executor is shut down, on every path.
+    on_startup_error : callable, optional
+        ``on_startup_error(node or None, exc)``, after the one-line error was printed.
+    """
+    argv = sys.argv if argv is None else argv
+    opts, ros_argv = ros_msgs.split_cli(argv, description)
+    executor_name = opts.executor or default_executor
+    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = ros_msgs.StopFlag()
+    node = None
+    executor = None
+    code = EXIT_OK
+    try:
+        node = make_node(executor_name)
+        executor = ros_msgs.make_executor(executor_name)
+        executor.add_node(node)
+        ros_msgs.settle_heap()
+        code = body(node, executor, stop) or EXIT_OK
+    except (KeyboardInterrupt, ExternalShutdownException) as exc:
+        # A shut-down context is a clean stop; a KeyboardInterrupt cut the shutdown short.
+        code = EXIT_INTERRUPTED if isinstance(exc, KeyboardInterrupt) else EXIT_OK
+    except _startup_errors() as exc:
+        print(f'{name}: {exc}', file=sys.stderr)
+        if on_startup_error is not None:
+            on_startup_error(node, exc)
+        code = EXIT_BAD_PARAMETERS
+    finally:
+        ros_msgs.shutdown_executor(executor)
+        if node is not None:
+            if close is not None:
+                close(node)
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
