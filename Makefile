@@ -18,6 +18,9 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt -r requirements-dev.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@# ros2 run finds the tools in lib/damper_control; a pip user finds them on PATH once the
+	@# venv is active (source .venv/bin/activate), or as .venv/bin/<tool>.
+	for f in $(VENV)/lib/damper_control/*; do ln -sf ../lib/damper_control/$$(basename $$f) $(VENV)/bin/; done
 	touch $(STAMP)
 
 demo: $(STAMP)

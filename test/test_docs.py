@@ -1,0 +1,128 @@
+"""Every command the README and docs/ show parses: the tool exists and takes those flags.
+
+Commands are read from the indented and fenced code blocks of ``README.md`` and
+``docs/*.md`` (continuation lines joined, comments dropped, ``ros2 run damper_control``
+and ``.venv/lib/damper_control/`` prefixes removed). A CLI's line is parsed by that
+tool's own ``build_parser()``; a node's line by the nodes' own option parser, with
+``--ros-args`` items checked for form and ``-p NAME:=VALUE`` names checked against the
+node's declared parameters; a ``make`` line must name a Makefile target.
+"""
+
+from pathlib import Path
+import re
+import shlex
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = [ROOT / 'README.md'] + sorted((ROOT / 'docs').glob('*.md'))
+CLIS = {
+    'run_scenario': 'damper_control.cli.run_scenario',
+    'analyze_bag': 'damper_control.cli.analyze_bag',
+    'optimize_curve': 'damper_control.cli.optimize_curve',
+    'damper_demo': 'damper_control.cli.demo',
+}
+NODES = {
+    'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',
+    'plant_node': ROOT / 'damper_control' / 'ros' / 'plant_node.py',
+    'recorder_node': ROOT / 'damper_control' / 'ros' / 'recorder_node.py',
+}
+PREFIXES = ('ros2 run damper_control ', '.venv/lib/damper_control/', '.venv/bin/')
+
+
+def _blocks(text):
+    """Yield the lines of fenced and 4-space indented code blocks."""
+    fenced = False
+    for line in text.splitlines():
+        if line.strip().startswith('```'):
+            fenced = not fenced
+            continue
+        if fenced:
+            yield line.strip()
+        elif line.startswith('    ') and line.strip():
+            yield line.strip()
+
+
+def _commands():
+    out = []
+    for path in DOCS:
+        pending = ''
+        for line in _blocks(path.read_text()):
+            line = pending + line
+            if line.endswith('\\'):
+                pending = line[:-1] + ' '
+                continue
+            pending = ''
+            line = re.sub(r'\s+#.*$', '', line).strip()
+            for prefix in PREFIXES:
+                if line.startswith(prefix):
+                    line = line[len(prefix):]
+            words = line.split()
+            if words and (words[0] in CLIS or words[0] in NODES or words[0] == 'make'):
+                out.append((path.name, line))
+    return out
+
+
+COMMANDS = _commands()
+
+
+def test_the_docs_show_commands():
+    tools = {line.split()[0] for _, line in COMMANDS}
+    assert {'run_scenario', 'analyze_bag', 'optimize_curve', 'controller_node',
+            'make'} <= tools, tools
+
+
+def _declared(node):
+    src = NODES[node].read_text()
+    return set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
+
+
+@pytest.mark.parametrize('doc, line', COMMANDS, ids=[f'{d}:{c[:60]}' for d, c in COMMANDS])
+def test_command_parses(doc, line):
+    _check(doc, line)
+
+
+@pytest.mark.parametrize('line', [
+    'run_scenario --strategy curve --no-such-flag 1 --out x',
+    'optimize_curve --form spline --out x.yaml',
+    'controller_node --ros-args -p no_such_parameter:=1',
+    'make no-such-target'])
+def test_a_wrong_command_is_caught(line):
+    with pytest.raises((AssertionError, pytest.fail.Exception, SystemExit)):
+        _check('test', line)
+
+
+def _check(doc, line):
+    argv = shlex.split(line)
+    tool, args = argv[0], argv[1:]
+    if tool == 'make':
+        targets = set(re.findall(r'(?m)^([a-z][a-z-]*):', (ROOT / 'Makefile').read_text()))
+        assert all(a in targets for a in args), (doc, line, targets)
+        return
+    if tool in CLIS:
+        import importlib
+        parser = importlib.import_module(CLIS[tool]).build_parser()
+        try:
+            parser.parse_args(args)
+        except SystemExit as exc:
+            pytest.fail(f'{doc}: `{line}` does not parse (exit {exc.code})')
+        return
+    # a node: our own options, then --ros-args items
+    from damper_control.ros.msgs import split_cli
+    ours = args[:args.index('--ros-args')] if '--ros-args' in args else args
+    split_cli([tool] + ours, tool)  # our own options (rcl itself checks --ros-args at run)
+    if '--ros-args' in args:
+        rest = args[args.index('--ros-args') + 1:]
+        declared = _declared(tool)
+        i = 0
+        while i < len(rest):
+            item = rest[i]
+            assert item in ('-p', '--param', '--params-file', '-r', '--remap', '--log-level',
+                            '--enclave'), (doc, line, item)
+            value = rest[i + 1]
+            if item in ('-p', '--param'):
+                name, sep, _ = value.partition(':=')
+                assert sep and name in declared, (doc, line, f'{name} is not a parameter')
+            if item == '--params-file' and value.startswith('config/'):
+                assert (ROOT / value).is_file(), (doc, line)
+            i += 2
