@@ -4,6 +4,10 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+# ROS 2 Jazzy CLI and launch sources (not on PyPI), beside the checkout when present.
+VENDOR ?= ../shared/vendor/ros2-jazzy
+VENDOR_PKGS := rosidl_runtime_py ros2cli ros2pkg ros2run ros2topic ros2node ros2param \
+	ros2lifecycle ros2service launch launch_xml launch_yaml launch_ros ros2launch
 # The venv is the ament prefix: share/<pkg>/msg/*.msg of every message type live there.
 export AMENT_PREFIX_PATH := $(abspath $(VENV))
 export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
@@ -14,13 +18,30 @@ export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
 venv: $(STAMP)
 
-$(STAMP): requirements.txt requirements-dev.txt setup.py
+$(STAMP): requirements.txt requirements-dev.txt requirements-ros2cli.txt setup.py
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt -r requirements-dev.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e .
 	@# ros2 run finds the tools in lib/damper_control; a pip user finds them on PATH once the
 	@# venv is active (source .venv/bin/activate), or as .venv/bin/<tool>.
 	for f in $(VENV)/lib/damper_control/*; do ln -sf ../lib/damper_control/$$(basename $$f) $(VENV)/bin/; done
+	@# The ament index entry of the editable install: ros2 run / ros2 launch find the package.
+	mkdir -p $(VENV)/share/ament_index/resource_index/packages $(VENV)/share/damper_control
+	cp resource/damper_control $(VENV)/share/ament_index/resource_index/packages/
+	for d in package.xml config; do ln -sfn $(abspath $$d) $(VENV)/share/damper_control/$$d; done
+	@# launch files one by one: ros2 launch walks the share folder without following links
+	rm -rf $(VENV)/share/damper_control/launch && mkdir -p $(VENV)/share/damper_control/launch
+	for f in launch/*.launch.py; do ln -sf $(abspath .)/$$f $(VENV)/share/damper_control/launch/; done
+	@# ros2 run / launch / lifecycle / param from the vendored sources, built from a copy
+	@# (the shared folder may be read-only).
+	if [ -d $(VENDOR) ]; then \
+	  $(PY) -m pip install -q --disable-pip-version-check -r requirements-ros2cli.txt && \
+	  rm -rf $(VENV)/vendor-src && cp -r $(VENDOR) $(VENV)/vendor-src && chmod -R u+w $(VENV)/vendor-src && \
+	  for p in $(VENDOR_PKGS); do \
+	    $(PY) -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation \
+	      $(VENV)/vendor-src/$$p || exit 1; done && \
+	  echo $(abspath test/stubs) > $$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/damper_control_test_stubs.pth; \
+	else echo "no $(VENDOR): ros2 run/launch/lifecycle tests will be skipped"; fi
 	touch $(STAMP)
 
 demo: $(STAMP)

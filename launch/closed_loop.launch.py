@@ -68,8 +68,12 @@ def _nodes(context):
         package='damper_control', executable='recorder_node', name='recorder_node',
         output='screen',
         parameters=[{'bag': arg['bag'],
-                     'custom_data': ['transport=ros', f'pace={arg["pace"]}',
-                                     f'mode={arg["mode"]}', 'launch=closed_loop.launch.py']}])
+                     # the provenance keys of every bag (bag/run_bag.provenance)
+                     'custom_data': ['damper_control.transport=ros',
+                                     f'damper_control.pace={arg["pace"]}',
+                                     f'damper_control.model={arg["model"]}',
+                                     f'damper_control.mode={arg["mode"]}',
+                                     'damper_control.launch=closed_loop.launch.py']}])
     end = RegisterEventHandler(OnProcessExit(
         target_action=plant,
         on_exit=[EmitEvent(event=Shutdown(reason='plant_node finished the run'))]))

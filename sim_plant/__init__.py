@@ -1,1 +1,1 @@
-"""sim_plant: the plant models, roads and the simulation kernel (numeric core, no ROS)."""
+"""sim_plant: the plant layer (models, roads, the simulation kernel); no ROS, imports the core."""

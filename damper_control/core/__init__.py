@@ -1,1 +1,1 @@
-"""The numeric core: laws, curves, metrics, the sample guard, the JIT shim (no ROS, no plant)."""
+"""The numeric core: laws, curves, metrics, paths, the atomic write, the JIT shim (no ROS)."""

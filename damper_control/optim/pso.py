@@ -1,4 +1,4 @@
-"""Particle swarm optimisation (the paper's "improved PSO", section IV.A) as a numeric core.
+"""Particle swarm optimisation (the paper's "improved PSO", section IV.A): the numeric search.
 
 Modelled on ``scipy.optimize``: one function, :func:`minimize`, that takes a vectorised
 objective and box bounds and returns a frozen :class:`PsoResult`.
