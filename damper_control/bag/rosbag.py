@@ -66,9 +66,9 @@ import yaml
 from damper_control.bag.cdr import decode_accel_stamped_batch, decode_joint_state_batch
 
 __all__ = [
-    'BagMessage', 'BagReader', 'BagRecoveryWarning', 'BagWriter', 'JOINT_STATE',
-    'ACCEL_STAMPED', 'CLOCK', 'MessageDefinitionError', 'ReadStats', 'TOPIC_BODY_ACCEL',
-    'TOPIC_CLOCK', 'TOPIC_DAMPING_CMD', 'TOPIC_RIDE_HEIGHT', 'TOPIC_TYPES',
+    'BagMessage', 'BagReader', 'BagRecoveryWarning', 'BagWriter', 'check_bag_dir',
+    'JOINT_STATE', 'ACCEL_STAMPED', 'CLOCK', 'MessageDefinitionError', 'ReadStats',
+    'TOPIC_BODY_ACCEL', 'TOPIC_CLOCK', 'TOPIC_DAMPING_CMD', 'TOPIC_RIDE_HEIGHT', 'TOPIC_TYPES',
     'message_definition', 'qos_profiles', 'read_messages', 'read_series', 'recover_bag',
     'type_description_hash',
 ]
@@ -481,23 +481,46 @@ def _is_bag_file(p: Path) -> bool:
                             or (p.name.startswith('.metadata.') and p.suffix == '.tmp'))
 
 
-def _prepare_dir(path: Path, overwrite: bool) -> None:
+def check_bag_dir(path, overwrite=False) -> list:
+    """Check, before any work, that :class:`BagWriter` can write a bag to ``path``.
+
+    Returns the entries an overwrite would remove. Raises FileExistsError (a file; a
+    directory that is not empty, without ``overwrite``; one holding files that are not part
+    of a bag, which are never deleted), NotADirectoryError (a parent is a file) or
+    PermissionError (the directory, or the one it would be created in, is not writable).
+    """
+    path = Path(path).absolute()
     if path.exists() and not path.is_dir():
         raise FileExistsError(f'bag path {path} exists and is not a directory')
+    entries = []
+    probe = path
     if path.is_dir():
         entries = list(path.iterdir())
         if entries and not overwrite:
             raise FileExistsError(
                 f'bag directory {path} already exists and is not empty; pass overwrite=True '
                 'to replace the bag in it')
-        if entries:
-            others = [e.name for e in entries if not _is_bag_file(e)]
-            if others:
-                raise FileExistsError(
-                    f'refusing to overwrite {path}: it holds files that are not part of a bag '
-                    f'({", ".join(sorted(others)[:5])})')
-            for e in entries:
-                e.unlink()
+        others = [e.name for e in entries if not _is_bag_file(e)]
+        if others:
+            raise FileExistsError(
+                f'refusing to overwrite {path}: it holds files that are not part of a bag '
+                f'({", ".join(sorted(others)[:5])})')
+    else:
+        while not probe.exists():
+            probe = probe.parent
+        if not probe.is_dir():
+            raise NotADirectoryError(f'bag path {path}: {probe} is not a directory')
+    try:  # a real probe: access() says yes to root on a read-only mount or in /proc
+        os.rmdir(tempfile.mkdtemp(prefix='.bag-probe-', dir=probe))
+    except OSError as exc:
+        raise PermissionError(f'bag path {path}: cannot write in {probe} '
+                              f'({exc.strerror})') from None
+    return entries
+
+
+def _prepare_dir(path: Path, overwrite: bool) -> None:
+    for e in check_bag_dir(path, overwrite):
+        e.unlink()
     path.mkdir(parents=True, exist_ok=True)
 
 

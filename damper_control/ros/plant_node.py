@@ -38,13 +38,15 @@ import time
 import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from damper_control.ros import msgs as ros_msgs
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
-from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
+from damper_control.tools.scenario import (build_road, load_scenario_plant, RANGES, Scenario,
+                                           sensor_noise)
 from sim_plant.simulate import PlantStepper
 
 NODE_NAME = 'plant_node'
@@ -55,6 +57,14 @@ DEFAULT_EXECUTOR = 'events'
 
 class Stopped(Exception):
     """A stop was requested (SIGINT/SIGTERM) in the middle of a run."""
+
+
+def _range(field):
+    """Descriptor options of a scenario field: its :data:`scenario.RANGES` interval."""
+    rng = RANGES[field]
+    if rng.integer:
+        return {'lo': int(rng.lo), 'hi': int(rng.hi)}
+    return {'lo': float(rng.lo), 'hi': float(rng.hi)}
 
 
 def _descriptor(description, *, lo=None, hi=None, constraints='', read_only=True):
@@ -180,13 +190,17 @@ class PlantNode(Node):
             ('road', 'iso', 'road: iso (ISO 8608 random) or sweep (sine sweep)',
              {'constraints': 'iso or sweep'}),
             ('road_grade', 'D', 'ISO 8608 road class', {'constraints': 'A..H'}),
-            ('speed_kmh', 50.0, 'vehicle speed, km/h', {'lo': 0.1, 'hi': 500.0}),
-            ('duration', 50.0, 'simulated time, s', {'lo': 0.001, 'hi': 1.0e6}),
-            ('seed', 1, 'road and noise seed', {'lo': 0, 'hi': 2 ** 31 - 1}),
-            ('dt', 0.0, 'time step, s (0: the model config value)', {'lo': 0.0, 'hi': 0.01}),
-            ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', {'lo': 0.0, 'hi': 1.0}),
-            ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
-            ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
+            # The ranges of scenario.RANGES, the ones run_scenario checks on either transport.
+            ('speed_kmh', 50.0, 'vehicle speed, km/h', _range('speed_kmh')),
+            ('duration', 50.0, 'simulated time, s', _range('duration')),
+            ('seed', 1, 'road and noise seed', _range('seed')),
+            # 0 is not a step: it means the model's config value.
+            ('dt', 0.0, 'time step, s (0: the model config value)',
+             dict(_range('dt'), lo=0.0)),
+            ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', _range('sweep_amplitude')),
+            ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', _range('sweep_f_start')),
+            ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz (below 1 / (2 dt))',
+             _range('sweep_f_end')),
             ('pace', 'lockstep', 'lockstep (wait for each answer) or realtime (1/dt clock)',
              {'constraints': 'lockstep or realtime'}),
             ('reference_damping', [-1.0], 'c_ref of the exact step per damper (or one for '
@@ -217,13 +231,27 @@ class PlantNode(Node):
         ]
         out = {}
         for name, default, doc, opts in specs:
-            val = self.declare_parameter(name, default, _descriptor(doc, **opts)).value
-            out[name] = val
+            out[name] = self._declare_one(name, default, doc, opts)
         if any(x < 0 for x in out['reference_damping']):
             out['reference_damping'] = []
         if out['cmd_qos'] not in ('reliable', 'sensor'):
             raise ValueError(f"cmd_qos: expected 'reliable' or 'sensor', got {out['cmd_qos']!r}")
         return out
+
+    def _declare_one(self, name, default, doc, opts):
+        """Declare a parameter; a refused start-up value raises ValueError naming it."""
+        try:
+            return self.declare_parameter(name, default, _descriptor(doc, **opts)).value
+        except InvalidParameterTypeException as exc:
+            raise ValueError(f'{name}: expected a {type(default).__name__}, got a value of '
+                             f'another type ({exc})') from None
+        except InvalidParameterValueException:
+            pass
+        # Out of its range: read the value without the range to say it as run_scenario does.
+        value = self.declare_parameter(name, default, _descriptor(doc)).value
+        if name in RANGES:
+            RANGES[name].check(name, value)
+        raise ValueError(f'{name}: {value!r} is outside its range {opts}')
 
     # -- commands
     def _on_cmd(self, data):

@@ -7,6 +7,8 @@ this process with the batched kernel (the same step the DDS nodes use).
 
 from dataclasses import dataclass, replace
 import math
+import numbers
+import os
 
 import numpy as np
 
@@ -14,16 +16,83 @@ from damper_control.core import curves, laws
 from damper_control.core.curves import read_node_params
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
-from sim_plant.models import load_plant
+from sim_plant.models import load_plant, MODELS
 from sim_plant.simulate import simulate_batch
 
 STRATEGIES = ('passive', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
               'groundhook', 'curve')
 
 
+class ScenarioError(ValueError):
+    """A scenario value out of range, of a wrong type, or in a combination that does nothing.
+
+    ``field`` is the :class:`Scenario` field (the plant_node parameter of the same name); the
+    message names it as the option of the command-line tools as well.
+    """
+
+    def __init__(self, field, message):
+        super().__init__(f'{option_name(field)}: {message}')
+        self.field = field
+
+
+def option_name(field):
+    """Name a scenario field as the tools' option and the node's parameter: ``'--dt (dt)'``."""
+    flag = '--set' if field == 'plant_overrides' else '--' + field.replace('_', '-')
+    return f'{flag} ({field})'
+
+
+@dataclass(frozen=True)
+class Range:
+    """The accepted closed interval of a numeric scenario field (and its unit)."""
+
+    lo: float
+    hi: float
+    unit: str = ''
+    integer: bool = False
+
+    def check(self, field, value):
+        """Return ``value`` as float (int for integer fields) or raise :class:`ScenarioError`."""
+        unit = f' {self.unit}' if self.unit else ''
+        fmt = 'd' if self.integer else 'g'
+        want = (f'expected {"an integer" if self.integer else "a number"} in '
+                f'[{self.lo:{fmt}}, {self.hi:{fmt}}]{unit}')
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
+                self.integer and not isinstance(value, numbers.Integral)):
+            raise ScenarioError(field, f'{value!r}: {want}')
+        value = int(value) if self.integer else float(value)
+        if not self.lo <= value <= self.hi:  # also refuses NaN
+            raise ScenarioError(field, f'{value!r}{unit}: {want}')
+        return value
+
+
+# The one table of ranges: Scenario checks it, plant_node's parameter descriptors carry it.
+# The upper limits keep a run finite and physical; combinations (duration against dt, the
+# sweep against the Nyquist frequency of dt, the memory a run needs) are checked once the
+# model's dt is known (check_scenario).
+RANGES = {
+    'speed_kmh': Range(0.1, 500.0, 'km/h'),
+    'duration': Range(0.01, 1.0e6, 's'),
+    'seed': Range(0, 2 ** 31 - 1, integer=True),
+    'dt': Range(1.0e-5, 0.01, 's'),
+    'sweep_amplitude': Range(1.0e-6, 1.0, 'm'),
+    'sweep_f_start': Range(0.001, 1.0e3, 'Hz'),
+    'sweep_f_end': Range(0.001, 1.0e3, 'Hz'),
+    'passive_c': Range(0.0, 1.0e6, 'N s/m'),
+}
+ROADS = ('iso', 'sweep')
+# The share of this machine's memory one run may plan to use (the rest: the OS, the bag).
+MEMORY_SHARE = 0.5
+
+
 @dataclass(frozen=True)
 class Scenario:
-    """One closed-loop run. SI units except speed_kmh; road 'sweep' uses the sweep_* fields."""
+    """One closed-loop run. SI units except speed_kmh; road 'sweep' uses the sweep_* fields.
+
+    Every field is checked on construction (types and :data:`RANGES`, raising
+    :class:`ScenarioError`); :func:`check_scenario` checks what needs the model as well.
+    ``passive_c`` is for strategy passive only and ``curve`` for strategy curve only: given
+    with another strategy they would do nothing, and are refused.
+    """
 
     model: str = 'quarter_car'
     strategy: str = 'curve'
@@ -41,26 +110,45 @@ class Scenario:
     plant_overrides: tuple = ()
 
     def __post_init__(self):
-        if self.strategy not in STRATEGIES:
-            raise ValueError(f'strategy {self.strategy!r}: expected one of {list(STRATEGIES)}')
-        if self.road not in ('iso', 'sweep'):
-            raise ValueError(f"road {self.road!r}: expected 'iso' or 'sweep'")
-        roads.gq(self.road_grade)
-        if not (self.speed_kmh > 0 and self.duration > 0):
-            raise ValueError('speed_kmh and duration must be > 0')
-        if self.dt is not None and not 0 < self.dt <= 0.01:
-            raise ValueError(f'dt {self.dt}: expected 0 < dt <= 0.01 s')
-        if self.strategy == 'passive' and self.passive_c is None:
-            raise ValueError('strategy passive needs passive_c (N s/m)')
+        def choice(field, options):
+            value = getattr(self, field)
+            if not isinstance(value, str) or value not in options:
+                raise ScenarioError(field, f'{value!r}: expected one of {list(options)}')
+        choice('model', tuple(MODELS))
+        choice('strategy', STRATEGIES)
+        choice('road', ROADS)
         try:
-            object.__setattr__(self, 'plant_overrides', tuple(
-                (str(k), float(v)) for k, v in self.plant_overrides))
+            roads.gq(self.road_grade)
+        except ValueError as exc:
+            raise ScenarioError('road_grade', str(exc)) from None
+        for field, rng in RANGES.items():
+            value = getattr(self, field)
+            if value is not None or field not in ('dt', 'passive_c'):
+                object.__setattr__(self, field, rng.check(field, value))
+        if self.strategy == 'passive' and self.passive_c is None:
+            raise ScenarioError('passive_c', 'strategy passive needs passive_c (N s/m)')
+        if self.strategy != 'passive' and self.passive_c is not None:
+            raise ScenarioError('passive_c', f'only used with strategy passive, not with '
+                                f'{self.strategy!r}')
+        if self.strategy != 'curve' and self.curve is not None:
+            raise ScenarioError('curve', f'only used with strategy curve, not with '
+                                f'{self.strategy!r}')
+        if self.curve is not None and (not isinstance(self.curve, (str, os.PathLike))
+                                       or not os.fspath(self.curve)):
+            raise ScenarioError('curve', f'{self.curve!r}: expected a file name')
+        if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
+            raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
+                                f'sweep_f_start {self.sweep_f_start!r} Hz')
+        try:
+            pairs = tuple((str(k), float(v)) for k, v in self.plant_overrides)
         except (TypeError, ValueError):
-            raise ValueError('plant_overrides: expected (dotted name, number) pairs, got '
-                             f'{self.plant_overrides!r}') from None
-        if self.passive_c is not None and not (math.isfinite(self.passive_c)
-                                               and self.passive_c >= 0):
-            raise ValueError(f'passive_c {self.passive_c}: expected a finite value >= 0')
+            raise ScenarioError('plant_overrides', 'expected (dotted name, number) pairs, got '
+                                f'{self.plant_overrides!r}') from None
+        for key, value in pairs:
+            if not math.isfinite(value):
+                raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
+                                    'number')
+        object.__setattr__(self, 'plant_overrides', pairs)
 
     @property
     def speed(self):
@@ -82,18 +170,88 @@ def controller_defaults():
     return read_node_params(config_path('controller.yaml'), 'controller_node')
 
 
+def memory_budget():
+    """Return the bytes a run may plan to use: :data:`MEMORY_SHARE` of the physical memory."""
+    try:
+        total = os.sysconf('SC_PHYS_PAGES') * os.sysconf('SC_PAGE_SIZE')
+    except (AttributeError, OSError, ValueError):
+        total = 8 * 2 ** 30
+    return MEMORY_SHARE * total
+
+
+def run_bytes(plant, n_steps, n_particles=1, n_roads=1):
+    """Estimate the peak memory of simulating ``n_particles`` over ``n_roads`` roads, bytes.
+
+    The batch kernel keeps x and x' (n states) and command and applied damping (m) of every
+    particle and sample; the figures and the bag derive as much again. The roads (r tracks)
+    and the sensor noise (2 m) are kept whole.
+    """
+    n, m = plant.n_states, plant.n_dampers
+    per_step = 2 * n_particles * (2 * n + 2 * m) + n_roads * plant.n_road + 8 * m + 3
+    return 8.0 * (n_steps + 1) * per_step
+
+
+def size_error(need, budget):
+    """Describe a size past the memory budget: ``'needs ~X GiB, more than Y GiB (half ...)'``."""
+    return (f'needs ~{need / 2 ** 30:.3g} GiB of memory, more than the '
+            f'{budget / 2 ** 30:.3g} GiB a run may use here ({MEMORY_SHARE:.0%} of the RAM)')
+
+
+def n_steps_of(scn):
+    """Return the number of samples of a scenario with dt filled: ``round(duration / dt)``."""
+    return int(round(scn.duration / scn.dt))
+
+
+def check_scenario(scn, plant):
+    """Check what needs the model (dt filled): raise :class:`ScenarioError` or return ``scn``.
+
+    At least one sample; a sweep below the Nyquist frequency 1 / (2 dt); a passive damping
+    coefficient within the damper's [c_min, c_max] (never clamped without a word); a run
+    that fits in memory (:func:`run_bytes` against :func:`memory_budget`).
+    """
+    n_steps = n_steps_of(scn)
+    if n_steps < 1:
+        raise ScenarioError('duration', f'{scn.duration!r} s: shorter than one step (dt '
+                            f'{scn.dt!r} s)')
+    nyquist = 0.5 / scn.dt
+    if scn.road == 'sweep' and not scn.sweep_f_end < nyquist:
+        raise ScenarioError('sweep_f_end', f'{scn.sweep_f_end!r} Hz: must be below the '
+                            f'Nyquist frequency {nyquist:g} Hz of dt {scn.dt!r} s')
+    if scn.strategy == 'passive' and not plant.c_min <= scn.passive_c <= plant.c_max:
+        raise ScenarioError('passive_c', f'{scn.passive_c!r} N s/m: outside the damper of '
+                            f'{scn.model}, [{plant.c_min:g}, {plant.c_max:g}] N s/m (use '
+                            'strategy passive_min or passive_max for its limits)')
+    need, budget = run_bytes(plant, n_steps), memory_budget()
+    if need > budget:
+        raise ScenarioError('duration', f'{scn.duration!r} s at dt {scn.dt!r} s '
+                            f'({n_steps} samples) {size_error(need, budget)}')
+    return scn
+
+
 def load_scenario_plant(scn):
-    """Return ``(plant, scenario with dt filled)`` for a scenario."""
-    plant, dt = load_plant(scn.model, overrides=dict(scn.plant_overrides))
-    return plant, scn.with_defaults(dt)
+    """Return ``(plant, scenario with dt filled)`` for a scenario, checked whole.
+
+    Raises :class:`ScenarioError` (see :func:`check_scenario`) or ValueError for a bad
+    plant override; every transport calls this before it starts anything.
+    """
+    if not isinstance(scn, Scenario):
+        raise TypeError(f'expected a Scenario, got {type(scn).__name__}')
+    try:
+        plant, dt = load_plant(scn.model, overrides=dict(scn.plant_overrides))
+    except ValueError as exc:
+        if not scn.plant_overrides:
+            raise
+        raise ScenarioError('plant_overrides', str(exc)) from None
+    scn = scn.with_defaults(dt)
+    return plant, check_scenario(scn, plant)
 
 
 def strategy_law(scn, plant):
     """Return the law of a scenario: ``-> (law_code, params (n_p,), description dict)``."""
     if scn.strategy in ('passive', 'passive_min', 'passive_max'):
-        c = {'passive_min': plant.c_min, 'passive_max': plant.c_max}.get(
-            scn.strategy, scn.passive_c)
-        c = float(min(max(c, plant.c_min), plant.c_max))
+        # check_scenario refused a passive_c outside [c_min, c_max]: no clamp here.
+        c = float({'passive_min': plant.c_min, 'passive_max': plant.c_max}.get(
+            scn.strategy, scn.passive_c))
         return laws.PASSIVE, np.array([c]), {'mode': 'passive', 'passive_c': c}
     if scn.strategy == 'curve':
         path = scn.curve or default_curve_path(scn.model)
@@ -105,6 +263,10 @@ def strategy_law(scn, plant):
                 'curve_form': curve.form}
         if prov.get('placeholder'):
             desc['curve_placeholder'] = 'true'
+        # optimize_curve's marks of a result not to use as a controller's curve unawares.
+        for key in ('complete', 'feasible'):
+            if prov.get(key) is False:
+                desc[f'curve_{key}'] = 'false'
         return laws.CURVE, np.array(curve.packed), desc
     if scn.strategy == 'sh_add':
         alpha = float(controller_defaults()['sh_add_alpha'])
