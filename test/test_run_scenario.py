@@ -85,6 +85,7 @@ def test_comparison_table_lists_changes_against_the_first_bag(tmp_path, capsys):
 def test_bad_arguments_are_refused_before_any_work(tmp_path, capsys):
     out = tmp_path / 'x'
     out.mkdir()
+    (out / 'notes.txt').write_text('mine')
     assert run_scenario_cli.main(['--strategy', 'skyhook', '--out', str(out)]) == 2
     assert 'exists' in capsys.readouterr().err
     assert run_scenario_cli.main(['--strategy', 'passive', '--out', str(tmp_path / 'y')]) == 2

@@ -10,71 +10,129 @@ import os
 import sys
 import time
 
+from damper_control.bag import check_bag_dir, read_series
+from damper_control.cli import errors
+from damper_control.ros.transport import PACES
 from damper_control.tools import analysis
-from damper_control.bag import read_series
-from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
-                                           strategy_law)
+from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario,
+                                           ScenarioError, STRATEGIES, strategy_law)
 from sim_plant.models import MODELS
 
 
+PROG = 'run_scenario'
+# Options that only act with another option's value: (option, its dest, needs, holds).
+ONLY_WITH = (
+    ('--sweep-amplitude', 'sweep_amplitude', '--road sweep', lambda a: a.road == 'sweep'),
+    ('--sweep-f-start', 'sweep_f_start', '--road sweep', lambda a: a.road == 'sweep'),
+    ('--sweep-f-end', 'sweep_f_end', '--road sweep', lambda a: a.road == 'sweep'),
+    ('--road-grade', 'road_grade', '--road iso', lambda a: a.road != 'sweep'),
+    ('--pace', 'pace', '--transport ros', lambda a: a.transport == 'ros'),
+)
+
+
+def _default(field):
+    return f'(default {getattr(Scenario, field)})'
+
+
 def build_parser():
-    p = argparse.ArgumentParser(prog='run_scenario', description=__doc__.splitlines()[0])
-    p.add_argument('--model', default='quarter_car', choices=list(MODELS))
-    p.add_argument('--strategy', default='curve', choices=STRATEGIES)
-    p.add_argument('--passive-c', type=float, help='N s/m, for --strategy passive')
-    p.add_argument('--curve', help="curve parameter file (default: the model's class D curve)")
-    p.add_argument('--road', default='iso', choices=['iso', 'sweep'])
-    p.add_argument('--road-grade', default='D', help='ISO 8608 class A..H')
-    p.add_argument('--speed-kmh', type=float, default=50.0)
-    p.add_argument('--duration', type=float, default=50.0, help='s')
-    p.add_argument('--seed', type=int, default=1)
+    # Scenario options default to None: the Scenario's own defaults apply, and an option that
+    # was given can be told from one that was not (to refuse what would do nothing).
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    p.add_argument('--model', choices=list(MODELS), help=_default('model'))
+    p.add_argument('--strategy', choices=STRATEGIES, help=_default('strategy'))
+    p.add_argument('--passive-c', type=float, help='N s/m, for --strategy passive (within '
+                   "the damper's [c_min, c_max])")
+    p.add_argument('--curve', help='curve parameter file, for --strategy curve (default: the '
+                   "model's class D curve)")
+    p.add_argument('--road', choices=['iso', 'sweep'], help=_default('road'))
+    p.add_argument('--road-grade', help=f'ISO 8608 class A..H, for --road iso '
+                   f'{_default("road_grade")}')
+    p.add_argument('--speed-kmh', type=float, help=_default('speed_kmh'))
+    p.add_argument('--duration', type=float, help=f's {_default("duration")}')
+    p.add_argument('--seed', type=int, help=_default('seed'))
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
-    p.add_argument('--sweep-amplitude', type=float, default=0.01, help='m')
-    p.add_argument('--sweep-f-start', type=float, default=0.5, help='Hz')
-    p.add_argument('--sweep-f-end', type=float, default=20.0, help='Hz')
+    p.add_argument('--sweep-amplitude', type=float, help=f'm, for --road sweep '
+                   f'{_default("sweep_amplitude")}')
+    p.add_argument('--sweep-f-start', type=float, help=f'Hz, for --road sweep '
+                   f'{_default("sweep_f_start")}')
+    p.add_argument('--sweep-f-end', type=float, help=f'Hz, for --road sweep, below 1 / (2 dt) '
+                   f'{_default("sweep_f_end")}')
     p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
                    help='override a plant parameter of config/<model>.yaml, e.g. '
                    'quarter_car.actuator_time_constant=0.01 (repeatable)')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
                    help='ros: plant, controller and recorder as ROS 2 processes over DDS '
                    '(default); inproc: one process, same step, same bag')
-    p.add_argument('--pace', default='lockstep', choices=['lockstep', 'realtime'],
-                   help='--transport ros only')
+    p.add_argument('--pace', choices=PACES, help='--transport ros only (default lockstep)')
     p.add_argument('--out', required=True, help='bag directory to create')
     p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
     p.add_argument('--json', action='store_true', help='print metrics as JSON')
-    return p
+    return errors.add_debug_option(p)
 
 
 def _overrides(items):
     out = []
     for item in items:
         key, sep, value = item.partition('=')
-        if not sep:
-            raise ValueError(f'--set {item!r}: expected SECTION.NAME=VALUE')
+        if not sep or not key.strip():
+            raise errors.UsageError(f'--set {item!r}: expected SECTION.NAME=VALUE')
         try:
             out.append((key.strip(), float(value)))
         except ValueError:
-            raise ValueError(f'--set {item!r}: {value!r} is not a number') from None
+            raise errors.UsageError(f'--set {item!r}: {value!r} is not a number') from None
     return tuple(out)
 
 
+SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
+                    'speed_kmh', 'duration', 'seed', 'dt', 'sweep_amplitude', 'sweep_f_start',
+                    'sweep_f_end')
+
+
 def scenario_from_args(args):
-    return Scenario(plant_overrides=_overrides(args.set), model=args.model,
-                    strategy=args.strategy, passive_c=args.passive_c,
-                    curve=args.curve, road=args.road, road_grade=args.road_grade,
-                    speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed,
-                    dt=args.dt, sweep_amplitude=args.sweep_amplitude,
-                    sweep_f_start=args.sweep_f_start, sweep_f_end=args.sweep_f_end)
+    """Return the Scenario of parsed arguments (the options given; its defaults otherwise)."""
+    given = {k: getattr(args, k) for k in SCENARIO_OPTIONS if getattr(args, k) is not None}
+    return Scenario(plant_overrides=_overrides(args.set), **given)
+
+
+def check_no_effect(args):
+    """Refuse an option that would do nothing for the chosen run (UsageError)."""
+    for flag, dest, needs, acts in ONLY_WITH:
+        if getattr(args, dest) is not None and not acts(args):
+            raise errors.UsageError(f'{flag}: only used with {needs}; it would do nothing here')
 
 
 def check_out(path, overwrite):
     """Refuse, before any work, an output that exists or cannot be created."""
-    if os.path.exists(path) and not overwrite:
-        raise ValueError(f'--out {path}: exists (use --overwrite to replace it)')
+    if not path:
+        raise errors.UsageError('--out: expected a directory name, got an empty string')
     parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
-        raise ValueError(f'--out {path}: parent directory {parent} is missing or not writable')
+    if not os.path.isdir(parent):
+        raise errors.UsageError(f'--out {path}: its directory {parent} does not exist')
+    try:
+        check_bag_dir(path, overwrite)
+    except FileExistsError as exc:
+        hint = '' if overwrite else ' (use --overwrite to replace a bag)'
+        raise errors.UsageError(f'--out {path}: {exc}{hint}') from None
+    except OSError as exc:
+        raise errors.UsageError(f'--out {path}: {exc}') from None
+
+
+def prepare(args):
+    """Check every argument and build plant and law before any work: ``-> Scenario``.
+
+    A bad option raises UsageError or ScenarioError, a bad curve file CurveError; a curve
+    that optimize_curve marked incomplete or infeasible gets a one-line warning.
+    """
+    scn = scenario_from_args(args)
+    check_no_effect(args)
+    check_out(args.out, args.overwrite)
+    plant, filled = load_scenario_plant(scn)
+    desc = strategy_law(filled, plant)[2]
+    for key, what in (('curve_complete', 'an interrupted search (complete: false)'),
+                      ('curve_feasible', 'misses its constraints (feasible: false)')):
+        if desc.get(key) == 'false':
+            print(f'{PROG}: warning: --curve {desc["curve_file"]}: {what}', file=sys.stderr)
+    return scn
 
 
 def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progress=None):
@@ -128,25 +186,17 @@ class ProgressLine:
 
 
 def main(argv=None):
+    """Console entry point; returns the exit code (0 done, 1 failed, 2 bad arguments)."""
+    return errors.run_tool(PROG, _main, argv, usage=(ScenarioError,), known=(RuntimeError,))
+
+
+def _main(argv):
     args = build_parser().parse_args(argv)
-    try:
-        scn = scenario_from_args(args)
-        check_out(args.out, args.overwrite)
-        # Build plant and law now: a bad override or curve file fails before any work.
-        plant, filled = load_scenario_plant(scn)
-        strategy_law(filled, plant)
-    except (ValueError, OSError) as exc:
-        print(f'run_scenario: error: {exc}', file=sys.stderr)
-        return 2
-    try:
-        result, info = run(scn, args.out, transport=args.transport, pace=args.pace,
-                           overwrite=args.overwrite, progress=ProgressLine(scn.strategy))
-    except (ValueError, FileNotFoundError, FloatingPointError, RuntimeError) as exc:
-        print(f'run_scenario: error: {exc}', file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print('run_scenario: interrupted', file=sys.stderr)
-        return 130
+    scn = prepare(args)
+    pace = args.pace or PACES[0]
+    progress = ProgressLine(scn.strategy) if args.transport == 'ros' else None
+    result, info = run(scn, args.out, transport=args.transport, pace=pace,
+                       overwrite=args.overwrite, progress=progress)
     if args.json:
         print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
     else:

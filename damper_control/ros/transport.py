@@ -38,7 +38,9 @@ import time
 
 import yaml
 
+from damper_control.bag import check_bag_dir
 from damper_control.core import laws
+from damper_control.core.curves import read_node_params
 from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
 
 PACES = ('lockstep', 'realtime')
@@ -243,8 +245,10 @@ RECORD_DEPTH = 10000
 def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     """Return the nodes' parameters for a scenario: ``-> (plant, controller, recorder, curve)``.
 
-    ``curve`` is the curve parameter file the controller loads first (None for other
-    modes). ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
+    ``curve`` is the curve parameter file of the run (None for other modes): its parameters
+    are in ``controller`` (under the file's own node name or ``/**``, as the inproc run reads
+    it; the scenario's values win), so the DDS controller runs the curve inproc runs.
+    ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
     """
     law, params, desc = strategy_law(scn, plant)
     c_ref = reference_for(plant, law, params)[0]
@@ -277,6 +281,8 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     elif law == laws.SH_ADD:
         ctrl_p['sh_add_alpha'] = float(params[0])
     curve = desc.get('curve_file')
+    if curve:
+        ctrl_p = dict(read_node_params(curve), **ctrl_p)
     custom = {'transport': 'ros', 'pace': pace, 'model': scn.model, 'strategy': scn.strategy,
               'road': scn.road, 'road_grade': scn.road_grade, 'speed_kmh': str(scn.speed_kmh),
               'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt)}
@@ -321,12 +327,12 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     if pace not in PACES:
         raise ValueError(f'pace {pace!r}: expected one of {list(PACES)}')
     t0 = time.perf_counter()
+    # Everything is checked before a process starts: the scenario, the bag's place, the law.
     plant, scn = load_scenario_plant(scenario)
     out_dir = Path(out_dir).absolute()
-    if out_dir.exists() and any(out_dir.iterdir()) and not overwrite:
-        raise FileExistsError(f'bag directory {out_dir} already exists and is not empty')
-    plant_p, ctrl_p, rec_p, curve = node_parameters(scn, plant, pace, out_dir,
-                                                    overwrite=overwrite, qos=qos)
+    check_bag_dir(out_dir, overwrite)
+    plant_p, ctrl_p, rec_p, _ = node_parameters(scn, plant, pace, out_dir,
+                                                overwrite=overwrite, qos=qos)
     extra = dict(node_params or {})
     unknown = set(extra) - {'plant', 'controller', 'recorder'}
     if unknown:
@@ -352,10 +358,9 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
         children['recorder'] = _Child('recorder_node', 'damper_control.ros.recorder_node',
                                       ex_args('recorder') + ros + [rec_file], env, log_dir,
                                       events)
-        ctrl_files = ([curve, '--params-file'] if curve else []) + [
-            _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)]
+        ctrl_file = _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)
         children['controller'] = _Child('controller_node', 'damper_control.ros.controller_node',
-                                        ex_args('controller') + ros + ctrl_files, env,
+                                        ex_args('controller') + ros + [ctrl_file], env,
                                         log_dir, events)
         plant_file = _write_params(log_dir / 'plant.yaml', 'plant_node', plant_p)
         children['plant'] = _Child('plant_node', 'damper_control.ros.plant_node',
