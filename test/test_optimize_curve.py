@@ -160,12 +160,28 @@ def test_binding_travel_constraint(tmp_path, capsys):
     assert prov['max_travel_rms'] == limit and 'feasibility first' in prov['constraint_rule']
     assert prov['best_constant_feasible'] and prov['best_constant_c'] > 500.0
     assert prov['best_constant_travel_rms'] <= limit < prov['travel_rms_c_min']
-    # An impossible limit: the files are written, marked infeasible, exit code 1.
+    # An impossible limit: exit code 1, and the result is not written as the curve (the
+    # feasible one stays) but as the partial file, marked infeasible (issue 14).
+    before = out.read_bytes()
     rc, cap = _run(FAST + ['--iterations', '2', '--quiet', '--max-travel-rms', '0.0001',
-                           '--out', str(out)], capsys)
-    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out
-    _, prov = curves.load_curve(str(out))
+                           '--out', str(out), '--overwrite'], capsys)
+    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out and 'k.partial.yaml' in cap.out
+    assert out.read_bytes() == before
+    _, prov = curves.load_curve(str(tmp_path / 'k.partial.yaml'))
     assert prov['feasible'] is False and prov['best_constant_feasible'] is False
+    assert prov['complete'] is True
+    # run_scenario warns when it is loaded as a controller's curve.
+    from damper_control.cli import run_scenario
+    assert run_scenario.main(['--transport', 'inproc', '--duration', '0.05', '--curve',
+                              str(tmp_path / 'k.partial.yaml'), '--out',
+                              str(tmp_path / 'bag')]) == 0
+    assert 'warning: --curve' in capsys.readouterr().err
+    # Forced: written under the normal name.
+    rc, cap = _run(FAST + ['--iterations', '2', '--quiet', '--max-travel-rms', '0.0001',
+                           '--out', str(out), '--overwrite', '--allow-infeasible'], capsys)
+    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out
+    assert curves.load_curve(str(out))[1]['feasible'] is False
+    assert not (tmp_path / 'k.partial.yaml').exists()
 
 
 @pytest.mark.parametrize('extra, message', [

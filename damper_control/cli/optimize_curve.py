@@ -12,10 +12,15 @@ The passive references (c_min, c_max, the best constant in [c_min, c_max]) are e
 the same roads, through the same kernel path as the curve (as flat curves), so that the
 gains in the provenance are differences of shape only.
 
-Exit codes: 0 done; 1 done but some curve misses its constraints (files still written,
-``feasible: false``); 2 bad argument or unwritable output (before any work); 130
-interrupted (Ctrl-C): the finished grades are complete, the running one's best so far is
-in ``FILE.partial.yaml`` (without ``.yaml``), no half file anywhere.
+A curve that misses its constraints is written as ``FILE.partial.yaml`` (``feasible:
+false``), not as ``FILE``, unless ``--allow-infeasible``. An existing ``FILE`` is replaced
+only with ``--overwrite``.
+
+Exit codes (damper_control.cli.errors): 0 done; 1 done but some curve misses its
+constraints, or an error (one line; ``--debug`` for the traceback); 2 bad argument or
+unwritable output (before any work); 130 interrupted (Ctrl-C) or 143 terminated (SIGTERM):
+the finished grades are complete, the running one's best so far is in
+``FILE.partial.yaml``, no half file anywhere.
 """
 
 import argparse
@@ -26,14 +31,18 @@ import io
 import math
 import os
 import shlex
+import signal
 import sys
 import tempfile
 import time
 
 import numpy as np
 
+from damper_control.cli import errors
 from damper_control.core import curves
 from damper_control.optim import objective as obj_mod, pso
+from damper_control.tools.scenario import (load_scenario_plant, memory_budget, n_steps_of,
+                                           run_bytes, Scenario, ScenarioError, size_error)
 from sim_plant.models import MODELS
 from sim_plant.road import gq
 
@@ -43,12 +52,14 @@ HISTORY_COLUMNS = ('iteration', 'phase', 'best_cost', 'feasible', 'inertia', 'nf
                    'restarts')
 
 
-class UsageError(ValueError):
-    """A bad argument or output path, reported before any work (exit code 2)."""
+PROG = 'optimize_curve'
+# More local processes than this per CPU only add start-up time and memory.
+WORKERS_PER_CPU = 4
+UsageError = errors.UsageError
 
 
 def build_parser():
-    p = argparse.ArgumentParser(prog='optimize_curve', description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     p.add_argument('--model', default='quarter_car', choices=list(MODELS))
     p.add_argument('--form', default='multipoint', choices=list(curves.FORMS))
     p.add_argument('--road-grade', default='D', help='ISO 8608 class A..H (default D)')
@@ -83,8 +94,12 @@ def build_parser():
     p.add_argument('--dask', metavar='SCHEDULER',
                    help='evaluate on a dask.distributed cluster, e.g. tcp://127.0.0.1:8786')
     p.add_argument('--out', required=True, help='curve parameter file (.yaml) to write')
+    p.add_argument('--overwrite', action='store_true', help='replace an existing --out')
+    p.add_argument('--allow-infeasible', action='store_true',
+                   help='write a curve that misses its constraints as --out too (default: '
+                   'as FILE.partial.yaml only)')
     p.add_argument('--quiet', action='store_true', help='no progress line')
-    return p
+    return errors.add_debug_option(p)
 
 
 # --- validation (all of it before any work) -----------------------------------------------
@@ -121,7 +136,9 @@ def output_paths(out, grade, n_grades):
     return path, _stem(path) + '.history.csv', _stem(path) + '.partial.yaml'
 
 
-def _check_writable(path):
+def _check_writable(path, overwrite=True):
+    if os.path.exists(path) and not os.path.isdir(path) and not overwrite:
+        raise UsageError(f'--out {path}: exists (use --overwrite to replace it)')
     if os.path.isdir(path):
         raise UsageError(f'--out {path}: is a directory')
     parent = os.path.dirname(os.path.abspath(path))
@@ -164,6 +181,9 @@ def validate(args):
         need(val is None or (fin(val) and val > 0),
              f'--{name.replace("_", "-")} {val}: must be > 0')
     need(args.workers is None or args.workers >= 1, f'--workers {args.workers}: must be >= 1')
+    max_workers = WORKERS_PER_CPU * (os.cpu_count() or 1)
+    need(args.workers is None or args.workers <= max_workers,
+         f'--workers {args.workers}: at most {max_workers} ({WORKERS_PER_CPU} per CPU here)')
     need(args.workers is None or args.dask is None, '--workers and --dask: choose one')
     if args.dask is not None and not obj_mod.dask_available():
         raise UsageError('--dask needs the optional dependency dask.distributed: pip install '
@@ -173,10 +193,45 @@ def validate(args):
     paths = {g: output_paths(args.out, g, len(grades)) for g in grades}
     names = [p[0] for p in paths.values()]
     need(len(set(names)) == len(names), f'--out {args.out}: the grades would share one file')
+    check_problem(args, grades)
     for g in grades:
-        for path in paths[g]:
-            _check_writable(path)
+        curve, history, partial = paths[g]
+        for path in (curve, history):
+            _check_writable(path, args.overwrite)
+        _check_writable(partial)
     return grades, paths
+
+
+def check_problem(args, grades):
+    """Check the runs the arguments describe, with the scenario rules and the model's dt.
+
+    The roads are run_scenario's (so its ranges and messages apply), the discarded start-up
+    must be shorter than --duration, and one evaluation of the swarm must fit in memory.
+    """
+    discard = args.discard
+    if discard is None:
+        discard = obj_mod.DISCARD_S_BY_MODEL.get(args.model, obj_mod.DEFAULT_DISCARD_S)
+        if not discard < args.duration:
+            raise UsageError(f'--duration {args.duration}: must be longer than the start-up '
+                             f'transient left out of every figure ({discard:g} s for '
+                             f'{args.model}; set --discard)')
+    last_seed = args.seed + args.road_seeds - 1
+    try:
+        for grade in grades:
+            for seed in sorted({args.seed, last_seed}):
+                plant, scn = load_scenario_plant(Scenario(
+                    model=args.model, strategy='curve', road_grade=grade,
+                    speed_kmh=args.speed_kmh, duration=args.duration, seed=seed, dt=args.dt))
+    except ScenarioError as exc:
+        if exc.field == 'seed' and last_seed != args.seed:
+            raise UsageError(f'--seed {args.seed} with --road-seeds {args.road_seeds}: the '
+                             f'last road seed {last_seed}: {exc}') from None
+        raise UsageError(str(exc)) from None
+    need = run_bytes(plant, n_steps_of(scn), args.particles, args.road_seeds)
+    budget = memory_budget()
+    if need > budget:
+        raise UsageError(f'--particles {args.particles} with --road-seeds {args.road_seeds} '
+                         f'over {n_steps_of(scn)} samples: {size_error(need, budget)}')
 
 
 def pso_options(args):
@@ -375,7 +430,7 @@ def _header(prov, history_name):
 # --- the run -------------------------------------------------------------------------------
 
 def optimize_grade(args, grade, paths, executor, command, err):
-    """Optimise and write one grade's curve; ``-> (provenance, feasible)``."""
+    """Optimise and write one grade's curve; ``-> (provenance, path written)``."""
     path, hist_path, partial_path = paths
     problem = obj_mod.CurveProblem(
         model=args.model, form=args.form, road_grade=grade, speed_kmh=args.speed_kmh,
@@ -419,7 +474,7 @@ def optimize_grade(args, grade, paths, executor, command, err):
         result = pso.minimize(objective, lower, upper,
                               np.random.default_rng([args.seed, PSO_STREAM]), options,
                               callback=callback)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         if progress is not None:
             progress.close()
         if run.last is None:
@@ -436,7 +491,7 @@ def optimize_grade(args, grade, paths, executor, command, err):
             err.write(f'optimize_curve: interrupted (class {grade}) at iteration '
                       f'{s.iteration}; best so far: cost {s.best_cost:.6g}, x = '
                       f'{np.array(s.best_x).tolist()}, {where}\n')
-        raise
+        raise Reported(getattr(exc, 'signum', signal.SIGINT)) from None
     if progress is not None:
         if run.last is not None:
             progress.update(run.last, force=True)
@@ -445,11 +500,18 @@ def optimize_grade(args, grade, paths, executor, command, err):
              'feasible': int(result.history[0] < obj_mod.INFEASIBLE_OFFSET),
              'nfev': options.n_particles, 'restarts': 0}] + run.rows
     run.rows = rows
+    fig = objective.figures(np.asarray(result.x)[None, :])
+    feasible = bool(objective.constraints.violation(fig)[0] == 0.0)
+    if not feasible and not args.allow_infeasible:
+        # Not under the name a controller loads: a curve that misses its constraints is
+        # kept where the interrupted searches go (run_scenario --curve warns on it).
+        prov = save(result.x, result, partial_path, _stem(partial_path) + '.history.csv')
+        return prov, partial_path
     prov = save(result.x, result, path, hist_path)
     for stale in (partial_path, _stem(partial_path) + '.history.csv'):
         if os.path.exists(stale):
             os.unlink(stale)
-    return prov, prov['feasible']
+    return prov, path
 
 
 def _summary(grade, prov, path):
@@ -462,35 +524,38 @@ def _summary(grade, prov, path):
               f'constant {prov["gain_vs_best_constant_pct"]:+.2f}%')
     if not prov['feasible']:
         s += '; CONSTRAINTS NOT MET'
+        if path.endswith('.partial.yaml'):
+            s += ' (so not written as the curve: --allow-infeasible does)'
     return s + f'; wrote {path}'
+
+
+class Reported(errors.Interrupted):
+    """An interruption whose outcome was already reported (what was saved, where)."""
 
 
 def main(argv=None):
     """Console entry point; returns the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    return errors.run_tool(PROG, _main, argv, usage=(obj_mod.ObjectiveError,))
+
+
+def _main(argv):
+    args = build_parser().parse_args(argv)
     err = sys.stderr
-    try:
-        grades, paths = validate(args)
-        executor = obj_mod.make_executor(args.workers, args.dask)
-    except (UsageError, obj_mod.ObjectiveError) as exc:
-        parser.print_usage(err)
-        err.write(f'optimize_curve: error: {exc}\n')
-        return 2
+    grades, paths = validate(args)
+    executor = obj_mod.make_executor(args.workers, args.dask)
     command = 'optimize_curve ' + ' '.join(
-        shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
-    status = 0
+        shlex.quote(a) for a in argv if a != errors.DEBUG_OPTION)
+    status = errors.EXIT_OK
     try:
         with executor:
             for grade in grades:
-                prov, feasible = optimize_grade(args, grade, paths[grade], executor, command,
-                                                err)
-                print(_summary(grade, prov, paths[grade][0]))
+                prov, path = optimize_grade(args, grade, paths[grade], executor, command, err)
+                print(_summary(grade, prov, path))
                 sys.stdout.flush()
-                if not feasible:
-                    status = 1
-    except KeyboardInterrupt:
-        return 130
+                if not prov['feasible']:
+                    status = errors.EXIT_ERROR
+    except Reported as exc:
+        return exc.exit_code
     return status
 
 
