@@ -39,10 +39,11 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'run_scenario = damper_control.cli.run_scenario:main',
-            'analyze_bag = damper_control.cli.analyze_bag:main',
-            'damper_demo = damper_control.cli.demo:main',
-            'optimize_curve = damper_control.cli.optimize_curve:main',
+            # Through errors.launch: a Ctrl-C during the imports is no traceback either.
+            'run_scenario = damper_control.cli.errors:run_scenario_main',
+            'analyze_bag = damper_control.cli.errors:analyze_bag_main',
+            'damper_demo = damper_control.cli.errors:damper_demo_main',
+            'optimize_curve = damper_control.cli.errors:optimize_curve_main',
             'controller_node = damper_control.ros.controller_node:main',
             'plant_node = damper_control.ros.plant_node:main',
             'recorder_node = damper_control.ros.recorder_node:main',

@@ -12,10 +12,14 @@ import os
 import sys
 import time
 
+from damper_control.cli import errors
+from damper_control.cli.run_scenario import check_out, ProgressLine, run
 from damper_control.tools import analysis
-from damper_control.cli.run_scenario import ProgressLine, run
-from damper_control.tools.scenario import Scenario, strategy_law, load_scenario_plant
+from damper_control.tools.scenario import (load_scenario_plant, Scenario, ScenarioError,
+                                           strategy_law)
 from sim_plant.models import MODELS
+
+PROG = 'damper_demo'
 
 STRATEGIES = ('passive_min', 'passive_max', 'skyhook', 'add', 'curve')
 LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
@@ -23,7 +27,7 @@ LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
 
 
 def build_parser():
-    p = argparse.ArgumentParser(prog='damper_demo', description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     p.add_argument('--model', default='quarter_car', choices=list(MODELS))
     p.add_argument('--out', help='directory for the bags (default runs/demo, or '
                    'runs/demo_<model> for another model)')
@@ -33,24 +37,44 @@ def build_parser():
     p.add_argument('--seed', type=int, default=1)
     p.add_argument('--road-grade', default='D')
     p.add_argument('--speed-kmh', type=float, default=50.0)
-    return p
+    return errors.add_debug_option(p)
 
 
 def main(argv=None):
+    """Console entry point; returns the exit code (0 done, 1 failed, 2 bad arguments)."""
+    return errors.run_tool(PROG, _main, argv, usage=(ScenarioError,), known=(RuntimeError,))
+
+
+def prepare(args):
+    """Check every argument, the bags' places and the laws before any work.
+
+    Returns ``[(strategy, Scenario)]`` and the notes to print (a placeholder curve).
+    """
+    runs = [(strategy, Scenario(model=args.model, strategy=strategy, road_grade=args.road_grade,
+                                speed_kmh=args.speed_kmh, duration=args.duration,
+                                seed=args.seed)) for strategy in STRATEGIES]
+    if not args.out or not os.path.isdir(args.out):
+        check_out(args.out, overwrite=False, parents=True)
+    for strategy, _ in runs:
+        # The demo replaces its own bags (and nothing else) on every run.
+        check_out(os.path.join(args.out, strategy), overwrite=True, parents=True)
+    notes = []
+    for strategy, scn in runs:
+        plant, filled = load_scenario_plant(scn)
+        desc = strategy_law(filled, plant)[2]
+        if desc.get('curve_placeholder'):
+            notes.append(f'curve: {desc["curve_file"]} is a PLACEHOLDER, not optimized')
+    return runs, notes
+
+
+def _main(argv):
     args = build_parser().parse_args(argv)
     if args.out is None:
         args.out = 'runs/demo' if args.model == 'quarter_car' else f'runs/demo_{args.model}'
+    runs, notes = prepare(args)
     os.makedirs(args.out, exist_ok=True)
     rows = []
-    notes = []
-    for strategy in STRATEGIES:
-        scn = Scenario(model=args.model, strategy=strategy, road_grade=args.road_grade,
-                       speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed)
-        if strategy == 'curve':
-            plant, filled = load_scenario_plant(scn)
-            desc = strategy_law(filled, plant)[2]
-            if desc.get('curve_placeholder'):
-                notes.append(f'curve: {desc["curve_file"]} is a PLACEHOLDER, not optimized')
+    for strategy, scn in runs:
         out = os.path.join(args.out, strategy)
         t0 = time.perf_counter()
         label = f'[{len(rows) + 1}/{len(STRATEGIES)}] {LABELS[strategy]}'

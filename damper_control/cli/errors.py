@@ -154,11 +154,10 @@ def launch(prog):
     """Import a tool and run its main under the guard; ``-> exit code`` (console scripts)."""
     with signals_interrupt():
         try:
-            main = importlib.import_module(TOOLS[prog]).main
+            return importlib.import_module(TOOLS[prog]).main()  # run_tool handles the rest
         except KeyboardInterrupt as exc:
             sys.stderr.write(f'{prog}: interrupted\n')
             return interrupt_exit_code(exc)
-        return main()
 
 
 def run_scenario_main():

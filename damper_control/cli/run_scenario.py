@@ -101,17 +101,22 @@ def check_no_effect(args):
             raise errors.UsageError(f'{flag}: only used with {needs}; it would do nothing here')
 
 
-def check_out(path, overwrite):
-    """Refuse, before any work, an output that exists or cannot be created."""
+def check_out(path, overwrite, parents=False):
+    """Refuse, before any work, an output that exists or cannot be created.
+
+    ``parents``: the directories above may be missing (they are created), else the one
+    above must exist (a mistyped path is no new tree).
+    """
     if not path:
         raise errors.UsageError('--out: expected a directory name, got an empty string')
     parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent):
+    if not parents and not os.path.isdir(parent):
         raise errors.UsageError(f'--out {path}: its directory {parent} does not exist')
     try:
         check_bag_dir(path, overwrite)
     except FileExistsError as exc:
-        hint = '' if overwrite else ' (use --overwrite to replace a bag)'
+        hint = ('' if overwrite or not os.path.isdir(path)
+                else ' (use --overwrite to replace a bag)')
         raise errors.UsageError(f'--out {path}: {exc}{hint}') from None
     except OSError as exc:
         raise errors.UsageError(f'--out {path}: {exc}') from None
