@@ -92,11 +92,15 @@ def signals_interrupt():
             signal.signal(sig, handler)
 
 
-def _say(prog, text, stream):
-    # One line: a message that spans lines (a node's log tail) keeps its first line here.
-    first, _, rest = str(text).strip().partition('\n')
-    stream.write(f'{prog}: {first}\n')
-    return rest
+def _say(prog, text, stream, full=False):
+    # One line: of a message that spans lines (a YAML error, a node's log tail) the first and
+    # the last line (run_ros ends with where the bag and the node logs are); all of it with
+    # --debug.
+    lines = [ln.strip() for ln in str(text).strip().splitlines() if ln.strip()] or ['']
+    if full or len(lines) == 1:
+        stream.write(f'{prog}: ' + '\n'.join(lines) + '\n')
+    else:
+        stream.write(f'{prog}: {lines[0]} ... {lines[-1]}\n')
 
 
 def run_tool(prog, body, argv=None, *, usage=(), known=(), stream=None):
@@ -130,9 +134,7 @@ def run_tool(prog, body, argv=None, *, usage=(), known=(), stream=None):
         except KNOWN_ERRORS + tuple(known) as exc:
             if debug:
                 traceback.print_exc(file=stream)
-            rest = _say(prog, f'error: {exc}', stream)
-            if rest:
-                stream.write(rest + '\n')
+            _say(prog, f'error: {exc}', stream, full=debug)
             return EXIT_ERROR
         except Exception as exc:
             if debug:
