@@ -5,8 +5,6 @@ error), no traceback, and nothing written; the checks run before any work starts
 property tests at the end draw argument values of every kind for every option of each tool.
 """
 
-import contextlib
-import io
 import math
 import os
 import signal

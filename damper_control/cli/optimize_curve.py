@@ -55,6 +55,10 @@ HISTORY_COLUMNS = ('iteration', 'phase', 'best_cost', 'feasible', 'inertia', 'nf
 PROG = 'optimize_curve'
 # More local processes than this per CPU only add start-up time and memory.
 WORKERS_PER_CPU = 4
+# Far past any budget that ends (500 iterations of 10 particles over 50 s take minutes); a
+# larger number is a typo, refused rather than run for weeks.
+MAX_ITERATIONS = 10 ** 6
+MAX_ROAD_SEEDS = 1000
 UsageError = errors.UsageError
 
 
@@ -166,8 +170,10 @@ def validate(args):
          f'--discard {args.discard}: must be >= 0 and shorter than --duration {args.duration}')
     need(args.dt is None or (fin(args.dt) and 0 < args.dt <= 0.01),
          f'--dt {args.dt}: expected 0 < dt <= 0.01 s')
-    need(args.road_seeds >= 1, f'--road-seeds {args.road_seeds}: must be >= 1')
-    need(args.iterations >= 0, f'--iterations {args.iterations}: must be >= 0')
+    need(1 <= args.road_seeds <= MAX_ROAD_SEEDS,
+         f'--road-seeds {args.road_seeds}: must be in [1, {MAX_ROAD_SEEDS}]')
+    need(0 <= args.iterations <= MAX_ITERATIONS,
+         f'--iterations {args.iterations}: must be in [0, {MAX_ITERATIONS}]')
     need(args.particles >= 1, f'--particles {args.particles}: must be >= 1')
     need(args.seed >= 0, f'--seed {args.seed}: must be >= 0')
     need(args.stall_iter is None or args.stall_iter >= 1,
