@@ -366,3 +366,32 @@ def test_demo_checks_its_out_place_first(tmp_path, capsys, monkeypatch):
     for out in ('file', 'file/x', 'd'):
         assert demo.main(['--out', str(tmp_path / out)]) == errors.EXIT_USAGE
         assert '--out' in capsys.readouterr().err
+
+
+def test_sigterm_to_a_ros_run_finalizes_the_bag(tmp_path):
+    # Signals: SIGTERM to run_scenario --transport ros stops the nodes the way Ctrl-C does,
+    # and the recorder finalizes the bag up to that point.
+    out = tmp_path / 'bag'
+    argv = ['--transport', 'ros', '--strategy', 'passive_min', '--duration', '120', '--out',
+            str(out)]
+    proc = _spawn(f'''
+        import sys
+        from damper_control.cli.run_scenario import main
+        sys.exit(main({argv!r}))
+    ''')
+    seen = ''
+    try:
+        while 'samples (' not in seen:  # the progress line (carriage returns, no newline)
+            ch = proc.stderr.read(1)
+            assert ch, seen
+            seen += ch
+        proc.send_signal(signal.SIGTERM)
+        rest = proc.stderr.read()
+        rc = proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert rc == errors.EXIT_TERMINATED, rest
+    assert 'run_scenario: interrupted' in rest and 'Traceback' not in rest
+    n = read_series(out)['position'].shape[0]  # metadata.yaml written: a finalized bag
+    assert (out / 'metadata.yaml').is_file() and 0 < n < 120000

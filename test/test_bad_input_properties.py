@@ -175,16 +175,24 @@ RS_WILD = {
 }
 
 
+def _try(capsys, data, main, valid, wild, default_out=False):
+    """Run ``main`` on a drawn command line in a fresh directory; check the outcome."""
+    with tempfile.TemporaryDirectory(prefix='bad_input_prop_') as root:
+        places = _make_places(root)
+        argv = _draw_argv(data, valid, wild, places)
+        if default_out and not any(a.startswith('--out=') for a in argv):
+            argv.append(f'--out={places["new"]}')  # not the default of the checkout
+        before = _snapshot(root)
+        capsys.readouterr()
+        rc = main(argv)
+        err = capsys.readouterr().err
+        return rc, err, _check_outcome(root, before, rc, err)
+
+
 @SETTINGS
 @given(data=st.data())
 def test_run_scenario_any_arguments(capsys, data):
-    with tempfile.TemporaryDirectory(prefix='rs_prop_') as root:
-        places = _make_places(root)
-        argv = _draw_argv(data, RS_VALID, RS_WILD, places)
-        before = _snapshot(root)
-        capsys.readouterr()
-        rc = run_scenario.main(argv)
-        _check_outcome(root, before, rc, capsys.readouterr().err)
+    _try(capsys, data, run_scenario.main, RS_VALID, RS_WILD)
 
 
 # ------------------------------------------------------------------- optimize_curve
@@ -227,16 +235,9 @@ OC_WILD = {
 @SETTINGS
 @given(data=st.data())
 def test_optimize_curve_any_arguments(capsys, data):
-    with tempfile.TemporaryDirectory(prefix='oc_prop_') as root:
-        places = _make_places(root)
-        argv = _draw_argv(data, OC_VALID, OC_WILD, places)
-        before = _snapshot(root)
-        capsys.readouterr()
-        rc = optimize_curve.main(argv)
-        err = capsys.readouterr().err
-        changed = _check_outcome(root, before, rc, err)
-        if rc == 0:
-            assert changed, err  # the curve and its history
+    rc, err, changed = _try(capsys, data, optimize_curve.main, OC_VALID, OC_WILD)
+    if rc == 0:
+        assert changed, err  # the curve and its history
 
 
 # --------------------------------------------------------------------- damper_demo
@@ -260,12 +261,4 @@ DEMO_WILD = {
 @settings(SETTINGS, max_examples=10)
 @given(data=st.data())
 def test_demo_any_arguments(capsys, data):
-    with tempfile.TemporaryDirectory(prefix='demo_prop_') as root:
-        places = _make_places(root)
-        argv = _draw_argv(data, DEMO_VALID, DEMO_WILD, places)
-        if not any(a.startswith('--out=') for a in argv):
-            argv.append(f'--out={places["new"]}')  # not the default runs/demo of the checkout
-        before = _snapshot(root)
-        capsys.readouterr()
-        rc = demo.main(argv)
-        _check_outcome(root, before, rc, capsys.readouterr().err)
+    _try(capsys, data, demo.main, DEMO_VALID, DEMO_WILD, default_out=True)
