@@ -286,29 +286,20 @@ def _spawn(code):
                             cwd=ROOT)
 
 
-def test_sigterm_saves_the_partial_file_like_ctrl_c(tmp_path):
-    # Item 9: what timeout, systemd and job schedulers send.
-    out = tmp_path / 'qc.yaml'
-    argv = ['--duration', '4', '--discard', '1', '--particles', '4', '--iterations', '100000',
-            '--out', str(out)]
-    proc = _spawn(f'''
-        import sys
-        from damper_control.cli.optimize_curve import main
-        sys.exit(main({argv!r}))
-    ''')
+def _signal_when(proc, text, sig):
+    """Send ``sig`` once ``text`` is on the process's stderr: ``-> (exit code, stderr)``."""
+    seen = ''
     try:
-        line = proc.stderr.readline()
-        assert ' it ' in line, line  # the PSO runs
-        proc.send_signal(signal.SIGTERM)
-        rest = proc.stderr.read()
-        rc = proc.wait(timeout=60)
+        while text not in seen:  # char by char: progress lines end in carriage returns
+            ch = proc.stderr.read(1)
+            assert ch, seen
+            seen += ch
+        proc.send_signal(sig)
+        seen += proc.stderr.read()
+        return proc.wait(timeout=120), seen
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert rc == errors.EXIT_TERMINATED, rest
-    assert 'interrupted' in rest and 'qc.partial.yaml' in rest and 'Traceback' not in rest
-    assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
-    assert curves.load_curve(str(tmp_path / 'qc.partial.yaml'))[1]['complete'] is False
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
@@ -330,14 +321,7 @@ def test_a_signal_during_the_imports_is_one_line(tmp_path, sig):
         sys.addaudithook(hook)
         sys.exit(errors.launch('optimize_curve'))
     ''')
-    try:
-        assert proc.stderr.readline() == 'importing\n'
-        proc.send_signal(sig)
-        rest = proc.stderr.read()
-        rc = proc.wait(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    rc, rest = _signal_when(proc, 'importing\n', sig)
     assert rc == 128 + sig and 'Traceback' not in rest, rest
     assert rest.strip().splitlines()[-1] == 'optimize_curve: interrupted'
     assert os.listdir(tmp_path) == []
@@ -379,18 +363,7 @@ def test_sigterm_to_a_ros_run_finalizes_the_bag(tmp_path):
         from damper_control.cli.run_scenario import main
         sys.exit(main({argv!r}))
     ''')
-    seen = ''
-    try:
-        while 'samples (' not in seen:  # the progress line (carriage returns, no newline)
-            ch = proc.stderr.read(1)
-            assert ch, seen
-            seen += ch
-        proc.send_signal(signal.SIGTERM)
-        rest = proc.stderr.read()
-        rc = proc.wait(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    rc, rest = _signal_when(proc, 'samples (', signal.SIGTERM)
     assert rc == errors.EXIT_TERMINATED, rest
     assert 'run_scenario: interrupted' in rest and 'Traceback' not in rest
     n = read_series(out)['position'].shape[0]  # metadata.yaml written: a finalized bag

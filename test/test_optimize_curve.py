@@ -254,9 +254,11 @@ def test_ctrl_c_leaves_no_half_file_and_saves_the_best_so_far(tmp_path, capsys, 
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
 
 
-def test_sigint_to_a_running_process(tmp_path):
+@pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_sigint_to_a_running_process(tmp_path, sig, expected):
     # A real Ctrl-C: SIGINT to a running optimize_curve (default SIGINT handling restored,
-    # in case the test runner's parent ignores it).
+    # in case the test runner's parent ignores it); SIGTERM (what timeout, systemd and job
+    # schedulers send) saves the partial file the same way (issue 14).
     out = tmp_path / 'qc.yaml'
     argv = FAST + ['--iterations', '100000', '--out', str(out)]
     code = textwrap.dedent(f'''
@@ -270,13 +272,13 @@ def test_sigint_to_a_running_process(tmp_path):
     try:
         line = proc.stderr.readline()
         assert ' it ' in line, line  # the first progress line: the PSO is running
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         rest = proc.stderr.read()
         rc = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert rc == 130, rest
+    assert rc == expected and 'Traceback' not in rest, rest
     assert 'interrupted' in rest and 'qc.partial.yaml' in rest
     assert not out.exists()
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
