@@ -119,6 +119,15 @@ def test_options_that_do_nothing_are_refused(tmp_path, capsys, monkeypatch, extr
     assert os.listdir(tmp_path) == []
 
 
+def test_seed_without_randomness_is_warned(tmp_path, capsys):
+    argv = ['--transport', 'inproc', '--road', 'sweep', '--duration', '0.05', '--seed', '3']
+    rc, err = _rs(argv + ['--out', str(tmp_path / 'a')], capsys)
+    assert rc == 0 and 'warning: --seed' in err
+    rc, err = _rs(argv + ['--set', 'quarter_car.velocity_noise_std=0.01', '--out',
+                          str(tmp_path / 'b')], capsys)
+    assert rc == 0 and 'warning' not in err
+
+
 # ---------------------------------------------------------- run_scenario: --out
 
 @pytest.mark.parametrize('case', ['file', 'other_files', 'unwritable', 'under_a_file'])
@@ -263,6 +272,7 @@ def _oc(argv, capsys):
     (['--speed-kmh', '1e9'], '--speed-kmh'),
     (['--seed', '2147483647', '--road-seeds', '2'], 'last road seed'),
     (['--workers', '100000'], '--workers'),
+    (['--road-grade', 'C', '--grades', 'B,C'], 'give one'),
 ])
 def test_optimize_curve_refuses_before_any_work(tmp_path, capsys, monkeypatch, extra, message):
     _no_work(monkeypatch)

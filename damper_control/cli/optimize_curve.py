@@ -66,7 +66,7 @@ def build_parser():
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     p.add_argument('--model', default='quarter_car', choices=list(MODELS))
     p.add_argument('--form', default='multipoint', choices=list(curves.FORMS))
-    p.add_argument('--road-grade', default='D', help='ISO 8608 class A..H (default D)')
+    p.add_argument('--road-grade', help='ISO 8608 class A..H (default D)')
     p.add_argument('--grades', help='comma-separated classes, one curve each, e.g. B,C,D,E '
                    '(replaces --road-grade; --out may contain {grade})')
     p.add_argument('--speed-kmh', type=float, default=50.0)
@@ -109,7 +109,9 @@ def build_parser():
 # --- validation (all of it before any work) -----------------------------------------------
 
 def _grades(args):
-    raw = args.grades.split(',') if args.grades is not None else [args.road_grade]
+    if args.grades is not None and args.road_grade is not None:
+        raise UsageError('--road-grade and --grades: --grades replaces --road-grade; give one')
+    raw = args.grades.split(',') if args.grades is not None else [args.road_grade or 'D']
     out = []
     for g in raw:
         g = g.strip().upper()

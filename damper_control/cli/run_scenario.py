@@ -133,6 +133,11 @@ def prepare(args):
     check_out(args.out, args.overwrite)
     plant, filled = load_scenario_plant(scn)
     desc = strategy_law(filled, plant)[2]
+    if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
+            and not plant.position_noise_std):
+        # Not refused: the same command with a noisy sensor (--set) does use it.
+        print(f'{PROG}: warning: --seed: a sweep road and a noise-free sensor draw no random '
+              'numbers; it does nothing here', file=sys.stderr)
     for key, what in (('curve_complete', 'an interrupted search (complete: false)'),
                       ('curve_feasible', 'misses its constraints (feasible: false)')):
         if desc.get(key) == 'false':
