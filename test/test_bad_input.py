@@ -191,8 +191,9 @@ def test_usage_errors_of_argparse_are_exit_2(capsys):
 def _renamed_curve(tmp_path):
     doc = yaml.safe_load(open(os.path.join(ROOT, 'config/curves/quarter_car_D.yaml')))
     params = doc['controller_node']['ros__parameters']
-    params['curve']['coefficients'] = [900.0, 1500.0, 1800.0, 700.0, 600.0, 1200.0, 1900.0,
-                                       1000.0]
+    # Integers, as a user may write them: inproc reads them as numbers, and so must the
+    # DDS controller (whose arrays are doubles).
+    params['curve']['coefficients'] = [900, 1500, 1800, 700, 600, 1200, 1900, 1000]
     path = tmp_path / 'mine.yaml'
     path.write_text(yaml.safe_dump({'my_controller': {'ros__parameters': params}}))
     return path
@@ -204,6 +205,7 @@ def test_curve_file_of_another_node_name_goes_to_the_dds_controller(tmp_path):
     plant, scn = scenario_mod.load_scenario_plant(Scenario(curve=str(path), duration=0.1))
     _, ctrl, rec, curve = transport.node_parameters(scn, plant, 'lockstep', tmp_path / 'b')
     assert ctrl['curve']['coefficients'][0] == 900.0 and ctrl['mode'] == 'curve'
+    assert all(type(c) is float for c in ctrl['curve']['coefficients'])
     assert curve == str(path)
 
 

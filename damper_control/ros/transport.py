@@ -40,7 +40,7 @@ import yaml
 
 from damper_control.bag import check_bag_dir
 from damper_control.core import laws
-from damper_control.core.curves import read_node_params
+from damper_control.core.curves import load_curve, read_node_params
 from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
 
 PACES = ('lockstep', 'realtime')
@@ -282,7 +282,12 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         ctrl_p['sh_add_alpha'] = float(params[0])
     curve = desc.get('curve_file')
     if curve:
-        ctrl_p = dict(read_node_params(curve), **ctrl_p)
+        # The curve as inproc reads it (floats: a file's integer coefficients would be the
+        # wrong type for the controller's double arrays), the file's other parameters as
+        # they are, the scenario's values over both.
+        raw = {k: v for k, v in read_node_params(curve).items()
+               if k != 'curve' and not str(k).startswith('curve.')}
+        ctrl_p = dict(raw, curve=load_curve(curve)[0].to_params(), **ctrl_p)
     custom = {'transport': 'ros', 'pace': pace, 'model': scn.model, 'strategy': scn.strategy,
               'road': scn.road, 'road_grade': scn.road_grade, 'speed_kmh': str(scn.speed_kmh),
               'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt)}
