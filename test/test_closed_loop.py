@@ -198,7 +198,7 @@ def test_pick_domain_id_skips_a_domain_in_use():
 
 
 def test_recorder_finalizes_the_bag_on_sigterm(tmp_path):
-    env = dict(os.environ, PYTHONPATH=str(Path(ros_transport.__file__).resolve().parents[1]))
+    env = dict(os.environ, PYTHONPATH=str(Path(ros_transport.__file__).resolve().parents[2]))
     env['ROS_DOMAIN_ID'] = str(ros_transport.pick_domain_id())
     bag = tmp_path / 'rec'
     p = subprocess.Popen([sys.executable, '-m', 'damper_control.ros.recorder_node', '--ros-args',

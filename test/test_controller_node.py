@@ -8,6 +8,7 @@ go over DDS from a test node. Expected commands come from the curve values thems
 import json
 import math
 import os
+from pathlib import Path
 import signal
 import subprocess
 import sys
@@ -279,7 +280,7 @@ def test_diagnostics_carry_the_required_keys(rig):
 def _env():
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join(
-        [os.path.dirname(os.path.dirname(cn.__file__)), env.get('PYTHONPATH', '')])
+        [str(Path(cn.__file__).resolve().parents[2]), env.get('PYTHONPATH', '')])
     return env
 
 

@@ -23,7 +23,7 @@ from damper_control.ros import transport as ros_transport  # noqa: E402
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series  # noqa: E402
 from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
 
-ROOT = Path(ros_transport.__file__).resolve().parents[1]
+ROOT = Path(ros_transport.__file__).resolve().parents[2]
 
 
 def _pids_on_domain(domain):
