@@ -306,7 +306,11 @@ class PlantNode(Node):
 
     def run(self, executor, stop):
         """Play the whole run; returns the summary dict (raises on divergence/timeouts)."""
-        self.wait_for_peers(executor, stop)
+        try:
+            self.wait_for_peers(executor, stop)
+        except Stopped:  # a signal before the start is a clean stop too (exit code 0)
+            self.state = 'stopped'
+            return self.summary()
         time.sleep(0.1)  # let the last discovery handshakes settle
         self.state = 'running'
         ros_msgs.emit('started', node=NODE_NAME, samples=self.n_samples, pace=self.pace)
