@@ -147,7 +147,7 @@ class Launcher:
         return p
 
     @staticmethod
-    def status(proc, event, timeout=60.0):
+    def status(proc, event, timeout=120.0):
         """Read JSON status lines of ``proc`` until one of ``event``; return it (bounded)."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:

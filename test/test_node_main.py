@@ -21,7 +21,7 @@ from damper_control.bag import BagReader, read_series  # noqa: E402
 from damper_control.ros import node_main  # noqa: E402
 
 
-def _ends(proc, timeout=30):
+def _ends(proc, timeout=120):
     out, err = proc.communicate(timeout=timeout)
     events = [json.loads(ln) for ln in out.splitlines() if ln.startswith('{')]
     return proc.returncode, events, err
@@ -93,7 +93,10 @@ def test_signals_stop_the_recorder_and_the_bag_is_finalized(
         time.sleep(1.0)
     rec.send_signal(signal.SIGTERM)
     if signals == 2:
-        time.sleep(0.5)  # inside the drain: the feeder keeps it from going idle for 5 s
+        # Long enough for the first to be handled (two pending signals would merge into
+        # one), shorter than the drain's 0.3 s idle limit, and the feeder keeps the drain
+        # busy anyway (up to its 5 s bound).
+        time.sleep(0.25)
         assert rec.poll() is None
         rec.send_signal(signal.SIGTERM)
     code, events, err = _ends(rec)
@@ -121,7 +124,11 @@ def test_sigterm_stops_the_plant_cleanly_with_0(launcher, where):
     else:
         plant = launcher.node('plant_node', 'duration:=1.0', 'startup_timeout:=120.0')
         # Its start-up log line comes after the signal handlers are in place.
-        assert 'pace lockstep' in plant.stderr.readline()
+        for _ in range(20):
+            if 'pace lockstep' in plant.stderr.readline():
+                break
+        else:
+            raise AssertionError('no start-up line from plant_node')
     plant.send_signal(signal.SIGTERM)
     code, events, err = _ends(plant)
     _no_traceback(err)

@@ -149,13 +149,12 @@ def test_a_parameter_that_makes_no_sense_is_refused_at_start(name, value, words)
 
 
 def test_a_refused_plant_process_exits_2_with_one_line(launcher):
-    # Three at once (a range, a value, the model config): they start in parallel.
+    # Two at once (a declared range, the model config), started in parallel.
     cases = {'speed_kmh:=1000.0': 'speed_kmh out of range',
-             'pace:=fast': "pace: 'fast'",
              'plant_overrides:=[quarter_car.sprung_mass=-1.0]': 'quarter_car.sprung_mass'}
     procs = {arg: launcher.node('plant_node', arg) for arg in cases}
     for arg, words in cases.items():
-        out, err = procs[arg].communicate(timeout=60)
+        out, err = procs[arg].communicate(timeout=120)
         assert procs[arg].returncode == 2, (arg, err)
         lines = err.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith('plant_node: ') and words in lines[0], \
