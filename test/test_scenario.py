@@ -228,9 +228,12 @@ def test_sensor_noise_has_its_standard_deviation_and_leaves_the_road_alone():
     assert abs(np.corrcoef(v[:, 0], p[:, 0])[0, 1]) <= 4 / math.sqrt(n)
     v2, p2 = sensor_noise(scn, plant, n)
     assert np.array_equal(v, v2) and np.array_equal(p, p2)
-    # The noise has a generator of its own: the road is the one of the noiseless scenario.
+    # The noise has a generator of its own: the road is the one of the noiseless scenario,
+    # and the noise is uncorrelated with the road's own innovations.
     plant0, scn0 = load_scenario_plant(Scenario(duration=20.0, seed=4))
-    assert np.array_equal(build_road(scn, plant), build_road(scn0, plant0))
+    z = build_road(scn, plant)
+    assert np.array_equal(z, build_road(scn0, plant0))
+    assert abs(np.corrcoef(v[:, 0], np.diff(z[:, 0])[:n])[0, 1]) <= 4 / math.sqrt(n)
     v0, p0 = sensor_noise(scn0, plant0, n)
     assert not v0.any() and not p0.any()
 
