@@ -135,11 +135,12 @@ def test_the_running_nodes_have_the_scenario_s_parameters_on_a_domain_of_their_o
     scn = Scenario(strategy='passive', passive_c=1200.0, seed=11, speed_kmh=65.0,
                    duration=120.0)
     seen = {}
+    before = set(proc_scan.children())  # e.g. multiprocessing's resource tracker
 
     def inspect(k, n):
         if seen:
             return
-        kids = proc_scan.children()
+        kids = set(proc_scan.children()) - before
         domains = {proc_scan.environ(pid).get('ROS_DOMAIN_ID') for pid in kids}
         (d,) = domains
         seen['domain'], seen['children'] = int(d), len(kids)
@@ -166,24 +167,26 @@ def test_the_running_nodes_have_the_scenario_s_parameters_on_a_domain_of_their_o
     assert list(seen['controller']['dampers']) == ['qc']
     assert seen['recorder']['bag'] == str(tmp_path / 'bag')
     # An exception of the caller's own stops every process and still closes the bag.
-    assert proc_scan.children() == []
+    assert set(proc_scan.children()) - before == set()
     assert proc_scan.settled(d) == []
     assert read_series(tmp_path / 'bag')['complete']
 
 
 def test_a_refused_node_fails_the_run_by_name_and_leaves_no_process(tmp_path, proc_scan):
     domain = transport.pick_domain_id()
+    before = set(proc_scan.children())
     with pytest.raises(transport.RosRunError, match='plant_node: .*speed_kmh'):
         transport.run_ros(Scenario(duration=1.0), tmp_path / 'bag', domain_id=domain,
                           timeout=300, node_params={'plant': {'speed_kmh': 1000.0}})
-    assert proc_scan.children() == []
+    assert set(proc_scan.children()) - before == set()
     assert proc_scan.settled(domain) == []
 
 
 def test_a_finished_run_leaves_no_process(tmp_path, proc_scan):
+    before = set(proc_scan.children())
     summary = transport.run_ros(Scenario(strategy='passive_min', duration=0.3),
                                 tmp_path / 'bag', timeout=300)
-    assert proc_scan.children() == []
+    assert set(proc_scan.children()) - before == set()
     assert proc_scan.settled(summary['domain_id'], timeout=1.0) == []
     assert summary['domain_id'] in transport.DOMAIN_RANGE
     assert summary['samples'] == 300 and summary['missed'] == summary['timeouts'] == 0
