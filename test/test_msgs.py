@@ -137,9 +137,30 @@ def test_the_fixed_layout_reads_its_own_layout_and_nothing_else():
     assert ride.unpack(other(pos=())) is None                        # lengths
     assert ride.unpack(other(frame='odom')) is None                  # frame
     assert ride.unpack(data[:-1]) is None                            # short
-    # rclpy's own bytes (padding not zeroed) may miss the fast path, never the values.
-    got = ride.unpack(_wire(('fl', 'fr'), [0.1, 0.2], [0.3, 0.4]))
-    assert got is None or got == (7_000_000, (0.1, 0.2, 0.3, 0.4))
+    # rclpy's own bytes (padding not zeroed) take the fast path too.
+    assert ride.unpack(_wire(('fl', 'fr'), [0.1, 0.2], [0.3, 0.4])) == (
+        7_000_000, (0.1, 0.2, 0.3, 0.4))
+    # Garbage in every padding byte (bytes 26-27 after 'base_link' + NUL, and after the
+    # names) changes nothing; a changed significant byte still refuses.
+    raw = bytearray(data)
+    pad = [i for i in range(12, 48) if i not in _significant(('fl', 'fr'))]
+    assert pad, 'the layout has padding'
+    for i in pad:
+        raw[i] = 0xAA
+    assert ride.unpack(bytes(raw)) == (7_000_000, (0.1, 0.2, 0.3, 0.4))
+    raw[17] ^= 1  # a byte of 'base_link'
+    assert ride.unpack(bytes(raw)) is None
+
+
+def _significant(names, frame=topics.FRAME_ID):
+    """Byte offsets a JointState's strings occupy, worked out by hand from the CDR rules."""
+    out, off = set(), 12
+    for s in [frame, None, *names]:
+        off += (-off) % 4
+        size = 4 if s is None else 4 + len(s) + 1
+        out |= set(range(off, off + size))
+        off += size
+    return out
 
 
 def test_the_general_reader_orders_by_name_and_names_what_is_wrong():

@@ -583,7 +583,7 @@ class JointLayout:
     """
 
     __slots__ = ('names', 'frame_id', 'n_position', 'n_velocity', 'n_effort', 'size',
-                 '_encoder', '_struct', '_block', '_counts')
+                 '_encoder', '_struct', '_block', '_segments', '_counts')
 
     def __init__(self, names, n_position=-1, n_velocity=-1, n_effort=0, frame_id=FRAME_ID):
         self._encoder = JointStateEncoder(frame_id, tuple(names), n_position, n_velocity,
@@ -598,6 +598,10 @@ class JointLayout:
         probe = encode_joint_state(0, frame_id, self.names)
         block_end = _names_block_end(frame_id, self.names)
         self._block = probe[12:block_end]
+        # The same block without its alignment padding, which other writers need not zero
+        # (rclpy's serializer leaves bytes there): tried when the whole block differs.
+        self._segments = tuple((off, probe[off:end])
+                               for off, end in _names_segments(frame_id, self.names))
         self._struct = joint_state_struct(block_end, sizes, unpack=True)
         self.size = self._struct.size
         self._counts = sizes
@@ -608,8 +612,12 @@ class JointLayout:
 
     def unpack(self, data):
         """``bytes -> (stamp_ns, values tuple)`` or None if the layout differs."""
-        if len(data) < self.size or not data.startswith(self._block, 12):
+        if len(data) < self.size:
             return None
+        if not data.startswith(self._block, 12):
+            for off, seg in self._segments:
+                if not data.startswith(seg, off):
+                    return None
         vals = self._struct.unpack_from(data)
         np_, nv, ne = self._counts
         if vals[2] != np_ or vals[3 + np_] != nv or vals[4 + np_ + nv] != ne:
@@ -618,14 +626,26 @@ class JointLayout:
                 vals[3:3 + np_] + vals[4 + np_:4 + np_ + nv] + vals[5 + np_ + nv:])
 
 
+def _names_segments(frame_id, names):
+    """Return the ``(start, end)`` byte spans of the frame id, name count and names.
+
+    CDR rules, after the 4-byte header and the 8-byte stamp: each string is a uint32 length
+    (4-aligned), its bytes and a NUL; the name count is a 4-aligned uint32. The gaps
+    between the spans are alignment padding.
+    """
+    spans = []
+    end = 12
+    for s in (frame_id, None) + tuple(names):
+        end += (-end) % 4
+        start = end
+        end += 4 if s is None else 4 + len(s.encode('utf-8')) + 1
+        spans.append((start, end))
+    return spans
+
+
 def _names_block_end(frame_id, names):
     """Return the offset where a JointState's frame id and name strings end (CDR rules)."""
-    end = 12 + 4 + len(frame_id.encode('utf-8')) + 1
-    end += (-end) % 4 + 4
-    for n in names:
-        end += (-end) % 4
-        end += 4 + len(n.encode('utf-8')) + 1
-    return end
+    return _names_segments(frame_id, names)[-1][1]
 
 
 def read_joint_state(data, names):

@@ -286,7 +286,7 @@ class PlantNode(Node):
                 raise Stopped()
             if time.monotonic() > end:
                 raise TimeoutError(
-                    f'{NODE_NAME}: peers not matched within {self.startup_timeout} s: '
+                    f'peers not matched within {self.startup_timeout} s: '
                     f'ride_height has {self._ride_pub.get_subscription_count()} readers '
                     f'(want {self.wait_ride}), clock {self._clock_pub.get_subscription_count()}'
                     f' (want {self.wait_record}), damping_cmd '
