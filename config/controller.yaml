@@ -7,12 +7,27 @@ controller_node:
     passive_c: 1250.0             # N s/m, the coefficient of mode passive
     failsafe_c: 1250.0            # N s/m, fixed medium-hard damping on a sensor fault
     sensor_timeout: 0.02          # s without a valid sample before failsafe
-    watchdog_period: 0.005        # s between watchdog checks (<= sensor_timeout)
+    watchdog_period: 0.005        # s, repetition of the watchdog failsafe (<= timeout)
     recovery_samples: 10          # valid samples in a row before control resumes
-    # Plausibility limits of a sample; beyond them that damper gets failsafe_c.
+    # Graded fail-safe (damper_control/core/guard.py; docs/faults.md justifies the values).
+    substitute_time: 0.005        # s, an invalid damper is served from its last valid
+                                  # values this long, then failsafe (0: at once)
+    latch_count: 3                # failsafe entries of one damper within latch_window
+    latch_window: 10.0            # s: ... latch it until ~/reset_failsafe or reconfigure
+    # Plausibility limits of a sample; beyond them that damper is invalid (substitute,
+    # then failsafe).
     max_velocity: 5.0             # m/s, |v_d| and |body velocity|
     max_deflection: 0.5           # m, |deflection from static|
     max_accel: 100.0              # m/s^2, |body acceleration|
     # SH-ADD frequency selector (Savaresi & Spelta 2007), rad/s: 2 pi x 1.475 Hz, where the
     # passive c_min and c_max body-acceleration responses of the quarter car cross.
     sh_add_alpha: 9.27
+    velocity_cutoff_hz: 100.0     # Hz, corner of the v_d estimator (position-only sensors)
+    model: quarter_car            # config/<model>.yaml: its damper's c_min, c_max bound
+                                  # the hard limits
+    autostart: true               # configure and activate at start (false: lifecycle)
+    # Real-time options, applied at start (docs/realtime.md): a refusal is logged in one
+    # line and shown on /diagnostics; the node runs on without it.
+    rt_priority: 0                # SCHED_FIFO priority 1..98 (0: normal scheduling)
+    rt_mlockall: false            # lock current and future memory pages
+    rt_cpus: ''                   # CPU list like 1 or 0-1 ('': every CPU)

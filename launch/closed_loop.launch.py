@@ -62,7 +62,8 @@ def _nodes(context):
     controller = Node(
         package='damper_control', executable='controller_node', name='controller_node',
         output='screen',
-        parameters=[curve, {'mode': arg['mode'], 'passive_c': passive_c, 'qos': qos,
+        parameters=[curve, {'mode': arg['mode'], 'model': arg['model'],
+                            'passive_c': passive_c, 'qos': qos,
                             'wait_cmd_subscribers': 2, 'use_sim_time': True}])
     recorder = Node(
         package='damper_control', executable='recorder_node', name='recorder_node',

@@ -1,71 +1,67 @@
-"""controller_node: the semi-active damper controller as a ROS 2 node (a thin adapter).
+"""controller_node: the semi-active damper controller as a managed ROS 2 node (an adapter).
 
 Subscribes to ``/suspension/ride_height`` (JointState: position = deflection, velocity = v_d
 per damper), answers every sample with one ``/suspension/damping_cmd`` (JointState, effort =
 damping coefficient in N s/m per damper, header stamp copied from the sample). All dampers
 travel in one message. In the body-measurement modes (skyhook, add, sh_add, groundhook) it
-also subscribes to ``/suspension/body_motion`` and pairs it with the ride-height sample of the
-same stamp. The law itself is :func:`damper_control.core.laws.commands` (numba-compiled, warmed
-up at start); nothing of it is written here.
+also subscribes to ``/suspension/body_motion``. Everything between a decoded message and
+its command (checks, graded fail-safe, watchdog, hysteresis, the law) is
+:class:`damper_control.core.guard.SampleGuard`; this node subscribes, decodes, publishes,
+holds the parameters and reports diagnostics.
 
-Parameters (each declared with a descriptor; ``ros2 param describe`` shows the ranges):
+Lifecycle (``rclpy.lifecycle``; ``ros2 lifecycle set /controller_node <transition>``):
 
-- ``mode``: curve, passive, skyhook, add, sh_add, groundhook;
-- ``dampers``: damper names (as in the ride_height message);
+- *configure* loads and validates everything (law, curve, limits, damper map, guard
+  parameters) and builds the guard; a failure stays unconfigured with the reason logged;
+- *activate* starts listening and commanding (after ``wait_cmd_subscribers`` readers of
+  the command topic matched) and starts the watchdog;
+- *deactivate* stops listening and commands ``failsafe_c`` on every damper once; so do
+  *shutdown* and an error, when they leave the active state; *cleanup* drops the guard (a
+  later configure starts with fresh stages: the reconfigure that also clears a latch);
+- ``autostart`` (read-only, default true): configure and activate at start, as a plain
+  node did (``ros2 run``, run_scenario); ``autostart:=false`` waits unconfigured for a
+  lifecycle manager. A signal (SIGINT/SIGTERM) stops the process without a command (the
+  recorded run ends as it was; a vehicle's damper driver falls back on its own timeout).
+
+No command leaves before activate. An exception in a sample callback is counted
+(``fault.internal_error``) and answered with ``failsafe_c``, never with silence.
+
+Parameters: one declaration table (:data:`PARAMETERS`: name, default, description, range,
+read-only), defaults from config/controller.yaml and the curve file; ``ros2 param describe``
+shows the ranges. A bad value at start gives one line naming it and exit code 1.
+Run-time changes are validated in the set-parameters callback (the whole new set, with
+arrays as rclpy hands them: ``array.array`` or lists) and applied between two samples; an
+invalid change is refused with its reason and the running law stays. A curve change that
+alters lengths or the form must be sent in one ``set_parameters_atomically`` call. A
+change of ``dampers`` or ``velocity_cutoff_hz`` builds a new guard (stages start afresh).
+
+- ``mode``: curve, passive, skyhook, add, sh_add, groundhook; ``dampers``: damper names;
+- ``model`` (read-only): the vehicle whose damper bounds the hard limits: c_min and c_max
+  must lie within config/<model>.yaml's c_min, c_max (the damper cannot do more);
 - ``c_min``, ``c_max`` (read-only): hard limits, N s/m, from the curve file;
-- ``curve.form``, ``curve.velocities``, ``curve.coefficients`` (multipoint),
-  ``curve.compression``, ``curve.rebound`` (empirical, polynomial): the curve, as written by
-  optimize_curve / shipped in config/curves/ (load with ``--ros-args --params-file``);
-- ``passive_c``, ``failsafe_c`` (N s/m, in [c_min, c_max]; failsafe_c defaults to
-  config/controller.yaml's 1250 N s/m, mid-range of the shipped curves' [500, 2000]),
-  ``sh_add_alpha`` (rad/s), ``velocity_cutoff_hz`` (the differentiator's corner, Hz);
-- input checks: ``max_velocity`` (m/s, default 5: the plausible |v_d| and |body velocity|),
-  ``max_deflection`` (m, default 0.5: plausible |position|), ``max_accel`` (m/s^2, default
-  100: plausible |sprung acceleration| of body_motion);
-- watchdog: ``sensor_timeout`` (s, default 0.02), ``watchdog_period`` (s, default 0.005,
-  at most sensor_timeout), ``recovery_samples`` (default 10, the hysteresis);
-- ``qos`` (read-only): ``sensor`` (best effort, the default; history ``sensor_depth`` = 20)
-  or ``reliable`` (lockstep runs; ``qos_depth``);
-- ``wait_cmd_subscribers`` (read-only): start listening only once the command topic has
-  this many subscribers (run_ros: plant + recorder), so no early command is lost.
+- ``curve.*``: the curve as optimize_curve writes it; ``passive_c``, ``failsafe_c``
+  (N s/m, in [c_min, c_max]), ``sh_add_alpha`` (rad/s), ``velocity_cutoff_hz`` (Hz);
+- the guard (core/guard.py documents the stage machine): ``max_velocity``,
+  ``max_deflection``, ``max_accel``, ``sensor_timeout``, ``watchdog_period``,
+  ``recovery_samples``, ``substitute_time``, ``latch_count``, ``latch_window``;
+- ``qos``, ``qos_depth``, ``sensor_depth``, ``wait_cmd_subscribers`` (read-only);
+- real-time (read-only, applied at start; a refusal is one log line and the
+  ``realtime`` value of /diagnostics, the node runs on): ``rt_priority`` (SCHED_FIFO
+  1..98, 0 off), ``rt_mlockall``, ``rt_cpus`` (a CPU list like ``1`` or ``0-1``).
 
-With no arguments it runs in curve mode on the shipped default curve
-(config/curves/quarter_car_D.yaml, the same file as ``scenario.default_curve_path``) and the
-defaults of config/controller.yaml.
+Service ``~/reset_failsafe`` (std_srvs/Trigger): clears the latched dampers (they then
+recover through the failsafe hysteresis).
 
-Run-time changes are validated in the set-parameters callback and applied atomically between
-two samples: the new law replaces the old one in a single assignment in the executor thread.
-An invalid change is rejected with its reason (the old law stays). A curve change that
-alters lengths or the form must be sent in one ``set_parameters_atomically`` call.
+/diagnostics (1 Hz, and at once after a stage change): one status ``controller_node:
+damper control`` (ERROR while a damper is in failsafe, WARN with substitutes or new faults,
+OK, STALE when not active) with the counters, and one ``controller_node: damper <name>``
+per damper: OK (ok), WARN (substitute), ERROR (failsafe, latched), STALE (no valid sample
+yet or not active). The recorder writes them into the bag.
 
-Faults (the per-sample checks; each is counted by cause in the diagnostics):
-
-- per damper: a NaN/inf or implausible value (beyond ``max_velocity`` / ``max_deflection``
-  / ``max_accel``), a damper name missing from the message or present twice: that damper
-  is answered with ``failsafe_c`` for that sample; the other dampers of the message are
-  served normally. Names the node does not know are counted and ignored;
-- whole message: undecodable CDR, arrays whose length is neither 0 nor the number of names,
-  no position and no velocity, a stamp not after the previous sample's: every damper gets
-  ``failsafe_c`` (answered with the message's stamp when it has one). A sensor clock that
-  restarts behind the old one is adopted after ``recovery_samples`` (at least 1)
-  consecutive samples increasing among themselves.
-
-A sample is *valid* when at least one damper of it is usable. Watchdog (a timer every
-``watchdog_period`` on the node clock, armed by the first valid sample): when no valid sample
-came for ``sensor_timeout`` every damper is commanded ``failsafe_c``, within one watchdog
-period of the timeout, and again at every watchdog period while no valid sample comes
-(those commands carry the node clock's stamp). The first ``recovery_samples`` valid samples
-after it are still answered with ``failsafe_c``; normal control resumes with the next one
-(an invalid sample restarts that count). /diagnostics is ERROR while any damper is in
-failsafe (watchdog or the latest sample), with the cause, WARN when faults happened since the
-last report. The per-sample checks are a few float comparisons on the fast path; the
-general decoder runs only for messages that are not the node's fixed layout.
-
-Whatever arrives, every command is the law's value clamped to [c_min, c_max] or
-``failsafe_c`` (validated within them); c_min and c_max are read-only.
-
-Ride height only: when the message carries positions but no velocities, v_d is estimated by
-:class:`VelocityEstimator` (a filtered differentiator).
+Watchdog: a timer on the node clock that the guard reschedules to the exact moment the
+sensor timeout would expire (``SampleGuard.tick`` returns it), so failsafe comes within the
+timer's latency of sensor_timeout and the timer fires about once per timeout while samples
+flow (no per-sample cost beyond reading the system clock).
 """
 
 import math
@@ -77,36 +73,30 @@ import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
-from damper_control.core import curves, laws
-from damper_control.ros import msgs as ros_msgs
 from damper_control.bag.cdr import decode_joint_state
+from damper_control.core import curves, guard as core_guard, laws
+from damper_control.core.guard import (GuardConfig, MODES, SampleGuard,
+                                       VelocityEstimator, build_law)
 from damper_control.core.paths import config_path
+from damper_control.ros import msgs as ros_msgs
+from damper_control.ros import realtime
 
-NODE_NAME = 'controller_node'
+NODE_NAME = core_guard.NODE_NAME
 DEFAULT_MODEL = 'quarter_car'
 DEFAULT_GRADE = 'D'
-MODES = tuple(laws.LAW_CODES)
-CURVE_KEYS = ('curve.form', 'curve.velocities', 'curve.coefficients', 'curve.compression',
-              'curve.rebound')
 # The executor main() uses; bench/bench_controller.py measures both (see its docstring).
 DEFAULT_EXECUTOR = 'events'
 _LAT_SIZE = 1 << 16  # ring of callback latencies (ns): 65 s at 1 kHz
 _LAT_RECENT = 4096  # the 1 Hz diagnostics report the latest ones only (cheap, and current)
+_STAMP_LIMIT = core_guard.STAMP_LIMIT
+_MIN_TICK_NS = 100_000  # the watchdog timer never runs more often than every 0.1 ms
 
-# The node's defaults: every one of these comes from config/controller.yaml (the one place
-# they are written down); the node refuses to start without them.
-DEFAULT_KEYS = ('mode', 'dampers', 'passive_c', 'failsafe_c', 'sensor_timeout',
-                'sh_add_alpha', 'max_velocity', 'max_deflection', 'max_accel',
-                'watchdog_period', 'recovery_samples')
-# Fault causes counted in the diagnostics (``fault.<cause>``; body_motion ones as
-# ``fault.body.<cause>``).
-FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
-                'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable')
-_STAMP_LIMIT = (1 << 31) * 1_000_000_000  # builtin_interfaces/Time: int32 seconds
+__all__ = ['ControllerNode', 'ControlLaw', 'VelocityEstimator', 'build_law', 'main']
+ControlLaw = core_guard.ControlLaw
 
 
 def default_curve_file():
@@ -114,17 +104,16 @@ def default_curve_file():
     return config_path('curves', f'{DEFAULT_MODEL}_{DEFAULT_GRADE}.yaml')
 
 
-def _defaults():
-    """Return the defaults of config/controller.yaml; ValueError naming what is wrong."""
+def damper_limits(model):
+    """Return the damper's own ``(c_min, c_max)`` of config/<model>.yaml (N s/m)."""
+    if not (isinstance(model, str) and model.replace('_', '').isalnum()):
+        raise ValueError(f'model: {model!r} is not a model name like quarter_car')
     try:
-        path = config_path('controller.yaml')
-        found = curves.read_node_params(path, NODE_NAME)
-    except (FileNotFoundError, curves.CurveError) as exc:
-        raise ValueError(f'the node defaults (config/controller.yaml): {exc}') from None
-    missing = [k for k in DEFAULT_KEYS if k not in found]
-    if missing:
-        raise ValueError(f'{path}: {NODE_NAME}.ros__parameters lacks {", ".join(missing)}')
-    return {k: found[k] for k in DEFAULT_KEYS}
+        section = curves.read_node_params(config_path(f'{model}.yaml'), 'plant_node')[model]
+        return float(section['c_min']), float(section['c_max'])
+    except (FileNotFoundError, curves.CurveError, KeyError, TypeError):
+        raise ValueError(f'model: no damper limits for {model!r} (config/{model}.yaml, '
+                         f'plant_node.{model}.c_min/c_max)') from None
 
 
 def _readable_stamp(data):
@@ -134,192 +123,6 @@ def _readable_stamp(data):
     except (TypeError, ValueError, struct.error):
         return None
 
-
-# ------------------------------------------------------------------------ pure parts
-
-class VelocityEstimator:
-    """Filtered differentiator ``V(s) = s / (tau s + 1) X(s)``, Tustin-discretized.
-
-    ``tau = 1 / (2 pi f_c)``; each update uses the actual interval between the two sample
-    stamps, so a dropped sample does not distort the slope. The first sample after
-    :meth:`reset` (or after a gap longer than ``max_gap`` s) gives 0 and primes the filter.
-    Works in place on ``(m,)`` arrays; no allocation per update.
-    """
-
-    def __init__(self, m, cutoff_hz, max_gap=0.1):
-        if not cutoff_hz > 0:
-            raise ValueError(f'velocity_cutoff_hz: must be > 0, got {cutoff_hz}')
-        self.tau = 1.0 / (2.0 * math.pi * float(cutoff_hz))
-        self.max_gap_ns = int(max_gap * 1e9)
-        self._x = np.zeros(m)
-        self._y = np.zeros(m)
-        self._d = np.zeros(m)
-        self._t = None
-
-    def reset(self):
-        """Forget the history: the next update primes the filter."""
-        self._t = None
-
-    def last_position(self, i):
-        """Return damper i's last position fed (m; 0 before the first update)."""
-        return float(self._x[i])
-
-    def update(self, position, t_ns, out):
-        """Feed positions ``(m,)`` (m) at stamp t_ns; write v ``(m,)`` (m/s) into out."""
-        if self._t is None or not 0 < t_ns - self._t <= self.max_gap_ns:
-            self._x[:] = position
-            self._y.fill(0.0)
-        else:
-            T = (t_ns - self._t) * 1e-9
-            den = 2.0 * self.tau + T
-            np.subtract(position, self._x, out=self._d)
-            self._d *= 2.0 / den
-            self._y *= (2.0 * self.tau - T) / den
-            self._y += self._d
-            self._x[:] = position
-        self._t = t_ns
-        out[:] = self._y
-        return out
-
-
-class ControlLaw:
-    """An immutable, validated law: mode, packed parameters, limits, damper names.
-
-    Build with :func:`build_law`. ``code``/``params`` feed :func:`laws.commands`.
-    """
-
-    __slots__ = ('mode', 'code', 'params', 'c_min', 'c_max', 'dampers', 'curve',
-                 'identity', 'needs_body')
-
-    def __init__(self, mode, params, c_min, c_max, dampers, curve=None):
-        self.mode = mode
-        self.code = laws.law_code(mode)
-        # A private writable copy: numba compiles one specialization per array flavour,
-        # so every law hands laws.commands the same (C-contiguous, writable) kind.
-        self.params = np.array(params, dtype=np.float64)
-        self.c_min = float(c_min)
-        self.c_max = float(c_max)
-        self.dampers = tuple(dampers)
-        self.curve = curve
-        self.needs_body = laws.NEEDS_BODY[mode]
-        if curve is not None and mode == 'curve':
-            self.identity = f'{curve.form}:{curve.identity}'
-        else:
-            self.identity = mode
-
-
-def _curve_params(values):
-    cur = {}
-    for key in CURVE_KEYS:
-        val = values.get(key)
-        if val is not None:
-            if key == 'curve.form':
-                cur['form'] = val
-            else:
-                if isinstance(val, (str, bytes)) or not isinstance(val, (list, tuple)):
-                    raise curves.CurveError(f'{key}: expected a list of numbers, got {val!r}')
-                if any(isinstance(x, (bool, str, bytes)) for x in val):
-                    raise curves.CurveError(f'{key}: expected numbers, got {list(val)!r}')
-                cur[key.split('.', 1)[1]] = [float(x) for x in val]
-    return {'c_min': values['c_min'], 'c_max': values['c_max'], 'curve': cur}
-
-
-def build_law(values):
-    """Validate a full parameter set (name -> value) and return its :class:`ControlLaw`.
-
-    Raises ValueError (CurveError for the curve) naming the parameter and the problem.
-    """
-    mode = values.get('mode')
-    if mode not in laws.LAW_CODES:
-        raise ValueError(f'mode: {mode!r} is not one of {list(MODES)}')
-    dampers = ros_msgs.check_damper_names(values.get('dampers') or ())
-    c_min, c_max = float(values['c_min']), float(values['c_max'])
-    # The curve is validated in every mode, so that switching back to curve cannot fail.
-    curve = curves.curve_from_params(_curve_params(values))
-    for key in ('passive_c', 'failsafe_c'):
-        v = values.get(key)
-        if v is None or not c_min <= float(v) <= c_max:
-            raise ValueError(f'{key}: {v} outside the hard limits [{c_min}, {c_max}]')
-    alpha = float(values.get('sh_add_alpha', 0.0))
-    if not (math.isfinite(alpha) and alpha >= 0.0):
-        raise ValueError(f'sh_add_alpha: expected a finite value >= 0, got {alpha}')
-    if mode == 'curve':
-        params = curve.packed
-    elif mode == 'passive':
-        params = [float(values['passive_c'])]
-    elif mode == 'sh_add':
-        params = [alpha]
-    else:
-        params = [0.0]
-    return ControlLaw(mode, params, c_min, c_max, dampers, curve)
-
-
-def fault_limits(values):
-    """Validate the input-check and watchdog parameters (name -> value).
-
-    A missing value is taken from config/controller.yaml.
-
-    Returns ``(max_velocity, max_deflection, max_accel, sensor_timeout, watchdog_period,
-    recovery_samples)``; ValueError naming the parameter otherwise.
-    """
-    out = []
-    keys = ('max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
-            'watchdog_period', 'recovery_samples')
-    defaults = _defaults() if any(values.get(k) is None for k in keys) else None
-    for key in keys[:-1]:
-        v = values.get(key)
-        v = defaults[key] if v is None else v
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
-                math.isfinite(v) and v > 0):
-            raise ValueError(f'{key}: expected a finite value > 0, got {v!r}')
-        out.append(float(v))
-    if out[4] > out[3]:
-        raise ValueError(f'watchdog_period: {out[4]} s must not exceed sensor_timeout '
-                         f'({out[3]} s)')
-    n = values.get('recovery_samples')
-    n = defaults['recovery_samples'] if n is None else n
-    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
-        raise ValueError(f'recovery_samples: expected an integer >= 0, got {n!r}')
-    out.append(n)
-    return tuple(out)
-
-
-class _Buffers:
-    """Per-sample scratch arrays and message layouts for m dampers (owned by one state)."""
-
-    def __init__(self, dampers, cutoff_hz):
-        m = len(dampers)
-        self.m = m
-        self.v = np.zeros(m)
-        self.pos = np.zeros(m)
-        self.zs = np.zeros(m)
-        self.zsa = np.zeros(m)
-        self.zu = np.zeros(m)
-        self.out = np.zeros(m)
-        self.body = np.zeros(6 * m)
-        self.ride_pv = ros_msgs.JointLayout(dampers, m, m, 0)
-        self.ride_p = ros_msgs.JointLayout(dampers, m, 0, 0)
-        self.cmd = ros_msgs.JointLayout(dampers, 0, 0, m)
-        self.body_names = ros_msgs.body_motion_names(dampers)
-        self.body_layout = ros_msgs.JointLayout(self.body_names, 0, 2 * m, 2 * m)
-        self.estimator = VelocityEstimator(m, cutoff_hz)
-        self.names = tuple(dampers)
-
-
-class _State:
-    """What the per-sample path reads: swapped as one object between two samples."""
-
-    __slots__ = ('law', 'buf', 'failsafe_c', 'v_lim', 'p_lim', 'a_lim', 'recovery')
-
-    def __init__(self, law, buf, failsafe_c, limits):
-        self.law = law
-        self.buf = buf
-        self.failsafe_c = float(failsafe_c)
-        self.v_lim, self.p_lim, self.a_lim = limits[:3]
-        self.recovery = limits[5]
-
-
-# ---------------------------------------------------------------------------- the node
 
 def _descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False,
                 constraints=''):
@@ -333,166 +136,209 @@ def _descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False
     return d
 
 
-class ControllerNode(Node):
+# The declaration table: (name, default, description, options). A default written as
+# 'yaml' comes from config/controller.yaml, 'curve' from the curve file, 'limits' is
+# [c_min, c_max] (the range of passive_c and failsafe_c). Options: lo/hi (the range),
+# read_only, dynamic (typing), constraints.
+PARAMETERS = (
+    ('mode', 'yaml', 'control law', {'constraints': 'one of ' + ', '.join(MODES)}),
+    ('dampers', 'yaml', 'damper names, as in /suspension/ride_height (one command per name)',
+     {'constraints': 'non-empty, unique, no "/"'}),
+    ('model', 'yaml', 'vehicle model of config/<model>.yaml whose damper bounds c_min, c_max',
+     {'read_only': True}),
+    ('c_min', 'curve', 'hard lower limit of the damping coefficient, N s/m',
+     {'read_only': True}),
+    ('c_max', 'curve', 'hard upper limit of the damping coefficient, N s/m',
+     {'read_only': True}),
+    ('curve.form', 'curve', 'damping curve form',
+     {'constraints': 'one of ' + ', '.join(curves.FORMS)}),
+    ('curve.velocities', 'curve', 'multipoint breakpoints v_d, m/s, strictly increasing',
+     {'dynamic': True}),
+    ('curve.coefficients', 'curve', 'multipoint coefficients, N s/m, within [c_min, c_max]',
+     {'dynamic': True}),
+    ('curve.compression', 'curve', 'empirical/polynomial coefficients for v_d < 0 (4 values)',
+     {'dynamic': True}),
+    ('curve.rebound', 'curve', 'empirical/polynomial coefficients for v_d >= 0 (4 values)',
+     {'dynamic': True}),
+    ('passive_c', 'yaml', 'coefficient of mode passive, N s/m', {'lo': 'limits'}),
+    ('failsafe_c', 'yaml', 'coefficient of the failsafe and latched stages, N s/m',
+     {'lo': 'limits'}),
+    ('sh_add_alpha', 'yaml', 'SH-ADD frequency selector alpha, rad/s',
+     {'lo': 0.0, 'hi': 1.0e4}),
+    ('velocity_cutoff_hz', 'yaml', 'corner frequency of the v_d estimator (used when '
+     'velocity is absent), Hz', {'lo': 1.0, 'hi': 1.0e4}),
+    ('max_velocity', 'yaml', 'plausible |v_d| and |body velocity|, m/s; beyond: invalid',
+     {'lo': 0.001, 'hi': 1.0e3}),
+    ('max_deflection', 'yaml', 'plausible |deflection| (ride_height position), m',
+     {'lo': 0.001, 'hi': 1.0e2}),
+    ('max_accel', 'yaml', 'plausible |sprung acceleration| (body_motion), m/s^2',
+     {'lo': 0.01, 'hi': 1.0e5}),
+    ('sensor_timeout', 'yaml', 'time without a valid sample before failsafe, s (node clock)',
+     {'lo': 0.001, 'hi': 10.0}),
+    ('watchdog_period', 'yaml', 'repetition of the watchdog failsafe command, s; at most '
+     'sensor_timeout', {'lo': 0.0005, 'hi': 10.0}),
+    ('recovery_samples', 'yaml', 'valid samples still answered with failsafe_c after a '
+     'failsafe', {'lo': 0, 'hi': 1000000}),
+    ('substitute_time', 'yaml', 'longest service of an invalid damper from its last valid '
+     'values, s (sensor time; 0: no substitute stage); below sensor_timeout',
+     {'lo': 0.0, 'hi': 10.0}),
+    ('latch_count', 'yaml', 'failsafe entries of a damper within latch_window that latch it '
+     '(0: never)', {'lo': 0, 'hi': 1000}),
+    ('latch_window', 'yaml', 'window of latch_count, s (sensor time)',
+     {'lo': 0.001, 'hi': 1.0e6}),
+    ('qos', 'sensor', 'subscription QoS: sensor (best effort) or reliable',
+     {'read_only': True, 'constraints': 'sensor or reliable'}),
+    ('qos_depth', ros_msgs.DEFAULT_DEPTH, 'history depth of the reliable QoS (subscriptions '
+     'and the command publisher)', {'read_only': True, 'lo': 1, 'hi': 100000}),
+    ('sensor_depth', ros_msgs.SENSOR_DEPTH, 'history depth of the best-effort (sensor) '
+     'subscriptions', {'read_only': True, 'lo': 1, 'hi': 100000}),
+    ('wait_cmd_subscribers', 0, 'listen only once damping_cmd has this many subscribers',
+     {'read_only': True, 'lo': 0, 'hi': 100}),
+    ('autostart', 'yaml', 'configure and activate at start (false: wait for a lifecycle '
+     'manager)', {'read_only': True}),
+    ('rt_priority', 'yaml', 'SCHED_FIFO priority of the process, applied at start (0: off)',
+     {'read_only': True, 'lo': 0, 'hi': realtime.PRIORITY_MAX}),
+    ('rt_mlockall', 'yaml', 'lock current and future memory pages at start',
+     {'read_only': True}),
+    ('rt_cpus', 'yaml', "CPU set of the process at start: a CPU list like taskset's ('1', "
+     "'0,2', '0-3'; '': all), an integer or an integer array",
+     {'read_only': True, 'dynamic': True}),
+)
+_RUNTIME = tuple(name for name, _, _, opts in PARAMETERS if not opts.get('read_only'))
+_TYPE_WORDS = {Parameter.Type.BOOL: 'a boolean', Parameter.Type.INTEGER: 'an integer',
+               Parameter.Type.DOUBLE: 'a double (write 100.0, not 100)',
+               Parameter.Type.STRING: 'a string', Parameter.Type.STRING_ARRAY:
+               'a list of strings like [fl, fr]', Parameter.Type.DOUBLE_ARRAY:
+               'a list of doubles like [1.0, 2.0]', Parameter.Type.INTEGER_ARRAY:
+               'a list of integers'}
+
+
+def _values_error(values):
+    """Validate a full parameter set -> ``(law, config)``; ValueError naming the problem."""
+    law = build_law(values)
+    lo, hi = damper_limits(values.get('model'))
+    if law.c_min < lo or law.c_max > hi:
+        raise ValueError(f'c_min, c_max: [{law.c_min:g}, {law.c_max:g}] N s/m outside the '
+                         f'{values.get("model")} damper\'s own [{lo:g}, {hi:g}] (config/'
+                         f'{values.get("model")}.yaml; -p model:=... for another vehicle)')
+    config = GuardConfig.from_values(values)
+    return law, config
+
+
+class ControllerNode(LifecycleNode):
     """The controller; ``executor_name`` is only reported in the diagnostics."""
 
     def __init__(self, executor_name='single', **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         self._executor_name = executor_name
-        self._declare()
-        values = self._values()
-        try:
-            law = build_law(values)
-            limits = fault_limits(values)
-        except ValueError as exc:
-            raise ValueError(f'{NODE_NAME}: invalid parameters: {exc}') from None
-        self._state = _State(law, _Buffers(law.dampers, values['velocity_cutoff_hz']),
-                             values['failsafe_c'], limits)
+        self.state_label = 'unconfigured'
+        self.config_error = ''
+        self._guard = None
         self._pending = None
-        self._warm_up()
-        # Counters (executor thread only).
-        self.handled = 0
-        self.rejected = 0
-        self.failsafe_sent = 0
-        self.body_stale = 0
-        self.estimated = 0
-        self.failsafe_entries = 0
-        self.faults = dict.fromkeys(FAULT_CAUSES, 0)
-        self.faults.update(dict.fromkeys((f'body.{c}' for c in FAULT_CAUSES), 0))
-        self.damper_failsafe = {}  # damper name -> samples answered with failsafe_c for it
-        self.last_fault = ''
-        self._faults_reported = 0
-        self._faults_logged = 0
-        self._log_queue = []
-        self._last_log = -math.inf
-        self._t_log0 = time.monotonic()
-        self._last_bad = ()  # names of the dampers in failsafe at the latest answer
-        self._last_stamp = -1
-        self._last_answer = -1
-        self._body_stamp = -1
-        self._body_bad = None
-        self._pending_stamp = None
-        self._pending_bad = None
-        self._back_stamp = -1  # stamps behind the sensor clock: a restarted clock?
-        self._back_run = 0
-        self._rx = 0  # valid samples
-        self._rx_seen = 0
-        self._quiet_ticks = 0
-        self._quiet_limit = 1
-        self._timed_out = False  # no valid sample for sensor_timeout (watchdog commands)
-        self._hold = False  # failsafe until recovery_samples valid samples came
-        self._good_run = 0
-        self._diag_due = False
-        self._lat = np.zeros(_LAT_SIZE, dtype=np.int64)
-        self._lat_n = 0
-        qos = self.get_parameter('qos').value
-        depth = self.get_parameter('qos_depth').value
-        sub_depth = self.get_parameter('sensor_depth').value if qos == 'sensor' else depth
-        self._sub_qos = ros_msgs.qos_profile(qos, sub_depth)
-        from diagnostic_msgs.msg import DiagnosticArray
-        from sensor_msgs.msg import JointState
-        self._JointState = JointState
-        self._cmd_pub = self.create_publisher(JointState, ros_msgs.TOPIC_DAMPING_CMD,
-                                              ros_msgs.qos_profile('reliable', depth))
-        self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
-                                               ros_msgs.qos_profile('reliable', 10))
+        self._cmd_pub = None
         self._ride_sub = None
         self._body_sub = None
-        self._wait_subs = self.get_parameter('wait_cmd_subscribers').value
         self._gate = None
-        if self._wait_subs > 0:
-            # Steady clock: with use_sim_time the node clock stands still until /clock runs.
-            self._gate = self.create_timer(0.01, self._check_gate,
-                                           clock=Clock(clock_type=ClockType.STEADY_TIME))
-        else:
-            self._start_listening()
         self._watchdog = None
-        self._make_watchdog(limits[3], limits[4])
+        self._period_ns = 0
+        self._faults_reported = 0
+        self._lat = np.zeros(_LAT_SIZE, dtype=np.int64)
+        self._lat_n = 0
+        self._clock = self.get_clock()
+        self._sim = False
+        self._autostarting = False
+        self._declare()
+        p = {k: self.get_parameter(k).value for k in ('rt_priority', 'rt_mlockall', 'rt_cpus')}
+        try:
+            cpus = realtime.parse_cpus(p['rt_cpus'])
+        except ValueError as exc:
+            raise ValueError(str(exc)) from None
+        self.realtime = realtime.apply(p['rt_priority'], p['rt_mlockall'], cpus)
+        for _, applied, text in self.realtime:
+            if not applied:
+                # One line, and the node runs on without the option.
+                print(f'{NODE_NAME}: real-time option not applied: {text}', file=sys.stderr,
+                      flush=True)
+        from diagnostic_msgs.msg import DiagnosticArray
+        from sensor_msgs.msg import JointState
+        from std_srvs.srv import Trigger
+        self._JointState = JointState
+        self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
+                                               ros_msgs.qos_profile('reliable', 10))
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics,
                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._reset_srv = self.create_service(Trigger, '~/reset_failsafe', self._on_reset)
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._post_set)
-        self.get_logger().info(f'mode {law.mode}, law {law.identity}, dampers '
-                               f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
+        self._autostarting = bool(self.get_parameter('autostart').value)
+        if self._autostarting:
+            if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+                raise ValueError(f'invalid parameters: {self.config_error}')
+            if self.trigger_activate() != TransitionCallbackReturn.SUCCESS:
+                raise ValueError(f'activate failed: {self.config_error}')
+        self._autostarting = False
 
     # -- parameters
     def _declare(self):
-        d = _defaults()
+        """Declare the table; a refused start-up value is one ValueError naming it."""
+        d = core_guard.default_values()
         curve, prov = curves.load_curve(default_curve_file())
         # The shipped curve may be a marked placeholder: say so in the diagnostics.
         self._placeholder_id = curve.identity if prov.get('placeholder') else None
-        self.declare_parameter('mode', d['mode'], _descriptor(
-            'control law', constraints='one of ' + ', '.join(MODES)))
-        self.declare_parameter('dampers', list(d['dampers']), _descriptor(
-            'damper names, as in /suspension/ride_height (one command per name)',
-            constraints='non-empty, unique, no "/"'))
-        c_min = self.declare_parameter('c_min', curve.c_min, _descriptor(
-            'hard lower limit of the damping coefficient, N s/m', read_only=True)).value
-        c_max = self.declare_parameter('c_max', curve.c_max, _descriptor(
-            'hard upper limit of the damping coefficient, N s/m', read_only=True)).value
-        if not (0.0 <= c_min < c_max and math.isfinite(c_max)):
-            raise ValueError(f'{NODE_NAME}: c_min, c_max: need 0 <= c_min < c_max, '
-                             f'got {c_min}, {c_max}')
-        given = curve.to_params()
-        self.declare_parameter('curve.form', given['form'], _descriptor(
-            'damping curve form', constraints='one of ' + ', '.join(curves.FORMS)))
-        docs = {'velocities': 'multipoint breakpoints v_d, m/s, strictly increasing',
-                'coefficients': 'multipoint coefficients, N s/m, within [c_min, c_max]',
-                'compression': 'empirical/polynomial coefficients for v_d < 0 (4 values)',
-                'rebound': 'empirical/polynomial coefficients for v_d >= 0 (4 values)'}
-        for key, doc in docs.items():
-            self.declare_parameter(f'curve.{key}', given.get(key),
-                                   _descriptor(doc, dynamic=True))
-
-        def mid(v):
-            return float(min(max(float(v), c_min), c_max))
-        self.declare_parameter('passive_c', mid(d['passive_c']), _descriptor(
-            'coefficient of mode passive, N s/m', lo=float(c_min), hi=float(c_max)))
-        self.declare_parameter('failsafe_c', mid(d['failsafe_c']), _descriptor(
-            'fixed coefficient on a sensor fault, N s/m', lo=float(c_min), hi=float(c_max)))
-        self.declare_parameter('sensor_timeout', float(d['sensor_timeout']), _descriptor(
-            'time without a valid sample before failsafe, s (node clock)', lo=0.001, hi=10.0))
-        self.declare_parameter('watchdog_period', float(d['watchdog_period']), _descriptor(
-            'watchdog timer period, s (node clock); at most sensor_timeout', lo=0.0005,
-            hi=10.0))
-        self.declare_parameter('recovery_samples', int(d['recovery_samples']), _descriptor(
-            'valid samples still answered with failsafe_c after a sensor timeout', lo=0,
-            hi=1000000))
-        self.declare_parameter('max_velocity', float(d['max_velocity']), _descriptor(
-            'plausible |v_d| and |body velocity|, m/s; beyond: that damper in failsafe',
-            lo=0.001, hi=1.0e3))
-        self.declare_parameter('max_deflection', float(d['max_deflection']), _descriptor(
-            'plausible |deflection| (ride_height position), m; beyond: failsafe', lo=0.001,
-            hi=1.0e2))
-        self.declare_parameter('max_accel', float(d['max_accel']), _descriptor(
-            'plausible |sprung acceleration| (body_motion), m/s^2; beyond: failsafe',
-            lo=0.01, hi=1.0e5))
-        self.declare_parameter('sh_add_alpha', float(d['sh_add_alpha']), _descriptor(
-            'SH-ADD frequency selector alpha, rad/s', lo=0.0, hi=1.0e4))
-        self.declare_parameter('velocity_cutoff_hz', 100.0, _descriptor(
-            'corner frequency of the v_d estimator (used when velocity is absent), Hz',
-            lo=1.0, hi=1.0e4))
-        self.declare_parameter('qos', 'sensor', _descriptor(
-            'subscription QoS: sensor (best effort) or reliable', read_only=True,
-            constraints='sensor or reliable'))
-        self.declare_parameter('qos_depth', ros_msgs.DEFAULT_DEPTH, _descriptor(
-            'history depth of the reliable QoS (subscriptions and the command publisher)',
-            read_only=True, lo=1, hi=100000))
-        self.declare_parameter('sensor_depth', ros_msgs.SENSOR_DEPTH, _descriptor(
-            'history depth of the best-effort (sensor) subscriptions', read_only=True,
-            lo=1, hi=100000))
-        self.declare_parameter('wait_cmd_subscribers', 0, _descriptor(
-            'listen only once damping_cmd has this many subscribers', read_only=True,
-            lo=0, hi=100))
+        from_curve = dict(curve.to_params(), c_min=curve.c_min, c_max=curve.c_max)
+        limits = None
+        for name, default, doc, opts in PARAMETERS:
+            opts = dict(opts)
+            if default == 'yaml':
+                if name not in d:
+                    raise ValueError(f'config/controller.yaml: {NODE_NAME}.ros__parameters '
+                                     f'lacks {name}')
+                default = d[name]
+                if isinstance(default, list):
+                    default = list(default)
+            elif default == 'curve':
+                default = from_curve.get(name.split('.', 1)[-1])
+            if opts.get('lo') == 'limits':
+                opts['lo'], opts['hi'] = limits
+                default = float(min(max(float(default), limits[0]), limits[1]))
+            elif isinstance(opts.get('lo'), float) and isinstance(default, int):
+                default = float(default)
+            value = self._declare_one(name, default, _descriptor(doc, **opts))
+            if name == 'c_max':
+                c_min = self.get_parameter('c_min').value
+                if not (0.0 <= c_min < value and math.isfinite(value)):
+                    raise ValueError('c_min, c_max: need 0 <= c_min < c_max, '
+                                     f'got {c_min}, {value}')
+                limits = (float(c_min), float(value))
         if self.get_parameter('qos').value not in ('sensor', 'reliable'):
-            raise ValueError(f"{NODE_NAME}: qos: expected 'sensor' or 'reliable', got "
+            raise ValueError(f"qos: expected 'sensor' or 'reliable', got "
                              f'{self.get_parameter("qos").value!r}')
 
+    def _declare_one(self, name, default, descriptor):
+        from rclpy.exceptions import (InvalidParameterTypeException,
+                                      InvalidParameterValueException)
+        try:
+            return self.declare_parameter(name, default, descriptor).value
+        except InvalidParameterTypeException:
+            given = self._overrides_type(name)
+            want = Parameter.Type.from_parameter_value(default) if default is not None \
+                else None
+            raise ValueError(f'{name}: expected {_TYPE_WORDS.get(want, want)}, '
+                             f'got {given}') from None
+        except InvalidParameterValueException:
+            rng = descriptor.floating_point_range or descriptor.integer_range
+            text = f'[{rng[0].from_value}, {rng[0].to_value}]' if rng else 'its range'
+            raise ValueError(f'{name}: {self._overrides_type(name)} outside '
+                             f'{text}') from None
+
+    def _overrides_type(self, name):
+        p = self._parameter_overrides.get(name)
+        if p is None:
+            return 'an invalid value'
+        return f'{p.type_.name.lower()} {p.value!r}'
+
     def _values(self):
-        names = ('mode', 'dampers', 'c_min', 'c_max', 'passive_c', 'failsafe_c',
-                 'sensor_timeout', 'sh_add_alpha', 'velocity_cutoff_hz', 'watchdog_period',
-                 'recovery_samples', 'max_velocity', 'max_deflection',
-                 'max_accel') + CURVE_KEYS
+        names = [name for name, _, _, _ in PARAMETERS]
         out = {}
         for p in self.get_parameters(names):
             out[p.name] = None if p.type_ == Parameter.Type.NOT_SET else p.value
@@ -507,50 +353,137 @@ class ControllerNode(Node):
                                            reason=f'{p.name}: cannot be unset')
             values[p.name] = p.value
         try:
-            law = build_law(values)
-            limits = fault_limits(values)
-            VelocityEstimator(1, values['velocity_cutoff_hz'])
+            law, config = _values_error(values)
         except (ValueError, TypeError) as exc:
             self.get_logger().warn(f'rejected parameter change: {exc}')
             return SetParametersResult(successful=False, reason=str(exc))
-        self._pending = (law, values, limits)
+        self._pending = (law, config)
         return SetParametersResult(successful=True)
 
     def _post_set(self, params):
         if self._pending is None:
             return
-        law, values, limits = self._pending
+        law, config = self._pending
         self._pending = None
-        old = self._state
-        buf = old.buf
-        names = {p.name for p in params}
-        if law.dampers != old.law.dampers or 'velocity_cutoff_hz' in names:
-            buf = _Buffers(law.dampers, values['velocity_cutoff_hz'])
-            self._body_stamp = -1
-            self._body_bad = None
-            self._pending_stamp = None
-            self._pending_bad = None
-        self._state = _State(law, buf, values['failsafe_c'], limits)  # the one atomic swap
+        g = self._guard
+        if g is None:
+            return  # not configured: configure reads the parameters
+        old = g.law
+        if law.dampers != g.names or config.velocity_cutoff_hz != g.config.velocity_cutoff_hz:
+            self._make_guard(law, config)
+        else:
+            g.replace(law, config)  # between two samples: the executor runs one callback
         if self._ride_sub is not None:
             self._sync_body_sub(law)
-        if names & {'sensor_timeout', 'watchdog_period'}:
-            self._make_watchdog(limits[3], limits[4])
-        if law.identity != old.law.identity or law.dampers != old.law.dampers:
+        if self._watchdog is not None:
+            now = self._clock.now().nanoseconds
+            self._schedule(now, now + _MIN_TICK_NS)  # the guard tells the next time then
+        if law.identity != old.identity or law.dampers != old.dampers:
             self.get_logger().info(f'law now {law.identity} (mode {law.mode}), dampers '
                                    f'{list(law.dampers)}')
 
-    # -- start-up
+    # -- lifecycle
+    def on_configure(self, state):
+        """Load and validate everything, build the guard and the command publisher."""
+        try:
+            law, config = _values_error(self._values())
+        except (ValueError, TypeError) as exc:
+            self.config_error = str(exc)
+            if not self._autostarting:  # else main() prints it: one line
+                self.get_logger().error(f'configure refused: {exc}')
+            return TransitionCallbackReturn.FAILURE
+        self._make_guard(law, config)
+        self._warm_up()
+        qos = self.get_parameter('qos').value
+        depth = self.get_parameter('qos_depth').value
+        sub_depth = self.get_parameter('sensor_depth').value if qos == 'sensor' else depth
+        self._sub_qos = ros_msgs.qos_profile(qos, sub_depth)
+        self._cmd_pub = self.create_publisher(self._JointState, ros_msgs.TOPIC_DAMPING_CMD,
+                                              ros_msgs.qos_profile('reliable', depth))
+        self.state_label = 'inactive'
+        self.get_logger().info(f'configured: mode {law.mode}, law {law.identity}, dampers '
+                               f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state):
+        """Start listening (after the command readers matched) and the watchdog."""
+        self._wait_subs = self.get_parameter('wait_cmd_subscribers').value
+        if self._wait_subs > 0:
+            # Steady clock: with use_sim_time the node clock stands still until /clock runs.
+            self._gate = self.create_timer(0.01, self._check_gate,
+                                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+        else:
+            self._start_listening()
+        self._period_ns = int(round(self._guard.config.watchdog_period * 1e9))
+        self._watchdog = self.create_timer(self._period_ns * 1e-9, self._tick)
+        self.state_label = 'active'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state):
+        """Stop listening and the watchdog; command failsafe_c once."""
+        self._leave_active()
+        self.state_label = 'inactive'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state):
+        """Drop the guard and the command publisher (back to unconfigured)."""
+        self._teardown()
+        self.state_label = 'unconfigured'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state):
+        """From active: failsafe_c once; then release everything."""
+        if state.label == 'active':
+            self._leave_active()
+        self._teardown()
+        self.state_label = 'finalized'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state):
+        """Handle a raising transition: failsafe_c (if a publisher exists), unconfigured."""
+        self.get_logger().error(f'error in a transition from {state.label}: failsafe')
+        try:
+            self._leave_active()
+        finally:
+            self._teardown()
+        self.state_label = 'unconfigured'
+        return TransitionCallbackReturn.SUCCESS
+
+    def _leave_active(self):
+        self._stop_listening()
+        if self._watchdog is not None:
+            self._watchdog.cancel()
+            self.destroy_timer(self._watchdog)
+            self._watchdog = None
+        if self._guard is not None and self._cmd_pub is not None:
+            self._guard.command_failsafe(self._clock.now().nanoseconds)
+            self._write_logs()
+
+    def _teardown(self):
+        self._stop_listening()
+        if self._cmd_pub is not None:
+            self.destroy_publisher(self._cmd_pub)
+            self._cmd_pub = None
+        self._guard = None
+
+    def _make_guard(self, law, config):
+        self._guard = SampleGuard(law, config, self._publish)
+        m = len(law.dampers)
+        self._ride_pv = ros_msgs.JointLayout(law.dampers, m, m, 0)
+        self._ride_p = ros_msgs.JointLayout(law.dampers, m, 0, 0)
+        self._cmd_layout = ros_msgs.JointLayout(law.dampers, 0, 0, m)
+        self._body_layout = ros_msgs.JointLayout(self._guard.body_names, 0, 2 * m, 2 * m)
+
     def _warm_up(self):
         """Compile (or load from cache) the law for every mode, off the sample path."""
-        st = self._state
-        b = st.buf
+        g = self._guard
         values = self._values()
         for mode in MODES:
             law = build_law(dict(values, mode=mode))
-            laws.commands(law.code, law.params, b.v, b.zs, b.zsa, b.zu, law.c_min, law.c_max,
-                          b.out)
-        b.cmd.encode(0, (), (), b.out)
-        b.ride_pv.unpack(b.ride_pv.encode(0, b.v, b.v))
+            laws.commands(law.code, law.params, g.v, g.zs, g.zsa, g.zu, law.c_min, law.c_max,
+                          g.out)
+        self._cmd_layout.encode(0, (), (), g.out)
+        self._ride_pv.unpack(self._ride_pv.encode(0, g.v, g.v))
 
     def _check_gate(self):
         if self._cmd_pub.get_subscription_count() >= self._wait_subs:
@@ -560,12 +493,24 @@ class ControllerNode(Node):
             self._start_listening()
 
     def _start_listening(self):
+        self._sim = self._clock.ros_time_is_active
         self._ride_sub = self.create_subscription(
             self._JointState, ros_msgs.TOPIC_RIDE_HEIGHT, self._on_ride, self._sub_qos,
             raw=True)
-        self._sync_body_sub(self._state.law)
-        ros_msgs.emit('ready', node=NODE_NAME, mode=self._state.law.mode,
-                      law=self._state.law.identity)
+        self._sync_body_sub(self._guard.law)
+        ros_msgs.emit('ready', node=NODE_NAME, mode=self._guard.law.mode,
+                      law=self._guard.law.identity)
+
+    def _stop_listening(self):
+        if self._gate is not None:
+            self._gate.cancel()
+            self.destroy_timer(self._gate)
+            self._gate = None
+        for attr in ('_ride_sub', '_body_sub'):
+            sub = getattr(self, attr)
+            if sub is not None:
+                self.destroy_subscription(sub)
+                setattr(self, attr, None)
 
     def _sync_body_sub(self, law):
         if law.needs_body and self._body_sub is None:
@@ -575,129 +520,100 @@ class ControllerNode(Node):
         elif not law.needs_body and self._body_sub is not None:
             self.destroy_subscription(self._body_sub)
             self._body_sub = None
-            self._pending_stamp = None
-
-    def _make_watchdog(self, timeout, period):
-        if self._watchdog is not None:
-            self._watchdog.cancel()
-            self.destroy_timer(self._watchdog)
-        # Quiet ticks before the timeout: >= timeout after the last valid sample, and at
-        # most one period more (the sample arrives anywhere between two ticks).
-        self._quiet_limit = max(1, math.ceil(timeout / period - 1e-9))
-        self.sensor_timeout = timeout
-        self._watchdog = self.create_timer(period, self._check_sensor)
 
     # -- per-sample path
+    def _publish(self, stamp, out):
+        """Publish one command message (the guard's emit)."""
+        self._cmd_pub.publish(self._cmd_layout.encode(stamp, (), (), out))
+
+    def _rx(self):
+        # The node clock of the watchdog: the system clock unless simulation time runs
+        # (time.time_ns is rcl's system clock at a 50th of Clock.now()'s cost).
+        return self._clock.now().nanoseconds if self._sim else time.time_ns()
+
     def _on_ride(self, data):
         t0 = time.perf_counter_ns()
-        st = self._state
-        b = st.buf
-        if self._pending_stamp is not None:
-            # The body data of the previous sample never came: answer it with what we have.
-            self.body_stale += 1
-            self._answer(self._pending_stamp, st, t0, self._pending_bad)
-        r = b.ride_pv.unpack(data)
-        if r is None:
-            self._on_ride_general(data, st, t0)
+        g = self._guard
+        try:
+            r = self._ride_pv.unpack(data)
+            if r is not None:
+                g.ride_fixed(r[0], None, None, self._rx(), values=r[1])
+            else:
+                self._on_ride_other(data, g)
+        except Exception as exc:  # never silence: failsafe, counted, logged off the path
+            self._internal_error(data, exc)
+        n = self._lat_n
+        self._lat[n & (_LAT_SIZE - 1)] = time.perf_counter_ns() - t0
+        self._lat_n = n + 1
+
+    def _on_ride_other(self, data, g):
+        """Any other ride_height layout (the general decoder, names in any order)."""
+        r = self._ride_p.unpack(data)
+        if r is not None:
+            g.ride(r[0], r[1], None, self._rx())
             return
-        stamp, vals = r
-        if not self._last_stamp < stamp < _STAMP_LIMIT and self._bad_stamp(stamp, st):
+        try:
+            msg = decode_joint_state(data)
+        except (ValueError, TypeError) as exc:
+            g.reject('undecodable', str(exc), _readable_stamp(data))
             return
-        self._last_stamp = stamp
-        if self._back_run:
-            self._back_run = 0
-            self._back_stamp = -1
-        m = b.m
-        vl = st.v_lim
-        pl = st.p_lim
-        bad = None
-        # NaN fails every comparison: one chained test per value catches NaN, inf, range.
-        for i in range(m):
-            if not (-pl <= vals[i] <= pl and -vl <= vals[m + i] <= vl):
-                bad = self._check_values(st, range(m), vals[:m], vals[m:])
-                break
-        b.v[:] = vals[m:]
-        self._accept(stamp, st, t0, bad)
+        g.ride(msg.stamp_ns, msg.position, msg.velocity, self._rx(), names=msg.names,
+               n_effort=msg.effort.size)
 
-    def _accept(self, stamp, st, t0, bad):
-        """Handle a sample past the message checks; ``bad``: None or failsafe damper indices."""
-        if bad is not None and len(bad) >= st.buf.m:
-            self._invalid_sample()
-            self._answer(stamp, st, t0, bad)
+    def _on_body(self, data):
+        g = self._guard
+        try:
+            r = self._body_layout.unpack(data)
+            m2 = 2 * g.m
+            if r is not None:
+                g.body(r[0], None, r[1][:m2], r[1][m2:])
+                return
+            try:
+                msg = decode_joint_state(data)
+            except (ValueError, TypeError) as exc:
+                g._fault('body.undecodable', f'body_motion: {exc}')
+                return
+            g.body(msg.stamp_ns, msg.names, msg.velocity, msg.effort, msg.position.size)
+        except Exception as exc:
+            self._internal_error(None, exc)
+
+    def _internal_error(self, data, exc):
+        """Count a bug or a broken guard and command failsafe_c with the stamp."""
+        g = self._guard
+        stamp = _readable_stamp(data) if data is not None else None
+        try:
+            g.reject('internal_error', f'{type(exc).__name__}: {exc}', stamp)
+        except Exception:  # the guard itself is broken: encode the failsafe here
+            if stamp is not None and -_STAMP_LIMIT <= stamp < _STAMP_LIMIT:
+                out = np.full(len(self._cmd_layout.names), g.config.failsafe_c)
+                self._publish(stamp, out)
+
+    def _tick(self):
+        """Run the watchdog: the guard's command first, then logs and diagnostics."""
+        g = self._guard
+        if g is None:
             return
-        self._rx += 1
-        self._timed_out = False
-        if self._hold:
-            self._good_run += 1
-            if self._good_run > st.recovery:
-                self._hold = False
-                self._diag_due = True
-                self._later('info', f'{self._good_run - 1} valid samples after the sensor '
-                            'timeout: normal control resumes')
-        if st.law.needs_body and self._body_stamp != stamp:
-            self._pending_stamp = stamp
-            self._pending_bad = bad
-            return
-        self._answer(stamp, st, t0, bad)
+        now = self._clock.now().nanoseconds
+        self._sim = self._clock.ros_time_is_active
+        due = g.tick(now)
+        self._schedule(now, due)
+        if g.events:
+            self._write_logs()
+            self.publish_diagnostics()
 
-    def _invalid_sample(self):
-        self._good_run = 0
-
-    def _bad_stamp(self, stamp, st):
-        """Handle a stamp not after the previous one (or beyond Time): True if rejected."""
-        if stamp >= _STAMP_LIMIT:
-            self._whole_fault('undecodable', f'stamp {stamp} ns beyond builtin_interfaces/Time',
-                              None, st)
-            return True
-        if self._stamp_restart(stamp):
-            return False
-        self._whole_fault('stamp_not_increasing', f'sample stamp {stamp} ns not after the '
-                          f'previous {self._last_stamp}', stamp, st)
-        return True
-
-    def _stamp_restart(self, stamp):
-        """Whether a stamp behind the sensor clock starts a clock we now adopt."""
-        if stamp > self._back_stamp >= 0:
-            self._back_run += 1
-        else:
-            self._back_run = 1
-        self._back_stamp = stamp
-        if self._back_run > max(self._state.recovery, 1):
-            self._later('warn', f'sample stamps restarted at {stamp} ns (were '
-                        f'{self._last_stamp}): adopting the new clock')
-            self._back_run = 0
-            self._back_stamp = -1
-            self._last_answer = stamp - 1  # answers follow the new clock
-            self._pending_stamp = None
-            self._state.buf.estimator.reset()
-            if not self._hold:
-                self._hold = True  # the samples before were answered with failsafe_c
-                self.failsafe_entries += 1
-            self._good_run = 0
-            return True
-        return False
-
-    def _fault(self, cause, text):
-        self.faults[cause] += 1
-        self.last_fault = text
-        # Our own 1 s throttle: rclpy's inspects the caller's frame (~1 ms per call), far
-        # too slow for a sensor that is bad at every sample.
-        now = time.monotonic()
-        if now - self._last_log >= 1.0:
-            self._last_log = now
-            n = sum(self.faults.values()) - self._faults_logged
-            self._faults_logged += n
-            self._later('warn', f'input fault: {text} ({n} faults in the last '
-                        f'{min(now - self._t_log0, 1e9):.1f} s)')
-            self._t_log0 = now
-
-    def _later(self, level, text):
-        """Queue a log line: the watchdog tick writes it, after its own command."""
-        if len(self._log_queue) < 100:
-            self._log_queue.append((level, text))
+    def _schedule(self, now, due):
+        """Set the watchdog timer to fire at ``due`` (node clock, ns)."""
+        period = max(int(due - now), _MIN_TICK_NS)
+        if period != self._period_ns:
+            self._watchdog.timer_period_ns = period
+            self._period_ns = period
+        self._watchdog.reset()
 
     def _write_logs(self):
-        queue, self._log_queue = self._log_queue, []
+        g = self._guard
+        if g is None:
+            return
+        queue, g.events = g.events, []
         logger = self.get_logger()
         for level, text in queue:  # one call site per level: rclpy insists
             if level == 'error':
@@ -707,252 +623,20 @@ class ControllerNode(Node):
             else:
                 logger.info(text)
 
-    def _whole_fault(self, cause, text, stamp, st):
-        """Count an unusable message and answer every damper with failsafe_c."""
-        self.rejected += 1
-        self._fault(cause, f'ride_height: {text}')
-        self._invalid_sample()
-        self._last_bad = st.buf.names
-        for name in st.buf.names:
-            self.damper_failsafe[name] = self.damper_failsafe.get(name, 0) + 1
-        if stamp is not None:
-            self._send_failsafe(stamp, st)
-
-    def _check_values(self, st, order, pos, vel):
-        """Per damper: ``order[i]`` = its index in pos/vel (-1: absent). -> bad list or None."""
-        bad = []
-        vl = st.v_lim
-        pl = st.p_lim
-        names = st.buf.names
-        for i, j in enumerate(order):
-            if j < 0:
-                bad.append(i)
-                continue
-            for what, arr, lim in (('position', pos, pl), ('velocity', vel, vl)):
-                if arr is None:
-                    continue
-                x = float(arr[j])
-                if not -lim <= x <= lim:
-                    cause = 'out_of_range' if math.isfinite(x) else 'nonfinite'
-                    self._fault(cause, f'ride_height {names[i]}: {what} {x} (limit {lim})')
-                    bad.append(i)
-                    break
-        return bad or None
-
-    def _on_ride_general(self, data, st, t0):
-        """Any other ride_height layout: names in another order, missing, extra or twice."""
-        b = st.buf
-        r = b.ride_p.unpack(data)
-        if r is not None:
-            stamp, pos = r
-            names, vel = b.names, None
-        else:
-            try:
-                msg = decode_joint_state(data)
-            except (ValueError, TypeError) as exc:
-                self._whole_fault('undecodable', str(exc), _readable_stamp(data), st)
-                return
-            stamp, names = msg.stamp_ns, msg.names
-            pos, vel = msg.position, msg.velocity
-            n = len(names)
-            sizes = (pos.size, vel.size, msg.effort.size)
-        if not self._last_stamp < stamp < _STAMP_LIMIT and self._bad_stamp(stamp, st):
-            return
-        self._last_stamp = stamp
-        self._back_run = 0
-        self._back_stamp = -1
-        if r is None:
-            if any(k not in (0, n) for k in sizes):
-                self._whole_fault('wrong_length', f'arrays of lengths {sizes} (position, '
-                                  f'velocity, effort) for {n} names', stamp, st)
-                return
-            if not n or not (sizes[0] or sizes[1]):
-                self._whole_fault('no_data', f'{n} names, neither position nor velocity',
-                                  stamp, st)
-                return
-            pos = pos if sizes[0] else None
-            vel = vel if sizes[1] else None
-            order = self._resolve(names, b.names, 'ride_height')
-        else:
-            order = range(b.m)
-        bad = self._check_values(st, order, pos, vel)
-        bad_set = () if bad is None else bad
-        if vel is not None:
-            for i, j in enumerate(order):
-                b.v[i] = vel[j] if i not in bad_set else 0.0
-            b.estimator.reset()
-        else:
-            # Position only: estimate v_d; a bad damper's estimator input is held.
-            for i, j in enumerate(order):
-                b.pos[i] = pos[j] if i not in bad_set else b.estimator.last_position(i)
-            b.estimator.update(b.pos, stamp, b.v)
-            self.estimated += 1
-            vl = st.v_lim
-            for i in range(b.m):
-                if i not in bad_set and not -vl <= b.v[i] <= vl:
-                    self._fault('out_of_range', f'ride_height {b.names[i]}: estimated '
-                                f'velocity {b.v[i]} (limit {vl})')
-                    bad = (bad or []) + [i]
-        self._accept(stamp, st, t0, bad)
-
-    def _resolve(self, names, wanted, topic, prefix=''):
-        """``-> order``: per wanted name its index in ``names``, -1 if absent or twice."""
-        index = {}
-        dup = set()
-        for j, n in enumerate(names):
-            if n in index:
-                dup.add(n)
-            index[n] = j
-        order = []
-        for w in wanted:
-            if w in dup:
-                self._fault(prefix + 'duplicate_name', f'{topic}: {w!r} appears twice')
-                order.append(-1)
-            elif w not in index:
-                self._fault(prefix + 'missing_name', f'{topic}: no {w!r} in {list(names)}')
-                order.append(-1)
-            else:
-                order.append(index[w])
-        known = set(wanted)
-        unknown = [n for n in index if n not in known]
-        if unknown:
-            self._fault(prefix + 'unknown_name', f'{topic}: unknown names {unknown}')
-        return order
-
-    def _on_body(self, data):
-        t0 = time.perf_counter_ns()
-        st = self._state
-        b = st.buf
-        m = b.m
-        r = b.body_layout.unpack(data)
-        bad = None
-        if r is not None:
-            stamp = r[0]
-            b.body[2 * m:] = r[1]
-        else:
-            try:
-                msg = decode_joint_state(data)
-            except (ValueError, TypeError) as exc:
-                self._fault('body.undecodable', f'body_motion: {exc}')
-                return
-            stamp, names = msg.stamp_ns, msg.names
-            n = len(names)
-            sizes = (msg.position.size, msg.velocity.size, msg.effort.size)
-            if any(k not in (0, n) for k in sizes) or not (sizes[1] and sizes[2]):
-                cause = 'body.no_data' if n and all(k in (0, n) for k in sizes) else \
-                    'body.wrong_length'
-                self._fault(cause, f'body_motion: arrays of lengths {sizes} for {n} names '
-                            '(velocity and effort needed)')
-                bad = list(range(m))
-            else:
-                order = self._resolve(names, b.body_names, 'body_motion', 'body.')
-                bad = []
-                for i in range(m):
-                    js, ju = order[2 * i], order[2 * i + 1]
-                    if js < 0 or ju < 0:
-                        bad.append(i)
-                        continue
-                    b.body[2 * m + 2 * i] = msg.velocity[js]
-                    b.body[2 * m + 2 * i + 1] = msg.velocity[ju]
-                    b.body[4 * m + 2 * i] = msg.effort[js]
-                    b.body[4 * m + 2 * i + 1] = msg.effort[ju]
-        vl = st.v_lim
-        al = st.a_lim
-        body = b.body
-        for i in range(m):
-            zs, zu, za = body[2 * m + 2 * i], body[2 * m + 2 * i + 1], body[4 * m + 2 * i]
-            if not (-vl <= zs <= vl and -vl <= zu <= vl and -al <= za <= al):
-                if bad is None:
-                    bad = []
-                if i not in bad:
-                    ok = math.isfinite(zs) and math.isfinite(zu) and math.isfinite(za)
-                    self._fault('body.out_of_range' if ok else 'body.nonfinite',
-                                f'body_motion {b.names[i]}: velocities {zs}, {zu}, '
-                                f'acceleration {za} (limits {vl}, {al})')
-                    bad.append(i)
-        b.zs[:] = body[2 * m:4 * m:2]
-        b.zu[:] = body[2 * m + 1:4 * m:2]
-        b.zsa[:] = body[4 * m::2]
-        self._body_stamp = stamp
-        self._body_bad = bad or None
-        if self._pending_stamp == stamp:
-            self._answer(stamp, st, t0, self._pending_bad)
-
-    def _answer(self, stamp, st, t0, bad):
-        self._pending_stamp = None
-        if stamp <= self._last_answer:
-            return
-        b = st.buf
-        law = st.law
-        if self._hold:
-            b.out.fill(st.failsafe_c)
-            self.failsafe_sent += 1
-            self._last_bad = b.names
-        else:
-            laws.commands(law.code, law.params, b.v, b.zs, b.zsa, b.zu, law.c_min,
-                          law.c_max, b.out)
-            if law.needs_body and self._body_bad is not None:
-                bad = sorted(set(bad or ()) | set(self._body_bad))
-            if bad is not None:
-                self._failsafe_dampers(st, bad)
-            elif self._last_bad:
-                self._last_bad = ()
-        self._cmd_pub.publish(b.cmd.encode(stamp, (), (), b.out))
-        self._last_answer = stamp
-        self.handled += 1
-        n = self._lat_n
-        self._lat[n & (_LAT_SIZE - 1)] = time.perf_counter_ns() - t0
-        self._lat_n = n + 1
-
-    def _failsafe_dampers(self, st, bad):
-        b = st.buf
-        fs = st.failsafe_c
-        for i in bad:
-            b.out[i] = fs
-            name = b.names[i]
-            self.damper_failsafe[name] = self.damper_failsafe.get(name, 0) + 1
-        self.failsafe_sent += 1
-        self.rejected += 1
-        self._last_bad = tuple(b.names[i] for i in bad)
-
-    def _send_failsafe(self, stamp, st):
-        """Command failsafe_c on every damper with ``stamp`` (not an answer: no bookkeeping)."""
-        b = st.buf
-        if not -_STAMP_LIMIT <= stamp < _STAMP_LIMIT:
-            return
-        b.out.fill(st.failsafe_c)
-        self._cmd_pub.publish(b.cmd.encode(stamp, (), (), b.out))
-        self.failsafe_sent += 1
-
-    def _check_sensor(self):
-        """Run the watchdog tick (every watchdog_period on the node clock).
-
-        The failsafe command goes first; logging and diagnostics (each up to a millisecond
-        or more) come after it, here and not on the sample path.
-        """
-        if self._rx != self._rx_seen or self._rx == 0:
-            self._rx_seen = self._rx
-            self._quiet_ticks = 0
-        else:
-            self._quiet_ticks += 1
-            if self._quiet_ticks >= self._quiet_limit:
-                st = self._state
-                self._send_failsafe(self.get_clock().now().nanoseconds, st)
-                if not self._timed_out:
-                    self._timed_out = True
-                    self._good_run = 0
-                    if not self._hold:
-                        self._hold = True
-                        self.failsafe_entries += 1
-                    self._diag_due = True
-                    self._later('error', f'failsafe: no valid sample for '
-                                f'{self.sensor_timeout * 1e3:g} ms; commanding failsafe_c = '
-                                f'{st.failsafe_c} N s/m on every damper')
-        if self._diag_due:
-            self._diag_due = False
-            self.publish_diagnostics()
-        if self._log_queue:
-            self._write_logs()
+    def _on_reset(self, request, response):
+        g = self._guard
+        if g is None:
+            response.success = False
+            response.message = f'not configured (state {self.state_label})'
+            return response
+        freed = g.reset()
+        response.success = True
+        response.message = (f'unlatched {", ".join(freed)}: failsafe until '
+                            f'{g.config.recovery_samples} valid samples' if freed else
+                            'no damper was latched')
+        self._write_logs()
+        self.publish_diagnostics()
+        return response
 
     # -- diagnostics
     def latency_percentiles(self, last=_LAT_SIZE):
@@ -969,65 +653,92 @@ class ControllerNode(Node):
 
     def failsafe_reason(self):
         """Return why a damper is in failsafe now ('' when none is)."""
-        if self._hold:
-            if self._timed_out:
-                return (f'sensor timeout: no valid sample for more than '
-                        f'{self.sensor_timeout * 1e3:g} ms')
-            return (f'recovering from a sensor timeout: {self._good_run} of '
-                    f'{self._state.recovery} valid samples')
-        if self._last_bad:
-            return f'dampers {",".join(self._last_bad)}: {self.last_fault}'
-        return ''
+        return self._guard.failsafe_reason() if self._guard is not None else ''
 
     def status(self, latency_window=_LAT_SIZE):
         """Diagnostic key/values (str -> str); latencies over the last ``latency_window``."""
-        st = self._state
-        law = st.law
-        reason = self.failsafe_reason()
-        out = {'mode': law.mode, 'law': law.identity,
-               'curve_id': f'{law.curve.form}:{law.curve.identity}',
-               'dampers': ','.join(law.dampers), 'samples_handled': str(self.handled),
-               'samples_rejected': str(self.rejected),
-               'failsafe': 'true' if reason else 'false',
-               'failsafe_reason': reason, 'failsafe_commands': str(self.failsafe_sent),
-               'failsafe_entries': str(self.failsafe_entries),
-               'failsafe_dampers': ','.join(self._last_bad),
-               'failsafe_c': str(st.failsafe_c), 'last_fault': self.last_fault,
-               'body_stale': str(self.body_stale), 'velocity_estimated': str(self.estimated),
-               'executor': self._executor_name,
-               'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
-               else 'false'}
-        for cause, n in self.faults.items():
+        out = {'lifecycle_state': self.state_label, 'executor': self._executor_name,
+               'realtime': realtime.summary(self.realtime)}
+        g = self._guard
+        if g is None:
+            return out
+        law = g.law
+        reason = g.failsafe_reason()
+        out.update({
+            'mode': law.mode, 'law': law.identity,
+            'curve_id': f'{law.curve.form}:{law.curve.identity}',
+            'dampers': ','.join(law.dampers), 'samples_handled': str(g.handled),
+            'samples_rejected': str(g.rejected),
+            'failsafe': 'true' if reason else 'false',
+            'failsafe_reason': reason, 'failsafe_commands': str(g.failsafe_sent),
+            'failsafe_entries': str(g.failsafe_entries), 'latches': str(g.latches),
+            'failsafe_dampers': ','.join(g.in_failsafe()),
+            'failsafe_c': str(g.config.failsafe_c), 'last_fault': g.last_fault,
+            'body_stale': str(g.body_stale), 'velocity_estimated': str(g.estimated),
+            'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
+            else 'false'})
+        for cause, n in g.faults.items():
             out[f'fault.{cause}'] = str(n)
-        for name, n in self.damper_failsafe.items():
-            out[f'failsafe_samples.{name}'] = str(n)
+        for i, (name, stage) in enumerate(g.damper_stages()):
+            out[f'stage.{name}'] = stage
+            if g.failsafe_samples[i]:
+                out[f'failsafe_samples.{name}'] = str(int(g.failsafe_samples[i]))
+            if g.substituted[i]:
+                out[f'substituted.{name}'] = str(int(g.substituted[i]))
         out['latency_samples'] = str(min(self._lat_n, _LAT_SIZE, latency_window))
         for k, v in self.latency_percentiles(latency_window).items():
             out[f'callback_latency_{k}_us'] = f'{v:.1f}'
         return out
 
     def publish_diagnostics(self):
-        """Publish one DiagnosticArray: ERROR in failsafe, WARN after faults, else OK."""
+        """Publish the node's status and one per damper (DiagnosticArray); return the first."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         msg = DiagnosticArray()
-        msg.header.stamp = ros_msgs.to_time(min(max(self._last_stamp, 0), _STAMP_LIMIT - 1))
-        status = DiagnosticStatus(name=f'{self.get_name()}: damper control',
-                                  hardware_id='damper_control')
+        g = self._guard
+        last = g.last_stamp if g is not None else 0
+        msg.header.stamp = ros_msgs.to_time(min(max(last, 0), _STAMP_LIMIT - 1))
+        prefix = self.get_name()
+        status = DiagnosticStatus(name=f'{prefix}: damper control', hardware_id='damper_control')
         values = self.status(_LAT_RECENT)
-        n_faults = sum(self.faults.values())
-        if values['failsafe'] == 'true':
-            status.level = DiagnosticStatus.ERROR
-            status.message = f'failsafe: {values["failsafe_reason"]}'
-        elif n_faults != self._faults_reported:
-            status.level = DiagnosticStatus.WARN
-            status.message = (f'{n_faults - self._faults_reported} input faults since the '
-                              f'last report; last: {self.last_fault}')
+        statuses = [status]
+        if g is None or self.state_label != 'active':
+            status.level = DiagnosticStatus.STALE
+            status.message = f'{self.state_label}: not commanding'
+            if g is not None and values.get('failsafe') == 'true':
+                status.message += f' ({values["failsafe_reason"]})'
         else:
-            status.level = DiagnosticStatus.OK
-            status.message = f'{self._state.law.mode}: {self.handled} samples'
-        self._faults_reported = n_faults
+            n_faults = sum(g.faults.values())
+            stages = g.damper_stages()
+            if values['failsafe'] == 'true':
+                status.level = DiagnosticStatus.ERROR
+                status.message = f'failsafe: {values["failsafe_reason"]}'
+            elif n_faults != self._faults_reported or any(s == 'substitute' for _, s in stages):
+                status.level = DiagnosticStatus.WARN
+                status.message = (f'{n_faults - self._faults_reported} input faults since the '
+                                  f'last report; last: {g.last_fault}')
+            else:
+                status.level = DiagnosticStatus.OK
+                status.message = f'{g.law.mode}: {g.handled} samples'
+            self._faults_reported = n_faults
+        if g is not None:
+            level = {'ok': DiagnosticStatus.OK, 'substitute': DiagnosticStatus.WARN,
+                     'failsafe': DiagnosticStatus.ERROR, 'latched': DiagnosticStatus.ERROR,
+                     'stale': DiagnosticStatus.STALE}
+            for i, (name, stage) in enumerate(g.damper_stages()):
+                if self.state_label != 'active':
+                    stage_level, text = DiagnosticStatus.STALE, f'{stage} (not active)'
+                else:
+                    stage_level, text = level[stage], stage
+                statuses.append(DiagnosticStatus(
+                    name=f'{prefix}: damper {name}', hardware_id='damper_control',
+                    level=stage_level, message=text, values=[
+                        KeyValue(key='stage', value=stage),
+                        KeyValue(key='failsafe_entries', value=str(int(g.entries[i]))),
+                        KeyValue(key='failsafe_samples',
+                                 value=str(int(g.failsafe_samples[i]))),
+                        KeyValue(key='substituted', value=str(int(g.substituted[i])))]))
         status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
-        msg.status = [status]
+        msg.status = statuses
         self._diag_pub.publish(msg)
         return status
 
@@ -1036,7 +747,8 @@ class ControllerNode(Node):
         ros_msgs.emit('done', node=NODE_NAME, cpu_time=time.process_time(), **self.status())
         try:
             self.publish_diagnostics()
-            ros_msgs.wait_acked((self._cmd_pub, self._diag_pub), timeout)
+            pubs = [p for p in (self._cmd_pub, self._diag_pub) if p is not None]
+            ros_msgs.wait_acked(pubs, timeout)
         except Exception:  # the context may already be gone; nothing more to deliver
             pass
 

@@ -47,6 +47,8 @@ import numpy as np
 
 from damper_control.bag.cdr import (decode_joint_state, encode_joint_state, joint_state_struct,
                                     JointStateEncoder)
+# The damper names' contract lives with the sample guard (core); re-exported for the nodes.
+from damper_control.core.guard import body_motion_names, check_damper_names  # noqa: F401
 
 TOPIC_RIDE_HEIGHT = '/suspension/ride_height'
 TOPIC_DAMPING_CMD = '/suspension/damping_cmd'
@@ -94,29 +96,6 @@ def stamp_of(data):
     """
     sec, nsec = _STAMP.unpack_from(data, 4)
     return sec * NS_PER_S + nsec
-
-
-def body_motion_names(dampers):
-    """Return the body_motion joint names: ``(m,) -> (2m,)``, sprung then unsprung."""
-    out = []
-    for d in dampers:
-        out += [f'{d}/sprung', f'{d}/unsprung']
-    return tuple(out)
-
-
-def check_damper_names(names):
-    """Validate damper names (non-empty, unique, no '/'); returns them as a tuple."""
-    if isinstance(names, str):
-        raise ValueError('dampers: expected a list of names, got one string')
-    names = tuple(names)
-    if not names:
-        raise ValueError('dampers: need at least one damper name')
-    for n in names:
-        if not isinstance(n, str) or not n or '/' in n or '\x00' in n:
-            raise ValueError(f'dampers: invalid name {n!r} (non-empty, no "/")')
-    if len(set(names)) != len(names):
-        raise ValueError(f'dampers: names must be unique, got {list(names)}')
-    return names
 
 
 # ------------------------------------------------------------------------------ QoS

@@ -265,7 +265,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
     }
     ctrl_p = {
-        'mode': desc['mode'], 'dampers': list(plant.damper_names),
+        'mode': desc['mode'], 'dampers': list(plant.damper_names), 'model': scn.model,
         # The plant's limits, as the inproc kernel clamps with them.
         'c_min': float(plant.c_min), 'c_max': float(plant.c_max),
         'qos': qos, 'wait_cmd_subscribers': 2, 'use_sim_time': True,

@@ -1,0 +1,930 @@
+"""The sample guard: per-sample checks, graded fail-safe, watchdog and hysteresis (ROS-free).
+
+:class:`SampleGuard` turns decoded sensor samples (arrays and stamps) into damping commands.
+It is what ``controller_node`` runs for every message, and what a replay of a recorded bag
+calls to reproduce the node's commands bit for bit (see :meth:`SampleGuard.ride`). It never
+reads a clock: time comes as the sample stamp (sensor time, int ns) and as ``rx_ns`` / the
+watchdog tick's ``now_ns`` (the node clock, int ns). Its state is explicit (attributes
+listed below); every buffer is allocated once, in the constructor.
+
+Per-sample checks (per damper): a damper whose name is missing from the message or present
+twice, or whose position / velocity (and, in the body modes, its sprung and unsprung
+velocity and sprung acceleration) is NaN, inf or beyond the plausibility limits
+(``max_deflection``, ``max_velocity``, ``max_accel``) is *invalid* for that sample. A
+message that cannot be attributed to dampers (arrays whose length is neither 0 nor the
+number of names, no position and no velocity) makes every damper invalid. A message whose
+stamp is not after the previous sample's (or is beyond builtin_interfaces/Time) cannot be
+placed in time: it is answered with ``failsafe_c`` on every damper and changes no stage
+(only the recovery counts restart); a sensor clock that restarts behind the old one is
+adopted after ``max(recovery_samples, 1)`` consecutive increasing stamps behind it (every
+damper then enters failsafe). Undecodable bytes are the caller's to detect
+(:meth:`SampleGuard.reject`).
+
+Graded fail-safe, per damper (``STAGES``; the stage of every damper is in ``stage``)::
+
+            valid sample                  invalid for > substitute_time
+    ok <------------------- substitute ---------------------------------+
+     |  invalid, last valid                                             v
+     |  <= substitute_time ago                           +--------- failsafe <--+
+     +-------------------------------------------------->|  recovery_samples+1  |
+        invalid, no valid value to substitute,           |  valid in a row: ok  |
+        or the watchdog (no valid sample for             |                      |
+        sensor_timeout)                                  | latch_count entries  |
+                                                         | within latch_window  |
+                                                         v                      |
+                                                      latched ---- reset() -----+
+
+- **ok**: the law's command from this sample's values.
+- **substitute** (entry: the damper is invalid and its last valid sample is at most
+  ``substitute_time`` s of sensor time old; exit: a valid sample -> ok, or the age exceeds
+  ``substitute_time`` -> failsafe). The law is served with the damper's last valid values
+  (velocity, measured or estimated from positions, and in the body modes its body
+  velocities and acceleration). ``substitute_time = 0`` turns the stage off.
+- **failsafe** (entry: as drawn; exit: ``recovery_samples`` valid samples in a row are still
+  answered with failsafe_c, the next one is served: -> ok). Command ``failsafe_c``.
+- **latched** (entry: the ``latch_count``-th failsafe entry of that damper within
+  ``latch_window`` s of sensor time; exit: only :meth:`SampleGuard.reset` (the node's
+  ``~/reset_failsafe`` service) or a new guard (the node's configure): -> failsafe, then
+  the recovery as above). Command ``failsafe_c``. ``latch_count = 0`` turns it off.
+
+Watchdog: armed by the first valid sample (a sample with at least one valid damper).
+:meth:`SampleGuard.tick` at node-clock time ``now_ns``: when no valid sample was received
+for ``sensor_timeout`` (``now_ns - rx_ns`` of the last one), every damper not latched
+enters failsafe and failsafe_c is commanded on every damper, stamped ``now_ns``, again at
+every ``watchdog_period`` while no valid sample comes. ``tick`` returns when it wants to be
+called next: at the timeout itself (``rx_ns + sensor_timeout``), so a caller that schedules
+its timer by that return value commands failsafe within its own timer latency of the
+timeout, whatever the sample period.
+
+Body modes (the law needs body motion): ride height and body motion of one stamp are paired;
+the answer leaves when both arrived. A ride-height sample whose body message never came is
+answered, with the body data held, when the next ride-height sample arrives (``body_stale``).
+
+Every command is either the law's value (clamped by :func:`damper_control.core.laws.commands`
+to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``emit(stamp,
+out)``; ``out`` is the guard's own ``(m,)`` buffer, valid only during the call (copy or
+encode it there).
+
+State (read by the node's diagnostics; write none of it): ``stage`` (m,) int8,
+``failsafe_samples`` / ``substituted`` / ``entries`` (m,) int64 per damper, counters
+``handled``, ``rejected``, ``failsafe_sent``, ``failsafe_entries`` (episodes: from no damper
+in failsafe to some), ``body_stale``, ``estimated``, ``faults`` (cause -> count),
+``last_fault`` (text), ``timed_out``, ``events`` (bounded list of (level, text) for the
+caller to log off the sample path).
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from damper_control.core import curves, laws
+from damper_control.core.paths import config_path
+
+NODE_NAME = 'controller_node'
+MODES = tuple(laws.LAW_CODES)
+CURVE_KEYS = ('curve.form', 'curve.velocities', 'curve.coefficients', 'curve.compression',
+              'curve.rebound')
+STAGES = ('ok', 'substitute', 'failsafe', 'latched')
+OK, SUBSTITUTE, FAILSAFE, LATCHED = range(4)
+# Fault causes (``faults[cause]``; body_motion ones as ``body.<cause>``).
+FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
+                'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable',
+                'internal_error')
+GUARD_KEYS = ('failsafe_c', 'max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
+              'watchdog_period', 'recovery_samples', 'substitute_time', 'latch_count',
+              'latch_window', 'velocity_cutoff_hz')
+STAMP_LIMIT = (1 << 31) * 1_000_000_000  # builtin_interfaces/Time: int32 seconds
+_NEVER = -(1 << 62)
+_EVENTS_MAX = 100
+
+
+def default_values():
+    """Return the controller defaults of config/controller.yaml (name -> value).
+
+    The one place they are written down; ValueError naming what is wrong or missing.
+    """
+    path = config_path('controller.yaml')
+    try:
+        found = curves.read_node_params(path, NODE_NAME)
+    except (FileNotFoundError, curves.CurveError) as exc:
+        raise ValueError(f'the controller defaults (config/controller.yaml): {exc}') from None
+    return found
+
+
+def check_damper_names(names):
+    """Validate damper names (non-empty, unique, no '/'); returns them as a tuple."""
+    if isinstance(names, str):
+        raise ValueError('dampers: expected a list of names, got one string')
+    names = tuple(names)
+    if not names:
+        raise ValueError('dampers: need at least one damper name')
+    for n in names:
+        if not isinstance(n, str) or not n or '/' in n or '\x00' in n:
+            raise ValueError(f'dampers: invalid name {n!r} (non-empty, no "/")')
+    if len(set(names)) != len(names):
+        raise ValueError(f'dampers: names must be unique, got {list(names)}')
+    return names
+
+
+def body_motion_names(dampers):
+    """Return the body_motion joint names: ``(m,) -> (2m,)``, sprung then unsprung."""
+    out = []
+    for d in dampers:
+        out += [f'{d}/sprung', f'{d}/unsprung']
+    return tuple(out)
+
+
+# ------------------------------------------------------------------------- the law
+
+class ControlLaw:
+    """An immutable, validated law: mode, packed parameters, limits, damper names.
+
+    Build with :func:`build_law`. ``code``/``params`` feed :func:`laws.commands`.
+    """
+
+    __slots__ = ('mode', 'code', 'params', 'c_min', 'c_max', 'dampers', 'curve',
+                 'identity', 'needs_body')
+
+    def __init__(self, mode, params, c_min, c_max, dampers, curve=None):
+        self.mode = mode
+        self.code = laws.law_code(mode)
+        # A private writable copy: numba compiles one specialization per array flavour,
+        # so every law hands laws.commands the same (C-contiguous, writable) kind.
+        self.params = np.array(params, dtype=np.float64)
+        self.c_min = float(c_min)
+        self.c_max = float(c_max)
+        self.dampers = tuple(dampers)
+        self.curve = curve
+        self.needs_body = laws.NEEDS_BODY[mode]
+        if curve is not None and mode == 'curve':
+            self.identity = f'{curve.form}:{curve.identity}'
+        else:
+            self.identity = mode
+
+
+def _numbers(key, val):
+    """Return a list of floats from any sequence of numbers (list, array.array, ndarray)."""
+    if isinstance(val, (str, bytes)) or not hasattr(val, '__len__'):
+        raise curves.CurveError(f'{key}: expected a list of numbers, got {val!r}')
+    if any(isinstance(x, (bool, str, bytes, np.bool_)) or not isinstance(
+            x, (int, float, np.integer, np.floating)) for x in val):
+        raise curves.CurveError(f'{key}: expected numbers, got {list(val)!r}')
+    return [float(x) for x in val]
+
+
+def _curve_params(values):
+    cur = {}
+    for key in CURVE_KEYS:
+        val = values.get(key)
+        if val is not None:
+            cur[key.split('.', 1)[1]] = val if key == 'curve.form' else _numbers(key, val)
+    return {'c_min': values['c_min'], 'c_max': values['c_max'], 'curve': cur}
+
+
+def build_law(values):
+    """Validate a full parameter set (name -> value) and return its :class:`ControlLaw`.
+
+    Raises ValueError (CurveError for the curve) naming the parameter and the problem.
+    """
+    mode = values.get('mode')
+    if mode not in laws.LAW_CODES:
+        raise ValueError(f'mode: {mode!r} is not one of {list(MODES)}')
+    dampers = check_damper_names(values.get('dampers') or ())
+    c_min, c_max = float(values['c_min']), float(values['c_max'])
+    if not (0.0 <= c_min < c_max and math.isfinite(c_max)):
+        raise ValueError(f'c_min, c_max: need 0 <= c_min < c_max, got {c_min}, {c_max}')
+    # The curve is validated in every mode, so that switching back to curve cannot fail.
+    curve = curves.curve_from_params(_curve_params(values))
+    for key in ('passive_c', 'failsafe_c'):
+        v = values.get(key)
+        if v is None or not c_min <= float(v) <= c_max:
+            raise ValueError(f'{key}: {v} outside the hard limits [{c_min}, {c_max}]')
+    alpha = float(values.get('sh_add_alpha', 0.0))
+    if not (math.isfinite(alpha) and alpha >= 0.0):
+        raise ValueError(f'sh_add_alpha: expected a finite value >= 0, got {alpha}')
+    if mode == 'curve':
+        params = curve.packed
+    elif mode == 'passive':
+        params = [float(values['passive_c'])]
+    elif mode == 'sh_add':
+        params = [alpha]
+    else:
+        params = [0.0]
+    return ControlLaw(mode, params, c_min, c_max, dampers, curve)
+
+
+# ---------------------------------------------------------------------- the config
+
+@dataclass(frozen=True)
+class GuardConfig:
+    """The guard's limits and stage parameters (SI units; see the module docstring).
+
+    Build with :meth:`from_values` (defaults from config/controller.yaml).
+    """
+
+    failsafe_c: float        # N s/m, command of the failsafe and latched stages
+    max_velocity: float      # m/s, plausible |v_d| and |body velocity|
+    max_deflection: float    # m, plausible |deflection|
+    max_accel: float         # m/s^2, plausible |sprung acceleration|
+    sensor_timeout: float    # s (node clock) without a valid sample: watchdog failsafe
+    watchdog_period: float   # s, repetition of the watchdog command (<= sensor_timeout)
+    recovery_samples: int    # valid samples still answered failsafe_c after failsafe
+    substitute_time: float   # s (sensor time), longest substitute service of a damper
+    latch_count: int         # failsafe entries of a damper within latch_window: latched
+    latch_window: float      # s (sensor time)
+    velocity_cutoff_hz: float  # Hz, corner of the v_d estimator (position-only sensors)
+
+    def __post_init__(self):
+        """Check every field; ValueError naming the field."""
+        for key in ('failsafe_c', 'max_velocity', 'max_deflection', 'max_accel',
+                    'sensor_timeout', 'watchdog_period', 'latch_window',
+                    'velocity_cutoff_hz'):
+            _positive(key, getattr(self, key))
+        _positive('substitute_time', self.substitute_time, zero=True)
+        for key in ('recovery_samples', 'latch_count'):
+            n = getattr(self, key)
+            if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+                raise ValueError(f'{key}: expected an integer >= 0, got {n!r}')
+        if self.watchdog_period > self.sensor_timeout:
+            raise ValueError(f'watchdog_period: {self.watchdog_period} s must not exceed '
+                             f'sensor_timeout ({self.sensor_timeout} s)')
+        if self.substitute_time >= self.sensor_timeout:
+            raise ValueError(f'substitute_time: {self.substitute_time} s must be shorter '
+                             f'than sensor_timeout ({self.sensor_timeout} s)')
+
+    @classmethod
+    def from_values(cls, values):
+        """Build from a name -> value mapping; a missing value comes from the YAML defaults."""
+        defaults = None
+        kw = {}
+        for key in GUARD_KEYS:
+            v = values.get(key)
+            if v is None:
+                defaults = default_values() if defaults is None else defaults
+                if key not in defaults:
+                    raise ValueError(f'config/controller.yaml: {NODE_NAME}.ros__parameters '
+                                     f'lacks {key}')
+                v = defaults[key]
+            kw[key] = v
+        return cls(**kw)
+
+
+def _positive(key, v, zero=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or \
+            not (math.isfinite(v) and (v >= 0 if zero else v > 0)):
+        raise ValueError(f'{key}: expected a finite value {">=" if zero else ">"} 0, '
+                         f'got {v!r}')
+
+
+# ------------------------------------------------------------------- the estimator
+
+class VelocityEstimator:
+    """Filtered differentiator ``V(s) = s / (tau s + 1) X(s)``, Tustin-discretized.
+
+    ``tau = 1 / (2 pi f_c)``; each update uses the actual interval between the two sample
+    stamps, so a dropped sample does not distort the slope. The first sample after
+    :meth:`reset` (or after a gap longer than ``max_gap`` s) gives 0 and primes the filter.
+    Works in place on ``(m,)`` arrays; no allocation per update.
+    """
+
+    def __init__(self, m, cutoff_hz, max_gap=0.1):
+        if not cutoff_hz > 0:
+            raise ValueError(f'velocity_cutoff_hz: must be > 0, got {cutoff_hz}')
+        self.tau = 1.0 / (2.0 * math.pi * float(cutoff_hz))
+        self.max_gap_ns = int(max_gap * 1e9)
+        self._x = np.zeros(m)
+        self._y = np.zeros(m)
+        self._d = np.zeros(m)
+        self._t = None
+
+    def reset(self):
+        """Forget the history: the next update primes the filter."""
+        self._t = None
+
+    def last_position(self, i):
+        """Return damper i's last position fed (m; 0 before the first update)."""
+        return float(self._x[i])
+
+    def update(self, position, t_ns, out):
+        """Feed positions ``(m,)`` (m) at stamp t_ns; write v ``(m,)`` (m/s) into out."""
+        if self._t is None or not 0 < t_ns - self._t <= self.max_gap_ns:
+            self._x[:] = position
+            self._y.fill(0.0)
+        else:
+            T = (t_ns - self._t) * 1e-9
+            den = 2.0 * self.tau + T
+            np.subtract(position, self._x, out=self._d)
+            self._d *= 2.0 / den
+            self._y *= (2.0 * self.tau - T) / den
+            self._y += self._d
+            self._x[:] = position
+        self._t = t_ns
+        out[:] = self._y
+        return out
+
+
+# ------------------------------------------------------------------------ the guard
+
+class SampleGuard:
+    """Per-sample checks, graded fail-safe and watchdog for m dampers (module docstring).
+
+    ``law``: a :class:`ControlLaw` (its ``dampers`` fix m and the order of every array);
+    ``config``: a :class:`GuardConfig`; ``emit(stamp_ns, out)`` receives every command
+    (``out`` (m,) is reused: copy or encode it during the call).
+
+    The per-sample entry points, each returning the number of commands emitted:
+    :meth:`ride` (a decoded ride_height message; the node's fast path hands the values of
+    its fixed layout, ``names=None``), :meth:`body` (body_motion, the body modes),
+    :meth:`reject` (a message the caller could not decode). :meth:`tick` is the watchdog.
+    """
+
+    def __init__(self, law, config, emit):
+        self.law = law
+        self.config = config
+        self._emit = emit
+        self.names = law.dampers
+        m = self.m = len(law.dampers)
+        self.body_names = body_motion_names(law.dampers)
+        # The law's inputs (what laws.commands reads) and the output buffer.
+        self.v = np.zeros(m)
+        self.zs = np.zeros(m)
+        self.zsa = np.zeros(m)
+        self.zu = np.zeros(m)
+        self.out = np.zeros(m)
+        # Raw values of one message, in damper order: positions then velocities.
+        self._pv = np.zeros(2 * m)
+        self._pos = self._pv[:m]
+        self._vel = self._pv[m:]
+        self._abs = np.zeros(2 * m)
+        self._okpv = np.zeros(2 * m, dtype=bool)
+        self.ok = np.zeros(m, dtype=bool)  # per damper: valid in the latest sample
+        self._body_raw = np.zeros(3 * m)  # zs, zu, zsa of the latest body message
+        self._babs = np.zeros(3 * m)
+        self._bok = np.zeros(3 * m, dtype=bool)
+        self.body_ok = np.ones(m, dtype=bool)
+        self._estimator = VelocityEstimator(m, config.velocity_cutoff_hz)
+        # Substitutes: the last valid values per damper.
+        self.v_sub = np.zeros(m)
+        self.zs_sub = np.zeros(m)
+        self.zsa_sub = np.zeros(m)
+        self.zu_sub = np.zeros(m)
+        # Stages.
+        self.stage = np.zeros(m, dtype=np.int8)
+        self.last_good = np.full(m, _NEVER, dtype=np.int64)  # sensor time, ns
+        self.good_run = np.zeros(m, dtype=np.int64)
+        self._entry_ring = np.full((m, max(config.latch_count, 1)), _NEVER, dtype=np.int64)
+        self._entry_pos = np.zeros(m, dtype=np.int64)
+        self._abnormal = False  # some damper not ok: the stage machine runs
+        # Counters.
+        self.failsafe_samples = np.zeros(m, dtype=np.int64)
+        self.substituted = np.zeros(m, dtype=np.int64)
+        self.entries = np.zeros(m, dtype=np.int64)
+        self.handled = 0
+        self.rejected = 0
+        self.failsafe_sent = 0
+        self.failsafe_entries = 0
+        self.latches = 0
+        self.body_stale = 0
+        self.estimated = 0
+        self.faults = dict.fromkeys(FAULT_CAUSES, 0)
+        self.faults.update(dict.fromkeys((f'body.{c}' for c in FAULT_CAUSES), 0))
+        self.last_fault = ''
+        self.events = []
+        self._last_log = _NEVER
+        self._faults_logged = 0
+        # Time.
+        self.last_stamp = -1  # the latest accepted sample stamp (sensor time)
+        self._last_answer = -1
+        self._back_stamp = -1
+        self._back_run = 0
+        self.rx_last = None  # node clock of the latest valid sample (None: not armed)
+        self.timed_out = False
+        self._next_repeat = 0
+        # Body pairing.
+        self._body_stamp = -1
+        self._pending = None  # stamp of a ride sample waiting for its body message
+        self._set_limits(config)
+
+    def _set_limits(self, config):
+        m = self.m
+        self._lim_pv = np.concatenate([np.full(m, config.max_deflection),
+                                       np.full(m, config.max_velocity)])
+        self._lim_body = np.concatenate([np.full(2 * m, config.max_velocity),
+                                         np.full(m, config.max_accel)])
+        self._timeout_ns = int(round(config.sensor_timeout * 1e9))
+        self._period_ns = int(round(config.watchdog_period * 1e9))
+        self._sub_ns = int(round(config.substitute_time * 1e9))
+        self._window_ns = int(round(config.latch_window * 1e9))
+
+    # -- changes between two samples
+    def replace(self, law=None, config=None):
+        """Swap in a new law and/or config of the same dampers (between two samples).
+
+        The stages, counters and substitutes carry over. A change of the dampers or of the
+        estimator's cutoff needs a new guard (ValueError).
+        """
+        if law is not None:
+            if law.dampers != self.names:
+                raise ValueError('replace: other dampers need a new SampleGuard')
+            if law.needs_body and not self.law.needs_body:
+                self._body_stamp = -1
+                self.body_ok.fill(True)
+            self.law = law
+            if not law.needs_body:
+                self._pending = None
+        if config is not None:
+            if config.velocity_cutoff_hz != self.config.velocity_cutoff_hz:
+                raise ValueError('replace: another velocity_cutoff_hz needs a new SampleGuard')
+            if config.latch_count != self.config.latch_count:
+                self._entry_ring = np.full((self.m, max(config.latch_count, 1)), _NEVER,
+                                           dtype=np.int64)
+                self._entry_pos.fill(0)
+            self.config = config
+            self._set_limits(config)
+
+    def reset(self):
+        """Clear every latch (the operator's reset): latched dampers go to failsafe.
+
+        They then recover as from any failsafe (``recovery_samples`` valid samples). Returns
+        the names of the dampers unlatched.
+        """
+        freed = tuple(self.names[i] for i in range(self.m) if self.stage[i] == LATCHED)
+        for i in range(self.m):
+            if self.stage[i] == LATCHED:
+                self.stage[i] = FAILSAFE
+                self.good_run[i] = 0
+        self._entry_ring.fill(_NEVER)
+        if freed:
+            self._event('warn', f'latch reset by the operator: {", ".join(freed)} in '
+                        'failsafe until they recover')
+        return freed
+
+    # -- per-sample entry points
+    def ride(self, stamp, position, velocity, rx_ns, names=None, n_effort=0):
+        """Handle one ride_height sample; returns the number of commands emitted (0-2).
+
+        The function a replay calls, with the arrays of a recorded message, to get the
+        node's commands: ``stamp`` (int ns, the header stamp); ``position``, ``velocity``:
+        the message's arrays (any length, possibly empty; None = empty); ``names``: the
+        message's joint names (None: exactly the guard's dampers in order, the node's fast
+        path); ``n_effort``: the length of its effort array; ``rx_ns``: when it was
+        received, on the clock of :meth:`tick` (a replay of a lockstep run passes the
+        stamp). Commands go to ``emit``: this sample's answer, and first, in the body modes,
+        the held answer of a previous sample whose body data never came.
+        """
+        m = self.m
+        n_p = 0 if position is None else len(position)
+        n_v = 0 if velocity is None else len(velocity)
+        if n_p == m and n_v == m and n_effort in (0, m) and (
+                names is None or tuple(names) == self.names):
+            return self.ride_fixed(stamp, position, velocity, rx_ns)
+        n_out = self._flush_pending()
+        names = self.names if names is None else names
+        return n_out + self._ride_general(stamp, position, velocity, rx_ns, names, n_effort)
+
+    def ride_fixed(self, stamp, position, velocity, rx_ns, values=None):
+        """Handle the fast path of :meth:`ride`: positions, velocities ``(m,)`` in damper order.
+
+        ``values``: instead, one ``(2m,)`` sequence of positions then velocities (the
+        node's fixed-layout decoder gives that). Same result as :meth:`ride`.
+        """
+        n_out = self._flush_pending()
+        if values is not None:
+            self._pv[:] = values
+        else:
+            self._pos[:] = position
+            self._vel[:] = velocity
+        if not (self.last_stamp < stamp < STAMP_LIMIT) and self._bad_stamp(stamp):
+            return n_out + (1 if -STAMP_LIMIT <= stamp < STAMP_LIMIT else 0)
+        self._accept_stamp(stamp)
+        # NaN fails every comparison: |x| <= limit catches NaN, inf and range at once.
+        np.abs(self._pv, out=self._abs)
+        np.less_equal(self._abs, self._lim_pv, out=self._okpv)
+        m = self.m
+        ok = self.ok
+        if self._okpv.all():
+            ok.fill(True)
+        else:
+            np.logical_and(self._okpv[:m], self._okpv[m:], out=ok)
+            self._value_faults(range(m), self._pos, self._vel, ok)
+        self.v[:] = self._vel
+        self._estimator.reset()
+        return n_out + self._accept(stamp, rx_ns)
+
+    def _flush_pending(self):
+        """Answer a held body-mode sample whose body message never came (0 or 1 command)."""
+        if self._pending is None:
+            return 0
+        self.body_stale += 1
+        return self._answer(self._pending)
+
+    def _ride_general(self, stamp, position, velocity, rx_ns, names, n_effort):
+        position = () if position is None else position
+        velocity = () if velocity is None else velocity
+        n = len(names)
+        sizes = (len(position), len(velocity), int(n_effort))
+        if not (self.last_stamp < stamp < STAMP_LIMIT) and self._bad_stamp(stamp):
+            return 1 if -STAMP_LIMIT <= stamp < STAMP_LIMIT else 0
+        self._accept_stamp(stamp)
+        ok = self.ok
+        m = self.m
+        if any(k not in (0, n) for k in sizes) or not n or not (sizes[0] or sizes[1]):
+            if any(k not in (0, n) for k in sizes):
+                self._fault('wrong_length', f'ride_height: arrays of lengths {sizes} '
+                            f'(position, velocity, effort) for {n} names')
+            else:
+                self._fault('no_data', f'ride_height: {n} names, neither position nor '
+                            'velocity')
+            ok.fill(False)
+            return self._accept(stamp, rx_ns)
+        order = self.names_order(names, self.names, 'ride_height')
+        has_p, has_v = sizes[0] > 0, sizes[1] > 0
+        for i, j in enumerate(order):
+            ok[i] = j >= 0
+            self._pos[i] = position[j] if has_p and j >= 0 else 0.0
+            self._vel[i] = velocity[j] if has_v and j >= 0 else 0.0
+        self._value_faults(order, self._pos if has_p else None, self._vel if has_v else None,
+                           ok)
+        if has_v:
+            self.v[:] = self._vel
+            self._estimator.reset()
+        else:
+            # Position only: estimate v_d; an invalid damper's estimator input is held.
+            for i in range(m):
+                if not ok[i]:
+                    self._pos[i] = self._estimator.last_position(i)
+            self._estimator.update(self._pos, stamp, self.v)
+            self.estimated += 1
+            vl = self.config.max_velocity
+            for i in range(m):
+                if ok[i] and not -vl <= self.v[i] <= vl:
+                    self._fault('out_of_range', f'ride_height {self.names[i]}: estimated '
+                                f'velocity {self.v[i]} (limit {vl})')
+                    ok[i] = False
+        return self._accept(stamp, rx_ns)
+
+    def body(self, stamp, names, velocity, effort, n_position=0):
+        """Handle one body_motion message (body modes); returns the commands emitted (0-1).
+
+        ``names`` None: the guard's ``body_names`` in order (the fast path), ``velocity``
+        and ``effort`` ``(2m,)``. Otherwise the message's names and arrays as they came.
+        """
+        m = self.m
+        raw = self._body_raw
+        bok = self.body_ok
+        velocity = () if velocity is None else velocity
+        effort = () if effort is None else effort
+        if names is None and len(velocity) == 2 * m and len(effort) == 2 * m:
+            raw[:2 * m] = velocity
+            raw[2 * m:] = effort[0::2]
+            bok.fill(True)
+        else:
+            names = self.body_names if names is None else names
+            n = len(names)
+            sizes = (int(n_position), len(velocity), len(effort))
+            raw.fill(0.0)
+            bok.fill(False)
+            if any(k not in (0, n) for k in sizes) or not (sizes[1] and sizes[2]):
+                cause = 'body.no_data' if n and all(k in (0, n) for k in sizes) else \
+                    'body.wrong_length'
+                self._fault(cause, f'body_motion: arrays of lengths {sizes} for {n} names '
+                            '(velocity and effort needed)')
+            else:
+                order = self.names_order(names, self.body_names, 'body_motion', 'body.')
+                for i in range(m):
+                    js, ju = order[2 * i], order[2 * i + 1]
+                    if js >= 0 and ju >= 0:
+                        bok[i] = True
+                        raw[2 * i] = velocity[js]
+                        raw[2 * i + 1] = velocity[ju]
+                        raw[2 * m + i] = effort[js]
+        np.abs(raw, out=self._babs)
+        np.less_equal(self._babs, self._lim_body, out=self._bok)
+        if not self._bok.all():
+            bad = self._bok
+            for i in range(m):
+                if bok[i] and not (bad[2 * i] and bad[2 * i + 1] and bad[2 * m + i]):
+                    zs, zu, za = raw[2 * i], raw[2 * i + 1], raw[2 * m + i]
+                    fin = math.isfinite(zs) and math.isfinite(zu) and math.isfinite(za)
+                    self._fault('body.out_of_range' if fin else 'body.nonfinite',
+                                f'body_motion {self.names[i]}: velocities {zs}, {zu}, '
+                                f'acceleration {za} (limits {self.config.max_velocity}, '
+                                f'{self.config.max_accel})')
+                    bok[i] = False
+        self.zs[:] = raw[0:2 * m:2]
+        self.zu[:] = raw[1:2 * m:2]
+        self.zsa[:] = raw[2 * m:]
+        self._body_stamp = stamp
+        if self._pending == stamp:
+            return self._answer(stamp)
+        return 0
+
+    def reject(self, cause, text, stamp=None):
+        """Count a message the caller could not use (e.g. undecodable); answer failsafe_c.
+
+        ``stamp``: the message's stamp when readable (then failsafe_c on every damper is
+        emitted with it), else None. Returns the commands emitted (0-1).
+        """
+        self._whole_fault(cause, f'ride_height: {text}')
+        return self._send_failsafe(stamp) if stamp is not None else 0
+
+    def command_failsafe(self, stamp):
+        """Emit failsafe_c on every damper once, stamped ``stamp`` (e.g. at deactivate)."""
+        return self._send_failsafe(stamp)
+
+    def tick(self, now_ns):
+        """Run the watchdog at node-clock time ``now_ns``; returns the next due time (ns).
+
+        Emits failsafe_c on every damper (stamped now_ns) when no valid sample came for
+        sensor_timeout, then every watchdog_period while none comes.
+        """
+        if self.rx_last is None:
+            return now_ns + self._period_ns
+        due = self.rx_last + self._timeout_ns
+        if now_ns < due:
+            return due
+        if not self.timed_out:
+            self.timed_out = True
+            t_entry = self.last_stamp + self._timeout_ns
+            for i in range(self.m):
+                self.good_run[i] = 0
+                if self.stage[i] < FAILSAFE:
+                    self._enter_failsafe(i, t_entry)
+            self._event('error', f'failsafe: no valid sample for '
+                        f'{self.config.sensor_timeout * 1e3:g} ms; commanding failsafe_c = '
+                        f'{self.config.failsafe_c} N s/m on every damper')
+            self._next_repeat = now_ns
+        if now_ns >= self._next_repeat:
+            self._send_failsafe(now_ns)
+            self._next_repeat = now_ns + self._period_ns
+        return self._next_repeat
+
+    # -- the stage machine
+    def _accept_stamp(self, stamp):
+        self.last_stamp = stamp
+        if self._back_run:
+            self._back_run = 0
+            self._back_stamp = -1
+
+    def _accept(self, stamp, rx_ns):
+        """Grade the checked sample (``self.ok``) and answer it (or wait for its body)."""
+        ok = self.ok
+        if ok.any():
+            self.rx_last = rx_ns
+            if self.timed_out:
+                self.timed_out = False
+                self._event('info', 'valid samples again after the sensor timeout')
+        else:
+            self.good_run.fill(0)
+        if self.law.needs_body and self._body_stamp != stamp:
+            self._pending = stamp
+            return 0
+        return self._answer(stamp)
+
+    def _answer(self, stamp):
+        """Compute and emit the answer of sample ``stamp`` from the checked values."""
+        self._pending = None
+        if stamp <= self._last_answer:
+            return 0
+        ok = self.ok
+        law = self.law
+        if law.needs_body and not self.body_ok.all():
+            ok &= self.body_ok
+        if not self._abnormal and ok.all():
+            # The fast path: every damper valid and ok.
+            if law.needs_body:
+                self.zs_sub[:] = self.zs
+                self.zsa_sub[:] = self.zsa
+                self.zu_sub[:] = self.zu
+            self.v_sub[:] = self.v
+            self.last_good.fill(stamp)
+            laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu, law.c_min,
+                          law.c_max, self.out)
+        else:
+            self._grade(stamp)
+        self._emit(stamp, self.out)
+        self._last_answer = stamp
+        self.handled += 1
+        return 1
+
+    def _grade(self, T):
+        """Run the per-damper stage machine for one answer at sensor time T (module doc)."""
+        ok = self.ok
+        st = self.stage
+        law = self.law
+        fs = self.config.failsafe_c
+        any_fs = False
+        for i in range(self.m):
+            s = st[i]
+            if ok[i]:
+                self.last_good[i] = T
+                self.v_sub[i] = self.v[i]
+                self.zs_sub[i] = self.zs[i]
+                self.zsa_sub[i] = self.zsa[i]
+                self.zu_sub[i] = self.zu[i]
+                if s == SUBSTITUTE:
+                    st[i] = OK
+                elif s == FAILSAFE:
+                    self.good_run[i] += 1
+                    if self.good_run[i] > self.config.recovery_samples:
+                        st[i] = OK
+                        self._event('info', f'{self.names[i]}: {self.good_run[i] - 1} valid '
+                                    'samples after failsafe: normal control resumes')
+            else:
+                self.good_run[i] = 0
+                if s <= SUBSTITUTE:
+                    if T - self.last_good[i] <= self._sub_ns:
+                        st[i] = SUBSTITUTE
+                    else:
+                        self._enter_failsafe(i, T)
+            if st[i] == SUBSTITUTE:
+                self.v[i] = self.v_sub[i]
+                self.zs[i] = self.zs_sub[i]
+                self.zsa[i] = self.zsa_sub[i]
+                self.zu[i] = self.zu_sub[i]
+                self.substituted[i] += 1
+            elif st[i] >= FAILSAFE:
+                self.v[i] = 0.0  # a finite input for the law; its value is replaced below
+                any_fs = True
+        laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu, law.c_min,
+                      law.c_max, self.out)
+        for i in range(self.m):
+            if st[i] >= FAILSAFE:
+                self.out[i] = fs
+                self.failsafe_samples[i] += 1
+        if any_fs:
+            self.failsafe_sent += 1
+        if any_fs or not ok.all():
+            self.rejected += 1
+        self._abnormal = bool((st != OK).any())
+
+    def _enter_failsafe(self, i, T):
+        """Damper i enters failsafe at sensor time T (or latches: latch_count in the window)."""
+        if not (self.stage >= FAILSAFE).any():
+            self.failsafe_entries += 1
+        self.stage[i] = FAILSAFE
+        self.good_run[i] = 0
+        self.entries[i] += 1
+        self._abnormal = True
+        n = self.config.latch_count
+        if n == 0:
+            return
+        ring = self._entry_ring[i]
+        p = self._entry_pos[i]
+        ring[p] = T
+        p = (p + 1) % ring.size
+        self._entry_pos[i] = p
+        if T - ring[p] <= self._window_ns:  # ring[p]: the n-th latest entry
+            self.stage[i] = LATCHED
+            self.latches += 1
+            self._event('error', f'{self.names[i]}: {n} failsafe entries within '
+                        f'{self.config.latch_window:g} s: latched in failsafe until reset '
+                        '(~/reset_failsafe) or reconfigured')
+
+    def _bad_stamp(self, stamp):
+        """Handle a stamp not after the previous one (or beyond Time): True if rejected.
+
+        A rejected stamp within Time is answered with failsafe_c (the caller counts it).
+        """
+        if stamp >= STAMP_LIMIT or stamp < -STAMP_LIMIT:
+            self._whole_fault('undecodable', f'ride_height: stamp {stamp} ns beyond '
+                              'builtin_interfaces/Time')
+            return True
+        if self._stamp_restart(stamp):
+            return False
+        self._whole_fault('stamp_not_increasing', f'ride_height: sample stamp {stamp} ns '
+                          f'not after the previous {self.last_stamp}')
+        self._send_failsafe(stamp)
+        return True
+
+    def _stamp_restart(self, stamp):
+        """Whether a stamp behind the sensor clock starts a clock we now adopt."""
+        if stamp > self._back_stamp >= 0:
+            self._back_run += 1
+        else:
+            self._back_run = 1
+        self._back_stamp = stamp
+        if self._back_run > max(self.config.recovery_samples, 1):
+            self._event('warn', f'sample stamps restarted at {stamp} ns (were '
+                        f'{self.last_stamp}): adopting the new clock')
+            self._back_run = 0
+            self._back_stamp = -1
+            self._last_answer = stamp - 1  # answers follow the new clock
+            self._pending = None
+            self._body_stamp = -1
+            self._estimator.reset()
+            # Entry times and substitutes of the old clock mean nothing on the new one.
+            self._entry_ring.fill(_NEVER)
+            self.last_good.fill(_NEVER)
+            for i in range(self.m):  # the samples before were answered with failsafe_c
+                if self.stage[i] < FAILSAFE:
+                    self._enter_failsafe(i, stamp)
+                self.good_run[i] = 0
+            return True
+        return False
+
+    def _whole_fault(self, cause, text):
+        self.rejected += 1
+        self._fault(cause, text)
+        self.good_run.fill(0)
+
+    def _send_failsafe(self, stamp):
+        """Emit failsafe_c on every damper with ``stamp`` (not an answer: no bookkeeping)."""
+        if not -STAMP_LIMIT <= stamp < STAMP_LIMIT:
+            return 0
+        self.out.fill(self.config.failsafe_c)
+        self.failsafe_sent += 1
+        self._emit(stamp, self.out)
+        return 1
+
+    def _value_faults(self, order, pos, vel, ok):
+        """Count the causes of the invalid dampers (``ok`` False) and clear ``ok`` for them.
+
+        ``order[i]``: damper i's index in the message (-1: absent, already counted).
+        """
+        names = self.names
+        cfg = self.config
+        for i, j in enumerate(order):
+            if j < 0:
+                ok[i] = False
+                continue
+            for what, arr, lim in (('position', pos, cfg.max_deflection),
+                                   ('velocity', vel, cfg.max_velocity)):
+                if arr is None:
+                    continue
+                x = float(arr[i])
+                if not -lim <= x <= lim:
+                    cause = 'out_of_range' if math.isfinite(x) else 'nonfinite'
+                    self._fault(cause, f'ride_height {names[i]}: {what} {x} (limit {lim})')
+                    ok[i] = False
+                    break
+
+    def names_order(self, names, wanted, topic, prefix=''):
+        """``-> order``: per wanted name its index in ``names``, -1 if absent or twice."""
+        index = {}
+        dup = set()
+        for j, n in enumerate(names):
+            if n in index:
+                dup.add(n)
+            index[n] = j
+        order = []
+        for w in wanted:
+            if w in dup:
+                self._fault(prefix + 'duplicate_name', f'{topic}: {w!r} appears twice')
+                order.append(-1)
+            elif w not in index:
+                self._fault(prefix + 'missing_name', f'{topic}: no {w!r} in {list(names)}')
+                order.append(-1)
+            else:
+                order.append(index[w])
+        known = set(wanted)
+        unknown = [n for n in index if n not in known]
+        if unknown:
+            self._fault(prefix + 'unknown_name', f'{topic}: unknown names {unknown}')
+        return order
+
+    def _fault(self, cause, text):
+        self.faults[cause] += 1
+        self.last_fault = text
+        # One log line per second of sensor time at most: a sensor bad at every sample
+        # must not flood the log (the counts carry the rest).
+        t = self.last_stamp
+        if t - self._last_log >= 1_000_000_000 or t < self._last_log:
+            self._last_log = t
+            n = sum(self.faults.values()) - self._faults_logged
+            self._faults_logged += n
+            self._event('warn', f'input fault: {text} ({n} faults since the last report)')
+
+    def _event(self, level, text):
+        if len(self.events) < _EVENTS_MAX:
+            self.events.append((level, text))
+
+    # -- reporting
+    def damper_stages(self):
+        """Per damper ``(name, stage name)``; 'stale' before its first valid sample."""
+        out = []
+        for i, name in enumerate(self.names):
+            s = int(self.stage[i])
+            if s == OK and self.last_good[i] == _NEVER and not self.timed_out:
+                out.append((name, 'stale'))
+            else:
+                out.append((name, STAGES[s]))
+        return out
+
+    def in_failsafe(self):
+        """Return the names of the dampers in failsafe or latched now."""
+        return tuple(self.names[i] for i in range(self.m) if self.stage[i] >= FAILSAFE)
+
+    def failsafe_reason(self):
+        """Return why a damper is in failsafe now ('' when none is)."""
+        fs = self.in_failsafe()
+        if not fs:
+            return ''
+        if self.timed_out:
+            return (f'sensor timeout: no valid sample for more than '
+                    f'{self.config.sensor_timeout * 1e3:g} ms')
+        latched = [self.names[i] for i in range(self.m) if self.stage[i] == LATCHED]
+        if latched:
+            return f'dampers {",".join(latched)} latched (reset with ~/reset_failsafe)'
+        return f'dampers {",".join(fs)} in failsafe, recovering; last fault: {self.last_fault}'
