@@ -1,8 +1,11 @@
-"""controller_node: validation, atomic law changes, failsafe, v_d estimation, defaults.
+"""controller_node over DDS: parameters through the services, lifecycle, reset, start-up.
 
 The node runs in this process on the test session's own ROS_DOMAIN_ID (conftest); samples
-go over DDS from a test node. Expected commands come from the curve values themselves
-(:class:`damper_control.core.curves.MultipointCurve` evaluated independently by interpolation).
+go over DDS from a test node, parameters and transitions through the node's real services
+(``ros2 param set`` types: each value is parsed as YAML, so arrays arrive as array.array).
+Expected commands come from the curve values themselves (numpy.interp of the breakpoints,
+the multipoint curve's definition). The stage machine is tested without ROS in
+test_guard.py.
 """
 
 import json
@@ -13,12 +16,18 @@ import subprocess
 import sys
 import time
 
+import yaml
+
 import numpy as np
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
+from lifecycle_msgs.msg import Transition  # noqa: E402
+from lifecycle_msgs.srv import ChangeState, GetState  # noqa: E402
+from rcl_interfaces.srv import SetParameters, SetParametersAtomically  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from damper_control.ros import controller_node as cn  # noqa: E402
@@ -29,99 +38,17 @@ from damper_control.tools.scenario import default_curve_path  # noqa: E402
 DEFAULT = curves.load_curve(default_curve_path('quarter_car'))[0]
 
 
-# ------------------------------------------------------------------ velocity estimator
-
-def test_estimator_recovers_a_ramp_slope_exactly_even_with_irregular_stamps():
-    # The derivative of a ramp is its slope; a first-order filtered differentiator reaches
-    # it exactly once the transient (tau = 1/(2 pi 100 Hz)) has decayed.
-    est = cn.VelocityEstimator(2, 100.0)
-    rng = np.random.default_rng(3)
-    t = np.cumsum(rng.uniform(0.0008, 0.0012, 400))
-    out = np.empty(2)
-    slope = np.array([0.25, -1.5])
-    for ti in t:
-        ns = int(round(ti * 1e9))
-        est.update(slope * (ns * 1e-9) + 0.01, ns, out)
-    np.testing.assert_allclose(out, slope, rtol=1e-9)
-
-
-def test_estimator_on_a_sine_has_the_first_order_gain_and_phase():
-    # x = A sin(w t): steady state of s/(tau s + 1) is A w / sqrt(1 + (w tau)^2) times
-    # cos(w t - atan(w tau)). Tustin at 1 kHz warps 10 Hz by (w T / 2) / tan(w T / 2) - 1,
-    # about 3e-4, hence the tolerance.
-    f, fc, a, dt = 10.0, 100.0, 0.02, 0.001
-    w, tau = 2 * math.pi * f, 1 / (2 * math.pi * fc)
-    est = cn.VelocityEstimator(1, fc)
-    out = np.empty(1)
-    got, want = [], []
-    for k in range(3000):
-        t = k * dt
-        est.update(np.array([a * math.sin(w * t)]), int(round(t * 1e9)), out)
-        if k >= 1000:
-            got.append(out[0])
-            want.append(a * w / math.hypot(1, w * tau) * math.cos(w * t - math.atan(w * tau)))
-    err = np.max(np.abs(np.array(got) - np.array(want)))
-    assert err <= 2e-3 * a * w
-
-
-def test_estimator_restarts_after_a_gap_instead_of_spiking():
-    est = cn.VelocityEstimator(1, 100.0)
-    out = np.empty(1)
-    est.update(np.array([0.0]), 0, out)
-    est.update(np.array([0.001]), 1_000_000, out)
-    assert out[0] > 0
-    est.update(np.array([0.5]), 2_000_000_000, out)  # 2 s later, a jump: no 500 m/s spike
-    assert out[0] == 0.0
-
-
-# --------------------------------------------------------------------- pure validation
-
-def _values(**over):
-    v = {'mode': 'curve', 'dampers': ['qc'], 'c_min': 500.0, 'c_max': 2000.0,
-         'passive_c': 1250.0, 'failsafe_c': 1250.0, 'sh_add_alpha': 9.27,
-         'sensor_timeout': 0.02, 'velocity_cutoff_hz': 100.0, 'curve.form': 'multipoint',
-         'curve.velocities': list(curves.STANDARD_VELOCITIES),
-         'curve.coefficients': [800.0, 1000, 1300, 1600, 1600, 1300, 1000, 800],
-         'curve.compression': None, 'curve.rebound': None}
-    v.update(over)
-    return v
-
-
-@pytest.mark.parametrize('over, words', [
-    ({'curve.coefficients': [1000.0] * 7}, 'expected 8'),
-    ({'curve.velocities': [-0.3, -0.2, -0.25, 0.0, 0.1, 0.2, 0.3, 0.4]}, 'increasing'),
-    ({'curve.coefficients': [1000.0, math.nan] + [1000.0] * 6}, 'finite'),
-    ({'curve.coefficients': [1000.0] * 7 + [2500.0]}, 'c_min, c_max'),
-    ({'curve.coefficients': [400.0] + [1000.0] * 7}, 'c_min, c_max'),
-    ({'curve.coefficients': ['a'] * 8}, 'numbers'),
-    ({'curve.form': 'spline'}, 'curve.form'),
-    ({'mode': 'magic'}, 'mode'),
-    ({'dampers': []}, 'dampers'),
-    ({'dampers': ['fl', 'fl']}, 'unique'),
-    ({'passive_c': 3000.0}, 'passive_c'),
-])
-def test_build_law_rejects_bad_parameters_with_a_reason(over, words):
-    with pytest.raises(ValueError, match=words):
-        cn.build_law(_values(**over))
-
-
-def test_build_law_accepts_integer_lists_from_yaml():
-    law = cn.build_law(_values(**{'curve.coefficients': [800, 1000, 1300, 1600, 1600, 1300,
-                                                         1000, 800]}))
-    assert law.mode == 'curve' and law.params.dtype == np.float64
-
-
 # ---------------------------------------------------------------- the node over DDS
 
 class _Rig:
-    """A controller node plus a test node that sends samples and collects commands."""
+    """A controller node plus a test node that sends samples, calls services, collects."""
 
     def __init__(self, overrides=()):
         self.ctx = rclpy.Context()
         rclpy.init(context=self.ctx)
         # A 10 s sensor timeout: on a loaded machine this process may pause for more than the
         # 20 ms default between samples, and a watchdog failsafe would change the answers.
-        # The watchdog has its own tests (test_faults.py).
+        # The watchdog has its own tests (test_faults.py, test_guard.py).
         overrides = [Parameter('sensor_timeout', value=10.0)] + list(overrides)
         self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=overrides)
         self.peer = rclpy.create_node('controller_test_peer', context=self.ctx)
@@ -132,12 +59,23 @@ class _Rig:
         self.peer.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
                                       lambda m: self.cmds.append(ros_msgs.joint_arrays(m)),
                                       qos)
+        name = '/' + cn.NODE_NAME
+        self.set_client = self.peer.create_client(SetParameters, f'{name}/set_parameters')
+        self.atomic_client = self.peer.create_client(SetParametersAtomically,
+                                                     f'{name}/set_parameters_atomically')
+        self.change_client = self.peer.create_client(ChangeState, f'{name}/change_state')
+        self.state_client = self.peer.create_client(GetState, f'{name}/get_state')
+        self.reset_client = self.peer.create_client(Trigger, f'{name}/reset_failsafe')
         self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
         self.ex.add_node(self.node)
         self.ex.add_node(self.peer)
+        self.k = 0
+        if self.node.state_label == 'active':
+            self.wait_matched()
+
+    def wait_matched(self):
         self.spin_until(lambda: self.ride.get_subscription_count() >= 1
                         and self.peer.count_publishers(ros_msgs.TOPIC_DAMPING_CMD) >= 1)
-        self.k = 0
 
     def spin_until(self, cond, timeout=10.0):
         end = time.monotonic() + timeout
@@ -145,15 +83,47 @@ class _Rig:
             assert time.monotonic() < end, 'timed out waiting'
             self.ex.spin_once(timeout_sec=0.05)
 
-    def sample(self, v=None, pos=None, names=('qc',), body=None):
-        """Send sample k (velocity / position lists or None) and return its command."""
+    def call(self, client, request):
+        assert client.wait_for_service(timeout_sec=10.0)
+        fut = client.call_async(request)
+        self.spin_until(fut.done)
+        return fut.result()
+
+    def param_set(self, name, text):
+        """As ``ros2 param set /controller_node NAME TEXT``: -> (successful, reason)."""
+        req = SetParameters.Request()
+        req.parameters = [Parameter(name, value=yaml.safe_load(text)).to_parameter_msg()]
+        res = self.call(self.set_client, req).results[0]
+        return res.successful, res.reason
+
+    def param_set_atomically(self, **texts):
+        req = SetParametersAtomically.Request()
+        req.parameters = [Parameter(k.replace('__', '.'), value=yaml.safe_load(v))
+                          .to_parameter_msg() for k, v in texts.items()]
+        res = self.call(self.atomic_client, req).result
+        return res.successful, res.reason
+
+    def transition(self, tid):
+        req = ChangeState.Request()
+        req.transition = Transition(id=tid)
+        return self.call(self.change_client, req).success
+
+    def state(self):
+        return self.call(self.state_client, GetState.Request()).current_state.label
+
+    def publish(self, v=None, pos=None, names=('qc',), body=None):
         stamp = ros_msgs.stamp_ns(self.k, 0.001)
         self.k += 1
         if body is not None:
             self.body.publish(ros_msgs.joint_state_msg(
                 stamp, ros_msgs.body_motion_names(names), None, body[0], body[1]))
         self.ride.publish(ros_msgs.joint_state_msg(stamp, names, pos, v))
+        return stamp
+
+    def sample(self, v=None, pos=None, names=('qc',), body=None):
+        """Send sample k (velocity / position lists or None) and return its command."""
         n = len(self.cmds)
+        stamp = self.publish(v, pos, names, body)
         self.spin_until(lambda: len(self.cmds) > n)
         cmd = self.cmds[-1]
         assert cmd['stamp_ns'] == stamp
@@ -177,54 +147,136 @@ def _interp(v, vel, coef):
     return float(np.interp(v, vel, coef))
 
 
+def _default(v):
+    return _interp(v, DEFAULT.velocities, DEFAULT.coefficients)
+
+
 def test_no_arguments_means_curve_mode_on_the_shipped_default_curve(rig):
     assert rig.node.get_parameter('mode').value == 'curve'
     assert rig.node.status()['curve_id'] == f'multipoint:{DEFAULT.identity}'
+    assert rig.state() == 'active'
     for v in (-0.5, -0.2, 0.0, 0.03, 0.2, 0.5):
-        c = rig.sample([v])
-        assert c[0] == pytest.approx(_interp(v, DEFAULT.velocities, DEFAULT.coefficients),
-                                     abs=1e-9)
+        assert rig.sample([v])[0] == pytest.approx(_default(v), abs=1e-9)
 
 
-def test_valid_curve_change_takes_effect_at_the_next_sample(rig):
-    assert rig.sample([0.0])[0] == pytest.approx(
-        _interp(0.0, DEFAULT.velocities, DEFAULT.coefficients))
-    new_v = [-0.4, 0.0, 0.4]
-    new_c = [2000.0, 600.0, 1800.0]
-    res = rig.node.set_parameters_atomically([
-        Parameter('curve.velocities', value=new_v),
-        Parameter('curve.coefficients', value=new_c)])
-    assert res.successful, res.reason
+def test_a_curve_change_through_the_parameter_service_takes_effect_at_the_next_sample(rig):
+    # Issue 14, case 1: ros2 param set hands the arrays over as array.array.
+    assert rig.sample([0.0])[0] == pytest.approx(_default(0.0))
+    new_c = [2000.0, 1800.0, 1500.0, 600.0, 600.0, 1500.0, 1800.0, 2000.0]
+    ok, reason = rig.param_set('curve.coefficients', str(new_c))
+    assert ok, reason
     assert rig.sample([0.0])[0] == pytest.approx(600.0)
-    assert rig.sample([0.2])[0] == pytest.approx(_interp(0.2, new_v, new_c))
+    new_v = [-0.5, -0.3, -0.2, -0.1, 0.1, 0.2, 0.3, 0.5]
+    ok, reason = rig.param_set('curve.velocities', str(new_v))
+    assert ok, reason
+    assert rig.sample([0.25])[0] == pytest.approx(_interp(0.25, new_v, new_c))
+    # Another length: one atomic call with both arrays.
+    ok, reason = rig.param_set_atomically(curve__velocities='[-0.4, 0.0, 0.4]',
+                                          curve__coefficients='[2000.0, 600.0, 1800.0]')
+    assert ok, reason
+    assert rig.sample([0.2])[0] == pytest.approx(_interp(0.2, [-0.4, 0, 0.4],
+                                                         [2000, 600, 1800]))
 
 
-@pytest.mark.parametrize('params, words', [
-    ([Parameter('curve.coefficients', value=[1000.0] * 5)], 'expected 8'),
-    ([Parameter('curve.velocities', value=[0.4, 0.3, 0.2, 0.1, 0.0, -0.1, -0.2, -0.3])],
-     'increasing'),
-    ([Parameter('curve.coefficients', value=[math.nan] * 8)], 'finite'),
-    ([Parameter('curve.coefficients', value=[3000.0] * 8)], 'c_min, c_max'),
-    ([Parameter('c_max', value=5000.0)], 'read-only'),
-    ([Parameter('failsafe_c', value=100.0)], 'range'),
-    ([Parameter('mode', value='turbo')], 'mode'),
-    ([Parameter('curve.form', value='polynomial')], 'missing'),
-])
-def test_invalid_changes_are_rejected_with_a_reason_and_the_old_law_stays(
-        rig, params, words):
+# Every parameter set at run time as ros2 param set sends it: a valid value and an invalid
+# one. (name, valid text, invalid text, the word the refusal must name.)
+RUNTIME = [
+    ('mode', 'passive', 'turbo', 'mode'),
+    ('dampers', '[fl, fr]', '[fl, fl]', 'unique'),
+    ('curve.form', 'multipoint', 'polynomial', 'missing'),
+    ('curve.velocities', '[-0.5, -0.3, -0.2, -0.1, 0.1, 0.2, 0.3, 0.5]',
+     '[0.4, 0.3, 0.2, 0.1, 0.0, -0.1, -0.2, -0.3]', 'increasing'),
+    ('curve.coefficients', '[900.0, 900.0, 900.0, 900.0, 900.0, 900.0, 900.0, 900.0]',
+     '[.nan, 900.0, 900.0, 900.0, 900.0, 900.0, 900.0, 900.0]', 'finite'),
+    ('curve.compression', '[1.0, 2.0, 3.0, 4.0]', '[a, b]', 'numbers'),
+    ('curve.rebound', '[1.0, 2.0, 3.0, 4.0]', 'abc', 'list of numbers'),
+    ('passive_c', '700.0', '5000.0', 'passive_c'),
+    ('failsafe_c', '900.0', '100.0', 'failsafe_c'),
+    ('sh_add_alpha', '5.0', '-1.0', 'sh_add_alpha'),
+    ('velocity_cutoff_hz', '50.0', '0.5', 'velocity_cutoff_hz'),
+    ('max_velocity', '0.2', '0.0', 'max_velocity'),
+    ('max_deflection', '0.2', '-1.0', 'max_deflection'),
+    ('max_accel', '50.0', '.inf', 'max_accel'),
+    ('sensor_timeout', '5.0', '0.002', 'watchdog_period'),
+    ('watchdog_period', '0.01', '20.0', 'watchdog_period'),
+    ('recovery_samples', '3', '-1', 'recovery_samples'),
+    ('substitute_time', '0.0', '11.0', 'substitute_time'),
+    ('latch_count', '1', '-1', 'latch_count'),
+    ('latch_window', '2.0', '0.0', 'latch_window'),
+    # A value of another type (an integer where a double is declared) is refused too.
+    ('passive_c', '800.0', '800', 'type'),
+]
+READ_ONLY = [('c_min', '600.0'), ('c_max', '1900.0'), ('model', 'truck'), ('qos', 'reliable'),
+             ('qos_depth', '5'), ('sensor_depth', '5'), ('wait_cmd_subscribers', '1'),
+             ('autostart', 'false'), ('rt_priority', '10'), ('rt_mlockall', 'true'),
+             ('rt_cpus', '0')]
+
+
+def _effect(rig, name):
+    """Check the valid change of ``name`` shows in the next samples (independent truth)."""
+    node = rig.node
+    g = node._guard
+    if name == 'mode':
+        assert rig.sample([0.3])[0] == node.get_parameter('passive_c').value
+    elif name == 'dampers':
+        c = rig.sample([0.1, -0.1], names=('fl', 'fr'))
+        np.testing.assert_allclose(c, [_default(0.1), _default(-0.1)], atol=1e-9)
+    elif name == 'curve.velocities':
+        want = _interp(0.25, [-0.5, -0.3, -0.2, -0.1, 0.1, 0.2, 0.3, 0.5],
+                       DEFAULT.coefficients)
+        assert rig.sample([0.25])[0] == pytest.approx(want)
+    elif name == 'curve.coefficients':
+        assert rig.sample([0.25])[0] == pytest.approx(900.0)
+    elif name == 'passive_c':
+        assert g.law.mode == 'curve'
+        node.set_parameters([Parameter('mode', value='passive')])
+        assert rig.sample([0.3])[0] == node.get_parameter('passive_c').value
+    elif name in ('failsafe_c', 'substitute_time'):
+        # NaN samples: after the substitute stage (5 ms, or none) failsafe_c = 900 / 1250.
+        fs = node.get_parameter('failsafe_c').value
+        got = [rig.sample([math.nan])[0] for _ in range(7)]
+        assert got[-1] == fs
+        if name == 'substitute_time':
+            assert got[0] == fs  # no substitute stage: at once
+    elif name == 'max_velocity':
+        rig.sample([0.3])
+        assert node.status()['fault.out_of_range'] == '1'
+    elif name == 'max_deflection':
+        rig.sample([0.1], pos=[0.3])
+        assert node.status()['fault.out_of_range'] == '1'
+    else:
+        key = name if name != 'sh_add_alpha' else None
+        if key is not None and key in cn.core_guard.GUARD_KEYS:
+            assert getattr(g.config, key) == node.get_parameter(name).value
+        elif name == 'sh_add_alpha':
+            node.set_parameters([Parameter('mode', value='sh_add')])
+            assert node._guard.law.params[0] == 5.0
+            return  # sh_add needs body data; its law has its own tests (test_laws.py)
+        rig.sample([0.1])
+
+
+@pytest.mark.parametrize('name, valid, invalid, words', RUNTIME)
+def test_each_parameter_at_run_time_valid_and_invalid_through_the_service(
+        rig, name, valid, invalid, words):
     before = rig.sample([0.1])[0]
-    res = rig.node.set_parameters_atomically(params)
-    assert not res.successful
-    assert words in res.reason
+    ok, reason = rig.param_set(name, invalid)
+    assert not ok and words in reason, reason
+    assert rig.sample([0.1])[0] == before  # the running law is unchanged
+    ok, reason = rig.param_set(name, valid)
+    assert ok, reason
+    _effect(rig, name)
+
+
+@pytest.mark.parametrize('name, text', READ_ONLY)
+def test_read_only_parameters_are_refused_at_run_time(rig, name, text):
+    before = rig.sample([0.1])[0]
+    ok, reason = rig.param_set(name, text)
+    assert not ok and 'read-only' in reason, reason
     assert rig.sample([0.1])[0] == before
-    assert rig.node.get_parameter('curve.coefficients').value == list(DEFAULT.coefficients)
 
 
-def test_mode_change_to_passive_and_to_skyhook_with_body_data(rig):
-    assert rig.node.set_parameters_atomically([Parameter('mode', value='passive'),
-                                               Parameter('passive_c', value=700.0)]).successful
-    assert rig.sample([0.3])[0] == 700.0
-    assert rig.node.set_parameters([Parameter('mode', value='skyhook')])[0].successful
+def test_mode_change_to_skyhook_with_body_data(rig):
+    assert rig.param_set('mode', 'skyhook')[0]
     rig.spin_until(lambda: rig.body.get_subscription_count() >= 1)
     # Skyhook (paper eq. 10): c_max when v_d * zs_dot > 0, else c_min.
     assert rig.sample([0.2], body=([0.1, 0.0], [0.0, 0.0]))[0] == 2000.0
@@ -236,18 +288,8 @@ def test_position_only_sensor_uses_the_estimated_velocity(rig):
     # Deflection ramp at 0.2 m/s: after the estimator settles, the command is c(0.2 m/s).
     for k in range(60):
         c = rig.sample(pos=[0.2 * k * 0.001])
-    assert c[0] == pytest.approx(_interp(0.2, DEFAULT.velocities, DEFAULT.coefficients),
-                                 abs=1e-6)
+    assert c[0] == pytest.approx(_default(0.2), abs=1e-6)
     assert int(rig.node.status()['velocity_estimated']) >= 59
-
-
-def test_nan_sample_gets_the_failsafe_command_and_is_counted(rig):
-    rig.sample([0.1])
-    assert rig.sample([math.nan])[0] == rig.node.get_parameter('failsafe_c').value
-    st = rig.node.status()
-    assert st['samples_rejected'] == '1' and st['failsafe'] == 'true'
-    rig.sample([0.1])
-    assert rig.node.status()['failsafe'] == 'false'
 
 
 def test_four_dampers_in_one_message_answered_by_name():
@@ -255,7 +297,7 @@ def test_four_dampers_in_one_message_answered_by_name():
     try:
         v = [-0.3, -0.05, 0.05, 0.3]
         c = r.sample(v, names=('fl', 'fr', 'rl', 'rr'))
-        want = [_interp(x, DEFAULT.velocities, DEFAULT.coefficients) for x in v]
+        want = [_default(x) for x in v]
         np.testing.assert_allclose(c, want, atol=1e-9)
         # Another order on the wire (general decoder): the answer follows the node's order.
         c = r.sample(v[::-1], names=('rr', 'rl', 'fr', 'fl'))
@@ -269,9 +311,82 @@ def test_diagnostics_carry_the_required_keys(rig):
         rig.sample([v])
     st = rig.node.status()
     for key in ('mode', 'curve_id', 'samples_handled', 'samples_rejected', 'failsafe',
-                'callback_latency_p50_us', 'callback_latency_p99_us'):
+                'callback_latency_p50_us', 'callback_latency_p99_us', 'stage.qc',
+                'lifecycle_state', 'realtime'):
         assert key in st
-    assert st['samples_handled'] == '3'
+    assert st['samples_handled'] == '3' and st['stage.qc'] == 'ok'
+
+
+# ---------------------------------------------------------------------- lifecycle
+
+def test_lifecycle_every_transition_through_the_services():
+    r = _Rig([Parameter('autostart', value=False)])
+    T = Transition
+    try:
+        assert r.state() == 'unconfigured' and r.node._cmd_pub is None
+        r.publish([0.1])
+        for _ in range(10):
+            r.ex.spin_once(timeout_sec=0.02)
+        assert r.transition(T.TRANSITION_CONFIGURE) and r.state() == 'inactive'
+        r.spin_until(lambda: r.peer.count_publishers(ros_msgs.TOPIC_DAMPING_CMD) >= 1)
+        for _ in range(5):
+            r.publish([0.1])
+            for _ in range(4):
+                r.ex.spin_once(timeout_sec=0.02)
+        assert r.cmds == []  # no command before activate
+        assert r.transition(T.TRANSITION_ACTIVATE) and r.state() == 'active'
+        r.wait_matched()
+        assert r.sample([0.2])[0] == pytest.approx(_default(0.2))
+        n = len(r.cmds)
+        assert r.transition(T.TRANSITION_DEACTIVATE) and r.state() == 'inactive'
+        r.spin_until(lambda: len(r.cmds) > n)
+        for _ in range(5):  # no answer while inactive
+            r.publish([0.1])
+            for _ in range(4):
+                r.ex.spin_once(timeout_sec=0.02)
+        fs = r.node.get_parameter('failsafe_c').value
+        assert [c['effort'].tolist() for c in r.cmds[n:]] == [[fs]]  # exactly failsafe, once
+        assert r.transition(T.TRANSITION_CLEANUP) and r.state() == 'unconfigured'
+        assert r.node._guard is None
+        # A bad configuration is refused and leaves it unconfigured with the reason.
+        assert r.node.set_parameters([Parameter('curve.coefficients', value=[900.0] * 8)])[
+            0].successful
+        assert r.transition(T.TRANSITION_CONFIGURE) and r.transition(T.TRANSITION_ACTIVATE)
+        r.wait_matched()
+        assert r.sample([0.2])[0] == 900.0
+        n = len(r.cmds)
+        assert r.transition(T.TRANSITION_ACTIVE_SHUTDOWN) and r.state() == 'finalized'
+        r.spin_until(lambda: len(r.cmds) > n)
+        assert [c['effort'].tolist() for c in r.cmds[n:]] == [[fs]]
+    finally:
+        r.close()
+
+
+def test_a_refused_configure_stays_unconfigured_with_the_reason():
+    r = _Rig([Parameter('autostart', value=False), Parameter('c_min', value=100.0)])
+    try:
+        assert not r.transition(Transition.TRANSITION_CONFIGURE)
+        assert r.state() == 'unconfigured' and 'damper' in r.node.config_error
+    finally:
+        r.close()
+
+
+def test_the_reset_service_clears_a_latch():
+    r = _Rig([Parameter('latch_count', value=1), Parameter('recovery_samples', value=2)])
+    try:
+        fs = r.node.get_parameter('failsafe_c').value
+        r.sample([0.1])
+        got = [r.sample([math.nan])[0] for _ in range(7)]
+        assert got[-1] == fs and r.node.status()['stage.qc'] == 'latched'
+        assert [r.sample([0.1])[0] for _ in range(20)] == [fs] * 20  # stays latched
+        res = r.call(r.reset_client, Trigger.Request())
+        assert res.success and 'qc' in res.message
+        got = [r.sample([0.1])[0] for _ in range(3)]
+        assert got == [fs, fs, pytest.approx(_default(0.1))]
+        res = r.call(r.reset_client, Trigger.Request())
+        assert res.success and 'no damper' in res.message
+    finally:
+        r.close()
 
 
 # -------------------------------------------------------------- as a process
@@ -290,6 +405,44 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                          env=_env(), timeout=60, check=True)
     assert out.stdout.strip() == '[]'
+
+
+@pytest.mark.parametrize('args, words', [
+    (['-p', 'sensor_timeout:=-1.0'], 'sensor_timeout'),
+    (['-p', 'passive_c:=5000.0'], 'passive_c'),
+    (['-p', 'c_min:=100'], 'c_min: expected a double'),
+    (['-p', 'dampers:=qc'], 'dampers: expected a list of strings'),
+    (['-p', 'c_min:=100.0'], "damper's own [500, 2000]"),
+    (['-p', 'rt_cpus:=x'], 'rt_cpus'),
+])
+def test_bad_start_up_parameters_give_one_line_and_exit_1(args, words):
+    p = subprocess.run([sys.executable, '-m', 'damper_control.ros.controller_node',
+                        '--ros-args', *args], capture_output=True, text=True, env=_env(),
+                       timeout=60)
+    assert p.returncode == 1
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0] and 'Traceback' not in p.stderr, p.stderr
+
+
+def test_a_refused_real_time_option_is_one_line_and_the_node_runs_on():
+    # An impossible CPU set is refused by any OS: one line, and the node still answers.
+    p = subprocess.Popen([sys.executable, '-m', 'damper_control.ros.controller_node',
+                          '--ros-args', '-p', 'rt_cpus:=4095'], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=_env())
+    try:
+        ready = json.loads(p.stdout.readline())
+        assert ready['event'] == 'ready'
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=10)
+        assert p.returncode == 0
+        lines = [ln for ln in err.splitlines() if 'real-time' in ln]
+        assert len(lines) == 1 and 'CPU set' in lines[0] and 'refused' in lines[0]
+        done = [json.loads(ln) for ln in out.splitlines() if ln.startswith('{')][-1]
+        assert 'refused' in done['realtime']
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])

@@ -462,6 +462,8 @@ class ControllerNode(LifecycleNode):
     def _teardown(self):
         self._stop_listening()
         if self._cmd_pub is not None:
+            # The failsafe command of the transition must reach its readers first.
+            ros_msgs.wait_acked((self._cmd_pub,), 0.5)
             self.destroy_publisher(self._cmd_pub)
             self._cmd_pub = None
         self._guard = None
