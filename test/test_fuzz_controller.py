@@ -5,8 +5,9 @@ command and diagnostics publishers are replaced by lists), with arbitrary JointS
 messages: any names (known, unknown, empty, twice, missing), arrays of any length, NaN, inf,
 huge and subnormal values, stamps forwards, backwards and anywhere in the Time range, cut
 and random bytes, interleaved watchdog ticks. The truth for a fully valid message is the
-curve itself (linear interpolation of its breakpoints, numpy.interp), and for a damper with
-a NaN/inf/implausible velocity it is failsafe_c. The longer run is bench/fuzz_controller.py.
+curve itself (linear interpolation of its breakpoints, numpy.interp) for a valid damper in
+the ok stage, failsafe_c for a damper in the failsafe or latched stage, and an invalid
+damper is in no other stage than substitute. The longer run is bench/fuzz_controller.py.
 """
 
 import math
@@ -20,6 +21,7 @@ hypothesis = pytest.importorskip('hypothesis')
 from hypothesis import HealthCheck, given, settings, strategies as hs  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
+from damper_control.core import guard as gd  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
 
@@ -79,13 +81,13 @@ def body_node(ctx):
 
 
 def _curve_value(node, v):
-    c = node._state.law.curve
+    c = node._guard.law.curve
     return float(np.interp(v, c.velocities, c.coefficients))
 
 
 def check_commands(node, sent):
     """Every command: the node's damper names, one effort each, all within the limits."""
-    law = node._state.law
+    law = node._guard.law
     for data in sent:
         msg = decode_joint_state(data)
         assert msg.names == DAMPERS
@@ -187,13 +189,13 @@ def operation(draw):
 
 def _is_valid_fast(names, vel, pos, node):
     """Whether a message is fully valid by the documented rules (the oracle's view)."""
-    st = node._state
+    cfg = node._guard.config
     if sorted(names) != sorted(DAMPERS) or len(set(names)) != len(names):
         return False
     if len(vel) != len(names) or len(pos) not in (0, len(names)):
         return False
-    return (all(-st.v_lim <= v <= st.v_lim for v in vel)
-            and all(-st.p_lim <= p <= st.p_lim for p in pos))
+    return (all(-cfg.max_velocity <= v <= cfg.max_velocity for v in vel)
+            and all(-cfg.max_deflection <= p <= cfg.max_deflection for p in pos))
 
 
 def run_operation(node, op):
@@ -204,47 +206,50 @@ def run_operation(node, op):
     if kind == 'ride':
         (spec, names, pos, vel, eff), how, extra = op[1], op[2], op[3]
         stamp = _stamp(node, spec)
-        before = node._last_stamp
-        hold = node._hold
+        before = node._guard.last_stamp
         data = _mangle(encode_joint_state(stamp, 'base_link', names, pos, vel, eff), how,
                        extra)
         node._on_ride(data)
         cmds = check_commands(node, pub.sent)
         if how == 'none' and stamp > before:
             assert len(cmds) == 1 and cmds[0].stamp_ns == stamp
-            if not node._hold and not hold and len(eff) in (0, len(names)):
-                # Per damper: failsafe_c for a bad velocity, the curve's value otherwise.
+            if len(eff) in (0, len(names)):
                 _check_served(node, names, pos, vel, cmds[0].effort)
         elif how == 'none':
             # A stamp not after the previous one: every damper failsafe (or a new clock).
             assert len(cmds) == 1 and cmds[0].stamp_ns == stamp
-            if node._last_stamp == before:
-                assert np.all(cmds[0].effort == node._state.failsafe_c)
+            if node._guard.last_stamp == before:
+                assert np.all(cmds[0].effort == node._guard.config.failsafe_c)
     elif kind == 'raw':
         node._on_ride(op[1])
         check_commands(node, pub.sent)
     else:
         for _ in range(op[1]):
-            node._check_sensor()
+            node._tick()
         check_commands(node, pub.sent)
 
 
 def _check_served(node, names, pos, vel, effort):
-    fs = node._state.failsafe_c
-    st = node._state
+    """Per damper: failsafe_c in failsafe/latched; a valid one in stage ok: the curve."""
+    g = node._guard
+    fs = g.config.failsafe_c
+    vl, pl = g.config.max_velocity, g.config.max_deflection
     if len(set(names)) != len(names) or len(vel) != len(names) or \
             len(pos) not in (0, len(names)):
         return  # whole-message faults and duplicates: covered by the limits check
     index = {n: i for i, n in enumerate(names)}
     for k, d in enumerate(DAMPERS):
-        if d not in index:
-            assert effort[k] == fs
+        stage = g.stage[k]
+        if stage >= gd.FAILSAFE:
+            assert effort[k] == fs, (d, effort)
             continue
-        v = vel[index[d]]
-        p = pos[index[d]] if pos else 0.0
-        if not (-st.v_lim <= v <= st.v_lim and -st.p_lim <= p <= st.p_lim):
-            assert effort[k] == fs, (d, v, p, effort)
+        valid = d in index and -vl <= vel[index[d]] <= vl and (
+            not pos or -pl <= pos[index[d]] <= pl)
+        if not valid:
+            assert stage == gd.SUBSTITUTE, (d, stage)  # served from its last valid value
         else:
+            assert stage == gd.OK
+            v = vel[index[d]]
             assert effort[k] == pytest.approx(_curve_value(node, v), abs=1e-9), (d, v)
 
 
@@ -277,7 +282,9 @@ def _skyhook_want(node, ride, body):
     None when either message is not of the plain kind the oracle judges (the limits and the
     bang-bang set are checked for every message anyway).
     """
-    st = node._state
+    g = node._guard
+    fs, vl, pl, al = (g.config.failsafe_c, g.config.max_velocity, g.config.max_deflection,
+                      g.config.max_accel)
     _, names, pos, vel, eff = ride
     _, bnames, _, bvel, beff = body
     if (len(set(names)) != len(names) or len(vel) != len(names) or len(pos) not in
@@ -292,17 +299,16 @@ def _skyhook_want(node, ride, body):
     for d in DAMPERS:
         s_, u_ = f'{d}/sprung', f'{d}/unsprung'
         if d not in ri or s_ not in bi or u_ not in bi:
-            want.append(st.failsafe_c)
+            want.append(fs)
             continue
         v = vel[ri[d]]
         p = pos[ri[d]] if pos else 0.0
         zs, zu, za = bvel[bi[s_]], bvel[bi[u_]], beff[bi[s_]]
-        if not (-st.v_lim <= v <= st.v_lim and -st.p_lim <= p <= st.p_lim and
-                -st.v_lim <= zs <= st.v_lim and -st.v_lim <= zu <= st.v_lim and
-                -st.a_lim <= za <= st.a_lim):
-            want.append(st.failsafe_c)
+        if not (-vl <= v <= vl and -pl <= p <= pl and -vl <= zs <= vl and -vl <= zu <= vl
+                and -al <= za <= al):
+            want.append(None)  # invalid: substitute or failsafe, by its stage
         else:  # paper eq. 10
-            want.append(st.law.c_max if v * zs > 0.0 else st.law.c_min)
+            want.append(g.law.c_max if v * zs > 0.0 else g.law.c_min)
     return want
 
 
@@ -312,7 +318,7 @@ def _skyhook_want(node, ride, body):
                     max_size=4))
 def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
     node = body_node
-    law = node._state.law
+    law = node._guard.law
     for op in ops:
         node._cmd_pub.sent.clear()
         if op[0] == 'ride':
@@ -323,12 +329,12 @@ def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
             cmds = check_commands(node, node._cmd_pub.sent)
         elif op[0] == 'tick':
             for _ in range(op[1]):
-                node._check_sensor()
+                node._tick()
             cmds = check_commands(node, node._cmd_pub.sent)
         else:
             _, body, ride, body_first = op
             stamp = _stamp(node, ride[0])
-            before, hold = node._last_stamp, node._hold
+            before = node._guard.last_stamp
             b = encode_joint_state(stamp, 'base_link', *body[1:])
             r = encode_joint_state(stamp, 'base_link', *ride[1:])
             for data, handler in ((b, node._on_body), (r, node._on_ride))[::1 if body_first
@@ -337,12 +343,18 @@ def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
             cmds = check_commands(node, node._cmd_pub.sent)
             want = _skyhook_want(node, ride, body)
             answers = [c for c in cmds if c.stamp_ns == stamp]
-            if stamp > before and not hold and not node._hold and want is not None:
+            if stamp > before and want is not None:
                 assert len(answers) == 1, (cmds, stamp)
-                np.testing.assert_array_equal(answers[-1].effort, want)
+                g = node._guard
+                for k, w in enumerate(want):
+                    if g.stage[k] >= gd.FAILSAFE:
+                        assert answers[-1].effort[k] == g.config.failsafe_c
+                    elif g.stage[k] == gd.OK:
+                        assert w is not None and answers[-1].effort[k] == w
         for msg in cmds:
             # Bang-bang laws: c_min, c_max or failsafe_c, nothing in between.
-            assert set(msg.effort.tolist()) <= {law.c_min, law.c_max, node._state.failsafe_c}
+            assert set(msg.effort.tolist()) <= {law.c_min, law.c_max,
+                                                node._guard.config.failsafe_c}
 
 
 @settings(max_examples=400, deadline=None, database=None,
@@ -350,7 +362,8 @@ def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
 @given(changes=hs.lists(hs.tuples(
     hs.sampled_from(['curve.coefficients', 'curve.velocities', 'failsafe_c', 'passive_c',
                      'max_velocity', 'recovery_samples', 'sensor_timeout', 'watchdog_period',
-                     'mode', 'c_min', 'c_max']),
+                     'substitute_time', 'latch_count', 'latch_window', 'mode', 'c_min',
+                     'c_max']),
     hs.one_of(any_float, hs.integers(-5, 5), hs.lists(any_float, max_size=9),
               hs.lists(hs.floats(-1.0, 3000.0), min_size=8, max_size=8),
               hs.sampled_from(['curve', 'passive', 'skyhook', 'turbo']))),
@@ -358,7 +371,8 @@ def test_fuzzed_body_motion_and_ride_height_in_a_body_mode(body_node, ops):
 def test_fuzzed_parameter_changes_keep_the_limits_and_are_all_or_nothing(curve_node, changes,
                                                                          v):
     node = curve_node
-    before = node._state
+    g = node._guard
+    before = (g.law, g.config)
     names = sorted({k for k, _ in changes})
     orig = {p.name: p.value for p in node.get_parameters(names)}
     try:
@@ -367,10 +381,10 @@ def test_fuzzed_parameter_changes_keep_the_limits_and_are_all_or_nothing(curve_n
         res = None  # rclpy refuses a value of another type before asking the node
     if res is None or not res.successful:
         assert res is None or res.reason
-        assert node._state is before  # the running law, limits and curve untouched
+        assert node._guard is g and (g.law, g.config) == before  # running law untouched
         assert {p.name: p.value for p in node.get_parameters(names)} == orig
-    st = node._state
-    assert (st.law.c_min, st.law.c_max) == (before.law.c_min, before.law.c_max)
+    law = node._guard.law
+    assert (law.c_min, law.c_max) == (before[0].c_min, before[0].c_max)
     node._cmd_pub.sent.clear()
     stamp = _stamp(node, (50, 1_000_000, 0))
     node._on_ride(encode_joint_state(stamp, 'base_link', DAMPERS, [0.0] * 4, v))
