@@ -26,6 +26,7 @@ controller_node:
     model: quarter_car            # config/<model>.yaml: its damper's c_min, c_max bound
                                   # the hard limits
     autostart: true               # configure and activate at start (false: lifecycle)
+    failsafe_on_stop: true        # SIGINT/SIGTERM: deactivate (failsafe_c once) first
     # Real-time options, applied at start (docs/realtime.md): a refusal is logged in one
     # line and shown on /diagnostics; the node runs on without it.
     rt_priority: 0                # SCHED_FIFO priority 1..98 (0: normal scheduling)

@@ -63,7 +63,7 @@ def _nodes(context):
         package='damper_control', executable='controller_node', name='controller_node',
         output='screen',
         parameters=[curve, {'mode': arg['mode'], 'model': arg['model'],
-                            'passive_c': passive_c, 'qos': qos,
+                            'passive_c': passive_c, 'qos': qos, 'failsafe_on_stop': False,
                             'wait_cmd_subscribers': 2, 'use_sim_time': True}])
     recorder = Node(
         package='damper_control', executable='recorder_node', name='recorder_node',

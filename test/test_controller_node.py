@@ -415,11 +415,11 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     (['-p', 'c_min:=100.0'], "damper's own [500, 2000]"),
     (['-p', 'rt_cpus:=x'], 'rt_cpus'),
 ])
-def test_bad_start_up_parameters_give_one_line_and_exit_1(args, words):
+def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     p = subprocess.run([sys.executable, '-m', 'damper_control.ros.controller_node',
                         '--ros-args', *args], capture_output=True, text=True, env=_env(),
                        timeout=60)
-    assert p.returncode == 1
+    assert p.returncode == 2  # node_main's exit code for refused parameters
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0] and 'Traceback' not in p.stderr, p.stderr
 

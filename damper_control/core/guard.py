@@ -79,6 +79,7 @@ import math
 import numpy as np
 
 from damper_control.core import curves, laws
+from damper_control.core.dampers import body_motion_names, check_damper_names
 from damper_control.core.paths import config_path
 
 NODE_NAME = 'controller_node'
@@ -110,29 +111,6 @@ def default_values():
     except (FileNotFoundError, curves.CurveError) as exc:
         raise ValueError(f'the controller defaults (config/controller.yaml): {exc}') from None
     return found
-
-
-def check_damper_names(names):
-    """Validate damper names (non-empty, unique, no '/'); returns them as a tuple."""
-    if isinstance(names, str):
-        raise ValueError('dampers: expected a list of names, got one string')
-    names = tuple(names)
-    if not names:
-        raise ValueError('dampers: need at least one damper name')
-    for n in names:
-        if not isinstance(n, str) or not n or '/' in n or '\x00' in n:
-            raise ValueError(f'dampers: invalid name {n!r} (non-empty, no "/")')
-    if len(set(names)) != len(names):
-        raise ValueError(f'dampers: names must be unique, got {list(names)}')
-    return names
-
-
-def body_motion_names(dampers):
-    """Return the body_motion joint names: ``(m,) -> (2m,)``, sprung then unsprung."""
-    out = []
-    for d in dampers:
-        out += [f'{d}/sprung', f'{d}/unsprung']
-    return tuple(out)
 
 
 # ------------------------------------------------------------------------- the law

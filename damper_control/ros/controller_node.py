@@ -20,15 +20,17 @@ Lifecycle (``rclpy.lifecycle``; ``ros2 lifecycle set /controller_node <transitio
   later configure starts with fresh stages: the reconfigure that also clears a latch);
 - ``autostart`` (read-only, default true): configure and activate at start, as a plain
   node did (``ros2 run``, run_scenario); ``autostart:=false`` waits unconfigured for a
-  lifecycle manager. A signal (SIGINT/SIGTERM) stops the process without a command (the
-  recorded run ends as it was; a vehicle's damper driver falls back on its own timeout).
+  lifecycle manager. A signal (SIGINT/SIGTERM) deactivates the node first (failsafe_c
+  once) when ``failsafe_on_stop`` (read-only, default true); run_scenario and the launch
+  file set it false, so that a recorded run ends as the inproc one does (no extra command).
 
 No command leaves before activate. An exception in a sample callback is counted
 (``fault.internal_error``) and answered with ``failsafe_c``, never with silence.
 
 Parameters: one declaration table (:data:`PARAMETERS`: name, default, description, range,
 read-only), defaults from config/controller.yaml and the curve file; ``ros2 param describe``
-shows the ranges. A bad value at start gives one line naming it and exit code 1.
+shows the ranges. A bad value at start gives one line naming it and exit code 2
+(:mod:`damper_control.ros.node_main`).
 Run-time changes are validated in the set-parameters callback (the whole new set, with
 arrays as rclpy hands them: ``array.array`` or lists) and applied between two samples; an
 invalid change is refused with its reason and the running law stays. A curve change that
@@ -72,18 +74,16 @@ import time
 import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
-from rclpy.signals import SignalHandlerOptions
 
 from damper_control.bag.cdr import decode_joint_state
 from damper_control.core import curves, guard as core_guard, laws
 from damper_control.core.guard import (GuardConfig, MODES, SampleGuard,
                                        VelocityEstimator, build_law)
 from damper_control.core.paths import config_path
-from damper_control.ros import msgs as ros_msgs
-from damper_control.ros import realtime
+from damper_control.ros import msgs as ros_msgs, node_main, realtime
+from damper_control.ros.node_main import descriptor
 
 NODE_NAME = core_guard.NODE_NAME
 DEFAULT_MODEL = 'quarter_car'
@@ -122,18 +122,6 @@ def _readable_stamp(data):
         return ros_msgs.stamp_of(data)
     except (TypeError, ValueError, struct.error):
         return None
-
-
-def _descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False,
-                constraints=''):
-    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-    d = ParameterDescriptor(description=description, read_only=read_only,
-                            dynamic_typing=dynamic, additional_constraints=constraints)
-    if lo is not None and isinstance(lo, float):
-        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-    elif lo is not None:
-        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
-    return d
 
 
 # The declaration table: (name, default, description, options). A default written as
@@ -196,6 +184,9 @@ PARAMETERS = (
      {'read_only': True, 'lo': 0, 'hi': 100}),
     ('autostart', 'yaml', 'configure and activate at start (false: wait for a lifecycle '
      'manager)', {'read_only': True}),
+    ('failsafe_on_stop', 'yaml', 'on SIGINT/SIGTERM leave the active state with failsafe_c '
+     'once (false: stop without a command, as a recorded run that must equal inproc)',
+     {'read_only': True}),
     ('rt_priority', 'yaml', 'SCHED_FIFO priority of the process, applied at start (0: off)',
      {'read_only': True, 'lo': 0, 'hi': realtime.PRIORITY_MAX}),
     ('rt_mlockall', 'yaml', 'lock current and future memory pages at start',
@@ -264,7 +255,8 @@ class ControllerNode(LifecycleNode):
         from std_srvs.srv import Trigger
         self._JointState = JointState
         self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
-                                               ros_msgs.qos_profile('reliable', 10))
+                                               ros_msgs.qos_profile('reliable',
+                                                                    ros_msgs.DIAGNOSTICS_DEPTH))
         self._diag_timer = self.create_timer(1.0, self.publish_diagnostics,
                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._reset_srv = self.create_service(Trigger, '~/reset_failsafe', self._on_reset)
@@ -303,7 +295,7 @@ class ControllerNode(LifecycleNode):
                 default = float(min(max(float(default), limits[0]), limits[1]))
             elif isinstance(opts.get('lo'), float) and isinstance(default, int):
                 default = float(default)
-            value = self._declare_one(name, default, _descriptor(doc, **opts))
+            value = self._declare_one(name, default, descriptor(doc, **opts))
             if name == 'c_max':
                 c_min = self.get_parameter('c_min').value
                 if not (0.0 <= c_min < value and math.isfinite(value)):
@@ -744,6 +736,11 @@ class ControllerNode(LifecycleNode):
         self._diag_pub.publish(msg)
         return status
 
+    def stop(self):
+        """On SIGINT/SIGTERM: leave the active state (failsafe_c once) if failsafe_on_stop."""
+        if self.state_label == 'active' and self.get_parameter('failsafe_on_stop').value:
+            self.trigger_deactivate()
+
     def finish(self, timeout=2.0):
         """Before destroying: let the last commands reach every subscriber (bounded)."""
         ros_msgs.emit('done', node=NODE_NAME, cpu_time=time.process_time(), **self.status())
@@ -755,34 +752,19 @@ class ControllerNode(LifecycleNode):
             pass
 
 
+def _spin(node, executor, stop):
+    while rclpy.ok() and not stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
+    node.stop()
+    node.finish()
+
+
 def main(args=None):
     """Console script ``controller_node``: ``[--executor single|events] [--ros-args ...]``."""
-    argv = sys.argv if args is None else args
-    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control controller node')
-    executor_name = opts.executor or DEFAULT_EXECUTOR
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = ros_msgs.StopFlag()
-    node = None
-    executor = None
-    try:
-        node = ControllerNode(executor_name)
-        executor = ros_msgs.make_executor(executor_name)
-        executor.add_node(node)
-        ros_msgs.settle_heap()
-        while rclpy.ok() and not stop.is_set():
-            executor.spin_once(timeout_sec=0.1)
-        node.finish()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as exc:
-        print(f'controller_node: {exc}', file=sys.stderr)
-        return 1
-    finally:
-        ros_msgs.shutdown_executor(executor)
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return node_main.run_node(args, name=NODE_NAME,
+                              description='damper_control controller node',
+                              make_node=ControllerNode, body=_spin,
+                              default_executor=DEFAULT_EXECUTOR)
 
 
 if __name__ == '__main__':
