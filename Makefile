@@ -10,7 +10,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak fuzz clean venv
+.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv
 
 venv: $(STAMP)
 
@@ -36,8 +36,12 @@ test: $(STAMP)
 bench: $(STAMP)
 	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done
 
+# Two runs under load (plain, then the controller's real-time options), sender SCHED_FIFO.
 soak: $(STAMP)
 	$(PY) bench/bench_soak.py --minutes 10
+
+soak-short: $(STAMP)
+	$(PY) bench/bench_soak.py --minutes 2
 
 fuzz: $(STAMP)
 	$(PY) bench/fuzz_controller.py

@@ -17,11 +17,22 @@ and the dropout: the first failsafe command within sensor_timeout + one watchdog
 the last sample, watchdog commands during the gap, and the hysteresis (recovery_samples
 answers still failsafe, then control) when the stream resumes.
 
+Under load (issue 13): ``--load N`` (default 2) CPU-bound processes of normal priority run
+beside it, and this process (the sender, standing in for a sensor driver that a vehicle
+runs at real-time priority) runs at SCHED_FIFO ``--sender-priority`` (default 60) where the
+OS allows it, so that the figures are the node's. The soak runs twice in one call: the
+controller without real-time options, then with ``rt_priority`` (``--rt-priority``,
+default 50), ``rt_mlockall`` and ``rt_cpus`` (``--rt-cpus``, default none); ``--runs plain``
+or ``--runs rt`` runs one. A closing table puts the two runs side by side: dropped samples,
+failsafe entries on clean input, round trip p50/p99/max, the time to detect the dropout.
+
 ``--handler-cost N`` instead times the sample handler in this process (a node whose
 publisher keeps the bytes; no DDS): N clean four-damper samples through ``_on_ride``, per-call
 p50/p99/mean; ``--root DIR`` imports damper_control from another checkout (before/after).
 
-Usage: ``python bench/bench_soak.py [--minutes 10] [--fault-at S] [--no-recorder]``,
+Usage: ``python bench/bench_soak.py [--minutes 10] [--load 2] [--sender-priority 60]
+[--runs both|plain|rt] [--fault-at S] [--no-recorder]`` (``make soak``: 10 minutes,
+``make soak-short``: 2 minutes, both runs),
 ``python bench/bench_soak.py --handler-cost 50000 [--root DIR]``.
 """
 
@@ -113,7 +124,22 @@ def handler_cost(n, kind='clean'):
 
 # ---------------------------------------------------------------------------- soak
 
-def soak(minutes, rate, fault_at, gap, record, executor):
+def _normal_priority():
+    """Children start at normal priority, whatever this (maybe SCHED_FIFO) process runs at."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    except OSError:
+        pass
+
+
+def start_load(n):
+    """Start n CPU-bound processes of normal priority; returns them."""
+    return [subprocess.Popen([sys.executable, '-c', 'while True: pass'],
+                             preexec_fn=_normal_priority, start_new_session=True)
+            for _ in range(n)]
+
+
+def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
     from damper_control.ros import msgs as ros_msgs, transport as ros_transport
     from damper_control.core.curves import load_curve
     from damper_control.tools.scenario import default_curve_path
@@ -126,8 +152,11 @@ def soak(minutes, rate, fault_at, gap, record, executor):
     procs = {}
     ctrl_cmd = [sys.executable, '-m', 'damper_control.ros.controller_node', '--executor', executor,
                 '--ros-args', '--log-level', 'error', '-p', f'dampers:=[{",".join(DAMPERS)}]']
+    for item in rt:
+        ctrl_cmd += ['-p', item]
     procs['controller'] = subprocess.Popen(ctrl_cmd, stdout=subprocess.PIPE, text=True,
-                                           env=env, start_new_session=True)
+                                           env=env, start_new_session=True,
+                                           preexec_fn=_normal_priority)
     if record:
         topics = ','.join((ros_msgs.TOPIC_RIDE_HEIGHT, ros_msgs.TOPIC_DAMPING_CMD,
                            ros_msgs.TOPIC_DIAGNOSTICS))
@@ -135,7 +164,8 @@ def soak(minutes, rate, fault_at, gap, record, executor):
             [sys.executable, '-m', 'damper_control.ros.recorder_node', '--ros-args',
              '--log-level', 'error', '-p', f'bag:={tmp / "bag"}', '-p', f'topics:=[{topics}]',
              '-p', 'qos_depth:=10000'],
-            stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)
+            stdout=subprocess.PIPE, text=True, env=env, start_new_session=True,
+            preexec_fn=_normal_priority)
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import JointState
@@ -205,8 +235,8 @@ def soak(minutes, rate, fault_at, gap, record, executor):
         t0 = time.perf_counter()
         next_rss = t0
         print(f'soak: {minutes:g} min at {rate:g} Hz, dropout of {gap * 1e3:g} ms at '
-              f'{fault_at:g} s, domain {domain}, recorder {"on" if record else "off"}',
-              flush=True)
+              f'{fault_at:g} s, domain {domain}, recorder {"on" if record else "off"}, '
+              f'controller options {list(rt) or "none"}', flush=True)
         for k in range(n_total):
             if k_gap0 <= k < k_gap1:
                 continue  # the dropout
@@ -332,9 +362,9 @@ def _report(c):
           f'{last.get("samples_rejected", "?")}; dropped outside the dropout '
           f'{sum(r["dropped"] for r in rows)}')
     print(f'dropout {1e3 * c["gap"]:g} ms: first failsafe command {first_fs:.1f} ms after the '
-          f'last sample (limit sensor_timeout + watchdog_period = 25 ms; + one sample period '
-          f'= 21 ms), {wd_gap.size} watchdog commands in the gap; after it {held} answers '
-          f'still failsafe (recovery_samples = 10), then control')
+          f'last sample (limit sensor_timeout + one sample period = 21 ms), {wd_gap.size} '
+          f'watchdog commands in the gap; after it {held} answers still failsafe '
+          f'(recovery_samples = 10), then control')
     print(f'watchdog commands in the gap, ms after the last sample: '
           f'{np.round((wd_gap - t_last) * 1e-6, 1).tolist()}')
     ws = np.array(c['watchdog_stamps'][:len(wd_gap) + 0], dtype=np.int64)
@@ -365,7 +395,17 @@ def _report(c):
     if rec:
         print(f'recorder: {rec.get("messages")} messages, {rec.get("flushes")} flushes, '
               f'counts {rec.get("counts")}')
-    return rows
+    ok_all = (got > 0) & ~skipped & ~in_fault
+    rtt_all = (got[ok_all] - sent[ok_all]) * 1e-3
+    entries = int(last.get('failsafe_entries', 0)) if last else 0
+    return {'dropped': sum(r['dropped'] for r in rows),
+            'failsafe entries on clean input': max(entries - 1, 0) if wd_gap.size else entries,
+            'failsafe answers on clean input': clean_fs,
+            'rtt p50 us': float(np.percentile(rtt_all, 50)) if rtt_all.size else float('nan'),
+            'rtt p99 us': float(np.percentile(rtt_all, 99)) if rtt_all.size else float('nan'),
+            'rtt max us': float(rtt_all.max()) if rtt_all.size else float('nan'),
+            'dropout detected ms': first_fs, 'sender stalls': int(stalls.size),
+            'realtime': c['done'].get('controller', {}).get('realtime', '?')}
 
 
 def main():
@@ -380,6 +420,13 @@ def main():
     ap.add_argument('--executor', default='events', choices=('events', 'single'))
     ap.add_argument('--handler-cost', type=int, default=0, metavar='N')
     ap.add_argument('--root', default=str(ROOT), help='checkout to import damper_control from')
+    ap.add_argument('--load', type=int, default=2, help='CPU-bound processes beside (2)')
+    ap.add_argument('--sender-priority', type=int, default=60,
+                    help='SCHED_FIFO priority of this sender (0: normal)')
+    ap.add_argument('--runs', choices=('both', 'plain', 'rt'), default='both')
+    ap.add_argument('--rt-priority', type=int, default=50,
+                    help="the controller's rt_priority in the rt run")
+    ap.add_argument('--rt-cpus', default='', help="the controller's rt_cpus in the rt run")
     args = ap.parse_args()
     sys.path.insert(0, str(Path(args.root).resolve()))
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
@@ -391,8 +438,40 @@ def main():
                   f'{r["p99 us"]:.2f} us, mean {r["mean us"]:.2f} us (load average '
                   f'{os.getloadavg()[0]:.2f})', flush=True)
         return
-    soak(args.minutes, args.rate, args.fault_at, args.gap, not args.no_recorder,
-         args.executor)
+    from damper_control.ros import realtime
+    load = start_load(args.load)
+    try:
+        if args.sender_priority:
+            res = realtime.apply(args.sender_priority)
+            print(f'sender: {realtime.summary(res)}; {args.load} CPU-bound load processes',
+                  flush=True)
+        rt_opts = [f'rt_priority:={args.rt_priority}', 'rt_mlockall:=true']
+        if args.rt_cpus:
+            rt_opts.append(f'rt_cpus:={args.rt_cpus}')
+        runs = {'plain': (), 'rt': tuple(rt_opts)}
+        chosen = ('plain', 'rt') if args.runs == 'both' else (args.runs,)
+        results = {}
+        for name in chosen:
+            results[name] = soak(args.minutes, args.rate, args.fault_at, args.gap,
+                                 not args.no_recorder, args.executor, runs[name])
+    finally:
+        for p in load:
+            p.kill()
+            p.wait()
+    print()
+    print(f'soak under load: {args.minutes:g} min x {len(chosen)} runs, {args.load} CPU-bound '
+          f'processes, sender SCHED_FIFO {args.sender_priority or "off"} '
+          f'({os.cpu_count()} cores)')
+    keys = [k for k in next(iter(results.values())) if k != 'realtime']
+    print(f'{"":34s}' + ''.join(f'{name:>16s}' for name in chosen))
+    for k in keys:
+        print(f'{k:34s}' + ''.join(
+            f'{results[n][k]:>16.1f}' if isinstance(results[n][k], float)
+            else f'{results[n][k]:>16d}' for n in chosen))
+    for n in chosen:
+        print(f'{n}: controller real-time options: {results[n]["realtime"]}')
+    print('targets with the options: 0 dropped, 0 failsafe entries on clean input, rtt p99 '
+          '<= 1.5 ms, dropout detected within sensor_timeout + one period = 21 ms')
 
 
 if __name__ == '__main__':
