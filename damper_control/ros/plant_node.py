@@ -15,7 +15,10 @@ Each sample k (stamp ``round(k dt 1e9)`` ns) publishes ``/suspension/ride_height
   that answers it (same stamp) and steps; a missing answer is counted, the latest command
   received is held, and the run goes on;
 - ``pace:=realtime`` steps on the wall clock at 1/dt with the latest command, counting those
-  that were late (not the answer of the previous sample).
+  that were late (not the answer of the previous sample). ``rt_priority`` (SCHED_FIFO),
+  ``rt_mlockall`` and ``rt_cpus`` are applied at start as in controller_node
+  (:mod:`damper_control.ros.realtime`; a refusal is one line and the ``realtime`` value on
+  /diagnostics, the plant runs on).
 
 Counts (in the ``done`` line and on /diagnostics, which the recorder keeps in the bag's
 metadata): ``timeouts`` (lockstep answers that did not come in time), ``late`` (realtime: the
@@ -39,7 +42,7 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from damper_control.ros import msgs as ros_msgs, node_main
+from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
 from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
@@ -61,6 +64,12 @@ class PlantNode(Node):
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         p = self._declare()
+        self.realtime = realtime.apply(p['rt_priority'], p['rt_mlockall'],
+                                       realtime.parse_cpus(p['rt_cpus']))
+        for _, applied, text in self.realtime:
+            if not applied:  # one line, and the plant runs on without the option
+                print(f'{NODE_NAME}: real-time option not applied: {text}', file=sys.stderr,
+                      flush=True)
         self.pace = p['pace']
         if self.pace not in PACES:
             raise ValueError(f'pace: {self.pace!r} is not one of {list(PACES)}')
@@ -202,6 +211,12 @@ class PlantNode(Node):
              '(run_scenario --set)', {}),
             ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
              'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
+            # Real-time options (ros/realtime.py; they matter in pace realtime).
+            ('rt_priority', 0, 'SCHED_FIFO priority of the process, applied at start (0: off)',
+             {'lo': 0, 'hi': realtime.PRIORITY_MAX}),
+            ('rt_mlockall', False, 'lock current and future memory pages at start', {}),
+            ('rt_cpus', '', "CPU set of the process at start, like taskset's list ('': all)",
+             {'dynamic': True}),
         ]
         out = {}
         for name, default, doc, opts in specs:
@@ -393,6 +408,7 @@ class PlantNode(Node):
         st = DiagnosticStatus(name=f'{self.get_name()}: plant', hardware_id='damper_control',
                               level=level, message=self.error or self.state)
         st.values = [KeyValue(key=k, value=str(v)) for k, v in self.summary().items()]
+        st.values.append(KeyValue(key='realtime', value=realtime.summary(self.realtime)))
         msg.status = [st]
         self._diag_pub.publish(msg)
 
