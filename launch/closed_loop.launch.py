@@ -2,7 +2,11 @@
 
     ros2 launch damper_control closed_loop.launch.py [pace:=lockstep] [mode:=curve]
         [curve:=<params file>] [road_grade:=D] [speed_kmh:=50.0] [duration:=50.0]
-        [seed:=1] [bag:=runs/closed_loop] [passive_c:=1250.0]
+        [seed:=1] [bag:=runs/closed_loop] [passive_c:=1250.0] [lifecycle:=false]
+
+``lifecycle:=true`` starts the controller unconfigured (``autostart:=false``) and drives
+its transitions from the launch: configure at start, activate once it is inactive (the
+way a lifecycle manager brings a safety-relevant node up).
 
 The same nodes and parameters as ``run_scenario --transport ros`` (damper_control.ros.transport)
 uses: lockstep subscriptions are reliable, the controller runs on simulation time, the plant
@@ -33,6 +37,7 @@ ARGS = {
     'duration': ('50.0', 'simulated time, s'),
     'seed': ('1', 'road seed'),
     'bag': ('runs/closed_loop', 'bag directory (must not exist or be empty)'),
+    'lifecycle': ('false', 'true: the launch configures and activates the controller'),
 }
 BODY_MODES = ('skyhook', 'add', 'sh_add', 'groundhook')
 
@@ -59,12 +64,16 @@ def _nodes(context):
             'cmd_qos': qos,
             'publish_first': 'body_motion' if arg['mode'] in BODY_MODES else 'ride_height',
         }])
-    controller = Node(
-        package='damper_control', executable='controller_node', name='controller_node',
-        output='screen',
-        parameters=[curve, {'mode': arg['mode'], 'model': arg['model'],
-                            'passive_c': passive_c, 'qos': qos, 'failsafe_on_stop': False,
-                            'wait_cmd_subscribers': 2, 'use_sim_time': True}])
+    ctrl_params = [curve, {'mode': arg['mode'], 'model': arg['model'],
+                           'passive_c': passive_c, 'qos': qos, 'failsafe_on_stop': False,
+                           'wait_cmd_subscribers': 2, 'use_sim_time': True}]
+    before, after = [], []
+    if arg['lifecycle'] == 'true':
+        controller, before, after = _managed_controller(ctrl_params)
+    else:
+        controller = Node(
+            package='damper_control', executable='controller_node', name='controller_node',
+            output='screen', parameters=ctrl_params)
     recorder = Node(
         package='damper_control', executable='recorder_node', name='recorder_node',
         output='screen',
@@ -74,7 +83,30 @@ def _nodes(context):
     end = RegisterEventHandler(OnProcessExit(
         target_action=plant,
         on_exit=[EmitEvent(event=Shutdown(reason='plant_node finished the run'))]))
-    return [recorder, controller, plant, end]
+    return before + [recorder, controller] + after + [plant, end]
+
+
+def _managed_controller(params):
+    """-> (the controller as a lifecycle node, actions before it, actions after it).
+
+    Before: activate once it is inactive; after: configure it.
+    """
+    from launch.events import matches_action
+    from launch_ros.actions import LifecycleNode
+    from launch_ros.event_handlers import OnStateTransition
+    from launch_ros.events.lifecycle import ChangeState
+    from lifecycle_msgs.msg import Transition
+    node = LifecycleNode(package='damper_control', executable='controller_node',
+                         name='controller_node', namespace='', output='screen',
+                         parameters=params + [{'autostart': False}])
+
+    def change(transition):
+        return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
+                                           transition_id=transition))
+    activate = RegisterEventHandler(OnStateTransition(
+        target_lifecycle_node=node, goal_state='inactive',
+        entities=[change(Transition.TRANSITION_ACTIVATE)]))
+    return node, [activate], [change(Transition.TRANSITION_CONFIGURE)]
 
 
 def generate_launch_description():

@@ -39,3 +39,19 @@ def test_launch_description_declares_the_arguments_and_three_nodes():
     nodes = [a for a in actions if a.__class__.__name__ == 'Node']
     names = sorted(n.node_executable for n in nodes)
     assert names == ['controller_node', 'plant_node', 'recorder_node']
+
+
+def test_lifecycle_true_makes_the_launch_drive_the_controllers_transitions():
+    launch, mod = _load()
+    ctx = launch.LaunchContext()
+    ctx.launch_configurations.update({k: v for k, (v, _) in mod.ARGS.items()})
+    ctx.launch_configurations['lifecycle'] = 'true'
+    try:
+        actions = mod._nodes(ctx)
+    except LookupError as exc:
+        pytest.skip(f'package share not found: {exc}')
+    kinds = [a.__class__.__name__ for a in actions]
+    assert kinds.count('LifecycleNode') == 1 and kinds.count('Node') == 2
+    # configure is emitted after the node starts; activate waits for 'inactive'.
+    assert kinds.index('EmitEvent') > kinds.index('LifecycleNode')
+    assert kinds.index('RegisterEventHandler') < kinds.index('LifecycleNode')
