@@ -239,17 +239,9 @@ class ControllerNode(LifecycleNode):
         self._sim = False
         self._autostarting = False
         self._declare()
-        p = {k: self.get_parameter(k).value for k in ('rt_priority', 'rt_mlockall', 'rt_cpus')}
-        try:
-            cpus = realtime.parse_cpus(p['rt_cpus'])
-        except ValueError as exc:
-            raise ValueError(str(exc)) from None
-        self.realtime = realtime.apply(p['rt_priority'], p['rt_mlockall'], cpus)
-        for _, applied, text in self.realtime:
-            if not applied:
-                # One line, and the node runs on without the option.
-                print(f'{NODE_NAME}: real-time option not applied: {text}', file=sys.stderr,
-                      flush=True)
+        self.realtime = realtime.apply_at_start(
+            NODE_NAME, *(self.get_parameter(k).value
+                         for k in ('rt_priority', 'rt_mlockall', 'rt_cpus')))
         from diagnostic_msgs.msg import DiagnosticArray
         from sensor_msgs.msg import JointState
         from std_srvs.srv import Trigger

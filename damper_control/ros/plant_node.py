@@ -64,12 +64,8 @@ class PlantNode(Node):
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         p = self._declare()
-        self.realtime = realtime.apply(p['rt_priority'], p['rt_mlockall'],
-                                       realtime.parse_cpus(p['rt_cpus']))
-        for _, applied, text in self.realtime:
-            if not applied:  # one line, and the plant runs on without the option
-                print(f'{NODE_NAME}: real-time option not applied: {text}', file=sys.stderr,
-                      flush=True)
+        self.realtime = realtime.apply_at_start(NODE_NAME, p['rt_priority'], p['rt_mlockall'],
+                                                p['rt_cpus'])
         self.pace = p['pace']
         if self.pace not in PACES:
             raise ValueError(f'pace: {self.pace!r} is not one of {list(PACES)}')

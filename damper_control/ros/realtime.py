@@ -99,6 +99,21 @@ def apply(priority=0, lock_memory=False, cpus=()):
     return out
 
 
+def apply_at_start(node_name, priority=0, lock_memory=False, cpus=''):
+    """Apply the options of a node at start; each refusal is one line on stderr.
+
+    ``cpus`` as :func:`parse_cpus` takes it (ValueError for a bad list). Returns the
+    results of :func:`apply` (for the node's /diagnostics).
+    """
+    import sys
+    results = apply(priority, lock_memory, parse_cpus(cpus))
+    for _, applied, text in results:
+        if not applied:  # and the node runs on without it
+            print(f'{node_name}: real-time option not applied: {text}', file=sys.stderr,
+                  flush=True)
+    return results
+
+
 def summary(results):
     """One line for a log and a diagnostics value: ``'SCHED_FIFO priority 50; ...'``."""
     return '; '.join(text for _, _, text in results) or 'off'
