@@ -65,6 +65,17 @@ to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``e
 out)``; ``out`` is the guard's own ``(m,)`` buffer, valid only during the call (copy or
 encode it there).
 
+Replay (a recorded bag -> the node's commands, bit for bit): build the guard as the node's
+configure does, ``SampleGuard(build_law(params), GuardConfig.from_values(params), emit)``
+with the node's parameters (a missing one comes from config/controller.yaml, as in the
+node), then feed the recorded messages in their order: :meth:`SampleGuard.ride` for each
+ride_height message (``stamp``, ``position``, ``velocity``, ``names``, ``n_effort`` as
+decoded, ``rx_ns`` = its receive time on the watchdog's clock: in a lockstep run the
+stamp), :meth:`SampleGuard.body` for each body_motion message, and :meth:`SampleGuard.tick`
+where the node's watchdog ran (its commands carry the tick time as stamp). The node calls
+exactly these; its fast path :meth:`SampleGuard.ride_fixed` gives the same commands as
+``ride`` (tested).
+
 State (read by the node's diagnostics; write none of it): ``stage`` (m,) int8,
 ``failsafe_samples`` / ``substituted`` / ``entries`` (m,) int64 per damper, counters
 ``handled``, ``rejected``, ``failsafe_sent``, ``failsafe_entries`` (episodes: from no damper
