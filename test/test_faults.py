@@ -265,3 +265,24 @@ def test_a_valid_limit_change_applies_at_the_next_sample(rig):
 def test_hard_limits_must_be_sane_at_start(ctx, over):
     with pytest.raises(ValueError, match='c_min, c_max'):
         Rig(ctx, **over)
+
+
+def test_an_error_in_a_transition_commands_failsafe_and_unconfigures(ctx, monkeypatch):
+    from lifecycle_msgs.msg import State
+    from rclpy.lifecycle import TransitionCallbackReturn
+    node = cn.ControllerNode(context=ctx, parameter_overrides=[
+        Parameter('dampers', value=list(DAMPERS)), Parameter('autostart', value=False)])
+    try:
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        node._cmd_pub = cmd = Recorder()
+
+        def broken():
+            raise RuntimeError('a bug in activate')
+        monkeypatch.setattr(node, '_start_listening', broken)
+        assert node.trigger_activate() == TransitionCallbackReturn.ERROR
+        sent = cmd.take()
+        assert len(sent) == 1 and np.all(sent[0].effort == FS)  # failsafe, never silence
+        assert node._state_machine.current_state[0] == State.PRIMARY_STATE_UNCONFIGURED
+        assert node.state_label == 'unconfigured' and node._guard is None
+    finally:
+        node.destroy_node()
