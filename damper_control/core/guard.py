@@ -564,7 +564,8 @@ class SampleGuard:
         bok = self.body_ok
         velocity = () if velocity is None else velocity
         effort = () if effort is None else effort
-        if names is None and len(velocity) == 2 * m and len(effort) == 2 * m:
+        if len(velocity) == 2 * m and len(effort) == 2 * m and n_position in (0, 2 * m) and (
+                names is None or tuple(names) == self.body_names):
             raw[:2 * m] = velocity
             raw[2 * m:] = effort[0::2]
             bok.fill(True)
