@@ -204,10 +204,13 @@ _TYPE_WORDS = {Parameter.Type.BOOL: 'a boolean', Parameter.Type.INTEGER: 'an int
                'a list of integers'}
 
 
-def _values_error(values):
-    """Validate a full parameter set -> ``(law, config)``; ValueError naming the problem."""
+def validate(values, limits):
+    """Validate a full parameter set -> ``(law, config)``; ValueError naming the problem.
+
+    ``limits``: the damper's own ``(c_min, c_max)`` (:func:`damper_limits` of the model).
+    """
     law = build_law(values)
-    lo, hi = damper_limits(values.get('model'))
+    lo, hi = limits
     if law.c_min < lo or law.c_max > hi:
         raise ValueError(f'c_min, c_max: [{law.c_min:g}, {law.c_max:g}] N s/m outside the '
                          f'{values.get("model")} damper\'s own [{lo:g}, {hi:g}] (config/'
@@ -294,6 +297,8 @@ class ControllerNode(LifecycleNode):
                     raise ValueError('c_min, c_max: need 0 <= c_min < c_max, '
                                      f'got {c_min}, {value}')
                 limits = (float(c_min), float(value))
+        # model is read-only: its damper's limits are read once, not at every change.
+        self._damper_limits = damper_limits(self.get_parameter('model').value)
         if self.get_parameter('qos').value not in ('sensor', 'reliable'):
             raise ValueError(f"qos: expected 'sensor' or 'reliable', got "
                              f'{self.get_parameter("qos").value!r}')
@@ -337,7 +342,7 @@ class ControllerNode(LifecycleNode):
                                            reason=f'{p.name}: cannot be unset')
             values[p.name] = p.value
         try:
-            law, config = _values_error(values)
+            law, config = validate(values, self._damper_limits)
         except (ValueError, TypeError) as exc:
             self.get_logger().warn(f'rejected parameter change: {exc}')
             return SetParametersResult(successful=False, reason=str(exc))
@@ -370,7 +375,7 @@ class ControllerNode(LifecycleNode):
     def on_configure(self, state):
         """Load and validate everything, build the guard and the command publisher."""
         try:
-            law, config = _values_error(self._values())
+            law, config = validate(self._values(), self._damper_limits)
         except (ValueError, TypeError) as exc:
             self.config_error = str(exc)
             if not self._autostarting:  # else main() prints it: one line
