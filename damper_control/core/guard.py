@@ -335,23 +335,26 @@ class SampleGuard:
         self.names = law.dampers
         m = self.m = len(law.dampers)
         self.body_names = body_motion_names(law.dampers)
-        # The law's inputs (what laws.commands reads) and the output buffer.
-        self.v = np.zeros(m)
-        self.zs = np.zeros(m)
-        self.zsa = np.zeros(m)
-        self.zu = np.zeros(m)
-        self.out = np.zeros(m)
         # Raw values of one message, in damper order: positions then velocities.
         self._pv = np.zeros(2 * m)
         self._pos = self._pv[:m]
         self._vel = self._pv[m:]
+        # The law's inputs (what laws.commands reads) and the output buffer; v is the
+        # message's velocity buffer itself (or the estimate written over it): no copy.
+        self.v = self._vel
+        self.zs = np.zeros(m)
+        self.zsa = np.zeros(m)
+        self.zu = np.zeros(m)
+        self.out = np.zeros(m)
         self._abs = np.zeros(2 * m)
         self._okpv = np.zeros(2 * m, dtype=bool)
         self.ok = np.zeros(m, dtype=bool)  # per damper: valid in the latest sample
+        self._ok_true = False  # ok is all True (so the fast path need not fill it)
         self._body_raw = np.zeros(3 * m)  # zs, zu, zsa of the latest body message
         self._babs = np.zeros(3 * m)
         self._bok = np.zeros(3 * m, dtype=bool)
         self.body_ok = np.ones(m, dtype=bool)
+        self._body_all_ok = True
         self._estimator = VelocityEstimator(m, config.velocity_cutoff_hz)
         # Substitutes: the last valid values per damper.
         self.v_sub = np.zeros(m)
@@ -361,6 +364,9 @@ class SampleGuard:
         # Stages.
         self.stage = np.zeros(m, dtype=np.int8)
         self.last_good = np.full(m, _NEVER, dtype=np.int64)  # sensor time, ns
+        # The stamp of the latest fast-path answer (every damper valid): last_good of every
+        # damper, written into last_good only when the stage machine runs.
+        self._last_fast = _NEVER
         self.good_run = np.zeros(m, dtype=np.int64)
         self._entry_ring = np.full((m, max(config.latch_count, 1)), _NEVER, dtype=np.int64)
         self._entry_pos = np.zeros(m, dtype=np.int64)
@@ -399,6 +405,7 @@ class SampleGuard:
         m = self.m
         self._lim_pv = np.concatenate([np.full(m, config.max_deflection),
                                        np.full(m, config.max_velocity)])
+        self._lim_seq = tuple(self._lim_pv.tolist())
         self._lim_body = np.concatenate([np.full(2 * m, config.max_velocity),
                                          np.full(m, config.max_accel)])
         self._timeout_ns = int(round(config.sensor_timeout * 1e9))
@@ -419,6 +426,7 @@ class SampleGuard:
             if law.needs_body and not self.law.needs_body:
                 self._body_stamp = -1
                 self.body_ok.fill(True)
+                self._body_all_ok = True
             self.law = law
             if not law.needs_body:
                 self._pending = None
@@ -478,28 +486,42 @@ class SampleGuard:
         ``values``: instead, one ``(2m,)`` sequence of positions then velocities (the
         node's fixed-layout decoder gives that). Same result as :meth:`ride`.
         """
-        n_out = self._flush_pending()
+        n_out = self._flush_pending() if self._pending is not None else 0
         if values is not None:
             self._pv[:] = values
+            # NaN fails every comparison: one chained test per value catches NaN, inf and
+            # range at once (on the decoder's tuple: cheaper than numpy for a few dampers).
+            all_ok = True
+            for x, lim in zip(values, self._lim_seq):
+                if not -lim <= x <= lim:
+                    all_ok = False
+                    break
         else:
             self._pos[:] = position
             self._vel[:] = velocity
+            np.abs(self._pv, out=self._abs)
+            np.less_equal(self._abs, self._lim_pv, out=self._okpv)
+            all_ok = bool(self._okpv.all())
         if not (self.last_stamp < stamp < STAMP_LIMIT) and self._bad_stamp(stamp):
             return n_out + (1 if -STAMP_LIMIT <= stamp < STAMP_LIMIT else 0)
-        self._accept_stamp(stamp)
-        # NaN fails every comparison: |x| <= limit catches NaN, inf and range at once.
-        np.abs(self._pv, out=self._abs)
-        np.less_equal(self._abs, self._lim_pv, out=self._okpv)
-        m = self.m
+        self.last_stamp = stamp
+        if self._back_run:
+            self._back_run = 0
+            self._back_stamp = -1
         ok = self.ok
-        if self._okpv.all():
-            ok.fill(True)
+        if all_ok:
+            if not self._ok_true:
+                ok.fill(True)
+                self._ok_true = True
         else:
+            m = self.m
+            np.abs(self._pv, out=self._abs)
+            np.less_equal(self._abs, self._lim_pv, out=self._okpv)
             np.logical_and(self._okpv[:m], self._okpv[m:], out=ok)
+            self._ok_true = False
             self._value_faults(range(m), self._pos, self._vel, ok)
-        self.v[:] = self._vel
         self._estimator.reset()
-        return n_out + self._accept(stamp, rx_ns)
+        return n_out + self._accept(stamp, rx_ns, all_ok)
 
     def _flush_pending(self):
         """Answer a held body-mode sample whose body message never came (0 or 1 command)."""
@@ -517,6 +539,7 @@ class SampleGuard:
             return 1 if -STAMP_LIMIT <= stamp < STAMP_LIMIT else 0
         self._accept_stamp(stamp)
         ok = self.ok
+        self._ok_true = False
         m = self.m
         if any(k not in (0, n) for k in sizes) or not n or not (sizes[0] or sizes[1]):
             if any(k not in (0, n) for k in sizes):
@@ -536,7 +559,6 @@ class SampleGuard:
         self._value_faults(order, self._pos if has_p else None, self._vel if has_v else None,
                            ok)
         if has_v:
-            self.v[:] = self._vel
             self._estimator.reset()
         else:
             # Position only: estimate v_d; an invalid damper's estimator input is held.
@@ -602,6 +624,7 @@ class SampleGuard:
                                 f'acceleration {za} (limits {self.config.max_velocity}, '
                                 f'{self.config.max_accel})')
                     bok[i] = False
+        self._body_all_ok = bool(bok.all())
         self.zs[:] = raw[0:2 * m:2]
         self.zu[:] = raw[1:2 * m:2]
         self.zsa[:] = raw[2 * m:]
@@ -657,10 +680,10 @@ class SampleGuard:
             self._back_run = 0
             self._back_stamp = -1
 
-    def _accept(self, stamp, rx_ns):
+    def _accept(self, stamp, rx_ns, all_ok=False):
         """Grade the checked sample (``self.ok``) and answer it (or wait for its body)."""
         ok = self.ok
-        if ok.any():
+        if all_ok or ok.any():
             self.rx_last = rx_ns
             if self.timed_out:
                 self.timed_out = False
@@ -670,25 +693,26 @@ class SampleGuard:
         if self.law.needs_body and self._body_stamp != stamp:
             self._pending = stamp
             return 0
-        return self._answer(stamp)
+        return self._answer(stamp, all_ok)
 
-    def _answer(self, stamp):
+    def _answer(self, stamp, all_ok=False):
         """Compute and emit the answer of sample ``stamp`` from the checked values."""
         self._pending = None
         if stamp <= self._last_answer:
             return 0
         ok = self.ok
         law = self.law
-        if law.needs_body and not self.body_ok.all():
+        if law.needs_body and not self._body_all_ok:
             ok &= self.body_ok
-        if not self._abnormal and ok.all():
+            self._ok_true = all_ok = False
+        if not self._abnormal and (all_ok or ok.all()):
             # The fast path: every damper valid and ok.
             if law.needs_body:
                 self.zs_sub[:] = self.zs
                 self.zsa_sub[:] = self.zsa
                 self.zu_sub[:] = self.zu
             self.v_sub[:] = self.v
-            self.last_good.fill(stamp)
+            self._last_fast = stamp
             laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu, law.c_min,
                           law.c_max, self.out)
         else:
@@ -705,6 +729,9 @@ class SampleGuard:
         law = self.law
         fs = self.config.failsafe_c
         any_fs = False
+        if self._last_fast != _NEVER:
+            self.last_good.fill(self._last_fast)
+            self._last_fast = _NEVER
         for i in range(self.m):
             s = st[i]
             if ok[i]:
@@ -807,6 +834,7 @@ class SampleGuard:
             # Entry times and substitutes of the old clock mean nothing on the new one.
             self._entry_ring.fill(_NEVER)
             self.last_good.fill(_NEVER)
+            self._last_fast = _NEVER
             for i in range(self.m):  # the samples before were answered with failsafe_c
                 if self.stage[i] < FAILSAFE:
                     self._enter_failsafe(i, stamp)
@@ -896,7 +924,8 @@ class SampleGuard:
         out = []
         for i, name in enumerate(self.names):
             s = int(self.stage[i])
-            if s == OK and self.last_good[i] == _NEVER and not self.timed_out:
+            if s == OK and self.last_good[i] == _NEVER and self._last_fast == _NEVER and \
+                    not self.timed_out:
                 out.append((name, 'stale'))
             else:
                 out.append((name, STAGES[s]))
