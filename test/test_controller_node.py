@@ -460,3 +460,22 @@ def test_process_starts_with_no_arguments_and_stops_on_a_signal(sig):
         if p.poll() is None:
             p.kill()
             p.wait()
+
+
+def test_the_dampers_stages_are_recorded_in_a_dds_bag(tmp_path):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.serialization import deserialize_message
+
+    from damper_control.bag import BagReader
+    from damper_control.ros import transport as ros_transport
+    from damper_control.tools.scenario import Scenario
+    out = tmp_path / 'bag'
+    ros_transport.run_ros(Scenario(strategy='curve', duration=2.5, seed=3), out)
+    stages = []
+    for m in BagReader(out).messages():
+        if m.topic == ros_msgs.TOPIC_DIAGNOSTICS:
+            for st in deserialize_message(m.data, DiagnosticArray).status:
+                if st.name == 'controller_node: damper qc':
+                    stages.append({kv.key: kv.value for kv in st.values}['stage'])
+    # Clean input: the damper is ok once its first sample came (stale before).
+    assert stages and stages[-1] == 'ok' and set(stages) <= {'stale', 'ok'}
