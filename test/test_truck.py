@@ -431,11 +431,14 @@ def test_the_shipped_truck_curve_serves_the_four_cabin_dampers():
     assert (curve.c_min, curve.c_max) == (500.0, 3000.0)
     assert prov['model'] == 'truck' and prov['discard_s'] == 6.0
     # On its training road it beats both passive settings, and the file holds what the
-    # objective scores for it, exactly.
+    # objective scores for it: exactly through the series kernel that wrote it, to the
+    # fused kernel's order of summation through today's objective.
     assert prov['best_cost'] < min(prov['cost_c_min'], prov['cost_c_max'])
     ev = ob.build_evaluator(ob.CurveProblem(model='truck', duration=prov['duration_s'],
                                             road_seeds=tuple(prov['road_seeds'])))
-    assert ev.evaluate_packed(curve.packed).comfort[0] == prov['best_cost']
+    assert ev.evaluate_packed_series(curve.packed).comfort[0] == prov['best_cost']
+    assert ev.evaluate_packed(curve.packed).comfort[0] == pytest.approx(prov['best_cost'],
+                                                                        rel=1e-12)
     run = run_inproc(Scenario(model='truck', strategy='curve', duration=1.0))
     cmd = run.result.command[0]
     assert cmd.shape == (1000, 4) and np.all((cmd >= 500.0) & (cmd <= 3000.0))

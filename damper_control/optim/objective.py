@@ -1,10 +1,12 @@
 """The damping-curve objective the PSO minimises (paper section IV.B), and its executors.
 
 Cost. For each particle (a design vector of one curve form, see
-:func:`damper_control.core.curves.search_bounds`) the closed loop is simulated by
-:func:`sim_plant.simulate.simulate_batch` -- one call per particle batch and road, every
-particle of the batch on the same road -- and the cost is the ISO 2631-1 Wk-weighted RMS of
-the sprung-mass heave acceleration (m/s^2, :func:`damper_control.core.metrics.weighted_rms`);
+:func:`damper_control.core.curves.search_bounds`) the closed loop is simulated by the fused
+kernel :func:`sim_plant.fused.figures_batch` (the step of
+:func:`sim_plant.simulate.simulate_batch` with the figures summed on the fly) -- one call
+per particle batch and road, every particle of the batch on the same road -- and the cost
+is the ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration (m/s^2,
+:func:`damper_control.core.metrics.weighted_rms`);
 for a model whose body also rolls and pitches (the truck's cabin) it is the overall
 vibration total value (:func:`damper_control.core.metrics.body_vtv`: Wk heave, We roll and pitch,
 seat factors 0.63 and 0.4). With several road seeds the figures are the means over the roads.
@@ -49,6 +51,7 @@ import numpy as np
 
 from damper_control.core import curves, laws, metrics
 from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
+from sim_plant.fused import figures_batch, fused_model, FusedModel
 from sim_plant.models import MODELS
 from sim_plant.road import gq
 from sim_plant.simulate import simulate_batch
@@ -206,7 +209,8 @@ class CurveEvaluator:
     """A problem made concrete: the plant, the time step and the roads ``(K, N + 1, r)``.
 
     Picklable (it is what the executors ship to their workers). ``velocities`` are the
-    multipoint breakpoints (m/s).
+    multipoint breakpoints (m/s); ``fused``: the plant's discretisation for the fused
+    kernel (a few kB; built by :func:`build_evaluator`, else on every call).
     """
 
     problem: CurveProblem
@@ -214,6 +218,7 @@ class CurveEvaluator:
     dt: float
     roads: np.ndarray
     velocities: Tuple[float, ...] = curves.STANDARD_VELOCITIES
+    fused: Optional[FusedModel] = None
 
     @property
     def n_dims(self):
@@ -251,8 +256,34 @@ class CurveEvaluator:
     def evaluate_packed(self, packed):
         """Figures of packed curve parameters ``(P, n_packed) -> Figures (P,)``.
 
-        One :func:`simulate_batch` call per road, all P particles in it. The reference
-        damping of the exact part is mid-range, as for a curve run by ``run_scenario``.
+        One fused kernel call per road (:func:`sim_plant.fused.figures_batch`), all P
+        particles in it: the closed loop and its figures in one pass, no time series. The
+        reference damping of the exact part is mid-range, as for a curve run by
+        ``run_scenario``. Agrees with :meth:`evaluate_packed_series` to about 1e-13
+        relative (another order of summation; test_fused).
+        """
+        packed = np.ascontiguousarray(np.atleast_2d(packed), dtype=np.float64)
+        model = self.fused if self.fused is not None else _fused_model(self.plant, self.dt)
+        n_drop = int(round(self.problem.discard_s / self.dt))
+        n_p = packed.shape[0]
+        comfort, travel, tyre = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
+        for road in self.roads:
+            f = figures_batch(model, road, laws.CURVE, packed, n_drop)
+            a_w = np.sqrt(f.axes)
+            if len(model.axes) > 1:
+                comfort += metrics.overall_vtv(dict(zip(model.axes, a_w.T)))
+            else:
+                comfort += a_w[:, 0]
+            travel += np.max(np.sqrt(f.deflection), axis=1)
+            tyre += np.max(np.sqrt(f.tyre_load), axis=1)
+        k = len(self.roads)
+        return Figures(comfort / k, travel / k, tyre / k)
+
+    def evaluate_packed_series(self, packed):
+        """:meth:`evaluate_packed` through the time series: the reference path.
+
+        One :func:`simulate_batch` call per road, then :mod:`damper_control.core.metrics`
+        on the series (what a recorded run is scored with). Slower and O(P N) in memory.
         """
         packed = np.ascontiguousarray(np.atleast_2d(packed), dtype=np.float64)
         n_p = packed.shape[0]
@@ -279,6 +310,11 @@ class CurveEvaluator:
         return Figures(comfort / k, travel / k, tyre / k)
 
 
+def _fused_model(plant, dt):
+    """Return the fused kernel's model of a plant, mid-range reference damping as a curve's."""
+    return fused_model(plant, dt, 0.5 * (plant.c_min + plant.c_max))
+
+
 def build_evaluator(problem):
     """Load the model and build the roads of a :class:`CurveProblem`: ``-> CurveEvaluator``."""
     if not isinstance(problem, CurveProblem):
@@ -293,7 +329,8 @@ def build_evaluator(problem):
         roads.append(build_road(scn, plant))
     roads = np.ascontiguousarray(np.stack(roads))
     roads.setflags(write=False)
-    return CurveEvaluator(problem, plant, float(scn.dt), roads)
+    return CurveEvaluator(problem, plant, float(scn.dt), roads,
+                          fused=_fused_model(plant, float(scn.dt)))
 
 
 def _evaluate_chunk(evaluator, x):
