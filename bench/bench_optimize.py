@@ -2,8 +2,12 @@
 
 Parts (``--part``, default all):
 
-full         the paper's full budget through the tool (500 iterations x 10 particles x 50 s
-             quarter car at 1 kHz, class D, 50 km/h), wall time against the 60 s target;
+full         the kernels first: compile time (empty cache, then cached), ns per
+             particle-step of today's series kernel + metrics beside the fused kernel, and
+             the roofline ratio against a plain compiled multiply-add loop timed in the same
+             run; then the paper's full budget through the tool (500 iterations x 10
+             particles x 50 s at 1 kHz, class D, 50 km/h) for the quarter car (target 5 s)
+             and the truck (target 30 s);
 executors    serial vs --workers 2 vs a loopback dask cluster, 50 iterations of the same;
 forms        Fig. 6: best cost against iteration for multipoint, empirical, polynomial,
              full budget each, with the paper's algorithm and with ours;
@@ -23,7 +27,9 @@ is printed with every timing.
 import argparse
 import contextlib
 import dataclasses
+import math
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -56,16 +62,142 @@ def timed(label):
     sys.stdout.flush()
 
 
+# Paper budget: 500 iterations x 10 particles, 50 s of road at 1 kHz.
+BUDGET_EVALS = 5007
+FULL_TARGETS = {'quarter_car': 5.0, 'truck': 30.0}
+
+
+def _fma_loop_source():
+    """Return a plain compiled multiply-add loop: the machine's rate for the step's shape."""
+    from damper_control.core.jit import njit, prange
+
+    @njit(parallel=True)
+    def fma_loop(mt, n_steps, chunks, out):
+        # Per particle and step z = 1 + M^T x, x = z[:n]: the stacked product of the fused
+        # step alone (contiguous columns, one particle at a time), nothing else.
+        nq, rows = mt.shape
+        for c in prange(chunks.shape[0] - 1):
+            z = np.empty(rows)
+            x = np.zeros(nq)
+            for p in range(chunks[c], chunks[c + 1]):
+                for k in range(n_steps):
+                    for j in range(rows):
+                        z[j] = 1.0
+                    for q in range(nq):
+                        xq = x[q]
+                        for j in range(rows):
+                            z[j] += mt[q, j] * xq
+                    for j in range(nq):
+                        x[j] = z[j]
+                out[p] = x[0]
+    return fma_loop
+
+
+def _step_fmas(model):
+    """Multiply-adds of one particle-step of the fused kernel, from the model's dimensions."""
+    pl = model.plant
+    n, m, r, b = pl.n_states, pl.n_dampers, pl.n_road, len(model.axes)
+    rows = n + m + (b + m) + m + r      # Phi x, v_d, x' projections, deflection, tyre load
+    filt = 3 * int(np.sum(model.n_sections))   # per biquad: b0 y, b1 y - a1 yo, b2 y - a2 yo
+    return n * rows + n * m + 2 * (b + m) * m + filt
+
+
+def _timed_call(fn, repeat):
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def _kernel_figures(model_name):
+    """Series kernel vs fused kernel vs the FMA loop on 10 particles x 50 s; ns per step."""
+    from damper_control.core.jit import jit_enabled
+    ev = ob.build_evaluator(ob.CurveProblem(model=model_name, duration=50.0))
+    n_steps = ev.roads.shape[1] - 1
+    x = np.random.default_rng(0).uniform(*ev.bounds, (10, ev.n_dims))
+    packed = ev.pack(x)
+    ev.evaluate_packed(packed[:, :])          # compile / load both before timing
+    ev.evaluate_packed_series(packed[:2])
+    per = 10 * n_steps
+    t_old = _timed_call(lambda: ev.evaluate_packed_series(packed), 1 if model_name ==
+                        'truck' else 3) / per
+    t_new = _timed_call(lambda: ev.evaluate_packed(packed), 5) / per
+    a = ev.evaluate_packed(packed)
+    b = ev.evaluate_packed_series(packed)
+    rel = max(float(np.max(np.abs(getattr(a, k) / getattr(b, k) - 1)))
+              for k in ('comfort', 'travel_rms', 'tyre_load_rms'))
+    fmas = _step_fmas(ev.fused)
+    loop = _fma_loop_source()
+    # The same number of multiply-adds per step, in a matrix of the fused product's shape.
+    rows = ev.fused.mt.shape[1]
+    nq = max(4, int(round(fmas / rows)))
+    mt = np.random.default_rng(1).uniform(-1, 1, (nq, rows))
+    mt *= 0.5 / np.linalg.norm(mt[:, :nq], 2)
+    chunks = np.linspace(0, 10, 3).round().astype(np.int64)
+    out = np.empty(10)
+    loop(mt, 10, chunks, out)
+    t_fma = _timed_call(lambda: loop(mt, n_steps, chunks, out), 3) / per
+    fma_len = nq * rows
+    print(f'{model_name}: 10 particles x {n_steps} steps, JIT {jit_enabled()}, load {load()}')
+    print(f'  series kernel + metrics (today) {t_old * 1e9:8.1f} ns per particle-step '
+          f'-> paper budget {t_old * BUDGET_EVALS * n_steps:7.1f} s (extrapolated)')
+    print(f'  fused kernel                    {t_new * 1e9:8.1f} ns per particle-step '
+          f'-> paper budget {t_new * BUDGET_EVALS * n_steps:7.1f} s; x{t_old / t_new:.1f}; '
+          f'max relative difference {rel:.1e}')
+    print(f'  roofline: {fmas} multiply-adds per step (model dimensions) = '
+          f'{2 * fmas / t_new / 1e9:.2f} GFLOP/s; plain compiled FMA loop of {fma_len} '
+          f'multiply-adds per step: {t_fma * 1e9:.1f} ns = {2 * fma_len / t_fma / 1e9:.2f} '
+          f'GFLOP/s; ratio {(fmas / t_new) / (fma_len / t_fma):.2f}')
+    sys.stdout.flush()
+
+
+_COMPILE = '''
+import time
+t0 = time.perf_counter()
+import numpy as np
+from damper_control.optim import objective as ob
+ev = ob.build_evaluator(ob.CurveProblem(model='{model}', duration=7.0))
+t1 = time.perf_counter()
+ev.evaluate(np.tile(ev.bounds[0], (10, 1)))
+t2 = time.perf_counter()
+ev.evaluate(np.tile(ev.bounds[1], (10, 1)))
+t3 = time.perf_counter()
+print(f'{{t1 - t0:.2f}} {{t2 - t1 - (t3 - t2):.2f}}')
+'''
+
+
+def _compile_time(model_name, cache_dir):
+    """First-call overhead (compile or cache load) of the fused kernel in a fresh process."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
+    out = subprocess.run([sys.executable, '-c', _COMPILE.format(model=model_name)], env=env,
+                         check=True, capture_output=True, text=True).stdout.split()
+    return float(out[0]), float(out[1])
+
+
 def part_full(tmp):
-    header('full budget: optimize_curve 500 x 10 x 50 s, quarter car, class D, 50 km/h')
-    out = os.path.join(tmp, 'full_D.yaml')
-    argv = ['--model', 'quarter_car', '--form', 'multipoint', '--road-grade', 'D',
-            '--speed-kmh', '50', '--duration', '50', '--iterations', '500', '--particles',
-            '10', '--seed', '1', '--quiet', '--out', out]
-    with timed('optimize_curve (serial, target <= 60 s)'):
-        rc = cli.main(argv)
-    _, prov = curves.load_curve(out)
-    print(f'exit {rc}; PSO {prov["pso_nfev"]} evaluations, tool wall {prov["wall_time_s"]} s')
+    header('full budget: optimize_curve 500 x 10 x 50 s, class D, 50 km/h; kernels')
+    cold = os.path.join(tmp, 'numba-cold')
+    for model in ('quarter_car', 'truck'):
+        imp, first = _compile_time(model, cold)
+        _, cached = _compile_time(model, cold)
+        print(f'{model}: first call in a fresh process: compile {first:.1f} s with an empty '
+              f'cache, {cached:.2f} s from the cache (NUMBA_CACHE_DIR); imports and roads '
+              f'{imp:.1f} s')
+    for model in ('quarter_car', 'truck'):
+        _kernel_figures(model)
+    for model in ('quarter_car', 'truck'):
+        out = os.path.join(tmp, f'full_{model}.yaml')
+        argv = ['--model', model, '--form', 'multipoint', '--road-grade', 'D',
+                '--speed-kmh', '50', '--duration', '50', '--iterations', '500', '--particles',
+                '10', '--seed', '1', '--quiet', '--out', out]
+        with timed(f'optimize_curve --model {model} (serial, target <= '
+                   f'{FULL_TARGETS[model]:g} s)'):
+            rc = cli.main(argv)
+        _, prov = curves.load_curve(out)
+        print(f'exit {rc}; PSO {prov["pso_nfev"]} evaluations, tool wall '
+              f'{prov["wall_time_s"]} s, best cost {prov["best_cost"]:.6f}')
 
 
 def part_executors():

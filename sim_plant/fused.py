@@ -19,15 +19,19 @@ contiguous columns (SIMD over the rows), four states at a time; ``x' = A x + ...
 is never formed (the products ``C A``, ``C B`` are formed once when the model is built).
 The road's share of every row is the same for all particles: it is formed once per block
 of :data:`BLOCK` steps for the chunk. The chunks of particles run in parallel
-(``prange``), never the time steps. The quarter car (4 states, 1 damper, 1 road input, Wk)
-has a fast path with everything in registers, the same terms in the same order
-(:func:`_chunk_1111`; test_fused holds it to the general step bit for bit).
+(``prange``), never the time steps. From :data:`MODAL_MIN_STATES` states (the truck's 24)
+the state is carried in a real modal basis ``x = T y`` where Phi is 2 x 2 blocks: the
+exact update costs 2 n multiply-adds instead of n^2, the outputs see ``C T``. The quarter
+car (4 states, 1 damper, 1 road input, Wk) has a fast path with everything in registers,
+the same terms in the same order (:func:`_chunk_1111`; test_fused holds it to the general
+step bit for bit).
 
 Exactness. The arithmetic is the batch kernel's up to the order of summation (the products
-above, the four-state blocks, the road input summed apart). The figures agree with the
-batch kernel plus :mod:`damper_control.core.metrics` to about 1e-13 relative (test_fused
-holds them within 1e-10). A particle's figures do not depend on which other particles
-share its chunk, and ``DAMPER_CONTROL_JIT=0`` gives the same bits as numba (no fastmath).
+above, the four-state blocks, the road input summed apart; for the truck the modal basis,
+whose rounding the tyre load, a difference of large terms, shows most). The figures agree
+with the batch kernel plus :mod:`damper_control.core.metrics` to about 1e-13 relative
+(truck tyre load 3e-12; test_fused holds them within 1e-10). A particle's figures do not
+depend on which other particles share its chunk, and ``DAMPER_CONTROL_JIT=0`` gives the same bits as numba (no fastmath).
 """
 
 from dataclasses import dataclass
@@ -54,7 +58,9 @@ class FusedModel:
     rows up to a multiple of 4 states; gft ``(m, n)``: G_force transposed;
     mf ``(b + m, m)``: the projections of ``B_force``; g0, g1 ``(n, r)``: the road's first
     order hold; mr ``(b + m, r)``: the projections of ``B_road``; sos ``(b, 4, 6)`` and
-    n_sections ``(b,)``: the weightings of the axes.
+    n_sections ``(b,)``: the weightings of the axes; basis ``(n, n)``: T of a modal state
+    ``x = T y`` (None: the model's states), blocks ``(n, 2)``: Phi in it (see
+    :func:`_modal_basis`; zeros without).
     """
 
     plant: object
@@ -70,20 +76,72 @@ class FusedModel:
     sos: np.ndarray
     n_sections: np.ndarray
     alpha: float
+    basis: np.ndarray = None
+    blocks: np.ndarray = None
+
+    @property
+    def n_states(self):
+        """Number of states n."""
+        return self.plant.n_states
 
     @property
     def fast_path(self):
         """True where the specialised step applies: 4 states, 1 damper, 1 road, Wk only."""
         p = self.plant
         return ((p.n_states, p.n_dampers, p.n_road, len(self.axes)) == (4, 1, 1, 1)
-                and int(self.n_sections[0]) == 4)
+                and int(self.n_sections[0]) == 4 and self.basis is None)
 
 
-def fused_model(plant, dt, c_ref, axes=None):
+MODAL_MIN_STATES = 8    # below it the dense Phi is as cheap as the modal blocks
+MODAL_MAX_RESIDUE = 1e-13   # off-block part of T^-1 Phi T dropped, relative to its largest
+MODAL_MAX_COND = 1e6        # condition number of the modal basis accepted
+
+
+def _modal_basis(phi):
+    """Real modal basis of Phi: ``(n, n) -> (T (n, n), blocks (n, 2))`` or None.
+
+    Columns of T: the real and imaginary parts of one eigenvector of each complex pair, then
+    the real eigenvectors (paired), each of unit norm; ``T^-1 Phi T`` is then 2 x 2 blocks,
+    row j holding ``blocks[j] = (entry j, j; entry j, j ^ 1)``. None when n is odd, the
+    real eigenvalues do not pair, the basis is ill-conditioned or the blocks leave more
+    than :data:`MODAL_MAX_RESIDUE` outside.
+    """
+    n = phi.shape[0]
+    if n % 2:
+        return None
+    w, v = np.linalg.eig(phi)
+    reals = [i for i in range(n) if w[i].imag == 0.0]
+    if len(reals) % 2:
+        return None
+    cols = []
+    for i in range(n):
+        if w[i].imag > 0.0:
+            cols += [v[:, i].real, v[:, i].imag]
+    cols += [v[:, i].real for i in reals]
+    if len(cols) != n:
+        return None
+    T = np.column_stack(cols)
+    T = T / np.linalg.norm(T, axis=0)
+    if np.linalg.cond(T) > MODAL_MAX_COND:
+        return None
+    py = np.linalg.solve(T, phi @ T)
+    j = np.arange(n)
+    blocks = np.column_stack((py[j, j], py[j, j ^ 1]))
+    rest = py.copy()
+    rest[j, j] = 0.0
+    rest[j, j ^ 1] = 0.0
+    if np.max(np.abs(rest)) > MODAL_MAX_RESIDUE * np.max(np.abs(py)):
+        return None
+    return T, blocks
+
+
+def fused_model(plant, dt, c_ref, axes=None, basis='auto'):
     """Build the :class:`FusedModel` of a plant for reference damping ``c_ref (m,)``.
 
     axes: comfort axes (names of :data:`AXES`, a prefix of them); default heave only for a
-    body without roll and pitch rows, else all three.
+    body without roll and pitch rows, else all three. basis: 'state' (the model's states,
+    dense Phi), 'modal' (:func:`_modal_basis`; ValueError if it has none) or 'auto' (modal
+    from :data:`MODAL_MIN_STATES` states where it exists).
     """
     c_ref = np.asarray(np.broadcast_to(np.asarray(c_ref, dtype=np.float64),
                                        (plant.n_dampers,)), dtype=np.float64).copy()
@@ -97,7 +155,24 @@ def fused_model(plant, dt, c_ref, axes=None):
     b = len(axes)
     d = discretize(plant, dt, c_ref[None, :])
     proj = np.vstack((np.asarray(plant.C_body)[:b], plant.C_vd))
-    stacked = np.vstack((d.Phi[0], plant.C_vd, proj @ plant.A, plant.C_defl, plant.C_tyre))
+    phi, g0, g1, gf = d.Phi[0], d.G_road0[0], d.G_road1[0], d.G_force[0]
+    outputs = np.vstack((plant.C_vd, proj @ plant.A, plant.C_defl, plant.C_tyre))
+    if basis not in ('auto', 'state', 'modal'):
+        raise ValueError(f"basis {basis!r}: expected 'auto', 'state' or 'modal'")
+    modal = None
+    if basis == 'modal' or (basis == 'auto' and plant.n_states >= MODAL_MIN_STATES):
+        modal = _modal_basis(phi)
+        if modal is None and basis == 'modal':
+            raise ValueError('basis modal: Phi has no well-conditioned real modal basis')
+    blocks = np.zeros((plant.n_states, 2))
+    if modal is None:
+        stacked = np.vstack((phi, outputs))
+        T = None
+    else:
+        # x = T y: the outputs see T, the inputs T^-1; Phi's part of z is the blocks.
+        T, blocks = modal
+        stacked = np.vstack((np.zeros_like(phi), outputs @ T))
+        g0, g1, gf = (np.linalg.solve(T, a) for a in (g0, g1, gf))
 
     def c(a):
         return np.ascontiguousarray(a, dtype=np.float64)
@@ -113,19 +188,18 @@ def fused_model(plant, dt, c_ref, axes=None):
         n_sec[i] = s.shape[0]
     mt = np.zeros((-(-plant.n_states // 4) * 4, stacked.shape[0]))
     mt[:plant.n_states] = stacked.T
-    return FusedModel(plant, float(dt), c_ref, axes, mt, c(d.G_force[0].T),
-                      c(proj @ plant.B_force), c(d.G_road0[0]), c(d.G_road1[0]),
-                      c(proj @ plant.B_road), sos, n_sec,
-                      lag_alpha(plant.actuator_time_constant, dt))
+    return FusedModel(plant, float(dt), c_ref, axes, mt, c(gf.T), c(proj @ plant.B_force),
+                      c(g0), c(g1), c(proj @ plant.B_road), sos, n_sec,
+                      lag_alpha(plant.actuator_time_constant, dt), T, c(blocks))
 
 
 BLOCK = 64  # steps whose road input is formed at once and shared by a chunk's particles
 
 
 @njit(parallel=True)
-def _figures_kernel(mt, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min, c_max,
-                    alpha, c_ref, road, x0, c0, dt, n_drop, chunks, special, out_sq_axes,
-                    out_sq_defl, out_sq_tyre):
+def _figures_kernel(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
+                    c_min, c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks, special,
+                    out_sq_axes, out_sq_defl, out_sq_tyre):
     # Chunks are independent: one per thread, never a split of the time steps.
     for g in prange(chunks.shape[0] - 1):
         if special:
@@ -133,9 +207,9 @@ def _figures_kernel(mt, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_
                         alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1],
                         out_sq_axes, out_sq_defl, out_sq_tyre)
         else:
-            _chunk(mt, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min, c_max,
-                   alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1],
-                   out_sq_axes, out_sq_defl, out_sq_tyre)
+            _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
+                   c_min, c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g],
+                   chunks[g + 1], out_sq_axes, out_sq_defl, out_sq_tyre)
 
 
 @njit(inline='always')
@@ -176,9 +250,15 @@ def _weigh(sos, a, n_sec, zi, y):
 
 
 @njit
-def _chunk(mt, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min, c_max, alpha,
-           c_ref, road, x0, c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl, out_sq_tyre):
-    """Run the general step for particles p0..p1-1 over the whole road; write their sums."""
+def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min,
+           c_max, alpha, c_ref, road, x0, c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl,
+           out_sq_tyre):
+    """Run the general step for particles p0..p1-1 over the whole road; write their sums.
+
+    j0 = 0: the x part of z is in the stacked product (a dense Phi); j0 = n: the state is in
+    a modal basis and Phi is 2 x 2 blocks, ``z[j] = blocks[j, 0] x[j] + blocks[j, 1]
+    x[j ^ 1]``.
+    """
     N = road.shape[0] - 1
     n = x0.shape[0]
     m = c_ref.shape[0]
@@ -218,16 +298,18 @@ def _chunk(mt, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min, c_ma
                 k = k0 + kk
                 # 1. measure: every row needed of x, four states at a time (fewer passes
                 # over z; the sum is in another order than a plain loop, same terms).
-                for j in range(rows):
+                for j in range(j0, rows):
                     z[j] = U[kk, j]
                 for q in range(0, nq, 4):
                     xa = xp[q]
                     xb = xp[q + 1]
                     xc = xp[q + 2]
                     xd = xp[q + 3]
-                    for j in range(rows):
+                    for j in range(j0, rows):
                         z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
                                  + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
+                for j in range(j0):
+                    z[j] = U[kk, j] + (blocks[j, 0] * xp[j] + blocks[j, 1] * xp[j ^ 1])
                 for j in range(b + m):
                     s = 0.0
                     for i in range(m):
@@ -391,7 +473,10 @@ def figures_batch(model, road, law, params, n_drop, *, n_chunks=None, x0=None,
     b, m, r = len(model.axes), plant.n_dampers, plant.n_road
     special = model.fast_path if fast_path is None else bool(fast_path) and model.fast_path
     sq_a, sq_d, sq_t = np.empty((P, b)), np.empty((P, m)), np.empty((P, r))
-    _figures_kernel(model.mt, model.gft, model.mf, model.g0, model.g1, model.mr,
+    if model.basis is not None:
+        x0 = np.linalg.solve(model.basis, x0)
+    _figures_kernel(model.mt, model.blocks, model.n_states if model.basis is not None else 0,
+                    model.gft, model.mf, model.g0, model.g1, model.mr,
                     np.asarray(plant.D_tyre, dtype=np.float64), model.sos,
                     model.n_sections, int(law), params, float(plant.c_min),
                     float(plant.c_max), model.alpha, model.c_ref, road, x0,

@@ -129,3 +129,26 @@ def test_plain_python_runs_the_same_source_to_the_same_bits(model):
         return out.splitlines()
     plain, jitted = run('0'), run('1')
     assert len(plain) == 2 and plain == jitted
+
+
+def test_truck_modal_basis_reproduces_phi_and_the_state_basis_figures():
+    ev = ob.build_evaluator(ob.CurveProblem(model='truck', duration=7.0))
+    modal = ev.fused
+    assert modal.basis is not None
+    state = fused.fused_model(ev.plant, ev.dt, modal.c_ref, basis='state')
+    # T diag-blocks T^-1 is the exact step matrix (an eigen-decomposition property).
+    n = ev.plant.n_states
+    j = np.arange(n)
+    blk = np.zeros((n, n))
+    blk[j, j] = modal.blocks[:, 0]
+    blk[j, j ^ 1] = modal.blocks[:, 1]
+    phi = state.mt[:n, :n].T
+    rebuilt = modal.basis @ blk @ np.linalg.inv(modal.basis)
+    assert np.max(np.abs(rebuilt - phi)) < 1e-12 * np.max(np.abs(phi))
+    packed = ev.pack(_random_designs(ev, 6, seed=9))
+    a, b = (fused.figures_batch(m, ev.roads[0], laws.CURVE, packed, 6000)
+            for m in (modal, state))
+    for name in ('axes', 'deflection', 'tyre_load'):
+        assert _rel(getattr(a, name), getattr(b, name)) < REL, name
+    with pytest.raises(ValueError, match='basis'):
+        fused.fused_model(ev.plant, ev.dt, 1000.0, basis='eigen')
