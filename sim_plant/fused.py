@@ -31,7 +31,8 @@ above, the four-state blocks, the road input summed apart; for the truck the mod
 whose rounding the tyre load, a difference of large terms, shows most). The figures agree
 with the batch kernel plus :mod:`damper_control.core.metrics` to about 1e-13 relative
 (truck tyre load 3e-12; test_fused holds them within 1e-10). A particle's figures do not
-depend on which other particles share its chunk, and ``DAMPER_CONTROL_JIT=0`` gives the same bits as numba (no fastmath).
+depend on which other particles share its chunk, and ``DAMPER_CONTROL_JIT=0`` gives the
+same bits as numba (no fastmath).
 """
 
 from dataclasses import dataclass
