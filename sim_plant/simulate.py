@@ -142,14 +142,15 @@ def _lag(c_cmd, c_prev, lag_alpha, c_app):
 
 @njit(parallel=True)
 def _batch_kernel(A, B_road, B_force, C_vd, C_zs, C_zu, Phi, G0, G1, Gf, c_ref, law, params,
-                  c_min, c_max, lag_alpha, road, v_noise, x0, c0, dt, X, XD, CMD, CAPP):
+                  c_min, c_max, lag_alpha, road, v_noise, x0, c0, dt, X, XD, CMD, CAPP, XE,
+                  CE):
     P = params.shape[0]
     N = road.shape[0] - 1
-    n = x0.shape[0]
+    n = x0.shape[1]
     m = C_vd.shape[0]
     # Copies are independent: one per thread (prange), each with its own scratch arrays.
     for p in prange(P):
-        x = x0.copy()
+        x = x0[p].copy()
         x_next = np.empty(n)
         xdot = np.empty(n)
         v_d = np.empty(m)
@@ -157,7 +158,7 @@ def _batch_kernel(A, B_road, B_force, C_vd, C_zs, C_zu, Phi, G0, G1, Gf, c_ref, 
         zs_dot = np.empty(m)
         zs_ddot = np.empty(m)
         zu_dot = np.empty(m)
-        c_prev = c0.copy()
+        c_prev = c0[p].copy()
         c_cmd = np.empty(m)
         c_app = np.empty(m)
         dforce = np.empty(m)
@@ -181,6 +182,11 @@ def _batch_kernel(A, B_road, B_force, C_vd, C_zs, C_zu, Phi, G0, G1, Gf, c_ref, 
                 x[j] = x_next[j]
             for i in range(m):
                 c_prev[i] = c_app[i]
+        # Where the run ends: the start of a run that continues it (chunked long runs).
+        for j in range(n):
+            XE[p, j] = x[j]
+        for i in range(m):
+            CE[p, i] = c_prev[i]
 
 
 def lag_alpha(tau, dt):
@@ -192,7 +198,9 @@ def lag_alpha(tau, dt):
 class SimResult:
     """Time series of a batch: t (N,), x / xdot (P, N, n), command / applied (P, N, m).
 
-    Sample k is the state at t_k = k dt and the command computed from it.
+    Sample k is the state at t_k = k dt and the command computed from it. x_end (P, n) and
+    applied_end (P, m): the state at t_N and the damping then in effect, from which
+    :func:`simulate_batch` (``x0``, ``c0``) continues the run bit for bit.
     """
 
     plant: object
@@ -203,6 +211,8 @@ class SimResult:
     command: np.ndarray
     applied: np.ndarray
     road: np.ndarray
+    x_end: np.ndarray = None
+    applied_end: np.ndarray = None
 
     @property
     def body_accel(self):
@@ -245,14 +255,19 @@ def initial_state(plant, road):
     return plant.static_state(road[0])
 
 
-def simulate_batch(plant, dt, road, law, params, *, v_noise=None, c_ref=None, x0=None):
+def simulate_batch(plant, dt, road, law, params, *, v_noise=None, c_ref=None, x0=None,
+                   c0=None, k0=0):
     """Simulate P copies of the closed loop on one road realization.
 
     road: ``(N + 1, r)`` heights (m) at t_0..t_N (a 1-D track is taken as r = 1);
     law: integer code (:mod:`damper_control.core.laws`); params: ``(P, n_params)``, one law
     parameter vector per copy; v_noise: ``(N, m)`` added to the measured v_d; c_ref:
-    ``(P, m)`` reference damping of the exact part (default :func:`reference_damping`).
-    Returns a :class:`SimResult` with N samples.
+    ``(P, m)`` reference damping of the exact part (default :func:`reference_damping`);
+    x0 ``(n,)`` or ``(P, n)``: the start (default the static equilibrium on road[0]); c0
+    ``(m,)`` or ``(P, m)``: the damping in effect at the start (default c_min); k0: the index
+    of sample 0 (its time is k0 dt). A run continued from ``x_end``, ``applied_end`` of the
+    result of its first part gives the same bits as one run. Returns a :class:`SimResult`
+    with N samples.
     """
     road = _road2d(plant, road)
     params = np.ascontiguousarray(np.atleast_2d(np.asarray(params, dtype=np.float64)))
@@ -266,17 +281,23 @@ def simulate_batch(plant, dt, road, law, params, *, v_noise=None, c_ref=None, x0
     v_noise = np.ascontiguousarray(v_noise, dtype=np.float64)
     if v_noise.shape != (N, m):
         raise ValueError(f'v_noise: shape {v_noise.shape}, expected {(N, m)}')
-    x0 = initial_state(plant, road) if x0 is None else np.asarray(x0, dtype=np.float64)
+    x0 = initial_state(plant, road) if x0 is None else x0
+    x0 = np.ascontiguousarray(np.broadcast_to(np.asarray(x0, dtype=np.float64), (P, n)))
+    c0 = np.ascontiguousarray(np.broadcast_to(np.asarray(
+        plant.c_min if c0 is None else c0, dtype=np.float64), (P, m)))
     X = np.empty((P, N, n))
     XD = np.empty((P, N, n))
     CMD = np.empty((P, N, m))
     CAPP = np.empty((P, N, m))
+    XE = np.empty((P, n))
+    CE = np.empty((P, m))
     _batch_kernel(plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_zs_vel,
                   plant.C_zu_vel, disc.Phi, disc.G_road0, disc.G_road1, disc.G_force,
                   disc.c_ref, int(law), params, float(plant.c_min), float(plant.c_max),
-                  lag_alpha(plant.actuator_time_constant, dt), road, v_noise, x0,
-                  np.full(m, float(plant.c_min)), float(dt), X, XD, CMD, CAPP)
-    return SimResult(plant, float(dt), np.arange(N) * dt, X, XD, CMD, CAPP, road)
+                  lag_alpha(plant.actuator_time_constant, dt), road, v_noise, x0, c0,
+                  float(dt), X, XD, CMD, CAPP, XE, CE)
+    t = (np.arange(N) + int(k0)) * dt
+    return SimResult(plant, float(dt), t, X, XD, CMD, CAPP, road, XE, CE)
 
 
 def _road2d(plant, road):

@@ -143,3 +143,24 @@ def test_same_seed_same_series_bit_for_bit():
         return simulate.simulate_batch(PLANT, DT, z, laws.SKYHOOK, [[0.0]]).xdot.tobytes()
     assert run(1) == run(1)
     assert run(1) != run(2)
+
+
+def test_a_run_continued_from_its_end_state_is_the_single_run_bit_for_bit():
+    z = road.white_noise_road('D', U, 1.0, DT, np.random.default_rng(8))
+    curve = curves.MultipointCurve(500.0, 2000.0, curves.STANDARD_VELOCITIES,
+                                   [1900, 1500, 1100, 700, 600, 900, 1300, 1700])
+    noise = np.random.default_rng(9).standard_normal((1000, 1)) * 1e-3
+    one = simulate.simulate_batch(PLANT, DT, z, laws.CURVE, curve.packed[None, :],
+                                  v_noise=noise)
+    parts, x0, c0 = [], None, None
+    for k0, k1 in ((0, 1), (1, 377), (377, 378), (378, 1000)):
+        res = simulate.simulate_batch(PLANT, DT, z[k0:k1 + 1], laws.CURVE,
+                                      curve.packed[None, :], v_noise=noise[k0:k1], x0=x0,
+                                      c0=c0, k0=k0)
+        x0, c0 = res.x_end[0], res.applied_end[0]
+        parts.append(res)
+    for name in ('t', 'x', 'xdot', 'command', 'applied'):
+        joined = np.concatenate([getattr(r, name) for r in parts], axis=-2 if name != 't'
+                                else 0)
+        assert joined.tobytes() == getattr(one, name).tobytes(), name
+    assert one.x_end.tobytes() == parts[-1].x_end.tobytes()

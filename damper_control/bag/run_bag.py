@@ -19,6 +19,8 @@ and seed give the same bytes.
 """
 
 import json
+import os
+import shutil
 
 import numpy as np
 
@@ -52,22 +54,37 @@ def run_custom_data(run):
 
 def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
     """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
+    return write_parts_bag(out_dir, run, [run.result], overwrite=overwrite, frame_id=frame_id)
+
+
+def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id='base_link'):
+    """Simulate an :class:`~damper_control.scenario.InprocStream` in parts into ``out_dir``.
+
+    Memory stays that of one part (``n_steps`` samples, default the stream's); the bag is
+    byte for byte the one :func:`write_run_bag` writes from the single pass. Returns the path.
+    """
+    parts = stream.parts() if n_steps is None else stream.parts(n_steps)
+    return write_parts_bag(out_dir, stream, parts, overwrite=overwrite, frame_id=frame_id)
+
+
+def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id='base_link'):
+    """Write consecutive result parts (an iterable of SimResult, P = 1) of ``run`` as one bag.
+
+    ``run`` gives the scenario, plant, description and sensor noise (InprocRun or
+    InprocStream); each part's samples are written as they come. If a part fails (or
+    Ctrl-C), the unfinished bag is removed: no half file.
+    """
+    try:
+        return _write_parts(out_dir, run, parts, overwrite, frame_id)
+    except BaseException:
+        if os.path.isdir(out_dir):
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise
+
+
+def _write_parts(out_dir, run, parts, overwrite, frame_id):
     plant = run.plant
-    res = run.result
     names = plant.damper_names
-    n = res.t.shape[0]
-    dt_ns = int(round(res.dt * 1e9))
-    defl = res.deflection[0] + run.p_noise
-    v_d = res.v_d[0] + run.v_noise
-    cmd = res.command[0]
-    acc = res.body_accel[0]
-    xs, xds = res.x[0], res.xdot[0]
-    motion_v = np.empty((n, 2 * plant.n_dampers))
-    motion_a = np.empty_like(motion_v)
-    motion_v[:, 0::2] = xs @ plant.C_zs_vel.T
-    motion_v[:, 1::2] = xs @ plant.C_zu_vel.T
-    motion_a[:, 0::2] = xds @ plant.C_zs_vel.T
-    motion_a[:, 1::2] = xds @ plant.C_zu_vel.T
     ride = msg_codec.JointStateEncoder(frame_id, names)
     command = msg_codec.JointStateEncoder(frame_id, names, n_position=0, n_velocity=0,
                                           n_effort=plant.n_dampers)
@@ -77,13 +94,29 @@ def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
     with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
-        for k in range(n):
-            t = k * dt_ns
-            bag.write('/clock', t, msg_codec.encode_clock(t))
-            bag.write('/suspension/ride_height', t, ride.encode(t, defl[k], v_d[k]))
-            bag.write('/suspension/body_motion', t,
-                      motion.encode(t, (), motion_v[k], motion_a[k]))
-            bag.write('/suspension/body_accel', t, msg_codec.encode_accel_stamped(
-                t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
-            bag.write('/suspension/damping_cmd', t, command.encode(t, (), (), cmd[k]))
+        k0 = 0
+        for res in parts:
+            n = res.t.shape[0]
+            dt_ns = int(round(res.dt * 1e9))
+            defl = res.deflection[0] + run.p_noise[k0:k0 + n]
+            v_d = res.v_d[0] + run.v_noise[k0:k0 + n]
+            cmd = res.command[0]
+            acc = res.body_accel[0]
+            xs, xds = res.x[0], res.xdot[0]
+            motion_v = np.empty((n, 2 * plant.n_dampers))
+            motion_a = np.empty_like(motion_v)
+            motion_v[:, 0::2] = xs @ plant.C_zs_vel.T
+            motion_v[:, 1::2] = xs @ plant.C_zu_vel.T
+            motion_a[:, 0::2] = xds @ plant.C_zs_vel.T
+            motion_a[:, 1::2] = xds @ plant.C_zu_vel.T
+            for k in range(n):
+                t = (k0 + k) * dt_ns
+                bag.write('/clock', t, msg_codec.encode_clock(t))
+                bag.write('/suspension/ride_height', t, ride.encode(t, defl[k], v_d[k]))
+                bag.write('/suspension/body_motion', t,
+                          motion.encode(t, (), motion_v[k], motion_a[k]))
+                bag.write('/suspension/body_accel', t, msg_codec.encode_accel_stamped(
+                    t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
+                bag.write('/suspension/damping_cmd', t, command.encode(t, (), (), cmd[k]))
+            k0 += n
     return out_dir

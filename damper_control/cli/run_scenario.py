@@ -12,8 +12,8 @@ import time
 
 from damper_control.tools import analysis
 from damper_control.bag import read_series
-from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
-                                           strategy_law)
+from damper_control.tools.scenario import (load_scenario_plant, prepare_inproc, Scenario,
+                                           STRATEGIES, strategy_law)
 from sim_plant.models import MODELS
 
 
@@ -81,9 +81,10 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """Run a scenario and record it: ``-> (metrics dict, run info dict)``."""
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
-        from damper_control.bag.run_bag import write_run_bag
-        result = run_inproc(scn)
-        write_run_bag(out, result, overwrite=overwrite)
+        from damper_control.bag.run_bag import write_stream_bag
+        # In parts streamed into the bag: memory stays flat however long the run.
+        result = prepare_inproc(scn)
+        write_stream_bag(out, result, overwrite=overwrite)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:

@@ -183,12 +183,70 @@ def reference_for(plant, law, params):
     return np.full((1, plant.n_dampers), float(c))
 
 
-def run_inproc(scn):
-    """Run a scenario in this process with the batched kernel: ``-> InprocRun``."""
+# Steps per part of a streamed run (~16 s at 1 kHz): a few MB of series for the truck.
+CHUNK_STEPS = 1 << 14
+
+
+@dataclass(frozen=True)
+class InprocStream:
+    """A run prepared to be simulated in parts (:meth:`parts`): everything but the series.
+
+    The filled scenario, its plant and law, its road ``(N + 1, r)`` and the sensor noise
+    the law sees (v_noise, p_noise: (N, m)).
+    """
+
+    scenario: Scenario
+    plant: object
+    law: int
+    params: np.ndarray
+    description: dict
+    road: np.ndarray
+    v_noise: np.ndarray
+    p_noise: np.ndarray
+
+    @property
+    def n_steps(self):
+        """Number of samples N of the run."""
+        return self.road.shape[0] - 1
+
+    def simulate(self, k0=0, k1=None, x0=None, c0=None):
+        """Simulate samples k0..k1-1 from x0, c0 (None: the run's start): ``-> SimResult``."""
+        k1 = self.n_steps if k1 is None else k1
+        return simulate_batch(self.plant, self.scenario.dt, self.road[k0:k1 + 1], self.law,
+                              self.params[None, :], v_noise=self.v_noise[k0:k1],
+                              c_ref=reference_for(self.plant, self.law, self.params), x0=x0,
+                              c0=c0, k0=k0)
+
+    def parts(self, n_steps=CHUNK_STEPS):
+        """Yield the run as consecutive :class:`SimResult` parts of at most n_steps samples.
+
+        Each part starts where the last ended (state and damping in effect), so the parts
+        are the single pass's series cut up, bit for bit; only one part is held at a time.
+        """
+        if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 1:
+            raise ValueError(f'n_steps: expected an integer >= 1, got {n_steps!r}')
+        x0 = c0 = None
+        for k0 in range(0, self.n_steps, n_steps):
+            res = self.simulate(k0, min(self.n_steps, k0 + n_steps), x0, c0)
+            x0, c0 = res.x_end[0], res.applied_end[0]
+            yield res
+
+
+def prepare_inproc(scn):
+    """Build plant, law, road and noise of a scenario: ``-> InprocStream``."""
     plant, scn = load_scenario_plant(scn)
     law, params, desc = strategy_law(scn, plant)
     z = build_road(scn, plant)
     v_noise, p_noise = sensor_noise(scn, plant, z.shape[0] - 1)
-    res = simulate_batch(plant, scn.dt, z, law, params[None, :], v_noise=v_noise,
-                         c_ref=reference_for(plant, law, params))
-    return InprocRun(scn, plant, law, params, desc, res, v_noise, p_noise)
+    return InprocStream(scn, plant, law, params, desc, z, v_noise, p_noise)
+
+
+def run_inproc(scn):
+    """Run a scenario in this process with the batched kernel, in one pass: ``-> InprocRun``.
+
+    Holds the whole series; :func:`prepare_inproc` and :meth:`InprocStream.parts` run it
+    in parts of bounded size with the same bits.
+    """
+    st = prepare_inproc(scn)
+    return InprocRun(st.scenario, st.plant, st.law, st.params, st.description, st.simulate(),
+                     st.v_noise, st.p_noise)
