@@ -199,18 +199,24 @@ BLOCK = 64  # steps whose road input is formed at once and shared by a chunk's p
 
 @njit(parallel=True)
 def _figures_kernel(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
-                    c_min, c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks, special,
-                    out_sq_axes, out_sq_defl, out_sq_tyre):
+                    c_min, c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks, out_sq_axes,
+                    out_sq_defl, out_sq_tyre):
     # Chunks are independent: one per thread, never a split of the time steps.
     for g in prange(chunks.shape[0] - 1):
-        if special:
-            _chunk_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max,
-                        alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1],
-                        out_sq_axes, out_sq_defl, out_sq_tyre)
-        else:
-            _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
-                   c_min, c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g],
-                   chunks[g + 1], out_sq_axes, out_sq_defl, out_sq_tyre)
+        _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min,
+               c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1],
+               out_sq_axes, out_sq_defl, out_sq_tyre)
+
+
+@njit(parallel=True)
+def _figures_kernel_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max,
+                         alpha, c_ref, road, x0, c0, dt, n_drop, chunks, out_sq_axes,
+                         out_sq_defl, out_sq_tyre):
+    # A kernel of its own: a model compiles only the step it runs (compile time).
+    for g in prange(chunks.shape[0] - 1):
+        _chunk_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max, alpha,
+                    c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1], out_sq_axes,
+                    out_sq_defl, out_sq_tyre)
 
 
 @njit(inline='always')
@@ -473,16 +479,19 @@ def figures_batch(model, road, law, params, n_drop, *, n_chunks=None, x0=None,
     x0 = initial_state(plant, road) if x0 is None else np.asarray(x0, dtype=np.float64)
     b, m, r = len(model.axes), plant.n_dampers, plant.n_road
     special = model.fast_path if fast_path is None else bool(fast_path) and model.fast_path
-    sq_a, sq_d, sq_t = np.empty((P, b)), np.empty((P, m)), np.empty((P, r))
     if model.basis is not None:
         x0 = np.linalg.solve(model.basis, x0)
-    _figures_kernel(model.mt, model.blocks, model.n_states if model.basis is not None else 0,
-                    model.gft, model.mf, model.g0, model.g1, model.mr,
-                    np.asarray(plant.D_tyre, dtype=np.float64), model.sos,
-                    model.n_sections, int(law), params, float(plant.c_min),
-                    float(plant.c_max), model.alpha, model.c_ref, road, x0,
-                    np.full(m, float(plant.c_min)), model.dt, int(n_drop), chunks, special, sq_a,
-                    sq_d, sq_t)
+    d_tyre = np.asarray(plant.D_tyre, dtype=np.float64)
+    c0 = np.full(m, float(plant.c_min))
+    sq_a, sq_d, sq_t = np.empty((P, b)), np.empty((P, m)), np.empty((P, r))
+    head = (model.gft, model.mf, model.g0, model.g1, model.mr, d_tyre, model.sos)
+    tail = (int(law), params, float(plant.c_min), float(plant.c_max), model.alpha,
+            model.c_ref, road, x0, c0, model.dt, int(n_drop), chunks, sq_a, sq_d, sq_t)
+    if special:
+        _figures_kernel_1111(model.mt, *head, *tail)
+    else:
+        j0 = model.n_states if model.basis is not None else 0
+        _figures_kernel(model.mt, model.blocks, j0, *head, model.n_sections, *tail)
     kept = N - n_drop
     return FusedFigures(sq_a / kept, sq_d / kept, sq_t / kept)
 

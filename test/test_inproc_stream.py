@@ -31,11 +31,17 @@ def test_parts_give_the_single_pass_bag_and_metrics(tmp_path, scn):
     stream = prepare_inproc(scn)
     # 701 does not divide the run: parts of 701 and a short last one.
     parts = tmp_path / 'parts' / 'bag'
-    write_stream_bag(parts, stream, n_steps=701)
+    _, series = write_stream_bag(parts, stream, n_steps=701, series=True)
     a, b = _files(single), _files(parts)
     assert list(a) == list(b) and len(a) >= 2
     for name in a:
         assert a[name] == b[name], name
+    # The series kept for the metrics are what the bag reads back, exactly.
+    back = read_series(str(parts))
+    assert sorted(series) == sorted(back)
+    for key, value in back.items():
+        assert np.asarray(series[key]).tobytes() == np.asarray(value).tobytes(), key
+        assert np.asarray(series[key]).shape == np.asarray(value).shape, key
     # run_scenario's inproc path streams too, and scores the same bag the same.
     metrics, _ = run_scenario.run(scn, str(tmp_path / 'cli'))
     limits = (stream.plant.c_min, stream.plant.c_max)

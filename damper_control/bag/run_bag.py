@@ -57,32 +57,39 @@ def write_run_bag(out_dir, run, *, overwrite=False, frame_id='base_link'):
     return write_parts_bag(out_dir, run, [run.result], overwrite=overwrite, frame_id=frame_id)
 
 
-def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id='base_link'):
+def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id='base_link',
+                     series=False):
     """Simulate an :class:`~damper_control.scenario.InprocStream` in parts into ``out_dir``.
 
-    Memory stays that of one part (``n_steps`` samples, default the stream's); the bag is
-    byte for byte the one :func:`write_run_bag` writes from the single pass. Returns the path.
+    The simulation holds one part (``n_steps`` samples, default the stream's); the bag is
+    byte for byte the one :func:`write_run_bag` writes from the single pass. Returns the
+    path, or with ``series`` ``(path, series)`` (see :func:`write_parts_bag`).
     """
     parts = stream.parts() if n_steps is None else stream.parts(n_steps)
-    return write_parts_bag(out_dir, stream, parts, overwrite=overwrite, frame_id=frame_id)
+    return write_parts_bag(out_dir, stream, parts, overwrite=overwrite, frame_id=frame_id,
+                           series=series)
 
 
-def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id='base_link'):
+def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id='base_link',
+                    series=False):
     """Write consecutive result parts (an iterable of SimResult, P = 1) of ``run`` as one bag.
 
     ``run`` gives the scenario, plant, description and sensor noise (InprocRun or
     InprocStream); each part's samples are written as they come. If a part fails (or
-    Ctrl-C), the unfinished bag is removed: no half file.
+    Ctrl-C), the unfinished bag is removed: no half file. With ``series`` also returns
+    what :func:`damper_control.bag.read_series` would read back from the bag for the
+    metrics (t, names, position, velocity, command, accel_*: the same values, about 100
+    bytes per truck sample instead of the messages): ``-> (path, series)``.
     """
     try:
-        return _write_parts(out_dir, run, parts, overwrite, frame_id)
+        return _write_parts(out_dir, run, parts, overwrite, frame_id, series)
     except BaseException:
         if os.path.isdir(out_dir):
             shutil.rmtree(out_dir, ignore_errors=True)
         raise
 
 
-def _write_parts(out_dir, run, parts, overwrite, frame_id):
+def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
     plant = run.plant
     names = plant.damper_names
     ride = msg_codec.JointStateEncoder(frame_id, names)
@@ -91,6 +98,11 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id):
     motion = msg_codec.JointStateEncoder(frame_id, body_motion_names(names),
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
+    n_all = run.v_noise.shape[0]
+    m = plant.n_dampers
+    keep = {'position': np.empty((n_all, m)), 'velocity': np.empty((n_all, m)),
+            'command': np.empty((n_all, m)), 'accel_linear': np.zeros((n_all, 3)),
+            'accel_angular': np.zeros((n_all, 3))} if want_series else None
     with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
@@ -118,5 +130,17 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id):
                 bag.write('/suspension/body_accel', t, msg_codec.encode_accel_stamped(
                     t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
                 bag.write('/suspension/damping_cmd', t, command.encode(t, (), (), cmd[k]))
+            if keep is not None:
+                sl = slice(k0, k0 + n)
+                keep['position'][sl] = defl
+                keep['velocity'][sl] = v_d
+                keep['command'][sl] = cmd
+                keep['accel_linear'][sl, 2] = acc[:, 0]
+                keep['accel_angular'][sl, :2] = acc[:, 1:3]
             k0 += n
-    return out_dir
+    if keep is None:
+        return out_dir
+    stamp = np.arange(k0, dtype=np.int64) * dt_ns
+    keep.update(t=stamp / 1e9, t_ns=stamp, names=tuple(names), cmd_stamp_ns=stamp,
+                cmd_t=stamp / 1e9, accel_t=stamp / 1e9, accel_stamp_ns=stamp, complete=True)
+    return out_dir, keep

@@ -82,9 +82,10 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
         from damper_control.bag.run_bag import write_stream_bag
-        # In parts streamed into the bag: memory stays flat however long the run.
+        # Simulated in parts streamed into the bag; the metrics' series as the bag holds
+        # them, without reading the messages back (a few % of their memory).
         result = prepare_inproc(scn)
-        write_stream_bag(out, result, overwrite=overwrite)
+        _, series = write_stream_bag(out, result, overwrite=overwrite, series=True)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
@@ -103,7 +104,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
                               'overruns', 'wall_time', 'domain_id', 'pace')})
         info['summary'] = summary_line(summary)
         limits = summary.get('c_limits')
-    series = read_series(out)
+        series = read_series(out)
     return analysis.series_metrics(series, c_limits=limits), info
 
 
