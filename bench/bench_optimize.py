@@ -94,12 +94,16 @@ def _fma_loop_source():
 
 
 def _step_fmas(model):
-    """Multiply-adds of one particle-step of the fused kernel, from the model's dimensions."""
+    """Multiply-adds of one particle-step of the fused kernel, from the model's dimensions.
+
+    Phi x costs n^2 in the model's states, 2 n in the modal basis (2 x 2 blocks).
+    """
     pl = model.plant
     n, m, r, b = pl.n_states, pl.n_dampers, pl.n_road, len(model.axes)
-    rows = n + m + (b + m) + m + r      # Phi x, v_d, x' projections, deflection, tyre load
+    outputs = m + (b + m) + m + r       # v_d, x' projections, deflection, tyre load
+    phi = 2 * n if model.basis is not None else n * n
     filt = 3 * int(np.sum(model.n_sections))   # per biquad: b0 y, b1 y - a1 yo, b2 y - a2 yo
-    return n * rows + n * m + 2 * (b + m) * m + filt
+    return phi + n * outputs + n * m + 2 * (b + m) * m + filt
 
 
 def _timed_call(fn, repeat):
