@@ -15,7 +15,10 @@ Each sample k (stamp ``round(k dt 1e9)`` ns) publishes ``/suspension/ride_height
   that answers it (same stamp) and steps; a missing answer is counted, the latest command
   received is held, and the run goes on;
 - ``pace:=realtime`` steps on the wall clock at 1/dt with the latest command, counting those
-  that were late (not the answer of the previous sample).
+  that were late (not the answer of the previous sample). ``rt_priority`` (SCHED_FIFO),
+  ``rt_mlockall`` and ``rt_cpus`` are applied at start as in controller_node
+  (:mod:`damper_control.ros.realtime`; a refusal is one line and the ``realtime`` value on
+  /diagnostics, the plant runs on).
 
 Counts (in the ``done`` line and on /diagnostics, which the recorder keeps in the bag's
 metadata): ``timeouts`` (lockstep answers that did not come in time), ``late`` (realtime: the
@@ -36,15 +39,15 @@ import sys
 import time
 
 import numpy as np
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 
-from damper_control.ros import msgs as ros_msgs
+from damper_control.ros import msgs as ros_msgs, node_main, realtime
+from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
-from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario, sensor_noise
+from damper_control.tools.scenario import (build_road, load_scenario_plant, RANGES, Scenario,
+                                           sensor_noise)
 from sim_plant.simulate import PlantStepper
 
 NODE_NAME = 'plant_node'
@@ -57,15 +60,12 @@ class Stopped(Exception):
     """A stop was requested (SIGINT/SIGTERM) in the middle of a run."""
 
 
-def _descriptor(description, *, lo=None, hi=None, constraints='', read_only=True):
-    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-    d = ParameterDescriptor(description=description, read_only=read_only,
-                            additional_constraints=constraints)
-    if isinstance(lo, float):
-        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-    elif lo is not None:
-        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=1)]
-    return d
+def _range(field):
+    """Descriptor options of a scenario field: its :data:`scenario.RANGES` interval."""
+    rng = RANGES[field]
+    if rng.integer:
+        return {'lo': int(rng.lo), 'hi': int(rng.hi)}
+    return {'lo': float(rng.lo), 'hi': float(rng.hi)}
 
 
 class PlantNode(Node):
@@ -74,6 +74,8 @@ class PlantNode(Node):
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         p = self._declare()
+        self.realtime = realtime.apply_at_start(NODE_NAME, p['rt_priority'], p['rt_mlockall'],
+                                                p['rt_cpus'])
         self.pace = p['pace']
         if self.pace not in PACES:
             raise ValueError(f'pace: {self.pace!r} is not one of {list(PACES)}')
@@ -142,7 +144,8 @@ class PlantNode(Node):
                                                 pub_qos)
         self._clock_pub = self.create_publisher(ClockMsg, ros_msgs.TOPIC_CLOCK, pub_qos)
         self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
-                                               ros_msgs.qos_profile('reliable', 10))
+                                               ros_msgs.qos_profile('reliable',
+                                                                    ros_msgs.DIAGNOSTICS_DEPTH))
         self._cmd_sub = self.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
                                                  self._on_cmd, cmd_qos, raw=True)
         self._ride = ros_msgs.JointLayout(self.dampers, m, m, 0)
@@ -180,13 +183,17 @@ class PlantNode(Node):
             ('road', 'iso', 'road: iso (ISO 8608 random) or sweep (sine sweep)',
              {'constraints': 'iso or sweep'}),
             ('road_grade', 'D', 'ISO 8608 road class', {'constraints': 'A..H'}),
-            ('speed_kmh', 50.0, 'vehicle speed, km/h', {'lo': 0.1, 'hi': 500.0}),
-            ('duration', 50.0, 'simulated time, s', {'lo': 0.001, 'hi': 1.0e6}),
-            ('seed', 1, 'road and noise seed', {'lo': 0, 'hi': 2 ** 31 - 1}),
-            ('dt', 0.0, 'time step, s (0: the model config value)', {'lo': 0.0, 'hi': 0.01}),
-            ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', {'lo': 0.0, 'hi': 1.0}),
-            ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
-            ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
+            # The ranges of scenario.RANGES, the ones run_scenario checks on either transport.
+            ('speed_kmh', 50.0, 'vehicle speed, km/h', _range('speed_kmh')),
+            ('duration', 50.0, 'simulated time, s', _range('duration')),
+            ('seed', 1, 'road and noise seed', _range('seed')),
+            # 0 is not a step: it means the model's config value.
+            ('dt', 0.0, 'time step, s (0: the model config value)',
+             dict(_range('dt'), lo=0.0)),
+            ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', _range('sweep_amplitude')),
+            ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', _range('sweep_f_start')),
+            ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz (below 1 / (2 dt))',
+             _range('sweep_f_end')),
             ('pace', 'lockstep', 'lockstep (wait for each answer) or realtime (1/dt clock)',
              {'constraints': 'lockstep or realtime'}),
             ('reference_damping', [-1.0], 'c_ref of the exact step per damper (or one for '
@@ -214,16 +221,37 @@ class PlantNode(Node):
              '(run_scenario --set)', {}),
             ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
              'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
+            # Real-time options (ros/realtime.py; they matter in pace realtime).
+            ('rt_priority', 0, 'SCHED_FIFO priority of the process, applied at start (0: off)',
+             {'lo': 0, 'hi': realtime.PRIORITY_MAX}),
+            ('rt_mlockall', False, 'lock current and future memory pages at start', {}),
+            ('rt_cpus', '', "CPU set of the process at start, like taskset's list ('': all)",
+             {'dynamic': True}),
         ]
         out = {}
         for name, default, doc, opts in specs:
-            val = self.declare_parameter(name, default, _descriptor(doc, **opts)).value
-            out[name] = val
+            out[name] = self._declare_one(name, default, doc, opts)
         if any(x < 0 for x in out['reference_damping']):
             out['reference_damping'] = []
         if out['cmd_qos'] not in ('reliable', 'sensor'):
             raise ValueError(f"cmd_qos: expected 'reliable' or 'sensor', got {out['cmd_qos']!r}")
         return out
+
+    def _declare_one(self, name, default, doc, opts):
+        """Declare a parameter; a refused start-up value raises ValueError naming it."""
+        try:
+            return self.declare_parameter(name, default,
+                                          descriptor(doc, read_only=True, **opts)).value
+        except InvalidParameterTypeException as exc:
+            raise ValueError(f'{name}: expected a {type(default).__name__}, got a value of '
+                             f'another type ({exc})') from None
+        except InvalidParameterValueException:
+            pass
+        # Out of its range: read the value without the range to say it as run_scenario does.
+        value = self.declare_parameter(name, default, descriptor(doc, read_only=True)).value
+        if name in RANGES:
+            RANGES[name].check(name, value)
+        raise ValueError(f'{name}: {value!r} is outside its range {opts}')
 
     # -- commands
     def _on_cmd(self, data):
@@ -269,7 +297,7 @@ class PlantNode(Node):
                 raise Stopped()
             if time.monotonic() > end:
                 raise TimeoutError(
-                    f'{NODE_NAME}: peers not matched within {self.startup_timeout} s: '
+                    f'peers not matched within {self.startup_timeout} s: '
                     f'ride_height has {self._ride_pub.get_subscription_count()} readers '
                     f'(want {self.wait_ride}), clock {self._clock_pub.get_subscription_count()}'
                     f' (want {self.wait_record}), damping_cmd '
@@ -317,7 +345,11 @@ class PlantNode(Node):
 
     def run(self, executor, stop):
         """Play the whole run; returns the summary dict (raises on divergence/timeouts)."""
-        self.wait_for_peers(executor, stop)
+        try:
+            self.wait_for_peers(executor, stop)
+        except Stopped:  # a signal before the start is a clean stop too (exit code 0)
+            self.state = 'stopped'
+            return self.summary()
         time.sleep(0.1)  # let the last discovery handshakes settle
         self.state = 'running'
         ros_msgs.emit('started', node=NODE_NAME, samples=self.n_samples, pace=self.pace)
@@ -404,6 +436,7 @@ class PlantNode(Node):
         st = DiagnosticStatus(name=f'{self.get_name()}: plant', hardware_id='damper_control',
                               level=level, message=self.error or self.state)
         st.values = [KeyValue(key=k, value=str(v)) for k, v in self.summary().items()]
+        st.values.append(KeyValue(key='realtime', value=realtime.summary(self.realtime)))
         msg.status = [st]
         self._diag_pub.publish(msg)
 
@@ -417,42 +450,37 @@ class PlantNode(Node):
             pass
 
 
-def main(args=None):
-    """Console script ``plant_node``: ``[--executor single|events] [--ros-args ...]``."""
-    argv = sys.argv if args is None else args
-    opts, ros_argv = ros_msgs.split_cli(argv, 'damper_control plant node')
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = ros_msgs.StopFlag()
-    node = None
-    executor = None
-    code = 0
+def _play(node, executor, stop):
+    """Run the scenario; a diverged plant or a peer that never came is reported, not raised."""
     try:
-        node = PlantNode()
-        executor = ros_msgs.make_executor(opts.executor or DEFAULT_EXECUTOR)
-        executor.add_node(node)
-        ros_msgs.settle_heap()
         summary = node.run(executor, stop)
-        node.finish()
-        ros_msgs.emit('done', **summary)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130
     except FloatingPointError as exc:
         node.get_logger().error(f'the plant diverged, run stopped: {exc}')
         node.finish(timeout=1.0)
         ros_msgs.emit('error', node=NODE_NAME, kind='FloatingPointError', message=str(exc),
                       summary=node.summary())
-        code = 3
-    except (ValueError, TimeoutError) as exc:
+        return node_main.EXIT_DIVERGED
+    except TimeoutError as exc:
         print(f'{NODE_NAME}: {exc}', file=sys.stderr)
-        ros_msgs.emit('error', node=NODE_NAME, kind=type(exc).__name__, message=str(exc),
-                      summary=node.summary() if node is not None else {})
-        code = 2
-    finally:
-        ros_msgs.shutdown_executor(executor)
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+        ros_msgs.emit('error', node=NODE_NAME, kind='TimeoutError', message=str(exc),
+                      summary=node.summary())
+        return node_main.EXIT_FAILURE
+    node.finish()
+    ros_msgs.emit('done', **summary)
+    return node_main.EXIT_OK
+
+
+def _report_startup_error(node, exc):
+    ros_msgs.emit('error', node=NODE_NAME, kind=type(exc).__name__, message=str(exc),
+                  summary=node.summary() if node is not None else {})
+
+
+def main(args=None):
+    """Console script ``plant_node``: ``[--executor single|events] [--ros-args ...]``."""
+    return node_main.run_node(args, name=NODE_NAME, description='damper_control plant node',
+                              make_node=lambda _executor: PlantNode(), body=_play,
+                              default_executor=DEFAULT_EXECUTOR,
+                              on_startup_error=_report_startup_error)
 
 
 if __name__ == '__main__':
