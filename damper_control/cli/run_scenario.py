@@ -14,7 +14,7 @@ from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis
-from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario,
+from damper_control.tools.scenario import (load_scenario_plant, prepare_inproc, Scenario,
                                            ScenarioError, STRATEGIES, strategy_law)
 from sim_plant.models import MODELS
 
@@ -149,9 +149,11 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """Run a scenario and record it: ``-> (metrics dict, run info dict)``."""
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
-        from damper_control.bag.run_bag import write_run_bag
-        result = run_inproc(scn)
-        write_run_bag(out, result, overwrite=overwrite)
+        from damper_control.bag.run_bag import write_stream_bag
+        # Simulated in parts streamed into the bag; the metrics' series as the bag holds
+        # them, without reading the messages back (a few % of their memory).
+        result = prepare_inproc(scn)
+        _, series = write_stream_bag(out, result, overwrite=overwrite, series=True)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
@@ -170,7 +172,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
                               'overruns', 'wall_time', 'domain_id', 'pace')})
         info['summary'] = summary_line(summary)
         limits = summary.get('c_limits')
-    series = read_series(out)
+        series = read_series(out)
     return analysis.series_metrics(series, c_limits=limits), info
 
 
