@@ -66,7 +66,7 @@ def test_exit_text_names_signals_and_codes():
 # -------------------------------------------------------------- parameters of the nodes
 
 @pytest.mark.parametrize('scn', [
-    Scenario(strategy='passive', passive_c=3000.0, seed=4, speed_kmh=72.0, duration=2.0,
+    Scenario(strategy='passive', passive_c=1875.0, seed=4, speed_kmh=72.0, duration=2.0,
              plant_overrides=(('quarter_car.sprung_mass', 351.5),)),
     Scenario(strategy='skyhook', road='sweep', sweep_amplitude=0.02, duration=3.0),
     Scenario(model='truck', strategy='sh_add', road_grade='C', duration=1.0),
@@ -93,7 +93,7 @@ def test_the_parameter_files_describe_the_scenario(tmp_path, scn):
     assert c['mode'] == desc['mode'] and list(c['dampers']) == list(plant.damper_names)
     assert (c['c_min'], c['c_max']) == (plant.c_min, plant.c_max)
     if scn.strategy == 'passive':
-        assert c['passive_c'] == c['failsafe_c'] == plant.c_max  # 3000 clamped
+        assert c['passive_c'] == c['failsafe_c'] == 1875.0  # the scenario's, unclamped
     assert curve is None
     assert files['recorder_node']['bag'] == str(tmp_path / 'bag')
     # A plant node given those parameters plays that very scenario (overrides included).
