@@ -271,19 +271,14 @@ class BagReader:
             raise FileNotFoundError(f'no bag at {p}')
         self.path = p
         meta_path = p / METADATA_FILE
-        if meta_path.is_file():
-            try:
-                doc = yaml.safe_load(meta_path.read_text('utf-8'))
-                info = doc['rosbag2_bagfile_information']
-                rel = info['relative_file_paths']
-            except (yaml.YAMLError, TypeError, KeyError) as exc:
-                raise ValueError(f'{meta_path} is not rosbag2 metadata: {exc!r}') from None
+        info = _read_metadata(meta_path) if meta_path.is_file() else None
+        if info is not None:
             if info.get('storage_identifier') != 'mcap':
                 raise ValueError(f'{p}: storage {info.get("storage_identifier")!r} is not '
                                  'supported (only mcap)')
             self._meta = info
             self.metadata_source = METADATA_FILE
-            self.files = tuple(p / Path(r).name for r in rel)
+            self.files = tuple(p / Path(r).name for r in info['relative_file_paths'])
             missing = [str(f) for f in self.files if not f.is_file()]
             if missing:
                 raise FileNotFoundError(f'{p}: files listed in metadata.yaml are missing: '
@@ -388,6 +383,37 @@ class BagReader:
         }
 
 
+def _read_metadata(meta_path: Path):
+    """Return the ``rosbag2_bagfile_information`` of a metadata.yaml (None if unusable).
+
+    An empty, unparsable or foreign file is a damaged part of the bag: a
+    :class:`BagRecoveryWarning` says what is wrong (one line) and the bag is read without it.
+    """
+    try:
+        doc = yaml.safe_load(meta_path.read_text('utf-8'))
+        why = None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
+        why = f'not valid YAML{where}'
+    except (OSError, UnicodeDecodeError) as exc:
+        why = f'unreadable ({exc})'
+    if why is None:
+        info = doc.get('rosbag2_bagfile_information') if isinstance(doc, dict) else None
+        if doc is None:
+            why = 'empty'
+        elif not isinstance(info, dict):
+            why = 'no rosbag2_bagfile_information mapping'
+        elif not isinstance(info.get('relative_file_paths'), list) or not all(
+                isinstance(r, str) for r in info['relative_file_paths']):
+            why = 'no list of relative_file_paths'
+        else:
+            return info
+    warnings.warn(f'{meta_path} is {why}: reading the .mcap files without it',
+                  BagRecoveryWarning, stacklevel=3)
+    return None
+
+
 def _split_index(path: Path):
     stem = path.stem
     head, _, idx = stem.rpartition('_')
@@ -411,7 +437,7 @@ def read_series(bag_dir) -> dict:
     ``(k,)`` s, ``accel_stamp_ns`` ``(k,)`` int64; ``complete`` (bool: no file was cut).
     A field that is empty in every message comes out ``(n, 0)``.
     """
-    reader = BagReader(bag_dir)
+    reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
     expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
                 TOPIC_BODY_ACCEL: ACCEL_STAMPED}
     raw = {topic: [] for topic in expected}

@@ -43,6 +43,8 @@ TOPIC_BODY_ACCEL = '/suspension/body_accel'
 TOPIC_BODY_MOTION = '/suspension/body_motion'
 TOPIC_CLOCK = '/clock'
 TOPIC_DIAGNOSTICS = '/diagnostics'
+# analyze_bag --replay --out: the replayed commands, next to the recorded damping_cmd
+TOPIC_REPLAY_CMD = '/suspension/damping_cmd_replay'
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'

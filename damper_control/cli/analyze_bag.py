@@ -1,77 +1,338 @@
-"""analyze_bag: metrics of recorded runs, and comparisons between them.
+"""analyze_bag: metrics of recorded runs, comparisons between them, and replays.
 
-``analyze_bag DIR --json`` prints one bag's metrics as JSON; with several bags it prints a
-table with each run's change against the first (the reference), as the paper's Table 8.
+``analyze_bag BAG`` prints a table of every metric of one run (``--json`` for machines).
+With several bags it prints each run's change against the first; ``--compare`` groups runs
+of one strategy over road seeds and prints the paper's Table 7/8 layout, each change with a
+paired 95 % interval over the seeds (references: c_min and c_max runs, or ``--ref`` bags).
+``--replay`` feeds a bag's recorded samples through a controller (open loop) and reports
+what it would have commanded (``--out DIR``: a bag with both command streams).
+Exit codes: 0 done, 1 bad input or a failed analysis, 2 usage.
 """
 
 import argparse
 import json
+import math
 import sys
+import traceback
+import warnings
 
+from damper_control.bag import (BagReader, BagRecoveryWarning, read_series, recover_bag,
+                                TOPIC_BODY_ACCEL, TOPIC_RIDE_HEIGHT)
 from damper_control.tools import analysis
-from damper_control.bag import BagReader, read_series, recover_bag
+
+
+class AnalysisError(ValueError):
+    """A bag that cannot be analysed as asked: the message says why."""
 
 
 def bag_metrics(path, discard_s=0.0):
-    """Metrics of one bag directory (uses the command limits stored in its metadata)."""
-    limits = None
-    meta = BagReader(path).metadata
+    """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
+
+    Uses the command limits stored in the bag's metadata. A missing topic the metrics need
+    is an :class:`AnalysisError` naming it and listing the topics the bag has.
+    """
+    with warnings.catch_warnings(record=True) as opened:
+        warnings.simplefilter('always', BagRecoveryWarning)
+        reader = BagReader(path)
+    meta = reader.metadata
     custom = meta.get('custom_data') or {}
+    limits = None
     if 'damper_control.c_limits' in custom:
         limits = tuple(json.loads(custom['damper_control.c_limits']))
-    return analysis.series_metrics(read_series(path), discard_s, limits)
+    with warnings.catch_warnings(record=True):
+        warnings.simplefilter('always', BagRecoveryWarning)
+        series = read_series(reader)
+    for topic, key in ((TOPIC_BODY_ACCEL, 'accel_t'), (TOPIC_RIDE_HEIGHT, 't')):
+        if series[key].size == 0:
+            have = ', '.join(sorted(reader.topics)) or 'none'
+            raise AnalysisError(f'the bag has no {topic} messages (it has: {have})')
+    m = analysis.series_metrics(series, discard_s, limits)
+    complete, notes = analysis.completeness(meta, reader.stats, series)
+    m['complete'] = complete
+    damaged = [str(w.message) for w in opened if issubclass(w.category, BagRecoveryWarning)]
+    m['complete'] = complete and not damaged
+    m['warnings'] = damaged + notes
+    m['metric'] = analysis.metric_name(m)
+    if 'duration' in meta and isinstance(meta['duration'], dict):
+        m['recorded_duration_s'] = meta['duration'].get('nanoseconds', 0) / 1e9
+    return analysis.run_context(meta), m
 
 
 def build_parser():
     p = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[0])
-    p.add_argument('bags', nargs='+', help='bag directories (the first is the reference)')
+    p.add_argument('bags', nargs='+', help='bag directories or .mcap files (the first is the '
+                   'reference without --compare)')
     p.add_argument('--json', action='store_true', help='print JSON')
     p.add_argument('--recover', metavar='OUT',
                    help='rewrite the (unfinalized) bag whole into OUT, then analyse OUT')
     p.add_argument('--discard', type=float, default=0.0,
                    help='seconds dropped at the start before weighting (default 0)')
+    p.add_argument('--compare', action='store_true',
+                   help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
+                   'c_min / c_max (or --ref) with paired 95 %% intervals')
+    p.add_argument('--ref', action='append', default=[], metavar='BAG',
+                   help='reference bag(s) for --compare (instead of the c_min/c_max runs)')
+    g = p.add_argument_group('replay (open loop)')
+    g.add_argument('--replay', action='store_true',
+                   help="feed the recorded samples through the controller's code")
+    g.add_argument('--curve', metavar='FILE', help='replay through this curve (mode curve)')
+    g.add_argument('--params-file', metavar='FILE',
+                   help='replay with these controller_node parameters')
+    g.add_argument('--mode', help='replay with this mode (curve, passive, skyhook, ...)')
+    g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands')
+    g.add_argument('--overwrite', action='store_true', help='replace a bag in --out')
+    p.add_argument('--debug', action='store_true', help='show tracebacks')
     return p
 
 
-def format_table(rows):
-    """Text table of runs: ``[(label, metrics)] -> str`` with changes vs the first row."""
-    ref = rows[0][1]
-    lines = [f'{"run":<28} {"weighted RMS":>13} {"vs ref":>8} {"jerk p-p":>10} {"vs ref":>8}',
-             f'{"":<28} {"(m/s^2)":>13} {"":>8} {"(m/s^3)":>10} {"":>8}']
-    for label, m in rows:
-        dw = analysis.relative_change(m['weighted_rms'], ref['weighted_rms'])
-        dj = analysis.relative_change(m['jerk_p2p'], ref['jerk_p2p'])
-        lines.append(f'{label[-28:]:<28} {m["weighted_rms"]:>13.4f} {dw:>+7.1f}% '
-                     f'{m["jerk_p2p"]:>10.1f} {dj:>+7.1f}%')
+def _fmt(x, spec):
+    return '-' if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, spec)
+
+
+def format_metrics(label, ctx, m):
+    """Text table of every metric of one run."""
+    lines = [f'run: {label}']
+    if ctx.get('model'):
+        lines.append(f'  {ctx["model"]}, {ctx.get("strategy")}, road {ctx.get("road")}, '
+                     f'seed {ctx.get("seed")}, {ctx.get("speed_kmh")} km/h')
+    if not m.get('complete', True):
+        lines.append('  INCOMPLETE: ' + '; '.join(m['warnings']))
+    rows = [('comfort: ' + m['metric'], m['weighted_rms'], '.4f'),
+            ('Wk RMS heave (m/s^2)', m.get('wk_rms'), '.4f'),
+            ('We RMS roll (rad/s^2)', m.get('we_roll_rms'), '.4f'),
+            ('We RMS pitch (rad/s^2)', m.get('we_pitch_rms'), '.4f'),
+            ('VDV heave (m/s^1.75)', m.get('vdv'), '.4f'),
+            ('RMS heave, unweighted (m/s^2)', m.get('rms'), '.4f'),
+            ('jerk peak to peak (m/s^3)', m.get('jerk_p2p'), '.1f'),
+            ('command total variation (N s/m / s)', m.get('cmd_total_variation_rate'), '.1f'),
+            ('command switching rate (1/s)', m.get('cmd_switching_rate'), '.2f'),
+            ('duration (s)', m.get('duration_s'), '.3f'),
+            ('samples', m.get('samples'), 'd'),
+            ('samples missing (gaps)', m.get('samples_missing'), 'd')]
+    for name, v in (m.get('travel_rms') or {}).items():
+        rows.append((f'travel RMS {name} (m)', v, '.5f'))
+    for name, v, spec in rows:
+        if v is not None:
+            lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
     return '\n'.join(lines)
 
 
-def main(argv=None):
-    args = build_parser().parse_args(argv)
-    if args.recover:
-        if len(args.bags) != 1:
-            print('analyze_bag: --recover takes one bag', file=sys.stderr)
-            return 2
-        try:
-            n = recover_bag(args.bags[0], args.recover)
-        except (OSError, ValueError) as exc:
-            print(f'analyze_bag: {args.bags[0]}: {exc}', file=sys.stderr)
-            return 1
-        print(f'analyze_bag: recovered {n} messages into {args.recover}', file=sys.stderr)
-        args.bags = [args.recover]
-    rows = []
-    for path in args.bags:
-        try:
-            rows.append((path, bag_metrics(path, args.discard)))
-        except (OSError, ValueError, KeyError) as exc:
-            print(f'analyze_bag: {path}: {exc}', file=sys.stderr)
-            return 1
+def format_table(rows):
+    """Text table of runs: ``[(label, context, metrics)] -> str`` with changes vs the first.
+
+    A run that cannot be compared with the first (another metric or scenario) gets its
+    reason instead of a change; an incomplete run is marked.
+    """
+    ref = rows[0]
+    lines = [f'{"run":<28} {"comfort":>10} {"vs ref":>8} {"jerk p-p":>10} {"vs ref":>8}',
+             f'{"":<28} {"(m/s^2)":>10} {"":>8} {"(m/s^3)":>10} {"":>8}']
+    notes = []
+    for label, ctx, m in rows:
+        why = analysis.comparable((ref[1], ref[2]), (ctx, m))
+        mark = '' if m.get('complete', True) else ' INCOMPLETE'
+        if why:
+            lines.append(f'{label[-28:]:<28} {m["weighted_rms"]:>10.4f} {"n/a":>8} '
+                         f'{m["jerk_p2p"]:>10.1f} {"n/a":>8}{mark}')
+            notes.append(f'{label}: not compared with {ref[0]}: ' + '; '.join(why))
+            continue
+        dw = analysis.relative_change(m['weighted_rms'], ref[2]['weighted_rms'])
+        dj = analysis.relative_change(m['jerk_p2p'], ref[2]['jerk_p2p'])
+        lines.append(f'{label[-28:]:<28} {m["weighted_rms"]:>10.4f} {dw:>+7.1f}% '
+                     f'{m["jerk_p2p"]:>10.1f} {dj:>+7.1f}%{mark}')
+    lines.append(f'comfort: {ref[2]["metric"]}')
+    return '\n'.join(lines + notes)
+
+
+def compare_groups(rows, refs=None):
+    """Group runs and compute Table 7/8 changes: ``-> (groups, references, problems)``.
+
+    ``rows``: ``[(label, context, metrics)]``. Runs with the same strategy form a group
+    (one run per seed). References: the ``refs`` rows when given (grouped the same way),
+    else the groups named c_min and c_max. Each group gets, per reference, the paired
+    change of the comfort value and of the jerk over the seeds both have
+    (:func:`analysis.paired_change`). Runs that cannot be compared with the first
+    (another metric or scenario) are ``problems`` (text), never silently mixed.
+    """
+    problems = []
+    base = rows[0]
+    kept = []
+    for row in list(rows) + list(refs or ()):
+        why = analysis.comparable((base[1], base[2]), (row[1], row[2]))
+        if why:
+            problems.append(f'{row[0]}: ' + '; '.join(why))
+        else:
+            kept.append(row)
+    ref_labels = {r[0] for r in refs or ()}
+
+    def group(items):
+        out = {}
+        for label, ctx, m in items:
+            key = ctx.get('strategy') or label
+            out.setdefault(key, {})
+            seed = ctx.get('seed')
+            if seed in out[key]:
+                problems.append(f'{label}: a second {key} run on seed {seed} (ignored)')
+                continue
+            out[key][seed] = (label, m)
+        return out
+    groups = group([r for r in kept if r[0] not in ref_labels])
+    if refs:
+        references = group([r for r in kept if r[0] in ref_labels])
+    else:
+        references = {k: groups[k] for k in ('c_min', 'c_max') if k in groups}
+    table = []
+    for name, runs in groups.items():
+        seeds = sorted(runs, key=str)
+        entry = {'strategy': name, 'seeds': seeds, 'n': len(seeds),
+                 'comfort': float(sum(runs[s][1]['weighted_rms'] for s in seeds) / len(seeds)),
+                 'jerk_p2p': float(sum(runs[s][1]['jerk_p2p'] for s in seeds) / len(seeds)),
+                 'complete': all(runs[s][1].get('complete', True) for s in seeds),
+                 'changes': {}}
+        for ref_name, ref_runs in references.items():
+            if ref_name == name:
+                continue
+            common = [s for s in seeds if s in ref_runs]
+            if not common:
+                entry['changes'][ref_name] = None
+                continue
+            ch = {}
+            for key in ('weighted_rms', 'jerk_p2p'):
+                mean, lo, hi, n = analysis.paired_change(
+                    [runs[s][1][key] for s in common], [ref_runs[s][1][key] for s in common])
+                ch[key] = {'mean_pct': mean, 'ci95_pct': [lo, hi], 'n': n}
+            entry['changes'][ref_name] = ch
+        table.append(entry)
+    return table, list(references), problems
+
+
+def format_compare(table, references, metric):
+    """Return the Table 7/8 layout: strategy, seeds, comfort, change vs each reference, jerk."""
+    head = f'{"strategy":<24} {"seeds":>5} {"comfort":>9}'
+    for r in references:
+        head += f' {"vs " + r + " [95 % CI]":>28}'
+    head += f' {"jerk p-p":>9}'
+    lines = [head, f'{"":<24} {"":>5} {"(m/s^2)":>9}' + ' ' * (29 * len(references))
+             + f' {"(m/s^3)":>9}']
+    for e in table:
+        line = f'{e["strategy"][:24]:<24} {e["n"]:>5} {e["comfort"]:>9.4f}'
+        for r in references:
+            ch = e['changes'].get(r)
+            if ch is None:
+                cell = '' if r == e['strategy'] else 'no common seed'
+            else:
+                c = ch['weighted_rms']
+                lo, hi = c['ci95_pct']
+                cell = f'{c["mean_pct"]:+.1f} %' + (
+                    f' [{lo:+.1f}, {hi:+.1f}]' if not math.isnan(lo) else ' [1 seed: none]')
+            line += f' {cell:>28}'
+        line += f' {e["jerk_p2p"]:>9.1f}' + ('' if e['complete'] else '  INCOMPLETE')
+        lines.append(line)
+    lines.append(f'comfort: {metric}; changes: mean over the seeds of the paired relative '
+                 'change, 95 % Student-t interval over the seeds')
+    return '\n'.join(lines)
+
+
+def _replay(args):
+    from damper_control.tools import replay
+    if len(args.bags) != 1:
+        raise AnalysisError('--replay takes one bag')
+    opts = dict(curve_file=args.curve, params_file=args.params_file, mode=args.mode)
+    with warnings.catch_warnings(record=True):
+        warnings.simplefilter('always', BagRecoveryWarning)
+        if args.out:
+            res = replay.write_replay_bag(args.bags[0], args.out, overwrite=args.overwrite,
+                                          **opts)
+        else:
+            res = replay.replay_bag(args.bags[0], **opts)
+    doc = res.to_json()
+    if args.out:
+        doc['out'] = args.out
     if args.json:
-        doc = rows[0][1] if len(rows) == 1 else {p: m for p, m in rows}
         print(json.dumps(doc, indent=2, sort_keys=True))
+    else:
+        diff = _fmt(doc['max_command_diff'], '.3g')
+        print(f'replay of {args.bags[0]} ({doc["mode"]}, dampers {", ".join(doc["dampers"])})\n'
+              f'  {replay.OPEN_LOOP_NOTE}\n'
+              f'  commands: {doc["commands"]} replayed, {doc["paired"]} paired with the '
+              f'recorded ones ({doc["unpaired_recorded"]} recorded and '
+              f'{doc["unpaired_replayed"]} replayed unpaired)\n'
+              f'  largest difference from the recorded commands: {diff} N s/m\n'
+              f'  failsafe entries: {doc["failsafe_entries"]}')
+        for note in doc['notes']:
+            print(f'  note: {note}')
+        if args.out:
+            print(f'  bag with both command streams: {args.out}')
+    return 0
+
+
+def _analyse(args):
+    rows = [(p, *bag_metrics(p, args.discard)) for p in args.bags]
+    refs = [(p, *bag_metrics(p, args.discard)) for p in args.ref]
+    for label, _, m in rows + refs:
+        for w in m['warnings']:
+            print(f'analyze_bag: {label}: warning: {w} (analysed as far as it goes)',
+                  file=sys.stderr)
+    if args.compare:
+        table, references, problems = compare_groups(rows, refs)
+        for p in problems:
+            print(f'analyze_bag: not compared: {p}', file=sys.stderr)
+        if args.json:
+            print(json.dumps({'metric': rows[0][2]['metric'], 'references': references,
+                              'groups': table, 'not_compared': problems}, indent=2,
+                             sort_keys=True, default=str))
+        else:
+            print(format_compare(table, references, rows[0][2]['metric']))
+        return 0
+    if args.json:
+        docs = {p: dict(m, context=ctx) for p, ctx, m in rows}
+        print(json.dumps(docs[rows[0][0]] if len(rows) == 1 else docs, indent=2,
+                         sort_keys=True))
+    elif len(rows) == 1:
+        print(format_metrics(*rows[0]))
     else:
         print(format_table(rows))
     return 0
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.ref and not args.compare:
+        parser.error('--ref needs --compare')
+    replay_opts = [o for o in ('curve', 'params_file', 'mode', 'out') if getattr(args, o)]
+    if replay_opts and not args.replay:
+        parser.error(f'--{replay_opts[0].replace("_", "-")} needs --replay')
+    recovered = None
+    try:
+        if args.recover:
+            if len(args.bags) != 1:
+                parser.error('--recover takes one bag')
+            n = recover_bag(args.bags[0], args.recover)
+            recovered = args.recover
+            print(f'analyze_bag: recovery: {n} messages rewritten into {args.recover}',
+                  file=sys.stderr)
+            args.bags = [args.recover]
+        return _replay(args) if args.replay else _analyse(args)
+    except (OSError, ValueError, KeyError) as exc:
+        if args.debug:
+            traceback.print_exc()
+        where = args.bags[0] if len(args.bags) == 1 else 'analyze_bag'
+        what = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        if isinstance(exc, OSError) and exc.filename:
+            what = f'{exc.filename}: {what}'
+        print(f'analyze_bag: {where}: {what}', file=sys.stderr)
+        if recovered is not None:
+            # The recovery itself succeeded: its outcome is the exit code (issue 10).
+            print(f'analyze_bag: the recovery into {recovered} succeeded; the analysis of '
+                  'it failed (above)', file=sys.stderr)
+            return 0
+        return 1
+    except Exception as exc:  # noqa: B902 - one line, not a traceback, unless --debug
+        if args.debug:
+            traceback.print_exc()
+        print(f'analyze_bag: unexpected error: {type(exc).__name__}: {exc} (rerun with '
+              '--debug for the traceback)', file=sys.stderr)
+        return 1
 
 
 if __name__ == '__main__':

@@ -3,7 +3,11 @@
 No I/O here: the CLI reads the bag, this module turns its series into numbers.
 """
 
+import json
+import math
+
 import numpy as np
+from scipy import stats
 
 from damper_control.core import metrics
 
@@ -63,3 +67,118 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
 def relative_change(value, reference):
     """Signed relative change in percent, as the paper's Table 8 prints it."""
     return 100.0 * (value - reference) / reference
+
+
+# ------------------------------------------------------------------ what a run is
+
+# The comfort metric of a run: its name in the tables, by what the body has.
+METRIC_WK = 'Wk RMS of the heave (m/s^2)'
+METRIC_VTV = 'overall VTV of the body, Wk heave + We roll/pitch (m/s^2)'
+
+
+def metric_name(m):
+    """Return which comfort value ``weighted_rms`` holds in a metrics dict (a label)."""
+    return METRIC_VTV if 'we_roll_rms' in m else METRIC_WK
+
+
+def run_context(meta):
+    """Return what a bag's provenance says of its run: a dict (missing entries None).
+
+    ``model``, ``strategy`` (a label: ``c_min``/``c_max`` for a passive run at a hard
+    limit, ``passive c=...``, the mode, or ``curve <id>``), ``seed``, ``road``
+    (``'iso D'``, ``'sweep'``), ``speed_kmh``, ``duration_s``, ``c_limits``.
+    """
+    custom = meta.get('custom_data') or {}
+
+    def js(key):
+        try:
+            return json.loads(custom[key])
+        except (KeyError, ValueError, TypeError):
+            return None
+    scn = js('damper_control.scenario') or {}
+    law = js('damper_control.law') or {}
+    limits = js('damper_control.c_limits')
+    strategy = None
+    mode = law.get('mode')
+    if mode == 'passive':
+        c = law.get('passive_c')
+        if limits and c == limits[0]:
+            strategy = 'c_min'
+        elif limits and c == limits[1]:
+            strategy = 'c_max'
+        else:
+            strategy = f'passive c={c:g}' if isinstance(c, (int, float)) else 'passive'
+    elif mode == 'curve':
+        strategy = f'curve {law.get("curve_id", "?")}'
+    elif mode:
+        strategy = mode
+    road = scn.get('road')
+    if road == 'iso':
+        road = f'iso {scn.get("road_grade")}'
+    return {'model': custom.get('damper_control.model'), 'strategy': strategy,
+            'seed': scn.get('seed'), 'road': road, 'speed_kmh': scn.get('speed_kmh'),
+            'duration_s': scn.get('duration'), 'c_limits': limits}
+
+
+# Context fields two runs must share to be compared (the seed is what a paired set varies).
+SCENARIO_FIELDS = ('model', 'road', 'speed_kmh', 'duration_s')
+
+
+def comparable(a, b):
+    """Why two runs (``(context, metrics)``) cannot be compared: a list of reasons (text).
+
+    A different comfort metric or model is a reason; so is another road, speed or
+    duration (a different scenario). Unknown (None) fields are no reason.
+    """
+    (ca, ma), (cb, mb) = a, b
+    out = []
+    if metric_name(ma) != metric_name(mb):
+        out.append(f'metric: {metric_name(ma)} vs {metric_name(mb)}')
+    for key in SCENARIO_FIELDS:
+        if ca.get(key) is not None and cb.get(key) is not None and ca[key] != cb[key]:
+            out.append(f'{key}: {ca[key]} vs {cb[key]}')
+    return out
+
+
+def completeness(meta, stats, series):
+    """Whether a bag holds all it says it does: ``-> (complete, warnings)``.
+
+    ``meta``: its metadata (from metadata.yaml, or rebuilt by a scan); ``stats``: the
+    reader's per-file :class:`~damper_control.bag.ReadStats`; ``series``: its decoded
+    series. Incomplete: a file cut short, or fewer ride_height messages or a shorter span
+    than metadata.yaml records.
+    """
+    warn = []
+    for s in stats or ():
+        if not s.complete:
+            warn.append(f'{s.path} is cut short at byte {s.truncated_at} of {s.file_size}')
+    expected = None
+    for entry in meta.get('topics_with_message_count') or ():
+        if entry.get('topic_metadata', {}).get('name') == '/suspension/ride_height':
+            expected = entry.get('message_count')
+    n = int(np.asarray(series.get('t', ())).size)
+    if isinstance(expected, int) and n < expected:
+        warn.append(f'{n} of the {expected} ride_height samples metadata.yaml records '
+                    f'({100.0 * n / expected:.1f} %)')
+    return not warn, warn
+
+
+def paired_change(values, refs, level=0.95):
+    """Mean relative change (%) of paired runs with its ``level`` t-interval.
+
+    ``values``, ``refs``: ``(n,)`` the metric of each seed's run and of the reference on
+    the same seed. The change of seed i is ``100 (v_i - r_i) / r_i``; the interval is
+    Student's t over the n changes, ``mean +- t_{(1+level)/2, n-1} s / sqrt(n)``. Returns
+    ``(mean, lo, hi, n)``; lo = hi = NaN for one pair (no spread to judge by).
+    """
+    v = np.asarray(values, dtype=np.float64)
+    r = np.asarray(refs, dtype=np.float64)
+    if v.shape != r.shape or v.ndim != 1 or v.size == 0:
+        raise ValueError(f'paired_change: need two equal (n,) arrays, got {v.shape}, {r.shape}')
+    d = 100.0 * (v - r) / r
+    n = d.size
+    mean = float(np.mean(d))
+    if n < 2:
+        return mean, math.nan, math.nan, n
+    half = float(stats.t.ppf(0.5 + level / 2.0, n - 1) * np.std(d, ddof=1) / math.sqrt(n))
+    return mean, mean - half, mean + half, n

@@ -1,0 +1,388 @@
+"""Open-loop replay of a recorded bag through a controller: what it would have commanded.
+
+A replay feeds the recorded ride-height stream (and, for the body-measurement laws, the
+recorded body motion) sample by sample through the controller's own code, in the bag's
+order, and compares what comes out with the recorded ``/suspension/damping_cmd``. It is
+open loop: it shows what the controller would command on the recorded motion, not how
+the vehicle would then have moved.
+
+The controller is built from a parameter set (name -> value) as ``controller_node`` takes
+it: :func:`controller_values` assembles it from config/controller.yaml, the bag's
+provenance (``damper_control.law``, ``damper_control.c_limits``) and the caller's overrides
+(a curve file, a parameter file, a mode). :class:`Engine` is the per-sample interface the
+replay drives (``ride``, ``body``, ``tick``); commands leave through ``emit(stamp, out)``.
+
+Matching: a replayed command is paired with the recorded one of the same header stamp (the
+k-th of a stamp with the k-th); ``max_command_diff`` is the largest absolute difference
+over the paired ones, and the counts of unpaired ones on either side are reported apart.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+
+from damper_control.bag import topics
+from damper_control.bag.cdr import decode_joint_state, encode_joint_state
+from damper_control.bag.reader import BagReader
+from damper_control.core import curves, laws
+from damper_control.core.paths import config_path
+
+NODE_NAME = 'controller_node'
+OPEN_LOOP_NOTE = ('open loop: the commands this controller would send on the recorded '
+                  'motion, not how the vehicle would then have moved')
+
+
+class ReplayError(ValueError):
+    """A replay that cannot be set up: the message names the input and the problem."""
+
+
+# ------------------------------------------------------------------ the controller's values
+
+def _custom(meta):
+    return meta.get('custom_data') or {}
+
+
+def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=None):
+    """Return the controller's parameter set for a replay of a bag (name -> value).
+
+    Order, later wins: config/controller.yaml; the bag's recorded law (its mode, passive_c,
+    sh_add_alpha, curve file) and hard limits; ``params_file`` (a ROS 2 parameter file
+    of ``controller_node``, e.g. a curve file); ``curve_file`` (mode curve on that curve);
+    ``mode``. ``dampers``: the names in the bag's ride_height messages. Returns the values
+    and a list of notes (text) on what was taken from where.
+    """
+    values = dict(curves.read_node_params(config_path('controller.yaml'), NODE_NAME))
+    notes = []
+    custom = _custom(meta)
+    law = {}
+    if 'damper_control.law' in custom:
+        try:
+            law = json.loads(custom['damper_control.law'])
+        except ValueError:
+            raise ReplayError("the bag's damper_control.law is not JSON") from None
+    if 'damper_control.c_limits' in custom:
+        try:
+            c_min, c_max = (float(x) for x in json.loads(custom['damper_control.c_limits']))
+        except (ValueError, TypeError):
+            raise ReplayError("the bag's damper_control.c_limits is not [c_min, c_max]") \
+                from None
+        values.update(c_min=c_min, c_max=c_max)
+    for key in ('mode', 'passive_c', 'sh_add_alpha'):
+        if key in law:
+            values[key] = law[key]
+    recorded_file = law.get('curve_file')
+    if recorded_file and curve_file is None and params_file is None:
+        try:
+            _merge_curve(values, recorded_file)
+        except (OSError, curves.CurveError) as exc:
+            raise ReplayError(f'the recorded curve file cannot be read ({exc}); give the '
+                              'curve with --curve or --params-file') from None
+        now = values.get('_curve_id')
+        if law.get('curve_id') and now != law['curve_id']:
+            notes.append(f'the curve file {recorded_file} changed since the recording '
+                         f'(curve id {law["curve_id"]} then, {now} now): replaying the file '
+                         'as it is now')
+        else:
+            notes.append(f'curve: {recorded_file} (as recorded)')
+    if params_file is not None:
+        try:
+            params = curves.read_node_params(params_file, NODE_NAME)
+        except curves.CurveError as exc:
+            raise ReplayError(str(exc)) from None
+        values.update({k: v for k, v in params.items() if k not in ('provenance', 'curve')})
+        if 'curve' in params:
+            _merge_curve(values, params_file)
+        notes.append(f'parameters: {params_file}')
+    if curve_file is not None:
+        _merge_curve(values, curve_file)
+        values['mode'] = 'curve'
+        notes.append(f'curve: {curve_file}')
+    if mode is not None:
+        if mode not in laws.LAW_CODES:
+            raise ReplayError(f'--mode {mode!r}: expected one of {sorted(laws.LAW_CODES)}')
+        values['mode'] = mode
+    if 'mode' not in law and mode is None and curve_file is None and params_file is None:
+        notes.append("the bag names no law: replaying config/controller.yaml's "
+                     f'{values["mode"]!r}')
+    values['dampers'] = list(dampers)
+    values.pop('_curve_id', None)
+    return values, notes
+
+
+def _merge_curve(values, path):
+    """Take the curve (and its hard limits) of a curve file into ``values``."""
+    try:
+        curve, _ = curves.load_curve(path, NODE_NAME)
+    except curves.CurveError as exc:
+        raise ReplayError(str(exc)) from None
+    for key in [k for k in values if k.startswith('curve.')]:
+        del values[key]
+    for key, val in curve.to_params().items():
+        values[f'curve.{key}'] = val
+    values['c_min'], values['c_max'] = curve.c_min, curve.c_max
+    values['_curve_id'] = curve.identity
+
+
+# ------------------------------------------------------------------ the per-sample engine
+
+def _law_params(values):
+    """``-> (code, params (n_p,), c_min, c_max)`` of a parameter set, as the node packs it."""
+    mode = values.get('mode')
+    code = laws.law_code(mode)
+    c_min, c_max = float(values['c_min']), float(values['c_max'])
+    if mode == 'curve':
+        cur = {k.split('.', 1)[1]: v for k, v in values.items() if k.startswith('curve.')}
+        try:
+            curve = curves.curve_from_params({'c_min': c_min, 'c_max': c_max, 'curve': cur})
+        except curves.CurveError as exc:
+            raise ReplayError(f'curve: {exc}') from None
+        params = curve.packed
+    elif mode == 'passive':
+        params = [float(values['passive_c'])]
+    elif mode == 'sh_add':
+        params = [float(values['sh_add_alpha'])]
+    else:
+        params = [0.0]
+    return code, np.array(params, dtype=np.float64), c_min, c_max
+
+
+class Engine:
+    """The controller's per-sample path for a replay: law only (no input checks yet).
+
+    ``values``: the parameter set (see :func:`controller_values`); ``emit(stamp_ns, out)``
+    receives each command (``out`` (m,) is reused). ``ride`` takes one decoded ride_height
+    sample, ``body`` one body_motion sample; the body laws answer when both of a stamp
+    are in. ``failsafe_entries`` counts failsafe episodes.
+    """
+
+    def __init__(self, values, emit):
+        self.code, self.params, self.c_min, self.c_max = _law_params(values)
+        self.names = tuple(values['dampers'])
+        self.needs_body = laws.NEEDS_BODY[values['mode']]
+        m = self.m = len(self.names)
+        self._emit = emit
+        self.v = np.zeros(m)
+        self.zs = np.zeros(m)
+        self.zsa = np.zeros(m)
+        self.zu = np.zeros(m)
+        self.out = np.zeros(m)
+        self.failsafe_entries = 0
+        self._ride_stamp = None
+        self._body_stamp = None
+        self._body_names = topics.body_motion_names(self.names)
+
+    def _order(self, names, wanted):
+        if tuple(names) == tuple(wanted):
+            return None
+        try:
+            return [list(names).index(w) for w in wanted]
+        except ValueError:
+            raise ReplayError(f'a sample names {list(names)}, the controller has '
+                              f'{list(wanted)}') from None
+
+    def ride(self, stamp, names, position, velocity):
+        """One ride_height sample (arrays in the message's name order)."""
+        if not len(velocity):
+            raise ReplayError('ride_height without velocities (position only) needs the '
+                              "controller's velocity estimator, not in this replay yet")
+        order = self._order(names, self.names)
+        self.v[:] = velocity if order is None else np.asarray(velocity)[order]
+        self._ride_stamp = stamp
+        if not self.needs_body or self._body_stamp == stamp:
+            self._answer(stamp)
+
+    def body(self, stamp, names, velocity, effort):
+        """One body_motion sample (velocity and effort per ``<d>/sprung``, ``<d>/unsprung``)."""
+        if not self.needs_body:
+            return
+        order = self._order(names, self._body_names)
+        vel = np.asarray(velocity) if order is None else np.asarray(velocity)[order]
+        eff = np.asarray(effort) if order is None else np.asarray(effort)[order]
+        self.zs[:] = vel[0::2]
+        self.zu[:] = vel[1::2]
+        self.zsa[:] = eff[0::2]
+        self._body_stamp = stamp
+        if self._ride_stamp == stamp:
+            self._answer(stamp)
+
+    def tick(self, now_ns):
+        """Run the watchdog at ``now_ns`` (the law-only engine has none)."""
+        return None
+
+    def _answer(self, stamp):
+        laws.commands(self.code, self.params, self.v, self.zs, self.zsa, self.zu, self.c_min,
+                      self.c_max, self.out)
+        self._ride_stamp = None
+        self._emit(stamp, self.out)
+
+
+# ------------------------------------------------------------------------------ replay
+
+@dataclasses.dataclass
+class ReplayResult:
+    """What a replay found.
+
+    ``stamps`` ``(n,)`` int64 and ``commands`` ``(n, m)``: the replayed commands in order;
+    ``names``: m dampers; ``max_command_diff`` (N s/m; NaN when nothing was paired);
+    ``paired``, ``unpaired_recorded``, ``unpaired_replayed``: counts of the matching;
+    ``failsafe_entries``; ``values``: the controller's parameters; ``notes``: text.
+    """
+
+    stamps: np.ndarray
+    commands: np.ndarray
+    names: tuple
+    max_command_diff: float
+    paired: int
+    unpaired_recorded: int
+    unpaired_replayed: int
+    failsafe_entries: int
+    values: dict
+    notes: list
+
+    def to_json(self):
+        """Return the JSON report (a dict of plain types)."""
+        diff = self.max_command_diff
+        return {
+            'max_command_diff': None if math.isnan(diff) else diff,
+            'commands': int(self.stamps.size),
+            'failsafe_entries': int(self.failsafe_entries),
+            'paired': self.paired, 'unpaired_recorded': self.unpaired_recorded,
+            'unpaired_replayed': self.unpaired_replayed,
+            'mode': self.values.get('mode'), 'dampers': list(self.names),
+            'notes': list(self.notes), 'open_loop': OPEN_LOOP_NOTE,
+        }
+
+
+def _bag_dampers(reader):
+    for msg in reader.messages([topics.TOPIC_RIDE_HEIGHT]):
+        return decode_joint_state(msg.data).names
+    have = sorted(reader.topics)
+    raise ReplayError(f'the bag has no {topics.TOPIC_RIDE_HEIGHT} messages (topics: '
+                      f'{", ".join(have) or "none"})')
+
+
+def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Engine,
+               on_message=None):
+    """Replay a bag open loop through a controller: ``-> ReplayResult``.
+
+    ``on_message(msg)``, if given, sees every message of the bag in order, and
+    ``on_message(None, stamp, out)`` every replayed command right after it is made (used
+    to write the replay bag while streaming).
+    """
+    reader = BagReader(path)
+    dampers = _bag_dampers(reader)
+    values, notes = controller_values(reader.metadata, dampers, curve_file=curve_file,
+                                      params_file=params_file, mode=mode)
+    stamps, rows = [], []
+
+    def emit(stamp, out):
+        stamps.append(stamp)
+        rows.append(out.copy())
+        if on_message is not None:
+            on_message(None, stamp, out)
+
+    eng = engine(values, emit)
+    rec_stamps, rec_rows = [], []
+    wanted = None if on_message is not None else (
+        topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
+    for msg in reader.messages(wanted):
+        if on_message is not None:
+            on_message(msg)
+        if msg.topic == topics.TOPIC_RIDE_HEIGHT:
+            eng.tick(msg.log_time_ns)
+            s = decode_joint_state(msg.data)
+            eng.ride(s.stamp_ns, s.names, s.position, s.velocity)
+        elif msg.topic == topics.TOPIC_BODY_MOTION:
+            s = decode_joint_state(msg.data)
+            eng.body(s.stamp_ns, s.names, s.velocity, s.effort)
+        elif msg.topic == topics.TOPIC_DAMPING_CMD:
+            s = decode_joint_state(msg.data)
+            order = eng._order(s.names, eng.names) if s.names else None
+            rec_stamps.append(s.stamp_ns)
+            rec_rows.append(s.effort if order is None else s.effort[order])
+    m = len(dampers)
+    stamps = np.array(stamps, dtype=np.int64)
+    commands = np.array(rows).reshape(len(rows), m)
+    recorded = np.array(rec_rows).reshape(len(rec_rows), m)
+    diff, paired, un_rec, un_rep = compare_commands(
+        np.array(rec_stamps, dtype=np.int64), recorded, stamps, commands)
+    if not rec_rows:
+        notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
+    return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
+                        eng.failsafe_entries, values, notes)
+
+
+def compare_commands(stamps_a, cmd_a, stamps_b, cmd_b):
+    """Pair two command streams by stamp: ``-> (max |a - b|, paired, unpaired_a, unpaired_b)``.
+
+    ``stamps_*`` ``(n_*,)`` int64, ``cmd_*`` ``(n_*, m)``. The k-th command of a stamp in
+    ``a`` pairs with the k-th of that stamp in ``b``. The maximum is NaN when nothing pairs.
+    """
+    def keyed(stamps):
+        order = np.argsort(stamps, kind='stable')
+        s = stamps[order]
+        first = np.searchsorted(s, s, side='left')
+        rank = np.arange(s.size) - first
+        return order, s, rank
+    oa, sa, ra = keyed(np.asarray(stamps_a, dtype=np.int64))
+    ob, sb, rb = keyed(np.asarray(stamps_b, dtype=np.int64))
+    ka = np.rec.fromarrays([sa, ra])
+    kb = np.rec.fromarrays([sb, rb])
+    common, ia, ib = np.intersect1d(ka, kb, assume_unique=True, return_indices=True)
+    n = common.size
+    if n:
+        d = np.abs(np.asarray(cmd_a)[oa[ia]] - np.asarray(cmd_b)[ob[ib]])
+        diff = float(np.max(d)) if d.size else 0.0
+    else:
+        diff = math.nan
+    return diff, int(n), int(sa.size - n), int(sb.size - n)
+
+
+def write_replay_bag(src, out, *, overwrite=False, **replay_args):
+    """Replay ``src`` and write every message of it plus the replayed commands to ``out``.
+
+    The replayed commands go to :data:`damper_control.bag.topics.TOPIC_REPLAY_CMD` (the
+    damping_cmd layout), logged at the time of the message that caused them. The bag is
+    written whole or not at all (a failure removes what was started). ``-> ReplayResult``.
+    """
+    from damper_control.bag.writer import BagWriter  # noqa: the replay alone needs no writer
+    reader = BagReader(src)
+    meta = reader.metadata
+    custom = dict(_custom(meta))
+    custom['damper_control.replay'] = json.dumps({'source': str(src), **{
+        k: (str(v) if v is not None else None) for k, v in replay_args.items()
+        if k in ('curve_file', 'params_file', 'mode')}}, sort_keys=True)
+    writer = BagWriter(out, overwrite=overwrite, custom_data=custom)
+    state = {'t': 0, 'names': None}
+    try:
+        for entry in meta['topics_with_message_count']:
+            tm = entry['topic_metadata']
+            writer.add_topic(tm['name'], tm['type'], tm.get('offered_qos_profiles') or
+                             'reliable')
+        writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
+
+        def on_message(msg, stamp=None, cmd=None):
+            if msg is not None:
+                state['t'] = msg.log_time_ns
+                writer.write(msg.topic, msg.log_time_ns, msg.data)
+                return
+            writer.write(topics.TOPIC_REPLAY_CMD, state['t'], encode_joint_state(
+                stamp, topics.FRAME_ID, state['names'], (), (), cmd))
+
+        state['names'] = _bag_dampers(reader)
+        result = replay_bag(src, on_message=on_message, **replay_args)
+    except BaseException:
+        writer.close()
+        for f in (writer.mcap_path, writer.path / 'metadata.yaml'):
+            f.unlink(missing_ok=True)
+        try:
+            writer.path.rmdir()
+        except OSError:
+            pass
+        raise
+    writer.close()
+    return result
