@@ -1,0 +1,127 @@
+"""analyze_bag --replay: recorded runs reproduce their commands, other curves their values.
+
+The truth is what the run recorded (the simulation kernel's commands, computed inside the
+closed loop, not by the replay), and for another curve numpy.interp of its breakpoints
+clipped to its limits.
+"""
+
+import json
+from pathlib import Path
+import shutil
+
+import numpy as np
+import pytest
+import yaml
+
+from damper_control import bag
+from damper_control.bag.run_bag import write_run_bag
+from damper_control.cli import analyze_bag
+from damper_control.tools import replay
+from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+
+STRATEGIES = ('curve', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
+              'groundhook')
+
+
+def _bag(tmp_path, name, **scn):
+    run = run_inproc(Scenario(duration=1.0, seed=7, **scn))
+    return write_run_bag(tmp_path / name, run)
+
+
+@pytest.mark.parametrize('strategy', STRATEGIES)
+def test_replay_of_a_recorded_run_reproduces_its_commands(tmp_path, strategy):
+    path = _bag(tmp_path, strategy, strategy=strategy)
+    res = replay.replay_bag(path)
+    series = bag.read_series(path)
+    assert res.paired == series['command'].shape[0] == 1000
+    assert res.unpaired_recorded == res.unpaired_replayed == 0
+    assert res.max_command_diff <= 1e-12
+    np.testing.assert_array_equal(res.stamps, series['cmd_stamp_ns'])
+    # A replay through another law is not the recording (the comparison can fail).
+    other = 'skyhook' if strategy != 'skyhook' else 'groundhook'
+    assert replay.replay_bag(path, mode=other).max_command_diff > 100.0
+
+
+def _curve_copy(tmp_path, name, scale=None):
+    doc = yaml.safe_load(Path(default_curve_path('quarter_car')).read_text())
+    cur = doc['controller_node']['ros__parameters']['curve']
+    if scale is not None:
+        cur['coefficients'] = [float(np.clip(c * scale, 500.0, 2000.0))
+                               for c in cur['coefficients']]
+    out = tmp_path / name
+    out.write_text(yaml.safe_dump(doc))
+    return out, np.array(cur['velocities']), np.array(cur['coefficients'])
+
+
+def test_a_curve_file_changed_after_recording(tmp_path):
+    path_a, _, _ = _curve_copy(tmp_path, 'a.yaml')
+    keep = tmp_path / 'a_as_recorded.yaml'
+    shutil.copy(path_a, keep)
+    rec = _bag(tmp_path, 'run', strategy='curve', curve=str(path_a))
+    assert replay.replay_bag(rec).max_command_diff <= 1e-12
+    # The file is edited after the recording: the replay says so, and differs.
+    _, v_b, c_b = _curve_copy(tmp_path, 'a.yaml', scale=0.8)
+    res = replay.replay_bag(rec)
+    assert any('changed since the recording' in n for n in res.notes)
+    assert res.max_command_diff > 1.0
+    # The replayed commands are the new curve's values on the recorded v_d.
+    v = bag.read_series(rec)['velocity'][:, 0]
+    np.testing.assert_allclose(res.commands[:, 0], np.clip(np.interp(v, v_b, c_b), 500, 2000),
+                               rtol=0, atol=1e-9)
+    # The curve as it was recorded reproduces the run.
+    assert replay.replay_bag(rec, curve_file=keep).max_command_diff <= 1e-12
+
+
+def test_cli_json_and_the_replay_bag(tmp_path, capsys):
+    rec = _bag(tmp_path, 'run', strategy='skyhook')
+    out = tmp_path / 'replayed'
+    assert analyze_bag.main([str(rec), '--replay', '--json', '--out', str(out)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['max_command_diff'] == 0.0
+    assert doc['commands'] == 1000
+    assert doc['failsafe_entries'] == 0
+    series = bag.read_series(rec)
+    got = [bag.cdr.decode_joint_state(m.data) for m in bag.read_messages(
+        out, [bag.topics.TOPIC_REPLAY_CMD])]
+    assert len(got) == 1000
+    np.testing.assert_array_equal([g.effort for g in got], series['command'])
+    # Every recorded message is in the replay bag too.
+    n_src = sum(1 for _ in bag.read_messages(rec))
+    assert sum(1 for _ in bag.read_messages(out)) == n_src + 1000
+    # An existing --out is refused, and left as it was.
+    before = sorted(p.name for p in out.iterdir())
+    assert analyze_bag.main([str(rec), '--replay', '--out', str(out)]) == 1
+    assert 'already exists' in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == before
+
+
+def test_a_failed_replay_leaves_no_half_bag(tmp_path, capsys):
+    rec = _bag(tmp_path, 'run', strategy='curve')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('controller_node:\n  ros__parameters:\n    c_min: 500.0\n    c_max: 2000.0\n'
+                   '    curve: {form: multipoint, velocities: [0.1, 0.0], '
+                   'coefficients: [600.0, 700.0]}\n')
+    out = tmp_path / 'replayed'
+    assert analyze_bag.main([str(rec), '--replay', '--curve', str(bad), '--out',
+                             str(out)]) == 1
+    err = capsys.readouterr().err
+    assert 'strictly increasing' in err and 'Traceback' not in err
+    assert not out.exists()
+
+
+def test_replay_options_without_replay_are_a_usage_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        analyze_bag.main([str(tmp_path), '--curve', 'x.yaml'])
+    assert e.value.code == 2
+    assert '--curve needs --replay' in capsys.readouterr().err
+
+
+def test_pairing_by_stamp():
+    a_t = np.array([1, 2, 2, 3, 5])
+    a = np.array([[1.0], [2.0], [2.5], [3.0], [5.0]])
+    b_t = np.array([2, 1, 2, 4])
+    b = np.array([[2.0], [1.5], [3.0], [4.0]])
+    diff, paired, ua, ub = replay.compare_commands(a_t, a, b_t, b)
+    # pairs: (1: 1.0 vs 1.5), (2#0: 2.0 vs 2.0), (2#1: 2.5 vs 3.0)
+    assert (paired, ua, ub) == (3, 2, 1)
+    assert diff == 0.5
