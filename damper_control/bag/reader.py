@@ -13,7 +13,7 @@ import zlib
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import EndOfFile, InvalidMagic, McapError, RecordLengthLimitExceeded
 from mcap.opcode import Opcode
-from mcap.records import (Channel, Chunk, Footer, Message, Schema)
+from mcap.records import Channel, Chunk, Footer, Message, Metadata as McapMetadata, Schema
 from mcap.stream_reader import StreamReader
 import numpy as np
 import yaml
@@ -74,6 +74,11 @@ class _ExactReader:
 
     def read(self, n: int) -> bytes:
         data = self._f.read(n)
+        while 0 < len(data) < n:  # a decompressing stream may return less than asked
+            more = self._f.read(n - len(data))
+            if not more:
+                break
+            data += more
         self.pos += len(data)
         if len(data) < n:
             raise _ShortRead()
@@ -92,6 +97,7 @@ class _ScanState:
     from_partial: int = 0
     unknown_channel: int = 0
     file_size: int = 0
+    rosbag2_metadata: str | None = None  # the 'rosbag2' metadata record (rosbag2 writes one)
 
     def stats(self) -> ReadStats:
         return ReadStats(str(self.path), self.file_size, self.messages, self.complete,
@@ -195,13 +201,31 @@ def _salvage(tail: bytes, state: _ScanState):
     yield from _iter_records(tail, off, min(len(tail), off + records_len), state, True)
 
 
+def _is_zstd_file(path: Path) -> bool:
+    return path.suffix == '.zstd'
+
+
+def _open_stream(path: Path, f):
+    """Return the byte stream of an MCAP file: the file itself, or its decompression.
+
+    rosbag2's ``--compression-mode file`` writes ``<name>.mcap.zstd``: the whole MCAP as
+    one zstd stream.
+    """
+    if not _is_zstd_file(path):
+        return f
+    import zstandard  # a dependency of mcap
+    return zstandard.ZstdDecompressor().stream_reader(f, read_across_frames=True)
+
+
 def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
     """Stream every (wanted) message of one MCAP file, tolerating a cut end."""
-    with open(path, 'rb') as f:
-        state.file_size = os.fstat(f.fileno()).st_size
+    with open(path, 'rb') as raw:
+        state.file_size = os.fstat(raw.fileno()).st_size
+        f = _open_stream(path, raw)
         guard = _ExactReader(f)
-        records = StreamReader(guard, emit_chunks=True,
-                               record_size_limit=max(state.file_size, 1)).records
+        # No record is longer than the file, except in a decompressed stream.
+        limit = max(state.file_size, 1) if f is raw else 1 << 32
+        records = StreamReader(guard, emit_chunks=True, record_size_limit=limit).records
         while True:
             start = guard.pos
             try:
@@ -210,9 +234,14 @@ def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
                 return
             except (_ShortRead, EndOfFile, RecordLengthLimitExceeded):
                 state.truncated_at = start
-                if start >= len(MCAP_MAGIC):
+                if start >= len(MCAP_MAGIC) and f is raw:
                     f.seek(start)
                     yield from _salvage(f.read(), state)
+                return
+            except _ZSTD_ERRORS as exc:
+                state.truncated_at = start
+                warnings.warn(f'{path}: the zstd stream breaks off after {start} bytes '
+                              f'({exc})', BagRecoveryWarning, stacklevel=2)
                 return
             except InvalidMagic:
                 raise ValueError(f'{path} is not an MCAP file (bad magic)') from None
@@ -234,8 +263,34 @@ def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
                 elif state.topics is None or ch[0] in state.topics:
                     state.messages += 1
                     yield BagMessage(ch[0], ch[1], rec.log_time, rec.data)
+            elif isinstance(rec, McapMetadata):
+                if rec.name == 'rosbag2' and state.rosbag2_metadata is None:
+                    state.rosbag2_metadata = rec.metadata.get('serialized_metadata')
             elif isinstance(rec, Footer):
                 state.complete = True
+
+
+def _zstd_errors():
+    try:
+        import zstandard
+    except ImportError:  # pragma: no cover - a dependency of mcap
+        return ()
+    return (zstandard.ZstdError,)
+
+
+_ZSTD_ERRORS = _zstd_errors()
+# A zstd frame's magic number: CDR data starts with its encapsulation (00 01 00 00) instead.
+ZSTD_MAGIC = b'\x28\xb5\x2f\xfd'
+
+
+def _decompress_message(data: bytes, topic: str) -> bytes:
+    """Return the CDR bytes of a zstd-compressed message (rosbag2 message compression)."""
+    import zstandard
+    try:
+        return zstandard.ZstdDecompressor().decompressobj().decompress(data)
+    except zstandard.ZstdError as exc:
+        raise ValueError(f'{topic}: a zstd-compressed message does not decompress ({exc})') \
+            from None
 
 
 def _parse_qos_string(text: str):
@@ -262,7 +317,7 @@ class BagReader:
         self.metadata_source = 'scan'
         self.stats: tuple[ReadStats, ...] | None = None
         if p.is_file():
-            if p.suffix != '.mcap':
+            if not (p.suffix == '.mcap' or p.name.endswith('.mcap.zstd')):
                 raise ValueError(f'{p} is neither a bag directory nor an .mcap file')
             self.path = p.parent
             self.files = (p,)
@@ -284,7 +339,8 @@ class BagReader:
                 raise FileNotFoundError(f'{p}: files listed in metadata.yaml are missing: '
                                         f'{", ".join(missing)}')
         else:
-            files = sorted(p.glob('*.mcap'), key=_split_index)
+            files = sorted(list(p.glob('*.mcap')) + list(p.glob('*.mcap.zstd')),
+                           key=_split_index)
             if not files:
                 raise FileNotFoundError(f'{p} holds neither metadata.yaml nor .mcap files')
             self.files = tuple(files)
@@ -310,7 +366,10 @@ class BagReader:
         stats = []
         for path in self.files:
             state = _ScanState(path, wanted)
-            yield from _scan_mcap(path, state)
+            for msg in _scan_mcap(path, state):
+                if msg.data[:4] == ZSTD_MAGIC:
+                    msg = msg._replace(data=_decompress_message(msg.data, msg.topic))
+                yield msg
             stats.append(state.stats())
             if not state.complete:
                 warnings.warn(
@@ -334,6 +393,7 @@ class BagReader:
 
     def _rebuild_metadata(self) -> dict:
         counts: dict[str, int] = {}
+        custom = None
         t_min = t_max = None
         channels = {}
         files = []
@@ -351,6 +411,8 @@ class BagReader:
                     f_max = t if f_max is None or t > f_max else f_max
                 for topic, msg_type, ch in state.channels.values():
                     channels.setdefault(topic, (msg_type, ch))
+                if custom is None and state.rosbag2_metadata:
+                    custom = _custom_data_of(state.rosbag2_metadata)
                 files.append({'path': path.name,
                               'starting_time': {'nanoseconds_since_epoch': f_min or 0},
                               'duration': {'nanoseconds': (f_max - f_min) if n else 0},
@@ -378,7 +440,7 @@ class BagReader:
             'compression_mode': '',
             'relative_file_paths': [p.name for p in self.files],
             'files': files,
-            'custom_data': None,
+            'custom_data': custom,
             'ros_distro': ROS_DISTRO,
         }
 
@@ -414,8 +476,21 @@ def _read_metadata(meta_path: Path):
     return None
 
 
+def _custom_data_of(serialized: str):
+    """Return the custom_data (str -> str) of a rosbag2 metadata record (None: none)."""
+    try:
+        info = yaml.safe_load(serialized)
+    except yaml.YAMLError:
+        return None
+    custom = info.get('custom_data') if isinstance(info, dict) else None
+    if isinstance(custom, dict) and all(isinstance(k, str) and isinstance(v, str)
+                                        for k, v in custom.items()):
+        return dict(custom)
+    return None
+
+
 def _split_index(path: Path):
-    stem = path.stem
+    stem = path.name.split('.', 1)[0]
     head, _, idx = stem.rpartition('_')
     return (int(idx), head) if idx.isdigit() else (-1, stem)
 

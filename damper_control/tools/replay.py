@@ -108,6 +108,9 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=
     if 'mode' not in law and mode is None and curve_file is None and params_file is None:
         notes.append("the bag names no law: replaying config/controller.yaml's "
                      f'{values["mode"]!r}')
+    if values.get('mode') != 'curve' and not {'c_min', 'c_max'} <= set(values):
+        raise ReplayError('the bag records no hard limits (damper_control.c_limits): give '
+                          'them with --params-file (c_min, c_max) or --curve')
     values['dampers'] = list(dampers)
     values.pop('_curve_id', None)
     return values, notes

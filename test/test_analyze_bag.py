@@ -1,0 +1,177 @@
+"""analyze_bag on bags with known answers, damaged bags, and comparisons it must refuse.
+
+Truths: ISO 2631-1 Table 3 (Wk at 4 Hz = 0.967), calculus (the jerk of A sin(2 pi f t) has
+peak-to-peak 2 A 2 pi f), the t distribution's coverage (a 95 % interval covers the true
+difference in 95 % of fresh draws), and what the test itself wrote into the bag.
+"""
+
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+from damper_control import bag
+from damper_control.bag import cdr
+from damper_control.bag.run_bag import write_run_bag
+from damper_control.cli import analyze_bag
+from damper_control.tools import analysis
+from damper_control.tools.scenario import run_inproc, Scenario
+
+FS = 1000.0
+
+
+def synthetic_bag(path, accel, command, *, names=('qc',), topics=None, custom=None):
+    """Write a bag of n samples at 1 kHz: heave ``accel`` (n,), ``command`` (n, m), zero travel."""
+    n = accel.shape[0]
+    m = len(names)
+    topics = topics or (bag.TOPIC_RIDE_HEIGHT, bag.TOPIC_DAMPING_CMD, bag.TOPIC_BODY_ACCEL)
+    with bag.BagWriter(path, custom_data=custom) as w:
+        for topic in topics:
+            w.add_topic(topic, bag.SERIES_TOPICS[topic], 'reliable')
+        for k in range(n):
+            t = k * 1_000_000
+            if bag.TOPIC_RIDE_HEIGHT in topics:
+                w.write(bag.TOPIC_RIDE_HEIGHT, t, cdr.encode_joint_state(
+                    t, 'base_link', names, np.zeros(m), np.zeros(m)))
+            if bag.TOPIC_BODY_ACCEL in topics:
+                w.write(bag.TOPIC_BODY_ACCEL, t, cdr.encode_accel_stamped(
+                    t, 'base_link', (0.0, 0.0, accel[k]), (0.0, 0.0, 0.0)))
+            if bag.TOPIC_DAMPING_CMD in topics:
+                w.write(bag.TOPIC_DAMPING_CMD, t, cdr.encode_joint_state(
+                    t, 'base_link', names, effort=command[k]))
+    return path
+
+
+def _sine(seconds=20.0, f=4.0, amp=1.0):
+    t = np.arange(int(seconds * FS)) / FS
+    return amp * np.sin(2 * np.pi * f * t)
+
+
+def test_a_4_hz_sine_has_the_standards_weighted_rms_and_the_calculus_jerk(tmp_path):
+    a = _sine()
+    path = synthetic_bag(tmp_path / 'sine', a, np.full((a.size, 1), 1200.0))
+    _, m = analyze_bag.bag_metrics(path, discard_s=5.0)
+    assert m['weighted_rms'] == pytest.approx(0.967 / math.sqrt(2), rel=0.01)
+    assert m['jerk_p2p'] == pytest.approx(2 * 2 * np.pi * 4, rel=0.01)
+    assert m['rms'] == pytest.approx(1 / math.sqrt(2), rel=1e-3)
+    # A constant command has no variation and never switches.
+    assert m['cmd_total_variation_rate'] == 0.0
+    assert m['complete'] is True and m['warnings'] == []
+
+
+def test_a_stepping_command_has_its_total_variation(tmp_path):
+    cmd = np.where(np.arange(2000) % 500 < 250, 500.0, 2000.0)[:, None]
+    path = synthetic_bag(tmp_path / 'steps', _sine(2.0), cmd)
+    _, m = analyze_bag.bag_metrics(path)
+    # 7 jumps of 1500 N s/m over 1.999 s
+    assert m['cmd_total_variation_rate'] == pytest.approx(7 * 1500 / 1.999)
+
+
+def _run_bag(tmp_path, name, **scn):
+    return write_run_bag(tmp_path / name, run_inproc(Scenario(duration=1.0, **scn)))
+
+
+def test_a_bag_cut_in_half_is_reported_incomplete(tmp_path, capsys):
+    path = _run_bag(tmp_path, 'cut', seed=2)
+    mcap = next(path.glob('*.mcap'))
+    with open(mcap, 'r+b') as f:
+        f.truncate(os.path.getsize(mcap) // 2)
+    assert analyze_bag.main([str(path), '--json']) == 0
+    out = capsys.readouterr()
+    doc = json.loads(out.out)
+    assert doc['complete'] is False
+    assert doc['samples'] < 1000
+    assert any('of the 1000 ride_height samples' in w for w in doc['warnings'])
+    assert 'cut short' in out.err and 'Traceback' not in out.err
+    assert analyze_bag.main([str(path)]) == 0
+    assert 'INCOMPLETE' in capsys.readouterr().out
+
+
+def test_different_models_and_road_classes_are_not_compared(tmp_path, capsys):
+    qc = _run_bag(tmp_path, 'qc', strategy='passive_min', seed=1)
+    qc_c = _run_bag(tmp_path, 'qc_c', strategy='passive_min', seed=1, road_grade='C')
+    truck = _run_bag(tmp_path, 'truck', strategy='passive_min', seed=1, model='truck')
+    assert analyze_bag.main([str(qc), str(truck), str(qc_c)]) == 0
+    out = capsys.readouterr().out
+    assert '%' not in out.splitlines()[3] and 'n/a' in out.splitlines()[3]
+    assert 'metric: Wk RMS' in out and 'model: quarter_car vs truck' in out
+    assert 'road: iso D vs iso C' in out
+    assert analyze_bag.main([str(qc), str(truck), '--compare', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [g['strategy'] for g in doc['groups']] == ['c_min']
+    assert len(doc['not_compared']) == 1 and 'truck' in doc['not_compared'][0]
+
+
+@pytest.mark.parametrize('text', ['', 'rosbag2_bagfile_information: [1, 2\n',
+                                  '{a: 1}\n', 'rosbag2_bagfile_information: 3\n'])
+def test_an_empty_or_invalid_metadata_yaml_is_one_line_and_the_bag_is_read(
+        tmp_path, capsys, text):
+    path = _run_bag(tmp_path, 'meta', seed=3)
+    (path / 'metadata.yaml').write_text(text)
+    assert analyze_bag.main([str(path), '--json']) == 0
+    out = capsys.readouterr()
+    doc = json.loads(out.out)
+    assert doc['samples'] == 1000
+    assert doc['complete'] is False
+    lines = [ln for ln in out.err.splitlines() if 'metadata.yaml' in ln]
+    assert len(lines) == 1 and 'reading the .mcap files without it' in lines[0]
+    assert 'Traceback' not in out.err and '0x' not in out.err
+
+
+def test_a_missing_topic_is_named_with_the_topics_the_bag_has(tmp_path, capsys):
+    path = synthetic_bag(tmp_path / 'noacc', _sine(1.0), np.full((1000, 1), 900.0),
+                         topics=(bag.TOPIC_RIDE_HEIGHT, bag.TOPIC_DAMPING_CMD))
+    assert analyze_bag.main([str(path)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert 'no /suspension/body_accel messages' in err
+    assert '/suspension/damping_cmd, /suspension/ride_height' in err
+
+
+def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds(
+        tmp_path, capsys):
+    # A bag without body acceleration: the recovery succeeds, the analysis cannot.
+    path = synthetic_bag(tmp_path / 'noacc', _sine(1.0), np.full((1000, 1), 900.0),
+                         topics=(bag.TOPIC_RIDE_HEIGHT, bag.TOPIC_DAMPING_CMD))
+    (path / 'metadata.yaml').unlink()
+    out = tmp_path / 'rec'
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 0
+    err = capsys.readouterr().err
+    assert 'recovery: 2000 messages' in err
+    assert 'no /suspension/body_accel' in err and 'the recovery into' in err
+    # A recovery that fails (the destination is taken) is exit 1.
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+
+
+def test_the_paired_interval_covers_a_known_difference_95_percent_of_the_time():
+    rng = np.random.default_rng(7)
+    true_pct = -3.0
+    n_seeds, trials, covered = 10, 2000, 0
+    for _ in range(trials):
+        ref = rng.uniform(0.8, 1.2, n_seeds)  # the road seeds differ a lot...
+        # ...and each strategy run differs from its reference by a noisy -3 %
+        val = ref * (1 + (true_pct + rng.normal(0, 0.5, n_seeds)) / 100)
+        mean, lo, hi, n = analysis.paired_change(val, ref)
+        assert n == n_seeds and lo < mean < hi
+        covered += lo <= true_pct <= hi
+    assert 0.93 < covered / trials < 0.97
+    # Without pairing the seed-to-seed spread would swamp a 3 % change; paired it is clear.
+    assert hi < 0.0
+
+
+def test_compare_groups_seeds_and_reports_intervals(tmp_path, capsys):
+    bags = [str(_run_bag(tmp_path, f'{s}_{seed}', strategy=s, seed=seed))
+            for s in ('passive_min', 'passive_max', 'skyhook') for seed in (1, 2, 3)]
+    assert analyze_bag.main(bags + ['--compare', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['references'] == ['c_min', 'c_max']
+    sky = next(g for g in doc['groups'] if g['strategy'] == 'skyhook')
+    assert sky['n'] == 3 and sky['seeds'] == [1, 2, 3]
+    ch = sky['changes']['c_min']['weighted_rms']
+    lo, hi = ch['ci95_pct']
+    assert lo < ch['mean_pct'] < hi and ch['n'] == 3
+    assert analyze_bag.main(bags + ['--compare']) == 0
+    out = capsys.readouterr().out
+    assert 'vs c_min [95 % CI]' in out and 'skyhook' in out
