@@ -30,6 +30,7 @@ setup(
     extras_require={
         'jit': ['numba'],
         'dask': ['dask[distributed]'],
+        'plots': ['matplotlib'],
     },
     zip_safe=True,
     maintainer='damper_control developers',

@@ -19,6 +19,7 @@ import warnings
 from damper_control.bag import (BagReader, BagRecoveryWarning, read_series, recover_bag,
                                 TOPIC_BODY_ACCEL, TOPIC_RIDE_HEIGHT)
 from damper_control.tools import analysis
+from damper_control.tools.plots import PlotsUnavailable  # matplotlib itself is imported late
 
 
 class AnalysisError(ValueError):
@@ -81,6 +82,9 @@ def build_parser():
     g.add_argument('--mode', help='replay with this mode (curve, passive, skyhook, ...)')
     g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands')
     g.add_argument('--overwrite', action='store_true', help='replace a bag in --out')
+    p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib)')
+    p.add_argument('--history', action='append', default=[], metavar='CSV',
+                   help='with --plot: an optimize_curve history CSV to draw the convergence of')
     p.add_argument('--debug', action='store_true', help='show tracebacks')
     return p
 
@@ -265,7 +269,37 @@ def _replay(args):
     return 0
 
 
+def _recorded_curve(path):
+    """Return the curve a bag's run was recorded with (None: not a curve run, unreadable)."""
+    from damper_control.core import curves
+    custom = BagReader(path).metadata.get('custom_data') or {}
+    try:
+        law = json.loads(custom.get('damper_control.law', '{}'))
+        return curves.load_curve(law['curve_file'])[0] if law.get('mode') == 'curve' else None
+    except (ValueError, KeyError, OSError):
+        return None
+
+
+def _plot(args):
+    from damper_control.tools import plots
+    plots.require()  # before any work: without matplotlib, say how to install it
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', BagRecoveryWarning)
+        runs = [(p, read_series(p)) for p in args.bags]
+    figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
+            'histograms': plots.histograms(runs)}
+    for i, (label, series) in enumerate(runs):
+        figs[f'command_vs_velocity_{i}'] = plots.command_vs_velocity(
+            label, series, _recorded_curve(label))
+    if args.history:
+        figs['convergence'] = plots.convergence([(h, h) for h in args.history])
+    paths = plots.write_figures(args.plot, figs)
+    print(f'analyze_bag: {len(paths)} figures in {args.plot}', file=sys.stderr)
+
+
 def _analyse(args):
+    if args.plot:
+        _plot(args)
     rows = [(p, *bag_metrics(p, args.discard)) for p in args.bags]
     refs = [(p, *bag_metrics(p, args.discard)) for p in args.ref]
     for label, _, m in rows + refs:
@@ -313,6 +347,9 @@ def main(argv=None):
                   file=sys.stderr)
             args.bags = [args.recover]
         return _replay(args) if args.replay else _analyse(args)
+    except PlotsUnavailable as exc:
+        print(f'analyze_bag: {exc}', file=sys.stderr)
+        return 1
     except (OSError, ValueError, KeyError) as exc:
         if args.debug:
             traceback.print_exc()

@@ -1,0 +1,178 @@
+"""Figures of recorded runs (PNG, matplotlib): the paper's Fig. 6/7, 9/10, 11, histograms.
+
+matplotlib is an optional extra (``pip install .[plots]``; the Makefile's venv has it).
+Every function takes decoded series (:func:`damper_control.bag.read_series`) and returns
+the :class:`matplotlib.figure.Figure` it drew (its axes hold the plotted data);
+:func:`write_figures` saves them as PNG files. No bag reading here.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from damper_control.core import metrics
+from damper_control.core.fileio import new_file_mode
+
+INSTALL_HINT = ("the figures need matplotlib: pip install 'damper_control[plots]' (or pip "
+                'install matplotlib; make venv installs it)')
+
+
+class PlotsUnavailable(RuntimeError):
+    """matplotlib is not installed: the message says how to install it."""
+
+
+def _pyplot():
+    """Return matplotlib's Figure class (Agg backend); PlotsUnavailable without it."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise PlotsUnavailable(INSTALL_HINT) from None
+    matplotlib.use('Agg')
+    from matplotlib.figure import Figure
+    return Figure
+
+
+def require():
+    """Check that matplotlib is there (PlotsUnavailable naming the install otherwise)."""
+    _pyplot()
+
+
+def _fs(t):
+    return 1.0 / float(np.median(np.diff(t)))
+
+
+def accel_and_jerk(runs):
+    """Body heave acceleration and jerk against time, runs overlaid (Fig. 9 and 10).
+
+    ``runs``: ``[(label, series)]``. Two axes: acceleration (m/s^2), jerk (m/s^3).
+    """
+    fig = _pyplot()(figsize=(8, 6))
+    ax_a, ax_j = fig.subplots(2, 1, sharex=True)
+    for label, s in runs:
+        t = np.asarray(s['accel_t'])
+        a = np.asarray(s['accel_linear'])[:, 2]
+        ax_a.plot(t, a, label=label, linewidth=0.8)
+        ax_j.plot(t, metrics.jerk(a, _fs(t)), label=label, linewidth=0.8)
+    ax_a.set_ylabel('body acceleration (m/s$^2$)')
+    ax_j.set_ylabel('jerk (m/s$^3$)')
+    ax_j.set_xlabel('time (s)')
+    ax_a.legend(loc='upper right', fontsize='small')
+    fig.suptitle('Body heave acceleration and jerk')
+    return fig
+
+
+def weighted_psd(runs):
+    """Welch PSD of the Wk-weighted heave acceleration, runs overlaid (Fig. 11), log-log."""
+    fig = _pyplot()(figsize=(8, 5))
+    ax = fig.subplots()
+    for label, s in runs:
+        t = np.asarray(s['accel_t'])
+        fs = _fs(t)
+        f, p = metrics.welch_psd(metrics.weight(np.asarray(s['accel_linear'])[:, 2], fs), fs)
+        keep = f > 0
+        ax.loglog(f[keep], p[keep], label=label, linewidth=0.9)
+    ax.set_xlabel('frequency (Hz)')
+    ax.set_ylabel('Wk-weighted PSD ((m/s$^2$)$^2$/Hz)')
+    ax.legend(fontsize='small')
+    ax.set_title('Weighted PSD of the body acceleration')
+    return fig
+
+
+def command_vs_velocity(label, series, curve=None):
+    """Commanded damping against v_d (every damper), over the curve (Fig. 6 and 7).
+
+    ``curve``: a :mod:`damper_control.core.curves` curve (drawn as a line) or None.
+    """
+    fig = _pyplot()(figsize=(7, 5))
+    ax = fig.subplots()
+    v = np.asarray(series['velocity'])
+    c = np.asarray(series['command'])
+    n = min(v.shape[0], c.shape[0])
+    if n and v.shape[1] and c.shape[1]:
+        ax.plot(v[:n].ravel(), c[:n].ravel(), '.', markersize=2, alpha=0.4,
+                label=f'{label}: commands')
+    if curve is not None:
+        lo = min(float(v.min()) if v.size else -0.5, -0.5)
+        hi = max(float(v.max()) if v.size else 0.5, 0.5)
+        grid = np.linspace(lo, hi, 400)
+        ax.plot(grid, np.clip(curve(grid), curve.c_min, curve.c_max), '-', color='k',
+                linewidth=1.5, label='curve')
+    ax.set_xlabel('damper velocity v$_d$ (m/s, extension +)')
+    ax.set_ylabel('damping coefficient (N s/m)')
+    ax.legend(fontsize='small')
+    ax.set_title('Commanded damping over the damper velocity')
+    return fig
+
+
+def histograms(runs, bins=60):
+    """Histograms of damper travel (m) and of the command (N s/m), runs overlaid."""
+    fig = _pyplot()(figsize=(9, 4))
+    ax_t, ax_c = fig.subplots(1, 2)
+    for label, s in runs:
+        pos = np.asarray(s['position'])
+        cmd = np.asarray(s['command'])
+        if pos.size:
+            ax_t.hist(pos.ravel(), bins=bins, histtype='step', label=label)
+        if cmd.size:
+            ax_c.hist(cmd.ravel(), bins=bins, histtype='step', label=label)
+    ax_t.set_xlabel('travel (m)')
+    ax_c.set_xlabel('command (N s/m)')
+    ax_t.set_ylabel('samples')
+    ax_t.legend(fontsize='small')
+    fig.suptitle('Travel and command histograms')
+    return fig
+
+
+def read_history(path):
+    """Read an optimize_curve history CSV: ``-> (nfev (k,), best_cost (k,))``."""
+    nfev, cost = [], []
+    try:
+        with open(path, newline='', encoding='utf-8') as fh:
+            for row in csv.DictReader(fh):
+                nfev.append(float(row['nfev']))
+                cost.append(float(row['best_cost']))
+    except (KeyError, TypeError, ValueError):
+        raise ValueError(f'{path}: not an optimize_curve history (columns nfev, '
+                         'best_cost)') from None
+    if not nfev:
+        raise ValueError(f'{path}: no rows')
+    return np.array(nfev), np.array(cost)
+
+
+def convergence(histories):
+    """Best cost against evaluations of optimize_curve runs: ``[(label, path)]``."""
+    fig = _pyplot()(figsize=(7, 4.5))
+    ax = fig.subplots()
+    for label, path in histories:
+        nfev, cost = read_history(path)
+        ax.plot(nfev, cost, label=label, drawstyle='steps-post')
+    ax.set_xlabel('cost evaluations')
+    ax.set_ylabel('best cost')
+    ax.legend(fontsize='small')
+    ax.set_title('PSO convergence')
+    return fig
+
+
+def write_figures(out_dir, figures, dpi=100):
+    """Save ``{name: Figure}`` as ``out_dir/<name>.png``; returns the paths.
+
+    Each file is written under a temporary name and renamed, so a failure leaves no half
+    PNG.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, fig in figures.items():
+        path = out / f'{name}.png'
+        tmp = out / f'.{name}.png.tmp'
+        try:
+            fig.savefig(tmp, format='png', dpi=dpi)
+            tmp.chmod(new_file_mode())
+            tmp.replace(path)
+        finally:
+            tmp.unlink(missing_ok=True)
+        paths.append(path)
+    return paths

@@ -1,0 +1,138 @@
+"""analyze_bag --plot: each PNG is opened, and its axes hold (and show) the data.
+
+Truths: the series the test put into the bag (read back from the figure's lines), the
+curve's breakpoints (the curve line passes through them), the history CSV's rows, and
+the PNG's pixels (the lines' colours appear inside each axes' box).
+"""
+
+import sys
+
+import numpy as np
+import pytest
+
+from damper_control import bag
+from damper_control.bag.run_bag import write_run_bag
+from damper_control.cli import analyze_bag
+from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+
+mpl = pytest.importorskip('matplotlib')
+from matplotlib import colors as mcolors, image as mimage  # noqa: E402
+
+from damper_control.tools import plots  # noqa: E402
+
+
+def _shows(png, fig, ax, color, tol=0.08):
+    """Whether pixels of ``color`` appear in ``ax``'s box of the saved PNG."""
+    img = mimage.imread(png)[..., :3]
+    h = img.shape[0]
+    assert (img.shape[1], h) == tuple(int(round(x)) for x in fig.get_size_inches() * 100)
+    box = ax.get_window_extent(fig.canvas.get_renderer()) if hasattr(
+        fig.canvas, 'get_renderer') else ax.get_window_extent()
+    x0, x1 = int(box.x0) + 2, int(box.x1) - 2
+    y0, y1 = h - int(box.y1) + 2, h - int(box.y0) - 2
+    patch = img[y0:y1, x0:x1]
+    rgb = np.array(mcolors.to_rgb(color))
+    return bool(np.any(np.all(np.abs(patch - rgb) < tol, axis=-1)))
+
+
+@pytest.fixture(scope='module')
+def runs(tmp_path_factory):
+    d = tmp_path_factory.mktemp('plots')
+    out = []
+    for strategy in ('curve', 'skyhook'):
+        path = write_run_bag(d / strategy, run_inproc(Scenario(duration=1.0, seed=5,
+                                                               strategy=strategy)))
+        out.append((str(path), bag.read_series(path)))
+    return out
+
+
+def test_accel_and_jerk(runs, tmp_path):
+    fig = plots.accel_and_jerk(runs)
+    (png,) = plots.write_figures(tmp_path, {'aj': fig})
+    ax_a, ax_j = fig.axes
+    for line, (label, s) in zip(ax_a.lines, runs):
+        np.testing.assert_array_equal(line.get_xdata(), s['accel_t'])
+        np.testing.assert_array_equal(line.get_ydata(), s['accel_linear'][:, 2])
+        assert line.get_label() == label
+    # jerk of the recorded acceleration: compare with a plain finite difference
+    s = runs[0][1]
+    jd = np.diff(s['accel_linear'][:, 2]) * 1000.0
+    mid = ax_j.lines[0].get_ydata()[1:-1]
+    np.testing.assert_allclose(mid, 0.5 * (jd[:-1] + jd[1:]), rtol=1e-9, atol=1e-9)
+    for ax in (ax_a, ax_j):
+        assert _shows(png, fig, ax, 'C0') and _shows(png, fig, ax, 'C1')
+        assert not _shows(png, fig, ax, 'C4')  # a colour nobody drew is not found
+
+
+def test_weighted_psd_peaks_where_the_signal_does(tmp_path):
+    t = np.arange(20000) / 1000.0
+    s = {'accel_t': t, 'accel_linear': np.column_stack(
+        [np.zeros_like(t), np.zeros_like(t), np.sin(2 * np.pi * 6.0 * t)])}
+    fig = plots.weighted_psd([('6 Hz sine', s)])
+    (png,) = plots.write_figures(tmp_path, {'psd': fig})
+    line = fig.axes[0].lines[0]
+    assert line.get_xdata()[np.argmax(line.get_ydata())] == pytest.approx(6.0, abs=0.25)
+    assert fig.axes[0].get_xscale() == 'log'
+    assert _shows(png, fig, fig.axes[0], 'C0')
+
+
+def test_command_over_the_curve(runs, tmp_path):
+    from damper_control.core import curves
+    curve, _ = curves.load_curve(default_curve_path('quarter_car'))
+    label, s = runs[0]
+    fig = plots.command_vs_velocity(label, s, curve)
+    (png,) = plots.write_figures(tmp_path, {'cv': fig})
+    pts, line = fig.axes[0].lines
+    np.testing.assert_array_equal(pts.get_xdata(), s['velocity'].ravel())
+    np.testing.assert_array_equal(pts.get_ydata(), s['command'].ravel())
+    # the curve line passes through the file's breakpoints
+    x, y = line.get_xdata(), line.get_ydata()
+    np.testing.assert_allclose(np.interp(curve.velocities, x, y), curve.coefficients,
+                               atol=60.0)
+    assert _shows(png, fig, fig.axes[0], 'k', tol=0.05)
+
+
+def test_histograms_count_every_sample(runs, tmp_path):
+    fig = plots.histograms(runs)
+    (png,) = plots.write_figures(tmp_path, {'h': fig})
+    ax_t, ax_c = fig.axes
+    assert len(ax_t.patches) == len(ax_c.patches) == 2
+    for ax in (ax_t, ax_c):
+        assert _shows(png, fig, ax, 'C0') and _shows(png, fig, ax, 'C1')
+
+
+def test_convergence_from_a_history_csv(tmp_path):
+    csv = tmp_path / 'h.csv'
+    csv.write_text('iteration,phase,best_cost,nfev\n0,swarm,2.0,10\n1,swarm,1.5,20\n'
+                   '2,polish,1.25,30\n')
+    fig = plots.convergence([('run', csv)])
+    (png,) = plots.write_figures(tmp_path, {'c': fig})
+    line = fig.axes[0].lines[0]
+    assert line.get_xdata().tolist() == [10, 20, 30]
+    assert line.get_ydata().tolist() == [2.0, 1.5, 1.25]
+    assert _shows(png, fig, fig.axes[0], 'C0')
+    (tmp_path / 'bad.csv').write_text('a,b\n1,2\n')
+    with pytest.raises(ValueError, match='not an optimize_curve history'):
+        plots.read_history(tmp_path / 'bad.csv')
+
+
+def test_cli_writes_every_figure(runs, tmp_path, capsys):
+    out = tmp_path / 'figs'
+    hist = str(default_curve_path('quarter_car')).replace('.yaml', '.history.csv')
+    assert analyze_bag.main([runs[0][0], runs[1][0], '--plot', str(out),
+                             '--history', hist]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ['accel_jerk.png', 'command_vs_velocity_0.png',
+                     'command_vs_velocity_1.png', 'convergence.png', 'histograms.png',
+                     'weighted_psd.png']
+    for p in out.iterdir():
+        assert mimage.imread(p).shape[2] in (3, 4)
+
+
+def test_without_matplotlib_the_tool_says_how_to_install_it(runs, tmp_path, capsys,
+                                                            monkeypatch):
+    monkeypatch.setitem(sys.modules, 'matplotlib', None)
+    assert analyze_bag.main([runs[0][0], '--plot', str(tmp_path / 'f')]) == 1
+    err = capsys.readouterr().err
+    assert 'pip install' in err and 'plots' in err
+    assert not (tmp_path / 'f').exists()
