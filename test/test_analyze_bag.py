@@ -175,3 +175,24 @@ def test_compare_groups_seeds_and_reports_intervals(tmp_path, capsys):
     assert analyze_bag.main(bags + ['--compare']) == 0
     out = capsys.readouterr().out
     assert 'vs c_min [95 % CI]' in out and 'skyhook' in out
+
+
+def test_run_scenario_seeds_makes_a_paired_set(tmp_path, capsys):
+    from damper_control.cli import run_scenario
+    for strategy in ('passive_min', 'groundhook'):
+        assert run_scenario.main(['--transport', 'inproc', '--strategy', strategy,
+                                  '--duration', '0.5', '--seeds', '11-12',
+                                  '--out', str(tmp_path / strategy)]) == 0
+    bags = sorted(str(p) for p in tmp_path.glob('*/seed_*'))
+    assert [p.rsplit('/', 2)[1:] for p in bags] == [
+        ['groundhook', 'seed_11'], ['groundhook', 'seed_12'], ['passive_min', 'seed_11'],
+        ['passive_min', 'seed_12']]
+    capsys.readouterr()
+    assert analyze_bag.main(bags + ['--compare', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    gh = next(g for g in doc['groups'] if g['strategy'] == 'groundhook')
+    assert gh['seeds'] == [11, 12] and gh['changes']['c_min']['weighted_rms']['n'] == 2
+    for bad in ('5-3', 'x', '1,1'):
+        assert run_scenario.main(['--transport', 'inproc', '--seeds', bad,
+                                  '--out', str(tmp_path / 'bad')]) == 2
+        assert '--seeds' in capsys.readouterr().err

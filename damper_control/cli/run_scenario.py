@@ -43,7 +43,45 @@ def build_parser():
     p.add_argument('--out', required=True, help='bag directory to create')
     p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
     p.add_argument('--json', action='store_true', help='print metrics as JSON')
+    p.add_argument('--seeds', metavar='A-B',
+                   help='one run per road seed A..B (or a list 1,5,9): bags OUT/seed_<k>, a '
+                   'paired set for analyze_bag --compare')
     return p
+
+
+def _parse_seeds(text):
+    """``'101-110'`` or ``'1,5,9'`` -> a list of distinct seeds (ValueError naming it)."""
+    try:
+        if '-' in text.strip('-'):
+            lo, hi = (int(x) for x in text.split('-'))
+            seeds = list(range(lo, hi + 1))
+        else:
+            seeds = [int(x) for x in text.split(',')]
+    except ValueError:
+        seeds = []
+    if not seeds or len(set(seeds)) != len(seeds) or min(seeds) < 0 or len(seeds) > 1000:
+        raise ValueError(f'--seeds {text!r}: expected A-B (A <= B) or a list of distinct '
+                         'seeds >= 0, at most 1000')
+    return seeds
+
+
+def _run_seeds(args, argv):
+    """Run ``argv`` once per seed of ``--seeds`` into OUT/seed_<k>; the first failure stops."""
+    seeds = _parse_seeds(args.seeds)
+    rest, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+        elif a in ('--seeds', '--out', '--seed'):
+            skip = True
+        elif not a.startswith(('--seeds=', '--out=', '--seed=')):
+            rest.append(a)
+    os.makedirs(args.out, exist_ok=True)
+    for k in seeds:
+        code = main(rest + ['--seed', str(k), '--out', os.path.join(args.out, f'seed_{k}')])
+        if code:
+            return code
+    return 0
 
 
 def _overrides(items):
@@ -129,6 +167,12 @@ class ProgressLine:
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if args.seeds is not None:
+        try:
+            return _run_seeds(args, sys.argv[1:] if argv is None else list(argv))
+        except (ValueError, OSError) as exc:
+            print(f'run_scenario: error: {exc}', file=sys.stderr)
+            return 2
     try:
         scn = scenario_from_args(args)
         check_out(args.out, args.overwrite)
