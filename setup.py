@@ -24,6 +24,7 @@ setup(
         ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')
          + _files('config/curves/*.csv')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
+        ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap'],
