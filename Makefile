@@ -10,7 +10,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak fuzz clean venv
+.PHONY: demo demo-truck test lint bench soak fuzz clean venv paper
 
 venv: $(STAMP)
 
@@ -33,6 +33,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done
+
+# The paper's strategies on both models, 11 roads each: runs/paper/report.md (~10 min).
+paper: $(STAMP)
+	$(PY) -m damper_control.cli.paper --out runs/paper
 
 soak: $(STAMP)
 	$(PY) bench/bench_soak.py --minutes 10

@@ -502,6 +502,59 @@ def read_messages(bag_dir, topics=None) -> Iterator[BagMessage]:
 
 # ------------------------------------------------------------------------------ series
 
+class _Batches:
+    """Decode one topic's messages in batches as they stream by (bounded raw memory).
+
+    ``add(data)`` keeps at most ``size`` raw messages before decoding them into arrays;
+    ``result()`` joins the batches. Every batch must share frame, names and layout.
+    """
+
+    def __init__(self, topic, decode, size=8192):
+        self.topic = topic
+        self._decode = decode
+        self._size = size
+        self._raw = []
+        self._done = []
+        self.count = 0
+
+    def add(self, data):
+        self._raw.append(data)
+        self.count += 1
+        if len(self._raw) >= self._size:
+            self._flush()
+
+    def _flush(self):
+        try:
+            self._done.append(self._decode(self._raw))
+        except ValueError as exc:
+            raise ValueError(f'{self.topic}: {exc}') from None
+        self._raw = []
+
+    def result(self):
+        if self._raw or not self._done:
+            self._flush()
+        first = self._done[0]
+        if len(self._done) == 1:
+            return first
+        fields = [f.name for f in dataclasses.fields(first)]
+        arrays = [f for f in fields if isinstance(getattr(first, f), np.ndarray)]
+        for i, b in enumerate(self._done[1:], 1):
+            same = all(getattr(b, f) == getattr(first, f) for f in fields if f not in arrays)
+            if not same or any(getattr(b, f).shape[1:] != getattr(first, f).shape[1:]
+                               for f in arrays):
+                raise ValueError(f'{self.topic}: the messages from number {i * self._size} '
+                                 'on differ from the first in frame_id, names or array '
+                                 'lengths')
+        # Field by field, dropping each field's batches once joined: the peak is the
+        # result plus one field, not twice the result.
+        parts = {f: [getattr(b, f) for b in self._done] for f in arrays}
+        self._done = [dataclasses.replace(first, **{f: None for f in arrays})]
+        joined = {}
+        for f in arrays:
+            joined[f] = np.concatenate(parts.pop(f))
+        return dataclasses.replace(first, **joined)
+
+
 def read_series(bag_dir) -> dict:
     """Decode the project topics of a bag into arrays (n samples, m dampers).
 
@@ -515,21 +568,17 @@ def read_series(bag_dir) -> dict:
     reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
     expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
                 TOPIC_BODY_ACCEL: ACCEL_STAMPED}
-    raw = {topic: [] for topic in expected}
+    decoders = {TOPIC_RIDE_HEIGHT: _Batches(TOPIC_RIDE_HEIGHT, decode_joint_state_batch),
+                TOPIC_DAMPING_CMD: _Batches(TOPIC_DAMPING_CMD, decode_joint_state_batch),
+                TOPIC_BODY_ACCEL: _Batches(TOPIC_BODY_ACCEL, decode_accel_stamped_batch)}
     for topic, msg_type, _log, data in reader.messages(tuple(expected)):
         if msg_type != expected[topic]:
             raise ValueError(f'{topic} has type {msg_type}, expected {expected[topic]}')
-        raw[topic].append(data)
-
-    def batch(topic, decode):
-        try:
-            return decode(raw[topic])
-        except ValueError as exc:
-            raise ValueError(f'{topic}: {exc}') from None
-
-    ride = batch(TOPIC_RIDE_HEIGHT, decode_joint_state_batch)
-    cmd = batch(TOPIC_DAMPING_CMD, decode_joint_state_batch)
-    acc = batch(TOPIC_BODY_ACCEL, decode_accel_stamped_batch)
+        decoders[topic].add(data)
+    raw = {topic: d.count for topic, d in decoders.items()}
+    ride = decoders[TOPIC_RIDE_HEIGHT].result()
+    cmd = decoders[TOPIC_DAMPING_CMD].result()
+    acc = decoders[TOPIC_BODY_ACCEL].result()
     names = ride.names if raw[TOPIC_RIDE_HEIGHT] else cmd.names
     m = len(names)
     for what, arr in (('position', ride.position), ('velocity', ride.velocity)):

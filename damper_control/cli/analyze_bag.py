@@ -16,47 +16,10 @@ import sys
 import traceback
 import warnings
 
-from damper_control.bag import (BagReader, BagRecoveryWarning, read_series, recover_bag,
-                                TOPIC_BODY_ACCEL, TOPIC_RIDE_HEIGHT)
+from damper_control.bag import BagReader, BagRecoveryWarning, read_series, recover_bag
 from damper_control.tools import analysis
+from damper_control.tools.analysis import AnalysisError, bag_metrics  # noqa: F401 (API)
 from damper_control.tools.plots import PlotsUnavailable  # matplotlib itself is imported late
-
-
-class AnalysisError(ValueError):
-    """A bag that cannot be analysed as asked: the message says why."""
-
-
-def bag_metrics(path, discard_s=0.0):
-    """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
-
-    Uses the command limits stored in the bag's metadata. A missing topic the metrics need
-    is an :class:`AnalysisError` naming it and listing the topics the bag has.
-    """
-    with warnings.catch_warnings(record=True) as opened:
-        warnings.simplefilter('always', BagRecoveryWarning)
-        reader = BagReader(path)
-    meta = reader.metadata
-    custom = meta.get('custom_data') or {}
-    limits = None
-    if 'damper_control.c_limits' in custom:
-        limits = tuple(json.loads(custom['damper_control.c_limits']))
-    with warnings.catch_warnings(record=True):
-        warnings.simplefilter('always', BagRecoveryWarning)
-        series = read_series(reader)
-    for topic, key in ((TOPIC_BODY_ACCEL, 'accel_t'), (TOPIC_RIDE_HEIGHT, 't')):
-        if series[key].size == 0:
-            have = ', '.join(sorted(reader.topics)) or 'none'
-            raise AnalysisError(f'the bag has no {topic} messages (it has: {have})')
-    m = analysis.series_metrics(series, discard_s, limits)
-    complete, notes = analysis.completeness(meta, reader.stats, series)
-    m['complete'] = complete
-    damaged = [str(w.message) for w in opened if issubclass(w.category, BagRecoveryWarning)]
-    m['complete'] = complete and not damaged
-    m['warnings'] = damaged + notes
-    m['metric'] = analysis.metric_name(m)
-    if 'duration' in meta and isinstance(meta['duration'], dict):
-        m['recorded_duration_s'] = meta['duration'].get('nanoseconds', 0) / 1e9
-    return analysis.run_context(meta), m
 
 
 def build_parser():
@@ -145,68 +108,6 @@ def format_table(rows):
                      f'{m["jerk_p2p"]:>10.1f} {dj:>+7.1f}%{mark}')
     lines.append(f'comfort: {ref[2]["metric"]}')
     return '\n'.join(lines + notes)
-
-
-def compare_groups(rows, refs=None):
-    """Group runs and compute Table 7/8 changes: ``-> (groups, references, problems)``.
-
-    ``rows``: ``[(label, context, metrics)]``. Runs with the same strategy form a group
-    (one run per seed). References: the ``refs`` rows when given (grouped the same way),
-    else the groups named c_min and c_max. Each group gets, per reference, the paired
-    change of the comfort value and of the jerk over the seeds both have
-    (:func:`analysis.paired_change`). Runs that cannot be compared with the first
-    (another metric or scenario) are ``problems`` (text), never silently mixed.
-    """
-    problems = []
-    base = rows[0]
-    kept = []
-    for row in list(rows) + list(refs or ()):
-        why = analysis.comparable((base[1], base[2]), (row[1], row[2]))
-        if why:
-            problems.append(f'{row[0]}: ' + '; '.join(why))
-        else:
-            kept.append(row)
-    ref_labels = {r[0] for r in refs or ()}
-
-    def group(items):
-        out = {}
-        for label, ctx, m in items:
-            key = ctx.get('strategy') or label
-            out.setdefault(key, {})
-            seed = ctx.get('seed')
-            if seed in out[key]:
-                problems.append(f'{label}: a second {key} run on seed {seed} (ignored)')
-                continue
-            out[key][seed] = (label, m)
-        return out
-    groups = group([r for r in kept if r[0] not in ref_labels])
-    if refs:
-        references = group([r for r in kept if r[0] in ref_labels])
-    else:
-        references = {k: groups[k] for k in ('c_min', 'c_max') if k in groups}
-    table = []
-    for name, runs in groups.items():
-        seeds = sorted(runs, key=str)
-        entry = {'strategy': name, 'seeds': seeds, 'n': len(seeds),
-                 'comfort': float(sum(runs[s][1]['weighted_rms'] for s in seeds) / len(seeds)),
-                 'jerk_p2p': float(sum(runs[s][1]['jerk_p2p'] for s in seeds) / len(seeds)),
-                 'complete': all(runs[s][1].get('complete', True) for s in seeds),
-                 'changes': {}}
-        for ref_name, ref_runs in references.items():
-            if ref_name == name:
-                continue
-            common = [s for s in seeds if s in ref_runs]
-            if not common:
-                entry['changes'][ref_name] = None
-                continue
-            ch = {}
-            for key in ('weighted_rms', 'jerk_p2p'):
-                mean, lo, hi, n = analysis.paired_change(
-                    [runs[s][1][key] for s in common], [ref_runs[s][1][key] for s in common])
-                ch[key] = {'mean_pct': mean, 'ci95_pct': [lo, hi], 'n': n}
-            entry['changes'][ref_name] = ch
-        table.append(entry)
-    return table, list(references), problems
 
 
 def format_compare(table, references, metric):
@@ -300,14 +201,14 @@ def _plot(args):
 def _analyse(args):
     if args.plot:
         _plot(args)
-    rows = [(p, *bag_metrics(p, args.discard)) for p in args.bags]
-    refs = [(p, *bag_metrics(p, args.discard)) for p in args.ref]
+    rows = [(p, *analysis.bag_metrics(p, args.discard)) for p in args.bags]
+    refs = [(p, *analysis.bag_metrics(p, args.discard)) for p in args.ref]
     for label, _, m in rows + refs:
         for w in m['warnings']:
             print(f'analyze_bag: {label}: warning: {w} (analysed as far as it goes)',
                   file=sys.stderr)
     if args.compare:
-        table, references, problems = compare_groups(rows, refs)
+        table, references, problems = analysis.compare_groups(rows, refs)
         for p in problems:
             print(f'analyze_bag: not compared: {p}', file=sys.stderr)
         if args.json:

@@ -1,14 +1,18 @@
-"""Metrics of a recorded run, from the arrays of :func:`damper_control.bag.read_series`.
+"""Metrics of recorded runs and comparisons between them (what analyze_bag prints).
 
-No I/O here: the CLI reads the bag, this module turns its series into numbers.
+:func:`bag_metrics` reads one bag (streaming, :func:`damper_control.bag.read_series`);
+everything else is pure: series -> numbers, runs -> comparisons.
 """
 
 import json
 import math
+import warnings
 
 import numpy as np
 from scipy import stats
 
+from damper_control.bag import (BagReader, BagRecoveryWarning, read_series, TOPIC_BODY_ACCEL,
+                                TOPIC_RIDE_HEIGHT)
 from damper_control.core import metrics
 
 
@@ -140,16 +144,16 @@ def comparable(a, b):
     return out
 
 
-def completeness(meta, stats, series):
+def completeness(meta, read_stats, series):
     """Whether a bag holds all it says it does: ``-> (complete, warnings)``.
 
-    ``meta``: its metadata (from metadata.yaml, or rebuilt by a scan); ``stats``: the
+    ``meta``: its metadata (from metadata.yaml, or rebuilt by a scan); ``read_stats``: the
     reader's per-file :class:`~damper_control.bag.ReadStats`; ``series``: its decoded
     series. Incomplete: a file cut short, or fewer ride_height messages or a shorter span
     than metadata.yaml records.
     """
     warn = []
-    for s in stats or ():
+    for s in read_stats or ():
         if not s.complete:
             warn.append(f'{s.path} is cut short at byte {s.truncated_at} of {s.file_size}')
     expected = None
@@ -182,3 +186,102 @@ def paired_change(values, refs, level=0.95):
         return mean, math.nan, math.nan, n
     half = float(stats.t.ppf(0.5 + level / 2.0, n - 1) * np.std(d, ddof=1) / math.sqrt(n))
     return mean, mean - half, mean + half, n
+
+
+class AnalysisError(ValueError):
+    """A bag that cannot be analysed as asked: the message says why."""
+
+
+def bag_metrics(path, discard_s=0.0):
+    """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
+
+    Uses the command limits stored in the bag's metadata. A missing topic the metrics need
+    is an :class:`AnalysisError` naming it and listing the topics the bag has.
+    """
+    with warnings.catch_warnings(record=True) as opened:
+        warnings.simplefilter('always', BagRecoveryWarning)
+        reader = BagReader(path)
+    meta = reader.metadata
+    custom = meta.get('custom_data') or {}
+    limits = None
+    if 'damper_control.c_limits' in custom:
+        limits = tuple(json.loads(custom['damper_control.c_limits']))
+    with warnings.catch_warnings(record=True):
+        warnings.simplefilter('always', BagRecoveryWarning)
+        series = read_series(reader)
+    for topic, key in ((TOPIC_BODY_ACCEL, 'accel_t'), (TOPIC_RIDE_HEIGHT, 't')):
+        if series[key].size == 0:
+            have = ', '.join(sorted(reader.topics)) or 'none'
+            raise AnalysisError(f'the bag has no {topic} messages (it has: {have})')
+    m = series_metrics(series, discard_s, limits)
+    complete, notes = completeness(meta, reader.stats, series)
+    m['complete'] = complete
+    damaged = [str(w.message) for w in opened if issubclass(w.category, BagRecoveryWarning)]
+    m['complete'] = complete and not damaged
+    m['warnings'] = damaged + notes
+    m['metric'] = metric_name(m)
+    if 'duration' in meta and isinstance(meta['duration'], dict):
+        m['recorded_duration_s'] = meta['duration'].get('nanoseconds', 0) / 1e9
+    return run_context(meta), m
+
+
+def compare_groups(rows, refs=None):
+    """Group runs and compute Table 7/8 changes: ``-> (groups, references, problems)``.
+
+    ``rows``: ``[(label, context, metrics)]``. Runs with the same strategy form a group
+    (one run per seed). References: the ``refs`` rows when given (grouped the same way),
+    else the groups named c_min and c_max. Each group gets, per reference, the paired
+    change of the comfort value and of the jerk over the seeds both have
+    (:func:`paired_change`). Runs that cannot be compared with the first
+    (another metric or scenario) are ``problems`` (text), never silently mixed.
+    """
+    problems = []
+    base = rows[0]
+    kept = []
+    for row in list(rows) + list(refs or ()):
+        why = comparable((base[1], base[2]), (row[1], row[2]))
+        if why:
+            problems.append(f'{row[0]}: ' + '; '.join(why))
+        else:
+            kept.append(row)
+    ref_labels = {r[0] for r in refs or ()}
+
+    def group(items):
+        out = {}
+        for label, ctx, m in items:
+            key = ctx.get('strategy') or label
+            out.setdefault(key, {})
+            seed = ctx.get('seed')
+            if seed in out[key]:
+                problems.append(f'{label}: a second {key} run on seed {seed} (ignored)')
+                continue
+            out[key][seed] = (label, m)
+        return out
+    groups = group([r for r in kept if r[0] not in ref_labels])
+    if refs:
+        references = group([r for r in kept if r[0] in ref_labels])
+    else:
+        references = {k: groups[k] for k in ('c_min', 'c_max') if k in groups}
+    table = []
+    for name, runs in groups.items():
+        seeds = sorted(runs, key=str)
+        entry = {'strategy': name, 'seeds': seeds, 'n': len(seeds),
+                 'comfort': float(sum(runs[s][1]['weighted_rms'] for s in seeds) / len(seeds)),
+                 'jerk_p2p': float(sum(runs[s][1]['jerk_p2p'] for s in seeds) / len(seeds)),
+                 'complete': all(runs[s][1].get('complete', True) for s in seeds),
+                 'changes': {}}
+        for ref_name, ref_runs in references.items():
+            if ref_name == name:
+                continue
+            common = [s for s in seeds if s in ref_runs]
+            if not common:
+                entry['changes'][ref_name] = None
+                continue
+            ch = {}
+            for key in ('weighted_rms', 'jerk_p2p'):
+                mean, lo, hi, n = paired_change(
+                    [runs[s][1][key] for s in common], [ref_runs[s][1][key] for s in common])
+                ch[key] = {'mean_pct': mean, 'ci95_pct': [lo, hi], 'n': n}
+            entry['changes'][ref_name] = ch
+        table.append(entry)
+    return table, list(references), problems

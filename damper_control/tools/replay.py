@@ -268,6 +268,34 @@ def _bag_dampers(reader):
                       f'{", ".join(have) or "none"})')
 
 
+class _Rows:
+    """Stamped command rows ``(n, m)`` gathered in fixed blocks (no Python object per row)."""
+
+    def __init__(self, m, block=16384):
+        self._m = m
+        self._block = block
+        self._t = []
+        self._c = []
+        self._n = block  # rows used in the last block (full: start a new one)
+
+    def add(self, stamp, row):
+        if self._n == self._block:
+            self._t.append(np.empty(self._block, dtype=np.int64))
+            self._c.append(np.empty((self._block, self._m)))
+            self._n = 0
+        self._t[-1][self._n] = stamp
+        self._c[-1][self._n] = row
+        self._n += 1
+
+    def arrays(self):
+        """Return ``(stamps (n,) int64, rows (n, m))``."""
+        if not self._t:
+            return np.empty(0, dtype=np.int64), np.empty((0, self._m))
+        self._t[-1] = self._t[-1][:self._n]
+        self._c[-1] = self._c[-1][:self._n]
+        return np.concatenate(self._t), np.concatenate(self._c)
+
+
 def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Engine,
                on_message=None):
     """Replay a bag open loop through a controller: ``-> ReplayResult``.
@@ -280,16 +308,15 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Eng
     dampers = _bag_dampers(reader)
     values, notes = controller_values(reader.metadata, dampers, curve_file=curve_file,
                                       params_file=params_file, mode=mode)
-    stamps, rows = [], []
+    m = len(dampers)
+    replayed, recorded = _Rows(m), _Rows(m)
 
     def emit(stamp, out):
-        stamps.append(stamp)
-        rows.append(out.copy())
+        replayed.add(stamp, out)
         if on_message is not None:
             on_message(None, stamp, out)
 
     eng = engine(values, emit)
-    rec_stamps, rec_rows = [], []
     wanted = None if on_message is not None else (
         topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
     for msg in reader.messages(wanted):
@@ -305,15 +332,11 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Eng
         elif msg.topic == topics.TOPIC_DAMPING_CMD:
             s = decode_joint_state(msg.data)
             order = eng._order(s.names, eng.names) if s.names else None
-            rec_stamps.append(s.stamp_ns)
-            rec_rows.append(s.effort if order is None else s.effort[order])
-    m = len(dampers)
-    stamps = np.array(stamps, dtype=np.int64)
-    commands = np.array(rows).reshape(len(rows), m)
-    recorded = np.array(rec_rows).reshape(len(rec_rows), m)
-    diff, paired, un_rec, un_rep = compare_commands(
-        np.array(rec_stamps, dtype=np.int64), recorded, stamps, commands)
-    if not rec_rows:
+            recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
+    stamps, commands = replayed.arrays()
+    rec_stamps, rec_cmd = recorded.arrays()
+    diff, paired, un_rec, un_rep = compare_commands(rec_stamps, rec_cmd, stamps, commands)
+    if not rec_stamps.size:
         notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
     return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
                         eng.failsafe_entries, values, notes)
