@@ -79,7 +79,8 @@ def test_comparison_table_lists_changes_against_the_first_bag(tmp_path, capsys):
     capsys.readouterr()
     assert analyze_bag_cli.main([str(a), str(b)]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert '+0.0%' in lines[2] and len(lines) == 4
+    assert '+0.0%' in lines[2] and len(lines) == 5
+    assert lines[4] == 'comfort: Wk RMS of the heave (m/s^2)'  # the metric is named
 
 
 def test_bad_arguments_are_refused_before_any_work(tmp_path, capsys):

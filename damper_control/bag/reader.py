@@ -505,16 +505,21 @@ def read_messages(bag_dir, topics=None) -> Iterator[BagMessage]:
 class _Batches:
     """Decode one topic's messages in batches as they stream by (bounded raw memory).
 
-    ``add(data)`` keeps at most ``size`` raw messages before decoding them into arrays;
-    ``result()`` joins the batches. Every batch must share frame, names and layout.
+    ``add(data)`` keeps at most ``size`` raw messages before decoding them into arrays,
+    which go straight into result arrays of ``expected`` rows (metadata's count; grown by
+    half when more come); ``result()`` trims them. Every batch must share frame, names and
+    layout with the first.
     """
 
-    def __init__(self, topic, decode, size=8192):
+    def __init__(self, topic, decode, expected=None, size=8192):
         self.topic = topic
         self._decode = decode
         self._size = size
         self._raw = []
-        self._done = []
+        self._first = None
+        self._out = None  # field -> result array
+        self._n = 0  # rows filled
+        self._expected = max(int(expected or 0), size)
         self.count = 0
 
     def add(self, data):
@@ -525,34 +530,35 @@ class _Batches:
 
     def _flush(self):
         try:
-            self._done.append(self._decode(self._raw))
+            batch = self._decode(self._raw)
         except ValueError as exc:
             raise ValueError(f'{self.topic}: {exc}') from None
         self._raw = []
+        fields = [f.name for f in dataclasses.fields(batch)]
+        arrays = [f for f in fields if isinstance(getattr(batch, f), np.ndarray)]
+        if self._first is None:
+            self._first = batch
+            self._out = {f: np.empty((self._expected,) + getattr(batch, f).shape[1:],
+                                     dtype=getattr(batch, f).dtype) for f in arrays}
+        first = self._first
+        if any(getattr(batch, f) != getattr(first, f) for f in fields if f not in arrays) or \
+                any(getattr(batch, f).shape[1:] != self._out[f].shape[1:] for f in arrays):
+            raise ValueError(f'{self.topic}: the messages from number {self._n} on differ '
+                             'from the first in frame_id, names or array lengths')
+        k = getattr(batch, arrays[0]).shape[0]
+        for f in arrays:
+            out = self._out[f]
+            if self._n + k > out.shape[0]:
+                out = self._out[f] = np.resize(out, (max(self._n + k, out.shape[0] * 3 // 2),)
+                                               + out.shape[1:])
+            out[self._n:self._n + k] = getattr(batch, f)
+        self._n += k
 
     def result(self):
-        if self._raw or not self._done:
+        if self._raw or self._first is None:
             self._flush()
-        first = self._done[0]
-        if len(self._done) == 1:
-            return first
-        fields = [f.name for f in dataclasses.fields(first)]
-        arrays = [f for f in fields if isinstance(getattr(first, f), np.ndarray)]
-        for i, b in enumerate(self._done[1:], 1):
-            same = all(getattr(b, f) == getattr(first, f) for f in fields if f not in arrays)
-            if not same or any(getattr(b, f).shape[1:] != getattr(first, f).shape[1:]
-                               for f in arrays):
-                raise ValueError(f'{self.topic}: the messages from number {i * self._size} '
-                                 'on differ from the first in frame_id, names or array '
-                                 'lengths')
-        # Field by field, dropping each field's batches once joined: the peak is the
-        # result plus one field, not twice the result.
-        parts = {f: [getattr(b, f) for b in self._done] for f in arrays}
-        self._done = [dataclasses.replace(first, **{f: None for f in arrays})]
-        joined = {}
-        for f in arrays:
-            joined[f] = np.concatenate(parts.pop(f))
-        return dataclasses.replace(first, **joined)
+        return dataclasses.replace(self._first, **{
+            f: a[:self._n] for f, a in self._out.items()})
 
 
 def read_series(bag_dir) -> dict:
@@ -568,9 +574,15 @@ def read_series(bag_dir) -> dict:
     reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
     expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
                 TOPIC_BODY_ACCEL: ACCEL_STAMPED}
-    decoders = {TOPIC_RIDE_HEIGHT: _Batches(TOPIC_RIDE_HEIGHT, decode_joint_state_batch),
-                TOPIC_DAMPING_CMD: _Batches(TOPIC_DAMPING_CMD, decode_joint_state_batch),
-                TOPIC_BODY_ACCEL: _Batches(TOPIC_BODY_ACCEL, decode_accel_stamped_batch)}
+    counts = {}
+    if reader.metadata_source == METADATA_FILE:  # a scan would read the bag twice
+        counts = {t['topic_metadata'].get('name'): t.get('message_count')
+                  for t in reader.metadata.get('topics_with_message_count') or ()
+                  if isinstance(t, dict) and isinstance(t.get('topic_metadata'), dict)}
+    decoders = {topic: _Batches(topic, decode, counts.get(topic)) for topic, decode in (
+        (TOPIC_RIDE_HEIGHT, decode_joint_state_batch),
+        (TOPIC_DAMPING_CMD, decode_joint_state_batch),
+        (TOPIC_BODY_ACCEL, decode_accel_stamped_batch))}
     for topic, msg_type, _log, data in reader.messages(tuple(expected)):
         if msg_type != expected[topic]:
             raise ValueError(f'{topic} has type {msg_type}, expected {expected[topic]}')
