@@ -125,3 +125,33 @@ def test_pairing_by_stamp():
     # pairs: (1: 1.0 vs 1.5), (2#0: 2.0 vs 2.0), (2#1: 2.5 vs 3.0)
     assert (paired, ua, ub) == (3, 2, 1)
     assert diff == 0.5
+
+
+# ------------------------------------------------------------------ --resimulate
+
+def test_resimulate_drives_the_recorded_road_again(tmp_path, capsys):
+    rec = _bag(tmp_path, 'run', strategy='curve')
+    sky = _bag(tmp_path, 'sky', strategy='skyhook')  # the same road (seed 7) under skyhook
+    assert analyze_bag.main([str(rec), '--resimulate', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['resimulated']['weighted_rms'] == doc['recorded']['weighted_rms']
+    assert doc['change_pct']['weighted_rms'] == 0.0
+    out = tmp_path / 'again'
+    assert analyze_bag.main([str(rec), '--resimulate', '--mode', 'skyhook', '--json',
+                             '--out', str(out)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    np.testing.assert_array_equal(bag.read_series(out)['command'],
+                                  bag.read_series(sky)['command'])
+    assert doc['resimulated']['weighted_rms'] == analyze_bag.bag_metrics(sky)[1][
+        'weighted_rms'] != doc['recorded']['weighted_rms']
+
+
+def test_resimulate_says_when_a_bag_is_not_from_the_simulator(tmp_path, capsys):
+    rec = _bag(tmp_path, 'run', strategy='curve')
+    meta = rec / 'metadata.yaml'
+    doc = yaml.safe_load(meta.read_text())
+    del doc['rosbag2_bagfile_information']['custom_data']['damper_control.scenario']
+    meta.write_text(yaml.safe_dump(doc))
+    assert analyze_bag.main([str(rec), '--resimulate']) == 1
+    err = capsys.readouterr().err
+    assert 'did not come from the simulator' in err and len(err.splitlines()) == 1

@@ -43,7 +43,11 @@ def build_parser():
     g.add_argument('--params-file', metavar='FILE',
                    help='replay with these controller_node parameters')
     g.add_argument('--mode', help='replay with this mode (curve, passive, skyhook, ...)')
-    g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands')
+    g.add_argument('--resimulate', action='store_true',
+                   help="run the bag's recorded scenario again in closed loop (simulator "
+                   'bags only), through --curve or --mode if given')
+    g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands '
+                   '(with --resimulate: the new run)')
     g.add_argument('--overwrite', action='store_true', help='replace a bag in --out')
     p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib)')
     p.add_argument('--history', action='append', default=[], metavar='CSV',
@@ -198,6 +202,34 @@ def _plot(args):
     print(f'analyze_bag: {len(paths)} figures in {args.plot}', file=sys.stderr)
 
 
+def _resimulate(args):
+    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools import replay
+    if len(args.bags) != 1:
+        raise AnalysisError('--resimulate takes one bag')
+    ctx, before = analysis.bag_metrics(args.bags[0], args.discard)
+    scn, run = replay.resimulate(args.bags[0], curve_file=args.curve, mode=args.mode)
+    if args.out:
+        write_run_bag(args.out, run, overwrite=args.overwrite)
+        after = analysis.bag_metrics(args.out, args.discard)[1]
+    else:  # the same path as any bag: write it, analyse it, drop it
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            after = analysis.bag_metrics(write_run_bag(f'{tmp}/run', run), args.discard)[1]
+    keys = ('model', 'strategy', 'curve', 'road', 'road_grade', 'seed', 'speed_kmh', 'duration')
+    doc = {'scenario': {k: getattr(scn, k) for k in keys},
+           'recorded': before, 'resimulated': after,
+           'change_pct': {k: analysis.relative_change(after[k], before[k])
+                          for k in ('weighted_rms', 'jerk_p2p')}}
+    if args.json:
+        print(json.dumps(doc, indent=2, sort_keys=True, default=str))
+    else:
+        print(f'closed loop again: {scn.model}, {scn.strategy}, road {scn.road} '
+              f'{scn.road_grade}, seed {scn.seed}, {scn.speed_kmh} km/h, {scn.duration} s')
+        print(format_table([('recorded', ctx, before), ('resimulated', ctx, after)]))
+    return 0
+
+
 def _analyse(args):
     if args.plot:
         _plot(args)
@@ -235,7 +267,11 @@ def main(argv=None):
     if args.ref and not args.compare:
         parser.error('--ref needs --compare')
     replay_opts = [o for o in ('curve', 'params_file', 'mode', 'out') if getattr(args, o)]
-    if replay_opts and not args.replay:
+    if args.replay and args.resimulate:
+        parser.error('--replay and --resimulate: choose one')
+    if args.resimulate and args.params_file:
+        parser.error('--params-file needs --replay (--resimulate takes --curve or --mode)')
+    if replay_opts and not (args.replay or args.resimulate):
         parser.error(f'--{replay_opts[0].replace("_", "-")} needs --replay')
     recovered = None
     try:
@@ -247,6 +283,8 @@ def main(argv=None):
             print(f'analyze_bag: recovery: {n} messages rewritten into {args.recover}',
                   file=sys.stderr)
             args.bags = [args.recover]
+        if args.resimulate:
+            return _resimulate(args)
         return _replay(args) if args.replay else _analyse(args)
     except PlotsUnavailable as exc:
         print(f'analyze_bag: {exc}', file=sys.stderr)

@@ -412,3 +412,48 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
         raise
     writer.close()
     return result
+
+
+# ------------------------------------------------------------------ closed loop again
+
+def recorded_scenario(meta):
+    """Return the simulated scenario a bag was recorded from (None: not from the simulator)."""
+    from damper_control.tools.scenario import Scenario
+    raw = _custom(meta).get('damper_control.scenario')
+    if raw is None:
+        return None
+    try:
+        fields = json.loads(raw)
+        fields['plant_overrides'] = tuple(tuple(p) for p in fields.get('plant_overrides', ()))
+        return Scenario(**fields)
+    except (ValueError, TypeError) as exc:
+        raise ReplayError(f"the bag's damper_control.scenario is unusable: {exc}") from None
+
+
+def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
+    """Run the bag's recorded scenario again in closed loop: ``-> (scenario, InprocRun)``.
+
+    Same model, road (seed), speed, duration and step; the strategy is the recorded one,
+    or mode ``mode`` (a run_scenario strategy), or the curve ``curve_file``. A bag that
+    did not come from the simulator (no ``damper_control.scenario``) is a ReplayError
+    that says so.
+    """
+    from dataclasses import replace
+    from damper_control.tools.scenario import run_inproc, STRATEGIES
+    scn = recorded_scenario(BagReader(path).metadata)
+    if scn is None:
+        raise ReplayError('the bag records no simulated scenario (damper_control.scenario): '
+                          'it did not come from the simulator, so there is no road to drive '
+                          'again; --replay shows what a controller would command on it')
+    changes = {}
+    if curve_file is not None:
+        changes.update(strategy='curve', curve=str(curve_file))
+    if mode is not None:
+        if mode not in STRATEGIES:
+            raise ReplayError(f'--mode {mode!r} for --resimulate: expected one of '
+                              f'{list(STRATEGIES)}')
+        changes['strategy'] = mode
+    if passive_c is not None:
+        changes['passive_c'] = float(passive_c)
+    scn = replace(scn, **changes)
+    return scn, run_inproc(scn)
