@@ -348,24 +348,38 @@ def compare_commands(stamps_a, cmd_a, stamps_b, cmd_b):
     ``stamps_*`` ``(n_*,)`` int64, ``cmd_*`` ``(n_*, m)``. The k-th command of a stamp in
     ``a`` pairs with the k-th of that stamp in ``b``. The maximum is NaN when nothing pairs.
     """
+    ta = np.asarray(stamps_a, dtype=np.int64)
+    tb = np.asarray(stamps_b, dtype=np.int64)
+    ia, ib = _pair(ta, tb)
+    n = ia.size
+    diff = math.nan
+    if n:
+        a, b = np.asarray(cmd_a), np.asarray(cmd_b)
+        diff = 0.0
+        for k in range(0, n, 1 << 16):  # in blocks: no (n, m) temporaries
+            ja, jb = ia[k:k + (1 << 16)], ib[k:k + (1 << 16)]
+            if a.shape[1]:
+                diff = max(diff, float(np.max(np.abs(a[ja] - b[jb]))))
+    return diff, int(n), int(ta.size - n), int(tb.size - n)
+
+
+def _pair(ta, tb):
+    """Return ``(ia, ib)``: the k-th command of a stamp in ``ta`` pairs with the k-th in ``tb``."""
+    def unique(t):
+        return t.size < 2 or bool(np.all(np.diff(t) > 0))
+    if unique(ta) and unique(tb):  # the usual case: one command per stamp, in order
+        _, ia, ib = np.intersect1d(ta, tb, assume_unique=True, return_indices=True)
+        return ia, ib
+
     def keyed(stamps):
         order = np.argsort(stamps, kind='stable')
         s = stamps[order]
-        first = np.searchsorted(s, s, side='left')
-        rank = np.arange(s.size) - first
-        return order, s, rank
-    oa, sa, ra = keyed(np.asarray(stamps_a, dtype=np.int64))
-    ob, sb, rb = keyed(np.asarray(stamps_b, dtype=np.int64))
-    ka = np.rec.fromarrays([sa, ra])
-    kb = np.rec.fromarrays([sb, rb])
-    common, ia, ib = np.intersect1d(ka, kb, assume_unique=True, return_indices=True)
-    n = common.size
-    if n:
-        d = np.abs(np.asarray(cmd_a)[oa[ia]] - np.asarray(cmd_b)[ob[ib]])
-        diff = float(np.max(d)) if d.size else 0.0
-    else:
-        diff = math.nan
-    return diff, int(n), int(sa.size - n), int(sb.size - n)
+        rank = np.arange(s.size) - np.searchsorted(s, s, side='left')
+        return order, np.rec.fromarrays([s, rank])
+    oa, ka = keyed(ta)
+    ob, kb = keyed(tb)
+    _, ia, ib = np.intersect1d(ka, kb, assume_unique=True, return_indices=True)
+    return oa[ia], ob[ib]
 
 
 def write_replay_bag(src, out, *, overwrite=False, **replay_args):
