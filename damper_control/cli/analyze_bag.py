@@ -43,6 +43,11 @@ def build_parser():
     g.add_argument('--params-file', metavar='FILE',
                    help='replay with these controller_node parameters')
     g.add_argument('--mode', help='replay with this mode (curve, passive, skyhook, ...)')
+    g.add_argument('--live', action='store_true',
+                   help='publish the recorded samples to a running controller_node over DDS '
+                   'and compare its answers (start it with -p qos:=reliable)')
+    g.add_argument('--pace', choices=['answered', 'recorded'], default='answered',
+                   help='--live: as fast as answered (default) or at the recorded pace')
     g.add_argument('--resimulate', action='store_true',
                    help="run the bag's recorded scenario again in closed loop (simulator "
                    'bags only), through --curve or --mode if given')
@@ -202,6 +207,48 @@ def _plot(args):
     print(f'analyze_bag: {len(paths)} figures in {args.plot}', file=sys.stderr)
 
 
+def _live(args):
+    import numpy as np
+    from damper_control.bag.cdr import decode_joint_state
+    from damper_control.ros.live_replay import live_replay
+    from damper_control.tools import replay
+    if len(args.bags) != 1:
+        raise AnalysisError('--live takes one bag')
+    src = args.bags[0]
+    with warnings.catch_warnings(record=True):
+        warnings.simplefilter('always', BagRecoveryWarning)
+        series = read_series(src)
+        answers, sent, missed = live_replay(
+            src, pace=args.pace, progress=lambda k: print(f'\ranalyze_bag: {k} samples sent',
+                                                          end='', file=sys.stderr))
+    names = series['names']
+    stamps = np.array([t for t, _ in answers], dtype=np.int64)
+    rows = []
+    for _, data in answers:
+        msg = decode_joint_state(data)
+        order = [msg.names.index(n) for n in names] if msg.names != names else None
+        rows.append(msg.effort if order is None else msg.effort[order])
+    cmds = np.array(rows).reshape(len(rows), len(names))
+    diff, paired, un_rec, un_live = replay.compare_commands(
+        series['cmd_stamp_ns'], series['command'], stamps, cmds)
+    if args.out:
+        replay.write_bag_with_commands(src, args.out, stamps, [d for _, d in answers],
+                                       overwrite=args.overwrite,
+                                       note=json.dumps({'source': src, 'live': args.pace}))
+    doc = {'max_command_diff': None if math.isnan(diff) else diff, 'commands': len(answers),
+           'failsafe_entries': None, 'samples_sent': sent, 'unanswered': missed,
+           'paired': paired, 'unpaired_recorded': un_rec, 'unpaired_replayed': un_live,
+           'pace': args.pace, 'out': args.out}
+    print('', file=sys.stderr)
+    if args.json:
+        print(json.dumps(doc, indent=2, sort_keys=True))
+    else:
+        print(f'live replay of {src} ({args.pace}): {sent} samples sent, {len(answers)} '
+              f'commands received, {missed} unanswered; {paired} paired with the recorded '
+              f'ones; largest difference {_fmt(doc["max_command_diff"], ".3g")} N s/m')
+    return 0
+
+
 def _resimulate(args):
     from damper_control.bag.run_bag import write_run_bag
     from damper_control.tools import replay
@@ -267,11 +314,14 @@ def main(argv=None):
     if args.ref and not args.compare:
         parser.error('--ref needs --compare')
     replay_opts = [o for o in ('curve', 'params_file', 'mode', 'out') if getattr(args, o)]
-    if args.replay and args.resimulate:
-        parser.error('--replay and --resimulate: choose one')
+    if args.replay + args.resimulate + args.live > 1:
+        parser.error('--replay, --resimulate, --live: choose one')
+    if args.live and (args.curve or args.params_file or args.mode):
+        parser.error('--live replays through the running controller: set its curve and '
+                     'mode on the node, not here')
     if args.resimulate and args.params_file:
         parser.error('--params-file needs --replay (--resimulate takes --curve or --mode)')
-    if replay_opts and not (args.replay or args.resimulate):
+    if replay_opts and not (args.replay or args.resimulate or args.live):
         parser.error(f'--{replay_opts[0].replace("_", "-")} needs --replay')
     recovered = None
     try:
@@ -285,6 +335,8 @@ def main(argv=None):
             args.bags = [args.recover]
         if args.resimulate:
             return _resimulate(args)
+        if args.live:
+            return _live(args)
         return _replay(args) if args.replay else _analyse(args)
     except PlotsUnavailable as exc:
         print(f'analyze_bag: {exc}', file=sys.stderr)

@@ -416,13 +416,7 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
         state['names'] = _bag_dampers(reader)
         result = replay_bag(src, on_message=on_message, **replay_args)
     except BaseException:
-        writer.close()
-        for f in (writer.mcap_path, writer.path / 'metadata.yaml'):
-            f.unlink(missing_ok=True)
-        try:
-            writer.path.rmdir()
-        except OSError:
-            pass
+        _discard(writer)
         raise
     writer.close()
     return result
@@ -471,3 +465,44 @@ def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
         changes['passive_c'] = float(passive_c)
     scn = replace(scn, **changes)
     return scn, run_inproc(scn)
+
+
+def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=None):
+    """Write every message of ``src`` and then ``datas`` on the replay command topic.
+
+    ``datas``: serialized damping_cmd messages, logged at ``stamps``, on
+    :data:`~damper_control.bag.topics.TOPIC_REPLAY_CMD`. Whole or not at all: a failure
+    removes what was started.
+    """
+    from damper_control.bag.writer import BagWriter
+    reader = BagReader(src)
+    meta = reader.metadata
+    custom = dict(_custom(meta))
+    if note is not None:
+        custom['damper_control.replay'] = note
+    writer = BagWriter(out, overwrite=overwrite, custom_data=custom)
+    try:
+        for entry in meta['topics_with_message_count']:
+            tm = entry['topic_metadata']
+            writer.add_topic(tm['name'], tm['type'], tm.get('offered_qos_profiles') or
+                             'reliable')
+        writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
+        for msg in reader.messages():
+            writer.write(msg.topic, msg.log_time_ns, msg.data)
+        for t, data in zip(stamps, datas):
+            writer.write(topics.TOPIC_REPLAY_CMD, int(t), data)
+    except BaseException:
+        _discard(writer)
+        raise
+    writer.close()
+
+
+def _discard(writer):
+    """Close and remove a bag being written (nothing half-written stays)."""
+    writer.close()
+    for f in (writer.mcap_path, writer.path / 'metadata.yaml'):
+        f.unlink(missing_ok=True)
+    try:
+        writer.path.rmdir()
+    except OSError:
+        pass
