@@ -389,22 +389,12 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
     damping_cmd layout), logged at the time of the message that caused them. The bag is
     written whole or not at all (a failure removes what was started). ``-> ReplayResult``.
     """
-    from damper_control.bag.writer import BagWriter  # noqa: the replay alone needs no writer
-    reader = BagReader(src)
-    meta = reader.metadata
-    custom = dict(_custom(meta))
-    custom['damper_control.replay'] = json.dumps({'source': str(src), **{
+    note = json.dumps({'source': str(src), **{
         k: (str(v) if v is not None else None) for k, v in replay_args.items()
         if k in ('curve_file', 'params_file', 'mode')}}, sort_keys=True)
-    writer = BagWriter(out, overwrite=overwrite, custom_data=custom)
+    reader, writer = _copy_writer(src, out, overwrite, note)
     state = {'t': 0, 'names': None}
     try:
-        for entry in meta['topics_with_message_count']:
-            tm = entry['topic_metadata']
-            writer.add_topic(tm['name'], tm['type'], tm.get('offered_qos_profiles') or
-                             'reliable')
-        writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
-
         def on_message(msg, stamp=None, cmd=None):
             if msg is not None:
                 state['t'] = msg.log_time_ns
@@ -474,7 +464,21 @@ def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=No
     :data:`~damper_control.bag.topics.TOPIC_REPLAY_CMD`. Whole or not at all: a failure
     removes what was started.
     """
-    from damper_control.bag.writer import BagWriter
+    reader, writer = _copy_writer(src, out, overwrite, note)
+    try:
+        for msg in reader.messages():
+            writer.write(msg.topic, msg.log_time_ns, msg.data)
+        for t, data in zip(stamps, datas):
+            writer.write(topics.TOPIC_REPLAY_CMD, int(t), data)
+    except BaseException:
+        _discard(writer)
+        raise
+    writer.close()
+
+
+def _copy_writer(src, out, overwrite, note):
+    """Open ``out`` for a copy of ``src`` plus the replay topic: ``-> (reader, writer)``."""
+    from damper_control.bag.writer import BagWriter  # the replay alone needs no writer
     reader = BagReader(src)
     meta = reader.metadata
     custom = dict(_custom(meta))
@@ -487,14 +491,10 @@ def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=No
             writer.add_topic(tm['name'], tm['type'], tm.get('offered_qos_profiles') or
                              'reliable')
         writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
-        for msg in reader.messages():
-            writer.write(msg.topic, msg.log_time_ns, msg.data)
-        for t, data in zip(stamps, datas):
-            writer.write(topics.TOPIC_REPLAY_CMD, int(t), data)
     except BaseException:
         _discard(writer)
         raise
-    writer.close()
+    return reader, writer
 
 
 def _discard(writer):
