@@ -110,9 +110,7 @@ def test_a_failed_replay_leaves_no_half_bag(tmp_path, capsys):
 
 
 def test_replay_options_without_replay_are_a_usage_error(tmp_path, capsys):
-    with pytest.raises(SystemExit) as e:
-        analyze_bag.main([str(tmp_path), '--curve', 'x.yaml'])
-    assert e.value.code == 2
+    assert analyze_bag.main([str(tmp_path), '--curve', 'x.yaml']) == 2
     assert '--curve needs --replay' in capsys.readouterr().err
 
 

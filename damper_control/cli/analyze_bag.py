@@ -13,10 +13,10 @@ import argparse
 import json
 import math
 import sys
-import traceback
 import warnings
 
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series, recover_bag
+from damper_control.cli import errors
 from damper_control.tools import analysis
 from damper_control.tools.analysis import AnalysisError, bag_metrics  # noqa: F401 (API)
 from damper_control.tools.plots import PlotsUnavailable  # matplotlib itself is imported late
@@ -57,8 +57,7 @@ def build_parser():
     p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib)')
     p.add_argument('--history', action='append', default=[], metavar='CSV',
                    help='with --plot: an optimize_curve history CSV to draw the convergence of')
-    p.add_argument('--debug', action='store_true', help='show tracebacks')
-    return p
+    return errors.add_debug_option(p)
 
 
 def _fmt(x, spec):
@@ -309,6 +308,11 @@ def _analyse(args):
 
 
 def main(argv=None):
+    """Console entry point; returns the exit code (0 done, 1 failed, 2 bad arguments)."""
+    return errors.run_tool('analyze_bag', _main, argv, known=(PlotsUnavailable,))
+
+
+def _main(argv):
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.ref and not args.compare:
@@ -323,44 +327,29 @@ def main(argv=None):
         parser.error('--params-file needs --replay (--resimulate takes --curve or --mode)')
     if replay_opts and not (args.replay or args.resimulate or args.live):
         parser.error(f'--{replay_opts[0].replace("_", "-")} needs --replay')
-    recovered = None
+    if not args.recover:
+        return _dispatch(args)
+    if len(args.bags) != 1:
+        parser.error('--recover takes one bag')
+    n = recover_bag(args.bags[0], args.recover)  # a failed recovery: exit 1
+    print(f'analyze_bag: recovery: {n} messages rewritten into {args.recover}',
+          file=sys.stderr)
+    args.bags = [args.recover]
     try:
-        if args.recover:
-            if len(args.bags) != 1:
-                parser.error('--recover takes one bag')
-            n = recover_bag(args.bags[0], args.recover)
-            recovered = args.recover
-            print(f'analyze_bag: recovery: {n} messages rewritten into {args.recover}',
-                  file=sys.stderr)
-            args.bags = [args.recover]
-        if args.resimulate:
-            return _resimulate(args)
-        if args.live:
-            return _live(args)
-        return _replay(args) if args.replay else _analyse(args)
-    except PlotsUnavailable as exc:
-        print(f'analyze_bag: {exc}', file=sys.stderr)
-        return 1
-    except (OSError, ValueError, KeyError) as exc:
-        if args.debug:
-            traceback.print_exc()
-        where = args.bags[0] if len(args.bags) == 1 else 'analyze_bag'
-        what = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
-        if isinstance(exc, OSError) and exc.filename:
-            what = f'{exc.filename}: {what}'
-        print(f'analyze_bag: {where}: {what}', file=sys.stderr)
-        if recovered is not None:
-            # The recovery itself succeeded: its outcome is the exit code (issue 10).
-            print(f'analyze_bag: the recovery into {recovered} succeeded; the analysis of '
-                  'it failed (above)', file=sys.stderr)
-            return 0
-        return 1
-    except Exception as exc:  # noqa: B902 - one line, not a traceback, unless --debug
-        if args.debug:
-            traceback.print_exc()
-        print(f'analyze_bag: unexpected error: {type(exc).__name__}: {exc} (rerun with '
-              '--debug for the traceback)', file=sys.stderr)
-        return 1
+        return _dispatch(args)
+    except errors.KNOWN_ERRORS as exc:
+        # The recovery succeeded: its outcome is the exit code; the analysis' is reported.
+        print(f'analyze_bag: analysis of {args.recover} failed: {exc}', file=sys.stderr)
+        print(f'analyze_bag: the recovery into {args.recover} succeeded', file=sys.stderr)
+        return 0
+
+
+def _dispatch(args):
+    if args.resimulate:
+        return _resimulate(args)
+    if args.live:
+        return _live(args)
+    return _replay(args) if args.replay else _analyse(args)
 
 
 if __name__ == '__main__':

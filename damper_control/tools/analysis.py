@@ -212,7 +212,7 @@ def bag_metrics(path, discard_s=0.0):
     for topic, key in ((TOPIC_BODY_ACCEL, 'accel_t'), (TOPIC_RIDE_HEIGHT, 't')):
         if series[key].size == 0:
             have = ', '.join(sorted(reader.topics)) or 'none'
-            raise AnalysisError(f'the bag has no {topic} messages (it has: {have})')
+            raise AnalysisError(f'{path}: the bag has no {topic} messages (it has: {have})')
     m = series_metrics(series, discard_s, limits)
     complete, notes = completeness(meta, reader.stats, series)
     m['complete'] = complete
