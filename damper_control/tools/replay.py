@@ -223,6 +223,51 @@ class Engine:
         self._emit(stamp, self.out)
 
 
+class GuardEngine:
+    """The node's own per-sample code: :class:`damper_control.core.guard.SampleGuard`.
+
+    Built as the node's configure builds it, from the same parameter set; ``ride``,
+    ``body`` and ``tick`` hand the recorded messages over as the node does (the guard's
+    replay recipe). ``failsafe_entries``: the guard's episode count.
+    """
+
+    def __init__(self, values, emit):
+        from damper_control.core import guard
+        try:
+            law = guard.build_law(values)
+            config = guard.GuardConfig.from_values(values)
+        except ValueError as exc:
+            raise ReplayError(f'the controller parameters: {exc}') from None
+        self.names = law.dampers
+        self._guard = guard.SampleGuard(law, config, emit)
+        self._due = None
+
+    @property
+    def failsafe_entries(self):
+        """Failsafe episodes so far (from no damper in failsafe to some)."""
+        return self._guard.failsafe_entries
+
+    def _order(self, names, wanted):
+        return Engine._order(self, names, wanted)
+
+    def ride(self, stamp, names, position, velocity, rx_ns=None):
+        """One ride_height sample as decoded (``rx_ns``: its receive time; default stamp)."""
+        self._guard.ride(stamp, position, velocity, stamp if rx_ns is None else rx_ns,
+                         names=names)
+
+    def body(self, stamp, names, velocity, effort):
+        """One body_motion sample as decoded."""
+        if self._guard.law.needs_body:
+            self._guard.body(stamp, names, velocity, effort)
+
+    def tick(self, now_ns):
+        """Run the watchdog wherever it was due up to ``now_ns`` (the receive clock)."""
+        while self._due is not None and self._due <= now_ns:
+            self._due = self._guard.tick(self._due)
+        if self._due is None:
+            self._due = self._guard.tick(now_ns)
+
+
 # ------------------------------------------------------------------------------ replay
 
 @dataclasses.dataclass
