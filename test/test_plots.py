@@ -76,6 +76,31 @@ def test_weighted_psd_peaks_where_the_signal_does(tmp_path):
     assert _shows(png, fig, fig.axes[0], 'C0')
 
 
+def test_transmissibility_of_a_sweep_has_the_body_resonance(tmp_path, capsys):
+    # The quarter car's body mode is near 1.1 Hz (k_s = 20 kN/m, 400 kg: sqrt(k/m)/2 pi =
+    # 1.13 Hz, a little lower with the tyre in series): the peak of |a_body / z_road|.
+    scn = Scenario(duration=20.0, seed=1, strategy='passive_min', road='sweep',
+                   sweep_f_start=0.5, sweep_f_end=5.0)
+    path = write_run_bag(tmp_path / 'sweep', run_inproc(scn))
+    out = tmp_path / 'figs'
+    assert analyze_bag.main([str(path), '--plot', str(out)]) == 0
+    assert (out / 'transmissibility.png').is_file()
+    from damper_control.tools.scenario import build_road, load_scenario_plant
+    plant, filled = load_scenario_plant(scn)
+    road = build_road(filled, plant)[:20000, 0]
+    s = bag.read_series(path)
+    fig = plots.transmissibility([('sweep', s, road)], band=(0.5, 5.0))
+    (png,) = plots.write_figures(tmp_path, {'t': fig})
+    line = fig.axes[0].lines[0]
+    f, h = line.get_xdata(), line.get_ydata()
+    assert f.min() >= 0.5 and f.max() <= 5.0
+    # |a/z| = w^2 |X/Z|: above the body mode the ratio rises as w^2 |H| ... its first peak
+    # lies near the body mode, within the 0.25 Hz resolution of the 4 s Welch segments.
+    low = f < 2.0
+    assert f[low][np.argmax(h[low])] == pytest.approx(1.1, abs=0.3)
+    assert _shows(png, fig, fig.axes[0], 'C0')
+
+
 def test_command_over_the_curve(runs, tmp_path):
     from damper_control.core import curves
     curve, _ = curves.load_curve(default_curve_path('quarter_car'))

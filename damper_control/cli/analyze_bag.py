@@ -189,6 +189,18 @@ def _recorded_curve(path):
         return None
 
 
+def _sweep_road(label, series):
+    """``(label, series, road (n,), band)`` of a simulated sweep run's bag, else None."""
+    from damper_control.tools import replay
+    from damper_control.tools.scenario import build_road, load_scenario_plant
+    scn = replay.recorded_scenario(BagReader(label).metadata)
+    if scn is None or scn.road != 'sweep':
+        return None
+    plant, scn = load_scenario_plant(scn)
+    road = build_road(scn, plant)[:, 0]
+    return label, series, road[:series['accel_t'].size], (scn.sweep_f_start, scn.sweep_f_end)
+
+
 def _plot(args):
     from damper_control.tools import plots
     plots.require()  # before any work: without matplotlib, say how to install it
@@ -200,6 +212,11 @@ def _plot(args):
     for i, (label, series) in enumerate(runs):
         figs[f'command_vs_velocity_{i}'] = plots.command_vs_velocity(
             label, series, _recorded_curve(label))
+    sweeps = [_sweep_road(label, series) for label, series in runs]
+    sweeps = [x for x in sweeps if x is not None]
+    if sweeps:
+        figs['transmissibility'] = plots.transmissibility(
+            [x[:3] for x in sweeps], band=sweeps[0][3])
     if args.history:
         figs['convergence'] = plots.convergence([(h, h) for h in args.history])
     paths = plots.write_figures(args.plot, figs)

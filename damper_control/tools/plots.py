@@ -81,6 +81,31 @@ def weighted_psd(runs):
     return fig
 
 
+def transmissibility(runs, band=None):
+    """Transmissibility from the road to the body heave acceleration, runs overlaid (Fig. 11).
+
+    ``runs``: ``[(label, series, road)]`` with ``road`` ``(n,)`` the road height (m) under
+    the first wheel at the samples of ``series['accel_t']``; ``band``: ``(f_lo, f_hi)`` Hz
+    drawn (the sweep's). |H1| in (m/s^2)/m, log-log.
+    """
+    fig = _pyplot()(figsize=(8, 5))
+    ax = fig.subplots()
+    for label, s, road in runs:
+        t = np.asarray(s['accel_t'])
+        a = np.asarray(s['accel_linear'])[:, 2]
+        n = min(a.size, np.asarray(road).size)
+        f, h = metrics.transmissibility(np.asarray(road)[:n], a[:n], _fs(t))
+        keep = (f > 0) & np.isfinite(h)
+        if band is not None:
+            keep &= (f >= band[0]) & (f <= band[1])
+        ax.loglog(f[keep], h[keep], label=label, linewidth=0.9)
+    ax.set_xlabel('frequency (Hz)')
+    ax.set_ylabel('|body acceleration / road height| ((m/s$^2$)/m)')
+    ax.legend(fontsize='small')
+    ax.set_title('Transmissibility, road to body acceleration (sweep)')
+    return fig
+
+
 def command_vs_velocity(label, series, curve=None):
     """Commanded damping against v_d (every damper), over the curve (Fig. 6 and 7).
 
