@@ -196,3 +196,22 @@ def test_run_scenario_seeds_makes_a_paired_set(tmp_path, capsys):
         assert run_scenario.main(['--transport', 'inproc', '--seeds', bad,
                                   '--out', str(tmp_path / 'bad')]) == 2
         assert '--seeds' in capsys.readouterr().err
+
+
+def test_compare_against_ref_bags(tmp_path, capsys):
+    sky = [str(_run_bag(tmp_path, f'sky_{s}', strategy='skyhook', seed=s)) for s in (1, 2)]
+    gh = [str(_run_bag(tmp_path, f'gh_{s}', strategy='groundhook', seed=s)) for s in (1, 2)]
+    args = sky + ['--compare', '--json']
+    for g in gh:
+        args += ['--ref', g]
+    assert analyze_bag.main(args) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['references'] == ['groundhook']
+    (entry,) = doc['groups']
+    assert entry['strategy'] == 'skyhook'
+    ch = entry['changes']['groundhook']['weighted_rms']
+    sky_m = [analyze_bag.bag_metrics(p)[1]['weighted_rms'] for p in sky]
+    gh_m = [analyze_bag.bag_metrics(p)[1]['weighted_rms'] for p in gh]
+    expect = np.mean([100 * (a - b) / b for a, b in zip(sky_m, gh_m)])
+    assert ch['mean_pct'] == pytest.approx(expect, rel=1e-12) and ch['n'] == 2
+    assert analyze_bag.main(sky + ['--ref', gh[0]]) == 2  # --ref needs --compare
