@@ -385,6 +385,14 @@ class BagReader:
             self._meta = self._rebuild_metadata()
         return self._meta
 
+    def message_counts(self) -> dict:
+        """Topic -> message count as metadata.yaml records it ({} without one: no scan)."""
+        if self.metadata_source != METADATA_FILE:
+            return {}
+        return {t['topic_metadata'].get('name'): t.get('message_count')
+                for t in self._meta.get('topics_with_message_count') or ()
+                if isinstance(t, dict) and isinstance(t.get('topic_metadata'), dict)}
+
     @property
     def topics(self) -> dict[str, str]:
         """Topic name -> message type."""
@@ -574,11 +582,7 @@ def read_series(bag_dir) -> dict:
     reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
     expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
                 TOPIC_BODY_ACCEL: ACCEL_STAMPED}
-    counts = {}
-    if reader.metadata_source == METADATA_FILE:  # a scan would read the bag twice
-        counts = {t['topic_metadata'].get('name'): t.get('message_count')
-                  for t in reader.metadata.get('topics_with_message_count') or ()
-                  if isinstance(t, dict) and isinstance(t.get('topic_metadata'), dict)}
+    counts = reader.message_counts()
     decoders = {topic: _Batches(topic, decode, counts.get(topic)) for topic, decode in (
         (TOPIC_RIDE_HEIGHT, decode_joint_state_batch),
         (TOPIC_DAMPING_CMD, decode_joint_state_batch),

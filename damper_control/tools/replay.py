@@ -316,12 +316,13 @@ def _bag_dampers(reader):
 class _Rows:
     """Stamped command rows ``(n, m)`` gathered in fixed blocks (no Python object per row)."""
 
-    def __init__(self, m, block=16384):
+    def __init__(self, m, expected=None, block=16384):
         self._m = m
-        self._block = block
+        # One block of the expected size (metadata's count) makes arrays() a trim, not a join.
+        self._block = max(int(expected or 0), block)
         self._t = []
         self._c = []
-        self._n = block  # rows used in the last block (full: start a new one)
+        self._n = self._block  # rows used in the last block (full: start a new one)
 
     def add(self, stamp, row):
         if self._n == self._block:
@@ -338,6 +339,8 @@ class _Rows:
             return np.empty(0, dtype=np.int64), np.empty((0, self._m))
         self._t[-1] = self._t[-1][:self._n]
         self._c[-1] = self._c[-1][:self._n]
+        if len(self._t) == 1:
+            return self._t[0], self._c[0]
         return np.concatenate(self._t), np.concatenate(self._c)
 
 
@@ -354,7 +357,9 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Eng
     values, notes = controller_values(reader.metadata, dampers, curve_file=curve_file,
                                       params_file=params_file, mode=mode)
     m = len(dampers)
-    replayed, recorded = _Rows(m), _Rows(m)
+    counts = reader.message_counts()
+    replayed = _Rows(m, counts.get(topics.TOPIC_RIDE_HEIGHT))
+    recorded = _Rows(m, counts.get(topics.TOPIC_DAMPING_CMD))
 
     def emit(stamp, out):
         replayed.add(stamp, out)
@@ -413,8 +418,10 @@ def _pair(ta, tb):
     def unique(t):
         return t.size < 2 or bool(np.all(np.diff(t) > 0))
     if unique(ta) and unique(tb):  # the usual case: one command per stamp, in order
-        _, ia, ib = np.intersect1d(ta, tb, assume_unique=True, return_indices=True)
-        return ia, ib
+        ib = np.searchsorted(tb, ta)
+        np.minimum(ib, max(tb.size - 1, 0), out=ib)
+        hit = tb[ib] == ta if tb.size else np.zeros(ta.size, dtype=bool)
+        return np.flatnonzero(hit), ib[hit]
 
     def keyed(stamps):
         order = np.argsort(stamps, kind='stable')
