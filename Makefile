@@ -14,7 +14,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak fuzz clean venv paper
+.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper
 
 venv: $(STAMP)
 
@@ -63,8 +63,12 @@ bench: $(STAMP)
 paper: $(STAMP)
 	$(PY) -m damper_control.cli.paper --out runs/paper
 
+# Two runs under load (plain, then the controller's real-time options), sender SCHED_FIFO.
 soak: $(STAMP)
 	$(PY) bench/bench_soak.py --minutes 10
+
+soak-short: $(STAMP)
+	$(PY) bench/bench_soak.py --minutes 2
 
 fuzz: $(STAMP)
 	$(PY) bench/fuzz_controller.py

@@ -153,3 +153,70 @@ def test_resimulate_says_when_a_bag_is_not_from_the_simulator(tmp_path, capsys):
     assert analyze_bag.main([str(rec), '--resimulate']) == 1
     err = capsys.readouterr().err
     assert 'did not come from the simulator' in err and len(err.splitlines()) == 1
+
+
+# ------------------------------------------------------------------ a run with faults
+
+def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp_path):
+    """Replay the node's answers to damaged samples: NaN, out of range, a repeated stamp.
+
+    The truth: controller_node itself, in this process as test_faults runs it.
+    """
+    rclpy = pytest.importorskip('rclpy')
+    from rclpy.parameter import Parameter
+    from damper_control.bag import BagWriter, cdr
+    from damper_control.ros import controller_node as cn
+    src = _bag(tmp_path, 'clean', strategy='curve')
+    meta = bag.BagReader(src).metadata
+    msgs = [m for m in bag.read_messages(src, [bag.TOPIC_RIDE_HEIGHT])]
+    fed = []
+    for k, m in enumerate(msgs):
+        s = cdr.decode_joint_state(m.data)
+        pos, vel, stamp = s.position.copy(), s.velocity.copy(), s.stamp_ns
+        if 200 <= k < 205 or 640 <= k < 650:
+            vel[0] = float('nan')
+        elif k == 400:
+            vel[0] = 7.0                      # beyond max_velocity
+        elif k == 600:
+            pos[0] = 0.8                      # beyond max_deflection
+        elif k == 700:
+            stamp = cdr.decode_joint_state(msgs[699].data).stamp_ns  # a repeated stamp
+        fed.append((m.log_time_ns, cdr.encode_joint_state(stamp, s.frame_id, s.names, pos,
+                                                          vel)))
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    sent = []
+
+    class Pub:
+        def publish(self, data):
+            sent.append(data)
+
+        def get_subscription_count(self):
+            return 1
+
+    try:
+        node = cn.ControllerNode(context=ctx, parameter_overrides=[
+            Parameter('dampers', value=['qc'])])
+        node._cmd_pub = Pub()
+        node._diag_pub = Pub()
+        rec = tmp_path / 'faulty'
+        with BagWriter(rec, custom_data=meta['custom_data']) as w:
+            w.add_topic(bag.TOPIC_RIDE_HEIGHT, bag.JOINT_STATE, 'sensor')
+            w.add_topic(bag.TOPIC_DAMPING_CMD, bag.JOINT_STATE, 'reliable')
+            for t, data in fed:
+                w.write(bag.TOPIC_RIDE_HEIGHT, t, data)
+                node._on_ride(data)
+                for out in sent:
+                    w.write(bag.TOPIC_DAMPING_CMD, t, out)
+                sent.clear()
+        entries = int(node.status()['failsafe_entries'])
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+    recorded = bag.read_series(rec)
+    assert np.sum(recorded['command'][:, 0] == 1250.0) >= 10  # the node did go to failsafe
+    assert entries >= 1
+    res = replay.replay_bag(rec)
+    assert res.paired == recorded['command'].shape[0] and res.unpaired_replayed == 0
+    assert res.max_command_diff <= 1e-12
+    assert res.failsafe_entries == entries

@@ -9,8 +9,11 @@ the vehicle would then have moved.
 The controller is built from a parameter set (name -> value) as ``controller_node`` takes
 it: :func:`controller_values` assembles it from config/controller.yaml, the bag's
 provenance (``damper_control.law``, ``damper_control.c_limits``) and the caller's overrides
-(a curve file, a parameter file, a mode). :class:`Engine` is the per-sample interface the
-replay drives (``ride``, ``body``, ``tick``); commands leave through ``emit(stamp, out)``.
+(a curve file, a parameter file, a mode). :class:`GuardEngine` drives the node's own per-sample
+code, :class:`damper_control.core.guard.SampleGuard` (``ride``, ``body``, ``tick``, as the
+guard's replay recipe says); commands leave through ``emit(stamp, out)``, and the failsafe
+decisions are the node's too. The watchdog runs on the bag's log times (the receive
+clock of a recording).
 
 Matching: a replayed command is paired with the recorded one of the same header stamp (the
 k-th of a stamp with the k-th); ``max_command_diff`` is the largest absolute difference
@@ -30,6 +33,7 @@ from damper_control.bag.cdr import decode_joint_state, encode_joint_state
 from damper_control.bag.reader import BagReader
 from damper_control.core import curves, laws
 from damper_control.core.paths import config_path
+from damper_control.tools.scenario import default_curve_path
 
 NODE_NAME = 'controller_node'
 OPEN_LOOP_NOTE = ('open loop: the commands this controller would send on the recorded '
@@ -58,6 +62,13 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=
     values = dict(curves.read_node_params(config_path('controller.yaml'), NODE_NAME))
     notes = []
     custom = _custom(meta)
+    # The node loads its model's shipped curve first, whatever the mode (the curve is
+    # validated in every mode); the recorded limits then apply.
+    try:
+        default = default_curve_path(custom.get('damper_control.model') or 'quarter_car')
+    except FileNotFoundError:
+        default = default_curve_path('quarter_car')
+    _merge_curve(values, default)
     law = {}
     if 'damper_control.law' in custom:
         try:
@@ -108,9 +119,6 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=
     if 'mode' not in law and mode is None and curve_file is None and params_file is None:
         notes.append("the bag names no law: replaying config/controller.yaml's "
                      f'{values["mode"]!r}')
-    if values.get('mode') != 'curve' and not {'c_min', 'c_max'} <= set(values):
-        raise ReplayError('the bag records no hard limits (damper_control.c_limits): give '
-                          'them with --params-file (c_min, c_max) or --curve')
     values['dampers'] = list(dampers)
     values.pop('_curve_id', None)
     return values, notes
@@ -132,95 +140,15 @@ def _merge_curve(values, path):
 
 # ------------------------------------------------------------------ the per-sample engine
 
-def _law_params(values):
-    """``-> (code, params (n_p,), c_min, c_max)`` of a parameter set, as the node packs it."""
-    mode = values.get('mode')
-    code = laws.law_code(mode)
-    c_min, c_max = float(values['c_min']), float(values['c_max'])
-    if mode == 'curve':
-        cur = {k.split('.', 1)[1]: v for k, v in values.items() if k.startswith('curve.')}
-        try:
-            curve = curves.curve_from_params({'c_min': c_min, 'c_max': c_max, 'curve': cur})
-        except curves.CurveError as exc:
-            raise ReplayError(f'curve: {exc}') from None
-        params = curve.packed
-    elif mode == 'passive':
-        params = [float(values['passive_c'])]
-    elif mode == 'sh_add':
-        params = [float(values['sh_add_alpha'])]
-    else:
-        params = [0.0]
-    return code, np.array(params, dtype=np.float64), c_min, c_max
-
-
-class Engine:
-    """The controller's per-sample path for a replay: law only (no input checks yet).
-
-    ``values``: the parameter set (see :func:`controller_values`); ``emit(stamp_ns, out)``
-    receives each command (``out`` (m,) is reused). ``ride`` takes one decoded ride_height
-    sample, ``body`` one body_motion sample; the body laws answer when both of a stamp
-    are in. ``failsafe_entries`` counts failsafe episodes.
-    """
-
-    def __init__(self, values, emit):
-        self.code, self.params, self.c_min, self.c_max = _law_params(values)
-        self.names = tuple(values['dampers'])
-        self.needs_body = laws.NEEDS_BODY[values['mode']]
-        m = self.m = len(self.names)
-        self._emit = emit
-        self.v = np.zeros(m)
-        self.zs = np.zeros(m)
-        self.zsa = np.zeros(m)
-        self.zu = np.zeros(m)
-        self.out = np.zeros(m)
-        self.failsafe_entries = 0
-        self._ride_stamp = None
-        self._body_stamp = None
-        self._body_names = topics.body_motion_names(self.names)
-
-    def _order(self, names, wanted):
-        if tuple(names) == tuple(wanted):
-            return None
-        try:
-            return [list(names).index(w) for w in wanted]
-        except ValueError:
-            raise ReplayError(f'a sample names {list(names)}, the controller has '
-                              f'{list(wanted)}') from None
-
-    def ride(self, stamp, names, position, velocity):
-        """One ride_height sample (arrays in the message's name order)."""
-        if not len(velocity):
-            raise ReplayError('ride_height without velocities (position only) needs the '
-                              "controller's velocity estimator, not in this replay yet")
-        order = self._order(names, self.names)
-        self.v[:] = velocity if order is None else np.asarray(velocity)[order]
-        self._ride_stamp = stamp
-        if not self.needs_body or self._body_stamp == stamp:
-            self._answer(stamp)
-
-    def body(self, stamp, names, velocity, effort):
-        """One body_motion sample (velocity and effort per ``<d>/sprung``, ``<d>/unsprung``)."""
-        if not self.needs_body:
-            return
-        order = self._order(names, self._body_names)
-        vel = np.asarray(velocity) if order is None else np.asarray(velocity)[order]
-        eff = np.asarray(effort) if order is None else np.asarray(effort)[order]
-        self.zs[:] = vel[0::2]
-        self.zu[:] = vel[1::2]
-        self.zsa[:] = eff[0::2]
-        self._body_stamp = stamp
-        if self._ride_stamp == stamp:
-            self._answer(stamp)
-
-    def tick(self, now_ns):
-        """Run the watchdog at ``now_ns`` (the law-only engine has none)."""
+def _reorder(names, wanted):
+    """Return the indices of ``wanted`` in ``names`` (None when the same, in order)."""
+    if tuple(names) == tuple(wanted):
         return None
-
-    def _answer(self, stamp):
-        laws.commands(self.code, self.params, self.v, self.zs, self.zsa, self.zu, self.c_min,
-                      self.c_max, self.out)
-        self._ride_stamp = None
-        self._emit(stamp, self.out)
+    try:
+        return [list(names).index(w) for w in wanted]
+    except ValueError:
+        raise ReplayError(f'a message names {list(names)}, the controller has '
+                          f'{list(wanted)}') from None
 
 
 class GuardEngine:
@@ -247,18 +175,23 @@ class GuardEngine:
         """Failsafe episodes so far (from no damper in failsafe to some)."""
         return self._guard.failsafe_entries
 
-    def _order(self, names, wanted):
-        return Engine._order(self, names, wanted)
-
-    def ride(self, stamp, names, position, velocity, rx_ns=None):
-        """One ride_height sample as decoded (``rx_ns``: its receive time; default stamp)."""
+    def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
+        """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
         self._guard.ride(stamp, position, velocity, stamp if rx_ns is None else rx_ns,
-                         names=names)
+                         names=names, n_effort=n_effort)
 
-    def body(self, stamp, names, velocity, effort):
-        """One body_motion sample as decoded."""
+    def body(self, stamp, names, velocity, effort, n_position=0):
+        """Hand over one decoded body_motion sample (the body modes only)."""
         if self._guard.law.needs_body:
-            self._guard.body(stamp, names, velocity, effort)
+            self._guard.body(stamp, names, velocity, effort, n_position)
+
+    def reject(self, text, data):
+        """Hand over an undecodable ride_height message (failsafe_c, with its stamp if any)."""
+        try:
+            stamp = topics.stamp_of(data)
+        except Exception:  # noqa: B902 - too short even for a stamp
+            stamp = None
+        self._guard.reject('undecodable', text, stamp)
 
     def tick(self, now_ns):
         """Run the watchdog wherever it was due up to ``now_ns`` (the receive clock)."""
@@ -344,7 +277,7 @@ class _Rows:
         return np.concatenate(self._t), np.concatenate(self._c)
 
 
-def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Engine,
+def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=None,
                on_message=None):
     """Replay a bag open loop through a controller: ``-> ReplayResult``.
 
@@ -366,7 +299,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Eng
         if on_message is not None:
             on_message(None, stamp, out)
 
-    eng = engine(values, emit)
+    eng = (engine or GuardEngine)(values, emit)
     wanted = None if on_message is not None else (
         topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
     for msg in reader.messages(wanted):
@@ -374,14 +307,22 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Eng
             on_message(msg)
         if msg.topic == topics.TOPIC_RIDE_HEIGHT:
             eng.tick(msg.log_time_ns)
-            s = decode_joint_state(msg.data)
-            eng.ride(s.stamp_ns, s.names, s.position, s.velocity)
+            try:
+                s = decode_joint_state(msg.data)
+            except ValueError as exc:  # the node counts it and answers failsafe_c
+                eng.reject(str(exc), msg.data)
+                continue
+            eng.ride(s.stamp_ns, s.names, s.position, s.velocity, msg.log_time_ns,
+                     len(s.effort))
         elif msg.topic == topics.TOPIC_BODY_MOTION:
-            s = decode_joint_state(msg.data)
-            eng.body(s.stamp_ns, s.names, s.velocity, s.effort)
+            try:
+                s = decode_joint_state(msg.data)
+            except ValueError:
+                continue  # the node counts it as body.undecodable and goes on
+            eng.body(s.stamp_ns, s.names, s.velocity, s.effort, len(s.position))
         elif msg.topic == topics.TOPIC_DAMPING_CMD:
             s = decode_joint_state(msg.data)
-            order = eng._order(s.names, eng.names) if s.names else None
+            order = _reorder(s.names, eng.names) if s.names else None
             recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
     stamps, commands = replayed.arrays()
     rec_stamps, rec_cmd = recorded.arrays()
