@@ -210,6 +210,7 @@ def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp
                     w.write(bag.TOPIC_DAMPING_CMD, t, out)
                 sent.clear()
         entries = int(node.status()['failsafe_entries'])
+        node_failsafe = node._guard.failsafe_samples[0]
         node.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)
@@ -220,3 +221,5 @@ def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp
     assert res.paired == recorded['command'].shape[0] and res.unpaired_replayed == 0
     assert res.max_command_diff <= 1e-12
     assert res.failsafe_entries == entries
+    # per damper: the samples the node answered with failsafe_c (the recording's count)
+    assert res.failsafe_samples == {'qc': int(node_failsafe)}

@@ -170,7 +170,8 @@ def _replay(args):
               f'recorded ones ({doc["unpaired_recorded"]} recorded and '
               f'{doc["unpaired_replayed"]} replayed unpaired)\n'
               f'  largest difference from the recorded commands: {diff} N s/m\n'
-              f'  failsafe entries: {doc["failsafe_entries"]}')
+              f'  failsafe entries: {doc["failsafe_entries"]}, samples answered with '
+              f'failsafe_c: {doc["failsafe_samples"]}')
         for note in doc['notes']:
             print(f'  note: {note}')
         if args.out:

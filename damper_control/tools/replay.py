@@ -175,6 +175,11 @@ class GuardEngine:
         """Failsafe episodes so far (from no damper in failsafe to some)."""
         return self._guard.failsafe_entries
 
+    @property
+    def failsafe_samples(self):
+        """Samples answered with failsafe_c, per damper ``(m,)`` int."""
+        return self._guard.failsafe_samples.copy()
+
     def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
         """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
         self._guard.ride(stamp, position, velocity, stamp if rx_ns is None else rx_ns,
@@ -210,7 +215,8 @@ class ReplayResult:
     ``stamps`` ``(n,)`` int64 and ``commands`` ``(n, m)``: the replayed commands in order;
     ``names``: m dampers; ``max_command_diff`` (N s/m; NaN when nothing was paired);
     ``paired``, ``unpaired_recorded``, ``unpaired_replayed``: counts of the matching;
-    ``failsafe_entries``; ``values``: the controller's parameters; ``notes``: text.
+    ``failsafe_entries``; ``failsafe_samples``: per damper name, samples answered with
+    failsafe_c; ``values``: the controller's parameters; ``notes``: text.
     """
 
     stamps: np.ndarray
@@ -221,6 +227,7 @@ class ReplayResult:
     unpaired_recorded: int
     unpaired_replayed: int
     failsafe_entries: int
+    failsafe_samples: dict
     values: dict
     notes: list
 
@@ -231,6 +238,7 @@ class ReplayResult:
             'max_command_diff': None if math.isnan(diff) else diff,
             'commands': int(self.stamps.size),
             'failsafe_entries': int(self.failsafe_entries),
+            'failsafe_samples': dict(self.failsafe_samples),
             'paired': self.paired, 'unpaired_recorded': self.unpaired_recorded,
             'unpaired_replayed': self.unpaired_replayed,
             'mode': self.values.get('mode'), 'dampers': list(self.names),
@@ -330,7 +338,9 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
     if not rec_stamps.size:
         notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
     return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
-                        eng.failsafe_entries, values, notes)
+                        eng.failsafe_entries,
+                        {n: int(k) for n, k in zip(dampers, eng.failsafe_samples)}, values,
+                        notes)
 
 
 def compare_commands(stamps_a, cmd_a, stamps_b, cmd_b):
