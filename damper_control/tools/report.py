@@ -175,8 +175,9 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
     paper = paper_results()
     parts = ['# The paper, reproduced', '',
              f'Class D road, 50 km/h, {duration:g} s, transport inproc; training road seed '
-             f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}. Bags in `bags/`. '
-             'Produced by `make paper`.', '']
+             f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}; metrics over the whole '
+             'run (no start-up discard). Produced by `make paper` (the bags: '
+             f'`{out}/bags/`).', '']
     figs = {}
     for model in models:
         rows = [(str(p), *analysis.bag_metrics(p)) for p in bags[model]]
