@@ -14,13 +14,15 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv
+.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper
 
 venv: $(STAMP)
 
-$(STAMP): requirements.txt requirements-dev.txt requirements-ros2cli.txt setup.py
+$(STAMP): requirements.txt requirements-dev.txt requirements-plots.txt requirements-ros2cli.txt \
+          setup.py
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt -r requirements-dev.txt
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt -r requirements-dev.txt \
+	    -r requirements-plots.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e .
 	@# ros2 run finds the tools in lib/damper_control; a pip user finds them on PATH once the
 	@# venv is active (source .venv/bin/activate), or as .venv/bin/<tool>.
@@ -56,6 +58,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done
+
+# The paper's strategies on both models, 11 roads each: runs/paper/report.md (~10 min).
+paper: $(STAMP)
+	$(PY) -m damper_control.cli.paper --out runs/paper
 
 # Two runs under load (plain, then the controller's real-time options), sender SCHED_FIFO.
 soak: $(STAMP)

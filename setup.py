@@ -24,12 +24,14 @@ setup(
         ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')
          + _files('config/curves/*.csv')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
+        ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap'],
     extras_require={
         'jit': ['numba'],
         'dask': ['dask[distributed]'],
+        'plots': ['matplotlib'],
     },
     zip_safe=True,
     maintainer='damper_control developers',

@@ -13,7 +13,7 @@ import zlib
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import EndOfFile, InvalidMagic, McapError, RecordLengthLimitExceeded
 from mcap.opcode import Opcode
-from mcap.records import (Channel, Chunk, Footer, Message, Schema)
+from mcap.records import Channel, Chunk, Footer, Message, Metadata as McapMetadata, Schema
 from mcap.stream_reader import StreamReader
 import numpy as np
 import yaml
@@ -74,6 +74,11 @@ class _ExactReader:
 
     def read(self, n: int) -> bytes:
         data = self._f.read(n)
+        while 0 < len(data) < n:  # a decompressing stream may return less than asked
+            more = self._f.read(n - len(data))
+            if not more:
+                break
+            data += more
         self.pos += len(data)
         if len(data) < n:
             raise _ShortRead()
@@ -92,6 +97,7 @@ class _ScanState:
     from_partial: int = 0
     unknown_channel: int = 0
     file_size: int = 0
+    rosbag2_metadata: str | None = None  # the 'rosbag2' metadata record (rosbag2 writes one)
 
     def stats(self) -> ReadStats:
         return ReadStats(str(self.path), self.file_size, self.messages, self.complete,
@@ -195,13 +201,31 @@ def _salvage(tail: bytes, state: _ScanState):
     yield from _iter_records(tail, off, min(len(tail), off + records_len), state, True)
 
 
+def _is_zstd_file(path: Path) -> bool:
+    return path.suffix == '.zstd'
+
+
+def _open_stream(path: Path, f):
+    """Return the byte stream of an MCAP file: the file itself, or its decompression.
+
+    rosbag2's ``--compression-mode file`` writes ``<name>.mcap.zstd``: the whole MCAP as
+    one zstd stream.
+    """
+    if not _is_zstd_file(path):
+        return f
+    import zstandard  # a dependency of mcap
+    return zstandard.ZstdDecompressor().stream_reader(f, read_across_frames=True)
+
+
 def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
     """Stream every (wanted) message of one MCAP file, tolerating a cut end."""
-    with open(path, 'rb') as f:
-        state.file_size = os.fstat(f.fileno()).st_size
+    with open(path, 'rb') as raw:
+        state.file_size = os.fstat(raw.fileno()).st_size
+        f = _open_stream(path, raw)
         guard = _ExactReader(f)
-        records = StreamReader(guard, emit_chunks=True,
-                               record_size_limit=max(state.file_size, 1)).records
+        # No record is longer than the file, except in a decompressed stream.
+        limit = max(state.file_size, 1) if f is raw else 1 << 32
+        records = StreamReader(guard, emit_chunks=True, record_size_limit=limit).records
         while True:
             start = guard.pos
             try:
@@ -210,9 +234,14 @@ def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
                 return
             except (_ShortRead, EndOfFile, RecordLengthLimitExceeded):
                 state.truncated_at = start
-                if start >= len(MCAP_MAGIC):
+                if start >= len(MCAP_MAGIC) and f is raw:
                     f.seek(start)
                     yield from _salvage(f.read(), state)
+                return
+            except _ZSTD_ERRORS as exc:
+                state.truncated_at = start
+                warnings.warn(f'{path}: the zstd stream breaks off after {start} bytes '
+                              f'({exc})', BagRecoveryWarning, stacklevel=2)
                 return
             except InvalidMagic:
                 raise ValueError(f'{path} is not an MCAP file (bad magic)') from None
@@ -234,8 +263,34 @@ def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
                 elif state.topics is None or ch[0] in state.topics:
                     state.messages += 1
                     yield BagMessage(ch[0], ch[1], rec.log_time, rec.data)
+            elif isinstance(rec, McapMetadata):
+                if rec.name == 'rosbag2' and state.rosbag2_metadata is None:
+                    state.rosbag2_metadata = rec.metadata.get('serialized_metadata')
             elif isinstance(rec, Footer):
                 state.complete = True
+
+
+def _zstd_errors():
+    try:
+        import zstandard
+    except ImportError:  # pragma: no cover - a dependency of mcap
+        return ()
+    return (zstandard.ZstdError,)
+
+
+_ZSTD_ERRORS = _zstd_errors()
+# A zstd frame's magic number: CDR data starts with its encapsulation (00 01 00 00) instead.
+ZSTD_MAGIC = b'\x28\xb5\x2f\xfd'
+
+
+def _decompress_message(data: bytes, topic: str) -> bytes:
+    """Return the CDR bytes of a zstd-compressed message (rosbag2 message compression)."""
+    import zstandard
+    try:
+        return zstandard.ZstdDecompressor().decompressobj().decompress(data)
+    except zstandard.ZstdError as exc:
+        raise ValueError(f'{topic}: a zstd-compressed message does not decompress ({exc})') \
+            from None
 
 
 def _parse_qos_string(text: str):
@@ -262,7 +317,7 @@ class BagReader:
         self.metadata_source = 'scan'
         self.stats: tuple[ReadStats, ...] | None = None
         if p.is_file():
-            if p.suffix != '.mcap':
+            if not (p.suffix == '.mcap' or p.name.endswith('.mcap.zstd')):
                 raise ValueError(f'{p} is neither a bag directory nor an .mcap file')
             self.path = p.parent
             self.files = (p,)
@@ -271,25 +326,21 @@ class BagReader:
             raise FileNotFoundError(f'no bag at {p}')
         self.path = p
         meta_path = p / METADATA_FILE
-        if meta_path.is_file():
-            try:
-                doc = yaml.safe_load(meta_path.read_text('utf-8'))
-                info = doc['rosbag2_bagfile_information']
-                rel = info['relative_file_paths']
-            except (yaml.YAMLError, TypeError, KeyError) as exc:
-                raise ValueError(f'{meta_path} is not rosbag2 metadata: {exc!r}') from None
+        info = _read_metadata(meta_path) if meta_path.is_file() else None
+        if info is not None:
             if info.get('storage_identifier') != 'mcap':
                 raise ValueError(f'{p}: storage {info.get("storage_identifier")!r} is not '
                                  'supported (only mcap)')
             self._meta = info
             self.metadata_source = METADATA_FILE
-            self.files = tuple(p / Path(r).name for r in rel)
+            self.files = tuple(p / Path(r).name for r in info['relative_file_paths'])
             missing = [str(f) for f in self.files if not f.is_file()]
             if missing:
                 raise FileNotFoundError(f'{p}: files listed in metadata.yaml are missing: '
                                         f'{", ".join(missing)}')
         else:
-            files = sorted(p.glob('*.mcap'), key=_split_index)
+            files = sorted(list(p.glob('*.mcap')) + list(p.glob('*.mcap.zstd')),
+                           key=_split_index)
             if not files:
                 raise FileNotFoundError(f'{p} holds neither metadata.yaml nor .mcap files')
             self.files = tuple(files)
@@ -315,7 +366,10 @@ class BagReader:
         stats = []
         for path in self.files:
             state = _ScanState(path, wanted)
-            yield from _scan_mcap(path, state)
+            for msg in _scan_mcap(path, state):
+                if msg.data[:4] == ZSTD_MAGIC:
+                    msg = msg._replace(data=_decompress_message(msg.data, msg.topic))
+                yield msg
             stats.append(state.stats())
             if not state.complete:
                 warnings.warn(
@@ -331,6 +385,14 @@ class BagReader:
             self._meta = self._rebuild_metadata()
         return self._meta
 
+    def message_counts(self) -> dict:
+        """Topic -> message count as metadata.yaml records it ({} without one: no scan)."""
+        if self.metadata_source != METADATA_FILE:
+            return {}
+        return {t['topic_metadata'].get('name'): t.get('message_count')
+                for t in self._meta.get('topics_with_message_count') or ()
+                if isinstance(t, dict) and isinstance(t.get('topic_metadata'), dict)}
+
     @property
     def topics(self) -> dict[str, str]:
         """Topic name -> message type."""
@@ -339,6 +401,7 @@ class BagReader:
 
     def _rebuild_metadata(self) -> dict:
         counts: dict[str, int] = {}
+        custom = None
         t_min = t_max = None
         channels = {}
         files = []
@@ -356,6 +419,8 @@ class BagReader:
                     f_max = t if f_max is None or t > f_max else f_max
                 for topic, msg_type, ch in state.channels.values():
                     channels.setdefault(topic, (msg_type, ch))
+                if custom is None and state.rosbag2_metadata:
+                    custom = _custom_data_of(state.rosbag2_metadata)
                 files.append({'path': path.name,
                               'starting_time': {'nanoseconds_since_epoch': f_min or 0},
                               'duration': {'nanoseconds': (f_max - f_min) if n else 0},
@@ -383,13 +448,57 @@ class BagReader:
             'compression_mode': '',
             'relative_file_paths': [p.name for p in self.files],
             'files': files,
-            'custom_data': None,
+            'custom_data': custom,
             'ros_distro': ROS_DISTRO,
         }
 
 
+def _read_metadata(meta_path: Path):
+    """Return the ``rosbag2_bagfile_information`` of a metadata.yaml (None if unusable).
+
+    An empty, unparsable or foreign file is a damaged part of the bag: a
+    :class:`BagRecoveryWarning` says what is wrong (one line) and the bag is read without it.
+    """
+    try:
+        doc = yaml.safe_load(meta_path.read_text('utf-8'))
+        why = None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
+        why = f'not valid YAML{where}'
+    except (OSError, UnicodeDecodeError) as exc:
+        why = f'unreadable ({exc})'
+    if why is None:
+        info = doc.get('rosbag2_bagfile_information') if isinstance(doc, dict) else None
+        if doc is None:
+            why = 'empty'
+        elif not isinstance(info, dict):
+            why = 'no rosbag2_bagfile_information mapping'
+        elif not isinstance(info.get('relative_file_paths'), list) or not all(
+                isinstance(r, str) for r in info['relative_file_paths']):
+            why = 'no list of relative_file_paths'
+        else:
+            return info
+    warnings.warn(f'{meta_path} is {why}: reading the .mcap files without it',
+                  BagRecoveryWarning, stacklevel=3)
+    return None
+
+
+def _custom_data_of(serialized: str):
+    """Return the custom_data (str -> str) of a rosbag2 metadata record (None: none)."""
+    try:
+        info = yaml.safe_load(serialized)
+    except yaml.YAMLError:
+        return None
+    custom = info.get('custom_data') if isinstance(info, dict) else None
+    if isinstance(custom, dict) and all(isinstance(k, str) and isinstance(v, str)
+                                        for k, v in custom.items()):
+        return dict(custom)
+    return None
+
+
 def _split_index(path: Path):
-    stem = path.stem
+    stem = path.name.split('.', 1)[0]
     head, _, idx = stem.rpartition('_')
     return (int(idx), head) if idx.isdigit() else (-1, stem)
 
@@ -401,6 +510,65 @@ def read_messages(bag_dir, topics=None) -> Iterator[BagMessage]:
 
 # ------------------------------------------------------------------------------ series
 
+class _Batches:
+    """Decode one topic's messages in batches as they stream by (bounded raw memory).
+
+    ``add(data)`` keeps at most ``size`` raw messages before decoding them into arrays,
+    which go straight into result arrays of ``expected`` rows (metadata's count; grown by
+    half when more come); ``result()`` trims them. Every batch must share frame, names and
+    layout with the first.
+    """
+
+    def __init__(self, topic, decode, expected=None, size=8192):
+        self.topic = topic
+        self._decode = decode
+        self._size = size
+        self._raw = []
+        self._first = None
+        self._out = None  # field -> result array
+        self._n = 0  # rows filled
+        self._expected = max(int(expected or 0), size)
+        self.count = 0
+
+    def add(self, data):
+        self._raw.append(data)
+        self.count += 1
+        if len(self._raw) >= self._size:
+            self._flush()
+
+    def _flush(self):
+        try:
+            batch = self._decode(self._raw)
+        except ValueError as exc:
+            raise ValueError(f'{self.topic}: {exc}') from None
+        self._raw = []
+        fields = [f.name for f in dataclasses.fields(batch)]
+        arrays = [f for f in fields if isinstance(getattr(batch, f), np.ndarray)]
+        if self._first is None:
+            self._first = batch
+            self._out = {f: np.empty((self._expected,) + getattr(batch, f).shape[1:],
+                                     dtype=getattr(batch, f).dtype) for f in arrays}
+        first = self._first
+        if any(getattr(batch, f) != getattr(first, f) for f in fields if f not in arrays) or \
+                any(getattr(batch, f).shape[1:] != self._out[f].shape[1:] for f in arrays):
+            raise ValueError(f'{self.topic}: the messages from number {self._n} on differ '
+                             'from the first in frame_id, names or array lengths')
+        k = getattr(batch, arrays[0]).shape[0]
+        for f in arrays:
+            out = self._out[f]
+            if self._n + k > out.shape[0]:
+                out = self._out[f] = np.resize(out, (max(self._n + k, out.shape[0] * 3 // 2),)
+                                               + out.shape[1:])
+            out[self._n:self._n + k] = getattr(batch, f)
+        self._n += k
+
+    def result(self):
+        if self._raw or self._first is None:
+            self._flush()
+        return dataclasses.replace(self._first, **{
+            f: a[:self._n] for f, a in self._out.items()})
+
+
 def read_series(bag_dir) -> dict:
     """Decode the project topics of a bag into arrays (n samples, m dampers).
 
@@ -411,24 +579,22 @@ def read_series(bag_dir) -> dict:
     ``(k,)`` s, ``accel_stamp_ns`` ``(k,)`` int64; ``complete`` (bool: no file was cut).
     A field that is empty in every message comes out ``(n, 0)``.
     """
-    reader = BagReader(bag_dir)
+    reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
     expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
                 TOPIC_BODY_ACCEL: ACCEL_STAMPED}
-    raw = {topic: [] for topic in expected}
+    counts = reader.message_counts()
+    decoders = {topic: _Batches(topic, decode, counts.get(topic)) for topic, decode in (
+        (TOPIC_RIDE_HEIGHT, decode_joint_state_batch),
+        (TOPIC_DAMPING_CMD, decode_joint_state_batch),
+        (TOPIC_BODY_ACCEL, decode_accel_stamped_batch))}
     for topic, msg_type, _log, data in reader.messages(tuple(expected)):
         if msg_type != expected[topic]:
             raise ValueError(f'{topic} has type {msg_type}, expected {expected[topic]}')
-        raw[topic].append(data)
-
-    def batch(topic, decode):
-        try:
-            return decode(raw[topic])
-        except ValueError as exc:
-            raise ValueError(f'{topic}: {exc}') from None
-
-    ride = batch(TOPIC_RIDE_HEIGHT, decode_joint_state_batch)
-    cmd = batch(TOPIC_DAMPING_CMD, decode_joint_state_batch)
-    acc = batch(TOPIC_BODY_ACCEL, decode_accel_stamped_batch)
+        decoders[topic].add(data)
+    raw = {topic: d.count for topic, d in decoders.items()}
+    ride = decoders[TOPIC_RIDE_HEIGHT].result()
+    cmd = decoders[TOPIC_DAMPING_CMD].result()
+    acc = decoders[TOPIC_BODY_ACCEL].result()
     names = ride.names if raw[TOPIC_RIDE_HEIGHT] else cmd.names
     m = len(names)
     for what, arr in (('position', ride.position), ('velocity', ride.velocity)):

@@ -1,0 +1,511 @@
+"""Open-loop replay of a recorded bag through a controller: what it would have commanded.
+
+A replay feeds the recorded ride-height stream (and, for the body-measurement laws, the
+recorded body motion) sample by sample through the controller's own code, in the bag's
+order, and compares what comes out with the recorded ``/suspension/damping_cmd``. It is
+open loop: it shows what the controller would command on the recorded motion, not how
+the vehicle would then have moved.
+
+The controller is built from a parameter set (name -> value) as ``controller_node`` takes
+it: :func:`controller_values` assembles it from config/controller.yaml, the bag's
+provenance (``damper_control.law``, ``damper_control.c_limits``) and the caller's overrides
+(a curve file, a parameter file, a mode). :class:`GuardEngine` drives the node's own per-sample
+code, :class:`damper_control.core.guard.SampleGuard` (``ride``, ``body``, ``tick``, as the
+guard's replay recipe says); commands leave through ``emit(stamp, out)``, and the failsafe
+decisions are the node's too. The watchdog runs on the bag's log times (the receive
+clock of a recording).
+
+Matching: a replayed command is paired with the recorded one of the same header stamp (the
+k-th of a stamp with the k-th); ``max_command_diff`` is the largest absolute difference
+over the paired ones, and the counts of unpaired ones on either side are reported apart.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+
+from damper_control.bag import topics
+from damper_control.bag.cdr import decode_joint_state, encode_joint_state
+from damper_control.bag.reader import BagReader
+from damper_control.core import curves, laws
+from damper_control.core.paths import config_path
+from damper_control.tools.scenario import default_curve_path
+
+NODE_NAME = 'controller_node'
+OPEN_LOOP_NOTE = ('open loop: the commands this controller would send on the recorded '
+                  'motion, not how the vehicle would then have moved')
+
+
+class ReplayError(ValueError):
+    """A replay that cannot be set up: the message names the input and the problem."""
+
+
+# ------------------------------------------------------------------ the controller's values
+
+def _custom(meta):
+    return meta.get('custom_data') or {}
+
+
+def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=None):
+    """Return the controller's parameter set for a replay of a bag (name -> value).
+
+    Order, later wins: config/controller.yaml; the bag's recorded law (its mode, passive_c,
+    sh_add_alpha, curve file) and hard limits; ``params_file`` (a ROS 2 parameter file
+    of ``controller_node``, e.g. a curve file); ``curve_file`` (mode curve on that curve);
+    ``mode``. ``dampers``: the names in the bag's ride_height messages. Returns the values
+    and a list of notes (text) on what was taken from where.
+    """
+    values = dict(curves.read_node_params(config_path('controller.yaml'), NODE_NAME))
+    notes = []
+    custom = _custom(meta)
+    # The node loads its model's shipped curve first, whatever the mode (the curve is
+    # validated in every mode); the recorded limits then apply.
+    try:
+        default = default_curve_path(custom.get('damper_control.model') or 'quarter_car')
+    except FileNotFoundError:
+        default = default_curve_path('quarter_car')
+    _merge_curve(values, default)
+    law = {}
+    if 'damper_control.law' in custom:
+        try:
+            law = json.loads(custom['damper_control.law'])
+        except ValueError:
+            raise ReplayError("the bag's damper_control.law is not JSON") from None
+    if 'damper_control.c_limits' in custom:
+        try:
+            c_min, c_max = (float(x) for x in json.loads(custom['damper_control.c_limits']))
+        except (ValueError, TypeError):
+            raise ReplayError("the bag's damper_control.c_limits is not [c_min, c_max]") \
+                from None
+        values.update(c_min=c_min, c_max=c_max)
+    for key in ('mode', 'passive_c', 'sh_add_alpha'):
+        if key in law:
+            values[key] = law[key]
+    recorded_file = law.get('curve_file')
+    if recorded_file and curve_file is None and params_file is None:
+        try:
+            _merge_curve(values, recorded_file)
+        except (OSError, curves.CurveError) as exc:
+            raise ReplayError(f'the recorded curve file cannot be read ({exc}); give the '
+                              'curve with --curve or --params-file') from None
+        now = values.get('_curve_id')
+        if law.get('curve_id') and now != law['curve_id']:
+            notes.append(f'the curve file {recorded_file} changed since the recording '
+                         f'(curve id {law["curve_id"]} then, {now} now): replaying the file '
+                         'as it is now')
+        else:
+            notes.append(f'curve: {recorded_file} (as recorded)')
+    if params_file is not None:
+        try:
+            params = curves.read_node_params(params_file, NODE_NAME)
+        except curves.CurveError as exc:
+            raise ReplayError(str(exc)) from None
+        values.update({k: v for k, v in params.items() if k not in ('provenance', 'curve')})
+        if 'curve' in params:
+            _merge_curve(values, params_file)
+        notes.append(f'parameters: {params_file}')
+    if curve_file is not None:
+        _merge_curve(values, curve_file)
+        values['mode'] = 'curve'
+        notes.append(f'curve: {curve_file}')
+    if mode is not None:
+        if mode not in laws.LAW_CODES:
+            raise ReplayError(f'--mode {mode!r}: expected one of {sorted(laws.LAW_CODES)}')
+        values['mode'] = mode
+    if 'mode' not in law and mode is None and curve_file is None and params_file is None:
+        notes.append("the bag names no law: replaying config/controller.yaml's "
+                     f'{values["mode"]!r}')
+    values['dampers'] = list(dampers)
+    values.pop('_curve_id', None)
+    return values, notes
+
+
+def _merge_curve(values, path):
+    """Take the curve (and its hard limits) of a curve file into ``values``."""
+    try:
+        curve, _ = curves.load_curve(path, NODE_NAME)
+    except curves.CurveError as exc:
+        raise ReplayError(str(exc)) from None
+    for key in [k for k in values if k.startswith('curve.')]:
+        del values[key]
+    for key, val in curve.to_params().items():
+        values[f'curve.{key}'] = val
+    values['c_min'], values['c_max'] = curve.c_min, curve.c_max
+    values['_curve_id'] = curve.identity
+
+
+# ------------------------------------------------------------------ the per-sample engine
+
+def _reorder(names, wanted):
+    """Return the indices of ``wanted`` in ``names`` (None when the same, in order)."""
+    if tuple(names) == tuple(wanted):
+        return None
+    try:
+        return [list(names).index(w) for w in wanted]
+    except ValueError:
+        raise ReplayError(f'a message names {list(names)}, the controller has '
+                          f'{list(wanted)}') from None
+
+
+class GuardEngine:
+    """The node's own per-sample code: :class:`damper_control.core.guard.SampleGuard`.
+
+    Built as the node's configure builds it, from the same parameter set; ``ride``,
+    ``body`` and ``tick`` hand the recorded messages over as the node does (the guard's
+    replay recipe). ``failsafe_entries``: the guard's episode count.
+    """
+
+    def __init__(self, values, emit):
+        from damper_control.core import guard
+        try:
+            law = guard.build_law(values)
+            config = guard.GuardConfig.from_values(values)
+        except ValueError as exc:
+            raise ReplayError(f'the controller parameters: {exc}') from None
+        self.names = law.dampers
+        self._guard = guard.SampleGuard(law, config, emit)
+        self._due = None
+
+    @property
+    def failsafe_entries(self):
+        """Failsafe episodes so far (from no damper in failsafe to some)."""
+        return self._guard.failsafe_entries
+
+    @property
+    def failsafe_samples(self):
+        """Samples answered with failsafe_c, per damper ``(m,)`` int."""
+        return self._guard.failsafe_samples.copy()
+
+    def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
+        """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
+        self._guard.ride(stamp, position, velocity, stamp if rx_ns is None else rx_ns,
+                         names=names, n_effort=n_effort)
+
+    def body(self, stamp, names, velocity, effort, n_position=0):
+        """Hand over one decoded body_motion sample (the body modes only)."""
+        if self._guard.law.needs_body:
+            self._guard.body(stamp, names, velocity, effort, n_position)
+
+    def reject(self, text, data):
+        """Hand over an undecodable ride_height message (failsafe_c, with its stamp if any)."""
+        try:
+            stamp = topics.stamp_of(data)
+        except Exception:  # noqa: B902 - too short even for a stamp
+            stamp = None
+        self._guard.reject('undecodable', text, stamp)
+
+    def tick(self, now_ns):
+        """Run the watchdog wherever it was due up to ``now_ns`` (the receive clock)."""
+        while self._due is not None and self._due <= now_ns:
+            self._due = self._guard.tick(self._due)
+        if self._due is None:
+            self._due = self._guard.tick(now_ns)
+
+
+# ------------------------------------------------------------------------------ replay
+
+@dataclasses.dataclass
+class ReplayResult:
+    """What a replay found.
+
+    ``stamps`` ``(n,)`` int64 and ``commands`` ``(n, m)``: the replayed commands in order;
+    ``names``: m dampers; ``max_command_diff`` (N s/m; NaN when nothing was paired);
+    ``paired``, ``unpaired_recorded``, ``unpaired_replayed``: counts of the matching;
+    ``failsafe_entries``; ``failsafe_samples``: per damper name, samples answered with
+    failsafe_c; ``values``: the controller's parameters; ``notes``: text.
+    """
+
+    stamps: np.ndarray
+    commands: np.ndarray
+    names: tuple
+    max_command_diff: float
+    paired: int
+    unpaired_recorded: int
+    unpaired_replayed: int
+    failsafe_entries: int
+    failsafe_samples: dict
+    values: dict
+    notes: list
+
+    def to_json(self):
+        """Return the JSON report (a dict of plain types)."""
+        diff = self.max_command_diff
+        return {
+            'max_command_diff': None if math.isnan(diff) else diff,
+            'commands': int(self.stamps.size),
+            'failsafe_entries': int(self.failsafe_entries),
+            'failsafe_samples': dict(self.failsafe_samples),
+            'paired': self.paired, 'unpaired_recorded': self.unpaired_recorded,
+            'unpaired_replayed': self.unpaired_replayed,
+            'mode': self.values.get('mode'), 'dampers': list(self.names),
+            'notes': list(self.notes), 'open_loop': OPEN_LOOP_NOTE,
+        }
+
+
+def _bag_dampers(reader):
+    for msg in reader.messages([topics.TOPIC_RIDE_HEIGHT]):
+        return decode_joint_state(msg.data).names
+    have = sorted(reader.topics)
+    raise ReplayError(f'the bag has no {topics.TOPIC_RIDE_HEIGHT} messages (topics: '
+                      f'{", ".join(have) or "none"})')
+
+
+class _Rows:
+    """Stamped command rows ``(n, m)`` gathered in fixed blocks (no Python object per row)."""
+
+    def __init__(self, m, expected=None, block=16384):
+        self._m = m
+        # One block of the expected size (metadata's count) makes arrays() a trim, not a join.
+        self._block = max(int(expected or 0), block)
+        self._t = []
+        self._c = []
+        self._n = self._block  # rows used in the last block (full: start a new one)
+
+    def add(self, stamp, row):
+        if self._n == self._block:
+            self._t.append(np.empty(self._block, dtype=np.int64))
+            self._c.append(np.empty((self._block, self._m)))
+            self._n = 0
+        self._t[-1][self._n] = stamp
+        self._c[-1][self._n] = row
+        self._n += 1
+
+    def arrays(self):
+        """Return ``(stamps (n,) int64, rows (n, m))``."""
+        if not self._t:
+            return np.empty(0, dtype=np.int64), np.empty((0, self._m))
+        self._t[-1] = self._t[-1][:self._n]
+        self._c[-1] = self._c[-1][:self._n]
+        if len(self._t) == 1:
+            return self._t[0], self._c[0]
+        return np.concatenate(self._t), np.concatenate(self._c)
+
+
+def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=None,
+               on_message=None):
+    """Replay a bag open loop through a controller: ``-> ReplayResult``.
+
+    ``on_message(msg)``, if given, sees every message of the bag in order, and
+    ``on_message(None, stamp, out)`` every replayed command right after it is made (used
+    to write the replay bag while streaming).
+    """
+    reader = BagReader(path)
+    dampers = _bag_dampers(reader)
+    values, notes = controller_values(reader.metadata, dampers, curve_file=curve_file,
+                                      params_file=params_file, mode=mode)
+    m = len(dampers)
+    counts = reader.message_counts()
+    replayed = _Rows(m, counts.get(topics.TOPIC_RIDE_HEIGHT))
+    recorded = _Rows(m, counts.get(topics.TOPIC_DAMPING_CMD))
+
+    def emit(stamp, out):
+        replayed.add(stamp, out)
+        if on_message is not None:
+            on_message(None, stamp, out)
+
+    eng = (engine or GuardEngine)(values, emit)
+    wanted = None if on_message is not None else (
+        topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
+    for msg in reader.messages(wanted):
+        if on_message is not None:
+            on_message(msg)
+        if msg.topic == topics.TOPIC_RIDE_HEIGHT:
+            eng.tick(msg.log_time_ns)
+            try:
+                s = decode_joint_state(msg.data)
+            except ValueError as exc:  # the node counts it and answers failsafe_c
+                eng.reject(str(exc), msg.data)
+                continue
+            eng.ride(s.stamp_ns, s.names, s.position, s.velocity, msg.log_time_ns,
+                     len(s.effort))
+        elif msg.topic == topics.TOPIC_BODY_MOTION:
+            try:
+                s = decode_joint_state(msg.data)
+            except ValueError:
+                continue  # the node counts it as body.undecodable and goes on
+            eng.body(s.stamp_ns, s.names, s.velocity, s.effort, len(s.position))
+        elif msg.topic == topics.TOPIC_DAMPING_CMD:
+            s = decode_joint_state(msg.data)
+            order = _reorder(s.names, eng.names) if s.names else None
+            recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
+    stamps, commands = replayed.arrays()
+    rec_stamps, rec_cmd = recorded.arrays()
+    diff, paired, un_rec, un_rep = compare_commands(rec_stamps, rec_cmd, stamps, commands)
+    if not rec_stamps.size:
+        notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
+    return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
+                        eng.failsafe_entries,
+                        {n: int(k) for n, k in zip(dampers, eng.failsafe_samples)}, values,
+                        notes)
+
+
+def compare_commands(stamps_a, cmd_a, stamps_b, cmd_b):
+    """Pair two command streams by stamp: ``-> (max |a - b|, paired, unpaired_a, unpaired_b)``.
+
+    ``stamps_*`` ``(n_*,)`` int64, ``cmd_*`` ``(n_*, m)``. The k-th command of a stamp in
+    ``a`` pairs with the k-th of that stamp in ``b``. The maximum is NaN when nothing pairs.
+    """
+    ta = np.asarray(stamps_a, dtype=np.int64)
+    tb = np.asarray(stamps_b, dtype=np.int64)
+    ia, ib = _pair(ta, tb)
+    n = ia.size
+    diff = math.nan
+    if n:
+        a, b = np.asarray(cmd_a), np.asarray(cmd_b)
+        diff = 0.0
+        for k in range(0, n, 1 << 16):  # in blocks: no (n, m) temporaries
+            ja, jb = ia[k:k + (1 << 16)], ib[k:k + (1 << 16)]
+            if a.shape[1]:
+                diff = max(diff, float(np.max(np.abs(a[ja] - b[jb]))))
+    return diff, int(n), int(ta.size - n), int(tb.size - n)
+
+
+def _pair(ta, tb):
+    """Return ``(ia, ib)``: the k-th command of a stamp in ``ta`` pairs with the k-th in ``tb``."""
+    def unique(t):
+        return t.size < 2 or bool(np.all(np.diff(t) > 0))
+    if unique(ta) and unique(tb):  # the usual case: one command per stamp, in order
+        ib = np.searchsorted(tb, ta)
+        np.minimum(ib, max(tb.size - 1, 0), out=ib)
+        hit = tb[ib] == ta if tb.size else np.zeros(ta.size, dtype=bool)
+        return np.flatnonzero(hit), ib[hit]
+
+    def keyed(stamps):
+        order = np.argsort(stamps, kind='stable')
+        s = stamps[order]
+        rank = np.arange(s.size) - np.searchsorted(s, s, side='left')
+        return order, np.rec.fromarrays([s, rank])
+    oa, ka = keyed(ta)
+    ob, kb = keyed(tb)
+    _, ia, ib = np.intersect1d(ka, kb, assume_unique=True, return_indices=True)
+    return oa[ia], ob[ib]
+
+
+def write_replay_bag(src, out, *, overwrite=False, **replay_args):
+    """Replay ``src`` and write every message of it plus the replayed commands to ``out``.
+
+    The replayed commands go to :data:`damper_control.bag.topics.TOPIC_REPLAY_CMD` (the
+    damping_cmd layout), logged at the time of the message that caused them. The bag is
+    written whole or not at all (a failure removes what was started). ``-> ReplayResult``.
+    """
+    note = json.dumps({'source': str(src), **{
+        k: (str(v) if v is not None else None) for k, v in replay_args.items()
+        if k in ('curve_file', 'params_file', 'mode')}}, sort_keys=True)
+    reader, writer = _copy_writer(src, out, overwrite, note)
+    state = {'t': 0, 'names': None}
+    try:
+        def on_message(msg, stamp=None, cmd=None):
+            if msg is not None:
+                state['t'] = msg.log_time_ns
+                writer.write(msg.topic, msg.log_time_ns, msg.data)
+                return
+            writer.write(topics.TOPIC_REPLAY_CMD, state['t'], encode_joint_state(
+                stamp, topics.FRAME_ID, state['names'], (), (), cmd))
+
+        state['names'] = _bag_dampers(reader)
+        result = replay_bag(src, on_message=on_message, **replay_args)
+    except BaseException:
+        _discard(writer)
+        raise
+    writer.close()
+    return result
+
+
+# ------------------------------------------------------------------ closed loop again
+
+def recorded_scenario(meta):
+    """Return the simulated scenario a bag was recorded from (None: not from the simulator)."""
+    from damper_control.tools.scenario import Scenario
+    raw = _custom(meta).get('damper_control.scenario')
+    if raw is None:
+        return None
+    try:
+        fields = json.loads(raw)
+        fields['plant_overrides'] = tuple(tuple(p) for p in fields.get('plant_overrides', ()))
+        return Scenario(**fields)
+    except (ValueError, TypeError) as exc:
+        raise ReplayError(f"the bag's damper_control.scenario is unusable: {exc}") from None
+
+
+def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
+    """Run the bag's recorded scenario again in closed loop: ``-> (scenario, InprocRun)``.
+
+    Same model, road (seed), speed, duration and step; the strategy is the recorded one,
+    or mode ``mode`` (a run_scenario strategy), or the curve ``curve_file``. A bag that
+    did not come from the simulator (no ``damper_control.scenario``) is a ReplayError
+    that says so.
+    """
+    from dataclasses import replace
+    from damper_control.tools.scenario import run_inproc, STRATEGIES
+    scn = recorded_scenario(BagReader(path).metadata)
+    if scn is None:
+        raise ReplayError('the bag records no simulated scenario (damper_control.scenario): '
+                          'it did not come from the simulator, so there is no road to drive '
+                          'again; --replay shows what a controller would command on it')
+    changes = {}
+    if curve_file is not None:
+        changes.update(strategy='curve', curve=str(curve_file))
+    if mode is not None:
+        if mode not in STRATEGIES:
+            raise ReplayError(f'--mode {mode!r} for --resimulate: expected one of '
+                              f'{list(STRATEGIES)}')
+        changes['strategy'] = mode
+    if passive_c is not None:
+        changes['passive_c'] = float(passive_c)
+    scn = replace(scn, **changes)
+    return scn, run_inproc(scn)
+
+
+def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=None):
+    """Write every message of ``src`` and then ``datas`` on the replay command topic.
+
+    ``datas``: serialized damping_cmd messages, logged at ``stamps``, on
+    :data:`~damper_control.bag.topics.TOPIC_REPLAY_CMD`. Whole or not at all: a failure
+    removes what was started.
+    """
+    reader, writer = _copy_writer(src, out, overwrite, note)
+    try:
+        for msg in reader.messages():
+            writer.write(msg.topic, msg.log_time_ns, msg.data)
+        for t, data in zip(stamps, datas):
+            writer.write(topics.TOPIC_REPLAY_CMD, int(t), data)
+    except BaseException:
+        _discard(writer)
+        raise
+    writer.close()
+
+
+def _copy_writer(src, out, overwrite, note):
+    """Open ``out`` for a copy of ``src`` plus the replay topic: ``-> (reader, writer)``."""
+    from damper_control.bag.writer import BagWriter  # the replay alone needs no writer
+    reader = BagReader(src)
+    meta = reader.metadata
+    custom = dict(_custom(meta))
+    if note is not None:
+        custom['damper_control.replay'] = note
+    writer = BagWriter(out, overwrite=overwrite, custom_data=custom)
+    try:
+        for entry in meta['topics_with_message_count']:
+            tm = entry['topic_metadata']
+            writer.add_topic(tm['name'], tm['type'], tm.get('offered_qos_profiles') or
+                             'reliable')
+        writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
+    except BaseException:
+        _discard(writer)
+        raise
+    return reader, writer
+
+
+def _discard(writer):
+    """Close and remove a bag being written (nothing half-written stays)."""
+    writer.close()
+    for f in (writer.mcap_path, writer.path / 'metadata.yaml'):
+        f.unlink(missing_ok=True)
+    try:
+        writer.path.rmdir()
+    except OSError:
+        pass
