@@ -1,4 +1,8 @@
-"""Test session setup: isolate DDS and point ament at the venv prefix."""
+"""Test session setup (DDS isolation, the ament prefix) and the shared rigs of every layer.
+
+The test folders mirror the package folders: core, bag, plant (sim_plant), tools, optim,
+ros, cli; the top level holds what spans them (layers, docs, the colcon build).
+"""
 
 import json
 import os

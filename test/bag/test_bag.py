@@ -20,7 +20,7 @@ import yaml
 from damper_control import bag
 from damper_control.bag import cdr as mc
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 NAMES = ('fl', 'fr', 'rl', 'rr')
 N_STEPS = 300
 DT_NS = 1_000_000

@@ -6,7 +6,7 @@ import py_compile
 
 import pytest
 
-LAUNCH_FILE = Path(__file__).resolve().parents[1] / 'launch' / 'closed_loop.launch.py'
+LAUNCH_FILE = Path(__file__).resolve().parents[2] / 'launch' / 'closed_loop.launch.py'
 
 
 def test_launch_file_compiles():

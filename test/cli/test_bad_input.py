@@ -24,7 +24,7 @@ from damper_control.ros import transport
 from damper_control.tools import scenario as scenario_mod
 from damper_control.tools.scenario import RANGES, run_inproc, Scenario, ScenarioError
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def _no_work(monkeypatch):

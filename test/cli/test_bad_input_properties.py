@@ -21,7 +21,7 @@ from damper_control.bag import read_series
 from damper_control.cli import demo, optimize_curve, run_scenario
 from damper_control.core import curves
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CURVE = os.path.join(ROOT, 'config', 'curves', 'quarter_car_D.yaml')
 SETTINGS = settings(max_examples=20, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
