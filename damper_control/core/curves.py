@@ -289,8 +289,12 @@ def _plain(v):
 def save_curve(path, curve, provenance=None, node_name='controller_node', header=None,
                dampers=None):
     """Write a curve parameter file atomically (temp file + rename: never a half file)."""
-    text = yaml.safe_dump(curve_document(curve, provenance, node_name, dampers=dampers),
-                          sort_keys=False, default_flow_style=None, width=99)
+    save_document(path, curve_document(curve, provenance, node_name, dampers=dampers), header)
+
+
+def save_document(path, doc, header=None):
+    """Write a parameter-file document (dict) as YAML atomically, ``header`` as comments."""
+    text = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=99)
     if header:
         text = ''.join(f'# {line}\n' for line in header.splitlines()) + text
     directory = os.path.dirname(os.path.abspath(path))
