@@ -16,3 +16,12 @@ controller_node:
     # SH-ADD frequency selector (Savaresi & Spelta 2007), rad/s: 2 pi x 1.475 Hz, where the
     # passive c_min and c_max body-acceleration responses of the quarter car cross.
     sh_add_alpha: 9.27
+    # Road-adaptive scheduling of a curve set (damper_control/core/road_estimate.py).
+    road_schedule:
+      block_s: 0.25               # s, one block estimate of Gq per block
+      window_s: 4.0               # s, sliding window (mean of its block estimates)
+      hysteresis: 0.15            # class units beyond a class band before the class changes
+      dwell_s: 2.0                # s, least time between class changes (<= 30 per minute)
+      blend_s: 1.0                # s, a change of curve is spread over this time
+      speed_timeout_s: 0.5        # s, a speed older than this is stale (fallback)
+      min_speed_kmh: 5.0          # km/h, slower counts as no speed (fallback)

@@ -1,0 +1,474 @@
+"""Online road estimate (ISO 8608 Gq) and the road-adaptive curve scheduler.
+
+The estimate
+------------
+For a linear plant with constant damping c, the road of eq. 4 (spatial PSD
+``Gq n0^2 / (n^2 + n00^2)``) seen at speed u is a stationary input whose one-sided time PSD is
+``S(f) = Gq n0^2 u / (f^2 + (n00 u)^2)``; tyres on one wheel path see it with their delays
+``d_i / u``, wheel paths are independent. Any output y (damper deflection, v_d) then has the
+variance ``var(y) = Gq K_y(c, u)`` with
+
+    K_y(c, u) = n0^2 u  int_0^inf  sum_tracks |sum_{i in track} H_yi(j 2 pi f; c)
+                e^{-j 2 pi f d_i / u}|^2 / (f^2 + (n00 u)^2) df,
+
+``H(s; c) = C_y (s I - A - B_force diag(c) C_vd)^-1 B_road`` the model's frequency response
+(:func:`response_table` integrates it on a log-spaced frequency grid; the test holds it
+against the Lyapunov solution of the road-filter-augmented quarter car). Gq enters linearly,
+so ``Gq_hat = mean(y^2) / K_y(c_eq, u)`` is unbiased for a linear damper, whatever the
+damping: this is how the estimate allows for the damping the controller commands. For the
+semi-active curve c(t) varies; ``c_eq = sum c v_d^2 / sum v_d^2`` (over the block and the
+dampers) is the constant damper that dissipates the same energy (equivalent linearisation).
+Nothing is fitted to data.
+
+Per block of ``block_s`` the sums of deflection^2, v_d^2 and c v_d^2 per damper give one
+block estimate (the mean over dampers and both channels of ``mean(y^2) / K_y``); the window
+estimate is the mean of the last ``window_s / block_s`` block estimates, valid only when all
+of them had a valid speed.
+
+Classes and hysteresis
+----------------------
+``q = log4(Gq / 16e-6 m^3)`` is the class on a continuous scale (A = 0, B = 1, ..., H = 7;
+the ISO bands are ``[k - 1/2, k + 1/2)``). The estimated class k changes only when q leaves
+``[k - 1/2 - h, k + 1/2 + h)`` (``h = hysteresis``, in class units), and not within
+``dwell_s`` of the last change: at most one change per dwell time, so never more than
+``60 / dwell_s`` per minute whatever the road. Estimated classes in B-H beyond the set's
+grades use the nearest grade of the set.
+
+Fallback (the default curve)
+----------------------------
+- speed missing (never given, NaN, below ``min_speed_kmh``) or stale (older than
+  ``speed_timeout_s``): the set's ``default_grade`` at its ``default_speed_kmh``;
+- speed valid but no valid estimate yet (warm-up: a full window after the speed became valid)
+  or the estimate outside B-H (q < 0.5 or q >= 7.5): ``default_grade`` at the current speed.
+The reason is reported (:attr:`RoadScheduler.fallback`); the node never fails on it.
+
+Blending (the step bound)
+-------------------------
+The scheduler holds cell weights w (a convex combination over the set's cells). Every sample,
+w moves toward the target weights of the class in use at the current speed (or of the
+fallback) by at most ``dt / blend_s`` in half the L1 norm, along the straight line, so w
+stays convex. For any v_d the command step between samples k and k+1 is then
+
+    |c_{k+1}(v) - c_k(v)| <= dt / blend_s * (max_i c_i(v) - min_i c_i(v)),  i in supp w_k u
+    supp w_{k+1}
+
+(``sum (w_{k+1} - w_k) = 0``), and a class change from X to Y at one speed moves the command
+by at most ``|c_Y(v) - c_X(v)| dt / blend_s`` per sample: the curves' difference spread over
+the blend time. Commands are convex combinations of clamped curves: within [c_min, c_max].
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from damper_control.core import curve_set as cs_mod
+from damper_control.core import laws
+
+GQ_A = 16e-6  # m^3, ISO 8608 class A (geometric mean); classes grow by 4
+GRADES = cs_mod.ISO_GRADES
+FALLBACK_REASONS = ('none', 'speed_missing', 'speed_stale', 'warmup', 'out_of_range')
+
+
+def class_coordinate(gq):
+    """Continuous class ``q = log4(Gq / 16e-6)`` (A = 0 ... H = 7): ``(...) -> (...)``."""
+    return np.log(np.asarray(gq, dtype=np.float64) / GQ_A) / math.log(4.0)
+
+
+def class_letter(gq):
+    """ISO 8608 class letter of a Gq (m^3) by its band; '' outside A-H or not finite."""
+    q = float(class_coordinate(gq)) if gq > 0 else -math.inf
+    k = int(math.floor(q + 0.5)) if math.isfinite(q) else -1
+    return GRADES[k] if 0 <= k < len(GRADES) else ''
+
+
+# --- the model's response to the road ------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class ResponseTable:
+    """Variance per unit Gq of each damper's deflection and v_d, on a (c, u) grid.
+
+    c (n_c,) N s/m and u (n_u,) m/s, both increasing; k_defl, k_vd (n_c, n_u, m) in
+    m^2 / m^3 and (m/s)^2 / m^3. Lookups interpolate log K bilinearly in (log c, log u),
+    holding the ends.
+    """
+
+    c: np.ndarray
+    u: np.ndarray
+    k_defl: np.ndarray
+    k_vd: np.ndarray
+
+    def lookup(self, c, u, k_defl_out, k_vd_out):
+        """Fill ``(m,)`` outputs with K at damping c (N s/m) and speed u (m/s); returns them."""
+        ic, fc = _bracket(self.c, c)
+        iu, fu = _bracket(self.u, u)
+        for table, out in ((self.log_defl, k_defl_out), (self.log_vd, k_vd_out)):
+            a = table[ic, iu] * (1 - fu) + table[ic, iu + 1] * fu
+            b = table[ic + 1, iu] * (1 - fu) + table[ic + 1, iu + 1] * fu
+            np.exp(a * (1 - fc) + b * fc, out=out)
+        return k_defl_out, k_vd_out
+
+    def __post_init__(self):
+        for name in ('c', 'u', 'k_defl', 'k_vd'):
+            arr = np.array(getattr(self, name), dtype=np.float64)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        if np.any(self.k_defl <= 0) or np.any(self.k_vd <= 0):
+            raise ValueError('response table: variances must be > 0')
+        object.__setattr__(self, 'log_defl', np.log(self.k_defl))
+        object.__setattr__(self, 'log_vd', np.log(self.k_vd))
+
+
+def _bracket(grid, x):
+    # Index i and fraction f of x between grid[i] and grid[i + 1] in log scale, ends held.
+    if grid.size == 1 or not x > grid[0]:
+        return 0, 0.0
+    if x >= grid[-1]:
+        return grid.size - 2, 1.0
+    i = int(np.searchsorted(grid, x, side='right')) - 1
+    return i, math.log(x / grid[i]) / math.log(grid[i + 1] / grid[i])
+
+
+def frequency_grid(f_lo=1e-3, f_hi=300.0, n=4000):
+    """Log-spaced frequencies (Hz) for the response integral: ``-> (n,)``."""
+    return np.geomspace(f_lo, f_hi, n)
+
+
+def frequency_response(A, B_road, C_out, f):
+    """Return ``H(f) = C_out (j 2 pi f I - A)^-1 B_road``: ``-> (F, p, r)`` (complex)."""
+    A = np.asarray(A, dtype=np.float64)
+    s = 2j * np.pi * np.asarray(f, dtype=np.float64)
+    rhs = np.broadcast_to(np.asarray(B_road, dtype=np.complex128), (s.size,) + np.shape(B_road))
+    return np.asarray(C_out, dtype=np.float64) @ np.linalg.solve(
+        s[:, None, None] * np.eye(A.shape[0]) - A, rhs)
+
+
+def variance_per_gq(H, f, road_delays, road_tracks, u, n0, n00):
+    """``var(y) / Gq`` of outputs with response H (F, p, r) for the eq. 4 road: ``-> (p,)``.
+
+    f (F,) Hz, a log grid; road_delays (r,) m behind the front axle, road_tracks (r,)
+    wheel-path indices; u m/s; n0, n00 cycles/m. The integral of the module docstring, by
+    the trapezoidal rule in log f.
+    """
+    f = np.asarray(f, dtype=np.float64)
+    s = 2j * np.pi * f
+    delays = np.asarray(road_delays, dtype=np.float64) / u
+    phase = np.exp(-s[:, None] * delays[None, :])  # (F, r)
+    tracks = np.asarray(road_tracks)
+    power = np.zeros((f.size, H.shape[1]))
+    for tr in np.unique(tracks):
+        cols = tracks == tr
+        power += np.abs(np.sum(H[:, :, cols] * phase[:, None, cols], axis=2)) ** 2
+    spectrum = n0 ** 2 * u / (f ** 2 + (n00 * u) ** 2)
+    integrand = power * (spectrum * f)[:, None]  # d f = f d(ln f)
+    return np.trapezoid(integrand, np.log(f), axis=0)
+
+
+def response_table(plant, c_values=None, u_values=None, f=None):
+    """Build the :class:`ResponseTable` of a plant (any object with the LinearPlant fields).
+
+    Default grids: 9 log-spaced dampings over [c_min, c_max] (c_min = 0 starts at 1 % of
+    c_max) and 14 log-spaced speeds over 1.5-45 m/s (5.4-162 km/h). All dampers get the same
+    c (the set commands one curve for all of them).
+    """
+    lo = plant.c_min if plant.c_min > 0 else 0.01 * plant.c_max
+    c_values = np.geomspace(lo, plant.c_max, 9) if c_values is None else c_values
+    u_values = np.geomspace(1.5, 45.0, 14) if u_values is None else u_values
+    m = plant.n_dampers
+    C_out = np.vstack((plant.C_defl, plant.C_vd))
+    f = frequency_grid() if f is None else np.asarray(f, dtype=np.float64)
+    k = np.empty((len(c_values), len(u_values), 2 * m))
+    for i, c in enumerate(c_values):
+        a = plant.A + plant.B_force @ (np.full(m, float(c))[:, None] * plant.C_vd)
+        H = frequency_response(a, plant.B_road, C_out, f)
+        for j, u in enumerate(u_values):
+            k[i, j] = variance_per_gq(H, f, plant.road_delays, plant.road_tracks, float(u),
+                                      plant.road.n0, plant.road.n00)
+    return ResponseTable(np.asarray(c_values, dtype=float), np.asarray(u_values, dtype=float),
+                         k[:, :, :m], k[:, :, m:])
+
+
+# --- the estimator -------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ScheduleParams:
+    """Estimator and scheduler settings (config/controller.yaml ``road_schedule``), SI units.
+
+    block_s, window_s: block and sliding-window lengths (s); hysteresis: class units (see the
+    module docstring); dwell_s: least time between class changes (s); blend_s: blend time
+    (s); speed_timeout_s: age after which a speed is stale (s); min_speed_kmh: slower counts
+    as no speed (the road response vanishes at standstill).
+    """
+
+    block_s: float
+    window_s: float
+    hysteresis: float
+    dwell_s: float
+    blend_s: float
+    speed_timeout_s: float
+    min_speed_kmh: float
+
+    def __post_init__(self):
+        for name in self.__dataclass_fields__:
+            val = getattr(self, name)
+            if isinstance(val, bool) or not isinstance(val, (int, float)) \
+                    or not math.isfinite(val) or val < 0:
+                raise ValueError(f'road_schedule.{name}: expected a finite number >= 0, got '
+                                 f'{val!r}')
+        for name in ('block_s', 'window_s', 'blend_s', 'speed_timeout_s'):
+            if not getattr(self, name) > 0:
+                raise ValueError(f'road_schedule.{name}: must be > 0')
+        if self.window_s < self.block_s:
+            raise ValueError('road_schedule.window_s: must be >= block_s')
+        if self.hysteresis >= 0.5:
+            raise ValueError('road_schedule.hysteresis: must be < 0.5 class')
+
+    @classmethod
+    def from_params(cls, params):
+        """Build from a mapping of the field names (unknown keys refused)."""
+        if not isinstance(params, dict):
+            raise ValueError('road_schedule: expected a mapping')
+        unknown = sorted(set(params) - set(cls.__dataclass_fields__))
+        missing = sorted(set(cls.__dataclass_fields__) - set(params))
+        if unknown or missing:
+            raise ValueError(f'road_schedule: unknown keys {unknown}, missing {missing}')
+        return cls(**{k: params[k] for k in cls.__dataclass_fields__})
+
+
+def block_estimate(table, n, sum_defl2, sum_vd2, sum_cvd2, speed, k_defl, k_vd):
+    """Gq estimate (m^3) of one block from its sums; NaN if it cannot be formed.
+
+    n samples; sum_defl2, sum_vd2 (m,) per-damper sums of deflection^2 and v_d^2; sum_cvd2
+    the sum of c v_d^2 over samples and dampers; speed m/s (block mean); k_defl, k_vd (m,)
+    scratch. Mean over dampers and the two channels of ``mean(y^2) / K_y(c_eq, u)``.
+    """
+    total = float(np.sum(sum_vd2))
+    if not (n > 0 and total > 0.0 and speed > 0.0):
+        return math.nan
+    c_eq = float(sum_cvd2) / total
+    table.lookup(c_eq, speed, k_defl, k_vd)
+    m = k_vd.shape[0]
+    return (float(np.sum(sum_defl2 / k_defl)) + float(np.sum(sum_vd2 / k_vd))) / (2 * m * n)
+
+
+class RoadEstimator:
+    """Sliding-window Gq estimate from per-sample damper signals (no allocation per sample).
+
+    ``update`` takes deflection, v_d and the commanded c of every damper (m,) and the speed
+    (m/s, NaN when missing); it returns True when a block ended (the estimate may have
+    changed). :attr:`gq` is the window estimate (NaN until a full valid window).
+    """
+
+    def __init__(self, table, n_dampers, dt, params):
+        self.table = table
+        self.n_block = max(1, int(round(params.block_s / dt)))
+        self.n_window = max(1, int(round(params.window_s / params.block_s)))
+        self._ring = np.full(self.n_window, math.nan)
+        self._i = 0
+        self._sd = np.zeros(n_dampers)
+        self._sv = np.zeros(n_dampers)
+        self._scv = 0.0
+        self._su = 0.0
+        self._n = 0
+        self._speed_ok = True
+        self._kd = np.empty(n_dampers)
+        self._kv = np.empty(n_dampers)
+        self.gq = math.nan
+
+    def update(self, defl, v_d, c, speed):
+        """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
+        self._sd += defl * defl
+        self._sv += v_d * v_d
+        self._scv += float(np.dot(c, v_d * v_d))
+        if speed > 0.0:
+            self._su += speed
+        else:
+            self._speed_ok = False
+        self._n += 1
+        if self._n < self.n_block:
+            return False
+        g = math.nan
+        if self._speed_ok:
+            g = block_estimate(self.table, self._n, self._sd, self._sv, self._scv,
+                               self._su / self._n, self._kd, self._kv)
+        self.push_block(g)
+        self._sd[:] = 0.0
+        self._sv[:] = 0.0
+        self._scv = self._su = 0.0
+        self._n = 0
+        self._speed_ok = True
+        return True
+
+    def push_block(self, g):
+        """Enter one block estimate (NaN = invalid block) and update :attr:`gq`."""
+        self._ring[self._i] = g
+        self._i = (self._i + 1) % self.n_window
+        # Mean of a full window of valid blocks (NaN propagates: any invalid block -> NaN).
+        self.gq = float(np.sum(self._ring)) / self.n_window
+
+    def reset(self):
+        """Forget the window (e.g. after the speed was lost)."""
+        self._ring[:] = math.nan
+        self.gq = math.nan
+
+
+def estimate_series(table, dt, params, defl, v_d, c, speed):
+    """Window estimates at every block end of recorded series: ``-> (n_blocks,)`` m^3.
+
+    defl, v_d, c (N, m); speed (N,) m/s. The same block and window arithmetic as the
+    per-sample :class:`RoadEstimator` (block sums formed here by reshaping).
+    """
+    est = RoadEstimator(table, defl.shape[1], dt, params)
+    nb = est.n_block
+    n = (defl.shape[0] // nb) * nb
+    shape = (n // nb, nb, defl.shape[1])
+    sd = np.sum(defl[:n].reshape(shape) ** 2, axis=1)
+    sv2 = v_d[:n].reshape(shape) ** 2
+    sv = np.sum(sv2, axis=1)
+    scv = np.sum(c[:n].reshape(shape) * sv2, axis=(1, 2))
+    sp = np.asarray(speed[:n], dtype=np.float64).reshape(shape[:2])
+    ok = np.all(sp > 0.0, axis=1)
+    um = np.mean(sp, axis=1)
+    out = np.empty(shape[0])
+    kd = np.empty(defl.shape[1])
+    kv = np.empty(defl.shape[1])
+    for b in range(shape[0]):
+        g = block_estimate(table, nb, sd[b], sv[b], scv[b], um[b], kd, kv) if ok[b] \
+            else math.nan
+        est.push_block(g)
+        out[b] = est.gq
+    return out
+
+
+# --- the scheduler -------------------------------------------------------------------------
+
+class RoadScheduler:
+    """Commands of a curve set scheduled by the online road estimate and the speed.
+
+    Per sample: :meth:`command` gives the commands for all dampers from the current weights,
+    feeds the estimator, re-targets and moves the weights (module docstring). ``oracle``
+    (an ISO letter) replaces the estimate by a given class (:meth:`set_oracle`).
+    Reports: :attr:`gq` (m^3, NaN if none), :attr:`grade` (letter in use),
+    :attr:`switches`, :attr:`fallback` (one of :data:`FALLBACK_REASONS`).
+    """
+
+    def __init__(self, cset, table, n_dampers, dt, params, oracle=None):
+        self.cset = cset
+        self.params = params
+        self.dt = float(dt)
+        self.estimator = RoadEstimator(table, n_dampers, dt, params)
+        self._rate = self.dt / params.blend_s
+        self._default = cset.grades.index(cset.default_grade)
+        self.w = cset.target_weights(self._default, cset.default_speed_kmh)
+        self._target = self.w.copy()
+        self._dw = np.empty_like(self.w)
+        self._packed = cset.blended_packed(self.w) if cset.coefficient_blend else None
+        self._zeros = np.zeros(n_dampers)
+        # ISO class index (B..H = 1..7) -> the nearest grade of the set, looked up per block.
+        idx = np.array([GRADES.index(g) for g in cset.grades])
+        self._nearest = tuple(int(np.argmin(np.abs(idx - k))) for k in range(len(GRADES)))
+        self._k_est = -1          # estimated ISO class index (hysteresis state), -1 none
+        self._t = 0.0
+        self._t_change = -math.inf
+        self._speed = math.nan    # m/s
+        self._t_speed = -math.inf
+        self._valid_blocks = 0
+        self.grade = cset.default_grade
+        self.switches = 0
+        self.fallback = 'speed_missing'
+        self.oracle = None
+        if oracle is not None:
+            self.set_oracle(oracle)
+
+    @property
+    def gq(self):
+        """The window estimate (m^3), NaN if none."""
+        return self.estimator.gq
+
+    def set_oracle(self, letter):
+        """Use the given ISO class instead of the estimate (None: back to the estimate)."""
+        self.oracle = None if letter is None else GRADES.index(str(letter).upper())
+
+    def set_speed(self, t, speed_mps):
+        """Take a speed (m/s) measured at t (s); NaN or inf = missing, the sign is dropped."""
+        self._speed = abs(speed_mps) if math.isfinite(speed_mps) else math.nan
+        self._t_speed = float(t)
+
+    def speed_now(self, t):
+        """Speed (m/s) valid at t, or NaN if missing, too slow or stale (reason in fallback)."""
+        if not (t - self._t_speed <= self.params.speed_timeout_s):
+            return math.nan, ('speed_stale' if math.isfinite(self._t_speed)
+                              and math.isfinite(self._speed) else 'speed_missing')
+        if not self._speed * 3.6 >= self.params.min_speed_kmh:
+            return math.nan, 'speed_missing'
+        return self._speed, 'none'
+
+    def command(self, t, defl, v_d, out):
+        """Commands (N s/m) for all dampers at sample time t: arrays (m,) -> out (m,)."""
+        cset = self.cset
+        if self._packed is not None:
+            laws.commands(laws.CURVE, self._packed, v_d, self._zeros, self._zeros,
+                          self._zeros, cset.c_min, cset.c_max, out)
+        else:
+            cset.evaluate(self.w, v_d, out)
+        self._t = t
+        speed, reason = self.speed_now(t)
+        if self.estimator.update(defl, v_d, out, speed):
+            self._reclassify(t)
+        self._retarget(speed, reason)
+        self._move()
+        return out
+
+    def _reclassify(self, t):
+        g = self.estimator.gq
+        if not math.isfinite(g) or g <= 0.0:
+            self._k_est = -1
+            return
+        q = float(class_coordinate(g))
+        k = self._k_est
+        h = self.params.hysteresis
+        if k < 0:
+            self._k_est = int(math.floor(q + 0.5))
+            return
+        if (q < k - 0.5 - h or q >= k + 0.5 + h) and t - self._t_change >= self.params.dwell_s:
+            self._k_est = int(math.floor(q + 0.5))
+            self._t_change = t
+
+    def _retarget(self, speed, reason):
+        cset = self.cset
+        if reason != 'none':
+            g, speed_kmh = self._default, cset.default_speed_kmh
+        else:
+            speed_kmh = speed * 3.6
+            k = self.oracle if self.oracle is not None else self._k_est
+            if self.oracle is None and not math.isfinite(self.estimator.gq):
+                reason = 'warmup'
+            elif not 1 <= k <= 7:
+                reason = 'out_of_range'
+            if reason != 'none':
+                g = self._default
+            else:
+                g = self._nearest[k]
+        self.fallback = reason
+        letter = cset.grades[g]
+        if letter != self.grade:
+            self.grade = letter
+            self.switches += 1
+        cset.target_weights(g, speed_kmh, self._target)
+
+    def _move(self):
+        np.subtract(self._target, self.w, out=self._dw)
+        dist = 0.5 * float(np.sum(np.abs(self._dw)))
+        if dist == 0.0:
+            return
+        if dist <= self._rate:
+            self.w[:] = self._target
+        else:
+            self.w += self._dw * (self._rate / dist)
+        if self._packed is not None:
+            self.cset.blended_packed(self.w, self._packed)
+
+    def status(self):
+        """Diagnostics values: road_class, road_gq (m^3), road_switches, road_fallback."""
+        return {'road_class': self.grade, 'road_gq': self.gq, 'road_switches': self.switches,
+                'road_fallback': self.fallback}

@@ -1,0 +1,340 @@
+"""The online road estimate and the scheduler: model response, accuracy, hysteresis, bounds."""
+
+import math
+
+from hypothesis import given, settings, strategies as st
+import numpy as np
+import pytest
+from scipy.linalg import solve_continuous_lyapunov
+
+from damper_control.core import curves, laws
+from damper_control.core import road_estimate as re
+from damper_control.core.curve_set import CurveSet
+from damper_control.tools.scenario import build_road, Scenario
+from sim_plant.models import load_plant
+from sim_plant.simulate import simulate_batch
+
+V = curves.STANDARD_VELOCITIES
+
+
+def params(**kw):
+    base = dict(block_s=0.25, window_s=4.0, hysteresis=0.15, dwell_s=2.0, blend_s=1.0,
+                speed_timeout_s=0.5, min_speed_kmh=5.0)
+    base.update(kw)
+    return re.ScheduleParams(**base)
+
+
+def lyapunov_variance(plant, c, u, gq):
+    """Deflection and v_d variance from the Lyapunov equation of the road-augmented plant."""
+    A = plant.closed_loop_A([c])
+    n = A.shape[0]
+    a = 2 * math.pi * plant.road.n00 * u
+    b = 2 * math.pi * plant.road.n0 * math.sqrt(gq * u)
+    aa = np.zeros((n + 1, n + 1))
+    aa[:n, :n] = A
+    aa[:n, n:] = plant.B_road
+    aa[n, n] = -a
+    bb = np.zeros((n + 1, 1))
+    bb[n, 0] = b
+    # W has a one-sided PSD of 1: two-sided intensity 1/2.
+    P = solve_continuous_lyapunov(aa, -0.5 * bb @ bb.T)
+    out = []
+    for C in (plant.C_defl, plant.C_vd):
+        cc = np.hstack((C, [[0.0]]))
+        out.append((cc @ P @ cc.T)[0, 0])
+    return out
+
+
+@pytest.mark.parametrize('c', [500.0, 1200.0, 2000.0])
+@pytest.mark.parametrize('kmh', [30.0, 90.0])
+def test_response_integral_equals_lyapunov(c, kmh):
+    plant, _ = load_plant('quarter_car')
+    u = kmh / 3.6
+    f = re.frequency_grid()
+    C = np.vstack((plant.C_defl, plant.C_vd))
+    k = re.variance_per_gq(re.frequency_response(plant.closed_loop_A([c]), plant.B_road, C, f),
+                           f, plant.road_delays, plant.road_tracks, u, plant.road.n0,
+                           plant.road.n00)
+    want = np.array(lyapunov_variance(plant, c, u, 1.0))
+    np.testing.assert_allclose(k, want, rtol=1e-5)
+    # The table interpolates between grid points within 1 %.
+    table = re.response_table(plant)
+    kd, kv = np.empty(1), np.empty(1)
+    table.lookup(c, u, kd, kv)
+    np.testing.assert_allclose([kd[0], kv[0]], want, rtol=1e-2)
+
+
+def test_wheel_paths_and_delays_combine_as_correlated_inputs():
+    # Two identical quarter cars side by side; y = sum of their deflections.
+    qc, _ = load_plant('quarter_car')
+    A = np.kron(np.eye(2), qc.closed_loop_A([800.0]))
+    B = np.kron(np.eye(2), qc.B_road)
+    C = np.hstack((qc.C_defl, qc.C_defl))
+    f = re.frequency_grid()
+    H = re.frequency_response(A, B, C, f)
+    single = lyapunov_variance(qc, 800.0, 10.0, 1.0)[0]
+    args = (10.0, qc.road.n0, qc.road.n00)
+    # Independent wheel paths: variances add. One path, no delay: amplitudes add.
+    assert re.variance_per_gq(H, f, (0.0, 0.0), (0, 1), *args)[0] == pytest.approx(
+        2 * single, rel=1e-5)
+    assert re.variance_per_gq(H, f, (0.0, 0.0), (0, 0), *args)[0] == pytest.approx(
+        4 * single, rel=1e-5)
+    # The difference of two cars on one path without delay vanishes; with a delay, sum and
+    # difference share the total 4 var (|a + b|^2 + |a - b|^2 = 2 |a|^2 + 2 |b|^2).
+    D = np.hstack((qc.C_defl, -qc.C_defl))
+    HD = re.frequency_response(A, B, D, f)
+    assert re.variance_per_gq(HD, f, (0.0, 0.0), (0, 0), *args)[0] < 1e-12 * single
+    both = (re.variance_per_gq(H, f, (0.0, 3.0), (0, 0), *args)[0]
+            + re.variance_per_gq(HD, f, (0.0, 3.0), (0, 0), *args)[0])
+    assert both == pytest.approx(4 * single, rel=1e-5)
+    assert re.variance_per_gq(HD, f, (0.0, 3.0), (0, 0), *args)[0] > 0.1 * single
+
+
+def test_class_coordinate_and_letters_follow_iso_8608():
+    assert re.class_coordinate(1024e-6) == pytest.approx(3.0)
+    assert re.class_letter(1024e-6) == 'D' and re.class_letter(64e-6) == 'B'
+    # Class limits are x2 and /2 of the geometric mean.
+    assert re.class_letter(1024e-6 * 1.99) == 'D' and re.class_letter(1024e-6 * 2.01) == 'E'
+    assert re.class_letter(16e-6 / 2.01) == '' and re.class_letter(math.nan) == ''
+
+
+def _passive_run(plant, dt, c, grade, kmh, seed, duration=120.0):
+    scn = Scenario(road_grade=grade, speed_kmh=kmh, duration=duration, seed=seed, dt=dt)
+    z = build_road(scn, plant)
+    res = simulate_batch(plant, dt, z, laws.PASSIVE, np.array([[c]]))
+    return res
+
+
+@pytest.mark.parametrize('c', [500.0, 2000.0])
+def test_estimate_allows_for_the_damping(c):
+    """A passive damper at either end gives Gq within 15 % on fresh roads (class D, 50 km/h).
+
+    The response per unit Gq differs by a factor 4 between c_min and c_max (a whole class),
+    so an estimate that ignored the damping would be a class off at one end.
+    """
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    gqs = []
+    for seed in (7001, 7002):
+        res = _passive_run(plant, dt, c, 'D', 50.0, seed)
+        n = res.t.size
+        est = re.estimate_series(table, dt, params(), res.deflection[0], res.v_d[0],
+                                 res.command[0], np.full(n, 50.0 / 3.6))
+        per = 16
+        gqs.extend(est[2 * per::per])  # non-overlapping windows after the start-up
+    assert np.mean(gqs) == pytest.approx(1024e-6, rel=0.15)
+    assert np.mean([re.class_letter(g) == 'D' for g in gqs]) >= 0.9, gqs
+    kd_lo, kd_hi = np.empty(1), np.empty(1)
+    table.lookup(500.0, 50 / 3.6, kd_lo, np.empty(1))
+    table.lookup(2000.0, 50 / 3.6, kd_hi, np.empty(1))
+    assert kd_lo[0] / kd_hi[0] > 3.0
+
+
+def test_per_sample_estimator_equals_series():
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    res = _passive_run(plant, dt, 900.0, 'C', 70.0, 7003, duration=10.0)
+    d, v, c = res.deflection[0], res.v_d[0], res.command[0]
+    sp = np.full(d.shape[0], 70.0 / 3.6)
+    sp[4000:4100] = math.nan  # a gap in the speed invalidates the window around it
+    series = re.estimate_series(table, dt, params(), d, v, c, sp)
+    est = re.RoadEstimator(table, 1, dt, params())
+    got = [est.gq for k in range(d.shape[0]) if est.update(d[k], v[k], c[k], sp[k])]
+    np.testing.assert_allclose(got, series, rtol=1e-12)
+    assert np.isnan(series[16 + 15]) and np.isfinite(series[-1])
+
+
+# --- scheduler ----------------------------------------------------------------------------
+
+C_MIN, C_MAX = 500.0, 2000.0
+
+
+def flat(c):
+    return curves.MultipointCurve(C_MIN, C_MAX, V, [c] * len(V))
+
+
+def flat_set(value=1000.0):
+    """One constant curve: c known in advance, so a signal amplitude sets the estimate."""
+    return CurveSet(('D',), (50.0,), ((flat(value),),), default_grade='D')
+
+
+def drive_gq(table, c, u, g, n):
+    """Deflection and v_d samples (n,) whose block estimate is exactly g (m^3)."""
+    kd, kv = np.empty(1), np.empty(1)
+    table.lookup(c, u, kd, kv)
+    sign = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
+    return math.sqrt(g * kd[0]) * sign, math.sqrt(g * kv[0]) * sign
+
+
+def run_blocks(sched, table, gq_blocks, u, dt, c):
+    """Feed one block per entry of gq_blocks at speed u; return switch count per block."""
+    n = sched.estimator.n_block
+    out = np.empty(1)
+    k = 0
+    counts = []
+    for g in gq_blocks:
+        d, v = drive_gq(table, c, u, g, n)
+        for i in range(n):
+            t = k * dt
+            sched.set_speed(t, u)
+            sched.command(t, d[i:i + 1], v[i:i + 1], out)
+            k += 1
+        counts.append(sched.switches)
+    return counts
+
+
+def test_hysteresis_bounds_switches_on_a_class_boundary():
+    """On the C/D boundary the switch count stays bounded: at most 60 / dwell_s per minute.
+
+    The block estimates scatter about the boundary (lognormal, 0.3 class units); without
+    hysteresis or dwell the class would flip at almost every block.
+    """
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    cset = CurveSet(('C', 'D'), (50.0,), ((flat(1000.0),), (flat(1000.0),)),
+                    default_grade='D')
+    rng = np.random.default_rng(11)
+    boundary = 2.0 * 256e-6
+    minutes = 3.0
+    n_blocks = int(minutes * 60 / 0.25)
+    blocks = boundary * 4.0 ** rng.normal(0.0, 0.3, n_blocks)
+    p = params(dwell_s=5.0)
+    sched = re.RoadScheduler(cset, table, 1, dt, p)
+    counts = run_blocks(sched, table, blocks, 50 / 3.6, dt, 1000.0)
+    assert counts[-1] <= 60.0 / p.dwell_s * minutes + 1
+    # Without hysteresis and dwell the same sequence switches far more often.
+    raw = re.RoadScheduler(cset, table, 1, dt, params(hysteresis=0.0, dwell_s=0.0,
+                                                      window_s=0.25))
+    assert run_blocks(raw, table, blocks, 50 / 3.6, dt, 1000.0)[-1] > 3 * counts[-1]
+
+
+def test_estimate_within_the_hysteresis_band_never_switches():
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    cset = CurveSet(('C', 'D', 'E'), (50.0,), ((flat(900.0),), (flat(900.0),),
+                                               (flat(900.0),)), default_grade='D')
+    # q wanders in D's band widened by less than h: after the first class, no switch.
+    q = 3.0 + np.random.default_rng(3).uniform(-0.5 - 0.14, 0.5 + 0.14, 400)
+    sched = re.RoadScheduler(cset, table, 1, dt, params(hysteresis=0.15, window_s=0.25,
+                                                        dwell_s=0.0))
+    counts = run_blocks(sched, table, 16e-6 * 4.0 ** np.concatenate(([3.0], q)),
+                        50 / 3.6, dt, 900.0)
+    assert counts[-1] == counts[0] and sched.grade == 'D'
+
+
+def test_oracle_and_fallbacks_reach_their_curves():
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    rng = np.random.default_rng(4)
+    rows = tuple(tuple(curves.MultipointCurve(C_MIN, C_MAX, V, rng.uniform(C_MIN, C_MAX, 8))
+                       for _ in range(2)) for _ in range(3))
+    cset = CurveSet(('C', 'D', 'E'), (30.0, 90.0), rows, default_grade='D',
+                    default_speed_kmh=30.0)
+    sched = re.RoadScheduler(cset, table, 2, dt, params(blend_s=0.5), oracle='E')
+    out = np.empty(2)
+    v = np.array([0.1, -0.2])
+    d = np.zeros(2)
+    for k in range(1000):
+        sched.set_speed(k * dt, 60 / 3.6)
+        sched.command(k * dt, d, v, out)
+    sched.command(1.0, d, v, out)
+    want = 0.5 * (rows[2][0](v) + rows[2][1](v))
+    np.testing.assert_allclose(out, want, atol=1e-9)
+    assert sched.grade == 'E' and sched.fallback == 'none'
+    # The speed stops: after the timeout and a blend time, the default curve at its speed.
+    for k in range(1001, 2200):
+        sched.command(k * dt, d, v, out)
+    assert sched.fallback == 'speed_stale' and sched.grade == 'D'
+    np.testing.assert_allclose(out, rows[1][0](v), atol=1e-9)
+    assert sched.status()['road_switches'] == sched.switches == 2
+
+
+def test_warmup_then_out_of_range_fall_back_to_the_default():
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    cset = CurveSet(('B', 'E'), (50.0,), ((flat(600.0),), (flat(1800.0),)),
+                    default_grade='E')
+    sched = re.RoadScheduler(cset, table, 1, dt, params(window_s=0.5, dwell_s=0.0))
+    run_blocks(sched, table, [64e-6], 50 / 3.6, dt, 1800.0)
+    assert sched.fallback == 'warmup' and sched.grade == 'E'
+    run_blocks(sched, table, [64e-6] * 3, 50 / 3.6, dt, 1800.0)
+    assert sched.fallback == 'none' and sched.grade == 'B'
+    # Class A (q < 0.5) is outside B-H: the default curve, reported.
+    run_blocks(sched, table, [4e-6] * 6, 50 / 3.6, dt, 600.0)
+    assert sched.fallback == 'out_of_range' and sched.grade == 'E'
+
+
+def _bound_set():
+    rng = np.random.default_rng(9)
+    rows = tuple(tuple(curves.MultipointCurve(C_MIN, C_MAX, V, rng.uniform(C_MIN, C_MAX, 8))
+                       for _ in range(3)) for _ in range(4))
+    return CurveSet(('B', 'C', 'D', 'E'), (30.0, 60.0, 90.0), rows, default_grade='D')
+
+
+_TABLE = {}
+
+
+def _table():
+    if 'qc' not in _TABLE:
+        _TABLE['qc'] = re.response_table(load_plant('quarter_car')[0])
+    return _TABLE['qc']
+
+
+speeds = st.one_of(st.floats(-50.0, 60.0), st.just(math.nan), st.just(math.inf),
+                   st.none())  # None: no speed message this step (it may go stale)
+
+
+@settings(max_examples=60, deadline=None)
+@given(steps=st.lists(st.tuples(speeds, st.floats(-12.0, 4.0), st.booleans(),
+                                st.floats(-0.6, 0.6)), min_size=5, max_size=120),
+       oracle=st.sampled_from([None, None, 'B', 'E', 'H', 'A']))
+def test_commands_stay_in_range_and_steps_within_the_blend_bound(steps, oracle):
+    """Whatever speeds and estimates arrive, c in [c_min, c_max] and the step bound holds.
+
+    Each step: a speed (m/s, maybe missing), a log10 amplitude of the deflection (so the
+    estimate ranges from below A to beyond H), whether v_d repeats the previous sample and
+    the new v_d. Where v_d repeats, the command step is at most dt / blend_s times the
+    spread of the cells weighted before or after.
+    """
+    cset = _bound_set()
+    dt = 0.01
+    p = params(block_s=0.02, window_s=0.04, dwell_s=0.0, blend_s=0.1, speed_timeout_s=0.03,
+               hysteresis=0.1)
+    sched = re.RoadScheduler(cset, _table(), 2, dt, p)
+    if oracle == 'A':
+        oracle = None
+    sched.set_oracle(oracle)
+    out = np.empty(2)
+    prev_c = None
+    v = np.array([0.1, -0.1])
+    probe = np.linspace(-0.5, 0.5, 21)
+    for k, (speed, amp, repeat, v_new) in enumerate(steps):
+        t = k * dt
+        if speed is not None:
+            sched.set_speed(t, speed)
+        if not repeat:
+            v = np.array([v_new, -0.5 * v_new])
+        w_before = sched.w.copy()
+        c = sched.command(t, 10.0 ** amp * np.array([1.0, -1.0]), v, out).copy()
+        # command() uses w_before and then moves the weights once.
+        assert np.all(c >= C_MIN) and np.all(c <= C_MAX)
+        w_after = sched.w
+        assert np.all(w_after >= -1e-12) and abs(w_after.sum() - 1.0) < 1e-9
+        assert 0.5 * np.abs(w_after - w_before).sum() <= dt / p.blend_s + 1e-12
+        mask = (w_before > 0) | (w_after > 0)
+        step = np.abs(cset.evaluate(w_after, probe) - cset.evaluate(w_before, probe))
+        assert np.all(step <= dt / p.blend_s * cset.spread(probe, mask) + 1e-6)
+        if repeat and prev_c is not None:
+            assert np.all(np.abs(c - prev_c[0]) <= dt / p.blend_s * cset.spread(
+                v, prev_c[1]) + 1e-6)
+        prev_c = (c, mask.copy())
+        assert sched.fallback in re.FALLBACK_REASONS and sched.grade in cset.grades
+
+
+def test_schedule_params_refuse_bad_values():
+    with pytest.raises(ValueError, match='blend_s'):
+        params(blend_s=0.0)
+    with pytest.raises(ValueError, match='hysteresis'):
+        params(hysteresis=0.6)
+    with pytest.raises(ValueError, match='missing'):
+        re.ScheduleParams.from_params({'block_s': 0.25})
