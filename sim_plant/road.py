@@ -16,6 +16,8 @@ import math
 import numpy as np
 from scipy.signal import lfilter
 
+from damper_control.core.curves import read_yaml
+
 # ISO 8608 geometric-mean displacement PSD Gq(n0) at n0 = 0.1 cycles/m, m^3, classes A..H.
 ISO8608_GQ = {
     'A': 16e-6, 'B': 64e-6, 'C': 256e-6, 'D': 1024e-6,
@@ -109,3 +111,174 @@ def sine_sweep(amplitude, f_start, f_end, duration, dt, log=True):
     else:
         phase = 2.0 * math.pi * (f_start * t + 0.5 * (f_end - f_start) / duration * t * t)
     return amplitude * np.sin(phase)
+
+
+# --- routes: drives over changing roads -----------------------------------------------------
+
+@dataclass(frozen=True)
+class Segment:
+    """One stretch of a route: ISO 8608 class, speed (km/h) and duration (s)."""
+
+    grade: str
+    speed_kmh: float
+    duration_s: float
+
+    def __post_init__(self):
+        object.__setattr__(self, 'grade', str(self.grade).strip().upper())
+        gq(self.grade)
+        for name in ('speed_kmh', 'duration_s'):
+            val = getattr(self, name)
+            if isinstance(val, bool) or not isinstance(val, (int, float)) \
+                    or not (math.isfinite(val) and val > 0):
+                raise ValueError(f'{name}: expected a number > 0, got {val!r}')
+            object.__setattr__(self, name, float(val))
+
+    @property
+    def speed(self):
+        """Speed in m/s."""
+        return self.speed_kmh / 3.6
+
+
+@dataclass(frozen=True)
+class Route:
+    """A drive: segments one after the other. ``name`` for reports."""
+
+    name: str
+    segments: tuple
+
+    def __post_init__(self):
+        segs = tuple(self.segments)
+        if not segs or not all(isinstance(s, Segment) for s in segs):
+            raise ValueError('route: expected one or more segments')
+        object.__setattr__(self, 'segments', segs)
+
+    @property
+    def duration(self):
+        """Return the total duration of the route (s)."""
+        return float(sum(s.duration_s for s in self.segments))
+
+    def starts(self):
+        """Start time of every segment (s): ``-> (n_segments,)``."""
+        return np.concatenate(([0.0], np.cumsum([s.duration_s for s in self.segments])[:-1]))
+
+    def segment_index(self, t):
+        """Return the index of the segment in effect at times t (s): ``(N,) -> (N,)`` ints."""
+        idx = np.searchsorted(self.starts(), np.asarray(t, dtype=np.float64), side='right') - 1
+        return np.clip(idx, 0, len(self.segments) - 1)
+
+    def to_dict(self):
+        """Return the route as plain values (the file's ``route`` mapping)."""
+        return {'name': self.name, 'segments': [
+            {'grade': s.grade, 'speed_kmh': s.speed_kmh, 'duration_s': s.duration_s}
+            for s in self.segments]}
+
+
+def route_from_dict(doc, where='route'):
+    """Build a :class:`Route` from a mapping; ValueError naming the segment and key.
+
+    ``{'name': str, 'segments': [{grade, speed_kmh, duration_s | length_m}, ...]}``.
+    """
+    if not isinstance(doc, dict) or not isinstance(doc.get('segments'), list):
+        raise ValueError(f'{where}: expected a mapping with a list "segments"')
+    segs = []
+    for i, item in enumerate(doc['segments']):
+        key = f'{where}.segments[{i}]'
+        if not isinstance(item, dict):
+            raise ValueError(f'{key}: expected a mapping (grade, speed_kmh, duration_s or '
+                             f'length_m)')
+        unknown = sorted(set(item) - {'grade', 'speed_kmh', 'duration_s', 'length_m'})
+        if unknown:
+            raise ValueError(f'{key}: unknown keys {unknown}')
+        if ('duration_s' in item) == ('length_m' in item):
+            raise ValueError(f'{key}: give exactly one of duration_s and length_m')
+        for k in ('grade', 'speed_kmh'):
+            if k not in item:
+                raise ValueError(f'{key}.{k}: missing')
+        try:
+            speed = item['speed_kmh']
+            dur = item.get('duration_s')
+            if dur is None:
+                length = item['length_m']
+                if isinstance(length, bool) or not isinstance(length, (int, float)) \
+                        or not (math.isfinite(length) and length > 0):
+                    raise ValueError(f'length_m: expected a number > 0, got {length!r}')
+                if isinstance(speed, (int, float)) and not isinstance(speed, bool) \
+                        and speed > 0:
+                    dur = float(length) / (float(speed) / 3.6)
+                else:
+                    dur = float('nan')
+            segs.append(Segment(item['grade'], speed, dur))
+        except ValueError as exc:
+            raise ValueError(f'{key}: {exc}') from None
+    return Route(str(doc.get('name', 'route')), tuple(segs))
+
+
+def load_route(path):
+    """Load a route file (YAML with a top-level ``route`` mapping): ``-> Route``."""
+    doc = read_yaml(path)
+    if not isinstance(doc, dict) or 'route' not in doc:
+        raise ValueError(f'{path}: expected a top-level "route" mapping')
+    return route_from_dict(doc['route'], f'{path}: route')
+
+
+def route_road(route, dt, rng, params=RoadParams(), pre_roll=0.0, n_tracks=1):
+    """Return the front-axle road tracks, distance and speed of a route.
+
+    ``-> (tracks (n_tracks, n_pre + N + 1), x (n_pre + N + 1,), speed (N + 1,))``.
+    Sample k (after the ``n_pre = ceil(pre_roll / dt)`` pre-roll samples, driven at the
+    first segment's class and speed) is at t = k dt, N = round(duration / dt); speed (m/s) is
+    that of the segment in effect at t_k, x (m) the distance driven (0 at t = 0). Within a
+    segment each track is the eq. 4 filter of that segment's class and speed, integrated
+    exactly per step (as :func:`white_noise_road`); the filter state carries over segment
+    boundaries, so the profile is continuous there. Tracks are drawn one after the other
+    from ``rng``; each starts from the first segment's stationary distribution.
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError('rng must be a numpy.random.Generator')
+    n_pre = int(math.ceil(pre_roll / dt - 1e-9))
+    n = int(round(route.duration / dt)) + 1
+    t = np.arange(n) * dt
+    seg = route.segment_index(t)
+    speeds = np.array([s.speed for s in route.segments])[seg]
+    seg_all = np.concatenate((np.zeros(n_pre, dtype=seg.dtype), seg))
+    u_all = np.concatenate((np.full(n_pre, speeds[0]), speeds))
+    x = np.concatenate(([0.0], np.cumsum(u_all[:-1] * dt)))
+    x -= x[n_pre]
+    a = 2.0 * math.pi * params.n00 * u_all
+    g_all = np.array([gq(s.grade) for s in route.segments])[seg_all]
+    b = 2.0 * math.pi * params.n0 * np.sqrt(g_all * u_all)
+    phi = np.exp(-a * dt)
+    gain = b * (1.0 - phi) / a
+    first = route.segments[0].grade
+    tracks = np.empty((n_tracks, n + n_pre))
+    for j in range(n_tracks):
+        w = rng.standard_normal(n + n_pre - 1) * math.sqrt(1.0 / (2.0 * dt))
+        z = tracks[j]
+        z[0] = rng.standard_normal() * stationary_rms(first, params)
+        drive = w * gain[:-1]
+        # Piecewise-constant phi: one IIR filter run per stretch of equal phi.
+        edges = np.flatnonzero(np.diff(phi[:-1])) + 1
+        start = 0
+        for stop in list(edges) + [n + n_pre - 1]:
+            seg_z = z[start:stop + 1]
+            _ar1(seg_z, drive[start:stop], phi[start])
+            start = stop
+    return tracks, x, speeds
+
+
+def sample_route(track, x, n_pre, distances):
+    """Wheels ``distances`` (m) behind the front axle on one track: ``-> (N + 1, n_wheels)``.
+
+    The height under each wheel is the track at the distance the front axle passed there,
+    linearly interpolated in distance (exact for a wheel without delay).
+    """
+    xs = x[n_pre:]
+    out = np.empty((xs.size, len(distances)))
+    for i, d in enumerate(distances):
+        if d == 0.0:
+            out[:, i] = track[n_pre:]
+        else:
+            if xs[0] - d < x[0] - 1e-9:
+                raise ValueError(f'route: pre-roll too short for a wheel {d} m behind')
+            out[:, i] = np.interp(xs - d, x, track)
+    return out

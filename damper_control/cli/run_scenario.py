@@ -27,6 +27,8 @@ def build_parser():
     p.add_argument('--road-grade', default='D', help='ISO 8608 class A..H')
     p.add_argument('--speed-kmh', type=float, default=50.0)
     p.add_argument('--duration', type=float, default=50.0, help='s')
+    p.add_argument('--route', help='route file (config/routes/*.yaml): segments of road class '
+                   'and speed; sets the road, speed and duration')
     p.add_argument('--seed', type=int, default=1)
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
     p.add_argument('--sweep-amplitude', type=float, default=0.01, help='m')
@@ -65,7 +67,8 @@ def scenario_from_args(args):
                     curve=args.curve, road=args.road, road_grade=args.road_grade,
                     speed_kmh=args.speed_kmh, duration=args.duration, seed=args.seed,
                     dt=args.dt, sweep_amplitude=args.sweep_amplitude,
-                    sweep_f_start=args.sweep_f_start, sweep_f_end=args.sweep_f_end)
+                    sweep_f_start=args.sweep_f_start, sweep_f_end=args.sweep_f_end,
+                    route=args.route)
 
 
 def check_out(path, overwrite):

@@ -228,18 +228,23 @@ def _nest(flat):
     return out
 
 
+def read_yaml(path):
+    """Return the document of a YAML file; CurveError (a ValueError) if unreadable."""
+    try:
+        with open(path, encoding='utf-8') as fh:
+            return yaml.safe_load(fh)
+    except OSError as exc:
+        raise CurveError(f'{path}: cannot read ({exc.strerror})') from None
+    except yaml.YAMLError as exc:
+        raise CurveError(f'{path}: not valid YAML ({exc})') from None
+
+
 def read_node_params(path, node_name=None):
     """Return the ``ros__parameters`` mapping of a ROS 2 parameter file.
 
     With ``node_name`` None the file must hold exactly one node (or ``/**``).
     """
-    try:
-        with open(path, encoding='utf-8') as fh:
-            doc = yaml.safe_load(fh)
-    except OSError as exc:
-        raise CurveError(f'{path}: cannot read ({exc.strerror})') from None
-    except yaml.YAMLError as exc:
-        raise CurveError(f'{path}: not valid YAML ({exc})') from None
+    doc = read_yaml(path)
     if not isinstance(doc, dict) or not doc:
         raise CurveError(f'{path}: expected "<node>: ros__parameters: ..." at the top')
     if node_name is None:

@@ -92,7 +92,8 @@ class PlantNode(Node):
                        speed_kmh=p['speed_kmh'], duration=p['duration'], seed=p['seed'],
                        dt=p['dt'] if p['dt'] > 0 else None,
                        sweep_amplitude=p['sweep_amplitude'], sweep_f_start=p['sweep_f_start'],
-                       sweep_f_end=p['sweep_f_end'], plant_overrides=tuple(overrides))
+                       sweep_f_end=p['sweep_f_end'], plant_overrides=tuple(overrides),
+                       route=p['route'] or None)
         plant, scn = load_scenario_plant(scn)
         self.plant, self.scenario = plant, scn
         m = plant.n_dampers
@@ -187,6 +188,8 @@ class PlantNode(Node):
             ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', {'lo': 0.0, 'hi': 1.0}),
             ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
             ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz', {'lo': 0.001, 'hi': 1e3}),
+            ('route', '', 'route file (road class and speed per segment; sets road, speed '
+             "and duration), '' for none", {}),
             ('pace', 'lockstep', 'lockstep (wait for each answer) or realtime (1/dt clock)',
              {'constraints': 'lockstep or realtime'}),
             ('reference_damping', [-1.0], 'c_ref of the exact step per damper (or one for '

@@ -256,6 +256,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'sweep_amplitude': float(scn.sweep_amplitude),
         'sweep_f_start': float(scn.sweep_f_start), 'sweep_f_end': float(scn.sweep_f_end),
         'pace': pace, 'reference_damping': [float(x) for x in c_ref],
+        'route': '' if scn.route is None else os.path.abspath(scn.route),
         'wait_ride_height_subscribers': 2, 'wait_record_subscribers': 1,
         'progress_interval': 0.5, 'cmd_qos': 'reliable' if qos == 'reliable' else 'sensor',
         'command_timeout': 1.0, 'max_consecutive_timeouts': 100,
@@ -279,7 +280,8 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     curve = desc.get('curve_file')
     custom = {'transport': 'ros', 'pace': pace, 'model': scn.model, 'strategy': scn.strategy,
               'road': scn.road, 'road_grade': scn.road_grade, 'speed_kmh': str(scn.speed_kmh),
-              'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt)}
+              'duration': str(scn.duration), 'seed': str(scn.seed), 'dt': str(scn.dt),
+              'route': scn.route or ''}
     custom.update({k: str(v) for k, v in desc.items()})
     custom['damper_control.c_limits'] = json.dumps([float(plant.c_min), float(plant.c_max)])
     rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite), 'qos_depth': RECORD_DEPTH,

@@ -39,6 +39,7 @@ class Scenario:
     sweep_f_start: float = 0.5
     sweep_f_end: float = 20.0
     plant_overrides: tuple = ()
+    route: str = None
 
     def __post_init__(self):
         if self.strategy not in STRATEGIES:
@@ -61,6 +62,19 @@ class Scenario:
         if self.passive_c is not None and not (math.isfinite(self.passive_c)
                                                and self.passive_c >= 0):
             raise ValueError(f'passive_c {self.passive_c}: expected a finite value >= 0')
+        if self.route is not None:
+            # A route sets the road: its duration, first class and speed (for the reports).
+            first = self.route_spec.segments[0]
+            object.__setattr__(self, 'route', str(self.route))
+            object.__setattr__(self, 'road', 'iso')
+            object.__setattr__(self, 'duration', self.route_spec.duration)
+            object.__setattr__(self, 'road_grade', first.grade)
+            object.__setattr__(self, 'speed_kmh', first.speed_kmh)
+
+    @property
+    def route_spec(self):
+        """The :class:`sim_plant.road.Route` of the route file (None without a route)."""
+        return None if self.route is None else roads.load_route(self.route)
 
     @property
     def speed(self):
@@ -124,6 +138,8 @@ def build_road(scn, plant):
     front axle at t = 0 and later axles after their delay (flat road, 0 m, before it).
     """
     n_steps = int(round(scn.duration / scn.dt))
+    if scn.route is not None:
+        return _route_road(scn, plant, n_steps)
     delays = [d / scn.speed for d in plant.road_delays]
     pre = max(delays)
     rng = np.random.default_rng(scn.seed)
@@ -141,6 +157,30 @@ def build_road(scn, plant):
         wheels[:, cols] = roads.sample_delayed(track, [delays[i] for i in cols], scn.dt,
                                                pre)[:n_steps + 1]
     return wheels
+
+
+def _route_road(scn, plant, n_steps):
+    """Road of a route scenario (:func:`sim_plant.road.route_road`): ``-> (N + 1, r)``."""
+    route = scn.route_spec
+    pre = max(plant.road_delays) / route.segments[0].speed
+    tracks, x, _ = roads.route_road(route, scn.dt, np.random.default_rng(scn.seed), plant.road,
+                                    pre, plant.n_tracks)
+    n_pre = tracks.shape[1] - (n_steps + 1)
+    wheels = np.empty((n_steps + 1, plant.n_road))
+    for index in range(plant.n_tracks):
+        cols = [i for i, t in enumerate(plant.road_tracks) if t == index]
+        wheels[:, cols] = roads.sample_route(tracks[index], x, n_pre,
+                                             [plant.road_delays[i] for i in cols])[:n_steps + 1]
+    return wheels
+
+
+def vehicle_speed(scn, n_steps):
+    """Vehicle speed at every sample (m/s): ``-> (n_steps,)`` (the route's, else constant)."""
+    if scn.route is None:
+        return np.full(n_steps, scn.speed)
+    route = scn.route_spec
+    seg = route.segment_index(np.arange(n_steps) * scn.dt)
+    return np.array([s.speed for s in route.segments])[seg]
 
 
 def sensor_noise(scn, plant, n_steps):
