@@ -116,4 +116,6 @@ def test_a_route_over_dds_is_byte_identical_to_inproc(tmp_path):
     assert len(ros) == len(inproc) == 5 * 3000
     bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
     assert bad is None, (ros[bad][:2], inproc[bad][:2])
-    assert BagReader(tmp_path / 'ros').metadata['custom_data']['route'] == str(path)
+    import json
+    custom = BagReader(tmp_path / 'ros').metadata['custom_data']
+    assert json.loads(custom['damper_control.scenario'])['route'] == str(path)
