@@ -342,6 +342,11 @@ class PlantStepper:
         self._measured = False
 
     @property
+    def xdot(self):
+        """State derivative ``(n,)`` at the last :meth:`sample` (reused: copy to keep it)."""
+        return self._xdot
+
+    @property
     def done(self):
         """True once all N steps have been taken."""
         return self.k >= self.n_steps

@@ -284,3 +284,40 @@ def test_schedules_map_to_pso_options():
                       pso.ConstantInertia)
     ours = cli.pso_options(parse(base + ['--schedule', 'ours']))
     assert ours == dataclasses.replace(pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
+
+
+def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):
+    from damper_control.core import curve_set as cs_mod
+    out = tmp_path / 'set.yaml'
+    argv = FAST + ['--iterations', '1', '--particles', '3', '--grades', 'C,E', '--speeds',
+                   '30,90', '--default-grade', 'E', '--max-travel-rms', '0.05', '--quiet',
+                   '--out', str(out)]
+    rc, cap = _run(argv, capsys)
+    assert rc in (0, 1), cap.err
+    assert cap.err.count('cell ') == 4 and 'cell 4/4 (E, 90 km/h)' in cap.err
+    cset = cs_mod.load_curve_set(str(out))
+    assert cset.grades == ('C', 'E') and cset.speeds_kmh.tolist() == [30.0, 90.0]
+    assert cset.constraint == {'max_travel_rms': 0.05} and cset.default_grade == 'E'
+    v = np.linspace(-0.5, 0.5, 21)
+    for g in 'CE':
+        for s in (30.0, 90.0):
+            key = cs_mod.cell_key(g, s)
+            cell, prov = curves.load_curve(str(tmp_path / 'set.cells' / f'{key}.yaml'))
+            assert np.array_equal(cset.curve(g, s)(v), cell(v))
+            assert prov['speed_kmh'] == s and prov['road_grade'] == g
+            assert cset.cell_provenance[key]['best_cost'] == prov['best_cost']
+    # Class E at 90 km/h has 3 times the road velocity PSD of 30 km/h: its c_min cost is
+    # higher by about sqrt(3) (linear plant, the Wk weighting flattens it a little).
+    hi = cset.cell_provenance['E_90']['cost_c_min'] / cset.cell_provenance['E_30']['cost_c_min']
+    assert 1.3 < hi < 1.9
+    # The same command again reuses the complete cells.
+    rc, cap = _run(argv, capsys)
+    assert cap.err.count('reused from') == 4
+
+
+def test_speeds_bad_arguments_fail_before_any_work(tmp_path, capsys):
+    for extra, msg in ((['--speeds', '50,30'], 'increasing'), (['--speeds', '30,x'], 'number'),
+                       (['--speeds', '30', '--grades', 'B,C'], 'default-grade')):
+        rc, cap = _run(FAST + extra + ['--out', str(tmp_path / 's.yaml')], capsys)
+        assert rc == 2 and msg in cap.err
+        assert not (tmp_path / 's.yaml').exists()

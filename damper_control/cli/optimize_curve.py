@@ -16,6 +16,13 @@ Exit codes: 0 done; 1 done but some curve misses its constraints (files still wr
 ``feasible: false``); 2 bad argument or unwritable output (before any work); 130
 interrupted (Ctrl-C): the finished grades are complete, the running one's best so far is
 in ``FILE.partial.yaml`` (without ``.yaml``), no half file anywhere.
+
+Curve sets: ``--speeds 30,50,70,90`` with ``--grades B,C,D,E`` optimizes every (class,
+speed) cell, one after the other (each through the executor of ``--workers`` / ``--dask``,
+progress ``cell i/n``), writes each cell's curve and history to ``FILE.cells/`` and then the
+curve set ``FILE`` (:mod:`damper_control.core.curve_set`): the cells, the constraint they
+meet (``--max-travel-rms``, ``--max-tyre-load-rms``) and each cell's provenance. A cell
+file already complete for the same command is reused (a stopped grid resumes).
 """
 
 import argparse
@@ -32,10 +39,10 @@ import time
 
 import numpy as np
 
-from damper_control.core import curves
+from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import objective as obj_mod, pso
-from sim_plant.models import MODELS
+from sim_plant.models import load_plant, MODELS
 from sim_plant.road import gq
 
 SCHEDULES = ('paper', 'linear', 'constant', 'ours')
@@ -56,6 +63,10 @@ def build_parser():
     p.add_argument('--grades', help='comma-separated classes, one curve each, e.g. B,C,D,E '
                    '(replaces --road-grade; --out may contain {grade})')
     p.add_argument('--speed-kmh', type=float, default=50.0)
+    p.add_argument('--speeds', help='comma-separated speeds (km/h): optimize a curve set, one '
+                   'cell per (grade, speed), written to --out as one curve-set file')
+    p.add_argument('--default-grade', default='D',
+                   help='curve set: the fallback class (default D; must be one of --grades)')
     p.add_argument('--duration', type=float, default=50.0, help='s of road per evaluation')
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
     p.add_argument('--discard', type=float, default=None,
@@ -178,6 +189,49 @@ def validate(args):
         for path in paths[g]:
             _check_writable(path)
     return grades, paths
+
+
+def _speeds(args):
+    out = []
+    for item in args.speeds.split(','):
+        try:
+            v = float(item)
+        except ValueError:
+            raise UsageError(f'--speeds: {item!r} is not a number (km/h)') from None
+        if not (math.isfinite(v) and v > 0):
+            raise UsageError(f'--speeds: {item!r} must be > 0 km/h')
+        out.append(v)
+    if any(b <= a for a, b in zip(out, out[1:])):
+        raise UsageError(f'--speeds {args.speeds}: must be increasing')
+    return out
+
+
+def cell_paths(out, grade, speed):
+    """``-> (cell yaml, history csv, partial yaml)`` of one cell of a curve set ``out``."""
+    path = os.path.join(_stem(out) + '.cells', cs_mod.cell_key(grade, speed) + '.yaml')
+    return path, _stem(path) + '.history.csv', _stem(path) + '.partial.yaml'
+
+
+def validate_set(args):
+    """Check a curve-set run; ``-> [(grade, speed, paths)]`` (creates ``FILE.cells/``)."""
+    grades = _grades(args)
+    speeds = _speeds(args)
+    if args.default_grade.strip().upper() not in grades:
+        raise UsageError(f'--default-grade {args.default_grade}: not one of --grades')
+    if '{grade}' in args.out:
+        raise UsageError('--out: a curve set is one file; {grade} is not allowed with --speeds')
+    _check_writable(args.out)
+    cells_dir = _stem(args.out) + '.cells'
+    try:
+        os.makedirs(cells_dir, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f'--out {args.out}: cannot create {cells_dir} ({exc.strerror})') \
+            from None
+    cells = [(g, s, cell_paths(args.out, g, s)) for g in grades for s in speeds]
+    for _, _, paths in cells:
+        for path in paths:
+            _check_writable(path)
+    return cells
 
 
 def pso_options(args):
@@ -446,6 +500,61 @@ def _summary(grade, prov, path):
     return s + f'; wrote {path}'
 
 
+def _reusable(path, command):
+    """Return the provenance of a complete cell file written by the same command, else None."""
+    if not os.path.exists(path):
+        return None
+    try:
+        _, prov = curves.load_curve(path)
+    except curves.CurveError:
+        return None
+    return prov if prov.get('complete') and prov.get('command') == command else None
+
+
+def optimize_set(args, cells, executor, command, err):
+    """Optimise every cell, then write the curve set; ``-> (CurveSet, all feasible)``."""
+    grades = _grades(args)
+    speeds = _speeds(args)
+    cell_prov = {}
+    feasible = True
+    for i, (grade, speed, paths) in enumerate(cells):
+        label = f'cell {i + 1}/{len(cells)} ({grade}, {speed:g} km/h)'
+        prov = _reusable(paths[0], command)
+        if prov is None:
+            err.write(f'optimize_curve: {label}\n')
+            err.flush()
+            cell_args = argparse.Namespace(**dict(vars(args), speed_kmh=speed))
+            prov, _ = optimize_grade(cell_args, grade, paths, executor, command, err)
+        else:
+            err.write(f'optimize_curve: {label} reused from {paths[0]}\n')
+        feasible = feasible and bool(prov['feasible'])
+        cell_prov[cs_mod.cell_key(grade, speed)] = prov
+        print(f'{label}: ' + _summary(grade, prov, paths[0]))
+        sys.stdout.flush()
+    rows = tuple(tuple(curves.load_curve(cell_paths(args.out, g, s)[0])[0] for s in speeds)
+                 for g in grades)
+    constraint = {k: float(getattr(args, k)) for k in ('max_travel_rms', 'max_tyre_load_rms')
+                  if getattr(args, k) is not None}
+    first = next(iter(cell_prov.values()))
+    prov = {'generator': 'optimize_curve', 'command': command, 'model': args.model,
+            'form': args.form, 'date': datetime.now(timezone.utc).replace(
+                microsecond=0).isoformat(), 'all_feasible': feasible,
+            'cells_dir': os.path.basename(_stem(args.out) + '.cells'),
+            'pso_iterations': first['pso_iterations'], 'pso_particles': first['pso_particles'],
+            'duration_s': first['duration_s'], 'road_seeds': first['road_seeds'],
+            'cost': first['cost']}
+    if constraint:
+        prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
+    cset = cs_mod.CurveSet(tuple(grades), speeds, rows, args.default_grade.strip().upper(),
+                           None, constraint, prov, cell_prov)
+    header = (f'Curve set found by optimize_curve ({prov["date"]}): {args.model}, {args.form}, '
+              f'classes {",".join(grades)} x {",".join(f"{s:g}" for s in speeds)} km/h.\n'
+              f'Cells and histories: {prov["cells_dir"]}/. Reproduce with:\n{command}')
+    cs_mod.save_curve_set(args.out, cset, header=header,
+                          dampers=load_plant(args.model)[0].damper_names)
+    return cset, feasible
+
+
 def main(argv=None):
     """Console entry point; returns the exit code."""
     parser = build_parser()
@@ -453,6 +562,7 @@ def main(argv=None):
     err = sys.stderr
     try:
         grades, paths = validate(args)
+        cells = validate_set(args) if args.speeds is not None else None
         executor = obj_mod.make_executor(args.workers, args.dask)
     except (UsageError, obj_mod.ObjectiveError) as exc:
         parser.print_usage(err)
@@ -463,6 +573,12 @@ def main(argv=None):
     status = 0
     try:
         with executor:
+            if cells is not None:
+                cset, feasible = optimize_set(args, cells, executor, command, err)
+                print(f'curve set {",".join(cset.grades)} x {cset.speeds_kmh.tolist()} km/h: '
+                      f'wrote {args.out}'
+                      f'{"" if feasible else "; CONSTRAINTS NOT MET in some cells"}')
+                return 0 if feasible else 1
             for grade in grades:
                 prov, feasible = optimize_grade(args, grade, paths[grade], executor, command,
                                                 err)

@@ -10,7 +10,7 @@ import os
 import sys
 import time
 
-from damper_control.tools import analysis
+from damper_control.tools import analysis, drive
 from damper_control.bag import read_series, topics
 from damper_control.tools.scenario import (load_scenario_plant, run_inproc, Scenario, STRATEGIES,
                                            strategy_law)
@@ -85,7 +85,11 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
         from damper_control.bag.run_bag import write_run_bag
-        result = run_inproc(scn)
+        if drive.is_scheduled(scn):
+            result, trace = drive.run_scheduled(scn)
+            info['road_switches'] = trace.switches
+        else:
+            result = run_inproc(scn)
         write_run_bag(out, result, overwrite=overwrite)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
@@ -137,7 +141,13 @@ def main(argv=None):
         check_out(args.out, args.overwrite)
         # Build plant and law now: a bad override or curve file fails before any work.
         plant, filled = load_scenario_plant(scn)
-        strategy_law(filled, plant)
+        if drive.is_scheduled(filled):
+            drive.load_schedule(filled, plant)
+            if args.transport != 'inproc':
+                raise ValueError(f'{scn.curve}: a curve set runs with --transport inproc '
+                                 '(the controller node does not schedule curve sets yet)')
+        else:
+            strategy_law(filled, plant)
     except (ValueError, OSError) as exc:
         print(f'run_scenario: error: {exc}', file=sys.stderr)
         return 2

@@ -1,0 +1,119 @@
+"""Road-adaptive drives: a curve set scheduled by the online road estimate, in this process.
+
+:func:`run_scheduled` runs a :class:`~damper_control.tools.scenario.Scenario` whose curve
+file is a curve set (``curve_set:``) through the same per-step plant the DDS plant node
+uses (:class:`sim_plant.simulate.PlantStepper`) with the commands of
+:class:`damper_control.core.road_estimate.RoadScheduler`: the estimate from the ride-height
+signals and the commanded damping, the speed from the scenario (the route's segment speed,
+else ``speed_kmh``). ``oracle=True`` gives the scheduler the route's true class instead of
+the estimate (the same blending). The result is an :class:`~scenario.InprocRun` (so the bag
+writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from damper_control.core import laws
+from damper_control.core import road_estimate as re
+from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+from damper_control.tools.scenario import (controller_defaults, default_curve_path, InprocRun,
+                                           load_scenario_plant, sensor_noise, vehicle_speed)
+from damper_control.tools.scenario import build_road
+from sim_plant.simulate import PlantStepper, SimResult
+
+
+def schedule_params():
+    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
+    return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
+
+
+def is_scheduled(scn):
+    """Return True if a scenario runs a curve set (its curve file holds ``curve_set``)."""
+    return scn.strategy == 'curve' and scn.curve is not None and is_curve_set_file(scn.curve)
+
+
+def load_schedule(scn, plant):
+    """Return the scenario's curve set, checked against the plant's damper range."""
+    cset = load_curve_set(scn.curve or default_curve_path(scn.model))
+    if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
+        raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
+                         f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
+    return cset
+
+
+@dataclass(frozen=True)
+class RoadTrace:
+    """The scheduler at every block end: arrays t (s), gq (m^3), grade, fallback, (n_blocks,).
+
+    switches: the class changes over the run.
+    """
+
+    t: np.ndarray
+    gq: np.ndarray
+    grade: np.ndarray
+    fallback: np.ndarray
+    switches: int
+
+
+def run_scheduled(scn, oracle=False, params=None, table=None):
+    """Run a curve-set scenario with the road scheduler: ``-> (InprocRun, RoadTrace)``.
+
+    ``params`` (ScheduleParams) defaults to config/controller.yaml; ``table`` (the plant's
+    :func:`~road_estimate.response_table`) is built when not given.
+    """
+    plant, scn = load_scenario_plant(scn)
+    cset = load_schedule(scn, plant)
+    params = schedule_params() if params is None else params
+    table = re.response_table(plant) if table is None else table
+    z = build_road(scn, plant)
+    n_steps, m = z.shape[0] - 1, plant.n_dampers
+    v_noise, p_noise = sensor_noise(scn, plant, n_steps)
+    speed = vehicle_speed(scn, n_steps)
+    route = scn.route_spec
+    grades = None
+    if oracle:
+        if route is None:
+            grades = np.full(n_steps, scn.road_grade)
+        else:
+            letters = np.array([s.grade for s in route.segments])
+            grades = letters[route.segment_index(np.arange(n_steps) * scn.dt)]
+    c_ref = np.full((1, m), 0.5 * (plant.c_min + plant.c_max))
+    stepper = PlantStepper(plant, scn.dt, z, c_ref=c_ref, v_noise=v_noise, p_noise=p_noise)
+    sched = re.RoadScheduler(cset, table, m, scn.dt, params)
+    X = np.empty((n_steps, plant.n_states))
+    XD = np.empty_like(X)
+    CMD = np.empty((n_steps, m))
+    nb = sched.estimator.n_block
+    trace = ([], [], [], [])
+    out = np.empty(m)
+    for k in range(n_steps):
+        t = k * scn.dt
+        sample = stepper.sample()
+        X[k] = stepper.x
+        XD[k] = stepper.xdot
+        if grades is not None and (k == 0 or grades[k] != grades[k - 1]):
+            sched.set_oracle(grades[k])
+        sched.set_speed(t, speed[k])
+        CMD[k] = sched.command(t, sample.deflection, sample.v_d, out)
+        stepper.step(out)
+        if k % nb == nb - 1:
+            for lst, val in zip(trace, (t, sched.gq, sched.grade, sched.fallback)):
+                lst.append(val)
+    alpha = 1.0 if plant.actuator_time_constant <= 0 else \
+        1.0 - np.exp(-scn.dt / plant.actuator_time_constant)
+    applied = np.empty_like(CMD)
+    prev = np.full(m, float(plant.c_min))
+    for k in range(n_steps):
+        prev = prev + alpha * (np.clip(CMD[k], plant.c_min, plant.c_max) - prev)
+        applied[k] = prev
+    res = SimResult(plant, float(scn.dt), np.arange(n_steps) * scn.dt, X[None], XD[None],
+                    CMD[None], applied[None], z)
+    desc = {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
+            'curve_set_grades': ''.join(cset.grades),
+            'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
+            'schedule': 'oracle' if oracle else 'estimate', 'road_switches': sched.switches}
+    run = InprocRun(scn, plant, laws.CURVE, np.array(cset.cells[0][0].packed), desc, res,
+                    v_noise, p_noise)
+    tr = RoadTrace(*(np.array(x) for x in trace), sched.switches)
+    return run, tr

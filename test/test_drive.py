@@ -1,0 +1,72 @@
+"""Scheduled drives: a curve set with the online estimate in the closed loop (inproc)."""
+
+import numpy as np
+import pytest
+
+from damper_control.cli import run_scenario
+from damper_control.core import curves
+from damper_control.core import curve_set as cs_mod
+from damper_control.tools import drive
+from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+
+
+def test_a_one_cell_set_runs_exactly_like_its_curve(tmp_path):
+    path = default_curve_path('quarter_car', 'D')
+    curve, _ = curves.load_curve(path)
+    one = tmp_path / 'one.yaml'
+    cs_mod.save_curve_set(str(one), cs_mod.CurveSet.single(curve))
+    scn = Scenario(strategy='curve', curve=str(one), duration=3.0, seed=2)
+    ref = run_inproc(Scenario(strategy='curve', curve=path, duration=3.0, seed=2)).result
+    run, trace = drive.run_scheduled(scn)
+    res = run.result
+    assert np.array_equal(res.command, ref.command)
+    assert np.max(np.abs(res.x - ref.x)) <= 1e-12
+    assert np.max(np.abs(res.sprung_accel - ref.sprung_accel)) <= 1e-9
+    assert trace.switches == 0 and set(trace.grade) == {'D'}
+
+
+def _two_class_set(tmp_path):
+    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BE')
+    path = tmp_path / 'be.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+    return path
+
+
+def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
+    path = _two_class_set(tmp_path)
+    route = tmp_path / 'r.yaml'
+    route.write_text('route: {segments: [{grade: B, speed_kmh: 50, duration_s: 12}, '
+                     '{grade: E, speed_kmh: 50, duration_s: 12}]}\n')
+    scn = Scenario(strategy='curve', curve=str(path), route=str(route), seed=8)
+    run, trace = drive.run_scheduled(scn)
+    cmd = run.result.command[0]
+    assert np.all((cmd >= 500.0) & (cmd <= 2000.0))
+    # After the warm-up window, class B; 6 s after the change, class E.
+    assert set(trace.grade[(trace.t > 6.0) & (trace.t < 12.0)]) == {'B'}
+    assert set(trace.grade[trace.t > 18.0]) == {'E'}
+    assert trace.switches >= 2 and run.description['schedule'] == 'estimate'
+    assert set(trace.fallback[trace.t > 6.0]) == {'none'}
+    orun, otrace = drive.run_scheduled(scn, oracle=True)
+    assert set(otrace.grade[(otrace.t > 0.5) & (otrace.t < 12.0)]) == {'B'}
+    # From the default curve (E) to B at the start, then to E at the boundary.
+    assert otrace.switches == 2 and orun.description['schedule'] == 'oracle'
+
+
+def test_run_scenario_runs_a_set_inproc_and_refuses_it_over_dds(tmp_path, capsys):
+    path = _two_class_set(tmp_path)
+    out = tmp_path / 'bag'
+    assert run_scenario.main(['--transport', 'inproc', '--curve', str(path), '--duration',
+                              '2', '--out', str(out)]) == 0
+    assert (out / 'metadata.yaml').exists()
+    assert run_scenario.main(['--transport', 'ros', '--curve', str(path), '--duration', '2',
+                              '--out', str(tmp_path / 'ros')]) == 2
+    assert 'inproc' in capsys.readouterr().err
+    assert not (tmp_path / 'ros').exists()
+
+
+def test_a_set_beyond_the_damper_range_is_refused(tmp_path):
+    c = curves.MultipointCurve(500.0, 2500.0, curves.STANDARD_VELOCITIES, [2400.0] * 8)
+    path = tmp_path / 'wide.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('C', 'D'), (50.0,), ((c,), (c,))))
+    with pytest.raises(ValueError, match='exceed'):
+        drive.run_scheduled(Scenario(strategy='curve', curve=str(path), duration=1.0))
