@@ -67,6 +67,7 @@ from damper_control.core import laws
 
 GQ_A = 16e-6  # m^3, ISO 8608 class A (geometric mean); classes grow by 4
 GRADES = cs_mod.ISO_GRADES
+NO_CLASS = -100  # ClassTracker.k without a valid estimate
 FALLBACK_REASONS = ('none', 'speed_missing', 'speed_stale', 'warmup', 'out_of_range')
 
 
@@ -342,6 +343,37 @@ def estimate_series(table, dt, params, defl, v_d, c, speed):
 
 # --- the scheduler -------------------------------------------------------------------------
 
+class ClassTracker:
+    """The estimated ISO class with hysteresis and dwell (module docstring).
+
+    :attr:`k` is the class index (A = 0 ... H = 7; may lie outside, e.g. -1 below A) or
+    :data:`NO_CLASS` without a valid estimate; :attr:`changes` counts its changes.
+    """
+
+    def __init__(self, hysteresis, dwell_s):
+        self.hysteresis = float(hysteresis)
+        self.dwell_s = float(dwell_s)
+        self.k = NO_CLASS
+        self.changes = 0
+        self._t_change = -math.inf
+
+    def update(self, t, gq):
+        """Take the window estimate gq (m^3, NaN = none) at time t (s); return :attr:`k`."""
+        if not (gq > 0.0 and math.isfinite(gq)):
+            self.k = NO_CLASS
+            return self.k
+        q = float(class_coordinate(gq))
+        k = self.k
+        h = self.hysteresis
+        if k == NO_CLASS:
+            self.k = int(math.floor(q + 0.5))
+        elif (q < k - 0.5 - h or q >= k + 0.5 + h) and t - self._t_change >= self.dwell_s:
+            self.k = int(math.floor(q + 0.5))
+            self._t_change = t
+            self.changes += 1
+        return self.k
+
+
 class RoadScheduler:
     """Commands of a curve set scheduled by the online road estimate and the speed.
 
@@ -367,9 +399,7 @@ class RoadScheduler:
         # ISO class index (B..H = 1..7) -> the nearest grade of the set, looked up per block.
         idx = np.array([GRADES.index(g) for g in cset.grades])
         self._nearest = tuple(int(np.argmin(np.abs(idx - k))) for k in range(len(GRADES)))
-        self._k_est = -1          # estimated ISO class index (hysteresis state), -1 none
-        self._t = 0.0
-        self._t_change = -math.inf
+        self.tracker = ClassTracker(params.hysteresis, params.dwell_s)
         self._speed = math.nan    # m/s
         self._t_speed = -math.inf
         self._valid_blocks = 0
@@ -411,28 +441,12 @@ class RoadScheduler:
                           self._zeros, cset.c_min, cset.c_max, out)
         else:
             cset.evaluate(self.w, v_d, out)
-        self._t = t
         speed, reason = self.speed_now(t)
         if self.estimator.update(defl, v_d, out, speed):
-            self._reclassify(t)
+            self.tracker.update(t, self.estimator.gq)
         self._retarget(speed, reason)
         self._move()
         return out
-
-    def _reclassify(self, t):
-        g = self.estimator.gq
-        if not math.isfinite(g) or g <= 0.0:
-            self._k_est = -1
-            return
-        q = float(class_coordinate(g))
-        k = self._k_est
-        h = self.params.hysteresis
-        if k < 0:
-            self._k_est = int(math.floor(q + 0.5))
-            return
-        if (q < k - 0.5 - h or q >= k + 0.5 + h) and t - self._t_change >= self.params.dwell_s:
-            self._k_est = int(math.floor(q + 0.5))
-            self._t_change = t
 
     def _retarget(self, speed, reason):
         cset = self.cset
@@ -440,7 +454,7 @@ class RoadScheduler:
             g, speed_kmh = self._default, cset.default_speed_kmh
         else:
             speed_kmh = speed * 3.6
-            k = self.oracle if self.oracle is not None else self._k_est
+            k = self.oracle if self.oracle is not None else self.tracker.k
             if self.oracle is None and not math.isfinite(self.estimator.gq):
                 reason = 'warmup'
             elif not 1 <= k <= 7:
