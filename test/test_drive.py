@@ -10,16 +10,20 @@ from damper_control.tools import drive
 from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
 
 
-def test_a_one_cell_set_runs_exactly_like_its_curve(tmp_path):
+@pytest.mark.parametrize('lag', [0.0, 0.01])
+def test_a_one_cell_set_runs_exactly_like_its_curve(tmp_path, lag):
     path = default_curve_path('quarter_car', 'D')
     curve, _ = curves.load_curve(path)
     one = tmp_path / 'one.yaml'
     cs_mod.save_curve_set(str(one), cs_mod.CurveSet.single(curve))
-    scn = Scenario(strategy='curve', curve=str(one), duration=3.0, seed=2)
-    ref = run_inproc(Scenario(strategy='curve', curve=path, duration=3.0, seed=2)).result
+    over = (('quarter_car.actuator_time_constant', lag),)
+    scn = Scenario(strategy='curve', curve=str(one), duration=3.0, seed=2, plant_overrides=over)
+    ref = run_inproc(Scenario(strategy='curve', curve=path, duration=3.0, seed=2,
+                              plant_overrides=over)).result
     run, trace = drive.run_scheduled(scn)
     res = run.result
     assert np.array_equal(res.command, ref.command)
+    np.testing.assert_allclose(res.applied, ref.applied, rtol=1e-12)
     assert np.max(np.abs(res.x - ref.x)) <= 1e-12
     assert np.max(np.abs(res.sprung_accel - ref.sprung_accel)) <= 1e-9
     assert trace.switches == 0 and set(trace.grade) == {'D'}

@@ -278,9 +278,16 @@ class RoadEstimator:
 
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
-        self._sd += defl * defl
-        self._sv += v_d * v_d
-        self._scv += float(np.dot(c, v_d * v_d))
+        # Plain loops: for a handful of dampers they beat numpy's per-call overhead.
+        sd, sv = self._sd, self._sv
+        scv = 0.0
+        for i in range(sd.shape[0]):
+            d = defl[i]
+            v2 = v_d[i] * v_d[i]
+            sd[i] += d * d
+            sv[i] += v2
+            scv += c[i] * v2
+        self._scv += scv
         if speed > 0.0:
             self._su += speed
         else:
@@ -394,6 +401,8 @@ class RoadScheduler:
         self.w = cset.target_weights(self._default, cset.default_speed_kmh)
         self._target = self.w.copy()
         self._dw = np.empty_like(self.w)
+        self._aim = (self._default, cset.default_speed_kmh)
+        self._settled = True
         self._packed = cset.blended_packed(self.w) if cset.coefficient_blend else None
         self._zeros = np.zeros(n_dampers)
         # ISO class index (B..H = 1..7) -> the nearest grade of the set, looked up per block.
@@ -468,15 +477,24 @@ class RoadScheduler:
         if letter != self.grade:
             self.grade = letter
             self.switches += 1
-        cset.target_weights(g, speed_kmh, self._target)
+        if (g, speed_kmh) != self._aim:
+            # A new target (class or speed changed); otherwise the weights are already
+            # there or on their way to it (self._settled says which).
+            self._aim = (g, speed_kmh)
+            cset.target_weights(g, speed_kmh, self._target)
+            self._settled = False
 
     def _move(self):
+        if self._settled:
+            return
         np.subtract(self._target, self.w, out=self._dw)
         dist = 0.5 * float(np.sum(np.abs(self._dw)))
         if dist == 0.0:
+            self._settled = True
             return
         if dist <= self._rate:
             self.w[:] = self._target
+            self._settled = True
         else:
             self.w += self._dw * (self._rate / dist)
         if self._packed is not None:

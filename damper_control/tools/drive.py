@@ -13,6 +13,7 @@ writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import lfilter
 
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
@@ -20,7 +21,7 @@ from damper_control.core.curve_set import is_curve_set_file, load_curve_set
 from damper_control.tools.scenario import (controller_defaults, default_curve_path, InprocRun,
                                            load_scenario_plant, sensor_noise, vehicle_speed)
 from damper_control.tools.scenario import build_road
-from sim_plant.simulate import PlantStepper, SimResult
+from sim_plant.simulate import lag_alpha, PlantStepper, SimResult
 
 
 def schedule_params():
@@ -100,13 +101,12 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
         if k % nb == nb - 1:
             for lst, val in zip(trace, (t, sched.gq, sched.grade, sched.fallback)):
                 lst.append(val)
-    alpha = 1.0 if plant.actuator_time_constant <= 0 else \
-        1.0 - np.exp(-scn.dt / plant.actuator_time_constant)
-    applied = np.empty_like(CMD)
-    prev = np.full(m, float(plant.c_min))
-    for k in range(n_steps):
-        prev = prev + alpha * (np.clip(CMD[k], plant.c_min, plant.c_max) - prev)
-        applied[k] = prev
+    # The applied damping: the stepper's clamp and exact first-order lag, replayed.
+    clipped = np.clip(CMD, plant.c_min, plant.c_max)
+    alpha = lag_alpha(plant.actuator_time_constant, scn.dt)
+    applied = clipped if alpha == 1.0 else lfilter(
+        [alpha], [1.0, alpha - 1.0], clipped, axis=0,
+        zi=np.full((1, m), (1.0 - alpha) * plant.c_min))[0]
     res = SimResult(plant, float(scn.dt), np.arange(n_steps) * scn.dt, X[None], XD[None],
                     CMD[None], applied[None], z)
     desc = {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
