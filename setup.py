@@ -23,6 +23,7 @@ setup(
         ('share/' + package_name + '/config', _files('config/*.yaml')),
         ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')
          + _files('config/curves/*.csv')),
+        ('share/' + package_name + '/config/routes', _files('config/routes/*.yaml')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],

@@ -310,9 +310,10 @@ def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):
     # higher by about sqrt(3) (linear plant, the Wk weighting flattens it a little).
     hi = cset.cell_provenance['E_90']['cost_c_min'] / cset.cell_provenance['E_30']['cost_c_min']
     assert 1.3 < hi < 1.9
-    # The same command again reuses the complete cells.
-    rc, cap = _run(argv, capsys)
+    # The same command again (a note added) reuses the complete cells.
+    rc, cap = _run(argv + ['--note', 'reduced budget'], capsys)
     assert cap.err.count('reused from') == 4
+    assert cs_mod.load_curve_set(str(out)).provenance['note'] == 'reduced budget'
 
 
 def test_speeds_bad_arguments_fail_before_any_work(tmp_path, capsys):

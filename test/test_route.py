@@ -119,3 +119,23 @@ def test_a_route_over_dds_is_byte_identical_to_inproc(tmp_path):
     import json
     custom = BagReader(tmp_path / 'ros').metadata['custom_data']
     assert json.loads(custom['damper_control.scenario'])['route'] == str(path)
+
+
+def test_segment_metrics_cut_the_run_at_the_boundaries():
+    from damper_control.tools import analysis
+    r = route(('B', 30.0, 10.0), ('D', 60.0, 10.0))
+    fs = 1000.0
+    t = np.arange(20000) / fs
+    amp = np.where(t < 10.0, 0.01, 0.03)
+    pos = (amp * np.sin(2 * np.pi * 2.0 * t))[:, None]  # whole periods in each segment
+    lin = np.zeros((t.size, 3))
+    lin[:, 2] = np.where(t < 10.0, 1.0, 2.0) * np.sin(2 * np.pi * 5.0 * t)
+    series = {'accel_t': t, 'accel_linear': lin, 'position': pos, 'names': ['qc']}
+    seg = analysis.segment_metrics(series, r, discard_s=2.0)
+    assert [s['grade'] for s in seg] == ['B', 'D']
+    assert seg[0]['samples'] == 8000 and seg[1]['samples'] == 10000
+    # A sinusoid's RMS is its amplitude / sqrt 2; the weighting is linear (2x input, 2x out,
+    # up to the filter's transient of the step at the boundary).
+    assert seg[0]['travel_rms'] == pytest.approx(0.01 / np.sqrt(2), rel=1e-3)
+    assert seg[1]['travel_rms'] == pytest.approx(0.03 / np.sqrt(2), rel=1e-3)
+    assert seg[1]['wk_rms'] / seg[0]['wk_rms'] == pytest.approx(2.0, rel=0.02)

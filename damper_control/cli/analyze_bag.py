@@ -19,7 +19,14 @@ def bag_metrics(path, discard_s=0.0):
     custom = meta.get('custom_data') or {}
     if 'damper_control.c_limits' in custom:
         limits = tuple(json.loads(custom['damper_control.c_limits']))
-    return analysis.series_metrics(read_series(path), discard_s, limits)
+    series = read_series(path)
+    out = analysis.series_metrics(series, discard_s, limits)
+    route = json.loads(custom.get('damper_control.scenario', '{}')).get('route')
+    if route:
+        # A route bag: metrics per segment, from the route file the run named.
+        from sim_plant.road import load_route
+        out['segments'] = analysis.segment_metrics(series, load_route(route), discard_s)
+    return out
 
 
 def build_parser():
@@ -71,6 +78,13 @@ def main(argv=None):
         print(json.dumps(doc, indent=2, sort_keys=True))
     else:
         print(format_table(rows))
+        for path, m in rows:
+            if 'segments' in m:
+                print(f'\nsegments of {path}:')
+                for s in m['segments']:
+                    print(f'  {s["t_start"]:6.1f}-{s["t_end"]:6.1f} s  class {s["grade"]} '
+                          f'{s["speed_kmh"]:5.1f} km/h  Wk RMS {s.get("wk_rms", float("nan")):.4f}'
+                          f' m/s^2  travel RMS {1000 * s.get("travel_rms", float("nan")):.1f} mm')
     return 0
 
 

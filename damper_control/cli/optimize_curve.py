@@ -65,6 +65,8 @@ def build_parser():
     p.add_argument('--speed-kmh', type=float, default=50.0)
     p.add_argument('--speeds', help='comma-separated speeds (km/h): optimize a curve set, one '
                    'cell per (grade, speed), written to --out as one curve-set file')
+    p.add_argument('--note', help='curve set: a remark kept in the provenance (e.g. why the '
+                   'budget is reduced); it does not change the optimization')
     p.add_argument('--default-grade', default='D',
                    help='curve set: the fallback class (default D; must be one of --grades)')
     p.add_argument('--duration', type=float, default=50.0, help='s of road per evaluation')
@@ -500,15 +502,34 @@ def _summary(grade, prov, path):
     return s + f'; wrote {path}'
 
 
+def _without_note(command):
+    """Return a command line without its ``--note`` (which changes no result)."""
+    parts = shlex.split(command)
+    out = []
+    skip = False
+    for part in parts:
+        if skip:
+            skip = False
+        elif part == '--note':
+            skip = True
+        elif not part.startswith('--note='):
+            out.append(part)
+    return ' '.join(shlex.quote(p) for p in out)
+
+
 def _reusable(path, command):
-    """Return the provenance of a complete cell file written by the same command, else None."""
+    """Return the provenance of a complete cell file written by the same command, else None.
+
+    The same command but for ``--note``: a note changes nothing the cell depends on.
+    """
     if not os.path.exists(path):
         return None
     try:
         _, prov = curves.load_curve(path)
     except curves.CurveError:
         return None
-    return prov if prov.get('complete') and prov.get('command') == command else None
+    same = _without_note(str(prov.get('command', ''))) == _without_note(command)
+    return prov if prov.get('complete') and same else None
 
 
 def optimize_set(args, cells, executor, command, err):
@@ -543,6 +564,8 @@ def optimize_set(args, cells, executor, command, err):
             'pso_iterations': first['pso_iterations'], 'pso_particles': first['pso_particles'],
             'duration_s': first['duration_s'], 'road_seeds': first['road_seeds'],
             'cost': first['cost']}
+    if args.note:
+        prov['note'] = args.note
     if constraint:
         prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
     cset = cs_mod.CurveSet(tuple(grades), speeds, rows, args.default_grade.strip().upper(),

@@ -63,3 +63,31 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
 def relative_change(value, reference):
     """Signed relative change in percent, as the paper's Table 8 prints it."""
     return 100.0 * (value - reference) / reference
+
+
+def segment_metrics(series, route, discard_s=0.0):
+    """Metrics per segment of a route run: ``-> [dict]``, one per segment in order.
+
+    Each: ``grade``, ``speed_kmh``, ``t_start``/``t_end`` (s), ``wk_rms`` (Wk-weighted RMS of
+    the heave acceleration, filtered over the whole run and cut to the segment: no filter
+    start-up inside a segment), ``travel_rms`` (the largest deflection RMS over the dampers,
+    m) and ``samples``. The first ``discard_s`` of the run are left out of every segment.
+    """
+    t = np.asarray(series['accel_t'], dtype=np.float64)
+    fs = sample_rate(t)
+    t_rel = t - t[0]
+    heave = metrics.weight(np.asarray(series['accel_linear'], dtype=np.float64)[:, 2], fs,
+                           'Wk')
+    pos = np.asarray(series.get('position', np.empty((0, 0))), dtype=np.float64)
+    out = []
+    for seg, t0 in zip(route.segments, route.starts()):
+        t1 = t0 + seg.duration_s
+        sel = (t_rel >= max(t0, discard_s) - 0.5 / fs) & (t_rel < t1 - 0.5 / fs)
+        row = {'grade': seg.grade, 'speed_kmh': seg.speed_kmh, 't_start': float(t0),
+               't_end': float(t1), 'samples': int(np.sum(sel))}
+        if row['samples']:
+            row['wk_rms'] = float(metrics.rms(heave[sel]))
+            if pos.size:
+                row['travel_rms'] = float(np.max(metrics.rms(pos[sel].T)))
+        out.append(row)
+    return out

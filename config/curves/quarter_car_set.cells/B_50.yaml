@@ -1,0 +1,75 @@
+# Damping curve found by optimize_curve (2026-12-16T02:55:09+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
+# Convergence history: B_50.history.csv. Reproduce with:
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+controller_node:
+  ros__parameters:
+    mode: curve
+    dampers: [qc]
+    c_min: 500.0
+    c_max: 2000.0
+    curve:
+      form: multipoint
+      velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
+      coefficients: [500.0, 500.0, 685.5143645284714, 2000.0, 500.0, 500.0, 500.0, 500.0]
+    provenance:
+      generator: optimize_curve
+      date: '2026-12-16T02:55:09+00:00'
+      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
+        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
+        --quiet
+      complete: true
+      model: quarter_car
+      form: multipoint
+      road: ISO 8608 class B (eq. 4 filtered white noise)
+      road_grade: B
+      speed_kmh: 50.0
+      duration_s: 30.0
+      dt_s: 0.001
+      road_seeds: [1]
+      discard_s: 3.0
+      cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
+      pso_schedule: ours
+      pso_particles: 10
+      pso_iterations: 200
+      pso_c1: 2.0
+      pso_c2: 2.0
+      pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
+      pso_boundary: clip
+      pso_v_max_fraction: 0.2
+      pso_restarts_allowed: 1000
+      pso_polish_fraction: 0.2
+      pso_seed: 1
+      pso_rng: numpy.random.default_rng([1, 2])
+      pso_nit: 197
+      pso_nfev: 2009
+      pso_reason: max_iter
+      pso_restarts: 4
+      pso_polish_steps: 7
+      pso_polish_nfev: 63
+      wall_time_s: 67.133
+      best_cost: 0.32927357773388305
+      travel_rms: 0.007994675674886672
+      tyre_load_rms: 671.7488982277696
+      feasible: true
+      max_travel_rms: 0.05
+      constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
+        relative violations max(0, value/limit - 1)'
+      c_min: 500.0
+      cost_c_min: 0.3330241727822255
+      travel_rms_c_min: 0.008577197401466374
+      tyre_load_rms_c_min: 692.2098059995149
+      c_max: 2000.0
+      cost_c_max: 0.4737637699200105
+      travel_rms_c_max: 0.0041268042494766255
+      tyre_load_rms_c_max: 411.1771543680798
+      best_constant_c: 530.46875
+      best_constant_cost: 0.33275385497417015
+      best_constant_travel_rms: 0.008305349971328905
+      best_constant_tyre_load_rms: 673.3112837569328
+      best_constant_feasible: true
+      gain_vs_c_min_pct: -1.1262230657337557
+      gain_vs_c_max_pct: -30.498362551134495
+      gain_vs_best_constant_pct: -1.045901403774041
+      constants_note: passive references evaluated as flat curves on the same roads through the same
+        kernel path; gains = 100 (curve / ref - 1)
+      history_csv: B_50.history.csv
