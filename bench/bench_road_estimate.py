@@ -127,6 +127,8 @@ def confusion(model, n_windows, params):
 def detection(model, params, table, seeds):
     pairs = (('B', 'C'), ('C', 'D'), ('D', 'E'), ('E', 'D'), ('D', 'B'))
     cset_path = set_path(model)
+    if not len(seeds):
+        return
     if cset_path is None:
         print(f'\n(no {model}_set.yaml: detection times skipped)')
         return
@@ -175,15 +177,19 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--windows', type=int, default=100)
     ap.add_argument('--models', default='quarter_car,truck')
-    ap.add_argument('--detect-seeds', type=int, default=5)
+    ap.add_argument('--detect-seeds', type=int, default=5, help='0: no detection runs')
+    ap.add_argument('--only-detection', action='store_true')
     ap.add_argument('--boundary-minutes', type=float, default=10.0)
     args = ap.parse_args(argv)
     params = drive.schedule_params()
     print(f'road_schedule: {params}')
     for model in args.models.split(','):
         t0 = time.monotonic()
-        table = confusion(model, args.windows, params)
-        boundary(model, params, table, args.boundary_minutes)
+        if args.only_detection:
+            table = re.response_table(load_scenario_plant(Scenario(model=model))[0])
+        else:
+            table = confusion(model, args.windows, params)
+            boundary(model, params, table, args.boundary_minutes)
         detection(model, params, table, range(SEED0 + 500, SEED0 + 500 + args.detect_seeds))
         print(f'\n({model}: {time.monotonic() - t0:.0f} s)')
     return 0
