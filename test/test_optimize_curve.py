@@ -160,12 +160,28 @@ def test_binding_travel_constraint(tmp_path, capsys):
     assert prov['max_travel_rms'] == limit and 'feasibility first' in prov['constraint_rule']
     assert prov['best_constant_feasible'] and prov['best_constant_c'] > 500.0
     assert prov['best_constant_travel_rms'] <= limit < prov['travel_rms_c_min']
-    # An impossible limit: the files are written, marked infeasible, exit code 1.
+    # An impossible limit: exit code 1, and the result is not written as the curve (the
+    # feasible one stays) but as the partial file, marked infeasible (issue 14).
+    before = out.read_bytes()
     rc, cap = _run(FAST + ['--iterations', '2', '--quiet', '--max-travel-rms', '0.0001',
-                           '--out', str(out)], capsys)
-    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out
-    _, prov = curves.load_curve(str(out))
+                           '--out', str(out), '--overwrite'], capsys)
+    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out and 'k.partial.yaml' in cap.out
+    assert out.read_bytes() == before
+    _, prov = curves.load_curve(str(tmp_path / 'k.partial.yaml'))
     assert prov['feasible'] is False and prov['best_constant_feasible'] is False
+    assert prov['complete'] is True
+    # run_scenario warns when it is loaded as a controller's curve.
+    from damper_control.cli import run_scenario
+    assert run_scenario.main(['--transport', 'inproc', '--duration', '0.05', '--curve',
+                              str(tmp_path / 'k.partial.yaml'), '--out',
+                              str(tmp_path / 'bag')]) == 0
+    assert 'warning: --curve' in capsys.readouterr().err
+    # Forced: written under the normal name.
+    rc, cap = _run(FAST + ['--iterations', '2', '--quiet', '--max-travel-rms', '0.0001',
+                           '--out', str(out), '--overwrite', '--allow-infeasible'], capsys)
+    assert rc == 1 and 'CONSTRAINTS NOT MET' in cap.out
+    assert curves.load_curve(str(out))[1]['feasible'] is False
+    assert not (tmp_path / 'k.partial.yaml').exists()
 
 
 @pytest.mark.parametrize('extra, message', [
@@ -238,9 +254,11 @@ def test_ctrl_c_leaves_no_half_file_and_saves_the_best_so_far(tmp_path, capsys, 
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
 
 
-def test_sigint_to_a_running_process(tmp_path):
+@pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_sigint_to_a_running_process(tmp_path, sig, expected):
     # A real Ctrl-C: SIGINT to a running optimize_curve (default SIGINT handling restored,
-    # in case the test runner's parent ignores it).
+    # in case the test runner's parent ignores it); SIGTERM (what timeout, systemd and job
+    # schedulers send) saves the partial file the same way (issue 14).
     out = tmp_path / 'qc.yaml'
     argv = FAST + ['--iterations', '100000', '--out', str(out)]
     code = textwrap.dedent(f'''
@@ -254,13 +272,13 @@ def test_sigint_to_a_running_process(tmp_path):
     try:
         line = proc.stderr.readline()
         assert ' it ' in line, line  # the first progress line: the PSO is running
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         rest = proc.stderr.read()
         rc = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert rc == 130, rest
+    assert rc == expected and 'Traceback' not in rest, rest
     assert 'interrupted' in rest and 'qc.partial.yaml' in rest
     assert not out.exists()
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
@@ -291,10 +309,10 @@ def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):
     out = tmp_path / 'set.yaml'
     argv = FAST + ['--iterations', '1', '--particles', '3', '--grades', 'C,E', '--speeds',
                    '30,90', '--default-grade', 'E', '--max-travel-rms', '0.05', '--quiet',
-                   '--out', str(out)]
+                   '--allow-infeasible', '--out', str(out)]
     rc, cap = _run(argv, capsys)
     assert rc in (0, 1), cap.err
-    assert cap.err.count('cell ') == 4 and 'cell 4/4 (E, 90 km/h)' in cap.err
+    assert cap.err.count('optimize_curve: cell ') == 4 and 'cell 4/4 (E, 90 km/h)' in cap.err
     cset = cs_mod.load_curve_set(str(out))
     assert cset.grades == ('C', 'E') and cset.speeds_kmh.tolist() == [30.0, 90.0]
     assert cset.constraint == {'max_travel_rms': 0.05} and cset.default_grade == 'E'
@@ -311,9 +329,18 @@ def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):
     hi = cset.cell_provenance['E_90']['cost_c_min'] / cset.cell_provenance['E_30']['cost_c_min']
     assert 1.3 < hi < 1.9
     # The same command again (a note added) reuses the complete cells.
-    rc, cap = _run(argv + ['--note', 'reduced budget'], capsys)
+    rc, cap = _run(argv + ['--note', 'reduced budget', '--overwrite'], capsys)
     assert cap.err.count('reused from') == 4
     assert cs_mod.load_curve_set(str(out)).provenance['note'] == 'reduced budget'
+
+
+def test_a_cell_missing_its_constraint_leaves_the_set_unwritten(tmp_path, capsys):
+    out = tmp_path / 'set.yaml'
+    rc, cap = _run(FAST + ['--iterations', '0', '--particles', '2', '--grades', 'E',
+                           '--speeds', '90', '--default-grade', 'E', '--max-travel-rms',
+                           '0.001', '--quiet', '--out', str(out)], capsys)
+    assert rc == 1 and 'not written' in cap.err
+    assert not out.exists() and (tmp_path / 'set.cells' / 'E_90.partial.yaml').is_file()
 
 
 def test_speeds_bad_arguments_fail_before_any_work(tmp_path, capsys):

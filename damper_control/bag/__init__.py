@@ -55,10 +55,11 @@ from damper_control.bag.reader import BagMessage, BagReader, read_messages, read
 from damper_control.bag.recover import recover_bag
 from damper_control.bag.topics import (ACCEL_STAMPED, CLOCK, JOINT_STATE, TOPIC_BODY_ACCEL,
                                        TOPIC_CLOCK, TOPIC_DAMPING_CMD, TOPIC_RIDE_HEIGHT)
-from damper_control.bag.writer import BagWriter
+from damper_control.bag.writer import BagWriter, check_bag_dir
 
 __all__ = [
-    'ACCEL_STAMPED', 'BagMessage', 'BagReader', 'BagRecoveryWarning', 'BagWriter', 'CLOCK',
+    'ACCEL_STAMPED', 'BagMessage', 'BagReader', 'BagRecoveryWarning', 'BagWriter',
+    'check_bag_dir', 'CLOCK',
     'JOINT_STATE', 'MessageDefinitionError', 'ReadStats', 'SERIES_TOPICS', 'TOPIC_BODY_ACCEL',
     'TOPIC_CLOCK', 'TOPIC_DAMPING_CMD', 'TOPIC_RIDE_HEIGHT', 'message_definition',
     'qos_profiles', 'read_messages', 'read_series', 'recover_bag', 'type_description_hash',

@@ -38,9 +38,11 @@ import time
 
 import yaml
 
+from damper_control.bag import check_bag_dir
 from damper_control.bag.run_bag import provenance
 from damper_control.bag.topics import RUN_DEPTH
 from damper_control.core import laws
+from damper_control.core.curves import load_curve, read_node_params
 from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
 
 PACES = ('lockstep', 'realtime')
@@ -243,8 +245,10 @@ RECORD_DEPTH = RUN_DEPTH
 def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     """Return the nodes' parameters for a scenario: ``-> (plant, controller, recorder, curve)``.
 
-    ``curve`` is the curve parameter file the controller loads first (None for other
-    modes). ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
+    ``curve`` is the curve parameter file of the run (None for other modes): its parameters
+    are in ``controller`` (under the file's own node name or ``/**``, as the inproc run reads
+    it; the scenario's values win), so the DDS controller runs the curve inproc runs.
+    ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
     """
     law, params, desc = strategy_law(scn, plant)
     c_ref = reference_for(plant, law, params)[0]
@@ -278,6 +282,13 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     elif law == laws.SH_ADD:
         ctrl_p['sh_add_alpha'] = float(params[0])
     curve = desc.get('curve_file')
+    if curve:
+        # The curve as inproc reads it (floats: a file's integer coefficients would be the
+        # wrong type for the controller's double arrays), the file's other parameters as
+        # they are, the scenario's values over both.
+        raw = {k: v for k, v in read_node_params(curve).items()
+               if k != 'curve' and not str(k).startswith('curve.')}
+        ctrl_p = dict(raw, curve=load_curve(curve)[0].to_params(), **ctrl_p)
     custom = provenance(scn, desc, plant, 'ros', pace)
     rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite), 'qos_depth': RECORD_DEPTH,
              'custom_data': [f'{k}={v}' for k, v in custom.items()]}
@@ -318,12 +329,12 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     if pace not in PACES:
         raise ValueError(f'pace {pace!r}: expected one of {list(PACES)}')
     t0 = time.perf_counter()
+    # Everything is checked before a process starts: the scenario, the bag's place, the law.
     plant, scn = load_scenario_plant(scenario)
     out_dir = Path(out_dir).absolute()
-    if out_dir.exists() and any(out_dir.iterdir()) and not overwrite:
-        raise FileExistsError(f'bag directory {out_dir} already exists and is not empty')
-    plant_p, ctrl_p, rec_p, curve = node_parameters(scn, plant, pace, out_dir,
-                                                    overwrite=overwrite, qos=qos)
+    check_bag_dir(out_dir, overwrite)
+    plant_p, ctrl_p, rec_p, _ = node_parameters(scn, plant, pace, out_dir,
+                                                overwrite=overwrite, qos=qos)
     extra = dict(node_params or {})
     unknown = set(extra) - {'plant', 'controller', 'recorder'}
     if unknown:
@@ -349,10 +360,9 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
         children['recorder'] = _Child('recorder_node', 'damper_control.ros.recorder_node',
                                       ex_args('recorder') + ros + [rec_file], env, log_dir,
                                       events)
-        ctrl_files = ([curve, '--params-file'] if curve else []) + [
-            _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)]
+        ctrl_file = _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)
         children['controller'] = _Child('controller_node', 'damper_control.ros.controller_node',
-                                        ex_args('controller') + ros + ctrl_files, env,
+                                        ex_args('controller') + ros + [ctrl_file], env,
                                         log_dir, events)
         plant_file = _write_params(log_dir / 'plant.yaml', 'plant_node', plant_p)
         children['plant'] = _Child('plant_node', 'damper_control.ros.plant_node',
