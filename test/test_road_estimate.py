@@ -338,3 +338,27 @@ def test_schedule_params_refuse_bad_values():
         params(hysteresis=0.6)
     with pytest.raises(ValueError, match='missing'):
         re.ScheduleParams.from_params({'block_s': 0.25})
+
+
+def test_a_caller_evaluating_the_live_curve_itself_gets_the_same_commands():
+    """What a node's guard does: laws.commands on sched.packed, then observe()."""
+    cset = _bound_set()
+    dt = 0.01
+    p = params(block_s=0.02, window_s=0.04, dwell_s=0.0, blend_s=0.1)
+    a = re.RoadScheduler(cset, _table(), 2, dt, p)
+    b = re.RoadScheduler(cset, _table(), 2, dt, p)
+    rng = np.random.default_rng(12)
+    out_a, out_b = np.empty(2), np.empty(2)
+    zeros = np.zeros(2)
+    for k in range(300):
+        t = k * dt
+        speed = 10.0 + 15.0 * math.sin(0.02 * k)
+        defl = rng.normal(0, 10.0 ** rng.uniform(-3, -1), 2)
+        v = rng.normal(0, 0.2, 2)
+        for s in (a, b):
+            s.set_speed(t, speed)
+        a.command(t, defl, v, out_a)
+        laws.commands(laws.CURVE, b.packed, v, zeros, zeros, zeros, C_MIN, C_MAX, out_b)
+        b.observe(t, defl, v, out_b)
+        assert np.array_equal(out_a, out_b)
+    assert a.switches == b.switches and a.switches > 0

@@ -442,20 +442,39 @@ class RoadScheduler:
             return math.nan, 'speed_missing'
         return self._speed, 'none'
 
+    @property
+    def packed(self):
+        """The live packed curve of the current blend (coefficient-blend sets, else None).
+
+        Updated in place by :meth:`observe`: a caller that evaluates the curve law itself
+        (a node's sample guard) may hand this very array to ``laws.commands``.
+        """
+        return self._packed
+
     def command(self, t, defl, v_d, out):
-        """Commands (N s/m) for all dampers at sample time t: arrays (m,) -> out (m,)."""
+        """Return the commands (N s/m) for all dampers at sample time t: (m,) -> out (m,).
+
+        The commands of the current weights, then :meth:`observe` of this sample.
+        """
         cset = self.cset
         if self._packed is not None:
             laws.commands(laws.CURVE, self._packed, v_d, self._zeros, self._zeros,
                           self._zeros, cset.c_min, cset.c_max, out)
         else:
             cset.evaluate(self.w, v_d, out)
+        return self.observe(t, defl, v_d, out)
+
+    def observe(self, t, defl, v_d, c):
+        """Take one answered sample: deflection, v_d and the commands c sent (m,); returns c.
+
+        Feeds the estimator, re-targets and moves the weights once (the next sample's curve).
+        """
         speed, reason = self.speed_now(t)
-        if self.estimator.update(defl, v_d, out, speed):
+        if self.estimator.update(defl, v_d, c, speed):
             self.tracker.update(t, self.estimator.gq)
         self._retarget(speed, reason)
         self._move()
-        return out
+        return c
 
     def _retarget(self, speed, reason):
         cset = self.cset
