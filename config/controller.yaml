@@ -33,6 +33,8 @@ controller_node:
     rt_mlockall: false            # lock current and future memory pages
     rt_cpus: ''                   # CPU list like 1 or 0-1 ('': every CPU)
     # Road-adaptive scheduling of a curve set (damper_control/core/road_estimate.py).
+    curve_set_file: ''            # a curve-set file to schedule ('': the curve.* parameters)
+    speed_kmh: 50.0               # km/h while /vehicle/twist has not arrived (0: no speed)
     road_schedule:
       block_s: 0.25               # s, one block estimate of Gq per block
       window_s: 4.0               # s, sliding window (mean of its block estimates)

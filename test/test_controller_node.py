@@ -480,3 +480,55 @@ def test_the_dampers_stages_are_recorded_in_a_dds_bag(tmp_path):
                     stages.append({kv.key: kv.value for kv in st.values}['stage'])
     # Clean input: the damper is ok once its first sample came (stale before).
     assert stages and stages[-1] == 'ok' and set(stages) <= {'stale', 'ok'}
+
+
+# ------------------------------------------------------------- road-adaptive curve sets
+
+def _two_class_set(tmp_path):
+    from damper_control.core import curve_set as cs_mod
+    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BE')
+    path = tmp_path / 'be.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+    return path, rows
+
+
+def test_a_curve_set_is_scheduled_and_reported(tmp_path):
+    """A curve set: the default curve until an estimate exists, reported, twist taken.
+
+    During the warm-up the node answers with the set's default curve (class E here) and
+    reports road_class / road_gq / road_switches / road_fallback; a broken speed on
+    /vehicle/twist is a fallback, not a failure.
+    """
+    from geometry_msgs.msg import TwistStamped
+    path, rows = _two_class_set(tmp_path)
+    r = _Rig([Parameter('curve_set_file', value=str(path)),
+              Parameter('speed_kmh', value=50.0)])
+    try:
+        e = rows[1][0]
+        for v in (0.1, -0.2, 0.05):
+            got = r.sample([v], [0.01])
+            assert got[0] == pytest.approx(float(e(v)), rel=1e-12)
+        st = r.node.status()
+        assert st['road_class'] == 'E' and st['road_fallback'] == 'warmup'
+        assert st['road_switches'] == '0' and st['road_gq'] == 'nan'
+        pub = r.peer.create_publisher(TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST,
+                                      ros_msgs.qos_profile('sensor'))
+        r.spin_until(lambda: pub.get_subscription_count() >= 1)
+        msg = TwistStamped()
+        msg.twist.linear.x = float('nan')  # a broken speed: the default curve, reported
+        pub.publish(msg)
+        r.spin_until(lambda: r.node._twist_seen)
+        r.sample([0.1], [0.01])
+        assert r.node.status()['road_fallback'] == 'speed_missing'
+    finally:
+        r.close()
+
+
+def test_a_curve_set_that_the_node_cannot_schedule_is_refused(tmp_path):
+    from damper_control.core import curve_set as cs_mod
+    poly = curves.PolynomialCurve(500.0, 2000.0, [1000.0, 0, 0, 0], [1000.0, 0, 0, 0])
+    path = tmp_path / 'poly.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('C', 'D'), (50.0,),
+                                                     ((poly,), (poly,))))
+    with pytest.raises(ValueError, match='multipoint'):
+        _Rig([Parameter('curve_set_file', value=str(path))])

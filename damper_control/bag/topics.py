@@ -47,6 +47,8 @@ TOPIC_BODY_ACCEL = '/suspension/body_accel'
 TOPIC_BODY_MOTION = '/suspension/body_motion'
 TOPIC_CLOCK = '/clock'
 TOPIC_DIAGNOSTICS = '/diagnostics'
+# Vehicle speed for road-adaptive scheduling: linear.x in m/s.
+TOPIC_VEHICLE_TWIST = '/vehicle/twist'
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'

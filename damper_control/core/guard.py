@@ -919,6 +919,11 @@ class SampleGuard:
             self.events.append((level, text))
 
     # -- reporting
+    @property
+    def position(self):
+        """Positions (deflections, m) of the latest sample, in damper order ``(m,)``."""
+        return self._pos
+
     def damper_stages(self):
         """Per damper ``(name, stage name)``; 'stale' before its first valid sample."""
         out = []

@@ -189,6 +189,11 @@ PARAMETERS = (
      {'read_only': True}),
     ('rt_priority', 'yaml', 'SCHED_FIFO priority of the process, applied at start (0: off)',
      {'read_only': True, 'lo': 0, 'hi': realtime.PRIORITY_MAX}),
+    ('curve_set_file', 'yaml', 'curve-set file scheduled by the online road estimate (mode '
+     "curve, multipoint cells on one breakpoint set); '' for the curve.* parameters",
+     {'read_only': True}),
+    ('speed_kmh', 'yaml', 'vehicle speed used until /vehicle/twist arrives, km/h (0: no '
+     'speed, the default curve)', {'read_only': True, 'lo': 0.0, 'hi': 300.0}),
     ('rt_mlockall', 'yaml', 'lock current and future memory pages at start',
      {'read_only': True}),
     ('rt_cpus', 'yaml', "CPU set of the process at start: a CPU list like taskset's ('1', "
@@ -228,6 +233,9 @@ class ControllerNode(LifecycleNode):
         self.state_label = 'unconfigured'
         self.config_error = ''
         self._guard = None
+        self._road = None  # the road scheduler of a curve set (None: a single curve)
+        self._twist_sub = None
+        self._twist_seen = False
         self._pending = None
         self._cmd_pub = None
         self._ride_sub = None
@@ -362,6 +370,8 @@ class ControllerNode(LifecycleNode):
             self._make_guard(law, config)
         else:
             g.replace(law, config)  # between two samples: the executor runs one callback
+        if self._road is not None:
+            self._guard.law.params = self._road.packed  # the set's blend stays in charge
         if self._ride_sub is not None:
             self._sync_body_sub(law)
         if self._watchdog is not None:
@@ -382,6 +392,14 @@ class ControllerNode(LifecycleNode):
                 self.get_logger().error(f'configure refused: {exc}')
             return TransitionCallbackReturn.FAILURE
         self._make_guard(law, config)
+        try:
+            self._road = self._make_road(law)
+        except (ValueError, OSError) as exc:
+            self.config_error = f'curve_set_file: {exc}'
+            if not self._autostarting:
+                self.get_logger().error(f'configure refused: {self.config_error}')
+            self._guard = None
+            return TransitionCallbackReturn.FAILURE
         self._warm_up()
         qos = self.get_parameter('qos').value
         depth = self.get_parameter('qos_depth').value
@@ -456,6 +474,46 @@ class ControllerNode(LifecycleNode):
             self.destroy_publisher(self._cmd_pub)
             self._cmd_pub = None
         self._guard = None
+        self._road = None
+
+    def _make_road(self, law):
+        """Return the road scheduler of ``curve_set_file`` (None if ''), its curve in law.
+
+        The guard evaluates the curve law on the scheduler's live blend (its packed array is
+        the law's parameters): the sample path is unchanged; :meth:`_publish` feeds it back.
+        """
+        path = self.get_parameter('curve_set_file').value
+        if not path:
+            return None
+        # Here only, so that a node without a set loads no simulator module (nor scipy).
+        from damper_control.core import road_estimate
+        from damper_control.core.curve_set import load_curve_set
+        from sim_plant.models import load_plant
+        cset = load_curve_set(path)
+        if law.mode != 'curve':
+            raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
+        if not cset.coefficient_blend:
+            raise ValueError(f'{path}: the node schedules multipoint cells on one breakpoint '
+                             'set only')
+        if cset.c_min < law.c_min or cset.c_max > law.c_max:
+            raise ValueError(f'{path}: limits [{cset.c_min}, {cset.c_max}] outside '
+                             f'[{law.c_min}, {law.c_max}]')
+        plant, dt = load_plant(self.get_parameter('model').value)
+        if plant.n_dampers != len(law.dampers):
+            raise ValueError(f'{path}: the model has {plant.n_dampers} dampers, the node '
+                             f'{len(law.dampers)}')
+        params = road_estimate.ScheduleParams.from_params(
+            dict(core_guard.default_values()['road_schedule']))
+        sched = road_estimate.RoadScheduler(cset, road_estimate.response_table(plant),
+                                            len(law.dampers), dt, params)
+        self._guard.law.params = sched.packed
+        return sched
+
+    def _on_twist(self, msg):
+        """Take the vehicle speed (geometry_msgs/TwistStamped linear.x, m/s)."""
+        st = msg.header.stamp
+        self._twist_seen = True
+        self._road.set_speed(st.sec + 1e-9 * st.nanosec, float(msg.twist.linear.x))
 
     def _make_guard(self, law, config):
         self._guard = SampleGuard(law, config, self._publish)
@@ -485,6 +543,12 @@ class ControllerNode(LifecycleNode):
 
     def _start_listening(self):
         self._sim = self._clock.ros_time_is_active
+        if self._road is not None:
+            from geometry_msgs.msg import TwistStamped
+            self._speed_param = self.get_parameter('speed_kmh').value / 3.6
+            self._twist_sub = self.create_subscription(
+                TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST, self._on_twist,
+                ros_msgs.qos_profile('sensor', ros_msgs.SENSOR_DEPTH))
         self._ride_sub = self.create_subscription(
             self._JointState, ros_msgs.TOPIC_RIDE_HEIGHT, self._on_ride, self._sub_qos,
             raw=True)
@@ -497,7 +561,7 @@ class ControllerNode(LifecycleNode):
             self._gate.cancel()
             self.destroy_timer(self._gate)
             self._gate = None
-        for attr in ('_ride_sub', '_body_sub'):
+        for attr in ('_ride_sub', '_body_sub', '_twist_sub'):
             sub = getattr(self, attr)
             if sub is not None:
                 self.destroy_subscription(sub)
@@ -516,6 +580,13 @@ class ControllerNode(LifecycleNode):
     def _publish(self, stamp, out):
         """Publish one command message (the guard's emit)."""
         self._cmd_pub.publish(self._cmd_layout.encode(stamp, (), (), out))
+        road = self._road
+        if road is not None:
+            t = stamp * 1e-9
+            if not self._twist_seen:
+                road.set_speed(t, self._speed_param)
+            g = self._guard
+            road.observe(t, g.position, g.v, out)
 
     def _rx(self):
         # The node clock of the watchdog: the system clock unless simulation time runs
@@ -668,6 +739,10 @@ class ControllerNode(LifecycleNode):
             'body_stale': str(g.body_stale), 'velocity_estimated': str(g.estimated),
             'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
             else 'false'})
+        road = self._road
+        if road is not None:
+            out.update({'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
+                        'road_switches': str(road.switches), 'road_fallback': road.fallback})
         for cause, n in g.faults.items():
             out[f'fault.{cause}'] = str(n)
         for i, (name, stage) in enumerate(g.damper_stages()):

@@ -22,7 +22,7 @@ from damper_control.bag.topics import (  # noqa: F401
     DIAGNOSTIC_ARRAY, DIAGNOSTICS_DEPTH, FRAME_ID, JOINT_STATE, NS_PER_S, RECORDER_DEPTH,
     RUN_DEPTH, RUN_TOPICS, SENSOR_DEPTH, stamp_ns, stamp_of, TOPIC_BODY_ACCEL,
     TOPIC_BODY_MOTION, TOPIC_CLOCK, TOPIC_DAMPING_CMD, TOPIC_DIAGNOSTICS, TOPIC_RIDE_HEIGHT,
-    TOPIC_TYPES)
+    TOPIC_TYPES, TOPIC_VEHICLE_TWIST)
 
 
 # ------------------------------------------------------------------------------ QoS
