@@ -141,7 +141,8 @@ def prepare(args):
     if drive.is_scheduled(filled):
         if args.transport != 'inproc':
             raise errors.UsageError(f'--curve {scn.curve}: a curve set runs with --transport '
-                                    'inproc (the controller node does not schedule sets yet)')
+                                    'inproc (run_ros does not pass the set and the speed to '
+                                    'the nodes yet)')
         drive.load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
