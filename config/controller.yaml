@@ -32,3 +32,14 @@ controller_node:
     rt_priority: 0                # SCHED_FIFO priority 1..98 (0: normal scheduling)
     rt_mlockall: false            # lock current and future memory pages
     rt_cpus: ''                   # CPU list like 1 or 0-1 ('': every CPU)
+    # Road-adaptive scheduling of a curve set (damper_control/core/road_estimate.py).
+    curve_set_file: ''            # a curve-set file to schedule ('': the curve.* parameters)
+    speed_kmh: 50.0               # km/h while /vehicle/twist has not arrived (0: no speed)
+    road_schedule:
+      block_s: 0.25               # s, one block estimate of Gq per block
+      window_s: 4.0               # s, sliding window (mean of its block estimates)
+      hysteresis: 0.15            # class units beyond a class band before the class changes
+      dwell_s: 2.0                # s, least time between class changes (<= 30 per minute)
+      blend_s: 1.0                # s, a change of curve is spread over this time
+      speed_timeout_s: 0.5        # s, a speed older than this is stale (fallback)
+      min_speed_kmh: 5.0          # km/h, slower counts as no speed (fallback)

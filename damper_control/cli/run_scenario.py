@@ -13,7 +13,7 @@ import time
 from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
 from damper_control.ros.transport import PACES
-from damper_control.tools import analysis
+from damper_control.tools import analysis, drive
 from damper_control.tools.scenario import (load_scenario_plant, prepare_inproc, Scenario,
                                            ScenarioError, STRATEGIES, strategy_law)
 from sim_plant.models import MODELS
@@ -27,6 +27,10 @@ ONLY_WITH = (
     ('--sweep-f-end', 'sweep_f_end', '--road sweep', lambda a: a.road == 'sweep'),
     ('--road-grade', 'road_grade', '--road iso', lambda a: a.road != 'sweep'),
     ('--pace', 'pace', '--transport ros', lambda a: a.transport == 'ros'),
+    ('--road-grade', 'road_grade', 'no --route', lambda a: a.route is None),
+    ('--speed-kmh', 'speed_kmh', 'no --route', lambda a: a.route is None),
+    ('--duration', 'duration', 'no --route', lambda a: a.route is None),
+    ('--road', 'road', 'no --route', lambda a: a.route is None),
 )
 
 
@@ -49,6 +53,8 @@ def build_parser():
                    f'{_default("road_grade")}')
     p.add_argument('--speed-kmh', type=float, help=_default('speed_kmh'))
     p.add_argument('--duration', type=float, help=f's {_default("duration")}')
+    p.add_argument('--route', help='route file (config/routes/*.yaml): segments of road class '
+                   'and speed; sets the road, speed and duration')
     p.add_argument('--seed', type=int, help=_default('seed'))
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
     p.add_argument('--sweep-amplitude', type=float, help=f'm, for --road sweep '
@@ -123,7 +129,7 @@ def _overrides(items):
 
 SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
                     'speed_kmh', 'duration', 'seed', 'dt', 'sweep_amplitude', 'sweep_f_start',
-                    'sweep_f_end')
+                    'sweep_f_end', 'route')
 
 
 def scenario_from_args(args):
@@ -170,6 +176,13 @@ def prepare(args):
     check_no_effect(args)
     check_out(args.out, args.overwrite)
     plant, filled = load_scenario_plant(scn)
+    if drive.is_scheduled(filled):
+        if args.transport != 'inproc':
+            raise errors.UsageError(f'--curve {scn.curve}: a curve set runs with --transport '
+                                    'inproc (run_ros does not pass the set and the speed to '
+                                    'the nodes yet)')
+        drive.load_schedule(filled, plant)
+        return scn
     desc = strategy_law(filled, plant)[2]
     if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
             and not plant.position_noise_std):
@@ -187,11 +200,18 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """Run a scenario and record it: ``-> (metrics dict, run info dict)``."""
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
-        from damper_control.bag.run_bag import write_stream_bag
-        # Simulated in parts streamed into the bag; the metrics' series as the bag holds
-        # them, without reading the messages back (a few % of their memory).
-        result = prepare_inproc(scn)
-        _, series = write_stream_bag(out, result, overwrite=overwrite, series=True)
+        from damper_control.bag.run_bag import write_run_bag, write_stream_bag
+        if drive.is_scheduled(scn):
+            # A road-adaptive drive: the scheduler runs step by step, in one part.
+            result, trace = drive.run_scheduled(scn)
+            info['road_switches'] = trace.switches
+            write_run_bag(out, result, overwrite=overwrite)
+            series = read_series(out)
+        else:
+            # Simulated in parts streamed into the bag; the metrics' series as the bag holds
+            # them, without reading the messages back (a few % of their memory).
+            result = prepare_inproc(scn)
+            _, series = write_stream_bag(out, result, overwrite=overwrite, series=True)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:

@@ -260,6 +260,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'sweep_amplitude': float(scn.sweep_amplitude),
         'sweep_f_start': float(scn.sweep_f_start), 'sweep_f_end': float(scn.sweep_f_end),
         'pace': pace, 'reference_damping': [float(x) for x in c_ref],
+        'route': '' if scn.route is None else os.path.abspath(scn.route),
         'wait_ride_height_subscribers': 2, 'wait_record_subscribers': 1,
         'progress_interval': 0.5, 'cmd_qos': 'reliable' if qos == 'reliable' else 'sensor',
         'command_timeout': 1.0, 'max_consecutive_timeouts': 100,
