@@ -25,6 +25,7 @@ setup(
          + _files('config/curves/*.csv')),
         ('share/' + package_name + '/config/routes', _files('config/routes/*.yaml')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
+        ('share/' + package_name + '/config/dampers', _files('config/dampers/*.yaml')),
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
