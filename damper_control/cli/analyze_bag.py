@@ -318,11 +318,9 @@ def _analyse(args):
         docs = {p: dict(m, context=ctx) for p, ctx, m in rows}
         print(json.dumps(docs[rows[0][0]] if len(rows) == 1 else docs, indent=2,
                          sort_keys=True))
-    elif len(rows) == 1:
-        print(format_metrics(*rows[0]))
     else:
-        print(format_table(rows))
-        for path, m in rows:
+        print(format_metrics(*rows[0]) if len(rows) == 1 else format_table(rows))
+        for path, _, m in rows:
             if 'segments' in m:
                 print(f'\nsegments of {path}:')
                 for s in m['segments']:

@@ -14,7 +14,6 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from rclpy.exceptions import InvalidParameterValueException  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
@@ -75,7 +74,7 @@ def rig():
 
 # The ranges the node states for its numeric parameters (inclusive).
 RANGES = {
-    'speed_kmh': (0.1, 500.0), 'duration': (0.001, 1.0e6), 'seed': (0, 2 ** 31 - 1),
+    'speed_kmh': (0.1, 500.0), 'duration': (0.01, 1.0e6), 'seed': (0, 2 ** 31 - 1),
     'dt': (0.0, 0.01), 'sweep_amplitude': (0.0, 1.0), 'sweep_f_start': (0.001, 1e3),
     'sweep_f_end': (0.001, 1e3), 'command_timeout': (0.0001, 60.0),
     'startup_timeout': (0.0, 3600.0), 'wait_ride_height_subscribers': (0, 100),
@@ -129,7 +128,9 @@ def test_a_change_through_the_service_is_refused_and_nothing_changes(rig, param_
     ('speed_kmh', 1000.0), ('speed_kmh', 0.0), ('dt', 0.02), ('seed', -1),
     ('command_timeout', 0.0), ('qos_depth', 0)])
 def test_an_out_of_range_parameter_is_refused_at_start(name, value):
-    with pytest.raises(InvalidParameterValueException, match=name):
+    # A ValueError naming the parameter (the scenario's message for scenario fields), which
+    # node_main turns into one line and exit 2.
+    with pytest.raises(ValueError, match=name):
         _Rig([Parameter(name, value=value)])
 
 
@@ -139,7 +140,7 @@ def test_an_out_of_range_parameter_is_refused_at_start(name, value):
     ('reference_damping', [1000.0, math.nan], 'reference_damping'),
     ('plant_overrides', ['quarter_car.mass=3'], "no parameter 'mass'"),
     ('plant_overrides', ['quarter_car.sprung_mass'], 'is not SECTION.NAME=NUMBER'),
-    ('model', 'bus', "model 'bus'"),
+    ('model', 'bus', "model.*'bus'"),
     ('road_grade', 'Z', "road grade 'Z'"),
     ('publish_first', 'clock', 'publish_first'),
     ('cmd_qos', 'fast', 'cmd_qos'),
@@ -151,7 +152,7 @@ def test_a_parameter_that_makes_no_sense_is_refused_at_start(name, value, words)
 
 def test_a_refused_plant_process_exits_2_with_one_line(launcher):
     # Two at once (a declared range, the model config), started in parallel.
-    cases = {'speed_kmh:=1000.0': 'speed_kmh out of range',
+    cases = {'speed_kmh:=1000.0': '(speed_kmh): 1000.0 km/h: expected a number in',
              'plant_overrides:=[quarter_car.sprung_mass=-1.0]': 'quarter_car.sprung_mass'}
     procs = {arg: launcher.node('plant_node', arg) for arg in cases}
     for arg, words in cases.items():

@@ -20,7 +20,8 @@ from damper_control.core import laws
 from damper_control.core.paths import config_path
 from damper_control.tools import scenario as sc
 from damper_control.tools.scenario import (build_road, load_scenario_plant, reference_for,
-                                           run_inproc, Scenario, sensor_noise, strategy_law)
+                                           run_inproc, Scenario, ScenarioError, sensor_noise,
+                                           strategy_law)
 from sim_plant.road import gq
 
 
@@ -87,10 +88,16 @@ def test_a_passive_run_has_the_lyapunov_stationary_rms():
 
 # ------------------------------------------------------------------ strategies
 
+@pytest.mark.parametrize('passive_c', [5000.0, 0.0])
+def test_a_passive_c_outside_the_damper_is_refused_not_clamped(passive_c):
+    with pytest.raises(ScenarioError, match='outside the damper of quarter_car'):
+        load_scenario_plant(Scenario(strategy='passive', passive_c=passive_c))
+
+
 @pytest.mark.parametrize('strategy, passive_c, want', [
-    ('passive', 1000.0, 1000.0), ('passive', 5000.0, C_MAX), ('passive', 0.0, C_MIN),
+    ('passive', 1000.0, 1000.0), ('passive', C_MAX, C_MAX), ('passive', C_MIN, C_MIN),
     ('passive_min', None, C_MIN), ('passive_max', None, C_MAX)])
-def test_passive_strategies_are_clamped_to_the_damper_of_the_config(strategy, passive_c, want):
+def test_passive_strategies_take_the_damper_of_the_config(strategy, passive_c, want):
     scn = Scenario(strategy=strategy, passive_c=passive_c)
     plant, scn = load_scenario_plant(scn)
     law, params, desc = strategy_law(scn, plant)
