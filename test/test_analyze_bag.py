@@ -139,7 +139,7 @@ def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds
     out = tmp_path / 'rec'
     assert analyze_bag.main([str(path), '--recover', str(out)]) == 0
     err = capsys.readouterr().err
-    assert 'recovery: 2000 messages' in err
+    assert 'recovered 2000 messages' in err
     assert 'no /suspension/body_accel' in err and 'the recovery into' in err
     # A recovery that fails (the destination is taken) is exit 1.
     assert analyze_bag.main([str(path), '--recover', str(out)]) == 1

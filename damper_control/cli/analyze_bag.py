@@ -350,7 +350,7 @@ def _main(argv):
     if len(args.bags) != 1:
         parser.error('--recover takes one bag')
     n = recover_bag(args.bags[0], args.recover)  # a failed recovery: exit 1
-    print(f'analyze_bag: recovery: {n} messages rewritten into {args.recover}',
+    print(f'analyze_bag: recovery: recovered {n} messages into {args.recover}',
           file=sys.stderr)
     args.bags = [args.recover]
     try:
