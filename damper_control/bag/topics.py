@@ -49,6 +49,8 @@ TOPIC_CLOCK = '/clock'
 TOPIC_DIAGNOSTICS = '/diagnostics'
 # analyze_bag --replay --out: the replayed commands, next to the recorded damping_cmd
 TOPIC_REPLAY_CMD = '/suspension/damping_cmd_replay'
+# Vehicle speed for road-adaptive scheduling: linear.x in m/s.
+TOPIC_VEHICLE_TWIST = '/vehicle/twist'
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'

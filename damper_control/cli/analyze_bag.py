@@ -322,6 +322,13 @@ def _analyse(args):
         print(format_metrics(*rows[0]))
     else:
         print(format_table(rows))
+        for path, m in rows:
+            if 'segments' in m:
+                print(f'\nsegments of {path}:')
+                for s in m['segments']:
+                    print(f'  {s["t_start"]:6.1f}-{s["t_end"]:6.1f} s  class {s["grade"]} '
+                          f'{s["speed_kmh"]:5.1f} km/h  Wk RMS {s.get("wk_rms", float("nan")):.4f}'
+                          f' m/s^2  travel RMS {1000 * s.get("travel_rms", float("nan")):.1f} mm')
     return 0
 
 

@@ -16,6 +16,15 @@ A curve that misses its constraints is written as ``FILE.partial.yaml`` (``feasi
 false``), not as ``FILE``, unless ``--allow-infeasible``. An existing ``FILE`` is replaced
 only with ``--overwrite``.
 
+Curve sets: ``--speeds 30,50,70,90`` with ``--grades B,C,D,E`` optimizes every (class,
+speed) cell, one after the other (each through the executor of ``--workers`` / ``--dask``,
+progress ``cell i/n``), writes each cell's curve and history to ``FILE.cells/`` and then the
+curve set ``FILE`` (:mod:`damper_control.core.curve_set`): the cells, the constraint they
+meet (``--max-travel-rms``, ``--max-tyre-load-rms``) and each cell's provenance. A cell
+file already complete for the same command (``--note``, ``--overwrite``, ``--quiet`` aside)
+is reused: a stopped grid resumes. A cell that misses its constraints leaves the set
+unwritten (exit 1) unless ``--allow-infeasible``.
+
 Exit codes (damper_control.cli.errors): 0 done; 1 done but some curve misses its
 constraints, or an error (one line; ``--debug`` for the traceback); 2 bad argument or
 unwritable output (before any work); 130 interrupted (Ctrl-C) or 143 terminated (SIGTERM):
@@ -39,12 +48,12 @@ import time
 import numpy as np
 
 from damper_control.cli import errors
-from damper_control.core import curves
+from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import objective as obj_mod, pso
 from damper_control.tools.scenario import (load_scenario_plant, memory_budget, n_steps_of,
                                            run_bytes, Scenario, ScenarioError, size_error)
-from sim_plant.models import MODELS
+from sim_plant.models import load_plant, MODELS
 from sim_plant.road import gq
 
 SCHEDULES = ('paper', 'linear', 'constant', 'ours')
@@ -71,6 +80,12 @@ def build_parser():
     p.add_argument('--grades', help='comma-separated classes, one curve each, e.g. B,C,D,E '
                    '(replaces --road-grade; --out may contain {grade})')
     p.add_argument('--speed-kmh', type=float, default=50.0)
+    p.add_argument('--speeds', help='comma-separated speeds (km/h): optimize a curve set, one '
+                   'cell per (grade, speed), written to --out as one curve-set file')
+    p.add_argument('--note', help='curve set: a remark kept in the provenance (e.g. why the '
+                   'budget is reduced); it does not change the optimization')
+    p.add_argument('--default-grade', default='D',
+                   help='curve set: the fallback class (default D; must be one of --grades)')
     p.add_argument('--duration', type=float, default=50.0, help='s of road per evaluation')
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
     p.add_argument('--discard', type=float, default=None,
@@ -241,6 +256,50 @@ def check_problem(args, grades):
     if need > budget:
         raise UsageError(f'--particles {args.particles} with --road-seeds {args.road_seeds} '
                          f'over {n_steps_of(scn)} samples: {size_error(need, budget)}')
+
+
+def _speeds(args):
+    out = []
+    for item in args.speeds.split(','):
+        try:
+            v = float(item)
+        except ValueError:
+            raise UsageError(f'--speeds: {item!r} is not a number (km/h)') from None
+        if not (math.isfinite(v) and v > 0):
+            raise UsageError(f'--speeds: {item!r} must be > 0 km/h')
+        out.append(v)
+    if any(b <= a for a, b in zip(out, out[1:])):
+        raise UsageError(f'--speeds {args.speeds}: must be increasing')
+    return out
+
+
+def cell_paths(out, grade, speed):
+    """``-> (cell yaml, history csv, partial yaml)`` of one cell of a curve set ``out``."""
+    path = os.path.join(_stem(out) + '.cells', cs_mod.cell_key(grade, speed) + '.yaml')
+    return path, _stem(path) + '.history.csv', _stem(path) + '.partial.yaml'
+
+
+def validate_set(args):
+    """Check a curve-set run; ``-> [(grade, speed, paths)]`` (creates ``FILE.cells/``)."""
+    grades = _grades(args)
+    speeds = _speeds(args)
+    if args.default_grade.strip().upper() not in grades:
+        raise UsageError(f'--default-grade {args.default_grade}: not one of --grades')
+    if '{grade}' in args.out:
+        raise UsageError('--out: a curve set is one file; {grade} is not allowed with --speeds')
+    _check_writable(args.out, args.overwrite)
+    cells_dir = _stem(args.out) + '.cells'
+    try:
+        os.makedirs(cells_dir, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f'--out {args.out}: cannot create {cells_dir} ({exc.strerror})') \
+            from None
+    cells = [(g, s, cell_paths(args.out, g, s)) for g in grades for s in speeds]
+    for _, _, paths in cells:
+        for path in paths:
+            # Cell files of an earlier run are reused or replaced: they belong to the set.
+            _check_writable(path)
+    return cells
 
 
 def pso_options(args):
@@ -522,6 +581,96 @@ class Reported(errors.Interrupted):
     """An interruption whose outcome was already reported (what was saved, where)."""
 
 
+# Options that change no result: a cell made without them is reused with them.
+NO_RESULT_OPTIONS = {'--note': 1, '--overwrite': 0, '--quiet': 0}
+
+
+def _result_command(command):
+    """Return a command line without the options that change no result (``--note`` etc.)."""
+    out = []
+    skip = 0
+    for part in shlex.split(command):
+        if skip:
+            skip -= 1
+        elif part in NO_RESULT_OPTIONS:
+            skip = NO_RESULT_OPTIONS[part]
+        elif not part.startswith('--note='):
+            out.append(part)
+    return ' '.join(shlex.quote(p) for p in out)
+
+
+def _reusable(path, command):
+    """Return the provenance of a complete cell file written by the same command, else None.
+
+    The same command but for :data:`NO_RESULT_OPTIONS` (a note, --overwrite, --quiet).
+    """
+    if not os.path.exists(path):
+        return None
+    try:
+        _, prov = curves.load_curve(path)
+    except curves.CurveError:
+        return None
+    same = _result_command(str(prov.get('command', ''))) == _result_command(command)
+    return prov if prov.get('complete') and same else None
+
+
+def optimize_set(args, cells, executor, command, err):
+    """Optimise every cell, then write the set: ``-> CurveSet``, None if a cell is infeasible.
+
+    An infeasible cell (kept as its ``.partial.yaml``) leaves the set unwritten unless
+    ``--allow-infeasible``.
+    """
+    grades = _grades(args)
+    speeds = _speeds(args)
+    cell_prov = {}
+    missing = []
+    for i, (grade, speed, paths) in enumerate(cells):
+        label = f'cell {i + 1}/{len(cells)} ({grade}, {speed:g} km/h)'
+        prov = _reusable(paths[0], command)
+        path = paths[0]
+        if prov is None:
+            err.write(f'optimize_curve: {label}\n')
+            err.flush()
+            cell_args = argparse.Namespace(**dict(vars(args), speed_kmh=speed, overwrite=True))
+            prov, path = optimize_grade(cell_args, grade, paths, executor, command, err)
+        else:
+            err.write(f'optimize_curve: {label} reused from {path}\n')
+        if path != paths[0]:
+            missing.append(label)
+        cell_prov[cs_mod.cell_key(grade, speed)] = prov
+        print(f'{label}: ' + _summary(grade, prov, path))
+        sys.stdout.flush()
+    if missing:
+        err.write(f'optimize_curve: {args.out} not written: {", ".join(missing)} miss their '
+                  f'constraints (--allow-infeasible keeps them in the set)\n')
+        return None
+    rows = tuple(tuple(curves.load_curve(cell_paths(args.out, g, s)[0])[0] for s in speeds)
+                 for g in grades)
+    constraint = {k: float(getattr(args, k)) for k in ('max_travel_rms', 'max_tyre_load_rms')
+                  if getattr(args, k) is not None}
+    first = next(iter(cell_prov.values()))
+    prov = {'generator': 'optimize_curve', 'command': command, 'model': args.model,
+            'form': args.form, 'date': datetime.now(timezone.utc).replace(
+                microsecond=0).isoformat(),
+            'all_feasible': all(bool(p['feasible']) for p in cell_prov.values()),
+            'cells_dir': os.path.basename(_stem(args.out) + '.cells'),
+            'pso_iterations': first['pso_iterations'], 'pso_particles': first['pso_particles'],
+            'duration_s': first['duration_s'], 'road_seeds': first['road_seeds'],
+            'cost': first['cost']}
+    if args.note:
+        prov['note'] = args.note
+    if constraint:
+        prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
+    cset = cs_mod.CurveSet(tuple(grades), speeds, rows, args.default_grade.strip().upper(),
+                           None, constraint, prov, cell_prov)
+    header = (f'Curve set found by optimize_curve ({prov["date"]}): {args.model}, {args.form}, '
+              f'classes {",".join(grades)} x {",".join(f"{s:g}" for s in speeds)} km/h.\n'
+              f'Cells and histories: {prov["cells_dir"]}/. Reproduce with:\n{command}')
+    cs_mod.save_curve_set(args.out, cset, header=header,
+                          dampers=load_plant(args.model)[0].damper_names)
+    return cset
+
+
 def main(argv=None):
     """Console entry point; returns the exit code."""
     return errors.run_tool(PROG, _main, argv, usage=(obj_mod.ObjectiveError,))
@@ -531,12 +680,20 @@ def _main(argv):
     args = build_parser().parse_args(argv)
     err = sys.stderr
     grades, paths = validate(args)
+    cells = validate_set(args) if args.speeds is not None else None
     executor = obj_mod.make_executor(args.workers, args.dask)
     command = 'optimize_curve ' + ' '.join(
         shlex.quote(a) for a in argv if a != errors.DEBUG_OPTION)
     status = errors.EXIT_OK
     try:
         with executor:
+            if cells is not None:
+                cset = optimize_set(args, cells, executor, command, err)
+                if cset is None:
+                    return errors.EXIT_ERROR
+                print(f'curve set {",".join(cset.grades)} x {cset.speeds_kmh.tolist()} km/h: '
+                      f'wrote {args.out}')
+                return status
             for grade in grades:
                 prov, path = optimize_grade(args, grade, paths[grade], executor, command, err)
                 print(_summary(grade, prov, path))

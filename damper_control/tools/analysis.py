@@ -220,6 +220,11 @@ def bag_metrics(path, discard_s=0.0):
     m['complete'] = complete and not damaged
     m['warnings'] = damaged + notes
     m['metric'] = metric_name(m)
+    route = json.loads(custom.get('damper_control.scenario', '{}')).get('route')
+    if route:
+        # A route bag: metrics per segment, from the route file the run named.
+        from sim_plant.road import load_route
+        m['segments'] = segment_metrics(series, load_route(route), discard_s)
     if 'duration' in meta and isinstance(meta['duration'], dict):
         m['recorded_duration_s'] = meta['duration'].get('nanoseconds', 0) / 1e9
     return run_context(meta), m
@@ -285,3 +290,31 @@ def compare_groups(rows, refs=None):
             entry['changes'][ref_name] = ch
         table.append(entry)
     return table, list(references), problems
+
+
+def segment_metrics(series, route, discard_s=0.0):
+    """Metrics per segment of a route run: ``-> [dict]``, one per segment in order.
+
+    Each: ``grade``, ``speed_kmh``, ``t_start``/``t_end`` (s), ``wk_rms`` (Wk-weighted RMS of
+    the heave acceleration, filtered over the whole run and cut to the segment: no filter
+    start-up inside a segment), ``travel_rms`` (the largest deflection RMS over the dampers,
+    m) and ``samples``. The first ``discard_s`` of the run are left out of every segment.
+    """
+    t = np.asarray(series['accel_t'], dtype=np.float64)
+    fs = sample_rate(t)
+    t_rel = t - t[0]
+    heave = metrics.weight(np.asarray(series['accel_linear'], dtype=np.float64)[:, 2], fs,
+                           'Wk')
+    pos = np.asarray(series.get('position', np.empty((0, 0))), dtype=np.float64)
+    out = []
+    for seg, t0 in zip(route.segments, route.starts()):
+        t1 = t0 + seg.duration_s
+        sel = (t_rel >= max(t0, discard_s) - 0.5 / fs) & (t_rel < t1 - 0.5 / fs)
+        row = {'grade': seg.grade, 'speed_kmh': seg.speed_kmh, 't_start': float(t0),
+               't_end': float(t1), 'samples': int(np.sum(sel))}
+        if row['samples']:
+            row['wk_rms'] = float(metrics.rms(heave[sel]))
+            if pos.size:
+                row['travel_rms'] = float(np.max(metrics.rms(pos[sel].T)))
+        out.append(row)
+    return out

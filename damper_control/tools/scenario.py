@@ -108,6 +108,7 @@ class Scenario:
     sweep_f_start: float = 0.5
     sweep_f_end: float = 20.0
     plant_overrides: tuple = ()
+    route: str = None
 
     def __post_init__(self):
         def choice(field, options):
@@ -149,6 +150,25 @@ class Scenario:
                 raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
                                     'number')
         object.__setattr__(self, 'plant_overrides', pairs)
+        if self.route is not None:
+            if not isinstance(self.route, (str, os.PathLike)) or not os.fspath(self.route):
+                raise ScenarioError('route', f'{self.route!r}: expected a file name')
+            try:
+                spec = roads.load_route(os.fspath(self.route))
+            except ValueError as exc:
+                raise ScenarioError('route', str(exc)) from None
+            # A route sets the road: its duration, first class and speed (for the reports).
+            first = spec.segments[0]
+            object.__setattr__(self, 'route', os.fspath(self.route))
+            object.__setattr__(self, 'road', 'iso')
+            object.__setattr__(self, 'duration', spec.duration)
+            object.__setattr__(self, 'road_grade', first.grade)
+            object.__setattr__(self, 'speed_kmh', first.speed_kmh)
+
+    @property
+    def route_spec(self):
+        """The :class:`sim_plant.road.Route` of the route file (None without a route)."""
+        return None if self.route is None else roads.load_route(self.route)
 
     @property
     def speed(self):
@@ -286,6 +306,8 @@ def build_road(scn, plant):
     front axle at t = 0 and later axles after their delay (flat road, 0 m, before it).
     """
     n_steps = int(round(scn.duration / scn.dt))
+    if scn.route is not None:
+        return _route_road(scn, plant, n_steps)
     delays = [d / scn.speed for d in plant.road_delays]
     pre = max(delays)
     rng = np.random.default_rng(scn.seed)
@@ -303,6 +325,30 @@ def build_road(scn, plant):
         wheels[:, cols] = roads.sample_delayed(track, [delays[i] for i in cols], scn.dt,
                                                pre)[:n_steps + 1]
     return wheels
+
+
+def _route_road(scn, plant, n_steps):
+    """Road of a route scenario (:func:`sim_plant.road.route_road`): ``-> (N + 1, r)``."""
+    route = scn.route_spec
+    pre = max(plant.road_delays) / route.segments[0].speed
+    tracks, x, _ = roads.route_road(route, scn.dt, np.random.default_rng(scn.seed), plant.road,
+                                    pre, plant.n_tracks)
+    n_pre = tracks.shape[1] - (n_steps + 1)
+    wheels = np.empty((n_steps + 1, plant.n_road))
+    for index in range(plant.n_tracks):
+        cols = [i for i, t in enumerate(plant.road_tracks) if t == index]
+        wheels[:, cols] = roads.sample_route(tracks[index], x, n_pre,
+                                             [plant.road_delays[i] for i in cols])[:n_steps + 1]
+    return wheels
+
+
+def vehicle_speed(scn, n_steps):
+    """Vehicle speed at every sample (m/s): ``-> (n_steps,)`` (the route's, else constant)."""
+    if scn.route is None:
+        return np.full(n_steps, scn.speed)
+    route = scn.route_spec
+    seg = route.segment_index(np.arange(n_steps) * scn.dt)
+    return np.array([s.speed for s in route.segments])[seg]
 
 
 def sensor_noise(scn, plant, n_steps):
@@ -345,12 +391,70 @@ def reference_for(plant, law, params):
     return np.full((1, plant.n_dampers), float(c))
 
 
-def run_inproc(scn):
-    """Run a scenario in this process with the batched kernel: ``-> InprocRun``."""
+# Steps per part of a streamed run (~16 s at 1 kHz): a few MB of series for the truck.
+CHUNK_STEPS = 1 << 14
+
+
+@dataclass(frozen=True)
+class InprocStream:
+    """A run prepared to be simulated in parts (:meth:`parts`): everything but the series.
+
+    The filled scenario, its plant and law, its road ``(N + 1, r)`` and the sensor noise
+    the law sees (v_noise, p_noise: (N, m)).
+    """
+
+    scenario: Scenario
+    plant: object
+    law: int
+    params: np.ndarray
+    description: dict
+    road: np.ndarray
+    v_noise: np.ndarray
+    p_noise: np.ndarray
+
+    @property
+    def n_steps(self):
+        """Number of samples N of the run."""
+        return self.road.shape[0] - 1
+
+    def simulate(self, k0=0, k1=None, x0=None, c0=None):
+        """Simulate samples k0..k1-1 from x0, c0 (None: the run's start): ``-> SimResult``."""
+        k1 = self.n_steps if k1 is None else k1
+        return simulate_batch(self.plant, self.scenario.dt, self.road[k0:k1 + 1], self.law,
+                              self.params[None, :], v_noise=self.v_noise[k0:k1],
+                              c_ref=reference_for(self.plant, self.law, self.params), x0=x0,
+                              c0=c0, k0=k0)
+
+    def parts(self, n_steps=CHUNK_STEPS):
+        """Yield the run as consecutive :class:`SimResult` parts of at most n_steps samples.
+
+        Each part starts where the last ended (state and damping in effect), so the parts
+        are the single pass's series cut up, bit for bit; only one part is held at a time.
+        """
+        if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 1:
+            raise ValueError(f'n_steps: expected an integer >= 1, got {n_steps!r}')
+        x0 = c0 = None
+        for k0 in range(0, self.n_steps, n_steps):
+            res = self.simulate(k0, min(self.n_steps, k0 + n_steps), x0, c0)
+            x0, c0 = res.x_end[0], res.applied_end[0]
+            yield res
+
+
+def prepare_inproc(scn):
+    """Build plant, law, road and noise of a scenario: ``-> InprocStream``."""
     plant, scn = load_scenario_plant(scn)
     law, params, desc = strategy_law(scn, plant)
     z = build_road(scn, plant)
     v_noise, p_noise = sensor_noise(scn, plant, z.shape[0] - 1)
-    res = simulate_batch(plant, scn.dt, z, law, params[None, :], v_noise=v_noise,
-                         c_ref=reference_for(plant, law, params))
-    return InprocRun(scn, plant, law, params, desc, res, v_noise, p_noise)
+    return InprocStream(scn, plant, law, params, desc, z, v_noise, p_noise)
+
+
+def run_inproc(scn):
+    """Run a scenario in this process with the batched kernel, in one pass: ``-> InprocRun``.
+
+    Holds the whole series; :func:`prepare_inproc` and :meth:`InprocStream.parts` run it
+    in parts of bounded size with the same bits.
+    """
+    st = prepare_inproc(scn)
+    return InprocRun(st.scenario, st.plant, st.law, st.params, st.description, st.simulate(),
+                     st.v_noise, st.p_noise)
