@@ -75,7 +75,7 @@ def rig():
 # The ranges the node states for its numeric parameters (inclusive).
 RANGES = {
     'speed_kmh': (0.1, 500.0), 'duration': (0.01, 1.0e6), 'seed': (0, 2 ** 31 - 1),
-    'dt': (0.0, 0.01), 'sweep_amplitude': (0.0, 1.0), 'sweep_f_start': (0.001, 1e3),
+    'dt': (0.0, 0.01), 'sweep_amplitude': (1e-06, 1.0), 'sweep_f_start': (0.001, 1e3),
     'sweep_f_end': (0.001, 1e3), 'command_timeout': (0.0001, 60.0),
     'startup_timeout': (0.0, 3600.0), 'wait_ride_height_subscribers': (0, 100),
     'wait_record_subscribers': (0, 100), 'max_consecutive_timeouts': (0, 10 ** 9),
