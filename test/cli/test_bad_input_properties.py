@@ -12,13 +12,15 @@ every size. The examples are derandomized and bounded (the machine has 2 cores).
 """
 
 import os
+import shutil
 import tempfile
 
 from hypothesis import HealthCheck, settings, strategies as st
 from hypothesis import given
+import pytest
 
 from damper_control.bag import read_series
-from damper_control.cli import demo, optimize_curve, run_scenario
+from damper_control.cli import analyze_bag, demo, optimize_curve, run_scenario
 from damper_control.core import curves
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -262,3 +264,52 @@ DEMO_WILD = {
 @given(data=st.data())
 def test_demo_any_arguments(capsys, data):
     _try(capsys, data, demo.main, DEMO_VALID, DEMO_WILD, default_out=True)
+
+
+# ---------------------------------------------------------------------- analyze_bag
+
+AB_WILD = {
+    '--json': FLAG,
+    '--discard': either(small(0.0, 0.1), ANY_NUMBER),
+    '--compare': FLAG,
+    '--ref': paths('bag', 'cut_bag', 'dir', 'file', 'missing_parent', 'empty'),
+    '--replay': FLAG,
+    '--curve': paths('curve', 'truck_curve', 'junk_yaml', 'dir', 'file', 'empty'),
+    '--mode': st.sampled_from(['curve', 'skyhook', 'passive', 'pid', '']),
+    '--out': OUT_PLACES,
+    '--overwrite': FLAG,
+    '--recover': OUT_PLACES,
+    '--plot': OUT_PLACES,
+}
+
+
+@pytest.fixture(scope='module')
+def small_bag(tmp_path_factory):
+    """Write a finished 0.2 s inproc bag and a copy of it cut in the middle of its .mcap."""
+    root = tmp_path_factory.mktemp('ab_bags')
+    assert run_scenario.main(['--strategy', 'skyhook', '--transport', 'inproc',
+                              '--duration', '0.2', '--out', str(root / 'bag')]) == 0
+    shutil.copytree(root / 'bag', root / 'cut_bag')
+    (mcap,) = (root / 'cut_bag').glob('*.mcap')
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[:len(data) // 2])  # keeps the file name of the bag it came from
+    return root
+
+
+@SETTINGS
+@given(data=st.data())
+def test_analyze_bag_any_arguments(capsys, data, small_bag):
+    with tempfile.TemporaryDirectory(prefix='bad_input_prop_') as root:
+        places = _make_places(root)
+        for name in ('bag', 'cut_bag'):
+            shutil.copytree(small_bag / name, os.path.join(root, name))
+            places[name] = os.path.join(root, name)
+        bags = data.draw(st.lists(st.sampled_from(
+            ['bag', 'bag', 'cut_bag', 'dir', 'file', 'missing_parent', 'junk_yaml', 'empty']),
+            min_size=1, max_size=3), label='bags')
+        argv = [places[b] for b in bags] + _draw_argv(data, {}, AB_WILD, places)
+        before = _snapshot(root)
+        capsys.readouterr()
+        rc = analyze_bag.main(argv)
+        err = capsys.readouterr().err
+        _check_outcome(root, before, rc, err)
