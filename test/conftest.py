@@ -240,9 +240,18 @@ class ParamProbe:
         res = self._wait(self._client(remote, timeout).set_parameters(params), timeout)
         return list(res.results)
 
-    def node_names(self):
-        """Names of the nodes visible on the domain (the probe itself excluded)."""
-        return sorted(n for n in self.node.get_node_names() if n != 'param_probe')
+    def node_names(self, expect=(), timeout=10.0):
+        """Names of the nodes visible on the domain (the probe itself excluded).
+
+        Discovery is asynchronous: with ``expect``, spin (bounded by ``timeout``) until
+        every expected name is in the graph, then return what is there.
+        """
+        end = time.monotonic() + timeout
+        while True:
+            names = sorted(n for n in self.node.get_node_names() if n != 'param_probe')
+            if set(expect) <= set(names) or time.monotonic() > end:
+                return names
+            self.ex.spin_once(timeout_sec=0.05)
 
     def close(self):
         self.ex.remove_node(self.node)

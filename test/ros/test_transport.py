@@ -149,7 +149,8 @@ def test_the_running_nodes_have_the_scenario_s_parameters_on_a_domain_of_their_o
                                                   'pace', 'reference_damping'])
         seen['controller'] = probe.get('/controller_node', ['mode', 'passive_c', 'dampers'])
         seen['recorder'] = probe.get('/recorder_node', ['bag'])
-        seen['nodes'] = probe.node_names()
+        seen['nodes'] = probe.node_names(
+            expect=('controller_node', 'plant_node', 'recorder_node'))
         raise _Seen()
     with pytest.raises(_Seen):
         transport.run_ros(scn, tmp_path / 'bag', progress=inspect, timeout=300)
