@@ -22,6 +22,7 @@ rclpy = pytest.importorskip('rclpy')
 
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros import transport as ros_transport  # noqa: E402
+from conftest import pids_on_domain  # noqa: E402  (the shared /proc scan)
 from damper_control.bag import BagReader, read_series  # noqa: E402
 from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
 
@@ -164,18 +165,7 @@ def test_run_scenario_prints_the_dds_counts(tmp_path, capsys):
 
 
 def _our_node_pids(domain):
-    pids = []
-    for d in Path('/proc').iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            cmd = (d / 'cmdline').read_bytes()
-            env = (d / 'environ').read_bytes()
-        except OSError:
-            continue
-        if b'_node' in cmd and f'ROS_DOMAIN_ID={domain}\0'.encode() in env:
-            pids.append(int(d.name))
-    return pids
+    return [pid for pid, cmd in pids_on_domain(domain) if '_node' in cmd]
 
 
 def test_a_timeout_stops_every_process(tmp_path):

@@ -20,30 +20,15 @@ rclpy = pytest.importorskip('rclpy')
 
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros import transport as ros_transport  # noqa: E402
+from conftest import pids_on_domain  # noqa: E402  (the shared /proc scan)
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series  # noqa: E402
 from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
 
 ROOT = Path(ros_transport.__file__).resolve().parents[2]
 
 
-def _pids_on_domain(domain):
-    """Return our python processes (nodes, run_ros) that have ROS_DOMAIN_ID=domain."""
-    pids = []
-    for d in Path('/proc').iterdir():
-        if not d.name.isdigit() or int(d.name) == os.getpid():
-            continue
-        try:
-            cmd = (d / 'cmdline').read_bytes()
-            env = (d / 'environ').read_bytes()
-        except OSError:
-            continue
-        if b'python' in cmd and f'ROS_DOMAIN_ID={domain}\0'.encode() in env:
-            pids.append((int(d.name), cmd.replace(b'\0', b' ').decode(errors='replace')))
-    return pids
-
-
 def _node_pid(domain, module):
-    for pid, cmd in _pids_on_domain(domain):
+    for pid, cmd in pids_on_domain(domain):
         if module in cmd:
             return pid
     return None
@@ -51,9 +36,9 @@ def _node_pid(domain, module):
 
 def _no_orphans(domain, timeout=5.0):
     end = time.monotonic() + timeout
-    while _pids_on_domain(domain) and time.monotonic() < end:
+    while pids_on_domain(domain) and time.monotonic() < end:
         time.sleep(0.1)
-    return _pids_on_domain(domain)
+    return pids_on_domain(domain)
 
 
 def _env(domain):
