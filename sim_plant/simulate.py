@@ -108,6 +108,34 @@ def _measure(A, B_road, B_force, C_vd, C_zs, C_zu, x, r, c_prev, v_d, zs_dot, zs
         zs_ddot[i] = s
 
 
+def measured(C, series):
+    """Apply ``C (q, n)`` to every state of ``series (..., n)`` as the kernel does: ``(..., q)``.
+
+    The sum runs over n in index order, one rounding per product and per addition, exactly
+    as :func:`_measure` (and :func:`_rows`, one state) sum it for the law; numpy's matrix
+    product groups and fuses the terms otherwise, a few ulps off where a row of C has more
+    than two non-zero terms (the truck).
+    """
+    series = np.asarray(series, dtype=np.float64)
+    out = np.empty(series.shape[:-1] + (C.shape[0],))
+    for i in range(C.shape[0]):
+        s = np.zeros(series.shape[:-1])
+        for j in range(C.shape[1]):
+            s += C[i, j] * series[..., j]
+        out[..., i] = s
+    return out
+
+
+@njit
+def _rows(C, x, out):
+    """``out (q,) = C (q, n) x (n,)`` summed as :func:`_measure` sums (see :func:`measured`)."""
+    for i in range(C.shape[0]):
+        s = 0.0
+        for j in range(x.shape[0]):
+            s += C[i, j] * x[j]
+        out[i] = s
+
+
 @njit(inline='always')
 def _advance(Phi, G0, G1, Gf, B_force, C_vd, x, r0, r1, c_app, c_prev, c_ref, v_d, xdot,
              dt, x_next, dforce):
@@ -227,12 +255,24 @@ class SimResult:
     @property
     def deflection(self):
         """Damper deflection from static ``(P, N, m)`` (m, extension positive)."""
-        return self.x @ self.plant.C_defl.T
+        return measured(self.plant.C_defl, self.x)
+
+    def measure(self, C, of='x'):
+        """Apply ``C (q, n)`` to x (or ``of='xdot'``: x') of every sample: ``-> (P, N, q)``.
+
+        Summed as the kernel and :class:`PlantStepper` sum their measurements
+        (:func:`measured`).
+        """
+        return measured(C, self.x if of == 'x' else self.xdot)
 
     @property
     def v_d(self):
-        """Damper relative velocity ``(P, N, m)`` (m/s, extension positive)."""
-        return self.x @ self.plant.C_vd.T
+        """Damper relative velocity ``(P, N, m)`` (m/s, extension positive), as the law saw it.
+
+        Summed as the kernel sums it (:func:`measured`): plus the sensor noise, the very
+        value the law was given.
+        """
+        return measured(self.plant.C_vd, self.x)
 
     @property
     def tyre_load(self):
@@ -380,9 +420,12 @@ class PlantStepper:
                  self._xdot)
         self._measured = True
         k = self.k
-        return Sample(k, k * self.dt, pl.C_defl @ self.x + self._p_noise[k],
+        defl, zu_ddot = np.empty(pl.n_dampers), np.empty(pl.n_dampers)
+        _rows(pl.C_defl, self.x, defl)
+        _rows(pl.C_zu_vel, self._xdot, zu_ddot)
+        return Sample(k, k * self.dt, defl + self._p_noise[k],
                       self._v + self._v_noise[k], self._zs.copy(), self._zsa.copy(),
-                      self._zu.copy(), pl.C_body @ self._xdot, pl.C_zu_vel @ self._xdot)
+                      self._zu.copy(), pl.C_body @ self._xdot, zu_ddot)
 
     def step(self, command):
         """Apply ``command`` (m,) N s/m (clamped) and advance to the next sample."""

@@ -12,7 +12,10 @@ Topic contract (the nodes, the recorder and analyze_bag share it):
 - ``/suspension/body_motion`` sensor_msgs/JointState: names ``<damper>/sprung`` and
   ``<damper>/unsprung``, velocity = absolute vertical velocity (m/s), effort = absolute
   vertical acceleration (m/s^2), position 0 (what skyhook, ADD and groundhook need);
-- ``/clock`` rosgraph_msgs/Clock.
+- ``/clock`` rosgraph_msgs/Clock;
+- with ``tyre_load`` only (opt-in): ``/suspension/tyre_load`` sensor_msgs/JointState, one
+  name per tyre, effort = dynamic tyre load (N, compression positive), registered and
+  written after the others, so that a bag without it is byte for byte the bag of before.
 
 Header stamps and log times are simulation time (sample k at k * dt), so the same scenario
 and seed give the same bytes.
@@ -58,13 +61,14 @@ def run_custom_data(run):
     return provenance(run.scenario, run.description, run.plant, 'inproc')
 
 
-def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID):
+def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID, tyre_load=False):
     """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
-    return write_parts_bag(out_dir, run, [run.result], overwrite=overwrite, frame_id=frame_id)
+    return write_parts_bag(out_dir, run, [run.result], overwrite=overwrite, frame_id=frame_id,
+                           tyre_load=tyre_load)
 
 
 def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id=topics.FRAME_ID,
-                     series=False):
+                     series=False, tyre_load=False):
     """Simulate an :class:`~damper_control.scenario.InprocStream` in parts into ``out_dir``.
 
     The simulation holds one part (``n_steps`` samples, default the stream's); the bag is
@@ -73,11 +77,11 @@ def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id
     """
     parts = stream.parts() if n_steps is None else stream.parts(n_steps)
     return write_parts_bag(out_dir, stream, parts, overwrite=overwrite, frame_id=frame_id,
-                           series=series)
+                           series=series, tyre_load=tyre_load)
 
 
 def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRAME_ID,
-                    series=False):
+                    series=False, tyre_load=False):
     """Write consecutive result parts (an iterable of SimResult, P = 1) of ``run`` as one bag.
 
     ``run`` gives the scenario, plant, description and sensor noise (InprocRun or
@@ -85,17 +89,18 @@ def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRA
     Ctrl-C), the unfinished bag is removed: no half file. With ``series`` also returns
     what :func:`damper_control.bag.read_series` would read back from the bag for the
     metrics (t, names, position, velocity, command, accel_*: the same values, about 100
-    bytes per truck sample instead of the messages): ``-> (path, series)``.
+    bytes per truck sample instead of the messages): ``-> (path, series)``. ``tyre_load``
+    adds the opt-in ``/suspension/tyre_load`` topic (SimResult.tyre_load).
     """
     try:
-        return _write_parts(out_dir, run, parts, overwrite, frame_id, series)
+        return _write_parts(out_dir, run, parts, overwrite, frame_id, series, tyre_load)
     except BaseException:
         if os.path.isdir(out_dir):
             shutil.rmtree(out_dir, ignore_errors=True)
         raise
 
 
-def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
+def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyre):
     plant = run.plant
     names = plant.damper_names
     ride = msg_codec.JointStateEncoder(frame_id, names)
@@ -112,6 +117,10 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
     with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
+        if want_tyre:
+            tyre = msg_codec.JointStateEncoder(frame_id, plant.tyre_names, n_position=0,
+                                               n_velocity=0, n_effort=plant.n_road)
+            bag.add_topic(topics.TOPIC_TYRE_LOAD, topics.JOINT_STATE, 'sensor')
         k0 = 0
         for res in parts:
             n = res.t.shape[0]
@@ -120,13 +129,14 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
             v_d = res.v_d[0] + run.v_noise[k0:k0 + n]
             cmd = res.command[0]
             acc = res.body_accel[0]
-            xs, xds = res.x[0], res.xdot[0]
             motion_v = np.empty((n, 2 * plant.n_dampers))
             motion_a = np.empty_like(motion_v)
-            motion_v[:, 0::2] = xs @ plant.C_zs_vel.T
-            motion_v[:, 1::2] = xs @ plant.C_zu_vel.T
-            motion_a[:, 0::2] = xds @ plant.C_zs_vel.T
-            motion_a[:, 1::2] = xds @ plant.C_zu_vel.T
+            # Summed as the kernel measured them for the law (SimResult.measure).
+            motion_v[:, 0::2] = res.measure(plant.C_zs_vel)[0]
+            motion_v[:, 1::2] = res.measure(plant.C_zu_vel)[0]
+            motion_a[:, 0::2] = res.measure(plant.C_zs_vel, 'xdot')[0]
+            motion_a[:, 1::2] = res.measure(plant.C_zu_vel, 'xdot')[0]
+            loads = res.tyre_load[0] if want_tyre else None
             for k in range(n):
                 t = (k0 + k) * dt_ns
                 bag.write(topics.TOPIC_CLOCK, t, msg_codec.encode_clock(t))
@@ -136,6 +146,8 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
                 bag.write(topics.TOPIC_BODY_ACCEL, t, msg_codec.encode_accel_stamped(
                     t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
                 bag.write(topics.TOPIC_DAMPING_CMD, t, command.encode(t, (), (), cmd[k]))
+                if loads is not None:
+                    bag.write(topics.TOPIC_TYRE_LOAD, t, tyre.encode(t, (), (), loads[k]))
             if keep is not None:
                 sl = slice(k0, k0 + n)
                 keep['position'][sl] = defl

@@ -315,8 +315,7 @@ class PlantNode(Node):
         bv[2 * m:4 * m:2] = s.zs_dot
         bv[2 * m + 1:4 * m:2] = s.zu_dot
         bv[4 * m::2] = s.zs_ddot
-        # Unsprung acceleration: C_zu_vel x', from the stepper's x' of this very sample.
-        bv[4 * m + 1::2] = self.plant.C_zu_vel @ self.stepper._xdot
+        bv[4 * m + 1::2] = s.zu_ddot  # C_zu_vel x' of this very sample, summed as inproc
         ride = self._ride.encode(stamp, s.deflection, s.v_d)
         body = self._body.encode(stamp, (), bv[2 * m:4 * m], bv[4 * m:])
         # What the controller needs goes out first; the rest while it computes.

@@ -42,6 +42,18 @@ def test_replay_of_a_recorded_run_reproduces_its_commands(tmp_path, strategy):
     assert replay.replay_bag(path, mode=other).max_command_diff > 100.0
 
 
+@pytest.mark.parametrize('strategy', STRATEGIES)
+def test_truck_bags_replay_their_commands_exactly(tmp_path, strategy):
+    # Four cabin dampers whose v_d sums many state terms: the bag records v_d (and the body
+    # motion) as the kernel summed it for the law, so the replay gives the very same bits.
+    path = _bag(tmp_path, strategy, strategy=strategy, model='truck')
+    res = replay.replay_bag(path)
+    assert res.names == ('cab_fl', 'cab_fr', 'cab_rl', 'cab_rr')
+    assert res.paired == 1000 and res.unpaired_recorded == res.unpaired_replayed == 0
+    assert res.max_command_diff == 0.0
+    assert res.failsafe_entries == 0
+
+
 def _curve_copy(tmp_path, name, scale=None):
     doc = yaml.safe_load(Path(default_curve_path('quarter_car')).read_text())
     cur = doc['controller_node']['ros__parameters']['curve']
