@@ -101,6 +101,7 @@ class LinearPlant:
     velocity_noise_std: float = 0.0
     position_noise_std: float = 0.0
     road: RoadParams = field(default_factory=RoadParams)
+    tyre_names: tuple = ()  # one per road input (r,); default tyre_0, tyre_1, ...
 
     def __post_init__(self):
         for name in ('A', 'B_road', 'B_force', 'C_vd', 'C_defl', 'C_zs_vel', 'C_zu_vel',
@@ -127,6 +128,10 @@ class LinearPlant:
             raise ValueError(f'{self.name}.road_tracks: expected {r} track indices covering '
                              f'0..n_tracks-1, got {self.road_tracks}')
         object.__setattr__(self, 'road_tracks', tuple(int(t) for t in tracks))
+        names = tuple(self.tyre_names) or tuple(f'tyre_{i}' for i in range(r))
+        if len(names) != r:
+            raise ValueError(f'{self.name}: {r} road inputs but {len(names)} tyre names')
+        object.__setattr__(self, 'tyre_names', names)
 
     @property
     def n_states(self):
@@ -172,6 +177,7 @@ def quarter_car(p, road=RoadParams()):
         name='quarter_car',
         state_names=('z_s', 'z_s_dot', 'z_u', 'z_u_dot'),
         damper_names=('qc',),
+        tyre_names=('qc',),
         A=A,
         B_road=[[0], [0], [0], [kt / mu]],
         B_force=[[0], [-1 / ms], [0], [1 / mu]],
@@ -349,6 +355,7 @@ def truck(p, road=RoadParams()):
         name='truck',
         state_names=tuple(f'{d}{suffix}' for d in TRUCK_DOFS for suffix in ('', '_dot')),
         damper_names=TRUCK_DAMPERS,
+        tyre_names=TRUCK_WHEELS,
         A=A,
         B_road=B_road,
         B_force=B_force,

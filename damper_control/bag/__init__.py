@@ -51,7 +51,8 @@ memory: at most one chunk (``chunk_size`` bytes); :meth:`BagWriter.flush` bounds
 from damper_control.bag.format import (BagRecoveryWarning, MessageDefinitionError, qos_profiles,
                                        SERIES_TOPICS)
 from damper_control.bag.msgdefs import message_definition, type_description_hash
-from damper_control.bag.reader import BagMessage, BagReader, read_messages, read_series, ReadStats
+from damper_control.bag.reader import (BagMessage, BagReader, read_diagnostics,
+                                       read_joint_topic, read_messages, read_series, ReadStats)
 from damper_control.bag.recover import recover_bag
 from damper_control.bag.topics import (ACCEL_STAMPED, CLOCK, JOINT_STATE, TOPIC_BODY_ACCEL,
                                        TOPIC_CLOCK, TOPIC_DAMPING_CMD, TOPIC_RIDE_HEIGHT)
@@ -62,5 +63,6 @@ __all__ = [
     'check_bag_dir', 'CLOCK',
     'JOINT_STATE', 'MessageDefinitionError', 'ReadStats', 'SERIES_TOPICS', 'TOPIC_BODY_ACCEL',
     'TOPIC_CLOCK', 'TOPIC_DAMPING_CMD', 'TOPIC_RIDE_HEIGHT', 'message_definition',
-    'qos_profiles', 'read_messages', 'read_series', 'recover_bag', 'type_description_hash',
+    'qos_profiles', 'read_diagnostics', 'read_joint_topic', 'read_messages', 'read_series',
+    'recover_bag', 'type_description_hash',
 ]

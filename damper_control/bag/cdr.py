@@ -29,6 +29,8 @@ Messages (shapes are numpy shapes):
   :func:`decode_accel_stamped` -> :class:`AccelStampedData` (``linear``, ``angular``:
   ``(3,)`` float64).
 - ``rosgraph_msgs/msg/Clock``: :func:`encode_clock`, :func:`decode_clock` -> ``stamp_ns``.
+- ``diagnostic_msgs/msg/DiagnosticArray``: :func:`decode_diagnostic_array` ->
+  ``(stamp_ns, [DiagnosticStatusData])`` (decoding only: the nodes publish them with rclpy).
 
 For analysis, :func:`decode_joint_state_batch` and :func:`decode_accel_stamped_batch` turn n
 buffers into ``(n, k)`` arrays in one vectorized pass.
@@ -47,7 +49,8 @@ import numpy as np
 from damper_control.bag.topics import FRAME_ID, NS_PER_S
 
 __all__ = [
-    'AccelStampedBatch', 'AccelStampedData', 'JointStateBatch', 'JointStateData',
+    'AccelStampedBatch', 'AccelStampedData', 'DiagnosticStatusData', 'JointStateBatch',
+    'JointStateData', 'decode_diagnostic_array',
     'JointStateEncoder', 'decode_accel_stamped', 'decode_accel_stamped_batch', 'decode_clock',
     'decode_joint_state', 'decode_joint_state_batch', 'encode_accel_stamped', 'encode_clock',
     'encode_joint_state', 'JointLayout', 'read_joint_state', 'split_stamp',
@@ -445,6 +448,78 @@ def decode_clock(data) -> int:
         raise _truncated('Clock', 'clock', 4, 8, end)
     sec, nsec = _TIME.unpack_from(data, 4)
     return sec * NS_PER_S + nsec
+
+
+@dataclasses.dataclass(frozen=True)
+class DiagnosticStatusData:
+    """One ``diagnostic_msgs/msg/DiagnosticStatus``: level (0 OK .. 3 STALE), texts, values.
+
+    ``values``: the KeyValue pairs as a tuple of ``(key, value)`` strings, in order.
+    """
+
+    level: int
+    name: str
+    message: str
+    hardware_id: str
+    values: tuple
+
+    def value(self, key, default=None):
+        """Return the value of ``key`` (the last one if repeated), else ``default``."""
+        for k, v in reversed(self.values):
+            if k == key:
+                return v
+        return default
+
+
+def decode_diagnostic_array(data) -> tuple[int, list]:
+    """Deserialize a ``diagnostic_msgs/msg/DiagnosticArray``: ``-> (stamp_ns, [status])``.
+
+    Layout: Header (stamp, frame_id), then ``DiagnosticStatus[]``, each ``byte level``,
+    strings ``name``, ``message``, ``hardware_id`` and ``KeyValue[] values`` (strings
+    ``key``, ``value``).
+    """
+    data = _as_bytes_view(data)
+    end = _check_header(data, 'DiagnosticArray')
+    what = 'DiagnosticArray'
+    try:
+        if end < 16:
+            raise _truncated(what, 'header.stamp', 4, 8, end)
+        sec, nsec = _TIME.unpack_from(data, 4)
+        _, off = _read_string(data, 12, end, what, 'header.frame_id')
+
+        def count(off, field, least):
+            off += (-off) & 3
+            if off + 4 > end:
+                raise _truncated(what, field + ' count', off, 4, end)
+            n = _U32.unpack_from(data, off)[0]
+            if least * n > end - off - 4:  # each element takes at least ``least`` bytes
+                raise _truncated(what, f'{n} {field}', off + 4, least * n, end)
+            return n, off + 4
+
+        def string(off, field):
+            off += (-off) & 3
+            return _read_string(data, off, end, what, field)
+        n_status, off = count(off, 'status', 17)
+        out = []
+        for i in range(n_status):
+            if off >= end:
+                raise _truncated(what, f'status[{i}].level', off, 1, end)
+            level = data[off]
+            texts = []
+            off += 1
+            for field in ('name', 'message', 'hardware_id'):
+                text, off = string(off, f'status[{i}].{field}')
+                texts.append(text)
+            n_kv, off = count(off, f'status[{i}].values', 8)
+            pairs = []
+            for j in range(n_kv):
+                key, off = string(off, f'status[{i}].values[{j}].key')
+                val, off = string(off, f'status[{i}].values[{j}].value')
+                pairs.append((key, val))
+            out.append(DiagnosticStatusData(int(level), *texts, tuple(pairs)))
+    except (struct.error, IndexError) as exc:  # not expected: bounds are checked above
+        raise ValueError(f'malformed DiagnosticArray CDR buffer: {exc}') from None
+    return sec * NS_PER_S + nsec, out
 
 
 # -------------------------------------------------------------------------- batch decoding

@@ -18,9 +18,10 @@ from mcap.stream_reader import StreamReader
 import numpy as np
 import yaml
 
-from damper_control.bag.cdr import decode_accel_stamped_batch, decode_joint_state_batch
-from damper_control.bag.topics import (ACCEL_STAMPED, JOINT_STATE, TOPIC_BODY_ACCEL,
-                                       TOPIC_DAMPING_CMD,
+from damper_control.bag.cdr import (decode_accel_stamped_batch, decode_diagnostic_array,
+                                    decode_joint_state_batch)
+from damper_control.bag.topics import (ACCEL_STAMPED, DIAGNOSTIC_ARRAY, JOINT_STATE,
+                                       TOPIC_BODY_ACCEL, TOPIC_DAMPING_CMD, TOPIC_DIAGNOSTICS,
                                        TOPIC_RIDE_HEIGHT)
 from damper_control.bag.format import (BagRecoveryWarning, MCAP_MAGIC, METADATA_FILE,
                                        METADATA_VERSION, ROS_DISTRO)
@@ -624,3 +625,39 @@ def read_series(bag_dir) -> dict:
         'accel_t': acc.stamp_ns / 1e9, 'accel_stamp_ns': acc.stamp_ns,
         'complete': all(s.complete for s in reader.stats),
     }
+
+
+def read_joint_topic(bag_dir, topic):
+    """Decode every JointState message of one topic, streaming: ``-> JointStateBatch``.
+
+    None when the bag has no such topic; a topic of another type is a ValueError.
+    """
+    reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
+    if topic not in reader.topics:
+        return None
+    if reader.topics[topic] != JOINT_STATE:
+        raise ValueError(f'{topic} has type {reader.topics[topic]}, expected {JOINT_STATE}')
+    batches = _Batches(topic, decode_joint_state_batch, reader.message_counts().get(topic))
+    for msg in reader.messages((topic,)):
+        batches.add(msg.data)
+    return batches.result()
+
+
+def read_diagnostics(bag_dir):
+    """Decode the bag's /diagnostics: ``-> (reports, undecodable)``.
+
+    ``reports``: ``[(log_time_ns, stamp_ns, [DiagnosticStatusData])]`` in bag order (empty
+    without the topic); ``undecodable``: the count of messages skipped as malformed.
+    """
+    reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
+    if reader.topics.get(TOPIC_DIAGNOSTICS) != DIAGNOSTIC_ARRAY:
+        return [], 0
+    out, bad = [], 0
+    for msg in reader.messages((TOPIC_DIAGNOSTICS,)):
+        try:
+            stamp, statuses = decode_diagnostic_array(msg.data)
+        except ValueError:
+            bad += 1
+            continue
+        out.append((msg.log_time_ns, stamp, statuses))
+    return out, bad

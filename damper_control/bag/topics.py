@@ -23,6 +23,11 @@ topic                         type                             content
                                                                empty (all zero: not sent)
 ``/clock``                    rosgraph_msgs/msg/Clock          simulation time
 ``/diagnostics``              diagnostic_msgs/DiagnosticArray  1 Hz status of each node
+``/suspension/tyre_load``     sensor_msgs/msg/JointState       opt-in, simulator only
+                                                               (``run_scenario
+                                                               --record-tyre-load``): name =
+                                                               tyres; effort = dynamic tyre
+                                                               load (N, compression +)
 ============================= ================================ =================================
 
 QoS: every publisher is RELIABLE, KEEP_LAST (depth ``DEFAULT_DEPTH``), VOLATILE, which
@@ -49,6 +54,9 @@ TOPIC_CLOCK = '/clock'
 TOPIC_DIAGNOSTICS = '/diagnostics'
 # analyze_bag --replay --out: the replayed commands, next to the recorded damping_cmd
 TOPIC_REPLAY_CMD = '/suspension/damping_cmd_replay'
+# Opt-in (run_scenario --record-tyre-load, inproc): dynamic tyre load per tyre, effort in N.
+# Not in RUN_TOPICS: a default run records no such topic, and its bag stays as it was.
+TOPIC_TYRE_LOAD = '/suspension/tyre_load'
 # Vehicle speed for road-adaptive scheduling: linear.x in m/s.
 TOPIC_VEHICLE_TWIST = '/vehicle/twist'
 

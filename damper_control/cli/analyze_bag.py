@@ -86,9 +86,23 @@ def format_metrics(label, ctx, m):
             ('samples missing (gaps)', m.get('samples_missing'), 'd')]
     for name, v in (m.get('travel_rms') or {}).items():
         rows.append((f'travel RMS {name} (m)', v, '.5f'))
+    for name, v in (m.get('tyre_load_rms') or {}).items():
+        rows.append((f'tyre load RMS {name} (N, dynamic)', v, '.1f'))
+    fs = m.get('failsafe')
+    for name, d in ((fs or {}).get('dampers') or {}).items():
+        rows.append((f'failsafe time {name} (s, {d["entries"]} entries, now {d["stage"]})',
+                     d['time_s'], '.3f'))
     for name, v, spec in rows:
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
+    if 'tyre_load_rms' not in m:
+        lines.append('  tyre load: not recorded (run_scenario --record-tyre-load records it)')
+    if fs is None:
+        lines.append('  failsafe time: not recorded (no controller_node /diagnostics in the '
+                     'bag)')
+    else:
+        lines.append(f'  failsafe time: samples answered with failsafe_c x the sample period, '
+                     f'per /diagnostics up to t = {fs["report_t_s"]:.3f} s')
     return '\n'.join(lines)
 
 

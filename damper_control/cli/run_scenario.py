@@ -73,6 +73,9 @@ def build_parser():
     p.add_argument('--out', required=True, help='bag directory to create')
     p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
     p.add_argument('--json', action='store_true', help='print metrics as JSON')
+    p.add_argument('--record-tyre-load', action='store_true',
+                   help='--transport inproc: record the dynamic tyre load per tyre on '
+                   f'{topics.TOPIC_TYRE_LOAD} (off by default: the bag stays as it was)')
     p.add_argument('--seeds', metavar='A-B',
                    help='one run per road seed A..B (or a list 1,5,9): bags OUT/seed_<k>, a '
                    'paired set for analyze_bag --compare')
@@ -174,6 +177,9 @@ def prepare(args):
     """
     scn = scenario_from_args(args)
     check_no_effect(args)
+    if args.record_tyre_load and args.transport != 'inproc':
+        raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
+                                'node does not publish the tyre load)')
     check_out(args.out, args.overwrite)
     plant, filled = load_scenario_plant(scn)
     if drive.is_scheduled(filled):
@@ -196,8 +202,12 @@ def prepare(args):
     return scn
 
 
-def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progress=None):
-    """Run a scenario and record it: ``-> (metrics dict, run info dict)``."""
+def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progress=None,
+        tyre_load=False):
+    """Run a scenario and record it: ``-> (metrics dict, run info dict)``.
+
+    ``tyre_load`` (inproc only): record the opt-in tyre load topic as well.
+    """
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
         from damper_control.bag.run_bag import write_run_bag, write_stream_bag
@@ -205,13 +215,14 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
             info['road_switches'] = trace.switches
-            write_run_bag(out, result, overwrite=overwrite)
+            write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)
             series = read_series(out)
         else:
             # Simulated in parts streamed into the bag; the metrics' series as the bag holds
             # them, without reading the messages back (a few % of their memory).
             result = prepare_inproc(scn)
-            _, series = write_stream_bag(out, result, overwrite=overwrite, series=True)
+            _, series = write_stream_bag(out, result, overwrite=overwrite, series=True,
+                                         tyre_load=tyre_load)
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
@@ -268,7 +279,8 @@ def _main(argv):
     pace = args.pace or PACES[0]
     progress = ProgressLine(scn.strategy) if args.transport == 'ros' else None
     result, info = run(scn, args.out, transport=args.transport, pace=pace,
-                       overwrite=args.overwrite, progress=progress)
+                       overwrite=args.overwrite, progress=progress,
+                       tyre_load=args.record_tyre_load)
     if args.json:
         print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
     else:

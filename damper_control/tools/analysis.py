@@ -11,8 +11,10 @@ import warnings
 import numpy as np
 from scipy import stats
 
-from damper_control.bag import (BagReader, BagRecoveryWarning, read_series, TOPIC_BODY_ACCEL,
+from damper_control.bag import (BagReader, BagRecoveryWarning, read_diagnostics,
+                                read_joint_topic, read_series, TOPIC_BODY_ACCEL,
                                 TOPIC_RIDE_HEIGHT)
+from damper_control.bag.topics import TOPIC_DIAGNOSTICS, TOPIC_TYRE_LOAD
 from damper_control.core import metrics
 
 
@@ -66,6 +68,56 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
             out['cmd_switching_rate'] = float(np.mean(metrics.switching_rate(
                 cmd.T, fs, *c_limits)))
     return out
+
+
+def tyre_load_rms(batch):
+    """RMS of the dynamic tyre load per tyre: ``JointStateBatch (n, r) -> {name: N}``.
+
+    ``batch``: the opt-in ``/suspension/tyre_load`` messages (effort = dynamic load, N), over
+    the whole bag as the travel RMS.
+    """
+    load = np.asarray(batch.effort, dtype=np.float64)
+    if load.shape[0] == 0 or load.shape[1] != len(batch.names):
+        raise ValueError(f'{TOPIC_TYRE_LOAD}: expected one effort per name '
+                         f'({len(batch.names)}), got {load.shape[1]} values')
+    return {n: float(v) for n, v in zip(batch.names, metrics.rms(load.T))}
+
+
+DAMPER_STATUS = ': damper '  # controller_node's per-damper status: '<node>: damper <name>'
+
+
+def failsafe_time(reports, sample_period):
+    """Failsafe time per damper from the controller's recorded /diagnostics.
+
+    ``reports``: :func:`damper_control.bag.read_diagnostics` output; ``sample_period``: the
+    ride-height sample period (s). Each per-damper status (``<node>: damper <name>``) carries
+    its ``stage`` and the running counts ``failsafe_samples`` (samples answered with
+    failsafe_c, in stage failsafe or latched) and ``failsafe_entries``; the latest report of
+    each damper counts. Returns None when the bag holds no such status, else ``{'report_t_s':
+    stamp of the latest report (s), 'dampers': {name: {'time_s': failsafe_samples *
+    sample_period, 'samples', 'entries', 'stage' (latest), 'stages_seen' (sorted)}}}``. A
+    sensor dropout's time without samples (the watchdog's failsafe) is not in ``time_s``.
+    """
+    last, seen, t_last = {}, {}, None
+    for _, stamp, statuses in reports:
+        for st in statuses:
+            stage = st.value('stage')
+            if DAMPER_STATUS not in st.name or stage is None:
+                continue
+            name = st.name.split(DAMPER_STATUS, 1)[1]
+            try:
+                n, entries = int(st.value('failsafe_samples')), int(st.value('failsafe_entries'))
+            except (TypeError, ValueError):
+                continue
+            last[name] = (stage, n, entries)
+            seen.setdefault(name, set()).add(stage)
+            t_last = stamp if t_last is None else max(t_last, stamp)
+    if not last:
+        return None
+    return {'report_t_s': t_last / 1e9, 'dampers': {
+        name: {'time_s': n * float(sample_period), 'samples': n, 'entries': entries,
+               'stage': stage, 'stages_seen': sorted(seen[name])}
+        for name, (stage, n, entries) in last.items()}}
 
 
 def relative_change(value, reference):
@@ -214,7 +266,14 @@ def bag_metrics(path, discard_s=0.0):
             have = ', '.join(sorted(reader.topics)) or 'none'
             raise AnalysisError(f'{path}: the bag has no {topic} messages (it has: {have})')
     m = series_metrics(series, discard_s, limits)
+    tyre = read_joint_topic(reader, TOPIC_TYRE_LOAD)
+    if tyre is not None:
+        m['tyre_load_rms'] = tyre_load_rms(tyre)
+    reports, bad = read_diagnostics(reader)
+    m['failsafe'] = failsafe_time(reports, 1.0 / sample_rate(series['t']))
     complete, notes = completeness(meta, reader.stats, series)
+    if bad:
+        notes.append(f'{bad} {TOPIC_DIAGNOSTICS} messages do not decode (left out)')
     m['complete'] = complete
     damaged = [str(w.message) for w in opened if issubclass(w.category, BagRecoveryWarning)]
     m['complete'] = complete and not damaged

@@ -6,6 +6,7 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import AccelStamped
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
@@ -43,7 +44,29 @@ def rclpy_joint_state(stamp_ns, frame_id, names, pos, vel, eff):
     return m
 
 
+def rclpy_diagnostics(stamp_ns, frame_id, statuses):
+    m = DiagnosticArray()
+    m.header.stamp = Time(sec=stamp_ns // NS, nanosec=stamp_ns % NS)
+    m.header.frame_id = frame_id
+    m.status = [DiagnosticStatus(level=bytes([lv]), name=n, message=t, hardware_id=h,
+                                 values=[KeyValue(key=k, value=v) for k, v in kv])
+                for lv, n, t, h, kv in statuses]
+    return m
+
+
 # ------------------------------------------------------------------------ round trips
+
+@SETTINGS
+@given(stamps, ros_text, st.lists(st.tuples(
+    st.integers(0, 3), ros_text, ros_text, ros_text,
+    st.lists(st.tuples(ros_text, ros_text), max_size=4)), max_size=4))
+def test_diagnostic_array_rclpy_to_ours(stamp, frame, statuses):
+    stamp_ns, got = mc.decode_diagnostic_array(serialize_message(
+        rclpy_diagnostics(stamp, frame, statuses)))
+    assert stamp_ns == stamp
+    assert [(d.level, d.name, d.message, d.hardware_id, list(d.values)) for d in got] == [
+        (lv, n, t, h, list(kv)) for lv, n, t, h, kv in statuses]
+
 
 @SETTINGS
 @given(stamps, ros_text, st.lists(ros_text, max_size=6), float_list, float_list, float_list)
@@ -191,11 +214,14 @@ GOOD = [
     (mc.decode_joint_state, serialize_message(rclpy_joint_state(5, 'f', ['x'], [1.0], [], []))),
     (mc.decode_accel_stamped, mc.encode_accel_stamped(5, 'imu', (1, 2, 3), (4, 5, 6))),
     (mc.decode_clock, mc.encode_clock(5)),
+    (mc.decode_diagnostic_array, serialize_message(rclpy_diagnostics(5, 'f', [
+        (2, 'controller_node: damper qc', 'failsafe', 'damper_control',
+         [('stage', 'failsafe'), ('failsafe_samples', '12')]), (0, 'b', '', '', [])]))),
 ]
 
 
 def fields(decoded):
-    if isinstance(decoded, int):
+    if isinstance(decoded, (int, tuple)):
         return decoded
     return tuple(v.tobytes() if isinstance(v, np.ndarray) else v
                  for v in vars(decoded).values())

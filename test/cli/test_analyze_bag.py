@@ -215,3 +215,77 @@ def test_compare_against_ref_bags(tmp_path, capsys):
     expect = np.mean([100 * (a - b) / b for a, b in zip(sky_m, gh_m)])
     assert ch['mean_pct'] == pytest.approx(expect, rel=1e-12) and ch['n'] == 2
     assert analyze_bag.main(sky + ['--ref', gh[0]]) == 2  # --ref needs --compare
+
+
+# ------------------------------------------------------------------ tyre load (opt-in)
+
+def _tyre_run(tmp_path, name, *extra, model='quarter_car'):
+    from damper_control.cli import run_scenario
+    out = tmp_path / name
+    assert run_scenario.main(['--model', model, '--strategy', 'skyhook', '--duration', '2',
+                              '--seed', '4', '--transport', 'inproc', '--out', str(out),
+                              *extra]) == 0
+    return out
+
+
+def test_tyre_load_is_opt_in_and_leaves_the_default_bag_as_it_was(tmp_path, capsys):
+    plain = _tyre_run(tmp_path, 'plain')
+    tyre = _tyre_run(tmp_path, 'tyre', '--record-tyre-load')
+    assert bag.topics.TOPIC_TYRE_LOAD not in bag.BagReader(plain).topics
+
+    def messages(path, drop=()):
+        return [(m.topic, m.log_time_ns, m.data) for m in bag.read_messages(path)
+                if m.topic not in drop]
+    # Every other message is the default bag's, byte for byte, in the same order.
+    assert messages(tyre, (bag.topics.TOPIC_TYRE_LOAD,)) == messages(plain)
+    capsys.readouterr()
+    assert analyze_bag.main([str(plain)]) == 0
+    assert 'tyre load: not recorded' in capsys.readouterr().out
+    assert analyze_bag.main([str(tyre)]) == 0
+    assert 'tyre load RMS qc (N, dynamic)' in capsys.readouterr().out
+
+
+def test_tyre_load_rms_is_the_plants_and_obeys_newtons_second_law(tmp_path, capsys):
+    """Truths: the plant's own tyre load of the same run, and the momentum balance.
+
+    For the quarter car the dynamic tyre load is the only external force on the two masses
+    besides gravity (balanced by the static load): F_t = m_s a_s + m_u a_u, with a_s and
+    a_u as the bag records them on other topics (body_accel, body_motion).
+    """
+    import yaml
+    from damper_control.core import metrics
+    from damper_control.core.paths import config_path
+    path = _tyre_run(tmp_path, 'qc', '--record-tyre-load')
+    capsys.readouterr()
+    assert analyze_bag.main([str(path), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    res = run_inproc(Scenario(strategy='skyhook', duration=2.0, seed=4)).result
+    assert doc['tyre_load_rms']['qc'] == pytest.approx(
+        float(metrics.rms(res.tyre_load[0, :, 0])), rel=1e-12)
+    load = bag.read_joint_topic(path, bag.topics.TOPIC_TYRE_LOAD)
+    motion = bag.read_joint_topic(path, bag.topics.TOPIC_BODY_MOTION)
+    s = bag.read_series(path)
+    cfg = yaml.safe_load(open(config_path('quarter_car.yaml')))['plant_node'][
+        'ros__parameters']['quarter_car']
+    a_s, a_u = s['accel_linear'][:, 2], motion.effort[:, 1]
+    force = cfg['sprung_mass'] * a_s + cfg['unsprung_mass'] * a_u
+    np.testing.assert_array_equal(load.stamp_ns, s['t_ns'])
+    assert np.max(np.abs(load.effort[:, 0] - force)) <= 1e-9 * np.max(np.abs(force))
+    assert np.max(np.abs(force)) > 100.0  # a real load, not a vacuous zero
+
+
+def test_truck_tyre_load_rms_per_wheel_and_ros_runs_refuse_it(tmp_path, capsys):
+    from damper_control.cli import run_scenario
+    from damper_control.core import metrics
+    path = _tyre_run(tmp_path, 'truck', '--record-tyre-load', model='truck')
+    capsys.readouterr()
+    assert analyze_bag.main([str(path), '--json']) == 0
+    got = json.loads(capsys.readouterr().out)['tyre_load_rms']
+    res = run_inproc(Scenario(model='truck', strategy='skyhook', duration=2.0, seed=4)).result
+    want = metrics.rms(np.moveaxis(res.tyre_load[0], 1, 0))
+    assert list(got) == ['w1l', 'w1r', 'w2l', 'w2r', 'w3l', 'w3r']
+    np.testing.assert_allclose(list(got.values()), want, rtol=1e-12)
+    assert run_scenario.main(['--record-tyre-load', '--duration', '1', '--out',
+                              str(tmp_path / 'ros')]) == 2
+    assert '--record-tyre-load: only with --transport inproc' in capsys.readouterr().err
+    assert not (tmp_path / 'ros').exists()

@@ -139,6 +139,17 @@ def test_truck_skyhook_over_dds_equals_inproc(tmp_path):
     assert np.max(np.abs(s['accel_linear'][:, 2] - ref.body_accel[0, :, 0])) <= 1e-9
     assert np.max(np.abs(s['accel_angular'][:, :2] - ref.body_accel[0, :, 1:])) <= 1e-9
     assert np.array_equal(s['command'], ref.command[0])
+    # Byte for byte the inproc bag too: both record what the law saw, summed alike.
+    from damper_control.bag.run_bag import write_run_bag
+
+    def messages(path):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(path).messages()
+                if m.topic != ros_msgs.TOPIC_DIAGNOSTICS]
+    ros = messages(tmp_path / 'truck')
+    inproc = messages(write_run_bag(tmp_path / 'inproc', run_inproc(scn)))
+    assert len(ros) == len(inproc) == 5 * 2000
+    bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
+    assert bad is None, (ros[bad][:2], inproc[bad][:2])
 
 
 def test_realtime_pace_keeps_the_wall_clock(tmp_path):

@@ -169,39 +169,40 @@ def test_resimulate_says_when_a_bag_is_not_from_the_simulator(tmp_path, capsys):
 
 # ------------------------------------------------------------------ a run with faults
 
-def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp_path):
-    """Replay the node's answers to damaged samples: NaN, out of range, a repeated stamp.
+def _node_recording(tmp_path, corrupt, diagnostics_every=0):
+    """Record controller_node's answers to a clean run's damaged ride heights.
 
-    The truth: controller_node itself, in this process as test_faults runs it.
+    ``corrupt(k, pos, vel, stamp, msgs)`` damages sample k in place and returns its stamp;
+    the node runs in this process. ``-> (bag, node status)``. ``diagnostics_every``:
+    publish the node's /diagnostics every that many samples and at the end (as its timer
+    would), into the bag (0: none). The status dict holds ``failsafe_entries`` and the
+    per-damper ``failsafe_samples`` of the node itself.
     """
     rclpy = pytest.importorskip('rclpy')
     from rclpy.parameter import Parameter
+    from rclpy.serialization import serialize_message
     from damper_control.bag import BagWriter, cdr
     from damper_control.ros import controller_node as cn
     src = _bag(tmp_path, 'clean', strategy='curve')
     meta = bag.BagReader(src).metadata
     msgs = [m for m in bag.read_messages(src, [bag.TOPIC_RIDE_HEIGHT])]
+    accel = [m.data for m in bag.read_messages(src, [bag.TOPIC_BODY_ACCEL])]
     fed = []
     for k, m in enumerate(msgs):
         s = cdr.decode_joint_state(m.data)
         pos, vel, stamp = s.position.copy(), s.velocity.copy(), s.stamp_ns
-        if 200 <= k < 205 or 640 <= k < 650:
-            vel[0] = float('nan')
-        elif k == 400:
-            vel[0] = 7.0                      # beyond max_velocity
-        elif k == 600:
-            pos[0] = 0.8                      # beyond max_deflection
-        elif k == 700:
-            stamp = cdr.decode_joint_state(msgs[699].data).stamp_ns  # a repeated stamp
+        stamp = corrupt(k, pos, vel, stamp, msgs)
         fed.append((m.log_time_ns, cdr.encode_joint_state(stamp, s.frame_id, s.names, pos,
                                                           vel)))
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
-    sent = []
 
     class Pub:
+        def __init__(self):
+            self.sent = []
+
         def publish(self, data):
-            sent.append(data)
+            self.sent.append(data if isinstance(data, bytes) else serialize_message(data))
 
         def get_subscription_count(self):
             return 1
@@ -209,29 +210,86 @@ def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp
     try:
         node = cn.ControllerNode(context=ctx, parameter_overrides=[
             Parameter('dampers', value=['qc'])])
-        node._cmd_pub = Pub()
-        node._diag_pub = Pub()
+        node._cmd_pub, node._diag_pub = Pub(), Pub()
         rec = tmp_path / 'faulty'
         with BagWriter(rec, custom_data=meta['custom_data']) as w:
             w.add_topic(bag.TOPIC_RIDE_HEIGHT, bag.JOINT_STATE, 'sensor')
             w.add_topic(bag.TOPIC_DAMPING_CMD, bag.JOINT_STATE, 'reliable')
-            for t, data in fed:
+            w.add_topic(bag.TOPIC_BODY_ACCEL, bag.ACCEL_STAMPED, 'sensor')
+            w.add_topic(bag.topics.TOPIC_DIAGNOSTICS, bag.topics.DIAGNOSTIC_ARRAY, 'reliable')
+            for k, (t, data) in enumerate(fed):
                 w.write(bag.TOPIC_RIDE_HEIGHT, t, data)
+                w.write(bag.TOPIC_BODY_ACCEL, t, accel[k])
                 node._on_ride(data)
-                for out in sent:
-                    w.write(bag.TOPIC_DAMPING_CMD, t, out)
-                sent.clear()
-        entries = int(node.status()['failsafe_entries'])
-        node_failsafe = node._guard.failsafe_samples[0]
+                if diagnostics_every and (k % diagnostics_every == diagnostics_every - 1
+                                          or k == len(fed) - 1):
+                    node.publish_diagnostics()
+                for topic, pub in ((bag.TOPIC_DAMPING_CMD, node._cmd_pub),
+                                   (bag.topics.TOPIC_DIAGNOSTICS, node._diag_pub)):
+                    for out in pub.sent:
+                        w.write(topic, t, out)
+                    pub.sent.clear()
+        status = {'failsafe_entries': int(node.status()['failsafe_entries']),
+                  'failsafe_samples': int(node._guard.failsafe_samples[0])}
         node.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)
+    return rec, status
+
+
+def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp_path):
+    """Replay the node's answers to damaged samples: NaN, out of range, a repeated stamp.
+
+    The truth: controller_node itself, in this process as test_faults runs it.
+    """
+    def corrupt(k, pos, vel, stamp, msgs):
+        if 200 <= k < 205 or 640 <= k < 650:
+            vel[0] = float('nan')
+        elif k == 400:
+            vel[0] = 7.0                      # beyond max_velocity
+        elif k == 600:
+            pos[0] = 0.8                      # beyond max_deflection
+        elif k == 700:
+            return bag.cdr.decode_joint_state(msgs[699].data).stamp_ns  # a repeated stamp
+        return stamp
+    rec, node = _node_recording(tmp_path, corrupt)
     recorded = bag.read_series(rec)
     assert np.sum(recorded['command'][:, 0] == 1250.0) >= 10  # the node did go to failsafe
-    assert entries >= 1
+    assert node['failsafe_entries'] >= 1
     res = replay.replay_bag(rec)
     assert res.paired == recorded['command'].shape[0] and res.unpaired_replayed == 0
     assert res.max_command_diff <= 1e-12
-    assert res.failsafe_entries == entries
+    assert res.failsafe_entries == node['failsafe_entries']
     # per damper: the samples the node answered with failsafe_c (the recording's count)
-    assert res.failsafe_samples == {'qc': int(node_failsafe)}
+    assert res.failsafe_samples == {'qc': node['failsafe_samples']}
+
+
+def test_failsafe_time_of_a_run_with_injected_faults(tmp_path, capsys):
+    """Two sensor faults of known length; the failsafe time follows from docs/faults.md.
+
+    A damper invalid for L samples at 1 kHz is substituted while its last valid sample is at
+    most substitute_time (5 ms) old, so in failsafe for the other L - 5 samples, and the
+    recovery answers recovery_samples (10) valid samples more with failsafe_c: L + 5
+    samples. Faults of 30 and 12 samples: 35 + 17 = 52 ms in 2 entries.
+    """
+    def corrupt(k, pos, vel, stamp, msgs):
+        if 300 <= k < 330 or 600 <= k < 612:
+            vel[0] = float('nan')
+        return stamp
+    rec, node = _node_recording(tmp_path, corrupt, diagnostics_every=100)
+    capsys.readouterr()  # the node's status lines
+    assert analyze_bag.main([str(rec), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    fs = doc['failsafe']['dampers']['qc']
+    assert fs['samples'] == 52 == node['failsafe_samples']
+    assert fs['time_s'] == pytest.approx(0.052, abs=1e-12)
+    assert fs['entries'] == 2 and fs['stage'] == 'ok'
+    assert doc['failsafe']['report_t_s'] == pytest.approx(0.999)
+    assert analyze_bag.main([str(rec)]) == 0
+    out = capsys.readouterr().out
+    assert 'failsafe time qc (s, 2 entries, now ok)' in out and '0.052' in out
+    # A clean run recorded the same way has none.
+    clean, _ = _node_recording(tmp_path / 'c', lambda k, p, v, s, m: s, diagnostics_every=100)
+    capsys.readouterr()
+    assert analyze_bag.main([str(clean), '--json']) == 0
+    assert json.loads(capsys.readouterr().out)['failsafe']['dampers']['qc']['time_s'] == 0.0
