@@ -219,9 +219,13 @@ def _sweep_road(label, series):
 def _plot(args):
     from damper_control.tools import plots
     plots.require()  # before any work: without matplotlib, say how to install it
+    runs = []
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', BagRecoveryWarning)
-        runs = [(p, read_series(p)) for p in args.bags]
+        for path in args.bags:
+            reader = BagReader(path)
+            runs.append((path, read_series(reader)))
+            analysis.require_series(path, reader, runs[-1][1])  # before any figure
     figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
             'histograms': plots.histograms(runs)}
     for i, (label, series) in enumerate(runs):
@@ -374,9 +378,10 @@ def _main(argv):
     args.bags = [args.recover]
     try:
         return _dispatch(args)
-    except errors.KNOWN_ERRORS as exc:
+    except Exception as exc:  # noqa: B902 - whatever the analysis finds, the recovery holds
         # The recovery succeeded: its outcome is the exit code; the analysis' is reported.
-        print(f'analyze_bag: analysis of {args.recover} failed: {exc}', file=sys.stderr)
+        what = '' if isinstance(exc, errors.KNOWN_ERRORS) else f'{type(exc).__name__}: '
+        print(f'analyze_bag: analysis of {args.recover} failed: {what}{exc}', file=sys.stderr)
         print(f'analyze_bag: the recovery into {args.recover} succeeded', file=sys.stderr)
         return 0
 

@@ -244,6 +244,26 @@ class AnalysisError(ValueError):
     """A bag that cannot be analysed as asked: the message says why."""
 
 
+def topic_missing(path, reader, topic):
+    """Return the one line for a bag without ``topic`` messages, naming the topics it has.
+
+    A topic the bag declares without a message is marked ``(no messages)``.
+    """
+    counts = reader.message_counts()
+    have = [t if counts.get(t, 1) else f'{t} (no messages)' for t in sorted(reader.topics)]
+    return f'{path}: the bag has no {topic} messages (it has: {", ".join(have) or "none"})'
+
+
+def require_series(path, reader, series):
+    """Raise :class:`AnalysisError` (:func:`topic_missing`) without ride height or body accel.
+
+    Every metric and figure needs both (``series``: :func:`damper_control.bag.read_series`).
+    """
+    for topic, key in ((TOPIC_BODY_ACCEL, 'accel_t'), (TOPIC_RIDE_HEIGHT, 't')):
+        if series[key].size == 0:
+            raise AnalysisError(topic_missing(path, reader, topic))
+
+
 def bag_metrics(path, discard_s=0.0):
     """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
 
@@ -261,10 +281,7 @@ def bag_metrics(path, discard_s=0.0):
     with warnings.catch_warnings(record=True):
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(reader)
-    for topic, key in ((TOPIC_BODY_ACCEL, 'accel_t'), (TOPIC_RIDE_HEIGHT, 't')):
-        if series[key].size == 0:
-            have = ', '.join(sorted(reader.topics)) or 'none'
-            raise AnalysisError(f'{path}: the bag has no {topic} messages (it has: {have})')
+    require_series(path, reader, series)
     m = series_metrics(series, discard_s, limits)
     tyre = read_joint_topic(reader, TOPIC_TYRE_LOAD)
     if tyre is not None:

@@ -33,6 +33,7 @@ from damper_control.bag.cdr import decode_joint_state, encode_joint_state
 from damper_control.bag.reader import BagReader
 from damper_control.core import curves, laws
 from damper_control.core.paths import config_path
+from damper_control.tools.analysis import topic_missing
 from damper_control.tools.scenario import default_curve_path
 
 NODE_NAME = 'controller_node'
@@ -171,6 +172,11 @@ class GuardEngine:
         self._due = None
 
     @property
+    def needs_body(self):
+        """Whether the law needs the body motion (skyhook, ADD, SH-ADD, groundhook)."""
+        return self._guard.law.needs_body
+
+    @property
     def failsafe_entries(self):
         """Failsafe episodes so far (from no damper in failsafe to some)."""
         return self._guard.failsafe_entries
@@ -246,12 +252,10 @@ class ReplayResult:
         }
 
 
-def _bag_dampers(reader):
+def _bag_dampers(reader, path):
     for msg in reader.messages([topics.TOPIC_RIDE_HEIGHT]):
         return decode_joint_state(msg.data).names
-    have = sorted(reader.topics)
-    raise ReplayError(f'the bag has no {topics.TOPIC_RIDE_HEIGHT} messages (topics: '
-                      f'{", ".join(have) or "none"})')
+    raise ReplayError(topic_missing(path, reader, topics.TOPIC_RIDE_HEIGHT))
 
 
 class _Rows:
@@ -294,7 +298,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
     to write the replay bag while streaming).
     """
     reader = BagReader(path)
-    dampers = _bag_dampers(reader)
+    dampers = _bag_dampers(reader, path)
     values, notes = controller_values(reader.metadata, dampers, curve_file=curve_file,
                                       params_file=params_file, mode=mode)
     m = len(dampers)
@@ -308,6 +312,10 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             on_message(None, stamp, out)
 
     eng = (engine or GuardEngine)(values, emit)
+    if getattr(eng, 'needs_body', False) and not counts.get(topics.TOPIC_BODY_MOTION, 0):
+        # Without it the law would run on held (absent) body values: say so instead.
+        raise ReplayError(f'mode {values["mode"]} needs the body motion: ' + topic_missing(
+            path, reader, topics.TOPIC_BODY_MOTION))
     wanted = None if on_message is not None else (
         topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
     for msg in reader.messages(wanted):
@@ -406,7 +414,7 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
             writer.write(topics.TOPIC_REPLAY_CMD, state['t'], encode_joint_state(
                 stamp, topics.FRAME_ID, state['names'], (), (), cmd))
 
-        state['names'] = _bag_dampers(reader)
+        state['names'] = _bag_dampers(reader, src)
         result = replay_bag(src, on_message=on_message, **replay_args)
     except BaseException:
         _discard(writer)

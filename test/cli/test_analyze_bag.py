@@ -130,6 +130,29 @@ def test_a_missing_topic_is_named_with_the_topics_the_bag_has(tmp_path, capsys):
     assert '/suspension/damping_cmd, /suspension/ride_height' in err
 
 
+def test_every_use_of_a_bag_without_a_needed_topic_is_one_line_naming_it(tmp_path, capsys):
+    noacc = synthetic_bag(tmp_path / 'noacc', _sine(1.0), np.full((1000, 1), 900.0),
+                          topics=(bag.TOPIC_RIDE_HEIGHT, bag.TOPIC_DAMPING_CMD))
+    noride = synthetic_bag(tmp_path / 'noride', _sine(1.0), np.full((1000, 1), 900.0),
+                           topics=(bag.TOPIC_BODY_ACCEL, bag.TOPIC_DAMPING_CMD,
+                                   bag.TOPIC_CLOCK))
+    cases = [([noacc, '--plot', tmp_path / 'figs'], bag.TOPIC_BODY_ACCEL),
+             ([noride, '--plot', tmp_path / 'figs'], bag.TOPIC_RIDE_HEIGHT),
+             ([noacc, '--compare'], bag.TOPIC_BODY_ACCEL),
+             ([noride, '--replay'], bag.TOPIC_RIDE_HEIGHT),
+             ([noacc, '--replay', '--mode', 'skyhook'], bag.topics.TOPIC_BODY_MOTION)]
+    for args, topic in cases:
+        assert analyze_bag.main([str(a) for a in args]) == 1, args
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1, err
+        assert f'no {topic} messages (it has: ' in err, err
+        assert 'Traceback' not in err
+    assert not (tmp_path / 'figs').exists()  # checked before any figure is drawn
+    # A topic declared without a message is not one the bag has.
+    assert '/clock (no messages)' in analysis.topic_missing('b', bag.BagReader(noride),
+                                                            bag.TOPIC_RIDE_HEIGHT)
+
+
 def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds(
         tmp_path, capsys):
     # A bag without body acceleration: the recovery succeeds, the analysis cannot.
@@ -143,6 +166,44 @@ def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds
     assert 'no /suspension/body_accel' in err and 'the recovery into' in err
     # A recovery that fails (the destination is taken) is exit 1.
     assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+
+
+def test_a_recovery_that_fails_part_way_leaves_no_half_bag(tmp_path, capsys, monkeypatch):
+    path = _run_bag(tmp_path, 'src', seed=3)
+    real = bag.BagReader.messages
+
+    def broken(self, topics=None):
+        for k, msg in enumerate(real(self, topics)):
+            if k == 500:
+                raise OSError('No space left on device')
+            yield msg
+    monkeypatch.setattr(bag.BagReader, 'messages', broken)
+    out = tmp_path / 'rec'
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+    assert 'No space left on device' in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_recover_exits_0_even_when_the_analysis_breaks_unexpectedly(tmp_path, capsys,
+                                                                    monkeypatch):
+    path = _run_bag(tmp_path, 'src', seed=3)
+
+    def bug(*args, **kwargs):
+        raise RuntimeError('a bug in the analysis')
+    monkeypatch.setattr(analysis, 'bag_metrics', bug)
+    out = tmp_path / 'rec'
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 0
+    err = capsys.readouterr().err
+    assert 'analysis of' in err and 'RuntimeError: a bug in the analysis' in err
+    assert f'the recovery into {out} succeeded' in err
+    monkeypatch.undo()  # the recovered bag is whole
+    assert json.loads(_json_of(capsys, [str(out), '--json']))['samples'] == 1000
+
+
+def _json_of(capsys, args):
+    capsys.readouterr()
+    assert analyze_bag.main(args) == 0
+    return capsys.readouterr().out
 
 
 def test_the_paired_interval_covers_a_known_difference_95_percent_of_the_time():
