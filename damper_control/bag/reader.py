@@ -335,10 +335,16 @@ class BagReader:
             self._meta = info
             self.metadata_source = METADATA_FILE
             self.files = tuple(p / Path(r).name for r in info['relative_file_paths'])
-            missing = [str(f) for f in self.files if not f.is_file()]
-            if missing:
+            missing = [f.name for f in self.files if not f.is_file()]
+            if len(missing) == len(self.files):
                 raise FileNotFoundError(f'{p}: files listed in metadata.yaml are missing: '
                                         f'{", ".join(missing)}')
+            if missing:
+                # A split bag without some of its parts: read the others, and say so.
+                warnings.warn(BagRecoveryWarning(
+                    f'{p}: {len(missing)} of the {len(self.files)} files metadata.yaml lists '
+                    f'are missing ({", ".join(missing)}): read without them'), stacklevel=2)
+                self.files = tuple(f for f in self.files if f.is_file())
         else:
             files = sorted(list(p.glob('*.mcap')) + list(p.glob('*.mcap.zstd')),
                            key=_split_index)

@@ -312,10 +312,16 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             on_message(None, stamp, out)
 
     eng = (engine or GuardEngine)(values, emit)
-    if getattr(eng, 'needs_body', False) and not counts.get(topics.TOPIC_BODY_MOTION, 0):
+    needs_body = getattr(eng, 'needs_body', False)
+
+    def no_body():
         # Without it the law would run on held (absent) body values: say so instead.
-        raise ReplayError(f'mode {values["mode"]} needs the body motion: ' + topic_missing(
+        return ReplayError(f'mode {values["mode"]} needs the body motion: ' + topic_missing(
             path, reader, topics.TOPIC_BODY_MOTION))
+    if needs_body and (topics.TOPIC_BODY_MOTION not in reader.topics
+                       or counts.get(topics.TOPIC_BODY_MOTION) == 0):
+        raise no_body()
+    body_seen = False
     wanted = None if on_message is not None else (
         topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
     for msg in reader.messages(wanted):
@@ -331,6 +337,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             eng.ride(s.stamp_ns, s.names, s.position, s.velocity, msg.log_time_ns,
                      len(s.effort))
         elif msg.topic == topics.TOPIC_BODY_MOTION:
+            body_seen = True
             try:
                 s = decode_joint_state(msg.data)
             except ValueError:
@@ -340,6 +347,8 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             s = decode_joint_state(msg.data)
             order = _reorder(s.names, eng.names) if s.names else None
             recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
+    if needs_body and not body_seen:  # a bag without metadata.yaml counts: found only now
+        raise no_body()
     stamps, commands = replayed.arrays()
     rec_stamps, rec_cmd = recorded.arrays()
     diff, paired, un_rec, un_rep = compare_commands(rec_stamps, rec_cmd, stamps, commands)

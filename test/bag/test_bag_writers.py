@@ -141,3 +141,22 @@ def test_a_split_bag_reads_as_the_whole(tmp_path, capsys, with_metadata):
     assert analyze_bag.main([str(split), '--replay', '--json']) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc['max_command_diff'] == 0.0 and doc['commands'] == 1000
+
+
+def test_a_split_bag_without_a_part_is_analysed_as_far_as_it_goes(tmp_path, capsys):
+    whole, split, msgs = _split(tmp_path, True)
+    first = [m for m in bag.read_messages(split / 'split_0.mcap')]
+    (split / 'split_1.mcap').unlink()
+    assert analyze_bag.main([str(split), '--json']) == 0
+    out = capsys.readouterr()
+    doc = json.loads(out.out)
+    # What the first part holds: its ride_height samples, and the bag is marked incomplete.
+    assert doc['samples'] == sum(m.topic == bag.TOPIC_RIDE_HEIGHT for m in first) < 1000
+    assert doc['complete'] is False
+    assert any('split_1.mcap' in w and 'missing' in w for w in doc['warnings'])
+    assert 'split_1.mcap' in out.err and 'Traceback' not in out.err
+    # Without any part left it is one error line.
+    (split / 'split_0.mcap').unlink()
+    assert analyze_bag.main([str(split)]) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and 'are missing' in err

@@ -122,8 +122,16 @@ def test_histograms_count_every_sample(runs, tmp_path):
     (png,) = plots.write_figures(tmp_path, {'h': fig})
     ax_t, ax_c = fig.axes
     assert len(ax_t.patches) == len(ax_c.patches) == 2
-    for ax in (ax_t, ax_c):
+    for ax, key in ((ax_t, 'position'), (ax_c, 'command')):
         assert _shows(png, fig, ax, 'C0') and _shows(png, fig, ax, 'C1')
+        for patch, (_, s) in zip(ax.patches, runs):
+            # A step histogram's outline: (e0, 0), (e0, c0), (e1, c0), (e1, c1), ...
+            xy = patch.get_xy()
+            counts, edges = xy[1:-1:2, 1], np.unique(xy[:, 0])
+            data = np.asarray(s[key]).ravel()
+            assert counts.sum() == data.size  # every sample, once
+            assert edges[0] == data.min() and edges[-1] == data.max()
+            np.testing.assert_array_equal(counts, np.histogram(data, bins=edges)[0])
 
 
 def test_convergence_from_a_history_csv(tmp_path):
