@@ -82,6 +82,18 @@ def test_every_recorded_message_is_byte_identical_to_the_inproc_bag(curve_20s, t
     assert bad is None, (ros[bad][:2], inproc[bad][:2])
 
 
+def test_the_dds_bag_gives_each_dampers_failsafe_time_from_diagnostics(curve_20s):
+    from damper_control.tools.analysis import bag_metrics
+    _, out, summary, _ = curve_20s
+    fs = bag_metrics(out)[1]['failsafe']
+    # A clean run: the controller's per-damper status says ok (stale before the first
+    # sample), no failsafe sample.
+    seen = fs['dampers']['qc'].pop('stages_seen')
+    assert set(seen) <= {'stale', 'ok'} and 'ok' in seen
+    assert fs['dampers'] == {'qc': {'time_s': 0.0, 'samples': 0, 'entries': 0, 'stage': 'ok'}}
+    assert 0.0 < fs['report_t_s'] <= 20.0
+
+
 def test_provenance_keys_are_the_same_in_inproc_and_dds_bags(curve_20s, tmp_path):
     from damper_control.bag.run_bag import write_run_bag
     scn, out, _, _ = curve_20s
