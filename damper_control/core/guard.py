@@ -58,7 +58,8 @@ timeout, whatever the sample period.
 
 Body modes (the law needs body motion): ride height and body motion of one stamp are paired;
 the answer leaves when both arrived. A ride-height sample whose body message never came is
-answered, with the body data held, when the next ride-height sample arrives (``body_stale``).
+answered, with the body data held, when the next ride-height sample or a body message of
+another stamp arrives (``body_stale``).
 
 Every command is either the law's value (clamped by :func:`damper_control.core.laws.commands`
 to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``emit(stamp,
@@ -345,6 +346,11 @@ class SampleGuard:
         self.zs = np.zeros(m)
         self.zsa = np.zeros(m)
         self.zu = np.zeros(m)
+        # The graded path's body inputs: the latest body data with substitutes written in,
+        # so that a substitute never overwrites the body data a later held answer uses.
+        self._zs_in = np.zeros(m)
+        self._zsa_in = np.zeros(m)
+        self._zu_in = np.zeros(m)
         self.out = np.zeros(m)
         self._abs = np.zeros(2 * m)
         self._okpv = np.zeros(2 * m, dtype=bool)
@@ -582,6 +588,8 @@ class SampleGuard:
         and ``effort`` ``(2m,)``. Otherwise the message's names and arrays as they came.
         """
         m = self.m
+        # A held sample is answered with the body data it was held with, before they go.
+        n_out = self._flush_pending() if self._pending not in (None, stamp) else 0
         raw = self._body_raw
         bok = self.body_ok
         velocity = () if velocity is None else velocity
@@ -630,8 +638,8 @@ class SampleGuard:
         self.zsa[:] = raw[2 * m:]
         self._body_stamp = stamp
         if self._pending == stamp:
-            return self._answer(stamp)
-        return 0
+            return n_out + self._answer(stamp)
+        return n_out
 
     def reject(self, cause, text, stamp=None):
         """Count a message the caller could not use (e.g. undecodable); answer failsafe_c.
@@ -732,6 +740,10 @@ class SampleGuard:
         if self._last_fast != _NEVER:
             self.last_good.fill(self._last_fast)
             self._last_fast = _NEVER
+        zs, zsa, zu = self._zs_in, self._zsa_in, self._zu_in
+        zs[:] = self.zs
+        zsa[:] = self.zsa
+        zu[:] = self.zu
         for i in range(self.m):
             s = st[i]
             if ok[i]:
@@ -757,15 +769,15 @@ class SampleGuard:
                         self._enter_failsafe(i, T)
             if st[i] == SUBSTITUTE:
                 self.v[i] = self.v_sub[i]
-                self.zs[i] = self.zs_sub[i]
-                self.zsa[i] = self.zsa_sub[i]
-                self.zu[i] = self.zu_sub[i]
+                zs[i] = self.zs_sub[i]
+                zsa[i] = self.zsa_sub[i]
+                zu[i] = self.zu_sub[i]
                 self.substituted[i] += 1
             elif st[i] >= FAILSAFE:
                 self.v[i] = 0.0  # a finite input for the law; its value is replaced below
                 any_fs = True
-        laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu, law.c_min,
-                      law.c_max, self.out)
+        laws.commands(law.code, law.params, self.v, zs, zsa, zu, law.c_min, law.c_max,
+                      self.out)
         for i in range(self.m):
             if st[i] >= FAILSAFE:
                 self.out[i] = fs

@@ -213,6 +213,26 @@ def test_body_mode_waits_for_the_pair_and_answers_a_stale_sample_once():
     assert [s for s, _ in cmds] == [2 * MS] and r.g.body_stale == 1
 
 
+def test_a_held_sample_is_answered_with_its_own_body_data_not_the_next_ones():
+    # Found by the body-mode fuzz: a held sample answered after the next body message had
+    # come was served with that message's data, and its substitute stage wrote the held
+    # value over the new body data, so the next sample's OK damper got a stale command.
+    r = Run(mode='skyhook')
+    up = [x for z in [0.1] * 4 for x in (z, 0.0)]
+    down = [x for z in [-0.1] * 4 for x in (z, 0.0)]
+    r.g.body(1 * MS, None, up, [0.0] * 8)
+    np.testing.assert_array_equal(r.one([0.2] * 4, stamp=1 * MS), [2000.0] * 4)
+    assert r.send(with_bad(2, math.nan, [0.2] * 4), stamp=2 * MS) == []  # held: no body
+    r.g.body(3 * MS, None, down, [0.0] * 8)
+    cmds = r.take() + r.send([0.2] * 4, stamp=3 * MS)
+    assert [s for s, _ in cmds] == [2 * MS, 3 * MS]
+    # 2 ms: 1 ms's body (zs > 0), rl substituted from its last valid v_d: c_max everywhere.
+    np.testing.assert_array_equal(cmds[0][1], [2000.0] * 4)
+    # 3 ms: every damper valid with zs < 0 < v_d: c_min everywhere (eq. 10).
+    np.testing.assert_array_equal(cmds[1][1], [500.0] * 4)
+    assert r.stages() == ['ok'] * 4 and r.g.body_stale == 1
+
+
 # -------------------------------------------------------------------- graded stages
 
 def test_a_short_velocity_gap_is_substituted_without_failsafe():

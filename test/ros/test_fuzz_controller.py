@@ -312,12 +312,9 @@ def _skyhook_want(node, ride, body):
     return want
 
 
-# Derandomized: one random run in about a dozen (full suite, 2026-12-16) answered a damper
-# the guard reports OK with c_min where this oracle wants c_max, and did not reproduce
-# alone: it depends on the state the module-scoped node carries from earlier examples
-# (a held body sample?). Open: find it with a fresh node per example; until then CI runs
-# the same 600 examples every time (bench/fuzz_controller.py fuzzes at random).
-@settings(max_examples=600, deadline=None, database=None, derandomize=True,
+# Random again: its failures (3 seeds of 40) were a guard bug, a held sample answered with
+# the next body message's data (test_guard's held-sample test), not the oracle.
+@settings(max_examples=600, deadline=None, database=None, derandomize=False,
           suppress_health_check=list(HealthCheck))
 @given(ops=hs.lists(hs.one_of(body_and_ride(), body_and_ride(), operation()), min_size=1,
                     max_size=4))
