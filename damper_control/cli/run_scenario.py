@@ -242,7 +242,12 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         info['summary'] = summary_line(summary)
         limits = summary.get('c_limits')
         series = read_series(out)
-    return analysis.series_metrics(series, c_limits=limits), info
+    metrics = analysis.series_metrics(series, c_limits=limits)
+    if tyre_load:
+        from damper_control.bag import read_joint_topic
+        metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(
+            out, topics.TOPIC_TYRE_LOAD))
+    return metrics, info
 
 
 class ProgressLine:

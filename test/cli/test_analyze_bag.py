@@ -338,10 +338,11 @@ def test_tyre_load_rms_is_the_plants_and_obeys_newtons_second_law(tmp_path, caps
 def test_truck_tyre_load_rms_per_wheel_and_ros_runs_refuse_it(tmp_path, capsys):
     from damper_control.cli import run_scenario
     from damper_control.core import metrics
-    path = _tyre_run(tmp_path, 'truck', '--record-tyre-load', model='truck')
-    capsys.readouterr()
+    path = _tyre_run(tmp_path, 'truck', '--record-tyre-load', '--json', model='truck')
+    printed = json.loads(capsys.readouterr().out)['metrics']['tyre_load_rms']
     assert analyze_bag.main([str(path), '--json']) == 0
     got = json.loads(capsys.readouterr().out)['tyre_load_rms']
+    assert printed == got  # run_scenario --json reports what the bag holds
     res = run_inproc(Scenario(model='truck', strategy='skyhook', duration=2.0, seed=4)).result
     want = metrics.rms(np.moveaxis(res.tyre_load[0], 1, 0))
     assert list(got) == ['w1l', 'w1r', 'w2l', 'w2r', 'w3l', 'w3r']
