@@ -86,9 +86,23 @@ def format_metrics(label, ctx, m):
             ('samples missing (gaps)', m.get('samples_missing'), 'd')]
     for name, v in (m.get('travel_rms') or {}).items():
         rows.append((f'travel RMS {name} (m)', v, '.5f'))
+    for name, v in (m.get('tyre_load_rms') or {}).items():
+        rows.append((f'tyre load RMS {name} (N, dynamic)', v, '.1f'))
+    fs = m.get('failsafe')
+    for name, d in ((fs or {}).get('dampers') or {}).items():
+        rows.append((f'failsafe time {name} (s, {d["entries"]} entries, now {d["stage"]})',
+                     d['time_s'], '.3f'))
     for name, v, spec in rows:
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
+    if 'tyre_load_rms' not in m:
+        lines.append('  tyre load: not recorded (run_scenario --record-tyre-load records it)')
+    if fs is None:
+        lines.append('  failsafe time: not recorded (no controller_node /diagnostics in the '
+                     'bag)')
+    else:
+        lines.append(f'  failsafe time: samples answered with failsafe_c x the sample period, '
+                     f'per /diagnostics up to t = {fs["report_t_s"]:.3f} s')
     return '\n'.join(lines)
 
 
@@ -205,9 +219,13 @@ def _sweep_road(label, series):
 def _plot(args):
     from damper_control.tools import plots
     plots.require()  # before any work: without matplotlib, say how to install it
+    runs = []
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', BagRecoveryWarning)
-        runs = [(p, read_series(p)) for p in args.bags]
+        for path in args.bags:
+            reader = BagReader(path)
+            runs.append((path, read_series(reader)))
+            analysis.require_series(path, reader, runs[-1][1])  # before any figure
     figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
             'histograms': plots.histograms(runs)}
     for i, (label, series) in enumerate(runs):
@@ -360,9 +378,10 @@ def _main(argv):
     args.bags = [args.recover]
     try:
         return _dispatch(args)
-    except errors.KNOWN_ERRORS as exc:
+    except Exception as exc:  # noqa: B902 - whatever the analysis finds, the recovery holds
         # The recovery succeeded: its outcome is the exit code; the analysis' is reported.
-        print(f'analyze_bag: analysis of {args.recover} failed: {exc}', file=sys.stderr)
+        what = '' if isinstance(exc, errors.KNOWN_ERRORS) else f'{type(exc).__name__}: '
+        print(f'analyze_bag: analysis of {args.recover} failed: {what}{exc}', file=sys.stderr)
         print(f'analyze_bag: the recovery into {args.recover} succeeded', file=sys.stderr)
         return 0
 

@@ -33,6 +33,7 @@ from damper_control.bag.cdr import decode_joint_state, encode_joint_state
 from damper_control.bag.reader import BagReader
 from damper_control.core import curves, laws
 from damper_control.core.paths import config_path
+from damper_control.tools.analysis import topic_missing
 from damper_control.tools.scenario import default_curve_path
 
 NODE_NAME = 'controller_node'
@@ -171,6 +172,11 @@ class GuardEngine:
         self._due = None
 
     @property
+    def needs_body(self):
+        """Whether the law needs the body motion (skyhook, ADD, SH-ADD, groundhook)."""
+        return self._guard.law.needs_body
+
+    @property
     def failsafe_entries(self):
         """Failsafe episodes so far (from no damper in failsafe to some)."""
         return self._guard.failsafe_entries
@@ -246,12 +252,10 @@ class ReplayResult:
         }
 
 
-def _bag_dampers(reader):
+def _bag_dampers(reader, path):
     for msg in reader.messages([topics.TOPIC_RIDE_HEIGHT]):
         return decode_joint_state(msg.data).names
-    have = sorted(reader.topics)
-    raise ReplayError(f'the bag has no {topics.TOPIC_RIDE_HEIGHT} messages (topics: '
-                      f'{", ".join(have) or "none"})')
+    raise ReplayError(topic_missing(path, reader, topics.TOPIC_RIDE_HEIGHT))
 
 
 class _Rows:
@@ -294,7 +298,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
     to write the replay bag while streaming).
     """
     reader = BagReader(path)
-    dampers = _bag_dampers(reader)
+    dampers = _bag_dampers(reader, path)
     values, notes = controller_values(reader.metadata, dampers, curve_file=curve_file,
                                       params_file=params_file, mode=mode)
     m = len(dampers)
@@ -308,6 +312,16 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             on_message(None, stamp, out)
 
     eng = (engine or GuardEngine)(values, emit)
+    needs_body = getattr(eng, 'needs_body', False)
+
+    def no_body():
+        # Without it the law would run on held (absent) body values: say so instead.
+        return ReplayError(f'mode {values["mode"]} needs the body motion: ' + topic_missing(
+            path, reader, topics.TOPIC_BODY_MOTION))
+    if needs_body and (topics.TOPIC_BODY_MOTION not in reader.topics
+                       or counts.get(topics.TOPIC_BODY_MOTION) == 0):
+        raise no_body()
+    body_seen = False
     wanted = None if on_message is not None else (
         topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
     for msg in reader.messages(wanted):
@@ -323,6 +337,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             eng.ride(s.stamp_ns, s.names, s.position, s.velocity, msg.log_time_ns,
                      len(s.effort))
         elif msg.topic == topics.TOPIC_BODY_MOTION:
+            body_seen = True
             try:
                 s = decode_joint_state(msg.data)
             except ValueError:
@@ -332,6 +347,8 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             s = decode_joint_state(msg.data)
             order = _reorder(s.names, eng.names) if s.names else None
             recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
+    if needs_body and not body_seen:  # a bag without metadata.yaml counts: found only now
+        raise no_body()
     stamps, commands = replayed.arrays()
     rec_stamps, rec_cmd = recorded.arrays()
     diff, paired, un_rec, un_rep = compare_commands(rec_stamps, rec_cmd, stamps, commands)
@@ -406,7 +423,7 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
             writer.write(topics.TOPIC_REPLAY_CMD, state['t'], encode_joint_state(
                 stamp, topics.FRAME_ID, state['names'], (), (), cmd))
 
-        state['names'] = _bag_dampers(reader)
+        state['names'] = _bag_dampers(reader, src)
         result = replay_bag(src, on_message=on_message, **replay_args)
     except BaseException:
         _discard(writer)

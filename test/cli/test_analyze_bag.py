@@ -130,6 +130,29 @@ def test_a_missing_topic_is_named_with_the_topics_the_bag_has(tmp_path, capsys):
     assert '/suspension/damping_cmd, /suspension/ride_height' in err
 
 
+def test_every_use_of_a_bag_without_a_needed_topic_is_one_line_naming_it(tmp_path, capsys):
+    noacc = synthetic_bag(tmp_path / 'noacc', _sine(1.0), np.full((1000, 1), 900.0),
+                          topics=(bag.TOPIC_RIDE_HEIGHT, bag.TOPIC_DAMPING_CMD))
+    noride = synthetic_bag(tmp_path / 'noride', _sine(1.0), np.full((1000, 1), 900.0),
+                           topics=(bag.TOPIC_BODY_ACCEL, bag.TOPIC_DAMPING_CMD,
+                                   bag.TOPIC_CLOCK))
+    cases = [([noacc, '--plot', tmp_path / 'figs'], bag.TOPIC_BODY_ACCEL),
+             ([noride, '--plot', tmp_path / 'figs'], bag.TOPIC_RIDE_HEIGHT),
+             ([noacc, '--compare'], bag.TOPIC_BODY_ACCEL),
+             ([noride, '--replay'], bag.TOPIC_RIDE_HEIGHT),
+             ([noacc, '--replay', '--mode', 'skyhook'], bag.topics.TOPIC_BODY_MOTION)]
+    for args, topic in cases:
+        assert analyze_bag.main([str(a) for a in args]) == 1, args
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1, err
+        assert f'no {topic} messages (it has: ' in err, err
+        assert 'Traceback' not in err
+    assert not (tmp_path / 'figs').exists()  # checked before any figure is drawn
+    # A topic declared without a message is not one the bag has.
+    assert '/clock (no messages)' in analysis.topic_missing('b', bag.BagReader(noride),
+                                                            bag.TOPIC_RIDE_HEIGHT)
+
+
 def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds(
         tmp_path, capsys):
     # A bag without body acceleration: the recovery succeeds, the analysis cannot.
@@ -143,6 +166,44 @@ def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds
     assert 'no /suspension/body_accel' in err and 'the recovery into' in err
     # A recovery that fails (the destination is taken) is exit 1.
     assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+
+
+def test_a_recovery_that_fails_part_way_leaves_no_half_bag(tmp_path, capsys, monkeypatch):
+    path = _run_bag(tmp_path, 'src', seed=3)
+    real = bag.BagReader.messages
+
+    def broken(self, topics=None):
+        for k, msg in enumerate(real(self, topics)):
+            if k == 500:
+                raise OSError('No space left on device')
+            yield msg
+    monkeypatch.setattr(bag.BagReader, 'messages', broken)
+    out = tmp_path / 'rec'
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+    assert 'No space left on device' in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_recover_exits_0_even_when_the_analysis_breaks_unexpectedly(tmp_path, capsys,
+                                                                    monkeypatch):
+    path = _run_bag(tmp_path, 'src', seed=3)
+
+    def bug(*args, **kwargs):
+        raise RuntimeError('a bug in the analysis')
+    monkeypatch.setattr(analysis, 'bag_metrics', bug)
+    out = tmp_path / 'rec'
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 0
+    err = capsys.readouterr().err
+    assert 'analysis of' in err and 'RuntimeError: a bug in the analysis' in err
+    assert f'the recovery into {out} succeeded' in err
+    monkeypatch.undo()  # the recovered bag is whole
+    assert json.loads(_json_of(capsys, [str(out), '--json']))['samples'] == 1000
+
+
+def _json_of(capsys, args):
+    capsys.readouterr()
+    assert analyze_bag.main(args) == 0
+    return capsys.readouterr().out
 
 
 def test_the_paired_interval_covers_a_known_difference_95_percent_of_the_time():
@@ -215,3 +276,78 @@ def test_compare_against_ref_bags(tmp_path, capsys):
     expect = np.mean([100 * (a - b) / b for a, b in zip(sky_m, gh_m)])
     assert ch['mean_pct'] == pytest.approx(expect, rel=1e-12) and ch['n'] == 2
     assert analyze_bag.main(sky + ['--ref', gh[0]]) == 2  # --ref needs --compare
+
+
+# ------------------------------------------------------------------ tyre load (opt-in)
+
+def _tyre_run(tmp_path, name, *extra, model='quarter_car'):
+    from damper_control.cli import run_scenario
+    out = tmp_path / name
+    assert run_scenario.main(['--model', model, '--strategy', 'skyhook', '--duration', '2',
+                              '--seed', '4', '--transport', 'inproc', '--out', str(out),
+                              *extra]) == 0
+    return out
+
+
+def test_tyre_load_is_opt_in_and_leaves_the_default_bag_as_it_was(tmp_path, capsys):
+    plain = _tyre_run(tmp_path, 'plain')
+    tyre = _tyre_run(tmp_path, 'tyre', '--record-tyre-load')
+    assert bag.topics.TOPIC_TYRE_LOAD not in bag.BagReader(plain).topics
+
+    def messages(path, drop=()):
+        return [(m.topic, m.log_time_ns, m.data) for m in bag.read_messages(path)
+                if m.topic not in drop]
+    # Every other message is the default bag's, byte for byte, in the same order.
+    assert messages(tyre, (bag.topics.TOPIC_TYRE_LOAD,)) == messages(plain)
+    capsys.readouterr()
+    assert analyze_bag.main([str(plain)]) == 0
+    assert 'tyre load: not recorded' in capsys.readouterr().out
+    assert analyze_bag.main([str(tyre)]) == 0
+    assert 'tyre load RMS qc (N, dynamic)' in capsys.readouterr().out
+
+
+def test_tyre_load_rms_is_the_plants_and_obeys_newtons_second_law(tmp_path, capsys):
+    """Truths: the plant's own tyre load of the same run, and the momentum balance.
+
+    For the quarter car the dynamic tyre load is the only external force on the two masses
+    besides gravity (balanced by the static load): F_t = m_s a_s + m_u a_u, with a_s and
+    a_u as the bag records them on other topics (body_accel, body_motion).
+    """
+    import yaml
+    from damper_control.core import metrics
+    from damper_control.core.paths import config_path
+    path = _tyre_run(tmp_path, 'qc', '--record-tyre-load')
+    capsys.readouterr()
+    assert analyze_bag.main([str(path), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    res = run_inproc(Scenario(strategy='skyhook', duration=2.0, seed=4)).result
+    assert doc['tyre_load_rms']['qc'] == pytest.approx(
+        float(metrics.rms(res.tyre_load[0, :, 0])), rel=1e-12)
+    load = bag.read_joint_topic(path, bag.topics.TOPIC_TYRE_LOAD)
+    motion = bag.read_joint_topic(path, bag.topics.TOPIC_BODY_MOTION)
+    s = bag.read_series(path)
+    cfg = yaml.safe_load(open(config_path('quarter_car.yaml')))['plant_node'][
+        'ros__parameters']['quarter_car']
+    a_s, a_u = s['accel_linear'][:, 2], motion.effort[:, 1]
+    force = cfg['sprung_mass'] * a_s + cfg['unsprung_mass'] * a_u
+    np.testing.assert_array_equal(load.stamp_ns, s['t_ns'])
+    assert np.max(np.abs(load.effort[:, 0] - force)) <= 1e-9 * np.max(np.abs(force))
+    assert np.max(np.abs(force)) > 100.0  # a real load, not a vacuous zero
+
+
+def test_truck_tyre_load_rms_per_wheel_and_ros_runs_refuse_it(tmp_path, capsys):
+    from damper_control.cli import run_scenario
+    from damper_control.core import metrics
+    path = _tyre_run(tmp_path, 'truck', '--record-tyre-load', '--json', model='truck')
+    printed = json.loads(capsys.readouterr().out)['metrics']['tyre_load_rms']
+    assert analyze_bag.main([str(path), '--json']) == 0
+    got = json.loads(capsys.readouterr().out)['tyre_load_rms']
+    assert printed == got  # run_scenario --json reports what the bag holds
+    res = run_inproc(Scenario(model='truck', strategy='skyhook', duration=2.0, seed=4)).result
+    want = metrics.rms(np.moveaxis(res.tyre_load[0], 1, 0))
+    assert list(got) == ['w1l', 'w1r', 'w2l', 'w2r', 'w3l', 'w3r']
+    np.testing.assert_allclose(list(got.values()), want, rtol=1e-12)
+    assert run_scenario.main(['--record-tyre-load', '--duration', '1', '--out',
+                              str(tmp_path / 'ros')]) == 2
+    assert '--record-tyre-load: only with --transport inproc' in capsys.readouterr().err
+    assert not (tmp_path / 'ros').exists()

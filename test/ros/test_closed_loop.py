@@ -82,6 +82,18 @@ def test_every_recorded_message_is_byte_identical_to_the_inproc_bag(curve_20s, t
     assert bad is None, (ros[bad][:2], inproc[bad][:2])
 
 
+def test_the_dds_bag_gives_each_dampers_failsafe_time_from_diagnostics(curve_20s):
+    from damper_control.tools.analysis import bag_metrics
+    _, out, summary, _ = curve_20s
+    fs = bag_metrics(out)[1]['failsafe']
+    # A clean run: the controller's per-damper status says ok (stale before the first
+    # sample), no failsafe sample.
+    seen = fs['dampers']['qc'].pop('stages_seen')
+    assert set(seen) <= {'stale', 'ok'} and 'ok' in seen
+    assert fs['dampers'] == {'qc': {'time_s': 0.0, 'samples': 0, 'entries': 0, 'stage': 'ok'}}
+    assert 0.0 < fs['report_t_s'] <= 20.0
+
+
 def test_provenance_keys_are_the_same_in_inproc_and_dds_bags(curve_20s, tmp_path):
     from damper_control.bag.run_bag import write_run_bag
     scn, out, _, _ = curve_20s
@@ -139,6 +151,17 @@ def test_truck_skyhook_over_dds_equals_inproc(tmp_path):
     assert np.max(np.abs(s['accel_linear'][:, 2] - ref.body_accel[0, :, 0])) <= 1e-9
     assert np.max(np.abs(s['accel_angular'][:, :2] - ref.body_accel[0, :, 1:])) <= 1e-9
     assert np.array_equal(s['command'], ref.command[0])
+    # Byte for byte the inproc bag too: both record what the law saw, summed alike.
+    from damper_control.bag.run_bag import write_run_bag
+
+    def messages(path):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(path).messages()
+                if m.topic != ros_msgs.TOPIC_DIAGNOSTICS]
+    ros = messages(tmp_path / 'truck')
+    inproc = messages(write_run_bag(tmp_path / 'inproc', run_inproc(scn)))
+    assert len(ros) == len(inproc) == 5 * 2000
+    bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
+    assert bad is None, (ros[bad][:2], inproc[bad][:2])
 
 
 def test_realtime_pace_keeps_the_wall_clock(tmp_path):
