@@ -18,7 +18,9 @@ by side:
   (as ``rclpy.spin`` does) echoing 100 messages, then SIGTERM. The package's nodes never
   block in the executor (``spin_once(timeout_sec=0.1)`` loops, own signal handling).
 
-Usage: ``python bench/bench_controller.py [--duration 60] [--executors single,events]``.
+Usage: ``python bench/bench_controller.py [--duration 60] [--executors single,events]
+[--before DIR]``; ``--before`` runs the controller of another checkout first, in the same
+call (columns ``<executor> (before)``).
 """
 
 import argparse
@@ -47,16 +49,18 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def _run(executor, duration, warmup, extra=()):
+def _run(executor, duration, warmup, extra=(), root=ROOT):
     domain = ros_transport.pick_domain_id()
     env = ros_transport._env(domain)
+    env['PYTHONPATH'] = str(root)
     os.environ['ROS_DOMAIN_ID'] = str(domain)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    # cwd too: ``python -m`` puts it on sys.path before PYTHONPATH.
     ctrl = subprocess.Popen(
         [sys.executable, '-m', 'damper_control.ros.controller_node', '--executor', executor,
          '--ros-args', '--log-level', 'warn', '-p', f'dampers:=[{",".join(DAMPERS)}]']
         + [a for kv in extra for a in ('-p', kv)],
-        stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)
+        stdout=subprocess.PIPE, text=True, env=env, cwd=str(root), start_new_session=True)
     import rclpy
     from sensor_msgs.msg import JointState
     rclpy.init()
@@ -126,7 +130,7 @@ def _run(executor, duration, warmup, extra=()):
         ok = got[meas] > 0
         rtt = (got[meas][ok] - sent[meas][ok]) * 1e-3
         return {
-            'executor': executor,
+            'executor': executor if root == ROOT else f'{executor} (before)',
             'samples': int(n_total - n_warm),
             'callback p50 us': float(done.get('callback_latency_p50_us', 'nan')),
             'callback p99 us': float(done.get('callback_latency_p99_us', 'nan')),
@@ -223,12 +227,15 @@ def main():
     ap.add_argument('--executors', default='single,events')
     ap.add_argument('-p', dest='params', action='append', default=[],
                     help='extra controller parameter NAME:=VALUE (e.g. qos:=reliable)')
+    ap.add_argument('--before', default='', help='also run the controller of this checkout '
+                    '(e.g. git archive main | tar -x -C DIR) first: before/after side by side')
     args = ap.parse_args()
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
-    rows = [_run(e, args.duration, args.warmup, args.params)
-            for e in args.executors.split(',')]
+    roots = ([Path(args.before).resolve()] if args.before else []) + [ROOT]
+    rows = [_run(e, args.duration, args.warmup, args.params, root)
+            for e in args.executors.split(',') for root in roots]
     for r in rows:
-        r['blocking spin() probe'] = _probe_blocking_spin(r['executor'])
+        r['blocking spin() probe'] = _probe_blocking_spin(r['executor'].split()[0])
     print(f'controller_node, {len(DAMPERS)} dampers per message, {RATE:g} Hz for '
           f'{args.duration:g} s, {" ".join(args.params) or "default parameters"} '
           f'(load average {os.getloadavg()[0]:.2f})')

@@ -34,6 +34,12 @@ Usage: ``python bench/bench_soak.py [--minutes 10] [--load 2] [--sender-priority
 [--runs both|plain|rt] [--fault-at S] [--no-recorder]`` (``make soak``: 10 minutes,
 ``make soak-short``: 2 minutes, both runs),
 ``python bench/bench_soak.py --handler-cost 50000 [--root DIR]``.
+
+``--watchdog N [--before DIR]`` times N short dropouts (30 ms, every 0.4 s) instead, with
+the real-time options under the same load: when the node sent its first failsafe and when
+it arrived here, after this process sent the last sample, and the node's own lateness
+after its timeout (``watchdog_late_us``); ``--before`` runs another checkout first in the
+same call (``git archive main | tar -x -C DIR``): before/after side by side.
 """
 
 import argparse
@@ -122,6 +128,138 @@ def handler_cost(n, kind='clean'):
             'source': str(Path(cn.__file__).resolve().parents[1])}
 
 
+def _sender(node, on_cmd, on_diag, readers):
+    """Subscribe the sender to commands and diagnostics, publish ride_height; match.
+
+    Returns ``(publisher, executor)`` once ``readers`` readers of ride_height and a writer
+    of damping_cmd are matched (bounded).
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import JointState
+
+    from damper_control.ros import msgs as ros_msgs
+    node.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD, on_cmd,
+                             ros_msgs.qos_profile('reliable', 1000), raw=True)
+    node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, on_diag,
+                             ros_msgs.qos_profile('reliable', 10))
+    pub = node.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
+                                ros_msgs.qos_profile('reliable'))
+    ex = ros_msgs.make_executor('events')
+    ex.add_node(node)
+    end = time.monotonic() + 30
+    while pub.get_subscription_count() < readers or node.count_publishers(
+            ros_msgs.TOPIC_DAMPING_CMD) < 1:
+        assert time.monotonic() < end, 'nodes did not match'
+        ex.spin_once(timeout_sec=0.05)
+    time.sleep(0.5)
+    return pub, ex
+
+
+# ------------------------------------------------------------------ watchdog timing
+
+def watchdog_timing(n_gaps, roots, rt, rate=1000.0, gap=0.03, every=0.4):
+    """Time n_gaps sensor dropouts per checkout: ``roots`` {label: dir} -> {label: dict}.
+
+    One controller_node process per checkout (the real-time options ``rt``), this process
+    sending at ``rate`` Hz with a ``gap`` s dropout every ``every`` s. Per dropout: when
+    the node sent its first failsafe (the command's stamp: the node clock) after this
+    process sent the last sample, as the node reports it late after the timeout
+    (``watchdog_late_us``, where the checkout has it), and when it arrived here (ms).
+    The checkouts run one after the other in the same call, under the same load.
+    """
+    from damper_control.ros import msgs as ros_msgs, transport as ros_transport
+    import rclpy
+    out = {}
+    for label, root in roots.items():
+        domain = ros_transport.pick_domain_id()
+        env = ros_transport._env(domain)
+        env['PYTHONPATH'] = str(root)
+        os.environ['ROS_DOMAIN_ID'] = str(domain)
+        cmd = [sys.executable, '-m', 'damper_control.ros.controller_node', '--ros-args',
+               '--log-level', 'error', '-p', f'dampers:=[{",".join(DAMPERS)}]']
+        for item in rt:
+            cmd += ['-p', item]
+        # cwd: ``python -m`` puts it first on sys.path, before PYTHONPATH.
+        ctrl = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True, env=env, cwd=root,
+                                start_new_session=True, preexec_fn=_normal_priority)
+        rclpy.init()
+        node = rclpy.create_node('watchdog_sender', start_parameter_services=False)
+        ex = None
+        first = {}  # gap index -> (arrival time_ns, stamp)
+        late = {}  # gap index -> watchdog_late_us of the diagnostics after its failsafe
+        state = {'gap': -1}
+        try:
+            assert json.loads(ctrl.stdout.readline())['event'] == 'ready'
+            cmd_layout = ros_msgs.JointLayout(DAMPERS, 0, 0, -1)
+
+            def on_cmd(data):
+                r = cmd_layout.unpack(data)
+                if r is not None and r[0] % 1_000_000 and state['gap'] not in first:
+                    first[state['gap']] = (time.time_ns(), r[0])
+
+            def on_diag(msg):
+                for st in msg.status:
+                    for kv in st.values:
+                        j = state['gap']
+                        if kv.key == 'watchdog_late_us' and j in first and j not in late:
+                            late[j] = float(kv.value)
+            pub, ex = _sender(node, on_cmd, on_diag, 1)
+            ride = ros_msgs.JointLayout(DAMPERS)
+            pos, vel = [0.0] * len(DAMPERS), [0.1] * len(DAMPERS)
+            per = int(round(every * rate))
+            n_gap = int(round(gap * rate))
+            wall_last = {}
+            t0 = time.perf_counter()
+            for k in range((n_gaps + 1) * per):
+                j, i = divmod(k, per)
+                if j >= 1 and i < n_gap:
+                    continue  # dropout j - 1
+                deadline = t0 + k / rate
+                while (rem := deadline - time.perf_counter()) > 0:
+                    ex.spin_once(timeout_sec=rem)
+                if i == per - 1:
+                    state['gap'] = j
+                    wall_last[j] = time.time_ns()
+                pub.publish(ride.encode((k + 1) * 1_000_000, pos, vel))
+            end = time.monotonic() + 1.5
+            while time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.05)
+        finally:
+            ros_msgs.shutdown_executor(ex)
+            node.destroy_node()
+            rclpy.shutdown()
+            if ctrl.poll() is None:
+                os.killpg(ctrl.pid, signal.SIGINT)
+                try:
+                    ctrl.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    os.killpg(ctrl.pid, signal.SIGKILL)
+                    ctrl.wait()
+        gaps = [j for j in range(n_gaps) if j in first and j in wall_last]
+        sent = np.array([(first[j][1] - wall_last[j]) * 1e-6 for j in gaps])
+        back = np.array([(first[j][0] - first[j][1]) * 1e-6 for j in gaps])
+        out[label] = {'dropouts': len(gaps), 'node sent ms': sent, 'arrived ms': sent + back,
+                      'late us': np.array([late[j] for j in gaps if j in late])}
+    return out
+
+
+def _print_watchdog(res, rt):
+    print(f'watchdog timing: sensor_timeout 20 ms, controller options {list(rt) or "none"}, '
+          f'load average {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores)')
+    print(f'{"":44s}' + ''.join(f'{label:>22s}' for label in res))
+    for key, what in (('node sent ms', 'node sent its failsafe, ms after last send'),
+                      ('arrived ms', 'failsafe arrived here, ms after last send'),
+                      ('late us', 'node: after its timeout (watchdog_late_us)')):
+        for q in (50, 99, 100):
+            cells = ''
+            for r in res.values():
+                x = r[key]
+                cells += f'{np.percentile(x, q):>22.2f}' if x.size else f'{"n/a":>22s}'
+            name = 'max' if q == 100 else f'p{q}'
+            print(f'{what + " " + name:44s}{cells}')
+    print(f'{"dropouts":44s}' + ''.join(f'{r["dropouts"]:>22d}' for r in res.values()))
+
+
 # ---------------------------------------------------------------------------- soak
 
 def _normal_priority():
@@ -167,8 +305,6 @@ def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
             stdout=subprocess.PIPE, text=True, env=env, start_new_session=True,
             preexec_fn=_normal_priority)
     import rclpy
-    from diagnostic_msgs.msg import DiagnosticArray
-    from sensor_msgs.msg import JointState
     rclpy.init()
     node = rclpy.create_node('soak_sender', start_parameter_services=False)
     ex = None
@@ -180,6 +316,7 @@ def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
     sent = np.zeros(n_total, dtype=np.int64)
     got = np.zeros(n_total, dtype=np.int64)
     failsafe = np.zeros(n_total, dtype=bool)
+    wall_last = 0  # time.time_ns() at the send of the last sample before the dropout
     watchdog_cmds = []  # arrival times (perf_counter_ns) of commands that answer no sample
     watchdog_stamps = []  # (arrival time.time_ns(), the command's stamp: the node's clock)
     diag = []  # (perf_counter_ns, values dict)
@@ -214,20 +351,7 @@ def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
             for st in msg.status:
                 if st.name.endswith('damper control'):
                     diag.append((time.perf_counter_ns(), {kv.key: kv.value for kv in st.values}))
-        node.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD, on_cmd,
-                                 ros_msgs.qos_profile('reliable', 1000), raw=True)
-        node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, on_diag,
-                                 ros_msgs.qos_profile('reliable', 10))
-        pub = node.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
-                                    ros_msgs.qos_profile('reliable'))
-        ex = ros_msgs.make_executor('events')
-        ex.add_node(node)
-        end = time.monotonic() + 30
-        while pub.get_subscription_count() < (2 if record else 1) or node.count_publishers(
-                ros_msgs.TOPIC_DAMPING_CMD) < 1:
-            assert time.monotonic() < end, 'nodes did not match'
-            ex.spin_once(timeout_sec=0.05)
-        time.sleep(0.5)
+        pub, ex = _sender(node, on_cmd, on_diag, 2 if record else 1)
         ros_msgs.settle_heap()
         ride = ros_msgs.JointLayout(DAMPERS)
         pos = [0.0] * len(DAMPERS)
@@ -252,6 +376,8 @@ def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
                     break
                 ex.spin_once(timeout_sec=rem)
             sent[k] = time.perf_counter_ns()
+            if k == k_gap0 - 1:
+                wall_last = time.time_ns()  # the node clock's time of the last sample
             pub.publish(ride.encode((k + 1) * 1_000_000, pos, v[k].tolist()))
             if k % int(60 * rate) == 0 and k:
                 print(f'  minute {k // int(60 * rate)} done', flush=True)
@@ -368,11 +494,19 @@ def _report(c):
     print(f'watchdog commands in the gap, ms after the last sample: '
           f'{np.round((wd_gap - t_last) * 1e-6, 1).tolist()}')
     ws = np.array(c['watchdog_stamps'][:len(wd_gap) + 0], dtype=np.int64)
+    node_side = float('nan')
     if wd_gap.size and ws.size:
         sel = [i for i, t in enumerate(c['watchdog_cmds']) if t in set(wd_gap.tolist())]
         ws = np.array([c['watchdog_stamps'][i] for i in sel], dtype=np.int64)
         print(f'  of which delivery (arrival here - the node clock stamp), ms: '
               f'{np.round((ws[:, 0] - ws[:, 1]) * 1e-6, 2).tolist()}')
+        # Where the detection time goes: the stamp of the first watchdog command is the
+        # node's clock when it sent it (the same system clock as this process's time_ns).
+        node_side = (ws[0, 1] - c['wall_last']) * 1e-6
+        print(f'  first failsafe: the node sent it {node_side:.2f} ms after this process '
+              f'sent the last sample (transit of the sample + sensor_timeout + the '
+              f'lateness of the watchdog), it arrived here {(ws[0, 0] - ws[0, 1]) * 1e-6:.2f} '
+              f'ms later; sensor_timeout = 20 ms')
     t_end = sent[n_total - 1]
     wds = np.array(c['watchdog_cmds'], dtype=np.int64)
     stray = wds[(wds < t_end) & ~((wds > t_last) & (wds < sent[k_gap1]))]
@@ -404,7 +538,8 @@ def _report(c):
             'rtt p50 us': float(np.percentile(rtt_all, 50)) if rtt_all.size else float('nan'),
             'rtt p99 us': float(np.percentile(rtt_all, 99)) if rtt_all.size else float('nan'),
             'rtt max us': float(rtt_all.max()) if rtt_all.size else float('nan'),
-            'dropout detected ms': first_fs, 'sender stalls': int(stalls.size),
+            'dropout detected ms': first_fs, 'of which until the node sent ms': node_side,
+            'sender stalls': int(stalls.size),
             'realtime': c['done'].get('controller', {}).get('realtime', '?')}
 
 
@@ -420,6 +555,10 @@ def main():
     ap.add_argument('--executor', default='events', choices=('events', 'single'))
     ap.add_argument('--handler-cost', type=int, default=0, metavar='N')
     ap.add_argument('--root', default=str(ROOT), help='checkout to import damper_control from')
+    ap.add_argument('--watchdog', type=int, default=0, metavar='N',
+                    help='instead: time N dropouts of 30 ms (rt options, under --load)')
+    ap.add_argument('--before', default='', help='with --watchdog: also a checkout to '
+                    'compare with, in the same call')
     ap.add_argument('--load', type=int, default=2, help='CPU-bound processes beside (2)')
     ap.add_argument('--sender-priority', type=int, default=60,
                     help='SCHED_FIFO priority of this sender (0: normal)')
@@ -430,6 +569,23 @@ def main():
     args = ap.parse_args()
     sys.path.insert(0, str(Path(args.root).resolve()))
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+    if args.watchdog:
+        roots = {'this checkout': ROOT}
+        if args.before:
+            roots = {'before (--before)': Path(args.before).resolve(), **roots}
+        rt = [f'rt_priority:={args.rt_priority}', 'rt_mlockall:=true']
+        from damper_control.ros import realtime
+        load = start_load(args.load)
+        try:
+            if args.sender_priority:
+                realtime.apply(args.sender_priority)
+            res = watchdog_timing(args.watchdog, roots, rt)
+        finally:
+            for p in load:
+                p.kill()
+                p.wait()
+        _print_watchdog(res, rt)
+        return
     if args.handler_cost:
         for kind in ('clean', 'nan', 'reordered'):
             r = handler_cost(args.handler_cost, kind)

@@ -5,8 +5,9 @@
         [seed:=1] [bag:=runs/closed_loop] [passive_c:=1250.0] [lifecycle:=false]
 
 ``lifecycle:=true`` starts the controller unconfigured (``autostart:=false``) and drives
-its transitions from the launch: configure at start, activate once it is inactive (the
-way a lifecycle manager brings a safety-relevant node up).
+its transitions from the launch: configure at start, activate once the configuration
+reached inactive (the way a lifecycle manager brings a safety-relevant node up). A later
+``ros2 lifecycle set /controller_node deactivate`` leaves it inactive (failsafe_c once).
 
 The same nodes and parameters as ``run_scenario --transport ros`` (damper_control.ros.transport)
 uses: lockstep subscriptions are reliable, the controller runs on simulation time, the plant
@@ -93,7 +94,8 @@ def _nodes(context):
 def _managed_controller(params):
     """-> (the controller as a lifecycle node, actions before it, actions after it).
 
-    Before: activate once it is inactive; after: configure it.
+    Before: activate once configuring has reached inactive (only then: a later
+    ``ros2 lifecycle set ... deactivate`` must leave it inactive); after: configure it.
     """
     from launch.events import matches_action
     from launch_ros.actions import LifecycleNode
@@ -108,7 +110,7 @@ def _managed_controller(params):
         return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
                                            transition_id=transition))
     activate = RegisterEventHandler(OnStateTransition(
-        target_lifecycle_node=node, goal_state='inactive',
+        target_lifecycle_node=node, start_state='configuring', goal_state='inactive',
         entities=[change(Transition.TRANSITION_ACTIVATE)]))
     return node, [activate], [change(Transition.TRANSITION_CONFIGURE)]
 

@@ -60,10 +60,13 @@ OK, STALE when not active) with the counters, and one ``controller_node: damper 
 per damper: OK (ok), WARN (substitute), ERROR (failsafe, latched), STALE (no valid sample
 yet or not active). The recorder writes them into the bag.
 
-Watchdog: a timer on the node clock that the guard reschedules to the exact moment the
-sensor timeout would expire (``SampleGuard.tick`` returns it), so failsafe comes within the
-timer's latency of sensor_timeout and the timer fires about once per timeout while samples
-flow (no per-sample cost beyond reading the system clock).
+Watchdog: a timer on the node clock that the guard reschedules by the moment the sensor
+timeout would expire (``SampleGuard.tick`` returns it). The timer fires 1 ms before that
+moment (about once per timeout while samples flow); within the last millisecond the node's
+spin loop polls the executor without blocking and runs the watchdog at the timeout itself,
+so failsafe leaves within the poll's latency (tens of us), not the timer's (0.2-0.8 ms
+here), and samples are served up to the last moment. The sample path pays nothing for it
+beyond reading the system clock (the spin loop reads one attribute per event).
 """
 
 import math
@@ -94,6 +97,13 @@ _LAT_SIZE = 1 << 16  # ring of callback latencies (ns): 65 s at 1 kHz
 _LAT_RECENT = 4096  # the 1 Hz diagnostics report the latest ones only (cheap, and current)
 _STAMP_LIMIT = core_guard.STAMP_LIMIT
 _MIN_TICK_NS = 100_000  # the watchdog timer never runs more often than every 0.1 ms
+# The watchdog timer wakes this long before the sensor timeout; the node's spin loop then
+# polls the executor up to the timeout itself (:meth:`ControllerNode.poll_deadline`).
+# Measured here (2 cores, load ~5): an EventsExecutor timer fires 0.2 ms late at the median
+# and up to 0.75 ms at p99 even at SCHED_FIFO (spin_once's own timeout 0.15 / 0.3 ms); the
+# poll lands within 0.05 ms (p99). 1 ms covers the timer's p99 with room; it costs at most
+# 1 ms of polling per sensor timeout, and nothing while samples flow.
+_EARLY_NS = 1_000_000
 
 __all__ = ['ControllerNode', 'ControlLaw', 'VelocityEstimator', 'build_law', 'main']
 ControlLaw = core_guard.ControlLaw
@@ -233,6 +243,9 @@ class ControllerNode(LifecycleNode):
         self.state_label = 'unconfigured'
         self.config_error = ''
         self._guard = None
+        # The guard while active, else None: the sample callbacks answer through it only
+        # (a message the executor had queued before a deactivate gets no command).
+        self._live = None
         self._road = None  # the road scheduler of a curve set (None: a single curve)
         self._twist_sub = None
         self._twist_seen = False
@@ -243,6 +256,8 @@ class ControllerNode(LifecycleNode):
         self._gate = None
         self._watchdog = None
         self._period_ns = 0
+        self._deadline = 0  # a sensor timeout within _EARLY_NS (node clock, ns; 0: none)
+        self._timeout_late_ns = None  # the last timeout's failsafe after the timeout, ns
         self._faults_reported = 0
         self._lat = np.zeros(_LAT_SIZE, dtype=np.int64)
         self._lat_n = 0
@@ -423,6 +438,7 @@ class ControllerNode(LifecycleNode):
             self._start_listening()
         self._period_ns = int(round(self._guard.config.watchdog_period * 1e9))
         self._watchdog = self.create_timer(self._period_ns * 1e-9, self._tick)
+        self._live = self._guard
         self.state_label = 'active'
         return TransitionCallbackReturn.SUCCESS
 
@@ -457,7 +473,9 @@ class ControllerNode(LifecycleNode):
         return TransitionCallbackReturn.SUCCESS
 
     def _leave_active(self):
+        self._live = None
         self._stop_listening()
+        self._deadline = 0
         if self._watchdog is not None:
             self._watchdog.cancel()
             self.destroy_timer(self._watchdog)
@@ -473,6 +491,7 @@ class ControllerNode(LifecycleNode):
             ros_msgs.wait_acked((self._cmd_pub,), 0.5)
             self.destroy_publisher(self._cmd_pub)
             self._cmd_pub = None
+        self._live = None
         self._guard = None
         self._road = None
 
@@ -511,12 +530,17 @@ class ControllerNode(LifecycleNode):
 
     def _on_twist(self, msg):
         """Take the vehicle speed (geometry_msgs/TwistStamped linear.x, m/s)."""
+        road = self._road
+        if road is None:  # queued before a cleanup
+            return
         st = msg.header.stamp
         self._twist_seen = True
-        self._road.set_speed(st.sec + 1e-9 * st.nanosec, float(msg.twist.linear.x))
+        road.set_speed(st.sec + 1e-9 * st.nanosec, float(msg.twist.linear.x))
 
     def _make_guard(self, law, config):
         self._guard = SampleGuard(law, config, self._publish)
+        if self._live is not None:  # a new guard while active (dampers changed)
+            self._live = self._guard
         m = len(law.dampers)
         self._ride_pv = ros_msgs.JointLayout(law.dampers, m, m, 0)
         self._ride_p = ros_msgs.JointLayout(law.dampers, m, 0, 0)
@@ -595,7 +619,9 @@ class ControllerNode(LifecycleNode):
 
     def _on_ride(self, data):
         t0 = time.perf_counter_ns()
-        g = self._guard
+        g = self._live
+        if g is None:  # queued before a deactivate: no command leaves while inactive
+            return
         try:
             r = self._ride_pv.unpack(data)
             if r is not None:
@@ -623,7 +649,9 @@ class ControllerNode(LifecycleNode):
                n_effort=msg.effort.size)
 
     def _on_body(self, data):
-        g = self._guard
+        g = self._live
+        if g is None:
+            return
         try:
             r = self._body_layout.unpack(data)
             m2 = 2 * g.m
@@ -653,18 +681,50 @@ class ControllerNode(LifecycleNode):
     def _tick(self):
         """Run the watchdog: the guard's command first, then logs and diagnostics."""
         g = self._guard
-        if g is None:
+        if g is None or self._watchdog is None:
             return
         now = self._clock.now().nanoseconds
         self._sim = self._clock.ros_time_is_active
+        was_out = g.timed_out
         due = g.tick(now)
+        if g.timed_out and not was_out:  # how late the timeout's failsafe left (diagnostics)
+            self._timeout_late_ns = now - g.rx_last - int(round(g.config.sensor_timeout * 1e9))
         self._schedule(now, due)
         if g.events:
             self._write_logs()
             self.publish_diagnostics()
 
+    def poll_deadline(self, executor):
+        """Spin ``executor`` without blocking up to the pending sensor timeout, then tick.
+
+        The spin loop calls this while :attr:`_deadline` is set (the watchdog timer woke
+        ``_EARLY_NS`` before the timeout): samples are still served as they come, and the
+        failsafe leaves at the timeout itself, not a timer latency after it. A valid sample
+        ends the wait at once (the tick then re-arms the timer for the new timeout).
+        """
+        deadline, g = self._deadline, self._guard
+        rx = g.rx_last if g is not None else None
+        while (time.time_ns() < deadline and self._guard is g and g is not None
+               and g.rx_last == rx):
+            executor.spin_once(timeout_sec=0.0)
+        self._deadline = 0
+        self._tick()
+
     def _schedule(self, now, due):
-        """Set the watchdog timer to fire at ``due`` (node clock, ns)."""
+        """Set the watchdog timer to fire at ``due`` (node clock, ns).
+
+        The first failsafe of a sensor timeout is the one that must be on time: the timer
+        is set ``_EARLY_NS`` before it, and within that the deadline is handed to the spin
+        loop (:meth:`poll_deadline`) while the timer stays armed for the timeout itself
+        (another executor than the node's own loop still gets the watchdog on time, less
+        its latency). Under simulation time the timer alone runs (it follows /clock).
+        """
+        g = self._guard
+        if not self._sim and g.rx_last is not None and not g.timed_out:
+            if due - now > _EARLY_NS:
+                due -= _EARLY_NS
+            else:
+                self._deadline = due
         period = max(int(due - now), _MIN_TICK_NS)
         if period != self._period_ns:
             self._watchdog.timer_period_ns = period
@@ -751,6 +811,8 @@ class ControllerNode(LifecycleNode):
                 out[f'failsafe_samples.{name}'] = str(int(g.failsafe_samples[i]))
             if g.substituted[i]:
                 out[f'substituted.{name}'] = str(int(g.substituted[i]))
+        if self._timeout_late_ns is not None:
+            out['watchdog_late_us'] = f'{self._timeout_late_ns * 1e-3:.1f}'
         out['latency_samples'] = str(min(self._lat_n, _LAT_SIZE, latency_window))
         for k, v in self.latency_percentiles(latency_window).items():
             out[f'callback_latency_{k}_us'] = f'{v:.1f}'
@@ -826,7 +888,10 @@ class ControllerNode(LifecycleNode):
 
 def _spin(node, executor, stop):
     while rclpy.ok() and not stop.is_set():
-        executor.spin_once(timeout_sec=0.1)
+        if node._deadline:  # a sensor timeout is less than _EARLY_NS away
+            node.poll_deadline(executor)
+        else:
+            executor.spin_once(timeout_sec=0.1)
     node.stop()
     node.finish()
 

@@ -146,6 +146,20 @@ def test_an_error_in_the_sample_callback_is_answered_with_failsafe(rig, monkeypa
     assert rig.status()['fault.internal_error'] == '1'
 
 
+def test_a_sample_the_executor_queued_before_a_deactivate_gets_no_command(rig):
+    # The executor may still hold a message of the destroyed subscription (seen with the
+    # real launch): the callback runs after the deactivation and must not answer it.
+    rig.one(V)
+    rig.node.trigger_deactivate()
+    fs = rig.cmd.take()
+    assert len(fs) == 1 and np.all(fs[0].effort == FS)  # the deactivation's failsafe_c
+    assert rig.send(V) == []
+    rig.node._on_body(encode_joint_state(rig.k * MS, 'base_link', (), [], []))
+    assert rig.cmd.take() == []
+    rig.node.trigger_activate()
+    np.testing.assert_allclose(rig.one(V).effort, rig.curve(V), atol=1e-9)
+
+
 # ---------------------------------------------------------------------------- watchdog
 
 def test_watchdog_timing_on_the_node_clock(ctx):
@@ -187,6 +201,71 @@ def test_watchdog_timing_on_the_node_clock(ctx):
     assert 2 <= len(gap) <= 18
     held = [bool(np.all(c.effort == FS)) for c in after]
     assert held[:10] == [True] * 10 and not any(held[10:]) and len(held) > 10
+
+
+class _PollExecutor:
+    """Stands in for the executor in poll_deadline: counts spin_once, runs one action."""
+
+    def __init__(self, action=None):
+        self.calls = 0
+        self.action = action
+
+    def spin_once(self, timeout_sec=None):
+        assert timeout_sec == 0.0  # the poll never blocks
+        self.calls += 1
+        if self.action is not None:
+            action, self.action = self.action, None
+            action()
+
+
+def _arm_near_timeout(r, ago_ns, monkeypatch):
+    """Send one sample received ``ago_ns`` ago, tick: the watchdog deadline is handed over."""
+    with monkeypatch.context() as m:
+        m.setattr(r.node, '_rx', lambda: time.time_ns() - ago_ns)
+        r.one(V)
+    r.node._tick()
+    g = r.node._guard
+    return g.rx_last + int(round(g.config.sensor_timeout * 1e9))
+
+
+def test_the_watchdog_wakes_early_then_fails_safe_at_the_timeout_not_before(ctx, monkeypatch):
+    # A 200 ms timeout and a 150 ms early wake (instead of 20 and 1) keep it deterministic.
+    monkeypatch.setattr(cn, '_EARLY_NS', 150 * MS)
+    r = Rig(ctx, sensor_timeout=0.2, watchdog_period=0.05)
+    try:
+        r.one(V)
+        r.node._tick()
+        assert r.node._deadline == 0  # 200 ms away: the timer wakes 150 ms early
+        due = _arm_near_timeout(r, 100 * MS, monkeypatch)
+        assert r.node._deadline == due  # within 150 ms: the spin loop takes it over
+        ex = _PollExecutor()
+        r.node.poll_deadline(ex)
+        cmds = r.cmd.take()
+    finally:
+        r.close()
+    assert ex.calls >= 1 and r.node._deadline == 0
+    assert len(cmds) == 1 and np.all(cmds[0].effort == FS)
+    assert cmds[0].stamp_ns >= due  # never before sensor_timeout of silence
+    assert r.node._timeout_late_ns == cmds[0].stamp_ns - due
+
+
+def test_a_sample_in_the_last_moment_before_the_timeout_is_served(ctx, monkeypatch):
+    monkeypatch.setattr(cn, '_EARLY_NS', 5000 * MS)
+    r = Rig(ctx, sensor_timeout=10.0, watchdog_period=1.0)
+    try:
+        r.one(V)
+        _arm_near_timeout(r, 6000 * MS, monkeypatch)
+        assert r.node._deadline
+        ex = _PollExecutor(action=lambda: r.node._on_ride(encode_joint_state(
+            (r.k + 1) * MS, 'base_link', DAMPERS, [0.0] * 4, V)))
+        r.node.poll_deadline(ex)
+        cmds = r.cmd.take()
+    finally:
+        r.close()
+    # The poll served the sample (the law's command) and ended: no failsafe, no deadline.
+    assert ex.calls == 1 and r.node._deadline == 0
+    assert len(cmds) == 1 and np.allclose(cmds[0].effort, r.curve(V))
+    assert r.node._guard is None or r.node._guard.failsafe_entries == 0
 
 
 def _levels(rig):

@@ -6,9 +6,12 @@ Skipped where the ``ros2`` command is absent (a venv made without the vendored s
 import os
 from pathlib import Path
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
+import numpy as np
 import pytest
 
 from damper_control.bag import BagReader, read_series
@@ -53,3 +56,86 @@ def test_ros2_launch_runs_the_closed_loop_to_a_finalized_bag(tmp_path):
     s = read_series(bag)
     assert s['complete'] and s['t_ns'].size == 2000
     assert s['command'].shape == (2000, 1)
+
+
+def _lifecycle_state(probe, client, timeout=10.0):
+    from lifecycle_msgs.srv import GetState
+    future = client.call_async(GetState.Request())
+    return probe._wait(future, timeout).current_state.label
+
+
+def test_ros2_launch_lifecycle_true_activates_and_deactivate_commands_failsafe(tmp_path):
+    """Drive ``lifecycle:=true`` to active, then deactivate with ``ros2 lifecycle set``.
+
+    The launch configures and activates; commands flow; the deactivation sends exactly one
+    failsafe_c command and the controller stays inactive (the launch does not re-activate).
+    """
+    import rclpy
+    from lifecycle_msgs.srv import GetState
+    from sensor_msgs.msg import JointState
+
+    from conftest import ParamProbe
+    from damper_control.bag.cdr import decode_joint_state
+    from damper_control.ros import msgs as ros_msgs
+    env = _env(52)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
+    probe = ParamProbe(context=ctx)
+    cmds = []
+    probe.node.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD, cmds.append,
+                                   ros_msgs.qos_profile('reliable', ros_msgs.RUN_DEPTH),
+                                   raw=True)
+    state = probe.node.create_client(GetState, '/controller_node/get_state')
+    # A long lockstep run: the controller is deactivated in the middle of it.
+    launch = subprocess.Popen(
+        [ROS2, 'launch', 'damper_control', 'closed_loop.launch.py', 'lifecycle:=true',
+         'duration:=600.0', f'bag:={tmp_path / "bag"}'],
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        start_new_session=True)
+    try:
+        end = time.monotonic() + 120
+        while not state.service_is_ready() or _lifecycle_state(probe, state) != 'active':
+            assert launch.poll() is None, launch.stdout.read()[-3000:]
+            assert time.monotonic() < end, 'the launch did not activate the controller'
+            probe.ex.spin_once(timeout_sec=0.1)
+        while len(cmds) < 200:  # commands flow: the plant steps on the controller's answers
+            assert time.monotonic() < end, f'{len(cmds)} commands only'
+            probe.ex.spin_once(timeout_sec=0.1)
+        failsafe_c = probe.get('/controller_node', ['failsafe_c'])['failsafe_c']
+        res = subprocess.run([ROS2, 'lifecycle', 'set', '--no-daemon', '--spin-time', '2',
+                              '/controller_node', 'deactivate'],
+                             env=env, capture_output=True, text=True, timeout=60)
+        assert res.returncode == 0 and 'Transitioning successful' in res.stdout, (
+            res.stdout + res.stderr)
+        assert _lifecycle_state(probe, state) == 'inactive'
+        # Drain what is still queued (this process takes one message per spin_once) until
+        # nothing came for a second, then nothing more may come while inactive.
+        end, n, still = time.monotonic() + 120, -1, time.monotonic()
+        while time.monotonic() - still < 1.0:
+            assert time.monotonic() < end, 'commands keep coming after the deactivation'
+            if len(cmds) != n:
+                n, still = len(cmds), time.monotonic()
+            probe.ex.spin_once(timeout_sec=0.1)
+        quiet = time.monotonic() + 2.0  # and nothing more leaves while inactive
+        while time.monotonic() < quiet:
+            probe.ex.spin_once(timeout_sec=0.1)
+        assert len(cmds) == n
+    finally:
+        if launch.poll() is None:
+            launch.send_signal(signal.SIGINT)
+            try:
+                launch.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                os.killpg(launch.pid, signal.SIGKILL)
+                launch.wait()
+        launch.stdout.close()
+        probe.close()
+        rclpy.shutdown(context=ctx)
+    decoded = [decode_joint_state(d) for d in cmds]
+    stamps = [c.stamp_ns for c in decoded]
+    # Answers while active: one per sample, in order; the last command is the deactivation's.
+    tail = [(c.stamp_ns, c.effort.tolist()) for c in decoded[-6:]]
+    assert stamps[:-1] == sorted(set(stamps[:-1])), tail
+    assert decoded[-1].names == ('qc',) and np.all(decoded[-1].effort == failsafe_c)
+    # Exactly one failsafe_c command: the answers of the curve are not that value.
+    assert sum(bool(np.all(c.effort == failsafe_c)) for c in decoded) == 1
