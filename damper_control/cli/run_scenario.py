@@ -177,10 +177,6 @@ def prepare(args):
     check_out(args.out, args.overwrite)
     plant, filled = load_scenario_plant(scn)
     if drive.is_scheduled(filled):
-        if args.transport != 'inproc':
-            raise errors.UsageError(f'--curve {scn.curve}: a curve set runs with --transport '
-                                    'inproc (run_ros does not pass the set and the speed to '
-                                    'the nodes yet)')
         drive.load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
@@ -229,6 +225,9 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
                      if k in ('samples', 'commands', 'timeouts', 'late', 'missed',
                               'overruns', 'wall_time', 'domain_id', 'pace')})
         info['summary'] = summary_line(summary)
+        switches = summary.get('controller', {}).get('road_switches')
+        if switches is not None:  # a curve set: the controller's scheduler
+            info['road_switches'] = int(switches)
         limits = summary.get('c_limits')
         series = read_series(out)
     return analysis.series_metrics(series, c_limits=limits), info

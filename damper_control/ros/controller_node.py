@@ -535,7 +535,8 @@ class ControllerNode(LifecycleNode):
             return
         st = msg.header.stamp
         self._twist_seen = True
-        road.set_speed(st.sec + 1e-9 * st.nanosec, float(msg.twist.linear.x))
+        # Seconds as _publish computes a sample's (ns * 1e-9): the same float for one stamp.
+        road.set_speed((st.sec * 1_000_000_000 + st.nanosec) * 1e-9, float(msg.twist.linear.x))
 
     def _make_guard(self, law, config):
         self._guard = SampleGuard(law, config, self._publish)
@@ -570,9 +571,10 @@ class ControllerNode(LifecycleNode):
         if self._road is not None:
             from geometry_msgs.msg import TwistStamped
             self._speed_param = self.get_parameter('speed_kmh').value / 3.6
+            # The sensors' QoS: reliable in a lockstep run, where a lost speed step would
+            # change the schedule (best effort, sensor, otherwise).
             self._twist_sub = self.create_subscription(
-                TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST, self._on_twist,
-                ros_msgs.qos_profile('sensor', ros_msgs.SENSOR_DEPTH))
+                TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST, self._on_twist, self._sub_qos)
         self._ride_sub = self.create_subscription(
             self._JointState, ros_msgs.TOPIC_RIDE_HEIGHT, self._on_ride, self._sub_qos,
             raw=True)

@@ -9,7 +9,8 @@ reference damping of the exact part the ``reference_damping`` parameter (run_ros
 
 Each sample k (stamp ``round(k dt 1e9)`` ns) publishes ``/suspension/ride_height``,
 ``/suspension/body_motion`` (the other way round with ``publish_first:=body_motion``),
-``/suspension/body_accel`` and ``/clock``, then
+``/suspension/body_accel`` and ``/clock`` (on a route, ``/vehicle/twist`` first: the
+segment's speed in linear.x, m/s, the stamp of the sample), then
 
 - ``pace:=lockstep`` waits (at most ``command_timeout`` s) for the ``/suspension/damping_cmd``
   that answers it (same stamp) and steps; a missing answer is counted, the latest command
@@ -47,7 +48,7 @@ from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
 from damper_control.tools.scenario import (build_road, load_scenario_plant, RANGES, Scenario,
-                                           sensor_noise)
+                                           sensor_noise, vehicle_speed)
 from sim_plant.simulate import PlantStepper
 
 NODE_NAME = 'plant_node'
@@ -144,6 +145,14 @@ class PlantNode(Node):
         self._accel_pub = self.create_publisher(AccelStamped, ros_msgs.TOPIC_BODY_ACCEL,
                                                 pub_qos)
         self._clock_pub = self.create_publisher(ClockMsg, ros_msgs.TOPIC_CLOCK, pub_qos)
+        # A route's vehicle speed (m/s) per sample, for the road scheduler of a curve set.
+        self._speed = None
+        if scn.route is not None:
+            from geometry_msgs.msg import TwistStamped
+            self._speed = vehicle_speed(scn, n_steps)
+            self._twist_pub = self.create_publisher(TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST,
+                                                    pub_qos)
+        self.wait_twist = p['wait_twist_subscribers']
         self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
                                                ros_msgs.qos_profile('reliable',
                                                                     ros_msgs.DIAGNOSTICS_DEPTH))
@@ -209,6 +218,8 @@ class PlantNode(Node):
              {'lo': 0, 'hi': 100}),
             ('wait_record_subscribers', 0, 'readers of every other topic to wait for',
              {'lo': 0, 'hi': 100}),
+            ('wait_twist_subscribers', 0, 'route: /vehicle/twist readers to wait for (the '
+             "controller's road scheduler)", {'lo': 0, 'hi': 100}),
             ('max_consecutive_timeouts', 0, 'abort after this many missing answers in a row '
              '(0: never)', {'lo': 0, 'hi': 10 ** 9}),
             ('progress_interval', 0.0, 'seconds between progress lines on stdout (0: off)',
@@ -287,6 +298,9 @@ class PlantNode(Node):
     def _peers_ready(self):
         if self._ride_pub.get_subscription_count() < self.wait_ride:
             return False
+        if self._speed is not None and (self._twist_pub.get_subscription_count()
+                                        < self.wait_twist):
+            return False
         for pub in (self._body_pub, self._accel_pub, self._clock_pub, self._diag_pub):
             if pub.get_subscription_count() < self.wait_record:
                 return False
@@ -317,6 +331,12 @@ class PlantNode(Node):
         bv[4 * m::2] = s.zs_ddot
         # Unsprung acceleration: C_zu_vel x', from the stepper's x' of this very sample.
         bv[4 * m + 1::2] = self.plant.C_zu_vel @ self.stepper._xdot
+        if self._speed is not None:
+            # Before the sample: the scheduler takes the speed of sample k with sample k, as
+            # drive.run_scheduled does. TwistStamped has AccelStamped's layout (a Header,
+            # then linear and angular Vector3): the same encoder, linear.x = speed.
+            self._twist_pub.publish(encode_accel_stamped(
+                stamp, ros_msgs.FRAME_ID, (float(self._speed[k]), 0.0, 0.0), (0.0, 0.0, 0.0)))
         ride = self._ride.encode(stamp, s.deflection, s.v_d)
         body = self._body.encode(stamp, (), bv[2 * m:4 * m], bv[4 * m:])
         # What the controller needs goes out first; the rest while it computes.

@@ -36,6 +36,7 @@ import tempfile
 import threading
 import time
 
+import numpy as np
 import yaml
 
 from damper_control.bag import check_bag_dir
@@ -43,6 +44,7 @@ from damper_control.bag.run_bag import provenance
 from damper_control.bag.topics import RUN_DEPTH
 from damper_control.core import laws
 from damper_control.core.curves import load_curve, read_node_params
+from damper_control.tools import drive
 from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
 
 PACES = ('lockstep', 'realtime')
@@ -249,8 +251,19 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     are in ``controller`` (under the file's own node name or ``/**``, as the inproc run reads
     it; the scenario's values win), so the DDS controller runs the curve inproc runs.
     ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
+
+    A curve set (:func:`drive.is_scheduled`) goes to the controller as ``curve_set_file``
+    (its first cell as the ``curve.*`` placeholder that the set's blend replaces, the set's
+    limits as c_min, c_max: the clamp of :func:`drive.run_scheduled`) with ``speed_kmh``;
+    on a route the plant publishes the speed on /vehicle/twist before every sample and
+    waits for the controller's subscription. ``curve`` is then the set file.
     """
-    law, params, desc = strategy_law(scn, plant)
+    scheduled = drive.is_scheduled(scn)
+    if scheduled:
+        cset = drive.load_schedule(scn, plant)
+        law, params, desc = laws.CURVE, np.zeros(1), drive.schedule_description(scn, cset)
+    else:
+        law, params, desc = strategy_law(scn, plant)
     c_ref = reference_for(plant, law, params)[0]
     qos = qos or ('reliable' if pace == 'lockstep' else 'sensor')
     plant_p = {
@@ -268,6 +281,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'qos_depth': RECORD_DEPTH,
         # An empty list has no type in a parameter file: [''] means none.
         'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
+        'wait_twist_subscribers': 1 if scheduled and scn.route is not None else 0,
     }
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names), 'model': scn.model,
@@ -284,7 +298,11 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     elif law == laws.SH_ADD:
         ctrl_p['sh_add_alpha'] = float(params[0])
     curve = desc.get('curve_file')
-    if curve:
+    if scheduled:
+        ctrl_p.update({'curve_set_file': os.path.abspath(curve), 'speed_kmh': float(
+            scn.speed_kmh), 'curve': cset.cells[0][0].to_params(), 'c_min': float(cset.c_min),
+            'c_max': float(cset.c_max)})
+    elif curve:
         # The curve as inproc reads it (floats: a file's integer coefficients would be the
         # wrong type for the controller's double arrays), the file's other parameters as
         # they are, the scenario's values over both.

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import lfilter
 
+from damper_control.bag.topics import stamp_ns
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import is_curve_set_file, load_curve_set
@@ -41,6 +42,14 @@ def load_schedule(scn, plant):
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
     return cset
+
+
+def schedule_description(scn, cset, oracle=False):
+    """Return the law description of a scheduled run before it runs (bag provenance)."""
+    return {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
+            'curve_set_grades': ''.join(cset.grades),
+            'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
+            'schedule': 'oracle' if oracle else 'estimate'}
 
 
 @dataclass(frozen=True)
@@ -89,7 +98,9 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
     trace = ([], [], [], [])
     out = np.empty(m)
     for k in range(n_steps):
-        t = k * scn.dt
+        # Sensor time as a node reads it from the header stamp (ns): the same float, so
+        # that the scheduler's time comparisons (dwell, staleness) agree with controller_node.
+        t = stamp_ns(k, scn.dt) * 1e-9
         sample = stepper.sample()
         X[k] = stepper.x
         XD[k] = stepper.xdot
@@ -109,10 +120,7 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
         zi=np.full((1, m), (1.0 - alpha) * plant.c_min))[0]
     res = SimResult(plant, float(scn.dt), np.arange(n_steps) * scn.dt, X[None], XD[None],
                     CMD[None], applied[None], z)
-    desc = {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
-            'curve_set_grades': ''.join(cset.grades),
-            'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
-            'schedule': 'oracle' if oracle else 'estimate', 'road_switches': sched.switches}
+    desc = dict(schedule_description(scn, cset, oracle), road_switches=sched.switches)
     run = InprocRun(scn, plant, laws.CURVE, np.array(cset.cells[0][0].packed), desc, res,
                     v_noise, p_noise)
     tr = RoadTrace(*(np.array(x) for x in trace), sched.switches)

@@ -275,3 +275,34 @@ def test_a_late_diagnostics_message_keeps_the_bag_in_log_time_order(tmp_path):
     assert [m.log_time_ns for m in msgs] == [10**9, 2 * 10**9, 2 * 10**9]
     assert msgs[-1].topic == ros_msgs.TOPIC_DIAGNOSTICS
     assert ros_msgs.stamp_of(msgs[-1].data) == 500_000_000
+
+
+def test_a_curve_set_on_a_route_over_dds_is_byte_identical_to_inproc(tmp_path):
+    """The quarter car set scheduled over DDS: speed from /vehicle/twist, same bag as inproc.
+
+    The truth is drive.run_scheduled (the scheduler in this process, the route's speed);
+    the route (E at 30 km/h, then B at 90) makes the scheduler switch classes three times
+    inproc, so equal commands mean an equal schedule, switch for switch.
+    """
+    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.core.paths import config_path
+    from damper_control.tools import drive
+    path = tmp_path / 'e_then_b.yaml'
+    path.write_text('route: {segments: [{grade: E, speed_kmh: 30, duration_s: 6}, '
+                    '{grade: B, speed_kmh: 90, duration_s: 6}]}\n')
+    scn = Scenario(strategy='curve', curve=str(config_path('curves', 'quarter_car_set.yaml')),
+                   route=str(path), seed=3)
+    summary = ros_transport.run_ros(scn, tmp_path / 'ros', timeout=300)
+    run, trace = drive.run_scheduled(scn)
+    write_run_bag(tmp_path / 'inproc', run)
+
+    def messages(bag):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(bag).messages()
+                if m.topic != ros_msgs.TOPIC_DIAGNOSTICS]
+    ros, inproc = messages(tmp_path / 'ros'), messages(tmp_path / 'inproc')
+    assert summary['timeouts'] == 0
+    assert len(ros) == len(inproc) == 5 * 12000
+    bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
+    assert bad is None, (ros[bad][:2], inproc[bad][:2])
+    assert trace.switches == 3
+    assert int(summary['controller']['road_switches']) == trace.switches

@@ -1,5 +1,7 @@
 """Scheduled drives: a curve set with the online estimate in the closed loop (inproc)."""
 
+import importlib.util
+
 import numpy as np
 import pytest
 
@@ -56,16 +58,24 @@ def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
     assert otrace.switches == 2 and orun.description['schedule'] == 'oracle'
 
 
-def test_run_scenario_runs_a_set_inproc_and_refuses_it_over_dds(tmp_path, capsys):
+def test_run_scenario_runs_a_set_inproc_and_over_dds_to_the_same_messages(tmp_path):
+    # No route: the speed is speed_kmh for both (the controller's parameter over DDS).
     path = _two_class_set(tmp_path)
     out = tmp_path / 'bag'
     assert run_scenario.main(['--transport', 'inproc', '--curve', str(path), '--duration',
                               '2', '--out', str(out)]) == 0
     assert (out / 'metadata.yaml').exists()
+    if importlib.util.find_spec('rclpy') is None:
+        pytest.skip('rclpy is not installed: no DDS run')
     assert run_scenario.main(['--transport', 'ros', '--curve', str(path), '--duration', '2',
-                              '--out', str(tmp_path / 'ros')]) == 2
-    assert 'inproc' in capsys.readouterr().err
-    assert not (tmp_path / 'ros').exists()
+                              '--out', str(tmp_path / 'ros')]) == 0
+    from damper_control.bag import BagReader
+
+    def messages(bag):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(bag).messages()
+                if m.topic != '/diagnostics']
+    ros, inproc = messages(tmp_path / 'ros'), messages(out)
+    assert len(ros) == len(inproc) == 5 * 2000 and ros == inproc
 
 
 def test_a_set_beyond_the_damper_range_is_refused(tmp_path):
