@@ -58,7 +58,8 @@ recover through the failsafe hysteresis).
 damper control`` (ERROR while a damper is in failsafe, WARN with substitutes or new faults,
 OK, STALE when not active) with the counters, and one ``controller_node: damper <name>``
 per damper: OK (ok), WARN (substitute), ERROR (failsafe, latched), STALE (no valid sample
-yet or not active). The recorder writes them into the bag.
+yet or not active). The recorder writes them into the bag. ``watchdog_late_us``: how long
+after the sensor timeout the failsafe of the last timeout left (the watchdog's own delay).
 
 Watchdog: a timer on the node clock that the guard reschedules by the moment the sensor
 timeout would expire (``SampleGuard.tick`` returns it). The timer fires 1 ms before that
