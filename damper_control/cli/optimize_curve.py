@@ -12,6 +12,25 @@ The passive references (c_min, c_max, the best constant in [c_min, c_max]) are e
 the same roads, through the same kernel path as the curve (as flat curves), so that the
 gains in the provenance are differences of shape only.
 
+Working-space margin (``--travel-margin-z z`` with ``--max-travel-rms L``). A curve that
+meets L on its training roads sits on L there, so on a fresh road of the same class and
+speed its travel RMS exceeds L about half the time. With a margin, each curve (each cell) is
+optimized under a design limit instead:
+
+    L_design = max(L / (1 + z cv), travel RMS of c_max on the training roads)
+    cv^2 = cv_w^2 (1 + W / (K (T - discard)))
+
+cv_w is the seed-to-seed coefficient of variation of the travel RMS over a window of W =
+``--margin-window`` s, measured for the best constant damper under L on ``--margin-roads``
+roads (seeds ``MARGIN_SEED0 + seed + i``, none a training road); the second term is the
+noise of the training estimate (K roads of T s: variance ~ 1 / length). A window then meets
+L with probability about Phi(z) (normal approximation). Where even c_max cannot meet
+L / (1 + z cv), the design limit is c_max's travel plus 1 % (``CAP_SLACK``: about the
+hardest the damper can do; the provenance says so, with the probability that remains).
+The provenance of every curve has the spread, the design limit and
+``p_window_within_limit``. With a margin, the best constant under the design limit (a flat
+multipoint curve) is one particle of the initial swarm.
+
 A curve that misses its constraints is written as ``FILE.partial.yaml`` (``feasible:
 false``), not as ``FILE``, unless ``--allow-infeasible``. An existing ``FILE`` is replaced
 only with ``--overwrite``.
@@ -46,6 +65,7 @@ import tempfile
 import time
 
 import numpy as np
+from scipy import stats
 
 from damper_control.cli import errors
 from damper_control.core import curve_set as cs_mod, curves
@@ -69,6 +89,12 @@ WORKERS_PER_CPU = 4
 # larger number is a typo, refused rather than run for weeks.
 MAX_ITERATIONS = 10 ** 6
 MAX_ROAD_SEEDS = 1000
+# The roads the travel spread is measured on start here (+ --seed): far from the training
+# roads (seed, seed + 1, ...) and from the benches' fresh roads (5000, 6000, 7000 on).
+MARGIN_SEED0 = 1000
+# A design limit capped at c_max's travel keeps this slack, so that the swarm need not hit
+# the corner of its box exactly to be feasible.
+CAP_SLACK = 0.01
 UsageError = errors.UsageError
 
 
@@ -86,6 +112,9 @@ def build_parser():
                    'budget is reduced); it does not change the optimization')
     p.add_argument('--default-grade', default='D',
                    help='curve set: the fallback class (default D; must be one of --grades)')
+    p.add_argument('--default-speed', type=float,
+                   help='curve set: the fallback speed (km/h) when the speed is unknown '
+                   '(default: the grid speed nearest 50; must be one of --speeds)')
     p.add_argument('--duration', type=float, default=50.0, help='s of road per evaluation')
     p.add_argument('--dt', type=float, help='s (default: the model config, 0.001)')
     p.add_argument('--discard', type=float, default=None,
@@ -110,6 +139,15 @@ def build_parser():
                    help='stop when the swarm spread (fraction of the box) is below this')
     p.add_argument('--max-travel-rms', type=float, help='m, suspension deflection RMS limit')
     p.add_argument('--max-tyre-load-rms', type=float, help='N, dynamic tyre load RMS limit')
+    p.add_argument('--travel-margin-z', type=float,
+                   help='with --max-travel-rms L: optimize under the design limit '
+                   'L / (1 + z cv), cv the seed-to-seed spread of the travel RMS (module '
+                   'docstring), so that a fresh road window meets L with probability ~Phi(z)')
+    p.add_argument('--margin-window', type=float, default=20.0,
+                   help='s of road per window of the spread (default 20, the shortest '
+                   'segment of config/routes/mixed_drive.yaml)')
+    p.add_argument('--margin-roads', type=int, default=20,
+                   help='roads the spread is measured on (default 20)')
     p.add_argument('--workers', type=int, help='evaluate in N local processes')
     p.add_argument('--dask', metavar='SCHEDULER',
                    help='evaluate on a dask.distributed cluster, e.g. tcp://127.0.0.1:8786')
@@ -200,6 +238,15 @@ def validate(args):
          f'--polish {args.polish}: must be in [0, 1)')
     need(args.spread_tol is None or (fin(args.spread_tol) and args.spread_tol > 0),
          f'--spread-tol {args.spread_tol}: must be > 0')
+    need(args.travel_margin_z is None or args.max_travel_rms is not None,
+         '--travel-margin-z: needs --max-travel-rms (the limit the margin is for)')
+    need(args.travel_margin_z is None or (fin(args.travel_margin_z) and args.travel_margin_z
+                                          >= 0), f'--travel-margin-z {args.travel_margin_z}: '
+         f'must be >= 0')
+    need(fin(args.margin_window) and args.margin_window > 0,
+         f'--margin-window {args.margin_window}: must be > 0')
+    need(2 <= args.margin_roads <= MAX_ROAD_SEEDS,
+         f'--margin-roads {args.margin_roads}: must be in [2, {MAX_ROAD_SEEDS}]')
     for name in ('max_travel_rms', 'max_tyre_load_rms'):
         val = getattr(args, name)
         need(val is None or (fin(val) and val > 0),
@@ -285,6 +332,8 @@ def validate_set(args):
     speeds = _speeds(args)
     if args.default_grade.strip().upper() not in grades:
         raise UsageError(f'--default-grade {args.default_grade}: not one of --grades')
+    if args.default_speed is not None and args.default_speed not in speeds:
+        raise UsageError(f'--default-speed {args.default_speed:g}: not one of --speeds')
     if '{grade}' in args.out:
         raise UsageError('--out: a curve set is one file; {grade} is not allowed with --speeds')
     _check_writable(args.out, args.overwrite)
@@ -397,9 +446,14 @@ class _Run:
     cost: str = obj_mod.COST_NAME
 
 
-def provenance(args, problem, options, run, fig, result=None, command=None):
-    """Return the provenance mapping of a curve file (flat, ROS-parameter-safe values)."""
-    cons = obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms)
+def provenance(args, problem, options, run, fig, result=None, command=None, cons=None):
+    """Return the provenance mapping of a curve file (flat, ROS-parameter-safe values).
+
+    ``cons``: the constraints optimized under (default the arguments' limits; with a
+    working-space margin, the design limit): ``feasible`` says whether the curve meets them.
+    """
+    if cons is None:
+        cons = obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms)
     prov = {
         'generator': 'optimize_curve',
         'date': datetime.now(timezone.utc).replace(microsecond=0).isoformat(),
@@ -474,6 +528,73 @@ def _header(prov, history_name):
             f'Convergence history: {history_name}. Reproduce with:\n{prov["command"]}')
 
 
+# --- the working-space margin --------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class TravelMargin:
+    """The design travel limit of one curve (module docstring, working-space margin).
+
+    limit, design (m): the nominal and the design travel RMS limits; cv_window: spread of a
+    window's travel RMS; cv: with the training estimate's noise; c_spread (N s/m): the
+    constant it was measured for; capped: True if the design limit is c_max's travel.
+    """
+
+    limit: float
+    design: float
+    z: float
+    cv_window: float
+    cv: float
+    c_spread: float
+    window_s: float
+    seeds: tuple
+    capped: bool
+
+    def p_within(self, travel):
+        """Probability (normal approx.) that a fresh window of a curve meets the limit."""
+        return float(stats.norm.cdf((self.limit / travel - 1.0) / self.cv))
+
+    def provenance(self, travel):
+        """Flat provenance entries of the margin, for a curve whose training travel is given."""
+        return {'travel_margin_z': float(self.z), 'design_max_travel_rms': float(self.design),
+                'design_capped_at_c_max': bool(self.capped),
+                'travel_spread_window_s': float(self.window_s),
+                'travel_spread_roads': list(self.seeds),
+                'travel_spread_c': float(self.c_spread),
+                'travel_spread_cv_window': float(self.cv_window),
+                'travel_spread_cv': float(self.cv),
+                'p_window_within_limit': _num(self.p_within(travel)),
+                'margin_rule': 'design = max(L / (1 + z cv), 1.01 x travel of c_max on the '
+                'training roads); cv^2 = cv_window^2 (1 + window / (roads x (duration - '
+                'discard)))'}
+
+
+def travel_margin(args, problem, objective):
+    """Measure the travel spread and return the design limit: ``-> TravelMargin``.
+
+    The spread is that of the best constant under the nominal limit (on the training roads),
+    on ``--margin-roads`` roads of ``--margin-window`` s after the discarded start-up.
+    """
+    limit = float(args.max_travel_rms)
+    scan = obj_mod.scan_constants(objective)
+    c_spread = scan.best_c
+    seeds = tuple(range(MARGIN_SEED0 + args.seed, MARGIN_SEED0 + args.seed + args.margin_roads))
+    spread = obj_mod.build_evaluator(dataclasses.replace(
+        problem, duration=args.margin_window + problem.discard_s, road_seeds=seeds))
+    travel = np.array([
+        dataclasses.replace(spread, roads=spread.roads[i:i + 1]).evaluate_constants(
+            [c_spread]).travel_rms[0] for i in range(len(seeds))])
+    cv_w = float(travel.std(ddof=1) / travel.mean())
+    k = len(problem.road_seeds)
+    cv = cv_w * math.sqrt(1.0 + args.margin_window / (k * (problem.duration - problem.discard_s)))
+    hardest = float(scan.at(scan.c.max())['travel_rms'])
+    design = limit / (1.0 + args.travel_margin_z * cv)
+    capped = hardest * (1.0 + CAP_SLACK) > design
+    if capped:
+        design = hardest * (1.0 + CAP_SLACK)
+    return TravelMargin(limit, min(design, limit), float(args.travel_margin_z),
+                        cv_w, cv, c_spread, float(args.margin_window), seeds, capped)
+
+
 # --- the run -------------------------------------------------------------------------------
 
 def optimize_grade(args, grade, paths, executor, command, err):
@@ -490,6 +611,11 @@ def optimize_grade(args, grade, paths, executor, command, err):
     run.cost = obj_mod.cost_name(evaluator.plant)
     objective = obj_mod.CurveObjective(
         evaluator, obj_mod.Constraints(args.max_travel_rms, args.max_tyre_load_rms), executor)
+    margin = None
+    if args.travel_margin_z is not None:
+        margin = travel_margin(args, evaluator.problem, objective)
+        objective = obj_mod.CurveObjective(
+            evaluator, obj_mod.Constraints(margin.design, args.max_tyre_load_rms), executor)
     lower, upper = objective.bounds
     plant = evaluator.plant
     budget = options.n_particles * (options.max_iter + 1)
@@ -499,7 +625,10 @@ def optimize_grade(args, grade, paths, executor, command, err):
         fig = objective.figures(np.asarray(x)[None, :])
         curve = curves.from_vector(problem.form, x, plant.c_min, plant.c_max,
                                    evaluator.velocities)
-        prov = provenance(args, problem, options, run, fig, result, command)
+        prov = provenance(args, problem, options, run, fig, result, command,
+                          objective.constraints)
+        if margin is not None:
+            prov.update(margin.provenance(float(fig.travel_rms[0])))
         prov['history_csv'] = os.path.basename(hist_target)
         atomic_write_text(hist_target, history_csv(run.rows), newline='',
                           prefix='.optimize_curve-')
@@ -519,9 +648,14 @@ def optimize_grade(args, grade, paths, executor, command, err):
 
     try:
         run.scan = obj_mod.scan_constants(objective)
+        x0 = None
+        if margin is not None and run.scan.feasible and problem.form == 'multipoint':
+            # A tight design limit leaves a thin feasible set near c_max; the best constant
+            # under it (a flat curve) is one particle, so the result is never worse.
+            x0 = np.full(lower.size, run.scan.best_c)
         result = pso.minimize(objective, lower, upper,
                               np.random.default_rng([args.seed, PSO_STREAM]), options,
-                              callback=callback)
+                              x0=x0, callback=callback)
     except KeyboardInterrupt as exc:
         if progress is not None:
             progress.close()
@@ -570,6 +704,10 @@ def _summary(grade, prov, path):
               f'constant c = {prov["best_constant_c"]:.1f}: {prov["best_constant_cost"]:.6g}'
               f'{"" if prov["best_constant_feasible"] else " (infeasible)"}; gain vs best '
               f'constant {prov["gain_vs_best_constant_pct"]:+.2f}%')
+    if 'design_max_travel_rms' in prov:
+        s += (f'; design travel limit {prov["design_max_travel_rms"]:.4g} m'
+              f'{" (c_max: capped)" if prov["design_capped_at_c_max"] else ""}, fresh window '
+              f'within {prov["max_travel_rms"]:g} m: p = {prov["p_window_within_limit"]:.3f}')
     if not prov['feasible']:
         s += '; CONSTRAINTS NOT MET'
         if path.endswith('.partial.yaml'):
@@ -659,10 +797,17 @@ def optimize_set(args, cells, executor, command, err):
             'cost': first['cost']}
     if args.note:
         prov['note'] = args.note
+    if args.travel_margin_z is not None:
+        prov.update({'travel_margin_z': float(args.travel_margin_z),
+                     'margin_window_s': float(args.margin_window),
+                     'margin_roads': int(args.margin_roads),
+                     'margin_rule': first['margin_rule'],
+                     'min_p_window_within_limit': min(
+                         float(p['p_window_within_limit']) for p in cell_prov.values())})
     if constraint:
         prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
     cset = cs_mod.CurveSet(tuple(grades), speeds, rows, args.default_grade.strip().upper(),
-                           None, constraint, prov, cell_prov)
+                           args.default_speed, constraint, prov, cell_prov)
     header = (f'Curve set found by optimize_curve ({prov["date"]}): {args.model}, {args.form}, '
               f'classes {",".join(grades)} x {",".join(f"{s:g}" for s in speeds)} km/h.\n'
               f'Cells and histories: {prov["cells_dir"]}/. Reproduce with:\n{command}')

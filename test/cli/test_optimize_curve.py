@@ -184,7 +184,64 @@ def test_binding_travel_constraint(tmp_path, capsys):
     assert not (tmp_path / 'k.partial.yaml').exists()
 
 
+def test_travel_margin_from_the_spread_on_fresh_roads(tmp_path, capsys):
+    from scipy import stats
+    from sim_plant.simulate import simulate_batch
+    from damper_control.tools.scenario import build_road, load_scenario_plant
+    free = ob.build_evaluator(ob.CurveProblem(road_grade='E', duration=6.0, discard_s=2.0))
+    limit = 0.9 * free.evaluate_constants([500.0]).travel_rms[0]
+    margin = ['--road-grade', 'E', '--max-travel-rms', str(limit), '--margin-roads', '5',
+              '--margin-window', '3', '--iterations', '4', '--quiet']
+    provs = {}
+    for z in ('0', '1', '2'):
+        out = tmp_path / f'm{z}.yaml'
+        rc, cap = _run(FAST + margin + ['--travel-margin-z', z, '--out', str(out)], capsys)
+        assert rc == 0, cap.err
+        provs[z] = prov = curves.load_curve(str(out))[1]
+        assert prov['feasible'] and prov['max_travel_rms'] == limit
+        assert prov['travel_rms'] <= prov['design_max_travel_rms'] * (1 + 1e-12)
+        assert 'design travel limit' in cap.out
+    p0, p2 = provs['0'], provs['2']
+    assert p0['design_max_travel_rms'] == limit and not p0['design_capped_at_c_max']
+    # The spread, measured again through the reference path (simulate_batch + metrics) on
+    # the roads the provenance names: each a run_scenario road of window + discard seconds.
+    c = p2['travel_spread_c']
+    assert p2['travel_spread_roads'] == list(range(cli.MARGIN_SEED0 + 1, cli.MARGIN_SEED0 + 6))
+    tr = []
+    for seed in p2['travel_spread_roads']:
+        plant, scn = load_scenario_plant(Scenario(strategy='curve', road_grade='E',
+                                                  duration=5.0, seed=seed))
+        flat = curves.pack_batch('multipoint', np.full((1, 8), c))
+        res = simulate_batch(plant, scn.dt, build_road(scn, plant), laws.CURVE, flat,
+                             c_ref=np.full((1, 1), 0.5 * (plant.c_min + plant.c_max)))
+        tr.append(metrics.rms(res.deflection[0, int(round(2.0 / scn.dt)):, 0]))
+    cv_w = np.std(tr, ddof=1) / np.mean(tr)
+    assert p2['travel_spread_cv_window'] == pytest.approx(cv_w, rel=1e-6)
+    # One training road of 6 - 2 s against 3 s windows: the training noise adds 3/4.
+    assert p2['travel_spread_cv'] == pytest.approx(cv_w * np.sqrt(1 + 3 / 4), rel=1e-9)
+    # The design limit tightens with z; a curve on it meets the limit on a fresh window
+    # with probability >= Phi(z) (normal approximation), unless capped at c_max.
+    for z in ('1', '2'):
+        p = provs[z]
+        assert p['design_max_travel_rms'] < limit
+        if not p['design_capped_at_c_max']:
+            assert p['design_max_travel_rms'] == pytest.approx(
+                limit / (1 + int(z) * p['travel_spread_cv']), rel=1e-12)
+            assert p['p_window_within_limit'] >= stats.norm.cdf(int(z)) - 1e-12
+    assert provs['2']['design_max_travel_rms'] <= provs['1']['design_max_travel_rms']
+    # An impossible margin is capped at c_max's travel (+1 %): still a feasible problem.
+    rc, cap = _run(FAST + margin + ['--travel-margin-z', '1000', '--out',
+                                    str(tmp_path / 'cap.yaml')], capsys)
+    p = curves.load_curve(str(tmp_path / 'cap.yaml'))[1]
+    assert rc == 0 and p['design_capped_at_c_max'] and 'capped' in cap.out
+    assert p['design_max_travel_rms'] == pytest.approx(1.01 * p['travel_rms_c_max'], rel=1e-12)
+
+
 @pytest.mark.parametrize('extra, message', [
+    (['--travel-margin-z', '2'], '--travel-margin-z: needs --max-travel-rms'),
+    (['--max-travel-rms', '0.05', '--travel-margin-z', '-1'], '--travel-margin-z'),
+    (['--margin-roads', '1'], '--margin-roads'),
+    (['--margin-window', '0'], '--margin-window'),
     (['--road-grade', 'Z'], 'ISO 8608'),
     (['--grades', 'B,X'], 'ISO 8608'),
     (['--grades', 'B,B'], 'twice'),
