@@ -41,5 +41,7 @@ controller_node:
       hysteresis: 0.15            # class units beyond a class band before the class changes
       dwell_s: 2.0                # s, least time between class changes (<= 30 per minute)
       blend_s: 1.0                # s, a change of curve is spread over this time
+      rise_window_s: 1.0          # s, a short estimate that moves the class up sooner (0 = off)
+      rise_margin: 0.35           # class units beyond the upper band edge it needs
       speed_timeout_s: 0.5        # s, a speed older than this is stale (fallback)
       min_speed_kmh: 5.0          # km/h, slower counts as no speed (fallback)

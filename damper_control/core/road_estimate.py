@@ -34,12 +34,28 @@ the ISO bands are ``[k - 1/2, k + 1/2)``). The estimated class k changes only wh
 ``60 / dwell_s`` per minute whatever the road. Estimated classes in B-H beyond the set's
 grades use the nearest grade of the set.
 
+Rises are seen sooner than falls. The window mean reaches a rougher band late (a class
+up is a factor 4 in Gq: the 4 s mean crosses the widened boundary after about half a
+window), and until then the softer curve runs on the rougher road, where it travels about
+twice as far: on a 20 s stretch one second of it adds some 7 % to the travel RMS. So a
+short estimate, the mean of the last ``rise_window_s`` of blocks, also moves the class up
+(never down) once it lies ``rise_margin`` beyond the band's upper edge (the class becomes
+``floor(q_rise - rise_margin + 1/2)``, at least one up). Its scatter is larger, so its
+margin is: a false rise needs the short mean ``rise_margin`` above the edge, a harder
+curve than needed for a while, never a softer one. ``rise_window_s = 0`` turns it off.
+The dwell time holds for every change.
+
 Fallback (the default curve)
 ----------------------------
 - speed missing (never given, NaN, below ``min_speed_kmh``) or stale (older than
   ``speed_timeout_s``): the set's ``default_grade`` at its ``default_speed_kmh``;
 - speed valid but no valid estimate yet (warm-up: a full window after the speed became valid)
-  or the estimate outside B-H (q < 0.5 or q >= 7.5): ``default_grade`` at the current speed.
+  or the estimate below B (q < 0.5): ``default_grade`` at the current speed;
+- the estimate beyond H (q >= 7.5): the roughest grade of the set at the current speed
+  (reported as ``out_of_range``): a road rougher than any class is never given a softer
+  curve than the roughest cell.
+The shipped sets' default is their roughest class at their highest speed (the hardest
+cell), so that no fallback softens below what the working-space limit needs.
 The reason is reported (:attr:`RoadScheduler.fallback`); the node never fails on it.
 
 Blending (the step bound)
@@ -66,6 +82,7 @@ from damper_control.core import curve_set as cs_mod
 from damper_control.core import laws
 
 GQ_A = 16e-6  # m^3, ISO 8608 class A (geometric mean); classes grow by 4
+LOG4 = math.log(4.0)
 GRADES = cs_mod.ISO_GRADES
 NO_CLASS = -100  # ClassTracker.k without a valid estimate
 FALLBACK_REASONS = ('none', 'speed_missing', 'speed_stale', 'warmup', 'out_of_range')
@@ -197,8 +214,10 @@ class ScheduleParams:
 
     block_s, window_s: block and sliding-window lengths (s); hysteresis: class units (see the
     module docstring); dwell_s: least time between class changes (s); blend_s: blend time
-    (s); speed_timeout_s: age after which a speed is stale (s); min_speed_kmh: slower counts
-    as no speed (the road response vanishes at standstill).
+    (s); rise_window_s: the short window that moves the class up (s, 0 = off, at most
+    window_s); rise_margin: class units beyond the upper band edge it needs;
+    speed_timeout_s: age after which a speed is stale (s); min_speed_kmh: slower counts as no
+    speed (the road response vanishes at standstill).
     """
 
     block_s: float
@@ -206,6 +225,8 @@ class ScheduleParams:
     hysteresis: float
     dwell_s: float
     blend_s: float
+    rise_window_s: float
+    rise_margin: float
     speed_timeout_s: float
     min_speed_kmh: float
 
@@ -221,6 +242,8 @@ class ScheduleParams:
                 raise ValueError(f'road_schedule.{name}: must be > 0')
         if self.window_s < self.block_s:
             raise ValueError('road_schedule.window_s: must be >= block_s')
+        if self.rise_window_s > self.window_s:
+            raise ValueError('road_schedule.rise_window_s: must be <= window_s')
         if self.hysteresis >= 0.5:
             raise ValueError('road_schedule.hysteresis: must be < 0.5 class')
 
@@ -264,6 +287,7 @@ class RoadEstimator:
         self.table = table
         self.n_block = max(1, int(round(params.block_s / dt)))
         self.n_window = max(1, int(round(params.window_s / params.block_s)))
+        self.n_rise = min(self.n_window, int(round(params.rise_window_s / params.block_s)))
         self._ring = np.full(self.n_window, math.nan)
         self._i = 0
         self._sd = np.zeros(n_dampers)
@@ -275,6 +299,7 @@ class RoadEstimator:
         self._kd = np.empty(n_dampers)
         self._kv = np.empty(n_dampers)
         self.gq = math.nan
+        self.gq_rise = math.nan
 
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
@@ -313,11 +338,17 @@ class RoadEstimator:
         self._i = (self._i + 1) % self.n_window
         # Mean of a full window of valid blocks (NaN propagates: any invalid block -> NaN).
         self.gq = float(np.sum(self._ring)) / self.n_window
+        # The short (rise) mean of the last n_rise blocks; NaN while the window is not valid.
+        total = 0.0
+        for j in range(1, self.n_rise + 1):
+            total += self._ring[(self._i - j) % self.n_window]
+        self.gq_rise = total / self.n_rise if self.n_rise and self.gq == self.gq else math.nan
 
     def reset(self):
         """Forget the window (e.g. after the speed was lost)."""
         self._ring[:] = math.nan
         self.gq = math.nan
+        self.gq_rise = math.nan
 
 
 def estimate_series(table, dt, params, defl, v_d, c, speed):
@@ -357,25 +388,39 @@ class ClassTracker:
     :data:`NO_CLASS` without a valid estimate; :attr:`changes` counts its changes.
     """
 
-    def __init__(self, hysteresis, dwell_s):
+    def __init__(self, hysteresis, dwell_s, rise_margin=0.5):
         self.hysteresis = float(hysteresis)
         self.dwell_s = float(dwell_s)
+        self.rise_margin = float(rise_margin)
         self.k = NO_CLASS
         self.changes = 0
         self._t_change = -math.inf
 
-    def update(self, t, gq):
-        """Take the window estimate gq (m^3, NaN = none) at time t (s); return :attr:`k`."""
+    def update(self, t, gq, gq_rise=math.nan):
+        """Take the window estimate gq and the short one gq_rise (m^3, NaN = none) at t (s).
+
+        Returns :attr:`k`; gq_rise can only move the class up (module docstring).
+        """
         if not (gq > 0.0 and math.isfinite(gq)):
             self.k = NO_CLASS
             return self.k
-        q = float(class_coordinate(gq))
+        q = math.log(gq / GQ_A) / LOG4
         k = self.k
         h = self.hysteresis
         if k == NO_CLASS:
             self.k = int(math.floor(q + 0.5))
-        elif (q < k - 0.5 - h or q >= k + 0.5 + h) and t - self._t_change >= self.dwell_s:
-            self.k = int(math.floor(q + 0.5))
+            return self.k
+        if t - self._t_change < self.dwell_s:
+            return k
+        new = k
+        if q < k - 0.5 - h or q >= k + 0.5 + h:
+            new = int(math.floor(q + 0.5))
+        elif gq_rise > 0.0 and math.isfinite(gq_rise):
+            q_rise = math.log(gq_rise / GQ_A) / LOG4
+            if q_rise >= k + 0.5 + self.rise_margin:
+                new = int(math.floor(q_rise - self.rise_margin + 0.5))
+        if new != k:
+            self.k = new
             self._t_change = t
             self.changes += 1
         return self.k
@@ -408,7 +453,8 @@ class RoadScheduler:
         # ISO class index (B..H = 1..7) -> the nearest grade of the set, looked up per block.
         idx = np.array([GRADES.index(g) for g in cset.grades])
         self._nearest = tuple(int(np.argmin(np.abs(idx - k))) for k in range(len(GRADES)))
-        self.tracker = ClassTracker(params.hysteresis, params.dwell_s)
+        self.tracker = ClassTracker(params.hysteresis, params.dwell_s, params.rise_margin)
+        self._roughest = len(cset.grades) - 1
         self._speed = math.nan    # m/s
         self._t_speed = -math.inf
         self._valid_blocks = 0
@@ -471,7 +517,7 @@ class RoadScheduler:
         """
         speed, reason = self.speed_now(t)
         if self.estimator.update(defl, v_d, c, speed):
-            self.tracker.update(t, self.estimator.gq)
+            self.tracker.update(t, self.estimator.gq, self.estimator.gq_rise)
         self._retarget(speed, reason)
         self._move()
         return c
@@ -487,7 +533,9 @@ class RoadScheduler:
                 reason = 'warmup'
             elif not 1 <= k <= 7:
                 reason = 'out_of_range'
-            if reason != 'none':
+            if reason == 'out_of_range' and k > 7:
+                g = self._roughest  # rougher than H: never a softer curve than the roughest
+            elif reason != 'none':
                 g = self._default
             else:
                 g = self._nearest[k]

@@ -19,7 +19,7 @@ V = curves.STANDARD_VELOCITIES
 
 def params(**kw):
     base = dict(block_s=0.25, window_s=4.0, hysteresis=0.15, dwell_s=2.0, blend_s=1.0,
-                speed_timeout_s=0.5, min_speed_kmh=5.0)
+                rise_window_s=0.0, rise_margin=0.35, speed_timeout_s=0.5, min_speed_kmh=5.0)
     base.update(kw)
     return re.ScheduleParams(**base)
 
@@ -222,6 +222,52 @@ def test_estimate_within_the_hysteresis_band_never_switches():
     assert counts[-1] == counts[0] and sched.grade == 'D'
 
 
+def _first_block(counts, after):
+    """Index (from ``after``) of the first block whose switch count exceeds the one before."""
+    return next(j for j in range(after, len(counts)) if counts[j] > counts[after - 1]) - after
+
+
+@pytest.mark.parametrize('rise', [0.0, 1.0])
+def test_a_rise_is_seen_within_the_short_window_a_fall_only_by_the_window(rise):
+    """A step D -> E (Gq x 4) and back, noise-free: the blocks at which the class changes.
+
+    Closed forms of the window means: j blocks into E, the 16-block window mean is
+    Gq_D (1 + 3 j / 16), and it crosses D's widened band edge (q = 3.65, a factor
+    4^0.65) at the first j with 1 + 3 j / 16 >= 4^0.65; the 4-block rise mean is
+    Gq_D (1 + 3 j / 4) and crosses 3.5 + rise_margin first at 1 + 3 j / 4 >= 4^0.85.
+    Back to D, the window mean Gq_D (4 - 3 j / 16) must fall below E's band (q < 3.35);
+    the rise mean falls sooner but never moves the class down.
+    """
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    cset = CurveSet(('C', 'D', 'E'), (50.0,), ((flat(900.0),),) * 3, default_grade='D')
+    p = params(dwell_s=0.0, rise_window_s=rise, rise_margin=0.35)
+    sched = re.RoadScheduler(cset, table, 1, dt, p)
+    g_d = 16e-6 * 4.0 ** 3
+    blocks = [g_d] * 20 + [4 * g_d] * 20 + [g_d] * 30
+    counts = run_blocks(sched, table, blocks, 50 / 3.6, dt, 900.0)
+    assert counts[19] == 0 and sched.grade == 'D'
+    j_window = next(j for j in range(1, 17) if 1 + 3 * j / 16 >= 4 ** 0.65)
+    j_rise = next(j for j in range(1, 5) if 1 + 3 * j / 4 >= 4 ** 0.85)
+    # Block j of E is entry 20 + j - 1.
+    up = _first_block(counts, 20) + 1
+    assert up == (j_rise if rise else j_window) and counts[39] == 1
+    j_down = next(j for j in range(1, 17) if 4 - 3 * j / 16 < 4 ** 0.35)
+    assert _first_block(counts, 40) + 1 == j_down and counts[-1] == 2
+
+
+def test_an_estimate_beyond_h_takes_the_roughest_class_not_the_default():
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    cset = CurveSet(('B', 'E'), (50.0,), ((flat(600.0),), (flat(1800.0),)),
+                    default_grade='B')
+    beyond_h = 16e-6 * 4.0 ** 10  # beyond H even if the commanded c is misjudged 4-fold
+    for last, grade in ((beyond_h, 'E'), (1e-6, 'B')):  # below B: the default
+        sched = re.RoadScheduler(cset, table, 1, dt, params(window_s=0.5, dwell_s=0.0))
+        run_blocks(sched, table, [64e-6] * 3 + [last] * 4, 50 / 3.6, dt, 1800.0)
+        assert sched.fallback == 'out_of_range' and sched.grade == grade
+
+
 def test_oracle_and_fallbacks_reach_their_curves():
     plant, dt = load_plant('quarter_car')
     table = re.response_table(plant)
@@ -299,7 +345,7 @@ def test_commands_stay_in_range_and_steps_within_the_blend_bound(steps, oracle):
     cset = _bound_set()
     dt = 0.01
     p = params(block_s=0.02, window_s=0.04, dwell_s=0.0, blend_s=0.1, speed_timeout_s=0.03,
-               hysteresis=0.1)
+               hysteresis=0.1, rise_window_s=0.02)
     sched = re.RoadScheduler(cset, _table(), 2, dt, p)
     if oracle == 'A':
         oracle = None
@@ -338,6 +384,8 @@ def test_schedule_params_refuse_bad_values():
         params(hysteresis=0.6)
     with pytest.raises(ValueError, match='missing'):
         re.ScheduleParams.from_params({'block_s': 0.25})
+    with pytest.raises(ValueError, match='rise_window_s'):
+        params(rise_window_s=5.0)
 
 
 def test_a_caller_evaluating_the_live_curve_itself_gets_the_same_commands():
