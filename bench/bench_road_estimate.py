@@ -159,18 +159,26 @@ def boundary(model, params, table, minutes):
     z = build_road(scn, plant) * math.sqrt(2.0)  # Gq 2 x 256e-6 = the C/D boundary
     packed, _ = cell_curve(model, 'D', 50.0)
     res = simulate_batch(plant, scn.dt, z, laws.CURVE, packed[None, :])
-    est = re.estimate_series(table, scn.dt, params, res.deflection[0], res.v_d[0],
-                             res.command[0], np.full(res.t.size, scn.speed))
-    tracker = re.ClassTracker(params.hysteresis, params.dwell_s)
+    est, est_rise = re.estimate_series(table, scn.dt, params, res.deflection[0], res.v_d[0],
+                                       res.command[0], np.full(res.t.size, scn.speed),
+                                       rise=True)
     raw = [re.class_letter(g) for g in est]
     raw_changes = sum(1 for a, b in zip(raw, raw[1:]) if a and b and a != b)
-    for i, g in enumerate(est):
-        tracker.update((i + 1) * params.block_s, g)
+    changes = {}
+    for name, rises in (('with the rise window', est_rise),
+                        ('without it', np.full(est.size, math.nan))):
+        tracker = re.ClassTracker(params.hysteresis, params.dwell_s, params.rise_margin)
+        for i, (g, r) in enumerate(zip(est, rises)):
+            tracker.update((i + 1) * params.block_s, g, r)
+        changes[name] = tracker.changes / minutes
     print(f'\n### {model}: road held at the C/D boundary (Gq = 512e-6 m^3), 50 km/h, '
           f'{minutes:g} min\n')
-    print(f'class changes: {tracker.changes / minutes:.1f} per minute with hysteresis '
-          f'{params.hysteresis:g} and dwell {params.dwell_s:g} s (bound {60 / params.dwell_s:g}'
-          f'); raw window class at every block: {raw_changes / minutes:.1f} per minute')
+    print(f'class changes per minute with hysteresis {params.hysteresis:g}, dwell '
+          f'{params.dwell_s:g} s (bound {60 / params.dwell_s:g}) and the rise window '
+          f'{params.rise_window_s:g} s (margin {params.rise_margin:g}): '
+          f'{changes["with the rise window"]:.1f}; without the rise window '
+          f'{changes["without it"]:.1f}; raw window class at every block: '
+          f'{raw_changes / minutes:.1f}')
 
 
 def main(argv=None):
@@ -179,14 +187,18 @@ def main(argv=None):
     ap.add_argument('--models', default='quarter_car,truck')
     ap.add_argument('--detect-seeds', type=int, default=5, help='0: no detection runs')
     ap.add_argument('--only-detection', action='store_true')
+    ap.add_argument('--only-boundary', action='store_true')
     ap.add_argument('--boundary-minutes', type=float, default=10.0)
     args = ap.parse_args(argv)
     params = drive.schedule_params()
     print(f'road_schedule: {params}')
     for model in args.models.split(','):
         t0 = time.monotonic()
-        if args.only_detection:
+        if args.only_detection or args.only_boundary:
             table = re.response_table(load_scenario_plant(Scenario(model=model))[0])
+            if args.only_boundary:
+                boundary(model, params, table, args.boundary_minutes)
+                continue
         else:
             table = confusion(model, args.windows, params)
             boundary(model, params, table, args.boundary_minutes)

@@ -351,11 +351,12 @@ class RoadEstimator:
         self.gq_rise = math.nan
 
 
-def estimate_series(table, dt, params, defl, v_d, c, speed):
+def estimate_series(table, dt, params, defl, v_d, c, speed, rise=False):
     """Window estimates at every block end of recorded series: ``-> (n_blocks,)`` m^3.
 
     defl, v_d, c (N, m); speed (N,) m/s. The same block and window arithmetic as the
-    per-sample :class:`RoadEstimator` (block sums formed here by reshaping).
+    per-sample :class:`RoadEstimator` (block sums formed here by reshaping). ``rise``: also
+    return the short (rise) estimates, ``-> (window (n_blocks,), rise (n_blocks,))``.
     """
     est = RoadEstimator(table, defl.shape[1], dt, params)
     nb = est.n_block
@@ -369,6 +370,7 @@ def estimate_series(table, dt, params, defl, v_d, c, speed):
     ok = np.all(sp > 0.0, axis=1)
     um = np.mean(sp, axis=1)
     out = np.empty(shape[0])
+    out_rise = np.empty(shape[0])
     kd = np.empty(defl.shape[1])
     kv = np.empty(defl.shape[1])
     for b in range(shape[0]):
@@ -376,7 +378,8 @@ def estimate_series(table, dt, params, defl, v_d, c, speed):
             else math.nan
         est.push_block(g)
         out[b] = est.gq
-    return out
+        out_rise[b] = est.gq_rise
+    return (out, out_rise) if rise else out
 
 
 # --- the scheduler -------------------------------------------------------------------------

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T02:56:49+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:44:26+00:00): quarter_car, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: B_90.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,14 +10,20 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 505.54401276536, 1117.5411794154331, 1992.8861011377594, 500.0, 500.0, 500.0,
-        500.0]
+      coefficients: [500.0, 500.0, 889.3570453782252, 2000.0, 1488.7634941968909, 500.0, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T02:56:49+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:44:26+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -26,12 +32,12 @@ controller_node:
       speed_kmh: 90.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -41,36 +47,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 202
-      pso_nfev: 2004
+      pso_nit: 100
+      pso_nfev: 1005
       pso_reason: max_iter
-      pso_restarts: 2
-      pso_polish_steps: 44
-      pso_polish_nfev: 396
-      wall_time_s: 58.769
-      best_cost: 0.43872987436295313
-      travel_rms: 0.010537009683460557
-      tyre_load_rms: 900.0972255691395
+      pso_restarts: 1
+      pso_polish_steps: 14
+      pso_polish_nfev: 126
+      wall_time_s: 38.562
+      best_cost: 0.4469482224630147
+      travel_rms: 0.010739611964024155
+      tyre_load_rms: 920.4732741849843
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.4432927938117812
-      travel_rms_c_min: 0.011284203452020967
-      tyre_load_rms_c_min: 927.3882834633181
+      cost_c_min: 0.4513175428982148
+      travel_rms_c_min: 0.011267861789941281
+      tyre_load_rms_c_min: 942.1566142782001
       c_max: 2000.0
-      cost_c_max: 0.6346375729229442
-      travel_rms_c_max: 0.0054370324084691115
-      tyre_load_rms_c_max: 550.9110573989324
-      best_constant_c: 521.875
-      best_constant_cost: 0.443105064503397
-      best_constant_travel_rms: 0.011024673510387585
-      best_constant_tyre_load_rms: 908.9833392758079
+      cost_c_max: 0.6612860186084084
+      travel_rms_c_max: 0.005727387483951538
+      tyre_load_rms_c_max: 564.6543516371354
+      best_constant_c: 500.0
+      best_constant_cost: 0.4513175428982148
+      best_constant_travel_rms: 0.011267861789941281
+      best_constant_tyre_load_rms: 942.1566142782001
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.0293240748608823
-      gain_vs_c_max_pct: -30.86922472265562
-      gain_vs_best_constant_pct: -0.987393395141456
+      gain_vs_c_min_pct: -0.9681255479549344
+      gain_vs_c_max_pct: -32.412267931573716
+      gain_vs_best_constant_pct: -0.9681255479549344
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.03965990447680362
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 500.0
+      travel_spread_cv_window: 0.11135863821336298
+      travel_spread_cv: 0.1303595616227987
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: B_90.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T02:59:20+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:45:06+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: C_30.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,14 +10,20 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 677.7421808694822, 1108.1111193305437, 2000.0, 935.0389794322357, 500.0,
-        599.0643498301359, 500.0]
+      coefficients: [500.0, 500.0, 1077.5907939325903, 2000.0, 2000.0, 500.0, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T02:59:20+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:45:06+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -26,12 +32,12 @@ controller_node:
       speed_kmh: 30.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -41,36 +47,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 198
-      pso_nfev: 2004
+      pso_nit: 99
+      pso_nfev: 1002
       pso_reason: max_iter
-      pso_restarts: 3
-      pso_polish_steps: 13
-      pso_polish_nfev: 117
-      wall_time_s: 150.681
-      best_cost: 0.510763565543944
-      travel_rms: 0.012290247368962176
-      tyre_load_rms: 1030.2478670284752
+      pso_restarts: 1
+      pso_polish_steps: 7
+      pso_polish_nfev: 63
+      wall_time_s: 39.671
+      best_cost: 0.5202337720382446
+      travel_rms: 0.01276044388575431
+      tyre_load_rms: 1067.3532915016476
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.5171635341819466
-      travel_rms_c_min: 0.013366278841282504
-      tyre_load_rms_c_min: 1072.8276078448205
+      cost_c_min: 0.5260716849236247
+      travel_rms_c_min: 0.013332089459564878
+      tyre_load_rms_c_min: 1089.758225146144
       c_max: 2000.0
-      cost_c_max: 0.734301838709229
-      travel_rms_c_max: 0.006430207541361108
-      tyre_load_rms_c_max: 637.2632058028422
-      best_constant_c: 532.8125
-      best_constant_cost: 0.5166709400306548
-      best_constant_travel_rms: 0.012911462770471208
-      best_constant_tyre_load_rms: 1041.3903603351428
+      cost_c_max: 0.7651003915135869
+      travel_rms_c_max: 0.006760581850727745
+      tyre_load_rms_c_max: 653.1455856105451
+      best_constant_c: 500.0
+      best_constant_cost: 0.5260716849236247
+      best_constant_travel_rms: 0.013332089459564878
+      best_constant_tyre_load_rms: 1089.758225146144
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.2375135165177742
-      gain_vs_c_max_pct: -30.44228699715982
-      gain_vs_best_constant_pct: -1.1433533471730262
+      gain_vs_c_min_pct: -1.1097181339892126
+      gain_vs_c_max_pct: -32.00450845292684
+      gain_vs_best_constant_pct: -1.1097181339892126
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.03960187979569428
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 500.0
+      travel_spread_cv_window: 0.11214761881589891
+      travel_spread_cv: 0.13128316456124708
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_30.history.csv

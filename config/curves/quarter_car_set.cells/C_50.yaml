@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:01:00+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:45:52+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: C_50.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,14 +10,20 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 1333.4119092961266, 577.1268218457853, 2000.0, 2000.0, 500.0, 687.1910054114903,
-        500.0]
+      coefficients: [500.0, 766.3501228096891, 1385.4329940400244, 2000.0, 2000.0, 500.0, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:01:00+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:45:52+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -26,12 +32,12 @@ controller_node:
       speed_kmh: 50.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -41,36 +47,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 198
-      pso_nfev: 2005
+      pso_nit: 99
+      pso_nfev: 1007
       pso_reason: max_iter
-      pso_restarts: 3
-      pso_polish_steps: 12
-      pso_polish_nfev: 108
-      wall_time_s: 99.417
-      best_cost: 0.6564386437915117
-      travel_rms: 0.015496558279174842
-      tyre_load_rms: 1318.4478742625602
+      pso_restarts: 2
+      pso_polish_steps: 11
+      pso_polish_nfev: 99
+      wall_time_s: 45.684
+      best_cost: 0.6700988933418752
+      travel_rms: 0.016351296700143174
+      tyre_load_rms: 1374.1555744316174
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.666048345564451
-      travel_rms_c_min: 0.017154394802932748
-      tyre_load_rms_c_min: 1384.4196119990297
+      cost_c_min: 0.6776670648889678
+      travel_rms_c_min: 0.017115293446009826
+      tyre_load_rms_c_min: 1406.3206339646454
       c_max: 2000.0
-      cost_c_max: 0.947527539840021
-      travel_rms_c_max: 0.008253608498953251
-      tyre_load_rms_c_max: 822.3543087361596
-      best_constant_c: 530.46875
-      best_constant_cost: 0.6655077099483403
-      best_constant_travel_rms: 0.01661069994265781
-      best_constant_tyre_load_rms: 1346.6225675138655
+      cost_c_max: 0.9872848235490626
+      travel_rms_c_max: 0.008682067557528865
+      tyre_load_rms_c_max: 842.8596662325588
+      best_constant_c: 500.0
+      best_constant_cost: 0.6776670648889678
+      best_constant_travel_rms: 0.017115293446009826
+      best_constant_tyre_load_rms: 1406.3206339646454
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.4427934303771095
-      gain_vs_c_max_pct: -30.720890297041525
-      gain_vs_best_constant_pct: -1.3627289393134956
+      gain_vs_c_min_pct: -1.116797899619415
+      gain_vs_c_max_pct: -32.12709469866828
+      gain_vs_best_constant_pct: -1.116797899619415
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.03961186605803323
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 500.0
+      travel_spread_cv_window: 0.1120116676625172
+      travel_spread_cv: 0.13112401630798812
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_50.history.csv

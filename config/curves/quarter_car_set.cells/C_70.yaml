@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:02:17+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 70 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:46:20+00:00): quarter_car, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 70 km/h.
 # Convergence history: C_70.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,20 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 1542.3523943354253, 500.0, 2000.0, 2000.0, 500.0, 500.0, 505.1130572513932]
+      coefficients: [500.0, 1115.5815031015288, 1193.7457232000545, 2000.0, 2000.0, 500.0, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:02:17+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:46:20+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -25,12 +32,12 @@ controller_node:
       speed_kmh: 70.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -40,36 +47,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 200
-      pso_nfev: 2009
+      pso_nit: 101
+      pso_nfev: 1006
       pso_reason: max_iter
-      pso_restarts: 3
-      pso_polish_steps: 28
-      pso_polish_nfev: 252
-      wall_time_s: 77.199
-      best_cost: 0.7750301124593844
-      travel_rms: 0.018714413316528185
-      tyre_load_rms: 1585.246533864682
+      pso_restarts: 1
+      pso_polish_steps: 23
+      pso_polish_nfev: 207
+      wall_time_s: 26.982
+      best_cost: 0.79060898883542
+      travel_rms: 0.019232886691757323
+      tyre_load_rms: 1627.6874583047909
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.7853512187545638
-      travel_rms_c_min: 0.020124016769622662
-      tyre_load_rms_c_min: 1637.0500025575013
+      cost_c_min: 0.7992834218416461
+      travel_rms_c_min: 0.02008561719606914
+      tyre_load_rms_c_min: 1663.0265644685874
       c_max: 2000.0
-      cost_c_max: 1.1203652213227868
-      travel_rms_c_max: 0.009686970215605696
-      tyre_load_rms_c_max: 972.4402977408911
-      best_constant_c: 526.5625
-      best_constant_cost: 0.7848589094368622
-      best_constant_travel_rms: 0.01956519869676165
-      best_constant_tyre_load_rms: 1597.8656652311927
+      cost_c_max: 1.1673929626342803
+      travel_rms_c_max: 0.010196566717834657
+      tyre_load_rms_c_max: 996.6965502505655
+      best_constant_c: 500.0
+      best_constant_cost: 0.7992834218416461
+      best_constant_travel_rms: 0.02008561719606914
+      best_constant_tyre_load_rms: 1663.0265644685874
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.3142026202680346
-      gain_vs_c_max_pct: -30.823440632660304
-      gain_vs_best_constant_pct: -1.2523011281772911
+      gain_vs_c_min_pct: -1.08527623233311
+      gain_vs_c_max_pct: -32.27567630257327
+      gain_vs_best_constant_pct: -1.08527623233311
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.03963102132714742
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 500.0
+      travel_spread_cv_window: 0.11175108307825936
+      travel_spread_cv: 0.13081896864653572
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_70.history.csv

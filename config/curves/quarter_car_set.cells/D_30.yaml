@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:05:11+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:48:05+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: D_30.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,20 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 1835.830721012558, 1246.7551002601049, 2000.0, 2000.0, 500.0, 500.0, 500.0]
+      coefficients: [500.0, 1668.8119397910793, 2000.0, 2000.0, 2000.0, 500.0, 500.0, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:05:11+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:48:05+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -25,12 +32,12 @@ controller_node:
       speed_kmh: 30.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -40,36 +47,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 197
-      pso_nfev: 2001
+      pso_nit: 101
+      pso_nfev: 1006
       pso_reason: max_iter
-      pso_restarts: 3
-      pso_polish_steps: 6
-      pso_polish_nfev: 54
-      wall_time_s: 83.306
-      best_cost: 1.0198986313661718
-      travel_rms: 0.02523827786317364
-      tyre_load_rms: 2106.97841217688
+      pso_restarts: 1
+      pso_polish_steps: 23
+      pso_polish_nfev: 207
+      wall_time_s: 54.994
+      best_cost: 1.0395863691967753
+      travel_rms: 0.02556509256171377
+      tyre_load_rms: 2141.448099841201
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 1.0343270683638932
-      travel_rms_c_min: 0.02673255768256501
-      tyre_load_rms_c_min: 2145.655215689641
+      cost_c_min: 1.0521433698472493
+      travel_rms_c_min: 0.026664178919129755
+      tyre_load_rms_c_min: 2179.516450292288
       c_max: 2000.0
-      cost_c_max: 1.468603677418458
-      travel_rms_c_max: 0.012860415082722216
-      tyre_load_rms_c_max: 1274.5264116056844
-      best_constant_c: 532.8125
-      best_constant_cost: 1.0333418800613097
-      best_constant_travel_rms: 0.025822925540942416
-      best_constant_tyre_load_rms: 2082.7807206702855
+      cost_c_max: 1.5302007830271738
+      travel_rms_c_max: 0.01352116370145549
+      tyre_load_rms_c_max: 1306.2911712210903
+      best_constant_c: 500.0
+      best_constant_cost: 1.0521433698472493
+      best_constant_travel_rms: 0.026664178919129755
+      best_constant_tyre_load_rms: 2179.516450292288
       best_constant_feasible: true
-      gain_vs_c_min_pct: -1.3949588518982203
-      gain_vs_c_max_pct: -30.553174621013433
-      gain_vs_best_constant_pct: -1.3009487909597106
+      gain_vs_c_min_pct: -1.1934685909104847
+      gain_vs_c_max_pct: -32.06209402532282
+      gain_vs_best_constant_pct: -1.1934685909104847
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.03960187979569428
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 500.0
+      travel_spread_cv_window: 0.11214761881589891
+      travel_spread_cv: 0.13128316456124708
+      p_window_within_limit: 0.9999999999998336
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: D_30.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:13:08+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:50:02+00:00): quarter_car, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: D_90.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 2000.0, 2000.0, 2000.0, 2000.0, 500.00030000003846, 500.0, 563.8211019311001]
+      coefficients: [537.3605817810261, 905.4606967880704, 1453.457911757592, 1532.800644554924, 1141.7251307086162,
+        1159.4994313415084, 1391.7626868282798, 745.0690102323548]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:13:08+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:50:02+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -25,12 +33,12 @@ controller_node:
       speed_kmh: 90.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -40,36 +48,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 198
-      pso_nfev: 2003
+      pso_nit: 100
+      pso_nfev: 1006
       pso_reason: max_iter
-      pso_restarts: 3
-      pso_polish_steps: 14
-      pso_polish_nfev: 126
-      wall_time_s: 274.547
-      best_cost: 1.757686671002537
-      travel_rms: 0.04289695219656065
-      tyre_load_rms: 3588.2515332117855
+      pso_restarts: 1
+      pso_polish_steps: 13
+      pso_polish_nfev: 117
+      wall_time_s: 41.542
+      best_cost: 1.8291315567177586
+      travel_rms: 0.03960217973335379
+      tyre_load_rms: 3346.4502889700316
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 1.7731711752471249
-      travel_rms_c_min: 0.04513681380808387
-      tyre_load_rms_c_min: 3709.5531338532724
+      cost_c_min: 1.8052701715928592
+      travel_rms_c_min: 0.045071447159765125
+      tyre_load_rms_c_min: 3768.6264571128004
       c_max: 2000.0
-      cost_c_max: 2.538550291691777
-      travel_rms_c_max: 0.021748129633876446
-      tyre_load_rms_c_max: 2203.6442295957295
-      best_constant_c: 521.875
-      best_constant_cost: 1.772420258013588
-      best_constant_travel_rms: 0.04409869404155034
-      best_constant_tyre_load_rms: 3635.9333571032316
+      cost_c_max: 2.6451440744336336
+      travel_rms_c_max: 0.022909549935806153
+      tyre_load_rms_c_max: 2258.6174065485416
+      best_constant_c: 653.125
+      best_constant_cost: 1.842537539160579
+      best_constant_travel_rms: 0.039622934285603074
+      best_constant_tyre_load_rms: 3333.384060547948
       best_constant_feasible: true
-      gain_vs_c_min_pct: -0.8732661832510202
-      gain_vs_c_max_pct: -30.760218666727525
-      gain_vs_best_constant_pct: -0.831269386841893
+      gain_vs_c_min_pct: 1.3217625539032607
+      gain_vs_c_max_pct: -30.849454500530214
+      gain_vs_best_constant_pct: -0.7275825950839421
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.03965990447680362
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 500.0
+      travel_spread_cv_window: 0.11135863821336298
+      travel_spread_cv: 0.1303595616227987
+      p_window_within_limit: 0.9780003105864384
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: D_90.history.csv

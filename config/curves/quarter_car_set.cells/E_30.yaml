@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:15:17+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:50:26+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: E_30.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [500.0, 706.7979508195483, 2000.0, 2000.0, 2000.0, 2000.0, 500.0, 609.1439837779853]
+      coefficients: [841.7407914703226, 1393.13535976611, 898.4950181056736, 1197.1308423359592, 1574.0916664156186,
+        748.2699882231414, 523.3161030497799, 931.9243410288328]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:15:17+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:50:26+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -25,12 +33,12 @@ controller_node:
       speed_kmh: 30.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -40,36 +48,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 198
-      pso_nfev: 2003
+      pso_nit: 101
+      pso_nfev: 1009
       pso_reason: max_iter
-      pso_restarts: 2
-      pso_polish_steps: 5
-      pso_polish_nfev: 45
-      wall_time_s: 128.328
-      best_cost: 2.0515730339518083
-      travel_rms: 0.04999998008251016
-      tyre_load_rms: 4079.142117761009
+      pso_restarts: 1
+      pso_polish_steps: 20
+      pso_polish_nfev: 180
+      wall_time_s: 22.97
+      best_cost: 2.2695215899109638
+      travel_rms: 0.040158154137342625
+      tyre_load_rms: 3374.735933914858
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 2.0686541367277864
-      travel_rms_c_min: 0.05346511536513002
-      tyre_load_rms_c_min: 4291.310431379282
+      cost_c_min: 2.1042867396944986
+      travel_rms_c_min: 0.05332835783825951
+      tyre_load_rms_c_min: 4359.032900584576
       c_max: 2000.0
-      cost_c_max: 2.937207354836916
-      travel_rms_c_max: 0.025720830165444433
-      tyre_load_rms_c_max: 2549.052823211369
-      best_constant_c: 565.625
-      best_constant_cost: 2.0684735305238178
-      best_constant_travel_rms: 0.04998037354609557
-      best_constant_tyre_load_rms: 4051.31905287874
+      cost_c_max: 3.0604015660543475
+      travel_rms_c_max: 0.02704232740291098
+      tyre_load_rms_c_max: 2612.5823424421806
+      best_constant_c: 892.1875
+      best_constant_cost: 2.275772423019516
+      best_constant_travel_rms: 0.0401567278063726
+      best_constant_tyre_load_rms: 3369.3390967523897
       best_constant_feasible: true
-      gain_vs_c_min_pct: -0.8257109041435506
-      gain_vs_c_max_pct: -30.15225736196896
-      gain_vs_best_constant_pct: -0.8170516239446202
+      gain_vs_c_min_pct: 7.8522972701170035
+      gain_vs_c_max_pct: -25.842359542477734
+      gain_vs_best_constant_pct: -0.2746686375722396
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.04017861020856365
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 573.4375
+      travel_spread_cv_window: 0.10440686650681116
+      travel_spread_cv: 0.12222162165956445
+      p_window_within_limit: 0.9775284443543658
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_30.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:17:44+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:50:57+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: E_50.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,14 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [809.6125609121217, 1786.2851704758234, 1999.24320655778, 1438.931667794472, 1448.6473318235364,
-        524.7215317067837, 1781.8706591270452, 930.7395480045909]
+      coefficients: [1378.8689623352889, 1380.9263686828117, 1381.7752328334645, 1380.2230262662172,
+        1382.294428552897, 1282.9170519443073, 1369.9428898682413, 1384.2285089163365]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:17:44+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:50:57+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -26,12 +33,12 @@ controller_node:
       speed_kmh: 50.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -41,36 +48,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 200
-      pso_nfev: 2005
+      pso_nit: 100
+      pso_nfev: 1009
       pso_reason: max_iter
       pso_restarts: 2
-      pso_polish_steps: 23
-      pso_polish_nfev: 207
-      wall_time_s: 146.978
-      best_cost: 2.815680137309456
-      travel_rms: 0.04999282351586359
-      tyre_load_rms: 4302.547811158236
+      pso_polish_steps: 19
+      pso_polish_nfev: 171
+      wall_time_s: 30.902
+      best_cost: 3.3847660502158528
+      travel_rms: 0.04155657110120876
+      tyre_load_rms: 3701.399126772465
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 2.664193382257804
-      travel_rms_c_min: 0.06861757921173099
-      tyre_load_rms_c_min: 5537.678447996119
+      cost_c_min: 2.710668259555871
+      travel_rms_c_min: 0.0684611737840393
+      tyre_load_rms_c_min: 5625.2825358585815
       c_max: 2000.0
-      cost_c_max: 3.790110159360084
-      travel_rms_c_max: 0.033014433995813004
-      tyre_load_rms_c_max: 3289.4172349446385
-      best_constant_c: 890.625
-      best_constant_cost: 2.837875701200866
-      best_constant_travel_rms: 0.049966065902039024
-      best_constant_tyre_load_rms: 4271.421703472724
+      cost_c_max: 3.94913929419625
+      travel_rms_c_max: 0.03472827023011546
+      tyre_load_rms_c_max: 3371.438664930235
+      best_constant_c: 1382.8125
+      best_constant_cost: 3.386149903999828
+      best_constant_travel_rms: 0.041541878186781914
+      best_constant_tyre_load_rms: 3700.4012415828993
       best_constant_feasible: true
-      gain_vs_c_min_pct: 5.686027000159899
-      gain_vs_c_max_pct: -25.7098073955494
-      gain_vs_best_constant_pct: -0.782118958981104
+      gain_vs_c_min_pct: 24.868324933661533
+      gain_vs_c_max_pct: -14.2910442488016
+      gain_vs_best_constant_pct: -0.04086806028110734
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.041558282548136816
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 950.0
+      travel_spread_cv_window: 0.08676093925723026
+      travel_spread_cv: 0.10156480169849628
+      p_window_within_limit: 0.9772761950986772
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_50.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:20:02+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 70 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:51:35+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 70 km/h.
 # Convergence history: E_70.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,14 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1139.1970184046218, 1019.1697494173733, 1605.9249380887757, 1951.1595270710923,
-        839.2945408482739, 972.06507753266, 1872.2954424161849, 1253.5518561651722]
+      coefficients: [1879.6391983477818, 1879.687246187592, 1879.6874556390317, 1879.687832685105, 1879.6875057273237,
+        1879.6874221670016, 1879.687105658358, 1879.6395972799476]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:20:02+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:51:35+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -26,12 +33,12 @@ controller_node:
       speed_kmh: 70.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -41,36 +48,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 199
-      pso_nfev: 2009
+      pso_nit: 100
+      pso_nfev: 1010
       pso_reason: max_iter
-      pso_restarts: 4
-      pso_polish_steps: 27
-      pso_polish_nfev: 243
-      wall_time_s: 137.394
-      best_cost: 3.654790533723028
-      travel_rms: 0.04999999519941149
-      tyre_load_rms: 4497.67426535476
+      pso_restarts: 2
+      pso_polish_steps: 18
+      pso_polish_nfev: 162
+      wall_time_s: 37.955
+      best_cost: 4.543933461586308
+      travel_rms: 0.042028446249066785
+      tyre_load_rms: 4035.3352516401774
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 3.1414048750182553
-      travel_rms_c_min: 0.08049606707849065
-      tyre_load_rms_c_min: 6548.200010230005
+      cost_c_min: 3.1971336873665845
+      travel_rms_c_min: 0.08034246878427656
+      tyre_load_rms_c_min: 6652.1062578743495
       c_max: 2000.0
-      cost_c_max: 4.481460885291147
-      travel_rms_c_max: 0.038747880862422784
-      tyre_load_rms_c_max: 3889.7611909635643
-      best_constant_c: 1203.125
-      best_constant_cost: 3.662933138484429
-      best_constant_travel_rms: 0.04998528037284913
-      best_constant_tyre_load_rms: 4490.571565224737
+      cost_c_max: 4.669571850537121
+      travel_rms_c_max: 0.04078626687133863
+      tyre_load_rms_c_max: 3986.786201002262
+      best_constant_c: 1879.6875
+      best_constant_cost: 4.543983765650323
+      best_constant_travel_rms: 0.04202793028959009
+      best_constant_tyre_load_rms: 4035.313817912558
       best_constant_feasible: true
-      gain_vs_c_min_pct: 16.342549882297153
-      gain_vs_c_max_pct: -18.44644799380889
-      gain_vs_best_constant_pct: -0.2222973899209557
+      gain_vs_c_min_pct: 42.12522546497126
+      gain_vs_c_max_pct: -2.6905762021064428
+      gain_vs_best_constant_pct: -0.0011070476174435129
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.04202847742287329
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1315.625
+      travel_spread_cv_window: 0.08101186827024137
+      travel_spread_cv: 0.09483477710744224
+      p_window_within_limit: 0.9772503704201833
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_70.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:21:45+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:52:12+00:00): quarter_car, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: E_90.history.csv. Reproduce with:
-# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations 200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml --quiet
+# optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 100 iterations x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,14 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1469.5542716247883, 1848.9491883384023, 1945.7818929369919, 1723.6020293496404,
-        1994.410088838858, 1473.390672710324, 769.5229191602429, 1538.267170402705]
+      coefficients: [1943.401485078825, 1999.8200969803197, 1949.9791144985443, 1951.7441509320915, 1679.5550009914987,
+        1999.8058178546232, 1844.6568292150582, 1974.4572408096342]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:21:45+00:00'
-      command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --iterations
-        200 --particles 10 --duration 30 --seed 1 --max-travel-rms 0.05 --out config/curves/quarter_car_set.yaml
-        --quiet
+      date: '2026-12-16T05:52:12+00:00'
+      command: 'optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --default-grade
+        E --default-speed 90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100
+        --particles 10 --duration 30 --seed 1 --workers 2 --out config/curves/quarter_car_set.yaml --overwrite
+        --quiet --note ''Reduced budget to fit the session (machine shared, load 10-16): 100 iterations
+        x 10 particles on 2 training roads of 30 s (seeds 1-2); the paper''"''"''s budget is 500 x 10
+        on 50 s. Working-space limit: travel RMS <= 0.05 m, a third of an assumed damper rattle space
+        of +-0.15 m (the paper gives none). Each cell is optimized under a design limit with a margin
+        for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows
+        (20 roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet
+        it, c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: quarter_car
       form: multipoint
@@ -26,12 +33,12 @@ controller_node:
       speed_kmh: 90.0
       duration_s: 30.0
       dt_s: 0.001
-      road_seeds: [1]
+      road_seeds: [1, 2]
       discard_s: 3.0
       cost: ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2
       pso_schedule: ours
       pso_particles: 10
-      pso_iterations: 200
+      pso_iterations: 100
       pso_c1: 2.0
       pso_c2: 2.0
       pso_inertia: ExponentialInertia(w_ini=0.9, w_des=0.4, T=25.0)
@@ -41,36 +48,48 @@ controller_node:
       pso_polish_fraction: 0.2
       pso_seed: 1
       pso_rng: numpy.random.default_rng([1, 2])
-      pso_nit: 200
-      pso_nfev: 2010
+      pso_nit: 100
+      pso_nfev: 1010
       pso_reason: max_iter
-      pso_restarts: 3
-      pso_polish_steps: 27
-      pso_polish_nfev: 243
-      wall_time_s: 103.493
-      best_cost: 4.5039909706559795
-      travel_rms: 0.04999999104623355
-      tyre_load_rms: 4727.281782284398
+      pso_restarts: 2
+      pso_polish_steps: 18
+      pso_polish_nfev: 162
+      wall_time_s: 37.342
+      best_cost: 5.241722802696218
+      travel_rms: 0.04627726889828117
+      tyre_load_rms: 4534.532655463729
       feasible: true
       max_travel_rms: 0.05
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 3.5463423504942497
-      travel_rms_c_min: 0.09027362761616774
-      tyre_load_rms_c_min: 7419.106267706545
+      cost_c_min: 3.6105403431857184
+      travel_rms_c_min: 0.09014289431953025
+      tyre_load_rms_c_min: 7537.252914225601
       c_max: 2000.0
-      cost_c_max: 5.077100583383554
-      travel_rms_c_max: 0.04349625926775289
-      tyre_load_rms_c_max: 4407.288459191459
-      best_constant_c: 1509.375
-      best_constant_cost: 4.51194169039854
-      best_constant_travel_rms: 0.04997869665851156
-      best_constant_tyre_load_rms: 4722.729772974491
+      cost_c_max: 5.290288148867267
+      travel_rms_c_max: 0.045819099871612305
+      tyre_load_rms_c_max: 4517.234813097083
+      best_constant_c: 1959.375
+      best_constant_cost: 5.242471978678699
+      best_constant_travel_rms: 0.04627454784478968
+      best_constant_tyre_load_rms: 4534.559068083612
       best_constant_feasible: true
-      gain_vs_c_min_pct: 27.003840168681492
-      gain_vs_c_max_pct: -11.288128003673192
-      gain_vs_best_constant_pct: -0.17621503751876766
+      gain_vs_c_min_pct: 45.17834740689381
+      gain_vs_c_max_pct: -0.9180094695115604
+      gain_vs_best_constant_pct: -0.014290510002301637
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.046277290870328426
+      design_capped_at_c_max: true
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1670.3125
+      travel_spread_cv_window: 0.07723044790447893
+      travel_spread_cv: 0.09040813981103571
+      p_window_within_limit: 0.813210062319141
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_90.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:14:00+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:42:22+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: B_30.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [814.2776584973204, 2212.749065028414, 1661.1221826070996, 1105.3739369882537, 1704.6249359707588,
-        1056.3154714922664, 2589.949073785508, 2845.2329047296403]
+      coefficients: [1667.1660384502552, 1457.9728465428127, 1970.9893435260483, 1088.037984938147, 1728.253437969357,
+        1061.6787021800722, 1539.5872115197349, 1061.699566666004]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:14:00+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:42:22+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 304.712
-      best_cost: 0.13453688265140779
-      travel_rms: 0.004863431563656875
-      tyre_load_rms: 2790.048812039519
+      wall_time_s: 50.906
+      best_cost: 0.13452882265265415
+      travel_rms: 0.00481545894275809
+      tyre_load_rms: 2790.0556176012597
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.17790231446929158
-      travel_rms_c_min: 0.007981212100229174
-      tyre_load_rms_c_min: 2788.310530881229
+      cost_c_min: 0.17790231446933794
+      travel_rms_c_min: 0.007981212100230823
+      tyre_load_rms_c_min: 2788.3105308818663
       c_max: 3000.0
-      cost_c_max: 0.16159021031776358
-      travel_rms_c_max: 0.0029143356105879124
-      tyre_load_rms_c_max: 2792.15604331823
-      best_constant_c: 1395.8333333333335
-      best_constant_cost: 0.13483234817906092
-      best_constant_travel_rms: 0.004852173896463625
-      best_constant_tyre_load_rms: 2790.0976374975126
+      cost_c_max: 0.1615902103177793
+      travel_rms_c_max: 0.0029143356105885737
+      tyre_load_rms_c_max: 2792.1560433188906
+      best_constant_c: 1395.8333333333333
+      best_constant_cost: 0.13483234817907142
+      best_constant_travel_rms: 0.004852173896464259
+      best_constant_tyre_load_rms: 2790.097637498156
       best_constant_feasible: true
-      gain_vs_c_min_pct: -24.375979563418937
-      gain_vs_c_max_pct: -16.741934807285674
-      gain_vs_best_constant_pct: -0.21913549058772963
+      gain_vs_c_min_pct: -24.3805101389838
+      gain_vs_c_max_pct: -16.746922732451974
+      gain_vs_best_constant_pct: -0.22511328365664163
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.045871054288357464
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1395.8333333333333
+      travel_spread_cv_window: 0.09882472127112492
+      travel_spread_cv: 0.15400720487940261
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: B_30.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:17:16+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:43:12+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: B_50.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1545.6493169791565, 2133.5450364403314, 1041.9095388973183, 1301.908051295853, 1555.354542170231,
-        1143.716237690003, 901.5771328157216, 2336.007579899995]
+      coefficients: [1038.4857670120791, 2429.9634512626635, 1045.0997210948935, 1243.428754335261, 1511.1769260993387,
+        1183.5166988742667, 500.0, 1864.008346753014]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:17:16+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:43:12+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 195.681
-      best_cost: 0.1940933596779223
-      travel_rms: 0.0072459190505876556
-      tyre_load_rms: 3533.281538183992
+      wall_time_s: 49.902
+      best_cost: 0.19385962424238007
+      travel_rms: 0.007317510686993291
+      tyre_load_rms: 3533.302912744009
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.2406440311327112
-      travel_rms_c_min: 0.011157868828889072
-      tyre_load_rms_c_min: 3535.5704567982175
+      cost_c_min: 0.2406440311327297
+      travel_rms_c_min: 0.011157868828889283
+      tyre_load_rms_c_min: 3535.570456788657
       c_max: 3000.0
-      cost_c_max: 0.23388581600478353
-      travel_rms_c_max: 0.004231625506136813
-      tyre_load_rms_c_max: 3531.9614334888206
+      cost_c_max: 0.233885816004796
+      travel_rms_c_max: 0.004231625506137649
+      tyre_load_rms_c_max: 3531.9614334792
       best_constant_c: 1289.0625
-      best_constant_cost: 0.19468567603176792
-      best_constant_travel_rms: 0.007242920453968884
-      best_constant_tyre_load_rms: 3533.357269988566
+      best_constant_cost: 0.19468567603178466
+      best_constant_travel_rms: 0.007242920453969752
+      best_constant_tyre_load_rms: 3533.357269978995
       best_constant_feasible: true
-      gain_vs_c_min_pct: -19.344203650377267
-      gain_vs_c_max_pct: -17.01362528373562
-      gain_vs_best_constant_pct: -0.3042423900508129
+      gain_vs_c_min_pct: -19.441332772781394
+      gain_vs_c_max_pct: -17.113560987210597
+      gain_vs_best_constant_pct: -0.4243002393610751
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.048413689714130126
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1289.0625
+      travel_spread_cv_window: 0.07678414206304186
+      travel_spread_cv: 0.11965944296214494
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: B_50.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:20:21+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 70 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:43:59+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 70 km/h.
 # Convergence history: B_70.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [782.7373088513821, 1740.26324757964, 747.8627677997589, 1402.3441150027688, 1256.958450986423,
-        1115.2272436156204, 2068.067578832372, 2242.289153684764]
+      coefficients: [744.3600384929005, 1443.5463880651077, 759.4938077262908, 1234.205840413221, 1413.8816311167475,
+        1185.5877567263399, 1886.9885094439123, 1743.9117147874852]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:20:21+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:43:59+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 185.241
-      best_cost: 0.232988540282285
-      travel_rms: 0.008603952692468572
-      tyre_load_rms: 4161.541577528676
+      wall_time_s: 46.412
+      best_cost: 0.23275249011277963
+      travel_rms: 0.008631742624813525
+      tyre_load_rms: 4161.480408133082
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.2722378509257083
-      travel_rms_c_min: 0.012550043037517871
-      tyre_load_rms_c_min: 4167.676016112939
+      cost_c_min: 0.27223785092569375
+      travel_rms_c_min: 0.012550043037516024
+      tyre_load_rms_c_min: 4167.676016116531
       c_max: 3000.0
-      cost_c_max: 0.28215203122808347
-      travel_rms_c_max: 0.004751363644219933
-      tyre_load_rms_c_max: 4154.92940973366
+      cost_c_max: 0.2821520312281111
+      travel_rms_c_max: 0.004751363644220808
+      tyre_load_rms_c_max: 4154.929409737337
       best_constant_c: 1184.8958333333333
-      best_constant_cost: 0.23385191947906592
-      best_constant_travel_rms: 0.008514684142729096
-      best_constant_tyre_load_rms: 4161.470758477447
+      best_constant_cost: 0.23385191947905878
+      best_constant_travel_rms: 0.008514684142729486
+      best_constant_tyre_load_rms: 4161.47075848108
       best_constant_feasible: true
-      gain_vs_c_min_pct: -14.417286394952534
-      gain_vs_c_max_pct: -17.424468196032993
-      gain_vs_best_constant_pct: -0.36919910629948927
+      gain_vs_c_min_pct: -14.503993724109844
+      gain_vs_c_max_pct: -17.508128826970413
+      gain_vs_best_constant_pct: -0.470139124249358
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.04864980321742639
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1184.8958333333333
+      travel_spread_cv_window: 0.07485431954926067
+      travel_spread_cv: 0.11665203178569042
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: B_70.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:22:31+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:44:52+00:00): truck, multipoint, ISO 8608 class B (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: B_90.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [2146.763151278604, 500.38815880863183, 1065.5868733691884, 1277.6586794595753, 990.8563756758904,
-        928.192474322052, 2097.223405631913, 2385.158579279014]
+      coefficients: [955.5283620887624, 1057.9576638800177, 897.6936213088246, 1438.2553514306233, 931.9561046210189,
+        889.7568394943896, 1795.804433203234, 2101.5109883534546]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:22:31+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:44:52+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 129.526
-      best_cost: 0.24693255719909785
-      travel_rms: 0.009242043590319837
-      tyre_load_rms: 4808.397318535568
+      wall_time_s: 53.235
+      best_cost: 0.24618393145887127
+      travel_rms: 0.009312152987550068
+      tyre_load_rms: 4808.515348524188
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.281711770688085
-      travel_rms_c_min: 0.012953219467953086
-      tyre_load_rms_c_min: 4807.3815332170825
+      cost_c_min: 0.28171177068806197
+      travel_rms_c_min: 0.012953219467950191
+      tyre_load_rms_c_min: 4807.381533216214
       c_max: 3000.0
-      cost_c_max: 0.31253756576118163
-      travel_rms_c_max: 0.0049882998055294
-      tyre_load_rms_c_max: 4810.892227291145
+      cost_c_max: 0.3125375657612114
+      travel_rms_c_max: 0.004988299805530194
+      tyre_load_rms_c_max: 4810.892227290334
       best_constant_c: 1083.3333333333333
-      best_constant_cost: 0.24817146551255667
-      best_constant_travel_rms: 0.009213862490941931
-      best_constant_tyre_load_rms: 4808.436286827078
+      best_constant_cost: 0.2481714655125603
+      best_constant_travel_rms: 0.009213862490941922
+      best_constant_tyre_load_rms: 4808.436286826214
       best_constant_feasible: true
-      gain_vs_c_min_pct: -12.345672814465091
-      gain_vs_c_max_pct: -20.991079393065448
-      gain_vs_best_constant_pct: -0.49921465020165146
+      gain_vs_c_min_pct: -12.611414547008938
+      gain_vs_c_max_pct: -21.23061083576635
+      gain_vs_best_constant_pct: -0.8008713046780302
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.049198150685242796
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1083.3333333333333
+      travel_spread_cv_window: 0.07044398240413247
+      travel_spread_cv: 0.109779017750735
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: B_90.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:25:02+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:45:41+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: C_30.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1400.3075415695048, 1842.886043098653, 1121.4682646170527, 1298.9647631619807, 1762.58541771891,
-        1392.4662024947706, 1479.3348446631312, 2034.773713854567]
+      coefficients: [815.4716217806852, 1654.7447230745292, 1216.3628696613168, 1215.3186511605284, 1773.8550522523667,
+        1493.8170591206397, 1247.0615412090829, 2615.8795715038095]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:25:02+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:45:41+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 151.161
-      best_cost: 0.2690775956244694
-      travel_rms: 0.009753453160433757
-      tyre_load_rms: 5580.132215734432
+      wall_time_s: 48.378
+      best_cost: 0.2689746941549218
+      travel_rms: 0.00966772779956968
+      tyre_load_rms: 5580.185639757807
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.35580462893858317
-      travel_rms_c_min: 0.015962424200458347
-      tyre_load_rms_c_min: 5576.621061762458
+      cost_c_min: 0.35580462893867587
+      travel_rms_c_min: 0.015962424200461647
+      tyre_load_rms_c_min: 5576.6210617637325
       c_max: 3000.0
-      cost_c_max: 0.32318042063552715
-      travel_rms_c_max: 0.005828671221175825
-      tyre_load_rms_c_max: 5584.31208663646
-      best_constant_c: 1395.8333333333335
-      best_constant_cost: 0.26966469635812185
-      best_constant_travel_rms: 0.00970434779292725
-      best_constant_tyre_load_rms: 5580.195274995025
+      cost_c_max: 0.3231804206355586
+      travel_rms_c_max: 0.0058286712211771475
+      tyre_load_rms_c_max: 5584.312086637781
+      best_constant_c: 1395.8333333333333
+      best_constant_cost: 0.26966469635814283
+      best_constant_travel_rms: 0.009704347792928518
+      best_constant_tyre_load_rms: 5580.195274996312
       best_constant_feasible: true
-      gain_vs_c_min_pct: -24.374903039579078
-      gain_vs_c_max_pct: -16.740749611212745
-      gain_vs_best_constant_pct: -0.2177150889906443
+      gain_vs_c_min_pct: -24.403823818357207
+      gain_vs_c_max_pct: -16.772589866068355
+      gain_vs_best_constant_pct: -0.25587413278029825
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.045871054288357464
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1395.8333333333333
+      travel_spread_cv_window: 0.09882472127112492
+      travel_spread_cv: 0.15400720487940261
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_30.history.csv

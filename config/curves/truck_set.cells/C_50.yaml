@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:28:27+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:46:11+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: C_50.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1465.0062509653753, 1119.5148648467145, 1290.7628235500733, 1106.3795836681381,
-        1216.0218448852665, 1524.1644516188883, 1140.252472836397, 500.0]
+      coefficients: [2133.9477393840916, 962.1056062612362, 1261.402851309412, 1254.8703232497867, 1308.4124911329452,
+        1461.7297315578724, 1209.2087737677812, 500.0]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:28:27+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:46:11+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 205.488
-      best_cost: 0.3875373859996318
-      travel_rms: 0.01458206553264439
-      tyre_load_rms: 7066.578690168948
+      wall_time_s: 30.18
+      best_cost: 0.3868634580145912
+      travel_rms: 0.014690044614550358
+      tyre_load_rms: 7066.6002572610005
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.4812880622654224
-      travel_rms_c_min: 0.022315737657778143
-      tyre_load_rms_c_min: 7071.140913596435
+      cost_c_min: 0.4812880622654594
+      travel_rms_c_min: 0.022315737657778566
+      tyre_load_rms_c_min: 7071.140913577314
       c_max: 3000.0
-      cost_c_max: 0.46777163200956706
-      travel_rms_c_max: 0.008463251012273626
-      tyre_load_rms_c_max: 7063.922866977641
+      cost_c_max: 0.467771632009592
+      travel_rms_c_max: 0.008463251012275299
+      tyre_load_rms_c_max: 7063.9228669584
       best_constant_c: 1289.0625
-      best_constant_cost: 0.38937135206353585
-      best_constant_travel_rms: 0.014485840907937768
-      best_constant_tyre_load_rms: 7066.714539977132
+      best_constant_cost: 0.3893713520635693
+      best_constant_travel_rms: 0.014485840907939505
+      best_constant_tyre_load_rms: 7066.71453995799
       best_constant_feasible: true
-      gain_vs_c_min_pct: -19.47911939151499
-      gain_vs_c_max_pct: -17.15243946394216
-      gain_vs_best_constant_pct: -0.4710069331461231
+      gain_vs_c_min_pct: -19.6191453007175
+      gain_vs_c_max_pct: -17.29651147236344
+      gain_vs_best_constant_pct: -0.64408797300749
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.048413689714130126
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1289.0625
+      travel_spread_cv_window: 0.07678414206304186
+      travel_spread_cv: 0.11965944296214494
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_50.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:32:08+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 70 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:47:09+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 70 km/h.
 # Convergence history: C_70.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1358.2161606558645, 671.4269765783522, 1296.6239737529181, 1133.9069104384967, 1086.801256930947,
-        1471.0637770375877, 1156.6396851363947, 1419.229138263381]
+      coefficients: [1354.695426149456, 785.4837427691721, 1234.6904522389168, 1592.1219854395702, 927.2468973381946,
+        1363.9802566499548, 1161.101375072122, 1452.977205166729]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:32:08+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:47:09+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 220.853
-      best_cost: 0.46525707305458613
-      travel_rms: 0.017176095380592674
-      tyre_load_rms: 8322.972649934254
+      wall_time_s: 57.437
+      best_cost: 0.4650547661814096
+      travel_rms: 0.017082501923990755
+      tyre_load_rms: 8323.004890670189
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.5444757018514166
-      travel_rms_c_min: 0.025100086075035742
-      tyre_load_rms_c_min: 8335.352032225877
+      cost_c_min: 0.5444757018513875
+      travel_rms_c_min: 0.025100086075032047
+      tyre_load_rms_c_min: 8335.352032233062
       c_max: 3000.0
-      cost_c_max: 0.5643040624561669
-      travel_rms_c_max: 0.009502727288439866
-      tyre_load_rms_c_max: 8309.85881946732
+      cost_c_max: 0.5643040624562222
+      travel_rms_c_max: 0.009502727288441617
+      tyre_load_rms_c_max: 8309.858819474674
       best_constant_c: 1184.8958333333333
-      best_constant_cost: 0.46770383895813183
-      best_constant_travel_rms: 0.01702936828545819
-      best_constant_tyre_load_rms: 8322.941516954894
+      best_constant_cost: 0.46770383895811757
+      best_constant_travel_rms: 0.017029368285458972
+      best_constant_tyre_load_rms: 8322.94151696216
       best_constant_feasible: true
-      gain_vs_c_min_pct: -14.549525080266779
-      gain_vs_c_max_pct: -17.552060314872254
-      gain_vs_best_constant_pct: -0.5231442848526058
+      gain_vs_c_min_pct: -14.586681352339859
+      gain_vs_c_max_pct: -17.587911000111255
+      gain_vs_best_constant_pct: -0.5663996221645706
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.04864980321742639
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1184.8958333333333
+      travel_spread_cv_window: 0.07485431954926067
+      travel_spread_cv: 0.11665203178569042
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_70.history.csv

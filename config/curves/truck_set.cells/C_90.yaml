@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:36:04+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:48:08+00:00): truck, multipoint, ISO 8608 class C (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: C_90.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [973.2840624340155, 814.0006186380989, 1370.0039202168532, 653.6827628619388, 1400.818420884736,
-        1047.4113574233997, 973.0826338548967, 1580.6039375758735]
+      coefficients: [1009.0819557639483, 855.6029701312715, 1342.9268087100954, 1069.010762024573, 1440.38944503823,
+        958.8507052258527, 938.0962163273306, 1599.7677259976406]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:36:04+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:48:08+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 235.341
-      best_cost: 0.4935972592227564
-      travel_rms: 0.018389275509762795
-      tyre_load_rms: 9617.139688727106
+      wall_time_s: 58.479
+      best_cost: 0.49321649575212523
+      travel_rms: 0.018361431843266593
+      tyre_load_rms: 9617.126713980568
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.56342354137617
-      travel_rms_c_min: 0.025906438935906172
-      tyre_load_rms_c_min: 9614.763066434165
+      cost_c_min: 0.5634235413761239
+      travel_rms_c_min: 0.025906438935900382
+      tyre_load_rms_c_min: 9614.763066432428
       c_max: 3000.0
-      cost_c_max: 0.6250751315223633
-      travel_rms_c_max: 0.0099765996110588
-      tyre_load_rms_c_max: 9621.78445458229
+      cost_c_max: 0.6250751315224228
+      travel_rms_c_max: 0.009976599611060387
+      tyre_load_rms_c_max: 9621.784454580667
       best_constant_c: 1083.3333333333333
-      best_constant_cost: 0.49634293102511334
-      best_constant_travel_rms: 0.018427724981883862
-      best_constant_tyre_load_rms: 9616.872573654156
+      best_constant_cost: 0.4963429310251206
+      best_constant_travel_rms: 0.018427724981883845
+      best_constant_tyre_load_rms: 9616.872573652428
       best_constant_feasible: true
-      gain_vs_c_min_pct: -12.393213457652475
-      gain_vs_c_max_pct: -21.033931069917
-      gain_vs_best_constant_pct: -0.5531803982150474
+      gain_vs_c_min_pct: -12.460793784463242
+      gain_vs_c_max_pct: -21.0948459026269
+      gain_vs_best_constant_pct: -0.6298941875807929
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.049198150685242796
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1083.3333333333333
+      travel_spread_cv_window: 0.07044398240413247
+      travel_spread_cv: 0.109779017750735
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: C_90.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:39:14+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:48:39+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: D_30.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1475.450089121525, 1073.8844850058144, 1054.458503320331, 1115.130401153221, 2407.6757740936173,
-        1731.263050232249, 1700.8303481637427, 1394.2028423371266]
+      coefficients: [1570.4897215754347, 1111.9562434819711, 1186.2785978780482, 1267.632003562735, 1932.3108181174782,
+        1721.848547021016, 1472.9291800603417, 1367.1616436424758]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:39:14+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:48:39+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 189.877
-      best_cost: 0.5377968059343926
-      travel_rms: 0.019465907427349747
-      tyre_load_rms: 11160.32005653874
+      wall_time_s: 30.68
+      best_cost: 0.5378722487379501
+      travel_rms: 0.019522268260025642
+      tyre_load_rms: 11160.171838552058
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.7116092578771663
-      travel_rms_c_min: 0.031924848400916694
-      tyre_load_rms_c_min: 11153.242123524917
+      cost_c_min: 0.7116092578773517
+      travel_rms_c_min: 0.03192484840092329
+      tyre_load_rms_c_min: 11153.242123527465
       c_max: 3000.0
-      cost_c_max: 0.6463608412710543
-      travel_rms_c_max: 0.01165734244235165
-      tyre_load_rms_c_max: 11168.62417327292
-      best_constant_c: 1395.8333333333335
-      best_constant_cost: 0.5393293927162437
-      best_constant_travel_rms: 0.0194086955858545
-      best_constant_tyre_load_rms: 11160.39054999005
+      cost_c_max: 0.6463608412711171
+      travel_rms_c_max: 0.011657342442354295
+      tyre_load_rms_c_max: 11168.624173275562
+      best_constant_c: 1395.8333333333333
+      best_constant_cost: 0.5393293927162857
+      best_constant_travel_rms: 0.019408695585857037
+      best_constant_tyre_load_rms: 11160.390549992624
       best_constant_feasible: true
-      gain_vs_c_min_pct: -24.425265694446065
-      gain_vs_c_max_pct: -16.796196242825122
-      gain_vs_best_constant_pct: -0.2841652619992474
+      gain_vs_c_min_pct: -24.41466397691888
+      gain_vs_c_max_pct: -16.784524309952943
+      gain_vs_best_constant_pct: -0.27017700092271113
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.045871054288357464
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1395.8333333333333
+      travel_spread_cv_window: 0.09882472127112492
+      travel_spread_cv: 0.15400720487940261
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: D_30.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:42:03+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:49:43+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 50 km/h.
 # Convergence history: D_50.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1056.647299551534, 1215.3052641161833, 964.7888293616084, 845.9062992905987, 2242.5011706594582,
-        1520.0272970393858, 1615.7383348705705, 1318.3640648607168]
+      coefficients: [1149.8967496637533, 1305.5094034522099, 1208.1028160184685, 1378.5858443733505,
+        1422.0182137824745, 1210.5613835912734, 1593.466425594486, 1194.8651177023642]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:42:03+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:49:43+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 169.334
-      best_cost: 0.7774368008661057
-      travel_rms: 0.029245470410152092
-      tyre_load_rms: 14133.46658463239
+      wall_time_s: 64.164
+      best_cost: 0.7773793550197386
+      travel_rms: 0.029039432797044695
+      tyre_load_rms: 14133.19210368149
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 0.9625761245308448
-      travel_rms_c_min: 0.044631475315556286
-      tyre_load_rms_c_min: 14142.28182719287
+      cost_c_min: 0.9625761245309188
+      travel_rms_c_min: 0.04463147531555713
+      tyre_load_rms_c_min: 14142.281827154628
       c_max: 3000.0
-      cost_c_max: 0.9355432640191341
-      travel_rms_c_max: 0.016926502024547253
-      tyre_load_rms_c_max: 14127.845733955282
+      cost_c_max: 0.935543264019184
+      travel_rms_c_max: 0.016926502024550597
+      tyre_load_rms_c_max: 14127.8457339168
       best_constant_c: 1289.0625
-      best_constant_cost: 0.7787427041270717
-      best_constant_travel_rms: 0.028971681815875536
-      best_constant_tyre_load_rms: 14133.429079954263
+      best_constant_cost: 0.7787427041271386
+      best_constant_travel_rms: 0.02897168181587901
+      best_constant_tyre_load_rms: 14133.42907991598
       best_constant_feasible: true
-      gain_vs_c_min_pct: -19.23373320265711
-      gain_vs_c_max_pct: -16.899962752529074
-      gain_vs_best_constant_pct: -0.16769380362027242
+      gain_vs_c_min_pct: -19.23970113027995
+      gain_vs_c_max_pct: -16.906103125574113
+      gain_vs_best_constant_pct: -0.17507054643011166
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.048413689714130126
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1289.0625
+      travel_spread_cv_window: 0.07678414206304186
+      travel_spread_cv: 0.11965944296214494
+      p_window_within_limit: 1.0
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: D_50.history.csv

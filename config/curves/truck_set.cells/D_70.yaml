@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:45:26+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 70 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:50:16+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 70 km/h.
 # Convergence history: D_70.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [953.4822037303519, 1523.331535100687, 1517.0974791736476, 2303.5039664464034, 817.1625978532006,
-        701.0002603653996, 1138.195942310993, 1231.0714905070527]
+      coefficients: [912.9919379053742, 1318.5498563844053, 1355.263402569287, 1039.7693390672146, 1369.3916057398915,
+        1055.028875577869, 1328.9404319681535, 1280.6978399863362]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:45:26+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:50:16+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 202.517
-      best_cost: 0.9315514463048332
-      travel_rms: 0.03445089066688893
-      tyre_load_rms: 16646.727862917403
+      wall_time_s: 32.596
+      best_cost: 0.9312467998557672
+      travel_rms: 0.03447195120425506
+      tyre_load_rms: 16646.497866102312
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 1.0889514037028332
-      travel_rms_c_min: 0.050200172150071484
-      tyre_load_rms_c_min: 16670.704064451755
+      cost_c_min: 1.088951403702775
+      travel_rms_c_min: 0.050200172150064094
+      tyre_load_rms_c_min: 16670.704064466125
       c_max: 3000.0
-      cost_c_max: 1.1286081249123339
-      travel_rms_c_max: 0.019005454576879733
-      tyre_load_rms_c_max: 16619.71763893464
+      cost_c_max: 1.1286081249124444
+      travel_rms_c_max: 0.019005454576883234
+      tyre_load_rms_c_max: 16619.717638949347
       best_constant_c: 1184.8958333333333
-      best_constant_cost: 0.9354076779162637
-      best_constant_travel_rms: 0.03405873657091638
-      best_constant_tyre_load_rms: 16645.883033909788
+      best_constant_cost: 0.9354076779162351
+      best_constant_travel_rms: 0.034058736570917944
+      best_constant_tyre_load_rms: 16645.88303392432
       best_constant_feasible: true
-      gain_vs_c_min_pct: -14.454268286241467
-      gain_vs_c_max_pct: -17.460150627819317
-      gain_vs_best_constant_pct: -0.4122514388614662
+      gain_vs_c_min_pct: -14.482244415201894
+      gain_vs_c_max_pct: -17.487143739284015
+      gain_vs_best_constant_pct: -0.4448197463737924
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.04864980321742639
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1184.8958333333333
+      travel_spread_cv_window: 0.07485431954926067
+      travel_spread_cv: 0.11665203178569042
+      p_window_within_limit: 0.9999999998911672
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: D_70.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:48:20+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:50:43+00:00): truck, multipoint, ISO 8608 class D (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: D_90.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [984.6978784904146, 1341.5643683292476, 1575.189615453116, 2757.5299924244505, 2346.025151058943,
-        1073.9020197288032, 500.00045126801683, 1122.0616040998339]
+      coefficients: [963.8763775133615, 1463.9858171290723, 1033.9663495416378, 1793.9064910025002, 2651.743105110954,
+        676.3102491604748, 824.834807367755, 1113.9010231549328]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:48:20+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:50:43+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 173.989
-      best_cost: 0.9875011275976032
-      travel_rms: 0.037171937282878556
-      tyre_load_rms: 19233.526845886317
+      wall_time_s: 27.079
+      best_cost: 0.9863702766460021
+      travel_rms: 0.03718275670980007
+      tyre_load_rms: 19233.829925618124
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 1.12684708275234
-      travel_rms_c_min: 0.051812877871812345
-      tyre_load_rms_c_min: 19229.52613286833
+      cost_c_min: 1.1268470827522479
+      travel_rms_c_min: 0.051812877871800764
+      tyre_load_rms_c_min: 19229.526132864856
       c_max: 3000.0
-      cost_c_max: 1.2501502630447265
-      travel_rms_c_max: 0.0199531992221176
-      tyre_load_rms_c_max: 19243.56890916458
+      cost_c_max: 1.2501502630448456
+      travel_rms_c_max: 0.019953199222120774
+      tyre_load_rms_c_max: 19243.568909161335
       best_constant_c: 1083.3333333333333
-      best_constant_cost: 0.9926858620502267
-      best_constant_travel_rms: 0.036855449963767724
-      best_constant_tyre_load_rms: 19233.745147308313
+      best_constant_cost: 0.9926858620502412
+      best_constant_travel_rms: 0.03685544996376769
+      best_constant_tyre_load_rms: 19233.745147304857
       best_constant_feasible: true
-      gain_vs_c_min_pct: -12.366003984709472
-      gain_vs_c_max_pct: -21.009405286004935
-      gain_vs_best_constant_pct: -0.5222935725019084
+      gain_vs_c_min_pct: -12.466359300779361
+      gain_vs_c_max_pct: -21.099862488240838
+      gain_vs_best_constant_pct: -0.636211881893356
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.049198150685242796
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1083.3333333333333
+      travel_spread_cv_window: 0.07044398240413247
+      travel_spread_cv: 0.109779017750735
+      p_window_within_limit: 0.9999999886384708
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: D_90.history.csv

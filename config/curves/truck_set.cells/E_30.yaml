@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:50:17+00:00): truck, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 30 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:51:25+00:00): truck, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 30 km/h.
 # Convergence history: E_30.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1291.0124657083406, 1264.4805804309447, 1170.5080141719377, 2097.3135290040855,
-        582.8904035143851, 1822.7397216480792, 1580.5743885941802, 1441.6779004096416]
+      coefficients: [1255.1748498262361, 1235.6584299979686, 999.6098865410006, 1817.2117581901373, 753.9634006377134,
+        1970.331832536743, 1649.6293273212923, 1479.0882199167283]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:50:17+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:51:25+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 117.19
-      best_cost: 1.0761026903213973
-      travel_rms: 0.038957686273967854
-      tyre_load_rms: 22320.633599645684
+      wall_time_s: 42.091
+      best_cost: 1.075996250405228
+      travel_rms: 0.038980445817169446
+      tyre_load_rms: 22320.691203121725
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 1.4232185157543327
-      travel_rms_c_min: 0.06384969680183339
-      tyre_load_rms_c_min: 22306.484247049833
+      cost_c_min: 1.4232185157547035
+      travel_rms_c_min: 0.06384969680184659
+      tyre_load_rms_c_min: 22306.48424705493
       c_max: 3000.0
-      cost_c_max: 1.2927216825421086
-      travel_rms_c_max: 0.0233146848847033
-      tyre_load_rms_c_max: 22337.24834654584
-      best_constant_c: 1395.8333333333335
-      best_constant_cost: 1.0786587854324874
-      best_constant_travel_rms: 0.038817391171709
-      best_constant_tyre_load_rms: 22320.7810999801
+      cost_c_max: 1.2927216825422343
+      travel_rms_c_max: 0.02331468488470859
+      tyre_load_rms_c_max: 22337.248346551125
+      best_constant_c: 1395.8333333333333
+      best_constant_cost: 1.0786587854325713
+      best_constant_travel_rms: 0.03881739117171407
+      best_constant_tyre_load_rms: 22320.781099985248
       best_constant_feasible: true
-      gain_vs_c_min_pct: -24.389496172972247
-      gain_vs_c_max_pct: -16.75681588280742
-      gain_vs_best_constant_pct: -0.2369697577779717
+      gain_vs_c_min_pct: -24.396974990544628
+      gain_vs_c_max_pct: -16.765049667210608
+      gain_vs_best_constant_pct: -0.2468375600608086
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.045871054288357464
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1395.8333333333333
+      travel_spread_cv_window: 0.09882472127112492
+      travel_spread_cv: 0.15400720487940261
+      p_window_within_limit: 0.9997685472038346
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_30.history.csv

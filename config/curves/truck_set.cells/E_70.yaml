@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:54:18+00:00): truck, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 70 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:52:44+00:00): truck, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 70 km/h.
 # Convergence history: E_70.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1391.608558360882, 1651.3808870019777, 1794.806725385916, 2844.1359589079334, 2785.6164142048133,
-        1337.9537285151728, 1200.3159108063896, 1572.3813793177605]
+      coefficients: [2083.1620478361365, 2083.328988883395, 2083.331076426007, 2083.3330663627685, 2083.3329615834023,
+        2083.3283425234317, 2083.3237204758675, 2083.1884838975457]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:54:18+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:52:44+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 105.073
-      best_cost: 1.890493362118823
-      travel_rms: 0.05990150263029965
-      tyre_load_rms: 33279.46484194705
+      wall_time_s: 35.607
+      best_cost: 2.0197272392291805
+      travel_rms: 0.04863436093684209
+      tyre_load_rms: 33260.552329798375
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 2.1779028074056663
-      travel_rms_c_min: 0.10040034430014297
-      tyre_load_rms_c_min: 33341.40812890351
+      cost_c_min: 2.17790280740555
+      travel_rms_c_min: 0.10040034430012819
+      tyre_load_rms_c_min: 33341.40812893225
       c_max: 3000.0
-      cost_c_max: 2.2572162498246677
-      travel_rms_c_max: 0.038010909153759466
-      tyre_load_rms_c_max: 33239.43527786928
-      best_constant_c: 1484.375
-      best_constant_cost: 1.894910196251834
-      best_constant_travel_rms: 0.05998032478688743
-      best_constant_tyre_load_rms: 33279.396447832354
+      cost_c_max: 2.257216249824889
+      travel_rms_c_max: 0.03801090915376647
+      tyre_load_rms_c_max: 33239.435277898694
+      best_constant_c: 2083.333333333333
+      best_constant_cost: 2.0197641796349446
+      best_constant_travel_rms: 0.04863225997781488
+      best_constant_tyre_load_rms: 33260.54851854329
       best_constant_feasible: true
-      gain_vs_c_min_pct: -13.196614849365462
-      gain_vs_c_max_pct: -16.246688270755204
-      gain_vs_best_constant_pct: -0.23308936443255934
+      gain_vs_c_min_pct: -7.262746879177673
+      gain_vs_c_max_pct: -10.521322917736942
+      gain_vs_best_constant_pct: -0.0018289464748688644
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.04866741109767166
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1484.375
+      travel_spread_cv_window: 0.07471115563706227
+      travel_spread_cv: 0.1164289269423508
+      p_window_within_limit: 0.9776355936576719
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_70.history.csv

@@ -1,6 +1,6 @@
-# Damping curve found by optimize_curve (2026-12-16T03:56:14+00:00): truck, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 90 km/h.
+# Damping curve found by optimize_curve (2026-12-16T05:53:05+00:00): truck, multipoint, ISO 8608 class E (eq. 4 filtered white noise), 90 km/h.
 # Convergence history: E_90.history.csv. Reproduce with:
-# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles 8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+# optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles 8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note 'Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles on one training road of 20 s (seed 1; 6 s discarded); the paper'"'"'s budget is 500 x 10 on 50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount travel (the paper gives none). Each cell is optimized under a design limit with a margin for fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20 roads, seeds 1001-1020) with the training estimate'"'"'s noise; where c_max cannot meet it, c_max'"'"'s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'
 controller_node:
   ros__parameters:
     mode: curve
@@ -10,13 +10,21 @@ controller_node:
     curve:
       form: multipoint
       velocities: [-0.393, -0.262, -0.131, -0.052, 0.052, 0.131, 0.262, 0.393]
-      coefficients: [1513.925091330024, 1817.2516393656601, 1975.1550545663276, 1137.3886915426765, 1438.4549666557393,
-        1326.1336507571289, 1791.0457712731647, 1628.9864077423827]
+      coefficients: [2171.82472459252, 2171.8823508309083, 2171.8894525660326, 2171.8650089593593, 2171.8785754069136,
+        2171.885027453262, 2171.879331234078, 2171.8203146182063]
     provenance:
       generator: optimize_curve
-      date: '2026-12-16T03:56:14+00:00'
-      command: optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --iterations 40 --particles
-        8 --duration 20 --seed 1 --max-travel-rms 0.06 --out config/curves/truck_set.yaml --quiet
+      date: '2026-12-16T05:53:05+00:00'
+      command: 'optimize_curve --model truck --grades B,C,D,E --speeds 30,50,70,90 --default-grade E
+        --default-speed 90 --max-travel-rms 0.06 --travel-margin-z 2 --road-seeds 1 --iterations 40 --particles
+        8 --duration 20 --seed 1 --workers 2 --out config/curves/truck_set.yaml --overwrite --quiet --note
+        ''Reduced budget to fit the session (machine shared, load 10-16): 40 iterations x 8 particles
+        on one training road of 20 s (seed 1; 6 s discarded); the paper''"''"''s budget is 500 x 10 on
+        50 s. Working-space limit: cabin-mount travel RMS <= 0.06 m, a third of an assumed +-0.18 m mount
+        travel (the paper gives none). Each cell is optimized under a design limit with a margin for
+        fresh roads: L / (1 + 2 cv), cv the seed-to-seed spread of the travel RMS over 20 s windows (20
+        roads, seeds 1001-1020) with the training estimate''"''"''s noise; where c_max cannot meet it,
+        c_max''"''"''s travel + 1 %. Fallback: class E at 90 km/h (the hardest cell).'''
       complete: true
       model: truck
       form: multipoint
@@ -47,30 +55,42 @@ controller_node:
       pso_restarts: 0
       pso_polish_steps: 8
       pso_polish_nfev: 72
-      wall_time_s: 115.879
-      best_cost: 2.061030926506045
-      travel_rms: 0.05991404320359364
-      tyre_load_rms: 38474.6739792884
+      wall_time_s: 21.01
+      best_cost: 2.2310350068083067
+      travel_rms: 0.04932874245678037
+      tyre_load_rms: 38481.02918444254
       feasible: true
       max_travel_rms: 0.06
       constraint_rule: 'feasibility first (Deb 2000): cost = comfort if feasible, else 1e+06 + sum of
         relative violations max(0, value/limit - 1)'
       c_min: 500.0
-      cost_c_min: 2.25369416550468
-      travel_rms_c_min: 0.10362575574362469
-      tyre_load_rms_c_min: 38459.05226573666
+      cost_c_min: 2.2536941655044957
+      travel_rms_c_min: 0.10362575574360153
+      tyre_load_rms_c_min: 38459.05226572971
       c_max: 3000.0
-      cost_c_max: 2.500300526089453
-      travel_rms_c_max: 0.0399063984442352
-      tyre_load_rms_c_max: 38487.13781832916
-      best_constant_c: 1575.5208333333335
-      best_constant_cost: 2.05686617259647
-      best_constant_travel_rms: 0.059996731008916955
-      best_constant_tyre_load_rms: 38474.34205855314
+      cost_c_max: 2.500300526089691
+      travel_rms_c_max: 0.03990639844424155
+      tyre_load_rms_c_max: 38487.13781832267
+      best_constant_c: 2171.875
+      best_constant_cost: 2.2310503723610915
+      best_constant_travel_rms: 0.04932802938672441
+      best_constant_tyre_load_rms: 38481.029572400395
       best_constant_feasible: true
-      gain_vs_c_min_pct: -8.548774804832105
-      gain_vs_c_max_pct: -17.56867204561363
-      gain_vs_best_constant_pct: 0.20248054856761843
+      gain_vs_c_min_pct: -1.005422964793301
+      gain_vs_c_max_pct: -10.769326185860484
+      gain_vs_best_constant_pct: -0.0006887138441658003
       constants_note: passive references evaluated as flat curves on the same roads through the same
         kernel path; gains = 100 (curve / ref - 1)
+      travel_margin_z: 2.0
+      design_max_travel_rms: 0.0493655366323696
+      design_capped_at_c_max: false
+      travel_spread_window_s: 20.0
+      travel_spread_roads: [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011, 1012, 1013,
+        1014, 1015, 1016, 1017, 1018, 1019, 1020]
+      travel_spread_c: 1575.5208333333335
+      travel_spread_cv_window: 0.06911722302225774
+      travel_spread_cv: 0.10771141258755451
+      p_window_within_limit: 0.9777004880610936
+      margin_rule: design = max(L / (1 + z cv), 1.01 x travel of c_max on the training roads); cv^2 =
+        cv_window^2 (1 + window / (roads x (duration - discard)))
       history_csv: E_90.history.csv
