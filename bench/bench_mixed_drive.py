@@ -130,9 +130,16 @@ def main(argv=None):
     if args.workers > 1:
         with ProcessPoolExecutor(args.workers,
                                  mp_context=multiprocessing.get_context('spawn')) as pool:
-            per_seed = list(pool.map(seed_figures, tasks))
+            futures = [pool.submit(seed_figures, t) for t in tasks]
+            for t, f in zip(tasks, futures):
+                f.add_done_callback(lambda _, s=t[3]: print(
+                    f'seed {s} done ({time.monotonic() - t0:.0f} s)', file=sys.stderr))
+            per_seed = [f.result() for f in futures]
     else:
-        per_seed = [seed_figures(t) for t in tasks]
+        per_seed = []
+        for t in tasks:
+            per_seed.append(seed_figures(t))
+            print(f'seed {t[3]} done ({time.monotonic() - t0:.0f} s)', file=sys.stderr)
     comfort = {k: np.array([r[k][0] for r in per_seed]) for k in NAMES[:3]}
     travel = {k: np.array([r[k][1] for r in per_seed]) for k in NAMES[:3]}
     switches = [r['switches'] for r in per_seed]
