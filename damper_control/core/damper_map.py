@@ -118,7 +118,12 @@ def _current_at(vel, cur, forces, v, f):
     for j in range(n_i - 1):
         hi = s * _interp_row(vel, forces[j + 1], v)
         if target <= hi:
-            return cur[j] + (cur[j + 1] - cur[j]) * (target - lo) / (hi - lo)
+            x = cur[j] + (cur[j + 1] - cur[j]) * (target - lo) / (hi - lo)
+            # Inside the bracket by construction; NaN only from infinite forces (a v_d near
+            # the float limit): the bracket's top, as the demand reached it.
+            if not x <= cur[j + 1]:
+                return cur[j + 1]
+            return x if x >= cur[j] else cur[j]
         lo = hi
     return cur[n_i - 1]
 

@@ -3,7 +3,7 @@
 import copy
 import math
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 import numpy as np
 import pytest
 import yaml
@@ -106,6 +106,7 @@ def test_inverse_clamps_unreachable_demands(name):
 @given(c=st.floats(allow_nan=True, allow_infinity=True, width=64),
        v=st.floats(allow_nan=True, allow_infinity=True, width=64),
        f=st.floats(allow_nan=True, allow_infinity=True, width=64))
+@example(c=1109.0, v=1.6212961173000688e305, f=0.0)  # c v overflows: was NaN
 def test_currents_never_leave_the_range(c, v, f):
     for name in SHIPPED:
         mp = _load(name)
