@@ -9,14 +9,15 @@ Models: ``quarter_car`` (paper eq. 1-3, Table 1) and ``truck`` (the 12-DOF comme
 vehicle of section IV.D, eq. 30-39, Table 5, with our geometry for the missing Table 6).
 """
 
-from dataclasses import dataclass, field, MISSING
+from dataclasses import dataclass, field, MISSING, replace
 import math
 import os
 
 import numpy as np
 
+from damper_control.core import damper_map as dmap
 from damper_control.core.curves import read_node_params
-from damper_control.core.paths import config_path
+from damper_control.core.paths import config_dir, config_path
 from sim_plant.road import RoadParams
 
 
@@ -65,6 +66,43 @@ def _check_params(p, section, positive, non_negative=()):
 
 
 @dataclass(frozen=True)
+class Hardware:
+    """The real damper and sensors of a vehicle configuration; the defaults are the ideal.
+
+    ``damper_map`` (:class:`~damper_control.core.damper_map.DamperMap` or None: the ideal
+    ``F = c v_d``): the plant takes valve currents (A) and its force is the map at the
+    effective current. ``valve``: delay, lag and slew limit of the command (current with a
+    map, else coefficient). ``ride_height``: the position sensor's ADC;
+    ``ride_height_velocity`` False: the sensor reports position only and the controller
+    estimates v_d. ``accel_noise_std`` / ``accel_bias`` (m/s^2): the body accelerometers
+    (the sprung acceleration the laws see; the comfort metric keeps the true one).
+    """
+
+    damper_map: object = None
+    map_file: str = ''          # the map's file, resolved ('' without a map)
+    valve: dmap.ValveParams = field(default_factory=dmap.ValveParams)
+    ride_height: dmap.AdcParams = field(default_factory=dmap.AdcParams)
+    ride_height_velocity: bool = True
+    accel_noise_std: float = 0.0
+    accel_bias: float = 0.0
+
+    def __post_init__(self):
+        for key in ('accel_noise_std', 'accel_bias'):
+            if not math.isfinite(getattr(self, key)):
+                raise ValueError(f'sensors.{key}: expected a finite number')
+        if self.accel_noise_std < 0:
+            raise ValueError(f'sensors.accel_noise_std: must be >= 0, got '
+                             f'{self.accel_noise_std}')
+
+    @property
+    def ideal(self):
+        """True for the paper's damper and sensors (no map, lag, delay or noise)."""
+        return (self.damper_map is None and self.valve.ideal and self.ride_height.ideal
+                and self.ride_height_velocity and self.accel_noise_std == 0
+                and self.accel_bias == 0)
+
+
+@dataclass(frozen=True)
 class LinearPlant:
     """A linear plant with m semi-active dampers and r road inputs.
 
@@ -101,6 +139,7 @@ class LinearPlant:
     velocity_noise_std: float = 0.0
     position_noise_std: float = 0.0
     road: RoadParams = field(default_factory=RoadParams)
+    hardware: Hardware = field(default_factory=Hardware)
 
     def __post_init__(self):
         for name in ('A', 'B_road', 'B_force', 'C_vd', 'C_defl', 'C_zs_vel', 'C_zu_vel',
@@ -127,6 +166,12 @@ class LinearPlant:
             raise ValueError(f'{self.name}.road_tracks: expected {r} track indices covering '
                              f'0..n_tracks-1, got {self.road_tracks}')
         object.__setattr__(self, 'road_tracks', tuple(int(t) for t in tracks))
+        if not self.hardware.ideal:
+            for key in _OPTIONS:
+                if getattr(self, key) != 0:
+                    raise ValueError(f'{self.name}.{key}: must be 0 with a real damper or '
+                                     'sensors (their lag and noise are in sections damper '
+                                     'and sensors)')
 
     @property
     def n_states(self):
@@ -381,14 +426,80 @@ def model_config_path(model):
     return config_path(f'{model}.yaml')
 
 
+# The optional sections of a vehicle configuration (config/<model>_vehicle.yaml) and their
+# defaults: all off is the ideal damper and sensors of the paper.
+HARDWARE_DEFAULTS = {
+    'damper': {'map': '', 'valve_time_constant': 0.0, 'command_delay': 0,
+               'slew_limit': math.inf},
+    'sensors': {'ride_height_velocity': True, 'adc_bits': 0, 'adc_lo': -0.1, 'adc_hi': 0.1,
+                'position_noise_std': 0.0, 'position_bias': 0.0, 'sample_period': 1,
+                'accel_noise_std': 0.0, 'accel_bias': 0.0},
+}
+
+
+def load_hardware(params, path):
+    """Build the :class:`Hardware` of a plant parameter mapping (sections damper, sensors).
+
+    ``damper.map`` is a file under config/ (e.g. ``dampers/quarter_car_cdc.yaml``), an
+    absolute path or '' (ideal). ValueError naming ``<section>.<name>`` otherwise.
+    """
+    values = {}
+    for section, defaults in HARDWARE_DEFAULTS.items():
+        given = params.get(section, {})
+        if not isinstance(given, dict):
+            raise ValueError(f'{path}: section {section}: expected a mapping')
+        unknown = sorted(set(given) - set(defaults))
+        if unknown:
+            raise ValueError(f'{path}: {section}: unknown parameters {unknown} (known: '
+                             f'{sorted(defaults)})')
+        for key, default in defaults.items():
+            val = given.get(key, default)
+            if isinstance(default, bool) and val in (0, 1):
+                val = bool(val)  # --set passes numbers: 0 / 1 for false / true
+            ok = isinstance(val, str) if isinstance(default, str) else (
+                isinstance(val, bool) if isinstance(default, bool) else
+                isinstance(val, (int, float)) and not isinstance(val, bool))
+            if not ok:
+                raise ValueError(f'{path}: {section}.{key}: expected a '
+                                 f'{type(default).__name__}, got {val!r}')
+            values[f'{section}.{key}'] = val
+    try:
+        mp = None
+        name = values['damper.map']
+        file = ''
+        if name:
+            file = name if os.path.isabs(name) else os.path.join(config_dir(), name)
+            if not os.path.isfile(file):
+                raise ValueError(f'damper.map: file not found: {file}')
+            mp = dmap.load_map(file)
+        valve = dmap.ValveParams(values['damper.valve_time_constant'],
+                                 values['damper.command_delay'], values['damper.slew_limit'])
+        adc = dmap.AdcParams(values['sensors.adc_bits'], values['sensors.adc_lo'],
+                             values['sensors.adc_hi'], values['sensors.position_noise_std'],
+                             values['sensors.position_bias'], values['sensors.sample_period'])
+        return Hardware(mp, file, valve, adc, values['sensors.ride_height_velocity'],
+                        float(values['sensors.accel_noise_std']),
+                        float(values['sensors.accel_bias']))
+    except ValueError as exc:
+        raise ValueError(f'{path}: {exc}') from None
+
+
 def load_plant(model='quarter_car', path=None, overrides=None):
     """Build a model from its config file (``config/<model>.yaml`` unless path is given).
 
     Returns ``(plant, dt)``. ``overrides`` maps dotted parameter names (e.g.
-    ``'quarter_car.actuator_time_constant'``) to values.
+    ``'quarter_car.actuator_time_constant'``, ``'damper.valve_time_constant'``) to values.
+    The file may be a vehicle configuration with the sections of :data:`HARDWARE_DEFAULTS`
+    (:func:`load_hardware`); an override of one of those may name a parameter the file
+    leaves at its default.
     """
     path = path or model_config_path(model)
-    params = dict(read_node_params(os.fspath(path), 'plant_node'))
+    params = read_plant_params(os.fspath(path))
+    for section in HARDWARE_DEFAULTS:
+        if section in params and not isinstance(params[section], dict):
+            raise ValueError(f'{path}: section {section}: expected a mapping')
+        if any(k.partition('.')[0] == section for k in (overrides or {})):
+            params[section] = dict(HARDWARE_DEFAULTS[section], **params.get(section, {}))
     for key, value in (overrides or {}).items():
         section, _, name = key.partition('.')
         if not name or not isinstance(params.get(section), dict):
@@ -399,6 +510,7 @@ def load_plant(model='quarter_car', path=None, overrides=None):
         params[section] = dict(params[section], **{name: value})
     if params.get('model', model) != model:
         raise ValueError(f'{path}: model is {params.get("model")!r}, expected {model!r}')
+    hardware = load_hardware(params, path)
     road = RoadParams(**_section(params, 'road', path))
     params_cls, build = _BUILDERS[model]
     section = _section(params, model, path)
@@ -408,10 +520,39 @@ def load_plant(model='quarter_car', path=None, overrides=None):
     if missing or unknown:
         raise ValueError(f'{path}: {model}: missing parameters {missing}, unknown {unknown}')
     plant = build(params_cls(**section), road)
+    if not hardware.ideal:
+        plant = replace(plant, hardware=hardware)
     dt = float(params.get('dt', 0.001))
     if not dt > 0:
         raise ValueError(f'{path}: dt must be > 0, got {dt}')
     return plant, dt
+
+
+def read_plant_params(path):
+    """Return the plant_node parameters of a file; ``base: FILE`` takes another's first.
+
+    A vehicle configuration names the model file it extends (``base: quarter_car.yaml``,
+    under config/ or absolute) and overrides or adds single values section by section, so
+    that the model's parameters are written down once.
+    """
+    params = dict(read_node_params(path, 'plant_node'))
+    base = params.pop('base', None)
+    if base is None:
+        return params
+    if not isinstance(base, str) or not base:
+        raise ValueError(f'{path}: base: expected a file name, got {base!r}')
+    file = base if os.path.isabs(base) else os.path.join(config_dir(), base)
+    if not os.path.isfile(file):
+        raise ValueError(f'{path}: base: file not found: {file}')
+    if os.path.abspath(file) == os.path.abspath(path):
+        raise ValueError(f'{path}: base: a file cannot extend itself')
+    merged = read_plant_params(file)
+    for key, value in params.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = dict(merged[key], **value)
+        else:
+            merged[key] = value
+    return merged
 
 
 def _section(params, name, path):
