@@ -12,7 +12,15 @@ Topic contract (the nodes, the recorder and analyze_bag share it):
 - ``/suspension/body_motion`` sensor_msgs/JointState: names ``<damper>/sprung`` and
   ``<damper>/unsprung``, velocity = absolute vertical velocity (m/s), effort = absolute
   vertical acceleration (m/s^2), position 0 (what skyhook, ADD and groundhook need);
-- ``/clock`` rosgraph_msgs/Clock.
+- ``/clock`` rosgraph_msgs/Clock;
+- ``/suspension/damper_current`` sensor_msgs/JointState (only with a damper map): effort =
+  the valve current commanded (A), header stamp = the answered sample's.
+
+With real sensors (a vehicle configuration, :func:`damper_control.tools.scenario.
+run_stepwise`) ride_height carries what the sensor reports: the ADC reading as position
+and, for a position-only sensor, no velocity; body_motion's sprung effort is the
+accelerometer reading the laws saw. body_accel stays the true body acceleration (the
+comfort figures are the body's, not the sensor's).
 
 Header stamps and log times are simulation time (sample k at k * dt), so the same scenario
 and seed give the same bytes.
@@ -42,12 +50,16 @@ def provenance(scenario, description, plant, transport, pace=None):
     The same keys for every transport: ``damper_control.scenario`` (the scenario's fields as
     JSON), ``.law`` (the law's description as JSON), ``.model``, ``.transport`` (``inproc``
     or ``ros``), ``.c_limits`` (JSON ``[c_min, c_max]``) and, over DDS, ``.pace``.
+    ``plant_config`` joined the scenario later: it is left out when unset, so that the
+    bags of the ideal configuration keep their bytes.
     """
-    data = {'damper_control.scenario': json.dumps(
-        {k: getattr(scenario, k) for k in scenario.__dataclass_fields__}, sort_keys=True),
-        'damper_control.law': json.dumps(description, sort_keys=True),
-        'damper_control.model': plant.name, 'damper_control.transport': transport,
-        'damper_control.c_limits': json.dumps([float(plant.c_min), float(plant.c_max)])}
+    fields = {k: getattr(scenario, k) for k in scenario.__dataclass_fields__}
+    if fields.get('plant_config') is None:
+        fields.pop('plant_config', None)
+    data = {'damper_control.scenario': json.dumps(fields, sort_keys=True),
+            'damper_control.law': json.dumps(description, sort_keys=True),
+            'damper_control.model': plant.name, 'damper_control.transport': transport,
+            'damper_control.c_limits': json.dumps([float(plant.c_min), float(plant.c_max)])}
     if pace is not None:
         data['damper_control.pace'] = pace
     return data
@@ -98,7 +110,12 @@ def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRA
 def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
     plant = run.plant
     names = plant.damper_names
-    ride = msg_codec.JointStateEncoder(frame_id, names)
+    # What real sensors reported and the valve currents (InprocRun of run_stepwise, one
+    # part); None for the ideal damper and sensors.
+    meas = getattr(run, 'measured', None)
+    currents = getattr(run, 'currents', None)
+    ride = msg_codec.JointStateEncoder(frame_id, names, n_velocity=0 if (
+        meas is not None and meas['velocity'] is None) else -1)
     command = msg_codec.JointStateEncoder(frame_id, names, n_position=0, n_velocity=0,
                                           n_effort=plant.n_dampers)
     motion = msg_codec.JointStateEncoder(frame_id, topics.body_motion_names(names),
@@ -112,12 +129,18 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
     with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
+        if currents is not None:
+            bag.add_topic(topics.TOPIC_DAMPER_CURRENT, topics.JOINT_STATE, 'reliable')
         k0 = 0
         for res in parts:
             n = res.t.shape[0]
             dt_ns = int(round(res.dt * 1e9))
-            defl = res.deflection[0] + run.p_noise[k0:k0 + n]
-            v_d = res.v_d[0] + run.v_noise[k0:k0 + n]
+            if meas is None:
+                defl = res.deflection[0] + run.p_noise[k0:k0 + n]
+                v_d = res.v_d[0] + run.v_noise[k0:k0 + n]
+            else:
+                defl, v_d = meas['position'][k0:k0 + n], meas['velocity']
+                v_d = () if v_d is None else v_d[k0:k0 + n]
             cmd = res.command[0]
             acc = res.body_accel[0]
             xs, xds = res.x[0], res.xdot[0]
@@ -127,19 +150,25 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
             motion_v[:, 1::2] = xs @ plant.C_zu_vel.T
             motion_a[:, 0::2] = xds @ plant.C_zs_vel.T
             motion_a[:, 1::2] = xds @ plant.C_zu_vel.T
+            if meas is not None:
+                motion_a[:, 0::2] = meas['zs_ddot'][k0:k0 + n]
             for k in range(n):
                 t = (k0 + k) * dt_ns
                 bag.write(topics.TOPIC_CLOCK, t, msg_codec.encode_clock(t))
-                bag.write(topics.TOPIC_RIDE_HEIGHT, t, ride.encode(t, defl[k], v_d[k]))
+                bag.write(topics.TOPIC_RIDE_HEIGHT, t, ride.encode(
+                    t, defl[k], v_d[k] if len(v_d) else ()))
                 bag.write(topics.TOPIC_BODY_MOTION, t,
                           motion.encode(t, (), motion_v[k], motion_a[k]))
                 bag.write(topics.TOPIC_BODY_ACCEL, t, msg_codec.encode_accel_stamped(
                     t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
                 bag.write(topics.TOPIC_DAMPING_CMD, t, command.encode(t, (), (), cmd[k]))
+                if currents is not None:
+                    bag.write(topics.TOPIC_DAMPER_CURRENT, t,
+                              command.encode(t, (), (), currents[k0 + k]))
             if keep is not None:
                 sl = slice(k0, k0 + n)
                 keep['position'][sl] = defl
-                keep['velocity'][sl] = v_d
+                keep['velocity'][sl] = v_d if len(v_d) else np.nan
                 keep['command'][sl] = cmd
                 keep['accel_linear'][sl, 2] = acc[:, 0]
                 keep['accel_angular'][sl, :2] = acc[:, 1:3]

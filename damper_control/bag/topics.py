@@ -21,6 +21,9 @@ topic                         type                             content
                                                                vertical acceleration (m/s^2, a
                                                                documented reuse); position
                                                                empty (all zero: not sent)
+``/suspension/damper_current`` sensor_msgs/msg/JointState      (only with a damper map) name =
+                                                               dampers; effort = valve current
+                                                               (A); stamp as damping_cmd
 ``/clock``                    rosgraph_msgs/msg/Clock          simulation time
 ``/diagnostics``              diagnostic_msgs/DiagnosticArray  1 Hz status of each node
 ============================= ================================ =================================
@@ -46,6 +49,9 @@ TOPIC_DAMPING_CMD = '/suspension/damping_cmd'
 TOPIC_BODY_ACCEL = '/suspension/body_accel'
 TOPIC_BODY_MOTION = '/suspension/body_motion'
 TOPIC_CLOCK = '/clock'
+# The valve currents of a damper map (vehicle configurations): published, recorded and
+# written beside damping_cmd only when the damper has a map.
+TOPIC_DAMPER_CURRENT = '/suspension/damper_current'
 TOPIC_DIAGNOSTICS = '/diagnostics'
 # analyze_bag --replay --out: the replayed commands, next to the recorded damping_cmd
 TOPIC_REPLAY_CMD = '/suspension/damping_cmd_replay'
@@ -68,7 +74,11 @@ RUN_TOPICS = (
     (TOPIC_DIAGNOSTICS, DIAGNOSTIC_ARRAY),
 )
 
-TOPIC_TYPES = MappingProxyType(dict(RUN_TOPICS))
+# The optional topic of a run with a damper map, and where it goes in that order: right
+# after damping_cmd (the recorder and run_bag.py write it there).
+CURRENT_TOPIC = (TOPIC_DAMPER_CURRENT, JOINT_STATE)
+
+TOPIC_TYPES = MappingProxyType(dict(RUN_TOPICS + (CURRENT_TOPIC,)))
 
 FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)
 DEFAULT_DEPTH = 100        # publisher history (KEEP_LAST); lockstep has one sample in flight

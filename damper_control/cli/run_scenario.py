@@ -10,11 +10,14 @@ import os
 import sys
 import time
 
+import numpy as np
+
 from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
-from damper_control.tools.scenario import (load_scenario_plant, prepare_inproc, Scenario,
+from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
+                                           prepare_inproc, run_inproc, Scenario,
                                            ScenarioError, STRATEGIES, strategy_law)
 from sim_plant.models import MODELS
 
@@ -42,7 +45,11 @@ def build_parser():
     # Scenario options default to None: the Scenario's own defaults apply, and an option that
     # was given can be told from one that was not (to refuse what would do nothing).
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    p.add_argument('--model', choices=list(MODELS), help=_default('model'))
+    p.add_argument('--model', choices=list(MODELS), help=_default('model')
+                   + " or the --plant-config file's")
+    p.add_argument('--plant-config', metavar='FILE', help='plant parameter file in place of '
+                   'config/<model>.yaml, e.g. config/quarter_car_vehicle.yaml (a real damper '
+                   'and sensors)')
     p.add_argument('--strategy', choices=STRATEGIES, help=_default('strategy'))
     p.add_argument('--passive-c', type=float, help='N s/m, for --strategy passive (within '
                    "the damper's [c_min, c_max])")
@@ -132,9 +139,22 @@ SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_gra
                     'sweep_f_end', 'route')
 
 
+def model_of(args):
+    """Return the model of the arguments: --model, else the --plant-config file's."""
+    if args.model is not None or not args.plant_config:
+        return args.model or Scenario.model
+    try:
+        return plant_config_model(args.plant_config)
+    except (ValueError, OSError) as exc:
+        raise errors.UsageError(f'--plant-config: {exc}') from None
+
+
 def scenario_from_args(args):
     """Return the Scenario of parsed arguments (the options given; its defaults otherwise)."""
     given = {k: getattr(args, k) for k in SCENARIO_OPTIONS if getattr(args, k) is not None}
+    if getattr(args, 'plant_config', None):
+        given['model'] = model_of(args)
+        given['plant_config'] = args.plant_config
     return Scenario(plant_overrides=_overrides(args.set), **given)
 
 
@@ -207,6 +227,14 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             info['road_switches'] = trace.switches
             write_run_bag(out, result, overwrite=overwrite)
             series = read_series(out)
+        elif scn.plant_config is not None and not load_scenario_plant(scn)[0].hardware.ideal:
+            # A real damper and sensors: sample by sample (run_stepwise), in one part.
+            result = run_inproc(scn)
+            write_run_bag(out, result, overwrite=overwrite)
+            series = read_series(out)
+            # What the controller made of the sensors, against the truth (m/s RMS).
+            err = result.measured['v_estimate'] - result.result.v_d[0]
+            info['v_estimate_rms_error'] = float(np.sqrt(np.mean(err ** 2)))
         else:
             # Simulated in parts streamed into the bag; the metrics' series as the bag holds
             # them, without reading the messages back (a few % of their memory).

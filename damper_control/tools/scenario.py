@@ -2,7 +2,9 @@
 
 A :class:`Scenario` names the model, road, strategy and timing. :func:`build_road` makes
 its road realization, :func:`strategy_law` its control law, :func:`run_inproc` runs it in
-this process with the batched kernel (the same step the DDS nodes use).
+this process with the batched kernel (the same step the DDS nodes use); a vehicle
+configuration (``plant_config``: real damper and sensors) runs sample by sample
+(:func:`run_stepwise`).
 """
 
 from dataclasses import dataclass, replace
@@ -12,12 +14,14 @@ import os
 
 import numpy as np
 
-from damper_control.core import curves, laws
+from damper_control.core import curves, damper_map as dmap, laws
 from damper_control.core.curves import read_node_params
+from damper_control.core.guard import VelocityEstimator
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
-from sim_plant.models import load_plant, MODELS
-from sim_plant.simulate import simulate_batch
+from sim_plant.hardware import make_stepper
+from sim_plant.models import load_plant, MODELS, read_plant_params
+from sim_plant.simulate import SimResult, simulate_batch
 
 STRATEGIES = ('passive', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
               'groundhook', 'curve')
@@ -91,7 +95,9 @@ class Scenario:
     Every field is checked on construction (types and :data:`RANGES`, raising
     :class:`ScenarioError`); :func:`check_scenario` checks what needs the model as well.
     ``passive_c`` is for strategy passive only and ``curve`` for strategy curve only: given
-    with another strategy they would do nothing, and are refused.
+    with another strategy they would do nothing, and are refused. ``plant_config``: a plant
+    parameter file in place of config/<model>.yaml (e.g. config/quarter_car_vehicle.yaml,
+    a vehicle configuration); None the model's own.
     """
 
     model: str = 'quarter_car'
@@ -109,6 +115,7 @@ class Scenario:
     sweep_f_end: float = 20.0
     plant_overrides: tuple = ()
     route: str = None
+    plant_config: str = None
 
     def __post_init__(self):
         def choice(field, options):
@@ -150,6 +157,12 @@ class Scenario:
                 raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
                                     'number')
         object.__setattr__(self, 'plant_overrides', pairs)
+        if self.plant_config is not None:
+            if not isinstance(self.plant_config, (str, os.PathLike)) or not os.fspath(
+                    self.plant_config):
+                raise ScenarioError('plant_config', f'{self.plant_config!r}: expected a file '
+                                    'name')
+            object.__setattr__(self, 'plant_config', os.fspath(self.plant_config))
         if self.route is not None:
             if not isinstance(self.route, (str, os.PathLike)) or not os.fspath(self.route):
                 raise ScenarioError('route', f'{self.route!r}: expected a file name')
@@ -251,19 +264,27 @@ def check_scenario(scn, plant):
 def load_scenario_plant(scn):
     """Return ``(plant, scenario with dt filled)`` for a scenario, checked whole.
 
-    Raises :class:`ScenarioError` (see :func:`check_scenario`) or ValueError for a bad
-    plant override; every transport calls this before it starts anything.
+    Raises :class:`ScenarioError` (see :func:`check_scenario`; a bad plant override or
+    plant config names its option); every transport calls this before it starts anything.
     """
     if not isinstance(scn, Scenario):
         raise TypeError(f'expected a Scenario, got {type(scn).__name__}')
     try:
-        plant, dt = load_plant(scn.model, overrides=dict(scn.plant_overrides))
-    except ValueError as exc:
-        if not scn.plant_overrides:
-            raise
-        raise ScenarioError('plant_overrides', str(exc)) from None
+        plant, dt = load_plant(scn.model, path=scn.plant_config,
+                               overrides=dict(scn.plant_overrides))
+    except (ValueError, OSError) as exc:
+        if scn.plant_overrides:
+            raise ScenarioError('plant_overrides', str(exc)) from None
+        if scn.plant_config is not None:
+            raise ScenarioError('plant_config', str(exc)) from None
+        raise
     scn = scn.with_defaults(dt)
     return plant, check_scenario(scn, plant)
+
+
+def plant_config_model(path):
+    """Return the model a plant config file names (its ``model`` parameter)."""
+    return str(read_plant_params(os.fspath(path)).get('model', 'quarter_car'))
 
 
 def strategy_law(scn, plant):
@@ -369,7 +390,12 @@ class InprocRun:
     """The outcome of :func:`run_inproc`.
 
     The filled scenario, its plant and law, the batch result (P = 1) and the sensor noise
-    the law saw (v_noise, p_noise: (N, m)).
+    the law saw (v_noise, p_noise: (N, m)). With real hardware (:func:`run_stepwise`) also
+    ``measured``: what the sensors reported, ``position`` (N, m), ``velocity`` (N, m) or
+    None (position only), ``zs_ddot`` (N, m), and what the controller made of it,
+    ``v_estimate`` (N, m); ``currents`` (N, m) the valve currents commanded (None without
+    a map). ``result.command`` is the law's coefficient, ``result.applied`` the valve's
+    effective command (A with a map).
     """
 
     scenario: Scenario
@@ -380,6 +406,8 @@ class InprocRun:
     result: object
     v_noise: np.ndarray
     p_noise: np.ndarray
+    measured: dict = None
+    currents: np.ndarray = None
 
 
 def reference_for(plant, law, params):
@@ -453,8 +481,63 @@ def run_inproc(scn):
     """Run a scenario in this process with the batched kernel, in one pass: ``-> InprocRun``.
 
     Holds the whole series; :func:`prepare_inproc` and :meth:`InprocStream.parts` run it
-    in parts of bounded size with the same bits.
+    in parts of bounded size with the same bits. A vehicle configuration (hardware not
+    ideal) runs sample by sample instead (:func:`run_stepwise`).
     """
     st = prepare_inproc(scn)
+    if not st.plant.hardware.ideal:
+        return run_stepwise(st)
     return InprocRun(st.scenario, st.plant, st.law, st.params, st.description, st.simulate(),
                      st.v_noise, st.p_noise)
+
+
+def run_stepwise(st):
+    """Run an :class:`InprocStream` sample by sample with its real hardware: ``-> InprocRun``.
+
+    Per sample, what the controller node does with the same message: v_d from the sensor,
+    or estimated from the positions (:class:`~damper_control.core.guard.VelocityEstimator`,
+    ``velocity_cutoff_hz`` of config/controller.yaml) when the sensor reports position
+    only; the law's coefficient; with a damper map its valve current
+    (:func:`damper_control.core.damper_map.currents_for_coefficients`). The plant is
+    :class:`sim_plant.hardware.HardwareStepper`; its compiled batch twin
+    (:func:`sim_plant.hardware.simulate_batch_hw`) gives the same bits.
+    """
+    scn, plant = st.scenario, st.plant
+    m, n = plant.n_dampers, plant.n_states
+    stepper = make_stepper(plant, scn.dt, st.road, seed=scn.seed,
+                           c_ref=reference_for(plant, st.law, st.params))
+    N = stepper.n_steps
+    mp = plant.hardware.damper_map
+    est = VelocityEstimator(m, float(controller_defaults()['velocity_cutoff_hz']))
+    X, XD = np.empty((1, N, n)), np.empty((1, N, n))
+    CMD, APP = np.empty((1, N, m)), np.empty((1, N, m))
+    pos, zsa, v_est = np.empty((N, m)), np.empty((N, m)), np.empty((N, m))
+    vel = np.empty((N, m)) if plant.hardware.ride_height_velocity else None
+    cur = np.empty((N, m)) if mp is not None else None
+    v, c = np.empty(m), np.empty(m)
+    code, p = int(st.law), np.ascontiguousarray(st.params, dtype=np.float64)
+    for k in range(N):
+        s = stepper.sample()
+        X[0, k], XD[0, k] = stepper.x, stepper.xdot
+        pos[k], zsa[k] = s.deflection, s.zs_ddot
+        if s.v_d is None:
+            est.update(s.deflection, int(round(k * scn.dt * 1e9)), v)
+        else:
+            v[:] = s.v_d
+            vel[k] = s.v_d
+        v_est[k] = v
+        laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
+                      float(plant.c_max), c)
+        CMD[0, k] = c
+        if mp is None:
+            stepper.step(c)
+        else:
+            dmap.currents_for_coefficients(mp.velocities, mp.currents, mp.forces, mp.v_ref,
+                                           v, c, cur[k])
+            stepper.step(cur[k])
+        APP[0, k] = stepper.applied
+    res = SimResult(plant, float(scn.dt), np.arange(N) * scn.dt, X, XD, CMD, APP, st.road)
+    zeros = np.zeros((N, m))
+    return InprocRun(scn, plant, st.law, st.params, st.description, res, zeros, zeros,
+                     {'position': pos, 'velocity': vel, 'zs_ddot': zsa, 'v_estimate': v_est},
+                     cur)
