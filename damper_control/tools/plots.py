@@ -35,6 +35,11 @@ def _pyplot():
     return Figure
 
 
+def figure_class():
+    """Return matplotlib's Figure class (Agg backend) for a figure drawn elsewhere."""
+    return _pyplot()
+
+
 def require():
     """Check that matplotlib is there (PlotsUnavailable naming the install otherwise)."""
     _pyplot()
