@@ -6,6 +6,11 @@ controller_node:
     dampers: [qc]                 # damper names, as in /suspension/ride_height
     passive_c: 1250.0             # N s/m, the coefficient of mode passive
     failsafe_c: 1250.0            # N s/m, fixed medium-hard damping on a sensor fault
+    # With a damper map (damper_map, a config/dampers file; '': none): the valve current of
+    # the failsafe stage, a medium-hard setting (1.1 A: about 1250 N s/m at 0.052 m/s on the
+    # shipped maps). A dead controller commands nothing: the valve's de-energized setting.
+    damper_map: ''                # a config/dampers/*.yaml file: also publish valve currents
+    failsafe_current: 1.1         # A
     sensor_timeout: 0.02          # s without a valid sample before failsafe
     watchdog_period: 0.005        # s, repetition of the watchdog failsafe (<= timeout)
     recovery_samples: 10          # valid samples in a row before control resumes

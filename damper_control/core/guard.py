@@ -65,6 +65,15 @@ to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``e
 out)``; ``out`` is the guard's own ``(m,)`` buffer, valid only during the call (copy or
 encode it there).
 
+Valve currents (a damper map, :func:`build_valve`): the guard built with ``valve`` (a
+:class:`damper_control.core.damper_map.ValveCommand`) also fills ``current`` ``(m,)`` (A)
+before every ``emit``: the map's inverse of each command at the damper's velocity, and in
+the failsafe stage (failsafe, latched, and every failsafe command: watchdog, bad stamp,
+undecodable, deactivate) the valve's ``failsafe_current``, a medium-hard setting, never
+the inverse of failsafe_c. Like ``out`` it is valid only during the call. What a dead
+controller leaves (no current at all) is the valve's de-energized behaviour, a property of
+the map (``DamperMap.deenergized``), not of the guard.
+
 Replay (a recorded bag -> the node's commands, bit for bit): build the guard as the node's
 configure does, ``SampleGuard(build_law(params), GuardConfig.from_values(params), emit)``
 with the node's parameters (a missing one comes from config/controller.yaml, as in the
@@ -86,6 +95,7 @@ caller to log off the sample path).
 
 from dataclasses import dataclass
 import math
+import os
 
 import numpy as np
 
@@ -103,6 +113,8 @@ OK, SUBSTITUTE, FAILSAFE, LATCHED = range(4)
 FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
                 'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable',
                 'internal_error')
+# The valve parameters of a damper map (build_valve; '' for damper_map: no currents).
+VALVE_KEYS = ('damper_map', 'failsafe_current')
 GUARD_KEYS = ('failsafe_c', 'max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
               'watchdog_period', 'recovery_samples', 'substitute_time', 'latch_count',
               'latch_window', 'velocity_cutoff_hz')
@@ -259,6 +271,30 @@ class GuardConfig:
         return cls(**kw)
 
 
+def build_valve(values):
+    """Return the valve command of ``damper_map`` / ``failsafe_current`` (None without a map).
+
+    ``damper_map``: a map file (:func:`damper_control.core.damper_map.load_map`), under
+    config/ (e.g. ``dampers/quarter_car_cdc.yaml``) or absolute; '' or None: no map.
+    ``failsafe_current`` (A) must lie in the map's valve range; missing, it comes from
+    config/controller.yaml. ValueError naming the parameter otherwise.
+    """
+    from damper_control.core import damper_map
+    from damper_control.core.paths import config_dir
+    path = values.get('damper_map')
+    if not path:
+        return None
+    fc = values.get('failsafe_current')
+    if fc is None:
+        fc = default_values().get('failsafe_current')
+    file = path if os.path.isabs(path) else os.path.join(config_dir(), path)
+    try:
+        mp = damper_map.load_map(file)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f'damper_map: {exc}') from None
+    return damper_map.ValveCommand(mp, fc)
+
+
 def _positive(key, v, zero=False):
     if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or \
             not (math.isfinite(v) and (v >= 0 if zero else v > 0)):
@@ -320,7 +356,9 @@ class SampleGuard:
 
     ``law``: a :class:`ControlLaw` (its ``dampers`` fix m and the order of every array);
     ``config``: a :class:`GuardConfig`; ``emit(stamp_ns, out)`` receives every command
-    (``out`` (m,) is reused: copy or encode it during the call).
+    (``out`` (m,) is reused: copy or encode it during the call); ``valve``: a
+    :class:`~damper_control.core.damper_map.ValveCommand` (:func:`build_valve`) or None,
+    with which ``current`` (m,) holds the valve currents of each command during emit.
 
     The per-sample entry points, each returning the number of commands emitted:
     :meth:`ride` (a decoded ride_height message; the node's fast path hands the values of
@@ -328,10 +366,11 @@ class SampleGuard:
     :meth:`reject` (a message the caller could not decode). :meth:`tick` is the watchdog.
     """
 
-    def __init__(self, law, config, emit):
+    def __init__(self, law, config, emit, valve=None):
         self.law = law
         self.config = config
         self._emit = emit
+        self.valve = valve
         self.names = law.dampers
         m = self.m = len(law.dampers)
         self.body_names = body_motion_names(law.dampers)
@@ -346,6 +385,7 @@ class SampleGuard:
         self.zsa = np.zeros(m)
         self.zu = np.zeros(m)
         self.out = np.zeros(m)
+        self.current = np.zeros(m)  # valve currents of out (A), with a valve
         self._abs = np.zeros(2 * m)
         self._okpv = np.zeros(2 * m, dtype=bool)
         self.ok = np.zeros(m, dtype=bool)  # per damper: valid in the latest sample
@@ -717,6 +757,8 @@ class SampleGuard:
                           law.c_max, self.out)
         else:
             self._grade(stamp)
+        if self.valve is not None:
+            self._currents()
         self._emit(stamp, self.out)
         self._last_answer = stamp
         self.handled += 1
@@ -852,9 +894,20 @@ class SampleGuard:
         if not -STAMP_LIMIT <= stamp < STAMP_LIMIT:
             return 0
         self.out.fill(self.config.failsafe_c)
+        if self.valve is not None:
+            self.current.fill(self.valve.failsafe_current)
         self.failsafe_sent += 1
         self._emit(stamp, self.out)
         return 1
+
+    def _currents(self):
+        """Fill ``current`` for ``out``: the inverse, failsafe_current in the failsafe stage."""
+        self.valve.currents(self.v, self.out, self.current)
+        if self._abnormal:
+            fc = self.valve.failsafe_current
+            for i in range(self.m):
+                if self.stage[i] >= FAILSAFE:
+                    self.current[i] = fc
 
     def _value_faults(self, order, pos, vel, ok):
         """Count the causes of the invalid dampers (``ok`` False) and clear ``ok`` for them.

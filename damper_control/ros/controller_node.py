@@ -80,7 +80,7 @@ from rclpy.parameter import Parameter
 from damper_control.bag.cdr import decode_joint_state
 from damper_control.core import curves, guard as core_guard, laws
 from damper_control.core.guard import (GuardConfig, MODES, SampleGuard,
-                                       VelocityEstimator, build_law)
+                                       VelocityEstimator, build_law, build_valve)
 from damper_control.core.paths import config_path
 from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
@@ -151,6 +151,12 @@ PARAMETERS = (
     ('passive_c', 'yaml', 'coefficient of mode passive, N s/m', {'lo': 'limits'}),
     ('failsafe_c', 'yaml', 'coefficient of the failsafe and latched stages, N s/m',
      {'lo': 'limits'}),
+    ('damper_map', 'yaml', 'damper map file (config/dampers/*.yaml, under config/ or '
+     "absolute): also publish valve currents on damper_current; '': coefficients only",
+     {'read_only': True}),
+    ('failsafe_current', 'yaml', 'valve current of the failsafe stage with a damper map, A '
+     "(within the map's range; a medium-hard setting)",
+     {'read_only': True, 'lo': 0.0, 'hi': 100.0}),
     ('sh_add_alpha', 'yaml', 'SH-ADD frequency selector alpha, rad/s',
      {'lo': 0.0, 'hi': 1.0e4}),
     ('velocity_cutoff_hz', 'yaml', 'corner frequency of the v_d estimator (used when '
@@ -180,7 +186,8 @@ PARAMETERS = (
      'and the command publisher)', {'read_only': True, 'lo': 1, 'hi': 100000}),
     ('sensor_depth', ros_msgs.SENSOR_DEPTH, 'history depth of the best-effort (sensor) '
      'subscriptions', {'read_only': True, 'lo': 1, 'hi': 100000}),
-    ('wait_cmd_subscribers', 0, 'listen only once damping_cmd has this many subscribers',
+    ('wait_cmd_subscribers', 0, 'listen only once damping_cmd (with a map: damper_current) '
+     'has this many subscribers',
      {'read_only': True, 'lo': 0, 'hi': 100}),
     ('autostart', 'yaml', 'configure and activate at start (false: wait for a lifecycle '
      'manager)', {'read_only': True}),
@@ -238,6 +245,8 @@ class ControllerNode(LifecycleNode):
         self._twist_seen = False
         self._pending = None
         self._cmd_pub = None
+        self._cur_pub = None  # valve currents, with a damper map
+        self._valve = None
         self._ride_sub = None
         self._body_sub = None
         self._gate = None
@@ -391,6 +400,13 @@ class ControllerNode(LifecycleNode):
             if not self._autostarting:  # else main() prints it: one line
                 self.get_logger().error(f'configure refused: {exc}')
             return TransitionCallbackReturn.FAILURE
+        try:
+            self._valve = build_valve(self._values())
+        except (ValueError, TypeError) as exc:
+            self.config_error = str(exc)
+            if not self._autostarting:
+                self.get_logger().error(f'configure refused: {exc}')
+            return TransitionCallbackReturn.FAILURE
         self._make_guard(law, config)
         try:
             self._road = self._make_road(law)
@@ -407,6 +423,10 @@ class ControllerNode(LifecycleNode):
         self._sub_qos = ros_msgs.qos_profile(qos, sub_depth)
         self._cmd_pub = self.create_publisher(self._JointState, ros_msgs.TOPIC_DAMPING_CMD,
                                               ros_msgs.qos_profile('reliable', depth))
+        if self._valve is not None:
+            self._cur_pub = self.create_publisher(
+                self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
+                ros_msgs.qos_profile('reliable', depth))
         self.state_label = 'inactive'
         self.get_logger().info(f'configured: mode {law.mode}, law {law.identity}, dampers '
                                f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
@@ -470,9 +490,13 @@ class ControllerNode(LifecycleNode):
         self._stop_listening()
         if self._cmd_pub is not None:
             # The failsafe command of the transition must reach its readers first.
-            ros_msgs.wait_acked((self._cmd_pub,), 0.5)
+            ros_msgs.wait_acked(tuple(p for p in (self._cmd_pub, self._cur_pub)
+                                      if p is not None), 0.5)
             self.destroy_publisher(self._cmd_pub)
             self._cmd_pub = None
+        if self._cur_pub is not None:
+            self.destroy_publisher(self._cur_pub)
+            self._cur_pub = None
         self._guard = None
         self._road = None
 
@@ -516,7 +540,7 @@ class ControllerNode(LifecycleNode):
         self._road.set_speed(st.sec + 1e-9 * st.nanosec, float(msg.twist.linear.x))
 
     def _make_guard(self, law, config):
-        self._guard = SampleGuard(law, config, self._publish)
+        self._guard = SampleGuard(law, config, self._publish, valve=self._valve)
         m = len(law.dampers)
         self._ride_pv = ros_msgs.JointLayout(law.dampers, m, m, 0)
         self._ride_p = ros_msgs.JointLayout(law.dampers, m, 0, 0)
@@ -535,7 +559,8 @@ class ControllerNode(LifecycleNode):
         self._ride_pv.unpack(self._ride_pv.encode(0, g.v, g.v))
 
     def _check_gate(self):
-        if self._cmd_pub.get_subscription_count() >= self._wait_subs:
+        # With a map the plant listens to the currents: count their readers.
+        if (self._cur_pub or self._cmd_pub).get_subscription_count() >= self._wait_subs:
             self._gate.cancel()
             self.destroy_timer(self._gate)
             self._gate = None
@@ -578,8 +603,10 @@ class ControllerNode(LifecycleNode):
 
     # -- per-sample path
     def _publish(self, stamp, out):
-        """Publish one command message (the guard's emit)."""
+        """Publish one command message (the guard's emit); with a map its currents too."""
         self._cmd_pub.publish(self._cmd_layout.encode(stamp, (), (), out))
+        if self._cur_pub is not None:
+            self._cur_pub.publish(self._cmd_layout.encode(stamp, (), (), self._guard.current))
         road = self._road
         if road is not None:
             t = stamp * 1e-9
@@ -648,6 +675,8 @@ class ControllerNode(LifecycleNode):
         except Exception:  # the guard itself is broken: encode the failsafe here
             if stamp is not None and -_STAMP_LIMIT <= stamp < _STAMP_LIMIT:
                 out = np.full(len(self._cmd_layout.names), g.config.failsafe_c)
+                if g.valve is not None:
+                    g.current.fill(g.valve.failsafe_current)
                 self._publish(stamp, out)
 
     def _tick(self):
@@ -736,6 +765,7 @@ class ControllerNode(LifecycleNode):
             'failsafe_entries': str(g.failsafe_entries), 'latches': str(g.latches),
             'failsafe_dampers': ','.join(g.in_failsafe()),
             'failsafe_c': str(g.config.failsafe_c), 'last_fault': g.last_fault,
+            'damper_map': g.valve.map.name if g.valve is not None else '',
             'body_stale': str(g.body_stale), 'velocity_estimated': str(g.estimated),
             'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
             else 'false'})
@@ -818,7 +848,8 @@ class ControllerNode(LifecycleNode):
         ros_msgs.emit('done', node=NODE_NAME, cpu_time=time.process_time(), **self.status())
         try:
             self.publish_diagnostics()
-            pubs = [p for p in (self._cmd_pub, self._diag_pub) if p is not None]
+            pubs = [p for p in (self._cmd_pub, self._cur_pub, self._diag_pub)
+                    if p is not None]
             ros_msgs.wait_acked(pubs, timeout)
         except Exception:  # the context may already be gone; nothing more to deliver
             pass

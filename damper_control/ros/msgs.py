@@ -18,11 +18,11 @@ import numpy as np
 
 from damper_control.bag.cdr import JointLayout, read_joint_state  # noqa: F401
 from damper_control.bag.topics import (  # noqa: F401
-    ACCEL_STAMPED, bag_qos, body_motion_names, check_damper_names, CLOCK, DEFAULT_DEPTH,
-    DIAGNOSTIC_ARRAY, DIAGNOSTICS_DEPTH, FRAME_ID, JOINT_STATE, NS_PER_S, RECORDER_DEPTH,
-    RUN_DEPTH, RUN_TOPICS, SENSOR_DEPTH, stamp_ns, stamp_of, TOPIC_BODY_ACCEL,
-    TOPIC_BODY_MOTION, TOPIC_CLOCK, TOPIC_DAMPING_CMD, TOPIC_DIAGNOSTICS, TOPIC_RIDE_HEIGHT,
-    TOPIC_TYPES, TOPIC_VEHICLE_TWIST)
+    ACCEL_STAMPED, bag_qos, body_motion_names, check_damper_names, CLOCK, CURRENT_TOPIC,
+    DEFAULT_DEPTH, DIAGNOSTIC_ARRAY, DIAGNOSTICS_DEPTH, FRAME_ID, JOINT_STATE, NS_PER_S,
+    RECORDER_DEPTH, RUN_DEPTH, RUN_TOPICS, SENSOR_DEPTH, stamp_ns, stamp_of, TOPIC_BODY_ACCEL,
+    TOPIC_BODY_MOTION, TOPIC_CLOCK, TOPIC_DAMPER_CURRENT, TOPIC_DAMPING_CMD,
+    TOPIC_DIAGNOSTICS, TOPIC_RIDE_HEIGHT, TOPIC_TYPES, TOPIC_VEHICLE_TWIST)
 
 
 # ------------------------------------------------------------------------------ QoS

@@ -510,3 +510,82 @@ def test_commands_never_leave_the_limits_in_any_stage(events, mode, seed, sub):
                 assert np.all(cmd >= 500.0) and np.all(cmd <= 2000.0), cmd
                 if mode != 'curve':  # passive or bang-bang: nothing in between
                     assert set(cmd.tolist()) <= {500.0, 2000.0, 700.0, FS}
+
+
+# ------------------------------------------------------------------ valve currents
+
+def _map_force(mp, v, current):
+    # The map's bilinear table evaluated independently: velocity within each current row,
+    # then across the currents.
+    col = [np.interp(v, mp.velocities, row) for row in mp.forces]
+    return float(np.interp(current, mp.currents, col))
+
+
+class ValveRun(Run):
+    """A Run whose guard has the shipped quarter car valve; emits (stamp, out, current)."""
+
+    def __init__(self, failsafe_current=1.1, **over):
+        super().__init__(**over)
+        vals = values(damper_map='dampers/quarter_car_cdc.yaml',
+                      failsafe_current=failsafe_current, **over)
+        self.valve = gd.build_valve(vals)
+        self.g = gd.SampleGuard(gd.build_law(vals), gd.GuardConfig.from_values(vals),
+                                self._emit, valve=self.valve)
+
+    def _emit(self, stamp, out):
+        self.sent.append((stamp, out.copy(), self.g.current.copy()))
+
+
+def test_valve_currents_make_the_commanded_force_and_stay_in_range():
+    r = ValveRun()
+    mp = r.valve.map
+    (stamp, c, cur), = r.send(V)
+    assert np.all((cur >= mp.current_min) & (cur <= mp.current_max))
+    for i, v in enumerate(V):
+        # Beyond the inverse's threshold the current gives c v_d (the table is linear
+        # between its currents: exact to rounding).
+        if abs(v) >= mp.v_ref:
+            assert _map_force(mp, v, cur[i]) == pytest.approx(c[i] * v, rel=1e-9)
+
+
+def test_failsafe_stage_commands_failsafe_current_and_the_rest_stay_served():
+    r = ValveRun(failsafe_current=1.2)
+    r.send(V)
+    sent = [r.send(with_bad(1, math.nan))[0] for _ in range(5)]
+    # substitute 3 samples (served, an inverse), then failsafe: failsafe_c and 1.2 A.
+    assert [s[1][1] for s in sent] == [curve(V[1])] * 3 + [FS] * 2
+    assert [s[2][1] for s in sent[3:]] == [1.2, 1.2]
+    assert all(s[2][1] != 1.2 for s in sent[:3])
+    # The other dampers keep their inverse currents.
+    served = r.valve.currents(V, curve(V), np.empty(4))
+    np.testing.assert_array_equal(sent[-1][2][[0, 2, 3]], served[[0, 2, 3]])
+
+
+def test_watchdog_and_bad_stamps_command_failsafe_current_on_every_damper():
+    r = ValveRun(failsafe_current=0.9)
+    r.g.ride(1 * MS, [0.0] * 4, V, 1 * MS)
+    r.take()
+    r.g.tick(21 * MS)
+    (_, c, cur), = r.take()
+    assert np.all(c == FS) and np.all(cur == 0.9)
+    r.g.ride(1 * MS, [0.0] * 4, V, 22 * MS)  # not after the previous stamp
+    (_, c, cur), = r.take()
+    assert np.all(c == FS) and np.all(cur == 0.9)
+    r.g.command_failsafe(30 * MS)
+    assert np.all(r.take()[0][2] == 0.9)
+
+
+def test_without_a_map_there_is_no_valve():
+    assert gd.build_valve(values()) is None
+    assert gd.build_valve(values(damper_map='')) is None
+
+
+@pytest.mark.parametrize('over, words', [
+    ({'failsafe_current': 1.7}, 'failsafe_current: 1.7 outside the valve range'),
+    ({'failsafe_current': 0.1}, 'failsafe_current: 0.1 outside the valve range'),
+    ({'damper_map': 'dampers/none.yaml'}, 'damper_map: '),
+])
+def test_build_valve_names_what_is_wrong(over, words):
+    vals = values(**dict({'damper_map': 'dampers/quarter_car_cdc.yaml'}, **over))
+    with pytest.raises(ValueError, match=words):
+        gd.build_valve(vals)

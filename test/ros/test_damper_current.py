@@ -1,0 +1,109 @@
+"""controller_node with a damper map: valve currents on /suspension/damper_current.
+
+Expected currents come from the map's own table: the force the current gives at the sample's
+v_d must be the law's c v_d (bilinear table evaluated independently by np.interp).
+"""
+
+import time
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+from rclpy.parameter import Parameter  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+
+from damper_control.core import damper_map as dm  # noqa: E402
+from damper_control.core.paths import config_path  # noqa: E402
+from damper_control.ros import controller_node as cn  # noqa: E402
+from damper_control.ros import msgs as ros_msgs  # noqa: E402
+
+MAP = config_path('dampers', 'quarter_car_cdc.yaml')
+
+
+def _force(mp, v, current):
+    col = [np.interp(v, mp.velocities, row) for row in mp.forces]
+    return float(np.interp(current, mp.currents, col))
+
+
+class _Rig:
+    def __init__(self, overrides):
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=[
+            Parameter('sensor_timeout', value=10.0),
+            Parameter('substitute_time', value=0.0)] + overrides)
+        self.peer = rclpy.create_node('damper_current_peer', context=self.ctx)
+        qos = ros_msgs.qos_profile('reliable')
+        self.ride = self.peer.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, qos)
+        self.cmds, self.currents = [], []
+        self.peer.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
+                                      lambda m: self.cmds.append(ros_msgs.joint_arrays(m)),
+                                      qos)
+        self.peer.create_subscription(JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
+                                      lambda m: self.currents.append(ros_msgs.joint_arrays(m)),
+                                      qos)
+        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.ex.add_node(self.peer)
+        self._spin(lambda: self.ride.get_subscription_count() >= 1
+                   and self.peer.count_publishers(ros_msgs.TOPIC_DAMPER_CURRENT) >= 1)
+        self.k = 0
+
+    def _spin(self, cond, timeout=30.0):
+        end = time.monotonic() + timeout
+        while not cond():
+            assert time.monotonic() < end, 'timed out waiting'
+            self.ex.spin_once(timeout_sec=0.05)
+
+    def sample(self, v):
+        stamp = ros_msgs.stamp_ns(self.k, 0.001)
+        self.k += 1
+        n = len(self.currents)
+        self.ride.publish(ros_msgs.joint_state_msg(stamp, ('qc',), [0.0], [v]))
+        self._spin(lambda: len(self.currents) > n and len(self.cmds) > n)
+        assert self.currents[-1]['stamp_ns'] == stamp == self.cmds[-1]['stamp_ns']
+        return self.cmds[-1]['effort'][0], self.currents[-1]['effort'][0]
+
+    def close(self):
+        self.ex.shutdown()
+        self.node.destroy_node()
+        self.peer.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+
+
+def test_currents_make_the_commanded_force_and_failsafe_is_failsafe_current():
+    mp = dm.load_map(MAP)
+    rig = _Rig([Parameter('damper_map', value=str(MAP)), Parameter('mode', value='passive'),
+                Parameter('passive_c', value=900.0), Parameter('failsafe_current', value=1.2)])
+    try:
+        for v in (0.1, -0.2, 0.3, -0.06):
+            c, current = rig.sample(v)
+            assert c == 900.0
+            assert mp.current_min <= current <= mp.current_max
+            assert _force(mp, v, current) == pytest.approx(900.0 * v, rel=1e-9)
+        # Near v_d = 0: the blended current, inside the range and close to the neighbours'.
+        _, i_small = rig.sample(1e-4)
+        _, i_neg = rig.sample(-1e-4)
+        assert abs(i_small - i_neg) < 0.01
+        # A NaN sample: failsafe_c on damping_cmd, failsafe_current on damper_current.
+        c, current = rig.sample(float('nan'))
+        assert c == rig.node.get_parameter('failsafe_c').value and current == 1.2
+    finally:
+        rig.close()
+
+
+def test_bad_map_or_failsafe_current_refuses_to_start(tmp_path):
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        with pytest.raises(ValueError, match='failsafe_current'):
+            cn.ControllerNode(context=ctx, parameter_overrides=[
+                Parameter('damper_map', value=str(MAP)),
+                Parameter('failsafe_current', value=5.0)])
+        with pytest.raises(ValueError, match='damper_map'):
+            cn.ControllerNode(context=ctx, parameter_overrides=[
+                Parameter('damper_map', value=str(tmp_path / 'missing.yaml'))])
+    finally:
+        rclpy.shutdown(context=ctx)
