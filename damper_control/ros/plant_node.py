@@ -25,6 +25,11 @@ metadata): ``timeouts`` (lockstep answers that did not come in time), ``late`` (
 command applied was not the answer of the previous sample), ``missed`` (samples no command
 answered at all by the end), ``overruns`` (realtime steps that started a period late).
 
+A vehicle configuration (``plant_config``, e.g. config/quarter_car_vehicle.yaml) runs the
+real damper and sensors (:func:`sim_plant.hardware.make_stepper`): with a damper map the
+plant takes the valve currents of ``/suspension/damper_current`` (A) in place of the
+coefficients, and a position-only ride-height sensor publishes no velocity.
+
 It stops after ``duration`` (N = duration / dt samples), or with a clear error when the state
 diverges (NaN, absurd amplitude: PlantStepper's FloatingPointError, exit code 3; the
 ``inject_divergence_at`` parameter makes it happen at a given time, for tests). Before it
@@ -48,7 +53,7 @@ from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
 from damper_control.tools.scenario import (build_road, load_scenario_plant, RANGES, Scenario,
                                            sensor_noise)
-from sim_plant.simulate import PlantStepper
+from sim_plant.hardware import initial_command, make_stepper
 
 NODE_NAME = 'plant_node'
 PACES = ('lockstep', 'realtime')
@@ -95,7 +100,7 @@ class PlantNode(Node):
                        dt=p['dt'] if p['dt'] > 0 else None,
                        sweep_amplitude=p['sweep_amplitude'], sweep_f_start=p['sweep_f_start'],
                        sweep_f_end=p['sweep_f_end'], plant_overrides=tuple(overrides),
-                       route=p['route'] or None)
+                       route=p['route'] or None, plant_config=p['plant_config'] or None)
         plant, scn = load_scenario_plant(scn)
         self.plant, self.scenario = plant, scn
         m = plant.n_dampers
@@ -110,12 +115,14 @@ class PlantNode(Node):
         road = build_road(scn, plant)
         n_steps = road.shape[0] - 1
         v_noise, p_noise = sensor_noise(scn, plant, n_steps)
-        self.stepper = PlantStepper(plant, scn.dt, road, c_ref=c_ref, v_noise=v_noise,
-                                    p_noise=p_noise)
+        # The ideal PlantStepper, or with a real damper and sensors (plant_config) the
+        # HardwareStepper: with a map it takes valve currents (A).
+        self.stepper = make_stepper(plant, scn.dt, road, seed=scn.seed, c_ref=c_ref,
+                                    v_noise=v_noise, p_noise=p_noise)
         # Load the compiled step (numba cache) now rather than inside the first sample.
-        warm = PlantStepper(plant, scn.dt, road[:2], c_ref=c_ref)
+        warm = make_stepper(plant, scn.dt, road[:2], c_ref=c_ref)
         warm.sample()
-        warm.step(np.full(m, float(plant.c_min)))
+        warm.step(np.full(m, initial_command(plant)))
         self.n_samples = n_steps
         self.dampers = tuple(plant.damper_names)
         self.command_timeout = p['command_timeout']
@@ -147,14 +154,18 @@ class PlantNode(Node):
         self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
                                                ros_msgs.qos_profile('reliable',
                                                                     ros_msgs.DIAGNOSTICS_DEPTH))
-        self._cmd_sub = self.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
-                                                 self._on_cmd, cmd_qos, raw=True)
-        self._ride = ros_msgs.JointLayout(self.dampers, m, m, 0)
+        # With a damper map the plant takes valve currents (A), else coefficients (N s/m).
+        hw = plant.hardware
+        self._cmd_sub = self.create_subscription(
+            JointState, ros_msgs.TOPIC_DAMPER_CURRENT if hw.damper_map is not None
+            else ros_msgs.TOPIC_DAMPING_CMD, self._on_cmd, cmd_qos, raw=True)
+        self._ride = ros_msgs.JointLayout(self.dampers, m, m if hw.ride_height_velocity
+                                          else 0, 0)
         self._body = ros_msgs.JointLayout(ros_msgs.body_motion_names(self.dampers),
                                           0, 2 * m, 2 * m)
         self._cmd_layout = ros_msgs.JointLayout(self.dampers, 0, 0, m)
         self._body_vals = np.zeros(6 * m)
-        self._cmd = np.full(m, float(plant.c_min))  # held until the first command
+        self._cmd = np.full(m, initial_command(plant))  # held until the first command
         self._cmd_stamp = -1
         self._expect = -1
         self._got = False
@@ -222,6 +233,9 @@ class PlantNode(Node):
              {'constraints': 'reliable or sensor'}),
             ('plant_overrides', [''], 'SECTION.NAME=NUMBER overrides of config/<model>.yaml '
              '(run_scenario --set)', {}),
+            ('plant_config', '', 'plant parameter file in place of config/<model>.yaml, e.g. '
+             'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper '
+             'map the plant takes damper_current (A)', {}),
             ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
              'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
             # Real-time options (ros/realtime.py; they matter in pace realtime).
@@ -316,8 +330,8 @@ class PlantNode(Node):
         bv[2 * m + 1:4 * m:2] = s.zu_dot
         bv[4 * m::2] = s.zs_ddot
         # Unsprung acceleration: C_zu_vel x', from the stepper's x' of this very sample.
-        bv[4 * m + 1::2] = self.plant.C_zu_vel @ self.stepper._xdot
-        ride = self._ride.encode(stamp, s.deflection, s.v_d)
+        bv[4 * m + 1::2] = self.plant.C_zu_vel @ self.stepper.xdot
+        ride = self._ride.encode(stamp, s.deflection, () if s.v_d is None else s.v_d)
         body = self._body.encode(stamp, (), bv[2 * m:4 * m], bv[4 * m:])
         # What the controller needs goes out first; the rest while it computes.
         if self.body_first:

@@ -46,9 +46,12 @@ from damper_control.bag import BagWriter
 NODE_NAME = 'recorder_node'
 DEFAULT_EXECUTOR = 'events'
 # Topics that hold back the reorder buffer (one message per sample each).
-_STREAMS = frozenset(t for t, _ in ros_msgs.RUN_TOPICS if t != ros_msgs.TOPIC_DIAGNOSTICS)
-_TYPES = dict(ros_msgs.RUN_TOPICS)
+# The valve currents of a damper map (recorded when asked for) come right after damping_cmd.
+_ALL = ros_msgs.RUN_TOPICS + (ros_msgs.CURRENT_TOPIC,)
+_STREAMS = frozenset(t for t, _ in _ALL if t != ros_msgs.TOPIC_DIAGNOSTICS)
+_TYPES = dict(_ALL)
 _RANK = {t: i for i, (t, _) in enumerate(ros_msgs.RUN_TOPICS)}
+_RANK[ros_msgs.TOPIC_DAMPER_CURRENT] = _RANK[ros_msgs.TOPIC_DAMPING_CMD] + 0.5
 # The /diagnostics values the recorder keeps in custom_data, by status name suffix.
 _DIAG_KEYS = {
     ': plant': ('plant', ('samples', 'n_samples', 'state', 'commands', 'timeouts', 'late',

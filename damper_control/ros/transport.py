@@ -40,7 +40,7 @@ import yaml
 
 from damper_control.bag import check_bag_dir
 from damper_control.bag.run_bag import provenance
-from damper_control.bag.topics import RUN_DEPTH
+from damper_control.bag.topics import CURRENT_TOPIC, RUN_DEPTH, RUN_TOPICS
 from damper_control.core import laws
 from damper_control.core.curves import load_curve, read_node_params
 from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
@@ -268,6 +268,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'qos_depth': RECORD_DEPTH,
         # An empty list has no type in a parameter file: [''] means none.
         'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
+        'plant_config': '' if scn.plant_config is None else os.path.abspath(scn.plant_config),
     }
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names), 'model': scn.model,
@@ -294,6 +295,11 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     custom = provenance(scn, desc, plant, 'ros', pace)
     rec_p = {'bag': str(bag_dir), 'overwrite': bool(overwrite), 'qos_depth': RECORD_DEPTH,
              'custom_data': [f'{k}={v}' for k, v in custom.items()]}
+    if plant.hardware.damper_map is not None:
+        # The controller answers with valve currents too (the plant takes those); the
+        # recorder keeps them beside the coefficients.
+        ctrl_p['damper_map'] = plant.hardware.map_file
+        rec_p['topics'] = [t for t, _ in RUN_TOPICS + (CURRENT_TOPIC,)]
     return plant_p, ctrl_p, rec_p, curve
 
 

@@ -275,3 +275,25 @@ def test_a_late_diagnostics_message_keeps_the_bag_in_log_time_order(tmp_path):
     assert [m.log_time_ns for m in msgs] == [10**9, 2 * 10**9, 2 * 10**9]
     assert msgs[-1].topic == ros_msgs.TOPIC_DIAGNOSTICS
     assert ros_msgs.stamp_of(msgs[-1].data) == 500_000_000
+
+
+def test_vehicle_configuration_over_dds_is_byte_identical_to_inproc(tmp_path):
+    # The real damper (map, valve lag and delay), a position-only ADC ride-height sensor and
+    # noisy accelerometers: every recorded message equals the inproc bag's, the valve
+    # currents on /suspension/damper_current included.
+    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.core.paths import config_path
+    scn = Scenario(strategy='skyhook', duration=2.0, seed=5,
+                   plant_config=str(config_path('quarter_car_vehicle.yaml')))
+    summary = ros_transport.run_ros(scn, tmp_path / 'ros', timeout=180)
+    assert summary['timeouts'] == 0
+    write_run_bag(tmp_path / 'inproc', run_inproc(scn))
+
+    def messages(bag):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(bag).messages()
+                if m.topic != ros_msgs.TOPIC_DIAGNOSTICS]
+    ros, inproc = messages(tmp_path / 'ros'), messages(tmp_path / 'inproc')
+    assert len(ros) == len(inproc) == 6 * 2000
+    assert sum(t == ros_msgs.TOPIC_DAMPER_CURRENT for t, _, _ in ros) == 2000
+    bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
+    assert bad is None, (ros[bad][:2], inproc[bad][:2])
