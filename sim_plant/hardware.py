@@ -357,3 +357,45 @@ def simulate_batch_hw(plant, dt, road, law, params, *, seed, c_ref=None, cutoff_
         1.0 / (2.0 * np.pi * float(cutoff_hz)), road, stamps, adc_noise, acc_noise,
         initial_state(plant, road), float(dt), X, XD, CMD, CUR, APP)
     return SimResult(plant, float(dt), np.arange(N) * dt, X, XD, CMD, APP, road), CUR
+
+
+# Bytes of series one chunk of particles may hold in vehicle_figures (x and x' of P copies).
+FIGURES_CHUNK_BYTES = 1 << 28
+
+
+def vehicle_figures(plant, dt, roads, seeds, law, params, discard_s):
+    """Return the optimizer's figures of P copies on a vehicle configuration (road means).
+
+    roads ``(K, N + 1, r)`` with their seeds ``(K,)`` (the sensor draws of each road,
+    :func:`sensor_draws`), params ``(P, n_params)``, the first ``discard_s`` s left out.
+    Per road :func:`simulate_batch_hw` (the compiled loop, particles in parallel; the
+    reference damping mid-range, as a curve's), in chunks of particles whose series fit
+    :data:`FIGURES_CHUNK_BYTES`, then :mod:`damper_control.core.metrics` on the series:
+    comfort (Wk RMS of the heave, or the body's overall VTV when the model has roll and
+    pitch), the worst damper's travel RMS and the worst tyre's dynamic load RMS.
+    Returns ``(comfort, travel, tyre)``, each ``(P,)``.
+    """
+    from damper_control.core import metrics
+    params = np.ascontiguousarray(np.atleast_2d(params), dtype=np.float64)
+    n_p, m = params.shape[0], plant.n_dampers
+    fs = 1.0 / dt
+    n_drop = int(round(discard_s * fs))
+    rotation = bool(np.any(plant.C_body[1:]))
+    out = np.zeros((3, n_p))
+    per_copy = 16.0 * roads.shape[1] * (plant.n_states + m)
+    chunk = max(1, int(FIGURES_CHUNK_BYTES // per_copy))
+    for road, seed in zip(roads, seeds):
+        for a in range(0, n_p, chunk):
+            b = min(n_p, a + chunk)
+            c_ref = np.full((b - a, m), 0.5 * (plant.c_min + plant.c_max))
+            res = simulate_batch_hw(plant, dt, road, law, params[a:b], seed=int(seed),
+                                    c_ref=c_ref)[0]
+            if rotation:
+                body = res.body_accel
+                out[0, a:b] += metrics.body_vtv(body[..., 0], body[..., 1], body[..., 2], fs,
+                                                discard_s)[0]
+            else:
+                out[0, a:b] += metrics.weighted_rms(res.sprung_accel, fs, 'Wk', discard_s)
+            out[1, a:b] += np.max(metrics.rms(res.deflection[:, n_drop:, :], axis=1), axis=1)
+            out[2, a:b] += np.max(metrics.rms(res.tyre_load[:, n_drop:, :], axis=1), axis=1)
+    return tuple(out / len(roads))

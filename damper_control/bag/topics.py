@@ -78,7 +78,7 @@ RUN_TOPICS = (
 # after damping_cmd (the recorder and run_bag.py write it there).
 CURRENT_TOPIC = (TOPIC_DAMPER_CURRENT, JOINT_STATE)
 
-TOPIC_TYPES = MappingProxyType(dict(RUN_TOPICS + (CURRENT_TOPIC,)))
+TOPIC_TYPES = MappingProxyType(dict(RUN_TOPICS))
 
 FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)
 DEFAULT_DEPTH = 100        # publisher history (KEEP_LAST); lockstep has one sample in flight

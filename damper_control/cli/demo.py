@@ -13,7 +13,8 @@ import sys
 import time
 
 from damper_control.cli import errors
-from damper_control.cli.run_scenario import check_out, ProgressLine, run
+from damper_control.cli.run_scenario import (check_out, model_of, parse_overrides,
+                                             ProgressLine, run)
 from damper_control.tools import analysis
 from damper_control.tools.scenario import (load_scenario_plant, Scenario, ScenarioError,
                                            strategy_law)
@@ -28,7 +29,13 @@ LABELS = {'passive_min': 'passive c_min', 'passive_max': 'passive c_max',
 
 def build_parser():
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    p.add_argument('--model', default='quarter_car', choices=list(MODELS))
+    p.add_argument('--model', choices=list(MODELS),
+                   help="default: the --plant-config file's model, else quarter_car")
+    p.add_argument('--plant-config', metavar='FILE',
+                   help='plant parameter file in place of config/<model>.yaml, e.g. '
+                   'config/quarter_car_vehicle.yaml (a real damper and sensors)')
+    p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
+                   help='override a plant parameter (repeatable)')
     p.add_argument('--out', help='directory for the bags (default runs/demo, or '
                    'runs/demo_<model> for another model)')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
@@ -52,7 +59,9 @@ def prepare(args):
     """
     runs = [(strategy, Scenario(model=args.model, strategy=strategy, road_grade=args.road_grade,
                                 speed_kmh=args.speed_kmh, duration=args.duration,
-                                seed=args.seed)) for strategy in STRATEGIES]
+                                seed=args.seed, plant_config=args.plant_config,
+                                plant_overrides=parse_overrides(args.set)))
+            for strategy in STRATEGIES]
     if not args.out or not os.path.isdir(args.out):
         check_out(args.out, overwrite=False, parents=True)
     for strategy, _ in runs:
@@ -69,6 +78,7 @@ def prepare(args):
 
 def _main(argv):
     args = build_parser().parse_args(argv)
+    args.model = model_of(args)
     if args.out is None:
         args.out = 'runs/demo' if args.model == 'quarter_car' else f'runs/demo_{args.model}'
     runs, notes = prepare(args)
@@ -89,6 +99,8 @@ def _main(argv):
     print(f'\n{args.model}, class {args.road_grade} road, {args.speed_kmh:g} km/h, '
           f'{args.duration:g} s, seed {args.seed}, transport {args.transport}; bags in '
           f'{args.out}/')
+    if args.plant_config:
+        print(f'plant configuration {args.plant_config}')
     print(f'{"strategy":<17}{"weighted RMS":>13}{"vs c_min":>10}{"vs c_max":>10}'
           f'{"jerk p-p":>10}{"vs c_min":>10}{"vs c_max":>10}')
     print(f'{"":<17}{"(m/s^2)":>13}{"":>10}{"":>10}{"(m/s^3)":>10}')

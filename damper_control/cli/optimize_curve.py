@@ -47,7 +47,7 @@ import time
 
 import numpy as np
 
-from damper_control.cli import errors
+from damper_control.cli import errors, run_scenario
 from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import objective as obj_mod, pso
@@ -74,7 +74,15 @@ UsageError = errors.UsageError
 
 def build_parser():
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    p.add_argument('--model', default='quarter_car', choices=list(MODELS))
+    p.add_argument('--model', choices=list(MODELS),
+                   help="default: the --plant-config file's model, else quarter_car")
+    p.add_argument('--plant-config', metavar='FILE',
+                   help='plant parameter file in place of config/<model>.yaml, e.g. '
+                   'config/quarter_car_vehicle.yaml: optimize with the damper map, valve '
+                   'and sensors in the loop')
+    p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
+                   help='override a plant parameter (repeatable), e.g. '
+                   'damper.valve_time_constant=0.02')
     p.add_argument('--form', default='multipoint', choices=list(curves.FORMS))
     p.add_argument('--road-grade', help='ISO 8608 class A..H (default D)')
     p.add_argument('--grades', help='comma-separated classes, one curve each, e.g. B,C,D,E '
@@ -245,7 +253,8 @@ def check_problem(args, grades):
             for seed in sorted({args.seed, last_seed}):
                 plant, scn = load_scenario_plant(Scenario(
                     model=args.model, strategy='curve', road_grade=grade,
-                    speed_kmh=args.speed_kmh, duration=args.duration, seed=seed, dt=args.dt))
+                    speed_kmh=args.speed_kmh, duration=args.duration, seed=seed, dt=args.dt,
+                    plant_config=args.plant_config, plant_overrides=args.plant_overrides))
     except ScenarioError as exc:
         if exc.field == 'seed' and last_seed != args.seed:
             raise UsageError(f'--seed {args.seed} with --road-seeds {args.road_seeds}: the '
@@ -415,6 +424,9 @@ def provenance(args, problem, options, run, fig, result=None, command=None):
         'road_seeds': list(problem.road_seeds),
         'discard_s': float(problem.discard_s),
         'cost': run.cost,
+        **({'plant_config': problem.plant_config} if problem.plant_config else {}),
+        **({'plant_overrides': [f'{k}={v!r}' for k, v in problem.plant_overrides]}
+           if problem.plant_overrides else {}),
         'pso_schedule': args.schedule,
         'pso_particles': options.n_particles,
         'pso_iterations': options.max_iter,
@@ -482,7 +494,8 @@ def optimize_grade(args, grade, paths, executor, command, err):
     problem = obj_mod.CurveProblem(
         model=args.model, form=args.form, road_grade=grade, speed_kmh=args.speed_kmh,
         duration=args.duration, road_seeds=tuple(range(args.seed, args.seed + args.road_seeds)),
-        discard_s=args.discard, dt=args.dt)
+        discard_s=args.discard, dt=args.dt, plant_config=args.plant_config,
+        plant_overrides=args.plant_overrides)
     options = pso_options(args)
     run = _Run(grade, started=time.monotonic())
     evaluator = obj_mod.build_evaluator(problem)
@@ -679,6 +692,9 @@ def main(argv=None):
 def _main(argv):
     args = build_parser().parse_args(argv)
     err = sys.stderr
+    # A vehicle configuration: the model from the file, the overrides as run_scenario's.
+    args.model = run_scenario.model_of(args)
+    args.plant_overrides = run_scenario.parse_overrides(args.set)
     grades, paths = validate(args)
     cells = validate_set(args) if args.speeds is not None else None
     executor = obj_mod.make_executor(args.workers, args.dask)

@@ -121,7 +121,8 @@ def _run_seeds(args, argv):
     return 0
 
 
-def _overrides(items):
+def parse_overrides(items):
+    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError)."""
     out = []
     for item in items:
         key, sep, value = item.partition('=')
@@ -155,7 +156,7 @@ def scenario_from_args(args):
     if getattr(args, 'plant_config', None):
         given['model'] = model_of(args)
         given['plant_config'] = args.plant_config
-    return Scenario(plant_overrides=_overrides(args.set), **given)
+    return Scenario(plant_overrides=parse_overrides(args.set), **given)
 
 
 def check_no_effect(args):

@@ -54,6 +54,7 @@ from damper_control.tools.scenario import build_road, load_scenario_plant, Scena
 from sim_plant.fused import figures_batch, fused_model, FusedModel
 from sim_plant.models import MODELS
 from sim_plant.road import gq
+from sim_plant.hardware import vehicle_figures
 from sim_plant.simulate import simulate_batch
 
 DEFAULT_DISCARD_S = 3.0
@@ -106,6 +107,9 @@ class CurveProblem:
     dt: time step (s); None takes the model's config value.
     discard_s: start-up transient left out of every figure (s); None takes the model's
     :data:`DISCARD_S_BY_MODEL` value.
+    plant_config: a plant parameter file in place of config/<model>.yaml (a vehicle
+    configuration: the damper map, valve and sensors in the loop, the sensor draws seeded
+    like the roads); plant_overrides: (dotted name, number) pairs, as ``--set``.
     """
 
     model: str = 'quarter_car'
@@ -116,6 +120,8 @@ class CurveProblem:
     road_seeds: Tuple[int, ...] = (1,)
     discard_s: Optional[float] = None
     dt: Optional[float] = None
+    plant_config: Optional[str] = None
+    plant_overrides: Tuple[Tuple[str, float], ...] = ()
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -263,6 +269,11 @@ class CurveEvaluator:
         relative (another order of summation; test_fused).
         """
         packed = np.ascontiguousarray(np.atleast_2d(packed), dtype=np.float64)
+        if not self.plant.hardware.ideal:
+            # A real damper and sensors: the compiled vehicle kernel (sim_plant.hardware).
+            return Figures(*vehicle_figures(self.plant, self.dt, self.roads,
+                                            self.problem.road_seeds, laws.CURVE, packed,
+                                            self.problem.discard_s))
         model = self.fused if self.fused is not None else _fused_model(self.plant, self.dt)
         n_drop = int(round(self.problem.discard_s / self.dt))
         n_p = packed.shape[0]
@@ -324,7 +335,9 @@ def build_evaluator(problem):
     for seed in problem.road_seeds:
         scn = Scenario(model=problem.model, strategy='curve', road='iso',
                        road_grade=problem.road_grade, speed_kmh=float(problem.speed_kmh),
-                       duration=float(problem.duration), seed=seed, dt=problem.dt)
+                       duration=float(problem.duration), seed=seed, dt=problem.dt,
+                       plant_config=problem.plant_config,
+                       plant_overrides=problem.plant_overrides)
         plant, scn = load_scenario_plant(scn)
         roads.append(build_road(scn, plant))
     roads = np.ascontiguousarray(np.stack(roads))

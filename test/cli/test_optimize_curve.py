@@ -200,6 +200,9 @@ def test_binding_travel_constraint(tmp_path, capsys):
     (['--max-tyre-load-rms', 'nan'], '--max-tyre-load-rms'),
     (['--spread-tol', '0'], '--spread-tol'),
     (['--polish', '1'], '--polish'),
+    (['--plant-config', 'none.yaml'], '--plant-config'),
+    (['--plant-config', 'config/truck_vehicle.yaml', '--set', 'damper.nothing=1'],
+     'damper.nothing'),
 ])
 def test_bad_arguments_fail_before_any_work(tmp_path, capsys, monkeypatch, extra, message):
     def no_work(*a, **k):
@@ -349,3 +352,25 @@ def test_speeds_bad_arguments_fail_before_any_work(tmp_path, capsys):
         rc, cap = _run(FAST + extra + ['--out', str(tmp_path / 's.yaml')], capsys)
         assert rc == 2 and msg in cap.err
         assert not (tmp_path / 's.yaml').exists()
+
+
+def test_plant_config_optimizes_on_the_vehicle_configuration(tmp_path, capsys):
+    # The cost of the curve written is the vehicle configuration's (the model comes from the
+    # file), not the ideal damper's; the provenance names the configuration and overrides.
+    from damper_control.core.paths import config_path
+    cfg = str(config_path('quarter_car_vehicle.yaml'))
+    out = tmp_path / 'qcv_D.yaml'
+    rc, cap = _run(FAST + ['--iterations', '1', '--plant-config', cfg, '--set',
+                           'damper.valve_time_constant=0.02', '--out', str(out)], capsys)
+    assert rc == 0, cap.err
+    curve, prov = curves.load_curve(str(out))
+    assert prov['plant_config'] == cfg and prov['model'] == 'quarter_car'
+    assert prov['plant_overrides'] == ['damper.valve_time_constant=0.02']
+    kw = dict(duration=6.0, discard_s=2.0, road_seeds=(1,))
+    x = np.asarray(curve.coefficients)[None, :]
+    real = ob.build_evaluator(ob.CurveProblem(
+        plant_config=cfg, plant_overrides=(('damper.valve_time_constant', 0.02),), **kw))
+    ideal = ob.build_evaluator(ob.CurveProblem(**kw))
+    best = prov['best_cost']
+    assert real.evaluate(x).comfort[0] == pytest.approx(best, rel=1e-12)
+    assert abs(ideal.evaluate(x).comfort[0] / best - 1) > 1e-4

@@ -88,8 +88,9 @@ def test_every_parameter_is_read_only_and_described(rig, param_probe):
     probe = param_probe(context=rig.ctx, executor=rig.ex)
     own = ('use_sim_time', 'start_type_description_service')  # rclpy's own, not the node's
     names = [n for n in probe.names('plant_node') if n not in own]
-    # 23 of the plant itself, the 3 real-time options, route (road-adaptive drives).
-    assert len(names) == 27
+    # 23 of the plant itself, the 3 real-time options, route (road-adaptive drives),
+    # plant_config (vehicle configurations).
+    assert len(names) == 28
     for name, d in probe.describe('plant_node', names).items():
         assert d.read_only, name
         assert d.description, name
