@@ -243,3 +243,54 @@ def test_run_scenario_takes_a_plant_config_and_keeps_its_metrics(tmp_path, capsy
                               'inproc', '--out', str(tmp_path / 'bag2')])
     assert code == 2 and not (tmp_path / 'bag2').exists()
     assert 'none.yaml' in capsys.readouterr().err
+
+
+def test_velocity_estimate_noise_of_quantized_noisy_positions_is_the_closed_form():
+    # At rest on a flat road the true v_d is 0: the estimate is the ADC's error (white noise
+    # sigma plus the quantization's q^2 / 12, dithered by that noise) through the Tustin
+    # differentiator H(z) = g (1 - z^-1) / (1 - a z^-1), g = 2 / (2 tau + T),
+    # a = (2 tau - T) / (2 tau + T), whose noise gain sum h_n^2 = g^2 2 / (1 + a)
+    # = 2 / (tau (2 tau + T)).
+    from damper_control.core.guard import VelocityEstimator
+    plant, dt = load_plant('quarter_car', path=config_path('quarter_car_vehicle.yaml'))
+    adc = plant.hardware.ride_height
+    n = 40000
+    st = make_stepper(plant, dt, np.zeros(n + 1), seed=3)
+    cutoff = 100.0
+    est = VelocityEstimator(1, cutoff)
+    v, out = np.empty(1), np.empty(n)
+    for k in range(n):
+        s = st.sample()
+        assert s.v_d is None
+        out[k] = est.update(s.deflection, k * 1_000_000, v)[0]
+        st.step([1.1])
+    tau = 1.0 / (2 * np.pi * cutoff)
+    sigma2 = adc.noise_std ** 2 + adc.resolution ** 2 / 12
+    expected = np.sqrt(sigma2 * 2 / (tau * (2 * tau + dt)))
+    assert np.std(out[100:]) == pytest.approx(expected, rel=0.03)
+    assert abs(np.mean(out[100:])) < 0.02 * expected
+
+
+def test_an_ideal_vehicle_file_writes_the_bag_of_the_model_file(tmp_path):
+    # The ideal configuration through the vehicle-configuration machinery (a file extending
+    # quarter_car.yaml with every hardware value at its ideal default) takes the ideal
+    # kernel: the same messages byte for byte; only the provenance names the file, and a
+    # run without plant_config has no such key (so today's bags keep their bytes).
+    import json
+    from damper_control.bag import BagReader
+    from damper_control.cli.run_scenario import run
+    cfg = _vehicle_file(tmp_path, 'quarter_car', damper={'map': '', 'command_delay': 0},
+                        sensors={'adc_bits': 0, 'ride_height_velocity': True})
+    base = Scenario(model='quarter_car', strategy='skyhook', duration=1.0, seed=2)
+    m0, _ = run(base, str(tmp_path / 'a'))
+    m1, _ = run(replace(base, plant_config=cfg), str(tmp_path / 'b'))
+    assert m0 == m1
+
+    def messages(path):
+        return [(m.topic, m.log_time_ns, m.data) for m in BagReader(path).messages()]
+    assert messages(tmp_path / 'a') == messages(tmp_path / 'b')
+
+    def scenario(path):
+        return json.loads(BagReader(path).metadata['custom_data']['damper_control.scenario'])
+    assert 'plant_config' not in scenario(tmp_path / 'a')
+    assert scenario(tmp_path / 'b')['plant_config'] == cfg
