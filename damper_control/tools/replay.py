@@ -15,6 +15,10 @@ guard's replay recipe says); commands leave through ``emit(stamp, out)``, and th
 decisions are the node's too. The watchdog runs on the bag's log times (the receive
 clock of a recording).
 
+With a damper map (a vehicle configuration: the bag's scenario names its ``plant_config``,
+whose damper has a map) the guard also makes the valve currents, and they are compared
+with the recorded ``/suspension/damper_current`` the same way (``max_current_diff``, A).
+
 Matching: a replayed command is paired with the recorded one of the same header stamp (the
 k-th of a stamp with the k-th); ``max_command_diff`` is the largest absolute difference
 over the paired ones, and the counts of unpaired ones on either side are reported apart.
@@ -99,6 +103,10 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=
                          'as it is now')
         else:
             notes.append(f'curve: {recorded_file} (as recorded)')
+    valve_map = _recorded_map(custom)
+    if valve_map:
+        values['damper_map'] = valve_map
+        notes.append(f"valve currents: damper map {valve_map} (the bag's plant_config)")
     if params_file is not None:
         try:
             params = curves.read_node_params(params_file, NODE_NAME)
@@ -122,6 +130,23 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=
     values['dampers'] = list(dampers)
     values.pop('_curve_id', None)
     return values, notes
+
+
+def _recorded_map(custom):
+    """Return the damper map file of the bag's plant_config ('' without one)."""
+    try:
+        scn = json.loads(custom.get('damper_control.scenario') or '{}')
+    except ValueError:
+        return ''
+    if not isinstance(scn, dict) or not scn.get('plant_config'):
+        return ''
+    from sim_plant.models import load_plant
+    try:
+        plant, _ = load_plant(scn.get('model', 'quarter_car'), path=scn['plant_config'],
+                              overrides=dict(scn.get('plant_overrides') or ()))
+    except (OSError, ValueError, TypeError) as exc:
+        raise ReplayError(f"the bag's plant_config cannot be read ({exc})") from None
+    return plant.hardware.map_file
 
 
 def _merge_curve(values, path):
@@ -164,11 +189,17 @@ class GuardEngine:
         try:
             law = guard.build_law(values)
             config = guard.GuardConfig.from_values(values)
+            valve = guard.build_valve(values)
         except ValueError as exc:
             raise ReplayError(f'the controller parameters: {exc}') from None
         self.names = law.dampers
-        self._guard = guard.SampleGuard(law, config, emit)
+        self._guard = guard.SampleGuard(law, config, emit, valve=valve)
         self._due = None
+
+    @property
+    def current(self):
+        """The valve currents of the command being emitted ``(m,)`` (None without a map)."""
+        return self._guard.current if self._guard.valve is not None else None
 
     @property
     def failsafe_entries(self):
@@ -216,7 +247,9 @@ class ReplayResult:
     ``names``: m dampers; ``max_command_diff`` (N s/m; NaN when nothing was paired);
     ``paired``, ``unpaired_recorded``, ``unpaired_replayed``: counts of the matching;
     ``failsafe_entries``; ``failsafe_samples``: per damper name, samples answered with
-    failsafe_c; ``values``: the controller's parameters; ``notes``: text.
+    failsafe_c; ``values``: the controller's parameters; ``notes``: text. With a damper
+    map ``currents`` ``(n, m)`` (A, the replayed valve currents) and ``max_current_diff``
+    against the recorded damper_current (A); None and NaN otherwise.
     """
 
     stamps: np.ndarray
@@ -230,11 +263,17 @@ class ReplayResult:
     failsafe_samples: dict
     values: dict
     notes: list
+    currents: np.ndarray = None
+    max_current_diff: float = math.nan
 
     def to_json(self):
         """Return the JSON report (a dict of plain types)."""
         diff = self.max_command_diff
+        extra = {} if self.currents is None else {
+            'max_current_diff': (None if math.isnan(self.max_current_diff)
+                                 else self.max_current_diff)}
         return {
+            **extra,
             'max_command_diff': None if math.isnan(diff) else diff,
             'commands': int(self.stamps.size),
             'failsafe_entries': int(self.failsafe_entries),
@@ -301,15 +340,21 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
     counts = reader.message_counts()
     replayed = _Rows(m, counts.get(topics.TOPIC_RIDE_HEIGHT))
     recorded = _Rows(m, counts.get(topics.TOPIC_DAMPING_CMD))
+    with_map = bool(values.get('damper_map'))
+    cur_replayed = _Rows(m, counts.get(topics.TOPIC_RIDE_HEIGHT)) if with_map else None
+    cur_recorded = _Rows(m, counts.get(topics.TOPIC_DAMPER_CURRENT)) if with_map else None
 
     def emit(stamp, out):
         replayed.add(stamp, out)
+        if cur_replayed is not None:
+            cur_replayed.add(stamp, eng.current)
         if on_message is not None:
             on_message(None, stamp, out)
 
     eng = (engine or GuardEngine)(values, emit)
     wanted = None if on_message is not None else (
-        topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD)
+        topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_BODY_MOTION, topics.TOPIC_DAMPING_CMD,
+        topics.TOPIC_DAMPER_CURRENT)
     for msg in reader.messages(wanted):
         if on_message is not None:
             on_message(msg)
@@ -332,15 +377,23 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             s = decode_joint_state(msg.data)
             order = _reorder(s.names, eng.names) if s.names else None
             recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
+        elif msg.topic == topics.TOPIC_DAMPER_CURRENT and cur_recorded is not None:
+            s = decode_joint_state(msg.data)
+            order = _reorder(s.names, eng.names) if s.names else None
+            cur_recorded.add(s.stamp_ns, s.effort if order is None else s.effort[order])
     stamps, commands = replayed.arrays()
     rec_stamps, rec_cmd = recorded.arrays()
     diff, paired, un_rec, un_rep = compare_commands(rec_stamps, rec_cmd, stamps, commands)
     if not rec_stamps.size:
         notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
+    currents, cur_diff = None, math.nan
+    if cur_replayed is not None:
+        cur_stamps, currents = cur_replayed.arrays()
+        cur_diff = compare_commands(*cur_recorded.arrays(), cur_stamps, currents)[0]
     return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
                         eng.failsafe_entries,
                         {n: int(k) for n, k in zip(dampers, eng.failsafe_samples)}, values,
-                        notes)
+                        notes, currents, cur_diff)
 
 
 def compare_commands(stamps_a, cmd_a, stamps_b, cmd_b):

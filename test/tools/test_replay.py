@@ -223,3 +223,19 @@ def test_a_run_with_injected_faults_replays_the_nodes_commands_and_failsafes(tmp
     assert res.failsafe_entries == entries
     # per damper: the samples the node answered with failsafe_c (the recording's count)
     assert res.failsafe_samples == {'qc': int(node_failsafe)}
+
+
+def test_a_vehicle_configuration_bag_replays_its_commands_and_valve_currents(tmp_path):
+    # A real damper, a position-only ADC sensor, noisy accelerometers: the guard replayed
+    # on the recorded (quantized) positions reproduces the coefficients and, through the
+    # map of the bag's plant_config, the recorded damper_current exactly.
+    from damper_control.core.paths import config_path
+    cfg = str(config_path('quarter_car_vehicle.yaml'))
+    path = _bag(tmp_path, 'vehicle', strategy='skyhook', plant_config=cfg)
+    res = replay.replay_bag(path)
+    assert res.paired == 1000 and res.max_command_diff == 0.0
+    assert res.currents.shape == (1000, 1) and res.max_current_diff == 0.0
+    assert any('valve currents' in n for n in res.notes)
+    assert res.to_json()['max_current_diff'] == 0.0
+    # Another law's currents are not the recording's (the comparison can fail).
+    assert replay.replay_bag(path, mode='passive').max_current_diff > 0.05
