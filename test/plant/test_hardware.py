@@ -294,3 +294,32 @@ def test_an_ideal_vehicle_file_writes_the_bag_of_the_model_file(tmp_path):
         return json.loads(BagReader(path).metadata['custom_data']['damper_control.scenario'])
     assert 'plant_config' not in scenario(tmp_path / 'a')
     assert scenario(tmp_path / 'b')['plant_config'] == cfg
+
+
+_PLAIN = '''
+import numpy as np, sys
+from damper_control.core.paths import config_path
+from damper_control.optim import objective as ob
+model = sys.argv[1]
+ev = ob.build_evaluator(ob.CurveProblem(
+    model=model, duration=0.3, discard_s=0.1,
+    plant_config=str(config_path(model + '_vehicle.yaml'))))
+lo, hi = ev.bounds
+f = ev.evaluate(np.random.default_rng(3).uniform(lo, hi, (3, lo.size)))
+print(repr([f.comfort.tolist(), f.travel_rms.tolist(), f.tyre_load_rms.tolist()]))
+'''
+
+
+@pytest.mark.parametrize('model', sorted(VEHICLES))
+def test_plain_python_runs_the_vehicle_kernel_to_the_same_bits(model):
+    # DAMPER_CONTROL_JIT=0 runs the compiled vehicle kernel's source as plain Python.
+    import os
+    import subprocess
+    import sys
+
+    def run(jit):
+        env = dict(os.environ, DAMPER_CONTROL_JIT=jit)
+        return subprocess.run([sys.executable, '-c', _PLAIN, model], env=env, check=True,
+                              capture_output=True, text=True, timeout=900).stdout
+    plain, jitted = run('0'), run('1')
+    assert plain.strip() and plain == jitted
