@@ -765,10 +765,12 @@ class ControllerNode(LifecycleNode):
             'failsafe_entries': str(g.failsafe_entries), 'latches': str(g.latches),
             'failsafe_dampers': ','.join(g.in_failsafe()),
             'failsafe_c': str(g.config.failsafe_c), 'last_fault': g.last_fault,
-            'damper_map': g.valve.map.name if g.valve is not None else '',
             'body_stale': str(g.body_stale), 'velocity_estimated': str(g.estimated),
             'curve_placeholder': 'true' if law.curve.identity == self._placeholder_id
             else 'false'})
+        if g.valve is not None:
+            out.update({'damper_map': g.valve.map.name,
+                        'failsafe_current': str(g.valve.failsafe_current)})
         road = self._road
         if road is not None:
             out.update({'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
