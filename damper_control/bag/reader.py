@@ -20,7 +20,7 @@ import yaml
 
 from damper_control.bag.cdr import decode_accel_stamped_batch, decode_joint_state_batch
 from damper_control.bag.topics import (ACCEL_STAMPED, JOINT_STATE, TOPIC_BODY_ACCEL,
-                                       TOPIC_DAMPING_CMD,
+                                       TOPIC_DAMPER_CURRENT, TOPIC_DAMPING_CMD,
                                        TOPIC_RIDE_HEIGHT)
 from damper_control.bag.format import (BagRecoveryWarning, MCAP_MAGIC, METADATA_FILE,
                                        METADATA_VERSION, ROS_DISTRO)
@@ -577,16 +577,21 @@ def read_series(bag_dir) -> dict:
     (damping_cmd effort, columns in ``names`` order), ``cmd_stamp_ns`` ``(n_c,)`` int64,
     ``cmd_t`` ``(n_c,)`` s; ``accel_linear``, ``accel_angular`` ``(k, 3)``, ``accel_t``
     ``(k,)`` s, ``accel_stamp_ns`` ``(k,)`` int64; ``complete`` (bool: no file was cut).
-    A field that is empty in every message comes out ``(n, 0)``.
+    A field that is empty in every message comes out ``(n, 0)``. A bag with valve currents
+    (``/suspension/damper_current``, a damper map) also gives ``current`` ``(n_i, m)`` (A,
+    columns in ``names`` order); other bags have no such key.
     """
     reader = bag_dir if isinstance(bag_dir, BagReader) else BagReader(bag_dir)
     expected = {TOPIC_RIDE_HEIGHT: JOINT_STATE, TOPIC_DAMPING_CMD: JOINT_STATE,
                 TOPIC_BODY_ACCEL: ACCEL_STAMPED}
+    if TOPIC_DAMPER_CURRENT in reader.topics:
+        expected[TOPIC_DAMPER_CURRENT] = JOINT_STATE
     counts = reader.message_counts()
     decoders = {topic: _Batches(topic, decode, counts.get(topic)) for topic, decode in (
         (TOPIC_RIDE_HEIGHT, decode_joint_state_batch),
         (TOPIC_DAMPING_CMD, decode_joint_state_batch),
-        (TOPIC_BODY_ACCEL, decode_accel_stamped_batch))}
+        (TOPIC_BODY_ACCEL, decode_accel_stamped_batch),
+        (TOPIC_DAMPER_CURRENT, decode_joint_state_batch)) if topic in expected}
     for topic, msg_type, _log, data in reader.messages(tuple(expected)):
         if msg_type != expected[topic]:
             raise ValueError(f'{topic} has type {msg_type}, expected {expected[topic]}')
@@ -615,7 +620,16 @@ def read_series(bag_dir) -> dict:
         command = np.empty((0, m))
     empty_m = np.empty((0, m))
     has_ride = bool(raw[TOPIC_RIDE_HEIGHT])
+    extra = {}
+    if TOPIC_DAMPER_CURRENT in decoders:
+        cur = decoders[TOPIC_DAMPER_CURRENT].result()
+        current = cur.effort if (cur.effort.shape[1] == m and sorted(cur.names)
+                                 == sorted(names)) else np.empty((0, m))
+        if current.size and cur.names != names:
+            current = current[:, [cur.names.index(n) for n in names]]
+        extra['current'] = current
     return {
+        **extra,
         't': ride.stamp_ns / 1e9, 't_ns': ride.stamp_ns, 'names': names,
         'position': ride.position if has_ride else empty_m,
         'velocity': ride.velocity if has_ride else empty_m,

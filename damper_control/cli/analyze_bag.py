@@ -86,6 +86,11 @@ def format_metrics(label, ctx, m):
             ('samples missing (gaps)', m.get('samples_missing'), 'd')]
     for name, v in (m.get('travel_rms') or {}).items():
         rows.append((f'travel RMS {name} (m)', v, '.5f'))
+    # The valve currents of a damper map (vehicle configurations) only.
+    rows.append(('valve current total variation (A/s)', m.get('current_total_variation_rate'),
+                 '.2f'))
+    for name, v in (m.get('current_mean') or {}).items():
+        rows.append((f'valve current mean {name} (A)', v, '.3f'))
     for name, v, spec in rows:
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')

@@ -35,7 +35,9 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
     factors); for the quarter car this is Wk on linear.z. Also ``wk_rms`` (heave only),
     ``rms``, ``vdv``, ``jerk_p2p``, ``duration_s``, ``samples``, ``travel_rms`` (deflection
     per damper, m), and the command's ``cmd_total_variation_rate`` (N s/m per s) and
-    ``cmd_switching_rate`` (1/s, needs ``c_limits = (c_min, c_max)``).
+    ``cmd_switching_rate`` (1/s, needs ``c_limits = (c_min, c_max)``). With valve currents
+    (series ``current``, a damper map) also ``current_mean`` (A, per damper) and
+    ``current_total_variation_rate`` (A/s).
     """
     t = np.asarray(series['accel_t'], dtype=np.float64)
     fs = sample_rate(t)
@@ -65,6 +67,11 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
         if c_limits is not None:
             out['cmd_switching_rate'] = float(np.mean(metrics.switching_rate(
                 cmd.T, fs, *c_limits)))
+    cur = np.asarray(series.get('current', np.empty((0, 0))), dtype=np.float64)
+    if cur.size:
+        out['current_mean'] = {n: float(v) for n, v in zip(names, np.mean(cur, axis=0))}
+        out['current_total_variation_rate'] = float(np.mean(metrics.total_variation_rate(
+            cur.T, fs)))
     return out
 
 

@@ -239,6 +239,16 @@ def test_run_scenario_takes_a_plant_config_and_keeps_its_metrics(tmp_path, capsy
     assert out['metrics']['jerk_p2p'] > 0 and out['metrics']['samples'] == 1000
     assert 0 < out['run']['v_estimate_rms_error'] < 1.0
     assert set(out['metrics']['travel_rms']) == {'cab_fl', 'cab_fr', 'cab_rl', 'cab_rr'}
+    # The valve currents are in the bag and analysed: read_series returns them as commanded.
+    from damper_control.bag import read_series
+    series = read_series(tmp_path / 'bag')
+    mp = load_plant('truck', path=cfg)[0].hardware.damper_map
+    assert series['current'].shape == (1000, 4)
+    assert np.all((series['current'] >= mp.current_min) & (series['current'] <= mp.current_max))
+    means = out['metrics']['current_mean']
+    np.testing.assert_allclose([means[n] for n in series['names']],
+                               series['current'].mean(axis=0), rtol=1e-12)
+    assert out['metrics']['current_total_variation_rate'] > 0
     code = run_scenario.main(['--plant-config', str(tmp_path / 'none.yaml'), '--transport',
                               'inproc', '--out', str(tmp_path / 'bag2')])
     assert code == 2 and not (tmp_path / 'bag2').exists()
