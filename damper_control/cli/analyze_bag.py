@@ -92,6 +92,11 @@ def format_metrics(label, ctx, m):
     for name, d in ((fs or {}).get('dampers') or {}).items():
         rows.append((f'failsafe time {name} (s, {d["entries"]} entries, now {d["stage"]})',
                      d['time_s'], '.3f'))
+    # The valve currents of a damper map (vehicle configurations) only.
+    rows.append(('valve current total variation (A/s)', m.get('current_total_variation_rate'),
+                 '.2f'))
+    for name, v in (m.get('current_mean') or {}).items():
+        rows.append((f'valve current mean {name} (A)', v, '.3f'))
     for name, v, spec in rows:
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')

@@ -293,3 +293,19 @@ def test_failsafe_time_of_a_run_with_injected_faults(tmp_path, capsys):
     capsys.readouterr()
     assert analyze_bag.main([str(clean), '--json']) == 0
     assert json.loads(capsys.readouterr().out)['failsafe']['dampers']['qc']['time_s'] == 0.0
+
+
+def test_a_vehicle_configuration_bag_replays_its_commands_and_valve_currents(tmp_path):
+    # A real damper, a position-only ADC sensor, noisy accelerometers: the guard replayed
+    # on the recorded (quantized) positions reproduces the coefficients and, through the
+    # map of the bag's plant_config, the recorded damper_current exactly.
+    from damper_control.core.paths import config_path
+    cfg = str(config_path('quarter_car_vehicle.yaml'))
+    path = _bag(tmp_path, 'vehicle', strategy='skyhook', plant_config=cfg)
+    res = replay.replay_bag(path)
+    assert res.paired == 1000 and res.max_command_diff == 0.0
+    assert res.currents.shape == (1000, 1) and res.max_current_diff == 0.0
+    assert any('valve currents' in n for n in res.notes)
+    assert res.to_json()['max_current_diff'] == 0.0
+    # Another law's currents are not the recording's (the comparison can fail).
+    assert replay.replay_bag(path, mode='passive').max_current_diff > 0.05
