@@ -18,7 +18,9 @@ tyre loads) is one stacked matrix, stored transposed so that its product with x 
 contiguous columns (SIMD over the rows), four states at a time; ``x' = A x + ...`` itself
 is never formed (the products ``C A``, ``C B`` are formed once when the model is built).
 The road's share of every row is the same for all particles: it is formed once per block
-of :data:`BLOCK` steps for the chunk. The chunks of particles run in parallel
+of :data:`BLOCK` steps for the chunk. The general step (:func:`_chunk`) computes per step
+only the rows the loop feeds back (v_d, v_d'); the figures' rows and the weighting filters
+run afterwards over the block's stored states, time innermost (same terms, same order). The chunks of particles run in parallel
 (``prange``), never the time steps. From :data:`MODAL_MIN_STATES` states (the truck's 24)
 the state is carried in a real modal basis ``x = T y`` where Phi is 2 x 2 blocks: the
 exact update costs 2 n multiply-adds instead of n^2, the outputs see ``C T``. The quarter
@@ -247,20 +249,18 @@ def _section(b0, b1, b2, a1, a2, y, z0, z1):
     return yo, b1 * y - a1 * yo + z1, b2 * y - a2 * yo
 
 
-@njit(inline='always')
-def _weigh(sos, a, n_sec, zi, y):
-    """One sample y through the sections of axis a (state zi (4, 2)); returns the output."""
-    for s in range(n_sec):
-        y, zi[s, 0], zi[s, 1] = _section(sos[a, s, 0], sos[a, s, 1], sos[a, s, 2],
-                                         sos[a, s, 4], sos[a, s, 5], y, zi[s, 0], zi[s, 1])
-    return y
-
-
 @njit
 def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min,
            c_max, alpha, c_ref, road, x0, c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl,
            out_sq_tyre):
     """Run the general step for particles p0..p1-1 over the whole road; write their sums.
+
+    Two passes per block of :data:`BLOCK` steps and particle. The step itself computes only
+    the rows the loop feeds back (v_d and its derivative), and keeps the state before each
+    update (``xs (nq, BLOCK)``) and the damper terms ``c v_d``; the figures' rows (body
+    axes, deflections, tyre loads) and the weighting filters then run over the block with
+    time innermost (contiguous, SIMD). Every row has the same terms in the same order as
+    in one pass, so the figures have the same bits.
 
     j0 = 0: the x part of z is in the stacked product (a dense Phi); j0 = n: the state is in
     a modal basis and Phi is 2 x 2 blocks, ``z[j] = blocks[j, 0] x[j] + blocks[j, 1]
@@ -275,6 +275,7 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
     n_p = p1 - p0
     iv = n              # rows of z: x part (n), v_d (m), x' projections (b + m), deflection
     ip = n + m          # (m), tyre load (r)
+    ivd = ip + b        # the v_d' rows among the projections
     idf = ip + b + m
     it = idf + m
     nq = mt.shape[0]    # n rounded up to a multiple of 4 (zero rows of mt, zero states)
@@ -294,52 +295,59 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
     c_app = np.empty(m)
     dc = np.empty(m)
     df = np.empty(m)
+    xs = np.zeros((nq, BLOCK))      # the state of every step of the block, time innermost
+    cv = np.zeros((m, BLOCK))       # c v_d of every step (the damper term of the body axes)
+    w = np.empty(BLOCK)
     for k0 in range(0, N, BLOCK):
         nb = min(BLOCK, N - k0)
         _road_block(g0, g1, mr, d_tyre, road, k0, nb, n, ip, it, U)
+        kd = max(0, n_drop - k0)    # first kept step of the block
         for p in range(n_p):
             pp = params[p0 + p]
             xp = x[p]
             cp = c_prev[p]
             for kk in range(nb):
-                k = k0 + kk
-                # 1. measure: every row needed of x, four states at a time (fewer passes
-                # over z; the sum is in another order than a plain loop, same terms).
-                for j in range(j0, rows):
+                for q in range(nq):
+                    xs[q, kk] = xp[q]
+                # 1. measure the fed-back rows: v_d and v_d', four states at a time (the
+                # same terms in the same order as every row of the figures below).
+                for j in range(j0, n):
+                    z[j] = U[kk, j]
+                for j in range(iv, ip):
+                    z[j] = U[kk, j]
+                for j in range(ivd, idf):
                     z[j] = U[kk, j]
                 for q in range(0, nq, 4):
                     xa = xp[q]
                     xb = xp[q + 1]
                     xc = xp[q + 2]
                     xd = xp[q + 3]
-                    for j in range(j0, rows):
+                    for j in range(j0, n):
+                        z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
+                                 + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
+                    for j in range(iv, ip):
+                        z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
+                                 + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
+                    for j in range(ivd, idf):
                         z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
                                  + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
                 for j in range(j0):
                     z[j] = U[kk, j] + (blocks[j, 0] * xp[j] + blocks[j, 1] * xp[j ^ 1])
-                for j in range(b + m):
+                for i in range(m):
+                    cv[i, kk] = cp[i] * z[iv + i]
+                for j in range(m):
                     s = 0.0
                     for i in range(m):
-                        s += mf[j, i] * (cp[i] * z[iv + i])
-                    z[ip + j] += s
+                        s += mf[b + j, i] * cv[i, kk]
+                    z[ivd + j] += s
                 # 2. the law and the actuator lag.
                 for i in range(m):
                     c = laws.command(law, pp, z[iv + i], 0.0, 0.0, 0.0, c_min, c_max)
                     c_app[i] = cp[i] + alpha * (c - cp[i])
                     dc[i] = (c_app[i] - cp[i]) * z[iv + i]
-                # Figures of sample k.
-                for a in range(b):
-                    y = _weigh(sos, a, n_sec[a], zi[p, a], z[ip + a])
-                    if k >= n_drop:
-                        sq_a[p, a] += y * y
-                if k >= n_drop:
-                    for i in range(m):
-                        sq_d[p, i] += z[idf + i] * z[idf + i]
-                    for i in range(r):
-                        sq_t[p, i] += z[it + i] * z[it + i]
                 # 3. advance: mid-step v_d with the new force, held force, exact part.
                 for i in range(m):
-                    dv = z[ip + b + i]
+                    dv = z[ivd + i]
                     for q in range(m):
                         dv += mf[b + i, q] * dc[q]
                     df[i] = (c_app[i] - c_ref[i]) * (z[iv + i] + 0.5 * dt * dv)
@@ -351,6 +359,52 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
                     xp[j] = z[j]
                 for i in range(m):
                     cp[i] = c_app[i]
+            # 4. the figures of the block's samples: each row over time, then its filter.
+            for j in range(ip, rows):
+                if ivd <= j < idf:
+                    continue
+                for kk in range(nb):
+                    w[kk] = U[kk, j]
+                for q in range(0, nq, 4):
+                    ma = mt[q, j]
+                    mb = mt[q + 1, j]
+                    mc = mt[q + 2, j]
+                    md = mt[q + 3, j]
+                    xa = xs[q]
+                    xb = xs[q + 1]
+                    xc = xs[q + 2]
+                    xd = xs[q + 3]
+                    for kk in range(nb):
+                        w[kk] += (ma * xa[kk] + mb * xb[kk]) + (mc * xc[kk] + md * xd[kk])
+                if j < ivd:
+                    a = j - ip
+                    for kk in range(nb):
+                        s = 0.0
+                        for i in range(m):
+                            s += mf[a, i] * cv[i, kk]
+                        w[kk] += s
+                    zs = zi[p, a]
+                    for kk in range(nb):
+                        y = w[kk]
+                        for s_ in range(n_sec[a]):
+                            y, zs[s_, 0], zs[s_, 1] = _section(
+                                sos[a, s_, 0], sos[a, s_, 1], sos[a, s_, 2], sos[a, s_, 4],
+                                sos[a, s_, 5], y, zs[s_, 0], zs[s_, 1])
+                        w[kk] = y
+                    acc = sq_a[p, a]
+                    for kk in range(kd, nb):
+                        acc += w[kk] * w[kk]
+                    sq_a[p, a] = acc
+                elif j < it:
+                    acc = sq_d[p, j - idf]
+                    for kk in range(kd, nb):
+                        acc += w[kk] * w[kk]
+                    sq_d[p, j - idf] = acc
+                else:
+                    acc = sq_t[p, j - it]
+                    for kk in range(kd, nb):
+                        acc += w[kk] * w[kk]
+                    sq_t[p, j - it] = acc
     for p in range(n_p):
         for a in range(b):
             out_sq_axes[p0 + p, a] = sq_a[p, a]
@@ -413,7 +467,7 @@ def _chunk_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max,
                 c = laws.command(law, pp, v, 0.0, 0.0, 0.0, c_min, c_max)
                 ca = cp + alpha * (c - cp)
                 dc = (ca - cp) * v
-                # Wk: the four sections of _weigh, written out.
+                # Wk: the four sections of _section, written out.
                 y, z00, z01 = _section(b00, b01, b02, a01, a02, acc, z00, z01)
                 y, z10, z11 = _section(b10, b11, b12, a11, a12, y, z10, z11)
                 y, z20, z21 = _section(b20, b21, b22, a21, a22, y, z20, z21)
