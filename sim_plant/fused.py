@@ -12,21 +12,21 @@ every sample into running sums on the fly, so nothing of size N is ever stored:
 - the damper deflections and dynamic tyre loads are squared and summed over the same
   samples.
 
-Layout for speed. Every row of the step that is linear in the state (the exact update
-``Phi x``, v_d, the projections of x' on the body axes and on v_d, the deflections, the
-tyre loads) is one stacked matrix, stored transposed so that its product with x runs down
-contiguous columns (SIMD over the rows), four states at a time; ``x' = A x + ...`` itself
-is never formed (the products ``C A``, ``C B`` are formed once when the model is built).
-The road's share of every row is the same for all particles: it is formed once per block
-of :data:`BLOCK` steps for the chunk. The general step (:func:`_chunk`) computes per step
-only the rows the loop feeds back (v_d, v_d'); the figures' rows and the weighting filters
-run afterwards over the block's stored states, time innermost (same terms, same order). The chunks of particles run in parallel
-(``prange``), never the time steps. From :data:`MODAL_MIN_STATES` states (the truck's 24)
-the state is carried in a real modal basis ``x = T y`` where Phi is 2 x 2 blocks: the
-exact update costs 2 n multiply-adds instead of n^2, the outputs see ``C T``. The quarter
-car (4 states, 1 damper, 1 road input, Wk) has a fast path with everything in registers,
-the same terms in the same order (:func:`_chunk_1111`; test_fused holds it to the general
-step bit for bit).
+Layout for speed. Every row of the step that is linear in the state (the exact update ``Phi
+x``, v_d, the projections of x' on the body axes and on v_d, the deflections, the tyre
+loads) is one stacked matrix, stored transposed so that its product with x runs down
+contiguous columns (SIMD over the rows), four states at a time; ``x' = A x + ...`` itself is
+never formed (the products ``C A``, ``C B`` are formed once when the model is built). The
+road's share of every row is the same for all particles: it is formed once per block of
+:data:`BLOCK` steps for the chunk. The general step (:func:`_chunk`) computes per step only
+the rows the loop feeds back (v_d, v_d'); the figures' rows and the weighting filters run
+afterwards over the block's stored states, time innermost (same terms, same order). The
+chunks of particles run in parallel (``prange``), never the time steps. From
+:data:`MODAL_MIN_STATES` states (the truck's 24) the state is carried in a real modal basis
+``x = T y`` where Phi is 2 x 2 blocks: the exact update costs 2 n multiply-adds instead of
+n^2, the outputs see ``C T``. The quarter car (4 states, 1 damper, 1 road input, Wk) has a
+fast path with everything in registers, the same terms in the same order
+(:func:`_chunk_1111`; test_fused holds it to the general step bit for bit).
 
 Exactness. The arithmetic is the batch kernel's up to the order of summation (the products
 above, the four-state blocks, the road input summed apart; for the truck the modal basis,
