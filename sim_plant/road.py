@@ -10,6 +10,7 @@ Roads are returned as one track ``(n_steps,)``; :func:`sample_delayed` lets seve
 sample the same track with delays (rear axles), from a track generated with a pre-roll.
 """
 
+import copy
 from dataclasses import dataclass
 import math
 
@@ -60,6 +61,35 @@ def white_noise_road(grade, speed, duration, dt, rng, params=RoadParams(), pre_r
     With ``stationary_start`` the first height is drawn from the stationary distribution
     (no start-up transient in the road); otherwise the road starts at 0.
     """
+    n, pieces = white_noise_pieces(grade, speed, duration, dt, rng, params, pre_roll,
+                                   stationary_start, piece=None)
+    return next(pieces)
+
+
+# Normals drawn at once where a stream is only moved on (bounded memory, same position).
+SKIP_PIECE = 1 << 16
+
+
+def skip_normals(rng, count):
+    """Move ``rng`` on by ``count`` standard normals, drawn in pieces and dropped.
+
+    A Generator fills ``standard_normal(k)`` one value after the other and keeps nothing
+    between calls, so pieces leave it where one draw of ``count`` would.
+    """
+    for a in range(0, count, SKIP_PIECE):
+        rng.standard_normal(min(SKIP_PIECE, count - a))
+
+
+def white_noise_pieces(grade, speed, duration, dt, rng, params=RoadParams(), pre_roll=0.0,
+                       stationary_start=True, piece=1 << 14):
+    """:func:`white_noise_road` made piece by piece: ``-> (n, iterator of pieces)``.
+
+    The pieces (of ``piece`` samples, the last shorter; None: one piece) joined are
+    :func:`white_noise_road`'s n samples bit for bit, and ``rng`` is left where it leaves
+    it (the next track draws on from there) before the first piece is asked for. The
+    height z[0] is drawn after the n - 1 noise samples (as the whole draw does): the
+    noise is drawn from a copy of ``rng``, which is moved past them once to reach it.
+    """
     if not isinstance(rng, np.random.Generator):
         raise TypeError('rng must be a numpy.random.Generator')
     if not (speed > 0 and duration > 0 and dt > 0 and pre_roll >= 0):
@@ -71,16 +101,38 @@ def white_noise_road(grade, speed, duration, dt, rng, params=RoadParams(), pre_r
     b = 2.0 * math.pi * params.n0 * math.sqrt(g * speed)
     phi = math.exp(-a * dt)
     gain = b * (1.0 - phi) / a
-    w = rng.standard_normal(n - 1) * math.sqrt(1.0 / (2.0 * dt))
-    z = np.empty(n)
-    z[0] = rng.standard_normal() * stationary_rms(grade, params) if stationary_start else 0.0
-    _ar1(z, w * gain, phi)
-    return z
+    noise = copy.deepcopy(rng)
+    skip_normals(rng, n - 1)
+    z0 = rng.standard_normal() * stationary_rms(grade, params) if stationary_start else 0.0
+    return n, _ar1_pieces(noise, n, z0, gain, phi, math.sqrt(1.0 / (2.0 * dt)),
+                          n if piece is None else int(piece))
+
+
+def _ar1_pieces(noise, n, z0, gain, phi, scale, piece):
+    # Pieces of z[k+1] = phi z[k] + gain w[k]; each filter run starts from the last height.
+    last = None
+    for k0 in range(0, n, piece):
+        k1 = min(n, k0 + piece)
+        lead = 1 if k0 == 0 else 0
+        z = np.empty(k1 - k0)
+        if lead:
+            z[0] = z0
+            last = z0
+        w = noise.standard_normal(k1 - k0 - lead) * scale
+        _ar1_from(z[lead:], w * gain, phi, last)
+        last = z[-1]
+        yield z
 
 
 def _ar1(z, drive, phi):
     # z[k+1] = phi z[k] + drive[k], in place, as a one-pole IIR filter.
-    z[1:], _ = lfilter([1.0], [1.0, -phi], drive, zi=[phi * z[0]])
+    _ar1_from(z[1:], drive, phi, z[0])
+
+
+def _ar1_from(out, drive, phi, z_last):
+    # out[k] = phi out[k-1] + drive[k] from out[-1] = z_last: the filter's state is phi z_last.
+    if out.size:
+        out[:], _ = lfilter([1.0], [1.0, -phi], drive, zi=[phi * z_last])
 
 
 def sample_delayed(track, delays, dt, pre_roll):

@@ -60,7 +60,7 @@ def run_custom_data(run):
 
 def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID):
     """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
-    return write_parts_bag(out_dir, run, [run.result], overwrite=overwrite, frame_id=frame_id)
+    return write_parts_bag(out_dir, run, run.parts(), overwrite=overwrite, frame_id=frame_id)
 
 
 def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id=topics.FRAME_ID,
@@ -78,13 +78,14 @@ def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id
 
 def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRAME_ID,
                     series=False):
-    """Write consecutive result parts (an iterable of SimResult, P = 1) of ``run`` as one bag.
+    """Write consecutive parts of ``run`` as one bag.
 
-    ``run`` gives the scenario, plant, description and sensor noise (InprocRun or
-    InprocStream); each part's samples are written as they come. If a part fails (or
-    Ctrl-C), the unfinished bag is removed: no half file. With ``series`` also returns
-    what :func:`damper_control.bag.read_series` would read back from the bag for the
-    metrics (t, names, position, velocity, command, accel_*: the same values, about 100
+    ``parts``: an iterable of ``(SimResult (P = 1), v_noise (n, m), p_noise (n, m))``, the
+    sensor noise of the part's samples; ``run`` gives the scenario, plant, description and
+    length (InprocRun or InprocStream); each part's samples are written as they come. If a
+    part fails (or Ctrl-C), the unfinished bag is removed: no half file. With ``series``
+    also returns what :func:`damper_control.bag.read_series` would read back from the bag
+    for the metrics (t, names, position, velocity, command, accel_*: the same values, about 100
     bytes per truck sample instead of the messages): ``-> (path, series)``.
     """
     try:
@@ -104,7 +105,7 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
     motion = msg_codec.JointStateEncoder(frame_id, topics.body_motion_names(names),
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
-    n_all = run.v_noise.shape[0]
+    n_all = run.n_steps
     m = plant.n_dampers
     keep = {'position': np.empty((n_all, m)), 'velocity': np.empty((n_all, m)),
             'command': np.empty((n_all, m)), 'accel_linear': np.zeros((n_all, 3)),
@@ -113,11 +114,11 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series):
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
         k0 = 0
-        for res in parts:
+        for res, v_noise, p_noise in parts:
             n = res.t.shape[0]
             dt_ns = int(round(res.dt * 1e9))
-            defl = res.deflection[0] + run.p_noise[k0:k0 + n]
-            v_d = res.v_d[0] + run.v_noise[k0:k0 + n]
+            defl = res.deflection[0] + p_noise
+            v_d = res.v_d[0] + v_noise
             cmd = res.command[0]
             acc = res.body_accel[0]
             xs, xds = res.x[0], res.xdot[0]

@@ -5,6 +5,7 @@ its road realization, :func:`strategy_law` its control law, :func:`run_inproc` r
 this process with the batched kernel (the same step the DDS nodes use).
 """
 
+import copy
 from dataclasses import dataclass, replace
 import math
 import numbers
@@ -308,23 +309,79 @@ def build_road(scn, plant):
     n_steps = int(round(scn.duration / scn.dt))
     if scn.route is not None:
         return _route_road(scn, plant, n_steps)
+    if scn.road != 'sweep':
+        return RoadParts(scn, plant, piece=None).rows(0, n_steps)
     delays = [d / scn.speed for d in plant.road_delays]
     pre = max(delays)
-    rng = np.random.default_rng(scn.seed)
-    if scn.road == 'sweep':
-        sweep = np.concatenate((np.zeros(int(round(pre / scn.dt))), roads.sine_sweep(
-            scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end, scn.duration, scn.dt)))
+    sweep = np.concatenate((np.zeros(int(round(pre / scn.dt))), roads.sine_sweep(
+        scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end, scn.duration, scn.dt)))
     wheels = np.empty((n_steps + 1, plant.n_road))
     for index in range(plant.n_tracks):
-        if scn.road == 'sweep':
-            track = sweep
-        else:
-            track = roads.white_noise_road(scn.road_grade, scn.speed, scn.duration, scn.dt,
-                                           rng, plant.road, pre)
         cols = [i for i, t in enumerate(plant.road_tracks) if t == index]
-        wheels[:, cols] = roads.sample_delayed(track, [delays[i] for i in cols], scn.dt,
+        wheels[:, cols] = roads.sample_delayed(sweep, [delays[i] for i in cols], scn.dt,
                                                pre)[:n_steps + 1]
     return wheels
+
+
+class RoadParts:
+    """A scenario's road made part by part: ``rows(k0, k1) -> (k1 - k0 + 1, r)`` heights.
+
+    The rows k0..k1 (inclusive) of :func:`build_road`, bit for bit, for calls with k0 never
+    decreasing (the parts of a run in order; one part's last row is the next one's first).
+    An ISO road's tracks are drawn in pieces of ``piece`` samples
+    (:func:`sim_plant.road.white_noise_pieces`, None: whole) and only the samples still
+    ahead of the last delayed wheel are kept, so the memory does not grow with the run. A
+    sweep or a route road is built whole (:func:`build_road`) and sliced.
+    """
+
+    def __init__(self, scn, plant, piece=None):
+        self.n_steps = int(round(scn.duration / scn.dt))
+        self._whole = None
+        if scn.route is not None or scn.road == 'sweep':
+            self._whole = build_road(scn, plant)
+            return
+        delays = [d / scn.speed for d in plant.road_delays]
+        pre = max(delays)
+        self._n_pre = int(round(pre / scn.dt))
+        # Per road input: its track and the samples it lags the front axle (as
+        # sim_plant.road.sample_delayed rounds them).
+        self._cols = [(t, int(round(d / scn.dt))) for d, t in zip(delays, plant.road_tracks)]
+        rng = np.random.default_rng(scn.seed)
+        self._tracks = []
+        for _ in range(plant.n_tracks):
+            # Tracks drawn one after the other from one generator, as build_road draws them.
+            _, pieces = roads.white_noise_pieces(scn.road_grade, scn.speed, scn.duration,
+                                                 scn.dt, rng, plant.road, pre, piece=piece)
+            self._tracks.append([pieces, np.empty(0), 0])   # pieces, held samples, first
+        self._k0 = 0
+
+    def rows(self, k0, k1):
+        """Road rows k0..k1 inclusive ``(k1 - k0 + 1, r)``; k0 never below the last call's."""
+        if not 0 <= k0 <= k1 <= self.n_steps:
+            raise ValueError(f'rows {k0}..{k1}: expected 0 <= k0 <= k1 <= {self.n_steps}')
+        if self._whole is not None:
+            return self._whole[k0:k1 + 1].copy()
+        if k0 < self._k0:
+            raise ValueError(f'rows from {k0}: the road is made in order, already past '
+                             f'{self._k0}')
+        self._k0 = k0
+        out = np.empty((k1 - k0 + 1, len(self._cols)))
+        lag = {}
+        for t, s in self._cols:
+            lag[t] = max(lag.get(t, 0), s)
+        for t, track in enumerate(self._tracks):
+            # Track samples n_pre - lag + k0 .. n_pre + k1 are needed now, none before later.
+            lo, hi = self._n_pre - lag.get(t, 0) + k0, self._n_pre + k1
+            pieces, held, first = track
+            while first + held.size <= hi:
+                held = np.concatenate((held, next(pieces)))
+            held, first = held[lo - first:], lo
+            track[1], track[2] = held, first
+        for i, (t, s) in enumerate(self._cols):
+            held, first = self._tracks[t][1], self._tracks[t][2]
+            a = self._n_pre - s + k0 - first
+            out[:, i] = held[a:a + k1 - k0 + 1]
+        return out
 
 
 def _route_road(scn, plant, n_steps):
@@ -355,13 +412,39 @@ def sensor_noise(scn, plant, n_steps):
     """Return ride-height sensor noise ``(n_steps, m)`` for velocity and position (zeros if off).
 
     Drawn from a generator seeded by (seed, 1) so that the road stays the same with or
-    without noise.
+    without noise: all the velocity noise first, then all the position noise.
     """
-    m = plant.n_dampers
-    rng = np.random.default_rng([scn.seed, 1])
-    v = rng.standard_normal((n_steps, m)) * plant.velocity_noise_std
-    p = rng.standard_normal((n_steps, m)) * plant.position_noise_std
-    return v, p
+    return NoiseParts(scn, plant, n_steps).window(0, n_steps)
+
+
+class NoiseParts:
+    """:func:`sensor_noise` made part by part: ``window(k0, k1) -> (v, p)``, each (k1 - k0, m).
+
+    Windows in order (k0 the last window's k1), bit for bit the rows k0..k1-1 of the whole
+    draw: ``standard_normal((k, m))`` fills row after row, so the velocity noise is drawn
+    on from a copy of the generator, and the position noise from the generator moved past
+    the N m velocity values (:func:`sim_plant.road.skip_normals`).
+    """
+
+    def __init__(self, scn, plant, n_steps):
+        self.n_steps = int(n_steps)
+        self._std = (plant.velocity_noise_std, plant.position_noise_std)
+        self._m = plant.n_dampers
+        rng = np.random.default_rng([scn.seed, 1])
+        self._v = copy.deepcopy(rng)
+        roads.skip_normals(rng, self.n_steps * self._m)
+        self._p = rng
+        self._k = 0
+
+    def window(self, k0, k1):
+        """Velocity and position noise of samples k0..k1-1: ``-> ((k, m), (k, m))``."""
+        if k0 != self._k or not k0 <= k1 <= self.n_steps:
+            raise ValueError(f'noise window {k0}..{k1}: expected {self._k}..(<= '
+                             f'{self.n_steps}), in order')
+        self._k = k1
+        shape = (k1 - k0, self._m)
+        return (self._v.standard_normal(shape) * self._std[0],
+                self._p.standard_normal(shape) * self._std[1])
 
 
 @dataclass(frozen=True)
@@ -381,6 +464,15 @@ class InprocRun:
     v_noise: np.ndarray
     p_noise: np.ndarray
 
+    @property
+    def n_steps(self):
+        """Number of samples N of the run."""
+        return self.v_noise.shape[0]
+
+    def parts(self):
+        """Yield the run as its one part ``(result, v_noise, p_noise)`` (InprocStream.parts)."""
+        yield self.result, self.v_noise, self.p_noise
+
 
 def reference_for(plant, law, params):
     """c_ref (1, m) of the exact part: the passive value itself, else mid-range.
@@ -397,10 +489,10 @@ CHUNK_STEPS = 1 << 14
 
 @dataclass(frozen=True)
 class InprocStream:
-    """A run prepared to be simulated in parts (:meth:`parts`): everything but the series.
+    """A run prepared to be simulated in parts (:meth:`parts`): the scenario, plant and law.
 
-    The filled scenario, its plant and law, its road ``(N + 1, r)`` and the sensor noise
-    the law sees (v_noise, p_noise: (N, m)).
+    Nothing of the run's length is held: each part's road and sensor noise are made as
+    it is simulated (:class:`RoadParts`, :class:`NoiseParts`).
     """
 
     scenario: Scenario
@@ -408,53 +500,57 @@ class InprocStream:
     law: int
     params: np.ndarray
     description: dict
-    road: np.ndarray
-    v_noise: np.ndarray
-    p_noise: np.ndarray
 
     @property
     def n_steps(self):
         """Number of samples N of the run."""
-        return self.road.shape[0] - 1
+        return n_steps_of(self.scenario)
 
-    def simulate(self, k0=0, k1=None, x0=None, c0=None):
-        """Simulate samples k0..k1-1 from x0, c0 (None: the run's start): ``-> SimResult``."""
-        k1 = self.n_steps if k1 is None else k1
-        return simulate_batch(self.plant, self.scenario.dt, self.road[k0:k1 + 1], self.law,
-                              self.params[None, :], v_noise=self.v_noise[k0:k1],
+    def simulate(self, road, v_noise, k0=0, x0=None, c0=None):
+        """Simulate from sample k0 on the road rows ``(k + 1, r)``: ``-> SimResult``.
+
+        v_noise ``(k, m)``; x0, c0: the state and damping at k0 (None: the run's start).
+        """
+        return simulate_batch(self.plant, self.scenario.dt, road, self.law,
+                              self.params[None, :], v_noise=v_noise,
                               c_ref=reference_for(self.plant, self.law, self.params), x0=x0,
                               c0=c0, k0=k0)
 
     def parts(self, n_steps=CHUNK_STEPS):
-        """Yield the run as consecutive :class:`SimResult` parts of at most n_steps samples.
+        """Yield the run as consecutive parts ``(SimResult, v_noise, p_noise)`` of <= n_steps.
 
-        Each part starts where the last ended (state and damping in effect), so the parts
-        are the single pass's series cut up, bit for bit; only one part is held at a time.
+        Each part starts where the last ended (state and damping in effect) on the road and
+        noise the single pass draws, so the parts are the single pass's series cut up, bit
+        for bit; only one part (and the road's pre-roll) is held at a time.
         """
         if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 1:
             raise ValueError(f'n_steps: expected an integer >= 1, got {n_steps!r}')
+        road = RoadParts(self.scenario, self.plant, piece=n_steps)
+        noise = NoiseParts(self.scenario, self.plant, self.n_steps)
         x0 = c0 = None
         for k0 in range(0, self.n_steps, n_steps):
-            res = self.simulate(k0, min(self.n_steps, k0 + n_steps), x0, c0)
+            k1 = min(self.n_steps, k0 + n_steps)
+            v_noise, p_noise = noise.window(k0, k1)
+            res = self.simulate(road.rows(k0, k1), v_noise, k0, x0, c0)
             x0, c0 = res.x_end[0], res.applied_end[0]
-            yield res
+            yield res, v_noise, p_noise
 
 
 def prepare_inproc(scn):
-    """Build plant, law, road and noise of a scenario: ``-> InprocStream``."""
+    """Load the plant and law of a scenario: ``-> InprocStream``."""
     plant, scn = load_scenario_plant(scn)
     law, params, desc = strategy_law(scn, plant)
-    z = build_road(scn, plant)
-    v_noise, p_noise = sensor_noise(scn, plant, z.shape[0] - 1)
-    return InprocStream(scn, plant, law, params, desc, z, v_noise, p_noise)
+    return InprocStream(scn, plant, law, params, desc)
 
 
 def run_inproc(scn):
     """Run a scenario in this process with the batched kernel, in one pass: ``-> InprocRun``.
 
-    Holds the whole series; :func:`prepare_inproc` and :meth:`InprocStream.parts` run it
-    in parts of bounded size with the same bits.
+    Holds the whole series, road and noise; :func:`prepare_inproc` and
+    :meth:`InprocStream.parts` run it in parts of bounded size with the same bits.
     """
     st = prepare_inproc(scn)
-    return InprocRun(st.scenario, st.plant, st.law, st.params, st.description, st.simulate(),
-                     st.v_noise, st.p_noise)
+    z = build_road(st.scenario, st.plant)
+    v_noise, p_noise = sensor_noise(st.scenario, st.plant, z.shape[0] - 1)
+    return InprocRun(st.scenario, st.plant, st.law, st.params, st.description,
+                     st.simulate(z, v_noise), v_noise, p_noise)

@@ -23,7 +23,10 @@ def _files(path):
     Scenario(duration=3.0, seed=5, plant_overrides=(('quarter_car.velocity_noise_std', 0.01),
                                                     ('quarter_car.position_noise_std', 1e-4))),
     Scenario(model='truck', strategy='skyhook', duration=1.5, seed=2),
-], ids=['quarter_car_curve_noisy', 'truck_skyhook'])
+    # Two tracks drawn from one generator, rear axles on the pre-roll, noise on four dampers.
+    Scenario(model='truck', duration=2.0, seed=3, plant_overrides=(
+        ('truck.velocity_noise_std', 0.01), ('truck.position_noise_std', 1e-4))),
+], ids=['quarter_car_curve_noisy', 'truck_skyhook', 'truck_curve_noisy'])
 def test_parts_give_the_single_pass_bag_and_metrics(tmp_path, scn):
     # The same directory name: the MCAP file is named after it.
     single = tmp_path / 'single' / 'bag'
@@ -63,3 +66,42 @@ def test_a_failing_part_leaves_no_half_bag(tmp_path):
     assert not out.exists()
     with pytest.raises(ValueError, match='n_steps'):
         next(stream.parts(0))
+
+
+@pytest.mark.parametrize('piece', [1, 97, 4096, None])
+def test_road_pieces_are_the_whole_draw_of_the_stream(piece):
+    # The draw order of eq. 4's road: n - 1 noise samples, then the start height, from one
+    # generator; the recurrence z[k+1] = phi z[k] + gain w[k] is exact per step.
+    from sim_plant import road
+    dt, speed, n = 0.001, 13.0, 3001
+    n_out, pieces = road.white_noise_pieces('C', speed, (n - 1) * dt, dt,
+                                            np.random.default_rng(9), piece=piece)
+    got = np.concatenate(list(pieces))
+    ref_rng = np.random.default_rng(9)
+    w = ref_rng.standard_normal(n - 1) * np.sqrt(1.0 / (2.0 * dt))
+    z = np.empty(n)
+    z[0] = ref_rng.standard_normal() * road.stationary_rms('C')
+    a = 2.0 * np.pi * 0.011 * speed
+    phi = np.exp(-a * dt)
+    gain = 2.0 * np.pi * 0.1 * np.sqrt(road.gq('C') * speed) * (1.0 - phi) / a
+    drive = w * gain
+    for k in range(n - 1):
+        z[k + 1] = drive[k] + phi * z[k]
+    assert n_out == n and got.tobytes() == z.tobytes()
+
+
+def test_noise_and_road_parts_in_order_only():
+    from damper_control.tools.scenario import (build_road, load_scenario_plant, NoiseParts,
+                                               RoadParts, sensor_noise)
+    plant, scn = load_scenario_plant(Scenario(model='truck', duration=1.0, seed=4))
+    whole = build_road(scn, plant)
+    v_whole, p_whole = sensor_noise(scn, plant, 1000)
+    rp, npn = RoadParts(scn, plant, piece=64), NoiseParts(scn, plant, 1000)
+    assert rp.rows(0, 300).tobytes() == whole[:301].tobytes()
+    assert rp.rows(300, 1000).tobytes() == whole[300:].tobytes()
+    v, p = npn.window(0, 10)
+    assert v.tobytes() == v_whole[:10].tobytes() and p.tobytes() == p_whole[:10].tobytes()
+    with pytest.raises(ValueError, match='in order'):
+        rp.rows(0, 5)
+    with pytest.raises(ValueError, match='in order'):
+        npn.window(0, 10)
