@@ -57,7 +57,7 @@ def same_bag(a, b):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument('--model', default='truck')
-    p.add_argument('--minutes', default='1,10', help='comma-separated durations (min)')
+    p.add_argument('--minutes', default='1,10,60', help='comma-separated durations (min)')
     p.add_argument('--single', default='1,10', help='durations also run in one pass')
     args = p.parse_args(argv)
     minutes = [float(m) for m in args.minutes.split(',') if m]

@@ -1,6 +1,6 @@
 """Bench: optimize_curve at the paper's budget, the three forms (Fig. 6), what the curve gains.
 
-Parts (``--part``, default all):
+Parts (``--part``, default all but ``set``):
 
 full         the kernels first: compile time (empty cache, then cached), ns per
              particle-step of today's series kernel + metrics beside the fused kernel, and
@@ -8,6 +8,9 @@ full         the kernels first: compile time (empty cache, then cached), ns per
              run; then the paper's full budget through the tool (500 iterations x 10
              particles x 50 s at 1 kHz, class D, 50 km/h) for the quarter car (target 5 s)
              and the truck (target 30 s);
+set          a truck curve set of 16 cells through the tool (``optimize_curve --grades
+             B,C,D,E --speeds 30,50,70,90``, the paper's budget per cell; target 10 min);
+             ``--set-iterations`` shortens it (the wall time then scales to the budget);
 executors    serial vs --workers 2 vs a loopback dask cluster, 50 iterations of the same;
 forms        Fig. 6: best cost against iteration for multipoint, empirical, polynomial,
              full budget each, with the paper's algorithm and with ours;
@@ -204,6 +207,28 @@ def part_full(tmp):
               f'{prov["wall_time_s"]} s, best cost {prov["best_cost"]:.6f}')
 
 
+SET_TARGET_S = 600.0
+
+
+def part_set(tmp, iterations=500):
+    header(f'truck curve set: optimize_curve --grades B,C,D,E --speeds 30,50,70,90, '
+           f'{iterations} iterations x 10 particles x 50 s per cell')
+    out = os.path.join(tmp, 'set_truck.yaml')
+    argv = ['--model', 'truck', '--grades', 'B,C,D,E', '--speeds', '30,50,70,90',
+            '--duration', '50', '--iterations', str(iterations), '--particles', '10',
+            '--seed', '1', '--quiet', '--out', out]
+    t0 = time.perf_counter()
+    with timed(f'optimize_curve truck set of 16 cells (serial, target <= {SET_TARGET_S:g} s '
+               f'at 500 iterations)'):
+        rc = cli.main(argv)
+    wall = time.perf_counter() - t0
+    scaled = wall * 500 / iterations
+    print(f'exit {rc}; {wall:.1f} s for 16 cells = {wall / 16:.1f} s per cell'
+          + ('' if iterations == 500 else
+             f'; scaled to the paper budget (x {500 / iterations:g}): {scaled:.0f} s'))
+    sys.stdout.flush()
+
+
 def part_executors():
     header('executors: 50 iterations x 10 particles x 50 s')
     ev = ob.build_evaluator(ob.CurveProblem(duration=50.0))
@@ -374,8 +399,10 @@ def part_schedules(n_seeds=20, iterations=100, duration=10.0, constraints=None):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument('--part', action='append',
-                   choices=['full', 'executors', 'forms', 'proof', 'constrained', 'schedules',
-                            'schedules_travel'])
+                   choices=['full', 'set', 'executors', 'forms', 'proof', 'constrained',
+                            'schedules', 'schedules_travel'])
+    p.add_argument('--set-iterations', type=int, default=500,
+                   help='PSO iterations per cell of --part set (default the paper budget)')
     args = p.parse_args(argv)
     parts = args.part or ['full', 'executors', 'forms', 'proof', 'constrained', 'schedules',
                           'schedules_travel']
@@ -383,6 +410,8 @@ def main(argv=None):
         forms = None
         if 'full' in parts:
             part_full(tmp)
+        if 'set' in parts:
+            part_set(tmp, args.set_iterations)
         if 'executors' in parts:
             part_executors()
         if 'forms' in parts:
