@@ -10,7 +10,7 @@ full         the kernels first: compile time (empty cache, then cached), ns per
              and the truck (target 30 s);
 set          a truck curve set of 16 cells through the tool (``optimize_curve --grades
              B,C,D,E --speeds 30,50,70,90``, the paper's budget per cell; target 10 min);
-             ``--set-iterations`` shortens it (the wall time then scales to the budget);
+             ``--set-iterations`` shortens it (a check of the path, not the figure);
 executors    serial vs --workers 2 vs a loopback dask cluster, 50 iterations of the same;
 forms        Fig. 6: best cost against iteration for multipoint, empirical, polynomial,
              full budget each, with the paper's algorithm and with ours;
@@ -222,10 +222,10 @@ def part_set(tmp, iterations=500):
                f'at 500 iterations)'):
         rc = cli.main(argv)
     wall = time.perf_counter() - t0
-    scaled = wall * 500 / iterations
+    # A shorter budget is a check of the path only: the constant scan and the figures of
+    # each cell (~40 evaluations) do not shrink with it.
     print(f'exit {rc}; {wall:.1f} s for 16 cells = {wall / 16:.1f} s per cell'
-          + ('' if iterations == 500 else
-             f'; scaled to the paper budget (x {500 / iterations:g}): {scaled:.0f} s'))
+          + ('' if iterations == 500 else ' (reduced budget: a check, not the figure)'))
     sys.stdout.flush()
 
 
