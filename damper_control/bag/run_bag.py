@@ -75,7 +75,7 @@ def run_custom_data(run):
 
 def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID, tyre_load=False):
     """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
-    return write_parts_bag(out_dir, run, [run.result], overwrite=overwrite, frame_id=frame_id,
+    return write_parts_bag(out_dir, run, run.parts(), overwrite=overwrite, frame_id=frame_id,
                            tyre_load=tyre_load)
 
 
@@ -94,13 +94,14 @@ def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id
 
 def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRAME_ID,
                     series=False, tyre_load=False):
-    """Write consecutive result parts (an iterable of SimResult, P = 1) of ``run`` as one bag.
+    """Write consecutive parts of ``run`` as one bag.
 
-    ``run`` gives the scenario, plant, description and sensor noise (InprocRun or
-    InprocStream); each part's samples are written as they come. If a part fails (or
-    Ctrl-C), the unfinished bag is removed: no half file. With ``series`` also returns
-    what :func:`damper_control.bag.read_series` would read back from the bag for the
-    metrics (t, names, position, velocity, command, accel_*: the same values, about 100
+    ``parts``: an iterable of ``(SimResult (P = 1), v_noise (n, m), p_noise (n, m))``, the
+    sensor noise of the part's samples; ``run`` gives the scenario, plant, description and
+    length (InprocRun or InprocStream); each part's samples are written as they come. If a
+    part fails (or Ctrl-C), the unfinished bag is removed: no half file. With ``series``
+    also returns what :func:`damper_control.bag.read_series` would read back from the bag
+    for the metrics (t, names, position, velocity, command, accel_*: the same values, about 100
     bytes per truck sample instead of the messages): ``-> (path, series)``. ``tyre_load``
     adds the opt-in ``/suspension/tyre_load`` topic (SimResult.tyre_load).
     """
@@ -126,7 +127,7 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyr
     motion = msg_codec.JointStateEncoder(frame_id, topics.body_motion_names(names),
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
-    n_all = run.v_noise.shape[0]
+    n_all = run.n_steps
     m = plant.n_dampers
     keep = {'position': np.empty((n_all, m)), 'velocity': np.empty((n_all, m)),
             'command': np.empty((n_all, m)), 'accel_linear': np.zeros((n_all, 3)),
@@ -141,12 +142,12 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyr
                                                n_velocity=0, n_effort=plant.n_road)
             bag.add_topic(topics.TOPIC_TYRE_LOAD, topics.JOINT_STATE, 'sensor')
         k0 = 0
-        for res in parts:
+        for res, v_noise, p_noise in parts:
             n = res.t.shape[0]
             dt_ns = int(round(res.dt * 1e9))
             if meas is None:
-                defl = res.deflection[0] + run.p_noise[k0:k0 + n]
-                v_d = res.v_d[0] + run.v_noise[k0:k0 + n]
+                defl = res.deflection[0] + p_noise
+                v_d = res.v_d[0] + v_noise
             else:
                 defl, v_d = meas['position'][k0:k0 + n], meas['velocity']
                 v_d = () if v_d is None else v_d[k0:k0 + n]
