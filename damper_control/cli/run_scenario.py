@@ -237,7 +237,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         elif scn.plant_config is not None and not load_scenario_plant(scn)[0].hardware.ideal:
             # A real damper and sensors: sample by sample (run_stepwise), in one part.
             result = run_inproc(scn)
-            write_run_bag(out, result, overwrite=overwrite)
+            write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)
             series = read_series(out)
             # What the controller made of the sensors, against the truth (m/s RMS).
             err = result.measured['v_estimate'] - result.result.v_d[0]

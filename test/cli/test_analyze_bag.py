@@ -335,6 +335,29 @@ def test_tyre_load_rms_is_the_plants_and_obeys_newtons_second_law(tmp_path, caps
     assert np.max(np.abs(force)) > 100.0  # a real load, not a vacuous zero
 
 
+def test_a_vehicle_configuration_records_its_tyre_load_too(tmp_path, capsys):
+    """The real damper's run (stepwise) with the opt-in topic: the momentum balance holds.
+
+    The damper force is internal to the two masses whatever its map, lag or sensors, so
+    F_t = m_s a_s + m_u a_u still holds with the true accelerations the bag records.
+    """
+    import yaml
+    from damper_control.core.paths import config_path
+    cfg_file = str(config_path('quarter_car_vehicle.yaml'))
+    path = _tyre_run(tmp_path, 'veh', '--record-tyre-load', '--plant-config', cfg_file)
+    capsys.readouterr()
+    assert analyze_bag.main([str(path), '--json']) == 0
+    assert json.loads(capsys.readouterr().out)['tyre_load_rms']['qc'] > 100.0
+    load = bag.read_joint_topic(path, bag.topics.TOPIC_TYRE_LOAD)
+    motion = bag.read_joint_topic(path, bag.topics.TOPIC_BODY_MOTION)
+    s = bag.read_series(path)
+    cfg = yaml.safe_load(open(config_path('quarter_car.yaml')))['plant_node'][
+        'ros__parameters']['quarter_car']
+    force = cfg['sprung_mass'] * s['accel_linear'][:, 2] + cfg['unsprung_mass'] * \
+        motion.effort[:, 1]
+    assert np.max(np.abs(load.effort[:, 0] - force)) <= 1e-9 * np.max(np.abs(force))
+
+
 def test_truck_tyre_load_rms_per_wheel_and_ros_runs_refuse_it(tmp_path, capsys):
     from damper_control.cli import run_scenario
     from damper_control.core import metrics
