@@ -85,7 +85,9 @@ class _Rig:
             self.ex.spin_once(timeout_sec=0.05)
 
     def call(self, client, request):
-        assert client.wait_for_service(timeout_sec=10.0)
+        # Spinning while discovery matches the service (a blocking 10 s wait_for_service
+        # failed now and then on change_state, right after get_state had answered).
+        self.spin_until(client.service_is_ready, timeout=30.0)
         fut = client.call_async(request)
         self.spin_until(fut.done)
         return fut.result()
