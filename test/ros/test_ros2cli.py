@@ -102,7 +102,8 @@ def test_ros2_launch_lifecycle_true_activates_and_deactivate_commands_failsafe(t
             assert time.monotonic() < end, f'{len(cmds)} commands only'
             probe.ex.spin_once(timeout_sec=0.1)
         failsafe_c = probe.get('/controller_node', ['failsafe_c'])['failsafe_c']
-        res = subprocess.run([ROS2, 'lifecycle', 'set', '--no-daemon', '--spin-time', '2',
+        # --spin-time: how long the new process discovers; 2 s missed the node under CI load.
+        res = subprocess.run([ROS2, 'lifecycle', 'set', '--no-daemon', '--spin-time', '10',
                               '/controller_node', 'deactivate'],
                              env=env, capture_output=True, text=True, timeout=60)
         assert res.returncode == 0 and 'Transitioning successful' in res.stdout, (
