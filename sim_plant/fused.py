@@ -26,7 +26,8 @@ chunks of particles run in parallel (``prange``), never the time steps. From
 ``x = T y`` where Phi is 2 x 2 blocks: the exact update costs 2 n multiply-adds instead of
 n^2, the outputs see ``C T``. The quarter car (4 states, 1 damper, 1 road input, Wk) has a
 fast path with everything in registers, the same terms in the same order
-(:func:`_chunk_1111`; test_fused holds it to the general step bit for bit).
+(:func:`_chunk_1111`; test_fused holds it to the general step bit for bit); the truck's
+shape has the general step compiled with its dimensions as constants.
 
 Exactness. The arithmetic is the batch kernel's up to the order of summation (the products
 above, the four-state blocks, the road input summed apart; for the truck the modal basis,
@@ -89,10 +90,19 @@ class FusedModel:
 
     @property
     def fast_path(self):
-        """True where the specialised step applies: 4 states, 1 damper, 1 road, Wk only."""
+        """The specialised step that applies, or None for the general one.
+
+        ``'1111'``: 4 states, 1 damper, 1 road input, Wk only (the quarter car, written
+        out); ``'modal_24_4_6_3'``: the general step compiled for 24 modal states, 4
+        dampers, 6 road inputs and 3 axes (the truck), whose loop counts are then constants.
+        """
         p = self.plant
-        return ((p.n_states, p.n_dampers, p.n_road, len(self.axes)) == (4, 1, 1, 1)
-                and int(self.n_sections[0]) == 4 and self.basis is None)
+        dims = (p.n_states, p.n_dampers, p.n_road, len(self.axes))
+        if dims == (4, 1, 1, 1) and int(self.n_sections[0]) == 4 and self.basis is None:
+            return '1111'
+        if self.basis is not None and dims + (self.mt.shape[0],) == _TRUCK_DIMS[:5]:
+            return 'modal_24_4_6_3'
+        return None
 
 
 MODAL_MIN_STATES = 8    # below it the dense Phi is as cheap as the modal blocks
@@ -200,46 +210,79 @@ BLOCK = 64  # steps whose road input is formed at once and shared by a chunk's p
 
 
 @njit(parallel=True)
-def _figures_kernel(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
-                    c_min, c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks, out_sq_axes,
-                    out_sq_defl, out_sq_tyre):
+def _figures_kernel(mt, blocks, j0, gft, mf, ur, sos, n_sec, law, params, c_min, c_max,
+                    alpha, c_ref, x0, c0, dt, n_drop, chunks, out_sq_axes, out_sq_defl,
+                    out_sq_tyre):
     # Chunks are independent: one per thread, never a split of the time steps.
+    dims = (x0.shape[0], c_ref.shape[0], out_sq_tyre.shape[1], sos.shape[0], mt.shape[0], j0)
     for g in prange(chunks.shape[0] - 1):
-        _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min,
-               c_max, alpha, c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1],
-               out_sq_axes, out_sq_defl, out_sq_tyre)
+        _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha, c_ref,
+               x0, c0, dt, n_drop, chunks[g], chunks[g + 1], out_sq_axes, out_sq_defl,
+               out_sq_tyre, dims)
+
+
+# (n, m, r, b, n rounded up to 4, j0) of the truck in its modal basis: the general step with
+# these as constants lets the compiler unroll and vectorise its short loops (a quarter off
+# the step's time, the same bits: bench_optimize, test_fused).
+_TRUCK_DIMS = (24, 4, 6, 3, 24, 24)
 
 
 @njit(parallel=True)
-def _figures_kernel_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max,
-                         alpha, c_ref, road, x0, c0, dt, n_drop, chunks, out_sq_axes,
-                         out_sq_defl, out_sq_tyre):
+def _figures_kernel_truck(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max,
+                          alpha, c_ref, x0, c0, dt, n_drop, chunks, out_sq_axes, out_sq_defl,
+                          out_sq_tyre):
+    for g in prange(chunks.shape[0] - 1):
+        _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha, c_ref,
+               x0, c0, dt, n_drop, chunks[g], chunks[g + 1], out_sq_axes, out_sq_defl,
+               out_sq_tyre, _TRUCK_DIMS)
+
+
+@njit(parallel=True)
+def _figures_kernel_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x0,
+                         c0, dt, n_drop, chunks, out_sq_axes, out_sq_defl, out_sq_tyre):
     # A kernel of its own: a model compiles only the step it runs (compile time).
     for g in prange(chunks.shape[0] - 1):
-        _chunk_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max, alpha,
-                    c_ref, road, x0, c0, dt, n_drop, chunks[g], chunks[g + 1], out_sq_axes,
-                    out_sq_defl, out_sq_tyre)
+        _chunk_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x0, c0, dt,
+                    n_drop, chunks[g], chunks[g + 1], out_sq_axes, out_sq_defl, out_sq_tyre)
 
 
-@njit(inline='always')
-def _road_block(g0, g1, mr, d_tyre, road, k0, nb, n, ip, it, U):
-    """Rows of the road's share of ``z`` for steps k0..k0+nb-1 into U (nb, rows)."""
+@njit(parallel=True)
+def _road_rows_kernel(g0, g1, mr, d_tyre, road, n, ip, it, U):
+    # Steps are independent here (the road is known ahead): blocks of them per thread.
+    N = road.shape[0] - 1
     r = road.shape[1]
-    for kk in range(nb):
-        r0 = road[k0 + kk]
-        r1 = road[k0 + kk + 1]
-        for j in range(n):
-            s = 0.0
+    for kb in prange(-(-N // BLOCK)):
+        for k in range(kb * BLOCK, min(N, (kb + 1) * BLOCK)):
+            r0 = road[k]
+            r1 = road[k + 1]
+            for j in range(n):
+                s = 0.0
+                for q in range(r):
+                    s += g0[j, q] * r0[q] + g1[j, q] * (r1[q] - r0[q])
+                U[k, j] = s
+            for j in range(mr.shape[0]):
+                s = 0.0
+                for q in range(r):
+                    s += mr[j, q] * r0[q]
+                U[k, ip + j] = s
             for q in range(r):
-                s += g0[j, q] * r0[q] + g1[j, q] * (r1[q] - r0[q])
-            U[kk, j] = s
-        for j in range(mr.shape[0]):
-            s = 0.0
-            for q in range(r):
-                s += mr[j, q] * r0[q]
-            U[kk, ip + j] = s
-        for q in range(r):
-            U[kk, it + q] = r0[q] * d_tyre[q]
+                U[k, it + q] = r0[q] * d_tyre[q]
+
+
+def road_rows(model, road):
+    """Return the road's share of every row of ``z``, per step: ``(N + 1, r) -> (N, R)``.
+
+    It is the same for every particle and every call on that road, so an optimizer forms it
+    once (:class:`damper_control.optim.objective.CurveEvaluator`) and passes it to
+    :func:`figures_batch`. Rows of z without a road term (v_d, the deflections) are zero.
+    """
+    plant = model.plant
+    road = _road2d(plant, road)
+    n, m, b = plant.n_states, plant.n_dampers, len(model.axes)
+    U = np.zeros((road.shape[0] - 1, model.mt.shape[1]))
+    _road_rows_kernel(model.g0, model.g1, model.mr, np.asarray(plant.D_tyre, dtype=np.float64),
+                      road, n, n + m, n + 3 * m + b, U)
+    return U
 
 
 @njit(inline='always')
@@ -249,10 +292,9 @@ def _section(b0, b1, b2, a1, a2, y, z0, z1):
     return yo, b1 * y - a1 * yo + z1, b2 * y - a2 * yo
 
 
-@njit
-def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params, c_min,
-           c_max, alpha, c_ref, road, x0, c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl,
-           out_sq_tyre):
+@njit(inline='always')
+def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha, c_ref, x0,
+           c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl, out_sq_tyre, dims):
     """Run the general step for particles p0..p1-1 over the whole road; write their sums.
 
     Two passes per block of :data:`BLOCK` steps and particle. The step itself computes only
@@ -262,23 +304,21 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
     time innermost (contiguous, SIMD). Every row has the same terms in the same order as
     in one pass, so the figures have the same bits.
 
-    j0 = 0: the x part of z is in the stacked product (a dense Phi); j0 = n: the state is in
-    a modal basis and Phi is 2 x 2 blocks, ``z[j] = blocks[j, 0] x[j] + blocks[j, 1]
-    x[j ^ 1]``.
+    dims = (n, m, r, b, nq, j0): states, dampers, road inputs, axes, n rounded up to a
+    multiple of 4 (zero rows of mt, zero states) and j0. j0 = 0: the x part of z is in the
+    stacked product (a dense Phi); j0 = n: the state is in a modal basis and Phi is 2 x 2
+    blocks, ``z[j] = blocks[j, 0] x[j] + blocks[j, 1] x[j ^ 1]``. Inlined into its kernels,
+    so constant dims compile to constant loop counts.
     """
-    N = road.shape[0] - 1
-    n = x0.shape[0]
-    m = c_ref.shape[0]
-    r = road.shape[1]
-    b = sos.shape[0]
-    rows = mt.shape[1]
+    N = ur.shape[0]
+    n, m, r, b, nq, j0 = dims
+    rows = n + 3 * m + b + r
     n_p = p1 - p0
     iv = n              # rows of z: x part (n), v_d (m), x' projections (b + m), deflection
     ip = n + m          # (m), tyre load (r)
     ivd = ip + b        # the v_d' rows among the projections
     idf = ip + b + m
     it = idf + m
-    nq = mt.shape[0]    # n rounded up to a multiple of 4 (zero rows of mt, zero states)
     x = np.zeros((n_p, nq))
     c_prev = np.empty((n_p, m))
     for p in range(n_p):
@@ -290,7 +330,6 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
     sq_a = np.zeros((n_p, b))
     sq_d = np.zeros((n_p, m))
     sq_t = np.zeros((n_p, r))
-    U = np.zeros((BLOCK, rows))
     z = np.empty(rows)
     c_app = np.empty(m)
     dc = np.empty(m)
@@ -300,7 +339,7 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
     w = np.empty(BLOCK)
     for k0 in range(0, N, BLOCK):
         nb = min(BLOCK, N - k0)
-        _road_block(g0, g1, mr, d_tyre, road, k0, nb, n, ip, it, U)
+        U = ur[k0:k0 + nb]
         kd = max(0, n_drop - k0)    # first kept step of the block
         for p in range(n_p):
             pp = params[p0 + p]
@@ -415,17 +454,15 @@ def _chunk(mt, blocks, j0, gft, mf, g0, g1, mr, d_tyre, sos, n_sec, law, params,
 
 
 @njit
-def _chunk_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max, alpha,
-                c_ref, road, x0, c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl,
-                out_sq_tyre):
+def _chunk_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x0, c0, dt,
+                n_drop, p0, p1, out_sq_axes, out_sq_defl, out_sq_tyre):
     """:func:`_chunk` for 4 states, 1 damper, 1 road input, 1 axis of 4 sections.
 
     The quarter car's fast path: the state, the filter and the sums live in registers, the
     loops are written out. The same terms in the same order as :func:`_chunk`, so both give
     the same bits (test_fused holds them together).
     """
-    N = road.shape[0] - 1
-    U = np.zeros((BLOCK, mt.shape[1]))
+    N = ur.shape[0]
     # z rows: 0-3 x part, 4 v_d, 5 heave accel, 6 v_d', 7 deflection, 8 tyre load.
     m00, m01, m02, m03, m04 = mt[0, 0], mt[0, 1], mt[0, 2], mt[0, 3], mt[0, 4]
     m05, m06, m07, m08 = mt[0, 5], mt[0, 6], mt[0, 7], mt[0, 8]
@@ -450,7 +487,7 @@ def _chunk_1111(mt, gft, mf, g0, g1, mr, d_tyre, sos, law, params, c_min, c_max,
         st[p, 4] = c0[0]
     for k0 in range(0, N, BLOCK):
         nb = min(BLOCK, N - k0)
-        _road_block(g0, g1, mr, d_tyre, road, k0, nb, 4, 5, 8, U)
+        U = ur[k0:k0 + nb]
         for p in range(n_p):
             pp = params[p0 + p]
             x0_, x1_, x2_, x3_, cp = st[p, 0], st[p, 1], st[p, 2], st[p, 3], st[p, 4]
@@ -509,14 +546,15 @@ class FusedFigures:
 
 
 def figures_batch(model, road, law, params, n_drop, *, n_chunks=None, x0=None,
-                  fast_path=None):
+                  fast_path=None, rows=None):
     """Run P copies on one road and return their :class:`FusedFigures`.
 
     road ``(N + 1, r)``; law: a code of :data:`FUSED_LAWS`; params ``(P, n_params)``;
     n_drop: samples left out at the start (the filters run over them); n_chunks: particle
     chunks run in parallel (default: the JIT's thread count, at most P); x0 ``(n,)``:
     default the static equilibrium on the first road sample; fast_path: False runs the
-    general step even where a specialised one exists (the test of the specialisation).
+    general step even where a specialised one exists (the test of the specialisation);
+    rows ``(N, R)``: :func:`road_rows` of this model and road, formed here when None.
     """
     plant = model.plant
     if law not in FUSED_LAWS:
@@ -532,17 +570,23 @@ def figures_batch(model, road, law, params, n_drop, *, n_chunks=None, x0=None,
     chunks = np.linspace(0, P, n_chunks + 1).round().astype(np.int64)
     x0 = initial_state(plant, road) if x0 is None else np.asarray(x0, dtype=np.float64)
     b, m, r = len(model.axes), plant.n_dampers, plant.n_road
-    special = model.fast_path if fast_path is None else bool(fast_path) and model.fast_path
+    special = model.fast_path if fast_path is None or fast_path else None
     if model.basis is not None:
         x0 = np.linalg.solve(model.basis, x0)
-    d_tyre = np.asarray(plant.D_tyre, dtype=np.float64)
+    if rows is None:
+        rows = road_rows(model, road)
+    elif rows.shape != (N, model.mt.shape[1]):
+        raise ValueError(f'rows: shape {rows.shape}, expected {(N, model.mt.shape[1])} '
+                         f'(road_rows of this model and road)')
     c0 = np.full(m, float(plant.c_min))
     sq_a, sq_d, sq_t = np.empty((P, b)), np.empty((P, m)), np.empty((P, r))
-    head = (model.gft, model.mf, model.g0, model.g1, model.mr, d_tyre, model.sos)
+    head = (model.gft, model.mf, np.ascontiguousarray(rows, dtype=np.float64), model.sos)
     tail = (int(law), params, float(plant.c_min), float(plant.c_max), model.alpha,
-            model.c_ref, road, x0, c0, model.dt, int(n_drop), chunks, sq_a, sq_d, sq_t)
-    if special:
+            model.c_ref, x0, c0, model.dt, int(n_drop), chunks, sq_a, sq_d, sq_t)
+    if special == '1111':
         _figures_kernel_1111(model.mt, *head, *tail)
+    elif special is not None:
+        _figures_kernel_truck(model.mt, model.blocks, *head, model.n_sections, *tail)
     else:
         j0 = model.n_states if model.basis is not None else 0
         _figures_kernel(model.mt, model.blocks, j0, *head, model.n_sections, *tail)

@@ -51,7 +51,7 @@ import numpy as np
 
 from damper_control.core import curves, laws, metrics
 from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
-from sim_plant.fused import figures_batch, fused_model, FusedModel
+from sim_plant.fused import figures_batch, fused_model, FusedModel, road_rows
 from sim_plant.models import MODELS
 from sim_plant.road import gq
 from sim_plant.hardware import vehicle_figures
@@ -63,6 +63,9 @@ DEFAULT_DISCARD_S = 3.0
 # constant of 1.3 s, so 6 s leave e^-4.5 = 1 % of it.
 DISCARD_S_BY_MODEL = {'quarter_car': DEFAULT_DISCARD_S, 'truck': 6.0}
 INFEASIBLE_OFFSET = 1.0e6
+# Road rows kept by an evaluator at most (the truck's 50 s road: 18 MB): longer roads form
+# them per call, which costs about a tenth of the kernel's time.
+ROAD_ROWS_MAX_BYTES = 256 * 2 ** 20
 COST_NAME = 'ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2'
 COST_NAME_VTV = ('ISO 2631-1 overall vibration total value of the body (Wk heave, We roll and '
                  'pitch, k = 0.63 and 0.4), m/s^2')
@@ -216,7 +219,10 @@ class CurveEvaluator:
 
     Picklable (it is what the executors ship to their workers). ``velocities`` are the
     multipoint breakpoints (m/s); ``fused``: the plant's discretisation for the fused
-    kernel (a few kB; built by :func:`build_evaluator`, else on every call).
+    kernel (a few kB; built by :func:`build_evaluator`, else on every call); ``road_rows``:
+    the road's share of the fused step per road (:func:`sim_plant.fused.road_rows`, ``(K,
+    N, R)``), the same on every call, so formed once; None (over
+    :data:`ROAD_ROWS_MAX_BYTES`, or no fused model) forms them on every call.
     """
 
     problem: CurveProblem
@@ -225,6 +231,7 @@ class CurveEvaluator:
     roads: np.ndarray
     velocities: Tuple[float, ...] = curves.STANDARD_VELOCITIES
     fused: Optional[FusedModel] = None
+    road_rows: Optional[np.ndarray] = None
 
     @property
     def n_dims(self):
@@ -278,8 +285,9 @@ class CurveEvaluator:
         n_drop = int(round(self.problem.discard_s / self.dt))
         n_p = packed.shape[0]
         comfort, travel, tyre = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
-        for road in self.roads:
-            f = figures_batch(model, road, laws.CURVE, packed, n_drop)
+        for i, road in enumerate(self.roads):
+            rows = None if self.road_rows is None else self.road_rows[i]
+            f = figures_batch(model, road, laws.CURVE, packed, n_drop, rows=rows)
             a_w = np.sqrt(f.axes)
             if len(model.axes) > 1:
                 comfort += metrics.overall_vtv(dict(zip(model.axes, a_w.T)))
@@ -342,8 +350,13 @@ def build_evaluator(problem):
         roads.append(build_road(scn, plant))
     roads = np.ascontiguousarray(np.stack(roads))
     roads.setflags(write=False)
-    return CurveEvaluator(problem, plant, float(scn.dt), roads,
-                          fused=_fused_model(plant, float(scn.dt)))
+    model = _fused_model(plant, float(scn.dt))
+    rows = None
+    if (plant.hardware.ideal and roads.shape[0] * (roads.shape[1] - 1) * model.mt.shape[1]
+            * 8 <= ROAD_ROWS_MAX_BYTES):
+        rows = np.stack([road_rows(model, road) for road in roads])
+        rows.setflags(write=False)
+    return CurveEvaluator(problem, plant, float(scn.dt), roads, fused=model, road_rows=rows)
 
 
 def _evaluate_chunk(evaluator, x):

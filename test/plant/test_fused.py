@@ -84,9 +84,10 @@ def test_constant_dampers_agree_and_a_particle_ignores_its_chunk(evaluators):
     assert np.array_equal(alone.deflection[0], runs[0].deflection[4])
 
 
-def test_quarter_car_fast_path_gives_the_general_steps_bits():
-    ev = ob.build_evaluator(ob.CurveProblem(form='empirical', duration=5.0))
-    assert ev.fused.fast_path
+@pytest.mark.parametrize('model,kind', [('quarter_car', '1111'), ('truck', 'modal_24_4_6_3')])
+def test_fast_paths_give_the_general_steps_bits(model, kind):
+    ev = ob.build_evaluator(ob.CurveProblem(model=model, form='empirical', duration=7.0))
+    assert ev.fused.fast_path == kind
     packed = ev.pack(_random_designs(ev, 12, seed=1))
     a, b = (fused.figures_batch(ev.fused, ev.roads[0], laws.CURVE, packed, 3000, fast_path=fp)
             for fp in (True, False))
@@ -102,6 +103,29 @@ def test_bad_input_is_a_clear_error():
         fused.figures_batch(ev.fused, ev.roads[0], laws.SKYHOOK, [[0.0]], 10)
     with pytest.raises(ValueError, match='axes'):
         fused.fused_model(ev.plant, ev.dt, 1000.0, axes=('roll',))
+    with pytest.raises(ValueError, match='road_rows of this model'):
+        fused.figures_batch(ev.fused, ev.roads[0], laws.CURVE, ev.pack(ev.bounds[0]), 10,
+                            rows=ev.road_rows[0][1:])
+
+
+def test_road_rows_kept_by_the_evaluator_give_the_same_bits(evaluators):
+    # The evaluator forms each road's rows once; per call they are formed again.
+    ev = evaluators['multipoint']
+    assert ev.road_rows is not None and ev.road_rows.shape[0] == ev.roads.shape[0]
+    packed = ev.pack(_random_designs(ev, 7, seed=3))
+    kept = fused.figures_batch(ev.fused, ev.roads[0], laws.CURVE, packed, 500,
+                               rows=ev.road_rows[0])
+    fresh = fused.figures_batch(ev.fused, ev.roads[0], laws.CURVE, packed, 500)
+    for name in ('axes', 'deflection', 'tyre_load'):
+        assert np.array_equal(getattr(kept, name), getattr(fresh, name)), name
+    # The rows of z without a road term (v_d, deflections) carry none.
+    pl = ev.plant
+    n, m, b = pl.n_states, pl.n_dampers, len(ev.fused.axes)
+    rows = ev.road_rows[0]
+    assert not rows[:, n:n + m].any()
+    assert not rows[:, n + 2 * m + b:n + 3 * m + b].any()
+    # Tyre rows: the road's share of the tyre load, D_tyre r0 (a closed form).
+    assert np.array_equal(rows[:, n + 3 * m + b:], ev.roads[0][:-1] * pl.D_tyre)
 
 
 _PLAIN = '''
