@@ -529,10 +529,21 @@ def _report(c):
     if rec:
         print(f'recorder: {rec.get("messages")} messages, {rec.get("flushes")} flushes, '
               f'counts {rec.get("counts")}')
+    # Where the dropped samples were lost: the node counts what it handled (its exit
+    # report), so the rest of the dropped were lost on the way back to this process.
+    n_sent = int((sent > 0).sum())
+    handled = c['done'].get('controller', {}).get('samples_handled')
+    lost_in = n_sent - int(handled) if handled is not None else None
+    n_dropped = sum(r['dropped'] for r in rows)
+    if lost_in is not None:
+        print(f'dropped {n_dropped}: the node handled {handled} of {n_sent} samples sent, so '
+              f'{lost_in} were lost on the way to the node and {n_dropped - lost_in} on the '
+              f'way back (its commands); a late answer is not dropped')
     ok_all = (got > 0) & ~skipped & ~in_fault
     rtt_all = (got[ok_all] - sent[ok_all]) * 1e-3
     entries = int(last.get('failsafe_entries', 0)) if last else 0
-    return {'dropped': sum(r['dropped'] for r in rows),
+    return {'dropped': n_dropped,
+            'of which lost before the node': lost_in if lost_in is not None else '?',
             'failsafe entries on clean input': max(entries - 1, 0) if wd_gap.size else entries,
             'failsafe answers on clean input': clean_fs,
             'rtt p50 us': float(np.percentile(rtt_all, 50)) if rtt_all.size else float('nan'),
@@ -623,7 +634,7 @@ def main():
     for k in keys:
         print(f'{k:34s}' + ''.join(
             f'{results[n][k]:>16.1f}' if isinstance(results[n][k], float)
-            else f'{results[n][k]:>16d}' for n in chosen))
+            else f'{results[n][k]!s:>16}' for n in chosen))
     for n in chosen:
         print(f'{n}: controller real-time options: {results[n]["realtime"]}')
     print('targets with the options: 0 dropped, 0 failsafe entries on clean input, rtt p99 '
