@@ -390,12 +390,13 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
                     for q in range(m):
                         dv += mf[b + i, q] * dc[q]
                     df[i] = (c_app[i] - c_ref[i]) * (z[iv + i] + 0.5 * dt * dv)
-                for i in range(m):
-                    f = df[i]
-                    for j in range(n):
-                        z[j] += gft[i, j] * f
+                # State by state, the dampers' terms added in damper order (j outer is
+                # faster; the same sums as damper by damper).
                 for j in range(n):
-                    xp[j] = z[j]
+                    s = z[j]
+                    for i in range(m):
+                        s += gft[i, j] * df[i]
+                    xp[j] = s
                 for i in range(m):
                     cp[i] = c_app[i]
             # 4. the figures of the block's samples: each row over time, then its filter.
