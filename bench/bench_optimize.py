@@ -194,17 +194,19 @@ def part_full(tmp):
               f'{imp:.1f} s')
     for model in ('quarter_car', 'truck'):
         _kernel_figures(model)
+    # Twice each: this VM's run-to-run spread is tens of percent (docs/benchmarks.md).
     for model in ('quarter_car', 'truck'):
-        out = os.path.join(tmp, f'full_{model}.yaml')
-        argv = ['--model', model, '--form', 'multipoint', '--road-grade', 'D',
-                '--speed-kmh', '50', '--duration', '50', '--iterations', '500', '--particles',
-                '10', '--seed', '1', '--quiet', '--out', out]
-        with timed(f'optimize_curve --model {model} (serial, target <= '
-                   f'{FULL_TARGETS[model]:g} s)'):
-            rc = cli.main(argv)
-        _, prov = curves.load_curve(out)
-        print(f'exit {rc}; PSO {prov["pso_nfev"]} evaluations, tool wall '
-              f'{prov["wall_time_s"]} s, best cost {prov["best_cost"]:.6f}')
+        for rep in (1, 2):
+            out = os.path.join(tmp, f'full_{model}_{rep}.yaml')
+            argv = ['--model', model, '--form', 'multipoint', '--road-grade', 'D',
+                    '--speed-kmh', '50', '--duration', '50', '--iterations', '500',
+                    '--particles', '10', '--seed', '1', '--quiet', '--out', out]
+            with timed(f'optimize_curve --model {model}, run {rep} of 2 (serial, target <= '
+                       f'{FULL_TARGETS[model]:g} s)'):
+                rc = cli.main(argv)
+            _, prov = curves.load_curve(out)
+            print(f'exit {rc}; PSO {prov["pso_nfev"]} evaluations, tool wall '
+                  f'{prov["wall_time_s"]} s, best cost {prov["best_cost"]:.6f}')
 
 
 SET_TARGET_S = 600.0
