@@ -146,5 +146,5 @@ def test_non_ros_layers_import_without_ros():
         '    importlib.import_module(m)\n'
         'print("ok")\n')
     res = subprocess.run([sys.executable, '-c', code], cwd=ROOT, capture_output=True,
-                         text=True, timeout=120)
+                         text=True, timeout=600)  # a hang guard: cold numba caches
     assert res.returncode == 0 and res.stdout.strip() == 'ok', res.stderr
