@@ -57,11 +57,11 @@ class FusedModel:
     """A plant discretised for one reference damping, in the kernel's form.
 
     ``axes``: the comfort axes figured (names of :data:`AXES`); mt ``(n, R)``: the transpose
-    of the stacked map from the state to ``z = [Phi x; v_d; x' projections on the body axes
-    and on v_d (b + m); deflection (m); tyre load (r)]`` (R = n + 3 m + b + r), with zero
+    of the stacked map from the state to ``z = [Phi x; v_d; x' projections on v_d and on
+    the body axes (m + b); deflection (m); tyre load (r)]`` (R = n + 3 m + b + r), with zero
     rows up to a multiple of 4 states; gft ``(m, n)``: G_force transposed;
-    mf ``(b + m, m)``: the projections of ``B_force``; g0, g1 ``(n, r)``: the road's first
-    order hold; mr ``(b + m, r)``: the projections of ``B_road``; sos ``(b, 4, 6)`` and
+    mf ``(m + b, m)``: the projections of ``B_force``; g0, g1 ``(n, r)``: the road's first
+    order hold; mr ``(m + b, r)``: the projections of ``B_road``; sos ``(b, 4, 6)`` and
     n_sections ``(b,)``: the weightings of the axes; basis ``(n, n)``: T of a modal state
     ``x = T y`` (None: the model's states), blocks ``(n, 2)``: Phi in it (see
     :func:`_modal_basis`; zeros without).
@@ -167,7 +167,7 @@ def fused_model(plant, dt, c_ref, axes=None, basis='auto'):
         raise ValueError(f'axes {axes!r}: expected a non-empty prefix of {names}')
     b = len(axes)
     d = discretize(plant, dt, c_ref[None, :])
-    proj = np.vstack((np.asarray(plant.C_body)[:b], plant.C_vd))
+    proj = np.vstack((plant.C_vd, np.asarray(plant.C_body)[:b]))
     phi, g0, g1, gf = d.Phi[0], d.G_road0[0], d.G_road1[0], d.G_force[0]
     outputs = np.vstack((plant.C_vd, proj @ plant.A, plant.C_defl, plant.C_tyre))
     if basis not in ('auto', 'state', 'modal'):
@@ -314,10 +314,10 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
     n, m, r, b, nq, j0 = dims
     rows = n + 3 * m + b + r
     n_p = p1 - p0
-    iv = n              # rows of z: x part (n), v_d (m), x' projections (b + m), deflection
-    ip = n + m          # (m), tyre load (r)
-    ivd = ip + b        # the v_d' rows among the projections
-    idf = ip + b + m
+    iv = n              # rows of z: x part (n), v_d (m), x' projections (v_d' (m), then the
+    ivd = n + m         # body axes (b)), deflection (m), tyre load (r); the fed-back rows
+    ib = n + 2 * m      # (x part if dense, v_d, v_d') are contiguous: one loop, SIMD
+    idf = ib + b
     it = idf + m
     x = np.zeros((n_p, nq))
     c_prev = np.empty((n_p, m))
@@ -350,24 +350,14 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
                     xs[q, kk] = xp[q]
                 # 1. measure the fed-back rows: v_d and v_d', four states at a time (the
                 # same terms in the same order as every row of the figures below).
-                for j in range(j0, n):
-                    z[j] = U[kk, j]
-                for j in range(iv, ip):
-                    z[j] = U[kk, j]
-                for j in range(ivd, idf):
+                for j in range(j0, ib):
                     z[j] = U[kk, j]
                 for q in range(0, nq, 4):
                     xa = xp[q]
                     xb = xp[q + 1]
                     xc = xp[q + 2]
                     xd = xp[q + 3]
-                    for j in range(j0, n):
-                        z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
-                                 + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
-                    for j in range(iv, ip):
-                        z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
-                                 + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
-                    for j in range(ivd, idf):
+                    for j in range(j0, ib):
                         z[j] += ((mt[q, j] * xa + mt[q + 1, j] * xb)
                                  + (mt[q + 2, j] * xc + mt[q + 3, j] * xd))
                 for j in range(j0):
@@ -377,7 +367,7 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
                 for j in range(m):
                     s = 0.0
                     for i in range(m):
-                        s += mf[b + j, i] * cv[i, kk]
+                        s += mf[j, i] * cv[i, kk]
                     z[ivd + j] += s
                 # 2. the law and the actuator lag.
                 for i in range(m):
@@ -388,7 +378,7 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
                 for i in range(m):
                     dv = z[ivd + i]
                     for q in range(m):
-                        dv += mf[b + i, q] * dc[q]
+                        dv += mf[i, q] * dc[q]
                     df[i] = (c_app[i] - c_ref[i]) * (z[iv + i] + 0.5 * dt * dv)
                 # State by state, the dampers' terms added in damper order (j outer is
                 # faster; the same sums as damper by damper).
@@ -400,9 +390,7 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
                 for i in range(m):
                     cp[i] = c_app[i]
             # 4. the figures of the block's samples: each row over time, then its filter.
-            for j in range(ip, rows):
-                if ivd <= j < idf:
-                    continue
+            for j in range(ib, rows):
                 for kk in range(nb):
                     w[kk] = U[kk, j]
                 for q in range(0, nq, 4):
@@ -416,12 +404,12 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
                     xd = xs[q + 3]
                     for kk in range(nb):
                         w[kk] += (ma * xa[kk] + mb * xb[kk]) + (mc * xc[kk] + md * xd[kk])
-                if j < ivd:
-                    a = j - ip
+                if j < idf:
+                    a = j - ib
                     for kk in range(nb):
                         s = 0.0
                         for i in range(m):
-                            s += mf[a, i] * cv[i, kk]
+                            s += mf[m + a, i] * cv[i, kk]
                         w[kk] += s
                     zs = zi[p, a]
                     for kk in range(nb):
@@ -464,7 +452,7 @@ def _chunk_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x
     the same bits (test_fused holds them together).
     """
     N = ur.shape[0]
-    # z rows: 0-3 x part, 4 v_d, 5 heave accel, 6 v_d', 7 deflection, 8 tyre load.
+    # z rows: 0-3 x part, 4 v_d, 5 v_d', 6 heave accel, 7 deflection, 8 tyre load.
     m00, m01, m02, m03, m04 = mt[0, 0], mt[0, 1], mt[0, 2], mt[0, 3], mt[0, 4]
     m05, m06, m07, m08 = mt[0, 5], mt[0, 6], mt[0, 7], mt[0, 8]
     m10, m11, m12, m13, m14 = mt[1, 0], mt[1, 1], mt[1, 2], mt[1, 3], mt[1, 4]
@@ -473,8 +461,8 @@ def _chunk_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x
     m25, m26, m27, m28 = mt[2, 5], mt[2, 6], mt[2, 7], mt[2, 8]
     m30, m31, m32, m33, m34 = mt[3, 0], mt[3, 1], mt[3, 2], mt[3, 3], mt[3, 4]
     m35, m36, m37, m38 = mt[3, 5], mt[3, 6], mt[3, 7], mt[3, 8]
+    f6 = mf[1, 0]   # B_force's share of the heave row (6) and of the v_d' row (5)
     f5 = mf[0, 0]
-    f6 = mf[1, 0]
     h0, h1, h2, h3 = gft[0, 0], gft[0, 1], gft[0, 2], gft[0, 3]
     cr = c_ref[0]
     b00, b01, b02, a01, a02 = sos[0, 0, 0], sos[0, 0, 1], sos[0, 0, 2], sos[0, 0, 4], sos[0, 0, 5]
@@ -498,10 +486,10 @@ def _chunk_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x
             for kk in range(nb):
                 # Same association as _chunk: U + ((m0 x0 + m1 x1) + (m2 x2 + m3 x3)).
                 v = U[kk, 4] + ((m04 * x0_ + m14 * x1_) + (m24 * x2_ + m34 * x3_))
-                acc = U[kk, 5] + ((m05 * x0_ + m15 * x1_) + (m25 * x2_ + m35 * x3_))
-                vdot = U[kk, 6] + ((m06 * x0_ + m16 * x1_) + (m26 * x2_ + m36 * x3_))
-                acc += f5 * (cp * v)
-                vdot += f6 * (cp * v)
+                acc = U[kk, 6] + ((m06 * x0_ + m16 * x1_) + (m26 * x2_ + m36 * x3_))
+                vdot = U[kk, 5] + ((m05 * x0_ + m15 * x1_) + (m25 * x2_ + m35 * x3_))
+                acc += f6 * (cp * v)
+                vdot += f5 * (cp * v)
                 c = laws.command(law, pp, v, 0.0, 0.0, 0.0, c_min, c_max)
                 ca = cp + alpha * (c - cp)
                 dc = (ca - cp) * v
@@ -516,7 +504,7 @@ def _chunk_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha, c_ref, x
                     sd += d * d
                     t = U[kk, 8] + ((m08 * x0_ + m18 * x1_) + (m28 * x2_ + m38 * x3_))
                     stt += t * t
-                dv = vdot + f6 * dc
+                dv = vdot + f5 * dc
                 f = (ca - cr) * (v + 0.5 * dt * dv)
                 n0 = U[kk, 0] + ((m00 * x0_ + m10 * x1_) + (m20 * x2_ + m30 * x3_)) + h0 * f
                 n1 = U[kk, 1] + ((m01 * x0_ + m11 * x1_) + (m21 * x2_ + m31 * x3_)) + h1 * f
