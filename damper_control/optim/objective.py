@@ -219,10 +219,12 @@ class CurveEvaluator:
 
     Picklable (it is what the executors ship to their workers). ``velocities`` are the
     multipoint breakpoints (m/s); ``fused``: the plant's discretisation for the fused
-    kernel (a few kB; built by :func:`build_evaluator`, else on every call); ``road_rows``:
-    the road's share of the fused step per road (:func:`sim_plant.fused.road_rows`, ``(K,
-    N, R)``), the same on every call, so formed once; None (over
-    :data:`ROAD_ROWS_MAX_BYTES`, or no fused model) forms them on every call.
+    kernel (a few kB; built by :func:`build_evaluator`, else on every call). ``road_rows``
+    is derived, not given: the road's share of the fused step per road
+    (:func:`sim_plant.fused.road_rows`, ``(K, N, R)``), the same on every call, so formed
+    once, here, from ``roads`` (so ``dataclasses.replace`` of the roads forms them anew);
+    None (over :data:`ROAD_ROWS_MAX_BYTES`, a real damper, or no fused model) forms them
+    on every call.
     """
 
     problem: CurveProblem
@@ -231,7 +233,16 @@ class CurveEvaluator:
     roads: np.ndarray
     velocities: Tuple[float, ...] = curves.STANDARD_VELOCITIES
     fused: Optional[FusedModel] = None
-    road_rows: Optional[np.ndarray] = None
+    road_rows: Optional[np.ndarray] = field(init=False, default=None, repr=False)
+
+    def __post_init__(self):
+        rows = None
+        roads = self.roads
+        if (self.fused is not None and self.plant.hardware.ideal and roads.shape[0]
+                * (roads.shape[1] - 1) * self.fused.mt.shape[1] * 8 <= ROAD_ROWS_MAX_BYTES):
+            rows = np.stack([road_rows(self.fused, road) for road in roads])
+            rows.setflags(write=False)
+        object.__setattr__(self, 'road_rows', rows)
 
     @property
     def n_dims(self):
@@ -350,13 +361,8 @@ def build_evaluator(problem):
         roads.append(build_road(scn, plant))
     roads = np.ascontiguousarray(np.stack(roads))
     roads.setflags(write=False)
-    model = _fused_model(plant, float(scn.dt))
-    rows = None
-    if (plant.hardware.ideal and roads.shape[0] * (roads.shape[1] - 1) * model.mt.shape[1]
-            * 8 <= ROAD_ROWS_MAX_BYTES):
-        rows = np.stack([road_rows(model, road) for road in roads])
-        rows.setflags(write=False)
-    return CurveEvaluator(problem, plant, float(scn.dt), roads, fused=model, road_rows=rows)
+    return CurveEvaluator(problem, plant, float(scn.dt), roads,
+                          fused=_fused_model(plant, float(scn.dt)))
 
 
 def _evaluate_chunk(evaluator, x):

@@ -7,6 +7,7 @@ objective's figures of 100 random particles must agree with it within 1e-10 rela
 both models, all three curve forms, with and without constraints.
 """
 
+import dataclasses
 import os
 import subprocess
 import sys
@@ -126,6 +127,15 @@ def test_road_rows_kept_by_the_evaluator_give_the_same_bits(evaluators):
     assert not rows[:, n + 2 * m + b:n + 3 * m + b].any()
     # Tyre rows: the road's share of the tyre load, D_tyre r0 (a closed form).
     assert np.array_equal(rows[:, n + 3 * m + b:], ev.roads[0][:-1] * pl.D_tyre)
+
+
+def test_road_rows_follow_the_roads_when_they_are_replaced():
+    # Derived from the roads: an evaluator made with other roads has their rows.
+    ev = ob.build_evaluator(ob.CurveProblem(duration=4.0, road_seeds=(1, 2)))
+    one = dataclasses.replace(ev, roads=ev.roads[1:2])
+    assert one.road_rows.shape[0] == 1
+    assert np.array_equal(one.road_rows[0], fused.road_rows(ev.fused, ev.roads[1]))
+    assert not np.array_equal(one.road_rows[0], ev.road_rows[0])
 
 
 _PLAIN = '''
