@@ -183,18 +183,28 @@ def weight(a, fs, kind='Wk'):
     return signal.sosfilt(weighting_sos(kind, fs), a, axis=-1)
 
 
-def _discard(x, fs, discard_s):
-    """Drop the first ``discard_s`` seconds of ``(..., n)``; at least one sample must remain."""
+def _drop_count(fs, discard_s):
+    """Return the samples ``discard_s`` seconds at ``fs`` Hz drop: ``round(discard_s fs)``."""
     try:
         discard_s = float(discard_s)
     except (TypeError, ValueError):
         raise ValueError(f'discard_s: expected a number of seconds, got {discard_s!r}') from None
     if not math.isfinite(discard_s) or discard_s < 0.0:
         raise ValueError(f'discard_s: expected a finite value >= 0 s, got {discard_s!r}')
-    n_drop = int(round(discard_s * fs))
-    if n_drop >= x.shape[-1]:
-        raise ValueError(f'discard_s: {discard_s} s discards all {x.shape[-1]} samples '
-                         f'(duration {x.shape[-1] / fs} s at fs = {fs} Hz)')
+    return int(round(discard_s * fs))
+
+
+def _check_kept(n_drop, n, fs, discard_s):
+    """Refuse a discard of all ``n`` samples (at least one must remain)."""
+    if n_drop >= n:
+        raise ValueError(f'discard_s: {discard_s} s discards all {n} samples '
+                         f'(duration {n / fs} s at fs = {fs} Hz)')
+
+
+def _discard(x, fs, discard_s):
+    """Drop the first ``discard_s`` seconds of ``(..., n)``; at least one sample must remain."""
+    n_drop = _drop_count(fs, discard_s)
+    _check_kept(n_drop, x.shape[-1], fs, discard_s)
     return x[..., n_drop:]
 
 
@@ -290,20 +300,20 @@ def peak_to_peak(x):
     return np.max(x, axis=-1) - np.min(x, axis=-1)
 
 
-def _duration(c, fs):
-    if c.shape[-1] < 2:
-        raise ValueError(f'c: need at least 2 samples, got shape {c.shape}')
-    return (c.shape[-1] - 1) / fs
-
-
 def total_variation_rate(c, fs):
     """Command total variation per second ``sum |diff c| / T``: ``(..., n) -> (...,)``.
 
     T = (n - 1) / fs is the time spanned by the samples. For damping commands: N s/m per s.
+    The sum is :class:`BlockSum`'s (:class:`CommandStream`).
     """
-    fs = _check_fs(fs)
     c = _signal(c, 'c')
-    return np.sum(np.abs(np.diff(c, axis=-1)), axis=-1) / _duration(c, fs)
+    return CommandStream(fs, c.shape[:-1]).add(c).total_variation_rate()
+
+
+def _check_limits(c_min, c_max):
+    if not (math.isfinite(c_min) and math.isfinite(c_max) and c_max > c_min):
+        raise ValueError(f'c_min, c_max: expected finite c_min < c_max, got {c_min!r}, '
+                         f'{c_max!r}')
 
 
 def switching_rate(c, fs, c_min, c_max):
@@ -314,18 +324,63 @@ def switching_rate(c, fs, c_min, c_max):
     A square wave of frequency f between c_min and c_max gives 2 f. Divides by
     T = (n - 1) / fs.
     """
-    fs = _check_fs(fs)
     c = _signal(c, 'c')
-    if not (math.isfinite(c_min) and math.isfinite(c_max) and c_max > c_min):
-        raise ValueError(f'c_min, c_max: expected finite c_min < c_max, got {c_min!r}, '
-                         f'{c_max!r}')
-    side = np.sign(c - 0.5 * (c_min + c_max))
-    n = side.shape[-1]
-    idx = np.where(side != 0.0, np.arange(n), 0)
-    idx = np.maximum.accumulate(idx, axis=-1)
-    side = np.take_along_axis(side, idx, axis=-1)      # forward-fill samples on the level
-    crossings = np.sum(side[..., 1:] * side[..., :-1] < 0.0, axis=-1)
-    return crossings / _duration(c, fs)
+    _check_limits(c_min, c_max)
+    return CommandStream(fs, c.shape[:-1], (c_min, c_max)).add(c).switching_rate()
+
+
+class CommandStream:
+    """Total variation and mid-level crossings of commands fed in parts, exact for any cut.
+
+    ``add((..., k))`` the parts in order (``shape`` the leading axes); the variation is a
+    :class:`BlockSum` of ``|diff c|`` (the last sample carried over), the crossings an
+    integer count with the side of the last sample off the mid level carried over.
+    ``c_limits`` ``(c_min, c_max)``: count crossings of their mid level (None: do not).
+    """
+
+    def __init__(self, fs, shape=(), c_limits=None):
+        self.fs = _check_fs(fs)
+        shape = tuple(shape)
+        self._var = BlockSum(shape)
+        self._last = np.empty(shape + (0,))
+        self.n = 0
+        self._mid = None
+        if c_limits is not None:
+            _check_limits(*c_limits)
+            self._mid = 0.5 * (c_limits[0] + c_limits[1])
+            self._side = np.zeros(shape)
+            self._crossings = np.zeros(shape, dtype=np.int64)
+
+    def add(self, c):
+        """Take in the next commands ``(..., k)``; returns self."""
+        c = np.asarray(c, dtype=np.float64)
+        self.n += c.shape[-1]
+        x = np.concatenate((self._last, c), axis=-1)
+        if x.shape[-1] >= 2:
+            self._var.add(np.abs(np.diff(x, axis=-1)))
+        self._last = x[..., -1:].copy()
+        if self._mid is not None and c.shape[-1]:
+            # The side of the last sample off the level leads the part's sides (0: none yet).
+            side = np.concatenate((self._side[..., None], np.sign(c - self._mid)), axis=-1)
+            n = side.shape[-1]
+            idx = np.maximum.accumulate(np.where(side != 0.0, np.arange(n), 0), axis=-1)
+            side = np.take_along_axis(side, idx, axis=-1)   # forward-fill samples on the level
+            self._crossings += np.sum(side[..., 1:] * side[..., :-1] < 0.0, axis=-1)
+            self._side = side[..., -1]
+        return self
+
+    def _duration(self):
+        if self.n < 2:
+            raise ValueError(f'c: need at least 2 samples, got {self.n}')
+        return (self.n - 1) / self.fs
+
+    def total_variation_rate(self):
+        """``sum |diff c| / T``: ``(...)``, T = (n - 1) / fs."""
+        return self._var.total / self._duration()
+
+    def switching_rate(self):
+        """Mid-level crossings per second: ``(...)`` (needs ``c_limits``)."""
+        return self._crossings / self._duration()
 
 
 def _nperseg(n, fs, nperseg):
@@ -366,6 +421,206 @@ def transmissibility(x_in, y_out, fs, nperseg=None):
         return f, np.abs(pxy / pxx)
 
 
+# Samples per block of the streamed sums (BlockSum): a power of two, so that parts of a
+# power-of-two size (tools.scenario.CHUNK_STEPS) hold whole blocks.
+SUM_BLOCK = 4096
+
+
+class BlockSum:
+    """The sum along the last axis of a series fed in parts: the same bits for any cut.
+
+    The series ``(..., n)`` is summed in blocks of :data:`SUM_BLOCK` samples counted from
+    its first sample (numpy's sum of each block, over a contiguous copy), the block sums
+    added one after the other in order, the last (partial) block last. However the series
+    is cut into parts (:meth:`add` ``(..., k)``), the total has the same bits; it differs
+    from ``numpy.sum`` of the whole (a pairwise tree) in the last bits. Holds fewer than
+    SUM_BLOCK samples per series.
+    """
+
+    def __init__(self, shape=()):
+        self._shape = tuple(shape)
+        self._tail = np.zeros(self._shape + (0,))
+        self._total = np.zeros(self._shape)
+        self.count = 0
+
+    def add(self, x):
+        """Add the next samples ``(..., k)`` of the series; returns self."""
+        x = np.asarray(x, dtype=np.float64)
+        if x.shape[:-1] != self._shape:
+            raise ValueError(f'x: expected shape {self._shape + ("k",)}, got {x.shape}')
+        self.count += x.shape[-1]
+        x = np.concatenate((self._tail, x), axis=-1)
+        nb = x.shape[-1] // SUM_BLOCK
+        if nb:
+            blocks = np.ascontiguousarray(x[..., :nb * SUM_BLOCK].reshape(
+                self._shape + (nb, SUM_BLOCK))).sum(axis=-1)
+            for i in range(nb):
+                self._total = self._total + blocks[..., i]
+        self._tail = x[..., nb * SUM_BLOCK:].copy()
+        return self
+
+    @property
+    def total(self):
+        """The sum of every sample added: ``(...)``."""
+        return self._total + np.ascontiguousarray(self._tail).sum(axis=-1)
+
+
+class WeightStream:
+    """:func:`weight` of a series fed in parts: ``add((..., k)) -> (..., k)``, the same bits.
+
+    The filter state is carried from part to part (scipy's sosfilt with ``zi``), starting
+    from rest as :func:`weight` does.
+    """
+
+    def __init__(self, kind, fs, shape=()):
+        self.sos = weighting_sos(kind, fs)
+        self._zi = np.zeros((self.sos.shape[0],) + tuple(shape) + (2,))
+
+    def add(self, a):
+        """Weighted samples of the next part ``(..., k) -> (..., k)``."""
+        y, self._zi = signal.sosfilt(self.sos, np.asarray(a, dtype=np.float64), axis=-1,
+                                     zi=self._zi)
+        return y
+
+
+class JerkStream:
+    """:func:`jerk` of a 1-D series fed in parts, the same bits (its formulas are local).
+
+    :meth:`add` returns the jerk of the samples now known (one part late by one sample,
+    as a central difference needs the next sample), :meth:`finish` the last one.
+    """
+
+    def __init__(self, fs):
+        self.fs = _check_fs(fs)
+        self._held = np.empty(0)
+        self._started = False
+
+    def add(self, a):
+        """Jerk values of the next part ``(k,) -> (j,)``, following those returned before."""
+        x = np.concatenate((self._held, np.asarray(a, dtype=np.float64)))
+        if not self._started:
+            if x.size < 3:
+                self._held = x
+                return np.empty(0)
+            self._started = True
+            out = jerk(x, self.fs)[:-1]
+        else:
+            # x starts with the last three samples, the jerk of the first two is out already.
+            out = jerk(x, self.fs)[2:-1]
+        self._held = x[-3:]
+        return out
+
+    def finish(self):
+        """Return the jerk of the last sample (of all if fewer than 3 came): ``(j,)``."""
+        j = jerk(self._held, self.fs)
+        return j[-1:] if self._started else j
+
+
+def _kept(x, k0, n_drop):
+    """Return the samples of a part ``(..., k)`` from sample k0 that are not discarded."""
+    return x[..., max(0, n_drop - k0):]
+
+
+class Extremes:
+    """Running max and min of a series fed in parts (``(..., k)``): exact for any cut."""
+
+    def __init__(self, shape=()):
+        self.max = np.full(tuple(shape), -np.inf)
+        self.min = np.full(tuple(shape), np.inf)
+
+    def add(self, x):
+        """Take in the next samples ``(..., k)``; returns self."""
+        if x.shape[-1]:
+            self.max = np.maximum(self.max, np.max(x, axis=-1))
+            self.min = np.minimum(self.min, np.min(x, axis=-1))
+        return self
+
+
+class WeightedRmsStream:
+    """ISO 2631-1 weighted RMS of a series fed in parts (:class:`BlockSum` of a_w^2).
+
+    ``add((..., k))`` in order; :attr:`value` ``(...)`` over the samples kept after
+    ``discard_s``; also keeps the fourth-power sum (VDV) and max |a_w| of them.
+    """
+
+    def __init__(self, kind, fs, discard_s=0.0, shape=()):
+        self.fs = _check_fs(fs)
+        self.discard_s = discard_s
+        self.n_drop = _drop_count(self.fs, discard_s)
+        self._w = WeightStream(kind, self.fs, shape)
+        self.sq, self.quad = BlockSum(shape), BlockSum(shape)
+        self.abs_max = Extremes(shape)
+        self.n = 0
+
+    def add(self, a):
+        """Take in the next samples ``(..., k)``; returns self."""
+        a = np.asarray(a, dtype=np.float64)
+        aw = _kept(self._w.add(a), self.n, self.n_drop)
+        self.n += a.shape[-1]
+        aw2 = np.square(aw)
+        self.sq.add(aw2)
+        self.quad.add(np.square(aw2))
+        self.abs_max.add(np.abs(aw))
+        return self
+
+    @property
+    def value(self):
+        """a_w over the kept samples: ``(...)`` (ValueError if none is kept)."""
+        _check_kept(self.n_drop, self.n, self.fs, self.discard_s)
+        return np.sqrt(self.sq.total / self.sq.count)
+
+
+class ComfortStream:
+    """:func:`summarize` of a vertical acceleration fed in parts: the same bits for any cut.
+
+    ``add((k,))`` the parts in order, :meth:`result` the summary dict.
+    """
+
+    def __init__(self, fs, discard_s=0.0):
+        self.fs = _check_fs(fs)
+        self.wk = WeightedRmsStream('Wk', self.fs, discard_s)
+        self.n_drop = self.wk.n_drop
+        self._jerk = JerkStream(self.fs)
+        self._a2, self._j2 = BlockSum(), BlockSum()
+        self._a, self._j = Extremes(), Extremes()
+        self._n = self._nj = 0
+
+    def add(self, a):
+        """Take in the next samples of the acceleration ``(k,)`` (m/s^2); returns self."""
+        a = _signal(a, 'body_accel') if np.size(a) else np.empty(0)
+        if a.ndim != 1:
+            raise ValueError(f'body_accel: expected a 1-D series (n,), got shape {a.shape}')
+        self.wk.add(a)
+        kept = _kept(a, self._n, self.n_drop)
+        self._n += a.size
+        self._a2.add(np.square(kept))
+        self._a.add(kept)
+        self._add_jerk(self._jerk.add(a))
+        return self
+
+    def _add_jerk(self, j):
+        kept = _kept(j, self._nj, self.n_drop)
+        self._nj += j.size
+        self._j2.add(np.square(kept))
+        self._j.add(kept)
+
+    def result(self):
+        """Return the summary of :func:`summarize` over the samples added (ends the stream)."""
+        self._add_jerk(self._jerk.finish())
+        fs, wk = self.fs, self.wk
+        aw_rms = float(wk.value)
+        return {
+            'weighted_rms': aw_rms,
+            'rms': float(np.sqrt(self._a2.total / self._a2.count)),
+            'vdv': float((wk.quad.total / fs) ** 0.25),
+            'jerk_p2p': float(self._j.max - self._j.min),
+            'jerk_rms': float(np.sqrt(self._j2.total / self._j2.count)),
+            'accel_p2p': float(self._a.max - self._a.min),
+            'crest_factor': float(wk.abs_max.max / aw_rms) if aw_rms > 0.0 else float('nan'),
+            'duration_s': (self._n - self.n_drop) / fs,
+        }
+
+
 def summarize(body_accel, fs, discard_s=0.0):
     """Comfort summary of a 1-D vertical acceleration series ``(n,)`` (m/s^2) at ``fs`` Hz.
 
@@ -374,22 +629,10 @@ def summarize(body_accel, fs, discard_s=0.0):
     'weighted_rms' (Wk a_w, m/s^2), 'rms' (unweighted, m/s^2, includes any mean),
     'vdv' (Wk, m/s^1.75), 'jerk_p2p' (peak-to-peak of da/dt, m/s^3), 'jerk_rms' (m/s^3),
     'accel_p2p' (m/s^2), 'crest_factor' (max |a_w| / a_w), 'duration_s' (kept time, s).
+    The sums are :class:`BlockSum`'s: the summary of the series fed in parts to
+    :class:`ComfortStream`, bit for bit.
     """
-    fs = _check_fs(fs)
     a = _signal(body_accel, 'body_accel')
     if a.ndim != 1:
         raise ValueError(f'body_accel: expected a 1-D series (n,), got shape {a.shape}')
-    aw = _discard(weight(a, fs, 'Wk'), fs, discard_s)
-    j = _discard(jerk(a, fs), fs, discard_s)
-    kept = _discard(a, fs, discard_s)
-    aw_rms = float(rms(aw))
-    return {
-        'weighted_rms': aw_rms,
-        'rms': float(rms(kept)),
-        'vdv': float((np.sum(np.square(np.square(aw))) / fs) ** 0.25),
-        'jerk_p2p': float(peak_to_peak(j)),
-        'jerk_rms': float(rms(j)),
-        'accel_p2p': float(peak_to_peak(kept)),
-        'crest_factor': float(np.max(np.abs(aw)) / aw_rms) if aw_rms > 0.0 else float('nan'),
-        'duration_s': kept.shape[-1] / fs,
-    }
+    return ComfortStream(fs, discard_s).add(a).result()

@@ -353,3 +353,97 @@ def test_body_vtv_of_three_sinusoids_matches_the_analog_weightings():
     both = metrics.body_vtv(np.stack([heave, heave]), np.stack([roll, z]),
                             np.stack([pitch, z]), fs, discard_s=10.0)[0]
     assert both.shape == (2,) and both[0] == pytest.approx(vtv) and both[1] == pytest.approx(az)
+
+
+# ---------------------------------------------------------------- streamed (in parts)
+
+def _cut(n, sizes):
+    """Slices cutting n samples into parts of the given sizes in turn (the last shorter)."""
+    out, k, i = [], 0, 0
+    while k < n:
+        step = sizes[i % len(sizes)]
+        out.append(slice(k, min(n, k + step)))
+        k, i = k + step, i + 1
+    return out
+
+
+CUTS = ([1], [1, 2, 701], [4095, 4097], [metrics.SUM_BLOCK], [10 ** 6])
+
+
+@pytest.mark.parametrize('sizes', CUTS)
+def test_block_sum_is_the_same_for_any_cut_and_near_the_exact_sum(sizes):
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal((2, 3 * metrics.SUM_BLOCK + 123)) * 1e3 + 5.0
+    whole = metrics.BlockSum((2,)).add(x).total
+    acc = metrics.BlockSum((2,))
+    for sl in _cut(x.shape[1], sizes):
+        acc.add(x[:, sl])
+    assert acc.total.tobytes() == whole.tobytes() and acc.count == x.shape[1]
+    # Against the correctly rounded sum (math.fsum): the error of float64 blocks of 4096.
+    for row, got in zip(x, whole):
+        assert abs(got / math.fsum(row) - 1.0) < 1e-13
+    # Integer-valued samples sum exactly (no rounding below 2**53).
+    ints = rng.integers(-1000, 1000, 20_000).astype(float)
+    assert metrics.BlockSum().add(ints).total == float(np.sum(ints.astype(np.int64)))
+
+
+@pytest.mark.parametrize('sizes', CUTS)
+def test_weighting_and_jerk_in_parts_are_the_whole_filter_and_gradient(sizes):
+    rng = np.random.default_rng(4)
+    a = rng.standard_normal(9001)
+    w, j = metrics.WeightStream('Wk', FS), metrics.JerkStream(FS)
+    ws, js = [], []
+    for sl in _cut(a.size, sizes):
+        ws.append(w.add(a[sl]))
+        js.append(j.add(a[sl]))
+    js.append(j.finish())
+    assert np.concatenate(ws).tobytes() == metrics.weight(a, FS, 'Wk').tobytes()
+    assert np.concatenate(js).tobytes() == metrics.jerk(a, FS).tobytes()
+
+
+def test_jerk_stream_of_a_parabola_is_its_derivative_everywhere():
+    # a = t^2: second-order differences (edges included) are exact for a parabola.
+    t = np.arange(10) / FS
+    j = metrics.JerkStream(FS)
+    got = np.concatenate([j.add(t[:1] ** 2), j.add(t[1:2] ** 2), j.add(t[2:] ** 2),
+                          j.finish()])
+    np.testing.assert_allclose(got, 2.0 * t, rtol=1e-9, atol=1e-12)
+    short = metrics.JerkStream(FS)
+    assert short.add(np.zeros(2)).size == 0
+    with pytest.raises(ValueError, match='at least 3 samples'):
+        short.finish()
+
+
+@pytest.mark.parametrize('sizes', CUTS)
+def test_summary_and_command_figures_in_parts_are_the_whole_ones(sizes):
+    rng = np.random.default_rng(5)
+    a = rng.standard_normal(12_345) + np.sin(np.arange(12_345) / 50.0)
+    c = _square(4.0, 12.344, 500.0, 3000.0)[None, :] + np.zeros((3, 1))
+    c[1] = 1750.0       # on the mid level throughout: no crossing
+    acc = metrics.ComfortStream(FS, discard_s=2.0)
+    cmd = metrics.CommandStream(FS, (3,), (500.0, 3000.0))
+    for sl in _cut(a.size, sizes):
+        acc.add(a[sl])
+        cmd.add(c[:, sl])
+    assert acc.result() == metrics.summarize(a, FS, discard_s=2.0)
+    assert cmd.switching_rate().tobytes() == metrics.switching_rate(
+        c, FS, 500.0, 3000.0).tobytes()
+    assert cmd.total_variation_rate().tobytes() == metrics.total_variation_rate(
+        c, FS).tobytes()
+    # 4 Hz: 8 crossings and 8 x 2500 N s/m of variation a second, none on the mid level.
+    assert cmd.switching_rate()[[0, 1]] == pytest.approx([8.0, 0.0], abs=0.1)
+    assert cmd.total_variation_rate()[0] == pytest.approx(20000.0, rel=0.01)
+
+
+def test_summary_agrees_with_the_numpy_pairwise_sums():
+    # The block sums against numpy's one-shot definitions (pairwise sums): the last bits.
+    rng = np.random.default_rng(6)
+    a = rng.standard_normal(200_001) * 2.0 + 0.3
+    out = metrics.summarize(a, FS, discard_s=3.0)
+    aw = metrics.weight(a, FS, 'Wk')[3000:]
+    want = {'weighted_rms': metrics.weighted_rms(a, FS, 'Wk', 3.0),
+            'vdv': metrics.vdv(a, FS, 'Wk', 3.0), 'rms': metrics.rms(a[3000:]),
+            'jerk_rms': metrics.rms(metrics.jerk(a, FS)[3000:]),
+            'crest_factor': np.max(np.abs(aw)) / metrics.rms(aw)}
+    for key, value in want.items():
+        assert out[key] == pytest.approx(float(value), rel=1e-12), key
