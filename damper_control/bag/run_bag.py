@@ -80,40 +80,46 @@ def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID, ty
 
 
 def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id=topics.FRAME_ID,
-                     series=False, tyre_load=False):
+                     sink=None, tyre_load=False):
     """Simulate an :class:`~damper_control.scenario.InprocStream` in parts into ``out_dir``.
 
     The simulation holds one part (``n_steps`` samples, default the stream's); the bag is
     byte for byte the one :func:`write_run_bag` writes from the single pass. Returns the
-    path, or with ``series`` ``(path, series)`` (see :func:`write_parts_bag`).
+    path; ``sink``: see :func:`write_parts_bag`.
     """
     parts = stream.parts() if n_steps is None else stream.parts(n_steps)
     return write_parts_bag(out_dir, stream, parts, overwrite=overwrite, frame_id=frame_id,
-                           series=series, tyre_load=tyre_load)
+                           sink=sink, tyre_load=tyre_load)
+
+
+def stamp_step_ns(dt):
+    """Return the stamp step of a simulated run's samples (ns): sample k is stamped k times it."""
+    return int(round(dt * 1e9))
 
 
 def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRAME_ID,
-                    series=False, tyre_load=False):
-    """Write consecutive parts of ``run`` as one bag.
+                    sink=None, tyre_load=False):
+    """Write consecutive parts of ``run`` as one bag; returns the path.
 
     ``parts``: an iterable of ``(SimResult (P = 1), v_noise (n, m), p_noise (n, m))``, the
     sensor noise of the part's samples; ``run`` gives the scenario, plant, description and
     length (InprocRun or InprocStream); each part's samples are written as they come. If a
-    part fails (or Ctrl-C), the unfinished bag is removed: no half file. With ``series``
-    also returns what :func:`damper_control.bag.read_series` would read back from the bag
-    for the metrics (t, names, position, velocity, command, accel_*: the same values, about 100
-    bytes per truck sample instead of the messages): ``-> (path, series)``. ``tyre_load``
-    adds the opt-in ``/suspension/tyre_load`` topic (SimResult.tyre_load).
+    part fails (or Ctrl-C), the unfinished bag is removed: no half file. ``sink``: called
+    with each part's rows as :func:`damper_control.bag.read_series` would read them back
+    from the bag (a dict: t_ns, accel_stamp_ns (k,), position, velocity, command (k, m),
+    accel_linear, accel_angular (k, 3): the same values), e.g. to score the run part by
+    part (tools.analysis.RunMetrics). ``tyre_load`` adds the opt-in
+    ``/suspension/tyre_load`` topic (SimResult.tyre_load).
     """
     try:
-        return _write_parts(out_dir, run, parts, overwrite, frame_id, series, tyre_load)
+        return _write_parts(out_dir, run, parts, overwrite, frame_id, sink, tyre_load)
     except BaseException:
         if os.path.isdir(out_dir):
             shutil.rmtree(out_dir, ignore_errors=True)
         raise
 
 
-def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyre):
+def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre):
     plant = run.plant
     names = plant.damper_names
     # What real sensors reported and the valve currents (InprocRun of run_stepwise, one
@@ -127,11 +133,6 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyr
     motion = msg_codec.JointStateEncoder(frame_id, topics.body_motion_names(names),
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
-    n_all = run.n_steps
-    m = plant.n_dampers
-    keep = {'position': np.empty((n_all, m)), 'velocity': np.empty((n_all, m)),
-            'command': np.empty((n_all, m)), 'accel_linear': np.zeros((n_all, 3)),
-            'accel_angular': np.zeros((n_all, 3))} if want_series else None
     with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
@@ -144,7 +145,7 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyr
         k0 = 0
         for res, v_noise, p_noise in parts:
             n = res.t.shape[0]
-            dt_ns = int(round(res.dt * 1e9))
+            dt_ns = stamp_step_ns(res.dt)
             if meas is None:
                 defl = res.deflection[0] + p_noise
                 v_d = res.v_d[0] + v_noise
@@ -178,17 +179,12 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, want_series, want_tyr
                               command.encode(t, (), (), currents[k0 + k]))
                 if loads is not None:
                     bag.write(topics.TOPIC_TYRE_LOAD, t, tyre.encode(t, (), (), loads[k]))
-            if keep is not None:
-                sl = slice(k0, k0 + n)
-                keep['position'][sl] = defl
-                keep['velocity'][sl] = v_d if len(v_d) else np.nan
-                keep['command'][sl] = cmd
-                keep['accel_linear'][sl, 2] = acc[:, 0]
-                keep['accel_angular'][sl, :2] = acc[:, 1:3]
+            if sink is not None:
+                stamp = np.arange(k0, k0 + n, dtype=np.int64) * dt_ns
+                lin, ang = np.zeros((n, 3)), np.zeros((n, 3))
+                lin[:, 2], ang[:, :2] = acc[:, 0], acc[:, 1:3]
+                sink({'t_ns': stamp, 'accel_stamp_ns': stamp, 'position': defl,
+                      'velocity': v_d if len(v_d) else np.full((n, len(names)), np.nan),
+                      'command': cmd, 'accel_linear': lin, 'accel_angular': ang})
             k0 += n
-    if keep is None:
-        return out_dir
-    stamp = np.arange(k0, dtype=np.int64) * dt_ns
-    keep.update(t=stamp / 1e9, t_ns=stamp, names=tuple(names), cmd_stamp_ns=stamp,
-                cmd_t=stamp / 1e9, accel_t=stamp / 1e9, accel_stamp_ns=stamp, complete=True)
-    return out_dir, keep
+    return out_dir

@@ -227,7 +227,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     if transport == 'inproc':
-        from damper_control.bag.run_bag import write_run_bag, write_stream_bag
+        from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
         if drive.is_scheduled(scn):
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
@@ -243,11 +243,15 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             err = result.measured['v_estimate'] - result.result.v_d[0]
             info['v_estimate_rms_error'] = float(np.sqrt(np.mean(err ** 2)))
         else:
-            # Simulated in parts streamed into the bag; the metrics' series as the bag holds
-            # them, without reading the messages back (a few % of their memory).
+            # Simulated in parts streamed into the bag and scored part by part as the bag
+            # holds them (RunMetrics, the bits of series_metrics): the memory stays flat.
             result = prepare_inproc(scn)
-            _, series = write_stream_bag(out, result, overwrite=overwrite, series=True,
-                                         tyre_load=tyre_load)
+            acc = analysis.RunMetrics(1e9 / stamp_step_ns(result.scenario.dt),
+                                      result.plant.damper_names,
+                                      c_limits=(result.plant.c_min, result.plant.c_max))
+            write_stream_bag(out, result, overwrite=overwrite, sink=acc.add,
+                             tyre_load=tyre_load)
+            series = acc
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
@@ -270,7 +274,9 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             info['road_switches'] = int(switches)
         limits = summary.get('c_limits')
         series = read_series(out)
-    metrics = analysis.series_metrics(series, c_limits=limits)
+    # The streamed run's rows went into RunMetrics as they were written: the same bits.
+    metrics = (series.result() if isinstance(series, analysis.RunMetrics)
+               else analysis.series_metrics(series, c_limits=limits))
     if tyre_load:
         from damper_control.bag import read_joint_topic
         metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(

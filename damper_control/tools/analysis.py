@@ -29,6 +29,137 @@ def sample_rate(t):
     return 1.0 / dt
 
 
+class StampStats:
+    """What the metrics take of a series' stamps (int ns), fed in parts: exact for any cut.
+
+    The count, the first and last stamp and how often each step between successive stamps
+    occurs (a handful of values for a recorded run; the memory grows with the distinct
+    steps only). :meth:`rate` is 1e9 over their median step.
+    """
+
+    def __init__(self):
+        self.n = 0
+        self.first = self.last = None
+        self.steps = {}
+
+    def add(self, stamps_ns):
+        """Take in the next stamps ``(k,)`` (int ns); returns self."""
+        s = np.asarray(stamps_ns, dtype=np.int64)
+        if s.size:
+            if self.last is not None:
+                s = np.concatenate(([self.last], s))
+            else:
+                self.first = int(s[0])
+            steps, counts = np.unique(np.diff(s), return_counts=True)
+            for d, c in zip(steps.tolist(), counts.tolist()):
+                self.steps[d] = self.steps.get(d, 0) + c
+            self.n += s.size - (self.last is not None)
+            self.last = int(s[-1])
+        return self
+
+    def rate(self):
+        """Return the sample rate in Hz: 1e9 over the median step (ValueError below 3 samples)."""
+        if self.n < 3:
+            raise ValueError(f'need at least 3 samples to analyse, got {self.n}')
+        order = sorted(self.steps)
+        counts = np.cumsum([self.steps[d] for d in order])
+        m = self.n - 1
+        lo, hi = (order[int(np.searchsorted(counts, i, side='right'))]
+                  for i in ((m - 1) // 2, m // 2))
+        median = (float(lo) + float(hi)) / 2.0
+        if not median > 0:
+            raise ValueError('time stamps do not increase')
+        return 1e9 / median
+
+    def missing(self, fs):
+        """Count the samples missing between the stamps (a step of s samples misses s - 1)."""
+        return int(sum(c * max(round(d * fs / 1e9) - 1, 0) for d, c in self.steps.items()))
+
+
+def series_stamps_ns(series):
+    """Return the body_accel stamps of a series (int ns), else from ``accel_t`` (s)."""
+    if 'accel_stamp_ns' in series:
+        return np.asarray(series['accel_stamp_ns'], dtype=np.int64)
+    return np.rint(np.asarray(series['accel_t'], dtype=np.float64) * 1e9).astype(np.int64)
+
+
+class RunMetrics:
+    """:func:`series_metrics` of a run fed in parts (:meth:`add`), the same bits for any cut.
+
+    ``fs``: the sample rate of the body_accel stamps (Hz; :meth:`StampStats.rate`, checked
+    against them at the end); ``names``: the dampers (m). Each part is a dict of the
+    next rows of a :func:`damper_control.bag.read_series` series: ``accel_stamp_ns``
+    ``(k,)``, ``accel_linear``, ``accel_angular`` ``(k, 3)``, optionally ``position``,
+    ``command``, ``current`` ``(k, m)``. The memory does not grow with the run: a few
+    :data:`damper_control.core.metrics.SUM_BLOCK` samples per summed series.
+    """
+
+    def __init__(self, fs, names, discard_s=0.0, c_limits=None):
+        self.fs = float(fs)
+        self.names = tuple(names)
+        m = len(self.names)
+        self.stamps = StampStats()
+        self.heave = metrics.ComfortStream(self.fs, discard_s)
+        self.roll_pitch = metrics.WeightedRmsStream('We', self.fs, discard_s, (2,))
+        self.rotates = False
+        self.travel = metrics.BlockSum((m,))
+        self.command = metrics.CommandStream(self.fs, (m,), c_limits)
+        self.current = metrics.BlockSum((m,))
+        self.current_var = metrics.CommandStream(self.fs, (m,))
+        self.c_limits = c_limits
+
+    def add(self, part):
+        """Take in the next rows of the series (a dict, see the class); returns self."""
+        self.stamps.add(part['accel_stamp_ns'])
+        lin = np.asarray(part['accel_linear'], dtype=np.float64)
+        ang = np.asarray(part['accel_angular'], dtype=np.float64)
+        self.heave.add(lin[:, 2])
+        self.roll_pitch.add(ang[:, :2].T)
+        self.rotates = self.rotates or bool(np.any(ang[:, :2] != 0.0))
+        for key, sums in (('position', (self.travel,)), ('command', (self.command,)),
+                          ('current', (self.current, self.current_var))):
+            x = np.asarray(part.get(key, np.empty((0, 0))), dtype=np.float64)
+            if x.size:
+                for acc in sums:
+                    acc.add(np.square(x.T) if acc is self.travel else x.T)
+        return self
+
+    def result(self):
+        """Return the metrics dict of :func:`series_metrics` over the rows added."""
+        fs = self.stamps.rate()
+        if fs != self.fs:
+            raise ValueError(f'the stamps give {fs!r} Hz, the metrics were set up for '
+                             f'{self.fs!r} Hz')
+        out = self.heave.result()
+        out['wk_rms'] = out['weighted_rms']
+        if self.rotates:
+            roll, pitch = (float(v) for v in self.roll_pitch.value)
+            out['we_roll_rms'], out['we_pitch_rms'] = roll, pitch
+            out['weighted_rms'] = float(metrics.overall_vtv(
+                {'z': out['wk_rms'], 'roll': roll, 'pitch': pitch}))
+        st = self.stamps
+        out['duration_s'] = float(st.last / 1e9 - st.first / 1e9 + 1.0 / fs)
+        out['samples'] = int(st.n)
+        # A bag with holes (a lossy recording) makes jerk and PSDs meaningless: say so.
+        out['samples_missing'] = st.missing(fs)
+        names = self.names
+        if self.travel.count:
+            out['travel_rms'] = {n: float(v) for n, v in zip(names, np.sqrt(
+                self.travel.total / self.travel.count))}
+        if self.command.n:
+            out['command_samples'] = int(self.command.n)
+            out['cmd_total_variation_rate'] = float(np.mean(
+                self.command.total_variation_rate()))
+            if self.c_limits is not None:
+                out['cmd_switching_rate'] = float(np.mean(self.command.switching_rate()))
+        if self.current.count:
+            out['current_mean'] = {n: float(v) for n, v in zip(
+                names, self.current.total / self.current.count)}
+            out['current_total_variation_rate'] = float(np.mean(
+                self.current_var.total_variation_rate()))
+        return out
+
+
 def series_metrics(series, discard_s=0.0, c_limits=None):
     """Metrics dict of one run.
 
@@ -39,42 +170,13 @@ def series_metrics(series, discard_s=0.0, c_limits=None):
     per damper, m), and the command's ``cmd_total_variation_rate`` (N s/m per s) and
     ``cmd_switching_rate`` (1/s, needs ``c_limits = (c_min, c_max)``). With valve currents
     (series ``current``, a damper map) also ``current_mean`` (A, per damper) and
-    ``current_total_variation_rate`` (A/s).
+    ``current_total_variation_rate`` (A/s). The sample rate is 1e9 over the median step of
+    the body_accel stamps (ns). The series as one part of :class:`RunMetrics`: a run fed
+    to it in parts gets the same bits.
     """
-    t = np.asarray(series['accel_t'], dtype=np.float64)
-    fs = sample_rate(t)
-    lin = np.asarray(series['accel_linear'], dtype=np.float64)
-    ang = np.asarray(series['accel_angular'], dtype=np.float64)
-    out = dict(metrics.summarize(lin[:, 2], fs, discard_s))
-    out['wk_rms'] = out['weighted_rms']
-    if np.any(ang[:, :2] != 0.0):
-        vtv, _, roll, pitch = metrics.body_vtv(lin[:, 2], ang[:, 0], ang[:, 1], fs, discard_s)
-        out['we_roll_rms'] = float(roll)
-        out['we_pitch_rms'] = float(pitch)
-        out['weighted_rms'] = float(vtv)
-    out['duration_s'] = float(t[-1] - t[0] + 1.0 / fs)
-    out['samples'] = int(t.size)
-    # A bag with holes (a lossy recording) makes jerk and PSDs meaningless: say so.
-    steps = np.rint(np.diff(t) * fs)
-    out['samples_missing'] = int(np.sum(np.maximum(steps - 1, 0)))
-    names = list(series.get('names', ()))
-    pos = np.asarray(series.get('position', np.empty((0, 0))), dtype=np.float64)
-    if pos.size:
-        out['travel_rms'] = {n: float(v) for n, v in zip(names, metrics.rms(pos.T))}
-    cmd = np.asarray(series.get('command', np.empty((0, 0))), dtype=np.float64)
-    if cmd.size:
-        out['command_samples'] = int(cmd.shape[0])
-        out['cmd_total_variation_rate'] = float(np.mean(metrics.total_variation_rate(
-            cmd.T, fs)))
-        if c_limits is not None:
-            out['cmd_switching_rate'] = float(np.mean(metrics.switching_rate(
-                cmd.T, fs, *c_limits)))
-    cur = np.asarray(series.get('current', np.empty((0, 0))), dtype=np.float64)
-    if cur.size:
-        out['current_mean'] = {n: float(v) for n, v in zip(names, np.mean(cur, axis=0))}
-        out['current_total_variation_rate'] = float(np.mean(metrics.total_variation_rate(
-            cur.T, fs)))
-    return out
+    part = dict(series, accel_stamp_ns=series_stamps_ns(series))
+    fs = StampStats().add(part['accel_stamp_ns']).rate()
+    return RunMetrics(fs, series.get('names', ()), discard_s, c_limits).add(part).result()
 
 
 def tyre_load_rms(batch):

@@ -34,17 +34,19 @@ def test_parts_give_the_single_pass_bag_and_metrics(tmp_path, scn):
     stream = prepare_inproc(scn)
     # 701 does not divide the run: parts of 701 and a short last one.
     parts = tmp_path / 'parts' / 'bag'
-    _, series = write_stream_bag(parts, stream, n_steps=701, series=True)
+    rows = []
+    write_stream_bag(parts, stream, n_steps=701, sink=rows.append)
     a, b = _files(single), _files(parts)
     assert list(a) == list(b) and len(a) >= 2
     for name in a:
         assert a[name] == b[name], name
-    # The series kept for the metrics are what the bag reads back, exactly.
+    # The rows handed to the metrics part by part are what the bag reads back, exactly.
     back = read_series(str(parts))
-    assert sorted(series) == sorted(back)
-    for key, value in back.items():
-        assert np.asarray(series[key]).tobytes() == np.asarray(value).tobytes(), key
-        assert np.asarray(series[key]).shape == np.asarray(value).shape, key
+    assert [r['t_ns'].size for r in rows[:2]] == [701, 701]
+    for key in rows[0]:
+        whole = np.concatenate([r[key] for r in rows])
+        assert whole.tobytes() == np.asarray(back[key]).tobytes(), key
+        assert whole.shape == np.asarray(back[key]).shape, key
     # run_scenario's inproc path streams too, and scores the same bag the same.
     metrics, _ = run_scenario.run(scn, str(tmp_path / 'cli'))
     limits = (stream.plant.c_min, stream.plant.c_max)
