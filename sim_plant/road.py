@@ -149,14 +149,20 @@ def sample_delayed(track, delays, dt, pre_roll):
     return np.stack([track[n_pre - s:n_pre - s + n_steps] for s in shifts], axis=1)
 
 
-def sine_sweep(amplitude, f_start, f_end, duration, dt, log=True):
-    """Sine-sweep road heights ``-> (n_steps,)``, m; frequency f_start -> f_end (Hz).
+def sine_sweep(amplitude, f_start, f_end, duration, dt, log=True, k0=0, k1=None):
+    """Sine-sweep road heights ``-> (n_steps + 1,)``, m; frequency f_start -> f_end (Hz).
 
     ``log`` gives an exponential sweep (equal time per octave); otherwise linear.
+    ``k0``, ``k1``: only the samples k0..k1-1 (None: to the end), for a road made part by
+    part; each sample is a function of its own time k dt alone.
     """
     if not (amplitude > 0 and f_start > 0 and f_end > f_start and duration > 0 and dt > 0):
         raise ValueError('sweep: need amplitude > 0, 0 < f_start < f_end, duration, dt > 0')
-    t = np.arange(int(round(duration / dt)) + 1) * dt
+    n = int(round(duration / dt)) + 1
+    k1 = n if k1 is None else k1
+    if not 0 <= k0 <= k1 <= n:
+        raise ValueError(f'sweep samples {k0}..{k1}: expected 0 <= k0 <= k1 <= {n}')
+    t = np.arange(k0, k1) * dt
     if log:
         k = math.log(f_end / f_start) / duration
         phase = 2.0 * math.pi * f_start * (np.exp(k * t) - 1.0) / k

@@ -330,18 +330,7 @@ def build_road(scn, plant):
     n_steps = int(round(scn.duration / scn.dt))
     if scn.route is not None:
         return _route_road(scn, plant, n_steps)
-    if scn.road != 'sweep':
-        return RoadParts(scn, plant, piece=None).rows(0, n_steps)
-    delays = [d / scn.speed for d in plant.road_delays]
-    pre = max(delays)
-    sweep = np.concatenate((np.zeros(int(round(pre / scn.dt))), roads.sine_sweep(
-        scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end, scn.duration, scn.dt)))
-    wheels = np.empty((n_steps + 1, plant.n_road))
-    for index in range(plant.n_tracks):
-        cols = [i for i, t in enumerate(plant.road_tracks) if t == index]
-        wheels[:, cols] = roads.sample_delayed(sweep, [delays[i] for i in cols], scn.dt,
-                                               pre)[:n_steps + 1]
-    return wheels
+    return RoadParts(scn, plant, piece=None).rows(0, n_steps)
 
 
 class RoadParts:
@@ -352,13 +341,15 @@ class RoadParts:
     An ISO road's tracks are drawn in pieces of ``piece`` samples
     (:func:`sim_plant.road.white_noise_pieces`, None: whole) and only the samples still
     ahead of the last delayed wheel are kept, so the memory does not grow with the run. A
-    sweep or a route road is built whole (:func:`build_road`) and sliced.
+    sweep is computed for the rows asked (:func:`sim_plant.road.sine_sweep` of a sample
+    range: each sample a function of its time alone), reaching a wheel after its delay (0 m
+    before). A route road is built whole (:func:`build_road`) and sliced.
     """
 
     def __init__(self, scn, plant, piece=None):
         self.n_steps = int(round(scn.duration / scn.dt))
-        self._whole = None
-        if scn.route is not None or scn.road == 'sweep':
+        self._whole = self._sweep = None
+        if scn.route is not None:
             self._whole = build_road(scn, plant)
             return
         delays = [d / scn.speed for d in plant.road_delays]
@@ -367,6 +358,10 @@ class RoadParts:
         # Per road input: its track and the samples it lags the front axle (as
         # sim_plant.road.sample_delayed rounds them).
         self._cols = [(t, int(round(d / scn.dt))) for d, t in zip(delays, plant.road_tracks)]
+        if scn.road == 'sweep':
+            self._sweep = (scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end,
+                           scn.duration, scn.dt)
+            return
         rng = np.random.default_rng(scn.seed)
         self._tracks = []
         for _ in range(plant.n_tracks):
@@ -382,6 +377,8 @@ class RoadParts:
             raise ValueError(f'rows {k0}..{k1}: expected 0 <= k0 <= k1 <= {self.n_steps}')
         if self._whole is not None:
             return self._whole[k0:k1 + 1].copy()
+        if self._sweep is not None:
+            return self._sweep_rows(k0, k1)
         if k0 < self._k0:
             raise ValueError(f'rows from {k0}: the road is made in order, already past '
                              f'{self._k0}')
@@ -402,6 +399,18 @@ class RoadParts:
             held, first = self._tracks[t][1], self._tracks[t][2]
             a = self._n_pre - s + k0 - first
             out[:, i] = held[a:a + k1 - k0 + 1]
+        return out
+
+    def _sweep_rows(self, k0, k1):
+        # A wheel s samples behind the front axle sees sweep sample k - s at row k (none,
+        # a flat road, before the sweep reaches it).
+        lo = max(0, k0 - max(s for _, s in self._cols))
+        sweep = roads.sine_sweep(*self._sweep, k0=lo, k1=k1 + 1)
+        out = np.zeros((k1 - k0 + 1, len(self._cols)))
+        for i, (_, s) in enumerate(self._cols):
+            first = max(k0 - s, 0)
+            if first <= k1 - s:
+                out[first - (k0 - s):, i] = sweep[first - lo:k1 - s + 1 - lo]
         return out
 
 

@@ -26,7 +26,9 @@ def _files(path):
     # Two tracks drawn from one generator, rear axles on the pre-roll, noise on four dampers.
     Scenario(model='truck', duration=2.0, seed=3, plant_overrides=(
         ('truck.velocity_noise_std', 0.01), ('truck.position_noise_std', 1e-4))),
-], ids=['quarter_car_curve_noisy', 'truck_skyhook', 'truck_curve_noisy'])
+    # A sweep made part by part, reaching the rear axles on the pre-roll.
+    Scenario(model='truck', road='sweep', strategy='skyhook', duration=2.0),
+], ids=['quarter_car_curve_noisy', 'truck_skyhook', 'truck_curve_noisy', 'truck_sweep'])
 def test_parts_give_the_single_pass_bag_and_metrics(tmp_path, scn):
     # The same directory name: the MCAP file is named after it.
     single = tmp_path / 'single' / 'bag'
@@ -107,3 +109,30 @@ def test_noise_and_road_parts_in_order_only():
         rp.rows(0, 5)
     with pytest.raises(ValueError, match='in order'):
         npn.window(0, 10)
+
+
+@pytest.mark.parametrize('sizes', [[1, 2, 701], [4097], [10 ** 6]])
+def test_sweep_road_parts_are_the_whole_sweep_delayed(sizes):
+    # Every wheel sees the one sweep of sim_plant.road.sine_sweep s samples late, s its
+    # distance behind the front axle over the speed, a flat road before it arrives.
+    from sim_plant import road
+    from damper_control.tools.scenario import load_scenario_plant, RoadParts
+    plant, scn = load_scenario_plant(Scenario(model='truck', road='sweep', duration=3.0,
+                                              speed_kmh=40.0, strategy='skyhook'))
+    n = 3000
+    sweep = road.sine_sweep(scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end,
+                            scn.duration, scn.dt)
+    assert sweep.shape == (n + 1,)
+    parts, rows, k0, i = RoadParts(scn, plant), [], 0, 0
+    while k0 < n:
+        k1 = min(n, k0 + sizes[i % len(sizes)])
+        got = parts.rows(k0, k1)
+        rows.append(got if k0 == 0 else got[1:])    # one part's last row is the next's first
+        k0, i = k1, i + 1
+    got = np.concatenate(rows)
+    assert got.shape == (n + 1, plant.n_road)
+    for col, d in enumerate(plant.road_delays):
+        s = int(round(d / scn.speed / scn.dt))
+        want = np.concatenate((np.zeros(s), sweep[:n + 1 - s]))
+        assert got[:, col].tobytes() == want.tobytes(), col
+    assert max(plant.road_delays) > 0.5      # the rear axles do start on the flat road
