@@ -290,38 +290,94 @@ def route_road(route, dt, rng, params=RoadParams(), pre_roll=0.0, n_tracks=1):
     exactly per step (as :func:`white_noise_road`); the filter state carries over segment
     boundaries, so the profile is continuous there. Tracks are drawn one after the other
     from ``rng``; each starts from the first segment's stationary distribution.
+    (:func:`route_pieces` in one piece.)
+    """
+    parts = route_pieces(route, dt, rng, params, pre_roll, n_tracks, piece=None)
+    x, tracks = next(parts.pieces)
+    n_pre = parts.n_pre
+    speeds = np.array([s.speed for s in route.segments])[route.segment_index(
+        np.arange(x.size - n_pre) * dt)]
+    return tracks, x, speeds
+
+
+@dataclass(frozen=True)
+class RoutePieces:
+    """What :func:`route_pieces` returns: sizes, the pre-roll's length in m, the pieces."""
+
+    n_pre: int
+    n: int
+    pre_distance: float
+    pieces: object
+
+
+def route_pieces(route, dt, rng, params=RoadParams(), pre_roll=0.0, n_tracks=1,
+                 piece=1 << 14):
+    """:func:`route_road`'s x and tracks made piece by piece: ``-> RoutePieces``.
+
+    ``pieces`` yields ``(x (k,), tracks (n_tracks, k))`` of consecutive samples (``piece``
+    of them, the last shorter; None: one piece) over all ``n = n_pre + N + 1``; joined they
+    are route_road's, bit for bit: every per-sample value is a function of the sample's own
+    time, the distance a running sum carried on, each track's filter restarted from its
+    last height (its exact state). ``rng`` is left where route_road leaves it before the
+    first piece is asked for (the noise of each track is drawn from a copy, as
+    :func:`white_noise_pieces` does). ``pre_distance``: the distance driven in the pre-roll
+    (x starts at minus it).
     """
     if not isinstance(rng, np.random.Generator):
         raise TypeError('rng must be a numpy.random.Generator')
     n_pre = int(math.ceil(pre_roll / dt - 1e-9))
-    n = int(round(route.duration / dt)) + 1
-    t = np.arange(n) * dt
-    seg = route.segment_index(t)
-    speeds = np.array([s.speed for s in route.segments])[seg]
-    seg_all = np.concatenate((np.zeros(n_pre, dtype=seg.dtype), seg))
-    u_all = np.concatenate((np.full(n_pre, speeds[0]), speeds))
-    x = np.concatenate(([0.0], np.cumsum(u_all[:-1] * dt)))
-    x -= x[n_pre]
-    a = 2.0 * math.pi * params.n00 * u_all
-    g_all = np.array([gq(s.grade) for s in route.segments])[seg_all]
-    b = 2.0 * math.pi * params.n0 * np.sqrt(g_all * u_all)
-    phi = np.exp(-a * dt)
-    gain = b * (1.0 - phi) / a
+    n = int(round(route.duration / dt)) + 1 + n_pre
+    speed0 = route.segments[0].speed
+    # x[n_pre]: the running sum of the pre-roll's steps, as np.cumsum of them all forms it.
+    offset = float(np.cumsum(np.full(n_pre, speed0) * dt)[-1]) if n_pre else 0.0
     first = route.segments[0].grade
-    tracks = np.empty((n_tracks, n + n_pre))
-    for j in range(n_tracks):
-        w = rng.standard_normal(n + n_pre - 1) * math.sqrt(1.0 / (2.0 * dt))
-        z = tracks[j]
-        z[0] = rng.standard_normal() * stationary_rms(first, params)
-        drive = w * gain[:-1]
-        # Piecewise-constant phi: one IIR filter run per stretch of equal phi.
-        edges = np.flatnonzero(np.diff(phi[:-1])) + 1
-        start = 0
-        for stop in list(edges) + [n + n_pre - 1]:
-            seg_z = z[start:stop + 1]
-            _ar1(seg_z, drive[start:stop], phi[start])
-            start = stop
-    return tracks, x, speeds
+    draws = []
+    for _ in range(n_tracks):
+        noise = copy.deepcopy(rng)
+        skip_normals(rng, n - 1)
+        draws.append((noise, rng.standard_normal() * stationary_rms(first, params)))
+    piece = n if piece is None else int(piece)
+    return RoutePieces(n_pre, n, offset, _route_pieces(route, dt, params, n_pre, n, offset,
+                                                       draws, piece))
+
+
+def _route_pieces(route, dt, params, n_pre, n, offset, draws, piece):
+    speeds = np.array([s.speed for s in route.segments])
+    gqs = np.array([gq(s.grade) for s in route.segments])
+    scale = math.sqrt(1.0 / (2.0 * dt))
+    x_last, z_last = 0.0, [z0 for _, z0 in draws]
+    for i0 in range(0, n, piece):
+        i1 = min(n, i0 + piece)
+        lo = max(i0 - 1, 0)         # the step into sample i0 starts at sample i0 - 1
+        seg = route.segment_index(np.arange(max(lo, n_pre) - n_pre, i1 - n_pre) * dt)
+        seg = np.concatenate((np.zeros(max(0, min(n_pre, i1) - lo), dtype=seg.dtype), seg))
+        u = speeds[seg] if lo >= n_pre else np.concatenate((
+            np.full(min(n_pre, i1) - lo, speeds[0]), speeds[seg[min(n_pre, i1) - lo:]]))
+        a = 2.0 * math.pi * params.n00 * u
+        b = 2.0 * math.pi * params.n0 * np.sqrt(gqs[seg] * u)
+        phi = np.exp(-a * dt)
+        gain = b * (1.0 - phi) / a
+        steps = u[:i1 - 1 - lo] * dt        # the steps into samples lo + 1 .. i1 - 1
+        x_raw = np.cumsum(np.concatenate(([x_last], steps)))
+        x_last = float(x_raw[-1])
+        x = (x_raw if i0 == lo else x_raw[1:]) - offset
+        tracks = np.empty((len(draws), i1 - i0))
+        for j, (noise, _) in enumerate(draws):
+            lead = 1 if i0 == 0 else 0
+            z = tracks[j]
+            if lead:
+                z[0] = z_last[j]
+            w = noise.standard_normal(i1 - i0 - lead) * scale
+            drive, ph = w * gain[:i1 - 1 - lo], phi[:i1 - 1 - lo]
+            # Piecewise-constant phi: one IIR filter run per stretch of equal phi.
+            edges = np.flatnonzero(np.diff(ph)) + 1
+            start, last = 0, z_last[j]
+            for stop in list(edges) + [ph.size] if ph.size else ():
+                _ar1_from(z[lead + start:lead + stop], drive[start:stop], ph[start], last)
+                last = z[lead + stop - 1]
+                start = stop
+            z_last[j] = z[-1]
+        yield x, tracks
 
 
 def sample_route(track, x, n_pre, distances):

@@ -327,10 +327,7 @@ def build_road(scn, plant):
     track. The sweep is a road profile too: every track is the same sweep, which reaches the
     front axle at t = 0 and later axles after their delay (flat road, 0 m, before it).
     """
-    n_steps = int(round(scn.duration / scn.dt))
-    if scn.route is not None:
-        return _route_road(scn, plant, n_steps)
-    return RoadParts(scn, plant, piece=None).rows(0, n_steps)
+    return RoadParts(scn, plant, piece=None).rows(0, int(round(scn.duration / scn.dt)))
 
 
 class RoadParts:
@@ -343,14 +340,17 @@ class RoadParts:
     ahead of the last delayed wheel are kept, so the memory does not grow with the run. A
     sweep is computed for the rows asked (:func:`sim_plant.road.sine_sweep` of a sample
     range: each sample a function of its time alone), reaching a wheel after its delay (0 m
-    before). A route road is built whole (:func:`build_road`) and sliced.
+    before). A route road's distance and tracks are made in pieces too
+    (:func:`sim_plant.road.route_pieces`), each wheel interpolated in distance on the
+    samples held (:func:`sim_plant.road.sample_route`), those behind the last wheel let go.
     """
 
     def __init__(self, scn, plant, piece=None):
         self.n_steps = int(round(scn.duration / scn.dt))
-        self._whole = self._sweep = None
+        self._sweep = self._route = None
+        self._k0 = 0
         if scn.route is not None:
-            self._whole = build_road(scn, plant)
+            self._init_route(scn, plant, piece)
             return
         delays = [d / scn.speed for d in plant.road_delays]
         pre = max(delays)
@@ -369,20 +369,30 @@ class RoadParts:
             _, pieces = roads.white_noise_pieces(scn.road_grade, scn.speed, scn.duration,
                                                  scn.dt, rng, plant.road, pre, piece=piece)
             self._tracks.append([pieces, np.empty(0), 0])   # pieces, held samples, first
-        self._k0 = 0
+
+    def _init_route(self, scn, plant, piece):
+        route = scn.route_spec
+        pre = max(plant.road_delays) / route.segments[0].speed
+        self._route = roads.route_pieces(route, scn.dt, np.random.default_rng(scn.seed),
+                                         plant.road, pre, plant.n_tracks, piece=piece)
+        self._tracks = [[i for i, t in enumerate(plant.road_tracks) if t == index]
+                        for index in range(plant.n_tracks)]
+        self._delays = plant.road_delays
+        # Held: x and the tracks from sample `first` (pre-roll included) on.
+        self._held = [np.empty(0), np.empty((plant.n_tracks, 0)), 0]
 
     def rows(self, k0, k1):
         """Road rows k0..k1 inclusive ``(k1 - k0 + 1, r)``; k0 never below the last call's."""
         if not 0 <= k0 <= k1 <= self.n_steps:
             raise ValueError(f'rows {k0}..{k1}: expected 0 <= k0 <= k1 <= {self.n_steps}')
-        if self._whole is not None:
-            return self._whole[k0:k1 + 1].copy()
-        if self._sweep is not None:
-            return self._sweep_rows(k0, k1)
         if k0 < self._k0:
             raise ValueError(f'rows from {k0}: the road is made in order, already past '
                              f'{self._k0}')
         self._k0 = k0
+        if self._sweep is not None:
+            return self._sweep_rows(k0, k1)
+        if self._route is not None:
+            return self._route_rows(k0, k1)
         out = np.empty((k1 - k0 + 1, len(self._cols)))
         lag = {}
         for t, s in self._cols:
@@ -401,6 +411,24 @@ class RoadParts:
             out[:, i] = held[a:a + k1 - k0 + 1]
         return out
 
+    def _route_rows(self, k0, k1):
+        x, tracks, first = self._held
+        n_pre = self._route.n_pre
+        while first + x.size <= n_pre + k1:
+            xp, tp = next(self._route.pieces)
+            x, tracks = np.concatenate((x, xp)), np.concatenate((tracks, tp), axis=1)
+        # Keep from the last sample at or behind the rearmost wheel of row k0 (x increases).
+        lo = max(0, int(np.searchsorted(x, x[n_pre + k0 - first] - max(self._delays),
+                                        side='right')) - 1)
+        x, tracks, first = x[lo:], tracks[:, lo:], first + lo
+        self._held = [x, tracks, first]
+        end = n_pre + k1 + 1 - first
+        out = np.empty((k1 - k0 + 1, len(self._delays)))
+        for index, cols in enumerate(self._tracks):
+            out[:, cols] = roads.sample_route(tracks[index, :end], x[:end], n_pre + k0 - first,
+                                              [self._delays[i] for i in cols])
+        return out
+
     def _sweep_rows(self, k0, k1):
         # A wheel s samples behind the front axle sees sweep sample k - s at row k (none,
         # a flat road, before the sweep reaches it).
@@ -412,21 +440,6 @@ class RoadParts:
             if first <= k1 - s:
                 out[first - (k0 - s):, i] = sweep[first - lo:k1 - s + 1 - lo]
         return out
-
-
-def _route_road(scn, plant, n_steps):
-    """Road of a route scenario (:func:`sim_plant.road.route_road`): ``-> (N + 1, r)``."""
-    route = scn.route_spec
-    pre = max(plant.road_delays) / route.segments[0].speed
-    tracks, x, _ = roads.route_road(route, scn.dt, np.random.default_rng(scn.seed), plant.road,
-                                    pre, plant.n_tracks)
-    n_pre = tracks.shape[1] - (n_steps + 1)
-    wheels = np.empty((n_steps + 1, plant.n_road))
-    for index in range(plant.n_tracks):
-        cols = [i for i, t in enumerate(plant.road_tracks) if t == index]
-        wheels[:, cols] = roads.sample_route(tracks[index], x, n_pre,
-                                             [plant.road_delays[i] for i in cols])[:n_steps + 1]
-    return wheels
 
 
 def vehicle_speed(scn, n_steps):

@@ -136,3 +136,56 @@ def test_sweep_road_parts_are_the_whole_sweep_delayed(sizes):
         want = np.concatenate((np.zeros(s), sweep[:n + 1 - s]))
         assert got[:, col].tobytes() == want.tobytes(), col
     assert max(plant.road_delays) > 0.5      # the rear axles do start on the flat road
+
+
+ROUTE = '''route:
+  name: short
+  segments:
+    - {grade: C, speed_kmh: 40, duration_s: 1.0}
+    - {grade: E, speed_kmh: 70, duration_s: 0.8}
+    - {grade: B, speed_kmh: 25, duration_s: 0.7}
+'''
+
+
+@pytest.mark.parametrize('sizes', [[1, 2, 701], [333], [4097]])
+def test_route_pieces_and_rows_are_the_whole_route_road(tmp_path, sizes):
+    # Distance, tracks and the wheels interpolated on them, made in pieces of odd sizes
+    # (through the speed and class steps): the one-piece road bit for bit, and the
+    # generator left where the whole draw leaves it.
+    from sim_plant import road
+    from damper_control.tools.scenario import build_road, load_scenario_plant, RoadParts
+    path = tmp_path / 'route.yaml'
+    path.write_text(ROUTE)
+    plant, scn = load_scenario_plant(Scenario(model='truck', route=str(path), seed=8))
+    route = scn.route_spec
+    rng_whole, rng_parts = np.random.default_rng(8), np.random.default_rng(8)
+    tracks, x, _ = road.route_road(route, scn.dt, rng_whole, pre_roll=0.4, n_tracks=2)
+    parts = road.route_pieces(route, scn.dt, rng_parts, pre_roll=0.4, n_tracks=2,
+                              piece=sizes[0])
+    assert rng_parts.standard_normal() == rng_whole.standard_normal()
+    got = list(parts.pieces)
+    assert np.concatenate([p[0] for p in got]).tobytes() == x.tobytes()
+    assert np.concatenate([p[1] for p in got], axis=1).tobytes() == tracks.tobytes()
+    assert parts.n == x.size == 2500 + 1 + parts.n_pre and x[parts.n_pre] == 0.0
+    whole = build_road(scn, plant)
+    rp, rows, k0, i = RoadParts(scn, plant, piece=sizes[-1]), [], 0, 0
+    while k0 < 2500:
+        k1 = min(2500, k0 + sizes[i % len(sizes)])
+        got = rp.rows(k0, k1)
+        rows.append(got if k0 == 0 else got[1:])
+        k0, i = k1, i + 1
+    assert np.concatenate(rows).tobytes() == whole.tobytes()
+    # The rear wheels see the front wheel's road later (and not the same heights).
+    assert not np.array_equal(whole[:, 0], whole[:, 2]) and whole.shape == (2501, 6)
+
+
+def test_route_run_in_parts_gives_the_single_pass_bag(tmp_path):
+    path = tmp_path / 'route.yaml'
+    path.write_text(ROUTE)
+    scn = Scenario(model='truck', route=str(path), seed=2)
+    single = tmp_path / 'single' / 'bag'
+    write_run_bag(single, run_inproc(scn))
+    parts = tmp_path / 'parts' / 'bag'
+    write_stream_bag(parts, prepare_inproc(scn), n_steps=701)
+    a, b = _files(single), _files(parts)
+    assert list(a) == list(b) and all(a[n] == b[n] for n in a)
