@@ -12,6 +12,7 @@ bags are compared byte for byte, and the two metrics dicts.
 """
 
 import argparse
+import filecmp
 import json
 import os
 import subprocess
@@ -59,7 +60,9 @@ def same_bag(a, b):
     names = sorted(os.listdir(a))
     if names != sorted(os.listdir(b)):
         return False
-    return all(open(os.path.join(a, n), 'rb').read() == open(os.path.join(b, n), 'rb').read()
+    # Compared in small reads: a forked child inherits this process's peak RSS (Linux
+    # ru_maxrss), so reading two 10-minute bags whole here would show in the next run.
+    return all(filecmp.cmp(os.path.join(a, n), os.path.join(b, n), shallow=False)
                for n in names)
 
 
