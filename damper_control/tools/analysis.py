@@ -45,16 +45,17 @@ class StampStats:
     def add(self, stamps_ns):
         """Take in the next stamps ``(k,)`` (int ns); returns self."""
         s = np.asarray(stamps_ns, dtype=np.int64)
-        if s.size:
-            if self.last is not None:
-                s = np.concatenate(([self.last], s))
-            else:
-                self.first = int(s[0])
-            steps, counts = np.unique(np.diff(s), return_counts=True)
-            for d, c in zip(steps.tolist(), counts.tolist()):
-                self.steps[d] = self.steps.get(d, 0) + c
-            self.n += s.size - (self.last is not None)
-            self.last = int(s[-1])
+        if not s.size:
+            return self
+        self.n += s.size
+        if self.last is None:
+            self.first = int(s[0])
+        else:
+            s = np.concatenate(([self.last], s))    # the step into this part's first stamp
+        steps, counts = np.unique(np.diff(s), return_counts=True)
+        for d, c in zip(steps.tolist(), counts.tolist()):
+            self.steps[d] = self.steps.get(d, 0) + c
+        self.last = int(s[-1])
         return self
 
     def rate(self):
@@ -116,12 +117,15 @@ class RunMetrics:
         self.heave.add(lin[:, 2])
         self.roll_pitch.add(ang[:, :2].T)
         self.rotates = self.rotates or bool(np.any(ang[:, :2] != 0.0))
-        for key, sums in (('position', (self.travel,)), ('command', (self.command,)),
-                          ('current', (self.current, self.current_var))):
-            x = np.asarray(part.get(key, np.empty((0, 0))), dtype=np.float64)
-            if x.size:
-                for acc in sums:
-                    acc.add(np.square(x.T) if acc is self.travel else x.T)
+        pos, cmd, cur = (np.asarray(part.get(key, np.empty((0, 0))), dtype=np.float64)
+                         for key in ('position', 'command', 'current'))
+        if pos.size:
+            self.travel.add(np.square(pos.T))
+        if cmd.size:
+            self.command.add(cmd.T)
+        if cur.size:
+            self.current.add(cur.T)
+            self.current_var.add(cur.T)
         return self
 
     def result(self):
