@@ -449,7 +449,8 @@ class BlockSum:
         if x.shape[:-1] != self._shape:
             raise ValueError(f'x: expected shape {self._shape + ("k",)}, got {x.shape}')
         self.count += x.shape[-1]
-        x = np.concatenate((self._tail, x), axis=-1)
+        if self._tail.shape[-1]:
+            x = np.concatenate((self._tail, x), axis=-1)
         nb = x.shape[-1] // SUM_BLOCK
         if nb:
             blocks = np.ascontiguousarray(x[..., :nb * SUM_BLOCK].reshape(
