@@ -26,7 +26,9 @@ def _files(path):
     # Two tracks drawn from one generator, rear axles on the pre-roll, noise on four dampers.
     Scenario(model='truck', duration=2.0, seed=3, plant_overrides=(
         ('truck.velocity_noise_std', 0.01), ('truck.position_noise_std', 1e-4))),
-], ids=['quarter_car_curve_noisy', 'truck_skyhook', 'truck_curve_noisy'])
+    # A sweep made part by part, reaching the rear axles on the pre-roll.
+    Scenario(model='truck', road='sweep', strategy='skyhook', duration=2.0),
+], ids=['quarter_car_curve_noisy', 'truck_skyhook', 'truck_curve_noisy', 'truck_sweep'])
 def test_parts_give_the_single_pass_bag_and_metrics(tmp_path, scn):
     # The same directory name: the MCAP file is named after it.
     single = tmp_path / 'single' / 'bag'
@@ -34,17 +36,19 @@ def test_parts_give_the_single_pass_bag_and_metrics(tmp_path, scn):
     stream = prepare_inproc(scn)
     # 701 does not divide the run: parts of 701 and a short last one.
     parts = tmp_path / 'parts' / 'bag'
-    _, series = write_stream_bag(parts, stream, n_steps=701, series=True)
+    rows = []
+    write_stream_bag(parts, stream, n_steps=701, sink=rows.append)
     a, b = _files(single), _files(parts)
     assert list(a) == list(b) and len(a) >= 2
     for name in a:
         assert a[name] == b[name], name
-    # The series kept for the metrics are what the bag reads back, exactly.
+    # The rows handed to the metrics part by part are what the bag reads back, exactly.
     back = read_series(str(parts))
-    assert sorted(series) == sorted(back)
-    for key, value in back.items():
-        assert np.asarray(series[key]).tobytes() == np.asarray(value).tobytes(), key
-        assert np.asarray(series[key]).shape == np.asarray(value).shape, key
+    assert [r['t_ns'].size for r in rows[:2]] == [701, 701]
+    for key in rows[0]:
+        whole = np.concatenate([r[key] for r in rows])
+        assert whole.tobytes() == np.asarray(back[key]).tobytes(), key
+        assert whole.shape == np.asarray(back[key]).shape, key
     # run_scenario's inproc path streams too, and scores the same bag the same.
     metrics, _ = run_scenario.run(scn, str(tmp_path / 'cli'))
     limits = (stream.plant.c_min, stream.plant.c_max)
@@ -105,3 +109,83 @@ def test_noise_and_road_parts_in_order_only():
         rp.rows(0, 5)
     with pytest.raises(ValueError, match='in order'):
         npn.window(0, 10)
+
+
+@pytest.mark.parametrize('sizes', [[1, 2, 701], [4097], [10 ** 6]])
+def test_sweep_road_parts_are_the_whole_sweep_delayed(sizes):
+    # Every wheel sees the one sweep of sim_plant.road.sine_sweep s samples late, s its
+    # distance behind the front axle over the speed, a flat road before it arrives.
+    from sim_plant import road
+    from damper_control.tools.scenario import load_scenario_plant, RoadParts
+    plant, scn = load_scenario_plant(Scenario(model='truck', road='sweep', duration=3.0,
+                                              speed_kmh=40.0, strategy='skyhook'))
+    n = 3000
+    sweep = road.sine_sweep(scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end,
+                            scn.duration, scn.dt)
+    assert sweep.shape == (n + 1,)
+    parts, rows, k0, i = RoadParts(scn, plant), [], 0, 0
+    while k0 < n:
+        k1 = min(n, k0 + sizes[i % len(sizes)])
+        got = parts.rows(k0, k1)
+        rows.append(got if k0 == 0 else got[1:])    # one part's last row is the next's first
+        k0, i = k1, i + 1
+    got = np.concatenate(rows)
+    assert got.shape == (n + 1, plant.n_road)
+    for col, d in enumerate(plant.road_delays):
+        s = int(round(d / scn.speed / scn.dt))
+        want = np.concatenate((np.zeros(s), sweep[:n + 1 - s]))
+        assert got[:, col].tobytes() == want.tobytes(), col
+    assert max(plant.road_delays) > 0.5      # the rear axles do start on the flat road
+
+
+ROUTE = '''route:
+  name: short
+  segments:
+    - {grade: C, speed_kmh: 40, duration_s: 1.0}
+    - {grade: E, speed_kmh: 70, duration_s: 0.8}
+    - {grade: B, speed_kmh: 25, duration_s: 0.7}
+'''
+
+
+@pytest.mark.parametrize('sizes', [[1, 2, 701], [333], [4097]])
+def test_route_pieces_and_rows_are_the_whole_route_road(tmp_path, sizes):
+    # Distance, tracks and the wheels interpolated on them, made in pieces of odd sizes
+    # (through the speed and class steps): the one-piece road bit for bit, and the
+    # generator left where the whole draw leaves it.
+    from sim_plant import road
+    from damper_control.tools.scenario import build_road, load_scenario_plant, RoadParts
+    path = tmp_path / 'route.yaml'
+    path.write_text(ROUTE)
+    plant, scn = load_scenario_plant(Scenario(model='truck', route=str(path), seed=8))
+    route = scn.route_spec
+    rng_whole, rng_parts = np.random.default_rng(8), np.random.default_rng(8)
+    tracks, x, _ = road.route_road(route, scn.dt, rng_whole, pre_roll=0.4, n_tracks=2)
+    parts = road.route_pieces(route, scn.dt, rng_parts, pre_roll=0.4, n_tracks=2,
+                              piece=sizes[0])
+    assert rng_parts.standard_normal() == rng_whole.standard_normal()
+    got = list(parts.pieces)
+    assert np.concatenate([p[0] for p in got]).tobytes() == x.tobytes()
+    assert np.concatenate([p[1] for p in got], axis=1).tobytes() == tracks.tobytes()
+    assert parts.n == x.size == 2500 + 1 + parts.n_pre and x[parts.n_pre] == 0.0
+    whole = build_road(scn, plant)
+    rp, rows, k0, i = RoadParts(scn, plant, piece=sizes[-1]), [], 0, 0
+    while k0 < 2500:
+        k1 = min(2500, k0 + sizes[i % len(sizes)])
+        got = rp.rows(k0, k1)
+        rows.append(got if k0 == 0 else got[1:])
+        k0, i = k1, i + 1
+    assert np.concatenate(rows).tobytes() == whole.tobytes()
+    # The rear wheels see the front wheel's road later (and not the same heights).
+    assert not np.array_equal(whole[:, 0], whole[:, 2]) and whole.shape == (2501, 6)
+
+
+def test_route_run_in_parts_gives_the_single_pass_bag(tmp_path):
+    path = tmp_path / 'route.yaml'
+    path.write_text(ROUTE)
+    scn = Scenario(model='truck', route=str(path), seed=2)
+    single = tmp_path / 'single' / 'bag'
+    write_run_bag(single, run_inproc(scn))
+    parts = tmp_path / 'parts' / 'bag'
+    write_stream_bag(parts, prepare_inproc(scn), n_steps=701)
+    a, b = _files(single), _files(parts)
+    assert list(a) == list(b) and all(a[n] == b[n] for n in a)
