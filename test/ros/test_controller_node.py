@@ -16,6 +16,7 @@ import signal
 import subprocess
 import sys
 import time
+import uuid
 
 import yaml
 
@@ -51,7 +52,12 @@ class _Rig:
         # 20 ms default between samples, and a watchdog failsafe would change the answers.
         # The watchdog has its own tests (test_faults.py, test_guard.py).
         overrides = [Parameter('sensor_timeout', value=10.0)] + list(overrides)
-        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=overrides)
+        # A namespace of its own: a rig's services never share a name with the services of
+        # an earlier rig whose graph entries DDS may still hold (change_state was reported
+        # not ready for 30 s, now and then, right after get_state had answered).
+        ns = f'/rig_{uuid.uuid4().hex[:8]}'
+        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=overrides,
+                                      namespace=ns)
         self.peer = rclpy.create_node('controller_test_peer', context=self.ctx)
         qos = ros_msgs.qos_profile('reliable')
         self.ride = self.peer.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, qos)
@@ -60,7 +66,8 @@ class _Rig:
         self.peer.create_subscription(JointState, ros_msgs.TOPIC_DAMPING_CMD,
                                       lambda m: self.cmds.append(ros_msgs.joint_arrays(m)),
                                       qos)
-        name = '/' + cn.NODE_NAME
+        name = f'{ns}/{cn.NODE_NAME}'
+        assert self.node.get_fully_qualified_name() == name
         self.set_client = self.peer.create_client(SetParameters, f'{name}/set_parameters')
         self.atomic_client = self.peer.create_client(SetParametersAtomically,
                                                      f'{name}/set_parameters_atomically')
