@@ -246,6 +246,17 @@ def _figures_kernel_1111(mt, gft, mf, ur, sos, law, params, c_min, c_max, alpha,
                     n_drop, chunks[g], chunks[g + 1], out_sq_axes, out_sq_defl, out_sq_tyre)
 
 
+@njit(inline='always')
+def _rows_of_z(n, m, b):
+    """Where z's row groups start: ``-> (v_d, v_d', body axes, deflection, tyre load)``.
+
+    z = [x part (n); v_d (m); x' projections: v_d' (m), then the body axes (b);
+    deflection (m); tyre load (r)]; the fed-back rows (the x part if dense, v_d, v_d') are
+    contiguous, so one loop covers them.
+    """
+    return n, n + m, n + 2 * m, n + 2 * m + b, n + 3 * m + b
+
+
 @njit(parallel=True)
 def _road_rows_kernel(g0, g1, mr, d_tyre, road, n, ip, it, U):
     # Steps are independent here (the road is known ahead): blocks of them per thread.
@@ -278,10 +289,12 @@ def road_rows(model, road):
     """
     plant = model.plant
     road = _road2d(plant, road)
-    n, m, b = plant.n_states, plant.n_dampers, len(model.axes)
+    n = plant.n_states
+    _, ivd, _, _, it = _rows_of_z(n, plant.n_dampers, len(model.axes))
     U = np.zeros((road.shape[0] - 1, model.mt.shape[1]))
+    # The road's projection rows (mr) start at v_d' (the projections' first group).
     _road_rows_kernel(model.g0, model.g1, model.mr, np.asarray(plant.D_tyre, dtype=np.float64),
-                      road, n, n + m, n + 3 * m + b, U)
+                      road, n, ivd, it, U)
     return U
 
 
@@ -314,11 +327,7 @@ def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha
     n, m, r, b, nq, j0 = dims
     rows = n + 3 * m + b + r
     n_p = p1 - p0
-    iv = n              # rows of z: x part (n), v_d (m), x' projections (v_d' (m), then the
-    ivd = n + m         # body axes (b)), deflection (m), tyre load (r); the fed-back rows
-    ib = n + 2 * m      # (x part if dense, v_d, v_d') are contiguous: one loop, SIMD
-    idf = ib + b
-    it = idf + m
+    iv, ivd, ib, idf, it = _rows_of_z(n, m, b)
     x = np.zeros((n_p, nq))
     c_prev = np.empty((n_p, m))
     for p in range(n_p):

@@ -226,6 +226,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     ``tyre_load`` (inproc only): record the opt-in tyre load topic as well.
     """
     info = {'transport': transport, 'bag': os.path.abspath(out)}
+    metrics = None  # else from the series read back from the bag
     if transport == 'inproc':
         from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
         if drive.is_scheduled(scn):
@@ -251,7 +252,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
                                       c_limits=(result.plant.c_min, result.plant.c_max))
             write_stream_bag(out, result, overwrite=overwrite, sink=acc.add,
                              tyre_load=tyre_load)
-            series = acc
+            metrics = acc.result()
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
     else:
@@ -274,9 +275,8 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             info['road_switches'] = int(switches)
         limits = summary.get('c_limits')
         series = read_series(out)
-    # The streamed run's rows went into RunMetrics as they were written: the same bits.
-    metrics = (series.result() if isinstance(series, analysis.RunMetrics)
-               else analysis.series_metrics(series, c_limits=limits))
+    if metrics is None:
+        metrics = analysis.series_metrics(series, c_limits=limits)
     if tyre_load:
         from damper_control.bag import read_joint_topic
         metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(

@@ -64,7 +64,7 @@ DEFAULT_DISCARD_S = 3.0
 DISCARD_S_BY_MODEL = {'quarter_car': DEFAULT_DISCARD_S, 'truck': 6.0}
 INFEASIBLE_OFFSET = 1.0e6
 # Road rows kept by an evaluator at most (the truck's 50 s road: 18 MB): longer roads form
-# them per call, which costs about a tenth of the kernel's time.
+# them per call (+35 % on a truck call of 10 particles, interleaved A/B).
 ROAD_ROWS_MAX_BYTES = 256 * 2 ** 20
 COST_NAME = 'ISO 2631-1 Wk-weighted RMS of the sprung-mass heave acceleration, m/s^2'
 COST_NAME_VTV = ('ISO 2631-1 overall vibration total value of the body (Wk heave, We roll and '
