@@ -29,7 +29,8 @@ setup(
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
-    install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap'],
+    install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap', 'python-can', 'cantools',
+                      'crccheck'],
     extras_require={
         'jit': ['numba'],
         'dask': ['dask[distributed]'],

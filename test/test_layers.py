@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 LAYERS = (
     ('damper_control.core', 0),
     ('damper_control.bag', 1),
+    ('damper_control.can', 1),
     ('sim_plant', 2),
     ('damper_control.tools', 3),
     ('damper_control.optim', 4),
