@@ -30,7 +30,7 @@ setup(
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap', 'python-can', 'cantools',
-                      'crccheck'],
+                      'crccheck', 'autosar-e2e'],
     extras_require={
         'jit': ['numba'],
         'dask': ['dask[distributed]'],
