@@ -80,6 +80,15 @@ class Profile:
         """Bytes the header takes (CRC and counter): 3 for P05, 2 for P11, 0 for none."""
         return {'P05': 3, 'P11': 2, 'none': 0}[self.name]
 
+    def header_bits(self):
+        """Return the payload bits (byte * 8 + bit) of the header: CRC, counter, nibble."""
+        o = 8 * self.offset
+        if self.name == 'P05':
+            return frozenset(range(o, o + 24))
+        if self.name == 'P11':  # CRC byte, the counter nibble, in NIBBLE mode the ID nibble
+            return frozenset(range(o, o + (16 if self.nibble else 12)))
+        return frozenset()
+
     @property
     def counter_modulo(self):
         """Counter values: 256 (P05), 15 (P11: 0..14; 0xF is not a counter value)."""
@@ -124,7 +133,7 @@ class SmConfig:
     window_init: int = 3
     window_valid: int = 5
     window_invalid: int = 5
-    min_ok_init: int = 2
+    min_ok_init: int = 1
     max_error_init: int = 0
     min_ok_valid: int = 2
     max_error_valid: int = 2
