@@ -1,0 +1,95 @@
+"""The bus budget of the shipped schedules: load, response times, delay, the highest rate.
+
+:func:`budget` analyses a contract's schedule at a sample rate on a bus (its own or another
+one, e.g. the classic layout on J1939 at 250 kbit/s with 29-bit identifiers);
+:func:`markdown_table` renders the table of docs/can.md (a test keeps the two equal).
+
+The command delay: a sample leaves the ECU at its instant; the controller has its frame
+after the sensor frames' worst-case response time, answers after ``compute`` and its
+setpoint frames reach the ECU after their response time. The ECU applies a setpoint at its
+next cycle, so the plant's ``command_delay`` is ``ceil(latency / period)`` samples.
+"""
+
+import dataclasses
+import math
+import os
+
+from damper_control.can import contract as _contract, timing
+
+RATES = (100, 200, 500, 1000)
+COMPUTE_S = 200e-6   # the controller's answer time budgeted (bench_controller: ~0.1 ms)
+
+
+@dataclasses.dataclass(frozen=True)
+class Budget:
+    """One schedule at one rate: load, worst response times (s), latency, delay (samples)."""
+
+    bus: str
+    rate: float
+    load: float
+    r_sensor: float
+    r_setpoint: float
+    latency: float
+    command_delay: float
+    schedulable: bool
+
+
+def _on(contract, bus):
+    return contract if bus is None else dataclasses.replace(contract, bus=bus)
+
+
+def budget(contract, rate, bus=None, compute=COMPUTE_S):
+    """Return the :class:`Budget` of ``contract``'s schedule at ``rate`` Hz (on ``bus``)."""
+    c = _on(contract, bus)
+    frames = c.frames(rate)
+    res = {r.name: r for r in timing.response_times(c.bus, frames)}
+    # the frames on the control path: those with ride heights, those with a command
+    rx = {f['position'].message for f in c.corners.values()}
+    tx = {f[k].message for f in c.corners.values() for k in ('current', 'coefficient')
+          if k in f}
+    r_sensor = max(res[n].R for n in rx)
+    r_setpoint = max(res[n].R for n in tx)
+    latency = r_sensor + compute + r_setpoint
+    period = 1.0 / rate
+    ok = all(r.schedulable for r in res.values())
+    delay = math.ceil(latency / period - 1e-9) if math.isfinite(latency) else math.inf
+    return Budget(c.bus.name, rate, timing.bus_load(c.bus, frames), r_sensor, r_setpoint,
+                  latency, delay, ok)
+
+
+def max_rate(contract, bus=None, load_limit=0.5):
+    """Return the highest rate (Hz) of the schedule within ``load_limit`` on ``bus``."""
+    c = _on(contract, bus)
+    return timing.max_rate(c.bus, c.frames, load_limit)
+
+
+def _ms(x):
+    return f'{1e3 * x:.3f}' if math.isfinite(x) else 'inf'
+
+
+def markdown_table(rows):
+    """Return the markdown table of ``rows``: ``[(layout, contract, bus or None)]``."""
+    out = ['| layout and bus | rate (Hz) | load (%) | R sensor (ms) | R setpoint (ms) | '
+           'latency (ms) | command_delay (samples) | deadlines met |',
+           '|---|---:|---:|---:|---:|---:|---:|---|']
+    limits = []
+    for label, contract, bus in rows:
+        for rate in RATES:
+            b = budget(contract, rate, bus)
+            delay = b.command_delay if math.isfinite(b.command_delay) else 'inf'
+            out.append(f'| {label} | {rate} | {100 * b.load:.1f} | {_ms(b.r_sensor)} | '
+                       f'{_ms(b.r_setpoint)} | {_ms(b.latency)} | {delay} | '
+                       f'{"yes" if b.schedulable else "no"} |')
+        limits.append(f'| {label} | {max_rate(contract, bus)} |')
+    out += ['', '| layout and bus | highest rate within 50 % load (Hz) |', '|---|---:|']
+    return '\n'.join(out + limits) + '\n'
+
+
+def shipped_rows(config_dir):
+    """Return the rows of docs/can.md: FD, classic and the classic layout on J1939."""
+    fd = _contract.load(os.path.join(config_dir, 'can', 'damper_fd.yaml'), rate=100)
+    classic = _contract.load(os.path.join(config_dir, 'can', 'damper_classic.yaml'), rate=100)
+    j1939 = timing.Bus('J1939 250k', 250e3, extended=True)
+    return [('CAN FD 500k/2M, damper_fd (3 frames/sample)', fd, None),
+            ('classic 500k, damper_classic (11 frames/sample)', classic, None),
+            ('J1939 250k 29-bit, the classic layout', classic, j1939)]
