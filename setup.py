@@ -27,6 +27,9 @@ setup(
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/config/dampers', _files('config/dampers/*.yaml')),
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
+        ('share/' + package_name + '/config/can', _files('config/can/*.dbc')
+         + _files('config/can/*.yaml')),
+        ('share/' + package_name + '/config/can/examples', _files('config/can/examples/*')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap', 'python-can', 'cantools',
@@ -47,6 +50,7 @@ setup(
             # Through errors.launch: a Ctrl-C during the imports is no traceback either.
             'run_scenario = damper_control.cli.errors:run_scenario_main',
             'analyze_bag = damper_control.cli.errors:analyze_bag_main',
+            'canlog = damper_control.cli.errors:canlog_main',
             'damper_demo = damper_control.cli.errors:damper_demo_main',
             'optimize_curve = damper_control.cli.errors:optimize_curve_main',
             'controller_node = damper_control.ros.controller_node:main',

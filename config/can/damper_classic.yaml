@@ -21,8 +21,9 @@ messages:
   EcuStatusRear: {period: sample, direction: rx, e2e: {profile: P11, data_id: 0x0111}}
   VehicleSpeed: {period: 0.01, direction: rx, e2e: {profile: P11, data_id: 0x0200}}
   ControllerStatus: {period: 0.1, direction: tx, e2e: {profile: P11, data_id: 0x0210}}
-# the first corner's frame closes a sample; 16-bit stamps (us) are unwrapped
-stamp: SensorFL.SampleTime
+# the last sensor frame to win arbitration (the highest ID) closes a sample; its 16-bit
+# stamp (us) is unwrapped by the receiver
+stamp: SensorRR.SampleTime
 setpoint_stamp: SetpointFL.SampleTime
 corners:
   FL:

@@ -29,6 +29,8 @@ Messages (shapes are numpy shapes):
   :func:`decode_accel_stamped` -> :class:`AccelStampedData` (``linear``, ``angular``:
   ``(3,)`` float64).
 - ``rosgraph_msgs/msg/Clock``: :func:`encode_clock`, :func:`decode_clock` -> ``stamp_ns``.
+- ``std_msgs/msg/String``: :func:`encode_string`, :func:`decode_string` -> ``str`` (the raw
+  CAN frames of a converted log, one candump line each).
 - ``diagnostic_msgs/msg/DiagnosticArray``: :func:`decode_diagnostic_array` ->
   ``(stamp_ns, [DiagnosticStatusData])`` (decoding only: the nodes publish them with rclpy).
 
@@ -53,7 +55,8 @@ __all__ = [
     'JointStateData', 'decode_diagnostic_array',
     'JointStateEncoder', 'decode_accel_stamped', 'decode_accel_stamped_batch', 'decode_clock',
     'decode_joint_state', 'decode_joint_state_batch', 'encode_accel_stamped', 'encode_clock',
-    'encode_joint_state', 'JointLayout', 'read_joint_state', 'split_stamp',
+    'encode_joint_state', 'JointLayout', 'read_joint_state', 'split_stamp', 'encode_string',
+    'decode_string',
 ]
 
 CDR_LE_HEADER = b'\x00\x01\x00\x00'
@@ -287,6 +290,13 @@ def encode_clock(stamp_ns) -> bytes:
     return _CLOCK.pack(CDR_LE_HEADER, sec, nsec)
 
 
+def encode_string(text) -> bytes:
+    """Serialize a ``std_msgs/msg/String``."""
+    buf = bytearray(CDR_LE_HEADER)
+    _put_string(buf, _string_bytes(text, 'data'))
+    return bytes(buf)
+
+
 # ------------------------------------------------------------------------------- decoding
 # The decoders check every bound explicitly (error text is only built on the error path), so a
 # short or corrupt buffer gives a ValueError naming the field instead of struct.error/IndexError.
@@ -438,6 +448,13 @@ def decode_accel_stamped(data) -> AccelStampedData:
         raise ValueError(f'malformed AccelStamped CDR buffer: {exc}') from None
     both.flags.writeable = False
     return AccelStampedData(sec * NS_PER_S + nsec, frame_id, both[:3], both[3:])
+
+
+def decode_string(data) -> str:
+    """Deserialize a ``std_msgs/msg/String``."""
+    end = _check_header(data, 'String')
+    text, _ = _read_string(_as_bytes_view(data), 4, end, 'String', 'data')
+    return text
 
 
 def decode_clock(data) -> int:

@@ -65,11 +65,16 @@ TOPIC_REPLAY_CMD = '/suspension/damping_cmd_replay'
 TOPIC_TYRE_LOAD = '/suspension/tyre_load'
 # Vehicle speed for road-adaptive scheduling: linear.x in m/s.
 TOPIC_VEHICLE_TWIST = '/vehicle/twist'
+# A CAN log converted to a bag (tools/canlog.py): every frame as one candump line
+# (std_msgs/String), log time = the frame's time; a frame refused by its checks ends in
+# ' ; refused=<cause>'.
+TOPIC_CAN_FRAMES = '/can/frames'
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 ACCEL_STAMPED = 'geometry_msgs/msg/AccelStamped'
 CLOCK = 'rosgraph_msgs/msg/Clock'
 DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
+STRING = 'std_msgs/msg/String'
 
 # Every topic of a run, in the order the recorder (and the inproc bag writer, run_bag.py)
 # writes messages of equal stamp.

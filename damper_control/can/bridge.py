@@ -4,8 +4,9 @@
 same way):
 
 - :meth:`ControllerLink.on_frame` takes a received frame ``(frame_id, data, t_ns)``; when
-  the frame closes a sample (the message of the map's ``stamp``, else the first corner's
-  position message) it returns a :class:`Sample`: the stamp (the sample's own, unwrapped,
+  the frame closes a sample (the message of the map's ``stamp``, else the ride-height
+  message with the highest identifier: the last to win arbitration) it returns a
+  :class:`Sample`: the stamp (the sample's own, unwrapped,
   else the receive time), positions and velocities per damper, the body accelerations, and
   per damper the cause of a fault (None: valid). A corner is NaN (its fault, so the
   controller's graded fail-safe acts on that corner only) when its message was refused
@@ -92,7 +93,10 @@ class ControllerLink:
         self._meas = [r.get('measured_current') for r in refs]
         stamp = contract.fields.get('stamp')
         self._stamp_ref = stamp
-        self.trigger = stamp.message if stamp is not None else self._pos[0].message
+        # the message that closes a sample: the stamp's, else the ride-height message that
+        # loses arbitration last (the highest identifier)
+        self.trigger = stamp.message if stamp is not None else max(
+            (r.message for r in self._pos), key=lambda n: contract.messages[n].frame_id)
         if stamp is not None:
             sig = self.codec.signal(stamp)
             self._stamp = _Stamp(sig.length, int(round(sig.scale * stamp.scale * NS_PER_S)))
@@ -114,6 +118,7 @@ class ControllerLink:
         self.ecu_state = None
         self.dtc = None
         self.n_samples = 0
+        self.last_cause = None     # the refusal cause of the last frame taken (None: ok)
         # the tx messages that carry a command: sent once per command, in the map's order
         carriers = {r.message for r in self._cur + self._coef if r is not None}
         self.setpoint_messages = [n for n, s in contract.messages.items()
@@ -133,6 +138,7 @@ class ControllerLink:
         if dec is None:
             return None
         spec = self.contract.messages[dec.name]
+        self.last_cause = dec.cause
         if spec.direction != 'rx':
             return None
         if not dec.accepted:

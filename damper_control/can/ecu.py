@@ -207,8 +207,9 @@ class EcuLink:
                 if any(s.name == stamp.signal for s in c.message(name).signals):
                     raws[name][stamp.signal] = int(round(stamp_ns / NS_PER_S / unit)) % (
                         1 << sig.length)
-        # the trigger message last: the controller's sample closes when all corners are in
-        order = sorted(raws, key=lambda n: n == r.trigger)
+        # in arbitration order (lowest identifier first), as a bus delivers frames queued
+        # together; the map's stamp message should be the last (docs/can.md)
+        order = sorted(raws, key=lambda n: (n == r.trigger, self.contract.messages[n].frame_id))
         return [(self.contract.messages[n].frame_id, c.encode(n, raws[n]),
                  self.contract.messages[n].is_fd) for n in order]
 

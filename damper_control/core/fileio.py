@@ -9,6 +9,7 @@ the rename itself survives a power cut. A reader sees the old file or the new on
 part; an exception leaves no temporary file behind.
 """
 
+import contextlib
 import os
 import tempfile
 
@@ -68,6 +69,36 @@ def atomic_write_text(path, text, *, newline=None, prefix='.tmp-'):
             os.fchmod(fh.fileno(), new_file_mode())
             os.fsync(fh.fileno())
         os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    _fsync_dir(directory)
+
+
+@contextlib.contextmanager
+def atomic_output(path, *, prefix='.tmp-'):
+    """Yield a temporary path beside ``path``; on success it replaces ``path`` atomically.
+
+    For a file that a library writes by name (a CAN log through python-can's writers, whose
+    format follows the suffix: the temporary name keeps it). On an exception the temporary
+    file is removed and ``path`` is left as it was. The mode and the fsyncs are those of
+    :func:`atomic_write_text`.
+    """
+    target = os.path.abspath(os.fspath(path))
+    directory = os.path.dirname(target)
+    suffix = ''.join(os.path.basename(target).partition('.')[1:]) or '.tmp'
+    fd, tmp = tempfile.mkstemp(prefix=prefix, suffix='.' + suffix.lstrip('.'), dir=directory)
+    os.close(fd)
+    try:
+        yield tmp
+        os.chmod(tmp, new_file_mode())
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)

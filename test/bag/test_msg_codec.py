@@ -11,6 +11,7 @@ from geometry_msgs.msg import AccelStamped
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 from damper_control.bag import cdr as mc
 
@@ -138,6 +139,15 @@ def test_fixed_layout_encoder_matches_generic(stamp, frame, names, n_p, n_v, n_e
 
 
 # ---------------------------------------------------------------- wire layout (by hand)
+
+@pytest.mark.parametrize('text', ['', '(0.000451) can0 0F0##1AA62', 'ä' * 7])
+def test_string_both_ways(text):
+    """std_msgs/String: the raw CAN frames of a converted log (one candump line each)."""
+    assert deserialize_message(mc.encode_string(text), String).data == text
+    assert mc.decode_string(serialize_message(String(data=text))) == text
+    with pytest.raises(ValueError, match='String'):
+        mc.decode_string(mc.encode_string(text)[:-1] if text else b'\x00\x01')
+
 
 def test_clock_bytes_follow_the_cdr_layout():
     # header 00 01 00 00, int32 sec, uint32 nanosec; -1 ns is sec -1 + 999999999 ns

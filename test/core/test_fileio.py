@@ -113,3 +113,21 @@ def test_a_non_text_argument_is_refused_without_a_trace(tmp_path):
     with pytest.raises(TypeError):
         fileio.atomic_write_text(tmp_path / 'a.yaml', b'bytes are not text')
     assert os.listdir(tmp_path) == []
+
+
+def test_atomic_output_replaces_whole_or_not_at_all(tmp_path):
+    from damper_control.core.fileio import atomic_output, new_file_mode
+    target = tmp_path / 'run.blf'
+    target.write_bytes(b'old')
+    with pytest.raises(RuntimeError):
+        with atomic_output(target) as tmp:
+            assert tmp.endswith('.blf') and os.path.dirname(tmp) == str(tmp_path)
+            with open(tmp, 'wb') as fh:
+                fh.write(b'half')
+            raise RuntimeError('the writer failed')
+    assert target.read_bytes() == b'old' and sorted(os.listdir(tmp_path)) == ['run.blf']
+    with atomic_output(target) as tmp:
+        with open(tmp, 'wb') as fh:
+            fh.write(b'new')
+    assert target.read_bytes() == b'new' and sorted(os.listdir(tmp_path)) == ['run.blf']
+    assert os.stat(target).st_mode & 0o777 == new_file_mode()
