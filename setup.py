@@ -56,6 +56,7 @@ setup(
             'controller_node = damper_control.ros.controller_node:main',
             'plant_node = damper_control.ros.plant_node:main',
             'recorder_node = damper_control.ros.recorder_node:main',
+            'can_bridge_node = damper_control.ros.can_bridge_node:main',
         ],
     },
 )

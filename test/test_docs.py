@@ -27,6 +27,7 @@ NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',
     'plant_node': ROOT / 'damper_control' / 'ros' / 'plant_node.py',
     'recorder_node': ROOT / 'damper_control' / 'ros' / 'recorder_node.py',
+    'can_bridge_node': ROOT / 'damper_control' / 'ros' / 'can_bridge_node.py',
 }
 PREFIXES = ('ros2 run damper_control ', '.venv/lib/damper_control/', '.venv/bin/')
 

@@ -135,9 +135,9 @@ class SmConfig:
     window_invalid: int = 5
     min_ok_init: int = 1
     max_error_init: int = 0
-    min_ok_valid: int = 2
+    min_ok_valid: int = 1
     max_error_valid: int = 2
-    min_ok_invalid: int = 4
+    min_ok_invalid: int = 3
     max_error_invalid: int = 0
 
     def __post_init__(self):

@@ -146,3 +146,20 @@ def test_bad_profiles():
         Profile('P11', 1, max_delta=15)
     with pytest.raises(ValueError, match='min_ok_init'):
         SmConfig(min_ok_init=4, window_init=3)
+
+
+def test_defaults_tolerate_an_isolated_error_and_refuse_a_burst():
+    p = Profile('P05', 0x100)
+    r = Receiver(p, 8)
+    good = _frames(p, range(60))
+    bad = bytearray(good[0])
+    bad[4] ^= 0xFF
+    assert r.check(good[0]) == (True, None)  # NODATA -> INIT -> VALID on the first OK
+    assert r.check(bytes(bad)) == (False, 'crc') and r.state is SmState.VALID
+    assert r.check(good[2]) == (True, None)  # a lost frame (delta 2) and back
+    for _ in range(3):  # a burst: three errors within the window of 5
+        r.check(bytes(bad))
+    assert r.state is SmState.INVALID
+    got = [r.check(good[k])[0] for k in range(3, 10)]
+    # INVALID -> VALID on 3 OK with no error in the last 5: the 5th good frame
+    assert got == [False, False, False, False, True, True, True]

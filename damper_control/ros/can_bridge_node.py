@@ -1,0 +1,350 @@
+"""can_bridge_node: the vehicle bus as ROS topics (a thin adapter over damper_control.can).
+
+Frames to topics and commands to frames on the schedule of a signal map
+(:mod:`damper_control.can.contract`): the sensor frames become ``/suspension/ride_height``
+(a refused or missing corner NaN: that corner's fault for the controller's graded fail-safe)
+and ``/suspension/body_accel``; each ``/suspension/damper_current`` (with the
+``/suspension/damping_cmd`` of the same stamp) becomes the setpoint frame(s). The node never
+invents a command: when the controller falls silent it stops sending and the ECU's timeout
+takes over. Bus errors are reported on /diagnostics, retried with a bound and never fatal
+(:class:`damper_control.can.port.BusPort`). Everything per frame is
+:class:`damper_control.can.bridge.ControllerLink`.
+
+Lifecycle like controller_node: *configure* loads and checks the map (one line naming the
+file, message or signal on a bad one) and opens the bus (an unknown interface or a channel
+that cannot be opened is refused the same way); *activate* starts polling the bus and
+listening to the commands; *deactivate* stops both (no frame leaves while inactive);
+*cleanup* closes the bus. ``autostart`` (read-only, default true) configures and activates
+at start; the car launch file sets it false and drives the transitions in order.
+
+Parameters (read-only): ``signal_map`` (a map under config/ or absolute, default
+``can/damper_fd.yaml``), ``interface`` and ``channel`` (python-can; SocketCAN takes its
+bitrates from ``ip link``, other interfaces get ``bitrate`` / ``data_bitrate`` from the map
+unless set here), ``dampers`` and ``corners`` (the map's corner of each damper; empty: the
+same-named corner, else in order), ``poll_period`` (s), ``retries``, ``bus_off_after``,
+``recovery_period`` (s), ``qos``, ``autostart``; and ``ecu_simulator``: a vehicle plant
+configuration (e.g. ``quarter_car_vehicle.yaml``) to run the damper-ECU simulator in this
+process on the same bus (python-can's ``virtual`` bus does not leave the process), for a
+car-less test of the chain; '' (default) for a real ECU.
+"""
+
+import os
+import sys
+
+import can
+import numpy as np
+from rclpy.clock import Clock, ClockType
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+
+from damper_control.bag.cdr import decode_joint_state, encode_accel_stamped, JointStateEncoder
+from damper_control.can import contract as can_contract
+from damper_control.can.bridge import ControllerLink
+from damper_control.can.port import BusError, BusPort, open_bus
+from damper_control.core.paths import config_dir
+from damper_control.ros import msgs as ros_msgs, node_main
+from damper_control.ros.node_main import descriptor
+
+NODE_NAME = 'can_bridge_node'
+
+PARAMETERS = (
+    ('signal_map', 'can/damper_fd.yaml', 'the signal map (YAML) and through it the DBC, '
+     'under config/ or absolute', {}),
+    ('interface', 'virtual', 'python-can interface (socketcan, pcan, vector, kvaser, '
+     'virtual, ...)', {}),
+    ('channel', 'damper_control', 'python-can channel (e.g. can0)', {}),
+    ('bitrate', 0, "nominal bit rate, bit/s (0: the map's; SocketCAN: set by ip link)",
+     {'lo': 0, 'hi': 1000000}),
+    ('data_bitrate', 0, "CAN FD data bit rate, bit/s (0: the map's)",
+     {'lo': 0, 'hi': 12000000}),
+    ('dampers', ['qc'], 'damper names, as in /suspension/ride_height', {}),
+    ('corners', [''], "the map's corner of each damper ([''] : by name, else in order)", {}),
+    ('poll_period', 0.0005, 'bus polling period, s', {'lo': 1e-5, 'hi': 0.1}),
+    ('retries', 2, 'immediate retries of a frame that cannot be sent', {'lo': 0, 'hi': 10}),
+    ('bus_off_after', 10, 'failed frames in a row before the port is bus-off',
+     {'lo': 1, 'hi': 10000}),
+    ('recovery_period', 0.1, 'bus-off: one probe per period, s', {'lo': 1e-3, 'hi': 10.0}),
+    ('qos', 'sensor', "ride_height subscribers' QoS: 'sensor' or 'reliable' (lockstep)", {}),
+    ('autostart', True, 'configure and activate at start (false: a lifecycle manager does)',
+     {}),
+    ('ecu_simulator', '', 'a vehicle plant configuration: run the ECU simulator in this '
+     "process on the same bus ('' : a real ECU)", {}),
+    ('ecu_duration', 3600.0, "the ECU simulator's road length, s", {'lo': 0.1, 'hi': 1e6}),
+)
+
+
+class CanBridgeNode(LifecycleNode):
+    """The bridge (see the module docstring)."""
+
+    def __init__(self, executor_name='single', **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        for name, default, doc, opts in PARAMETERS:
+            self.declare_parameter(name, default, descriptor(doc, read_only=True, **opts))
+        self.state_label = 'unconfigured'
+        self.config_error = ''
+        self._link = self._port = self._ecu = None
+        self._poll = self._cmd_sub = self._cur_sub = None
+        self._ride_pub = self._acc_pub = None
+        self._last_cmd = None
+        self._commands = 0
+        self._published = 0
+        from diagnostic_msgs.msg import DiagnosticArray
+        self._diag_pub = self.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
+                                               ros_msgs.qos_profile('reliable',
+                                                                    ros_msgs.DIAGNOSTICS_DEPTH))
+        self._diag_timer = self.create_timer(1.0, self.publish_diagnostics,
+                                             clock=Clock(clock_type=ClockType.STEADY_TIME))
+        if self.get_parameter('autostart').value:
+            if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+                raise ValueError(self.config_error)
+            if self.trigger_activate() != TransitionCallbackReturn.SUCCESS:
+                raise ValueError(f'activate failed: {self.config_error}')
+
+    def _p(self, name):
+        return self.get_parameter(name).value
+
+    # -- lifecycle
+    def on_configure(self, state):
+        """Load and check the map, open the bus (and the ECU simulator), make publishers."""
+        try:
+            self._configure()
+        except (ValueError, OSError) as exc:
+            self.config_error = ' '.join(str(exc).split())
+            if not self._p('autostart'):
+                self.get_logger().error(f'configure refused: {self.config_error}')
+            self._close()
+            return TransitionCallbackReturn.FAILURE
+        c = self._link.contract
+        self.get_logger().info(
+            f'{NODE_NAME}: configured: map {c.path}, {self._p("interface")} '
+            f'{self._p("channel")}, {c.rate:g} Hz, corners {self._link.corners}'
+            + (', ECU simulator' if self._ecu is not None else ''))
+        self.state_label = 'inactive'
+        return TransitionCallbackReturn.SUCCESS
+
+    def _configure(self):
+        path = self._p('signal_map')
+        path = path if os.path.isabs(path) else os.path.join(config_dir(), path)
+        contract = can_contract.load(path)
+        dampers = list(self._p('dampers'))
+        ros_msgs.check_damper_names(dampers)
+        corners = [c for c in self._p('corners') if c]
+        if not corners:
+            names = list(contract.corners)
+            corners = dampers if all(d in names for d in dampers) else names[:len(dampers)]
+        if len(corners) != len(dampers):
+            raise ValueError(f'corners: {len(corners)} for {len(dampers)} dampers')
+        self._link = ControllerLink(contract, corners)
+        self._names = tuple(dampers)
+        bus = contract.bus
+        bitrate = self._p('bitrate') or int(bus.bitrate)
+        dbitrate = self._p('data_bitrate') or (int(bus.data_bitrate) if bus.fd else None)
+        try:
+            raw = open_bus(self._p('interface'), self._p('channel'), fd=bus.fd,
+                           bitrate=bitrate, data_bitrate=dbitrate)
+        except BusError as exc:
+            raise ValueError(str(exc)) from None
+        self._port = BusPort(raw, retries=self._p('retries'),
+                             bus_off_after=self._p('bus_off_after'),
+                             recovery_period=self._p('recovery_period'))
+        if self._p('ecu_simulator'):
+            from damper_control.ros.can_ecu_sim import EcuSimulator
+            self._ecu = EcuSimulator(self, contract, corners, self._p('ecu_simulator'),
+                                     self._p('interface'), self._p('channel'),
+                                     self._p('ecu_duration'))
+        from geometry_msgs.msg import AccelStamped
+        from sensor_msgs.msg import JointState
+        self._JointState = JointState
+        depth = ros_msgs.DEFAULT_DEPTH
+        self._ride_pub = self.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
+                                               ros_msgs.qos_profile('reliable', depth))
+        if any(a in contract.fields for a in ('heave', 'roll', 'pitch')):
+            self._acc_pub = self.create_publisher(AccelStamped, ros_msgs.TOPIC_BODY_ACCEL,
+                                                  ros_msgs.qos_profile('reliable', depth))
+        self._ride_pv = JointStateEncoder(ros_msgs.FRAME_ID, self._names)
+        self._ride_p = JointStateEncoder(ros_msgs.FRAME_ID, self._names, n_velocity=0)
+
+    def on_activate(self, state):
+        """Poll the bus and listen to the commands."""
+        qos = ros_msgs.qos_profile(self._p('qos'), ros_msgs.DEFAULT_DEPTH)
+        self._cmd_sub = self.create_subscription(
+            self._JointState, ros_msgs.TOPIC_DAMPING_CMD, self._on_cmd, qos, raw=True)
+        self._cur_sub = self.create_subscription(
+            self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT, self._on_current, qos, raw=True)
+        self._poll = self.create_timer(self._p('poll_period'), self._on_poll,
+                                       clock=Clock(clock_type=ClockType.STEADY_TIME))
+        if self._ecu is not None:
+            self._ecu.start()
+        self.state_label = 'active'
+        self.get_logger().info(f'{NODE_NAME}: active: polling the bus, sending setpoints')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state):
+        """Stop polling and listening: no frame leaves while inactive."""
+        self._stop()
+        self.state_label = 'inactive'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state):
+        """Close the bus."""
+        self._close()
+        self.state_label = 'unconfigured'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state):
+        """Stop and close."""
+        self._stop()
+        self._close()
+        self.state_label = 'finalized'
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state):
+        """Handle a raising transition: stop sending, close, unconfigured."""
+        self._stop()
+        self._close()
+        self.state_label = 'unconfigured'
+        return TransitionCallbackReturn.SUCCESS
+
+    def _stop(self):
+        for attr in ('_cmd_sub', '_cur_sub'):
+            sub = getattr(self, attr)
+            if sub is not None:
+                self.destroy_subscription(sub)
+                setattr(self, attr, None)
+        if self._poll is not None:
+            self._poll.cancel()
+            self.destroy_timer(self._poll)
+            self._poll = None
+        if self._ecu is not None:
+            self._ecu.stop()
+
+    def _close(self):
+        if self._ecu is not None:
+            self._ecu.close()
+            self._ecu = None
+        if self._port is not None:
+            self._port.shutdown()
+            self._port = None
+        for attr in ('_ride_pub', '_acc_pub'):
+            pub = getattr(self, attr)
+            if pub is not None:
+                self.destroy_publisher(pub)
+                setattr(self, attr, None)
+        self._link = None
+
+    # -- frames to topics
+    def _on_poll(self):
+        port, link = self._port, self._link
+        if port is None or link is None:
+            return
+        now = self.get_clock().now().nanoseconds
+        for msg in port.recv_all():
+            s = link.on_frame(msg.arbitration_id, msg.data, now)
+            if s is None:
+                continue
+            if s.velocity is None:
+                self._ride_pub.publish(self._ride_p.encode(s.stamp_ns, s.position))
+            else:
+                self._ride_pub.publish(self._ride_pv.encode(s.stamp_ns, s.position,
+                                                            s.velocity))
+            if self._acc_pub is not None and s.accel is not None:
+                a = np.nan_to_num(s.accel)
+                self._acc_pub.publish(encode_accel_stamped(
+                    s.stamp_ns, ros_msgs.FRAME_ID, (0.0, 0.0, a[0]), (a[1], a[2], 0.0)))
+            self._published += 1
+
+    # -- commands to frames
+    def _decode(self, data):
+        try:
+            m = decode_joint_state(data)
+        except ValueError:
+            return None
+        if tuple(m.names) != self._names or m.effort.shape[0] != len(self._names):
+            return None
+        return m
+
+    def _on_cmd(self, data):
+        m = self._decode(data)
+        if m is not None:
+            self._last_cmd = (m.stamp_ns, m.effort)
+            if self._cur_sub is not None and not self._has_current():
+                self._send(m.stamp_ns, m.effort, None)
+
+    def _has_current(self):
+        return any('current' in self._link.contract.corners[c] for c in self._link.corners)
+
+    def _on_current(self, data):
+        m = self._decode(data)
+        if m is None:
+            return
+        coef = None
+        if self._last_cmd is not None and self._last_cmd[0] == m.stamp_ns:
+            coef = self._last_cmd[1]
+        self._send(m.stamp_ns, coef, m.effort)
+
+    def _send(self, stamp, coef, current):
+        link, port = self._link, self._port
+        if link is None or port is None:
+            return
+        ext = link.contract.bus.extended
+        for fid, data, is_fd in link.setpoints(stamp, coef, current, mode=1):
+            port.send(can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
+                                  bitrate_switch=is_fd, is_extended_id=ext))
+        self._commands += 1
+
+    # -- diagnostics
+    def status(self):
+        """Return the counters as ``{key: str}``."""
+        out = {'state': self.state_label, 'samples_published': str(self._published),
+               'commands_sent': str(self._commands)}
+        if self.config_error:
+            out['config_error'] = self.config_error
+        if self._link is not None:
+            out.update(self._link.diagnostics())
+            if self._link.ecu_state is not None:
+                out['ecu_state'] = str(self._link.ecu_state)
+                out['dtc'] = f'{self._link.dtc:#06x}'
+        if self._port is not None:
+            out.update(self._port.diagnostics())
+        return out
+
+    def publish_diagnostics(self):
+        """Publish one DiagnosticArray: ERROR on bus-off or a corner fault, WARN on stale."""
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        values = self.status()
+        level, text = DiagnosticStatus.OK, 'frames flowing'
+        causes = {k: v for k, v in values.items() if k.startswith('corner.')
+                  and k.endswith('.cause') and v != 'ok'}
+        if self.state_label != 'active':
+            level, text = DiagnosticStatus.STALE, f'{self.state_label}'
+        elif values.get('bus.state') == 'bus_off':
+            level, text = DiagnosticStatus.ERROR, 'bus-off'
+        elif causes:
+            level = DiagnosticStatus.ERROR
+            text = ', '.join(f'{k.split(".")[1]}: {v}' for k, v in sorted(causes.items()))
+        elif values.get('bus.state') == 'error_passive':
+            level, text = DiagnosticStatus.WARN, 'error-passive'
+        msg = DiagnosticArray()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.status = [DiagnosticStatus(name=f'{NODE_NAME}: can bridge', level=level,
+                                       message=text, hardware_id='damper_control',
+                                       values=[KeyValue(key=k, value=v)
+                                               for k, v in values.items()])]
+        self._diag_pub.publish(msg)
+        return level, text
+
+
+def _spin(node, executor, stop):
+    while not stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
+        if node._ecu is not None and node._ecu.done:
+            break
+
+
+def main(args=None):
+    """Console script ``can_bridge_node``: ``[--executor single|events] [--ros-args ...]``."""
+    return node_main.run_node(args, name=NODE_NAME, description='damper_control CAN bridge',
+                              make_node=CanBridgeNode, body=_spin, default_executor='single')
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""The car: controller_node and can_bridge_node, brought up in order by their lifecycles.
+
+    ros2 launch damper_control car.launch.py [signal_map:=can/damper_fd.yaml]
+        [interface:=socketcan] [channel:=can0] [dampers:=qc] [corners:=FL]
+        [damper_map:=dampers/quarter_car_cdc.yaml] [curve:=<params file>]
+        [ecu_simulator:=quarter_car_vehicle.yaml]
+
+Both nodes start unconfigured (``autostart:=false``); the launch configures the controller,
+then (once it is inactive) the bridge, then activates the controller and, once it is active,
+the bridge: no frame leaves before the controller can answer. At a stop (Ctrl-C) the bridge
+stops sending at once and the controller after it (the reverse order): the ECU's own
+timeout then takes over (hold, then its fallback current), as it would with a dead link.
+
+``ecu_simulator:=<vehicle plant configuration>`` runs the damper-ECU simulator in the
+bridge's process on python-can's ``virtual`` bus (which does not leave its process): the
+whole chain without a car. On a car: ``interface:=socketcan channel:=can0`` with the
+bitrates set by ``ip link set can0 type can bitrate 500000 dbitrate 2000000 fd on``.
+Choose a free ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST yourself.
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction
+from launch.actions import RegisterEventHandler
+from launch.events import matches_action
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import LifecycleNode
+from launch_ros.event_handlers import OnStateTransition
+from launch_ros.events.lifecycle import ChangeState
+from lifecycle_msgs.msg import Transition
+
+ARGS = {
+    'signal_map': ('can/damper_fd.yaml', 'the signal map under config/ (or absolute)'),
+    'interface': ('virtual', 'python-can interface (socketcan on a car)'),
+    'channel': ('damper_control', 'python-can channel (can0 on a car)'),
+    'dampers': ('qc', 'damper names, comma-separated'),
+    'corners': ('', "the map's corner of each damper, comma-separated ('': by order)"),
+    'damper_map': ('dampers/quarter_car_cdc.yaml', 'the valve map: the controller answers '
+                   'with currents'),
+    'curve': ('', 'curve parameter file (default: config/curves/quarter_car_vehicle_D.yaml)'),
+    'model': ('quarter_car', 'vehicle model of config/'),
+    'ecu_simulator': ('', "a vehicle plant configuration: the ECU simulator in the bridge's "
+                      "process ('': a real ECU)"),
+    'ecu_duration': ('3600.0', "the simulator's road length, s"),
+}
+
+
+def _list(text):
+    return [x.strip() for x in text.split(',') if x.strip()]
+
+
+def _nodes(context):
+    arg = {k: LaunchConfiguration(k).perform(context) for k in ARGS}
+    share = get_package_share_directory('damper_control')
+    curve = arg['curve'] or os.path.join(share, 'config', 'curves',
+                                         f'{arg["model"]}_vehicle_D.yaml')
+    dampers = _list(arg['dampers'])
+    controller = LifecycleNode(
+        package='damper_control', executable='controller_node', name='controller_node',
+        namespace='', output='screen',
+        parameters=[curve, {'mode': 'curve', 'model': arg['model'], 'dampers': dampers,
+                            'damper_map': arg['damper_map'], 'qos': 'sensor',
+                            'wait_cmd_subscribers': 1, 'autostart': False,
+                            'failsafe_on_stop': False}])
+    bridge = LifecycleNode(
+        package='damper_control', executable='can_bridge_node', name='can_bridge_node',
+        namespace='', output='screen',
+        parameters=[{'signal_map': arg['signal_map'], 'interface': arg['interface'],
+                     'channel': arg['channel'], 'dampers': dampers,
+                     'corners': _list(arg['corners']) or [''], 'autostart': False,
+                     'ecu_simulator': arg['ecu_simulator'],
+                     'ecu_duration': float(arg['ecu_duration'])}])
+
+    def change(node, transition):
+        return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
+                                           transition_id=transition))
+
+    def when(node, start, goal, action):
+        return RegisterEventHandler(OnStateTransition(
+            target_lifecycle_node=node, start_state=start, goal_state=goal,
+            entities=[action]))
+    order = [
+        # controller inactive -> configure the bridge; bridge inactive -> activate the
+        # controller; controller active -> activate the bridge
+        when(controller, 'configuring', 'inactive',
+             change(bridge, Transition.TRANSITION_CONFIGURE)),
+        when(bridge, 'configuring', 'inactive',
+             change(controller, Transition.TRANSITION_ACTIVATE)),
+        when(controller, 'activating', 'active',
+             change(bridge, Transition.TRANSITION_ACTIVATE)),
+    ]
+    return order + [controller, bridge, change(controller, Transition.TRANSITION_CONFIGURE)]
+
+
+def generate_launch_description():
+    """Declare the arguments, the two lifecycle nodes and their order."""
+    return LaunchDescription(
+        [DeclareLaunchArgument(k, default_value=v, description=d) for k, (v, d) in ARGS.items()]
+        + [OpaqueFunction(function=_nodes)])

@@ -1,0 +1,111 @@
+"""launch/car.launch.py with the real ``ros2 launch``: controller and CAN bridge in order.
+
+The ECU simulator runs in the bridge's process on python-can's virtual bus (the chain
+controller over DDS -> bridge -> bus -> ECU -> plant, without a car); skipped where the
+``ros2`` command is absent.
+"""
+
+import os
+from pathlib import Path
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+LAUNCH_FILE = ROOT / 'launch' / 'car.launch.py'
+ROS2 = shutil.which('ros2') or str(Path(sys.executable).with_name('ros2'))
+
+
+def test_car_launch_file_compiles():
+    import py_compile
+    py_compile.compile(str(LAUNCH_FILE), doraise=True)
+
+
+def _env(offset):
+    env = dict(os.environ)
+    env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    base = int(os.environ.get('ROS_DOMAIN_ID', '0'))
+    env['ROS_DOMAIN_ID'] = str((base + offset) % 100 + 1)
+    return env
+
+
+@pytest.mark.skipif(not os.path.exists(ROS2), reason='no ros2 command (make venv without '
+                    'the vendored ROS 2 sources)')
+def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow():
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import JointState
+
+    from damper_control.bag.cdr import decode_joint_state
+    from damper_control.ros import msgs as ros_msgs
+    env = _env(53)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
+    node = rclpy.create_node('car_launch_probe', context=ctx)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    rides, cmds, diags = [], [], []
+    qos = ros_msgs.qos_profile('reliable', ros_msgs.RUN_DEPTH)
+    node.create_subscription(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, rides.append, qos,
+                             raw=True)
+    node.create_subscription(JointState, ros_msgs.TOPIC_DAMPER_CURRENT, cmds.append, qos,
+                             raw=True)
+    node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, diags.append, qos)
+    launch = subprocess.Popen(
+        [ROS2, 'launch', 'damper_control', 'car.launch.py',
+         'ecu_simulator:=quarter_car_vehicle.yaml', 'ecu_duration:=600.0'],
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        start_new_session=True)
+    out = ''
+    try:
+        end = time.monotonic() + 120
+        while len(cmds) < 300:  # the plant steps at 500 Hz on the controller's currents
+            assert launch.poll() is None, launch.stdout.read()[-3000:]
+            assert time.monotonic() < end, f'{len(rides)} samples, {len(cmds)} commands'
+            ex.spin_once(timeout_sec=0.1)
+        bridge = None
+        while bridge is None:  # the bridge's 1 Hz diagnostics
+            assert time.monotonic() < end, 'no diagnostics of the bridge'
+            ex.spin_once(timeout_sec=0.1)
+            for d in diags:
+                for s in d.status:
+                    if s.name.startswith('can_bridge_node'):
+                        bridge = {kv.key: kv.value for kv in s.values}
+        assert bridge['state'] == 'active' and bridge['bus.state'] == 'active'
+        assert bridge['Sensors.e2e_state'] == 'valid'
+    finally:
+        if launch.poll() is None:
+            launch.send_signal(signal.SIGINT)
+            try:
+                launch.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                os.killpg(launch.pid, signal.SIGKILL)
+                launch.wait()
+        out = launch.stdout.read()
+        launch.stdout.close()
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    assert launch.returncode == 0, out[-3000:]
+    # the order: the controller configured, then the bridge, the bridge activated last
+    lines = out.splitlines()
+
+    def first(text):
+        return next(i for i, ln in enumerate(lines) if text in ln)
+    assert first('configured: mode curve') < first('can_bridge_node: configured') < first(
+        'can_bridge_node: active'), out[-3000:]
+    r = [decode_joint_state(d) for d in rides]
+    c = [decode_joint_state(d) for d in cmds]
+    assert r[0].names == ('qc',) and c[0].names == ('qc',)
+    stamps = [m.stamp_ns for m in r]
+    assert stamps == sorted(stamps) and stamps[1] - stamps[0] == 2_000_000
+    # every command answers a sample the bridge published, but the controller's watchdog
+    # fail-safe (stamped with its clock) when the samples stop at the end
+    known = set(stamps)
+    extra = [m for m in c if m.stamp_ns not in known]
+    assert len(extra) <= 0.01 * len(c)
+    assert all(float(m.effort[0]) == 1.1 for m in extra)  # failsafe_current
