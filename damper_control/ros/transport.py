@@ -233,6 +233,9 @@ def _env(domain_id, log_dir=None):
     env.pop('ROS_LOCALHOST_ONLY', None)
     env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
     env['PYTHONUNBUFFERED'] = '1'
+    # The nodes' bags must equal the inproc run's bit for bit: OpenBLAS sizes its thread
+    # pool from the CPU affinity (which rt_cpus changes), so each node runs one thread.
+    env['OPENBLAS_NUM_THREADS'] = '1'
     root = str(Path(__file__).resolve().parents[2])
     env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH')) if p)
     return env

@@ -431,14 +431,19 @@ def test_the_shipped_truck_curve_serves_the_four_cabin_dampers():
     assert (curve.c_min, curve.c_max) == (500.0, 3000.0)
     assert prov['model'] == 'truck' and prov['discard_s'] == 6.0
     # On its training road it beats both passive settings, and the file holds what the
-    # objective scores for it: exactly through the series kernel that wrote it, to the
-    # fused kernel's order of summation through today's objective.
+    # objective scores for it.
     assert prov['best_cost'] < min(prov['cost_c_min'], prov['cost_c_max'])
     ev = ob.build_evaluator(ob.CurveProblem(model='truck', duration=prov['duration_s'],
                                             road_seeds=tuple(prov['road_seeds'])))
-    assert ev.evaluate_packed_series(curve.packed).comfort[0] == prov['best_cost']
-    assert ev.evaluate_packed(curve.packed).comfort[0] == pytest.approx(prov['best_cost'],
-                                                                        rel=1e-12)
+    series = ev.evaluate_packed_series(curve.packed).comfort[0]
+    # Both kernels on this machine: the same figure up to their order of summation.
+    assert ev.evaluate_packed(curve.packed).comfort[0] == pytest.approx(series, rel=1e-12)
+    # best_cost was computed on another machine, whose BLAS kernel (expm's and the series'
+    # products) rounds differently: 2.7e-14 relative between OpenBLAS's Haswell and
+    # SkylakeX kernels. The curve law is continuous in v_d (no switch to flip), so the
+    # difference stays at rounding size; 1e-9 is five decades above it and far below the
+    # 1e-3 that separates this curve from its neighbours in the optimizer's history.
+    assert series == pytest.approx(prov['best_cost'], rel=1e-9)
     run = run_inproc(Scenario(model='truck', strategy='curve', duration=1.0))
     cmd = run.result.command[0]
     assert cmd.shape == (1000, 4) and np.all((cmd >= 500.0) & (cmd <= 3000.0))
