@@ -25,6 +25,7 @@ import numpy as np
 
 from damper_control.core import damper_map as dmap, laws
 from damper_control.core.curves import read_node_params
+from damper_control.core.estimator import estimator_step, VelocityEstimator
 from damper_control.core.jit import njit, prange
 from damper_control.core.paths import config_path
 from sim_plant.simulate import (_road2d, _rows, discretize, initial_state, PlantStepper,
@@ -236,7 +237,7 @@ def _batch_kernel_hw(A, B_road, B_force, C_vd, C_defl, C_zs, C_zu, Phi, G0, G1, 
                      law, params, c_min, c_max, has_map, vel, cur, forces, dead, v_ref,
                      delay, alpha, max_step, lo_cmd, hi_cmd, i0, adc_std, adc_bias, adc_lo,
                      adc_step, adc_codes, period, ride_velocity, acc_std, acc_bias, est_tau,
-                     road, stamps, adc_noise, acc_noise, x0, dt, X, XD, CMD, CUR, APP):
+                     est_gap_ns, road, stamps, adc_noise, acc_noise, x0, dt, X, XD, CMD, CUR, APP):
     P = params.shape[0]
     N = road.shape[0] - 1
     n = x0.shape[0]
@@ -255,6 +256,7 @@ def _batch_kernel_hw(A, B_road, B_force, C_vd, C_defl, C_zs, C_zu, Phi, G0, G1, 
         reading = np.empty(m)
         v_meas = np.zeros(m)
         est_x = np.zeros(m)
+        est_y = np.zeros(m)
         c_cmd = np.empty(m)
         cmd = np.empty(m)
         applied = np.empty(m)
@@ -285,18 +287,10 @@ def _batch_kernel_hw(A, B_road, B_force, C_vd, C_defl, C_zs, C_zu, Phi, G0, G1, 
             if ride_velocity:
                 for i in range(m):
                     v_meas[i] = v_d[i]
-            elif k == 0:
-                # The estimator's first sample primes it (core.estimator.VelocityEstimator).
-                for i in range(m):
-                    est_x[i] = reading[i]
-                    v_meas[i] = 0.0
             else:
-                T = (stamps[k] - stamps[k - 1]) * 1e-9
-                den = 2.0 * est_tau + T
-                for i in range(m):
-                    v_meas[i] = v_meas[i] * ((2.0 * est_tau - T) / den) \
-                        + (reading[i] - est_x[i]) * (2.0 / den)
-                    est_x[i] = reading[i]
+                # The controller's estimator (core.estimator): gap 0 primes it at k = 0.
+                gap = stamps[k] - stamps[k - 1] if k > 0 else 0
+                estimator_step(est_x, est_y, reading, gap, est_gap_ns, est_tau, v_meas)
             laws.commands(law, pp, v_meas, zs_dot, zs_ddot, zu_dot, c_min, c_max, c_cmd)
             for i in range(m):
                 if has_map:
@@ -342,6 +336,7 @@ def simulate_batch_hw(plant, dt, road, law, params, *, seed, c_ref=None, cutoff_
     if cutoff_hz is None:
         cutoff_hz = float(read_node_params(config_path('controller.yaml'),
                                            'controller_node')['velocity_cutoff_hz'])
+    est = VelocityEstimator(m, cutoff_hz)  # its time constant and gap limit
     adc_noise, acc_noise = sensor_draws(seed, N, m)
     mp = hw.damper_map if hw.damper_map is not None else dmap.linear_map(plant.c_min,
                                                                          plant.c_max)
@@ -359,7 +354,7 @@ def simulate_batch_hw(plant, dt, road, law, params, *, seed, c_ref=None, cutoff_
         hw.valve.command_delay, valve.alpha, valve.max_step, lo, hi, initial_command(plant),
         adc.noise_std, adc.bias, adc.lo, adc.resolution, float(adc.n_codes), adc.sample_period,
         hw.ride_height_velocity, hw.accel_noise_std, hw.accel_bias,
-        1.0 / (2.0 * np.pi * float(cutoff_hz)), road, stamps, adc_noise, acc_noise,
+        est.tau, est.max_gap_ns, road, stamps, adc_noise, acc_noise,
         initial_state(plant, road), float(dt), X, XD, CMD, CUR, APP)
     return SimResult(plant, float(dt), np.arange(N) * dt, X, XD, CMD, APP, road), CUR
 

@@ -38,7 +38,8 @@ Graded fail-safe, per damper (``STAGES``; the stage of every damper is in ``stag
 - **substitute** (entry: the damper is invalid and its last valid sample is at most
   ``substitute_time`` s of sensor time old; exit: a valid sample -> ok, or the age exceeds
   ``substitute_time`` -> failsafe). The law is served with the damper's last valid values
-  (velocity, measured or estimated from positions, and in the body modes its body
+  (velocity, measured or estimated from positions by
+  :class:`damper_control.core.estimator.VelocityEstimator`, and in the body modes its body
   velocities and acceleration). ``substitute_time = 0`` turns the stage off.
 - **failsafe** (entry: as drawn; exit: ``recovery_samples`` valid samples in a row are still
   answered with failsafe_c, the next one is served: -> ok). Command ``failsafe_c``.
@@ -66,25 +67,25 @@ to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``e
 out)``; ``out`` is the guard's own ``(m,)`` buffer, valid only during the call (copy or
 encode it there).
 
-Valve currents (a damper map, :func:`build_valve`): the guard built with ``valve`` (a
-:class:`damper_control.core.damper_map.ValveCommand`) also fills ``current`` ``(m,)`` (A)
-before every ``emit``: the map's inverse of each command at the damper's velocity, and in
-the failsafe stage (failsafe, latched, and every failsafe command: watchdog, bad stamp,
-undecodable, deactivate) the valve's ``failsafe_current``, a medium-hard setting, never
-the inverse of failsafe_c. Like ``out`` it is valid only during the call. What a dead
-controller leaves (no current at all) is the valve's de-energized behaviour, a property of
-the map (``DamperMap.deenergized``), not of the guard.
+Valve currents (a damper map, :func:`damper_control.core.control_params.build_valve`): the
+guard built with ``valve`` (a :class:`damper_control.core.damper_map.ValveCommand`) also
+fills ``current`` ``(m,)`` (A) before every ``emit``: the map's inverse of each command at
+the damper's velocity, and in the failsafe stage (failsafe, latched, and every failsafe
+command: watchdog, bad stamp, undecodable, deactivate) the valve's ``failsafe_current``, a
+medium-hard setting, never the inverse of failsafe_c. Like ``out`` it is valid only during
+the call. What a dead controller leaves (no current at all) is the valve's de-energized
+behaviour, a property of the map (``DamperMap.deenergized``), not of the guard.
 
 Replay (a recorded bag -> the node's commands, bit for bit): build the guard as the node's
 configure does, ``SampleGuard(build_law(params), GuardConfig.from_values(params), emit)``
-with the node's parameters (a missing one comes from config/controller.yaml, as in the
-node), then feed the recorded messages in their order: :meth:`SampleGuard.ride` for each
-ride_height message (``stamp``, ``position``, ``velocity``, ``names``, ``n_effort`` as
-decoded, ``rx_ns`` = its receive time on the watchdog's clock: in a lockstep run the
-stamp), :meth:`SampleGuard.body` for each body_motion message, and :meth:`SampleGuard.tick`
-where the node's watchdog ran (its commands carry the tick time as stamp). The node calls
-exactly these; its fast path :meth:`SampleGuard.ride_fixed` gives the same commands as
-``ride`` (tested).
+(both of :mod:`damper_control.core.control_params`) with the node's parameters (a missing
+one comes from config/controller.yaml, as in the node), then feed the recorded messages in
+their order: :meth:`SampleGuard.ride` for each ride_height message (``stamp``,
+``position``, ``velocity``, ``names``, ``n_effort`` as decoded, ``rx_ns`` = its receive
+time on the watchdog's clock: in a lockstep run the stamp), :meth:`SampleGuard.body` for
+each body_motion message, and :meth:`SampleGuard.tick` where the node's watchdog ran (its
+commands carry the tick time as stamp). The node calls exactly these; its fast path
+:meth:`SampleGuard.ride_fixed` gives the same commands as ``ride`` (tested).
 
 State (read by the node's diagnostics; write none of it): ``stage`` (m,) int8,
 ``failsafe_samples`` / ``substituted`` / ``entries`` (m,) int64 per damper, counters
@@ -94,272 +95,35 @@ in failsafe to some), ``body_stale``, ``estimated``, ``faults`` (cause -> count)
 caller to log off the sample path).
 """
 
-from dataclasses import dataclass
 import math
-import os
 
 import numpy as np
 
-from damper_control.core import curves, laws
-from damper_control.core.dampers import body_motion_names, check_damper_names
-from damper_control.core.paths import config_path
+from damper_control.core import laws
+from damper_control.core.dampers import body_motion_names
+from damper_control.core.estimator import VelocityEstimator
 
-NODE_NAME = 'controller_node'
-MODES = tuple(laws.LAW_CODES)
-CURVE_KEYS = ('curve.form', 'curve.velocities', 'curve.coefficients', 'curve.compression',
-              'curve.rebound')
 STAGES = ('ok', 'substitute', 'failsafe', 'latched')
 OK, SUBSTITUTE, FAILSAFE, LATCHED = range(4)
 # Fault causes (``faults[cause]``; body_motion ones as ``body.<cause>``).
 FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
                 'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable',
                 'internal_error')
-# The valve parameters of a damper map (build_valve; '' for damper_map: no currents).
-VALVE_KEYS = ('damper_map', 'failsafe_current')
-GUARD_KEYS = ('failsafe_c', 'max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
-              'watchdog_period', 'recovery_samples', 'substitute_time', 'latch_count',
-              'latch_window', 'velocity_cutoff_hz')
 STAMP_LIMIT = (1 << 31) * 1_000_000_000  # builtin_interfaces/Time: int32 seconds
 _NEVER = -(1 << 62)
 _EVENTS_MAX = 100
 
 
-def default_values():
-    """Return the controller defaults of config/controller.yaml (name -> value).
-
-    The one place they are written down; ValueError naming what is wrong or missing.
-    """
-    path = config_path('controller.yaml')
-    try:
-        found = curves.read_node_params(path, NODE_NAME)
-    except (FileNotFoundError, curves.CurveError) as exc:
-        raise ValueError(f'the controller defaults (config/controller.yaml): {exc}') from None
-    return found
-
-
-# ------------------------------------------------------------------------- the law
-
-class ControlLaw:
-    """An immutable, validated law: mode, packed parameters, limits, damper names.
-
-    Build with :func:`build_law`. ``code``/``params`` feed :func:`laws.commands`.
-    """
-
-    __slots__ = ('mode', 'code', 'params', 'c_min', 'c_max', 'dampers', 'curve',
-                 'identity', 'needs_body')
-
-    def __init__(self, mode, params, c_min, c_max, dampers, curve=None):
-        self.mode = mode
-        self.code = laws.law_code(mode)
-        # A private writable copy: numba compiles one specialization per array flavour,
-        # so every law hands laws.commands the same (C-contiguous, writable) kind.
-        self.params = np.array(params, dtype=np.float64)
-        self.c_min = float(c_min)
-        self.c_max = float(c_max)
-        self.dampers = tuple(dampers)
-        self.curve = curve
-        self.needs_body = laws.NEEDS_BODY[mode]
-        if curve is not None and mode == 'curve':
-            self.identity = f'{curve.form}:{curve.identity}'
-        else:
-            self.identity = mode
-
-
-def _numbers(key, val):
-    """Return a list of floats from any sequence of numbers (list, array.array, ndarray)."""
-    if isinstance(val, (str, bytes)) or not hasattr(val, '__len__'):
-        raise curves.CurveError(f'{key}: expected a list of numbers, got {val!r}')
-    if any(isinstance(x, (bool, str, bytes, np.bool_)) or not isinstance(
-            x, (int, float, np.integer, np.floating)) for x in val):
-        raise curves.CurveError(f'{key}: expected numbers, got {list(val)!r}')
-    return [float(x) for x in val]
-
-
-def _curve_params(values):
-    cur = {}
-    for key in CURVE_KEYS:
-        val = values.get(key)
-        if val is not None:
-            cur[key.split('.', 1)[1]] = val if key == 'curve.form' else _numbers(key, val)
-    return {'c_min': values['c_min'], 'c_max': values['c_max'], 'curve': cur}
-
-
-def build_law(values):
-    """Validate a full parameter set (name -> value) and return its :class:`ControlLaw`.
-
-    Raises ValueError (CurveError for the curve) naming the parameter and the problem.
-    """
-    mode = values.get('mode')
-    if mode not in laws.LAW_CODES:
-        raise ValueError(f'mode: {mode!r} is not one of {list(MODES)}')
-    dampers = check_damper_names(values.get('dampers') or ())
-    c_min, c_max = float(values['c_min']), float(values['c_max'])
-    if not (0.0 <= c_min < c_max and math.isfinite(c_max)):
-        raise ValueError(f'c_min, c_max: need 0 <= c_min < c_max, got {c_min}, {c_max}')
-    # The curve is validated in every mode, so that switching back to curve cannot fail.
-    curve = curves.curve_from_params(_curve_params(values))
-    for key in ('passive_c', 'failsafe_c'):
-        v = values.get(key)
-        if v is None or not c_min <= float(v) <= c_max:
-            raise ValueError(f'{key}: {v} outside the hard limits [{c_min}, {c_max}]')
-    alpha = float(values.get('sh_add_alpha', 0.0))
-    if not (math.isfinite(alpha) and alpha >= 0.0):
-        raise ValueError(f'sh_add_alpha: expected a finite value >= 0, got {alpha}')
-    if mode == 'curve':
-        params = curve.packed
-    elif mode == 'passive':
-        params = [float(values['passive_c'])]
-    elif mode == 'sh_add':
-        params = [alpha]
-    else:
-        params = [0.0]
-    return ControlLaw(mode, params, c_min, c_max, dampers, curve)
-
-
-# ---------------------------------------------------------------------- the config
-
-@dataclass(frozen=True)
-class GuardConfig:
-    """The guard's limits and stage parameters (SI units; see the module docstring).
-
-    Build with :meth:`from_values` (defaults from config/controller.yaml).
-    """
-
-    failsafe_c: float        # N s/m, command of the failsafe and latched stages
-    max_velocity: float      # m/s, plausible |v_d| and |body velocity|
-    max_deflection: float    # m, plausible |deflection|
-    max_accel: float         # m/s^2, plausible |sprung acceleration|
-    sensor_timeout: float    # s (node clock) without a valid sample: watchdog failsafe
-    watchdog_period: float   # s, repetition of the watchdog command (<= sensor_timeout)
-    recovery_samples: int    # valid samples still answered failsafe_c after failsafe
-    substitute_time: float   # s (sensor time), longest substitute service of a damper
-    latch_count: int         # failsafe entries of a damper within latch_window: latched
-    latch_window: float      # s (sensor time)
-    velocity_cutoff_hz: float  # Hz, corner of the v_d estimator (position-only sensors)
-
-    def __post_init__(self):
-        """Check every field; ValueError naming the field."""
-        for key in ('failsafe_c', 'max_velocity', 'max_deflection', 'max_accel',
-                    'sensor_timeout', 'watchdog_period', 'latch_window',
-                    'velocity_cutoff_hz'):
-            _positive(key, getattr(self, key))
-        _positive('substitute_time', self.substitute_time, zero=True)
-        for key in ('recovery_samples', 'latch_count'):
-            n = getattr(self, key)
-            if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-                raise ValueError(f'{key}: expected an integer >= 0, got {n!r}')
-        if self.watchdog_period > self.sensor_timeout:
-            raise ValueError(f'watchdog_period: {self.watchdog_period} s must not exceed '
-                             f'sensor_timeout ({self.sensor_timeout} s)')
-        if self.substitute_time >= self.sensor_timeout:
-            raise ValueError(f'substitute_time: {self.substitute_time} s must be shorter '
-                             f'than sensor_timeout ({self.sensor_timeout} s)')
-
-    @classmethod
-    def from_values(cls, values):
-        """Build from a name -> value mapping; a missing value comes from the YAML defaults."""
-        defaults = None
-        kw = {}
-        for key in GUARD_KEYS:
-            v = values.get(key)
-            if v is None:
-                defaults = default_values() if defaults is None else defaults
-                if key not in defaults:
-                    raise ValueError(f'config/controller.yaml: {NODE_NAME}.ros__parameters '
-                                     f'lacks {key}')
-                v = defaults[key]
-            kw[key] = v
-        return cls(**kw)
-
-
-def build_valve(values):
-    """Return the valve command of ``damper_map`` / ``failsafe_current`` (None without a map).
-
-    ``damper_map``: a map file (:func:`damper_control.core.damper_map.load_map`), under
-    config/ (e.g. ``dampers/quarter_car_cdc.yaml``) or absolute; '' or None: no map.
-    ``failsafe_current`` (A) must lie in the map's valve range; missing, it comes from
-    config/controller.yaml. ValueError naming the parameter otherwise.
-    """
-    from damper_control.core import damper_map
-    from damper_control.core.paths import config_dir
-    path = values.get('damper_map')
-    if not path:
-        return None
-    fc = values.get('failsafe_current')
-    if fc is None:
-        fc = default_values().get('failsafe_current')
-    file = path if os.path.isabs(path) else os.path.join(config_dir(), path)
-    try:
-        mp = damper_map.load_map(file)
-    except (OSError, ValueError) as exc:
-        raise ValueError(f'damper_map: {exc}') from None
-    return damper_map.ValveCommand(mp, fc)
-
-
-def _positive(key, v, zero=False):
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or \
-            not (math.isfinite(v) and (v >= 0 if zero else v > 0)):
-        raise ValueError(f'{key}: expected a finite value {">=" if zero else ">"} 0, '
-                         f'got {v!r}')
-
-
-# ------------------------------------------------------------------- the estimator
-
-class VelocityEstimator:
-    """Filtered differentiator ``V(s) = s / (tau s + 1) X(s)``, Tustin-discretized.
-
-    ``tau = 1 / (2 pi f_c)``; each update uses the actual interval between the two sample
-    stamps, so a dropped sample does not distort the slope. The first sample after
-    :meth:`reset` (or after a gap longer than ``max_gap`` s) gives 0 and primes the filter.
-    Works in place on ``(m,)`` arrays; no allocation per update.
-    """
-
-    def __init__(self, m, cutoff_hz, max_gap=0.1):
-        if not cutoff_hz > 0:
-            raise ValueError(f'velocity_cutoff_hz: must be > 0, got {cutoff_hz}')
-        self.tau = 1.0 / (2.0 * math.pi * float(cutoff_hz))
-        self.max_gap_ns = int(max_gap * 1e9)
-        self._x = np.zeros(m)
-        self._y = np.zeros(m)
-        self._d = np.zeros(m)
-        self._t = None
-
-    def reset(self):
-        """Forget the history: the next update primes the filter."""
-        self._t = None
-
-    def last_position(self, i):
-        """Return damper i's last position fed (m; 0 before the first update)."""
-        return float(self._x[i])
-
-    def update(self, position, t_ns, out):
-        """Feed positions ``(m,)`` (m) at stamp t_ns; write v ``(m,)`` (m/s) into out."""
-        if self._t is None or not 0 < t_ns - self._t <= self.max_gap_ns:
-            self._x[:] = position
-            self._y.fill(0.0)
-        else:
-            T = (t_ns - self._t) * 1e-9
-            den = 2.0 * self.tau + T
-            np.subtract(position, self._x, out=self._d)
-            self._d *= 2.0 / den
-            self._y *= (2.0 * self.tau - T) / den
-            self._y += self._d
-            self._x[:] = position
-        self._t = t_ns
-        out[:] = self._y
-        return out
-
-
-# ------------------------------------------------------------------------ the guard
-
 class SampleGuard:
     """Per-sample checks, graded fail-safe and watchdog for m dampers (module docstring).
 
-    ``law``: a :class:`ControlLaw` (its ``dampers`` fix m and the order of every array);
-    ``config``: a :class:`GuardConfig`; ``emit(stamp_ns, out)`` receives every command
-    (``out`` (m,) is reused: copy or encode it during the call); ``valve``: a
-    :class:`~damper_control.core.damper_map.ValveCommand` (:func:`build_valve`) or None,
-    with which ``current`` (m,) holds the valve currents of each command during emit.
+    ``law``: a :class:`~damper_control.core.control_params.ControlLaw` (its ``dampers`` fix m
+    and the order of every array); ``config``: a
+    :class:`~damper_control.core.control_params.GuardConfig`; ``emit(stamp_ns, out)``
+    receives every command (``out`` (m,) is reused: copy or encode it during the call);
+    ``valve``: a :class:`~damper_control.core.damper_map.ValveCommand`
+    (:func:`~damper_control.core.control_params.build_valve`) or None, with which
+    ``current`` (m,) holds the valve currents of each command during emit.
 
     The per-sample entry points, each returning the number of commands emitted:
     :meth:`ride` (a decoded ride_height message; the node's fast path hands the values of

@@ -82,14 +82,14 @@ from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
 from damper_control.bag.cdr import decode_joint_state
-from damper_control.core import curves, guard as core_guard, laws
-from damper_control.core.guard import (GuardConfig, MODES, SampleGuard,
-                                       VelocityEstimator, build_law, build_valve)
+from damper_control.core import control_params, curves, guard as core_guard, laws
+from damper_control.core.control_params import GuardConfig, MODES, build_law, build_valve
+from damper_control.core.guard import SampleGuard
 from damper_control.core.paths import config_path
 from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
 
-NODE_NAME = core_guard.NODE_NAME
+NODE_NAME = control_params.NODE_NAME
 DEFAULT_MODEL = 'quarter_car'
 DEFAULT_GRADE = 'D'
 # The executor main() uses; bench/bench_controller.py measures both (see its docstring).
@@ -106,8 +106,7 @@ _MIN_TICK_NS = 100_000  # the watchdog timer never runs more often than every 0.
 # 1 ms of polling per sensor timeout, and nothing while samples flow.
 _EARLY_NS = 1_000_000
 
-__all__ = ['ControllerNode', 'ControlLaw', 'VelocityEstimator', 'build_law', 'main']
-ControlLaw = core_guard.ControlLaw
+__all__ = ['ControllerNode', 'main']
 
 
 def default_curve_file():
@@ -301,7 +300,7 @@ class ControllerNode(LifecycleNode):
     # -- parameters
     def _declare(self):
         """Declare the table; a refused start-up value is one ValueError naming it."""
-        d = core_guard.default_values()
+        d = control_params.default_values()
         curve, prov = curves.load_curve(default_curve_file())
         # The shipped curve may be a marked placeholder: say so in the diagnostics.
         self._placeholder_id = curve.identity if prov.get('placeholder') else None
@@ -547,7 +546,7 @@ class ControllerNode(LifecycleNode):
             raise ValueError(f'{path}: the model has {plant.n_dampers} dampers, the node '
                              f'{len(law.dampers)}')
         params = road_estimate.ScheduleParams.from_params(
-            dict(core_guard.default_values()['road_schedule']))
+            dict(control_params.default_values()['road_schedule']))
         sched = road_estimate.RoadScheduler(cset, road_estimate.response_table(plant),
                                             len(law.dampers), dt, params)
         self._guard.law.params = sched.packed

@@ -186,11 +186,11 @@ class GuardEngine:
     """
 
     def __init__(self, values, emit):
-        from damper_control.core import guard
+        from damper_control.core import control_params, guard
         try:
-            law = guard.build_law(values)
-            config = guard.GuardConfig.from_values(values)
-            valve = guard.build_valve(values)
+            law = control_params.build_law(values)
+            config = control_params.GuardConfig.from_values(values)
+            valve = control_params.build_valve(values)
         except ValueError as exc:
             raise ReplayError(f'the controller parameters: {exc}') from None
         self.names = law.dampers

@@ -17,7 +17,7 @@ import numpy as np
 
 from damper_control.core import curves, damper_map as dmap, laws
 from damper_control.core.curves import read_node_params
-from damper_control.core.guard import VelocityEstimator
+from damper_control.core.estimator import VelocityEstimator
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
 from sim_plant.hardware import make_stepper

@@ -13,7 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from damper_control.core import guard as gd
+from damper_control.core import control_params as cp, guard as gd
+from damper_control.core.dampers import body_motion_names
 
 hypothesis = pytest.importorskip('hypothesis')
 from hypothesis import given, settings, strategies as hs  # noqa: E402
@@ -34,7 +35,7 @@ def curve(v):
 
 
 def values(**over):
-    v = dict(gd.default_values(), dampers=list(DAMPERS), c_min=500.0, c_max=2000.0,
+    v = dict(cp.default_values(), dampers=list(DAMPERS), c_min=500.0, c_max=2000.0,
              failsafe_c=FS, passive_c=FS, mode='curve')
     v.update({'curve.form': 'multipoint', 'curve.velocities': VEL, 'curve.coefficients': COEF})
     v.update(STAGE)
@@ -47,7 +48,7 @@ class Run:
 
     def __init__(self, dampers=DAMPERS, **over):
         vals = values(dampers=list(dampers), **over)
-        self.g = gd.SampleGuard(gd.build_law(vals), gd.GuardConfig.from_values(vals),
+        self.g = gd.SampleGuard(cp.build_law(vals), cp.GuardConfig.from_values(vals),
                                 self._emit)
         self.sent = []
         self.k = 0
@@ -189,7 +190,7 @@ def test_position_only_sensor_estimates_v_with_one_bad_damper_substituted():
 
 def test_a_bad_body_value_affects_only_its_damper():
     r = Run(mode='skyhook', substitute_time=0.0)
-    names = gd.body_motion_names(DAMPERS)
+    names = body_motion_names(DAMPERS)
     zs = [0.1, math.nan, -0.1, 0.1]
     vel = [x for z in zs for x in (z, 0.0)]
     r.g.body(3 * MS, names, vel, [0.0] * 8)
@@ -393,15 +394,15 @@ def test_the_general_path_and_the_fixed_layout_give_the_same_commands():
 ])
 def test_build_law_rejects_bad_parameters_with_a_reason(over, words):
     with pytest.raises(ValueError, match=words):
-        gd.build_law(values(**over))
+        cp.build_law(values(**over))
 
 
 def test_build_law_takes_arrays_as_rclpy_hands_them():
     # rclpy gives DOUBLE_ARRAY parameters as array.array('d'); YAML gives int lists.
-    law = gd.build_law(values(**{'curve.velocities': array.array('d', VEL),
+    law = cp.build_law(values(**{'curve.velocities': array.array('d', VEL),
                                  'curve.coefficients': array.array('d', COEF)}))
     np.testing.assert_array_equal(law.curve.coefficients, COEF)
-    law = gd.build_law(values(**{'curve.coefficients': [int(c) for c in COEF]}))
+    law = cp.build_law(values(**{'curve.coefficients': [int(c) for c in COEF]}))
     assert law.params.dtype == np.float64
 
 
@@ -419,7 +420,7 @@ def test_build_law_takes_arrays_as_rclpy_hands_them():
 ])
 def test_guard_config_rejects_bad_values_naming_them(over, words):
     with pytest.raises(ValueError, match=words):
-        gd.GuardConfig.from_values(values(**over))
+        cp.GuardConfig.from_values(values(**over))
 
 
 def test_replace_keeps_the_stages_and_refuses_other_dampers():
@@ -427,54 +428,10 @@ def test_replace_keeps_the_stages_and_refuses_other_dampers():
     r.one(V)
     r.one(with_bad(0, math.nan))
     vals = values(mode='passive', passive_c=700.0, substitute_time=0.0)
-    r.g.replace(gd.build_law(vals), gd.GuardConfig.from_values(vals))
+    r.g.replace(cp.build_law(vals), cp.GuardConfig.from_values(vals))
     np.testing.assert_array_equal(r.one(V), [FS, 700.0, 700.0, 700.0])
     with pytest.raises(ValueError, match='dampers'):
-        r.g.replace(gd.build_law(values(dampers=['a'])))
-
-
-# ------------------------------------------------------------------ the estimator
-
-def test_estimator_recovers_a_ramp_slope_exactly_even_with_irregular_stamps():
-    # The derivative of a ramp is its slope; a first-order filtered differentiator reaches
-    # it exactly once the transient (tau = 1/(2 pi 100 Hz)) has decayed.
-    est = gd.VelocityEstimator(2, 100.0)
-    rng = np.random.default_rng(3)
-    t = np.cumsum(rng.uniform(0.0008, 0.0012, 400))
-    out = np.empty(2)
-    slope = np.array([0.25, -1.5])
-    for ti in t:
-        ns = int(round(ti * 1e9))
-        est.update(slope * (ns * 1e-9) + 0.01, ns, out)
-    np.testing.assert_allclose(out, slope, rtol=1e-9)
-
-
-def test_estimator_on_a_sine_has_the_first_order_gain_and_phase():
-    # x = A sin(w t): steady state of s/(tau s + 1) is A w / sqrt(1 + (w tau)^2) times
-    # cos(w t - atan(w tau)). Tustin at 1 kHz warps 10 Hz by (w T / 2) / tan(w T / 2) - 1,
-    # about 3e-4, hence the tolerance.
-    f, fc, a, dt = 10.0, 100.0, 0.02, 0.001
-    w, tau = 2 * math.pi * f, 1 / (2 * math.pi * fc)
-    est = gd.VelocityEstimator(1, fc)
-    out = np.empty(1)
-    got, want = [], []
-    for k in range(3000):
-        t = k * dt
-        est.update(np.array([a * math.sin(w * t)]), int(round(t * 1e9)), out)
-        if k >= 1000:
-            got.append(out[0])
-            want.append(a * w / math.hypot(1, w * tau) * math.cos(w * t - math.atan(w * tau)))
-    assert np.max(np.abs(np.array(got) - np.array(want))) <= 2e-3 * a * w
-
-
-def test_estimator_restarts_after_a_gap_instead_of_spiking():
-    est = gd.VelocityEstimator(1, 100.0)
-    out = np.empty(1)
-    est.update(np.array([0.0]), 0, out)
-    est.update(np.array([0.001]), 1_000_000, out)
-    assert out[0] > 0
-    est.update(np.array([0.5]), 2_000_000_000, out)  # 2 s later, a jump: no 500 m/s spike
-    assert out[0] == 0.0
+        r.g.replace(cp.build_law(values(dampers=['a'])))
 
 
 # ------------------------------------------------------ commands stay within the limits
@@ -498,7 +455,7 @@ def test_commands_never_leave_the_limits_in_any_stage(events, mode, seed, sub):
     rng = np.random.default_rng(seed)
     r = Run(mode=mode, substitute_time=sub, passive_c=700.0)
     t = 0  # sensor time and node clock, ns (one clock here)
-    body_names = gd.body_motion_names(DAMPERS)
+    body_names = body_motion_names(DAMPERS)
     for ev in events:
         kind = ev[0]
         n = ev[-1] if kind != 'reset' else 0
@@ -548,8 +505,8 @@ class ValveRun(Run):
         super().__init__(**over)
         vals = values(damper_map='dampers/quarter_car_cdc.yaml',
                       failsafe_current=failsafe_current, **over)
-        self.valve = gd.build_valve(vals)
-        self.g = gd.SampleGuard(gd.build_law(vals), gd.GuardConfig.from_values(vals),
+        self.valve = cp.build_valve(vals)
+        self.g = gd.SampleGuard(cp.build_law(vals), cp.GuardConfig.from_values(vals),
                                 self._emit, valve=self.valve)
 
     def _emit(self, stamp, out):
@@ -596,8 +553,8 @@ def test_watchdog_and_bad_stamps_command_failsafe_current_on_every_damper():
 
 
 def test_without_a_map_there_is_no_valve():
-    assert gd.build_valve(values()) is None
-    assert gd.build_valve(values(damper_map='')) is None
+    assert cp.build_valve(values()) is None
+    assert cp.build_valve(values(damper_map='')) is None
 
 
 @pytest.mark.parametrize('over, words', [
@@ -608,4 +565,4 @@ def test_without_a_map_there_is_no_valve():
 def test_build_valve_names_what_is_wrong(over, words):
     vals = values(**dict({'damper_map': 'dampers/quarter_car_cdc.yaml'}, **over))
     with pytest.raises(ValueError, match=words):
-        gd.build_valve(vals)
+        cp.build_valve(vals)

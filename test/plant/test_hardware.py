@@ -261,7 +261,7 @@ def test_velocity_estimate_noise_of_quantized_noisy_positions_is_the_closed_form
     # differentiator H(z) = g (1 - z^-1) / (1 - a z^-1), g = 2 / (2 tau + T),
     # a = (2 tau - T) / (2 tau + T), whose noise gain sum h_n^2 = g^2 2 / (1 + a)
     # = 2 / (tau (2 tau + T)).
-    from damper_control.core.guard import VelocityEstimator
+    from damper_control.core.estimator import VelocityEstimator
     plant, dt = load_plant('quarter_car', path=config_path('quarter_car_vehicle.yaml'))
     adc = plant.hardware.ride_height
     n = 40000

@@ -33,7 +33,7 @@ from std_srvs.srv import Trigger  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from damper_control.ros import controller_node as cn  # noqa: E402
-from damper_control.core import curves  # noqa: E402
+from damper_control.core import control_params, curves  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.tools.scenario import default_curve_path  # noqa: E402
 
@@ -256,7 +256,7 @@ def _effect(rig, name):
         assert node.status()['fault.out_of_range'] == '1'
     else:
         key = name if name != 'sh_add_alpha' else None
-        if key is not None and key in cn.core_guard.GUARD_KEYS:
+        if key is not None and key in control_params.GUARD_KEYS:
             assert getattr(g.config, key) == node.get_parameter(name).value
         elif name == 'sh_add_alpha':
             node.set_parameters([Parameter('mode', value='sh_add')])
