@@ -28,8 +28,8 @@ from damper_control.core.curves import read_node_params
 from damper_control.core.estimator import estimator_step, VelocityEstimator
 from damper_control.core.jit import njit, prange
 from damper_control.core.paths import config_path
-from sim_plant.simulate import (_road2d, _rows, discretize, initial_state, PlantStepper,
-                                reference_damping, Sample, SimResult)
+from sim_plant.simulate import (_road2d, _rows, discretize, exact_update, initial_state,
+                                PlantStepper, reference_damping, Sample, SimResult)
 
 
 @njit(inline='always')
@@ -81,15 +81,7 @@ def _advance_hw(Phi, G0, G1, Gf, B_force, C_vd, x, r0, r1, has_map, vel, cur, fo
         v_mid = v_d[i] + 0.5 * dt * dv
         dforce[i] = _force(has_map, vel, cur, forces, dead, v_mid, i_new[i]) \
             - c_ref[i] * v_mid
-    for j in range(n):
-        s = 0.0
-        for q in range(n):
-            s += Phi[j, q] * x[q]
-        for q in range(r0.shape[0]):
-            s += G0[j, q] * r0[q] + G1[j, q] * (r1[q] - r0[q])
-        for i in range(m):
-            s += Gf[j, i] * dforce[i]
-        x_next[j] = s
+    exact_update(Phi, G0, G1, Gf, x, r0, r1, dforce, x_next)
 
 
 def sensor_draws(seed, n_steps, m):

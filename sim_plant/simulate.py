@@ -151,13 +151,26 @@ def _advance(Phi, G0, G1, Gf, B_force, C_vd, x, r0, r1, c_app, c_prev, c_ref, v_
                 xd += B_force[j, q] * (c_app[q] - c_prev[q]) * v_d[q]
             dv += C_vd[i, j] * xd
         dforce[i] = (c_app[i] - c_ref[i]) * (v_d[i] + 0.5 * dt * dv)
+    exact_update(Phi, G0, G1, Gf, x, r0, r1, dforce, x_next)
+
+
+@njit(inline='always')
+def exact_update(Phi, G0, G1, Gf, x, r0, r1, dforce, x_next):
+    """Take the exact part of a step: ``x_next = Phi x + G0 r0 + G1 (r1 - r0) + Gf dforce``.
+
+    x, x_next ``(n,)``, road samples r0, r1 ``(r,)``, the held damper force beyond the
+    reference damping dforce ``(m,)`` (N). One sum per state, in this order (the state, the
+    road, the dampers): the ideal step (:func:`_advance`) and the vehicle step
+    (:func:`sim_plant.hardware._advance_hw`) both end with it.
+    """
+    n = x.shape[0]
     for j in range(n):
         s = 0.0
         for q in range(n):
             s += Phi[j, q] * x[q]
         for q in range(r0.shape[0]):
             s += G0[j, q] * r0[q] + G1[j, q] * (r1[q] - r0[q])
-        for i in range(m):
+        for i in range(dforce.shape[0]):
             s += Gf[j, i] * dforce[i]
         x_next[j] = s
 
