@@ -38,6 +38,7 @@ setup(
         'jit': ['numba'],
         'dask': ['dask[distributed]'],
         'plots': ['matplotlib'],
+        'mf4': ['asammdf'],
     },
     zip_safe=True,
     maintainer='damper_control developers',

@@ -29,7 +29,7 @@ from damper_control.can import contract as can_contract
 from damper_control.can.bridge import ControllerLink, NS_PER_S
 from damper_control.can.ecu import EcuParams
 from damper_control.core import damper_map as dmap, laws
-from damper_control.core.guard import VelocityEstimator
+from damper_control.core.estimator import VelocityEstimator
 from damper_control.tools.scenario import (build_road, controller_defaults, InprocRun,
                                            prepare_inproc, reference_for)
 from sim_plant.can_vehicle import CanVehicle, plant_delay_for
@@ -44,13 +44,15 @@ class CanRun:
     """A run over CAN and what the bus saw.
 
     ``run``: as :class:`~damper_control.tools.scenario.InprocRun`; ``frames``: the frames of
-    the bus ``[can.Message]`` (simulation time); ``measured_current`` ``(N, m)`` (A) and
-    ``ecu_state`` ``(N,)`` per sample; ``diagnostics``: the controller link's counts.
+    the bus ``[can.Message]`` (simulation time); per sample ``measured_current`` ``(N, m)``
+    (A, the coil model), ``applied_by_ecu`` ``(N, m)`` (A, the supervisor's output) and
+    ``ecu_state`` ``(N,)``; ``diagnostics``: the controller link's counts.
     """
 
     run: InprocRun
     frames: list
     measured_current: np.ndarray
+    applied_by_ecu: np.ndarray
     ecu_state: np.ndarray
     diagnostics: dict
 
@@ -71,11 +73,14 @@ def _with_delay(plant, delay):
     return replace(plant, hardware=replace(hw, valve=replace(hw.valve, command_delay=delay)))
 
 
-def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_frames=True):
+def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_frames=True,
+            lost_setpoints=None):
     """Run ``scn`` (a vehicle configuration) over CAN; ``-> CanRun``.
 
-    ``map_path``: the signal map; its ``rate`` must equal 1 / ``scn.dt``. The plant's
-    ``command_delay`` d (>= 1) is the whole loop's: the plant runs with d - 1.
+    ``map_path``: the signal map, run at the rate 1 / ``scn.dt`` (its schedule checked at
+    that rate). The plant's ``command_delay`` d (>= 1) is the whole loop's: the plant runs
+    with d - 1. ``lost_setpoints``: ``(t0, duration)`` s, the setpoint frames of that window
+    never reach the bus (the ECU's hold and fallback).
     """
     st = prepare_inproc(scn)
     scn, plant = st.scenario, st.plant
@@ -100,7 +105,7 @@ def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_
     ctl_bus = can.Bus(interface=interface, channel=channel, fd=fd, **kw)
     try:
         return _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus,
-                     keep_frames)
+                     keep_frames, lost_setpoints)
     finally:
         ecu_bus.shutdown()
         ctl_bus.shutdown()
@@ -120,7 +125,8 @@ def _drain(bus, limit=1000):
         yield msg
 
 
-def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, keep_frames):
+def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, keep_frames,
+          lost):
     scn = st.scenario
     m, n = plant.n_dampers, plant.n_states
     N = stepper.n_steps
@@ -133,7 +139,10 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
     pos, zsa, v_est = np.empty((N, m)), np.empty((N, m)), np.empty((N, m))
     vel = np.empty((N, m)) if plant.hardware.ride_height_velocity else None
     cur = np.empty((N, m))
-    meas, state = np.empty((N, m)), np.empty(N, np.int8)
+    meas, by_ecu, state = np.empty((N, m)), np.empty((N, m)), np.empty(N, np.int8)
+    lost_k = (-1, -1)
+    if lost is not None:
+        lost_k = (int(round(lost[0] / scn.dt)), int(round((lost[0] + lost[1]) / scn.dt)))
     v, c = np.empty(m), np.empty(m)
     last_pos = np.zeros(m)
     code, p = int(st.law), np.ascontiguousarray(st.params, dtype=np.float64)
@@ -147,6 +156,7 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
         s = vehicle.last_sample
         X[0, k], XD[0, k] = stepper.x, stepper.xdot
         meas[k], state[k] = vehicle.measured, vehicle.supervisor.ecu_state()
+        by_ecu[k] = vehicle.applied
         sample = None
         for msg in _drain(ctl_bus):
             if keep_frames:
@@ -173,7 +183,8 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
         cur[k][~ok] = fs  # a corner without a valid sample: the fail-safe current
         CMD[0, k] = c
         for fid, data, is_fd in link.setpoints(sample.stamp_ns, c, cur[k], mode=1):
-            ctl_bus.send(_message(fid, data, is_fd, t + timing[fid], ext))
+            if not lost_k[0] <= k < lost_k[1]:
+                ctl_bus.send(_message(fid, data, is_fd, t + timing[fid], ext))
         for msg in _drain(ecu_bus):
             if keep_frames:
                 frames.append(msg)
@@ -186,4 +197,4 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
                     {'position': pos, 'velocity': vel, 'zs_ddot': zsa, 'v_estimate': v_est},
                     cur)
     frames.sort(key=lambda f: f.timestamp)
-    return CanRun(run, frames, meas, state, link.diagnostics())
+    return CanRun(run, frames, meas, by_ecu, state, link.diagnostics())

@@ -36,8 +36,10 @@ def _write_log(frames, path):
     return path
 
 
-@pytest.mark.parametrize('suffix', ['.log', '.asc', '.blf'])
+@pytest.mark.parametrize('suffix', ['.log', '.asc', '.blf', '.mf4'])
 def test_log_to_bag_gives_the_runs_figures(run, tmp_path, suffix):
+    if suffix == '.mf4':
+        pytest.importorskip('asammdf', reason='MF4 needs asammdf (the mf4 extra)')
     r, d = run
     log = _write_log(r.frames, tmp_path / ('run' + suffix))
     summary = canlog.log_to_bag(log, FD_MAP, tmp_path / 'bag', dampers=['qc'])
