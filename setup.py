@@ -33,7 +33,7 @@ setup(
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'pyyaml', 'mcap', 'python-can', 'cantools',
-                      'crccheck', 'autosar-e2e'],
+                      'crccheck', 'autosar-e2e', 'cryptography'],
     extras_require={
         'jit': ['numba'],
         'dask': ['dask[distributed]'],

@@ -33,6 +33,7 @@ corners:
     current: SetpointFL.Current
     coefficient: SetpointFL.Coef
     measured_current: EcuStatusFront.MeasCurrent_FL
+    stage: ControllerStatus.Stage_FL
   FR:
     position: {signal: SensorFR.Height, range: [-0.1, 0.1]}
     velocity: {signal: SensorFR.Velocity, absent: -32768}
@@ -40,6 +41,7 @@ corners:
     current: SetpointFR.Current
     coefficient: SetpointFR.Coef
     measured_current: EcuStatusFront.MeasCurrent_FR
+    stage: ControllerStatus.Stage_FR
   RL:
     position: {signal: SensorRL.Height, range: [-0.1, 0.1]}
     velocity: {signal: SensorRL.Velocity, absent: -32768}
@@ -47,6 +49,7 @@ corners:
     current: SetpointRL.Current
     coefficient: SetpointRL.Coef
     measured_current: EcuStatusRear.MeasCurrent_RL
+    stage: ControllerStatus.Stage_RL
   RR:
     position: {signal: SensorRR.Height, range: [-0.1, 0.1]}
     velocity: {signal: SensorRR.Velocity, absent: -32768}
@@ -54,6 +57,7 @@ corners:
     current: SetpointRR.Current
     coefficient: SetpointRR.Coef
     measured_current: EcuStatusRear.MeasCurrent_RR
+    stage: ControllerStatus.Stage_RR
 body_accel:
   heave: {signal: BodyAccel.Heave, absent: -32768}
   roll: {signal: BodyAccel.Roll, absent: -32768}
@@ -62,3 +66,5 @@ vehicle_speed: VehicleSpeed.Speed
 mode: SetpointFL.Mode
 ecu_state: EcuStatusFront.EcuState
 dtc: EcuStatusFront.Dtc
+controller_mode: ControllerStatus.Mode
+controller_faults: ControllerStatus.Faults

@@ -30,6 +30,7 @@ corners:
     current: Setpoints.Current_FL
     coefficient: Setpoints.Coef_FL
     measured_current: EcuStatus.MeasCurrent_FL
+    stage: ControllerStatus.Stage_FL
   FR:
     position: {signal: Sensors.Height_FR, range: [-0.1, 0.1]}
     velocity: {signal: Sensors.Velocity_FR, absent: -32768}
@@ -37,6 +38,7 @@ corners:
     current: Setpoints.Current_FR
     coefficient: Setpoints.Coef_FR
     measured_current: EcuStatus.MeasCurrent_FR
+    stage: ControllerStatus.Stage_FR
   RL:
     position: {signal: Sensors.Height_RL, range: [-0.1, 0.1]}
     velocity: {signal: Sensors.Velocity_RL, absent: -32768}
@@ -44,6 +46,7 @@ corners:
     current: Setpoints.Current_RL
     coefficient: Setpoints.Coef_RL
     measured_current: EcuStatus.MeasCurrent_RL
+    stage: ControllerStatus.Stage_RL
   RR:
     position: {signal: Sensors.Height_RR, range: [-0.1, 0.1]}
     velocity: {signal: Sensors.Velocity_RR, absent: -32768}
@@ -51,6 +54,7 @@ corners:
     current: Setpoints.Current_RR
     coefficient: Setpoints.Coef_RR
     measured_current: EcuStatus.MeasCurrent_RR
+    stage: ControllerStatus.Stage_RR
 body_accel:
   heave: {signal: Sensors.BodyHeave, absent: -32768}
   roll: {signal: Sensors.BodyRoll, absent: -32768}
@@ -59,3 +63,5 @@ vehicle_speed: VehicleSpeed.Speed
 mode: Setpoints.Mode
 ecu_state: EcuStatus.EcuState
 dtc: EcuStatus.Dtc
+controller_mode: ControllerStatus.Mode
+controller_faults: ControllerStatus.Faults

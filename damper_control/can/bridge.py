@@ -29,6 +29,10 @@ import numpy as np
 from damper_control.can.codec import Codec
 
 NS_PER_S = 1_000_000_000
+# The controller's fail-safe stages as the status frame carries them (core/guard.STAGES).
+STAGES = ('ok', 'substitute', 'failsafe', 'latched')
+# Its mode numbers (the DBC's value table of Setpoints.Mode / ControllerStatus.Mode).
+MODES = ('off', 'curve', 'skyhook', 'groundhook', 'add', 'sh_add', 'passive')
 
 
 @dataclass
@@ -267,6 +271,26 @@ class ControllerLink:
             spec = self.contract.messages[name]
             out.append((spec.frame_id, c.encode(name, raw), spec.is_fd))
         return out
+
+    def status_frames(self, mode, stages, faults=0):
+        """Return the controller's status frames: mode, stage per damper, fault bits.
+
+        ``stages (m,)``: indices of :data:`STAGES` (ok, substitute, failsafe, latched).
+        """
+        c = self.codec
+        raws = {}
+        refs = [self.contract.corners[k].get('stage') for k in self.corners]
+        for ref, stage in zip(refs, stages):
+            if ref is not None:
+                raws.setdefault(ref.message, {})[ref.signal] = int(stage)
+        for key, val in (('controller_mode', mode), ('controller_faults', faults)):
+            ref = self.contract.fields.get(key)
+            if ref is not None:
+                sig = c.signal(ref)
+                raws.setdefault(ref.message, {})[ref.signal] = min(int(val),
+                                                                   (1 << sig.length) - 1)
+        return [(self.contract.messages[n].frame_id, c.encode(n, raw),
+                 self.contract.messages[n].is_fd) for n, raw in raws.items()]
 
     def diagnostics(self):
         """Return ``{key: value}`` strings for /diagnostics: causes per message and corner."""

@@ -10,9 +10,10 @@ for ``config/can/damper_fd.dbc``) says which DBC message and signal feeds which 
   ``max_delta``, ``nibble``; ``state_machine``: :class:`~damper_control.can.e2e.SmConfig`
   values);
 - ``corners``: per corner (FL, FR, ... or any names) its fields ``position``, ``velocity``,
-  ``fault``, ``current``, ``coefficient``, ``measured_current``; and the vehicle-wide
-  fields ``stamp``, ``setpoint_stamp``, ``body_accel`` (heave, roll, pitch),
-  ``vehicle_speed``, ``mode``, ``ecu_state``, ``dtc``. A field is ``Message.Signal`` or
+  ``fault``, ``current``, ``coefficient``, ``measured_current``, ``stage`` (the
+  controller's fail-safe stage); and the vehicle-wide fields ``stamp``, ``setpoint_stamp``,
+  ``body_accel`` (heave, roll, pitch), ``vehicle_speed``, ``mode``, ``ecu_state``, ``dtc``,
+  ``controller_mode``, ``controller_faults``. A field is ``Message.Signal`` or
   ``{signal, scale, offset, invalid: [raw...], absent: raw, range: [lo, hi]}``: the SI value
   is the DBC physical value times ``scale`` plus ``offset``.
 
@@ -37,8 +38,9 @@ import yaml
 from damper_control.can import e2e, timing
 
 CORNER_FIELDS = ('position', 'velocity', 'fault', 'current', 'coefficient',
-                 'measured_current')
-GLOBAL_FIELDS = ('stamp', 'setpoint_stamp', 'vehicle_speed', 'mode', 'ecu_state', 'dtc')
+                 'measured_current', 'stage')
+GLOBAL_FIELDS = ('stamp', 'setpoint_stamp', 'vehicle_speed', 'mode', 'ecu_state', 'dtc',
+                 'controller_mode', 'controller_faults')
 BODY_FIELDS = ('heave', 'roll', 'pitch')
 # The SI range a field must hold unless the map gives one (m, m/s, A, N s/m, m/s^2).
 DEFAULT_RANGES = MappingProxyType({

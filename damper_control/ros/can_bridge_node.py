@@ -38,7 +38,7 @@ from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
 from damper_control.bag.cdr import decode_joint_state, encode_accel_stamped, JointStateEncoder
 from damper_control.can import contract as can_contract
-from damper_control.can.bridge import ControllerLink
+from damper_control.can.bridge import ControllerLink, MODES, STAGES
 from damper_control.can.port import BusError, BusPort, open_bus
 from damper_control.core.paths import config_dir
 from damper_control.ros import msgs as ros_msgs, node_main
@@ -85,6 +85,10 @@ class CanBridgeNode(LifecycleNode):
         self._poll = self._cmd_sub = self._cur_sub = None
         self._ride_pub = self._acc_pub = None
         self._last_cmd = None
+        self._diag_sub = self._status_timer = None
+        self._stages = None
+        self._ctrl_mode = 0
+        self._ctrl_faults = 0
         self._commands = 0
         self._published = 0
         from diagnostic_msgs.msg import DiagnosticArray
@@ -172,6 +176,15 @@ class CanBridgeNode(LifecycleNode):
             self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT, self._on_current, qos, raw=True)
         self._poll = self.create_timer(self._p('poll_period'), self._on_poll,
                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
+        # the controller's status frame: its stages from its /diagnostics, at the map's period
+        status = self._status_period()
+        if status is not None:
+            from diagnostic_msgs.msg import DiagnosticArray
+            self._diag_sub = self.create_subscription(
+                DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, self._on_diagnostics,
+                ros_msgs.qos_profile('reliable', ros_msgs.DIAGNOSTICS_DEPTH))
+            self._status_timer = self.create_timer(
+                status, self._send_status, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self._ecu is not None:
             self._ecu.start()
         self.state_label = 'active'
@@ -205,15 +218,17 @@ class CanBridgeNode(LifecycleNode):
         return TransitionCallbackReturn.SUCCESS
 
     def _stop(self):
-        for attr in ('_cmd_sub', '_cur_sub'):
+        for attr in ('_cmd_sub', '_cur_sub', '_diag_sub'):
             sub = getattr(self, attr)
             if sub is not None:
                 self.destroy_subscription(sub)
                 setattr(self, attr, None)
-        if self._poll is not None:
-            self._poll.cancel()
-            self.destroy_timer(self._poll)
-            self._poll = None
+        for attr in ('_poll', '_status_timer'):
+            timer = getattr(self, attr)
+            if timer is not None:
+                timer.cancel()
+                self.destroy_timer(timer)
+                setattr(self, attr, None)
         if self._ecu is not None:
             self._ecu.stop()
 
@@ -290,6 +305,44 @@ class CanBridgeNode(LifecycleNode):
             port.send(can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
                                   bitrate_switch=is_fd, is_extended_id=ext))
         self._commands += 1
+
+    # -- the controller's status frame
+    def _status_period(self):
+        c = self._link.contract
+        refs = [c.corners[k].get('stage') for k in self._link.corners]
+        names = {r.message for r in refs if r is not None}
+        periods = [c.messages[n].period for n in names]
+        return min(periods) if periods and all(p == p for p in periods) else None
+
+    def _on_diagnostics(self, msg):
+        prefix = 'controller_node: damper '
+        stages = dict()
+        for st in msg.status:
+            if st.name == 'controller_node: damper control':
+                values = {kv.key: kv.value for kv in st.values}
+                if values.get('mode') in MODES:
+                    self._ctrl_mode = MODES.index(values['mode'])
+                # the fault bits: bit 0 a damper in failsafe, bit 1 a latch, 2-3 the level
+                self._ctrl_faults = ((values.get('failsafe') == 'true')
+                                     | (values.get('latches', '0') != '0') << 1
+                                     | min(int(st.level[0] if isinstance(st.level, bytes)
+                                               else st.level), 3) << 2)
+            elif st.name.startswith(prefix):
+                values = {kv.key: kv.value for kv in st.values}
+                if values.get('stage') in STAGES:
+                    stages[st.name[len(prefix):]] = STAGES.index(values['stage'])
+        if stages:
+            self._stages = [stages.get(n, 2) for n in self._names]
+
+    def _send_status(self):
+        link, port = self._link, self._port
+        if link is None or port is None or self._stages is None:
+            return  # nothing heard from the controller: no status is invented either
+        ext = link.contract.bus.extended
+        for fid, data, is_fd in link.status_frames(self._ctrl_mode, self._stages,
+                                                   self._ctrl_faults):
+            port.send(can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
+                                  bitrate_switch=is_fd, is_extended_id=ext))
 
     # -- diagnostics
     def status(self):

@@ -166,3 +166,23 @@ def test_bad_configuration_is_one_line_and_exit_2(arg, text):
     assert res.returncode == 2, res.stderr
     lines = [ln for ln in res.stderr.splitlines() if ln.startswith('can_bridge_node:')]
     assert len(lines) == 1 and text in lines[0], res.stderr
+
+
+def test_the_controllers_status_frame_from_its_diagnostics(rig):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    pub = rig.peer.create_publisher(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS,
+                                    ros_msgs.qos_profile('reliable', 10))
+    rig.spin(lambda: pub.get_subscription_count() >= 1)
+    assert rig.setpoints(1, timeout=0.3) == []  # nothing heard: no status invented
+    msg = DiagnosticArray(status=[
+        DiagnosticStatus(name='controller_node: damper control', level=DiagnosticStatus.ERROR,
+                         values=[KeyValue(key='mode', value='curve'),
+                                 KeyValue(key='failsafe', value='true')]),
+        DiagnosticStatus(name='controller_node: damper qc', level=DiagnosticStatus.ERROR,
+                         values=[KeyValue(key='stage', value='failsafe')])])
+    pub.publish(msg)
+    frames = rig.setpoints(1, timeout=2.0)
+    sid = rig.contract.messages['ControllerStatus'].frame_id
+    (frame,) = [f for f in frames if f.arbitration_id == sid][:1]
+    dec = rig.contract.db.decode_message(sid, frame.data, decode_choices=False)
+    assert dec['Mode'] == 1 and dec['Stage_FL'] == 2 and dec['Faults'] == 1 | 2 << 2
