@@ -67,6 +67,32 @@ class _Stamp:
         return best
 
 
+class Corners:
+    """The map's signals of each damper's corner ``(m,)`` lists, None where the map has none.
+
+    ``position``, ``velocity``, ``fault``, ``current``, ``coefficient``, ``measured``,
+    ``stage``; ``axes``: heave, roll, pitch; ``trigger``: the message that closes a sample
+    (the stamp's, else the ride-height message with the highest identifier: the last to win
+    arbitration).
+    """
+
+    def __init__(self, contract, corners):
+        for c in corners:
+            if c not in contract.corners:
+                raise ValueError(f'{contract.path}: corner {c!r} is not in the map '
+                                 f'(corners: {list(contract.corners)})')
+        refs = [contract.corners[c] for c in corners]
+        self.position = [r['position'] for r in refs]
+        for key, name in (('velocity', 'velocity'), ('fault', 'fault'),
+                          ('current', 'current'), ('coefficient', 'coefficient'),
+                          ('measured', 'measured_current'), ('stage', 'stage')):
+            setattr(self, key, [r.get(name) for r in refs])
+        self.axes = [contract.fields.get(a) for a in ('heave', 'roll', 'pitch')]
+        stamp = contract.fields.get('stamp')
+        self.trigger = stamp.message if stamp is not None else max(
+            (r.message for r in self.position), key=lambda n: contract.messages[n].frame_id)
+
+
 class ControllerLink:
     """Frames from the ECU to samples, commands to frames (see the module docstring).
 
@@ -80,33 +106,22 @@ class ControllerLink:
     def __init__(self, contract, corners):
         self.contract = contract
         self.codec = Codec(contract)
-        for c in corners:
-            if c not in contract.corners:
-                raise ValueError(f'{contract.path}: corner {c!r} is not in the map '
-                                 f'(corners: {list(contract.corners)})')
+        self.refs = refs = Corners(contract, corners)
         self.corners = list(corners)
         m = len(self.corners)
         self.period_ns = int(round(NS_PER_S / contract.rate))
         self.timeout_ns = int(round(contract.timeout_periods * self.period_ns))
-        refs = [contract.corners[c] for c in self.corners]
-        self._pos = [r['position'] for r in refs]
-        self._vel = [r.get('velocity') for r in refs]
-        self._fault = [r.get('fault') for r in refs]
-        self._cur = [r.get('current') for r in refs]
-        self._coef = [r.get('coefficient') for r in refs]
-        self._meas = [r.get('measured_current') for r in refs]
+        self._pos, self._vel, self._fault = refs.position, refs.velocity, refs.fault
+        self._cur, self._coef, self._meas = refs.current, refs.coefficient, refs.measured
         stamp = contract.fields.get('stamp')
         self._stamp_ref = stamp
-        # the message that closes a sample: the stamp's, else the ride-height message that
-        # loses arbitration last (the highest identifier)
-        self.trigger = stamp.message if stamp is not None else max(
-            (r.message for r in self._pos), key=lambda n: contract.messages[n].frame_id)
+        self.trigger = refs.trigger
         if stamp is not None:
             sig = self.codec.signal(stamp)
             self._stamp = _Stamp(sig.length, int(round(sig.scale * stamp.scale * NS_PER_S)))
         else:
             self._stamp = None
-        self._axes = [contract.fields.get(a) for a in ('heave', 'roll', 'pitch')]
+        self._axes = refs.axes
         self.position = np.full(m, np.nan)
         self.velocity = np.full(m, np.nan)
         self.accel = np.full(3, np.nan)

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from damper_control.can.bridge import NS_PER_S
+from damper_control.can.bridge import Corners, NS_PER_S
 from damper_control.can.codec import Codec
 
 ECU_STATES = ('normal', 'hold', 'fallback', 'deenergized')
@@ -164,10 +164,9 @@ class EcuLink:
     """
 
     def __init__(self, contract, corners):
-        from damper_control.can.bridge import ControllerLink  # the same refs, one place
         self.contract = contract
         self.codec = Codec(contract)
-        self._ref = ControllerLink(contract, corners)
+        self._ref = Corners(contract, corners)
         self.m = len(corners)
         self.setpoint = np.full(self.m, np.nan)
         self.coefficient = np.full(self.m, np.nan)
@@ -186,17 +185,17 @@ class EcuLink:
         raws = {}
         stamp = self.contract.fields.get('stamp')
         for i in range(self.m):
-            for ref, val in ((r._pos[i], position[i]),
-                             (r._vel[i], None if velocity is None else velocity[i]),
-                             (r._fault[i], None if faults is None else bool(faults[i]))):
+            for ref, val in ((r.position[i], position[i]),
+                             (r.velocity[i], None if velocity is None else velocity[i]),
+                             (r.fault[i], None if faults is None else bool(faults[i]))):
                 if ref is None:
                     continue
                 d = raws.setdefault(ref.message, {})
-                if ref is r._fault[i]:
+                if ref is r.fault[i]:
                     d[ref.signal] = int(bool(val))
                 else:
                     d[ref.signal] = c.raw_for(ref, val)
-        for k, ref in enumerate(r._axes):
+        for k, ref in enumerate(r.axes):
             if ref is not None:
                 raws.setdefault(ref.message, {})[ref.signal] = c.raw_for(
                     ref, None if accel is None else float(accel[k]))
@@ -218,7 +217,7 @@ class EcuLink:
         c, r = self.codec, self._ref
         raws = {}
         for i in range(self.m):
-            ref = r._meas[i]
+            ref = r.measured[i]
             if ref is not None:
                 raws.setdefault(ref.message, {})[ref.signal] = c.raw_for(ref, float(
                     measured[i]))
@@ -242,7 +241,7 @@ class EcuLink:
             return
         c, r = self.codec, self._ref
         for i in range(self.m):
-            for ref, arr in ((r._cur[i], self.setpoint), (r._coef[i], self.coefficient)):
+            for ref, arr in ((r.current[i], self.setpoint), (r.coefficient[i], self.coefficient)):
                 if ref is not None and ref.message == dec.name:
                     v = c.si_of(ref, dec.raw[ref.signal])
                     arr[i] = math.nan if v is None else v
