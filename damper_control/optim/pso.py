@@ -1,7 +1,10 @@
 """Particle swarm optimisation (the paper's "improved PSO", section IV.A): the numeric search.
 
-Modelled on ``scipy.optimize``: one function, :func:`minimize`, that takes a vectorised
-objective and box bounds and returns a frozen :class:`PsoResult`.
+Modelled on ``scipy.optimize``: :func:`minimize` takes a vectorised objective and box
+bounds and returns a frozen :class:`PsoResult`; it is the thin wrapper of
+:class:`PsoSolver`, the search as an object with :meth:`~PsoSolver.step`,
+:meth:`~PsoSolver.restart` and :meth:`~PsoSolver.polish`, as ``differential_evolution``
+wraps ``DifferentialEvolutionSolver``.
 
 The update is the paper's eq. 26 with its misprint corrected (the social term uses ``c2``)::
 
@@ -417,6 +420,269 @@ def _apply_boundary(rule, x, v, lower, upper, rng):
 # The optimiser.
 # ---------------------------------------------------------------------------------------------
 
+class PsoSolver:
+    """The particle swarm as an object (scipy's DifferentialEvolutionSolver is the model).
+
+    Build it, then :meth:`solve`, or drive it.
+
+    Parameters are those of :func:`minimize`; building the solver draws the initial swarm
+    and evaluates it (one objective call of ``n_particles`` rows).
+
+    Driving it: ``next(solver)`` (or ``for state in solver``) advances the whole algorithm
+    (:func:`minimize`'s) by one swarm iteration, or by one polish phase when one is due, and
+    returns its :class:`PsoState` (the polish's last step); it raises StopIteration at the
+    end. :meth:`step` is one swarm iteration (with the restart rule and end conditions),
+    :meth:`restart` re-samples the swarm but its best, :meth:`polish` runs the L-BFGS-B
+    phase; :meth:`result` is the :class:`PsoResult` so far. ``with PsoSolver(...) as s:``
+    is accepted as scipy's solver is (the solver opens nothing: the objective's executor
+    belongs to whoever made it). The same seed and calls give the same bits as
+    :func:`minimize` (test/optim/test_pso.py).
+    """
+
+    def __init__(self, objective, lower, upper, rng, options=None, x0=None, callback=None):
+        options = PsoOptions() if options is None else options
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError(f'rng must be a numpy.random.Generator, got {type(rng).__name__}')
+        if not isinstance(options, PsoOptions):
+            raise ValueError(f'options must be a PsoOptions, got {type(options).__name__}')
+        if not callable(objective):
+            raise ValueError('objective must be callable')
+        lower, upper = _check_bounds(lower, upper)
+        n = options.n_particles
+        if x0 is not None:
+            x0 = _check_x0(x0, lower, upper, n)
+        self.objective, self.rng, self.options, self.callback = objective, rng, options, callback
+        self.lower, self.upper = lower, upper
+        self._t_start = time.perf_counter()
+        self.span = upper - lower
+        self.v_max = options.v_max_fraction * self.span
+
+        self.x, self.v = self._sample(n)
+        if x0 is not None:
+            self.x[:x0.shape[0]] = x0
+        cost = _evaluate(objective, self.x)
+        self.nfev = n
+        self.pbest, self.pbest_cost = self.x.copy(), cost.copy()
+        self.g = int(np.argmin(self.pbest_cost))
+        self.history = [float(self.pbest_cost[self.g])]
+        self.inertia_history = []
+        self.reason = 'max_iter'
+        self.n_restarts = 0
+        self._last_restart_nit = 0   # iteration count at the last restart (its stall window)
+        self._restart_spread = max(options.restart_spread, options.spread_tol or 0.0)
+        self.budget = n * (options.max_iter + 1)
+        self._reserve = int(round(options.polish * self.budget)) if options.polish > 0 else None
+        self._polish_on = self._reserve is not None
+        self.n_iter = 0        # swarm iterations done: the inertia schedule's index
+        self.spread = _spread(self.pbest, self.span)
+        self.n_polish = self.polish_nfev = 0
+        self._polish_note = None   # how the last polish ended, for the message
+        self._polish_state = None
+        self._swarm_over = False   # an end condition or the callback ended the swarm phase
+        self._done = False
+
+    # --- the pieces ---------------------------------------------------------------------------
+
+    def _sample(self, m):
+        pos = self.lower + self.rng.random((m, self.lower.size)) * self.span
+        vel = (2.0 * self.rng.random((m, self.lower.size)) - 1.0) * self.v_max
+        return np.clip(pos, self.lower, self.upper), vel
+
+    def _room(self, extra):
+        # With a polish reserve the swarm phase must leave the reserve untouched.
+        return self._reserve is None or self.nfev + extra <= self.budget - self._reserve
+
+    def _can_restart(self):
+        n = self.options.n_particles
+        return (n > 1 and self.n_restarts < self.options.restarts
+                and self.n_iter < self.options.max_iter and self._room(2 * n - 1))
+
+    def _state(self, best_cost, best_x, inertia, nfev, phase='swarm'):
+        return PsoState(iteration=len(self.history) - 1, best_cost=best_cost,
+                        best_x=_readonly(best_x), inertia=inertia, nfev=nfev,
+                        elapsed=time.perf_counter() - self._t_start, spread=self.spread,
+                        n_restarts=self.n_restarts, phase=phase)
+
+    @property
+    def swarm_room(self):
+        """True while the swarm phase can take another iteration (:meth:`step`)."""
+        return (not self._swarm_over and self.n_iter < self.options.max_iter
+                and self._room(self.options.n_particles))
+
+    def restart(self, at_nit=None):
+        """Re-sample every particle but the global best (``n_particles - 1`` evaluations).
+
+        Their personal bests are forgotten; the stall window of the restart rule starts at
+        ``at_nit`` (default: now).
+        """
+        n = self.options.n_particles
+        others = np.flatnonzero(np.arange(n) != self.g)
+        xr, vr = self._sample(others.size)
+        cr = _evaluate(self.objective, xr)
+        self.nfev += others.size
+        self.x[others], self.v[others] = xr, vr
+        self.pbest[others], self.pbest_cost[others] = xr, cr
+        self.g = int(np.argmin(self.pbest_cost))
+        self.spread = _spread(self.pbest, self.span)
+        self.n_restarts += 1
+        self._last_restart_nit = len(self.history) - 1 if at_nit is None else at_nit
+
+    def step(self):
+        """One swarm iteration (eq. 26), then the end conditions and the restart rule.
+
+        ``-> PsoState`` (also passed to the callback). Raises StopIteration if the swarm
+        phase is over (:attr:`swarm_room`).
+        """
+        if not self.swarm_room:
+            raise StopIteration
+        o, n = self.options, self.options.n_particles
+        w = float(o.inertia(self.n_iter))
+        if not math.isfinite(w):
+            raise ValueError(f'inertia({self.n_iter}) returned non-finite {w!r}')
+        self.inertia_history.append(w)
+        r1 = self.rng.random((n, self.lower.size))
+        r2 = self.rng.random((n, self.lower.size))
+        x, pbest = self.x, self.pbest
+        v = w * self.v + o.c1 * r1 * (pbest - x) + o.c2 * r2 * (pbest[self.g] - x)
+        v = np.clip(v, -self.v_max, self.v_max)
+        self.x, self.v = _apply_boundary(o.boundary, x + v, v, self.lower, self.upper, self.rng)
+        cost = _evaluate(self.objective, self.x)
+        self.nfev += n
+        better = cost < self.pbest_cost
+        pbest[better] = self.x[better]
+        self.pbest_cost[better] = cost[better]
+        self.g = int(np.argmin(self.pbest_cost))
+        self.n_iter += 1
+        nit = len(self.history)
+        self.spread = _spread(pbest, self.span)
+
+        # End conditions 2 and 3, then our restart rule (only if iterations remain).
+        best = float(self.pbest_cost[self.g])
+        since_restart = nit - self._last_restart_nit
+        stop = None
+        if (o.stall_iter is not None and since_restart >= o.stall_iter
+                and _stalled(self.history[-o.stall_iter], best, o.stall_tol)):
+            stop = 'stall'
+        if stop is None and o.spread_tol is not None and self.spread < o.spread_tol:
+            stop = 'spread'
+        want_restart = (stop is not None or self.spread < self._restart_spread
+                        or (o.restart_stall_iter is not None
+                            and since_restart >= o.restart_stall_iter
+                            and _stalled(self.history[-o.restart_stall_iter], best,
+                                         o.restart_stall_tol)))
+        if want_restart and self._can_restart():
+            self.restart(nit)
+            stop = None
+
+        self.history.append(float(self.pbest_cost[self.g]))
+        state = self._state(self.history[-1], self.pbest[self.g], w, self.nfev)
+        if self.callback is not None and self.callback(state):
+            self.reason, self._swarm_over = 'callback', True
+        elif stop is not None:
+            self.reason, self._swarm_over = stop, True
+        return state
+
+    @property
+    def polish_due(self):
+        """True if the swarm phase is over and a polish of the global best comes next."""
+        return (not self._done and not self.swarm_room and self._polish_on
+                and self.reason != 'callback' and math.isfinite(self.pbest_cost[self.g]))
+
+    def _on_polish_step(self, x_now, f_now, used):
+        self.history.append(f_now)
+        self.inertia_history.append(math.nan)
+        self._polish_state = self._state(f_now, x_now, math.nan, self.nfev + used, 'polish')
+        return self.callback is not None and bool(self.callback(self._polish_state))
+
+    def polish(self):
+        """Run the L-BFGS-B polish from the global best, then decide how the run goes on.
+
+        Converged with a gain: restart around the polished best (if restarts remain) and
+        keep the same share of what is left for a next polish; converged without one: the
+        swarm gets the rest, no more polish (``PsoOptions.polish``). ``-> PsoState`` of its
+        last step (the current best if it took none).
+        """
+        o, g = self.options, self.g
+        self._polish_state = None
+        px, pf, steps, used, ended, self._polish_note = _polish(
+            self.objective, self.pbest[g].copy(), float(self.pbest_cost[g]), self.lower,
+            self.upper, self.budget - self.nfev, o.polish_step * self.span, self._on_polish_step)
+        state = self._polish_state
+        if state is None:
+            state = self._state(float(self.pbest_cost[g]), self.pbest[g], math.nan, self.nfev,
+                                'polish')
+        self.nfev += used
+        self.n_polish += steps
+        self.polish_nfev += used
+        improved = pf < self.pbest_cost[g] - 1e-12 * abs(self.pbest_cost[g])
+        if pf < self.pbest_cost[g]:
+            self.x[g] = self.pbest[g] = px
+            self.pbest_cost[g] = pf
+        self._done = True
+        if ended == 'callback':
+            self.reason = 'callback'
+            return state
+        if ended != 'converged' or self.reason != 'max_iter':
+            return state
+        if improved:
+            # Converged with budget left: back to the swarm, restarted around the polished
+            # best if restarts remain, keeping the same share of what is left for the next
+            # polish.
+            self._reserve = int(round(o.polish * (self.budget - self.nfev)))
+            if self._can_restart():
+                self.restart()
+        else:
+            # No gain (e.g. the best sits on a jump of a feasibility-first cost, where finite
+            # differences mean nothing): the swarm gets the rest of the budget, no more polish.
+            self._reserve = 0
+            self._polish_on = False
+        self._done = not self.swarm_room
+        return state
+
+    # --- driving it -----------------------------------------------------------------------
+
+    def __iter__(self):
+        return self
+
+    def __next__(self):
+        """Advance by one swarm iteration or one polish phase: ``-> PsoState``."""
+        if self._done:
+            raise StopIteration
+        if self.swarm_room:
+            return self.step()
+        if self.polish_due:
+            return self.polish()
+        self._done = True
+        raise StopIteration
+
+    def solve(self):
+        """Run to the end: ``-> PsoResult``."""
+        for _ in self:
+            pass
+        return self.result()
+
+    def result(self):
+        """Return the :class:`PsoResult` so far (final once the iteration has ended)."""
+        fun = float(self.pbest_cost[self.g])
+        message = _MESSAGES[self.reason]
+        if self._polish_note is not None and self.reason != 'callback':
+            message += f'; then polish: {self._polish_note}'
+        success = math.isfinite(fun) and self.reason != 'callback'
+        if not math.isfinite(fun):
+            message += '; no finite cost was found'
+        return PsoResult(x=_readonly(self.pbest[self.g]), fun=fun, nit=len(self.history) - 1,
+                         nfev=self.nfev, reason=self.reason, history=_readonly(self.history),
+                         inertia_history=_readonly(self.inertia_history),
+                         n_restarts=self.n_restarts, success=success, message=message,
+                         n_polish=self.n_polish, polish_nfev=self.polish_nfev)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return None
+
+
 def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callback=None):
     """Minimise ``objective`` over the box ``[lower, upper]`` with particle swarm optimisation.
 
@@ -424,8 +690,8 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
     ----------
     objective : callable
         Vectorised cost ``(m, n_dims) -> (m,)``; called with ``m = n_particles`` rows, except
-        on a restart (``m = n_particles - 1``). It receives a copy it may modify.
-        Non-finite costs count as +inf (never chosen as best).
+        on a restart (``m = n_particles - 1``) and in the polish (``m = n_dims + 1``). It
+        receives a copy it may modify. Non-finite costs count as +inf (never chosen as best).
     lower, upper : array_like, (n_dims,)
         Finite box bounds, ``lower < upper`` in every dim. Every evaluated position lies in
         the closed box.
@@ -443,180 +709,10 @@ def minimize(objective, lower, upper, rng, options=PsoOptions(), x0=None, callba
     Returns
     -------
     PsoResult
+        ``PsoSolver(...).solve()``.
     """
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f'rng must be a numpy.random.Generator, got {type(rng).__name__}')
-    if not isinstance(options, PsoOptions):
-        raise ValueError(f'options must be a PsoOptions, got {type(options).__name__}')
-    if not callable(objective):
-        raise ValueError('objective must be callable')
-    lower, upper = _check_bounds(lower, upper)
-    n = options.n_particles
-    if x0 is not None:
-        x0 = _check_x0(x0, lower, upper, n)
-    t_start = time.perf_counter()
-    n_dims = lower.size
-    span = upper - lower
-    v_max = options.v_max_fraction * span
-
-    def sample(m):
-        pos = lower + rng.random((m, n_dims)) * span
-        vel = (2.0 * rng.random((m, n_dims)) - 1.0) * v_max
-        return np.clip(pos, lower, upper), vel
-
-    x, v = sample(n)
-    if x0 is not None:
-        x[:x0.shape[0]] = x0
-    cost = _evaluate(objective, x)
-    nfev = n
-    pbest, pbest_cost = x.copy(), cost.copy()
-    g = int(np.argmin(pbest_cost))
-    history = [float(pbest_cost[g])]
-    inertia_history = []
-    reason = 'max_iter'
-    n_restarts = 0
-    last_restart_nit = 0   # iteration count at the last restart (stall window for restarts)
-    spread_stop = options.spread_tol
-    restart_spread = max(options.restart_spread, spread_stop or 0.0)
-
-    budget = n * (options.max_iter + 1)
-    reserve = int(round(options.polish * budget)) if options.polish > 0 else None
-    polish_on = reserve is not None
-    n_iter = 0       # swarm iterations done: the inertia schedule's index
-    spread = _spread(pbest, span)
-    n_polish = polish_nfev = 0
-    polish_note = None   # how the last polish ended, for the message
-
-    def room(extra):
-        # With a polish reserve the swarm phase must leave the reserve untouched.
-        return reserve is None or nfev + extra <= budget - reserve
-
-    def restart(at_nit):
-        # Re-sample every particle but the global best; the stall window starts at at_nit.
-        nonlocal g, spread, n_restarts, last_restart_nit, nfev
-        others = np.flatnonzero(np.arange(n) != g)
-        xr, vr = sample(others.size)
-        cr = _evaluate(objective, xr)
-        nfev += others.size
-        x[others], v[others] = xr, vr
-        pbest[others], pbest_cost[others] = xr, cr
-        g = int(np.argmin(pbest_cost))
-        spread = _spread(pbest, span)
-        n_restarts += 1
-        last_restart_nit = at_nit
-
-    while True:
-        # The swarm phase.
-        while n_iter < options.max_iter and room(n):
-            w = float(options.inertia(n_iter))
-            if not math.isfinite(w):
-                raise ValueError(f'inertia({n_iter}) returned non-finite {w!r}')
-            inertia_history.append(w)
-            r1 = rng.random((n, n_dims))
-            r2 = rng.random((n, n_dims))
-            v = w * v + options.c1 * r1 * (pbest - x) + options.c2 * r2 * (pbest[g] - x)
-            v = np.clip(v, -v_max, v_max)
-            x, v = _apply_boundary(options.boundary, x + v, v, lower, upper, rng)
-            cost = _evaluate(objective, x)
-            nfev += n
-            better = cost < pbest_cost
-            pbest[better] = x[better]
-            pbest_cost[better] = cost[better]
-            g = int(np.argmin(pbest_cost))
-            n_iter += 1
-            nit = len(history)
-            spread = _spread(pbest, span)
-
-            # End conditions 2 and 3, then our restart rule (only if iterations remain).
-            best = float(pbest_cost[g])
-            since_restart = nit - last_restart_nit
-            stop = None
-            if (options.stall_iter is not None and since_restart >= options.stall_iter
-                    and _stalled(history[-options.stall_iter], best, options.stall_tol)):
-                stop = 'stall'
-            if stop is None and spread_stop is not None and spread < spread_stop:
-                stop = 'spread'
-            want_restart = (stop is not None or spread < restart_spread
-                            or (options.restart_stall_iter is not None
-                                and since_restart >= options.restart_stall_iter
-                                and _stalled(history[-options.restart_stall_iter], best,
-                                             options.restart_stall_tol)))
-            if (want_restart and n_restarts < options.restarts and n_iter < options.max_iter
-                    and n > 1 and room(2 * n - 1)):
-                restart(nit)
-                stop = None
-
-            history.append(float(pbest_cost[g]))
-            if callback is not None:
-                state = PsoState(iteration=nit, best_cost=history[-1],
-                                 best_x=_readonly(pbest[g]), inertia=w, nfev=nfev,
-                                 elapsed=time.perf_counter() - t_start, spread=spread,
-                                 n_restarts=n_restarts)
-                if callback(state):
-                    reason = 'callback'
-                    break
-            if stop is not None:
-                reason = stop
-                break
-
-        if not polish_on or reason == 'callback' or not math.isfinite(pbest_cost[g]):
-            break
-
-        # The polish phase, from the global best.
-        def on_step(x_now, f_now, used):
-            history.append(f_now)
-            inertia_history.append(math.nan)
-            if callback is None:
-                return False
-            return bool(callback(PsoState(
-                iteration=len(history) - 1, best_cost=f_now, best_x=_readonly(x_now),
-                inertia=math.nan, nfev=nfev + used, elapsed=time.perf_counter() - t_start,
-                spread=spread, n_restarts=n_restarts, phase='polish')))
-
-        px, pf, steps, used, ended, polish_note = _polish(
-            objective, pbest[g].copy(), float(pbest_cost[g]), lower, upper, budget - nfev,
-            options.polish_step * span, on_step)
-        nfev += used
-        n_polish += steps
-        polish_nfev += used
-        improved = pf < pbest_cost[g] - 1e-12 * abs(pbest_cost[g])
-        if pf < pbest_cost[g]:
-            x[g] = pbest[g] = px
-            pbest_cost[g] = pf
-        if ended == 'callback':
-            reason = 'callback'
-            break
-        if ended != 'converged' or reason != 'max_iter':
-            break
-        if improved:
-            # Converged with budget left: back to the swarm, restarted around the polished
-            # best if restarts remain, keeping the same share of what is left for the next
-            # polish.
-            reserve = int(round(options.polish * (budget - nfev)))
-            if (n > 1 and n_restarts < options.restarts and n_iter < options.max_iter
-                    and room(2 * n - 1)):
-                restart(len(history) - 1)
-                continue
-        else:
-            # No gain (e.g. the best sits on a jump of a feasibility-first cost, where finite
-            # differences mean nothing): the swarm gets the rest of the budget, no more polish.
-            reserve = 0
-            polish_on = False
-        if n_iter >= options.max_iter or not room(n):
-            break
-
-    fun = float(pbest_cost[g])
-    message = _MESSAGES[reason]
-    if polish_note is not None and reason != 'callback':
-        message += f'; then polish: {polish_note}'
-    success = math.isfinite(fun) and reason != 'callback'
-    if not math.isfinite(fun):
-        message += '; no finite cost was found'
-    return PsoResult(x=_readonly(pbest[g]), fun=fun, nit=len(history) - 1, nfev=nfev,
-                     reason=reason, history=_readonly(history),
-                     inertia_history=_readonly(inertia_history), n_restarts=n_restarts,
-                     success=success, message=message, n_polish=n_polish,
-                     polish_nfev=polish_nfev)
+    with PsoSolver(objective, lower, upper, rng, options, x0=x0, callback=callback) as solver:
+        return solver.solve()
 
 
 class _PolishEnd(Exception):

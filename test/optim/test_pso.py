@@ -8,7 +8,7 @@ import pytest
 
 from damper_control.optim.pso import (
     ConstantInertia, ExponentialInertia, IMPROVED_OPTIONS, LinearInertia, minimize,
-    PsoOptions, PsoResult, PsoState,
+    PsoOptions, PsoResult, PsoSolver, PsoState,
 )
 
 D = 10
@@ -576,3 +576,93 @@ def test_a_polish_without_gain_gives_the_rest_of_the_budget_back_to_the_swarm():
     assert tail and set(tail) == {10}
     assert r.nfev == len(rec.points) <= 610 and r.nfev > 610 - 10
     assert r.fun == np.concatenate(rec.costs).min() < 1e6
+
+
+# ---------------------------------------------------------------------------------------------
+# The solver object: step by step, the same bits as minimize.
+# ---------------------------------------------------------------------------------------------
+
+def _states(recorded):
+    """Return the fields of recorded PsoStates that do not depend on the clock."""
+    return [(s.iteration, s.best_cost, s.best_x.tobytes(), np.float64(s.inertia).tobytes(),
+             s.nfev, s.spread, s.n_restarts, s.phase) for s in recorded]
+
+
+def _same_result(a, b):
+    for k in ('fun', 'nit', 'nfev', 'reason', 'n_restarts', 'success', 'message', 'n_polish',
+              'polish_nfev'):
+        assert getattr(a, k) == getattr(b, k), k
+    for k in ('x', 'history', 'inertia_history'):
+        assert getattr(a, k).tobytes() == getattr(b, k).tobytes(), k
+
+
+@pytest.mark.parametrize('func, options', [
+    (sphere, dataclasses.replace(IMPROVED_OPTIONS, max_iter=120)),
+    (rosenbrock, dataclasses.replace(IMPROVED_OPTIONS, max_iter=60, n_particles=6)),
+    (rastrigin, PsoOptions(max_iter=80, restarts=4, restart_stall_iter=10)),
+    (sphere, PsoOptions(max_iter=300, stall_iter=10, stall_tol=1e-3, polish=0.3)),
+    (rosenbrock, PsoOptions(max_iter=40, boundary='random', v_max_fraction=0.8)),
+])
+def test_the_solver_driven_by_next_is_minimize_bit_for_bit(func, options):
+    lo, hi = box(5.0, d=4)
+    seen_min, seen_obj = [], []
+    ref = minimize(func, lo, hi, np.random.default_rng(5), options, callback=seen_min.append)
+    with PsoSolver(func, lo, hi, np.random.default_rng(5), options,
+                   callback=seen_obj.append) as solver:
+        returned = []
+        for state in solver:
+            returned.append(state)
+        res = solver.result()
+    _same_result(ref, res)
+    assert _states(seen_obj) == _states(seen_min)
+    # next() returns every swarm iteration's state and a polish phase's last step.
+    swarm = [s for s in seen_obj if s.phase == 'swarm']
+    assert _states([s for s in returned if s.phase == 'swarm']) == _states(swarm)
+    assert ref.n_polish == 0 or returned[-1].phase == 'polish' or swarm[-1] is returned[-1]
+    with pytest.raises(StopIteration):
+        next(solver)
+
+
+def test_step_is_one_swarm_iteration_and_a_manual_restart_keeps_the_best():
+    lo, hi = box(3.0, d=3)
+    options = PsoOptions(n_particles=8, max_iter=30)
+    rec = Recorder(sphere)
+    solver = PsoSolver(rec, lo, hi, np.random.default_rng(2), options)
+    assert solver.nfev == 8 and len(rec.batches) == 1
+    ref = minimize(sphere, lo, hi, np.random.default_rng(2), options)
+    while solver.swarm_room:
+        state = solver.step()
+        assert state.nfev == solver.nfev == 8 * (state.iteration + 1)
+        assert state.best_cost == float(np.min(np.concatenate(rec.costs)))
+    with pytest.raises(StopIteration):
+        solver.step()
+    _same_result(ref, solver.result())
+    assert solver.result().nit == 30 and not solver.polish_due
+
+    # A restart re-draws the others inside the box and keeps the global best particle.
+    solver = PsoSolver(rec, lo, hi, np.random.default_rng(2), options)
+    for _ in range(5):
+        solver.step()
+    g, best, nfev = solver.g, solver.pbest[solver.g].copy(), solver.nfev
+    before = solver.x.copy()
+    solver.restart()
+    assert solver.nfev == nfev + 7 and solver.n_restarts == 1
+    assert np.array_equal(solver.x[g], before[g]) and np.array_equal(solver.pbest[g], best)
+    others = np.arange(8) != g
+    assert not np.any(np.all(solver.x[others] == before[others], axis=1))
+    assert np.all((solver.x >= lo) & (solver.x <= hi))
+    assert np.array_equal(solver.pbest[others], solver.x[others])
+
+
+def test_polish_runs_the_local_search_from_the_best():
+    # The swarm stops early (a spread tolerance) and polish() takes the sphere to ~0.
+    lo, hi = box(2.0, d=3)
+    options = PsoOptions(max_iter=50, polish=0.5)
+    solver = PsoSolver(sphere, lo, hi, np.random.default_rng(9), options)
+    while solver.swarm_room:
+        solver.step()
+    assert solver.polish_due
+    f_swarm = solver.result().fun
+    state = solver.polish()
+    assert state.phase == 'polish' and solver.n_polish > 0
+    assert solver.result().fun < 1e-3 * f_swarm and solver.nfev <= solver.budget
