@@ -12,6 +12,11 @@ set          a truck curve set of 16 cells through the tool (``optimize_curve --
              B,C,D,E --speeds 30,50,70,90``, the paper's budget per cell; target 10 min);
              ``--set-iterations`` shortens it (a check of the path, not the figure);
 executors    serial vs --workers 2 vs a loopback dask cluster, 50 iterations of the same;
+cells        a quarter car set of 4 cells (C, E x 30, 90 km/h; 40 iterations x 10 particles
+             x 20 s each) through the tool on a local dask cluster of 2 worker processes x 1
+             thread: the cells one after the other, each spreading its particles over the
+             workers (``--parallel particles``), against the cells as tasks (``--parallel
+             cells``), and serially in this process; the cell files compared;
 forms        Fig. 6: best cost against iteration for multipoint, empirical, polynomial,
              full budget each, with the paper's algorithm and with ours;
 proof        the multipoint curve against c_min, c_max and the best constant on the
@@ -41,7 +46,7 @@ import numpy as np
 
 from damper_control.cli import optimize_curve as cli
 from damper_control.core import curves
-from damper_control.optim import objective as ob, pso
+from damper_control.optim import executors, objective as ob, pso, runner
 
 FRESH = tuple(range(101, 111))
 TRAVEL_LIMIT = 0.030  # m: the travel RMS of c_min on the training road is ~0.036 m
@@ -244,16 +249,47 @@ def part_executors():
             with timed(f'{name:<28}'):
                 results[name] = pso.minimize(objective, *objective.bounds,
                                              np.random.default_rng(0), opts).fun
-    run('serial', ob.SerialExecutor())
-    run('--workers 2', ob.ProcessExecutor(2))
-    if ob.dask_available():
+    run('serial', executors.SerialExecutor())
+    run('--workers 2', executors.ProcessExecutor(2))
+    if executors.dask_available():
         import distributed
         with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host='127.0.0.1',
                                       dashboard_address=None) as cluster:
-            run('dask (2 workers x 1 thread)', ob.DaskExecutor(cluster.scheduler_address))
+            run('dask (2 workers x 1 thread)', executors.DaskExecutor(cluster.scheduler_address))
     else:
         print('dask: not installed, skipped')
     print('same best cost everywhere:', len(set(results.values())) == 1, results)
+
+
+def part_cells(tmp):
+    header('a set of 4 cells on a local dask cluster (2 worker processes x 1 thread)')
+    import distributed
+    base = ['--grades', 'C,E', '--speeds', '30,90', '--default-grade', 'E', '--duration',
+            '20', '--iterations', '40', '--particles', '10', '--seed', '1', '--quiet']
+    outs = {}
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host='127.0.0.1',
+                                  dashboard_address=None) as cluster:
+        addr = cluster.scheduler_address
+        warm = os.path.join(tmp, 'warm.yaml')  # worker start-up and jit, not timed
+        cli.main(['--iterations', '0', '--particles', '2', '--duration', '2', '--grades', 'C',
+                  '--speeds', '30', '--default-grade', 'C', '--quiet', '--dask', addr,
+                  '--out', warm])
+        for name, extra in (('serial (this process)', []),
+                            ('dask, --parallel particles', ['--dask', addr, '--parallel',
+                                                            'particles']),
+                            ('dask, --parallel cells', ['--dask', addr, '--parallel',
+                                                        'cells'])):
+            out = os.path.join(tmp, f'cells_{len(outs)}.yaml')
+            with timed(f'{name:<28}'):
+                rc = cli.main(base + extra + ['--out', out])
+            outs[name] = out
+            assert rc == 0, rc
+    files = {}
+    for name, out in outs.items():
+        cells = out[:-5] + '.cells'
+        files[name] = {f: curves.load_curve(os.path.join(cells, f))[0].coefficients.tolist()
+                       for f in sorted(os.listdir(cells)) if f.endswith('.yaml')}
+    print('same curves in every cell file:', len({repr(v) for v in files.values()}) == 1)
 
 
 def fig6():
@@ -268,7 +304,7 @@ def fig6():
         for name, options in algorithms.items():
             with timed(f'{form:<11} {name:<5}'):
                 res = pso.minimize(objective, *objective.bounds,
-                                   np.random.default_rng([1, cli.PSO_STREAM]), options)
+                                   np.random.default_rng([1, runner.PSO_STREAM]), options)
             rows[form, name] = res
     keys = list(rows)
     print('iteration  ' + '  '.join(f'{f[:5] + "/" + a:>11}' for f, a in keys))
@@ -315,7 +351,7 @@ def _optimize(constraints, iterations=500):
     with timed('PSO 500 x 10 x 50 s'):
         # The tool's default algorithm (ours), as the shipped curves were made.
         res = pso.minimize(objective, *objective.bounds,
-                           np.random.default_rng([1, cli.PSO_STREAM]),
+                           np.random.default_rng([1, runner.PSO_STREAM]),
                            dataclasses.replace(pso.IMPROVED_OPTIONS, max_iter=iterations))
     return res, scan
 
@@ -401,8 +437,8 @@ def part_schedules(n_seeds=20, iterations=100, duration=10.0, constraints=None):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument('--part', action='append',
-                   choices=['full', 'set', 'executors', 'forms', 'proof', 'constrained',
-                            'schedules', 'schedules_travel'])
+                   choices=['full', 'set', 'executors', 'cells', 'forms', 'proof',
+                            'constrained', 'schedules', 'schedules_travel'])
     p.add_argument('--set-iterations', type=int, default=500,
                    help='PSO iterations per cell of --part set (default the paper budget)')
     args = p.parse_args(argv)
@@ -416,6 +452,8 @@ def main(argv=None):
             part_set(tmp, args.set_iterations)
         if 'executors' in parts:
             part_executors()
+        if 'cells' in parts:
+            part_cells(tmp)
         if 'forms' in parts:
             forms = fig6()
         if 'proof' in parts:

@@ -33,23 +33,20 @@ a feasible curve beats any infeasible one, two infeasible curves compare by viol
 feasible ones by comfort. There is no penalty weight to tune.
 
 Executors. The particles of one objective call are split into chunks, one per worker, and
-evaluated through a map-like executor: :class:`SerialExecutor` (this process),
-:class:`ProcessExecutor` (``concurrent.futures.ProcessPoolExecutor``, spawned workers that
-ignore SIGINT so that Ctrl-C reaches only the parent) and :class:`DaskExecutor` (an existing
-``dask.distributed`` cluster; optional dependency). Every particle is simulated independently
-of the others in its batch, so all executors return the same figures bit for bit.
+evaluated through an executor (:mod:`damper_control.optim.executors`: this process, local
+processes, a Dask cluster, any map-like). Every particle is simulated independently of the
+others in its batch, so all executors return the same figures bit for bit.
 """
 
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 import math
-import multiprocessing
-import signal
 from typing import Optional, Tuple
 
 import numpy as np
 
 from damper_control.core import curves, laws, metrics
+from damper_control.optim.errors import ObjectiveError
+from damper_control.optim.executors import Executor, SerialExecutor
 from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
 from sim_plant.fused import figures_batch, fused_model, FusedModel, road_rows
 from sim_plant.models import MODELS
@@ -83,10 +80,6 @@ def has_rotation(plant):
 def cost_name(plant):
     """Return what the cost of a plant is: Wk heave RMS, or the overall VTV (roll, pitch)."""
     return COST_NAME_VTV if has_rotation(plant) else COST_NAME
-
-
-class ObjectiveError(ValueError):
-    """A problem or executor setting is invalid; the message names it."""
 
 
 def _positive(name, value, allow_none=False):
@@ -375,146 +368,6 @@ def _evaluate_constants_chunk(evaluator, c):
     return evaluator.evaluate_constants(c)
 
 
-# --- executors -----------------------------------------------------------------------------
-
-class SerialExecutor:
-    """Evaluate in this process (the kernel still uses every core through numba prange)."""
-
-    n_chunks = 1
-    description = 'serial'
-
-    def bind(self, obj):
-        """Return the handle tasks receive for a shared argument (here: the object)."""
-        return obj
-
-    def map(self, fn, bound, items):
-        """``[fn(bound, item) for item in items]``."""
-        return [fn(bound, item) for item in items]
-
-    def close(self):
-        """Nothing to release."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-
-def _ignore_sigint():
-    # Workers leave Ctrl-C to the parent, which stops the run and saves the best so far.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-class ProcessExecutor(SerialExecutor):
-    """``workers`` spawned processes on this machine (concurrent.futures).
-
-    Each task ships the evaluator (plant and roads, a few hundred kB) with its chunk.
-    """
-
-    def __init__(self, workers):
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise ObjectiveError(f'workers: expected an integer >= 1, got {workers!r}')
-        self.n_chunks = workers
-        self.description = f'processes:{workers}'
-        # spawn, not fork: numba's threading layer must not be forked once it has started.
-        self._pool = ProcessPoolExecutor(max_workers=workers,
-                                         mp_context=multiprocessing.get_context('spawn'),
-                                         initializer=_ignore_sigint)
-
-    def map(self, fn, bound, items):
-        """``fn(bound, item)`` for each item in the worker processes, results in order."""
-        items = list(items)
-        return list(self._pool.map(fn, [bound] * len(items), items))
-
-    def close(self):
-        """Shut the worker processes down (pending tasks are cancelled)."""
-        self._pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _import_distributed():
-    try:
-        import distributed
-    except ImportError:
-        raise ObjectiveError('--dask needs the optional dependency dask.distributed: '
-                             "pip install 'dask[distributed]'") from None
-    return distributed
-
-
-def dask_available():
-    """Return True if dask.distributed can be imported."""
-    try:
-        _import_distributed()
-    except ObjectiveError:
-        return False
-    return True
-
-
-class DaskExecutor(SerialExecutor):
-    """An existing dask.distributed cluster: scheduler address (``tcp://host:8786``) or client.
-
-    The evaluator is scattered to every worker once (:meth:`bind`); each objective call maps
-    one task per chunk, by default one chunk per worker thread (``n_chunks`` overrides). The
-    workers need this package installed. Prefer one thread per worker process: the kernel
-    already runs its particles in parallel threads (numba prange).
-    """
-
-    def __init__(self, scheduler, timeout=10.0, n_chunks=None):
-        distributed = _import_distributed()
-        if isinstance(scheduler, distributed.Client):
-            self._client, self._own = scheduler, False
-        else:
-            if not isinstance(scheduler, str) or not scheduler.strip():
-                raise ObjectiveError(f'dask scheduler: expected an address like '
-                                     f'tcp://127.0.0.1:8786, got {scheduler!r}')
-            try:
-                self._client = distributed.Client(scheduler, timeout=timeout)
-            except (OSError, TimeoutError) as exc:
-                raise ObjectiveError(f'dask scheduler {scheduler}: cannot connect ({exc})') \
-                    from None
-            self._own = True
-        threads = sum(self._client.nthreads().values())
-        if threads < 1:
-            self.close()
-            raise ObjectiveError(f'dask scheduler {scheduler}: has no workers')
-        if n_chunks is not None and (isinstance(n_chunks, bool) or not isinstance(n_chunks, int)
-                                     or n_chunks < 1):
-            self.close()
-            raise ObjectiveError(f'n_chunks: expected an integer >= 1, got {n_chunks!r}')
-        self.n_chunks = threads if n_chunks is None else n_chunks
-        self.description = f'dask:{self._client.scheduler.address} ({threads} threads)'
-
-    def bind(self, obj):
-        """Scatter ``obj`` to all workers once; tasks receive it from worker memory."""
-        return self._client.scatter(obj, broadcast=True)
-
-    def map(self, fn, bound, items):
-        """One task per item on the cluster, results in order."""
-        items = list(items)
-        futures = self._client.map(fn, [bound] * len(items), items, pure=False)
-        try:
-            return self._client.gather(futures)
-        except BaseException:
-            self._client.cancel(futures)
-            raise
-
-    def close(self):
-        """Close the client if this executor opened it (the cluster keeps running)."""
-        if self._own:
-            self._client.close()
-
-
-def make_executor(workers=None, dask=None):
-    """``--workers N`` / ``--dask ADDR`` to an executor (serial when both are None)."""
-    if workers is not None and dask is not None:
-        raise ObjectiveError('--workers and --dask: choose one')
-    if dask is not None:
-        return DaskExecutor(dask)
-    if workers is not None and workers != 1:
-        return ProcessExecutor(workers)
-    return SerialExecutor()
-
-
 # --- the objective the PSO calls ----------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
@@ -527,7 +380,7 @@ class CurveObjective:
 
     evaluator: CurveEvaluator
     constraints: Constraints = Constraints()
-    executor: object = field(default_factory=SerialExecutor)
+    executor: Executor = field(default_factory=SerialExecutor)
 
     def __post_init__(self):
         object.__setattr__(self, '_bound', self.executor.bind(self.evaluator))

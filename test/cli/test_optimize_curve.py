@@ -14,7 +14,8 @@ import pytest
 from damper_control.cli import optimize_curve as cli
 from damper_control.core import curves, laws, metrics
 from damper_control.optim import objective as ob
-from damper_control.optim import pso
+from damper_control.optim import pso, runner
+from damper_control.optim.margin import MARGIN_SEED0
 from damper_control.tools.scenario import run_inproc, Scenario
 
 FAST = ['--duration', '6', '--discard', '2', '--particles', '6']
@@ -54,9 +55,9 @@ def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_pat
     problem = ob.CurveProblem(duration=6.0, discard_s=2.0, road_seeds=(3,))
     evaluator = ob.build_evaluator(problem)
     objective = ob.CurveObjective(evaluator)
-    args = cli.build_parser().parse_args(argv)
-    res = pso.minimize(objective, *objective.bounds, np.random.default_rng([3, cli.PSO_STREAM]),
-                       cli.pso_options(args))
+    res = pso.minimize(objective, *objective.bounds,
+                       np.random.default_rng([3, runner.PSO_STREAM]),
+                       runner.pso_options('ours', particles=6, iterations=12))
     assert np.array_equal(curve.coefficients, res.x)
     assert prov['best_cost'] == res.fun
     assert (prov['pso_nit'], prov['pso_polish_steps']) == (res.nit, res.n_polish)
@@ -206,7 +207,7 @@ def test_travel_margin_from_the_spread_on_fresh_roads(tmp_path, capsys):
     # The spread, measured again through the reference path (simulate_batch + metrics) on
     # the roads the provenance names: each a run_scenario road of window + discard seconds.
     c = p2['travel_spread_c']
-    assert p2['travel_spread_roads'] == list(range(cli.MARGIN_SEED0 + 1, cli.MARGIN_SEED0 + 6))
+    assert p2['travel_spread_roads'] == list(range(MARGIN_SEED0 + 1, MARGIN_SEED0 + 6))
     tr = []
     for seed in p2['travel_spread_roads']:
         plant, scn = load_scenario_plant(Scenario(strategy='curve', road_grade='E',
@@ -345,23 +346,24 @@ def test_sigint_to_a_running_process(tmp_path, sig, expected):
     curves.load_curve(str(tmp_path / 'qc.partial.yaml'))
 
 
-def test_schedules_map_to_pso_options():
-    parse = cli.build_parser().parse_args
-    base = ['--out', 'x.yaml', '--iterations', '40', '--particles', '7']
-    assert cli.pso_options(parse(base)) == dataclasses.replace(
-        pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
-    paper = cli.pso_options(parse(base + ['--schedule', 'paper']))
+def test_schedules_map_to_pso_options(tmp_path):
+    def opts(schedule, polish=None):
+        return runner.pso_options(schedule, particles=7, iterations=40, polish=polish)
+    assert opts('ours') == dataclasses.replace(pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
+    paper = opts('paper')
     assert paper.polish == 0.0 and paper.restarts == 0
-    assert cli.pso_options(parse(base + ['--polish', '0'])).polish == 0.0
-    assert cli.pso_options(parse(base + ['--schedule', 'paper', '--polish', '0.3'])).polish == 0.3
+    assert opts('ours', polish=0.0).polish == 0.0
+    assert opts('paper', polish=0.3).polish == 0.3
     assert paper.inertia == pso.ExponentialInertia(0.9, 0.4, 25.0)
     assert (paper.n_particles, paper.max_iter, paper.c1, paper.c2) == (7, 40, 2.0, 2.0)
-    assert cli.pso_options(parse(base + ['--schedule', 'linear'])).inertia == \
-        pso.LinearInertia(0.9, 0.4, 40)
-    assert isinstance(cli.pso_options(parse(base + ['--schedule', 'constant'])).inertia,
-                      pso.ConstantInertia)
-    ours = cli.pso_options(parse(base + ['--schedule', 'ours']))
-    assert ours == dataclasses.replace(pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
+    assert opts('linear').inertia == pso.LinearInertia(0.9, 0.4, 40)
+    assert isinstance(opts('constant').inertia, pso.ConstantInertia)
+    # The CLI's options reach the jobs unchanged.
+    args = cli.build_parser().parse_args(['--out', str(tmp_path / 'x.yaml'), '--iterations', '40',
+                                          '--particles', '7', '--schedule', 'paper',
+                                          '--polish', '0.3'])
+    plan = cli.validate(args, 'optimize_curve')
+    assert plan.jobs[0].options == opts('paper', polish=0.3)
 
 
 def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):

@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from damper_control.optim import objective as ob
+from damper_control.optim import executors, objective as ob
 from damper_control.core.metrics import weighting_response
 
 # Table 1 quarter car and the road of eq. 4, restated from the paper (not from config).
@@ -193,7 +193,7 @@ def _chunk_check(executor, evaluator):
 
 def test_process_executor_gives_the_serial_figures_bit_for_bit():
     evaluator = ob.build_evaluator(ob.CurveProblem(duration=2.0, road_seeds=(2,), discard_s=0.5))
-    with ob.ProcessExecutor(2) as ex:
+    with executors.ProcessExecutor(2) as ex:
         assert ex.n_chunks == 2
         _chunk_check(ex, evaluator)
 
@@ -204,25 +204,37 @@ def test_dask_executor_on_a_loopback_cluster_gives_the_serial_figures():
     # One worker process, one thread (start-up time); three chunks, so three tasks.
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, host='127.0.0.1',
                                   dashboard_address=None, processes=True) as cluster:
-        with ob.DaskExecutor(cluster.scheduler_address) as ex:
+        with executors.DaskExecutor(cluster.scheduler_address) as ex:
             assert ex.n_chunks == 1
-        with ob.DaskExecutor(cluster.scheduler_address, n_chunks=3) as ex:
+        with executors.DaskExecutor(cluster.scheduler_address, n_chunks=3) as ex:
             _chunk_check(ex, evaluator)
+
+
+def test_a_map_like_gives_the_serial_figures_bit_for_bit():
+    # scipy's workers=map model: one particle per task through any map-like callable.
+    evaluator = ob.build_evaluator(ob.CurveProblem(duration=2.0, road_seeds=(2,), discard_s=0.5))
+    calls = []
+
+    def mapper(fn, items):
+        calls.append(len(items))
+        return map(fn, items)
+    _chunk_check(executors.MapExecutor(mapper), evaluator)
+    assert calls == [7]
 
 
 def test_dask_missing_is_a_clear_error(monkeypatch):
     monkeypatch.setitem(sys.modules, 'distributed', None)
-    assert not ob.dask_available()
-    with pytest.raises(ob.ObjectiveError, match=r'pip install .dask\[distributed\]'):
-        ob.DaskExecutor('tcp://127.0.0.1:1')
+    assert not executors.dask_available()
+    with pytest.raises(executors.ObjectiveError, match=r'pip install .dask\[distributed\]'):
+        executors.DaskExecutor('tcp://127.0.0.1:1')
 
 
 def test_make_executor_rejects_both_and_bad_workers():
     with pytest.raises(ob.ObjectiveError, match='choose one'):
-        ob.make_executor(2, 'tcp://127.0.0.1:8786')
+        executors.make_executor(2, 'tcp://127.0.0.1:8786')
     with pytest.raises(ob.ObjectiveError, match='workers'):
-        ob.make_executor(0)
-    assert isinstance(ob.make_executor(), ob.SerialExecutor)
+        executors.make_executor(0)
+    assert isinstance(executors.make_executor(), executors.SerialExecutor)
 
 
 def test_truck_cost_is_the_cabin_vibration_total_value_of_a_recorded_run(tmp_path):
