@@ -315,13 +315,12 @@ def test_ctrl_c_leaves_no_half_file_and_saves_the_best_so_far(tmp_path, capsys, 
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
 
 
-@pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_sigint_to_a_running_process(tmp_path, sig, expected):
-    # A real Ctrl-C: SIGINT to a running optimize_curve (default SIGINT handling restored,
-    # in case the test runner's parent ignores it); SIGTERM (what timeout, systemd and job
-    # schedulers send) saves the partial file the same way (issue 14).
-    out = tmp_path / 'qc.yaml'
-    argv = FAST + ['--iterations', '100000', '--out', str(out)]
+def _signal_a_run(argv, sig, ready_lines):
+    """Run optimize_curve in a process, signal it after ``ready_lines`` stderr lines.
+
+    ``-> (exit code, those lines, the rest of stderr)``; default SIGINT handling restored,
+    in case the test runner's parent ignores it.
+    """
     code = textwrap.dedent(f'''
         import signal, sys
         signal.signal(signal.SIGINT, signal.default_int_handler)
@@ -331,19 +330,42 @@ def test_sigint_to_a_running_process(tmp_path, sig, expected):
     proc = subprocess.Popen([sys.executable, '-c', code], stderr=subprocess.PIPE, text=True,
                             stdout=subprocess.DEVNULL)
     try:
-        line = proc.stderr.readline()
-        assert ' it ' in line, line  # the first progress line: the PSO is running
+        lines = [proc.stderr.readline() for _ in range(ready_lines)]
         proc.send_signal(sig)
         rest = proc.stderr.read()
         rc = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
+    return rc, lines, rest
+
+
+@pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_sigint_to_a_running_process(tmp_path, sig, expected):
+    # A real Ctrl-C: SIGINT to a running optimize_curve; SIGTERM (what timeout, systemd and
+    # job schedulers send) saves the partial file the same way (issue 14).
+    out = tmp_path / 'qc.yaml'
+    rc, (line,), rest = _signal_a_run(FAST + ['--iterations', '100000', '--out', str(out)],
+                                      sig, 1)
+    assert ' it ' in line, line  # the first progress line: the PSO is running
     assert rc == expected and 'Traceback' not in rest, rest
     assert 'interrupted' in rest and 'qc.partial.yaml' in rest
     assert not out.exists()
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
     curves.load_curve(str(tmp_path / 'qc.partial.yaml'))
+
+
+def test_ctrl_c_with_cells_as_tasks_stops_the_workers_and_leaves_no_half_file(tmp_path):
+    out = tmp_path / 'set.yaml'
+    argv = FAST + ['--particles', '4', '--iterations', '100000', '--grades', 'C,E',
+                   '--speeds', '30', '--default-grade', 'E', '--workers', '2', '--quiet',
+                   '--out', str(out)]
+    rc, sent, rest = _signal_a_run(argv, signal.SIGINT, 2)
+    assert all('sent to processes:2' in line for line in sent), sent
+    # Exit at once: the running cells (minutes each) are not waited for.
+    assert rc == 130 and 'Traceback' not in rest, rest
+    assert '0 of 2 cells complete' in rest
+    assert os.listdir(tmp_path) == ['set.cells'] and os.listdir(tmp_path / 'set.cells') == []
 
 
 def test_schedules_map_to_pso_options(tmp_path):

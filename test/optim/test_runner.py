@@ -164,33 +164,3 @@ def test_every_backend_is_an_executor_and_workers_maps_as_scipy_reads_it():
     for bad in (0, -3, 'tcp://x', True):
         with pytest.raises(ob.ObjectiveError):
             executors.as_executor(bad)
-
-
-def test_ctrl_c_with_cells_as_tasks_stops_the_workers_and_leaves_no_half_file(tmp_path):
-    import signal
-    import subprocess
-    import textwrap
-    out = tmp_path / 'set.yaml'
-    argv = ['--duration', '6', '--discard', '2', '--particles', '4', '--iterations', '100000',
-            '--grades', 'C,E', '--speeds', '30', '--default-grade', 'E', '--workers', '2',
-            '--quiet', '--out', str(out)]
-    code = textwrap.dedent(f'''
-        import signal, sys
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-        from damper_control.cli.optimize_curve import main
-        sys.exit(main({argv!r}))
-    ''')
-    proc = subprocess.Popen([sys.executable, '-c', code], stderr=subprocess.PIPE, text=True,
-                            stdout=subprocess.DEVNULL)
-    try:
-        sent = [proc.stderr.readline() for _ in range(2)]
-        assert all('sent to processes:2' in line for line in sent), sent
-        proc.send_signal(signal.SIGINT)
-        rest = proc.stderr.read()
-        rc = proc.wait(timeout=60)  # the running cells are not waited for
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert rc == 130 and 'Traceback' not in rest, rest
-    assert '0 of 2 cells complete' in rest
-    assert os.listdir(tmp_path) == ['set.cells'] and os.listdir(tmp_path / 'set.cells') == []
