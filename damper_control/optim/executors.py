@@ -286,4 +286,7 @@ def as_executor(workers: Union[None, int, Mapper, Executor] = None) -> Executor:
         return ProcessExecutor(workers)
     if isinstance(workers, Executor):
         return workers
+    if not callable(workers):
+        raise ObjectiveError(f'workers: expected an integer or a map-like callable, got '
+                             f'{workers!r}')
     return MapExecutor(workers)

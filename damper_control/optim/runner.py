@@ -59,10 +59,11 @@ def pso_options(schedule: str, particles: int, iterations: int, polish: Optional
     if schedule == 'ours':
         base = pso.IMPROVED_OPTIONS
     else:
-        inertia = {'paper': pso.ExponentialInertia(0.9, 0.4, 25.0),
-                   'linear': pso.LinearInertia(0.9, 0.4, max(iterations, 1)),
-                   'constant': pso.ConstantInertia()}[schedule]
-        base = pso.PsoOptions(inertia=inertia)
+        inertia: Dict[str, Callable[[int], float]] = {
+            'paper': pso.ExponentialInertia(0.9, 0.4, 25.0),
+            'linear': pso.LinearInertia(0.9, 0.4, max(iterations, 1)),
+            'constant': pso.ConstantInertia()}
+        base = pso.PsoOptions(inertia=inertia[schedule])
     return dataclasses.replace(base, n_particles=particles, max_iter=iterations,
                                stall_iter=stall_iter, spread_tol=spread_tol,
                                polish=base.polish if polish is None else polish)
@@ -467,7 +468,9 @@ def write_curve_set(out: str, grades: Sequence[str], speeds: Sequence[float],
                          float(p['p_window_within_limit']) for p in cell_prov.values())})
     if constraint:
         prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
-    cset = cs_mod.CurveSet(tuple(grades), speeds, rows, default_grade, default_speed,
+    # CurveSet's hints say ndarray and float; it takes a sequence and None (its default).
+    cset = cs_mod.CurveSet(tuple(grades), speeds, rows,  # type: ignore[arg-type]
+                           default_grade, default_speed,  # type: ignore[arg-type]
                            constraint, prov, cell_prov)
     header = (f'Curve set found by optimize_curve ({prov["date"]}): {model}, {form}, '
               f'classes {",".join(grades)} x {",".join(f"{s:g}" for s in speeds)} km/h.\n'
