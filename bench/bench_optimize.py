@@ -1,6 +1,6 @@
 """Bench: optimize_curve at the paper's budget, the three forms (Fig. 6), what the curve gains.
 
-Parts (``--part``, default all but ``set``):
+Parts (``--part``, default all but ``set`` and ``cells``):
 
 full         the kernels first: compile time (empty cache, then cached), ns per
              particle-step of today's series kernel + metrics beside the fused kernel, and
