@@ -129,9 +129,19 @@ def _check_chunks(n_chunks):
         raise ObjectiveError(f'n_chunks: expected an integer >= 1, got {n_chunks!r}')
 
 
-def _ignore_sigint():
+HELD = (signal.SIGINT, signal.SIGTERM)
+
+
+def _worker_init():
     # Workers leave Ctrl-C to the parent, which stops the run and saves the best so far.
+    # They start with the parent's held signals (see ProcessExecutor._start): SIGTERM, the
+    # parent's way of stopping them, is theirs again.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, HELD)
+
+
+def _noop(_):
+    return None
 
 
 class ProcessExecutor(SerialExecutor):
@@ -148,7 +158,24 @@ class ProcessExecutor(SerialExecutor):
         # spawn, not fork: numba's threading layer must not be forked once it has started.
         self._pool = ProcessPoolExecutor(max_workers=workers,
                                          mp_context=multiprocessing.get_context('spawn'),
-                                         initializer=_ignore_sigint)
+                                         initializer=_worker_init)
+        try:
+            self._start()
+        except BaseException:
+            self.__exit__(*sys.exc_info())
+            raise
+
+    def _start(self):
+        # Start every worker now, SIGINT and SIGTERM held: a signal in the middle of a spawn
+        # would cut the child's start-up data short (an EOFError traceback on the terminal).
+        # A held signal arrives when the spawns are done.
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)
+        try:
+            started = [self._pool.submit(_noop, i) for i in range(self.n_chunks)]
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for fut in started:
+            fut.result()
 
     def map(self, fn, bound, items):
         """``fn(bound, item)`` for each item in the worker processes, results in order."""
