@@ -14,7 +14,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper
+.PHONY: demo demo-truck test test-fast lint bench soak soak-short fuzz clean venv paper
 
 venv: $(STAMP)
 
@@ -55,6 +55,10 @@ demo-truck: $(STAMP)
 test: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py
 	$(PY) -m pytest -q test
+
+# The tests without the slow tier (DDS processes, colcon, launch): a quick check while working.
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -m 'not slow' test
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done

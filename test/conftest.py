@@ -27,6 +27,20 @@ os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
 
 ROOT = Path(__file__).resolve().parents[1]
 
+# The slow tier (`make test-fast` leaves it out, `make test` and CI run it): whole folders
+# and files that start DDS processes, colcon builds or launch trees; single slow tests
+# elsewhere carry @pytest.mark.slow themselves.
+SLOW_PATHS = ('ros', 'test_colcon_build.py')
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark every test under a :data:`SLOW_PATHS` entry ``slow``."""
+    here = Path(__file__).resolve().parent
+    for item in items:
+        rel = Path(str(item.fspath)).resolve().relative_to(here)
+        if rel.parts and rel.parts[0] in SLOW_PATHS:
+            item.add_marker(pytest.mark.slow)
+
 
 def pids_on_domain(domain):
     """Return ``[(pid, cmdline)]`` of python processes (not this one) with that domain id."""

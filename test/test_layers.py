@@ -131,6 +131,7 @@ def test_the_check_catches_an_upward_import(tmp_path):
     assert all(_layer(n)[1] > 0 for n in names if _layer(n))
 
 
+@pytest.mark.slow  # a subprocess importing every module: minutes on cold caches
 def test_non_ros_layers_import_without_ros():
     """Importing any module outside the ROS folder loads no ROS package, even transitively."""
     mods = [m for _, m in _modules() if not (m == ROS_FOLDER or m.startswith(ROS_FOLDER + '.'))]
