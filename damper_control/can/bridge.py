@@ -22,7 +22,7 @@ Counts of every cause per message and per corner are kept for /diagnostics.
 
 from dataclasses import dataclass
 import math
-from typing import Optional
+from typing import Dict, List, Optional, Set
 
 import numpy as np
 
@@ -83,10 +83,12 @@ class Corners:
                                  f'(corners: {list(contract.corners)})')
         refs = [contract.corners[c] for c in corners]
         self.position = [r['position'] for r in refs]
-        for key, name in (('velocity', 'velocity'), ('fault', 'fault'),
-                          ('current', 'current'), ('coefficient', 'coefficient'),
-                          ('measured', 'measured_current'), ('stage', 'stage')):
-            setattr(self, key, [r.get(name) for r in refs])
+        self.velocity = [r.get('velocity') for r in refs]
+        self.fault = [r.get('fault') for r in refs]
+        self.current = [r.get('current') for r in refs]
+        self.coefficient = [r.get('coefficient') for r in refs]
+        self.measured = [r.get('measured_current') for r in refs]
+        self.stage = [r.get('stage') for r in refs]
         self.axes = [contract.fields.get(a) for a in ('heave', 'roll', 'pitch')]
         stamp = contract.fields.get('stamp')
         self.trigger = stamp.message if stamp is not None else max(
@@ -116,11 +118,10 @@ class ControllerLink:
         stamp = contract.fields.get('stamp')
         self._stamp_ref = stamp
         self.trigger = refs.trigger
+        self._stamp: Optional[_Stamp] = None
         if stamp is not None:
             sig = self.codec.signal(stamp)
             self._stamp = _Stamp(sig.length, int(round(sig.scale * stamp.scale * NS_PER_S)))
-        else:
-            self._stamp = None
         self._axes = refs.axes
         self.position = np.full(m, np.nan)
         self.velocity = np.full(m, np.nan)
@@ -129,20 +130,21 @@ class ControllerLink:
         self._held_pos = np.full(m, np.nan)
         self._held_vel = np.full(m, np.nan)
         self._vel_absent = np.zeros(m, bool)
-        self._cause = [None] * m   # the cause of the last frame of each corner's message
-        self._rx_ns = {}           # message -> receive time of its last accepted frame
-        self.causes = [None] * m
-        self.counts = {name: {} for name in contract.messages}
-        self.corner_counts = [dict() for _ in range(m)]
-        self.ecu_state = None
-        self.dtc = None
+        # the cause of the last frame of each corner's message (None: accepted)
+        self._cause: List[Optional[str]] = [None] * m
+        self._rx_ns: Dict[str, int] = {}  # message -> receive time of its last accepted one
+        self.causes: List[Optional[str]] = [None] * m
+        self.counts: Dict[str, Dict[str, int]] = {name: {} for name in contract.messages}
+        self.corner_counts: List[Dict[str, int]] = [{} for _ in range(m)]
+        self.ecu_state: Optional[int] = None
+        self.dtc: Optional[int] = None
         self.n_samples = 0
-        self.last_cause = None     # the refusal cause of the last frame taken (None: ok)
+        self.last_cause: Optional[str] = None  # the refusal cause of the last frame taken
         # the tx messages that carry a command: sent once per command, in the map's order
         carriers = {r.message for r in self._cur + self._coef if r is not None}
         self.setpoint_messages = [n for n, s in contract.messages.items()
                                   if s.direction == 'tx' and n in carriers]
-        self._sources = {}
+        self._sources: Dict[str, Set[int]] = {}
         for i in range(m):
             for ref in (self._pos[i], self._vel[i], self._fault[i]):
                 if ref is not None:
@@ -262,7 +264,7 @@ class ControllerLink:
     def setpoints(self, stamp_ns, coefficients, currents=None, mode=None):
         """Return the frames ``[(frame_id, data, is_fd)]`` that carry one command."""
         c = self.codec
-        raws = {name: {} for name in self.setpoint_messages}
+        raws: Dict[str, dict] = {name: {} for name in self.setpoint_messages}
         stamp_ref = self.contract.fields.get('setpoint_stamp')
         for name in raws:
             if stamp_ref is not None:
@@ -293,7 +295,7 @@ class ControllerLink:
         ``stages (m,)``: indices of :data:`STAGES` (ok, substitute, failsafe, latched).
         """
         c = self.codec
-        raws = {}
+        raws: Dict[str, dict] = {}
         refs = [self.contract.corners[k].get('stage') for k in self.corners]
         for ref, stage in zip(refs, stages):
             if ref is not None:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import math
 import os
 from types import MappingProxyType
-from typing import Optional
+from typing import NoReturn, Optional
 
 import cantools
 import yaml
@@ -135,7 +135,7 @@ class Contract:
         return timing.max_rate(self.bus, self.frames, limit)
 
 
-def _fail(path, key, text):
+def _fail(path, key, text) -> NoReturn:
     raise ContractError(f'{path}: {key}: {text}')
 
 

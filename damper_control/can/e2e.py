@@ -166,8 +166,8 @@ class Receiver:
         self.sm = SmConfig() if sm is None else sm
         self.state = SmState.NODATA
         self.status = None
-        self._window = deque(maxlen=max(self.sm.window_init, self.sm.window_valid,
-                                        self.sm.window_invalid))
+        size = max(self.sm.window_init, self.sm.window_valid, self.sm.window_invalid)
+        self._window: deque = deque(maxlen=size)
         self._last = None
         self.counts = dict.fromkeys(CAUSES, 0)
 

@@ -81,7 +81,11 @@ class SetpointSupervisor:
 
     def reset(self):
         """Reset the ECU: every corner normal, the DTC cleared, the fallback current out."""
-        self.__init__(self.params, self.m, self.dt)
+        self.state = ['normal'] * self.m
+        self.out[:] = self.params.fallback_current
+        self._missing[:] = 0
+        self._good[:] = 0
+        self.dtc = DTC_NONE
 
     def internal_fault(self):
         """Signal an internal fault: every corner de-energized (0 A) until :meth:`reset`."""
@@ -182,7 +186,7 @@ class EcuLink:
         raw), ``accel (3,)`` heave, roll, pitch or None, ``faults (m,)`` bool or None.
         """
         c, r = self.codec, self._ref
-        raws = {}
+        raws: dict = {}
         stamp = self.contract.fields.get('stamp')
         for i in range(self.m):
             for ref, val in ((r.position[i], position[i]),
@@ -215,7 +219,7 @@ class EcuLink:
     def status_frames(self, measured, ecu_state, dtc, valve_faults=None):
         """Return the ECU status frames: measured currents ``(m,)`` A, state, DTC."""
         c, r = self.codec, self._ref
-        raws = {}
+        raws: dict = {}
         for i in range(self.m):
             ref = r.measured[i]
             if ref is not None:

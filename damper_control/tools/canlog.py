@@ -184,7 +184,7 @@ def _convert(log_path, contract, corners, names, out_dir, overwrite):
     ride_p = cdr.JointStateEncoder(topics.FRAME_ID, tuple(names), n_velocity=0)
     command = cdr.JointStateEncoder(topics.FRAME_ID, tuple(names), n_position=0,
                                     n_velocity=0, n_effort=m)
-    refused = {}
+    refused: dict = {}
     counts = {'samples': 0, 'frames': 0, 'commands': 0}
     incomplete = None
     has_cur = any('current' in f for f in contract.corners.values())

@@ -99,7 +99,7 @@ def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_
     link = ControllerLink(contract, corners)
     timing = {r.can_id: r.R for r in contract.timing()}
     channel = f'damper_control_run_{next(_CHANNELS)}' if channel is None else channel
-    kw = {'preserve_timestamps': True} if interface == 'virtual' else {}
+    kw: dict = {'preserve_timestamps': True} if interface == 'virtual' else {}
     fd = contract.bus.fd
     ecu_bus = can.Bus(interface=interface, channel=channel, fd=fd, **kw)
     ctl_bus = can.Bus(interface=interface, channel=channel, fd=fd, **kw)
@@ -174,7 +174,8 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
             est.update(last_pos, sample.stamp_ns, v)
         else:
             v[:] = sample.velocity
-            vel[k] = sample.velocity
+            if vel is not None:
+                vel[k] = sample.velocity
         v_est[k] = v
         laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
                       float(plant.c_max), c)
