@@ -22,7 +22,7 @@ import tempfile
 CHILD = '''
 import json, resource, sys, time
 from damper_control.cli import run_scenario
-from damper_control.tools.scenario import Scenario
+from sim_plant.scenario import Scenario
 mode, model, seconds, out, road = (sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4],
                                    sys.argv[5])
 scn = Scenario(model=model, duration=seconds, road=road,
@@ -32,9 +32,9 @@ if mode == 'stream':
     metrics, _ = run_scenario.run(scn, out)
 else:
     from damper_control.bag import read_series
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     from damper_control.tools import analysis
-    from damper_control.tools.scenario import run_inproc
+    from damper_control.tools.inproc import run_inproc
     run = run_inproc(scn)
     write_run_bag(out, run)
     metrics = analysis.series_metrics(read_series(out), c_limits=(run.plant.c_min,

@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from damper_control.ros.transport import run_ros  # noqa: E402
-from damper_control.tools.scenario import Scenario  # noqa: E402
+from sim_plant.scenario import Scenario  # noqa: E402
 
 
 def _run(duration, **kw):

@@ -38,8 +38,9 @@ from damper_control.core.paths import config_path
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
 from damper_control.tools.analysis import paired_change
-from damper_control.tools.scenario import build_road, default_curve_path, Scenario
-from damper_control.tools.scenario import load_scenario_plant
+from sim_plant.road import build_road
+from sim_plant.scenario import (default_curve_path, load_scenario_plant, Scenario,
+                                schedule_params)
 from sim_plant.simulate import simulate_batch
 
 SEED0 = 7000
@@ -79,7 +80,7 @@ def seed_figures(task):
     ``task``: (model, set path, route path, seed, table, constants (k,), discard_s).
     """
     model, set_path, route_path, seed, table, consts, discard = task
-    params = drive.schedule_params()
+    params = schedule_params()
     scn = Scenario(model=model, strategy='curve', curve=set_path, route=route_path, seed=seed)
     plant, filled = load_scenario_plant(scn)
     route = filled.route_spec

@@ -36,9 +36,9 @@ from damper_control.core import metrics
 from damper_control.core.paths import config_path
 from damper_control.optim.objective import DISCARD_S_BY_MODEL, has_rotation
 from damper_control.tools.analysis import paired_change
-from damper_control.tools.scenario import (build_road, load_scenario_plant, reference_for,
-                                           Scenario, strategy_law)
 from sim_plant.hardware import simulate_batch_hw
+from sim_plant.road import build_road
+from sim_plant.scenario import load_scenario_plant, reference_for, Scenario, strategy_law
 from sim_plant.simulate import simulate_batch
 
 LAWS = (('c_min', 'passive_min', None), ('c_max', 'passive_max', None),

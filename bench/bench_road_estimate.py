@@ -35,8 +35,9 @@ from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import load_curve_set
 from damper_control.core.paths import config_dir
 from damper_control.tools import drive
-from damper_control.tools.scenario import (build_road, default_curve_path, load_scenario_plant,
-                                           Scenario)
+from sim_plant.road import build_road
+from sim_plant.scenario import (default_curve_path, load_scenario_plant, Scenario,
+                                schedule_params)
 from sim_plant.simulate import simulate_batch
 
 GRADES = 'BCDE'
@@ -190,7 +191,7 @@ def main(argv=None):
     ap.add_argument('--only-boundary', action='store_true')
     ap.add_argument('--boundary-minutes', type=float, default=10.0)
     args = ap.parse_args(argv)
-    params = drive.schedule_params()
+    params = schedule_params()
     print(f'road_schedule: {params}')
     for model in args.models.split(','):
         t0 = time.monotonic()

@@ -280,7 +280,7 @@ def start_load(n):
 def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
     from damper_control.ros import msgs as ros_msgs, transport as ros_transport
     from damper_control.core.curves import load_curve
-    from damper_control.tools.scenario import default_curve_path
+    from sim_plant.scenario import default_curve_path
     curve = load_curve(default_curve_path('quarter_car'))[0]
     domain = ros_transport.pick_domain_id()
     env = ros_transport._env(domain)

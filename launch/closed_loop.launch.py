@@ -79,7 +79,7 @@ def _nodes(context):
         package='damper_control', executable='recorder_node', name='recorder_node',
         output='screen',
         parameters=[{'bag': arg['bag'],
-                     # the provenance keys of every bag (bag/run_bag.provenance)
+                     # the provenance keys of every bag (sim_plant/scenario.provenance)
                      'custom_data': ['damper_control.transport=ros',
                                      f'damper_control.pace={arg["pace"]}',
                                      f'damper_control.model={arg["model"]}',

@@ -323,7 +323,7 @@ def _batch_kernel_hw(A, B_road, B_force, C_vd, C_defl, C_zs, C_zu, Phi, G0, G1, 
 def simulate_batch_hw(plant, dt, road, law, params, *, seed, c_ref=None, cutoff_hz=None):
     """Simulate P copies of the closed loop with the real hardware on one road.
 
-    The compiled counterpart of :func:`damper_control.tools.scenario.run_stepwise`: per
+    The compiled counterpart of :func:`damper_control.tools.inproc.run_stepwise`: per
     sample the sensors (ADC, accelerometer), the controller's estimate of v_d (position-only
     sensor; ``cutoff_hz`` default config/controller.yaml's), the law, the map's inverse,
     the valve and the plant step of :class:`HardwareStepper`. road ``(N + 1, r)``, params

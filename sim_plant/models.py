@@ -115,7 +115,7 @@ class LinearPlant:
     Road geometry, one entry per road input (r,): ``road_delays`` is the distance (m, >= 0)
     of the tyre behind the front axle, ``road_tracks`` the index of the wheel path (track)
     it rolls on; the indices are 0..n_tracks-1 (e.g. 0 left, 1 right). Tyres on one track
-    see the same profile, each with its delay (:func:`damper_control.scenario.build_road`).
+    see the same profile, each with its delay (:func:`sim_plant.road.build_road`).
     """
 
     name: str

@@ -8,6 +8,9 @@ then integrated exactly over each step (W held), so the stationary RMS is
 
 Roads are returned as one track ``(n_steps,)``; :func:`sample_delayed` lets several wheels
 sample the same track with delays (rear axles), from a track generated with a pre-roll.
+A scenario's road over all its wheels is :func:`build_road` (whole) or :class:`RoadParts`
+(part by part, the same bits), its sensor noise :class:`NoiseParts`; they read the
+scenario's fields (:class:`sim_plant.scenario.Scenario`) and import nothing of it.
 """
 
 import copy
@@ -396,3 +399,162 @@ def sample_route(track, x, n_pre, distances):
                 raise ValueError(f'route: pre-roll too short for a wheel {d} m behind')
             out[:, i] = np.interp(xs - d, x, track)
     return out
+
+
+# ----------------------------------------------- a scenario's road and sensor noise
+
+def build_road(scn, plant):
+    """Return the road of a scenario: ``-> (N + 1, r)`` heights, N = duration / dt.
+
+    One track per distinct index of ``plant.road_tracks`` (the truck's left and right wheel
+    paths); a tyre ``d`` m behind the front axle sees its track ``d / speed`` s later
+    (:func:`sim_plant.road.sample_delayed`). White-noise tracks are independent, drawn in
+    index order from one ``numpy.random.default_rng(seed)``: same seed, same road, and
+    track 0 is drawn first exactly as a single-track model (the quarter car) draws its only
+    track. The sweep is a road profile too: every track is the same sweep, which reaches the
+    front axle at t = 0 and later axles after their delay (flat road, 0 m, before it).
+    """
+    return RoadParts(scn, plant, piece=None).rows(0, int(round(scn.duration / scn.dt)))
+
+
+class RoadParts:
+    """A scenario's road made part by part: ``rows(k0, k1) -> (k1 - k0 + 1, r)`` heights.
+
+    The rows k0..k1 (inclusive) of :func:`build_road`, bit for bit, for calls with k0 never
+    decreasing (the parts of a run in order; one part's last row is the next one's first).
+    An ISO road's tracks are drawn in pieces of ``piece`` samples
+    (:func:`sim_plant.road.white_noise_pieces`, None: whole) and only the samples still
+    ahead of the last delayed wheel are kept, so the memory does not grow with the run. A
+    sweep is computed for the rows asked (:func:`sim_plant.road.sine_sweep` of a sample
+    range: each sample a function of its time alone), reaching a wheel after its delay (0 m
+    before). A route road's distance and tracks are made in pieces too
+    (:func:`sim_plant.road.route_pieces`), each wheel interpolated in distance on the
+    samples held (:func:`sim_plant.road.sample_route`), those behind the last wheel let go.
+    """
+
+    def __init__(self, scn, plant, piece=None):
+        self.n_steps = int(round(scn.duration / scn.dt))
+        self._sweep = self._route = None
+        self._k0 = 0
+        if scn.route is not None:
+            self._init_route(scn, plant, piece)
+            return
+        delays = [d / scn.speed for d in plant.road_delays]
+        pre = max(delays)
+        self._n_pre = int(round(pre / scn.dt))
+        # Per road input: its track and the samples it lags the front axle (as
+        # sim_plant.road.sample_delayed rounds them).
+        self._cols = [(t, int(round(d / scn.dt))) for d, t in zip(delays, plant.road_tracks)]
+        if scn.road == 'sweep':
+            self._sweep = (scn.sweep_amplitude, scn.sweep_f_start, scn.sweep_f_end,
+                           scn.duration, scn.dt)
+            return
+        rng = np.random.default_rng(scn.seed)
+        self._tracks = []
+        for _ in range(plant.n_tracks):
+            # Tracks drawn one after the other from one generator, as build_road draws them.
+            _, pieces = white_noise_pieces(scn.road_grade, scn.speed, scn.duration, scn.dt,
+                                           rng, plant.road, pre, piece=piece)
+            self._tracks.append([pieces, np.empty(0), 0])   # pieces, held samples, first
+
+    def _init_route(self, scn, plant, piece):
+        route = scn.route_spec
+        pre = max(plant.road_delays) / route.segments[0].speed
+        self._route = route_pieces(route, scn.dt, np.random.default_rng(scn.seed),
+                                   plant.road, pre, plant.n_tracks, piece=piece)
+        self._tracks = [[i for i, t in enumerate(plant.road_tracks) if t == index]
+                        for index in range(plant.n_tracks)]
+        self._delays = plant.road_delays
+        # Held: x and the tracks from sample `first` (pre-roll included) on.
+        self._held = [np.empty(0), np.empty((plant.n_tracks, 0)), 0]
+
+    def rows(self, k0, k1):
+        """Road rows k0..k1 inclusive ``(k1 - k0 + 1, r)``; k0 never below the last call's."""
+        if not 0 <= k0 <= k1 <= self.n_steps:
+            raise ValueError(f'rows {k0}..{k1}: expected 0 <= k0 <= k1 <= {self.n_steps}')
+        if k0 < self._k0:
+            raise ValueError(f'rows from {k0}: the road is made in order, already past '
+                             f'{self._k0}')
+        self._k0 = k0
+        if self._sweep is not None:
+            return self._sweep_rows(k0, k1)
+        if self._route is not None:
+            return self._route_rows(k0, k1)
+        out = np.empty((k1 - k0 + 1, len(self._cols)))
+        lag = {}
+        for t, s in self._cols:
+            lag[t] = max(lag.get(t, 0), s)
+        for t, track in enumerate(self._tracks):
+            # Track samples n_pre - lag + k0 .. n_pre + k1 are needed now, none before later.
+            lo, hi = self._n_pre - lag.get(t, 0) + k0, self._n_pre + k1
+            pieces, held, first = track
+            while first + held.size <= hi:
+                held = np.concatenate((held, next(pieces)))
+            held, first = held[lo - first:], lo
+            track[1], track[2] = held, first
+        for i, (t, s) in enumerate(self._cols):
+            held, first = self._tracks[t][1], self._tracks[t][2]
+            a = self._n_pre - s + k0 - first
+            out[:, i] = held[a:a + k1 - k0 + 1]
+        return out
+
+    def _route_rows(self, k0, k1):
+        x, tracks, first = self._held
+        n_pre = self._route.n_pre
+        while first + x.size <= n_pre + k1:
+            xp, tp = next(self._route.pieces)
+            x, tracks = np.concatenate((x, xp)), np.concatenate((tracks, tp), axis=1)
+        # Keep from the last sample at or behind the rearmost wheel of row k0 (x increases).
+        lo = max(0, int(np.searchsorted(x, x[n_pre + k0 - first] - max(self._delays),
+                                        side='right')) - 1)
+        x, tracks, first = x[lo:], tracks[:, lo:], first + lo
+        self._held = [x, tracks, first]
+        end = n_pre + k1 + 1 - first
+        out = np.empty((k1 - k0 + 1, len(self._delays)))
+        for index, cols in enumerate(self._tracks):
+            out[:, cols] = sample_route(tracks[index, :end], x[:end], n_pre + k0 - first,
+                                              [self._delays[i] for i in cols])
+        return out
+
+    def _sweep_rows(self, k0, k1):
+        # A wheel s samples behind the front axle sees sweep sample k - s at row k (none,
+        # a flat road, before the sweep reaches it).
+        lo = max(0, k0 - max(s for _, s in self._cols))
+        sweep = sine_sweep(*self._sweep, k0=lo, k1=k1 + 1)
+        out = np.zeros((k1 - k0 + 1, len(self._cols)))
+        for i, (_, s) in enumerate(self._cols):
+            first = max(k0 - s, 0)
+            if first <= k1 - s:
+                out[first - (k0 - s):, i] = sweep[first - lo:k1 - s + 1 - lo]
+        return out
+
+
+class NoiseParts:
+    """A scenario's sensor noise made part by part: ``window(k0, k1) -> (v, p)``, (k1 - k0, m).
+
+    :func:`sim_plant.scenario.sensor_noise` is its one window over the whole run.
+    Windows in order (k0 the last window's k1), bit for bit the rows k0..k1-1 of the whole
+    draw: ``standard_normal((k, m))`` fills row after row, so the velocity noise is drawn
+    on from a copy of the generator, and the position noise from the generator moved past
+    the N m velocity values (:func:`sim_plant.road.skip_normals`).
+    """
+
+    def __init__(self, scn, plant, n_steps):
+        self.n_steps = int(n_steps)
+        self._std = (plant.velocity_noise_std, plant.position_noise_std)
+        self._m = plant.n_dampers
+        rng = np.random.default_rng([scn.seed, 1])
+        self._v = copy.deepcopy(rng)
+        skip_normals(rng, self.n_steps * self._m)
+        self._p = rng
+        self._k = 0
+
+    def window(self, k0, k1):
+        """Velocity and position noise of samples k0..k1-1: ``-> ((k, m), (k, m))``."""
+        if k0 != self._k or not k0 <= k1 <= self.n_steps:
+            raise ValueError(f'noise window {k0}..{k1}: expected {self._k}..(<= '
+                             f'{self.n_steps}), in order')
+        self._k = k1
+        shape = (k1 - k0, self._m)
+        return (self._v.standard_normal(shape) * self._std[0],
+                self._p.standard_normal(shape) * self._std[1])

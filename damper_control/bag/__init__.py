@@ -9,7 +9,7 @@ The bag layer sits on the numeric core and below everything else:
 - :mod:`~damper_control.bag.format`: the rosbag2 MCAP constants, QoS profiles, YAML;
 - :mod:`~damper_control.bag.writer`, :mod:`~damper_control.bag.reader`,
   :mod:`~damper_control.bag.recover`: writing, reading (also cut-short files), rewriting;
-- :mod:`~damper_control.bag.run_bag`: a simulated run as a bag, with its provenance.
+- :mod:`~damper_control.tools.run_bag`: a simulated run as a bag, with its provenance.
 
 rosbag2 bags (storage MCAP) written and read without rosbag2 or rclpy.
 

@@ -212,7 +212,8 @@ def _recorded_curve(path):
 def _sweep_road(label, series):
     """``(label, series, road (n,), band)`` of a simulated sweep run's bag, else None."""
     from damper_control.tools import replay
-    from damper_control.tools.scenario import build_road, load_scenario_plant
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant
     scn = replay.recorded_scenario(BagReader(label).metadata)
     if scn is None or scn.road != 'sweep':
         return None
@@ -290,7 +291,7 @@ def _live(args):
 
 
 def _resimulate(args):
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     from damper_control.tools import replay
     if len(args.bags) != 1:
         raise AnalysisError('--resimulate takes one bag')

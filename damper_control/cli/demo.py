@@ -16,9 +16,8 @@ from damper_control.cli import errors
 from damper_control.cli.run_scenario import (check_out, model_of, parse_overrides,
                                              ProgressLine, run)
 from damper_control.tools import analysis
-from damper_control.tools.scenario import (load_scenario_plant, Scenario, ScenarioError,
-                                           strategy_law)
 from sim_plant.models import MODELS
+from sim_plant.scenario import load_scenario_plant, Scenario, ScenarioError, strategy_law
 
 PROG = 'damper_demo'
 

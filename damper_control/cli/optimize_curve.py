@@ -71,10 +71,10 @@ from damper_control.cli import errors, run_scenario
 from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import objective as obj_mod, pso
-from damper_control.tools.scenario import (load_scenario_plant, memory_budget, n_steps_of,
-                                           run_bytes, Scenario, ScenarioError, size_error)
 from sim_plant.models import load_plant, MODELS
 from sim_plant.road import gq
+from sim_plant.scenario import (load_scenario_plant, memory_budget, n_steps_of, run_bytes,
+                                Scenario, ScenarioError, size_error)
 
 SCHEDULES = ('paper', 'linear', 'constant', 'ours')
 PSO_STREAM = 2

@@ -16,10 +16,11 @@ from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
-from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
-                                           prepare_inproc, run_inproc, Scenario,
-                                           ScenarioError, STRATEGIES, strategy_law)
+from damper_control.tools.inproc import prepare_inproc, run_inproc
 from sim_plant.models import MODELS
+from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, parse_overrides
+                                as parse_plant_overrides, plant_config_model, Scenario,
+                                ScenarioError, STRATEGIES, strategy_law)
 
 
 PROG = 'run_scenario'
@@ -125,17 +126,14 @@ def _run_seeds(args, argv):
 
 
 def parse_overrides(items):
-    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError)."""
-    out = []
-    for item in items:
-        key, sep, value = item.partition('=')
-        if not sep or not key.strip():
-            raise errors.UsageError(f'--set {item!r}: expected SECTION.NAME=VALUE')
-        try:
-            out.append((key.strip(), float(value)))
-        except ValueError:
-            raise errors.UsageError(f'--set {item!r}: {value!r} is not a number') from None
-    return tuple(out)
+    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError).
+
+    :func:`sim_plant.scenario.parse_overrides`, the one reader (plant_node's as well).
+    """
+    try:
+        return parse_plant_overrides(items)
+    except ScenarioError as exc:
+        raise errors.UsageError(str(exc)) from None
 
 
 SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
@@ -203,8 +201,8 @@ def prepare(args):
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite)
     plant, filled = load_scenario_plant(scn)
-    if drive.is_scheduled(filled):
-        drive.load_schedule(filled, plant)
+    if is_scheduled(filled):
+        load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
     if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
@@ -228,8 +226,8 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     metrics = None  # else from the series read back from the bag
     if transport == 'inproc':
-        from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
-        if drive.is_scheduled(scn):
+        from damper_control.tools.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
+        if is_scheduled(scn):
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
             info['road_switches'] = trace.switches

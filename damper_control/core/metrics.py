@@ -422,7 +422,8 @@ def transmissibility(x_in, y_out, fs, nperseg=None):
 
 
 # Samples per block of the streamed sums (BlockSum): a power of two, so that parts of a
-# power-of-two size (tools.scenario.CHUNK_STEPS) hold whole blocks.
+# power-of-two size at least as large hold whole blocks (a caller streaming in parts sizes
+# them from this one).
 SUM_BLOCK = 4096
 
 

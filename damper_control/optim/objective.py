@@ -12,7 +12,7 @@ vibration total value (:func:`damper_control.core.metrics.body_vtv`: Wk heave, W
 seat factors 0.63 and 0.4). With several road seeds the figures are the means over the roads.
 
 Common random numbers. The roads are built once, from their seeds, when the evaluator is
-built (:func:`damper_control.scenario.build_road`, the same realization ``run_scenario
+built (:func:`sim_plant.road.build_road`, the same realization ``run_scenario
 --seed S`` drives), and every particle of every iteration sees the same roads: cost
 differences come from the curves, not from the road.
 
@@ -50,11 +50,11 @@ from typing import Optional, Tuple
 import numpy as np
 
 from damper_control.core import curves, laws, metrics
-from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
 from sim_plant.fused import figures_batch, fused_model, FusedModel, road_rows
-from sim_plant.models import MODELS
-from sim_plant.road import gq
 from sim_plant.hardware import vehicle_figures
+from sim_plant.models import MODELS
+from sim_plant.road import build_road, gq
+from sim_plant.scenario import load_scenario_plant, Scenario
 from sim_plant.simulate import simulate_batch
 
 DEFAULT_DISCARD_S = 3.0
@@ -106,7 +106,7 @@ class CurveProblem:
     """What a curve is optimised for. SI units except ``speed_kmh``.
 
     road_seeds: one road realization per seed (``numpy.random.default_rng(seed)``, as in
-    :func:`damper_control.scenario.build_road`); the figures are means over them.
+    :func:`sim_plant.road.build_road`); the figures are means over them.
     dt: time step (s); None takes the model's config value.
     discard_s: start-up transient left out of every figure (s); None takes the model's
     :data:`DISCARD_S_BY_MODEL` value.

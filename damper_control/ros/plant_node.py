@@ -2,10 +2,15 @@
 
 The only module of sim_plant that imports rclpy (the numeric core stays ROS-free): it wraps
 :class:`sim_plant.simulate.PlantStepper` and the scenario helpers, so that a run over DDS
-produces exactly the series of ``--transport inproc`` (:func:`scenario.run_inproc`): the
-road is :func:`scenario.build_road`, the sensor noise :func:`scenario.sensor_noise`, the
-reference damping of the exact part the ``reference_damping`` parameter (run_ros passes
-:func:`scenario.reference_for` of the law).
+produces exactly the series of ``--transport inproc``
+(:func:`damper_control.tools.inproc.run_inproc`): the road is
+:func:`sim_plant.road.build_road`, the sensor noise :func:`sim_plant.scenario.sensor_noise`,
+the reference damping of the exact part the ``reference_damping`` parameter (run_ros passes
+:func:`sim_plant.scenario.reference_for` of the law). The scenario's parameters are
+declared from the :class:`~sim_plant.scenario.Scenario` fields
+(:func:`sim_plant.scenario.plant_param_specs`, ranges and all) and read back by
+:meth:`Scenario.from_params <sim_plant.scenario.Scenario.from_params>`: a new field needs
+no edit here.
 
 Each sample k (stamp ``round(k dt 1e9)`` ns) publishes ``/suspension/ride_height``,
 ``/suspension/body_motion`` (the other way round with ``publish_first:=body_motion``),
@@ -52,9 +57,10 @@ from rclpy.node import Node
 from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
-from damper_control.tools.scenario import (build_road, load_scenario_plant, RANGES, Scenario,
-                                           sensor_noise, vehicle_speed)
 from sim_plant.hardware import initial_command, make_stepper
+from sim_plant.road import build_road
+from sim_plant.scenario import (load_scenario_plant, plant_param_specs, RANGES, Scenario,
+                                sensor_noise, vehicle_speed)
 
 NODE_NAME = 'plant_node'
 PACES = ('lockstep', 'realtime')
@@ -66,12 +72,43 @@ class Stopped(Exception):
     """A stop was requested (SIGINT/SIGTERM) in the middle of a run."""
 
 
-def _range(field):
-    """Descriptor options of a scenario field: its :data:`scenario.RANGES` interval."""
-    rng = RANGES[field]
-    if rng.integer:
-        return {'lo': int(rng.lo), 'hi': int(rng.hi)}
-    return {'lo': float(rng.lo), 'hi': float(rng.hi)}
+# The node's own parameters (name, default, description, descriptor options); the
+# scenario's come from its fields (sim_plant.scenario.plant_param_specs).
+NODE_PARAMETERS = (
+    ('pace', 'lockstep', 'lockstep (wait for each answer) or realtime (1/dt clock)',
+     {'constraints': 'lockstep or realtime'}),
+    ('reference_damping', [-1.0], 'c_ref of the exact step per damper (or one for '
+     'all), N s/m; run_ros passes scenario.reference_for; negative: mid-range', {}),
+    ('command_timeout', 1.0, 'lockstep: longest wait for an answer, s (wall)',
+     {'lo': 0.0001, 'hi': 60.0}),
+    ('startup_timeout', 60.0, 'longest wait for the peers to match, s',
+     {'lo': 0.0, 'hi': 3600.0}),
+    ('wait_ride_height_subscribers', 1, 'ride_height readers to wait for',
+     {'lo': 0, 'hi': 100}),
+    ('wait_record_subscribers', 0, 'readers of every other topic to wait for',
+     {'lo': 0, 'hi': 100}),
+    ('wait_twist_subscribers', 0, 'route: /vehicle/twist readers to wait for (the '
+     "controller's road scheduler)", {'lo': 0, 'hi': 100}),
+    ('max_consecutive_timeouts', 0, 'abort after this many missing answers in a row '
+     '(0: never)', {'lo': 0, 'hi': 10 ** 9}),
+    ('progress_interval', 0.0, 'seconds between progress lines on stdout (0: off)',
+     {'lo': 0.0, 'hi': 3600.0}),
+    ('qos_depth', ros_msgs.DEFAULT_DEPTH, 'publisher history depth',
+     {'lo': 1, 'hi': 100000}),
+    ('publish_first', 'ride_height', 'topic sent first each sample: ride_height, or '
+     'body_motion for the modes that need it (run_ros chooses)',
+     {'constraints': 'ride_height or body_motion'}),
+    ('cmd_qos', 'reliable', 'damping_cmd subscription QoS: reliable or sensor',
+     {'constraints': 'reliable or sensor'}),
+    ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
+     'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
+    # Real-time options (ros/realtime.py; they matter in pace realtime).
+    ('rt_priority', 0, 'SCHED_FIFO priority of the process, applied at start (0: off)',
+     {'lo': 0, 'hi': realtime.PRIORITY_MAX}),
+    ('rt_mlockall', False, 'lock current and future memory pages at start', {}),
+    ('rt_cpus', '', "CPU set of the process at start, like taskset's list ('': all)",
+     {'dynamic': True}),
+)
 
 
 class PlantNode(Node):
@@ -85,23 +122,7 @@ class PlantNode(Node):
         self.pace = p['pace']
         if self.pace not in PACES:
             raise ValueError(f'pace: {self.pace!r} is not one of {list(PACES)}')
-        overrides = []
-        for item in p['plant_overrides']:
-            if not item:
-                continue
-            key, sep, val = item.partition('=')
-            try:
-                overrides.append((key.strip(), float(val)))
-            except ValueError:
-                sep = ''
-            if not sep or not key.strip():
-                raise ValueError(f'plant_overrides: {item!r} is not SECTION.NAME=NUMBER')
-        scn = Scenario(model=p['model'], road=p['road'], road_grade=p['road_grade'],
-                       speed_kmh=p['speed_kmh'], duration=p['duration'], seed=p['seed'],
-                       dt=p['dt'] if p['dt'] > 0 else None,
-                       sweep_amplitude=p['sweep_amplitude'], sweep_f_start=p['sweep_f_start'],
-                       sweep_f_end=p['sweep_f_end'], plant_overrides=tuple(overrides),
-                       route=p['route'] or None, plant_config=p['plant_config'] or None)
+        scn = Scenario.from_params(p)
         plant, scn = load_scenario_plant(scn)
         self.plant, self.scenario = plant, scn
         m = plant.n_dampers
@@ -199,63 +220,7 @@ class PlantNode(Node):
             f'{scn.seed}, dt {scn.dt} s, {self.n_samples} samples, pace {self.pace}')
 
     def _declare(self):
-        specs = [
-            ('model', 'quarter_car', 'vehicle model: config/<model>.yaml', {}),
-            ('road', 'iso', 'road: iso (ISO 8608 random) or sweep (sine sweep)',
-             {'constraints': 'iso or sweep'}),
-            ('road_grade', 'D', 'ISO 8608 road class', {'constraints': 'A..H'}),
-            # The ranges of scenario.RANGES, the ones run_scenario checks on either transport.
-            ('speed_kmh', 50.0, 'vehicle speed, km/h', _range('speed_kmh')),
-            ('duration', 50.0, 'simulated time, s', _range('duration')),
-            ('seed', 1, 'road and noise seed', _range('seed')),
-            # 0 is not a step: it means the model's config value.
-            ('dt', 0.0, 'time step, s (0: the model config value)',
-             dict(_range('dt'), lo=0.0)),
-            ('sweep_amplitude', 0.01, 'sine sweep amplitude, m', _range('sweep_amplitude')),
-            ('sweep_f_start', 0.5, 'sine sweep start frequency, Hz', _range('sweep_f_start')),
-            ('sweep_f_end', 20.0, 'sine sweep end frequency, Hz (below 1 / (2 dt))',
-             _range('sweep_f_end')),
-            ('route', '', 'route file (road class and speed per segment; sets road, speed '
-             "and duration), '' for none", {}),
-            ('pace', 'lockstep', 'lockstep (wait for each answer) or realtime (1/dt clock)',
-             {'constraints': 'lockstep or realtime'}),
-            ('reference_damping', [-1.0], 'c_ref of the exact step per damper (or one for '
-             'all), N s/m; run_ros passes scenario.reference_for; negative: mid-range', {}),
-            ('command_timeout', 1.0, 'lockstep: longest wait for an answer, s (wall)',
-             {'lo': 0.0001, 'hi': 60.0}),
-            ('startup_timeout', 60.0, 'longest wait for the peers to match, s',
-             {'lo': 0.0, 'hi': 3600.0}),
-            ('wait_ride_height_subscribers', 1, 'ride_height readers to wait for',
-             {'lo': 0, 'hi': 100}),
-            ('wait_record_subscribers', 0, 'readers of every other topic to wait for',
-             {'lo': 0, 'hi': 100}),
-            ('wait_twist_subscribers', 0, 'route: /vehicle/twist readers to wait for (the '
-             "controller's road scheduler)", {'lo': 0, 'hi': 100}),
-            ('max_consecutive_timeouts', 0, 'abort after this many missing answers in a row '
-             '(0: never)', {'lo': 0, 'hi': 10 ** 9}),
-            ('progress_interval', 0.0, 'seconds between progress lines on stdout (0: off)',
-             {'lo': 0.0, 'hi': 3600.0}),
-            ('qos_depth', ros_msgs.DEFAULT_DEPTH, 'publisher history depth',
-             {'lo': 1, 'hi': 100000}),
-            ('publish_first', 'ride_height', 'topic sent first each sample: ride_height, or '
-             'body_motion for the modes that need it (run_ros chooses)',
-             {'constraints': 'ride_height or body_motion'}),
-            ('cmd_qos', 'reliable', 'damping_cmd subscription QoS: reliable or sensor',
-             {'constraints': 'reliable or sensor'}),
-            ('plant_overrides', [''], 'SECTION.NAME=NUMBER overrides of config/<model>.yaml '
-             '(run_scenario --set)', {}),
-            ('plant_config', '', 'plant parameter file in place of config/<model>.yaml, e.g. '
-             'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper '
-             'map the plant takes damper_current (A)', {}),
-            ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
-             'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
-            # Real-time options (ros/realtime.py; they matter in pace realtime).
-            ('rt_priority', 0, 'SCHED_FIFO priority of the process, applied at start (0: off)',
-             {'lo': 0, 'hi': realtime.PRIORITY_MAX}),
-            ('rt_mlockall', False, 'lock current and future memory pages at start', {}),
-            ('rt_cpus', '', "CPU set of the process at start, like taskset's list ('': all)",
-             {'dynamic': True}),
-        ]
+        specs = list(plant_param_specs()) + list(NODE_PARAMETERS)
         out = {}
         for name, default, doc, opts in specs:
             out[name] = self._declare_one(name, default, doc, opts)

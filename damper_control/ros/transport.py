@@ -2,9 +2,11 @@
 
 :func:`run_ros` is what ``run_scenario --transport ros`` calls. It
 
-1. derives everything from the same :class:`~damper_control.scenario.Scenario` the inproc
-   runner uses (the law and its ``c_ref`` from :func:`scenario.strategy_law` /
-   :func:`scenario.reference_for`), writes one ROS parameter file per node;
+1. derives everything from the same :class:`~sim_plant.scenario.Scenario` the inproc
+   runner uses (the law and its ``c_ref`` from :func:`sim_plant.scenario.strategy_law` /
+   :func:`sim_plant.scenario.reference_for`, the plant's scenario parameters from
+   :meth:`Scenario.to_params <sim_plant.scenario.Scenario.to_params>`), writes one ROS
+   parameter file per node;
 2. starts ``recorder_node``, ``controller_node`` and ``plant_node`` as
    ``sys.executable -m <module>`` (works from the venv and from an install) on a free
    ROS_DOMAIN_ID of their own with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST;
@@ -40,12 +42,11 @@ import numpy as np
 import yaml
 
 from damper_control.bag import check_bag_dir
-from damper_control.bag.run_bag import provenance
 from damper_control.bag.topics import CURRENT_TOPIC, RUN_DEPTH, RUN_TOPICS
 from damper_control.core import laws
 from damper_control.core.curves import load_curve, read_node_params
-from damper_control.tools import drive
-from damper_control.tools.scenario import (load_scenario_plant, reference_for, strategy_law)
+from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, provenance,
+                                reference_for, schedule_description, strategy_law)
 
 PACES = ('lockstep', 'realtime')
 # Runs take domains apart from the ones tests and users set (0 and 5..95): a node that
@@ -252,38 +253,30 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
     it; the scenario's values win), so the DDS controller runs the curve inproc runs.
     ``qos`` overrides the controller's subscription QoS ('sensor'/'reliable').
 
-    A curve set (:func:`drive.is_scheduled`) goes to the controller as ``curve_set_file``
-    (its first cell as the ``curve.*`` placeholder that the set's blend replaces, the set's
-    limits as c_min, c_max: the clamp of :func:`drive.run_scheduled`) with ``speed_kmh``;
+    A curve set (:func:`sim_plant.scenario.is_scheduled`) goes to the controller as
+    ``curve_set_file`` (its first cell as the ``curve.*`` placeholder that the set's blend
+    replaces, the set's limits as c_min, c_max: the clamp of
+    :func:`damper_control.tools.drive.run_scheduled`) with ``speed_kmh``;
     on a route the plant publishes the speed on /vehicle/twist before every sample and
     waits for the controller's subscription. ``curve`` is then the set file.
     """
-    scheduled = drive.is_scheduled(scn)
+    scheduled = is_scheduled(scn)
     if scheduled:
-        cset = drive.load_schedule(scn, plant)
-        law, params, desc = laws.CURVE, np.zeros(1), drive.schedule_description(scn, cset)
+        cset = load_schedule(scn, plant)
+        law, params, desc = laws.CURVE, np.zeros(1), schedule_description(scn, cset)
     else:
         law, params, desc = strategy_law(scn, plant)
     c_ref = reference_for(plant, law, params)[0]
     qos = qos or ('reliable' if pace == 'lockstep' else 'sensor')
-    plant_p = {
-        'model': scn.model, 'road': scn.road, 'road_grade': scn.road_grade,
-        'speed_kmh': float(scn.speed_kmh), 'duration': float(scn.duration),
-        'seed': int(scn.seed), 'dt': float(scn.dt),
-        'sweep_amplitude': float(scn.sweep_amplitude),
-        'sweep_f_start': float(scn.sweep_f_start), 'sweep_f_end': float(scn.sweep_f_end),
+    plant_p = dict(scn.to_params(), **{
         'pace': pace, 'reference_damping': [float(x) for x in c_ref],
-        'route': '' if scn.route is None else os.path.abspath(scn.route),
         'wait_ride_height_subscribers': 2, 'wait_record_subscribers': 1,
         'progress_interval': 0.5, 'cmd_qos': 'reliable' if qos == 'reliable' else 'sensor',
         'command_timeout': 1.0, 'max_consecutive_timeouts': 100,
         'publish_first': 'body_motion' if laws.NEEDS_BODY[desc['mode']] else 'ride_height',
         'qos_depth': RECORD_DEPTH,
-        # An empty list has no type in a parameter file: [''] means none.
-        'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
         'wait_twist_subscribers': 1 if scheduled and scn.route is not None else 0,
-        'plant_config': '' if scn.plant_config is None else os.path.abspath(scn.plant_config),
-    }
+    })
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names), 'model': scn.model,
         # The plant's limits, as the inproc kernel clamps with them.

@@ -1,12 +1,12 @@
 """Road-adaptive drives: a curve set scheduled by the online road estimate, in this process.
 
-:func:`run_scheduled` runs a :class:`~damper_control.tools.scenario.Scenario` whose curve
+:func:`run_scheduled` runs a :class:`~sim_plant.scenario.Scenario` whose curve
 file is a curve set (``curve_set:``) through the same per-step plant the DDS plant node
 uses (:class:`sim_plant.simulate.PlantStepper`) with the commands of
 :class:`damper_control.core.road_estimate.RoadScheduler`: the estimate from the ride-height
 signals and the commanded damping, the speed from the scenario (the route's segment speed,
 else ``speed_kmh``). ``oracle=True`` gives the scheduler the route's true class instead of
-the estimate (the same blending). The result is an :class:`~scenario.InprocRun` (so the bag
+the estimate (the same blending). The result is an :class:`~inproc.InprocRun` (so the bag
 writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
 """
 
@@ -18,38 +18,11 @@ from scipy.signal import lfilter
 from damper_control.bag.topics import stamp_ns
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
-from damper_control.core.curve_set import is_curve_set_file, load_curve_set
-from damper_control.tools.scenario import (controller_defaults, default_curve_path, InprocRun,
-                                           load_scenario_plant, sensor_noise, vehicle_speed)
-from damper_control.tools.scenario import build_road
+from damper_control.tools.inproc import InprocRun
+from sim_plant.road import build_road
+from sim_plant.scenario import (load_scenario_plant, load_schedule, schedule_description,
+                                schedule_params, sensor_noise, vehicle_speed)
 from sim_plant.simulate import lag_alpha, PlantStepper, SimResult
-
-
-def schedule_params():
-    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
-    return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
-
-
-def is_scheduled(scn):
-    """Return True if a scenario runs a curve set (its curve file holds ``curve_set``)."""
-    return scn.strategy == 'curve' and scn.curve is not None and is_curve_set_file(scn.curve)
-
-
-def load_schedule(scn, plant):
-    """Return the scenario's curve set, checked against the plant's damper range."""
-    cset = load_curve_set(scn.curve or default_curve_path(scn.model))
-    if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
-        raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
-                         f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
-    return cset
-
-
-def schedule_description(scn, cset, oracle=False):
-    """Return the law description of a scheduled run before it runs (bag provenance)."""
-    return {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
-            'curve_set_grades': ''.join(cset.grades),
-            'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
-            'schedule': 'oracle' if oracle else 'estimate'}
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ from damper_control.bag.reader import BagReader
 from damper_control.core import curves, laws
 from damper_control.core.paths import config_path
 from damper_control.tools.analysis import topic_missing
-from damper_control.tools.scenario import default_curve_path
+from sim_plant.scenario import default_curve_path
 
 NODE_NAME = 'controller_node'
 OPEN_LOOP_NOTE = ('open loop: the commands this controller would send on the recorded '
@@ -489,14 +489,9 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
 
 def recorded_scenario(meta):
     """Return the simulated scenario a bag was recorded from (None: not from the simulator)."""
-    from damper_control.tools.scenario import Scenario
-    raw = _custom(meta).get('damper_control.scenario')
-    if raw is None:
-        return None
+    from sim_plant.scenario import scenario_from_provenance
     try:
-        fields = json.loads(raw)
-        fields['plant_overrides'] = tuple(tuple(p) for p in fields.get('plant_overrides', ()))
-        return Scenario(**fields)
+        return scenario_from_provenance(_custom(meta))
     except (ValueError, TypeError) as exc:
         raise ReplayError(f"the bag's damper_control.scenario is unusable: {exc}") from None
 
@@ -510,7 +505,8 @@ def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
     that says so.
     """
     from dataclasses import replace
-    from damper_control.tools.scenario import run_inproc, STRATEGIES
+    from damper_control.tools.inproc import run_inproc
+    from sim_plant.scenario import STRATEGIES
     scn = recorded_scenario(BagReader(path).metadata)
     if scn is None:
         raise ReplayError('the bag records no simulated scenario (damper_control.scenario): '

@@ -15,12 +15,13 @@ from pathlib import Path
 
 import yaml
 
-from damper_control.bag.run_bag import write_run_bag
+from damper_control.core import curves
 from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
 from damper_control.tools import analysis
-from damper_control.core import curves
-from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
+from sim_plant.scenario import default_curve_path, Scenario
 
 # (paper's name, run_scenario strategy, the analysis' group label prefix)
 STRATEGIES = (('c_min', 'passive_min', 'c_min'), ('c_max', 'passive_max', 'c_max'),

@@ -17,9 +17,10 @@ from rosbags.typesys import get_typestore, Stores
 import yaml
 
 from damper_control import bag
-from damper_control.bag.run_bag import write_run_bag
 from damper_control.cli import analyze_bag
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
+from sim_plant.scenario import Scenario
 
 STORE = get_typestore(Stores.ROS2_JAZZY)
 N = 600

@@ -14,10 +14,11 @@ import pytest
 
 from damper_control import bag
 from damper_control.bag import cdr
-from damper_control.bag.run_bag import write_run_bag
 from damper_control.cli import analyze_bag
 from damper_control.tools import analysis
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
+from sim_plant.scenario import Scenario
 
 FS = 1000.0
 

@@ -21,8 +21,9 @@ from damper_control.cli import demo, errors, optimize_curve, run_scenario
 from damper_control.core import curves
 from damper_control.optim import objective as ob
 from damper_control.ros import transport
-from damper_control.tools import scenario as scenario_mod
-from damper_control.tools.scenario import RANGES, run_inproc, Scenario, ScenarioError
+from damper_control.tools.inproc import run_inproc
+from sim_plant import scenario as scenario_mod
+from sim_plant.scenario import RANGES, Scenario, ScenarioError
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

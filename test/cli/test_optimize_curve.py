@@ -15,7 +15,8 @@ from damper_control.cli import optimize_curve as cli
 from damper_control.core import curves, laws, metrics
 from damper_control.optim import objective as ob
 from damper_control.optim import pso
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from sim_plant.scenario import Scenario
 
 FAST = ['--duration', '6', '--discard', '2', '--particles', '6']
 
@@ -187,7 +188,8 @@ def test_binding_travel_constraint(tmp_path, capsys):
 def test_travel_margin_from_the_spread_on_fresh_roads(tmp_path, capsys):
     from scipy import stats
     from sim_plant.simulate import simulate_batch
-    from damper_control.tools.scenario import build_road, load_scenario_plant
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant
     free = ob.build_evaluator(ob.CurveProblem(road_grade='E', duration=6.0, discard_s=2.0))
     limit = 0.9 * free.evaluate_constants([500.0]).travel_rms[0]
     margin = ['--road-grade', 'E', '--max-travel-rms', str(limit), '--margin-roads', '5',

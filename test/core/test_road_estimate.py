@@ -10,8 +10,9 @@ from scipy.linalg import solve_continuous_lyapunov
 from damper_control.core import curves, laws
 from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import CurveSet
-from damper_control.tools.scenario import build_road, Scenario
 from sim_plant.models import load_plant
+from sim_plant.road import build_road
+from sim_plant.scenario import Scenario
 from sim_plant.simulate import simulate_batch
 
 V = curves.STANDARD_VELOCITIES

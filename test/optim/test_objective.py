@@ -230,8 +230,9 @@ def test_truck_cost_is_the_cabin_vibration_total_value_of_a_recorded_run(tmp_pat
     # passive truck, write its bag, and take the comfort figure of the recorded series.
     from damper_control.tools.analysis import series_metrics
     from damper_control.bag import read_series
-    from damper_control.bag.run_bag import write_run_bag
-    from damper_control.tools.scenario import run_inproc, Scenario
+    from damper_control.tools.run_bag import write_run_bag
+    from damper_control.tools.inproc import run_inproc
+    from sim_plant.scenario import Scenario
     problem = ob.CurveProblem(model='truck', duration=12.0, road_seeds=(4,))
     assert problem.discard_s == 6.0
     ev = ob.build_evaluator(problem)

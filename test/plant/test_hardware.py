@@ -8,9 +8,10 @@ import yaml
 
 from damper_control.core import damper_map as dm, laws
 from damper_control.core.paths import config_path
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
 from sim_plant.hardware import HardwareStepper, make_stepper
 from sim_plant.models import Hardware, load_plant
+from sim_plant.scenario import Scenario
 from sim_plant.simulate import PlantStepper
 
 VEHICLES = {'quarter_car': 'quarter_car_vehicle.yaml', 'truck': 'truck_vehicle.yaml'}
@@ -187,8 +188,8 @@ def test_laws_see_the_accelerometer_bias():
 
 @pytest.mark.parametrize('model,strategy', [('quarter_car', 'skyhook'), ('truck', 'curve')])
 def test_batch_kernel_equals_the_stepwise_run_bit_for_bit(model, strategy):
-    from damper_control.tools.scenario import (build_road, load_scenario_plant, reference_for,
-                                               strategy_law)
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant, reference_for, strategy_law
     from sim_plant.hardware import simulate_batch_hw
     scn = Scenario(model=model, strategy=strategy, duration=1.0, seed=4,
                    plant_config=str(config_path(VEHICLES[model])))

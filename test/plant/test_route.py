@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from damper_control.core.paths import config_path
-from damper_control.tools.scenario import build_road, Scenario, vehicle_speed
 from sim_plant import road as roads
 from sim_plant.models import load_plant
+from sim_plant.road import build_road
+from sim_plant.scenario import Scenario, vehicle_speed
 
 DT = 0.001
 
@@ -98,10 +99,10 @@ def test_route_file_errors(tmp_path):
 def test_a_route_over_dds_is_byte_identical_to_inproc(tmp_path):
     pytest.importorskip('rclpy')
     from damper_control.bag import BagReader
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     from damper_control.ros import msgs as ros_msgs
     from damper_control.ros import transport as ros_transport
-    from damper_control.tools.scenario import run_inproc
+    from damper_control.tools.inproc import run_inproc
     path = tmp_path / 'short.yaml'
     path.write_text('route: {segments: [{grade: C, speed_kmh: 90, duration_s: 1.5}, '
                     '{grade: E, speed_kmh: 30, duration_s: 1.5}]}\n')

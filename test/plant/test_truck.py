@@ -13,15 +13,17 @@ import pytest
 from scipy.linalg import solve_continuous_lyapunov
 import yaml
 
-from damper_control.core import laws, metrics
-from damper_control.tools import analysis
 from damper_control.bag import read_series
+from damper_control.core import laws, metrics
 from damper_control.core.paths import config_path
-from damper_control.bag.run_bag import write_run_bag
-from damper_control.tools.scenario import build_road, run_inproc, Scenario
+from damper_control.tools import analysis
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
 from sim_plant import road as roads
 from sim_plant import simulate
 from sim_plant.models import load_plant, TruckParams
+from sim_plant.road import build_road
+from sim_plant.scenario import Scenario
 
 PLANT, DT = load_plant('truck')
 U = 50 / 3.6

@@ -1,6 +1,6 @@
 """The closed loop over DDS: three processes, a bag, the same series as inproc.
 
-The truth is :func:`damper_control.scenario.run_inproc` (the batched kernel in this process)
+The truth is :func:`damper_control.tools.inproc.run_inproc` (the batched kernel in this process)
 on the same scenario and seed. Every run gets its own free ROS_DOMAIN_ID from run_ros.
 DDS runs are short (20 s simulated for the no-loss claim, 3 s otherwise) to keep this file
 well under a minute on the shared 2-core machine.
@@ -24,7 +24,8 @@ from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros import transport as ros_transport  # noqa: E402
 from conftest import pids_on_domain  # noqa: E402  (the shared /proc scan)
 from damper_control.bag import BagReader, read_series  # noqa: E402
-from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
+from damper_control.tools.inproc import run_inproc  # noqa: E402
+from sim_plant.scenario import Scenario  # noqa: E402
 
 
 @pytest.fixture(scope='module')
@@ -69,7 +70,7 @@ def test_a_20_s_lockstep_run_loses_no_sample(curve_20s):
 
 
 def test_every_recorded_message_is_byte_identical_to_the_inproc_bag(curve_20s, tmp_path):
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     scn, out, _, _ = curve_20s
     write_run_bag(tmp_path / 'inproc', run_inproc(scn))
 
@@ -95,7 +96,7 @@ def test_the_dds_bag_gives_each_dampers_failsafe_time_from_diagnostics(curve_20s
 
 
 def test_provenance_keys_are_the_same_in_inproc_and_dds_bags(curve_20s, tmp_path):
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     scn, out, _, _ = curve_20s
     ros = BagReader(out).metadata['custom_data']
     inproc = BagReader(write_run_bag(tmp_path / 'inproc', run_inproc(scn))).metadata[
@@ -152,7 +153,7 @@ def test_truck_skyhook_over_dds_equals_inproc(tmp_path):
     assert np.max(np.abs(s['accel_angular'][:, :2] - ref.body_accel[0, :, 1:])) <= 1e-9
     assert np.array_equal(s['command'], ref.command[0])
     # Byte for byte the inproc bag too: both record what the law saw, summed alike.
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
 
     def messages(path):
         return [(m.topic, m.log_time_ns, m.data) for m in BagReader(path).messages()
@@ -314,7 +315,7 @@ def test_a_curve_set_on_a_route_over_dds_is_byte_identical_to_inproc(tmp_path):
     with the shipped set and its rise window), so equal commands mean an equal schedule,
     switch for switch.
     """
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     from damper_control.core.paths import config_path
     from damper_control.tools import drive
     path = tmp_path / 'e_then_b.yaml'
@@ -338,7 +339,7 @@ def test_vehicle_configuration_over_dds_is_byte_identical_to_inproc(tmp_path):
     # The real damper (map, valve lag and delay), a position-only ADC ride-height sensor and
     # noisy accelerometers: every recorded message equals the inproc bag's, the valve
     # currents on /suspension/damper_current included.
-    from damper_control.bag.run_bag import write_run_bag
+    from damper_control.tools.run_bag import write_run_bag
     from damper_control.core.paths import config_path
     scn = Scenario(strategy='skyhook', duration=2.0, seed=5,
                    plant_config=str(config_path('quarter_car_vehicle.yaml')))

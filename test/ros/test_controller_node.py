@@ -35,7 +35,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.core import curves  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
-from damper_control.tools.scenario import default_curve_path  # noqa: E402
+from sim_plant.scenario import default_curve_path  # noqa: E402
 
 DEFAULT = curves.load_curve(default_curve_path('quarter_car'))[0]
 
@@ -478,7 +478,7 @@ def test_the_dampers_stages_are_recorded_in_a_dds_bag(tmp_path):
 
     from damper_control.bag import BagReader
     from damper_control.ros import transport as ros_transport
-    from damper_control.tools.scenario import Scenario
+    from sim_plant.scenario import Scenario
     out = tmp_path / 'bag'
     ros_transport.run_ros(Scenario(strategy='curve', duration=2.5, seed=3), out)
     stages = []

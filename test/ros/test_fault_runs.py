@@ -22,7 +22,8 @@ from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros import transport as ros_transport  # noqa: E402
 from conftest import pids_on_domain  # noqa: E402  (the shared /proc scan)
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series  # noqa: E402
-from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
+from damper_control.tools.inproc import run_inproc  # noqa: E402
+from sim_plant.scenario import Scenario  # noqa: E402
 
 ROOT = Path(ros_transport.__file__).resolve().parents[2]
 
@@ -243,7 +244,7 @@ import os, signal, sys
 # inherited SIG_IGN: restore the default so that Ctrl-C raises KeyboardInterrupt here.
 signal.signal(signal.SIGINT, signal.default_int_handler)
 from damper_control.ros.transport import run_ros
-from damper_control.tools.scenario import Scenario
+from sim_plant.scenario import Scenario
 
 
 def children():  # live child processes of this one (not counting zombies)

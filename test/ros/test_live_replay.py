@@ -15,11 +15,12 @@ import pytest
 rclpy = pytest.importorskip('rclpy')
 
 from damper_control import bag  # noqa: E402
-from damper_control.bag.run_bag import write_run_bag  # noqa: E402
 from damper_control.cli import analyze_bag  # noqa: E402
 from damper_control.ros import transport  # noqa: E402
 from damper_control.ros.live_replay import live_replay, LiveReplayError  # noqa: E402
-from damper_control.tools.scenario import run_inproc, Scenario  # noqa: E402
+from damper_control.tools.inproc import run_inproc  # noqa: E402
+from damper_control.tools.run_bag import write_run_bag  # noqa: E402
+from sim_plant.scenario import Scenario  # noqa: E402
 
 
 @pytest.fixture

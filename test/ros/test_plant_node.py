@@ -3,8 +3,9 @@
 The node runs in this process on the session's ROS_DOMAIN_ID, its parameters are read
 through its parameter services (conftest ``param_probe``), and a test node answers its
 samples over DDS. Truth: the scenario the parameters describe, run by
-:func:`scenario.run_inproc` (the plant must publish exactly its series), the counts of what
-the test node itself did or left undone, and the exit code of a real process.
+:func:`damper_control.tools.inproc.run_inproc` (the plant must publish exactly its series),
+the counts of what the test node itself did or left undone, and the exit code of a real
+process.
 """
 
 import math
@@ -19,7 +20,9 @@ from sensor_msgs.msg import JointState  # noqa: E402
 
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros.plant_node import PlantNode  # noqa: E402
-from damper_control.tools.scenario import build_road, run_inproc, Scenario  # noqa: E402
+from damper_control.tools.inproc import run_inproc  # noqa: E402
+from sim_plant.road import build_road  # noqa: E402
+from sim_plant.scenario import Scenario  # noqa: E402
 
 
 class _Rig:

@@ -21,8 +21,8 @@ from rclpy.parameter import Parameter, parameter_dict_from_yaml_file  # noqa: E4
 from damper_control.bag import read_series  # noqa: E402
 from damper_control.ros import transport  # noqa: E402
 from damper_control.ros.plant_node import PlantNode  # noqa: E402
-from damper_control.tools.scenario import (load_scenario_plant, reference_for,  # noqa: E402
-                                           Scenario, strategy_law)
+from sim_plant.scenario import (load_scenario_plant, reference_for,  # noqa: E402
+                                Scenario, strategy_law)
 
 
 # ------------------------------------------------------------------------ domains

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from damper_control.bag import read_series
-from damper_control.bag.run_bag import write_run_bag, write_stream_bag
 from damper_control.cli import run_scenario
 from damper_control.tools import analysis
-from damper_control.tools.scenario import prepare_inproc, run_inproc, Scenario
+from damper_control.tools.inproc import prepare_inproc, run_inproc
+from damper_control.tools.run_bag import write_run_bag, write_stream_bag
+from sim_plant.scenario import Scenario
 
 
 def _files(path):
@@ -63,7 +64,7 @@ def test_a_failing_part_leaves_no_half_bag(tmp_path):
         yield from stream.parts(300)
         raise KeyboardInterrupt
 
-    from damper_control.bag.run_bag import write_parts_bag
+    from damper_control.tools.run_bag import write_parts_bag
     out = tmp_path / 'bag'
     with pytest.raises(KeyboardInterrupt):
         write_parts_bag(out, stream, parts())
@@ -95,8 +96,8 @@ def test_road_pieces_are_the_whole_draw_of_the_stream(piece):
 
 
 def test_noise_and_road_parts_in_order_only():
-    from damper_control.tools.scenario import (build_road, load_scenario_plant, NoiseParts,
-                                               RoadParts, sensor_noise)
+    from sim_plant.road import build_road, NoiseParts, RoadParts
+    from sim_plant.scenario import load_scenario_plant, sensor_noise
     plant, scn = load_scenario_plant(Scenario(model='truck', duration=1.0, seed=4))
     whole = build_road(scn, plant)
     v_whole, p_whole = sensor_noise(scn, plant, 1000)
@@ -116,7 +117,8 @@ def test_sweep_road_parts_are_the_whole_sweep_delayed(sizes):
     # Every wheel sees the one sweep of sim_plant.road.sine_sweep s samples late, s its
     # distance behind the front axle over the speed, a flat road before it arrives.
     from sim_plant import road
-    from damper_control.tools.scenario import load_scenario_plant, RoadParts
+    from sim_plant.road import RoadParts
+    from sim_plant.scenario import load_scenario_plant
     plant, scn = load_scenario_plant(Scenario(model='truck', road='sweep', duration=3.0,
                                               speed_kmh=40.0, strategy='skyhook'))
     n = 3000
@@ -153,7 +155,8 @@ def test_route_pieces_and_rows_are_the_whole_route_road(tmp_path, sizes):
     # (through the speed and class steps): the one-piece road bit for bit, and the
     # generator left where the whole draw leaves it.
     from sim_plant import road
-    from damper_control.tools.scenario import build_road, load_scenario_plant, RoadParts
+    from sim_plant.road import build_road, RoadParts
+    from sim_plant.scenario import load_scenario_plant
     path = tmp_path / 'route.yaml'
     path.write_text(ROUTE)
     plant, scn = load_scenario_plant(Scenario(model='truck', route=str(path), seed=8))

@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 
 from damper_control import bag
-from damper_control.bag.run_bag import write_run_bag
 from damper_control.cli import analyze_bag
-from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
+from sim_plant.scenario import default_curve_path, Scenario
 
 mpl = pytest.importorskip('matplotlib')
 from matplotlib import colors as mcolors, image as mimage  # noqa: E402
@@ -85,7 +86,8 @@ def test_transmissibility_of_a_sweep_has_the_body_resonance(tmp_path, capsys):
     out = tmp_path / 'figs'
     assert analyze_bag.main([str(path), '--plot', str(out)]) == 0
     assert (out / 'transmissibility.png').is_file()
-    from damper_control.tools.scenario import build_road, load_scenario_plant
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant
     plant, filled = load_scenario_plant(scn)
     road = build_road(filled, plant)[:20000, 0]
     s = bag.read_series(path)

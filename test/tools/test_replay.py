@@ -14,10 +14,11 @@ import pytest
 import yaml
 
 from damper_control import bag
-from damper_control.bag.run_bag import write_run_bag
 from damper_control.cli import analyze_bag
 from damper_control.tools import replay
-from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
+from sim_plant.scenario import default_curve_path, Scenario
 
 STRATEGIES = ('curve', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
               'groundhook')

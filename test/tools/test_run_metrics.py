@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from damper_control.bag import read_series
-from damper_control.bag.run_bag import write_run_bag
 from damper_control.core import metrics
 from damper_control.tools import analysis
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
+from sim_plant.scenario import Scenario
 
 ROW_KEYS = ('accel_stamp_ns', 'accel_linear', 'accel_angular', 'position', 'command')
 

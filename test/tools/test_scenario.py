@@ -1,4 +1,4 @@
-"""tools.scenario: one run described once, against Lyapunov, the laws' definitions and seeds.
+"""sim_plant.scenario, tools.inproc: one run described once, against Lyapunov, laws, seeds.
 
 Truth, independent of the scenario code: the stationary covariance of the quarter car driven
 by the ISO 8608 road filter of eq. 4 (scipy's Lyapunov solver), with a 4-sigma bound from
@@ -18,11 +18,12 @@ import yaml
 
 from damper_control.core import laws
 from damper_control.core.paths import config_path
-from damper_control.tools import scenario as sc
-from damper_control.tools.scenario import (build_road, load_scenario_plant, reference_for,
-                                           run_inproc, Scenario, ScenarioError, sensor_noise,
-                                           strategy_law)
+from damper_control.tools.inproc import run_inproc
+from sim_plant import scenario as sc
+from sim_plant.road import build_road
 from sim_plant.road import gq
+from sim_plant.scenario import (load_scenario_plant, reference_for, Scenario, ScenarioError,
+                                sensor_noise, strategy_law)
 
 
 def _yaml(*parts, node='plant_node'):

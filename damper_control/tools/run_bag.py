@@ -19,7 +19,7 @@ Topic contract (the nodes, the recorder and analyze_bag share it):
 - ``/suspension/damper_current`` sensor_msgs/JointState (only with a damper map): effort =
   the valve current commanded (A), header stamp = the answered sample's.
 
-With real sensors (a vehicle configuration, :func:`damper_control.tools.scenario.
+With real sensors (a vehicle configuration, :func:`damper_control.tools.inproc.
 run_stepwise`) ride_height carries what the sensor reports: the ADC reading as position
 and, for a position-only sensor, no velocity; body_motion's sprung effort is the
 accelerometer reading the laws saw. body_accel stays the true body acceleration (the
@@ -29,7 +29,6 @@ Header stamps and log times are simulation time (sample k at k * dt), so the sam
 and seed give the same bytes.
 """
 
-import json
 import os
 import shutil
 
@@ -37,6 +36,7 @@ import numpy as np
 
 from damper_control.bag import cdr as msg_codec, topics
 from damper_control.bag.writer import BagWriter
+from sim_plant.scenario import provenance
 
 TOPICS = (
     (topics.TOPIC_RIDE_HEIGHT, topics.JOINT_STATE, 'sensor'),
@@ -47,41 +47,20 @@ TOPICS = (
 )
 
 
-def provenance(scenario, description, plant, transport, pace=None):
-    """Return the provenance strings of a run's bag (rosbag2 ``custom_data``), str -> str.
-
-    The same keys for every transport: ``damper_control.scenario`` (the scenario's fields as
-    JSON), ``.law`` (the law's description as JSON), ``.model``, ``.transport`` (``inproc``
-    or ``ros``), ``.c_limits`` (JSON ``[c_min, c_max]``) and, over DDS, ``.pace``.
-    ``plant_config`` joined the scenario later: it is left out when unset, so that the
-    bags of the ideal configuration keep their bytes.
-    """
-    fields = {k: getattr(scenario, k) for k in scenario.__dataclass_fields__}
-    if fields.get('plant_config') is None:
-        fields.pop('plant_config', None)
-    data = {'damper_control.scenario': json.dumps(fields, sort_keys=True),
-            'damper_control.law': json.dumps(description, sort_keys=True),
-            'damper_control.model': plant.name, 'damper_control.transport': transport,
-            'damper_control.c_limits': json.dumps([float(plant.c_min), float(plant.c_max)])}
-    if pace is not None:
-        data['damper_control.pace'] = pace
-    return data
-
-
 def run_custom_data(run):
-    """Return the provenance of an inproc run (see :func:`provenance`)."""
+    """Return the provenance of an inproc run (:func:`sim_plant.scenario.provenance`)."""
     return provenance(run.scenario, run.description, run.plant, 'inproc')
 
 
 def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID, tyre_load=False):
-    """Write an :class:`~damper_control.scenario.InprocRun` to ``out_dir``; returns the path."""
+    """Write an :class:`~damper_control.tools.inproc.InprocRun` to ``out_dir``; -> the path."""
     return write_parts_bag(out_dir, run, run.parts(), overwrite=overwrite, frame_id=frame_id,
                            tyre_load=tyre_load)
 
 
 def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id=topics.FRAME_ID,
                      sink=None, tyre_load=False):
-    """Simulate an :class:`~damper_control.scenario.InprocStream` in parts into ``out_dir``.
+    """Simulate an :class:`~damper_control.tools.inproc.InprocStream` in parts into ``out_dir``.
 
     The simulation holds one part (``n_steps`` samples, default the stream's); the bag is
     byte for byte the one :func:`write_run_bag` writes from the single pass. Returns the
