@@ -2,8 +2,10 @@
 
 Every ``import`` and ``from ... import`` statement of every module is read with :mod:`ast`
 (function-local imports included, since a lazy import is still a dependency), its target
-resolved to a folder, and the pair checked against the table below. A new module lands in a
-layer by the folder it is put in; no name pattern has to be kept up to date.
+resolved to a folder, and the pair checked against the table below: a module may import its
+own folder and the folders of lower ranks, never a peer (another folder of its rank) nor a
+higher one. A new module lands in a layer by the folder it is put in; no name pattern has
+to be kept up to date, and a folder of the table that does not exist yet checks nothing.
 """
 
 import ast
@@ -15,15 +17,20 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-# Layer of each folder, lowest first: a module may import its own layer and those below.
+# Rank of each folder, lowest first: a module may import its own folder and the ranks below;
+# folders of one rank are peers and import none of each other. The CAN wire contract (can)
+# is ROS-free beside the bag format; the run's users (tools, optim, ros, ident: damper
+# identification from dyno tests) stand side by side on the plant, the CLIs above them all.
 LAYERS = (
     ('damper_control.core', 0),
     ('damper_control.bag', 1),
+    ('damper_control.can', 1),
     ('sim_plant', 2),
     ('damper_control.tools', 3),
-    ('damper_control.optim', 4),
-    ('damper_control.ros', 5),
-    ('damper_control.cli', 6),
+    ('damper_control.optim', 3),
+    ('damper_control.ros', 3),
+    ('damper_control.ident', 3),
+    ('damper_control.cli', 4),
 )
 ROS_FOLDER = 'damper_control.ros'
 # ROS client libraries and generated interfaces: only the ROS folder may import them.
@@ -87,6 +94,15 @@ def test_every_module_has_a_layer():
     assert len(_modules()) > 30  # the walk found the package
 
 
+def _wrong_way(own, target):
+    """Say why folder ``own`` may not import folder ``target`` (None: it may)."""
+    if target[1] > own[1]:
+        return f'{target[0]} is above it'
+    if target[1] == own[1] and target[0] != own[0]:
+        return f'{target[0]} is a peer of it'
+    return None
+
+
 def test_imports_run_one_way():
     bad = []
     for path, module in _modules():
@@ -95,9 +111,9 @@ def test_imports_run_one_way():
             target = _layer(name)
             if own is None or target is None:
                 continue
-            if target[1] > own[1]:
-                bad.append(f'{path.relative_to(ROOT)}:{line}: {own[0]} imports {name} '
-                           f'({target[0]} is above it)')
+            why = _wrong_way(own, target)
+            if why:
+                bad.append(f'{path.relative_to(ROOT)}:{line}: {own[0]} imports {name} ({why})')
     assert not bad, '\n'.join(bad)
 
 
@@ -114,7 +130,8 @@ def test_ros_only_in_the_ros_folder():
 
 @pytest.mark.parametrize('name, expected', [
     ('damper_control.core.laws', 0), ('damper_control.bag.cdr', 1), ('sim_plant.models', 2),
-    ('damper_control.ros.controller_node', 5), ('damper_control.cli.demo', 6)])
+    ('damper_control.can.wire', 1), ('damper_control.ident.fit', 3),
+    ('damper_control.ros.controller_node', 3), ('damper_control.cli.demo', 4)])
 def test_the_check_sees_the_folders(name, expected):
     assert _layer(name)[1] == expected
     assert _is_ros('rclpy.node') and _is_ros('sensor_msgs.msg') and _is_ros('std_srvs.srv')
@@ -125,10 +142,25 @@ def test_the_check_catches_an_upward_import(tmp_path):
     """A core module importing the plant is what the walk must report (it can fail)."""
     fake = tmp_path / 'x.py'
     fake.write_text('def f():\n    from sim_plant import simulate\n'
-                    'from ..tools import scenario\n')
+                    'from ..tools import inproc\n')
     names = [n for n, _ in _imports(fake, 'damper_control.core.x')]
-    assert 'sim_plant.simulate' in names and 'damper_control.tools.scenario' in names
+    assert 'sim_plant.simulate' in names and 'damper_control.tools.inproc' in names
     assert all(_layer(n)[1] > 0 for n in names if _layer(n))
+
+
+@pytest.mark.parametrize('own, target, allowed', [
+    ('damper_control.ros.transport', 'damper_control.tools.inproc', False),
+    ('damper_control.optim.objective', 'damper_control.ros.msgs', False),
+    ('damper_control.ident.fit', 'damper_control.optim.pso', False),
+    ('damper_control.can.wire', 'damper_control.bag.cdr', False),
+    ('damper_control.ident.fit', 'damper_control.bag.reader', True),
+    ('damper_control.can.wire', 'damper_control.core.dampers', True),
+    ('damper_control.ros.transport', 'sim_plant.scenario', True),
+    ('damper_control.cli.run_scenario', 'damper_control.ros.transport', True),
+    ('damper_control.tools.inproc', 'damper_control.tools.run_bag', True)])
+def test_peers_import_none_of_each_other(own, target, allowed):
+    """Folders of one rank are peers: an import between two of them is refused (it can fail)."""
+    assert (_wrong_way(_layer(own), _layer(target)) is None) == allowed
 
 
 def test_non_ros_layers_import_without_ros():
