@@ -19,10 +19,10 @@ from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
-from damper_control.ros.plant_node import PlantNode  # noqa: E402
+from damper_control.ros.plant_node import NODE_PARAMETERS, PlantNode  # noqa: E402
 from damper_control.tools.inproc import run_inproc  # noqa: E402
 from sim_plant.road import build_road  # noqa: E402
-from sim_plant.scenario import Scenario  # noqa: E402
+from sim_plant.scenario import plant_fields, Scenario  # noqa: E402
 
 
 class _Rig:
@@ -97,6 +97,30 @@ def test_every_parameter_is_read_only_and_described(rig, param_probe):
     for name, d in probe.describe('plant_node', names).items():
         assert d.read_only, name
         assert d.description, name
+
+
+def test_the_declared_parameters_are_the_scenario_fields_and_the_nodes_own(rig, param_probe):
+    """The scenario's parameters are declared from its fields: a new field needs no edit here."""
+    probe = param_probe(context=rig.ctx, executor=rig.ex)
+    own = ('use_sim_time', 'start_type_description_service')  # rclpy's own, not the node's
+    names = {n for n in probe.names('plant_node') if n not in own}
+    fields = {f.name for f in plant_fields()}
+    node_own = {spec[0] for spec in NODE_PARAMETERS}
+    assert not fields & node_own
+    assert names == fields | node_own
+    given = {k: v for k, v in Scenario().to_params().items() if k != 'duration'}
+    assert probe.get('plant_node', list(given)) == given
+
+
+def test_the_node_runs_the_scenario_its_parameters_mirror():
+    scn = Scenario(road='sweep', speed_kmh=72.0, duration=0.02, seed=11, dt=0.0005,
+                   sweep_amplitude=0.005, sweep_f_start=2.0, sweep_f_end=30.0,
+                   plant_overrides=(('quarter_car.sprung_mass', 351.5),))
+    r = _Rig([Parameter(k, value=v) for k, v in scn.to_params().items()])
+    try:
+        assert r.node.scenario == scn
+    finally:
+        r.close()
 
 
 def test_the_numeric_ranges_are_the_stated_ones_and_hold_the_defaults(rig, param_probe):
