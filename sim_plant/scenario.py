@@ -250,7 +250,7 @@ class Scenario:
         for f in plant_fields():
             value, meta = getattr(self, f.name), f.metadata
             if f.name == 'plant_overrides':
-                value = [f'{k}={v!r}' for k, v in value] or list(meta['unset'])
+                value = list(format_overrides(value)) or list(meta['unset'])
             elif value is None:
                 value = meta['unset']
             elif meta['path']:
@@ -301,6 +301,14 @@ def plant_param_specs():
             opts.update(lo=kind(lo), hi=kind(rng.hi))
         out.append((f.name, defaults[f.name], f.metadata['doc'], opts))
     return tuple(out)
+
+
+def format_overrides(pairs):
+    """Write ``(name, number)`` pairs as ``SECTION.NAME=VALUE`` items (:func:`parse_overrides`).
+
+    ``repr`` of the float: read back, the same number bit for bit.
+    """
+    return tuple(f'{k}={v!r}' for k, v in pairs)
 
 
 def parse_overrides(items):

@@ -74,7 +74,11 @@ def test_the_docs_show_commands():
 
 def _declared(node):
     src = NODES[node].read_text()
-    return set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
+    names = set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
+    if node == 'plant_node':  # its scenario parameters are declared from the Scenario fields
+        from sim_plant.scenario import plant_fields
+        names |= {f.name for f in plant_fields()}
+    return names
 
 
 @pytest.mark.parametrize('doc, line', COMMANDS, ids=[f'{d}:{c[:60]}' for d, c in COMMANDS])

@@ -73,8 +73,8 @@ from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import objective as obj_mod, pso
 from sim_plant.models import load_plant, MODELS
 from sim_plant.road import gq
-from sim_plant.scenario import (load_scenario_plant, memory_budget, n_steps_of, run_bytes,
-                                Scenario, ScenarioError, size_error)
+from sim_plant.scenario import (format_overrides, load_scenario_plant, memory_budget,
+                                n_steps_of, run_bytes, Scenario, ScenarioError, size_error)
 
 SCHEDULES = ('paper', 'linear', 'constant', 'ours')
 PSO_STREAM = 2
@@ -479,7 +479,7 @@ def provenance(args, problem, options, run, fig, result=None, command=None, cons
         'discard_s': float(problem.discard_s),
         'cost': run.cost,
         **({'plant_config': problem.plant_config} if problem.plant_config else {}),
-        **({'plant_overrides': [f'{k}={v!r}' for k, v in problem.plant_overrides]}
+        **({'plant_overrides': list(format_overrides(problem.plant_overrides))}
            if problem.plant_overrides else {}),
         'pso_schedule': args.schedule,
         'pso_particles': options.n_particles,

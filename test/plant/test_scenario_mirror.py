@@ -114,6 +114,8 @@ def test_overrides_are_parsed_once_for_the_cli_and_the_node():
         with pytest.raises(ScenarioError, match=says) as err:
             sc.parse_overrides([bad])
         assert err.value.field == 'plant_overrides'
+    pairs = (('quarter_car.sprung_mass', 0.1 + 0.2), ('damper.c_min', 1e-300))
+    assert sc.parse_overrides(sc.format_overrides(pairs)) == pairs  # bit for bit
     params = dict(Scenario().to_params(), plant_overrides=['a.b=x'])
     with pytest.raises(ScenarioError, match='is not a number'):
         Scenario.from_params(params)
