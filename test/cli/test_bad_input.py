@@ -21,6 +21,7 @@ from damper_control.cli import demo, errors, optimize_curve, run_scenario
 from damper_control.core import curves
 from damper_control.optim import objective as ob
 from damper_control.ros import transport
+from damper_control.tools import inproc
 from damper_control.tools.inproc import run_inproc
 from sim_plant import scenario as scenario_mod
 from sim_plant.scenario import RANGES, Scenario, ScenarioError
@@ -33,7 +34,7 @@ def _no_work(monkeypatch):
     def fail(*a, **k):
         raise AssertionError('work started')
     monkeypatch.setattr(run_scenario, 'run', fail)
-    monkeypatch.setattr(scenario_mod, 'simulate_batch', fail)
+    monkeypatch.setattr(inproc, 'simulate_batch', fail)
     monkeypatch.setattr(transport, '_Child', fail)
     monkeypatch.setattr(ob, 'build_evaluator', fail)
 
