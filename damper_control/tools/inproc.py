@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from damper_control.core import damper_map as dmap, laws
-from damper_control.core.guard import VelocityEstimator
+from damper_control.core.estimator import VelocityEstimator
 from damper_control.core.metrics import SUM_BLOCK
 from sim_plant.hardware import make_stepper
 from sim_plant.road import build_road, NoiseParts, RoadParts
@@ -138,7 +138,7 @@ def run_stepwise(st, road):
     ``road``: the run's road ``(N + 1, r)`` (:func:`build_road`).
 
     Per sample, what the controller node does with the same message: v_d from the sensor,
-    or estimated from the positions (:class:`~damper_control.core.guard.VelocityEstimator`,
+    or estimated from the positions (:class:`~damper_control.core.estimator.VelocityEstimator`,
     ``velocity_cutoff_hz`` of config/controller.yaml) when the sensor reports position
     only; the law's coefficient; with a damper map its valve current
     (:func:`damper_control.core.damper_map.currents_for_coefficients`). The plant is
