@@ -23,7 +23,9 @@ import numpy as np
 from damper_control.can import budget, contract
 from damper_control.core.paths import config_dir
 from damper_control.tools.analysis import paired_change
-from damper_control.tools.scenario import build_road, prepare_inproc, Scenario
+from damper_control.tools.inproc import prepare_inproc
+from sim_plant.road import build_road
+from sim_plant.scenario import Scenario
 from sim_plant.hardware import vehicle_figures
 
 SEED0 = 7000

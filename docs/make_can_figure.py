@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 
 from damper_control.core.paths import config_dir  # noqa: E402
 from damper_control.tools.canrun import run_can  # noqa: E402
-from damper_control.tools.scenario import Scenario  # noqa: E402
+from sim_plant.scenario import Scenario  # noqa: E402
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'figures', 'can_currents.png')
 

@@ -17,10 +17,69 @@ of the plant's own ``command_delay`` (an inproc run with ``command_delay`` d is 
 of a plant with d - 1, :func:`plant_delay_for`).
 """
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 
-from damper_control.can.ecu import CoilCurrent, EcuLink, SetpointSupervisor
-from sim_plant.hardware import initial_command
+from damper_control.can.ecu import CoilCurrent, EcuLink, EcuParams, SetpointSupervisor
+from sim_plant.hardware import initial_command, make_stepper
+from sim_plant.road import build_road
+from sim_plant.scenario import load_scenario_plant, reference_for, strategy_law
+
+
+def with_delay(plant, delay):
+    """Return ``plant`` with its valve's ``command_delay`` set to ``delay`` samples."""
+    hw = plant.hardware
+    return replace(plant, hardware=replace(hw, valve=replace(hw.valve, command_delay=delay)))
+
+
+def corners_for(contract, dampers):
+    """Return the map's corners for the damper names: a same-named corner, else in order."""
+    names = list(contract.corners)
+    if all(d in names for d in dampers):
+        return list(dampers)
+    if len(dampers) > len(names):
+        raise ValueError(f'{contract.path}: {len(dampers)} dampers, the map has '
+                         f'{len(names)} corners')
+    return names[:len(dampers)]
+
+
+@dataclass(frozen=True)
+class CanSetup:
+    """A scenario's vehicle behind the ECU, ready to run.
+
+    The scenario (dt filled), the plant as configured, law, params, description, road, the
+    map's corner of each damper and the :class:`CanVehicle`.
+    """
+
+    scenario: object
+    plant: object
+    law: int
+    params: np.ndarray
+    description: dict
+    road: np.ndarray
+    corners: list
+    vehicle: object
+
+
+def build(scn, contract, corners=None, ecu=None):
+    """Return the :class:`CanSetup` of a scenario with a vehicle configuration.
+
+    The plant's ``command_delay`` d (>= 1) is the whole loop's: the stepper runs with d - 1
+    (the ECU's cycle is the other sample). ValueError without a damper map.
+    """
+    plant, scn = load_scenario_plant(scn)
+    if plant.hardware.ideal or plant.hardware.damper_map is None:
+        raise ValueError('run over CAN: needs a vehicle configuration with a damper map '
+                         '(--plant-config, e.g. config/quarter_car_vehicle.yaml)')
+    law, params, desc = strategy_law(scn, plant)
+    road = build_road(scn, plant)
+    corners = corners_for(contract, plant.damper_names) if corners is None else list(corners)
+    delay = plant_delay_for(plant.hardware.valve.command_delay)
+    stepper = make_stepper(with_delay(plant, delay), scn.dt, road, seed=scn.seed,
+                           c_ref=reference_for(plant, law, params))
+    vehicle = CanVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu)
+    return CanSetup(scn, plant, law, params, desc, road, corners, vehicle)
 
 
 def plant_delay_for(command_delay):

@@ -9,7 +9,6 @@ handle of the bus. Real time, not lockstep: a late timer is a late ECU cycle, as
 
 from rclpy.clock import Clock, ClockType
 
-from damper_control.can.ecu import EcuParams
 from damper_control.can.port import BusPort, open_bus
 from damper_control.core.paths import config_path
 
@@ -20,23 +19,13 @@ class EcuSimulator:
     def __init__(self, node, contract, corners, plant_config, interface, channel, duration):
         import can
 
-        from damper_control.tools.canrun import _with_delay
-        from damper_control.tools.scenario import (build_road, prepare_inproc, reference_for,
-                                                   Scenario)
-        from sim_plant.can_vehicle import CanVehicle, plant_delay_for
-        from sim_plant.hardware import make_stepper
+        from sim_plant import can_vehicle
+        from sim_plant.scenario import Scenario
         self._can = can
         path = plant_config if plant_config.startswith('/') else config_path(plant_config)
         scn = Scenario(plant_config=path, duration=float(duration), dt=1.0 / contract.rate)
-        st = prepare_inproc(scn)
-        plant = st.plant
-        if plant.hardware.damper_map is None:
-            raise ValueError(f'ecu_simulator: {plant_config} has no damper map')
-        delay = max(1, plant.hardware.valve.command_delay)
-        road = build_road(st.scenario, plant)
-        stepper = make_stepper(_with_delay(plant, plant_delay_for(delay)), scn.dt, road,
-                               seed=scn.seed, c_ref=reference_for(plant, st.law, st.params))
-        self.vehicle = CanVehicle(stepper, contract, corners, EcuParams())
+        setup = can_vehicle.build(scn, contract, corners)
+        self.vehicle = setup.vehicle
         fd = contract.bus.fd
         self._port = BusPort(open_bus(interface, channel, fd=fd))
         self._ext = contract.bus.extended

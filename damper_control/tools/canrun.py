@@ -1,7 +1,7 @@
 """A vehicle run over CAN in one process: plant and ECU, a python-can bus, the controller.
 
 :func:`run_can` runs a scenario with a vehicle configuration sample by sample like
-:func:`damper_control.tools.scenario.run_stepwise`, but every value between plant and
+:func:`damper_control.tools.inproc.run_stepwise`, but every value between plant and
 controller travels as a frame of the signal map's DBC over a python-can bus (the
 ``virtual`` interface by default: in process, no hardware):
 
@@ -19,7 +19,7 @@ response time from the schedule analysis (the virtual bus has no bit timing), an
 the run's CAN log (:attr:`CanRun.frames`), writable by any python-can writer.
 """
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 import itertools
 
 import can
@@ -27,13 +27,11 @@ import numpy as np
 
 from damper_control.can import contract as can_contract
 from damper_control.can.bridge import ControllerLink, NS_PER_S
-from damper_control.can.ecu import EcuParams
 from damper_control.core import damper_map as dmap, laws
 from damper_control.core.estimator import VelocityEstimator
-from damper_control.tools.scenario import (build_road, controller_defaults, InprocRun,
-                                           prepare_inproc, reference_for)
-from sim_plant.can_vehicle import CanVehicle, plant_delay_for
-from sim_plant.hardware import make_stepper
+from damper_control.tools.inproc import InprocRun
+from sim_plant import can_vehicle
+from sim_plant.scenario import controller_defaults
 from sim_plant.simulate import SimResult
 
 _CHANNELS = itertools.count()
@@ -43,7 +41,7 @@ _CHANNELS = itertools.count()
 class CanRun:
     """A run over CAN and what the bus saw.
 
-    ``run``: as :class:`~damper_control.tools.scenario.InprocRun`; ``frames``: the frames of
+    ``run``: as :class:`~damper_control.tools.inproc.InprocRun`; ``frames``: the frames of
     the bus ``[can.Message]`` (simulation time); per sample ``measured_current`` ``(N, m)``
     (A, the coil model), ``applied_by_ecu`` ``(N, m)`` (A, the supervisor's output) and
     ``ecu_state`` ``(N,)``; ``diagnostics``: the controller link's counts.
@@ -57,22 +55,6 @@ class CanRun:
     diagnostics: dict
 
 
-def corners_for(contract, dampers):
-    """Return the map's corners for the damper names: a same-named corner, else in order."""
-    names = list(contract.corners)
-    if all(d in names for d in dampers):
-        return list(dampers)
-    if len(dampers) > len(names):
-        raise ValueError(f'{contract.path}: {len(dampers)} dampers, the map has '
-                         f'{len(names)} corners')
-    return names[:len(dampers)]
-
-
-def _with_delay(plant, delay):
-    hw = plant.hardware
-    return replace(plant, hardware=replace(hw, valve=replace(hw.valve, command_delay=delay)))
-
-
 def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_frames=True,
             lost_setpoints=None):
     """Run ``scn`` (a vehicle configuration) over CAN; ``-> CanRun``.
@@ -82,20 +64,12 @@ def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_
     with d - 1. ``lost_setpoints``: ``(t0, duration)`` s, the setpoint frames of that window
     never reach the bus (the ECU's hold and fallback).
     """
-    st = prepare_inproc(scn)
-    scn, plant = st.scenario, st.plant
-    if plant.hardware.ideal or plant.hardware.damper_map is None:
-        raise ValueError('run over CAN: needs a vehicle configuration with a damper map '
-                         '(--plant-config, e.g. config/quarter_car_vehicle.yaml)')
-    rate = 1.0 / scn.dt
+    from sim_plant.scenario import load_scenario_plant
+    rate = 1.0 / load_scenario_plant(scn)[1].dt
     contract = can_contract.load(map_path, rate=rate)
-    d = plant.hardware.valve.command_delay
-    can_plant = _with_delay(plant, plant_delay_for(d))
-    road = build_road(scn, plant)
-    corners = corners_for(contract, plant.damper_names)
-    stepper = make_stepper(can_plant, scn.dt, road, seed=scn.seed,
-                           c_ref=reference_for(plant, st.law, st.params))
-    vehicle = CanVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu)
+    st = can_vehicle.build(scn, contract, ecu=ecu)
+    plant, road, corners, vehicle = st.plant, st.road, st.corners, st.vehicle
+    stepper = vehicle.stepper
     link = ControllerLink(contract, corners)
     timing = {r.can_id: r.R for r in contract.timing()}
     channel = f'damper_control_run_{next(_CHANNELS)}' if channel is None else channel

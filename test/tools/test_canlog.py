@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from damper_control.bag import BagReader, cdr, read_series, topics
-from damper_control.bag.run_bag import write_run_bag
+from damper_control.tools.run_bag import write_run_bag
 from damper_control.tools import canlog
 from damper_control.tools.analysis import bag_metrics
 from damper_control.tools.canrun import run_can
-from damper_control.tools.scenario import Scenario
+from sim_plant.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 FD_MAP = ROOT / 'config' / 'can' / 'damper_fd.yaml'
