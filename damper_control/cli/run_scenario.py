@@ -1,7 +1,10 @@
 """run_scenario: run one closed-loop scenario, record it as a rosbag2 bag, print its metrics.
 
 ``--transport inproc`` simulates in this process; ``--transport ros`` runs plant, controller
-and recorder as separate ROS 2 processes over DDS.
+and recorder as separate ROS 2 processes over DDS; ``--transport can`` runs a vehicle
+configuration over a CAN bus in this process (plant and damper ECU, python-can's virtual
+bus, the controller's step: docs/can.md), at the signal map's rate and with the bus's
+command delay unless ``--dt`` / ``--set damper.command_delay=`` say otherwise.
 """
 
 import argparse
@@ -31,6 +34,8 @@ ONLY_WITH = (
     ('--sweep-f-end', 'sweep_f_end', '--road sweep', lambda a: a.road == 'sweep'),
     ('--road-grade', 'road_grade', '--road iso', lambda a: a.road != 'sweep'),
     ('--pace', 'pace', '--transport ros', lambda a: a.transport == 'ros'),
+    ('--can-map', 'can_map', '--transport can', lambda a: a.transport == 'can'),
+    ('--can-log', 'can_log', '--transport can', lambda a: a.transport == 'can'),
     ('--road-grade', 'road_grade', 'no --route', lambda a: a.route is None),
     ('--speed-kmh', 'speed_kmh', 'no --route', lambda a: a.route is None),
     ('--duration', 'duration', 'no --route', lambda a: a.route is None),
@@ -74,9 +79,14 @@ def build_parser():
     p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
                    help='override a plant parameter of config/<model>.yaml, e.g. '
                    'quarter_car.actuator_time_constant=0.01 (repeatable)')
-    p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
+    p.add_argument('--transport', default='ros', choices=['inproc', 'ros', 'can'],
                    help='ros: plant, controller and recorder as ROS 2 processes over DDS '
-                   '(default); inproc: one process, same step, same bag')
+                   '(default); inproc: one process, same step, same bag; can: a vehicle '
+                   'configuration over a CAN bus (docs/can.md)')
+    p.add_argument('--can-map', help='--transport can: the signal map (default '
+                   'config/can/damper_fd.yaml)')
+    p.add_argument('--can-log', help='--transport can: also write the bus as a CAN log '
+                   '(.log, .asc, .blf, .mf4)')
     p.add_argument('--pace', choices=PACES, help='--transport ros only (default lockstep)')
     p.add_argument('--out', required=True, help='bag directory to create')
     p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
@@ -200,6 +210,8 @@ def prepare(args):
         raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite)
+    if args.transport == 'can':
+        scn = can_scenario(scn, args)
     plant, filled = load_scenario_plant(scn)
     if is_scheduled(filled):
         load_schedule(filled, plant)
@@ -217,11 +229,44 @@ def prepare(args):
     return scn
 
 
+def can_map_of(args):
+    """Return the signal map of ``--can-map`` (default config/can/damper_fd.yaml)."""
+    from damper_control.core.paths import config_path
+    return args.can_map or config_path('can', 'damper_fd.yaml')
+
+
+def can_scenario(scn, args):
+    """Return the scenario of ``--transport can``: the map's rate and the bus's delay.
+
+    ``--dt`` absent: the map's sample period; no ``--set damper.command_delay=``: the
+    delay of the schedule's analysis (sensor frame + compute + setpoint frame, docs/can.md),
+    so that the simulation and the bus agree. A bad map or log suffix is a UsageError.
+    """
+    import dataclasses
+
+    from damper_control.can import budget, contract
+    from damper_control.tools.canlog import CanLogError, log_suffix
+    try:
+        c = contract.load(can_map_of(args), rate=None if scn.dt is None else 1.0 / scn.dt)
+        if args.can_log:
+            log_suffix(args.can_log)
+    except (contract.ContractError, CanLogError) as exc:
+        raise errors.UsageError(str(exc)) from None
+    if scn.dt is None:
+        scn = dataclasses.replace(scn, dt=1.0 / c.rate)
+    if not any(k == 'damper.command_delay' for k, _ in scn.plant_overrides):
+        delay = budget.budget(c, 1.0 / scn.dt).command_delay
+        scn = dataclasses.replace(scn, plant_overrides=scn.plant_overrides + (
+            ('damper.command_delay', float(delay)),))
+    return scn
+
+
 def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progress=None,
-        tyre_load=False):
+        tyre_load=False, can_map=None, can_log=None):
     """Run a scenario and record it: ``-> (metrics dict, run info dict)``.
 
-    ``tyre_load`` (inproc only): record the opt-in tyre load topic as well.
+    ``tyre_load`` (inproc only): record the opt-in tyre load topic as well; ``can_map``,
+    ``can_log`` (can only): the signal map, a CAN log file to write.
     """
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     metrics = None  # else from the series read back from the bag
@@ -253,6 +298,8 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             metrics = acc.result()
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
+    elif transport == 'can':
+        series, limits = _run_can(scn, out, can_map, can_log, overwrite, info)
     else:
         from damper_control.ros.transport import run_ros, summary_line
         summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
@@ -280,6 +327,27 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(
             out, topics.TOPIC_TYRE_LOAD))
     return metrics, info
+
+
+def _run_can(scn, out, can_map, can_log, overwrite, info):
+    """Run over CAN (tools/canrun), write the bag (and the log); -> (series, c limits)."""
+    import can
+
+    from damper_control.core.fileio import atomic_output
+    from damper_control.tools.canrun import run_can
+    from damper_control.tools.run_bag import write_run_bag
+    r = run_can(scn, can_map)
+    write_run_bag(out, r.run, overwrite=overwrite, transport='can')
+    if can_log:
+        with atomic_output(can_log) as tmp:
+            with can.Logger(tmp) as writer:
+                for msg in r.frames:
+                    writer.on_message_received(msg)
+        info['can_log'] = os.path.abspath(can_log)
+    info.update({'law': r.run.description, 'frames': len(r.frames),
+                 'command_delay': r.run.plant.hardware.valve.command_delay,
+                 'can': r.diagnostics})
+    return read_series(out), (r.run.plant.c_min, r.run.plant.c_max)
 
 
 class ProgressLine:
@@ -317,7 +385,9 @@ def _main(argv):
     progress = ProgressLine(scn.strategy) if args.transport == 'ros' else None
     result, info = run(scn, args.out, transport=args.transport, pace=pace,
                        overwrite=args.overwrite, progress=progress,
-                       tyre_load=args.record_tyre_load)
+                       tyre_load=args.record_tyre_load,
+                       can_map=can_map_of(args) if args.transport == 'can' else None,
+                       can_log=args.can_log)
     if args.json:
         print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
     else:

@@ -46,7 +46,8 @@ class CanLogError(ValueError):
     """A log or bag that cannot be converted: the message names the file."""
 
 
-def _suffix(path):
+def log_suffix(path):
+    """Return the suffix of a CAN log path; CanLogError for a format python-can lacks."""
     suffix = os.path.splitext(os.fspath(path))[1].lower()
     if suffix not in LOG_SUFFIXES:
         raise CanLogError(f'{path}: unknown CAN log format {suffix or "(no suffix)"!r}: '
@@ -114,7 +115,7 @@ def read_log(path):
     log without its "End TriggerBlock", a BLF file shorter than its header says) or the
     reader failed on a record; the frames before the cut are yielded.
     """
-    suffix = _suffix(path)
+    suffix = log_suffix(path)
     if not os.path.isfile(path):
         raise CanLogError(f'{path}: no such file')
     cut = _cut(path, suffix)
@@ -154,7 +155,7 @@ def log_to_bag(log_path, map_path, out_dir, *, dampers=None, overwrite=False):
     corner names). Summary: ``samples``, ``frames``, ``refused`` (count per cause),
     ``incomplete`` (the reason, or None).
     """
-    _suffix(log_path)
+    log_suffix(log_path)
     contract = can_contract.load(map_path)
     corners = list(contract.corners)
     names = list(corners) if dampers is None else list(dampers)
@@ -273,7 +274,7 @@ def bag_to_log(bag_dir, out_path, *, map_path=None, overwrite=False):
     run) needs ``map_path``: its ride heights (sensor frames) and commands (setpoint
     frames) are encoded into the map's messages at their stamps.
     """
-    _suffix(out_path)
+    log_suffix(out_path)
     if os.path.exists(out_path) and not overwrite:
         raise CanLogError(f'{out_path}: exists (overwrite to replace it)')
     try:

@@ -47,15 +47,19 @@ TOPICS = (
 )
 
 
-def run_custom_data(run):
-    """Return the provenance of an inproc run (:func:`sim_plant.scenario.provenance`)."""
-    return provenance(run.scenario, run.description, run.plant, 'inproc')
+def run_custom_data(run, transport='inproc'):
+    """Return the provenance of a run in this process (:func:`sim_plant.scenario.provenance`).
+
+    ``transport``: ``'inproc'``, or ``'can'`` for a run over CAN (tools/canrun).
+    """
+    return provenance(run.scenario, run.description, run.plant, transport)
 
 
-def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID, tyre_load=False):
+def write_run_bag(out_dir, run, *, overwrite=False, frame_id=topics.FRAME_ID, tyre_load=False,
+                  transport='inproc'):
     """Write an :class:`~damper_control.tools.inproc.InprocRun` to ``out_dir``; -> the path."""
     return write_parts_bag(out_dir, run, run.parts(), overwrite=overwrite, frame_id=frame_id,
-                           tyre_load=tyre_load)
+                           tyre_load=tyre_load, transport=transport)
 
 
 def write_stream_bag(out_dir, stream, *, n_steps=None, overwrite=False, frame_id=topics.FRAME_ID,
@@ -77,7 +81,7 @@ def stamp_step_ns(dt):
 
 
 def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRAME_ID,
-                    sink=None, tyre_load=False):
+                    sink=None, tyre_load=False, transport='inproc'):
     """Write consecutive parts of ``run`` as one bag; returns the path.
 
     ``parts``: an iterable of ``(SimResult (P = 1), v_noise (n, m), p_noise (n, m))``, the
@@ -91,14 +95,15 @@ def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRA
     ``/suspension/tyre_load`` topic (SimResult.tyre_load).
     """
     try:
-        return _write_parts(out_dir, run, parts, overwrite, frame_id, sink, tyre_load)
+        return _write_parts(out_dir, run, parts, overwrite, frame_id, sink, tyre_load,
+                            transport)
     except BaseException:
         if os.path.isdir(out_dir):
             shutil.rmtree(out_dir, ignore_errors=True)
         raise
 
 
-def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre):
+def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre, transport):
     plant = run.plant
     names = plant.damper_names
     # What real sensors reported and the valve currents (InprocRun of run_stepwise, one
@@ -112,7 +117,8 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre):
     motion = msg_codec.JointStateEncoder(frame_id, topics.body_motion_names(names),
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
-    with BagWriter(out_dir, overwrite=overwrite, custom_data=run_custom_data(run)) as bag:
+    custom = run_custom_data(run, transport)
+    with BagWriter(out_dir, overwrite=overwrite, custom_data=custom) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
         if currents is not None:

@@ -1,0 +1,70 @@
+"""run_scenario --transport can: a vehicle run over the bus, its bag, its CAN log, bad input."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from damper_control.bag import BagReader, read_series
+from damper_control.cli import run_scenario
+from damper_control.tools import canlog
+
+ROOT = Path(__file__).resolve().parents[2]
+VEHICLE = str(ROOT / 'config' / 'quarter_car_vehicle.yaml')
+ADC_STEP = 0.2 / 4096
+
+
+def _run(argv, capsys):
+    code = run_scenario.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_a_run_over_can_beside_the_inproc_run(tmp_path, capsys):
+    code, out, err = _run(['--transport', 'can', '--plant-config', VEHICLE, '--duration',
+                           '1', '--out', tmp_path / 'can', '--can-log', tmp_path / 'run.log',
+                           '--json'], capsys)
+    assert code == 0, err
+    run = json.loads(out)['run']
+    # the map's rate (500 Hz) and the schedule's delay (1 sample) were taken
+    assert run['command_delay'] == 1 and run['frames'] == 3 * 500
+    meta = BagReader(tmp_path / 'can').metadata['custom_data']
+    assert meta['damper_control.transport'] == 'can'
+    scenario = json.loads(meta['damper_control.scenario'])
+    assert scenario['dt'] == 0.002 and ['damper.command_delay', 1.0] in scenario[
+        'plant_overrides']
+    # the inproc run of the same scenario: the same samples, ride heights within a code
+    code, out, err = _run(['--transport', 'inproc', '--plant-config', VEHICLE, '--duration',
+                           '1', '--dt', '0.002', '--set', 'damper.command_delay=1', '--out',
+                           tmp_path / 'inproc'], capsys)
+    assert code == 0, err
+    a, b = read_series(tmp_path / 'inproc'), read_series(tmp_path / 'can')
+    assert np.array_equal(a['t_ns'], b['t_ns'])
+    d = np.abs(a['position'] - b['position'])
+    assert np.all(d <= 1.5 * ADC_STEP) and np.mean(d == 0) > 0.99
+    # the CAN log converts back to the run's ride heights
+    canlog.log_to_bag(tmp_path / 'run.log', ROOT / 'config' / 'can' / 'damper_fd.yaml',
+                      tmp_path / 'back', dampers=['qc'])
+    assert np.array_equal(read_series(tmp_path / 'back')['position'], b['position'])
+
+
+@pytest.mark.parametrize('extra, code, text', [
+    (['--transport', 'inproc', '--can-map', 'x.yaml'], 2, '--can-map: only used with '
+     '--transport can'),
+    (['--transport', 'can', '--can-log', 'x.pcap'], 2, 'unknown CAN log format'),
+    (['--transport', 'can', '--dt', '0.001'], 2, 'over the limit of 50 %'),
+    (['--transport', 'can', '--can-map', '/nowhere/map.yaml'], 2, '/nowhere/map.yaml'),
+])
+def test_bad_can_options(tmp_path, capsys, extra, code, text):
+    got, _, err = _run(['--plant-config', VEHICLE, '--duration', '0.1', '--out',
+                        tmp_path / 'bag'] + extra, capsys)
+    assert got == code and text in err and err.count('\n') == 1, err
+    assert not (tmp_path / 'bag').exists()
+
+
+def test_a_run_over_can_needs_a_vehicle(tmp_path, capsys):
+    code, _, err = _run(['--transport', 'can', '--duration', '0.1', '--out',
+                         tmp_path / 'bag'], capsys)
+    assert code == 1 and 'vehicle configuration' in err and err.count('\n') == 1
+    assert not (tmp_path / 'bag').exists()
