@@ -22,6 +22,7 @@ LAYERS = (
     ('sim_plant', 2),
     ('damper_control.tools', 3),
     ('damper_control.optim', 4),
+    ('damper_control.ident', 4),
     ('damper_control.ros', 5),
     ('damper_control.cli', 6),
 )
