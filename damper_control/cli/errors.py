@@ -149,7 +149,8 @@ def run_tool(prog, body, argv=None, *, usage=(), known=(), stream=None):
 TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'optimize_curve': 'damper_control.cli.optimize_curve',
          'damper_demo': 'damper_control.cli.demo',
-         'analyze_bag': 'damper_control.cli.analyze_bag'}
+         'analyze_bag': 'damper_control.cli.analyze_bag',
+         'identify_damper': 'damper_control.cli.identify_damper'}
 
 
 def launch(prog):
@@ -180,3 +181,8 @@ def damper_demo_main():
 def analyze_bag_main():
     """Console script ``analyze_bag``."""
     return launch('analyze_bag')
+
+
+def identify_damper_main():
+    """Console script ``identify_damper``."""
+    return launch('identify_damper')

@@ -1,0 +1,196 @@
+"""Identification against independent truth: the virtual dyno's known damper and valve.
+
+Round trips through sim_plant.dyno (10 ms valve, 2 ms delay, 2 % force noise, polytropic
+gas force, 20 N friction, a 1 ms hysteresis lag: loops about 8 % of the peak force wide at
+v = 0, temperature drift) for the shipped maps, a softening valve and an MR damper; the
+fit against an independent convex solver; gas force and friction against the model's
+closed form; the coil's overshoot against its closed form.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import optimize
+
+from damper_control.core.damper_map import DamperMap, load_map
+from damper_control.core.paths import config_path
+from damper_control.ident import characteristic as ch
+from damper_control.ident import damper_file
+from damper_control.ident.dynofile import data_from_record
+from damper_control.ident.identify import identify, Options
+from sim_plant import dyno
+
+
+def _campaign(name, kind='map', seed=1, **damper):
+    mp = load_map(config_path('dampers', f'{name}.yaml'))
+    d = dyno.DynoDamper(dyno.Characteristic(mp, kind), **damper)
+    proto = dyno.Protocol(gas_current=0.0 if kind == 'mr' else 0.3)
+    recs = dyno.run_campaign(d, proto, np.random.default_rng(seed))
+    return d, recs
+
+
+def _identify(recs, **opts):
+    return identify([data_from_record(recs['characteristic'])],
+                    data_from_record(recs['gas']), [data_from_record(recs['steps'])],
+                    Options(**opts))
+
+
+def _map_error(ident, truth):
+    """RMS error (% of the RMS true force) per current over the tested range, both sides."""
+    out = {}
+    for cur in [0.0] + list(ident.currents):
+        e, f = [], []
+        for a, b in (ident.velocity_range['compression'], ident.velocity_range['rebound']):
+            v = np.linspace(a, b, 400)
+            true = truth.force(v, np.full(v.size, cur))
+            e.append(ident.force(v, cur) - true)
+            f.append(true)
+        e, f = np.concatenate(e), np.concatenate(f)
+        out[cur] = 100 * math.sqrt(np.mean(e ** 2) / np.mean(f ** 2))
+    return out
+
+
+@pytest.fixture(scope='module', params=['quarter_car_cdc', 'truck_cab_cdc'])
+def shipped(request):
+    d, recs = _campaign(request.param)
+    return request.param, d, recs, _identify(recs)
+
+
+def test_round_trip_map_within_2_percent_of_the_true_forces(shipped):
+    _, d, _, ident = shipped
+    err = _map_error(ident, d.characteristic)
+    assert max(err.values()) < 2.0, err
+    assert ident.sign == 1
+    # The tested range is the ladder's (0.01 .. 1.3 m/s), both sides.
+    assert ident.velocity_range['rebound'][0] == pytest.approx(0.01, rel=0.02)
+    assert ident.velocity_range['rebound'][1] == pytest.approx(1.3, rel=0.02)
+    assert ident.velocity_range['compression'][0] == pytest.approx(-1.3, rel=0.02)
+
+
+def test_round_trip_valve_and_hysteresis(shipped):
+    _, d, _, ident = shipped
+    assert ident.valve['time_constant_s'] == pytest.approx(d.time_constant, rel=0.10)
+    assert abs(ident.valve['delay_ms'] - 1e3 * d.delay) < 1.0
+    assert ident.valve['command_delay_samples'] == 2
+    assert ident.hysteresis['lag_s'] == pytest.approx(d.lag, rel=0.2)
+    # A first-order lag tau of F(v(t)): width at v = 0 about 2 tau F'(0) A w^2.
+    assert 3 < ident.hysteresis['width_percent'] < 20
+
+
+def test_gas_force_and_friction_against_the_model(shipped):
+    _, d, _, ident = shipped
+    x = np.linspace(-0.03, 0.03, 7)
+    assert np.max(np.abs(ident.gas.gas(x) - d.gas(x))) < 0.5  # N, of ~150 N
+    assert ident.gas.friction == pytest.approx(d.friction, abs=0.5)
+
+
+def test_written_file_is_a_valid_measured_map(shipped, tmp_path):
+    name, d, recs, ident = shipped
+    files = []
+    for role, rec in recs.items():
+        p = tmp_path / f'{role}.csv'
+        p.write_text('x')  # the hash is of the bytes given, whatever they are
+        files.append((role, str(p)))
+    out = tmp_path / f'{name}_id.yaml'
+    damper_file.write_map(ident, files, out)
+    mp = load_map(out)
+    assert np.array_equal(mp.currents, d.characteristic.currents)
+    text = out.read_text()
+    assert 'measured: true' in text and 'quality: good' in text
+    assert damper_file.file_hash(files[0][1]) in text
+    # Beyond the tested range the map goes on with its last slope (not clamped).
+    v_hi = ident.velocity_range['rebound'][1]
+    f1, f2 = mp.force([v_hi, 2 * v_hi], mp.current_max)
+    assert f2 > 1.5 * f1
+
+
+@pytest.mark.parametrize('kind', ['softening', 'mr'])
+def test_softening_valve_and_mr_damper_identified_as_well(kind):
+    d, recs = _campaign('quarter_car_cdc', kind)
+    # An MR damper's yield at 0 A (remanence) looks like friction: declared from a seal test.
+    ident = _identify(recs, friction=d.friction if kind == 'mr' else None)
+    err = _map_error(ident, d.characteristic)
+    assert max(err.values()) < 2.0, err
+    assert ident.sign == (-1 if kind == 'softening' else 1)
+    assert ident.valve['time_constant_s'] == pytest.approx(d.time_constant, rel=0.10)
+    assert abs(ident.valve['delay_ms'] - 1e3 * d.delay) < 1.0
+    if kind == 'softening':
+        with pytest.raises(ValueError, match='softening valve'):
+            damper_file.map_text(ident, [])
+
+
+def test_coil_overshoot_from_the_measured_current():
+    d, recs = _campaign('quarter_car_cdc', coil_frequency=60.0, coil_damping=0.5)
+    ident = _identify(recs)
+    coil = ident.valve['coil']
+    expected = 100 * math.exp(-math.pi * 0.5 / math.sqrt(1 - 0.25))  # 16.3 %
+    assert coil['overshoot_percent'] == pytest.approx(expected, abs=2.0)
+    assert coil['natural_frequency_hz'] == pytest.approx(60.0, rel=0.05)
+    assert abs(coil['delay_ms'] - 1e3 * d.delay) < 0.5
+
+
+def test_zero_phase_velocity_does_not_shift_a_loop():
+    t = np.arange(0, 4, 1e-3)
+    w = 2 * math.pi * 3.0
+    x = 0.02 * np.sin(w * t)
+    v = ch.velocity(t, x, 40.0)
+    true = 0.02 * w * np.cos(w * t)
+    core = slice(500, -500)
+    # A causal filter would delay the peaks; zero phase keeps them (error < 0.1 %).
+    assert np.max(np.abs(v[core] - true[core])) < 1e-3 * 0.02 * w
+
+
+def _random_rows(rng, n_rows, knots):
+    """Noisy points of a random map that is monotone in v and I (the fit's structure)."""
+    base = np.cumsum(rng.uniform(20, 2000, knots.size) * np.diff(np.r_[0, knots]))
+    rows = []
+    gap = np.zeros(knots.size)
+    for _ in range(n_rows):
+        v = np.sort(rng.uniform(knots[0], knots[-1], 12))
+        f = np.interp(v, np.r_[0, knots], np.r_[0, base + gap])
+        rows.append((v, f * (1 + 0.03 * rng.standard_normal(v.size))))
+        gap = gap + np.cumsum(rng.uniform(0, 300, knots.size) * np.diff(np.r_[0, knots]))
+    return rows
+
+
+@pytest.mark.parametrize('seed', range(6))
+def test_fit_is_monotone_and_is_the_convex_optimum(seed):
+    """The increments' lsq_linear fit against the same problem on the forces, SLSQP."""
+    rng = np.random.default_rng(seed)
+    knots = np.array([0.01, 0.03, 0.1, 0.3, 1.0])
+    rows = _random_rows(rng, 3, knots)
+    fit = ch.fit_rows(knots, rows)
+    F = fit.magnitude
+    assert np.all(np.diff(np.c_[np.zeros(3), F], axis=1) > 0)
+    assert np.all(np.diff(F, axis=0) > 0)
+    # A valid map, both sides.
+    vel = np.r_[-knots[::-1], 0, knots]
+    DamperMap('r', vel, np.array([0.3, 0.9, 1.5]), np.hstack([-F[:, ::-1], np.zeros((3, 1)), F]),
+              np.r_[-F[0, ::-1], 0, F[0]], 0.01)
+    # The same objective written on F directly, with the bounds as linear constraints on F.
+    J, K = F.shape
+    M = ch.cumulative_operator(J, K)
+    Minv = np.linalg.inv(M)
+    lb = ch.increment_bounds(knots, J, 10.0, 0.05).ravel()
+    scale = max(float(np.max(r[1])) for r in rows)
+    A_rows, b_rows = [], []
+    for j, (v, f) in enumerate(rows):
+        P = np.zeros((v.size, J * K))
+        P[:, j * K:(j + 1) * K] = ch.interpolation_matrix(knots, v)
+        w = 1 / (np.abs(f) + 0.02 * scale)
+        A_rows.append(w[:, None] * P)
+        b_rows.append(w * f)
+    A = np.vstack(A_rows + [ch.slope_penalty(knots, J) * (3e-3 / scale)])
+    b = np.concatenate(b_rows + [np.zeros(A.shape[0] - sum(len(x) for x in b_rows))])
+    res = optimize.minimize(
+        lambda z: 0.5 * np.sum((A @ z - b) ** 2), F.ravel() * 1.05,
+        jac=lambda z: A.T @ (A @ z - b), method='SLSQP',
+        constraints=[{'type': 'ineq', 'fun': lambda z: Minv @ z - lb, 'jac': lambda z: Minv}],
+        options={'maxiter': 500, 'ftol': 1e-14})
+    cost_ref = 0.5 * np.sum((A @ res.x - b) ** 2)
+    cost = 0.5 * np.sum((A @ F.ravel() - b) ** 2)
+    assert cost <= cost_ref * (1 + 1e-6) + 1e-12
+    # The optimum's forces at the data (not always its knots: flat directions) agree.
+    n = sum(len(x) for x in b_rows)
+    assert np.max(np.abs(A[:n] @ (res.x - F.ravel()) / A[:n].sum(axis=1))) < 1e-3 * scale
