@@ -288,12 +288,13 @@ def group_tests(st, tol=0.05):
     return labels
 
 
-def peak_points(st, gf, line_of, source, tol=0.05, min_strokes=2):
+def peak_points(st, gf, line_of, source, tol=0.05, min_strokes=2, per_stroke=False):
     """One point per test and direction: the median of its strokes, gas and friction off.
 
     ``line_of(index) -> file line``. Tests of fewer than ``min_strokes`` strokes (both
     directions) are dropped (a fade or a lone stroke); within a test the strokes more
-    than ``tol`` below the test's largest |v| too. ``-> Points``.
+    than ``tol`` below the test's largest |v| too. ``per_stroke``: one point per stroke
+    kept instead (for the residuals: they show the scatter too). ``-> Points``.
     """
     labels = group_tests(st, tol)
     out = []
@@ -307,6 +308,10 @@ def peak_points(st, gf, line_of, source, tol=0.05, min_strokes=2):
                 continue
             vmax = np.max(np.abs(st.v[k]))
             k = k[np.abs(st.v[k]) >= (1 - tol) * vmax]
+            if per_stroke:
+                out += [(float(st.v[i]), float(f_corr[i]), float(st.current[i]),
+                         float(st.temperature[i]), 1, line_of(st.center[i])) for i in k]
+                continue
             out.append((float(np.median(st.v[k])), float(np.median(f_corr[k])),
                         float(np.median(st.current[k])), float(np.mean(st.temperature[k])),
                         k.size, line_of(st.center[k[0]])))

@@ -67,9 +67,16 @@ def provenance(ident, files):
         'residuals': [{'current_A': _num(r['current'], 4), 'n': r['n'],
                        'rms_N': _num(r['rms_N'], 3), 'rms_percent': _num(r['rms_percent'], 3),
                        'worst_N': _num(r['worst_N'], 3),
-                       'worst_percent': _num(r['worst_percent'], 3)}
+                       'worst_percent': _num(r['worst_percent'], 3),
+                       'worst_at_m_s': _num(r['worst_at_velocity'], 4)}
                       for r in ident.residuals],
+        'residuals_note': 'every stroke against the map: fit error and scatter together',
         'valve': valve,
+        'valve_steps': [{'direction': 'up' if st.direction > 0 else 'down',
+                         'velocity_m_s': _num(st.velocity, 4),
+                         'time_constant_s': _num(st.time_constant, 4),
+                         'delay_ms': _num(1e3 * st.delay, 3),
+                         'residual_percent': _num(st.residual, 3)} for st in ident.steps],
         'quality': 'poor' if ident.poor else 'good',
         'warnings': list(ident.warnings),
     }
@@ -119,7 +126,7 @@ def plant_text(ident, map_path, base):
              'plant_node:', '  ros__parameters:', f'    base: {base}', '    damper:',
              f'      map: {os.path.abspath(map_path)}']
     if ident.valve:
-        lines += [f'      valve_time_constant: {ident.valve["time_constant_s"]:.5g}   # s',
+        lines += [f'      valve_time_constant: {_num(ident.valve["time_constant_s"])}   # s',
                   f'      command_delay: {ident.valve["command_delay_samples"]}   # samples of '
                   f'{ident.valve["plant_dt_s"]:g} s ({ident.valve["delay_ms"]:.3g} ms fitted)']
     return '\n'.join(lines) + '\n'

@@ -286,6 +286,17 @@ def _valve_summary(steps, plant_dt):
     return out
 
 
+def _corrected(pts, opts):
+    """Points with the forces corrected to the reference temperature (if asked)."""
+    if not (opts.temperature_coefficient and opts.reference_temperature is not None):
+        return pts
+    if np.any(np.isnan(pts.temperature)):
+        raise IdentificationError(f'{pts.source[0]}: column temperature: needed for the '
+                                  'temperature correction, absent')
+    scale = 1 + opts.temperature_coefficient * (pts.temperature - opts.reference_temperature)
+    return replace(pts, force=pts.force / scale)
+
+
 def identify(characteristic, gas=None, steps=(), options=None):
     """Identify a damper from DynoData (``dynofile.read_dyno_file``): ``-> Identified``.
 
@@ -310,7 +321,7 @@ def identify(characteristic, gas=None, steps=(), options=None):
         warnings.append('no slow-stroke file: gas force and friction not removed')
     if opts.friction is not None:
         gf = replace(gf, friction=float(opts.friction))
-    parts, loops = [], {}
+    parts, stroke_parts, loops = [], [], {}
     for data in characteristic:
         v = _velocity(data, opts.velocity_cutoff)
         x = _displacement(data)
@@ -320,17 +331,11 @@ def identify(characteristic, gas=None, steps=(), options=None):
         except IdentificationError as exc:
             raise IdentificationError(f'{data.source}: {exc}') from None
         parts.append(ch.peak_points(st, gf, data.line, data.source))
+        stroke_parts.append(ch.peak_points(st, gf, data.line, data.source, per_stroke=True))
         loops[data.source] = (data.time, x, v, gf.remove(data.force, x, v),
                               data.current_command, st, ch.group_tests(st))
-    pts = ch.merge_points(parts)
-    if opts.temperature_coefficient and opts.reference_temperature is not None:
-        if np.any(np.isnan(pts.temperature)):
-            raise IdentificationError(f'{pts.source[0]}: column temperature: needed for the '
-                                      'temperature correction, absent')
-        scale = 1 + opts.temperature_coefficient * (pts.temperature
-                                                    - opts.reference_temperature)
-        pts = ch.Points(pts.v, pts.force / scale, pts.current, pts.temperature,
-                        pts.n_strokes, pts.line, pts.source)
+    pts = _corrected(ch.merge_points(parts), opts)
+    strokes = _corrected(ch.merge_points(stroke_parts), opts)
     dead = pts.current <= 1e-3
     if not dead.any():
         raise IdentificationError(
@@ -376,9 +381,11 @@ def identify(characteristic, gas=None, steps=(), options=None):
         ident.evaluation_map()
     except DamperMapError as exc:  # the construction should make this impossible
         raise IdentificationError(f'the fitted map is invalid: {exc}') from None
-    model = ident.force(pts.v, pts.current)
-    groups = [(0.0, np.flatnonzero(dead))] + [(cur, np.flatnonzero(m)) for cur, m in levels]
-    residuals = _residual_rows(pts, model, groups, opts.poor_fit_percent)
+    # Residuals of every stroke against the map: the fit's error and the scatter.
+    model = ident.force(strokes.v, strokes.current)
+    groups = [(cur, np.flatnonzero(np.abs(strokes.current - cur) <= 5e-3))
+              for cur in [0.0] + [lv[0] for lv in levels]]
+    residuals = _residual_rows(strokes, model, groups, opts.poor_fit_percent)
     for r in residuals:
         if r['poor']:
             warnings.append(f'poor fit at {r["current"]:g} A: RMS residual '

@@ -194,3 +194,12 @@ def test_fit_is_monotone_and_is_the_convex_optimum(seed):
     # The optimum's forces at the data (not always its knots: flat directions) agree.
     n = sum(len(x) for x in b_rows)
     assert np.max(np.abs(A[:n] @ (res.x - F.ravel()) / A[:n].sum(axis=1))) < 1e-3 * scale
+
+
+def test_a_poor_fit_is_written_with_a_warning_and_says_so(shipped):
+    _, _, recs, _ = shipped
+    ident = _identify(recs, poor_fit_percent=0.2)  # below the 2 % noise's scatter
+    assert ident.poor and any('poor fit' in w for w in ident.warnings)
+    text = damper_file.map_text(ident, [])
+    assert 'quality: poor' in text and 'WARNING: a poor fit' in text
+    assert 'rms_percent' in text

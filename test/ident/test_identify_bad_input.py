@@ -107,3 +107,25 @@ def test_unknown_unit_and_role_are_usage_of_the_columns(campaign, tmp_path, caps
                      ['--column', 'pressure=p'])
     assert code == 1 and "unknown name roles ['pressure']" in err, err
     assert not (tmp_path / 'o.yaml').exists()
+
+
+def test_cli_writes_map_and_plant_configuration_the_plant_loads(campaign, tmp_path, capsys):
+    from sim_plant.models import load_plant
+    _, recs = campaign
+    paths = dyno.write_records(recs, tmp_path / 'dyno')
+    out, plant = tmp_path / 'qc_id.yaml', tmp_path / 'qc_id_vehicle.yaml'
+    code = identify_damper.main(['--characteristic', paths['characteristic'], '--gas',
+                                 paths['gas'], '--steps', paths['steps'], '--out', str(out),
+                                 '--plant-out', str(plant)])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert 'valve: time constant' in captured.out
+    p, _ = load_plant('quarter_car', path=plant)
+    hw = p.hardware
+    assert hw.map_file == str(out) and hw.damper_map.name == 'qc_id'
+    # Three steps and a two-row map here (the round trips test the accuracy): the values
+    # are the file's.
+    text = out.read_text()
+    assert f'time_constant_s: {hw.valve.valve_time_constant:g}' in text
+    assert f'command_delay_samples: {hw.valve.command_delay}' in text
+    assert hw.ride_height.bits == 12  # the base vehicle configuration's sensors stay

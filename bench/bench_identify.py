@@ -1,0 +1,103 @@
+"""The whole loop: a damper tested on the virtual dyno, identified, and driven on the car.
+
+For each model the virtual dyno (sim_plant.dyno: 10 ms valve, 2 ms delay, 2 % force noise,
+gas force, 20 N friction, 1 ms hysteresis lag, temperature drift) tests the shipped map of
+the vehicle configuration (config/<model>_vehicle.yaml); identify_damper's library
+identifies the map and the valve; then the shipped curve (config/curves/<model>_D.yaml)
+runs on the vehicle configuration with the true damper and with the identified one (map,
+valve time constant, delay), on the same fresh roads. Prints the map error, the valve
+figures and the comfort on both with the paired change (95 % interval over the roads,
+:func:`damper_control.tools.analysis.paired_change`). The load average is printed beside.
+
+    python bench/bench_identify.py
+    python bench/bench_identify.py --models quarter_car --seeds 3 --duration 20
+"""
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from damper_control.core.damper_map import load_map
+from damper_control.core.fileio import atomic_write_text
+from damper_control.core.paths import config_path
+from damper_control.ident import damper_file
+from damper_control.ident.dynofile import data_from_record
+from damper_control.ident.identify import identify, Options
+from damper_control.tools.analysis import paired_change
+from sim_plant import dyno
+from sim_plant.models import read_plant_params
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_reality import law_figures  # noqa: E402
+
+
+def map_error(ident, truth):
+    """Worst RMS error (% of RMS true force) over the rows, tested range, both sides."""
+    worst = 0.0
+    for cur in [0.0] + list(ident.currents):
+        e, f = [], []
+        for a, b in ident.velocity_range.values():
+            v = np.linspace(a, b, 400)
+            true = truth.force(v, np.full(v.size, cur))
+            e.append(ident.force(v, cur) - true)
+            f.append(true)
+        e, f = np.concatenate(e), np.concatenate(f)
+        worst = max(worst, 100 * float(np.sqrt(np.mean(e ** 2) / np.mean(f ** 2))))
+    return worst
+
+
+def run_model(model, seeds, duration, out, workdir):
+    """Identify the model's damper on the dyno, then compare comfort; prints a block."""
+    vehicle = str(config_path(f'{model}_vehicle.yaml'))
+    hw = read_plant_params(vehicle)['damper']
+    mp = load_map(config_path(hw['map']))
+    damper = dyno.DynoDamper(dyno.Characteristic(mp), time_constant=hw['valve_time_constant'],
+                             delay=hw['command_delay'] * 0.001)
+    recs = dyno.run_campaign(damper, dyno.Protocol(), np.random.default_rng(7))
+    ident = identify([data_from_record(recs['characteristic'])],
+                     data_from_record(recs['gas']), [data_from_record(recs['steps'])],
+                     Options(name=f'{model}_identified'))
+    path = os.path.join(workdir, f'{model}_identified.yaml')
+    damper_file.write_map(ident, [], path)
+    # The identified damper as identify_damper --plant-out writes it: map and valve on
+    # the vehicle configuration (its sensors stay).
+    plant = os.path.join(workdir, f'{model}_identified_vehicle.yaml')
+    atomic_write_text(plant, damper_file.plant_text(ident, path, vehicle))
+    curve = str(config_path('curves', f'{model}_D.yaml'))
+    out.write(f'\n{model}: map error {map_error(ident, damper.characteristic):.2f} % RMS '
+              f'(worst row), valve {1e3 * ident.valve["time_constant_s"]:.2f} ms '
+              f'(true {1e3 * damper.time_constant:g}), delay {ident.valve["delay_ms"]:.2f} ms '
+              f'-> {ident.valve["command_delay_samples"]} samples (true '
+              f'{1e3 * damper.delay:g} ms)\n')
+    true = law_figures(model, 'curve', seeds, duration, vehicle, curve)
+    idf = law_figures(model, 'curve', seeds, duration, plant, curve)
+    mean, lo, hi, _ = paired_change(idf[:, 0], true[:, 0])
+    out.write(f'shipped curve, class D, 50 km/h, {duration:g} s, roads {seeds[0]}..'
+              f'{seeds[-1]}: comfort true damper {true[:, 0].mean():.4f}, identified '
+              f'{idf[:, 0].mean():.4f}, change {mean:+.3f} % [{lo:+.3f}, {hi:+.3f}] (95 %)\n')
+    out.flush()
+    return mean, lo, hi
+
+
+def main(argv=None):
+    """Run the bench; prints the figures."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument('--models', default='quarter_car,truck')
+    p.add_argument('--seeds', type=int, default=5, help='fresh roads 201..200+N')
+    p.add_argument('--duration', type=float, default=30.0)
+    args = p.parse_args(argv)
+    seeds = list(range(201, 201 + args.seeds))
+    t0 = time.time()
+    with tempfile.TemporaryDirectory() as work:
+        for model in args.models.split(','):
+            run_model(model, seeds, args.duration, sys.stdout, work)
+    print(f'\n{time.time() - t0:.0f} s, load average {os.getloadavg()[0]:.1f} '
+          f'({os.cpu_count()} cores)')
+
+
+if __name__ == '__main__':
+    main()
