@@ -148,7 +148,7 @@ class Protocol:
 
     currents: tuple = (0.0, 0.3, 0.5, 0.7, 0.9, 1.1, 1.3, 1.6)
     peak_velocities: tuple = (0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.4,
-                              0.55, 0.75, 1.0, 1.3)
+                              0.55, 0.75, 1.0, 1.3, 1.6, 2.0)
     frequency: float = 1.5
     amplitude_range: tuple = (0.002, 0.04)
     cycles: int = 4

@@ -14,6 +14,7 @@ import numpy as np
 
 from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
+from damper_control.core import damper_map
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
 from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
@@ -243,6 +244,10 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             # What the controller made of the sensors, against the truth (m/s RMS).
             err = result.measured['v_estimate'] - result.result.v_d[0]
             info['v_estimate_rms_error'] = float(np.sqrt(np.mean(err ** 2)))
+            rng = damper_map.measured_range(result.plant.hardware.map_file)
+            if rng is not None:  # a measured map: how much of the run it only extrapolates
+                info['share_beyond_tested_range'] = damper_map.share_beyond(
+                    result.result.v_d[0], rng)
         else:
             # Simulated in parts streamed into the bag and scored part by part as the bag
             # holds them (RunMetrics, the bits of series_metrics): the memory stays flat.
@@ -320,6 +325,12 @@ def _main(argv):
     result, info = run(scn, args.out, transport=args.transport, pace=pace,
                        overwrite=args.overwrite, progress=progress,
                        tyre_load=args.record_tyre_load)
+    share = info.get('share_beyond_tested_range', 0.0)
+    if share > damper_map.BEYOND_RANGE_WARN_SHARE:
+        print(f'{PROG}: warning: {100 * share:.1f} % of the samples are beyond the velocities '
+              'the damper map was measured at (more than '
+              f'{100 * damper_map.BEYOND_RANGE_WARN_SHARE:g} %): there it extrapolates its '
+              'last slope', file=sys.stderr)
     if args.json:
         print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
     else:

@@ -615,3 +615,32 @@ class ValveCommand:
             for i in failsafe:
                 out[i] = self.failsafe_current
         return out
+
+
+# ------------------------------------------------------------ a measured map's range
+
+# A run whose share of samples beyond a measured map's tested velocities exceeds this
+# warns: there the map only extrapolates its last slope.
+BEYOND_RANGE_WARN_SHARE = 0.05
+
+
+def measured_range(path):
+    """Return a measured map file's tested velocities ``(v_lo < 0, v_hi > 0)`` m/s, or None.
+
+    From ``provenance.velocity_range`` (``{compression: [a, b], rebound: [c, d]}``, written
+    by identify_damper): ``(a, d)``. None for a map without it (the shipped formula maps).
+    """
+    try:
+        with open(os.fspath(path), encoding='utf-8') as fh:
+            doc = yaml.safe_load(fh)
+        rng = doc['damper_map']['provenance']['velocity_range']
+        lo, hi = float(rng['compression'][0]), float(rng['rebound'][1])
+    except (OSError, yaml.YAMLError, KeyError, TypeError, IndexError, ValueError):
+        return None
+    return (lo, hi) if lo < 0 < hi else None
+
+
+def share_beyond(v, rng):
+    """Return the share of samples ``v (...)`` outside ``rng = (v_lo, v_hi)``, all dampers."""
+    v = np.asarray(v, dtype=np.float64)
+    return float(np.mean((v < rng[0]) | (v > rng[1]))) if v.size else 0.0

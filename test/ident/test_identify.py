@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from damper_control.core.damper_map import DamperMap, load_map
+from damper_control.core.damper_map import DamperMap, load_map, measured_range, share_beyond
 from damper_control.core.paths import config_path
 from damper_control.ident import characteristic as ch
 from damper_control.ident import damper_file
@@ -62,10 +62,10 @@ def test_round_trip_map_within_2_percent_of_the_true_forces(shipped):
     err = _map_error(ident, d.characteristic)
     assert max(err.values()) < 2.0, err
     assert ident.sign == 1
-    # The tested range is the ladder's (0.01 .. 1.3 m/s), both sides.
+    # The tested range is the ladder's (0.01 .. 2 m/s), both sides.
     assert ident.velocity_range['rebound'][0] == pytest.approx(0.01, rel=0.02)
-    assert ident.velocity_range['rebound'][1] == pytest.approx(1.3, rel=0.02)
-    assert ident.velocity_range['compression'][0] == pytest.approx(-1.3, rel=0.02)
+    assert ident.velocity_range['rebound'][1] == pytest.approx(2.0, rel=0.02)
+    assert ident.velocity_range['compression'][0] == pytest.approx(-2.0, rel=0.02)
 
 
 def test_round_trip_valve_and_hysteresis(shipped):
@@ -96,6 +96,12 @@ def test_written_file_is_a_valid_measured_map(shipped, tmp_path):
     damper_file.write_map(ident, files, out)
     mp = load_map(out)
     assert np.array_equal(mp.currents, d.characteristic.currents)
+    # The run-time check of the tested range reads it back from the file.
+    lo, hi = measured_range(out)
+    assert (lo, hi) == pytest.approx((ident.velocity_range['compression'][0],
+                                      ident.velocity_range['rebound'][1]), abs=1e-3)
+    assert share_beyond(np.array([[lo - 0.1, 0.0], [hi - 0.1, hi + 0.1]]), (lo, hi)) == 0.5
+    assert measured_range(config_path('dampers', f'{name}.yaml')) is None  # not measured
     text = out.read_text()
     assert 'measured: true' in text and 'quality: good' in text
     assert damper_file.file_hash(files[0][1]) in text
