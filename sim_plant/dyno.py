@@ -13,7 +13,8 @@ For the tests of ``identify_damper`` and for planning a test campaign. The dampe
   compressibility), so that a loop at speed has a width of about ``2 lag dF/dt`` at v = 0;
 - the valve: the command waits ``delay`` (s), the coil current follows through a second
   order (``coil_frequency`` Hz, ``coil_damping``; inf: none), the hydraulic current (the one
-  the force is made of) through a first-order lag ``time_constant`` (s);
+  the force is made of) through a first-order lag ``time_constant`` (s; falling:
+  ``time_constant_down``, if given);
 - the oil temperature: from ``temperature0`` rising ``heating`` K/s; forces scale by
   ``1 + temperature_coefficient (T - temperature_ref)``;
 - sensor noise: force ``force_noise`` times the test's peak force (white, per sample),
@@ -38,6 +39,7 @@ from scipy import signal
 
 from damper_control.core import damper_map as dmap
 from damper_control.core.fileio import atomic_write_text
+from damper_control.core.jit import njit
 
 # The columns of a dyno file in the tool's default format, with their units.
 COLUMNS = (('time', 's'), ('displacement', 'm'), ('force', 'N'),
@@ -114,6 +116,7 @@ class DynoDamper:
     coil_frequency: float = math.inf   # Hz, coil current's natural frequency (inf: none)
     coil_damping: float = 0.7          # coil current's damping ratio
     time_constant: float = 0.010       # s, coil current to hydraulic current
+    time_constant_down: object = None  # s, the same when the current falls (None: equal)
     temperature0: float = 40.0         # degC at the start of the campaign
     heating: float = 0.002             # K/s during the campaign
     temperature_ref: float = 40.0      # degC where the characteristic holds exactly
@@ -219,6 +222,17 @@ def _triangle(speed, amplitude, n_strokes, fs):
     return x, v
 
 
+@njit
+def _two_way_lag(u, a_up, a_down):
+    """First-order lag with one factor rising and another falling: ``(n,) -> (n,)``."""
+    y = np.empty_like(u)
+    y[0] = u[0]
+    for k in range(1, u.shape[0]):
+        a = a_up if u[k] > y[k - 1] else a_down
+        y[k] = y[k - 1] + a * (u[k] - y[k - 1])
+    return y
+
+
 def _valve(cmd, damper, fs):
     """Coil and hydraulic current (A) for the command ``(n,)``: ``-> (coil, hydraulic)``."""
     n_d = int(round(damper.delay * fs * 10))  # a 10x finer grid for the delay and lags
@@ -233,7 +247,12 @@ def _valve(cmd, damper, fs):
                                      dt, method='zoh')
         zi = signal.lfiltic(sys_c[0].ravel(), sys_c[1], [fine[0]] * 2, [fine[0]] * 2)
         coil = signal.lfilter(sys_c[0].ravel(), sys_c[1], delayed, zi=zi)[0]
-    if damper.time_constant > 0:
+    down = damper.time_constant if damper.time_constant_down is None \
+        else damper.time_constant_down
+    if down != damper.time_constant:
+        hyd = _two_way_lag(coil, dmap.lag_factor(damper.time_constant, dt),
+                           dmap.lag_factor(down, dt))
+    elif damper.time_constant > 0:
         a = dmap.lag_factor(damper.time_constant, dt)
         hyd = signal.lfilter([a], [1.0, a - 1.0], coil, zi=[(1 - a) * coil[0]])[0]
     else:
@@ -302,17 +321,16 @@ def step_test(damper, proto, rng, t0=0.0):
     lo, hi = proto.step_currents
     parts = []
     for s in proto.step_velocities:
-        x, v = _triangle(s, proto.step_amplitude, 4, fs)
-        # The current toggles where x crosses 0 in the middle of each full stroke.
-        cross = np.flatnonzero(np.diff(np.sign(x)) != 0)
+        x, v = _triangle(s, proto.step_amplitude, 9, fs)
+        # The current steps where x crosses 0 in the middle of a full stroke: up, down,
+        # hold, up, down, hold, ... so that steps up and down each come in both directions.
+        cross = np.flatnonzero(np.diff(np.sign(x)) != 0)[1:]
         cmd = np.full(x.size, float(lo))
         level = lo
-        last = 0
-        for k in cross[1:]:
-            cmd[last:k + 1] = level
-            level = hi if level == lo else lo
-            last = k + 1
-        cmd[last:] = level
+        for n, k in enumerate(cross):
+            if n % 3 != 2:
+                level = hi if level == lo else lo
+            cmd[k + 1:] = level
         parts.append((x, v, cmd))
     return _measure(damper, 'steps', parts, t0, fs, rng)
 
@@ -338,7 +356,8 @@ def record_csv(rec):
     cols.append(rec.temperature)
     names.append('temperature')
     buf = io.StringIO()
-    np.savetxt(buf, np.column_stack(cols), delimiter=',', fmt='%.7g',
+    fmt = ['%.6f'] + ['%.7g'] * (len(cols) - 1)  # time to the microsecond at any length
+    np.savetxt(buf, np.column_stack(cols), delimiter=',', fmt=fmt,
                header=','.join(names), comments='')
     return buf.getvalue()
 

@@ -41,6 +41,7 @@ class Options:
     plant_dt (s): the plant's sample time, for the delay in samples. friction (N): the
     seal's Coulomb friction if known from a seal test (None: from the slow strokes; an MR
     damper's yield at 0 A cannot be told from friction by forces alone: declare it).
+    temperature_spread (K): a wider span of the tests' temperatures warns.
     """
 
     name: str = 'identified'
@@ -58,6 +59,7 @@ class Options:
     reference_temperature: object = None
     plant_dt: float = 0.001
     friction: object = None
+    temperature_spread: float = 5.0
 
     def __post_init__(self):
         if self.current_sign not in ('auto', 'stiffening', 'softening'):
@@ -96,6 +98,7 @@ class Identified:
     velocity_range: dict
     warnings: tuple = ()
     loops: dict = field(default_factory=dict, repr=False)
+    strokes: object = field(default=None, repr=False)  # ch.Points, one per stroke
 
     def evaluation_map(self):
         """Return a :class:`DamperMap` that evaluates this damper.
@@ -275,6 +278,7 @@ def _valve_summary(steps, plant_dt):
                       ('down', [s for s in steps if s.direction < 0])):
         if sel:
             out[f'time_constant_{name}_s'] = float(np.median([s.time_constant for s in sel]))
+            out[f'delay_{name}_ms'] = 1e3 * float(np.median([s.delay for s in sel]))
     coil = [s for s in steps if not math.isnan(s.coil_frequency)]
     if coil:
         out['coil'] = {'delay_ms': 1e3 * float(np.median([s.coil_delay for s in coil])),
@@ -412,8 +416,12 @@ def identify(characteristic, gas=None, steps=(), options=None):
     elif not temps.size:
         warnings.append('no temperature channel: the temperature the map holds at is '
                         'unknown')
+    if temps.size and np.ptp(temps) > opts.temperature_spread:
+        warnings.append(f'the oil temperature spans {np.ptp(temps):.1f} K over the tests '
+                        f'(more than {opts.temperature_spread:g} K): condition the damper, or '
+                        'correct with --temperature-coefficient')
     return Identified(
         opts.name, vel, currents, forces, dead_row, sign, v_ref, pts, gf, residuals, hyst,
         tuple(step_fits), _valve_summary(step_fits, opts.plant_dt), temperature,
         {'compression': [-range_c[1], -range_c[0]], 'rebound': list(range_r)},
-        tuple(warnings), loops)
+        tuple(warnings), loops, strokes)

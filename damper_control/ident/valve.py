@@ -16,7 +16,7 @@ The command's sample k holds from t_k on (zero-order hold). Steps up and down an
 velocity are reported apart; the plant's values are the medians.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import math
 
 import numpy as np
@@ -44,6 +44,7 @@ class StepFit:
     coil_frequency: float = math.nan
     coil_damping: float = math.nan
     coil_overshoot: float = math.nan
+    window: tuple = field(default=(), repr=False, compare=False)  # (t - t_s, force, model)
 
 
 def fopdt(t, t_s, i0, i1, delay, tau):
@@ -118,6 +119,7 @@ def fit_steps(t, v, force, cmd, force_of, hysteresis_lag, measured=None, before=
                                          x_scale=[1e-3, 1e-2])
             if best is None or sol.cost < best.cost:
                 best = sol
+        model = best.fun + ff
         df = abs(force_of(vm, np.array([i1]))[0] - force_of(vm, np.array([i0]))[0])
         res = 100 * float(np.sqrt(np.mean(best.fun ** 2))) / max(df, 1e-9)
         extra = {}
@@ -132,7 +134,7 @@ def fit_steps(t, v, force, cmd, force_of, hysteresis_lag, measured=None, before=
                          coil_overshoot=100 * math.exp(-math.pi * z / math.sqrt(1 - z * z))
                          if z < 0.999 else 0.0)
         out.append(StepFit(t_s, 1 if i1 > i0 else -1, vm, float(best.x[0]), float(best.x[1]),
-                           res, **extra))
+                           res, **extra, window=(tt - t_s, ff, model)))
     return out
 
 

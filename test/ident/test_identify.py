@@ -209,3 +209,14 @@ def test_a_poor_fit_is_written_with_a_warning_and_says_so(shipped):
     text = damper_file.map_text(ident, [])
     assert 'quality: poor' in text and 'WARNING: a poor fit' in text
     assert 'rms_percent' in text
+
+
+def test_steps_up_and_down_differ_and_are_told_apart():
+    d, recs = _campaign('quarter_car_cdc', time_constant=0.008, time_constant_down=0.016)
+    ident = _identify(recs)
+    v = ident.valve
+    assert v['time_constant_up_s'] == pytest.approx(0.008, rel=0.10)
+    assert v['time_constant_down_s'] == pytest.approx(0.016, rel=0.10)
+    # Each kind of step at both stroke directions (the protocol's up, down, hold pattern).
+    for sgn in (1, -1):
+        assert {np.sign(s.velocity) for s in ident.steps if s.direction == sgn} == {1, -1}

@@ -129,3 +129,14 @@ def test_cli_writes_map_and_plant_configuration_the_plant_loads(campaign, tmp_pa
     assert f'time_constant_s: {hw.valve.valve_time_constant:g}' in text
     assert f'command_delay_samples: {hw.valve.command_delay}' in text
     assert hw.ride_height.bits == 12  # the base vehicle configuration's sensors stay
+
+
+def test_the_column_template_of_the_docs_reads(tmp_path):
+    from pathlib import Path
+    from damper_control.ident.dynofile import spec_from_yaml
+    doc = (Path(__file__).resolve().parents[2] / 'docs' / 'damper.md').read_text()
+    block = doc.split('```yaml\ncolumns:', 1)[1].split('```', 1)[0]
+    (tmp_path / 'cols.yaml').write_text('columns:' + block)
+    spec = spec_from_yaml(tmp_path / 'cols.yaml')
+    assert spec.column('force') == 'Load' and spec.unit('force') == 'kN'
+    assert spec.unit('time') == 'ms' and spec.motion == 'displacement'
