@@ -140,3 +140,15 @@ def test_the_column_template_of_the_docs_reads(tmp_path):
     spec = spec_from_yaml(tmp_path / 'cols.yaml')
     assert spec.column('force') == 'Load' and spec.unit('force') == 'kN'
     assert spec.unit('time') == 'ms' and spec.motion == 'displacement'
+
+
+def test_a_velocity_channel_in_place_of_displacement(campaign, tmp_path, capsys):
+    _, recs = campaign
+
+    def as_velocity(rec):  # the same file with the velocity in the motion column
+        text = dyno.record_csv(dyno.DynoRecord(**dict(rec.__dict__, displacement=rec.velocity)))
+        return text.replace('displacement', 'vel', 1)
+    code, err = _run(tmp_path, capsys, as_velocity(recs['characteristic']),
+                     as_velocity(recs['gas']), ['--velocity-channel', '--column', 'velocity=vel'])
+    assert code == 0, err
+    assert load_map(tmp_path / 'o.yaml').currents.tolist() == [0.3, 1.6]
