@@ -14,6 +14,7 @@ import pytest
 from scipy import optimize
 
 from damper_control.core.damper_map import DamperMap, load_map, measured_range, share_beyond
+from damper_control.core.guard import build_valve
 from damper_control.core.paths import config_path
 from damper_control.ident import characteristic as ch
 from damper_control.ident import damper_file
@@ -102,6 +103,14 @@ def test_written_file_is_a_valid_measured_map(shipped, tmp_path):
                                       ident.velocity_range['rebound'][1]), abs=1e-3)
     assert share_beyond(np.array([[lo - 0.1, 0.0], [hi - 0.1, hi + 0.1]]), (lo, hi)) == 0.5
     assert measured_range(config_path('dampers', f'{name}.yaml')) is None  # not measured
+    # The controller's valve takes it (damper_map parameter), and its inverse exists:
+    # inside the achievable range the current found gives exactly the demanded force.
+    valve = build_valve({'damper_map': str(out), 'failsafe_current': 1.1})
+    v = np.array([-0.8, -0.2, -0.06, 0.06, 0.3, 1.0])
+    lo, hi = mp.coefficient_range(v)
+    c = lo + 0.37 * (hi - lo)
+    cur = valve.currents(v, c, np.empty(v.size))
+    assert np.allclose(mp.force(v, cur), c * v, rtol=1e-9)
     text = out.read_text()
     assert 'measured: true' in text and 'quality: good' in text
     assert damper_file.file_hash(files[0][1]) in text
