@@ -50,7 +50,13 @@ def build_parser():
                    default='auto')
     p.add_argument('--friction', type=float, metavar='N',
                    help='seal friction from a seal test (default: from the slow strokes)')
-    p.add_argument('--reference-velocity', type=float, default=0.052, metavar='M_S')
+    p.add_argument('--reference-velocity', type=float, default=0.052, metavar='M_S',
+                   help="the inverse's reference velocity (default 0.052 m/s)")
+    p.add_argument('--knots', metavar='V,V,...',
+                   help='the velocity grid (|v|, m/s; default: dense at 0.01-0.1 m/s)')
+    p.add_argument('--poor-fit-percent', type=float, default=3.0, metavar='PCT',
+                   help='RMS residual of a row above which the fit is poor (written, '
+                   'warned; default 3)')
     p.add_argument('--temperature-coefficient', type=float, default=0.0, metavar='PER_K')
     p.add_argument('--reference-temperature', type=float, metavar='DEGC')
     p.add_argument('--plant-out', metavar='YAML', help='also write a plant configuration')
@@ -93,7 +99,18 @@ def _main(argv):
     spec = dynofile.ColumnSpec(names, units,
                                'velocity' if args.velocity_channel else spec.motion)
     name = args.name or args.out.rsplit('/', 1)[-1].rsplit('.', 1)[0]
+    knots = Options.knots
+    if args.knots:
+        try:
+            knots = tuple(sorted(float(k) for k in args.knots.split(',')))
+        except ValueError:
+            raise errors.UsageError(f'--knots {args.knots!r}: expected numbers, e.g. '
+                                    '0.01,0.05,0.1,0.3,1') from None
+        if len(knots) < 2 or knots[0] <= 0:
+            raise errors.UsageError(f'--knots {args.knots!r}: expected two or more '
+                                    'velocities > 0')
     opts = Options(name=name, current_sign=args.current_sign, v_ref=args.reference_velocity,
+                   knots=knots, poor_fit_percent=args.poor_fit_percent,
                    temperature_coefficient=args.temperature_coefficient,
                    reference_temperature=args.reference_temperature, friction=args.friction)
     files = [('characteristic', f) for f in args.characteristic]

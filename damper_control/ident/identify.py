@@ -65,7 +65,8 @@ class Options:
         if self.current_sign not in ('auto', 'stiffening', 'softening'):
             raise ValueError(f'current_sign: expected auto, stiffening or softening, got '
                              f'{self.current_sign!r}')
-        for key in ('min_slope', 'eps', 'v_ref', 'velocity_cutoff', 'plant_dt'):
+        for key in ('min_slope', 'eps', 'v_ref', 'velocity_cutoff', 'plant_dt',
+                    'poor_fit_percent'):
             val = getattr(self, key)
             if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
                 raise ValueError(f'{key}: expected a finite value > 0, got {val!r}')
@@ -209,7 +210,7 @@ def _check_monotone(pts, rows, levels_order, tol):
             if f[a] < (1 - tol) * np.max(f[:a]):
                 b = int(np.argmax(f[:a]))
                 raise IdentificationError(
-                    f'{_where(pts, k[a])}: force {np.sign(pts.v[k[a]]) * f[a]:.4g} N at '
+                    f'{_where(pts, k[a])}: |force| {f[a]:.4g} N at '
                     f'{pts.v[k[a]]:.4g} m/s, {cur:g} A is below {f[b]:.4g} N at '
                     f'{pts.v[k[b]]:.4g} m/s ({_where(pts, k[b])}): the data would force a '
                     'map that is not increasing in velocity')

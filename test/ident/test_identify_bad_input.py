@@ -152,3 +152,14 @@ def test_a_velocity_channel_in_place_of_displacement(campaign, tmp_path, capsys)
                      as_velocity(recs['gas']), ['--velocity-channel', '--column', 'velocity=vel'])
     assert code == 0, err
     assert load_map(tmp_path / 'o.yaml').currents.tolist() == [0.3, 1.6]
+
+
+def test_a_poor_fit_is_written_warned_and_marked(campaign, tmp_path, capsys):
+    _, recs = campaign
+    code, err = _run(tmp_path, capsys, dyno.record_csv(recs['characteristic']),
+                     dyno.record_csv(recs['gas']), ['--poor-fit-percent', '0.1'])
+    assert code == 0, err
+    assert 'warning: poor fit at' in err
+    text = (tmp_path / 'o.yaml').read_text()
+    assert 'quality: poor' in text and 'WARNING' in text.splitlines()[1]
+    load_map(tmp_path / 'o.yaml')  # still a valid map
