@@ -229,3 +229,49 @@ def test_steps_up_and_down_differ_and_are_told_apart():
     # Each kind of step at both stroke directions (the protocol's up, down, hold pattern).
     for sgn in (1, -1):
         assert {np.sign(s.velocity) for s in ident.steps if s.direction == sgn} == {1, -1}
+
+
+def _random_digressive_map(rng):
+    """Return a random digressive valve (the shipped maps' formula, random constants)."""
+    vel = np.array([-1.5, -1.0, -0.5, -0.3, -0.15, -0.08, -0.04, -0.02, 0.0, 0.02, 0.04, 0.08,
+                    0.15, 0.3, 0.5, 1.0, 1.5])
+    cur = np.array([0.3, 0.7, 1.1, 1.6])
+    r, p = rng.uniform(0.2, 0.6), rng.uniform(1.0, 2.0)
+    v_k = np.where(vel > 0, rng.uniform(0.08, 0.3), rng.uniform(0.05, 0.25))
+    c_lo, c_hi = rng.uniform(300, 800), rng.uniform(1500, 3500)
+
+    def row(c0):
+        return c0 * ((1 - r) * v_k * np.tanh(vel / v_k) + r * vel)
+    u = (cur - cur[0]) / (cur[-1] - cur[0])
+    forces = np.array([row(c_lo + (c_hi - c_lo) * x ** p) for x in u])
+    return DamperMap('random', vel, cur, forces, row(rng.uniform(c_lo, c_hi)), 0.04)
+
+
+@pytest.mark.parametrize('seed', [11, 12, 13])
+def test_round_trip_of_random_maps(seed):
+    rng = np.random.default_rng(seed)
+    mp = _random_digressive_map(rng)
+    d = dyno.DynoDamper(dyno.Characteristic(mp), time_constant=rng.uniform(0.005, 0.02),
+                        delay=rng.uniform(0.001, 0.004))
+    proto = dyno.Protocol(currents=(0.0, 0.3, 0.7, 1.1, 1.6), cycles=3,
+                          peak_velocities=(0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2,
+                                           0.3, 0.5, 0.8, 1.2))
+    recs = dyno.run_campaign(d, proto, rng)
+    ident = _identify(recs)
+    err = _map_error(ident, d.characteristic)
+    assert max(err.values()) < 2.0, err
+    assert ident.valve['time_constant_s'] == pytest.approx(d.time_constant, rel=0.10)
+    assert abs(ident.valve['delay_ms'] - 1e3 * d.delay) < 1.0
+
+
+def test_temperature_correction_to_a_reference():
+    # A campaign that heats the oil by ~8 K at -0.5 %/K: uncorrected, the map is the mean
+    # temperature's; corrected with the known coefficient, the reference temperature's.
+    d, recs = _campaign('quarter_car_cdc', heating=0.02, temperature_coefficient=-0.005)
+    plain = _identify(recs)
+    fixed = _identify(recs, temperature_coefficient=-0.005, reference_temperature=40.0)
+    assert any('condition the damper' in w for w in plain.warnings)
+    assert fixed.temperature['corrected_to_degC'] == 40.0
+    err_plain = max(_map_error(plain, d.characteristic).values())
+    err_fixed = max(_map_error(fixed, d.characteristic).values())
+    assert err_fixed < 2.0 < err_plain
