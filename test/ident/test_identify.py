@@ -14,7 +14,7 @@ import pytest
 from scipy import optimize
 
 from damper_control.core.damper_map import DamperMap, load_map, measured_range, share_beyond
-from damper_control.core.guard import build_valve
+from damper_control.core.control_params import build_valve
 from damper_control.core.paths import config_path
 from damper_control.ident import characteristic as ch
 from damper_control.ident import damper_file
