@@ -287,7 +287,11 @@ def _valve_summary(steps, plant_dt):
                                                                 for s in coil])),
                        'damping_ratio': float(np.median([s.coil_damping for s in coil])),
                        'overshoot_percent': float(np.median([s.coil_overshoot
-                                                             for s in coil]))}
+                                                             for s in coil])),
+                       'hydraulic_delay_ms': 1e3 * float(np.median([s.hydraulic_delay
+                                                                    for s in coil])),
+                       'hydraulic_time_constant_s': float(np.median(
+                           [s.hydraulic_time_constant for s in coil]))}
     return out
 
 

@@ -10,7 +10,8 @@ Each step of the commanded current at constant velocity is fitted apart:
   lag); the force's offset and scale are fitted linearly inside (map and temperature
   errors do not bias the dynamics);
 - with a measured current: command to coil current as a delay and a second order (natural
-  frequency, damping, the overshoot it gives), apart from the hydraulic part.
+  frequency, damping, the overshoot it gives), and apart from it the hydraulic part, the
+  measured current to the force as a delay and a first-order lag.
 
 The command's sample k holds from t_k on (zero-order hold). Steps up and down and at each
 velocity are reported apart; the plant's values are the medians.
@@ -31,7 +32,8 @@ class StepFit:
 
     time (s), direction (+1 up, -1 down), velocity (m/s), the fitted delay (s), time
     constant (s), RMS residual (% of the force step) and, with a measured current, the
-    coil's delay (s), natural frequency (Hz), damping ratio and overshoot (%).
+    coil's delay (s), natural frequency (Hz), damping ratio and overshoot (%), and the
+    hydraulic part apart: measured current to force, its delay (s) and time constant (s).
     """
 
     time: float
@@ -44,6 +46,8 @@ class StepFit:
     coil_frequency: float = math.nan
     coil_damping: float = math.nan
     coil_overshoot: float = math.nan
+    hydraulic_delay: float = math.nan
+    hydraulic_time_constant: float = math.nan
     window: tuple = field(default=(), repr=False, compare=False)  # (t - t_s, force, model)
 
 
@@ -133,6 +137,12 @@ def fit_steps(t, v, force, cmd, force_of, hysteresis_lag, measured=None, before=
                          coil_damping=float(z),
                          coil_overshoot=100 * math.exp(-math.pi * z / math.sqrt(1 - z * z))
                          if z < 0.999 else 0.0)
+            # The hydraulic part apart: measured coil current -> force (a delay and a lag).
+            hyd = optimize.least_squares(
+                lambda p: _linear_fit(lag(force_of(vm, lag(np.interp(tt - p[0], tt, mw), p[1],
+                                                           fs)), hysteresis_lag, fs), ff),
+                x0=[0.0005, 0.01], bounds=([0, 1e-4], [0.05, 0.2]), x_scale=[1e-3, 1e-2])
+            extra.update(hydraulic_delay=float(hyd.x[0]), hydraulic_time_constant=float(hyd.x[1]))
         out.append(StepFit(t_s, 1 if i1 > i0 else -1, vm, float(best.x[0]), float(best.x[1]),
                            res, **extra, window=(tt - t_s, ff, model)))
     return out

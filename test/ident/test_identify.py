@@ -143,6 +143,9 @@ def test_coil_overshoot_from_the_measured_current():
     assert coil['overshoot_percent'] == pytest.approx(expected, abs=2.0)
     assert coil['natural_frequency_hz'] == pytest.approx(60.0, rel=0.05)
     assert abs(coil['delay_ms'] - 1e3 * d.delay) < 0.5
+    # The hydraulic part apart: the 10 ms lag after the coil, no delay of its own.
+    assert coil['hydraulic_time_constant_s'] == pytest.approx(d.time_constant, rel=0.10)
+    assert coil['hydraulic_delay_ms'] < 0.5
 
 
 def test_zero_phase_velocity_does_not_shift_a_loop():
