@@ -10,6 +10,7 @@ plan). Exit codes: 0 written (warnings on stderr), 1 bad input (nothing written)
 
 import argparse
 import json
+import os
 import sys
 
 import numpy as np
@@ -93,6 +94,10 @@ def _main(argv):
         raise errors.UsageError('need --characteristic CSV... and --out YAML (or --dyno)')
     if args.plant_out and args.plant_out == args.out:
         raise errors.UsageError('--plant-out must differ from --out')
+    for opt, path in (('--out', args.out), ('--plant-out', args.plant_out)):
+        if path and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
+            raise errors.UsageError(f'{opt} {path}: no such directory (checked before any '
+                                    'work)')
     spec = dynofile.spec_from_yaml(args.columns) if args.columns else dynofile.ColumnSpec()
     names = dict(spec.names, **_pairs(args.column, 'column'))
     units = dict(spec.units, **_pairs(args.unit, 'unit'))

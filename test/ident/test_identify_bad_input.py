@@ -163,3 +163,11 @@ def test_a_poor_fit_is_written_warned_and_marked(campaign, tmp_path, capsys):
     text = (tmp_path / 'o.yaml').read_text()
     assert 'quality: poor' in text and 'WARNING' in text.splitlines()[1]
     load_map(tmp_path / 'o.yaml')  # still a valid map
+
+
+def test_out_in_a_missing_directory_is_usage_before_any_work(campaign, tmp_path, capsys):
+    _, recs = campaign
+    (tmp_path / 'char.csv').write_text(dyno.record_csv(recs['characteristic']))
+    code = identify_damper.main(['--characteristic', str(tmp_path / 'char.csv'), '--out',
+                                 str(tmp_path / 'no' / 'o.yaml')])
+    assert code == 2 and 'no such directory' in capsys.readouterr().err
