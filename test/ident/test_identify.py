@@ -278,3 +278,38 @@ def test_temperature_correction_to_a_reference():
     err_plain = max(_map_error(plain, d.characteristic).values())
     err_fixed = max(_map_error(fixed, d.characteristic).values())
     assert err_fixed < 2.0 < err_plain
+
+
+def _comfort(model, plant_config, seed, duration=20.0):
+    """Return the shipped D curve's comfort (the optimizer's figure) on a configuration."""
+    from damper_control.core import metrics
+    from damper_control.optim.objective import DISCARD_S_BY_MODEL, has_rotation
+    from damper_control.tools.scenario import (build_road, load_scenario_plant, reference_for,
+                                               Scenario, strategy_law)
+    from sim_plant.hardware import simulate_batch_hw
+    plant, scn = load_scenario_plant(Scenario(
+        model=model, strategy='curve', curve=str(config_path('curves', f'{model}_D.yaml')),
+        duration=duration, seed=seed, plant_config=str(plant_config)))
+    law, params, _ = strategy_law(scn, plant)
+    res = simulate_batch_hw(plant, scn.dt, build_road(scn, plant), law, params[None],
+                            seed=seed, c_ref=reference_for(plant, law, params))[0]
+    drop = DISCARD_S_BY_MODEL[model]
+    if has_rotation(plant):  # the truck: the cabin's overall VTV
+        b = res.body_accel[0]
+        return metrics.body_vtv(b[:, 0], b[:, 1], b[:, 2], 1.0 / scn.dt, drop)[0]
+    return metrics.weighted_rms(res.sprung_accel[0], 1.0 / scn.dt, 'Wk', drop)
+
+
+def test_the_shipped_curve_rides_the_identified_damper_as_the_true_one(shipped, tmp_path):
+    """The whole loop: identified map and valve into --plant-config, comfort within 0.3 %."""
+    name, _, _, ident = shipped
+    model = 'quarter_car' if name.startswith('quarter_car') else 'truck'
+    out = tmp_path / 'id.yaml'
+    damper_file.write_map(ident, [], out)
+    plant = tmp_path / 'id_vehicle.yaml'
+    plant.write_text(damper_file.plant_text(ident, out, f'{model}_vehicle.yaml'))
+    true_cfg = config_path(f'{model}_vehicle.yaml')
+    for seed in (301, 302):
+        a = _comfort(model, true_cfg, seed)
+        b = _comfort(model, plant, seed)
+        assert abs(b / a - 1) < 0.003, (seed, a, b)
