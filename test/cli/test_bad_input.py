@@ -211,6 +211,7 @@ def test_curve_file_of_another_node_name_goes_to_the_dds_controller(tmp_path):
     assert curve == str(path)
 
 
+@pytest.mark.slow
 def test_curve_file_of_another_node_name_runs_the_same_on_both_transports(tmp_path):
     # Item 2 end to end: the commands over DDS are the inproc ones of the file's curve (and
     # not those of the default class D curve).
@@ -366,6 +367,7 @@ def test_demo_checks_its_out_place_first(tmp_path, capsys, monkeypatch):
         assert '--out' in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_sigterm_to_a_ros_run_finalizes_the_bag(tmp_path):
     # Signals: SIGTERM to run_scenario --transport ros stops the nodes the way Ctrl-C does,
     # and the recorder finalizes the bag up to that point.

@@ -193,6 +193,7 @@ def _try(capsys, data, main, valid, wild, default_out=False):
 
 @SETTINGS
 @given(data=st.data())
+@pytest.mark.slow
 def test_run_scenario_any_arguments(capsys, data):
     _try(capsys, data, run_scenario.main, RS_VALID, RS_WILD)
 
@@ -236,6 +237,7 @@ OC_WILD = {
 
 @SETTINGS
 @given(data=st.data())
+@pytest.mark.slow
 def test_optimize_curve_any_arguments(capsys, data):
     rc, err, changed = _try(capsys, data, optimize_curve.main, OC_VALID, OC_WILD)
     if rc == 0:
@@ -262,6 +264,7 @@ DEMO_WILD = {
 
 @settings(SETTINGS, max_examples=10)
 @given(data=st.data())
+@pytest.mark.slow
 def test_demo_any_arguments(capsys, data):
     _try(capsys, data, demo.main, DEMO_VALID, DEMO_WILD, default_out=True)
 

@@ -186,6 +186,7 @@ def test_binding_travel_constraint(tmp_path, capsys):
     assert not (tmp_path / 'k.partial.yaml').exists()
 
 
+@pytest.mark.slow
 def test_travel_margin_from_the_spread_on_fresh_roads(tmp_path, capsys):
     from scipy import stats
     from sim_plant.simulate import simulate_batch
@@ -343,6 +344,7 @@ def _signal_a_run(argv, sig, ready_lines):
 
 
 @pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+@pytest.mark.slow
 def test_sigint_to_a_running_process(tmp_path, sig, expected):
     # A real Ctrl-C: SIGINT to a running optimize_curve; SIGTERM (what timeout, systemd and
     # job schedulers send) saves the partial file the same way (issue 14).
@@ -437,6 +439,7 @@ def test_speeds_bad_arguments_fail_before_any_work(tmp_path, capsys):
         assert not (tmp_path / 's.yaml').exists()
 
 
+@pytest.mark.slow
 def test_plant_config_optimizes_on_the_vehicle_configuration(tmp_path, capsys):
     # The cost of the curve written is the vehicle configuration's (the model comes from the
     # file), not the ideal damper's; the provenance names the configuration and overrides.

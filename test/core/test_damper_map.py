@@ -107,6 +107,7 @@ def test_inverse_clamps_unreachable_demands(name):
        v=st.floats(allow_nan=True, allow_infinity=True, width=64),
        f=st.floats(allow_nan=True, allow_infinity=True, width=64))
 @example(c=1109.0, v=1.6212961173000688e305, f=0.0)  # c v overflows: was NaN
+@pytest.mark.slow
 def test_currents_never_leave_the_range(c, v, f):
     for name in SHIPPED:
         mp = _load(name)

@@ -451,6 +451,7 @@ _EVENT = hs.one_of(
 @given(events=hs.lists(_EVENT, min_size=1, max_size=25),
        mode=hs.sampled_from(['curve', 'passive', 'skyhook']),
        seed=hs.integers(0, 2 ** 32 - 1), sub=hs.sampled_from([0.0, 0.003]))
+@pytest.mark.slow
 def test_commands_never_leave_the_limits_in_any_stage(events, mode, seed, sub):
     rng = np.random.default_rng(seed)
     r = Run(mode=mode, substitute_time=sub, passive_c=700.0)

@@ -415,6 +415,7 @@ def test_jerk_stream_of_a_parabola_is_its_derivative_everywhere():
 
 
 @pytest.mark.parametrize('sizes', CUTS)
+@pytest.mark.slow
 def test_summary_and_command_figures_in_parts_are_the_whole_ones(sizes):
     rng = np.random.default_rng(5)
     a = rng.standard_normal(12_345) + np.sin(np.arange(12_345) / 50.0)

@@ -184,6 +184,7 @@ def run_blocks(sched, table, gq_blocks, u, dt, c):
     return counts
 
 
+@pytest.mark.slow
 def test_hysteresis_bounds_switches_on_a_class_boundary():
     """On the C/D boundary the switch count stays bounded: at most 60 / dwell_s per minute.
 

@@ -191,6 +191,7 @@ def _chunk_check(executor, evaluator):
         assert np.array_equal(getattr(serial, k), getattr(other, k)), k
 
 
+@pytest.mark.slow
 def test_process_executor_gives_the_serial_figures_bit_for_bit():
     evaluator = ob.build_evaluator(ob.CurveProblem(duration=2.0, road_seeds=(2,), discard_s=0.5))
     with executors.ProcessExecutor(2) as ex:
@@ -198,6 +199,7 @@ def test_process_executor_gives_the_serial_figures_bit_for_bit():
         _chunk_check(ex, evaluator)
 
 
+@pytest.mark.slow
 def test_dask_executor_on_a_loopback_cluster_gives_the_serial_figures():
     distributed = pytest.importorskip('distributed')
     evaluator = ob.build_evaluator(ob.CurveProblem(duration=2.0, road_seeds=(2,), discard_s=0.5))

@@ -79,6 +79,7 @@ def test_sphere_10d_paper_options_reach_origin():
     assert sum(f < 1e-8 for f in funs) >= 8
 
 
+@pytest.mark.slow
 def test_rastrigin_10d_reaches_global_minimum_with_larger_swarm():
     # Rastrigin needs more than Table 4: 50 particles, 2000 iterations, restarts on.
     # Seeds 0..9: at least 8 must reach the global minimum; the others must at least be in
@@ -465,6 +466,7 @@ def test_callback_can_stop_the_polish():
     assert (r.reason, r.n_polish, r.success) == ('callback', 1, False)
 
 
+@pytest.mark.slow
 def test_rosenbrock_10d_improved_options_reach_its_minima_at_table4_budget():
     # The swarm alone ends in the valley at f ~ 6 (bench_pso_schedules); the polish walks it
     # to the global minimum 0 at (1, ..., 1) or, from the wrong end of the valley, to the

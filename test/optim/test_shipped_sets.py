@@ -28,6 +28,7 @@ def _evaluator(model, prov, grade, speed):
 
 
 @pytest.mark.parametrize('model', MODELS)
+@pytest.mark.slow
 def test_roughest_cells_keep_their_design_limit_on_their_training_roads(model):
     cset = load_curve_set(str(config_path('curves', f'{model}_set.yaml')))
     limit = cset.constraint['max_travel_rms']

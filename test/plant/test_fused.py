@@ -47,6 +47,7 @@ def _rel(a, b):
 
 
 @pytest.mark.parametrize('form', curves.FORMS)
+@pytest.mark.slow
 def test_100_random_particles_agree_with_the_series_kernel(evaluators, form):
     ev = evaluators[form]
     packed = ev.pack(_random_designs(ev, 100, seed=len(form)))
@@ -155,6 +156,7 @@ for fp in (True, False):
 
 
 @pytest.mark.parametrize('model', ['quarter_car', 'truck'])
+@pytest.mark.slow
 def test_plain_python_runs_the_same_source_to_the_same_bits(model):
     def run(jit):
         env = dict(os.environ, DAMPER_CONTROL_JIT=jit)

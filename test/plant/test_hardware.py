@@ -187,6 +187,7 @@ def test_laws_see_the_accelerometer_bias():
 
 
 @pytest.mark.parametrize('model,strategy', [('quarter_car', 'skyhook'), ('truck', 'curve')])
+@pytest.mark.slow
 def test_batch_kernel_equals_the_stepwise_run_bit_for_bit(model, strategy):
     from sim_plant.road import build_road
     from sim_plant.scenario import load_scenario_plant, reference_for, strategy_law
@@ -322,6 +323,7 @@ print(repr([f.comfort.tolist(), f.travel_rms.tolist(), f.tyre_load_rms.tolist()]
 
 
 @pytest.mark.parametrize('model', sorted(VEHICLES))
+@pytest.mark.slow
 def test_plain_python_runs_the_vehicle_kernel_to_the_same_bits(model):
     # DAMPER_CONTROL_JIT=0 runs the compiled vehicle kernel's source as plain Python.
     import os

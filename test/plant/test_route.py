@@ -96,6 +96,7 @@ def test_route_file_errors(tmp_path):
     assert roads.load_route(str(ok)).duration == pytest.approx(10.0)
 
 
+@pytest.mark.slow
 def test_a_route_over_dds_is_byte_identical_to_inproc(tmp_path):
     pytest.importorskip('rclpy')
     from damper_control.bag import BagReader

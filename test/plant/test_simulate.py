@@ -41,6 +41,7 @@ def _stationary_sprung_accel_rms(c, grade='D', u=U):
 
 
 @pytest.mark.parametrize('c_ref', [None, 1250.0])
+@pytest.mark.slow
 def test_passive_sprung_acceleration_matches_lyapunov(c_ref):
     rng = np.random.default_rng(11)
     z = road.white_noise_road('D', U, 1500.0, DT, rng)
@@ -70,6 +71,7 @@ def test_sweep_transmissibility_matches_eq_9():
     assert np.max(np.abs(h[away] / _eq9(800.0, f[away]) - 1)) < 0.05
 
 
+@pytest.mark.slow
 def test_batch_kernel_and_per_step_plant_agree():
     z = road.white_noise_road('D', U, 1.5, DT, np.random.default_rng(5))
     curve = curves.MultipointCurve(500.0, 2000.0, curves.STANDARD_VELOCITIES,

@@ -303,6 +303,7 @@ def _sim_rms(plant, seed, duration=2000.0, discard=20.0):
     return np.sqrt(np.mean(acc ** 2, axis=1))
 
 
+@pytest.mark.slow
 def test_cabin_accelerations_match_lyapunov_on_undelayed_tracks():
     plant = dataclasses.replace(PLANT, road_delays=(0.0,) * 6)
     sim = _sim_rms(plant, seed=11)
@@ -311,6 +312,7 @@ def test_cabin_accelerations_match_lyapunov_on_undelayed_tracks():
         assert sim[i] == pytest.approx(_lyapunov_rms(c, PLANT.C_body), rel=0.06)
 
 
+@pytest.mark.slow
 def test_cabin_accelerations_match_the_spectral_truth_with_axle_delays():
     sim = _sim_rms(PLANT, seed=12)
     delays = np.array(PLANT.road_delays) / U
@@ -320,6 +322,7 @@ def test_cabin_accelerations_match_the_spectral_truth_with_axle_delays():
 
 # --- energy, determinism, roads -----------------------------------------------------------
 
+@pytest.mark.slow
 def test_no_law_adds_energy_on_a_flat_road():
     x0 = np.zeros(PLANT.n_states)
     x0[[_pos('z_c'), _pos('alpha_c'), _pos('gamma_c'), _pos('z_f')]] = (0.05, 0.02, -0.02, 0.01)

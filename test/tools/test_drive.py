@@ -39,6 +39,7 @@ def _two_class_set(tmp_path):
     return path
 
 
+@pytest.mark.slow
 def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
     path = _two_class_set(tmp_path)
     route = tmp_path / 'r.yaml'
@@ -59,6 +60,7 @@ def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
     assert otrace.switches == 2 and orun.description['schedule'] == 'oracle'
 
 
+@pytest.mark.slow
 def test_run_scenario_runs_a_set_inproc_and_over_dds_to_the_same_messages(tmp_path):
     # No route: the speed is speed_kmh for both (the controller's parameter over DDS).
     path = _two_class_set(tmp_path)

@@ -22,6 +22,7 @@ def made(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_the_report_sets_the_papers_table_8_beside_ours(made):
     text = (made / 'report.md').read_text()
     rows = report.paper_results()['table8']['rows']
