@@ -22,6 +22,7 @@ CLIS = {
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
     'canlog': 'damper_control.cli.canlog',
+    'identify_damper': 'damper_control.cli.identify_damper',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',

@@ -150,7 +150,8 @@ TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'optimize_curve': 'damper_control.cli.optimize_curve',
          'damper_demo': 'damper_control.cli.demo',
          'analyze_bag': 'damper_control.cli.analyze_bag',
-         'canlog': 'damper_control.cli.canlog'}
+         'canlog': 'damper_control.cli.canlog',
+         'identify_damper': 'damper_control.cli.identify_damper'}
 
 
 def launch(prog):
@@ -186,3 +187,8 @@ def analyze_bag_main():
 def canlog_main():
     """Console script ``canlog``."""
     return launch('canlog')
+
+
+def identify_damper_main():
+    """Console script ``identify_damper``."""
+    return launch('identify_damper')
