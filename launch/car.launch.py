@@ -3,7 +3,7 @@
     ros2 launch damper_control car.launch.py [signal_map:=can/damper_fd.yaml]
         [interface:=socketcan] [channel:=can0] [dampers:=qc] [corners:=FL]
         [damper_map:=dampers/quarter_car_cdc.yaml] [curve:=<params file>]
-        [ecu_simulator:=quarter_car_vehicle.yaml]
+        [ecu_simulator:=quarter_car_vehicle.yaml] [bag:=runs/car] [can_log:=runs/car.blf]
 
 Both nodes start unconfigured (``autostart:=false``); the launch configures the controller,
 then (once it is inactive) the bridge, then activates the controller and, once it is active,
@@ -15,6 +15,9 @@ timeout then takes over (hold, then its fallback current), as it would with a de
 bridge's process on python-can's ``virtual`` bus (which does not leave its process): the
 whole chain without a car. On a car: ``interface:=socketcan channel:=can0`` with the
 bitrates set by ``ip link set can0 type can bitrate 500000 dbitrate 2000000 fd on``.
+``bag:=DIR`` adds recorder_node for the chain's topics (ride_height, body_accel,
+damping_cmd, damper_current, diagnostics; analyze_bag reads it), ``can_log:=FILE`` makes the
+bridge write every frame it receives and sends to a CAN log: a drive's bag and bus log.
 Choose a free ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST yourself.
 """
 
@@ -44,7 +47,13 @@ ARGS = {
     'ecu_simulator': ('', "a vehicle plant configuration: the ECU simulator in the bridge's "
                       "process ('': a real ECU)"),
     'ecu_duration': ('3600.0', "the simulator's road length, s"),
+    'bag': ('', "record the car's topics to this bag directory ('': none)"),
+    'can_log': ('', 'the bridge writes every frame to this CAN log (.log, .asc, .blf, .mf4; '
+                'empty: none)'),
 }
+# What the car's chain publishes (no /clock, no body_motion: those are the plant node's).
+CAR_TOPICS = ['/suspension/ride_height', '/suspension/body_accel', '/suspension/damping_cmd',
+              '/suspension/damper_current', '/diagnostics']
 
 
 def _list(text):
@@ -71,7 +80,7 @@ def _nodes(context):
                      'channel': arg['channel'], 'dampers': dampers,
                      'corners': _list(arg['corners']) or [''], 'autostart': False,
                      'ecu_simulator': arg['ecu_simulator'],
-                     'ecu_duration': float(arg['ecu_duration'])}])
+                     'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log']}])
 
     def change(node, transition):
         return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
@@ -91,7 +100,18 @@ def _nodes(context):
         when(controller, 'activating', 'active',
              change(bridge, Transition.TRANSITION_ACTIVATE)),
     ]
-    return order + [controller, bridge, change(controller, Transition.TRANSITION_CONFIGURE)]
+    recorder = []
+    if arg['bag']:
+        from launch_ros.actions import Node
+        recorder = [Node(package='damper_control', executable='recorder_node',
+                         name='recorder_node', output='screen',
+                         parameters=[{'bag': arg['bag'], 'topics': CAR_TOPICS,
+                                      'custom_data': ['damper_control.transport=can',
+                                                      'damper_control.launch=car.launch.py',
+                                                      f'damper_control.model={arg["model"]}',
+                                                      'damper_control.mode=curve']}])]
+    return order + recorder + [controller, bridge,
+                               change(controller, Transition.TRANSITION_CONFIGURE)]
 
 
 def generate_launch_description():

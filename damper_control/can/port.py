@@ -26,6 +26,8 @@ import time
 import can
 
 STATES = ('active', 'error_passive', 'bus_off')
+# CAN log formats python-can reads and writes (the suffix picks the format; .mf4: asammdf).
+LOG_SUFFIXES = ('.log', '.asc', '.blf', '.csv', '.trc', '.mf4')
 
 
 class BusError(ValueError):
@@ -54,6 +56,25 @@ def open_bus(interface, channel, *, fd=False, bitrate=None, data_bitrate=None, *
         text = ' '.join(str(exc).split()) or type(exc).__name__
         raise BusError(f'interface {interface!r}, channel {channel!r}: cannot open: '
                        f'{text}') from None
+
+
+def log_suffix(path):
+    """Return the suffix of a CAN log path; ValueError for a format python-can lacks."""
+    import os
+    suffix = os.path.splitext(os.fspath(path))[1].lower()
+    if suffix not in LOG_SUFFIXES:
+        raise ValueError(f'{path}: unknown CAN log format {suffix or "(no suffix)"!r}: '
+                         f'expected one of {", ".join(LOG_SUFFIXES)}')
+    return suffix
+
+
+def open_log(path):
+    """Return a python-can writer of a live CAN log (its format by suffix), or ValueError."""
+    log_suffix(path)
+    try:
+        return can.Logger(path)
+    except (OSError, ValueError, ImportError) as exc:
+        raise ValueError(f'{path}: cannot write the CAN log: {exc}') from None
 
 
 class BusPort:

@@ -22,7 +22,8 @@ Parameters (read-only): ``signal_map`` (a map under config/ or absolute, default
 bitrates from ``ip link``, other interfaces get ``bitrate`` / ``data_bitrate`` from the map
 unless set here), ``dampers`` and ``corners`` (the map's corner of each damper; empty: the
 same-named corner, else in order), ``poll_period`` (s), ``retries``, ``bus_off_after``,
-``recovery_period`` (s), ``qos``, ``autostart``; and ``ecu_simulator``: a vehicle plant
+``recovery_period`` (s), ``qos``, ``autostart``, ``can_log`` (a CAN log of every frame
+received and sent, '' none); and ``ecu_simulator``: a vehicle plant
 configuration (e.g. ``quarter_car_vehicle.yaml``) to run the damper-ECU simulator in this
 process on the same bus (python-can's ``virtual`` bus does not leave the process), for a
 car-less test of the chain; '' (default) for a real ECU.
@@ -30,6 +31,7 @@ car-less test of the chain; '' (default) for a real ECU.
 
 import os
 import sys
+import time
 
 import can
 import numpy as np
@@ -39,7 +41,7 @@ from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from damper_control.bag.cdr import decode_joint_state, encode_accel_stamped, JointStateEncoder
 from damper_control.can import contract as can_contract
 from damper_control.can.bridge import ControllerLink, MODES, STAGES
-from damper_control.can.port import BusError, BusPort, open_bus
+from damper_control.can.port import BusError, BusPort, open_bus, open_log
 from damper_control.core.paths import config_dir
 from damper_control.ros import msgs as ros_msgs, node_main
 from damper_control.ros.node_main import descriptor
@@ -69,6 +71,8 @@ PARAMETERS = (
     ('ecu_simulator', '', 'a vehicle plant configuration: run the ECU simulator in this '
      "process on the same bus ('' : a real ECU)", {}),
     ('ecu_duration', 3600.0, "the ECU simulator's road length, s", {'lo': 0.1, 'hi': 1e6}),
+    ('can_log', '', 'write every frame received and sent to this CAN log (.log, .asc, .blf, '
+     '.mf4; empty: none)', {}),
 )
 
 
@@ -81,7 +85,7 @@ class CanBridgeNode(LifecycleNode):
             self.declare_parameter(name, default, descriptor(doc, read_only=True, **opts))
         self.state_label = 'unconfigured'
         self.config_error = ''
-        self._link = self._port = self._ecu = None
+        self._link = self._port = self._ecu = self._log = None
         self._poll = self._cmd_sub = self._cur_sub = None
         self._ride_pub = self._acc_pub = None
         self._last_cmd = None
@@ -150,6 +154,8 @@ class CanBridgeNode(LifecycleNode):
         self._port = BusPort(raw, retries=self._p('retries'),
                              bus_off_after=self._p('bus_off_after'),
                              recovery_period=self._p('recovery_period'))
+        if self._p('can_log'):
+            self._log = open_log(self._p('can_log'))
         if self._p('ecu_simulator'):
             from damper_control.ros.can_ecu_sim import EcuSimulator
             self._ecu = EcuSimulator(self, contract, corners, self._p('ecu_simulator'),
@@ -233,6 +239,9 @@ class CanBridgeNode(LifecycleNode):
             self._ecu.stop()
 
     def _close(self):
+        if self._log is not None:
+            self._log.stop()
+            self._log = None
         if self._ecu is not None:
             self._ecu.close()
             self._ecu = None
@@ -253,6 +262,8 @@ class CanBridgeNode(LifecycleNode):
             return
         now = self.get_clock().now().nanoseconds
         for msg in port.recv_all():
+            if self._log is not None:
+                self._log.on_message_received(msg)
             s = link.on_frame(msg.arbitration_id, msg.data, now)
             if s is None:
                 continue
@@ -302,9 +313,13 @@ class CanBridgeNode(LifecycleNode):
             return
         ext = link.contract.bus.extended
         for fid, data, is_fd in link.setpoints(stamp, coef, current, mode=1):
-            port.send(can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
-                                  bitrate_switch=is_fd, is_extended_id=ext))
+            self._tx(can.Message(timestamp=time.time(), arbitration_id=fid, data=data,
+                                 is_fd=is_fd, bitrate_switch=is_fd, is_extended_id=ext))
         self._commands += 1
+
+    def _tx(self, msg):
+        if self._port.send(msg) and self._log is not None:
+            self._log.on_message_received(msg)
 
     # -- the controller's status frame
     def _status_period(self):
@@ -341,8 +356,8 @@ class CanBridgeNode(LifecycleNode):
         ext = link.contract.bus.extended
         for fid, data, is_fd in link.status_frames(self._ctrl_mode, self._stages,
                                                    self._ctrl_faults):
-            port.send(can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
-                                  bitrate_switch=is_fd, is_extended_id=ext))
+            self._tx(can.Message(timestamp=time.time(), arbitration_id=fid, data=data,
+                                 is_fd=is_fd, bitrate_switch=is_fd, is_extended_id=ext))
 
     # -- diagnostics
     def status(self):

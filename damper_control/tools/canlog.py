@@ -32,13 +32,13 @@ import numpy as np
 
 from damper_control.bag import BagReader, BagWriter, cdr, topics
 from damper_control.bag.writer import check_bag_dir
-from damper_control.can import contract as can_contract
+from damper_control.can import contract as can_contract, port
 from damper_control.can.bridge import ControllerLink, NS_PER_S
 from damper_control.can.codec import Codec
 from damper_control.can.ecu import EcuLink
 from damper_control.core.fileio import atomic_output
 
-LOG_SUFFIXES = ('.log', '.asc', '.blf', '.csv', '.trc', '.mf4')
+LOG_SUFFIXES = port.LOG_SUFFIXES
 CHANNEL = 'can0'
 
 
@@ -48,11 +48,10 @@ class CanLogError(ValueError):
 
 def log_suffix(path):
     """Return the suffix of a CAN log path; CanLogError for a format python-can lacks."""
-    suffix = os.path.splitext(os.fspath(path))[1].lower()
-    if suffix not in LOG_SUFFIXES:
-        raise CanLogError(f'{path}: unknown CAN log format {suffix or "(no suffix)"!r}: '
-                          f'expected one of {", ".join(LOG_SUFFIXES)}')
-    return suffix
+    try:
+        return port.log_suffix(path)
+    except ValueError as exc:
+        raise CanLogError(str(exc)) from None
 
 
 def frame_line(msg, mark=None):

@@ -36,7 +36,7 @@ def _env(offset):
 
 @pytest.mark.skipif(not os.path.exists(ROS2), reason='no ros2 command (make venv without '
                     'the vendored ROS 2 sources)')
-def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow():
+def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_path):
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import JointState
@@ -58,7 +58,8 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow():
     node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, diags.append, qos)
     launch = subprocess.Popen(
         [ROS2, 'launch', 'damper_control', 'car.launch.py',
-         'ecu_simulator:=quarter_car_vehicle.yaml', 'ecu_duration:=600.0'],
+         'ecu_simulator:=quarter_car_vehicle.yaml', 'ecu_duration:=600.0',
+         f'bag:={tmp_path / "bag"}', f'can_log:={tmp_path / "car.log"}'],
         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         start_new_session=True)
     out = ''
@@ -109,3 +110,13 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow():
     extra = [m for m in c if m.stamp_ns not in known]
     assert len(extra) <= 0.01 * len(c)
     assert all(float(m.effort[0]) == 1.1 for m in extra)  # failsafe_current
+    # the drive's bag (the recorder) and its bus log (the bridge): analyze_bag and canlog
+    from damper_control.bag import read_series
+    from damper_control.tools import canlog
+    series = read_series(tmp_path / 'bag')
+    assert series['position'].shape[0] >= 300 and series['command'].shape[0] >= 300
+    summary = canlog.log_to_bag(tmp_path / 'car.log',
+                                ROOT / 'config' / 'can' / 'damper_fd.yaml',
+                                tmp_path / 'from_log', dampers=['qc'])
+    assert summary['samples'] >= 300 and summary['commands'] >= 250
+    assert summary['refused'] == {}
