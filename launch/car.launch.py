@@ -47,6 +47,7 @@ ARGS = {
     'ecu_simulator': ('', "a vehicle plant configuration: the ECU simulator in the bridge's "
                       "process ('': a real ECU)"),
     'ecu_duration': ('3600.0', "the simulator's road length, s"),
+    'ecu_pace': ('realtime', "the simulator's pace: realtime or lockstep"),
     'bag': ('', "record the car's topics to this bag directory ('': none)"),
     'can_log': ('', 'the bridge writes every frame to this CAN log (.log, .asc, .blf, .mf4; '
                 'empty: none)'),
@@ -70,7 +71,11 @@ def _nodes(context):
         package='damper_control', executable='controller_node', name='controller_node',
         namespace='', output='screen',
         parameters=[curve, {'mode': 'curve', 'model': arg['model'], 'dampers': dampers,
-                            'damper_map': arg['damper_map'], 'qos': 'sensor',
+                            'damper_map': arg['damper_map'],
+                            'qos': 'reliable' if arg['ecu_pace'] == 'lockstep' else 'sensor',
+                            # lockstep: no wall-clock watchdog between two samples
+                            **({'sensor_timeout': 10.0} if arg['ecu_pace'] == 'lockstep'
+                               else {}),
                             'wait_cmd_subscribers': 1, 'autostart': False,
                             'failsafe_on_stop': False}])
     bridge = LifecycleNode(
@@ -80,7 +85,9 @@ def _nodes(context):
                      'channel': arg['channel'], 'dampers': dampers,
                      'corners': _list(arg['corners']) or [''], 'autostart': False,
                      'ecu_simulator': arg['ecu_simulator'],
-                     'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log']}])
+                     'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log'],
+                     'ecu_pace': arg['ecu_pace'],
+                     'qos': 'reliable' if arg['ecu_pace'] == 'lockstep' else 'sensor'}])
 
     def change(node, transition):
         return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
@@ -110,7 +117,17 @@ def _nodes(context):
                                                       'damper_control.launch=car.launch.py',
                                                       f'damper_control.model={arg["model"]}',
                                                       'damper_control.mode=curve']}])]
-    return order + recorder + [controller, bridge,
+    # the bridge gone (its ECU simulator's road ended, or a failure): the car is stopped
+    from launch.event_handlers import OnProcessExit
+    from launch.events import Shutdown
+
+    def stop_the_car(event, context):
+        if context.is_shutdown:  # already stopping (Ctrl-C): nothing to add
+            return []
+        return [EmitEvent(event=Shutdown(reason='can_bridge_node exited'))]
+
+    end = RegisterEventHandler(OnProcessExit(target_action=bridge, on_exit=stop_the_car))
+    return order + recorder + [controller, bridge, end,
                                change(controller, Transition.TRANSITION_CONFIGURE)]
 
 

@@ -256,6 +256,10 @@ class EcuLink:
             self.setpoint_stamp_ns = int(round(
                 c.si_of(ref, dec.raw[ref.signal]) * NS_PER_S))
 
+    def has_setpoint(self):
+        """Return True when every corner has a setpoint since the last :meth:`take_setpoint`."""
+        return bool(self._fresh.all())
+
     def take_setpoint(self):
         """Return the setpoints received since the last call ``(m,)`` (NaN: none), and clear."""
         out = np.where(self._fresh, self.setpoint, np.nan)

@@ -71,6 +71,8 @@ PARAMETERS = (
     ('ecu_simulator', '', 'a vehicle plant configuration: run the ECU simulator in this '
      "process on the same bus ('' : a real ECU)", {}),
     ('ecu_duration', 3600.0, "the ECU simulator's road length, s", {'lo': 0.1, 'hi': 1e6}),
+    ('ecu_pace', 'realtime', "the ECU simulator's pace: 'realtime' or 'lockstep' (every "
+     'cycle waits for the setpoint of the last sample)', {}),
     ('can_log', '', 'write every frame received and sent to this CAN log (.log, .asc, .blf, '
      '.mf4; empty: none)', {}),
 )
@@ -160,7 +162,7 @@ class CanBridgeNode(LifecycleNode):
             from damper_control.ros.can_ecu_sim import EcuSimulator
             self._ecu = EcuSimulator(self, contract, corners, self._p('ecu_simulator'),
                                      self._p('interface'), self._p('channel'),
-                                     self._p('ecu_duration'))
+                                     self._p('ecu_duration'), pace=self._p('ecu_pace'))
         from geometry_msgs.msg import AccelStamped
         from sensor_msgs.msg import JointState
         self._JointState = JointState
@@ -254,6 +256,12 @@ class CanBridgeNode(LifecycleNode):
                 self.destroy_publisher(pub)
                 setattr(self, attr, None)
         self._link = None
+
+    def chain_ready(self):
+        """Return True once the controller listens to ride_height and answers with currents."""
+        return (self._ride_pub is not None and self._ride_pub.get_subscription_count() >= 1
+                and self.count_publishers(ros_msgs.TOPIC_DAMPER_CURRENT) >= 1
+                and self._cur_sub is not None)
 
     # -- frames to topics
     def _on_poll(self):
@@ -402,9 +410,13 @@ class CanBridgeNode(LifecycleNode):
 
 
 def _spin(node, executor, stop):
+    end = None
     while not stop.is_set():
-        executor.spin_once(timeout_sec=0.1)
-        if node._ecu is not None and node._ecu.done:
+        executor.spin_once(timeout_sec=0.01)
+        if end is None and node._ecu is not None and node._ecu.done:
+            # the simulator's road ended: the last sample and its answer still pass
+            end = time.monotonic() + 1.0
+        if end is not None and time.monotonic() > end:
             break
 
 

@@ -4,8 +4,17 @@ python-can's ``virtual`` bus does not leave its process, so a car-less test of t
 (controller over DDS -> can_bridge_node -> bus -> ECU) runs the ECU here: a timer of the
 node at the map's sample period steps :class:`sim_plant.can_vehicle.CanVehicle` (the plant
 with a vehicle configuration, the ECU's setpoint supervision and coil model) on its own
-handle of the bus. Real time, not lockstep: a late timer is a late ECU cycle, as on a car.
+handle of the bus. The plant's ``command_delay`` is the schedule's (docs/can.md).
+
+``pace``: ``'realtime'`` (a cycle per sample period of the steady clock: a late timer is a
+late ECU cycle, as on a car) or ``'lockstep'`` (the first cycle waits until the bridge's
+topics are matched, every later one until the setpoint of the last sample is in, at most
+``lockstep_timeout`` s: deterministic, as fast as the chain answers; its bag equals the
+in-process run over CAN of the same scenario).
 """
+
+import time
+
 
 from rclpy.clock import Clock, ClockType
 
@@ -16,14 +25,22 @@ from damper_control.core.paths import config_path
 class EcuSimulator:
     """The ECU and vehicle on the bus, driven by a timer of ``node`` (see the module)."""
 
-    def __init__(self, node, contract, corners, plant_config, interface, channel, duration):
+    def __init__(self, node, contract, corners, plant_config, interface, channel, duration,
+                 pace='realtime', lockstep_timeout=1.0):
         import can
 
+        from damper_control.can import budget
         from sim_plant import can_vehicle
         from sim_plant.scenario import Scenario
+        if pace not in ('realtime', 'lockstep'):
+            raise ValueError(f"ecu_pace: expected 'realtime' or 'lockstep', got {pace!r}")
         self._can = can
+        self.pace = pace
+        self._timeout = float(lockstep_timeout)
         path = plant_config if plant_config.startswith('/') else config_path(plant_config)
-        scn = Scenario(plant_config=path, duration=float(duration), dt=1.0 / contract.rate)
+        delay = budget.budget(contract, contract.rate).command_delay
+        scn = Scenario(plant_config=path, duration=float(duration), dt=1.0 / contract.rate,
+                       plant_overrides=(('damper.command_delay', float(delay)),))
         setup = can_vehicle.build(scn, contract, corners)
         self.vehicle = setup.vehicle
         fd = contract.bus.fd
@@ -32,14 +49,17 @@ class EcuSimulator:
         self._node = node
         self._dt = scn.dt
         self._timer = None
+        self._last_cycle = None
         self.k = 0
         self.done = False
+        self.waited_out = 0  # lockstep cycles that went on without the setpoint (timeout)
 
     def start(self):
         """Start the ECU cycles (a steady-clock timer at the sample period)."""
         if self._timer is None:
+            period = self._dt if self.pace == 'realtime' else 0.0002
             self._timer = self._node.create_timer(
-                self._dt, self._cycle, clock=Clock(clock_type=ClockType.STEADY_TIME))
+                period, self._cycle, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def stop(self):
         """Stop the ECU cycles."""
@@ -61,6 +81,9 @@ class EcuSimulator:
             return
         for msg in self._port.recv_all():
             v.on_frame(msg.arbitration_id, msg.data)
+        if self.pace == 'lockstep' and not self._may_cycle():
+            return
+        self._last_cycle = time.monotonic()
         t_ns = int(round(self.k * self._dt * 1e9))
         for fid, data, is_fd in v.cycle(t_ns):
             self._port.send(self._can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
@@ -68,3 +91,14 @@ class EcuSimulator:
                                               is_extended_id=self._ext))
         v.advance()
         self.k += 1
+
+    def _may_cycle(self):
+        """Lockstep: the first cycle once the bridge is matched, the next on the setpoint."""
+        if self.k == 0:
+            return self._node.chain_ready()
+        if self.vehicle.link.has_setpoint():
+            return True
+        if time.monotonic() - self._last_cycle > self._timeout:
+            self.waited_out += 1  # the controller fell silent: the ECU's own fallback acts
+            return True
+        return False

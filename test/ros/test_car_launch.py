@@ -26,11 +26,12 @@ def test_car_launch_file_compiles():
 
 
 def _env(offset):
+    """Return the environment: the run's own domain plus ``offset``, discovery local."""
     env = dict(os.environ)
     env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     base = int(os.environ.get('ROS_DOMAIN_ID', '0'))
-    env['ROS_DOMAIN_ID'] = str((base + offset) % 100 + 1)
+    env['ROS_DOMAIN_ID'] = str((base + offset) % 101)
     return env
 
 
@@ -43,7 +44,7 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
 
     from damper_control.bag.cdr import decode_joint_state
     from damper_control.ros import msgs as ros_msgs
-    env = _env(53)
+    env = _env(0)
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
     node = rclpy.create_node('car_launch_probe', context=ctx)
@@ -111,12 +112,53 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
     assert len(extra) <= 0.01 * len(c)
     assert all(float(m.effort[0]) == 1.1 for m in extra)  # failsafe_current
     # the drive's bag (the recorder) and its bus log (the bridge): analyze_bag and canlog
-    from damper_control.bag import read_series
+    # (the controller's watchdog commands at the end carry its own clock's stamps)
+    from damper_control.bag import BagReader
     from damper_control.tools import canlog
-    series = read_series(tmp_path / 'bag')
-    assert series['position'].shape[0] >= 300 and series['command'].shape[0] >= 300
+    counts = BagReader(tmp_path / 'bag').message_counts()
+    assert counts[ros_msgs.TOPIC_RIDE_HEIGHT] >= 300
+    assert counts[ros_msgs.TOPIC_DAMPER_CURRENT] >= 300
     summary = canlog.log_to_bag(tmp_path / 'car.log',
                                 ROOT / 'config' / 'can' / 'damper_fd.yaml',
                                 tmp_path / 'from_log', dampers=['qc'])
     assert summary['samples'] >= 300 and summary['commands'] >= 250
     assert summary['refused'] == {}
+
+
+@pytest.mark.skipif(not os.path.exists(ROS2), reason='no ros2 command (make venv without '
+                    'the vendored ROS 2 sources)')
+def test_lockstep_car_chain_over_dds_equals_the_run_over_can(tmp_path):
+    """Lockstep over DDS and the bus: the bag is the in-process run over CAN's, bit for bit.
+
+    controller_node (DDS) -> can_bridge_node -> bus -> ECU simulator (plant): its bag's ride
+    heights and valve currents equal tools/canrun's of the same scenario, every sample.
+    """
+    import numpy as np
+
+    from damper_control.bag import read_series
+    from damper_control.tools.canrun import run_can
+    from sim_plant.scenario import Scenario
+    env = _env(0)
+    launch = subprocess.Popen(
+        [ROS2, 'launch', 'damper_control', 'car.launch.py',
+         'ecu_simulator:=quarter_car_vehicle.yaml', 'ecu_duration:=1.0', 'ecu_pace:=lockstep',
+         f'bag:={tmp_path / "bag"}'],
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        start_new_session=True)
+    try:
+        out, _ = launch.communicate(timeout=240)  # the ECU's road ends: the bridge exits
+    except subprocess.TimeoutExpired:
+        os.killpg(launch.pid, signal.SIGINT)
+        out, _ = launch.communicate(timeout=60)
+    bag = read_series(tmp_path / 'bag')
+    n = bag['position'].shape[0]
+    assert 495 <= n <= 500, out[-3000:]  # 1 s at 500 Hz (the very last may miss the bag)
+    scn = Scenario(plant_config=str(ROOT / 'config' / 'quarter_car_vehicle.yaml'),
+                   curve=str(ROOT / 'config' / 'curves' / 'quarter_car_vehicle_D.yaml'),
+                   duration=1.0, dt=0.002, plant_overrides=(('damper.command_delay', 1),))
+    ref = run_can(scn, ROOT / 'config' / 'can' / 'damper_fd.yaml')
+    assert np.array_equal(bag['t_ns'], np.arange(n) * 2_000_000)
+    assert np.array_equal(bag['position'], ref.run.measured['position'][:n])
+    k = bag['current'].shape[0]
+    assert k >= n - 1 and np.array_equal(bag['current'], ref.run.currents[:k])
+    assert np.array_equal(bag['cmd_stamp_ns'][:n], bag['t_ns'][:len(bag['cmd_stamp_ns'])])
