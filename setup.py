@@ -24,6 +24,8 @@ setup(
         ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')
          + _files('config/curves/*.csv')),
         ('share/' + package_name + '/config/routes', _files('config/routes/*.yaml')),
+        ('share/' + package_name + '/config/road_response',
+         _files('config/road_response/*.yaml')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/config/dampers', _files('config/dampers/*.yaml')),
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),

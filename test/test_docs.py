@@ -73,6 +73,9 @@ def test_the_docs_show_commands():
 
 
 def _declared(node):
+    if node == 'controller_node':  # its declaration table lives in the core
+        from damper_control.core.control_params import PARAMETERS
+        return {name for name, *_ in PARAMETERS}
     src = NODES[node].read_text()
     return set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
 

@@ -7,7 +7,10 @@ mode, packed law parameters, hard limits, damper names), :meth:`GuardConfig.from
 (the limits and stage parameters of :class:`damper_control.core.guard.SampleGuard`) and
 :func:`build_valve` (a damper map's valve command, or None). Each validates the whole set
 and raises ValueError naming the parameter; the node's configure and its set-parameters
-callback, and a replay of a recorded bag, build the same objects from the same values.
+callback, and a replay of a recorded bag, build the same objects from the same values
+(:func:`validate`: the law and the guard's config of a whole set, within the model's
+damper, :func:`damper_limits`). :data:`PARAMETERS` is the node's declaration table: name,
+default, description and range of every parameter.
 """
 
 from dataclasses import dataclass
@@ -42,6 +45,134 @@ def default_values():
     except (FileNotFoundError, curves.CurveError) as exc:
         raise ValueError(f'the controller defaults (config/controller.yaml): {exc}') from None
     return found
+
+
+# The declaration table: (name, default, description, options). A default written as
+# 'yaml' comes from config/controller.yaml, 'curve' from the curve file; 'depth',
+# 'sensor_depth' and 'priority_max' are the ROS layer's (the node resolves them). A lo of
+# 'limits' is [c_min, c_max] (the range of passive_c and failsafe_c). Options: lo/hi (the
+# range), read_only, dynamic (typing), constraints.
+PARAMETERS = (
+    ('mode', 'yaml', 'control law', {'constraints': 'one of ' + ', '.join(MODES)}),
+    ('dampers', 'yaml', 'damper names, as in /suspension/ride_height (one command per name)',
+     {'constraints': 'non-empty, unique, no "/"'}),
+    ('model', 'yaml', 'vehicle model of config/<model>.yaml whose damper bounds c_min, c_max',
+     {'read_only': True}),
+    ('c_min', 'curve', 'hard lower limit of the damping coefficient, N s/m',
+     {'read_only': True}),
+    ('c_max', 'curve', 'hard upper limit of the damping coefficient, N s/m',
+     {'read_only': True}),
+    ('curve.form', 'curve', 'damping curve form',
+     {'constraints': 'one of ' + ', '.join(curves.FORMS)}),
+    ('curve.velocities', 'curve', 'multipoint breakpoints v_d, m/s, strictly increasing',
+     {'dynamic': True}),
+    ('curve.coefficients', 'curve', 'multipoint coefficients, N s/m, within [c_min, c_max]',
+     {'dynamic': True}),
+    ('curve.compression', 'curve', 'empirical/polynomial coefficients for v_d < 0 (4 values)',
+     {'dynamic': True}),
+    ('curve.rebound', 'curve', 'empirical/polynomial coefficients for v_d >= 0 (4 values)',
+     {'dynamic': True}),
+    ('passive_c', 'yaml', 'coefficient of mode passive, N s/m', {'lo': 'limits'}),
+    ('failsafe_c', 'yaml', 'coefficient of the failsafe and latched stages, N s/m',
+     {'lo': 'limits'}),
+    ('damper_map', 'yaml', 'damper map file (config/dampers/*.yaml, under config/ or '
+     "absolute): also publish valve currents on damper_current; '': coefficients only",
+     {'read_only': True}),
+    ('failsafe_current', 'yaml', 'valve current of the failsafe stage with a damper map, A '
+     "(within the map's range; a medium-hard setting)",
+     {'read_only': True, 'lo': 0.0, 'hi': 100.0}),
+    ('sh_add_alpha', 'yaml', 'SH-ADD frequency selector alpha, rad/s',
+     {'lo': 0.0, 'hi': 1.0e4}),
+    ('velocity_cutoff_hz', 'yaml', 'corner frequency of the v_d estimator (used when '
+     'velocity is absent), Hz', {'lo': 1.0, 'hi': 1.0e4}),
+    ('max_velocity', 'yaml', 'plausible |v_d| and |body velocity|, m/s; beyond: invalid',
+     {'lo': 0.001, 'hi': 1.0e3}),
+    ('max_deflection', 'yaml', 'plausible |deflection| (ride_height position), m',
+     {'lo': 0.001, 'hi': 1.0e2}),
+    ('max_accel', 'yaml', 'plausible |sprung acceleration| (body_motion), m/s^2',
+     {'lo': 0.01, 'hi': 1.0e5}),
+    ('sensor_timeout', 'yaml', 'time without a valid sample before failsafe, s (node clock)',
+     {'lo': 0.001, 'hi': 10.0}),
+    ('watchdog_period', 'yaml', 'repetition of the watchdog failsafe command, s; at most '
+     'sensor_timeout', {'lo': 0.0005, 'hi': 10.0}),
+    ('recovery_samples', 'yaml', 'valid samples still answered with failsafe_c after a '
+     'failsafe', {'lo': 0, 'hi': 1000000}),
+    ('substitute_time', 'yaml', 'longest service of an invalid damper from its last valid '
+     'values, s (sensor time; 0: no substitute stage); below sensor_timeout',
+     {'lo': 0.0, 'hi': 10.0}),
+    ('latch_count', 'yaml', 'failsafe entries of a damper within latch_window that latch it '
+     '(0: never)', {'lo': 0, 'hi': 1000}),
+    ('latch_window', 'yaml', 'window of latch_count, s (sensor time)',
+     {'lo': 0.001, 'hi': 1.0e6}),
+    ('qos', 'sensor', 'subscription QoS: sensor (best effort) or reliable',
+     {'read_only': True, 'constraints': 'sensor or reliable'}),
+    ('qos_depth', 'depth', 'history depth of the reliable QoS (subscriptions '
+     'and the command publisher)', {'read_only': True, 'lo': 1, 'hi': 100000}),
+    ('sensor_depth', 'sensor_depth', 'history depth of the best-effort (sensor) '
+     'subscriptions', {'read_only': True, 'lo': 1, 'hi': 100000}),
+    ('wait_cmd_subscribers', 0, 'listen only once damping_cmd (with a map: damper_current) '
+     'has this many subscribers',
+     {'read_only': True, 'lo': 0, 'hi': 100}),
+    ('autostart', 'yaml', 'configure and activate at start (false: wait for a lifecycle '
+     'manager)', {'read_only': True}),
+    ('failsafe_on_stop', 'yaml', 'on SIGINT/SIGTERM leave the active state with failsafe_c '
+     'once (false: stop without a command, as a recorded run that must equal inproc)',
+     {'read_only': True}),
+    ('rt_priority', 'yaml', 'SCHED_FIFO priority of the process, applied at start (0: off)',
+     {'read_only': True, 'lo': 0, 'hi': 'priority_max'}),
+    ('curve_set_file', 'yaml', 'curve-set file scheduled by the online road estimate (mode '
+     "curve, multipoint cells on one breakpoint set); '' for the curve.* parameters",
+     {'read_only': True}),
+    ('speed_kmh', 'yaml', 'vehicle speed used until /vehicle/twist arrives, km/h (0: no '
+     'speed, the default curve)', {'read_only': True, 'lo': 0.0, 'hi': 300.0}),
+    ('rt_mlockall', 'yaml', 'lock current and future memory pages at start',
+     {'read_only': True}),
+    ('rt_cpus', 'yaml', "CPU set of the process at start: a CPU list like taskset's ('1', "
+     "'0,2', '0-3'; '': all), an integer or an integer array",
+     {'read_only': True, 'dynamic': True}),
+)
+
+
+def declaration(name, default, opts, defaults, from_curve, limits, outer=None):
+    """Resolve one row of :data:`PARAMETERS` -> ``(default, options)`` to declare.
+
+    ``defaults``: :func:`default_values`; ``from_curve``: the default curve's parameters
+    (``curve.to_params()`` with c_min, c_max); ``limits``: the declared ``(c_min, c_max)``
+    (None before c_max is declared); ``outer``: the values of the names the ROS layer
+    resolves (``depth``, ``sensor_depth``, ``priority_max``). ValueError if the YAML
+    defaults lack the parameter.
+    """
+    outer = outer or {}
+    opts = {k: outer.get(v, v) if isinstance(v, str) else v for k, v in opts.items()}
+    if default in outer:
+        default = outer[default]
+    elif default == 'yaml':
+        if name not in defaults:
+            raise ValueError(f'config/controller.yaml: {NODE_NAME}.ros__parameters lacks '
+                             f'{name}')
+        default = defaults[name]
+        if isinstance(default, list):
+            default = list(default)
+    elif default == 'curve':
+        default = from_curve.get(name.split('.', 1)[-1])
+    if opts.get('lo') == 'limits':
+        opts['lo'], opts['hi'] = limits
+        default = float(min(max(float(default), limits[0]), limits[1]))
+    elif isinstance(opts.get('lo'), float) and isinstance(default, int):
+        default = float(default)
+    return default, opts
+
+
+def damper_limits(model):
+    """Return the damper's own ``(c_min, c_max)`` of config/<model>.yaml (N s/m)."""
+    if not (isinstance(model, str) and model.replace('_', '').isalnum()):
+        raise ValueError(f'model: {model!r} is not a model name like quarter_car')
+    try:
+        section = curves.read_node_params(config_path(f'{model}.yaml'), 'plant_node')[model]
+        return float(section['c_min']), float(section['c_max'])
+    except (FileNotFoundError, curves.CurveError, KeyError, TypeError):
+        raise ValueError(f'model: no damper limits for {model!r} (config/{model}.yaml, '
+                         f'plant_node.{model}.c_min/c_max)') from None
 
 
 # ------------------------------------------------------------------------- the law
@@ -208,3 +339,28 @@ def _positive(key, v, zero=False):
             not (math.isfinite(v) and (v >= 0 if zero else v > 0)):
         raise ValueError(f'{key}: expected a finite value {">=" if zero else ">"} 0, '
                          f'got {v!r}')
+
+
+def validate(values, limits):
+    """Validate a full parameter set -> ``(law, config)``; ValueError naming the problem.
+
+    ``limits``: the damper's own ``(c_min, c_max)`` (:func:`damper_limits` of the model).
+    """
+    law = build_law(values)
+    lo, hi = limits
+    if law.c_min < lo or law.c_max > hi:
+        raise ValueError(f'c_min, c_max: [{law.c_min:g}, {law.c_max:g}] N s/m outside the '
+                         f'{values.get("model")} damper\'s own [{lo:g}, {hi:g}] (config/'
+                         f'{values.get("model")}.yaml; -p model:=... for another vehicle)')
+    config = GuardConfig.from_values(values)
+    return law, config
+
+
+def warm_up(values, v, zs, zsa, zu, out):
+    """Compile (or load from the cache) every mode's law on a parameter set, off the path.
+
+    ``v, zs, zsa, zu, out`` (m,): the guard's own arrays (numba specializes on them).
+    """
+    for mode in MODES:
+        law = build_law(dict(values, mode=mode))
+        laws.commands(law.code, law.params, v, zs, zsa, zu, law.c_min, law.c_max, out)

@@ -64,6 +64,40 @@ def descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False,
     return d
 
 
+_TYPE_WORDS = {'BOOL': 'a boolean', 'INTEGER': 'an integer',
+               'DOUBLE': 'a double (write 100.0, not 100)', 'STRING': 'a string',
+               'STRING_ARRAY': 'a list of strings like [fl, fr]',
+               'DOUBLE_ARRAY': 'a list of doubles like [1.0, 2.0]',
+               'INTEGER_ARRAY': 'a list of integers'}
+
+
+def declare_checked(node, name, default, desc):
+    """Declare one parameter; a refused start-up value is one ValueError naming it.
+
+    The message says what was given (its type and value) and what was expected: the type,
+    or the descriptor's range.
+    """
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+    from rclpy.parameter import Parameter
+    try:
+        return node.declare_parameter(name, default, desc).value
+    except InvalidParameterTypeException:
+        want = Parameter.Type.from_parameter_value(default) if default is not None else None
+        word = _TYPE_WORDS.get(getattr(want, 'name', None), want)
+        raise ValueError(f'{name}: expected {word}, got {_given(node, name)}') from None
+    except InvalidParameterValueException:
+        rng = desc.floating_point_range or desc.integer_range
+        text = f'[{rng[0].from_value}, {rng[0].to_value}]' if rng else 'its range'
+        raise ValueError(f'{name}: {_given(node, name)} outside {text}') from None
+
+
+def _given(node, name):
+    p = node._parameter_overrides.get(name)
+    if p is None:
+        return 'an invalid value'
+    return f'{p.type_.name.lower()} {p.value!r}'
+
+
 def _startup_errors():
     from rclpy.exceptions import (InvalidParameterTypeException,
                                   InvalidParameterValueException, ParameterException)

@@ -19,15 +19,11 @@ from damper_control.bag.topics import stamp_ns
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import is_curve_set_file, load_curve_set
-from damper_control.tools.scenario import (controller_defaults, default_curve_path, InprocRun,
+from damper_control.core.road_schedule import prefer_shipped, schedule_params
+from damper_control.tools.scenario import (default_curve_path, InprocRun,
                                            load_scenario_plant, sensor_noise, vehicle_speed)
 from damper_control.tools.scenario import build_road
 from sim_plant.simulate import lag_alpha, PlantStepper, SimResult
-
-
-def schedule_params():
-    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
-    return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
 
 
 def is_scheduled(scn):
@@ -75,7 +71,8 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
     plant, scn = load_scenario_plant(scn)
     cset = load_schedule(scn, plant)
     params = schedule_params() if params is None else params
-    table = re.response_table(plant) if table is None else table
+    # The shipped table where it is the plant's: the node's, bit for bit on any machine.
+    table = prefer_shipped(scn.model, re.response_table(plant)) if table is None else table
     z = build_road(scn, plant)
     n_steps, m = z.shape[0] - 1, plant.n_dampers
     v_noise, p_noise = sensor_noise(scn, plant, n_steps)

@@ -526,7 +526,7 @@ def test_a_curve_set_is_scheduled_and_reported(tmp_path):
         msg = TwistStamped()
         msg.twist.linear.x = float('nan')  # a broken speed: the default curve, reported
         pub.publish(msg)
-        r.spin_until(lambda: r.node._twist_seen)
+        r.spin_until(lambda: r.node._road.speed_seen)
         r.sample([0.1], [0.01])
         assert r.node.status()['road_fallback'] == 'speed_missing'
     finally:

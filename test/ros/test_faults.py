@@ -19,6 +19,7 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.parameter import Parameter  # noqa: E402
 
 from damper_control.ros import controller_node as cn  # noqa: E402
+from damper_control.ros import watchdog  # noqa: E402
 from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
@@ -230,7 +231,7 @@ def _arm_near_timeout(r, ago_ns, monkeypatch):
 
 def test_the_watchdog_wakes_early_then_fails_safe_at_the_timeout_not_before(ctx, monkeypatch):
     # A 200 ms timeout and a 150 ms early wake (instead of 20 and 1) keep it deterministic.
-    monkeypatch.setattr(cn, '_EARLY_NS', 150 * MS)
+    monkeypatch.setattr(watchdog, 'EARLY_NS', 150 * MS)
     r = Rig(ctx, sensor_timeout=0.2, watchdog_period=0.05)
     try:
         r.one(V)
@@ -250,7 +251,7 @@ def test_the_watchdog_wakes_early_then_fails_safe_at_the_timeout_not_before(ctx,
 
 
 def test_a_sample_in_the_last_moment_before_the_timeout_is_served(ctx, monkeypatch):
-    monkeypatch.setattr(cn, '_EARLY_NS', 5000 * MS)
+    monkeypatch.setattr(watchdog, 'EARLY_NS', 5000 * MS)
     r = Rig(ctx, sensor_timeout=10.0, watchdog_period=1.0)
     try:
         r.one(V)

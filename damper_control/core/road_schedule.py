@@ -1,0 +1,189 @@
+"""A curve set scheduled on a controller's curve law by the road estimate (ROS-free).
+
+What controller_node does with ``curve_set_file``: :class:`GuardSchedule` checks the set
+against the law (mode curve, multipoint cells on one breakpoint set, limits within the
+law's, one damper per plant damper), builds the
+:class:`~damper_control.core.road_estimate.RoadScheduler` and hands its live packed blend to
+the guard's law (:meth:`GuardSchedule.attach`: the guard evaluates the curve law on it, the
+per-sample path is unchanged). Each answered sample comes back through
+:meth:`GuardSchedule.observe`, each speed through :meth:`GuardSchedule.set_speed`.
+
+What the estimator needs of the plant is plain data in config/, not the simulator:
+``config/road_response/<model>.yaml`` holds the model's
+:class:`~damper_control.core.road_estimate.ResponseTable` (variances per unit Gq on a
+damping x speed grid), written by ``python -m damper_control.tools.road_response`` from
+the model (sim_plant) and checked against it by a test; :func:`load_response_table` reads
+it. The floats are written in their shortest exact form, so the table read is the table
+computed, bit for bit, on the machine that wrote it.
+"""
+
+import math
+
+import numpy as np
+import yaml
+
+from damper_control.core import control_params, road_estimate
+from damper_control.core.curve_set import load_curve_set
+from damper_control.core.curves import CurveError, read_node_params
+from damper_control.core.fileio import atomic_write_text
+from damper_control.core.paths import config_dir, config_path
+
+RESPONSE_DIR = 'road_response'
+_FIELDS = ('c', 'u', 'k_defl', 'k_vd')
+# Another machine's BLAS/LAPACK kernel changes a computed table in its last bits (the
+# frequency response goes through a linear solve): 1e-9 is far above that and far below
+# what the estimate could notice (a 1e-9 relative change of Gq).
+SAME_RTOL = 1e-9
+
+
+def response_file(model):
+    """Return the path of a model's response table under config/ (it may not exist)."""
+    return config_dir() / RESPONSE_DIR / f'{model}.yaml'
+
+
+def response_document(model, table):
+    """Return the YAML text of a response table (floats in their shortest exact form)."""
+    body = {'model': str(model), 'n_dampers': int(table.k_vd.shape[2])}
+    body.update({k: getattr(table, k).tolist() for k in _FIELDS})
+    head = (f'# The response of {model} to the ISO 8608 road per unit Gq, as\n'
+            '# core/road_estimate.response_table computes it: c N s/m, u m/s, k_defl\n'
+            '# m^2/m^3, k_vd (m/s)^2/m^3 as [c][u][damper]. Generated, do not edit:\n'
+            f'# python -m damper_control.tools.road_response --model {model}\n')
+    return head + yaml.safe_dump({'road_response': body}, default_flow_style=None,
+                                 sort_keys=False, width=99)
+
+
+def write_response_table(path, model, table):
+    """Write a response table whole or not at all (:func:`response_document`)."""
+    atomic_write_text(path, response_document(model, table))
+
+
+def load_response_table(model, path=None):
+    """Return a model's :class:`~road_estimate.ResponseTable` (config/road_response/).
+
+    ValueError naming the file and the problem (missing, another model, bad shape).
+    """
+    path = response_file(model) if path is None else path
+    try:
+        with open(path, encoding='utf-8') as f:
+            doc = yaml.safe_load(f)
+        body = doc['road_response']
+        if body.get('model') != model:
+            raise ValueError(f'holds model {body.get("model")!r}, expected {model!r}')
+        arrays = {k: np.array(body[k], dtype=np.float64) for k in _FIELDS}
+        shape = (arrays['c'].size, arrays['u'].size, int(body['n_dampers']))
+        for k in ('k_defl', 'k_vd'):
+            if arrays[k].shape != shape:
+                raise ValueError(f'{k}: shape {arrays[k].shape}, expected {shape}')
+        return road_estimate.ResponseTable(**arrays)
+    except OSError as exc:
+        raise ValueError(f'{path}: {exc.strerror or exc} (write it with python -m '
+                         f'damper_control.tools.road_response --model {model})') from None
+    except (yaml.YAMLError, KeyError, TypeError, AttributeError, ValueError) as exc:
+        raise ValueError(f'{path}: {exc}') from None
+
+
+def same_table(a, b, rtol=SAME_RTOL):
+    """Return True if two response tables agree: same grids and values within ``rtol``."""
+    return all(getattr(a, k).shape == getattr(b, k).shape
+               and np.allclose(getattr(a, k), getattr(b, k), rtol=rtol, atol=0.0)
+               for k in _FIELDS)
+
+
+def prefer_shipped(model, table):
+    """Return the shipped table of ``model`` if it agrees with ``table``, else ``table``.
+
+    A run in one process computes its plant's table; the node reads the shipped one. Where
+    they agree (the plant is the model's, to :data:`SAME_RTOL`) both use the shipped table,
+    so that their commands agree bit for bit on any machine.
+    """
+    try:
+        shipped = load_response_table(model)
+    except ValueError:
+        return table
+    return shipped if same_table(shipped, table) else table
+
+
+def model_sample_time(model):
+    """Return the sample time dt (s) of config/<model>.yaml (``plant_node.dt``)."""
+    try:
+        dt = float(read_node_params(config_path(f'{model}.yaml'), 'plant_node')['dt'])
+    except (FileNotFoundError, CurveError, KeyError, TypeError, ValueError):
+        raise ValueError(f'model: no sample time for {model!r} (config/{model}.yaml, '
+                         'plant_node.dt)') from None
+    if not (dt > 0 and math.isfinite(dt)):
+        raise ValueError(f'config/{model}.yaml: dt must be > 0, got {dt}')
+    return dt
+
+
+def schedule_params():
+    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
+    return road_estimate.ScheduleParams.from_params(
+        dict(control_params.default_values()['road_schedule']))
+
+
+class GuardSchedule:
+    """A curve set scheduled on a guard's curve law (see the module docstring).
+
+    ``cset`` a :class:`~damper_control.core.curve_set.CurveSet`, ``law`` the node's
+    :class:`~damper_control.core.control_params.ControlLaw`, ``table`` the model's
+    response table, ``dt`` s, ``params`` ScheduleParams, ``speed_mps`` the speed used until
+    a measured one arrives (m/s; 0: none, the set's default cell). ValueError naming the
+    problem, prefixed with ``name`` (the file).
+    """
+
+    def __init__(self, cset, law, table, dt, params, speed_mps=0.0, name='curve set'):
+        if law.mode != 'curve':
+            raise ValueError(f'{name}: a curve set needs mode curve, not {law.mode}')
+        if not cset.coefficient_blend:
+            raise ValueError(f'{name}: the node schedules multipoint cells on one breakpoint '
+                             'set only')
+        if cset.c_min < law.c_min or cset.c_max > law.c_max:
+            raise ValueError(f'{name}: limits [{cset.c_min}, {cset.c_max}] outside '
+                             f'[{law.c_min}, {law.c_max}]')
+        n_plant = table.k_vd.shape[2]
+        if n_plant != len(law.dampers):
+            raise ValueError(f'{name}: the model has {n_plant} dampers, the node '
+                             f'{len(law.dampers)}')
+        self.scheduler = road_estimate.RoadScheduler(cset, table, len(law.dampers), dt, params)
+        self.speed_mps = float(speed_mps)
+        self.speed_seen = False  # a measured speed arrived: the parameter is no longer used
+
+    @classmethod
+    def from_file(cls, path, law, model, speed_kmh=0.0):
+        """Load ``path`` (a curve-set file) for ``law`` on ``model``'s response table.
+
+        ValueError ``curve_set_file: <reason>`` (the file, the set, the model's files).
+        """
+        try:
+            cset = load_curve_set(path)
+            if law.mode != 'curve':  # before the model's files: the plainer reason first
+                raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
+            return cls(cset, law, load_response_table(model), model_sample_time(model),
+                       schedule_params(), float(speed_kmh) / 3.6, name=str(path))
+        except (ValueError, OSError) as exc:
+            raise ValueError(f'curve_set_file: {exc}') from None
+
+    def attach(self, law):
+        """Make ``law`` evaluate the live blend (its packed parameters are the blend's)."""
+        law.params = self.scheduler.packed
+
+    def set_speed(self, stamp_ns, speed_mps):
+        """Take a measured speed (m/s) stamped ``stamp_ns`` (ns, sensor time)."""
+        self.speed_seen = True
+        # Seconds as observe computes a sample's (ns * 1e-9): the same float for one stamp.
+        self.scheduler.set_speed(stamp_ns * 1e-9, float(speed_mps))
+
+    def observe(self, stamp_ns, position, v_d, out):
+        """Take one answered sample: deflection, v_d and the commands sent ``(m,)``."""
+        road = self.scheduler
+        t = stamp_ns * 1e-9
+        if not self.speed_seen:
+            road.set_speed(t, self.speed_mps)
+        road.observe(t, position, v_d, out)
+
+    def status(self):
+        """Diagnostics values (str -> str): road_class, road_gq, road_switches, road_fallback."""
+        road = self.scheduler
+        return {'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
+                'road_switches': str(road.switches), 'road_fallback': road.fallback}

@@ -1,0 +1,109 @@
+"""The road schedule on a guard's law and the estimator's plant data from config/ (ROS-free)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from damper_control.core import control_params as cp, curves, road_estimate as re
+from damper_control.core import road_schedule as rs
+from damper_control.core.curve_set import CurveSet, load_curve_set, save_curve_set
+from damper_control.core.paths import config_path
+
+
+def _law(mode='curve', dampers=('qc',), c_min=500.0, c_max=2000.0):
+    curve = curves.load_curve(config_path('curves', 'quarter_car_D.yaml'))[0]
+    vals = dict(cp.default_values(), mode=mode, dampers=list(dampers), c_min=c_min,
+                c_max=c_max, **{f'curve.{k}': v for k, v in curve.to_params().items()})
+    # A flat 1000 N s/m curve: a valid law for any limits the cases give.
+    vals['curve.coefficients'] = [1000.0] * len(vals['curve.coefficients'])
+    return cp.build_law(vals)
+
+
+def _set_file(tmp_path):
+    rows = tuple((curves.load_curve(config_path('curves', f'quarter_car_{g}.yaml'))[0],)
+                 for g in 'BE')
+    path = tmp_path / 'be.yaml'
+    save_curve_set(str(path), CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+    return path, rows
+
+
+def _random_table(rng, m=2):
+    c = np.geomspace(300.0, 3000.0, 5)
+    u = np.geomspace(2.0, 40.0, 4)
+    return re.ResponseTable(c, u, rng.lognormal(size=(5, 4, m)) * 1e-3,
+                            rng.lognormal(size=(5, 4, m)))
+
+
+def test_a_written_table_reads_back_bit_for_bit(tmp_path):
+    # Random doubles of every magnitude: the shortest exact form must round-trip each one.
+    table = _random_table(np.random.default_rng(4))
+    path = tmp_path / 'quarter_car.yaml'
+    rs.write_response_table(path, 'quarter_car', table)
+    back = rs.load_response_table('quarter_car', path)
+    for k in ('c', 'u', 'k_defl', 'k_vd'):
+        assert np.array_equal(getattr(back, k), getattr(table, k))
+
+
+def test_a_bad_table_file_is_one_line_naming_the_file(tmp_path):
+    table = _random_table(np.random.default_rng(1))
+    path = tmp_path / 't.yaml'
+    rs.write_response_table(path, 'truck', table)
+    with pytest.raises(ValueError, match="t.yaml: holds model 'truck'"):
+        rs.load_response_table('quarter_car', path)
+    with pytest.raises(ValueError, match='road_response --model quarter_car'):
+        rs.load_response_table('quarter_car', tmp_path / 'missing.yaml')
+    path.write_text(path.read_text().replace('n_dampers: 2', 'n_dampers: 3'))
+    with pytest.raises(ValueError, match='k_defl: shape'):
+        rs.load_response_table('truck', path)
+
+
+def test_the_shipped_tables_hold_every_model_damper():
+    assert rs.load_response_table('quarter_car').k_vd.shape[2] == 1
+    assert rs.load_response_table('truck').k_vd.shape[2] == 4
+    assert rs.model_sample_time('quarter_car') == 0.001
+
+
+def test_the_schedule_writes_its_live_blend_into_the_law(tmp_path):
+    path, rows = _set_file(tmp_path)
+    law = _law()
+    sched = rs.GuardSchedule.from_file(path, law, 'quarter_car', 50.0)
+    sched.attach(law)
+    # The law's parameters are the scheduler's array itself (updated in place), and the
+    # set's default cell (E) is what it starts on.
+    assert law.params is sched.scheduler.packed
+    np.testing.assert_array_equal(law.params, rows[1][0].packed)
+    st = sched.status()
+    assert st == {'road_class': 'E', 'road_gq': 'nan', 'road_switches': '0',
+                  'road_fallback': 'speed_missing'}
+
+
+def test_the_speed_parameter_serves_until_a_measured_speed_arrives(tmp_path):
+    path, _ = _set_file(tmp_path)
+    sched = rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 36.0)
+    z, out = np.zeros(1), np.full(1, 1000.0)
+    sched.observe(1_000_000, z, z, out)
+    assert sched.scheduler.speed_now(1e-3) == (10.0, 'none')  # 36 km/h
+    sched.set_speed(2_000_000, math.nan)  # a broken measured speed: a fallback, not 10 m/s
+    sched.observe(2_000_000, z, z, out)
+    assert sched.speed_seen and sched.status()['road_fallback'] == 'speed_missing'
+
+
+@pytest.mark.parametrize('change, words', [
+    ({'mode': 'skyhook'}, 'needs mode curve, not skyhook'),
+    ({'dampers': ('fl', 'fr')}, 'the model has 1 dampers, the node 2'),
+    ({'c_min': 600.0}, r'limits \[500.0, 2000.0\] outside \[600.0, 2000.0\]'),
+])
+def test_a_set_the_law_cannot_take_is_refused_naming_why(tmp_path, change, words):
+    path, _ = _set_file(tmp_path)
+    with pytest.raises(ValueError, match=words):
+        rs.GuardSchedule.from_file(path, _law(**change), 'quarter_car')
+
+
+def test_a_polynomial_set_is_refused(tmp_path):
+    poly = curves.PolynomialCurve(500.0, 2000.0, [1000.0, 0, 0, 0], [1000.0, 0, 0, 0])
+    path = tmp_path / 'poly.yaml'
+    save_curve_set(str(path), CurveSet(('C', 'D'), (50.0,), ((poly,), (poly,))))
+    assert not load_curve_set(str(path)).coefficient_blend
+    with pytest.raises(ValueError, match='curve_set_file: .*multipoint'):
+        rs.GuardSchedule.from_file(path, _law(), 'quarter_car')
