@@ -50,3 +50,13 @@ controller_node:
       rise_margin: 0.35           # class units beyond the upper band edge it needs
       speed_timeout_s: 0.5        # s, a speed older than this is stale (fallback)
       min_speed_kmh: 5.0          # km/h, slower counts as no speed (fallback)
+      # The continuous schedule (docs/road_adaptive.md): the scheduling variable q (class
+      # units) follows the estimate at most q_rate; 0 schedules on classes (hysteresis,
+      # dwell) as before.
+      q_rate: 2.0                 # class/s
+      # Events apart from roughness: a block event_classes above the window estimate opens
+      # an event; it and the next event_hold_s (the body mode's ringing) stay out of the
+      # estimate, unless high blocks last longer than event_max_s (then it is the road).
+      event_classes: 1.5          # class units (0: no event detection)
+      event_hold_s: 1.5           # s
+      event_max_s: 0.75           # s

@@ -137,6 +137,8 @@ class CurveSet:
         object.__setattr__(self, 'default_speed_kmh', float(dspeed))
         object.__setattr__(self, 'constraint', dict(self.constraint))
         object.__setattr__(self, '_flat', tuple(flat))
+        object.__setattr__(self, '_coords', np.array([float(ISO_GRADES.index(g))
+                                                      for g in grades]))
         # The coefficient blend applies when every cell is multipoint on one breakpoint set.
         common = None
         if all(c.form == 'multipoint' for c in flat) and len(
@@ -208,6 +210,37 @@ class CurveSet:
         w[base + j + 1] = lam
         return w
 
+    def class_weights(self, q, speed_kmh, out=None):
+        """Return the weights at a continuous class ``q`` and a speed: ``-> (n_cells,)``.
+
+        ``q`` is the ISO class coordinate (A = 0, B = 1, ...; ``road_estimate.
+        class_coordinate``); between two grades of the set the weights are ``1 - mu`` and
+        ``mu`` (``mu`` linear in q), each spread over the two neighbouring speeds as
+        :meth:`target_weights` does. Below the smoothest grade the smoothest is used, above
+        the roughest the roughest (never a harder curve for a smoother road). ``out`` is
+        filled in place when given (no allocation).
+        """
+        w = self.target_weights(0, speed_kmh, out)
+        coords = self._coords
+        n = coords.size
+        if n == 1 or not q > coords[0]:
+            return w
+        if q >= coords[-1]:
+            self.target_weights(n - 1, speed_kmh, w)
+            return w
+        i = 0
+        while q >= coords[i + 1]:
+            i += 1
+        mu = (q - coords[i]) / (coords[i + 1] - coords[i])
+        ns = self.speeds_kmh.size
+        # The speed weights of grade 0 (row 0) moved to rows i and i + 1.
+        for j in range(ns):
+            x = w[j]
+            w[j] = 0.0
+            w[i * ns + j] += (1.0 - mu) * x
+            w[(i + 1) * ns + j] += mu * x
+        return w
+
     def evaluate(self, weights, v, out=None):
         """Return the blend ``c(v) = sum_i w_i clamp(c_i(v))``: ``(n_cells,), (n,) -> (n,)``.
 
@@ -262,6 +295,36 @@ class CurveSet:
                 'default_speed_kmh': self.default_speed_kmh,
                 'constraint': {k: float(v) for k, v in self.constraint.items()},
                 'cells': cells}
+
+
+# Neighbouring speeds of a scheduled set at most this factor apart: on the ISO road the
+# excitation goes with Gq times speed, and a factor 2 in speed is half a class.
+MAX_SPEED_RATIO = 2.0
+
+
+def check_schedulable(cset, name='curve set'):
+    """Refuse a set the road schedule would blend across a gap; CurveError naming it.
+
+    The grades must be neighbouring ISO classes (no class missing between two), the
+    speeds at most :data:`MAX_SPEED_RATIO` apart, and every cell of one form (a blend of
+    outputs across forms is well defined, but a set of mixed forms is a mistake of its
+    maker: the optimizer writes one form).
+    """
+    idx = [ISO_GRADES.index(g) for g in cset.grades]
+    missing = [ISO_GRADES[k] for a, b in zip(idx, idx[1:]) for k in range(a + 1, b)]
+    if missing:
+        raise curves.CurveError(f'{name}: grades {"".join(cset.grades)} leave a gap in Gq '
+                                f'(no cell for {", ".join(missing)}): the schedule would '
+                                'blend across it')
+    s = cset.speeds_kmh
+    wide = [(float(a), float(b)) for a, b in zip(s, s[1:]) if b > MAX_SPEED_RATIO * a]
+    if wide:
+        raise curves.CurveError(f'{name}: speeds {wide[0][0]:g} -> {wide[0][1]:g} km/h leave '
+                                f'a gap (more than a factor {MAX_SPEED_RATIO:g} apart)')
+    forms = sorted({c.form for c in cset._flat})
+    if len(forms) > 1:
+        raise curves.CurveError(f'{name}: cells of different forms {forms}: one form per set')
+    return cset
 
 
 def curve_set_from_params(params):

@@ -73,7 +73,7 @@ by at most ``|c_Y(v) - c_X(v)| dt / blend_s`` per sample: the curves' difference
 the blend time. Commands are convex combinations of clamped curves: within [c_min, c_max].
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, MISSING
 import math
 
 import numpy as np
@@ -85,7 +85,10 @@ GQ_A = 16e-6  # m^3, ISO 8608 class A (geometric mean); classes grow by 4
 LOG4 = math.log(4.0)
 GRADES = cs_mod.ISO_GRADES
 NO_CLASS = -100  # ClassTracker.k without a valid estimate
-FALLBACK_REASONS = ('none', 'speed_missing', 'speed_stale', 'warmup', 'out_of_range')
+FALLBACK_REASONS = ('none', 'speed_missing', 'speed_stale', 'warmup', 'out_of_range',
+                    'below_set', 'above_set')
+# Speed faults counted by the scheduler (the fallback of each: the module docstring).
+SPEED_FAULTS = ('speed_nonfinite', 'speed_negative', 'speed_above_set')
 
 
 def class_coordinate(gq):
@@ -217,7 +220,12 @@ class ScheduleParams:
     (s); rise_window_s: the short window that moves the class up (s, 0 = off, at most
     window_s); rise_margin: class units beyond the upper band edge it needs;
     speed_timeout_s: age after which a speed is stale (s); min_speed_kmh: slower counts as no
-    speed (the road response vanishes at standstill).
+    speed (the road response vanishes at standstill). q_rate: class/s, the rate limit of the
+    continuous scheduling variable (0: schedule on classes with hysteresis and dwell, the
+    earlier rule). event_classes: a block this many classes above the window estimate opens
+    an event (0: no event detection); event_hold_s: blocks excluded after the event's last
+    high block (the body mode's ringing); event_max_s: high blocks for longer than this are
+    the road, not an event (the held blocks enter the window).
     """
 
     block_s: float
@@ -229,6 +237,10 @@ class ScheduleParams:
     rise_margin: float
     speed_timeout_s: float
     min_speed_kmh: float
+    q_rate: float = 0.0
+    event_classes: float = 0.0
+    event_hold_s: float = 1.5
+    event_max_s: float = 1.0
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -246,6 +258,9 @@ class ScheduleParams:
             raise ValueError('road_schedule.rise_window_s: must be <= window_s')
         if self.hysteresis >= 0.5:
             raise ValueError('road_schedule.hysteresis: must be < 0.5 class')
+        if self.event_classes and not (self.event_hold_s >= self.block_s
+                                       and self.event_max_s >= self.block_s):
+            raise ValueError('road_schedule.event_hold_s, event_max_s: must be >= block_s')
 
     @classmethod
     def from_params(cls, params):
@@ -253,10 +268,11 @@ class ScheduleParams:
         if not isinstance(params, dict):
             raise ValueError('road_schedule: expected a mapping')
         unknown = sorted(set(params) - set(cls.__dataclass_fields__))
-        missing = sorted(set(cls.__dataclass_fields__) - set(params))
+        missing = sorted(k for k, f in cls.__dataclass_fields__.items()
+                         if k not in params and f.default is MISSING)
         if unknown or missing:
             raise ValueError(f'road_schedule: unknown keys {unknown}, missing {missing}')
-        return cls(**{k: params[k] for k in cls.__dataclass_fields__})
+        return cls(**{k: params[k] for k in cls.__dataclass_fields__ if k in params})
 
 
 def block_estimate(table, n, sum_defl2, sum_vd2, sum_cvd2, speed, k_defl, k_vd):
@@ -300,6 +316,16 @@ class RoadEstimator:
         self._kv = np.empty(n_dampers)
         self.gq = math.nan
         self.gq_rise = math.nan
+        # Events (module docstring): blocks held back while one lasts.
+        self._factor = 4.0 ** params.event_classes if params.event_classes > 0 else 0.0
+        self.n_hold = max(1, int(round(params.event_hold_s / params.block_s)))
+        self.n_max = max(1, int(round(params.event_max_s / params.block_s)))
+        self._held = np.empty((self.n_max + 1) * (self.n_hold + 1))
+        self._n_held = 0
+        self._n_high = 0
+        self._quiet = 0
+        self.events = 0       # events excluded
+        self.excluded = 0     # blocks excluded with them
 
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
@@ -333,7 +359,38 @@ class RoadEstimator:
         return True
 
     def push_block(self, g):
-        """Enter one block estimate (NaN = invalid block) and update :attr:`gq`."""
+        """Take one block estimate (NaN = invalid block): an event's, or into the window.
+
+        With event detection on (``event_classes > 0``), a block above the window estimate
+        by ``event_classes`` opens an event: it and the blocks after it are held back until
+        ``event_hold_s`` passed without another high block (then they are dropped: the
+        estimate never saw the event), or until more than ``event_max_s`` of high blocks
+        came (then it is the road: the held blocks enter the window in order).
+        """
+        if self._factor:
+            high = g > self.gq * self._factor  # False while the window is not valid
+            if self._n_held or high:
+                self._held[self._n_held] = g
+                self._n_held += 1
+                if high:
+                    self._n_high += 1
+                    self._quiet = 0
+                else:
+                    self._quiet += 1
+                if self._n_high > self.n_max or self._n_held == self._held.size:
+                    n, self._n_held = self._n_held, 0
+                    self._n_high = self._quiet = 0
+                    for j in range(n):
+                        self._enter(self._held[j])
+                elif self._quiet >= self.n_hold:
+                    self.events += 1
+                    self.excluded += self._n_held
+                    self._n_held = self._n_high = self._quiet = 0
+                return
+        self._enter(g)
+
+    def _enter(self, g):
+        """Enter one block estimate into the window and update :attr:`gq`."""
         self._ring[self._i] = g
         self._i = (self._i + 1) % self.n_window
         # Mean of a full window of valid blocks (NaN propagates: any invalid block -> NaN).
@@ -346,6 +403,7 @@ class RoadEstimator:
 
     def reset(self):
         """Forget the window (e.g. after the speed was lost)."""
+        self._n_held = self._n_high = self._quiet = 0
         self._ring[:] = math.nan
         self.gq = math.nan
         self.gq_rise = math.nan
@@ -465,6 +523,16 @@ class RoadScheduler:
         self.switches = 0
         self.fallback = 'speed_missing'
         self.oracle = None
+        # Continuous scheduling (params.q_rate > 0): the scheduling variable q (class units,
+        # NaN until an estimate), the estimate it follows, its step per sample.
+        self.continuous = params.q_rate > 0
+        self.q = math.nan
+        self.q_estimate = math.nan
+        self._q_step = params.q_rate * self.dt
+        self._q_lo = float(GRADES.index(cset.grades[0]))
+        self._q_hi = float(GRADES.index(cset.grades[-1]))
+        self._v_top = float(cset.speeds_kmh[-1])
+        self.faults = dict.fromkeys(SPEED_FAULTS, 0)
         if oracle is not None:
             self.set_oracle(oracle)
 
@@ -474,12 +542,33 @@ class RoadScheduler:
         return self.estimator.gq
 
     def set_oracle(self, letter):
-        """Use the given ISO class instead of the estimate (None: back to the estimate)."""
-        self.oracle = None if letter is None else GRADES.index(str(letter).upper())
+        """Use the given ISO class instead of the estimate (None: back to the estimate).
+
+        A letter gives its class centre; a number is the class coordinate itself (the true
+        ``class_coordinate(Gq)`` of a road, for the continuous schedule).
+        """
+        if letter is None or isinstance(letter, str):
+            self.oracle = None if letter is None else GRADES.index(str(letter).upper())
+        else:
+            self.oracle = float(letter)
 
     def set_speed(self, t, speed_mps):
-        """Take a speed (m/s) measured at t (s); NaN or inf = missing, the sign is dropped."""
-        self._speed = abs(speed_mps) if math.isfinite(speed_mps) else math.nan
+        """Take a speed (m/s) measured at t (s); a bad one is a counted fault.
+
+        Not finite (``speed_nonfinite``) or negative (``speed_negative``): missing, the
+        default curve (a speed source that says backwards at speed is not trusted). Above
+        the set's highest speed (``speed_above_set``): kept, the cells of the highest speed
+        serve it (the schedule holds the end speed).
+        """
+        if not math.isfinite(speed_mps):
+            self.faults['speed_nonfinite'] += 1
+            speed_mps = math.nan
+        elif speed_mps < 0.0:
+            self.faults['speed_negative'] += 1
+            speed_mps = math.nan
+        elif speed_mps * 3.6 > self._v_top:
+            self.faults['speed_above_set'] += 1
+        self._speed = speed_mps
         self._t_speed = float(t)
 
     def speed_now(self, t):
@@ -520,10 +609,73 @@ class RoadScheduler:
         """
         speed, reason = self.speed_now(t)
         if self.estimator.update(defl, v_d, c, speed):
-            self.tracker.update(t, self.estimator.gq, self.estimator.gq_rise)
-        self._retarget(speed, reason)
+            est = self.estimator
+            if self.continuous:
+                self.q_estimate = self._q_of(est.gq, est.gq_rise)
+            else:
+                self.tracker.update(t, est.gq, est.gq_rise)
+        if self.continuous:
+            self._retarget_q(speed, reason)
+        else:
+            self._retarget(speed, reason)
         self._move()
         return c
+
+    def _q_of(self, gq, gq_rise):
+        # The window's class coordinate; the short estimate raises it (never lowers it)
+        # once it lies rise_margin above.
+        if not (gq > 0.0 and math.isfinite(gq)):
+            return math.nan
+        q = math.log(gq / GQ_A) / LOG4
+        if gq_rise > 0.0 and math.isfinite(gq_rise):
+            q_rise = math.log(gq_rise / GQ_A) / LOG4 - self.params.rise_margin
+            if q_rise > q:
+                q = q_rise
+        return q
+
+    def _retarget_q(self, speed, reason):
+        """Continuous schedule: the rate-limited q, clamped to the set, blends the cells."""
+        cset = self.cset
+        if reason == 'none':
+            target = self.oracle if self.oracle is not None else self.q_estimate
+            if not math.isfinite(target):
+                reason = 'warmup'
+            else:
+                q = self.q
+                if q != q:  # the first estimate: start there
+                    q = target
+                elif target > q + self._q_step:
+                    q += self._q_step
+                elif target < q - self._q_step:
+                    q -= self._q_step
+                else:
+                    q = target
+                self.q = q
+        if reason != 'none':
+            aim = ('default', cset.default_speed_kmh)
+            g = self._default
+            letter = cset.grades[g]
+        else:
+            q = self.q
+            if q < self._q_lo:
+                reason = 'below_set'
+            elif q > self._q_hi:
+                reason = 'above_set'
+            qc = min(max(q, self._q_lo), self._q_hi)
+            aim = (qc, speed * 3.6)
+            k = int(math.floor(q + 0.5))
+            letter = GRADES[min(max(k, 0), len(GRADES) - 1)]  # the class, for reporting
+        self.fallback = reason
+        if letter != self.grade:
+            self.grade = letter
+            self.switches += 1
+        if aim != self._aim:
+            self._aim = aim
+            if aim[0] == 'default':
+                cset.target_weights(self._default, aim[1], self._target)
+            else:
+                cset.class_weights(aim[0], aim[1], self._target)
+            self._settled = False
 
     def _retarget(self, speed, reason):
         cset = self.cset
@@ -571,6 +723,15 @@ class RoadScheduler:
             self.cset.blended_packed(self.w, self._packed)
 
     def status(self):
-        """Diagnostics values: road_class, road_gq (m^3), road_switches, road_fallback."""
-        return {'road_class': self.grade, 'road_gq': self.gq, 'road_switches': self.switches,
-                'road_fallback': self.fallback}
+        """Diagnostics values: road_class, road_gq (m^3), road_switches, road_fallback.
+
+        With the continuous schedule also road_q (the scheduling variable, class units);
+        road_events (events excluded) and the speed faults by cause.
+        """
+        out = {'road_class': self.grade, 'road_gq': self.gq, 'road_switches': self.switches,
+               'road_fallback': self.fallback}
+        if self.continuous:
+            out['road_q'] = self.q
+        out['road_events'] = self.estimator.events
+        out.update(self.faults)
+        return out

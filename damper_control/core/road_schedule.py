@@ -23,7 +23,7 @@ import numpy as np
 import yaml
 
 from damper_control.core import control_params, road_estimate
-from damper_control.core.curve_set import load_curve_set
+from damper_control.core.curve_set import check_schedulable, load_curve_set
 from damper_control.core.curves import CurveError, read_node_params
 from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_dir, config_path
@@ -135,6 +135,7 @@ class GuardSchedule:
     def __init__(self, cset, law, table, dt, params, speed_mps=0.0, name='curve set'):
         if law.mode != 'curve':
             raise ValueError(f'{name}: a curve set needs mode curve, not {law.mode}')
+        check_schedulable(cset, name)
         if not cset.coefficient_blend:
             raise ValueError(f'{name}: the node schedules multipoint cells on one breakpoint '
                              'set only')
@@ -183,7 +184,16 @@ class GuardSchedule:
         road.observe(t, position, v_d, out)
 
     def status(self):
-        """Diagnostics values (str -> str): road_class, road_gq, road_switches, road_fallback."""
+        """Diagnostics values (str -> str): road_class, road_gq, road_switches, road_fallback.
+
+        Also road_q (the continuous scheduling variable, class units), road_events (events
+        kept out of the estimate) and ``road_fault.<cause>`` (bad speeds, counted).
+        """
         road = self.scheduler
-        return {'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
-                'road_switches': str(road.switches), 'road_fallback': road.fallback}
+        out = {'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
+               'road_switches': str(road.switches), 'road_fallback': road.fallback}
+        if road.continuous:
+            out['road_q'] = f'{road.q:.4g}'
+        out['road_events'] = str(road.estimator.events)
+        out.update((f'road_fault.{k}', str(n)) for k, n in road.faults.items())
+        return out

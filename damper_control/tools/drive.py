@@ -18,7 +18,7 @@ from scipy.signal import lfilter
 from damper_control.bag.topics import stamp_ns
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
-from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.road_schedule import prefer_shipped, schedule_params
 from damper_control.tools.scenario import (default_curve_path, InprocRun,
                                            load_scenario_plant, sensor_noise, vehicle_speed)
@@ -33,7 +33,8 @@ def is_scheduled(scn):
 
 def load_schedule(scn, plant):
     """Return the scenario's curve set, checked against the plant's damper range."""
-    cset = load_curve_set(scn.curve or default_curve_path(scn.model))
+    path = scn.curve or default_curve_path(scn.model)
+    cset = check_schedulable(load_curve_set(path), str(path))
     if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
@@ -45,14 +46,16 @@ def schedule_description(scn, cset, oracle=False):
     return {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
             'curve_set_grades': ''.join(cset.grades),
             'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
-            'schedule': 'oracle' if oracle else 'estimate'}
+            'schedule': 'estimate' if oracle is False else 'oracle'}
 
 
 @dataclass(frozen=True)
 class RoadTrace:
     """The scheduler at every block end: arrays t (s), gq (m^3), grade, fallback, (n_blocks,).
 
-    switches: the class changes over the run.
+    switches: the class changes over the run; q: the continuous scheduling variable (class
+    units, NaN in the class schedule or before an estimate), (n_blocks,); events: the
+    events kept out of the estimate.
     """
 
     t: np.ndarray
@@ -60,26 +63,33 @@ class RoadTrace:
     grade: np.ndarray
     fallback: np.ndarray
     switches: int
+    q: np.ndarray = None
+    events: int = 0
 
 
-def run_scheduled(scn, oracle=False, params=None, table=None):
+def run_scheduled(scn, oracle=False, params=None, table=None, z=None):
     """Run a curve-set scenario with the road scheduler: ``-> (InprocRun, RoadTrace)``.
 
     ``params`` (ScheduleParams) defaults to config/controller.yaml; ``table`` (the plant's
-    :func:`~road_estimate.response_table`) is built when not given.
+    :func:`~road_estimate.response_table`) is built when not given. ``oracle``: True gives
+    the route's true class, a number a fixed class coordinate (the true Gq of a road made
+    another way). ``z`` (N + 1, r): the road in place of the scenario's (e.g. a scaled one,
+    or one with an event; the scenario still gives speed and noise).
     """
     plant, scn = load_scenario_plant(scn)
     cset = load_schedule(scn, plant)
     params = schedule_params() if params is None else params
     # The shipped table where it is the plant's: the node's, bit for bit on any machine.
     table = prefer_shipped(scn.model, re.response_table(plant)) if table is None else table
-    z = build_road(scn, plant)
+    z = build_road(scn, plant) if z is None else z
     n_steps, m = z.shape[0] - 1, plant.n_dampers
     v_noise, p_noise = sensor_noise(scn, plant, n_steps)
     speed = vehicle_speed(scn, n_steps)
     route = scn.route_spec
     grades = None
-    if oracle:
+    if oracle is not True and oracle is not False:
+        grades = np.full(n_steps, float(oracle))
+    elif oracle:
         if route is None:
             grades = np.full(n_steps, scn.road_grade)
         else:
@@ -92,7 +102,7 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
     XD = np.empty_like(X)
     CMD = np.empty((n_steps, m))
     nb = sched.estimator.n_block
-    trace = ([], [], [], [])
+    trace = ([], [], [], [], [])
     out = np.empty(m)
     for k in range(n_steps):
         # Sensor time as a node reads it from the header stamp (ns): the same float, so
@@ -107,7 +117,7 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
         CMD[k] = sched.command(t, sample.deflection, sample.v_d, out)
         stepper.step(out)
         if k % nb == nb - 1:
-            for lst, val in zip(trace, (t, sched.gq, sched.grade, sched.fallback)):
+            for lst, val in zip(trace, (t, sched.gq, sched.grade, sched.fallback, sched.q)):
                 lst.append(val)
     # The applied damping: the stepper's clamp and exact first-order lag, replayed.
     clipped = np.clip(CMD, plant.c_min, plant.c_max)
@@ -120,5 +130,6 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
     desc = dict(schedule_description(scn, cset, oracle), road_switches=sched.switches)
     run = InprocRun(scn, plant, laws.CURVE, np.array(cset.cells[0][0].packed), desc, res,
                     v_noise, p_noise)
-    tr = RoadTrace(*(np.array(x) for x in trace), sched.switches)
+    t_, gq, grade, fallback, q = (np.array(x) for x in trace)
+    tr = RoadTrace(t_, gq, grade, fallback, sched.switches, q, sched.estimator.events)
     return run, tr

@@ -410,3 +410,84 @@ def test_a_caller_evaluating_the_live_curve_itself_gets_the_same_commands():
         b.observe(t, defl, v, out_b)
         assert np.array_equal(out_a, out_b)
     assert a.switches == b.switches and a.switches > 0
+
+
+# ------------------------------------------------------------ the continuous schedule
+
+def _two_cells(lo=600.0, hi=1800.0, grades=('C', 'D')):
+    return CurveSet(grades, (50.0,), ((flat(lo),), (flat(hi),)), default_grade=grades[-1])
+
+
+def _settle(sched, table, gq, n_blocks, c=1000.0):
+    """Feed blocks whose estimate is exactly gq: signals and the damping c they assume."""
+    n = sched.estimator.n_block
+    d, v = drive_gq(table, c, 50 / 3.6, gq, n)
+    cc = np.array([c])
+    for k in range(n_blocks * n):
+        t = k * 1e-3
+        sched.set_speed(t, 50 / 3.6)
+        sched.observe(t, d[k % n:k % n + 1], v[k % n:k % n + 1], cc)
+
+
+@pytest.mark.parametrize('q, want', [
+    (2.01, 612.0), (2.25, 900.0), (2.5, 1200.0), (2.9, 1680.0),  # between: linear in q
+    (0.2, 600.0), (-1.0, 600.0),   # smoother than the set (class A): the smoothest cell
+    (6.0, 1800.0)])                # rougher than the set: the roughest
+def test_the_command_between_two_cells_is_linear_in_log_gq(q, want):
+    """A road at class coordinate q: the blend of the flat C (600) and D (1800) cells.
+
+    Noise-free blocks of exactly Gq = 16e-6 4^q: after the window and the blend time the
+    command is ``600 + 1200 (q - 2)`` on [2, 3], clamped to the end cells outside.
+    """
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    sched = re.RoadScheduler(_two_cells(), table, 1, dt, params(q_rate=2.0, window_s=1.0))
+    _settle(sched, table, 16e-6 * 4.0 ** q, 40)
+    out = sched.cset.evaluate(sched.w, np.array([0.1]))
+    assert out[0] == pytest.approx(want, abs=1e-6)
+    assert sched.q == pytest.approx(q, abs=1e-9)
+    # The class stays for reporting: the ISO class of q, even outside the set.
+    assert sched.grade == re.GRADES[min(max(int(math.floor(q + 0.5)), 0), 7)]
+    assert sched.fallback == ('below_set' if q < 2 else 'above_set' if q > 3 else 'none')
+
+
+def test_the_scheduling_variable_moves_at_most_q_rate():
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant)
+    rate = 0.5
+    sched = re.RoadScheduler(_two_cells(), table, 1, dt, params(q_rate=rate, window_s=0.25))
+    n = sched.estimator.n_block
+    cc = np.array([1000.0])  # the damping the signals assume (the estimate is exact)
+    qs = []
+    for b, q in enumerate([2.0] * 4 + [5.0] * 40):
+        d, vd = drive_gq(table, 1000.0, 50 / 3.6, 16e-6 * 4.0 ** q, n)
+        for i in range(n):
+            t = (b * n + i) * dt
+            sched.set_speed(t, 50 / 3.6)
+            sched.observe(t, d[i:i + 1], vd[i:i + 1], cc)
+            qs.append(sched.q)
+    steps = np.diff(np.array(qs)[5 * n:])
+    assert np.all(np.abs(steps) <= rate * dt * (1 + 1e-9))
+    assert qs[-1] == pytest.approx(5.0)  # 3 classes at 0.5 class/s: there after 6 s
+
+
+def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not():
+    """Blocks of one class, then a burst: short bursts are dropped, long ones enter.
+
+    A burst of 2 high blocks (0.5 s) followed by the hold (1.5 s = 6 blocks) never reaches
+    the window: the estimate stays Gq exactly. A rise lasting longer than event_max_s
+    (4 blocks) enters whole: the window then holds the rough blocks too.
+    """
+    table = None
+    p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0)
+    est = re.RoadEstimator(table, 1, 1e-3, p)
+    g = 64e-6
+    for _ in range(16):
+        est.push_block(g)
+    assert est.gq == pytest.approx(g)
+    for x in [100 * g, 30 * g] + [g] * 6:
+        est.push_block(x)
+    assert est.gq == pytest.approx(g) and est.events == 1 and est.excluded == 8
+    for _ in range(5):  # 5 high blocks > 4: the road changed
+        est.push_block(16 * g)
+    assert est.events == 1 and est.gq == pytest.approx(g * (11 + 5 * 16) / 16)

@@ -22,9 +22,9 @@ def _law(mode='curve', dampers=('qc',), c_min=500.0, c_max=2000.0):
 
 def _set_file(tmp_path):
     rows = tuple((curves.load_curve(config_path('curves', f'quarter_car_{g}.yaml'))[0],)
-                 for g in 'BE')
-    path = tmp_path / 'be.yaml'
-    save_curve_set(str(path), CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+                 for g in 'BC')
+    path = tmp_path / 'bc.yaml'
+    save_curve_set(str(path), CurveSet(('B', 'C'), (50.0,), rows, 'C'))
     return path, rows
 
 
@@ -70,12 +70,14 @@ def test_the_schedule_writes_its_live_blend_into_the_law(tmp_path):
     sched = rs.GuardSchedule.from_file(path, law, 'quarter_car', 50.0)
     sched.attach(law)
     # The law's parameters are the scheduler's array itself (updated in place), and the
-    # set's default cell (E) is what it starts on.
+    # set's default cell (C) is what it starts on.
     assert law.params is sched.scheduler.packed
     np.testing.assert_array_equal(law.params, rows[1][0].packed)
     st = sched.status()
-    assert st == {'road_class': 'E', 'road_gq': 'nan', 'road_switches': '0',
-                  'road_fallback': 'speed_missing'}
+    assert st == {'road_class': 'C', 'road_gq': 'nan', 'road_switches': '0',
+                  'road_fallback': 'speed_missing', 'road_q': 'nan', 'road_events': '0',
+                  'road_fault.speed_nonfinite': '0', 'road_fault.speed_negative': '0',
+                  'road_fault.speed_above_set': '0'}
 
 
 def test_the_speed_parameter_serves_until_a_measured_speed_arrives(tmp_path):
@@ -86,7 +88,31 @@ def test_the_speed_parameter_serves_until_a_measured_speed_arrives(tmp_path):
     assert sched.scheduler.speed_now(1e-3) == (10.0, 'none')  # 36 km/h
     sched.set_speed(2_000_000, math.nan)  # a broken measured speed: a fallback, not 10 m/s
     sched.observe(2_000_000, z, z, out)
-    assert sched.speed_seen and sched.status()['road_fallback'] == 'speed_missing'
+    st = sched.status()
+    assert sched.speed_seen and st['road_fallback'] == 'speed_missing'
+    assert st['road_fault.speed_nonfinite'] == '1'
+
+
+@pytest.mark.parametrize('grades, speeds, words', [
+    ('BD', (50.0,), r'grades BD leave a gap in Gq \(no cell for C\)'),
+    ('BC', (30.0, 70.0), r'speeds 30 -> 70 km/h leave a gap'),
+])
+def test_a_set_with_a_gap_is_refused_at_load(tmp_path, grades, speeds, words):
+    curve = curves.load_curve(config_path('curves', 'quarter_car_D.yaml'))[0]
+    rows = tuple(tuple(curve for _ in speeds) for _ in grades)
+    path = tmp_path / 'gap.yaml'
+    save_curve_set(str(path), CurveSet(tuple(grades), speeds, rows, grades[-1]))
+    with pytest.raises(ValueError, match='curve_set_file: .*' + words):
+        rs.GuardSchedule.from_file(path, _law(), 'quarter_car')
+
+
+def test_a_set_of_mixed_forms_is_refused_at_load(tmp_path):
+    mp = curves.load_curve(config_path('curves', 'quarter_car_D.yaml'))[0]
+    poly = curves.PolynomialCurve(500.0, 2000.0, [1000.0, 0, 0, 0], [1000.0, 0, 0, 0])
+    path = tmp_path / 'mixed.yaml'
+    save_curve_set(str(path), CurveSet(('C', 'D'), (50.0,), ((mp,), (poly,))))
+    with pytest.raises(ValueError, match=r"different forms \['multipoint', 'polynomial'\]"):
+        rs.GuardSchedule.from_file(path, _law(), 'quarter_car')
 
 
 @pytest.mark.parametrize('change, words', [

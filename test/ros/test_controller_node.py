@@ -495,16 +495,16 @@ def test_the_dampers_stages_are_recorded_in_a_dds_bag(tmp_path):
 
 def _two_class_set(tmp_path):
     from damper_control.core import curve_set as cs_mod
-    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BE')
-    path = tmp_path / 'be.yaml'
-    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BC')
+    path = tmp_path / 'bc.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'C'), (50.0,), rows, 'C'))
     return path, rows
 
 
 def test_a_curve_set_is_scheduled_and_reported(tmp_path):
     """A curve set: the default curve until an estimate exists, reported, twist taken.
 
-    During the warm-up the node answers with the set's default curve (class E here) and
+    During the warm-up the node answers with the set's default curve (class C here) and
     reports road_class / road_gq / road_switches / road_fallback; a broken speed on
     /vehicle/twist is a fallback, not a failure.
     """
@@ -518,7 +518,7 @@ def test_a_curve_set_is_scheduled_and_reported(tmp_path):
             got = r.sample([v], [0.01])
             assert got[0] == pytest.approx(float(e(v)), rel=1e-12)
         st = r.node.status()
-        assert st['road_class'] == 'E' and st['road_fallback'] == 'warmup'
+        assert st['road_class'] == 'C' and st['road_fallback'] == 'warmup'
         assert st['road_switches'] == '0' and st['road_gq'] == 'nan'
         pub = r.peer.create_publisher(TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST,
                                       ros_msgs.qos_profile('sensor'))

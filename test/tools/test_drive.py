@@ -32,9 +32,10 @@ def test_a_one_cell_set_runs_exactly_like_its_curve(tmp_path, lag):
 
 
 def _two_class_set(tmp_path):
-    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BE')
-    path = tmp_path / 'be.yaml'
-    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],)
+                 for g in 'BCDE')
+    path = tmp_path / 'bcde.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(tuple('BCDE'), (50.0,), rows, 'E'))
     return path
 
 
@@ -51,11 +52,14 @@ def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
     assert set(trace.grade[(trace.t > 6.0) & (trace.t < 12.0)]) == {'B'}
     assert set(trace.grade[trace.t > 18.0]) == {'E'}
     assert trace.switches >= 2 and run.description['schedule'] == 'estimate'
-    assert set(trace.fallback[trace.t > 6.0]) == {'none'}
+    # Beyond the set's ends (B and E) the end cells serve: reported, not a fallback curve.
+    assert set(trace.fallback[trace.t > 6.0]) <= {'none', 'below_set', 'above_set'}
     orun, otrace = drive.run_scheduled(scn, oracle=True)
     assert set(otrace.grade[(otrace.t > 0.5) & (otrace.t < 12.0)]) == {'B'}
-    # From the default curve (E) to B at the start, then to E at the boundary.
-    assert otrace.switches == 2 and orun.description['schedule'] == 'oracle'
+    # From the default curve (E) to B at the start, then to E at the boundary: the class
+    # reported is the rate-limited scheduling variable's, through C and D (4 changes).
+    assert otrace.switches == 4 and orun.description['schedule'] == 'oracle'
+    assert set(otrace.grade[otrace.t > 14.0]) == {'E'}
 
 
 def test_run_scenario_runs_a_set_inproc_and_over_dds_to_the_same_messages(tmp_path):

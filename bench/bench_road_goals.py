@@ -1,0 +1,230 @@
+"""The goals of road adaptation on real roads (issue 24), on fresh road seeds.
+
+Each figure comes from runs of :func:`damper_control.tools.drive.run_scheduled` (the
+model's curve set, the schedule of config/controller.yaml ``road_schedule``) on seeds
+8000 + i (never used for optimizing or tuning). Comparisons are paired per seed: the mean
+relative change with its 95 % t interval (:func:`damper_control.tools.analysis.
+paired_change`). A road of any Gq is a class road scaled in height (the plants are linear
+in the road: x 2^d in height is d classes in Gq).
+
+- ``uniform``: roads drawn uniformly in log Gq over B-E (q in [0.5, 4.5)), at a speed
+  drawn from the set's range: comfort of the schedule against the oracle (the true q
+  given, the same blend), and the share of runs meeting the working-space limit
+  (``constraint.max_travel_rms``) for each;
+- ``class A``: a class A road (q = 0), the schedule against the class B cell (oracle q=1);
+- ``events``: one 50 mm pothole (0.5 m long) at 10 s on a class B road: the time the
+  scheduling variable lies more than 0.25 class from the same seed's run without it;
+- ``steps``: B -> D and D -> B at 14 s (a route, 50 km/h): the time until the scheduling
+  variable is in the new class's band and stays there for 2 s;
+- ``bias``: the window estimate against the true q in classes (log4 of the Gq ratio) on
+  class B-E roads: bias and scatter per window, for the model and with +/-20 % sprung
+  mass (quarter car; the estimator keeps the node's nominal table: a payload it is not
+  told of). ``--plant-config`` runs every goal on another plant file; note that
+  ``drive.run_scheduled`` steps the ideal plant (PlantStepper): a vehicle file's damper map,
+  valve and ADC are not simulated in this process.
+
+Comfort: the Wk-weighted RMS of the sprung acceleration (quarter car) or the body's VTV
+(truck, as bench_mixed_drive), after ``--settle`` s (7: the schedule's warm-up, a window
+and the blend on the hardest default cell, is left out; the oracle has none); estimates
+after ``--discard`` s plus a window. Usage: ``python
+bench/bench_road_goals.py [--model quarter_car] [--seeds 6] [--duration 20] [--only
+uniform,events]``. Short runs where CPU is scarce: the figures carry their intervals.
+"""
+
+import argparse
+import dataclasses
+import math
+import os
+import tempfile
+import time
+
+import numpy as np
+
+from damper_control.core import metrics, road_schedule
+from damper_control.core.curve_set import load_curve_set
+from damper_control.core.paths import config_path
+from damper_control.optim.objective import has_rotation
+from damper_control.tools import drive
+from damper_control.tools.analysis import paired_change
+from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
+
+SEED0 = 8000
+LETTERS = 'ABCDEFGH'
+
+
+def comfort(res, discard):
+    """Wk RMS of the heave (or the VTV of a body that rolls and pitches) after discard s."""
+    fs = 1.0 / res.dt
+    lo = int(round(discard * fs))
+    if has_rotation(res.plant):
+        body = np.moveaxis(res.body_accel, -1, 1)
+        axes = (('z', 'Wk'), ('roll', 'We'), ('pitch', 'We'))
+        acc = {ax: metrics.weight(body[:, j], fs, k) for j, (ax, k) in enumerate(axes)}
+    else:
+        acc = {'z': metrics.weight(res.sprung_accel, fs, 'Wk')}
+    return float(metrics.overall_vtv({ax: metrics.rms(x[:, lo:], axis=1)
+                                      for ax, x in acc.items()})[0])
+
+
+def travel(res, discard):
+    """Return the largest damper travel RMS over the dampers (m) after discard s."""
+    lo = int(round(discard / res.dt))
+    return float(np.max(metrics.rms(res.deflection[0, lo:, :], axis=0)))
+
+
+def road_at(args, q, speed, seed, event=None, overrides=()):
+    """Return ``(scenario, z)``: a road of class coordinate q (a class road scaled)."""
+    k = min(max(int(math.floor(q + 0.5)), 0), 7)
+    scn = Scenario(model=args.model, strategy='curve', curve=args.set, road_grade=LETTERS[k],
+                   speed_kmh=float(speed), duration=args.duration, seed=seed,
+                   plant_config=args.plant_config, plant_overrides=tuple(overrides))
+    plant, filled = load_scenario_plant(scn)
+    z = build_road(filled, plant) * 2.0 ** (q - k)
+    if event is not None:  # a pothole (depth > 0) or a bump: a cosine, on every wheel
+        t0, depth, length = event
+        u = speed / 3.6
+        t = np.arange(z.shape[0]) * filled.dt
+        for i, d in enumerate(plant.road_delays):
+            x = (t - t0 - d / u) * u
+            inside = (x >= 0) & (x <= length)
+            z[inside, i] -= depth * 0.5 * (1 - np.cos(2 * np.pi * x[inside] / length))
+    return scn, z
+
+
+def _line(name, values, refs):
+    m, lo, hi, n = paired_change(np.array(values), np.array(refs))
+    return f'  {name}: {m:+.2f} % [{lo:+.2f}, {hi:+.2f}] (n = {n})'
+
+
+def uniform(args, cset, rng):
+    """Schedule vs oracle on roads uniform in log Gq over B-E; the travel limit kept."""
+    limit = cset.constraint.get('max_travel_rms', math.inf)
+    s_lo, s_hi = float(cset.speeds_kmh[0]), float(cset.speeds_kmh[-1])
+    sch, orc, keep_s, keep_o = [], [], 0, 0
+    for i in range(args.seeds):
+        q = rng.uniform(0.5, 4.5)
+        speed = rng.uniform(s_lo, s_hi)
+        scn, z = road_at(args, q, speed, SEED0 + i)
+        a = drive.run_scheduled(scn, z=z)[0].result
+        b = drive.run_scheduled(scn, z=z, oracle=q)[0].result
+        sch.append(comfort(a, args.settle))
+        orc.append(comfort(b, args.settle))
+        keep_s += travel(a, args.settle) <= limit
+        keep_o += travel(b, args.settle) <= limit
+    print('uniform log Gq over B-E, speed uniform over the set (comfort, schedule vs oracle):')
+    print(_line('schedule vs oracle', sch, orc))
+    print(f'  travel limit {limit} m kept: schedule {keep_s}/{args.seeds}, oracle '
+          f'{keep_o}/{args.seeds}')
+
+
+def class_a(args, cset, rng):
+    """Compare the schedule on a class A road with the smoothest (class B) cell."""
+    sch, ref = [], []
+    for i in range(args.seeds):
+        scn, z = road_at(args, 0.0, 50.0 + 20.0 * (i % 3), SEED0 + 100 + i)
+        sch.append(comfort(drive.run_scheduled(scn, z=z)[0].result, args.settle))
+        ref.append(comfort(drive.run_scheduled(scn, z=z, oracle=1.0)[0].result,
+                           args.settle))
+    print('class A road (comfort, schedule vs the class B cell):')
+    print(_line('schedule vs B cell', sch, ref))
+
+
+def events(args, cset, rng):
+    """Time a 50 mm pothole on class B moves the scheduling variable > 0.25 class."""
+    times, peaks = [], []
+    for i in range(args.seeds):
+        seed = SEED0 + 200 + i
+        scn, z0 = road_at(args, 1.0, 50.0, seed)
+        _, z1 = road_at(args, 1.0, 50.0, seed, event=(10.0, 0.05, 0.5))
+        q0 = drive.run_scheduled(scn, z=z0)[1].q
+        tr = drive.run_scheduled(scn, z=z1)[1]
+        d = np.abs(tr.q - q0)
+        times.append(float(np.sum(d > 0.25)) * (tr.t[1] - tr.t[0]))
+        peaks.append(float(np.nanmax(d)))
+    print('one 50 mm pothole on a class B road (paired with the run without it):')
+    print(f'  time moved > 0.25 class: {_stats(times)} s; largest move: {_stats(peaks)} class')
+
+
+def _stats(x):
+    x = np.asarray(x)
+    return f'median {np.median(x):.2f}, max {x.max():.2f}, per seed {np.round(x, 2).tolist()}'
+
+
+def steps(args, cset, rng):
+    """B -> D and D -> B at 14 s: the time until the schedule is in the new class's band."""
+    for a, b in (('B', 'D'), ('D', 'B')):
+        lags = []
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, 'step.yaml')
+            with open(path, 'w', encoding='utf-8') as f:
+                f.write(f'route:\n  name: step\n  segments:\n'
+                        f'    - {{grade: {a}, speed_kmh: 50, duration_s: 14}}\n'
+                        f'    - {{grade: {b}, speed_kmh: 50, duration_s: 10}}\n')
+            for i in range(args.seeds):
+                scn = Scenario(model=args.model, strategy='curve', curve=args.set, route=path,
+                               seed=SEED0 + 300 + i, plant_config=args.plant_config)
+                tr = drive.run_scheduled(scn)[1]
+                band = np.abs(tr.q - LETTERS.index(b)) <= 0.5
+                hold = int(round(2.0 / (tr.t[1] - tr.t[0])))
+                idx = [j for j in np.where(tr.t > 14.0)[0] if np.all(band[j:j + hold])]
+                lags.append(tr.t[idx[0]] - 14.0 if idx else math.inf)
+        print(f'{a} -> {b} at 14 s, 50 km/h: time to the new band: {_stats(lags)} s')
+
+
+def bias(args, cset, rng):
+    """Window estimate vs the true q in classes: ideal, vehicle config, +/-20 % payload."""
+    mass = 'quarter_car.sprung_mass' if args.model == 'quarter_car' else None
+    cases = [('ideal', ())]
+    # The node's table (the nominal plant): a payload the estimator is not told of.
+    table = road_schedule.load_response_table(args.model)
+    if mass is not None:
+        m0 = 400.0
+        cases += [('payload -20 %', ((mass, 0.8 * m0),)),
+                  ('payload +20 %', ((mass, 1.2 * m0),))]
+    print('estimate bias and scatter in classes (log4 Gq_hat / Gq), 4 s windows:')
+    for name, over in cases:
+        errs = []
+        for i in range(args.seeds):
+            q = 1.0 + (i % 4)  # B..E centres
+            scn, z = road_at(args, q, 50.0 + 20.0 * (i % 3), SEED0 + 400 + i, overrides=over)
+            tr = drive.run_scheduled(scn, z=z, table=table)[1]
+            ok = np.isfinite(tr.gq) & (tr.t > args.discard + 4.0)
+            errs.append(np.log(tr.gq[ok] / (16e-6 * 4.0 ** q)) / math.log(4.0))
+        e = np.concatenate(errs)
+        per_seed = np.array([x.mean() for x in errs])
+        half = 2.0 * per_seed.std(ddof=1) / math.sqrt(per_seed.size)
+        print(f'  {name}: bias {e.mean():+.3f} class (+/- {half:.3f} over seeds), scatter '
+              f'{e.std():.3f} class per window ({e.size} windows)')
+
+
+GOALS = {'uniform': uniform, 'class_a': class_a, 'events': events, 'steps': steps,
+         'bias': bias}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--model', default='quarter_car')
+    ap.add_argument('--set', default=None)
+    ap.add_argument('--plant-config', default=None, help='plant file for every run')
+    ap.add_argument('--seeds', type=int, default=6)
+    ap.add_argument('--duration', type=float, default=20.0, help='s per run')
+    ap.add_argument('--discard', type=float, default=3.0, help='s')
+    ap.add_argument('--settle', type=float, default=7.0, help='s left out of the comfort '
+                    'comparisons with the oracle: the warm-up (a full window, then the '
+                    'blend) runs the default curve, the oracle none')
+    ap.add_argument('--only', default=','.join(GOALS))
+    args = ap.parse_args(argv)
+    args.set = args.set or str(config_path('curves', f'{args.model}_set.yaml'))
+    cset = load_curve_set(args.set)
+    params = drive.schedule_params()
+    print(f'{args.model}, {args.set}, {args.seeds} seeds x {args.duration} s, schedule '
+          f'{dataclasses.asdict(params)}; load {os.getloadavg()[0]:.1f}')
+    rng = np.random.default_rng(SEED0)
+    for name in args.only.split(','):
+        t0 = time.monotonic()
+        GOALS[name](args, cset, rng)
+        print(f'  ({time.monotonic() - t0:.0f} s)')
+
+
+if __name__ == '__main__':
+    main()
