@@ -34,10 +34,10 @@ from damper_control.core import curves, laws
 from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import load_curve_set
 from damper_control.core.paths import config_dir
+from damper_control.core.road_schedule import schedule_params
 from damper_control.tools import drive
 from sim_plant.road import build_road
-from sim_plant.scenario import (default_curve_path, load_scenario_plant, Scenario,
-                                schedule_params)
+from sim_plant.scenario import default_curve_path, load_scenario_plant, Scenario
 from sim_plant.simulate import simulate_batch
 
 GRADES = 'BCDE'
