@@ -52,8 +52,13 @@ demo: $(STAMP)
 demo-truck: $(STAMP)
 	$(PY) -m damper_control.cli.demo --model truck
 
-test: $(STAMP)
+# flake8 (setup.cfg: style, docstrings, quotes, import order, complexity) and mypy (setup.cfg
+# [mypy]: core, bag, optim, sim_plant with check_untyped_defs). CI runs it through `make test`.
+lint: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py
+	$(PY) -m mypy
+
+test: lint
 	$(PY) -m pytest -q test
 
 # The tests without the slow tier (DDS processes, colcon, launch): a quick check while working.

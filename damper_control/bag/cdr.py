@@ -390,7 +390,7 @@ def decode_joint_state(data) -> JointStateData:
             except UnicodeDecodeError as exc:
                 raise ValueError(f'JointState: name[{i}] is not valid UTF-8 ({exc})') from None
             off = stop
-        spans = []
+        spans: list[tuple[int, int] | None] = []
         for field in ('position', 'velocity', 'effort'):
             off += (-off) & 3
             if off + 4 > end:
@@ -505,18 +505,17 @@ def decode_diagnostic_array(data) -> tuple[int, list]:
             if off >= end:
                 raise _truncated(what, f'status[{i}].level', off, 1, end)
             level = data[off]
-            texts = []
             off += 1
-            for field in ('name', 'message', 'hardware_id'):
-                text, off = string(off, f'status[{i}].{field}')
-                texts.append(text)
+            name, off = string(off, f'status[{i}].name')
+            message, off = string(off, f'status[{i}].message')
+            hardware_id, off = string(off, f'status[{i}].hardware_id')
             n_kv, off = count(off, f'status[{i}].values', 8)
             pairs = []
             for j in range(n_kv):
                 key, off = string(off, f'status[{i}].values[{j}].key')
                 val, off = string(off, f'status[{i}].values[{j}].value')
                 pairs.append((key, val))
-            out.append(DiagnosticStatusData(int(level), *texts, tuple(pairs)))
+            out.append(DiagnosticStatusData(int(level), name, message, hardware_id, tuple(pairs)))
     except (struct.error, IndexError) as exc:  # not expected: bounds are checked above
         raise ValueError(f'malformed DiagnosticArray CDR buffer: {exc}') from None
     return sec * NS_PER_S + nsec, out
@@ -736,7 +735,7 @@ def read_joint_state(data, names):
     except KeyError as exc:
         raise ValueError(f'JointState lacks joint {exc.args[0]!r} (has {list(msg.names)})') \
             from None
-    out = []
+    out: list[np.ndarray | None] = []
     for field in ('position', 'velocity', 'effort'):
         arr = getattr(msg, field)
         if arr.size == 0:

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
+import io
 import os
 from pathlib import Path
 import struct
-from typing import Iterator, NamedTuple
+from typing import cast, IO, Iterator, NamedTuple
 import warnings
 import zlib
 
@@ -108,20 +109,9 @@ class _ScanState:
 
 def _parse_record(cls, body):
     try:
-        return cls.read(ReadDataStream(_BytesReader(body)))
+        return cls.read(ReadDataStream(io.BytesIO(body)))
     except (EndOfFile, struct.error, UnicodeDecodeError) as exc:
         raise ValueError(f'corrupt MCAP {cls.__name__} record: {exc!r}') from None
-
-
-class _BytesReader:
-    def __init__(self, data):
-        self._data = data
-        self._pos = 0
-
-    def read(self, n):
-        out = self._data[self._pos:self._pos + n]
-        self._pos += n
-        return bytes(out)
 
 
 def _iter_records(buf, off: int, end: int, state: _ScanState, partial: bool):
@@ -227,7 +217,9 @@ def _scan_mcap(path: Path, state: _ScanState) -> Iterator[BagMessage]:
         guard = _ExactReader(f)
         # No record is longer than the file, except in a decompressed stream.
         limit = max(state.file_size, 1) if f is raw else 1 << 32
-        records = StreamReader(guard, emit_chunks=True, record_size_limit=limit).records
+        # cast: StreamReader only calls read(n), which _ExactReader provides.
+        records = StreamReader(cast(IO[bytes], guard), emit_chunks=True,
+                               record_size_limit=limit).records
         while True:
             start = guard.pos
             try:
@@ -315,14 +307,14 @@ class BagReader:
 
     def __init__(self, bag_dir):
         p = Path(bag_dir)
-        self._meta = None
+        self._meta: dict | None = None
         self.metadata_source = 'scan'
         self.stats: tuple[ReadStats, ...] | None = None
         if p.is_file():
             if not (p.suffix == '.mcap' or p.name.endswith('.mcap.zstd')):
                 raise ValueError(f'{p} is neither a bag directory nor an .mcap file')
             self.path = p.parent
-            self.files = (p,)
+            self.files: tuple[Path, ...] = (p,)
             return
         if not p.is_dir():
             raise FileNotFoundError(f'no bag at {p}')
@@ -398,7 +390,7 @@ class BagReader:
         if self.metadata_source != METADATA_FILE:
             return {}
         return {t['topic_metadata'].get('name'): t.get('message_count')
-                for t in self._meta.get('topics_with_message_count') or ()
+                for t in self.metadata.get('topics_with_message_count') or ()
                 if isinstance(t, dict) and isinstance(t.get('topic_metadata'), dict)}
 
     @property
@@ -410,21 +402,22 @@ class BagReader:
     def _rebuild_metadata(self) -> dict:
         counts: dict[str, int] = {}
         custom = None
-        t_min = t_max = None
-        channels = {}
+        t_min = t_max = 0
+        any_message = False
+        channels: dict[str, tuple] = {}
         files = []
         with warnings.catch_warnings():
             warnings.simplefilter('ignore', BagRecoveryWarning)
             for path in self.files:
                 state = _ScanState(path, None)
-                f_min = f_max = None
+                f_min = f_max = 0
                 n = 0
                 for msg in _scan_mcap(path, state):
                     counts[msg.topic] = counts.get(msg.topic, 0) + 1
-                    n += 1
                     t = msg.log_time_ns
-                    f_min = t if f_min is None or t < f_min else f_min
-                    f_max = t if f_max is None or t > f_max else f_max
+                    f_min = t if not n or t < f_min else f_min
+                    f_max = t if not n or t > f_max else f_max
+                    n += 1
                 for topic, msg_type, ch in state.channels.values():
                     channels.setdefault(topic, (msg_type, ch))
                 if custom is None and state.rosbag2_metadata:
@@ -434,8 +427,9 @@ class BagReader:
                               'duration': {'nanoseconds': (f_max - f_min) if n else 0},
                               'message_count': n})
                 if n:
-                    t_min = f_min if t_min is None else min(t_min, f_min)
-                    t_max = f_max if t_max is None else max(t_max, f_max)
+                    t_min = f_min if not any_message else min(t_min, f_min)
+                    t_max = f_max if not any_message else max(t_max, f_max)
+                    any_message = True
         total = sum(counts.values())
         return {
             'version': METADATA_VERSION,
@@ -533,7 +527,7 @@ class _Batches:
         self._size = size
         self._raw = []
         self._first = None
-        self._out = None  # field -> result array
+        self._out: dict[str, np.ndarray] = {}  # field -> result array
         self._n = 0  # rows filled
         self._expected = max(int(expected or 0), size)
         self.count = 0
@@ -573,6 +567,7 @@ class _Batches:
     def result(self):
         if self._raw or self._first is None:
             self._flush()
+        assert self._first is not None  # _flush decoded a first batch (empty if no message)
         return dataclasses.replace(self._first, **{
             f: a[:self._n] for f, a in self._out.items()})
 
@@ -636,6 +631,7 @@ def read_series(bag_dir) -> dict:
         if current.size and cur.names != names:
             current = current[:, [cur.names.index(n) for n in names]]
         extra['current'] = current
+    assert reader.stats is not None  # the messages() pass above ran to its end
     return {
         **extra,
         't': ride.stamp_ns / 1e9, 't_ns': ride.stamp_ns, 'names': names,

@@ -56,7 +56,7 @@ class _McapWriter:
         self._chunk_indexes: list[ChunkIndex] = []
         self._metadata_indexes: list[MetadataIndex] = []
         self._message_count = 0
-        self._t_min = None
+        self._t_min: int | None = None
         self._t_max = 0
         self._new_chunk()
         f.write(MCAP_MAGIC)
@@ -65,7 +65,7 @@ class _McapWriter:
     def _new_chunk(self):
         self._buf = bytearray()
         self._index: dict[int, array] = {}
-        self._chunk_t0 = None
+        self._chunk_t0: int | None = None
         self._chunk_t1 = 0
 
     def _write_record(self, record) -> tuple[int, int]:
@@ -117,6 +117,7 @@ class _McapWriter:
             return
         records = bytes(self._buf)
         t0, t1 = self._chunk_t0, self._chunk_t1
+        assert t0 is not None  # a chunk with bytes holds a message, so has a start time
         index = self._index
         self._new_chunk()
         offset, length = self._write_record(Chunk(
@@ -173,8 +174,8 @@ class _McapWriter:
                                          group_start=summary_start + group_start,
                                          group_length=rb.count - group_start))
         summary_offset_start = summary_start + rb.count
-        for record in offsets:
-            record.write(rb)
+        for offset in offsets:
+            offset.write(rb)
         summary = rb.end()
         crc = zlib.crc32(summary)
         crc = zlib.crc32(_FOOTER_HEAD.pack(Opcode.FOOTER, 20, summary_start,
@@ -274,7 +275,7 @@ class BagWriter:
         self.mcap_path = self.path / f'{self.path.name}_0.mcap'
         self._file = open(self.mcap_path, 'xb')
         try:
-            self._writer = _McapWriter(self._file, chunk_size,
+            self._writer: _McapWriter | None = _McapWriter(self._file, chunk_size,
                                        f'damper_control.bag; {LIBRARY_IDENTIFIER}')
         except BaseException:
             self._file.close()
@@ -282,8 +283,8 @@ class BagWriter:
         self._topics: dict[str, _Topic] = {}
         self._schemas: dict[str, int] = {}
         self._count = 0
-        self._t_min = None
-        self._t_max = None
+        self._t_min: int | None = None
+        self._t_max = 0
 
     # context manager
     def __enter__(self):
@@ -302,9 +303,11 @@ class BagWriter:
         """Messages written so far."""
         return self._count
 
-    def _check_open(self):
+    def _check_open(self) -> _McapWriter:
+        """Return the MCAP writer; ValueError once the bag is closed."""
         if self._writer is None:
             raise ValueError(f'bag {self.path} is closed')
+        return self._writer
 
     def add_topic(self, name: str, msg_type: str, qos='sensor') -> None:
         """Declare a topic (and its message type's schema, once per type).
@@ -312,7 +315,7 @@ class BagWriter:
         ``name``: absolute topic name, e.g. ``/suspension/ride_height``; ``msg_type``:
         ``pkg/msg/Name``; ``qos``: 'sensor', 'reliable' or YAML (see :func:`qos_profiles`).
         """
-        self._check_open()
+        writer = self._check_open()
         if not isinstance(name, str) or not _TOPIC_NAME.match(name):
             raise ValueError(f'invalid topic name {name!r}: must be absolute, e.g. /a/b')
         if name in self._topics:
@@ -324,11 +327,11 @@ class BagWriter:
         schema_id = self._schemas.get(full_type)
         if schema_id is None:
             definition = message_definition(full_type)
-            schema_id = self._writer.add_schema(full_type, 'ros2msg',
-                                                definition.encode('utf-8'))
+            schema_id = writer.add_schema(full_type, 'ros2msg',
+                                          definition.encode('utf-8'))
             self._schemas[full_type] = schema_id
         type_hash = type_description_hash(full_type)
-        channel_id = self._writer.add_channel(
+        channel_id = writer.add_channel(
             name, 'cdr', schema_id,
             {'offered_qos_profiles': dump_yaml(profiles).rstrip('\n'),
              'topic_type_hash': type_hash})
@@ -369,13 +372,12 @@ class BagWriter:
 
     def flush(self) -> None:
         """Close the current chunk and hand everything written so far to the OS."""
-        self._check_open()
-        self._writer.flush()
+        self._check_open().flush()
 
     def metadata(self) -> dict:
         """Return the ``rosbag2_bagfile_information`` mapping of what was written so far."""
         start = self._t_min or 0
-        duration = (self._t_max - self._t_min) if self._count else 0
+        duration = (self._t_max - start) if self._count else 0
         rel = self.mcap_path.name
         return {
             'version': METADATA_VERSION,
