@@ -275,8 +275,8 @@ class BagWriter:
         self.mcap_path = self.path / f'{self.path.name}_0.mcap'
         self._file = open(self.mcap_path, 'xb')
         try:
-            self._writer: _McapWriter | None = _McapWriter(self._file, chunk_size,
-                                       f'damper_control.bag; {LIBRARY_IDENTIFIER}')
+            self._writer: _McapWriter | None = _McapWriter(
+                self._file, chunk_size, f'damper_control.bag; {LIBRARY_IDENTIFIER}')
         except BaseException:
             self._file.close()
             raise

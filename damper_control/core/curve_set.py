@@ -44,6 +44,7 @@ largest of the weighted curves at that v, hence in [c_min, c_max].
 from dataclasses import dataclass, field
 import hashlib
 import math
+from typing import Optional
 
 import numpy as np
 
@@ -93,10 +94,14 @@ class CurveSet:
     speeds_kmh: np.ndarray
     cells: tuple
     default_grade: str = 'D'
-    default_speed_kmh: float = None
+    default_speed_kmh: Optional[float] = None  # None: the grid speed nearest 50 km/h
     constraint: dict = field(default_factory=dict)
     provenance: dict = field(default_factory=dict, compare=False)
     cell_provenance: dict = field(default_factory=dict, compare=False)
+    # Derived in __post_init__: the cells in row order, and the stacked coefficients when
+    # they blend coefficient by coefficient (None otherwise).
+    _flat: tuple = field(init=False, repr=False, compare=False)
+    _coefficients: Optional[np.ndarray] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         grades = _grades(list(self.grades))
@@ -250,8 +255,9 @@ class CurveSet:
     @classmethod
     def single(cls, curve, grade='D', speed_kmh=50.0, provenance=None):
         """Return a 1 x 1 set of one curve (what a single-curve file loads as)."""
-        return cls((grade,), [speed_kmh], ((curve,),), default_grade=grade,
-                   default_speed_kmh=float(speed_kmh), provenance=dict(provenance or {}))
+        return cls((grade,), np.array([speed_kmh], dtype=np.float64), ((curve,),),
+                   default_grade=grade, default_speed_kmh=float(speed_kmh),
+                   provenance=dict(provenance or {}))
 
     def to_params(self):
         """Return the ``curve_set.*`` parameters as plain Python values."""
@@ -335,7 +341,7 @@ def is_curve_set_file(path, node_name=None):
 
 def curve_set_document(cset, node_name='controller_node', dampers=None):
     """Return the parameter-file document (a dict) of a curve set."""
-    body = {'mode': 'curve'}
+    body: dict = {'mode': 'curve'}
     if dampers is not None:
         body['dampers'] = [str(d) for d in dampers]
     body.update({'c_min': cset.c_min, 'c_max': cset.c_max, 'curve_set': cset.to_params()})

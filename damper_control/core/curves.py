@@ -22,6 +22,7 @@ Files are ROS 2 parameter YAML, the format ``controller_node --ros-args --params
 from dataclasses import dataclass, field
 import hashlib
 import math
+from typing import ClassVar
 
 import numpy as np
 import yaml
@@ -78,6 +79,7 @@ class _Curve:
     c_min: float
     c_max: float
     packed: np.ndarray = field(init=False, repr=False, compare=False)
+    form: ClassVar[str]  # the curve.form name, set by each concrete curve
 
     def __call__(self, v):
         """Damping coefficient (N s/m) at relative velocities v: any shape -> same shape."""
@@ -100,8 +102,8 @@ class _Curve:
 class MultipointCurve(_Curve):
     """Linear interpolation of coefficients at increasing velocities; ends held beyond."""
 
-    velocities: np.ndarray = field(default=None)
-    coefficients: np.ndarray = field(default=None)
+    velocities: np.ndarray
+    coefficients: np.ndarray
 
     form = 'multipoint'
 
@@ -131,8 +133,9 @@ class MultipointCurve(_Curve):
 
 @dataclass(frozen=True)
 class _TwoSidedCurve(_Curve):
-    compression: np.ndarray = field(default=None)
-    rebound: np.ndarray = field(default=None)
+    compression: np.ndarray
+    rebound: np.ndarray
+    _code: ClassVar[int]  # the laws.FORM_* code of the packed curve
 
     def __post_init__(self):
         _limits(self.c_min, self.c_max)
@@ -212,7 +215,7 @@ def curve_from_params(params, c_min=None, c_max=None):
 
 def _nest(flat):
     """Turn ``{'curve.form': x}`` into ``{'curve': {'form': x}}``; nested input is kept."""
-    out = {}
+    out: dict = {}
     for key, val in flat.items():
         parts = str(key).split('.')
         node = out

@@ -484,7 +484,7 @@ class ValveParams:
                                          and tau >= 0):
             raise ValueError(f'valve_time_constant: expected a finite value >= 0 s, got '
                              f'{tau!r}')
-        d = self.command_delay
+        d: float = self.command_delay  # a whole float (2.0) is taken as that int
         if isinstance(d, float) and d.is_integer():
             object.__setattr__(self, 'command_delay', int(d))
         if isinstance(self.command_delay, bool) or not isinstance(self.command_delay, int) \

@@ -30,6 +30,7 @@ transient of the 0.4 Hz high-pass (a few seconds).
 from dataclasses import dataclass
 import math
 from types import MappingProxyType
+from typing import Optional
 
 import numpy as np
 from scipy import signal
@@ -45,13 +46,13 @@ class WeightingSpec:
 
     f1: float = 0.4
     f2: float = 100.0
-    f3: float = None
-    f4: float = None
-    q4: float = None
-    f5: float = None
-    q5: float = None
-    f6: float = None
-    q6: float = None
+    f3: Optional[float] = None
+    f4: Optional[float] = None
+    q4: Optional[float] = None
+    f5: Optional[float] = None
+    q5: Optional[float] = None
+    f6: Optional[float] = None
+    q6: Optional[float] = None
 
 
 # ISO 2631-1:1997 Table A.2.
@@ -119,10 +120,13 @@ def _analog_factors(kind):
         ((0.0, 0.0, w2 * w2), (1.0, math.sqrt(2.0) * w2, w2 * w2), p.f2),
     ]
     if p.f3 is not None:
+        assert p.f4 is not None and p.q4 is not None, 'an a-v transition needs f4 and q4'
         w3, w4 = two_pi * p.f3, two_pi * p.f4
         # (1 + s/w3) / (1 + s/(Q4 w4) + s^2/w4^2) = (w4^2/w3) (s + w3) / (s^2 + w4/Q4 s + w4^2)
         factors.append(((0.0, w4 * w4 / w3, w4 * w4), (1.0, w4 / p.q4, w4 * w4), p.f4))
     if p.f5 is not None:
+        assert p.f6 is not None and p.q5 is not None and p.q6 is not None, \
+            'an upward step needs q5, f6 and q6'
         w5, w6 = two_pi * p.f5, two_pi * p.f6
         # (1 + s/(Q5 w5) + s^2/w5^2) / (1 + s/(Q6 w6) + s^2/w6^2) (w5/w6)^2
         #   = (s^2 + w5/Q5 s + w5^2) / (s^2 + w6/Q6 s + w6^2)
@@ -250,7 +254,7 @@ def overall_vtv(weighted_rms_by_axis, k_factors=SEAT_K_FACTORS):
         if missing:
             raise ValueError(f'k_factors: no k factor for axis {missing}; known '
                              f'{sorted(k_factors)}')
-        total = 0.0
+        total: float | np.ndarray = 0.0
         for ax, value in weighted_rms_by_axis.items():
             total = total + (float(k_factors[ax]) * np.asarray(value, dtype=np.float64)) ** 2
         return np.sqrt(total)

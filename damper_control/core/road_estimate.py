@@ -73,7 +73,7 @@ by at most ``|c_Y(v) - c_X(v)| dt / blend_s`` per sample: the curves' difference
 the blend time. Commands are convex combinations of clamped curves: within [c_min, c_max].
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import math
 
 import numpy as np
@@ -115,6 +115,9 @@ class ResponseTable:
     u: np.ndarray
     k_defl: np.ndarray
     k_vd: np.ndarray
+    # log k_defl, log k_vd: derived in __post_init__, what lookup interpolates
+    log_defl: np.ndarray = field(init=False, repr=False)
+    log_vd: np.ndarray = field(init=False, repr=False)
 
     def lookup(self, c, u, k_defl_out, k_vd_out):
         """Fill ``(m,)`` outputs with K at damping c (N s/m) and speed u (m/s); returns them."""
