@@ -40,7 +40,7 @@ others in its batch, so all executors return the same figures bit for bit.
 
 from dataclasses import dataclass, field
 import math
-from typing import Optional, Tuple
+from typing import Any, Optional, Tuple
 
 import numpy as np
 
@@ -49,7 +49,7 @@ from damper_control.optim.errors import ObjectiveError
 from damper_control.optim.executors import Executor, SerialExecutor
 from sim_plant.fused import figures_batch, fused_model, FusedModel, road_rows
 from sim_plant.hardware import vehicle_figures
-from sim_plant.models import MODELS
+from sim_plant.models import LinearPlant, MODELS
 from sim_plant.road import build_road, gq
 from sim_plant.scenario import load_scenario_plant, Scenario
 from sim_plant.simulate import simulate_batch
@@ -221,7 +221,7 @@ class CurveEvaluator:
     """
 
     problem: CurveProblem
-    plant: object
+    plant: LinearPlant
     dt: float
     roads: np.ndarray
     velocities: Tuple[float, ...] = curves.STANDARD_VELOCITIES
@@ -236,6 +236,13 @@ class CurveEvaluator:
             rows = np.stack([road_rows(self.fused, road) for road in roads])
             rows.setflags(write=False)
         object.__setattr__(self, 'road_rows', rows)
+
+    @property
+    def discard_s(self) -> float:
+        """The start-up transient left out of every figure (s; the problem's, resolved)."""
+        discard = self.problem.discard_s
+        assert discard is not None  # CurveProblem.__post_init__ fills the model's value
+        return discard
 
     @property
     def n_dims(self):
@@ -284,9 +291,9 @@ class CurveEvaluator:
             # A real damper and sensors: the compiled vehicle kernel (sim_plant.hardware).
             return Figures(*vehicle_figures(self.plant, self.dt, self.roads,
                                             self.problem.road_seeds, laws.CURVE, packed,
-                                            self.problem.discard_s))
+                                            self.discard_s))
         model = self.fused if self.fused is not None else _fused_model(self.plant, self.dt)
-        n_drop = int(round(self.problem.discard_s / self.dt))
+        n_drop = int(round(self.discard_s / self.dt))
         n_p = packed.shape[0]
         comfort, travel, tyre = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
         for i, road in enumerate(self.roads):
@@ -313,7 +320,7 @@ class CurveEvaluator:
         plant = self.plant
         c_ref = np.full((n_p, plant.n_dampers), 0.5 * (plant.c_min + plant.c_max))
         fs = 1.0 / self.dt
-        n_drop = int(round(self.problem.discard_s * fs))
+        n_drop = int(round(self.discard_s * fs))
         comfort = np.zeros(n_p)
         travel = np.zeros(n_p)
         tyre = np.zeros(n_p)
@@ -323,10 +330,10 @@ class CurveEvaluator:
             if rotation:
                 body = res.body_accel
                 comfort += metrics.body_vtv(body[..., 0], body[..., 1], body[..., 2], fs,
-                                            self.problem.discard_s)[0]
+                                            self.discard_s)[0]
             else:
                 comfort += metrics.weighted_rms(res.sprung_accel, fs, 'Wk',
-                                                self.problem.discard_s)
+                                                self.discard_s)
             travel += np.max(metrics.rms(res.deflection[:, n_drop:, :], axis=1), axis=1)
             tyre += np.max(metrics.rms(res.tyre_load[:, n_drop:, :], axis=1), axis=1)
         k = len(self.roads)
@@ -342,8 +349,8 @@ def build_evaluator(problem):
     """Load the model and build the roads of a :class:`CurveProblem`: ``-> CurveEvaluator``."""
     if not isinstance(problem, CurveProblem):
         raise ObjectiveError(f'expected a CurveProblem, got {type(problem).__name__}')
-    roads = []
-    plant = None
+    road_list = []
+    plant, dt = None, 0.0
     for seed in problem.road_seeds:
         scn = Scenario(model=problem.model, strategy='curve', road='iso',
                        road_grade=problem.road_grade, speed_kmh=float(problem.speed_kmh),
@@ -351,11 +358,13 @@ def build_evaluator(problem):
                        plant_config=problem.plant_config,
                        plant_overrides=problem.plant_overrides)
         plant, scn = load_scenario_plant(scn)
-        roads.append(build_road(scn, plant))
-    roads = np.ascontiguousarray(np.stack(roads))
+        assert scn.dt is not None  # load_scenario_plant fills the model's time step
+        dt = float(scn.dt)
+        road_list.append(build_road(scn, plant))
+    assert plant is not None  # CurveProblem holds one or more road seeds
+    roads = np.ascontiguousarray(np.stack(road_list))
     roads.setflags(write=False)
-    return CurveEvaluator(problem, plant, float(scn.dt), roads,
-                          fused=_fused_model(plant, float(scn.dt)))
+    return CurveEvaluator(problem, plant, dt, roads, fused=_fused_model(plant, dt))
 
 
 def _evaluate_chunk(evaluator, x):
@@ -381,6 +390,7 @@ class CurveObjective:
     evaluator: CurveEvaluator
     constraints: Constraints = Constraints()
     executor: Executor = field(default_factory=SerialExecutor)
+    _bound: Any = field(init=False, repr=False)  # the evaluator as the executor ships it
 
     def __post_init__(self):
         object.__setattr__(self, '_bound', self.executor.bind(self.evaluator))

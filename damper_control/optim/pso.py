@@ -762,7 +762,7 @@ def _polish(objective, x0, f0, lower, upper, max_evals, h0, on_step):
         return best['x'], best['f'], 0, 0, 'budget', 'no budget left'
     try:
         res = _lbfgsb(fun_grad, x0, jac=True, method='L-BFGS-B',
-                      bounds=np.column_stack((lower, upper)),
+                      bounds=list(zip(lower, upper)),
                       options={'maxfun': max_evals, 'maxiter': max_evals, 'ftol': 0.0,
                                'gtol': 0.0, 'maxls': 8})
         ended, note = 'converged', f'L-BFGS-B ended ({res.message})'

@@ -469,10 +469,8 @@ def write_curve_set(out: str, grades: Sequence[str], speeds: Sequence[float],
                          float(p['p_window_within_limit']) for p in cell_prov.values())})
     if constraint:
         prov['constraint_rule'] = obj_mod.CONSTRAINT_RULE
-    # CurveSet's hints say ndarray and float; it takes a sequence and None (its default).
-    cset = cs_mod.CurveSet(tuple(grades), speeds, rows,  # type: ignore[arg-type]
-                           default_grade, default_speed,  # type: ignore[arg-type]
-                           constraint, prov, cell_prov)
+    cset = cs_mod.CurveSet(tuple(grades), np.asarray(speeds, dtype=np.float64), rows,
+                           default_grade, default_speed, constraint, prov, cell_prov)
     header = (f'Curve set found by optimize_curve ({prov["date"]}): {model}, {form}, '
               f'classes {",".join(grades)} x {",".join(f"{s:g}" for s in speeds)} km/h.\n'
               f'Cells and histories: {prov["cells_dir"]}/. Reproduce with:\n{command}')
