@@ -10,6 +10,7 @@ import warnings
 from damper_control.bag.format import BagRecoveryWarning
 from damper_control.bag.writer import BagWriter
 from damper_control.bag.reader import BagReader
+from damper_control.core.fileio import check_apart
 
 
 def recover_bag(src, dst, *, overwrite=False) -> int:
@@ -20,10 +21,9 @@ def recover_bag(src, dst, *, overwrite=False) -> int:
     are kept where ``src`` still has them. A recovery that fails part way (an unreadable
     source, a full disk, Ctrl-C) leaves no ``dst`` behind: no half bag.
     """
+    check_apart([('recovery output', dst)], [('bag', src)])
     reader = BagReader(src)
     meta = reader.metadata
-    if Path(dst).resolve() == reader.path.resolve():
-        raise ValueError('recover_bag: the destination must differ from the source')
     n = 0
     existed = Path(dst).exists()
     out = None

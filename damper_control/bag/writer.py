@@ -228,8 +228,7 @@ def check_bag_dir(path, overwrite=False) -> list:
         entries = list(path.iterdir())
         if entries and not overwrite:
             raise FileExistsError(
-                f'bag directory {path} already exists and is not empty; pass overwrite=True '
-                'to replace the bag in it')
+                f'bag directory {path} already exists and is not empty')
         others = [e.name for e in entries if not _is_bag_file(e)]
         if others:
             raise FileExistsError(

@@ -17,6 +17,7 @@ import warnings
 
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series, recover_bag
 from damper_control.cli import errors
+from damper_control.cli.places import check_apart, check_out
 from damper_control.tools import analysis
 from damper_control.tools.analysis import AnalysisError, bag_metrics  # noqa: F401 (API)
 from damper_control.tools.plots import PlotsUnavailable  # matplotlib itself is imported late
@@ -29,8 +30,9 @@ def build_parser():
     p.add_argument('--json', action='store_true', help='print JSON')
     p.add_argument('--recover', metavar='OUT',
                    help='rewrite the (unfinalized) bag whole into OUT, then analyse OUT')
-    p.add_argument('--discard', type=float, default=0.0,
-                   help='seconds dropped at the start before weighting (default 0)')
+    p.add_argument('--discard', type=float,
+                   help='seconds dropped at the start before weighting (default 0; not with '
+                   '--replay or --live, which compare commands, not comfort)')
     p.add_argument('--compare', action='store_true',
                    help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
                    'c_min / c_max (or --ref) with paired 95 %% intervals')
@@ -46,14 +48,15 @@ def build_parser():
     g.add_argument('--live', action='store_true',
                    help='publish the recorded samples to a running controller_node over DDS '
                    'and compare its answers (start it with -p qos:=reliable)')
-    g.add_argument('--pace', choices=['answered', 'recorded'], default='answered',
-                   help='--live: as fast as answered (default) or at the recorded pace')
+    g.add_argument('--pace', choices=['answered', 'recorded'],
+                   help='--live only: as fast as answered (default) or at the recorded pace')
     g.add_argument('--resimulate', action='store_true',
                    help="run the bag's recorded scenario again in closed loop (simulator "
                    'bags only), through --curve or --mode if given')
     g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands '
                    '(with --resimulate: the new run)')
-    g.add_argument('--overwrite', action='store_true', help='replace a bag in --out')
+    g.add_argument('--overwrite', action='store_true',
+                   help='replace a bag in --out or --recover (never an input)')
     p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib)')
     p.add_argument('--history', action='append', default=[], metavar='CSV',
                    help='with --plot: an optimize_curve history CSV to draw the convergence of')
@@ -358,11 +361,43 @@ def main(argv=None):
     return errors.run_tool('analyze_bag', _main, argv, known=(PlotsUnavailable,))
 
 
+# Options that act only in some modes: (option, dest, what it needs, holds).
+ONLY_WITH = (
+    ('--pace', 'pace', '--live', lambda a: a.live),
+    ('--history', 'history', '--plot', lambda a: a.plot),
+    ('--ref', 'ref', '--compare', lambda a: a.compare),
+    ('--overwrite', 'overwrite', '--out or --recover', lambda a: a.out or a.recover),
+    ('--discard', 'discard', 'an analysis or --resimulate (not --replay or --live)',
+     lambda a: not (a.replay or a.live)),
+    ('--compare', 'compare', 'an analysis (not --replay, --resimulate or --live)',
+     lambda a: not (a.replay or a.resimulate or a.live)),
+    ('--plot', 'plot', 'an analysis (not --replay, --resimulate or --live)',
+     lambda a: not (a.replay or a.resimulate or a.live)),
+)
+
+
+def check_args(args):
+    """Refuse, before any work, what would do nothing and outputs that meet an input."""
+    for flag, dest, needs, acts in ONLY_WITH:
+        if getattr(args, dest) not in (None, False, []) and not acts(args):
+            raise errors.UsageError(f'{flag}: only used with {needs}; it would do nothing '
+                                    'here')
+    check_apart([('--recover', args.recover), ('--out', args.out), ('--plot', args.plot)],
+                [('bag', b) for b in args.bags] + [('--ref', r) for r in args.ref]
+                + [('--curve', args.curve), ('--params-file', args.params_file)]
+                + [('--history', h) for h in args.history])
+    for flag, place in (('--recover', args.recover), ('--out', args.out)):
+        if place is not None:
+            check_out(place, args.overwrite, option=flag)
+    if args.discard is None:
+        args.discard = 0.0
+    if args.pace is None:
+        args.pace = 'answered'
+
+
 def _main(argv):
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.ref and not args.compare:
-        parser.error('--ref needs --compare')
     replay_opts = [o for o in ('curve', 'params_file', 'mode', 'out') if getattr(args, o)]
     if args.replay + args.resimulate + args.live > 1:
         parser.error('--replay, --resimulate, --live: choose one')
@@ -373,11 +408,12 @@ def _main(argv):
         parser.error('--params-file needs --replay (--resimulate takes --curve or --mode)')
     if replay_opts and not (args.replay or args.resimulate or args.live):
         parser.error(f'--{replay_opts[0].replace("_", "-")} needs --replay')
+    check_args(args)
     if not args.recover:
         return _dispatch(args)
     if len(args.bags) != 1:
         parser.error('--recover takes one bag')
-    n = recover_bag(args.bags[0], args.recover)  # a failed recovery: exit 1
+    n = recover_bag(args.bags[0], args.recover, overwrite=args.overwrite)  # failed: exit 1
     print(f'analyze_bag: recovery: recovered {n} messages into {args.recover}',
           file=sys.stderr)
     args.bags = [args.recover]

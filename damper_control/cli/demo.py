@@ -13,8 +13,9 @@ import sys
 import time
 
 from damper_control.cli import errors
+from damper_control.cli.places import check_apart
 from damper_control.cli.run_scenario import (check_out, model_of, parse_overrides,
-                                             ProgressLine, run)
+                                             ProgressLine, run, scenario_inputs)
 from damper_control.tools import analysis
 from damper_control.tools.scenario import (load_scenario_plant, Scenario, ScenarioError,
                                            strategy_law)
@@ -70,6 +71,7 @@ def prepare(args):
     notes = []
     for strategy, scn in runs:
         plant, filled = load_scenario_plant(scn)
+        check_apart([('--out', args.out)], scenario_inputs(filled))
         desc = strategy_law(filled, plant)[2]
         if desc.get('curve_placeholder'):
             notes.append(f'curve: {desc["curve_file"]} is a PLACEHOLDER, not optimized')

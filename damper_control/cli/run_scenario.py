@@ -12,8 +12,9 @@ import time
 
 import numpy as np
 
-from damper_control.bag import check_bag_dir, read_series, topics
+from damper_control.bag import read_series, topics
 from damper_control.cli import errors
+from damper_control.cli.places import check_apart, check_out
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
 from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
@@ -108,6 +109,10 @@ def _parse_seeds(text):
 def _run_seeds(args, argv):
     """Run ``argv`` once per seed of ``--seeds`` into OUT/seed_<k>; the first failure stops."""
     seeds = _parse_seeds(args.seeds)
+    if args.seed is not None:
+        raise errors.UsageError('--seed: not with --seeds (each run takes its seed from '
+                                '--seeds); it would do nothing here')
+    check_apart([('--out', args.out)], scenario_inputs(scenario_from_args(args)))
     rest, skip = [], False
     for a in argv:
         if skip:
@@ -116,6 +121,17 @@ def _run_seeds(args, argv):
             skip = True
         elif not a.startswith(('--seeds=', '--out=', '--seed=')):
             rest.append(a)
+    if not args.out or (os.path.exists(args.out) and not os.path.isdir(args.out)):
+        raise errors.UsageError(f'--out {args.out!r}: with --seeds, a directory for the '
+                                'bags seed_<k> (it exists and is not a directory)')
+    import copy
+    for k in seeds:  # every argument and every seed's place, before the first run
+        first = copy.copy(args)
+        first.seed, first.seeds, first.out = k, None, os.path.join(args.out, f'seed_{k}')
+        if k == seeds[0]:
+            prepare(first, parents=True)
+        else:
+            check_out(first.out, args.overwrite, parents=True)
     os.makedirs(args.out, exist_ok=True)
     for k in seeds:
         code = main(rest + ['--seed', str(k), '--out', os.path.join(args.out, f'seed_{k}')])
@@ -169,28 +185,13 @@ def check_no_effect(args):
             raise errors.UsageError(f'{flag}: only used with {needs}; it would do nothing here')
 
 
-def check_out(path, overwrite, parents=False):
-    """Refuse, before any work, an output that exists or cannot be created.
-
-    ``parents``: the directories above may be missing (they are created), else the one
-    above must exist (a mistyped path is no new tree).
-    """
-    if not path:
-        raise errors.UsageError('--out: expected a directory name, got an empty string')
-    parent = os.path.dirname(os.path.abspath(path))
-    if not parents and not os.path.isdir(parent):
-        raise errors.UsageError(f'--out {path}: its directory {parent} does not exist')
-    try:
-        check_bag_dir(path, overwrite)
-    except FileExistsError as exc:
-        hint = ('' if overwrite or not os.path.isdir(path)
-                else ' (use --overwrite to replace a bag)')
-        raise errors.UsageError(f'--out {path}: {exc}{hint}') from None
-    except OSError as exc:
-        raise errors.UsageError(f'--out {path}: {exc}') from None
+def scenario_inputs(scn):
+    """Return the files a (filled) scenario reads: ``[(option, path)]`` for check_apart."""
+    return [('--curve', scn.curve), ('--plant-config', scn.plant_config),
+            ('--route', scn.route)]
 
 
-def prepare(args):
+def prepare(args, parents=False):
     """Check every argument and build plant and law before any work: ``-> Scenario``.
 
     A bad option raises UsageError or ScenarioError, a bad curve file CurveError; a curve
@@ -201,8 +202,9 @@ def prepare(args):
     if args.record_tyre_load and args.transport != 'inproc':
         raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
                                 'node does not publish the tyre load)')
-    check_out(args.out, args.overwrite)
+    check_out(args.out, args.overwrite, parents=parents)
     plant, filled = load_scenario_plant(scn)
+    check_apart([('--out', args.out)], scenario_inputs(filled))
     if drive.is_scheduled(filled):
         drive.load_schedule(filled, plant)
         return scn

@@ -7,6 +7,10 @@ directory, flushed and fsynced, given the mode a plain ``open()`` would give a n
 another user could not read), renamed over the target, and the directory is fsynced so that
 the rename itself survives a power cut. A reader sees the old file or the new one, never a
 part; an exception leaves no temporary file behind.
+
+Before any of that, every writer checks its output places with :func:`check_apart`: an
+output never is, contains or lies inside an input (nor another output of the same run), so
+that no ``--overwrite`` can delete or change what the run reads.
 """
 
 import os
@@ -73,3 +77,61 @@ def atomic_write_text(path, text, *, newline=None, prefix='.tmp-'):
             os.unlink(tmp)
         raise
     _fsync_dir(directory)
+
+
+class OverlapError(ValueError):
+    """An output place that is, contains or lies inside an input (or another output)."""
+
+
+def _real(path):
+    return os.path.realpath(os.path.abspath(os.fspath(path)))
+
+
+def overlap(out, inp):
+    """Return how the output place ``out`` meets the input ``inp``, or None if apart.
+
+    ``'is'`` (the same path, symbolic links and hard links followed), ``'contains'`` (the
+    input lies inside the output directory: replacing it would delete the input) or
+    ``'lies inside'`` (the output would be written into the input). Neither path needs to
+    exist.
+    """
+    o, i = _real(out), _real(inp)
+    if o == i:
+        return 'is'
+    try:
+        if os.path.exists(o) and os.path.exists(i) and os.path.samefile(o, i):
+            return 'is'
+    except OSError:
+        pass
+    if i.startswith(o.rstrip(os.sep) + os.sep):
+        return 'contains'
+    if o.startswith(i.rstrip(os.sep) + os.sep):
+        return 'lies inside'
+    return None
+
+
+def check_apart(outputs, inputs, error=OverlapError):
+    """Refuse, before any work, an output that is, contains or lies inside an input.
+
+    The one check every writer runs on its output places (a bag, a curve file, a report
+    folder): an output never replaces, holds or is written into anything the run reads,
+    nor into another output of the same run.
+
+    Parameters
+    ----------
+    outputs, inputs : iterable of (str, path)
+        ``(what, path)`` pairs, ``what`` as the user would name it (an option such as
+        ``'--out'``, or ``'bag'``); empty or None paths are skipped.
+    error : type
+        The exception raised (an OverlapError by default; a tool passes its usage error).
+    """
+    outputs = [(w, p) for w, p in outputs if p]
+    inputs = [(w, p) for w, p in inputs if p]
+    for k, (what, out) in enumerate(outputs):
+        for in_what, inp, noun in ([(w, p, 'the input') for w, p in inputs]
+                                   + [(w, p, 'the output') for w, p in outputs[:k]]):
+            how = overlap(out, inp)
+            if how is not None:
+                raise error(f'{what} {out}: {how} {noun} {in_what} {inp}; an output must not '
+                            'be, contain or lie inside an input or another output (nothing '
+                            'was written)')

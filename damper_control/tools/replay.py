@@ -36,6 +36,7 @@ from damper_control.bag import topics
 from damper_control.bag.cdr import decode_joint_state, encode_joint_state
 from damper_control.bag.reader import BagReader
 from damper_control.core import curves, laws
+from damper_control.core.fileio import check_apart
 from damper_control.core.paths import config_path
 from damper_control.tools.analysis import topic_missing
 from damper_control.tools.scenario import default_curve_path
@@ -552,6 +553,7 @@ def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=No
 def _copy_writer(src, out, overwrite, note):
     """Open ``out`` for a copy of ``src`` plus the replay topic: ``-> (reader, writer)``."""
     from damper_control.bag.writer import BagWriter  # the replay alone needs no writer
+    check_apart([('replay output', out)], [('bag', src)])
     reader = BagReader(src)
     meta = reader.metadata
     custom = dict(_custom(meta))

@@ -334,7 +334,7 @@ def test_message_definition_search_path(tmp_path, monkeypatch):
 def test_refuses_to_overwrite(tmp_path):
     rows = make_samples(np.random.default_rng(1), n=3)
     write_bag(tmp_path / 'b', rows)
-    with pytest.raises(FileExistsError, match='overwrite=True'):
+    with pytest.raises(FileExistsError, match='already exists and is not empty'):
         bag.BagWriter(tmp_path / 'b')
     write_bag(tmp_path / 'b', rows[:4], overwrite=True)
     assert bag.BagReader(tmp_path / 'b').metadata['message_count'] == 4

@@ -164,8 +164,8 @@ def test_recover_exits_0_when_the_recovery_succeeded_whatever_the_analysis_finds
     err = capsys.readouterr().err
     assert 'recovered 2000 messages' in err
     assert 'no /suspension/body_accel' in err and 'the recovery into' in err
-    # A recovery that fails (the destination is taken) is exit 1.
-    assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+    # A destination that is taken is refused before any work (exit 2, as every --out).
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 2
 
 
 def test_a_recovery_that_fails_part_way_leaves_no_half_bag(tmp_path, capsys, monkeypatch):

@@ -380,3 +380,191 @@ def test_sigterm_to_a_ros_run_finalizes_the_bag(tmp_path):
     assert 'run_scenario: interrupted' in rest and 'Traceback' not in rest
     n = read_series(out)['position'].shape[0]  # metadata.yaml written: a finalized bag
     assert (out / 'metadata.yaml').is_file() and 0 < n < 120000
+
+
+# ------------------------------------------- issue 25: an output never meets an input
+
+def tree_hash(path):
+    """Return the SHA-256 of a file or a directory tree (names and bytes); None: absent."""
+    import hashlib
+    path = os.fspath(path)
+    if not os.path.lexists(path):
+        return None
+    h = hashlib.sha256()
+    if os.path.isfile(path):
+        with open(path, 'rb') as fh:
+            h.update(fh.read())
+        return h.hexdigest()
+    for d, dirs, files in sorted(os.walk(path)):
+        dirs.sort()
+        for name in sorted(files):
+            p = os.path.join(d, name)
+            h.update(os.path.relpath(p, path).encode() + b'\0')
+            with open(p, 'rb') as fh:
+                h.update(fh.read())
+    return h.hexdigest()
+
+
+@pytest.fixture(scope='module')
+def rec_bag(tmp_path_factory):
+    """Write a finished 0.2 s inproc skyhook bag (the tests copy it, never change it)."""
+    root = tmp_path_factory.mktemp('b25')
+    assert run_scenario.main(['--strategy', 'skyhook', '--transport', 'inproc',
+                              '--duration', '0.2', '--out', str(root / 'bag')]) == 0
+    return root / 'bag'
+
+
+@pytest.fixture
+def bag(tmp_path, rec_bag):
+    import shutil
+    shutil.copytree(rec_bag, tmp_path / 'B')
+    return tmp_path / 'B'
+
+
+def _ab(argv, capsys):
+    from damper_control.cli import analyze_bag
+    rc = analyze_bag.main([str(a) for a in argv])
+    cap = capsys.readouterr()
+    assert 'Traceback' not in cap.err
+    return rc, cap.err
+
+
+@pytest.mark.parametrize('args', [
+    ['B', '--replay', '--out', 'B', '--overwrite'],  # the issue's case: it deleted B
+    ['B', '--replay', '--out', 'B'],
+    ['B', '--replay', '--out', 'B/sub'],
+    ['B', '--replay', '--out', 'T', '--overwrite'],  # T: the folder that holds B
+    ['B', '--replay', '--out', 'LINK', '--overwrite'],  # a symbolic link to B
+    ['B/MCAP', '--replay', '--out', 'B', '--overwrite'],
+    ['B', '--resimulate', '--out', 'B', '--overwrite'],
+    ['B', '--resimulate', '--out', 'B/x'],
+    ['B', '--recover', 'B', '--overwrite'],
+    ['B', '--recover', 'B/x'],
+    ['B', '--recover', 'R', '--replay', '--out', 'R'],
+    ['B', '--plot', 'B'],
+    ['B', '--plot', 'B/figs'],
+    ['B', '--recover', 'R', '--plot', 'R/figs'],
+    ['B', '--replay', '--curve', 'CURVE', '--out', 'CDIR', '--overwrite'],
+])
+def test_no_output_is_contains_or_lies_inside_an_input(tmp_path, bag, capsys, args):
+    import shutil
+    os.symlink(bag, tmp_path / 'LINK')
+    (tmp_path / 'cdir').mkdir()
+    shutil.copy(os.path.join(ROOT, 'config', 'curves', 'quarter_car_D.yaml'),
+                tmp_path / 'cdir' / 'c.yaml')
+    (mcap,) = bag.glob('*.mcap')
+    names = {'B': bag, 'T': tmp_path, 'LINK': tmp_path / 'LINK', 'R': tmp_path / 'R',
+             'CURVE': tmp_path / 'cdir' / 'c.yaml', 'CDIR': tmp_path / 'cdir'}
+    argv = []
+    for a in args:
+        head, _, tail = a.partition('/')
+        base = names.get(head)
+        if base is not None:
+            a = mcap if tail == 'MCAP' else base / tail if tail else base
+        argv.append(a)
+    before = tree_hash(tmp_path)
+    rc, err = _ab(argv, capsys)
+    assert rc == errors.EXIT_USAGE, err
+    assert 'must not be, contain or lie inside' in err and len(err.strip().splitlines()) == 1
+    assert tree_hash(tmp_path) == before
+
+
+def test_the_library_writers_refuse_an_output_that_meets_their_source(bag):
+    from damper_control.bag import recover_bag
+    from damper_control.core.fileio import OverlapError
+    from damper_control.tools import replay
+    before = tree_hash(bag)
+    for out in (bag, bag / 'x', bag.parent):
+        with pytest.raises(OverlapError):
+            replay.write_replay_bag(bag, out, overwrite=True)
+        with pytest.raises(OverlapError):
+            replay.write_bag_with_commands(bag, out, [], [], overwrite=True)
+        with pytest.raises(OverlapError):
+            recover_bag(bag, out, overwrite=True)
+    assert tree_hash(bag) == before
+
+
+def _copy_curve(dest):
+    import shutil
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy(os.path.join(ROOT, 'config', 'curves', 'quarter_car_D.yaml'), dest / 'c.yaml')
+    return dest / 'c.yaml'
+
+
+@pytest.mark.parametrize('where', ['same', 'inside', 'contains'])
+def test_run_scenario_refuses_an_out_that_meets_its_curve(tmp_path, capsys, monkeypatch,
+                                                          where):
+    _no_work(monkeypatch)
+    curve = _copy_curve(tmp_path / 'c')
+    out = {'same': curve, 'inside': curve / 'bag', 'contains': tmp_path / 'c'}[where]
+    before = tree_hash(tmp_path)
+    rc, err = _rs(['--transport', 'inproc', '--curve', curve, '--out', out, '--overwrite'],
+                  capsys)
+    assert rc == errors.EXIT_USAGE and '--out' in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_run_scenario_seeds_refuse_an_out_holding_the_curve_and_a_seed(tmp_path, capsys,
+                                                                       monkeypatch):
+    _no_work(monkeypatch)
+    curve = _copy_curve(tmp_path / 'c')
+    before = tree_hash(tmp_path)
+    for extra, words in (([], 'contains the input --curve'), (['--seed', '3'], '--seed: not')):
+        rc, err = _rs(['--transport', 'inproc', '--curve', curve, '--out',
+                       tmp_path / ('c' if not extra else 'n'), '--seeds', '1-2'] + extra,
+                      capsys)
+        assert rc == errors.EXIT_USAGE and words in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_run_scenario_seeds_check_every_seed_before_the_first_run(tmp_path, capsys,
+                                                                  monkeypatch):
+    _no_work(monkeypatch)
+    (tmp_path / 'o' / 'seed_2').mkdir(parents=True)
+    (tmp_path / 'o' / 'seed_2' / 'notes.txt').write_text('mine')
+    (tmp_path / 'file').write_text('mine')
+    before = tree_hash(tmp_path)
+    for out, words in (('o', 'seed_2'), ('file', 'not a directory'), ('n', '--passive-c')):
+        extra = ['--strategy', 'skyhook', '--passive-c', '900'] if out == 'n' else []
+        rc, err = _rs(['--transport', 'inproc', '--out', tmp_path / out, '--seeds', '1-3',
+                       '--overwrite'] + extra, capsys)
+        assert rc == errors.EXIT_USAGE and words in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_demo_refuses_an_out_that_holds_its_plant_config(tmp_path, capsys, monkeypatch):
+    import shutil
+    monkeypatch.setattr(demo, 'run', lambda *a, **k: pytest.fail('work started'))
+    (tmp_path / 'd').mkdir()
+    shutil.copy(os.path.join(ROOT, 'config', 'quarter_car.yaml'), tmp_path / 'd' / 'p.yaml')
+    before = tree_hash(tmp_path)
+    assert demo.main(['--transport', 'inproc', '--plant-config', str(tmp_path / 'd' / 'p.yaml'),
+                      '--out', str(tmp_path / 'd')]) == errors.EXIT_USAGE
+    assert 'contains the input --plant-config' in capsys.readouterr().err
+    assert tree_hash(tmp_path) == before
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--pace', 'recorded'], '--pace: only used with --live'),
+    (['--history', 'h.csv'], '--history: only used with --plot'),
+    (['--overwrite'], '--overwrite: only used with --out or --recover'),
+    (['--replay', '--discard', '1'], '--discard: only used with'),
+    (['--replay', '--plot', 'P'], '--plot: only used with'),
+    (['--resimulate', '--compare'], '--compare: only used with'),
+    (['--ref', 'B'], '--ref: only used with --compare'),
+])
+def test_analyze_bag_refuses_options_that_do_nothing(tmp_path, bag, capsys, args, words):
+    before = tree_hash(tmp_path)
+    rc, err = _ab([bag] + [tmp_path / 'P' if a == 'P' else bag if a == 'B' else a
+                           for a in args], capsys)
+    assert rc == errors.EXIT_USAGE and words in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_an_existing_out_names_the_option_not_a_python_keyword(tmp_path, bag, capsys):
+    (tmp_path / 'o').mkdir()
+    (tmp_path / 'o' / 'x.mcap').write_bytes(b'')
+    for argv in ([bag, '--replay', '--out', tmp_path / 'o'], [bag, '--recover', tmp_path / 'o']):
+        rc, err = _ab(argv, capsys)
+        assert rc == errors.EXIT_USAGE and 'overwrite=True' not in err, err
+        assert '(use --overwrite to replace a bag)' in err and argv[-2] in err

@@ -113,3 +113,32 @@ def test_a_non_text_argument_is_refused_without_a_trace(tmp_path):
     with pytest.raises(TypeError):
         fileio.atomic_write_text(tmp_path / 'a.yaml', b'bytes are not text')
     assert os.listdir(tmp_path) == []
+
+
+def test_overlap_is_contains_lies_inside_or_apart(tmp_path):
+    from damper_control.core.fileio import overlap
+    (tmp_path / 'a' / 'b').mkdir(parents=True)
+    (tmp_path / 'a' / 'b' / 'f').write_text('x')
+    os.symlink(tmp_path / 'a', tmp_path / 'link')
+    os.link(tmp_path / 'a' / 'b' / 'f', tmp_path / 'hard')
+    a = tmp_path / 'a'
+    assert overlap(a, a) == 'is'
+    assert overlap(str(a) + '/', a) == 'is'
+    assert overlap(tmp_path / 'link', a / 'b') == 'contains'  # the link followed
+    assert overlap(tmp_path / 'hard', a / 'b' / 'f') == 'is'  # the same file
+    assert overlap(a, a / 'b' / 'f') == 'contains'
+    assert overlap(a / 'b' / 'new' / 'x', a / 'b') == 'lies inside'  # need not exist
+    assert overlap(tmp_path / 'ab', a) is None  # a name prefix is no parent
+    assert overlap(a / 'c', a / 'b') is None
+    assert overlap('/', a) == 'contains'
+
+
+def test_check_apart_names_both_places_and_checks_the_outputs_against_each_other(tmp_path):
+    from damper_control.core.fileio import check_apart, OverlapError
+    check_apart([('--out', tmp_path / 'o'), ('--plot', None)], [('bag', tmp_path / 'b')])
+    with pytest.raises(OverlapError, match=r'--out .*: is the input bag '):
+        check_apart([('--out', tmp_path / 'b')], [('bag', tmp_path / 'b')])
+    with pytest.raises(OverlapError, match=r'--plot .*: lies inside the output --out'):
+        check_apart([('--out', tmp_path / 'o'), ('--plot', tmp_path / 'o' / 'f')], [])
+    with pytest.raises(KeyError):
+        check_apart([('--out', tmp_path)], [('x', tmp_path / 'x')], error=KeyError)

@@ -100,9 +100,9 @@ def test_cli_json_and_the_replay_bag(tmp_path, capsys):
     # Every recorded message is in the replay bag too.
     n_src = sum(1 for _ in bag.read_messages(rec))
     assert sum(1 for _ in bag.read_messages(out)) == n_src + 1000
-    # An existing --out is refused, and left as it was.
+    # An existing --out is refused before any work (exit 2), and left as it was.
     before = sorted(p.name for p in out.iterdir())
-    assert analyze_bag.main([str(rec), '--replay', '--out', str(out)]) == 1
+    assert analyze_bag.main([str(rec), '--replay', '--out', str(out)]) == 2
     assert 'already exists' in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == before
 
