@@ -33,3 +33,26 @@ def config_path(*parts):
     if not path.is_file():
         raise FileNotFoundError(f'config file not found: {path}')
     return path
+
+
+def source_hash():
+    """Return the SHA-256 (hex) of the package's Python sources: the code's identity.
+
+    Over every ``.py`` file of ``damper_control`` and ``sim_plant`` (path and content, in
+    path order). The version string is the same across development builds; this changes
+    with any edit, so a cached result made by other code is not taken for this code's.
+    """
+    import hashlib
+    root = Path(__file__).resolve().parents[2]
+    digest = hashlib.sha256()
+    for pkg in ('damper_control', 'sim_plant'):
+        for path in sorted((root / pkg).rglob('*.py')):
+            digest.update(path.relative_to(root).as_posix().encode() + b'\0')
+            digest.update(path.read_bytes() + b'\0')
+    return digest.hexdigest()
+
+
+def file_hash(path):
+    """Return the SHA-256 (hex) of a file's bytes."""
+    import hashlib
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()

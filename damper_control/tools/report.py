@@ -5,11 +5,16 @@ quarter car and the truck (class D, 50 km/h, 50 s) on the training road (seed 1)
 fresh road seeds, writes every run as a bag, analyses the bags with the same code as
 ``analyze_bag`` and writes ``report.md`` with the Table 7 and Table 8 analogues (the
 paper's numbers from config/paper_results.yaml beside ours), the figures, and a paragraph
-on where ours differ. Bags already present are reused (a rerun only analyses).
+on where ours differ. A bag already present is reused only when its cache key matches:
+the key (:func:`run_key`) covers every input that made it (model, strategy, seed, duration,
+the bytes of the curve, plant and controller files it read) and the code's identity (a
+hash of the sources, :func:`damper_control.core.paths.source_hash`); any other bag is run
+again. The report says how many bags it reused.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -17,7 +22,7 @@ import yaml
 
 from damper_control.bag.run_bag import write_run_bag
 from damper_control.core.fileio import atomic_write_text
-from damper_control.core.paths import config_path
+from damper_control.core.paths import config_path, file_hash, source_hash
 from damper_control.tools import analysis
 from damper_control.core import curves
 from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
@@ -40,23 +45,59 @@ def _bag_path(out, model, strategy, seed):
     return Path(out) / 'bags' / model / strategy / f'seed_{seed}'
 
 
+KEY_SUFFIX = '.key.json'
+
+
+def input_files(model):
+    """Return the files a run of ``model`` reads: ``[path]`` (its curve, plant, controller)."""
+    from sim_plant.models import model_config_path
+    return [default_curve_path(model), model_config_path(model),
+            config_path('controller.yaml')]
+
+
+def run_key(model, strategy, seed, duration, code=None):
+    """Return the cache key of one run (a dict): every input and the code's identity."""
+    return {'model': model, 'strategy': strategy, 'seed': int(seed),
+            'duration': float(duration), 'code': code or source_hash(),
+            'files': {str(p): file_hash(p) for p in input_files(model)}}
+
+
+def _cached(path, key):
+    """Return whether the bag at ``path`` is complete and was made by exactly ``key``."""
+    side = path.with_name(path.name + KEY_SUFFIX)
+    if not (path / 'metadata.yaml').is_file() or not side.is_file():
+        return False
+    try:
+        return json.loads(side.read_text('utf-8')) == key
+    except (OSError, ValueError):
+        return False
+
+
 def run_all(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progress=None):
-    """Run (or reuse) every bag of the report: ``-> {model: [bag paths]}``."""
+    """Run (or reuse, when keyed alike) every bag: ``-> ({model: [bag paths]}, reused)``."""
     out_paths = {}
+    code = source_hash()
+    reused = 0
     for model in models:
         paths = []
         for _, strategy, _ in STRATEGIES:
             for seed in (TRAINING_SEED, *seeds):
                 path = _bag_path(out, model, strategy, seed)
-                if not (path / 'metadata.yaml').is_file():
+                key = run_key(model, strategy, seed, duration, code)
+                if _cached(path, key):
+                    reused += 1
+                else:
                     if progress:
                         progress(f'{model} {strategy} seed {seed}')
+                    side = path.with_name(path.name + KEY_SUFFIX)
+                    side.unlink(missing_ok=True)  # the key goes only with its own bag
                     run = run_inproc(Scenario(model=model, strategy=strategy,
                                               duration=duration, seed=seed))
                     write_run_bag(path, run, overwrite=path.exists())
+                    atomic_write_text(side, json.dumps(key, indent=1, sort_keys=True))
                 paths.append(path)
         out_paths[model] = paths
-    return out_paths
+    return out_paths, reused
 
 
 def _paper_name(group):
@@ -171,13 +212,16 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
     from damper_control.bag import read_series
     from damper_control.tools import plots
     out = Path(out)
-    bags = run_all(out, seeds=seeds, duration=duration, models=models, progress=progress)
+    bags, reused = run_all(out, seeds=seeds, duration=duration, models=models,
+                           progress=progress)
+    total = sum(len(v) for v in bags.values())
     paper = paper_results()
     parts = ['# The paper, reproduced', '',
              f'Class D road, 50 km/h, {duration:g} s, transport inproc; training road seed '
              f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}; metrics over the whole '
              'run (no start-up discard). Produced by `make paper` (the bags: '
-             f'`{out}/bags/`).', '']
+             f'`{out}/bags/`; {reused} of {total} reused, each keyed by its inputs and the '
+             f'code, source hash {source_hash()[:12]}).', '']
     figs = {}
     for model in models:
         rows = [(str(p), *analysis.bag_metrics(p)) for p in bags[model]]

@@ -54,3 +54,43 @@ def test_a_rerun_reuses_the_bags(made, capsys):
                        '--models', 'truck']) == 0
     assert 'running' not in capsys.readouterr().err
     assert {p: p.stat().st_mtime_ns for p in (made / 'bags').rglob('*.mcap')} == before
+
+
+def test_a_rerun_with_another_input_runs_again_and_says_so(made, capsys, monkeypatch):
+    # Issue 25: --duration 3 into a folder of --duration 2 bags reported 3 s over 2 s bags.
+    out = made.parent / (made.name + '_dur')
+    args = ['--out', str(out), '--seeds', '101-101', '--models', 'truck']
+    assert paper.main(args + ['--duration', '0.5']) == 0
+    assert '0 of 10 reused' in (out / 'report.md').read_text()
+    capsys.readouterr()
+    assert paper.main(args + ['--duration', '0.7']) == 0
+    assert capsys.readouterr().err.count('running') == 10
+    from damper_control.bag import BagReader
+    from damper_control.tools.replay import recorded_scenario
+    bags = [b for b in (out / 'bags').rglob('seed_*') if b.is_dir()]
+    assert len(bags) == 10
+    assert {recorded_scenario(BagReader(b).metadata).duration for b in bags} == {0.7}
+    # The same inputs: reused; other code (a source hash): run again.
+    assert paper.main(args + ['--duration', '0.7']) == 0
+    assert 'running' not in capsys.readouterr().err
+    assert '10 of 10 reused' in (out / 'report.md').read_text()
+    monkeypatch.setattr(report, 'source_hash', lambda: 'other code')
+    assert paper.main(args + ['--duration', '0.7']) == 0
+    assert capsys.readouterr().err.count('running') == 10
+
+
+@pytest.mark.parametrize('argv, words', [
+    (['--duration', '0'], '--duration'), (['--seeds', '5-1'], '--seeds'),
+    (['--models', 'bus'], '--models'), (['--models', 'truck,truck'], '--models'),
+    (['--out', 'CONFIG'], 'contains the input'), (['--out', 'FILE'], 'not a directory')])
+def test_paper_refuses_before_any_run(tmp_path, capsys, argv, words):
+    from damper_control.core.paths import config_dir
+    (tmp_path / 'f').write_text('mine')
+    argv = [{'CONFIG': str(config_dir()), 'FILE': str(tmp_path / 'f')}.get(a, a)
+            for a in argv]
+    if '--out' not in argv:
+        argv += ['--out', str(tmp_path / 'new')]
+    assert paper.main(argv) == 2
+    err = capsys.readouterr().err
+    assert words in err and 'running' not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / 'new').exists() and (tmp_path / 'f').read_text() == 'mine'
