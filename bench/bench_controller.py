@@ -49,7 +49,13 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def _run(executor, duration, warmup, extra=(), root=ROOT):
+def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
+    """One run: ``during()`` (optional) starts something beside the samples.
+
+    ``during`` is called before the first sample (its start-up is no pause of the 1 kHz
+    stream) and returns a ``stop() -> dict``, called when the samples end; its dict joins
+    the result.
+    """
     domain = ros_transport.pick_domain_id()
     env = ros_transport._env(domain)
     env['PYTHONPATH'] = str(root)
@@ -97,6 +103,7 @@ def _run(executor, duration, warmup, extra=(), root=ROOT):
         rng = np.random.default_rng(0)
         v = rng.uniform(-0.4, 0.4, (n_total, len(DAMPERS)))
         pos = [0.0] * len(DAMPERS)
+        stop_during = during() if during is not None else None
         t0 = time.perf_counter()
         cpu0 = None
         for k in range(n_total):
@@ -111,6 +118,7 @@ def _run(executor, duration, warmup, extra=(), root=ROOT):
             sent[k] = time.perf_counter_ns()
             pub.publish(ride.encode(k * 1_000_000, pos, v[k].tolist()))
         cpu1, w1 = _cpu_seconds(ctrl.pid), time.perf_counter()
+        beside = stop_during() if stop_during is not None else {}
         end = time.monotonic() + 1.0
         while time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)
@@ -140,6 +148,7 @@ def _run(executor, duration, warmup, extra=(), root=ROOT):
             'dropped': int((~ok).sum()),
             'handled (node)': int(done.get('samples_handled', -1)),
             'stop on SIGINT': stop,
+            **beside,
         }
     finally:
         ros_msgs.shutdown_executor(ex)

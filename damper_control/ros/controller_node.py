@@ -24,6 +24,11 @@ Lifecycle (``rclpy.lifecycle``; ``ros2 lifecycle set /controller_node <transitio
   once) when ``failsafe_on_stop`` (read-only, default true); run_scenario and the launch
   file set it false, so that a recorded run ends as the inproc one does (no extra command).
 
+A transition request that is not valid from the current state (or an unknown id) is
+answered ``success: false``; the node stays in its state, logs it and counts it in
+/diagnostics (``lifecycle_refused``, ``lifecycle_last_refused``), as rclcpp nodes do
+(:mod:`damper_control.ros.lifecycle_guard`; rclpy itself would raise, ros2/rclpy#1209).
+
 No command leaves before activate. An exception in a sample callback is counted
 (``fault.internal_error``) and answered with ``failsafe_c``, never with silence.
 
@@ -86,7 +91,7 @@ from damper_control.core import curves, guard as core_guard, laws
 from damper_control.core.guard import (GuardConfig, MODES, SampleGuard,
                                        VelocityEstimator, build_law, build_valve)
 from damper_control.core.paths import config_path
-from damper_control.ros import msgs as ros_msgs, node_main, realtime
+from damper_control.ros import lifecycle_guard, msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
 
 NODE_NAME = core_guard.NODE_NAME
@@ -227,6 +232,30 @@ _TYPE_WORDS = {Parameter.Type.BOOL: 'a boolean', Parameter.Type.INTEGER: 'an int
                'a list of integers'}
 
 
+# What a scheduled curve set decides: a change of these would be accepted and ignored.
+_SET_HOLDS = ('mode', 'dampers', 'curve.form', 'curve.velocities', 'curve.coefficients',
+              'curve.compression', 'curve.rebound')
+
+
+def _held_by_set(values, params):
+    """Return why a change is refused while ``curve_set_file`` schedules ('' if it is not).
+
+    A curve set decides the curve (and needs mode curve on the set's dampers): a change of
+    a curve.* parameter, the mode or the dampers would answer success and change nothing.
+    """
+    path = values.get('curve_set_file')
+    for p in params if path else ():
+        old = values.get(p.name)
+        new = p.value
+        if p.name in _SET_HOLDS and not (
+                isinstance(old, str) and old == new or
+                not isinstance(old, str) and list(old or ()) == list(new or ())):
+            return (f'{p.name}: the curve set {path} (curve_set_file) schedules the curve; '
+                    'a change here would do nothing. Change the set file and configure '
+                    "again, or start with curve_set_file:=''")
+    return ''
+
+
 def validate(values, limits):
     """Validate a full parameter set -> ``(law, config)``; ValueError naming the problem.
 
@@ -247,6 +276,9 @@ class ControllerNode(LifecycleNode):
 
     def __init__(self, executor_name='single', **kwargs):
         super().__init__(NODE_NAME, **kwargs)
+        # A transition not valid from the current state: success=false, no crash.
+        self._refused = (0, '')  # lifecycle requests refused: the count, the last reason
+        lifecycle_guard.install(self, self._refuse_transition)
         self._executor_name = executor_name
         self.state_label = 'unconfigured'
         self.config_error = ''
@@ -369,6 +401,10 @@ class ControllerNode(LifecycleNode):
     def _on_set(self, params):
         from rcl_interfaces.msg import SetParametersResult
         values = self._values()
+        held = _held_by_set(values, params)
+        if held:
+            self.get_logger().warn(f'rejected parameter change: {held}')
+            return SetParametersResult(successful=False, reason=held)
         for p in params:
             if p.type_ == Parameter.Type.NOT_SET:
                 return SetParametersResult(successful=False,
@@ -407,6 +443,11 @@ class ControllerNode(LifecycleNode):
                                    f'{list(law.dampers)}')
 
     # -- lifecycle
+    def _refuse_transition(self, why):
+        self._refused = (self._refused[0] + 1, why)
+        # In the 1 Hz diagnostics, not at once: a flood of requests is no flood of reports.
+        self.get_logger().warn(f'lifecycle request refused: {why}')
+
     def on_configure(self, state):
         """Load and validate everything, build the guard and the command publisher."""
         try:
@@ -417,7 +458,7 @@ class ControllerNode(LifecycleNode):
                 self.get_logger().error(f'configure refused: {exc}')
             return TransitionCallbackReturn.FAILURE
         try:
-            self._valve = build_valve(self._values())
+            self._valve = build_valve(self._values(), self._damper_limits)
         except (ValueError, TypeError) as exc:
             self.config_error = str(exc)
             if not self._autostarting:
@@ -530,26 +571,8 @@ class ControllerNode(LifecycleNode):
         if not path:
             return None
         # Here only, so that a node without a set loads no simulator module (nor scipy).
-        from damper_control.core import road_estimate
-        from damper_control.core.curve_set import load_curve_set
-        from sim_plant.models import load_plant
-        cset = load_curve_set(path)
-        if law.mode != 'curve':
-            raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
-        if not cset.coefficient_blend:
-            raise ValueError(f'{path}: the node schedules multipoint cells on one breakpoint '
-                             'set only')
-        if cset.c_min < law.c_min or cset.c_max > law.c_max:
-            raise ValueError(f'{path}: limits [{cset.c_min}, {cset.c_max}] outside '
-                             f'[{law.c_min}, {law.c_max}]')
-        plant, dt = load_plant(self.get_parameter('model').value)
-        if plant.n_dampers != len(law.dampers):
-            raise ValueError(f'{path}: the model has {plant.n_dampers} dampers, the node '
-                             f'{len(law.dampers)}')
-        params = road_estimate.ScheduleParams.from_params(
-            dict(core_guard.default_values()['road_schedule']))
-        sched = road_estimate.RoadScheduler(cset, road_estimate.response_table(plant),
-                                            len(law.dampers), dt, params)
+        from damper_control.tools.schedule import node_scheduler
+        sched, _ = node_scheduler(path, law, self.get_parameter('model').value)
         self._guard.law.params = sched.packed
         return sched
 
@@ -812,7 +835,9 @@ class ControllerNode(LifecycleNode):
     def status(self, latency_window=_LAT_SIZE):
         """Diagnostic key/values (str -> str); latencies over the last ``latency_window``."""
         out = {'lifecycle_state': self.state_label, 'executor': self._executor_name,
-               'realtime': realtime.summary(self.realtime)}
+               'realtime': realtime.summary(self.realtime),
+               'lifecycle_refused': str(self._refused[0]),
+               'lifecycle_last_refused': self._refused[1]}
         g = self._guard
         if g is None:
             return out

@@ -113,9 +113,9 @@ class _Rig:
         res = self.call(self.atomic_client, req).result
         return res.successful, res.reason
 
-    def transition(self, tid):
+    def transition(self, tid, label=''):
         req = ChangeState.Request()
-        req.transition = Transition(id=tid)
+        req.transition = Transition(id=tid, label=label)
         return self.call(self.change_client, req).success
 
     def state(self):
@@ -372,6 +372,76 @@ def test_lifecycle_every_transition_through_the_services():
         r.close()
 
 
+def _diag_values(rig):
+    return rig.node.status()
+
+
+# Issue 25: each (state, request) that rclpy would raise on (ros2/rclpy#1209).
+T = Transition
+BAD_REQUESTS = {
+    'unconfigured': [(T.TRANSITION_ACTIVATE, ''), (T.TRANSITION_DEACTIVATE, ''),
+                     (T.TRANSITION_CLEANUP, ''), (T.TRANSITION_ACTIVE_SHUTDOWN, ''),
+                     (99, ''), (255, ''), (0, ''), (T.TRANSITION_ON_CONFIGURE_SUCCESS, ''),
+                     (0, 'activate'), (0, 'no_such')],
+    'inactive': [(T.TRANSITION_CONFIGURE, ''), (T.TRANSITION_DEACTIVATE, ''),
+                 (T.TRANSITION_UNCONFIGURED_SHUTDOWN, ''), (200, ''), (0, 'configure')],
+    'active': [(T.TRANSITION_CONFIGURE, ''), (T.TRANSITION_ACTIVATE, ''),
+               (T.TRANSITION_CLEANUP, ''), (T.TRANSITION_INACTIVE_SHUTDOWN, ''), (77, ''),
+               (T.TRANSITION_ON_ACTIVATE_SUCCESS, ''), (0, 'cleanup')],
+}
+
+
+def test_invalid_transitions_answer_false_and_the_node_stays_in_its_state():
+    # Activate before configure, a second configure, unknown ids: rclpy raised "Transition
+    # is not registered" out of the executor and the node died; rclcpp answers false.
+    r = _Rig([Parameter('autostart', value=False)])
+    try:
+        steps = {'unconfigured': T.TRANSITION_CONFIGURE, 'inactive': T.TRANSITION_ACTIVATE}
+        refused = 0
+        for state in ('unconfigured', 'inactive', 'active'):
+            assert r.state() == state
+            if state == 'active':
+                r.wait_matched()
+            for tid, label in BAD_REQUESTS[state]:
+                assert r.transition(tid, label) is False, (state, tid, label)
+                refused += 1
+                assert r.state() == state
+                st = r.node.status()
+                assert st['lifecycle_refused'] == str(refused)
+                assert (label or str(tid)) in st['lifecycle_last_refused']
+                assert state in st['lifecycle_last_refused']
+                if state == 'active':  # still commanding, from the curve, no failsafe
+                    assert r.sample([0.2])[0] == pytest.approx(_default(0.2))
+                else:
+                    assert r.cmds == []
+            if state in steps:
+                assert r.transition(steps[state]) and r.state() != state
+        # A valid request by label still works after all that.
+        assert r.transition(0, 'deactivate') and r.state() == 'inactive'
+        assert r.transition(0, 'shutdown') and r.state() == 'finalized'
+        assert r.transition(0, 'configure') is False and r.state() == 'finalized'
+        assert r.transition(T.TRANSITION_CONFIGURE) is False
+    finally:
+        r.close()
+
+
+def test_a_refused_transition_is_reported_in_the_diagnostics():
+    from diagnostic_msgs.msg import DiagnosticArray
+    r = _Rig()
+    try:
+        got = []
+        r.peer.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, got.append,
+                                   ros_msgs.qos_profile('reliable', 10))
+        r.wait_matched()
+        assert r.transition(T.TRANSITION_CONFIGURE) is False
+        r.spin_until(lambda: any(
+            kv.key == 'lifecycle_refused' and kv.value == '1'
+            for m in got for s in m.status for kv in s.values))
+        assert r.state() == 'active'
+    finally:
+        r.close()
+
+
 def test_a_refused_configure_stays_unconfigured_with_the_reason():
     r = _Rig([Parameter('autostart', value=False), Parameter('c_min', value=100.0)])
     try:
@@ -541,3 +611,43 @@ def test_a_curve_set_that_the_node_cannot_schedule_is_refused(tmp_path):
                                                      ((poly,), (poly,))))
     with pytest.raises(ValueError, match='multipoint'):
         _Rig([Parameter('curve_set_file', value=str(path))])
+
+
+def test_while_a_curve_set_schedules_curve_changes_are_refused_not_ignored(tmp_path):
+    # Issue 25: curve.coefficients answered successful=True and /diagnostics showed the new
+    # law id, while the commands still came from the set.
+    path, rows = _two_class_set(tmp_path)
+    r = _Rig([Parameter('curve_set_file', value=str(path)),
+              Parameter('speed_kmh', value=50.0)])
+    try:
+        e = rows[1][0]
+        law_before = r.node.status()['law']
+        for name, text in (('curve.coefficients', str([900.0] * len(DEFAULT.coefficients))),
+                           ('mode', 'skyhook'), ('dampers', '[fl, fr]'),
+                           ('curve.form', 'polynomial')):
+            ok, reason = r.param_set(name, text)
+            assert not ok and name in reason and 'curve set' in reason, (name, reason)
+        ok, reason = r.param_set_atomically(curve__velocities=str(list(DEFAULT.velocities)),
+                                            curve__coefficients=str([900.0] * 8))
+        assert not ok and 'curve set' in reason
+        assert r.node.status()['law'] == law_before
+        assert r.sample([0.1], [0.01])[0] == pytest.approx(float(e(0.1)), rel=1e-12)
+        # What the set does not decide still changes; the same value is no change.
+        assert r.param_set('failsafe_c', '1300.0') == (True, '')
+        assert r.param_set('mode', 'curve')[0]
+    finally:
+        r.close()
+
+
+@pytest.mark.parametrize('param, value, words', [
+    ('damper_map', 'dampers/truck_cab_cdc.yaml', 'a map of another damper'),
+    ('curve_set_file', 'TRUCK_SET', 'made for the model truck'),
+])
+def test_a_map_or_set_of_another_model_is_refused_at_configure(param, value, words):
+    # Issue 25: the truck cabin's map (500..3000 N s/m) and the truck's set were accepted on
+    # the quarter car (500..2000): the limits fit, the damper does not.
+    from damper_control.core.paths import config_path
+    if value == 'TRUCK_SET':
+        value = str(config_path('curves', 'truck_set.yaml'))
+    with pytest.raises(ValueError, match=words):
+        _Rig([Parameter(param, value=value)])

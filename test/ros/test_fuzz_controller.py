@@ -11,6 +11,7 @@ damper is in no other stage than substitute. The longer run is bench/fuzz_contro
 """
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -394,3 +395,110 @@ def test_fuzzed_parameter_changes_keep_the_limits_and_are_all_or_nothing(curve_n
     if res is not None and res.successful:  # back to the defaults for the next example
         assert node.set_parameters_atomically(
             [Parameter(k, value=x) for k, x in orig.items()]).successful
+
+
+# ------------------------------------ issue 25: random lifecycle requests, real services
+
+# The managed-node state machine (design.ros2.org "Managed nodes"): the truth the node's
+# answers are checked against. state -> {label: (transition id, goal state)}.
+LIFECYCLE = {
+    'unconfigured': {'configure': (1, 'inactive'), 'shutdown': (5, 'finalized')},
+    'inactive': {'cleanup': (2, 'unconfigured'), 'activate': (3, 'active'),
+                 'shutdown': (6, 'finalized')},
+    'active': {'deactivate': (4, 'inactive'), 'shutdown': (7, 'finalized')},
+    'finalized': {},
+}
+LABELS = ('configure', 'cleanup', 'activate', 'deactivate', 'shutdown', 'Configure',
+          'on_configure_success', 'unconfigured_shutdown', 'x', ' ')
+
+
+def expected(state, tid, label):
+    """Return the goal state of a request from ``state``, or None (to be refused)."""
+    for name, (i, goal) in LIFECYCLE[state].items():
+        if (label and label == name) or (not label and tid == i):
+            return goal
+    return None
+
+
+def draw_request(rng):
+    """Draw ``(id, label)``: ids 0..255 (mostly 0..12, the defined ones), labels or none."""
+    tid = int(rng.integers(0, 13) if rng.random() < 0.8 else rng.integers(0, 256))
+    label = str(rng.choice(LABELS)) if rng.random() < 0.3 else ''
+    return tid, label
+
+
+def lifecycle_sequence(rig, rng, steps):
+    """Send ``steps`` random requests, then a shutdown; check the node after each.
+
+    Returns the counts ``{'requests', 'refused', 'transitions', 'samples'}``. After every
+    request: the answer is success iff :data:`LIFECYCLE` allows it, ``get_state`` is the
+    model's state, and one sample is sent: answered (with the curve's value) iff active.
+    A valid shutdown ends the sequence early only at the last step.
+    """
+    state = rig.state()
+    counts = {'requests': 0, 'refused': 0, 'transitions': 0, 'samples': 0}
+    sample_stamps_active = set()
+    v = 0.2
+    from damper_control.core import curves
+    c = curves.load_curve(cn.default_curve_file())[0]  # the node's curve: no change made
+    want_cmd = float(np.interp(v, c.velocities, c.coefficients))
+    failsafe_c = rig.node.get_parameter('failsafe_c').value
+    assert want_cmd != failsafe_c  # else a command could not tell an answer from a leave
+    for k in range(steps + 3):
+        if k >= steps:  # the end: a shutdown, then requests to the finalized node
+            tid, label = (0, 'shutdown') if k == steps else draw_request(rng)
+        else:
+            tid, label = draw_request(rng)
+            while expected(state, tid, label) == 'finalized':
+                tid, label = draw_request(rng)
+        goal = expected(state, tid, label)
+        ok = rig.transition(tid, label)
+        counts['requests'] += 1
+        assert ok is (goal is not None), (state, tid, label, ok)
+        if goal is None:
+            counts['refused'] += 1
+        else:
+            counts['transitions'] += 1
+            state = goal
+        assert rig.state() == state
+        assert rig.node.state_label == state
+        assert rig.node.status()['lifecycle_refused'] == str(counts['refused'])
+        # Commands only while active: a sample is answered iff the node is active.
+        n = len(rig.cmds)
+        stamp = rig.publish([v])
+        counts['samples'] += 1
+        if state == 'active':
+            sent, end, again = {stamp}, time.monotonic() + 10.0, time.monotonic() + 0.5
+            while not any(c['stamp_ns'] in sent for c in rig.cmds[n:]):
+                assert time.monotonic() < end, 'an active node did not answer'
+                rig.ex.spin_once(timeout_sec=0.02)
+                if time.monotonic() > again:  # a new reader may have missed the first one
+                    sent.add(rig.publish([v]))
+                    counts['samples'] += 1
+                    again += 0.5
+            sample_stamps_active |= sent
+        else:
+            for _ in range(3):
+                rig.ex.spin_once(timeout_sec=0.01)
+    for c in rig.cmds:  # every command: an active answer, or one failsafe_c at a leave
+        if c['stamp_ns'] in sample_stamps_active:
+            assert c['effort'][0] == pytest.approx(want_cmd, abs=1e-9)
+        else:
+            assert c['effort'][0] == failsafe_c
+    assert state == 'finalized'
+    return counts
+
+
+def test_random_lifecycle_requests_never_kill_the_node_and_commands_only_while_active():
+    import test_controller_node as tcn
+    seeds = (0, 1, 2, 3)
+    totals = {}
+    for seed in seeds:
+        rig = tcn._Rig([Parameter('autostart', value=seed % 2 == 0)])
+        try:
+            got = lifecycle_sequence(rig, np.random.default_rng(seed), steps=30)
+        finally:
+            rig.close()
+        for key, n in got.items():
+            totals[key] = totals.get(key, 0) + n
+    assert totals['refused'] > 30 and totals['transitions'] > 10, totals  # both kinds drawn

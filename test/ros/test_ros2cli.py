@@ -64,6 +64,20 @@ def _lifecycle_state(probe, client, timeout=10.0):
     return probe._wait(future, timeout).current_state.label
 
 
+def _stop(proc, probe, ctx):
+    """SIGINT to a process (SIGKILL to its group after 60 s); close the probe and context."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    probe.close()
+    import rclpy
+    rclpy.shutdown(context=ctx)
+
+
 def test_ros2_launch_lifecycle_true_activates_and_deactivate_commands_failsafe(tmp_path):
     """Drive ``lifecycle:=true`` to active, then deactivate with ``ros2 lifecycle set``.
 
@@ -122,16 +136,8 @@ def test_ros2_launch_lifecycle_true_activates_and_deactivate_commands_failsafe(t
             probe.ex.spin_once(timeout_sec=0.1)
         assert len(cmds) == n
     finally:
-        if launch.poll() is None:
-            launch.send_signal(signal.SIGINT)
-            try:
-                launch.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-                launch.wait()
+        _stop(launch, probe, ctx)
         launch.stdout.close()
-        probe.close()
-        rclpy.shutdown(context=ctx)
     decoded = [decode_joint_state(d) for d in cmds]
     stamps = [c.stamp_ns for c in decoded]
     # Answers while active: one per sample, in order; the last command is the deactivation's.
@@ -140,3 +146,54 @@ def test_ros2_launch_lifecycle_true_activates_and_deactivate_commands_failsafe(t
     assert decoded[-1].names == ('qc',) and np.all(decoded[-1].effort == failsafe_c)
     # Exactly one failsafe_c command: the answers of the curve are not that value.
     assert sum(bool(np.all(c.effort == failsafe_c)) for c in decoded) == 1
+
+
+def test_ros2_lifecycle_set_of_an_invalid_transition_leaves_the_process_running():
+    """Issue 25: ``ros2 lifecycle set`` of a transition invalid from the state killed the node.
+
+    The real process (``ros2 run``, its default events executor), requests as ``ros2
+    service call .../change_state`` sends them (``ros2 lifecycle set`` checks the available
+    transitions itself): a second configure, a cleanup and an activate of the active node,
+    and an unknown id, are answered success=false; the process runs on, active, and
+    ``ros2 lifecycle set ... deactivate`` still works.
+    """
+    import rclpy
+    from lifecycle_msgs.msg import Transition
+    from lifecycle_msgs.srv import ChangeState, GetState
+
+    from conftest import ParamProbe
+    env = _env(54)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
+    probe = ParamProbe(context=ctx)
+    state = probe.node.create_client(GetState, '/controller_node/get_state')
+    change = probe.node.create_client(ChangeState, '/controller_node/change_state')
+    node = subprocess.Popen([ROS2, 'run', 'damper_control', 'controller_node'], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+
+    def lifecycle(*words):
+        return subprocess.run([ROS2, 'lifecycle', 'set', '--no-daemon', '--spin-time', '10',
+                               '/controller_node', *words], env=env, capture_output=True,
+                              text=True, timeout=60)
+    try:
+        end = time.monotonic() + 60
+        while not state.service_is_ready() or _lifecycle_state(probe, state) != 'active':
+            assert node.poll() is None, node.stdout.read()[-3000:]
+            assert time.monotonic() < end, 'the node did not start'
+            probe.ex.spin_once(timeout_sec=0.1)
+        for tid, label in ((Transition.TRANSITION_CONFIGURE, ''), (99, ''),
+                           (Transition.TRANSITION_CLEANUP, ''), (0, 'activate')):
+            req = ChangeState.Request()
+            req.transition = Transition(id=tid, label=label)
+            assert probe._wait(change.call_async(req), 10.0).success is False
+            assert node.poll() is None and _lifecycle_state(probe, state) == 'active'
+        res = lifecycle('deactivate')
+        assert 'Transitioning successful' in res.stdout, res.stdout + res.stderr
+        assert _lifecycle_state(probe, state) == 'inactive'
+    finally:
+        _stop(node, probe, ctx)
+        out = node.stdout.read()
+        node.stdout.close()
+    assert 'RCLError' not in out and 'Traceback' not in out, out[-3000:]
+    assert out.count('lifecycle request refused') == 4, out[-3000:]
