@@ -527,6 +527,8 @@ def load_plant(model='quarter_car', path=None, overrides=None):
     if missing or unknown:
         raise ValueError(f'{path}: {model}: missing parameters {missing}, unknown {unknown}')
     plant = build(params_cls(**section), road)
+    if hardware.damper_map is not None:
+        dmap.check_reach(hardware.damper_map, plant.c_min, plant.c_max, f'{path}: damper.map')
     if not hardware.ideal:
         plant = replace(plant, hardware=hardware)
     dt = float(params.get('dt', 0.001))

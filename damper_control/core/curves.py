@@ -267,6 +267,19 @@ def load_curve(path, node_name=None):
     return curve, dict(prov) if isinstance(prov, dict) else {}
 
 
+def check_model(provenance, model, where):
+    """Refuse a curve or set made for another vehicle model (ValueError naming both).
+
+    ``provenance``: the file's (optimize_curve writes ``model``); without one nothing is
+    known and nothing is refused. A curve is optimized for one plant: on another one its
+    limits may fit and its result is still wrong.
+    """
+    made = (provenance or {}).get('model')
+    if made is not None and model is not None and str(made) != str(model):
+        raise ValueError(f'{where}: made for the model {made} (its provenance), not '
+                         f'{model}; use a curve of {model}')
+
+
 def curve_document(curve, provenance=None, node_name='controller_node', mode='curve',
                    dampers=None):
     """Return the parameter-file document (a dict) for a curve.

@@ -309,6 +309,42 @@ class DamperMap:
         return self.velocities, self.currents, self.forces, self.deenergized, self.v_ref
 
 
+def map_reach(mp):
+    """Return the coefficients ``(lo, hi)`` (N s/m) the map makes on both sides at ±v_ref.
+
+    The secants F/v at the valve's ends, at ``-v_ref`` and ``+v_ref``: ``lo`` the larger of
+    the two softest, ``hi`` the smaller of the two hardest (what either direction reaches).
+    """
+    v = np.array([-mp.v_ref, mp.v_ref])
+    soft, hard = mp.coefficient_range(v)
+    return float(np.max(soft)), float(np.min(hard))
+
+
+# How far the map's reach may miss the damper's range (a fraction of c_max - c_min): short
+# of it the controller's commands cannot be made; beyond it by more the map is another
+# damper's (the truck cabin's 500..3000 N s/m map on the 500..2000 quarter car).
+REACH_SHORT = 0.02
+REACH_OVER = 0.10
+
+
+def check_reach(mp, c_min, c_max, where):
+    """Refuse a map that is not the damper of ``[c_min, c_max]`` (DamperMapError).
+
+    The map's reach (:func:`map_reach`) must cover the range less :data:`REACH_SHORT` of
+    its span at each end and exceed it by at most :data:`REACH_OVER` of it.
+    """
+    lo, hi = map_reach(mp)
+    span = float(c_max) - float(c_min)
+    short = lo > c_min + REACH_SHORT * span or hi < c_max - REACH_SHORT * span
+    over = lo < c_min - REACH_OVER * span or hi > c_max + REACH_OVER * span
+    if short or over:
+        raise DamperMapError(
+            f'{where}: the map {mp.name} makes {lo:.0f}..{hi:.0f} N s/m at +-{mp.v_ref:g} '
+            f'm/s, the damper it drives has [{c_min:g}, {c_max:g}] N s/m: '
+            + ('it cannot make the range' if short else 'a map of another damper')
+            + ' (of another vehicle model?)')
+
+
 def _validate(mp, where):
     vel, cur, F, dead = mp.velocities, mp.currents, mp.forces, mp.deenergized
     if vel.ndim != 1 or vel.size < 3:

@@ -272,8 +272,11 @@ class GuardConfig:
         return cls(**kw)
 
 
-def build_valve(values):
+def build_valve(values, limits=None):
     """Return the valve command of ``damper_map`` / ``failsafe_current`` (None without a map).
+
+    ``limits``: the model's damper ``(c_min, c_max)``; a map that is not that damper's
+    (:func:`damper_control.core.damper_map.check_reach`: another model's) is refused.
 
     ``damper_map``: a map file (:func:`damper_control.core.damper_map.load_map`), under
     config/ (e.g. ``dampers/quarter_car_cdc.yaml``) or absolute; '' or None: no map.
@@ -291,6 +294,8 @@ def build_valve(values):
     file = path if os.path.isabs(path) else os.path.join(config_dir(), path)
     try:
         mp = damper_map.load_map(file)
+        if limits is not None:
+            damper_map.check_reach(mp, *limits, file)
     except (OSError, ValueError) as exc:
         raise ValueError(f'damper_map: {exc}') from None
     return damper_map.ValveCommand(mp, fc)

@@ -19,6 +19,7 @@ from damper_control.bag.topics import stamp_ns
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+from damper_control.core.curves import check_model
 from damper_control.tools.scenario import (controller_defaults, default_curve_path, InprocRun,
                                            load_scenario_plant, sensor_noise, vehicle_speed)
 from damper_control.tools.scenario import build_road
@@ -38,6 +39,7 @@ def is_scheduled(scn):
 def load_schedule(scn, plant):
     """Return the scenario's curve set, checked against the plant's damper range."""
     cset = load_curve_set(scn.curve or default_curve_path(scn.model))
+    check_model(cset.provenance, scn.model, scn.curve)
     if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')

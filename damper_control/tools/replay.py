@@ -91,6 +91,8 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=
     for key in ('mode', 'passive_c', 'sh_add_alpha'):
         if key in law:
             values[key] = law[key]
+    if custom.get('damper_control.model'):
+        values['model'] = custom['damper_control.model']
     recorded_file = law.get('curve_file')
     if recorded_file and curve_file is None and params_file is None:
         try:
@@ -152,9 +154,20 @@ def _recorded_map(custom):
 
 
 def _merge_curve(values, path):
-    """Take the curve (and its hard limits) of a curve file into ``values``."""
+    """Take the curve (and its hard limits) of a curve file into ``values``.
+
+    A curve-set file is taken as controller_node takes it (``curve_set_file``): its default
+    cell is the law's curve until the scheduler's blend replaces it (:class:`GuardEngine`).
+    """
+    from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+    values.pop('curve_set_file', None)
     try:
-        curve, _ = curves.load_curve(path, NODE_NAME)
+        if is_curve_set_file(path, NODE_NAME):
+            cset = load_curve_set(path, NODE_NAME)
+            curve = cset.cells[cset.grades.index(cset.default_grade)][0]
+            values['curve_set_file'] = str(path)
+        else:
+            curve, _ = curves.load_curve(path, NODE_NAME)
     except curves.CurveError as exc:
         raise ReplayError(str(exc)) from None
     for key in [k for k in values if k.startswith('curve.')]:
@@ -195,8 +208,30 @@ class GuardEngine:
         except ValueError as exc:
             raise ReplayError(f'the controller parameters: {exc}') from None
         self.names = law.dampers
+        self.road = None
+        if values.get('curve_set_file'):
+            from damper_control.tools.schedule import node_scheduler
+            try:
+                self.road, _ = node_scheduler(values['curve_set_file'], law,
+                                              values.get('model') or 'quarter_car')
+            except (OSError, ValueError) as exc:
+                raise ReplayError(f'curve_set_file: {exc}') from None
+            law.params = self.road.packed  # the set's blend in charge, as in the node
+            emit = self._scheduled(emit, values.get('speed_kmh') or 0.0)
         self._guard = guard.SampleGuard(law, config, emit, valve=valve)
         self._due = None
+        self.speed = None  # (t (n,) s, m/s (n,)) of the recorded drive, else the parameter
+
+    def _scheduled(self, emit, speed_kmh):
+        """Wrap ``emit``: after each command the scheduler observes it, as the node does."""
+        def fed(stamp, out):
+            emit(stamp, out)
+            t = stamp * 1e-9
+            if self.speed is None:  # the node's speed_kmh parameter, set as the node does
+                self.road.set_speed(t, speed_kmh / 3.6)
+            g = self._guard
+            self.road.observe(t, g.position, g.v, out)
+        return fed
 
     @property
     def needs_body(self):
@@ -220,6 +255,10 @@ class GuardEngine:
 
     def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
         """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
+        if self.speed is not None:  # the recorded drive's speed at this sample, first
+            t = stamp * 1e-9
+            k = int(np.searchsorted(self.speed[0], t, side='right')) - 1
+            self.road.set_speed(t, float(self.speed[1][min(max(k, 0), self.speed[1].size - 1)]))
         self._guard.ride(stamp, position, velocity, stamp if rx_ns is None else rx_ns,
                          names=names, n_effort=n_effort)
 
@@ -329,6 +368,20 @@ class _Rows:
         return np.concatenate(self._t), np.concatenate(self._c)
 
 
+def _drive_speed(eng, meta, n, path):
+    """Give a scheduling engine the recorded drive's speed; ``-> note`` (text)."""
+    scn = recorded_scenario(meta)
+    if scn is None or not n:
+        return (f'curve set {path}: scheduled on the speed_kmh parameter (the '
+                'bag records no simulated drive)')
+    from damper_control.tools.scenario import load_scenario_plant, vehicle_speed
+    _, scn = load_scenario_plant(scn)
+    t = np.rint(np.arange(n) * scn.dt * 1e9) * 1e-9  # the samples' stamps, s
+    eng.speed = (t, vehicle_speed(scn, n))
+    return (f'curve set {path}: scheduled by the road estimate on the '
+            "recorded drive's speed, as the controller did")
+
+
 def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=None,
                on_message=None):
     """Replay a bag open loop through a controller: ``-> ReplayResult``.
@@ -357,6 +410,9 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
             on_message(None, stamp, out)
 
     eng = (engine or GuardEngine)(values, emit)
+    if getattr(eng, 'road', None) is not None:
+        n_ride = counts.get(topics.TOPIC_RIDE_HEIGHT)
+        notes.append(_drive_speed(eng, reader.metadata, n_ride, values['curve_set_file']))
     needs_body = getattr(eng, 'needs_body', False)
 
     def no_body():
@@ -528,6 +584,9 @@ def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
     if passive_c is not None:
         changes['passive_c'] = float(passive_c)
     scn = replace(scn, **changes)
+    from damper_control.tools import drive
+    if drive.is_scheduled(scn):  # a curve set: the road scheduler, as run_scenario runs it
+        return scn, drive.run_scheduled(scn)[0]
     return scn, run_inproc(scn)
 
 

@@ -298,6 +298,7 @@ def strategy_law(scn, plant):
     if scn.strategy == 'curve':
         path = scn.curve or default_curve_path(scn.model)
         curve, prov = curves.load_curve(path)
+        curves.check_model(prov, scn.model, path)
         if curve.c_min < plant.c_min or curve.c_max > plant.c_max:
             raise ValueError(f'{path}: curve limits [{curve.c_min}, {curve.c_max}] exceed the '
                              f'damper of {scn.model} [{plant.c_min}, {plant.c_max}]')

@@ -568,3 +568,64 @@ def test_an_existing_out_names_the_option_not_a_python_keyword(tmp_path, bag, ca
         rc, err = _ab(argv, capsys)
         assert rc == errors.EXIT_USAGE and 'overwrite=True' not in err, err
         assert '(use --overwrite to replace a bag)' in err and argv[-2] in err
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--model', 'truck', '--curve', 'config/curves/quarter_car_set.yaml'],
+     'made for the model quarter_car'),
+    (['--model', 'truck', '--curve', 'config/curves/quarter_car_D.yaml'],
+     'made for the model quarter_car'),
+    (['--curve', 'config/curves/truck_set.yaml'], 'made for the model truck'),
+    (['--plant-config', 'TRUCK_MAP_ON_CAR'], 'a map of another damper'),
+    (['--model', 'truck', '--plant-config', 'CAR_MAP_ON_TRUCK'], 'cannot make the range'),
+])
+def test_curves_sets_and_maps_of_another_model_are_refused(tmp_path, capsys, monkeypatch,
+                                                           args, words):
+    _no_work(monkeypatch)
+    for name, base, mp in (('TRUCK_MAP_ON_CAR', 'quarter_car_vehicle.yaml', 'truck_cab_cdc'),
+                           ('CAR_MAP_ON_TRUCK', 'truck_vehicle.yaml', 'quarter_car_cdc')):
+        (tmp_path / f'{name}.yaml').write_text(
+            f'plant_node:\n  ros__parameters:\n    base: {base}\n    damper:\n'
+            f'      map: dampers/{mp}.yaml\n')
+    argv = [str(tmp_path / f'{a}.yaml') if a.isupper() else
+            os.path.join(ROOT, a) if a.startswith('config/') else a for a in args]
+    rc, err = _rs(['--transport', 'inproc', '--out', tmp_path / 'o'] + argv, capsys)
+    assert rc in (errors.EXIT_ERROR, errors.EXIT_USAGE) and words in err, err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / 'o').exists()
+
+
+@pytest.fixture(scope='module')
+def set_route_bag(tmp_path_factory):
+    """Record a 2 s inproc drive of the quarter-car curve set on a two-segment route."""
+    root = tmp_path_factory.mktemp('setroute')
+    route = root / 'r.yaml'
+    route.write_text('route:\n  name: short\n  segments:\n'
+                     '    - {grade: C, speed_kmh: 50, duration_s: 1}\n'
+                     '    - {grade: E, speed_kmh: 30, duration_s: 1}\n')
+    assert run_scenario.main(['--transport', 'inproc', '--route', str(route), '--curve',
+                              os.path.join(ROOT, 'config', 'curves', 'quarter_car_set.yaml'),
+                              '--out', str(root / 'bag')]) == 0
+    return root / 'bag'
+
+
+def test_a_curve_set_route_bag_replays_and_resimulates_as_recorded(set_route_bag, capsys):
+    # Issue 25: both failed with "curve: missing"; the replay now schedules the set as the
+    # controller did (the same road estimate, the recorded drive's speed): the same bits.
+    before = tree_hash(set_route_bag)
+    for mode in ('--replay', '--resimulate'):
+        rc, err = _ab([set_route_bag, mode], capsys)
+        assert rc == 0, err
+    from damper_control.tools import replay
+    res = replay.replay_bag(set_route_bag)
+    assert res.paired == 2000 and res.max_command_diff == 0.0
+    assert any('scheduled by the road estimate' in n for n in res.notes)
+    scn, run = replay.resimulate(set_route_bag)
+    series = read_series(set_route_bag)
+    np.testing.assert_array_equal(run.result.command[0], series['command'])
+    assert tree_hash(set_route_bag) == before
+
+
+def test_a_set_of_another_model_is_refused_by_the_replay(set_route_bag, capsys):
+    rc, err = _ab([set_route_bag, '--replay', '--curve',
+                   os.path.join(ROOT, 'config', 'curves', 'truck_set.yaml')], capsys)
+    assert rc == errors.EXIT_ERROR and 'made for the model truck' in err, err
