@@ -172,7 +172,7 @@ def _replay(args):
     if len(args.bags) != 1:
         raise AnalysisError('--replay takes one bag')
     opts = dict(curve_file=args.curve, params_file=args.params_file, mode=args.mode)
-    with warnings.catch_warnings(record=True):
+    with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always', BagRecoveryWarning)
         if args.out:
             res = replay.write_replay_bag(args.bags[0], args.out, overwrite=args.overwrite,
@@ -180,6 +180,7 @@ def _replay(args):
         else:
             res = replay.replay_bag(args.bags[0], **opts)
     doc = res.to_json()
+    doc['incomplete'] = _incomplete(caught)
     if args.out:
         doc['out'] = args.out
     if args.json:
@@ -194,6 +195,8 @@ def _replay(args):
               f'  largest difference from the recorded commands: {diff} N s/m\n'
               f'  failsafe entries: {doc["failsafe_entries"]}, samples answered with '
               f'failsafe_c: {doc["failsafe_samples"]}')
+        if doc['incomplete']:
+            print(f'  INCOMPLETE: {doc["incomplete"]} (replayed as far as it goes)')
         for note in doc['notes']:
             print(f'  note: {note}')
         if args.out:
@@ -258,7 +261,7 @@ def _live(args):
     if len(args.bags) != 1:
         raise AnalysisError('--live takes one bag')
     src = args.bags[0]
-    with warnings.catch_warnings(record=True):
+    with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(src)
         answers, sent, missed = live_replay(
@@ -281,7 +284,7 @@ def _live(args):
     doc = {'max_command_diff': None if math.isnan(diff) else diff, 'commands': len(answers),
            'failsafe_entries': None, 'samples_sent': sent, 'unanswered': missed,
            'paired': paired, 'unpaired_recorded': un_rec, 'unpaired_replayed': un_live,
-           'pace': args.pace, 'out': args.out}
+           'pace': args.pace, 'out': args.out, 'incomplete': _incomplete(caught)}
     print('', file=sys.stderr)
     if args.json:
         print(json.dumps(doc, indent=2, sort_keys=True))
@@ -289,7 +292,18 @@ def _live(args):
         print(f'live replay of {src} ({args.pace}): {sent} samples sent, {len(answers)} '
               f'commands received, {missed} unanswered; {paired} paired with the recorded '
               f'ones; largest difference {_fmt(doc["max_command_diff"], ".3g")} N s/m')
+        if doc['incomplete']:
+            print(f'  INCOMPLETE: {doc["incomplete"]} (sent as far as it goes)')
     return 0
+
+
+def _incomplete(caught):
+    """Return the text of the BagRecoveryWarnings caught ('' for a whole bag)."""
+    texts = []
+    for w in caught:
+        if issubclass(w.category, BagRecoveryWarning) and str(w.message) not in texts:
+            texts.append(str(w.message))
+    return '; '.join(texts)
 
 
 def _resimulate(args):
@@ -307,9 +321,11 @@ def _resimulate(args):
         with tempfile.TemporaryDirectory() as tmp:
             after = analysis.bag_metrics(write_run_bag(f'{tmp}/run', run), args.discard)[1]
     keys = ('model', 'strategy', 'curve', 'road', 'road_grade', 'seed', 'speed_kmh', 'duration')
+    cut = not before.get('complete', True)
+    # A cut recording against the whole run: no change to report (different lengths).
     doc = {'scenario': {k: getattr(scn, k) for k in keys},
-           'recorded': before, 'resimulated': after,
-           'change_pct': {k: analysis.relative_change(after[k], before[k])
+           'recorded': before, 'resimulated': after, 'recorded_complete': not cut,
+           'change_pct': {k: None if cut else analysis.relative_change(after[k], before[k])
                           for k in ('weighted_rms', 'jerk_p2p')}}
     if args.json:
         print(json.dumps(doc, indent=2, sort_keys=True, default=str))
@@ -317,6 +333,10 @@ def _resimulate(args):
         print(f'closed loop again: {scn.model}, {scn.strategy}, road {scn.road} '
               f'{scn.road_grade}, seed {scn.seed}, {scn.speed_kmh} km/h, {scn.duration} s')
         print(format_table([('recorded', ctx, before), ('resimulated', ctx, after)]))
+        if cut:
+            print(f'INCOMPLETE: the recording is cut ({"; ".join(before["warnings"])}); the '
+                  'resimulation runs the whole scenario, so its changes compare a cut run '
+                  'with a whole one and are not a result')
     return 0
 
 

@@ -11,6 +11,11 @@ executor, on recorded data.
 
 Publishers and the command subscription are RELIABLE (depth ``RUN_DEPTH``); start the
 controller with ``-p qos:=reliable`` so that none of the samples is dropped.
+
+Before the first sample the controller's /diagnostics are read (:func:`check_fresh`): a
+controller that is not active, or has already handled samples up to a stamp at or beyond
+the bag's first one (a second replay against the same node: the stamps would run backwards
+and the controller answer failsafe_c until it recovers), is refused with how to reset it.
 """
 
 from __future__ import annotations
@@ -30,14 +35,58 @@ class LiveReplayError(ConnectionError):
     """The controller could not be reached or stopped answering: the message says which."""
 
 
+RESET_HINT = ('reset it first: ros2 lifecycle set /controller_node deactivate, then cleanup, '
+              'configure, activate (or restart it)')
+
+
+def check_fresh(status, stamp_ns, first_ns):
+    """Refuse a controller that would not answer the bag as it answered the recording.
+
+    ``status``: the key/values of its ``controller_node: damper control`` diagnostics;
+    ``stamp_ns``: that message's header stamp (the last sample it handled); ``first_ns``:
+    the bag's first ride_height stamp. Raises :class:`LiveReplayError`.
+    """
+    state = status.get('lifecycle_state', 'active')
+    if state != 'active':
+        raise LiveReplayError(f'the controller is {state}, not active: it would not answer; '
+                              'activate it (ros2 lifecycle set /controller_node activate)')
+    handled = int(status.get('samples_handled', '0') or 0)
+    if handled > 0 and stamp_ns >= first_ns:
+        raise LiveReplayError(
+            f'the controller has already handled {handled} samples, up to the stamp '
+            f'{stamp_ns * 1e-9:.3f} s; the bag starts at {first_ns * 1e-9:.3f} s, so its '
+            'stamps would run backwards and the controller answer failsafe_c until it '
+            f'recovers (a second replay?): {RESET_HINT}')
+
+
+def _diagnostics(node, executor, timeout):
+    """Return ``(values, stamp_ns)`` of the controller's status (None: none within timeout)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    got = []
+
+    def take(msg):
+        for st in msg.status:
+            if st.name.endswith(': damper control'):
+                stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+                got.append(({kv.key: kv.value for kv in st.values}, stamp))
+    sub = node.create_subscription(DiagnosticArray, topics.TOPIC_DIAGNOSTICS, take,
+                                   ros_msgs.qos_profile('reliable', 10))
+    end = time.monotonic() + timeout
+    while not got and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.05)
+    node.destroy_subscription(sub)
+    return got[-1] if got else None
+
+
 def live_replay(bag, *, pace='answered', answer_timeout=1.0, connect_timeout=20.0,
-                progress=None):
+                progress=None, diagnostics_timeout=2.5):
     """Send a bag's samples to a running controller_node: ``-> (answers, sent, missed)``.
 
     ``answers``: ``[(stamp_ns, data)]`` every damping_cmd received (serialized CDR);
     ``sent``: ride_height samples published; ``missed``: samples not answered within
     ``answer_timeout`` s (pace 'answered'). Raises :class:`LiveReplayError` when no
-    controller subscribes within ``connect_timeout`` s.
+    controller subscribes within ``connect_timeout`` s, and when its /diagnostics (waited
+    for ``diagnostics_timeout`` s; 1 Hz) show it not fresh (:func:`check_fresh`).
     """
     if pace not in ('answered', 'recorded'):
         raise ValueError(f"pace {pace!r}: expected 'answered' or 'recorded'")
@@ -66,6 +115,11 @@ def live_replay(bag, *, pace='answered', answer_timeout=1.0, connect_timeout=20.
                                       f's (same ROS_DOMAIN_ID? started?)')
             executor.spin_once(timeout_sec=0.05)
         time.sleep(0.5)  # let the reliable readers finish matching both ways
+        reader = BagReader(bag)
+        first = next(iter(reader.messages([topics.TOPIC_RIDE_HEIGHT])), None)
+        diag = _diagnostics(node, executor, diagnostics_timeout)
+        if diag is not None and first is not None:
+            check_fresh(diag[0], diag[1], stamp_of(first.data))
         sent = missed = 0
         t_wall0 = t_log0 = None
         pending = None  # the stamp of the latest ride sample sent (pace 'answered')
@@ -77,7 +131,7 @@ def live_replay(bag, *, pace='answered', answer_timeout=1.0, connect_timeout=20.
                     return False
                 executor.spin_once(timeout_sec=0.01)
             return True
-        for msg in BagReader(bag).messages(tuple(pubs)):
+        for msg in reader.messages(tuple(pubs)):
             if pace == 'answered' and pending is not None and \
                     msg.topic == topics.TOPIC_RIDE_HEIGHT:
                 # The previous sample's answer first (its body_motion went out after it).

@@ -421,11 +421,14 @@ def bag(tmp_path, rec_bag):
     return tmp_path / 'B'
 
 
-def _ab(argv, capsys):
+def _ab(argv, capsys, out=None):
+    """Run analyze_bag: ``-> (exit code, stderr)``; ``out`` (a list) gets the stdout."""
     from damper_control.cli import analyze_bag
     rc = analyze_bag.main([str(a) for a in argv])
     cap = capsys.readouterr()
     assert 'Traceback' not in cap.err
+    if out is not None:
+        out.append(cap.out)
     return rc, cap.err
 
 
@@ -629,3 +632,19 @@ def test_a_set_of_another_model_is_refused_by_the_replay(set_route_bag, capsys):
     rc, err = _ab([set_route_bag, '--replay', '--curve',
                    os.path.join(ROOT, 'config', 'curves', 'truck_set.yaml')], capsys)
     assert rc == errors.EXIT_ERROR and 'made for the model truck' in err, err
+
+
+@pytest.mark.parametrize('mode', ['--replay', '--resimulate'])
+def test_a_cut_bag_replayed_or_resimulated_says_incomplete(tmp_path, rec_bag, capsys, mode):
+    import shutil
+    shutil.copytree(rec_bag, tmp_path / 'cut')
+    (mcap,) = (tmp_path / 'cut').glob('*.mcap')
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[:len(data) // 2])
+    before = tree_hash(tmp_path)
+    out = []
+    rc, err = _ab([tmp_path / 'cut', mode], capsys, out)
+    assert rc == 0, err
+    assert 'INCOMPLETE' in out[0], out[0]
+    assert 'BagRecoveryWarning' not in err and 'warnings.warn' not in err
+    assert tree_hash(tmp_path) == before

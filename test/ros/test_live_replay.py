@@ -53,3 +53,43 @@ def test_no_controller_is_one_clear_error(tmp_path, domain):
     rec = write_run_bag(tmp_path / 'run', run_inproc(Scenario(duration=0.1, seed=7)))
     with pytest.raises(LiveReplayError, match='no controller_node subscribed'):
         live_replay(rec, connect_timeout=1.0)
+
+
+def test_check_fresh_refuses_a_used_or_inactive_controller():
+    from damper_control.ros.live_replay import check_fresh
+    check_fresh({'lifecycle_state': 'active', 'samples_handled': '0'}, 0, 0)
+    check_fresh({'lifecycle_state': 'active', 'samples_handled': '5'}, 4, 10)  # bag is later
+    with pytest.raises(LiveReplayError, match='already handled 1000 samples.*reset it'):
+        check_fresh({'lifecycle_state': 'active', 'samples_handled': '1000'}, 999_000_000, 0)
+    with pytest.raises(LiveReplayError, match='inactive, not active'):
+        check_fresh({'lifecycle_state': 'inactive', 'samples_handled': '0'}, 0, 0)
+
+
+def test_a_second_live_replay_is_refused_and_a_cut_bag_says_so(tmp_path, domain, capsys):
+    # Issue 25: a second --live against the same controller reported a 750 N s/m
+    # difference with exit 0 (the stamps restart, the controller answers failsafe_c); the
+    # BagRecoveryWarning of a cut bag leaked into the output with its source line.
+    rec = write_run_bag(tmp_path / 'run', run_inproc(Scenario(duration=0.3, seed=7)))
+    cut = tmp_path / 'cut'
+    import shutil
+    shutil.copytree(rec, cut)
+    (mcap,) = cut.glob('*.mcap')
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[:len(data) * 2 // 3])
+    (cut / 'metadata.yaml').unlink()
+    node = subprocess.Popen(
+        [sys.executable, '-m', 'damper_control.ros.controller_node', '--ros-args',
+         '-p', 'qos:=reliable', '-p', 'sensor_timeout:=10.0', '-p', 'watchdog_period:=1.0'],
+        env=dict(os.environ), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        assert analyze_bag.main([str(cut), '--live']) == 0
+        cap = capsys.readouterr()
+        assert 'BagRecoveryWarning' not in cap.err and 'warnings.warn' not in cap.err, cap.err
+        assert 'INCOMPLETE' in cap.out, cap.out
+        assert analyze_bag.main([str(rec), '--live']) == 1
+        err = capsys.readouterr().err
+        assert 'already handled' in err and 'lifecycle' in err
+        assert len(err.strip().splitlines()) == 1, err
+    finally:
+        node.send_signal(signal.SIGINT)
+        node.wait(timeout=20)
