@@ -9,7 +9,7 @@ curve-set bag (tools/replay.py) both build it here, so a replay takes what the n
 Imported only when a set is used (it loads the plant's model, and scipy with it).
 """
 
-from damper_control.core import curves, guard as core_guard, road_estimate
+from damper_control.core import control_params, curves, road_estimate
 from damper_control.core.curve_set import load_curve_set
 
 
@@ -35,6 +35,6 @@ def node_scheduler(path, law, model):
         raise ValueError(f'{path}: the model has {plant.n_dampers} dampers, the node '
                          f'{len(law.dampers)}')
     params = road_estimate.ScheduleParams.from_params(
-        dict(core_guard.default_values()['road_schedule']))
+        dict(control_params.default_values()['road_schedule']))
     return road_estimate.RoadScheduler(cset, road_estimate.response_table(plant),
                                        len(law.dampers), dt, params), dt
