@@ -12,10 +12,11 @@ vehicle of section IV.D, eq. 30-39, Table 5, with our geometry for the missing T
 from dataclasses import dataclass, field, MISSING, replace
 import math
 import os
+import warnings
 
 import numpy as np
 
-from damper_control.core import damper_map as dmap
+from damper_control.core import damper_map as dmap, physical
 from damper_control.core.curves import read_node_params
 from damper_control.core.paths import config_dir, config_path
 from sim_plant.road import RoadParams
@@ -491,8 +492,12 @@ def load_hardware(params, path):
         raise ValueError(f'{path}: {exc}') from None
 
 
-def load_plant(model='quarter_car', path=None, overrides=None):
+def load_plant(model='quarter_car', path=None, overrides=None, allow_implausible=False):
     """Build a model from its config file (``config/<model>.yaml`` unless path is given).
+
+    Every physical value is checked against :data:`damper_control.core.physical.RANGES`:
+    an impossible one is a ValueError, so is an implausible one unless
+    ``allow_implausible`` (then an :class:`~damper_control.core.physical.ImplausibleWarning`).
 
     Returns ``(plant, dt)``. ``overrides`` maps dotted parameter names (e.g.
     ``'quarter_car.actuator_time_constant'``, ``'damper.valve_time_constant'``) to values.
@@ -517,6 +522,11 @@ def load_plant(model='quarter_car', path=None, overrides=None):
         params[section] = dict(params[section], **{name: value})
     if params.get('model', model) != model:
         raise ValueError(f'{path}: model is {params.get("model")!r}, expected {model!r}')
+    flat = {f'{sec}.{k}': v for sec in (model, 'road') + tuple(HARDWARE_DEFAULTS)
+            if isinstance(params.get(sec), dict) for k, v in params[sec].items()}
+    flat['dt'] = params.get('dt', 0.001)
+    for text in physical.check(flat, allow_implausible, str(path)):
+        warnings.warn(physical.ImplausibleWarning(text), stacklevel=2)
     hardware = load_hardware(params, path)
     road = RoadParams(**_section(params, 'road', path))
     params_cls, build = _BUILDERS[model]

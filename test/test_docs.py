@@ -126,3 +126,12 @@ def _check(doc, line):
             if item == '--params-file' and value.startswith('config/'):
                 assert (ROOT / value).is_file(), (doc, line)
             i += 2
+
+
+def test_the_physical_ranges_table_is_the_codes():
+    from damper_control.core import physical
+    text = (ROOT / 'docs' / 'models.md').read_text()
+    body = text.split('<!-- physical-ranges:begin -->\n', 1)[1].split(
+        '<!-- physical-ranges:end -->', 1)[0]
+    assert body.strip() == physical.markdown_table().strip(), (
+        'docs/models.md: regenerate with python -m damper_control.core.physical')

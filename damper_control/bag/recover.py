@@ -38,6 +38,9 @@ def recover_bag(src, dst, *, overwrite=False) -> int:
             for msg in reader.messages():
                 out.write(msg.topic, msg.log_time_ns, msg.data)
                 n += 1
+            if n == 0:  # a 0-byte or header-only file: nothing recovered is no success
+                raise ValueError(f'recover_bag: {src} holds no message to recover (an empty '
+                                 'or 0-byte file); nothing was written')
             out.close()
     except BaseException:
         if out is not None:

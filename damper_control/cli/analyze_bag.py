@@ -231,12 +231,19 @@ def _plot(args):
     from damper_control.tools import plots
     plots.require()  # before any work: without matplotlib, say how to install it
     runs = []
+    models = {}
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', BagRecoveryWarning)
         for path in args.bags:
             reader = BagReader(path)
+            model = (reader.metadata.get('custom_data') or {}).get('damper_control.model')
+            models.setdefault(model, path)
             runs.append((path, read_series(reader)))
             analysis.require_series(path, reader, runs[-1][1])  # before any figure
+    if len(models) > 1:  # as the table refuses to compare them, no overlay either
+        raise AnalysisError('--plot: the bags are of different models ('
+                            + ', '.join(f'{m}: {p}' for m, p in models.items())
+                            + '); plot each model apart')
     figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
             'histograms': plots.histograms(runs)}
     for i, (label, series) in enumerate(runs):

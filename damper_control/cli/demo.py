@@ -37,6 +37,8 @@ def build_parser():
                    'config/quarter_car_vehicle.yaml (a real damper and sensors)')
     p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
                    help='override a plant parameter (repeatable)')
+    p.add_argument('--allow-implausible', action='store_true',
+                   help='run plant values outside what vehicles have (warned)')
     p.add_argument('--out', help='directory for the bags (default runs/demo, or '
                    'runs/demo_<model> for another model)')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
@@ -61,7 +63,8 @@ def prepare(args):
     runs = [(strategy, Scenario(model=args.model, strategy=strategy, road_grade=args.road_grade,
                                 speed_kmh=args.speed_kmh, duration=args.duration,
                                 seed=args.seed, plant_config=args.plant_config,
-                                plant_overrides=parse_overrides(args.set)))
+                                plant_overrides=parse_overrides(args.set),
+                                allow_implausible=args.allow_implausible))
             for strategy in STRATEGIES]
     if not args.out or not os.path.isdir(args.out):
         check_out(args.out, overwrite=False, parents=True)

@@ -8,6 +8,8 @@ Every tool's ``main(argv)`` runs its body through :func:`run_tool`:
   input file, a failed run) prints one line naming the input and exits :data:`EXIT_ERROR`;
 - any other exception prints one line that points to ``--debug`` and exits
   :data:`EXIT_ERROR`; with ``--debug`` the traceback is printed as well;
+- a warning (an implausible value run with its override, a cut bag) is one line
+  ``<prog>: warning: <text>``, never Python's file:line and source line;
 - SIGINT (Ctrl-C) and SIGTERM (what ``timeout``, systemd and job schedulers send) both raise
   :class:`Interrupted` (a KeyboardInterrupt) inside the body, so that one clean-up path
   saves what can be saved; unhandled, it exits 130 (SIGINT) or 143 (SIGTERM).
@@ -24,6 +26,7 @@ import signal
 import sys
 import threading
 import traceback
+import warnings
 
 EXIT_OK = 0
 EXIT_ERROR = 1
@@ -112,7 +115,12 @@ def run_tool(prog, body, argv=None, *, usage=(), known=(), stream=None):
     stream = sys.stderr if stream is None else stream
     argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
     debug = DEBUG_OPTION in argv
-    with signals_interrupt():
+
+    def one_line(message, category, filename, lineno, file=None, line=None):
+        _say(prog, f'warning: {message}', stream)
+    with signals_interrupt(), warnings.catch_warnings():
+        if not debug:
+            warnings.showwarning = one_line
         try:
             return body(argv)
         except SystemExit as exc:  # argparse: --help (0) or a usage error (2, printed)

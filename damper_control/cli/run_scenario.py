@@ -74,6 +74,9 @@ def build_parser():
     p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
                    help='override a plant parameter of config/<model>.yaml, e.g. '
                    'quarter_car.actuator_time_constant=0.01 (repeatable)')
+    p.add_argument('--allow-implausible', action='store_true',
+                   help='run plant values outside what vehicles have (each is warned; '
+                   'docs/models.md lists the ranges); impossible ones are always refused')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
                    help='ros: plant, controller and recorder as ROS 2 processes over DDS '
                    '(default); inproc: one process, same step, same bag')
@@ -175,7 +178,8 @@ def scenario_from_args(args):
     if getattr(args, 'plant_config', None):
         given['model'] = model_of(args)
         given['plant_config'] = args.plant_config
-    return Scenario(plant_overrides=parse_overrides(args.set), **given)
+    return Scenario(plant_overrides=parse_overrides(args.set),
+                    allow_implausible=bool(getattr(args, 'allow_implausible', False)), **given)
 
 
 def check_no_effect(args):

@@ -273,6 +273,8 @@ def validate(values, limits):
 class ControllerNode(LifecycleNode):
     """The controller; ``executor_name`` is only reported in the diagnostics."""
 
+    _check_undeclared_parameters = node_main.check_undeclared  # names them
+
     def __init__(self, executor_name='single', **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         # A transition not valid from the current state: success=false, no crash.

@@ -64,6 +64,23 @@ def descriptor(description, *, read_only=False, lo=None, hi=None, dynamic=False,
     return d
 
 
+def check_undeclared(node, parameter_list):
+    """Refuse a parameter change naming undeclared parameters, naming them (and a near one).
+
+    A node's ``_check_undeclared_parameters``: rclpy's own consumes its generator before it
+    lists the names, so a ``ros2 param set`` of a mistyped name answered "Invalid access to
+    undeclared parameter(s): []".
+    """
+    import difflib
+    from rclpy.exceptions import ParameterNotDeclaredException
+    names = [p.name for p in parameter_list if p.name not in node._parameters]
+    if names and not node._allow_undeclared_parameters:
+        near = difflib.get_close_matches(names[0], list(node._parameters), n=1)
+        hint = f' (did you mean {near[0]}?)' if near else ''
+        raise ParameterNotDeclaredException(f'{", ".join(names)}: not a parameter of '
+                                            f'{node.get_name()}{hint}')
+
+
 def _startup_errors():
     from rclpy.exceptions import (InvalidParameterTypeException,
                                   InvalidParameterValueException, ParameterException)

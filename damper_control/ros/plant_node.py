@@ -77,6 +77,8 @@ def _range(field):
 class PlantNode(Node):
     """The plant; build, then :meth:`run` with an executor holding it."""
 
+    _check_undeclared_parameters = node_main.check_undeclared  # names them
+
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         p = self._declare()
@@ -101,7 +103,8 @@ class PlantNode(Node):
                        dt=p['dt'] if p['dt'] > 0 else None,
                        sweep_amplitude=p['sweep_amplitude'], sweep_f_start=p['sweep_f_start'],
                        sweep_f_end=p['sweep_f_end'], plant_overrides=tuple(overrides),
-                       route=p['route'] or None, plant_config=p['plant_config'] or None)
+                       route=p['route'] or None, plant_config=p['plant_config'] or None,
+                       allow_implausible=p['allow_implausible'])
         plant, scn = load_scenario_plant(scn)
         self.plant, self.scenario = plant, scn
         m = plant.n_dampers
@@ -244,6 +247,8 @@ class PlantNode(Node):
              {'constraints': 'reliable or sensor'}),
             ('plant_overrides', [''], 'SECTION.NAME=NUMBER overrides of config/<model>.yaml '
              '(run_scenario --set)', {}),
+            ('allow_implausible', False, 'accept plant values outside what vehicles have '
+             '(docs/models.md; impossible ones are always refused)', {}),
             ('plant_config', '', 'plant parameter file in place of config/<model>.yaml, e.g. '
              'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper '
              'map the plant takes damper_current (A)', {}),

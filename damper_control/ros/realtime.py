@@ -106,7 +106,13 @@ def apply_at_start(node_name, priority=0, lock_memory=False, cpus=''):
     results of :func:`apply` (for the node's /diagnostics).
     """
     import sys
-    results = apply(priority, lock_memory, parse_cpus(cpus))
+    wanted = parse_cpus(cpus)
+    n = os.cpu_count() or 1
+    missing = [c for c in wanted if c >= n]
+    if missing:  # a typo, not a privilege: refused like any bad value (exit 2 at start)
+        raise ValueError(f'rt_cpus: CPU {",".join(map(str, missing))} does not exist (this '
+                         f'machine has CPUs 0-{n - 1})')
+    results = apply(priority, lock_memory, wanted)
     for _, applied, text in results:
         if not applied:  # and the node runs on without it
             print(f'{node_name}: real-time option not applied: {text}', file=sys.stderr,

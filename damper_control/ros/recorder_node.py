@@ -70,6 +70,8 @@ def _msg_class(msg_type):
 class RecorderNode(Node):
     """Writes the run topics to ``bag``; call :meth:`close` to finalize."""
 
+    _check_undeclared_parameters = node_main.check_undeclared  # names them
+
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         bag = self.declare_parameter('bag', '', descriptor(

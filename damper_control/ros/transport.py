@@ -286,6 +286,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
         'wait_twist_subscribers': 1 if scheduled and scn.route is not None else 0,
         'plant_config': '' if scn.plant_config is None else os.path.abspath(scn.plant_config),
+        'allow_implausible': bool(scn.allow_implausible),
     }
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names), 'model': scn.model,

@@ -147,7 +147,8 @@ def _recorded_map(custom):
     from sim_plant.models import load_plant
     try:
         plant, _ = load_plant(scn.get('model', 'quarter_car'), path=scn['plant_config'],
-                              overrides=dict(scn.get('plant_overrides') or ()))
+                              overrides=dict(scn.get('plant_overrides') or ()),
+                              allow_implausible=bool(scn.get('allow_implausible')))
     except (OSError, ValueError, TypeError) as exc:
         raise ReplayError(f"the bag's plant_config cannot be read ({exc})") from None
     return plant.hardware.map_file

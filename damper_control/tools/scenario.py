@@ -117,6 +117,7 @@ class Scenario:
     plant_overrides: tuple = ()
     route: str = None
     plant_config: str = None
+    allow_implausible: bool = False  # plant values outside core/physical.py's plausible
 
     def __post_init__(self):
         def choice(field, options):
@@ -171,6 +172,13 @@ class Scenario:
                 spec = roads.load_route(os.fspath(self.route))
             except ValueError as exc:
                 raise ScenarioError('route', str(exc)) from None
+            for k, seg in enumerate(spec.segments):  # named as the route's, not --speed-kmh
+                try:
+                    RANGES['speed_kmh'].check('speed_kmh', seg.speed_kmh)
+                except ScenarioError as exc:
+                    why = str(exc).split(': ', 1)[1]  # without the option's name
+                    raise ScenarioError('route', f'{self.route}: segment {k + 1}: speed_kmh '
+                                        f'{why}') from None
             # A route sets the road: its duration, first class and speed (for the reports).
             first = spec.segments[0]
             object.__setattr__(self, 'route', os.fspath(self.route))
@@ -272,7 +280,8 @@ def load_scenario_plant(scn):
         raise TypeError(f'expected a Scenario, got {type(scn).__name__}')
     try:
         plant, dt = load_plant(scn.model, path=scn.plant_config,
-                               overrides=dict(scn.plant_overrides))
+                               overrides=dict(scn.plant_overrides),
+                               allow_implausible=scn.allow_implausible)
     except (ValueError, OSError) as exc:
         if scn.plant_overrides:
             raise ScenarioError('plant_overrides', str(exc)) from None

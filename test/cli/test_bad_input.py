@@ -6,6 +6,7 @@ property tests at the end draw argument values of every kind for every option of
 """
 
 import math
+import re
 import os
 import signal
 import subprocess
@@ -648,3 +649,95 @@ def test_a_cut_bag_replayed_or_resimulated_says_incomplete(tmp_path, rec_bag, ca
     assert 'INCOMPLETE' in out[0], out[0]
     assert 'BagRecoveryWarning' not in err and 'warnings.warn' not in err
     assert tree_hash(tmp_path) == before
+
+
+# ------------------------------------------- issue 25: two tiers of physical ranges
+
+@pytest.mark.parametrize('setting, tier', [
+    ('damper.command_delay=10000000', 'impossible'),  # 2.8 h of bus delay at 1 kHz
+    ('damper.valve_time_constant=-0.01', 'impossible'),
+    ('sensors.adc_bits=64', 'impossible'),
+    ('damper.command_delay=500', 'implausible'),  # 0.5 s: no vehicle bus
+    ('sensors.position_noise_std=0.05', 'implausible'),
+])
+def test_vehicle_values_two_tiers(tmp_path, capsys, monkeypatch, setting, tier):
+    _no_work(monkeypatch)
+    base = ['--transport', 'inproc', '--plant-config',
+            os.path.join(ROOT, 'config', 'quarter_car_vehicle.yaml'), '--set', setting,
+            '--out', tmp_path / 'o']
+    rc, err = _rs(base, capsys)
+    assert rc == errors.EXIT_USAGE and tier in err and setting.split('=')[0] in err, err
+    assert len(err.strip().splitlines()) == 1
+    rc, err = _rs(base + ['--allow-implausible'], capsys)
+    if tier == 'impossible':  # no override makes it physics
+        assert rc == errors.EXIT_USAGE and 'impossible' in err, err
+    else:  # the override runs it, with one warning line, not Python's file:line
+        assert rc != errors.EXIT_USAGE, err
+        warns = [ln for ln in err.splitlines() if 'warning' in ln]
+        assert warns == [ln for ln in warns if ln.startswith('run_scenario: warning: ')]
+        assert any('implausible' in ln for ln in warns) and 'warnings.warn' not in err, err
+
+
+@pytest.mark.parametrize('setting', ['quarter_car.sprung_mass=400000',
+                                     'quarter_car.tyre_stiffness=2500',
+                                     'quarter_car.c_max=1e7'])
+def test_model_values_outside_every_vehicle_are_refused_with_the_range(tmp_path, capsys,
+                                                                       monkeypatch, setting):
+    _no_work(monkeypatch)
+    rc, err = _rs(['--transport', 'inproc', '--set', setting, '--out', tmp_path / 'o'],
+                  capsys)
+    assert rc == errors.EXIT_USAGE and setting.split('=')[0] in err, err
+    assert re.search(r'outside [\[(][-0-9.e+]+, [-0-9.e+]+\]', err) and (
+        'implausible' in err or 'impossible' in err), err
+
+
+def test_every_shipped_config_is_plausible():
+    from damper_control.core import physical
+    from sim_plant.models import load_plant
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter('error', physical.ImplausibleWarning)
+        for model, path in (('quarter_car', None), ('truck', None),
+                            ('quarter_car', 'quarter_car_vehicle.yaml'),
+                            ('truck', 'truck_vehicle.yaml')):
+            load_plant(model, path and os.path.join(ROOT, 'config', path))
+
+
+# --------------------------------------------- issue 25: the unclear messages, made clear
+
+def test_a_route_error_names_the_route_not_speed_kmh(tmp_path, capsys, monkeypatch):
+    _no_work(monkeypatch)
+    route = tmp_path / 'r.yaml'
+    route.write_text('route:\n  name: s\n  segments:\n'
+                     '    - {grade: C, speed_kmh: 50, duration_s: 1}\n'
+                     '    - {grade: C, speed_kmh: 5000, duration_s: 1}\n')
+    rc, err = _rs(['--transport', 'inproc', '--route', route, '--out', tmp_path / 'o'],
+                  capsys)
+    assert rc == errors.EXIT_USAGE and '--route' in err and 'segment 2' in err, err
+    assert '--speed-kmh' not in err
+
+
+@pytest.mark.parametrize('what', ['zero_file', 'empty_dir'])
+def test_recover_of_an_empty_file_is_a_failure(tmp_path, capsys, what):
+    src = tmp_path / 'src'
+    if what == 'zero_file':
+        src = tmp_path / 'x.mcap'
+        src.write_bytes(b'')
+    else:
+        src.mkdir()
+        (src / 'x.mcap').write_bytes(b'')
+    before = tree_hash(tmp_path)
+    rc, err = _ab([src, '--recover', tmp_path / 'rec'], capsys)
+    assert rc == errors.EXIT_ERROR and 'no message to recover' in err, err
+    assert 'succeeded' not in err and tree_hash(tmp_path) == before
+
+
+def test_plot_refuses_to_overlay_two_models(tmp_path, rec_bag, capsys):
+    pytest.importorskip('matplotlib')
+    assert run_scenario.main(['--model', 'truck', '--strategy', 'skyhook', '--transport',
+                              'inproc', '--duration', '0.2', '--out',
+                              str(tmp_path / 'truck')]) == 0
+    capsys.readouterr()
+    rc, err = _ab([rec_bag, tmp_path / 'truck', '--plot', tmp_path / 'figs'], capsys)
+    assert rc == errors.EXIT_ERROR and 'different models' in err, err
+    assert not (tmp_path / 'figs').exists()

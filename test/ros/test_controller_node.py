@@ -494,6 +494,7 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     (['-p', 'dampers:=qc'], 'dampers: expected a list of strings'),
     (['-p', 'c_min:=100.0'], "damper's own [500, 2000]"),
     (['-p', 'rt_cpus:=x'], 'rt_cpus'),
+    (['-p', 'rt_cpus:=4095'], 'CPU 4095 does not exist'),  # a typo, not a privilege
 ])
 def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     p = subprocess.run([sys.executable, '-m', 'damper_control.ros.controller_node',
@@ -504,11 +505,24 @@ def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     assert len(lines) == 1 and words in lines[0] and 'Traceback' not in p.stderr, p.stderr
 
 
+# Run a node's main with os.sched_setaffinity refusing (EPERM): ``.format(module)``.
+REFUSING_AFFINITY = '''
+import errno, os, sys
+def refuse(*a):
+    raise PermissionError(errno.EPERM, os.strerror(errno.EPERM))
+os.sched_setaffinity = refuse
+import importlib
+sys.argv[0] = '{0}'
+sys.exit(importlib.import_module('{0}').main())
+'''
+
+
 def test_a_refused_real_time_option_is_one_line_and_the_node_runs_on():
-    # An impossible CPU set is refused by any OS: one line, and the node still answers.
-    p = subprocess.Popen([sys.executable, '-m', 'damper_control.ros.controller_node',
-                          '--ros-args', '-p', 'rt_cpus:=4095'], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, env=_env())
+    # A CPU set the OS refuses (EPERM, as for a user outside the cpuset: made so here, the
+    # tests run as root): one line, and the node still answers.
+    p = subprocess.Popen([sys.executable, '-c', REFUSING_AFFINITY.format(
+        'damper_control.ros.controller_node'), '--ros-args', '-p', 'rt_cpus:=0'],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     try:
         ready = json.loads(p.stdout.readline())
         assert ready['event'] == 'ready'
@@ -651,3 +665,10 @@ def test_a_map_or_set_of_another_model_is_refused_at_configure(param, value, wor
         value = str(config_path('curves', 'truck_set.yaml'))
     with pytest.raises(ValueError, match=words):
         _Rig([Parameter(param, value=value)])
+
+
+def test_a_mistyped_parameter_name_is_named_in_the_answer(rig):
+    # Issue 25: rclpy answered "Invalid access to undeclared parameter(s): []".
+    ok, reason = rig.param_set('curve.coefficent', '[900.0]')
+    assert not ok and 'curve.coefficent' in reason and 'curve.coefficients' in reason, reason
+    assert '[]' not in reason

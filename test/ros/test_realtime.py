@@ -23,6 +23,12 @@ def test_cpu_lists_parse_like_taskset(text, cpus):
     assert realtime.parse_cpus(text) == cpus
 
 
+def test_a_cpu_that_does_not_exist_is_a_bad_value_not_a_refusal():
+    # Issue 25: rt_cpus:=99 was reported as a privilege refusal.
+    with pytest.raises(ValueError, match=r'rt_cpus: CPU 4095 does not exist'):
+        realtime.apply_at_start('n', cpus='0,4095')
+
+
 @pytest.mark.parametrize('text', ['x', '3-1', '-1', '1,,2', True])
 def test_a_bad_cpu_list_is_a_value_error_naming_rt_cpus(text):
     with pytest.raises(ValueError, match='rt_cpus'):
@@ -68,8 +74,10 @@ def test_plant_node_reports_a_refused_option_in_one_line_and_runs_on():
     env = dict(os.environ)
     root = Path(realtime.__file__).resolve().parents[2]  # damper_control/ros/realtime.py
     env['PYTHONPATH'] = os.pathsep.join([str(root), env.get('PYTHONPATH', '')])
-    p = subprocess.run([sys.executable, '-m', 'damper_control.ros.plant_node', '--ros-args',
-                        '-p', 'rt_cpus:=4095', '-p', 'duration:=0.01', '-p', 'pace:=realtime',
+    from test_controller_node import REFUSING_AFFINITY
+    p = subprocess.run([sys.executable, '-c', REFUSING_AFFINITY.format(
+        'damper_control.ros.plant_node'), '--ros-args',
+                        '-p', 'rt_cpus:=0', '-p', 'duration:=0.01', '-p', 'pace:=realtime',
                         '-p', 'wait_ride_height_subscribers:=0'],
                        capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stderr
