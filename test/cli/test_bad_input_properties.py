@@ -1,4 +1,4 @@
-"""Issue 14, property tests: every tool, every option, values of every kind.
+"""Issues 14 and 25, property tests: every tool, every option, values of every kind.
 
 Hypothesis draws each option's value (numbers of every size and sign, nan and inf, empty and
 wrong-type text; paths that are files, directories, missing or unwritable) and calls the
@@ -9,6 +9,13 @@ complete files (bags that read, curve files that load) and no temporary files.
 Valid values that would make a run long (durations, iterations, swarm sizes) are drawn from
 small ranges; every other value is drawn from everywhere, so that a refusal is tested at
 every size. The examples are derandomized and bounded (the machine has 2 cores).
+
+Issue 25: the inputs a run reads (a curve file, a plant configuration, the bags) are copies
+inside the run's folder, and the output places drawn include the inputs themselves, folders
+that hold them and places inside them. Every run, whatever its exit code, must leave every
+input byte for byte as it was (hashed before and after); a failed run (exit 1) may leave
+only a documented partial result (a name with ``partial``, or a complete bag or curve
+file of a run that finished and failed after, as run_scenario's recorder-loss check).
 """
 
 import os
@@ -20,11 +27,13 @@ from hypothesis import given
 import pytest
 
 from damper_control.bag import read_series
-from damper_control.cli import analyze_bag, demo, optimize_curve, run_scenario
+from damper_control.cli import analyze_bag, demo, optimize_curve, paper, run_scenario
 from damper_control.core import curves
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CURVE = os.path.join(ROOT, 'config', 'curves', 'quarter_car_D.yaml')
+PLANT = os.path.join(ROOT, 'config', 'quarter_car_vehicle.yaml')
+INPUTS = ('inputs', 'bag', 'cut_bag')  # what the runs read: never changed
 SETTINGS = settings(max_examples=20, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
                                            HealthCheck.too_slow])
@@ -76,7 +85,15 @@ def _make_places(root):
         fh.write('mine: 1\n')
     with open(os.path.join(root, 'junk.yaml'), 'w') as fh:
         fh.write('controller_node: [1, 2\n')
+    os.mkdir(os.path.join(root, 'inputs'))
+    for src, name in ((CURVE, 'curve.yaml'), (PLANT, 'plant.yaml')):
+        shutil.copy(src, os.path.join(root, 'inputs', name))
     return {
+        'in_curve': os.path.join(root, 'inputs', 'curve.yaml'),
+        'in_plant': os.path.join(root, 'inputs', 'plant.yaml'),
+        'inputs': os.path.join(root, 'inputs'),
+        'inside_inputs': os.path.join(root, 'inputs', 'x'),
+        'root': root,
         'new': os.path.join(root, 'new'), 'new_yaml': os.path.join(root, 'new.yaml'),
         'dir': os.path.join(root, 'dir'), 'other': os.path.join(root, 'other'),
         'file': os.path.join(root, 'file.txt'), 'old_yaml': os.path.join(root, 'old.yaml'),
@@ -92,8 +109,13 @@ def _check_outcome(root, before, rc, err):
     assert 'Traceback' not in err, err
     after = _snapshot(root)
     changed = sorted(k for k in set(before) | set(after) if before.get(k, 0) != after.get(k, 0))
+    touched = [k for k in changed if k.split(os.sep)[0] in INPUTS]
+    assert touched == [], (touched, err)  # an input, changed: never, whatever the exit
     if rc == 2:
         assert changed == [], (changed, err)
+    if rc == 1:  # a failure leaves nothing but a result that says it is partial
+        files = [k for k in changed if after.get(k, 0) is not None and k in after]
+        assert all('partial' in k for k in files), (files, err)
     for rel in changed:
         name = os.path.basename(rel)
         assert not name.startswith(TEMP_PREFIXES), (rel, err)
@@ -139,7 +161,7 @@ def paths(*keys):
 
 FLAG = st.just(True)
 OUT_PLACES = paths('new', 'new_yaml', 'dir', 'other', 'file', 'old_yaml', 'missing_parent',
-                   'under_file', 'proc', 'empty')
+                   'under_file', 'proc', 'empty', 'in_curve', 'inputs', 'inside_inputs', 'root')
 
 
 # --------------------------------------------------------------------- run_scenario
@@ -156,8 +178,10 @@ RS_WILD = {
     '--strategy': st.sampled_from(['passive', 'passive_min', 'passive_max', 'skyhook', 'add',
                                    'sh_add', 'groundhook', 'curve', 'pid']),
     '--passive-c': either(small(500.0, 2000.0), ANY_NUMBER),
-    '--curve': paths('curve', 'truck_curve', 'junk_yaml', 'dir', 'file', 'missing_parent',
-                     'empty'),
+    '--curve': paths('in_curve', 'curve', 'truck_curve', 'junk_yaml', 'dir', 'file',
+                     'missing_parent', 'empty'),
+    '--plant-config': paths('in_plant', 'junk_yaml', 'file', 'dir'),
+    '--allow-implausible': FLAG,
     '--road': st.sampled_from(['iso', 'sweep', 'flat']),
     '--road-grade': st.sampled_from(['A', 'd', 'H', 'Z', '', 'DD']),
     '--speed-kmh': ANY_NUMBER,
@@ -169,7 +193,8 @@ RS_WILD = {
     '--sweep-f-end': ANY_NUMBER,
     '--set': st.one_of(st.tuples(st.sampled_from(
         ['quarter_car.sprung_mass', 'quarter_car.c_min', 'quarter_car.velocity_noise_std',
-         'road.n0', 'x', '']), ANY_NUMBER).map('='.join), JUNK),
+         'road.n0', 'x', '', 'damper.command_delay', 'sensors.adc_bits']), ANY_NUMBER).map(
+        '='.join), JUNK),
     '--pace': st.sampled_from(['lockstep', 'realtime', 'fast']),
     '--overwrite': FLAG,
     '--json': FLAG,
@@ -256,7 +281,8 @@ DEMO_WILD = {
     '--road-grade': st.sampled_from(['A', 'h', 'Z', '']),
     '--speed-kmh': either(small(20.0, 100.0), ANY_NUMBER),
     '--out': paths('new', 'dir', 'other', 'file', 'missing_parent', 'under_file', 'proc',
-                   'empty'),
+                   'empty', 'inputs', 'inside_inputs', 'root', 'in_plant'),
+    '--plant-config': paths('in_plant', 'junk_yaml', 'file'),
 }
 
 
@@ -268,18 +294,26 @@ def test_demo_any_arguments(capsys, data):
 
 # ---------------------------------------------------------------------- analyze_bag
 
+# Output places of analyze_bag: the bags it reads, inside and around them, too.
+AB_PLACES = paths('new', 'dir', 'other', 'file', 'missing_parent', 'under_file', 'proc',
+                  'empty', 'bag', 'cut_bag', 'inside_bag', 'root', 'in_curve', 'inputs')
+
 AB_WILD = {
     '--json': FLAG,
     '--discard': either(small(0.0, 0.1), ANY_NUMBER),
     '--compare': FLAG,
     '--ref': paths('bag', 'cut_bag', 'dir', 'file', 'missing_parent', 'empty'),
     '--replay': FLAG,
-    '--curve': paths('curve', 'truck_curve', 'junk_yaml', 'dir', 'file', 'empty'),
+    '--curve': paths('in_curve', 'curve', 'truck_curve', 'junk_yaml', 'dir', 'file',
+                     'empty'),
     '--mode': st.sampled_from(['curve', 'skyhook', 'passive', 'pid', '']),
-    '--out': OUT_PLACES,
+    '--resimulate': FLAG,
+    '--pace': st.sampled_from(['answered', 'recorded']),
+    '--history': paths('file', 'in_curve', 'missing_parent'),
+    '--out': AB_PLACES,
     '--overwrite': FLAG,
-    '--recover': OUT_PLACES,
-    '--plot': OUT_PLACES,
+    '--recover': AB_PLACES,
+    '--plot': AB_PLACES,
 }
 
 
@@ -304,6 +338,7 @@ def test_analyze_bag_any_arguments(capsys, data, small_bag):
         for name in ('bag', 'cut_bag'):
             shutil.copytree(small_bag / name, os.path.join(root, name))
             places[name] = os.path.join(root, name)
+        places['inside_bag'] = os.path.join(root, 'bag', 'x')
         bags = data.draw(st.lists(st.sampled_from(
             ['bag', 'bag', 'cut_bag', 'dir', 'file', 'missing_parent', 'junk_yaml', 'empty']),
             min_size=1, max_size=3), label='bags')
@@ -313,3 +348,26 @@ def test_analyze_bag_any_arguments(capsys, data, small_bag):
         rc = analyze_bag.main(argv)
         err = capsys.readouterr().err
         _check_outcome(root, before, rc, err)
+
+
+# ---------------------------------------------------------------------------- paper
+
+PAPER_VALID = {
+    '--duration': small(0.01, 0.02),
+    '--seeds': st.just('101-101'),
+    '--models': st.just('quarter_car'),
+    '--out': paths('new', 'dir'),
+}
+PAPER_WILD = {
+    '--duration': outside(1e-9, 3600.0),
+    '--seeds': st.sampled_from(['5-1', 'x', '', '-3-2', '1-2000', '7', '1,2']),
+    '--models': st.sampled_from(['bus', 'truck,truck', '', ',', 'quarter_car,bus']),
+    '--out': OUT_PLACES,
+}
+
+
+@settings(SETTINGS, max_examples=6)
+@given(data=st.data())
+def test_paper_any_arguments(capsys, data):
+    pytest.importorskip('matplotlib')
+    _try(capsys, data, paper.main, PAPER_VALID, PAPER_WILD, default_out=True)
