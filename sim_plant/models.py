@@ -522,11 +522,6 @@ def load_plant(model='quarter_car', path=None, overrides=None, allow_implausible
         params[section] = dict(params[section], **{name: value})
     if params.get('model', model) != model:
         raise ValueError(f'{path}: model is {params.get("model")!r}, expected {model!r}')
-    flat = {f'{sec}.{k}': v for sec in (model, 'road') + tuple(HARDWARE_DEFAULTS)
-            if isinstance(params.get(sec), dict) for k, v in params[sec].items()}
-    flat['dt'] = params.get('dt', 0.001)
-    for text in physical.check(flat, allow_implausible, str(path)):
-        warnings.warn(physical.ImplausibleWarning(text), stacklevel=2)
     hardware = load_hardware(params, path)
     road = RoadParams(**_section(params, 'road', path))
     params_cls, build = _BUILDERS[model]
@@ -544,6 +539,12 @@ def load_plant(model='quarter_car', path=None, overrides=None, allow_implausible
     dt = float(params.get('dt', 0.001))
     if not dt > 0:
         raise ValueError(f'{path}: dt must be > 0, got {dt}')
+    # After the models' own checks (types, signs): the two tiers of core/physical.py.
+    flat = {f'{sec}.{k}': v for sec in (model, 'road') + tuple(HARDWARE_DEFAULTS)
+            if isinstance(params.get(sec), dict) for k, v in params[sec].items()}
+    flat['dt'] = dt
+    for text in physical.check(flat, allow_implausible, str(path)):
+        warnings.warn(physical.ImplausibleWarning(text), stacklevel=2)
     return plant, dt
 
 

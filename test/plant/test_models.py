@@ -69,7 +69,8 @@ def test_undamped_natural_frequencies_solve_the_2dof_frequency_equation():
 def test_on_a_rigid_tyre_the_body_is_a_damped_one_dof_oscillator():
     # kt -> infinity pins the wheel to the road: the body mode becomes the root of
     # ms s^2 + c s + ks = 0 (zeta = c / (2 sqrt(ks ms))); the coupling error is O(ks / kt).
-    plant, _ = load_plant('quarter_car', overrides={'quarter_car.tyre_stiffness': 1e10})
+    plant, _ = load_plant('quarter_car', overrides={'quarter_car.tyre_stiffness': 1e10},
+                          allow_implausible=True)  # a rigid tyre, on purpose
     for c in (plant.c_min, plant.c_max):
         eig = np.linalg.eigvals(plant.closed_loop_A(c))
         body = eig[np.argmin(np.abs(eig))]
