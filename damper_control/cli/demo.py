@@ -17,9 +17,8 @@ from damper_control.cli.places import check_apart
 from damper_control.cli.run_scenario import (check_out, model_of, parse_overrides,
                                              ProgressLine, run, scenario_inputs)
 from damper_control.tools import analysis
-from damper_control.tools.scenario import (load_scenario_plant, Scenario, ScenarioError,
-                                           strategy_law)
 from sim_plant.models import MODELS
+from sim_plant.scenario import load_scenario_plant, Scenario, ScenarioError, strategy_law
 
 PROG = 'damper_demo'
 
@@ -64,7 +63,7 @@ def prepare(args):
                                 speed_kmh=args.speed_kmh, duration=args.duration,
                                 seed=args.seed, plant_config=args.plant_config,
                                 plant_overrides=parse_overrides(args.set),
-                                allow_implausible=args.allow_implausible))
+                                allow_implausible=args.allow_implausible or None))
             for strategy in STRATEGIES]
     if not args.out or not os.path.isdir(args.out):
         check_out(args.out, overwrite=False, parents=True)

@@ -15,12 +15,14 @@ import numpy as np
 from damper_control.bag import read_series, topics
 from damper_control.cli import errors
 from damper_control.cli.places import check_apart, check_out
+from damper_control.core import damper_map
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
-from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
-                                           prepare_inproc, run_inproc, Scenario,
-                                           ScenarioError, STRATEGIES, strategy_law)
+from damper_control.tools.inproc import prepare_inproc, run_inproc
 from sim_plant.models import MODELS
+from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, parse_overrides
+                                as parse_plant_overrides, plant_config_model, Scenario,
+                                ScenarioError, STRATEGIES, strategy_law)
 
 
 PROG = 'run_scenario'
@@ -144,17 +146,14 @@ def _run_seeds(args, argv):
 
 
 def parse_overrides(items):
-    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError)."""
-    out = []
-    for item in items:
-        key, sep, value = item.partition('=')
-        if not sep or not key.strip():
-            raise errors.UsageError(f'--set {item!r}: expected SECTION.NAME=VALUE')
-        try:
-            out.append((key.strip(), float(value)))
-        except ValueError:
-            raise errors.UsageError(f'--set {item!r}: {value!r} is not a number') from None
-    return tuple(out)
+    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError).
+
+    :func:`sim_plant.scenario.parse_overrides`, the one reader (plant_node's as well).
+    """
+    try:
+        return parse_plant_overrides(items)
+    except ScenarioError as exc:
+        raise errors.UsageError(str(exc)) from None
 
 
 SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
@@ -179,7 +178,8 @@ def scenario_from_args(args):
         given['model'] = model_of(args)
         given['plant_config'] = args.plant_config
     return Scenario(plant_overrides=parse_overrides(args.set),
-                    allow_implausible=bool(getattr(args, 'allow_implausible', False)), **given)
+                    allow_implausible=getattr(args, 'allow_implausible', False) or None,
+                    **given)
 
 
 def check_no_effect(args):
@@ -209,8 +209,8 @@ def prepare(args, parents=False):
     check_out(args.out, args.overwrite, parents=parents)
     plant, filled = load_scenario_plant(scn)
     check_apart([('--out', args.out)], scenario_inputs(filled))
-    if drive.is_scheduled(filled):
-        drive.load_schedule(filled, plant)
+    if is_scheduled(filled):
+        load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
     if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
@@ -234,8 +234,8 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     metrics = None  # else from the series read back from the bag
     if transport == 'inproc':
-        from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
-        if drive.is_scheduled(scn):
+        from damper_control.tools.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
+        if is_scheduled(scn):
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
             info['road_switches'] = trace.switches
@@ -249,6 +249,10 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             # What the controller made of the sensors, against the truth (m/s RMS).
             err = result.measured['v_estimate'] - result.result.v_d[0]
             info['v_estimate_rms_error'] = float(np.sqrt(np.mean(err ** 2)))
+            rng = damper_map.measured_range(result.plant.hardware.map_file)
+            if rng is not None:  # a measured map: how much of the run it only extrapolates
+                info['share_beyond_tested_range'] = damper_map.share_beyond(
+                    result.result.v_d[0], rng)
         else:
             # Simulated in parts streamed into the bag and scored part by part as the bag
             # holds them (RunMetrics, the bits of series_metrics): the memory stays flat.
@@ -326,6 +330,12 @@ def _main(argv):
     result, info = run(scn, args.out, transport=args.transport, pace=pace,
                        overwrite=args.overwrite, progress=progress,
                        tyre_load=args.record_tyre_load)
+    share = info.get('share_beyond_tested_range', 0.0)
+    if share > damper_map.BEYOND_RANGE_WARN_SHARE:
+        print(f'{PROG}: warning: {100 * share:.1f} % of the samples are beyond the velocities '
+              'the damper map was measured at (more than '
+              f'{100 * damper_map.BEYOND_RANGE_WARN_SHARE:g} %): there it extrapolates its '
+              'last slope', file=sys.stderr)
     if args.json:
         print(json.dumps({'metrics': result, 'run': info}, indent=2, sort_keys=True))
     else:
