@@ -489,6 +489,34 @@ def schedule_params():
     return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
 
 
+def node_scheduler(path, law, model):
+    """Return ``(scheduler, dt)``: the curve set ``path`` as controller_node schedules it.
+
+    One builder for the node's configure and the open-loop replay of a curve-set bag
+    (tools/replay.py), so that a replay takes what the node took. ``law``: the controller's
+    :class:`~damper_control.core.control_params.ControlLaw` (mode, limits, dampers) on
+    ``model``. ValueError naming the file for a set the node cannot schedule: another
+    model's, not mode curve, not multipoint cells on one breakpoint set, limits beyond the
+    law's, another damper count.
+    """
+    cset = load_curve_set(path)
+    curves.check_model(cset.provenance, model, path)
+    if law.mode != 'curve':
+        raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
+    if not cset.coefficient_blend:
+        raise ValueError(f'{path}: the node schedules multipoint cells on one breakpoint '
+                         'set only')
+    if cset.c_min < law.c_min or cset.c_max > law.c_max:
+        raise ValueError(f'{path}: limits [{cset.c_min}, {cset.c_max}] outside '
+                         f'[{law.c_min}, {law.c_max}]')
+    plant, dt = load_plant(model)
+    if plant.n_dampers != len(law.dampers):
+        raise ValueError(f'{path}: the model has {plant.n_dampers} dampers, the node '
+                         f'{len(law.dampers)}')
+    return re.RoadScheduler(cset, re.response_table(plant), len(law.dampers), dt,
+                            schedule_params()), dt
+
+
 def is_scheduled(scn):
     """Return True if a scenario runs a curve set (its curve file holds ``curve_set``)."""
     return scn.strategy == 'curve' and scn.curve is not None and is_curve_set_file(scn.curve)

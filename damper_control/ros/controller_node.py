@@ -572,7 +572,7 @@ class ControllerNode(LifecycleNode):
         if not path:
             return None
         # Here only, so that a node without a set loads no simulator module (nor scipy).
-        from damper_control.tools.schedule import node_scheduler
+        from sim_plant.scenario import node_scheduler
         sched, _ = node_scheduler(path, law, self.get_parameter('model').value)
         self._guard.law.params = sched.packed
         return sched

@@ -211,7 +211,7 @@ class GuardEngine:
         self.names = law.dampers
         self.road = None
         if values.get('curve_set_file'):
-            from damper_control.tools.schedule import node_scheduler
+            from sim_plant.scenario import node_scheduler
             try:
                 self.road, _ = node_scheduler(values['curve_set_file'], law,
                                               values.get('model') or 'quarter_car')
