@@ -582,7 +582,8 @@ def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
         changes['passive_c'] = float(passive_c)
     scn = replace(scn, **changes)
     from damper_control.tools import drive
-    if drive.is_scheduled(scn):  # a curve set: the road scheduler, as run_scenario runs it
+    from sim_plant.scenario import is_scheduled
+    if is_scheduled(scn):  # a curve set: the road scheduler, as run_scenario runs it
         return scn, drive.run_scheduled(scn)[0]
     return scn, run_inproc(scn)
 
