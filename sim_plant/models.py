@@ -12,10 +12,11 @@ vehicle of section IV.D, eq. 30-39, Table 5, with our geometry for the missing T
 from dataclasses import dataclass, field, MISSING, replace
 import math
 import os
+import warnings
 
 import numpy as np
 
-from damper_control.core import damper_map as dmap
+from damper_control.core import damper_map as dmap, physical
 from damper_control.core.curves import read_node_params
 from damper_control.core.paths import config_dir, config_path
 from sim_plant.road import RoadParams
@@ -491,8 +492,12 @@ def load_hardware(params, path):
         raise ValueError(f'{path}: {exc}') from None
 
 
-def load_plant(model='quarter_car', path=None, overrides=None):
+def load_plant(model='quarter_car', path=None, overrides=None, allow_implausible=False):
     """Build a model from its config file (``config/<model>.yaml`` unless path is given).
+
+    Every physical value is checked against :data:`damper_control.core.physical.RANGES`:
+    an impossible one is a ValueError, so is an implausible one unless
+    ``allow_implausible`` (then an :class:`~damper_control.core.physical.ImplausibleWarning`).
 
     Returns ``(plant, dt)``. ``overrides`` maps dotted parameter names (e.g.
     ``'quarter_car.actuator_time_constant'``, ``'damper.valve_time_constant'``) to values.
@@ -527,11 +532,19 @@ def load_plant(model='quarter_car', path=None, overrides=None):
     if missing or unknown:
         raise ValueError(f'{path}: {model}: missing parameters {missing}, unknown {unknown}')
     plant = build(params_cls(**section), road)
+    if hardware.damper_map is not None:
+        dmap.check_reach(hardware.damper_map, plant.c_min, plant.c_max, f'{path}: damper.map')
     if not hardware.ideal:
         plant = replace(plant, hardware=hardware)
     dt = float(params.get('dt', 0.001))
     if not dt > 0:
         raise ValueError(f'{path}: dt must be > 0, got {dt}')
+    # After the models' own checks (types, signs): the two tiers of core/physical.py.
+    flat = {f'{sec}.{k}': v for sec in (model, 'road') + tuple(HARDWARE_DEFAULTS)
+            if isinstance(params.get(sec), dict) for k, v in params[sec].items()}
+    flat['dt'] = dt
+    for text in physical.check(flat, allow_implausible, str(path)):
+        warnings.warn(physical.ImplausibleWarning(text), stacklevel=2)
     return plant, dt
 
 

@@ -10,6 +10,7 @@ import warnings
 from damper_control.bag.format import BagRecoveryWarning
 from damper_control.bag.writer import BagWriter
 from damper_control.bag.reader import BagReader
+from damper_control.core.fileio import check_apart
 
 
 def recover_bag(src, dst, *, overwrite=False) -> int:
@@ -20,10 +21,9 @@ def recover_bag(src, dst, *, overwrite=False) -> int:
     are kept where ``src`` still has them. A recovery that fails part way (an unreadable
     source, a full disk, Ctrl-C) leaves no ``dst`` behind: no half bag.
     """
+    check_apart([('recovery output', dst)], [('bag', src)])
     reader = BagReader(src)
     meta = reader.metadata
-    if Path(dst).resolve() == reader.path.resolve():
-        raise ValueError('recover_bag: the destination must differ from the source')
     n = 0
     existed = Path(dst).exists()
     out = None
@@ -38,6 +38,9 @@ def recover_bag(src, dst, *, overwrite=False) -> int:
             for msg in reader.messages():
                 out.write(msg.topic, msg.log_time_ns, msg.data)
                 n += 1
+            if n == 0:  # a 0-byte or header-only file: nothing recovered is no success
+                raise ValueError(f'recover_bag: {src} holds no message to recover (an empty '
+                                 'or 0-byte file); nothing was written')
             out.close()
     except BaseException:
         if out is not None:

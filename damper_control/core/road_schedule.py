@@ -22,7 +22,7 @@ import math
 import numpy as np
 import yaml
 
-from damper_control.core import control_params, road_estimate
+from damper_control.core import control_params, curves, road_estimate
 from damper_control.core.curve_set import check_schedulable, load_curve_set
 from damper_control.core.curves import CurveError, read_node_params
 from damper_control.core.fileio import atomic_write_text
@@ -158,6 +158,7 @@ class GuardSchedule:
         """
         try:
             cset = load_curve_set(path)
+            curves.check_model(cset.provenance, model, path)  # not another model's set
             if law.mode != 'curve':  # before the model's files: the plainer reason first
                 raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
             return cls(cset, law, load_response_table(model), model_sample_time(model),

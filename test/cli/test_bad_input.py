@@ -6,6 +6,7 @@ property tests at the end draw argument values of every kind for every option of
 """
 
 import math
+import re
 import os
 import signal
 import subprocess
@@ -384,3 +385,363 @@ def test_sigterm_to_a_ros_run_finalizes_the_bag(tmp_path):
     assert 'run_scenario: interrupted' in rest and 'Traceback' not in rest
     n = read_series(out)['position'].shape[0]  # metadata.yaml written: a finalized bag
     assert (out / 'metadata.yaml').is_file() and 0 < n < 120000
+
+
+# ------------------------------------------- issue 25: an output never meets an input
+
+def tree_hash(path):
+    """Return the SHA-256 of a file or a directory tree (names and bytes); None: absent."""
+    import hashlib
+    path = os.fspath(path)
+    if not os.path.lexists(path):
+        return None
+    h = hashlib.sha256()
+    if os.path.isfile(path):
+        with open(path, 'rb') as fh:
+            h.update(fh.read())
+        return h.hexdigest()
+    for d, dirs, files in sorted(os.walk(path)):
+        dirs.sort()
+        for name in sorted(files):
+            p = os.path.join(d, name)
+            h.update(os.path.relpath(p, path).encode() + b'\0')
+            with open(p, 'rb') as fh:
+                h.update(fh.read())
+    return h.hexdigest()
+
+
+@pytest.fixture(scope='module')
+def rec_bag(tmp_path_factory):
+    """Write a finished 0.2 s inproc skyhook bag (the tests copy it, never change it)."""
+    root = tmp_path_factory.mktemp('b25')
+    assert run_scenario.main(['--strategy', 'skyhook', '--transport', 'inproc',
+                              '--duration', '0.2', '--out', str(root / 'bag')]) == 0
+    return root / 'bag'
+
+
+@pytest.fixture
+def bag(tmp_path, rec_bag):
+    import shutil
+    shutil.copytree(rec_bag, tmp_path / 'B')
+    return tmp_path / 'B'
+
+
+def _ab(argv, capsys, out=None):
+    """Run analyze_bag: ``-> (exit code, stderr)``; ``out`` (a list) gets the stdout."""
+    from damper_control.cli import analyze_bag
+    rc = analyze_bag.main([str(a) for a in argv])
+    cap = capsys.readouterr()
+    assert 'Traceback' not in cap.err
+    if out is not None:
+        out.append(cap.out)
+    return rc, cap.err
+
+
+@pytest.mark.parametrize('args', [
+    ['B', '--replay', '--out', 'B', '--overwrite'],  # the issue's case: it deleted B
+    ['B', '--replay', '--out', 'B'],
+    ['B', '--replay', '--out', 'B/sub'],
+    ['B', '--replay', '--out', 'T', '--overwrite'],  # T: the folder that holds B
+    ['B', '--replay', '--out', 'LINK', '--overwrite'],  # a symbolic link to B
+    ['B/MCAP', '--replay', '--out', 'B', '--overwrite'],
+    ['B', '--resimulate', '--out', 'B', '--overwrite'],
+    ['B', '--resimulate', '--out', 'B/x'],
+    ['B', '--recover', 'B', '--overwrite'],
+    ['B', '--recover', 'B/x'],
+    ['B', '--recover', 'R', '--replay', '--out', 'R'],
+    ['B', '--plot', 'B'],
+    ['B', '--plot', 'B/figs'],
+    ['B', '--recover', 'R', '--plot', 'R/figs'],
+    ['B', '--replay', '--curve', 'CURVE', '--out', 'CDIR', '--overwrite'],
+])
+def test_no_output_is_contains_or_lies_inside_an_input(tmp_path, bag, capsys, args):
+    import shutil
+    os.symlink(bag, tmp_path / 'LINK')
+    (tmp_path / 'cdir').mkdir()
+    shutil.copy(os.path.join(ROOT, 'config', 'curves', 'quarter_car_D.yaml'),
+                tmp_path / 'cdir' / 'c.yaml')
+    (mcap,) = bag.glob('*.mcap')
+    names = {'B': bag, 'T': tmp_path, 'LINK': tmp_path / 'LINK', 'R': tmp_path / 'R',
+             'CURVE': tmp_path / 'cdir' / 'c.yaml', 'CDIR': tmp_path / 'cdir'}
+    argv = []
+    for a in args:
+        head, _, tail = a.partition('/')
+        base = names.get(head)
+        if base is not None:
+            a = mcap if tail == 'MCAP' else base / tail if tail else base
+        argv.append(a)
+    before = tree_hash(tmp_path)
+    rc, err = _ab(argv, capsys)
+    assert rc == errors.EXIT_USAGE, err
+    assert 'must not be, contain or lie inside' in err and len(err.strip().splitlines()) == 1
+    assert tree_hash(tmp_path) == before
+
+
+def test_the_library_writers_refuse_an_output_that_meets_their_source(bag):
+    from damper_control.bag import recover_bag
+    from damper_control.core.fileio import OverlapError
+    from damper_control.tools import replay
+    before = tree_hash(bag)
+    for out in (bag, bag / 'x', bag.parent):
+        with pytest.raises(OverlapError):
+            replay.write_replay_bag(bag, out, overwrite=True)
+        with pytest.raises(OverlapError):
+            replay.write_bag_with_commands(bag, out, [], [], overwrite=True)
+        with pytest.raises(OverlapError):
+            recover_bag(bag, out, overwrite=True)
+    assert tree_hash(bag) == before
+
+
+def _copy_curve(dest):
+    import shutil
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy(os.path.join(ROOT, 'config', 'curves', 'quarter_car_D.yaml'), dest / 'c.yaml')
+    return dest / 'c.yaml'
+
+
+@pytest.mark.parametrize('where', ['same', 'inside', 'contains'])
+def test_run_scenario_refuses_an_out_that_meets_its_curve(tmp_path, capsys, monkeypatch,
+                                                          where):
+    _no_work(monkeypatch)
+    curve = _copy_curve(tmp_path / 'c')
+    out = {'same': curve, 'inside': curve / 'bag', 'contains': tmp_path / 'c'}[where]
+    before = tree_hash(tmp_path)
+    rc, err = _rs(['--transport', 'inproc', '--curve', curve, '--out', out, '--overwrite'],
+                  capsys)
+    assert rc == errors.EXIT_USAGE and '--out' in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_run_scenario_seeds_refuse_an_out_holding_the_curve_and_a_seed(tmp_path, capsys,
+                                                                       monkeypatch):
+    _no_work(monkeypatch)
+    curve = _copy_curve(tmp_path / 'c')
+    before = tree_hash(tmp_path)
+    for extra, words in (([], 'contains the input --curve'), (['--seed', '3'], '--seed: not')):
+        rc, err = _rs(['--transport', 'inproc', '--curve', curve, '--out',
+                       tmp_path / ('c' if not extra else 'n'), '--seeds', '1-2'] + extra,
+                      capsys)
+        assert rc == errors.EXIT_USAGE and words in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_run_scenario_seeds_check_every_seed_before_the_first_run(tmp_path, capsys,
+                                                                  monkeypatch):
+    _no_work(monkeypatch)
+    (tmp_path / 'o' / 'seed_2').mkdir(parents=True)
+    (tmp_path / 'o' / 'seed_2' / 'notes.txt').write_text('mine')
+    (tmp_path / 'file').write_text('mine')
+    before = tree_hash(tmp_path)
+    for out, words in (('o', 'seed_2'), ('file', 'not a directory'), ('n', '--passive-c')):
+        extra = ['--strategy', 'skyhook', '--passive-c', '900'] if out == 'n' else []
+        rc, err = _rs(['--transport', 'inproc', '--out', tmp_path / out, '--seeds', '1-3',
+                       '--overwrite'] + extra, capsys)
+        assert rc == errors.EXIT_USAGE and words in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_demo_refuses_an_out_that_holds_its_plant_config(tmp_path, capsys, monkeypatch):
+    import shutil
+    monkeypatch.setattr(demo, 'run', lambda *a, **k: pytest.fail('work started'))
+    (tmp_path / 'd').mkdir()
+    shutil.copy(os.path.join(ROOT, 'config', 'quarter_car.yaml'), tmp_path / 'd' / 'p.yaml')
+    before = tree_hash(tmp_path)
+    assert demo.main(['--transport', 'inproc', '--plant-config', str(tmp_path / 'd' / 'p.yaml'),
+                      '--out', str(tmp_path / 'd')]) == errors.EXIT_USAGE
+    assert 'contains the input --plant-config' in capsys.readouterr().err
+    assert tree_hash(tmp_path) == before
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--pace', 'recorded'], '--pace: only used with --live'),
+    (['--history', 'h.csv'], '--history: only used with --plot'),
+    (['--overwrite'], '--overwrite: only used with --out or --recover'),
+    (['--replay', '--discard', '1'], '--discard: only used with'),
+    (['--replay', '--plot', 'P'], '--plot: only used with'),
+    (['--resimulate', '--compare'], '--compare: only used with'),
+    (['--ref', 'B'], '--ref: only used with --compare'),
+])
+def test_analyze_bag_refuses_options_that_do_nothing(tmp_path, bag, capsys, args, words):
+    before = tree_hash(tmp_path)
+    rc, err = _ab([bag] + [tmp_path / 'P' if a == 'P' else bag if a == 'B' else a
+                           for a in args], capsys)
+    assert rc == errors.EXIT_USAGE and words in err, err
+    assert tree_hash(tmp_path) == before
+
+
+def test_an_existing_out_names_the_option_not_a_python_keyword(tmp_path, bag, capsys):
+    (tmp_path / 'o').mkdir()
+    (tmp_path / 'o' / 'x.mcap').write_bytes(b'')
+    for argv in ([bag, '--replay', '--out', tmp_path / 'o'], [bag, '--recover', tmp_path / 'o']):
+        rc, err = _ab(argv, capsys)
+        assert rc == errors.EXIT_USAGE and 'overwrite=True' not in err, err
+        assert '(use --overwrite to replace a bag)' in err and argv[-2] in err
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--model', 'truck', '--curve', 'config/curves/quarter_car_set.yaml'],
+     'made for the model quarter_car'),
+    (['--model', 'truck', '--curve', 'config/curves/quarter_car_D.yaml'],
+     'made for the model quarter_car'),
+    (['--curve', 'config/curves/truck_set.yaml'], 'made for the model truck'),
+    (['--plant-config', 'TRUCK_MAP_ON_CAR'], 'a map of another damper'),
+    (['--model', 'truck', '--plant-config', 'CAR_MAP_ON_TRUCK'], 'cannot make the range'),
+])
+def test_curves_sets_and_maps_of_another_model_are_refused(tmp_path, capsys, monkeypatch,
+                                                           args, words):
+    _no_work(monkeypatch)
+    for name, base, mp in (('TRUCK_MAP_ON_CAR', 'quarter_car_vehicle.yaml', 'truck_cab_cdc'),
+                           ('CAR_MAP_ON_TRUCK', 'truck_vehicle.yaml', 'quarter_car_cdc')):
+        (tmp_path / f'{name}.yaml').write_text(
+            f'plant_node:\n  ros__parameters:\n    base: {base}\n    damper:\n'
+            f'      map: dampers/{mp}.yaml\n')
+    argv = [str(tmp_path / f'{a}.yaml') if a.isupper() else
+            os.path.join(ROOT, a) if a.startswith('config/') else a for a in args]
+    rc, err = _rs(['--transport', 'inproc', '--out', tmp_path / 'o'] + argv, capsys)
+    assert rc in (errors.EXIT_ERROR, errors.EXIT_USAGE) and words in err, err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / 'o').exists()
+
+
+@pytest.fixture(scope='module')
+def set_route_bag(tmp_path_factory):
+    """Record a 2 s inproc drive of the quarter-car curve set on a two-segment route."""
+    root = tmp_path_factory.mktemp('setroute')
+    route = root / 'r.yaml'
+    route.write_text('route:\n  name: short\n  segments:\n'
+                     '    - {grade: C, speed_kmh: 50, duration_s: 1}\n'
+                     '    - {grade: E, speed_kmh: 30, duration_s: 1}\n')
+    assert run_scenario.main(['--transport', 'inproc', '--route', str(route), '--curve',
+                              os.path.join(ROOT, 'config', 'curves', 'quarter_car_set.yaml'),
+                              '--out', str(root / 'bag')]) == 0
+    return root / 'bag'
+
+
+def test_a_curve_set_route_bag_replays_and_resimulates_as_recorded(set_route_bag, capsys):
+    # Issue 25: both failed with "curve: missing"; the replay now schedules the set as the
+    # controller did (the same road estimate, the recorded drive's speed): the same bits.
+    before = tree_hash(set_route_bag)
+    for mode in ('--replay', '--resimulate'):
+        rc, err = _ab([set_route_bag, mode], capsys)
+        assert rc == 0, err
+    from damper_control.tools import replay
+    res = replay.replay_bag(set_route_bag)
+    assert res.paired == 2000 and res.max_command_diff == 0.0
+    assert any('scheduled by the road estimate' in n for n in res.notes)
+    scn, run = replay.resimulate(set_route_bag)
+    series = read_series(set_route_bag)
+    np.testing.assert_array_equal(run.result.command[0], series['command'])
+    assert tree_hash(set_route_bag) == before
+
+
+def test_a_set_of_another_model_is_refused_by_the_replay(set_route_bag, capsys):
+    rc, err = _ab([set_route_bag, '--replay', '--curve',
+                   os.path.join(ROOT, 'config', 'curves', 'truck_set.yaml')], capsys)
+    assert rc == errors.EXIT_ERROR and 'made for the model truck' in err, err
+
+
+@pytest.mark.parametrize('mode', ['--replay', '--resimulate'])
+def test_a_cut_bag_replayed_or_resimulated_says_incomplete(tmp_path, rec_bag, capsys, mode):
+    import shutil
+    shutil.copytree(rec_bag, tmp_path / 'cut')
+    (mcap,) = (tmp_path / 'cut').glob('*.mcap')
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[:len(data) // 2])
+    before = tree_hash(tmp_path)
+    out = []
+    rc, err = _ab([tmp_path / 'cut', mode], capsys, out)
+    assert rc == 0, err
+    assert 'INCOMPLETE' in out[0], out[0]
+    assert 'BagRecoveryWarning' not in err and 'warnings.warn' not in err
+    assert tree_hash(tmp_path) == before
+
+
+# ------------------------------------------- issue 25: two tiers of physical ranges
+
+@pytest.mark.parametrize('setting, tier', [
+    ('damper.command_delay=10000000', 'impossible'),  # 2.8 h of bus delay at 1 kHz
+    ('damper.valve_time_constant=-0.01', 'impossible'),
+    ('sensors.adc_bits=64', 'impossible'),
+    ('damper.command_delay=500', 'implausible'),  # 0.5 s: no vehicle bus
+    ('sensors.position_noise_std=0.05', 'implausible'),
+])
+def test_vehicle_values_two_tiers(tmp_path, capsys, monkeypatch, setting, tier):
+    _no_work(monkeypatch)
+    base = ['--transport', 'inproc', '--plant-config',
+            os.path.join(ROOT, 'config', 'quarter_car_vehicle.yaml'), '--set', setting,
+            '--out', tmp_path / 'o']
+    rc, err = _rs(base, capsys)
+    assert rc == errors.EXIT_USAGE and tier in err and setting.split('=')[0] in err, err
+    assert len(err.strip().splitlines()) == 1
+    rc, err = _rs(base + ['--allow-implausible'], capsys)
+    if tier == 'impossible':  # no override makes it physics
+        assert rc == errors.EXIT_USAGE and 'impossible' in err, err
+    else:  # the override runs it, with one warning line, not Python's file:line
+        assert rc != errors.EXIT_USAGE, err
+        warns = [ln for ln in err.splitlines() if 'warning' in ln]
+        assert warns == [ln for ln in warns if ln.startswith('run_scenario: warning: ')]
+        assert any('implausible' in ln for ln in warns) and 'warnings.warn' not in err, err
+
+
+@pytest.mark.parametrize('setting', ['quarter_car.sprung_mass=400000',
+                                     'quarter_car.tyre_stiffness=2500',
+                                     'quarter_car.c_max=1e7'])
+def test_model_values_outside_every_vehicle_are_refused_with_the_range(tmp_path, capsys,
+                                                                       monkeypatch, setting):
+    _no_work(monkeypatch)
+    rc, err = _rs(['--transport', 'inproc', '--set', setting, '--out', tmp_path / 'o'],
+                  capsys)
+    assert rc == errors.EXIT_USAGE and setting.split('=')[0] in err, err
+    assert re.search(r'outside [\[(][-0-9.e+]+, [-0-9.e+]+\]', err) and (
+        'implausible' in err or 'impossible' in err), err
+
+
+def test_every_shipped_config_is_plausible():
+    from damper_control.core import physical
+    from sim_plant.models import load_plant
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter('error', physical.ImplausibleWarning)
+        for model, path in (('quarter_car', None), ('truck', None),
+                            ('quarter_car', 'quarter_car_vehicle.yaml'),
+                            ('truck', 'truck_vehicle.yaml')):
+            load_plant(model, path and os.path.join(ROOT, 'config', path))
+
+
+# --------------------------------------------- issue 25: the unclear messages, made clear
+
+def test_a_route_error_names_the_route_not_speed_kmh(tmp_path, capsys, monkeypatch):
+    _no_work(monkeypatch)
+    route = tmp_path / 'r.yaml'
+    route.write_text('route:\n  name: s\n  segments:\n'
+                     '    - {grade: C, speed_kmh: 50, duration_s: 1}\n'
+                     '    - {grade: C, speed_kmh: 5000, duration_s: 1}\n')
+    rc, err = _rs(['--transport', 'inproc', '--route', route, '--out', tmp_path / 'o'],
+                  capsys)
+    assert rc == errors.EXIT_USAGE and '--route' in err and 'segment 2' in err, err
+    assert '--speed-kmh' not in err
+
+
+@pytest.mark.parametrize('what', ['zero_file', 'empty_dir'])
+def test_recover_of_an_empty_file_is_a_failure(tmp_path, capsys, what):
+    src = tmp_path / 'src'
+    if what == 'zero_file':
+        src = tmp_path / 'x.mcap'
+        src.write_bytes(b'')
+    else:
+        src.mkdir()
+        (src / 'x.mcap').write_bytes(b'')
+    before = tree_hash(tmp_path)
+    rc, err = _ab([src, '--recover', tmp_path / 'rec'], capsys)
+    assert rc == errors.EXIT_ERROR and 'no message to recover' in err, err
+    assert 'succeeded' not in err and tree_hash(tmp_path) == before
+
+
+def test_plot_refuses_to_overlay_two_models(tmp_path, rec_bag, capsys):
+    pytest.importorskip('matplotlib')
+    assert run_scenario.main(['--model', 'truck', '--strategy', 'skyhook', '--transport',
+                              'inproc', '--duration', '0.2', '--out',
+                              str(tmp_path / 'truck')]) == 0
+    capsys.readouterr()
+    rc, err = _ab([rec_bag, tmp_path / 'truck', '--plot', tmp_path / 'figs'], capsys)
+    assert rc == errors.EXIT_ERROR and 'different models' in err, err
+    assert not (tmp_path / 'figs').exists()
