@@ -22,6 +22,7 @@ Files are ROS 2 parameter YAML, the format ``controller_node --ros-args --params
 from dataclasses import dataclass, field
 import hashlib
 import math
+from typing import ClassVar
 
 import numpy as np
 import yaml
@@ -78,6 +79,7 @@ class _Curve:
     c_min: float
     c_max: float
     packed: np.ndarray = field(init=False, repr=False, compare=False)
+    form: ClassVar[str]  # the curve.form name, set by each concrete curve
 
     def __call__(self, v):
         """Damping coefficient (N s/m) at relative velocities v: any shape -> same shape."""
@@ -100,8 +102,8 @@ class _Curve:
 class MultipointCurve(_Curve):
     """Linear interpolation of coefficients at increasing velocities; ends held beyond."""
 
-    velocities: np.ndarray = field(default=None)
-    coefficients: np.ndarray = field(default=None)
+    velocities: np.ndarray
+    coefficients: np.ndarray
 
     form = 'multipoint'
 
@@ -131,8 +133,9 @@ class MultipointCurve(_Curve):
 
 @dataclass(frozen=True)
 class _TwoSidedCurve(_Curve):
-    compression: np.ndarray = field(default=None)
-    rebound: np.ndarray = field(default=None)
+    compression: np.ndarray
+    rebound: np.ndarray
+    _code: ClassVar[int]  # the laws.FORM_* code of the packed curve
 
     def __post_init__(self):
         _limits(self.c_min, self.c_max)
@@ -212,7 +215,7 @@ def curve_from_params(params, c_min=None, c_max=None):
 
 def _nest(flat):
     """Turn ``{'curve.form': x}`` into ``{'curve': {'form': x}}``; nested input is kept."""
-    out = {}
+    out: dict = {}
     for key, val in flat.items():
         parts = str(key).split('.')
         node = out
@@ -265,6 +268,19 @@ def load_curve(path, node_name=None):
         raise CurveError(f'{path}: {exc}') from None
     prov = params.get('provenance', {})
     return curve, dict(prov) if isinstance(prov, dict) else {}
+
+
+def check_model(provenance, model, where):
+    """Refuse a curve or set made for another vehicle model (ValueError naming both).
+
+    ``provenance``: the file's (optimize_curve writes ``model``); without one nothing is
+    known and nothing is refused. A curve is optimized for one plant: on another one its
+    limits may fit and its result is still wrong.
+    """
+    made = (provenance or {}).get('model')
+    if made is not None and model is not None and str(made) != str(model):
+        raise ValueError(f'{where}: made for the model {made} (its provenance), not '
+                         f'{model}; use a curve of {model}')
 
 
 def curve_document(curve, provenance=None, node_name='controller_node', mode='curve',

@@ -113,9 +113,9 @@ class _Rig:
         res = self.call(self.atomic_client, req).result
         return res.successful, res.reason
 
-    def transition(self, tid):
+    def transition(self, tid, label=''):
         req = ChangeState.Request()
-        req.transition = Transition(id=tid)
+        req.transition = Transition(id=tid, label=label)
         return self.call(self.change_client, req).success
 
     def state(self):
@@ -372,6 +372,76 @@ def test_lifecycle_every_transition_through_the_services():
         r.close()
 
 
+def _diag_values(rig):
+    return rig.node.status()
+
+
+# Issue 25: each (state, request) that rclpy would raise on (ros2/rclpy#1209).
+T = Transition
+BAD_REQUESTS = {
+    'unconfigured': [(T.TRANSITION_ACTIVATE, ''), (T.TRANSITION_DEACTIVATE, ''),
+                     (T.TRANSITION_CLEANUP, ''), (T.TRANSITION_ACTIVE_SHUTDOWN, ''),
+                     (99, ''), (255, ''), (0, ''), (T.TRANSITION_ON_CONFIGURE_SUCCESS, ''),
+                     (0, 'activate'), (0, 'no_such')],
+    'inactive': [(T.TRANSITION_CONFIGURE, ''), (T.TRANSITION_DEACTIVATE, ''),
+                 (T.TRANSITION_UNCONFIGURED_SHUTDOWN, ''), (200, ''), (0, 'configure')],
+    'active': [(T.TRANSITION_CONFIGURE, ''), (T.TRANSITION_ACTIVATE, ''),
+               (T.TRANSITION_CLEANUP, ''), (T.TRANSITION_INACTIVE_SHUTDOWN, ''), (77, ''),
+               (T.TRANSITION_ON_ACTIVATE_SUCCESS, ''), (0, 'cleanup')],
+}
+
+
+def test_invalid_transitions_answer_false_and_the_node_stays_in_its_state():
+    # Activate before configure, a second configure, unknown ids: rclpy raised "Transition
+    # is not registered" out of the executor and the node died; rclcpp answers false.
+    r = _Rig([Parameter('autostart', value=False)])
+    try:
+        steps = {'unconfigured': T.TRANSITION_CONFIGURE, 'inactive': T.TRANSITION_ACTIVATE}
+        refused = 0
+        for state in ('unconfigured', 'inactive', 'active'):
+            assert r.state() == state
+            if state == 'active':
+                r.wait_matched()
+            for tid, label in BAD_REQUESTS[state]:
+                assert r.transition(tid, label) is False, (state, tid, label)
+                refused += 1
+                assert r.state() == state
+                st = r.node.status()
+                assert st['lifecycle_refused'] == str(refused)
+                assert (label or str(tid)) in st['lifecycle_last_refused']
+                assert state in st['lifecycle_last_refused']
+                if state == 'active':  # still commanding, from the curve, no failsafe
+                    assert r.sample([0.2])[0] == pytest.approx(_default(0.2))
+                else:
+                    assert r.cmds == []
+            if state in steps:
+                assert r.transition(steps[state]) and r.state() != state
+        # A valid request by label still works after all that.
+        assert r.transition(0, 'deactivate') and r.state() == 'inactive'
+        assert r.transition(0, 'shutdown') and r.state() == 'finalized'
+        assert r.transition(0, 'configure') is False and r.state() == 'finalized'
+        assert r.transition(T.TRANSITION_CONFIGURE) is False
+    finally:
+        r.close()
+
+
+def test_a_refused_transition_is_reported_in_the_diagnostics():
+    from diagnostic_msgs.msg import DiagnosticArray
+    r = _Rig()
+    try:
+        got = []
+        r.peer.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, got.append,
+                                   ros_msgs.qos_profile('reliable', 10))
+        r.wait_matched()
+        assert r.transition(T.TRANSITION_CONFIGURE) is False
+        r.spin_until(lambda: any(
+            kv.key == 'lifecycle_refused' and kv.value == '1'
+            for m in got for s in m.status for kv in s.values))
+        assert r.state() == 'active'
+    finally:
+        r.close()
+
+
 def test_a_refused_configure_stays_unconfigured_with_the_reason():
     r = _Rig([Parameter('autostart', value=False), Parameter('c_min', value=100.0)])
     try:
@@ -424,6 +494,7 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     (['-p', 'dampers:=qc'], 'dampers: expected a list of strings'),
     (['-p', 'c_min:=100.0'], "damper's own [500, 2000]"),
     (['-p', 'rt_cpus:=x'], 'rt_cpus'),
+    (['-p', 'rt_cpus:=4095'], 'CPU 4095 does not exist'),  # a typo, not a privilege
 ])
 def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     p = subprocess.run([sys.executable, '-m', 'damper_control.ros.controller_node',
@@ -434,11 +505,24 @@ def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     assert len(lines) == 1 and words in lines[0] and 'Traceback' not in p.stderr, p.stderr
 
 
+# Run a node's main with os.sched_setaffinity refusing (EPERM): ``.format(module)``.
+REFUSING_AFFINITY = '''
+import errno, os, sys
+def refuse(*a):
+    raise PermissionError(errno.EPERM, os.strerror(errno.EPERM))
+os.sched_setaffinity = refuse
+import importlib
+sys.argv[0] = '{0}'
+sys.exit(importlib.import_module('{0}').main())
+'''
+
+
 def test_a_refused_real_time_option_is_one_line_and_the_node_runs_on():
-    # An impossible CPU set is refused by any OS: one line, and the node still answers.
-    p = subprocess.Popen([sys.executable, '-m', 'damper_control.ros.controller_node',
-                          '--ros-args', '-p', 'rt_cpus:=4095'], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, env=_env())
+    # A CPU set the OS refuses (EPERM, as for a user outside the cpuset: made so here, the
+    # tests run as root): one line, and the node still answers.
+    p = subprocess.Popen([sys.executable, '-c', REFUSING_AFFINITY.format(
+        'damper_control.ros.controller_node'), '--ros-args', '-p', 'rt_cpus:=0'],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     try:
         ready = json.loads(p.stdout.readline())
         assert ready['event'] == 'ready'
@@ -495,16 +579,16 @@ def test_the_dampers_stages_are_recorded_in_a_dds_bag(tmp_path):
 
 def _two_class_set(tmp_path):
     from damper_control.core import curve_set as cs_mod
-    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BE')
-    path = tmp_path / 'be.yaml'
-    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'E'), (50.0,), rows, 'E'))
+    rows = tuple((curves.load_curve(default_curve_path('quarter_car', g))[0],) for g in 'BC')
+    path = tmp_path / 'bc.yaml'
+    cs_mod.save_curve_set(str(path), cs_mod.CurveSet(('B', 'C'), (50.0,), rows, 'C'))
     return path, rows
 
 
 def test_a_curve_set_is_scheduled_and_reported(tmp_path):
     """A curve set: the default curve until an estimate exists, reported, twist taken.
 
-    During the warm-up the node answers with the set's default curve (class E here) and
+    During the warm-up the node answers with the set's default curve (class C here) and
     reports road_class / road_gq / road_switches / road_fallback; a broken speed on
     /vehicle/twist is a fallback, not a failure.
     """
@@ -518,7 +602,7 @@ def test_a_curve_set_is_scheduled_and_reported(tmp_path):
             got = r.sample([v], [0.01])
             assert got[0] == pytest.approx(float(e(v)), rel=1e-12)
         st = r.node.status()
-        assert st['road_class'] == 'E' and st['road_fallback'] == 'warmup'
+        assert st['road_class'] == 'C' and st['road_fallback'] == 'warmup'
         assert st['road_switches'] == '0' and st['road_gq'] == 'nan'
         pub = r.peer.create_publisher(TwistStamped, ros_msgs.TOPIC_VEHICLE_TWIST,
                                       ros_msgs.qos_profile('sensor'))
@@ -526,7 +610,7 @@ def test_a_curve_set_is_scheduled_and_reported(tmp_path):
         msg = TwistStamped()
         msg.twist.linear.x = float('nan')  # a broken speed: the default curve, reported
         pub.publish(msg)
-        r.spin_until(lambda: r.node._twist_seen)
+        r.spin_until(lambda: r.node._road.speed_seen)
         r.sample([0.1], [0.01])
         assert r.node.status()['road_fallback'] == 'speed_missing'
     finally:
@@ -541,3 +625,50 @@ def test_a_curve_set_that_the_node_cannot_schedule_is_refused(tmp_path):
                                                      ((poly,), (poly,))))
     with pytest.raises(ValueError, match='multipoint'):
         _Rig([Parameter('curve_set_file', value=str(path))])
+
+
+def test_while_a_curve_set_schedules_curve_changes_are_refused_not_ignored(tmp_path):
+    # Issue 25: curve.coefficients answered successful=True and /diagnostics showed the new
+    # law id, while the commands still came from the set.
+    path, rows = _two_class_set(tmp_path)
+    r = _Rig([Parameter('curve_set_file', value=str(path)),
+              Parameter('speed_kmh', value=50.0)])
+    try:
+        e = rows[1][0]
+        law_before = r.node.status()['law']
+        for name, text in (('curve.coefficients', str([900.0] * len(DEFAULT.coefficients))),
+                           ('mode', 'skyhook'), ('dampers', '[fl, fr]'),
+                           ('curve.form', 'polynomial')):
+            ok, reason = r.param_set(name, text)
+            assert not ok and name in reason and 'curve set' in reason, (name, reason)
+        ok, reason = r.param_set_atomically(curve__velocities=str(list(DEFAULT.velocities)),
+                                            curve__coefficients=str([900.0] * 8))
+        assert not ok and 'curve set' in reason
+        assert r.node.status()['law'] == law_before
+        assert r.sample([0.1], [0.01])[0] == pytest.approx(float(e(0.1)), rel=1e-12)
+        # What the set does not decide still changes; the same value is no change.
+        assert r.param_set('failsafe_c', '1300.0') == (True, '')
+        assert r.param_set('mode', 'curve')[0]
+    finally:
+        r.close()
+
+
+@pytest.mark.parametrize('param, value, words', [
+    ('damper_map', 'dampers/truck_cab_cdc.yaml', 'a map of another damper'),
+    ('curve_set_file', 'TRUCK_SET', 'made for the model truck'),
+])
+def test_a_map_or_set_of_another_model_is_refused_at_configure(param, value, words):
+    # Issue 25: the truck cabin's map (500..3000 N s/m) and the truck's set were accepted on
+    # the quarter car (500..2000): the limits fit, the damper does not.
+    from damper_control.core.paths import config_path
+    if value == 'TRUCK_SET':
+        value = str(config_path('curves', 'truck_set.yaml'))
+    with pytest.raises(ValueError, match=words):
+        _Rig([Parameter(param, value=value)])
+
+
+def test_a_mistyped_parameter_name_is_named_in_the_answer(rig):
+    # Issue 25: rclpy answered "Invalid access to undeclared parameter(s): []".
+    ok, reason = rig.param_set('curve.coefficent', '[900.0]')
+    assert not ok and 'curve.coefficent' in reason and 'curve.coefficients' in reason, reason
+    assert '[]' not in reason
