@@ -36,7 +36,7 @@ from damper_control.can import contract as can_contract, port
 from damper_control.can.bridge import ControllerLink, NS_PER_S
 from damper_control.can.codec import Codec
 from damper_control.can.ecu import EcuLink
-from damper_control.core.fileio import atomic_output
+from damper_control.core.fileio import atomic_output, check_apart
 
 LOG_SUFFIXES = port.LOG_SUFFIXES
 CHANNEL = 'can0'
@@ -166,6 +166,8 @@ def log_to_bag(log_path, map_path, out_dir, *, dampers=None, overwrite=False):
     topics.check_damper_names(names)
     if not os.path.isfile(log_path):
         raise CanLogError(f'{log_path}: no such file')
+    check_apart([('bag', out_dir)], [('log', log_path), ('map', map_path),
+                                     ('dbc', contract.dbc_path)], error=CanLogError)
     check_bag_dir(out_dir, overwrite)  # refuses before anything is touched
     try:
         return _convert(log_path, contract, corners, names, out_dir, overwrite)
@@ -274,6 +276,7 @@ def bag_to_log(bag_dir, out_path, *, map_path=None, overwrite=False):
     frames) are encoded into the map's messages at their stamps.
     """
     log_suffix(out_path)
+    check_apart([('log', out_path)], [('bag', bag_dir), ('map', map_path)], error=CanLogError)
     if os.path.exists(out_path) and not overwrite:
         raise CanLogError(f'{out_path}: exists (overwrite to replace it)')
     try:

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from damper_control.bag import BagReader, cdr, read_series, topics
-from damper_control.tools.run_bag import write_run_bag
 from damper_control.tools import canlog
 from damper_control.tools.analysis import bag_metrics
 from damper_control.tools.canrun import run_can
+from damper_control.tools.run_bag import write_run_bag
 from sim_plant.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -145,3 +145,13 @@ def test_a_simulated_bag_exported_through_the_map(run, tmp_path):
     a, b = read_series(d / 'run'), read_series(tmp_path / 'bag')
     assert np.array_equal(a['position'], b['position'])
     assert np.allclose(a['current'], b['current'], atol=0.5e-4, rtol=0)
+
+
+def test_an_output_over_an_input_is_refused(run, tmp_path):
+    r, d = run
+    log = _write_log(r.frames[:30], tmp_path / 'in.log')
+    with pytest.raises(canlog.CanLogError, match='must not be, contain or lie inside'):
+        canlog.log_to_bag(log, FD_MAP, tmp_path, overwrite=True)  # the bag would hold it
+    assert log.exists()
+    with pytest.raises(canlog.CanLogError, match='lie inside'):
+        canlog.bag_to_log(d / 'run', d / 'run' / 'x.log', map_path=FD_MAP)
