@@ -24,9 +24,9 @@ from damper_control.can import budget, contract
 from damper_control.core.paths import config_dir
 from damper_control.tools.analysis import paired_change
 from damper_control.tools.inproc import prepare_inproc
+from sim_plant.hardware import vehicle_figures
 from sim_plant.road import build_road
 from sim_plant.scenario import Scenario
-from sim_plant.hardware import vehicle_figures
 
 SEED0 = 7000
 RATES = (1000, 500, 200)

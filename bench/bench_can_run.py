@@ -20,11 +20,11 @@ import time
 import numpy as np
 import yaml
 
-from damper_control.tools.run_bag import write_run_bag
 from damper_control.core.paths import config_dir
 from damper_control.tools.analysis import bag_metrics
 from damper_control.tools.canrun import run_can
 from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
 from sim_plant.scenario import Scenario
 
 FD_MAP = os.path.join(config_dir(), 'can', 'damper_fd.yaml')

@@ -14,8 +14,7 @@ Run from the repository root: ``python docs/make_can_figure.py`` (needs matplotl
 import os
 
 import matplotlib
-
-matplotlib.use('Agg')
+matplotlib.use('Agg')  # noqa: I202
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 

@@ -1,6 +1,6 @@
 """AUTOSAR E2E: the profiles against the specification's examples, the state machine."""
 
-from crccheck.crc import Crc8Base, Crc8SaeJ1850, Crc16CcittFalse
+from crccheck.crc import Crc16CcittFalse, Crc8Base, Crc8SaeJ1850
 import pytest
 
 from damper_control.can.e2e import Profile, Receiver, SmConfig, SmState, Status

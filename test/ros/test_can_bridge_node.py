@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
-
-from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402,I202
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from conftest import ParamProbe  # noqa: E402

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from damper_control.tools.run_bag import write_run_bag
 from damper_control.tools.canrun import run_can
 from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import write_run_bag
 from sim_plant.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parents[2]
