@@ -87,6 +87,8 @@ def _nodes(context):
                      'ecu_simulator': arg['ecu_simulator'],
                      'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log'],
                      'ecu_pace': arg['ecu_pace'],
+                     # lockstep: the first sample waits for the controller (and the recorder)
+                     'wait_subscribers': 2 if arg['bag'] else 1,
                      'qos': 'reliable' if arg['ecu_pace'] == 'lockstep' else 'sensor'}])
 
     def change(node, transition):

@@ -71,6 +71,8 @@ PARAMETERS = (
     ('ecu_simulator', '', 'a vehicle plant configuration: run the ECU simulator in this '
      "process on the same bus ('' : a real ECU)", {}),
     ('ecu_duration', 3600.0, "the ECU simulator's road length, s", {'lo': 0.1, 'hi': 1e6}),
+    ('wait_subscribers', 1, 'lockstep ECU simulator: ride_height subscribers (controller, '
+     'recorder) to wait for before its first cycle', {'lo': 0, 'hi': 100}),
     ('ecu_pace', 'realtime', "the ECU simulator's pace: 'realtime' or 'lockstep' (every "
      'cycle waits for the setpoint of the last sample)', {}),
     ('can_log', '', 'write every frame received and sent to this CAN log (.log, .asc, .blf, '
@@ -259,7 +261,9 @@ class CanBridgeNode(LifecycleNode):
 
     def chain_ready(self):
         """Return True once the controller listens to ride_height and answers with currents."""
-        return (self._ride_pub is not None and self._ride_pub.get_subscription_count() >= 1
+        need = self._p('wait_subscribers')
+        return (self._ride_pub is not None
+                and self._ride_pub.get_subscription_count() >= need
                 and self.count_publishers(ros_msgs.TOPIC_DAMPER_CURRENT) >= 1
                 and self._cur_sub is not None)
 
