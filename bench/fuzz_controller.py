@@ -1,4 +1,4 @@
-"""A long fuzz of controller_node's handlers: the CI fuzz (test/test_fuzz_controller.py), longer.
+"""A long fuzz of controller_node's handlers: the CI fuzz (test/ros/test_fuzz_controller.py).
 
 Same strategies, oracle and checks as the test (it imports them): arbitrary ride_height
 messages (names, lengths, NaN/inf/huge values, stamps, cut and random bytes, watchdog ticks)
@@ -20,7 +20,7 @@ import time
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / 'test'))
+sys.path.insert(0, str(ROOT / 'test' / 'ros'))  # the CI fuzz's module
 
 
 def main():
@@ -78,9 +78,10 @@ def main():
             print(f'{title}: {n} examples in {dt:.1f} s ({n / dt:.0f}/s): {verdict}',
                   flush=True)
         for name, node in (('curve node', curve), ('skyhook node', body)):
-            hits = {k: v for k, v in node.faults.items() if v}
-            print(f'{name}: handled {node.handled}, rejected {node.rejected}, failsafe '
-                  f'commands {node.failsafe_sent}, failsafe entries {node.failsafe_entries}; '
+            g = node._guard  # the counters live on the node's SampleGuard (core/guard.py)
+            hits = ', '.join(f'{k} {v}' for k, v in g.faults.items() if v) or 'none'
+            print(f'{name}: handled {g.handled}, rejected {g.rejected}, failsafe '
+                  f'commands {g.failsafe_sent}, failsafe entries {g.failsafe_entries}; '
                   f'faults by cause {hits}')
     finally:
         curve.destroy_node()

@@ -394,3 +394,21 @@ def test_fuzzed_parameter_changes_keep_the_limits_and_are_all_or_nothing(curve_n
     if res is not None and res.successful:  # back to the defaults for the next example
         assert node.set_parameters_atomically(
             [Parameter(k, value=x) for k, x in orig.items()]).successful
+
+
+def test_the_long_fuzz_runs(tmp_path):
+    """``make fuzz`` (bench/fuzz_controller.py) runs this module's tests: a short run of it."""
+    import os
+    from pathlib import Path
+    import subprocess
+    import sys
+    root = Path(__file__).resolve().parents[2]
+    env = dict(os.environ, HYPOTHESIS_STORAGE_DIRECTORY=str(tmp_path))
+    res = subprocess.run([sys.executable, str(root / 'bench' / 'fuzz_controller.py'),
+                          '--examples', '5', '--body', '5', '--params', '5', '--seed', '1'],
+                         capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.stdout.count(': passed') == 3, res.stdout
+    # the counts read as text, not as a Python dict
+    counts = [ln for ln in res.stdout.splitlines() if 'faults by cause' in ln]
+    assert len(counts) == 2 and not any('{' in ln for ln in counts), res.stdout
