@@ -85,7 +85,9 @@ GQ_A = 16e-6  # m^3, ISO 8608 class A (geometric mean); classes grow by 4
 LOG4 = math.log(4.0)
 GRADES = cs_mod.ISO_GRADES
 NO_CLASS = -100  # ClassTracker.k without a valid estimate
-FALLBACK_REASONS = ('none', 'speed_missing', 'speed_stale', 'warmup', 'out_of_range')
+# 'no_sample': nothing observed yet (the default cell), the state before the first sample.
+FALLBACK_REASONS = ('none', 'no_sample', 'speed_missing', 'speed_stale', 'warmup',
+                    'out_of_range')
 
 
 def class_coordinate(gq):
@@ -463,7 +465,7 @@ class RoadScheduler:
         self._valid_blocks = 0
         self.grade = cset.default_grade
         self.switches = 0
-        self.fallback = 'speed_missing'
+        self.fallback = 'no_sample'
         self.oracle = None
         if oracle is not None:
             self.set_oracle(oracle)
@@ -569,6 +571,23 @@ class RoadScheduler:
             self.w += self._dw * (self._rate / dist)
         if self._packed is not None:
             self.cset.blended_packed(self.w, self._packed)
+
+    @property
+    def cell(self):
+        """The cell the blend is moving to (or holds): ``'D 50 km/h'`` (class, speed)."""
+        g, speed_kmh = self._aim
+        return f'{self.cset.grades[g]} {speed_kmh:g} km/h'
+
+    def describe(self):
+        """One line of what this scheduler runs: the set's cells and its fallback rule."""
+        cset, p = self.cset, self.params
+        speeds = ', '.join(f'{s:g}' for s in cset.speeds_kmh)
+        return (f'curve set {"".join(cset.grades)} x [{speeds}] km/h '
+                f'({len(cset.grades) * len(cset.speeds_kmh)} cells); fallback class '
+                f'{cset.default_grade} at {cset.default_speed_kmh:g} km/h without a speed '
+                f'(below {p.min_speed_kmh:g} km/h or older than {p.speed_timeout_s:g} s), '
+                f'class {cset.default_grade} at the speed for the first {p.window_s:g} s of '
+                f'estimate, class {cset.grades[-1]} above H')
 
     def status(self):
         """Diagnostics values: road_class, road_gq (m^3), road_switches, road_fallback."""
