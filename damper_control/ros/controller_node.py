@@ -444,7 +444,13 @@ class ControllerNode(LifecycleNode):
                 self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
                 ros_msgs.qos_profile('reliable', depth))
         self.state_label = 'inactive'
-        self.get_logger().info(f'configured: mode {law.mode}, law {law.identity}, dampers '
+        runs = f'law {law.identity}'
+        if self._road is not None:  # what a set runs, not the law id of its default cell
+            speed = self.get_parameter('speed_kmh').value
+            runs = (f'{self.get_parameter("curve_set_file").value}: {self._road.describe()}; '
+                    f'speed from {ros_msgs.TOPIC_VEHICLE_TWIST}, until then '
+                    + (f'speed_kmh {speed:g}' if speed else 'none'))
+        self.get_logger().info(f'configured: mode {law.mode}, {runs}, dampers '
                                f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
         return TransitionCallbackReturn.SUCCESS
 
@@ -837,7 +843,9 @@ class ControllerNode(LifecycleNode):
         road = self._road
         if road is not None:
             out.update({'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
-                        'road_switches': str(road.switches), 'road_fallback': road.fallback})
+                        'road_switches': str(road.switches), 'road_fallback': road.fallback,
+                        'road_cell': road.cell,
+                        'curve_set': self.get_parameter('curve_set_file').value})
         for cause, n in g.faults.items():
             out[f'fault.{cause}'] = str(n)
         for i, (name, stage) in enumerate(g.damper_stages()):

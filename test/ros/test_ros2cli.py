@@ -34,8 +34,8 @@ def test_ros2_run_finds_every_executable():
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 0, res.stderr
     found = {line.split()[1] for line in res.stdout.splitlines()}
-    assert found == {'analyze_bag', 'controller_node', 'damper_demo', 'optimize_curve',
-                     'plant_node', 'recorder_node', 'run_scenario'}
+    assert found == {'analyze_bag', 'controller_node', 'damper_ctl', 'damper_demo',
+                     'optimize_curve', 'plant_node', 'recorder_node', 'run_scenario'}
     res = subprocess.run([ROS2, 'run', 'damper_control', 'run_scenario', '--help'],
                          env=_env(50), capture_output=True, text=True, timeout=60)
     assert res.returncode == 0 and 'usage: run_scenario' in res.stdout, res.stderr
