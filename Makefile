@@ -46,11 +46,12 @@ $(STAMP): requirements.txt requirements-dev.txt requirements-plots.txt requireme
 	else echo "no $(VENDOR): ros2 run/launch/lifecycle tests will be skipped"; fi
 	touch $(STAMP)
 
+# Each run replaces the bags of the one before (runs/demo/, runs/demo_truck/).
 demo: $(STAMP)
-	$(PY) -m damper_control.cli.demo
+	$(PY) -m damper_control.cli.demo --overwrite
 
 demo-truck: $(STAMP)
-	$(PY) -m damper_control.cli.demo --model truck
+	$(PY) -m damper_control.cli.demo --model truck --overwrite
 
 test: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py

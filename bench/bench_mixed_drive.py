@@ -25,6 +25,7 @@ on it).
 
 import argparse
 from concurrent.futures import ProcessPoolExecutor
+import math
 import multiprocessing
 import sys
 import time
@@ -37,7 +38,7 @@ from damper_control.core.curve_set import load_curve_set
 from damper_control.core.paths import config_path
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
-from damper_control.tools.analysis import paired_change
+from damper_control.tools.analysis import format_change, paired_change
 from damper_control.tools.scenario import build_road, default_curve_path, Scenario
 from damper_control.tools.scenario import load_scenario_plant
 from sim_plant.simulate import simulate_batch
@@ -193,7 +194,8 @@ def main(argv=None):
         row = []
         for fig in (comfort, travel):
             m, lo, hi, _ = paired_change(fig[a][:, n_seg], fig[b][:, n_seg])
-            row.append(f'{m:+.2f} % | [{lo:+.2f}, {hi:+.2f}] %')
+            text = format_change(m, lo, hi, 2)  # '+m % [lo, hi]': two table cells
+            row.append(text.replace(' [', ' | [') + ('' if math.isnan(lo) else ' %'))
         print(f'| {a} vs {b} | {row[0]} | {row[1]} |')
     print('\n| segment | scheduled vs oracle, comfort | scheduled vs constant, comfort |')
     print('|---|---|---|')
@@ -201,7 +203,7 @@ def main(argv=None):
         row = []
         for b in ('oracle', 'constant'):
             m, lo, hi, _ = paired_change(comfort['scheduled'][:, j], comfort[b][:, j])
-            row.append(f'{m:+.2f} % [{lo:+.2f}, {hi:+.2f}]')
+            row.append(format_change(m, lo, hi, 2))
         print(f'| {seg.grade} {seg.speed_kmh:g} | {row[0]} | {row[1]} |')
     print(f'\n({time.monotonic() - t0:.0f} s, {args.workers} worker(s))')
     return 0

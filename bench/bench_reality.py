@@ -15,7 +15,8 @@ Prints, for the quarter car and the truck (class D, 50 km/h, 50 s), on 10 fresh 
    (:func:`damper_control.tools.analysis.paired_change` over the per-road changes);
 2. the valve time-constant sweep: each law's comfort on the vehicle configuration at
    valve_time_constant 0, 5, 10, 20 and 40 ms, and its paired change against 0 ms
-   (``--figure FILE``: the sweep as a PNG).
+   (``--figure FILE``: the sweep as a PNG with the paired 95 % intervals as error bars;
+   its directory is created, an existing file replaced only with ``--overwrite``).
 
 Every figure comes from the compiled kernels (sim_plant.simulate for the ideal
 configuration, sim_plant.hardware for the vehicle one), the same code the optimizer runs.
@@ -113,7 +114,11 @@ def table(model, seeds, duration, out):
 
 
 def sweep(model, seeds, duration, out):
-    """Print the valve sweep of one model; ``-> {law: comfort means (len(TAUS_MS),)}``."""
+    """Print the valve sweep of one model.
+
+    Returns ``{law: (change (len(TAUS_MS),), half-width (len(TAUS_MS),))}``: the paired
+    comfort change against 0 ms (%) and its 95 % half-width, 0 at 0 ms.
+    """
     vehicle = str(config_path(f'{model}_vehicle.yaml'))
     files = curves_of(model)
     out.write(f'\n{model}: valve time constant on the vehicle configuration: comfort '
@@ -123,32 +128,42 @@ def sweep(model, seeds, duration, out):
     out.write('|---' * (len(TAUS_MS) + 1) + '|\n')
     means = {}
     for name, strategy, which in LAWS:
-        cells, base, row = [], None, []
+        cells, base, row, half = [], None, [], []
         for tau in TAUS_MS:
             f = law_figures(model, strategy, seeds, duration, vehicle, files.get(which),
                             (('damper.valve_time_constant', tau * 1e-3),))
-            row.append(f[:, 0].mean())
             if base is None:
                 base = f
+                row.append(0.0)
+                half.append(0.0)
                 cells.append(f'{f[:, 0].mean():.4f} ({f[:, 1].mean():.0f})')
             else:
+                mean, lo, hi, _ = paired_change(f[:, 0], base[:, 0])
+                row.append(mean)
+                half.append((hi - lo) / 2)
                 cells.append(f'{change(f[:, 0], base[:, 0])} ({f[:, 1].mean():.0f})')
-        means[name] = np.array(row)
+        means[name] = (np.array(row), np.array(half))
         out.write(f'| {name} | ' + ' | '.join(cells) + ' |\n')
         out.flush()
     return means
 
 
 def sweep_figure(sweeps, path):
-    """Write the sweeps ``{model: {law: (len(TAUS_MS),)}}`` as one PNG (a panel per model)."""
+    """Write the sweeps of :func:`sweep` ``{model: {law: (change, half)}}`` as one PNG.
+
+    A panel per model; each law's paired change against 0 ms with its 95 % interval.
+    """
     from damper_control.tools import plots
     figure = plots.figure_class()(figsize=(5.0 * len(sweeps), 4.0))
     for j, (model, means) in enumerate(sweeps.items()):
         ax = figure.add_subplot(1, len(sweeps), j + 1)
-        for name, row in means.items():
-            ax.plot(TAUS_MS, 100.0 * (row / row[0] - 1.0), marker='o', label=name)
+        for k, (name, (row, half)) in enumerate(means.items()):
+            # a small shift per law keeps overlapping error bars apart
+            taus = np.asarray(TAUS_MS) + 0.4 * (k - (len(means) - 1) / 2)
+            ax.errorbar(taus, row, yerr=half, marker='o', markersize=3, capsize=2,
+                        label=name)
         ax.set_xlabel('valve time constant (ms)')
-        ax.set_ylabel('comfort change vs 0 ms (%)')
+        ax.set_ylabel('comfort change vs 0 ms (%, paired 95 % interval)')
         ax.set_title(f'{model}, vehicle configuration')
         ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
@@ -164,13 +179,18 @@ def main(argv=None):
     p.add_argument('--seeds', type=int, default=10, help='fresh roads 101..100+N')
     p.add_argument('--duration', type=float, default=50.0)
     p.add_argument('--no-sweep', action='store_true')
-    p.add_argument('--figure', help='PNG of the valve sweep (e.g. docs/valve_sweep.png)')
+    p.add_argument('--no-table', action='store_true', help='the valve sweep only')
+    p.add_argument('--figure', help='PNG of the valve sweep (e.g. runs/figures/valve_sweep.png)')
+    p.add_argument('--overwrite', action='store_true', help='replace an existing --figure')
     args = p.parse_args(argv)
+    if args.figure and os.path.exists(args.figure) and not args.overwrite:
+        p.error(f'--figure {args.figure}: exists (use --overwrite to replace it)')
     seeds = tuple(range(101, 101 + args.seeds))
     t0 = time.perf_counter()
     sweeps = {}
     for model in args.models.split(','):
-        table(model, seeds, args.duration, sys.stdout)
+        if not args.no_table:
+            table(model, seeds, args.duration, sys.stdout)
         if not args.no_sweep:
             sweeps[model] = sweep(model, seeds, args.duration, sys.stdout)
     if args.figure and sweeps:

@@ -53,8 +53,10 @@ def build_parser():
                    'bags only), through --curve or --mode if given')
     g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands '
                    '(with --resimulate: the new run)')
-    g.add_argument('--overwrite', action='store_true', help='replace a bag in --out')
-    p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib)')
+    g.add_argument('--overwrite', action='store_true',
+                   help='replace a bag in --out, or the figures in --plot DIR')
+    p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib; '
+                   'created; existing figures are replaced only with --overwrite)')
     p.add_argument('--history', action='append', default=[], metavar='CSV',
                    help='with --plot: an optimize_curve history CSV to draw the convergence of')
     return errors.add_debug_option(p)
@@ -153,9 +155,7 @@ def format_compare(table, references, metric):
                 cell = '' if r == e['strategy'] else 'no common seed'
             else:
                 c = ch['weighted_rms']
-                lo, hi = c['ci95_pct']
-                cell = f'{c["mean_pct"]:+.1f} %' + (
-                    f' [{lo:+.1f}, {hi:+.1f}]' if not math.isnan(lo) else ' [1 seed: none]')
+                cell = analysis.format_change(c['mean_pct'], *c['ci95_pct'])
             line += f' {cell:>28}'
         line += f' {e["jerk_p2p"]:>9.1f}' + ('' if e['complete'] else '  INCOMPLETE')
         lines.append(line)
@@ -233,8 +233,8 @@ def _plot(args):
             analysis.require_series(path, reader, runs[-1][1])  # before any figure
     figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
             'histograms': plots.histograms(runs)}
-    for i, (label, series) in enumerate(runs):
-        figs[f'command_vs_velocity_{i}'] = plots.command_vs_velocity(
+    for name, (label, series) in zip(plots.run_names([r[0] for r in runs]), runs):
+        figs[f'command_vs_velocity_{name}'] = plots.command_vs_velocity(
             label, series, _recorded_curve(label))
     sweeps = [_sweep_road(label, series) for label, series in runs]
     sweeps = [x for x in sweeps if x is not None]
@@ -243,7 +243,10 @@ def _plot(args):
             [x[:3] for x in sweeps], band=sweeps[0][3])
     if args.history:
         figs['convergence'] = plots.convergence([(h, h) for h in args.history])
-    paths = plots.write_figures(args.plot, figs)
+    try:
+        paths = plots.write_figures(args.plot, figs, overwrite=args.overwrite)
+    except FileExistsError as exc:
+        raise AnalysisError(f'--plot {args.plot}: {exc}') from None
     print(f'analyze_bag: {len(paths)} figures in {args.plot}', file=sys.stderr)
 
 
@@ -258,9 +261,11 @@ def _live(args):
     with warnings.catch_warnings(record=True):
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(src)
+        # a terminal sees the count move; a log gets nothing until the summary
+        tty = sys.stderr.isatty()
         answers, sent, missed = live_replay(
-            src, pace=args.pace, progress=lambda k: print(f'\ranalyze_bag: {k} samples sent',
-                                                          end='', file=sys.stderr))
+            src, pace=args.pace, progress=None if not tty else lambda k: print(
+                f'\ranalyze_bag: {k} samples sent', end='', file=sys.stderr))
     names = series['names']
     stamps = np.array([t for t, _ in answers], dtype=np.int64)
     rows = []
@@ -279,7 +284,8 @@ def _live(args):
            'failsafe_entries': None, 'samples_sent': sent, 'unanswered': missed,
            'paired': paired, 'unpaired_recorded': un_rec, 'unpaired_replayed': un_live,
            'pace': args.pace, 'out': args.out}
-    print('', file=sys.stderr)
+    if tty:
+        print('', file=sys.stderr)
     if args.json:
         print(json.dumps(doc, indent=2, sort_keys=True))
     else:

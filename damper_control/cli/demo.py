@@ -38,6 +38,8 @@ def build_parser():
                    help='override a plant parameter (repeatable)')
     p.add_argument('--out', help='directory for the bags (default runs/demo, or '
                    'runs/demo_<model> for another model)')
+    p.add_argument('--overwrite', action='store_true',
+                   help='replace the bags of an earlier demo in --out')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
                    help='ros (default): plant, controller, recorder over DDS in lockstep')
     p.add_argument('--duration', type=float, default=50.0)
@@ -63,10 +65,10 @@ def prepare(args):
                                 plant_overrides=parse_overrides(args.set)))
             for strategy in STRATEGIES]
     if not args.out or not os.path.isdir(args.out):
-        check_out(args.out, overwrite=False, parents=True)
+        check_out(args.out, overwrite=False)
     for strategy, _ in runs:
-        # The demo replaces its own bags (and nothing else) on every run.
-        check_out(os.path.join(args.out, strategy), overwrite=True, parents=True)
+        # Its own bags only, and only with --overwrite (make demo passes it).
+        check_out(os.path.join(args.out, strategy), overwrite=args.overwrite)
     notes = []
     for strategy, scn in runs:
         plant, filled = load_scenario_plant(scn)
@@ -91,7 +93,8 @@ def _main(argv):
         progress = ProgressLine(label) if args.transport == 'ros' else None
         if progress is None:
             print(f'{label} ...', end='', file=sys.stderr, flush=True)
-        m, _ = run(scn, out, transport=args.transport, overwrite=True, progress=progress)
+        m, _ = run(scn, out, transport=args.transport, overwrite=args.overwrite,
+                   progress=progress)
         print(f'{"" if progress else label} done in {time.perf_counter() - t0:.1f} s',
               file=sys.stderr)
         rows.append((strategy, m))

@@ -210,8 +210,10 @@ def _check_writable(path, overwrite=True):
     if os.path.isdir(path):
         raise UsageError(f'--out {path}: is a directory')
     parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent):
-        raise UsageError(f'--out {path}: directory {parent} does not exist')
+    try:  # as run_scenario does: the directories above are created (mkdir -p)
+        os.makedirs(parent, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f'--out {path}: cannot create {parent} ({exc.strerror})') from None
     try:
         fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', dir=parent)
     except OSError as exc:

@@ -116,6 +116,8 @@ def _run_seeds(args, argv):
             skip = True
         elif not a.startswith(('--seeds=', '--out=', '--seed=')):
             rest.append(a)
+    for k in seeds:  # every seed's place before the first run
+        check_out(os.path.join(args.out, f'seed_{k}'), args.overwrite)
     os.makedirs(args.out, exist_ok=True)
     for k in seeds:
         code = main(rest + ['--seed', str(k), '--out', os.path.join(args.out, f'seed_{k}')])
@@ -169,17 +171,14 @@ def check_no_effect(args):
             raise errors.UsageError(f'{flag}: only used with {needs}; it would do nothing here')
 
 
-def check_out(path, overwrite, parents=False):
+def check_out(path, overwrite):
     """Refuse, before any work, an output that exists or cannot be created.
 
-    ``parents``: the directories above may be missing (they are created), else the one
-    above must exist (a mistyped path is no new tree).
+    Missing directories above it are created with the bag (as ``mkdir -p``); an existing
+    bag is replaced only with ``overwrite``.
     """
     if not path:
         raise errors.UsageError('--out: expected a directory name, got an empty string')
-    parent = os.path.dirname(os.path.abspath(path))
-    if not parents and not os.path.isdir(parent):
-        raise errors.UsageError(f'--out {path}: its directory {parent} does not exist')
     try:
         check_bag_dir(path, overwrite)
     except FileExistsError as exc:
@@ -285,23 +284,44 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
 
 
 class ProgressLine:
-    """A throttled one-line progress report on stderr for ROS runs: ``progress(k, n)``."""
+    """A one-line progress report on stderr for ROS runs: ``progress(k, n)``.
+
+    On a terminal the line is rewritten in place; into a file or a pipe (a log, a test)
+    the first report is one line (the run has started) and :meth:`done` writes the last
+    state on another: two lines, not one per report.
+    """
 
     def __init__(self, label, stream=None):
         self.label = label
         self.stream = sys.stderr if stream is None else stream
         self.t0 = time.monotonic()
+        self.tty = bool(getattr(self.stream, 'isatty', lambda: False)())
+        self.last = None
 
     def __call__(self, k, n):
+        first = self.last is None
+        self.last = (k, n)
+        if self.tty:
+            self._write(k, n)
+        elif first:
+            self._write(k, n)
+            self.stream.write('\n')
+            self.stream.flush()
+
+    def _write(self, k, n, word=''):
         elapsed = time.monotonic() - self.t0
         rate = k / elapsed if elapsed > 0 else 0.0
         left = (n - k) / rate if rate > 0 else float('nan')
-        self.stream.write(f'\r{self.label}: {k}/{n} samples ({100.0 * k / max(n, 1):.0f} %), '
-                          f'{rate:.0f} samples/s, {left:.0f} s left ')
+        self.stream.write(('\r' if self.tty else '')
+                          + f'{self.label}: {word}{k}/{n} samples ({100.0 * k / max(n, 1):.0f}'
+                          f' %), {rate:.0f} samples/s, {left:.0f} s left ')
         self.stream.flush()
 
     def done(self):
-        self.stream.write('\n')
+        if not self.tty and self.last is not None:
+            self._write(*self.last, word='done, ')
+        if self.tty or self.last is not None:
+            self.stream.write('\n')
         self.stream.flush()
 
 

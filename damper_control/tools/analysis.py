@@ -353,6 +353,17 @@ def paired_change(values, refs, level=0.95):
     return mean, mean - half, mean + half, n
 
 
+def format_change(mean, lo, hi, digits=1, unit=' %'):
+    """Text of a paired change: ``'-0.5 % [-0.8, -0.2]'``; one pair has no interval.
+
+    The one form every tool prints (:func:`paired_change`'s ``(mean, lo, hi)``): with a
+    single seed the interval is ``[1 seed: no interval]``, never ``[+nan, +nan]``.
+    """
+    if math.isnan(lo) or math.isnan(hi):
+        return f'{mean:+.{digits}f}{unit} [1 seed: no interval]'
+    return f'{mean:+.{digits}f}{unit} [{lo:+.{digits}f}, {hi:+.{digits}f}]'
+
+
 class AnalysisError(ValueError):
     """A bag that cannot be analysed as asked: the message says why."""
 

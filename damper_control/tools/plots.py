@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
+import re
 
 import numpy as np
 
@@ -56,11 +57,19 @@ def accel_and_jerk(runs):
     """
     fig = _pyplot()(figsize=(8, 6))
     ax_a, ax_j = fig.subplots(2, 1, sharex=True)
+    drawn = []
     for label, s in runs:
         t = np.asarray(s['accel_t'])
         a = np.asarray(s['accel_linear'])[:, 2]
         ax_a.plot(t, a, label=label, linewidth=0.8)
-        ax_j.plot(t, metrics.jerk(a, _fs(t)), label=label, linewidth=0.8)
+        j = metrics.jerk(a, _fs(t))
+        drawn.append((ax_j.plot(t, j, label=label, linewidth=0.8)[0],
+                      metrics.peak_to_peak(j) if j.size else 0.0))
+    # The widest traces below, the narrowest on top: a switching law's jerk would hide c_min's.
+    for axes_lines in (ax_a.lines, [d[0] for d in drawn]):
+        order = np.argsort([-d[1] for d in drawn], kind='stable')
+        for rank, i in enumerate(order):
+            axes_lines[i].set_zorder(2.0 + 0.01 * rank)
     ax_a.set_ylabel('body acceleration (m/s$^2$)')
     ax_j.set_ylabel('jerk (m/s$^3$)')
     ax_j.set_xlabel('time (s)')
@@ -121,20 +130,71 @@ def command_vs_velocity(label, series, curve=None):
     v = np.asarray(series['velocity'])
     c = np.asarray(series['command'])
     n = min(v.shape[0], c.shape[0])
+    lo, hi = velocity_range(v[:n], curve)
     if n and v.shape[1] and c.shape[1]:
         ax.plot(v[:n].ravel(), c[:n].ravel(), '.', markersize=2, alpha=0.4,
                 label=f'{label}: commands')
     if curve is not None:
-        lo = min(float(v.min()) if v.size else -0.5, -0.5)
-        hi = max(float(v.max()) if v.size else 0.5, 0.5)
-        grid = np.linspace(lo, hi, 400)
+        # through the breakpoints themselves, where the curve has them: no corner cut
+        knots = np.asarray(getattr(curve, 'velocities', ()), dtype=float)
+        grid = np.union1d(np.linspace(lo, hi, 400), knots[(knots >= lo) & (knots <= hi)])
         ax.plot(grid, np.clip(curve(grid), curve.c_min, curve.c_max), '-', color='k',
                 linewidth=1.5, label='curve')
-    ax.set_xlabel('damper velocity v$_d$ (m/s, extension +)')
+    ax.set_xlim(lo, hi)
+    outside = int(np.sum((v[:n] < lo) | (v[:n] > hi)))
+    ax.set_xlabel('damper velocity v$_d$ (m/s, extension +)'
+                  + (f'; {outside} samples beyond the axis' if outside else ''))
     ax.set_ylabel('damping coefficient (N s/m)')
-    ax.legend(fontsize='small')
-    ax.set_title('Commanded damping over the damper velocity')
+    # above the axes, where it covers neither the curve nor the commands
+    ax.legend(fontsize='small', loc='lower left', bbox_to_anchor=(0.0, 1.0), ncol=2,
+              frameon=False)
+    fig.suptitle('Commanded damping over the damper velocity')
     return fig
+
+
+def velocity_range(v, curve=None, share=0.995):
+    """Return the v_d axis of :func:`command_vs_velocity`: ``(lo, hi)`` m/s.
+
+    It holds the central ``share`` of the samples ``v`` ``(n, n_dampers)`` and the curve's
+    breakpoints (where it has them), padded by 10 %: a few fast samples must not squeeze
+    the curve into the middle of the figure.
+    """
+    x = np.asarray(v, dtype=float).ravel()
+    x = x[np.isfinite(x)]
+    ends = []
+    if x.size:
+        ends += list(np.quantile(x, [(1.0 - share) / 2.0, (1.0 + share) / 2.0]))
+    knots = getattr(curve, 'velocities', None)
+    if knots is not None and len(knots):
+        ends += [float(np.min(knots)), float(np.max(knots))]
+    if not ends:
+        return -0.5, 0.5
+    lo, hi = min(ends), max(ends)
+    pad = 0.1 * max(hi - lo, 1e-3)
+    return lo - pad, hi + pad
+
+
+def run_names(labels):
+    """File-name parts for runs ``[label] -> [name]``, unique and after the runs.
+
+    A bag path's last part (``runs/curve_d`` -> ``curve_d``); where two runs share it
+    (``runs/cmin/seed_101``, ``runs/curve/seed_101``) the parts above are added until they
+    differ (``cmin_seed_101``). Characters a file name should not hold become ``_``.
+    """
+    parts = [[re.sub(r'[^A-Za-z0-9_.-]+', '_', p) for p in Path(str(lb)).parts if p != '/']
+             or ['run'] for lb in labels]
+    depth = 1
+    while True:
+        names = ['_'.join(p[-depth:]) for p in parts]
+        if len(set(names)) == len(names) or depth >= max(len(p) for p in parts):
+            break
+        depth += 1
+    seen = {}
+    out = []
+    for name in names:  # the same label twice: numbered
+        seen[name] = seen.get(name, 0) + 1
+        out.append(name if seen[name] == 1 else f'{name}_{seen[name]}')
+    return out
 
 
 def histograms(runs, bins=60):
@@ -186,13 +246,18 @@ def convergence(histories):
     return fig
 
 
-def write_figures(out_dir, figures, dpi=100):
+def write_figures(out_dir, figures, dpi=100, overwrite=True):
     """Save ``{name: Figure}`` as ``out_dir/<name>.png``; returns the paths.
 
-    Each file is written under a temporary name and renamed, so a failure leaves no half
-    PNG.
+    The directory is created. Without ``overwrite`` an existing PNG of the same name is
+    refused (FileExistsError) before any file is written. Each file is written under a
+    temporary name and renamed, so a failure leaves no half PNG.
     """
     out = Path(out_dir)
+    there = [str(out / f'{n}.png') for n in figures if (out / f'{n}.png').exists()]
+    if there and not overwrite:
+        raise FileExistsError(f'{", ".join(there[:3])}{" ..." if len(there) > 3 else ""}: '
+                              'exists (use --overwrite to replace the figures)')
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for name, fig in figures.items():

@@ -74,8 +74,7 @@ def _ci(ch):
     if ch is None:
         return ''
     c = ch['weighted_rms']
-    lo, hi = c['ci95_pct']
-    return f'{c["mean_pct"]:+.1f} % [{lo:+.1f}, {hi:+.1f}]'
+    return analysis.format_change(c['mean_pct'], *c['ci95_pct'])
 
 
 def tables(rows_training, rows_fresh, paper=None, seeds=FRESH_SEEDS):

@@ -155,11 +155,51 @@ def test_cli_writes_every_figure(runs, tmp_path, capsys):
     assert analyze_bag.main([runs[0][0], runs[1][0], '--plot', str(out),
                              '--history', hist]) == 0
     names = sorted(p.name for p in out.iterdir())
-    assert names == ['accel_jerk.png', 'command_vs_velocity_0.png',
-                     'command_vs_velocity_1.png', 'convergence.png', 'histograms.png',
+    assert names == ['accel_jerk.png', 'command_vs_velocity_curve.png',
+                     'command_vs_velocity_skyhook.png', 'convergence.png', 'histograms.png',
                      'weighted_psd.png']
     for p in out.iterdir():
         assert mimage.imread(p).shape[2] in (3, 4)
+    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+    capsys.readouterr()
+    # a second run into the same place is refused, and replaces nothing ...
+    assert analyze_bag.main([runs[0][0], '--plot', str(out)]) == 1
+    assert '--overwrite' in capsys.readouterr().err
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
+    # ... unless asked; a missing directory is created
+    assert analyze_bag.main([runs[0][0], '--plot', str(out), '--overwrite']) == 0
+    assert analyze_bag.main([runs[0][0], '--plot', str(tmp_path / 'a' / 'b')]) == 0
+    assert (tmp_path / 'a' / 'b' / 'accel_jerk.png').is_file()
+
+
+def test_figure_names_follow_the_runs():
+    assert plots.run_names(['runs/curve_d', 'runs/sh_d']) == ['curve_d', 'sh_d']
+    assert plots.run_names(['runs/cmin/seed_101', 'runs/curve/seed_101']) == [
+        'cmin_seed_101', 'curve_seed_101']
+    assert plots.run_names(['a/x y', 'a/x y']) == ['a_x_y', 'a_x_y_2']
+
+
+def test_the_narrowest_jerk_is_drawn_on_top(runs):
+    fig = plots.accel_and_jerk(runs)
+    ax_j = fig.axes[1]
+    p2p = [np.ptp(line.get_ydata()) for line in ax_j.lines]
+    z = [line.get_zorder() for line in ax_j.lines]
+    # skyhook's switching jerk is far wider than the curve's: the curve's trace lies above
+    assert p2p[1] > p2p[0] and z[0] > z[1]
+
+
+def test_the_velocity_axis_shows_where_the_curve_lives():
+    from damper_control.core import curves
+    curve, _ = curves.load_curve(default_curve_path('quarter_car'))
+    rng = np.random.default_rng(3)
+    v = np.concatenate([rng.normal(0.0, 0.1, (2000, 1)), [[3.0], [-3.0]]])
+    lo, hi = plots.velocity_range(v, curve)
+    # the breakpoints are inside, the two outliers of 3 m/s are not
+    assert lo < min(curve.velocities) and hi > max(curve.velocities)
+    assert -1.0 < lo and hi < 1.0
+    fig = plots.command_vs_velocity('r', {'velocity': v, 'command': np.ones_like(v)}, curve)
+    assert fig.axes[0].get_xlim() == pytest.approx((lo, hi))
+    assert '2 samples beyond the axis' in fig.axes[0].get_xlabel()
 
 
 def test_without_matplotlib_the_tool_says_how_to_install_it(runs, tmp_path, capsys,
