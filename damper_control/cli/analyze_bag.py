@@ -29,8 +29,10 @@ def build_parser():
     p.add_argument('--json', action='store_true', help='print JSON')
     p.add_argument('--recover', metavar='OUT',
                    help='rewrite the (unfinalized) bag whole into OUT, then analyse OUT')
-    p.add_argument('--discard', type=float, default=0.0,
-                   help='seconds dropped at the start before weighting (default 0)')
+    p.add_argument('--discard', type=float, default=None,
+                   help='seconds of the start left out of the comfort figure (default: the '
+                   "comfort convention, the model's start-up transient: 3 s quarter car, 6 s "
+                   'truck, nothing for a run up to twice that; as optimize_curve scores)')
     p.add_argument('--compare', action='store_true',
                    help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
                    'c_min / c_max (or --ref) with paired 95 %% intervals')
@@ -74,6 +76,7 @@ def format_metrics(label, ctx, m):
                      f'seed {ctx.get("seed")}, {ctx.get("speed_kmh")} km/h')
     if not m.get('complete', True):
         lines.append('  INCOMPLETE: ' + '; '.join(m['warnings']))
+    lines.append(f'  {m["comfort"]}')
     rows = [('comfort: ' + m['metric'], m['weighted_rms'], '.4f'),
             ('Wk RMS heave (m/s^2)', m.get('wk_rms'), '.4f'),
             ('We RMS roll (rad/s^2)', m.get('we_roll_rms'), '.4f'),
@@ -135,11 +138,11 @@ def format_table(rows):
         dj = analysis.relative_change(m['jerk_p2p'], ref[2]['jerk_p2p'])
         lines.append(f'{label[-28:]:<28} {m["weighted_rms"]:>10.4f} {dw:>+7.1f}% '
                      f'{m["jerk_p2p"]:>10.1f} {dj:>+7.1f}%{mark}')
-    lines.append(f'comfort: {ref[2]["metric"]}')
+    lines.append(ref[2]['comfort'])
     return '\n'.join(lines + notes)
 
 
-def format_compare(table, references, metric):
+def format_compare(table, references, comfort):
     """Return the Table 7/8 layout: strategy, seeds, comfort, change vs each reference, jerk."""
     head = f'{"strategy":<24} {"seeds":>5} {"comfort":>9}'
     for r in references:
@@ -159,8 +162,8 @@ def format_compare(table, references, metric):
             line += f' {cell:>28}'
         line += f' {e["jerk_p2p"]:>9.1f}' + ('' if e['complete'] else '  INCOMPLETE')
         lines.append(line)
-    lines.append(f'comfort: {metric}; changes: mean over the seeds of the paired relative '
-                 'change, 95 % Student-t interval over the seeds')
+    lines.append(f"{comfort}, the mean over each row's seeds; changes: mean over the seeds "
+                 'of the paired relative change, 95 % Student-t interval over the seeds')
     return '\n'.join(lines)
 
 
@@ -337,11 +340,12 @@ def _analyse(args):
         for p in problems:
             print(f'analyze_bag: not compared: {p}', file=sys.stderr)
         if args.json:
-            print(json.dumps({'metric': rows[0][2]['metric'], 'references': references,
+            print(json.dumps({'metric': rows[0][2]['metric'], 'comfort': rows[0][2]['comfort'],
+                              'discard_s': rows[0][2]['discard_s'], 'references': references,
                               'groups': table, 'not_compared': problems}, indent=2,
                              sort_keys=True, default=str))
         else:
-            print(format_compare(table, references, rows[0][2]['metric']))
+            print(format_compare(table, references, rows[0][2]['comfort']))
         return 0
     if args.json:
         docs = {p: dict(m, context=ctx) for p, ctx, m in rows}

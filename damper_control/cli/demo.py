@@ -95,7 +95,8 @@ def _main(argv):
             print(f'{label} ...', end='', file=sys.stderr, flush=True)
         m, _ = run(scn, out, transport=args.transport, overwrite=args.overwrite,
                    progress=progress)
-        print(f'{"" if progress else label} done in {time.perf_counter() - t0:.1f} s',
+        print(f'{label} done in {time.perf_counter() - t0:.1f} s' if progress else
+              f' done in {time.perf_counter() - t0:.1f} s',
               file=sys.stderr)
         rows.append((strategy, m))
     ref_min, ref_max = rows[0][1], rows[1][1]
@@ -118,6 +119,7 @@ def _main(argv):
     if any('we_roll_rms' in m for _, m in rows):
         print('weighted RMS here: the overall vibration total value of the body (ISO 2631-1: '
               'Wk heave, We roll and pitch, k = 0.63 and 0.4)')
+    print(f'({rows[0][1]["comfort"]})')
     for note in notes:
         print(f'note: {note}')
     return 0

@@ -70,6 +70,7 @@ from scipy import stats
 from damper_control.cli import errors, run_scenario
 from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.fileio import atomic_write_text
+from damper_control.core.metrics import describe_comfort
 from damper_control.optim import objective as obj_mod, pso
 from damper_control.tools.scenario import (load_scenario_plant, memory_budget, n_steps_of,
                                            run_bytes, Scenario, ScenarioError, size_error)
@@ -210,10 +211,12 @@ def _check_writable(path, overwrite=True):
     if os.path.isdir(path):
         raise UsageError(f'--out {path}: is a directory')
     parent = os.path.dirname(os.path.abspath(path))
-    try:  # as run_scenario does: the directories above are created (mkdir -p)
-        os.makedirs(parent, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f'--out {path}: cannot create {parent} ({exc.strerror})') from None
+    # Missing directories above are created once every check has passed (make_parents),
+    # as run_scenario does: here the nearest one that exists must take them.
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise UsageError(f'--out {path}: {parent} is not a directory')
     try:
         fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', dir=parent)
     except OSError as exc:
@@ -222,6 +225,17 @@ def _check_writable(path, overwrite=True):
     os.unlink(tmp)
     if os.path.exists(path) and not os.access(path, os.W_OK):
         raise UsageError(f'--out {path}: exists and is not writable')
+
+
+def make_parents(paths):
+    """Create the missing directories above the output files (after every check)."""
+    for path in paths:
+        parent = os.path.dirname(os.path.abspath(path))
+        try:
+            os.makedirs(parent, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f'--out {path}: cannot create {parent} ({exc.strerror})') \
+                from None
 
 
 def validate(args):
@@ -723,6 +737,8 @@ def _summary(grade, prov, path):
         s += (f'; design travel limit {prov["design_max_travel_rms"]:.4g} m'
               f'{" (c_max: capped)" if prov["design_capped_at_c_max"] else ""}, fresh window '
               f'within {prov["max_travel_rms"]:g} m: p = {prov["p_window_within_limit"]:.3f}')
+    # the comfort convention every tool prints beside a comfort figure (core.metrics)
+    s += '; ' + describe_comfort(prov['cost'], prov['discard_s'], len(prov['road_seeds']))
     if not prov['feasible']:
         s += '; CONSTRAINTS NOT MET'
         if path.endswith('.partial.yaml'):
@@ -845,6 +861,7 @@ def _main(argv):
     grades, paths = validate(args)
     cells = validate_set(args) if args.speeds is not None else None
     executor = obj_mod.make_executor(args.workers, args.dask)
+    make_parents([args.out] if cells is not None else [paths[g][0] for g in grades])
     command = 'optimize_curve ' + ' '.join(
         shlex.quote(a) for a in argv if a != errors.DEBUG_OPTION)
     status = errors.EXIT_OK

@@ -14,6 +14,7 @@ import numpy as np
 
 from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
+from damper_control.core.metrics import comfort_discard_s
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
 from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
@@ -226,6 +227,8 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     metrics = None  # else from the series read back from the bag
+    # the comfort convention (core.metrics): what analyze_bag and optimize_curve leave out
+    discard = comfort_discard_s(scn.model, scn.duration)
     if transport == 'inproc':
         from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
         if drive.is_scheduled(scn):
@@ -247,7 +250,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             # holds them (RunMetrics, the bits of series_metrics): the memory stays flat.
             result = prepare_inproc(scn)
             acc = analysis.RunMetrics(1e9 / stamp_step_ns(result.scenario.dt),
-                                      result.plant.damper_names,
+                                      result.plant.damper_names, discard,
                                       c_limits=(result.plant.c_min, result.plant.c_max))
             write_stream_bag(out, result, overwrite=overwrite, sink=acc.add,
                              tyre_load=tyre_load)
@@ -275,7 +278,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         limits = summary.get('c_limits')
         series = read_series(out)
     if metrics is None:
-        metrics = analysis.series_metrics(series, c_limits=limits)
+        metrics = analysis.series_metrics(series, discard, c_limits=limits)
     if tyre_load:
         from damper_control.bag import read_joint_topic
         metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(
@@ -348,6 +351,7 @@ def _main(argv):
         print(f'{scn.strategy}: weighted RMS {result["weighted_rms"]:.4f} m/s^2, '
               f'jerk p-p {result["jerk_p2p"]:.1f} m/s^3, {result["samples"]} samples, '
               f'bag {info["bag"]}')
+        print(f'({result["comfort"]})')
     return 0
 
 

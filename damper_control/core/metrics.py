@@ -25,6 +25,14 @@ digital Wk against the analog one: at fs = 1000 Hz below 0.2 % up to 31.5 Hz and
 
 Filtering starts from rest (zero initial state); use ``discard_s`` to drop the start-up
 transient of the 0.4 Hz high-pass (a few seconds).
+
+The comfort convention (one definition for every tool: optimize_curve's cost, run_scenario,
+damper_demo, analyze_bag, make paper, the docs): a run's comfort figure is the weighted RMS
+(the body's overall VTV where it rolls and pitches) after the first
+:func:`comfort_discard_s` seconds, the model's start-up transient (3 s for the quarter car,
+6 s for the truck; see :mod:`damper_control.optim.objective`), are left out after
+filtering; a figure over several roads is the mean of the per-road figures.
+:func:`describe_comfort` is the text printed beside every comfort figure.
 """
 
 from dataclasses import dataclass
@@ -33,6 +41,37 @@ from types import MappingProxyType
 
 import numpy as np
 from scipy import signal
+
+
+# The start-up transient left out of every comfort figure, per model (s); the reasons are
+# in damper_control.optim.objective's docstring (the slowest mode's settling).
+COMFORT_DISCARD_S = MappingProxyType({'quarter_car': 3.0, 'truck': 6.0})
+DEFAULT_COMFORT_DISCARD_S = 3.0
+
+
+def comfort_discard_s(model=None, duration_s=None):
+    """Return the seconds a comfort figure of ``model`` leaves out at the start.
+
+    The model's start-up transient (:data:`COMFORT_DISCARD_S`; another or unknown model:
+    :data:`DEFAULT_COMFORT_DISCARD_S`). A run of ``duration_s`` no longer than twice that is
+    scored whole (0 s): a short check run has no stationary part to keep.
+    """
+    drop = COMFORT_DISCARD_S.get(model, DEFAULT_COMFORT_DISCARD_S)
+    if duration_s is not None and not duration_s > 2.0 * drop:
+        return 0.0
+    return drop
+
+
+def describe_comfort(metric, discard_s, n_roads=1):
+    """Return the convention of a comfort figure as text, printed beside it.
+
+    ``metric``: what is measured (e.g. ``'Wk RMS of the heave (m/s^2)'``);
+    ``discard_s``: the seconds left out; ``n_roads``: roads averaged (1: one road).
+    """
+    drop = (f'the first {discard_s:g} s left out' if discard_s > 0
+            else 'the whole run (nothing left out)')
+    roads = f', the mean over {n_roads} roads' if n_roads > 1 else ''
+    return f'comfort = {metric}, {drop}{roads}'
 
 
 @dataclass(frozen=True)

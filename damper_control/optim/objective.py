@@ -57,11 +57,12 @@ from sim_plant.road import gq
 from sim_plant.hardware import vehicle_figures
 from sim_plant.simulate import simulate_batch
 
-DEFAULT_DISCARD_S = 3.0
 # Start-up transient dropped per model (see the module docstring): the truck's slowest mode,
 # the cabin roll (0.68 Hz, damping ratio 0.088 at c_min), settles its variance with a time
-# constant of 1.3 s, so 6 s leave e^-4.5 = 1 % of it.
-DISCARD_S_BY_MODEL = {'quarter_car': DEFAULT_DISCARD_S, 'truck': 6.0}
+# constant of 1.3 s, so 6 s leave e^-4.5 = 1 % of it. The values are the comfort convention
+# of every tool (core.metrics.COMFORT_DISCARD_S), held there once.
+DEFAULT_DISCARD_S = metrics.DEFAULT_COMFORT_DISCARD_S
+DISCARD_S_BY_MODEL = metrics.COMFORT_DISCARD_S
 INFEASIBLE_OFFSET = 1.0e6
 # Road rows kept by an evaluator at most (the truck's 50 s road: 18 MB): longer roads form
 # them per call (+35 % on a truck call of 10 particles, interleaved A/B).

@@ -108,6 +108,7 @@ class RunMetrics:
         self.current = metrics.BlockSum((m,))
         self.current_var = metrics.CommandStream(self.fs, (m,))
         self.c_limits = c_limits
+        self.discard_s = float(discard_s)
 
     def add(self, part):
         """Take in the next rows of the series (a dict, see the class); returns self."""
@@ -142,6 +143,9 @@ class RunMetrics:
             out['weighted_rms'] = float(metrics.overall_vtv(
                 {'z': out['wk_rms'], 'roll': roll, 'pitch': pitch}))
         st = self.stamps
+        out['discard_s'] = self.discard_s
+        out['metric'] = metric_name(out)
+        out['comfort'] = metrics.describe_comfort(out['metric'], self.discard_s)
         out['duration_s'] = float(st.last / 1e9 - st.first / 1e9 + 1.0 / fs)
         out['samples'] = int(st.n)
         # A bag with holes (a lossy recording) makes jerk and PSDs meaningless: say so.
@@ -303,6 +307,8 @@ def comparable(a, b):
     out = []
     if metric_name(ma) != metric_name(mb):
         out.append(f'metric: {metric_name(ma)} vs {metric_name(mb)}')
+    if ma.get('discard_s') != mb.get('discard_s'):
+        out.append(f'start-up left out: {ma.get("discard_s")} s vs {mb.get("discard_s")} s')
     for key in SCENARIO_FIELDS:
         if ca.get(key) is not None and cb.get(key) is not None and ca[key] != cb[key]:
             out.append(f'{key}: {ca[key]} vs {cb[key]}')
@@ -388,9 +394,11 @@ def require_series(path, reader, series):
             raise AnalysisError(topic_missing(path, reader, topic))
 
 
-def bag_metrics(path, discard_s=0.0):
+def bag_metrics(path, discard_s=None):
     """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
 
+    ``discard_s`` None: the comfort convention of the bag's model and duration
+    (:func:`damper_control.core.metrics.comfort_discard_s`), as every tool scores a run.
     Uses the command limits stored in the bag's metadata. A missing topic the metrics need
     is an :class:`AnalysisError` naming it and listing the topics the bag has.
     """
@@ -406,6 +414,11 @@ def bag_metrics(path, discard_s=0.0):
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(reader)
     require_series(path, reader, series)
+    if discard_s is None:
+        t = np.asarray(series['t'], dtype=np.float64)
+        # the run's length as run_scenario states it: n samples of one step each
+        span = t.size * float(np.median(np.diff(t))) if t.size > 1 else 0.0
+        discard_s = metrics.comfort_discard_s(run_context(meta).get('model'), span)
     m = series_metrics(series, discard_s, limits)
     tyre = read_joint_topic(reader, TOPIC_TYRE_LOAD)
     if tyre is not None:
@@ -419,7 +432,6 @@ def bag_metrics(path, discard_s=0.0):
     damaged = [str(w.message) for w in opened if issubclass(w.category, BagRecoveryWarning)]
     m['complete'] = complete and not damaged
     m['warnings'] = damaged + notes
-    m['metric'] = metric_name(m)
     route = json.loads(custom.get('damper_control.scenario', '{}')).get('route')
     if route:
         # A route bag: metrics per segment, from the route file the run named.

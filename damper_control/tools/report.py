@@ -174,8 +174,9 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
     paper = paper_results()
     parts = ['# The paper, reproduced', '',
              f'Class D road, 50 km/h, {duration:g} s, transport inproc; training road seed '
-             f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}; metrics over the whole '
-             'run (no start-up discard). Produced by `make paper` (the bags: '
+             f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}; the comfort convention '
+             "of every tool (the model's start-up transient left out, as optimize_curve "
+             'scores). Produced by `make paper` (the bags: '
              f'`{out}/bags/`).', '']
     figs = {}
     for model in models:
@@ -187,7 +188,8 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
         text, train_by, fresh_by = tables(training, fresh, paper['table8'] if is_truck else None,
                                           seeds)
         parts += [f'## {table_name} analogue: {model}', '',
-                  f'Comfort: {rows[0][2]["metric"]}. Training road (seed {TRAINING_SEED})'
+                  f'Comfort: {rows[0][2]["comfort"][len("comfort = "):]}. Training road '
+                  f'(seed {TRAINING_SEED})'
                   + (", the paper's Table 8 beside it:" if is_truck else
                      " (the paper's Table 7 is missing from its text):"), '', text, '',
                   _differences(model, train_by, fresh_by, paper['table8'] if is_truck else None),

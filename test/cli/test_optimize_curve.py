@@ -272,7 +272,7 @@ def test_bad_arguments_fail_before_any_work(tmp_path, capsys, monkeypatch, extra
     assert os.listdir(tmp_path) == []
 
 
-@pytest.mark.parametrize('where', ['missing/dir/o.yaml', 'file.txt/o.yaml', 'isdir', 'o.txt'])
+@pytest.mark.parametrize('where', ['file.txt/o.yaml', 'file.txt/a/o.yaml', 'isdir', 'o.txt'])
 def test_unwritable_output_fails_before_any_work(tmp_path, capsys, monkeypatch, where):
     monkeypatch.setattr(ob, 'build_evaluator', lambda *a, **k: pytest.fail('work started'))
     (tmp_path / 'file.txt').write_text('x')

@@ -80,7 +80,8 @@ def test_comparison_table_lists_changes_against_the_first_bag(tmp_path, capsys):
     assert analyze_bag_cli.main([str(a), str(b)]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert '+0.0%' in lines[2] and len(lines) == 5
-    assert lines[4] == 'comfort: Wk RMS of the heave (m/s^2)'  # the metric is named
+    # the metric and the convention are named (a run of 1 s is scored whole)
+    assert lines[4] == 'comfort = Wk RMS of the heave (m/s^2), the whole run (nothing left out)'
 
 
 def test_bad_arguments_are_refused_before_any_work(tmp_path, capsys):
@@ -93,7 +94,9 @@ def test_bad_arguments_are_refused_before_any_work(tmp_path, capsys):
     assert 'passive_c' in capsys.readouterr().err
     assert run_scenario_cli.main(['--road-grade', 'Q', '--out', str(tmp_path / 'z')]) == 2
     assert not (tmp_path / 'y').exists() and not (tmp_path / 'z').exists()
-    assert run_scenario_cli.main(['--out', str(tmp_path / 'no' / 'such' / 'dir')]) == 2
+    # a missing directory above --out is created (test_output_places.py), a file is no
+    # directory
+    assert run_scenario_cli.main(['--out', str(tmp_path / 'x' / 'notes.txt' / 'b')]) == 2
 
 
 def test_sweep_road_runs_and_passive_max_beats_min_at_body_resonance(tmp_path):
