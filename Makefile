@@ -14,7 +14,8 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper
+.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper docs-check \
+	docs-figures
 
 venv: $(STAMP)
 
@@ -56,6 +57,22 @@ demo-truck: $(STAMP)
 test: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py
 	$(PY) -m pytest -q test
+
+# Executable docs: every command of README.md and docs/ runs (long ones in the short form of
+# docs/checks.yaml) in a scratch directory, and the numbers a page shows are compared with
+# what the command prints (test/docs_check/test_docs_run.py; ~25 min on 2 quiet cores).
+docs-check: $(STAMP)
+	DOCS_CHECK=1 $(PY) -m pytest -q -p no:cacheprovider test/docs_check
+
+# The docs' figures and the paper's report, regenerated (never typed): runs/ first, then
+# copied into docs/ (make paper ~10 min; the valve sweep ~20 min).
+docs-figures: $(STAMP)
+	$(PY) -m damper_control.cli.paper --out runs/paper
+	mkdir -p docs/paper/figures docs/figures
+	cp runs/paper/report.md docs/paper/report.md
+	cp runs/paper/figures/*.png docs/paper/figures/
+	$(PY) bench/bench_reality.py --no-table --figure runs/figures/valve_sweep.png --overwrite
+	cp runs/figures/valve_sweep.png docs/figures/valve_sweep.png
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done

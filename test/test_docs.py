@@ -127,3 +127,53 @@ def _check(doc, line):
             if item == '--params-file' and value.startswith('config/'):
                 assert (ROOT / value).is_file(), (doc, line)
             i += 2
+
+
+WRITES = ('--out', '--figure', '--plot', '--recover')
+
+
+@pytest.mark.parametrize('doc, line', COMMANDS, ids=[f'{d}:{c[:60]}' for d, c in COMMANDS])
+def test_a_doc_command_writes_under_runs_never_into_config_or_docs(doc, line):
+    argv = shlex.split(line)
+    for i, word in enumerate(argv[:-1]):
+        if word in WRITES:
+            place = argv[i + 1]
+            assert not place.startswith(('config/', 'docs/', './config/', './docs/')), (
+                f'{doc}: `{line}` writes into {place}: doc commands write under runs/')
+
+
+def test_every_command_line_is_in_a_code_block():
+    """A command written at the start of a prose line renders as prose: indent it."""
+    tools = tuple(CLIS) + tuple(NODES) + ('python bench/', 'mkdir ', 'make ')
+    bad = []
+    for path in DOCS:
+        fenced = False
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            if line.strip().startswith('```'):
+                fenced = not fenced
+            elif not fenced and line.startswith(tools) and ' -' in line:
+                bad.append(f'{path.name}:{n}: {line[:60]}')
+    assert not bad, bad
+
+
+def test_the_files_the_docs_name_exist():
+    """Each `test/...`, `bench/...`, `config/...` or `damper_control/...` path in backticks."""
+    missing = []
+    for path in DOCS:
+        for name in re.findall(r'`((?:test|bench|config|damper_control|sim_plant|docs)/'
+                               r'[A-Za-z0-9_./-]+\.(?:py|yaml|md|csv|json|xml))`',
+                               path.read_text()):
+            if not (ROOT / name).exists():
+                missing.append(f'{path.name}: {name}')
+    assert not missing, missing
+
+
+def test_no_placeholder_is_left_in_the_docs():
+    """A NAME_LIKE_THIS the code nowhere knows is a placeholder left for a figure."""
+    code = ' '.join(f.read_text(errors='replace') for pattern in ('**/*.py', '**/*.yaml')
+                    for f in ROOT.glob(pattern) if '.venv' not in f.parts)
+    code += (ROOT / 'Makefile').read_text()
+    left = sorted({f'{p.name}: {w}' for p in DOCS
+                   for w in re.findall(r'\b[A-Z]{3,}_[A-Z_]{3,}\b', p.read_text())
+                   if w not in code and not w.startswith('ROS_')})
+    assert not left, left

@@ -1,0 +1,97 @@
+# What `make docs-check` (test/docs_check/test_docs_run.py) does with each command the
+# docs show. Every command line of a code block in README.md and docs/*.md is run, in the
+# order of its page, in a scratch directory of that page (config/, bench/, docs/ and
+# dampers/ linked in read-only use, runs/ its own), by the venv's tools, unless it is listed
+# here:
+#   short: the command docs-check runs instead (a long command's short form: fewer
+#          iterations, seeds or seconds; the same options otherwise);
+#   skip:  why it is not run here, and which test covers it;
+#   output: the first line of the page's code block that shows what this command prints;
+#          every number of that block is compared, in order, with the numbers of the
+#          command's output from that line on, within `rel` (relative) or one unit of the
+#          last digit shown, whichever is larger (machines differ in the last bits).
+# An entry whose command no longer appears in its page fails the check (no stale entry).
+# A check that compares numbers runs the full command (no short form): its figures must
+# come out as shown.
+
+# ---------------------------------------------------------------------- README.md
+- doc: README.md
+  command: make demo
+  short: damper_demo --transport inproc --out runs/demo
+  output: quarter_car, class D road, 50 km/h, 50 s, seed 1
+  rel: 0.001
+  why: the same bags, byte for byte, as over DDS (test_closed_loop); inproc is ~10 s
+- doc: README.md
+  command: make test
+  skip: the test suite itself (CI runs it)
+- doc: README.md
+  command: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
+  short: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
+  why: a 4-minute route, about a minute inproc; run as written
+
+# ---------------------------------------------------------------------- nodes.md
+- doc: nodes.md
+  prefix: [mkdir, cd, rosdep, colcon, ros2, controller_node, plant_node, damper_ctl]
+  skip: a colcon workspace (test_colcon_build.py), ros2cli (test_ros2cli.py), nodes that run
+    until stopped and damper_ctl against one (test_controller_node.py, test_damper_ctl.py)
+
+# ---------------------------------------------------------------------- faults.md
+- doc: faults.md
+  prefix: [damper_ctl]
+  skip: needs a running controller_node (test_damper_ctl.py runs each command against one)
+
+# ---------------------------------------------------------------------- road_adaptive.md
+- doc: road_adaptive.md
+  prefix: [controller_node]
+  skip: a node runs until stopped (test_controller_node.py schedules a set on the node)
+- doc: road_adaptive.md
+  command: optimize_curve --model quarter_car --grades B,C,D,E --speeds 30,50,70,90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 100 --particles 10 --duration 30 --seed 1 --default-grade E --default-speed 90 --workers 2 --out runs/curves/quarter_car_set.yaml
+  short: optimize_curve --model quarter_car --grades D,E --speeds 50,90 --max-travel-rms 0.05 --travel-margin-z 2 --road-seeds 2 --iterations 2 --particles 4 --duration 8 --seed 1 --default-grade E --default-speed 90 --workers 2 --out runs/curves/quarter_car_set.yaml
+- doc: road_adaptive.md
+  command: python bench/bench_travel_spread.py --model quarter_car --grades D,E --seeds 40 --window 20
+  short: python bench/bench_travel_spread.py --model quarter_car --grades E --seeds 3 --window 5
+- doc: road_adaptive.md
+  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py]
+  skip: benchmarks of many minutes; their figures are the page's tables (test_road_estimate.py
+    and test_drive.py test the code)
+
+# ---------------------------------------------------------------------- realtime.md
+- doc: realtime.md
+  prefix: [controller_node]
+  skip: soaks under CPU load run for minutes (make soak-short); nodes run until stopped
+    (test_realtime.py)
+
+# ---------------------------------------------------------------------- tuning.md
+- doc: tuning.md
+  prefix: [controller_node]
+  skip: a node runs until stopped (test_controller_node.py loads curve files)
+
+# ---------------------------------------------------------------------- analysis.md
+- doc: analysis.md
+  command: controller_node --ros-args -p qos:=reliable -p sensor_timeout:=10.0
+  skip: a node runs until stopped; --live against it is test_live_replay.py
+- doc: analysis.md
+  command: analyze_bag runs/curve_d --live --out runs/live
+  skip: needs the controller_node of the line above (test_live_replay.py)
+- doc: analysis.md
+  command: analyze_bag --compare runs/cmin/seed_* runs/curve/seed_*
+  output: strategy                 seeds   comfort
+  rel: 0.001
+
+# ---------------------------------------------------------------------- damper.md
+- doc: damper.md
+  command: python bench/bench_reality.py --figure runs/figures/valve_sweep.png
+  short: python bench/bench_reality.py --models quarter_car --seeds 2 --duration 8 --figure runs/figures/valve_sweep.png
+  why: the full run takes about 20 minutes
+
+# ---------------------------------------------------------------------- damper.md (more)
+- doc: damper.md
+  command: optimize_curve --plant-config config/quarter_car_vehicle.yaml --iterations 150 --out runs/qc_vehicle_D.yaml
+  short: optimize_curve --plant-config config/quarter_car_vehicle.yaml --iterations 2 --particles 4 --duration 8 --out runs/qc_vehicle_D.yaml
+  why: 150 iterations on the vehicle configuration take minutes
+
+# ---------------------------------------------------------------------- sros2.md
+- doc: sros2.md
+  prefix: [export, ros2]
+  skip: needs sros2 and a keystore (not installed here); the policy file is checked by
+    test_launch.py

@@ -1,0 +1,215 @@
+"""Executable docs: every command of README.md and docs/*.md runs, and prints what they show.
+
+Run by ``make docs-check`` (``DOCS_CHECK=1``; skipped in ``make test``). The commands are
+read from the code blocks as test/test_docs.py reads them; :file:`docs/checks.yaml` says
+which are run in a short form, which are skipped and why, and which block shows a
+command's output. Each page runs in order in a scratch directory of its own (``config``,
+``bench``, ``docs`` linked; ``runs/`` its own), so no command writes into the checkout. A
+command must exit 0; where the page shows its output, each number of that block is
+compared with the printed ones within the entry's tolerance.
+"""
+
+import os
+from pathlib import Path
+import re
+import shlex
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCS = [ROOT / 'README.md'] + sorted((ROOT / 'docs').glob('*.md'))
+CHECKS = yaml.safe_load((ROOT / 'docs' / 'checks.yaml').read_text())
+RUNNABLE = ('run_scenario', 'analyze_bag', 'optimize_curve', 'damper_demo', 'python')
+COMMAND_WORDS = RUNNABLE + ('controller_node', 'plant_node', 'recorder_node', 'damper_ctl',
+                            'make', 'ros2', 'mkdir', 'cd', 'colcon', 'rosdep', 'source',
+                            'export')
+LINKED = ('config', 'bench', 'docs', 'dampers')
+TIMEOUT_S = 1200
+NUMBER = re.compile(r'(?<![\w.])[+-]?\d+(?:\.\d+)?(?:e[+-]?\d+)?(?![\w])')
+
+pytestmark = pytest.mark.skipif(not os.environ.get('DOCS_CHECK'),
+                                reason='executable docs: make docs-check')
+
+
+def code_lines(text):
+    """Yield ``(line number, line)`` of the fenced and 4-space indented code blocks.
+
+    Continuation lines (a trailing backslash) are joined; a comment after ``  #`` is cut.
+    """
+    fenced, pending, start = False, '', 0
+    for n, line in enumerate(text.splitlines(), 1):
+        if line.strip().startswith('```'):
+            fenced = not fenced
+            continue
+        if not (fenced or (line.startswith('    ') and line.strip())):
+            continue
+        if not pending:
+            start = n
+        line = pending + line.strip()
+        if line.endswith('\\'):
+            pending = line[:-1] + ' '
+            continue
+        pending = ''
+        yield start, re.sub(r'\s+#.*$', '', line).strip()
+
+
+def commands(path):
+    """Return the command lines of a page, in order: ``[(line number, command)]``."""
+    out = []
+    for n, line in code_lines(path.read_text()):
+        words = line.split()
+        if words and words[0] in COMMAND_WORDS:
+            out.append((n, ' '.join(words)))
+    return out
+
+
+def entry_for(doc, command):
+    """Return the checks.yaml entry of a command (exact command, else the longest prefix)."""
+    best = None
+    for e in CHECKS:
+        if e['doc'] != doc:
+            continue
+        if e.get('command') and ' '.join(e['command'].split()) == command:
+            return e
+        for p in e.get('prefix') or ():
+            if command.startswith(p) and (best is None or len(p) > best[0]):
+                best = (len(p), e)
+    return None if best is None else best[1]
+
+
+def plan():
+    """Return each page's commands and what docs-check does: ``[(doc, n, cmd, action, e)]``."""
+    out = []
+    for path in DOCS:
+        for n, cmd in commands(path):
+            e = entry_for(path.name, cmd)
+            if e is not None and e.get('skip'):
+                action = 'skip'
+            elif e is not None and e.get('short'):
+                action = 'short'
+            elif cmd.split()[0] in RUNNABLE:
+                action = 'run'
+            else:
+                action = 'unplanned'
+            out.append((path.name, n, cmd, action, e))
+    return out
+
+
+PLAN = plan()
+
+
+def test_every_doc_command_is_run_or_skipped_with_a_reason():
+    unplanned = [f'{d}:{n}: {c}' for d, n, c, a, _ in PLAN if a == 'unplanned']
+    assert not unplanned, ('commands docs-check can neither run nor finds in '
+                           f'docs/checks.yaml: {unplanned}')
+
+
+def test_no_entry_of_checks_yaml_is_stale():
+    shown = {(d, c) for d, _, c, _, _ in PLAN}
+    stale = [e['command'] for e in CHECKS if e.get('command')
+             and (e['doc'], ' '.join(e['command'].split())) not in shown]
+    assert not stale, f'docs/checks.yaml names commands no page shows: {stale}'
+
+
+def numbers(text):
+    """Return the numbers of a text, in order, each with its unit of the last digit shown."""
+    out = []
+    for m in NUMBER.finditer(text):
+        s = m.group(0)
+        mant = s.split('e')[0]
+        digits = len(mant.split('.')[1]) if '.' in mant else 0
+        exp = int(s.split('e')[1]) if 'e' in s else 0
+        out.append((float(s), 10.0 ** (exp - digits)))
+    return out
+
+
+def shown_block(doc_text, first_line):
+    """Return the code block's lines from the one starting with ``first_line`` to its end."""
+    raw = doc_text.splitlines()
+    fenced = False
+    for i, line in enumerate(raw):
+        if line.strip().startswith('```'):
+            fenced = not fenced
+            continue
+        if line.strip().startswith(first_line) and (fenced or line.startswith('    ')):
+            block = []
+            for rest in raw[i:]:
+                if fenced and rest.strip().startswith('```'):
+                    break
+                if not fenced and not (rest.startswith('    ') and rest.strip()):
+                    break
+                block.append(rest.strip())
+            return block
+    raise AssertionError(f'no code block line starting with {first_line!r}')
+
+
+def compare_numbers(shown, printed, rel):
+    """Return the mismatches of the numbers shown against those printed, pairwise: ``[text]``."""
+    a, b = numbers('\n'.join(shown)), numbers(printed)
+    if len(b) < len(a):
+        return [f'the page shows {len(a)} numbers, the command printed {len(b)}']
+    bad = []
+    for (x, unit), (y, _) in zip(a, b):
+        if abs(x - y) > max(rel * abs(y), unit):
+            bad.append(f'shown {x:g}, printed {y:g}')
+    return bad
+
+
+@pytest.fixture(scope='module')
+def scratch(tmp_path_factory):
+    dirs = {}
+
+    def get(doc):
+        if doc not in dirs:
+            d = tmp_path_factory.mktemp(doc.replace('.', '_'))
+            for name in LINKED:
+                if (ROOT / name).exists():
+                    (d / name).symlink_to(ROOT / name)
+            dirs[doc] = d
+        return dirs[doc]
+    return get
+
+
+def _env():
+    env = dict(os.environ)
+    env['PATH'] = str(Path(sys.executable).parent) + os.pathsep + env.get('PATH', '')
+    env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    return env
+
+
+@pytest.mark.parametrize('doc, n, command, action, entry', PLAN,
+                         ids=[f'{d}:{n}:{c[:50]}' for d, n, c, _, _ in PLAN])
+def test_the_command_runs_and_prints_what_the_page_shows(scratch, doc, n, command, action,
+                                                         entry):
+    if action == 'skip':
+        pytest.skip(entry['skip'])
+    if action == 'unplanned':
+        pytest.fail('not in docs/checks.yaml')
+    run = entry['short'] if action == 'short' else command
+    argv = shlex.split(run)
+    cwd = scratch(doc)
+    if argv[0] == 'python':
+        argv[0] = sys.executable
+    # a shell glob (runs/cmin/seed_*) as the page's shell would expand it
+    expanded = []
+    for a in argv:
+        hits = sorted(str(p.relative_to(cwd)) for p in cwd.glob(a)) if '*' in a else []
+        expanded += hits or [a]
+    t0 = time.monotonic()
+    res = subprocess.run(expanded, cwd=cwd, env=_env(), capture_output=True, text=True,
+                         timeout=TIMEOUT_S, stdin=subprocess.DEVNULL)
+    took = time.monotonic() - t0
+    assert res.returncode == 0, (f'{doc}:{n}: `{run}` exited {res.returncode} after '
+                                 f'{took:.0f} s:\n{res.stdout[-2000:]}\n{res.stderr[-3000:]}')
+    if entry is not None and entry.get('output'):
+        shown = shown_block((ROOT / doc).read_text(), entry['output'])
+        out = res.stdout
+        at = out.find(entry['output'].split()[0])
+        assert at >= 0, f'{doc}:{n}: the output has no {entry["output"]!r}:\n{out[-2000:]}'
+        bad = compare_numbers(shown, out[at:], float(entry.get('rel', 0.0)))
+        assert not bad, f'{doc}:{n}: `{run}`: {bad[:10]}\nprinted:\n{out[at:][:3000]}'
