@@ -95,3 +95,20 @@
   prefix: [export, ros2]
   skip: needs sros2 and a keystore (not installed here); the policy file is checked by
     test_launch.py
+
+# ---------------------------------------------------------------------- own_vehicle.md
+- doc: own_vehicle.md
+  command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --out runs/mine/first
+  short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --duration 8 --out runs/mine/first
+- doc: own_vehicle.md
+  command: optimize_curve --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --road-grade D --speed-kmh 50 --iterations 150 --seed 1 --out runs/mine/curve_D.yaml
+  short: optimize_curve --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --road-grade D --speed-kmh 50 --iterations 2 --particles 4 --duration 8 --seed 1 --out runs/mine/curve_D.yaml
+- doc: own_vehicle.md
+  command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --seeds 101-110 --out runs/mine/cmin
+  short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --seeds 101-102 --duration 8 --out runs/mine/cmin
+- doc: own_vehicle.md
+  command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy curve --curve runs/mine/curve_D.yaml --transport inproc --seeds 101-110 --out runs/mine/curve
+  short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy curve --curve runs/mine/curve_D.yaml --transport inproc --seeds 101-102 --duration 8 --out runs/mine/curve
+- doc: own_vehicle.md
+  prefix: [controller_node, damper_ctl]
+  skip: a node runs until stopped; damper_ctl against one is test_damper_ctl.py
