@@ -168,6 +168,10 @@ def test_the_files_the_docs_name_exist():
     assert not missing, missing
 
 
+# Environment variables of ROS, numba and the BLAS: names, not placeholders.
+ENV_PREFIXES = ('ROS_', 'RMW_', 'AMENT_', 'NUMBA_', 'OPENBLAS_', 'OMP_', 'MKL_', 'PYTHON')
+
+
 def test_no_placeholder_is_left_in_the_docs():
     """A NAME_LIKE_THIS the code nowhere knows is a placeholder left for a figure."""
     code = ' '.join(f.read_text(errors='replace') for pattern in ('**/*.py', '**/*.yaml')
@@ -175,5 +179,5 @@ def test_no_placeholder_is_left_in_the_docs():
     code += (ROOT / 'Makefile').read_text()
     left = sorted({f'{p.name}: {w}' for p in DOCS
                    for w in re.findall(r'\b[A-Z]{3,}_[A-Z_]{3,}\b', p.read_text())
-                   if w not in code and not w.startswith('ROS_')})
+                   if w not in code and not w.startswith(ENV_PREFIXES)})
     assert not left, left
