@@ -37,6 +37,10 @@
 
 # ---------------------------------------------------------------------- faults.md
 - doc: faults.md
+  command: analyze_bag runs/faults
+  output: failsafe time qc
+  rel: 0.001
+- doc: faults.md
   prefix: [damper_ctl]
   skip: needs a running controller_node (test_damper_ctl.py runs each command against one)
 
@@ -112,3 +116,9 @@
 - doc: own_vehicle.md
   prefix: [controller_node, damper_ctl]
   skip: a node runs until stopped; damper_ctl against one is test_damper_ctl.py
+
+# ---------------------------------------------------------------------- models.md
+- doc: models.md
+  command: damper_demo --model truck --transport inproc
+  output: truck, class D road, 50 km/h, 50 s, seed 1
+  rel: 0.001

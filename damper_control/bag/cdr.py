@@ -287,6 +287,30 @@ def encode_clock(stamp_ns) -> bytes:
     return _CLOCK.pack(CDR_LE_HEADER, sec, nsec)
 
 
+def encode_diagnostic_array(stamp_ns, statuses, frame_id='') -> bytes:
+    """Serialize a ``diagnostic_msgs/msg/DiagnosticArray`` (as decode_diagnostic_array reads).
+
+    ``statuses``: ``[(level, name, message, hardware_id, [(key, value)])]``, level 0 OK ..
+    3 STALE.
+    """
+    sec, nsec = split_stamp(stamp_ns)
+    buf = bytearray(CDR_LE_HEADER) + _TIME.pack(sec, nsec)
+    _put_string(buf, _string_bytes(frame_id, 'frame_id'))
+    buf += _ZEROS[:(-len(buf)) % 4]
+    buf += _U32.pack(len(statuses))
+    for i, (level, name, message, hardware_id, values) in enumerate(statuses):
+        buf.append(int(level) & 0xFF)
+        for field, text in (('name', name), ('message', message),
+                            ('hardware_id', hardware_id)):
+            _put_string(buf, _string_bytes(text, f'status[{i}].{field}'))
+        buf += _ZEROS[:(-len(buf)) % 4]
+        buf += _U32.pack(len(values))
+        for key, value in values:
+            _put_string(buf, _string_bytes(key, f'status[{i}] key'))
+            _put_string(buf, _string_bytes(value, f'status[{i}] value'))
+    return bytes(buf)
+
+
 # ------------------------------------------------------------------------------- decoding
 # The decoders check every bound explicitly (error text is only built on the error path), so a
 # short or corrupt buffer gives a ValueError naming the field instead of struct.error/IndexError.

@@ -59,6 +59,10 @@ def provenance(scenario, description, plant, transport, pace=None):
     fields = {k: getattr(scenario, k) for k in scenario.__dataclass_fields__}
     if fields.get('plant_config') is None:
         fields.pop('plant_config', None)
+    if not fields.get('faults'):  # as plant_config: a run without faults keeps its bytes
+        fields.pop('faults', None)
+    else:
+        fields['faults'] = list(fields['faults'])
     data = {'damper_control.scenario': json.dumps(fields, sort_keys=True),
             'damper_control.law': json.dumps(description, sort_keys=True),
             'damper_control.model': plant.name, 'damper_control.transport': transport,
@@ -138,6 +142,14 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre):
             bag.add_topic(topic, msg_type, qos)
         if currents is not None:
             bag.add_topic(topics.TOPIC_DAMPER_CURRENT, topics.JOINT_STATE, 'reliable')
+        # A run with injected faults (tools.faulted): the samples the controller was not
+        # sent are not in the bag either, and its /diagnostics are.
+        sent = None if meas is None else meas.get('sent')
+        body_sent = None if meas is None else meas.get('body_sent')
+        diags = () if meas is None else meas.get('diagnostics', ())
+        if meas is not None and 'diagnostics' in meas:
+            bag.add_topic(topics.TOPIC_DIAGNOSTICS, topics.DIAGNOSTIC_ARRAY, 'reliable')
+        j = 0
         if want_tyre:
             tyre = msg_codec.JointStateEncoder(frame_id, plant.tyre_names, n_position=0,
                                                n_velocity=0, n_effort=plant.n_road)
@@ -167,10 +179,12 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre):
             for k in range(n):
                 t = (k0 + k) * dt_ns
                 bag.write(topics.TOPIC_CLOCK, t, msg_codec.encode_clock(t))
-                bag.write(topics.TOPIC_RIDE_HEIGHT, t, ride.encode(
-                    t, defl[k], v_d[k] if len(v_d) else ()))
-                bag.write(topics.TOPIC_BODY_MOTION, t,
-                          motion.encode(t, (), motion_v[k], motion_a[k]))
+                if sent is None or sent[k0 + k]:
+                    bag.write(topics.TOPIC_RIDE_HEIGHT, t, ride.encode(
+                        t, defl[k], v_d[k] if len(v_d) else ()))
+                if body_sent is None or body_sent[k0 + k]:
+                    bag.write(topics.TOPIC_BODY_MOTION, t,
+                              motion.encode(t, (), motion_v[k], motion_a[k]))
                 bag.write(topics.TOPIC_BODY_ACCEL, t, msg_codec.encode_accel_stamped(
                     t, frame_id, (0.0, 0.0, acc[k, 0]), (acc[k, 1], acc[k, 2], zeros3[2])))
                 bag.write(topics.TOPIC_DAMPING_CMD, t, command.encode(t, (), (), cmd[k]))
@@ -179,6 +193,9 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre):
                               command.encode(t, (), (), currents[k0 + k]))
                 if loads is not None:
                     bag.write(topics.TOPIC_TYRE_LOAD, t, tyre.encode(t, (), (), loads[k]))
+                while j < len(diags) and diags[j][0] <= t:
+                    bag.write(topics.TOPIC_DIAGNOSTICS, diags[j][0], diags[j][1])
+                    j += 1
             if sink is not None:
                 stamp = np.arange(k0, k0 + n, dtype=np.int64) * dt_ns
                 lin, ang = np.zeros((n, 3)), np.zeros((n, 3))

@@ -97,6 +97,12 @@ def format_metrics(label, ctx, m):
     for name, d in ((fs or {}).get('dampers') or {}).items():
         rows.append((f'failsafe time {name} (s, {d["entries"]} entries, now {d["stage"]})',
                      d['time_s'], '.3f'))
+    stage_lines = []
+    for name, d in ((fs or {}).get('dampers') or {}).items():
+        steps = d.get('stages') or []
+        if len(steps) > 1 or (steps and steps[0][1] != 'ok'):
+            stage_lines.append(f'  stages of {name}: ' + ', '.join(
+                f'{sg} from {t:.3f} s' for t, sg in steps))
     # The valve currents of a damper map (vehicle configurations) only.
     rows.append(('valve current total variation (A/s)', m.get('current_total_variation_rate'),
                  '.2f'))
@@ -105,6 +111,7 @@ def format_metrics(label, ctx, m):
     for name, v, spec in rows:
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
+    lines += stage_lines
     if 'tyre_load_rms' not in m:
         lines.append('  tyre load: not recorded (run_scenario --record-tyre-load records it)')
     if fs is None:

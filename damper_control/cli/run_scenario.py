@@ -14,6 +14,7 @@ import numpy as np
 
 from damper_control.bag import check_bag_dir, read_series, topics
 from damper_control.cli import errors
+from damper_control.core.faults import FaultPlan, parse_fault
 from damper_control.core.metrics import comfort_discard_s
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
@@ -81,6 +82,10 @@ def build_parser():
     p.add_argument('--out', required=True, help='bag directory to create')
     p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
     p.add_argument('--json', action='store_true', help='print metrics as JSON')
+    p.add_argument('--fault', action='append', default=[], metavar='KIND[:DAMPER]@T+D',
+                   help='a sensor fault from T for D seconds (repeatable): dropout (no '
+                   'samples), nan, stuck or range (one damper, or all), body (no body '
+                   'motion); e.g. dropout@10+0.1, nan:qc@20+0.5 (docs/faults.md)')
     p.add_argument('--record-tyre-load', action='store_true',
                    help='--transport inproc: record the dynamic tyre load per tyre on '
                    f'{topics.TOPIC_TYRE_LOAD} (off by default: the bag stays as it was)')
@@ -159,10 +164,17 @@ def model_of(args):
 def scenario_from_args(args):
     """Return the Scenario of parsed arguments (the options given; its defaults otherwise)."""
     given = {k: getattr(args, k) for k in SCENARIO_OPTIONS if getattr(args, k) is not None}
+    if getattr(args, 'fault', None):
+        given['faults'] = tuple(args.fault)
     if getattr(args, 'plant_config', None):
         given['model'] = model_of(args)
         given['plant_config'] = args.plant_config
     return Scenario(plant_overrides=parse_overrides(args.set), **given)
+
+
+def fault_plan(scn):
+    """Return the scenario's faults as :class:`~damper_control.core.faults.Fault` objects."""
+    return tuple(parse_fault(f) for f in getattr(scn, 'faults', ()))
 
 
 def check_no_effect(args):
@@ -203,6 +215,14 @@ def prepare(args):
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite)
     plant, filled = load_scenario_plant(scn)
+    if scn.faults:
+        try:
+            FaultPlan(fault_plan(scn), plant.damper_names, filled.duration)
+        except ValueError as exc:
+            raise errors.UsageError(f'--fault {exc}') from None
+        if drive.is_scheduled(filled) or args.record_tyre_load:
+            raise errors.UsageError('--fault: not with a curve set or --record-tyre-load '
+                                    '(a faulted run goes sample by sample through the guard)')
     if drive.is_scheduled(filled):
         drive.load_schedule(filled, plant)
         return scn
@@ -229,9 +249,17 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     metrics = None  # else from the series read back from the bag
     # the comfort convention (core.metrics): what analyze_bag and optimize_curve leave out
     discard = comfort_discard_s(scn.model, scn.duration)
+    faults = fault_plan(scn)
     if transport == 'inproc':
         from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
-        if drive.is_scheduled(scn):
+        if faults:
+            # Sensor faults: sample by sample through the node's own guard, its
+            # /diagnostics in the bag (tools.faulted).
+            from damper_control.tools.faulted import run_faulted
+            result = run_faulted(scn, faults)
+            write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)
+            series = read_series(out)
+        elif drive.is_scheduled(scn):
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
             info['road_switches'] = trace.switches
@@ -263,8 +291,11 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         if progress is not None and hasattr(progress, 'done'):
             progress.done()
         recorded = summary.get('recorded', {})
-        lost = {t: summary['samples'] - recorded.get(t, 0) for t in (
-            topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_DAMPING_CMD, topics.TOPIC_BODY_ACCEL)}
+        sent = {topics.TOPIC_RIDE_HEIGHT: summary.get('ride_sent', summary['samples']),
+                topics.TOPIC_BODY_ACCEL: summary['samples']}
+        if not faults:  # a dropout's samples have no answer, the watchdog's commands no sample
+            sent[topics.TOPIC_DAMPING_CMD] = summary['samples']
+        lost = {t: n - recorded.get(t, 0) for t, n in sent.items()}
         if pace == 'lockstep' and any(v > 0 for v in lost.values()):
             raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
                                f'(bag {out})')

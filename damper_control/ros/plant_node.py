@@ -52,6 +52,7 @@ from rclpy.node import Node
 from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
 from damper_control.bag.cdr import encode_accel_stamped, encode_clock
+from damper_control.core.faults import FaultPlan, parse_fault
 from damper_control.tools.scenario import (build_road, load_scenario_plant, RANGES, Scenario,
                                            sensor_noise, vehicle_speed)
 from sim_plant.hardware import initial_command, make_stepper
@@ -126,6 +127,10 @@ class PlantNode(Node):
         warm.step(np.full(m, initial_command(plant)))
         self.n_samples = n_steps
         self.dampers = tuple(plant.damper_names)
+        # Sensor faults (run_scenario --fault): what the controller is sent instead.
+        self.faults = FaultPlan(tuple(parse_fault(f) for f in p['faults'] if f),
+                                self.dampers, n_steps * scn.dt)
+        self.ride_sent = 0
         self.command_timeout = p['command_timeout']
         self.startup_timeout = p['startup_timeout']
         self.wait_ride = p['wait_ride_height_subscribers']
@@ -247,6 +252,8 @@ class PlantNode(Node):
             ('plant_config', '', 'plant parameter file in place of config/<model>.yaml, e.g. '
              'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper '
              'map the plant takes damper_current (A)', {}),
+            ('faults', [''], 'sensor faults KIND[:DAMPER]@START+DURATION (core/faults.py; '
+             "run_scenario --fault); [''] none", {}),
             ('inject_divergence_at', -1.0, 'fault injection for tests: make the state NaN at '
              'this simulated time, s (negative: off)', {'lo': -1.0, 'hi': 1.0e6}),
             # Real-time options (ros/realtime.py; they matter in pace realtime).
@@ -350,15 +357,21 @@ class PlantNode(Node):
             # then linear and angular Vector3): the same encoder, linear.x = speed.
             self._twist_pub.publish(encode_accel_stamped(
                 stamp, ros_msgs.FRAME_ID, (float(self._speed[k]), 0.0, 0.0), (0.0, 0.0, 0.0)))
+        t = k * self.scenario.dt
+        sent = self.faults.ride(t, s.deflection, s.v_d)
+        body_sent = self.faults.body_sent(t)
         ride = self._ride.encode(stamp, s.deflection, () if s.v_d is None else s.v_d)
         body = self._body.encode(stamp, (), bv[2 * m:4 * m], bv[4 * m:])
         # What the controller needs goes out first; the rest while it computes.
-        if self.body_first:
-            self._body_pub.publish(body)
-            self._ride_pub.publish(ride)
-        else:
-            self._ride_pub.publish(ride)
-            self._body_pub.publish(body)
+        for first in ((True, False) if self.body_first else (False, True)):
+            if first and body_sent:
+                self._body_pub.publish(body)
+            elif not first and sent:
+                self._ride_pub.publish(ride)
+        self.ride_sent += sent
+        # No answer to wait for: a sample not sent, or held by the controller for its body
+        # data (the body sensor lost in a body mode).
+        self._no_answer = not sent or (self.body_first and not body_sent)
         lin, ang = ros_msgs.accel_vectors(s.body_accel)
         self._accel_pub.publish(encode_accel_stamped(stamp, ros_msgs.FRAME_ID, lin, ang))
         self._clock_pub.publish(encode_clock(stamp))
@@ -400,7 +413,11 @@ class PlantNode(Node):
                     t1 = time.perf_counter()
                     stamp = self._publish_sample(k)
                     t2 = time.perf_counter()
-                    answered = self._wait_answer(stamp, executor, stop)
+                    if self._no_answer:  # the controller's watchdog answers, if anything
+                        executor.spin_once(timeout_sec=0.0)
+                        answered = True
+                    else:
+                        answered = self._wait_answer(stamp, executor, stop)
                     self.t_publish += t2 - t1
                     self.t_wait += time.perf_counter() - t2
                     if answered:
@@ -459,6 +476,7 @@ class PlantNode(Node):
                 'commands': self.commands, 'bad_commands': self.bad_commands,
                 'timeouts': self.timeouts, 'late': self.late,
                 'missed': max(self.k - self.answered, 0), 'overruns': self.overruns,
+                'ride_sent': self.ride_sent,
                 'wall_time': wall, 'cpu_time': time.process_time(),
                 'publish_time': self.t_publish, 'wait_time': self.t_wait, 'error': self.error}
 

@@ -286,6 +286,7 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         'plant_overrides': [f'{k}={v!r}' for k, v in scn.plant_overrides] or [''],
         'wait_twist_subscribers': 1 if scheduled and scn.route is not None else 0,
         'plant_config': '' if scn.plant_config is None else os.path.abspath(scn.plant_config),
+        'faults': list(getattr(scn, 'faults', ())) or [''],
     }
     ctrl_p = {
         'mode': desc['mode'], 'dampers': list(plant.damper_names), 'model': scn.model,
@@ -420,6 +421,7 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
             'samples': plant_done['samples'], 'commands': plant_done['commands'],
             'timeouts': plant_done['timeouts'], 'late': plant_done['late'],
             'missed': plant_done.get('missed', 0), 'overruns': plant_done.get('overruns', 0),
+            'ride_sent': plant_done.get('ride_sent', plant_done['samples']),
             'run_counts': rec_done.get('run', {}),
             'recorded': counts, 'wall_time': time.perf_counter() - t0,
             'startup_time': children['plant'].times.get('started', t0) - t0,

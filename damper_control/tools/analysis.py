@@ -212,10 +212,13 @@ def failsafe_time(reports, sample_period):
     failsafe_c, in stage failsafe or latched) and ``failsafe_entries``; the latest report of
     each damper counts. Returns None when the bag holds no such status, else ``{'report_t_s':
     stamp of the latest report (s), 'dampers': {name: {'time_s': failsafe_samples *
-    sample_period, 'samples', 'entries', 'stage' (latest), 'stages_seen' (sorted)}}}``. A
-    sensor dropout's time without samples (the watchdog's failsafe) is not in ``time_s``.
+    sample_period, 'samples', 'entries', 'stage' (latest), 'stages_seen' (sorted),
+    'stages': [[t_s, stage], ...] each change of stage as the reports saw it}}}`` (the node
+    reports at 1 Hz, so its changes are seen to the second; a faulted inproc run reports
+    every change). A sensor dropout's time without samples (the watchdog's failsafe) is not
+    in ``time_s``.
     """
-    last, seen, t_last = {}, {}, None
+    last, seen, t_last, timeline = {}, {}, None, {}
     for _, stamp, statuses in reports:
         for st in statuses:
             stage = st.value('stage')
@@ -228,12 +231,16 @@ def failsafe_time(reports, sample_period):
                 continue
             last[name] = (stage, n, entries)
             seen.setdefault(name, set()).add(stage)
+            steps = timeline.setdefault(name, [])
+            if not steps or steps[-1][1] != stage:
+                steps.append((stamp / 1e9, stage))
             t_last = stamp if t_last is None else max(t_last, stamp)
     if not last:
         return None
     return {'report_t_s': t_last / 1e9, 'dampers': {
         name: {'time_s': n * float(sample_period), 'samples': n, 'entries': entries,
-               'stage': stage, 'stages_seen': sorted(seen[name])}
+               'stage': stage, 'stages_seen': sorted(seen[name]),
+               'stages': [[t, sg] for t, sg in timeline[name]]}
         for name, (stage, n, entries) in last.items()}}
 
 

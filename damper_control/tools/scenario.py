@@ -18,6 +18,7 @@ import numpy as np
 from damper_control.core import curves, damper_map as dmap, laws
 from damper_control.core.curves import read_node_params
 from damper_control.core.estimator import VelocityEstimator
+from damper_control.core.faults import FaultError, parse_fault
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
 from sim_plant.hardware import make_stepper
@@ -98,7 +99,8 @@ class Scenario:
     ``passive_c`` is for strategy passive only and ``curve`` for strategy curve only: given
     with another strategy they would do nothing, and are refused. ``plant_config``: a plant
     parameter file in place of config/<model>.yaml (e.g. config/quarter_car_vehicle.yaml,
-    a vehicle configuration); None the model's own.
+    a vehicle configuration); None the model's own. ``faults``: sensor faults as text,
+    ``KIND[:DAMPER]@START+DURATION`` (:mod:`damper_control.core.faults`), each parsed here.
     """
 
     model: str = 'quarter_car'
@@ -117,6 +119,7 @@ class Scenario:
     plant_overrides: tuple = ()
     route: str = None
     plant_config: str = None
+    faults: tuple = ()
 
     def __post_init__(self):
         def choice(field, options):
@@ -164,6 +167,13 @@ class Scenario:
                 raise ScenarioError('plant_config', f'{self.plant_config!r}: expected a file '
                                     'name')
             object.__setattr__(self, 'plant_config', os.fspath(self.plant_config))
+        if isinstance(self.faults, str):
+            raise ScenarioError('faults', f'{self.faults!r}: expected a list of faults')
+        try:
+            faults = tuple(parse_fault(f).text() for f in self.faults)
+        except (FaultError, TypeError) as exc:
+            raise ScenarioError('faults', str(exc)) from None
+        object.__setattr__(self, 'faults', faults)
         if self.route is not None:
             if not isinstance(self.route, (str, os.PathLike)) or not os.fspath(self.route):
                 raise ScenarioError('route', f'{self.route!r}: expected a file name')

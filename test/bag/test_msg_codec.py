@@ -288,3 +288,25 @@ def test_decoded_arrays_are_read_only_copies():
     assert d.effort[0] == 3.0
     with pytest.raises(ValueError):
         d.position[0] = 0.0
+
+
+def test_diagnostic_array_encoding_is_what_rclpy_reads():
+    rclpy_ser = pytest.importorskip('rclpy.serialization')
+    from diagnostic_msgs.msg import DiagnosticArray
+    from damper_control.bag.cdr import decode_diagnostic_array, encode_diagnostic_array
+    statuses = [(2, 'controller_node: damper fl', 'latched', 'damper_control',
+                 [('stage', 'latched'), ('failsafe_samples', '12')]),
+                (0, 'x', '', 'h', []), (3, 'ü', 'a' * 7, '', [('k', '')])]
+    data = encode_diagnostic_array(1_500_000_001, statuses, frame_id='f')
+    msg = rclpy_ser.deserialize_message(data, DiagnosticArray)
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (1, 500_000_001)
+    assert msg.header.frame_id == 'f'
+    got = [(int.from_bytes(s.level, 'little') if isinstance(s.level, bytes) else s.level,
+            s.name, s.message, s.hardware_id, [(kv.key, kv.value) for kv in s.values])
+           for s in msg.status]
+    assert got == statuses
+    # rclpy's own bytes decode to the same (its padding bytes are not zeroed: no byte compare)
+    assert decode_diagnostic_array(rclpy_ser.serialize_message(msg)) == \
+        decode_diagnostic_array(data)
+    stamp, back = decode_diagnostic_array(data)
+    assert stamp == 1_500_000_001 and back[0].value('failsafe_samples') == '12'

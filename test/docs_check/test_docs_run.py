@@ -209,7 +209,7 @@ def test_the_command_runs_and_prints_what_the_page_shows(scratch, doc, n, comman
     if entry is not None and entry.get('output'):
         shown = shown_block((ROOT / doc).read_text(), entry['output'])
         out = res.stdout
-        at = out.find(entry['output'].split()[0])
+        at = out.find(entry['output'])
         assert at >= 0, f'{doc}:{n}: the output has no {entry["output"]!r}:\n{out[-2000:]}'
         bad = compare_numbers(shown, out[at:], float(entry.get('rel', 0.0)))
         assert not bad, f'{doc}:{n}: `{run}`: {bad[:10]}\nprinted:\n{out[at:][:3000]}'

@@ -1,0 +1,80 @@
+"""run_scenario --fault: the controller's guard answers injected faults, as the bag shows.
+
+The truths are the fault's own times and the guard's documented parameters (config/
+controller.yaml: sensor_timeout 20 ms, substitute_time 5 ms, recovery_samples 10,
+latch_count 3 in 10 s, failsafe_c 1250 N s/m), not the code's own numbers: a dropout
+from T gets failsafe_c from the last sample before T plus sensor_timeout, a NaN corner is
+substituted for 5 ms and then in failsafe until recovery_samples after its end, the third
+entry latches. Over DDS the real controller_node does the same.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from damper_control.bag import read_series
+from damper_control.cli import analyze_bag, errors, run_scenario
+
+FAULTS = ['--fault', 'dropout@2+0.1', '--fault', 'nan:qc@3+0.5', '--fault', 'range@4.5+0.02']
+
+
+def _stages(capsys, bag):
+    capsys.readouterr()
+    assert analyze_bag.main([str(bag), '--json']) == 0
+    fs = json.loads(capsys.readouterr().out)['failsafe']
+    return fs['dampers']['qc']
+
+
+@pytest.fixture(scope='module')
+def inproc(tmp_path_factory):
+    out = tmp_path_factory.mktemp('faults') / 'bag'
+    argv = ['--strategy', 'curve', '--transport', 'inproc', '--duration', '6', '--out',
+            str(out)] + FAULTS
+    assert run_scenario.main(argv) == 0
+    return out
+
+
+def test_inproc_faults_go_through_the_guard_and_into_the_bag(inproc, capsys):
+    s = read_series(inproc)
+    t_ride = s['t_ns'] / 1e9
+    # the dropout's 100 samples were never sent, so the bag has none of them
+    assert t_ride.size == 6000 - 100
+    assert not np.any((t_ride >= 2.0 - 1e-9) & (t_ride < 2.1 - 1e-9))
+    d = _stages(capsys, inproc)
+    steps = [(round(t, 3), sg) for t, sg in d['stages']]
+    # dropout from 2 s: the last sample at 1.999 s, failsafe 20 ms later
+    assert ('failsafe', 2.019) in [(sg, t) for t, sg in steps]
+    # NaN from 3 s: substitute at once, failsafe after substitute_time 5 ms
+    assert (3.0, 'substitute') in steps and (3.005, 'failsafe') in steps
+    # the third entry (range at 4.5 s) within latch_window latches
+    assert (4.505, 'latched') in steps and d['stage'] == 'latched' and d['entries'] == 3
+    # failsafe_c while in failsafe: samples 3.005 .. 3.5 + 10 recovery, then latched to 6 s
+    c = s['command'][:, 0]  # the command in force at each step (1 kHz, 6000 rows)
+    assert c.size == 6000
+    assert np.all(c[[3100, 3400, 5000]] == 1250.0) and np.all(c[[1000, 2500]] != 1250.0)
+    assert np.all(c[2019:2100] == 1250.0)  # the watchdog's failsafe_c in the dropout
+
+
+def test_a_fault_that_does_not_fit_is_refused_before_any_work(tmp_path, capsys):
+    for bad in ('nan:fl@1+1', 'nan@99+1', 'stuck@1', 'dropout:qc@1+1'):
+        rc = run_scenario.main(['--transport', 'inproc', '--duration', '4', '--fault', bad,
+                                '--out', str(tmp_path / 'x')])
+        assert rc == errors.EXIT_USAGE, bad
+        assert 'fault' in capsys.readouterr().err
+    assert not (tmp_path / 'x').exists()
+
+
+def test_over_dds_the_controller_node_answers_the_same_faults(tmp_path, inproc, capsys):
+    out = tmp_path / 'ros'
+    argv = ['--strategy', 'curve', '--transport', 'ros', '--duration', '6', '--out',
+            str(out)] + FAULTS
+    assert run_scenario.main(argv) == 0
+    s = read_series(out)
+    assert s['t_ns'].size == 6000 - 100  # the plant did not send the dropout's samples
+    d = _stages(capsys, out)
+    # The node reports at 1 Hz on the simulation clock: the stages it saw, and the count
+    # of samples answered with failsafe_c, which equals the guard's inproc count.
+    assert {'failsafe', 'latched'} <= set(d['stages_seen']) and d['stage'] == 'latched'
+    assert d['entries'] == 3
+    assert d['samples'] == _stages(capsys, inproc)['samples']
