@@ -14,8 +14,8 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper docs-check \
-	docs-figures
+.PHONY: demo demo-truck test test-fast lint bench soak soak-short fuzz clean venv paper \
+	docs-check docs-figures
 
 venv: $(STAMP)
 
@@ -73,6 +73,10 @@ docs-figures: $(STAMP)
 	cp runs/paper/figures/*.png docs/paper/figures/
 	$(PY) bench/bench_reality.py --no-table --figure runs/figures/valve_sweep.png --overwrite
 	cp runs/figures/valve_sweep.png docs/figures/valve_sweep.png
+
+# The tests without the slow tier (DDS processes, colcon, launch): a quick check while working.
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -m 'not slow' test
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do [ $$f = bench/bench_soak.py ] || $(PY) $$f || exit 1; done
