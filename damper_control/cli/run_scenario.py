@@ -18,10 +18,11 @@ from damper_control.core.faults import FaultPlan, parse_fault
 from damper_control.core.metrics import comfort_discard_s
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
-from damper_control.tools.scenario import (load_scenario_plant, plant_config_model,
-                                           prepare_inproc, run_inproc, Scenario,
-                                           ScenarioError, STRATEGIES, strategy_law)
+from damper_control.tools.inproc import prepare_inproc, run_inproc
 from sim_plant.models import MODELS
+from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, parse_overrides
+                                as parse_plant_overrides, plant_config_model, Scenario,
+                                ScenarioError, STRATEGIES, strategy_law)
 
 
 PROG = 'run_scenario'
@@ -133,17 +134,14 @@ def _run_seeds(args, argv):
 
 
 def parse_overrides(items):
-    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError)."""
-    out = []
-    for item in items:
-        key, sep, value = item.partition('=')
-        if not sep or not key.strip():
-            raise errors.UsageError(f'--set {item!r}: expected SECTION.NAME=VALUE')
-        try:
-            out.append((key.strip(), float(value)))
-        except ValueError:
-            raise errors.UsageError(f'--set {item!r}: {value!r} is not a number') from None
-    return tuple(out)
+    """Parse ``--set SECTION.NAME=VALUE`` items: ``-> ((name, float), ...)`` (UsageError).
+
+    :func:`sim_plant.scenario.parse_overrides`, the one reader (plant_node's as well).
+    """
+    try:
+        return parse_plant_overrides(items)
+    except ScenarioError as exc:
+        raise errors.UsageError(str(exc)) from None
 
 
 SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
@@ -174,7 +172,7 @@ def scenario_from_args(args):
 
 def fault_plan(scn):
     """Return the scenario's faults as :class:`~damper_control.core.faults.Fault` objects."""
-    return tuple(parse_fault(f) for f in getattr(scn, 'faults', ()))
+    return tuple(parse_fault(f) for f in getattr(scn, 'faults', None) or ())
 
 
 def check_no_effect(args):
@@ -220,11 +218,11 @@ def prepare(args):
             FaultPlan(fault_plan(scn), plant.damper_names, filled.duration)
         except ValueError as exc:
             raise errors.UsageError(f'--fault {exc}') from None
-        if drive.is_scheduled(filled) or args.record_tyre_load:
+        if is_scheduled(filled) or args.record_tyre_load:
             raise errors.UsageError('--fault: not with a curve set or --record-tyre-load '
                                     '(a faulted run goes sample by sample through the guard)')
-    if drive.is_scheduled(filled):
-        drive.load_schedule(filled, plant)
+    if is_scheduled(filled):
+        load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
     if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
@@ -251,7 +249,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     discard = comfort_discard_s(scn.model, scn.duration)
     faults = fault_plan(scn)
     if transport == 'inproc':
-        from damper_control.bag.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
+        from damper_control.tools.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
         if faults:
             # Sensor faults: sample by sample through the node's own guard, its
             # /diagnostics in the bag (tools.faulted).
@@ -259,7 +257,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             result = run_faulted(scn, faults)
             write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)
             series = read_series(out)
-        elif drive.is_scheduled(scn):
+        elif is_scheduled(scn):
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
             info['road_switches'] = trace.switches

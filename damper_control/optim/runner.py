@@ -36,6 +36,7 @@ from damper_control.optim import margin as margin_mod, objective as obj_mod, pso
 from damper_control.optim.executors import Executor, SerialExecutor
 from damper_control.optim.margin import MarginSpec, num
 from sim_plant.models import load_plant
+from sim_plant.scenario import format_overrides
 
 SCHEDULES = ('paper', 'linear', 'constant', 'ours')
 PSO_STREAM = 2
@@ -242,7 +243,7 @@ def provenance(job, evaluator, rec, fig, result, cons):
         'discard_s': float(problem.discard_s),
         'cost': obj_mod.cost_name(evaluator.plant),
         **({'plant_config': problem.plant_config} if problem.plant_config else {}),
-        **({'plant_overrides': [f'{k}={v!r}' for k, v in problem.plant_overrides]}
+        **({'plant_overrides': list(format_overrides(problem.plant_overrides))}
            if problem.plant_overrides else {}),
         'pso_schedule': job.schedule,
         'pso_particles': options.n_particles,

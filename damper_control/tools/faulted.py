@@ -17,12 +17,13 @@ time).
 import numpy as np
 
 from damper_control.bag.cdr import encode_diagnostic_array
-from damper_control.bag.run_bag import provenance, stamp_step_ns
-from damper_control.core.faults import FaultPlan
+from damper_control.core.faults import FaultPlan, parse_fault
+from damper_control.tools.inproc import InprocRun, prepare_inproc
 from damper_control.tools.replay import controller_values, GuardEngine
-from damper_control.tools.scenario import (build_road, InprocRun, prepare_inproc,
-                                           reference_for)
+from damper_control.tools.run_bag import stamp_step_ns
 from sim_plant.hardware import make_stepper
+from sim_plant.road import build_road
+from sim_plant.scenario import provenance, reference_for
 from sim_plant.simulate import SimResult
 
 NODE = 'controller_node'  # the status names of the node's /diagnostics
@@ -45,8 +46,14 @@ def _diagnostics(stamp, guard):
     return encode_diagnostic_array(stamp, [own] + per)
 
 
-def run_faulted(scn, faults):
-    """Run ``scn`` with ``faults`` (a tuple of Fault) through the guard: ``-> InprocRun``."""
+def run_faulted(scn, faults=None):
+    """Run ``scn`` through the guard with its faults: ``-> InprocRun``.
+
+    ``faults``: a tuple of :class:`~damper_control.core.faults.Fault`; None takes the
+    scenario's own (``Scenario.faults``).
+    """
+    if faults is None:
+        faults = tuple(parse_fault(f) for f in scn.faults or ())
     st = prepare_inproc(scn)
     scn, plant = st.scenario, st.plant
     road = build_road(scn, plant)
