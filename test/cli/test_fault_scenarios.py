@@ -65,6 +65,7 @@ def test_a_fault_that_does_not_fit_is_refused_before_any_work(tmp_path, capsys):
     assert not (tmp_path / 'x').exists()
 
 
+@pytest.mark.slow  # three DDS processes
 def test_over_dds_the_controller_node_answers_the_same_faults(tmp_path, inproc, capsys):
     out = tmp_path / 'ros'
     argv = ['--strategy', 'curve', '--transport', 'ros', '--duration', '6', '--out',

@@ -28,7 +28,7 @@ COMMAND_WORDS = RUNNABLE + ('controller_node', 'plant_node', 'recorder_node', 'd
                             'make', 'ros2', 'mkdir', 'cd', 'colcon', 'rosdep', 'source',
                             'export')
 LINKED = ('config', 'bench', 'docs', 'dampers')
-TIMEOUT_S = 1200
+TIMEOUT_S = 850  # below pytest-timeout's 900 s per test (setup.cfg)
 NUMBER = re.compile(r'(?<![\w.])[+-]?\d+(?:\.\d+)?(?:e[+-]?\d+)?(?![\w])')
 
 pytestmark = pytest.mark.skipif(not os.environ.get('DOCS_CHECK'),
