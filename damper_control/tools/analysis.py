@@ -6,6 +6,7 @@ everything else is pure: series -> numbers, runs -> comparisons.
 
 import json
 import math
+import os
 import warnings
 
 import numpy as np
@@ -288,12 +289,18 @@ def run_context(meta):
             strategy = 'c_max'
         else:
             strategy = f'passive c={c:g}' if isinstance(c, (int, float)) else 'passive'
+    elif mode == 'curve' and law.get('curve_set_id'):
+        # a curve set, scheduled: its name and cells, not a single curve's id
+        strategy = (f'curve set {law["curve_set_id"]} ({law.get("curve_set_grades", "?")} x '
+                    f'{law.get("curve_set_speeds_kmh", "?")} km/h, {law.get("schedule")})')
     elif mode == 'curve':
         strategy = f'curve {law.get("curve_id", "?")}'
     elif mode:
         strategy = mode
     road = scn.get('road')
-    if road == 'iso':
+    if scn.get('route'):  # a drive over changing roads: its route, not its first segment
+        road = f'route {os.path.basename(str(scn["route"]))}'
+    elif road == 'iso':
         road = f'iso {scn.get("road_grade")}'
     return {'model': custom.get('damper_control.model'), 'strategy': strategy,
             'seed': scn.get('seed'), 'road': road, 'speed_kmh': scn.get('speed_kmh'),

@@ -87,3 +87,20 @@ def test_metrics_set_up_for_another_rate_are_refused(truck_series):
     acc.add({key: series[key] for key in ROW_KEYS})
     with pytest.raises(ValueError, match='500.0 Hz'):
         acc.result()
+
+
+def test_the_context_of_a_route_through_a_set_names_the_set_and_the_route():
+    import json
+    meta = {'custom_data': {
+        'damper_control.scenario': json.dumps({'road': 'iso', 'road_grade': 'C',
+                                               'route': '/x/config/routes/mixed_drive.yaml',
+                                               'seed': 3, 'speed_kmh': 50.0,
+                                               'duration': 240.0}),
+        'damper_control.law': json.dumps({'mode': 'curve', 'curve_set_id': 'ab12',
+                                          'curve_set_grades': 'BCDE',
+                                          'curve_set_speeds_kmh': [30.0, 90.0],
+                                          'schedule': 'estimate'}),
+        'damper_control.model': 'quarter_car'}}
+    ctx = analysis.run_context(meta)
+    assert ctx['strategy'] == 'curve set ab12 (BCDE x [30.0, 90.0] km/h, estimate)'
+    assert ctx['road'] == 'route mixed_drive.yaml'
