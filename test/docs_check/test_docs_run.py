@@ -22,6 +22,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = [ROOT / 'README.md'] + sorted((ROOT / 'docs').glob('*.md'))
+PAGES = {p.name: p for p in DOCS}
 CHECKS = yaml.safe_load((ROOT / 'docs' / 'checks.yaml').read_text())
 RUNNABLE = ('run_scenario', 'analyze_bag', 'optimize_curve', 'damper_demo', 'python')
 COMMAND_WORDS = RUNNABLE + ('controller_node', 'plant_node', 'recorder_node', 'damper_ctl',
@@ -207,7 +208,7 @@ def test_the_command_runs_and_prints_what_the_page_shows(scratch, doc, n, comman
     assert res.returncode == 0, (f'{doc}:{n}: `{run}` exited {res.returncode} after '
                                  f'{took:.0f} s:\n{res.stdout[-2000:]}\n{res.stderr[-3000:]}')
     if entry is not None and entry.get('output'):
-        shown = shown_block((ROOT / doc).read_text(), entry['output'])
+        shown = shown_block(PAGES[doc].read_text(), entry['output'])
         out = res.stdout
         at = out.find(entry['output'])
         assert at >= 0, f'{doc}:{n}: the output has no {entry["output"]!r}:\n{out[-2000:]}'
