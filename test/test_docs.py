@@ -185,3 +185,21 @@ def test_no_placeholder_is_left_in_the_docs():
                    for w in re.findall(r'\b[A-Z]{3,}_[A-Z_]{3,}\b', p.read_text())
                    if w not in code and not w.startswith(ENV_PREFIXES)})
     assert not left, left
+
+
+def test_docs_check_finds_a_wrong_number_and_passes_the_last_digit():
+    """Check that make docs-check (test/docs_check) catches a changed figure."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        'docs_run', ROOT / 'test' / 'docs_check' / 'test_docs_run.py')
+    run = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run)
+    shown = ['c_min  10  1.3792  626.1', 'curve  10  1.3724  -0.5 % [-0.8, -0.2]']
+    printed = 'c_min  10  1.37925  626.14\ncurve  10  1.3724  -0.5 % [-0.8, -0.2]\n'
+    assert run.compare_numbers(shown, printed, 0.0) == []
+    assert run.compare_numbers(shown, printed.replace('1.3724', '1.3738'), 0.0) == [
+        'shown 1.3724, printed 1.3738']
+    assert run.compare_numbers(shown, printed.replace('1.3724', '1.3738'), 0.002) == []
+    assert 'printed 3' in run.compare_numbers(shown, 'c_min 10 1.3792 626.1', 0.0)[0]
+    # every command of the docs is run or skipped with a reason (docs/checks.yaml)
+    assert not [p for p in run.PLAN if p[3] == 'unplanned']
