@@ -25,6 +25,7 @@ on it).
 
 import argparse
 from concurrent.futures import ProcessPoolExecutor
+import math
 import multiprocessing
 import sys
 import time
@@ -38,7 +39,7 @@ from damper_control.core.paths import config_path
 from damper_control.core.road_schedule import schedule_params
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
-from damper_control.tools.analysis import paired_change
+from damper_control.tools.analysis import format_change, paired_change
 from sim_plant.road import build_road
 from sim_plant.scenario import default_curve_path, load_scenario_plant, Scenario
 from sim_plant.simulate import simulate_batch
@@ -194,7 +195,8 @@ def main(argv=None):
         row = []
         for fig in (comfort, travel):
             m, lo, hi, _ = paired_change(fig[a][:, n_seg], fig[b][:, n_seg])
-            row.append(f'{m:+.2f} % | [{lo:+.2f}, {hi:+.2f}] %')
+            text = format_change(m, lo, hi, 2)  # '+m % [lo, hi]': two table cells
+            row.append(text.replace(' [', ' | [') + ('' if math.isnan(lo) else ' %'))
         print(f'| {a} vs {b} | {row[0]} | {row[1]} |')
     print('\n| segment | scheduled vs oracle, comfort | scheduled vs constant, comfort |')
     print('|---|---|---|')
@@ -202,7 +204,7 @@ def main(argv=None):
         row = []
         for b in ('oracle', 'constant'):
             m, lo, hi, _ = paired_change(comfort['scheduled'][:, j], comfort[b][:, j])
-            row.append(f'{m:+.2f} % [{lo:+.2f}, {hi:+.2f}]')
+            row.append(format_change(m, lo, hi, 2))
         print(f'| {seg.grade} {seg.speed_kmh:g} | {row[0]} | {row[1]} |')
     print(f'\n({time.monotonic() - t0:.0f} s, {args.workers} worker(s))')
     return 0

@@ -30,9 +30,11 @@ def build_parser():
     p.add_argument('--json', action='store_true', help='print JSON')
     p.add_argument('--recover', metavar='OUT',
                    help='rewrite the (unfinalized) bag whole into OUT, then analyse OUT')
-    p.add_argument('--discard', type=float,
-                   help='seconds dropped at the start before weighting (default 0; not with '
-                   '--replay or --live, which compare commands, not comfort)')
+    p.add_argument('--discard', type=float, default=None,
+                   help='seconds of the start left out of the comfort figure (default: the '
+                   "comfort convention, the model's start-up transient: 3 s quarter car, 6 s "
+                   'truck, nothing for a run up to twice that; as optimize_curve scores; not '
+                   'with --replay or --live, which compare commands)')
     p.add_argument('--compare', action='store_true',
                    help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
                    'c_min / c_max (or --ref) with paired 95 %% intervals')
@@ -56,8 +58,10 @@ def build_parser():
     g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands '
                    '(with --resimulate: the new run)')
     g.add_argument('--overwrite', action='store_true',
-                   help='replace a bag in --out or --recover (never an input)')
-    p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib)')
+                   help='replace a bag in --out or --recover (never an input), or the '
+                   'figures in --plot DIR')
+    p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib; '
+                   'created; existing figures are replaced only with --overwrite)')
     p.add_argument('--history', action='append', default=[], metavar='CSV',
                    help='with --plot: an optimize_curve history CSV to draw the convergence of')
     return errors.add_debug_option(p)
@@ -75,6 +79,7 @@ def format_metrics(label, ctx, m):
                      f'seed {ctx.get("seed")}, {ctx.get("speed_kmh")} km/h')
     if not m.get('complete', True):
         lines.append('  INCOMPLETE: ' + '; '.join(m['warnings']))
+    lines.append(f'  {m["comfort"]}')
     rows = [('comfort: ' + m['metric'], m['weighted_rms'], '.4f'),
             ('Wk RMS heave (m/s^2)', m.get('wk_rms'), '.4f'),
             ('We RMS roll (rad/s^2)', m.get('we_roll_rms'), '.4f'),
@@ -95,6 +100,12 @@ def format_metrics(label, ctx, m):
     for name, d in ((fs or {}).get('dampers') or {}).items():
         rows.append((f'failsafe time {name} (s, {d["entries"]} entries, now {d["stage"]})',
                      d['time_s'], '.3f'))
+    stage_lines = []
+    for name, d in ((fs or {}).get('dampers') or {}).items():
+        steps = d.get('stages') or []
+        if len(steps) > 1 or (steps and steps[0][1] != 'ok'):
+            stage_lines.append(f'  stages of {name}: ' + ', '.join(
+                f'{sg} from {t:.3f} s' for t, sg in steps))
     # The valve currents of a damper map (vehicle configurations) only.
     rows.append(('valve current total variation (A/s)', m.get('current_total_variation_rate'),
                  '.2f'))
@@ -103,6 +114,7 @@ def format_metrics(label, ctx, m):
     for name, v, spec in rows:
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
+    lines += stage_lines
     if 'tyre_load_rms' not in m:
         lines.append('  tyre load: not recorded (run_scenario --record-tyre-load records it)')
     if fs is None:
@@ -136,11 +148,11 @@ def format_table(rows):
         dj = analysis.relative_change(m['jerk_p2p'], ref[2]['jerk_p2p'])
         lines.append(f'{label[-28:]:<28} {m["weighted_rms"]:>10.4f} {dw:>+7.1f}% '
                      f'{m["jerk_p2p"]:>10.1f} {dj:>+7.1f}%{mark}')
-    lines.append(f'comfort: {ref[2]["metric"]}')
+    lines.append(ref[2]['comfort'])
     return '\n'.join(lines + notes)
 
 
-def format_compare(table, references, metric):
+def format_compare(table, references, comfort):
     """Return the Table 7/8 layout: strategy, seeds, comfort, change vs each reference, jerk."""
     head = f'{"strategy":<24} {"seeds":>5} {"comfort":>9}'
     for r in references:
@@ -156,14 +168,12 @@ def format_compare(table, references, metric):
                 cell = '' if r == e['strategy'] else 'no common seed'
             else:
                 c = ch['weighted_rms']
-                lo, hi = c['ci95_pct']
-                cell = f'{c["mean_pct"]:+.1f} %' + (
-                    f' [{lo:+.1f}, {hi:+.1f}]' if not math.isnan(lo) else ' [1 seed: none]')
+                cell = analysis.format_change(c['mean_pct'], *c['ci95_pct'])
             line += f' {cell:>28}'
         line += f' {e["jerk_p2p"]:>9.1f}' + ('' if e['complete'] else '  INCOMPLETE')
         lines.append(line)
-    lines.append(f'comfort: {metric}; changes: mean over the seeds of the paired relative '
-                 'change, 95 % Student-t interval over the seeds')
+    lines.append(f"{comfort}, the mean over each row's seeds; changes: mean over the seeds "
+                 'of the paired relative change, 95 % Student-t interval over the seeds')
     return '\n'.join(lines)
 
 
@@ -247,8 +257,8 @@ def _plot(args):
                             + '); plot each model apart')
     figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
             'histograms': plots.histograms(runs)}
-    for i, (label, series) in enumerate(runs):
-        figs[f'command_vs_velocity_{i}'] = plots.command_vs_velocity(
+    for name, (label, series) in zip(plots.run_names([r[0] for r in runs]), runs):
+        figs[f'command_vs_velocity_{name}'] = plots.command_vs_velocity(
             label, series, _recorded_curve(label))
     sweeps = [_sweep_road(label, series) for label, series in runs]
     sweeps = [x for x in sweeps if x is not None]
@@ -257,7 +267,10 @@ def _plot(args):
             [x[:3] for x in sweeps], band=sweeps[0][3])
     if args.history:
         figs['convergence'] = plots.convergence([(h, h) for h in args.history])
-    paths = plots.write_figures(args.plot, figs)
+    try:
+        paths = plots.write_figures(args.plot, figs, overwrite=args.overwrite)
+    except FileExistsError as exc:
+        raise AnalysisError(f'--plot {args.plot}: {exc}') from None
     print(f'analyze_bag: {len(paths)} figures in {args.plot}', file=sys.stderr)
 
 
@@ -272,9 +285,11 @@ def _live(args):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(src)
+        # a terminal sees the count move; a log gets nothing until the summary
+        tty = sys.stderr.isatty()
         answers, sent, missed = live_replay(
-            src, pace=args.pace, progress=lambda k: print(f'\ranalyze_bag: {k} samples sent',
-                                                          end='', file=sys.stderr))
+            src, pace=args.pace, progress=None if not tty else lambda k: print(
+                f'\ranalyze_bag: {k} samples sent', end='', file=sys.stderr))
     names = series['names']
     stamps = np.array([t for t, _ in answers], dtype=np.int64)
     rows = []
@@ -293,7 +308,8 @@ def _live(args):
            'failsafe_entries': None, 'samples_sent': sent, 'unanswered': missed,
            'paired': paired, 'unpaired_recorded': un_rec, 'unpaired_replayed': un_live,
            'pace': args.pace, 'out': args.out, 'incomplete': _incomplete(caught)}
-    print('', file=sys.stderr)
+    if tty:
+        print('', file=sys.stderr)
     if args.json:
         print(json.dumps(doc, indent=2, sort_keys=True))
     else:
@@ -362,11 +378,12 @@ def _analyse(args):
         for p in problems:
             print(f'analyze_bag: not compared: {p}', file=sys.stderr)
         if args.json:
-            print(json.dumps({'metric': rows[0][2]['metric'], 'references': references,
+            print(json.dumps({'metric': rows[0][2]['metric'], 'comfort': rows[0][2]['comfort'],
+                              'discard_s': rows[0][2]['discard_s'], 'references': references,
                               'groups': table, 'not_compared': problems}, indent=2,
                              sort_keys=True, default=str))
         else:
-            print(format_compare(table, references, rows[0][2]['metric']))
+            print(format_compare(table, references, rows[0][2]['comfort']))
         return 0
     if args.json:
         docs = {p: dict(m, context=ctx) for p, ctx, m in rows}
@@ -394,7 +411,8 @@ ONLY_WITH = (
     ('--pace', 'pace', '--live', lambda a: a.live),
     ('--history', 'history', '--plot', lambda a: a.plot),
     ('--ref', 'ref', '--compare', lambda a: a.compare),
-    ('--overwrite', 'overwrite', '--out or --recover', lambda a: a.out or a.recover),
+    ('--overwrite', 'overwrite', '--out, --recover or --plot',
+     lambda a: a.out or a.recover or a.plot),
     ('--discard', 'discard', 'an analysis or --resimulate (not --replay or --live)',
      lambda a: not (a.replay or a.live)),
     ('--compare', 'compare', 'an analysis (not --replay, --resimulate or --live)',

@@ -158,7 +158,8 @@ TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'optimize_curve': 'damper_control.cli.optimize_curve',
          'damper_demo': 'damper_control.cli.demo',
          'analyze_bag': 'damper_control.cli.analyze_bag',
-         'identify_damper': 'damper_control.cli.identify_damper'}
+         'identify_damper': 'damper_control.cli.identify_damper',
+         'damper_ctl': 'damper_control.cli.damper_ctl'}
 
 
 def launch(prog):
@@ -194,3 +195,8 @@ def analyze_bag_main():
 def identify_damper_main():
     """Console script ``identify_damper``."""
     return launch('identify_damper')
+
+
+def damper_ctl_main():
+    """Console script ``damper_ctl``."""
+    return launch('damper_ctl')

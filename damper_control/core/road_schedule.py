@@ -147,6 +147,7 @@ class GuardSchedule:
             raise ValueError(f'{name}: the model has {n_plant} dampers, the node '
                              f'{len(law.dampers)}')
         self.scheduler = road_estimate.RoadScheduler(cset, table, len(law.dampers), dt, params)
+        self.name = name
         self.speed_mps = float(speed_mps)
         self.speed_seen = False  # a measured speed arrived: the parameter is no longer used
 
@@ -187,12 +188,14 @@ class GuardSchedule:
     def status(self):
         """Diagnostics values (str -> str): road_class, road_gq, road_switches, road_fallback.
 
-        Also road_q (the continuous scheduling variable, class units), road_events (events
-        kept out of the estimate) and ``road_fault.<cause>`` (bad speeds, counted).
+        Also road_cell (the cell the blend aims at), curve_set (the file), road_q (the
+        continuous scheduling variable, class units), road_events (events kept out of the
+        estimate) and ``road_fault.<cause>`` (bad speeds, counted).
         """
         road = self.scheduler
         out = {'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
-               'road_switches': str(road.switches), 'road_fallback': road.fallback}
+               'road_switches': str(road.switches), 'road_fallback': road.fallback,
+               'road_cell': road.cell, 'curve_set': self.name}
         if road.continuous:
             out['road_q'] = f'{road.q:.4g}'
         out['road_events'] = str(road.estimator.events)

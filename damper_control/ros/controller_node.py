@@ -267,7 +267,14 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                 self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
                 ros_msgs.qos_profile('reliable', depth))
         self.state_label = 'inactive'
-        self.get_logger().info(f'configured: mode {law.mode}, law {law.identity}, dampers '
+        runs = f'law {law.identity}'
+        if self._road is not None:  # what a set runs, not the law id of its default cell
+            speed = self.get_parameter('speed_kmh').value
+            runs = (f'{self.get_parameter("curve_set_file").value}: '
+                    f'{self._road.scheduler.describe()}; '
+                    f'speed from {ros_msgs.TOPIC_VEHICLE_TWIST}, until then '
+                    + (f'speed_kmh {speed:g}' if speed else 'none'))
+        self.get_logger().info(f'configured: mode {law.mode}, {runs}, dampers '
                                f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
         return TransitionCallbackReturn.SUCCESS
 

@@ -74,8 +74,10 @@ def test_the_schedule_writes_its_live_blend_into_the_law(tmp_path):
     assert law.params is sched.scheduler.packed
     np.testing.assert_array_equal(law.params, rows[1][0].packed)
     st = sched.status()
+    # Before the first sample the fallback says so (no_sample), whatever the speed.
     assert st == {'road_class': 'C', 'road_gq': 'nan', 'road_switches': '0',
-                  'road_fallback': 'speed_missing', 'road_q': 'nan', 'road_events': '0',
+                  'road_fallback': 'no_sample', 'road_cell': 'C 50 km/h', 'curve_set': str(path),
+                  'road_q': 'nan', 'road_events': '0',
                   'road_fault.speed_nonfinite': '0', 'road_fault.speed_negative': '0',
                   'road_fault.speed_above_set': '0'}
 
