@@ -88,6 +88,13 @@
   short: python bench/bench_reality.py --models quarter_car --seeds 2 --duration 8 --figure runs/figures/valve_sweep.png
   why: the full run takes about 20 minutes
 
+# ---------------------------------------------------------------------- damper.md (identify)
+- doc: damper.md
+  prefix: [identify_damper --characteristic sine.csv, run_scenario --plant-config runs/my_cdc,
+           optimize_curve --plant-config runs/my_cdc, controller_node]
+  skip: a user's own dyno files and a node that runs until stopped; the same commands run on
+    the virtual dyno's files further down the page (test/ident tests the loop)
+
 # ---------------------------------------------------------------------- damper.md (more)
 - doc: damper.md
   command: optimize_curve --plant-config config/quarter_car_vehicle.yaml --iterations 150 --out runs/qc_vehicle_D.yaml

@@ -24,7 +24,8 @@ ROOT = Path(__file__).resolve().parents[2]
 DOCS = [ROOT / 'README.md'] + sorted((ROOT / 'docs').glob('*.md'))
 PAGES = {p.name: p for p in DOCS}
 CHECKS = yaml.safe_load((ROOT / 'docs' / 'checks.yaml').read_text())
-RUNNABLE = ('run_scenario', 'analyze_bag', 'optimize_curve', 'damper_demo', 'python')
+RUNNABLE = ('run_scenario', 'analyze_bag', 'optimize_curve', 'damper_demo', 'identify_damper',
+            'python')
 COMMAND_WORDS = RUNNABLE + ('controller_node', 'plant_node', 'recorder_node', 'damper_ctl',
                             'make', 'ros2', 'mkdir', 'cd', 'colcon', 'rosdep', 'source',
                             'export')
