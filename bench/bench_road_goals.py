@@ -46,7 +46,8 @@ from damper_control.core.paths import config_path
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
 from damper_control.tools.analysis import paired_change
-from damper_control.tools.scenario import build_road, load_scenario_plant, Scenario
+from sim_plant.road import build_road
+from sim_plant.scenario import load_scenario_plant, Scenario
 
 SEED0 = 8000
 LETTERS = 'ABCDEFGH'

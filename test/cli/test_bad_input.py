@@ -21,8 +21,10 @@ from damper_control.cli import demo, errors, optimize_curve, run_scenario
 from damper_control.core import curves
 from damper_control.optim import objective as ob
 from damper_control.ros import transport
-from damper_control.tools import scenario as scenario_mod
-from damper_control.tools.scenario import RANGES, run_inproc, Scenario, ScenarioError
+from damper_control.tools import inproc
+from damper_control.tools.inproc import run_inproc
+from sim_plant import scenario as scenario_mod
+from sim_plant.scenario import RANGES, Scenario, ScenarioError
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -32,7 +34,7 @@ def _no_work(monkeypatch):
     def fail(*a, **k):
         raise AssertionError('work started')
     monkeypatch.setattr(run_scenario, 'run', fail)
-    monkeypatch.setattr(scenario_mod, 'simulate_batch', fail)
+    monkeypatch.setattr(inproc, 'simulate_batch', fail)
     monkeypatch.setattr(transport, '_Child', fail)
     monkeypatch.setattr(ob, 'build_evaluator', fail)
 
@@ -209,6 +211,7 @@ def test_curve_file_of_another_node_name_goes_to_the_dds_controller(tmp_path):
     assert curve == str(path)
 
 
+@pytest.mark.slow
 def test_curve_file_of_another_node_name_runs_the_same_on_both_transports(tmp_path):
     # Item 2 end to end: the commands over DDS are the inproc ones of the file's curve (and
     # not those of the default class D curve).
@@ -364,6 +367,7 @@ def test_demo_checks_its_out_place_first(tmp_path, capsys, monkeypatch):
         assert '--out' in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_sigterm_to_a_ros_run_finalizes_the_bag(tmp_path):
     # Signals: SIGTERM to run_scenario --transport ros stops the nodes the way Ctrl-C does,
     # and the recorder finalizes the bag up to that point.

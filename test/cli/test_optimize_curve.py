@@ -14,8 +14,10 @@ import pytest
 from damper_control.cli import optimize_curve as cli
 from damper_control.core import curves, laws, metrics
 from damper_control.optim import objective as ob
-from damper_control.optim import pso
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.optim import pso, runner
+from damper_control.optim.margin import MARGIN_SEED0
+from damper_control.tools.inproc import run_inproc
+from sim_plant.scenario import Scenario
 
 FAST = ['--duration', '6', '--discard', '2', '--particles', '6']
 
@@ -54,9 +56,9 @@ def test_writes_a_loadable_file_whose_curve_is_what_the_optimizer_scored(tmp_pat
     problem = ob.CurveProblem(duration=6.0, discard_s=2.0, road_seeds=(3,))
     evaluator = ob.build_evaluator(problem)
     objective = ob.CurveObjective(evaluator)
-    args = cli.build_parser().parse_args(argv)
-    res = pso.minimize(objective, *objective.bounds, np.random.default_rng([3, cli.PSO_STREAM]),
-                       cli.pso_options(args))
+    res = pso.minimize(objective, *objective.bounds,
+                       np.random.default_rng([3, runner.PSO_STREAM]),
+                       runner.pso_options('ours', particles=6, iterations=12))
     assert np.array_equal(curve.coefficients, res.x)
     assert prov['best_cost'] == res.fun
     assert (prov['pso_nit'], prov['pso_polish_steps']) == (res.nit, res.n_polish)
@@ -184,10 +186,12 @@ def test_binding_travel_constraint(tmp_path, capsys):
     assert not (tmp_path / 'k.partial.yaml').exists()
 
 
+@pytest.mark.slow
 def test_travel_margin_from_the_spread_on_fresh_roads(tmp_path, capsys):
     from scipy import stats
     from sim_plant.simulate import simulate_batch
-    from damper_control.tools.scenario import build_road, load_scenario_plant
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant
     free = ob.build_evaluator(ob.CurveProblem(road_grade='E', duration=6.0, discard_s=2.0))
     limit = 0.9 * free.evaluate_constants([500.0]).travel_rms[0]
     margin = ['--road-grade', 'E', '--max-travel-rms', str(limit), '--margin-roads', '5',
@@ -206,7 +210,7 @@ def test_travel_margin_from_the_spread_on_fresh_roads(tmp_path, capsys):
     # The spread, measured again through the reference path (simulate_batch + metrics) on
     # the roads the provenance names: each a run_scenario road of window + discard seconds.
     c = p2['travel_spread_c']
-    assert p2['travel_spread_roads'] == list(range(cli.MARGIN_SEED0 + 1, cli.MARGIN_SEED0 + 6))
+    assert p2['travel_spread_roads'] == list(range(MARGIN_SEED0 + 1, MARGIN_SEED0 + 6))
     tr = []
     for seed in p2['travel_spread_roads']:
         plant, scn = load_scenario_plant(Scenario(strategy='curve', road_grade='E',
@@ -314,13 +318,12 @@ def test_ctrl_c_leaves_no_half_file_and_saves_the_best_so_far(tmp_path, capsys, 
     assert sorted(os.listdir(tmp_path)) == ['qc.partial.history.csv', 'qc.partial.yaml']
 
 
-@pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_sigint_to_a_running_process(tmp_path, sig, expected):
-    # A real Ctrl-C: SIGINT to a running optimize_curve (default SIGINT handling restored,
-    # in case the test runner's parent ignores it); SIGTERM (what timeout, systemd and job
-    # schedulers send) saves the partial file the same way (issue 14).
-    out = tmp_path / 'qc.yaml'
-    argv = FAST + ['--iterations', '100000', '--out', str(out)]
+def _signal_a_run(argv, sig, ready_lines):
+    """Run optimize_curve in a process, signal it after ``ready_lines`` stderr lines.
+
+    ``-> (exit code, those lines, the rest of stderr)``; default SIGINT handling restored,
+    in case the test runner's parent ignores it.
+    """
     code = textwrap.dedent(f'''
         import signal, sys
         signal.signal(signal.SIGINT, signal.default_int_handler)
@@ -330,14 +333,25 @@ def test_sigint_to_a_running_process(tmp_path, sig, expected):
     proc = subprocess.Popen([sys.executable, '-c', code], stderr=subprocess.PIPE, text=True,
                             stdout=subprocess.DEVNULL)
     try:
-        line = proc.stderr.readline()
-        assert ' it ' in line, line  # the first progress line: the PSO is running
+        lines = [proc.stderr.readline() for _ in range(ready_lines)]
         proc.send_signal(sig)
         rest = proc.stderr.read()
         rc = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
+    return rc, lines, rest
+
+
+@pytest.mark.parametrize('sig, expected', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+@pytest.mark.slow
+def test_sigint_to_a_running_process(tmp_path, sig, expected):
+    # A real Ctrl-C: SIGINT to a running optimize_curve; SIGTERM (what timeout, systemd and
+    # job schedulers send) saves the partial file the same way (issue 14).
+    out = tmp_path / 'qc.yaml'
+    rc, (line,), rest = _signal_a_run(FAST + ['--iterations', '100000', '--out', str(out)],
+                                      sig, 1)
+    assert ' it ' in line, line  # the first progress line: the PSO is running
     assert rc == expected and 'Traceback' not in rest, rest
     assert 'interrupted' in rest and 'qc.partial.yaml' in rest
     assert not out.exists()
@@ -345,23 +359,37 @@ def test_sigint_to_a_running_process(tmp_path, sig, expected):
     curves.load_curve(str(tmp_path / 'qc.partial.yaml'))
 
 
-def test_schedules_map_to_pso_options():
-    parse = cli.build_parser().parse_args
-    base = ['--out', 'x.yaml', '--iterations', '40', '--particles', '7']
-    assert cli.pso_options(parse(base)) == dataclasses.replace(
-        pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
-    paper = cli.pso_options(parse(base + ['--schedule', 'paper']))
+def test_ctrl_c_with_cells_as_tasks_stops_the_workers_and_leaves_no_half_file(tmp_path):
+    out = tmp_path / 'set.yaml'
+    argv = FAST + ['--particles', '4', '--iterations', '100000', '--grades', 'C,E',
+                   '--speeds', '30', '--default-grade', 'E', '--workers', '2', '--quiet',
+                   '--out', str(out)]
+    rc, sent, rest = _signal_a_run(argv, signal.SIGINT, 2)
+    assert all('sent to processes:2' in line for line in sent), sent
+    # Exit at once: the running cells (minutes each) are not waited for.
+    assert rc == 130 and 'Traceback' not in rest, rest
+    assert '0 of 2 cells complete' in rest
+    assert os.listdir(tmp_path) == ['set.cells'] and os.listdir(tmp_path / 'set.cells') == []
+
+
+def test_schedules_map_to_pso_options(tmp_path):
+    def opts(schedule, polish=None):
+        return runner.pso_options(schedule, particles=7, iterations=40, polish=polish)
+    assert opts('ours') == dataclasses.replace(pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
+    paper = opts('paper')
     assert paper.polish == 0.0 and paper.restarts == 0
-    assert cli.pso_options(parse(base + ['--polish', '0'])).polish == 0.0
-    assert cli.pso_options(parse(base + ['--schedule', 'paper', '--polish', '0.3'])).polish == 0.3
+    assert opts('ours', polish=0.0).polish == 0.0
+    assert opts('paper', polish=0.3).polish == 0.3
     assert paper.inertia == pso.ExponentialInertia(0.9, 0.4, 25.0)
     assert (paper.n_particles, paper.max_iter, paper.c1, paper.c2) == (7, 40, 2.0, 2.0)
-    assert cli.pso_options(parse(base + ['--schedule', 'linear'])).inertia == \
-        pso.LinearInertia(0.9, 0.4, 40)
-    assert isinstance(cli.pso_options(parse(base + ['--schedule', 'constant'])).inertia,
-                      pso.ConstantInertia)
-    ours = cli.pso_options(parse(base + ['--schedule', 'ours']))
-    assert ours == dataclasses.replace(pso.IMPROVED_OPTIONS, n_particles=7, max_iter=40)
+    assert opts('linear').inertia == pso.LinearInertia(0.9, 0.4, 40)
+    assert isinstance(opts('constant').inertia, pso.ConstantInertia)
+    # The CLI's options reach the jobs unchanged.
+    args = cli.build_parser().parse_args(['--out', str(tmp_path / 'x.yaml'), '--iterations', '40',
+                                          '--particles', '7', '--schedule', 'paper',
+                                          '--polish', '0.3'])
+    plan = cli.validate(args, 'optimize_curve')
+    assert plan.jobs[0].options == opts('paper', polish=0.3)
 
 
 def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):
@@ -411,6 +439,7 @@ def test_speeds_bad_arguments_fail_before_any_work(tmp_path, capsys):
         assert not (tmp_path / 's.yaml').exists()
 
 
+@pytest.mark.slow
 def test_plant_config_optimizes_on_the_vehicle_configuration(tmp_path, capsys):
     # The cost of the curve written is the vehicle configuration's (the model comes from the
     # file), not the ideal damper's; the provenance names the configuration and overrides.

@@ -9,7 +9,8 @@ from damper_control.cli import run_scenario
 from damper_control.core import curves
 from damper_control.core import curve_set as cs_mod
 from damper_control.tools import drive
-from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
+from sim_plant.scenario import default_curve_path, Scenario
 
 
 @pytest.mark.parametrize('lag', [0.0, 0.01])
@@ -39,6 +40,7 @@ def _two_class_set(tmp_path):
     return path
 
 
+@pytest.mark.slow
 def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
     path = _two_class_set(tmp_path)
     route = tmp_path / 'r.yaml'
@@ -62,6 +64,7 @@ def test_the_schedule_follows_the_road_and_the_oracle_knows_it(tmp_path):
     assert set(otrace.grade[otrace.t > 14.0]) == {'E'}
 
 
+@pytest.mark.slow
 def test_run_scenario_runs_a_set_inproc_and_over_dds_to_the_same_messages(tmp_path):
     # No route: the speed is speed_kmh for both (the controller's parameter over DDS).
     path = _two_class_set(tmp_path)
