@@ -175,15 +175,18 @@ def steps(args, cset, rng):
 def bias(args, cset, rng):
     """Window estimate vs the true q in classes: ideal, vehicle config, +/-20 % payload."""
     mass = 'quarter_car.sprung_mass' if args.model == 'quarter_car' else None
-    cases = [('ideal', ())]
-    # The node's table (the nominal plant): a payload the estimator is not told of.
-    table = road_schedule.load_response_table(args.model)
+    # The node's table (the nominal plant): a payload the estimator is not told of; told,
+    # the estimator has the table of the plant as it is (road_response_file).
+    nominal = road_schedule.load_response_table(args.model)
+    cases = [('ideal', (), nominal)]
     if mass is not None:
         m0 = 400.0
-        cases += [('payload -20 %', ((mass, 0.8 * m0),)),
-                  ('payload +20 %', ((mass, 1.2 * m0),))]
+        for f in (0.8, 1.2):
+            over = ((mass, f * m0),)
+            cases += [(f'payload {100 * (f - 1):+.0f} %, not told', over, nominal),
+                      (f'payload {100 * (f - 1):+.0f} %, told', over, None)]
     print('estimate bias and scatter in classes (log4 Gq_hat / Gq), 4 s windows:')
-    for name, over in cases:
+    for name, over, table in cases:
         errs = []
         for i in range(args.seeds):
             q = 1.0 + (i % 4)  # B..E centres

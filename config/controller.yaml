@@ -40,6 +40,10 @@ controller_node:
     # Road-adaptive scheduling of a curve set (damper_control/core/road_estimate.py).
     curve_set_file: ''            # a curve-set file to schedule ('': the curve.* parameters)
     speed_kmh: 50.0               # km/h while /vehicle/twist has not arrived (0: no speed)
+    # The plant response the road estimate assumes ('': config/road_response/<model>.yaml,
+    # the nominal payload); a vehicle's own: python -m damper_control.tools.road_response
+    # --model quarter_car --set quarter_car.sprung_mass=480 --out road_response/mine.yaml
+    road_response_file: ''
     road_schedule:
       block_s: 0.25               # s, one block estimate of Gq per block
       window_s: 4.0               # s, sliding window (mean of its block estimates)

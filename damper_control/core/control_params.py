@@ -123,6 +123,9 @@ PARAMETERS = (
     ('curve_set_file', 'yaml', 'curve-set file scheduled by the online road estimate (mode '
      "curve, multipoint cells on one breakpoint set); '' for the curve.* parameters",
      {'read_only': True}),
+    ('road_response_file', 'yaml', "the road estimate's plant response (config/road_response "
+     "file, under config/ or absolute): one made for this vehicle's payload with python -m "
+     "damper_control.tools.road_response --set ...; '': the model's", {'read_only': True}),
     ('speed_kmh', 'yaml', 'vehicle speed used until /vehicle/twist arrives, km/h (0: no '
      'speed, the default curve)', {'read_only': True, 'lo': 0.0, 'hi': 300.0}),
     ('rt_mlockall', 'yaml', 'lock current and future memory pages at start',

@@ -18,6 +18,7 @@ computed, bit for bit, on the machine that wrote it.
 """
 
 import math
+import os
 
 import numpy as np
 import yaml
@@ -41,9 +42,15 @@ def response_file(model):
     return config_dir() / RESPONSE_DIR / f'{model}.yaml'
 
 
-def response_document(model, table):
-    """Return the YAML text of a response table (floats in their shortest exact form)."""
+def response_document(model, table, overrides=()):
+    """Return the YAML text of a response table (floats in their shortest exact form).
+
+    ``overrides``: the plant parameters it was made with beyond the model's (a payload),
+    ``((name, value), ...)``, recorded in the file.
+    """
     body = {'model': str(model), 'n_dampers': int(table.k_vd.shape[2])}
+    if overrides:
+        body['overrides'] = {str(k): float(v) for k, v in overrides}
     body.update({k: getattr(table, k).tolist() for k in _FIELDS})
     head = (f'# The response of {model} to the ISO 8608 road per unit Gq, as\n'
             '# core/road_estimate.response_table computes it: c N s/m, u m/s, k_defl\n'
@@ -53,9 +60,16 @@ def response_document(model, table):
                                  sort_keys=False, width=99)
 
 
-def write_response_table(path, model, table):
+def write_response_table(path, model, table, overrides=()):
     """Write a response table whole or not at all (:func:`response_document`)."""
-    atomic_write_text(path, response_document(model, table))
+    atomic_write_text(path, response_document(model, table, overrides))
+
+
+def response_path(name):
+    """Return the path of a response file: '' or None the model's, else under config/."""
+    if not name:
+        return None
+    return name if os.path.isabs(name) else config_dir() / name
 
 
 def load_response_table(model, path=None):
@@ -151,17 +165,26 @@ class GuardSchedule:
         self.speed_seen = False  # a measured speed arrived: the parameter is no longer used
 
     @classmethod
-    def from_file(cls, path, law, model, speed_kmh=0.0):
+    def from_file(cls, path, law, model, speed_kmh=0.0, response_file=''):
         """Load ``path`` (a curve-set file) for ``law`` on ``model``'s response table.
 
-        ValueError ``curve_set_file: <reason>`` (the file, the set, the model's files).
+        ``response_file``: a table made for this vehicle (a payload; under config/ or
+        absolute), '' for the model's. ValueError ``curve_set_file: <reason>`` (the file,
+        the set, the model's files) or ``road_response_file: <reason>``.
         """
         try:
             cset = load_curve_set(path)
             if law.mode != 'curve':  # before the model's files: the plainer reason first
                 raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
-            return cls(cset, law, load_response_table(model), model_sample_time(model),
-                       schedule_params(), float(speed_kmh) / 3.6, name=str(path))
+        except (ValueError, OSError) as exc:
+            raise ValueError(f'curve_set_file: {exc}') from None
+        try:
+            table = load_response_table(model, response_path(response_file))
+        except ValueError as exc:
+            raise ValueError(f'road_response_file: {exc}') from None
+        try:
+            return cls(cset, law, table, model_sample_time(model), schedule_params(),
+                       float(speed_kmh) / 3.6, name=str(path))
         except (ValueError, OSError) as exc:
             raise ValueError(f'curve_set_file: {exc}') from None
 

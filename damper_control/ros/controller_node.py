@@ -34,9 +34,10 @@ and the curve file): ``mode``, ``dampers``, ``model`` (its config/<model>.yaml d
 ``c_min``, ``c_max``), ``curve.*``, ``passive_c``, ``failsafe_c``, ``damper_map``,
 ``failsafe_current``, ``sh_add_alpha``, ``velocity_cutoff_hz``, the guard's limits and stages
 (``max_velocity`` ... ``latch_window``), ``curve_set_file``, ``speed_kmh`` (the speed until
-/vehicle/twist arrives), QoS (``qos``, ``qos_depth``, ``sensor_depth``,
-``wait_cmd_subscribers``), ``autostart``, ``failsafe_on_stop`` and real-time (``rt_priority``,
-``rt_mlockall``, ``rt_cpus``; a refusal is one log line and the ``realtime`` diagnostic).
+/vehicle/twist arrives), ``road_response_file`` (the plant response for a payload), QoS
+(``qos``, ``qos_depth``, ``sensor_depth``, ``wait_cmd_subscribers``), ``autostart``,
+``failsafe_on_stop`` and real-time (``rt_priority``, ``rt_mlockall``, ``rt_cpus``; a refusal
+is one log line and the ``realtime`` diagnostic).
 A bad value at start gives one line naming it and exit code 2 (:mod:`~damper_control.ros.
 node_main`). Run-time changes are validated in the set-parameters callback (the whole new
 set, arrays as ``array.array`` or lists) and applied between two samples; an invalid change
@@ -223,9 +224,9 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
         try:
             law, config = validate(values, self._damper_limits)
             valve = build_valve(values)
-            road = GuardSchedule.from_file(values['curve_set_file'], law, values['model'],
-                                           values['speed_kmh']) \
-                if values['curve_set_file'] else None
+            road = GuardSchedule.from_file(
+                values['curve_set_file'], law, values['model'], values['speed_kmh'],
+                values['road_response_file']) if values['curve_set_file'] else None
         except (ValueError, TypeError, OSError) as exc:
             self.config_error = str(exc)
             if not self._autostarting:  # else main() prints it: one line

@@ -133,3 +133,15 @@ def test_a_polynomial_set_is_refused(tmp_path):
     assert not load_curve_set(str(path)).coefficient_blend
     with pytest.raises(ValueError, match='curve_set_file: .*multipoint'):
         rs.GuardSchedule.from_file(path, _law(), 'quarter_car')
+
+
+def test_a_vehicle_response_file_replaces_the_models(tmp_path):
+    path, _ = _set_file(tmp_path)
+    mine = _random_table(np.random.default_rng(2), m=1)
+    table_file = tmp_path / 'mine.yaml'
+    rs.write_response_table(table_file, 'quarter_car', mine, (('quarter_car.sprung_mass', 480.0),))
+    sched = rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0, str(table_file))
+    assert sched.scheduler.estimator.table.k_vd.tobytes() == mine.k_vd.tobytes()
+    with pytest.raises(ValueError, match='road_response_file: .*no_such.yaml'):
+        rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0,
+                                   str(tmp_path / 'no_such.yaml'))
