@@ -220,7 +220,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     args.set = args.set or str(config_path('curves', f'{args.model}_set.yaml'))
     cset = load_curve_set(args.set)
-    params = drive.schedule_params()
+    params = road_schedule.schedule_params()
     print(f'{args.model}, {args.set}, {args.seeds} seeds x {args.duration} s, schedule '
           f'{dataclasses.asdict(params)}; load {os.getloadavg()[0]:.1f}')
     rng = np.random.default_rng(SEED0)

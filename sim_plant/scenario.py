@@ -28,7 +28,6 @@ from damper_control.core import curves, laws
 from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
 from damper_control.core.paths import config_path
-from damper_control.core.road_schedule import schedule_params  # noqa: F401 (re-exported)
 from sim_plant import road as roads
 from sim_plant.models import load_plant, MODELS, read_plant_params
 

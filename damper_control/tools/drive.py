@@ -18,11 +18,11 @@ from scipy.signal import lfilter
 from damper_control.bag.topics import stamp_ns
 from damper_control.core import laws
 from damper_control.core import road_estimate as re
-from damper_control.core.road_schedule import prefer_shipped
+from damper_control.core.road_schedule import prefer_shipped, schedule_params
 from damper_control.tools.inproc import InprocRun
 from sim_plant.road import build_road
 from sim_plant.scenario import (load_scenario_plant, load_schedule, schedule_description,
-                                schedule_params, sensor_noise, vehicle_speed)
+                                sensor_noise, vehicle_speed)
 from sim_plant.simulate import lag_alpha, PlantStepper, SimResult
 
 

@@ -17,7 +17,7 @@ import argparse
 import sys
 
 from damper_control.core import road_estimate, road_schedule
-from sim_plant.models import load_plant, MODELS, read_plant_params, model_config_path
+from sim_plant.models import load_plant, model_config_path, MODELS, read_plant_params
 from sim_plant.scenario import parse_overrides, ScenarioError
 
 # The masses a payload changes, and how far from the model's they may be (a ratio).
