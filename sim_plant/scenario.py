@@ -160,6 +160,11 @@ class Scenario:
         None, 'plant parameter file in place of config/<model>.yaml, e.g. '
         'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper map '
         'the plant takes damper_current (A)', unset='', path=True, provenance_if_set=True)
+    # None (in the provenance only when set): plant values must lie within core/physical.py's
+    # plausible ranges; True: outside them they are run, each with a warning.
+    allow_implausible: Optional[bool] = _run_field(
+        None, 'accept plant values outside what vehicles have (docs/models.md; impossible '
+        'ones are always refused)', unset=False, provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -487,6 +492,7 @@ def load_schedule(scn, plant):
     """Return the scenario's curve set, checked against the plant's damper range."""
     path = scn.curve or default_curve_path(scn.model)
     cset = check_schedulable(load_curve_set(path), str(path))
+    curves.check_model(cset.provenance, scn.model, scn.curve)
     if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')

@@ -13,8 +13,9 @@ import sys
 import time
 
 from damper_control.cli import errors
+from damper_control.cli.places import check_apart
 from damper_control.cli.run_scenario import (check_out, model_of, parse_overrides,
-                                             ProgressLine, run)
+                                             ProgressLine, run, scenario_inputs)
 from damper_control.tools import analysis
 from sim_plant.models import MODELS
 from sim_plant.scenario import load_scenario_plant, Scenario, ScenarioError, strategy_law
@@ -35,6 +36,8 @@ def build_parser():
                    'config/quarter_car_vehicle.yaml (a real damper and sensors)')
     p.add_argument('--set', action='append', default=[], metavar='SECTION.NAME=VALUE',
                    help='override a plant parameter (repeatable)')
+    p.add_argument('--allow-implausible', action='store_true',
+                   help='run plant values outside what vehicles have (warned)')
     p.add_argument('--out', help='directory for the bags (default runs/demo, or '
                    'runs/demo_<model> for another model)')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
@@ -59,7 +62,8 @@ def prepare(args):
     runs = [(strategy, Scenario(model=args.model, strategy=strategy, road_grade=args.road_grade,
                                 speed_kmh=args.speed_kmh, duration=args.duration,
                                 seed=args.seed, plant_config=args.plant_config,
-                                plant_overrides=parse_overrides(args.set)))
+                                plant_overrides=parse_overrides(args.set),
+                                allow_implausible=args.allow_implausible or None))
             for strategy in STRATEGIES]
     if not args.out or not os.path.isdir(args.out):
         check_out(args.out, overwrite=False, parents=True)
@@ -69,6 +73,7 @@ def prepare(args):
     notes = []
     for strategy, scn in runs:
         plant, filled = load_scenario_plant(scn)
+        check_apart([('--out', args.out)], scenario_inputs(filled))
         desc = strategy_law(filled, plant)[2]
         if desc.get('curve_placeholder'):
             notes.append(f'curve: {desc["curve_file"]} is a PLACEHOLDER, not optimized')

@@ -313,8 +313,11 @@ class GuardConfig:
         return cls(**kw)
 
 
-def build_valve(values):
+def build_valve(values, limits=None):
     """Return the valve command of ``damper_map`` / ``failsafe_current`` (None without a map).
+
+    ``limits``: the model's damper ``(c_min, c_max)``; a map that is not that damper's
+    (:func:`damper_control.core.damper_map.check_reach`: another model's) is refused.
 
     ``damper_map``: a map file (:func:`damper_control.core.damper_map.load_map`), under
     config/ (e.g. ``dampers/quarter_car_cdc.yaml``) or absolute; '' or None: no map.
@@ -332,6 +335,8 @@ def build_valve(values):
     file = path if os.path.isabs(path) else os.path.join(config_dir(), path)
     try:
         mp = damper_map.load_map(file)
+        if limits is not None:
+            damper_map.check_reach(mp, *limits, file)
     except (OSError, ValueError) as exc:
         raise ValueError(f'damper_map: {exc}') from None
     return damper_map.ValveCommand(mp, fc)
@@ -367,3 +372,29 @@ def warm_up(values, v, zs, zsa, zu, out):
     for mode in MODES:
         law = build_law(dict(values, mode=mode))
         laws.commands(law.code, law.params, v, zs, zsa, zu, law.c_min, law.c_max, out)
+
+
+# What a scheduled curve set decides: a change of these would be accepted and ignored.
+SET_HOLDS = ('mode', 'dampers', 'curve.form', 'curve.velocities', 'curve.coefficients',
+             'curve.compression', 'curve.rebound')
+
+
+def held_by_set(values, params):
+    """Return why a change is refused while ``curve_set_file`` schedules ('' if it is not).
+
+    ``values``: the node's parameters (name -> value); ``params``: the requested changes
+    (objects with ``name`` and ``value``). A curve set decides the curve (and needs mode
+    curve on the set's dampers): a change of a curve.* parameter, the mode or the dampers
+    would answer success and change nothing.
+    """
+    path = values.get('curve_set_file')
+    for p in params if path else ():
+        old = values.get(p.name)
+        new = p.value
+        if p.name in SET_HOLDS and not (
+                isinstance(old, str) and old == new or
+                not isinstance(old, str) and list(old or ()) == list(new or ())):
+            return (f'{p.name}: the curve set {path} (curve_set_file) schedules the curve; '
+                    'a change here would do nothing. Change the set file and configure '
+                    "again, or start with curve_set_file:=''")
+    return ''

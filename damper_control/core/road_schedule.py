@@ -23,7 +23,7 @@ import os
 import numpy as np
 import yaml
 
-from damper_control.core import control_params, road_estimate
+from damper_control.core import control_params, curves, road_estimate
 from damper_control.core.curve_set import check_schedulable, load_curve_set
 from damper_control.core.curves import CurveError, read_node_params
 from damper_control.core.fileio import atomic_write_text
@@ -174,6 +174,7 @@ class GuardSchedule:
         """
         try:
             cset = load_curve_set(path)
+            curves.check_model(cset.provenance, model, path)  # not another model's set
             if law.mode != 'curve':  # before the model's files: the plainer reason first
                 raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
         except (ValueError, OSError) as exc:

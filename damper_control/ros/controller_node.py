@@ -26,7 +26,11 @@ that also clears a latch). ``autostart`` (default true) configures and activates
 false waits for a lifecycle manager. On SIGINT/SIGTERM the node deactivates first when
 ``failsafe_on_stop`` (run_scenario and the launch file set it false, so that a recorded run
 ends as the inproc one does). No command leaves before activate; an exception in a sample
-callback is counted (``fault.internal_error``) and answered with ``failsafe_c``.
+callback is counted (``fault.internal_error``) and answered with ``failsafe_c``. A transition
+request that is not valid from the current state (or an unknown id) is answered ``success:
+false``; the node stays in its state, logs it and counts it in /diagnostics
+(``lifecycle_refused``, ``lifecycle_last_refused``), as rclcpp nodes do
+(:mod:`~damper_control.ros.lifecycle_guard`; rclpy itself would raise, ros2/rclpy#1209).
 
 Parameters (:data:`~damper_control.core.control_params.PARAMETERS`: default, description,
 range, read-only; ``ros2 param describe`` shows them; defaults from config/controller.yaml
@@ -41,9 +45,10 @@ is one log line and the ``realtime`` diagnostic).
 A bad value at start gives one line naming it and exit code 2 (:mod:`~damper_control.ros.
 node_main`). Run-time changes are validated in the set-parameters callback (the whole new
 set, arrays as ``array.array`` or lists) and applied between two samples; an invalid change
-is refused with its reason. A curve change that alters lengths or the form must come in one
-``set_parameters_atomically`` call; a change of ``dampers`` or ``velocity_cutoff_hz`` builds
-a new guard.
+is refused with its reason, and so is a change that a scheduled curve set would ignore
+(:func:`~damper_control.core.control_params.held_by_set`). A curve change that alters
+lengths or the form must come in one ``set_parameters_atomically`` call; a change of
+``dampers`` or ``velocity_cutoff_hz`` builds a new guard.
 
 Service ``~/reset_failsafe`` (std_srvs/Trigger) clears the latched dampers (they recover
 through the hysteresis). /diagnostics (1 Hz, and at once after a stage change): the node's
@@ -62,11 +67,12 @@ from rclpy.parameter import Parameter
 
 from damper_control.bag.guard_input import GuardInput, readable_stamp
 from damper_control.core import control_params, controller_status, curves, guard as core_guard
-from damper_control.core.control_params import build_valve, damper_limits, PARAMETERS, validate
+from damper_control.core.control_params import (build_valve, damper_limits, held_by_set,
+                                                PARAMETERS, validate)
 from damper_control.core.guard import SampleGuard
 from damper_control.core.paths import config_path
 from damper_control.core.road_schedule import GuardSchedule
-from damper_control.ros import msgs as ros_msgs, node_main, realtime
+from damper_control.ros import lifecycle_guard, msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import declare_checked, descriptor
 from damper_control.ros.watchdog import MIN_TICK_NS, spin, WatchdogMixin
 
@@ -93,8 +99,13 @@ def default_curve_file():
 class ControllerNode(WatchdogMixin, LifecycleNode):
     """The controller; ``executor_name`` is only reported in the diagnostics."""
 
+    _check_undeclared_parameters = node_main.check_undeclared  # names them
+
     def __init__(self, executor_name='single', **kwargs):
         super().__init__(NODE_NAME, **kwargs)
+        # A transition not valid from the current state: success=false, no crash.
+        self._refused = (0, '')  # lifecycle requests refused: the count, the last reason
+        lifecycle_guard.install(self, self._refuse_transition)
         self._executor_name = executor_name
         self.state_label = 'unconfigured'
         self.config_error = ''
@@ -180,6 +191,10 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
     def _on_set(self, params):
         from rcl_interfaces.msg import SetParametersResult
         values = self._values()
+        held = held_by_set(values, params)
+        if held:
+            self.get_logger().warn(f'rejected parameter change: {held}')
+            return SetParametersResult(successful=False, reason=held)
         for p in params:
             if p.type_ == Parameter.Type.NOT_SET:
                 return SetParametersResult(successful=False,
@@ -218,12 +233,17 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                                    f'{list(law.dampers)}')
 
     # -- lifecycle
+    def _refuse_transition(self, why):
+        self._refused = (self._refused[0] + 1, why)
+        # In the 1 Hz diagnostics, not at once: a flood of requests is no flood of reports.
+        self.get_logger().warn(f'lifecycle request refused: {why}')
+
     def on_configure(self, state):
         """Load and validate everything, build the guard and the command publisher."""
         values = self._values()
         try:
             law, config = validate(values, self._damper_limits)
-            valve = build_valve(values)
+            valve = build_valve(values, self._damper_limits)
             road = GuardSchedule.from_file(
                 values['curve_set_file'], law, values['model'], values['speed_kmh'],
                 values['road_response_file']) if values['curve_set_file'] else None
@@ -469,7 +489,9 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
     def status(self, latency_window=_LAT_SIZE):
         """Diagnostic key/values (str -> str); latencies over the last ``latency_window``."""
         out = {'lifecycle_state': self.state_label, 'executor': self._executor_name,
-               'realtime': realtime.summary(self.realtime)}
+               'realtime': realtime.summary(self.realtime),
+               'lifecycle_refused': str(self._refused[0]),
+               'lifecycle_last_refused': self._refused[1]}
         if self._guard is not None:
             out.update(controller_status.status_values(
                 self._guard, self._road, self._placeholder_id, self._timeout_late_ns,
