@@ -102,6 +102,7 @@ class CurveSet:
     # they blend coefficient by coefficient (None otherwise).
     _flat: tuple = field(init=False, repr=False, compare=False)
     _coefficients: Optional[np.ndarray] = field(init=False, repr=False, compare=False)
+    _coords: np.ndarray = field(init=False, repr=False, compare=False)  # grades' class index
 
     def __post_init__(self):
         grades = _grades(list(self.grades))
