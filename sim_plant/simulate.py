@@ -46,10 +46,26 @@ class Discretization:
     c_ref: np.ndarray
 
 
+def hold_integrals(a, b, dt):
+    """Exact step of ``x' = a x + b u`` over dt: ``-> (Phi (n, n), G_zoh, G_foh (n, k))``.
+
+    ``x_{k+1} = Phi x_k + G_zoh u_k + G_foh (u_{k+1} - u_k)`` for u piecewise linear
+    between samples (first-order hold); with u held (zero-order hold) the last term drops.
+    """
+    n, k = b.shape
+    # expm of [[A dt, B dt, 0], [0, 0, I], [0, 0, 0]] gives the ZOH and FOH integrals.
+    big = np.zeros((n + 2 * k, n + 2 * k))
+    big[:n, :n] = a * dt
+    big[:n, n:n + k] = b * dt
+    big[n:n + k, n + k:] = np.eye(k)
+    e = expm(big)
+    return e[:n, :n], e[:n, n:n + k], e[:n, n + k:]
+
+
 def discretize(plant, dt, c_ref):
     """Exact step matrices for reference dampings ``c_ref (P, m) -> Discretization``."""
     c_ref = np.atleast_2d(np.asarray(c_ref, dtype=np.float64))
-    n, m, r = plant.n_states, plant.n_dampers, plant.n_road
+    r = plant.n_road
     P = c_ref.shape[0]
     out = {k: [] for k in ('Phi', 'G0', 'G1', 'Gf')}
     cache = {}
@@ -57,16 +73,8 @@ def discretize(plant, dt, c_ref):
         key = c_ref[p].tobytes()
         if key not in cache:
             a_ref = plant.closed_loop_A(c_ref[p])
-            b = np.hstack((plant.B_road, plant.B_force))
-            k = r + m
-            # expm of [[A dt, B dt, 0], [0, 0, I], [0, 0, 0]] gives the ZOH and FOH integrals.
-            big = np.zeros((n + 2 * k, n + 2 * k))
-            big[:n, :n] = a_ref * dt
-            big[:n, n:n + k] = b * dt
-            big[n:n + k, n + k:] = np.eye(k)
-            e = expm(big)
-            ga, gb = e[:n, n:n + k], e[:n, n + k:]
-            cache[key] = (e[:n, :n], ga[:, :r], gb[:, :r], ga[:, r:])
+            phi, ga, gb = hold_integrals(a_ref, np.hstack((plant.B_road, plant.B_force)), dt)
+            cache[key] = (phi, ga[:, :r], gb[:, :r], ga[:, r:])
         for name, val in zip(('Phi', 'G0', 'G1', 'Gf'), cache[key]):
             out[name].append(val)
     return Discretization(

@@ -145,6 +145,35 @@ def weighting_response(kind, f):
     return np.abs(h)
 
 
+def weighting_ss(kind):
+    """Analog ISO 2631-1 weighting as a state-space system, the factors in cascade.
+
+    Returns ``(A (k, k), B (k,), C (k,), D)`` with ``x' = A x + B a``, ``a_w = C x + D a``
+    (k = 2 per factor: 8 for Wk); the frequency response is :func:`weighting_response`.
+    Each factor is realised on its own (controllable canonical form), so the realisation is
+    as well conditioned as the factors.
+    """
+    blocks = []
+    for b, a, _ in _analog_factors(kind):
+        a1, a0 = a[1], a[2]
+        b2, b1, b0 = b
+        # (b2 s^2 + b1 s + b0) / (s^2 + a1 s + a0) = b2 + ((b1 - b2 a1) s + b0 - b2 a0) / (..)
+        blocks.append((np.array([[0.0, 1.0], [-a0, -a1]]), np.array([0.0, 1.0]),
+                       np.array([b0 - b2 * a0, b1 - b2 * a1]), b2))
+    k = 2 * len(blocks)
+    A, B, C, D = np.zeros((k, k)), np.zeros(k), np.zeros(k), 1.0
+    for i, (ai, bi, ci, di) in enumerate(blocks):
+        sl = slice(2 * i, 2 * i + 2)
+        # The block's input is the previous blocks' output C x + D a.
+        A[sl, sl] = ai
+        A[sl, :2 * i] = np.outer(bi, C[:2 * i])
+        B[sl] = bi * D
+        C = C * di
+        C[sl] = ci
+        D = D * di
+    return A, B, C, D
+
+
 def _bilinear_biquad(b, a, fs, f_prewarp):
     """Map ``b(s)/a(s)`` (degree <= 2) to one sos row, pre-warped at ``f_prewarp`` Hz."""
     f_p = min(f_prewarp, _PREWARP_CAP * fs)
