@@ -570,3 +570,18 @@ def _section(params, name, path):
         return {k: float(v) for k, v in sec.items()}
     except (TypeError, ValueError) as exc:
         raise ValueError(f'{path}: {name}: {exc}') from None
+
+
+def invariant_frequencies(plant):
+    """Invariant points of the quarter car (Hedrick & Butsuen), Hz: ``-> {name: f}``.
+
+    With an undamped tyre no damper law changes the body acceleration at the wheel-hop
+    frequency ``sqrt(k_t / m_u)`` nor the travel at ``sqrt(k_t / (m_s + m_u))``. Empty for
+    another model (the truck's cabin has no such pair).
+    """
+    if plant.name != 'quarter_car':
+        return {}
+    ms, mu = -1.0 / plant.B_force[1, 0], 1.0 / plant.B_force[3, 0]
+    kt = float(plant.D_tyre[0])
+    return {'body accel. invariant': math.sqrt(kt / mu) / (2 * math.pi),
+            'travel invariant': math.sqrt(kt / (ms + mu)) / (2 * math.pi)}

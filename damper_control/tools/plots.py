@@ -69,20 +69,47 @@ def accel_and_jerk(runs):
     return fig
 
 
-def weighted_psd(runs):
-    """Welch PSD of the Wk-weighted heave acceleration, runs overlaid (Fig. 11), log-log."""
+# ISO 2631-1's band for health and comfort (Hz): the PSD figure is drawn over it.
+ISO_BAND = (0.5, 80.0)
+
+
+def weighted_psd(runs, marks=None, band=ISO_BAND):
+    """Welch PSD of the Wk-weighted heave acceleration, runs overlaid (Fig. 11), log-log.
+
+    Drawn over ``band`` (Hz; ISO 2631-1's 0.5-80 Hz), with the Wk weighting's magnitude on a
+    second axis and ``marks`` ``{label: f (Hz)}`` (e.g. the invariant frequencies) as
+    vertical lines.
+    """
     fig = _pyplot()(figsize=(8, 5))
     ax = fig.subplots()
+    lo = np.inf
+    hi = 0.0
     for label, s in runs:
         t = np.asarray(s['accel_t'])
         fs = _fs(t)
         f, p = metrics.welch_psd(metrics.weight(np.asarray(s['accel_linear'])[:, 2], fs), fs)
-        keep = f > 0
+        keep = (f >= band[0]) & (f <= band[1]) & (p > 0)
         ax.loglog(f[keep], p[keep], label=label, linewidth=0.9)
+        if keep.any():
+            lo, hi = min(lo, float(p[keep].min())), max(hi, float(p[keep].max()))
+    if hi > 0:
+        # At most six decades below the peak: the band's floor, not the filter's numerics.
+        ax.set_ylim(max(lo, hi * 1e-6) / 2, hi * 2)
+    ax.set_xlim(*band)
+    for name, f in (marks or {}).items():
+        ax.axvline(f, color='grey', linestyle=':', linewidth=0.9)
+        ax.annotate(name, (f, 1.0), xycoords=('data', 'axes fraction'), rotation=90,
+                    va='top', ha='right', fontsize='x-small', color='grey')
+    wk = ax.twinx()
+    fw = np.geomspace(band[0], band[1], 200)
+    wk.loglog(fw, metrics.weighting_response('Wk', fw), color='black', linestyle='--',
+              linewidth=0.8, label='Wk')
+    wk.set_ylabel('|Wk|')
+    wk.legend(loc='lower left', fontsize='small')
     ax.set_xlabel('frequency (Hz)')
     ax.set_ylabel('Wk-weighted PSD ((m/s$^2$)$^2$/Hz)')
     ax.legend(fontsize='small')
-    ax.set_title('Weighted PSD of the body acceleration')
+    ax.set_title('Weighted PSD of the body acceleration (ISO 2631-1 band)')
     return fig
 
 

@@ -21,6 +21,7 @@ from damper_control.core.paths import config_path
 from damper_control.tools import analysis
 from damper_control.core import curves
 from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
+from sim_plant.models import invariant_frequencies, load_plant
 
 # (paper's name, run_scenario strategy, the analysis' group label prefix)
 STRATEGIES = (('c_min', 'passive_min', 'c_min'), ('c_max', 'passive_max', 'c_max'),
@@ -197,7 +198,8 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
         with_label = [(lbl, p) for lbl, p in named if lbl in ('c_min', 'c_max', 'curve')]
         runs = [(lbl, read_series(p)) for lbl, p in with_label]
         figs[f'{model}_accel_jerk'] = plots.accel_and_jerk(runs)
-        figs[f'{model}_weighted_psd'] = plots.weighted_psd(runs)
+        figs[f'{model}_weighted_psd'] = plots.weighted_psd(
+            runs, marks=invariant_frequencies(load_plant(model)[0]))
         figs[f'{model}_histograms'] = plots.histograms(runs)
         figs[f'{model}_command_vs_velocity'] = plots.command_vs_velocity(
             'curve', dict(runs)['curve'], curves.load_curve(default_curve_path(model))[0])

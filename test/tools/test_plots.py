@@ -13,6 +13,7 @@ import pytest
 from damper_control import bag
 from damper_control.bag.run_bag import write_run_bag
 from damper_control.cli import analyze_bag
+from damper_control.core import metrics
 from damper_control.tools.scenario import default_curve_path, run_inproc, Scenario
 
 mpl = pytest.importorskip('matplotlib')
@@ -74,6 +75,21 @@ def test_weighted_psd_peaks_where_the_signal_does(tmp_path):
     assert line.get_xdata()[np.argmax(line.get_ydata())] == pytest.approx(6.0, abs=0.25)
     assert fig.axes[0].get_xscale() == 'log'
     assert _shows(png, fig, fig.axes[0], 'C0')
+
+
+def test_weighted_psd_spans_the_iso_band_with_wk_and_marks():
+    t = np.arange(20000) / 1000.0
+    s = {'accel_t': t, 'accel_linear': np.column_stack(
+        [np.zeros_like(t), np.zeros_like(t), np.random.default_rng(1).normal(size=t.size)])}
+    fig = plots.weighted_psd([('noise', s)], marks={'wheel hop': 11.25})
+    x = fig.axes[0].lines[0].get_xdata()
+    assert x.min() >= 0.5 and x.max() <= 80.0
+    assert fig.axes[0].get_xlim() == pytest.approx((0.5, 80.0))
+    lo, hi = fig.axes[0].get_ylim()
+    assert hi / lo < 1e8                        # decades of signal, not of filter numerics
+    assert [ln.get_xdata()[0] for ln in fig.axes[0].lines[1:]] == [11.25]
+    wk = fig.axes[1].lines[0]
+    assert np.allclose(wk.get_ydata(), metrics.weighting_response('Wk', wk.get_xdata()))
 
 
 def test_transmissibility_of_a_sweep_has_the_body_resonance(tmp_path, capsys):
