@@ -14,7 +14,7 @@ export RMW_IMPLEMENTATION := rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
-.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper
+.PHONY: demo demo-truck test lint bench soak soak-short fuzz clean venv paper limit
 
 venv: $(STAMP)
 
@@ -62,6 +62,10 @@ bench: $(STAMP)
 # The paper's strategies on both models, 11 roads each: runs/paper/report.md (~10 min).
 paper: $(STAMP)
 	$(PY) -m damper_control.cli.paper --out runs/paper
+
+# The limit: conflict diagram, causal bound, share of the gap, sequence limit (runs/limit).
+limit: $(STAMP)
+	$(PY) -m damper_control.cli.damper_limit --out runs/limit
 
 # Two runs under load (plain, then the controller's real-time options), sender SCHED_FIFO.
 soak: $(STAMP)

@@ -48,6 +48,7 @@ setup(
             'analyze_bag = damper_control.cli.errors:analyze_bag_main',
             'damper_demo = damper_control.cli.errors:damper_demo_main',
             'optimize_curve = damper_control.cli.errors:optimize_curve_main',
+            'damper_limit = damper_control.cli.errors:damper_limit_main',
             'controller_node = damper_control.ros.controller_node:main',
             'plant_node = damper_control.ros.plant_node:main',
             'recorder_node = damper_control.ros.recorder_node:main',

@@ -149,7 +149,8 @@ def run_tool(prog, body, argv=None, *, usage=(), known=(), stream=None):
 TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'optimize_curve': 'damper_control.cli.optimize_curve',
          'damper_demo': 'damper_control.cli.demo',
-         'analyze_bag': 'damper_control.cli.analyze_bag'}
+         'analyze_bag': 'damper_control.cli.analyze_bag',
+         'damper_limit': 'damper_control.cli.damper_limit'}
 
 
 def launch(prog):
@@ -180,3 +181,8 @@ def damper_demo_main():
 def analyze_bag_main():
     """Console script ``analyze_bag``."""
     return launch('analyze_bag')
+
+
+def damper_limit_main():
+    """Console script ``damper_limit``."""
+    return launch('damper_limit')

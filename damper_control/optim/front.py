@@ -1,0 +1,288 @@
+"""The conflict diagram: comfort against travel and tyre load, each law against the bound.
+
+Savaresi et al. ("Semi-Active Suspension Control Design for Vehicles") judge a law by where
+it sits on the plane of comfort against road holding and working space. :func:`diagram`
+draws that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
+c_max), each law's line over its own tuning (skyhook, groundhook and ADD with the "on"
+damping c_on swept from c_min to c_max, SH-ADD over its frequency selector alpha), the
+shipped curve and the clipped-optimal LQ law as points, every point simulated by the
+ordinary kernel on ``n_seeds`` fresh roads (mean and 95 % t-interval), and the causal
+bound of :mod:`damper_control.optim.limit` as a line (a_w against the travel limit, the
+tyre-load limit free) and at each law's own (T, L).
+
+:func:`gap_table` gives each law's share of the gap from the best passive damper at the
+law's travel RMS to the bound at its (T, L), with a paired 95 % interval over the same
+roads (each road's passive line is interpolated at that road's travel of the law).
+"""
+
+from dataclasses import dataclass, replace
+import math
+
+import numpy as np
+from scipy import stats
+
+from damper_control.core import laws, metrics
+from damper_control.optim import limit
+from damper_control.tools import scenario
+from sim_plant import road as roads, simulate
+
+
+class FrontError(ValueError):
+    """A diagram that cannot be drawn as asked (a sweep of one point, a short road)."""
+
+
+@dataclass(frozen=True)
+class Point:
+    """One law setting over the roads: per-road figures (n_seeds,) and their summary.
+
+    ``a_w`` (m/s^2), ``travel`` (m), ``tyre`` (N) per road; ``line`` the law's name,
+    ``setting`` its tuning (e.g. ``c_on=1250``).
+    """
+
+    line: str
+    setting: str
+    a_w: np.ndarray
+    travel: np.ndarray
+    tyre: np.ndarray
+
+    def mean_ci(self, which):
+        """Mean and 95 % t half-width over the roads of 'a_w', 'travel' or 'tyre'."""
+        return mean_ci(getattr(self, which))
+
+
+def mean_ci(x):
+    """Mean and the 95 % Student-t half-width of a sample ``(n,) -> (mean, half)``."""
+    x = np.asarray(x, dtype=np.float64)
+    if x.size < 2:
+        return float(x.mean()), math.nan
+    return float(x.mean()), float(stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1)
+                                  / math.sqrt(x.size))
+
+
+@dataclass(frozen=True)
+class Setup:
+    """The operating point: class, speed (km/h), road duration and discard (s), seeds."""
+
+    grade: str = 'D'
+    speed_kmh: float = 50.0
+    duration: float = 60.0
+    discard_s: float = 3.0
+    n_seeds: int = 8
+    seed0: int = 1000
+    n_sweep: int = 6
+
+    def __post_init__(self):
+        roads.gq(self.grade)
+        if not (self.speed_kmh > 0 and self.duration > 0 and self.discard_s >= 0):
+            raise FrontError('speed, duration must be > 0 and discard_s >= 0')
+        if self.duration <= self.discard_s + 1.0:
+            raise FrontError(f'road of {self.duration:g} s too short for the discard of '
+                             f'{self.discard_s:g} s (keep at least 1 s)')
+        if int(self.n_sweep) != self.n_sweep or self.n_sweep < 2:
+            raise FrontError(f'sweep of {self.n_sweep!r} points: a line needs at least 2')
+        if int(self.n_seeds) != self.n_seeds or self.n_seeds < 2:
+            raise FrontError(f'{self.n_seeds!r} roads: an interval needs at least 2')
+
+
+def _figures(res, dt, discard_s):
+    k = int(round(discard_s / dt))
+    a_w = metrics.weighted_rms(res.sprung_accel, 1 / dt, discard_s=discard_s)
+    travel = np.sqrt(np.mean(res.deflection[:, k:, 0] ** 2, axis=1))
+    tyre = np.sqrt(np.mean(res.tyre_load[:, k:, 0] ** 2, axis=1))
+    return a_w, travel, tyre
+
+
+def _law(plant, name):
+    law, params, _ = scenario.strategy_law(scenario.Scenario(strategy=name), plant)
+    return law, params
+
+
+def lines(plant, dt, setup, extra=None):
+    """Simulate every line of the diagram: ``-> {line: [Point]}``.
+
+    ``extra`` maps a point's name to ``(law, params (n_p,))`` run as single points (e.g.
+    the clipped LQ law, another curve).
+    """
+    if plant.name != 'quarter_car':
+        raise FrontError('the conflict diagram is for the quarter car (the bound is)')
+    n = setup.n_sweep
+    c_grid = np.linspace(plant.c_min, plant.c_max, n)
+    alpha_grid = 2 * math.pi * np.geomspace(0.5, 4.0, n)
+    specs = [('passive', laws.PASSIVE, c_grid[:, None], None, [f'c={c:.0f}' for c in c_grid]),
+             ('SH-ADD', laws.SH_ADD, alpha_grid[:, None], None,
+              [f'alpha={a:.2f}' for a in alpha_grid])]
+    for line, code in (('skyhook', laws.SKYHOOK), ('groundhook', laws.GROUNDHOOK),
+                       ('ADD', laws.ADD)):
+        for c_on in c_grid[1:]:
+            specs.append((line, code, np.zeros((1, 1)), c_on, [f'c_on={c_on:.0f}']))
+    law, params = _law(plant, 'curve')
+    specs.append(('curve (shipped)', law, params[None, :], None, ['config']))
+    for name, (code, p) in (extra or {}).items():
+        specs.append((name, code, np.atleast_2d(p), None, ['point']))
+    acc = {}
+    speed = setup.speed_kmh / 3.6
+    for s in range(setup.n_seeds):
+        road = roads.white_noise_road(setup.grade, speed, setup.duration, dt,
+                                      np.random.default_rng(setup.seed0 + s))
+        for i, (line, code, params, c_on, labels) in enumerate(specs):
+            pl = plant if c_on is None else replace(plant, c_max=float(c_on))
+            res = simulate.simulate_batch(pl, dt, road, code, params)
+            for j, figs in enumerate(zip(*_figures(res, dt, setup.discard_s))):
+                acc.setdefault((i, j), []).append(figs)
+    out = {}
+    for (i, j), rows in sorted(acc.items()):
+        line, labels = specs[i][0], specs[i][4]
+        v = np.array(rows)
+        out.setdefault(line, []).append(Point(line, labels[j], v[:, 0], v[:, 1], v[:, 2]))
+    return out
+
+
+def bound_line(aug, travel, tyre_free=1e6):
+    """Return the causal bound against the travel limit (tyre free): ``(k,) -> (k,)`` a_w."""
+    return np.array([limit.constrained_bound(aug, float(t), tyre_free).a_w for t in travel])
+
+
+def best_passive(passive, travel):
+    """Return the a_w of the best passive damper meeting a travel RMS, from a passive line.
+
+    ``passive``: (c-ordered) arrays a_w (k,), travel (k,) of one road; the best passive
+    with travel <= T is the softest that meets it (a_w rises with c on this line):
+    interpolated in travel; c_min where T is above its travel, c_max (flagged by the
+    caller) where T is below c_max's.
+    """
+    a_w, tr = np.asarray(passive[0]), np.asarray(passive[1])
+    order = np.argsort(tr)
+    return float(np.interp(travel, tr[order], a_w[order]))
+
+
+@dataclass(frozen=True)
+class GapRow:
+    """One law's row: its figures, the bound at its (T, L), the share of the gap closed.
+
+    ``share`` (fraction; 1 = at the bound) with its paired 95 % half-width;
+    ``below_passive_range``: its travel is below c_max's (no passive damper meets it).
+    """
+
+    name: str
+    a_w: tuple
+    travel: tuple
+    tyre: tuple
+    passive_a_w: float
+    bound: float
+    share: tuple
+    below_passive_range: bool
+
+
+def gap_table(diagram, aug, names=None):
+    """Tabulate each law's share of the gap (passive at its travel -> bound at its (T, L)).
+
+    ``diagram`` as from :func:`lines`; ``names``: the points ``(line, setting)`` to list
+    (default: every line's point with the lowest mean a_w, and the shipped curve).
+    """
+    passive = diagram['passive']
+    pa = np.array([p.a_w for p in passive])        # (k, n_seeds)
+    pt = np.array([p.travel for p in passive])
+    rows = []
+    pick = names or [(line, min(pts, key=lambda p: p.a_w.mean()).setting)
+                     for line, pts in diagram.items() if line != 'passive']
+    for line, setting in pick:
+        pt_ = next(p for p in diagram[line] if p.setting == setting)
+        t_mean, l_mean = pt_.travel.mean(), pt_.tyre.mean()
+        b = limit.constrained_bound(aug, float(t_mean), float(l_mean)).a_w
+        shares = []
+        for s in range(pt_.a_w.size):
+            ref = best_passive((pa[:, s], pt[:, s]), pt_.travel[s])
+            shares.append((ref - pt_.a_w[s]) / (ref - b))
+        ref_mean = best_passive((pa.mean(axis=1), pt.mean(axis=1)), t_mean)
+        rows.append(GapRow(f'{line} {setting}', pt_.mean_ci('a_w'), pt_.mean_ci('travel'),
+                           pt_.mean_ci('tyre'), ref_mean, b, mean_ci(shares),
+                           bool(t_mean < pt.mean(axis=1).min())))
+    return rows
+
+
+def figure(diagram, aug, plant, bound_travel=None, rows=()):
+    """Draw the conflict diagram (two panels: a_w against travel and against tyre load).
+
+    ``bound_travel`` (k,): travel limits (m) of the bound's line (tyre free); ``rows``
+    (:class:`GapRow`): the bound at each law's own (T, L), drawn as crosses.
+    """
+    from damper_control.tools import plots
+    fig = plots.figure_class()(figsize=(11, 5))
+    ax_t, ax_l = fig.subplots(1, 2, sharey=True)
+    for i, (line, pts) in enumerate(diagram.items()):
+        colour = f'C{i}'
+        for ax, which in ((ax_t, 'travel'), (ax_l, 'tyre')):
+            x = [p.mean_ci(which) for p in pts]
+            y = [p.mean_ci('a_w') for p in pts]
+            ax.errorbar([a for a, _ in x], [a for a, _ in y], xerr=[h for _, h in x],
+                        yerr=[h for _, h in y], color=colour, marker='o', markersize=3,
+                        linewidth=0.9, capsize=2, label=line)
+    if bound_travel is not None:
+        ax_t.plot(bound_travel, bound_line(aug, bound_travel), color='black', linewidth=1.2,
+                  label='causal bound (tyre free)')
+    for i, r in enumerate(rows):
+        kw = {'label': "bound at the law's (T, L)"} if i == 0 else {}
+        ax_t.plot(r.travel[0], r.bound, 'kx', **kw)
+        ax_l.plot(r.tyre[0], r.bound, 'kx')
+    c = np.linspace(plant.c_min, plant.c_max, 40)
+    figs = [limit.passive_figures(aug, ci) for ci in c]
+    ax_t.plot([f.travel for f in figs], [f.a_w for f in figs], color='C0', linestyle=':',
+              linewidth=0.9, label='passive (Lyapunov)')
+    ax_l.plot([f.tyre for f in figs], [f.a_w for f in figs], color='C0', linestyle=':',
+              linewidth=0.9)
+    ax_t.set_xlabel('suspension travel RMS (m)')
+    ax_l.set_xlabel('dynamic tyre load RMS (N)')
+    ax_t.set_ylabel('Wk-weighted body acceleration a_w (m/s$^2$)')
+    ax_t.legend(fontsize='x-small')
+    fig.suptitle('Conflict diagram: quarter car, eq. 4 road (95 % intervals over roads)')
+    return fig
+
+
+def stepped_sine(plant, dt, freqs, amplitude=0.004, names=None):
+    """Transmissibility of every law by stepped sines: ``-> {law: (acc (k,), travel (k,))}``.
+
+    At each frequency (Hz) a sine road of ``amplitude`` (m) runs 40 periods (at least 3 s);
+    the last third gives the fundamental's ratio to the road, body acceleration as
+    ``w`` times the body velocity state (exact at the samples) and travel (m/m).
+    """
+    names = names or ('passive_min', 'passive_max', 'skyhook', 'add', 'sh_add', 'groundhook',
+                      'curve')
+    out = {name: (np.empty(len(freqs)), np.empty(len(freqs))) for name in names}
+    for i, f in enumerate(freqs):
+        w = 2 * math.pi * f
+        n_per = max(int(round(1 / (f * dt))), 8)
+        dt_w = 1 / (f * n_per)
+        cycles = max(40, int(math.ceil(3 * f)))
+        n = n_per * cycles
+        road = amplitude * np.sin(w * dt_w * np.arange(n + 1))
+        tail = slice(n - n_per * (cycles // 3), n)
+        ph = np.exp(-1j * w * dt_w * np.arange(n))[tail]
+        r = abs(np.sum(road[:-1][tail] * ph))
+        for name in names:
+            law, params = _law(plant, name)
+            res = simulate.simulate_batch(plant, dt_w, road, law, params[None, :])
+            out[name][0][i] = abs(np.sum(res.x[0, tail, 1] * w * ph)) / r
+            out[name][1][i] = abs(np.sum(res.deflection[0, tail, 0] * ph)) / r
+    return out
+
+
+def transmissibility_figure(plant, freqs, trans):
+    """Draw the stepped-sine transmissibilities with the invariant frequencies marked."""
+    from damper_control.tools import plots
+    from sim_plant.models import invariant_frequencies
+    fig = plots.figure_class()(figsize=(11, 5))
+    ax_a, ax_t = fig.subplots(1, 2, sharex=True)
+    for name, (acc, tr) in trans.items():
+        ax_a.loglog(freqs, acc, label=name, linewidth=0.9)
+        ax_t.loglog(freqs, tr, label=name, linewidth=0.9)
+    for ax in (ax_a, ax_t):
+        for label, f in invariant_frequencies(plant).items():
+            ax.axvline(f, color='grey', linestyle=':', linewidth=0.9)
+            ax.annotate(label, (f, 1.0), xycoords=('data', 'axes fraction'), rotation=90,
+                        va='top', ha='right', fontsize='x-small', color='grey')
+        ax.set_xlabel('frequency (Hz)')
+    ax_a.set_ylabel('|body acceleration / road| ((m/s$^2$)/m)')
+    ax_t.set_ylabel('|travel / road| (m/m)')
+    ax_a.legend(fontsize='x-small')
+    fig.suptitle('Transmissibility of every law (stepped sines, 4 mm): the invariant points')
+    return fig

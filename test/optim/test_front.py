@@ -1,0 +1,75 @@
+"""The conflict diagram: points above the bound, re-simulated by the ordinary path."""
+
+import numpy as np
+import pytest
+
+from damper_control.cli import damper_limit
+from damper_control.core import metrics
+from damper_control.optim import front, limit
+from damper_control.tools import scenario
+from sim_plant.models import load_plant
+
+
+@pytest.fixture(scope='module')
+def small():
+    plant, dt = load_plant('quarter_car')
+    setup = front.Setup('D', 50.0, 12.0, 3.0, n_seeds=3, seed0=1000, n_sweep=2)
+    return plant, dt, setup, front.lines(plant, dt, setup), limit.augment(plant, 50 / 3.6)
+
+
+def test_every_point_lies_above_the_bound_within_its_interval(small):
+    _, _, _, diagram, aug = small
+    assert set(diagram) == {'passive', 'SH-ADD', 'skyhook', 'groundhook', 'ADD',
+                            'curve (shipped)'}
+    for line, pts in diagram.items():
+        for p in pts:
+            a, h = p.mean_ci('a_w')
+            b = limit.constrained_bound(aug, p.travel.mean(), p.tyre.mean()).a_w
+            assert a + h > b, (line, p.setting)
+
+
+def test_points_are_the_ordinary_runs(small):
+    plant, dt, setup, diagram, _ = small
+    for line, strategy in (('skyhook', 'skyhook'), ('curve (shipped)', 'curve')):
+        pt = diagram[line][-1]          # skyhook's c_on = c_max: the ordinary law
+        for s in range(setup.n_seeds):
+            run = scenario.run_inproc(scenario.Scenario(
+                strategy=strategy, road_grade='D', speed_kmh=50.0, duration=12.0,
+                seed=setup.seed0 + s))
+            a_w = metrics.weighted_rms(run.result.sprung_accel[0], 1 / dt, discard_s=3.0)
+            t = np.sqrt(np.mean(run.result.deflection[0, 3000:, 0] ** 2))
+            assert pt.a_w[s] == pytest.approx(a_w, rel=1e-9)
+            assert pt.travel[s] == pytest.approx(t, rel=1e-9)
+
+
+def test_gap_table_shares(small):
+    _, _, _, diagram, aug = small
+    rows = front.gap_table(diagram, aug)
+    names = [r.name.split()[0] for r in rows]
+    assert 'SH-ADD' in names and 'curve' in names
+    for r in rows:
+        assert r.bound < r.a_w[0]
+        assert r.share[0] < 1.0
+        assert np.isfinite(r.share[1])
+
+
+@pytest.mark.parametrize('argv, msg', [
+    (['--weights', '-1', '1', '0'], 'finite number >= 0'),
+    (['--weights', '0', '0', '0'], 'all zero'),
+    (['--bound', '0.03', '50'], 'infeasible limits'),
+    (['--sweep', '1'], 'at least 2'),
+    (['--duration', '3', '--discard', '3'], 'too short for the discard'),
+    (['--sequence-duration', '3.5'], 'too short for the discard'),
+])
+def test_bad_input_one_line_nothing_written(tmp_path, capsys, argv, msg):
+    out = tmp_path / 'out'
+    code = damper_limit.main(argv + ['--out', str(out)])
+    err = capsys.readouterr().err
+    assert code in (1, 2)
+    assert msg in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_bound_line_is_printed(capsys):
+    assert damper_limit.main(['--bound', '0.03', '2800']) == 0
+    assert 'causal bound a_w' in capsys.readouterr().out
