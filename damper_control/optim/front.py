@@ -276,10 +276,7 @@ def transmissibility_figure(plant, freqs, trans):
         ax_a.loglog(freqs, acc, label=name, linewidth=0.9)
         ax_t.loglog(freqs, tr, label=name, linewidth=0.9)
     for ax in (ax_a, ax_t):
-        for label, f in invariant_frequencies(plant).items():
-            ax.axvline(f, color='grey', linestyle=':', linewidth=0.9)
-            ax.annotate(label, (f, 1.0), xycoords=('data', 'axes fraction'), rotation=90,
-                        va='top', ha='right', fontsize='x-small', color='grey')
+        plots.mark_frequencies(ax, invariant_frequencies(plant))
         ax.set_xlabel('frequency (Hz)')
     ax_a.set_ylabel('|body acceleration / road| ((m/s$^2$)/m)')
     ax_t.set_ylabel('|travel / road| (m/m)')

@@ -73,6 +73,14 @@ def accel_and_jerk(runs):
 ISO_BAND = (0.5, 80.0)
 
 
+def mark_frequencies(ax, marks):
+    """Draw ``marks`` ``{label: f (Hz)}`` on ``ax`` as labelled vertical dotted lines."""
+    for name, f in (marks or {}).items():
+        ax.axvline(f, color='grey', linestyle=':', linewidth=0.9)
+        ax.annotate(name, (f, 1.0), xycoords=('data', 'axes fraction'), rotation=90,
+                    va='top', ha='right', fontsize='x-small', color='grey')
+
+
 def weighted_psd(runs, marks=None, band=ISO_BAND):
     """Welch PSD of the Wk-weighted heave acceleration, runs overlaid (Fig. 11), log-log.
 
@@ -96,10 +104,7 @@ def weighted_psd(runs, marks=None, band=ISO_BAND):
         # At most six decades below the peak: the band's floor, not the filter's numerics.
         ax.set_ylim(max(lo, hi * 1e-6) / 2, hi * 2)
     ax.set_xlim(*band)
-    for name, f in (marks or {}).items():
-        ax.axvline(f, color='grey', linestyle=':', linewidth=0.9)
-        ax.annotate(name, (f, 1.0), xycoords=('data', 'axes fraction'), rotation=90,
-                    va='top', ha='right', fontsize='x-small', color='grey')
+    mark_frequencies(ax, marks)
     wk = ax.twinx()
     fw = np.geomspace(band[0], band[1], 200)
     wk.loglog(fw, metrics.weighting_response('Wk', fw), color='black', linestyle='--',
