@@ -26,6 +26,7 @@ setup(
         ('share/' + package_name + '/config/routes', _files('config/routes/*.yaml')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/config/dampers', _files('config/dampers/*.yaml')),
+        ('share/' + package_name + '/config/limit', _files('config/limit/*.yaml')),
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
         ('share/' + package_name + '/launch', _files('launch/*.launch.py')),
     ],

@@ -45,6 +45,9 @@ def _parser():
     p.add_argument('--sequence-duration', type=float, default=20.0,
                    help='s of the known road of the sequence limit (default 20; 0: skip)')
     p.add_argument('--no-figures', action='store_true', help='tables only')
+    p.add_argument('--write-lq-gains', metavar='FILE',
+                   help="write the clipped LQ law's gains (at --weights, default the bound's "
+                   "multipliers at c_min's travel and tyre load) to FILE and stop")
     p.add_argument('--bound', nargs=2, type=float, metavar=('T', 'L'),
                    help='print the causal bound at travel RMS T (m), tyre RMS L (N); no files')
     p.add_argument('--weights', nargs=3, type=float, metavar=('W_AW', 'W_TRAVEL', 'W_TYRE'),
@@ -61,6 +64,13 @@ def _check_weights(w):
         raise errors.UsageError('--weights: the a_w weight must be > 0 (the bound is on '
                                 'comfort)')
     return w[1] / w[0], w[2] / w[0]
+
+
+def _corner_weights(aug, plant):
+    # The bound's multipliers at the softest passive damper's travel and tyre load: the LQ
+    # weights of the comfort end of the diagram.
+    p = limit.passive_figures(aug, plant.c_min)
+    return limit.constrained_bound(aug, p.travel, p.tyre).r
 
 
 def _fmt(mc, digits=4):
@@ -133,6 +143,19 @@ def _body(argv):
     if not (args.speed > 0 and math.isfinite(args.speed)):
         raise errors.UsageError(f'--speed {args.speed}: expected km/h > 0')
     aug = limit.augment(plant, args.speed / 3.6, args.grade)
+    if args.write_lq_gains:
+        if args.weights is not None:
+            r_t, r_l = _check_weights(args.weights)
+        else:
+            r_t, r_l = _corner_weights(aug, plant)
+        fig = limit.lq(aug, r_t, r_l, limit.RHO_SIM)
+        doc = {'law': 'clipped_lq', 'model': 'quarter_car', 'grade': args.grade,
+               'speed_kmh': args.speed, 'r_travel': r_t, 'r_tyre': r_l, 'rho': limit.RHO_SIM,
+               'states': list(limit.state_names(aug)), 'gain': [float(g) for g in fig.gain],
+               'note': 'F = -gain . state (N); c = clip(F / v_d). Written by damper_limit.'}
+        atomic_write_text(args.write_lq_gains, yaml.safe_dump(doc, sort_keys=False))
+        print(f'damper_limit: wrote {args.write_lq_gains}')
+        return 0
     if args.weights is not None:
         r_t, r_l = _check_weights(args.weights)
         fig = limit.lq(aug, r_t, r_l)
@@ -152,7 +175,10 @@ def _body(argv):
                               args.discard, 1.0)          # refuse a short road before work
     times = {}
     t = time.monotonic()
-    diagram = front.lines(plant, dt, setup)
+    r_t, r_l = _corner_weights(aug, plant)
+    gains = [(f'r_travel x{k:g}', limit.lq(aug, r_t * k, r_l, limit.RHO_SIM).gain)
+             for k in (1.0, 4.0, 16.0)]
+    diagram = front.lines(plant, dt, setup, lq_gains=gains)
     times['diagram'] = time.monotonic() - t
     t = time.monotonic()
     rows = front.gap_table(diagram, aug)

@@ -167,3 +167,51 @@ def evaluate(law, p, v_d, zs_dot=None, zs_ddot=None, zu_dot=None, *, c_min, c_ma
     commands(int(law), np.ascontiguousarray(p, dtype=np.float64), flat[0], flat[1], flat[2],
              flat[3], float(c_min), float(c_max), out)
     return out.reshape(v.shape)
+
+
+@njit(inline='always')
+def clipped_force(force, v_d, c_min, c_max):
+    """Clipped-optimal damping for a wanted force (N): ``c = clip(force / v_d)``; scalar.
+
+    The damper gives ``F = c v_d`` only; where the wanted force has the sign of v_d it is
+    met as closely as [c_min, c_max] allows, otherwise (and at v_d = 0) c_min, the
+    damper's least force. NaN gives c_min.
+    """
+    if v_d == 0.0:
+        return c_min
+    return _clamp(force / v_d, c_min, c_max)
+
+
+def clipped_lq(gain, state, v_d, *, c_min, c_max):
+    """Clipped-optimal LQ law over copies: ``(P, n), (P, n) or (n,), (P,) -> (P,)``.
+
+    ``gain`` (the offline LQ state feedback, force ``F = -gain . state``; see
+    :func:`load_lq_gains`), ``state`` the controller's state (plant, road height, Wk filter
+    states, in :func:`load_lq_gains`'s order), v_d (m/s).
+    """
+    f = -np.sum(np.asarray(gain, dtype=np.float64) * np.asarray(state, dtype=np.float64),
+                axis=-1)
+    v = np.asarray(v_d, dtype=np.float64)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        c = np.where(v != 0.0, f / np.where(v != 0.0, v, 1.0), c_min)
+    c = np.where(np.isnan(c), c_min, c)
+    return np.clip(c, c_min, c_max)
+
+
+def load_lq_gains(path):
+    """Read an LQ gain file (``damper_limit --write-lq-gains``): ``-> (gain (n,), dict)``.
+
+    The dict holds the state names, weights and the operating point the gains are for.
+    ValueError naming the file on a bad file.
+    """
+    import yaml
+    try:
+        with open(path, encoding='utf-8') as fh:
+            doc = yaml.safe_load(fh)
+        gain = np.array(doc['gain'], dtype=np.float64)
+        names = list(doc['states'])
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f'{path}: not an LQ gain file ({exc})') from None
+    if gain.ndim != 1 or gain.size != len(names) or not np.all(np.isfinite(gain)):
+        raise ValueError(f'{path}: gain must be {len(names)} finite numbers, one per state')
+    return gain, doc

@@ -97,11 +97,12 @@ def _law(plant, name):
     return law, params
 
 
-def lines(plant, dt, setup, extra=None):
+def lines(plant, dt, setup, extra=None, lq_gains=()):
     """Simulate every line of the diagram: ``-> {line: [Point]}``.
 
     ``extra`` maps a point's name to ``(law, params (n_p,))`` run as single points (e.g.
-    the clipped LQ law, another curve).
+    another curve); ``lq_gains`` ``[(setting, gain (n,))]`` the line of the clipped-optimal
+    LQ law with full state (:func:`damper_control.optim.limit.simulate_clipped_lq`).
     """
     if plant.name != 'quarter_car':
         raise FrontError('the conflict diagram is for the quarter car (the bound is)')
@@ -121,14 +122,20 @@ def lines(plant, dt, setup, extra=None):
         specs.append((name, code, np.atleast_2d(p), None, ['point']))
     acc = {}
     speed = setup.speed_kmh / 3.6
-    for s in range(setup.n_seeds):
+    for seed in range(setup.n_seeds):
         road = roads.white_noise_road(setup.grade, speed, setup.duration, dt,
-                                      np.random.default_rng(setup.seed0 + s))
+                                      np.random.default_rng(setup.seed0 + seed))
         for i, (line, code, params, c_on, labels) in enumerate(specs):
             pl = plant if c_on is None else replace(plant, c_max=float(c_on))
             res = simulate.simulate_batch(pl, dt, road, code, params)
             for j, figs in enumerate(zip(*_figures(res, dt, setup.discard_s))):
                 acc.setdefault((i, j), []).append(figs)
+        for j, (_, gain) in enumerate(lq_gains):
+            res = limit.simulate_clipped_lq(plant, dt, road, gain)
+            acc.setdefault((len(specs), j), []).append(
+                tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
+    if lq_gains:
+        specs.append(('clipped LQ (full state)', None, None, None, [s for s, _ in lq_gains]))
     out = {}
     for (i, j), rows in sorted(acc.items()):
         line, labels = specs[i][0], specs[i][4]

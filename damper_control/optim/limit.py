@@ -35,7 +35,7 @@ import math
 import numpy as np
 from scipy import linalg, optimize
 
-from damper_control.core import metrics
+from damper_control.core import laws, metrics
 from damper_control.core.jit import njit
 from sim_plant import road as roads, simulate
 
@@ -353,3 +353,80 @@ def simulate_lq(plant, dt, road, aug, gain):
     r = road[:-1]
     acc = S @ aug.c_acc[keep] + aug.c_acc[n_x] * r + aug.d_acc * F
     return acc, S @ aug.c_travel[keep], S @ aug.c_tyre[keep] + aug.c_tyre[n_x] * r
+
+
+def state_names(aug):
+    """Names of the augmented states, in the order of :attr:`Augmented.A`."""
+    n_w = aug.n - aug.n_plant - 1
+    return ('z_s', 'z_s_dot', 'z_u', 'z_u_dot', 'z_r') + tuple(f'wk_{i}' for i in range(n_w))
+
+
+@njit
+def _clipped_loop(A, B_road, B_force, C_vd, C_zs, C_zu, Phi, G0, G1, Gf, c_ref, gain, phi_w,
+                  gam_w, c_min, c_max, road, x0, dt, X, XD, CMD):
+    n = x0.shape[0]
+    nw = phi_w.shape[0]
+    x = x0.copy()
+    xn = np.empty(n)
+    xdot = np.empty(n)
+    v = np.empty(1)
+    zs = np.empty(1)
+    zsa = np.empty(1)
+    zu = np.empty(1)
+    c_prev = np.full(1, c_min)
+    c_app = np.empty(1)
+    df = np.empty(1)
+    w = np.zeros(nw)
+    wn = np.empty(nw)
+    for k in range(road.shape[0] - 1):
+        simulate._measure(A, B_road, B_force, C_vd, C_zs, C_zu, x, road[k], c_prev, v, zs,
+                          zsa, zu, xdot)
+        f = -gain[n] * road[k, 0]
+        for j in range(n):
+            f -= gain[j] * x[j]
+        for j in range(nw):
+            f -= gain[n + 1 + j] * w[j]
+        c_app[0] = laws.clipped_force(f, v[0], c_min, c_max)
+        for j in range(n):
+            X[k, j] = x[j]
+            XD[k, j] = xdot[j]
+        CMD[k] = c_app[0]
+        # The controller's Wk filter, fed the measured body acceleration (held over a step).
+        for j in range(nw):
+            s = gam_w[j] * zsa[0]
+            for q in range(nw):
+                s += phi_w[j, q] * w[q]
+            wn[j] = s
+        for j in range(nw):
+            w[j] = wn[j]
+        simulate._advance(Phi, G0, G1, Gf, B_force, C_vd, x, road[k], road[k + 1], c_app,
+                          c_prev, c_ref, v, xdot, dt, xn, df)
+        for j in range(n):
+            x[j] = xn[j]
+        c_prev[0] = c_app[0]
+
+
+def simulate_clipped_lq(plant, dt, road, gain):
+    """Run the clipped-optimal LQ law with full state through the simulator's own step.
+
+    ``road`` (N + 1,); ``gain`` (n,) in :func:`state_names` order. The controller knows
+    the plant state and the road height (full state) and keeps its own Wk filter of the
+    measured body acceleration (the analog filter, zero-order hold). The plant is stepped by
+    :mod:`sim_plant.simulate`'s measure and advance (c_ref mid-range, as for any non-passive
+    law). Returns a :class:`sim_plant.simulate.SimResult` (P = 1).
+    """
+    road2 = np.ascontiguousarray(np.asarray(road, dtype=np.float64).reshape(-1, 1))
+    c_ref = np.full((1, 1), 0.5 * (plant.c_min + plant.c_max))
+    disc = simulate.discretize(plant, dt, c_ref)
+    aw, bw, _, _ = metrics.weighting_ss('Wk')
+    phi_w, gam_w, _ = simulate.hold_integrals(aw, bw[:, None], dt)
+    N, n = road2.shape[0] - 1, plant.n_states
+    X, XD, CMD = np.empty((1, N, n)), np.empty((1, N, n)), np.empty((1, N, 1))
+    x0 = simulate.initial_state(plant, road2)
+    _clipped_loop(plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_zs_vel,
+                  plant.C_zu_vel, disc.Phi[0], disc.G_road0[0], disc.G_road1[0],
+                  disc.G_force[0], disc.c_ref[0], np.ascontiguousarray(gain, dtype=np.float64),
+                  phi_w, np.ascontiguousarray(gam_w[:, 0]), float(plant.c_min),
+                  float(plant.c_max), road2, x0, float(dt), X[0], XD[0], CMD[0, :, 0])
+    t = np.arange(N) * dt
+    return simulate.SimResult(plant, float(dt), t, X, XD, CMD, CMD.copy(), road2)

@@ -183,3 +183,35 @@ def test_infeasible_pair_says_so(qc):
     # possible for an active force, the pair is not (the tyre at 60 % of c_max's).
     with pytest.raises(limit.LimitError, match='infeasible limits: .* together'):
         limit.constrained_bound(aug, 0.2 * p.travel, 0.6 * p.tyre)
+
+
+def test_clipped_lq_law_one_implementation_and_shipped_gains(qc):
+    plant, dt, aug = qc
+    from damper_control.core import laws
+    from damper_control.core.paths import config_path
+    gain, doc = laws.load_lq_gains(config_path('limit', 'quarter_car_clipped_lq_D.yaml'))
+    assert doc['states'] == list(limit.state_names(aug))
+    # The shipped gains are the LQ law of their own weights (recomputed here).
+    fig = limit.lq(aug, doc['r_travel'], doc['r_tyre'], doc['rho'])
+    assert np.allclose(gain, fig.gain, rtol=1e-6)
+    # Clipping: the wanted force where the damper can give it, else the nearest end.
+    c = laws.clipped_lq(np.array([1.0]), np.array([[-1000.0], [-1000.0], [1e6], [5.0],
+                                                   [np.nan]]),
+                        np.array([1.0, -1.0, 1.0, 0.0, 1.0]), c_min=500.0, c_max=2000.0)
+    assert c.tolist() == [1000.0, 500.0, 500.0, 500.0, 500.0]
+    road = roads.white_noise_road('D', SPEED, 10.0, dt, np.random.default_rng(4))
+    res = limit.simulate_clipped_lq(plant, dt, road, gain)
+    cmd = res.command[0, :, 0]
+    assert np.all((cmd >= plant.c_min) & (cmd <= plant.c_max))
+    assert 0.05 < np.mean(cmd == plant.c_min) < 0.95     # it does switch
+    # The loop's commands are the vectorized law's on the loop's own states (recomputing
+    # the controller's Wk filter from the measured accelerations).
+    aw, bw, _, _ = metrics.weighting_ss('Wk')
+    phi, gam, _ = simulate.hold_integrals(aw, bw[:, None], dt)
+    w = np.zeros((cmd.size, 8))
+    for k in range(1, cmd.size):
+        w[k] = phi @ w[k - 1] + gam[:, 0] * res.sprung_accel[0, k - 1]
+    state = np.hstack([res.x[0], road[:-1, None], w])
+    again = laws.clipped_lq(gain, state, res.v_d[0, :, 0], c_min=plant.c_min,
+                            c_max=plant.c_max)
+    assert np.mean(np.isclose(again, cmd, rtol=1e-6)) > 0.999
