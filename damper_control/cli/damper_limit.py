@@ -105,18 +105,24 @@ def _sequence_part(plant, dt, args):
             'seconds': (t1 - t0, t2 - t1)}
 
 
-def _report(args, rows, seq, aug, plant, times):
-    lines = [f'# damper_limit: quarter car, class {args.grade}, {args.speed:g} km/h', '',
-             f'{args.seeds} fresh roads of {args.duration:g} s per point (seeds {args.seed0}-'
-             f'{args.seed0 + args.seeds - 1}), {args.discard:g} s discarded; 95 % intervals.',
-             '', '| law (best setting) | a_w (m/s^2) | travel RMS (m) | tyre RMS (N) | best '
-             'passive at its travel | causal bound at its (T, L) | share of the gap |',
+def _table(title, rows):
+    lines = ['', f'| {title} | a_w (m/s^2) | travel RMS (m) | tyre RMS (N) | best passive '
+             'at its travel | causal bound at its (T, L) | share of the gap |',
              '|---|---|---|---|---|---|---|']
     for r in rows:
         flag = " (travel below c_max's)" if r.below_passive_range else ''
         lines.append(f'| {r.name} | {_fmt(r.a_w)} | {_fmt(r.travel, 3)} | {_fmt(r.tyre)} | '
                      f'{r.passive_a_w:.4f}{flag} | {r.bound:.4f} | '
                      f'{100 * r.share[0]:.0f} ± {100 * r.share[1]:.0f} % |')
+    return lines
+
+
+def _report(args, rows, defaults, seq, times):
+    lines = [f'# damper_limit: quarter car, class {args.grade}, {args.speed:g} km/h', '',
+             f'{args.seeds} fresh roads of {args.duration:g} s per point (seeds {args.seed0}-'
+             f'{args.seed0 + args.seeds - 1}), {args.discard:g} s discarded; 95 % intervals '
+             '(the share: paired, each road against its own passive line).']
+    lines += _table('law (as shipped)', defaults) + _table('law (best setting)', rows)
     if seq:
         lines += ['', f'## The semi-active limit on one known road ({seq["road_s"]:g} s, seed '
                   f'{seq["seed"]}, travel RMS <= {seq["travel_limit"]:.4f} m)', '',
@@ -182,6 +188,7 @@ def _body(argv):
     times['diagram'] = time.monotonic() - t
     t = time.monotonic()
     rows = front.gap_table(diagram, aug)
+    defaults = front.gap_table(diagram, aug, front.default_settings(plant))
     times['bounds'] = time.monotonic() - t
     seq = None
     if args.sequence_duration:
@@ -199,10 +206,13 @@ def _body(argv):
         figs['transmissibility'] = front.transmissibility_figure(
             plant, freqs, front.stepped_sine(plant, dt, freqs))
         times['figures'] = time.monotonic() - t
-    text = _report(args, rows, seq, aug, plant, times)
-    data = {'rows': [{'name': r.name, 'a_w': list(r.a_w), 'travel': list(r.travel),
-                      'tyre': list(r.tyre), 'best_passive_a_w': r.passive_a_w,
-                      'bound': r.bound, 'share': list(r.share)} for r in rows],
+    text = _report(args, rows, defaults, seq, times)
+
+    def plain_rows(rs):
+        return [{'name': r.name, 'a_w': list(r.a_w), 'travel': list(r.travel),
+                 'tyre': list(r.tyre), 'best_passive_a_w': r.passive_a_w, 'bound': r.bound,
+                 'share': list(r.share)} for r in rs]
+    data = {'best_settings': plain_rows(rows), 'shipped_settings': plain_rows(defaults),
             'sequence': seq}
     os.makedirs(args.out, exist_ok=True)
     if figs:

@@ -108,7 +108,9 @@ def lines(plant, dt, setup, extra=None, lq_gains=()):
         raise FrontError('the conflict diagram is for the quarter car (the bound is)')
     n = setup.n_sweep
     c_grid = np.linspace(plant.c_min, plant.c_max, n)
-    alpha_grid = 2 * math.pi * np.geomspace(0.5, 4.0, n)
+    # SH-ADD's selector over 0.5-4 Hz, with the controller's default among the points.
+    alpha_grid = np.unique(np.append(2 * math.pi * np.geomspace(0.5, 4.0, n), float(
+        scenario.controller_defaults()['sh_add_alpha'])))
     specs = [('passive', laws.PASSIVE, c_grid[:, None], None, [f'c={c:.0f}' for c in c_grid]),
              ('SH-ADD', laws.SH_ADD, alpha_grid[:, None], None,
               [f'alpha={a:.2f}' for a in alpha_grid])]
@@ -178,6 +180,14 @@ class GapRow:
     bound: float
     share: tuple
     below_passive_range: bool
+
+
+def default_settings(plant):
+    """Return the ``(line, setting)`` of each law as the package ships it."""
+    alpha = float(scenario.controller_defaults()['sh_add_alpha'])
+    c_on = f'c_on={plant.c_max:.0f}'
+    return [('skyhook', c_on), ('ADD', c_on), ('SH-ADD', f'alpha={alpha:.2f}'),
+            ('groundhook', c_on), ('curve (shipped)', 'config')]
 
 
 def gap_table(diagram, aug, names=None):
