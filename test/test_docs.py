@@ -21,6 +21,7 @@ CLIS = {
     'analyze_bag': 'damper_control.cli.analyze_bag',
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
+    'damper_limit': 'damper_control.cli.damper_limit',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',

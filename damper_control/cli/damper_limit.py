@@ -32,7 +32,7 @@ from sim_plant.models import load_plant
 KNOWN = (limit.LimitError, sequence.SequenceError, front.FrontError)
 
 
-def _parser():
+def build_parser():
     p = argparse.ArgumentParser(prog='damper_limit', description=__doc__.splitlines()[0])
     p.add_argument('--out', default='runs/limit', help='output directory (default runs/limit)')
     p.add_argument('--grade', default='D', help='ISO 8608 class (default D)')
@@ -140,7 +140,7 @@ def _report(args, rows, defaults, seq, times):
 
 
 def _body(argv):
-    args = _parser().parse_args(argv)
+    args = build_parser().parse_args(argv)
     plant, dt = load_plant('quarter_car')
     try:
         roads.gq(args.grade)
