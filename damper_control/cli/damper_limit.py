@@ -24,12 +24,13 @@ import yaml
 
 from damper_control.cli import errors
 from damper_control.core.fileio import atomic_write_text
-from damper_control.optim import front, limit, sequence
+from damper_control.optim import front, limit, objective, sequence
 from damper_control.tools import scenario
 from sim_plant import road as roads, simulate
 from sim_plant.models import load_plant
 
-KNOWN = (limit.LimitError, sequence.SequenceError, front.FrontError)
+KNOWN = (limit.LimitError, sequence.SequenceError, front.FrontError,
+         objective.ObjectiveError)
 
 
 def build_parser():
@@ -45,6 +46,8 @@ def build_parser():
     p.add_argument('--sequence-duration', type=float, default=20.0,
                    help='s of the known road of the sequence limit (default 20; 0: skip)')
     p.add_argument('--no-figures', action='store_true', help='tables only')
+    p.add_argument('--front', type=int, default=24, metavar='POP',
+                   help='NSGA-II population of the curve front (default 24; 0: skip)')
     p.add_argument('--write-lq-gains', metavar='FILE',
                    help="write the clipped LQ law's gains (at --weights, default the bound's "
                    "multipliers at c_min's travel and tyre load) to FILE and stop")
@@ -180,11 +183,24 @@ def _body(argv):
         sequence.make_problem(plant, dt, np.zeros(int(round(args.sequence_duration / dt)) + 1),
                               args.discard, 1.0)          # refuse a short road before work
     times = {}
-    t = time.monotonic()
     r_t, r_l = _corner_weights(aug, plant)
     gains = [(f'r_travel x{k:g}', limit.lq(aug, r_t * k, r_l, limit.RHO_SIM).gain)
              for k in (1.0, 4.0, 16.0)]
-    diagram = front.lines(plant, dt, setup, lq_gains=gains)
+    curve_line = None
+    if args.front:
+        # The curve family's front on two training roads (not the diagram's), then its
+        # points re-simulated on the diagram's fresh roads like every other law.
+        t0 = time.monotonic()
+        ev = objective.build_evaluator(objective.CurveProblem(
+            form='multipoint', road_grade=args.grade, speed_kmh=args.speed,
+            duration=args.duration, road_seeds=(args.seed0 + 500, args.seed0 + 501),
+            discard_s=args.discard))
+        X, F = front.curve_front(ev, args.front, 12, seed=args.seed0)
+        pick = np.unique(np.linspace(0, len(X) - 1, min(6, len(X))).round().astype(int))
+        curve_line = ([f'T_train={F[i, 1]:.4f}' for i in pick], ev.pack(X[pick]))
+        times['curve front'] = time.monotonic() - t0
+    t = time.monotonic()
+    diagram = front.lines(plant, dt, setup, lq_gains=gains, curve_line=curve_line)
     times['diagram'] = time.monotonic() - t
     t = time.monotonic()
     rows = front.gap_table(diagram, aug)

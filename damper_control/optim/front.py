@@ -97,12 +97,14 @@ def _law(plant, name):
     return law, params
 
 
-def lines(plant, dt, setup, extra=None, lq_gains=()):
+def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None):
     """Simulate every line of the diagram: ``-> {line: [Point]}``.
 
     ``extra`` maps a point's name to ``(law, params (n_p,))`` run as single points (e.g.
-    another curve); ``lq_gains`` ``[(setting, gain (n,))]`` the line of the clipped-optimal
-    LQ law with full state (:func:`damper_control.optim.limit.simulate_clipped_lq`).
+    another curve); ``curve_line`` ``(labels (k,), packed (k, n_p))`` a line of curves
+    (the NSGA-II front, :func:`curve_front`); ``lq_gains`` ``[(setting, gain (n,))]`` the
+    line of the clipped-optimal LQ law with full state
+    (:func:`damper_control.optim.limit.simulate_clipped_lq`).
     """
     if plant.name != 'quarter_car':
         raise FrontError('the conflict diagram is for the quarter car (the bound is)')
@@ -122,6 +124,9 @@ def lines(plant, dt, setup, extra=None, lq_gains=()):
     specs.append(('curve (shipped)', law, params[None, :], None, ['config']))
     for name, (code, p) in (extra or {}).items():
         specs.append((name, code, np.atleast_2d(p), None, ['point']))
+    if curve_line is not None:
+        specs.append(('curve (NSGA-II front)', laws.CURVE, np.atleast_2d(curve_line[1]), None,
+                      list(curve_line[0])))
     acc = {}
     speed = setup.speed_kmh / 3.6
     for seed in range(setup.n_seeds):
@@ -300,3 +305,32 @@ def transmissibility_figure(plant, freqs, trans):
     ax_a.legend(fontsize='x-small')
     fig.suptitle('Transmissibility of every law (stepped sines, 4 mm): the invariant points')
     return fig
+
+
+def curve_front(evaluator, pop_size=24, n_gen=12, seed=1):
+    """Search the curve family's own front by NSGA-II (pymoo): comfort against travel.
+
+    ``evaluator`` a :class:`damper_control.optim.objective.CurveEvaluator` (its roads and
+    form); the search box is the form's. Returns ``(X (k, d), F (k, 2))``: the
+    non-dominated design vectors and their (a_w m/s^2, travel RMS m) on those roads.
+    FrontError if pymoo is not installed.
+    """
+    try:
+        from pymoo.algorithms.moo.nsga2 import NSGA2
+        from pymoo.core.problem import Problem
+        from pymoo.optimize import minimize
+    except ImportError:
+        raise FrontError('the curve front needs pymoo: pip install pymoo') from None
+    lo, hi = evaluator.bounds
+
+    class _Curves(Problem):
+        def __init__(self):
+            super().__init__(n_var=lo.size, n_obj=2, xl=lo, xu=hi)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            figs = evaluator.evaluate(x)
+            out['F'] = np.column_stack([figs.comfort, figs.travel_rms])
+    res = minimize(_Curves(), NSGA2(pop_size=pop_size), ('n_gen', n_gen), seed=seed,
+                   verbose=False)
+    order = np.argsort(res.F[:, 1])
+    return np.atleast_2d(res.X)[order], np.atleast_2d(res.F)[order]

@@ -73,3 +73,36 @@ def test_bad_input_one_line_nothing_written(tmp_path, capsys, argv, msg):
 def test_bound_line_is_printed(capsys):
     assert damper_limit.main(['--bound', '0.03', '2800']) == 0
     assert 'causal bound a_w' in capsys.readouterr().out
+
+
+def test_curve_front_points_are_what_the_ordinary_simulator_gives():
+    pytest.importorskip('pymoo')
+    from damper_control.core import laws
+    from damper_control.optim import objective
+    from sim_plant import simulate
+    ev = objective.build_evaluator(objective.CurveProblem(duration=12.0, road_seeds=(7, 8),
+                                                          discard_s=3.0))
+    X, F = front.curve_front(ev, pop_size=12, n_gen=4, seed=3)
+    assert np.all(np.diff(F[:, 1]) >= 0)
+    # Non-dominated: along rising travel, comfort never rises.
+    assert np.all(np.diff(F[:, 0]) <= 1e-12)
+    plant, dt = ev.plant, ev.dt
+    for i in (0, len(X) - 1):
+        packed = ev.pack(X[i:i + 1])
+        a_w, tr = [], []
+        for road in ev.roads:
+            res = simulate.simulate_batch(plant, dt, road, laws.CURVE, packed)
+            a_w.append(metrics.weighted_rms(res.sprung_accel[0], 1 / dt, discard_s=3.0))
+            tr.append(np.sqrt(np.mean(res.deflection[0, 3000:, 0] ** 2)))
+        assert F[i, 0] == pytest.approx(np.mean(a_w), rel=1e-6)
+        assert F[i, 1] == pytest.approx(np.mean(tr), rel=1e-6)
+
+
+def test_tool_writes_its_report(tmp_path, capsys):
+    out = tmp_path / 'lim'
+    assert damper_limit.main(['--out', str(out), '--seeds', '2', '--duration', '6',
+                              '--sweep', '2', '--sequence-duration', '0', '--front', '0',
+                              '--no-figures']) == 0
+    text = (out / 'limit.md').read_text()
+    assert '| SH-ADD alpha=9.27 |' in text and 'share of the gap' in text
+    assert sorted(p.name for p in out.iterdir()) == ['limit.md', 'limit.yaml']
