@@ -25,9 +25,10 @@ import yaml
 from damper_control.cli import errors
 from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import front, limit, objective, sequence
-from damper_control.tools import scenario
+from damper_control.tools import plots
 from sim_plant import road as roads, simulate
-from sim_plant.models import load_plant
+from sim_plant import scenario
+from sim_plant.models import invariant_frequencies, load_plant
 
 KNOWN = (limit.LimitError, sequence.SequenceError, front.FrontError,
          objective.ObjectiveError)
@@ -217,10 +218,17 @@ def _body(argv):
         passive = diagram['passive']
         tr = np.linspace(min(p.travel.mean() for p in passive) * 0.6,
                          max(p.travel.mean() for p in passive) * 1.2, 12)
-        figs['conflict'] = front.figure(diagram, aug, plant, bound_travel=tr, rows=rows)
+        bound = (tr, front.bound_line(aug, tr))
+        c = np.linspace(plant.c_min, plant.c_max, 40)
+        pf = [limit.passive_figures(aug, ci) for ci in c]
+        passive_line = tuple(np.array([getattr(f, k) for f in pf])
+                             for k in ('travel', 'tyre', 'a_w'))
+        figs['conflict'] = plots.conflict_diagram(
+            front.summary(diagram), passive_line, bound,
+            [(r.travel[0], r.tyre[0], r.bound) for r in rows])
         freqs = np.geomspace(0.5, 30.0, 36)
-        figs['transmissibility'] = front.transmissibility_figure(
-            plant, freqs, front.stepped_sine(plant, dt, freqs))
+        figs['transmissibility'] = plots.law_transmissibility(
+            freqs, front.stepped_sine(plant, dt, freqs), invariant_frequencies(plant))
         times['figures'] = time.monotonic() - t
     text = _report(args, rows, defaults, seq, times)
 
@@ -232,7 +240,6 @@ def _body(argv):
             'sequence': seq}
     os.makedirs(args.out, exist_ok=True)
     if figs:
-        from damper_control.tools import plots
         plots.write_figures(args.out, figs)
     atomic_write_text(os.path.join(args.out, 'limit.yaml'),
                       yaml.safe_dump(_plain(data), sort_keys=False))

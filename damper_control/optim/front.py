@@ -23,7 +23,7 @@ from scipy import stats
 
 from damper_control.core import laws, metrics
 from damper_control.optim import limit
-from damper_control.tools import scenario
+from sim_plant import scenario
 from sim_plant import road as roads, simulate
 
 
@@ -151,6 +151,23 @@ def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None):
     return out
 
 
+def summary(diagram):
+    """Means and 95 % half-widths of every point: ``-> {line: {key: (k,) arrays}}``.
+
+    Keys ``a_w``, ``travel``, ``tyre`` (means) and ``a_w_ci``, ``travel_ci``, ``tyre_ci``
+    (half-widths), one entry per point of the line (what :func:`plots.conflict_diagram`
+    draws).
+    """
+    out = {}
+    for line, pts in diagram.items():
+        d = {}
+        for key in ('a_w', 'travel', 'tyre'):
+            mc = np.array([p.mean_ci(key) for p in pts])
+            d[key], d[key + '_ci'] = mc[:, 0], mc[:, 1]
+        out[line] = d
+    return out
+
+
 def bound_line(aug, travel, tyre_free=1e6):
     """Return the causal bound against the travel limit (tyre free): ``(k,) -> (k,)`` a_w."""
     return np.array([limit.constrained_bound(aug, float(t), tyre_free).a_w for t in travel])
@@ -222,44 +239,6 @@ def gap_table(diagram, aug, names=None):
     return rows
 
 
-def figure(diagram, aug, plant, bound_travel=None, rows=()):
-    """Draw the conflict diagram (two panels: a_w against travel and against tyre load).
-
-    ``bound_travel`` (k,): travel limits (m) of the bound's line (tyre free); ``rows``
-    (:class:`GapRow`): the bound at each law's own (T, L), drawn as crosses.
-    """
-    from damper_control.tools import plots
-    fig = plots.figure_class()(figsize=(11, 5))
-    ax_t, ax_l = fig.subplots(1, 2, sharey=True)
-    for i, (line, pts) in enumerate(diagram.items()):
-        colour = f'C{i}'
-        for ax, which in ((ax_t, 'travel'), (ax_l, 'tyre')):
-            x = [p.mean_ci(which) for p in pts]
-            y = [p.mean_ci('a_w') for p in pts]
-            ax.errorbar([a for a, _ in x], [a for a, _ in y], xerr=[h for _, h in x],
-                        yerr=[h for _, h in y], color=colour, marker='o', markersize=3,
-                        linewidth=0.9, capsize=2, label=line)
-    if bound_travel is not None:
-        ax_t.plot(bound_travel, bound_line(aug, bound_travel), color='black', linewidth=1.2,
-                  label='causal bound (tyre free)')
-    for i, r in enumerate(rows):
-        kw = {'label': "bound at the law's (T, L)"} if i == 0 else {}
-        ax_t.plot(r.travel[0], r.bound, 'kx', **kw)
-        ax_l.plot(r.tyre[0], r.bound, 'kx')
-    c = np.linspace(plant.c_min, plant.c_max, 40)
-    figs = [limit.passive_figures(aug, ci) for ci in c]
-    ax_t.plot([f.travel for f in figs], [f.a_w for f in figs], color='C0', linestyle=':',
-              linewidth=0.9, label='passive (Lyapunov)')
-    ax_l.plot([f.tyre for f in figs], [f.a_w for f in figs], color='C0', linestyle=':',
-              linewidth=0.9)
-    ax_t.set_xlabel('suspension travel RMS (m)')
-    ax_l.set_xlabel('dynamic tyre load RMS (N)')
-    ax_t.set_ylabel('Wk-weighted body acceleration a_w (m/s$^2$)')
-    ax_t.legend(fontsize='x-small')
-    fig.suptitle('Conflict diagram: quarter car, eq. 4 road (95 % intervals over roads)')
-    return fig
-
-
 def stepped_sine(plant, dt, freqs, amplitude=0.004, names=None):
     """Transmissibility of every law by stepped sines: ``-> {law: (acc (k,), travel (k,))}``.
 
@@ -286,25 +265,6 @@ def stepped_sine(plant, dt, freqs, amplitude=0.004, names=None):
             out[name][0][i] = abs(np.sum(res.x[0, tail, 1] * w * ph)) / r
             out[name][1][i] = abs(np.sum(res.deflection[0, tail, 0] * ph)) / r
     return out
-
-
-def transmissibility_figure(plant, freqs, trans):
-    """Draw the stepped-sine transmissibilities with the invariant frequencies marked."""
-    from damper_control.tools import plots
-    from sim_plant.models import invariant_frequencies
-    fig = plots.figure_class()(figsize=(11, 5))
-    ax_a, ax_t = fig.subplots(1, 2, sharex=True)
-    for name, (acc, tr) in trans.items():
-        ax_a.loglog(freqs, acc, label=name, linewidth=0.9)
-        ax_t.loglog(freqs, tr, label=name, linewidth=0.9)
-    for ax in (ax_a, ax_t):
-        plots.mark_frequencies(ax, invariant_frequencies(plant))
-        ax.set_xlabel('frequency (Hz)')
-    ax_a.set_ylabel('|body acceleration / road| ((m/s$^2$)/m)')
-    ax_t.set_ylabel('|travel / road| (m/m)')
-    ax_a.legend(fontsize='x-small')
-    fig.suptitle('Transmissibility of every law (stepped sines, 4 mm): the invariant points')
-    return fig
 
 
 def curve_front(evaluator, pop_size=24, n_gen=12, seed=1):

@@ -238,3 +238,59 @@ def write_figures(out_dir, figures, dpi=100):
             tmp.unlink(missing_ok=True)
         paths.append(path)
     return paths
+
+
+def conflict_diagram(lines, passive=None, bound=None, points=()):
+    """Draw the conflict diagram: a_w against travel and against tyre-load RMS, two panels.
+
+    ``lines`` ``{name: {'a_w', 'travel', 'tyre' and their '_ci' half-widths: (k,)}}``
+    (means over roads, drawn with 95 % error bars); ``passive`` ``(travel, tyre, a_w)``
+    (k,) each: the exact passive line (dotted); ``bound`` ``(travel, a_w)``: the bound's
+    line against the travel limit; ``points`` ``[(travel, tyre, a_w)]``: the bound at each
+    law's own limits (crosses).
+    """
+    fig = _pyplot()(figsize=(11, 5))
+    ax_t, ax_l = fig.subplots(1, 2, sharey=True)
+    for i, (name, d) in enumerate(lines.items()):
+        for ax, which in ((ax_t, 'travel'), (ax_l, 'tyre')):
+            ax.errorbar(d[which], d['a_w'], xerr=d[which + '_ci'], yerr=d['a_w_ci'],
+                        color=f'C{i}', marker='o', markersize=3, linewidth=0.9, capsize=2,
+                        label=name)
+    if bound is not None:
+        ax_t.plot(bound[0], bound[1], color='black', linewidth=1.2,
+                  label='causal bound (tyre free)')
+    for i, (t, tyre, a) in enumerate(points):
+        kw = {'label': "bound at the law's (T, L)"} if i == 0 else {}
+        ax_t.plot(t, a, 'kx', **kw)
+        ax_l.plot(tyre, a, 'kx')
+    if passive is not None:
+        ax_t.plot(passive[0], passive[2], color='C0', linestyle=':', linewidth=0.9,
+                  label='passive (Lyapunov)')
+        ax_l.plot(passive[1], passive[2], color='C0', linestyle=':', linewidth=0.9)
+    ax_t.set_xlabel('suspension travel RMS (m)')
+    ax_l.set_xlabel('dynamic tyre load RMS (N)')
+    ax_t.set_ylabel('Wk-weighted body acceleration a_w (m/s$^2$)')
+    ax_t.legend(fontsize='x-small')
+    fig.suptitle('Conflict diagram: quarter car, eq. 4 road (95 % intervals over roads)')
+    return fig
+
+
+def law_transmissibility(freqs, trans, marks=None):
+    """Stepped-sine transmissibilities of laws, with ``marks`` ``{label: f}`` drawn.
+
+    ``trans`` ``{law: (acc (k,), travel (k,))}`` at ``freqs`` (k,) Hz: body acceleration
+    ((m/s^2)/m) and travel (m/m) per road height.
+    """
+    fig = _pyplot()(figsize=(11, 5))
+    ax_a, ax_t = fig.subplots(1, 2, sharex=True)
+    for name, (acc, tr) in trans.items():
+        ax_a.loglog(freqs, acc, label=name, linewidth=0.9)
+        ax_t.loglog(freqs, tr, label=name, linewidth=0.9)
+    for ax in (ax_a, ax_t):
+        mark_frequencies(ax, marks)
+        ax.set_xlabel('frequency (Hz)')
+    ax_a.set_ylabel('|body acceleration / road| ((m/s$^2$)/m)')
+    ax_t.set_ylabel('|travel / road| (m/m)')
+    ax_a.legend(fontsize='x-small')
+    fig.suptitle('Transmissibility of every law (stepped sines, 4 mm): the invariant points')
+    return fig

@@ -6,7 +6,8 @@ import pytest
 from damper_control.cli import damper_limit
 from damper_control.core import metrics
 from damper_control.optim import front, limit
-from damper_control.tools import scenario
+from damper_control.tools.inproc import run_inproc
+from sim_plant import scenario
 from sim_plant.models import load_plant
 
 
@@ -33,7 +34,7 @@ def test_points_are_the_ordinary_runs(small):
     for line, strategy in (('skyhook', 'skyhook'), ('curve (shipped)', 'curve')):
         pt = diagram[line][-1]          # skyhook's c_on = c_max: the ordinary law
         for s in range(setup.n_seeds):
-            run = scenario.run_inproc(scenario.Scenario(
+            run = run_inproc(scenario.Scenario(
                 strategy=strategy, road_grade='D', speed_kmh=50.0, duration=12.0,
                 seed=setup.seed0 + s))
             a_w = metrics.weighted_rms(run.result.sprung_accel[0], 1 / dt, discard_s=3.0)

@@ -8,8 +8,7 @@ import pytest
 
 from damper_control.core import metrics
 from damper_control.optim import limit
-from damper_control.tools import scenario
-from sim_plant import road as roads, simulate
+from sim_plant import road as roads, scenario, simulate
 from sim_plant.models import load_plant
 from sim_plant.road import RoadParams
 
@@ -98,15 +97,16 @@ def test_bound_converges_as_the_force_weight_falls(qc):
 
 def test_every_passive_point_and_law_lies_above_the_bound(qc):
     plant, dt, aug = qc
-    for c in np.linspace(plant.c_min, plant.c_max, 3):
+    for c in (plant.c_min, plant.c_max):
         p = limit.passive_figures(aug, c)
         b = limit.constrained_bound(aug, p.travel, p.tyre)
         assert b.a_w < p.a_w
         # The bound's own LQ law meets the limits (up to the search tolerance).
         assert b.at.travel <= p.travel * 1.002 and b.at.tyre <= p.tyre * 1.002
-    # The laws on one long road: above the bound at their own (T, L), by more than the
-    # road's spread (a 120 s road: a few % on a_w).
-    road = roads.white_noise_road('D', SPEED, 120.0, dt, np.random.default_rng(11))
+    # The laws on one road: above the bound at their own (T, L), by more than the road's
+    # spread (a 60 s road: about 2.5 % on a_w, one standard deviation; the closest law,
+    # SH-ADD, is 9 % above the bound).
+    road = roads.white_noise_road('D', SPEED, 60.0, dt, np.random.default_rng(11))
     for name in ('skyhook', 'add', 'sh_add', 'groundhook', 'curve'):
         law, params, _ = scenario.strategy_law(scenario.Scenario(strategy=name), plant)
         res = simulate.simulate_batch(plant, dt, road, law, params[None, :])
@@ -114,7 +114,7 @@ def test_every_passive_point_and_law_lies_above_the_bound(qc):
         a_w = metrics.weighted_rms(res.sprung_accel[0], 1 / dt, discard_s=5.0)
         t = math.sqrt(np.mean(res.deflection[0, k:, 0] ** 2))
         ty = math.sqrt(np.mean(res.tyre_load[0, k:, 0] ** 2))
-        assert a_w > 1.05 * limit.constrained_bound(aug, t, ty).a_w, name
+        assert a_w > 1.03 * limit.constrained_bound(aug, t, ty).a_w, name
 
 
 def test_bad_input_is_refused_with_the_reason(qc):

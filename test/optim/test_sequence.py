@@ -12,8 +12,7 @@ import pytest
 
 from damper_control.core import metrics
 from damper_control.optim import sequence as sq
-from damper_control.tools import scenario
-from sim_plant import road as roads, simulate
+from sim_plant import road as roads, scenario, simulate
 from sim_plant.models import load_plant
 
 LAWS = ('passive_min', 'passive_max', 'skyhook', 'add', 'sh_add', 'groundhook', 'curve')

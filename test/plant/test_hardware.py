@@ -8,9 +8,10 @@ import yaml
 
 from damper_control.core import damper_map as dm, laws
 from damper_control.core.paths import config_path
-from damper_control.tools.scenario import run_inproc, Scenario
+from damper_control.tools.inproc import run_inproc
 from sim_plant.hardware import HardwareStepper, make_stepper
 from sim_plant.models import Hardware, load_plant
+from sim_plant.scenario import Scenario
 from sim_plant.simulate import PlantStepper
 
 VEHICLES = {'quarter_car': 'quarter_car_vehicle.yaml', 'truck': 'truck_vehicle.yaml'}
@@ -187,8 +188,8 @@ def test_laws_see_the_accelerometer_bias():
 
 @pytest.mark.parametrize('model,strategy', [('quarter_car', 'skyhook'), ('truck', 'curve')])
 def test_batch_kernel_equals_the_stepwise_run_bit_for_bit(model, strategy):
-    from damper_control.tools.scenario import (build_road, load_scenario_plant, reference_for,
-                                               strategy_law)
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant, reference_for, strategy_law
     from sim_plant.hardware import simulate_batch_hw
     scn = Scenario(model=model, strategy=strategy, duration=1.0, seed=4,
                    plant_config=str(config_path(VEHICLES[model])))
@@ -261,7 +262,7 @@ def test_velocity_estimate_noise_of_quantized_noisy_positions_is_the_closed_form
     # differentiator H(z) = g (1 - z^-1) / (1 - a z^-1), g = 2 / (2 tau + T),
     # a = (2 tau - T) / (2 tau + T), whose noise gain sum h_n^2 = g^2 2 / (1 + a)
     # = 2 / (tau (2 tau + T)).
-    from damper_control.core.guard import VelocityEstimator
+    from damper_control.core.estimator import VelocityEstimator
     plant, dt = load_plant('quarter_car', path=config_path('quarter_car_vehicle.yaml'))
     adc = plant.hardware.ride_height
     n = 40000
