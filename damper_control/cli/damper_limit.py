@@ -201,7 +201,8 @@ def _body(argv):
         curve_line = ([f'T_train={F[i, 1]:.4f}' for i in pick], ev.pack(X[pick]))
         times['curve front'] = time.monotonic() - t0
     t = time.monotonic()
-    diagram = front.lines(plant, dt, setup, lq_gains=gains, curve_line=curve_line)
+    diagram = front.lines(plant, dt, setup, lq_gains=gains, curve_line=curve_line,
+                          estimator=limit.kalman(aug, dt))
     times['diagram'] = time.monotonic() - t
     t = time.monotonic()
     rows = front.gap_table(diagram, aug)

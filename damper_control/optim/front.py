@@ -97,14 +97,16 @@ def _law(plant, name):
     return law, params
 
 
-def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None):
+def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=None):
     """Simulate every line of the diagram: ``-> {line: [Point]}``.
 
     ``extra`` maps a point's name to ``(law, params (n_p,))`` run as single points (e.g.
     another curve); ``curve_line`` ``(labels (k,), packed (k, n_p))`` a line of curves
     (the NSGA-II front, :func:`curve_front`); ``lq_gains`` ``[(setting, gain (n,))]`` the
     line of the clipped-optimal LQ law with full state
-    (:func:`damper_control.optim.limit.simulate_clipped_lq`).
+    (:func:`damper_control.optim.limit.simulate_clipped_lq`); with ``estimator`` (a
+    :class:`damper_control.optim.limit.Estimator`) the same gains again on the node's
+    sensors through the Kalman filter (sensor noise drawn from the road's seed + 10^5).
     """
     if plant.name != 'quarter_car':
         raise FrontError('the conflict diagram is for the quarter car (the bound is)')
@@ -141,8 +143,17 @@ def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None):
             res = limit.simulate_clipped_lq(plant, dt, road, gain)
             acc.setdefault((len(specs), j), []).append(
                 tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
+            if estimator is not None:
+                res, _ = limit.simulate_clipped_lq_kf(
+                    plant, dt, road, gain, estimator,
+                    np.random.default_rng(setup.seed0 + seed + 10 ** 5))
+                acc.setdefault((len(specs) + 1, j), []).append(
+                    tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
     if lq_gains:
-        specs.append(('clipped LQ (full state)', None, None, None, [s for s, _ in lq_gains]))
+        labels = [s for s, _ in lq_gains]
+        specs.append(('clipped LQ (full state)', None, None, None, labels))
+        if estimator is not None:
+            specs.append(('clipped LQ (Kalman, node sensors)', None, None, None, labels))
     out = {}
     for (i, j), rows in sorted(acc.items()):
         line, labels = specs[i][0], specs[i][4]

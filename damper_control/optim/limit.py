@@ -430,3 +430,174 @@ def simulate_clipped_lq(plant, dt, road, gain):
                   float(plant.c_max), road2, x0, float(dt), X[0], XD[0], CMD[0, :, 0])
     t = np.arange(N) * dt
     return simulate.SimResult(plant, float(dt), t, X, XD, CMD, CMD.copy(), road2)
+
+
+@dataclass(frozen=True)
+class Estimator:
+    """Steady-state Kalman filter of the plant and road states from the node's sensors.
+
+    Estimated ``q = [z_s, z_s', z_u, z_u', z_r]`` (5); measured every step: ride height
+    (deflection, m), its velocity v_d (m/s) and the body accelerometer (m/s^2), with noise
+    standard deviations ``std`` (3,). ``Phi (5, 5)``, ``gam (5,)`` the force's ZOH step,
+    ``H (3, 5)``, ``h_f (3,)`` (the force's direct share of each measurement), ``K (5, 3)``
+    the gain, ``P (5, 5)`` the a-priori error covariance; ``vd_rate (5,)`` and
+    ``vd_rate_f`` give d(v_d)/dt from the state and the force: the predictor holds the
+    damper force at its mid-step value ``c (v_d + dt/2 d(v_d)/dt)``, as the simulator does.
+    (Held at ``c v_d`` instead, the force's error correlates with the switching and the
+    absolute body velocity drifts: 15 mm/s after 60 s.)
+    """
+
+    Phi: np.ndarray
+    gam: np.ndarray
+    H: np.ndarray
+    h_f: np.ndarray
+    K: np.ndarray
+    P: np.ndarray
+    std: np.ndarray
+    vd_rate: np.ndarray
+    vd_rate_f: float
+
+
+def kalman(aug, dt, std=(1e-4, 1e-3, 0.02)):
+    """Design the steady-state :class:`Estimator` for time step dt (s).
+
+    The road's white noise enters by Van Loan's exact discretisation; ``std`` the noise of
+    ride height (m), v_d (m/s) and the accelerometer (m/s^2), each > 0.
+    """
+    std = np.asarray(std, dtype=np.float64)
+    if std.shape != (3,) or not np.all(std > 0):
+        raise LimitError(f'sensor noise: expected three standard deviations > 0, got {std}')
+    n5 = aug.n_plant + 1
+    a = aug.A[:n5, :n5]
+    b = aug.B[:n5]
+    g = aug.G[:n5]
+    # Van Loan: the exact discrete process noise of x' = a x + g W.
+    big = np.zeros((2 * n5, 2 * n5))
+    big[:n5, :n5] = -a * dt
+    big[:n5, n5:] = aug.intensity * np.outer(g, g) * dt
+    big[n5:, n5:] = a.T * dt
+    e = linalg.expm(big)
+    phi = e[n5:, n5:].T
+    q = phi @ e[:n5, n5:]
+    q = 0.5 * (q + q.T)
+    gam = simulate.hold_integrals(a, b[:, None], dt)[1][:, 0]
+    h = np.stack([aug.c_travel[:n5], aug.c_vd[:n5], aug.c_acc[:n5]])
+    h_f = np.array([0.0, 0.0, aug.d_acc])
+    r = np.diag(std ** 2)
+    p = linalg.solve_discrete_are(phi.T, h.T, q, r)
+    k = p @ h.T @ np.linalg.inv(h @ p @ h.T + r)
+    return Estimator(phi, gam, h, h_f, k, p, std, aug.c_vd[:n5] @ a, float(aug.c_vd[:n5] @ b))
+
+
+@njit
+def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf, c_ref, gain,
+             phi_w, gam_w, kphi, kgam, kH, khf, kK, kvr, kvf, noise, c_min, c_max, road, x0, dt,
+             X, XD, CMD, QE):
+    n = x0.shape[0]
+    nw = phi_w.shape[0]
+    ne = kphi.shape[0]
+    x = x0.copy()
+    xn = np.empty(n)
+    xdot = np.empty(n)
+    v = np.empty(1)
+    zs = np.empty(1)
+    zsa = np.empty(1)
+    zu = np.empty(1)
+    c_prev = np.full(1, c_min)
+    c_app = np.empty(1)
+    df = np.empty(1)
+    w = np.zeros(nw)
+    wn = np.empty(nw)
+    qe = np.zeros(ne)
+    for j in range(n):
+        qe[j] = x0[j]
+    qe[n] = road[0, 0]
+    qn = np.empty(ne)
+    y = np.empty(3)
+    for k in range(road.shape[0] - 1):
+        simulate._measure(A, B_road, B_force, C_vd, C_zs, C_zu, x, road[k], c_prev, v, zs,
+                          zsa, zu, xdot)
+        defl = 0.0
+        for j in range(n):
+            defl += C_defl[0, j] * x[j]
+        y[0] = defl + noise[k, 0]
+        y[1] = v[0] + noise[k, 1]
+        y[2] = zsa[0] + noise[k, 2]
+        f_prev = c_prev[0] * y[1]           # the force in effect, as the controller knows it
+        # Correct the prediction with this sample's measurements.
+        for i in range(3):
+            pred = khf[i] * f_prev
+            for j in range(ne):
+                pred += kH[i, j] * qe[j]
+            y[i] -= pred
+        for j in range(ne):
+            s = qe[j]
+            for i in range(3):
+                s += kK[j, i] * y[i]
+            qe[j] = s
+        f = 0.0
+        for j in range(ne):
+            f -= gain[j] * qe[j]
+        for j in range(nw):
+            f -= gain[ne + j] * w[j]
+        c_app[0] = laws.clipped_force(f, v[0] + noise[k, 1], c_min, c_max)
+        for j in range(n):
+            X[k, j] = x[j]
+            XD[k, j] = xdot[j]
+        for j in range(ne):
+            QE[k, j] = qe[j]
+        CMD[k] = c_app[0]
+        for j in range(nw):
+            s = gam_w[j] * (zsa[0] + noise[k, 2])
+            for q in range(nw):
+                s += phi_w[j, q] * w[q]
+            wn[j] = s
+        for j in range(nw):
+            w[j] = wn[j]
+        # Predict to the next sample with the force at mid-step held.
+        vm = v[0] + noise[k, 1]
+        rate = kvf * c_app[0] * vm
+        for j in range(ne):
+            rate += kvr[j] * qe[j]
+        f_new = c_app[0] * (vm + 0.5 * dt * rate)
+        for j in range(ne):
+            s = kgam[j] * f_new
+            for q in range(ne):
+                s += kphi[j, q] * qe[q]
+            qn[j] = s
+        for j in range(ne):
+            qe[j] = qn[j]
+        simulate._advance(Phi, G0, G1, Gf, B_force, C_vd, x, road[k], road[k + 1], c_app,
+                          c_prev, c_ref, v, xdot, dt, xn, df)
+        for j in range(n):
+            x[j] = xn[j]
+        c_prev[0] = c_app[0]
+
+
+def simulate_clipped_lq_kf(plant, dt, road, gain, est, rng):
+    """Run the clipped LQ law on the node's sensors through a Kalman filter (:func:`kalman`).
+
+    As :func:`simulate_clipped_lq`, but the plant and road states are the filter's
+    estimate from noisy ride height, v_d and accelerometer samples (noise drawn from
+    ``rng``, a numpy Generator, with ``est.std``). Returns ``(SimResult, estimates (N, 5))``.
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError('rng must be a numpy.random.Generator')
+    road2 = np.ascontiguousarray(np.asarray(road, dtype=np.float64).reshape(-1, 1))
+    c_ref = np.full((1, 1), 0.5 * (plant.c_min + plant.c_max))
+    disc = simulate.discretize(plant, dt, c_ref)
+    aw, bw, _, _ = metrics.weighting_ss('Wk')
+    phi_w, gam_w, _ = simulate.hold_integrals(aw, bw[:, None], dt)
+    N, n = road2.shape[0] - 1, plant.n_states
+    noise = rng.standard_normal((N, 3)) * est.std
+    X, XD, CMD = np.empty((1, N, n)), np.empty((1, N, n)), np.empty((1, N, 1))
+    QE = np.empty((N, n + 1))
+    x0 = simulate.initial_state(plant, road2)
+    _kf_loop(plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_zs_vel,
+             plant.C_zu_vel, plant.C_defl, disc.Phi[0], disc.G_road0[0], disc.G_road1[0],
+             disc.G_force[0], disc.c_ref[0], np.ascontiguousarray(gain, dtype=np.float64),
+             phi_w, np.ascontiguousarray(gam_w[:, 0]), est.Phi, est.gam, est.H, est.h_f,
+             est.K, est.vd_rate, est.vd_rate_f, noise, float(plant.c_min), float(plant.c_max),
+             road2, x0, float(dt), X[0], XD[0], CMD[0, :, 0], QE)
+    t = np.arange(N) * dt
+    return simulate.SimResult(plant, float(dt), t, X, XD, CMD, CMD.copy(), road2), QE

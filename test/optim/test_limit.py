@@ -215,3 +215,36 @@ def test_clipped_lq_law_one_implementation_and_shipped_gains(qc):
     again = laws.clipped_lq(gain, state, res.v_d[0, :, 0], c_min=plant.c_min,
                             c_max=plant.c_max)
     assert np.mean(np.isclose(again, cmd, rtol=1e-6)) > 0.999
+
+
+def test_kalman_filter_errors_are_its_own_covariance_and_the_law_keeps_its_comfort(qc):
+    plant, dt, aug = qc
+    from damper_control.core import laws
+    from damper_control.core.paths import config_path
+    gain, _ = laws.load_lq_gains(config_path('limit', 'quarter_car_clipped_lq_D.yaml'))
+    est = limit.kalman(aug, dt)
+    post = est.P - est.K @ est.H @ est.P
+    tyre = np.array([0.0, 0.0, 1.0, 0.0, -1.0])          # z_u - z_r
+    k = int(3 / dt)
+    # A passive damper (zero gain: c_min), its force known to the filter: the estimation
+    # errors are what the Riccati solution predicts (pooled over 6 roads of 100 s: the
+    # errors wander slowly, one 40 s road gives half or all of it; 25 %).
+    errs = []
+    for seed in range(6):
+        road = roads.white_noise_road('D', SPEED, 100.0, dt, np.random.default_rng(50 + seed))
+        res, q = limit.simulate_clipped_lq_kf(plant, dt, road, np.zeros_like(gain), est,
+                                              np.random.default_rng(seed))
+        errs.append((q - np.column_stack([res.x[0], road[:-1]]))[k:])
+    err = np.vstack(errs)
+    for row in (np.eye(5)[1], np.eye(5)[3], tyre):     # z_s', z_u', z_u - z_r
+        assert math.sqrt(np.mean((err @ row) ** 2)) == pytest.approx(
+            math.sqrt(row @ post @ row), rel=0.25)
+    road = roads.white_noise_road('D', SPEED, 40.0, dt, np.random.default_rng(21))
+    # The clipped LQ law on the filter's estimate keeps the full-state law's comfort (2 %).
+    res, _ = limit.simulate_clipped_lq_kf(plant, dt, road, gain, est, np.random.default_rng(2))
+    full = limit.simulate_clipped_lq(plant, dt, road, gain)
+    a_kf = metrics.weighted_rms(res.sprung_accel[0], 1 / dt, discard_s=3.0)
+    a_full = metrics.weighted_rms(full.sprung_accel[0], 1 / dt, discard_s=3.0)
+    assert a_kf == pytest.approx(a_full, rel=0.02)
+    with pytest.raises(limit.LimitError, match='sensor noise'):
+        limit.kalman(aug, dt, std=(0.0, 1e-3, 0.02))
