@@ -361,51 +361,6 @@ def state_names(aug):
     return ('z_s', 'z_s_dot', 'z_u', 'z_u_dot', 'z_r') + tuple(f'wk_{i}' for i in range(n_w))
 
 
-@njit
-def _clipped_loop(A, B_road, B_force, C_vd, C_zs, C_zu, Phi, G0, G1, Gf, c_ref, gain, phi_w,
-                  gam_w, c_min, c_max, road, x0, dt, X, XD, CMD):
-    n = x0.shape[0]
-    nw = phi_w.shape[0]
-    x = x0.copy()
-    xn = np.empty(n)
-    xdot = np.empty(n)
-    v = np.empty(1)
-    zs = np.empty(1)
-    zsa = np.empty(1)
-    zu = np.empty(1)
-    c_prev = np.full(1, c_min)
-    c_app = np.empty(1)
-    df = np.empty(1)
-    w = np.zeros(nw)
-    wn = np.empty(nw)
-    for k in range(road.shape[0] - 1):
-        simulate._measure(A, B_road, B_force, C_vd, C_zs, C_zu, x, road[k], c_prev, v, zs,
-                          zsa, zu, xdot)
-        f = -gain[n] * road[k, 0]
-        for j in range(n):
-            f -= gain[j] * x[j]
-        for j in range(nw):
-            f -= gain[n + 1 + j] * w[j]
-        c_app[0] = laws.clipped_force(f, v[0], c_min, c_max)
-        for j in range(n):
-            X[k, j] = x[j]
-            XD[k, j] = xdot[j]
-        CMD[k] = c_app[0]
-        # The controller's Wk filter, fed the measured body acceleration (held over a step).
-        for j in range(nw):
-            s = gam_w[j] * zsa[0]
-            for q in range(nw):
-                s += phi_w[j, q] * w[q]
-            wn[j] = s
-        for j in range(nw):
-            w[j] = wn[j]
-        simulate._advance(Phi, G0, G1, Gf, B_force, C_vd, x, road[k], road[k + 1], c_app,
-                          c_prev, c_ref, v, xdot, dt, xn, df)
-        for j in range(n):
-            x[j] = xn[j]
-        c_prev[0] = c_app[0]
-
-
 def simulate_clipped_lq(plant, dt, road, gain):
     """Run the clipped-optimal LQ law with full state through the simulator's own step.
 
@@ -415,21 +370,36 @@ def simulate_clipped_lq(plant, dt, road, gain):
     :mod:`sim_plant.simulate`'s measure and advance (c_ref mid-range, as for any non-passive
     law). Returns a :class:`sim_plant.simulate.SimResult` (P = 1).
     """
+    return _run_clipped(plant, dt, road, gain, None, None)[0]
+
+
+def _run_clipped(plant, dt, road, gain, est, rng):
+    # One loop for both: est None is full state (the true plant state and road, no noise).
     road2 = np.ascontiguousarray(np.asarray(road, dtype=np.float64).reshape(-1, 1))
     c_ref = np.full((1, 1), 0.5 * (plant.c_min + plant.c_max))
     disc = simulate.discretize(plant, dt, c_ref)
     aw, bw, _, _ = metrics.weighting_ss('Wk')
     phi_w, gam_w, _ = simulate.hold_integrals(aw, bw[:, None], dt)
     N, n = road2.shape[0] - 1, plant.n_states
+    ne = n + 1
+    if est is None:
+        kf = (np.zeros((ne, ne)), np.zeros(ne), np.zeros((3, ne)), np.zeros(3),
+              np.zeros((ne, 3)), np.zeros(ne), 0.0)
+        noise = np.zeros((N, 3))
+    else:
+        kf = (est.Phi, est.gam, est.H, est.h_f, est.K, est.vd_rate, est.vd_rate_f)
+        noise = rng.standard_normal((N, 3)) * est.std
     X, XD, CMD = np.empty((1, N, n)), np.empty((1, N, n)), np.empty((1, N, 1))
+    QE = np.empty((N, ne))
     x0 = simulate.initial_state(plant, road2)
-    _clipped_loop(plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_zs_vel,
-                  plant.C_zu_vel, disc.Phi[0], disc.G_road0[0], disc.G_road1[0],
-                  disc.G_force[0], disc.c_ref[0], np.ascontiguousarray(gain, dtype=np.float64),
-                  phi_w, np.ascontiguousarray(gam_w[:, 0]), float(plant.c_min),
-                  float(plant.c_max), road2, x0, float(dt), X[0], XD[0], CMD[0, :, 0])
+    _kf_loop(plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_zs_vel,
+             plant.C_zu_vel, plant.C_defl, disc.Phi[0], disc.G_road0[0], disc.G_road1[0],
+             disc.G_force[0], disc.c_ref[0], np.ascontiguousarray(gain, dtype=np.float64),
+             phi_w, np.ascontiguousarray(gam_w[:, 0]), *kf, est is not None, noise,
+             float(plant.c_min), float(plant.c_max), road2, x0, float(dt), X[0], XD[0],
+             CMD[0, :, 0], QE)
     t = np.arange(N) * dt
-    return simulate.SimResult(plant, float(dt), t, X, XD, CMD, CMD.copy(), road2)
+    return simulate.SimResult(plant, float(dt), t, X, XD, CMD, CMD.copy(), road2), QE
 
 
 @dataclass(frozen=True)
@@ -491,8 +461,8 @@ def kalman(aug, dt, std=(1e-4, 1e-3, 0.02)):
 
 @njit
 def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf, c_ref, gain,
-             phi_w, gam_w, kphi, kgam, kH, khf, kK, kvr, kvf, noise, c_min, c_max, road, x0, dt,
-             X, XD, CMD, QE):
+             phi_w, gam_w, kphi, kgam, kH, khf, kK, kvr, kvf, use_kf, noise, c_min, c_max, road,
+             x0, dt, X, XD, CMD, QE):
     n = x0.shape[0]
     nw = phi_w.shape[0]
     ne = kphi.shape[0]
@@ -520,21 +490,26 @@ def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf, c_re
         defl = 0.0
         for j in range(n):
             defl += C_defl[0, j] * x[j]
-        y[0] = defl + noise[k, 0]
-        y[1] = v[0] + noise[k, 1]
-        y[2] = zsa[0] + noise[k, 2]
-        f_prev = c_prev[0] * y[1]           # the force in effect, as the controller knows it
-        # Correct the prediction with this sample's measurements.
-        for i in range(3):
-            pred = khf[i] * f_prev
-            for j in range(ne):
-                pred += kH[i, j] * qe[j]
-            y[i] -= pred
-        for j in range(ne):
-            s = qe[j]
+        if use_kf:
+            y[0] = defl + noise[k, 0]
+            y[1] = v[0] + noise[k, 1]
+            y[2] = zsa[0] + noise[k, 2]
+            f_prev = c_prev[0] * y[1]       # the force in effect, as the controller knows it
+            # Correct the prediction with this sample's measurements.
             for i in range(3):
-                s += kK[j, i] * y[i]
-            qe[j] = s
+                pred = khf[i] * f_prev
+                for j in range(ne):
+                    pred += kH[i, j] * qe[j]
+                y[i] -= pred
+            for j in range(ne):
+                s = qe[j]
+                for i in range(3):
+                    s += kK[j, i] * y[i]
+                qe[j] = s
+        else:
+            for j in range(n):
+                qe[j] = x[j]
+            qe[n] = road[k, 0]
         f = 0.0
         for j in range(ne):
             f -= gain[j] * qe[j]
@@ -554,19 +529,20 @@ def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf, c_re
             wn[j] = s
         for j in range(nw):
             w[j] = wn[j]
-        # Predict to the next sample with the force at mid-step held.
-        vm = v[0] + noise[k, 1]
-        rate = kvf * c_app[0] * vm
-        for j in range(ne):
-            rate += kvr[j] * qe[j]
-        f_new = c_app[0] * (vm + 0.5 * dt * rate)
-        for j in range(ne):
-            s = kgam[j] * f_new
-            for q in range(ne):
-                s += kphi[j, q] * qe[q]
-            qn[j] = s
-        for j in range(ne):
-            qe[j] = qn[j]
+        if use_kf:
+            # Predict to the next sample with the force at mid-step held.
+            vm = v[0] + noise[k, 1]
+            rate = kvf * c_app[0] * vm
+            for j in range(ne):
+                rate += kvr[j] * qe[j]
+            f_new = c_app[0] * (vm + 0.5 * dt * rate)
+            for j in range(ne):
+                s = kgam[j] * f_new
+                for q in range(ne):
+                    s += kphi[j, q] * qe[q]
+                qn[j] = s
+            for j in range(ne):
+                qe[j] = qn[j]
         simulate._advance(Phi, G0, G1, Gf, B_force, C_vd, x, road[k], road[k + 1], c_app,
                           c_prev, c_ref, v, xdot, dt, xn, df)
         for j in range(n):
@@ -583,21 +559,4 @@ def simulate_clipped_lq_kf(plant, dt, road, gain, est, rng):
     """
     if not isinstance(rng, np.random.Generator):
         raise TypeError('rng must be a numpy.random.Generator')
-    road2 = np.ascontiguousarray(np.asarray(road, dtype=np.float64).reshape(-1, 1))
-    c_ref = np.full((1, 1), 0.5 * (plant.c_min + plant.c_max))
-    disc = simulate.discretize(plant, dt, c_ref)
-    aw, bw, _, _ = metrics.weighting_ss('Wk')
-    phi_w, gam_w, _ = simulate.hold_integrals(aw, bw[:, None], dt)
-    N, n = road2.shape[0] - 1, plant.n_states
-    noise = rng.standard_normal((N, 3)) * est.std
-    X, XD, CMD = np.empty((1, N, n)), np.empty((1, N, n)), np.empty((1, N, 1))
-    QE = np.empty((N, n + 1))
-    x0 = simulate.initial_state(plant, road2)
-    _kf_loop(plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_zs_vel,
-             plant.C_zu_vel, plant.C_defl, disc.Phi[0], disc.G_road0[0], disc.G_road1[0],
-             disc.G_force[0], disc.c_ref[0], np.ascontiguousarray(gain, dtype=np.float64),
-             phi_w, np.ascontiguousarray(gam_w[:, 0]), est.Phi, est.gam, est.H, est.h_f,
-             est.K, est.vd_rate, est.vd_rate_f, noise, float(plant.c_min), float(plant.c_max),
-             road2, x0, float(dt), X[0], XD[0], CMD[0, :, 0], QE)
-    t = np.arange(N) * dt
-    return simulate.SimResult(plant, float(dt), t, X, XD, CMD, CMD.copy(), road2), QE
+    return _run_clipped(plant, dt, road, gain, est, rng)
