@@ -21,6 +21,7 @@ CLIS = {
     'analyze_bag': 'damper_control.cli.analyze_bag',
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
+    'identify_damper': 'damper_control.cli.identify_damper',
     'damper_limit': 'damper_control.cli.damper_limit',
 }
 NODES = {
@@ -74,6 +75,9 @@ def test_the_docs_show_commands():
 
 
 def _declared(node):
+    if node == 'controller_node':  # its declaration table lives in the core
+        from damper_control.core.control_params import PARAMETERS
+        return {name for name, *_ in PARAMETERS}
     src = NODES[node].read_text()
     names = set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
     if node == 'plant_node':  # its scenario parameters are declared from the Scenario fields

@@ -150,6 +150,7 @@ TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'optimize_curve': 'damper_control.cli.optimize_curve',
          'damper_demo': 'damper_control.cli.demo',
          'analyze_bag': 'damper_control.cli.analyze_bag',
+         'identify_damper': 'damper_control.cli.identify_damper',
          'damper_limit': 'damper_control.cli.damper_limit'}
 
 
@@ -181,6 +182,11 @@ def damper_demo_main():
 def analyze_bag_main():
     """Console script ``analyze_bag``."""
     return launch('analyze_bag')
+
+
+def identify_damper_main():
+    """Console script ``identify_damper``."""
+    return launch('identify_damper')
 
 
 def damper_limit_main():
