@@ -159,7 +159,8 @@ TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'damper_demo': 'damper_control.cli.demo',
          'analyze_bag': 'damper_control.cli.analyze_bag',
          'identify_damper': 'damper_control.cli.identify_damper',
-         'damper_ctl': 'damper_control.cli.damper_ctl'}
+         'damper_ctl': 'damper_control.cli.damper_ctl',
+         'damper_limit': 'damper_control.cli.damper_limit'}
 
 
 def launch(prog):
@@ -200,3 +201,8 @@ def identify_damper_main():
 def damper_ctl_main():
     """Console script ``damper_ctl``."""
     return launch('damper_ctl')
+
+
+def damper_limit_main():
+    """Console script ``damper_limit``."""
+    return launch('damper_limit')
