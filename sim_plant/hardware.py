@@ -108,9 +108,12 @@ def command_range(plant):
 
 
 def initial_command(plant):
-    """Return the command in effect before the first one: I_min with a map, else c_min."""
+    """Return the command in effect before the first one: the softest, c_min or its current.
+
+    With a map the softest current: I_min when stiffening, I_max when softening.
+    """
     mp = plant.hardware.damper_map
-    return float(plant.c_min) if mp is None else mp.current_min
+    return float(plant.c_min) if mp is None else mp.softest_current
 
 
 class HardwareStepper(PlantStepper):
@@ -226,7 +229,7 @@ def make_stepper(plant, dt, road, *, seed=0, c_ref=None, v_noise=None, p_noise=N
 
 @njit(parallel=True)
 def _batch_kernel_hw(A, B_road, B_force, C_vd, C_defl, C_zs, C_zu, Phi, G0, G1, Gf, c_ref,
-                     law, params, c_min, c_max, has_map, vel, cur, forces, dead, v_ref,
+                     law, params, c_min, c_max, has_map, vel, cur, forces, dead, soft, v_ref,
                      delay, alpha, max_step, lo_cmd, hi_cmd, i0, adc_std, adc_bias, adc_lo,
                      adc_step, adc_codes, period, ride_velocity, acc_std, acc_bias, est_tau,
                      est_gap_ns, road, stamps, adc_noise, acc_noise, x0, dt, X, XD, CMD, CUR, APP):
@@ -286,8 +289,8 @@ def _batch_kernel_hw(A, B_road, B_force, C_vd, C_defl, C_zs, C_zu, Phi, G0, G1, 
             laws.commands(law, pp, v_meas, zs_dot, zs_ddot, zu_dot, c_min, c_max, c_cmd)
             for i in range(m):
                 if has_map:
-                    ci = dmap.current_for_coefficient(vel, cur, forces, v_ref, v_meas[i],
-                                                      c_cmd[i])
+                    ci = dmap.current_for_coefficient(vel, cur, forces, soft, v_ref,
+                                                      v_meas[i], c_cmd[i])
                 else:
                     ci = c_cmd[i]
                 CUR[p, k, i] = ci
@@ -342,7 +345,7 @@ def simulate_batch_hw(plant, dt, road, law, params, *, seed, c_ref=None, cutoff_
         plant.A, plant.B_road, plant.B_force, plant.C_vd, plant.C_defl, plant.C_zs_vel,
         plant.C_zu_vel, disc.Phi, disc.G_road0, disc.G_road1, disc.G_force, disc.c_ref,
         int(law), params, float(plant.c_min), float(plant.c_max), hw.damper_map is not None,
-        mp.velocities, mp.currents, mp.forces, mp.deenergized, float(mp.v_ref),
+        mp.velocities, mp.currents, mp.forces, mp.deenergized, mp.softening, float(mp.v_ref),
         hw.valve.command_delay, valve.alpha, valve.max_step, lo, hi, initial_command(plant),
         adc.noise_std, adc.bias, adc.lo, adc.resolution, float(adc.n_codes), adc.sample_period,
         hw.ride_height_velocity, hw.accel_noise_std, hw.accel_bias,

@@ -4,24 +4,32 @@ A production semi-active damper takes a valve current I (A), not a coefficient. 
 a table ``F(v_d, I)`` (N) from a datasheet or test rig: forces at a grid of relative
 velocities (m/s, extension / rebound positive, compression negative) for a grid of currents.
 Between the grid points the map is bilinear; beyond the outer velocities each row goes on
-with the slope of its last segment. Convention: more current, more force (a MagneRide / MR
-coil, the valves of the shipped maps); a valve that softens with current is entered with
-the same convention by listing its rows hardest last.
+with the slope of its last segment. The file declares how the current acts,
+``current_effect``: ``stiffening`` (the default: more current, more force; a MagneRide / MR
+coil, the valves of the shipped maps) or ``softening`` (more current, less force; many CVSA
+valves, hard when de-energized). Rows are listed in increasing current either way.
 
 Below the lowest table current (I in [0, I_min)) the valve is *de-energized* or on the way
-there: the force blends linearly from the de-energized row at 0 A (many valves fail to a
-medium-hard passive setting) to the I_min row. The inverse never commands that region; the
-plant reaches it only when the controller commands 0 A (dead: no current).
+there: the force blends linearly from the de-energized row at 0 A (its own hydraulic path;
+many valves fail to a medium-hard passive setting) to the I_min row, whatever the direction.
+The inverse never commands that region; the plant reaches it only when the controller
+commands 0 A (dead: no current).
 
 Inverse (:func:`current_for_coefficient`): the current that gives the law's demand c (N s/m)
-at the measured v_d, clamped to [I_min, I_max]. At |v_d| >= ``v_ref`` the target is the
-force ``c v_d``, solved exactly on the row-wise linear map. Near v_d = 0 every current gives
-almost no force and the sign of a noisy v_d flips: there the current is interpolated
-linearly in v_d between the current for c at -v_ref (compression) and at +v_ref (rebound).
-The current is then a continuous function of v_d (no jump at 0, no chatter from noise), and
-equals the exact inverse from |v_d| = v_ref on. A force demand
-(:func:`current_for_force`) is the coefficient ``F / v_d`` beyond v_ref and
-``|F| / v_ref`` below it, with the same rule.
+at the measured v_d, clamped to [I_min, I_max]: a demand below what the map can give gets
+the softest current, one above it the hardest (I_min and I_max when stiffening, I_max and
+I_min when softening). At |v_d| >= ``v_ref`` the target is the force ``c v_d``, solved
+exactly on the row-wise linear map. Near v_d = 0 every current gives almost no force and the
+sign of a noisy v_d flips: there the current is interpolated linearly in v_d between the
+current for c at -v_ref (compression) and at +v_ref (rebound). The current is then a
+continuous function of v_d (no jump at 0, no chatter from noise), and equals the exact
+inverse from |v_d| = v_ref on. A force demand (:func:`current_for_force`) is the coefficient
+``F / v_d`` beyond v_ref and ``|F| / v_ref`` below it, with the same rule.
+
+One kernel serves both directions: it walks the rows in order of hardness and works in the
+*hardness coordinate* u, the current itself when stiffening, the mirrored current
+``I_min + I_max - I`` when softening, so that a softening map is solved as the stiffening
+map mirrored in current and the stiffening path's arithmetic is the one it always was.
 
 Valve dynamics (:class:`ValveParams`, :func:`valve_step`): the commanded current waits
 ``command_delay`` whole samples (bus and compute), then the effective current follows it
@@ -51,6 +59,9 @@ UNITS = {
     'current': {'A': 1.0, 'mA': 1e-3},
     'force': {'N': 1.0, 'kN': 1e3},
 }
+
+# How the current acts on the force (a map's ``current_effect``); the first is the default.
+CURRENT_EFFECTS = ('stiffening', 'softening')
 
 
 class DamperMapError(ValueError):
@@ -106,47 +117,99 @@ def map_force(vel, cur, forces, dead, v, current):
 
 
 @njit(inline='always')
-def _current_at(vel, cur, forces, v, f):
-    """Return the current in [cur[0], cur[-1]] with force f at v != 0 (exact), clamped."""
+def _hard_row(vel, forces, soft, k, v):
+    # The force at v of row k in order of hardness (k = 0: the softest).
+    if soft:
+        return _interp_row(vel, forces[forces.shape[0] - 1 - k], v)
+    return _interp_row(vel, forces[k], v)
+
+
+@njit(inline='always')
+def _hardness(cur, soft, k):
+    # The hardness coordinate of row k in order of hardness: its current when stiffening,
+    # the mirrored current I_min + I_max - I when softening (increasing in k either way).
+    if soft:
+        n_i = cur.shape[0]
+        return (cur[0] + cur[n_i - 1]) - cur[n_i - 1 - k]
+    return cur[k]
+
+
+@njit(inline='always')
+def _current_of(cur, soft, u):
+    # The current of hardness u; the ends are the table's own currents, exactly.
+    if not soft:
+        return u
     n_i = cur.shape[0]
-    # |F| grows with the current on both sides: work with the force in the direction of v.
+    top = cur[0] + cur[n_i - 1]
+    if not u > top - cur[n_i - 1]:
+        return cur[n_i - 1]
+    if u >= top - cur[0]:
+        return cur[0]
+    x = top - u
+    return min(max(x, cur[0]), cur[n_i - 1])
+
+
+@njit(inline='always')
+def _softest(cur, soft):
+    # The softest commandable current: I_min when stiffening, I_max when softening.
+    return cur[cur.shape[0] - 1] if soft else cur[0]
+
+
+@njit(inline='always')
+def _hardness_at(vel, cur, forces, soft, v, f):
+    """Return the hardness (:func:`_hardness`) with force f at v != 0 (exact), clamped."""
+    n_i = cur.shape[0]
+    # |F| grows with the hardness on both sides: work with the force in the direction of v.
     s = 1.0 if v > 0.0 else -1.0
     target = s * f
-    lo = s * _interp_row(vel, forces[0], v)
+    lo = s * _hard_row(vel, forces, soft, 0, v)
     if not target > lo:
-        return cur[0]
+        return _hardness(cur, soft, 0)
     for j in range(n_i - 1):
-        hi = s * _interp_row(vel, forces[j + 1], v)
+        hi = s * _hard_row(vel, forces, soft, j + 1, v)
         if target <= hi:
-            x = cur[j] + (cur[j + 1] - cur[j]) * (target - lo) / (hi - lo)
+            u0 = _hardness(cur, soft, j)
+            u1 = _hardness(cur, soft, j + 1)
+            x = u0 + (u1 - u0) * (target - lo) / (hi - lo)
             # Inside the bracket by construction; NaN only from infinite forces (a v_d near
             # the float limit): the bracket's top, as the demand reached it.
-            if not x <= cur[j + 1]:
-                return cur[j + 1]
-            return x if x >= cur[j] else cur[j]
+            if not x <= u1:
+                return u1
+            return x if x >= u0 else u0
         lo = hi
-    return cur[n_i - 1]
+    return _hardness(cur, soft, n_i - 1)
 
 
 @njit(inline='always')
-def current_for_coefficient(vel, cur, forces, v_ref, v, c):
+def _current_at(vel, cur, forces, soft, v, f):
+    """Return the current in [cur[0], cur[-1]] with force f at v != 0 (exact), clamped.
+
+    soft: the map's direction (True: softening). A force below the softest row's gives the
+    softest current, one above the hardest row's the hardest current.
+    """
+    return _current_of(cur, soft, _hardness_at(vel, cur, forces, soft, v, f))
+
+
+@njit(inline='always')
+def current_for_coefficient(vel, cur, forces, soft, v_ref, v, c):
     """Return the current (A) that gives coefficient c (N s/m) at measured v (m/s); scalar.
 
-    ``|v| >= v_ref``: the exact inverse of the force ``c v``; below: linear in v between the
-    currents for c at -v_ref and +v_ref (continuous, no chatter at v = 0). A NaN v or c
-    gives the softest current cur[0].
+    soft: True for a softening map (``DamperMap.softening``). ``|v| >= v_ref``: the exact
+    inverse of the force ``c v``; below: linear in v between the currents for c at -v_ref
+    and +v_ref (continuous, no chatter at v = 0). Clamped: the softest current below the
+    map's range, the hardest above it. A NaN v or c gives the softest current.
     """
     if not (v == v and c == c):
-        return cur[0]
+        return _softest(cur, soft)
     if v >= v_ref or v <= -v_ref:
-        return _current_at(vel, cur, forces, v, c * v)
-    i_c = _current_at(vel, cur, forces, -v_ref, -c * v_ref)
-    i_r = _current_at(vel, cur, forces, v_ref, c * v_ref)
-    return i_c + (i_r - i_c) * (v + v_ref) / (2.0 * v_ref)
+        return _current_of(cur, soft, _hardness_at(vel, cur, forces, soft, v, c * v))
+    u_c = _hardness_at(vel, cur, forces, soft, -v_ref, -c * v_ref)
+    u_r = _hardness_at(vel, cur, forces, soft, v_ref, c * v_ref)
+    return _current_of(cur, soft, u_c + (u_r - u_c) * (v + v_ref) / (2.0 * v_ref))
 
 
 @njit(inline='always')
-def current_for_force(vel, cur, forces, v_ref, v, f):
+def current_for_force(vel, cur, forces, soft, v_ref, v, f):
     """Return the current (A) that gives force f (N) at measured v (m/s); scalar.
 
     The coefficient ``f / v`` beyond v_ref, ``|f| / v_ref`` below it, then
@@ -157,14 +220,14 @@ def current_for_force(vel, cur, forces, v_ref, v, f):
         c = f / v
     else:
         c = abs(f) / v_ref
-    return current_for_coefficient(vel, cur, forces, v_ref, v, c)
+    return current_for_coefficient(vel, cur, forces, soft, v_ref, v, c)
 
 
 @njit(inline='always')
-def currents_for_coefficients(vel, cur, forces, v_ref, v, c, out):
+def currents_for_coefficients(vel, cur, forces, soft, v_ref, v, c, out):
     """:func:`current_for_coefficient` over dampers: ``v, c (m,) -> out (m,)``; returns out."""
     for i in range(v.shape[0]):
-        out[i] = current_for_coefficient(vel, cur, forces, v_ref, v[i], c[i])
+        out[i] = current_for_coefficient(vel, cur, forces, soft, v_ref, v[i], c[i])
     return out
 
 
@@ -239,8 +302,10 @@ class DamperMap:
 
     velocities (n_v,) m/s strictly increasing, containing 0; currents (n_i,) A strictly
     increasing, [I_min, I_max] = their ends; forces (n_i, n_v) N, strictly increasing in
-    velocity, zero at 0, |F| strictly increasing in current at every v != 0; deenergized
-    (n_v,) N, the force at 0 A; v_ref (m/s) the inverse's threshold velocity.
+    velocity, zero at 0, |F| strictly monotone in current at every v != 0 in the declared
+    direction ``current_effect`` (``'stiffening'``: increasing, ``'softening'``:
+    decreasing); deenergized (n_v,) N, the force at 0 A; v_ref (m/s) the inverse's
+    threshold velocity.
     """
 
     name: str
@@ -250,6 +315,7 @@ class DamperMap:
     deenergized: np.ndarray
     v_ref: float
     source: str = ''
+    current_effect: str = CURRENT_EFFECTS[0]
 
     def __post_init__(self):
         for key in ('velocities', 'currents', 'forces', 'deenergized'):
@@ -267,6 +333,21 @@ class DamperMap:
     def current_max(self):
         """Highest commandable current I_max (A)."""
         return float(self.currents[-1])
+
+    @property
+    def softening(self):
+        """True when the force falls with the current (``current_effect: softening``)."""
+        return self.current_effect == 'softening'
+
+    @property
+    def softest_current(self):
+        """The current of the softest force (A): I_min when stiffening, I_max when softening."""
+        return float(_softest(self.currents, self.softening))
+
+    @property
+    def hardest_current(self):
+        """The current of the hardest force (A): I_max when stiffening, I_min when softening."""
+        return self.current_min if self.softening else self.current_max
 
     def force(self, v, current):
         """Evaluate the map at velocities v, currents (broadcast) in N: ``(...) -> (...)``."""
@@ -286,31 +367,47 @@ class DamperMap:
         c, v = np.broadcast_arrays(np.asarray(c, dtype=np.float64),
                                    np.asarray(v, dtype=np.float64))
         out = np.empty(v.size)
-        currents_for_coefficients(self.velocities, self.currents, self.forces, self.v_ref,
-                                  np.array(v).ravel(), np.array(c).ravel(), out)
+        currents_for_coefficients(*self.inverse_arrays(), np.array(v).ravel(),
+                                  np.array(c).ravel(), out)
         return out.reshape(v.shape)
 
     def current_for_force(self, f, v):
         """Return the current (A) for force demand f (N) at v (m/s): ``(...) -> (...)``."""
         f, v = np.broadcast_arrays(np.asarray(f, dtype=np.float64),
                                    np.asarray(v, dtype=np.float64))
-        out = np.array([current_for_force(self.velocities, self.currents, self.forces,
-                                          self.v_ref, vi, fi)
+        arrays = self.inverse_arrays()
+        out = np.array([current_for_force(*arrays, vi, fi)
                         for vi, fi in zip(v.ravel(), f.ravel())])
         return out.reshape(v.shape)
 
     def coefficient_range(self, v):
-        """Return the secants F/v (N s/m) at I_min and I_max, v != 0: ``(...) -> 2 x (...)``."""
+        """Return the secants F/v (N s/m) softest and hardest, v != 0: ``(...) -> 2 x (...)``.
+
+        At the softest and the hardest current (:attr:`softest_current`,
+        :attr:`hardest_current`): I_min and I_max when stiffening, the reverse when softening.
+        """
         v = np.asarray(v, dtype=np.float64)
-        return (self.force(v, self.current_min) / v, self.force(v, self.current_max) / v)
+        return (self.force(v, self.softest_current) / v,
+                self.force(v, self.hardest_current) / v)
 
     def as_arrays(self):
         """Return ``(velocities, currents, forces, deenergized, v_ref)`` for the kernels."""
         return self.velocities, self.currents, self.forces, self.deenergized, self.v_ref
 
+    def inverse_arrays(self):
+        """Return ``(velocities, currents, forces, softening, v_ref)``: the inverse's arguments.
+
+        The leading arguments of :func:`current_for_coefficient`, :func:`current_for_force`
+        and :func:`currents_for_coefficients`.
+        """
+        return self.velocities, self.currents, self.forces, self.softening, self.v_ref
+
 
 def _validate(mp, where):
     vel, cur, F, dead = mp.velocities, mp.currents, mp.forces, mp.deenergized
+    if mp.current_effect not in CURRENT_EFFECTS:
+        raise DamperMapError(f'{where}: current_effect: expected one of '
+                             f'{list(CURRENT_EFFECTS)}, got {mp.current_effect!r}')
     if vel.ndim != 1 or vel.size < 3:
         raise DamperMapError(f'{where}: velocities: expected a list of >= 3 numbers')
     if cur.ndim != 1 or cur.size < 2:
@@ -350,23 +447,32 @@ def _validate(mp, where):
             raise DamperMapError(f'{where}: {label}: force not increasing in velocity between '
                                  f'v = {vel[i]:g} and {vel[i + 1]:g} m/s ({row[i]:g} N, '
                                  f'{row[i + 1]:g} N)')
-    # |F| strictly increasing in current at every v != 0, the end slopes too (the
-    # extrapolation beyond the table keeps the order).
+    # |F| strictly monotone in current at every v != 0 in the declared direction, the end
+    # slopes too (the extrapolation beyond the table keeps the order).
+    d = -1.0 if mp.current_effect == 'softening' else 1.0
     mag = F * np.sign(vel)
     slopes = np.stack(((F[:, 1] - F[:, 0]) / (vel[1] - vel[0]),
                        (F[:, -1] - F[:, -2]) / (vel[-1] - vel[-2])), axis=1)
+    word, must, wrong = (('below', 'fall', 'above') if d < 0 else ('above', 'grow', 'below'))
     for j in range(1, cur.size):
         label = f'forces row {j} (current {cur[j]:g} A)'
-        worse = np.flatnonzero((mag[j] <= mag[j - 1]) & (vel != 0))
+        worse = np.flatnonzero((d * mag[j] <= d * mag[j - 1]) & (vel != 0))
         if worse.size:
             i = worse[0]
+            nz = vel != 0
+            other = CURRENT_EFFECTS[1] if d > 0 else CURRENT_EFFECTS[0]
+            hint = (f' (the rows are monotone the other way: current_effect: {other}?)'
+                    if np.all(d * np.diff(mag[:, nz], axis=0) < 0) else '')
             raise DamperMapError(f'{where}: {label}: |force| at v = {vel[i]:g} m/s is '
-                                 f'{abs(F[j, i]):g} N, not above {abs(F[j - 1, i]):g} N of '
-                                 f'row {j - 1} ({cur[j - 1]:g} A): forces must grow with '
-                                 'the current')
-        if np.any(slopes[j] < slopes[j - 1]):
-            raise DamperMapError(f"{where}: {label}: an end slope is below row {j - 1}'s, "
-                                 'so beyond the table the force would fall with the current')
+                                 f'{abs(F[j, i]):g} N, not {word} {abs(F[j - 1, i]):g} N of '
+                                 f'row {j - 1} ({cur[j - 1]:g} A): with current_effect: '
+                                 f'{mp.current_effect}, forces must {must} with the current'
+                                 + hint)
+        if np.any(d * slopes[j] < d * slopes[j - 1]):
+            raise DamperMapError(f'{where}: {label}: an end slope is {wrong} '
+                                 f"row {j - 1}'s, so beyond the table the force would "
+                                 f'{"grow" if d < 0 else "fall"} with the current '
+                                 f'(current_effect: {mp.current_effect})')
     if not (isinstance(mp.v_ref, (int, float)) and math.isfinite(mp.v_ref)
             and 0 < mp.v_ref <= min(-vel[0], vel[-1])):
         raise DamperMapError(f'{where}: inverse.reference_velocity: expected 0 < v_ref <= '
@@ -385,16 +491,19 @@ def map_from_dict(data, where='damper map'):
     """Build a :class:`DamperMap` from the ``damper_map`` mapping of a file.
 
     Keys: ``name``, ``units`` {velocity: m/s | mm/s, current: A | mA, force: N | kN},
-    ``velocities``, ``currents``, ``forces`` (one row per current), ``deenergized`` (the
-    row at 0 A), ``inverse: {reference_velocity}`` (m/s, in the file's velocity unit);
-    ``provenance`` free-form. DamperMapError naming the key or row otherwise.
+    ``velocities``, ``currents`` (increasing), ``forces`` (one row per current),
+    ``deenergized`` (the row at 0 A), ``inverse: {reference_velocity}`` (m/s, in the file's
+    velocity unit); optional ``current_effect`` (``stiffening``, the default: |F| grows
+    with the current; ``softening``: it falls) and ``provenance`` (free-form).
+    DamperMapError naming the key or row otherwise.
     """
     if not isinstance(data, dict):
         raise DamperMapError(f'{where}: expected a mapping damper_map: {{...}}')
-    known = {'name', 'units', 'velocities', 'currents', 'forces', 'deenergized', 'inverse',
-             'provenance'}
+    optional = {'provenance', 'current_effect'}
+    known = {'name', 'units', 'velocities', 'currents', 'forces', 'deenergized', 'inverse'}
+    known |= optional
     unknown = sorted(set(data) - known)
-    missing = sorted(known - {'provenance'} - set(data))
+    missing = sorted(known - optional - set(data))
     if unknown or missing:
         raise DamperMapError(f'{where}: missing keys {missing}, unknown keys {unknown}')
     units = data['units']
@@ -426,12 +535,43 @@ def map_from_dict(data, where='damper map'):
     if isinstance(v_ref, bool) or not isinstance(v_ref, (int, float)):
         raise DamperMapError(f'{where}: inverse.reference_velocity: expected a number, got '
                              f'{v_ref!r}')
+    effect = data.get('current_effect', CURRENT_EFFECTS[0])
+    if not isinstance(effect, str) or effect not in CURRENT_EFFECTS:
+        raise DamperMapError(f'{where}: current_effect: expected one of '
+                             f'{list(CURRENT_EFFECTS)}, got {effect!r}')
     return DamperMap(
         name=str(data['name']), velocities=vel,
         currents=_vector(where, 'currents', data['currents']) * scale['current'],
         forces=np.array(forces),
         deenergized=_vector(where, 'deenergized', data['deenergized']) * scale['force'],
-        v_ref=float(v_ref) * scale['velocity'], source=where)
+        v_ref=float(v_ref) * scale['velocity'], source=where, current_effect=effect)
+
+
+def map_to_dict(mp):
+    """Return the ``damper_map`` mapping of a :class:`DamperMap` (SI units, plain lists).
+
+    The inverse of :func:`map_from_dict` (``current_effect`` always stated).
+    """
+    return {'name': mp.name, 'units': {'velocity': 'm/s', 'current': 'A', 'force': 'N'},
+            'current_effect': mp.current_effect,
+            'velocities': mp.velocities.tolist(), 'currents': mp.currents.tolist(),
+            'forces': mp.forces.tolist(), 'deenergized': mp.deenergized.tolist(),
+            'inverse': {'reference_velocity': float(mp.v_ref)}}
+
+
+def mirrored(mp, name=None):
+    """Return the map with its current axis mirrored in [I_min, I_max], the other direction.
+
+    ``F'(v, I) = F(v, I_min + I_max - I)`` on [I_min, I_max] (rows in reverse order at the
+    mirrored currents), the de-energized row (0 A) kept: a stiffening valve's softening twin
+    and back.
+    """
+    cur = mp.currents
+    effect = CURRENT_EFFECTS[1] if mp.current_effect == CURRENT_EFFECTS[0] else \
+        CURRENT_EFFECTS[0]
+    return DamperMap(name or f'{mp.name}_mirrored', mp.velocities,
+                     ((cur[0] + cur[-1]) - cur)[::-1], mp.forces[::-1], mp.deenergized,
+                     mp.v_ref, current_effect=effect)
 
 
 def load_map(path):
@@ -588,8 +728,9 @@ class ValveCommand:
     """The controller's valve currents: the law's coefficients through the map's inverse.
 
     ``failsafe_current`` (A, within [I_min, I_max]) is what a damper in failsafe gets (a
-    medium-hard setting), never the inverse of failsafe_c. One per controller; no
-    allocation per sample.
+    medium-hard setting: nearer I_min on a softening valve), never the inverse of
+    failsafe_c. Either direction of map (:attr:`DamperMap.current_effect`). One per
+    controller; no allocation per sample.
     """
 
     __slots__ = ('map', 'failsafe_current', '_arrays')
@@ -602,7 +743,7 @@ class ValveCommand:
                              f'[{mp.current_min}, {mp.current_max}] A of map {mp.name}')
         self.map = mp
         self.failsafe_current = float(fc)
-        self._arrays = (mp.velocities, mp.currents, mp.forces, mp.v_ref)
+        self._arrays = mp.inverse_arrays()
 
     def currents(self, v, c, out, failsafe=None):
         """Currents for coefficients c at velocities v, ``(m,) -> out (m,)``; returns out.

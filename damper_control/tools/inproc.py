@@ -159,6 +159,7 @@ def run_stepwise(st, road):
     cur = np.empty((N, m)) if mp is not None else None
     v, c = np.empty(m), np.empty(m)
     code, p = int(st.law), np.ascontiguousarray(st.params, dtype=np.float64)
+    inverse = mp.inverse_arrays() if mp is not None else None
     for k in range(N):
         s = stepper.sample()
         X[0, k], XD[0, k] = stepper.x, stepper.xdot
@@ -175,8 +176,7 @@ def run_stepwise(st, road):
         if mp is None:
             stepper.step(c)
         else:
-            dmap.currents_for_coefficients(mp.velocities, mp.currents, mp.forces, mp.v_ref,
-                                           v, c, cur[k])
+            dmap.currents_for_coefficients(*inverse, v, c, cur[k])
             stepper.step(cur[k])
         APP[0, k] = stepper.applied
     res = SimResult(plant, float(scn.dt), np.arange(N) * scn.dt, X, XD, CMD, APP, road)

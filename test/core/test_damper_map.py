@@ -313,3 +313,210 @@ def test_adc_noise_and_bias_before_quantization():
     assert np.mean(y) == pytest.approx(0.001, abs=4 * 0.002 / math.sqrt(z.size))
     assert np.std(y) == pytest.approx(0.002, rel=0.01)
     assert dm.AdcParams().ideal and not adc.ideal
+
+
+# ------------------------------------------------------------------- softening maps
+
+def _softening_twin(mp):
+    # Built by hand (not dm.mirrored): F_soft(v, I) = F_stiff(v, I_min + I_max - I), the rows
+    # in reverse order at the mirrored currents, the de-energized row kept.
+    top = mp.currents[0] + mp.currents[-1]
+    return dm.DamperMap(f'{mp.name}_soft', mp.velocities, (top - mp.currents)[::-1],
+                        mp.forces[::-1], mp.deenergized, mp.v_ref,
+                        current_effect='softening')
+
+
+def _dyadic_map():
+    """Return a digressive stiffening map on dyadic currents (exact mirrors)."""
+    vel = np.array([-1.5, -0.5, -0.2, -0.05, 0.0, 0.05, 0.2, 0.5, 1.5])
+    cur = np.array([0.25, 0.5, 0.75, 1.0, 1.5])
+    c0 = np.array([450.0, 700.0, 1100.0, 1600.0, 2300.0])
+    shape = np.where(vel > 0, 0.12, 0.08) * np.tanh(vel / np.where(vel > 0, 0.12, 0.08))
+    forces = c0[:, None] * (0.6 * shape + 0.4 * vel)[None, :]
+    return dm.DamperMap('dyadic', vel, cur, forces, 1200.0 * (0.6 * shape + 0.4 * vel), 0.05)
+
+
+def _probe(rng, mp, n=20000):
+    v = np.concatenate([rng.uniform(-2.5, 2.5, n), rng.uniform(-mp.v_ref, mp.v_ref, n),
+                        [0.0, mp.v_ref, -mp.v_ref, np.nan, 1.0, 1e305]])
+    c = np.concatenate([rng.uniform(-100.0, 4000.0, 2 * n), [900.0, 1e9, -1.0, 900.0,
+                                                             np.nan, 1109.0]])
+    return v, c
+
+
+def test_a_mirrored_softening_map_gives_the_mirrored_currents_exactly():
+    stiff = _dyadic_map()
+    soft = _softening_twin(stiff)
+    top = stiff.currents[0] + stiff.currents[-1]
+    assert np.array_equal(top - soft.currents[::-1], stiff.currents)  # exact: dyadic
+    v, c = _probe(np.random.default_rng(21), stiff)
+    np.testing.assert_array_equal(soft.current_for(c, v), top - stiff.current_for(c, v))
+    f = c[:3000] * v[:3000] * 0.9
+    np.testing.assert_array_equal(soft.current_for_force(f, v[:3000]),
+                                  top - stiff.current_for_force(f, v[:3000]))
+    # The same force at the mirrored current (forward map, to rounding), and the same range.
+    i = stiff.current_for(c, v)
+    ok = np.isfinite(v) & (np.abs(v) < 10)
+    np.testing.assert_allclose(soft.force(v[ok], top - i[ok]), stiff.force(v[ok], i[ok]),
+                               rtol=1e-12, atol=1e-9)
+    vz = np.array([-1.0, -0.1, 0.07, 0.9])
+    np.testing.assert_array_equal(np.array(soft.coefficient_range(vz)),
+                                  np.array(stiff.coefficient_range(vz)))
+
+
+@pytest.mark.parametrize('name', SHIPPED)
+def test_softening_inverse_clamps_to_the_hardest_and_softest_ends(name):
+    mp = _softening_twin(_load(name))
+    assert mp.softening and mp.softest_current == mp.current_max
+    assert mp.hardest_current == mp.current_min
+    v = np.array([0.3, -0.3, 1.0, 0.01])
+    # Above what the map can give: the hardest force's current, I_min on a softening valve.
+    assert np.all(mp.current_for(np.full(4, 1e6), v) == mp.current_min)
+    assert np.all(mp.current_for(np.zeros(4), v) == mp.current_max)
+    assert np.all(mp.current_for(np.full(4, -50.0), v) == mp.current_max)
+    assert np.all(mp.current_for_force(np.array([-100.0, 100.0, -1.0, 0.0]), v)
+                  == mp.current_max)
+    assert mp.current_for(np.nan, 0.3) == mp.current_max
+    assert mp.current_for(1000.0, np.nan) == mp.current_max
+    # More demand, less current: monotone the other way.
+    c = np.linspace(0.0, 4000.0, 401)
+    for vi in (-0.8, -0.02, 0.0, 0.03, 0.4):
+        assert np.all(np.diff(mp.current_for(c, vi)) <= 0)
+
+
+@pytest.mark.parametrize('name', SHIPPED)
+@pytest.mark.parametrize('effect', ['stiffening', 'softening'])
+def test_round_trip_force_current_force(name, effect):
+    mp = _load(name)
+    if effect == 'softening':
+        mp = _softening_twin(mp)
+    rng = np.random.default_rng(31)
+    v = rng.uniform(mp.v_ref, 2.0, 3000) * rng.choice((-1.0, 1.0), 3000)
+    soft = np.array([_bilinear(mp, x, mp.softest_current) for x in v])
+    hard = np.array([_bilinear(mp, x, mp.hardest_current) for x in v])
+    F = soft + rng.uniform(0.0, 1.0, v.size) * (hard - soft)
+    for current in (mp.current_for(F / v, v), mp.current_for_force(F, v)):
+        assert np.all((current >= mp.current_min) & (current <= mp.current_max))
+        back = np.array([_bilinear(mp, x, i) for x, i in zip(v, current)])
+        np.testing.assert_allclose(back, F, rtol=1e-9)
+
+
+def _random_map(draw, softening):
+    n_side = draw(st.integers(2, 5))
+    n_i = draw(st.integers(2, 5))
+    pos = np.cumsum(draw(st.lists(st.floats(0.01, 0.5), min_size=n_side, max_size=n_side)))
+    neg = np.cumsum(draw(st.lists(st.floats(0.01, 0.5), min_size=n_side, max_size=n_side)))
+    vel = np.concatenate([-neg[::-1], [0.0], pos])
+    cur = np.cumsum(draw(st.lists(st.floats(0.05, 0.8), min_size=n_i, max_size=n_i)))
+
+    def slopes():
+        return np.array(draw(st.lists(st.floats(50.0, 3000.0), min_size=2 * n_side,
+                                      max_size=2 * n_side)))
+    # Slopes per segment, each harder row's at least its softer neighbour's plus a margin:
+    # |F| strictly increasing in hardness everywhere, the end slopes too.
+    rows = [slopes()]
+    for _ in range(n_i - 1):
+        rows.append(rows[-1] + slopes() * 0.2 + 1.0)
+    dv = np.diff(vel)
+    forces = []
+    for s in rows:
+        f = np.concatenate([[0.0], np.cumsum(s * dv)])
+        forces.append(f - f[n_side])
+    forces = np.array(forces)
+    if softening:
+        forces = forces[::-1]
+    v_ref = draw(st.floats(0.1, 1.0)) * min(neg[-1], pos[-1])
+    return dm.DamperMap('random', vel, cur, forces, forces[n_i // 2], v_ref,
+                        current_effect='softening' if softening else 'stiffening')
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data(), softening=st.booleans())
+def test_random_maps_of_both_directions_invert(data, softening):
+    mp = _random_map(data.draw, softening)
+    rng = np.random.default_rng(data.draw(st.integers(0, 2 ** 32 - 1)))
+    span = min(-mp.velocities[0], mp.velocities[-1])
+    v = rng.uniform(mp.v_ref, 1.5 * span, 200) * rng.choice((-1.0, 1.0), 200)
+    soft = np.array([_bilinear(mp, x, mp.softest_current) for x in v])
+    hard = np.array([_bilinear(mp, x, mp.hardest_current) for x in v])
+    F = soft + rng.uniform(0.0, 1.0, v.size) * (hard - soft)
+    cur = mp.current_for(F / v, v)
+    assert np.all((cur >= mp.current_min) & (cur <= mp.current_max))
+    back = np.array([_bilinear(mp, x, i) for x, i in zip(v, cur)])
+    np.testing.assert_allclose(back, F, rtol=1e-9, atol=1e-9 * np.max(np.abs(hard)))
+    # Beyond the range: the hardest and the softest ends, whichever they are.
+    assert np.all(mp.current_for(F / v * 0 + 1e7, v) == mp.hardest_current)
+    assert np.all(mp.current_for(np.zeros(v.size), v) == mp.softest_current)
+    # Everywhere, near 0 too: more demand, a harder (never softer) current.
+    w = rng.uniform(-1.5 * span, 1.5 * span, 50)
+    c = np.sort(rng.uniform(0.0, 5000.0, 40))
+    grid = mp.current_for(c[:, None], w[None, :])
+    step = np.diff(grid, axis=0) * (-1.0 if softening else 1.0)
+    assert np.all(step >= 0)
+    # The twin of the other direction gives the mirrored current (to rounding).
+    twin = _softening_twin(mp) if not softening else dm.DamperMap(
+        'stiff', mp.velocities, (mp.currents[0] + mp.currents[-1] - mp.currents)[::-1],
+        mp.forces[::-1], mp.deenergized, mp.v_ref)
+    top = mp.currents[0] + mp.currents[-1]
+    np.testing.assert_allclose(twin.current_for(c[:, None], w[None, :]), top - grid,
+                               rtol=0, atol=1e-12 * top)
+
+
+def test_valve_command_on_a_softening_map():
+    mp = _softening_twin(_load('quarter_car_cdc'))
+    valve = dm.ValveCommand(mp, 0.6)
+    v = np.array([0.3, -0.2, 0.01, np.nan])
+    c = np.array([900.0, 1200.0, 700.0, 900.0])
+    out = valve.currents(v, c, np.empty(4), failsafe=[2])
+    assert out[2] == 0.6 and out[3] == mp.current_max
+    for k in (0, 1):
+        assert _bilinear(mp, v[k], out[k]) == pytest.approx(c[k] * v[k], rel=1e-9)
+
+
+def test_current_effect_is_validated_and_named():
+    msg = _bad(lambda d: d.update(current_effect='softening'))
+    # Declared softening, data that stiffen: one line naming the file, the row, the velocity.
+    assert '\n' not in msg
+    assert msg.startswith('bad.yaml: forces row 1 (current 0.5 A): |force| at v = -1.5 m/s')
+    assert 'not below 305.9 N of row 0 (0.3 A)' in msg and 'must fall' in msg
+    assert 'current_effect: stiffening?' in msg
+    assert "current_effect: expected one of ['stiffening', 'softening'], got 'hard'" in _bad(
+        lambda d: d.update(current_effect='hard'))
+    assert 'current_effect' in _bad(lambda d: d.update(current_effect=1))
+    # A softening map's rows declared without the key: refused as stiffening, with the hint.
+    msg = _bad(lambda d: d.update(forces=d['forces'][::-1]))
+    assert 'must grow' in msg and 'current_effect: softening?' in msg
+
+    # Declared softening, one row out of order: named, no hint.
+    def dent(d):
+        d.update(current_effect='softening', forces=d['forces'][::-1])
+        d['forces'][3][14] = d['forces'][2][14] + 1.0
+    msg = _bad(dent)
+    assert 'forces row 3 (current 0.9 A): |force| at v = 0.524 m/s' in msg and '?' not in msg
+    # Every shipped file loads unchanged, stiffening by default; an explicit key is the same.
+    for name in SHIPPED:
+        data = _raw(name)
+        assert 'current_effect' not in data and _load(name).current_effect == 'stiffening'
+        a = dm.map_from_dict(dict(data, current_effect='stiffening'))
+        assert np.array_equal(a.forces, _load(name).forces)
+
+
+def test_a_softening_file_loads_and_names_the_file(tmp_path):
+    mp = _softening_twin(_load('quarter_car_cdc'))
+    p = tmp_path / 'soft.yaml'
+    p.write_text(yaml.safe_dump({'damper_map': dm.map_to_dict(mp)}))
+    back = dm.load_map(p)
+    assert back.current_effect == 'softening'
+    assert np.array_equal(back.forces, mp.forces)
+    assert np.array_equal(back.currents, mp.currents)
+    doc = yaml.safe_load(p.read_text())
+    doc['damper_map']['forces'][4][0] = doc['damper_map']['forces'][3][0] - 1.0
+    p.write_text(yaml.safe_dump(doc))
+    with pytest.raises(dm.DamperMapError, match=r'soft\.yaml: forces row 4 .* v = -1\.5 m/s'):
+        dm.load_map(p)
+    # dm.mirrored is the hand-built twin.
+    twin = dm.mirrored(_load('quarter_car_cdc'))
+    assert twin.current_effect == 'softening'
+    assert np.array_equal(twin.forces, mp.forces)
+    assert np.array_equal(twin.currents, mp.currents)
+    assert dm.mirrored(twin).current_effect == 'stiffening'
