@@ -75,6 +75,20 @@ class Characteristic:
         """Return the table currents of the current range in A, the map's: ``(n_i,)``."""
         return self.damper_map.currents
 
+    def as_map(self):
+        """Return this characteristic as a damper map (for the plant): ``-> DamperMap``.
+
+        ``'map'``: the map; ``'softening'``: the map mirrored in current
+        (:func:`damper_control.core.damper_map.mirrored`, ``current_effect: softening``),
+        equal to :meth:`force` at 0 A and on [I_min, I_max] to rounding. An MR damper is no
+        table: ValueError.
+        """
+        if self.kind == 'map':
+            return self.damper_map
+        if self.kind == 'softening':
+            return dmap.mirrored(self.damper_map, f'{self.damper_map.name}_softening')
+        raise ValueError('an MR characteristic is not a damper map: identify it')
+
     def force(self, v, current):
         """Return the static force in N at velocities v and currents (A), broadcast.
 

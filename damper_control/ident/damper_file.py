@@ -1,7 +1,8 @@
 """Write an identified damper: the map file (config format) and a plant configuration.
 
 :func:`map_text` gives ``config/dampers/NAME.yaml`` in the format of
-:func:`damper_control.core.damper_map.load_map`, with ``provenance`` (``measured: true``,
+:func:`damper_control.core.damper_map.load_map`, its ``current_effect`` (stiffening or
+softening, as identified) stated, with ``provenance`` (``measured: true``,
 the files and their SHA-256, the temperature, the residuals per current row, the
 hysteresis, the velocity range, the gas force and friction, the valve, warnings and a
 ``quality`` of ``good`` or ``poor``). :func:`plant_text` gives a plant parameter file
@@ -54,7 +55,6 @@ def provenance(ident, files):
                   'removed, monotone fit (lsq_linear on non-negative increments)',
         'files': [{'role': role, 'path': os.fspath(path), 'sha256': file_hash(path)}
                   for role, path in files],
-        'current_sign': 'stiffening' if ident.sign > 0 else 'softening',
         'temperature': {k: _num(v, 4) for k, v in ident.temperature.items()},
         'velocity_range': {k: [_num(a, 4) for a in v]
                            for k, v in ident.velocity_range.items()},
@@ -84,11 +84,6 @@ def provenance(ident, files):
 
 def map_text(ident, files):
     """Return the map file's text; checked by loading it back (DamperMapError inside)."""
-    if ident.sign < 0:
-        raise IdentificationError(
-            'a softening valve (less force with more current) was identified; the map '
-            'format (core/damper_map) holds valves whose force grows with the current only: '
-            'not written')
     prov = provenance(ident, files)
     lines = [
         f'# Damper map {ident.name}: identified from dyno tests by identify_damper.',
@@ -99,6 +94,8 @@ def map_text(ident, files):
         'damper_map:',
         f'  name: {ident.name}',
         '  units: {velocity: m/s, current: A, force: N}',
+        f'  current_effect: {ident.current_effect}   # identified from the data: the force '
+        f'{"rises" if ident.sign > 0 else "falls"} with the current',
         f'  velocities: {_row(ident.velocities, 4)}',
         f'  currents: {_row(ident.currents, 4)}',
         '  forces:                      # one row per current, N at the velocities above',

@@ -101,30 +101,19 @@ class Identified:
     loops: dict = field(default_factory=dict, repr=False)
     strokes: object = field(default=None, repr=False)  # ch.Points, one per stroke
 
+    @property
+    def current_effect(self):
+        """The map's direction: ``'stiffening'`` (sign +1) or ``'softening'`` (sign -1)."""
+        return 'stiffening' if self.sign > 0 else 'softening'
+
     def evaluation_map(self):
-        """Return a :class:`DamperMap` that evaluates this damper.
-
-        For a softening valve its current axis is mirrored: evaluate it at
-        :meth:`map_current`.
-        """
-        if self.sign > 0:
-            return DamperMap(self.name, self.velocities, self.currents, self.forces,
-                             self.deenergized, self.v_ref)
-        lo, hi = self.currents[0], self.currents[-1]
-        return DamperMap(self.name, self.velocities, (lo + hi - self.currents)[::-1],
-                         self.forces[::-1], self.deenergized, self.v_ref)
-
-    def map_current(self, current):
-        """Return the current of :meth:`evaluation_map` for valve currents (A): ``(...)``."""
-        current = np.asarray(current, dtype=np.float64)
-        if self.sign > 0:
-            return current
-        lo, hi = self.currents[0], self.currents[-1]
-        return np.where(current > 0, lo + hi - np.clip(current, lo, hi), 0.0)
+        """Return the :class:`DamperMap` of this damper (its ``current_effect`` declared)."""
+        return DamperMap(self.name, self.velocities, self.currents, self.forces,
+                         self.deenergized, self.v_ref, current_effect=self.current_effect)
 
     def force(self, v, current):
         """Return the identified static force in N at v (m/s), valve current (A), broadcast."""
-        return self.evaluation_map().force(v, self.map_current(current))
+        return self.evaluation_map().force(v, current)
 
     @property
     def poor(self):

@@ -12,8 +12,10 @@ import math
 import numpy as np
 import pytest
 from scipy import optimize
+import yaml
 
-from damper_control.core.damper_map import DamperMap, load_map, measured_range, share_beyond
+from damper_control.core.damper_map import (DamperMap, load_map, map_from_dict, map_to_dict,
+                                            measured_range, share_beyond)
 from damper_control.core.control_params import build_valve
 from damper_control.core.paths import config_path
 from damper_control.ident import characteristic as ch
@@ -130,9 +132,15 @@ def test_softening_valve_and_mr_damper_identified_as_well(kind):
     assert ident.sign == (-1 if kind == 'softening' else 1)
     assert ident.valve['time_constant_s'] == pytest.approx(d.time_constant, rel=0.10)
     assert abs(ident.valve['delay_ms'] - 1e3 * d.delay) < 1.0
-    if kind == 'softening':
-        with pytest.raises(ValueError, match='softening valve'):
-            damper_file.map_text(ident, [])
+    # The direction goes into the file, and the file is the identified damper.
+    text = damper_file.map_text(ident, [])
+    effect = 'softening' if kind == 'softening' else 'stiffening'
+    assert f'current_effect: {effect}' in text
+    mp = map_from_dict(yaml.safe_load(text)['damper_map'], 'written')
+    assert mp.current_effect == ident.current_effect == effect
+    v = np.linspace(-1.5, 1.5, 301)
+    for cur in (0.0, 0.3, 0.8, 1.6):
+        np.testing.assert_allclose(mp.force(v, cur), ident.force(v, cur), rtol=2e-3, atol=0.02)
 
 
 def test_coil_overshoot_from_the_measured_current():
@@ -312,4 +320,61 @@ def test_the_shipped_curve_rides_the_identified_damper_as_the_true_one(shipped, 
     for seed in (301, 302):
         a = _comfort(model, true_cfg, seed)
         b = _comfort(model, plant, seed)
+        assert abs(b / a - 1) < 0.003, (seed, a, b)
+
+
+def _vehicle_with_map(tmp_path, name, mp):
+    """Write mp and the quarter car's vehicle configuration with it: ``-> config path``."""
+    path = tmp_path / f'{name}.yaml'
+    path.write_text(yaml.safe_dump({'damper_map': map_to_dict(mp)}))
+    with open(config_path('quarter_car_vehicle.yaml'), encoding='utf-8') as fh:
+        vehicle = yaml.safe_load(fh)
+    vehicle['plant_node']['ros__parameters']['damper']['map'] = str(path)
+    cfg = tmp_path / f'{name}_vehicle.yaml'
+    cfg.write_text(yaml.safe_dump(vehicle))
+    return cfg
+
+
+def test_the_whole_loop_on_an_identified_softening_damper(tmp_path, capsys):
+    """Softening valve: dyno, identify, file, run_scenario, the node's inverse, comfort."""
+    import json
+    from damper_control.bag import read_series
+    from damper_control.cli import run_scenario
+    d, recs = _campaign('quarter_car_cdc', 'softening')
+    ident = _identify(recs)
+    out = tmp_path / 'soft_id.yaml'
+    damper_file.write_map(ident, [], out)
+    plant = tmp_path / 'soft_id_vehicle.yaml'
+    plant.write_text(damper_file.plant_text(ident, out, 'quarter_car_vehicle.yaml'))
+    mp = load_map(out)
+    assert mp.softening and mp.softest_current == mp.current_max
+    # run_scenario on the generated configuration: the valve currents in range, softening
+    # (the hard end, I_min, taken when the curve asks for much damping).
+    code = run_scenario.main(['--plant-config', str(plant), '--strategy', 'curve',
+                              '--transport', 'inproc', '--duration', '2', '--out',
+                              str(tmp_path / 'bag'), '--json'])
+    assert code == 0
+    metrics = json.loads(capsys.readouterr().out)['metrics']
+    series = read_series(tmp_path / 'bag')
+    cur = series['current']
+    assert np.all((cur >= mp.current_min) & (cur <= mp.current_max)) and np.ptp(cur) > 0.5
+    assert metrics['current_mean']['qc'] == pytest.approx(cur.mean(), rel=1e-12)
+    # The controller's inverse (damper_map parameter): the commanded force, exactly, on the
+    # table evaluated independently (np.interp along v, then along I).
+    valve = build_valve({'damper_map': str(out), 'failsafe_current': 0.6})
+    v = np.array([-0.8, -0.2, -0.06, 0.06, 0.3, 1.0])
+    soft, hard = mp.coefficient_range(v)
+    assert np.all(hard > soft)
+    c = soft + 0.37 * (hard - soft)
+    got = valve.currents(v, c, np.empty(v.size), failsafe=[5])
+    assert got[5] == 0.6
+    for vi, ci, ii in zip(v[:5], c[:5], got[:5]):
+        col = [np.interp(vi, mp.velocities, row) for row in mp.forces]
+        assert np.interp(ii, mp.currents, col) == pytest.approx(ci * vi, rel=1e-9)
+    # The shipped curve on the identified damper against the true one, paired on fresh
+    # roads and sensors: within 0.3 %, as for the stiffening valves.
+    true_cfg = _vehicle_with_map(tmp_path, 'soft_true', d.characteristic.as_map())
+    for seed in (301, 302, 303):
+        a = _comfort('quarter_car', true_cfg, seed)
+        b = _comfort('quarter_car', plant, seed)
         assert abs(b / a - 1) < 0.003, (seed, a, b)

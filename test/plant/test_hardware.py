@@ -334,3 +334,43 @@ def test_plain_python_runs_the_vehicle_kernel_to_the_same_bits(model):
                               capture_output=True, text=True, timeout=900).stdout
     plain, jitted = run('0'), run('1')
     assert plain.strip() and plain == jitted
+
+
+def test_a_softening_twin_rides_as_its_stiffening_map(tmp_path):
+    """The map mirrored in current (softening) gives the same car, at mirrored currents."""
+    from sim_plant.road import build_road
+    from sim_plant.scenario import load_scenario_plant, reference_for, strategy_law
+    from sim_plant.hardware import simulate_batch_hw
+    cfg = str(config_path(VEHICLES['quarter_car']))
+    stiff = load_plant('quarter_car', path=cfg)[0].hardware.damper_map
+    top = stiff.currents[0] + stiff.currents[-1]
+    # The twin written by hand: F_soft(v, I) = F_stiff(v, I_min + I_max - I).
+    doc = {'damper_map': {
+        'name': 'soft', 'units': {'velocity': 'm/s', 'current': 'A', 'force': 'N'},
+        'current_effect': 'softening', 'velocities': stiff.velocities.tolist(),
+        'currents': (top - stiff.currents[::-1]).tolist(),
+        'forces': stiff.forces[::-1].tolist(), 'deenergized': stiff.deenergized.tolist(),
+        'inverse': {'reference_velocity': stiff.v_ref}}}
+    path = tmp_path / 'soft.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    with open(cfg, encoding='utf-8') as fh:
+        vehicle = yaml.safe_load(fh)
+    vehicle['plant_node']['ros__parameters']['damper']['map'] = str(path)
+    soft_cfg = tmp_path / 'soft_vehicle.yaml'
+    soft_cfg.write_text(yaml.safe_dump(vehicle))
+    base = Scenario(model='quarter_car', strategy='curve', duration=3.0, seed=5,
+                    plant_config=cfg)
+    soft_scn = replace(base, plant_config=str(soft_cfg))
+    a, b = run_inproc(base), run_inproc(soft_scn)
+    assert b.plant.hardware.damper_map.softening
+    assert _relative(b.result.x, a.result.x) < 1e-9
+    np.testing.assert_allclose(b.currents, top - a.currents, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(b.result.applied, top - a.result.applied, rtol=0, atol=1e-9)
+    assert np.ptp(b.currents) > 0.5  # the valve works across its range
+    # The compiled batch twin gives the stepwise softening run bit for bit.
+    plant, scn = load_scenario_plant(soft_scn)
+    law, params, _ = strategy_law(scn, plant)
+    res, cur = simulate_batch_hw(plant, scn.dt, build_road(scn, plant), law, params[None],
+                                 seed=scn.seed, c_ref=reference_for(plant, law, params))
+    assert np.array_equal(res.x[0], b.result.x[0])
+    assert np.array_equal(cur[0], b.currents)
