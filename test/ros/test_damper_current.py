@@ -107,3 +107,50 @@ def test_bad_map_or_failsafe_current_refuses_to_start(tmp_path):
                 Parameter('damper_map', value=str(tmp_path / 'missing.yaml'))])
     finally:
         rclpy.shutdown(context=ctx)
+
+
+@pytest.fixture(scope='module')
+def identified_softening(tmp_path_factory):
+    """Identify a softening valve on the virtual dyno; write it as identify_damper does."""
+    from damper_control.ident import damper_file
+    from damper_control.ident.dynofile import data_from_record
+    from damper_control.ident.identify import identify
+    from sim_plant import dyno
+    d = dyno.DynoDamper(dyno.Characteristic(dm.load_map(MAP), 'softening'))
+    recs = dyno.run_campaign(d, dyno.Protocol(), np.random.default_rng(3))
+    ident = identify([data_from_record(recs['characteristic'])],
+                     data_from_record(recs['gas']), [data_from_record(recs['steps'])])
+    path = tmp_path_factory.mktemp('soft') / 'soft_id.yaml'
+    damper_file.write_map(ident, [], path)
+    return path
+
+
+def test_an_identified_softening_map_through_the_node(identified_softening):
+    mp = dm.load_map(identified_softening)
+    assert mp.softening
+    rig = _Rig([Parameter('damper_map', value=str(identified_softening)),
+                Parameter('mode', value='passive'), Parameter('passive_c', value=900.0),
+                Parameter('failsafe_current', value=0.5)])
+    try:
+        got = {}
+        for v in (0.1, -0.2, 0.3, -0.06):
+            c, current = rig.sample(v)
+            assert c == 900.0
+            assert mp.current_min <= current <= mp.current_max
+            assert _force(mp, v, current) == pytest.approx(900.0 * v, rel=1e-9)
+            got[v] = current
+        # More damping asked, less current: the valve softens with current.
+        assert rig.node.set_parameters([Parameter('passive_c', value=1200.0)])[0].successful
+        for v in (0.1, -0.2):
+            c, current = rig.sample(v)
+            assert c == 1200.0 and current < got[v]
+            assert _force(mp, v, current) == pytest.approx(1200.0 * v, rel=1e-9)
+        # Beyond the hardest setting (c_max, above the map's secant at 0.3 m/s): the hard
+        # end of a softening valve, I_min.
+        assert mp.coefficient_range(0.3)[1] < 2000.0
+        assert rig.node.set_parameters([Parameter('passive_c', value=2000.0)])[0].successful
+        assert rig.sample(0.3)[1] == mp.current_min
+        c, current = rig.sample(float('nan'))
+        assert c == rig.node.get_parameter('failsafe_c').value and current == 0.5
+    finally:
+        rig.close()
