@@ -8,9 +8,13 @@ runs on the vehicle configuration with the true damper and with the identified o
 valve time constant, delay), on the same fresh roads. Prints the map error, the valve
 figures and the comfort on both with the paired change (95 % interval over the roads,
 :func:`damper_control.tools.analysis.paired_change`). The load average is printed beside.
+``--kind softening``: the true damper is the map mirrored in current (a softening valve,
+``current_effect: softening``; the vehicle configuration with that map and its valve), and
+the identified map is written as a softening one.
 
     python bench/bench_identify.py
     python bench/bench_identify.py --models quarter_car --seeds 3 --duration 20
+    python bench/bench_identify.py --kind softening
 """
 
 import argparse
@@ -20,8 +24,9 @@ import tempfile
 import time
 
 import numpy as np
+import yaml
 
-from damper_control.core.damper_map import load_map
+from damper_control.core.damper_map import load_map, map_to_dict
 from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
 from damper_control.ident import damper_file
@@ -50,13 +55,27 @@ def map_error(ident, truth):
     return worst
 
 
-def run_model(model, seeds, duration, out, workdir):
+def true_vehicle(vehicle, mp, workdir):
+    """Write mp and the vehicle configuration with it as its map: ``-> config path``."""
+    path = os.path.join(workdir, f'{mp.name}.yaml')
+    atomic_write_text(path, yaml.safe_dump({'damper_map': map_to_dict(mp)}))
+    with open(vehicle, encoding='utf-8') as fh:
+        doc = yaml.safe_load(fh)
+    doc['plant_node']['ros__parameters']['damper']['map'] = path
+    cfg = os.path.join(workdir, f'{mp.name}_vehicle.yaml')
+    atomic_write_text(cfg, yaml.safe_dump(doc))
+    return cfg
+
+
+def run_model(model, seeds, duration, out, workdir, kind='map'):
     """Identify the model's damper on the dyno, then compare comfort; prints a block."""
     vehicle = str(config_path(f'{model}_vehicle.yaml'))
     hw = read_plant_params(vehicle)['damper']
     mp = load_map(config_path(hw['map']))
-    damper = dyno.DynoDamper(dyno.Characteristic(mp), time_constant=hw['valve_time_constant'],
+    char = dyno.Characteristic(mp, kind)
+    damper = dyno.DynoDamper(char, time_constant=hw['valve_time_constant'],
                              delay=hw['command_delay'] * 0.001)
+    truth = vehicle if kind == 'map' else true_vehicle(vehicle, char.as_map(), workdir)
     recs = dyno.run_campaign(damper, dyno.Protocol(), np.random.default_rng(7))
     ident = identify([data_from_record(recs['characteristic'])],
                      data_from_record(recs['gas']), [data_from_record(recs['steps'])],
@@ -68,12 +87,13 @@ def run_model(model, seeds, duration, out, workdir):
     plant = os.path.join(workdir, f'{model}_identified_vehicle.yaml')
     atomic_write_text(plant, damper_file.plant_text(ident, path, vehicle))
     curve = str(config_path('curves', f'{model}_D.yaml'))
-    out.write(f'\n{model}: map error {map_error(ident, damper.characteristic):.2f} % RMS '
+    err = map_error(ident, damper.characteristic)
+    out.write(f'\n{model} ({ident.current_effect}): map error {err:.2f} % RMS '
               f'(worst row), valve {1e3 * ident.valve["time_constant_s"]:.2f} ms '
               f'(true {1e3 * damper.time_constant:g}), delay {ident.valve["delay_ms"]:.2f} ms '
               f'-> {ident.valve["command_delay_samples"]} samples (true '
               f'{1e3 * damper.delay:g} ms)\n')
-    true = law_figures(model, 'curve', seeds, duration, vehicle, curve)
+    true = law_figures(model, 'curve', seeds, duration, truth, curve)
     idf = law_figures(model, 'curve', seeds, duration, plant, curve)
     mean, lo, hi, _ = paired_change(idf[:, 0], true[:, 0])
     out.write(f'shipped curve, class D, 50 km/h, {duration:g} s, roads {seeds[0]}..'
@@ -89,12 +109,14 @@ def main(argv=None):
     p.add_argument('--models', default='quarter_car,truck')
     p.add_argument('--seeds', type=int, default=5, help='fresh roads 201..200+N')
     p.add_argument('--duration', type=float, default=30.0)
+    p.add_argument('--kind', choices=['map', 'softening'], default='map',
+                   help='the true damper: the shipped map, or it mirrored (softening)')
     args = p.parse_args(argv)
     seeds = list(range(201, 201 + args.seeds))
     t0 = time.time()
     with tempfile.TemporaryDirectory() as work:
         for model in args.models.split(','):
-            run_model(model, seeds, args.duration, sys.stdout, work)
+            run_model(model, seeds, args.duration, sys.stdout, work, args.kind)
     print(f'\n{time.time() - t0:.0f} s, load average {os.getloadavg()[0]:.1f} '
           f'({os.cpu_count()} cores)')
 
