@@ -374,3 +374,23 @@ def test_a_softening_twin_rides_as_its_stiffening_map(tmp_path):
                                  seed=scn.seed, c_ref=reference_for(plant, law, params))
     assert np.array_equal(res.x[0], b.result.x[0])
     assert np.array_equal(cur[0], b.currents)
+
+
+def test_the_optimizer_sees_a_softening_twin_as_its_stiffening_map(tmp_path):
+    """optimize_curve's objective on the mirrored (softening) map: the same figures."""
+    from damper_control.optim.objective import build_evaluator, CurveProblem
+    cfg = str(config_path(VEHICLES['quarter_car']))
+    stiff = load_plant('quarter_car', path=cfg)[0].hardware.damper_map
+    path = tmp_path / 'soft.yaml'
+    path.write_text(yaml.safe_dump({'damper_map': dm.map_to_dict(dm.mirrored(stiff))}))
+    with open(cfg, encoding='utf-8') as fh:
+        vehicle = yaml.safe_load(fh)
+    vehicle['plant_node']['ros__parameters']['damper']['map'] = str(path)
+    soft_cfg = tmp_path / 'soft_vehicle.yaml'
+    soft_cfg.write_text(yaml.safe_dump(vehicle))
+    kw = dict(duration=3.0, road_seeds=(3,), discard_s=1.0)
+    x = np.random.default_rng(1).uniform(500.0, 2000.0, (3, 8))
+    a = build_evaluator(CurveProblem(plant_config=cfg, **kw)).evaluate(x)
+    b = build_evaluator(CurveProblem(plant_config=str(soft_cfg), **kw)).evaluate(x)
+    for key in ('comfort', 'travel_rms', 'tyre_load_rms'):
+        np.testing.assert_allclose(getattr(b, key), getattr(a, key), rtol=1e-9)
