@@ -25,8 +25,7 @@ from typing import Optional
 import numpy as np
 
 from damper_control.core import curves, laws
-from damper_control.core import road_estimate as re
-from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
@@ -161,6 +160,11 @@ class Scenario:
         None, 'plant parameter file in place of config/<model>.yaml, e.g. '
         'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper map '
         'the plant takes damper_current (A)', unset='', path=True, provenance_if_set=True)
+    # None (in the provenance only when set): plant values must lie within core/physical.py's
+    # plausible ranges; True: outside them they are run, each with a warning.
+    allow_implausible: Optional[bool] = _run_field(
+        None, 'accept plant values outside what vehicles have (docs/models.md; impossible '
+        'ones are always refused)', unset=False, provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -479,11 +483,6 @@ def reference_for(plant, law, params):
     return np.full((1, plant.n_dampers), float(c))
 
 
-def schedule_params():
-    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
-    return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
-
-
 def is_scheduled(scn):
     """Return True if a scenario runs a curve set (its curve file holds ``curve_set``)."""
     return scn.strategy == 'curve' and scn.curve is not None and is_curve_set_file(scn.curve)
@@ -491,7 +490,9 @@ def is_scheduled(scn):
 
 def load_schedule(scn, plant):
     """Return the scenario's curve set, checked against the plant's damper range."""
-    cset = load_curve_set(scn.curve or default_curve_path(scn.model))
+    path = scn.curve or default_curve_path(scn.model)
+    cset = check_schedulable(load_curve_set(path), str(path))
+    curves.check_model(cset.provenance, scn.model, scn.curve)
     if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
@@ -503,7 +504,7 @@ def schedule_description(scn, cset, oracle=False):
     return {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
             'curve_set_grades': ''.join(cset.grades),
             'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
-            'schedule': 'oracle' if oracle else 'estimate'}
+            'schedule': 'estimate' if oracle is False else 'oracle'}
 
 
 # --------------------------------------------------------------- a bag's provenance
