@@ -129,3 +129,16 @@
   command: damper_demo --model truck --transport inproc
   output: truck, class D road, 50 km/h, 50 s, seed 1
   rel: 0.001
+
+# ---------------------------------------------------------------------- limit.md
+- doc: limit.md
+  command: make limit
+  short: damper_limit --out runs/limit --seeds 2 --duration 12 --sweep 2 --front 0 --sequence-duration 0 --no-figures
+  why: the full diagram takes minutes (docs/limit.md gives its time)
+- doc: limit.md
+  command: damper_limit --out runs/limit --seeds 8 --duration 60
+  short: damper_limit --out runs/limit2 --seeds 2 --duration 12 --sweep 2 --front 0 --sequence-duration 0 --no-figures
+  why: the full diagram takes minutes
+- doc: limit.md
+  command: damper_limit --bound 0.03 50
+  skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it
