@@ -163,11 +163,31 @@ TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'damper_limit': 'damper_control.cli.damper_limit'}
 
 
+@contextlib.contextmanager
+def _signals_wait():
+    """Hold SIGINT and SIGTERM until the block ends (delivered then, once).
+
+    A Ctrl-C inside a C extension's import (numpy's) surfaces as that import's ImportError
+    with a traceback, not as KeyboardInterrupt (test_a_signal_during_the_imports_is_one_line).
+    """
+    held = {signal.SIGINT, signal.SIGTERM}
+    if not hasattr(signal, 'pthread_sigmask'):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 def launch(prog):
     """Import a tool and run its main under the guard; ``-> exit code`` (console scripts)."""
     with signals_interrupt():
         try:
-            return importlib.import_module(TOOLS[prog]).main()  # run_tool handles the rest
+            with _signals_wait():
+                module = importlib.import_module(TOOLS[prog])
+            return module.main()  # run_tool handles the rest
         except KeyboardInterrupt as exc:
             sys.stderr.write(f'{prog}: interrupted\n')
             return interrupt_exit_code(exc)
