@@ -91,9 +91,14 @@ def curves_of(model):
             'real': str(config_path('curves', f'{model}_vehicle_D.yaml'))}
 
 
-def table(model, seeds, duration, out):
-    """Print the law table of one model (markdown rows)."""
-    vehicle = str(config_path(f'{model}_vehicle.yaml'))
+def vehicle_config(model, given=None):
+    """Return the vehicle configuration of ``model``: ``given`` (a path) or the shipped one."""
+    return str(given) if given else str(config_path(f'{model}_vehicle.yaml'))
+
+
+def table(model, seeds, duration, out, vehicle=None):
+    """Print the law table of one model (markdown rows); ``vehicle`` a configuration file."""
+    vehicle = vehicle_config(model, vehicle)
     files = curves_of(model)
     out.write(f'\n{model}: class D, 50 km/h, {duration:g} s, roads {seeds[0]}..{seeds[-1]} '
               f'({len(seeds)}); comfort = {"cabin VTV" if model == "truck" else "Wk RMS"} '
@@ -113,13 +118,13 @@ def table(model, seeds, duration, out):
             out.flush()
 
 
-def sweep(model, seeds, duration, out):
-    """Print the valve sweep of one model.
+def sweep(model, seeds, duration, out, vehicle=None):
+    """Print the valve sweep of one model (``vehicle``: a configuration file, else shipped).
 
     Returns ``{law: (change (len(TAUS_MS),), half-width (len(TAUS_MS),))}``: the paired
     comfort change against 0 ms (%) and its 95 % half-width, 0 at 0 ms.
     """
-    vehicle = str(config_path(f'{model}_vehicle.yaml'))
+    vehicle = vehicle_config(model, vehicle)
     files = curves_of(model)
     out.write(f'\n{model}: valve time constant on the vehicle configuration: comfort '
               '(m/s^2) at 0 ms, then the paired change vs 0 ms (95 %); jerk p-p (m/s^3) in '
@@ -182,7 +187,19 @@ def main(argv=None):
     p.add_argument('--no-table', action='store_true', help='the valve sweep only')
     p.add_argument('--figure', help='PNG of the valve sweep (e.g. runs/figures/valve_sweep.png)')
     p.add_argument('--overwrite', action='store_true', help='replace an existing --figure')
+    p.add_argument('--plant-config', metavar='FILE', help='the vehicle configuration in place '
+                   'of config/<model>_vehicle.yaml (one model: e.g. identify_damper --plant-out)')
     args = p.parse_args(argv)
+    if args.plant_config:
+        from sim_plant.scenario import plant_config_model
+        try:
+            made = plant_config_model(args.plant_config)
+        except (OSError, ValueError) as exc:
+            p.error(f'--plant-config {args.plant_config}: {exc}')
+        if args.models != made:
+            if args.models != p.get_default('models'):
+                p.error(f'--plant-config {args.plant_config} is a {made}; --models {args.models}')
+            args.models = made
     if args.figure and os.path.exists(args.figure) and not args.overwrite:
         p.error(f'--figure {args.figure}: exists (use --overwrite to replace it)')
     seeds = tuple(range(101, 101 + args.seeds))
@@ -190,9 +207,9 @@ def main(argv=None):
     sweeps = {}
     for model in args.models.split(','):
         if not args.no_table:
-            table(model, seeds, args.duration, sys.stdout)
+            table(model, seeds, args.duration, sys.stdout, args.plant_config)
         if not args.no_sweep:
-            sweeps[model] = sweep(model, seeds, args.duration, sys.stdout)
+            sweeps[model] = sweep(model, seeds, args.duration, sys.stdout, args.plant_config)
     if args.figure and sweeps:
         print(f'\nfigure: {sweep_figure(sweeps, args.figure)}')
     print(f'\n({time.perf_counter() - t0:.0f} s, load average '

@@ -91,7 +91,8 @@
 # ---------------------------------------------------------------------- damper.md (identify)
 - doc: damper.md
   prefix: [identify_damper --characteristic sine.csv, run_scenario --plant-config runs/my_cdc,
-           optimize_curve --plant-config runs/my_cdc, controller_node]
+           optimize_curve --plant-config runs/my_cdc, controller_node,
+           python bench/bench_reality.py --plant-config runs/my_cdc]
   skip: a user's own dyno files and a node that runs until stopped; the same commands run on
     the virtual dyno's files further down the page (test/ident tests the loop)
 
