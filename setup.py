@@ -28,6 +28,7 @@ setup(
          _files('config/road_response/*.yaml')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/config/dampers', _files('config/dampers/*.yaml')),
+        ('share/' + package_name + '/config/limit', _files('config/limit/*.yaml')),
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
         ('share/' + package_name + '/config/can', _files('config/can/*.dbc')
          + _files('config/can/*.yaml')),
@@ -57,6 +58,8 @@ setup(
             'damper_demo = damper_control.cli.errors:damper_demo_main',
             'optimize_curve = damper_control.cli.errors:optimize_curve_main',
             'identify_damper = damper_control.cli.errors:identify_damper_main',
+            'damper_ctl = damper_control.cli.errors:damper_ctl_main',
+            'damper_limit = damper_control.cli.errors:damper_limit_main',
             'controller_node = damper_control.ros.controller_node:main',
             'plant_node = damper_control.ros.plant_node:main',
             'recorder_node = damper_control.ros.recorder_node:main',

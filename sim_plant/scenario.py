@@ -27,6 +27,7 @@ import numpy as np
 from damper_control.core import curves, laws
 from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
+from damper_control.core.faults import FaultError, parse_fault
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
 from sim_plant.models import load_plant, MODELS, read_plant_params
@@ -165,6 +166,11 @@ class Scenario:
     allow_implausible: Optional[bool] = _run_field(
         None, 'accept plant values outside what vehicles have (docs/models.md; impossible '
         'ones are always refused)', unset=False, provenance_if_set=True)
+    # Sensor faults as text, KIND[:DAMPER]@START+DURATION (core/faults.py; run_scenario
+    # --fault); None for none, and then left out of the provenance (old bags keep bytes).
+    faults: Optional[tuple] = _run_field(
+        None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
+        unset=('',), provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -212,6 +218,14 @@ class Scenario:
                 raise ScenarioError('plant_config', f'{self.plant_config!r}: expected a file '
                                     'name')
             object.__setattr__(self, 'plant_config', os.fspath(self.plant_config))
+        if self.faults is not None:
+            if isinstance(self.faults, str):
+                raise ScenarioError('faults', f'{self.faults!r}: expected a list of faults')
+            try:
+                texts = tuple(parse_fault(f).text() for f in self.faults if f != '')
+            except (FaultError, TypeError) as exc:
+                raise ScenarioError('faults', str(exc)) from None
+            object.__setattr__(self, 'faults', texts or None)
         if self.route is not None:
             if not isinstance(self.route, (str, os.PathLike)) or not os.fspath(self.route):
                 raise ScenarioError('route', f'{self.route!r}: expected a file name')
@@ -255,6 +269,8 @@ class Scenario:
             value, meta = getattr(self, f.name), f.metadata
             if f.name == 'plant_overrides':
                 value = list(format_overrides(value)) or list(meta['unset'])
+            elif f.name == 'faults':
+                value = list(value or meta['unset'])
             elif value is None:
                 value = meta['unset']
             elif meta['path']:
@@ -276,6 +292,8 @@ class Scenario:
             value = params[f.name]
             if f.name == 'plant_overrides':
                 value = parse_overrides(item for item in value if item)
+            elif f.name == 'faults':
+                value = tuple(item for item in value if item) or None
             elif value == f.metadata['unset']:
                 value = None
             kw[f.name] = value

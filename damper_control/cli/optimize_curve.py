@@ -56,6 +56,7 @@ from typing import Optional, Tuple
 
 from damper_control.cli import errors, run_scenario
 from damper_control.core import curve_set as cs_mod, curves
+from damper_control.core.metrics import describe_comfort
 from damper_control.optim import executors, objective as obj_mod, runner
 from damper_control.optim.margin import MarginSpec
 from sim_plant.scenario import (load_scenario_plant, memory_budget, n_steps_of, run_bytes,
@@ -205,7 +206,11 @@ def _check_writable(path, overwrite=True):
           f'--out {path}: exists (use --overwrite to replace it)')
     _need(not os.path.isdir(path), f'--out {path}: is a directory')
     parent = os.path.dirname(os.path.abspath(path))
-    _need(os.path.isdir(parent), f'--out {path}: directory {parent} does not exist')
+    # Missing directories above are created once every check has passed (make_parents),
+    # as run_scenario does: here the nearest one that exists must take them.
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    _need(os.path.isdir(parent), f'--out {path}: {parent} is not a directory')
     try:
         fd, tmp = tempfile.mkstemp(prefix='.optimize_curve-', dir=parent)
     except OSError as exc:
@@ -214,6 +219,17 @@ def _check_writable(path, overwrite=True):
     os.unlink(tmp)
     _need(not (os.path.exists(path) and not os.access(path, os.W_OK)),
           f'--out {path}: exists and is not writable')
+
+
+def make_parents(paths):
+    """Create the missing directories above the output files (after every check)."""
+    for path in paths:
+        parent = os.path.dirname(os.path.abspath(path))
+        try:
+            os.makedirs(parent, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f'--out {path}: cannot create {parent} ({exc.strerror})') \
+                from None
 
 
 def _check_numbers(args):
@@ -418,6 +434,8 @@ def _summary(grade, prov, path):
         s += (f'; design travel limit {prov["design_max_travel_rms"]:.4g} m'
               f'{" (c_max: capped)" if prov["design_capped_at_c_max"] else ""}, fresh window '
               f'within {prov["max_travel_rms"]:g} m: p = {prov["p_window_within_limit"]:.3f}')
+    # the comfort convention every tool prints beside a comfort figure (core.metrics)
+    s += '; ' + describe_comfort(prov['cost'], prov['discard_s'], len(prov['road_seeds']))
     if not prov['feasible']:
         s += '; CONSTRAINTS NOT MET'
         if path.endswith('.partial.yaml'):
@@ -533,6 +551,7 @@ def _main(argv):
     command = 'optimize_curve ' + ' '.join(
         shlex.quote(a) for a in argv if a != errors.DEBUG_OPTION)
     plan = validate(args, command)
+    make_parents([plan.set_out] if plan.set_out is not None else [p[0] for p in plan.paths])
     status = errors.EXIT_OK
     try:
         with executors.make_executor(args.workers, args.dask) as executor:

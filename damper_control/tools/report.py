@@ -26,6 +26,7 @@ from damper_control.core.paths import config_path, file_hash, source_hash
 from damper_control.tools import analysis
 from damper_control.tools.inproc import run_inproc
 from damper_control.tools.run_bag import write_run_bag
+from sim_plant.models import invariant_frequencies, load_plant
 from sim_plant.scenario import default_curve_path, Scenario
 
 # (paper's name, run_scenario strategy, the analysis' group label prefix)
@@ -116,8 +117,7 @@ def _ci(ch):
     if ch is None:
         return ''
     c = ch['weighted_rms']
-    lo, hi = c['ci95_pct']
-    return f'{c["mean_pct"]:+.1f} % [{lo:+.1f}, {hi:+.1f}]'
+    return analysis.format_change(c['mean_pct'], *c['ci95_pct'])
 
 
 def tables(rows_training, rows_fresh, paper=None, seeds=FRESH_SEEDS):
@@ -219,8 +219,9 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
     paper = paper_results()
     parts = ['# The paper, reproduced', '',
              f'Class D road, 50 km/h, {duration:g} s, transport inproc; training road seed '
-             f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}; metrics over the whole '
-             'run (no start-up discard). Produced by `make paper` (the bags: '
+             f'{TRAINING_SEED}, fresh seeds {seeds[0]}-{seeds[-1]}; the comfort convention '
+             "of every tool (the model's start-up transient left out, as optimize_curve "
+             'scores). Produced by `make paper` (the bags: '
              f'`{out}/bags/`; {reused} of {total} reused, each keyed by its inputs and the '
              f'code, source hash {source_hash()[:12]}).', '']
     figs = {}
@@ -233,7 +234,8 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
         text, train_by, fresh_by = tables(training, fresh, paper['table8'] if is_truck else None,
                                           seeds)
         parts += [f'## {table_name} analogue: {model}', '',
-                  f'Comfort: {rows[0][2]["metric"]}. Training road (seed {TRAINING_SEED})'
+                  f'Comfort: {rows[0][2]["comfort"][len("comfort = "):]}. Training road '
+                  f'(seed {TRAINING_SEED})'
                   + (", the paper's Table 8 beside it:" if is_truck else
                      " (the paper's Table 7 is missing from its text):"), '', text, '',
                   _differences(model, train_by, fresh_by, paper['table8'] if is_truck else None),
@@ -242,7 +244,8 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
         with_label = [(lbl, p) for lbl, p in named if lbl in ('c_min', 'c_max', 'curve')]
         runs = [(lbl, read_series(p)) for lbl, p in with_label]
         figs[f'{model}_accel_jerk'] = plots.accel_and_jerk(runs)
-        figs[f'{model}_weighted_psd'] = plots.weighted_psd(runs)
+        figs[f'{model}_weighted_psd'] = plots.weighted_psd(
+            runs, marks=invariant_frequencies(load_plant(model)[0]))
         figs[f'{model}_histograms'] = plots.histograms(runs)
         figs[f'{model}_command_vs_velocity'] = plots.command_vs_velocity(
             'curve', dict(runs)['curve'], curves.load_curve(default_curve_path(model))[0])
