@@ -143,3 +143,10 @@
 - doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it
+
+# ---------------------------------------------------------------------- can.md
+- doc: can.md
+  prefix: [ros2]
+  skip: launch trees that run until stopped (a car on can0, or the ECU simulator's road);
+    test/ros/test_car_launch.py runs car.launch.py with the simulator, in real time and in
+    lockstep, with the real ros2 launch

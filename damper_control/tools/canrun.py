@@ -120,6 +120,7 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
     v, c = np.empty(m), np.empty(m)
     last_pos = np.zeros(m)
     code, p = int(st.law), np.ascontiguousarray(st.params, dtype=np.float64)
+    inverse = mp.inverse_arrays()  # the map's inverse, as run_stepwise calls it
     frames = []
     step_ns = int(round(scn.dt * NS_PER_S))
     for k in range(N):
@@ -153,8 +154,7 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
         v_est[k] = v
         laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
                       float(plant.c_max), c)
-        dmap.currents_for_coefficients(mp.velocities, mp.currents, mp.forces, mp.v_ref, v, c,
-                                       cur[k])
+        dmap.currents_for_coefficients(*inverse, v, c, cur[k])
         cur[k][~ok] = fs  # a corner without a valid sample: the fail-safe current
         CMD[0, k] = c
         for fid, data, is_fd in link.setpoints(sample.stamp_ns, c, cur[k], mode=1):
