@@ -94,6 +94,11 @@
   short: optimize_curve --plant-config config/quarter_car_vehicle.yaml --iterations 2 --particles 4 --duration 8 --out runs/qc_vehicle_D.yaml
   why: 150 iterations on the vehicle configuration take minutes
 
+- doc: damper.md
+  prefix: [identify_damper --characteristic sine.csv, run_scenario --plant-config runs/my_vehicle.yaml, optimize_curve --plant-config runs/my_vehicle.yaml, controller_node]
+  skip: needs your dyno files (sine.csv ...); the virtual dyno lines below run the same
+    path, and test/ident/ tests it
+
 # ---------------------------------------------------------------------- sros2.md
 - doc: sros2.md
   prefix: [export, ros2]

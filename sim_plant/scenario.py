@@ -25,8 +25,7 @@ from typing import Optional
 import numpy as np
 
 from damper_control.core import curves, laws
-from damper_control.core import road_estimate as re
-from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
 from damper_control.core.faults import FaultError, parse_fault
 from damper_control.core.paths import config_path
@@ -167,6 +166,11 @@ class Scenario:
     faults: Optional[tuple] = _run_field(
         None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
         unset=('',), provenance_if_set=True)
+    # None (in the provenance only when set): plant values must lie within core/physical.py's
+    # plausible ranges; True: outside them they are run, each with a warning.
+    allow_implausible: Optional[bool] = _run_field(
+        None, 'accept plant values outside what vehicles have (docs/models.md; impossible '
+        'ones are always refused)', unset=False, provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -497,11 +501,6 @@ def reference_for(plant, law, params):
     return np.full((1, plant.n_dampers), float(c))
 
 
-def schedule_params():
-    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
-    return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
-
-
 def is_scheduled(scn):
     """Return True if a scenario runs a curve set (its curve file holds ``curve_set``)."""
     return scn.strategy == 'curve' and scn.curve is not None and is_curve_set_file(scn.curve)
@@ -509,7 +508,9 @@ def is_scheduled(scn):
 
 def load_schedule(scn, plant):
     """Return the scenario's curve set, checked against the plant's damper range."""
-    cset = load_curve_set(scn.curve or default_curve_path(scn.model))
+    path = scn.curve or default_curve_path(scn.model)
+    cset = check_schedulable(load_curve_set(path), str(path))
+    curves.check_model(cset.provenance, scn.model, scn.curve)
     if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
@@ -521,7 +522,7 @@ def schedule_description(scn, cset, oracle=False):
     return {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
             'curve_set_grades': ''.join(cset.grades),
             'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
-            'schedule': 'oracle' if oracle else 'estimate'}
+            'schedule': 'estimate' if oracle is False else 'oracle'}
 
 
 # --------------------------------------------------------------- a bag's provenance

@@ -22,6 +22,7 @@ CLIS = {
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
     'damper_ctl': 'damper_control.cli.damper_ctl',
+    'identify_damper': 'damper_control.cli.identify_damper',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',
@@ -74,6 +75,9 @@ def test_the_docs_show_commands():
 
 
 def _declared(node):
+    if node == 'controller_node':  # its declaration table lives in the core
+        from damper_control.core.control_params import PARAMETERS
+        return {name for name, *_ in PARAMETERS}
     src = NODES[node].read_text()
     names = set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
     if node == 'plant_node':  # its scenario parameters are declared from the Scenario fields
@@ -203,3 +207,12 @@ def test_docs_check_finds_a_wrong_number_and_passes_the_last_digit():
     assert 'printed 3' in run.compare_numbers(shown, 'c_min 10 1.3792 626.1', 0.0)[0]
     # every command of the docs is run or skipped with a reason (docs/checks.yaml)
     assert not [p for p in run.PLAN if p[3] == 'unplanned']
+
+
+def test_the_physical_ranges_table_is_the_codes():
+    from damper_control.core import physical
+    text = (ROOT / 'docs' / 'models.md').read_text()
+    body = text.split('<!-- physical-ranges:begin -->\n', 1)[1].split(
+        '<!-- physical-ranges:end -->', 1)[0]
+    assert body.strip() == physical.markdown_table().strip(), (
+        'docs/models.md: regenerate with python -m damper_control.core.physical')

@@ -17,6 +17,7 @@ import warnings
 
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series, recover_bag
 from damper_control.cli import errors
+from damper_control.cli.places import check_apart, check_out
 from damper_control.tools import analysis
 from damper_control.tools.analysis import AnalysisError, bag_metrics  # noqa: F401 (API)
 from damper_control.tools.plots import PlotsUnavailable  # matplotlib itself is imported late
@@ -32,7 +33,8 @@ def build_parser():
     p.add_argument('--discard', type=float, default=None,
                    help='seconds of the start left out of the comfort figure (default: the '
                    "comfort convention, the model's start-up transient: 3 s quarter car, 6 s "
-                   'truck, nothing for a run up to twice that; as optimize_curve scores)')
+                   'truck, nothing for a run up to twice that; as optimize_curve scores; not '
+                   'with --replay or --live, which compare commands, not comfort)')
     p.add_argument('--compare', action='store_true',
                    help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
                    'c_min / c_max (or --ref) with paired 95 %% intervals')
@@ -48,15 +50,16 @@ def build_parser():
     g.add_argument('--live', action='store_true',
                    help='publish the recorded samples to a running controller_node over DDS '
                    'and compare its answers (start it with -p qos:=reliable)')
-    g.add_argument('--pace', choices=['answered', 'recorded'], default='answered',
-                   help='--live: as fast as answered (default) or at the recorded pace')
+    g.add_argument('--pace', choices=['answered', 'recorded'],
+                   help='--live only: as fast as answered (default) or at the recorded pace')
     g.add_argument('--resimulate', action='store_true',
                    help="run the bag's recorded scenario again in closed loop (simulator "
                    'bags only), through --curve or --mode if given')
     g.add_argument('--out', metavar='DIR', help='write a bag with the replayed commands '
                    '(with --resimulate: the new run)')
     g.add_argument('--overwrite', action='store_true',
-                   help='replace a bag in --out, or the figures in --plot DIR')
+                   help='replace a bag in --out or --recover (never an input), or the '
+                   'figures in --plot DIR')
     p.add_argument('--plot', metavar='DIR', help='write PNG figures into DIR (matplotlib; '
                    'created; existing figures are replaced only with --overwrite)')
     p.add_argument('--history', action='append', default=[], metavar='CSV',
@@ -179,7 +182,7 @@ def _replay(args):
     if len(args.bags) != 1:
         raise AnalysisError('--replay takes one bag')
     opts = dict(curve_file=args.curve, params_file=args.params_file, mode=args.mode)
-    with warnings.catch_warnings(record=True):
+    with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always', BagRecoveryWarning)
         if args.out:
             res = replay.write_replay_bag(args.bags[0], args.out, overwrite=args.overwrite,
@@ -187,6 +190,7 @@ def _replay(args):
         else:
             res = replay.replay_bag(args.bags[0], **opts)
     doc = res.to_json()
+    doc['incomplete'] = _incomplete(caught)
     if args.out:
         doc['out'] = args.out
     if args.json:
@@ -201,6 +205,8 @@ def _replay(args):
               f'  largest difference from the recorded commands: {diff} N s/m\n'
               f'  failsafe entries: {doc["failsafe_entries"]}, samples answered with '
               f'failsafe_c: {doc["failsafe_samples"]}')
+        if doc['incomplete']:
+            print(f'  INCOMPLETE: {doc["incomplete"]} (replayed as far as it goes)')
         for note in doc['notes']:
             print(f'  note: {note}')
         if args.out:
@@ -236,12 +242,19 @@ def _plot(args):
     from damper_control.tools import plots
     plots.require()  # before any work: without matplotlib, say how to install it
     runs = []
+    models = {}
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', BagRecoveryWarning)
         for path in args.bags:
             reader = BagReader(path)
+            model = (reader.metadata.get('custom_data') or {}).get('damper_control.model')
+            models.setdefault(model, path)
             runs.append((path, read_series(reader)))
             analysis.require_series(path, reader, runs[-1][1])  # before any figure
+    if len(models) > 1:  # as the table refuses to compare them, no overlay either
+        raise AnalysisError('--plot: the bags are of different models ('
+                            + ', '.join(f'{m}: {p}' for m, p in models.items())
+                            + '); plot each model apart')
     figs = {'accel_jerk': plots.accel_and_jerk(runs), 'weighted_psd': plots.weighted_psd(runs),
             'histograms': plots.histograms(runs)}
     for name, (label, series) in zip(plots.run_names([r[0] for r in runs]), runs):
@@ -269,7 +282,7 @@ def _live(args):
     if len(args.bags) != 1:
         raise AnalysisError('--live takes one bag')
     src = args.bags[0]
-    with warnings.catch_warnings(record=True):
+    with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(src)
         # a terminal sees the count move; a log gets nothing until the summary
@@ -294,7 +307,7 @@ def _live(args):
     doc = {'max_command_diff': None if math.isnan(diff) else diff, 'commands': len(answers),
            'failsafe_entries': None, 'samples_sent': sent, 'unanswered': missed,
            'paired': paired, 'unpaired_recorded': un_rec, 'unpaired_replayed': un_live,
-           'pace': args.pace, 'out': args.out}
+           'pace': args.pace, 'out': args.out, 'incomplete': _incomplete(caught)}
     if tty:
         print('', file=sys.stderr)
     if args.json:
@@ -303,7 +316,18 @@ def _live(args):
         print(f'live replay of {src} ({args.pace}): {sent} samples sent, {len(answers)} '
               f'commands received, {missed} unanswered; {paired} paired with the recorded '
               f'ones; largest difference {_fmt(doc["max_command_diff"], ".3g")} N s/m')
+        if doc['incomplete']:
+            print(f'  INCOMPLETE: {doc["incomplete"]} (sent as far as it goes)')
     return 0
+
+
+def _incomplete(caught):
+    """Return the text of the BagRecoveryWarnings caught ('' for a whole bag)."""
+    texts = []
+    for w in caught:
+        if issubclass(w.category, BagRecoveryWarning) and str(w.message) not in texts:
+            texts.append(str(w.message))
+    return '; '.join(texts)
 
 
 def _resimulate(args):
@@ -321,9 +345,11 @@ def _resimulate(args):
         with tempfile.TemporaryDirectory() as tmp:
             after = analysis.bag_metrics(write_run_bag(f'{tmp}/run', run), args.discard)[1]
     keys = ('model', 'strategy', 'curve', 'road', 'road_grade', 'seed', 'speed_kmh', 'duration')
+    cut = not before.get('complete', True)
+    # A cut recording against the whole run: no change to report (different lengths).
     doc = {'scenario': {k: getattr(scn, k) for k in keys},
-           'recorded': before, 'resimulated': after,
-           'change_pct': {k: analysis.relative_change(after[k], before[k])
+           'recorded': before, 'resimulated': after, 'recorded_complete': not cut,
+           'change_pct': {k: None if cut else analysis.relative_change(after[k], before[k])
                           for k in ('weighted_rms', 'jerk_p2p')}}
     if args.json:
         print(json.dumps(doc, indent=2, sort_keys=True, default=str))
@@ -331,6 +357,10 @@ def _resimulate(args):
         print(f'closed loop again: {scn.model}, {scn.strategy}, road {scn.road} '
               f'{scn.road_grade}, seed {scn.seed}, {scn.speed_kmh} km/h, {scn.duration} s')
         print(format_table([('recorded', ctx, before), ('resimulated', ctx, after)]))
+        if cut:
+            print(f'INCOMPLETE: the recording is cut ({"; ".join(before["warnings"])}); the '
+                  'resimulation runs the whole scenario, so its changes compare a cut run '
+                  'with a whole one and are not a result')
     return 0
 
 
@@ -376,11 +406,43 @@ def main(argv=None):
     return errors.run_tool('analyze_bag', _main, argv, known=(PlotsUnavailable,))
 
 
+# Options that act only in some modes: (option, dest, what it needs, holds).
+ONLY_WITH = (
+    ('--pace', 'pace', '--live', lambda a: a.live),
+    ('--history', 'history', '--plot', lambda a: a.plot),
+    ('--ref', 'ref', '--compare', lambda a: a.compare),
+    ('--overwrite', 'overwrite', '--out or --recover', lambda a: a.out or a.recover),
+    ('--discard', 'discard', 'an analysis or --resimulate (not --replay or --live)',
+     lambda a: not (a.replay or a.live)),
+    ('--compare', 'compare', 'an analysis (not --replay, --resimulate or --live)',
+     lambda a: not (a.replay or a.resimulate or a.live)),
+    ('--plot', 'plot', 'an analysis (not --replay, --resimulate or --live)',
+     lambda a: not (a.replay or a.resimulate or a.live)),
+)
+
+
+def check_args(args):
+    """Refuse, before any work, what would do nothing and outputs that meet an input."""
+    for flag, dest, needs, acts in ONLY_WITH:
+        if getattr(args, dest) not in (None, False, []) and not acts(args):
+            raise errors.UsageError(f'{flag}: only used with {needs}; it would do nothing '
+                                    'here')
+    check_apart([('--recover', args.recover), ('--out', args.out), ('--plot', args.plot)],
+                [('bag', b) for b in args.bags] + [('--ref', r) for r in args.ref]
+                + [('--curve', args.curve), ('--params-file', args.params_file)]
+                + [('--history', h) for h in args.history])
+    for flag, place in (('--recover', args.recover), ('--out', args.out)):
+        if place is not None:
+            check_out(place, args.overwrite, option=flag)
+    if args.discard is None:
+        args.discard = 0.0
+    if args.pace is None:
+        args.pace = 'answered'
+
+
 def _main(argv):
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.ref and not args.compare:
-        parser.error('--ref needs --compare')
     replay_opts = [o for o in ('curve', 'params_file', 'mode', 'out') if getattr(args, o)]
     if args.replay + args.resimulate + args.live > 1:
         parser.error('--replay, --resimulate, --live: choose one')
@@ -391,11 +453,12 @@ def _main(argv):
         parser.error('--params-file needs --replay (--resimulate takes --curve or --mode)')
     if replay_opts and not (args.replay or args.resimulate or args.live):
         parser.error(f'--{replay_opts[0].replace("_", "-")} needs --replay')
+    check_args(args)
     if not args.recover:
         return _dispatch(args)
     if len(args.bags) != 1:
         parser.error('--recover takes one bag')
-    n = recover_bag(args.bags[0], args.recover)  # a failed recovery: exit 1
+    n = recover_bag(args.bags[0], args.recover, overwrite=args.overwrite)  # failed: exit 1
     print(f'analyze_bag: recovery: recovered {n} messages into {args.recover}',
           file=sys.stderr)
     args.bags = [args.recover]
