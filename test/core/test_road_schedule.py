@@ -74,8 +74,10 @@ def test_the_schedule_writes_its_live_blend_into_the_law(tmp_path):
     assert law.params is sched.scheduler.packed
     np.testing.assert_array_equal(law.params, rows[1][0].packed)
     st = sched.status()
+    # before the first sample: no_sample (not speed_missing), the cell it aims at, the file
+    assert st.pop('road_cell') == 'C 50 km/h' and st.pop('curve_set') == str(path)
     assert st == {'road_class': 'C', 'road_gq': 'nan', 'road_switches': '0',
-                  'road_fallback': 'speed_missing', 'road_q': 'nan', 'road_events': '0',
+                  'road_fallback': 'no_sample', 'road_q': 'nan', 'road_events': '0',
                   'road_fault.speed_nonfinite': '0', 'road_fault.speed_negative': '0',
                   'road_fault.speed_above_set': '0'}
 

@@ -203,8 +203,9 @@ def test_a_curve_set_node_says_what_it_runs(capsys, monkeypatch):
         assert f'cell {cset.default_grade} {cset.default_speed_kmh:g} km/h' in out
         r.sample(0.05)
         code, out, _ = _ctl(capsys, 'status')
-        # a speed, no estimate yet: the default class at the given speed
-        assert f'cell {cset.default_grade} 50 km/h' in out and 'fallback warmup' in out
+        # a speed, no estimate yet (the shipped set's continuous schedule): the default cell
+        assert 'fallback warmup' in out and (
+            f'cell {cset.default_grade} {cset.default_speed_kmh:g} km/h (fallback)' in out)
     finally:
         r.close()
     log = r.proc.stdout.read()
