@@ -88,6 +88,13 @@
   short: python bench/bench_reality.py --models quarter_car --seeds 2 --duration 8 --figure runs/figures/valve_sweep.png
   why: the full run takes about 20 minutes
 
+# ---------------------------------------------------------------------- damper.md (identify)
+- doc: damper.md
+  prefix: [identify_damper --characteristic sine.csv, run_scenario --plant-config runs/my_cdc,
+           optimize_curve --plant-config runs/my_cdc, controller_node]
+  skip: a user's own dyno files and a node that runs until stopped; the same commands run on
+    the virtual dyno's files further down the page (test/ident tests the loop)
+
 # ---------------------------------------------------------------------- damper.md (more)
 - doc: damper.md
   command: optimize_curve --plant-config config/quarter_car_vehicle.yaml --iterations 150 --out runs/qc_vehicle_D.yaml
@@ -127,3 +134,16 @@
   command: damper_demo --model truck --transport inproc
   output: truck, class D road, 50 km/h, 50 s, seed 1
   rel: 0.001
+
+# ---------------------------------------------------------------------- limit.md
+- doc: limit.md
+  command: make limit
+  short: damper_limit --out runs/limit --seeds 2 --duration 12 --sweep 2 --front 0 --sequence-duration 0 --no-figures
+  why: the full diagram takes minutes (docs/limit.md gives its time)
+- doc: limit.md
+  command: damper_limit --out runs/limit --seeds 8 --duration 60
+  short: damper_limit --out runs/limit2 --seeds 2 --duration 12 --sweep 2 --front 0 --sequence-duration 0 --no-figures
+  why: the full diagram takes minutes
+- doc: limit.md
+  command: damper_limit --bound 0.03 50
+  skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it

@@ -161,16 +161,16 @@ class Scenario:
         None, 'plant parameter file in place of config/<model>.yaml, e.g. '
         'config/quarter_car_vehicle.yaml (run_scenario --plant-config); with a damper map '
         'the plant takes damper_current (A)', unset='', path=True, provenance_if_set=True)
-    # Sensor faults as text, KIND[:DAMPER]@START+DURATION (core/faults.py; run_scenario
-    # --fault); None for none, and then left out of the provenance (old bags keep bytes).
-    faults: Optional[tuple] = _run_field(
-        None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
-        unset=('',), provenance_if_set=True)
     # None (in the provenance only when set): plant values must lie within core/physical.py's
     # plausible ranges; True: outside them they are run, each with a warning.
     allow_implausible: Optional[bool] = _run_field(
         None, 'accept plant values outside what vehicles have (docs/models.md; impossible '
         'ones are always refused)', unset=False, provenance_if_set=True)
+    # Sensor faults as text, KIND[:DAMPER]@START+DURATION (core/faults.py; run_scenario
+    # --fault); None for none, and then left out of the provenance (old bags keep bytes).
+    faults: Optional[tuple] = _run_field(
+        None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
+        unset=('',), provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):

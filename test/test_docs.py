@@ -21,8 +21,9 @@ CLIS = {
     'analyze_bag': 'damper_control.cli.analyze_bag',
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
-    'damper_ctl': 'damper_control.cli.damper_ctl',
     'identify_damper': 'damper_control.cli.identify_damper',
+    'damper_ctl': 'damper_control.cli.damper_ctl',
+    'damper_limit': 'damper_control.cli.damper_limit',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',
@@ -137,6 +138,15 @@ def _check(doc, line):
             i += 2
 
 
+def test_the_physical_ranges_table_is_the_codes():
+    from damper_control.core import physical
+    text = (ROOT / 'docs' / 'models.md').read_text()
+    body = text.split('<!-- physical-ranges:begin -->\n', 1)[1].split(
+        '<!-- physical-ranges:end -->', 1)[0]
+    assert body.strip() == physical.markdown_table().strip(), (
+        'docs/models.md: regenerate with python -m damper_control.core.physical')
+
+
 WRITES = ('--out', '--figure', '--plot', '--recover')
 
 
@@ -207,12 +217,3 @@ def test_docs_check_finds_a_wrong_number_and_passes_the_last_digit():
     assert 'printed 3' in run.compare_numbers(shown, 'c_min 10 1.3792 626.1', 0.0)[0]
     # every command of the docs is run or skipped with a reason (docs/checks.yaml)
     assert not [p for p in run.PLAN if p[3] == 'unplanned']
-
-
-def test_the_physical_ranges_table_is_the_codes():
-    from damper_control.core import physical
-    text = (ROOT / 'docs' / 'models.md').read_text()
-    body = text.split('<!-- physical-ranges:begin -->\n', 1)[1].split(
-        '<!-- physical-ranges:end -->', 1)[0]
-    assert body.strip() == physical.markdown_table().strip(), (
-        'docs/models.md: regenerate with python -m damper_control.core.physical')

@@ -34,7 +34,7 @@ def build_parser():
                    help='seconds of the start left out of the comfort figure (default: the '
                    "comfort convention, the model's start-up transient: 3 s quarter car, 6 s "
                    'truck, nothing for a run up to twice that; as optimize_curve scores; not '
-                   'with --replay or --live, which compare commands, not comfort)')
+                   'with --replay or --live, which compare commands)')
     p.add_argument('--compare', action='store_true',
                    help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
                    'c_min / c_max (or --ref) with paired 95 %% intervals')

@@ -158,15 +158,36 @@ TOOLS = {'run_scenario': 'damper_control.cli.run_scenario',
          'optimize_curve': 'damper_control.cli.optimize_curve',
          'damper_demo': 'damper_control.cli.demo',
          'analyze_bag': 'damper_control.cli.analyze_bag',
+         'identify_damper': 'damper_control.cli.identify_damper',
          'damper_ctl': 'damper_control.cli.damper_ctl',
-         'identify_damper': 'damper_control.cli.identify_damper'}
+         'damper_limit': 'damper_control.cli.damper_limit'}
+
+
+@contextlib.contextmanager
+def _signals_wait():
+    """Hold SIGINT and SIGTERM until the block ends (delivered then, once).
+
+    A Ctrl-C inside a C extension's import (numpy's) surfaces as that import's ImportError
+    with a traceback, not as KeyboardInterrupt (test_a_signal_during_the_imports_is_one_line).
+    """
+    held = {signal.SIGINT, signal.SIGTERM}
+    if not hasattr(signal, 'pthread_sigmask'):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def launch(prog):
     """Import a tool and run its main under the guard; ``-> exit code`` (console scripts)."""
     with signals_interrupt():
         try:
-            return importlib.import_module(TOOLS[prog]).main()  # run_tool handles the rest
+            with _signals_wait():
+                module = importlib.import_module(TOOLS[prog])
+            return module.main()  # run_tool handles the rest
         except KeyboardInterrupt as exc:
             sys.stderr.write(f'{prog}: interrupted\n')
             return interrupt_exit_code(exc)
@@ -192,11 +213,16 @@ def analyze_bag_main():
     return launch('analyze_bag')
 
 
+def identify_damper_main():
+    """Console script ``identify_damper``."""
+    return launch('identify_damper')
+
+
 def damper_ctl_main():
     """Console script ``damper_ctl``."""
     return launch('damper_ctl')
 
 
-def identify_damper_main():
-    """Console script ``identify_damper``."""
-    return launch('identify_damper')
+def damper_limit_main():
+    """Console script ``damper_limit``."""
+    return launch('damper_limit')

@@ -14,10 +14,10 @@ import numpy as np
 
 from damper_control.bag import read_series, topics
 from damper_control.cli import errors
-from damper_control.core.faults import FaultPlan, parse_fault
-from damper_control.core.metrics import comfort_discard_s
 from damper_control.cli.places import check_apart, check_out
 from damper_control.core import damper_map
+from damper_control.core.faults import FaultPlan, parse_fault
+from damper_control.core.metrics import comfort_discard_s
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
 from damper_control.tools.inproc import prepare_inproc, run_inproc
@@ -221,6 +221,7 @@ def prepare(args, parents=True):
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite, parents=parents)
     plant, filled = load_scenario_plant(scn)
+    check_apart([('--out', args.out)], scenario_inputs(filled))
     if scn.faults:
         try:
             FaultPlan(fault_plan(scn), plant.damper_names, filled.duration)
@@ -229,7 +230,6 @@ def prepare(args, parents=True):
         if is_scheduled(filled) or args.record_tyre_load:
             raise errors.UsageError('--fault: not with a curve set or --record-tyre-load '
                                     '(a faulted run goes sample by sample through the guard)')
-    check_apart([('--out', args.out)], scenario_inputs(filled))
     if is_scheduled(filled):
         load_schedule(filled, plant)
         return scn

@@ -655,6 +655,7 @@ class RoadScheduler:
                 else:
                     q = target
                 self.q = q
+        aim: tuple  # ('default', km/h) or (q clamped to the set, km/h)
         if reason != 'none':
             aim = ('default', cset.default_speed_kmh)
             g = self._default
@@ -728,14 +729,20 @@ class RoadScheduler:
 
     @property
     def cell(self):
-        """The cell the blend is moving to (or holds): ``'D 50 km/h'`` (class, speed)."""
+        """The cell the blend is moving to (or holds): ``'D 50 km/h'`` (class, speed).
+
+        In the continuous schedule the aim is a class coordinate between cells: the cell
+        reads ``'C-D 50 km/h (q 2.40)'`` there (the two cells blended, q in class units).
+        """
         g, speed_kmh = self._aim
         if g == 'default':
-            return f'{self.cset.default_grade} {speed_kmh:g} km/h (fallback)'
-        if isinstance(g, float):  # the continuous schedule: a class coordinate q
-            return f'q {g:.2f} ({GRADES[min(max(int(math.floor(g + 0.5)), 0), 7)]}) ' \
-                f'{speed_kmh:g} km/h'
-        return f'{self.cset.grades[g]} {speed_kmh:g} km/h'
+            g = self._default
+        if isinstance(g, (int, np.integer)):
+            return f'{self.cset.grades[g]} {speed_kmh:g} km/h'
+        lo = GRADES[min(max(int(math.floor(g)), 0), len(GRADES) - 1)]
+        hi = GRADES[min(max(int(math.ceil(g)), 0), len(GRADES) - 1)]
+        name = lo if lo == hi else f'{lo}-{hi}'
+        return f'{name} {speed_kmh:g} km/h (q {g:.2f})'
 
     def describe(self):
         """One line of what this scheduler runs: the set's cells and its fallback rule."""
@@ -745,7 +752,7 @@ class RoadScheduler:
                 f'({len(cset.grades) * len(cset.speeds_kmh)} cells); fallback class '
                 f'{cset.default_grade} at {cset.default_speed_kmh:g} km/h without a speed '
                 f'(below {p.min_speed_kmh:g} km/h or older than {p.speed_timeout_s:g} s)')
-        if self.continuous:
+        if self.continuous:  # every fallback is the default cell (_retarget_q)
             return (head + f' or an estimate (the first {p.window_s:g} s); between them '
                     'the class scheduled continuously, rate-limited, clamped to the set')
         return (head + f', class {cset.default_grade} at the speed for the first '

@@ -26,6 +26,7 @@ from damper_control.core.paths import config_path, file_hash, source_hash
 from damper_control.tools import analysis
 from damper_control.tools.inproc import run_inproc
 from damper_control.tools.run_bag import write_run_bag
+from sim_plant.models import invariant_frequencies, load_plant
 from sim_plant.scenario import default_curve_path, Scenario
 
 # (paper's name, run_scenario strategy, the analysis' group label prefix)
@@ -243,7 +244,8 @@ def paper_report(out, *, seeds=FRESH_SEEDS, duration=50.0, models=MODELS, progre
         with_label = [(lbl, p) for lbl, p in named if lbl in ('c_min', 'c_max', 'curve')]
         runs = [(lbl, read_series(p)) for lbl, p in with_label]
         figs[f'{model}_accel_jerk'] = plots.accel_and_jerk(runs)
-        figs[f'{model}_weighted_psd'] = plots.weighted_psd(runs)
+        figs[f'{model}_weighted_psd'] = plots.weighted_psd(
+            runs, marks=invariant_frequencies(load_plant(model)[0]))
         figs[f'{model}_histograms'] = plots.histograms(runs)
         figs[f'{model}_command_vs_velocity'] = plots.command_vs_velocity(
             'curve', dict(runs)['curve'], curves.load_curve(default_curve_path(model))[0])

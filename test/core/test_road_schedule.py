@@ -74,10 +74,10 @@ def test_the_schedule_writes_its_live_blend_into_the_law(tmp_path):
     assert law.params is sched.scheduler.packed
     np.testing.assert_array_equal(law.params, rows[1][0].packed)
     st = sched.status()
-    # before the first sample: no_sample (not speed_missing), the cell it aims at, the file
-    assert st.pop('road_cell') == 'C 50 km/h' and st.pop('curve_set') == str(path)
+    # Before the first sample the fallback says so (no_sample), whatever the speed.
     assert st == {'road_class': 'C', 'road_gq': 'nan', 'road_switches': '0',
-                  'road_fallback': 'no_sample', 'road_q': 'nan', 'road_events': '0',
+                  'road_fallback': 'no_sample', 'road_cell': 'C 50 km/h', 'curve_set': str(path),
+                  'road_q': 'nan', 'road_events': '0',
                   'road_fault.speed_nonfinite': '0', 'road_fault.speed_negative': '0',
                   'road_fault.speed_above_set': '0'}
 
@@ -135,3 +135,15 @@ def test_a_polynomial_set_is_refused(tmp_path):
     assert not load_curve_set(str(path)).coefficient_blend
     with pytest.raises(ValueError, match='curve_set_file: .*multipoint'):
         rs.GuardSchedule.from_file(path, _law(), 'quarter_car')
+
+
+def test_a_vehicle_response_file_replaces_the_models(tmp_path):
+    path, _ = _set_file(tmp_path)
+    mine = _random_table(np.random.default_rng(2), m=1)
+    table_file = tmp_path / 'mine.yaml'
+    rs.write_response_table(table_file, 'quarter_car', mine, (('quarter_car.sprung_mass', 480.0),))
+    sched = rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0, str(table_file))
+    assert sched.scheduler.estimator.table.k_vd.tobytes() == mine.k_vd.tobytes()
+    with pytest.raises(ValueError, match='road_response_file: .*no_such.yaml'):
+        rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0,
+                                   str(tmp_path / 'no_such.yaml'))

@@ -205,7 +205,7 @@ def test_a_curve_set_node_says_what_it_runs(capsys, monkeypatch):
         code, out, _ = _ctl(capsys, 'status')
         # a speed, no estimate yet (the shipped set's continuous schedule): the default cell
         assert 'fallback warmup' in out and (
-            f'cell {cset.default_grade} {cset.default_speed_kmh:g} km/h (fallback)' in out)
+            f'cell {cset.default_grade} {cset.default_speed_kmh:g} km/h' in out)
     finally:
         r.close()
     log = r.proc.stdout.read()
