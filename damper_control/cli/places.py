@@ -18,11 +18,12 @@ def check_apart(outputs, inputs):
     fileio.check_apart(outputs, inputs, error=errors.UsageError)
 
 
-def check_out(path, overwrite, parents=False, option='--out'):
+def check_out(path, overwrite, parents=True, option='--out'):
     """Refuse, before any work, a bag place that exists or cannot be created.
 
-    ``parents``: the directories above may be missing (they are created), else the one
-    above must exist (a mistyped path is no new tree). ``option``: the option named.
+    ``parents`` (the default, as ``mkdir -p``: every writer creates its output directory):
+    the directories above may be missing (they are created with the bag), else the one
+    above must exist. ``option``: the option named.
     """
     if not path:
         raise errors.UsageError(f'{option}: expected a directory name, got an empty string')

@@ -218,7 +218,7 @@ def scenario_inputs(scn):
             ('--route', scn.route)]
 
 
-def prepare(args, parents=False):
+def prepare(args, parents=True):
     """Check every argument and build plant and law before any work: ``-> Scenario``.
 
     A bad option raises UsageError or ScenarioError, a bad curve file CurveError; a curve

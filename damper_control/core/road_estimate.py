@@ -748,12 +748,15 @@ class RoadScheduler:
         """One line of what this scheduler runs: the set's cells and its fallback rule."""
         cset, p = self.cset, self.params
         speeds = ', '.join(f'{s:g}' for s in cset.speeds_kmh)
-        return (f'curve set {"".join(cset.grades)} x [{speeds}] km/h '
+        head = (f'curve set {"".join(cset.grades)} x [{speeds}] km/h '
                 f'({len(cset.grades) * len(cset.speeds_kmh)} cells); fallback class '
                 f'{cset.default_grade} at {cset.default_speed_kmh:g} km/h without a speed '
-                f'(below {p.min_speed_kmh:g} km/h or older than {p.speed_timeout_s:g} s), '
-                f'class {cset.default_grade} at the speed for the first {p.window_s:g} s of '
-                f'estimate, class {cset.grades[-1]} above H')
+                f'(below {p.min_speed_kmh:g} km/h or older than {p.speed_timeout_s:g} s)')
+        if self.continuous:  # every fallback is the default cell (_retarget_q)
+            return (head + f' or an estimate (the first {p.window_s:g} s); between them '
+                    'the class scheduled continuously, rate-limited, clamped to the set')
+        return (head + f', class {cset.default_grade} at the speed for the first '
+                f'{p.window_s:g} s of estimate, class {cset.grades[-1]} above H')
 
     def status(self):
         """Diagnostics values: road_class, road_gq (m^3), road_switches, road_fallback.
