@@ -39,11 +39,13 @@ same bits as numba (no fastmath).
 """
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
 from damper_control.core import laws, metrics
 from damper_control.core.jit import njit, prange
+from sim_plant.models import LinearPlant
 from sim_plant.simulate import _road2d, discretize, initial_state, lag_alpha
 
 # Laws the fused kernel evaluates: those that need only the damper velocity.
@@ -67,7 +69,7 @@ class FusedModel:
     :func:`_modal_basis`; zeros without).
     """
 
-    plant: object
+    plant: LinearPlant
     dt: float
     c_ref: np.ndarray
     axes: tuple
@@ -80,8 +82,8 @@ class FusedModel:
     sos: np.ndarray
     n_sections: np.ndarray
     alpha: float
-    basis: np.ndarray = None
-    blocks: np.ndarray = None
+    basis: Optional[np.ndarray] = None
+    blocks: Optional[np.ndarray] = None
 
     @property
     def n_states(self):

@@ -9,9 +9,10 @@ Models: ``quarter_car`` (paper eq. 1-3, Table 1) and ``truck`` (the 12-DOF comme
 vehicle of section IV.D, eq. 30-39, Table 5, with our geometry for the missing Table 6).
 """
 
-from dataclasses import dataclass, field, MISSING, replace
+from dataclasses import dataclass, field, fields, MISSING, replace
 import math
 import os
+from typing import Any, Callable, Optional
 
 import numpy as np
 
@@ -78,7 +79,7 @@ class Hardware:
     (the sprung acceleration the laws see; the comfort metric keeps the true one).
     """
 
-    damper_map: object = None
+    damper_map: Optional[dmap.DamperMap] = None
     map_file: str = ''          # the map's file, resolved ('' without a map)
     valve: dmap.ValveParams = field(default_factory=dmap.ValveParams)
     ride_height: dmap.AdcParams = field(default_factory=dmap.AdcParams)
@@ -214,25 +215,25 @@ def quarter_car(p, road=RoadParams()):
     States ``[z_s, z_s', z_u, z_u']`` (sprung / unsprung displacement and velocity, m, m/s).
     """
     ms, mu, ks, kt = p.sprung_mass, p.unsprung_mass, p.spring_stiffness, p.tyre_stiffness
-    A = [[0, 1, 0, 0],
-         [-ks / ms, 0, ks / ms, 0],
-         [0, 0, 0, 1],
-         [ks / mu, 0, -(ks + kt) / mu, 0]]
+    A = np.array([[0, 1, 0, 0],
+                  [-ks / ms, 0, ks / ms, 0],
+                  [0, 0, 0, 1],
+                  [ks / mu, 0, -(ks + kt) / mu, 0]])
     return LinearPlant(
         name='quarter_car',
         state_names=('z_s', 'z_s_dot', 'z_u', 'z_u_dot'),
         damper_names=('qc',),
         tyre_names=('qc',),
         A=A,
-        B_road=[[0], [0], [0], [kt / mu]],
-        B_force=[[0], [-1 / ms], [0], [1 / mu]],
-        C_vd=[[0, 1, 0, -1]],
-        C_defl=[[1, 0, -1, 0]],
-        C_zs_vel=[[0, 1, 0, 0]],
-        C_zu_vel=[[0, 0, 0, 1]],
-        C_body=[[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]],
-        C_tyre=[[0, 0, -kt, 0]],
-        D_tyre=[kt],
+        B_road=np.array([[0], [0], [0], [kt / mu]]),
+        B_force=np.array([[0], [-1 / ms], [0], [1 / mu]]),
+        C_vd=np.array([[0, 1, 0, -1]]),
+        C_defl=np.array([[1, 0, -1, 0]]),
+        C_zs_vel=np.array([[0, 1, 0, 0]]),
+        C_zu_vel=np.array([[0, 0, 0, 1]]),
+        C_body=np.array([[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]),
+        C_tyre=np.array([[0, 0, -kt, 0]]),
+        D_tyre=np.array([kt]),
         c_min=p.c_min,
         c_max=p.c_max,
         actuator_time_constant=p.actuator_time_constant,
@@ -422,7 +423,8 @@ def truck(p, road=RoadParams()):
     )
 
 
-_BUILDERS = {'quarter_car': (QuarterCarParams, quarter_car), 'truck': (TruckParams, truck)}
+_BUILDERS: dict[str, tuple[Any, Callable[..., LinearPlant]]] = {
+    'quarter_car': (QuarterCarParams, quarter_car), 'truck': (TruckParams, truck)}
 MODELS = tuple(_BUILDERS)
 
 
@@ -435,7 +437,7 @@ def model_config_path(model):
 
 # The optional sections of a vehicle configuration (config/<model>_vehicle.yaml) and their
 # defaults: all off is the ideal damper and sensors of the paper.
-HARDWARE_DEFAULTS = {
+HARDWARE_DEFAULTS: dict[str, dict[str, Any]] = {
     'damper': {'map': '', 'valve_time_constant': 0.0, 'command_delay': 0,
                'slew_limit': math.inf},
     'sensors': {'ride_height_velocity': True, 'adc_bits': 0, 'adc_lo': -0.1, 'adc_hi': 0.1,
@@ -521,9 +523,9 @@ def load_plant(model='quarter_car', path=None, overrides=None):
     road = RoadParams(**_section(params, 'road', path))
     params_cls, build = _BUILDERS[model]
     section = _section(params, model, path)
-    missing = [f.name for f in params_cls.__dataclass_fields__.values()
+    missing = [f.name for f in fields(params_cls)
                if f.name not in section and f.default is MISSING]
-    unknown = sorted(set(section) - set(params_cls.__dataclass_fields__))
+    unknown = sorted(set(section) - {f.name for f in fields(params_cls)})
     if missing or unknown:
         raise ValueError(f'{path}: {model}: missing parameters {missing}, unknown {unknown}')
     plant = build(params_cls(**section), road)

@@ -16,6 +16,7 @@ scenario's fields (:class:`sim_plant.scenario.Scenario`) and import nothing of i
 import copy
 from dataclasses import dataclass
 import math
+from typing import Any, Iterator, Optional
 
 import numpy as np
 from scipy.signal import lfilter
@@ -310,7 +311,7 @@ class RoutePieces:
     n_pre: int
     n: int
     pre_distance: float
-    pieces: object
+    pieces: Iterator[tuple[np.ndarray, np.ndarray]]  # (x (k,), tracks (n_tracks, k))
 
 
 def route_pieces(route, dt, rng, params=RoadParams(), pre_roll=0.0, n_tracks=1,
@@ -373,7 +374,7 @@ def _route_pieces(route, dt, params, n_pre, n, offset, draws, piece):
             w = noise.standard_normal(i1 - i0 - lead) * scale
             drive, ph = w * gain[:i1 - 1 - lo], phi[:i1 - 1 - lo]
             # Piecewise-constant phi: one IIR filter run per stretch of equal phi.
-            edges = np.flatnonzero(np.diff(ph)) + 1
+            edges = (np.flatnonzero(np.diff(ph)) + 1).tolist()
             start, last = 0, z_last[j]
             for stop in list(edges) + [ph.size] if ph.size else ():
                 _ar1_from(z[lead + start:lead + stop], drive[start:stop], ph[start], last)
@@ -434,7 +435,9 @@ class RoadParts:
 
     def __init__(self, scn, plant, piece=None):
         self.n_steps = int(round(scn.duration / scn.dt))
-        self._sweep = self._route = None
+        # a sweep: sine_sweep's (amplitude, f_start, f_end, duration, dt); a route: its pieces
+        self._sweep: Optional[tuple[float, float, float, float, float]] = None
+        self._route: Optional[RoutePieces] = None
         self._k0 = 0
         if scn.route is not None:
             self._init_route(scn, plant, piece)
@@ -450,7 +453,7 @@ class RoadParts:
                            scn.duration, scn.dt)
             return
         rng = np.random.default_rng(scn.seed)
-        self._tracks = []
+        self._tracks: list[list[Any]] = []  # per track: [pieces, held samples, first]
         for _ in range(plant.n_tracks):
             # Tracks drawn one after the other from one generator, as build_road draws them.
             _, pieces = white_noise_pieces(scn.road_grade, scn.speed, scn.duration, scn.dt,
@@ -462,11 +465,11 @@ class RoadParts:
         pre = max(plant.road_delays) / route.segments[0].speed
         self._route = route_pieces(route, scn.dt, np.random.default_rng(scn.seed),
                                    plant.road, pre, plant.n_tracks, piece=piece)
-        self._tracks = [[i for i, t in enumerate(plant.road_tracks) if t == index]
-                        for index in range(plant.n_tracks)]
+        self._route_cols = [[i for i, t in enumerate(plant.road_tracks) if t == index]
+                            for index in range(plant.n_tracks)]
         self._delays = plant.road_delays
         # Held: x and the tracks from sample `first` (pre-roll included) on.
-        self._held = [np.empty(0), np.empty((plant.n_tracks, 0)), 0]
+        self._held = (np.empty(0), np.empty((plant.n_tracks, 0)), 0)
 
     def rows(self, k0, k1):
         """Road rows k0..k1 inclusive ``(k1 - k0 + 1, r)``; k0 never below the last call's."""
@@ -477,11 +480,11 @@ class RoadParts:
                              f'{self._k0}')
         self._k0 = k0
         if self._sweep is not None:
-            return self._sweep_rows(k0, k1)
+            return self._sweep_rows(self._sweep, k0, k1)
         if self._route is not None:
-            return self._route_rows(k0, k1)
+            return self._route_rows(self._route, k0, k1)
         out = np.empty((k1 - k0 + 1, len(self._cols)))
-        lag = {}
+        lag: dict[int, int] = {}
         for t, s in self._cols:
             lag[t] = max(lag.get(t, 0), s)
         for t, track in enumerate(self._tracks):
@@ -498,29 +501,30 @@ class RoadParts:
             out[:, i] = held[a:a + k1 - k0 + 1]
         return out
 
-    def _route_rows(self, k0, k1):
+    def _route_rows(self, route, k0, k1):
         x, tracks, first = self._held
-        n_pre = self._route.n_pre
+        n_pre = route.n_pre
         while first + x.size <= n_pre + k1:
-            xp, tp = next(self._route.pieces)
+            xp, tp = next(route.pieces)
             x, tracks = np.concatenate((x, xp)), np.concatenate((tracks, tp), axis=1)
         # Keep from the last sample at or behind the rearmost wheel of row k0 (x increases).
         lo = max(0, int(np.searchsorted(x, x[n_pre + k0 - first] - max(self._delays),
                                         side='right')) - 1)
         x, tracks, first = x[lo:], tracks[:, lo:], first + lo
-        self._held = [x, tracks, first]
+        self._held = (x, tracks, first)
         end = n_pre + k1 + 1 - first
         out = np.empty((k1 - k0 + 1, len(self._delays)))
-        for index, cols in enumerate(self._tracks):
+        for index, cols in enumerate(self._route_cols):
             out[:, cols] = sample_route(tracks[index, :end], x[:end], n_pre + k0 - first,
                                               [self._delays[i] for i in cols])
         return out
 
-    def _sweep_rows(self, k0, k1):
+    def _sweep_rows(self, sweep_args, k0, k1):
         # A wheel s samples behind the front axle sees sweep sample k - s at row k (none,
         # a flat road, before the sweep reaches it).
         lo = max(0, k0 - max(s for _, s in self._cols))
-        sweep = sine_sweep(*self._sweep, k0=lo, k1=k1 + 1)
+        amplitude, f_start, f_end, duration, dt = sweep_args
+        sweep = sine_sweep(amplitude, f_start, f_end, duration, dt, k0=lo, k1=k1 + 1)
         out = np.zeros((k1 - k0 + 1, len(self._cols)))
         for i, (_, s) in enumerate(self._cols):
             first = max(k0 - s, 0)

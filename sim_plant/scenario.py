@@ -72,7 +72,7 @@ class Range:
         if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
                 self.integer and not isinstance(value, numbers.Integral)):
             raise ScenarioError(field, f'{value!r}: {want}')
-        value = int(value) if self.integer else float(value)
+        value = math.trunc(value) if self.integer else float(value)  # trunc: int of an Integral
         if not self.lo <= value <= self.hi:  # also refuses NaN
             raise ScenarioError(field, f'{value!r}{unit}: {want}')
         return value

@@ -23,12 +23,14 @@ outside (a controller node). A test holds them together.
 
 from dataclasses import dataclass
 import math
+from typing import Optional
 
 import numpy as np
 from scipy.linalg import expm
 
 from damper_control.core import laws
 from damper_control.core.jit import njit, prange
+from sim_plant.models import LinearPlant
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,7 @@ def discretize(plant, dt, c_ref):
     c_ref = np.atleast_2d(np.asarray(c_ref, dtype=np.float64))
     n, m, r = plant.n_states, plant.n_dampers, plant.n_road
     P = c_ref.shape[0]
-    out = {k: [] for k in ('Phi', 'G0', 'G1', 'Gf')}
+    out: dict[str, list] = {k: [] for k in ('Phi', 'G0', 'G1', 'Gf')}
     cache = {}
     for p in range(P):
         key = c_ref[p].tobytes()
@@ -244,7 +246,7 @@ class SimResult:
     :func:`simulate_batch` (``x0``, ``c0``) continues the run bit for bit.
     """
 
-    plant: object
+    plant: LinearPlant
     dt: float
     t: np.ndarray
     x: np.ndarray
@@ -252,8 +254,8 @@ class SimResult:
     command: np.ndarray
     applied: np.ndarray
     road: np.ndarray
-    x_end: np.ndarray = None
-    applied_end: np.ndarray = None
+    x_end: Optional[np.ndarray] = None
+    applied_end: Optional[np.ndarray] = None
 
     @property
     def body_accel(self):
@@ -371,12 +373,12 @@ class Sample:
     k: int
     t: float
     deflection: np.ndarray
-    v_d: np.ndarray
+    v_d: Optional[np.ndarray]  # None: the sensor gives no velocity (position only)
     zs_dot: np.ndarray
     zs_ddot: np.ndarray
     zu_dot: np.ndarray
     body_accel: np.ndarray
-    zu_ddot: np.ndarray = None
+    zu_ddot: Optional[np.ndarray] = None
 
 
 class PlantStepper:
