@@ -21,12 +21,12 @@ import yaml
 
 from damper_control.bag.cdr import (decode_accel_stamped_batch, decode_diagnostic_array,
                                     decode_joint_state_batch)
+from damper_control.bag.format import (BagRecoveryWarning, MCAP_MAGIC, METADATA_FILE,
+                                       METADATA_VERSION, ROS_DISTRO)
 from damper_control.bag.topics import (ACCEL_STAMPED, DIAGNOSTIC_ARRAY, JOINT_STATE,
                                        TOPIC_BODY_ACCEL, TOPIC_DAMPER_CURRENT,
                                        TOPIC_DAMPING_CMD, TOPIC_DIAGNOSTICS,
                                        TOPIC_RIDE_HEIGHT)
-from damper_control.bag.format import (BagRecoveryWarning, MCAP_MAGIC, METADATA_FILE,
-                                       METADATA_VERSION, ROS_DISTRO)
 
 _OP_LEN = struct.Struct('<BQ')
 _MSG_HEAD = struct.Struct('<HIQQ')

@@ -8,8 +8,8 @@ import warnings
 
 
 from damper_control.bag.format import BagRecoveryWarning
-from damper_control.bag.writer import BagWriter
 from damper_control.bag.reader import BagReader
+from damper_control.bag.writer import BagWriter
 
 
 def recover_bag(src, dst, *, overwrite=False) -> int:

@@ -58,10 +58,10 @@ from damper_control.cli import errors, run_scenario
 from damper_control.core import curve_set as cs_mod, curves
 from damper_control.optim import executors, objective as obj_mod, runner
 from damper_control.optim.margin import MarginSpec
-from sim_plant.scenario import (load_scenario_plant, memory_budget, n_steps_of, run_bytes,
-                                Scenario, ScenarioError, size_error)
 from sim_plant.models import MODELS
 from sim_plant.road import gq
+from sim_plant.scenario import (load_scenario_plant, memory_budget, n_steps_of, run_bytes,
+                                Scenario, ScenarioError, size_error)
 
 PROG = 'optimize_curve'
 # More local processes than this per CPU only add start-up time and memory.

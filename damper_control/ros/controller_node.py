@@ -83,7 +83,7 @@ from rclpy.parameter import Parameter
 
 from damper_control.bag.cdr import decode_joint_state
 from damper_control.core import control_params, curves, guard as core_guard, laws
-from damper_control.core.control_params import GuardConfig, MODES, build_law, build_valve
+from damper_control.core.control_params import build_law, build_valve, GuardConfig, MODES
 from damper_control.core.guard import SampleGuard
 from damper_control.core.paths import config_path
 from damper_control.ros import msgs as ros_msgs, node_main, realtime

@@ -54,9 +54,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
 
+from damper_control.bag.cdr import encode_accel_stamped, encode_clock
 from damper_control.ros import msgs as ros_msgs, node_main, realtime
 from damper_control.ros.node_main import descriptor
-from damper_control.bag.cdr import encode_accel_stamped, encode_clock
 from sim_plant.hardware import initial_command, make_stepper
 from sim_plant.road import build_road
 from sim_plant.scenario import (load_scenario_plant, plant_param_specs, RANGES, Scenario,

@@ -34,14 +34,13 @@ import heapq
 import sys
 import time
 
-from rclpy.clock import Clock, ClockType
-
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
+from damper_control.bag import BagWriter
 from damper_control.ros import msgs as ros_msgs, node_main
 from damper_control.ros.node_main import descriptor
-from damper_control.bag import BagWriter
 
 NODE_NAME = 'recorder_node'
 DEFAULT_EXECUTOR = 'events'

@@ -2,12 +2,12 @@
 
 import struct
 
-from hypothesis import given, HealthCheck, settings, strategies as st
-import numpy as np
-import pytest
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import AccelStamped
+from hypothesis import given, HealthCheck, settings, strategies as st
+import numpy as np
+import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState

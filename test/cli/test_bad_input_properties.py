@@ -15,8 +15,7 @@ import os
 import shutil
 import tempfile
 
-from hypothesis import HealthCheck, settings, strategies as st
-from hypothesis import given
+from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
 
 from damper_control.bag import read_series

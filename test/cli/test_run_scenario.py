@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
+from damper_control.bag import read_series
 from damper_control.cli import analyze_bag as analyze_bag_cli, run_scenario as run_scenario_cli
 from damper_control.core import metrics
-from damper_control.bag import read_series
 
 
 def _run(tmp_path, name, *extra):

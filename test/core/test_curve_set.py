@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import yaml
 
-from damper_control.core import curves
 from damper_control.core import curve_set as cs_mod
+from damper_control.core import curves
 from damper_control.core.curve_set import CurveSet
 
 C_MIN, C_MAX = 500.0, 2000.0

@@ -17,7 +17,7 @@ from damper_control.core import control_params as cp, guard as gd
 from damper_control.core.dampers import body_motion_names
 
 hypothesis = pytest.importorskip('hypothesis')
-from hypothesis import given, settings, strategies as hs  # noqa: E402
+from hypothesis import given, settings, strategies as hs  # noqa: E402, I100 (skippable)
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
 MS = 1_000_000

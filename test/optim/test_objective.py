@@ -9,8 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from damper_control.optim import executors, objective as ob
 from damper_control.core.metrics import weighting_response
+from damper_control.optim import executors, objective as ob
 
 # Table 1 quarter car and the road of eq. 4, restated from the paper (not from config).
 MS, MU, KS, KT = 400.0, 50.0, 20000.0, 250000.0

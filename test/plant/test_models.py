@@ -18,7 +18,7 @@ import yaml
 
 from damper_control.core.paths import config_path
 from sim_plant.models import (LinearPlant, load_plant, model_config_path, MODELS,
-                              QuarterCarParams, quarter_car)
+                              quarter_car, QuarterCarParams)
 
 
 def _table1():

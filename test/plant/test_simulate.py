@@ -8,7 +8,7 @@ from scipy.linalg import solve_continuous_lyapunov
 
 from damper_control.core import curves, laws, metrics
 from sim_plant import road, simulate
-from sim_plant.models import load_plant, QuarterCarParams, quarter_car
+from sim_plant.models import load_plant, quarter_car, QuarterCarParams
 
 PLANT, DT = load_plant('quarter_car')
 U = 50 / 3.6

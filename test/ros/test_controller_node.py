@@ -18,22 +18,21 @@ import sys
 import time
 import uuid
 
-import yaml
-
 import numpy as np
 import pytest
+import yaml
 
 rclpy = pytest.importorskip('rclpy')
 
-from lifecycle_msgs.msg import Transition  # noqa: E402
+from lifecycle_msgs.msg import Transition  # noqa: E402, I100, I202 (after the importorskip)
 from lifecycle_msgs.srv import ChangeState, GetState  # noqa: E402
 from rcl_interfaces.srv import SetParameters, SetParametersAtomically  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
 
-from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.core import control_params, curves  # noqa: E402
+from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from sim_plant.scenario import default_curve_path  # noqa: E402
 

@@ -11,7 +11,7 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402, I202 (after the skip)
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from damper_control.core import damper_map as dm  # noqa: E402

@@ -18,10 +18,10 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from damper_control.ros import msgs as ros_msgs  # noqa: E402
-from damper_control.ros import transport as ros_transport  # noqa: E402
 from conftest import pids_on_domain  # noqa: E402  (the shared /proc scan)
 from damper_control.bag import BagReader, BagRecoveryWarning, read_series  # noqa: E402
+from damper_control.ros import msgs as ros_msgs  # noqa: E402
+from damper_control.ros import transport as ros_transport  # noqa: E402
 from damper_control.tools.inproc import run_inproc  # noqa: E402
 from sim_plant.scenario import Scenario  # noqa: E402
 

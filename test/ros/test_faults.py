@@ -16,10 +16,10 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402, I202 (after the skip)
 
-from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
+from damper_control.ros import controller_node as cn  # noqa: E402
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
 FS = 1250.0

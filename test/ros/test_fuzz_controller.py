@@ -18,12 +18,12 @@ import pytest
 rclpy = pytest.importorskip('rclpy')
 hypothesis = pytest.importorskip('hypothesis')
 
-from hypothesis import HealthCheck, given, settings, strategies as hs  # noqa: E402
+from hypothesis import given, HealthCheck, settings, strategies as hs  # noqa: E402, I100, I202
 from rclpy.parameter import Parameter  # noqa: E402
 
+from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
 from damper_control.core import guard as gd  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
-from damper_control.bag.cdr import decode_joint_state, encode_joint_state  # noqa: E402
 
 DAMPERS = ('fl', 'fr', 'rl', 'rr')
 NAME_POOL = DAMPERS + ('xx', '', 'fl/sprung', 'FL', 'a' * 40, 'ü')

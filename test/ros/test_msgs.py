@@ -17,8 +17,9 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, qos_check_compatible,  # noqa: E402
-                       QoSCompatibility, qos_profile_sensor_data, ReliabilityPolicy)
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy,  # noqa: E402, I202 (after the skip)
+                       qos_check_compatible, qos_profile_sensor_data, QoSCompatibility,
+                       ReliabilityPolicy)
 from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 

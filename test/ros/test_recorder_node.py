@@ -16,7 +16,8 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from diagnostic_msgs.msg import (DiagnosticArray, DiagnosticStatus,  # noqa: E402, I100, I202
+                                 KeyValue)
 from geometry_msgs.msg import AccelStamped  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rosbags.rosbag2 import Reader as RosbagsReader  # noqa: E402

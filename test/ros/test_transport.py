@@ -16,7 +16,7 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from rclpy.parameter import Parameter, parameter_dict_from_yaml_file  # noqa: E402
+from rclpy.parameter import Parameter, parameter_dict_from_yaml_file  # noqa: E402, I202
 
 from damper_control.bag import read_series  # noqa: E402
 from damper_control.ros import transport  # noqa: E402

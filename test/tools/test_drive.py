@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from damper_control.cli import run_scenario
-from damper_control.core import curves
 from damper_control.core import curve_set as cs_mod
+from damper_control.core import curves
 from damper_control.tools import drive
 from damper_control.tools.inproc import run_inproc
 from sim_plant.scenario import default_curve_path, Scenario

@@ -17,7 +17,7 @@ from damper_control.tools.run_bag import write_run_bag
 from sim_plant.scenario import default_curve_path, Scenario
 
 mpl = pytest.importorskip('matplotlib')
-from matplotlib import colors as mcolors, image as mimage  # noqa: E402
+from matplotlib import colors as mcolors, image as mimage  # noqa: E402, I100 (skippable)
 
 from damper_control.tools import plots  # noqa: E402
 
