@@ -277,7 +277,7 @@ def start_load(n):
             for _ in range(n)]
 
 
-def soak(minutes, rate, fault_at, gap, record, executor, rt=()):
+def soak(minutes, rate, fault_at, gap, record, executor, rt=()):  # noqa: C901 (one run, in order)
     from damper_control.ros import msgs as ros_msgs, transport as ros_transport
     from damper_control.core.curves import load_curve
     from sim_plant.scenario import default_curve_path

@@ -307,9 +307,12 @@ def _section(b0, b1, b2, a1, a2, y, z0, z1):
     return yo, b1 * y - a1 * yo + z1, b2 * y - a2 * yo
 
 
+# C901: a numba kernel. Its branches are the per-step loop nest (state update, law, weighting
+# filters, sums) compiled as one; the step's order of operations is the contract (test_fused).
 @njit(inline='always')
-def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params, c_min, c_max, alpha, c_ref, x0,
-           c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl, out_sq_tyre, dims):
+def _chunk(mt, blocks, gft, mf, ur, sos, n_sec, law, params,  # noqa: C901
+           c_min, c_max, alpha, c_ref, x0, c0, dt, n_drop, p0, p1, out_sq_axes, out_sq_defl,
+           out_sq_tyre, dims):
     """Run the general step for particles p0..p1-1 over the whole road; write their sums.
 
     Two passes per block of :data:`BLOCK` steps and particle. The step itself computes only

@@ -48,6 +48,13 @@ class ScenarioError(ValueError):
         self.field = field
 
 
+def _file_name(field, value):
+    """Return a file-name field as str; :class:`ScenarioError` unless a non-empty path."""
+    if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
+        raise ScenarioError(field, f'{value!r}: expected a file name')
+    return os.fspath(value)
+
+
 def option_name(field):
     """Name a scenario field as the tools' option and the node's parameter: ``'--dt (dt)'``."""
     flag = '--set' if field == 'plant_overrides' else '--' + field.replace('_', '-')
@@ -186,9 +193,8 @@ class Scenario:
         if self.strategy != 'curve' and self.curve is not None:
             raise ScenarioError('curve', f'only used with strategy curve, not with '
                                 f'{self.strategy!r}')
-        if self.curve is not None and (not isinstance(self.curve, (str, os.PathLike))
-                                       or not os.fspath(self.curve)):
-            raise ScenarioError('curve', f'{self.curve!r}: expected a file name')
+        if self.curve is not None:
+            _file_name('curve', self.curve)
         if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
             raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
                                 f'sweep_f_start {self.sweep_f_start!r} Hz')
@@ -203,16 +209,10 @@ class Scenario:
                                     'number')
         object.__setattr__(self, 'plant_overrides', pairs)
         if self.plant_config is not None:
-            if not isinstance(self.plant_config, (str, os.PathLike)) or not os.fspath(
-                    self.plant_config):
-                raise ScenarioError('plant_config', f'{self.plant_config!r}: expected a file '
-                                    'name')
-            object.__setattr__(self, 'plant_config', os.fspath(self.plant_config))
+            object.__setattr__(self, 'plant_config', _file_name('plant_config', self.plant_config))
         if self.route is not None:
-            if not isinstance(self.route, (str, os.PathLike)) or not os.fspath(self.route):
-                raise ScenarioError('route', f'{self.route!r}: expected a file name')
             try:
-                spec = roads.load_route(os.fspath(self.route))
+                spec = roads.load_route(_file_name('route', self.route))
             except ValueError as exc:
                 raise ScenarioError('route', str(exc)) from None
             # A route sets the road: its duration, first class and speed (for the reports).

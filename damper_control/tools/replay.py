@@ -55,7 +55,8 @@ def _custom(meta):
     return meta.get('custom_data') or {}
 
 
-def controller_values(meta, dampers, *, curve_file=None, params_file=None, mode=None):
+def controller_values(meta, dampers, *, curve_file=None, params_file=None,  # noqa: C901
+                      mode=None):
     """Return the controller's parameter set for a replay of a bag (name -> value).
 
     Order, later wins: config/controller.yaml; the bag's recorded law (its mode, passive_c,
