@@ -18,9 +18,9 @@ truck's cabin: the overall vibration total value, Wk heave and We roll/pitch wit
 factors 0.63 and 0.4, as the optimizer scores it), filtered over the whole drive, then cut;
 the damper travel RMS (the largest over the dampers); the share of the seeds whose segment
 meets the working-space limit, the set's ``constraint.max_travel_rms``. Differences are
-paired per seed, mean with a 95 % t interval (:func:`damper_control.tools.analysis.
-paired_change`). ``--workers N`` runs the seeds in N processes (the figures do not depend
-on it).
+paired per seed, mean with a 95 % t interval
+(:func:`damper_control.tools.analysis.paired_change`). ``--workers N`` runs the seeds in N
+processes (the figures do not depend on it).
 """
 
 import argparse

@@ -1,4 +1,4 @@
-"""A long fuzz of controller_node's handlers: the CI fuzz (test/test_fuzz_controller.py), longer.
+"""A long fuzz of controller_node's handlers: test/ros/test_fuzz_controller.py, longer.
 
 Same strategies, oracle and checks as the test (it imports them): arbitrary ride_height
 messages (names, lengths, NaN/inf/huge values, stamps, cut and random bytes, watchdog ticks)

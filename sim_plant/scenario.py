@@ -480,7 +480,7 @@ def reference_for(plant, law, params):
 
 
 def schedule_params():
-    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
+    """Return the :class:`~damper_control.core.road_estimate.ScheduleParams` of the config."""
     return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
 
 

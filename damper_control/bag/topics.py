@@ -61,7 +61,8 @@ TOPIC_DIAGNOSTICS = '/diagnostics'
 # analyze_bag --replay --out: the replayed commands, next to the recorded damping_cmd
 TOPIC_REPLAY_CMD = '/suspension/damping_cmd_replay'
 # Opt-in (run_scenario --record-tyre-load, inproc): dynamic tyre load per tyre, effort in N.
-# Not in RUN_TOPICS: a default run records no such topic, and its bag stays as it was.
+# Not in RUN_TOPICS: a default bag has no such topic, and with it every other message is the
+# default bag's, byte for byte (test/cli/test_analyze_bag.py, test_tyre_load_is_opt_in...).
 TOPIC_TYRE_LOAD = '/suspension/tyre_load'
 # Vehicle speed for road-adaptive scheduling: linear.x in m/s.
 TOPIC_VEHICLE_TWIST = '/vehicle/twist'

@@ -83,7 +83,8 @@ def build_parser():
     p.add_argument('--json', action='store_true', help='print metrics as JSON')
     p.add_argument('--record-tyre-load', action='store_true',
                    help='--transport inproc: record the dynamic tyre load per tyre on '
-                   f'{topics.TOPIC_TYRE_LOAD} (off by default: the bag stays as it was)')
+                   f'{topics.TOPIC_TYRE_LOAD} (off by default; the other messages are the same '
+                   'either way)')
     p.add_argument('--seeds', metavar='A-B',
                    help='one run per road seed A..B (or a list 1,5,9): bags OUT/seed_<k>, a '
                    'paired set for analyze_bag --compare')

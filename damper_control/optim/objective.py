@@ -381,7 +381,9 @@ def _evaluate_constants_chunk(evaluator, c):
 
 @dataclass(frozen=True, eq=False)
 class CurveObjective:
-    """Vectorised objective ``(n_particles, n_dims) -> (n_particles,)`` for :func:`pso.minimize`.
+    """Vectorised objective ``(n_particles, n_dims) -> (n_particles,)`` for the PSO.
+
+    The PSO is :func:`~damper_control.optim.pso.minimize`.
 
     ``evaluator`` is evaluated through ``executor`` in ``executor.n_chunks`` particle chunks;
     ``constraints`` turns the figures into the feasibility-first cost.

@@ -6,8 +6,8 @@ uses (:class:`sim_plant.simulate.PlantStepper`) with the commands of
 :class:`damper_control.core.road_estimate.RoadScheduler`: the estimate from the ride-height
 signals and the commanded damping, the speed from the scenario (the route's segment speed,
 else ``speed_kmh``). ``oracle=True`` gives the scheduler the route's true class instead of
-the estimate (the same blending). The result is an :class:`~inproc.InprocRun` (so the bag
-writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
+the estimate (the same blending). The result is an :class:`~damper_control.tools.inproc.InprocRun`
+(so the bag writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
 """
 
 from dataclasses import dataclass
@@ -43,7 +43,8 @@ def run_scheduled(scn, oracle=False, params=None, table=None):
     """Run a curve-set scenario with the road scheduler: ``-> (InprocRun, RoadTrace)``.
 
     ``params`` (ScheduleParams) defaults to config/controller.yaml; ``table`` (the plant's
-    :func:`~road_estimate.response_table`) is built when not given.
+    :func:`~damper_control.core.road_estimate.response_table`) is built when not
+    given.
     """
     plant, scn = load_scenario_plant(scn)
     cset = load_schedule(scn, plant)

@@ -15,13 +15,15 @@ Topic contract (the nodes, the recorder and analyze_bag share it):
 - ``/clock`` rosgraph_msgs/Clock;
 - with ``tyre_load`` only (opt-in): ``/suspension/tyre_load`` sensor_msgs/JointState, one
   name per tyre, effort = dynamic tyre load (N, compression positive), registered and
-  written after the others, so that a bag without it is byte for byte the bag of before.
+  written after the others: the other messages are the same, byte for byte, with or without
+  it.
 - ``/suspension/damper_current`` sensor_msgs/JointState (only with a damper map): effort =
   the valve current commanded (A), header stamp = the answered sample's.
 
-With real sensors (a vehicle configuration, :func:`damper_control.tools.inproc.
-run_stepwise`) ride_height carries what the sensor reports: the ADC reading as position
-and, for a position-only sensor, no velocity; body_motion's sprung effort is the
+With real sensors (a vehicle configuration,
+:func:`damper_control.tools.inproc.run_stepwise`) ride_height carries what the sensor
+reports: the ADC reading as position and, for a position-only sensor, no velocity;
+body_motion's sprung effort is the
 accelerometer reading the laws saw. body_accel stays the true body acceleration (the
 comfort figures are the body's, not the sensor's).
 
