@@ -2,7 +2,7 @@
 
 ``run_scenario --transport inproc`` (truck by default, its class D curve) for each duration,
 each in a fresh process; peak resident memory is that process's ru_maxrss. The single
-pass (the whole series in memory, then the bag, as before the streaming) runs beside it
+pass (the whole series in memory, then the bag: run_inproc's path) runs beside it
 for the durations given by ``--single`` (default 1 and 10 minutes), and reads the bag
 back for the metrics (streamed, run_scenario scores the parts as they are written); the two
 bags are compared byte for byte, and the two metrics dicts.
