@@ -24,6 +24,8 @@ setup(
         ('share/' + package_name + '/config/curves', _files('config/curves/*.yaml')
          + _files('config/curves/*.csv')),
         ('share/' + package_name + '/config/routes', _files('config/routes/*.yaml')),
+        ('share/' + package_name + '/config/road_response',
+         _files('config/road_response/*.yaml')),
         ('share/' + package_name + '/config/sros2', _files('config/sros2/*.xml')),
         ('share/' + package_name + '/config/dampers', _files('config/dampers/*.yaml')),
         ('share/' + package_name + '/config/foxglove', _files('config/foxglove/*.json')),
@@ -48,6 +50,7 @@ setup(
             'analyze_bag = damper_control.cli.errors:analyze_bag_main',
             'damper_demo = damper_control.cli.errors:damper_demo_main',
             'optimize_curve = damper_control.cli.errors:optimize_curve_main',
+            'identify_damper = damper_control.cli.errors:identify_damper_main',
             'controller_node = damper_control.ros.controller_node:main',
             'plant_node = damper_control.ros.plant_node:main',
             'recorder_node = damper_control.ros.recorder_node:main',

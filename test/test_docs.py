@@ -21,6 +21,7 @@ CLIS = {
     'analyze_bag': 'damper_control.cli.analyze_bag',
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
+    'identify_damper': 'damper_control.cli.identify_damper',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',
@@ -73,6 +74,9 @@ def test_the_docs_show_commands():
 
 
 def _declared(node):
+    if node == 'controller_node':  # its declaration table lives in the core
+        from damper_control.core.control_params import PARAMETERS
+        return {name for name, *_ in PARAMETERS}
     src = NODES[node].read_text()
     names = set(re.findall(r'[\x27"]([a-z_][a-z0-9_.]*)[\x27"]\s*,', src))
     if node == 'plant_node':  # its scenario parameters are declared from the Scenario fields
@@ -130,3 +134,12 @@ def _check(doc, line):
             if item == '--params-file' and value.startswith('config/'):
                 assert (ROOT / value).is_file(), (doc, line)
             i += 2
+
+
+def test_the_physical_ranges_table_is_the_codes():
+    from damper_control.core import physical
+    text = (ROOT / 'docs' / 'models.md').read_text()
+    body = text.split('<!-- physical-ranges:begin -->\n', 1)[1].split(
+        '<!-- physical-ranges:end -->', 1)[0]
+    assert body.strip() == physical.markdown_table().strip(), (
+        'docs/models.md: regenerate with python -m damper_control.core.physical')

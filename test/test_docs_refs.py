@@ -1,9 +1,9 @@
 """What the docs and docstrings point at exists, and every controller parameter is documented.
 
 - Every ``controller_node`` parameter (the declaration table ``PARAMETERS`` of
-  ``damper_control/ros/controller_node.py``, read with :mod:`ast`, so no rclpy is needed,
-  and every key of config/controller.yaml, groups dotted) has a row in the parameter table
-  of docs/nodes.md, and every row of that table names a parameter.
+  ``damper_control/core/control_params.py`` and every key of config/controller.yaml, groups
+  dotted) has a row in the parameter table of docs/nodes.md, and every row of that table
+  names a parameter.
 - Every ``:mod:`` / ``:func:`` / ``:class:`` / ``:meth:`` / ``:attr:`` / ``:data:`` /
   ``:exc:`` target in the package, sim_plant and bench resolves: an importable dotted path,
   a name of the module it is written in, or an attribute of one of that module's classes
@@ -11,7 +11,6 @@
 - Every ``test/...py`` path named in a source file or a doc page is a file.
 """
 
-import ast
 import builtins
 import importlib
 import inspect
@@ -35,12 +34,8 @@ ROW = re.compile(r'^\|\s*`([a-z_][a-z0-9_.]*)`\s*\|', re.M)
 
 def _declared():
     """Names of the controller's declaration table (first item of each PARAMETERS entry)."""
-    tree = ast.parse((ROOT / 'damper_control' / 'ros' / 'controller_node.py').read_text())
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(
-                isinstance(t, ast.Name) and t.id == 'PARAMETERS' for t in node.targets):
-            return {entry.elts[0].value for entry in node.value.elts}
-    raise AssertionError('controller_node.py has no PARAMETERS table')
+    from damper_control.core.control_params import PARAMETERS
+    return {entry[0] for entry in PARAMETERS}
 
 
 def _yaml_keys(mapping, prefix=''):
