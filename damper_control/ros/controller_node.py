@@ -43,8 +43,9 @@ and the curve file): ``mode``, ``dampers``, ``model`` (its config/<model>.yaml d
 ``rt_mlockall``, ``rt_cpus``; a refusal is one log line and the ``realtime`` diagnostic).
 A bad value at start gives one line naming it and exit code 2
 (:mod:`~damper_control.ros.node_main`). Run-time changes are validated in the
-set-parameters callback (the whole new set, arrays as ``array.array`` or lists) and applied between two samples; an invalid change
-is refused with its reason, and so is a change that a scheduled curve set would ignore
+set-parameters callback (the whole new set, arrays as ``array.array`` or lists) and applied
+between two samples; an invalid change is refused with its reason, and so is a change that
+a scheduled curve set would ignore
 (:func:`~damper_control.core.control_params.held_by_set`). A curve change that alters
 lengths or the form must come in one ``set_parameters_atomically`` call; a change of
 ``dampers`` or ``velocity_cutoff_hz`` builds a new guard.
