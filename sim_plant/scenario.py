@@ -27,6 +27,7 @@ import numpy as np
 from damper_control.core import curves, laws
 from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
+from damper_control.core.faults import FaultError, parse_fault
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
 from sim_plant.models import load_plant, MODELS, read_plant_params
@@ -52,6 +53,31 @@ def _file_name(field, value):
     if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
         raise ScenarioError(field, f'{value!r}: expected a file name')
     return os.fspath(value)
+
+
+def _override_pairs(overrides):
+    """Return plant overrides as ``((dotted name, float), ...)``; ScenarioError if bad."""
+    try:
+        pairs = tuple((str(k), float(v)) for k, v in overrides)
+    except (TypeError, ValueError):
+        raise ScenarioError('plant_overrides', 'expected (dotted name, number) pairs, got '
+                            f'{overrides!r}') from None
+    for key, value in pairs:
+        if not math.isfinite(value):
+            raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
+                                'number')
+    return pairs
+
+
+def _fault_texts(faults):
+    """Return a faults list in its canonical texts (None if empty); ScenarioError if bad."""
+    if isinstance(faults, str):
+        raise ScenarioError('faults', f'{faults!r}: expected a list of faults')
+    try:
+        texts = tuple(parse_fault(f).text() for f in faults if f != '')
+    except (FaultError, TypeError) as exc:
+        raise ScenarioError('faults', str(exc)) from None
+    return texts or None
 
 
 def option_name(field):
@@ -172,6 +198,11 @@ class Scenario:
     allow_implausible: Optional[bool] = _run_field(
         None, 'accept plant values outside what vehicles have (docs/models.md; impossible '
         'ones are always refused)', unset=False, provenance_if_set=True)
+    # Sensor faults as text, KIND[:DAMPER]@START+DURATION (core/faults.py; run_scenario
+    # --fault); None for none, and then left out of the provenance (old bags keep bytes).
+    faults: Optional[tuple] = _run_field(
+        None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
+        unset=('',), provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -202,18 +233,11 @@ class Scenario:
         if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
             raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
                                 f'sweep_f_start {self.sweep_f_start!r} Hz')
-        try:
-            pairs = tuple((str(k), float(v)) for k, v in self.plant_overrides)
-        except (TypeError, ValueError):
-            raise ScenarioError('plant_overrides', 'expected (dotted name, number) pairs, got '
-                                f'{self.plant_overrides!r}') from None
-        for key, value in pairs:
-            if not math.isfinite(value):
-                raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
-                                    'number')
-        object.__setattr__(self, 'plant_overrides', pairs)
+        object.__setattr__(self, 'plant_overrides', _override_pairs(self.plant_overrides))
         if self.plant_config is not None:
             object.__setattr__(self, 'plant_config', _file_name('plant_config', self.plant_config))
+        if self.faults is not None:
+            object.__setattr__(self, 'faults', _fault_texts(self.faults))
         if self.route is not None:
             try:
                 spec = roads.load_route(_file_name('route', self.route))
@@ -255,6 +279,8 @@ class Scenario:
             value, meta = getattr(self, f.name), f.metadata
             if f.name == 'plant_overrides':
                 value = list(format_overrides(value)) or list(meta['unset'])
+            elif f.name == 'faults':
+                value = list(value or meta['unset'])
             elif value is None:
                 value = meta['unset']
             elif meta['path']:
@@ -276,6 +302,8 @@ class Scenario:
             value = params[f.name]
             if f.name == 'plant_overrides':
                 value = parse_overrides(item for item in value if item)
+            elif f.name == 'faults':
+                value = tuple(item for item in value if item) or None
             elif value == f.metadata['unset']:
                 value = None
             kw[f.name] = value

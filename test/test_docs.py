@@ -22,6 +22,8 @@ CLIS = {
     'optimize_curve': 'damper_control.cli.optimize_curve',
     'damper_demo': 'damper_control.cli.demo',
     'identify_damper': 'damper_control.cli.identify_damper',
+    'damper_ctl': 'damper_control.cli.damper_ctl',
+    'damper_limit': 'damper_control.cli.damper_limit',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',
@@ -143,3 +145,75 @@ def test_the_physical_ranges_table_is_the_codes():
         '<!-- physical-ranges:end -->', 1)[0]
     assert body.strip() == physical.markdown_table().strip(), (
         'docs/models.md: regenerate with python -m damper_control.core.physical')
+
+
+WRITES = ('--out', '--figure', '--plot', '--recover')
+
+
+@pytest.mark.parametrize('doc, line', COMMANDS, ids=[f'{d}:{c[:60]}' for d, c in COMMANDS])
+def test_a_doc_command_writes_under_runs_never_into_config_or_docs(doc, line):
+    argv = shlex.split(line)
+    for i, word in enumerate(argv[:-1]):
+        if word in WRITES:
+            place = argv[i + 1]
+            assert not place.startswith(('config/', 'docs/', './config/', './docs/')), (
+                f'{doc}: `{line}` writes into {place}: doc commands write under runs/')
+
+
+def test_every_command_line_is_in_a_code_block():
+    """A command written at the start of a prose line renders as prose: indent it."""
+    tools = tuple(CLIS) + tuple(NODES) + ('python bench/', 'mkdir ', 'make ')
+    bad = []
+    for path in DOCS:
+        fenced = False
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            if line.strip().startswith('```'):
+                fenced = not fenced
+            elif not fenced and line.startswith(tools) and ' -' in line:
+                bad.append(f'{path.name}:{n}: {line[:60]}')
+    assert not bad, bad
+
+
+def test_the_files_the_docs_name_exist():
+    """Each `test/...`, `bench/...`, `config/...` or `damper_control/...` path in backticks."""
+    missing = []
+    for path in DOCS:
+        for name in re.findall(r'`((?:test|bench|config|damper_control|sim_plant|docs)/'
+                               r'[A-Za-z0-9_./-]+\.(?:py|yaml|md|csv|json|xml))`',
+                               path.read_text()):
+            if not (ROOT / name).exists():
+                missing.append(f'{path.name}: {name}')
+    assert not missing, missing
+
+
+# Environment variables of ROS, numba and the BLAS: names, not placeholders.
+ENV_PREFIXES = ('ROS_', 'RMW_', 'AMENT_', 'NUMBA_', 'OPENBLAS_', 'OMP_', 'MKL_', 'PYTHON')
+
+
+def test_no_placeholder_is_left_in_the_docs():
+    """A NAME_LIKE_THIS the code nowhere knows is a placeholder left for a figure."""
+    code = ' '.join(f.read_text(errors='replace') for pattern in ('**/*.py', '**/*.yaml')
+                    for f in ROOT.glob(pattern) if '.venv' not in f.parts)
+    code += (ROOT / 'Makefile').read_text()
+    left = sorted({f'{p.name}: {w}' for p in DOCS
+                   for w in re.findall(r'\b[A-Z]{3,}_[A-Z_]{3,}\b', p.read_text())
+                   if w not in code and not w.startswith(ENV_PREFIXES)})
+    assert not left, left
+
+
+def test_docs_check_finds_a_wrong_number_and_passes_the_last_digit():
+    """Check that make docs-check (test/docs_check) catches a changed figure."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        'docs_run', ROOT / 'test' / 'docs_check' / 'test_docs_run.py')
+    run = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run)
+    shown = ['c_min  10  1.3792  626.1', 'curve  10  1.3724  -0.5 % [-0.8, -0.2]']
+    printed = 'c_min  10  1.37925  626.14\ncurve  10  1.3724  -0.5 % [-0.8, -0.2]\n'
+    assert run.compare_numbers(shown, printed, 0.0) == []
+    assert run.compare_numbers(shown, printed.replace('1.3724', '1.3738'), 0.0) == [
+        'shown 1.3724, printed 1.3738']
+    assert run.compare_numbers(shown, printed.replace('1.3724', '1.3738'), 0.002) == []
+    assert 'printed 3' in run.compare_numbers(shown, 'c_min 10 1.3792 626.1', 0.0)[0]
+    # every command of the docs is run or skipped with a reason (docs/checks.yaml)
+    assert not [p for p in run.PLAN if p[3] == 'unplanned']

@@ -16,6 +16,8 @@ from damper_control.bag import read_series, topics
 from damper_control.cli import errors
 from damper_control.cli.places import check_apart, check_out
 from damper_control.core import damper_map
+from damper_control.core.faults import FaultPlan, parse_fault
+from damper_control.core.metrics import comfort_discard_s
 from damper_control.ros.transport import PACES
 from damper_control.tools import analysis, drive
 from damper_control.tools.inproc import prepare_inproc, run_inproc
@@ -86,6 +88,10 @@ def build_parser():
     p.add_argument('--out', required=True, help='bag directory to create')
     p.add_argument('--overwrite', action='store_true', help='replace an existing bag')
     p.add_argument('--json', action='store_true', help='print metrics as JSON')
+    p.add_argument('--fault', action='append', default=[], metavar='KIND[:DAMPER]@T+D',
+                   help='a sensor fault from T for D seconds (repeatable): dropout (no '
+                   'samples), nan, stuck or range (one damper, or all), body (no body '
+                   'motion); e.g. dropout@10+0.1, nan:qc@20+0.5 (docs/faults.md)')
     p.add_argument('--record-tyre-load', action='store_true',
                    help='--transport inproc: record the dynamic tyre load per tyre on '
                    f'{topics.TOPIC_TYRE_LOAD} (off by default; the other messages are the same '
@@ -175,12 +181,19 @@ def model_of(args):
 def scenario_from_args(args):
     """Return the Scenario of parsed arguments (the options given; its defaults otherwise)."""
     given = {k: getattr(args, k) for k in SCENARIO_OPTIONS if getattr(args, k) is not None}
+    if getattr(args, 'fault', None):
+        given['faults'] = tuple(args.fault)
     if getattr(args, 'plant_config', None):
         given['model'] = model_of(args)
         given['plant_config'] = args.plant_config
     return Scenario(plant_overrides=parse_overrides(args.set),
                     allow_implausible=getattr(args, 'allow_implausible', False) or None,
                     **given)
+
+
+def fault_plan(scn):
+    """Return the scenario's faults as :class:`~damper_control.core.faults.Fault` objects."""
+    return tuple(parse_fault(f) for f in getattr(scn, 'faults', None) or ())
 
 
 def check_no_effect(args):
@@ -210,6 +223,14 @@ def prepare(args, parents=False):
     check_out(args.out, args.overwrite, parents=parents)
     plant, filled = load_scenario_plant(scn)
     check_apart([('--out', args.out)], scenario_inputs(filled))
+    if scn.faults:
+        try:
+            FaultPlan(fault_plan(scn), plant.damper_names, filled.duration)
+        except ValueError as exc:
+            raise errors.UsageError(f'--fault {exc}') from None
+        if is_scheduled(filled) or args.record_tyre_load:
+            raise errors.UsageError('--fault: not with a curve set or --record-tyre-load '
+                                    '(a faulted run goes sample by sample through the guard)')
     if is_scheduled(filled):
         load_schedule(filled, plant)
         return scn
@@ -234,9 +255,19 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     """
     info = {'transport': transport, 'bag': os.path.abspath(out)}
     metrics = None  # else from the series read back from the bag
+    # the comfort convention (core.metrics): what analyze_bag and optimize_curve leave out
+    discard = comfort_discard_s(scn.model, scn.duration)
+    faults = fault_plan(scn)
     if transport == 'inproc':
         from damper_control.tools.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
-        if is_scheduled(scn):
+        if faults:
+            # Sensor faults: sample by sample through the node's own guard, its
+            # /diagnostics in the bag (tools.faulted).
+            from damper_control.tools.faulted import run_faulted
+            result = run_faulted(scn, faults)
+            write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)
+            series = read_series(out)
+        elif is_scheduled(scn):
             # A road-adaptive drive: the scheduler runs step by step, in one part.
             result, trace = drive.run_scheduled(scn)
             info['road_switches'] = trace.switches
@@ -259,7 +290,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             # holds them (RunMetrics, the bits of series_metrics): the memory stays flat.
             result = prepare_inproc(scn)
             acc = analysis.RunMetrics(1e9 / stamp_step_ns(result.scenario.dt),
-                                      result.plant.damper_names,
+                                      result.plant.damper_names, discard,
                                       c_limits=(result.plant.c_min, result.plant.c_max))
             write_stream_bag(out, result, overwrite=overwrite, sink=acc.add,
                              tyre_load=tyre_load)
@@ -272,8 +303,11 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         if progress is not None and hasattr(progress, 'done'):
             progress.done()
         recorded = summary.get('recorded', {})
-        lost = {t: summary['samples'] - recorded.get(t, 0) for t in (
-            topics.TOPIC_RIDE_HEIGHT, topics.TOPIC_DAMPING_CMD, topics.TOPIC_BODY_ACCEL)}
+        sent = {topics.TOPIC_RIDE_HEIGHT: summary.get('ride_sent', summary['samples']),
+                topics.TOPIC_BODY_ACCEL: summary['samples']}
+        if not faults:  # a dropout's samples have no answer, the watchdog's commands no sample
+            sent[topics.TOPIC_DAMPING_CMD] = summary['samples']
+        lost = {t: n - recorded.get(t, 0) for t, n in sent.items()}
         if pace == 'lockstep' and any(v > 0 for v in lost.values()):
             raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
                                f'(bag {out})')
@@ -287,7 +321,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         limits = summary.get('c_limits')
         series = read_series(out)
     if metrics is None:
-        metrics = analysis.series_metrics(series, c_limits=limits)
+        metrics = analysis.series_metrics(series, discard, c_limits=limits)
     if tyre_load:
         from damper_control.bag import read_joint_topic
         metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(
@@ -296,23 +330,44 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
 
 
 class ProgressLine:
-    """A throttled one-line progress report on stderr for ROS runs: ``progress(k, n)``."""
+    """A one-line progress report on stderr for ROS runs: ``progress(k, n)``.
+
+    On a terminal the line is rewritten in place; into a file or a pipe (a log, a test)
+    the first report is one line (the run has started) and :meth:`done` writes the last
+    state on another: two lines, not one per report.
+    """
 
     def __init__(self, label, stream=None):
         self.label = label
         self.stream = sys.stderr if stream is None else stream
         self.t0 = time.monotonic()
+        self.tty = bool(getattr(self.stream, 'isatty', lambda: False)())
+        self.last = None
 
     def __call__(self, k, n):
+        first = self.last is None
+        self.last = (k, n)
+        if self.tty:
+            self._write(k, n)
+        elif first:
+            self._write(k, n)
+            self.stream.write('\n')
+            self.stream.flush()
+
+    def _write(self, k, n, word=''):
         elapsed = time.monotonic() - self.t0
         rate = k / elapsed if elapsed > 0 else 0.0
         left = (n - k) / rate if rate > 0 else float('nan')
-        self.stream.write(f'\r{self.label}: {k}/{n} samples ({100.0 * k / max(n, 1):.0f} %), '
-                          f'{rate:.0f} samples/s, {left:.0f} s left ')
+        self.stream.write(('\r' if self.tty else '')
+                          + f'{self.label}: {word}{k}/{n} samples ({100.0 * k / max(n, 1):.0f}'
+                          f' %), {rate:.0f} samples/s, {left:.0f} s left ')
         self.stream.flush()
 
     def done(self):
-        self.stream.write('\n')
+        if not self.tty and self.last is not None:
+            self._write(*self.last, word='done, ')
+        if self.tty or self.last is not None:
+            self.stream.write('\n')
         self.stream.flush()
 
 
@@ -345,6 +400,7 @@ def _main(argv):
         print(f'{scn.strategy}: weighted RMS {result["weighted_rms"]:.4f} m/s^2, '
               f'jerk p-p {result["jerk_p2p"]:.1f} m/s^3, {result["samples"]} samples, '
               f'bag {info["bag"]}')
+        print(f'({result["comfort"]})')
     return 0
 
 

@@ -98,11 +98,11 @@ class CurveSet:
     constraint: dict = field(default_factory=dict)
     provenance: dict = field(default_factory=dict, compare=False)
     cell_provenance: dict = field(default_factory=dict, compare=False)
-    # Derived in __post_init__: the cells in row order, the grades' class coordinates, and
-    # the stacked coefficients when they blend coefficient by coefficient (None otherwise).
+    # Derived in __post_init__: the cells in row order, and the stacked coefficients when
+    # they blend coefficient by coefficient (None otherwise).
     _flat: tuple = field(init=False, repr=False, compare=False)
-    _coords: np.ndarray = field(init=False, repr=False, compare=False)
     _coefficients: Optional[np.ndarray] = field(init=False, repr=False, compare=False)
+    _coords: np.ndarray = field(init=False, repr=False, compare=False)  # grades' class index
 
     def __post_init__(self):
         grades = _grades(list(self.grades))

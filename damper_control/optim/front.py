@@ -1,0 +1,309 @@
+"""The conflict diagram: comfort against travel and tyre load, each law against the bound.
+
+Savaresi et al. ("Semi-Active Suspension Control Design for Vehicles") judge a law by where
+it sits on the plane of comfort against road holding and working space. :func:`diagram`
+draws that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
+c_max), each law's line over its own tuning (skyhook, groundhook and ADD with the "on"
+damping c_on swept from c_min to c_max, SH-ADD over its frequency selector alpha), the
+shipped curve and the clipped-optimal LQ law as points, every point simulated by the
+ordinary kernel on ``n_seeds`` fresh roads (mean and 95 % t-interval), and the causal
+bound of :mod:`damper_control.optim.limit` as a line (a_w against the travel limit, the
+tyre-load limit free) and at each law's own (T, L).
+
+:func:`gap_table` gives each law's share of the gap from the best passive damper at the
+law's travel RMS to the bound at its (T, L), with a paired 95 % interval over the same
+roads (each road's passive line is interpolated at that road's travel of the law).
+"""
+
+from dataclasses import dataclass, replace
+import math
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from damper_control.core import laws, metrics
+from damper_control.optim import limit
+from sim_plant import road as roads, simulate
+from sim_plant import scenario
+
+
+class FrontError(ValueError):
+    """A diagram that cannot be drawn as asked (a sweep of one point, a short road)."""
+
+
+@dataclass(frozen=True)
+class Point:
+    """One law setting over the roads: per-road figures (n_seeds,) and their summary.
+
+    ``a_w`` (m/s^2), ``travel`` (m), ``tyre`` (N) per road; ``line`` the law's name,
+    ``setting`` its tuning (e.g. ``c_on=1250``).
+    """
+
+    line: str
+    setting: str
+    a_w: np.ndarray
+    travel: np.ndarray
+    tyre: np.ndarray
+
+    def mean_ci(self, which):
+        """Mean and 95 % t half-width over the roads of 'a_w', 'travel' or 'tyre'."""
+        return mean_ci(getattr(self, which))
+
+
+def mean_ci(x):
+    """Mean and the 95 % Student-t half-width of a sample ``(n,) -> (mean, half)``."""
+    x = np.asarray(x, dtype=np.float64)
+    if x.size < 2:
+        return float(x.mean()), math.nan
+    return float(x.mean()), float(stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1)
+                                  / math.sqrt(x.size))
+
+
+@dataclass(frozen=True)
+class Setup:
+    """The operating point: class, speed (km/h), road duration and discard (s), seeds."""
+
+    grade: str = 'D'
+    speed_kmh: float = 50.0
+    duration: float = 60.0
+    discard_s: float = 3.0
+    n_seeds: int = 8
+    seed0: int = 1000
+    n_sweep: int = 6
+
+    def __post_init__(self):
+        roads.gq(self.grade)
+        if not (self.speed_kmh > 0 and self.duration > 0 and self.discard_s >= 0):
+            raise FrontError('speed, duration must be > 0 and discard_s >= 0')
+        if self.duration <= self.discard_s + 1.0:
+            raise FrontError(f'road of {self.duration:g} s too short for the discard of '
+                             f'{self.discard_s:g} s (keep at least 1 s)')
+        if int(self.n_sweep) != self.n_sweep or self.n_sweep < 2:
+            raise FrontError(f'sweep of {self.n_sweep!r} points: a line needs at least 2')
+        if int(self.n_seeds) != self.n_seeds or self.n_seeds < 2:
+            raise FrontError(f'{self.n_seeds!r} roads: an interval needs at least 2')
+
+
+def _figures(res, dt, discard_s):
+    k = int(round(discard_s / dt))
+    a_w = metrics.weighted_rms(res.sprung_accel, 1 / dt, discard_s=discard_s)
+    travel = np.sqrt(np.mean(res.deflection[:, k:, 0] ** 2, axis=1))
+    tyre = np.sqrt(np.mean(res.tyre_load[:, k:, 0] ** 2, axis=1))
+    return a_w, travel, tyre
+
+
+def _law(plant, name):
+    law, params, _ = scenario.strategy_law(scenario.Scenario(strategy=name), plant)
+    return law, params
+
+
+def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=None):
+    """Simulate every line of the diagram: ``-> {line: [Point]}``.
+
+    ``extra`` maps a point's name to ``(law, params (n_p,))`` run as single points (e.g.
+    another curve); ``curve_line`` ``(labels (k,), packed (k, n_p))`` a line of curves
+    (the NSGA-II front, :func:`curve_front`); ``lq_gains`` ``[(setting, gain (n,))]`` the
+    line of the clipped-optimal LQ law with full state
+    (:func:`damper_control.optim.limit.simulate_clipped_lq`); with ``estimator`` (a
+    :class:`damper_control.optim.limit.Estimator`) the same gains again on the node's
+    sensors through the Kalman filter (sensor noise drawn from the road's seed + 10^5).
+    """
+    if plant.name != 'quarter_car':
+        raise FrontError('the conflict diagram is for the quarter car (the bound is)')
+    n = setup.n_sweep
+    c_grid = np.linspace(plant.c_min, plant.c_max, n)
+    # SH-ADD's selector over 0.5-4 Hz, with the controller's default among the points.
+    alpha_grid = np.unique(np.append(2 * math.pi * np.geomspace(0.5, 4.0, n), float(
+        scenario.controller_defaults()['sh_add_alpha'])))
+    specs: list[tuple[str, Any, Any, Any, list[str]]] = [
+        ('passive', laws.PASSIVE, c_grid[:, None], None, [f'c={c:.0f}' for c in c_grid]),
+        ('SH-ADD', laws.SH_ADD, alpha_grid[:, None], None,
+         [f'alpha={a:.2f}' for a in alpha_grid])]
+    for line, code in (('skyhook', laws.SKYHOOK), ('groundhook', laws.GROUNDHOOK),
+                       ('ADD', laws.ADD)):
+        for c_on in c_grid[1:]:
+            specs.append((line, code, np.zeros((1, 1)), c_on, [f'c_on={c_on:.0f}']))
+    law, params = _law(plant, 'curve')
+    specs.append(('curve (shipped)', law, params[None, :], None, ['config']))
+    for name, (code, p) in (extra or {}).items():
+        specs.append((name, code, np.atleast_2d(p), None, ['point']))
+    if curve_line is not None:
+        specs.append(('curve (NSGA-II front)', laws.CURVE, np.atleast_2d(curve_line[1]), None,
+                      list(curve_line[0])))
+    acc: dict[tuple[int, int], list] = {}
+    speed = setup.speed_kmh / 3.6
+    for seed in range(setup.n_seeds):
+        road = roads.white_noise_road(setup.grade, speed, setup.duration, dt,
+                                      np.random.default_rng(setup.seed0 + seed))
+        for i, (line, code, params, c_on, labels) in enumerate(specs):
+            pl = plant if c_on is None else replace(plant, c_max=float(c_on))
+            res = simulate.simulate_batch(pl, dt, road, code, params)
+            for j, figs in enumerate(zip(*_figures(res, dt, setup.discard_s))):
+                acc.setdefault((i, j), []).append(figs)
+        for j, (_, gain) in enumerate(lq_gains):
+            res = limit.simulate_clipped_lq(plant, dt, road, gain)
+            acc.setdefault((len(specs), j), []).append(
+                tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
+            if estimator is not None:
+                res, _ = limit.simulate_clipped_lq_kf(
+                    plant, dt, road, gain, estimator,
+                    np.random.default_rng(setup.seed0 + seed + 10 ** 5))
+                acc.setdefault((len(specs) + 1, j), []).append(
+                    tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
+    if lq_gains:
+        labels = [s for s, _ in lq_gains]
+        specs.append(('clipped LQ (full state)', None, None, None, labels))
+        if estimator is not None:
+            specs.append(('clipped LQ (Kalman, node sensors)', None, None, None, labels))
+    out: dict = {}
+    for (i, j), rows in sorted(acc.items()):
+        line, labels = specs[i][0], specs[i][4]
+        v = np.array(rows)
+        out.setdefault(line, []).append(Point(line, labels[j], v[:, 0], v[:, 1], v[:, 2]))
+    return out
+
+
+def summary(diagram):
+    """Means and 95 % half-widths of every point: ``-> {line: {key: (k,) arrays}}``.
+
+    Keys ``a_w``, ``travel``, ``tyre`` (means) and ``a_w_ci``, ``travel_ci``, ``tyre_ci``
+    (half-widths), one entry per point of the line (what :func:`plots.conflict_diagram`
+    draws).
+    """
+    out = {}
+    for line, pts in diagram.items():
+        d = {}
+        for key in ('a_w', 'travel', 'tyre'):
+            mc = np.array([p.mean_ci(key) for p in pts])
+            d[key], d[key + '_ci'] = mc[:, 0], mc[:, 1]
+        out[line] = d
+    return out
+
+
+def bound_line(aug, travel, tyre_free=1e6):
+    """Return the causal bound against the travel limit (tyre free): ``(k,) -> (k,)`` a_w."""
+    return np.array([limit.constrained_bound(aug, float(t), tyre_free).a_w for t in travel])
+
+
+def best_passive(passive, travel):
+    """Return the a_w of the best passive damper meeting a travel RMS, from a passive line.
+
+    ``passive``: (c-ordered) arrays a_w (k,), travel (k,) of one road; the best passive
+    with travel <= T is the softest that meets it (a_w rises with c on this line):
+    interpolated in travel; c_min where T is above its travel, c_max (flagged by the
+    caller) where T is below c_max's.
+    """
+    a_w, tr = np.asarray(passive[0]), np.asarray(passive[1])
+    order = np.argsort(tr)
+    return float(np.interp(travel, tr[order], a_w[order]))
+
+
+@dataclass(frozen=True)
+class GapRow:
+    """One law's row: its figures, the bound at its (T, L), the share of the gap closed.
+
+    ``share`` (fraction; 1 = at the bound) with its paired 95 % half-width;
+    ``below_passive_range``: its travel is below c_max's (no passive damper meets it).
+    """
+
+    name: str
+    a_w: tuple
+    travel: tuple
+    tyre: tuple
+    passive_a_w: float
+    bound: float
+    share: tuple
+    below_passive_range: bool
+
+
+def default_settings(plant):
+    """Return the ``(line, setting)`` of each law as the package ships it."""
+    alpha = float(scenario.controller_defaults()['sh_add_alpha'])
+    c_on = f'c_on={plant.c_max:.0f}'
+    return [('skyhook', c_on), ('ADD', c_on), ('SH-ADD', f'alpha={alpha:.2f}'),
+            ('groundhook', c_on), ('curve (shipped)', 'config')]
+
+
+def gap_table(diagram, aug, names=None):
+    """Tabulate each law's share of the gap (passive at its travel -> bound at its (T, L)).
+
+    ``diagram`` as from :func:`lines`; ``names``: the points ``(line, setting)`` to list
+    (default: every line's point with the lowest mean a_w, and the shipped curve).
+    """
+    passive = diagram['passive']
+    pa = np.array([p.a_w for p in passive])        # (k, n_seeds)
+    pt = np.array([p.travel for p in passive])
+    rows = []
+    pick = names or [(line, min(pts, key=lambda p: p.a_w.mean()).setting)
+                     for line, pts in diagram.items() if line != 'passive']
+    for line, setting in pick:
+        pt_ = next(p for p in diagram[line] if p.setting == setting)
+        t_mean, l_mean = pt_.travel.mean(), pt_.tyre.mean()
+        b = limit.constrained_bound(aug, float(t_mean), float(l_mean)).a_w
+        shares = []
+        for s in range(pt_.a_w.size):
+            ref = best_passive((pa[:, s], pt[:, s]), pt_.travel[s])
+            shares.append((ref - pt_.a_w[s]) / (ref - b))
+        ref_mean = best_passive((pa.mean(axis=1), pt.mean(axis=1)), t_mean)
+        rows.append(GapRow(f'{line} {setting}', pt_.mean_ci('a_w'), pt_.mean_ci('travel'),
+                           pt_.mean_ci('tyre'), ref_mean, b, mean_ci(shares),
+                           bool(t_mean < pt.mean(axis=1).min())))
+    return rows
+
+
+def stepped_sine(plant, dt, freqs, amplitude=0.004, names=None):
+    """Transmissibility of every law by stepped sines: ``-> {law: (acc (k,), travel (k,))}``.
+
+    At each frequency (Hz) a sine road of ``amplitude`` (m) runs 40 periods (at least 3 s);
+    the last third gives the fundamental's ratio to the road, body acceleration as
+    ``w`` times the body velocity state (exact at the samples) and travel (m/m).
+    """
+    names = names or ('passive_min', 'passive_max', 'skyhook', 'add', 'sh_add', 'groundhook',
+                      'curve')
+    out = {name: (np.empty(len(freqs)), np.empty(len(freqs))) for name in names}
+    for i, f in enumerate(freqs):
+        w = 2 * math.pi * f
+        n_per = max(int(round(1 / (f * dt))), 8)
+        dt_w = 1 / (f * n_per)
+        cycles = max(40, int(math.ceil(3 * f)))
+        n = n_per * cycles
+        road = amplitude * np.sin(w * dt_w * np.arange(n + 1))
+        tail = slice(n - n_per * (cycles // 3), n)
+        ph = np.exp(-1j * w * dt_w * np.arange(n))[tail]
+        r = abs(np.sum(road[:-1][tail] * ph))
+        for name in names:
+            law, params = _law(plant, name)
+            res = simulate.simulate_batch(plant, dt_w, road, law, params[None, :])
+            out[name][0][i] = abs(np.sum(res.x[0, tail, 1] * w * ph)) / r
+            out[name][1][i] = abs(np.sum(res.deflection[0, tail, 0] * ph)) / r
+    return out
+
+
+def curve_front(evaluator, pop_size=24, n_gen=12, seed=1):
+    """Search the curve family's own front by NSGA-II (pymoo): comfort against travel.
+
+    ``evaluator`` a :class:`damper_control.optim.objective.CurveEvaluator` (its roads and
+    form); the search box is the form's. Returns ``(X (k, d), F (k, 2))``: the
+    non-dominated design vectors and their (a_w m/s^2, travel RMS m) on those roads.
+    FrontError if pymoo is not installed.
+    """
+    try:
+        from pymoo.algorithms.moo.nsga2 import NSGA2
+        from pymoo.core.problem import Problem
+        from pymoo.optimize import minimize
+    except ImportError:
+        raise FrontError('the curve front needs pymoo: pip install pymoo') from None
+    lo, hi = evaluator.bounds
+
+    class _Curves(Problem):
+        def __init__(self):
+            super().__init__(n_var=lo.size, n_obj=2, xl=lo, xu=hi)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            figs = evaluator.evaluate(x)
+            out['F'] = np.column_stack([figs.comfort, figs.travel_rms])
+    res = minimize(_Curves(), NSGA2(pop_size=pop_size), ('n_gen', n_gen), seed=seed,
+                   verbose=False)
+    order = np.argsort(res.F[:, 1])
+    return np.atleast_2d(res.X)[order], np.atleast_2d(res.F)[order]
