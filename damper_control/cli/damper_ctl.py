@@ -57,8 +57,9 @@ def build_parser():
 
 
 def format_status(target, lifecycle, statuses):
-    """Text of a controller's status: ``statuses`` as :meth:`ControllerClient.diagnostics`.
+    """Text of a controller's status.
 
+    ``statuses`` as :meth:`~damper_control.ros.ctl.ControllerClient.diagnostics` gives them,
     ``[(name, level, message, {key: value})]``: the node's own status first (named
     ``damper control``), then one per damper (``damper <name>``).
     """

@@ -1,8 +1,8 @@
 """The conflict diagram: comfort against travel and tyre load, each law against the bound.
 
 Savaresi et al. ("Semi-Active Suspension Control Design for Vehicles") judge a law by where
-it sits on the plane of comfort against road holding and working space. :func:`diagram`
-draws that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
+it sits on the plane of comfort against road holding and working space. :func:`lines`
+figures that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
 c_max), each law's line over its own tuning (skyhook, groundhook and ADD with the "on"
 damping c_on swept from c_min to c_max, SH-ADD over its frequency selector alpha), the
 shipped curve and the clipped-optimal LQ law as points, every point simulated by the
@@ -168,8 +168,8 @@ def summary(diagram):
     """Means and 95 % half-widths of every point: ``-> {line: {key: (k,) arrays}}``.
 
     Keys ``a_w``, ``travel``, ``tyre`` (means) and ``a_w_ci``, ``travel_ci``, ``tyre_ci``
-    (half-widths), one entry per point of the line (what :func:`plots.conflict_diagram`
-    draws).
+    (half-widths), one entry per point of the line (what
+    :func:`damper_control.tools.plots.conflict_diagram` draws).
     """
     out = {}
     for line, pts in diagram.items():

@@ -3,9 +3,10 @@
 :func:`run_faulted` steps the plant sample by sample (``sim_plant.hardware.make_stepper``,
 ideal or vehicle hardware), corrupts what the controller is sent as
 :class:`damper_control.core.faults.FaultPlan` says, and answers each sample with
-:class:`damper_control.tools.replay.GuardEngine`: the node's :class:`SampleGuard`, built from
-the same parameters the node gets for this scenario, its watchdog run on simulation time
-(the node's clock in a lockstep run). A sample without an answer (a dropout) keeps the
+:class:`damper_control.tools.replay.GuardEngine`: the node's
+:class:`~damper_control.core.guard.SampleGuard`, built from the same parameters the node
+gets for this scenario, its watchdog run on simulation time (the node's clock in a
+lockstep run). A sample without an answer (a dropout) keeps the
 last command until the watchdog's failsafe_c. The run carries, in ``measured``, what was
 sent (``sent``, ``body_sent`` (N,) bool) and the controller's ``diagnostics``: one
 ``/diagnostics`` message as the node publishes it (its status and one per damper) at
