@@ -37,7 +37,7 @@ from sim_plant import dyno
 from sim_plant.models import read_plant_params
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_reality import law_figures  # noqa: E402
+from bench_reality import law_figures  # noqa: E402, I100 (a bench script beside this one)
 
 
 def map_error(ident, truth):

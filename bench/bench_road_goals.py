@@ -3,9 +3,9 @@
 Each figure comes from runs of :func:`damper_control.tools.drive.run_scheduled` (the
 model's curve set, the schedule of config/controller.yaml ``road_schedule``) on seeds
 8000 + i (never used for optimizing or tuning). Comparisons are paired per seed: the mean
-relative change with its 95 % t interval (:func:`damper_control.tools.analysis.
-paired_change`). A road of any Gq is a class road scaled in height (the plants are linear
-in the road: x 2^d in height is d classes in Gq).
+relative change with its 95 % t interval
+(:func:`damper_control.tools.analysis.paired_change`). A road of any Gq is a class road
+scaled in height (the plants are linear in the road: x 2^d in height is d classes in Gq).
 
 - ``uniform``: roads drawn uniformly in log Gq over B-E (q in [0.5, 4.5)), at a speed
   drawn from the set's range: comfort of the schedule against the oracle (the true q

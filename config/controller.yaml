@@ -56,7 +56,7 @@ controller_node:
       min_speed_kmh: 5.0          # km/h, slower counts as no speed (fallback)
       # The continuous schedule (docs/road_adaptive.md): the scheduling variable q (class
       # units) follows the estimate at most q_rate; 0 schedules on classes (hysteresis,
-      # dwell) as before.
+      # dwell).
       q_rate: 2.0                 # class/s
       # Events apart from roughness: a block event_classes above the window estimate opens
       # an event; it and the next event_hold_s (the body mode's ringing) stay out of the

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import io
 import math
 import os
+from typing import Optional
 
 import numpy as np
 from scipy import signal
@@ -193,7 +194,7 @@ class DynoRecord:
     current_command: np.ndarray
     current_measured: object
     temperature: np.ndarray
-    velocity: np.ndarray = field(default=None, repr=False)  # the true velocity (tests)
+    velocity: Optional[np.ndarray] = field(default=None, repr=False)  # the true one (tests)
 
 
 def _sine_test(v_peak, proto, fs):

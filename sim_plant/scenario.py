@@ -48,6 +48,38 @@ class ScenarioError(ValueError):
         self.field = field
 
 
+def _file_name(field, value):
+    """Return a file-name field as str; :class:`ScenarioError` unless a non-empty path."""
+    if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
+        raise ScenarioError(field, f'{value!r}: expected a file name')
+    return os.fspath(value)
+
+
+def _override_pairs(overrides):
+    """Return plant overrides as ``((dotted name, float), ...)``; ScenarioError if bad."""
+    try:
+        pairs = tuple((str(k), float(v)) for k, v in overrides)
+    except (TypeError, ValueError):
+        raise ScenarioError('plant_overrides', 'expected (dotted name, number) pairs, got '
+                            f'{overrides!r}') from None
+    for key, value in pairs:
+        if not math.isfinite(value):
+            raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
+                                'number')
+    return pairs
+
+
+def _fault_texts(faults):
+    """Return a faults list in its canonical texts (None if empty); ScenarioError if bad."""
+    if isinstance(faults, str):
+        raise ScenarioError('faults', f'{faults!r}: expected a list of faults')
+    try:
+        texts = tuple(parse_fault(f).text() for f in faults if f != '')
+    except (FaultError, TypeError) as exc:
+        raise ScenarioError('faults', str(exc)) from None
+    return texts or None
+
+
 def option_name(field):
     """Name a scenario field as the tools' option and the node's parameter: ``'--dt (dt)'``."""
     flag = '--set' if field == 'plant_overrides' else '--' + field.replace('_', '-')
@@ -72,7 +104,7 @@ class Range:
         if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
                 self.integer and not isinstance(value, numbers.Integral)):
             raise ScenarioError(field, f'{value!r}: {want}')
-        value = int(value) if self.integer else float(value)
+        value = math.trunc(value) if self.integer else float(value)  # trunc: int of an Integral
         if not self.lo <= value <= self.hi:  # also refuses NaN
             raise ScenarioError(field, f'{value!r}{unit}: {want}')
         return value
@@ -196,41 +228,19 @@ class Scenario:
         if self.strategy != 'curve' and self.curve is not None:
             raise ScenarioError('curve', f'only used with strategy curve, not with '
                                 f'{self.strategy!r}')
-        if self.curve is not None and (not isinstance(self.curve, (str, os.PathLike))
-                                       or not os.fspath(self.curve)):
-            raise ScenarioError('curve', f'{self.curve!r}: expected a file name')
+        if self.curve is not None:
+            _file_name('curve', self.curve)
         if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
             raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
                                 f'sweep_f_start {self.sweep_f_start!r} Hz')
-        try:
-            pairs = tuple((str(k), float(v)) for k, v in self.plant_overrides)
-        except (TypeError, ValueError):
-            raise ScenarioError('plant_overrides', 'expected (dotted name, number) pairs, got '
-                                f'{self.plant_overrides!r}') from None
-        for key, value in pairs:
-            if not math.isfinite(value):
-                raise ScenarioError('plant_overrides', f'{key}={value!r}: expected a finite '
-                                    'number')
-        object.__setattr__(self, 'plant_overrides', pairs)
+        object.__setattr__(self, 'plant_overrides', _override_pairs(self.plant_overrides))
         if self.plant_config is not None:
-            if not isinstance(self.plant_config, (str, os.PathLike)) or not os.fspath(
-                    self.plant_config):
-                raise ScenarioError('plant_config', f'{self.plant_config!r}: expected a file '
-                                    'name')
-            object.__setattr__(self, 'plant_config', os.fspath(self.plant_config))
+            object.__setattr__(self, 'plant_config', _file_name('plant_config', self.plant_config))
         if self.faults is not None:
-            if isinstance(self.faults, str):
-                raise ScenarioError('faults', f'{self.faults!r}: expected a list of faults')
-            try:
-                texts = tuple(parse_fault(f).text() for f in self.faults if f != '')
-            except (FaultError, TypeError) as exc:
-                raise ScenarioError('faults', str(exc)) from None
-            object.__setattr__(self, 'faults', texts or None)
+            object.__setattr__(self, 'faults', _fault_texts(self.faults))
         if self.route is not None:
-            if not isinstance(self.route, (str, os.PathLike)) or not os.fspath(self.route):
-                raise ScenarioError('route', f'{self.route!r}: expected a file name')
             try:
-                spec = roads.load_route(os.fspath(self.route))
+                spec = roads.load_route(_file_name('route', self.route))
             except ValueError as exc:
                 raise ScenarioError('route', str(exc)) from None
             # A route sets the road: its duration, first class and speed (for the reports).

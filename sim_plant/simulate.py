@@ -23,12 +23,14 @@ outside (a controller node). A test holds them together.
 
 from dataclasses import dataclass
 import math
+from typing import Optional
 
 import numpy as np
 from scipy.linalg import expm
 
 from damper_control.core import laws
 from damper_control.core.jit import njit, prange
+from sim_plant.models import LinearPlant
 
 
 @dataclass(frozen=True)
@@ -67,7 +69,7 @@ def discretize(plant, dt, c_ref):
     c_ref = np.atleast_2d(np.asarray(c_ref, dtype=np.float64))
     r = plant.n_road
     P = c_ref.shape[0]
-    out = {k: [] for k in ('Phi', 'G0', 'G1', 'Gf')}
+    out: dict[str, list] = {k: [] for k in ('Phi', 'G0', 'G1', 'Gf')}
     cache = {}
     for p in range(P):
         key = c_ref[p].tobytes()
@@ -252,7 +254,7 @@ class SimResult:
     :func:`simulate_batch` (``x0``, ``c0``) continues the run bit for bit.
     """
 
-    plant: object
+    plant: LinearPlant
     dt: float
     t: np.ndarray
     x: np.ndarray
@@ -260,8 +262,8 @@ class SimResult:
     command: np.ndarray
     applied: np.ndarray
     road: np.ndarray
-    x_end: np.ndarray = None
-    applied_end: np.ndarray = None
+    x_end: Optional[np.ndarray] = None
+    applied_end: Optional[np.ndarray] = None
 
     @property
     def body_accel(self):
@@ -379,12 +381,12 @@ class Sample:
     k: int
     t: float
     deflection: np.ndarray
-    v_d: np.ndarray
+    v_d: Optional[np.ndarray]  # None: the sensor gives no velocity (position only)
     zs_dot: np.ndarray
     zs_ddot: np.ndarray
     zu_dot: np.ndarray
     body_accel: np.ndarray
-    zu_ddot: np.ndarray = None
+    zu_ddot: Optional[np.ndarray] = None
 
 
 class PlantStepper:

@@ -104,7 +104,8 @@ def build_parser():
                    'motion); e.g. dropout@10+0.1, nan:qc@20+0.5 (docs/faults.md)')
     p.add_argument('--record-tyre-load', action='store_true',
                    help='--transport inproc: record the dynamic tyre load per tyre on '
-                   f'{topics.TOPIC_TYRE_LOAD} (off by default: the bag stays as it was)')
+                   f'{topics.TOPIC_TYRE_LOAD} (off by default; the other messages are the same '
+                   'either way)')
     p.add_argument('--seeds', metavar='A-B',
                    help='one run per road seed A..B (or a list 1,5,9): bags OUT/seed_<k>, a '
                    'paired set for analyze_bag --compare')

@@ -336,7 +336,8 @@ def build_valve(values, limits=None):
     try:
         mp = damper_map.load_map(file)
         if limits is not None:
-            damper_map.check_reach(mp, *limits, file)
+            c_min, c_max = limits
+            damper_map.check_reach(mp, c_min, c_max, file)
     except (OSError, ValueError) as exc:
         raise ValueError(f'damper_map: {exc}') from None
     return damper_map.ValveCommand(mp, fc)

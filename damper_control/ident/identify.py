@@ -295,15 +295,8 @@ def _corrected(pts, opts):
     return replace(pts, force=pts.force / scale)
 
 
-def identify(characteristic, gas=None, steps=(), options=None):
-    """Identify a damper from DynoData (``dynofile.read_dyno_file``): ``-> Identified``.
-
-    ``characteristic``: sequence of DynoData (sine tests, 0 A among them); ``gas``: one
-    DynoData of slow strokes or None (then neither gas force nor friction is removed: a
-    warning); ``steps``: sequence of DynoData of current steps (none: no valve figures).
-    """
-    opts = options or Options()
-    warnings = []
+def _gas_friction(gas, opts, warnings):
+    """Return the gas force and friction of the slow strokes ``gas`` (None: none removed)."""
     if gas is not None:
         vg = _velocity(gas, opts.velocity_cutoff)
         try:
@@ -319,6 +312,19 @@ def identify(characteristic, gas=None, steps=(), options=None):
         warnings.append('no slow-stroke file: gas force and friction not removed')
     if opts.friction is not None:
         gf = replace(gf, friction=float(opts.friction))
+    return gf
+
+
+def identify(characteristic, gas=None, steps=(), options=None):
+    """Identify a damper from DynoData (``dynofile.read_dyno_file``): ``-> Identified``.
+
+    ``characteristic``: sequence of DynoData (sine tests, 0 A among them); ``gas``: one
+    DynoData of slow strokes or None (then neither gas force nor friction is removed: a
+    warning); ``steps``: sequence of DynoData of current steps (none: no valve figures).
+    """
+    opts = options or Options()
+    warnings: list[str] = []
+    gf = _gas_friction(gas, opts, warnings)
     parts, stroke_parts, loops = [], [], {}
     for data in characteristic:
         v = _velocity(data, opts.velocity_cutoff)

@@ -1,8 +1,8 @@
 """The conflict diagram: comfort against travel and tyre load, each law against the bound.
 
 Savaresi et al. ("Semi-Active Suspension Control Design for Vehicles") judge a law by where
-it sits on the plane of comfort against road holding and working space. :func:`diagram`
-draws that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
+it sits on the plane of comfort against road holding and working space. :func:`lines`
+figures that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
 c_max), each law's line over its own tuning (skyhook, groundhook and ADD with the "on"
 damping c_on swept from c_min to c_max, SH-ADD over its frequency selector alpha), the
 shipped curve and the clipped-optimal LQ law as points, every point simulated by the
@@ -17,14 +17,15 @@ roads (each road's passive line is interpolated at that road's travel of the law
 
 from dataclasses import dataclass, replace
 import math
+from typing import Any
 
 import numpy as np
 from scipy import stats
 
 from damper_control.core import laws, metrics
 from damper_control.optim import limit
-from sim_plant import scenario
 from sim_plant import road as roads, simulate
+from sim_plant import scenario
 
 
 class FrontError(ValueError):
@@ -115,9 +116,10 @@ def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=
     # SH-ADD's selector over 0.5-4 Hz, with the controller's default among the points.
     alpha_grid = np.unique(np.append(2 * math.pi * np.geomspace(0.5, 4.0, n), float(
         scenario.controller_defaults()['sh_add_alpha'])))
-    specs = [('passive', laws.PASSIVE, c_grid[:, None], None, [f'c={c:.0f}' for c in c_grid]),
-             ('SH-ADD', laws.SH_ADD, alpha_grid[:, None], None,
-              [f'alpha={a:.2f}' for a in alpha_grid])]
+    specs: list[tuple[str, Any, Any, Any, list[str]]] = [
+        ('passive', laws.PASSIVE, c_grid[:, None], None, [f'c={c:.0f}' for c in c_grid]),
+        ('SH-ADD', laws.SH_ADD, alpha_grid[:, None], None,
+         [f'alpha={a:.2f}' for a in alpha_grid])]
     for line, code in (('skyhook', laws.SKYHOOK), ('groundhook', laws.GROUNDHOOK),
                        ('ADD', laws.ADD)):
         for c_on in c_grid[1:]:
@@ -129,7 +131,7 @@ def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=
     if curve_line is not None:
         specs.append(('curve (NSGA-II front)', laws.CURVE, np.atleast_2d(curve_line[1]), None,
                       list(curve_line[0])))
-    acc = {}
+    acc: dict[tuple[int, int], list] = {}
     speed = setup.speed_kmh / 3.6
     for seed in range(setup.n_seeds):
         road = roads.white_noise_road(setup.grade, speed, setup.duration, dt,
@@ -154,7 +156,7 @@ def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=
         specs.append(('clipped LQ (full state)', None, None, None, labels))
         if estimator is not None:
             specs.append(('clipped LQ (Kalman, node sensors)', None, None, None, labels))
-    out = {}
+    out: dict = {}
     for (i, j), rows in sorted(acc.items()):
         line, labels = specs[i][0], specs[i][4]
         v = np.array(rows)
@@ -166,8 +168,8 @@ def summary(diagram):
     """Means and 95 % half-widths of every point: ``-> {line: {key: (k,) arrays}}``.
 
     Keys ``a_w``, ``travel``, ``tyre`` (means) and ``a_w_ci``, ``travel_ci``, ``tyre_ci``
-    (half-widths), one entry per point of the line (what :func:`plots.conflict_diagram`
-    draws).
+    (half-widths), one entry per point of the line (what
+    :func:`damper_control.tools.plots.conflict_diagram` draws).
     """
     out = {}
     for line, pts in diagram.items():

@@ -31,6 +31,7 @@ this module refuses any model but the quarter car.
 
 from dataclasses import dataclass
 import math
+from typing import Optional
 
 import numpy as np
 from scipy import linalg, optimize
@@ -146,7 +147,7 @@ class Figures:
     tyre: float
     force: float
     accel: float
-    gain: np.ndarray = None
+    gain: Optional[np.ndarray] = None
 
 
 def _covariance(aug, a_cl):
@@ -459,10 +460,11 @@ def kalman(aug, dt, std=(1e-4, 1e-3, 0.02)):
     return Estimator(phi, gam, h, h_f, k, p, std, aug.c_vd[:n5] @ a, float(aug.c_vd[:n5] @ b))
 
 
+# C901: a numba kernel, the per-step loop of plant, Kalman filter and clipped LQ law in one.
 @njit
-def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf, c_ref, gain,
-             phi_w, gam_w, kphi, kgam, kH, khf, kK, kvr, kvf, use_kf, noise, c_min, c_max, road,
-             x0, dt, X, XD, CMD, QE):
+def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf,  # noqa: C901
+             c_ref, gain, phi_w, gam_w, kphi, kgam, kH, khf, kK, kvr, kvf, use_kf, noise, c_min,
+             c_max, road, x0, dt, X, XD, CMD, QE):
     n = x0.shape[0]
     nw = phi_w.shape[0]
     ne = kphi.shape[0]

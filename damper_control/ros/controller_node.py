@@ -10,10 +10,10 @@ also subscribe to ``/suspension/body_motion``; a curve set (``curve_set_file``) 
 publishes, holds the parameters and the lifecycle; the decisions live in the core:
 :class:`~damper_control.core.guard.SampleGuard` (checks, graded fail-safe, watchdog,
 hysteresis, the law), :class:`~damper_control.core.road_schedule.GuardSchedule` (the road
-estimate scheduling the set on the guard's curve law), :mod:`~damper_control.core.
-controller_status` (the /diagnostics values and levels), :mod:`~damper_control.core.
-control_params` (the parameter table, validation); :mod:`~damper_control.ros.watchdog`
-meets the sensor timeout on time.
+estimate scheduling the set on the guard's curve law),
+:mod:`~damper_control.core.controller_status` (the /diagnostics values and levels),
+:mod:`~damper_control.core.control_params` (the parameter table, validation);
+:mod:`~damper_control.ros.watchdog` meets the sensor timeout on time.
 
 Lifecycle (``ros2 lifecycle set /controller_node <transition>``): *configure* loads and
 validates everything (law, curve, limits, damper map, curve set, guard parameters) and
@@ -42,10 +42,11 @@ and the curve file): ``mode``, ``dampers``, ``model`` (its config/<model>.yaml d
 (``qos``, ``qos_depth``, ``sensor_depth``, ``wait_cmd_subscribers``), ``autostart``,
 ``failsafe_on_stop`` and real-time (``rt_priority``, ``rt_mlockall``, ``rt_cpus``; a refusal
 is one log line and the ``realtime`` diagnostic).
-A bad value at start gives one line naming it and exit code 2 (:mod:`~damper_control.ros.
-node_main`). Run-time changes are validated in the set-parameters callback (the whole new
-set, arrays as ``array.array`` or lists) and applied between two samples; an invalid change
-is refused with its reason, and so is a change that a scheduled curve set would ignore
+A bad value at start gives one line naming it and exit code 2
+(:mod:`~damper_control.ros.node_main`). Run-time changes are validated in the
+set-parameters callback (the whole new set, arrays as ``array.array`` or lists) and applied
+between two samples; an invalid change is refused with its reason, and so is a change that
+a scheduled curve set would ignore
 (:func:`~damper_control.core.control_params.held_by_set`). A curve change that alters
 lengths or the form must come in one ``set_parameters_atomically`` call; a change of
 ``dampers`` or ``velocity_cutoff_hz`` builds a new guard.

@@ -6,8 +6,8 @@ uses (:class:`sim_plant.simulate.PlantStepper`) with the commands of
 :class:`damper_control.core.road_estimate.RoadScheduler`: the estimate from the ride-height
 signals and the commanded damping, the speed from the scenario (the route's segment speed,
 else ``speed_kmh``). ``oracle=True`` gives the scheduler the route's true class instead of
-the estimate (the same blending). The result is an :class:`~inproc.InprocRun` (so the bag
-writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
+the estimate (the same blending). The result is an :class:`~damper_control.tools.inproc.InprocRun`
+(so the bag writer and the metrics take it as they are) and a :class:`RoadTrace` per block.
 """
 
 from dataclasses import dataclass
@@ -48,10 +48,11 @@ def run_scheduled(scn, oracle=False, params=None, table=None, z=None):
     """Run a curve-set scenario with the road scheduler: ``-> (InprocRun, RoadTrace)``.
 
     ``params`` (ScheduleParams) defaults to config/controller.yaml; ``table`` (the plant's
-    :func:`~road_estimate.response_table`) is built when not given. ``oracle``: True gives
-    the route's true class, a number a fixed class coordinate (the true Gq of a road made
-    another way). ``z`` (N + 1, r): the road in place of the scenario's (e.g. a scaled one,
-    or one with an event; the scenario still gives speed and noise).
+    :func:`~damper_control.core.road_estimate.response_table`) is built when not given.
+    ``oracle``: True gives the route's true class, a number a fixed class coordinate (the
+    true Gq of a road made another way). ``z`` (N + 1, r): the road in place of the
+    scenario's (e.g. a scaled one, or one with an event; the scenario still gives speed and
+    noise).
     """
     plant, scn = load_scenario_plant(scn)
     cset = load_schedule(scn, plant)

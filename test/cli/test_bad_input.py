@@ -6,8 +6,8 @@ property tests at the end draw argument values of every kind for every option of
 """
 
 import math
-import re
 import os
+import re
 import signal
 import subprocess
 import sys

@@ -14,9 +14,9 @@ import pytest
 from scipy import optimize
 import yaml
 
+from damper_control.core.control_params import build_valve
 from damper_control.core.damper_map import (DamperMap, load_map, map_from_dict, map_to_dict,
                                             measured_range, share_beyond)
-from damper_control.core.control_params import build_valve
 from damper_control.core.paths import config_path
 from damper_control.ident import characteristic as ch
 from damper_control.ident import damper_file
