@@ -657,8 +657,8 @@ def test_a_cut_bag_replayed_or_resimulated_says_incomplete(tmp_path, rec_bag, ca
 
 @pytest.mark.parametrize('setting, tier', [
     ('damper.command_delay=10000000', 'impossible'),  # 2.8 h of bus delay at 1 kHz
-    ('damper.valve_time_constant=-0.01', 'impossible'),
-    ('sensors.adc_bits=64', 'impossible'),
+    ('damper.valve_time_constant=100', 'impossible'),  # a valve of 100 s
+    ('sensors.position_bias=5', 'impossible'),  # 5 m off on a ride-height sensor
     ('damper.command_delay=500', 'implausible'),  # 0.5 s: no vehicle bus
     ('sensors.position_noise_std=0.05', 'implausible'),
 ])
