@@ -25,8 +25,7 @@ from typing import Optional
 import numpy as np
 
 from damper_control.core import curves, laws
-from damper_control.core import road_estimate as re
-from damper_control.core.curve_set import is_curve_set_file, load_curve_set
+from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
 from damper_control.core.paths import config_path
 from sim_plant import road as roads
@@ -493,39 +492,6 @@ def reference_for(plant, law, params):
     return np.full((1, plant.n_dampers), float(c))
 
 
-def schedule_params():
-    """Return the :class:`~road_estimate.ScheduleParams` of config/controller.yaml."""
-    return re.ScheduleParams.from_params(dict(controller_defaults()['road_schedule']))
-
-
-def node_scheduler(path, law, model):
-    """Return ``(scheduler, dt)``: the curve set ``path`` as controller_node schedules it.
-
-    One builder for the node's configure and the open-loop replay of a curve-set bag
-    (tools/replay.py), so that a replay takes what the node took. ``law``: the controller's
-    :class:`~damper_control.core.control_params.ControlLaw` (mode, limits, dampers) on
-    ``model``. ValueError naming the file for a set the node cannot schedule: another
-    model's, not mode curve, not multipoint cells on one breakpoint set, limits beyond the
-    law's, another damper count.
-    """
-    cset = load_curve_set(path)
-    curves.check_model(cset.provenance, model, path)
-    if law.mode != 'curve':
-        raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
-    if not cset.coefficient_blend:
-        raise ValueError(f'{path}: the node schedules multipoint cells on one breakpoint '
-                         'set only')
-    if cset.c_min < law.c_min or cset.c_max > law.c_max:
-        raise ValueError(f'{path}: limits [{cset.c_min}, {cset.c_max}] outside '
-                         f'[{law.c_min}, {law.c_max}]')
-    plant, dt = load_plant(model)
-    if plant.n_dampers != len(law.dampers):
-        raise ValueError(f'{path}: the model has {plant.n_dampers} dampers, the node '
-                         f'{len(law.dampers)}')
-    return re.RoadScheduler(cset, re.response_table(plant), len(law.dampers), dt,
-                            schedule_params()), dt
-
-
 def is_scheduled(scn):
     """Return True if a scenario runs a curve set (its curve file holds ``curve_set``)."""
     return scn.strategy == 'curve' and scn.curve is not None and is_curve_set_file(scn.curve)
@@ -533,8 +499,9 @@ def is_scheduled(scn):
 
 def load_schedule(scn, plant):
     """Return the scenario's curve set, checked against the plant's damper range."""
-    cset = load_curve_set(scn.curve or default_curve_path(scn.model))
-    curves.check_model(cset.provenance, scn.model, scn.curve)
+    path = scn.curve or default_curve_path(scn.model)
+    cset = check_schedulable(load_curve_set(path), str(path))
+    curves.check_model(cset.provenance, scn.model, path)
     if cset.c_min < plant.c_min or cset.c_max > plant.c_max:
         raise ValueError(f'{scn.curve}: curve set limits [{cset.c_min}, {cset.c_max}] exceed '
                          f'the damper of {scn.model} [{plant.c_min}, {plant.c_max}]')
@@ -546,7 +513,7 @@ def schedule_description(scn, cset, oracle=False):
     return {'mode': 'curve', 'curve_file': str(scn.curve), 'curve_set_id': cset.identity,
             'curve_set_grades': ''.join(cset.grades),
             'curve_set_speeds_kmh': cset.speeds_kmh.tolist(),
-            'schedule': 'oracle' if oracle else 'estimate'}
+            'schedule': 'estimate' if oracle is False else 'oracle'}
 
 
 # --------------------------------------------------------------- a bag's provenance
