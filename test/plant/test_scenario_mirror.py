@@ -28,7 +28,8 @@ def _samples():
                  speed_kmh=80.0, duration=3.0, seed=7, dt=0.002, sweep_amplitude=0.02,
                  sweep_f_start=1.5, sweep_f_end=12.0,
                  plant_overrides=(('truck.sprung_mass', 3.5e3), ('damper.c_min', 1.0)),
-                 plant_config=os.path.abspath('config/truck_vehicle.yaml')),
+                 plant_config=os.path.abspath('config/truck_vehicle.yaml'),
+                 allow_implausible=True),
         Scenario(strategy='curve', curve=os.path.abspath('config/curves/quarter_car_C.yaml'),
                  route=route, seed=2 ** 31 - 1),
         Scenario(strategy='skyhook', road_grade='B', speed_kmh=0.1, duration=0.01, seed=0,
@@ -135,6 +136,6 @@ def test_a_field_marked_provenance_if_set_is_left_out_unset():
     kept = json.loads(sc.provenance(Scenario(), {}, plant, 'inproc')[
         'damper_control.scenario'])
     marked = {f.name for f in fields(Scenario) if f.metadata['provenance_if_set']}
-    assert marked == {'plant_config'}
+    assert marked == {'plant_config', 'allow_implausible'}
     assert set(kept) == {f.name for f in fields(Scenario)} - marked
     assert sc.scenario_from_provenance({}) is None

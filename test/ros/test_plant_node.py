@@ -93,7 +93,7 @@ def test_every_parameter_is_read_only_and_described(rig, param_probe):
     names = [n for n in probe.names('plant_node') if n not in own]
     # 23 of the plant itself, the 3 real-time options, route (road-adaptive drives),
     # wait_twist_subscribers, plant_config (vehicle configurations).
-    assert len(names) == 29
+    assert len(names) == 30
     for name, d in probe.describe('plant_node', names).items():
         assert d.read_only, name
         assert d.description, name
