@@ -360,9 +360,11 @@ def held_by_set(values, params):
     """
     path = values.get('curve_set_file')
     for p in params if path else ():
+        if p.name not in _SET_HOLDS:
+            continue
         old, new = values.get(p.name), p.value
         same = old == new if isinstance(old, str) else list(old or ()) == list(new or ())
-        if p.name in _SET_HOLDS and not same:
+        if not same:
             return (f'{p.name}: the curve set {path} (curve_set_file) schedules the curve; '
                     'a change here would do nothing. Change the set file and configure '
                     "again, or start with curve_set_file:=''")

@@ -162,7 +162,9 @@ def test_ros2_lifecycle_set_of_an_invalid_transition_leaves_the_process_running(
     from lifecycle_msgs.srv import ChangeState, GetState
 
     from conftest import ParamProbe
-    env = _env(54)
+    # The lifecycle test's domain: tests of one session run one after the other, while a
+    # new offset could meet another session's domain (base + offset of theirs).
+    env = _env(52)
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
     probe = ParamProbe(context=ctx)
