@@ -51,6 +51,7 @@ setup(
             'damper_demo = damper_control.cli.errors:damper_demo_main',
             'optimize_curve = damper_control.cli.errors:optimize_curve_main',
             'identify_damper = damper_control.cli.errors:identify_damper_main',
+            'damper_ctl = damper_control.cli.errors:damper_ctl_main',
             'controller_node = damper_control.ros.controller_node:main',
             'plant_node = damper_control.ros.plant_node:main',
             'recorder_node = damper_control.ros.recorder_node:main',

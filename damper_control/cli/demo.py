@@ -40,6 +40,8 @@ def build_parser():
                    help='run plant values outside what vehicles have (warned)')
     p.add_argument('--out', help='directory for the bags (default runs/demo, or '
                    'runs/demo_<model> for another model)')
+    p.add_argument('--overwrite', action='store_true',
+                   help='replace the bags of an earlier demo in --out')
     p.add_argument('--transport', default='ros', choices=['inproc', 'ros'],
                    help='ros (default): plant, controller, recorder over DDS in lockstep')
     p.add_argument('--duration', type=float, default=50.0)
@@ -66,10 +68,10 @@ def prepare(args):
                                 allow_implausible=args.allow_implausible or None))
             for strategy in STRATEGIES]
     if not args.out or not os.path.isdir(args.out):
-        check_out(args.out, overwrite=False, parents=True)
+        check_out(args.out, overwrite=False)
     for strategy, _ in runs:
-        # The demo replaces its own bags (and nothing else) on every run.
-        check_out(os.path.join(args.out, strategy), overwrite=True, parents=True)
+        # Its own bags only, and only with --overwrite (make demo passes it).
+        check_out(os.path.join(args.out, strategy), overwrite=args.overwrite)
     notes = []
     for strategy, scn in runs:
         plant, filled = load_scenario_plant(scn)
@@ -95,8 +97,10 @@ def _main(argv):
         progress = ProgressLine(label) if args.transport == 'ros' else None
         if progress is None:
             print(f'{label} ...', end='', file=sys.stderr, flush=True)
-        m, _ = run(scn, out, transport=args.transport, overwrite=True, progress=progress)
-        print(f'{"" if progress else label} done in {time.perf_counter() - t0:.1f} s',
+        m, _ = run(scn, out, transport=args.transport, overwrite=args.overwrite,
+                   progress=progress)
+        print(f'{label} done in {time.perf_counter() - t0:.1f} s' if progress else
+              f' done in {time.perf_counter() - t0:.1f} s',
               file=sys.stderr)
         rows.append((strategy, m))
     ref_min, ref_max = rows[0][1], rows[1][1]
@@ -119,6 +123,7 @@ def _main(argv):
     if any('we_roll_rms' in m for _, m in rows):
         print('weighted RMS here: the overall vibration total value of the body (ISO 2631-1: '
               'Wk heave, We roll and pitch, k = 0.63 and 0.4)')
+    print(f'({rows[0][1]["comfort"]})')
     for note in notes:
         print(f'note: {note}')
     return 0

@@ -346,31 +346,6 @@ def _positive(key, v, zero=False):
                          f'got {v!r}')
 
 
-# What a scheduled curve set decides: a change of these would be accepted and ignored.
-_SET_HOLDS = ('mode', 'dampers', 'curve.form', 'curve.velocities', 'curve.coefficients',
-              'curve.compression', 'curve.rebound')
-
-
-def held_by_set(values, params):
-    """Return why a change is refused while ``curve_set_file`` schedules ('' if it is not).
-
-    ``values``: the node's parameters now; ``params``: the change (rclpy Parameters). A
-    curve set decides the curve (and needs mode curve on the set's dampers): a change of a
-    curve.* parameter, the mode or the dampers would answer success and change nothing.
-    """
-    path = values.get('curve_set_file')
-    for p in params if path else ():
-        if p.name not in _SET_HOLDS:
-            continue
-        old, new = values.get(p.name), p.value
-        same = old == new if isinstance(old, str) else list(old or ()) == list(new or ())
-        if not same:
-            return (f'{p.name}: the curve set {path} (curve_set_file) schedules the curve; '
-                    'a change here would do nothing. Change the set file and configure '
-                    "again, or start with curve_set_file:=''")
-    return ''
-
-
 def validate(values, limits):
     """Validate a full parameter set -> ``(law, config)``; ValueError naming the problem.
 
@@ -394,3 +369,29 @@ def warm_up(values, v, zs, zsa, zu, out):
     for mode in MODES:
         law = build_law(dict(values, mode=mode))
         laws.commands(law.code, law.params, v, zs, zsa, zu, law.c_min, law.c_max, out)
+
+
+# What a scheduled curve set decides: a change of these would be accepted and ignored.
+SET_HOLDS = ('mode', 'dampers', 'curve.form', 'curve.velocities', 'curve.coefficients',
+             'curve.compression', 'curve.rebound')
+
+
+def held_by_set(values, params):
+    """Return why a change is refused while ``curve_set_file`` schedules ('' if it is not).
+
+    ``values``: the node's parameters (name -> value); ``params``: the requested changes
+    (objects with ``name`` and ``value``). A curve set decides the curve (and needs mode
+    curve on the set's dampers): a change of a curve.* parameter, the mode or the dampers
+    would answer success and change nothing.
+    """
+    path = values.get('curve_set_file')
+    for p in params if path else ():
+        old = values.get(p.name)
+        new = p.value
+        if p.name in SET_HOLDS and not (
+                isinstance(old, str) and old == new or
+                not isinstance(old, str) and list(old or ()) == list(new or ())):
+            return (f'{p.name}: the curve set {path} (curve_set_file) schedules the curve; '
+                    'a change here would do nothing. Change the set file and configure '
+                    "again, or start with curve_set_file:=''")
+    return ''

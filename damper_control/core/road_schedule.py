@@ -22,9 +22,9 @@ import math
 import numpy as np
 import yaml
 
-from damper_control.core import control_params, road_estimate
+from damper_control.core import control_params, curves, road_estimate
 from damper_control.core.curve_set import check_schedulable, load_curve_set
-from damper_control.core.curves import check_model, CurveError, read_node_params
+from damper_control.core.curves import CurveError, read_node_params
 from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_dir, config_path
 
@@ -147,6 +147,7 @@ class GuardSchedule:
             raise ValueError(f'{name}: the model has {n_plant} dampers, the node '
                              f'{len(law.dampers)}')
         self.scheduler = road_estimate.RoadScheduler(cset, table, len(law.dampers), dt, params)
+        self.name = name
         self.speed_mps = float(speed_mps)
         self.speed_seen = False  # a measured speed arrived: the parameter is no longer used
 
@@ -158,7 +159,7 @@ class GuardSchedule:
         """
         try:
             cset = load_curve_set(path)
-            check_model(cset.provenance, model, path)  # a set of another model
+            curves.check_model(cset.provenance, model, path)  # not another model's set
             if law.mode != 'curve':  # before the model's files: the plainer reason first
                 raise ValueError(f'{path}: a curve set needs mode curve, not {law.mode}')
             return cls(cset, law, load_response_table(model), model_sample_time(model),
@@ -187,12 +188,14 @@ class GuardSchedule:
     def status(self):
         """Diagnostics values (str -> str): road_class, road_gq, road_switches, road_fallback.
 
-        Also road_q (the continuous scheduling variable, class units), road_events (events
-        kept out of the estimate) and ``road_fault.<cause>`` (bad speeds, counted).
+        Also road_cell (the cell the blend aims at), curve_set (the file), road_q (the
+        continuous scheduling variable, class units), road_events (events kept out of the
+        estimate) and ``road_fault.<cause>`` (bad speeds, counted).
         """
         road = self.scheduler
         out = {'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
-               'road_switches': str(road.switches), 'road_fallback': road.fallback}
+               'road_switches': str(road.switches), 'road_fallback': road.fallback,
+               'road_cell': road.cell, 'curve_set': self.name}
         if road.continuous:
             out['road_q'] = f'{road.q:.4g}'
         out['road_events'] = str(road.estimator.events)

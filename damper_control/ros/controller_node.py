@@ -26,9 +26,9 @@ that also clears a latch). ``autostart`` (default true) configures and activates
 false waits for a lifecycle manager. On SIGINT/SIGTERM the node deactivates first when
 ``failsafe_on_stop`` (run_scenario and the launch file set it false, so that a recorded run
 ends as the inproc one does). No command leaves before activate; an exception in a sample
-callback is counted (``fault.internal_error``) and answered with ``failsafe_c``.
-A transition request not valid from the current state (or an unknown id) is answered
-``success: false``; the node stays in its state, logs it and counts it in /diagnostics
+callback is counted (``fault.internal_error``) and answered with ``failsafe_c``. A transition
+request that is not valid from the current state (or an unknown id) is answered ``success:
+false``; the node stays in its state, logs it and counts it in /diagnostics
 (``lifecycle_refused``, ``lifecycle_last_refused``), as rclcpp nodes do
 (:mod:`~damper_control.ros.lifecycle_guard`; rclpy itself would raise, ros2/rclpy#1209).
 
@@ -44,9 +44,10 @@ and the curve file): ``mode``, ``dampers``, ``model`` (its config/<model>.yaml d
 A bad value at start gives one line naming it and exit code 2 (:mod:`~damper_control.ros.
 node_main`). Run-time changes are validated in the set-parameters callback (the whole new
 set, arrays as ``array.array`` or lists) and applied between two samples; an invalid change
-is refused with its reason. A curve change that alters lengths or the form must come in one
-``set_parameters_atomically`` call; a change of ``dampers`` or ``velocity_cutoff_hz`` builds
-a new guard.
+is refused with its reason, and so is a change that a scheduled curve set would ignore
+(:func:`~damper_control.core.control_params.held_by_set`). A curve change that alters
+lengths or the form must come in one ``set_parameters_atomically`` call; a change of
+``dampers`` or ``velocity_cutoff_hz`` builds a new guard.
 
 Service ``~/reset_failsafe`` (std_srvs/Trigger) clears the latched dampers (they recover
 through the hysteresis). /diagnostics (1 Hz, and at once after a stage change): the node's
@@ -266,7 +267,14 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                 self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
                 ros_msgs.qos_profile('reliable', depth))
         self.state_label = 'inactive'
-        self.get_logger().info(f'configured: mode {law.mode}, law {law.identity}, dampers '
+        runs = f'law {law.identity}'
+        if self._road is not None:  # what a set runs, not the law id of its default cell
+            speed = self.get_parameter('speed_kmh').value
+            runs = (f'{self.get_parameter("curve_set_file").value}: '
+                    f'{self._road.scheduler.describe()}; '
+                    f'speed from {ros_msgs.TOPIC_VEHICLE_TWIST}, until then '
+                    + (f'speed_kmh {speed:g}' if speed else 'none'))
+        self.get_logger().info(f'configured: mode {law.mode}, {runs}, dampers '
                                f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
         return TransitionCallbackReturn.SUCCESS
 

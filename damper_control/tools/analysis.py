@@ -6,6 +6,7 @@ everything else is pure: series -> numbers, runs -> comparisons.
 
 import json
 import math
+import os
 import warnings
 
 import numpy as np
@@ -108,6 +109,7 @@ class RunMetrics:
         self.current = metrics.BlockSum((m,))
         self.current_var = metrics.CommandStream(self.fs, (m,))
         self.c_limits = c_limits
+        self.discard_s = float(discard_s)
 
     def add(self, part):
         """Take in the next rows of the series (a dict, see the class); returns self."""
@@ -142,6 +144,9 @@ class RunMetrics:
             out['weighted_rms'] = float(metrics.overall_vtv(
                 {'z': out['wk_rms'], 'roll': roll, 'pitch': pitch}))
         st = self.stamps
+        out['discard_s'] = self.discard_s
+        out['metric'] = metric_name(out)
+        out['comfort'] = metrics.describe_comfort(out['metric'], self.discard_s)
         out['duration_s'] = float(st.last / 1e9 - st.first / 1e9 + 1.0 / fs)
         out['samples'] = int(st.n)
         # A bag with holes (a lossy recording) makes jerk and PSDs meaningless: say so.
@@ -208,10 +213,13 @@ def failsafe_time(reports, sample_period):
     failsafe_c, in stage failsafe or latched) and ``failsafe_entries``; the latest report of
     each damper counts. Returns None when the bag holds no such status, else ``{'report_t_s':
     stamp of the latest report (s), 'dampers': {name: {'time_s': failsafe_samples *
-    sample_period, 'samples', 'entries', 'stage' (latest), 'stages_seen' (sorted)}}}``. A
-    sensor dropout's time without samples (the watchdog's failsafe) is not in ``time_s``.
+    sample_period, 'samples', 'entries', 'stage' (latest), 'stages_seen' (sorted),
+    'stages': [[t_s, stage], ...] each change of stage as the reports saw it}}}`` (the node
+    reports at 1 Hz, so its changes are seen to the second; a faulted inproc run reports
+    every change). A sensor dropout's time without samples (the watchdog's failsafe) is not
+    in ``time_s``.
     """
-    last, seen, t_last = {}, {}, None
+    last, seen, t_last, timeline = {}, {}, None, {}
     for _, stamp, statuses in reports:
         for st in statuses:
             stage = st.value('stage')
@@ -224,12 +232,16 @@ def failsafe_time(reports, sample_period):
                 continue
             last[name] = (stage, n, entries)
             seen.setdefault(name, set()).add(stage)
+            steps = timeline.setdefault(name, [])
+            if not steps or steps[-1][1] != stage:
+                steps.append((stamp / 1e9, stage))
             t_last = stamp if t_last is None else max(t_last, stamp)
     if not last:
         return None
     return {'report_t_s': t_last / 1e9, 'dampers': {
         name: {'time_s': n * float(sample_period), 'samples': n, 'entries': entries,
-               'stage': stage, 'stages_seen': sorted(seen[name])}
+               'stage': stage, 'stages_seen': sorted(seen[name]),
+               'stages': [[t, sg] for t, sg in timeline[name]]}
         for name, (stage, n, entries) in last.items()}}
 
 
@@ -277,12 +289,18 @@ def run_context(meta):
             strategy = 'c_max'
         else:
             strategy = f'passive c={c:g}' if isinstance(c, (int, float)) else 'passive'
+    elif mode == 'curve' and law.get('curve_set_id'):
+        # a curve set, scheduled: its name and cells, not a single curve's id
+        strategy = (f'curve set {law["curve_set_id"]} ({law.get("curve_set_grades", "?")} x '
+                    f'{law.get("curve_set_speeds_kmh", "?")} km/h, {law.get("schedule")})')
     elif mode == 'curve':
         strategy = f'curve {law.get("curve_id", "?")}'
     elif mode:
         strategy = mode
     road = scn.get('road')
-    if road == 'iso':
+    if scn.get('route'):  # a drive over changing roads: its route, not its first segment
+        road = f'route {os.path.basename(str(scn["route"]))}'
+    elif road == 'iso':
         road = f'iso {scn.get("road_grade")}'
     return {'model': custom.get('damper_control.model'), 'strategy': strategy,
             'seed': scn.get('seed'), 'road': road, 'speed_kmh': scn.get('speed_kmh'),
@@ -303,6 +321,8 @@ def comparable(a, b):
     out = []
     if metric_name(ma) != metric_name(mb):
         out.append(f'metric: {metric_name(ma)} vs {metric_name(mb)}')
+    if ma.get('discard_s') != mb.get('discard_s'):
+        out.append(f'start-up left out: {ma.get("discard_s")} s vs {mb.get("discard_s")} s')
     for key in SCENARIO_FIELDS:
         if ca.get(key) is not None and cb.get(key) is not None and ca[key] != cb[key]:
             out.append(f'{key}: {ca[key]} vs {cb[key]}')
@@ -353,6 +373,17 @@ def paired_change(values, refs, level=0.95):
     return mean, mean - half, mean + half, n
 
 
+def format_change(mean, lo, hi, digits=1, unit=' %'):
+    """Text of a paired change: ``'-0.5 % [-0.8, -0.2]'``; one pair has no interval.
+
+    The one form every tool prints (:func:`paired_change`'s ``(mean, lo, hi)``): with a
+    single seed the interval is ``[1 seed: no interval]``, never ``[+nan, +nan]``.
+    """
+    if math.isnan(lo) or math.isnan(hi):
+        return f'{mean:+.{digits}f}{unit} [1 seed: no interval]'
+    return f'{mean:+.{digits}f}{unit} [{lo:+.{digits}f}, {hi:+.{digits}f}]'
+
+
 class AnalysisError(ValueError):
     """A bag that cannot be analysed as asked: the message says why."""
 
@@ -377,9 +408,11 @@ def require_series(path, reader, series):
             raise AnalysisError(topic_missing(path, reader, topic))
 
 
-def bag_metrics(path, discard_s=0.0):
+def bag_metrics(path, discard_s=None):
     """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
 
+    ``discard_s`` None: the comfort convention of the bag's model and duration
+    (:func:`damper_control.core.metrics.comfort_discard_s`), as every tool scores a run.
     Uses the command limits stored in the bag's metadata. A missing topic the metrics need
     is an :class:`AnalysisError` naming it and listing the topics the bag has.
     """
@@ -395,6 +428,11 @@ def bag_metrics(path, discard_s=0.0):
         warnings.simplefilter('always', BagRecoveryWarning)
         series = read_series(reader)
     require_series(path, reader, series)
+    if discard_s is None:
+        t = np.asarray(series['t'], dtype=np.float64)
+        # the run's length as run_scenario states it: n samples of one step each
+        span = t.size * float(np.median(np.diff(t))) if t.size > 1 else 0.0
+        discard_s = metrics.comfort_discard_s(run_context(meta).get('model'), span)
     m = series_metrics(series, discard_s, limits)
     tyre = read_joint_topic(reader, TOPIC_TYRE_LOAD)
     if tyre is not None:
@@ -408,7 +446,6 @@ def bag_metrics(path, discard_s=0.0):
     damaged = [str(w.message) for w in opened if issubclass(w.category, BagRecoveryWarning)]
     m['complete'] = complete and not damaged
     m['warnings'] = damaged + notes
-    m['metric'] = metric_name(m)
     route = json.loads(custom.get('damper_control.scenario', '{}')).get('route')
     if route:
         # A route bag: metrics per segment, from the route file the run named.

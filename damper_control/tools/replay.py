@@ -38,6 +38,7 @@ from damper_control.bag.reader import BagReader
 from damper_control.core import curves, laws
 from damper_control.core.fileio import check_apart
 from damper_control.core.paths import config_path
+from damper_control.core.road_schedule import GuardSchedule
 from damper_control.tools.analysis import topic_missing
 from sim_plant.scenario import default_curve_path
 
@@ -210,26 +211,28 @@ class GuardEngine:
             raise ReplayError(f'the controller parameters: {exc}') from None
         self.names = law.dampers
         self.road = None
-        if values.get('curve_set_file'):  # scheduled as the node schedules it
-            from damper_control.core.road_schedule import GuardSchedule
-            try:
+        if values.get('curve_set_file'):
+            try:  # the node's own builder: the same checks, the same shipped table
                 self.road = GuardSchedule.from_file(values['curve_set_file'], law,
-                                                    values.get('model') or 'quarter_car',
-                                                    values.get('speed_kmh') or 0.0)
-            except (OSError, ValueError) as exc:
+                                                    values.get('model') or 'quarter_car'
+                                                    ).scheduler
+            except ValueError as exc:
                 raise ReplayError(str(exc)) from None
-            self.road.attach(law)  # the set's blend in charge, as in the node
-            emit = self._scheduled(emit)
+            law.params = self.road.packed  # the set's blend in charge, as in the node
+            emit = self._scheduled(emit, values.get('speed_kmh') or 0.0)
         self._guard = guard.SampleGuard(law, config, emit, valve=valve)
         self._due = None
         self.speed = None  # (t (n,) s, m/s (n,)) of the recorded drive, else the parameter
 
-    def _scheduled(self, emit):
-        """Wrap ``emit``: after each command the schedule observes it, as the node does."""
+    def _scheduled(self, emit, speed_kmh):
+        """Wrap ``emit``: after each command the scheduler observes it, as the node does."""
         def fed(stamp, out):
             emit(stamp, out)
+            t = stamp * 1e-9
+            if self.speed is None:  # the node's speed_kmh parameter, set as the node does
+                self.road.set_speed(t, speed_kmh / 3.6)
             g = self._guard
-            self.road.observe(stamp, g.position, g.v, out)
+            self.road.observe(t, g.position, g.v, out)
         return fed
 
     @property
@@ -255,9 +258,9 @@ class GuardEngine:
     def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
         """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
         if self.speed is not None:  # the recorded drive's speed at this sample, first
-            t, v = self.speed
-            k = int(np.searchsorted(t, stamp * 1e-9, side='right')) - 1
-            self.road.set_speed(stamp, float(v[min(max(k, 0), v.size - 1)]))
+            t = stamp * 1e-9
+            k = int(np.searchsorted(self.speed[0], t, side='right')) - 1
+            self.road.set_speed(t, float(self.speed[1][min(max(k, 0), self.speed[1].size - 1)]))
         self._guard.ride(stamp, position, velocity, stamp if rx_ns is None else rx_ns,
                          names=names, n_effort=n_effort)
 
