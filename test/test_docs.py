@@ -23,6 +23,7 @@ CLIS = {
     'damper_demo': 'damper_control.cli.demo',
     'identify_damper': 'damper_control.cli.identify_damper',
     'damper_ctl': 'damper_control.cli.damper_ctl',
+    'damper_limit': 'damper_control.cli.damper_limit',
 }
 NODES = {
     'controller_node': ROOT / 'damper_control' / 'ros' / 'controller_node.py',

@@ -655,6 +655,7 @@ class RoadScheduler:
                 else:
                     q = target
                 self.q = q
+        aim: tuple  # ('default', km/h) or (q clamped to the set, km/h)
         if reason != 'none':
             aim = ('default', cset.default_speed_kmh)
             g = self._default
