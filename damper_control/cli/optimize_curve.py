@@ -55,6 +55,7 @@ import time
 from typing import Optional, Tuple
 
 from damper_control.cli import errors, run_scenario
+from damper_control.cli.places import check_apart
 from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.metrics import describe_comfort
 from damper_control.optim import executors, objective as obj_mod, runner
@@ -89,12 +90,13 @@ def build_parser():
     p.add_argument('--road-grade', help='ISO 8608 class A..H (default D)')
     p.add_argument('--grades', help='comma-separated classes, one curve each, e.g. B,C,D,E '
                    '(replaces --road-grade; --out may contain {grade})')
-    p.add_argument('--speed-kmh', type=float, default=50.0)
+    p.add_argument('--speed-kmh', type=float,
+                   help='km/h of every run (default 50; not with --speeds, which set them)')
     p.add_argument('--speeds', help='comma-separated speeds (km/h): optimize a curve set, one '
                    'cell per (grade, speed), written to --out as one curve-set file')
     p.add_argument('--note', help='curve set: a remark kept in the provenance (e.g. why the '
                    'budget is reduced); it does not change the optimization')
-    p.add_argument('--default-grade', default='D',
+    p.add_argument('--default-grade',
                    help='curve set: the fallback class (default D; must be one of --grades)')
     p.add_argument('--default-speed', type=float,
                    help='curve set: the fallback speed (km/h) when the speed is unknown '
@@ -300,6 +302,9 @@ def check_problem(args, grades, speeds):
                         duration=args.duration, seed=seed, dt=args.dt,
                         plant_config=args.plant_config, plant_overrides=args.plant_overrides))
     except ScenarioError as exc:
+        if exc.field == 'speed_kmh' and args.speeds is not None:
+            why = str(exc).split(': ', 1)[1]
+            raise UsageError(f'--speeds {args.speeds}: {why}') from None
         if exc.field == 'seed' and last_seed != args.seed:
             raise UsageError(f'--seed {args.seed} with --road-seeds {args.road_seeds}: the '
                              f'last road seed {last_seed}: {exc}') from None
@@ -333,11 +338,35 @@ def _check_set(args, grades, speeds):
     return cells
 
 
+# Options that act only with another: (option, dest, what it needs, holds).
+ONLY_WITH = (
+    ('--speed-kmh', 'speed_kmh', 'no --speeds (the speeds of a set are --speeds)',
+     lambda a: a.speeds is None),
+    ('--default-speed', 'default_speed', '--speeds (a curve set)', lambda a: a.speeds),
+    ('--default-grade', 'default_grade', '--speeds (a curve set)', lambda a: a.speeds),
+    ('--note', 'note', '--speeds (a curve set)', lambda a: a.speeds),
+)
+
+
+def check_no_effect(args):
+    """Refuse an option that would do nothing here; fill the defaults of the others."""
+    for flag, dest, needs, acts in ONLY_WITH:
+        if getattr(args, dest) is not None and not acts(args):
+            raise UsageError(f'{flag}: only used with {needs}; it would do nothing here')
+    args.speed_kmh = 50.0 if args.speed_kmh is None else args.speed_kmh
+    args.default_grade = 'D' if args.default_grade is None else args.default_grade
+
+
 def validate(args, command):
     """Check every argument and output place, before any work: ``-> Plan``.
 
     Also fills ``args.model`` (from ``--plant-config``) and ``args.plant_overrides``.
     """
+    check_no_effect(args)
+    stem = runner.stem(args.out)
+    check_apart([('--out', p) for p in (args.out, stem + '.cells', stem + '.history.csv',
+                                        stem + '.partial.yaml')],
+                [('--plant-config', args.plant_config)])
     # A vehicle configuration: the model from the file, the overrides as run_scenario's.
     args.model = run_scenario.model_of(args)
     args.plant_overrides = run_scenario.parse_overrides(args.set)

@@ -745,3 +745,30 @@ def test_plot_refuses_to_overlay_two_models(tmp_path, rec_bag, capsys):
     rc, err = _ab([rec_bag, tmp_path / 'truck', '--plot', tmp_path / 'figs'], capsys)
     assert rc == errors.EXIT_ERROR and 'different models' in err, err
     assert not (tmp_path / 'figs').exists()
+
+
+# ------------------------------------------- issue 25: optimize_curve, before any work
+
+@pytest.mark.parametrize('extra, words', [
+    (['--grades', 'C,D', '--speeds', '30,5000'], '--speeds 30,5000'),
+    (['--speeds', '30,50', '--speed-kmh', '60'], '--speed-kmh: only used with no --speeds'),
+    (['--default-speed', '50'], '--default-speed: only used with --speeds'),
+    (['--default-grade', 'C'], '--default-grade: only used with --speeds'),
+    (['--note', 'x'], '--note: only used with --speeds'),
+    (['--plant-config', 'PLANT', '--out', 'PLANT'], 'is the input --plant-config'),
+])
+def test_optimize_curve_refuses_what_does_nothing_and_bad_speeds_first(
+        tmp_path, capsys, monkeypatch, extra, words):
+    import shutil
+    _no_work(monkeypatch)
+    plant = tmp_path / 'plant.yaml'
+    shutil.copy(os.path.join(ROOT, 'config', 'quarter_car_vehicle.yaml'), plant)
+    extra = [str(plant) if a == 'PLANT' else a for a in extra]
+    out = [] if '--out' in extra else ['--out', str(tmp_path / 'c.yaml')]
+    before = tree_hash(tmp_path)
+    rc = optimize_curve.main(['--duration', '0.3', '--discard', '0.1', '--iterations', '0',
+                              '--particles', '1',
+                              '--quiet'] + out + extra)
+    err = capsys.readouterr().err
+    assert rc == errors.EXIT_USAGE and words in err and '--speed-kmh (' not in err, err
+    assert tree_hash(tmp_path) == before  # no OUT.cells/ left behind
