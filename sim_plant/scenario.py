@@ -233,6 +233,13 @@ class Scenario:
                 spec = roads.load_route(os.fspath(self.route))
             except ValueError as exc:
                 raise ScenarioError('route', str(exc)) from None
+            for k, seg in enumerate(spec.segments):  # named as the route's, not --speed-kmh
+                try:
+                    RANGES['speed_kmh'].check('speed_kmh', seg.speed_kmh)
+                except ScenarioError as exc:
+                    why = str(exc).split(': ', 1)[1]  # without the option's name
+                    raise ScenarioError('route', f'{self.route}: segment {k + 1}: speed_kmh '
+                                        f'{why}') from None
             # A route sets the road: its duration, first class and speed (for the reports).
             first = spec.segments[0]
             object.__setattr__(self, 'route', os.fspath(self.route))
@@ -430,7 +437,8 @@ def load_scenario_plant(scn):
         raise TypeError(f'expected a Scenario, got {type(scn).__name__}')
     try:
         plant, dt = load_plant(scn.model, path=scn.plant_config,
-                               overrides=dict(scn.plant_overrides))
+                               overrides=dict(scn.plant_overrides),
+                               allow_implausible=bool(scn.allow_implausible))
     except (ValueError, OSError) as exc:
         if scn.plant_overrides:
             raise ScenarioError('plant_overrides', str(exc)) from None
@@ -456,6 +464,7 @@ def strategy_law(scn, plant):
     if scn.strategy == 'curve':
         path = scn.curve or default_curve_path(scn.model)
         curve, prov = curves.load_curve(path)
+        curves.check_model(prov, scn.model, path)
         if curve.c_min < plant.c_min or curve.c_max > plant.c_max:
             raise ValueError(f'{path}: curve limits [{curve.c_min}, {curve.c_max}] exceed the '
                              f'damper of {scn.model} [{plant.c_min}, {plant.c_max}]')

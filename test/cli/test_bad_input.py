@@ -555,7 +555,7 @@ def test_demo_refuses_an_out_that_holds_its_plant_config(tmp_path, capsys, monke
 @pytest.mark.parametrize('args, words', [
     (['--pace', 'recorded'], '--pace: only used with --live'),
     (['--history', 'h.csv'], '--history: only used with --plot'),
-    (['--overwrite'], '--overwrite: only used with --out or --recover'),
+    (['--overwrite'], '--overwrite: only used with --out'),
     (['--replay', '--discard', '1'], '--discard: only used with'),
     (['--replay', '--plot', 'P'], '--plot: only used with'),
     (['--resimulate', '--compare'], '--compare: only used with'),

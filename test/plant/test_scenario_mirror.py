@@ -33,7 +33,7 @@ def _samples():
         Scenario(strategy='curve', curve=os.path.abspath('config/curves/quarter_car_C.yaml'),
                  route=route, seed=2 ** 31 - 1),
         Scenario(strategy='skyhook', road_grade='B', speed_kmh=0.1, duration=0.01, seed=0,
-                 dt=1.0e-5),
+                 dt=1.0e-5, faults=('dropout@0.001+0.002',)),
     )
 
 
@@ -136,6 +136,6 @@ def test_a_field_marked_provenance_if_set_is_left_out_unset():
     kept = json.loads(sc.provenance(Scenario(), {}, plant, 'inproc')[
         'damper_control.scenario'])
     marked = {f.name for f in fields(Scenario) if f.metadata['provenance_if_set']}
-    assert marked == {'plant_config', 'allow_implausible'}
+    assert marked == {'plant_config', 'allow_implausible', 'faults'}
     assert set(kept) == {f.name for f in fields(Scenario)} - marked
     assert sc.scenario_from_provenance({}) is None

@@ -92,8 +92,9 @@ def test_every_parameter_is_read_only_and_described(rig, param_probe):
     own = ('use_sim_time', 'start_type_description_service')  # rclpy's own, not the node's
     names = [n for n in probe.names('plant_node') if n not in own]
     # 23 of the plant itself, the 3 real-time options, route (road-adaptive drives),
-    # wait_twist_subscribers, plant_config (vehicle configurations).
-    assert len(names) == 30  # with faults (run_scenario --fault)
+    # wait_twist_subscribers, plant_config (vehicle configurations), allow_implausible
+    # (physical ranges) and faults (run_scenario --fault).
+    assert len(names) == 31 and {'faults', 'allow_implausible'} <= set(names)
     for name, d in probe.describe('plant_node', names).items():
         assert d.read_only, name
         assert d.description, name
