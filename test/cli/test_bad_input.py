@@ -555,7 +555,7 @@ def test_demo_refuses_an_out_that_holds_its_plant_config(tmp_path, capsys, monke
 @pytest.mark.parametrize('args, words', [
     (['--pace', 'recorded'], '--pace: only used with --live'),
     (['--history', 'h.csv'], '--history: only used with --plot'),
-    (['--overwrite'], '--overwrite: only used with --out or --recover'),
+    (['--overwrite'], '--overwrite: only used with --out'),
     (['--replay', '--discard', '1'], '--discard: only used with'),
     (['--replay', '--plot', 'P'], '--plot: only used with'),
     (['--resimulate', '--compare'], '--compare: only used with'),
@@ -659,8 +659,8 @@ def test_a_cut_bag_replayed_or_resimulated_says_incomplete(tmp_path, rec_bag, ca
 
 @pytest.mark.parametrize('setting, tier', [
     ('damper.command_delay=10000000', 'impossible'),  # 2.8 h of bus delay at 1 kHz
-    ('damper.valve_time_constant=-0.01', 'impossible'),
-    ('sensors.adc_bits=64', 'impossible'),
+    ('damper.valve_time_constant=100', 'impossible'),  # a valve of 100 s
+    ('sensors.position_bias=5', 'impossible'),  # 5 m off on a ride-height sensor
     ('damper.command_delay=500', 'implausible'),  # 0.5 s: no vehicle bus
     ('sensors.position_noise_std=0.05', 'implausible'),
 ])
@@ -745,3 +745,30 @@ def test_plot_refuses_to_overlay_two_models(tmp_path, rec_bag, capsys):
     rc, err = _ab([rec_bag, tmp_path / 'truck', '--plot', tmp_path / 'figs'], capsys)
     assert rc == errors.EXIT_ERROR and 'different models' in err, err
     assert not (tmp_path / 'figs').exists()
+
+
+# ------------------------------------------- issue 25: optimize_curve, before any work
+
+@pytest.mark.parametrize('extra, words', [
+    (['--grades', 'C,D', '--speeds', '30,5000'], '--speeds 30,5000'),
+    (['--speeds', '30,50', '--speed-kmh', '60'], '--speed-kmh: only used with no --speeds'),
+    (['--default-speed', '50'], '--default-speed: only used with --speeds'),
+    (['--default-grade', 'C'], '--default-grade: only used with --speeds'),
+    (['--note', 'x'], '--note: only used with --speeds'),
+    (['--plant-config', 'PLANT', '--out', 'PLANT'], 'is the input --plant-config'),
+])
+def test_optimize_curve_refuses_what_does_nothing_and_bad_speeds_first(
+        tmp_path, capsys, monkeypatch, extra, words):
+    import shutil
+    _no_work(monkeypatch)
+    plant = tmp_path / 'plant.yaml'
+    shutil.copy(os.path.join(ROOT, 'config', 'quarter_car_vehicle.yaml'), plant)
+    extra = [str(plant) if a == 'PLANT' else a for a in extra]
+    out = [] if '--out' in extra else ['--out', str(tmp_path / 'c.yaml')]
+    before = tree_hash(tmp_path)
+    rc = optimize_curve.main(['--duration', '0.3', '--discard', '0.1', '--iterations', '0',
+                              '--particles', '1',
+                              '--quiet'] + out + extra)
+    err = capsys.readouterr().err
+    assert rc == errors.EXIT_USAGE and words in err and '--speed-kmh (' not in err, err
+    assert tree_hash(tmp_path) == before  # no OUT.cells/ left behind
