@@ -272,6 +272,42 @@ def _signal_ref(ctx, key, spec, kind):
                      None if spec.get('absent') is None else int(spec['absent']))
 
 
+def _message_spec(path, db, dbc_path, bus, name, spec):
+    """Return the checked :class:`MessageSpec` of one ``messages`` entry of a map."""
+    key = f'messages.{name}'
+    if not isinstance(spec, dict):
+        _fail(path, key, f'expected a mapping, got {spec!r}')
+    msg = _message(db, path, dbc_path, key, name)
+    if msg.is_fd and not bus.fd:
+        _fail(path, key, f'message {name!r} is a CAN FD frame, the bus is classic')
+    if msg.length > (64 if bus.fd else 8):
+        _fail(path, key, f'message {name!r} has {msg.length} bytes: too long for the bus')
+    if bool(msg.is_extended_frame) != bus.extended:
+        _fail(path, key, f'message {name!r} has a {"29" if msg.is_extended_frame else "11"}'
+              f'-bit identifier, the bus is {"29" if bus.extended else "11"}-bit')
+    period = spec.get('period', 'sample')
+    period = math.nan if period == 'sample' else _number(path, key + '.period', period,
+                                                         1e-5, 3600.0)
+    direction = spec.get('direction', 'rx')
+    if direction not in ('rx', 'tx'):
+        _fail(path, key + '.direction', f"expected 'rx' or 'tx', got {direction!r}")
+    profile, sm = _profile(path, key + '.e2e', spec.get('e2e'), msg)
+    return MessageSpec(name, msg.frame_id, msg.length, period, direction,
+                       profile, sm, bool(msg.is_fd), bool(msg.is_extended_frame))
+
+
+def _corner(ctx, corner, fields):
+    """Return the checked signal references of one ``corners`` entry (field -> SignalRef)."""
+    path = ctx[0]
+    if not isinstance(fields, dict) or 'position' not in fields:
+        _fail(path, f'corners.{corner}', 'expected a mapping with at least position')
+    unknown = set(fields) - set(CORNER_FIELDS)
+    if unknown:
+        _fail(path, f'corners.{corner}', f'unknown fields {sorted(unknown)}')
+    return MappingProxyType({
+        f: _signal_ref(ctx, f'corners.{corner}.{f}', s, f) for f, s in fields.items()})
+
+
 def load(path, rate=None):
     """Load and check a signal map and its DBC; return a :class:`Contract`.
 
@@ -310,41 +346,13 @@ def load(path, rate=None):
     mdoc = doc.get('messages')
     if not isinstance(mdoc, dict) or not mdoc:
         _fail(path, 'messages', f'expected a mapping of message names, got {mdoc!r}')
-    messages = {}
-    for name, spec in mdoc.items():
-        key = f'messages.{name}'
-        if not isinstance(spec, dict):
-            _fail(path, key, f'expected a mapping, got {spec!r}')
-        msg = _message(db, path, dbc_path, key, name)
-        if msg.is_fd and not bus.fd:
-            _fail(path, key, f'message {name!r} is a CAN FD frame, the bus is classic')
-        if msg.length > (64 if bus.fd else 8):
-            _fail(path, key, f'message {name!r} has {msg.length} bytes: too long for the bus')
-        if bool(msg.is_extended_frame) != bus.extended:
-            _fail(path, key, f'message {name!r} has a {"29" if msg.is_extended_frame else "11"}'
-                  f'-bit identifier, the bus is {"29" if bus.extended else "11"}-bit')
-        period = spec.get('period', 'sample')
-        period = math.nan if period == 'sample' else _number(path, key + '.period', period,
-                                                             1e-5, 3600.0)
-        direction = spec.get('direction', 'rx')
-        if direction not in ('rx', 'tx'):
-            _fail(path, key + '.direction', f"expected 'rx' or 'tx', got {direction!r}")
-        profile, sm = _profile(path, key + '.e2e', spec.get('e2e'), msg)
-        messages[name] = MessageSpec(name, msg.frame_id, msg.length, period, direction,
-                                     profile, sm, bool(msg.is_fd), bool(msg.is_extended_frame))
+    messages = {name: _message_spec(path, db, dbc_path, bus, name, spec)
+                for name, spec in mdoc.items()}
     ctx = (path, db, dbc_path, messages)
     cdoc = doc.get('corners')
     if not isinstance(cdoc, dict) or not cdoc:
         _fail(path, 'corners', f'expected a mapping of corner names, got {cdoc!r}')
-    corners = {}
-    for corner, fields in cdoc.items():
-        if not isinstance(fields, dict) or 'position' not in fields:
-            _fail(path, f'corners.{corner}', 'expected a mapping with at least position')
-        unknown = set(fields) - set(CORNER_FIELDS)
-        if unknown:
-            _fail(path, f'corners.{corner}', f'unknown fields {sorted(unknown)}')
-        corners[str(corner)] = MappingProxyType({
-            f: _signal_ref(ctx, f'corners.{corner}.{f}', s, f) for f, s in fields.items()})
+    corners = {str(corner): _corner(ctx, corner, fields) for corner, fields in cdoc.items()}
     globals_ = {}
     for f in GLOBAL_FIELDS:
         if doc.get(f) is not None:
