@@ -399,3 +399,59 @@ def held_by_set(values, params):
                     'a change here would do nothing. Change the set file and configure '
                     "again, or start with curve_set_file:=''")
     return ''
+
+
+def check_limits(c_min, c_max):
+    """Return the declared hard limits ``(c_min, c_max)``, N s/m (0 <= c_min < c_max, finite).
+
+    ValueError naming both otherwise.
+    """
+    if not (0.0 <= c_min < c_max and math.isfinite(c_max)):
+        raise ValueError(f'c_min, c_max: need 0 <= c_min < c_max, got {c_min}, {c_max}')
+    return float(c_min), float(c_max)
+
+
+class _Change:
+    """One requested parameter change (what :func:`held_by_set` reads)."""
+
+    __slots__ = ('name', 'value')
+
+    def __init__(self, name, value):
+        self.name, self.value = name, value
+
+
+def check_change(values, change, limits):
+    """Validate a run-time parameter change: ``-> (ControlLaw, GuardConfig)`` to apply.
+
+    ``values``: the node's parameters (name -> value); ``change``: ``[(name, value)]``, a
+    value of None for a request to unset; ``limits``: the model's damper ``(c_min, c_max)``.
+    ValueError naming the problem: a change a scheduled curve set would ignore
+    (:func:`held_by_set`), an unset parameter, or what :func:`validate` refuses.
+    """
+    held = held_by_set(values, [_Change(n, v) for n, v in change])
+    if held:
+        raise ValueError(held)
+    new = dict(values)
+    for name, value in change:
+        if value is None:
+            raise ValueError(f'{name}: cannot be unset')
+        new[name] = value
+    return validate(new, limits)
+
+
+def curve_defaults(path):
+    """Return ``(parameters, placeholder_id)`` of a curve file as the node's defaults.
+
+    ``parameters``: ``curve.to_params()`` with c_min and c_max; ``placeholder_id``: the
+    curve's identity when its provenance marks it a placeholder (the diagnostics say so),
+    else None.
+    """
+    curve, prov = curves.load_curve(str(path))
+    return (dict(curve.to_params(), c_min=curve.c_min, c_max=curve.c_max),
+            curve.identity if prov.get('placeholder') else None)
+
+
+def check_qos(qos):
+    """Refuse a ``qos`` that is neither 'sensor' nor 'reliable' (ValueError naming it)."""
+    if qos not in ('sensor', 'reliable'):
+        raise ValueError(f"qos: expected 'sensor' or 'reliable', got {qos!r}")

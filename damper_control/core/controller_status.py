@@ -126,3 +126,11 @@ def statuses(guard, values, state_label, faults_reported):
                 'failsafe_samples': str(int(g.failsafe_samples[i])),
                 'substituted': str(int(g.substituted[i]))}))
     return out, faults_reported
+
+
+def reset_message(freed, config):
+    """Return ``~/reset_failsafe``'s answer for the dampers ``freed`` (names) of a guard."""
+    if not freed:
+        return 'no damper was latched'
+    return (f'unlatched {", ".join(freed)}: failsafe until {config.recovery_samples} valid '
+            'samples')

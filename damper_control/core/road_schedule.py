@@ -190,6 +190,12 @@ class GuardSchedule:
         except (ValueError, OSError) as exc:
             raise ValueError(f'curve_set_file: {exc}') from None
 
+    def describe(self, speed_topic):
+        """One line of what runs: the set file, its cells and fallback rule, the speed source."""
+        speed = self.speed_mps * 3.6
+        return (f'{self.name}: {self.scheduler.describe()}; speed from {speed_topic}, until '
+                'then ' + (f'speed_kmh {speed:g}' if speed else 'none'))
+
     def attach(self, law):
         """Make ``law`` evaluate the live blend (its packed parameters are the blend's)."""
         law.params = self.scheduler.packed

@@ -1,63 +1,19 @@
 """controller_node: the semi-active damper controller as a managed ROS 2 node.
 
-Subscribes to ``/suspension/ride_height`` (JointState: position = deflection, velocity = v_d
-per damper), answers every sample with one ``/suspension/damping_cmd`` (JointState, effort =
-damping coefficient in N s/m per damper, header stamp copied from the sample); all dampers
-travel in one message. With ``damper_map`` it also publishes ``/suspension/damper_current``
-(effort = valve current, A). The body-measurement modes (skyhook, add, sh_add, groundhook)
-also subscribe to ``/suspension/body_motion``; a curve set (``curve_set_file``) to
-``/vehicle/twist`` (TwistStamped, linear.x = speed, m/s). The node subscribes, decodes,
-publishes, holds the parameters and the lifecycle; the decisions live in the core:
-:class:`~damper_control.core.guard.SampleGuard` (checks, graded fail-safe, watchdog,
-hysteresis, the law), :class:`~damper_control.core.road_schedule.GuardSchedule` (the road
-estimate scheduling the set on the guard's curve law),
-:mod:`~damper_control.core.controller_status` (the /diagnostics values and levels),
-:mod:`~damper_control.core.control_params` (the parameter table, validation);
-:mod:`~damper_control.ros.watchdog` meets the sensor timeout on time.
-
-Lifecycle (``ros2 lifecycle set /controller_node <transition>``): *configure* loads and
-validates everything (law, curve, limits, damper map, curve set, guard parameters) and
-builds the guard; a failure stays unconfigured with the reason logged. *activate* starts
-listening and commanding (after ``wait_cmd_subscribers`` readers of the command topic
-matched) and the watchdog. *deactivate*, *shutdown* and an error, when they leave the active
-state, stop listening and command ``failsafe_c`` (with a map ``failsafe_current``) on every
-damper once; *cleanup* drops the guard (a later configure starts afresh: the reconfigure
-that also clears a latch). ``autostart`` (default true) configures and activates at start;
-false waits for a lifecycle manager. On SIGINT/SIGTERM the node deactivates first when
-``failsafe_on_stop`` (run_scenario and the launch file set it false, so that a recorded run
-ends as the inproc one does). No command leaves before activate; an exception in a sample
-callback is counted (``fault.internal_error``) and answered with ``failsafe_c``. A transition
-request that is not valid from the current state (or an unknown id) is answered ``success:
-false``; the node stays in its state, logs it and counts it in /diagnostics
-(``lifecycle_refused``, ``lifecycle_last_refused``), as rclcpp nodes do
-(:mod:`~damper_control.ros.lifecycle_guard`; rclpy itself would raise, ros2/rclpy#1209).
-
-Parameters (:data:`~damper_control.core.control_params.PARAMETERS`: default, description,
-range, read-only; ``ros2 param describe`` shows them; defaults from config/controller.yaml
-and the curve file): ``mode``, ``dampers``, ``model`` (its config/<model>.yaml damper bounds
-``c_min``, ``c_max``), ``curve.*``, ``passive_c``, ``failsafe_c``, ``damper_map``,
-``failsafe_current``, ``sh_add_alpha``, ``velocity_cutoff_hz``, the guard's limits and stages
-(``max_velocity`` ... ``latch_window``), ``curve_set_file``, ``speed_kmh`` (the speed until
-/vehicle/twist arrives), ``road_response_file`` (the plant response for a payload), QoS
-(``qos``, ``qos_depth``, ``sensor_depth``, ``wait_cmd_subscribers``), ``autostart``,
-``failsafe_on_stop`` and real-time (``rt_priority``, ``rt_mlockall``, ``rt_cpus``; a refusal
-is one log line and the ``realtime`` diagnostic).
-A bad value at start gives one line naming it and exit code 2
-(:mod:`~damper_control.ros.node_main`). Run-time changes are validated in the
-set-parameters callback (the whole new set, arrays as ``array.array`` or lists) and applied
-between two samples; an invalid change is refused with its reason, and so is a change that
-a scheduled curve set would ignore
-(:func:`~damper_control.core.control_params.held_by_set`). A curve change that alters
-lengths or the form must come in one ``set_parameters_atomically`` call; a change of
-``dampers`` or ``velocity_cutoff_hz`` builds a new guard.
-
-Service ``~/reset_failsafe`` (std_srvs/Trigger) clears the latched dampers (they recover
-through the hysteresis). /diagnostics (1 Hz, and at once after a stage change): the node's
-status and one per damper (:mod:`~damper_control.core.controller_status`); the recorder
-writes them into the bag.
+Ride height in (``/suspension/ride_height``; ``/suspension/body_motion`` for the body
+modes, ``/vehicle/twist`` with a curve set), one ``/suspension/damping_cmd`` per sample out
+(and ``/suspension/damper_current`` with a damper map), ``/diagnostics`` at 1 Hz, the
+service ``~/reset_failsafe``. The node subscribes, decodes, publishes, holds the parameters
+and the lifecycle; the decisions live in the core: :class:`~damper_control.core.guard.
+SampleGuard` (checks, graded fail-safe, the law), :class:`~damper_control.core.
+road_schedule.GuardSchedule` (a curve set on the guard's law), :mod:`~damper_control.core.
+controller_status` (diagnostics), :mod:`~damper_control.core.control_params` (the parameter
+table, validation, changes a set would ignore); :mod:`~damper_control.ros.watchdog` meets
+the sensor timeout on time and :mod:`~damper_control.ros.lifecycle_guard` answers invalid
+transitions ``success: false`` (ros2/rclpy#1209). docs/nodes.md ("controller_node") gives
+the lifecycle, every parameter, the topics and the diagnostics.
 """
 
-import math
 import sys
 import time
 
@@ -67,9 +23,8 @@ from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
 from damper_control.bag.guard_input import GuardInput, readable_stamp
-from damper_control.core import control_params, controller_status, curves, guard as core_guard
-from damper_control.core.control_params import (build_valve, damper_limits, held_by_set,
-                                                PARAMETERS, validate)
+from damper_control.core import control_params, controller_status, guard as core_guard
+from damper_control.core.control_params import build_valve, damper_limits, PARAMETERS, validate
 from damper_control.core.guard import SampleGuard
 from damper_control.core.paths import config_path
 from damper_control.core.road_schedule import GuardSchedule
@@ -105,25 +60,17 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
     def __init__(self, executor_name='single', **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         # A transition not valid from the current state: success=false, no crash.
-        self._refused = (0, '')  # lifecycle requests refused: the count, the last reason
-        lifecycle_guard.install(self, self._refuse_transition)
+        self._refused = lifecycle_guard.Refusals(self.get_logger())
+        lifecycle_guard.install(self, self._refused)
         self._executor_name = executor_name
         self.state_label = 'unconfigured'
         self.config_error = ''
-        self._guard = None
-        # The guard while active, else None: the sample callbacks answer through it only
-        # (a message the executor had queued before a deactivate gets no command).
-        self._live = None
-        self._road = None  # the road scheduler of a curve set (None: a single curve)
-        self._twist_sub = None
-        self._pending = None
-        self._cmd_pub = None
-        self._cur_pub = None  # valve currents, with a damper map
-        self._valve = None
-        self._ride_sub = None
-        self._body_sub = None
-        self._gate = None
-        self._watchdog = None
+        # _live is the guard while active, else None: the sample callbacks answer through it
+        # only (a message the executor had queued before a deactivate gets no command); _road
+        # the GuardSchedule of a curve set; _cur_pub the valve currents, with a damper map.
+        (self._guard, self._live, self._road, self._twist_sub, self._pending, self._cmd_pub,
+         self._cur_pub, self._valve, self._ride_sub, self._body_sub, self._gate,
+         self._watchdog) = (None,) * 12
         self._period_ns = 0
         self._deadline = 0  # a sensor timeout within EARLY_NS (node clock, ns; 0: none)
         self._timeout_late_ns = None  # the last timeout's failsafe after the timeout, ns
@@ -161,52 +108,31 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
     def _declare(self):
         """Declare the table; a refused start-up value is one ValueError naming it."""
         d = control_params.default_values()
-        curve, prov = curves.load_curve(default_curve_file())
-        # The shipped curve may be a marked placeholder: say so in the diagnostics.
-        self._placeholder_id = curve.identity if prov.get('placeholder') else None
-        from_curve = dict(curve.to_params(), c_min=curve.c_min, c_max=curve.c_max)
+        from_curve, self._placeholder_id = control_params.curve_defaults(default_curve_file())
         limits = None
         for name, default, doc, opts in PARAMETERS:
             default, opts = control_params.declaration(name, default, opts, d, from_curve,
                                                        limits, _ROS_VALUES)
             value = declare_checked(self, name, default, descriptor(doc, **opts))
             if name == 'c_max':
-                c_min = self.get_parameter('c_min').value
-                if not (0.0 <= c_min < value and math.isfinite(value)):
-                    raise ValueError('c_min, c_max: need 0 <= c_min < c_max, '
-                                     f'got {c_min}, {value}')
-                limits = (float(c_min), float(value))
+                limits = control_params.check_limits(self.get_parameter('c_min').value, value)
         # model is read-only: its damper's limits are read once, not at every change.
         self._damper_limits = damper_limits(self.get_parameter('model').value)
-        if self.get_parameter('qos').value not in ('sensor', 'reliable'):
-            raise ValueError(f"qos: expected 'sensor' or 'reliable', got "
-                             f'{self.get_parameter("qos").value!r}')
+        control_params.check_qos(self.get_parameter('qos').value)
 
     def _values(self):
-        names = [name for name, _, _, _ in PARAMETERS]
-        out = {}
-        for p in self.get_parameters(names):
-            out[p.name] = None if p.type_ == Parameter.Type.NOT_SET else p.value
-        return out
+        return node_main.parameter_values(self, [name for name, _, _, _ in PARAMETERS])
 
     def _on_set(self, params):
         from rcl_interfaces.msg import SetParametersResult
-        values = self._values()
-        held = held_by_set(values, params)
-        if held:
-            self.get_logger().warn(f'rejected parameter change: {held}')
-            return SetParametersResult(successful=False, reason=held)
-        for p in params:
-            if p.type_ == Parameter.Type.NOT_SET:
-                return SetParametersResult(successful=False,
-                                           reason=f'{p.name}: cannot be unset')
-            values[p.name] = p.value
+        change = [(p.name, None if p.type_ == Parameter.Type.NOT_SET else p.value)
+                  for p in params]
         try:
-            law, config = validate(values, self._damper_limits)
+            self._pending = control_params.check_change(self._values(), change,
+                                                        self._damper_limits)
         except (ValueError, TypeError) as exc:
             self.get_logger().warn(f'rejected parameter change: {exc}')
             return SetParametersResult(successful=False, reason=str(exc))
-        self._pending = (law, config)
         return SetParametersResult(successful=True)
 
     def _post_set(self, params):
@@ -234,11 +160,6 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                                    f'{list(law.dampers)}')
 
     # -- lifecycle
-    def _refuse_transition(self, why):
-        self._refused = (self._refused[0] + 1, why)
-        # In the 1 Hz diagnostics, not at once: a flood of requests is no flood of reports.
-        self.get_logger().warn(f'lifecycle request refused: {why}')
-
     def on_configure(self, state):
         """Load and validate everything, build the guard and the command publisher."""
         values = self._values()
@@ -269,13 +190,9 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                 self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
                 ros_msgs.qos_profile('reliable', depth))
         self.state_label = 'inactive'
-        runs = f'law {law.identity}'
-        if self._road is not None:  # what a set runs, not the law id of its default cell
-            speed = self.get_parameter('speed_kmh').value
-            runs = (f'{self.get_parameter("curve_set_file").value}: '
-                    f'{self._road.scheduler.describe()}; '
-                    f'speed from {ros_msgs.TOPIC_VEHICLE_TWIST}, until then '
-                    + (f'speed_kmh {speed:g}' if speed else 'none'))
+        # What a set runs, not the law id of its default cell.
+        runs = (self._road.describe(ros_msgs.TOPIC_VEHICLE_TWIST) if self._road is not None
+                else f'law {law.identity}')
         self.get_logger().info(f'configured: mode {law.mode}, {runs}, dampers '
                                f'{list(law.dampers)}, limits [{law.c_min}, {law.c_max}] N s/m')
         return TransitionCallbackReturn.SUCCESS
@@ -329,10 +246,7 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
         self._live = None
         self._stop_listening()
         self._deadline = 0
-        if self._watchdog is not None:
-            self._watchdog.cancel()
-            self.destroy_timer(self._watchdog)
-            self._watchdog = None
+        self._drop_timer('_watchdog')
         if self._guard is not None and self._cmd_pub is not None:
             self._guard.command_failsafe(self._clock.now().nanoseconds)
             self._write_logs()
@@ -373,10 +287,15 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
     def _check_gate(self):
         # With a map the plant listens to the currents: count their readers.
         if (self._cur_pub or self._cmd_pub).get_subscription_count() >= self._wait_subs:
-            self._gate.cancel()
-            self.destroy_timer(self._gate)
-            self._gate = None
+            self._drop_timer('_gate')
             self._start_listening()
+
+    def _drop_timer(self, attr):
+        timer = getattr(self, attr)
+        if timer is not None:
+            timer.cancel()
+            self.destroy_timer(timer)
+            setattr(self, attr, None)
 
     def _start_listening(self):
         self._sim = self._clock.ros_time_is_active
@@ -394,10 +313,7 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                       law=self._guard.law.identity)
 
     def _stop_listening(self):
-        if self._gate is not None:
-            self._gate.cancel()
-            self.destroy_timer(self._gate)
-            self._gate = None
+        self._drop_timer('_gate')
         for attr in ('_ride_sub', '_body_sub', '_twist_sub'):
             sub = getattr(self, attr)
             if sub is not None:
@@ -457,18 +373,8 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
                 self._publish(stamp, self._io.failsafe())
 
     def _write_logs(self):
-        g = self._guard
-        if g is None:
-            return
-        queue, g.events = g.events, []
-        logger = self.get_logger()
-        for level, text in queue:  # one call site per level: rclpy insists
-            if level == 'error':
-                logger.error(text)
-            elif level == 'warn':
-                logger.warn(text)
-            else:
-                logger.info(text)
+        if self._guard is not None:
+            self._guard.events = node_main.log_events(self.get_logger(), self._guard.events)
 
     def _on_reset(self, request, response):
         g = self._guard
@@ -476,11 +382,8 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
             response.success = False
             response.message = f'not configured (state {self.state_label})'
             return response
-        freed = g.reset()
         response.success = True
-        response.message = (f'unlatched {", ".join(freed)}: failsafe until '
-                            f'{g.config.recovery_samples} valid samples' if freed else
-                            'no damper was latched')
+        response.message = controller_status.reset_message(g.reset(), g.config)
         self._write_logs()
         self.publish_diagnostics()
         return response
@@ -498,8 +401,7 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
         """Diagnostic key/values (str -> str); latencies over the last ``latency_window``."""
         out = {'lifecycle_state': self.state_label, 'executor': self._executor_name,
                'realtime': realtime.summary(self.realtime),
-               'lifecycle_refused': str(self._refused[0]),
-               'lifecycle_last_refused': self._refused[1]}
+               **self._refused.values()}
         if self._guard is not None:
             out.update(controller_status.status_values(
                 self._guard, self._road, self._placeholder_id, self._timeout_late_ns,
@@ -509,18 +411,12 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
 
     def publish_diagnostics(self):
         """Publish the node's status and one per damper (DiagnosticArray); return the first."""
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         g = self._guard
-        msg = DiagnosticArray()
         last = g.last_stamp if g is not None else 0
-        msg.header.stamp = ros_msgs.to_time(min(max(last, 0), _STAMP_LIMIT - 1))
         entries, self._faults_reported = controller_status.statuses(
             g, self.status(_LAT_RECENT), self.state_label, self._faults_reported)
-        msg.status = [DiagnosticStatus(
-            name=f'{self.get_name()}: {suffix}', hardware_id='damper_control',
-            level=getattr(DiagnosticStatus, level), message=text,
-            values=[KeyValue(key=k, value=v) for k, v in values.items()])
-            for suffix, level, text, values in entries]
+        msg = ros_msgs.diagnostic_array(self.get_name(), entries,
+                                        min(max(last, 0), _STAMP_LIMIT - 1))
         self._diag_pub.publish(msg)
         return msg.status[0]
 

@@ -39,6 +39,26 @@ def resolve(available: Iterable[Description], transition_id: int, label: str = '
     return None, f'transition id {transition_id} is not valid from {state}; valid: {valid}'
 
 
+class Refusals:
+    """Count refused requests and log each (an ``on_refused`` for :func:`install`).
+
+    The count and the last reason reach /diagnostics through :meth:`values`; the log line is
+    written at once, the diagnostics at their 1 Hz (a flood of requests is no flood of
+    reports).
+    """
+
+    def __init__(self, logger):
+        self.logger, self.count, self.last = logger, 0, ''
+
+    def __call__(self, why):
+        self.count, self.last = self.count + 1, why
+        self.logger.warn(f'lifecycle request refused: {why}')
+
+    def values(self):
+        """Return the diagnostics entries lifecycle_refused, lifecycle_last_refused."""
+        return {'lifecycle_refused': str(self.count), 'lifecycle_last_refused': self.last}
+
+
 def install(node, on_refused: Callable[[str], None]) -> None:
     """Guard ``node``'s ``change_state`` service: an invalid request answers success=false.
 

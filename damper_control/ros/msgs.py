@@ -103,6 +103,23 @@ def accel_vectors(body_accel):
 EXECUTORS = ('single', 'events')
 
 
+def diagnostic_array(node_name, entries, stamp):
+    """Return a DiagnosticArray of ``[(suffix, level, message, values)]`` stamped ``stamp`` (ns).
+
+    Each status is named ``'<node_name>: <suffix>'``, hardware id damper_control, ``level``
+    a DiagnosticStatus constant's name (OK, WARN, ERROR, STALE), values str -> str.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    msg = DiagnosticArray()
+    msg.header.stamp = to_time(stamp)
+    msg.status = [DiagnosticStatus(
+        name=f'{node_name}: {suffix}', hardware_id='damper_control',
+        level=getattr(DiagnosticStatus, level), message=text,
+        values=[KeyValue(key=k, value=v) for k, v in values.items()])
+        for suffix, level, text, values in entries]
+    return msg
+
+
 def make_executor(kind):
     """``'single'``: rclpy SingleThreadedExecutor; ``'events'``: rclpy.experimental's."""
     import rclpy.executors

@@ -115,6 +115,25 @@ def check_undeclared(node, parameter_list):
                                             f'{node.get_name()}{hint}')
 
 
+def parameter_values(node, names):
+    """Return ``{name: value}`` of a node's parameters (None for one not set)."""
+    from rclpy.parameter import Parameter
+    return {p.name: None if p.type_ == Parameter.Type.NOT_SET else p.value
+            for p in node.get_parameters(names)}
+
+
+def log_events(logger, events):
+    """Write ``[(level, text)]`` (error, warn, else info) to an rclpy logger; return ``[]``."""
+    for level, text in events:  # one call site per level: rclpy insists
+        if level == 'error':
+            logger.error(text)
+        elif level == 'warn':
+            logger.warn(text)
+        else:
+            logger.info(text)
+    return []
+
+
 def _startup_errors():
     from rclpy.exceptions import (InvalidParameterTypeException,
                                   InvalidParameterValueException, ParameterException)

@@ -91,6 +91,10 @@ def test_the_dds_bag_gives_each_dampers_failsafe_time_from_diagnostics(curve_20s
     # sample), no failsafe sample.
     seen = fs['dampers']['qc'].pop('stages_seen')
     assert set(seen) <= {'stale', 'ok'} and 'ok' in seen
+    # The stages over time: each change once, in time order, ending in ok.
+    steps = fs['dampers']['qc'].pop('stages')
+    assert [sg for _, sg in steps][-1] == 'ok' and {sg for _, sg in steps} == set(seen)
+    assert [t for t, _ in steps] == sorted(t for t, _ in steps)
     assert fs['dampers'] == {'qc': {'time_s': 0.0, 'samples': 0, 'entries': 0, 'stage': 'ok'}}
     assert 0.0 < fs['report_t_s'] <= 20.0
 
