@@ -531,7 +531,7 @@ def _run_set(args, plan, executor, err):
         sys.stdout.flush()
 
     for i, job in enumerate(plan.jobs):
-        prov = runner.reusable(plan.paths[i][0], job.command)
+        prov = runner.reusable(plan.paths[i][0], job.command, runner.job_identity(job.problem))
         if prov is None:
             todo.append(i)
         else:

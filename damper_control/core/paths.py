@@ -56,3 +56,50 @@ def file_hash(path):
     """Return the SHA-256 (hex) of a file's bytes."""
     import hashlib
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _named_files(path, seen, depth=0):
+    """Add ``path`` and the YAML files its string values name (base:, map:) to ``seen``."""
+    import yaml
+    path = Path(path).resolve()
+    if path in seen or depth > 8 or not path.is_file():
+        return
+    seen.add(path)
+    try:
+        doc = yaml.safe_load(path.read_text(encoding='utf-8'))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return
+    stack = [doc]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, dict):
+            stack.extend(item.values())
+        elif isinstance(item, list):
+            stack.extend(item)
+        elif isinstance(item, str) and item.endswith(('.yaml', '.yml')):
+            for base in (path.parent, config_dir()):
+                if (base / item).is_file():
+                    _named_files(base / item, seen, depth + 1)
+                    break
+
+
+def inputs_identity(files=()):
+    """Return a SHA-256 (hex) of the code, config/ and ``files``: what made a result.
+
+    Over :func:`source_hash`, every file under config/ (path and content), each of ``files``
+    and every YAML file they name (a plant configuration's ``base:`` and damper ``map:``,
+    recursively). A cached result whose identity differs was made by other code or inputs.
+    """
+    import hashlib
+    digest = hashlib.sha256(source_hash().encode())
+    root = config_dir()
+    for path in sorted(p for p in root.rglob('*') if p.is_file()):
+        digest.update(path.relative_to(root).as_posix().encode() + b'\0')
+        digest.update(path.read_bytes() + b'\0')
+    seen: set = set()
+    for f in files:
+        if f:
+            _named_files(f, seen)
+    for path in sorted(seen):
+        digest.update(str(path).encode() + b'\0' + file_hash(path).encode())
+    return digest.hexdigest()

@@ -32,6 +32,7 @@ import numpy as np
 
 from damper_control.core import curve_set as cs_mod, curves
 from damper_control.core.fileio import atomic_write_text
+from damper_control.core.paths import inputs_identity
 from damper_control.optim import margin as margin_mod, objective as obj_mod, pso
 from damper_control.optim.executors import Executor, SerialExecutor
 from damper_control.optim.margin import MarginSpec, num
@@ -231,6 +232,7 @@ def provenance(job, evaluator, rec, fig, result, cons):
         'generator': GENERATOR,
         'date': job.stamp or _now(),
         'command': job.command or '',
+        'identity': job_identity(problem),
         'complete': result is not None,
         'model': problem.model,
         'form': problem.form,
@@ -390,11 +392,21 @@ def result_command(command: str) -> str:
     return ' '.join(shlex.quote(p) for p in out)
 
 
-def reusable(path: str, command: str) -> Optional[Dict[str, Any]]:
-    """Return the provenance of a complete cell file written by the same command, else None.
+def job_identity(problem) -> str:
+    """Return the identity of what a cell's result depends on beyond its command line.
+
+    :func:`~damper_control.core.paths.inputs_identity` of the code, config/ and the
+    problem's plant configuration (with the files it names).
+    """
+    return inputs_identity([problem.plant_config] if problem.plant_config else [])
+
+
+def reusable(path: str, command: str, identity: str) -> Optional[Dict[str, Any]]:
+    """Return the provenance of a complete cell file made by the same run, else None.
 
     The same command but for :data:`NO_RESULT_OPTIONS` (a note, --overwrite, --quiet, the
-    executor).
+    executor), and the same ``identity`` (:func:`job_identity`: code and input files); a
+    file without one (written before identities) is not reused.
     """
     if not os.path.exists(path):
         return None
@@ -403,7 +415,7 @@ def reusable(path: str, command: str) -> Optional[Dict[str, Any]]:
     except curves.CurveError:
         return None
     same = result_command(str(prov.get('command', ''))) == result_command(command)
-    return prov if prov.get('complete') and same else None
+    return prov if prov.get('complete') and same and prov.get('identity') == identity else None
 
 
 def _cell_task(_, job):

@@ -422,6 +422,26 @@ def test_speeds_write_one_curve_set_of_the_cells(tmp_path, capsys):
     assert cs_mod.load_curve_set(str(out)).provenance['note'] == 'reduced budget'
 
 
+def test_a_cell_is_not_reused_once_an_input_file_changed(tmp_path, capsys):
+    # The same command line over a plant configuration whose content changed: the cell was
+    # made from other inputs, so it is run again (issue 25: a cache keyed by its inputs).
+    from damper_control.core.paths import config_path
+    cfg = tmp_path / 'vehicle.yaml'
+    cfg.write_text(f'plant_node:\n  ros__parameters:\n    base: '
+                   f'{config_path("quarter_car_vehicle.yaml")}\n', encoding='utf-8')
+    argv = FAST + ['--iterations', '1', '--particles', '3', '--grades', 'E', '--speeds',
+                   '90', '--default-grade', 'E', '--quiet', '--plant-config', str(cfg),
+                   '--out', str(tmp_path / 'set.yaml')]
+    rc, cap = _run(argv, capsys)
+    assert rc == 0, cap.err
+    rc, cap = _run(argv + ['--overwrite'], capsys)
+    assert rc == 0 and cap.err.count('reused from') == 1, cap.err
+    cfg.write_text(cfg.read_text(encoding='utf-8') + '    damper:\n      command_delay: 3\n',
+                   encoding='utf-8')
+    rc, cap = _run(argv + ['--overwrite'], capsys)
+    assert rc == 0 and 'reused from' not in cap.err, cap.err
+
+
 def test_a_cell_missing_its_constraint_leaves_the_set_unwritten(tmp_path, capsys):
     out = tmp_path / 'set.yaml'
     rc, cap = _run(FAST + ['--iterations', '0', '--particles', '2', '--grades', 'E',
