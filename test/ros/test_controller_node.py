@@ -49,7 +49,7 @@ class _Rig:
         rclpy.init(context=self.ctx)
         # A 10 s sensor timeout: on a loaded machine this process may pause for more than the
         # 20 ms default between samples, and a watchdog failsafe would change the answers.
-        # The watchdog has its own tests (test_faults.py, test_guard.py).
+        # The watchdog has its own tests (test/ros/test_faults.py, test/core/test_guard.py).
         overrides = [Parameter('sensor_timeout', value=10.0)] + list(overrides)
         # A namespace of its own: a rig's services never share a name with the services of
         # an earlier rig whose graph entries DDS may still hold (change_state was reported
