@@ -164,7 +164,8 @@ class CoilCurrent:
 class EcuLink:
     """The ECU's end of the bus: sensor / status frames out, setpoints in.
 
-    ``corners``: the map's corner of each damper ``(m,)``, as :class:`ControllerLink`.
+    ``corners``: the map's corner of each damper ``(m,)``, as
+    :class:`~damper_control.can.bridge.ControllerLink` takes them.
     """
 
     def __init__(self, contract, corners):

@@ -4,14 +4,14 @@ Ride height in (``/suspension/ride_height``; ``/suspension/body_motion`` for the
 modes, ``/vehicle/twist`` with a curve set), one ``/suspension/damping_cmd`` per sample out
 (and ``/suspension/damper_current`` with a damper map), ``/diagnostics`` at 1 Hz, the
 service ``~/reset_failsafe``. The node subscribes, decodes, publishes, holds the parameters
-and the lifecycle; the decisions live in the core: :class:`~damper_control.core.guard.
-SampleGuard` (checks, graded fail-safe, the law), :class:`~damper_control.core.
-road_schedule.GuardSchedule` (a curve set on the guard's law), :mod:`~damper_control.core.
-controller_status` (diagnostics), :mod:`~damper_control.core.control_params` (the parameter
-table, validation, changes a set would ignore); :mod:`~damper_control.ros.watchdog` meets
-the sensor timeout on time and :mod:`~damper_control.ros.lifecycle_guard` answers invalid
-transitions ``success: false`` (ros2/rclpy#1209). docs/nodes.md ("controller_node") gives
-the lifecycle, every parameter, the topics and the diagnostics.
+and the lifecycle; the decisions live in the core:
+:class:`~damper_control.core.guard.SampleGuard` (checks, graded fail-safe, the law),
+:class:`~damper_control.core.road_schedule.GuardSchedule` (a curve set on the guard's law),
+:mod:`~damper_control.core.controller_status` (diagnostics),
+:mod:`~damper_control.core.control_params` (parameters, validation, changes a set would
+ignore); :mod:`~damper_control.ros.watchdog` meets the sensor timeout on time and
+:mod:`~damper_control.ros.lifecycle_guard` answers invalid transitions ``success: false``
+(ros2/rclpy#1209). docs/nodes.md ("controller_node"): lifecycle, parameters, diagnostics.
 """
 
 import sys

@@ -370,6 +370,7 @@ PAPER_WILD = {
 
 @settings(SETTINGS, max_examples=6)
 @given(data=st.data())
+@pytest.mark.slow
 def test_paper_any_arguments(capsys, data):
     pytest.importorskip('matplotlib')
     _try(capsys, data, paper.main, PAPER_VALID, PAPER_WILD, default_out=True)

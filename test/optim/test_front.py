@@ -18,6 +18,7 @@ def small():
     return plant, dt, setup, front.lines(plant, dt, setup), limit.augment(plant, 50 / 3.6)
 
 
+@pytest.mark.slow
 def test_every_point_lies_above_the_bound_within_its_interval(small):
     _, _, _, diagram, aug = small
     assert set(diagram) == {'passive', 'SH-ADD', 'skyhook', 'groundhook', 'ADD',
@@ -76,6 +77,7 @@ def test_bound_line_is_printed(capsys):
     assert 'causal bound a_w' in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_curve_front_points_are_what_the_ordinary_simulator_gives():
     pytest.importorskip('pymoo')
     from damper_control.core import laws
@@ -99,6 +101,7 @@ def test_curve_front_points_are_what_the_ordinary_simulator_gives():
         assert F[i, 1] == pytest.approx(np.mean(tr), rel=1e-6)
 
 
+@pytest.mark.slow
 def test_tool_writes_its_report(tmp_path, capsys):
     out = tmp_path / 'lim'
     assert damper_limit.main(['--out', str(out), '--seeds', '2', '--duration', '6',

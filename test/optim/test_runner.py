@@ -56,6 +56,7 @@ def _files(root):
     return out
 
 
+@pytest.mark.slow
 def test_cells_as_tasks_on_a_two_process_dask_cluster_write_the_serial_files(tmp_path):
     distributed = pytest.importorskip('distributed')
     jobs = _jobs()

@@ -67,6 +67,7 @@ def test_adjoint_gradient_matches_finite_differences(case):
         assert g[k] == pytest.approx(fd, rel=1e-5)
 
 
+@pytest.mark.slow
 def test_semi_active_limit_lies_between_the_active_optimum_and_every_law(case):
     plant, dt, road, prob, runs = case
     starts = {name: res.command[0, :, 0] for name, res in runs.items()}

@@ -68,6 +68,7 @@ def test_100_random_particles_agree_with_the_series_kernel(evaluators, form):
     assert np.all(np.abs(viol_new - viol_ref) < 2 * REL * (1.0 + viol_ref))
 
 
+@pytest.mark.slow
 def test_constant_dampers_agree_and_a_particle_ignores_its_chunk(evaluators):
     ev = evaluators['multipoint']
     c = np.linspace(ev.plant.c_min, ev.plant.c_max, 7)
@@ -87,6 +88,7 @@ def test_constant_dampers_agree_and_a_particle_ignores_its_chunk(evaluators):
 
 
 @pytest.mark.parametrize('model,kind', [('quarter_car', '1111'), ('truck', 'modal_24_4_6_3')])
+@pytest.mark.slow
 def test_fast_paths_give_the_general_steps_bits(model, kind):
     ev = ob.build_evaluator(ob.CurveProblem(model=model, form='empirical', duration=7.0))
     assert ev.fused.fast_path == kind

@@ -147,6 +147,7 @@ def test_same_seed_same_series_bit_for_bit():
     assert run(1) != run(2)
 
 
+@pytest.mark.slow
 def test_a_run_continued_from_its_end_state_is_the_single_run_bit_for_bit():
     z = road.white_noise_road('D', U, 1.0, DT, np.random.default_rng(8))
     curve = curves.MultipointCurve(500.0, 2000.0, curves.STANDARD_VELOCITIES,

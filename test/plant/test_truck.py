@@ -425,6 +425,7 @@ def test_run_inproc_drives_the_truck(strategy):
     assert np.all(np.isfinite(run.result.x))
 
 
+@pytest.mark.slow
 def test_the_shipped_truck_curve_serves_the_four_cabin_dampers():
     from damper_control.core import curves
     from damper_control.optim import objective as ob

@@ -93,6 +93,7 @@ def test_weighted_psd_spans_the_iso_band_with_wk_and_marks():
     assert np.allclose(wk.get_ydata(), metrics.weighting_response('Wk', wk.get_xdata()))
 
 
+@pytest.mark.slow
 def test_transmissibility_of_a_sweep_has_the_body_resonance(tmp_path, capsys):
     # The quarter car's body mode is near 1.1 Hz (k_s = 20 kN/m, 400 kg: sqrt(k/m)/2 pi =
     # 1.13 Hz, a little lower with the tyre in series): the peak of |a_body / z_road|.
@@ -167,6 +168,7 @@ def test_convergence_from_a_history_csv(tmp_path):
         plots.read_history(tmp_path / 'bad.csv')
 
 
+@pytest.mark.slow
 def test_cli_writes_every_figure(runs, tmp_path, capsys):
     out = tmp_path / 'figs'
     hist = str(default_curve_path('quarter_car')).replace('.yaml', '.history.csv')

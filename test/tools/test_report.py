@@ -40,6 +40,7 @@ def test_the_report_sets_the_papers_table_8_beside_ours(made):
     assert '## Where ours differ, and why' in text
 
 
+@pytest.mark.slow
 def test_every_linked_figure_exists_and_is_a_png(made):
     text = (made / 'report.md').read_text()
     links = re.findall(r'\]\((figures/[^)]+\.png)\)', text)
@@ -57,6 +58,7 @@ def test_a_rerun_reuses_the_bags(made, capsys):
     assert {p: p.stat().st_mtime_ns for p in (made / 'bags').rglob('*.mcap')} == before
 
 
+@pytest.mark.slow
 def test_a_rerun_with_another_input_runs_again_and_says_so(made, capsys, monkeypatch):
     # Issue 25: --duration 3 into a folder of --duration 2 bags reported 3 s over 2 s bags.
     out = made.parent / (made.name + '_dur')
