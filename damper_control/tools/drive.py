@@ -11,6 +11,7 @@ the estimate (the same blending). The result is an :class:`~damper_control.tools
 """
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 from scipy.signal import lfilter
@@ -40,7 +41,7 @@ class RoadTrace:
     grade: np.ndarray
     fallback: np.ndarray
     switches: int
-    q: np.ndarray = None
+    q: Optional[np.ndarray] = None
     events: int = 0
 
 

@@ -8,6 +8,7 @@ noise) is below, in :mod:`sim_plant.scenario` and :mod:`sim_plant.road`.
 """
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -42,8 +43,8 @@ class InprocRun:
     result: object
     v_noise: np.ndarray
     p_noise: np.ndarray
-    measured: dict = None
-    currents: np.ndarray = None
+    measured: Optional[dict] = None
+    currents: Optional[np.ndarray] = None
 
     @property
     def n_steps(self):

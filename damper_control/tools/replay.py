@@ -29,6 +29,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+from typing import Optional
 
 import numpy as np
 
@@ -312,7 +313,7 @@ class ReplayResult:
     failsafe_samples: dict
     values: dict
     notes: list
-    currents: np.ndarray = None
+    currents: Optional[np.ndarray] = None
     max_current_diff: float = math.nan
 
     def to_json(self):
