@@ -71,14 +71,16 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
             assert time.monotonic() < end, f'{len(rides)} samples, {len(cmds)} commands'
             ex.spin_once(timeout_sec=0.1)
         bridge = None
-        while bridge is None:  # the bridge's 1 Hz diagnostics
-            assert time.monotonic() < end, 'no diagnostics of the bridge'
+        # The bridge's 1 Hz diagnostics: the latest may still be from before its activation
+        # (300 commands take 0.6 s), so wait (bounded) for one sent while active.
+        while bridge is None or bridge.get('state') != 'active':
+            assert time.monotonic() < end, f'the bridge reports {bridge}'
             ex.spin_once(timeout_sec=0.1)
             for d in diags:
                 for s in d.status:
                     if s.name.startswith('can_bridge_node'):
                         bridge = {kv.key: kv.value for kv in s.values}
-        assert bridge['state'] == 'active' and bridge['bus.state'] == 'active'
+        assert bridge['bus.state'] == 'active'
         assert bridge['Sensors.e2e_state'] == 'valid'
     finally:
         if launch.poll() is None:
