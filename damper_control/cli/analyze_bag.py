@@ -435,8 +435,7 @@ def check_args(args):
     for flag, place in (('--recover', args.recover), ('--out', args.out)):
         if place is not None:
             check_out(place, args.overwrite, option=flag)
-    if args.discard is None:
-        args.discard = 0.0
+    # args.discard stays None unless given: the comfort convention of each bag's model.
     if args.pace is None:
         args.pace = 'answered'
 
