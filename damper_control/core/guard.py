@@ -51,8 +51,9 @@ Graded fail-safe, per damper (``STAGES``; the stage of every damper is in ``stag
 Watchdog: armed by the first valid sample (a sample with at least one valid damper).
 :meth:`SampleGuard.tick` at node-clock time ``now_ns``: when no valid sample was received
 for ``sensor_timeout`` (``now_ns - rx_ns`` of the last one), every damper not latched
-enters failsafe and failsafe_c is commanded on every damper, stamped ``now_ns``, again at
-every ``watchdog_period`` while no valid sample comes. ``tick`` returns when it wants to be
+enters failsafe and failsafe_c is commanded on every damper, stamped on the sensor clock
+(the last valid sample's stamp plus ``now_ns - rx_ns``), again at every ``watchdog_period``
+while no valid sample comes. ``tick`` returns when it wants to be
 called next: at the timeout itself (``rx_ns + sensor_timeout``), so a caller that schedules
 its timer by that return value commands failsafe within its own timer latency of the
 timeout, whatever the sample period.
@@ -204,6 +205,7 @@ class SampleGuard:
         self._back_stamp = -1
         self._back_run = 0
         self.rx_last = None  # node clock of the latest valid sample (None: not armed)
+        self._rx_stamp = -1  # that sample's stamp (sensor time)
         self.timed_out = False
         self._next_repeat = 0
         # Body pairing.
@@ -458,11 +460,24 @@ class SampleGuard:
         """Emit failsafe_c on every damper once, stamped ``stamp`` (e.g. at deactivate)."""
         return self._send_failsafe(stamp)
 
+    def sensor_time(self, now_ns):
+        """Return node-clock time ``now_ns`` on the sensor clock (ns), for a command's stamp.
+
+        Commands are stamped in the samples' time base, so a command that answers no sample
+        (the watchdog's, the one at deactivate) still sorts among the answers in a bag or on
+        the bus: the latest valid sample's stamp plus the node-clock time since it came, and
+        never before the latest stamp seen. ``now_ns`` itself before any valid sample.
+        """
+        if self.rx_last is None:
+            return now_ns
+        return max(self._rx_stamp + (now_ns - self.rx_last), self.last_stamp + 1)
+
     def tick(self, now_ns):
         """Run the watchdog at node-clock time ``now_ns``; returns the next due time (ns).
 
-        Emits failsafe_c on every damper (stamped now_ns) when no valid sample came for
-        sensor_timeout, then every watchdog_period while none comes.
+        Emits failsafe_c on every damper when no valid sample came for sensor_timeout, then
+        every watchdog_period while none comes, stamped on the sensor clock
+        (:meth:`sensor_time`).
         """
         if self.rx_last is None:
             return now_ns + self._period_ns
@@ -481,7 +496,7 @@ class SampleGuard:
                         f'{self.config.failsafe_c} N s/m on every damper')
             self._next_repeat = now_ns
         if now_ns >= self._next_repeat:
-            self._send_failsafe(now_ns)
+            self._send_failsafe(self.sensor_time(now_ns))
             self._next_repeat = now_ns + self._period_ns
         return self._next_repeat
 
@@ -497,6 +512,7 @@ class SampleGuard:
         ok = self.ok
         if all_ok or ok.any():
             self.rx_last = rx_ns
+            self._rx_stamp = stamp
             if self.timed_out:
                 self.timed_out = False
                 self._event('info', 'valid samples again after the sensor timeout')

@@ -248,7 +248,8 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
         self._deadline = 0
         self._drop_timer('_watchdog')
         if self._guard is not None and self._cmd_pub is not None:
-            self._guard.command_failsafe(self._clock.now().nanoseconds)
+            self._guard.command_failsafe(
+                self._guard.sensor_time(self._clock.now().nanoseconds))
             self._write_logs()
 
     def _teardown(self):

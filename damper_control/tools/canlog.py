@@ -235,12 +235,15 @@ def _convert(log_path, contract, corners, names, out_dir, overwrite):
                     ecu.on_frame(msg.arbitration_id, msg.data)
                     s = ecu.setpoint_stamp_ns
                     s = t if s is None else _unwrap_near(s, last_stamp, contract)
-                    bag.write(topics.TOPIC_DAMPING_CMD, s, command.encode(
-                        s, (), (), ecu.coefficient))
-                    if has_cur:
-                        bag.write(topics.TOPIC_DAMPER_CURRENT, s, command.encode(
-                            s, (), (), ecu.take_setpoint()))
-                    counts['commands'] += 1
+                    if s < 0:  # before the sensor clock's zero: no time for it in a bag
+                        mark = 'setpoint_stamp_before_zero'
+                    else:
+                        bag.write(topics.TOPIC_DAMPING_CMD, s, command.encode(
+                            s, (), (), ecu.coefficient))
+                        if has_cur:
+                            bag.write(topics.TOPIC_DAMPER_CURRENT, s, command.encode(
+                                s, (), (), ecu.take_setpoint()))
+                        counts['commands'] += 1
             if mark is not None:
                 refused[mark] = refused.get(mark, 0) + 1
             bag.write(topics.TOPIC_CAN_FRAMES, t, cdr.encode_string(frame_line(msg, mark)))

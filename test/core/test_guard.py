@@ -322,10 +322,11 @@ def test_watchdog_asks_to_be_called_at_the_timeout_and_fails_safe_there():
     assert r.g.tick(27 * MS - 1) == 27 * MS and r.take() == []
     assert r.g.tick(27 * MS) == 32 * MS
     cmds = r.take()
-    assert [s for s, _ in cmds] == [27 * MS] and np.all(cmds[0][1] == FS)
+    # stamped on the sensor clock: the sample's 1 ms plus the 20 ms since it came (at 7 ms)
+    assert [s for s, _ in cmds] == [21 * MS] and np.all(cmds[0][1] == FS)
     assert r.stages() == ['failsafe'] * 4 and r.g.timed_out
     assert r.g.tick(30 * MS) == 32 * MS and r.take() == []  # repeats every 5 ms
-    assert r.g.tick(32 * MS) == 37 * MS and len(r.take()) == 1
+    assert r.g.tick(32 * MS) == 37 * MS and [s for s, _ in r.take()] == [26 * MS]
     assert r.g.failsafe_entries == 1
     # Samples again: recovery_samples (4) still failsafe, then control.
     held = []

@@ -108,13 +108,13 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
     stamps = [m.stamp_ns for m in r]
     assert stamps == sorted(stamps) and stamps[1] - stamps[0] == 2_000_000
     # every command answers a sample the bridge published, but the controller's watchdog
-    # fail-safe (stamped with its clock) when the samples stop at the end
+    # fail-safe (stamped on the sensor clock after the last sample) when the samples stop
     known = set(stamps)
     extra = [m for m in c if m.stamp_ns not in known]
     assert len(extra) <= 0.01 * len(c)
     assert all(float(m.effort[0]) == 1.1 for m in extra)  # failsafe_current
+    assert all(stamps[0] < m.stamp_ns < stamps[-1] + 10**9 for m in extra)
     # the drive's bag (the recorder) and its bus log (the bridge): analyze_bag and canlog
-    # (the controller's watchdog commands at the end carry its own clock's stamps)
     from damper_control.bag import BagReader
     from damper_control.tools import canlog
     counts = BagReader(tmp_path / 'bag').message_counts()

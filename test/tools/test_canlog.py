@@ -155,3 +155,27 @@ def test_an_output_over_an_input_is_refused(run, tmp_path):
     assert log.exists()
     with pytest.raises(canlog.CanLogError, match='lie inside'):
         canlog.bag_to_log(d / 'run', d / 'run' / 'x.log', map_path=FD_MAP)
+
+
+def test_a_setpoint_stamped_before_the_sensor_clocks_zero_is_refused_not_fatal(run, tmp_path):
+    """A setpoint whose stamp unwraps before 0 (another clock) is marked; the rest converts."""
+    from damper_control.can import contract as can_contract
+    from damper_control.can.bridge import ControllerLink
+    r, _ = run
+    contract = can_contract.load(FD_MAP)
+    link = ControllerLink(contract, list(contract.corners)[:1])
+    # 3000 s wraps (32 bits of us: 4295 s) to 1295 s before the first sample's stamp
+    link.setpoints(0, [1500.0], [1.0])
+    (fid, data, is_fd), = link.setpoints(3000 * 10**9, [1500.0], [1.0])
+    frames = list(r.frames)
+    k = [i for i, f in enumerate(frames) if f.arbitration_id == fid][1]
+    # the second setpoint (the link's E2E counter is the run's second one)
+    frames[k] = can.Message(timestamp=frames[k].timestamp, arbitration_id=fid, data=data,
+                            is_fd=is_fd, bitrate_switch=is_fd)
+    log = _write_log(frames, tmp_path / 'other_clock.log')
+    summary = canlog.log_to_bag(log, FD_MAP, tmp_path / 'bag', dampers=['qc'])
+    n = r.run.n_steps
+    assert summary['refused'] == {'setpoint_stamp_before_zero': 1}
+    assert summary['samples'] == n and summary['commands'] == n - 1
+    series = read_series(tmp_path / 'bag')
+    assert series['cmd_stamp_ns'].min() >= 0 and len(series['t_ns']) == n
