@@ -23,9 +23,11 @@ import numpy as np
 import yaml
 
 from damper_control.cli import errors
+from damper_control.core import metrics
 from damper_control.core.fileio import atomic_write_text
-from damper_control.optim import front, limit, objective, sequence
-from damper_control.tools import plots
+from damper_control.core.paths import config_path
+from damper_control.optim import delay_bound, front, limit, objective, sequence
+from damper_control.tools import drive, plots
 from sim_plant import road as roads, simulate
 from sim_plant import scenario
 from sim_plant.models import invariant_frequencies, load_plant
@@ -37,12 +39,30 @@ KNOWN = (limit.LimitError, sequence.SequenceError, front.FrontError,
 def build_parser():
     p = argparse.ArgumentParser(prog='damper_limit', description=__doc__.splitlines()[0])
     p.add_argument('--out', default='runs/limit', help='output directory (default runs/limit)')
+    p.add_argument('--model', default='quarter_car', choices=('quarter_car', 'truck'),
+                   help='quarter_car (default) or truck (the bound with its wheelbase delays '
+                   'as Pade chains)')
+    p.add_argument('--plant-config', metavar='FILE',
+                   help='a vehicle configuration (e.g. config/quarter_car_vehicle.yaml): '
+                   'every law through its damper map, valve, delay and sensors; the bound '
+                   "stays the linear model's")
+    p.add_argument('--curve-limits', nargs='*', metavar='LIMIT',
+                   default=['travel=0.022', 'travel=0.026', 'tyre=2300'],
+                   help='the curve re-optimised under each limit (travel=M, tyre=N or both, '
+                   'comma-separated; default travel=0.022 travel=0.026 tyre=2300; none: skip)')
+    p.add_argument('--curve-budget', nargs=2, type=int, default=(12, 15),
+                   metavar=('PARTICLES', 'ITERATIONS'),
+                   help='PSO budget of each re-optimised curve (default 12 15)')
+    p.add_argument('--schedule', metavar='FILE',
+                   help="the road-adaptive curve set drawn as a point (default the model's "
+                   "config/curves/MODEL_set.yaml; '' skips)")
     p.add_argument('--grade', default='D', help='ISO 8608 class (default D)')
     p.add_argument('--speed', type=float, default=50.0, help='km/h (default 50)')
     p.add_argument('--seeds', type=int, default=8, help='fresh roads per point (default 8)')
     p.add_argument('--seed0', type=int, default=1000, help='first road seed (default 1000)')
     p.add_argument('--duration', type=float, default=60.0, help='s per road (default 60)')
-    p.add_argument('--discard', type=float, default=3.0, help='s dropped at the start (3)')
+    p.add_argument('--discard', type=float,
+                   help="s dropped at the start (default the model's: 3 quarter car, 6 truck)")
     p.add_argument('--sweep', type=int, default=6, help='points per tuning line (default 6)')
     p.add_argument('--sequence-duration', type=float, default=20.0,
                    help='s of the known road of the sequence limit (default 20; 0: skip)')
@@ -52,6 +72,10 @@ def build_parser():
     p.add_argument('--write-lq-gains', metavar='FILE',
                    help="write the clipped LQ law's gains (at --weights, default the bound's "
                    "multipliers at c_min's travel and tyre load) to FILE and stop")
+    p.add_argument('--headline', action='store_true',
+                   help='print only the share of the gap of each law as shipped, for the '
+                   "ideal quarter car, its vehicle configuration and the truck (the README's "
+                   'table); no files')
     p.add_argument('--bound', nargs=2, type=float, metavar=('T', 'L'),
                    help='print the causal bound at travel RMS T (m), tyre RMS L (N); no files')
     p.add_argument('--weights', nargs=3, type=float, metavar=('W_AW', 'W_TRAVEL', 'W_TYRE'),
@@ -121,12 +145,15 @@ def _table(title, rows):
     return lines
 
 
-def _report(args, rows, defaults, seq, times):
-    lines = [f'# damper_limit: quarter car, class {args.grade}, {args.speed:g} km/h', '',
+def _report(args, rows, defaults, seq, times, title, notes=(), more=None):
+    lines = [f'# damper_limit: {title}, class {args.grade}, {args.speed:g} km/h', '',
              f'{args.seeds} fresh roads of {args.duration:g} s per point (seeds {args.seed0}-'
              f'{args.seed0 + args.seeds - 1}), {args.discard:g} s discarded; 95 % intervals '
              '(the share: paired, each road against its own passive line).']
+    lines += list(notes)
     lines += _table('law (as shipped)', defaults) + _table('law (best setting)', rows)
+    if more:
+        lines += _table('law (more points)', more)
     if seq:
         lines += ['', f'## The semi-active limit on one known road ({seq["road_s"]:g} s, seed '
                   f'{seq["seed"]}, travel RMS <= {seq["travel_limit"]:.4f} m)', '',
@@ -143,16 +170,119 @@ def _report(args, rows, defaults, seq, times):
     return '\n'.join(lines)
 
 
-def _body(argv):
+def _parse_limits(specs):
+    # 'travel=0.022', 'tyre=2300', 'travel=0.024,tyre=2400' -> [(T or None, L or None)]
+    out = []
+    for spec in specs:
+        got = {}
+        for part in spec.split(','):
+            key, _, val = part.partition('=')
+            try:
+                v = float(val)
+            except ValueError:
+                v = math.nan
+            if key not in ('travel', 'tyre') or not (math.isfinite(v) and v > 0) or key in got:
+                raise errors.UsageError(f'--curve-limits {spec!r}: expected travel=M, tyre=N '
+                                        'or both, comma-separated, each > 0')
+            got[key] = v
+        out.append((got.get('travel'), got.get('tyre')))
+    return out
+
+
+def _file(path, option):
+    # A file as given, else under config/ (the defaults name config files).
+    if os.path.isfile(path):
+        return path
+    try:
+        return str(config_path(path))
+    except FileNotFoundError:
+        raise errors.UsageError(f'{option} {path}: no such file') from None
+
+
+def _load(args):
+    # The plant, its dt, the bound's system and a title.
+    try:
+        path = _file(args.plant_config, '--plant-config') if args.plant_config else None
+        plant, dt = load_plant(args.model, path)
+    except (OSError, ValueError) as exc:
+        raise errors.UsageError(f'--plant-config {args.plant_config}: {exc}') from None
+    if plant.name != args.model:
+        raise errors.UsageError(f'--plant-config {args.plant_config}: a {plant.name} file, '
+                                f'not {args.model}')
+    speed = args.speed / 3.6
+    if plant.name == 'quarter_car':
+        bound = limit.augment(plant, speed, args.grade)
+    else:
+        bound = delay_bound.augment(plant, speed, args.grade)
+    title = plant.name.replace('_', ' ') + (
+        ' (ideal)' if plant.hardware.ideal else f' (vehicle configuration {args.plant_config})')
+    return plant, dt, bound, title
+
+
+def _schedule_point(plant, dt, setup, path):
+    # The road-adaptive schedule on the diagram's roads: the controller's scheduler per
+    # sample (tools.drive), the same roads (front.road_of) and figures.
+    figs = []
+    for seed in range(setup.n_seeds):
+        scn = scenario.Scenario(model=plant.name, strategy='curve', curve=path,
+                                road_grade=setup.grade, speed_kmh=setup.speed_kmh,
+                                duration=setup.duration, seed=setup.seed0 + seed, dt=dt)
+        run, _ = drive.run_scheduled(scn, z=front.road_of(plant, dt, setup, seed))
+        figs.append(tuple(f[0] for f in front.law_figures(run.result, dt, setup.discard_s)))
+    v = np.array(figs)
+    return front.Point('road-adaptive schedule', os.path.basename(path), v[:, 0], v[:, 1],
+                       v[:, 2])
+
+
+HEADLINE = (('quarter_car', None), ('quarter_car', 'quarter_car_vehicle.yaml'),
+            ('truck', None))
+HEADLINE_LAWS = (('skyhook', 'skyhook (SH)'), ('ADD', 'ADD'), ('SH-ADD', 'SH-ADD'),
+                 ('groundhook', 'groundhook'), ('curve (shipped)', 'curve (shipped)'))
+
+
+def _headline(args):
+    # Each law as shipped on the three configurations: the rows of the full diagram's
+    # "as shipped" table (the same roads, passive line and bounds), nothing else simulated.
+    cols = []
+    for model, cfg in HEADLINE:
+        args.model, args.plant_config = model, cfg
+        plant, dt, bound, _ = _load(args)
+        discard = args.discard if args.discard is not None else float(
+            metrics.comfort_discard_s(plant.name))
+        setup = front.Setup(args.grade, args.speed, args.duration, discard, args.seeds,
+                            args.seed0, args.sweep)
+        diagram = front.lines(plant, dt, setup, shipped_only=True)
+        rows = front.gap_table(diagram, bound, front.default_settings(plant))
+        cols.append({r.name.split(' c_on=')[0].split(' alpha=')[0].replace(' config', ''): r
+                     for r in rows})
+    print(f'share of the gap closed, class {args.grade}, {args.speed:g} km/h, {args.seeds} '
+          f'roads of {args.duration:g} s (seeds {args.seed0}-{args.seed0 + args.seeds - 1}), '
+          'paired 95 %')
+    print(f'{"law (as shipped)":<18}{"quarter car":>14}{"qc vehicle":>14}{"truck":>14}')
+    for key, label in HEADLINE_LAWS:
+        cells = [f'{100 * c[key].share[0]:.0f} ± {100 * c[key].share[1]:.0f} %' for c in cols]
+        print(f'{label:<18}' + ''.join(f'{x:>14}' for x in cells))
+    return 0
+
+
+def _body(argv):  # noqa: C901 (one tool, its parts in order)
     args = build_parser().parse_args(argv)
-    plant, dt = load_plant('quarter_car')
     try:
         roads.gq(args.grade)
     except ValueError as exc:
         raise errors.UsageError(str(exc)) from None
     if not (args.speed > 0 and math.isfinite(args.speed)):
         raise errors.UsageError(f'--speed {args.speed}: expected km/h > 0')
-    aug = limit.augment(plant, args.speed / 3.6, args.grade)
+    if args.headline:
+        return _headline(args)
+    plant, dt, bound, title = _load(args)
+    if args.discard is None:
+        args.discard = float(metrics.comfort_discard_s(plant.name))
+    ideal_qc = plant.name == 'quarter_car' and plant.hardware.ideal
+    limits = _parse_limits(args.curve_limits or []) if ideal_qc else []
+    if not ideal_qc and (args.write_lq_gains or args.weights is not None):
+        raise errors.UsageError('--write-lq-gains and --weights are for the ideal quarter car')
+    aug = bound
     if args.write_lq_gains:
         if args.weights is not None:
             r_t, r_l = _check_weights(args.weights)
@@ -173,43 +303,67 @@ def _body(argv):
               f'RMS {fig.tyre:.1f} N, force RMS {fig.force:.0f} N')
         return 0
     if args.bound is not None:
-        b = limit.constrained_bound(aug, *args.bound)
-        print(f'damper_limit: causal bound a_w {b.a_w:.4f} m/s^2 at travel RMS <= '
-              f'{b.travel_limit:g} m, tyre RMS <= {b.tyre_limit:g} N (multipliers '
-              f'{b.r[0]:.3g}, {b.r[1]:.3g})')
+        b = front.bound_function(bound)(*args.bound)
+        print(f'damper_limit: causal bound a_w {b:.4f} m/s^2 at travel RMS <= '
+              f'{args.bound[0]:g} m, tyre RMS <= {args.bound[1]:g} N ({plant.name})')
         return 0
     setup = front.Setup(args.grade, args.speed, args.duration, args.discard, args.seeds,
                         args.seed0, args.sweep)
-    if args.sequence_duration:
+    seq_on = bool(args.sequence_duration) and ideal_qc
+    if seq_on:
         sequence.make_problem(plant, dt, np.zeros(int(round(args.sequence_duration / dt)) + 1),
                               args.discard, 1.0)          # refuse a short road before work
     times = {}
-    r_t, r_l = _corner_weights(aug, plant)
-    gains = [(f'r_travel x{k:g}', limit.lq(aug, r_t * k, r_l, limit.RHO_SIM).gain)
-             for k in (1.0, 4.0, 16.0)]
-    curve_line = None
-    if args.front:
+    gains, curve_line, curve_lines, extra, est = [], None, {}, {}, None
+    if ideal_qc:
+        r_t, r_l = _corner_weights(aug, plant)
+        gains = [(f'r_travel x{k:g}', limit.lq(aug, r_t * k, r_l, limit.RHO_SIM).gain)
+                 for k in (1.0, 4.0, 16.0)]
+        est = limit.kalman(aug, dt)
+    train = objective.CurveProblem(
+        model=plant.name, form='multipoint', road_grade=args.grade, speed_kmh=args.speed,
+        duration=args.duration, road_seeds=(args.seed0 + 500, args.seed0 + 501),
+        discard_s=args.discard)
+    if args.front and ideal_qc:
         # The curve family's front on two training roads (not the diagram's), then its
         # points re-simulated on the diagram's fresh roads like every other law.
         t0 = time.monotonic()
-        ev = objective.build_evaluator(objective.CurveProblem(
-            form='multipoint', road_grade=args.grade, speed_kmh=args.speed,
-            duration=args.duration, road_seeds=(args.seed0 + 500, args.seed0 + 501),
-            discard_s=args.discard))
+        ev = objective.build_evaluator(train)
         X, F = front.curve_front(ev, args.front, 12, seed=args.seed0)
         pick = np.unique(np.linspace(0, len(X) - 1, min(6, len(X))).round().astype(int))
         curve_line = ([f'T_train={F[i, 1]:.4f}' for i in pick], ev.pack(X[pick]))
         times['curve front'] = time.monotonic() - t0
+    if limits:
+        t0 = time.monotonic()
+        labels, packed, ok = front.curves_under_limits(train, limits, *args.curve_budget,
+                                                       seed=args.seed0)
+        curve_lines['curve (re-optimised under limits)'] = (
+            [lab + ('' if f else ' (infeasible on training)') for lab, f in zip(labels, ok)],
+            packed)
+        times['curves under limits'] = time.monotonic() - t0
+    if not plant.hardware.ideal and plant.name == 'quarter_car':
+        vehicle_curve = str(config_path('curves/quarter_car_vehicle_D.yaml'))
+        law, params, _ = scenario.strategy_law(scenario.Scenario(
+            strategy='curve', curve=vehicle_curve), plant)
+        extra['curve (re-optimised on the vehicle)'] = (law, params)
     t = time.monotonic()
-    diagram = front.lines(plant, dt, setup, lq_gains=gains, curve_line=curve_line,
-                          estimator=limit.kalman(aug, dt))
+    diagram = front.lines(plant, dt, setup, extra=extra, lq_gains=gains, curve_line=curve_line,
+                          estimator=est, curve_lines=curve_lines)
     times['diagram'] = time.monotonic() - t
+    if args.schedule != '' and plant.hardware.ideal:
+        t = time.monotonic()
+        path = _file(args.schedule or f'curves/{plant.name}_set.yaml', '--schedule')
+        diagram['road-adaptive schedule'] = [_schedule_point(plant, dt, setup, path)]
+        times['schedule'] = time.monotonic() - t
     t = time.monotonic()
-    rows = front.gap_table(diagram, aug)
-    defaults = front.gap_table(diagram, aug, front.default_settings(plant))
+    rows = front.gap_table(diagram, bound)
+    defaults = front.gap_table(diagram, bound, front.default_settings(plant))
+    more = front.gap_table(diagram, bound, [
+        (line, p.setting) for line in diagram if line.startswith(('curve (re-', 'road-'))
+        for p in diagram[line]])
     times['bounds'] = time.monotonic() - t
     seq = None
-    if args.sequence_duration:
+    if seq_on:
         t = time.monotonic()
         seq = _sequence_part(plant, dt, args)
         times['sequence'] = time.monotonic() - t
@@ -218,27 +372,36 @@ def _body(argv):
         t = time.monotonic()
         passive = diagram['passive']
         tr = np.linspace(min(p.travel.mean() for p in passive) * 0.6,
-                         max(p.travel.mean() for p in passive) * 1.2, 12)
-        bound = (tr, front.bound_line(aug, tr))
+                         max(p.travel.mean() for p in passive) * 1.2,
+                         12 if plant.name == 'quarter_car' else 6)
+        line = (tr, front.bound_line(bound, tr))
         c = np.linspace(plant.c_min, plant.c_max, 40)
-        pf = [limit.passive_figures(aug, ci) for ci in c]
-        passive_line = tuple(np.array([getattr(f, k) for f in pf])
-                             for k in ('travel', 'tyre', 'a_w'))
+        if plant.name == 'quarter_car':
+            pf = [limit.passive_figures(aug, ci) for ci in c]
+            passive_line = tuple(np.array([getattr(f, k) for f in pf])
+                                 for k in ('travel', 'tyre', 'a_w'))
+        else:
+            pf = [delay_bound.passive_figures(bound, ci) for ci in c]
+            passive_line = (np.array([f.worst_travel for f in pf]),
+                            np.array([f.worst_tyre for f in pf]),
+                            np.array([f.comfort for f in pf]))
         figs['conflict'] = plots.conflict_diagram(
-            front.summary(diagram), passive_line, bound,
+            front.summary(diagram), passive_line, line,
             [(r.travel[0], r.tyre[0], r.bound) for r in rows])
-        freqs = np.geomspace(0.5, 30.0, 36)
-        figs['transmissibility'] = plots.law_transmissibility(
-            freqs, front.stepped_sine(plant, dt, freqs), invariant_frequencies(plant))
+        if ideal_qc:
+            freqs = np.geomspace(0.5, 30.0, 36)
+            figs['transmissibility'] = plots.law_transmissibility(
+                freqs, front.stepped_sine(plant, dt, freqs), invariant_frequencies(plant))
         times['figures'] = time.monotonic() - t
-    text = _report(args, rows, defaults, seq, times)
+    text = _report(args, rows, defaults, seq, times, title, _notes(plant, bound), more)
 
     def plain_rows(rs):
         return [{'name': r.name, 'a_w': list(r.a_w), 'travel': list(r.travel),
                  'tyre': list(r.tyre), 'best_passive_a_w': r.passive_a_w, 'bound': r.bound,
                  'share': list(r.share)} for r in rs]
-    data = {'best_settings': plain_rows(rows), 'shipped_settings': plain_rows(defaults),
-            'sequence': seq}
+    data = {'model': plant.name, 'plant_config': args.plant_config,
+            'best_settings': plain_rows(rows), 'shipped_settings': plain_rows(defaults),
+            'more_points': plain_rows(more), 'sequence': seq}
     os.makedirs(args.out, exist_ok=True)
     if figs:
         plots.write_figures(args.out, figs)
@@ -248,6 +411,22 @@ def _body(argv):
     print(text)
     print(f'damper_limit: wrote {args.out}/limit.md')
     return 0
+
+
+def _notes(plant, bound):
+    # What the bound column is, on this model.
+    if plant.name == 'truck':
+        return ['', "Comfort: the cabin's overall VTV (m/s^2); travel: the worst mount's, "
+                "tyre: the worst tyre's RMS. Bound: the causal LQ bound with each "
+                f'wheelbase delay as [{delay_bound.PADE_ORDER}/{delay_bound.PADE_ORDER}] Pade '
+                f'sections ({bound.sections} per model, {bound.n} states; largest error '
+                f'|H - e^(-j w tau)| = {bound.pade_error:.1e} up to {bound.f_top:g} Hz).']
+    if not plant.hardware.ideal:
+        return ['', 'Every law through the damper map, valve, delay and sensors; passive = '
+                "the passive law through the map. Bound: the linear model's causal LQ bound "
+                '(any causal force: it holds here too, but no law on this damper can reach '
+                'it).']
+    return []
 
 
 def _plain(x):

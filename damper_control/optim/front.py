@@ -16,6 +16,7 @@ roads (each road's passive line is interpolated at that road's travel of the law
 """
 
 from dataclasses import dataclass, replace
+import functools
 import math
 from typing import Any
 
@@ -23,8 +24,8 @@ import numpy as np
 from scipy import stats
 
 from damper_control.core import laws, metrics
-from damper_control.optim import limit
-from sim_plant import road as roads, simulate
+from damper_control.optim import delay_bound, limit, objective, pso
+from sim_plant import hardware, road as roads, simulate
 from sim_plant import scenario
 
 
@@ -85,20 +86,56 @@ class Setup:
             raise FrontError(f'{self.n_seeds!r} roads: an interval needs at least 2')
 
 
-def _figures(res, dt, discard_s):
+def law_figures(res, dt, discard_s):
+    """Figures of a :class:`sim_plant.simulate.SimResult`: ``-> (a_w, travel, tyre)``, (P,) each.
+
+    The optimizer's figures (:func:`sim_plant.hardware.vehicle_figures`): comfort (Wk RMS of
+    the heave, or the body's overall VTV when the model has roll and pitch), the worst
+    damper's travel RMS and the worst tyre's dynamic load RMS, the first discard_s s out.
+    """
     k = int(round(discard_s / dt))
-    a_w = metrics.weighted_rms(res.sprung_accel, 1 / dt, discard_s=discard_s)
-    travel = np.sqrt(np.mean(res.deflection[:, k:, 0] ** 2, axis=1))
-    tyre = np.sqrt(np.mean(res.tyre_load[:, k:, 0] ** 2, axis=1))
+    if np.any(res.plant.C_body[1:]):
+        body = res.body_accel
+        a_w = metrics.body_vtv(body[..., 0], body[..., 1], body[..., 2], 1 / dt, discard_s)[0]
+    else:
+        a_w = metrics.weighted_rms(res.sprung_accel, 1 / dt, discard_s=discard_s)
+    travel = np.max(np.sqrt(np.mean(res.deflection[:, k:, :] ** 2, axis=1)), axis=1)
+    tyre = np.max(np.sqrt(np.mean(res.tyre_load[:, k:, :] ** 2, axis=1)), axis=1)
     return a_w, travel, tyre
 
 
+def road_of(plant, dt, setup, seed):
+    """Return the diagram's road of a seed, the ordinary scenario road: ``-> (N + 1, r)``.
+
+    :func:`sim_plant.road.build_road` of the scenario (one track for the quarter car, the
+    truck's two tracks with their rear-axle delays), seed ``setup.seed0 + seed``.
+    """
+    scn = scenario.Scenario(model=plant.name, road_grade=setup.grade,
+                            speed_kmh=setup.speed_kmh, duration=setup.duration,
+                            seed=setup.seed0 + seed, dt=dt)
+    return roads.build_road(scn, plant)
+
+
+def run(plant, dt, road, law, params, seed):
+    """Simulate P copies of a law on a road: ``-> SimResult``.
+
+    The ideal plant by :func:`sim_plant.simulate.simulate_batch`; a vehicle configuration
+    (hardware not ideal) by :func:`sim_plant.hardware.simulate_batch_hw`, its sensor draws
+    from the road's seed as ``run_scenario`` draws them.
+    """
+    if plant.hardware.ideal:
+        return simulate.simulate_batch(plant, dt, road, law, params)
+    return hardware.simulate_batch_hw(plant, dt, road, law, params, seed=seed)[0]
+
+
 def _law(plant, name):
-    law, params, _ = scenario.strategy_law(scenario.Scenario(strategy=name), plant)
+    law, params, _ = scenario.strategy_law(scenario.Scenario(model=plant.name, strategy=name),
+                                           plant)
     return law, params
 
 
-def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=None):
+def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=None,
+          curve_lines=None, shipped_only=False):
     """Simulate every line of the diagram: ``-> {line: [Point]}``.
 
     ``extra`` maps a point's name to ``(law, params (n_p,))`` run as single points (e.g.
@@ -108,49 +145,61 @@ def lines(plant, dt, setup, extra=None, lq_gains=(), curve_line=None, estimator=
     (:func:`damper_control.optim.limit.simulate_clipped_lq`); with ``estimator`` (a
     :class:`damper_control.optim.limit.Estimator`) the same gains again on the node's
     sensors through the Kalman filter (sensor noise drawn from the road's seed + 10^5).
+    ``curve_lines`` ``{line: (labels (k,), packed (k, n_p))}`` more lines of curves (e.g.
+    the curve re-optimised under limits, :func:`curves_under_limits`). A vehicle
+    configuration (``plant.hardware`` not ideal) runs every law through its map, valve,
+    delay and sensors (:func:`run`). ``shipped_only``: the passive line and each law as
+    shipped (:func:`default_settings`) only, the same points and figures as in the full
+    diagram.
     """
-    if plant.name != 'quarter_car':
-        raise FrontError('the conflict diagram is for the quarter car (the bound is)')
+    if (lq_gains or curve_line is not None) and (plant.name != 'quarter_car'
+                                                 or not plant.hardware.ideal):
+        raise FrontError('the clipped LQ line and the curve front are for the ideal quarter '
+                         'car')
     n = setup.n_sweep
     c_grid = np.linspace(plant.c_min, plant.c_max, n)
     # SH-ADD's selector over 0.5-4 Hz, with the controller's default among the points.
     alpha_grid = np.unique(np.append(2 * math.pi * np.geomspace(0.5, 4.0, n), float(
         scenario.controller_defaults()['sh_add_alpha'])))
+    on_grid = c_grid[1:]
+    if shipped_only:
+        alpha_grid = np.array([float(scenario.controller_defaults()['sh_add_alpha'])])
+        on_grid = c_grid[-1:]
     specs: list[tuple[str, Any, Any, Any, list[str]]] = [
         ('passive', laws.PASSIVE, c_grid[:, None], None, [f'c={c:.0f}' for c in c_grid]),
         ('SH-ADD', laws.SH_ADD, alpha_grid[:, None], None,
          [f'alpha={a:.2f}' for a in alpha_grid])]
     for line, code in (('skyhook', laws.SKYHOOK), ('groundhook', laws.GROUNDHOOK),
                        ('ADD', laws.ADD)):
-        for c_on in c_grid[1:]:
+        for c_on in on_grid:
             specs.append((line, code, np.zeros((1, 1)), c_on, [f'c_on={c_on:.0f}']))
     law, params = _law(plant, 'curve')
     specs.append(('curve (shipped)', law, params[None, :], None, ['config']))
     for name, (code, p) in (extra or {}).items():
         specs.append((name, code, np.atleast_2d(p), None, ['point']))
+    more = dict(curve_lines or {})
     if curve_line is not None:
-        specs.append(('curve (NSGA-II front)', laws.CURVE, np.atleast_2d(curve_line[1]), None,
-                      list(curve_line[0])))
+        more['curve (NSGA-II front)'] = curve_line
+    for name, (labels, packed) in more.items():
+        specs.append((name, laws.CURVE, np.atleast_2d(packed), None, list(labels)))
     acc: dict[tuple[int, int], list] = {}
-    speed = setup.speed_kmh / 3.6
     for seed in range(setup.n_seeds):
-        road = roads.white_noise_road(setup.grade, speed, setup.duration, dt,
-                                      np.random.default_rng(setup.seed0 + seed))
+        road = road_of(plant, dt, setup, seed)
         for i, (line, code, params, c_on, labels) in enumerate(specs):
             pl = plant if c_on is None else replace(plant, c_max=float(c_on))
-            res = simulate.simulate_batch(pl, dt, road, code, params)
-            for j, figs in enumerate(zip(*_figures(res, dt, setup.discard_s))):
+            res = run(pl, dt, road, code, params, setup.seed0 + seed)
+            for j, figs in enumerate(zip(*law_figures(res, dt, setup.discard_s))):
                 acc.setdefault((i, j), []).append(figs)
         for j, (_, gain) in enumerate(lq_gains):
             res = limit.simulate_clipped_lq(plant, dt, road, gain)
             acc.setdefault((len(specs), j), []).append(
-                tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
+                tuple(f[0] for f in law_figures(res, dt, setup.discard_s)))
             if estimator is not None:
                 res, _ = limit.simulate_clipped_lq_kf(
                     plant, dt, road, gain, estimator,
                     np.random.default_rng(setup.seed0 + seed + 10 ** 5))
                 acc.setdefault((len(specs) + 1, j), []).append(
-                    tuple(f[0] for f in _figures(res, dt, setup.discard_s)))
+                    tuple(f[0] for f in law_figures(res, dt, setup.discard_s)))
     if lq_gains:
         labels = [s for s, _ in lq_gains]
         specs.append(('clipped LQ (full state)', None, None, None, labels))
@@ -181,9 +230,28 @@ def summary(diagram):
     return out
 
 
+def bound_function(aug):
+    """Return the bound ``(T, L) -> a_w`` of an Augmented, a DelaySystem or a callable."""
+    if callable(aug):
+        return aug
+    if isinstance(aug, limit.Augmented):
+        def fn(t, tl):
+            return limit.constrained_bound(aug, t, tl).a_w
+    else:
+        def fn(t, tl):
+            return delay_bound.constrained_bound(aug, t, tl).comfort
+    # The same law's row comes twice (as shipped, best setting): one search per (T, L).
+    cached = functools.lru_cache(maxsize=None)(fn)
+    return lambda t, tl: cached(float(t), float(tl))
+
+
 def bound_line(aug, travel, tyre_free=1e6):
-    """Return the causal bound against the travel limit (tyre free): ``(k,) -> (k,)`` a_w."""
-    return np.array([limit.constrained_bound(aug, float(t), tyre_free).a_w for t in travel])
+    """Return the causal bound against the travel limit (tyre free): ``(k,) -> (k,)`` a_w.
+
+    ``aug`` as :func:`gap_table` takes it.
+    """
+    fn = bound_function(aug)
+    return np.array([fn(float(t), tyre_free) for t in travel])
 
 
 def best_passive(passive, travel):
@@ -228,9 +296,13 @@ def default_settings(plant):
 def gap_table(diagram, aug, names=None):
     """Tabulate each law's share of the gap (passive at its travel -> bound at its (T, L)).
 
-    ``diagram`` as from :func:`lines`; ``names``: the points ``(line, setting)`` to list
-    (default: every line's point with the lowest mean a_w, and the shipped curve).
+    ``diagram`` as from :func:`lines`; ``aug`` the bound: a
+    :class:`damper_control.optim.limit.Augmented` (the quarter car), a
+    :class:`damper_control.optim.delay_bound.DelaySystem` (the truck) or a callable
+    ``(T, L) -> a_w``; ``names``: the points ``(line, setting)`` to list (default: every
+    line's point with the lowest mean a_w, and the shipped curve).
     """
+    bound = bound_function(aug)
     passive = diagram['passive']
     pa = np.array([p.a_w for p in passive])        # (k, n_seeds)
     pt = np.array([p.travel for p in passive])
@@ -240,7 +312,7 @@ def gap_table(diagram, aug, names=None):
     for line, setting in pick:
         pt_ = next(p for p in diagram[line] if p.setting == setting)
         t_mean, l_mean = pt_.travel.mean(), pt_.tyre.mean()
-        b = limit.constrained_bound(aug, float(t_mean), float(l_mean)).a_w
+        b = bound(float(t_mean), float(l_mean))
         shares = []
         for s in range(pt_.a_w.size):
             ref = best_passive((pa[:, s], pt[:, s]), pt_.travel[s])
@@ -307,3 +379,30 @@ def curve_front(evaluator, pop_size=24, n_gen=12, seed=1):
                    verbose=False)
     order = np.argsort(res.F[:, 1])
     return np.atleast_2d(res.X)[order], np.atleast_2d(res.F)[order]
+
+
+def curves_under_limits(problem, limits, n_particles=12, n_iter=15, seed=1):
+    """Re-optimise the curve under each travel / tyre-load limit (the PSO, a short budget).
+
+    ``problem`` a :class:`damper_control.optim.objective.CurveProblem` (its training roads);
+    ``limits`` ``[(travel RMS m or None, tyre RMS N or None)]``. Returns
+    ``(labels (k,), packed (k, n_p), feasible (k,))``: the best curve of each run (the
+    feasibility-first cost of :class:`damper_control.optim.objective.Constraints`), packed
+    for :data:`damper_control.core.laws.CURVE`, and whether it met its limit on the
+    training roads. The swarm of each run is seeded from ``seed`` and the run's index.
+    """
+    ev = objective.build_evaluator(problem)
+    labels, packed, feasible = [], [], []
+    for i, (t, tl) in enumerate(limits):
+        cons = objective.Constraints(t, tl)
+        obj = objective.CurveObjective(ev, cons)
+        lo, hi = obj.bounds
+        res = pso.minimize(obj, lo, hi, np.random.default_rng([seed, i]),
+                           pso.PsoOptions(n_particles=n_particles, max_iter=n_iter))
+        fig = obj.figures(res.x[None, :])
+        labels.append(', '.join(x for x in (
+            f'travel<={t:g}' if t is not None else '',
+            f'tyre<={tl:g}' if tl is not None else '') if x))
+        packed.append(ev.pack(res.x[None, :])[0])
+        feasible.append(bool(cons.violation(fig)[0] == 0.0))
+    return labels, np.array(packed), feasible

@@ -81,6 +81,18 @@ class Augmented:
         return self.A.shape[0]
 
 
+def road_filter(plant, speed, grade):
+    """Eq. 4 at speed (m/s) on grade: ``z_r' = -a_r z_r + b_r W`` ``-> (a_r, b_r)``.
+
+    LimitError for a speed that is not a number > 0.
+    """
+    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
+        raise LimitError(f'speed: expected a number > 0 m/s, got {speed!r}')
+    gq = roads.gq(grade)
+    rp = plant.road
+    return 2.0 * math.pi * rp.n00 * speed, 2.0 * math.pi * rp.n0 * math.sqrt(gq * speed)
+
+
 def augment(plant, speed, grade='D'):
     """Build the :class:`Augmented` system of a quarter car at ``speed`` (m/s) on ``grade``.
 
@@ -90,12 +102,7 @@ def augment(plant, speed, grade='D'):
         raise LimitError(f'the causal bound is for the quarter car, not {plant.name!r}: '
                          "the truck's rear axles see the road delayed (not a finite "
                          'state), so its LQ problem is not this one')
-    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
-        raise LimitError(f'speed: expected a number > 0 m/s, got {speed!r}')
-    gq = roads.gq(grade)
-    rp = plant.road
-    a_r = 2.0 * math.pi * rp.n00 * speed
-    b_r = 2.0 * math.pi * rp.n0 * math.sqrt(gq * speed)
+    a_r, b_r = road_filter(plant, speed, grade)
     aw, bw, cw, dw = metrics.weighting_ss('Wk')
     n_x, n_w = plant.n_states, aw.shape[0]
     n = n_x + 1 + n_w

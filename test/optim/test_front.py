@@ -62,6 +62,10 @@ def test_gap_table_shares(small):
     (['--sweep', '1'], 'at least 2'),
     (['--duration', '3', '--discard', '3'], 'too short for the discard'),
     (['--sequence-duration', '3.5'], 'too short for the discard'),
+    (['--curve-limits', 'travel=-1'], 'expected travel=M'),
+    (['--curve-limits', 'speed=3'], 'expected travel=M'),
+    (['--plant-config', 'no/such.yaml'], 'no such file'),
+    (['--model', 'truck', '--weights', '1', '1', '1'], 'ideal quarter car'),
 ])
 def test_bad_input_one_line_nothing_written(tmp_path, capsys, argv, msg):
     out = tmp_path / 'out'

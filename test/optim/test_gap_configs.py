@@ -1,0 +1,61 @@
+"""The gap on the vehicle configuration, the re-optimised curves and the schedule's point."""
+
+import numpy as np
+import pytest
+
+from damper_control.cli import damper_limit
+from damper_control.core import laws, metrics
+from damper_control.core.paths import config_path
+from damper_control.optim import front, objective
+from damper_control.tools.inproc import run_inproc
+from sim_plant import scenario, simulate
+from sim_plant.models import load_plant
+
+VEHICLE = str(config_path('quarter_car_vehicle.yaml'))
+
+
+def test_vehicle_points_are_the_ordinary_runs():
+    # The diagram's vehicle-configuration point is run_scenario's run (map, valve, delay,
+    # sensors drawn from the road's seed).
+    plant, dt = load_plant('quarter_car', VEHICLE)
+    setup = front.Setup('D', 50.0, 8.0, 3.0, n_seeds=2, seed0=1200, n_sweep=2)
+    law, params, _ = scenario.strategy_law(scenario.Scenario(strategy='sh_add'), plant)
+    for s in range(setup.n_seeds):
+        res = front.run(plant, dt, front.road_of(plant, dt, setup, s), law, params[None, :],
+                        setup.seed0 + s)
+        a_w, travel, _ = front.law_figures(res, dt, setup.discard_s)
+        run = run_inproc(scenario.Scenario(strategy='sh_add', plant_config=VEHICLE,
+                                           duration=8.0, seed=setup.seed0 + s))
+        want = metrics.weighted_rms(run.result.sprung_accel[0], 1 / dt, discard_s=3.0)
+        assert a_w[0] == pytest.approx(want, rel=1e-9)
+        assert travel[0] == pytest.approx(
+            np.sqrt(np.mean(run.result.deflection[0, 3000:, 0] ** 2)), rel=1e-9)
+
+
+def test_curves_under_limits_meet_them_on_their_roads():
+    prob = objective.CurveProblem(duration=10.0, road_seeds=(5, 6), discard_s=3.0)
+    limits = [(0.024, None), (None, 2300.0)]
+    labels, packed, ok = front.curves_under_limits(prob, limits, n_particles=6, n_iter=4,
+                                                   seed=2)
+    assert labels == ['travel<=0.024', 'tyre<=2300'] and packed.shape[0] == 2
+    ev = objective.build_evaluator(prob)
+    for (t_lim, l_lim), p, feasible in zip(limits, packed, ok):
+        travel, tyre = [], []
+        for road in ev.roads:
+            res = simulate.simulate_batch(ev.plant, ev.dt, road, laws.CURVE, p[None, :])
+            _, tr, ty = front.law_figures(res, ev.dt, 3.0)
+            travel.append(tr[0])
+            tyre.append(ty[0])
+        got = np.mean(travel) if t_lim else np.mean(tyre)
+        assert (got <= (t_lim or l_lim) * (1 + 1e-9)) == feasible
+
+
+@pytest.mark.slow
+def test_headline_prints_the_three_columns(capsys):
+    assert damper_limit.main(['--headline', '--seeds', '2', '--duration', '8']) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].split() == ['law', '(as', 'shipped)', 'quarter', 'car', 'qc', 'vehicle',
+                              'truck']
+    assert [line.split()[0] for line in out[2:]] == ['skyhook', 'ADD', 'SH-ADD', 'groundhook',
+                                                     'curve']
+    assert all(line.count('%') == 3 for line in out[2:])
