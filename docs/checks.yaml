@@ -25,6 +25,11 @@
   command: make test
   skip: the test suite itself (CI runs it)
 - doc: README.md
+  command: damper_limit --headline
+  output: share of the gap closed, class D
+  rel: 0.001
+  why: the shipped rows of make limit's three diagrams (about a minute); run in full
+- doc: README.md
   command: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
   short: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
   why: a 4-minute route, about a minute inproc; run as written
@@ -145,6 +150,17 @@
   command: damper_limit --out runs/limit --seeds 8 --duration 60
   short: damper_limit --out runs/limit2 --seeds 2 --duration 12 --sweep 2 --front 0 --sequence-duration 0 --no-figures
   why: the full diagram takes minutes
+- doc: limit.md
+  command: damper_limit --plant-config config/quarter_car_vehicle.yaml --out runs/limit_vehicle
+  short: damper_limit --plant-config config/quarter_car_vehicle.yaml --out runs/limit_vehicle --seeds 2 --duration 12 --sweep 2 --no-figures
+  why: the vehicle diagram takes half a minute to minutes
+- doc: limit.md
+  command: damper_limit --model truck --out runs/limit_truck
+  short: damper_limit --model truck --out runs/limit_truck --seeds 2 --duration 14 --sweep 2 --no-figures --schedule ''
+  why: the truck diagram takes minutes (docs/limit.md gives its time)
+- doc: limit.md
+  command: damper_limit --headline
+  skip: the README's block (README.md's entry runs it and compares its figures)
 - doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it

@@ -387,7 +387,9 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
                             np.array([f.comfort for f in pf]))
         figs['conflict'] = plots.conflict_diagram(
             front.summary(diagram), passive_line, line,
-            [(r.travel[0], r.tyre[0], r.bound) for r in rows])
+            [(r.travel[0], r.tyre[0], r.bound) for r in rows], title,
+            'cabin overall VTV' if plant.name == 'truck' else
+            'Wk-weighted body acceleration a_w')
         if ideal_qc:
             freqs = np.geomspace(0.5, 30.0, 36)
             figs['transmissibility'] = plots.law_transmissibility(

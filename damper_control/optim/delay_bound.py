@@ -78,6 +78,17 @@ def pade_error(tau, f_top=F_TOP, order=PADE_ORDER):
     return float(np.max(np.abs(h - np.exp(-s * tau))))
 
 
+def chain_error(a, b, outs, taus, f_top, n_f=200):
+    """Largest ``|H_i(jw) - e^{-j w tau_i}|`` of a chain's outputs over 0..f_top (Hz)."""
+    worst = 0.0
+    for f in np.linspace(0.0, f_top, n_f):
+        s = 2j * math.pi * f
+        x = np.linalg.solve(s * np.eye(a.shape[0]) - a, b)
+        for (c, d), tau in zip(outs, taus):
+            worst = max(worst, abs(c @ x + d - np.exp(-s * tau)))
+    return float(worst)
+
+
 def _unit_section(order):
     # The [order/order] Pade of e^{-s} in a balanced realisation (controllable canonical
     # forms of short sections have state scales of 1/T^order: Lyapunov loses them).
@@ -185,7 +196,7 @@ def augment(plant, speed, grade='D', f_top=F_TOP, order=PADE_ORDER):
                 row[n_x + t] = d_o
                 row[offset:] = c_o
                 road_rows[(t, tau)] = row
-            errors += [pade_error(tau, f_top, order) for tau in delays]
+            errors.append(chain_error(A_c, b_c, outs, delays, f_top))
             starts = [0.0] + delays[:-1]
             sections += sum(n_sections(b - a, f_top) for a, b in zip(starts, delays))
             offset += A_c.shape[0]

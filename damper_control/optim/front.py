@@ -2,12 +2,14 @@
 
 Savaresi et al. ("Semi-Active Suspension Control Design for Vehicles") judge a law by where
 it sits on the plane of comfort against road holding and working space. :func:`lines`
-figures that plane for the quarter car on an eq. 4 road: the passive line (c from c_min to
+figures that plane on an eq. 4 road, for the quarter car (ideal or a vehicle
+configuration) and the truck (comfort its cabin's overall VTV): the passive line (c from c_min to
 c_max), each law's line over its own tuning (skyhook, groundhook and ADD with the "on"
 damping c_on swept from c_min to c_max, SH-ADD over its frequency selector alpha), the
 shipped curve and the clipped-optimal LQ law as points, every point simulated by the
 ordinary kernel on ``n_seeds`` fresh roads (mean and 95 % t-interval), and the causal
-bound of :mod:`damper_control.optim.limit` as a line (a_w against the travel limit, the
+bound of :mod:`damper_control.optim.limit` (the truck's:
+:mod:`damper_control.optim.delay_bound`) as a line (a_w against the travel limit, the
 tyre-load limit free) and at each law's own (T, L).
 
 :func:`gap_table` gives each law's share of the gap from the best passive damper at the

@@ -305,14 +305,15 @@ def write_figures(out_dir, figures, dpi=100, overwrite=True):
     return paths
 
 
-def conflict_diagram(lines, passive=None, bound=None, points=()):
+def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter car',
+                     comfort='Wk-weighted body acceleration a_w'):
     """Draw the conflict diagram: a_w against travel and against tyre-load RMS, two panels.
 
     ``lines`` ``{name: {'a_w', 'travel', 'tyre' and their '_ci' half-widths: (k,)}}``
     (means over roads, drawn with 95 % error bars); ``passive`` ``(travel, tyre, a_w)``
     (k,) each: the exact passive line (dotted); ``bound`` ``(travel, a_w)``: the bound's
     line against the travel limit; ``points`` ``[(travel, tyre, a_w)]``: the bound at each
-    law's own limits (crosses).
+    law's own limits (crosses). ``title`` names the model, ``comfort`` the comfort axis.
     """
     fig = _pyplot()(figsize=(11, 5))
     ax_t, ax_l = fig.subplots(1, 2, sharey=True)
@@ -334,9 +335,9 @@ def conflict_diagram(lines, passive=None, bound=None, points=()):
         ax_l.plot(passive[1], passive[2], color='C0', linestyle=':', linewidth=0.9)
     ax_t.set_xlabel('suspension travel RMS (m)')
     ax_l.set_xlabel('dynamic tyre load RMS (N)')
-    ax_t.set_ylabel('Wk-weighted body acceleration a_w (m/s$^2$)')
+    ax_t.set_ylabel(f'{comfort} (m/s$^2$)')
     ax_t.legend(fontsize='x-small')
-    fig.suptitle('Conflict diagram: quarter car, eq. 4 road (95 % intervals over roads)')
+    fig.suptitle(f'Conflict diagram: {title}, eq. 4 road (95 % intervals over roads)')
     return fig
 
 
