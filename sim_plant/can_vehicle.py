@@ -24,7 +24,8 @@ import numpy as np
 from damper_control.can.ecu import CoilCurrent, EcuLink, EcuParams, SetpointSupervisor
 from sim_plant.hardware import initial_command, make_stepper
 from sim_plant.road import build_road
-from sim_plant.scenario import load_scenario_plant, reference_for, strategy_law
+from sim_plant.scenario import (controller_defaults, load_scenario_plant, reference_for,
+                                strategy_law)
 
 
 def with_delay(plant, delay):
@@ -62,24 +63,34 @@ class CanSetup:
     vehicle: object
 
 
+def _prepare(scn, contract, corners, what, delay_of=None):
+    """Return ``(scenario, plant, law, params, description, road, corners, stepper)``.
+
+    ``delay_of``: the stepper's ``command_delay`` from the plant's (None: as configured).
+    """
+    plant, scn = load_scenario_plant(scn)
+    if plant.hardware.ideal or plant.hardware.damper_map is None:
+        raise ValueError(f'{what}: needs a vehicle configuration with a damper map '
+                         '(--plant-config, e.g. config/quarter_car_vehicle.yaml)')
+    law, params, desc = strategy_law(scn, plant)
+    road = build_road(scn, plant)
+    corners = corners_for(contract, plant.damper_names) if corners is None else list(corners)
+    stepped = plant if delay_of is None else with_delay(
+        plant, delay_of(plant.hardware.valve.command_delay))
+    stepper = make_stepper(stepped, scn.dt, road, seed=scn.seed,
+                           c_ref=reference_for(plant, law, params))
+    return scn, plant, law, params, desc, road, corners, stepper
+
+
 def build(scn, contract, corners=None, ecu=None):
     """Return the :class:`CanSetup` of a scenario with a vehicle configuration.
 
     The plant's ``command_delay`` d (>= 1) is the whole loop's: the stepper runs with d - 1
     (the ECU's cycle is the other sample). ValueError without a damper map.
     """
-    plant, scn = load_scenario_plant(scn)
-    if plant.hardware.ideal or plant.hardware.damper_map is None:
-        raise ValueError('run over CAN: needs a vehicle configuration with a damper map '
-                         '(--plant-config, e.g. config/quarter_car_vehicle.yaml)')
-    law, params, desc = strategy_law(scn, plant)
-    road = build_road(scn, plant)
-    corners = corners_for(contract, plant.damper_names) if corners is None else list(corners)
-    delay = plant_delay_for(plant.hardware.valve.command_delay)
-    stepper = make_stepper(with_delay(plant, delay), scn.dt, road, seed=scn.seed,
-                           c_ref=reference_for(plant, law, params))
-    vehicle = CanVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu)
-    return CanSetup(scn, plant, law, params, desc, road, corners, vehicle)
+    *st, stepper = _prepare(scn, contract, corners, 'run over CAN', plant_delay_for)
+    vehicle = CanVehicle(stepper, contract, st[-1], EcuParams() if ecu is None else ecu)
+    return CanSetup(*st, vehicle)
 
 
 def plant_delay_for(command_delay):
@@ -142,3 +153,89 @@ class CanVehicle:
     def advance(self):
         """Step the plant to the next sample with the current this cycle applies."""
         self.stepper.step(self.applied)
+
+
+class SplitVehicle:
+    """A plant stepper behind an ECU that runs the curve itself (the production split).
+
+    The ECU (:class:`damper_control.can.split.SplitEcu`) reads the plant's sensors every
+    sample (hard-wired: no bus between them), runs the curve law and applies the current
+    at once; the plant's own ``command_delay`` stays as configured. Every ``every`` samples
+    (the link's period) it sends its sensor and status frames, the status with the active
+    curve's version.
+
+    Parameters
+    ----------
+    stepper : sim_plant.hardware.HardwareStepper
+        The plant (with a damper map).
+    contract : damper_control.can.contract.Contract
+        The split's map (``config/can/damper_split.yaml``).
+    corners : sequence of str
+        The map's corner of each damper ``(m,)``.
+    params : damper_control.can.ecu.EcuParams
+        The coil model and the fallback current.
+    curve : damper_control.core.curves.MultipointCurve or None
+        The curve the ECU was flashed with, or None (the fallback current until one comes).
+    cutoff_hz : float
+        The v_d estimator's cut-off.
+    """
+
+    def __init__(self, stepper, contract, corners, params, curve, cutoff_hz):
+        from damper_control.can.split import SplitEcu
+        self.stepper = stepper
+        plant = stepper.plant
+        mp = plant.hardware.damper_map
+        self.every = _every(contract.rate, stepper.dt)
+        self.ecu = SplitEcu(contract, plant.n_dampers, plant.c_min, plant.c_max,
+                            mp.inverse_arrays(), cutoff_hz, params.fallback_current, curve)
+        self.link = EcuLink(contract, corners)
+        self.coil = CoilCurrent(params, plant.n_dampers, stepper.dt,
+                                initial=initial_command(plant))
+        self.last_sample = None
+
+    def on_frame(self, frame_id, data, t_ns):
+        """Take a frame from the bus (used from the next cycle on)."""
+        self.ecu.on_frame(frame_id, data, t_ns)
+
+    def cycle(self, k, stamp_ns):
+        """ECU cycle k at ``stamp_ns``: sensors, the curve law, the current; -> frames."""
+        s = self.stepper.sample()
+        self.last_sample = s
+        cur = self.ecu.cycle(stamp_ns, s.deflection, s.v_d)
+        self.coil.step(cur)
+        if k % self.every:
+            return []
+        version = self.ecu.curve_version
+        frames = self.link.sensor_frames(stamp_ns, s.deflection, s.v_d)
+        frames += self.link.status_frames(self.coil.out, 0, 0,
+                                          active_curve=0 if version is None else version)
+        return frames
+
+    def advance(self):
+        """Step the plant to the next sample with the current of this cycle."""
+        self.stepper.step(self.ecu.out)
+
+
+def _every(rate, dt):
+    """Return the plant samples per link period (the link's rate must divide the plant's)."""
+    n = 1.0 / (rate * dt)
+    if abs(n - round(n)) > 1e-9 or round(n) < 1:
+        raise ValueError(f'the production split: the link period 1/{rate:g} s is not a whole '
+                         f'number of plant samples ({dt:g} s)')
+    return int(round(n))
+
+
+def build_split(scn, contract, curve, corners=None, ecu=None, flashed=True, cutoff_hz=None):
+    """Return the :class:`CanSetup` of a scenario behind the split ECU.
+
+    ``curve``: the scenario's curve; ``cutoff_hz``: the estimator's (None: the
+    controller's default); ``flashed``: the ECU boots with it (else with none,
+    the fallback current until a curve arrives). The plant keeps its ``command_delay``
+    (the loop does not cross the bus). ValueError without a damper map.
+    """
+    *st, stepper = _prepare(scn, contract, corners, 'the production split')
+    if cutoff_hz is None:
+        cutoff_hz = float(controller_defaults()['velocity_cutoff_hz'])  # the controller's
+    vehicle = SplitVehicle(stepper, contract, st[-1], EcuParams() if ecu is None else ecu,
+                           curve if flashed else None, cutoff_hz)
+    return CanSetup(*st, vehicle)

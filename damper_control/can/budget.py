@@ -93,3 +93,52 @@ def shipped_rows(config_dir):
     return [('CAN FD 500k/2M, damper_fd (3 frames/sample)', fd, None),
             ('classic 500k, damper_classic (11 frames/sample)', classic, None),
             ('J1939 250k 29-bit, the classic layout', classic, j1939)]
+
+
+@dataclasses.dataclass(frozen=True)
+class SplitBudget:
+    """The production split's schedule: load with and without a curve transfer, R (s).
+
+    ``load``: every message on its period, a curve segment every period (a transfer
+    running all the time: the worst case); ``load_idle``: without curve segments;
+    ``response``: ``{message: worst-case response time}``; ``segment_period``: s.
+    """
+
+    bus: str
+    load: float
+    load_idle: float
+    response: dict
+    segment_period: float
+
+    def transfer_time(self, n_segments):
+        """Return the worst-case time (s) from an offer until a curve's last segment is in."""
+        return (n_segments - 1) * self.segment_period + self.response['segment']
+
+
+def split_budget(contract):
+    """Return the :class:`SplitBudget` of a split map (one with ``curve_segment``)."""
+    if contract.curve_segment is None:
+        raise ValueError(f'{contract.path}: not a split map (no curve_segment)')
+    frames = contract.frames()
+    idle = [f for f in frames if f.name != contract.curve_segment]
+    res = {r.name: r.R for r in timing.response_times(contract.bus, frames)}
+    res['segment'] = res[contract.curve_segment]
+    seg = next(f for f in frames if f.name == contract.curve_segment)
+    return SplitBudget(contract.bus.name, timing.bus_load(contract.bus, frames),
+                       timing.bus_load(contract.bus, idle), res, seg.period)
+
+
+def split_markdown(contract, n_segments):
+    """Return docs/can.md's table of the split's schedule (a curve of ``n_segments``)."""
+    b = split_budget(contract)
+    rows = ['| message | ID | bytes | period (ms) | frame (us) | R (ms) |',
+            '|---|---|---:|---:|---:|---:|']
+    C = {r.name: r.C for r in contract.timing()}
+    for name, spec in contract.messages.items():
+        period = contract.period if math.isnan(spec.period) else spec.period
+        rows.append(f'| {name} | 0x{spec.frame_id:03X} | {spec.length} | {1e3 * period:g} | '
+                    f'{1e6 * C[name]:.1f} | {_ms(b.response[name])} |')
+    rows += ['', f'Bus load {100 * b.load:.1f} % while a curve travels (a segment every '
+             f'period), {100 * b.load_idle:.1f} % otherwise; a curve of {n_segments} '
+             f'segments is in {_ms(b.transfer_time(n_segments))} ms after its offer.']
+    return '\n'.join(rows) + '\n'

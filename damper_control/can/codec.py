@@ -82,9 +82,14 @@ class Codec:
         Signals not in ``raw`` are 0; the E2E counter advances by one per call.
         """
         msg = self._msgs[name]
-        spec = self.contract.messages[name]
         values = {s.name: raw.get(s.name, 0) for s in msg.signals}
-        data = bytearray(msg.encode(values, scaling=False, padding=False, strict=False))
+        return self.protect(name, msg.encode(values, scaling=False, padding=False,
+                                             strict=False))
+
+    def protect(self, name, payload):
+        """Return ``payload`` (the message's bytes) with its E2E header; the counter advances."""
+        spec = self.contract.messages[name]
+        data = bytearray(payload)
         count = self._counter[name]
         spec.profile.protect(data, count)
         self._counter[name] = (count + 1) % spec.profile.counter_modulo

@@ -13,9 +13,11 @@ for ``config/can/damper_fd.dbc``) says which DBC message and signal feeds which 
   ``fault``, ``current``, ``coefficient``, ``measured_current``, ``stage`` (the
   controller's fail-safe stage); and the vehicle-wide fields ``stamp``, ``setpoint_stamp``,
   ``body_accel`` (heave, roll, pitch), ``vehicle_speed``, ``mode``, ``ecu_state``, ``dtc``,
-  ``controller_mode``, ``controller_faults``. A field is ``Message.Signal`` or
-  ``{signal, scale, offset, invalid: [raw...], absent: raw, range: [lo, hi]}``: the SI value
-  is the DBC physical value times ``scale`` plus ``offset``.
+  ``controller_mode``, ``controller_faults``; the production split's ``road_class``,
+  ``curve_version``, ``active_curve`` and ``curve_segment`` (the name of the 64-byte CAN
+  FD message that carries a curve, :mod:`damper_control.can.curve_link`). A field is
+  ``Message.Signal`` or ``{signal, scale, offset, invalid: [raw...], absent: raw, range:
+  [lo, hi]}``: the SI value is the DBC physical value times ``scale`` plus ``offset``.
 
 :func:`load` checks everything it can before anything runs, and raises
 :class:`ContractError` (a ValueError) with one line naming the file, the map's key, the
@@ -40,7 +42,8 @@ from damper_control.can import e2e, timing
 CORNER_FIELDS = ('position', 'velocity', 'fault', 'current', 'coefficient',
                  'measured_current', 'stage')
 GLOBAL_FIELDS = ('stamp', 'setpoint_stamp', 'vehicle_speed', 'mode', 'ecu_state', 'dtc',
-                 'controller_mode', 'controller_faults')
+                 'controller_mode', 'controller_faults', 'road_class', 'curve_version',
+                 'active_curve')
 BODY_FIELDS = ('heave', 'roll', 'pitch')
 # The SI range a field must hold unless the map gives one (m, m/s, A, N s/m, m/s^2).
 DEFAULT_RANGES = MappingProxyType({
@@ -49,7 +52,7 @@ DEFAULT_RANGES = MappingProxyType({
     'vehicle_speed': (0.0, 70.0), 'heave': (-20.0, 20.0), 'roll': (-20.0, 20.0),
     'pitch': (-20.0, 20.0)})
 _TOP_KEYS = {'version', 'dbc', 'bus', 'rate', 'load_limit', 'timeout_periods', 'messages',
-             'corners', 'body_accel'} | set(GLOBAL_FIELDS)
+             'corners', 'body_accel', 'curve_segment'} | set(GLOBAL_FIELDS)
 
 
 class ContractError(ValueError):
@@ -107,6 +110,7 @@ class Contract:
     corners: MappingProxyType          # corner -> {field: SignalRef}
     fields: MappingProxyType           # global field / body_accel axis -> SignalRef
     by_id: MappingProxyType            # frame id -> MessageSpec
+    curve_segment: Optional[str] = None  # the message of a curve's segments (the split)
 
     @property
     def period(self):
@@ -362,12 +366,31 @@ def load(path, rate=None):
         _fail(path, 'body_accel', f'expected a mapping of {list(BODY_FIELDS)}, got {body!r}')
     for axis, s in body.items():
         globals_[axis] = _signal_ref(ctx, f'body_accel.{axis}', s, axis)
+    segment = _curve_segment(path, doc.get('curve_segment'), messages)
     contract = Contract(path, dbc_path, db, bus, rate, load_limit, timeout,
                         MappingProxyType(messages), MappingProxyType(corners),
                         MappingProxyType(globals_),
-                        MappingProxyType({m.frame_id: m for m in messages.values()}))
+                        MappingProxyType({m.frame_id: m for m in messages.values()}), segment)
     check_schedule(contract)
     return contract
+
+
+def _curve_segment(path, name, messages):
+    """Return the checked ``curve_segment`` message name (None: the map carries no curve)."""
+    if name is None:
+        return None
+    from damper_control.can.curve_link import FRAME_BYTES
+    spec = messages.get(name) if isinstance(name, str) else None
+    if spec is None:
+        _fail(path, 'curve_segment', f'message {name!r} has no entry under messages')
+    if spec.length != FRAME_BYTES or not spec.is_fd:
+        _fail(path, 'curve_segment', f'message {name!r}: a curve segment is a {FRAME_BYTES}-'
+              f'byte CAN FD frame, got {spec.length} bytes{"" if spec.is_fd else " classic"}')
+    if spec.direction != 'tx':
+        _fail(path, 'curve_segment', f'message {name!r}: expected direction tx (to the ECU)')
+    if spec.profile.offset + spec.profile.header_bytes > 3:  # bytes 3-11: the segment's
+        _fail(path, 'curve_segment', f'message {name!r}: its E2E header must fit bytes 0-2')
+    return name
 
 
 def check_schedule(contract, rate=None):

@@ -217,8 +217,12 @@ class EcuLink:
         return [(self.contract.messages[n].frame_id, c.encode(n, raws[n]),
                  self.contract.messages[n].is_fd) for n in order]
 
-    def status_frames(self, measured, ecu_state, dtc, valve_faults=None):
-        """Return the ECU status frames: measured currents ``(m,)`` A, state, DTC."""
+    def status_frames(self, measured, ecu_state, dtc, valve_faults=None, active_curve=None):
+        """Return the ECU status frames: measured currents ``(m,)`` A, state, DTC.
+
+        ``active_curve``: the version of the curve the ECU runs (the production split's
+        acknowledgement, where the map has the field).
+        """
         c, r = self.codec, self._ref
         raws: dict = {}
         for i in range(self.m):
@@ -226,9 +230,9 @@ class EcuLink:
             if ref is not None:
                 raws.setdefault(ref.message, {})[ref.signal] = c.raw_for(ref, float(
                     measured[i]))
-        for key, val in (('ecu_state', ecu_state), ('dtc', dtc)):
+        for key, val in (('ecu_state', ecu_state), ('dtc', dtc), ('active_curve', active_curve)):
             ref = self.contract.fields.get(key)
-            if ref is not None:
+            if ref is not None and val is not None:
                 sig = c.signal(ref)
                 for name in raws:
                     if any(s.name == ref.signal for s in c.message(name).signals):

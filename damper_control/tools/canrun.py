@@ -17,6 +17,10 @@ shipped DBC's 0.1 mA current resolution makes a small, bounded difference (teste
 The frames are stamped with simulation time: sample instant plus the frame's worst-case
 response time from the schedule analysis (the virtual bus has no bit timing), and kept as
 the run's CAN log (:attr:`CanRun.frames`), writable by any python-can writer.
+
+:func:`run_split` runs the production split instead: the ECU runs the curve law on its own
+sensors at the plant's rate, the bus carries mode, road class and the curve
+(:mod:`damper_control.can.split`, docs/can.md).
 """
 
 from dataclasses import dataclass
@@ -26,7 +30,7 @@ import can
 import numpy as np
 
 from damper_control.can import contract as can_contract
-from damper_control.can.bridge import ControllerLink, NS_PER_S
+from damper_control.can.bridge import ControllerLink, MODES, NS_PER_S
 from damper_control.core import damper_map as dmap, laws
 from damper_control.core.estimator import VelocityEstimator
 from damper_control.tools.inproc import InprocRun
@@ -35,6 +39,7 @@ from sim_plant.scenario import controller_defaults
 from sim_plant.simulate import SimResult
 
 _CHANNELS = itertools.count()
+MODES_INDEX = {name: i for i, name in enumerate(MODES)}
 
 
 @dataclass
@@ -173,3 +178,125 @@ def _loop(st, plant, road, stepper, vehicle, link, timing, ecu_bus, ctl_bus, kee
                     cur)
     frames.sort(key=lambda f: f.timestamp)
     return CanRun(run, frames, meas, by_ecu, state, link.diagnostics())
+
+
+@dataclass
+class SplitRun:
+    """A run in the production split and what the bus saw.
+
+    ``run``: as :class:`~damper_control.tools.inproc.InprocRun` (``result.command`` the
+    ECU's coefficient, NaN where it held the fallback current; ``currents`` its valve
+    currents); ``frames``: the bus's frames; per sample ``curve_version`` ``(N,)`` (the
+    version the ECU ran, -1: none) and ``measured_current`` ``(N, m)``; ``refused``: the
+    ECU's refusal counts; ``offers``: ``[(t, version)]`` the package's offers;
+    ``segments_sent``: curve segments the package sent.
+    """
+
+    run: InprocRun
+    frames: list
+    curve_version: np.ndarray
+    measured_current: np.ndarray
+    refused: dict
+    offers: list
+    segments_sent: int
+
+
+def run_split(scn, map_path, *, interface='virtual', channel=None, ecu=None, flashed=True,
+              offers=None, mode='curve', road_class=None, frame_filter=None,
+              keep_frames=True):
+    """Run ``scn`` (a curve on a vehicle configuration) in the production split; -> SplitRun.
+
+    The ECU (:class:`sim_plant.can_vehicle.SplitVehicle`) runs the curve law at the
+    plant's rate on its own sensors; the package sends mode, road class and curves over a
+    python-can bus (``virtual`` by default) once per link period (the map's rate).
+    ``flashed``: the ECU boots with the scenario's curve (else with none); ``offers``:
+    ``[(t, curve)]`` curves the package offers from time t s (None: the scenario's curve at
+    0 s); ``road_class``: an ISO 8608 letter (None: the scenario's road grade);
+    ``frame_filter(k, frame_id, data) -> data or None``: what becomes of each frame the
+    package sends at sample k (None: lost), for fault injection. Frames are stamped with
+    their send time plus their worst-case response time (the schedule analysis): the ECU
+    takes a frame at its first cycle at or after that stamp.
+    """
+    from damper_control.can.split import ROAD_CLASSES, ROAD_UNKNOWN, SplitSender
+    from damper_control.core import curves
+    from sim_plant.scenario import is_scheduled, load_scenario_plant, strategy_law
+    plant0, scn0 = load_scenario_plant(scn)
+    if scn0.strategy != 'curve' or is_scheduled(scn0):
+        raise ValueError(f'the production split runs one curve, not {scn0.strategy!r}'
+                         f'{" (a curve set)" if is_scheduled(scn0) else ""}')
+    contract = can_contract.load(map_path)
+    curve, _ = curves.load_curve(strategy_law(scn0, plant0)[2]['curve_file'])
+    st = can_vehicle.build_split(scn, contract, curve, ecu=ecu, flashed=flashed)
+    offers = [(0.0, curve)] if offers is None else list(offers)
+    grade = road_class if road_class is not None else scn0.road_grade
+    rc = ROAD_CLASSES.index(grade) if isinstance(grade, str) and grade in ROAD_CLASSES \
+        else ROAD_UNKNOWN
+    sender = SplitSender(contract)
+    channel = f'damper_control_split_{next(_CHANNELS)}' if channel is None else channel
+    kw: dict = {'preserve_timestamps': True} if interface == 'virtual' else {}
+    ecu_bus = can.Bus(interface=interface, channel=channel, fd=True, **kw)
+    ctl_bus = can.Bus(interface=interface, channel=channel, fd=True, **kw)
+    try:
+        return _split_loop(st, contract, sender, offers, MODES_INDEX[mode], rc, ecu_bus,
+                           ctl_bus, frame_filter, keep_frames)
+    finally:
+        ecu_bus.shutdown()
+        ctl_bus.shutdown()
+
+
+def _split_loop(st, contract, sender, offers, mode, rc, ecu_bus, ctl_bus, frame_filter,
+                keep_frames):
+    scn, plant, vehicle = st.scenario, st.plant, st.vehicle
+    stepper, ecu = vehicle.stepper, vehicle.ecu
+    timing = {r.can_id: r.R for r in contract.timing()}
+    ext = contract.bus.extended
+    m, n = plant.n_dampers, plant.n_states
+    N = stepper.n_steps
+    X, XD = np.empty((1, N, n)), np.empty((1, N, n))
+    CMD, APP = np.empty((1, N, m)), np.empty((1, N, m))
+    pos, zsa, v_est = np.empty((N, m)), np.empty((N, m)), np.empty((N, m))
+    vel = np.empty((N, m)) if plant.hardware.ride_height_velocity else None
+    cur, meas = np.empty((N, m)), np.empty((N, m))
+    version = np.empty(N, np.int32)
+    pending = sorted(offers, key=lambda o: o[0])
+    offered, frames, inbox = [], [], []
+    for k in range(N):
+        # the inproc run's stamp of sample k (the estimator sees the same intervals)
+        t_ns = int(round(k * scn.dt * NS_PER_S))
+        t = t_ns / NS_PER_S
+        inbox.extend(_drain(ecu_bus))
+        while inbox and inbox[0].timestamp <= t + 1e-12:  # arrived before this cycle
+            msg = inbox.pop(0)
+            if keep_frames:
+                frames.append(msg)
+            vehicle.on_frame(msg.arbitration_id, msg.data, int(round(msg.timestamp * NS_PER_S)))
+        for fid, data, is_fd in vehicle.cycle(k, t_ns):
+            ecu_bus.send(_message(fid, data, is_fd, t + timing[fid], ext))
+        s = vehicle.last_sample
+        X[0, k], XD[0, k] = stepper.x, stepper.xdot
+        pos[k], zsa[k], v_est[k] = s.deflection, s.zs_ddot, ecu.v
+        if vel is not None:
+            vel[k] = s.v_d
+        CMD[0, k], cur[k], meas[k] = ecu.coefficient, ecu.out, vehicle.coil.out
+        version[k] = -1 if ecu.curve_version is None else ecu.curve_version
+        vehicle.advance()
+        APP[0, k] = stepper.applied
+        for msg in _drain(ctl_bus):  # the ECU's reports
+            if keep_frames:
+                frames.append(msg)
+            sender.on_frame(msg.arbitration_id, msg.data)
+        if k % vehicle.every == 0:  # the package's period
+            while pending and pending[0][0] <= t + 1e-12:
+                offered.append((t, sender.offer(pending.pop(0)[1])))
+            for fid, data, is_fd in sender.tick(mode, rc):
+                if frame_filter is not None:
+                    data = frame_filter(k, fid, data)
+                if data is not None:
+                    ctl_bus.send(_message(fid, data, is_fd, t + timing[fid], ext))
+    res = SimResult(plant, float(scn.dt), np.arange(N) * scn.dt, X, XD, CMD, APP, st.road)
+    zeros = np.zeros((N, m))
+    run = InprocRun(scn, plant, st.law, st.params, st.description, res, zeros, zeros,
+                    {'position': pos, 'velocity': vel, 'zs_ddot': zsa, 'v_estimate': v_est},
+                    cur)
+    frames.sort(key=lambda f: f.timestamp)
+    return SplitRun(run, frames, version, meas, ecu.refused(), offered, sender.sent_segments)
