@@ -88,9 +88,10 @@ def build(scn, contract, corners=None, ecu=None):
     The plant's ``command_delay`` d (>= 1) is the whole loop's: the stepper runs with d - 1
     (the ECU's cycle is the other sample). ValueError without a damper map.
     """
-    *st, stepper = _prepare(scn, contract, corners, 'run over CAN', plant_delay_for)
-    vehicle = CanVehicle(stepper, contract, st[-1], EcuParams() if ecu is None else ecu)
-    return CanSetup(*st, vehicle)
+    scn, plant, law, params, desc, road, corners, stepper = _prepare(
+        scn, contract, corners, 'run over CAN', plant_delay_for)
+    vehicle = CanVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu)
+    return CanSetup(scn, plant, law, params, desc, road, corners, vehicle)
 
 
 def plant_delay_for(command_delay):
@@ -233,9 +234,10 @@ def build_split(scn, contract, curve, corners=None, ecu=None, flashed=True, cuto
     the fallback current until a curve arrives). The plant keeps its ``command_delay``
     (the loop does not cross the bus). ValueError without a damper map.
     """
-    *st, stepper = _prepare(scn, contract, corners, 'the production split')
+    scn, plant, law, params, desc, road, corners, stepper = _prepare(
+        scn, contract, corners, 'the production split')
     if cutoff_hz is None:
         cutoff_hz = float(controller_defaults()['velocity_cutoff_hz'])  # the controller's
-    vehicle = SplitVehicle(stepper, contract, st[-1], EcuParams() if ecu is None else ecu,
+    vehicle = SplitVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu,
                            curve if flashed else None, cutoff_hz)
-    return CanSetup(*st, vehicle)
+    return CanSetup(scn, plant, law, params, desc, road, corners, vehicle)
