@@ -86,13 +86,15 @@ def markdown_table(rows):
 
 
 def shipped_rows(config_dir):
-    """Return the rows of docs/can.md: FD, classic and the classic layout on J1939."""
+    """Return the rows of docs/can.md: FD, classic, the classic layout on J1939, the truck's."""
     fd = _contract.load(os.path.join(config_dir, 'can', 'damper_fd.yaml'), rate=100)
     classic = _contract.load(os.path.join(config_dir, 'can', 'damper_classic.yaml'), rate=100)
+    truck = _contract.load(os.path.join(config_dir, 'can', 'damper_j1939.yaml'), rate=100)
     j1939 = timing.Bus('J1939 250k', 250e3, extended=True)
     return [('CAN FD 500k/2M, damper_fd (3 frames/sample)', fd, None),
             ('classic 500k, damper_classic (11 frames/sample)', classic, None),
-            ('J1939 250k 29-bit, the classic layout', classic, j1939)]
+            ('J1939 250k 29-bit, the classic layout', classic, j1939),
+            ('J1939 250k 29-bit, damper_j1939 (truck cab, 5 frames/sample)', truck, None)]
 
 
 @dataclasses.dataclass(frozen=True)

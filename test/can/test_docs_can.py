@@ -28,3 +28,14 @@ def test_the_budget_rows_by_hand():
     assert b.command_delay == 1 and budget.budget(fd, 1000).command_delay == 2
     # classic 1 kHz: 11 frames of 270 us per ms, 300 %: unschedulable
     assert not budget.budget(classic, 1000).schedulable
+
+
+def test_the_docs_split_table_is_the_analysis():
+    from damper_control.can import contract, curve_link
+    from damper_control.core import curves
+    text = (ROOT / 'docs' / 'can.md').read_text()
+    start = text.index('<!-- can-split-budget -->\n') + len('<!-- can-split-budget -->\n')
+    end = text.index('<!-- /can-split-budget -->')
+    c = contract.load(ROOT / 'config' / 'can' / 'damper_split.yaml')
+    curve, _ = curves.load_curve(ROOT / 'config' / 'curves' / 'quarter_car_D.yaml')
+    assert text[start:end] == budget.split_markdown(c, len(curve_link.segments(curve, 1)))

@@ -93,3 +93,17 @@ def test_a_run_over_can_needs_a_delay_and_a_vehicle(tmp_path):
         run_can(_scn(delay=0), FD_MAP)
     with pytest.raises(ValueError, match='vehicle configuration'):
         run_can(Scenario(duration=0.1, dt=0.002), FD_MAP)
+
+
+def test_the_truck_over_j1939_is_the_inproc_run():
+    # the truck's cab dampers on the J1939 map at its 100 Hz (command delay 1 sample: the
+    # ECU's cycle); ride heights travel as the ADC's codes, currents at 0.1 mA
+    scn = Scenario(plant_config=str(ROOT / 'config' / 'truck_vehicle.yaml'), model='truck',
+                   duration=2.0, dt=0.01, plant_overrides=(('damper.command_delay', 1),))
+    r = run_can(scn, ROOT / 'config' / 'can' / 'damper_j1939.yaml')
+    ref = run_inproc(scn)
+    assert all(f.is_extended_id and not f.is_fd for f in r.frames)
+    assert all(v == 'ok' for k, v in r.diagnostics.items() if k.endswith('.cause'))
+    # within one ADC code; the currents within the DBC's 0.1 mA
+    assert np.abs(r.run.measured['position'] - ref.measured['position']).max() <= ADC_STEP
+    assert np.abs(r.run.currents - ref.currents).max() <= 0.5e-4 + 1e-12
