@@ -82,15 +82,17 @@ def _prepare(scn, contract, corners, what, delay_of=None):
     return scn, plant, law, params, desc, road, corners, stepper
 
 
-def build(scn, contract, corners=None, ecu=None):
+def build(scn, contract, corners=None, ecu=None, keys=None):
     """Return the :class:`CanSetup` of a scenario with a vehicle configuration.
 
     The plant's ``command_delay`` d (>= 1) is the whole loop's: the stepper runs with d - 1
-    (the ECU's cycle is the other sample). ValueError without a damper map.
+    (the ECU's cycle is the other sample). ``keys``: the SecOC keys of the map's
+    authenticated messages. ValueError without a damper map.
     """
     scn, plant, law, params, desc, road, corners, stepper = _prepare(
         scn, contract, corners, 'run over CAN', plant_delay_for)
-    vehicle = CanVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu)
+    vehicle = CanVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu,
+                         keys)
     return CanSetup(scn, plant, law, params, desc, road, corners, vehicle)
 
 
@@ -113,12 +115,14 @@ class CanVehicle:
     corners : sequence of str
         The map's corner of each damper ``(m,)``.
     params : damper_control.can.ecu.EcuParams
+    keys : dict or None
+        The SecOC keys of the map's authenticated messages.
     """
 
-    def __init__(self, stepper, contract, corners, params):
+    def __init__(self, stepper, contract, corners, params, keys=None):
         self.stepper = stepper
         plant = stepper.plant
-        self.link = EcuLink(contract, corners)
+        self.link = EcuLink(contract, corners, keys)
         self.params = params
         self.supervisor = SetpointSupervisor(params, plant.n_dampers, stepper.dt,
                                              initial=initial_command(plant))

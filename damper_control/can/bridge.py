@@ -103,11 +103,13 @@ class ControllerLink:
     contract : damper_control.can.contract.Contract
     corners : sequence of str
         The map's corner of each damper, in the controller's damper order ``(m,)``.
+    keys : dict or None
+        The SecOC keys of the map's authenticated messages (:class:`Codec`).
     """
 
-    def __init__(self, contract, corners):
+    def __init__(self, contract, corners, keys=None):
         self.contract = contract
-        self.codec = Codec(contract)
+        self.codec = Codec(contract, keys)
         self.refs = refs = Corners(contract, corners)
         self.corners = list(corners)
         m = len(self.corners)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import math
 from typing import Optional
 
-from damper_control.can import e2e
+from damper_control.can import e2e, secoc
 
 
 @dataclass(frozen=True)
@@ -40,14 +40,33 @@ def phys_of(sig, raw):
 
 
 class Codec:
-    """Encode and decode the messages of a :class:`~damper_control.can.contract.Contract`."""
+    """Encode and decode the messages of a :class:`~damper_control.can.contract.Contract`.
 
-    def __init__(self, contract):
+    ``keys``: ``{message: 16-byte key}`` for the map's SecOC messages (each needs one). An
+    authenticated message is E2E-protected, then authenticated (``PDU || FV || MAC``,
+    zero-padded to the frame's length); a received one is verified before its E2E check,
+    and refused as ``mac``, ``freshness``, ``unsynchronized`` or ``length``. Both ends of a
+    new session start at freshness value 0.
+    """
+
+    def __init__(self, contract, keys=None):
         self.contract = contract
         self._msgs = {name: contract.db.get_message_by_name(name) for name in contract.messages}
         self._counter = dict.fromkeys(contract.messages, 0)
         self.receivers = {name: e2e.Receiver(spec.profile, spec.length, spec.sm)
                           for name, spec in contract.messages.items()}
+        self.authenticators: dict = {}
+        self.verifiers: dict = {}
+        keys = {} if keys is None else dict(keys)
+        for name, spec in contract.messages.items():
+            if spec.secoc is None:
+                continue
+            if name not in keys:
+                raise ValueError(f'{contract.path}: message {name!r} is authenticated '
+                                 '(secoc): it needs a key')
+            sec = spec.secoc
+            self.authenticators[name] = secoc.Sender(keys[name], sec.data_id, fv=0)
+            self.verifiers[name] = secoc.Receiver(keys[name], sec.data_id, sec.window, fv=0)
 
     def message(self, name):
         """Return the cantools message of a map message."""
@@ -93,13 +112,24 @@ class Codec:
         count = self._counter[name]
         spec.profile.protect(data, count)
         self._counter[name] = (count + 1) % spec.profile.counter_modulo
-        return bytes(data)
+        auth = self.authenticators.get(name)
+        if auth is None:
+            return bytes(data)
+        return auth.protect(data).ljust(spec.wire_length, b'\x00')
 
     def decode(self, frame_id, data):
         """Check and decode a received payload; None for an identifier not in the map."""
         spec = self.contract.by_id.get(frame_id)
         if spec is None:
             return None
+        verifier = self.verifiers.get(spec.name)
+        if verifier is not None:
+            if len(data) != spec.wire_length:
+                return Decoded(spec.name, False, 'length', {})
+            pdu, cause = verifier.verify(bytes(data[:spec.length + secoc.OVERHEAD]))
+            if pdu is None:
+                return Decoded(spec.name, False, cause, {})
+            data = pdu
         accepted, cause = self.receivers[spec.name].check(data)
         if not accepted and cause == 'length':
             return Decoded(spec.name, False, cause, {})

@@ -8,7 +8,8 @@ for ``config/can/damper_fd.dbc``) says which DBC message and signal feeds which 
 - ``messages``: per message its ``period`` (``sample`` or seconds), ``direction`` (rx/tx)
   and ``e2e`` protection (``profile`` P05 / P11 / none, ``data_id``, ``offset`` bytes,
   ``max_delta``, ``nibble``; ``state_machine``: :class:`~damper_control.can.e2e.SmConfig`
-  values);
+  values), optionally ``secoc`` (``data_id``, ``window``: the message is authenticated,
+  :mod:`damper_control.can.secoc`; CAN FD only);
 - ``corners``: per corner (FL, FR, ... or any names) its fields ``position``, ``velocity``,
   ``fault``, ``current``, ``coefficient``, ``measured_current``, ``stage`` (the
   controller's fail-safe stage); and the vehicle-wide fields ``stamp``, ``setpoint_stamp``,
@@ -81,8 +82,20 @@ class SignalRef:
 
 
 @dataclass(frozen=True)
+class SecocSpec:
+    """A message's SecOC authentication (:mod:`damper_control.can.secoc`)."""
+
+    data_id: int
+    window: int = 16
+
+
+@dataclass(frozen=True)
 class MessageSpec:
-    """One message of the schedule: identifier, length, period (s), protection."""
+    """One message of the schedule: identifier, length, period (s), protection.
+
+    ``length``: the DBC message's bytes (the authentic PDU under SecOC); ``secoc``: its
+    authentication or None; :attr:`wire_length`: the bytes on the bus.
+    """
 
     name: str
     frame_id: int
@@ -93,6 +106,15 @@ class MessageSpec:
     sm: e2e.SmConfig
     is_fd: bool
     extended: bool
+    secoc: Optional[SecocSpec] = None
+
+    @property
+    def wire_length(self):
+        """Return the frame's payload bytes: the PDU, plus FV and MAC under SecOC (FD)."""
+        if self.secoc is None:
+            return self.length
+        from damper_control.can.secoc import OVERHEAD
+        return timing.fd_length(self.length + OVERHEAD)
 
 
 @dataclass(frozen=True)
@@ -126,7 +148,7 @@ class Contract:
         out = []
         for m in self.messages.values():
             period = 1.0 / rate if math.isnan(m.period) else m.period
-            out.append(timing.Frame(m.name, m.frame_id, m.length, period))
+            out.append(timing.Frame(m.name, m.frame_id, m.wire_length, period))
         return out
 
     def timing(self, rate=None):
@@ -296,8 +318,25 @@ def _message_spec(path, db, dbc_path, bus, name, spec):
     if direction not in ('rx', 'tx'):
         _fail(path, key + '.direction', f"expected 'rx' or 'tx', got {direction!r}")
     profile, sm = _profile(path, key + '.e2e', spec.get('e2e'), msg)
+    sec = _secoc(path, key + '.secoc', spec.get('secoc'), msg, bus)
     return MessageSpec(name, msg.frame_id, msg.length, period, direction,
-                       profile, sm, bool(msg.is_fd), bool(msg.is_extended_frame))
+                       profile, sm, bool(msg.is_fd), bool(msg.is_extended_frame), sec)
+
+
+def _secoc(path, key, spec, msg, bus):
+    """Return the checked SecOC spec of a message (None: not authenticated)."""
+    if spec is None:
+        return None
+    from damper_control.can.secoc import OVERHEAD
+    if not isinstance(spec, dict) or set(spec) - {'data_id', 'window'} or 'data_id' not in spec:
+        _fail(path, key, f'expected a mapping of data_id (and window), got {spec!r}')
+    if not (bus.fd and msg.is_fd):
+        _fail(path, key, f'message {msg.name!r}: SecOC adds {OVERHEAD} bytes: CAN FD only')
+    if msg.length + OVERHEAD > 64:
+        _fail(path, key, f'message {msg.name!r} ({msg.length} bytes) has no room for the '
+              f'{OVERHEAD} bytes of SecOC in 64')
+    return SecocSpec(_number(path, key + '.data_id', spec['data_id'], 0, 0xFFFF, True),
+                     _number(path, key + '.window', spec.get('window', 16), 1, 255, True))
 
 
 def _corner(ctx, corner, fields):

@@ -165,12 +165,13 @@ class EcuLink:
     """The ECU's end of the bus: sensor / status frames out, setpoints in.
 
     ``corners``: the map's corner of each damper ``(m,)``, as
-    :class:`~damper_control.can.bridge.ControllerLink` takes them.
+    :class:`~damper_control.can.bridge.ControllerLink` takes them; ``keys``: the SecOC
+    keys of the map's authenticated messages.
     """
 
-    def __init__(self, contract, corners):
+    def __init__(self, contract, corners, keys=None):
         self.contract = contract
-        self.codec = Codec(contract)
+        self.codec = Codec(contract, keys)
         self._ref = Corners(contract, corners)
         self.m = len(corners)
         self.setpoint = np.full(self.m, np.nan)

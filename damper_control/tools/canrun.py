@@ -61,21 +61,22 @@ class CanRun:
 
 
 def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_frames=True,
-            lost_setpoints=None):
+            lost_setpoints=None, keys=None):
     """Run ``scn`` (a vehicle configuration) over CAN; ``-> CanRun``.
 
     ``map_path``: the signal map, run at the rate 1 / ``scn.dt`` (its schedule checked at
     that rate). The plant's ``command_delay`` d (>= 1) is the whole loop's: the plant runs
     with d - 1. ``lost_setpoints``: ``(t0, duration)`` s, the setpoint frames of that window
-    never reach the bus (the ECU's hold and fallback).
+    never reach the bus (the ECU's hold and fallback). ``keys``: ``{message: key}`` for a
+    map with SecOC-authenticated messages (both ends use them).
     """
     from sim_plant.scenario import load_scenario_plant
     rate = 1.0 / load_scenario_plant(scn)[1].dt
     contract = can_contract.load(map_path, rate=rate)
-    st = can_vehicle.build(scn, contract, ecu=ecu)
+    st = can_vehicle.build(scn, contract, ecu=ecu, keys=keys)
     plant, road, corners, vehicle = st.plant, st.road, st.corners, st.vehicle
     stepper = vehicle.stepper
-    link = ControllerLink(contract, corners)
+    link = ControllerLink(contract, corners, keys)
     timing = {r.can_id: r.R for r in contract.timing()}
     channel = f'damper_control_run_{next(_CHANNELS)}' if channel is None else channel
     kw: dict = {'preserve_timestamps': True} if interface == 'virtual' else {}

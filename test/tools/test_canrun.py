@@ -107,3 +107,14 @@ def test_the_truck_over_j1939_is_the_inproc_run():
     # within one ADC code; the currents within the DBC's 0.1 mA
     assert np.abs(r.run.measured['position'] - ref.measured['position']).max() <= ADC_STEP
     assert np.abs(r.run.currents - ref.currents).max() <= 0.5e-4 + 1e-12
+
+
+def test_a_run_with_authenticated_setpoints_is_the_plain_runs():
+    # the SecOC map carries the same values as the plain FD map: the same run, every
+    # setpoint verified (none refused) on the ECU's side
+    key = {'Setpoints': bytes(range(16))}
+    r = run_can(_scn(1.0), ROOT / 'config' / 'can' / 'damper_fd_secoc.yaml', keys=key)
+    plain = run_can(_scn(1.0), FD_MAP)
+    assert np.array_equal(r.run.measured['position'], plain.run.measured['position'])
+    assert np.array_equal(r.applied_by_ecu, plain.applied_by_ecu)
+    assert all(len(f.data) == 32 for f in r.frames if f.arbitration_id == 0x0F0)
