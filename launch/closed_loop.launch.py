@@ -9,16 +9,15 @@ its transitions from the launch: configure at start, activate once the configura
 reached inactive (the way a lifecycle manager brings a safety-relevant node up). A later
 ``ros2 lifecycle set /controller_node deactivate`` leaves it inactive (failsafe_c once).
 
-The same nodes and parameters as ``run_scenario --transport ros`` (damper_control.ros.transport)
-uses: lockstep subscriptions are reliable, the controller runs on simulation time, the plant
-waits for the controller and the recorder before its first sample, and the launch ends when
-the plant has played the whole duration (the recorder then finalizes the bag on SIGINT).
+The same nodes and parameters as ``run_scenario --transport ros`` gives them
+(:func:`damper_control.ros.transport.node_parameters`): lockstep subscriptions are reliable,
+every history RUN_DEPTH deep (a recorder that falls behind loses nothing), the controller
+runs on simulation time, the plant waits for the controller and the recorder before its
+first sample, and the launch ends when the plant has played the whole duration (the
+recorder then finalizes the bag on SIGINT).
 Choose a free ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST yourself.
 """
 
-import os
-
-from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction
 from launch.actions import RegisterEventHandler
@@ -40,51 +39,36 @@ ARGS = {
     'bag': ('runs/closed_loop', 'bag directory (must not exist or be empty)'),
     'lifecycle': ('false', 'true: the launch configures and activates the controller'),
 }
-BODY_MODES = ('skyhook', 'add', 'sh_add', 'groundhook')
 
 
 def _nodes(context):
+    from damper_control.ros.transport import node_parameters
+    from sim_plant.scenario import load_scenario_plant, Scenario
     arg = {k: LaunchConfiguration(k).perform(context) for k in ARGS}
-    share = get_package_share_directory('damper_control')
-    curve = arg['curve'] or os.path.join(share, 'config', 'curves',
-                                         f'{arg["model"]}_D.yaml')
-    lockstep = arg['pace'] == 'lockstep'
-    qos = 'reliable' if lockstep else 'sensor'
-    passive_c = float(arg['passive_c'])
-    plant = Node(
-        package='damper_control', executable='plant_node', name='plant_node',
-        output='screen',
-        parameters=[{
-            'model': arg['model'], 'road_grade': arg['road_grade'],
-            'speed_kmh': float(arg['speed_kmh']), 'duration': float(arg['duration']),
-            'seed': int(arg['seed']), 'pace': arg['pace'],
-            # c_ref of the exact step as scenario.reference_for: the passive value, else
-            # mid-range (negative).
-            'reference_damping': [passive_c if arg['mode'] == 'passive' else -1.0],
-            'wait_ride_height_subscribers': 2, 'wait_record_subscribers': 1,
-            'cmd_qos': qos,
-            'publish_first': 'body_motion' if arg['mode'] in BODY_MODES else 'ride_height',
-        }])
-    ctrl_params = [curve, {'mode': arg['mode'], 'model': arg['model'],
-                           'passive_c': passive_c, 'qos': qos, 'failsafe_on_stop': False,
-                           'wait_cmd_subscribers': 2, 'use_sim_time': True}]
+    mode = arg['mode']
+    # The scenario of the launch's arguments: one copy of the nodes' parameters, the ones
+    # run_scenario --transport ros gives them (histories deep enough for a slow recorder).
+    scn = Scenario(model=arg['model'], strategy=mode,
+                   passive_c=float(arg['passive_c']) if mode == 'passive' else None,
+                   curve=(arg['curve'] or None) if mode == 'curve' else None,
+                   road_grade=arg['road_grade'], speed_kmh=float(arg['speed_kmh']),
+                   duration=float(arg['duration']), seed=int(arg['seed']))
+    plant_model, scn = load_scenario_plant(scn)
+    plant_p, ctrl_p, rec_p, _ = node_parameters(scn, plant_model, arg['pace'], arg['bag'])
+    plant_p['progress_interval'] = 0.0  # no status lines on the launch's screen
+    rec_p['custom_data'] = rec_p['custom_data'] + [
+        f'damper_control.mode={mode}', 'damper_control.launch=closed_loop.launch.py']
+    plant = Node(package='damper_control', executable='plant_node', name='plant_node',
+                 output='screen', parameters=[plant_p])
     before, after = [], []
     if arg['lifecycle'] == 'true':
-        controller, before, after = _managed_controller(ctrl_params)
+        controller, before, after = _managed_controller([ctrl_p])
     else:
         controller = Node(
             package='damper_control', executable='controller_node', name='controller_node',
-            output='screen', parameters=ctrl_params)
-    recorder = Node(
-        package='damper_control', executable='recorder_node', name='recorder_node',
-        output='screen',
-        parameters=[{'bag': arg['bag'],
-                     # the provenance keys of every bag (sim_plant/scenario.provenance)
-                     'custom_data': ['damper_control.transport=ros',
-                                     f'damper_control.pace={arg["pace"]}',
-                                     f'damper_control.model={arg["model"]}',
-                                     f'damper_control.mode={arg["mode"]}',
-                                     'damper_control.launch=closed_loop.launch.py']}])
+            output='screen', parameters=[ctrl_p])
+    recorder = Node(package='damper_control', executable='recorder_node',
+                    name='recorder_node', output='screen', parameters=[rec_p])
     end = RegisterEventHandler(OnProcessExit(
         target_action=plant,
         on_exit=[EmitEvent(event=Shutdown(reason='plant_node finished the run'))]))
