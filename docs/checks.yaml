@@ -151,6 +151,10 @@
 
 # ---------------------------------------------------------------------- can.md
 - doc: can.md
+  command: run_scenario --transport can --can-map config/can/damper_split.yaml --strategy curve --plant-config config/quarter_car_vehicle.yaml --duration 60 --out runs/split
+  short: run_scenario --transport can --can-map config/can/damper_split.yaml --strategy curve --plant-config config/quarter_car_vehicle.yaml --duration 5 --out runs/split
+  why: the same run, 5 s of it (test_run_scenario_can.py compares its bag with inproc's)
+- doc: can.md
   prefix: [ros2]
   skip: launch trees that run until stopped (a car on can0, or the ECU simulator's road);
     test/ros/test_car_launch.py runs car.launch.py with the simulator, in real time and in

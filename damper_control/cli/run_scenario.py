@@ -4,7 +4,10 @@
 and recorder as separate ROS 2 processes over DDS; ``--transport can`` runs a vehicle
 configuration over a CAN bus in this process (plant and damper ECU, python-can's virtual
 bus, the controller's step: docs/can.md), at the signal map's rate and with the bus's
-command delay unless ``--dt`` / ``--set damper.command_delay=`` say otherwise.
+command delay unless ``--dt`` / ``--set damper.command_delay=`` say otherwise; with a
+production-split map (``--can-map config/can/damper_split.yaml``) the damper ECU runs the
+curve itself on its own sensors at the configuration's rate, and the bus carries the curve,
+mode and road class.
 """
 
 import argparse
@@ -91,7 +94,8 @@ def build_parser():
                    '(default); inproc: one process, same step, same bag; can: a vehicle '
                    'configuration over a CAN bus (docs/can.md)')
     p.add_argument('--can-map', help='--transport can: the signal map (default '
-                   'config/can/damper_fd.yaml)')
+                   'config/can/damper_fd.yaml; config/can/damper_split.yaml: the '
+                   'production split)')
     p.add_argument('--can-log', help='--transport can: also write the bus as a CAN log '
                    '(.log, .asc, .blf, .mf4)')
     p.add_argument('--pace', choices=PACES, help='--transport ros only (default lockstep)')
@@ -277,9 +281,11 @@ def can_scenario(scn, args):
     from damper_control.can import budget, contract
     from damper_control.tools.canlog import CanLogError, log_suffix
     try:
-        c = contract.load(can_map_of(args), rate=None if scn.dt is None else 1.0 / scn.dt)
         if args.can_log:
             log_suffix(args.can_log)
+        if contract.load(can_map_of(args)).curve_segment is not None:
+            return split_scenario(scn)
+        c = contract.load(can_map_of(args), rate=None if scn.dt is None else 1.0 / scn.dt)
     except (contract.ContractError, CanLogError) as exc:
         raise errors.UsageError(str(exc)) from None
     if scn.dt is None:
@@ -288,6 +294,17 @@ def can_scenario(scn, args):
         delay = budget.budget(c, 1.0 / scn.dt).command_delay
         scn = dataclasses.replace(scn, plant_overrides=scn.plant_overrides + (
             ('damper.command_delay', float(delay)),))
+    return scn
+
+
+def split_scenario(scn):
+    """Return the scenario of a production-split map: as given (the loop stays in the ECU).
+
+    The plant's rate and ``command_delay`` are the configuration's; only a curve runs.
+    """
+    if scn.strategy != 'curve' or is_scheduled(scn):
+        raise errors.UsageError('--can-map: a production-split map (curve_segment) runs '
+                                'one curve: --strategy curve with a single-curve --curve')
     return scn
 
 
@@ -381,10 +398,12 @@ def _run_can(scn, out, can_map, can_log, overwrite, info):
     import can
 
     from damper_control.core.fileio import atomic_output
-    from damper_control.tools.canrun import run_can
+    from damper_control.can import contract
+    from damper_control.tools.canrun import run_can, run_split
     from damper_control.tools.run_bag import write_run_bag
-    r = run_can(scn, can_map)
-    write_run_bag(out, r.run, overwrite=overwrite, transport='can')
+    split = contract.load(can_map).curve_segment is not None
+    r = run_split(scn, can_map) if split else run_can(scn, can_map)
+    write_run_bag(out, r.run, overwrite=overwrite, transport='can_split' if split else 'can')
     if can_log:
         with atomic_output(can_log) as tmp:
             with can.Logger(tmp) as writer:
@@ -393,7 +412,10 @@ def _run_can(scn, out, can_map, can_log, overwrite, info):
         info['can_log'] = os.path.abspath(can_log)
     info.update({'law': r.run.description, 'frames': len(r.frames),
                  'command_delay': r.run.plant.hardware.valve.command_delay,
-                 'can': r.diagnostics})
+                 'can': ({k: str(v) for k, v in r.refused.items()} if split
+                         else r.diagnostics)})
+    if split:
+        info['curve_offers'] = [[t, v] for t, v in r.offers]
     return read_series(out), (r.run.plant.c_min, r.run.plant.c_max)
 
 

@@ -68,3 +68,28 @@ def test_a_run_over_can_needs_a_vehicle(tmp_path, capsys):
                          tmp_path / 'bag'], capsys)
     assert code == 1 and 'vehicle configuration' in err and err.count('\n') == 1
     assert not (tmp_path / 'bag').exists()
+
+
+def test_the_production_split_from_the_command_line(tmp_path, capsys):
+    # the split map: the ECU runs the curve at the configuration's 1 kHz on its sensors;
+    # its bag is the inproc curve run's (the curve travels bit for bit)
+    split = ROOT / 'config' / 'can' / 'damper_split.yaml'
+    common = ['--strategy', 'curve', '--plant-config', VEHICLE, '--duration', '0.5']
+    code, out, err = _run(['--transport', 'can', '--can-map', split, '--out',
+                           tmp_path / 'split', '--json'] + common, capsys)
+    assert code == 0, err
+    run = json.loads(out)['run']
+    assert run['curve_offers'] == [[0.0, 1]] and run['can'] == {}
+    meta = BagReader(tmp_path / 'split').metadata['custom_data']
+    assert meta['damper_control.transport'] == 'can_split'
+    code, out, err = _run(['--transport', 'inproc', '--out', tmp_path / 'inproc'] + common,
+                          capsys)
+    assert code == 0, err
+    a, b = read_series(tmp_path / 'inproc'), read_series(tmp_path / 'split')
+    for key in ('t_ns', 'position', 'command', 'current'):
+        assert np.array_equal(a[key], b[key]), key
+    # a split map runs one curve, nothing else
+    code, _, err = _run(['--transport', 'can', '--can-map', split, '--plant-config', VEHICLE,
+                         '--strategy', 'skyhook', '--duration', '0.1', '--out',
+                         tmp_path / 'bad'], capsys)
+    assert code == 2 and 'runs one curve' in err and not (tmp_path / 'bad').exists()
