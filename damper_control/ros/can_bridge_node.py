@@ -27,6 +27,14 @@ received and sent, '' none); and ``ecu_simulator``: a vehicle plant
 configuration (e.g. ``quarter_car_vehicle.yaml``) to run the damper-ECU simulator in this
 process on the same bus (python-can's ``virtual`` bus does not leave the process), for a
 car-less test of the chain; '' (default) for a real ECU.
+
+With a production-split map (``curve_segment``, ``config/can/damper_split.yaml``) the node
+is the package's end of the split (:class:`damper_control.can.split.SplitSender`): every
+link period it sends the mode (``split_mode``), the road class (``road_class``) and, until
+the ECU reports it active, the next segment of ``curve``; the ECU's sensor frames still
+become ``/suspension/ride_height`` (at the link's rate, for monitoring and the bag); no
+command is taken from the controller (the ECU runs the curve itself). /diagnostics adds the
+offered version, the ECU's active one and the segments sent.
 """
 
 import os
@@ -77,6 +85,12 @@ PARAMETERS = (
      'cycle waits for the setpoint of the last sample)', {}),
     ('can_log', '', 'write every frame received and sent to this CAN log (.log, .asc, .blf, '
      '.mf4; empty: none)', {}),
+    ('curve', '', 'a production-split map: the curve file to send the ECU (under config/ '
+     'or absolute)', {}),
+    ('split_mode', 'curve', "a production-split map: the ECU's mode ('curve', 'passive', "
+     "'off')", {}),
+    ('road_class', '', "a production-split map: the road class sent (ISO 8608 'A'-'H'; '': "
+     'unknown)', {}),
 )
 
 
@@ -90,6 +104,8 @@ class CanBridgeNode(LifecycleNode):
         self.state_label = 'unconfigured'
         self.config_error = ''
         self._link = self._port = self._ecu = self._log = None
+        self._split = self._split_curve = self._split_timer = self._split_curve_path = None
+        self._split_cmd = (0, 15)
         self._poll = self._cmd_sub = self._cur_sub = None
         self._ride_pub = self._acc_pub = None
         self._last_cmd = None
@@ -147,6 +163,9 @@ class CanBridgeNode(LifecycleNode):
             raise ValueError(f'corners: {len(corners)} for {len(dampers)} dampers')
         self._link = ControllerLink(contract, corners)
         self._names = tuple(dampers)
+        self._split = self._split_curve_path = None
+        if contract.curve_segment is not None:
+            self._configure_split(contract)
         bus = contract.bus
         bitrate = self._p('bitrate') or int(bus.bitrate)
         dbitrate = self._p('data_bitrate') or (int(bus.data_bitrate) if bus.fd else None)
@@ -164,7 +183,8 @@ class CanBridgeNode(LifecycleNode):
             from damper_control.ros.can_ecu_sim import EcuSimulator
             self._ecu = EcuSimulator(self, contract, corners, self._p('ecu_simulator'),
                                      self._p('interface'), self._p('channel'),
-                                     self._p('ecu_duration'), pace=self._p('ecu_pace'))
+                                     self._p('ecu_duration'), pace=self._p('ecu_pace'),
+                                     curve=self._split_curve_path)
         from geometry_msgs.msg import AccelStamped
         from sensor_msgs.msg import JointState
         self._JointState = JointState
@@ -177,13 +197,43 @@ class CanBridgeNode(LifecycleNode):
         self._ride_pv = JointStateEncoder(ros_msgs.FRAME_ID, self._names)
         self._ride_p = JointStateEncoder(ros_msgs.FRAME_ID, self._names, n_velocity=0)
 
+    def _configure_split(self, contract):
+        """Load the production split's curve and command (ValueError naming what is wrong)."""
+        from damper_control.can.split import ROAD_CLASSES, ROAD_UNKNOWN, SplitSender
+        from damper_control.core import curves
+        path = self._p('curve')
+        if not path:
+            raise ValueError(f'{contract.path}: a production-split map: set curve (the '
+                             'curve file to send the ECU)')
+        path = path if os.path.isabs(path) else os.path.join(config_dir(), path)
+        self._split_curve, _ = curves.load_curve(path)
+        self._split_curve_path = path
+        mode = self._p('split_mode')
+        if mode not in ('curve', 'passive', 'off'):
+            raise ValueError(f"split_mode: expected 'curve', 'passive' or 'off', got {mode!r}")
+        grade = self._p('road_class')
+        if grade and grade not in ROAD_CLASSES:
+            raise ValueError(f"road_class: expected one of {ROAD_CLASSES} or '', got "
+                             f'{grade!r}')
+        rc = ROAD_CLASSES.index(grade) if grade else ROAD_UNKNOWN
+        self._split_cmd = (MODES.index(mode), rc)
+        self._split = SplitSender(contract)
+
     def on_activate(self, state):
-        """Poll the bus and listen to the commands."""
+        """Poll the bus and listen to the commands (split: send mode and curve)."""
         qos = ros_msgs.qos_profile(self._p('qos'), ros_msgs.DEFAULT_DEPTH)
-        self._cmd_sub = self.create_subscription(
-            self._JointState, ros_msgs.TOPIC_DAMPING_CMD, self._on_cmd, qos, raw=True)
-        self._cur_sub = self.create_subscription(
-            self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT, self._on_current, qos, raw=True)
+        if self._split is None:
+            self._cmd_sub = self.create_subscription(
+                self._JointState, ros_msgs.TOPIC_DAMPING_CMD, self._on_cmd, qos, raw=True)
+            self._cur_sub = self.create_subscription(
+                self._JointState, ros_msgs.TOPIC_DAMPER_CURRENT, self._on_current, qos,
+                raw=True)
+        else:
+            if not self._split.version:
+                self._split.offer(self._split_curve)
+            self._split_timer = self.create_timer(
+                self._link.contract.period, self._split_tick,
+                clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._poll = self.create_timer(self._p('poll_period'), self._on_poll,
                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
         # the controller's status frame: its stages from its /diagnostics, at the map's period
@@ -233,7 +283,7 @@ class CanBridgeNode(LifecycleNode):
             if sub is not None:
                 self.destroy_subscription(sub)
                 setattr(self, attr, None)
-        for attr in ('_poll', '_status_timer'):
+        for attr in ('_poll', '_status_timer', '_split_timer'):
             timer = getattr(self, attr)
             if timer is not None:
                 timer.cancel()
@@ -252,6 +302,7 @@ class CanBridgeNode(LifecycleNode):
         if self._port is not None:
             self._port.shutdown()
             self._port = None
+        self._split = None
         for attr in ('_ride_pub', '_acc_pub'):
             pub = getattr(self, attr)
             if pub is not None:
@@ -276,6 +327,8 @@ class CanBridgeNode(LifecycleNode):
         for msg in port.recv_all():
             if self._log is not None:
                 self._log.on_message_received(msg)
+            if self._split is not None:
+                self._split.on_frame(msg.arbitration_id, msg.data)
             s = link.on_frame(msg.arbitration_id, msg.data, now)
             if s is None:
                 continue
@@ -328,6 +381,15 @@ class CanBridgeNode(LifecycleNode):
             self._tx(can.Message(timestamp=time.time(), arbitration_id=fid, data=data,
                                  is_fd=is_fd, bitrate_switch=is_fd, is_extended_id=ext))
         self._commands += 1
+
+    def _split_tick(self):
+        """Send one link period's split frames: the command, a segment while in transfer."""
+        if self._port is None or self._split is None:
+            return
+        ext = self._link.contract.bus.extended
+        for fid, data, is_fd in self._split.tick(*self._split_cmd):
+            self._tx(can.Message(timestamp=time.time(), arbitration_id=fid, data=data,
+                                 is_fd=is_fd, bitrate_switch=is_fd, is_extended_id=ext))
 
     def _tx(self, msg):
         if self._port.send(msg) and self._log is not None:
@@ -385,6 +447,11 @@ class CanBridgeNode(LifecycleNode):
                 out['dtc'] = f'{self._link.dtc:#06x}'
         if self._port is not None:
             out.update(self._port.diagnostics())
+        if self._split is not None:
+            out['split.offered_curve'] = str(self._split.version)
+            out['split.ecu_curve'] = ('none' if self._split.acked is None
+                                      else str(self._split.acked))
+            out['split.segments_sent'] = str(self._split.sent_segments)
         return out
 
     def publish_diagnostics(self):

@@ -11,6 +11,11 @@ late ECU cycle, as on a car) or ``'lockstep'`` (the first cycle waits until the 
 topics are matched, every later one until the setpoint of the last sample is in, at most
 ``lockstep_timeout`` s: deterministic, as fast as the chain answers; its bag equals the
 in-process run over CAN of the same scenario).
+
+With a production-split map the simulator is the split's ECU
+(:class:`sim_plant.can_vehicle.SplitVehicle`): the curve law at the plant configuration's
+rate on its own sensors, the curve, mode and road class from the bus, its sensor and status
+frames every link period (real time only).
 """
 
 import time
@@ -26,22 +31,37 @@ class EcuSimulator:
     """The ECU and vehicle on the bus, driven by a timer of ``node`` (see the module)."""
 
     def __init__(self, node, contract, corners, plant_config, interface, channel, duration,
-                 pace='realtime', lockstep_timeout=1.0):
+                 pace='realtime', lockstep_timeout=1.0, curve=None):
         import can
 
         from damper_control.can import budget
         from sim_plant import can_vehicle
-        from sim_plant.scenario import Scenario
+        from sim_plant.scenario import load_scenario_plant, Scenario
         if pace not in ('realtime', 'lockstep'):
             raise ValueError(f"ecu_pace: expected 'realtime' or 'lockstep', got {pace!r}")
         self._can = can
         self.pace = pace
         self._timeout = float(lockstep_timeout)
         path = plant_config if plant_config.startswith('/') else config_path(plant_config)
-        delay = budget.budget(contract, contract.rate).command_delay
-        scn = Scenario(plant_config=path, duration=float(duration), dt=1.0 / contract.rate,
-                       plant_overrides=(('damper.command_delay', float(delay)),))
-        setup = can_vehicle.build(scn, contract, corners)
+        self.split = contract.curve_segment is not None
+        if self.split:
+            # the production split: the ECU runs the curve at the configuration's rate and
+            # delay, booting without a curve (the fallback current until the bridge's is in)
+            if pace != 'realtime':
+                raise ValueError("ecu_pace: a production-split map runs 'realtime' only (no "
+                                 'setpoint to wait for)')
+            from damper_control.core import curves
+            scn = Scenario(plant_config=path, duration=float(duration), strategy='curve',
+                           curve=curve)
+            scn = load_scenario_plant(scn)[1]
+            setup = can_vehicle.build_split(scn, contract, curves.load_curve(curve)[0],
+                                            corners, flashed=False)
+        else:
+            delay = budget.budget(contract, contract.rate).command_delay
+            scn = Scenario(plant_config=path, duration=float(duration),
+                           dt=1.0 / contract.rate,
+                           plant_overrides=(('damper.command_delay', float(delay)),))
+            setup = can_vehicle.build(scn, contract, corners)
         self.vehicle = setup.vehicle
         fd = contract.bus.fd
         self._port = BusPort(open_bus(interface, channel, fd=fd))
@@ -79,13 +99,16 @@ class EcuSimulator:
             self.done = True
             self.stop()
             return
+        t_ns = int(round(self.k * self._dt * 1e9))
         for msg in self._port.recv_all():
-            v.on_frame(msg.arbitration_id, msg.data)
+            if self.split:
+                v.on_frame(msg.arbitration_id, msg.data, t_ns)
+            else:
+                v.on_frame(msg.arbitration_id, msg.data)
         if self.pace == 'lockstep' and not self._may_cycle():
             return
         self._last_cycle = time.monotonic()
-        t_ns = int(round(self.k * self._dt * 1e9))
-        for fid, data, is_fd in v.cycle(t_ns):
+        for fid, data, is_fd in (v.cycle(self.k, t_ns) if self.split else v.cycle(t_ns)):
             self._port.send(self._can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
                                               bitrate_switch=is_fd,
                                               is_extended_id=self._ext))
