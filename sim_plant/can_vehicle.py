@@ -63,16 +63,17 @@ class CanSetup:
     vehicle: object
 
 
-def _prepare(scn, contract, corners, what, delay_of=None):
+def _prepare(scn, contract, corners, what, delay_of=None, law=None):
     """Return ``(scenario, plant, law, params, description, road, corners, stepper)``.
 
-    ``delay_of``: the stepper's ``command_delay`` from the plant's (None: as configured).
+    ``delay_of``: the stepper's ``command_delay`` from the plant's (None: as configured);
+    ``law``: ``(code, params, description)`` (None: the scenario's).
     """
     plant, scn = load_scenario_plant(scn)
     if plant.hardware.ideal or plant.hardware.damper_map is None:
         raise ValueError(f'{what}: needs a vehicle configuration with a damper map '
                          '(--plant-config, e.g. config/quarter_car_vehicle.yaml)')
-    law, params, desc = strategy_law(scn, plant)
+    law, params, desc = strategy_law(scn, plant) if law is None else law
     road = build_road(scn, plant)
     corners = corners_for(contract, plant.damper_names) if corners is None else list(corners)
     stepped = plant if delay_of is None else with_delay(
@@ -230,16 +231,20 @@ def _every(rate, dt):
     return int(round(n))
 
 
-def build_split(scn, contract, curve, corners=None, ecu=None, flashed=True, cutoff_hz=None):
+def build_split(scn, contract, curve, corners=None, ecu=None, flashed=True, cutoff_hz=None,
+                description=None):
     """Return the :class:`CanSetup` of a scenario behind the split ECU.
 
     ``curve``: the scenario's curve; ``cutoff_hz``: the estimator's (None: the
     controller's default); ``flashed``: the ECU boots with it (else with none,
-    the fallback current until a curve arrives). The plant keeps its ``command_delay``
+    the fallback current until a curve arrives); ``description``: the law's (None: the
+    scenario's; a curve set's run gives its own). The plant keeps its ``command_delay``
     (the loop does not cross the bus). ValueError without a damper map.
     """
+    from damper_control.core import laws
+    law = None if description is None else (laws.CURVE, np.asarray(curve.packed), description)
     scn, plant, law, params, desc, road, corners, stepper = _prepare(
-        scn, contract, corners, 'the production split')
+        scn, contract, corners, 'the production split', law=law)
     if cutoff_hz is None:
         cutoff_hz = float(controller_defaults()['velocity_cutoff_hz'])  # the controller's
     vehicle = SplitVehicle(stepper, contract, corners, EcuParams() if ecu is None else ecu,

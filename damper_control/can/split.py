@@ -26,8 +26,12 @@ a mode the ECU cannot run on its own sensors (skyhook, groundhook, ADD, SH-ADD n
 body's) is refused and counted (``mode``), the last mode stays. Without a curve the ECU
 holds the fallback current too. A ``SplitCommand`` unseen for ``timeout_periods`` periods
 is counted ``timeout``; the ECU keeps its curve and mode (its loop needs nothing from the
-bus). The road class travels and is kept (:attr:`SplitEcu.road_class`) for the package to
-pick the curve of that class; the ECU runs the one curve it has.
+bus). The road class travels and is kept (:attr:`SplitEcu.road_class`); the ECU runs the
+one curve it has.
+
+A curve set stays on the package's side (:class:`SetSchedule`): it offers the set's curve
+of the road class and speed it knows (:func:`set_curve`, the set's coefficient blend as
+one multipoint curve) whenever the class changes or the speed moves to another step.
 """
 
 import math
@@ -37,7 +41,7 @@ import numpy as np
 from damper_control.can import curve_link
 from damper_control.can.bridge import MODES, NS_PER_S
 from damper_control.can.codec import Codec
-from damper_control.core import damper_map as dmap, laws
+from damper_control.core import curves, damper_map as dmap, laws
 from damper_control.core.estimator import VelocityEstimator
 
 ROAD_CLASSES = 'ABCDEFGH'    # ISO 8608 classes, raw 0-7
@@ -231,3 +235,45 @@ class SplitEcu:
             if n:
                 out[f'curve.{cause}'] = n
         return out
+
+
+def set_curve(cset, road_class, speed_kmh):
+    """Return a curve set's curve at an ISO class (0-7: A-H) and speed as one curve.
+
+    The set's weights at that class coordinate and speed
+    (:meth:`~damper_control.core.curve_set.CurveSet.class_weights`: the two neighbouring
+    grid speeds, a class outside the set's grades its nearest) and their coefficient blend
+    (:meth:`~damper_control.core.curve_set.CurveSet.blended_packed`), a
+    :class:`~damper_control.core.curves.MultipointCurve`: at a grid cell, that cell's curve.
+    ValueError for a set that does not blend by coefficients.
+    """
+    p = cset.blended_packed(cset.class_weights(float(road_class), float(speed_kmh)))
+    n = int(p[1])
+    return curves.MultipointCurve(cset.c_min, cset.c_max, p[2:2 + n].copy(), p[2 + n:].copy())
+
+
+class SetSchedule:
+    """The package's side of a curve set in the split: offers the curve of class and speed.
+
+    ``speed_step_kmh``: the speed is taken in steps of this size (a new curve only when it
+    moves to another step, not on every km/h); an unknown class (:data:`ROAD_UNKNOWN`) is
+    the set's default grade.
+    """
+
+    def __init__(self, sender, cset, speed_step_kmh=5.0):
+        if not speed_step_kmh > 0:
+            raise ValueError(f'speed_step_kmh: expected > 0, got {speed_step_kmh!r}')
+        self.sender = sender
+        self.cset = cset
+        self.step = float(speed_step_kmh)
+        self._default = ROAD_CLASSES.index(cset.default_grade)
+        self.key = None
+
+    def update(self, road_class, speed_kmh):
+        """Offer the curve of ``road_class`` at ``speed_kmh`` if it is new; -> version or None."""
+        rc = self._default if road_class == ROAD_UNKNOWN else int(road_class)
+        key = (rc, self.step * round(float(speed_kmh) / self.step))
+        if key == self.key:
+            return None
+        self.key = key
+        return self.sender.offer(set_curve(self.cset, *key))

@@ -300,11 +300,12 @@ def can_scenario(scn, args):
 def split_scenario(scn):
     """Return the scenario of a production-split map: as given (the loop stays in the ECU).
 
-    The plant's rate and ``command_delay`` are the configuration's; only a curve runs.
+    The plant's rate and ``command_delay`` are the configuration's; only a curve (or a
+    curve set, scheduled by the package on the scenario's class and speed) runs.
     """
-    if scn.strategy != 'curve' or is_scheduled(scn):
+    if scn.strategy != 'curve':
         raise errors.UsageError('--can-map: a production-split map (curve_segment) runs '
-                                'one curve: --strategy curve with a single-curve --curve')
+                                'a curve: --strategy curve')
     return scn
 
 

@@ -204,7 +204,7 @@ class SplitRun:
 
 def run_split(scn, map_path, *, interface='virtual', channel=None, ecu=None, flashed=True,
               offers=None, mode='curve', road_class=None, frame_filter=None,
-              keep_frames=True):
+              keep_frames=True, speed_step_kmh=5.0):
     """Run ``scn`` (a curve on a vehicle configuration) in the production split; -> SplitRun.
 
     The ECU (:class:`sim_plant.can_vehicle.SplitVehicle`) runs the curve law at the
@@ -212,41 +212,70 @@ def run_split(scn, map_path, *, interface='virtual', channel=None, ecu=None, fla
     python-can bus (``virtual`` by default) once per link period (the map's rate).
     ``flashed``: the ECU boots with the scenario's curve (else with none); ``offers``:
     ``[(t, curve)]`` curves the package offers from time t s (None: the scenario's curve at
-    0 s); ``road_class``: an ISO 8608 letter (None: the scenario's road grade);
-    ``frame_filter(k, frame_id, data) -> data or None``: what becomes of each frame the
-    package sends at sample k (None: lost), for fault injection. Frames are stamped with
-    their send time plus their worst-case response time (the schedule analysis): the ECU
-    takes a frame at its first cycle at or after that stamp.
+    0 s); ``road_class``: an ISO 8608 letter (None: the scenario's road grade, along its
+    route if it has one); ``frame_filter(k, frame_id, data) -> data or None``: what becomes
+    of each frame the package sends at sample k (None: lost), for fault injection. Frames
+    are stamped with their send time plus their worst-case response time (the schedule
+    analysis): the ECU takes a frame at its first cycle at or after that stamp.
+
+    A curve set (``--curve`` a set file): the package offers the set's curve of the road
+    class and speed it knows (:class:`damper_control.can.split.SetSchedule`, speed in steps
+    of ``speed_step_kmh``; here the scenario's own class and speed, the oracle, as
+    ``schedule: oracle`` runs do), the ECU flashed with that of the start.
     """
-    from damper_control.can.split import ROAD_CLASSES, ROAD_UNKNOWN, SplitSender
+    from damper_control.can.split import (ROAD_CLASSES, ROAD_UNKNOWN, set_curve,
+                                          SetSchedule, SplitSender)
     from damper_control.core import curves
-    from sim_plant.scenario import is_scheduled, load_scenario_plant, strategy_law
+    from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule,
+                                    n_steps_of, schedule_description, strategy_law,
+                                    vehicle_speed)
     plant0, scn0 = load_scenario_plant(scn)
-    if scn0.strategy != 'curve' or is_scheduled(scn0):
-        raise ValueError(f'the production split runs one curve, not {scn0.strategy!r}'
-                         f'{" (a curve set)" if is_scheduled(scn0) else ""}')
+    if scn0.strategy != 'curve':
+        raise ValueError(f'the production split runs a curve, not {scn0.strategy!r}')
     contract = can_contract.load(map_path)
-    curve, _ = curves.load_curve(strategy_law(scn0, plant0)[2]['curve_file'])
-    st = can_vehicle.build_split(scn, contract, curve, ecu=ecu, flashed=flashed)
-    offers = [(0.0, curve)] if offers is None else list(offers)
-    grade = road_class if road_class is not None else scn0.road_grade
-    rc = ROAD_CLASSES.index(grade) if isinstance(grade, str) and grade in ROAD_CLASSES \
-        else ROAD_UNKNOWN
+    n = n_steps_of(scn0)
+    if road_class is not None:
+        grades = np.full(n, road_class, dtype=object)
+    elif scn0.route is not None:
+        route = scn0.route_spec
+        seg = route.segment_index(np.arange(n) * scn0.dt)
+        grades = np.array([g.grade for g in route.segments], dtype=object)[seg]
+    else:
+        grades = np.full(n, scn0.road_grade, dtype=object)
+    rcs = np.array([ROAD_CLASSES.index(g) if isinstance(g, str) and g in ROAD_CLASSES
+                    else ROAD_UNKNOWN for g in grades])
     sender = SplitSender(contract)
+    schedule = None
+    if is_scheduled(scn0):
+        if offers is not None:
+            raise ValueError('the production split: offers, or a curve set, not both')
+        schedule = SetSchedule(sender, load_schedule(scn0, plant0), speed_step_kmh)
+        speeds = 3.6 * vehicle_speed(scn0, n)
+        curve = set_curve(schedule.cset, rcs[0] if rcs[0] != ROAD_UNKNOWN
+                          else ROAD_CLASSES.index(schedule.cset.default_grade), speeds[0])
+        st = can_vehicle.build_split(scn, contract, curve, ecu=ecu, flashed=flashed,
+                                     description=schedule_description(scn0, schedule.cset,
+                                                                      oracle=True))
+        offers = []
+    else:
+        speeds = None
+        curve, _ = curves.load_curve(strategy_law(scn0, plant0)[2]['curve_file'])
+        st = can_vehicle.build_split(scn, contract, curve, ecu=ecu, flashed=flashed)
+        offers = [(0.0, curve)] if offers is None else list(offers)
     channel = f'damper_control_split_{next(_CHANNELS)}' if channel is None else channel
     kw: dict = {'preserve_timestamps': True} if interface == 'virtual' else {}
     ecu_bus = can.Bus(interface=interface, channel=channel, fd=True, **kw)
     ctl_bus = can.Bus(interface=interface, channel=channel, fd=True, **kw)
     try:
-        return _split_loop(st, contract, sender, offers, MODES_INDEX[mode], rc, ecu_bus,
-                           ctl_bus, frame_filter, keep_frames)
+        return _split_loop(st, contract, sender, offers, MODES_INDEX[mode], rcs, ecu_bus,
+                           ctl_bus, frame_filter, keep_frames, (schedule, speeds))
     finally:
         ecu_bus.shutdown()
         ctl_bus.shutdown()
 
 
-def _split_loop(st, contract, sender, offers, mode, rc, ecu_bus, ctl_bus, frame_filter,
-                keep_frames):
+def _split_loop(st, contract, sender, offers, mode, rcs, ecu_bus, ctl_bus, frame_filter,
+                keep_frames, scheduled):
     scn, plant, vehicle = st.scenario, st.plant, st.vehicle
     stepper, ecu = vehicle.stepper, vehicle.ecu
     timing = {r.can_id: r.R for r in contract.timing()}
@@ -289,7 +318,12 @@ def _split_loop(st, contract, sender, offers, mode, rc, ecu_bus, ctl_bus, frame_
         if k % vehicle.every == 0:  # the package's period
             while pending and pending[0][0] <= t + 1e-12:
                 offered.append((t, sender.offer(pending.pop(0)[1])))
-            for fid, data, is_fd in sender.tick(mode, rc):
+            schedule, speeds = scheduled
+            if schedule is not None:
+                v_new = schedule.update(rcs[k], speeds[k])
+                if v_new is not None:
+                    offered.append((t, v_new))
+            for fid, data, is_fd in sender.tick(mode, rcs[k]):
                 if frame_filter is not None:
                     data = frame_filter(k, fid, data)
                 if data is not None:

@@ -197,3 +197,22 @@ def test_no_curve_holds_the_fallback_current(contract, inverse):
     ecu = make_ecu(contract, inverse, None)
     assert np.array_equal(ecu.cycle(0, np.zeros(4), np.full(4, 0.3)), np.full(4, 0.9))
     assert ecu.curve_version is None
+
+
+def test_a_set_is_offered_per_class_and_speed_step(contract):
+    from damper_control.core.curve_set import load_curve_set
+    cset = load_curve_set(ROOT / 'config' / 'curves' / 'quarter_car_set.yaml')
+    sender = split.SplitSender(contract)
+    sched = split.SetSchedule(sender, cset, speed_step_kmh=5.0)
+    got = [sched.update(rc, kmh) for rc, kmh in
+           ((2, 50.0), (2, 51.0), (2, 53.0), (4, 53.0), (split.ROAD_UNKNOWN, 90.0))]
+    assert got == [1, None, 2, 3, 4]  # 51 km/h is still the 50 step, 53 the 55 one
+    # at a grid cell the set's own curve; between two speeds the coefficient blend
+    cell = split.set_curve(cset, 2, 50.0)
+    assert np.array_equal(cell.packed, cset.curve('C', 50.0).packed)
+    mid = split.set_curve(cset, 2, 60.0)
+    want = 0.5 * (np.asarray(cset.curve('C', 50.0).coefficients)
+                  + np.asarray(cset.curve('C', 70.0).coefficients))
+    assert np.allclose(mid.coefficients, want, rtol=0, atol=1e-9)
+    # the unknown class is the set's default grade (E here)
+    assert sched.key == (4, 90.0) and cset.default_grade == 'E'

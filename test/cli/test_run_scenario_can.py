@@ -88,8 +88,8 @@ def test_the_production_split_from_the_command_line(tmp_path, capsys):
     a, b = read_series(tmp_path / 'inproc'), read_series(tmp_path / 'split')
     for key in ('t_ns', 'position', 'command', 'current'):
         assert np.array_equal(a[key], b[key]), key
-    # a split map runs one curve, nothing else
+    # a split map runs a curve, nothing else
     code, _, err = _run(['--transport', 'can', '--can-map', split, '--plant-config', VEHICLE,
                          '--strategy', 'skyhook', '--duration', '0.1', '--out',
                          tmp_path / 'bad'], capsys)
-    assert code == 2 and 'runs one curve' in err and not (tmp_path / 'bad').exists()
+    assert code == 2 and 'runs a curve' in err and not (tmp_path / 'bad').exists()

@@ -150,3 +150,30 @@ def test_a_corrupted_frame_costs_one_round(segment_R):
     k_s = _arrival(300 + EVERY * n_seg, 2, segment_R)
     assert np.flatnonzero(np.diff(r.curve_version))[-1] + 1 == k_s
     assert r.refused == {'CurveSegment.crc': 1}
+
+
+def test_a_curve_set_is_scheduled_by_the_package(tmp_path, segment_R):
+    # a route C at 50 km/h, then E at 30 km/h: the package offers the set's cell of each
+    # (a grid cell: exactly that cell's curve); the ECU switches at one sample after the
+    # boundary, as the bus's timing says
+    from damper_control.core.curve_set import load_curve_set
+    route = tmp_path / 'route.yaml'
+    route.write_text('route:\n  name: two\n  segments:\n'
+                     '    - {grade: C, speed_kmh: 50, duration_s: 0.3}\n'
+                     '    - {grade: E, speed_kmh: 30, duration_s: 0.3}\n')
+    set_path = ROOT / 'config' / 'curves' / 'quarter_car_set.yaml'
+    scn = Scenario(plant_config=VEHICLE, strategy='curve', curve=str(set_path),
+                   route=str(route), dt=DT)
+    r = run_split(scn, SPLIT_MAP)
+    cset = load_curve_set(set_path)
+    c50, e30 = cset.curve('C', 50.0), cset.curve('E', 30.0)
+    assert [v for _, v in r.offers] == [1, 2] and r.offers[1][0] == pytest.approx(0.3)
+    k_s = _arrival(300, len(curve_link.segments(e30, 2)), segment_R)
+    changes = np.flatnonzero(np.diff(r.curve_version)) + 1
+    assert r.curve_version[changes[-1]] == 2 and changes[-1] == k_s
+    cmd, v = r.run.result.command[0, :, 0], r.run.measured['v_estimate'][:, 0]
+    lo, hi = float(r.run.plant.c_min), float(r.run.plant.c_max)
+    law = [laws.evaluate(laws.CURVE, np.asarray(c.packed), v, c_min=lo, c_max=hi)
+           for c in (c50, e30)]
+    assert np.array_equal(cmd[:k_s], law[0][:k_s]) and np.array_equal(cmd[k_s:], law[1][k_s:])
+    assert r.run.description['schedule'] == 'oracle'
