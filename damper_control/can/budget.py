@@ -141,6 +141,7 @@ def split_markdown(contract, n_segments):
         rows.append(f'| {name} | 0x{spec.frame_id:03X} | {spec.length} | {1e3 * period:g} | '
                     f'{1e6 * C[name]:.1f} | {_ms(b.response[name])} |')
     rows += ['', f'Bus load {100 * b.load:.1f} % while a curve travels (a segment every '
-             f'period), {100 * b.load_idle:.1f} % otherwise; a curve of {n_segments} '
-             f'segments is in {_ms(b.transfer_time(n_segments))} ms after its offer.']
+             f'period), {100 * b.load_idle:.1f} % otherwise;',
+             f'a curve of {n_segments} segments is in {_ms(b.transfer_time(n_segments))} ms '
+             'after its offer.']
     return '\n'.join(rows) + '\n'
