@@ -96,7 +96,7 @@ def turning_points(x, prominence):
     kind = np.concatenate([np.ones(hi.size), -np.ones(lo.size)])
     order = np.argsort(idx)
     idx, kind = idx[order], kind[order]
-    keep = []
+    keep: list[tuple[int, float]] = []
     for i, k in zip(idx, kind):
         if keep and keep[-1][1] == k:  # two maxima in a row: keep the more extreme one
             if k * x[i] > k * x[keep[-1][0]]:
@@ -188,7 +188,7 @@ def fit_gas_friction(t, x, v, force, bins=40, where='slow strokes'):
     """
     st = find_strokes(t, x, v, force, np.zeros_like(x), window=0.4)
     speeds = np.abs(st.v)
-    levels = []
+    levels: list[list[float]] = []
     for s in np.sort(speeds):
         if not levels or s > 1.15 * levels[-1][0]:
             levels.append([s])
@@ -240,9 +240,12 @@ def fit_gas_friction(t, x, v, force, bins=40, where='slow strokes'):
     def model(p, xx):
         return -p[0] * (p[1] / (p[1] + xx)) ** p[2]
 
+    def resid(p: np.ndarray) -> np.ndarray:  # not a lambda: scipy-stubs' Concatenate
+        return model(p, xg) - fg
+
     f0 = -float(np.interp(0.0, np.sort(xg), fg[np.argsort(xg)]))
     sol = optimize.least_squares(
-        lambda p: model(p, xg) - fg, x0=[f0, 20 * span, 1.1],
+        resid, x0=[f0, 20 * span, 1.1],
         bounds=([-1e5, 2 * span, 1.0], [1e5, 1e3, 1.4]))
     rms = float(np.sqrt(np.mean(sol.fun ** 2)))
     return GasFriction(float(sol.x[0]), float(sol.x[1]), float(sol.x[2]), float(icpt),
@@ -315,14 +318,16 @@ def peak_points(st, gf, line_of, source, tol=0.05, min_strokes=2, per_stroke=Fal
             out.append((float(np.median(st.v[k])), float(np.median(f_corr[k])),
                         float(np.median(st.current[k])), float(np.mean(st.temperature[k])),
                         k.size, line_of(st.center[k[0]])))
-    cols = list(zip(*out))
-    return Points(*(np.array(c) for c in cols), source=(source,) * len(out))
+    v, force, current, temperature, n_strokes, line = (np.array(c) for c in zip(*out))
+    return Points(v, force, current, temperature, n_strokes, line, source=(source,) * len(out))
 
 
 def merge_points(parts):
     """Concatenate :class:`Points` of several files."""
-    return Points(*(np.concatenate([getattr(p, f) for p in parts])
-                    for f in ('v', 'force', 'current', 'temperature', 'n_strokes', 'line')),
+    v, force, current, temperature, n_strokes, line = (
+        np.concatenate([getattr(p, f) for p in parts])
+        for f in ('v', 'force', 'current', 'temperature', 'n_strokes', 'line'))
+    return Points(v, force, current, temperature, n_strokes, line,
                   source=sum((p.source for p in parts), ()))
 
 

@@ -227,7 +227,7 @@ def read_dyno_file(path, spec=None):
             continue
         col = ch[role]
         value = {'force': lambda c: np.max(np.abs(c)), 'velocity': lambda c: np.max(np.abs(c)),
-                 'displacement': np.ptp, 'time': lambda c: np.median(np.diff(c)),
+                 'displacement': lambda c: np.ptp(c), 'time': lambda c: np.median(np.diff(c)),
                  }.get(role, lambda c: np.max(np.abs(c)))(col)
         if role.startswith('current') and value == 0.0:
             continue  # a file of 0 A tests (de-energized) is fine

@@ -17,6 +17,7 @@ column or row.
 
 from dataclasses import dataclass, field, replace
 import math
+from typing import Optional
 
 import numpy as np
 
@@ -56,9 +57,9 @@ class Options:
     min_levels: int = 4
     poor_fit_percent: float = 3.0
     temperature_coefficient: float = 0.0
-    reference_temperature: object = None
+    reference_temperature: Optional[float] = None
     plant_dt: float = 0.001
-    friction: object = None
+    friction: Optional[float] = None
     temperature_spread: float = 5.0
 
     def __post_init__(self):
@@ -136,7 +137,7 @@ def _displacement(data):
 
 def _levels(values, tol):
     """Cluster sorted values: ``-> [(level, members mask)]`` (within tol of the first)."""
-    out = []
+    out: list[tuple[float, np.ndarray]] = []
     for val in np.unique(values):
         if out and val - out[-1][0] <= tol:
             continue

@@ -117,20 +117,22 @@ def fit_steps(t, v, force, cmd, force_of, hysteresis_lag, measured=None, before=
         def resid(p):
             i = fopdt(tt, t_s, i0, i1, p[0], p[1])
             return _linear_fit(lag(force_of(vm, i), hysteresis_lag, fs), ff)
-        best = None
-        for d0 in (0.0005, 0.002, 0.005):  # a few starts: the delay's cost has kinks
-            sol = optimize.least_squares(resid, x0=[d0, 0.01], bounds=([0, 1e-4], [0.05, 0.2]),
-                                         x_scale=[1e-3, 1e-2])
-            if best is None or sol.cost < best.cost:
-                best = sol
+        # A few starts: the delay's cost has kinks.
+        best = min((optimize.least_squares(resid, x0=[d0, 0.01], bounds=([0, 1e-4], [0.05, 0.2]),
+                                           x_scale=[1e-3, 1e-2])
+                    for d0 in (0.0005, 0.002, 0.005)), key=lambda sol: sol.cost)
         model = best.fun + ff
         df = abs(force_of(vm, np.array([i1]))[0] - force_of(vm, np.array([i0]))[0])
         res = 100 * float(np.sqrt(np.mean(best.fun ** 2))) / max(df, 1e-9)
         extra = {}
         if measured is not None:
             mw = measured[a:b]
+
+            # Named, not lambdas: mypy cannot infer a lambda for scipy-stubs' Concatenate.
+            def coil_resid(p: np.ndarray) -> np.ndarray:
+                return second_order_step(tt, t_s, i0, i1, p[0], p[1], p[2]) - mw
             sol = optimize.least_squares(
-                lambda p: second_order_step(tt, t_s, i0, i1, p[0], p[1], p[2]) - mw,
+                coil_resid,
                 x0=[0.001, 0.5 * fs / 10, 0.7], bounds=([0, 1.0, 0.05], [0.05, fs / 2, 0.999]))
             z = sol.x[2]
             extra = dict(coil_delay=float(sol.x[0]), coil_frequency=float(sol.x[1]),
@@ -138,9 +140,12 @@ def fit_steps(t, v, force, cmd, force_of, hysteresis_lag, measured=None, before=
                          coil_overshoot=100 * math.exp(-math.pi * z / math.sqrt(1 - z * z))
                          if z < 0.999 else 0.0)
             # The hydraulic part apart: measured coil current -> force (a delay and a lag).
+
+            def hyd_resid(p: np.ndarray) -> np.ndarray:
+                return _linear_fit(lag(force_of(vm, lag(np.interp(tt - p[0], tt, mw), p[1], fs)),
+                                       hysteresis_lag, fs), ff)
             hyd = optimize.least_squares(
-                lambda p: _linear_fit(lag(force_of(vm, lag(np.interp(tt - p[0], tt, mw), p[1],
-                                                           fs)), hysteresis_lag, fs), ff),
+                hyd_resid,
                 x0=[0.0005, 0.01], bounds=([0, 1e-4], [0.05, 0.2]), x_scale=[1e-3, 1e-2])
             extra.update(hydraulic_delay=float(hyd.x[0]), hydraulic_time_constant=float(hyd.x[1]))
         out.append(StepFit(t_s, 1 if i1 > i0 else -1, vm, float(best.x[0]), float(best.x[1]),
