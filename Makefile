@@ -55,7 +55,8 @@ demo-truck: $(STAMP)
 	$(PY) -m damper_control.cli.demo --model truck --overwrite
 
 # flake8 (setup.cfg: style, docstrings, quotes, import order, complexity) and mypy (setup.cfg
-# [mypy]: core, bag, optim, sim_plant with check_untyped_defs). CI runs it through `make test`.
+# [mypy]: core, bag, optim, ident, can, tools, sim_plant with check_untyped_defs). CI runs it
+# through `make test`.
 lint: $(STAMP)
 	$(PY) -m flake8 damper_control sim_plant test bench setup.py
 	$(PY) -m mypy

@@ -144,6 +144,7 @@ class RunMetrics:
             out['weighted_rms'] = float(metrics.overall_vtv(
                 {'z': out['wk_rms'], 'roll': roll, 'pitch': pitch}))
         st = self.stamps
+        assert st.first is not None and st.last is not None  # rate() saw 3 samples or more
         out['discard_s'] = self.discard_s
         out['metric'] = metric_name(out)
         out['comfort'] = metrics.describe_comfort(out['metric'], self.discard_s)
@@ -219,7 +220,10 @@ def failsafe_time(reports, sample_period):
     every change). A sensor dropout's time without samples (the watchdog's failsafe) is not
     in ``time_s``.
     """
-    last, seen, t_last, timeline = {}, {}, None, {}
+    last: dict[str, tuple[str, int, int]] = {}
+    seen: dict[str, set[str]] = {}
+    timeline: dict[str, list[tuple[float, str]]] = {}
+    t_last = None
     for _, stamp, statuses in reports:
         for st in statuses:
             stage = st.value('stage')
@@ -236,7 +240,7 @@ def failsafe_time(reports, sample_period):
             if not steps or steps[-1][1] != stage:
                 steps.append((stamp / 1e9, stage))
             t_last = stamp if t_last is None else max(t_last, stamp)
-    if not last:
+    if t_last is None:  # no damper status in any report
         return None
     return {'report_t_s': t_last / 1e9, 'dampers': {
         name: {'time_s': n * float(sample_period), 'samples': n, 'entries': entries,
@@ -408,7 +412,7 @@ def require_series(path, reader, series):
             raise AnalysisError(topic_missing(path, reader, topic))
 
 
-def bag_metrics(path, discard_s=None):
+def bag_metrics(path, discard_s=None) -> tuple[dict, dict]:
     """Metrics of one bag, with its run's context and completeness: ``-> (context, metrics)``.
 
     ``discard_s`` None: the comfort convention of the bag's model and duration
@@ -478,7 +482,7 @@ def compare_groups(rows, refs=None):
     ref_labels = {r[0] for r in refs or ()}
 
     def group(items):
-        out = {}
+        out: dict[str, dict[object, tuple[str, dict]]] = {}  # {key: {seed: (label, metrics)}}
         for label, ctx, m in items:
             key = ctx.get('strategy') or label
             out.setdefault(key, {})

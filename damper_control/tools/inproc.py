@@ -169,12 +169,13 @@ def run_stepwise(st, road):
             est.update(s.deflection, int(round(k * scn.dt * 1e9)), v)
         else:
             v[:] = s.v_d
-            vel[k] = s.v_d
+            if vel is not None:  # always: the stepper gives v_d only with a velocity sensor
+                vel[k] = s.v_d
         v_est[k] = v
         laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
                       float(plant.c_max), c)
         CMD[0, k] = c
-        if mp is None:
+        if inverse is None or cur is None:  # both are None exactly when mp is
             stepper.step(c)
         else:
             dmap.currents_for_coefficients(*inverse, v, c, cur[k])

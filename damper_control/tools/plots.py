@@ -221,7 +221,7 @@ def run_names(labels):
         if len(set(names)) == len(names) or depth >= max(len(p) for p in parts):
             break
         depth += 1
-    seen = {}
+    seen: dict[str, int] = {}
     out = []
     for name in names:  # the same label twice: numbered
         seen[name] = seen.get(name, 0) + 1

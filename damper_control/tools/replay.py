@@ -221,20 +221,20 @@ class GuardEngine:
             except ValueError as exc:
                 raise ReplayError(str(exc)) from None
             law.params = self.road.packed  # the set's blend in charge, as in the node
-            emit = self._scheduled(emit, values.get('speed_kmh') or 0.0)
+            emit = self._scheduled(emit, self.road, values.get('speed_kmh') or 0.0)
         self._guard = guard.SampleGuard(law, config, emit, valve=valve)
         self._due = None
         self.speed = None  # (t (n,) s, m/s (n,)) of the recorded drive, else the parameter
 
-    def _scheduled(self, emit, speed_kmh):
-        """Wrap ``emit``: after each command the scheduler observes it, as the node does."""
+    def _scheduled(self, emit, road, speed_kmh):
+        """Wrap ``emit``: after each command ``road`` observes it, as the node does."""
         def fed(stamp, out):
             emit(stamp, out)
             t = stamp * 1e-9
             if self.speed is None:  # the node's speed_kmh parameter, set as the node does
-                self.road.set_speed(t, speed_kmh / 3.6)
+                road.set_speed(t, speed_kmh / 3.6)
             g = self._guard
-            self.road.observe(t, g.position, g.v, out)
+            road.observe(t, g.position, g.v, out)
         return fed
 
     @property
@@ -259,7 +259,7 @@ class GuardEngine:
 
     def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
         """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
-        if self.speed is not None:  # the recorded drive's speed at this sample, first
+        if self.speed is not None and self.road is not None:  # the drive's speed here, first
             t = stamp * 1e-9
             k = int(np.searchsorted(self.speed[0], t, side='right')) - 1
             self.road.set_speed(t, float(self.speed[1][min(max(k, 0), self.speed[1].size - 1)]))
@@ -361,7 +361,7 @@ class _Rows:
         self._c[-1][self._n] = row
         self._n += 1
 
-    def arrays(self):
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(stamps (n,) int64, rows (n, m))``."""
         if not self._t:
             return np.empty(0, dtype=np.int64), np.empty((0, self._m))
@@ -465,7 +465,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
     if not rec_stamps.size:
         notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
     currents, cur_diff = None, math.nan
-    if cur_replayed is not None:
+    if cur_replayed is not None and cur_recorded is not None:  # both, with a map
         cur_stamps, currents = cur_replayed.arrays()
         cur_diff = compare_commands(*cur_recorded.arrays(), cur_stamps, currents)[0]
     return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
@@ -573,7 +573,7 @@ def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
         raise ReplayError('the bag records no simulated scenario (damper_control.scenario): '
                           'it did not come from the simulator, so there is no road to drive '
                           'again; --replay shows what a controller would command on it')
-    changes = {}
+    changes: dict[str, object] = {}
     if curve_file is not None:
         changes.update(strategy='curve', curve=str(curve_file))
     if mode is not None:
