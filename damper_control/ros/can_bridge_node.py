@@ -389,28 +389,23 @@ class CanBridgeNode(LifecycleNode):
 
     def publish_diagnostics(self):
         """Publish one DiagnosticArray: ERROR on bus-off or a corner fault, WARN on stale."""
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         values = self.status()
-        level, text = DiagnosticStatus.OK, 'frames flowing'
+        level, text = 'OK', 'frames flowing'
         causes = {k: v for k, v in values.items() if k.startswith('corner.')
                   and k.endswith('.cause') and v != 'ok'}
         if self.state_label != 'active':
-            level, text = DiagnosticStatus.STALE, f'{self.state_label}'
+            level, text = 'STALE', f'{self.state_label}'
         elif values.get('bus.state') == 'bus_off':
-            level, text = DiagnosticStatus.ERROR, 'bus-off'
+            level, text = 'ERROR', 'bus-off'
         elif causes:
-            level = DiagnosticStatus.ERROR
+            level = 'ERROR'
             text = ', '.join(f'{k.split(".")[1]}: {v}' for k, v in sorted(causes.items()))
         elif values.get('bus.state') == 'error_passive':
-            level, text = DiagnosticStatus.WARN, 'error-passive'
-        msg = DiagnosticArray()
-        msg.header.stamp = self.get_clock().now().to_msg()
-        msg.status = [DiagnosticStatus(name=f'{NODE_NAME}: can bridge', level=level,
-                                       message=text, hardware_id='damper_control',
-                                       values=[KeyValue(key=k, value=v)
-                                               for k, v in values.items()])]
+            level, text = 'WARN', 'error-passive'
+        msg = ros_msgs.diagnostic_array(NODE_NAME, [('can bridge', level, text, values)],
+                                        self.get_clock().now().nanoseconds)
         self._diag_pub.publish(msg)
-        return level, text
+        return msg.status[0].level, text
 
 
 def _spin(node, executor, stop):

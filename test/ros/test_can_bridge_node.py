@@ -130,6 +130,25 @@ def test_a_corrupted_frame_is_that_corners_fault_named_in_diagnostics(rig):
     assert m.position[0] == 0.0
 
 
+def test_diagnostics_are_the_nodes_one_status_on_the_topic_stamped_now(rig):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    got = []
+    rig.peer.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, got.append,
+                                 ros_msgs.qos_profile('reliable', ros_msgs.DIAGNOSTICS_DEPTH))
+    rig.spin(lambda: rig.node.count_subscribers(ros_msgs.TOPIC_DIAGNOSTICS) >= 1)
+    before = rig.node.get_clock().now().nanoseconds
+    level, text = rig.node.publish_diagnostics()
+    after = rig.node.get_clock().now().nanoseconds
+    rig.spin(lambda: any(ros_msgs.from_time(m.header.stamp) >= before for m in got))
+    msg = next(m for m in got if ros_msgs.from_time(m.header.stamp) >= before)
+    assert before <= ros_msgs.from_time(msg.header.stamp) <= after
+    [st] = msg.status
+    assert (st.name, st.hardware_id) == (f'{cbn.NODE_NAME}: can bridge', 'damper_control')
+    assert (st.level, st.message) == (level, text) == (DiagnosticStatus.OK, 'frames flowing')
+    values = {kv.key: kv.value for kv in st.values}
+    assert values.keys() == rig.node.status().keys() and values['bus.state'] == 'active'
+
+
 def test_bus_off_is_reported_retried_and_never_fatal(rig):
     faulty = FaultyBus(rig.node._port.bus)
     rig.node._port.bus = faulty
