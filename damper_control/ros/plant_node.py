@@ -444,18 +444,13 @@ class PlantNode(Node):
                 'publish_time': self.t_publish, 'wait_time': self.t_wait, 'error': self.error}
 
     def publish_diagnostics(self):
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-        msg = DiagnosticArray()
-        msg.header.stamp = ros_msgs.to_time(ros_msgs.stamp_ns(self.k, self.scenario.dt))
-        level = {'diverged': DiagnosticStatus.ERROR}.get(
-            self.state, DiagnosticStatus.WARN if self.timeouts or self.late
-            else DiagnosticStatus.OK)
-        st = DiagnosticStatus(name=f'{self.get_name()}: plant', hardware_id='damper_control',
-                              level=level, message=self.error or self.state)
-        st.values = [KeyValue(key=k, value=str(v)) for k, v in self.summary().items()]
-        st.values.append(KeyValue(key='realtime', value=realtime.summary(self.realtime)))
-        msg.status = [st]
-        self._diag_pub.publish(msg)
+        level = {'diverged': 'ERROR'}.get(self.state,
+                                          'WARN' if self.timeouts or self.late else 'OK')
+        values = {k: str(v) for k, v in self.summary().items()}
+        values['realtime'] = realtime.summary(self.realtime)
+        self._diag_pub.publish(ros_msgs.diagnostic_array(
+            self.get_name(), [('plant', level, self.error or self.state, values)],
+            ros_msgs.stamp_ns(self.k, self.scenario.dt)))
 
     def finish(self, timeout=5.0):
         """Publish the last diagnostics and wait (bounded) until every reader has it all."""
