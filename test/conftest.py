@@ -198,6 +198,45 @@ def launcher():
     rig.close()
 
 
+class NodeRig:
+    """A node under test and a peer node (the test's side) in one context and executor.
+
+    ``make_node(context) -> Node`` builds the node under test; if it raises, the context is
+    shut down before the error goes on. The peer ``peer_name`` carries the test's
+    publishers, subscriptions and clients (a subclass adds them after this constructor).
+    """
+
+    def __init__(self, make_node, peer_name):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        try:
+            self.node = make_node(self.ctx)
+        except Exception:
+            rclpy.shutdown(context=self.ctx)
+            raise
+        self.peer = rclpy.create_node(peer_name, context=self.ctx)
+        self.ex = SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.ex.add_node(self.peer)
+
+    def spin_until(self, cond, timeout=10.0, period=0.05):
+        """Spin both nodes until ``cond()`` holds; AssertionError after ``timeout`` s."""
+        end = time.monotonic() + timeout
+        while not cond():
+            assert time.monotonic() < end, 'timed out waiting'
+            self.ex.spin_once(timeout_sec=period)
+
+    def close(self):
+        """Destroy both nodes and shut the context down."""
+        import rclpy
+        self.ex.shutdown()
+        self.node.destroy_node()
+        self.peer.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+
+
 class ParamProbe:
     """Reads and sets the parameters of remote nodes through their parameter services."""
 

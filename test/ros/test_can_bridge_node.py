@@ -15,7 +15,7 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.parameter import Parameter  # noqa: E402,I202
 from sensor_msgs.msg import JointState  # noqa: E402
 
-from conftest import ParamProbe  # noqa: E402
+from conftest import NodeRig, ParamProbe  # noqa: E402
 from damper_control.bag.cdr import decode_joint_state  # noqa: E402
 from damper_control.can import contract  # noqa: E402
 from damper_control.can.ecu import EcuLink  # noqa: E402
@@ -28,40 +28,32 @@ CLASSIC_MAP = ROOT / 'config' / 'can' / 'damper_classic.yaml'
 _CH = itertools.count()
 
 
-class _Rig:
+class _Rig(NodeRig):
     """The bridge node, a peer node (the controller's side) and the ECU's end of the bus."""
 
     def __init__(self, map_path=FD_MAP, dampers=('qc',)):
         self.channel = f'bridge_test_{next(_CH)}'
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = cbn.CanBridgeNode(context=self.ctx, parameter_overrides=[
+        super().__init__(lambda ctx: cbn.CanBridgeNode(context=ctx, parameter_overrides=[
             Parameter('signal_map', value=str(map_path)),
             Parameter('channel', value=self.channel),
-            Parameter('dampers', value=list(dampers)), Parameter('qos', value='reliable')])
+            Parameter('dampers', value=list(dampers)), Parameter('qos', value='reliable')]),
+            'bridge_peer')
         self.contract = contract.load(map_path)
         corners = list(self.contract.corners)[:len(dampers)]
         self.ecu = EcuLink(self.contract, corners)
         self.bus = can.Bus(interface='virtual', channel=self.channel)
-        self.peer = rclpy.create_node('bridge_peer', context=self.ctx)
         qos = ros_msgs.qos_profile('reliable')
         self.rides = []
         self.peer.create_subscription(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
                                       self.rides.append, qos, raw=True)
         self.cur = self.peer.create_publisher(JointState, ros_msgs.TOPIC_DAMPER_CURRENT, qos)
         self.cmd = self.peer.create_publisher(JointState, ros_msgs.TOPIC_DAMPING_CMD, qos)
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.ex.add_node(self.peer)
         self.names = list(dampers)
         self.spin(lambda: self.cur.get_subscription_count() >= 1
                   and self.peer.count_publishers(ros_msgs.TOPIC_RIDE_HEIGHT) >= 1)
 
     def spin(self, cond, timeout=30.0):
-        end = time.monotonic() + timeout
-        while not cond():
-            assert time.monotonic() < end, 'timed out waiting'
-            self.ex.spin_once(timeout_sec=0.01)
+        self.spin_until(cond, timeout, period=0.01)
 
     def send_sample(self, k, pos, edit=None):
         for fid, data, fd in self.ecu.sensor_frames(k * 2_000_000, pos):
@@ -88,9 +80,7 @@ class _Rig:
     def close(self):
         self.bus.shutdown()
         self.node.trigger_shutdown()
-        self.node.destroy_node()
-        self.peer.destroy_node()
-        rclpy.shutdown(context=self.ctx)
+        super().close()
 
 
 @pytest.fixture

@@ -15,7 +15,6 @@ from pathlib import Path
 import signal
 import subprocess
 import sys
-import time
 import uuid
 
 import numpy as np
@@ -31,6 +30,7 @@ from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
+from conftest import NodeRig  # noqa: E402
 from damper_control.core import control_params, curves  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
@@ -41,12 +41,10 @@ DEFAULT = curves.load_curve(default_curve_path('quarter_car'))[0]
 
 # ---------------------------------------------------------------- the node over DDS
 
-class _Rig:
+class _Rig(NodeRig):
     """A controller node plus a test node that sends samples, calls services, collects."""
 
     def __init__(self, overrides=()):
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
         # A 10 s sensor timeout: on a loaded machine this process may pause for more than the
         # 20 ms default between samples, and a watchdog failsafe would change the answers.
         # The watchdog has its own tests (test/ros/test_faults.py, test/core/test_guard.py).
@@ -55,9 +53,8 @@ class _Rig:
         # an earlier rig whose graph entries DDS may still hold (change_state was reported
         # not ready for 30 s, now and then, right after get_state had answered).
         ns = f'/rig_{uuid.uuid4().hex[:8]}'
-        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=overrides,
-                                      namespace=ns)
-        self.peer = rclpy.create_node('controller_test_peer', context=self.ctx)
+        super().__init__(lambda ctx: cn.ControllerNode(context=ctx, parameter_overrides=overrides,
+                                                       namespace=ns), 'controller_test_peer')
         qos = ros_msgs.qos_profile('reliable')
         self.ride = self.peer.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, qos)
         self.body = self.peer.create_publisher(JointState, ros_msgs.TOPIC_BODY_MOTION, qos)
@@ -73,9 +70,6 @@ class _Rig:
         self.change_client = self.peer.create_client(ChangeState, f'{name}/change_state')
         self.state_client = self.peer.create_client(GetState, f'{name}/get_state')
         self.reset_client = self.peer.create_client(Trigger, f'{name}/reset_failsafe')
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.ex.add_node(self.peer)
         self.k = 0
         if self.node.state_label == 'active':
             self.wait_matched()
@@ -83,12 +77,6 @@ class _Rig:
     def wait_matched(self):
         self.spin_until(lambda: self.ride.get_subscription_count() >= 1
                         and self.peer.count_publishers(ros_msgs.TOPIC_DAMPING_CMD) >= 1)
-
-    def spin_until(self, cond, timeout=10.0):
-        end = time.monotonic() + timeout
-        while not cond():
-            assert time.monotonic() < end, 'timed out waiting'
-            self.ex.spin_once(timeout_sec=0.05)
 
     def call(self, client, request):
         # Spinning while discovery matches the service (a blocking 10 s wait_for_service
@@ -137,12 +125,6 @@ class _Rig:
         cmd = self.cmds[-1]
         assert cmd['stamp_ns'] == stamp
         return cmd['effort']
-
-    def close(self):
-        self.ex.shutdown()
-        self.node.destroy_node()
-        self.peer.destroy_node()
-        rclpy.shutdown(context=self.ctx)
 
 
 @pytest.fixture
