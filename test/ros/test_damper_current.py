@@ -4,8 +4,6 @@ Expected currents come from the map's own table: the force the current gives at 
 v_d must be the law's c v_d (bilinear table evaluated independently by np.interp).
 """
 
-import time
-
 import numpy as np
 import pytest
 
@@ -14,6 +12,7 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.parameter import Parameter  # noqa: E402, I202 (after the skip)
 from sensor_msgs.msg import JointState  # noqa: E402
 
+from conftest import NodeRig  # noqa: E402
 from damper_control.core import damper_map as dm  # noqa: E402
 from damper_control.core.paths import config_path  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
@@ -27,14 +26,11 @@ def _force(mp, v, current):
     return float(np.interp(current, mp.currents, col))
 
 
-class _Rig:
+class _Rig(NodeRig):
     def __init__(self, overrides):
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=[
+        super().__init__(lambda ctx: cn.ControllerNode(context=ctx, parameter_overrides=[
             Parameter('sensor_timeout', value=10.0),
-            Parameter('substitute_time', value=0.0)] + overrides)
-        self.peer = rclpy.create_node('damper_current_peer', context=self.ctx)
+            Parameter('substitute_time', value=0.0)] + overrides), 'damper_current_peer')
         qos = ros_msgs.qos_profile('reliable')
         self.ride = self.peer.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, qos)
         self.cmds, self.currents = [], []
@@ -44,33 +40,19 @@ class _Rig:
         self.peer.create_subscription(JointState, ros_msgs.TOPIC_DAMPER_CURRENT,
                                       lambda m: self.currents.append(ros_msgs.joint_arrays(m)),
                                       qos)
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.ex.add_node(self.peer)
-        self._spin(lambda: self.ride.get_subscription_count() >= 1
-                   and self.peer.count_publishers(ros_msgs.TOPIC_DAMPER_CURRENT) >= 1)
+        self.spin_until(lambda: self.ride.get_subscription_count() >= 1
+                        and self.peer.count_publishers(ros_msgs.TOPIC_DAMPER_CURRENT) >= 1,
+                        timeout=30.0)
         self.k = 0
-
-    def _spin(self, cond, timeout=30.0):
-        end = time.monotonic() + timeout
-        while not cond():
-            assert time.monotonic() < end, 'timed out waiting'
-            self.ex.spin_once(timeout_sec=0.05)
 
     def sample(self, v):
         stamp = ros_msgs.stamp_ns(self.k, 0.001)
         self.k += 1
         n = len(self.currents)
         self.ride.publish(ros_msgs.joint_state_msg(stamp, ('qc',), [0.0], [v]))
-        self._spin(lambda: len(self.currents) > n and len(self.cmds) > n)
+        self.spin_until(lambda: len(self.currents) > n and len(self.cmds) > n, timeout=30.0)
         assert self.currents[-1]['stamp_ns'] == stamp == self.cmds[-1]['stamp_ns']
         return self.cmds[-1]['effort'][0], self.currents[-1]['effort'][0]
-
-    def close(self):
-        self.ex.shutdown()
-        self.node.destroy_node()
-        self.peer.destroy_node()
-        rclpy.shutdown(context=self.ctx)
 
 
 def test_currents_make_the_commanded_force_and_failsafe_is_failsafe_current():

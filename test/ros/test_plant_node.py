@@ -18,6 +18,7 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.parameter import Parameter  # noqa: E402, I202 (after the skip)
 from sensor_msgs.msg import JointState  # noqa: E402
 
+from conftest import NodeRig  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros.plant_node import NODE_PARAMETERS, PlantNode  # noqa: E402
 from damper_control.tools.inproc import run_inproc  # noqa: E402
@@ -25,28 +26,18 @@ from sim_plant.road import build_road  # noqa: E402
 from sim_plant.scenario import plant_fields, Scenario  # noqa: E402
 
 
-class _Rig:
+class _Rig(NodeRig):
     """A PlantNode and a test node that answers its samples, in one context and executor."""
 
     def __init__(self, overrides=(), answer=None):
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = None
-        try:
-            self.node = PlantNode(context=self.ctx, parameter_overrides=list(overrides))
-        except Exception:
-            rclpy.shutdown(context=self.ctx)
-            raise
-        self.peer = rclpy.create_node('plant_test_peer', context=self.ctx)
+        super().__init__(lambda ctx: PlantNode(context=ctx, parameter_overrides=list(overrides)),
+                         'plant_test_peer')
         qos = ros_msgs.qos_profile('reliable')
         self.cmd = self.peer.create_publisher(JointState, ros_msgs.TOPIC_DAMPING_CMD, qos)
         self.samples = []
         self.answer = answer
         self.peer.create_subscription(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, self._on_ride,
                                       qos)
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.ex.add_node(self.peer)
 
     def _on_ride(self, msg):
         s = ros_msgs.joint_arrays(msg)
@@ -58,12 +49,6 @@ class _Rig:
 
     def run(self):
         return self.node.run(self.ex, ros_msgs.StopFlag(signals=()))
-
-    def close(self):
-        self.ex.shutdown()
-        self.node.destroy_node()
-        self.peer.destroy_node()
-        rclpy.shutdown(context=self.ctx)
 
 
 @pytest.fixture
