@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from array import array
+import contextlib
 import copy
 import dataclasses
 import operator
@@ -248,10 +249,17 @@ def check_bag_dir(path, overwrite=False) -> list:
     return entries
 
 
-def _prepare_dir(path: Path, overwrite: bool) -> None:
+def _prepare_dir(path: Path, overwrite: bool) -> list[Path]:
+    """Check and empty (overwrite) or make ``path``; ``-> the directories made``, deepest first."""
     for e in check_bag_dir(path, overwrite):
         e.unlink()
+    made = []
+    p = path
+    while not p.exists():
+        made.append(p)
+        p = p.parent
     path.mkdir(parents=True, exist_ok=True)
+    return made
 
 
 class BagWriter:
@@ -270,7 +278,7 @@ class BagWriter:
         chunk_size = operator.index(chunk_size)
         if chunk_size <= 0:
             raise ValueError(f'chunk_size must be > 0, got {chunk_size}')
-        _prepare_dir(self.path, bool(overwrite))
+        self._made = _prepare_dir(self.path, bool(overwrite))
         self.mcap_path = self.path / f'{self.path.name}_0.mcap'
         self._file = open(self.mcap_path, 'xb')
         try:
@@ -415,3 +423,36 @@ class BagWriter:
             self._file.close()
         atomic_write_text(self.path / METADATA_FILE,
                           dump_yaml({'rosbag2_bagfile_information': info}), prefix='.metadata.')
+
+    def discard(self) -> None:
+        """Close without finishing and remove what this writer made: no half bag stays.
+
+        Its MCAP file, its metadata.yaml if :meth:`close` wrote one, and the directories it
+        created (while empty). A directory that was there before stays, and so does anything
+        in it the writer did not write (an overwritten bag was removed when it opened).
+        """
+        if self._writer is not None:
+            self._writer = None
+            self._file.close()
+        for f in (self.mcap_path, self.path / METADATA_FILE):
+            f.unlink(missing_ok=True)
+        for d in self._made:
+            try:
+                d.rmdir()
+            except OSError:  # not empty: files that are not ours
+                break
+
+
+@contextlib.contextmanager
+def whole_or_nothing(writer: BagWriter):
+    """Use ``writer`` for a bag written whole or not at all (``with ... as bag``).
+
+    Closed at the end of the block; on any exception (Ctrl-C too) discarded instead
+    (:meth:`BagWriter.discard`) and the exception goes on.
+    """
+    try:
+        yield writer
+        writer.close()
+    except BaseException:
+        writer.discard()
+        raise

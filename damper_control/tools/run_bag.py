@@ -31,13 +31,10 @@ Header stamps and log times are simulation time (sample k at k * dt), so the sam
 and seed give the same bytes.
 """
 
-import os
-import shutil
-
 import numpy as np
 
 from damper_control.bag import cdr as msg_codec, topics
-from damper_control.bag.writer import BagWriter
+from damper_control.bag.writer import BagWriter, whole_or_nothing
 from sim_plant.scenario import provenance
 
 TOPICS = (
@@ -89,20 +86,16 @@ def write_parts_bag(out_dir, run, parts, *, overwrite=False, frame_id=topics.FRA
     ``parts``: an iterable of ``(SimResult (P = 1), v_noise (n, m), p_noise (n, m))``, the
     sensor noise of the part's samples; ``run`` gives the scenario, plant, description and
     length (InprocRun or InprocStream); each part's samples are written as they come. If a
-    part fails (or Ctrl-C), the unfinished bag is removed: no half file. ``sink``: called
+    part fails (or Ctrl-C), the unfinished bag is removed: no half file, and only what the
+    writer made goes (an ``out_dir`` that was there stays, with any file of the user's:
+    :func:`~damper_control.bag.writer.check_bag_dir` refuses those). ``sink``: called
     with each part's rows as :func:`damper_control.bag.read_series` would read them back
     from the bag (a dict: t_ns, accel_stamp_ns (k,), position, velocity, command (k, m),
     accel_linear, accel_angular (k, 3): the same values), e.g. to score the run part by
     part (tools.analysis.RunMetrics). ``tyre_load`` adds the opt-in
     ``/suspension/tyre_load`` topic (SimResult.tyre_load).
     """
-    try:
-        return _write_parts(out_dir, run, parts, overwrite, frame_id, sink, tyre_load,
-                            transport)
-    except BaseException:
-        if os.path.isdir(out_dir):
-            shutil.rmtree(out_dir, ignore_errors=True)
-        raise
+    return _write_parts(out_dir, run, parts, overwrite, frame_id, sink, tyre_load, transport)
 
 
 def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre, transport):
@@ -120,7 +113,7 @@ def _write_parts(out_dir, run, parts, overwrite, frame_id, sink, want_tyre, tran
                                          n_position=0, n_effort=2 * plant.n_dampers)
     zeros3 = np.zeros(3)
     custom = run_custom_data(run, transport)
-    with BagWriter(out_dir, overwrite=overwrite, custom_data=custom) as bag:
+    with whole_or_nothing(BagWriter(out_dir, overwrite=overwrite, custom_data=custom)) as bag:
         for topic, msg_type, qos in TOPICS:
             bag.add_topic(topic, msg_type, qos)
         if currents is not None:

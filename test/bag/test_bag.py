@@ -345,6 +345,28 @@ def test_refuses_to_overwrite(tmp_path):
     assert (tmp_path / 'b' / 'notes.txt').exists() and (tmp_path / 'b' / 'b_0.mcap').exists()
 
 
+def test_whole_or_nothing_removes_only_what_the_writer_made(tmp_path):
+    from damper_control.bag.writer import whole_or_nothing
+    made = tmp_path / 'a' / 'b'
+    with bag.BagWriter(made) as w:  # discarded after a close: its metadata.yaml goes too
+        w.add_topic('/x', bag.CLOCK)
+    assert (made / 'metadata.yaml').exists()
+    w.discard()
+    assert not (tmp_path / 'a').exists()
+    mine = tmp_path / 'mine'
+    mine.mkdir()
+    with pytest.raises(KeyboardInterrupt):
+        with whole_or_nothing(bag.BagWriter(mine)) as w:
+            w.add_topic('/x', bag.CLOCK)
+            w.write('/x', 0, mc.encode_clock(0))
+            (mine / 'late.txt').write_text('a file of the user, written meanwhile')
+            raise KeyboardInterrupt
+    assert sorted(p.name for p in mine.iterdir()) == ['late.txt']
+    with whole_or_nothing(bag.BagWriter(tmp_path / 'c')) as w:
+        w.add_topic('/x', bag.CLOCK)
+    assert bag.BagReader(tmp_path / 'c').metadata['message_count'] == 0
+
+
 def test_writer_errors(tmp_path):
     with bag.BagWriter(tmp_path / 'b') as w:
         with pytest.raises(bag.MessageDefinitionError):

@@ -73,6 +73,39 @@ def test_a_failing_part_leaves_no_half_bag(tmp_path):
         next(stream.parts(0))
 
 
+def test_a_failing_write_removes_only_what_it_made(tmp_path):
+    from damper_control.tools.run_bag import write_parts_bag
+    stream = prepare_inproc(Scenario(duration=0.5))
+
+    def failing():
+        yield from stream.parts(200)
+        raise RuntimeError('part failed')
+    # A directory holding a user's file: refused before anything is touched, with and
+    # without overwrite (the old code removed the whole directory).
+    mine = tmp_path / 'mine'
+    mine.mkdir()
+    (mine / 'notes.txt').write_text('keep me')
+    for overwrite in (False, True):
+        with pytest.raises(FileExistsError):
+            write_parts_bag(mine, stream, failing(), overwrite=overwrite)
+        assert _files(mine) == {'notes.txt': b'keep me'}
+    # An empty directory of the user's stays, empty.
+    empty = tmp_path / 'empty'
+    empty.mkdir()
+    with pytest.raises(RuntimeError, match='part failed'):
+        write_parts_bag(empty, stream, failing())
+    assert empty.is_dir() and _files(empty) == {}
+    # An old bag overwritten: the directory stays (the old bag is what overwrite removes).
+    old = write_run_bag(tmp_path / 'old', run_inproc(Scenario(duration=0.1)))
+    with pytest.raises(RuntimeError, match='part failed'):
+        write_parts_bag(old, stream, failing(), overwrite=True)
+    assert old.is_dir() and _files(old) == {}
+    # Directories the writer made, parents too, go.
+    with pytest.raises(RuntimeError, match='part failed'):
+        write_parts_bag(tmp_path / 'a' / 'b' / 'bag', stream, failing())
+    assert not (tmp_path / 'a').exists()
+
+
 @pytest.mark.parametrize('piece', [1, 97, 4096, None])
 def test_road_pieces_are_the_whole_draw_of_the_stream(piece):
     # The draw order of eq. 4's road: n - 1 noise samples, then the start height, from one
