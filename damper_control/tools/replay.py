@@ -540,7 +540,7 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
         state['names'] = _bag_dampers(reader, src)
         result = replay_bag(src, on_message=on_message, **replay_args)
     except BaseException:
-        _discard(writer)
+        writer.discard()
         raise
     writer.close()
     return result
@@ -605,7 +605,7 @@ def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=No
         for t, data in zip(stamps, datas):
             writer.write(topics.TOPIC_REPLAY_CMD, int(t), data)
     except BaseException:
-        _discard(writer)
+        writer.discard()
         raise
     writer.close()
 
@@ -627,17 +627,6 @@ def _copy_writer(src, out, overwrite, note):
                              'reliable')
         writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
     except BaseException:
-        _discard(writer)
+        writer.discard()
         raise
     return reader, writer
-
-
-def _discard(writer):
-    """Close and remove a bag being written (nothing half-written stays)."""
-    writer.close()
-    for f in (writer.mcap_path, writer.path / 'metadata.yaml'):
-        f.unlink(missing_ok=True)
-    try:
-        writer.path.rmdir()
-    except OSError:
-        pass
