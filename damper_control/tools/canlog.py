@@ -25,13 +25,12 @@ they were, else the bag's ride heights and commands encoded into the map's frame
 
 import math
 import os
-import shutil
 
 import can
 import numpy as np
 
 from damper_control.bag import BagReader, BagWriter, cdr, topics
-from damper_control.bag.writer import check_bag_dir
+from damper_control.bag.writer import check_bag_dir, whole_or_nothing
 from damper_control.can import contract as can_contract, port
 from damper_control.can.bridge import ControllerLink, NS_PER_S
 from damper_control.can.codec import Codec
@@ -169,12 +168,7 @@ def log_to_bag(log_path, map_path, out_dir, *, dampers=None, overwrite=False):
     check_apart([('bag', out_dir)], [('log', log_path), ('map', map_path),
                                      ('dbc', contract.dbc_path)], error=CanLogError)
     check_bag_dir(out_dir, overwrite)  # refuses before anything is touched
-    try:
-        return _convert(log_path, contract, corners, names, out_dir, overwrite)
-    except BaseException:
-        # only bag files can be there (checked above): no half bag is left
-        shutil.rmtree(out_dir, ignore_errors=True)
-        raise
+    return _convert(log_path, contract, corners, names, out_dir, overwrite)
 
 
 def _convert(log_path, contract, corners, names, out_dir, overwrite):
@@ -191,7 +185,8 @@ def _convert(log_path, contract, corners, names, out_dir, overwrite):
     incomplete = None
     has_cur = any('current' in f for f in contract.corners.values())
     has_acc = any(a in contract.fields for a in ('heave', 'roll', 'pitch'))
-    with BagWriter(out_dir, overwrite=overwrite) as bag:
+    # A failure (Ctrl-C too) removes what the writer made: no half bag is left.
+    with whole_or_nothing(BagWriter(out_dir, overwrite=overwrite)) as bag:
         bag.add_topic(topics.TOPIC_CLOCK, topics.CLOCK, 'reliable')
         bag.add_topic(topics.TOPIC_RIDE_HEIGHT, topics.JOINT_STATE, 'sensor')
         if has_acc:

@@ -113,6 +113,12 @@ def test_bad_logs_write_nothing(run, tmp_path):
     with pytest.raises(canlog.CanLogError, match='no sample'):
         canlog.log_to_bag(log, FD_MAP, tmp_path / 'bag')
     assert not (tmp_path / 'bag').exists()
+    # an empty directory of the user's stays, empty
+    empty = tmp_path / 'empty'
+    empty.mkdir()
+    with pytest.raises(canlog.CanLogError, match='no sample'):
+        canlog.log_to_bag(log, FD_MAP, empty)
+    assert empty.is_dir() and not any(empty.iterdir())
     # a directory holding other files is refused before anything is touched
     keep = tmp_path / 'keep'
     keep.mkdir()
