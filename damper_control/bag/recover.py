@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-import shutil
 import warnings
 
 
@@ -25,7 +23,6 @@ def recover_bag(src, dst, *, overwrite=False) -> int:
     reader = BagReader(src)
     meta = reader.metadata
     n = 0
-    existed = Path(dst).exists()
     out = None
     try:
         with warnings.catch_warnings():
@@ -43,9 +40,7 @@ def recover_bag(src, dst, *, overwrite=False) -> int:
                                  'or 0-byte file); nothing was written')
             out.close()
     except BaseException:
-        if out is not None:
-            out.close()
-            if not existed:  # ours alone: remove it whole
-                shutil.rmtree(dst, ignore_errors=True)
+        if out is not None:  # what the writer made goes (an empty dst that was there stays)
+            out.discard()
         raise
     return n

@@ -183,6 +183,10 @@ def test_a_recovery_that_fails_part_way_leaves_no_half_bag(tmp_path, capsys, mon
     assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
     assert 'No space left on device' in capsys.readouterr().err
     assert not out.exists()
+    # Into an empty directory that was there: it stays, empty (no half bag closed in it).
+    out.mkdir()
+    assert analyze_bag.main([str(path), '--recover', str(out)]) == 1
+    assert out.is_dir() and not any(out.iterdir())
 
 
 def test_recover_exits_0_even_when_the_analysis_breaks_unexpectedly(tmp_path, capsys,
