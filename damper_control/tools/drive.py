@@ -81,7 +81,8 @@ def run_scheduled(scn, oracle=False, params=None, table=None, z=None):
     XD = np.empty_like(X)
     CMD = np.empty((n_steps, m))
     nb = sched.estimator.n_block
-    trace: tuple[list, ...] = ([], [], [], [], [])  # t, gq, grade, fallback, q per block
+    trace: tuple[list, ...]  # t, gq, grade, fallback, q per block
+    trace = ([], [], [], [], [])
     out = np.empty(m)
     for k in range(n_steps):
         # Sensor time as a node reads it from the header stamp (ns): the same float, so
