@@ -19,6 +19,11 @@ bitrates set by ``ip link set can0 type can bitrate 500000 dbitrate 2000000 fd o
 damping_cmd, damper_current, diagnostics; analyze_bag reads it), ``can_log:=FILE`` makes the
 bridge write every frame it receives and sends to a CAN log: a drive's bag and bus log.
 Choose a free ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST yourself.
+
+A production-split map (``signal_map:=can/damper_split.yaml``: the ECU runs the curve
+itself) brings up the bridge alone (configure, activate): it sends ``curve`` (the same
+parameter file), ``split_mode`` and ``road_class`` to the ECU; the bag records ride_height
+(the ECU's 10 ms heights) and diagnostics.
 """
 
 import os
@@ -51,6 +56,8 @@ ARGS = {
     'bag': ('', "record the car's topics to this bag directory ('': none)"),
     'can_log': ('', 'the bridge writes every frame to this CAN log (.log, .asc, .blf, .mf4; '
                 'empty: none)'),
+    'road_class': ('', "a production-split map: the road class sent (A-H; '': unknown)"),
+    'split_mode': ('curve', "a production-split map: the ECU's mode (curve, passive, off)"),
 }
 # What the car's chain publishes (no /clock, no body_motion: those are the plant node's).
 CAR_TOPICS = ['/suspension/ride_height', '/suspension/body_accel', '/suspension/damping_cmd',
@@ -61,12 +68,72 @@ def _list(text):
     return [x.strip() for x in text.split(',') if x.strip()]
 
 
+def _is_split(share, signal_map):
+    """Return True for a production-split map (it names a curve_segment message)."""
+    from damper_control.can import contract
+    path = signal_map
+    if not os.path.isabs(path):
+        path = os.path.join(share, 'config', path)
+    return contract.load(path).curve_segment is not None
+
+
+def _bridge(arg, dampers, **extra):
+    """Return can_bridge_node, unconfigured, with the launch's bus arguments and ``extra``."""
+    return LifecycleNode(
+        package='damper_control', executable='can_bridge_node', name='can_bridge_node',
+        namespace='', output='screen',
+        parameters=[{'signal_map': arg['signal_map'], 'interface': arg['interface'],
+                     'channel': arg['channel'], 'dampers': dampers,
+                     'corners': _list(arg['corners']) or [''], 'autostart': False,
+                     'ecu_simulator': arg['ecu_simulator'],
+                     'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log'],
+                     **extra}])
+
+
+def _split_nodes(arg, curve, dampers):
+    """Return the production split's actions: the bridge alone, configured then activated."""
+    bridge = _bridge(arg, dampers, curve=curve, road_class=arg['road_class'],
+                     split_mode=arg['split_mode'], qos='reliable')
+    recorder = []
+    if arg['bag']:
+        from launch_ros.actions import Node
+        recorder = [Node(package='damper_control', executable='recorder_node',
+                         name='recorder_node', output='screen',
+                         parameters=[{'bag': arg['bag'],
+                                      'topics': ['/suspension/ride_height', '/diagnostics'],
+                                      'custom_data': ['damper_control.transport=can_split',
+                                                      'damper_control.launch=car.launch.py',
+                                                      f'damper_control.model={arg["model"]}',
+                                                      'damper_control.mode=curve']}])]
+    activate = RegisterEventHandler(OnStateTransition(
+        target_lifecycle_node=bridge, start_state='configuring', goal_state='inactive',
+        entities=[EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(bridge),
+                                              transition_id=Transition.TRANSITION_ACTIVATE))]))
+    configure = EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(bridge),
+                                            transition_id=Transition.TRANSITION_CONFIGURE))
+    return recorder + [activate, bridge, _stop_with(bridge), configure]
+
+
+def _stop_with(bridge):
+    """Return the handler that stops the launch when the bridge's process ends."""
+    from launch.event_handlers import OnProcessExit
+    from launch.events import Shutdown
+
+    def stop_the_car(event, context):
+        if context.is_shutdown:  # already stopping (Ctrl-C): nothing to add
+            return []
+        return [EmitEvent(event=Shutdown(reason='can_bridge_node exited'))]
+    return RegisterEventHandler(OnProcessExit(target_action=bridge, on_exit=stop_the_car))
+
+
 def _nodes(context):
     arg = {k: LaunchConfiguration(k).perform(context) for k in ARGS}
     share = get_package_share_directory('damper_control')
     curve = arg['curve'] or os.path.join(share, 'config', 'curves',
                                          f'{arg["model"]}_vehicle_D.yaml')
     dampers = _list(arg['dampers'])
+    if _is_split(share, arg['signal_map']):
+        return _split_nodes(arg, curve, dampers)
     controller = LifecycleNode(
         package='damper_control', executable='controller_node', name='controller_node',
         namespace='', output='screen',
@@ -78,18 +145,10 @@ def _nodes(context):
                                else {}),
                             'wait_cmd_subscribers': 1, 'autostart': False,
                             'failsafe_on_stop': False}])
-    bridge = LifecycleNode(
-        package='damper_control', executable='can_bridge_node', name='can_bridge_node',
-        namespace='', output='screen',
-        parameters=[{'signal_map': arg['signal_map'], 'interface': arg['interface'],
-                     'channel': arg['channel'], 'dampers': dampers,
-                     'corners': _list(arg['corners']) or [''], 'autostart': False,
-                     'ecu_simulator': arg['ecu_simulator'],
-                     'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log'],
-                     'ecu_pace': arg['ecu_pace'],
+    bridge = _bridge(arg, dampers, ecu_pace=arg['ecu_pace'],
                      # lockstep: the first sample waits for the controller (and the recorder)
-                     'wait_subscribers': 2 if arg['bag'] else 1,
-                     'qos': 'reliable' if arg['ecu_pace'] == 'lockstep' else 'sensor'}])
+                     wait_subscribers=2 if arg['bag'] else 1,
+                     qos='reliable' if arg['ecu_pace'] == 'lockstep' else 'sensor')
 
     def change(node, transition):
         return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
@@ -120,16 +179,7 @@ def _nodes(context):
                                                       f'damper_control.model={arg["model"]}',
                                                       'damper_control.mode=curve']}])]
     # the bridge gone (its ECU simulator's road ended, or a failure): the car is stopped
-    from launch.event_handlers import OnProcessExit
-    from launch.events import Shutdown
-
-    def stop_the_car(event, context):
-        if context.is_shutdown:  # already stopping (Ctrl-C): nothing to add
-            return []
-        return [EmitEvent(event=Shutdown(reason='can_bridge_node exited'))]
-
-    end = RegisterEventHandler(OnProcessExit(target_action=bridge, on_exit=stop_the_car))
-    return order + recorder + [controller, bridge, end,
+    return order + recorder + [controller, bridge, _stop_with(bridge),
                                change(controller, Transition.TRANSITION_CONFIGURE)]
 
 

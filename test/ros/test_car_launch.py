@@ -39,24 +39,11 @@ def _env(offset):
                     'the vendored ROS 2 sources)')
 def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_path):
     import rclpy
-    from diagnostic_msgs.msg import DiagnosticArray
-    from sensor_msgs.msg import JointState
 
     from damper_control.bag.cdr import decode_joint_state
     from damper_control.ros import msgs as ros_msgs
     env = _env(0)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
-    node = rclpy.create_node('car_launch_probe', context=ctx)
-    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    rides, cmds, diags = [], [], []
-    qos = ros_msgs.qos_profile('reliable', ros_msgs.RUN_DEPTH)
-    node.create_subscription(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, rides.append, qos,
-                             raw=True)
-    node.create_subscription(JointState, ros_msgs.TOPIC_DAMPER_CURRENT, cmds.append, qos,
-                             raw=True)
-    node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, diags.append, qos)
+    ctx, node, ex, rides, cmds, diags = _probe(env, 'car_launch_probe')
     launch = subprocess.Popen(
         [ROS2, 'launch', 'damper_control', 'car.launch.py',
          'ecu_simulator:=quarter_car_vehicle.yaml', 'ecu_duration:=600.0',
@@ -83,15 +70,7 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
         assert bridge['bus.state'] == 'active'
         assert bridge['Sensors.e2e_state'] == 'valid'
     finally:
-        if launch.poll() is None:
-            launch.send_signal(signal.SIGINT)
-            try:
-                launch.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-                launch.wait()
-        out = launch.stdout.read()
-        launch.stdout.close()
+        out = _stop(launch)
         node.destroy_node()
         rclpy.shutdown(context=ctx)
     assert launch.returncode == 0, out[-3000:]
@@ -164,3 +143,79 @@ def test_lockstep_car_chain_over_dds_equals_the_run_over_can(tmp_path):
     k = bag['current'].shape[0]
     assert k >= n - 1 and np.array_equal(bag['current'], ref.run.currents[:k])
     assert np.array_equal(bag['cmd_stamp_ns'][:n], bag['t_ns'][:len(bag['cmd_stamp_ns'])])
+
+
+@pytest.mark.skipif(not os.path.exists(ROS2), reason='no ros2 command (make venv without '
+                    'the vendored ROS 2 sources)')
+def test_ros2_launch_car_with_the_production_split(tmp_path):
+    # the split map: the bridge alone, sending the curve to the ECU simulator, which runs it
+    import rclpy
+
+    from damper_control.ros import msgs as ros_msgs
+    env = _env(2)
+    ctx, node, ex, rides, _, diags = _probe(env, 'car_split_probe')
+    launch = subprocess.Popen(
+        [ROS2, 'launch', 'damper_control', 'car.launch.py', 'signal_map:=can/damper_split.yaml',
+         'ecu_simulator:=quarter_car_vehicle.yaml', 'ecu_duration:=600.0', 'road_class:=D',
+         f'bag:={tmp_path / "bag"}'],
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        start_new_session=True)
+    out = ''
+    try:
+        end = time.monotonic() + 120
+        bridge = {}
+        while bridge.get('split.ecu_curve') != '1' or len(rides) < 30:
+            assert launch.poll() is None, launch.stdout.read()[-3000:]
+            assert time.monotonic() < end, f'{len(rides)} samples, the bridge: {bridge}'
+            ex.spin_once(timeout_sec=0.1)
+            for d in diags:
+                for s in d.status:
+                    if s.name.startswith('can_bridge_node'):
+                        bridge = {kv.key: kv.value for kv in s.values}
+        assert bridge['state'] == 'active' and bridge['split.offered_curve'] == '1'
+    finally:
+        out = _stop(launch)
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    assert launch.returncode == 0, out[-3000:]
+    assert 'controller_node' not in out and 'can_bridge_node: active' in out, out[-3000:]
+    from damper_control.bag import BagReader
+    reader = BagReader(tmp_path / 'bag')
+    assert reader.message_counts()[ros_msgs.TOPIC_RIDE_HEIGHT] >= 30
+    assert reader.metadata['custom_data']['damper_control.transport'] == 'can_split'
+
+
+def _probe(env, name):
+    """Return a probe on the launch's domain: ``(ctx, node, executor, rides, currents, diags)``."""
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import JointState
+
+    from damper_control.ros import msgs as ros_msgs
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
+    node = rclpy.create_node(name, context=ctx)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    rides, cmds, diags = [], [], []
+    qos = ros_msgs.qos_profile('reliable', ros_msgs.RUN_DEPTH)
+    node.create_subscription(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, rides.append, qos,
+                             raw=True)
+    node.create_subscription(JointState, ros_msgs.TOPIC_DAMPER_CURRENT, cmds.append, qos,
+                             raw=True)
+    node.create_subscription(DiagnosticArray, ros_msgs.TOPIC_DIAGNOSTICS, diags.append, qos)
+    return ctx, node, ex, rides, cmds, diags
+
+
+def _stop(launch):
+    """Stop a ros2 launch (SIGINT, bounded; then SIGKILL to its group); return its output."""
+    if launch.poll() is None:
+        launch.send_signal(signal.SIGINT)
+        try:
+            launch.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(launch.pid, signal.SIGKILL)
+            launch.wait()
+    out = launch.stdout.read()
+    launch.stdout.close()
+    return out
