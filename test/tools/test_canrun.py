@@ -93,3 +93,28 @@ def test_a_run_over_can_needs_a_delay_and_a_vehicle(tmp_path):
         run_can(_scn(delay=0), FD_MAP)
     with pytest.raises(ValueError, match='vehicle configuration'):
         run_can(Scenario(duration=0.1, dt=0.002), FD_MAP)
+
+
+def test_the_truck_over_j1939_is_the_inproc_run():
+    # the truck's cab dampers on the J1939 map at its 100 Hz (command delay 1 sample: the
+    # ECU's cycle); ride heights travel as the ADC's codes, currents at 0.1 mA
+    scn = Scenario(plant_config=str(ROOT / 'config' / 'truck_vehicle.yaml'), model='truck',
+                   duration=2.0, dt=0.01, plant_overrides=(('damper.command_delay', 1),))
+    r = run_can(scn, ROOT / 'config' / 'can' / 'damper_j1939.yaml')
+    ref = run_inproc(scn)
+    assert all(f.is_extended_id and not f.is_fd for f in r.frames)
+    assert all(v == 'ok' for k, v in r.diagnostics.items() if k.endswith('.cause'))
+    # within one ADC code; the currents within the DBC's 0.1 mA
+    assert np.abs(r.run.measured['position'] - ref.measured['position']).max() <= ADC_STEP
+    assert np.abs(r.run.currents - ref.currents).max() <= 0.5e-4 + 1e-12
+
+
+def test_a_run_with_authenticated_setpoints_is_the_plain_runs():
+    # the SecOC map carries the same values as the plain FD map: the same run, every
+    # setpoint verified (none refused) on the ECU's side
+    key = {'Setpoints': bytes(range(16))}
+    r = run_can(_scn(1.0), ROOT / 'config' / 'can' / 'damper_fd_secoc.yaml', keys=key)
+    plain = run_can(_scn(1.0), FD_MAP)
+    assert np.array_equal(r.run.measured['position'], plain.run.measured['position'])
+    assert np.array_equal(r.applied_by_ecu, plain.applied_by_ecu)
+    assert all(len(f.data) == 32 for f in r.frames if f.arbitration_id == 0x0F0)
