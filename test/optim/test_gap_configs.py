@@ -32,6 +32,27 @@ def test_vehicle_points_are_the_ordinary_runs():
             np.sqrt(np.mean(run.result.deflection[0, 3000:, 0] ** 2)), rel=1e-9)
 
 
+def test_truck_points_are_the_ordinary_runs():
+    # Both tracks, the rear axles' delays and the VTV as run_scenario's run has them.
+    plant, dt = load_plant('truck')
+    setup = front.Setup('D', 50.0, 14.0, 6.0, n_seeds=2, seed0=1300, n_sweep=2)
+    law, params, _ = scenario.strategy_law(scenario.Scenario(model='truck', strategy='curve'),
+                                           plant)
+    for s in range(setup.n_seeds):
+        res = front.run(plant, dt, front.road_of(plant, dt, setup, s), law, params[None, :],
+                        setup.seed0 + s)
+        vtv, travel, tyre = front.law_figures(res, dt, setup.discard_s)
+        run = run_inproc(scenario.Scenario(model='truck', strategy='curve', duration=14.0,
+                                           seed=setup.seed0 + s))
+        body = run.result.body_accel[0]
+        want = metrics.body_vtv(body[:, 0], body[:, 1], body[:, 2], 1 / dt, 6.0)[0]
+        assert vtv[0] == pytest.approx(want, rel=1e-9)
+        assert travel[0] == pytest.approx(np.max(np.sqrt(np.mean(
+            run.result.deflection[0, 6000:] ** 2, axis=0))), rel=1e-9)
+        assert tyre[0] == pytest.approx(np.max(np.sqrt(np.mean(
+            run.result.tyre_load[0, 6000:] ** 2, axis=0))), rel=1e-9)
+
+
 def test_curves_under_limits_meet_them_on_their_roads():
     prob = objective.CurveProblem(duration=10.0, road_seeds=(5, 6), discard_s=3.0)
     limits = [(0.024, None), (None, 2300.0)]
