@@ -47,9 +47,10 @@ def build_parser():
                    'every law through its damper map, valve, delay and sensors; the bound '
                    "stays the linear model's")
     p.add_argument('--curve-limits', nargs='*', metavar='LIMIT',
-                   default=['travel=0.022', 'travel=0.026', 'tyre=2300'],
                    help='the curve re-optimised under each limit (travel=M, tyre=N or both, '
-                   'comma-separated; default travel=0.022 travel=0.026 tyre=2300; none: skip)')
+                   'comma-separated; default quarter car travel=0.022 travel=0.026 '
+                   'tyre=2300, truck travel=0.025 travel=0.03; none given: skip; not on a '
+                   'vehicle configuration)')
     p.add_argument('--curve-budget', nargs=2, type=int, default=(12, 15),
                    metavar=('PARTICLES', 'ITERATIONS'),
                    help='PSO budget of each re-optimised curve (default 12 15)')
@@ -133,8 +134,8 @@ def _sequence_part(plant, dt, args):
             'seconds': (t1 - t0, t2 - t1)}
 
 
-def _table(title, rows):
-    lines = ['', f'| {title} | a_w (m/s^2) | travel RMS (m) | tyre RMS (N) | best passive '
+def _table(title, rows, comfort='a_w'):
+    lines = ['', f'| {title} | {comfort} (m/s^2) | travel RMS (m) | tyre RMS (N) | best passive '
              'at its travel | causal bound at its (T, L) | share of the gap |',
              '|---|---|---|---|---|---|---|']
     for r in rows:
@@ -145,15 +146,16 @@ def _table(title, rows):
     return lines
 
 
-def _report(args, rows, defaults, seq, times, title, notes=(), more=None):
+def _report(args, rows, defaults, seq, times, title, notes=(), more=None, comfort='a_w'):
     lines = [f'# damper_limit: {title}, class {args.grade}, {args.speed:g} km/h', '',
              f'{args.seeds} fresh roads of {args.duration:g} s per point (seeds {args.seed0}-'
              f'{args.seed0 + args.seeds - 1}), {args.discard:g} s discarded; 95 % intervals '
              '(the share: paired, each road against its own passive line).']
     lines += list(notes)
-    lines += _table('law (as shipped)', defaults) + _table('law (best setting)', rows)
+    lines += (_table('law (as shipped)', defaults, comfort)
+              + _table('law (best setting)', rows, comfort))
     if more:
-        lines += _table('law (more points)', more)
+        lines += _table('law (more points)', more, comfort)
     if seq:
         lines += ['', f'## The semi-active limit on one known road ({seq["road_s"]:g} s, seed '
                   f'{seq["seed"]}, travel RMS <= {seq["travel_limit"]:.4f} m)', '',
@@ -168,6 +170,12 @@ def _report(args, rows, defaults, seq, times, title, notes=(), more=None):
                   f'{seq["seconds"][1]:.1f} s.']
     lines += ['', 'Times (s): ' + ', '.join(f'{k} {v:.1f}' for k, v in times.items()), '']
     return '\n'.join(lines)
+
+
+# The default limits of the re-optimised curves: about the shipped laws' travel range (the
+# truck's tyre loads are the chassis' and hardly move with the cabin dampers).
+CURVE_LIMITS = {'quarter_car': ['travel=0.022', 'travel=0.026', 'tyre=2300'],
+                'truck': ['travel=0.025', 'travel=0.03']}
 
 
 def _parse_limits(specs):
@@ -279,7 +287,9 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
     if args.discard is None:
         args.discard = float(metrics.comfort_discard_s(plant.name))
     ideal_qc = plant.name == 'quarter_car' and plant.hardware.ideal
-    limits = _parse_limits(args.curve_limits or []) if ideal_qc else []
+    if args.curve_limits is None:
+        args.curve_limits = CURVE_LIMITS[plant.name]
+    limits = _parse_limits(args.curve_limits) if plant.hardware.ideal else []
     if not ideal_qc and (args.write_lq_gains or args.weights is not None):
         raise errors.UsageError('--write-lq-gains and --weights are for the ideal quarter car')
     aug = bound
@@ -395,7 +405,8 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             figs['transmissibility'] = plots.law_transmissibility(
                 freqs, front.stepped_sine(plant, dt, freqs), invariant_frequencies(plant))
         times['figures'] = time.monotonic() - t
-    text = _report(args, rows, defaults, seq, times, title, _notes(plant, bound), more)
+    text = _report(args, rows, defaults, seq, times, title, _notes(plant, bound), more,
+                   'VTV' if plant.name == 'truck' else 'a_w')
 
     def plain_rows(rs):
         return [{'name': r.name, 'a_w': list(r.a_w), 'travel': list(r.travel),

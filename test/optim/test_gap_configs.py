@@ -80,3 +80,15 @@ def test_headline_prints_the_three_columns(capsys):
     assert [line.split()[0] for line in out[2:]] == ['skyhook', 'ADD', 'SH-ADD', 'groundhook',
                                                      'curve']
     assert all(line.count('%') == 3 for line in out[2:])
+
+
+@pytest.mark.slow
+def test_truck_tool_writes_its_report(tmp_path, capsys):
+    out = tmp_path / 'truck'
+    assert damper_limit.main(['--model', 'truck', '--out', str(out), '--seeds', '2',
+                              '--duration', '14', '--sweep', '2', '--no-figures',
+                              '--schedule', '', '--curve-limits']) == 0
+    text = (out / 'limit.md').read_text()
+    assert '| SH-ADD alpha=9.27 |' in text and '| law (as shipped) | VTV (m/s^2) |' in text
+    assert 'Pade sections' in text
+    assert sorted(p.name for p in out.iterdir()) == ['limit.md', 'limit.yaml']
