@@ -31,6 +31,7 @@ frequency-domain integral with the exact delays.
 
 from dataclasses import dataclass
 import math
+from typing import Optional
 
 import numpy as np
 from scipy import linalg, optimize, signal
@@ -108,7 +109,7 @@ def _chain(taus, f_top, order):
     # taus (increasing, > 0). Returns (A (k, k), b (k,), outs [(C (k,), D)]). A section of
     # T seconds is the unit section in time scaled by T.
     a1, b1, c1, d1 = _unit_section(order)
-    blocks = []
+    blocks: list[Optional[tuple]] = []
     t_prev = 0.0
     for tau in taus:
         seg = tau - t_prev
@@ -119,7 +120,7 @@ def _chain(taus, f_top, order):
     k = sum(blk[0].shape[0] for blk in blocks if blk is not None)
     A, b = np.zeros((k, k)), np.zeros(k)
     C, D = np.zeros(k), 1.0                    # the current output: C s + D u
-    outs = []
+    outs: list[tuple[np.ndarray, float]] = []
     i = 0
     for blk in blocks:
         if blk is None:
@@ -267,7 +268,7 @@ class Figures:
     travel: np.ndarray
     tyre: np.ndarray
     force: np.ndarray
-    gain: np.ndarray = None
+    gain: Optional[np.ndarray] = None
 
     @property
     def worst_travel(self):
