@@ -24,9 +24,11 @@ over one multiplier per damper and per tyre, as in :mod:`damper_control.optim.li
 It is the bound of the Pade model: the true delay keeps more memory of the front road, so
 a law could do slightly better than the model at frequencies above ``f_top``. The cabin
 sits on two low-pass stages (mounts at about 1 Hz, the chassis on its tyres at 8.4 Hz), so
-the road above 10 Hz moves it little; :func:`pade_error` states the approximation's error
-at ``f_top`` and the test checks the passive truck's Lyapunov figures against the
-frequency-domain integral with the exact delays.
+the bound hardly depends on ``f_top`` (:data:`F_TOP`); :attr:`DelaySystem.pade_error`
+states the chain's largest error up to ``f_top`` (:func:`chain_error`), and the test
+checks the passive truck's Lyapunov figures against the frequency-domain integral with the
+exact delays. A small force weight keeps the Riccati equation regular, as in
+:mod:`damper_control.optim.limit` (the force scaled by the cabin's mass).
 """
 
 from dataclasses import dataclass
