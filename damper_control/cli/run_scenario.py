@@ -240,9 +240,6 @@ def prepare(args, parents=True):
             FaultPlan(fault_plan(scn), plant.damper_names, filled.duration)
         except ValueError as exc:
             raise errors.UsageError(f'--fault {exc}') from None
-        if is_scheduled(filled) or args.record_tyre_load:
-            raise errors.UsageError('--fault: not with a curve set or --record-tyre-load '
-                                    '(a faulted run goes sample by sample through the guard)')
     if is_scheduled(filled):
         load_schedule(filled, plant)
         return scn

@@ -18,13 +18,15 @@ time).
 import numpy as np
 
 from damper_control.bag.cdr import encode_diagnostic_array
+from damper_control.core import laws
 from damper_control.core.faults import FaultPlan, parse_fault
-from damper_control.tools.inproc import InprocRun, prepare_inproc
+from damper_control.tools.inproc import InprocRun, InprocStream, prepare_inproc
 from damper_control.tools.replay import controller_values, GuardEngine
 from damper_control.tools.run_bag import stamp_step_ns
 from sim_plant.hardware import make_stepper
 from sim_plant.road import build_road
-from sim_plant.scenario import provenance, reference_for
+from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, provenance,
+                                reference_for, schedule_description, vehicle_speed)
 from sim_plant.simulate import SimResult
 
 NODE = 'controller_node'  # the status names of the node's /diagnostics
@@ -47,15 +49,32 @@ def _diagnostics(stamp, guard):
     return encode_diagnostic_array(stamp, [own] + per)
 
 
+def _prepare(scn):
+    """Return the plant and law of a scenario, a curve set's too: ``-> InprocStream``.
+
+    A set's law is the curve law on its first cell, which the node's scheduler replaces by
+    its blend at once (as :func:`damper_control.tools.drive.run_scheduled` records it).
+    """
+    if not is_scheduled(scn):
+        return prepare_inproc(scn)
+    plant, scn = load_scenario_plant(scn)
+    cset = load_schedule(scn, plant)
+    return InprocStream(scn, plant, laws.CURVE, np.array(cset.cells[0][0].packed),
+                        schedule_description(scn, cset))
+
+
 def run_faulted(scn, faults=None):
     """Run ``scn`` through the guard with its faults: ``-> InprocRun``.
 
     ``faults``: a tuple of :class:`~damper_control.core.faults.Fault`; None takes the
-    scenario's own (``Scenario.faults``).
+    scenario's own (``Scenario.faults``). A curve set is scheduled by the node's own
+    scheduler inside the guard (:class:`~damper_control.tools.replay.GuardEngine`), on the
+    scenario's speed: ``speed_kmh`` as the node's parameter, a route's speed as the
+    node's /vehicle/twist.
     """
     if faults is None:
         faults = tuple(parse_fault(f) for f in scn.faults or ())
-    st = prepare_inproc(scn)
+    st = _prepare(scn)
     scn, plant = st.scenario, st.plant
     road = build_road(scn, plant)
     m, n = plant.n_dampers, plant.n_states
@@ -63,6 +82,8 @@ def run_faulted(scn, faults=None):
     plan = FaultPlan(faults, names, float(scn.duration))
     meta = {'custom_data': provenance(scn, st.description, plant, 'inproc')}
     values, _ = controller_values(meta, names)
+    if values.get('curve_set_file'):
+        values['speed_kmh'] = float(scn.speed_kmh)  # as run_ros sets the node's parameter
     got = {}
 
     def emit(stamp, out):
@@ -76,6 +97,8 @@ def run_faulted(scn, faults=None):
     stepper = make_stepper(plant, scn.dt, road, seed=scn.seed, c_ref=c_ref)
     N = stepper.n_steps
     dt_ns = stamp_step_ns(scn.dt)
+    if engine.road is not None and scn.route is not None:  # the route's /vehicle/twist
+        engine.speed = (np.arange(N) * dt_ns * 1e-9, vehicle_speed(scn, N))
     c = np.full(m, float(values['failsafe_c']))  # before the first answer: failsafe_c
     i_cmd = np.full(m, float(values.get('failsafe_current', 0.0)))
     X, XD = np.empty((1, N, n)), np.empty((1, N, n))

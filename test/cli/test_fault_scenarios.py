@@ -5,7 +5,9 @@ controller.yaml: sensor_timeout 20 ms, substitute_time 5 ms, recovery_samples 10
 latch_count 3 in 10 s, failsafe_c 1250 N s/m), not the code's own numbers: a dropout
 from T gets failsafe_c from the last sample before T plus sensor_timeout, a NaN corner is
 substituted for 5 ms and then in failsafe until recovery_samples after its end, the third
-entry latches. Over DDS the real controller_node does the same.
+entry latches. Over DDS the real controller_node does the same. A curve set is scheduled
+through the guard as the unfaulted drive schedules it (tools.drive, its own code path), and
+the opt-in tyre load obeys the momentum balance in a faulted run too.
 """
 
 import json
@@ -79,3 +81,51 @@ def test_over_dds_the_controller_node_answers_the_same_faults(tmp_path, inproc, 
     assert {'failsafe', 'latched'} <= set(d['stages_seen']) and d['stage'] == 'latched'
     assert d['entries'] == 3
     assert d['samples'] == _stages(capsys, inproc)['samples']
+
+
+@pytest.mark.parametrize('route', [None, 'mixed_drive.yaml'])
+def test_a_curve_set_is_scheduled_through_the_guard_as_without_the_fault(route):
+    """Truth: the unfaulted drive (tools.drive's RoadScheduler loop) up to the fault."""
+    from damper_control.core.faults import parse_fault
+    from damper_control.core.paths import config_path
+    from damper_control.tools.drive import run_scheduled
+    from damper_control.tools.faulted import run_faulted
+    from sim_plant.scenario import Scenario
+    kw = {'route': str(config_path('routes', route))} if route else {}
+    scn = Scenario(strategy='curve', curve=str(config_path('curves', 'quarter_car_set.yaml')),
+                   duration=5.0, seed=3, **kw)
+    faulted = run_faulted(scn, (parse_fault('nan:qc@4+0.5'),)).result.command[0, :, 0]
+    plain = run_scheduled(scn)[0].result.command[0, :, 0]
+    np.testing.assert_array_equal(faulted[:4000], plain[:4000])
+    assert np.unique(plain[:4000]).size > 100  # the blend moves: not a constant
+    assert np.all(faulted[4005:4500] == 1250.0)  # failsafe_c after substitute_time
+    assert not np.all(plain[4005:4500] == 1250.0)
+
+
+def test_a_faulted_curve_set_run_records_the_set_and_its_tyre_load(tmp_path, capsys):
+    """Truths: the set in the bag's provenance; F_t = m_s a_s + m_u a_u (the plant's)."""
+    import yaml
+    from damper_control.bag import BagReader, read_joint_topic, topics
+    from damper_control.core.paths import config_path
+    out = tmp_path / 'set'
+    cset = str(config_path('curves', 'quarter_car_set.yaml'))
+    assert run_scenario.main(['--strategy', 'curve', '--curve', cset,
+                              '--transport', 'inproc', '--duration', '4', '--seed', '2',
+                              '--record-tyre-load', '--fault', 'nan:qc@2+0.5',
+                              '--out', str(out)]) == 0
+    capsys.readouterr()
+    assert analyze_bag.main([str(out)]) == 0
+    text = capsys.readouterr().out
+    assert 'curve set ' in text and 'tyre load RMS qc' in text
+    assert 'substitute from 2.000 s, failsafe from 2.005 s' in text
+    assert topics.TOPIC_TYRE_LOAD in BagReader(out).topics
+    load = read_joint_topic(out, topics.TOPIC_TYRE_LOAD)
+    motion = read_joint_topic(out, topics.TOPIC_BODY_MOTION)
+    s = read_series(out)
+    cfg = yaml.safe_load(open(config_path('quarter_car.yaml')))['plant_node'][
+        'ros__parameters']['quarter_car']
+    force = cfg['sprung_mass'] * s['accel_linear'][:, 2] + cfg['unsprung_mass'] * \
+        motion.effort[:, 1]
+    np.testing.assert_array_equal(load.stamp_ns, s['t_ns'])
+    assert np.max(np.abs(load.effort[:, 0] - force)) <= 1e-9 * np.max(np.abs(force))
+    assert np.max(np.abs(force)) > 100.0
