@@ -15,7 +15,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export NUMBA_CACHE_DIR := $(abspath $(VENV))/numba-cache
 
 .PHONY: demo demo-truck test test-fast lint bench soak soak-short fuzz clean venv paper \
-	docs-check docs-figures limit
+	docs-check docs-figures docs-tables limit
 
 venv: $(STAMP)
 
@@ -70,14 +70,29 @@ docs-check: $(STAMP)
 	DOCS_CHECK=1 $(PY) -m pytest -q -p no:cacheprovider test/docs_check
 
 # The docs' figures and the paper's report, regenerated (never typed): runs/ first, then
-# copied into docs/ (make paper ~10 min; the valve sweep ~20 min).
+# copied into docs/ (make paper ~10 min). The valve sweep's figure comes from the run that
+# prints docs/damper.md's tables (bench_reality.py, 20-40 min), so this rewrites those tables
+# too: figure and tables of one run. VALVE_SHORT=1: a short form of the figure alone (3
+# roads of 20 s, quarter car; a check of the path, its intervals wider), written to
+# runs/figures/ only, not copied into docs/.
 docs-figures: $(STAMP)
 	$(PY) -m damper_control.cli.paper --out runs/paper
 	mkdir -p docs/paper/figures docs/figures
 	cp runs/paper/report.md docs/paper/report.md
 	cp runs/paper/figures/*.png docs/paper/figures/
-	$(PY) bench/bench_reality.py --no-table --figure runs/figures/valve_sweep.png --overwrite
+ifdef VALVE_SHORT
+	$(PY) bench/bench_reality.py --models quarter_car --seeds 3 --duration 20 --no-table \
+	    --figure runs/figures/valve_sweep_short.png --overwrite
+else
+	$(PY) docs/make_tables.py $(if $(REUSE),--reuse) docs/damper.md
 	cp runs/figures/valve_sweep.png docs/figures/valve_sweep.png
+endif
+
+# The docs' generated tables (between `<!-- table from `CMD` ... -->` markers, docs/checks.yaml
+# says how), each rewritten from its command's output (runs/docs-tables/ keeps them;
+# REUSE=1 takes a kept output of the same command instead of running it again).
+docs-tables: $(STAMP)
+	$(PY) docs/make_tables.py $(if $(REUSE),--reuse)
 
 # The tests without the slow tier (DDS processes, colcon, launch): a quick check while working.
 test-fast: $(STAMP)

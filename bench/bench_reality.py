@@ -24,6 +24,7 @@ The load average is printed beside the run time.
 
     python bench/bench_reality.py
     python bench/bench_reality.py --models quarter_car --seeds 3 --duration 20 --no-sweep
+    python bench/bench_reality.py --models truck --laws 'c_min,curve (ideal)' --no-sweep
 """
 
 import argparse
@@ -96,8 +97,11 @@ def vehicle_config(model, given=None):
     return str(given) if given else str(config_path(f'{model}_vehicle.yaml'))
 
 
-def table(model, seeds, duration, out, vehicle=None):
-    """Print the law table of one model (markdown rows); ``vehicle`` a configuration file."""
+def table(model, seeds, duration, out, vehicle=None, laws=None):
+    """Print the law table of one model (markdown rows); ``vehicle`` a configuration file.
+
+    ``laws``: the row labels to print (default all); c_min, the reference, is run anyway.
+    """
     vehicle = vehicle_config(model, vehicle)
     files = curves_of(model)
     out.write(f'\n{model}: class D, 50 km/h, {duration:g} s, roads {seeds[0]}..{seeds[-1]} '
@@ -109,17 +113,23 @@ def table(model, seeds, duration, out, vehicle=None):
     for config, label in ((None, 'ideal'), (vehicle, 'vehicle')):
         ref = None
         for name, strategy, which in LAWS:
+            if ref is not None and laws is not None and name not in laws:
+                continue
             f = law_figures(model, strategy, seeds, duration, config, files.get(which))
             if ref is None:
                 ref = f
+                if laws is not None and name not in laws:
+                    continue
             rel = '0' if f is ref else change(f[:, 0], ref[:, 0])
             out.write(f'| {name} | {label} | {f[:, 0].mean():.4f} | {rel} | '
                       f'{f[:, 1].mean():.0f} | {f[:, 2].mean():.4f} |\n')
             out.flush()
 
 
-def sweep(model, seeds, duration, out, vehicle=None):
+def sweep(model, seeds, duration, out, vehicle=None, laws=None):
     """Print the valve sweep of one model (``vehicle``: a configuration file, else shipped).
+
+    ``laws``: the row labels to run (default all).
 
     Returns ``{law: (change (len(TAUS_MS),), half-width (len(TAUS_MS),))}``: the paired
     comfort change against 0 ms (%) and its 95 % half-width, 0 at 0 ms.
@@ -133,6 +143,8 @@ def sweep(model, seeds, duration, out, vehicle=None):
     out.write('|---' * (len(TAUS_MS) + 1) + '|\n')
     means = {}
     for name, strategy, which in LAWS:
+        if laws is not None and name not in laws:
+            continue
         cells, base, row, half = [], None, [], []
         for tau in TAUS_MS:
             f = law_figures(model, strategy, seeds, duration, vehicle, files.get(which),
@@ -184,6 +196,9 @@ def main(argv=None):
     p.add_argument('--seeds', type=int, default=10, help='fresh roads 101..100+N')
     p.add_argument('--duration', type=float, default=50.0)
     p.add_argument('--no-sweep', action='store_true')
+    p.add_argument('--laws', help='the rows to run, comma-separated labels (default all: '
+                   + ','.join(name for name, _, _ in LAWS) + '); a short form of the tables '
+                   'with the same rows, bit for bit, as the full run')
     p.add_argument('--no-table', action='store_true', help='the valve sweep only')
     p.add_argument('--figure', help='PNG of the valve sweep (e.g. runs/figures/valve_sweep.png)')
     p.add_argument('--overwrite', action='store_true', help='replace an existing --figure')
@@ -202,14 +217,22 @@ def main(argv=None):
             args.models = made
     if args.figure and os.path.exists(args.figure) and not args.overwrite:
         p.error(f'--figure {args.figure}: exists (use --overwrite to replace it)')
+    laws = None
+    if args.laws:
+        laws = tuple(x.strip() for x in args.laws.split(','))
+        unknown = sorted(set(laws) - {name for name, _, _ in LAWS})
+        if unknown:
+            p.error(f'--laws: unknown {unknown} (expected of '
+                    f'{[name for name, _, _ in LAWS]})')
     seeds = tuple(range(101, 101 + args.seeds))
     t0 = time.perf_counter()
     sweeps = {}
     for model in args.models.split(','):
         if not args.no_table:
-            table(model, seeds, args.duration, sys.stdout, args.plant_config)
+            table(model, seeds, args.duration, sys.stdout, args.plant_config, laws)
         if not args.no_sweep:
-            sweeps[model] = sweep(model, seeds, args.duration, sys.stdout, args.plant_config)
+            sweeps[model] = sweep(model, seeds, args.duration, sys.stdout, args.plant_config,
+                                  laws)
     if args.figure and sweeps:
         print(f'\nfigure: {sweep_figure(sweeps, args.figure)}')
     print(f'\n({time.perf_counter() - t0:.0f} s, load average '

@@ -13,6 +13,20 @@
 # An entry whose command no longer appears in its page fails the check (no stale entry).
 # A check that compares numbers runs the full command (no short form): its figures must
 # come out as shown.
+#
+# Generated tables (`make docs-tables`, docs/make_tables.py) sit between two markers:
+#   <!-- table from `COMMAND` after "TEXT" -->   (after "TEXT" optional)
+#   | the table, as COMMAND prints it ... |
+#   <!-- /table -->
+# COMMAND runs from the repository root and prints markdown tables; the page's table is the
+# first one after the output's first line starting with TEXT. Never edit such a table by
+# hand: change the code, then `make docs-tables`. docs-check runs COMMAND (or an entry's
+# short form) and compares the tables row by row (rows matched by their label cells):
+#   table: COMMAND (and after: TEXT, else every table of that command on the page);
+#   short: a short form printing the same table with some of its rows, each bit for bit
+#          the full run's (fewer models or laws, the same seeds and seconds): every printed
+#          row must be on the page; without short every row of the page must be printed;
+#   rel, skip: as above.
 
 # ---------------------------------------------------------------------- README.md
 - doc: README.md
@@ -87,6 +101,30 @@
   command: python bench/bench_reality.py --figure runs/figures/valve_sweep.png
   short: python bench/bench_reality.py --models quarter_car --seeds 2 --duration 8 --figure runs/figures/valve_sweep.png
   why: the full run takes about 20 minutes
+
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'quarter_car: class D'
+  short: python bench/bench_reality.py --models quarter_car --no-sweep
+  rel: 0.001
+  why: the full run (both models, the sweep and the figure) takes 20-40 minutes; the quarter
+    car's table alone about a minute, every row
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'truck: class D'
+  short: python bench/bench_reality.py --models truck --laws 'c_min,curve (ideal)' --no-sweep
+  rel: 0.001
+  why: two of the seven laws, about a minute
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'quarter_car: valve time constant'
+  short: python bench/bench_reality.py --models quarter_car --laws 'c_min,SH-ADD' --no-table
+  rel: 0.001
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'truck: valve time constant'
+  short: python bench/bench_reality.py --models truck --laws 'curve (ideal)' --no-table
+  rel: 0.001
 
 # ---------------------------------------------------------------------- damper.md (identify)
 - doc: damper.md

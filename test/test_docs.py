@@ -219,3 +219,59 @@ def test_docs_check_finds_a_wrong_number_and_passes_the_last_digit():
     assert 'printed 3' in run.compare_numbers(shown, 'c_min 10 1.3792 626.1', 0.0)[0]
     # every command of the docs is run or skipped with a reason (docs/checks.yaml)
     assert not [p for p in run.PLAN if p[3] == 'unplanned']
+
+
+def _make_tables():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location('make_tables', ROOT / 'docs' / 'make_tables.py')
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_generated_tables_are_marked_in_form_and_name_a_command_that_exists():
+    """docs/make_tables.py's markers: closed, each a table, its command's script there."""
+    mt = _make_tables()
+    found = 0
+    for path in DOCS:
+        text = path.read_text()
+        lines = text.splitlines()
+        for begin, end, command, after in mt.markers(text, path.name):
+            found += 1
+            body = lines[begin + 1:end]
+            assert len(body) >= 3 and all(x.startswith('|') for x in body), (
+                f'{path.name}:{begin + 1}: not a markdown table between the markers')
+            assert body[1].replace('|', '').replace('-', '').replace(':', '').strip() == ''
+            argv = shlex.split(command)
+            if argv[0] == 'python':
+                assert (ROOT / argv[1]).is_file(), f'{path.name}:{begin + 1}: {command}'
+            else:
+                assert argv[0] in CLIS, f'{path.name}:{begin + 1}: {command}'
+            assert mt.rows(body), f'{path.name}:{begin + 1}: no data row'
+    assert found >= 4  # docs/damper.md's four at least
+
+
+def test_the_table_check_matches_rows_by_label_and_numbers_by_their_last_digit():
+    mt = _make_tables()
+    shown = ['| law | configuration | comfort | vs c_min |', '|---|---|---|---|',
+             '| c_min | ideal | 1.3792 | 0 |', '| SH | ideal | 1.5551 | +12.85 +- 2.71 % |',
+             '| training road (seed 1) | 1.3425 | 1.3591 (c = 547) | x |']
+    out = 'title\n\nnoise\n' + '\n'.join(shown[:3]) + '\n| SH | ideal | 1.55514 | +12.85 +- ' \
+        '2.71 % |\n\nafter\n'
+    printed = mt.table_after(out, 'noise')
+    assert mt.compare(shown, printed, 0.0) == []  # a subset of rows, each within a digit
+    assert mt.compare(shown, printed, 0.0, complete=True) == [
+        'row training road (seed 1): on the page, not printed']
+    assert mt.compare(shown, printed[:3] + ['| SH | ideal | 1.5571 | +12.85 +- 2.71 % |'],
+                      0.0) == ['row SH | ideal: shown 1.5551, printed 1.5571']
+    assert 'not on the page' in mt.compare(shown, printed + ['| SH | vehicle | 1 | 0 |'],
+                                           0.0)[0]
+    assert list(mt.rows(shown))[2] == ('training road (seed 1)',)
+    text = 'a\n<!-- table from `python x.py --y` after "t" -->\n' + '\n'.join(shown[:3]) + \
+        '\n<!-- /table -->\nb\n'
+    assert mt.markers(text) == [(1, 5, 'python x.py --y', 't')]
+    new = mt.regenerate(text, {'python x.py --y': out.replace('noise', 't')})
+    assert new.splitlines()[5:7] == ['| SH | ideal | 1.55514 | +12.85 +- 2.71 % |',
+                                     '<!-- /table -->']
+    with pytest.raises(mt.TableError):
+        mt.markers(text.replace('<!-- /table -->\n', ''))

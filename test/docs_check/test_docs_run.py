@@ -6,9 +6,12 @@ which are run in a short form, which are skipped and why, and which block shows 
 command's output. Each page runs in order in a scratch directory of its own (``config``,
 ``bench``, ``docs`` linked; ``runs/`` its own), so no command writes into the checkout. A
 command must exit 0; where the page shows its output, each number of that block is
-compared with the printed ones within the entry's tolerance.
+compared with the printed ones within the entry's tolerance. Each generated table (between
+the markers of docs/make_tables.py, ``make docs-tables``) is compared row by row with a
+fresh run of its command, or of the short form of its ``table:`` entry.
 """
 
+import importlib.util
 import os
 from pathlib import Path
 import re
@@ -30,8 +33,12 @@ COMMAND_WORDS = RUNNABLE + ('controller_node', 'plant_node', 'recorder_node', 'd
                             'make', 'ros2', 'mkdir', 'cd', 'colcon', 'rosdep', 'source',
                             'export')
 LINKED = ('config', 'bench', 'docs', 'dampers')
+# docs/make_tables.py (not a package module): the generated tables' markers and numbers
+_SPEC = importlib.util.spec_from_file_location('make_tables', ROOT / 'docs' / 'make_tables.py')
+make_tables = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(make_tables)
+numbers = make_tables.numbers
 TIMEOUT_S = 850  # below pytest-timeout's 900 s per test (setup.cfg)
-NUMBER = re.compile(r'(?<![\w.])[+-]?\d+(?:\.\d+)?(?:e[+-]?\d+)?(?![\w])')
 
 pytestmark = pytest.mark.skipif(not os.environ.get('DOCS_CHECK'),
                                 reason='executable docs: make docs-check')
@@ -115,18 +122,6 @@ def test_no_entry_of_checks_yaml_is_stale():
     stale = [e['command'] for e in CHECKS if e.get('command')
              and (e['doc'], ' '.join(e['command'].split())) not in shown]
     assert not stale, f'docs/checks.yaml names commands no page shows: {stale}'
-
-
-def numbers(text):
-    """Return the numbers of a text, in order, each with its unit of the last digit shown."""
-    out = []
-    for m in NUMBER.finditer(text):
-        s = m.group(0)
-        mant = s.split('e')[0]
-        digits = len(mant.split('.')[1]) if '.' in mant else 0
-        exp = int(s.split('e')[1]) if 'e' in s else 0
-        out.append((float(s), 10.0 ** (exp - digits)))
-    return out
 
 
 def shown_block(doc_text, first_line):
@@ -215,3 +210,58 @@ def test_the_command_runs_and_prints_what_the_page_shows(scratch, doc, n, comman
         assert at >= 0, f'{doc}:{n}: the output has no {entry["output"]!r}:\n{out[-2000:]}'
         bad = compare_numbers(shown, out[at:], float(entry.get('rel', 0.0)))
         assert not bad, f'{doc}:{n}: `{run}`: {bad[:10]}\nprinted:\n{out[at:][:3000]}'
+
+
+# ------------------------------------------------------------------ generated tables
+
+TABLES = [(path.name, begin + 1, command, after,
+           path.read_text().splitlines()[begin + 1:end])
+          for path in DOCS
+          for begin, end, command, after in make_tables.markers(path.read_text(), path.name)]
+
+
+def table_entry(doc, command, after):
+    """Return the ``table:`` entry of checks.yaml of a generated table (None: run as is)."""
+    for e in CHECKS:
+        if (e['doc'] == doc and e.get('table') and ' '.join(e['table'].split())
+                == ' '.join(command.split()) and e.get('after', after) == after):
+            return e
+    return None
+
+
+def test_no_table_entry_of_checks_yaml_is_stale():
+    shown = {(d, ' '.join(c.split()), a) for d, _, c, a, _ in TABLES}
+    stale = [(e['doc'], e['table'], e.get('after')) for e in CHECKS if e.get('table')
+             and not any((e['doc'], ' '.join(e['table'].split())) == (d, c)
+                         and e.get('after', a) == a for d, c, a in shown)]
+    assert not stale, f'docs/checks.yaml names generated tables no page has: {stale}'
+
+
+@pytest.fixture(scope='module')
+def table_runs():
+    return {}
+
+
+@pytest.mark.parametrize('doc, n, command, after, shown', TABLES,
+                         ids=[f'{d}:{n}:table' for d, n, _, _, _ in TABLES])
+def test_each_generated_table_matches_a_fresh_run(scratch, table_runs, doc, n, command, after,
+                                                  shown):
+    entry = table_entry(doc, command, after) or {}
+    if entry.get('skip'):
+        pytest.skip(entry['skip'])
+    run = entry.get('short') or command
+    cwd = scratch(doc)
+    if (doc, run) not in table_runs:  # one run for every table of the same command
+        argv = shlex.split(run)
+        if argv[0] == 'python':
+            argv[0] = sys.executable
+        res = subprocess.run(argv, cwd=cwd, env=_env(), capture_output=True, text=True,
+                             timeout=TIMEOUT_S, stdin=subprocess.DEVNULL)
+        assert res.returncode == 0, (f'{doc}:{n}: `{run}` exited {res.returncode}:\n'
+                                     f'{res.stdout[-2000:]}\n{res.stderr[-3000:]}')
+        table_runs[(doc, run)] = res.stdout
+    printed = make_tables.table_after(table_runs[(doc, run)], after)
+    bad = make_tables.compare(shown, printed, float(entry.get('rel', 0.0)),
+                              complete=not entry.get('short'))
+    assert not bad, f'{doc}:{n}: `{run}` after {after!r}: {bad[:10]}\nprinted:\n' + \
+        '\n'.join(printed)
