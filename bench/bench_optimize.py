@@ -312,12 +312,23 @@ def fig6():
         print(f'{m:>9}  ' + '  '.join(f'{rows[k].history[min(m, rows[k].nit)]:11.5f}'
                                       for k in keys))
     print(f'{"final":>9}  ' + '  '.join(f'{rows[k].fun:11.5f}' for k in keys))
+    settle = {}
     for (f, a), r in rows.items():
         h = r.history
-        settle = int(np.argmax(h <= h[-1] * (1 + 1e-3)))
+        settle[f, a] = int(np.argmax(h <= h[-1] * (1 + 1e-3)))
         print(f'{f} / {a}: final {h[-1]:.5f} after {r.nfev} evaluations ({r.nit} iterations, '
               f'{r.n_polish} of them polish steps), within 0.1 % of it from iteration '
-              f'{settle}')
+              f'{settle[f, a]}')
+    # docs/tuning.md's table (make docs-tables)
+    print('\nforms table: best cost (m/s^2), full budget, class D, seed 1\n')
+    print("| form | start | paper's PSO, final (within 0.1 % from iteration) | ours, final |")
+    print('|---|---|---|---|')
+    label = {'multipoint': 'multipoint (8 values)', 'empirical': 'empirical (eq. 28)',
+             'polynomial': 'polynomial (cubic)'}
+    for form in curves.FORMS:
+        paper, ours = rows[form, 'paper'], rows[form, 'ours']
+        print(f'| {label.get(form, form)} | {paper.history[0]:.4f} | {paper.fun:.5f} '
+              f'({settle[form, "paper"]}) | {ours.fun:.5f} |')
     return rows
 
 
@@ -368,12 +379,24 @@ def part_proof(res=None):
     print(f'best constant on the training road: c = {scan.best_c:.1f} N s/m, cost '
           f'{scan.cost[scan.best]:.5f}; curve {res.fun:.5f} '
           f'({100 * (res.fun / scan.cost[scan.best] - 1):+.2f} %)')
-    _compare('training road (seed 1)        ', res.x, cons, (1,), constant=scan.best_c)
-    _compare('fresh roads (mean of 101..110)', res.x, cons, FRESH, constant=scan.best_c)
+    rows = [('training road (seed 1)',
+             _compare('training road (seed 1)        ', res.x, cons, (1,), constant=scan.best_c)),
+            ('10 fresh roads (mean)',
+             _compare('fresh roads (mean of 101..110)', res.x, cons, FRESH,
+                      constant=scan.best_c))]
     for s in FRESH[:3]:
         _compare(f'  fresh road {s}              ', res.x, cons, (s,))
-    _compare('fresh roads at dt = 0.25 ms   ', res.x, cons, FRESH, dt=0.00025,
-             constant=scan.best_c)
+    rows.append(('10 fresh roads, 0.25 ms step', _compare(
+        'fresh roads at dt = 0.25 ms   ', res.x, cons, FRESH, dt=0.00025,
+        constant=scan.best_c)))
+    # docs/tuning.md's table (make docs-tables)
+    print('\nproof table: comfort (m/s^2), class D, 50 km/h, 50 s, 1 ms step\n')
+    print('| | curve | c_min | c_max | best constant |')
+    print('|---|---|---|---|---|')
+    for k, (label, (curve, cf)) in enumerate(rows):
+        best = f'{cf.comfort[2]:.4f}' + (f' (c = {scan.best_c:.0f})' if k == 0 else '')
+        print(f'| {label} | {curve.comfort[0]:.4f} | {cf.comfort[0]:.4f} | '
+              f'{cf.comfort[1]:.4f} | {best} |')
 
 
 def part_constrained():

@@ -28,6 +28,7 @@ Usage (about 40 s on one core with the defaults):
 import argparse
 import dataclasses
 import importlib
+import re
 import time
 
 import numpy as np
@@ -116,6 +117,34 @@ def format_table(rows, n_seeds):
     return '\n'.join(lines)
 
 
+def _g(x, spec):
+    """Format ``x`` with ``spec``, the exponent without its leading zero (``1e-8``)."""
+    return re.sub(r'e([+-])0(\d)', r'e\1\2', format(x, spec))
+
+
+def format_markdown(rows):
+    """Return docs/tuning.md's table of the rows (markdown): success, median final, nfev.
+
+    One row per problem (``Name (threshold): success, median final``), then the median
+    evaluations used (a range over the problems where they differ).
+    """
+    configs = list(dict.fromkeys(r['config'] for r in rows))
+    by = {(r['problem'], r['config']): r for r in rows}
+    lines = ['| problem (threshold) | ' + ' | '.join(configs) + ' |',
+             '|---' * (len(configs) + 1) + '|']
+    for problem in dict.fromkeys(r['problem'] for r in rows):
+        cells = [by[problem, c] for c in configs]
+        name = f'{problem.split("-")[0].capitalize()} ({_g(cells[0]["threshold"], "g")})'
+        lines.append(f'| {name}: success, median final | ' + ' | '.join(
+            f'{100 * r["success"]:.0f} %, {_g(r["median"], ".3g")}' for r in cells) + ' |')
+    used = []
+    for c in configs:
+        n = sorted({int(by[p, c]['nfev']) for p in dict.fromkeys(r['problem'] for r in rows)})
+        used.append(str(n[0]) if n[0] == n[-1] else f'{n[0]}-{n[-1]}')
+    lines.append('| evaluations used (median) | ' + ' | '.join(used) + ' |')
+    return '\n'.join(lines)
+
+
 def format_paired(rows, ours='ours'):
     """Return per-seed comparisons of the final cost of ``ours`` against every other config.
 
@@ -187,6 +216,9 @@ def main(argv=None):
     print(format_table(rows, args.seeds))
     print()
     print(format_paired(rows))
+    print('\nthe table of docs/tuning.md (make docs-tables):\n')
+    print(format_markdown(rows))
+    print()
     print(f'({time.perf_counter() - t0:.1f} s; seeds {seeds.start}..{seeds.stop - 1}, '
           f'Table 4: n = 10, c1 = c2 = 2, {args.max_iter} iterations)')
 

@@ -84,6 +84,19 @@
   prefix: [controller_node]
   skip: a node runs until stopped (test_controller_node.py loads curve files)
 
+- doc: tuning.md
+  table: python bench/bench_optimize.py --part proof
+  rel: 0.001
+  why: run as written (about 30 s quiet, 2 minutes at load 15)
+- doc: tuning.md
+  table: python bench/bench_optimize.py --part forms
+  rel: 0.001
+  why: run as written (six full-budget runs, 1-4 minutes)
+- doc: tuning.md
+  table: python bench/bench_pso_schedules.py
+  rel: 0.001
+  why: run as written (about 40 s quiet, 4 minutes at load 13)
+
 # ---------------------------------------------------------------------- analysis.md
 - doc: analysis.md
   command: controller_node --ros-args -p qos:=reliable -p sensor_timeout:=10.0
@@ -102,6 +115,10 @@
   short: python bench/bench_reality.py --models quarter_car --seeds 2 --duration 8 --figure runs/figures/valve_sweep.png
   why: the full run takes about 20 minutes
 
+- doc: damper.md
+  table: python bench/bench_estimate.py
+  rel: 0.001
+  why: run as written (four 50 s runs of the vehicle configurations, under a minute)
 - doc: damper.md
   table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
   after: 'quarter_car: class D'
