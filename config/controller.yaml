@@ -19,6 +19,8 @@ controller_node:
                                   # values this long, then failsafe (0: at once)
     latch_count: 3                # failsafe entries of one damper within latch_window
     latch_window: 10.0            # s: ... latch it until ~/reset_failsafe or reconfigure
+    stuck_samples: 100            # bit-identical raw samples in a row: that damper is stuck
+                                  # (invalid), unless every damper is (at rest); 0: off
     # Plausibility limits of a sample; beyond them that damper is invalid (substitute,
     # then failsafe).
     max_velocity: 5.0             # m/s, |v_d| and |body velocity|

@@ -31,7 +31,7 @@ CURVE_KEYS = ('curve.form', 'curve.velocities', 'curve.coefficients', 'curve.com
 VALVE_KEYS = ('damper_map', 'failsafe_current')
 GUARD_KEYS = ('failsafe_c', 'max_velocity', 'max_deflection', 'max_accel', 'sensor_timeout',
               'watchdog_period', 'recovery_samples', 'substitute_time', 'latch_count',
-              'latch_window', 'velocity_cutoff_hz')
+              'latch_window', 'velocity_cutoff_hz', 'stuck_samples')
 
 
 def default_values():
@@ -104,6 +104,9 @@ PARAMETERS = (
      '(0: never)', {'lo': 0, 'hi': 1000}),
     ('latch_window', 'yaml', 'window of latch_count, s (sensor time)',
      {'lo': 0.001, 'hi': 1.0e6}),
+    ('stuck_samples', 'yaml', 'samples in a row with bit-identical raw position and velocity '
+     'that make a damper invalid (stuck), while another damper moves (0: off)',
+     {'lo': 0, 'hi': 1000000}),
     ('qos', 'sensor', 'subscription QoS: sensor (best effort) or reliable',
      {'read_only': True, 'constraints': 'sensor or reliable'}),
     ('qos_depth', 'depth', 'history depth of the reliable QoS (subscriptions '
@@ -277,6 +280,7 @@ class GuardConfig:
     latch_count: int         # failsafe entries of a damper within latch_window: latched
     latch_window: float      # s (sensor time)
     velocity_cutoff_hz: float  # Hz, corner of the v_d estimator (position-only sensors)
+    stuck_samples: int       # identical raw samples in a row that make a damper stuck (0: off)
 
     def __post_init__(self):
         """Check every field; ValueError naming the field."""
@@ -285,7 +289,7 @@ class GuardConfig:
                     'velocity_cutoff_hz'):
             _positive(key, getattr(self, key))
         _positive('substitute_time', self.substitute_time, zero=True)
-        for key in ('recovery_samples', 'latch_count'):
+        for key in ('recovery_samples', 'latch_count', 'stuck_samples'):
             n = getattr(self, key)
             if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
                 raise ValueError(f'{key}: expected an integer >= 0, got {n!r}')

@@ -10,7 +10,10 @@ listed below); every buffer is allocated once, in the constructor.
 Per-sample checks (per damper): a damper whose name is missing from the message or present
 twice, or whose position / velocity (and, in the body modes, its sprung and unsprung
 velocity and sprung acceleration) is NaN, inf or beyond the plausibility limits
-(``max_deflection``, ``max_velocity``, ``max_accel``) is *invalid* for that sample. A
+(``max_deflection``, ``max_velocity``, ``max_accel``) is *invalid* for that sample, and so
+is a *stuck* damper: its raw position and velocity bit for bit those of the previous
+accepted sample for ``stuck_samples`` samples in a row while another damper's change (with
+one damper: alone; every damper frozen is a vehicle at rest, not a fault). A
 message that cannot be attributed to dampers (arrays whose length is neither 0 nor the
 number of names, no position and no velocity) makes every damper invalid. A message whose
 stamp is not after the previous sample's (or is beyond builtin_interfaces/Time) cannot be
@@ -97,6 +100,7 @@ caller to log off the sample path).
 """
 
 import math
+import operator
 
 import numpy as np
 
@@ -109,7 +113,7 @@ OK, SUBSTITUTE, FAILSAFE, LATCHED = range(4)
 # Fault causes (``faults[cause]``; body_motion ones as ``body.<cause>``).
 FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
                 'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable',
-                'internal_error')
+                'internal_error', 'stuck')
 STAMP_LIMIT = (1 << 31) * 1_000_000_000  # builtin_interfaces/Time: int32 seconds
 _NEVER = -(1 << 62)
 _EVENTS_MAX = 100
@@ -167,6 +171,12 @@ class SampleGuard:
         self.body_ok = np.ones(m, dtype=bool)
         self._body_all_ok = True
         self._estimator = VelocityEstimator(m, config.velocity_cutoff_hz)
+        # Stuck sensors: the previous accepted raw values (positions then velocities) and
+        # each damper's count of identical ones in a row, as Python lists: the per-sample
+        # test is one map of operator.eq over floats, cheaper than numpy for a few dampers.
+        self._stuck_prev = [math.nan] * (2 * m)
+        self._stuck_run = [0] * m
+        self._stuck_any = False  # some count is not 0
         # Substitutes: the last valid values per damper.
         self.v_sub = np.zeros(m)
         self.zs_sub = np.zeros(m)
@@ -224,6 +234,7 @@ class SampleGuard:
         self._period_ns = int(round(config.watchdog_period * 1e9))
         self._sub_ns = int(round(config.substitute_time * 1e9))
         self._window_ns = int(round(config.latch_window * 1e9))
+        self._stuck_n = int(config.stuck_samples)
 
     # -- changes between two samples
     def replace(self, law=None, config=None):
@@ -332,6 +343,8 @@ class SampleGuard:
             np.logical_and(self._okpv[:m], self._okpv[m:], out=ok)
             self._ok_true = False
             self._value_faults(range(m), self._pos, self._vel, ok)
+        if self._stuck_n and self._stuck(self._pv.tolist() if values is None else values, ok):
+            all_ok = False
         self._estimator.reset()
         return n_out + self._accept(stamp, rx_ns, all_ok)
 
@@ -370,6 +383,8 @@ class SampleGuard:
             self._vel[i] = velocity[j] if has_v and j >= 0 else 0.0
         self._value_faults(order, self._pos if has_p else None, self._vel if has_v else None,
                            ok)
+        if self._stuck_n:
+            self._stuck(self._pv.tolist(), ok)
         if has_v:
             self._estimator.reset()
         else:
@@ -700,6 +715,47 @@ class SampleGuard:
             for i in range(self.m):
                 if self.stage[i] >= FAILSAFE:
                     self.current[i] = fc
+
+    def _stuck(self, values, ok):
+        """Count identical raw samples; a stuck damper is invalid: True if one is.
+
+        ``values``: this sample's positions then velocities ``(2m,)`` (an absent array as
+        zeros). A damper whose two values are bit for bit the previous accepted sample's
+        for ``stuck_samples`` samples in a row is stuck, unless every damper is (a vehicle
+        at rest, or a frozen message: nothing to compare with); with one damper, alone.
+        Its ``ok`` is cleared and the fault counted (``faults['stuck']``) at every such
+        sample. NaN never equals itself, so a NaN sample is not stuck (it is nonfinite).
+        """
+        prev = self._stuck_prev
+        if not any(map(operator.eq, values, prev)):  # the common case: every value moved
+            prev[:] = values
+            if self._stuck_any:
+                self._stuck_run[:] = [0] * self.m
+                self._stuck_any = False
+            return False
+        m, n, run = self.m, self._stuck_n, self._stuck_run
+        hit = False
+        for i in range(m):
+            if values[i] == prev[i] and values[m + i] == prev[m + i]:
+                run[i] += 1
+                hit = hit or run[i] >= n
+            else:
+                run[i] = 0
+        prev[:] = values
+        self._stuck_any = True
+        if not hit or (m > 1 and min(run) >= n):
+            return False
+        found = False
+        for i in range(m):
+            if run[i] >= n:
+                if ok[i]:
+                    self._fault('stuck', f'ride_height {self.names[i]}: position and velocity '
+                                f'unchanged for {run[i]} samples')
+                ok[i] = False
+                found = True
+        if found:
+            self._ok_true = False
+        return found
 
     def _value_faults(self, order, pos, vel, ok):
         """Count the causes of the invalid dampers (``ok`` False) and clear ``ok`` for them.

@@ -354,6 +354,72 @@ def test_one_valid_damper_feeds_the_watchdog():
     assert not r.g.timed_out and r.stages() == ['failsafe', 'ok', 'ok', 'ok']
 
 
+# ------------------------------------------------------------------- stuck sensors
+
+def _moving(k, m=4):
+    """Distinct values of sample k for m dampers (positions (m,), velocities (m,))."""
+    t = k * 1e-3
+    return (0.01 * np.sin(40.0 * t + np.arange(m)), 0.3 * np.cos(40.0 * t + np.arange(m)))
+
+
+@pytest.mark.parametrize('fixed', [False, True])
+def test_a_frozen_damper_is_stuck_after_n_samples_and_recovers_when_it_moves(fixed):
+    """Truth: the definition, counted in samples; the stages as for any invalid damper."""
+    n = 20
+    r = Run(stuck_samples=n)
+    frozen = None
+    for k in range(1, 200):
+        pos, vel = _moving(k)
+        if 50 <= k < 120:  # rr frozen at sample 49's values: identical from sample 50 on
+            frozen = (pos[3], vel[3]) if frozen is None else frozen
+            pos[3], vel[3] = _moving(49)[0][3], _moving(49)[1][3]
+        if fixed:
+            r.g.ride_fixed(k * MS, None, None, k * MS, values=list(pos) + list(vel))
+        else:
+            r.g.ride(k * MS, pos, vel, k * MS, names=DAMPERS)
+        st = r.stages()
+        if k < 50 + n - 1:  # 19 identical samples in a row: not yet
+            assert st == ['ok'] * 4, k
+        elif k == 50 + n - 1:  # the 20th: rr invalid, served from its last valid values
+            assert st[3] == 'substitute' and st[:3] == ['ok'] * 3
+        elif 50 + n - 1 + 3 < k < 120:  # substitute_time 3 ms, then failsafe
+            assert st[3] == 'failsafe', k
+        elif k >= 120 + 4 + 1:  # moving again: recovery_samples 4, then served
+            assert st[3] == 'ok', k
+    assert r.g.faults['stuck'] == 120 - (50 + n - 1)
+    cmds = r.take()
+    assert cmds[100][1][3] == FS and cmds[100][1][0] != FS  # only rr gets failsafe_c
+    assert cmds[-1][1][3] == pytest.approx(curve(_moving(199)[1][3]))
+
+
+def test_every_damper_frozen_is_a_vehicle_at_rest_and_one_damper_is_judged_alone():
+    r = Run(stuck_samples=5)
+    pos, vel = [0.001] * 4, [0.0] * 4
+    for k in range(1, 50):  # all four identical: parked, not a fault
+        r.g.ride(k * MS, pos, vel, k * MS, names=DAMPERS)
+    assert r.stages() == ['ok'] * 4 and r.g.faults['stuck'] == 0
+    one = Run(dampers=('qc',), stuck_samples=5)
+    for k in range(1, 12):
+        one.g.ride(k * MS, [0.001], [0.05], k * MS, names=('qc',))
+    # sample k repeats sample 1 for the (k - 1)-th time: stuck from k = 6
+    assert one.stages() == ['failsafe'] and one.g.faults['stuck'] == 11 - 6 + 1
+    off = Run(dampers=('qc',), stuck_samples=0)  # 0: the check is off
+    for k in range(1, 300):
+        off.g.ride(k * MS, [0.001], [0.05], k * MS, names=('qc',))
+    assert off.stages() == ['ok'] and off.g.faults['stuck'] == 0
+
+
+def test_a_position_only_sensor_is_judged_on_its_positions():
+    r = Run(stuck_samples=10)
+    for k in range(1, 60):
+        pos = list(_moving(k)[0])
+        if k >= 20:
+            pos[1] = 0.002  # fr frozen from sample 20
+        r.g.ride(k * MS, pos, None, k * MS, names=DAMPERS)
+    assert r.stages()[1] == 'failsafe' and r.stages()[0] == 'ok'
+    assert r.g.faults['stuck'] > 0
+
+
 # ------------------------------------------------------------ replay = the node's path
 
 def test_the_general_path_and_the_fixed_layout_give_the_same_commands():
@@ -418,6 +484,8 @@ def test_build_law_takes_arrays_as_rclpy_hands_them():
     ({'substitute_time': -0.001}, 'substitute_time'),
     ({'latch_count': True}, 'latch_count'),
     ({'latch_window': 0.0}, 'latch_window'),
+    ({'stuck_samples': -1}, 'stuck_samples'),
+    ({'stuck_samples': 2.5}, 'stuck_samples'),
 ])
 def test_guard_config_rejects_bad_values_naming_them(over, words):
     with pytest.raises(ValueError, match=words):

@@ -212,6 +212,7 @@ RUNTIME = [
     ('substitute_time', '0.0', '11.0', 'substitute_time'),
     ('latch_count', '1', '-1', 'latch_count'),
     ('latch_window', '2.0', '0.0', 'latch_window'),
+    ('stuck_samples', '3', '-1', 'stuck_samples'),
     # A value of another type (an integer where a double is declared) is refused too.
     ('passive_c', '800.0', '800', 'type'),
 ]
@@ -253,6 +254,14 @@ def _effect(rig, name):
     elif name == 'max_deflection':
         rig.sample([0.1], pos=[0.3])
         assert node.status()['fault.out_of_range'] == '1'
+    elif name == 'stuck_samples':
+        # the same sample 3 times more after the one before: stuck, then moving again
+        fs = node.get_parameter('failsafe_c').value
+        got = [rig.sample([0.123])[0] for _ in range(12)]
+        assert node.status()['fault.stuck'] != '0' and got[-1] == fs
+        node.set_parameters([Parameter('stuck_samples', value=0)])
+        got = [rig.sample([0.1 + 0.01 * k])[0] for k in range(12)]
+        assert got[-1] == pytest.approx(_default(0.21))
     else:
         key = name if name != 'sh_add_alpha' else None
         if key is not None and key in control_params.GUARD_KEYS:
