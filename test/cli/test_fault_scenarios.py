@@ -129,3 +129,27 @@ def test_a_faulted_curve_set_run_records_the_set_and_its_tyre_load(tmp_path, cap
     np.testing.assert_array_equal(load.stamp_ns, s['t_ns'])
     assert np.max(np.abs(load.effort[:, 0] - force)) <= 1e-9 * np.max(np.abs(force))
     assert np.max(np.abs(force)) > 100.0
+
+
+@pytest.mark.slow  # three DDS processes
+def test_over_dds_a_faulted_curve_set_commands_what_the_inproc_guard_commands(tmp_path):
+    """Truth: the real controller_node's scheduler and guard, against the inproc run's.
+
+    At every sample stamp the same command (the DDS bag also holds the watchdog's repeats,
+    on the stamps of samples too: docs/faults.md says why the bags differ).
+    """
+    from damper_control.core.paths import config_path
+    cset = str(config_path('curves', 'quarter_car_set.yaml'))
+    bags = {}
+    for transport in ('inproc', 'ros'):
+        bags[transport] = tmp_path / transport
+        assert run_scenario.main(['--strategy', 'curve', '--curve', cset, '--transport',
+                                  transport, '--duration', '3', '--seed', '2', '--fault',
+                                  'nan:qc@1.5+0.3', '--out', str(bags[transport])]) == 0
+    a, b = read_series(bags['inproc']), read_series(bags['ros'])
+    sa, sb = a['cmd_stamp_ns'], b['cmd_stamp_ns']
+    assert sa.size == 3000 and np.array_equal(np.unique(sb), np.unique(np.concatenate([sa, sb])))
+    for k in range(0, 3000, 7):  # each sample's answer is among the DDS bag's at its stamp
+        got = b['command'][sb == sa[k], 0]
+        assert a['command'][k, 0] in got, (k, a['command'][k, 0], got)
+    assert np.unique(a['command'][:1500, 0]).size > 100  # the set's blend, not a constant
