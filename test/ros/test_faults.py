@@ -239,6 +239,7 @@ def test_the_watchdog_wakes_early_then_fails_safe_at_the_timeout_not_before(ctx,
         assert r.node._deadline == 0  # 200 ms away: the timer wakes 150 ms early
         due = _arm_near_timeout(r, 100 * MS, monkeypatch)
         assert r.node._deadline == due  # within 150 ms: the spin loop takes it over
+        last = r.node._guard.last_stamp  # the last sample's stamp (sensor clock)
         ex = _PollExecutor()
         r.node.poll_deadline(ex)
         cmds = r.cmd.take()
@@ -246,8 +247,10 @@ def test_the_watchdog_wakes_early_then_fails_safe_at_the_timeout_not_before(ctx,
         r.close()
     assert ex.calls >= 1 and r.node._deadline == 0
     assert len(cmds) == 1 and np.all(cmds[0].effort == FS)
-    assert cmds[0].stamp_ns >= due  # never before sensor_timeout of silence
-    assert r.node._timeout_late_ns == cmds[0].stamp_ns - due
+    # stamped on the sensor clock: never before sensor_timeout of silence after that sample
+    silence = cmds[0].stamp_ns - last
+    assert silence >= 200 * MS
+    assert r.node._timeout_late_ns == silence - 200 * MS
 
 
 def test_a_sample_in_the_last_moment_before_the_timeout_is_served(ctx, monkeypatch):
