@@ -217,6 +217,18 @@
   command: damper_limit --headline
   skip: the README's block (README.md's entry runs it and compares its figures)
 - doc: limit.md
+  table: damper_limit --out runs/limit
+  rel: 0.001
+  why: run as written (80 s at load 13)
+- doc: limit.md
+  table: damper_limit --plant-config config/quarter_car_vehicle.yaml --out runs/limit_vehicle
+  rel: 0.001
+  why: run as written (30 s at load 13)
+- doc: limit.md
+  table: damper_limit --model truck --out runs/limit_truck
+  rel: 0.001
+  why: run as written (3-5 minutes at load 12-14)
+- doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it
 

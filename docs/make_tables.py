@@ -182,8 +182,11 @@ def run(command, root=ROOT, reuse=False, log=sys.stderr):
     if argv[0] == 'python':
         argv[0] = sys.executable
     print(f'run: {command}', file=log, flush=True)
+    # The package's console scripts (damper_limit, ...) beside this interpreter.
+    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
+               + os.environ.get('PATH', ''))
     res = subprocess.run(argv, cwd=root, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                         text=True)
+                         text=True, env=env)
     if res.returncode != 0:
         raise TableError(f'`{command}` exited {res.returncode}')
     path.parent.mkdir(parents=True, exist_ok=True)
