@@ -2,7 +2,8 @@
 # the curve file the node loads (config/curves/<model>_<grade>.yaml by default).
 controller_node:
   ros__parameters:
-    mode: curve                   # curve, passive, skyhook, add, sh_add, groundhook
+    mode: curve                   # curve, passive, skyhook, add, sh_add, groundhook,
+                                  # clipped_lq
     dampers: [qc]                 # damper names, as in /suspension/ride_height
     passive_c: 1250.0             # N s/m, the coefficient of mode passive
     failsafe_c: 1250.0            # N s/m, fixed medium-hard damping on a sensor fault
@@ -27,6 +28,9 @@ controller_node:
     # SH-ADD frequency selector (Savaresi & Spelta 2007), rad/s: 2 pi x 1.475 Hz, where the
     # passive c_min and c_max body-acceleration responses of the quarter car cross.
     sh_add_alpha: 9.27
+    # Mode clipped_lq: its gains and Kalman filter (damper_limit --write-lq-law), made for
+    # the model and its sample rate; the node refuses a file that is not (docs/limit.md).
+    lq_file: limit/quarter_car_clipped_lq_D.yaml
     velocity_cutoff_hz: 100.0     # Hz, corner of the v_d estimator (position-only sensors)
     model: quarter_car            # config/<model>.yaml: its damper's c_min, c_max bound
                                   # the hard limits

@@ -24,7 +24,7 @@ from typing import Optional
 
 import numpy as np
 
-from damper_control.core import curves, laws
+from damper_control.core import curves, laws, lq as lq_law
 from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
 from damper_control.core.faults import FaultError, parse_fault
@@ -33,7 +33,7 @@ from sim_plant import road as roads
 from sim_plant.models import load_plant, MODELS, read_plant_params
 
 STRATEGIES = ('passive', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
-              'groundhook', 'curve')
+              'groundhook', 'curve', 'clipped_lq')
 
 
 class ScenarioError(ValueError):
@@ -487,10 +487,35 @@ def strategy_law(scn, plant):
             if prov.get(key) is False:
                 desc[f'curve_{key}'] = 'false'
         return laws.CURVE, np.array(curve.packed), desc
+    if scn.strategy == 'clipped_lq':
+        lq = load_lq(scn)
+        return laws.CLIPPED_LQ, np.zeros(1), {'mode': 'clipped_lq', 'lq_file': lq.path,
+                                              'lq_id': lq.identity}
     if scn.strategy == 'sh_add':
         alpha = float(controller_defaults()['sh_add_alpha'])
         return laws.SH_ADD, np.array([alpha]), {'mode': 'sh_add', 'sh_add_alpha': alpha}
     return laws.law_code(scn.strategy), np.zeros(1), {'mode': scn.strategy}
+
+
+def load_lq(scn):
+    """Return the clipped-LQ law file of a scenario (dt filled), checked for its plant.
+
+    The file is config/controller.yaml's ``lq_file`` (what controller_node loads); it must
+    be made for the scenario's model, plant parameters (its overrides included) and step
+    dt (:func:`damper_control.core.lq.check_lq_file`), else :class:`ScenarioError`.
+    """
+    rel = controller_defaults()['lq_file']
+    path = rel if os.path.isabs(rel) else str(config_path(*rel.split('/')))
+    params = read_plant_params(os.fspath(scn.plant_config or config_path(f'{scn.model}.yaml')))
+    values = dict(params.get(scn.model, {}), **params.get('road', {}))
+    for key, value in scn.plant_overrides:
+        section, _, name = key.partition('.')
+        if section in (scn.model, 'road'):
+            values[name] = value
+    try:
+        return lq_law.check_lq_file(lq_law.load_lq_file(path), scn.model, scn.dt, values)
+    except ValueError as exc:
+        raise ScenarioError('strategy', f'clipped_lq: {exc}') from None
 
 
 def vehicle_speed(scn, n_steps):

@@ -23,6 +23,7 @@ import numpy as np
 import yaml
 
 from damper_control.cli import errors
+from damper_control.core import lq as lq_law
 from damper_control.core.fileio import atomic_write_text
 from damper_control.optim import front, limit, objective, sequence
 from damper_control.tools import plots
@@ -49,9 +50,16 @@ def build_parser():
     p.add_argument('--no-figures', action='store_true', help='tables only')
     p.add_argument('--front', type=int, default=24, metavar='POP',
                    help='NSGA-II population of the curve front (default 24; 0: skip)')
-    p.add_argument('--write-lq-gains', metavar='FILE',
-                   help="write the clipped LQ law's gains (at --weights, default the bound's "
-                   "multipliers at c_min's travel and tyre load) to FILE and stop")
+    p.add_argument('--write-lq-law', '--write-lq-gains', dest='write_lq_law', metavar='FILE',
+                   help='write the clipped LQ law (its gains at --weights, default the '
+                   "bound's multipliers at c_min's travel and tyre load, and the Kalman "
+                   'filter of ride height, v_d and the body accelerometer at --dt) to '
+                   'FILE, for controller_node lq_file, and stop')
+    p.add_argument('--travel-scale', type=float, default=1.0, metavar='K',
+                   help="with --write-lq-law: the travel weight times K (the diagram's "
+                   "'r_travel xK' lines; the shipped file is x16)")
+    p.add_argument('--dt', type=float, default=None, metavar='S',
+                   help="the law file's sample period (default the model's, 0.001 s)")
     p.add_argument('--bound', nargs=2, type=float, metavar=('T', 'L'),
                    help='print the causal bound at travel RMS T (m), tyre RMS L (N); no files')
     p.add_argument('--weights', nargs=3, type=float, metavar=('W_AW', 'W_TRAVEL', 'W_TYRE'),
@@ -153,18 +161,25 @@ def _body(argv):
     if not (args.speed > 0 and math.isfinite(args.speed)):
         raise errors.UsageError(f'--speed {args.speed}: expected km/h > 0')
     aug = limit.augment(plant, args.speed / 3.6, args.grade)
-    if args.write_lq_gains:
+    if args.dt is not None and not (math.isfinite(args.dt) and 0 < args.dt <= 0.01):
+        raise errors.UsageError(f'--dt {args.dt}: expected a sample period in (0, 0.01] s')
+    if not (math.isfinite(args.travel_scale) and args.travel_scale > 0):
+        raise errors.UsageError(f'--travel-scale {args.travel_scale}: expected a factor > 0')
+    if args.write_lq_law:
         if args.weights is not None:
             r_t, r_l = _check_weights(args.weights)
         else:
             r_t, r_l = _corner_weights(aug, plant)
+        r_t *= args.travel_scale
         fig = limit.lq(aug, r_t, r_l, limit.RHO_SIM)
-        doc = {'law': 'clipped_lq', 'model': 'quarter_car', 'grade': args.grade,
-               'speed_kmh': args.speed, 'r_travel': r_t, 'r_tyre': r_l, 'rho': limit.RHO_SIM,
-               'states': list(limit.state_names(aug)), 'gain': [float(g) for g in fig.gain],
-               'note': 'F = -gain . state (N); c = clip(F / v_d). Written by damper_limit.'}
-        atomic_write_text(args.write_lq_gains, yaml.safe_dump(doc, sort_keys=False))
-        print(f'damper_limit: wrote {args.write_lq_gains}')
+        step = dt if args.dt is None else args.dt
+        _, values = lq_law.model_values('quarter_car')
+        doc = limit.lq_law_document(aug, step, fig.gain, limit.kalman(aug, step),
+                                    'quarter_car', values, grade=args.grade,
+                                    speed_kmh=args.speed, r_travel=r_t, r_tyre=r_l,
+                                    rho=limit.RHO_SIM)
+        atomic_write_text(args.write_lq_law, yaml.safe_dump(doc, sort_keys=False))
+        print(f'damper_limit: wrote {args.write_lq_law}')
         return 0
     if args.weights is not None:
         r_t, r_l = _check_weights(args.weights)

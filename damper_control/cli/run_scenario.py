@@ -305,9 +305,10 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     faults = fault_plan(scn)
     if transport == 'inproc':
         from damper_control.tools.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
-        if faults:
-            # Sensor faults: sample by sample through the node's own guard, its
-            # /diagnostics in the bag (tools.faulted).
+        if faults or scn.strategy == 'clipped_lq':
+            # Sensor faults, or the clipped-LQ law (its Kalman filter is a state): sample
+            # by sample through the node's own guard, its /diagnostics in the bag
+            # (tools.faulted).
             from damper_control.tools.faulted import run_faulted
             result = run_faulted(scn, faults)
             write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)

@@ -19,7 +19,7 @@ import os
 
 import numpy as np
 
-from damper_control.core import curves, laws
+from damper_control.core import curves, laws, lq as lq_law
 from damper_control.core.dampers import check_damper_names
 from damper_control.core.paths import config_path
 
@@ -83,6 +83,9 @@ PARAMETERS = (
      {'read_only': True, 'lo': 0.0, 'hi': 100.0}),
     ('sh_add_alpha', 'yaml', 'SH-ADD frequency selector alpha, rad/s',
      {'lo': 0.0, 'hi': 1.0e4}),
+    ('lq_file', 'yaml', 'clipped-LQ law file of mode clipped_lq (gains and Kalman filter, '
+     'damper_limit --write-lq-law; under config/ or absolute), made for the model and its '
+     'sample rate', {'read_only': True}),
     ('velocity_cutoff_hz', 'yaml', 'corner frequency of the v_d estimator (used when '
      'velocity is absent), Hz', {'lo': 1.0, 'hi': 1.0e4}),
     ('max_velocity', 'yaml', 'plausible |v_d| and |body velocity|, m/s; beyond: invalid',
@@ -187,9 +190,9 @@ class ControlLaw:
     """
 
     __slots__ = ('mode', 'code', 'params', 'c_min', 'c_max', 'dampers', 'curve',
-                 'identity', 'needs_body')
+                 'identity', 'needs_body', 'lq')
 
-    def __init__(self, mode, params, c_min, c_max, dampers, curve=None):
+    def __init__(self, mode, params, c_min, c_max, dampers, curve=None, lq=None):
         self.mode = mode
         self.code = laws.law_code(mode)
         # A private writable copy: numba compiles one specialization per array flavour,
@@ -200,8 +203,12 @@ class ControlLaw:
         self.dampers = tuple(dampers)
         self.curve = curve
         self.needs_body = laws.NEEDS_BODY[mode]
+        # The clipped-LQ law file (core/lq.py) in mode clipped_lq, else None.
+        self.lq = lq if mode == 'clipped_lq' else None
         if curve is not None and mode == 'curve':
             self.identity = f'{curve.form}:{curve.identity}'
+        elif self.lq is not None:
+            self.identity = f'clipped_lq:{self.lq.identity}'
         else:
             self.identity = mode
 
@@ -246,6 +253,7 @@ def build_law(values):
     alpha = float(values.get('sh_add_alpha', 0.0))
     if not (math.isfinite(alpha) and alpha >= 0.0):
         raise ValueError(f'sh_add_alpha: expected a finite value >= 0, got {alpha}')
+    lq = load_lq(values) if mode == 'clipped_lq' else None
     if mode == 'curve':
         params = curve.packed
     elif mode == 'passive':
@@ -254,7 +262,28 @@ def build_law(values):
         params = [alpha]
     else:
         params = [0.0]
-    return ControlLaw(mode, params, c_min, c_max, dampers, curve)
+    return ControlLaw(mode, params, c_min, c_max, dampers, curve, lq)
+
+
+def load_lq(values):
+    """Return the :class:`~damper_control.core.lq.LqFile` of ``lq_file``, checked for ``model``.
+
+    The file (under config/ or absolute) must be made for the model of config/<model>.yaml:
+    its plant parameters and its sample period dt (the model's sensor rate); ValueError
+    naming ``lq_file`` and what differs otherwise.
+    """
+    from damper_control.core.paths import config_dir
+    path = values.get('lq_file')
+    if not path or not isinstance(path, str):
+        raise ValueError('lq_file: mode clipped_lq needs a law file (e.g. '
+                         "limit/quarter_car_clipped_lq_D.yaml), got ''")
+    file = path if os.path.isabs(path) else os.path.join(config_dir(), path)
+    model = values.get('model')
+    try:
+        dt, plant = lq_law.model_values(model)
+        return lq_law.check_lq_file(lq_law.load_lq_file(file), model, dt, plant)
+    except ValueError as exc:
+        raise ValueError(f'lq_file: {exc}') from None
 
 
 # ---------------------------------------------------------------------- the config
@@ -371,6 +400,15 @@ def warm_up(values, v, zs, zsa, zu, out):
     ``v, zs, zsa, zu, out`` (m,): the guard's own arrays (numba specializes on them).
     """
     for mode in MODES:
+        if mode == 'clipped_lq':
+            try:
+                law = build_law(dict(values, mode=mode))
+            except ValueError:  # no usable lq_file here: the mode is refused when asked
+                continue
+            st = lq_law.LqState(law.lq, v.shape[0], law.c_min)
+            st.command(v, v, zsa, st.use_all, law.c_min, law.c_max, out)
+            st.advance(out)
+            continue
         law = build_law(dict(values, mode=mode))
         laws.commands(law.code, law.params, v, zs, zsa, zu, law.c_min, law.c_max, out)
 

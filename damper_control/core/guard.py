@@ -63,6 +63,13 @@ the answer leaves when both arrived. A ride-height sample whose body message nev
 answered, with the body data held, when the next ride-height sample or a body message of
 another stamp arrives (``body_stale``).
 
+Mode clipped_lq (a body mode: it needs the body accelerometer) keeps a state per damper,
+its Kalman filter (:class:`damper_control.core.lq.LqState`): every answer corrects it with
+the valid dampers' samples (deflection, v_d, acceleration; a held body message's values
+when the body data are stale) and predicts it with the commands sent, failsafe_c
+included. A damper in the substitute stage is served from the filter's prediction, not
+from its last values; a restarted sensor clock starts the filter at rest again.
+
 Every command is either the law's value (clamped by :func:`damper_control.core.laws.commands`
 to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``emit(stamp,
 out)``; ``out`` is the guard's own ``(m,)`` buffer, valid only during the call (copy or
@@ -103,6 +110,7 @@ import numpy as np
 from damper_control.core import laws
 from damper_control.core.dampers import body_motion_names
 from damper_control.core.estimator import VelocityEstimator
+from damper_control.core.lq import LqState
 
 STAGES = ('ok', 'substitute', 'failsafe', 'latched')
 OK, SUBSTITUTE, FAILSAFE, LATCHED = range(4)
@@ -167,6 +175,8 @@ class SampleGuard:
         self.body_ok = np.ones(m, dtype=bool)
         self._body_all_ok = True
         self._estimator = VelocityEstimator(m, config.velocity_cutoff_hz)
+        # Mode clipped_lq: the law's own state per damper (its Kalman filter; core/lq.py).
+        self._lq = LqState(law.lq, m, law.c_min) if law.lq is not None else None
         # Substitutes: the last valid values per damper.
         self.v_sub = np.zeros(m)
         self.zs_sub = np.zeros(m)
@@ -240,6 +250,10 @@ class SampleGuard:
                 self.body_ok.fill(True)
                 self._body_all_ok = True
             self.law = law
+            if law.lq is None:
+                self._lq = None
+            elif self._lq is None or self._lq.lq.identity != law.lq.identity:
+                self._lq = LqState(law.lq, self.m, law.c_min)  # starts at rest
             if not law.needs_body:
                 self._pending = None
         if config is not None:
@@ -360,6 +374,12 @@ class SampleGuard:
             else:
                 self._fault('no_data', f'ride_height: {n} names, neither position nor '
                             'velocity')
+            ok.fill(False)
+            return self._accept(stamp, rx_ns)
+        if self._lq is not None and not sizes[0]:
+            # The filter needs the deflection: a velocity-only message is no sample for it.
+            self._fault('no_data', f'ride_height: no position for {n} names (mode '
+                        'clipped_lq needs the deflection)')
             ok.fill(False)
             return self._accept(stamp, rx_ns)
         order = self.names_order(names, self.names, 'ride_height')
@@ -541,8 +561,14 @@ class SampleGuard:
                 self.zu_sub[:] = self.zu
             self.v_sub[:] = self.v
             self._last_fast = stamp
-            laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu, law.c_min,
-                          law.c_max, self.out)
+            lq = self._lq
+            if lq is None:
+                laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu,
+                              law.c_min, law.c_max, self.out)
+            else:
+                lq.command(self._pos, self.v, self.zsa, lq.use_all, law.c_min, law.c_max,
+                           self.out)
+                lq.advance(self.out)
         else:
             self._grade(stamp)
         if self.valve is not None:
@@ -598,12 +624,20 @@ class SampleGuard:
             elif st[i] >= FAILSAFE:
                 self.v[i] = 0.0  # a finite input for the law; its value is replaced below
                 any_fs = True
-        laws.commands(law.code, law.params, self.v, zs, zsa, zu, law.c_min, law.c_max,
-                      self.out)
+        lq = self._lq
+        if lq is None:
+            laws.commands(law.code, law.params, self.v, zs, zsa, zu, law.c_min, law.c_max,
+                          self.out)
+        else:
+            # The filter takes only the valid dampers' samples: the others keep its
+            # prediction (their substitute is the filter's own, not the last values).
+            lq.command(self._pos, self.v, zsa, ok, law.c_min, law.c_max, self.out)
         for i in range(self.m):
             if st[i] >= FAILSAFE:
                 self.out[i] = fs
                 self.failsafe_samples[i] += 1
+        if lq is not None:
+            lq.advance(self.out)  # the commands sent, failsafe_c included
         if any_fs:
             self.failsafe_sent += 1
         if any_fs or not ok.all():
@@ -665,6 +699,8 @@ class SampleGuard:
             self._pending = None
             self._body_stamp = -1
             self._estimator.reset()
+            if self._lq is not None:
+                self._lq.reset()
             # Entry times and substitutes of the old clock mean nothing on the new one.
             self._entry_ring.fill(_NEVER)
             self.last_good.fill(_NEVER)

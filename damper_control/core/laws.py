@@ -16,7 +16,12 @@ add        2    [] -- c_max when v_d * zs_ddot > 0 (paper eq. 20)
 sh_add     3    [alpha] -- Savaresi & Spelta 2007 mixed SH-ADD, alpha in rad/s
 groundhook 4    [] -- c_max when v_d * zu_dot < 0
 curve      5    packed curve (see :mod:`damper_control.core.curves`)
+clipped_lq 6    [] -- stateful (a Kalman filter per damper): :mod:`damper_control.core.lq`
 ========== ==== =====================================================================
+
+``clipped_lq`` keeps a state per damper, so the stateless :func:`command` does not run it
+(it gives c_min there): the guard, a replay and a scenario's run call
+:mod:`damper_control.core.lq` sample by sample.
 
 ``command`` is scalar (per damper) and compiled; ``commands`` loops it over dampers or
 particles: ``(n,) -> (n,)``.
@@ -32,6 +37,7 @@ ADD = 2
 SH_ADD = 3
 GROUNDHOOK = 4
 CURVE = 5
+CLIPPED_LQ = 6
 
 LAW_CODES = {
     'passive': PASSIVE,
@@ -40,12 +46,13 @@ LAW_CODES = {
     'sh_add': SH_ADD,
     'groundhook': GROUNDHOOK,
     'curve': CURVE,
+    'clipped_lq': CLIPPED_LQ,
 }
 
 # Which measurements each law needs besides v_d (the node subscribes to body data only then).
 NEEDS_BODY = {
     'passive': False, 'curve': False, 'skyhook': True, 'add': True, 'sh_add': True,
-    'groundhook': True,
+    'groundhook': True, 'clipped_lq': True,
 }
 
 # Curve forms, the first entry of a packed curve vector.
@@ -129,6 +136,8 @@ def command(law, p, v_d, zs_dot, zs_ddot, zu_dot, c_min, c_max):
             c = c_max if v_d * zs_dot > 0.0 else c_min
     elif law == GROUNDHOOK:
         c = c_max if v_d * zu_dot < 0.0 else c_min
+    elif law == CLIPPED_LQ:
+        c = c_min  # stateful: core/lq.py runs it, never this function
     else:
         c = curve_raw(p, v_d)
     return _clamp(c, c_min, c_max)

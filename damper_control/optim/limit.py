@@ -36,7 +36,7 @@ from typing import Optional
 import numpy as np
 from scipy import linalg, optimize
 
-from damper_control.core import laws, metrics
+from damper_control.core import laws, lq as lq_law, metrics
 from damper_control.core.jit import njit
 from sim_plant import road as roads, simulate
 
@@ -465,6 +465,8 @@ def kalman(aug, dt, std=(1e-4, 1e-3, 0.02)):
 def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf,  # noqa: C901
              c_ref, gain, phi_w, gam_w, kphi, kgam, kH, khf, kK, kvr, kvf, use_kf, noise, c_min,
              c_max, road, x0, dt, X, XD, CMD, QE):
+    # With use_kf the controller is core.lq's, the node's own code (lq_command, lq_advance)
+    # on noisy samples; without, full state: the true plant state and road, no noise.
     n = x0.shape[0]
     nw = phi_w.shape[0]
     ne = kphi.shape[0]
@@ -478,73 +480,60 @@ def _kf_loop(A, B_road, B_force, C_vd, C_zs, C_zu, C_defl, Phi, G0, G1, Gf,  # n
     c_prev = np.full(1, c_min)
     c_app = np.empty(1)
     df = np.empty(1)
-    w = np.zeros(nw)
+    # The controller's state, (1, ...) as core.lq keeps it per damper.
+    q = np.zeros((1, ne))
+    w = np.zeros((1, nw))
     wn = np.empty(nw)
-    qe = np.zeros(ne)
     for j in range(n):
-        qe[j] = x0[j]
-    qe[n] = road[0, 0]
-    qn = np.empty(ne)
-    y = np.empty(3)
+        q[0, j] = x0[j]
+    q[0, n] = road[0, 0]
+    c_last = np.full(1, c_min)
+    v_last = np.empty(1)
+    a_last = np.empty(1)
+    use = np.ones(1, dtype=np.bool_)
+    ym = np.empty(3)
+    tq = np.empty(ne)
+    gain_q = gain[:ne].copy()
+    gain_w = gain[ne:].copy()
     for k in range(road.shape[0] - 1):
         simulate._measure(A, B_road, B_force, C_vd, C_zs, C_zu, x, road[k], c_prev, v, zs,
                           zsa, zu, xdot)
-        defl = 0.0
-        for j in range(n):
-            defl += C_defl[0, j] * x[j]
         if use_kf:
-            y[0] = defl + noise[k, 0]
-            y[1] = v[0] + noise[k, 1]
-            y[2] = zsa[0] + noise[k, 2]
-            f_prev = c_prev[0] * y[1]       # the force in effect, as the controller knows it
-            # Correct the prediction with this sample's measurements.
-            for i in range(3):
-                pred = khf[i] * f_prev
-                for j in range(ne):
-                    pred += kH[i, j] * qe[j]
-                y[i] -= pred
-            for j in range(ne):
-                s = qe[j]
-                for i in range(3):
-                    s += kK[j, i] * y[i]
-                qe[j] = s
+            defl = 0.0
+            for j in range(n):
+                defl += C_defl[0, j] * x[j]
+            ym[0] = defl + noise[k, 0]
+            ym[1] = v[0] + noise[k, 1]
+            ym[2] = zsa[0] + noise[k, 2]
+            lq_law.lq_command(kH, khf, kK, gain_q, gain_w, q, w, c_last, v_last, a_last,
+                              ym[0:1], ym[1:2], ym[2:3], use, c_min, c_max, c_app)
         else:
             for j in range(n):
-                qe[j] = x[j]
-            qe[n] = road[k, 0]
-        f = 0.0
-        for j in range(ne):
-            f -= gain[j] * qe[j]
-        for j in range(nw):
-            f -= gain[ne + j] * w[j]
-        c_app[0] = laws.clipped_force(f, v[0] + noise[k, 1], c_min, c_max)
+                q[0, j] = x[j]
+            q[0, n] = road[k, 0]
+            f = 0.0
+            for j in range(ne):
+                f -= gain[j] * q[0, j]
+            for j in range(nw):
+                f -= gain[ne + j] * w[0, j]
+            c_app[0] = laws.clipped_force(f, v[0], c_min, c_max)
         for j in range(n):
             X[k, j] = x[j]
             XD[k, j] = xdot[j]
         for j in range(ne):
-            QE[k, j] = qe[j]
+            QE[k, j] = q[0, j]
         CMD[k] = c_app[0]
-        for j in range(nw):
-            s = gam_w[j] * (zsa[0] + noise[k, 2])
-            for q in range(nw):
-                s += phi_w[j, q] * w[q]
-            wn[j] = s
-        for j in range(nw):
-            w[j] = wn[j]
         if use_kf:
-            # Predict to the next sample with the force at mid-step held.
-            vm = v[0] + noise[k, 1]
-            rate = kvf * c_app[0] * vm
-            for j in range(ne):
-                rate += kvr[j] * qe[j]
-            f_new = c_app[0] * (vm + 0.5 * dt * rate)
-            for j in range(ne):
-                s = kgam[j] * f_new
-                for q in range(ne):
-                    s += kphi[j, q] * qe[q]
-                qn[j] = s
-            for j in range(ne):
-                qe[j] = qn[j]
+            lq_law.lq_advance(kphi, kgam, kvr, kvf, phi_w, gam_w, dt, q, w, c_last, v_last,
+                              a_last, c_app, tq, wn)
+        else:
+            for j in range(nw):
+                s = gam_w[j] * zsa[0]
+                for jj in range(nw):
+                    s += phi_w[j, jj] * w[0, jj]
+                wn[j] = s
+            for j in range(nw):
+                w[0, j] = wn[j]
         simulate._advance(Phi, G0, G1, Gf, B_force, C_vd, x, road[k], road[k + 1], c_app,
                           c_prev, c_ref, v, xdot, dt, xn, df)
         for j in range(n):
@@ -562,3 +551,32 @@ def simulate_clipped_lq_kf(plant, dt, road, gain, est, rng):
     if not isinstance(rng, np.random.Generator):
         raise TypeError('rng must be a numpy.random.Generator')
     return _run_clipped(plant, dt, road, gain, est, rng)
+
+
+def lq_law_document(aug, dt, gain, est, model, plant_values, **meta):
+    """Return the clipped-LQ law file of a gain and a filter: ``-> dict`` for YAML.
+
+    What :func:`damper_control.core.lq.load_lq_file` reads: ``gain (n,)`` in
+    :func:`state_names` order, ``est`` the :class:`Estimator` (:func:`kalman`) for time step
+    dt, the Wk filter discretised as the controller runs it (zero-order hold), ``model``
+    and ``plant_values`` (:func:`damper_control.core.lq.model_values`) the plant it is
+    designed on; ``meta`` (grade, speed, weights) kept as given, first.
+    """
+    aw, bw, _, _ = metrics.weighting_ss('Wk')
+    phi_w, gam_w, _ = simulate.hold_integrals(aw, bw[:, None], dt)
+
+    def rows(a):
+        return np.asarray(a, dtype=np.float64).tolist()
+    return dict(meta, **{
+        'law': 'clipped_lq', 'model': model, 'dt': float(dt),
+        'plant': {k: float(plant_values[k]) for k in lq_law.PLANT_KEYS + lq_law.ROAD_KEYS},
+        'sensors': list(lq_law.SENSORS), 'sensor_std': rows(est.std),
+        'states': list(state_names(aug)), 'gain': rows(gain),
+        'kalman': {'phi': rows(est.Phi), 'gam': rows(est.gam), 'H': rows(est.H),
+                   'h_f': rows(est.h_f), 'K': rows(est.K), 'P': rows(est.P),
+                   'vd_rate': rows(est.vd_rate), 'vd_rate_f': float(est.vd_rate_f)},
+        'wk': {'phi': rows(phi_w), 'gam': rows(gam_w[:, 0])},
+        'note': 'F = -gain . [q, w] (N), c = clip(F / v_d); q the Kalman estimate of '
+                '[z_s, z_s_dot, z_u, z_u_dot, z_r] from deflection, v_d and the body '
+                'accelerometer, w the Wk filter of the acceleration. Written by '
+                'damper_limit --write-lq-law; read by core/lq.py.'})

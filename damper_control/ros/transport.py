@@ -294,6 +294,8 @@ def node_parameters(scn, plant, pace, bag_dir, *, overwrite=False, qos=None):
         ctrl_p['failsafe_c'] = float(params[0])
     elif law == laws.SH_ADD:
         ctrl_p['sh_add_alpha'] = float(params[0])
+    elif law == laws.CLIPPED_LQ:
+        ctrl_p['lq_file'] = os.path.abspath(desc['lq_file'])
     curve = desc.get('curve_file')
     if scheduled:
         ctrl_p.update({'curve_set_file': os.path.abspath(curve), 'speed_kmh': float(

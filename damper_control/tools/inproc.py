@@ -84,7 +84,12 @@ class InprocStream:
         """Simulate from sample k0 on the road rows ``(k + 1, r)``: ``-> SimResult``.
 
         v_noise ``(k, m)``; x0, c0: the state and damping at k0 (None: the run's start).
+        The clipped-LQ law keeps a state per damper, which the batched kernel has not: it
+        runs sample by sample (:func:`run_inproc`), and this refuses it (ValueError).
         """
+        if self.law == laws.CLIPPED_LQ:
+            raise ValueError('clipped_lq runs sample by sample through the guard '
+                             '(run_inproc), not in the batched kernel')
         return simulate_batch(self.plant, self.scenario.dt, road, self.law,
                               self.params[None, :], v_noise=v_noise,
                               c_ref=reference_for(self.plant, self.law, self.params), x0=x0,
@@ -122,9 +127,15 @@ def run_inproc(scn):
 
     Holds the whole series, road and noise; :func:`prepare_inproc` and
     :meth:`InprocStream.parts` run it in parts of bounded size with the same bits. A vehicle
-    configuration (hardware not ideal) runs sample by sample instead (:func:`run_stepwise`).
+    configuration (hardware not ideal) runs sample by sample instead (:func:`run_stepwise`),
+    and so does the clipped-LQ law, through the node's own guard
+    (:func:`damper_control.tools.faulted.run_faulted` without faults: its Kalman filter is
+    the node's, sample for sample).
     """
     st = prepare_inproc(scn)
+    if st.law == laws.CLIPPED_LQ:
+        from damper_control.tools.faulted import run_faulted
+        return run_faulted(scn, faults=())
     z = build_road(st.scenario, st.plant)
     if not st.plant.hardware.ideal:
         return run_stepwise(st, z)

@@ -63,7 +63,7 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None,  # no
     """Return the controller's parameter set for a replay of a bag (name -> value).
 
     Order, later wins: config/controller.yaml; the bag's recorded law (its mode, passive_c,
-    sh_add_alpha, curve file) and hard limits; ``params_file`` (a ROS 2 parameter file
+    sh_add_alpha, lq_file, curve file) and hard limits; ``params_file`` (a ROS 2 parameter file
     of ``controller_node``, e.g. a curve file); ``curve_file`` (mode curve on that curve);
     ``mode``. ``dampers``: the names in the bag's ride_height messages. Returns the values
     and a list of notes (text) on what was taken from where.
@@ -91,7 +91,7 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None,  # no
             raise ReplayError("the bag's damper_control.c_limits is not [c_min, c_max]") \
                 from None
         values.update(c_min=c_min, c_max=c_max)
-    for key in ('mode', 'passive_c', 'sh_add_alpha'):
+    for key in ('mode', 'passive_c', 'sh_add_alpha', 'lq_file'):
         if key in law:
             values[key] = law[key]
     if custom.get('damper_control.model'):
