@@ -18,9 +18,14 @@ by side:
   (as ``rclpy.spin`` does) echoing 100 messages, then SIGTERM. The package's nodes never
   block in the executor (``spin_once(timeout_sec=0.1)`` loops, own signal handling).
 
+``--modes curve,sh_add,clipped_lq`` runs each law in turn (one column each; default curve):
+a body mode (skyhook, add, sh_add, groundhook, clipped_lq) also gets a body_motion
+message (body velocities and accelerations) before each ride_height sample, as the plant
+sends them; ride height then carries a deflection too (the clipped-LQ filter reads it).
+
 Usage: ``python bench/bench_controller.py [--duration 60] [--executors single,events]
-[--before DIR]``; ``--before`` runs the controller of another checkout first, in the same
-call (columns ``<executor> (before)``).
+[--modes curve] [--before DIR]``; ``--before`` runs the controller of another checkout
+first, in the same call (columns ``<executor> (before)``).
 """
 
 import argparse
@@ -37,6 +42,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from damper_control.core.laws import NEEDS_BODY  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from damper_control.ros import transport as ros_transport  # noqa: E402
 
@@ -49,8 +55,8 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
-    """One run: ``during()`` (optional) starts something beside the samples.
+def _run(executor, duration, warmup, extra=(), root=ROOT, during=None, mode='curve'):
+    """One run of law ``mode``: ``during()`` (optional) starts something beside the samples.
 
     ``during`` is called before the first sample (its start-up is no pause of the 1 kHz
     stream) and returns a ``stop() -> dict``, called when the samples end; its dict joins
@@ -64,8 +70,8 @@ def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
     # cwd too: ``python -m`` puts it on sys.path before PYTHONPATH.
     ctrl = subprocess.Popen(
         [sys.executable, '-m', 'damper_control.ros.controller_node', '--executor', executor,
-         '--ros-args', '--log-level', 'warn', '-p', f'dampers:=[{",".join(DAMPERS)}]']
-        + [a for kv in extra for a in ('-p', kv)],
+         '--ros-args', '--log-level', 'warn', '-p', f'dampers:=[{",".join(DAMPERS)}]',
+         '-p', f'mode:={mode}'] + [a for kv in extra for a in ('-p', kv)],
         stdout=subprocess.PIPE, text=True, env=env, cwd=str(root), start_new_session=True)
     import rclpy
     from sensor_msgs.msg import JointState
@@ -76,6 +82,8 @@ def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
         assert json.loads(ctrl.stdout.readline())['event'] == 'ready'
         pub = node.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT,
                                     ros_msgs.qos_profile('reliable'))
+        body_pub = node.create_publisher(JointState, ros_msgs.TOPIC_BODY_MOTION,
+                                         ros_msgs.qos_profile('reliable'))
         n_total = int((warmup + duration) * RATE)
         n_warm = int(warmup * RATE)
         sent = np.zeros(n_total, dtype=np.int64)
@@ -93,8 +101,10 @@ def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
         ex = ros_msgs.make_executor('events')
         ex.add_node(node)
         end = time.monotonic() + 20
+        body = NEEDS_BODY[mode]
         while pub.get_subscription_count() < 1 or node.count_publishers(
-                ros_msgs.TOPIC_DAMPING_CMD) < 1:
+                ros_msgs.TOPIC_DAMPING_CMD) < 1 or (body and body_pub.get_subscription_count()
+                                                    < 1):
             assert time.monotonic() < end, 'controller did not match'
             ex.spin_once(timeout_sec=0.05)
         time.sleep(0.5)
@@ -103,6 +113,11 @@ def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
         rng = np.random.default_rng(0)
         v = rng.uniform(-0.4, 0.4, (n_total, len(DAMPERS)))
         pos = [0.0] * len(DAMPERS)
+        if body:
+            motion = ros_msgs.JointLayout(ros_msgs.body_motion_names(DAMPERS), 0, -1, -1)
+            bv = rng.uniform(-0.3, 0.3, (n_total, 2 * len(DAMPERS)))
+            ba = rng.uniform(-5.0, 5.0, (n_total, 2 * len(DAMPERS)))
+            p = rng.uniform(-0.02, 0.02, (n_total, len(DAMPERS)))
         stop_during = during() if during is not None else None
         t0 = time.perf_counter()
         cpu0 = None
@@ -116,6 +131,10 @@ def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
                     break
                 ex.spin_once(timeout_sec=rem)
             sent[k] = time.perf_counter_ns()
+            if body:
+                body_pub.publish(motion.encode(k * 1_000_000, (), bv[k].tolist(),
+                                               ba[k].tolist()))
+                pos = p[k].tolist()
             pub.publish(ride.encode(k * 1_000_000, pos, v[k].tolist()))
         cpu1, w1 = _cpu_seconds(ctrl.pid), time.perf_counter()
         beside = stop_during() if stop_during is not None else {}
@@ -138,7 +157,8 @@ def _run(executor, duration, warmup, extra=(), root=ROOT, during=None):
         ok = got[meas] > 0
         rtt = (got[meas][ok] - sent[meas][ok]) * 1e-3
         return {
-            'executor': executor if root == ROOT else f'{executor} (before)',
+            'executor': (executor if root == ROOT else f'{executor} (before)') + (
+                f' {mode}' if mode != 'curve' else ''),
             'samples': int(n_total - n_warm),
             'callback p50 us': float(done.get('callback_latency_p50_us', 'nan')),
             'callback p99 us': float(done.get('callback_latency_p99_us', 'nan')),
@@ -234,6 +254,7 @@ def main():
     ap.add_argument('--duration', type=float, default=60.0, help='measured seconds (60)')
     ap.add_argument('--warmup', type=float, default=2.0)
     ap.add_argument('--executors', default='single,events')
+    ap.add_argument('--modes', default='curve', help='laws, one run each (curve)')
     ap.add_argument('-p', dest='params', action='append', default=[],
                     help='extra controller parameter NAME:=VALUE (e.g. qos:=reliable)')
     ap.add_argument('--before', default='', help='also run the controller of this checkout '
@@ -241,22 +262,23 @@ def main():
     args = ap.parse_args()
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
     roots = ([Path(args.before).resolve()] if args.before else []) + [ROOT]
-    rows = [_run(e, args.duration, args.warmup, args.params, root)
-            for e in args.executors.split(',') for root in roots]
+    rows = [_run(e, args.duration, args.warmup, args.params, root, mode=mode)
+            for e in args.executors.split(',') for root in roots
+            for mode in args.modes.split(',')]
     for r in rows:
         r['blocking spin() probe'] = _probe_blocking_spin(r['executor'].split()[0])
     print(f'controller_node, {len(DAMPERS)} dampers per message, {RATE:g} Hz for '
           f'{args.duration:g} s, {" ".join(args.params) or "default parameters"} '
           f'(load average {os.getloadavg()[0]:.2f})')
     width = max(len(k) for k in rows[0])
-    print(' ' * width + ''.join(f'{r["executor"]:>16s}' for r in rows))
+    print(' ' * width + ''.join(f'{r["executor"]:>22s}' for r in rows))
     for key in rows[0]:
         if key == 'executor':
             continue
         if key == 'blocking spin() probe':
             continue
-        cells = ''.join(f'{r[key]:>16.1f}' if isinstance(r[key], float) else
-                        f'{str(r[key]):>16s}' for r in rows)
+        cells = ''.join(f'{r[key]:>22.1f}' if isinstance(r[key], float) else
+                        f'{str(r[key]):>22s}' for r in rows)
         print(f'{key:<{width}s}{cells}')
     for r in rows:
         print(f'blocking executor.spin() + rclpy signal handling, {r["executor"]}: '

@@ -145,6 +145,28 @@ def test_body_mode_pairs_body_motion_by_stamp_and_equals_inproc(tmp_path):
     assert summary['controller']['body_stale'] == '0'
 
 
+def test_clipped_lq_over_dds_is_byte_identical_to_inproc_and_to_its_replay(tmp_path):
+    # The clipped-LQ law keeps a Kalman filter per damper: the node runs it in its guard,
+    # inproc runs the guard sample by sample, a replay of the DDS bag feeds the guard the
+    # recorded messages; all three give the same commands, bit for bit.
+    from damper_control.tools import replay
+    from damper_control.tools.run_bag import write_run_bag
+    scn = Scenario(strategy='clipped_lq', duration=3.0, seed=2)
+    summary = ros_transport.run_ros(scn, tmp_path / 'ros', timeout=180)
+    assert summary['timeouts'] == 0 and summary['controller']['body_stale'] == '0'
+    ros = _messages(tmp_path / 'ros')
+    inproc = _messages(write_run_bag(tmp_path / 'inproc', run_inproc(scn)))
+    assert len(ros) == len(inproc) == 5 * 3000
+    bad = next((i for i, (a, b) in enumerate(zip(ros, inproc)) if a != b), None)
+    assert bad is None, (ros[bad][:2], inproc[bad][:2])
+    res = replay.replay_bag(tmp_path / 'ros')
+    assert res.paired == 3000 and res.unpaired_recorded == res.unpaired_replayed == 0
+    assert res.max_command_diff == 0.0
+    assert replay.replay_bag(tmp_path / 'ros', mode='sh_add').max_command_diff > 100.0
+    cmd = read_series(tmp_path / 'ros')['command']
+    assert 0.05 < np.mean(cmd == 500.0) < 0.95  # it switches
+
+
 def test_truck_skyhook_over_dds_equals_inproc(tmp_path):
     # Four cabin dampers, six wheels on two tracks: the same nodes, the model from config.
     scn = Scenario(model='truck', strategy='skyhook', duration=2.0, seed=3)

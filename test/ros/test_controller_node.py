@@ -32,6 +32,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from damper_control.core import control_params, curves  # noqa: E402
+from damper_control.core.paths import config_path  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from sim_plant.scenario import default_curve_path  # noqa: E402
@@ -218,7 +219,7 @@ RUNTIME = [
 READ_ONLY = [('c_min', '600.0'), ('c_max', '1900.0'), ('model', 'truck'), ('qos', 'reliable'),
              ('qos_depth', '5'), ('sensor_depth', '5'), ('wait_cmd_subscribers', '1'),
              ('autostart', 'false'), ('rt_priority', '10'), ('rt_mlockall', 'true'),
-             ('rt_cpus', '0')]
+             ('rt_cpus', '0'), ('lq_file', 'limit/other.yaml')]
 
 
 def _effect(rig, name):
@@ -291,6 +292,50 @@ def test_mode_change_to_skyhook_with_body_data(rig):
     assert rig.sample([0.2], body=([0.1, 0.0], [0.0, 0.0]))[0] == 2000.0
     assert rig.sample([0.2], body=([-0.1, 0.0], [0.0, 0.0]))[0] == 500.0
     assert rig.sample([-0.2], body=([-0.1, 0.0], [0.0, 0.0]))[0] == 2000.0
+
+
+def _lq_file_at(tmp_path, **change):
+    doc = yaml.safe_load(config_path('limit', 'quarter_car_clipped_lq_D.yaml').read_text())
+    doc.update(change)
+    path = tmp_path / 'lq.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    return str(path)
+
+
+def test_mode_clipped_lq_through_the_service_runs_the_guards_law(rig):
+    # Its truth is the node's own per-sample code without ROS: a SampleGuard built from
+    # the node's parameters and fed the same messages (what a replay of its bag does).
+    from damper_control.core.guard import SampleGuard
+    ok, reason = rig.param_set('mode', 'clipped_lq')
+    assert ok, reason
+    rig.spin_until(lambda: rig.body.get_subscription_count() >= 1)
+    assert rig.node.status()['law'].startswith('clipped_lq:')
+    law, cfg = control_params.validate(rig.node._values(), rig.node._damper_limits)
+    want = []
+    guard = SampleGuard(law, cfg, lambda s, o: want.append(float(o[0])))
+    got = []
+    for k in range(40):
+        t = k * 1e-3
+        pos, v, acc = 0.01 * math.sin(8 * t), 0.08 * math.cos(8 * t), 2 * math.sin(7 * t + 1)
+        stamp = ros_msgs.stamp_ns(rig.k, 0.001)
+        got.append(rig.sample([v], pos=[pos], body=([0.0, 0.0], [acc, 0.0]))[0])
+        guard.body(stamp, None, [0.0, 0.0], [acc, 0.0])
+        guard.ride_fixed(stamp, [pos], [v], stamp)
+    assert got == want and all(500.0 <= c <= 2000.0 for c in got)
+    assert len(set(got)) >= 2  # it switches with the samples
+
+
+def test_a_clipped_lq_file_for_another_rate_is_refused_with_its_reason(tmp_path):
+    path = _lq_file_at(tmp_path, dt=0.0005)
+    r = _Rig([Parameter('lq_file', value=path)])
+    try:
+        before = r.sample([0.1])[0]
+        ok, reason = r.param_set('mode', 'clipped_lq')
+        assert not ok and 'lq_file' in reason and 'dt = 0.0005 s (2000 Hz)' in reason, reason
+        assert r.node.get_parameter('mode').value == 'curve'
+        assert r.sample([0.1])[0] == before  # the running law is unchanged
+    finally:
+        r.close()
 
 
 def test_position_only_sensor_uses_the_estimated_velocity(rig):
@@ -494,6 +539,9 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     (['-p', 'c_min:=100.0'], "damper's own [500, 2000]"),
     (['-p', 'rt_cpus:=x'], 'rt_cpus'),
     (['-p', 'rt_cpus:=4095'], 'CPU 4095 does not exist'),  # a typo, not a privilege
+    (['-p', 'mode:=clipped_lq', '-p', 'model:=truck'],
+     "made for model 'quarter_car', not 'truck'"),
+    (['-p', 'mode:=clipped_lq', '-p', 'lq_file:=/nonexistent/lq.yaml'], 'lq_file: '),
 ])
 def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     p = subprocess.run([sys.executable, '-m', 'damper_control.ros.controller_node',

@@ -43,6 +43,16 @@ def test_replay_of_a_recorded_run_reproduces_its_commands(tmp_path, strategy):
     assert replay.replay_bag(path, mode=other).max_command_diff > 100.0
 
 
+def test_a_clipped_lq_bag_replays_its_commands_exactly(tmp_path):
+    # A law with a state (its Kalman filter): the replay runs it from rest on the recorded
+    # deflection, v_d and body acceleration, as the run did.
+    path = _bag(tmp_path, 'lq', strategy='clipped_lq')
+    res = replay.replay_bag(path)
+    assert res.paired == 1000 and res.unpaired_recorded == res.unpaired_replayed == 0
+    assert res.max_command_diff == 0.0
+    assert replay.replay_bag(path, mode='sh_add').max_command_diff > 100.0
+
+
 @pytest.mark.parametrize('strategy', STRATEGIES)
 def test_truck_bags_replay_their_commands_exactly(tmp_path, strategy):
     # Four cabin dampers whose v_d sums many state terms: the bag records v_d (and the body

@@ -252,3 +252,26 @@ def test_run_inproc_returns_the_filled_scenario_and_what_the_law_saw():
     assert run.result.x.shape == (1, 1000, 4)
     assert run.v_noise.shape == run.p_noise.shape == (1000, 1)
     np.testing.assert_array_equal(run.result.applied, C_MAX)
+
+
+@pytest.mark.parametrize('scn, words', [
+    (dict(model='truck'), "made for model 'quarter_car', not 'truck'"),
+    (dict(dt=0.0005), 'dt = 0.001 s (1000 Hz), the samples come every 0.0005 s'),
+    (dict(plant_overrides=(('quarter_car.sprung_mass', 480.0),)), 'sprung_mass = 400'),
+])
+def test_clipped_lq_is_refused_where_its_file_is_not_the_plants(scn, words):
+    plant, filled = load_scenario_plant(Scenario(strategy='clipped_lq', duration=1.0, **scn))
+    with pytest.raises(ScenarioError, match='strategy') as exc:
+        strategy_law(filled, plant)
+    assert words in str(exc.value)
+
+
+def test_a_clipped_lq_run_is_sample_by_sample_and_the_batched_kernel_refuses_it():
+    from damper_control.tools.inproc import prepare_inproc
+    scn = Scenario(strategy='clipped_lq', duration=0.5, seed=3)
+    run = run_inproc(scn)
+    assert run.description['mode'] == 'clipped_lq'
+    assert run.description['lq_file'].endswith('quarter_car_clipped_lq_D.yaml')
+    assert np.all((run.result.command >= 500.0) & (run.result.command <= 2000.0))
+    with pytest.raises(ValueError, match='sample by sample'):
+        next(prepare_inproc(scn).parts())
