@@ -31,6 +31,10 @@
 
 # ---------------------------------------------------------------------- nodes.md
 - doc: nodes.md
+  command: run_scenario --strategy clipped_lq --duration 20 --out runs/lq
+  short: run_scenario --strategy clipped_lq --duration 2 --out runs/lq
+  why: over DDS; the same bag as inproc byte for byte (test_closed_loop.py)
+- doc: nodes.md
   prefix: [mkdir, cd, rosdep, colcon, ros2, controller_node, plant_node, damper_ctl]
   skip: a colcon workspace (test_colcon_build.py), ros2cli (test_ros2cli.py), nodes that run
     until stopped and damper_ctl against one (test_controller_node.py, test_damper_ctl.py)
@@ -148,6 +152,20 @@
 - doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it
+- doc: limit.md
+  prefix: [ros2]
+  skip: a node runs until stopped; test_controller_node.py sets mode clipped_lq through the
+    parameter service and starts the node with a refused lq_file
+- doc: limit.md
+  command: run_scenario --strategy clipped_lq --duration 20 --out runs/lq_dds
+  short: run_scenario --strategy clipped_lq --duration 2 --out runs/lq_dds
+  why: over DDS; the same bag as inproc byte for byte (test_closed_loop.py)
+- doc: limit.md
+  command: analyze_bag --compare runs/lq_vs/lq/seed_* --ref runs/lq_vs/sh_add/seed_*
+  output: strategy                 seeds   comfort
+  rel: 0.02
+  why: switching laws (clipped LQ, SH-ADD) reproduce to their intervals, not digits, on
+    another machine (docs/architecture.md)
 
 # ---------------------------------------------------------------------- can.md
 - doc: can.md

@@ -38,8 +38,9 @@ def build_parser():
     p.add_argument('--compare', action='store_true',
                    help='Table 7/8 layout: runs grouped by strategy over seeds, changes vs '
                    'c_min / c_max (or --ref) with paired 95 %% intervals')
-    p.add_argument('--ref', action='append', default=[], metavar='BAG',
-                   help='reference bag(s) for --compare (instead of the c_min/c_max runs)')
+    p.add_argument('--ref', action='extend', nargs='+', default=[], metavar='BAG',
+                   help='reference bag(s) for --compare (instead of the c_min/c_max runs); '
+                   'repeatable, or several after one --ref (last: --ref runs/ref/seed_*)')
     g = p.add_argument_group('replay (open loop)')
     g.add_argument('--replay', action='store_true',
                    help="feed the recorded samples through the controller's code")

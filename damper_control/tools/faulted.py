@@ -24,7 +24,7 @@ from damper_control.tools.replay import controller_values, GuardEngine
 from damper_control.tools.run_bag import stamp_step_ns
 from sim_plant.hardware import make_stepper
 from sim_plant.road import build_road
-from sim_plant.scenario import provenance, reference_for
+from sim_plant.scenario import provenance, reference_for, sensor_noise
 from sim_plant.simulate import SimResult
 
 NODE = 'controller_node'  # the status names of the node's /diagnostics
@@ -73,7 +73,10 @@ def run_faulted(scn, faults=None):
     engine = GuardEngine(values, emit)
     guard = engine._guard
     c_ref = reference_for(plant, st.law, st.params)
-    stepper = make_stepper(plant, scn.dt, road, seed=scn.seed, c_ref=c_ref)
+    # The ideal sensors' noise, as plant_node draws it (zeros when the model has none).
+    v_noise, p_noise = sensor_noise(scn, plant, road.shape[0] - 1)
+    stepper = make_stepper(plant, scn.dt, road, seed=scn.seed, c_ref=c_ref, v_noise=v_noise,
+                           p_noise=p_noise)
     N = stepper.n_steps
     dt_ns = stamp_step_ns(scn.dt)
     c = np.full(m, float(values['failsafe_c']))  # before the first answer: failsafe_c

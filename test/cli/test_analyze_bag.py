@@ -276,6 +276,9 @@ def test_compare_against_ref_bags(tmp_path, capsys):
     gh_m = [analyze_bag.bag_metrics(p)[1]['weighted_rms'] for p in gh]
     expect = np.mean([100 * (a - b) / b for a, b in zip(sky_m, gh_m)])
     assert ch['mean_pct'] == pytest.approx(expect, rel=1e-12) and ch['n'] == 2
+    # Several bags after one --ref (a shell glob) are the same references.
+    assert analyze_bag.main(sky + ['--compare', '--json', '--ref'] + gh) == 0
+    assert json.loads(capsys.readouterr().out) == doc
     assert analyze_bag.main(sky + ['--ref', gh[0]]) == 2  # --ref needs --compare
 
 

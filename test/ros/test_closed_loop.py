@@ -148,10 +148,12 @@ def test_body_mode_pairs_body_motion_by_stamp_and_equals_inproc(tmp_path):
 def test_clipped_lq_over_dds_is_byte_identical_to_inproc_and_to_its_replay(tmp_path):
     # The clipped-LQ law keeps a Kalman filter per damper: the node runs it in its guard,
     # inproc runs the guard sample by sample, a replay of the DDS bag feeds the guard the
-    # recorded messages; all three give the same commands, bit for bit.
+    # recorded messages; all three give the same commands, bit for bit. Noisy ride-height
+    # sensors: the filter's inputs differ from the plant's states, as on a vehicle.
     from damper_control.tools import replay
     from damper_control.tools.run_bag import write_run_bag
-    scn = Scenario(strategy='clipped_lq', duration=3.0, seed=2)
+    scn = Scenario(strategy='clipped_lq', duration=3.0, seed=2, plant_overrides=(
+        ('quarter_car.velocity_noise_std', 0.002), ('quarter_car.position_noise_std', 2e-4)))
     summary = ros_transport.run_ros(scn, tmp_path / 'ros', timeout=180)
     assert summary['timeouts'] == 0 and summary['controller']['body_stale'] == '0'
     ros = _messages(tmp_path / 'ros')
