@@ -203,6 +203,10 @@ class Scenario:
     faults: Optional[tuple] = _run_field(
         None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
         unset=('',), provenance_if_set=True)
+    # The controller's too: the clipped-LQ law file of strategy clipped_lq (run_scenario
+    # --lq-file; None: config/controller.yaml's lq_file), to controller_node as lq_file.
+    lq_file: Optional[str] = _run_field(None, node=CONTROLLER, path=True,
+                                        provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -230,6 +234,11 @@ class Scenario:
                                 f'{self.strategy!r}')
         if self.curve is not None:
             _file_name('curve', self.curve)
+        if self.lq_file is not None:
+            if self.strategy != 'clipped_lq':
+                raise ScenarioError('lq_file', f'only used with strategy clipped_lq, not with '
+                                    f'{self.strategy!r}')
+            object.__setattr__(self, 'lq_file', _file_name('lq_file', self.lq_file))
         if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
             raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
                                 f'sweep_f_start {self.sweep_f_start!r} Hz')
@@ -500,12 +509,16 @@ def strategy_law(scn, plant):
 def load_lq(scn):
     """Return the clipped-LQ law file of a scenario (dt filled), checked for its plant.
 
-    The file is config/controller.yaml's ``lq_file`` (what controller_node loads); it must
+    The file is the scenario's ``lq_file``, else config/controller.yaml's (what
+    controller_node loads by default); it must
     be made for the scenario's model, plant parameters (its overrides included) and step
     dt (:func:`damper_control.core.lq.check_lq_file`), else :class:`ScenarioError`.
     """
-    rel = controller_defaults()['lq_file']
-    path = rel if os.path.isabs(rel) else str(config_path(*rel.split('/')))
+    if scn.lq_file is not None:
+        path = os.path.abspath(scn.lq_file)
+    else:
+        rel = controller_defaults()['lq_file']
+        path = rel if os.path.isabs(rel) else str(config_path(*rel.split('/')))
     params = read_plant_params(os.fspath(scn.plant_config or config_path(f'{scn.model}.yaml')))
     values = dict(params.get(scn.model, {}), **params.get('road', {}))
     for key, value in scn.plant_overrides:

@@ -65,6 +65,8 @@ def build_parser():
                    "the damper's [c_min, c_max])")
     p.add_argument('--curve', help='curve parameter file, for --strategy curve (default: the '
                    "model's class D curve)")
+    p.add_argument('--lq-file', help='clipped-LQ law file (damper_limit --write-lq-law), for '
+                   "--strategy clipped_lq (default: config/controller.yaml's lq_file)")
     p.add_argument('--road', choices=['iso', 'sweep'], help=_default('road'))
     p.add_argument('--road-grade', help=f'ISO 8608 class A..H, for --road iso '
                    f'{_default("road_grade")}')
@@ -175,7 +177,7 @@ def parse_overrides(items):
 
 SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
                     'speed_kmh', 'duration', 'seed', 'dt', 'sweep_amplitude', 'sweep_f_start',
-                    'sweep_f_end', 'route')
+                    'sweep_f_end', 'route', 'lq_file')
 
 
 def model_of(args):
@@ -216,7 +218,7 @@ def check_no_effect(args):
 def scenario_inputs(scn):
     """Return the files a (filled) scenario reads: ``[(option, path)]`` for check_apart."""
     return [('--curve', scn.curve), ('--plant-config', scn.plant_config),
-            ('--route', scn.route)]
+            ('--route', scn.route), ('--lq-file', scn.lq_file)]
 
 
 def prepare(args, parents=True):
@@ -247,6 +249,17 @@ def prepare(args, parents=True):
         load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
+    if desc['mode'] == 'clipped_lq':
+        # The controller (node, or its guard inproc) checks the file against
+        # config/<model>.yaml as well as the plant: both must be the file's.
+        from damper_control.core import lq as core_lq
+        try:
+            core_lq.check_lq_file(core_lq.load_lq_file(desc['lq_file']), scn.model,
+                                  *core_lq.model_values(scn.model))
+        except ValueError as exc:
+            raise errors.UsageError(f'--strategy clipped_lq: the controller checks its law '
+                                    f'file against config/{scn.model}.yaml (its dt and '
+                                    f'plant): {exc}') from None
     if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
             and not plant.position_noise_std):
         # Not refused: the same command with a noisy sensor (--set) does use it.

@@ -34,6 +34,8 @@ def _samples():
                  route=route, seed=2 ** 31 - 1),
         Scenario(strategy='skyhook', road_grade='B', speed_kmh=0.1, duration=0.01, seed=0,
                  dt=1.0e-5, faults=('dropout@0.001+0.002',)),
+        Scenario(strategy='clipped_lq', lq_file=str(config_path(
+            'limit', 'quarter_car_clipped_lq_D.yaml'))),
     )
 
 
@@ -56,10 +58,10 @@ def test_every_field_says_which_node_takes_it():
             assert f.metadata['doc'], f'{f.name}: a plant_node parameter needs its description'
     # The controller's fields reach controller_node through strategy_law (mode, passive_c,
     # curve), never as plant_node parameters.
-    assert set(_controller_fields(Scenario())) == {'strategy', 'passive_c', 'curve'}
+    assert set(_controller_fields(Scenario())) == {'strategy', 'passive_c', 'curve', 'lq_file'}
 
 
-@pytest.mark.parametrize('index', range(3))
+@pytest.mark.parametrize('index', range(4))
 def test_to_params_and_from_params_round_trip_every_field(index):
     scn = _samples()[index]
     params = scn.to_params()
@@ -122,7 +124,7 @@ def test_overrides_are_parsed_once_for_the_cli_and_the_node():
         Scenario.from_params(params)
 
 
-@pytest.mark.parametrize('index', range(3))
+@pytest.mark.parametrize('index', range(4))
 def test_the_provenance_gives_the_scenario_back(index):
     scn = _samples()[index]
     plant = load_plant(scn.model)[0]
@@ -136,6 +138,6 @@ def test_a_field_marked_provenance_if_set_is_left_out_unset():
     kept = json.loads(sc.provenance(Scenario(), {}, plant, 'inproc')[
         'damper_control.scenario'])
     marked = {f.name for f in fields(Scenario) if f.metadata['provenance_if_set']}
-    assert marked == {'plant_config', 'allow_implausible', 'faults'}
+    assert marked == {'plant_config', 'allow_implausible', 'faults', 'lq_file'}
     assert set(kept) == {f.name for f in fields(Scenario)} - marked
     assert sc.scenario_from_provenance({}) is None

@@ -275,3 +275,20 @@ def test_a_clipped_lq_run_is_sample_by_sample_and_the_batched_kernel_refuses_it(
     assert np.all((run.result.command >= 500.0) & (run.result.command <= 2000.0))
     with pytest.raises(ValueError, match='sample by sample'):
         next(prepare_inproc(scn).parts())
+
+
+def test_a_clipped_lq_run_takes_its_own_lq_file_and_the_node_gets_it(tmp_path):
+    from damper_control.ros.transport import node_parameters
+    doc = yaml.safe_load(config_path('limit', 'quarter_car_clipped_lq_D.yaml').read_text())
+    doc['gain'] = [0.5 * g for g in doc['gain']]   # another law of the same model and rate
+    path = tmp_path / 'lq_half.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    scn = Scenario(strategy='clipped_lq', duration=0.2, lq_file=str(path))
+    plant, filled = load_scenario_plant(scn)
+    assert strategy_law(filled, plant)[2]['lq_file'] == str(path)
+    ctrl = node_parameters(filled, plant, 'lockstep', tmp_path / 'bag')[1]
+    assert ctrl['mode'] == 'clipped_lq' and ctrl['lq_file'] == str(path)
+    assert run_inproc(scn).description['lq_id'] != run_inproc(
+        dataclasses.replace(scn, lq_file=None)).description['lq_id']
+    with pytest.raises(ScenarioError, match='only used with strategy clipped_lq'):
+        Scenario(strategy='sh_add', lq_file=str(path))
