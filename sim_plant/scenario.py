@@ -224,21 +224,7 @@ class Scenario:
             value = getattr(self, name)
             if value is not None or name not in ('dt', 'passive_c'):
                 object.__setattr__(self, name, rng.check(name, value))
-        if self.strategy == 'passive' and self.passive_c is None:
-            raise ScenarioError('passive_c', 'strategy passive needs passive_c (N s/m)')
-        if self.strategy != 'passive' and self.passive_c is not None:
-            raise ScenarioError('passive_c', f'only used with strategy passive, not with '
-                                f'{self.strategy!r}')
-        if self.strategy != 'curve' and self.curve is not None:
-            raise ScenarioError('curve', f'only used with strategy curve, not with '
-                                f'{self.strategy!r}')
-        if self.curve is not None:
-            _file_name('curve', self.curve)
-        if self.lq_file is not None:
-            if self.strategy != 'clipped_lq':
-                raise ScenarioError('lq_file', f'only used with strategy clipped_lq, not with '
-                                    f'{self.strategy!r}')
-            object.__setattr__(self, 'lq_file', _file_name('lq_file', self.lq_file))
+        self._check_strategy_fields()
         if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
             raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
                                 f'sweep_f_start {self.sweep_f_start!r} Hz')
@@ -266,6 +252,20 @@ class Scenario:
             object.__setattr__(self, 'duration', spec.duration)
             object.__setattr__(self, 'road_grade', first.grade)
             object.__setattr__(self, 'speed_kmh', first.speed_kmh)
+
+    def _check_strategy_fields(self):
+        # passive_c, curve and lq_file belong to one strategy each: refused with another.
+        if self.strategy == 'passive' and self.passive_c is None:
+            raise ScenarioError('passive_c', 'strategy passive needs passive_c (N s/m)')
+        for name, owner in (('passive_c', 'passive'), ('curve', 'curve'),
+                            ('lq_file', 'clipped_lq')):
+            if self.strategy != owner and getattr(self, name) is not None:
+                raise ScenarioError(name, f'only used with strategy {owner}, not with '
+                                    f'{self.strategy!r}')
+        if self.curve is not None:
+            _file_name('curve', self.curve)
+        if self.lq_file is not None:
+            object.__setattr__(self, 'lq_file', _file_name('lq_file', self.lq_file))
 
     @property
     def route_spec(self):
