@@ -292,3 +292,26 @@ def test_a_clipped_lq_run_takes_its_own_lq_file_and_the_node_gets_it(tmp_path):
         dataclasses.replace(scn, lq_file=None)).description['lq_id']
     with pytest.raises(ScenarioError, match='only used with strategy clipped_lq'):
         Scenario(strategy='sh_add', lq_file=str(path))
+
+
+def test_a_clipped_lq_run_without_its_accelerometer_takes_the_guards_fallback():
+    # body@0.5+0.5: no body_motion for 0.5 s. Every sample is still answered, one sample
+    # late, with the held body data (guard's body_stale), never failsafe; the run is the
+    # clean one's until the fault and stays close to it (the filter's estimate holds).
+    from damper_control.tools.faulted import run_faulted
+    clean = run_inproc(Scenario(strategy='clipped_lq', duration=2.0, seed=4))
+    lost = run_faulted(Scenario(strategy='clipped_lq', duration=2.0, seed=4,
+                                faults=('body@0.5+0.5',)))
+    c0, c1 = clean.result.command[0, :, 0], lost.result.command[0, :, 0]
+    assert np.array_equal(c0[:500], c1[:500]) and not np.array_equal(c0, c1)
+    assert np.all((c1 >= 500.0) & (c1 <= 2000.0))
+    assert int(np.sum(~lost.measured['body_sent'])) == 500
+    sent = lost.measured['body_sent']
+    assert sent[:500].all() and not sent[500:1000].any()
+    from damper_control.bag.cdr import decode_diagnostic_array
+    stages = {dict(st.values).get('stage') for _, data in lost.measured['diagnostics']
+              for st in decode_diagnostic_array(data)[1]}
+    assert stages == {None, 'ok'}  # the node's own status has no stage; the damper's: ok
+    tr0, tr1 = (float(np.sqrt(np.mean((r.result.x[0, 500:, 0] - r.result.x[0, 500:, 2]) ** 2)))
+                for r in (clean, lost))
+    assert tr1 == pytest.approx(tr0, rel=0.3)
