@@ -33,7 +33,7 @@ p50/p99/mean; ``--root DIR`` imports damper_control from another checkout (befor
 Usage: ``python bench/bench_soak.py [--minutes 10] [--load 2] [--sender-priority 60]
 [--runs both|plain|rt] [--fault-at S] [--no-recorder]`` (``make soak``: 10 minutes,
 ``make soak-short``: 2 minutes, both runs),
-``python bench/bench_soak.py --handler-cost 50000 [--root DIR]``.
+``python bench/bench_soak.py --handler-cost 50000 [--root DIR] [--modes curve,sh_add,...]``.
 
 ``--watchdog N [--before DIR]`` times N short dropouts (30 ms, every 0.4 s) instead, with
 the real-time options under the same load: when the node sent its first failsafe and when
@@ -85,11 +85,13 @@ class _KeepPublisher:
         self.n += 1
 
 
-def handler_cost(n, kind='clean'):
+def handler_cost(n, kind='clean', mode='curve'):
     """Time n samples through ControllerNode._on_ride in-process -> dict of us.
 
     ``kind``: 'clean' (the fixed layout), 'nan' (fr's velocity NaN in every sample),
-    'reordered' (names in another order: the general decoder).
+    'reordered' (names in another order: the general decoder). ``mode``: the law; a body
+    mode gets its body_motion message through ``_on_body`` first (timed apart: the law
+    runs in the ride-height handler, once both are there).
     """
     import rclpy
     from rclpy.parameter import Parameter
@@ -98,8 +100,9 @@ def handler_cost(n, kind='clean'):
     from damper_control.ros import msgs as ros_msgs
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
+    from damper_control.core.laws import NEEDS_BODY
     node = cn.ControllerNode(context=ctx, parameter_overrides=[
-        Parameter('dampers', value=list(DAMPERS))])
+        Parameter('dampers', value=list(DAMPERS)), Parameter('mode', value=mode)])
     node._cmd_pub = _KeepPublisher()
     lay = ros_msgs.JointLayout(DAMPERS)
     rng = np.random.default_rng(0)
@@ -108,14 +111,28 @@ def handler_cost(n, kind='clean'):
         v[:, 1] = np.nan
     if kind == 'reordered':
         lay = ros_msgs.JointLayout(DAMPERS[::-1])
-    msgs = [lay.encode((k + 1) * 1_000_000, [0.0] * 4, v[k].tolist()) for k in range(n)]
+    p = rng.uniform(-0.02, 0.02, (n, len(DAMPERS))) if NEEDS_BODY[mode] else np.zeros_like(v)
+    msgs = [lay.encode((k + 1) * 1_000_000, p[k].tolist(), v[k].tolist()) for k in range(n)]
+    bodies = [None] * n
+    if NEEDS_BODY[mode]:
+        motion = ros_msgs.JointLayout(ros_msgs.body_motion_names(DAMPERS), 0, -1, -1)
+        bv = rng.uniform(-0.3, 0.3, (n, 2 * len(DAMPERS)))
+        ba = rng.uniform(-5.0, 5.0, (n, 2 * len(DAMPERS)))
+        bodies = [motion.encode((k + 1) * 1_000_000, (), bv[k].tolist(), ba[k].tolist())
+                  for k in range(n)]
     lat = np.empty(n, dtype=np.int64)
+    lat_body = np.zeros(n, dtype=np.int64)
+    on_body = node._on_body
     clock = time.perf_counter_ns
     handle = node._on_ride
     import gc
     gc.collect()
     gc.freeze()
     for k, data in enumerate(msgs):
+        if bodies[k] is not None:
+            t0 = clock()
+            on_body(bodies[k])
+            lat_body[k] = clock() - t0
         t0 = clock()
         handle(data)
         lat[k] = clock() - t0
@@ -125,6 +142,7 @@ def handler_cost(n, kind='clean'):
     us = lat * 1e-3
     return {'samples': n, 'p50 us': float(np.percentile(us, 50)),
             'p99 us': float(np.percentile(us, 99)), 'mean us': float(us.mean()),
+            'body p50 us': float(np.percentile(lat_body * 1e-3, 50)),
             'source': str(Path(cn.__file__).resolve().parents[1])}
 
 
@@ -565,6 +583,8 @@ def main():
     ap.add_argument('--no-recorder', action='store_true')
     ap.add_argument('--executor', default='events', choices=('events', 'single'))
     ap.add_argument('--handler-cost', type=int, default=0, metavar='N')
+    ap.add_argument('--modes', default='curve',
+                    help='with --handler-cost: the laws, one after the other (curve)')
     ap.add_argument('--root', default=str(ROOT), help='checkout to import damper_control from')
     ap.add_argument('--watchdog', type=int, default=0, metavar='N',
                     help='instead: time N dropouts of 30 ms (rt options, under --load)')
@@ -598,12 +618,16 @@ def main():
         _print_watchdog(res, rt)
         return
     if args.handler_cost:
-        for kind in ('clean', 'nan', 'reordered'):
-            r = handler_cost(args.handler_cost, kind)
-            print(f'sample handler in-process ({r["source"]}): {r["samples"]} {kind} samples '
-                  f'of {len(DAMPERS)} dampers: p50 {r["p50 us"]:.2f} us, p99 '
-                  f'{r["p99 us"]:.2f} us, mean {r["mean us"]:.2f} us (load average '
-                  f'{os.getloadavg()[0]:.2f})', flush=True)
+        for mode in args.modes.split(','):
+            for kind in ('clean', 'nan', 'reordered'):
+                r = handler_cost(args.handler_cost, kind, mode)
+                body = f', body_motion p50 {r["body p50 us"]:.2f} us' if r['body p50 us'] \
+                    else ''
+                print(f'sample handler in-process ({r["source"]}), mode {mode}: '
+                      f'{r["samples"]} {kind} samples of {len(DAMPERS)} dampers: p50 '
+                      f'{r["p50 us"]:.2f} us, p99 {r["p99 us"]:.2f} us, mean '
+                      f'{r["mean us"]:.2f} us{body} (load average '
+                      f'{os.getloadavg()[0]:.2f})', flush=True)
         return
     from damper_control.ros import realtime
     load = start_load(args.load)

@@ -239,7 +239,7 @@ class GuardEngine:
 
     @property
     def needs_body(self):
-        """Whether the law needs the body motion (skyhook, ADD, SH-ADD, groundhook)."""
+        """Whether the law needs the body motion (skyhook, ADD, SH-ADD, groundhook, clipped_lq)."""
         return self._guard.law.needs_body
 
     @property
