@@ -237,6 +237,9 @@ def prepare(args, parents=True):
         raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite, parents=parents)
+    if args.transport == 'can' and scn.strategy == 'clipped_lq':
+        raise errors.UsageError('--transport can: clipped_lq runs in controller_node '
+                                '(--transport ros) or inproc, not over CAN')
     if args.transport == 'can':
         scn = can_scenario(scn, args)
     plant, filled = load_scenario_plant(scn)

@@ -71,6 +71,7 @@ def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_
     map with SecOC-authenticated messages (both ends use them).
     """
     from sim_plant.scenario import load_scenario_plant
+    _stateless(scn)
     rate = 1.0 / load_scenario_plant(scn)[1].dt
     contract = can_contract.load(map_path, rate=rate)
     st = can_vehicle.build(scn, contract, ecu=ecu, keys=keys)
@@ -89,6 +90,13 @@ def run_can(scn, map_path, *, interface='virtual', channel=None, ecu=None, keep_
     finally:
         ecu_bus.shutdown()
         ctl_bus.shutdown()
+
+
+def _stateless(scn):
+    """Refuse clipped_lq: its Kalman filter is a state the CAN loops (laws.commands) lack."""
+    if scn.strategy == 'clipped_lq':
+        raise ValueError('--transport can: clipped_lq runs in controller_node (--transport '
+                         'ros) or inproc, not over CAN')
 
 
 def _message(fid, data, is_fd, t, extended):
@@ -223,6 +231,7 @@ def run_split(scn, map_path, *, interface='virtual', channel=None, ecu=None, fla
     of ``speed_step_kmh``; here the scenario's own class and speed, the oracle, as
     ``schedule: oracle`` runs do), the ECU flashed with that of the start.
     """
+    _stateless(scn)
     from damper_control.can.split import (ROAD_CLASSES, ROAD_UNKNOWN, set_curve,
                                           SetSchedule, SplitSender)
     from damper_control.core import curves

@@ -315,3 +315,13 @@ def test_a_clipped_lq_run_without_its_accelerometer_takes_the_guards_fallback():
     tr0, tr1 = (float(np.sqrt(np.mean((r.result.x[0, 500:, 0] - r.result.x[0, 500:, 2]) ** 2)))
                 for r in (clean, lost))
     assert tr1 == pytest.approx(tr0, rel=0.3)
+
+
+def test_clipped_lq_over_can_is_refused_not_run_stateless(tmp_path, capsys):
+    # The CAN loops call the stateless laws.commands: clipped_lq would be c_min throughout.
+    from damper_control.cli import run_scenario
+    assert run_scenario.main(['--strategy', 'clipped_lq', '--transport', 'can',
+                              '--plant-config', str(config_path('quarter_car_vehicle.yaml')),
+                              '--duration', '1', '--out', str(tmp_path / 'c')]) == 2
+    assert 'clipped_lq runs in controller_node' in capsys.readouterr().err
+    assert not (tmp_path / 'c').exists()
