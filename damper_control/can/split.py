@@ -138,8 +138,8 @@ class SplitEcu:
     c_min, c_max : float
         The damper's coefficient range (N s/m), the law's clamp.
     inverse : tuple
-        The damper map's inverse (:meth:`~damper_control.core.damper_map.DamperMap.
-        inverse_arrays`).
+        The damper map's inverse
+        (:meth:`~damper_control.core.damper_map.DamperMap.inverse_arrays`).
     cutoff_hz : float
         The v_d estimator's cut-off (position-only sensors).
     fallback_current : float
