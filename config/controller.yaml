@@ -58,9 +58,14 @@ controller_node:
       # units) follows the estimate at most q_rate; 0 schedules on classes (hysteresis,
       # dwell).
       q_rate: 2.0                 # class/s
+      q_rate_up: 0.0              # class/s upward (0: q_rate)
       # Events apart from roughness: a block event_classes above the window estimate opens
       # an event; it and the next event_hold_s (the body mode's ringing) stay out of the
       # estimate, unless high blocks last longer than event_max_s (then it is the road).
       event_classes: 1.5          # class units (0: no event detection)
       event_hold_s: 1.5           # s
       event_max_s: 0.75           # s
+      # With a damper map (damper_map) the estimate takes the force of the map at the
+      # current the valve gives: its lag and delay as the vehicle file's damper section.
+      valve_time_constant: 0.010  # s
+      valve_delay: 2              # samples

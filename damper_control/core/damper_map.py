@@ -794,6 +794,51 @@ class ValveCommand:
         return out
 
 
+class ActingDamper:
+    """The damper that acts for the coefficients sent: the map at the valve's lagged current.
+
+    What the plant model predicts of m dampers: each commanded coefficient c becomes the
+    valve current of the map's inverse at the controller's v (as :class:`ValveCommand`
+    sends it), passes the valve (:class:`ValveState`: delay, lag, slew limit of ``valve``, a
+    :class:`ValveParams`) and gives the map's force at the effective current. ``mp`` None:
+    the damper is ``c v`` and the valve acts on the coefficient itself. ``initial``: the
+    command in effect before the first (A with a map, default the softest current; N s/m
+    without, required). :meth:`coefficients` steps the valve once per sample; no
+    allocation per sample.
+    """
+
+    __slots__ = ('map', 'valve', '_inverse', '_forward', '_current', '_effective')
+
+    def __init__(self, mp, valve, m, dt, initial=None):
+        if initial is None:
+            if mp is None:
+                raise ValueError('ActingDamper: without a map the initial coefficient is '
+                                 'needed')
+            initial = mp.softest_current
+        self.map = mp
+        self.valve = ValveState(valve, m, dt, initial)
+        self._inverse = None if mp is None else mp.inverse_arrays()
+        self._forward = None if mp is None else mp.as_arrays()[:4]
+        self._current = np.empty(m)
+        self._effective = np.empty(m)
+
+    def coefficients(self, v, c, out):
+        """Return ``F / v`` of the acting dampers, ``v, c (m,) -> out (m,)`` N s/m.
+
+        v the controller's damper velocities (m/s), c the coefficients commanded this
+        sample (N s/m). Where v = 0 (no force, no power) the commanded c stands in.
+        """
+        if self.map is None:
+            self.valve.step(c, out)
+            return out
+        currents_for_coefficients(*self._inverse, v, c, self._current)
+        self.valve.step(self._current, self._effective)
+        map_forces(*self._forward, v, self._effective, out)
+        for i in range(out.shape[0]):
+            out[i] = out[i] / v[i] if v[i] != 0.0 else c[i]
+        return out
+
+
 # ------------------------------------------------------------ a measured map's range
 
 # A run whose share of samples beyond a measured map's tested velocities exceeds this

@@ -229,7 +229,11 @@ class ScheduleParams:
     earlier rule). event_classes: a block this many classes above the window estimate opens
     an event (0: no event detection); event_hold_s: blocks excluded after the event's last
     high block (the body mode's ringing); event_max_s: high blocks for longer than this are
-    the road, not an event (the held blocks enter the window).
+    the road, not an event (the held blocks enter the window). q_rate_up: class/s, the
+    rate limit of q upward (0: q_rate both ways); a rougher road costs travel while the
+    softer curve runs, a smoother one only comfort. valve_time_constant (s) and
+    valve_delay (samples): the valve the estimate predicts with a damper map (the vehicle
+    file's ``damper.valve_time_constant`` and ``command_delay``; unused without a map).
     """
 
     block_s: float
@@ -245,6 +249,9 @@ class ScheduleParams:
     event_classes: float = 0.0
     event_hold_s: float = 1.5
     event_max_s: float = 1.0
+    q_rate_up: float = 0.0
+    valve_time_constant: float = 0.0
+    valve_delay: float = 0.0
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -262,6 +269,8 @@ class ScheduleParams:
             raise ValueError('road_schedule.rise_window_s: must be <= window_s')
         if self.hysteresis >= 0.5:
             raise ValueError('road_schedule.hysteresis: must be < 0.5 class')
+        if not float(self.valve_delay).is_integer():
+            raise ValueError('road_schedule.valve_delay: expected a whole number of samples')
         if self.event_classes and not (self.event_hold_s >= self.block_s
                                        and self.event_max_s >= self.block_s):
             raise ValueError('road_schedule.event_hold_s, event_max_s: must be >= block_s')
@@ -497,12 +506,18 @@ class RoadScheduler:
     Per sample: :meth:`command` gives the commands for all dampers from the current weights,
     feeds the estimator, re-targets and moves the weights (module docstring). ``oracle``
     (an ISO letter) replaces the estimate by a given class (:meth:`set_oracle`).
+    ``damper``: a :class:`~damper_control.core.damper_map.ActingDamper` (the map at the
+    valve's lagged current): the estimate allows for the damping that acts, not the one
+    commanded; None: the commanded coefficient is taken as applied.
     Reports: :attr:`gq` (m^3, NaN if none), :attr:`grade` (letter in use),
     :attr:`switches`, :attr:`fallback` (one of :data:`FALLBACK_REASONS`).
     """
 
-    def __init__(self, cset, table, n_dampers, dt, params, oracle=None):
+    def __init__(self, cset, table, n_dampers, dt, params, oracle=None, damper=None):
         self.cset = cset
+        # The damper that acts (damper_map.ActingDamper) or None: the commanded coefficient.
+        self.damper = damper
+        self._c_acting = np.empty(n_dampers)
         self.params = params
         self.dt = float(dt)
         self.estimator = RoadEstimator(table, n_dampers, dt, params)
@@ -533,6 +548,7 @@ class RoadScheduler:
         self.q = math.nan
         self.q_estimate = math.nan
         self._q_step = params.q_rate * self.dt
+        self._q_step_up = (params.q_rate_up or params.q_rate) * self.dt
         self._q_lo = float(GRADES.index(cset.grades[0]))
         self._q_hi = float(GRADES.index(cset.grades[-1]))
         self._v_top = float(cset.speeds_kmh[-1])
@@ -609,10 +625,14 @@ class RoadScheduler:
     def observe(self, t, defl, v_d, c):
         """Take one answered sample: deflection, v_d and the commands c sent (m,); returns c.
 
-        Feeds the estimator, re-targets and moves the weights once (the next sample's curve).
+        Feeds the estimator (with the coefficients of the damper that acts, given a
+        :attr:`damper`), re-targets and moves the weights once (the next sample's curve).
         """
         speed, reason = self.speed_now(t)
-        if self.estimator.update(defl, v_d, c, speed):
+        acting = c
+        if self.damper is not None:
+            acting = self.damper.coefficients(v_d, c, self._c_acting)
+        if self.estimator.update(defl, v_d, acting, speed):
             est = self.estimator
             if self.continuous:
                 self.q_estimate = self._q_of(est.gq, est.gq_rise)
@@ -648,8 +668,8 @@ class RoadScheduler:
                 q = self.q
                 if q != q:  # the first estimate: start there
                     q = target
-                elif target > q + self._q_step:
-                    q += self._q_step
+                elif target > q + self._q_step_up:
+                    q += self._q_step_up
                 elif target < q - self._q_step:
                     q -= self._q_step
                 else:

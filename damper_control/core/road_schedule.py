@@ -23,7 +23,7 @@ import os
 import numpy as np
 import yaml
 
-from damper_control.core import control_params, curves, road_estimate
+from damper_control.core import control_params, curves, damper_map, road_estimate
 from damper_control.core.curve_set import check_schedulable, load_curve_set
 from damper_control.core.curves import CurveError, read_node_params
 from damper_control.core.fileio import atomic_write_text
@@ -142,11 +142,13 @@ class GuardSchedule:
     ``cset`` a :class:`~damper_control.core.curve_set.CurveSet`, ``law`` the node's
     :class:`~damper_control.core.control_params.ControlLaw`, ``table`` the model's
     response table, ``dt`` s, ``params`` ScheduleParams, ``speed_mps`` the speed used until
-    a measured one arrives (m/s; 0: none, the set's default cell). ValueError naming the
+    a measured one arrives (m/s; 0: none, the set's default cell), ``valve`` the law's
+    :class:`~damper_control.core.damper_map.ValveCommand` or None. ValueError naming the
     problem, prefixed with ``name`` (the file).
     """
 
-    def __init__(self, cset, law, table, dt, params, speed_mps=0.0, name='curve set'):
+    def __init__(self, cset, law, table, dt, params, speed_mps=0.0, name='curve set',
+                 valve=None):
         if law.mode != 'curve':
             raise ValueError(f'{name}: a curve set needs mode curve, not {law.mode}')
         check_schedulable(cset, name)
@@ -160,17 +162,26 @@ class GuardSchedule:
         if n_plant != len(law.dampers):
             raise ValueError(f'{name}: the model has {n_plant} dampers, the node '
                              f'{len(law.dampers)}')
-        self.scheduler = road_estimate.RoadScheduler(cset, table, len(law.dampers), dt, params)
+        m = len(law.dampers)
+        # With a damper map the estimate allows for the force of the map at the valve's
+        # lagged current (params.valve_*), not the coefficient commanded.
+        damper = None if valve is None else damper_map.ActingDamper(
+            valve.map, damper_map.ValveParams(params.valve_time_constant,
+                                              int(params.valve_delay)), m, dt)
+        self.scheduler = road_estimate.RoadScheduler(cset, table, m, dt, params,
+                                                     damper=damper)
         self.name = name
         self.speed_mps = float(speed_mps)
         self.speed_seen = False  # a measured speed arrived: the parameter is no longer used
 
     @classmethod
-    def from_file(cls, path, law, model, speed_kmh=0.0, response_file=''):
+    def from_file(cls, path, law, model, speed_kmh=0.0, response_file='', valve=None):
         """Load ``path`` (a curve-set file) for ``law`` on ``model``'s response table.
 
         ``response_file``: a table made for this vehicle (a payload; under config/ or
-        absolute), '' for the model's. ValueError ``curve_set_file: <reason>`` (the file,
+        absolute), '' for the model's. ``valve``: the node's
+        :class:`~damper_control.core.damper_map.ValveCommand` (a damper map) or None.
+        ValueError ``curve_set_file: <reason>`` (the file,
         the set, the model's files) or ``road_response_file: <reason>``.
         """
         try:
@@ -186,7 +197,7 @@ class GuardSchedule:
             raise ValueError(f'road_response_file: {exc}') from None
         try:
             return cls(cset, law, table, model_sample_time(model), schedule_params(),
-                       float(speed_kmh) / 3.6, name=str(path))
+                       float(speed_kmh) / 3.6, name=str(path), valve=valve)
         except (ValueError, OSError) as exc:
             raise ValueError(f'curve_set_file: {exc}') from None
 

@@ -168,7 +168,7 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
             valve = build_valve(values, self._damper_limits)
             road = GuardSchedule.from_file(
                 values['curve_set_file'], law, values['model'], values['speed_kmh'],
-                values['road_response_file']) if values['curve_set_file'] else None
+                values['road_response_file'], valve) if values['curve_set_file'] else None
         except (ValueError, TypeError, OSError) as exc:
             self.config_error = str(exc)
             if not self._autostarting:  # else main() prints it: one line

@@ -133,10 +133,13 @@ def run_inproc(scn):
                      st.simulate(z, v_noise), v_noise, p_noise)
 
 
-def run_stepwise(st, road):
+def run_stepwise(st, road, control=None):
     """Run an :class:`InprocStream` sample by sample with its real hardware: ``-> InprocRun``.
 
-    ``road``: the run's road ``(N + 1, r)`` (:func:`build_road`).
+    ``road``: the run's road ``(N + 1, r)`` (:func:`build_road`). ``control``: None for the
+    law's coefficients, else a callable ``control(k, sample, v, c)`` that fills ``c (m,)``
+    (N s/m) for sample k from the sensor sample and the controller's v_d ``v (m,)`` (a
+    curve set's scheduler: :func:`damper_control.tools.drive.run_scheduled`).
 
     Per sample, what the controller node does with the same message: v_d from the sensor,
     or estimated from the positions (:class:`~damper_control.core.estimator.VelocityEstimator`,
@@ -171,8 +174,11 @@ def run_stepwise(st, road):
             v[:] = s.v_d
             vel[k] = s.v_d
         v_est[k] = v
-        laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
-                      float(plant.c_max), c)
+        if control is None:
+            laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
+                          float(plant.c_max), c)
+        else:
+            control(k, s, v, c)
         CMD[0, k] = c
         if mp is None:
             stepper.step(c)

@@ -216,8 +216,8 @@ class GuardEngine:
         if values.get('curve_set_file'):
             try:  # the node's own builder: the same checks, the same shipped table
                 self.road = GuardSchedule.from_file(values['curve_set_file'], law,
-                                                    values.get('model') or 'quarter_car'
-                                                    ).scheduler
+                                                    values.get('model') or 'quarter_car',
+                                                    valve=valve).scheduler
             except ValueError as exc:
                 raise ReplayError(str(exc)) from None
             law.params = self.road.packed  # the set's blend in charge, as in the node

@@ -521,3 +521,35 @@ def test_a_softening_file_loads_and_names_the_file(tmp_path):
     assert np.array_equal(twin.forces, mp.forces)
     assert np.array_equal(twin.currents, mp.currents)
     assert dm.mirrored(twin).current_effect == 'stiffening'
+
+
+def test_the_acting_damper_of_a_linear_map_without_a_valve_gives_the_command():
+    # F = c v on a linear map, the inverse exact beyond v_ref: F / v is c itself.
+    mp = dm.linear_map(500.0, 2000.0, velocities=(-2.0, 0.0, 2.0))
+    act = dm.ActingDamper(mp, dm.ValveParams(), 3, 1e-3)
+    rng = np.random.default_rng(4)
+    out = np.empty(3)
+    for _ in range(50):
+        v = rng.uniform(0.06, 1.5, 3) * rng.choice((-1.0, 1.0), 3)
+        c = rng.uniform(500.0, 2000.0, 3)
+        np.testing.assert_allclose(act.coefficients(v, c, out), c, rtol=1e-9)
+
+
+@pytest.mark.parametrize('with_map', [True, False])
+def test_the_acting_damper_follows_the_valve_delay_and_lag(with_map):
+    # A step from the softest to the hardest command: d samples of the old damper, then
+    # the exact first-order lag, c_k = c_max - (c_max - c_min) exp(-(k - d + 1) dt / tau).
+    dt, tau, d = 1e-3, 0.01, 2
+    valve = dm.ValveParams(valve_time_constant=tau, command_delay=d)
+    mp = dm.linear_map(500.0, 2000.0, velocities=(-2.0, 0.0, 2.0)) if with_map else None
+    act = dm.ActingDamper(mp, valve, 1, dt, None if with_map else 500.0)
+    out = np.empty(1)
+    got = [act.coefficients(np.array([0.5]), np.array([2000.0]), out)[0] for _ in range(40)]
+    k = np.arange(40)
+    want = np.where(k < d, 500.0, 2000.0 - 1500.0 * np.exp(-(k - d + 1) * dt / tau))
+    np.testing.assert_allclose(got, want, rtol=1e-9)
+
+
+def test_an_acting_damper_without_a_map_needs_its_initial_coefficient():
+    with pytest.raises(ValueError, match='initial'):
+        dm.ActingDamper(None, dm.ValveParams(), 1, 1e-3)

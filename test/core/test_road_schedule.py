@@ -147,3 +147,20 @@ def test_a_vehicle_response_file_replaces_the_models(tmp_path):
     with pytest.raises(ValueError, match='road_response_file: .*no_such.yaml'):
         rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0,
                                    str(tmp_path / 'no_such.yaml'))
+
+
+def test_with_a_damper_map_the_estimate_takes_the_valve_of_the_settings(tmp_path):
+    # The node's valve (a map): the scheduler predicts the damper that acts with the
+    # road_schedule valve settings; the delay holds the softest current for its samples.
+    path, _ = _set_file(tmp_path)
+    valve = cp.build_valve({'damper_map': 'dampers/quarter_car_cdc.yaml'}, (500.0, 2000.0))
+    sched = rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0, valve=valve)
+    act = sched.scheduler.damper
+    p = rs.schedule_params()
+    assert act.valve.buf.shape == (int(p.valve_delay), 1) and p.valve_delay >= 1
+    assert act.valve.alpha == pytest.approx(1.0 - math.exp(-1e-3 / p.valve_time_constant))
+    soft = valve.map.force(0.5, valve.map.softest_current) / 0.5
+    got = act.coefficients(np.array([0.5]), np.array([2000.0]), np.empty(1))[0]
+    assert got == pytest.approx(soft)
+    assert rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0).scheduler.damper \
+        is None

@@ -8,6 +8,7 @@ import pytest
 from damper_control.cli import run_scenario
 from damper_control.core import curve_set as cs_mod
 from damper_control.core import curves
+from damper_control.core.paths import config_path
 from damper_control.tools import drive
 from damper_control.tools.inproc import run_inproc
 from sim_plant.scenario import default_curve_path, Scenario
@@ -30,6 +31,28 @@ def test_a_one_cell_set_runs_exactly_like_its_curve(tmp_path, lag):
     assert np.max(np.abs(res.x - ref.x)) <= 1e-12
     assert np.max(np.abs(res.sprung_accel - ref.sprung_accel)) <= 1e-9
     assert trace.switches == 0 and set(trace.grade) == {'D'}
+
+
+@pytest.mark.parametrize('model', ['quarter_car', 'truck'])
+def test_a_one_cell_set_on_a_vehicle_file_steps_the_plant_the_file_describes(tmp_path, model):
+    # The vehicle configuration (map, valve, delay, ADC, position-only v_d): the one-cell
+    # set runs as its curve runs on that vehicle (run_inproc, sample by sample).
+    path = default_curve_path(model, 'D')
+    curve, _ = curves.load_curve(path)
+    one = tmp_path / 'one.yaml'
+    cs_mod.save_curve_set(str(one), cs_mod.CurveSet.single(curve))
+    vehicle = str(config_path(f'{model}_vehicle.yaml'))
+    kw = dict(model=model, strategy='curve', duration=1.0, seed=3, plant_config=vehicle)
+    ref = run_inproc(Scenario(curve=path, **kw))
+    run, trace = drive.run_scheduled(Scenario(curve=str(one), **kw))
+    assert not run.plant.hardware.ideal
+    assert np.array_equal(run.result.command, ref.result.command)
+    assert np.array_equal(run.currents, ref.currents)
+    assert np.array_equal(run.result.x, ref.result.x)
+    assert np.array_equal(run.measured['v_estimate'], ref.measured['v_estimate'])
+    assert run.description['road_damper'].startswith('acting')
+    assert 'road_damper' not in drive.run_scheduled(Scenario(curve=str(one), **kw),
+                                                    know_damper=False)[0].description
 
 
 def _two_class_set(tmp_path):
