@@ -13,15 +13,21 @@ scaled in height (the plants are linear in the road: x 2^d in height is d classe
   (``constraint.max_travel_rms``) for each;
 - ``class A``: a class A road (q = 0), the schedule against the class B cell (oracle q=1);
 - ``events``: one 50 mm pothole (0.5 m long) at 10 s on a class B road: the time the
-  scheduling variable lies more than 0.25 class from the same seed's run without it;
+  scheduling variable lies more than 0.25 class from the same seed's run without it
+  (either way, and above it: the way an event can move it; below it is the estimate
+  standing still while the event and its ringing are kept out);
 - ``steps``: B -> D and D -> B at 14 s (a route, 50 km/h): the time until the scheduling
   variable is in the new class's band and stays there for 2 s;
 - ``bias``: the window estimate against the true q in classes (log4 of the Gq ratio) on
-  class B-E roads: bias and scatter per window, for the model and with +/-20 % sprung
-  mass (quarter car; the estimator keeps the node's nominal table: a payload it is not
-  told of). ``--plant-config`` runs every goal on another plant file; note that
-  ``drive.run_scheduled`` steps the ideal plant (PlantStepper): a vehicle file's damper map,
-  valve and ADC are not simulated in this process.
+  class B-E roads: bias and scatter per window, for the model and with +/-20 % payload
+  (the quarter car's sprung mass, the truck's chassis ``truck.m_f``), not told (the
+  node's nominal table) and told (the loaded plant's table, ``road_response_file``).
+  ``--plant-config`` runs every goal on another plant file (a vehicle configuration:
+  map, valve, delay, ADC, stepped as the file says); there the bias is also given with
+  the commanded coefficient taken as applied (``know_damper=False``).
+
+``--seed0`` moves every seed (fresh roads for a new round); ``--schedule KEY=VALUE``
+changes a ``road_schedule`` setting for the run (e.g. ``q_rate_up=4``).
 
 Comfort: the Wk-weighted RMS of the sprung acceleration (quarter car) or the body's VTV
 (truck, as bench_mixed_drive), after ``--settle`` s (7: the schedule's warm-up, a window
@@ -39,6 +45,7 @@ import tempfile
 import time
 
 import numpy as np
+from scipy import stats
 
 from damper_control.core import metrics, road_schedule
 from damper_control.core.curve_set import load_curve_set
@@ -46,6 +53,7 @@ from damper_control.core.paths import config_path
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
 from damper_control.tools.analysis import paired_change
+from sim_plant.models import model_config_path, read_plant_params
 from sim_plant.road import build_road
 from sim_plant.scenario import load_scenario_plant, Scenario
 
@@ -105,9 +113,9 @@ def uniform(args, cset, rng):
     for i in range(args.seeds):
         q = rng.uniform(0.5, 4.5)
         speed = rng.uniform(s_lo, s_hi)
-        scn, z = road_at(args, q, speed, SEED0 + i)
-        a = drive.run_scheduled(scn, z=z)[0].result
-        b = drive.run_scheduled(scn, z=z, oracle=q)[0].result
+        scn, z = road_at(args, q, speed, args.seed0 + i)
+        a = drive.run_scheduled(scn, z=z, params=args.params)[0].result
+        b = drive.run_scheduled(scn, z=z, params=args.params, oracle=q)[0].result
         sch.append(comfort(a, args.settle))
         orc.append(comfort(b, args.settle))
         keep_s += travel(a, args.settle) <= limit
@@ -122,28 +130,34 @@ def class_a(args, cset, rng):
     """Compare the schedule on a class A road with the smoothest (class B) cell."""
     sch, ref = [], []
     for i in range(args.seeds):
-        scn, z = road_at(args, 0.0, 50.0 + 20.0 * (i % 3), SEED0 + 100 + i)
-        sch.append(comfort(drive.run_scheduled(scn, z=z)[0].result, args.settle))
-        ref.append(comfort(drive.run_scheduled(scn, z=z, oracle=1.0)[0].result,
+        scn, z = road_at(args, 0.0, 50.0 + 20.0 * (i % 3), args.seed0 + 100 + i)
+        sch.append(comfort(drive.run_scheduled(scn, z=z, params=args.params)[0].result,
                            args.settle))
+        ref.append(comfort(drive.run_scheduled(scn, z=z, params=args.params,
+                                               oracle=1.0)[0].result, args.settle))
     print('class A road (comfort, schedule vs the class B cell):')
     print(_line('schedule vs B cell', sch, ref))
 
 
 def events(args, cset, rng):
     """Time a 50 mm pothole on class B moves the scheduling variable > 0.25 class."""
-    times, peaks = [], []
+    times, ups, peaks = [], [], []
     for i in range(args.seeds):
-        seed = SEED0 + 200 + i
+        seed = args.seed0 + 200 + i
         scn, z0 = road_at(args, 1.0, 50.0, seed)
         _, z1 = road_at(args, 1.0, 50.0, seed, event=(10.0, 0.05, 0.5))
-        q0 = drive.run_scheduled(scn, z=z0)[1].q
-        tr = drive.run_scheduled(scn, z=z1)[1]
-        d = np.abs(tr.q - q0)
-        times.append(float(np.sum(d > 0.25)) * (tr.t[1] - tr.t[0]))
-        peaks.append(float(np.nanmax(d)))
+        q0 = drive.run_scheduled(scn, z=z0, params=args.params)[1].q
+        tr = drive.run_scheduled(scn, z=z1, params=args.params)[1]
+        d = tr.q - q0
+        times.append(float(np.sum(np.abs(d) > 0.25)) * (tr.t[1] - tr.t[0]))
+        ups.append(float(np.sum(d > 0.25)) * (tr.t[1] - tr.t[0]))
+        peaks.append(float(np.nanmax(np.abs(d))))
     print('one 50 mm pothole on a class B road (paired with the run without it):')
-    print(f'  time moved > 0.25 class: {_stats(times)} s; largest move: {_stats(peaks)} class')
+    print(f'  time moved > 0.25 class either way: {_stats(times)} s; largest move: '
+          f'{_stats(peaks)} class')
+    # Up: a harder curve than the road without the event gets (what an event can cause);
+    # down: the estimate held while the event is kept out, the road under it unseen.
+    print(f'  time moved > 0.25 class up: {_stats(ups)} s')
 
 
 def _stats(x):
@@ -163,8 +177,8 @@ def steps(args, cset, rng):
                         f'    - {{grade: {b}, speed_kmh: 50, duration_s: 10}}\n')
             for i in range(args.seeds):
                 scn = Scenario(model=args.model, strategy='curve', curve=args.set, route=path,
-                               seed=SEED0 + 300 + i, plant_config=args.plant_config)
-                tr = drive.run_scheduled(scn)[1]
+                               seed=args.seed0 + 300 + i, plant_config=args.plant_config)
+                tr = drive.run_scheduled(scn, params=args.params)[1]
                 band = np.abs(tr.q - LETTERS.index(b)) <= 0.5
                 hold = int(round(2.0 / (tr.t[1] - tr.t[0])))
                 idx = [j for j in np.where(tr.t > 14.0)[0] if np.all(band[j:j + hold])]
@@ -172,33 +186,49 @@ def steps(args, cset, rng):
         print(f'{a} -> {b} at 14 s, 50 km/h: time to the new band: {_stats(lags)} s')
 
 
+def _payload_cases(model):
+    """Return the +/-20 % payload cases ``[(name, overrides, told)]`` (truck: the chassis)."""
+    key = 'quarter_car.sprung_mass' if model == 'quarter_car' else 'truck.m_f'
+    section, _, name = key.partition('.')
+    m0 = float(read_plant_params(str(model_config_path(model)))[section][name])
+    cases = []
+    for f in (0.8, 1.2):
+        over = ((key, f * m0),)
+        cases += [(f'{key} {100 * (f - 1):+.0f} %, not told', over, False),
+                  (f'{key} {100 * (f - 1):+.0f} %, told', over, True)]
+    return cases
+
+
 def bias(args, cset, rng):
-    """Window estimate vs the true q in classes: ideal, vehicle config, +/-20 % payload."""
-    mass = 'quarter_car.sprung_mass' if args.model == 'quarter_car' else None
+    """Window estimate vs the true q in classes: ideal or vehicle, +/-20 % payload."""
     # The node's table (the nominal plant): a payload the estimator is not told of; told,
     # the estimator has the table of the plant as it is (road_response_file).
     nominal = road_schedule.load_response_table(args.model)
-    cases = [('ideal', (), nominal)]
-    if mass is not None:
-        m0 = 400.0
-        for f in (0.8, 1.2):
-            over = ((mass, f * m0),)
-            cases += [(f'payload {100 * (f - 1):+.0f} %, not told', over, nominal),
-                      (f'payload {100 * (f - 1):+.0f} %, told', over, None)]
-    print('estimate bias and scatter in classes (log4 Gq_hat / Gq), 4 s windows:')
-    for name, over, table in cases:
+    cases = [('as configured', (), False, True)]
+    if args.plant_config:  # the damper that acts, or the commanded coefficient
+        cases.append(('commanded coefficient taken as applied', (), False, False))
+    if not args.no_payload:
+        cases += [(n, o, t, True) for n, o, t in _payload_cases(args.model)]
+    print(f'estimate bias and scatter in classes (log4 Gq_hat / Gq), '
+          f'{"ideal plant" if not args.plant_config else args.plant_config}, 4 s windows '
+          "(bias: mean over windows, [95 % t interval over the seeds' means]):")
+    for name, over, told, know in cases:
         errs = []
         for i in range(args.seeds):
             q = 1.0 + (i % 4)  # B..E centres
-            scn, z = road_at(args, q, 50.0 + 20.0 * (i % 3), SEED0 + 400 + i, overrides=over)
-            tr = drive.run_scheduled(scn, z=z, table=table)[1]
+            scn, z = road_at(args, q, 50.0 + 20.0 * (i % 3), args.seed0 + 400 + i,
+                             overrides=over)
+            tr = drive.run_scheduled(scn, z=z, params=args.params,
+                                     table=None if told else nominal, know_damper=know)[1]
             ok = np.isfinite(tr.gq) & (tr.t > args.discard + 4.0)
             errs.append(np.log(tr.gq[ok] / (16e-6 * 4.0 ** q)) / math.log(4.0))
         e = np.concatenate(errs)
         per_seed = np.array([x.mean() for x in errs])
-        half = 2.0 * per_seed.std(ddof=1) / math.sqrt(per_seed.size)
-        print(f'  {name}: bias {e.mean():+.3f} class (+/- {half:.3f} over seeds), scatter '
-              f'{e.std():.3f} class per window ({e.size} windows)')
+        half = stats.t.ppf(0.975, per_seed.size - 1) * per_seed.std(ddof=1) / math.sqrt(
+            per_seed.size)
+        print(f'  {name}: bias {e.mean():+.3f} class [{per_seed.mean() - half:+.3f}, '
+              f'{per_seed.mean() + half:+.3f}], scatter {e.std():.3f} class per window '
+              f'({e.size} windows, {args.seeds} seeds)')
 
 
 GOALS = {'uniform': uniform, 'class_a': class_a, 'events': events, 'steps': steps,
@@ -211,6 +241,11 @@ def main(argv=None):
     ap.add_argument('--set', default=None)
     ap.add_argument('--plant-config', default=None, help='plant file for every run')
     ap.add_argument('--seeds', type=int, default=6)
+    ap.add_argument('--seed0', type=int, default=SEED0, help='first road seed (fresh '
+                    'seeds: one never used before)')
+    ap.add_argument('--no-payload', action='store_true', help='bias: no payload rows')
+    ap.add_argument('--schedule', action='append', default=[], metavar='KEY=VALUE',
+                    help='a road_schedule setting for this run (e.g. q_rate_up=4)')
     ap.add_argument('--duration', type=float, default=20.0, help='s per run')
     ap.add_argument('--discard', type=float, default=3.0, help='s')
     ap.add_argument('--settle', type=float, default=7.0, help='s left out of the comfort '
@@ -221,9 +256,13 @@ def main(argv=None):
     args.set = args.set or str(config_path('curves', f'{args.model}_set.yaml'))
     cset = load_curve_set(args.set)
     params = road_schedule.schedule_params()
+    if args.schedule:
+        params = dataclasses.replace(params, **{k: float(v) for k, v in
+                                                (a.split('=', 1) for a in args.schedule)})
+    args.params = params
     print(f'{args.model}, {args.set}, {args.seeds} seeds x {args.duration} s, schedule '
           f'{dataclasses.asdict(params)}; load {os.getloadavg()[0]:.1f}')
-    rng = np.random.default_rng(SEED0)
+    rng = np.random.default_rng(args.seed0)
     for name in args.only.split(','):
         t0 = time.monotonic()
         GOALS[name](args, cset, rng)

@@ -339,6 +339,7 @@ class RoadEstimator:
         self._quiet = 0
         self.events = 0       # events excluded
         self.excluded = 0     # blocks excluded with them
+        self.restarts = 0     # lasting rises that restarted the window
 
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
@@ -378,7 +379,10 @@ class RoadEstimator:
         by ``event_classes`` opens an event: it and the blocks after it are held back until
         ``event_hold_s`` passed without another high block (then they are dropped: the
         estimate never saw the event), or until more than ``event_max_s`` of high blocks
-        came (then it is the road: the held blocks enter the window in order).
+        came (then it is the road: a lasting rise). A lasting rise restarts the window from
+        the held blocks: the older blocks are replaced by the held blocks' mean and the
+        held blocks enter in order, so that the window estimate is the mean since the rise
+        (a shorter window upward) and grows back to ``window_s`` as blocks come.
         """
         if self._factor:
             high = g > self.gq * self._factor  # False while the window is not valid
@@ -392,6 +396,8 @@ class RoadEstimator:
                     self._quiet += 1
                 if self._n_high > self.n_max or self._n_held == self._held.size:
                     n, self._n_held = self._n_held, 0
+                    if self._n_high > self.n_max:
+                        self._restart(n)
                     self._n_high = self._quiet = 0
                     for j in range(n):
                         self._enter(self._held[j])
@@ -401,6 +407,18 @@ class RoadEstimator:
                     self._n_held = self._n_high = self._quiet = 0
                 return
         self._enter(g)
+
+    def _restart(self, n):
+        """Fill the window with the mean of the first n held blocks (finite ones only)."""
+        total, k = 0.0, 0
+        for j in range(n):
+            g = self._held[j]
+            if g == g:
+                total += g
+                k += 1
+        if k:
+            self._ring[:] = total / k
+            self.restarts += 1
 
     def _enter(self, g):
         """Enter one block estimate into the window and update :attr:`gq`."""

@@ -478,7 +478,8 @@ def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not()
 
     A burst of 2 high blocks (0.5 s) followed by the hold (1.5 s = 6 blocks) never reaches
     the window: the estimate stays Gq exactly. A rise lasting longer than event_max_s
-    (4 blocks) enters whole: the window then holds the rough blocks too.
+    (4 blocks) is the road: the window restarts from the held blocks (their mean, 2 classes
+    up at once, not diluted by the 11 older blocks) and forgets the restart a window later.
     """
     table = None
     p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0)
@@ -490,6 +491,11 @@ def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not()
     for x in [100 * g, 30 * g] + [g] * 6:
         est.push_block(x)
     assert est.gq == pytest.approx(g) and est.events == 1 and est.excluded == 8
-    for _ in range(5):  # 5 high blocks > 4: the road changed
-        est.push_block(16 * g)
-    assert est.events == 1 and est.gq == pytest.approx(g * (11 + 5 * 16) / 16)
+    for x in (16 * g, 8 * g, 16 * g, 20 * g, 16 * g):  # 4 high (8 g is not above 8 g)
+        est.push_block(x)
+    assert est.restarts == 0 and est.gq == pytest.approx(g)
+    est.push_block(12 * g)  # 5 high blocks > 4: the road changed
+    assert est.events == 1 and est.restarts == 1 and est.gq == pytest.approx(88 * g / 6)
+    for _ in range(10):  # the restart's 10 stand-ins leave, the 6 held blocks stay
+        est.push_block(g)
+    assert est.gq == pytest.approx((88 + 10) * g / 16)
