@@ -25,8 +25,10 @@ processes (the figures do not depend on it).
 
 import argparse
 from concurrent.futures import ProcessPoolExecutor
+import json
 import math
 import multiprocessing
+import os
 import sys
 import time
 
@@ -35,7 +37,8 @@ import numpy as np
 from damper_control.core import curves, laws, metrics
 from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import load_curve_set
-from damper_control.core.paths import config_path
+from damper_control.core.fileio import atomic_write_text
+from damper_control.core.paths import config_dir, config_path
 from damper_control.core.road_schedule import schedule_params
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
@@ -115,7 +118,20 @@ def main(argv=None):
     ap.add_argument('--constants', type=int, default=16)
     ap.add_argument('--discard', type=float, default=3.0, help='s')
     ap.add_argument('--workers', type=int, default=1, help='seeds run in N processes')
+    ap.add_argument('--seed0', type=int, default=SEED0, help='first road seed')
+    ap.add_argument('--save', default=None, help='write the per-seed figures (JSON)')
+    ap.add_argument('--report', default=None, help='print the tables of a saved '
+                    'measurement (--save), simulating nothing')
     args = ap.parse_args(argv)
+    if args.report:
+        with open(args.report, encoding='utf-8') as f:
+            doc = json.load(f)
+        meta = doc['meta']
+        _, filled = load_scenario_plant(Scenario(
+            model=meta['model'], strategy='curve', curve=str(config_dir() / meta['set']),
+            route=str(config_dir() / meta['route'])))
+        report(meta, doc['per_seed'], filled.route_spec)
+        return 0
     route_path = args.route or str(config_path('routes', 'mixed_drive.yaml'))
     set_path = args.set or str(config_path('curves', f'{args.model}_set.yaml'))
     cset = load_curve_set(set_path)
@@ -123,11 +139,10 @@ def main(argv=None):
     plant, filled = load_scenario_plant(Scenario(model=args.model, strategy='curve',
                                                  curve=set_path, route=route_path))
     route = filled.route_spec
-    n_seg = len(route.segments)
     t0 = time.monotonic()
     table = re.response_table(plant)
     consts = np.linspace(plant.c_min, plant.c_max, args.constants)
-    tasks = [(args.model, set_path, route_path, SEED0 + i, table, consts, args.discard)
+    tasks = [(args.model, set_path, route_path, args.seed0 + i, table, consts, args.discard)
              for i in range(args.seeds)]
     if args.workers > 1:
         with ProcessPoolExecutor(args.workers,
@@ -142,6 +157,35 @@ def main(argv=None):
         for t in tasks:
             per_seed.append(seed_figures(t))
             print(f'seed {t[3]} done ({time.monotonic() - t0:.0f} s)', file=sys.stderr)
+    meta = {'model': args.model, 'route': _config_name(route_path),
+            'set': _config_name(set_path), 'seed0': args.seed0,
+            'seeds': args.seeds, 'limit': limit, 'constants': consts.tolist(),
+            'elapsed_s': round(time.monotonic() - t0), 'workers': args.workers,
+            'load': round(os.getloadavg()[0], 1)}
+    if args.save:
+        atomic_write_text(args.save, json.dumps({'meta': meta, 'per_seed': [
+            _jsonable(r) for r in per_seed]}, indent=1) + '\n')
+    report(meta, per_seed, route)
+    return 0
+
+
+def _config_name(path):
+    """Return a path under config/ relative to it (a saved file reads on any machine)."""
+    rel = os.path.relpath(os.path.abspath(path), config_dir())
+    return path if rel.startswith('..') else rel
+
+
+def _jsonable(r):
+    """One seed's figures with arrays as lists (JSON)."""
+    return {k: (v if k == 'switches' else [np.asarray(x).tolist() for x in v])
+            for k, v in r.items()}
+
+
+def report(meta, per_seed, route):
+    """Print the tables of one measurement (per-seed figures of :func:`seed_figures`)."""
+    n_seg = len(route.segments)
+    limit, consts = meta['limit'], np.asarray(meta['constants'])
+    seed0, set_path, model = meta['seed0'], meta['set'], meta['model']
     comfort = {k: np.array([r[k][0] for r in per_seed]) for k in NAMES[:3]}
     travel = {k: np.array([r[k][1] for r in per_seed]) for k in NAMES[:3]}
     switches = [r['switches'] for r in per_seed]
@@ -162,8 +206,8 @@ def main(argv=None):
     comfort['constant'] = const_c[:, best]
     travel['constant'] = const_t[:, best]
 
-    print(f'## Mixed drive, {args.model}: {route.name} ({route.duration:g} s), {args.seeds} '
-          f'fresh seeds ({SEED0}..{SEED0 + args.seeds - 1}), working-space limit travel RMS '
+    print(f'## Mixed drive, {model}: {route.name} ({route.duration:g} s), {len(per_seed)} '
+          f'fresh seeds ({seed0}..{seed0 + len(per_seed) - 1}), working-space limit travel RMS '
           f'<= {limit} m, set {set_path}\n')
     print(f'best constant that meets the limit: c = {consts[best]:.0f} N s/m (grid of '
           f'{consts.size}; within the limit in {met(const_t[:, best]).sum()} pairs, the '
@@ -206,8 +250,7 @@ def main(argv=None):
             m, lo, hi, _ = paired_change(comfort['scheduled'][:, j], comfort[b][:, j])
             row.append(format_change(m, lo, hi, 2))
         print(f'| {seg.grade} {seg.speed_kmh:g} | {row[0]} | {row[1]} |')
-    print(f'\n({time.monotonic() - t0:.0f} s, {args.workers} worker(s))')
-    return 0
+    print(f'\n({meta["elapsed_s"]} s, {meta["workers"]} worker(s), load {meta["load"]})')
 
 
 if __name__ == '__main__':

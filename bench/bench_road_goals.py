@@ -38,9 +38,12 @@ uniform,events]``. Short runs where CPU is scarce: the figures carry their inter
 """
 
 import argparse
+import contextlib
 import dataclasses
+import io
 import math
 import os
+import sys
 import tempfile
 import time
 
@@ -49,6 +52,7 @@ from scipy import stats
 
 from damper_control.core import metrics, road_schedule
 from damper_control.core.curve_set import load_curve_set
+from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
@@ -252,7 +256,41 @@ def main(argv=None):
                     'comparisons with the oracle: the warm-up (a full window, then the '
                     'blend) runs the default curve, the oracle none')
     ap.add_argument('--only', default=','.join(GOALS))
+    ap.add_argument('--save', default=None, help='also write what it prints to FILE')
+    ap.add_argument('--report', default=None, help='print a saved measurement (--save), '
+                    'simulating nothing: what docs/road_adaptive.md shows')
     args = ap.parse_args(argv)
+    if args.report:
+        with open(args.report, encoding='utf-8') as f:
+            print(f.read(), end='')
+        return
+    out = io.StringIO()
+    with contextlib.redirect_stdout(_Tee(sys.stdout, out)):
+        _run(args)
+    if args.save:
+        atomic_write_text(args.save, out.getvalue())
+
+
+class _Tee:
+    """A stdout that writes to two streams."""
+
+    def __init__(self, *streams):
+        self.streams = streams
+
+    def write(self, text):
+        """Write text to every stream."""
+        for s in self.streams:
+            s.write(text)
+        return len(text)
+
+    def flush(self):
+        """Flush every stream."""
+        for s in self.streams:
+            s.flush()
+
+
+def _run(args):
+    """Measure the goals of ``--only`` (printing as it goes)."""
     args.set = args.set or str(config_path('curves', f'{args.model}_set.yaml'))
     cset = load_curve_set(args.set)
     params = road_schedule.schedule_params()
@@ -260,13 +298,15 @@ def main(argv=None):
         params = dataclasses.replace(params, **{k: float(v) for k, v in
                                                 (a.split('=', 1) for a in args.schedule)})
     args.params = params
-    print(f'{args.model}, {args.set}, {args.seeds} seeds x {args.duration} s, schedule '
-          f'{dataclasses.asdict(params)}; load {os.getloadavg()[0]:.1f}')
+    print(f'{args.model}, {os.path.relpath(args.set)}, '
+          f'{args.plant_config or "ideal plant"}, seeds from {args.seed0}, {args.seeds} '
+          f'seeds x {args.duration} s, schedule {dataclasses.asdict(params)}; load '
+          f'{os.getloadavg()[0]:.1f}', flush=True)
     rng = np.random.default_rng(args.seed0)
     for name in args.only.split(','):
         t0 = time.monotonic()
         GOALS[name](args, cset, rng)
-        print(f'  ({time.monotonic() - t0:.0f} s)')
+        print(f'  ({time.monotonic() - t0:.0f} s)', flush=True)
 
 
 if __name__ == '__main__':

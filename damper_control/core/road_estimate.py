@@ -378,7 +378,8 @@ class RoadEstimator:
         With event detection on (``event_classes > 0``), a block above the window estimate
         by ``event_classes`` opens an event: it and the blocks after it are held back until
         ``event_hold_s`` passed without another high block (then they are dropped: the
-        estimate never saw the event), or until more than ``event_max_s`` of high blocks
+        estimate never saw the event; the estimate before the event stands in for them, so
+        that older blocks leave the window on time), or until more than ``event_max_s`` of high blocks
         came (then it is the road: a lasting rise). A lasting rise restarts the window from
         the held blocks: the older blocks are replaced by the held blocks' mean and the
         held blocks enter in order, so that the window estimate is the mean since the rise
@@ -402,9 +403,15 @@ class RoadEstimator:
                     for j in range(n):
                         self._enter(self._held[j])
                 elif self._quiet >= self.n_hold:
+                    # The event's blocks are replaced by the estimate before it: the window
+                    # moves on in time (older blocks leave as they would), blind to it.
                     self.events += 1
                     self.excluded += self._n_held
-                    self._n_held = self._n_high = self._quiet = 0
+                    n, self._n_held = self._n_held, 0
+                    self._n_high = self._quiet = 0
+                    before = self.gq
+                    for _ in range(n):
+                        self._enter(before)
                 return
         self._enter(g)
 
