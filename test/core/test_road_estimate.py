@@ -473,6 +473,27 @@ def test_the_scheduling_variable_moves_at_most_q_rate():
     assert qs[-1] == pytest.approx(5.0)  # 3 classes at 0.5 class/s: there after 6 s
 
 
+def test_a_dropped_event_lets_the_older_blocks_leave_the_window_on_time():
+    """The estimate before an event stands in for its blocks: the window moves on in time.
+
+    Window [g x 8, 2 g x 8] (1.5 g); an event (one high block, 6 quiet ones) is dropped and
+    its 7 blocks enter as 1.5 g each, so the 7 oldest blocks (g) leave as they would have:
+    (g + 8 x 2 g + 7 x 1.5 g) / 16, not the 1.5 g of a window held still.
+    """
+    p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0)
+    est = re.RoadEstimator(None, 1, 1e-3, p)
+    g = 64e-6
+    for x in [g] * 8 + [2 * g] * 8:
+        est.push_block(x)
+    assert est.gq == pytest.approx(1.5 * g)
+    for x in [100 * g] + [2 * g] * 6:
+        est.push_block(x)
+    assert est.events == 1 and est.excluded == 7
+    assert est.gq == pytest.approx((1 + 16 + 7 * 1.5) * g / 16)
+    est.push_block(2 * g)
+    assert est.gq == pytest.approx((16 + 7 * 1.5 + 2) * g / 16)
+
+
 def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not():
     """Blocks of one class, then a burst: short bursts are dropped, long ones enter.
 
