@@ -807,7 +807,7 @@ class ActingDamper:
     allocation per sample.
     """
 
-    __slots__ = ('map', 'valve', '_inverse', '_forward', '_current', '_effective')
+    __slots__ = ('map', 'valve', '_inverse', '_forward', '_current')
 
     def __init__(self, mp, valve, m, dt, initial=None):
         if initial is None:
@@ -820,7 +820,6 @@ class ActingDamper:
         self._inverse = None if mp is None else mp.inverse_arrays()
         self._forward = None if mp is None else mp.as_arrays()[:4]
         self._current = np.empty(m)
-        self._effective = np.empty(m)
 
     def coefficients(self, v, c, out):
         """Return ``F / v`` of the acting dampers, ``v, c (m,) -> out (m,)`` N s/m.
@@ -828,15 +827,28 @@ class ActingDamper:
         v the controller's damper velocities (m/s), c the coefficients commanded this
         sample (N s/m). Where v = 0 (no force, no power) the commanded c stands in.
         """
+        valve = self.valve
         if self.map is None:
-            self.valve.step(c, out)
+            valve.step(c, out)
             return out
-        currents_for_coefficients(*self._inverse, v, c, self._current)
-        self.valve.step(self._current, self._effective)
-        map_forces(*self._forward, v, self._effective, out)
-        for i in range(out.shape[0]):
-            out[i] = out[i] / v[i] if v[i] != 0.0 else c[i]
+        vel, cur, forces, soft, v_ref = self._inverse
+        valve.head = _acting_coefficients(vel, cur, forces, soft, v_ref, self._forward[3],
+                                          valve.buf, valve.head, valve.i_eff, valve.alpha,
+                                          valve.max_step, v, c, self._current, out)
         return out
+
+
+@njit
+def _acting_coefficients(vel, cur, forces, soft, v_ref, dead, buf, head, i_eff, alpha,
+                         max_step, v, c, current, out):
+    # ActingDamper.coefficients in one kernel (one call per sample): the inverse, the
+    # valve step, the map's force at the effective current over v. Returns the ring head.
+    currents_for_coefficients(vel, cur, forces, soft, v_ref, v, c, current)
+    head = valve_step(current, buf, head, i_eff, alpha, max_step, out)
+    for i in range(out.shape[0]):
+        f = map_force(vel, cur, forces, dead, v[i], out[i])
+        out[i] = f / v[i] if v[i] != 0.0 else c[i]
+    return head
 
 
 # ------------------------------------------------------------ a measured map's range
