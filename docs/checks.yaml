@@ -55,7 +55,37 @@
   command: python bench/bench_travel_spread.py --model quarter_car --grades D,E --seeds 40 --window 20
   short: python bench/bench_travel_spread.py --model quarter_car --grades E --seeds 3 --window 5
 - doc: road_adaptive.md
-  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py]
+  command: python bench/bench_mixed_drive.py --report docs/figures/mixed_drive_quarter_car.json
+  output: "## Mixed drive, quarter_car: mixed_drive (240 s), 10 fresh seeds (7100..7109)"
+  rel: 0.001
+  why: the tables of the saved measurement (the measuring command above it is skipped)
+- doc: road_adaptive.md
+  command: python bench/bench_mixed_drive.py --report docs/figures/mixed_drive_truck.json
+  output: "## Mixed drive, truck: mixed_drive (240 s), 4 fresh seeds (7100..7103)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_uniform.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 9000, 48 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 9000, 12 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, config/quarter_car_vehicle.yaml
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck.txt
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9000
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle.txt
+  output: truck, config/curves/truck_set.yaml, config/truck_vehicle.yaml
+  rel: 0.001
+- doc: road_adaptive.md
+  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py,
+           python bench/bench_road_goals.py]
   skip: benchmarks of many minutes; their figures are the page's tables (test_road_estimate.py
     and test_drive.py test the code)
 
