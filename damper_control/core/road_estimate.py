@@ -379,11 +379,11 @@ class RoadEstimator:
         by ``event_classes`` opens an event: it and the blocks after it are held back until
         ``event_hold_s`` passed without another high block (then they are dropped: the
         estimate never saw the event; the estimate before the event stands in for them, so
-        that older blocks leave the window on time), or until more than ``event_max_s`` of high blocks
-        came (then it is the road: a lasting rise). A lasting rise restarts the window from
-        the held blocks: the older blocks are replaced by the held blocks' mean and the
-        held blocks enter in order, so that the window estimate is the mean since the rise
-        (a shorter window upward) and grows back to ``window_s`` as blocks come.
+        that older blocks leave the window on time), or until more than ``event_max_s`` of
+        high blocks came (then it is the road: a lasting rise). A lasting rise restarts the
+        window from the held blocks: the older blocks are replaced by the held blocks' mean
+        and the held blocks enter in order, so that the window estimate is the mean since
+        the rise (a shorter window upward) and grows back to ``window_s`` as blocks come.
         """
         if self._factor:
             high = g > self.gq * self._factor  # False while the window is not valid
