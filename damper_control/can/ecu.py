@@ -165,12 +165,13 @@ class EcuLink:
     """The ECU's end of the bus: sensor / status frames out, setpoints in.
 
     ``corners``: the map's corner of each damper ``(m,)``, as
-    :class:`~damper_control.can.bridge.ControllerLink` takes them.
+    :class:`~damper_control.can.bridge.ControllerLink` takes them; ``keys``: the SecOC
+    keys of the map's authenticated messages.
     """
 
-    def __init__(self, contract, corners):
+    def __init__(self, contract, corners, keys=None):
         self.contract = contract
-        self.codec = Codec(contract)
+        self.codec = Codec(contract, keys)
         self._ref = Corners(contract, corners)
         self.m = len(corners)
         self.setpoint = np.full(self.m, np.nan)
@@ -217,8 +218,12 @@ class EcuLink:
         return [(self.contract.messages[n].frame_id, c.encode(n, raws[n]),
                  self.contract.messages[n].is_fd) for n in order]
 
-    def status_frames(self, measured, ecu_state, dtc, valve_faults=None):
-        """Return the ECU status frames: measured currents ``(m,)`` A, state, DTC."""
+    def status_frames(self, measured, ecu_state, dtc, valve_faults=None, active_curve=None):
+        """Return the ECU status frames: measured currents ``(m,)`` A, state, DTC.
+
+        ``active_curve``: the version of the curve the ECU runs (the production split's
+        acknowledgement, where the map has the field).
+        """
         c, r = self.codec, self._ref
         raws: dict = {}
         for i in range(self.m):
@@ -226,9 +231,9 @@ class EcuLink:
             if ref is not None:
                 raws.setdefault(ref.message, {})[ref.signal] = c.raw_for(ref, float(
                     measured[i]))
-        for key, val in (('ecu_state', ecu_state), ('dtc', dtc)):
+        for key, val in (('ecu_state', ecu_state), ('dtc', dtc), ('active_curve', active_curve)):
             ref = self.contract.fields.get(key)
-            if ref is not None:
+            if ref is not None and val is not None:
                 sig = c.signal(ref)
                 for name in raws:
                     if any(s.name == ref.signal for s in c.message(name).signals):

@@ -92,6 +92,7 @@ def run_scheduled(scn, oracle=False, params=None, table=None, z=None, know_dampe
         damper = dmap.ActingDamper(hw.damper_map, hw.valve, m, scn.dt, initial_command(plant))
     sched = re.RoadScheduler(cset, table, m, scn.dt, params, damper=damper)
     nb = sched.estimator.n_block
+    trace: tuple[list, ...]  # t, gq, grade, fallback, q per block
     trace = ([], [], [], [], [])
 
     def control(k, deflection, v_d, out):
