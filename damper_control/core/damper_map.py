@@ -831,8 +831,10 @@ class ActingDamper:
         if self.map is None:
             valve.step(c, out)
             return out
-        vel, cur, forces, soft, v_ref = self._inverse
-        valve.head = _acting_coefficients(vel, cur, forces, soft, v_ref, self._forward[3],
+        inverse, forward = self._inverse, self._forward
+        assert inverse is not None and forward is not None  # both set with the map
+        vel, cur, forces, soft, v_ref = inverse
+        valve.head = _acting_coefficients(vel, cur, forces, soft, v_ref, forward[3],
                                           valve.buf, valve.head, valve.i_eff, valve.alpha,
                                           valve.max_step, v, c, self._current, out)
         return out
