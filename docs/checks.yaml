@@ -50,6 +50,10 @@
 
 # ---------------------------------------------------------------------- nodes.md
 - doc: nodes.md
+  command: run_scenario --strategy clipped_lq --duration 20 --out runs/lq
+  short: run_scenario --strategy clipped_lq --duration 2 --out runs/lq
+  why: over DDS; the same bag as inproc byte for byte (test_closed_loop.py)
+- doc: nodes.md
   prefix: [mkdir, cd, rosdep, colcon, ros2, controller_node, plant_node, damper_ctl]
   skip: a colcon workspace (test_colcon_build.py), ros2cli (test_ros2cli.py), nodes that run
     until stopped and damper_ctl against one (test_controller_node.py, test_damper_ctl.py)
@@ -74,7 +78,37 @@
   command: python bench/bench_travel_spread.py --model quarter_car --grades D,E --seeds 40 --window 20
   short: python bench/bench_travel_spread.py --model quarter_car --grades E --seeds 3 --window 5
 - doc: road_adaptive.md
-  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py]
+  command: python bench/bench_mixed_drive.py --report docs/figures/mixed_drive_quarter_car.json
+  output: "## Mixed drive, quarter_car: mixed_drive (240 s), 10 fresh seeds (7100..7109)"
+  rel: 0.001
+  why: the tables of the saved measurement (the measuring command above it is skipped)
+- doc: road_adaptive.md
+  command: python bench/bench_mixed_drive.py --report docs/figures/mixed_drive_truck.json
+  output: "## Mixed drive, truck: mixed_drive (240 s), 4 fresh seeds (7100..7103)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_uniform.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 9000, 48 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 9000, 12 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, config/quarter_car_vehicle.yaml
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck.txt
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9000
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle.txt
+  output: truck, config/curves/truck_set.yaml, config/truck_vehicle.yaml
+  rel: 0.001
+- doc: road_adaptive.md
+  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py,
+           python bench/bench_road_goals.py]
   skip: benchmarks of many minutes; their figures are the page's tables (test_road_estimate.py
     and test_drive.py test the code)
 
@@ -231,6 +265,20 @@
 - doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it
+- doc: limit.md
+  prefix: [ros2]
+  skip: a node runs until stopped; test_controller_node.py sets mode clipped_lq through the
+    parameter service and starts the node with a refused lq_file
+- doc: limit.md
+  command: run_scenario --strategy clipped_lq --duration 20 --out runs/lq_dds
+  short: run_scenario --strategy clipped_lq --duration 2 --out runs/lq_dds
+  why: over DDS; the same bag as inproc byte for byte (test_closed_loop.py)
+- doc: limit.md
+  command: analyze_bag --compare runs/lq_vs/lq/seed_* --ref runs/lq_vs/sh_add/seed_*
+  output: strategy                 seeds   comfort
+  rel: 0.02
+  why: switching laws (clipped LQ, SH-ADD) reproduce to their intervals, not digits, on
+    another machine (docs/architecture.md)
 
 # ---------------------------------------------------------------------- can.md
 - doc: can.md

@@ -24,7 +24,7 @@ from typing import Optional
 
 import numpy as np
 
-from damper_control.core import curves, laws
+from damper_control.core import curves, laws, lq as lq_law
 from damper_control.core.curve_set import check_schedulable, is_curve_set_file, load_curve_set
 from damper_control.core.curves import read_node_params
 from damper_control.core.faults import FaultError, parse_fault
@@ -33,7 +33,7 @@ from sim_plant import road as roads
 from sim_plant.models import load_plant, MODELS, read_plant_params
 
 STRATEGIES = ('passive', 'passive_min', 'passive_max', 'skyhook', 'add', 'sh_add',
-              'groundhook', 'curve')
+              'groundhook', 'curve', 'clipped_lq')
 
 
 class ScenarioError(ValueError):
@@ -203,6 +203,10 @@ class Scenario:
     faults: Optional[tuple] = _run_field(
         None, "sensor faults KIND[:DAMPER]@START+DURATION (run_scenario --fault); [''] none",
         unset=('',), provenance_if_set=True)
+    # The controller's too: the clipped-LQ law file of strategy clipped_lq (run_scenario
+    # --lq-file; None: config/controller.yaml's lq_file), to controller_node as lq_file.
+    lq_file: Optional[str] = _run_field(None, node=CONTROLLER, path=True,
+                                        provenance_if_set=True)
 
     def __post_init__(self):
         def choice(name, options):
@@ -220,16 +224,7 @@ class Scenario:
             value = getattr(self, name)
             if value is not None or name not in ('dt', 'passive_c'):
                 object.__setattr__(self, name, rng.check(name, value))
-        if self.strategy == 'passive' and self.passive_c is None:
-            raise ScenarioError('passive_c', 'strategy passive needs passive_c (N s/m)')
-        if self.strategy != 'passive' and self.passive_c is not None:
-            raise ScenarioError('passive_c', f'only used with strategy passive, not with '
-                                f'{self.strategy!r}')
-        if self.strategy != 'curve' and self.curve is not None:
-            raise ScenarioError('curve', f'only used with strategy curve, not with '
-                                f'{self.strategy!r}')
-        if self.curve is not None:
-            _file_name('curve', self.curve)
+        self._check_strategy_fields()
         if self.road == 'sweep' and not self.sweep_f_start < self.sweep_f_end:
             raise ScenarioError('sweep_f_end', f'{self.sweep_f_end!r} Hz: must be above '
                                 f'sweep_f_start {self.sweep_f_start!r} Hz')
@@ -257,6 +252,20 @@ class Scenario:
             object.__setattr__(self, 'duration', spec.duration)
             object.__setattr__(self, 'road_grade', first.grade)
             object.__setattr__(self, 'speed_kmh', first.speed_kmh)
+
+    def _check_strategy_fields(self):
+        # passive_c, curve and lq_file belong to one strategy each: refused with another.
+        if self.strategy == 'passive' and self.passive_c is None:
+            raise ScenarioError('passive_c', 'strategy passive needs passive_c (N s/m)')
+        for name, owner in (('passive_c', 'passive'), ('curve', 'curve'),
+                            ('lq_file', 'clipped_lq')):
+            if self.strategy != owner and getattr(self, name) is not None:
+                raise ScenarioError(name, f'only used with strategy {owner}, not with '
+                                    f'{self.strategy!r}')
+        if self.curve is not None:
+            _file_name('curve', self.curve)
+        if self.lq_file is not None:
+            object.__setattr__(self, 'lq_file', _file_name('lq_file', self.lq_file))
 
     @property
     def route_spec(self):
@@ -487,10 +496,39 @@ def strategy_law(scn, plant):
             if prov.get(key) is False:
                 desc[f'curve_{key}'] = 'false'
         return laws.CURVE, np.array(curve.packed), desc
+    if scn.strategy == 'clipped_lq':
+        lq = load_lq(scn)
+        return laws.CLIPPED_LQ, np.zeros(1), {'mode': 'clipped_lq', 'lq_file': lq.path,
+                                              'lq_id': lq.identity}
     if scn.strategy == 'sh_add':
         alpha = float(controller_defaults()['sh_add_alpha'])
         return laws.SH_ADD, np.array([alpha]), {'mode': 'sh_add', 'sh_add_alpha': alpha}
     return laws.law_code(scn.strategy), np.zeros(1), {'mode': scn.strategy}
+
+
+def load_lq(scn):
+    """Return the clipped-LQ law file of a scenario (dt filled), checked for its plant.
+
+    The file is the scenario's ``lq_file``, else config/controller.yaml's (what
+    controller_node loads by default); it must
+    be made for the scenario's model, plant parameters (its overrides included) and step
+    dt (:func:`damper_control.core.lq.check_lq_file`), else :class:`ScenarioError`.
+    """
+    if scn.lq_file is not None:
+        path = os.path.abspath(scn.lq_file)
+    else:
+        rel = controller_defaults()['lq_file']
+        path = rel if os.path.isabs(rel) else str(config_path(*rel.split('/')))
+    params = read_plant_params(os.fspath(scn.plant_config or config_path(f'{scn.model}.yaml')))
+    values = dict(params.get(scn.model, {}), **params.get('road', {}))
+    for key, value in scn.plant_overrides:
+        section, _, name = key.partition('.')
+        if section in (scn.model, 'road'):
+            values[name] = value
+    try:
+        return lq_law.check_lq_file(lq_law.load_lq_file(path), scn.model, scn.dt, values)
+    except ValueError as exc:
+        raise ScenarioError('strategy', f'clipped_lq: {exc}') from None
 
 
 def vehicle_speed(scn, n_steps):

@@ -26,7 +26,8 @@ from damper_control.tools.run_bag import stamp_step_ns
 from sim_plant.hardware import make_stepper
 from sim_plant.road import build_road
 from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, provenance,
-                                reference_for, schedule_description, vehicle_speed)
+                                reference_for, schedule_description, sensor_noise,
+                                vehicle_speed)
 from sim_plant.simulate import SimResult
 
 NODE = 'controller_node'  # the status names of the node's /diagnostics
@@ -94,7 +95,10 @@ def run_faulted(scn, faults=None):
     engine = GuardEngine(values, emit)
     guard = engine._guard
     c_ref = reference_for(plant, st.law, st.params)
-    stepper = make_stepper(plant, scn.dt, road, seed=scn.seed, c_ref=c_ref)
+    # The ideal sensors' noise, as plant_node draws it (zeros when the model has none).
+    v_noise, p_noise = sensor_noise(scn, plant, road.shape[0] - 1)
+    stepper = make_stepper(plant, scn.dt, road, seed=scn.seed, c_ref=c_ref, v_noise=v_noise,
+                           p_noise=p_noise)
     N = stepper.n_steps
     dt_ns = stamp_step_ns(scn.dt)
     if engine.road is not None and scn.route is not None:  # the route's /vehicle/twist

@@ -473,12 +473,34 @@ def test_the_scheduling_variable_moves_at_most_q_rate():
     assert qs[-1] == pytest.approx(5.0)  # 3 classes at 0.5 class/s: there after 6 s
 
 
+def test_a_dropped_event_lets_the_older_blocks_leave_the_window_on_time():
+    """The estimate before an event stands in for its blocks: the window moves on in time.
+
+    Window [g x 8, 2 g x 8] (1.5 g); an event (one high block, 6 quiet ones) is dropped and
+    its 7 blocks enter as 1.5 g each, so the 7 oldest blocks (g) leave as they would have:
+    (g + 8 x 2 g + 7 x 1.5 g) / 16, not the 1.5 g of a window held still.
+    """
+    p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0)
+    est = re.RoadEstimator(None, 1, 1e-3, p)
+    g = 64e-6
+    for x in [g] * 8 + [2 * g] * 8:
+        est.push_block(x)
+    assert est.gq == pytest.approx(1.5 * g)
+    for x in [100 * g] + [2 * g] * 6:
+        est.push_block(x)
+    assert est.events == 1 and est.excluded == 7
+    assert est.gq == pytest.approx((1 + 16 + 7 * 1.5) * g / 16)
+    est.push_block(2 * g)
+    assert est.gq == pytest.approx((16 + 7 * 1.5 + 2) * g / 16)
+
+
 def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not():
     """Blocks of one class, then a burst: short bursts are dropped, long ones enter.
 
     A burst of 2 high blocks (0.5 s) followed by the hold (1.5 s = 6 blocks) never reaches
     the window: the estimate stays Gq exactly. A rise lasting longer than event_max_s
-    (4 blocks) enters whole: the window then holds the rough blocks too.
+    (4 blocks) is the road: the window restarts from the held blocks (their mean, 2 classes
+    up at once, not diluted by the 11 older blocks) and forgets the restart a window later.
     """
     table = None
     p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0)
@@ -490,6 +512,11 @@ def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not()
     for x in [100 * g, 30 * g] + [g] * 6:
         est.push_block(x)
     assert est.gq == pytest.approx(g) and est.events == 1 and est.excluded == 8
-    for _ in range(5):  # 5 high blocks > 4: the road changed
-        est.push_block(16 * g)
-    assert est.events == 1 and est.gq == pytest.approx(g * (11 + 5 * 16) / 16)
+    for x in (16 * g, 8 * g, 16 * g, 20 * g, 16 * g):  # 4 high (8 g is not above 8 g)
+        est.push_block(x)
+    assert est.restarts == 0 and est.gq == pytest.approx(g)
+    est.push_block(12 * g)  # 5 high blocks > 4: the road changed
+    assert est.events == 1 and est.restarts == 1 and est.gq == pytest.approx(88 * g / 6)
+    for _ in range(10):  # the restart's 10 stand-ins leave, the 6 held blocks stay
+        est.push_block(g)
+    assert est.gq == pytest.approx((88 + 10) * g / 16)

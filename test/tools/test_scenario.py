@@ -252,3 +252,76 @@ def test_run_inproc_returns_the_filled_scenario_and_what_the_law_saw():
     assert run.result.x.shape == (1, 1000, 4)
     assert run.v_noise.shape == run.p_noise.shape == (1000, 1)
     np.testing.assert_array_equal(run.result.applied, C_MAX)
+
+
+@pytest.mark.parametrize('scn, words', [
+    (dict(model='truck'), "made for model 'quarter_car', not 'truck'"),
+    (dict(dt=0.0005), 'dt = 0.001 s (1000 Hz), the samples come every 0.0005 s'),
+    (dict(plant_overrides=(('quarter_car.sprung_mass', 480.0),)), 'sprung_mass = 400'),
+])
+def test_clipped_lq_is_refused_where_its_file_is_not_the_plants(scn, words):
+    plant, filled = load_scenario_plant(Scenario(strategy='clipped_lq', duration=1.0, **scn))
+    with pytest.raises(ScenarioError, match='strategy') as exc:
+        strategy_law(filled, plant)
+    assert words in str(exc.value)
+
+
+def test_a_clipped_lq_run_is_sample_by_sample_and_the_batched_kernel_refuses_it():
+    from damper_control.tools.inproc import prepare_inproc
+    scn = Scenario(strategy='clipped_lq', duration=0.5, seed=3)
+    run = run_inproc(scn)
+    assert run.description['mode'] == 'clipped_lq'
+    assert run.description['lq_file'].endswith('quarter_car_clipped_lq_D.yaml')
+    assert np.all((run.result.command >= 500.0) & (run.result.command <= 2000.0))
+    with pytest.raises(ValueError, match='sample by sample'):
+        next(prepare_inproc(scn).parts())
+
+
+def test_a_clipped_lq_run_takes_its_own_lq_file_and_the_node_gets_it(tmp_path):
+    from damper_control.ros.transport import node_parameters
+    doc = yaml.safe_load(config_path('limit', 'quarter_car_clipped_lq_D.yaml').read_text())
+    doc['gain'] = [0.5 * g for g in doc['gain']]   # another law of the same model and rate
+    path = tmp_path / 'lq_half.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    scn = Scenario(strategy='clipped_lq', duration=0.2, lq_file=str(path))
+    plant, filled = load_scenario_plant(scn)
+    assert strategy_law(filled, plant)[2]['lq_file'] == str(path)
+    ctrl = node_parameters(filled, plant, 'lockstep', tmp_path / 'bag')[1]
+    assert ctrl['mode'] == 'clipped_lq' and ctrl['lq_file'] == str(path)
+    assert run_inproc(scn).description['lq_id'] != run_inproc(
+        dataclasses.replace(scn, lq_file=None)).description['lq_id']
+    with pytest.raises(ScenarioError, match='only used with strategy clipped_lq'):
+        Scenario(strategy='sh_add', lq_file=str(path))
+
+
+def test_a_clipped_lq_run_without_its_accelerometer_takes_the_guards_fallback():
+    # body@0.5+0.5: no body_motion for 0.5 s. Every sample is still answered, one sample
+    # late, with the held body data (guard's body_stale), never failsafe; the run is the
+    # clean one's until the fault and stays close to it (the filter's estimate holds).
+    from damper_control.tools.faulted import run_faulted
+    clean = run_inproc(Scenario(strategy='clipped_lq', duration=2.0, seed=4))
+    lost = run_faulted(Scenario(strategy='clipped_lq', duration=2.0, seed=4,
+                                faults=('body@0.5+0.5',)))
+    c0, c1 = clean.result.command[0, :, 0], lost.result.command[0, :, 0]
+    assert np.array_equal(c0[:500], c1[:500]) and not np.array_equal(c0, c1)
+    assert np.all((c1 >= 500.0) & (c1 <= 2000.0))
+    assert int(np.sum(~lost.measured['body_sent'])) == 500
+    sent = lost.measured['body_sent']
+    assert sent[:500].all() and not sent[500:1000].any()
+    from damper_control.bag.cdr import decode_diagnostic_array
+    stages = {dict(st.values).get('stage') for _, data in lost.measured['diagnostics']
+              for st in decode_diagnostic_array(data)[1]}
+    assert stages == {None, 'ok'}  # the node's own status has no stage; the damper's: ok
+    tr0, tr1 = (float(np.sqrt(np.mean((r.result.x[0, 500:, 0] - r.result.x[0, 500:, 2]) ** 2)))
+                for r in (clean, lost))
+    assert tr1 == pytest.approx(tr0, rel=0.3)
+
+
+def test_clipped_lq_over_can_is_refused_not_run_stateless(tmp_path, capsys):
+    # The CAN loops call the stateless laws.commands: clipped_lq would be c_min throughout.
+    from damper_control.cli import run_scenario
+    assert run_scenario.main(['--strategy', 'clipped_lq', '--transport', 'can',
+                              '--plant-config', str(config_path('quarter_car_vehicle.yaml')),
+                              '--duration', '1', '--out', str(tmp_path / 'c')]) == 2
+    assert 'clipped_lq runs in controller_node' in capsys.readouterr().err
+    assert not (tmp_path / 'c').exists()
