@@ -331,6 +331,8 @@ class RoadEstimator:
         self.gq_rise = math.nan
         # Events (module docstring): blocks held back while one lasts.
         self._factor = 4.0 ** params.event_classes if params.event_classes > 0 else 0.0
+        # The end of a hold still this far above the window is the road (push_block).
+        self._rise_factor = 4.0 ** params.rise_margin if self.n_rise else 0.0
         self.n_hold = max(1, int(round(params.event_hold_s / params.block_s)))
         self.n_max = max(1, int(round(params.event_max_s / params.block_s)))
         self._held = np.empty((self.n_max + 1) * (self.n_hold + 1))
@@ -380,10 +382,12 @@ class RoadEstimator:
         ``event_hold_s`` passed without another high block (then they are dropped: the
         estimate never saw the event; the estimate before the event stands in for them, so
         that older blocks leave the window on time), or until more than ``event_max_s`` of
-        high blocks came (then it is the road: a lasting rise). A lasting rise restarts the
-        window from the held blocks: the older blocks are replaced by the held blocks' mean
-        and the held blocks enter in order, so that the window estimate is the mean since
-        the rise (a shorter window upward) and grows back to ``window_s`` as blocks come.
+        high blocks came, or the hold ended with its last ``rise_window_s`` of blocks still
+        ``rise_margin`` above the window (both the road: a lasting rise). A lasting rise
+        restarts the window from the held blocks: the older blocks are replaced by the held
+        blocks' mean and the held blocks enter in order, so that the window estimate is the
+        mean since the rise (a shorter window upward) and grows back to ``window_s`` as
+        blocks come.
         """
         if self._factor:
             high = g > self.gq * self._factor  # False while the window is not valid
@@ -395,9 +399,15 @@ class RoadEstimator:
                     self._quiet = 0
                 else:
                     self._quiet += 1
-                if self._n_high > self.n_max or self._n_held == self._held.size:
+                # The quiet blocks at the end of a hold still rise_margin above the window:
+                # no isolated event but a rise spread over several blocks (the truck's cabin
+                # mounts take ~2 s to follow a rougher road, so few of its blocks clear
+                # event_classes): the road, as a lasting rise.
+                lasting = self._n_high > self.n_max or (self._quiet >= self.n_hold
+                                                        and self._settled_above())
+                if lasting or self._n_held == self._held.size:
                     n, self._n_held = self._n_held, 0
-                    if self._n_high > self.n_max:
+                    if lasting:
                         self._restart(n)
                     self._n_high = self._quiet = 0
                     for j in range(n):
@@ -414,6 +424,16 @@ class RoadEstimator:
                         self._enter(before)
                 return
         self._enter(g)
+
+    def _settled_above(self):
+        """Return True if the last rise window of held blocks lies rise_margin above gq."""
+        k = min(self.n_rise, self._n_held)
+        if not (self._rise_factor and k and self.gq > 0.0):
+            return False
+        total = 0.0
+        for j in range(self._n_held - k, self._n_held):
+            total += self._held[j]
+        return total / k > self.gq * self._rise_factor  # False if a block is NaN
 
     def _restart(self, n):
         """Fill the window with the mean of the first n held blocks (finite ones only)."""

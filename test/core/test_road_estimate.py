@@ -494,6 +494,28 @@ def test_a_dropped_event_lets_the_older_blocks_leave_the_window_on_time():
     assert est.gq == pytest.approx((16 + 7 * 1.5 + 2) * g / 16)
 
 
+def test_a_hold_that_ends_above_the_window_is_the_road_not_an_event():
+    """A rise only its first block of which clears event_classes is the road if it lasts.
+
+    The truck's cabin mounts follow a rougher road over seconds: one block 10 x the window
+    opens an event, the next six (the hold) are 3 x, not high. Their last rise window
+    (4 blocks of 1 s) lies log4 3 = 0.79 class above the window, beyond rise_margin 0.35:
+    the window restarts from the 7 held blocks (mean 4 g) and they enter, 4 g exactly.
+    Quiet blocks 1.5 x the window (0.29 class, within the margin) end an event as before.
+    """
+    p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0,
+               rise_window_s=1.0)
+    for after, events, gq in ((3.0, 0, 4.0), (1.5, 1, 1.0)):
+        est = re.RoadEstimator(None, 1, 1e-3, p)
+        g = 64e-6
+        for _ in range(16):
+            est.push_block(g)
+        for x in [10 * g] + [after * g] * 6:
+            est.push_block(x)
+        assert est.events == events and est.restarts == 1 - events
+        assert est.gq == pytest.approx(gq * g)
+
+
 def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not():
     """Blocks of one class, then a burst: short bursts are dropped, long ones enter.
 
