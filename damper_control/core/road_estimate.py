@@ -332,7 +332,7 @@ class RoadEstimator:
         # Events (module docstring): blocks held back while one lasts.
         self._factor = 4.0 ** params.event_classes if params.event_classes > 0 else 0.0
         # The end of a hold still this far above the window is the road (push_block).
-        self._rise_factor = 4.0 ** params.rise_margin if self.n_rise else 0.0
+        self._half_event = 2.0 ** params.event_classes if self.n_rise else math.inf
         self.n_hold = max(1, int(round(params.event_hold_s / params.block_s)))
         self.n_max = max(1, int(round(params.event_max_s / params.block_s)))
         self._held = np.empty((self.n_max + 1) * (self.n_hold + 1))
@@ -382,12 +382,12 @@ class RoadEstimator:
         ``event_hold_s`` passed without another high block (then they are dropped: the
         estimate never saw the event; the estimate before the event stands in for them, so
         that older blocks leave the window on time), or until more than ``event_max_s`` of
-        high blocks came, or the hold ended with its last ``rise_window_s`` of blocks still
-        ``rise_margin`` above the window (both the road: a lasting rise). A lasting rise
-        restarts the window from the held blocks: the older blocks are replaced by the held
-        blocks' mean and the held blocks enter in order, so that the window estimate is the
-        mean since the rise (a shorter window upward) and grows back to ``window_s`` as
-        blocks come.
+        high blocks came (then it is the road: a lasting rise). A lasting rise restarts the
+        window from the held blocks: the older blocks are replaced by the held blocks' mean
+        and the held blocks enter in order, so that the window estimate is the mean since
+        the rise (a shorter window upward) and grows back to ``window_s`` as blocks come. A
+        hold whose last ``rise_window_s`` of blocks still lies half ``event_classes`` above
+        the window is the road as well (:meth:`_settle`).
         """
         if self._factor:
             high = g > self.gq * self._factor  # False while the window is not valid
@@ -399,19 +399,15 @@ class RoadEstimator:
                     self._quiet = 0
                 else:
                     self._quiet += 1
-                # The quiet blocks at the end of a hold still rise_margin above the window:
-                # no isolated event but a rise spread over several blocks (the truck's cabin
-                # mounts take ~2 s to follow a rougher road, so few of its blocks clear
-                # event_classes): the road, as a lasting rise.
-                lasting = self._n_high > self.n_max or (self._quiet >= self.n_hold
-                                                        and self._settled_above())
-                if lasting or self._n_held == self._held.size:
+                if self._n_high > self.n_max or self._n_held == self._held.size:
                     n, self._n_held = self._n_held, 0
-                    if lasting:
+                    if self._n_high > self.n_max:
                         self._restart(n)
                     self._n_high = self._quiet = 0
                     for j in range(n):
                         self._enter(self._held[j])
+                elif self._quiet >= self.n_hold and self._settled_above():
+                    self._settle()
                 elif self._quiet >= self.n_hold:
                     # The event's blocks are replaced by the estimate before it: the window
                     # moves on in time (older blocks leave as they would), blind to it.
@@ -425,15 +421,37 @@ class RoadEstimator:
                 return
         self._enter(g)
 
-    def _settled_above(self):
-        """Return True if the last rise window of held blocks lies rise_margin above gq."""
+    def _hold_end(self):
+        """Return the mean of the last rise window of held blocks (NaN if none)."""
         k = min(self.n_rise, self._n_held)
-        if not (self._rise_factor and k and self.gq > 0.0):
-            return False
         total = 0.0
         for j in range(self._n_held - k, self._n_held):
             total += self._held[j]
-        return total / k > self.gq * self._rise_factor  # False if a block is NaN
+        return total / k if k else math.nan
+
+    def _settled_above(self):
+        """Return True if the hold ends half an event (event_classes / 2) above gq."""
+        # An isolated event's ringing decays back to the window within the hold (a pothole
+        # on the quarter car: its last 1 s of hold 0.4-0.6 class above); a rise the hold
+        # stopped stays up (the truck's B -> D: about 1 class). False if a block is NaN.
+        return self.gq > 0.0 and self._hold_end() > self.gq * self._half_event
+
+    def _settle(self):
+        """End a hold as the road: its end level stands in for the window and its highs.
+
+        A rise spread over several blocks (the truck's cabin mounts take ~2 s to follow a
+        rougher road, so few of its blocks clear event_classes): the window restarts at the
+        mean of the hold's last rise window, the held blocks enter in order, each high block
+        replaced by that mean (a pothole inside the rise is still kept out).
+        """
+        level, limit = self._hold_end(), self.gq * self._factor
+        n, self._n_held = self._n_held, 0
+        self._n_high = self._quiet = 0
+        self._ring[:] = level
+        self.restarts += 1
+        for j in range(n):
+            g = self._held[j]
+            self._enter(level if g > limit else g)
 
     def _restart(self, n):
         """Fill the window with the mean of the first n held blocks (finite ones only)."""

@@ -499,13 +499,14 @@ def test_a_hold_that_ends_above_the_window_is_the_road_not_an_event():
 
     The truck's cabin mounts follow a rougher road over seconds: one block 10 x the window
     opens an event, the next six (the hold) are 3 x, not high. Their last rise window
-    (4 blocks of 1 s) lies log4 3 = 0.79 class above the window, beyond rise_margin 0.35:
-    the window restarts from the 7 held blocks (mean 4 g) and they enter, 4 g exactly.
-    Quiet blocks 1.5 x the window (0.29 class, within the margin) end an event as before.
+    (4 blocks of 1 s) lies log4 3 = 0.79 class above the window, beyond half of
+    event_classes (0.75, a factor 2^1.5 = 2.83): the window restarts at that level (3 g),
+    the held blocks enter with the high one replaced by it: 3 g exactly. Quiet blocks
+    2.5 x the window (0.66 class, a pothole's ringing) end an event as before.
     """
     p = params(event_classes=1.5, event_hold_s=1.5, event_max_s=1.0, window_s=4.0,
                rise_window_s=1.0)
-    for after, events, gq in ((3.0, 0, 4.0), (1.5, 1, 1.0)):
+    for after, events, gq in ((3.0, 0, 3.0), (2.5, 1, 1.0)):
         est = re.RoadEstimator(None, 1, 1e-3, p)
         g = 64e-6
         for _ in range(16):
