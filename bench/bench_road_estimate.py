@@ -22,6 +22,7 @@ Usage: ``python bench/bench_road_estimate.py [--windows 100] [--models quarter_c
 """
 
 import argparse
+import dataclasses
 import math
 import os
 import sys
@@ -39,6 +40,8 @@ from damper_control.tools import drive
 from sim_plant.road import build_road
 from sim_plant.scenario import default_curve_path, load_scenario_plant, Scenario
 from sim_plant.simulate import simulate_batch
+
+from bench_road_goals import saved_run  # noqa: I100 (bench/, next to this script)
 
 GRADES = 'BCDE'
 SPEEDS = (30.0, 50.0, 90.0)
@@ -172,8 +175,28 @@ def boundary(model, params, table, minutes):
         for i, (g, r) in enumerate(zip(est, rises)):
             tracker.update((i + 1) * params.block_s, g, r)
         changes[name] = tracker.changes / minutes
+    # What runs (config/controller.yaml): the continuous schedule in the closed loop, the
+    # class of its rate-limited q reported as road_class.
+    cset_path = set_path(model)
+    scheduled = math.nan
+    q = np.full(1, math.nan)
+    if cset_path is not None and params.q_rate > 0:
+        run_scn = dataclasses.replace(scn, strategy='curve', curve=cset_path)
+        tr = drive.run_scheduled(run_scn, params=params, table=table, z=z)[1]
+        grades = [g for g, f in zip(tr.grade, tr.fallback) if f != 'warmup']
+        scheduled = sum(1 for a, b in zip(grades, grades[1:]) if a != b) / minutes
+        q = np.array([x for x, f in zip(tr.q, tr.fallback) if f != 'warmup'])
     print(f'\n### {model}: road held at the C/D boundary (Gq = 512e-6 m^3), 50 km/h, '
           f'{minutes:g} min\n')
+    print('| schedule | class changes per minute |')
+    print('|---|---|')
+    print(f'| continuous (q_rate {params.q_rate:g} class/s), road_class | {scheduled:.1f} |')
+    print(f'| continuous: its q, mean / standard deviation (class) | {np.mean(q):.2f} / '
+          f'{np.std(q):.2f} |')
+    print(f'| class rule: hysteresis, dwell, rise window | '
+          f'{changes["with the rise window"]:.1f} |')
+    print(f'| class rule without the rise window | {changes["without it"]:.1f} |')
+    print(f'| raw window class at every block | {raw_changes / minutes:.1f} |\n')
     print(f'class changes per minute with hysteresis {params.hysteresis:g}, dwell '
           f'{params.dwell_s:g} s (bound {60 / params.dwell_s:g}) and the rise window '
           f'{params.rise_window_s:g} s (margin {params.rise_margin:g}): '
@@ -190,7 +213,16 @@ def main(argv=None):
     ap.add_argument('--only-detection', action='store_true')
     ap.add_argument('--only-boundary', action='store_true')
     ap.add_argument('--boundary-minutes', type=float, default=10.0)
+    ap.add_argument('--save', default=None, help='also write what it prints to FILE')
+    ap.add_argument('--report', default=None, help='print a saved measurement (--save), '
+                    'simulating nothing: what docs/road_adaptive.md shows')
     args = ap.parse_args(argv)
+    saved_run(args.report, args.save, lambda: _run(args))
+    return 0
+
+
+def _run(args):
+    """Measure what the arguments ask for (printing as it goes)."""
     params = schedule_params()
     print(f'road_schedule: {params}')
     for model in args.models.split(','):
@@ -204,8 +236,7 @@ def main(argv=None):
             table = confusion(model, args.windows, params)
             boundary(model, params, table, args.boundary_minutes)
         detection(model, params, table, range(SEED0 + 500, SEED0 + 500 + args.detect_seeds))
-        print(f'\n({model}: {time.monotonic() - t0:.0f} s)')
-    return 0
+        print(f'\n({model}: {time.monotonic() - t0:.0f} s, load {os.getloadavg()[0]:.1f})')
 
 
 if __name__ == '__main__':

@@ -260,15 +260,20 @@ def main(argv=None):
     ap.add_argument('--report', default=None, help='print a saved measurement (--save), '
                     'simulating nothing: what docs/road_adaptive.md shows')
     args = ap.parse_args(argv)
-    if args.report:
-        with open(args.report, encoding='utf-8') as f:
+    saved_run(args.report, args.save, lambda: _run(args))
+
+
+def saved_run(report, save, run):
+    """Print the saved file ``report``, or call ``run()`` (its output also into ``save``)."""
+    if report:
+        with open(report, encoding='utf-8') as f:
             print(f.read(), end='')
         return
     out = io.StringIO()
     with contextlib.redirect_stdout(_Tee(sys.stdout, out)):
-        _run(args)
-    if args.save:
-        atomic_write_text(args.save, out.getvalue())
+        run()
+    if save:
+        atomic_write_text(save, out.getvalue())
 
 
 class _Tee:
