@@ -100,11 +100,23 @@
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck.txt
-  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9000
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9000,
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle.txt
-  output: truck, config/curves/truck_set.yaml, config/truck_vehicle.yaml
+  output: truck, config/curves/truck_set.yaml, config/truck_vehicle.yaml, seeds from 9000, 12 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_uniform.txt
+  output: "schedule vs oracle: -0.48 % [-1.60, +0.63] (n = 6)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_steps.txt
+  output: "B -> D at 14 s, 50 km/h: time to the new band: median 3.00, max 5.50"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_transients.txt
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9800
   rel: 0.001
 - doc: road_adaptive.md
   prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py,
