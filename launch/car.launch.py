@@ -7,7 +7,10 @@
 
 Both nodes start unconfigured (``autostart:=false``); the launch configures the controller,
 then (once it is inactive) the bridge, then activates the controller and, once it is active,
-the bridge: no frame leaves before the controller can answer. At a stop (Ctrl-C) the bridge
+the bridge: no frame leaves before the controller can answer. Each step reads the node's
+state before and after its transition, every call bounded (damper_control.ros.bringup): an
+answer or transition event lost to a node that has not yet discovered the launch (under
+load, seconds) is asked for again, not waited for forever. At a stop (Ctrl-C) the bridge
 stops sending at once and the controller after it (the reverse order): the ECU's own
 timeout then takes over (hold, then its fallback current), as it would with a dead link.
 
@@ -27,12 +30,8 @@ from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction
 from launch.actions import RegisterEventHandler
-from launch.events import matches_action
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import LifecycleNode
-from launch_ros.event_handlers import OnStateTransition
-from launch_ros.events.lifecycle import ChangeState
-from lifecycle_msgs.msg import Transition
 
 ARGS = {
     'signal_map': ('can/damper_fd.yaml', 'the signal map under config/ (or absolute)'),
@@ -52,9 +51,6 @@ ARGS = {
     'can_log': ('', 'the bridge writes every frame to this CAN log (.log, .asc, .blf, .mf4; '
                 'empty: none)'),
 }
-# What the car's chain publishes (no /clock, no body_motion: those are the plant node's).
-CAR_TOPICS = ['/suspension/ride_height', '/suspension/body_accel', '/suspension/damping_cmd',
-              '/suspension/damper_current', '/diagnostics']
 
 
 def _list(text):
@@ -76,7 +72,10 @@ def _nodes(context):
                             # lockstep: no wall-clock watchdog between two samples
                             **({'sensor_timeout': 10.0} if arg['ecu_pace'] == 'lockstep'
                                else {}),
-                            'wait_cmd_subscribers': 1, 'autostart': False,
+                            # its first answer must reach the bridge (and the recorder):
+                            # ride_height only once the current writer matched them
+                            'wait_cmd_subscribers': 2 if arg['bag'] else 1,
+                            'autostart': False,
                             'failsafe_on_stop': False}])
     bridge = LifecycleNode(
         package='damper_control', executable='can_bridge_node', name='can_bridge_node',
@@ -87,34 +86,29 @@ def _nodes(context):
                      'ecu_simulator': arg['ecu_simulator'],
                      'ecu_duration': float(arg['ecu_duration']), 'can_log': arg['can_log'],
                      'ecu_pace': arg['ecu_pace'],
+                     # lockstep: a cycle waits for its setpoint as long as the controller
+                     # waits for its sample (sensor_timeout): a slow answer is no lost one
+                     **({'ecu_lockstep_timeout': 10.0} if arg['ecu_pace'] == 'lockstep'
+                        else {}),
                      # lockstep: the first sample waits for the controller (and the recorder)
                      'wait_subscribers': 2 if arg['bag'] else 1,
                      'qos': 'reliable' if arg['ecu_pace'] == 'lockstep' else 'sensor'}])
 
-    def change(node, transition):
-        return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
-                                           transition_id=transition))
-
-    def when(node, start, goal, action):
-        return RegisterEventHandler(OnStateTransition(
-            target_lifecycle_node=node, start_state=start, goal_state=goal,
-            entities=[action]))
-    order = [
-        # controller inactive -> configure the bridge; bridge inactive -> activate the
-        # controller; controller active -> activate the bridge
-        when(controller, 'configuring', 'inactive',
-             change(bridge, Transition.TRANSITION_CONFIGURE)),
-        when(bridge, 'configuring', 'inactive',
-             change(controller, Transition.TRANSITION_ACTIVATE)),
-        when(controller, 'activating', 'active',
-             change(bridge, Transition.TRANSITION_ACTIVATE)),
-    ]
+    # configure the controller, then the bridge; activate the controller, then the bridge:
+    # each step asked of the node's state, every call bounded (damper_control.ros.bringup;
+    # launch_ros's ChangeState events wait forever for an answer a starting node can drop)
+    order = OpaqueFunction(function=_bring_up, args=[[
+        ('/controller_node', 'configure'), ('/can_bridge_node', 'configure'),
+        ('/controller_node', 'activate'), ('/can_bridge_node', 'activate')]])
     recorder = []
     if arg['bag']:
         from launch_ros.actions import Node
+
+        # what the car's chain publishes (no /clock, no body_motion: the plant node's)
+        from damper_control.bag.topics import CAR_TOPICS
         recorder = [Node(package='damper_control', executable='recorder_node',
                          name='recorder_node', output='screen',
-                         parameters=[{'bag': arg['bag'], 'topics': CAR_TOPICS,
+                         parameters=[{'bag': arg['bag'], 'topics': list(CAR_TOPICS),
                                       'custom_data': ['damper_control.transport=can',
                                                       'damper_control.launch=car.launch.py',
                                                       f'damper_control.model={arg["model"]}',
@@ -129,8 +123,30 @@ def _nodes(context):
         return [EmitEvent(event=Shutdown(reason='can_bridge_node exited'))]
 
     end = RegisterEventHandler(OnProcessExit(target_action=bridge, on_exit=stop_the_car))
-    return order + recorder + [controller, bridge, end,
-                               change(controller, Transition.TRANSITION_CONFIGURE)]
+    return recorder + [controller, bridge, end, order]
+
+
+def _bring_up(context, steps):
+    """Start the ordered bring-up in a thread of the launch; a refusal stops the launch."""
+    import launch.logging
+    from launch.events import Shutdown
+    from launch_ros.ros_adapters import get_ros_node
+
+    from damper_control.ros.bringup import Bringup, BringupError
+    logger = launch.logging.get_logger('car.launch')
+    bringup = Bringup(get_ros_node(context), sorted({name for name, _ in steps}))
+
+    def work():
+        try:
+            if bringup.run(steps, stop=lambda: context.is_shutdown, log=logger.info):
+                logger.info(f'the car is up ({bringup.unanswered} calls unanswered, '
+                            f'{bringup.resent} transitions sent again)')
+        except BringupError as exc:
+            logger.error(str(exc))
+            event = Shutdown(reason=str(exc))
+            context.asyncio_loop.call_soon_threadsafe(lambda: context.emit_event_sync(event))
+    context.add_completion_future(context.asyncio_loop.run_in_executor(None, work))
+    return []
 
 
 def generate_launch_description():

@@ -92,6 +92,12 @@ RUN_TOPICS = (
 # after damping_cmd (the recorder and run_bag.py write it there).
 CURRENT_TOPIC = (TOPIC_DAMPER_CURRENT, JOINT_STATE)
 
+# What the car's chain publishes (controller_node and can_bridge_node: no /clock, no
+# body_motion, those are the plant node's): the topics of car.launch.py's and of
+# run_scenario --transport can's bags.
+CAR_TOPICS = (TOPIC_RIDE_HEIGHT, TOPIC_BODY_ACCEL, TOPIC_DAMPING_CMD, TOPIC_DAMPER_CURRENT,
+              TOPIC_DIAGNOSTICS)
+
 TOPIC_TYPES = MappingProxyType(dict(RUN_TOPICS))
 
 FRAME_ID = 'base_link'     # every message's header frame (as the inproc bag writer)

@@ -213,6 +213,22 @@ class SampleGuard:
         self._pending = None  # stamp of a ride sample waiting for its body message
         self._set_limits(config)
 
+    def warm_up(self):
+        """Compile (or load from the cache) the sample path's kernels, off the path.
+
+        The v_d estimator and, with a valve, the current map, on scratch arrays of the
+        guard's own types (numba specializes on them); the guard's state is untouched. With
+        an empty numba cache the first sample compiled them: 29 s on 2 busy cores, and a
+        lockstep ECU went on without that sample's answer.
+        """
+        m = self.m
+        position, v = np.zeros(2 * m)[:m], np.zeros(2 * m)[m:]  # as _pos, _vel
+        est = VelocityEstimator(m, self.config.velocity_cutoff_hz)
+        est.update(position, 0, v)
+        est.update(position, 1_000_000, v)
+        if self.valve is not None:
+            self.valve.currents(v, np.zeros(m), np.zeros(m))
+
     def _set_limits(self, config):
         m = self.m
         self._lim_pv = np.concatenate([np.full(m, config.max_deflection),

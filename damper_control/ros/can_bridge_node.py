@@ -71,6 +71,12 @@ PARAMETERS = (
     ('ecu_simulator', '', 'a vehicle plant configuration: run the ECU simulator in this '
      "process on the same bus ('' : a real ECU)", {}),
     ('ecu_duration', 3600.0, "the ECU simulator's road length, s", {'lo': 0.1, 'hi': 1e6}),
+    ('ecu_scenario', '', "the ECU simulator runs this scenario (its JSON, as a bag's "
+     "provenance holds it; the map then runs at its rate) ('': the vehicle configuration "
+     'on the default road for ecu_duration)', {}),
+    ('ecu_lockstep_timeout', 1.0, 'lockstep ECU simulator: s a cycle waits for the setpoint '
+     "of the last sample before it goes on without (the ECU's own fallback)",
+     {'lo': 0.01, 'hi': 60.0}),
     ('wait_subscribers', 1, 'lockstep ECU simulator: ride_height subscribers (controller, '
      'recorder) to wait for before its first cycle', {'lo': 0, 'hi': 100}),
     ('ecu_pace', 'realtime', "the ECU simulator's pace: 'realtime' or 'lockstep' (every "
@@ -136,7 +142,9 @@ class CanBridgeNode(LifecycleNode):
     def _configure(self):
         path = self._p('signal_map')
         path = path if os.path.isabs(path) else os.path.join(config_dir(), path)
-        contract = can_contract.load(path)
+        scenario = self._ecu_scenario()
+        contract = can_contract.load(path, rate=None if scenario is None
+                                     else 1.0 / scenario.dt)
         dampers = list(self._p('dampers'))
         ros_msgs.check_damper_names(dampers)
         corners = [c for c in self._p('corners') if c]
@@ -164,7 +172,9 @@ class CanBridgeNode(LifecycleNode):
             from damper_control.ros.can_ecu_sim import EcuSimulator
             self._ecu = EcuSimulator(self, contract, corners, self._p('ecu_simulator'),
                                      self._p('interface'), self._p('channel'),
-                                     self._p('ecu_duration'), pace=self._p('ecu_pace'))
+                                     self._p('ecu_duration'), pace=self._p('ecu_pace'),
+                                     lockstep_timeout=self._p('ecu_lockstep_timeout'),
+                                     scenario=scenario)
         from geometry_msgs.msg import AccelStamped
         from sensor_msgs.msg import JointState
         self._JointState = JointState
@@ -176,6 +186,19 @@ class CanBridgeNode(LifecycleNode):
                                                   ros_msgs.qos_profile('reliable', depth))
         self._ride_pv = JointStateEncoder(ros_msgs.FRAME_ID, self._names)
         self._ride_p = JointStateEncoder(ros_msgs.FRAME_ID, self._names, n_velocity=0)
+
+    def _ecu_scenario(self):
+        """Return the ECU simulator's scenario of ``ecu_scenario`` (None: '')."""
+        raw = self._p('ecu_scenario')
+        if not raw:
+            return None
+        if not self._p('ecu_simulator'):
+            raise ValueError('ecu_scenario: only with ecu_simulator (the simulated ECU)')
+        from sim_plant.scenario import load_scenario_plant, scenario_from_json, ScenarioError
+        try:
+            return load_scenario_plant(scenario_from_json(raw))[1]
+        except (ScenarioError, TypeError, ValueError) as exc:
+            raise ValueError(f'ecu_scenario: {exc}') from None
 
     def on_activate(self, state):
         """Poll the bus and listen to the commands."""
@@ -260,12 +283,20 @@ class CanBridgeNode(LifecycleNode):
         self._link = None
 
     def chain_ready(self):
-        """Return True once the controller listens to ride_height and answers with currents."""
+        """Return True once the controller listens to ride_height and answers with currents.
+
+        Counted on this node's own endpoints (matched, not merely seen in the graph): the
+        ride_height writer has its ``wait_subscribers`` readers and the command readers have
+        a writer each. A message sent before its writer matched a reader never reaches that
+        reader, so the controller (``wait_cmd_subscribers``) subscribes to ride_height only
+        once its current writer has matched this node's reader: the first sample's answer
+        cannot be lost (the car launch sets both counts).
+        """
         need = self._p('wait_subscribers')
-        return (self._ride_pub is not None
+        return (self._ride_pub is not None and self._cur_sub is not None
                 and self._ride_pub.get_subscription_count() >= need
-                and self.count_publishers(ros_msgs.TOPIC_DAMPER_CURRENT) >= 1
-                and self._cur_sub is not None)
+                and self._cur_sub.get_publisher_count() >= 1
+                and self._cmd_sub.get_publisher_count() >= 1)
 
     # -- frames to topics
     def _on_poll(self):
@@ -385,6 +416,9 @@ class CanBridgeNode(LifecycleNode):
                 out['dtc'] = f'{self._link.dtc:#06x}'
         if self._port is not None:
             out.update(self._port.diagnostics())
+        if self._ecu is not None:
+            out.update({'ecu.cycles': str(self._ecu.k), 'ecu.pace': self._ecu.pace,
+                        'ecu.lockstep_timeouts': str(self._ecu.waited_out)})
         return out
 
     def publish_diagnostics(self):
@@ -415,19 +449,42 @@ class CanBridgeNode(LifecycleNode):
 
 def _spin(node, executor, stop):
     end = None
+    ecu = None
+    report = time.monotonic() + 0.5
     while not stop.is_set():
         executor.spin_once(timeout_sec=0.01)
-        if end is None and node._ecu is not None and node._ecu.done:
+        ecu = node._ecu or ecu  # made at configure (a lifecycle manager's, maybe later)
+        if ecu is None:
+            continue
+        if time.monotonic() > report:  # the simulator's progress, for run_scenario
+            ros_msgs.emit('progress', node=NODE_NAME, k=ecu.k, n=ecu.n_samples)
+            report = time.monotonic() + 0.5
+        if end is None and ecu.done:
             # the simulator's road ended: the last sample and its answer still pass
             end = time.monotonic() + 1.0
         if end is not None and time.monotonic() > end:
             break
+    if ecu is not None:
+        ros_msgs.emit('done', node=NODE_NAME, state='done' if ecu.done else 'stopped',
+                      samples=ecu.k, n_samples=ecu.n_samples, commands=node._commands,
+                      published=node._published, timeouts=ecu.waited_out)
 
 
 def main(args=None):
     """Console script ``can_bridge_node``: ``[--executor single|events] [--ros-args ...]``."""
     return node_main.run_node(args, name=NODE_NAME, description='damper_control CAN bridge',
-                              make_node=CanBridgeNode, body=_spin, default_executor='single')
+                              make_node=CanBridgeNode, body=_spin, default_executor='single',
+                              close=_release)
+
+
+def _release(node):
+    """Stop and close at the process's end, on every path.
+
+    The CAN log's last frames are buffered until its writer stops; then the ECU simulator
+    and the bus.
+    """
+    node._stop()
+    node._close()
 
 
 if __name__ == '__main__':

@@ -26,7 +26,7 @@ class EcuSimulator:
     """The ECU and vehicle on the bus, driven by a timer of ``node`` (see the module)."""
 
     def __init__(self, node, contract, corners, plant_config, interface, channel, duration,
-                 pace='realtime', lockstep_timeout=1.0):
+                 pace='realtime', lockstep_timeout=1.0, scenario=None):
         import can
 
         from damper_control.can import budget
@@ -37,10 +37,13 @@ class EcuSimulator:
         self._can = can
         self.pace = pace
         self._timeout = float(lockstep_timeout)
-        path = plant_config if plant_config.startswith('/') else config_path(plant_config)
-        delay = budget.budget(contract, contract.rate).command_delay
-        scn = Scenario(plant_config=path, duration=float(duration), dt=1.0 / contract.rate,
-                       plant_overrides=(('damper.command_delay', float(delay)),))
+        scn = scenario
+        if scn is None:  # the vehicle configuration on the default road, the map's rate
+            path = plant_config if plant_config.startswith('/') else config_path(plant_config)
+            delay = budget.budget(contract, contract.rate).command_delay
+            scn = Scenario(plant_config=path, duration=float(duration),
+                           dt=1.0 / contract.rate,
+                           plant_overrides=(('damper.command_delay', float(delay)),))
         setup = can_vehicle.build(scn, contract, corners)
         self.vehicle = setup.vehicle
         fd = contract.bus.fd
@@ -51,6 +54,7 @@ class EcuSimulator:
         self._timer = None
         self._last_cycle = None
         self.k = 0
+        self.n_samples = setup.vehicle.stepper.n_steps
         self.done = False
         self.waited_out = 0  # lockstep cycles that went on without the setpoint (timeout)
 
@@ -83,7 +87,6 @@ class EcuSimulator:
             v.on_frame(msg.arbitration_id, msg.data)
         if self.pace == 'lockstep' and not self._may_cycle():
             return
-        self._last_cycle = time.monotonic()
         t_ns = int(round(self.k * self._dt * 1e9))
         for fid, data, is_fd in v.cycle(t_ns):
             self._port.send(self._can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
@@ -91,6 +94,9 @@ class EcuSimulator:
                                               is_extended_id=self._ext))
         v.advance()
         self.k += 1
+        # the lockstep wait counts from here: the cycle's own time (its first one compiles
+        # the plant's kernels with an empty numba cache: seconds) is no wait for the answer
+        self._last_cycle = time.monotonic()
 
     def _may_cycle(self):
         """Lockstep: the first cycle once the bridge is matched, the next on the setpoint."""

@@ -283,6 +283,7 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
         """Compile (or load from cache) the law for every mode, off the sample path."""
         g = self._guard
         control_params.warm_up(self._values(), g.v, g.zs, g.zsa, g.zu, g.out)
+        g.warm_up()
         self._io.warm_up()
 
     def _check_gate(self):

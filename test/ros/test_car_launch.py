@@ -164,3 +164,9 @@ def test_lockstep_car_chain_over_dds_equals_the_run_over_can(tmp_path):
     k = bag['current'].shape[0]
     assert k >= n - 1 and np.array_equal(bag['current'], ref.run.currents[:k])
     assert np.array_equal(bag['cmd_stamp_ns'][:n], bag['t_ns'][:len(bag['cmd_stamp_ns'])])
+    # every ECU cycle had the setpoint of its sample (none went on after a wait): the
+    # bridge's last status line
+    import json
+    done = [json.loads(ln.partition('] ')[2]) for ln in out.splitlines()
+            if ln.startswith('[can_bridge_node') and '"event": "done"' in ln]
+    assert done and done[-1]['samples'] == 500 and done[-1]['timeouts'] == 0, done
