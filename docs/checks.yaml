@@ -155,3 +155,11 @@
   skip: launch trees that run until stopped (a car on can0, or the ECU simulator's road);
     test/ros/test_car_launch.py runs car.launch.py with the simulator, in real time and in
     lockstep, with the real ros2 launch
+- doc: can.md
+  command: run_scenario --transport can --plant-config config/quarter_car_vehicle.yaml --duration 60 --out runs/can --can-log runs/can.blf
+  short: run_scenario --transport can --plant-config config/quarter_car_vehicle.yaml --duration 2 --out runs/can --can-log runs/can.blf
+  why: 60 s over the chain of processes in lockstep takes about a minute (docs/can.md gives it)
+- doc: can.md
+  command: run_scenario --transport can-inproc --plant-config config/quarter_car_vehicle.yaml --duration 60 --out runs/can_inproc --can-log runs/can_inproc.blf
+  short: run_scenario --transport can-inproc --plant-config config/quarter_car_vehicle.yaml --duration 2 --out runs/can_inproc --can-log runs/can_inproc.blf
+  why: the 60 s run over the bus takes 21-25 s here

@@ -556,9 +556,7 @@ def provenance(scenario, description, plant, transport, pace=None):
     scenario later) only when not None, so that older bags keep their bytes.
     :func:`scenario_from_provenance` reads the scenario back.
     """
-    kept = {f.name: getattr(scenario, f.name) for f in fields(scenario)
-            if not (f.metadata['provenance_if_set'] and getattr(scenario, f.name) is None)}
-    data = {'damper_control.scenario': json.dumps(kept, sort_keys=True),
+    data = {'damper_control.scenario': scenario_json(scenario),
             'damper_control.law': json.dumps(description, sort_keys=True),
             'damper_control.model': plant.name, 'damper_control.transport': transport,
             'damper_control.c_limits': json.dumps([float(plant.c_min), float(plant.c_max)])}
@@ -573,8 +571,22 @@ def scenario_from_provenance(custom):
     Raises ValueError or TypeError if the recorded scenario is unusable.
     """
     raw = custom.get('damper_control.scenario')
-    if raw is None:
-        return None
+    return None if raw is None else scenario_from_json(raw)
+
+
+def scenario_json(scenario):
+    """Return a scenario's fields as JSON (a bag's provenance, a node parameter).
+
+    Every field is kept; one marked ``provenance_if_set`` only when not None.
+    :func:`scenario_from_json` is the inverse.
+    """
+    kept = {f.name: getattr(scenario, f.name) for f in fields(scenario)
+            if not (f.metadata['provenance_if_set'] and getattr(scenario, f.name) is None)}
+    return json.dumps(kept, sort_keys=True)
+
+
+def scenario_from_json(raw):
+    """Return the scenario of :func:`scenario_json`'s text (ValueError, TypeError)."""
     kept = json.loads(raw)
     kept['plant_overrides'] = tuple(tuple(p) for p in kept.get('plant_overrides', ()))
     return Scenario(**kept)

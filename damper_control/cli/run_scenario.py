@@ -2,9 +2,11 @@
 
 ``--transport inproc`` simulates in this process; ``--transport ros`` runs plant, controller
 and recorder as separate ROS 2 processes over DDS; ``--transport can`` runs a vehicle
-configuration over a CAN bus in this process (plant and damper ECU, python-can's virtual
-bus, the controller's step: docs/can.md), at the signal map's rate and with the bus's
-command delay unless ``--dt`` / ``--set damper.command_delay=`` say otherwise.
+configuration over DDS and a CAN bus (controller_node -> can_bridge_node -> bus -> the
+damper-ECU simulator, in lockstep: docs/can.md), ``--transport can-inproc`` the same loop
+in this process (plant and ECU, python-can's virtual bus, the controller's step); both at
+the signal map's rate and with the bus's command delay unless ``--dt`` /
+``--set damper.command_delay=`` say otherwise, and with the same bag.
 """
 
 import argparse
@@ -31,6 +33,8 @@ from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule
 
 
 PROG = 'run_scenario'
+# Runs over the vehicle bus: over DDS and CAN (the nodes), or in this process.
+CAN_TRANSPORTS = ('can', 'can-inproc')
 # Options that only act with another option's value: (option, its dest, needs, holds).
 ONLY_WITH = (
     ('--sweep-amplitude', 'sweep_amplitude', '--road sweep', lambda a: a.road == 'sweep'),
@@ -38,8 +42,8 @@ ONLY_WITH = (
     ('--sweep-f-end', 'sweep_f_end', '--road sweep', lambda a: a.road == 'sweep'),
     ('--road-grade', 'road_grade', '--road iso', lambda a: a.road != 'sweep'),
     ('--pace', 'pace', '--transport ros', lambda a: a.transport == 'ros'),
-    ('--can-map', 'can_map', '--transport can', lambda a: a.transport == 'can'),
-    ('--can-log', 'can_log', '--transport can', lambda a: a.transport == 'can'),
+    ('--can-map', 'can_map', '--transport can', lambda a: a.transport in CAN_TRANSPORTS),
+    ('--can-log', 'can_log', '--transport can', lambda a: a.transport in CAN_TRANSPORTS),
     ('--road-grade', 'road_grade', 'no --route', lambda a: a.route is None),
     ('--speed-kmh', 'speed_kmh', 'no --route', lambda a: a.route is None),
     ('--duration', 'duration', 'no --route', lambda a: a.route is None),
@@ -86,13 +90,16 @@ def build_parser():
     p.add_argument('--allow-implausible', action='store_true',
                    help='run plant values outside what vehicles have (each is warned; '
                    'docs/models.md lists the ranges); impossible ones are always refused')
-    p.add_argument('--transport', default='ros', choices=['inproc', 'ros', 'can'],
+    p.add_argument('--transport', default='ros', choices=['inproc', 'ros', *CAN_TRANSPORTS],
                    help='ros: plant, controller and recorder as ROS 2 processes over DDS '
                    '(default); inproc: one process, same step, same bag; can: a vehicle '
-                   'configuration over a CAN bus (docs/can.md)')
-    p.add_argument('--can-map', help='--transport can: the signal map (default '
+                   'configuration, controller_node over DDS to can_bridge_node, a CAN bus '
+                   'and the damper-ECU simulator (lockstep); can-inproc: the same loop over '
+                   'the bus in one process, same bag (docs/can.md)')
+    p.add_argument('--can-map', help='--transport can / can-inproc: the signal map (default '
                    'config/can/damper_fd.yaml)')
-    p.add_argument('--can-log', help='--transport can: also write the bus as a CAN log '
+    p.add_argument('--can-log', help='--transport can / can-inproc: also write the bus as a '
+                   'CAN log '
                    '(.log, .asc, .blf, .mf4)')
     p.add_argument('--pace', choices=PACES, help='--transport ros only (default lockstep)')
     p.add_argument('--out', required=True, help='bag directory to create')
@@ -231,8 +238,10 @@ def prepare(args, parents=True):
         raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite, parents=parents)
-    if args.transport == 'can':
+    if args.transport in CAN_TRANSPORTS:
         scn = can_scenario(scn, args)
+    if args.transport in ('ros', 'can'):
+        check_ros(args.transport)
     plant, filled = load_scenario_plant(scn)
     check_apart([('--out', args.out)], scenario_inputs(filled))
     if scn.faults:
@@ -259,6 +268,16 @@ def prepare(args, parents=True):
     return scn
 
 
+def check_ros(transport):
+    """Refuse ``--transport ros`` / ``can`` where ROS 2 (rclpy) is not importable."""
+    import importlib.util
+    if importlib.util.find_spec('rclpy') is None:
+        other = 'can-inproc' if transport == 'can' else 'inproc'
+        raise errors.UsageError(f'--transport {transport}: needs ROS 2 Jazzy (rclpy, not '
+                                f'importable here: pip install -r requirements.txt); '
+                                f'--transport {other} runs the same loop in this process')
+
+
 def can_map_of(args):
     """Return the signal map of ``--can-map`` (default config/can/damper_fd.yaml)."""
     from damper_control.core.paths import config_path
@@ -270,7 +289,8 @@ def can_scenario(scn, args):
 
     ``--dt`` absent: the map's sample period; no ``--set damper.command_delay=``: the
     delay of the schedule's analysis (sensor frame + compute + setpoint frame, docs/can.md),
-    so that the simulation and the bus agree. A bad map or log suffix is a UsageError.
+    so that the simulation and the bus agree. A bad map or log suffix is a UsageError, and
+    so is a fault (the bus carries the sensors as they are).
     """
     import dataclasses
 
@@ -282,6 +302,10 @@ def can_scenario(scn, args):
             log_suffix(args.can_log)
     except (contract.ContractError, CanLogError) as exc:
         raise errors.UsageError(str(exc)) from None
+    if scn.faults:
+        raise errors.UsageError(f'--fault: not with --transport {args.transport} (a fault '
+                                'on the bus is a lost frame: docs/can.md); it would do '
+                                'nothing here')
     if scn.dt is None:
         scn = dataclasses.replace(scn, dt=1.0 / c.rate)
     if not any(k == 'damper.command_delay' for k, _ in scn.plant_overrides):
@@ -342,11 +366,17 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             metrics = acc.result()
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
-    elif transport == 'can':
+    elif transport == 'can-inproc':
         series, limits = _run_can(scn, out, can_map, can_log, overwrite, info)
     else:
-        from damper_control.ros.transport import run_ros, summary_line
-        summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
+        from damper_control.ros.transport import run_can_ros, run_ros, summary_line
+        if transport == 'can':
+            summary = run_can_ros(scn, out, can_map, can_log=can_log, progress=progress,
+                                  overwrite=overwrite)
+            info.update({'command_delay': load_scenario_plant(scn)[0].hardware.valve
+                         .command_delay, 'can_log': summary['can_log']})
+        else:
+            summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
         if progress is not None and hasattr(progress, 'done'):
             progress.done()
         recorded = summary.get('recorded', {})
@@ -354,10 +384,16 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
                 topics.TOPIC_BODY_ACCEL: summary['samples']}
         if not faults:  # a dropout's samples have no answer, the watchdog's commands no sample
             sent[topics.TOPIC_DAMPING_CMD] = summary['samples']
+        if transport == 'can':
+            sent[topics.TOPIC_DAMPER_CURRENT] = summary['samples']
         lost = {t: n - recorded.get(t, 0) for t, n in sent.items()}
         if pace == 'lockstep' and any(v > 0 for v in lost.values()):
             raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
                                f'(bag {out})')
+        if transport == 'can' and summary['timeouts']:
+            raise RuntimeError(f'{summary["timeouts"]} ECU cycles went on without the '
+                               'setpoint of their sample (the lockstep wait timed out): '
+                               f'not the lockstep run (bag {out})')
         info.update({k: v for k, v in summary.items()
                      if k in ('samples', 'commands', 'timeouts', 'late', 'missed',
                               'overruns', 'wall_time', 'domain_id', 'pace')})
@@ -450,11 +486,12 @@ def _main(argv):
         return _run_seeds(args, sys.argv[1:] if argv is None else list(argv))
     scn = prepare(args)
     pace = args.pace or PACES[0]
-    progress = ProgressLine(scn.strategy) if args.transport == 'ros' else None
+    progress = ProgressLine(scn.strategy) if args.transport in ('ros', 'can') else None
     result, info = run(scn, args.out, transport=args.transport, pace=pace,
                        overwrite=args.overwrite, progress=progress,
                        tyre_load=args.record_tyre_load,
-                       can_map=can_map_of(args) if args.transport == 'can' else None,
+                       can_map=can_map_of(args) if args.transport in CAN_TRANSPORTS
+                       else None,
                        can_log=args.can_log)
     share = info.get('share_beyond_tested_range', 0.0)
     if share > damper_map.BEYOND_RANGE_WARN_SHARE:

@@ -456,7 +456,7 @@ def _spin(node, executor, stop):
         ecu = node._ecu or ecu  # made at configure (a lifecycle manager's, maybe later)
         if ecu is None:
             continue
-        if time.monotonic() > report:  # the simulator's progress, for run_scenario
+        if ecu.pace == 'lockstep' and time.monotonic() > report:  # for run_scenario
             ros_msgs.emit('progress', node=NODE_NAME, k=ecu.k, n=ecu.n_samples)
             report = time.monotonic() + 0.5
         if end is None and ecu.done:

@@ -23,7 +23,9 @@ sensor QoS (best effort) for the controller, as a vehicle would.
 """
 
 import collections
+import contextlib
 import ctypes
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -42,11 +44,13 @@ import numpy as np
 import yaml
 
 from damper_control.bag import check_bag_dir
-from damper_control.bag.topics import CURRENT_TOPIC, RUN_DEPTH, RUN_TOPICS
+from damper_control.bag.topics import (CAR_TOPICS, CURRENT_TOPIC, RUN_DEPTH, RUN_TOPICS,
+                                       TOPIC_DAMPER_CURRENT)
 from damper_control.core import laws
 from damper_control.core.curves import load_curve, read_node_params
 from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule, provenance,
-                                reference_for, schedule_description, strategy_law)
+                                reference_for, scenario_json, schedule_description,
+                                strategy_law)
 
 PACES = ('lockstep', 'realtime')
 # Runs take domains apart from the ones tests and users set (0 and 5..95): a node that
@@ -374,38 +378,14 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
     def ex_args(name):
         return ['--executor', executor[name]] if executor.get(name) else []
     events = queue.Queue()
-    children = {}
-    ok = False
-    try:
-        ros = ['--ros-args', '--log-level', 'warn', '--params-file']
-        rec_file = _write_params(log_dir / 'recorder.yaml', 'recorder_node', rec_p)
-        children['recorder'] = _Child('recorder_node', 'damper_control.ros.recorder_node',
-                                      ex_args('recorder') + ros + [rec_file], env, log_dir,
-                                      events)
-        ctrl_file = _write_params(log_dir / 'controller.yaml', 'controller_node', ctrl_p)
-        children['controller'] = _Child('controller_node', 'damper_control.ros.controller_node',
-                                        ex_args('controller') + ros + [ctrl_file], env,
-                                        log_dir, events)
-        plant_file = _write_params(log_dir / 'plant.yaml', 'plant_node', plant_p)
-        children['plant'] = _Child('plant_node', 'damper_control.ros.plant_node',
-                                   ex_args('plant') + ros + [plant_file], env, log_dir,
-                                   events)
+    with _supervised(log_dir, keep_logs) as children:
+        for key, name, params in (('recorder', 'recorder_node', rec_p),
+                                  ('controller', 'controller_node', ctrl_p),
+                                  ('plant', 'plant_node', plant_p)):
+            _start(children, key, name, params, ex_args(key), env, log_dir, events)
         plant_done = _follow(children, events, progress, t0, timeout)
         t_end = time.perf_counter()
-        # Both at once: the controller keeps its writer until the recorder acknowledged its
-        # last messages, and the recorder drains until nothing more arrives.
-        for name in ('controller', 'recorder'):
-            children[name].interrupt()
-        ctrl_code = children['controller'].stop(grace=10.0)
-        rec_code = children['recorder'].stop(grace=20.0)
-        rec_done = children['recorder'].last.get('done')
-        if rec_done is None:
-            raise RosRunError(f'recorder_node {_exit_text(rec_code)} without finalizing the '
-                              f'bag:\n{children["recorder"].tail()}')
-        if ctrl_code not in (0, -signal.SIGINT):
-            raise RosRunError(f'controller_node {_exit_text(ctrl_code)} while stopping:\n'
-                              f'{children["controller"].tail()}')
-        ok = True
+        rec_done = _finish(children)
         counts = rec_done['counts']
         return {
             'bag': rec_done['bag'], 'transport': 'ros', 'pace': pace, 'domain_id': domain,
@@ -423,6 +403,121 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
             'loop_time': plant_done['wall_time'], 'plant': plant_done, 'recorder': rec_done,
             'controller': children['controller'].last.get('done', {}),
         }
+
+
+# --------------------------------------------------------------- the run over CAN
+
+def can_node_parameters(scn, plant, can_map, bag_dir, *, can_log='', overwrite=False,
+                        channel='damper_control_run'):
+    """Return the nodes' parameters of a lockstep run over CAN: ``-> (bridge, ctrl, rec)``.
+
+    ``scn``: the filled scenario (its ``dt`` the map's sample period, its
+    ``damper.command_delay`` the whole loop's, as :func:`damper_control.tools.canrun.run_can`
+    takes them). The controller is :func:`node_parameters`' (the law inproc runs) on the
+    wall clock: no /clock in a car's chain, the ECU simulator's lockstep paces it (and the
+    sensor timeout is 10 s: no watchdog between two samples); it listens to ride_height once
+    both readers of its currents (the bridge, the recorder) matched. The bridge runs the
+    ECU simulator with the scenario itself (``ecu_scenario``) and waits for the controller
+    and the recorder before the first cycle. The recorder keeps
+    :data:`damper_control.bag.topics.CAR_TOPICS`.
+    """
+    _, ctrl_p, rec_p, _ = node_parameters(scn, plant, 'lockstep', bag_dir,
+                                          overwrite=overwrite)
+    ctrl_p.update({'use_sim_time': False, 'sensor_timeout': 10.0, 'wait_cmd_subscribers': 2})
+    ecu = dataclasses.replace(scn, **{k: os.path.abspath(getattr(scn, k))
+                                      for k in ('plant_config', 'curve', 'route')
+                                      if getattr(scn, k) is not None})
+    bridge_p = {
+        'signal_map': os.path.abspath(can_map), 'interface': 'virtual', 'channel': channel,
+        'dampers': list(plant.damper_names), 'ecu_simulator': ecu.plant_config,
+        'ecu_scenario': scenario_json(ecu), 'ecu_duration': float(scn.duration),
+        'ecu_pace': 'lockstep', 'wait_subscribers': 2, 'qos': 'reliable',
+        # a cycle that goes on without its setpoint spoils the run (run_scenario refuses
+        # it): wait as long as the controller's sensor timeout
+        'ecu_lockstep_timeout': 10.0,
+        'can_log': str(can_log or '')}
+    desc = strategy_law(scn, plant)[2]
+    rec_p['topics'] = list(CAR_TOPICS)
+    rec_p['custom_data'] = [f'{k}={v}' for k, v in provenance(
+        scn, desc, plant, 'can', 'lockstep').items()] + [
+        f'damper_control.can_map={os.path.abspath(can_map)}',
+        'damper_control.chain=controller_node > can_bridge_node > bus > ECU simulator']
+    return bridge_p, ctrl_p, rec_p
+
+
+def run_can_ros(scenario, out_dir, can_map, *, can_log=None, progress=None, timeout=None,
+                domain_id=None, overwrite=False, keep_logs=False):
+    """Run ``scenario`` over DDS and CAN: controller_node -> can_bridge_node -> bus -> ECU.
+
+    Three processes, as :func:`run_ros` runs them: recorder_node, controller_node and
+    can_bridge_node with the damper-ECU simulator (the plant behind the ECU on python-can's
+    virtual bus, in the bridge's process), in lockstep: the bag's ride heights, commands
+    and currents equal :func:`damper_control.tools.canrun.run_can`'s of the same scenario
+    bit for bit (docs/can.md). ``scenario``: filled as ``run_scenario --transport can``
+    fills it (the map's rate, the schedule's delay); ``can_log``: also write every frame
+    the bridge saw (python-can's writer by suffix), in place only once the run is done.
+
+    Everything is checked before a process starts (the map at the scenario's rate, the
+    vehicle configuration, the bag's place: ValueError, ContractError, FileExistsError).
+    Returns the summary of :func:`run_ros` (``samples``, ``commands``, ``timeouts``: the
+    ECU's lockstep cycles that went on without a setpoint, ``recorded``, ...) with
+    ``transport`` 'can' and ``can_log``; raises RosRunError / RosRunTimeout like it.
+    """
+    from damper_control.can import contract as can_contract
+    from sim_plant import can_vehicle
+    t0 = time.perf_counter()
+    plant, scn = load_scenario_plant(scenario)
+    contract = can_contract.load(can_map, rate=1.0 / scn.dt)
+    can_vehicle.build(scn, contract)  # a vehicle configuration whose dampers the map has
+    out_dir = Path(out_dir).absolute()
+    check_bag_dir(out_dir, overwrite)
+    domain = pick_domain_id() if domain_id is None else int(domain_id)
+    log_dir = Path(tempfile.mkdtemp(prefix='damper_can_run_'))
+    log_tmp = ''
+    if can_log:
+        log_tmp = str(log_dir / ('frames' + ''.join(Path(can_log).suffixes)))
+    bridge_p, ctrl_p, rec_p = can_node_parameters(
+        scn, plant, can_map, out_dir, can_log=log_tmp, overwrite=overwrite,
+        channel=f'damper_control_run_{domain}')
+    env = _env(domain, log_dir)
+    events = queue.Queue()
+    with _supervised(log_dir, keep_logs) as children:
+        for key, name, params in (('recorder', 'recorder_node', rec_p),
+                                  ('controller', 'controller_node', ctrl_p),
+                                  ('bridge', 'can_bridge_node', bridge_p)):
+            _start(children, key, name, params, [], env, log_dir, events)
+        done = _follow(children, events, progress, t0, timeout, lead='bridge')
+        rec_done = _finish(children)
+        if can_log:
+            from damper_control.core.fileio import atomic_output
+            with atomic_output(can_log) as tmp:
+                shutil.copyfile(log_tmp, tmp)
+        return {
+            'bag': rec_done['bag'], 'transport': 'can', 'pace': 'lockstep',
+            'domain_id': domain, 'c_limits': (float(plant.c_min), float(plant.c_max)),
+            'samples': done['samples'], 'commands': done['commands'],
+            'timeouts': done['timeouts'], 'late': 0, 'missed': done['samples'] - min(
+                done['samples'], rec_done['counts'].get(TOPIC_DAMPER_CURRENT, 0)),
+            'overruns': 0, 'run_counts': rec_done.get('run', {}),
+            'recorded': rec_done['counts'], 'wall_time': time.perf_counter() - t0,
+            'can_log': os.path.abspath(can_log) if can_log else None,
+            'bridge': done, 'recorder': rec_done,
+            'controller': children['controller'].last.get('done', {}),
+        }
+
+
+@contextlib.contextmanager
+def _supervised(log_dir, keep_logs):
+    """Yield the run's children ``{key: _Child}``; every child is stopped on every path.
+
+    A RosRunError or FloatingPointError gets the bag's state appended (finalized or not,
+    the node logs' place); the logs are removed after a run that ended well.
+    """
+    children = {}
+    ok = False
+    try:
+        yield children
+        ok = True
     except (RosRunError, FloatingPointError) as exc:
         _stop_all(children)
         note = _bag_note(children.get('recorder'), log_dir)
@@ -433,9 +528,38 @@ def run_ros(scenario, out_dir, *, pace='lockstep', progress=None, timeout=None,
             shutil.rmtree(log_dir, ignore_errors=True)
 
 
+def _start(children, key, name, params, args, env, log_dir, events):
+    """Start node ``name`` as ``children[key]`` with its parameter file (logs at warn)."""
+    params_file = _write_params(log_dir / f'{key}.yaml', name, params)
+    children[key] = _Child(name, f'damper_control.ros.{name}', list(args) + [
+        '--ros-args', '--log-level', 'warn', '--params-file', params_file], env, log_dir,
+        events)
+
+
+def _finish(children):
+    """Stop controller and recorder after the lead's end: ``-> the recorder's 'done'``.
+
+    Both at once: the controller keeps its writer until the recorder acknowledged its last
+    messages, and the recorder drains until nothing more arrives. RosRunError if the
+    recorder did not finalize the bag or the controller failed.
+    """
+    for name in ('controller', 'recorder'):
+        children[name].interrupt()
+    ctrl_code = children['controller'].stop(grace=10.0)
+    rec_code = children['recorder'].stop(grace=20.0)
+    rec_done = children['recorder'].last.get('done')
+    if rec_done is None:
+        raise RosRunError(f'recorder_node {_exit_text(rec_code)} without finalizing the '
+                          f'bag:\n{children["recorder"].tail()}')
+    if ctrl_code not in (0, -signal.SIGINT):
+        raise RosRunError(f'controller_node {_exit_text(ctrl_code)} while stopping:\n'
+                          f'{children["controller"].tail()}')
+    return rec_done
+
+
 def _stop_all(children):
-    """Stop every child still running: the plant first, the recorder last (it drains)."""
-    for name in ('plant', 'controller'):
+    """Stop every child still running: the lead first, the recorder last (it drains)."""
+    for name in ('plant', 'bridge', 'controller'):
         if name in children:
             children[name].stop(grace=3.0)
     if 'recorder' in children:
@@ -472,9 +596,12 @@ def summary_line(summary):
             f'{summary["bag"]}')
 
 
-def _follow(children, events, progress, t0, timeout):
-    """Wait for the plant's end; returns its 'done' summary or raises (caller cleans up)."""
-    plant = children['plant']
+def _follow(children, events, progress, t0, timeout, lead='plant'):
+    """Wait for the lead's end (the plant's, or the bridge's with its ECU simulator).
+
+    Returns its 'done' summary or raises (the caller cleans up).
+    """
+    plant = children[lead]
     while True:
         if timeout is not None and time.perf_counter() - t0 > timeout:
             raise RosRunTimeout(f'ROS run exceeded its timeout of {timeout} s '
@@ -484,14 +611,14 @@ def _follow(children, events, progress, t0, timeout):
             name, ev = events.get(timeout=0.2)
         except queue.Empty:
             name, ev = None, None
-        if (ev is not None and name == 'plant_node' and ev['event'] == 'progress'
+        if (ev is not None and name == plant.name and ev['event'] == 'progress'
                 and progress is not None):
             progress(ev['k'], ev['n'])
         if not plant.alive():
             plant._thread.join(timeout=2.0)  # its last status lines
             return _plant_outcome(plant, progress)
         for key in ('controller', 'recorder'):
-            child = children[key]
+            child = children[key]  # the lead's partners: neither may end first
             if not child.alive():
                 child._thread.join(timeout=2.0)
                 raise RosRunError(f'{child.name} {_exit_text(child.proc.returncode)} in the '
@@ -511,6 +638,6 @@ def _plant_outcome(plant, progress):
     if err is not None:
         if err.get('kind') == 'FloatingPointError':
             raise FloatingPointError(err['message'])
-        raise RosRunError(f'plant_node: {err["message"]}')
+        raise RosRunError(f'{plant.name}: {err["message"]}')
     state = done.get('state') if done else 'unknown'
-    raise RosRunError(f'plant_node {_exit_text(code)} in state {state!r}:\n{plant.tail()}')
+    raise RosRunError(f'{plant.name} {_exit_text(code)} in state {state!r}:\n{plant.tail()}')

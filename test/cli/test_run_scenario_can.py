@@ -1,4 +1,8 @@
-"""run_scenario --transport can: a vehicle run over the bus, its bag, its CAN log, bad input."""
+"""run_scenario --transport can-inproc / can: a vehicle run over the bus, its bag, its log.
+
+The chain of processes (``--transport can``) is test/ros/test_run_scenario_can_chain.py;
+its bad input, refused before a process starts, is here.
+"""
 
 import json
 from pathlib import Path
@@ -22,7 +26,7 @@ def _run(argv, capsys):
 
 
 def test_a_run_over_can_beside_the_inproc_run(tmp_path, capsys):
-    code, out, err = _run(['--transport', 'can', '--plant-config', VEHICLE, '--duration',
+    code, out, err = _run(['--transport', 'can-inproc', '--plant-config', VEHICLE, '--duration',
                            '1', '--out', tmp_path / 'can', '--can-log', tmp_path / 'run.log',
                            '--json'], capsys)
     assert code == 0, err
@@ -49,22 +53,53 @@ def test_a_run_over_can_beside_the_inproc_run(tmp_path, capsys):
     assert np.array_equal(read_series(tmp_path / 'back')['position'], b['position'])
 
 
+@pytest.mark.parametrize('transport', ['can', 'can-inproc'])
+@pytest.mark.parametrize('extra, code, text', [
+    (['--can-log', 'x.pcap'], 2, 'unknown CAN log format'),
+    (['--dt', '0.001'], 2, 'over the limit of 50 %'),
+    (['--can-map', '/nowhere/map.yaml'], 2, '/nowhere/map.yaml'),
+    (['--can-map', 'BAD_DBC'], 2, 'bad.dbc'),
+    (['--fault', 'dropout@0.05+0.01'], 2, '--fault: not with --transport can'),
+    (['--pace', 'realtime'], 2, '--pace: only used with --transport ros'),
+])
+def test_bad_can_options(tmp_path, capsys, transport, extra, code, text):
+    if 'BAD_DBC' in extra:  # a map whose DBC does not parse
+        (tmp_path / 'bad.dbc').write_text('BO_ this is not a DBC\n')
+        (tmp_path / 'map.yaml').write_text((ROOT / 'config' / 'can' / 'damper_fd.yaml')
+                                           .read_text().replace('damper_fd.dbc', 'bad.dbc'))
+        extra = ['--can-map', tmp_path / 'map.yaml']
+    got, _, err = _run(['--transport', transport, '--plant-config', VEHICLE, '--duration',
+                        '0.1', '--out', tmp_path / 'bag'] + extra, capsys)
+    assert got == code and text in err and err.count('\n') == 1, err
+    assert not (tmp_path / 'bag').exists()
+
+
+def test_the_chain_without_ros_is_one_line(tmp_path, capsys, monkeypatch):
+    import importlib.util
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, 'find_spec',
+                        lambda name, *a: None if name == 'rclpy' else find_spec(name, *a))
+    got, _, err = _run(['--transport', 'can', '--plant-config', VEHICLE, '--duration', '0.1',
+                        '--out', tmp_path / 'bag', '--can-log', tmp_path / 'x.log'], capsys)
+    assert got == 2 and 'needs ROS 2 Jazzy (rclpy' in err and 'can-inproc' in err
+    assert err.count('\n') == 1, err
+    assert not (tmp_path / 'bag').exists() and not (tmp_path / 'x.log').exists()
+
+
 @pytest.mark.parametrize('extra, code, text', [
     (['--transport', 'inproc', '--can-map', 'x.yaml'], 2, '--can-map: only used with '
      '--transport can'),
-    (['--transport', 'can', '--can-log', 'x.pcap'], 2, 'unknown CAN log format'),
-    (['--transport', 'can', '--dt', '0.001'], 2, 'over the limit of 50 %'),
-    (['--transport', 'can', '--can-map', '/nowhere/map.yaml'], 2, '/nowhere/map.yaml'),
 ])
-def test_bad_can_options(tmp_path, capsys, extra, code, text):
+def test_can_options_without_can(tmp_path, capsys, extra, code, text):
     got, _, err = _run(['--plant-config', VEHICLE, '--duration', '0.1', '--out',
                         tmp_path / 'bag'] + extra, capsys)
     assert got == code and text in err and err.count('\n') == 1, err
     assert not (tmp_path / 'bag').exists()
 
 
-def test_a_run_over_can_needs_a_vehicle(tmp_path, capsys):
-    code, _, err = _run(['--transport', 'can', '--duration', '0.1', '--out',
+@pytest.mark.parametrize('transport', ['can', 'can-inproc'])
+def test_a_run_over_can_needs_a_vehicle(tmp_path, capsys, transport):
+    code, _, err = _run(['--transport', transport, '--duration', '0.1', '--out',
                          tmp_path / 'bag'], capsys)
     assert code == 1 and 'vehicle configuration' in err and err.count('\n') == 1
     assert not (tmp_path / 'bag').exists()

@@ -11,6 +11,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -63,11 +64,15 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
          f'bag:={tmp_path / "bag"}', f'can_log:={tmp_path / "car.log"}'],
         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         start_new_session=True)
-    out = ''
+    # Drain the output while the drive runs: a full pipe (64 KiB: the controller's fail-safe
+    # log lines on a loaded machine) blocks the launch, which then cannot stop on SIGINT.
+    lines = []
+    reader = threading.Thread(target=lambda: lines.extend(launch.stdout), daemon=True)
+    reader.start()
     try:
         end = time.monotonic() + 120
         while len(cmds) < 300:  # the plant steps at 500 Hz on the controller's currents
-            assert launch.poll() is None, launch.stdout.read()[-3000:]
+            assert launch.poll() is None, ''.join(lines)[-3000:]
             assert time.monotonic() < end, f'{len(rides)} samples, {len(cmds)} commands'
             ex.spin_once(timeout_sec=0.1)
         bridge = None
@@ -90,7 +95,8 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
             except subprocess.TimeoutExpired:
                 os.killpg(launch.pid, signal.SIGKILL)
                 launch.wait()
-        out = launch.stdout.read()
+        reader.join(timeout=30)
+        out = ''.join(lines)
         launch.stdout.close()
         node.destroy_node()
         rclpy.shutdown(context=ctx)
