@@ -13,6 +13,20 @@
 # An entry whose command no longer appears in its page fails the check (no stale entry).
 # A check that compares numbers runs the full command (no short form): its figures must
 # come out as shown.
+#
+# Generated tables (`make docs-tables`, docs/make_tables.py) sit between two markers:
+#   <!-- table from `COMMAND` after "TEXT" -->   (after "TEXT" optional)
+#   | the table, as COMMAND prints it ... |
+#   <!-- /table -->
+# COMMAND runs from the repository root and prints markdown tables; the page's table is the
+# first one after the output's first line starting with TEXT. Never edit such a table by
+# hand: change the code, then `make docs-tables`. docs-check runs COMMAND (or an entry's
+# short form) and compares the tables row by row (rows matched by their label cells):
+#   table: COMMAND (and after: TEXT, else every table of that command on the page);
+#   short: a short form printing the same table with some of its rows, each bit for bit
+#          the full run's (fewer models or laws, the same seeds and seconds): every printed
+#          row must be on the page; without short every row of the page must be printed;
+#   rel, skip: as above.
 
 # ---------------------------------------------------------------------- README.md
 - doc: README.md
@@ -25,11 +39,20 @@
   command: make test
   skip: the test suite itself (CI runs it)
 - doc: README.md
+  command: damper_limit --headline
+  output: share of the gap closed, class D
+  rel: 0.001
+  why: the shipped rows of make limit's three diagrams (about a minute); run in full
+- doc: README.md
   command: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
   short: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
   why: a 4-minute route, about a minute inproc; run as written
 
 # ---------------------------------------------------------------------- nodes.md
+- doc: nodes.md
+  command: run_scenario --strategy clipped_lq --duration 20 --out runs/lq
+  short: run_scenario --strategy clipped_lq --duration 2 --out runs/lq
+  why: over DDS; the same bag as inproc byte for byte (test_closed_loop.py)
 - doc: nodes.md
   prefix: [mkdir, cd, rosdep, colcon, ros2, controller_node, plant_node, damper_ctl]
   skip: a colcon workspace (test_colcon_build.py), ros2cli (test_ros2cli.py), nodes that run
@@ -55,7 +78,37 @@
   command: python bench/bench_travel_spread.py --model quarter_car --grades D,E --seeds 40 --window 20
   short: python bench/bench_travel_spread.py --model quarter_car --grades E --seeds 3 --window 5
 - doc: road_adaptive.md
-  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py]
+  command: python bench/bench_mixed_drive.py --report docs/figures/mixed_drive_quarter_car.json
+  output: "## Mixed drive, quarter_car: mixed_drive (240 s), 10 fresh seeds (7100..7109)"
+  rel: 0.001
+  why: the tables of the saved measurement (the measuring command above it is skipped)
+- doc: road_adaptive.md
+  command: python bench/bench_mixed_drive.py --report docs/figures/mixed_drive_truck.json
+  output: "## Mixed drive, truck: mixed_drive (240 s), 4 fresh seeds (7100..7103)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_uniform.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 9000, 48 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 9000, 12 seeds
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, config/quarter_car_vehicle.yaml
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck.txt
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9000
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle.txt
+  output: truck, config/curves/truck_set.yaml, config/truck_vehicle.yaml
+  rel: 0.001
+- doc: road_adaptive.md
+  prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py,
+           python bench/bench_road_goals.py]
   skip: benchmarks of many minutes; their figures are the page's tables (test_road_estimate.py
     and test_drive.py test the code)
 
@@ -69,6 +122,19 @@
 - doc: tuning.md
   prefix: [controller_node]
   skip: a node runs until stopped (test_controller_node.py loads curve files)
+
+- doc: tuning.md
+  table: python bench/bench_optimize.py --part proof
+  rel: 0.001
+  why: run as written (about 30 s quiet, 2 minutes at load 15)
+- doc: tuning.md
+  table: python bench/bench_optimize.py --part forms
+  rel: 0.001
+  why: run as written (six full-budget runs, 1-4 minutes)
+- doc: tuning.md
+  table: python bench/bench_pso_schedules.py
+  rel: 0.001
+  why: run as written (about 40 s quiet, 4 minutes at load 13)
 
 # ---------------------------------------------------------------------- analysis.md
 - doc: analysis.md
@@ -87,6 +153,34 @@
   command: python bench/bench_reality.py --figure runs/figures/valve_sweep.png
   short: python bench/bench_reality.py --models quarter_car --seeds 2 --duration 8 --figure runs/figures/valve_sweep.png
   why: the full run takes about 20 minutes
+
+- doc: damper.md
+  table: python bench/bench_estimate.py
+  rel: 0.001
+  why: run as written (four 50 s runs of the vehicle configurations, under a minute)
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'quarter_car: class D'
+  short: python bench/bench_reality.py --models quarter_car --no-sweep
+  rel: 0.001
+  why: the full run (both models, the sweep and the figure) takes 20-40 minutes; the quarter
+    car's table alone about a minute, every row
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'truck: class D'
+  short: python bench/bench_reality.py --models truck --laws 'c_min,curve (ideal)' --no-sweep
+  rel: 0.001
+  why: two of the seven laws, about a minute
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'quarter_car: valve time constant'
+  short: python bench/bench_reality.py --models quarter_car --laws 'c_min,SH-ADD' --no-table
+  rel: 0.001
+- doc: damper.md
+  table: python bench/bench_reality.py --figure runs/figures/valve_sweep.png --overwrite
+  after: 'truck: valve time constant'
+  short: python bench/bench_reality.py --models truck --laws 'curve (ideal)' --no-table
+  rel: 0.001
 
 # ---------------------------------------------------------------------- damper.md (identify)
 - doc: damper.md
@@ -146,10 +240,51 @@
   short: damper_limit --out runs/limit2 --seeds 2 --duration 12 --sweep 2 --front 0 --sequence-duration 0 --no-figures
   why: the full diagram takes minutes
 - doc: limit.md
+  command: damper_limit --plant-config config/quarter_car_vehicle.yaml --out runs/limit_vehicle
+  short: damper_limit --plant-config config/quarter_car_vehicle.yaml --out runs/limit_vehicle --seeds 2 --duration 12 --sweep 2 --no-figures
+  why: the vehicle diagram takes half a minute to minutes
+- doc: limit.md
+  command: damper_limit --model truck --out runs/limit_truck
+  short: damper_limit --model truck --out runs/limit_truck --seeds 2 --duration 14 --sweep 2 --no-figures --schedule ''
+  why: the truck diagram takes minutes (docs/limit.md gives its time)
+- doc: limit.md
+  command: damper_limit --headline
+  skip: the README's block (README.md's entry runs it and compares its figures)
+- doc: limit.md
+  table: damper_limit --out runs/limit
+  rel: 0.001
+  why: run as written (80 s at load 13)
+- doc: limit.md
+  table: damper_limit --plant-config config/quarter_car_vehicle.yaml --out runs/limit_vehicle
+  rel: 0.001
+  why: run as written (30 s at load 13)
+- doc: limit.md
+  table: damper_limit --model truck --out runs/limit_truck
+  rel: 0.001
+  why: run as written (3-5 minutes at load 12-14)
+- doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it
+- doc: limit.md
+  prefix: [ros2]
+  skip: a node runs until stopped; test_controller_node.py sets mode clipped_lq through the
+    parameter service and starts the node with a refused lq_file
+- doc: limit.md
+  command: run_scenario --strategy clipped_lq --duration 20 --out runs/lq_dds
+  short: run_scenario --strategy clipped_lq --duration 2 --out runs/lq_dds
+  why: over DDS; the same bag as inproc byte for byte (test_closed_loop.py)
+- doc: limit.md
+  command: analyze_bag --compare runs/lq_vs/lq/seed_* --ref runs/lq_vs/sh_add/seed_*
+  output: strategy                 seeds   comfort
+  rel: 0.02
+  why: switching laws (clipped LQ, SH-ADD) reproduce to their intervals, not digits, on
+    another machine (docs/architecture.md)
 
 # ---------------------------------------------------------------------- can.md
+- doc: can.md
+  command: run_scenario --transport can --can-map config/can/damper_split.yaml --strategy curve --plant-config config/quarter_car_vehicle.yaml --duration 60 --out runs/split
+  short: run_scenario --transport can --can-map config/can/damper_split.yaml --strategy curve --plant-config config/quarter_car_vehicle.yaml --duration 5 --out runs/split
+  why: the same run, 5 s of it (test_run_scenario_can.py compares its bag with inproc's)
 - doc: can.md
   prefix: [ros2]
   skip: launch trees that run until stopped (a car on can0, or the ECU simulator's road);

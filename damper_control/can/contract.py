@@ -8,14 +8,17 @@ for ``config/can/damper_fd.dbc``) says which DBC message and signal feeds which 
 - ``messages``: per message its ``period`` (``sample`` or seconds), ``direction`` (rx/tx)
   and ``e2e`` protection (``profile`` P05 / P11 / none, ``data_id``, ``offset`` bytes,
   ``max_delta``, ``nibble``; ``state_machine``: :class:`~damper_control.can.e2e.SmConfig`
-  values);
+  values), optionally ``secoc`` (``data_id``, ``window``: the message is authenticated,
+  :mod:`damper_control.can.secoc`; CAN FD only);
 - ``corners``: per corner (FL, FR, ... or any names) its fields ``position``, ``velocity``,
   ``fault``, ``current``, ``coefficient``, ``measured_current``, ``stage`` (the
   controller's fail-safe stage); and the vehicle-wide fields ``stamp``, ``setpoint_stamp``,
   ``body_accel`` (heave, roll, pitch), ``vehicle_speed``, ``mode``, ``ecu_state``, ``dtc``,
-  ``controller_mode``, ``controller_faults``. A field is ``Message.Signal`` or
-  ``{signal, scale, offset, invalid: [raw...], absent: raw, range: [lo, hi]}``: the SI value
-  is the DBC physical value times ``scale`` plus ``offset``.
+  ``controller_mode``, ``controller_faults``; the production split's ``road_class``,
+  ``curve_version``, ``active_curve`` and ``curve_segment`` (the name of the 64-byte CAN
+  FD message that carries a curve, :mod:`damper_control.can.curve_link`). A field is
+  ``Message.Signal`` or ``{signal, scale, offset, invalid: [raw...], absent: raw, range:
+  [lo, hi]}``: the SI value is the DBC physical value times ``scale`` plus ``offset``.
 
 :func:`load` checks everything it can before anything runs, and raises
 :class:`ContractError` (a ValueError) with one line naming the file, the map's key, the
@@ -40,7 +43,8 @@ from damper_control.can import e2e, timing
 CORNER_FIELDS = ('position', 'velocity', 'fault', 'current', 'coefficient',
                  'measured_current', 'stage')
 GLOBAL_FIELDS = ('stamp', 'setpoint_stamp', 'vehicle_speed', 'mode', 'ecu_state', 'dtc',
-                 'controller_mode', 'controller_faults')
+                 'controller_mode', 'controller_faults', 'road_class', 'curve_version',
+                 'active_curve')
 BODY_FIELDS = ('heave', 'roll', 'pitch')
 # The SI range a field must hold unless the map gives one (m, m/s, A, N s/m, m/s^2).
 DEFAULT_RANGES = MappingProxyType({
@@ -49,7 +53,7 @@ DEFAULT_RANGES = MappingProxyType({
     'vehicle_speed': (0.0, 70.0), 'heave': (-20.0, 20.0), 'roll': (-20.0, 20.0),
     'pitch': (-20.0, 20.0)})
 _TOP_KEYS = {'version', 'dbc', 'bus', 'rate', 'load_limit', 'timeout_periods', 'messages',
-             'corners', 'body_accel'} | set(GLOBAL_FIELDS)
+             'corners', 'body_accel', 'curve_segment'} | set(GLOBAL_FIELDS)
 
 
 class ContractError(ValueError):
@@ -78,8 +82,20 @@ class SignalRef:
 
 
 @dataclass(frozen=True)
+class SecocSpec:
+    """A message's SecOC authentication (:mod:`damper_control.can.secoc`)."""
+
+    data_id: int
+    window: int = 16
+
+
+@dataclass(frozen=True)
 class MessageSpec:
-    """One message of the schedule: identifier, length, period (s), protection."""
+    """One message of the schedule: identifier, length, period (s), protection.
+
+    ``length``: the DBC message's bytes (the authentic PDU under SecOC); ``secoc``: its
+    authentication or None; :attr:`wire_length`: the bytes on the bus.
+    """
 
     name: str
     frame_id: int
@@ -90,6 +106,15 @@ class MessageSpec:
     sm: e2e.SmConfig
     is_fd: bool
     extended: bool
+    secoc: Optional[SecocSpec] = None
+
+    @property
+    def wire_length(self):
+        """Return the frame's payload bytes: the PDU, plus FV and MAC under SecOC (FD)."""
+        if self.secoc is None:
+            return self.length
+        from damper_control.can.secoc import OVERHEAD
+        return timing.fd_length(self.length + OVERHEAD)
 
 
 @dataclass(frozen=True)
@@ -107,6 +132,7 @@ class Contract:
     corners: MappingProxyType          # corner -> {field: SignalRef}
     fields: MappingProxyType           # global field / body_accel axis -> SignalRef
     by_id: MappingProxyType            # frame id -> MessageSpec
+    curve_segment: Optional[str] = None  # the message of a curve's segments (the split)
 
     @property
     def period(self):
@@ -122,7 +148,7 @@ class Contract:
         out = []
         for m in self.messages.values():
             period = 1.0 / rate if math.isnan(m.period) else m.period
-            out.append(timing.Frame(m.name, m.frame_id, m.length, period))
+            out.append(timing.Frame(m.name, m.frame_id, m.wire_length, period))
         return out
 
     def timing(self, rate=None):
@@ -292,8 +318,25 @@ def _message_spec(path, db, dbc_path, bus, name, spec):
     if direction not in ('rx', 'tx'):
         _fail(path, key + '.direction', f"expected 'rx' or 'tx', got {direction!r}")
     profile, sm = _profile(path, key + '.e2e', spec.get('e2e'), msg)
+    sec = _secoc(path, key + '.secoc', spec.get('secoc'), msg, bus)
     return MessageSpec(name, msg.frame_id, msg.length, period, direction,
-                       profile, sm, bool(msg.is_fd), bool(msg.is_extended_frame))
+                       profile, sm, bool(msg.is_fd), bool(msg.is_extended_frame), sec)
+
+
+def _secoc(path, key, spec, msg, bus):
+    """Return the checked SecOC spec of a message (None: not authenticated)."""
+    if spec is None:
+        return None
+    from damper_control.can.secoc import OVERHEAD
+    if not isinstance(spec, dict) or set(spec) - {'data_id', 'window'} or 'data_id' not in spec:
+        _fail(path, key, f'expected a mapping of data_id (and window), got {spec!r}')
+    if not (bus.fd and msg.is_fd):
+        _fail(path, key, f'message {msg.name!r}: SecOC adds {OVERHEAD} bytes: CAN FD only')
+    if msg.length + OVERHEAD > 64:
+        _fail(path, key, f'message {msg.name!r} ({msg.length} bytes) has no room for the '
+              f'{OVERHEAD} bytes of SecOC in 64')
+    return SecocSpec(_number(path, key + '.data_id', spec['data_id'], 0, 0xFFFF, True),
+                     _number(path, key + '.window', spec.get('window', 16), 1, 255, True))
 
 
 def _corner(ctx, corner, fields):
@@ -362,12 +405,31 @@ def load(path, rate=None):
         _fail(path, 'body_accel', f'expected a mapping of {list(BODY_FIELDS)}, got {body!r}')
     for axis, s in body.items():
         globals_[axis] = _signal_ref(ctx, f'body_accel.{axis}', s, axis)
+    segment = _curve_segment(path, doc.get('curve_segment'), messages)
     contract = Contract(path, dbc_path, db, bus, rate, load_limit, timeout,
                         MappingProxyType(messages), MappingProxyType(corners),
                         MappingProxyType(globals_),
-                        MappingProxyType({m.frame_id: m for m in messages.values()}))
+                        MappingProxyType({m.frame_id: m for m in messages.values()}), segment)
     check_schedule(contract)
     return contract
+
+
+def _curve_segment(path, name, messages):
+    """Return the checked ``curve_segment`` message name (None: the map carries no curve)."""
+    if name is None:
+        return None
+    from damper_control.can.curve_link import FRAME_BYTES
+    spec = messages.get(name) if isinstance(name, str) else None
+    if spec is None:
+        _fail(path, 'curve_segment', f'message {name!r} has no entry under messages')
+    if spec.length != FRAME_BYTES or not spec.is_fd:
+        _fail(path, 'curve_segment', f'message {name!r}: a curve segment is a {FRAME_BYTES}-'
+              f'byte CAN FD frame, got {spec.length} bytes{"" if spec.is_fd else " classic"}')
+    if spec.direction != 'tx':
+        _fail(path, 'curve_segment', f'message {name!r}: expected direction tx (to the ECU)')
+    if spec.profile.offset + spec.profile.header_bytes > 3:  # bytes 3-11: the segment's
+        _fail(path, 'curve_segment', f'message {name!r}: its E2E header must fit bytes 0-2')
+    return name
 
 
 def check_schedule(contract, rate=None):

@@ -6,7 +6,10 @@ configuration over DDS and a CAN bus (controller_node -> can_bridge_node -> bus 
 damper-ECU simulator, in lockstep: docs/can.md), ``--transport can-inproc`` the same loop
 in this process (plant and ECU, python-can's virtual bus, the controller's step); both at
 the signal map's rate and with the bus's command delay unless ``--dt`` /
-``--set damper.command_delay=`` say otherwise, and with the same bag.
+``--set damper.command_delay=`` say otherwise, and with the same bag. With a
+production-split map (``--can-map config/can/damper_split.yaml``) the damper ECU runs the
+curve itself on its own sensors at the configuration's rate, and the bus carries the curve,
+mode and road class: no controller_node, so either transport runs it in this process.
 """
 
 import argparse
@@ -69,6 +72,8 @@ def build_parser():
                    "the damper's [c_min, c_max])")
     p.add_argument('--curve', help='curve parameter file, for --strategy curve (default: the '
                    "model's class D curve)")
+    p.add_argument('--lq-file', help='clipped-LQ law file (damper_limit --write-lq-law), for '
+                   "--strategy clipped_lq (default: config/controller.yaml's lq_file)")
     p.add_argument('--road', choices=['iso', 'sweep'], help=_default('road'))
     p.add_argument('--road-grade', help=f'ISO 8608 class A..H, for --road iso '
                    f'{_default("road_grade")}')
@@ -97,7 +102,8 @@ def build_parser():
                    'and the damper-ECU simulator (lockstep); can-inproc: the same loop over '
                    'the bus in one process, same bag (docs/can.md)')
     p.add_argument('--can-map', help='--transport can / can-inproc: the signal map (default '
-                   'config/can/damper_fd.yaml)')
+                   'config/can/damper_fd.yaml; config/can/damper_split.yaml: the '
+                   'production split)')
     p.add_argument('--can-log', help='--transport can / can-inproc: also write the bus as a '
                    'CAN log '
                    '(.log, .asc, .blf, .mf4)')
@@ -182,7 +188,7 @@ def parse_overrides(items):
 
 SCENARIO_OPTIONS = ('model', 'strategy', 'passive_c', 'curve', 'road', 'road_grade',
                     'speed_kmh', 'duration', 'seed', 'dt', 'sweep_amplitude', 'sweep_f_start',
-                    'sweep_f_end', 'route')
+                    'sweep_f_end', 'route', 'lq_file')
 
 
 def model_of(args):
@@ -223,7 +229,7 @@ def check_no_effect(args):
 def scenario_inputs(scn):
     """Return the files a (filled) scenario reads: ``[(option, path)]`` for check_apart."""
     return [('--curve', scn.curve), ('--plant-config', scn.plant_config),
-            ('--route', scn.route)]
+            ('--route', scn.route), ('--lq-file', scn.lq_file)]
 
 
 def prepare(args, parents=True):
@@ -238,9 +244,12 @@ def prepare(args, parents=True):
         raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite, parents=parents)
+    if args.transport in CAN_TRANSPORTS and scn.strategy == 'clipped_lq':
+        raise errors.UsageError(f'--transport {args.transport}: clipped_lq runs in '
+                                'controller_node (--transport ros) or inproc, not over CAN')
     if args.transport in CAN_TRANSPORTS:
         scn = can_scenario(scn, args)
-    if args.transport in ('ros', 'can'):
+    if args.transport == 'ros' or args.transport == 'can' and not is_split(args):
         check_ros(args.transport)
     plant, filled = load_scenario_plant(scn)
     check_apart([('--out', args.out)], scenario_inputs(filled))
@@ -249,13 +258,21 @@ def prepare(args, parents=True):
             FaultPlan(fault_plan(scn), plant.damper_names, filled.duration)
         except ValueError as exc:
             raise errors.UsageError(f'--fault {exc}') from None
-        if is_scheduled(filled) or args.record_tyre_load:
-            raise errors.UsageError('--fault: not with a curve set or --record-tyre-load '
-                                    '(a faulted run goes sample by sample through the guard)')
     if is_scheduled(filled):
         load_schedule(filled, plant)
         return scn
     desc = strategy_law(filled, plant)[2]
+    if desc['mode'] == 'clipped_lq':
+        # The controller (node, or its guard inproc) checks the file against
+        # config/<model>.yaml as well as the plant: both must be the file's.
+        from damper_control.core import lq as core_lq
+        try:
+            core_lq.check_lq_file(core_lq.load_lq_file(desc['lq_file']), scn.model,
+                                  *core_lq.model_values(scn.model))
+        except ValueError as exc:
+            raise errors.UsageError(f'--strategy clipped_lq: the controller checks its law '
+                                    f'file against config/{scn.model}.yaml (its dt and '
+                                    f'plant): {exc}') from None
     if (args.seed is not None and scn.road == 'sweep' and not plant.velocity_noise_std
             and not plant.position_noise_std):
         # Not refused: the same command with a noisy sensor (--set) does use it.
@@ -284,6 +301,15 @@ def can_map_of(args):
     return args.can_map or config_path('can', 'damper_fd.yaml')
 
 
+def is_split(args):
+    """Return True for a production-split map (no controller_node: run in this process)."""
+    from damper_control.can import contract
+    try:
+        return _split_map(can_map_of(args))
+    except contract.ContractError:
+        return False  # can_scenario said why
+
+
 def can_scenario(scn, args):
     """Return the scenario of ``--transport can``: the map's rate and the bus's delay.
 
@@ -297,9 +323,11 @@ def can_scenario(scn, args):
     from damper_control.can import budget, contract
     from damper_control.tools.canlog import CanLogError, log_suffix
     try:
-        c = contract.load(can_map_of(args), rate=None if scn.dt is None else 1.0 / scn.dt)
         if args.can_log:
             log_suffix(args.can_log)
+        if contract.load(can_map_of(args)).curve_segment is not None:
+            return split_scenario(scn)
+        c = contract.load(can_map_of(args), rate=None if scn.dt is None else 1.0 / scn.dt)
     except (contract.ContractError, CanLogError) as exc:
         raise errors.UsageError(str(exc)) from None
     if scn.faults:
@@ -312,6 +340,18 @@ def can_scenario(scn, args):
         delay = budget.budget(c, 1.0 / scn.dt).command_delay
         scn = dataclasses.replace(scn, plant_overrides=scn.plant_overrides + (
             ('damper.command_delay', float(delay)),))
+    return scn
+
+
+def split_scenario(scn):
+    """Return the scenario of a production-split map: as given (the loop stays in the ECU).
+
+    The plant's rate and ``command_delay`` are the configuration's; only a curve (or a
+    curve set, scheduled by the package on the scenario's class and speed) runs.
+    """
+    if scn.strategy != 'curve':
+        raise errors.UsageError('--can-map: a production-split map (curve_segment) runs '
+                                'a curve: --strategy curve')
     return scn
 
 
@@ -329,9 +369,10 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     faults = fault_plan(scn)
     if transport == 'inproc':
         from damper_control.tools.run_bag import stamp_step_ns, write_run_bag, write_stream_bag
-        if faults:
-            # Sensor faults: sample by sample through the node's own guard, its
-            # /diagnostics in the bag (tools.faulted).
+        if faults or scn.strategy == 'clipped_lq':
+            # Sensor faults, or the clipped-LQ law (its Kalman filter is a state): sample
+            # by sample through the node's own guard, its /diagnostics in the bag
+            # (tools.faulted).
             from damper_control.tools.faulted import run_faulted
             result = run_faulted(scn, faults)
             write_run_bag(out, result, overwrite=overwrite, tyre_load=tyre_load)
@@ -366,7 +407,7 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             metrics = acc.result()
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
-    elif transport == 'can-inproc':
+    elif transport == 'can-inproc' or transport == 'can' and _split_map(can_map):
         series, limits = _run_can(scn, out, can_map, can_log, overwrite, info)
     else:
         from damper_control.ros.transport import run_can_ros, run_ros, summary_line
@@ -412,15 +453,23 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
     return metrics, info
 
 
+def _split_map(path):
+    """Return True for a production-split map (it names a curve_segment message)."""
+    from damper_control.can import contract
+    return contract.load(path).curve_segment is not None
+
+
 def _run_can(scn, out, can_map, can_log, overwrite, info):
     """Run over CAN (tools/canrun), write the bag (and the log); -> (series, c limits)."""
     import can
 
     from damper_control.core.fileio import atomic_output
-    from damper_control.tools.canrun import run_can
+    from damper_control.can import contract
+    from damper_control.tools.canrun import run_can, run_split
     from damper_control.tools.run_bag import write_run_bag
-    r = run_can(scn, can_map)
-    write_run_bag(out, r.run, overwrite=overwrite, transport='can')
+    split = contract.load(can_map).curve_segment is not None
+    r = run_split(scn, can_map) if split else run_can(scn, can_map)
+    write_run_bag(out, r.run, overwrite=overwrite, transport='can_split' if split else 'can')
     if can_log:
         with atomic_output(can_log) as tmp:
             with can.Logger(tmp) as writer:
@@ -429,7 +478,10 @@ def _run_can(scn, out, can_map, can_log, overwrite, info):
         info['can_log'] = os.path.abspath(can_log)
     info.update({'law': r.run.description, 'frames': len(r.frames),
                  'command_delay': r.run.plant.hardware.valve.command_delay,
-                 'can': r.diagnostics})
+                 'can': ({k: str(v) for k, v in r.refused.items()} if split
+                         else r.diagnostics)})
+    if split:
+        info['curve_offers'] = [[t, v] for t, v in r.offers]
     return read_series(out), (r.run.plant.c_min, r.run.plant.c_max)
 
 

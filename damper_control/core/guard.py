@@ -10,7 +10,10 @@ listed below); every buffer is allocated once, in the constructor.
 Per-sample checks (per damper): a damper whose name is missing from the message or present
 twice, or whose position / velocity (and, in the body modes, its sprung and unsprung
 velocity and sprung acceleration) is NaN, inf or beyond the plausibility limits
-(``max_deflection``, ``max_velocity``, ``max_accel``) is *invalid* for that sample. A
+(``max_deflection``, ``max_velocity``, ``max_accel``) is *invalid* for that sample, and so
+is a *stuck* damper: its raw position and velocity bit for bit those of the previous
+accepted sample for ``stuck_samples`` samples in a row while another damper's change (with
+one damper: alone; every damper frozen is a vehicle at rest, not a fault). A
 message that cannot be attributed to dampers (arrays whose length is neither 0 nor the
 number of names, no position and no velocity) makes every damper invalid. A message whose
 stamp is not after the previous sample's (or is beyond builtin_interfaces/Time) cannot be
@@ -63,6 +66,13 @@ the answer leaves when both arrived. A ride-height sample whose body message nev
 answered, with the body data held, when the next ride-height sample or a body message of
 another stamp arrives (``body_stale``).
 
+Mode clipped_lq (a body mode: it needs the body accelerometer) keeps a state per damper,
+its Kalman filter (:class:`damper_control.core.lq.LqState`): every answer corrects it with
+the valid dampers' samples (deflection, v_d, acceleration; a held body message's values
+when the body data are stale) and predicts it with the commands sent, failsafe_c
+included. A damper in the substitute stage is served from the filter's prediction, not
+from its last values; a restarted sensor clock starts the filter at rest again.
+
 Every command is either the law's value (clamped by :func:`damper_control.core.laws.commands`
 to [c_min, c_max]) or ``failsafe_c`` (validated within them). Commands go to ``emit(stamp,
 out)``; ``out`` is the guard's own ``(m,)`` buffer, valid only during the call (copy or
@@ -97,19 +107,21 @@ caller to log off the sample path).
 """
 
 import math
+import operator
 
 import numpy as np
 
 from damper_control.core import laws
 from damper_control.core.dampers import body_motion_names
 from damper_control.core.estimator import VelocityEstimator
+from damper_control.core.lq import LqState
 
 STAGES = ('ok', 'substitute', 'failsafe', 'latched')
 OK, SUBSTITUTE, FAILSAFE, LATCHED = range(4)
 # Fault causes (``faults[cause]``; body_motion ones as ``body.<cause>``).
 FAULT_CAUSES = ('nonfinite', 'out_of_range', 'missing_name', 'duplicate_name', 'unknown_name',
                 'wrong_length', 'no_data', 'stamp_not_increasing', 'undecodable',
-                'internal_error')
+                'internal_error', 'stuck')
 STAMP_LIMIT = (1 << 31) * 1_000_000_000  # builtin_interfaces/Time: int32 seconds
 _NEVER = -(1 << 62)
 _EVENTS_MAX = 100
@@ -167,6 +179,14 @@ class SampleGuard:
         self.body_ok = np.ones(m, dtype=bool)
         self._body_all_ok = True
         self._estimator = VelocityEstimator(m, config.velocity_cutoff_hz)
+        # Mode clipped_lq: the law's own state per damper (its Kalman filter; core/lq.py).
+        self._lq = LqState(law.lq, m, law.c_min) if law.lq is not None else None
+        # Stuck sensors: the previous accepted raw values (positions then velocities) and
+        # each damper's count of identical ones in a row, as Python lists: the per-sample
+        # test is one map of operator.eq over floats, cheaper than numpy for a few dampers.
+        self._stuck_prev = [math.nan] * (2 * m)
+        self._stuck_run = [0] * m
+        self._stuck_any = False  # some count is not 0
         # Substitutes: the last valid values per damper.
         self.v_sub = np.zeros(m)
         self.zs_sub = np.zeros(m)
@@ -240,6 +260,7 @@ class SampleGuard:
         self._period_ns = int(round(config.watchdog_period * 1e9))
         self._sub_ns = int(round(config.substitute_time * 1e9))
         self._window_ns = int(round(config.latch_window * 1e9))
+        self._stuck_n = int(config.stuck_samples)
 
     # -- changes between two samples
     def replace(self, law=None, config=None):
@@ -256,6 +277,10 @@ class SampleGuard:
                 self.body_ok.fill(True)
                 self._body_all_ok = True
             self.law = law
+            if law.lq is None:
+                self._lq = None
+            elif self._lq is None or self._lq.lq.identity != law.lq.identity:
+                self._lq = LqState(law.lq, self.m, law.c_min)  # starts at rest
             if not law.needs_body:
                 self._pending = None
         if config is not None:
@@ -348,6 +373,8 @@ class SampleGuard:
             np.logical_and(self._okpv[:m], self._okpv[m:], out=ok)
             self._ok_true = False
             self._value_faults(range(m), self._pos, self._vel, ok)
+        if self._stuck_n and self._stuck(self._pv.tolist() if values is None else values, ok):
+            all_ok = False
         self._estimator.reset()
         return n_out + self._accept(stamp, rx_ns, all_ok)
 
@@ -378,6 +405,12 @@ class SampleGuard:
                             'velocity')
             ok.fill(False)
             return self._accept(stamp, rx_ns)
+        if self._lq is not None and not sizes[0]:
+            # The filter needs the deflection: a velocity-only message is no sample for it.
+            self._fault('no_data', f'ride_height: no position for {n} names (mode '
+                        'clipped_lq needs the deflection)')
+            ok.fill(False)
+            return self._accept(stamp, rx_ns)
         order = self.names_order(names, self.names, 'ride_height')
         has_p, has_v = sizes[0] > 0, sizes[1] > 0
         for i, j in enumerate(order):
@@ -386,6 +419,8 @@ class SampleGuard:
             self._vel[i] = velocity[j] if has_v and j >= 0 else 0.0
         self._value_faults(order, self._pos if has_p else None, self._vel if has_v else None,
                            ok)
+        if self._stuck_n:
+            self._stuck(self._pv.tolist(), ok)
         if has_v:
             self._estimator.reset()
         else:
@@ -557,8 +592,14 @@ class SampleGuard:
                 self.zu_sub[:] = self.zu
             self.v_sub[:] = self.v
             self._last_fast = stamp
-            laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu, law.c_min,
-                          law.c_max, self.out)
+            lq = self._lq
+            if lq is None:
+                laws.commands(law.code, law.params, self.v, self.zs, self.zsa, self.zu,
+                              law.c_min, law.c_max, self.out)
+            else:
+                lq.command(self._pos, self.v, self.zsa, lq.use_all, law.c_min, law.c_max,
+                           self.out)
+                lq.advance(self.out)
         else:
             self._grade(stamp)
         if self.valve is not None:
@@ -614,12 +655,20 @@ class SampleGuard:
             elif st[i] >= FAILSAFE:
                 self.v[i] = 0.0  # a finite input for the law; its value is replaced below
                 any_fs = True
-        laws.commands(law.code, law.params, self.v, zs, zsa, zu, law.c_min, law.c_max,
-                      self.out)
+        lq = self._lq
+        if lq is None:
+            laws.commands(law.code, law.params, self.v, zs, zsa, zu, law.c_min, law.c_max,
+                          self.out)
+        else:
+            # The filter takes only the valid dampers' samples: the others keep its
+            # prediction (their substitute is the filter's own, not the last values).
+            lq.command(self._pos, self.v, zsa, ok, law.c_min, law.c_max, self.out)
         for i in range(self.m):
             if st[i] >= FAILSAFE:
                 self.out[i] = fs
                 self.failsafe_samples[i] += 1
+        if lq is not None:
+            lq.advance(self.out)  # the commands sent, failsafe_c included
         if any_fs:
             self.failsafe_sent += 1
         if any_fs or not ok.all():
@@ -681,6 +730,8 @@ class SampleGuard:
             self._pending = None
             self._body_stamp = -1
             self._estimator.reset()
+            if self._lq is not None:
+                self._lq.reset()
             # Entry times and substitutes of the old clock mean nothing on the new one.
             self._entry_ring.fill(_NEVER)
             self.last_good.fill(_NEVER)
@@ -716,6 +767,47 @@ class SampleGuard:
             for i in range(self.m):
                 if self.stage[i] >= FAILSAFE:
                     self.current[i] = fc
+
+    def _stuck(self, values, ok):
+        """Count identical raw samples; a stuck damper is invalid: True if one is.
+
+        ``values``: this sample's positions then velocities ``(2m,)`` (an absent array as
+        zeros). A damper whose two values are bit for bit the previous accepted sample's
+        for ``stuck_samples`` samples in a row is stuck, unless every damper is (a vehicle
+        at rest, or a frozen message: nothing to compare with); with one damper, alone.
+        Its ``ok`` is cleared and the fault counted (``faults['stuck']``) at every such
+        sample. NaN never equals itself, so a NaN sample is not stuck (it is nonfinite).
+        """
+        prev = self._stuck_prev
+        if not any(map(operator.eq, values, prev)):  # the common case: every value moved
+            prev[:] = values
+            if self._stuck_any:
+                self._stuck_run[:] = [0] * self.m
+                self._stuck_any = False
+            return False
+        m, n, run = self.m, self._stuck_n, self._stuck_run
+        hit = False
+        for i in range(m):
+            if values[i] == prev[i] and values[m + i] == prev[m + i]:
+                run[i] += 1
+                hit = hit or run[i] >= n
+            else:
+                run[i] = 0
+        prev[:] = values
+        self._stuck_any = True
+        if not hit or (m > 1 and min(run) >= n):
+            return False
+        found = False
+        for i in range(m):
+            if run[i] >= n:
+                if ok[i]:
+                    self._fault('stuck', f'ride_height {self.names[i]}: position and velocity '
+                                f'unchanged for {run[i]} samples')
+                ok[i] = False
+                found = True
+        if found:
+            self._ok_true = False
+        return found
 
     def _value_faults(self, order, pos, vel, ok):
         """Count the causes of the invalid dampers (``ok`` False) and clear ``ok`` for them.

@@ -84,7 +84,12 @@ class InprocStream:
         """Simulate from sample k0 on the road rows ``(k + 1, r)``: ``-> SimResult``.
 
         v_noise ``(k, m)``; x0, c0: the state and damping at k0 (None: the run's start).
+        The clipped-LQ law keeps a state per damper, which the batched kernel has not: it
+        runs sample by sample (:func:`run_inproc`), and this refuses it (ValueError).
         """
+        if self.law == laws.CLIPPED_LQ:
+            raise ValueError('clipped_lq runs sample by sample through the guard '
+                             '(run_inproc), not in the batched kernel')
         return simulate_batch(self.plant, self.scenario.dt, road, self.law,
                               self.params[None, :], v_noise=v_noise,
                               c_ref=reference_for(self.plant, self.law, self.params), x0=x0,
@@ -122,9 +127,15 @@ def run_inproc(scn):
 
     Holds the whole series, road and noise; :func:`prepare_inproc` and
     :meth:`InprocStream.parts` run it in parts of bounded size with the same bits. A vehicle
-    configuration (hardware not ideal) runs sample by sample instead (:func:`run_stepwise`).
+    configuration (hardware not ideal) runs sample by sample instead (:func:`run_stepwise`),
+    and so does the clipped-LQ law, through the node's own guard
+    (:func:`damper_control.tools.faulted.run_faulted` without faults: its Kalman filter is
+    the node's, sample for sample).
     """
     st = prepare_inproc(scn)
+    if st.law == laws.CLIPPED_LQ:
+        from damper_control.tools.faulted import run_faulted
+        return run_faulted(scn, faults=())
     z = build_road(st.scenario, st.plant)
     if not st.plant.hardware.ideal:
         return run_stepwise(st, z)
@@ -133,10 +144,13 @@ def run_inproc(scn):
                      st.simulate(z, v_noise), v_noise, p_noise)
 
 
-def run_stepwise(st, road):
+def run_stepwise(st, road, control=None):
     """Run an :class:`InprocStream` sample by sample with its real hardware: ``-> InprocRun``.
 
-    ``road``: the run's road ``(N + 1, r)`` (:func:`build_road`).
+    ``road``: the run's road ``(N + 1, r)`` (:func:`build_road`). ``control``: None for the
+    law's coefficients, else a callable ``control(k, sample, v, c)`` that fills ``c (m,)``
+    (N s/m) for sample k from the sensor sample and the controller's v_d ``v (m,)`` (a
+    curve set's scheduler: :func:`damper_control.tools.drive.run_scheduled`).
 
     Per sample, what the controller node does with the same message: v_d from the sensor,
     or estimated from the positions (:class:`~damper_control.core.estimator.VelocityEstimator`,
@@ -169,12 +183,16 @@ def run_stepwise(st, road):
             est.update(s.deflection, int(round(k * scn.dt * 1e9)), v)
         else:
             v[:] = s.v_d
-            vel[k] = s.v_d
+            if vel is not None:  # always: the stepper gives v_d only with a velocity sensor
+                vel[k] = s.v_d
         v_est[k] = v
-        laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
-                      float(plant.c_max), c)
+        if control is None:
+            laws.commands(code, p, v, s.zs_dot, s.zs_ddot, s.zu_dot, float(plant.c_min),
+                          float(plant.c_max), c)
+        else:
+            control(k, s, v, c)
         CMD[0, k] = c
-        if mp is None:
+        if inverse is None or cur is None:  # both are None exactly when mp is
             stepper.step(c)
         else:
             dmap.currents_for_coefficients(*inverse, v, c, cur[k])

@@ -63,7 +63,7 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None,  # no
     """Return the controller's parameter set for a replay of a bag (name -> value).
 
     Order, later wins: config/controller.yaml; the bag's recorded law (its mode, passive_c,
-    sh_add_alpha, curve file) and hard limits; ``params_file`` (a ROS 2 parameter file
+    sh_add_alpha, lq_file, curve file) and hard limits; ``params_file`` (a ROS 2 parameter file
     of ``controller_node``, e.g. a curve file); ``curve_file`` (mode curve on that curve);
     ``mode``. ``dampers``: the names in the bag's ride_height messages. Returns the values
     and a list of notes (text) on what was taken from where.
@@ -91,7 +91,7 @@ def controller_values(meta, dampers, *, curve_file=None, params_file=None,  # no
             raise ReplayError("the bag's damper_control.c_limits is not [c_min, c_max]") \
                 from None
         values.update(c_min=c_min, c_max=c_max)
-    for key in ('mode', 'passive_c', 'sh_add_alpha'):
+    for key in ('mode', 'passive_c', 'sh_add_alpha', 'lq_file'):
         if key in law:
             values[key] = law[key]
     if custom.get('damper_control.model'):
@@ -216,30 +216,30 @@ class GuardEngine:
         if values.get('curve_set_file'):
             try:  # the node's own builder: the same checks, the same shipped table
                 self.road = GuardSchedule.from_file(values['curve_set_file'], law,
-                                                    values.get('model') or 'quarter_car'
-                                                    ).scheduler
+                                                    values.get('model') or 'quarter_car',
+                                                    valve=valve).scheduler
             except ValueError as exc:
                 raise ReplayError(str(exc)) from None
             law.params = self.road.packed  # the set's blend in charge, as in the node
-            emit = self._scheduled(emit, values.get('speed_kmh') or 0.0)
+            emit = self._scheduled(emit, self.road, values.get('speed_kmh') or 0.0)
         self._guard = guard.SampleGuard(law, config, emit, valve=valve)
         self._due = None
         self.speed = None  # (t (n,) s, m/s (n,)) of the recorded drive, else the parameter
 
-    def _scheduled(self, emit, speed_kmh):
-        """Wrap ``emit``: after each command the scheduler observes it, as the node does."""
+    def _scheduled(self, emit, road, speed_kmh):
+        """Wrap ``emit``: after each command ``road`` observes it, as the node does."""
         def fed(stamp, out):
             emit(stamp, out)
             t = stamp * 1e-9
             if self.speed is None:  # the node's speed_kmh parameter, set as the node does
-                self.road.set_speed(t, speed_kmh / 3.6)
+                road.set_speed(t, speed_kmh / 3.6)
             g = self._guard
-            self.road.observe(t, g.position, g.v, out)
+            road.observe(t, g.position, g.v, out)
         return fed
 
     @property
     def needs_body(self):
-        """Whether the law needs the body motion (skyhook, ADD, SH-ADD, groundhook)."""
+        """Whether the law needs the body motion (skyhook, ADD, SH-ADD, groundhook, clipped_lq)."""
         return self._guard.law.needs_body
 
     @property
@@ -259,7 +259,7 @@ class GuardEngine:
 
     def ride(self, stamp, names, position, velocity, rx_ns=None, n_effort=0):
         """Hand over one decoded ride_height sample (``rx_ns``: its receive time)."""
-        if self.speed is not None:  # the recorded drive's speed at this sample, first
+        if self.speed is not None and self.road is not None:  # the drive's speed here, first
             t = stamp * 1e-9
             k = int(np.searchsorted(self.speed[0], t, side='right')) - 1
             self.road.set_speed(t, float(self.speed[1][min(max(k, 0), self.speed[1].size - 1)]))
@@ -361,7 +361,7 @@ class _Rows:
         self._c[-1][self._n] = row
         self._n += 1
 
-    def arrays(self):
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(stamps (n,) int64, rows (n, m))``."""
         if not self._t:
             return np.empty(0, dtype=np.int64), np.empty((0, self._m))
@@ -465,7 +465,7 @@ def replay_bag(path, *, curve_file=None, params_file=None, mode=None, engine=Non
     if not rec_stamps.size:
         notes.append(f'the bag has no {topics.TOPIC_DAMPING_CMD}: nothing to compare with')
     currents, cur_diff = None, math.nan
-    if cur_replayed is not None:
+    if cur_replayed is not None and cur_recorded is not None:  # both, with a map
         cur_stamps, currents = cur_replayed.arrays()
         cur_diff = compare_commands(*cur_recorded.arrays(), cur_stamps, currents)[0]
     return ReplayResult(stamps, commands, tuple(dampers), diff, paired, un_rec, un_rep,
@@ -540,7 +540,7 @@ def write_replay_bag(src, out, *, overwrite=False, **replay_args):
         state['names'] = _bag_dampers(reader, src)
         result = replay_bag(src, on_message=on_message, **replay_args)
     except BaseException:
-        _discard(writer)
+        writer.discard()
         raise
     writer.close()
     return result
@@ -573,7 +573,7 @@ def resimulate(path, *, curve_file=None, mode=None, passive_c=None):
         raise ReplayError('the bag records no simulated scenario (damper_control.scenario): '
                           'it did not come from the simulator, so there is no road to drive '
                           'again; --replay shows what a controller would command on it')
-    changes = {}
+    changes: dict[str, object] = {}
     if curve_file is not None:
         changes.update(strategy='curve', curve=str(curve_file))
     if mode is not None:
@@ -605,7 +605,7 @@ def write_bag_with_commands(src, out, stamps, datas, *, overwrite=False, note=No
         for t, data in zip(stamps, datas):
             writer.write(topics.TOPIC_REPLAY_CMD, int(t), data)
     except BaseException:
-        _discard(writer)
+        writer.discard()
         raise
     writer.close()
 
@@ -627,17 +627,6 @@ def _copy_writer(src, out, overwrite, note):
                              'reliable')
         writer.add_topic(topics.TOPIC_REPLAY_CMD, topics.JOINT_STATE, 'reliable')
     except BaseException:
-        _discard(writer)
+        writer.discard()
         raise
     return reader, writer
-
-
-def _discard(writer):
-    """Close and remove a bag being written (nothing half-written stays)."""
-    writer.close()
-    for f in (writer.mcap_path, writer.path / 'metadata.yaml'):
-        f.unlink(missing_ok=True)
-    try:
-        writer.path.rmdir()
-    except OSError:
-        pass

@@ -15,7 +15,6 @@ from pathlib import Path
 import signal
 import subprocess
 import sys
-import time
 import uuid
 
 import numpy as np
@@ -31,7 +30,9 @@ from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
+from conftest import NodeRig  # noqa: E402
 from damper_control.core import control_params, curves  # noqa: E402
+from damper_control.core.paths import config_path  # noqa: E402
 from damper_control.ros import controller_node as cn  # noqa: E402
 from damper_control.ros import msgs as ros_msgs  # noqa: E402
 from sim_plant.scenario import default_curve_path  # noqa: E402
@@ -41,12 +42,10 @@ DEFAULT = curves.load_curve(default_curve_path('quarter_car'))[0]
 
 # ---------------------------------------------------------------- the node over DDS
 
-class _Rig:
+class _Rig(NodeRig):
     """A controller node plus a test node that sends samples, calls services, collects."""
 
     def __init__(self, overrides=()):
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
         # A 10 s sensor timeout: on a loaded machine this process may pause for more than the
         # 20 ms default between samples, and a watchdog failsafe would change the answers.
         # The watchdog has its own tests (test/ros/test_faults.py, test/core/test_guard.py).
@@ -55,9 +54,8 @@ class _Rig:
         # an earlier rig whose graph entries DDS may still hold (change_state was reported
         # not ready for 30 s, now and then, right after get_state had answered).
         ns = f'/rig_{uuid.uuid4().hex[:8]}'
-        self.node = cn.ControllerNode(context=self.ctx, parameter_overrides=overrides,
-                                      namespace=ns)
-        self.peer = rclpy.create_node('controller_test_peer', context=self.ctx)
+        super().__init__(lambda ctx: cn.ControllerNode(context=ctx, parameter_overrides=overrides,
+                                                       namespace=ns), 'controller_test_peer')
         qos = ros_msgs.qos_profile('reliable')
         self.ride = self.peer.create_publisher(JointState, ros_msgs.TOPIC_RIDE_HEIGHT, qos)
         self.body = self.peer.create_publisher(JointState, ros_msgs.TOPIC_BODY_MOTION, qos)
@@ -73,9 +71,6 @@ class _Rig:
         self.change_client = self.peer.create_client(ChangeState, f'{name}/change_state')
         self.state_client = self.peer.create_client(GetState, f'{name}/get_state')
         self.reset_client = self.peer.create_client(Trigger, f'{name}/reset_failsafe')
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.ex.add_node(self.peer)
         self.k = 0
         if self.node.state_label == 'active':
             self.wait_matched()
@@ -83,12 +78,6 @@ class _Rig:
     def wait_matched(self):
         self.spin_until(lambda: self.ride.get_subscription_count() >= 1
                         and self.peer.count_publishers(ros_msgs.TOPIC_DAMPING_CMD) >= 1)
-
-    def spin_until(self, cond, timeout=10.0):
-        end = time.monotonic() + timeout
-        while not cond():
-            assert time.monotonic() < end, 'timed out waiting'
-            self.ex.spin_once(timeout_sec=0.05)
 
     def call(self, client, request):
         # Spinning while discovery matches the service (a blocking 10 s wait_for_service
@@ -137,12 +126,6 @@ class _Rig:
         cmd = self.cmds[-1]
         assert cmd['stamp_ns'] == stamp
         return cmd['effort']
-
-    def close(self):
-        self.ex.shutdown()
-        self.node.destroy_node()
-        self.peer.destroy_node()
-        rclpy.shutdown(context=self.ctx)
 
 
 @pytest.fixture
@@ -212,13 +195,14 @@ RUNTIME = [
     ('substitute_time', '0.0', '11.0', 'substitute_time'),
     ('latch_count', '1', '-1', 'latch_count'),
     ('latch_window', '2.0', '0.0', 'latch_window'),
+    ('stuck_samples', '3', '-1', 'stuck_samples'),
     # A value of another type (an integer where a double is declared) is refused too.
     ('passive_c', '800.0', '800', 'type'),
 ]
 READ_ONLY = [('c_min', '600.0'), ('c_max', '1900.0'), ('model', 'truck'), ('qos', 'reliable'),
              ('qos_depth', '5'), ('sensor_depth', '5'), ('wait_cmd_subscribers', '1'),
              ('autostart', 'false'), ('rt_priority', '10'), ('rt_mlockall', 'true'),
-             ('rt_cpus', '0')]
+             ('rt_cpus', '0'), ('lq_file', 'limit/other.yaml')]
 
 
 def _effect(rig, name):
@@ -253,6 +237,14 @@ def _effect(rig, name):
     elif name == 'max_deflection':
         rig.sample([0.1], pos=[0.3])
         assert node.status()['fault.out_of_range'] == '1'
+    elif name == 'stuck_samples':
+        # the same sample 3 times more after the one before: stuck, then moving again
+        fs = node.get_parameter('failsafe_c').value
+        got = [rig.sample([0.123])[0] for _ in range(12)]
+        assert node.status()['fault.stuck'] != '0' and got[-1] == fs
+        node.set_parameters([Parameter('stuck_samples', value=0)])
+        got = [rig.sample([0.1 + 0.01 * k])[0] for k in range(12)]
+        assert got[-1] == pytest.approx(_default(0.21))
     else:
         key = name if name != 'sh_add_alpha' else None
         if key is not None and key in control_params.GUARD_KEYS:
@@ -291,6 +283,50 @@ def test_mode_change_to_skyhook_with_body_data(rig):
     assert rig.sample([0.2], body=([0.1, 0.0], [0.0, 0.0]))[0] == 2000.0
     assert rig.sample([0.2], body=([-0.1, 0.0], [0.0, 0.0]))[0] == 500.0
     assert rig.sample([-0.2], body=([-0.1, 0.0], [0.0, 0.0]))[0] == 2000.0
+
+
+def _lq_file_at(tmp_path, **change):
+    doc = yaml.safe_load(config_path('limit', 'quarter_car_clipped_lq_D.yaml').read_text())
+    doc.update(change)
+    path = tmp_path / 'lq.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    return str(path)
+
+
+def test_mode_clipped_lq_through_the_service_runs_the_guards_law(rig):
+    # Its truth is the node's own per-sample code without ROS: a SampleGuard built from
+    # the node's parameters and fed the same messages (what a replay of its bag does).
+    from damper_control.core.guard import SampleGuard
+    ok, reason = rig.param_set('mode', 'clipped_lq')
+    assert ok, reason
+    rig.spin_until(lambda: rig.body.get_subscription_count() >= 1)
+    assert rig.node.status()['law'].startswith('clipped_lq:')
+    law, cfg = control_params.validate(rig.node._values(), rig.node._damper_limits)
+    want = []
+    guard = SampleGuard(law, cfg, lambda s, o: want.append(float(o[0])))
+    got = []
+    for k in range(40):
+        t = k * 1e-3
+        pos, v, acc = 0.01 * math.sin(8 * t), 0.08 * math.cos(8 * t), 2 * math.sin(7 * t + 1)
+        stamp = ros_msgs.stamp_ns(rig.k, 0.001)
+        got.append(rig.sample([v], pos=[pos], body=([0.0, 0.0], [acc, 0.0]))[0])
+        guard.body(stamp, None, [0.0, 0.0], [acc, 0.0])
+        guard.ride_fixed(stamp, [pos], [v], stamp)
+    assert got == want and all(500.0 <= c <= 2000.0 for c in got)
+    assert len(set(got)) >= 2  # it switches with the samples
+
+
+def test_a_clipped_lq_file_for_another_rate_is_refused_with_its_reason(tmp_path):
+    path = _lq_file_at(tmp_path, dt=0.0005)
+    r = _Rig([Parameter('lq_file', value=path)])
+    try:
+        before = r.sample([0.1])[0]
+        ok, reason = r.param_set('mode', 'clipped_lq')
+        assert not ok and 'lq_file' in reason and 'dt = 0.0005 s (2000 Hz)' in reason, reason
+        assert r.node.get_parameter('mode').value == 'curve'
+        assert r.sample([0.1])[0] == before  # the running law is unchanged
+    finally:
+        r.close()
 
 
 def test_position_only_sensor_uses_the_estimated_velocity(rig):
@@ -494,6 +530,9 @@ def test_node_imports_no_scipy_beyond_what_numba_itself_loads():
     (['-p', 'c_min:=100.0'], "damper's own [500, 2000]"),
     (['-p', 'rt_cpus:=x'], 'rt_cpus'),
     (['-p', 'rt_cpus:=4095'], 'CPU 4095 does not exist'),  # a typo, not a privilege
+    (['-p', 'mode:=clipped_lq', '-p', 'model:=truck'],
+     "made for model 'quarter_car', not 'truck'"),
+    (['-p', 'mode:=clipped_lq', '-p', 'lq_file:=/nonexistent/lq.yaml'], 'lq_file: '),
 ])
 def test_bad_start_up_parameters_give_one_line_and_exit_2(args, words):
     p = subprocess.run([sys.executable, '-m', 'damper_control.ros.controller_node',
