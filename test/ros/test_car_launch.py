@@ -50,7 +50,6 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
          f'bag:={tmp_path / "bag"}', f'can_log:={tmp_path / "car.log"}'],
         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         start_new_session=True)
-    out = ''
     try:
         end = time.monotonic() + 120
         while len(cmds) < 300:  # the plant steps at 500 Hz on the controller's currents
@@ -143,6 +142,12 @@ def test_lockstep_car_chain_over_dds_equals_the_run_over_can(tmp_path):
     k = bag['current'].shape[0]
     assert k >= n - 1 and np.array_equal(bag['current'], ref.run.currents[:k])
     assert np.array_equal(bag['cmd_stamp_ns'][:n], bag['t_ns'][:len(bag['cmd_stamp_ns'])])
+    # every ECU cycle had the setpoint of its sample (none went on after a wait): the
+    # bridge's last status line
+    import json
+    done = [json.loads(ln.partition('] ')[2]) for ln in out.splitlines()
+            if ln.startswith('[can_bridge_node') and '"event": "done"' in ln]
+    assert done and done[-1]['samples'] == 500 and done[-1]['timeouts'] == 0, done
 
 
 @pytest.mark.skipif(not os.path.exists(ROS2), reason='no ros2 command (make venv without '
