@@ -115,6 +115,10 @@
   output: "B -> D at 14 s, 50 km/h: time to the new band: median 3.00, max 5.50"
   rel: 0.001
 - doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_events.txt
+  output: "time moved > 0.25 class either way: median 0.00, max 0.50, per seed [0.0, 0.5, 0.0, 0.25"
+  rel: 0.001
+- doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_transients.txt
   output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9800
   rel: 0.001
