@@ -38,6 +38,8 @@ from launch.actions import RegisterEventHandler
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import LifecycleNode
 
+from damper_control.ros.bringup import bring_up
+
 ARGS = {
     'signal_map': ('can/damper_fd.yaml', 'the signal map under config/ (or absolute)'),
     'interface': ('virtual', 'python-can interface (socketcan on a car)'),
@@ -101,8 +103,8 @@ def _split_nodes(arg, curve, dampers):
                                                       'damper_control.launch=car.launch.py',
                                                       f'damper_control.model={arg["model"]}',
                                                       'damper_control.mode=curve']}])]
-    order = OpaqueFunction(function=_bring_up, args=[[
-        ('/can_bridge_node', 'configure'), ('/can_bridge_node', 'activate')]])
+    order = OpaqueFunction(function=bring_up, args=[[
+        ('/can_bridge_node', 'configure'), ('/can_bridge_node', 'activate')], 'car.launch'])
     return recorder + [bridge, _stop_with(bridge), order]
 
 
@@ -152,9 +154,9 @@ def _nodes(context):
     # configure the controller, then the bridge; activate the controller, then the bridge:
     # each step asked of the node's state, every call bounded (damper_control.ros.bringup;
     # launch_ros's ChangeState events wait forever for an answer a starting node can drop)
-    order = OpaqueFunction(function=_bring_up, args=[[
+    order = OpaqueFunction(function=bring_up, args=[[
         ('/controller_node', 'configure'), ('/can_bridge_node', 'configure'),
-        ('/controller_node', 'activate'), ('/can_bridge_node', 'activate')]])
+        ('/controller_node', 'activate'), ('/can_bridge_node', 'activate')], 'car.launch'])
     recorder = []
     if arg['bag']:
         from launch_ros.actions import Node
@@ -170,29 +172,6 @@ def _nodes(context):
                                                       'damper_control.mode=curve']}])]
     # the bridge gone (its ECU simulator's road ended, or a failure): the car is stopped
     return recorder + [controller, bridge, _stop_with(bridge), order]
-
-
-def _bring_up(context, steps):
-    """Start the ordered bring-up in a thread of the launch; a refusal stops the launch."""
-    import launch.logging
-    from launch.events import Shutdown
-    from launch_ros.ros_adapters import get_ros_node
-
-    from damper_control.ros.bringup import Bringup, BringupError
-    logger = launch.logging.get_logger('car.launch')
-    bringup = Bringup(get_ros_node(context), sorted({name for name, _ in steps}))
-
-    def work():
-        try:
-            if bringup.run(steps, stop=lambda: context.is_shutdown, log=logger.info):
-                logger.info(f'the car is up ({bringup.unanswered} calls unanswered, '
-                            f'{bringup.resent} transitions sent again)')
-        except BringupError as exc:
-            logger.error(str(exc))
-            event = Shutdown(reason=str(exc))
-            context.asyncio_loop.call_soon_threadsafe(lambda: context.emit_event_sync(event))
-    context.add_completion_future(context.asyncio_loop.run_in_executor(None, work))
-    return []
 
 
 def generate_launch_description():

@@ -78,25 +78,21 @@ def _nodes(context):
 def _managed_controller(params):
     """-> (the controller as a lifecycle node, actions before it, actions after it).
 
-    Before: activate once configuring has reached inactive (only then: a later
-    ``ros2 lifecycle set ... deactivate`` must leave it inactive); after: configure it.
+    After it: configure, then activate, each asked of the node's state with every call
+    bounded (damper_control.ros.bringup: launch_ros's ChangeState event waits forever for an
+    answer that a node just started can drop). Run once: a later ``ros2 lifecycle set ...
+    deactivate`` leaves it inactive.
     """
-    from launch.events import matches_action
     from launch_ros.actions import LifecycleNode
-    from launch_ros.event_handlers import OnStateTransition
-    from launch_ros.events.lifecycle import ChangeState
-    from lifecycle_msgs.msg import Transition
+
+    from damper_control.ros.bringup import bring_up
     node = LifecycleNode(package='damper_control', executable='controller_node',
                          name='controller_node', namespace='', output='screen',
                          parameters=params + [{'autostart': False}])
-
-    def change(transition):
-        return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node),
-                                           transition_id=transition))
-    activate = RegisterEventHandler(OnStateTransition(
-        target_lifecycle_node=node, start_state='configuring', goal_state='inactive',
-        entities=[change(Transition.TRANSITION_ACTIVATE)]))
-    return node, [activate], [change(Transition.TRANSITION_CONFIGURE)]
+    order = OpaqueFunction(function=bring_up, args=[[
+        ('/controller_node', 'configure'), ('/controller_node', 'activate')],
+        'closed_loop.launch'])
+    return node, [], [order]
 
 
 def generate_launch_description():

@@ -271,21 +271,39 @@ class ParamProbe:
             self.ex.spin_once(timeout_sec=0.05)
         return future.result()
 
+    def ask(self, call, timeout=10.0, answer_timeout=2.0):
+        """Return the answer of an idempotent request ``call() -> Future``, asked again if lost.
+
+        A server that has just started can drop its first answers: rmw_fastrtps waits only
+        100 ms for the answer's writer to match the caller's reader (the reason of
+        damper_control.ros.bringup). A read asked again changes nothing, so it is.
+        """
+        end = time.monotonic() + timeout
+        while True:
+            future = call()
+            late = min(time.monotonic() + answer_timeout, end)
+            while not future.done() and time.monotonic() < late:
+                self.ex.spin_once(timeout_sec=0.05)
+            if future.done():
+                return future.result()
+            assert time.monotonic() < end, 'the service did not answer'
+
     def get(self, remote, names, timeout=10.0):
         """Return ``{name: python value}`` (arrays as array.array, as rclpy gives them)."""
         from rclpy.parameter import parameter_value_to_python
-        res = self._wait(self._client(remote, timeout).get_parameters(list(names)), timeout)
+        c = self._client(remote, timeout)
+        res = self.ask(lambda: c.get_parameters(list(names)), timeout)
         return {n: parameter_value_to_python(v) for n, v in zip(names, res.values)}
 
     def names(self, remote, timeout=10.0):
         """Return every parameter name of a node."""
-        res = self._wait(self._client(remote, timeout).list_parameters(), timeout)
-        return list(res.result.names)
+        c = self._client(remote, timeout)
+        return list(self.ask(c.list_parameters, timeout).result.names)
 
     def describe(self, remote, names, timeout=10.0):
         """Return ``{name: ParameterDescriptor}``."""
-        res = self._wait(self._client(remote, timeout).describe_parameters(list(names)),
-                         timeout)
+        c = self._client(remote, timeout)
+        res = self.ask(lambda: c.describe_parameters(list(names)), timeout)
         return {d.name: d for d in res.descriptors}
 
     def set(self, remote, params, timeout=10.0):

@@ -125,3 +125,29 @@ class Bringup:
             if log is not None:
                 log(f'{name}: {transition}d')
         return True
+
+
+def bring_up(context, steps, launch_name='bringup'):
+    """Run ``steps`` of :class:`Bringup` in a thread of a launch (an ``OpaqueFunction``).
+
+    ``OpaqueFunction(function=bring_up, args=[[('/node', 'configure'), ...], 'car.launch']``:
+    the launch's own ROS node asks the states; a refusal or a node that does not come logs
+    the reason and shuts the launch down. Returns no actions.
+    """
+    import launch.logging
+    from launch.events import Shutdown
+    from launch_ros.ros_adapters import get_ros_node
+    logger = launch.logging.get_logger(launch_name)
+    bringup = Bringup(get_ros_node(context), sorted({name for name, _ in steps}))
+
+    def work():
+        try:
+            if bringup.run(steps, stop=lambda: context.is_shutdown, log=logger.info):
+                logger.info(f'brought up ({bringup.unanswered} calls unanswered, '
+                            f'{bringup.resent} transitions sent again)')
+        except BringupError as exc:
+            logger.error(str(exc))
+            event = Shutdown(reason=str(exc))
+            context.asyncio_loop.call_soon_threadsafe(lambda: context.emit_event_sync(event))
+    context.add_completion_future(context.asyncio_loop.run_in_executor(None, work))
+    return []

@@ -52,6 +52,6 @@ def test_lifecycle_true_makes_the_launch_drive_the_controllers_transitions():
         pytest.skip(f'package share not found: {exc}')
     kinds = [a.__class__.__name__ for a in actions]
     assert kinds.count('LifecycleNode') == 1 and kinds.count('Node') == 2
-    # configure is emitted after the node starts; activate waits for 'inactive'.
-    assert kinds.index('EmitEvent') > kinds.index('LifecycleNode')
-    assert kinds.index('RegisterEventHandler') < kinds.index('LifecycleNode')
+    # the bring-up (configure, then activate, by the node's state) comes after the node
+    order = next(a for a in actions if a.__class__.__name__ == 'OpaqueFunction')
+    assert actions.index(order) > kinds.index('LifecycleNode')

@@ -62,8 +62,8 @@ def test_ros2_launch_runs_the_closed_loop_to_a_finalized_bag(tmp_path):
 
 def _lifecycle_state(probe, client, timeout=10.0):
     from lifecycle_msgs.srv import GetState
-    future = client.call_async(GetState.Request())
-    return probe._wait(future, timeout).current_state.label
+    # asked again if the answer is lost (a node just started can drop it: ParamProbe.ask)
+    return probe.ask(lambda: client.call_async(GetState.Request()), timeout).current_state.label
 
 
 def _stop(proc, probe, ctx):
