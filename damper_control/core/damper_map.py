@@ -79,17 +79,26 @@ def _lerp(f0, f1, t):
 
 
 @njit(inline='always')
-def _interp_row(vel, row, v):
-    """Return one force row ``row (n_v,)`` at v: linear inside, last slope beyond the ends."""
+def row_piece(vel, v):
+    """Return the index i of the velocity piece [vel[i], vel[i + 1]] a row uses at v.
+
+    The outer pieces go on beyond the ends (0 below vel[0], n_v - 2 above vel[-1]).
+    """
     n = vel.shape[0]
     if v <= vel[0]:
-        i = 0
-    elif v >= vel[n - 1]:
-        i = n - 2
-    else:
-        i = 0
-        while v > vel[i + 1]:
-            i += 1
+        return 0
+    if v >= vel[n - 1]:
+        return n - 2
+    i = 0
+    while v > vel[i + 1]:
+        i += 1
+    return i
+
+
+@njit(inline='always')
+def _interp_row(vel, row, v):
+    """Return one force row ``row (n_v,)`` at v: linear inside, last slope beyond the ends."""
+    i = row_piece(vel, v)
     return _lerp(row[i], row[i + 1], (v - vel[i]) / (vel[i + 1] - vel[i]))
 
 

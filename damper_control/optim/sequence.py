@@ -95,7 +95,13 @@ def make_problem(plant, dt, road, discard_s, tail_s=None, c_ref=None):
     if plant.n_dampers != 1 or plant.n_road != 1 or not plant.hardware.ideal \
             or plant.actuator_time_constant != 0:
         raise SequenceError('the sequence limit is for the ideal quarter car (one damper, '
-                            'no lag, no map)')
+                            'no lag, no map; the vehicle configuration: '
+                            'optim/vehicle_sequence.py)')
+    return pose(plant, dt, road, discard_s, tail_s, c_ref)
+
+
+def pose(plant, dt, road, discard_s, tail_s=None, c_ref=None):
+    """Build the :class:`Problem` of any one-damper plant (no model check): ``-> Problem``."""
     road = np.ascontiguousarray(np.asarray(road, dtype=np.float64).reshape(-1))
     tail_s = discard_s if tail_s is None else tail_s
     for name, val in (('discard_s', discard_s), ('tail_s', tail_s)):
@@ -249,7 +255,8 @@ class Outcome:
     travel: np.ndarray
 
 
-def _figures(prob, acc, tr):
+def kept_figures(prob, acc, tr):
+    """Wk-weighted acceleration (N,), a_w and travel RMS over the kept samples."""
     aw = signal.sosfilt(prob.sos, acc)
     kept_aw, kept_tr = aw[prob.keep], tr[prob.keep]
     return aw, math.sqrt(float(np.mean(kept_aw ** 2))), math.sqrt(float(np.mean(kept_tr ** 2)))
@@ -267,13 +274,13 @@ def evaluate(prob, c, c0=None):
     _forward_semi(prob.Phi, prob.G0, prob.G1, prob.Gf, cvd, cdefl, ca, car, caf, h, e, beta,
                   prob.road, c, float(prob.plant.c_min if c0 is None else c0), prob.c_ref,
                   prob.dt, prob.x0, X, V, ACC, TR)
-    _, a_w, t = _figures(prob, ACC, TR)
+    _, a_w, t = kept_figures(prob, ACC, TR)
     return Outcome(a_w, t, ACC, TR)
 
 
-def _loss_grads(prob, acc, tr, travel_limit, lam, mu):
+def loss_grads(prob, acc, tr, travel_limit, lam, mu):
     """AL loss and its gradients wrt the acceleration and travel samples (N,) each."""
-    aw, a_w, t_rms = _figures(prob, acc, tr)
+    aw, a_w, t_rms = kept_figures(prob, acc, tr)
     K = prob.n_kept
     g_aw = np.zeros_like(aw)
     g_aw[prob.keep] = 2.0 * aw[prob.keep] / K
@@ -301,7 +308,7 @@ def semi_loss(prob, c, travel_limit=None, lam=0.0, mu=10.0, c0=None):
     c0 = float(prob.plant.c_min if c0 is None else c0)
     _forward_semi(prob.Phi, prob.G0, prob.G1, prob.Gf, cvd, cdefl, ca, car, caf, h, e, beta,
                   prob.road, c, c0, prob.c_ref, prob.dt, prob.x0, X, V, ACC, TR)
-    loss, g_acc, g_tr, hval = _loss_grads(prob, ACC, TR, travel_limit, lam, mu)
+    loss, g_acc, g_tr, hval = loss_grads(prob, ACC, TR, travel_limit, lam, mu)
     grad = np.empty(N)
     _adjoint_semi(prob.Phi, prob.Gf, cvd, cdefl, ca, caf, h, e, beta, prob.road, c, c0,
                   prob.c_ref, prob.dt, X, V, g_acc, g_tr, grad)
@@ -316,7 +323,7 @@ def active_loss(prob, d, travel_limit=None, lam=0.0, mu=10.0):
     cvd, cdefl, ca, car, caf, *_ = _rows(prob)
     _forward_active(prob.Phi, prob.G0, prob.G1, prob.Gf, cvd, cdefl, ca, car, caf, prob.c_ref,
                     prob.road, d, prob.x0, ACC, TR)
-    loss, g_acc, g_tr, hval = _loss_grads(prob, ACC, TR, travel_limit, lam, mu)
+    loss, g_acc, g_tr, hval = loss_grads(prob, ACC, TR, travel_limit, lam, mu)
     grad = np.empty(N)
     _adjoint_active(prob.Phi, prob.Gf, cvd, cdefl, ca, caf, prob.c_ref, g_acc, g_tr, grad)
     return loss, grad, hval
@@ -329,7 +336,7 @@ def active_outcome(prob, d):
     cvd, cdefl, ca, car, caf, *_ = _rows(prob)
     _forward_active(prob.Phi, prob.G0, prob.G1, prob.Gf, cvd, cdefl, ca, car, caf, prob.c_ref,
                     prob.road, np.ascontiguousarray(d, dtype=np.float64), prob.x0, ACC, TR)
-    _, a_w, t = _figures(prob, ACC, TR)
+    _, a_w, t = kept_figures(prob, ACC, TR)
     return Outcome(a_w, t, ACC, TR)
 
 
@@ -390,12 +397,25 @@ def optimize_sequence(prob, starts, travel_limit=None, maxiter=300, rounds=6, n_
     candidate, the starts themselves included. SequenceError naming the travel limit if
     no candidate meets it.
     """
-    check_travel_limit(travel_limit)
     pl = prob.plant
+    return optimize_box(lambda c: evaluate(prob, c),
+                        lambda z, T, lam, mu: semi_loss(prob, z, T, lam, mu),
+                        (pl.c_min, pl.c_max), starts, travel_limit, maxiter, rounds, n_best)
+
+
+def optimize_box(evaluate_fn, loss_fn, box, starts, travel_limit=None, maxiter=300, rounds=6,
+                 n_best=None):
+    """Optimise a sequence in ``box`` (lo, hi) from each start (:func:`optimize_sequence`).
+
+    ``evaluate_fn(x) -> Outcome`` and ``loss_fn(x, T, lam, mu) -> (loss, grad, h)`` pose the
+    problem (the ideal damper's coefficient, or the vehicle's valve current).
+    """
+    check_travel_limit(travel_limit)
+    lo, hi = box
     cands, before, its = [], {}, 0
     for name, c in starts.items():
-        c = np.clip(np.asarray(c, dtype=np.float64), pl.c_min, pl.c_max)
-        out = evaluate(prob, c)
+        c = np.clip(np.asarray(c, dtype=np.float64), lo, hi)
+        out = evaluate_fn(c)
         before[name] = (out.a_w, out.travel_rms)
         cands.append((name + ' (start)', c, out))
 
@@ -405,11 +425,10 @@ def optimize_sequence(prob, starts, travel_limit=None, maxiter=300, rounds=6, n_
     chosen = sorted(cands, key=rank)[:n_best]
     for label, c, _ in chosen:
         name = label[:-len(' (start)')]
-        x, n_it = _al_solve(lambda z, T, lam, mu: semi_loss(prob, z, T, lam, mu), c,
-                            (pl.c_min, pl.c_max), travel_limit, pl.c_max, maxiter, rounds)
+        x, n_it = _al_solve(loss_fn, c, (lo, hi), travel_limit, hi, maxiter, rounds)
         its += n_it
-        x = np.clip(x, pl.c_min, pl.c_max)
-        cands.append((name, x, evaluate(prob, x)))
+        x = np.clip(x, lo, hi)
+        cands.append((name, x, evaluate_fn(x)))
     ok = [cd for cd in cands if travel_limit is None
           or cd[2].travel_rms <= travel_limit * (1 + 1e-3)]
     if not ok:
