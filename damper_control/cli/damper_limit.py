@@ -28,8 +28,9 @@ from damper_control.core import metrics
 from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
 from damper_control.optim import delay_bound, front, limit, objective, sequence
+from damper_control.optim import vehicle_sequence
 from damper_control.tools import drive, plots
-from sim_plant import road as roads, simulate
+from sim_plant import hardware, road as roads, simulate
 from sim_plant import scenario
 from sim_plant.models import invariant_frequencies, load_plant
 
@@ -116,26 +117,44 @@ def _fmt(mc, digits=4):
 
 
 def _sequence_part(plant, dt, args):
+    # The ideal car's coefficient sequence, or on the vehicle configuration the valve
+    # current through map, delay and lag (optim/vehicle_sequence.py); each law's own
+    # sequence (coefficient, or current before the valve) is a start.
+    seed = args.seed0 + 10 ** 6
     road = roads.white_noise_road(args.grade, args.speed / 3.6, args.sequence_duration, dt,
-                                  np.random.default_rng(args.seed0 + 10 ** 6))
+                                  np.random.default_rng(seed))
     tail = 1.0
-    prob = sequence.make_problem(plant, dt, road, args.discard, tail)
+    vehicle = not plant.hardware.ideal
+    if vehicle:
+        vp = vehicle_sequence.make_vehicle_problem(plant, dt, road, args.discard, tail)
+        prob = vp.base
+    else:
+        prob = sequence.make_problem(plant, dt, road, args.discard, tail)
     starts, figs = {}, {}
     for name in ('passive_min', 'passive_max', 'skyhook', 'add', 'sh_add', 'groundhook',
                  'curve'):
         law, params, _ = scenario.strategy_law(scenario.Scenario(strategy=name), plant)
-        res = simulate.simulate_batch(plant, dt, road, law, params[None, :],
-                                      c_ref=np.full((1, 1), prob.c_ref))
-        starts[name] = res.command[0, :, 0]
-        out = sequence.evaluate(prob, starts[name])
+        c_ref = np.full((1, 1), prob.c_ref)
+        if vehicle:
+            starts[name] = hardware.simulate_batch_hw(plant, dt, road, law, params[None, :],
+                                                      seed=seed, c_ref=c_ref)[1][0, :, 0]
+            out = vehicle_sequence.evaluate(vp, starts[name])
+        else:
+            starts[name] = simulate.simulate_batch(plant, dt, road, law, params[None, :],
+                                                   c_ref=c_ref).command[0, :, 0]
+            out = sequence.evaluate(prob, starts[name])
         figs[name] = (out.a_w, out.travel_rms)
     t_lim = max(t for _, t in figs.values())
     t0 = time.monotonic()
-    best = sequence.optimize_sequence(prob, starts, travel_limit=t_lim, n_best=3)
+    if vehicle:
+        best = vehicle_sequence.optimize_currents(vp, starts, travel_limit=t_lim, n_best=3)
+    else:
+        best = sequence.optimize_sequence(prob, starts, travel_limit=t_lim, n_best=3)
     t1 = time.monotonic()
     act = sequence.active_optimum(prob, travel_limit=t_lim)
     t2 = time.monotonic()
-    return {'road_s': args.sequence_duration, 'seed': args.seed0 + 10 ** 6,
+    return {'road_s': args.sequence_duration, 'seed': seed,
+            'variable': 'valve current' if vehicle else 'damping coefficient',
             'travel_limit': t_lim, 'laws': figs,
             'sequence': (best.outcome.a_w, best.outcome.travel_rms, best.start),
             'active': (act.outcome.a_w, act.outcome.travel_rms),
@@ -170,7 +189,8 @@ def _report(args, rows, defaults, seq, times, title, notes=(), more=None, comfor
                   '| | a_w (m/s^2) | travel RMS (m) |', '|---|---|---|',
                   f'| non-causal active optimum | {seq["active"][0]:.4f} | '
                   f'{seq["active"][1]:.4f} |',
-                  f'| semi-active sequence (from {seq["sequence"][2]}) | '
+                  f'| semi-active sequence of the {seq["variable"]} (from '
+                  f'{seq["sequence"][2]}) | '
                   f'{seq["sequence"][0]:.4f} | {seq["sequence"][1]:.4f} |']
         for name, (a, t) in sorted(seq['laws'].items(), key=lambda kv: kv[1][0]):
             lines.append(f'| {name} | {a:.4f} | {t:.4f} |')
@@ -334,10 +354,11 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
         return 0
     setup = front.Setup(args.grade, args.speed, args.duration, args.discard, args.seeds,
                         args.seed0, args.sweep)
-    seq_on = bool(args.sequence_duration) and ideal_qc
+    vehicle_qc = plant.name == 'quarter_car' and plant.hardware.damper_map is not None
+    seq_on = bool(args.sequence_duration) and (ideal_qc or vehicle_qc)
     if seq_on:
-        sequence.make_problem(plant, dt, np.zeros(int(round(args.sequence_duration / dt)) + 1),
-                              args.discard, 1.0)          # refuse a short road before work
+        sequence.pose(plant, dt, np.zeros(int(round(args.sequence_duration / dt)) + 1),
+                      args.discard, 1.0)                  # refuse a short road before work
     times = {}
     gains, curve_line, curve_lines, extra, est = [], None, {}, {}, None
     if ideal_qc:

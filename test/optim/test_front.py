@@ -62,6 +62,8 @@ def test_gap_table_shares(small):
     (['--sweep', '1'], 'at least 2'),
     (['--duration', '3', '--discard', '3'], 'too short for the discard'),
     (['--sequence-duration', '3.5'], 'too short for the discard'),
+    (['--plant-config', 'quarter_car_vehicle.yaml', '--sequence-duration', '3.5'],
+     'too short for the discard'),
     (['--curve-limits', 'travel=-1'], 'expected travel=M'),
     (['--curve-limits', 'speed=3'], 'expected travel=M'),
     (['--plant-config', 'no/such.yaml'], 'no such file'),
