@@ -2,12 +2,14 @@
 
 ``--transport inproc`` simulates in this process; ``--transport ros`` runs plant, controller
 and recorder as separate ROS 2 processes over DDS; ``--transport can`` runs a vehicle
-configuration over a CAN bus in this process (plant and damper ECU, python-can's virtual
-bus, the controller's step: docs/can.md), at the signal map's rate and with the bus's
-command delay unless ``--dt`` / ``--set damper.command_delay=`` say otherwise; with a
+configuration over DDS and a CAN bus (controller_node -> can_bridge_node -> bus -> the
+damper-ECU simulator, in lockstep: docs/can.md), ``--transport can-inproc`` the same loop
+in this process (plant and ECU, python-can's virtual bus, the controller's step); both at
+the signal map's rate and with the bus's command delay unless ``--dt`` /
+``--set damper.command_delay=`` say otherwise, and with the same bag. With a
 production-split map (``--can-map config/can/damper_split.yaml``) the damper ECU runs the
 curve itself on its own sensors at the configuration's rate, and the bus carries the curve,
-mode and road class.
+mode and road class: no controller_node, so either transport runs it in this process.
 """
 
 import argparse
@@ -34,6 +36,8 @@ from sim_plant.scenario import (is_scheduled, load_scenario_plant, load_schedule
 
 
 PROG = 'run_scenario'
+# Runs over the vehicle bus: over DDS and CAN (the nodes), or in this process.
+CAN_TRANSPORTS = ('can', 'can-inproc')
 # Options that only act with another option's value: (option, its dest, needs, holds).
 ONLY_WITH = (
     ('--sweep-amplitude', 'sweep_amplitude', '--road sweep', lambda a: a.road == 'sweep'),
@@ -41,8 +45,8 @@ ONLY_WITH = (
     ('--sweep-f-end', 'sweep_f_end', '--road sweep', lambda a: a.road == 'sweep'),
     ('--road-grade', 'road_grade', '--road iso', lambda a: a.road != 'sweep'),
     ('--pace', 'pace', '--transport ros', lambda a: a.transport == 'ros'),
-    ('--can-map', 'can_map', '--transport can', lambda a: a.transport == 'can'),
-    ('--can-log', 'can_log', '--transport can', lambda a: a.transport == 'can'),
+    ('--can-map', 'can_map', '--transport can', lambda a: a.transport in CAN_TRANSPORTS),
+    ('--can-log', 'can_log', '--transport can', lambda a: a.transport in CAN_TRANSPORTS),
     ('--road-grade', 'road_grade', 'no --route', lambda a: a.route is None),
     ('--speed-kmh', 'speed_kmh', 'no --route', lambda a: a.route is None),
     ('--duration', 'duration', 'no --route', lambda a: a.route is None),
@@ -91,14 +95,17 @@ def build_parser():
     p.add_argument('--allow-implausible', action='store_true',
                    help='run plant values outside what vehicles have (each is warned; '
                    'docs/models.md lists the ranges); impossible ones are always refused')
-    p.add_argument('--transport', default='ros', choices=['inproc', 'ros', 'can'],
+    p.add_argument('--transport', default='ros', choices=['inproc', 'ros', *CAN_TRANSPORTS],
                    help='ros: plant, controller and recorder as ROS 2 processes over DDS '
                    '(default); inproc: one process, same step, same bag; can: a vehicle '
-                   'configuration over a CAN bus (docs/can.md)')
-    p.add_argument('--can-map', help='--transport can: the signal map (default '
+                   'configuration, controller_node over DDS to can_bridge_node, a CAN bus '
+                   'and the damper-ECU simulator (lockstep); can-inproc: the same loop over '
+                   'the bus in one process, same bag (docs/can.md)')
+    p.add_argument('--can-map', help='--transport can / can-inproc: the signal map (default '
                    'config/can/damper_fd.yaml; config/can/damper_split.yaml: the '
                    'production split)')
-    p.add_argument('--can-log', help='--transport can: also write the bus as a CAN log '
+    p.add_argument('--can-log', help='--transport can / can-inproc: also write the bus as a '
+                   'CAN log '
                    '(.log, .asc, .blf, .mf4)')
     p.add_argument('--pace', choices=PACES, help='--transport ros only (default lockstep)')
     p.add_argument('--out', required=True, help='bag directory to create')
@@ -237,11 +244,13 @@ def prepare(args, parents=True):
         raise errors.UsageError('--record-tyre-load: only with --transport inproc (the plant '
                                 'node does not publish the tyre load)')
     check_out(args.out, args.overwrite, parents=parents)
-    if args.transport == 'can' and scn.strategy == 'clipped_lq':
-        raise errors.UsageError('--transport can: clipped_lq runs in controller_node '
-                                '(--transport ros) or inproc, not over CAN')
-    if args.transport == 'can':
+    if args.transport in CAN_TRANSPORTS and scn.strategy == 'clipped_lq':
+        raise errors.UsageError(f'--transport {args.transport}: clipped_lq runs in '
+                                'controller_node (--transport ros) or inproc, not over CAN')
+    if args.transport in CAN_TRANSPORTS:
         scn = can_scenario(scn, args)
+    if args.transport == 'ros' or args.transport == 'can' and not is_split(args):
+        check_ros(args.transport)
     plant, filled = load_scenario_plant(scn)
     check_apart([('--out', args.out)], scenario_inputs(filled))
     if scn.faults:
@@ -276,10 +285,29 @@ def prepare(args, parents=True):
     return scn
 
 
+def check_ros(transport):
+    """Refuse ``--transport ros`` / ``can`` where ROS 2 (rclpy) is not importable."""
+    import importlib.util
+    if importlib.util.find_spec('rclpy') is None:
+        other = 'can-inproc' if transport == 'can' else 'inproc'
+        raise errors.UsageError(f'--transport {transport}: needs ROS 2 Jazzy (rclpy, not '
+                                f'importable here: pip install -r requirements.txt); '
+                                f'--transport {other} runs the same loop in this process')
+
+
 def can_map_of(args):
     """Return the signal map of ``--can-map`` (default config/can/damper_fd.yaml)."""
     from damper_control.core.paths import config_path
     return args.can_map or config_path('can', 'damper_fd.yaml')
+
+
+def is_split(args):
+    """Return True for a production-split map (no controller_node: run in this process)."""
+    from damper_control.can import contract
+    try:
+        return _split_map(can_map_of(args))
+    except contract.ContractError:
+        return False  # can_scenario said why
 
 
 def can_scenario(scn, args):
@@ -287,7 +315,8 @@ def can_scenario(scn, args):
 
     ``--dt`` absent: the map's sample period; no ``--set damper.command_delay=``: the
     delay of the schedule's analysis (sensor frame + compute + setpoint frame, docs/can.md),
-    so that the simulation and the bus agree. A bad map or log suffix is a UsageError.
+    so that the simulation and the bus agree. A bad map or log suffix is a UsageError, and
+    so is a fault (the bus carries the sensors as they are).
     """
     import dataclasses
 
@@ -301,6 +330,10 @@ def can_scenario(scn, args):
         c = contract.load(can_map_of(args), rate=None if scn.dt is None else 1.0 / scn.dt)
     except (contract.ContractError, CanLogError) as exc:
         raise errors.UsageError(str(exc)) from None
+    if scn.faults:
+        raise errors.UsageError(f'--fault: not with --transport {args.transport} (a fault '
+                                'on the bus is a lost frame: docs/can.md); it would do '
+                                'nothing here')
     if scn.dt is None:
         scn = dataclasses.replace(scn, dt=1.0 / c.rate)
     if not any(k == 'damper.command_delay' for k, _ in scn.plant_overrides):
@@ -374,11 +407,17 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
             metrics = acc.result()
         limits = (result.plant.c_min, result.plant.c_max)
         info['law'] = result.description
-    elif transport == 'can':
+    elif transport == 'can-inproc' or transport == 'can' and _split_map(can_map):
         series, limits = _run_can(scn, out, can_map, can_log, overwrite, info)
     else:
-        from damper_control.ros.transport import run_ros, summary_line
-        summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
+        from damper_control.ros.transport import run_can_ros, run_ros, summary_line
+        if transport == 'can':
+            summary = run_can_ros(scn, out, can_map, can_log=can_log, progress=progress,
+                                  overwrite=overwrite)
+            info.update({'command_delay': load_scenario_plant(scn)[0].hardware.valve
+                         .command_delay, 'can_log': summary['can_log']})
+        else:
+            summary = run_ros(scn, out, pace=pace, progress=progress, overwrite=overwrite)
         if progress is not None and hasattr(progress, 'done'):
             progress.done()
         recorded = summary.get('recorded', {})
@@ -386,10 +425,16 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
                 topics.TOPIC_BODY_ACCEL: summary['samples']}
         if not faults:  # a dropout's samples have no answer, the watchdog's commands no sample
             sent[topics.TOPIC_DAMPING_CMD] = summary['samples']
+        if transport == 'can':
+            sent[topics.TOPIC_DAMPER_CURRENT] = summary['samples']
         lost = {t: n - recorded.get(t, 0) for t, n in sent.items()}
         if pace == 'lockstep' and any(v > 0 for v in lost.values()):
             raise RuntimeError(f'the recorder lost messages of a lockstep run: {lost} '
                                f'(bag {out})')
+        if transport == 'can' and summary['timeouts']:
+            raise RuntimeError(f'{summary["timeouts"]} ECU cycles went on without the '
+                               'setpoint of their sample (the lockstep wait timed out): '
+                               f'not the lockstep run (bag {out})')
         info.update({k: v for k, v in summary.items()
                      if k in ('samples', 'commands', 'timeouts', 'late', 'missed',
                               'overruns', 'wall_time', 'domain_id', 'pace')})
@@ -406,6 +451,12 @@ def run(scn, out, *, transport='inproc', pace='lockstep', overwrite=False, progr
         metrics['tyre_load_rms'] = analysis.tyre_load_rms(read_joint_topic(
             out, topics.TOPIC_TYRE_LOAD))
     return metrics, info
+
+
+def _split_map(path):
+    """Return True for a production-split map (it names a curve_segment message)."""
+    from damper_control.can import contract
+    return contract.load(path).curve_segment is not None
 
 
 def _run_can(scn, out, can_map, can_log, overwrite, info):
@@ -487,11 +538,12 @@ def _main(argv):
         return _run_seeds(args, sys.argv[1:] if argv is None else list(argv))
     scn = prepare(args)
     pace = args.pace or PACES[0]
-    progress = ProgressLine(scn.strategy) if args.transport == 'ros' else None
+    progress = ProgressLine(scn.strategy) if args.transport in ('ros', 'can') else None
     result, info = run(scn, args.out, transport=args.transport, pace=pace,
                        overwrite=args.overwrite, progress=progress,
                        tyre_load=args.record_tyre_load,
-                       can_map=can_map_of(args) if args.transport == 'can' else None,
+                       can_map=can_map_of(args) if args.transport in CAN_TRANSPORTS
+                       else None,
                        can_log=args.can_log)
     share = info.get('share_beyond_tested_range', 0.0)
     if share > damper_map.BEYOND_RANGE_WARN_SHARE:

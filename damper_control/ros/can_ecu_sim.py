@@ -31,7 +31,7 @@ class EcuSimulator:
     """The ECU and vehicle on the bus, driven by a timer of ``node`` (see the module)."""
 
     def __init__(self, node, contract, corners, plant_config, interface, channel, duration,
-                 pace='realtime', lockstep_timeout=1.0, curve=None):
+                 pace='realtime', lockstep_timeout=1.0, curve=None, scenario=None):
         import can
 
         from damper_control.can import budget
@@ -56,7 +56,10 @@ class EcuSimulator:
             scn = load_scenario_plant(scn)[1]
             setup = can_vehicle.build_split(scn, contract, curves.load_curve(curve)[0],
                                             corners, flashed=False)
-        else:
+        elif scenario is not None:  # run_scenario's: its road, seed, overrides and rate
+            scn = scenario
+            setup = can_vehicle.build(scn, contract, corners)
+        else:  # the vehicle configuration on the default road, the map's rate
             delay = budget.budget(contract, contract.rate).command_delay
             scn = Scenario(plant_config=path, duration=float(duration),
                            dt=1.0 / contract.rate,
@@ -71,6 +74,7 @@ class EcuSimulator:
         self._timer = None
         self._last_cycle = None
         self.k = 0
+        self.n_samples = setup.vehicle.stepper.n_steps
         self.done = False
         self.waited_out = 0  # lockstep cycles that went on without the setpoint (timeout)
 
@@ -107,13 +111,15 @@ class EcuSimulator:
                 v.on_frame(msg.arbitration_id, msg.data)
         if self.pace == 'lockstep' and not self._may_cycle():
             return
-        self._last_cycle = time.monotonic()
         for fid, data, is_fd in (v.cycle(self.k, t_ns) if self.split else v.cycle(t_ns)):
             self._port.send(self._can.Message(arbitration_id=fid, data=data, is_fd=is_fd,
                                               bitrate_switch=is_fd,
                                               is_extended_id=self._ext))
         v.advance()
         self.k += 1
+        # the lockstep wait counts from here: the cycle's own time (its first one compiles
+        # the plant's kernels with an empty numba cache: seconds) is no wait for the answer
+        self._last_cycle = time.monotonic()
 
     def _may_cycle(self):
         """Lockstep: the first cycle once the bridge is matched, the next on the setpoint."""
