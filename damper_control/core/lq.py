@@ -169,7 +169,10 @@ def check_lq_file(lq, model, dt, plant):
     fix = ("write one for it: damper_limit --write-lq-law FILE (the model's "
            f'config/{model}.yaml)')
     if lq.model != model:
-        raise LqFileError(f'{lq.path}: made for model {lq.model!r}, not {model!r}; {fix}')
+        # damper_limit writes the quarter car's law only (the LQ model is a quarter car)
+        why = fix if model == 'quarter_car' else ('clipped_lq is built for the quarter car '
+                                                  'only')
+        raise LqFileError(f'{lq.path}: made for model {lq.model!r}, not {model!r}; {why}')
     if not math.isclose(lq.dt, float(dt), rel_tol=MATCH_RTOL):
         raise LqFileError(f'{lq.path}: its filter is discretised for dt = {lq.dt:g} s '
                           f'({1 / lq.dt:g} Hz), the samples come every {float(dt):g} s '

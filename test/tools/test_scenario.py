@@ -255,7 +255,7 @@ def test_run_inproc_returns_the_filled_scenario_and_what_the_law_saw():
 
 
 @pytest.mark.parametrize('scn, words', [
-    (dict(model='truck'), "made for model 'quarter_car', not 'truck'"),
+    (dict(model='truck'), "not 'truck'; clipped_lq is built for the quarter car only"),
     (dict(dt=0.0005), 'dt = 0.001 s (1000 Hz), the samples come every 0.0005 s'),
     (dict(plant_overrides=(('quarter_car.sprung_mass', 480.0),)), 'sprung_mass = 400'),
 ])
