@@ -237,8 +237,8 @@ def _file(path, option):
 
 def _load(args):
     # The plant, its dt, the bound's system and a title.
+    path = _file(args.plant_config, '--plant-config') if args.plant_config else None
     try:
-        path = _file(args.plant_config, '--plant-config') if args.plant_config else None
         plant, dt = load_plant(args.model, path)
     except (OSError, ValueError) as exc:
         raise errors.UsageError(f'--plant-config {args.plant_config}: {exc}') from None
