@@ -75,3 +75,8 @@ controller_node:
       # current the valve gives: its lag and delay as the vehicle file's damper section.
       valve_time_constant: 0.010  # s
       valve_delay: 2              # samples
+      # The robust window: a block enters the window mean at most block_clip times the
+      # window's median, the mean divided by its expected value on the model's road (the
+      # response table's cv2); an event too small to open one (the truck's pothole) moves
+      # the estimate little. 0: the plain mean.
+      block_clip: 2.0

@@ -25,6 +25,22 @@ block estimate (the mean over dampers and both channels of ``mean(y^2) / K_y``);
 estimate is the mean of the last ``window_s / block_s`` block estimates, valid only when all
 of them had a valid speed.
 
+The robust window (``block_clip`` > 0)
+--------------------------------------
+A short event too small to open an event of its own (the truck's pothole: the cabin mounts
+see it through the chassis, from three axles 0.26 and 0.35 s apart at 50 km/h, as about
+1 s of blocks 0.6-1 class up, as often as the road's own scatter gives such a second)
+would sit in the plain mean for a whole window. So every block enters the mean at most
+``block_clip`` times the window's median, and the clipped mean is divided by what clipping
+takes from the mean on the model's road: ``E[min(X, F med X)] / E[X]`` for a gamma X of the
+block estimate's squared coefficient of variation cv2 (:func:`clipped_mean_ratio`; the
+response table's ``cv2`` at the block's c_eq and speed, :func:`block_cv2` from the model's
+cross-covariances). On that road the estimate stays unbiased; a burst of 1 s counts with
+at most F times the median per block. A lasting rise enters whole: once the newest half
+window's mean lies half an event (``2^event_classes``, as a hold that ends high) times the
+median or more, the window is the plain mean (the truck's pothole: about 2 x; a class up
+for 1 s: 2.5-5 x). The rise estimate below takes the blocks unclipped.
+
 Classes and hysteresis
 ----------------------
 ``q = log4(Gq / 16e-6 m^3)`` is the class on a continuous scale (A = 0, B = 1, ..., H = 7;
@@ -75,8 +91,10 @@ the blend time. Commands are convex combinations of clamped curves: within [c_mi
 
 from dataclasses import dataclass, field, MISSING
 import math
+from typing import Optional
 
 import numpy as np
+from scipy import special
 
 from damper_control.core import curve_set as cs_mod
 from damper_control.core import laws
@@ -119,9 +137,14 @@ class ResponseTable:
     u: np.ndarray
     k_defl: np.ndarray
     k_vd: np.ndarray
-    # log k_defl, log k_vd: derived in __post_init__, what lookup interpolates
+    # The block estimate's squared coefficient of variation (n_c, n_u) on a Gaussian road
+    # for blocks of block_s (s) (:func:`block_cv2`); None: not computed (block_s 0).
+    block_s: float = 0.0
+    cv2: Optional[np.ndarray] = None
+    # log k_defl, log k_vd (log cv2): derived in __post_init__, what lookup interpolates
     log_defl: np.ndarray = field(init=False, repr=False)
     log_vd: np.ndarray = field(init=False, repr=False)
+    log_cv2: Optional[np.ndarray] = field(init=False, repr=False)
 
     def lookup(self, c, u, k_defl_out, k_vd_out):
         """Fill ``(m,)`` outputs with K at damping c (N s/m) and speed u (m/s); returns them."""
@@ -133,8 +156,20 @@ class ResponseTable:
             np.exp(a * (1 - fc) + b * fc, out=out)
         return k_defl_out, k_vd_out
 
+    def lookup_cv2(self, c, u):
+        """Return the block estimate's cv2 at damping c (N s/m) and speed u (m/s)."""
+        ic, fc = _bracket(self.c, c)
+        iu, fu = _bracket(self.u, u)
+        t = self.log_cv2
+        if t is None:
+            raise ValueError('response table: no cv2 (computed without block_s)')
+        a = t[ic, iu] * (1 - fu) + t[ic, iu + 1] * fu
+        b = t[ic + 1, iu] * (1 - fu) + t[ic + 1, iu + 1] * fu
+        return math.exp(a * (1 - fc) + b * fc)
+
     def __post_init__(self):
-        for name in ('c', 'u', 'k_defl', 'k_vd'):
+        names = ('c', 'u', 'k_defl', 'k_vd') + (('cv2',) if self.cv2 is not None else ())
+        for name in names:
             arr = np.array(getattr(self, name), dtype=np.float64)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
@@ -142,6 +177,15 @@ class ResponseTable:
             raise ValueError('response table: variances must be > 0')
         object.__setattr__(self, 'log_defl', np.log(self.k_defl))
         object.__setattr__(self, 'log_vd', np.log(self.k_vd))
+        object.__setattr__(self, 'block_s', float(self.block_s))
+        log_cv2 = None
+        if self.cv2 is not None:
+            if self.cv2.shape != self.k_vd.shape[:2] or not np.all(self.cv2 > 0) \
+                    or not self.block_s > 0:
+                raise ValueError(f'response table: cv2 must be > 0 of shape '
+                                 f'{self.k_vd.shape[:2]}, with block_s > 0')
+            log_cv2 = np.log(self.cv2)
+        object.__setattr__(self, 'log_cv2', log_cv2)
 
 
 def _bracket(grid, x):
@@ -189,12 +233,60 @@ def variance_per_gq(H, f, road_delays, road_tracks, u, n0, n00):
     return np.trapezoid(integrand, np.log(f), axis=0)
 
 
-def response_table(plant, c_values=None, u_values=None, f=None):
+def covariance_grid():
+    """Frequencies (Hz) for :func:`block_cv2`: log below 1 Hz, then 0.05 Hz steps to 60 Hz.
+
+    The covariance at lags up to a block (0.25 s) needs a step much finer than 1 / lag in f
+    (0.05 Hz: at most 0.08 rad of phase per step); above 60 Hz the dampers' response to the
+    road is too small to matter for the block's scatter.
+    """
+    return np.concatenate((np.geomspace(1e-3, 1.0, 300, endpoint=False),
+                           np.linspace(1.0, 60.0, 1181)))
+
+
+def block_cv2(H, f, road_delays, road_tracks, u, n0, n00, block_s, n_tau=26):
+    """Squared coefficient of variation of one block estimate of Gq on the eq. 4 road.
+
+    H (F, 2m, r): the response of the m deflections then the m v_d on a fine grid f (F,)
+    Hz (:func:`covariance_grid`); the other arguments as :func:`variance_per_gq`, block_s
+    s. The block estimate is the mean over the 2m channels of ``mean(y^2) / K_y`` over the
+    block; for a Gaussian road (Isserlis: ``cov(y_j(t)^2, y_l(s)^2) = 2 R_jl(t - s)^2``)
+
+        var = 2 / T int_0^T (1 - tau / T) sum_jl w_j w_l (R_jl(tau)^2 + R_lj(tau)^2) dtau,
+
+    ``w_j = 1 / (2m K_j)``, ``R_jl(tau) = int S_jl(f) e^{j 2 pi f tau} df`` (the
+    cross-covariance of the outputs, S their cross-spectrum); the mean is 1 per unit Gq, so
+    this is cv2 itself. ``-> float``.
+    """
+    f = np.asarray(f, dtype=np.float64)
+    delays = np.asarray(road_delays, dtype=np.float64) / u
+    P = H * np.exp(-2j * np.pi * f[:, None, None] * delays[None, None, :])
+    tracks = np.asarray(road_tracks)
+    p = H.shape[1]
+    S = np.zeros((f.size, p, p), dtype=np.complex128)
+    for tr in np.unique(tracks):
+        pt = np.sum(P[:, :, tracks == tr], axis=2)
+        S += pt[:, :, None] * pt[:, None, :].conj()
+    S *= (n0 ** 2 * u / (f ** 2 + (n00 * u) ** 2))[:, None, None]
+    tau = np.linspace(0.0, block_s, n_tau)
+    weights = np.gradient(f)  # the trapezoidal rule's weights on a non-uniform grid
+    phase = 2.0 * np.pi * tau[:, None] * f[None, :]
+    flat = S.reshape(f.size, p * p)
+    # Re(e^{j phase} S), as two real products (a complex one is many times slower here)
+    R = ((np.cos(phase) * weights) @ np.ascontiguousarray(flat.real)
+         - (np.sin(phase) * weights) @ np.ascontiguousarray(flat.imag)).reshape(-1, p, p)
+    w = 1.0 / (p * np.diagonal(R[0]))
+    q = np.einsum('j,l,tjl->t', w, w, R ** 2 + np.transpose(R, (0, 2, 1)) ** 2)
+    return float(2.0 / block_s * np.trapezoid((1.0 - tau / block_s) * q, tau))
+
+
+def response_table(plant, c_values=None, u_values=None, f=None, block_s=0.25):
     """Build the :class:`ResponseTable` of a plant (any object with the LinearPlant fields).
 
     Default grids: 9 log-spaced dampings over [c_min, c_max] (c_min = 0 starts at 1 % of
     c_max) and 14 log-spaced speeds over 1.5-45 m/s (5.4-162 km/h). All dampers get the same
-    c (the set commands one curve for all of them).
+    c (the set commands one curve for all of them). ``block_s`` (s, 0: none): also the block
+    estimate's cv2 for that block (:func:`block_cv2`, what ``block_clip`` needs).
     """
     lo = plant.c_min if plant.c_min > 0 else 0.01 * plant.c_max
     c_values = np.geomspace(lo, plant.c_max, 9) if c_values is None else c_values
@@ -203,14 +295,22 @@ def response_table(plant, c_values=None, u_values=None, f=None):
     C_out = np.vstack((plant.C_defl, plant.C_vd))
     f = frequency_grid() if f is None else np.asarray(f, dtype=np.float64)
     k = np.empty((len(c_values), len(u_values), 2 * m))
+    cv2 = np.empty((len(c_values), len(u_values)))
     for i, c in enumerate(c_values):
         a = plant.A + plant.B_force @ (np.full(m, float(c))[:, None] * plant.C_vd)
         H = frequency_response(a, plant.B_road, C_out, f)
         for j, u in enumerate(u_values):
             k[i, j] = variance_per_gq(H, f, plant.road_delays, plant.road_tracks, float(u),
                                       plant.road.n0, plant.road.n00)
+        if block_s:
+            fc = covariance_grid()
+            Hc = frequency_response(a, plant.B_road, C_out, fc)
+            for j, u in enumerate(u_values):
+                cv2[i, j] = block_cv2(Hc, fc, plant.road_delays, plant.road_tracks, float(u),
+                                      plant.road.n0, plant.road.n00, block_s)
     return ResponseTable(np.asarray(c_values, dtype=float), np.asarray(u_values, dtype=float),
-                         k[:, :, :m], k[:, :, m:])
+                         k[:, :, :m], k[:, :, m:], block_s=block_s if block_s else 0.0,
+                         cv2=cv2 if block_s else None)
 
 
 # --- the estimator -------------------------------------------------------------------------
@@ -234,6 +334,9 @@ class ScheduleParams:
     softer curve runs, a smoother one only comfort. valve_time_constant (s) and
     valve_delay (samples): the valve the estimate predicts with a damper map (the vehicle
     file's ``damper.valve_time_constant`` and ``command_delay``; unused without a map).
+    block_clip: a block enters the window mean at most this many times the window's median
+    (0: off), the mean divided by its expected value on the model's road (the robust window
+    of the module docstring; it needs the response table's ``cv2`` for ``block_s``).
     """
 
     block_s: float
@@ -252,6 +355,7 @@ class ScheduleParams:
     q_rate_up: float = 0.0
     valve_time_constant: float = 0.0
     valve_delay: float = 0.0
+    block_clip: float = 0.0
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -271,6 +375,8 @@ class ScheduleParams:
             raise ValueError('road_schedule.hysteresis: must be < 0.5 class')
         if not float(self.valve_delay).is_integer():
             raise ValueError('road_schedule.valve_delay: expected a whole number of samples')
+        if self.block_clip and not self.block_clip > 1.0:
+            raise ValueError('road_schedule.block_clip: must be > 1 (or 0: off)')
         if self.event_classes and not (self.event_hold_s >= self.block_s
                                        and self.event_max_s >= self.block_s):
             raise ValueError('road_schedule.event_hold_s, event_max_s: must be >= block_s')
@@ -286,6 +392,19 @@ class ScheduleParams:
         if unknown or missing:
             raise ValueError(f'road_schedule: unknown keys {unknown}, missing {missing}')
         return cls(**{k: params[k] for k in cls.__dataclass_fields__ if k in params})
+
+
+def clipped_mean_ratio(cv2, clip):
+    """Return ``E[min(X, clip median X)] / E[X]`` for a gamma variable X of a given cv2.
+
+    A block estimate of a Gaussian road is a sum of squares: a gamma variable of shape
+    ``k = 1 / cv2`` is its usual approximation (exact for independent samples). With mean 1
+    and t = clip times its median, ``E[min(X, t)] = P(k + 1, k t) + t (1 - P(k, k t))`` (P the
+    regularized lower incomplete gamma function). ``-> float`` in (0, 1].
+    """
+    k = 1.0 / cv2
+    t = clip * float(special.gammaincinv(k, 0.5)) / k
+    return float(special.gammainc(k + 1.0, k * t) + t * (1.0 - special.gammainc(k, k * t)))
 
 
 def block_estimate(table, n, sum_defl2, sum_vd2, sum_cvd2, speed, k_defl, k_vd):
@@ -329,6 +448,23 @@ class RoadEstimator:
         self._kv = np.empty(n_dampers)
         self.gq = math.nan
         self.gq_rise = math.nan
+        # The robust window (block_clip): the clip, scratch for the median, and the expected
+        # clipped mean per unit mean at the last block's damping and speed.
+        self._clip = params.block_clip
+        if self._clip and (table.cv2 is None
+                           or abs(table.block_s - params.block_s) > 1e-9 * params.block_s):
+            raise ValueError(f'road_schedule.block_clip: the response table has no cv2 for '
+                             f'blocks of {params.block_s:g} s (it has {table.block_s:g} s; '
+                             'write it with python -m damper_control.tools.road_response)')
+        self._sorted = np.empty(self.n_window)
+        self._ratio = 1.0
+        # Window slots holding a stand-in (a restart's level, a dropped event's estimate),
+        # not a block estimate: neither clipped nor corrected (they do not scatter).
+        self._stand_in = np.zeros(self.n_window, dtype=bool)
+        # A lasting rise enters unclipped: the newest half window's mean half an event
+        # (2^event_classes) times the median or more (never without event detection).
+        self._n_half = max(1, self.n_window // 2)
+        self._lasting = 2.0 ** params.event_classes if params.event_classes else math.inf
         # Events (module docstring): blocks held back while one lasts.
         self._factor = 4.0 ** params.event_classes if params.event_classes > 0 else 0.0
         # The end of a hold still this far above the window is the road (push_block).
@@ -366,6 +502,7 @@ class RoadEstimator:
         if self._speed_ok:
             g = block_estimate(self.table, self._n, self._sd, self._sv, self._scv,
                                self._su / self._n, self._kd, self._kv)
+            self.block_ratio(self._scv, float(np.sum(self._sv)), self._su / self._n)
         self.push_block(g)
         self._sd[:] = 0.0
         self._sv[:] = 0.0
@@ -373,6 +510,17 @@ class RoadEstimator:
         self._n = 0
         self._speed_ok = True
         return True
+
+    def block_ratio(self, sum_cvd2, sum_vd2, speed):
+        """Set the clipped window's expected ratio from a block's sums and mean speed (m/s).
+
+        ``E[min(X, block_clip median X)] / E[X]`` for the block estimate X, a gamma variable
+        of the model's cv2 at the block's c_eq and speed (:func:`clipped_mean_ratio`); kept
+        when the block gives none (no clip, no v_d).
+        """
+        if self._clip and sum_vd2 > 0.0 and speed > 0.0:
+            cv2 = self.table.lookup_cv2(sum_cvd2 / sum_vd2, speed)
+            self._ratio = clipped_mean_ratio(cv2, self._clip)
 
     def push_block(self, g):
         """Take one block estimate (NaN = invalid block): an event's, or into the window.
@@ -417,7 +565,7 @@ class RoadEstimator:
                     self._n_high = self._quiet = 0
                     before = self.gq
                     for _ in range(n):
-                        self._enter(before)
+                        self._enter(before, stand_in=True)
                 return
         self._enter(g)
 
@@ -448,10 +596,11 @@ class RoadEstimator:
         n, self._n_held = self._n_held, 0
         self._n_high = self._quiet = 0
         self._ring[:] = level
+        self._stand_in[:] = True
         self.restarts += 1
         for j in range(n):
             g = self._held[j]
-            self._enter(level if g > limit else g)
+            self._enter(level if g > limit else g, stand_in=g > limit)
 
     def _restart(self, n):
         """Fill the window with the mean of the first n held blocks (finite ones only)."""
@@ -463,14 +612,30 @@ class RoadEstimator:
                 k += 1
         if k:
             self._ring[:] = total / k
+            self._stand_in[:] = True
             self.restarts += 1
 
-    def _enter(self, g):
-        """Enter one block estimate into the window and update :attr:`gq`."""
+    def _enter(self, g, stand_in=False):
+        """Enter one block estimate (or a stand-in for one) and update :attr:`gq`."""
         self._ring[self._i] = g
+        self._stand_in[self._i] = stand_in
         self._i = (self._i + 1) % self.n_window
         # Mean of a full window of valid blocks (NaN propagates: any invalid block -> NaN).
-        self.gq = float(np.sum(self._ring)) / self.n_window
+        n = self.n_window
+        self.gq = float(np.sum(self._ring)) / n
+        if self._clip and self.gq == self.gq:
+            s = self._sorted
+            s[:] = self._ring
+            s.sort()
+            median = 0.5 * (s[(n - 1) // 2] + s[n // 2])
+            newest = 0.0
+            for j in range(1, self._n_half + 1):
+                newest += self._ring[(self._i - j) % n]
+            if newest < self._lasting * median * self._n_half:
+                np.minimum(self._ring, self._clip * median, out=s)
+                s /= self._ratio
+                np.copyto(s, self._ring, where=self._stand_in)
+                self.gq = float(np.sum(s)) / n
         # The short (rise) mean of the last n_rise blocks; NaN while the window is not valid.
         total = 0.0
         for j in range(1, self.n_rise + 1):
@@ -508,8 +673,10 @@ def estimate_series(table, dt, params, defl, v_d, c, speed, rise=False):
     kd = np.empty(defl.shape[1])
     kv = np.empty(defl.shape[1])
     for b in range(shape[0]):
-        g = block_estimate(table, nb, sd[b], sv[b], scv[b], um[b], kd, kv) if ok[b] \
-            else math.nan
+        g = math.nan
+        if ok[b]:
+            g = block_estimate(table, nb, sd[b], sv[b], scv[b], um[b], kd, kv)
+            est.block_ratio(scv[b], float(np.sum(sv[b])), um[b])
         est.push_block(g)
         out[b] = est.gq
         out_rise[b] = est.gq_rise

@@ -52,9 +52,12 @@ def response_document(model, table, overrides=()):
     if overrides:
         body['overrides'] = {str(k): float(v) for k, v in overrides}
     body.update({k: getattr(table, k).tolist() for k in _FIELDS})
+    if table.cv2 is not None:
+        body.update(block_s=float(table.block_s), cv2=table.cv2.tolist())
     head = (f'# The response of {model} to the ISO 8608 road per unit Gq, as\n'
             '# core/road_estimate.response_table computes it: c N s/m, u m/s, k_defl\n'
-            '# m^2/m^3, k_vd (m/s)^2/m^3 as [c][u][damper]. Generated, do not edit:\n'
+            '# m^2/m^3, k_vd (m/s)^2/m^3 as [c][u][damper]; cv2 [c][u] the scatter of a\n'
+            '# block estimate of block_s s (block_clip). Generated, do not edit:\n'
             f'# python -m damper_control.tools.road_response --model {model}\n')
     return head + yaml.safe_dump({'road_response': body}, default_flow_style=None,
                                  sort_keys=False, width=99)
@@ -89,7 +92,11 @@ def load_response_table(model, path=None):
         for k in ('k_defl', 'k_vd'):
             if arrays[k].shape != shape:
                 raise ValueError(f'{k}: shape {arrays[k].shape}, expected {shape}')
-        return road_estimate.ResponseTable(**arrays)
+        block_s, cv2 = 0.0, None
+        if 'cv2' in body:
+            block_s, cv2 = float(body['block_s']), np.array(body['cv2'], dtype=np.float64)
+        return road_estimate.ResponseTable(arrays['c'], arrays['u'], arrays['k_defl'],
+                                           arrays['k_vd'], block_s=block_s, cv2=cv2)
     except OSError as exc:
         raise ValueError(f'{path}: {exc.strerror or exc} (write it with python -m '
                          f'damper_control.tools.road_response --model {model})') from None
@@ -98,10 +105,17 @@ def load_response_table(model, path=None):
 
 
 def same_table(a, b, rtol=SAME_RTOL):
-    """Return True if two response tables agree: same grids and values within ``rtol``."""
+    """Return True if two response tables agree: same grids and values within ``rtol``.
+
+    The block scatter (cv2) counts where both have it: a table computed without it agrees
+    with the same plant's that has it.
+    """
+    names = _FIELDS + (('cv2',) if a.cv2 is not None and b.cv2 is not None else ())
+    if a.cv2 is not None and b.cv2 is not None and a.block_s != b.block_s:
+        return False
     return all(getattr(a, k).shape == getattr(b, k).shape
                and np.allclose(getattr(a, k), getattr(b, k), rtol=rtol, atol=0.0)
-               for k in _FIELDS)
+               for k in names)
 
 
 def prefer_shipped(model, table):

@@ -72,7 +72,10 @@ def run_scheduled(scn, oracle=False, params=None, table=None, z=None, know_dampe
     cset = load_schedule(scn, plant)
     params = schedule_params() if params is None else params
     # The shipped table where it is the plant's: the node's, bit for bit on any machine.
-    table = prefer_shipped(scn.model, re.response_table(plant)) if table is None else table
+    if table is None:
+        table = prefer_shipped(scn.model, re.response_table(plant))
+        if table.cv2 is None and params.block_clip:  # another plant: its block scatter too
+            table = re.response_table(plant, block_s=params.block_s)
     z = build_road(scn, plant) if z is None else z
     n_steps, m = z.shape[0] - 1, plant.n_dampers
     speed = vehicle_speed(scn, n_steps)

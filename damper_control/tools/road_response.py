@@ -42,7 +42,8 @@ def model_table(model, overrides=()):
     """Return the response table of ``model`` (config/<model>.yaml, with overrides)."""
     check_payload(model, overrides)
     plant, _ = load_plant(model, overrides=dict(overrides))
-    return road_estimate.response_table(plant)
+    # With the block scatter for the controller's block length (its block_clip needs it).
+    return road_estimate.response_table(plant, block_s=road_schedule.schedule_params().block_s)
 
 
 def up_to_date(model):

@@ -131,18 +131,105 @@ def test_estimate_allows_for_the_damping(c):
     assert kd_lo[0] / kd_hi[0] > 3.0
 
 
-def test_per_sample_estimator_equals_series():
+@pytest.mark.parametrize('clip', [0.0, 2.0])
+def test_per_sample_estimator_equals_series(clip):
     plant, dt = load_plant('quarter_car')
-    table = re.response_table(plant)
+    table = re.response_table(plant, block_s=0.25)
     res = _passive_run(plant, dt, 900.0, 'C', 70.0, 7003, duration=10.0)
     d, v, c = res.deflection[0], res.v_d[0], res.command[0]
     sp = np.full(d.shape[0], 70.0 / 3.6)
     sp[4000:4100] = math.nan  # a gap in the speed invalidates the window around it
-    series = re.estimate_series(table, dt, params(), d, v, c, sp)
-    est = re.RoadEstimator(table, 1, dt, params())
+    series = re.estimate_series(table, dt, params(block_clip=clip), d, v, c, sp)
+    est = re.RoadEstimator(table, 1, dt, params(block_clip=clip))
     got = [est.gq for k in range(d.shape[0]) if est.update(d[k], v[k], c[k], sp[k])]
     np.testing.assert_allclose(got, series, rtol=1e-12)
     assert np.isnan(series[16 + 15]) and np.isfinite(series[-1])
+
+
+@pytest.mark.parametrize('c, kmh, grade', [(900.0, 70.0, 'C'), (1800.0, 30.0, 'D')])
+def test_block_scatter_of_the_model_matches_the_simulated_blocks(c, kmh, grade):
+    """The table's cv2 against the block estimates of simulated roads (passive damper).
+
+    4 roads x 300 s = 4800 blocks of 0.25 s, each the estimator's block estimate (mean over
+    both channels of ``mean(y^2) / K``); their squared coefficient of variation is the
+    model's within 10 % (the seeds' own values spread by about +-7 %).
+    """
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant, block_s=0.25)
+    u = kmh / 3.6
+    kd, kv = np.empty(1), np.empty(1)
+    table.lookup(c, u, kd, kv)
+    blocks = []
+    for seed in (7011, 7012, 7013, 7014):
+        res = _passive_run(plant, dt, c, grade, kmh, seed, duration=300.0)
+        n = (res.t.size // 250) * 250
+        d2 = np.mean(res.deflection[0, :n, 0].reshape(-1, 250) ** 2, axis=1)
+        v2 = np.mean(res.v_d[0, :n, 0].reshape(-1, 250) ** 2, axis=1)
+        blocks.append(0.5 * (d2 / kd[0] + v2 / kv[0])[4:])  # past the start-up
+    g = np.concatenate(blocks)
+    assert np.var(g) / np.mean(g) ** 2 == pytest.approx(table.lookup_cv2(c, u), rel=0.10)
+
+
+@pytest.mark.parametrize('cv2', [0.3, 0.6])
+def test_the_clipped_mean_ratio_is_that_of_gamma_samples(cv2):
+    x = np.random.default_rng(5).gamma(1.0 / cv2, cv2, size=400_000)
+    want = np.mean(np.minimum(x, 2.0 * np.median(x))) / np.mean(x)
+    assert re.clipped_mean_ratio(cv2, 2.0) == pytest.approx(want, rel=2e-3)
+
+
+def test_the_robust_window_is_unbiased_and_a_short_burst_moves_it_less():
+    """block_clip: gamma blocks of the table's cv2 keep their mean; a burst counts less.
+
+    I.i.d. gamma blocks (cv2 0.5, mean g): the clipped window's mean over 4000 windows is g
+    within 2 % (the plain window's is g by construction). A burst of 4 blocks at 3 x a
+    window of constant blocks (the truck's pothole: about 1 s, 0.8 class up) moves the
+    plain window by log4(24 / 16) = 0.29 class, the clipped one by log4(20 / 16) = 0.16
+    (the four enter at twice the median).
+    """
+    c, u = np.array([300.0, 3000.0]), np.array([2.0, 40.0])
+    table = re.ResponseTable(c, u, np.ones((2, 2, 1)), np.ones((2, 2, 1)), block_s=0.25,
+                             cv2=np.full((2, 2), 0.5))
+    est = re.RoadEstimator(table, 1, 1e-3, params(block_clip=2.0))
+    est.block_ratio(1000.0, 1.0, 10.0)
+    g = 64e-6
+    x = np.random.default_rng(6).gamma(2.0, 0.5 * g, size=4000 * 16)
+    got = []
+    for i, b in enumerate(x):
+        est.push_block(b)
+        if i % 16 == 15:
+            got.append(est.gq)
+    assert np.mean(got) == pytest.approx(g, rel=0.02)
+    moves = []
+    for p in (params(), params(block_clip=2.0)):
+        est = re.RoadEstimator(table, 1, 1e-3, p)
+        est.block_ratio(1000.0, 1.0, 10.0)
+        for _ in range(16):
+            est.push_block(g)
+        before = est.gq
+        for _ in range(4):
+            est.push_block(3 * g)
+        moves.append(math.log(est.gq / before) / math.log(4.0))
+    np.testing.assert_allclose(moves, [math.log(1.5, 4), math.log(1.25, 4)], rtol=1e-12)
+
+
+def test_a_lasting_rise_enters_the_robust_window_whole():
+    """The newest half window 2^event_classes x the median or more: the plain mean.
+
+    Window of constant g, event_classes 1.5 (2.83 x; a block 8 x opens an event). Four
+    blocks at 3 g (a pothole's second on the truck): the newest 8 blocks sum to 16 g, under
+    8 x 2.83 g: clipped at 2 g, (12 + 8) g / 16 over the ratio. Four at 6 g (1.3 class up,
+    below an event): 28 g, a lasting rise: (12 + 24) g / 16 exactly.
+    """
+    c, u = np.array([300.0, 3000.0]), np.array([2.0, 40.0])
+    table = re.ResponseTable(c, u, np.ones((2, 2, 1)), np.ones((2, 2, 1)), block_s=0.25,
+                             cv2=np.full((2, 2), 0.5))
+    g = 64e-6
+    for level, want in ((3.0, 20.0 / 16 / re.clipped_mean_ratio(0.5, 2.0)), (6.0, 36.0 / 16)):
+        est = re.RoadEstimator(table, 1, 1e-3, params(block_clip=2.0, event_classes=1.5))
+        est.block_ratio(1000.0, 1.0, 10.0)
+        for x in [g] * 16 + [level * g] * 4:
+            est.push_block(x)
+        assert est.events == 0 and est.gq == pytest.approx(want * g, rel=1e-12)
 
 
 # --- scheduler ----------------------------------------------------------------------------

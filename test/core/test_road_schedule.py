@@ -32,7 +32,8 @@ def _random_table(rng, m=2):
     c = np.geomspace(300.0, 3000.0, 5)
     u = np.geomspace(2.0, 40.0, 4)
     return re.ResponseTable(c, u, rng.lognormal(size=(5, 4, m)) * 1e-3,
-                            rng.lognormal(size=(5, 4, m)))
+                            rng.lognormal(size=(5, 4, m)), block_s=0.25,
+                            cv2=rng.uniform(0.2, 0.8, size=(5, 4)))
 
 
 def test_a_written_table_reads_back_bit_for_bit(tmp_path):
@@ -41,8 +42,9 @@ def test_a_written_table_reads_back_bit_for_bit(tmp_path):
     path = tmp_path / 'quarter_car.yaml'
     rs.write_response_table(path, 'quarter_car', table)
     back = rs.load_response_table('quarter_car', path)
-    for k in ('c', 'u', 'k_defl', 'k_vd'):
+    for k in ('c', 'u', 'k_defl', 'k_vd', 'cv2'):
         assert np.array_equal(getattr(back, k), getattr(table, k))
+    assert back.block_s == table.block_s
 
 
 def test_a_bad_table_file_is_one_line_naming_the_file(tmp_path):
@@ -147,6 +149,12 @@ def test_a_vehicle_response_file_replaces_the_models(tmp_path):
     with pytest.raises(ValueError, match='road_response_file: .*no_such.yaml'):
         rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0,
                                    str(tmp_path / 'no_such.yaml'))
+    # A table without the block scatter (written before block_clip) is refused in one line.
+    old = re.ResponseTable(mine.c, mine.u, mine.k_defl, mine.k_vd)
+    rs.write_response_table(table_file, 'quarter_car', old)
+    with pytest.raises(ValueError, match='curve_set_file: road_schedule.block_clip: .*no '
+                       'cv2 for blocks of 0.25 s.*road_response'):
+        rs.GuardSchedule.from_file(path, _law(), 'quarter_car', 50.0, str(table_file))
 
 
 def test_with_a_damper_map_the_estimate_takes_the_valve_of_the_settings(tmp_path):
