@@ -409,14 +409,30 @@ def part_constrained():
     print(f'best feasible constant: c = {scan.best_c:.1f} N s/m, cost {bf["comfort"]:.5f}, '
           f'travel {bf["travel_rms"]:.4f} m; curve vs it '
           f'{100 * (res.fun / bf["comfort"] - 1):+.2f} %')
-    _compare('training road (seed 1)        ', res.x, cons, (1,), constant=scan.best_c)
-    _compare('fresh roads (mean of 101..110)', res.x, cons, FRESH, constant=scan.best_c)
-    _compare('fresh roads at dt = 0.25 ms   ', res.x, cons, FRESH, dt=0.00025,
-             constant=scan.best_c)
+    rows = [('training road (seed 1)', _compare('training road (seed 1)        ', res.x, cons,
+                                                (1,), constant=scan.best_c)),
+            ('10 fresh roads (mean)', _compare('fresh roads (mean of 101..110)', res.x, cons,
+                                               FRESH, constant=scan.best_c)),
+            ('10 fresh roads, 0.25 ms step', _compare(
+                'fresh roads at dt = 0.25 ms   ', res.x, cons, FRESH, dt=0.00025,
+                constant=scan.best_c))]
+    # docs/tuning.md's table (make docs-tables)
+    print(f'\nconstrained table: comfort (m/s^2) and travel RMS (m), travel RMS <= '
+          f'{TRAVEL_LIMIT} m\n')
+    print(f'| | curve | best feasible constant (c = {scan.best_c:.0f}) | curve vs it |')
+    print('|---|---|---|---|')
+    for label, (curve, cf) in rows:
+        print(f'| {label} | {curve.comfort[0]:.4f} ({curve.travel_rms[0]:.4f} m) | '
+              f'{cf.comfort[2]:.4f} ({cf.travel_rms[2]:.4f} m) | '
+              f'{100 * (curve.comfort[0] / cf.comfort[2] - 1):+.2f} % |')
 
 
 def part_schedules(n_seeds=20, iterations=100, duration=10.0, constraints=None):
-    """``constraints``: None, or 'binding' for a travel limit at 85 % of c_min's travel."""
+    """Print each schedule's success on the curve objective; return docs/tuning.md's row.
+
+    ``constraints``: None, or 'binding' for a travel limit at 85 % of c_min's travel. The
+    row: ``(label, [cell per schedule])``.
+    """
     ev = ob.build_evaluator(ob.CurveProblem(duration=duration))
     label = ''
     cons = ob.Constraints()
@@ -448,13 +464,29 @@ def part_schedules(n_seeds=20, iterations=100, duration=10.0, constraints=None):
     target = best * (1 + 1e-3)
     print(f'best cost any run found {best:.5f}; target {target:.5f} (+0.1 %)')
     print(f'{"schedule":<9} {"success":>8} {"median evals":>13} {"median final":>13}')
+    cells = []
     for name, ts in traces.items():
         evals = [t[np.argmax(t[:, 1] <= target), 0] if (t[:, 1] <= target).any() else np.inf
                  for t in ts]
         ok = np.isfinite(evals)
         med = np.median(np.array(evals)[ok]) if ok.any() else float('nan')
-        print(f'{name:<9} {ok.sum():>4}/{len(ts):<3} {med:>13.0f} '
-              f'{np.median([t[-1, 1] for t in ts]):>13.5f}')
+        final = np.median([t[-1, 1] for t in ts])
+        print(f'{name:<9} {ok.sum():>4}/{len(ts):<3} {med:>13.0f} {final:>13.5f}')
+        shown = f'{final:.4f}' if constraints else f'{med:.0f}'
+        cells.append(f'{ok.sum()}/{len(ts)}, {shown}')
+    if constraints:
+        return (f"travel RMS <= {cons.max_travel_rms:.3f} m (85 % of c_min's): success, "
+                'median final', cells)
+    return 'unconstrained: success, median evaluations', cells
+
+
+def schedules_table(rows):
+    """Print docs/tuning.md's table of the schedules on the curve objective."""
+    print('\nschedules table: success within 0.1 % of the best cost any run found\n')
+    print('| | paper | linear | constant | ours |')
+    print('|---|---|---|---|---|')
+    for label, cells in rows:
+        print(f'| {label} | ' + ' | '.join(cells) + ' |')
 
 
 def main(argv=None):
@@ -483,10 +515,13 @@ def main(argv=None):
             part_proof(forms['multipoint', 'ours'] if forms else None)
         if 'constrained' in parts:
             part_constrained()
+        rows = []
         if 'schedules' in parts:
-            part_schedules()
+            rows.append(part_schedules())
         if 'schedules_travel' in parts:
-            part_schedules(constraints='binding')
+            rows.append(part_schedules(constraints='binding'))
+        if rows:
+            schedules_table(rows)  # docs/tuning.md's (make docs-tables)
     return 0
 
 

@@ -144,6 +144,14 @@
   rel: 0.001
   why: run as written (about 30 s quiet, 2 minutes at load 15)
 - doc: tuning.md
+  table: python bench/bench_optimize.py --part constrained
+  rel: 0.001
+  why: run as written (one PSO of the full budget and three comparisons, about 20 s)
+- doc: tuning.md
+  table: python bench/bench_optimize.py --part schedules --part schedules_travel
+  rel: 0.001
+  why: run as written (2 x 80 swarms of 100 x 10 on a 10 s road, 44 s at load 4)
+- doc: tuning.md
   table: python bench/bench_optimize.py --part forms
   rel: 0.001
   why: run as written (six full-budget runs, 1-4 minutes)
