@@ -27,6 +27,26 @@
 #          the full run's (fewer models or laws, the same seeds and seconds): every printed
 #          row must be on the page; without short every row of the page must be printed;
 #   rel, skip: as above.
+#
+# Typed figures (test/docs_check/test_docs_prose.py, in make test and make docs-check): a
+# number typed into prose is compared with nothing, so it says where it comes from. In
+# README.md's result sections (Quick start, Results, The real damper, Road-adaptive
+# control, The paper) every number of a paragraph, list item or typed table, and every
+# number of a typed table of tuning.md, is under one of these (HTML comments, invisible on
+# the rendered page; inside the block or on the line right after it):
+#   <!-- figures from SOURCE[#TEXT], ... -->  each number is among the numbers of a source,
+#       within half a unit of its last digit shown, sign ignored ("beats it by 11 %" is a
+#       table's -11.2 %). A page (README.md, docs/*.md) gives only its checked content: its
+#       generated tables and the code blocks an `output:` entry compares; another file (a
+#       saved result: docs/figures/*.txt, docs/paper/report.md of make docs-figures) all
+#       its text; #TEXT keeps only the lines holding TEXT.
+#   <!-- computed: 14 = 9431.6 / 668.7 -->  a figure derived from source figures: the
+#       operands with a decimal point are in the sources, the result rounds to the figure.
+#   <!-- inputs: 3, 6 -->  those numbers are what a run was given (settings, seeds,
+#       lengths) or a test's bound; <!-- inputs --> or words without a digit: the block's.
+#   the words "measured once on" (date, machine, load) in the block, or in the paragraph
+#       right above a table: one-off measurements (wall times, soaks) no run repeats to the
+#       digit; not compared, and the reader is told.
 
 # ---------------------------------------------------------------------- README.md
 - doc: README.md
