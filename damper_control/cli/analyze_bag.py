@@ -116,6 +116,11 @@ def format_metrics(label, ctx, m):
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
     lines += stage_lines
+    if any(isinstance(v, float) and not math.isfinite(v)
+           for v in (m.get('travel_rms') or {}).values()):
+        # A --fault run records what the controller was sent: its NaN samples too.
+        lines.append('  travel RMS: not finite (-): the recorded ride height holds NaN or inf '
+                     'samples (a --fault run records the corrupted samples it sent)')
     if 'tyre_load_rms' not in m:
         lines.append('  tyre load: not recorded (run_scenario --record-tyre-load records it)')
     if fs is None:

@@ -58,6 +58,15 @@ def test_inproc_faults_go_through_the_guard_and_into_the_bag(inproc, capsys):
     assert np.all(c[2019:2100] == 1250.0)  # the watchdog's failsafe_c in the dropout
 
 
+def test_the_table_says_why_a_faulted_bag_has_no_travel_rms(inproc, capsys):
+    # the NaN corner's samples are in the bag as sent: their deflection RMS is not finite
+    assert np.isnan(read_series(inproc)['position']).any()
+    capsys.readouterr()
+    assert analyze_bag.main([str(inproc)]) == 0
+    out = capsys.readouterr().out
+    assert 'travel RMS: not finite' in out and '--fault' in out
+
+
 def test_a_fault_that_does_not_fit_is_refused_before_any_work(tmp_path, capsys):
     for bad in ('nan:fl@1+1', 'nan@99+1', 'stuck@1', 'dropout:qc@1+1'):
         rc = run_scenario.main(['--transport', 'inproc', '--duration', '4', '--fault', bad,
