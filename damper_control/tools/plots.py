@@ -173,6 +173,19 @@ def command_vs_velocity(label, series, curve=None):
         ax.plot(grid, np.clip(curve(grid), curve.c_min, curve.c_max), '-', color='k',
                 linewidth=1.5, label='curve')
     ax.set_xlim(lo, hi)
+    zoom = breakpoint_range(curve)
+    if zoom is not None and zoom[1] - zoom[0] < 0.5 * (hi - lo):
+        # The curve's shape lives between its breakpoints, often a fraction of the v_d the
+        # run covers: the same commands and curve again, over the breakpoints only.
+        inset = ax.inset_axes([0.66, 0.38, 0.32, 0.45])
+        for line in ax.lines:
+            inset.plot(line.get_xdata(), line.get_ydata(), line.get_linestyle(),
+                       marker=line.get_marker(), markersize=line.get_markersize(),
+                       alpha=line.get_alpha(), color=line.get_color(),
+                       linewidth=line.get_linewidth())
+        inset.set_xlim(*zoom)
+        inset.set_title('its breakpoints', fontsize='small')
+        inset.tick_params(labelsize='x-small')
     outside = int(np.sum((v[:n] < lo) | (v[:n] > hi)))
     ax.set_xlabel('damper velocity v$_d$ (m/s, extension +)'
                   + (f'; {outside} samples beyond the axis' if outside else ''))
@@ -182,6 +195,16 @@ def command_vs_velocity(label, series, curve=None):
               frameon=False)
     fig.suptitle('Commanded damping over the damper velocity')
     return fig
+
+
+def breakpoint_range(curve):
+    """Return the v_d span of a curve's breakpoints padded by 15 %: ``(lo, hi)`` m/s or None."""
+    knots = getattr(curve, 'velocities', None)
+    knots = np.asarray(() if knots is None else knots, dtype=float)
+    if knots.size < 2:
+        return None
+    pad = 0.15 * max(float(np.ptp(knots)), 1e-3)
+    return float(knots.min()) - pad, float(knots.max()) + pad
 
 
 def velocity_range(v, curve=None, share=0.995):

@@ -134,6 +134,14 @@ def test_command_over_the_curve(runs, tmp_path):
     np.testing.assert_allclose(np.interp(curve.velocities, x, y), curve.coefficients,
                                atol=60.0)
     assert _shows(png, fig, fig.axes[0], 'k', tol=0.05)
+    # the breakpoints (within +-0.4 m/s) again, in an inset, where the run spans more
+    (inset,) = fig.axes[0].child_axes
+    lo, hi = inset.get_xlim()
+    assert lo < min(curve.velocities) and max(curve.velocities) < hi
+    main_lo, main_hi = fig.axes[0].get_xlim()
+    assert hi - lo < 0.5 * (main_hi - main_lo)
+    sizes = [len(li.get_xdata()) for li in inset.lines]
+    assert sizes == [len(pts.get_xdata()), len(line.get_xdata())]
 
 
 def test_histograms_count_every_sample(runs, tmp_path):
