@@ -457,8 +457,9 @@ def _summary(grade, prov, path):
     if 'cost_c_min' in prov:
         s += (f'; c_min {prov["cost_c_min"]:.6g}, c_max {prov["cost_c_max"]:.6g}, best '
               f'constant c = {prov["best_constant_c"]:.1f}: {prov["best_constant_cost"]:.6g}'
-              f'{"" if prov["best_constant_feasible"] else " (infeasible)"}; gain vs best '
-              f'constant {prov["gain_vs_best_constant_pct"]:+.2f}%')
+              f'{"" if prov["best_constant_feasible"] else " (infeasible)"}; curve vs best '
+              f'constant {prov["gain_vs_best_constant_pct"]:+.2f}% (below 0: the curve is '
+              f'better)')
     if 'design_max_travel_rms' in prov:
         s += (f'; design travel limit {prov["design_max_travel_rms"]:.4g} m'
               f'{" (c_max: capped)" if prov["design_capped_at_c_max"] else ""}, fresh window '
