@@ -76,8 +76,11 @@ def format_metrics(label, ctx, m):
     """Text table of every metric of one run."""
     lines = [f'run: {label}']
     if ctx.get('model'):
+        # a route sets its speed per segment; the scenario's own speed_kmh is not used
+        speed = ("the route's speeds" if str(ctx.get('road')).startswith('route ')
+                 else f'{ctx.get("speed_kmh")} km/h')
         lines.append(f'  {ctx["model"]}, {ctx.get("strategy")}, road {ctx.get("road")}, '
-                     f'seed {ctx.get("seed")}, {ctx.get("speed_kmh")} km/h')
+                     f'seed {ctx.get("seed")}, {speed}')
     if not m.get('complete', True):
         lines.append('  INCOMPLETE: ' + '; '.join(m['warnings']))
     lines.append(f'  {m["comfort"]}')

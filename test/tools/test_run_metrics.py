@@ -104,3 +104,8 @@ def test_the_context_of_a_route_through_a_set_names_the_set_and_the_route():
     ctx = analysis.run_context(meta)
     assert ctx['strategy'] == 'curve set ab12 (BCDE x [30.0, 90.0] km/h, estimate)'
     assert ctx['road'] == 'route mixed_drive.yaml'
+    # the table's run line: the route's speeds, not the scenario's unused 50 km/h
+    from damper_control.cli.analyze_bag import format_metrics
+    head = format_metrics('runs/mixed', ctx, {'comfort': '', 'metric': '',
+                                              'weighted_rms': 1.0}).splitlines()[1]
+    assert head.endswith("seed 3, the route's speeds") and 'km/h' not in head.split('),')[1]
