@@ -265,6 +265,10 @@
   command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy curve --curve runs/mine/curve_D.yaml --transport inproc --seeds 101-110 --out runs/mine/curve
   short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy curve --curve runs/mine/curve_D.yaml --transport inproc --seeds 101-102 --duration 8 --out runs/mine/curve
 - doc: own_vehicle.md
+  table: python bench/bench_seeds.py
+  rel: 0.001
+  why: run as written (60 runs of 50 s in the compiled kernel, 6 s at load 4)
+- doc: own_vehicle.md
   prefix: [controller_node, damper_ctl]
   skip: a node runs until stopped; damper_ctl against one is test_damper_ctl.py
 
