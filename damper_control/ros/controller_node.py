@@ -311,8 +311,10 @@ class ControllerNode(WatchdogMixin, LifecycleNode):
             self._JointState, ros_msgs.TOPIC_RIDE_HEIGHT, self._on_ride, self._sub_qos,
             raw=True)
         self._sync_body_sub(self._guard.law)
+        # A scheduled set answers with its blend, not the law's own curve: name the set.
+        extra = {} if self._road is None else {'curve_set': self._road.name}
         ros_msgs.emit('ready', node=NODE_NAME, mode=self._guard.law.mode,
-                      law=self._guard.law.identity)
+                      law=self._guard.law.identity, **extra)
 
     def _stop_listening(self):
         self._drop_timer('_gate')

@@ -623,18 +623,21 @@ def _two_class_set(tmp_path):
     return path, rows
 
 
-def test_a_curve_set_is_scheduled_and_reported(tmp_path):
+def test_a_curve_set_is_scheduled_and_reported(tmp_path, capsys):
     """A curve set: the default curve until an estimate exists, reported, twist taken.
 
     During the warm-up the node answers with the set's default curve (class C here) and
     reports road_class / road_gq / road_switches / road_fallback; a broken speed on
-    /vehicle/twist is a fallback, not a failure.
+    /vehicle/twist is a fallback, not a failure. Its ready line names the set.
     """
     from geometry_msgs.msg import TwistStamped
     path, rows = _two_class_set(tmp_path)
     r = _Rig([Parameter('curve_set_file', value=str(path)),
               Parameter('speed_kmh', value=50.0)])
     try:
+        ready = [json.loads(ln) for ln in capsys.readouterr().out.splitlines()
+                 if ln.startswith('{"event": "ready"')]
+        assert ready and ready[-1]['curve_set'] == str(path)
         e = rows[1][0]
         for v in (0.1, -0.2, 0.05):
             got = r.sample([v], [0.01])
