@@ -57,9 +57,12 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
             assert time.monotonic() < end, f'{len(rides)} samples, {len(cmds)} commands'
             ex.spin_once(timeout_sec=0.1)
         bridge = None
-        # The bridge's 1 Hz diagnostics: the latest may still be from before its activation
-        # (300 commands take 0.6 s), so wait (bounded) for one sent while active.
-        while bridge is None or bridge.get('state') != 'active':
+        # The bridge's 1 Hz diagnostics: the latest may be from before its activation or
+        # before its first frames (300 commands take 0.6 s), when the E2E state is still
+        # nodata: wait (bounded) for one sent while active after 100 samples (past the E2E
+        # state machine's init window).
+        while bridge is None or bridge.get('state') != 'active' or int(
+                bridge.get('samples_published', '0')) < 100:
             assert time.monotonic() < end, f'the bridge reports {bridge}'
             ex.spin_once(timeout_sec=0.1)
             for d in diags:
@@ -77,32 +80,37 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
     lines = out.splitlines()
 
     def first(text):
-        return next(i for i, ln in enumerate(lines) if text in ln)
+        i = next((i for i, ln in enumerate(lines) if text in ln), None)
+        assert i is not None, f'no {text!r} in the output:\n{out[-3000:]}'
+        return i
     assert first('configured: mode curve') < first('can_bridge_node: configured') < first(
         'can_bridge_node: active'), out[-3000:]
     r = [decode_joint_state(d) for d in rides]
     c = [decode_joint_state(d) for d in cmds]
     assert r[0].names == ('qc',) and c[0].names == ('qc',)
     stamps = [m.stamp_ns for m in r]
-    assert stamps == sorted(stamps) and stamps[1] - stamps[0] == 2_000_000
+    gaps = sorted({b - a for a, b in zip(stamps, stamps[1:])})
+    assert stamps == sorted(stamps) and stamps[1] - stamps[0] == 2_000_000, gaps[:10]
     # every command answers a sample the bridge published, but the controller's watchdog
     # fail-safe (stamped on the sensor clock after the last sample) when the samples stop
     known = set(stamps)
     extra = [m for m in c if m.stamp_ns not in known]
-    assert len(extra) <= 0.01 * len(c)
-    assert all(float(m.effort[0]) == 1.1 for m in extra)  # failsafe_current
-    assert all(stamps[0] < m.stamp_ns < stamps[-1] + 10**9 for m in extra)
+    seen = (f'{len(r)} samples {stamps[0]}..{stamps[-1]}, {len(c)} commands, extra '
+            f'{[(m.stamp_ns, float(m.effort[0])) for m in extra[:10]]}\n{out[-3000:]}')
+    assert len(extra) <= 0.01 * len(c), seen
+    assert all(float(m.effort[0]) == 1.1 for m in extra), seen  # failsafe_current
+    assert all(stamps[0] < m.stamp_ns < stamps[-1] + 10**9 for m in extra), seen
     # the drive's bag (the recorder) and its bus log (the bridge): analyze_bag and canlog
     from damper_control.bag import BagReader
     from damper_control.tools import canlog
     counts = BagReader(tmp_path / 'bag').message_counts()
-    assert counts[ros_msgs.TOPIC_RIDE_HEIGHT] >= 300
-    assert counts[ros_msgs.TOPIC_DAMPER_CURRENT] >= 300
+    assert counts[ros_msgs.TOPIC_RIDE_HEIGHT] >= 300, (counts, out[-3000:])
+    assert counts[ros_msgs.TOPIC_DAMPER_CURRENT] >= 300, (counts, out[-3000:])
     summary = canlog.log_to_bag(tmp_path / 'car.log',
                                 ROOT / 'config' / 'can' / 'damper_fd.yaml',
                                 tmp_path / 'from_log', dampers=['qc'])
-    assert summary['samples'] >= 300 and summary['commands'] >= 250
-    assert summary['refused'] == {}
+    assert summary['samples'] >= 300 and summary['commands'] >= 250, summary
+    assert summary['refused'] == {}, summary
 
 
 @pytest.mark.skipif(not os.path.exists(ROS2), reason='no ros2 command (make venv without '
