@@ -48,7 +48,8 @@ _SPEC.loader.exec_module(make_tables)
 TABLES = '|'
 CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
-           'tuning.md': (TABLES,)}
+           'tuning.md': (TABLES,),
+           'damper.md': ('Does the curve survive', 'The valve time constant')}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
 ONCE = 'measured once on'
 # Numbers that are names, not figures: Table 1, Fig. 6, eq. 28, ISO 8608, 12-DOF, m/s^2,
