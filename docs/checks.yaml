@@ -275,6 +275,10 @@
 
 # ---------------------------------------------------------------------- models.md
 - doc: models.md
+  table: python bench/bench_truck_curves.py
+  rel: 0.001
+  why: run as written (44 truck runs of 50 s in the compiled kernel, 15 s at load 9)
+- doc: models.md
   command: damper_demo --model truck --transport inproc
   output: truck, class D road, 50 km/h, 50 s, seed 1
   rel: 0.001
