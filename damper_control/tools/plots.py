@@ -179,7 +179,7 @@ def command_vs_velocity(label, series, curve=None):
         # run covers: the same commands and curve again, over the breakpoints only.
         inset = ax.inset_axes([0.66, 0.38, 0.32, 0.45])
         for line in ax.lines:
-            inset.plot(line.get_xdata(), line.get_ydata(), line.get_linestyle(),
+            inset.plot(line.get_xdata(), line.get_ydata(), linestyle=line.get_linestyle(),
                        marker=line.get_marker(), markersize=line.get_markersize(),
                        alpha=line.get_alpha(), color=line.get_color(),
                        linewidth=line.get_linewidth())

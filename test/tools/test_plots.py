@@ -142,6 +142,10 @@ def test_command_over_the_curve(runs, tmp_path):
     assert hi - lo < 0.5 * (main_hi - main_lo)
     sizes = [len(li.get_xdata()) for li in inset.lines]
     assert sizes == [len(pts.get_xdata()), len(line.get_xdata())]
+    # drawn as the main axes draw them: the commands as points, the curve as a line
+    assert [(li.get_linestyle(), li.get_marker()) for li in inset.lines] == [
+        (pts.get_linestyle(), pts.get_marker()), (line.get_linestyle(), line.get_marker())]
+    assert inset.lines[0].get_linestyle() == 'None'
 
 
 def test_histograms_count_every_sample(runs, tmp_path):
