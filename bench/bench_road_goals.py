@@ -43,6 +43,7 @@ import dataclasses
 import io
 import math
 import os
+import re
 import sys
 import tempfile
 import time
@@ -257,10 +258,143 @@ def main(argv=None):
                     'blend) runs the default curve, the oracle none')
     ap.add_argument('--only', default=','.join(GOALS))
     ap.add_argument('--save', default=None, help='also write what it prints to FILE')
-    ap.add_argument('--report', default=None, help='print a saved measurement (--save), '
-                    'simulating nothing: what docs/road_adaptive.md shows')
+    ap.add_argument('--report', default=None, nargs='+', metavar='FILE',
+                    help='print saved measurements (--save), simulating nothing: what '
+                    'docs/road_adaptive.md shows')
+    ap.add_argument('--table', action='store_true', help='with --report: print the goal '
+                    "table of the files' figures instead (a column per model and plant)")
     args = ap.parse_args(argv)
-    saved_run(args.report, args.save, lambda: _run(args))
+    if args.table:
+        if not args.report:
+            ap.error('--table needs --report FILE...')
+        print(goal_table([_read(f) for f in args.report]))
+        return
+    if args.report:
+        for f in args.report:
+            saved_run(f, None, None)
+        return
+    saved_run(None, args.save, lambda: _run(args))
+
+
+def _read(path):
+    with open(path, encoding='utf-8') as f:
+        return f.read()
+
+
+# --- the goal table of saved measurements (docs/road_adaptive.md) ----------------------------
+
+_NUM = r'[+-]?\d+(?:\.\d+)?'
+_HEAD = re.compile(r'^(?P<model>\w+), (?P<set>\S+), (?P<plant>ideal plant|\S+), seeds from '
+                   r'(?P<seed0>\d+), (?P<n>\d+) seeds x')
+_CHANGE = rf'(?P<m>{_NUM}) % \[(?P<lo>{_NUM}), (?P<hi>{_NUM})\] \(n = (?P<n>\d+)\)'
+_TIMES = rf'median {_NUM}, max {_NUM}, per seed \[(?P<seeds>[^\]]*)\]'
+_STEP = ' at 14 s, 50 km/h: time to the new band: '
+_PATTERNS = {key: re.compile('^' + pat) for key, pat in (
+    ('uniform', '  schedule vs oracle: ' + _CHANGE),
+    ('limit', r'  travel limit \S+ m kept: schedule (?P<s>\d+)/(?P<n>\d+), oracle (?P<o>\d+)'),
+    ('class_a', '  schedule vs B cell: ' + _CHANGE),
+    ('pothole_up', '  time moved > 0.25 class up: ' + _TIMES),
+    ('pothole_either', '  time moved > 0.25 class either way: ' + _TIMES),
+    ('B->D', 'B -> D' + _STEP + _TIMES),
+    ('D->B', 'D -> B' + _STEP + _TIMES),
+    ('bias', rf'  (?P<case>[^:]+): bias (?P<m>{_NUM}) class \[(?P<lo>{_NUM}), (?P<hi>{_NUM})\], '
+     rf'scatter (?P<sc>{_NUM}) class per window'))}
+# (row label, target, key); key 'bias:<case>' a bias line of that case.
+ROWS = (
+    ('uniform log Gq over B-E, random speed: comfort vs the oracle', 'within 0.5 %', 'uniform'),
+    ('... travel limit kept', 'as the oracle', 'limit'),
+    ('class A road: comfort vs the class B cell', 'within 0.5 %', 'class_a'),
+    ('50 mm pothole on B: time q lies > 0.25 class above the run without it', '<= 1 s',
+     'pothole_up'),
+    ('... either way (below: the estimate held while the event is kept out)', '',
+     'pothole_either'),
+    ("B -> D at 50 km/h: q in D's band and stays 2 s", '<= 3 s', 'B->D'),
+    ('D -> B', '<= 6 s', 'D->B'),
+    ('estimate bias, B-E centres, 4 s windows (scatter per window)', 'within 0.1 class',
+     'bias:as configured'),
+    ('... the commanded coefficient taken as applied', '',
+     'bias:commanded coefficient taken as applied'),
+    ('... payload -20 %, not told / told', 'within 0.1 class', 'payload:-20'),
+    ('... payload +20 %, not told / told', 'within 0.1 class', 'payload:+20'),
+)
+COLUMNS = (('quarter_car', False, 'quarter car'),
+           ('quarter_car', True, 'quarter car, vehicle file'),
+           ('truck', False, 'truck'), ('truck', True, 'truck, vehicle file'))
+
+
+def parse_saved(text):
+    """Return the figures of one saved measurement: ``(model, vehicle, seed0, {key: [match]})``.
+
+    ``vehicle``: run on a plant file (not the ideal plant). ValueError if the first line is
+    not a bench_road_goals header.
+    """
+    lines = text.splitlines()
+    head = _HEAD.match(lines[0]) if lines else None
+    if head is None:
+        raise ValueError('not a saved bench_road_goals measurement (no header line)')
+    found = {}
+    for line in lines[1:]:
+        for key, pat in _PATTERNS.items():
+            m = pat.match(line)
+            if m:
+                found.setdefault(key, []).append(m)
+    return head['model'], head['plant'] != 'ideal plant', int(head['seed0']), found
+
+
+def _seeds(m):
+    return np.array([float(x) for x in m['seeds'].split(',')])
+
+
+def _cell(key, matches):
+    """One cell's text from the matches of its key in one file (None if none)."""
+    if key in ('uniform', 'class_a'):
+        m = matches.get(key)
+        return m and f'{m[0]["m"]} % [{m[0]["lo"]}, {m[0]["hi"]}] (n {m[0]["n"]})'
+    if key == 'limit':
+        m = matches.get(key)
+        return m and f'{m[0]["s"]}/{m[0]["n"]} (oracle {m[0]["o"]}/{m[0]["n"]})'
+    if key in ('pothole_up', 'pothole_either', 'B->D', 'D->B'):
+        m = matches.get(key)
+        if not m:
+            return None
+        x = _seeds(m[0])
+        limit = 1.0 if key.startswith('pothole') else (3.0 if key == 'B->D' else 6.0)
+        return (f'median {np.median(x):.2f}, max {x.max():.2f} s, {int(np.sum(x > limit))} '
+                f'of {x.size} over {limit:g} s')
+    bias = {m['case']: m for m in matches.get('bias', ())}
+    if key.startswith('bias:'):
+        m = bias.get(key[5:])
+        return m and f'{m["m"]} [{m["lo"]}, {m["hi"]}] ({m["sc"]})'
+    sign = key.split(':')[1]
+    pair = [m for case, m in bias.items() if f' {sign} %, ' in case]
+    if len(pair) != 2:
+        return None
+    untold, told = sorted(pair, key=lambda m: m['case'].endswith(', told'))
+    return f'{untold["m"]} / {told["m"]}'
+
+
+def goal_table(texts):
+    """Return the markdown goal table of saved measurements (docs/road_adaptive.md).
+
+    A column per model and plant (ideal, vehicle file); a cell holds every file's figure of
+    its goal, in the order given, tagged with the file's first seed where there are several.
+    """
+    parsed = [parse_saved(t) for t in texts]
+    lines = ['goal table of the saved measurements (bench_road_goals.py --table):', '',
+             '| goal | target | ' + ' | '.join(c[2] for c in COLUMNS) + ' |',
+             '|---|---|' + '---|' * len(COLUMNS)]
+    for label, target, key in ROWS:
+        cells = []
+        for model, vehicle, _ in COLUMNS:
+            got = [(seed0, _cell(key, found)) for m, v, seed0, found in parsed
+                   if (m, v) == (model, vehicle)]
+            got = [(seed0, c) for seed0, c in got if c]
+            if len(got) > 1:
+                cells.append('; '.join(f'{c} (seeds from {seed0})' for seed0, c in got))
+            else:
+                cells.append(got[0][1] if got else '')
+        lines.append(f'| {label} | {target} | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(lines)
 
 
 def saved_run(report, save, run):
