@@ -287,7 +287,7 @@ _NUM = r'[+-]?\d+(?:\.\d+)?'
 _HEAD = re.compile(r'^(?P<model>\w+), (?P<set>\S+), (?P<plant>ideal plant|\S+), seeds from '
                    r'(?P<seed0>\d+), (?P<n>\d+) seeds x')
 _CHANGE = rf'(?P<m>{_NUM}) % \[(?P<lo>{_NUM}), (?P<hi>{_NUM})\] \(n = (?P<n>\d+)\)'
-_TIMES = rf'median {_NUM}, max {_NUM}, per seed \[(?P<seeds>[^\]]*)\]'
+_TIMES = rf'median (?P<med>{_NUM}), max (?P<max>{_NUM}), per seed \[(?P<seeds>[^\]]*)\]'
 _STEP = ' at 14 s, 50 km/h: time to the new band: '
 _PATTERNS = {key: re.compile('^' + pat) for key, pat in (
     ('uniform', '  schedule vs oracle: ' + _CHANGE),
@@ -359,8 +359,8 @@ def _cell(key, matches):
             return None
         x = _seeds(m[0])
         limit = 1.0 if key.startswith('pothole') else (3.0 if key == 'B->D' else 6.0)
-        return (f'median {np.median(x):.2f}, max {x.max():.2f} s, {int(np.sum(x > limit))} '
-                f'of {x.size} over {limit:g} s')
+        return (f'median {m[0]["med"]}, max {m[0]["max"]} s, {int(np.sum(x > limit))} of '
+                f'{x.size} over {limit:g} s')
     bias = {m['case']: m for m in matches.get('bias', ())}
     if key.startswith('bias:'):
         m = bias.get(key[5:])

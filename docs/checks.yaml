@@ -129,19 +129,23 @@
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_uniform.txt
-  output: "schedule vs oracle: -0.48 % [-1.60, +0.63] (n = 6)"
+  output: "schedule vs oracle: -0.56 % [-1.76, +0.64] (n = 6)"
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_steps.txt
-  output: "B -> D at 14 s, 50 km/h: time to the new band: median 3.00, max 5.50"
+  output: "B -> D at 14 s, 50 km/h: time to the new band: median 2.87, max 5.50"
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_events.txt
-  output: "time moved > 0.25 class either way: median 0.00, max 0.50, per seed [0.0, 0.5, 0.0, 0.25"
+  output: "time moved > 0.25 class either way: median 0.00, max 1.00, per seed [0.0, 0.0, 0.0, 1.0"
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_transients.txt
   output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9800
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_fresh.txt
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 11000
   rel: 0.001
 - doc: road_adaptive.md
   prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py,
