@@ -107,12 +107,15 @@ paper: $(STAMP)
 	$(PY) -m damper_control.cli.paper --out runs/paper
 
 # The limit: conflict diagram, causal bound, share of the gap, sequence limit (runs/limit),
-# the same on the quarter car's vehicle configuration and on the truck, then the headline.
+# the same on the quarter car's vehicle configuration, on the truck and on the truck's
+# vehicle configuration, then the headline.
 limit: $(STAMP)
 	$(PY) -m damper_control.cli.damper_limit --out runs/limit
 	$(PY) -m damper_control.cli.damper_limit --plant-config config/quarter_car_vehicle.yaml \
 	    --out runs/limit_vehicle
 	$(PY) -m damper_control.cli.damper_limit --model truck --out runs/limit_truck
+	$(PY) -m damper_control.cli.damper_limit --model truck --plant-config config/truck_vehicle.yaml \
+	    --out runs/limit_truck_vehicle
 	$(PY) -m damper_control.cli.damper_limit --headline
 
 # Two runs under load (plain, then the controller's real-time options), sender SCHED_FIFO.

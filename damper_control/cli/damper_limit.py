@@ -84,8 +84,8 @@ def build_parser():
                    help="the law file's sample period (default the model's, 0.001 s)")
     p.add_argument('--headline', action='store_true',
                    help='print only the share of the gap of each law as shipped, for the '
-                   "ideal quarter car, its vehicle configuration and the truck (the README's "
-                   'table); no files')
+                   'ideal quarter car and the truck, each ideal and on its vehicle '
+                   "configuration (the README's table); no files")
     p.add_argument('--bound', nargs=2, type=float, metavar=('T', 'L'),
                    help='print the causal bound at travel RMS T (m), tyre RMS L (N); no files')
     p.add_argument('--weights', nargs=3, type=float, metavar=('W_AW', 'W_TRAVEL', 'W_TYRE'),
@@ -159,6 +159,16 @@ def _sequence_part(plant, dt, args):
             'sequence': (best.outcome.a_w, best.outcome.travel_rms, best.start),
             'active': (act.outcome.a_w, act.outcome.travel_rms),
             'seconds': (t1 - t0, t2 - t1)}
+
+
+def _known_road(seq):
+    # The sequence part's figures as the conflict diagram draws them ((travel, a_w) pairs).
+    if seq is None:
+        return None
+    return {'label': f'one known road ({seq["road_s"]:g} s, seed {seq["seed"]})',
+            'limit': (seq['sequence'][1], seq['sequence'][0]),
+            'active': (seq['active'][1], seq['active'][0]),
+            'laws': [(t, a) for a, t in seq['laws'].values()]}
 
 
 def _table(title, rows, comfort='a_w'):
@@ -271,13 +281,13 @@ def _schedule_point(plant, dt, setup, path):
 
 
 HEADLINE = (('quarter_car', None), ('quarter_car', 'quarter_car_vehicle.yaml'),
-            ('truck', None))
+            ('truck', None), ('truck', 'truck_vehicle.yaml'))
 HEADLINE_LAWS = (('skyhook', 'skyhook (SH)'), ('ADD', 'ADD'), ('SH-ADD', 'SH-ADD'),
                  ('groundhook', 'groundhook'), ('curve (shipped)', 'curve (shipped)'))
 
 
 def _headline(args):
-    # Each law as shipped on the three configurations: the rows of the full diagram's
+    # Each law as shipped on the four configurations: the rows of the full diagram's
     # "as shipped" table (the same roads, passive line and bounds), nothing else simulated.
     cols = []
     for model, cfg in HEADLINE:
@@ -294,10 +304,11 @@ def _headline(args):
     print(f'share of the gap closed, class {args.grade}, {args.speed:g} km/h, {args.seeds} '
           f'roads of {args.duration:g} s (seeds {args.seed0}-{args.seed0 + args.seeds - 1}), '
           'paired 95 %')
-    print(f'{"law (as shipped)":<18}{"quarter car":>14}{"qc vehicle":>14}{"truck":>14}')
+    print(f'{"law (as shipped)":<18}{"quarter car":>14}{"qc vehicle":>14}{"truck":>14}'
+          f'{"truck vehicle":>15}')
     for key, label in HEADLINE_LAWS:
         cells = [f'{100 * c[key].share[0]:.0f} ± {100 * c[key].share[1]:.0f} %' for c in cols]
-        print(f'{label:<18}' + ''.join(f'{x:>14}' for x in cells))
+        print(f'{label:<18}' + ''.join(f'{x:>{w}}' for x, w in zip(cells, (14, 14, 14, 15))))
     return 0
 
 
@@ -387,10 +398,11 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             [lab + ('' if f else ' (infeasible on training)') for lab, f in zip(labels, ok)],
             packed)
         times['curves under limits'] = time.monotonic() - t0
-    if not plant.hardware.ideal and plant.name == 'quarter_car':
-        vehicle_curve = str(config_path('curves/quarter_car_vehicle_D.yaml'))
+    if not plant.hardware.ideal:
+        # The curve optimize_curve found for this model's vehicle configuration, a point.
+        vehicle_curve = str(config_path(f'curves/{plant.name}_vehicle_D.yaml'))
         law, params, _ = scenario.strategy_law(scenario.Scenario(
-            strategy='curve', curve=vehicle_curve), plant)
+            model=plant.name, strategy='curve', curve=vehicle_curve), plant)
         extra['curve (re-optimised on the vehicle)'] = (law, params)
     t = time.monotonic()
     diagram = front.lines(plant, dt, setup, extra=extra, lq_gains=gains, curve_line=curve_line,
@@ -404,9 +416,9 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
     t = time.monotonic()
     rows = front.gap_table(diagram, bound)
     defaults = front.gap_table(diagram, bound, front.default_settings(plant))
-    more = front.gap_table(diagram, bound, [
-        (line, p.setting) for line in diagram if line.startswith(('curve (re-', 'road-'))
-        for p in diagram[line]])
+    more_names = [(line, p.setting) for line in diagram
+                  if line.startswith(('curve (re-', 'road-')) for p in diagram[line]]
+    more = front.gap_table(diagram, bound, more_names) if more_names else []
     times['bounds'] = time.monotonic() - t
     seq = None
     if seq_on:
@@ -435,7 +447,7 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             front.summary(diagram), passive_line, line,
             [(r.travel[0], r.tyre[0], r.bound) for r in rows], title,
             'cabin overall VTV' if plant.name == 'truck' else
-            'Wk-weighted body acceleration a_w')
+            'Wk-weighted body acceleration a_w', _known_road(seq))
         if ideal_qc:
             freqs = np.geomspace(0.5, 30.0, 36)
             figs['transmissibility'] = plots.law_transmissibility(
@@ -463,19 +475,20 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
 
 
 def _notes(plant, bound):
-    # What the bound column is, on this model.
+    # What the bound column is, on this model and configuration.
+    out = []
     if plant.name == 'truck':
-        return ['', "Comfort: the cabin's overall VTV (m/s^2); travel: the worst mount's, "
+        out += ['', "Comfort: the cabin's overall VTV (m/s^2); travel: the worst mount's, "
                 "tyre: the worst tyre's RMS. Bound: the causal LQ bound with each "
                 f'wheelbase delay as [{delay_bound.PADE_ORDER}/{delay_bound.PADE_ORDER}] Pade '
                 f'sections ({bound.sections} per model, {bound.n} states; largest error '
                 f'|H - e^(-j w tau)| = {bound.pade_error:.1e} up to {bound.f_top:g} Hz).']
     if not plant.hardware.ideal:
-        return ['', 'Every law through the damper map, valve, delay and sensors; passive = '
+        out += ['', 'Every law through the damper map, valve, delay and sensors; passive = '
                 "the passive law through the map. Bound: the linear model's causal LQ bound "
                 '(any causal force: it holds here too, but no law on this damper can reach '
                 'it).']
-    return []
+    return out
 
 
 def _plain(x):

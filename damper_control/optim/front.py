@@ -260,13 +260,17 @@ def best_passive(passive, travel):
     """Return the a_w of the best passive damper meeting a travel RMS, from a passive line.
 
     ``passive``: (c-ordered) arrays a_w (k,), travel (k,) of one road; the best passive
-    with travel <= T is the softest that meets it (a_w rises with c on this line):
-    interpolated in travel; c_min where T is above its travel, c_max (flagged by the
+    with travel <= T is the lowest a_w on the line (interpolated in travel) among the
+    dampers that meet T: the damper that just meets it, or a stiffer point of the line
+    where a_w does not rise with c (the truck's is lowest near c = 1000, not at c_min);
+    c_min's or the line's lowest where T is above every travel, c_max (flagged by the
     caller) where T is below c_max's.
     """
     a_w, tr = np.asarray(passive[0]), np.asarray(passive[1])
     order = np.argsort(tr)
-    return float(np.interp(travel, tr[order], a_w[order]))
+    at_t = float(np.interp(travel, tr[order], a_w[order]))
+    meets = a_w[tr <= travel]
+    return min(at_t, float(meets.min())) if meets.size else at_t
 
 
 @dataclass(frozen=True)

@@ -306,7 +306,7 @@ def write_figures(out_dir, figures, dpi=100, overwrite=True):
 
 
 def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter car',
-                     comfort='Wk-weighted body acceleration a_w'):
+                     comfort='Wk-weighted body acceleration a_w', known_road=None):
     """Draw the conflict diagram: a_w against travel and against tyre-load RMS, two panels.
 
     ``lines`` ``{name: {'a_w', 'travel', 'tyre' and their '_ci' half-widths: (k,)}}``
@@ -314,6 +314,10 @@ def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter 
     (k,) each: the exact passive line (dotted); ``bound`` ``(travel, a_w)``: the bound's
     line against the travel limit; ``points`` ``[(travel, tyre, a_w)]``: the bound at each
     law's own limits (crosses). ``title`` names the model, ``comfort`` the comfort axis.
+    ``known_road`` ``{'label': str, 'limit': (travel, a_w), 'active': (travel, a_w) or
+    None, 'laws': [(travel, a_w)]}``: the semi-active sequence limit of one known road, its
+    non-causal active optimum and the causal laws on that same road, on the travel panel
+    (the active optimum as a point where it is inside the axis, else named at its foot).
     """
     fig = _pyplot()(figsize=(11, 5))
     ax_t, ax_l = fig.subplots(1, 2, sharey=True)
@@ -333,12 +337,43 @@ def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter 
         ax_t.plot(passive[0], passive[2], color='C0', linestyle=':', linewidth=0.9,
                   label='passive (Lyapunov)')
         ax_l.plot(passive[1], passive[2], color='C0', linestyle=':', linewidth=0.9)
+    if known_road is not None:
+        _known_road(ax_t, known_road)
     ax_t.set_xlabel('suspension travel RMS (m)')
     ax_l.set_xlabel('dynamic tyre load RMS (N)')
     ax_t.set_ylabel(f'{comfort} (m/s$^2$)')
     ax_t.legend(fontsize='x-small')
     fig.suptitle(f'Conflict diagram: {title}, eq. 4 road (95 % intervals over roads)')
     return fig
+
+
+def _known_road(ax, known):
+    # One road's figures beside the means over roads: its own markers, labelled with
+    # their values, so they are not read as points of the lines.
+    laws = np.asarray(known.get('laws') or np.empty((0, 2)), dtype=float).reshape(-1, 2)
+    if laws.size:
+        ax.plot(laws[:, 0], laws[:, 1], linestyle='none', marker='.', color='0.45',
+                markersize=5, label=f"causal laws on {known['label']}")
+    t, a = known['limit']
+    ax.plot(t, a, linestyle='none', marker='*', color='crimson', markersize=11,
+            label=f"semi-active sequence limit, {known['label']}")
+    ax.annotate(f'sequence limit {a:.3f}', (t, a), textcoords='offset points',
+                xytext=(6, -10), fontsize='x-small', color='crimson')
+    if known.get('active') is None:
+        return
+    ta, aa = known['active']
+    lo, hi = ax.get_ylim()
+    if lo <= aa <= hi:
+        ax.plot(ta, aa, linestyle='none', marker='*', color='purple', markersize=9,
+                label=f"non-causal active optimum, {known['label']}")
+        ax.annotate(f'active optimum {aa:.3f}', (ta, aa), textcoords='offset points',
+                    xytext=(6, 4), fontsize='x-small', color='purple')
+    else:
+        # Far below the laws (a free force nearly floats the body): named, not drawn, so
+        # the axis keeps the laws readable.
+        ax.plot(ta, lo, linestyle='none', marker='v', color='purple', markersize=7,
+                clip_on=False, label=f"non-causal active optimum, {known['label']}: "
+                f'{aa:.3f} at {1000 * ta:.1f} mm (below the axis)')
 
 
 def law_transmissibility(freqs, trans, marks=None):

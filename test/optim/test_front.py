@@ -55,6 +55,23 @@ def test_gap_table_shares(small):
         assert np.isfinite(r.share[1])
 
 
+def test_best_passive_is_the_lowest_point_meeting_the_travel():
+    # A passive line whose a_w is lowest inside (the truck's, near c = 1000): the best
+    # passive at T is the least a_w over the piecewise-linear line where travel <= T,
+    # found here by brute force on a fine resampling of the line.
+    a_w = np.array([0.95, 0.85, 0.90, 1.00])        # c ordered: c_min ... c_max
+    travel = np.array([0.040, 0.033, 0.028, 0.024])
+    s = np.linspace(0.0, 1.0, 20001)
+    fine_a = np.concatenate([a + (b - a) * s for a, b in zip(a_w[:-1], a_w[1:])])
+    fine_t = np.concatenate([a + (b - a) * s for a, b in zip(travel[:-1], travel[1:])])
+    for t in (0.045, 0.040, 0.036, 0.033, 0.030, 0.026, 0.024):
+        want = fine_a[fine_t <= t + 1e-12].min()
+        assert front.best_passive((a_w, travel), t) == pytest.approx(want, abs=1e-5), t
+    assert front.best_passive((a_w, travel), 0.036) == pytest.approx(0.85)
+    # Below c_max's travel no damper meets it: c_max's own a_w (the caller flags it).
+    assert front.best_passive((a_w, travel), 0.020) == pytest.approx(1.00)
+
+
 @pytest.mark.parametrize('argv, msg', [
     (['--weights', '-1', '1', '0'], 'finite number >= 0'),
     (['--weights', '0', '0', '0'], 'all zero'),

@@ -12,6 +12,7 @@ from sim_plant import scenario, simulate
 from sim_plant.models import load_plant
 
 VEHICLE = str(config_path('quarter_car_vehicle.yaml'))
+TRUCK_VEHICLE = str(config_path('truck_vehicle.yaml'))
 
 
 def test_vehicle_points_are_the_ordinary_runs():
@@ -53,6 +54,37 @@ def test_truck_points_are_the_ordinary_runs():
             run.result.tyre_load[0, 6000:] ** 2, axis=0))), rel=1e-9)
 
 
+def test_truck_vehicle_points_are_the_ordinary_runs():
+    # The truck's vehicle configuration: the hardware kernel (cabin map, valve, delay and the
+    # sensors drawn from the road's seed) on both tracks gives run_scenario --plant-config's
+    # run of the same seed, VTV, worst mount travel and worst tyre load.
+    plant, dt = load_plant('truck', TRUCK_VEHICLE)
+    assert not plant.hardware.ideal and plant.hardware.damper_map is not None
+    setup = front.Setup('D', 50.0, 10.0, 6.0, n_seeds=2, seed0=1400, n_sweep=2)
+    law, params, _ = scenario.strategy_law(scenario.Scenario(model='truck', strategy='sh_add'),
+                                           plant)
+    for s in range(setup.n_seeds):
+        res = front.run(plant, dt, front.road_of(plant, dt, setup, s), law, params[None, :],
+                        setup.seed0 + s)
+        vtv, travel, tyre = front.law_figures(res, dt, setup.discard_s)
+        run = run_inproc(scenario.Scenario(model='truck', strategy='sh_add',
+                                           plant_config=TRUCK_VEHICLE, duration=10.0,
+                                           seed=setup.seed0 + s))
+        body = run.result.body_accel[0]
+        want = metrics.body_vtv(body[:, 0], body[:, 1], body[:, 2], 1 / dt, 6.0)[0]
+        assert vtv[0] == pytest.approx(want, rel=1e-9)
+        assert travel[0] == pytest.approx(np.max(np.sqrt(np.mean(
+            run.result.deflection[0, 6000:] ** 2, axis=0))), rel=1e-9)
+        assert tyre[0] == pytest.approx(np.max(np.sqrt(np.mean(
+            run.result.tyre_load[0, 6000:] ** 2, axis=0))), rel=1e-9)
+    # Through the map it is not the ideal truck's run (the check above could not pass by
+    # running the ideal kernel on both sides).
+    ideal, _ = load_plant('truck')
+    res = front.run(ideal, dt, front.road_of(ideal, dt, setup, 0), law, params[None, :],
+                    setup.seed0)
+    assert abs(front.law_figures(res, dt, setup.discard_s)[0][0] / vtv[0] - 1) > 1e-3
+
+
 def test_curves_under_limits_meet_them_on_their_roads():
     prob = objective.CurveProblem(duration=10.0, road_seeds=(5, 6), discard_s=3.0)
     limits = [(0.024, None), (None, 2300.0)]
@@ -76,10 +108,10 @@ def test_headline_prints_the_three_columns(capsys):
     assert damper_limit.main(['--headline', '--seeds', '2', '--duration', '8']) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[1].split() == ['law', '(as', 'shipped)', 'quarter', 'car', 'qc', 'vehicle',
-                              'truck']
+                              'truck', 'truck', 'vehicle']
     assert [line.split()[0] for line in out[2:]] == ['skyhook', 'ADD', 'SH-ADD', 'groundhook',
                                                      'curve']
-    assert all(line.count('%') == 3 for line in out[2:])
+    assert all(line.count('%') == 4 for line in out[2:])
 
 
 @pytest.mark.slow
