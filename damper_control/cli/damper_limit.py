@@ -29,7 +29,7 @@ from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
 from damper_control.optim import delay_bound, front, limit, objective, sequence
 from damper_control.optim import vehicle_sequence
-from damper_control.tools import drive, plots
+from damper_control.tools import drive, inproc, plots
 from sim_plant import hardware, road as roads, simulate
 from sim_plant import scenario
 from sim_plant.models import invariant_frequencies, load_plant
@@ -280,6 +280,29 @@ def _schedule_point(plant, dt, setup, path):
                        v[:, 2])
 
 
+# The clipped LQ law as the node runs it on a vehicle configuration (the shipped law file,
+# the diagram's "r_travel x16" setting): a line of its own beside the ideal car's lines.
+NODE_LQ = 'clipped LQ (node, map inverse at the estimated v_d)'
+
+
+def _node_lq_point(plant, dt, setup, plant_config):
+    # The node's own path on the diagram's roads (tools.inproc.run_inproc -> run_faulted):
+    # the Kalman filter on the 12-bit positions, the estimated v_d and the accelerometer,
+    # c = clip(F_LQ / v_d), that coefficient turned into a valve current by the map's
+    # inverse at the estimated v_d (as the passive law is); sensor draws from the road's
+    # seed, the same roads and figures as every other point (front.road_of, law_figures).
+    figs = []
+    for seed in range(setup.n_seeds):
+        scn = scenario.Scenario(model=plant.name, strategy='clipped_lq',
+                                plant_config=plant_config, road_grade=setup.grade,
+                                speed_kmh=setup.speed_kmh, duration=setup.duration,
+                                seed=setup.seed0 + seed, dt=dt)
+        run = inproc.run_inproc(scn)
+        figs.append(tuple(f[0] for f in front.law_figures(run.result, dt, setup.discard_s)))
+    v = np.array(figs)
+    return front.Point(NODE_LQ, 'r_travel x16', v[:, 0], v[:, 1], v[:, 2])
+
+
 HEADLINE = (('quarter_car', None), ('quarter_car', 'quarter_car_vehicle.yaml'),
             ('truck', None), ('truck', 'truck_vehicle.yaml'))
 HEADLINE_LAWS = (('skyhook', 'skyhook (SH)'), ('ADD', 'ADD'), ('SH-ADD', 'SH-ADD'),
@@ -408,6 +431,11 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
     diagram = front.lines(plant, dt, setup, extra=extra, lq_gains=gains, curve_line=curve_line,
                           estimator=est, curve_lines=curve_lines)
     times['diagram'] = time.monotonic() - t
+    if vehicle_qc:
+        t = time.monotonic()
+        diagram[NODE_LQ] = [_node_lq_point(plant, dt, setup,
+                                           _file(args.plant_config, '--plant-config'))]
+        times['clipped LQ (node)'] = time.monotonic() - t
     if args.schedule != '' and plant.hardware.ideal:
         t = time.monotonic()
         path = _file(args.schedule or f'curves/{plant.name}_set.yaml', '--schedule')

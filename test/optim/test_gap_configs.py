@@ -4,10 +4,12 @@ import numpy as np
 import pytest
 
 from damper_control.cli import damper_limit
-from damper_control.core import laws, metrics
+from damper_control.core import damper_map as dmap, laws, metrics
+from damper_control.core.estimator import VelocityEstimator
 from damper_control.core.paths import config_path
 from damper_control.optim import front, objective
 from damper_control.tools.inproc import run_inproc
+from damper_control.tools.run_bag import stamp_step_ns
 from sim_plant import scenario, simulate
 from sim_plant.models import load_plant
 
@@ -83,6 +85,27 @@ def test_truck_vehicle_points_are_the_ordinary_runs():
     res = front.run(ideal, dt, front.road_of(ideal, dt, setup, 0), law, params[None, :],
                     setup.seed0)
     assert abs(front.law_figures(res, dt, setup.discard_s)[0][0] / vtv[0] - 1) > 1e-3
+
+
+def test_vehicle_clipped_lq_is_the_node_through_the_map():
+    # The vehicle diagram's clipped-LQ line is the node's run: each valve current sent is the
+    # map's inverse of the law's coefficient at the v_d the node estimates from the 12-bit
+    # positions (re-estimated here from the recorded positions), the coefficient inside
+    # [c_min, c_max] and switching.
+    run = run_inproc(scenario.Scenario(strategy='clipped_lq', plant_config=VEHICLE,
+                                       duration=6.0, seed=1500))
+    plant = run.plant
+    inverse = plant.hardware.damper_map.inverse_arrays()
+    est = VelocityEstimator(1, float(scenario.controller_defaults()['velocity_cutoff_hz']))
+    v, want = np.empty(1), np.empty(1)
+    cmd, pos, cur = run.result.command[0], run.measured['position'], run.currents
+    step_ns = stamp_step_ns(run.result.dt)
+    for k in range(cmd.shape[0]):
+        est.update(pos[k], k * step_ns, v)
+        dmap.currents_for_coefficients(*inverse, v, cmd[k], want)
+        assert cur[k, 0] == want[0], k
+    assert plant.c_min <= cmd.min() and cmd.max() <= plant.c_max
+    assert np.mean(cmd == plant.c_min) > 0.05 and np.mean(cmd > plant.c_min) > 0.05
 
 
 def test_curves_under_limits_meet_them_on_their_roads():
