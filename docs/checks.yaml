@@ -42,7 +42,7 @@
   command: damper_limit --headline
   output: share of the gap closed, class D
   rel: 0.001
-  why: the shipped rows of make limit's three diagrams (about a minute); run in full
+  why: the shipped rows of make limit's four diagrams (about two minutes); run in full
 - doc: README.md
   command: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
   short: run_scenario --strategy curve --curve config/curves/quarter_car_set.yaml --route config/routes/mixed_drive.yaml --transport inproc --out runs/mixed
@@ -264,6 +264,10 @@
   short: damper_limit --model truck --out runs/limit_truck --seeds 2 --duration 14 --sweep 2 --no-figures --schedule ''
   why: the truck diagram takes minutes (docs/limit.md gives its time)
 - doc: limit.md
+  command: damper_limit --model truck --plant-config config/truck_vehicle.yaml --out runs/limit_truck_vehicle
+  short: damper_limit --model truck --plant-config config/truck_vehicle.yaml --out runs/limit_truck_vehicle --seeds 2 --duration 14 --sweep 2 --no-figures
+  why: the truck's vehicle diagram takes minutes (docs/limit.md gives its time)
+- doc: limit.md
   command: damper_limit --headline
   skip: the README's block (README.md's entry runs it and compares its figures)
 - doc: limit.md
@@ -278,6 +282,10 @@
   table: damper_limit --model truck --out runs/limit_truck
   rel: 0.001
   why: run as written (3-5 minutes at load 12-14)
+- doc: limit.md
+  table: damper_limit --model truck --plant-config config/truck_vehicle.yaml --out runs/limit_truck_vehicle
+  rel: 0.001
+  why: run as written (about 2.5 minutes at load 4)
 - doc: limit.md
   command: damper_limit --bound 0.03 50
   skip: the page's example of a refused input (exit 2); test/optim/test_limit.py tests it

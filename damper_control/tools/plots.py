@@ -342,7 +342,9 @@ def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter 
     ax_t.set_xlabel('suspension travel RMS (m)')
     ax_l.set_xlabel('dynamic tyre load RMS (N)')
     ax_t.set_ylabel(f'{comfort} (m/s$^2$)')
-    ax_t.legend(fontsize='x-small')
+    # The legend in the tyre panel's lower corner, which holds no law (the laws lie above
+    # the passive line's foot), so it hides none of the travel panel's points.
+    ax_l.legend(*ax_t.get_legend_handles_labels(), fontsize='x-small', loc='lower left')
     fig.suptitle(f'Conflict diagram: {title}, eq. 4 road (95 % intervals over roads)')
     return fig
 
@@ -365,15 +367,15 @@ def _known_road(ax, known):
     lo, hi = ax.get_ylim()
     if lo <= aa <= hi:
         ax.plot(ta, aa, linestyle='none', marker='*', color='purple', markersize=9,
-                label=f"non-causal active optimum, {known['label']}")
+                label='non-causal active optimum there')
         ax.annotate(f'active optimum {aa:.3f}', (ta, aa), textcoords='offset points',
                     xytext=(6, 4), fontsize='x-small', color='purple')
     else:
         # Far below the laws (a free force nearly floats the body): named, not drawn, so
         # the axis keeps the laws readable.
         ax.plot(ta, lo, linestyle='none', marker='v', color='purple', markersize=7,
-                clip_on=False, label=f"non-causal active optimum, {known['label']}: "
-                f'{aa:.3f} at {1000 * ta:.1f} mm (below the axis)')
+                clip_on=False, label=f'non-causal active optimum there: {aa:.3f} at '
+                f'{1000 * ta:.1f} mm (below the axis)')
 
 
 def law_transmissibility(freqs, trans, marks=None):

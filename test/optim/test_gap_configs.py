@@ -147,3 +147,18 @@ def test_truck_tool_writes_its_report(tmp_path, capsys):
     assert '| SH-ADD alpha=9.27 |' in text and '| law (as shipped) | VTV (m/s^2) |' in text
     assert 'Pade sections' in text
     assert sorted(p.name for p in out.iterdir()) == ['limit.md', 'limit.yaml']
+
+
+@pytest.mark.slow
+def test_truck_vehicle_tool_writes_its_report(tmp_path, capsys):
+    # The truck's vehicle diagram: both notes (the Pade bound, the laws through the map),
+    # the truck's vehicle curve as a point, no known-road part (not built for the truck).
+    out = tmp_path / 'truck_vehicle'
+    assert damper_limit.main(['--model', 'truck', '--plant-config', 'truck_vehicle.yaml',
+                              '--out', str(out), '--seeds', '2', '--duration', '10',
+                              '--sweep', '2', '--no-figures']) == 0
+    text = (out / 'limit.md').read_text()
+    assert 'Pade sections' in text and 'Every law through the damper map' in text
+    assert '| curve (re-optimised on the vehicle) point |' in text
+    assert 'semi-active limit' not in text and 'clipped LQ' not in text
+    assert sorted(p.name for p in out.iterdir()) == ['limit.md', 'limit.yaml']
