@@ -319,8 +319,10 @@ def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter 
     non-causal active optimum and the causal laws on that same road, on the travel panel
     (the active optimum as a point where it is inside the axis, else named at its foot).
     """
-    fig = _pyplot()(figsize=(11, 5))
+    fig = _pyplot()(figsize=(15, 5.5))
     ax_t, ax_l = fig.subplots(1, 2, sharey=True)
+    # The legend beside the panels, where it hides no point of either.
+    fig.subplots_adjust(left=0.06, right=0.72, wspace=0.08)
     for i, (name, d) in enumerate(lines.items()):
         for ax, which in ((ax_t, 'travel'), (ax_l, 'tyre')):
             ax.errorbar(d[which], d['a_w'], xerr=d[which + '_ci'], yerr=d['a_w_ci'],
@@ -342,9 +344,8 @@ def conflict_diagram(lines, passive=None, bound=None, points=(), title='quarter 
     ax_t.set_xlabel('suspension travel RMS (m)')
     ax_l.set_xlabel('dynamic tyre load RMS (N)')
     ax_t.set_ylabel(f'{comfort} (m/s$^2$)')
-    # The legend in the tyre panel's lower corner, which holds no law (the laws lie above
-    # the passive line's foot), so it hides none of the travel panel's points.
-    ax_l.legend(*ax_t.get_legend_handles_labels(), fontsize='x-small', loc='lower left')
+    fig.legend(*ax_t.get_legend_handles_labels(), fontsize='x-small', loc='center left',
+               bbox_to_anchor=(0.73, 0.5))
     fig.suptitle(f'Conflict diagram: {title}, eq. 4 road (95 % intervals over roads)')
     return fig
 
