@@ -17,6 +17,7 @@ import argparse
 import math
 import os
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -109,6 +110,15 @@ def _corner_weights(aug, plant):
     # weights of the comfort end of the diagram.
     p = limit.passive_figures(aug, plant.c_min)
     return limit.constrained_bound(aug, p.travel, p.tyre).r
+
+
+def _lq_document(aug, step, r_t, r_l, args):
+    # The clipped-LQ law file (gain at these weights, the Kalman filter at step) as a dict.
+    fig = limit.lq(aug, r_t, r_l, limit.RHO_SIM)
+    _, values = lq_law.model_values('quarter_car')
+    return limit.lq_law_document(aug, step, fig.gain, limit.kalman(aug, step), 'quarter_car',
+                                 values, grade=args.grade, speed_kmh=args.speed, r_travel=r_t,
+                                 r_tyre=r_l, rho=limit.RHO_SIM)
 
 
 def _fmt(mc, digits=4):
@@ -280,27 +290,42 @@ def _schedule_point(plant, dt, setup, path):
                        v[:, 2])
 
 
-# The clipped LQ law as the node runs it on a vehicle configuration (the shipped law file,
-# the diagram's "r_travel x16" setting): a line of its own beside the ideal car's lines.
+# The clipped LQ law as the node runs it on a vehicle configuration: a line of its own,
+# the ideal car's three travel weights (x16 is the shipped law file).
 NODE_LQ = 'clipped LQ (node, map inverse at the estimated v_d)'
+TRAVEL_SCALES = (1.0, 4.0, 16.0)
 
 
-def _node_lq_point(plant, dt, setup, plant_config):
+def _node_lq_line(plant, dt, setup, plant_config, aug, args):
     # The node's own path on the diagram's roads (tools.inproc.run_inproc -> run_faulted):
     # the Kalman filter on the 12-bit positions, the estimated v_d and the accelerometer,
     # c = clip(F_LQ / v_d), that coefficient turned into a valve current by the map's
     # inverse at the estimated v_d (as the passive law is); sensor draws from the road's
     # seed, the same roads and figures as every other point (front.road_of, law_figures).
-    figs = []
-    for seed in range(setup.n_seeds):
-        scn = scenario.Scenario(model=plant.name, strategy='clipped_lq',
-                                plant_config=plant_config, road_grade=setup.grade,
-                                speed_kmh=setup.speed_kmh, duration=setup.duration,
-                                seed=setup.seed0 + seed, dt=dt)
-        run = inproc.run_inproc(scn)
-        figs.append(tuple(f[0] for f in front.law_figures(run.result, dt, setup.discard_s)))
-    v = np.array(figs)
-    return front.Point(NODE_LQ, 'r_travel x16', v[:, 0], v[:, 1], v[:, 2])
+    # The x1 and x4 laws are written as --write-lq-law writes them, to a scratch directory
+    # the node's loader reads (removed at the end; nothing under --out).
+    r_t, r_l = _corner_weights(aug, plant)
+    points = []
+    with tempfile.TemporaryDirectory(prefix='damper_limit_lq_') as scratch:
+        for k in TRAVEL_SCALES:
+            path = None
+            if k != 16.0:
+                path = os.path.join(scratch, f'lq_x{k:g}.yaml')
+                atomic_write_text(path, yaml.safe_dump(_lq_document(aug, dt, r_t * k, r_l,
+                                                                    args), sort_keys=False))
+            figs = []
+            for seed in range(setup.n_seeds):
+                scn = scenario.Scenario(model=plant.name, strategy='clipped_lq',
+                                        plant_config=plant_config, lq_file=path,
+                                        road_grade=setup.grade, speed_kmh=setup.speed_kmh,
+                                        duration=setup.duration, seed=setup.seed0 + seed,
+                                        dt=dt)
+                run = inproc.run_inproc(scn)
+                figs.append(tuple(f[0] for f in front.law_figures(run.result, dt,
+                                                                  setup.discard_s)))
+            v = np.array(figs)
+            points.append(front.Point(NODE_LQ, f'r_travel x{k:g}', v[:, 0], v[:, 1], v[:, 2]))
+    return points
 
 
 HEADLINE = (('quarter_car', None), ('quarter_car', 'quarter_car_vehicle.yaml'),
@@ -364,14 +389,8 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             r_t, r_l = _check_weights(args.weights)
         else:
             r_t, r_l = _corner_weights(aug, plant)
-        r_t *= args.travel_scale
-        fig = limit.lq(aug, r_t, r_l, limit.RHO_SIM)
-        step = dt if args.dt is None else args.dt
-        _, values = lq_law.model_values('quarter_car')
-        doc = limit.lq_law_document(aug, step, fig.gain, limit.kalman(aug, step),
-                                    'quarter_car', values, grade=args.grade,
-                                    speed_kmh=args.speed, r_travel=r_t, r_tyre=r_l,
-                                    rho=limit.RHO_SIM)
+        doc = _lq_document(aug, dt if args.dt is None else args.dt, r_t * args.travel_scale,
+                           r_l, args)
         atomic_write_text(args.write_lq_law, yaml.safe_dump(doc, sort_keys=False))
         print(f'damper_limit: wrote {args.write_lq_law}')
         return 0
@@ -433,8 +452,8 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
     times['diagram'] = time.monotonic() - t
     if vehicle_qc:
         t = time.monotonic()
-        diagram[NODE_LQ] = [_node_lq_point(plant, dt, setup,
-                                           _file(args.plant_config, '--plant-config'))]
+        diagram[NODE_LQ] = _node_lq_line(plant, dt, setup,
+                                         _file(args.plant_config, '--plant-config'), aug, args)
         times['clipped LQ (node)'] = time.monotonic() - t
     if args.schedule != '' and plant.hardware.ideal:
         t = time.monotonic()

@@ -1,5 +1,8 @@
 """The gap on the vehicle configuration, the re-optimised curves and the schedule's point."""
 
+import os
+import tempfile
+
 import numpy as np
 import pytest
 
@@ -162,3 +165,27 @@ def test_truck_vehicle_tool_writes_its_report(tmp_path, capsys):
     assert '| curve (re-optimised on the vehicle) point |' in text
     assert 'semi-active limit' not in text and 'clipped LQ' not in text
     assert sorted(p.name for p in out.iterdir()) == ['limit.md', 'limit.yaml']
+
+
+def test_vehicle_tool_draws_the_node_lq_line(tmp_path, monkeypatch):
+    # The vehicle diagram's clipped-LQ line: three travel weights through the node's path,
+    # the x1 / x4 law files in a scratch directory that is gone afterwards.
+    monkeypatch.setattr(tempfile, 'tempdir', str(tmp_path / 'scratch'))
+    (tmp_path / 'scratch').mkdir()
+    seen = []
+
+    def spy(scn):
+        seen.append((scn.lq_file, scn.lq_file is None or os.path.isfile(scn.lq_file)))
+        return run_inproc(scn)
+    monkeypatch.setattr(damper_limit.inproc, 'run_inproc', spy)
+    out = tmp_path / 'vehicle'
+    assert damper_limit.main(['--plant-config', 'quarter_car_vehicle.yaml', '--out', str(out),
+                              '--seeds', '2', '--duration', '8', '--sweep', '2',
+                              '--sequence-duration', '0', '--no-figures']) == 0
+    text = (out / 'limit.md').read_text()
+    assert f'| {damper_limit.NODE_LQ} r_travel x' in text
+    files = [f for f, _ in seen]
+    assert all(ok for _, ok in seen) and len(files) == 3 * 2     # 3 weights x 2 roads
+    assert files.count(None) == 2                                # x16: the shipped file
+    assert {os.path.basename(f) for f in files if f} == {'lq_x1.yaml', 'lq_x4.yaml'}
+    assert list((tmp_path / 'scratch').iterdir()) == []
