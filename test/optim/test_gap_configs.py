@@ -5,6 +5,7 @@ import tempfile
 
 import numpy as np
 import pytest
+import yaml
 
 from damper_control.cli import damper_limit
 from damper_control.core import damper_map as dmap, laws, metrics
@@ -189,3 +190,25 @@ def test_vehicle_tool_draws_the_node_lq_line(tmp_path, monkeypatch):
     assert files.count(None) == 2                                # x16: the shipped file
     assert {os.path.basename(f) for f in files if f} == {'lq_x1.yaml', 'lq_x4.yaml'}
     assert list((tmp_path / 'scratch').iterdir()) == []
+
+
+def test_written_x16_law_is_the_shipped_file(tmp_path):
+    # The vehicle line takes the shipped file for x16 and writes x1 / x4 itself: the same
+    # writer at x16 gives the shipped file's numbers (to a tolerance across machines).
+    path = tmp_path / 'lq.yaml'
+    assert damper_limit.main(['--write-lq-law', str(path), '--travel-scale', '16']) == 0
+
+    def numbers(x, key=''):
+        if isinstance(x, dict):
+            return {k2: v for k, v1 in x.items() for k2, v in numbers(v1, f'{key}.{k}').items()}
+        if isinstance(x, list) and x and not isinstance(x[0], str):
+            return {key: np.array(x, dtype=float)}
+        return {key: x}
+    got = numbers(yaml.safe_load(path.read_text()))
+    want = numbers(yaml.safe_load(config_path('limit/quarter_car_clipped_lq_D.yaml').read_text()))
+    assert got.keys() == want.keys()
+    for key, value in want.items():
+        if isinstance(value, np.ndarray) or isinstance(value, float):
+            np.testing.assert_allclose(got[key], value, rtol=1e-6, atol=1e-12, err_msg=key)
+        else:
+            assert got[key] == value, key
