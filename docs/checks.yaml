@@ -27,6 +27,27 @@
 #          the full run's (fewer models or laws, the same seeds and seconds): every printed
 #          row must be on the page; without short every row of the page must be printed;
 #   rel, skip: as above.
+#
+# Typed figures (test/docs_check/test_docs_prose.py, in make test and make docs-check): a
+# number typed into prose is compared with nothing, so it says where it comes from. In
+# README.md's result sections (Quick start, Results, The real damper, Road-adaptive
+# control, The paper) and damper.md's (Does the curve survive reality, The valve time
+# constant) every number of a paragraph, list item or typed table, and every number of a
+# typed table of tuning.md, is under one of these (HTML comments, invisible on
+# the rendered page; inside the block or on the line right after it):
+#   <!-- figures from SOURCE[#TEXT], ... -->  each number is among the numbers of a source,
+#       within half a unit of its last digit shown, sign ignored ("beats it by 11 %" is a
+#       table's -11.2 %). A page (README.md, docs/*.md) gives only its checked content: its
+#       generated tables and the code blocks an `output:` entry compares; another file (a
+#       saved result: docs/figures/*.txt, docs/paper/report.md of make docs-figures) all
+#       its text; #TEXT keeps only the lines holding TEXT.
+#   <!-- computed: 14 = 9431.6 / 668.7 -->  a figure derived from source figures: the
+#       operands with a decimal point are in the sources, the result rounds to the figure.
+#   <!-- inputs: 3, 6 -->  those numbers are what a run was given (settings, seeds,
+#       lengths) or a test's bound; <!-- inputs --> or words without a digit: the block's.
+#   the words "measured once on" (date, machine, load) in the block, or in the paragraph
+#       right above a table: one-off measurements (wall times, soaks) no run repeats to the
+#       digit; not compared, and the reader is told.
 
 # ---------------------------------------------------------------------- README.md
 - doc: README.md
@@ -144,6 +165,14 @@
   rel: 0.001
   why: run as written (about 30 s quiet, 2 minutes at load 15)
 - doc: tuning.md
+  table: python bench/bench_optimize.py --part constrained
+  rel: 0.001
+  why: run as written (one PSO of the full budget and three comparisons, about 20 s)
+- doc: tuning.md
+  table: python bench/bench_optimize.py --part schedules --part schedules_travel
+  rel: 0.001
+  why: run as written (2 x 80 swarms of 100 x 10 on a 10 s road, 44 s at load 4)
+- doc: tuning.md
   table: python bench/bench_optimize.py --part forms
   rel: 0.001
   why: run as written (six full-budget runs, 1-4 minutes)
@@ -237,10 +266,18 @@
   command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy curve --curve runs/mine/curve_D.yaml --transport inproc --seeds 101-110 --out runs/mine/curve
   short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy curve --curve runs/mine/curve_D.yaml --transport inproc --seeds 101-102 --duration 8 --out runs/mine/curve
 - doc: own_vehicle.md
+  table: python bench/bench_seeds.py
+  rel: 0.001
+  why: run as written (60 runs of 50 s in the compiled kernel, 6 s at load 4)
+- doc: own_vehicle.md
   prefix: [controller_node, damper_ctl]
   skip: a node runs until stopped; damper_ctl against one is test_damper_ctl.py
 
 # ---------------------------------------------------------------------- models.md
+- doc: models.md
+  table: python bench/bench_truck_curves.py
+  rel: 0.001
+  why: run as written (44 truck runs of 50 s in the compiled kernel, 15 s at load 9)
 - doc: models.md
   command: damper_demo --model truck --transport inproc
   output: truck, class D road, 50 km/h, 50 s, seed 1

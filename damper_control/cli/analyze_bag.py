@@ -76,8 +76,11 @@ def format_metrics(label, ctx, m):
     """Text table of every metric of one run."""
     lines = [f'run: {label}']
     if ctx.get('model'):
+        # a route sets its speed per segment; the scenario's own speed_kmh is not used
+        speed = ("the route's speeds" if str(ctx.get('road')).startswith('route ')
+                 else f'{ctx.get("speed_kmh")} km/h')
         lines.append(f'  {ctx["model"]}, {ctx.get("strategy")}, road {ctx.get("road")}, '
-                     f'seed {ctx.get("seed")}, {ctx.get("speed_kmh")} km/h')
+                     f'seed {ctx.get("seed")}, {speed}')
     if not m.get('complete', True):
         lines.append('  INCOMPLETE: ' + '; '.join(m['warnings']))
     lines.append(f'  {m["comfort"]}')
@@ -116,6 +119,11 @@ def format_metrics(label, ctx, m):
         if v is not None:
             lines.append(f'  {name:<58} {_fmt(v, spec):>12}')
     lines += stage_lines
+    if any(isinstance(v, float) and not math.isfinite(v)
+           for v in (m.get('travel_rms') or {}).values()):
+        # A --fault run records what the controller was sent: its NaN samples too.
+        lines.append('  travel RMS: not finite (-): the recorded ride height holds NaN or inf '
+                     'samples (a --fault run records the corrupted samples it sent)')
     if 'tyre_load_rms' not in m:
         lines.append('  tyre load: not recorded (run_scenario --record-tyre-load records it)')
     if fs is None:
