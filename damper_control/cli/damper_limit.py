@@ -126,6 +126,13 @@ def _fmt(mc, digits=4):
     return f'{m:.{digits}g} ± {h:.2g}'
 
 
+def _share_text(share):
+    """Return a share ``(mean, half-width)`` as ``'14 ± 2 %'``; one that rounds to 0 is 0."""
+    # '{:.0f}' prints -0.4 as '-0'; the int of round() has no sign at zero
+    m, h = (round(100 * x) if math.isfinite(x) else x for x in share)
+    return f'{m} ± {h} %'
+
+
 def _sequence_part(plant, dt, args):
     # The ideal car's coefficient sequence, or on the vehicle configuration the valve
     # current through map, delay and lag (optim/vehicle_sequence.py); each law's own
@@ -188,8 +195,7 @@ def _table(title, rows, comfort='a_w'):
     for r in rows:
         flag = " (travel below c_max's)" if r.below_passive_range else ''
         lines.append(f'| {r.name} | {_fmt(r.a_w)} | {_fmt(r.travel, 3)} | {_fmt(r.tyre)} | '
-                     f'{r.passive_a_w:.4f}{flag} | {r.bound:.4f} | '
-                     f'{100 * r.share[0]:.0f} ± {100 * r.share[1]:.0f} % |')
+                     f'{r.passive_a_w:.4f}{flag} | {r.bound:.4f} | {_share_text(r.share)} |')
     return lines
 
 
@@ -355,7 +361,7 @@ def _headline(args):
     print(f'{"law (as shipped)":<18}{"quarter car":>14}{"qc vehicle":>14}{"truck":>14}'
           f'{"truck vehicle":>15}')
     for key, label in HEADLINE_LAWS:
-        cells = [f'{100 * c[key].share[0]:.0f} ± {100 * c[key].share[1]:.0f} %' for c in cols]
+        cells = [_share_text(c[key].share) for c in cols]
         print(f'{label:<18}' + ''.join(f'{x:>{w}}' for x, w in zip(cells, (14, 14, 14, 15))))
     return 0
 

@@ -55,6 +55,13 @@ def test_gap_table_shares(small):
         assert np.isfinite(r.share[1])
 
 
+@pytest.mark.parametrize('share, text', [((-0.004, 0.001), '0 ± 0 %'), ((0.0, 0.0), '0 ± 0 %'),
+                                         ((-0.36, 0.06), '-36 ± 6 %'),
+                                         ((0.146, 0.024), '15 ± 2 %')])
+def test_a_share_is_printed_in_whole_percent_without_a_signed_zero(share, text):
+    assert damper_limit._share_text(share) == text
+
+
 def test_best_passive_is_the_lowest_point_meeting_the_travel():
     # A passive line whose a_w is lowest inside (the truck's, near c = 1000): the best
     # passive at T is the least a_w over the piecewise-linear line where travel <= T,
