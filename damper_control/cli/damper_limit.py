@@ -17,6 +17,7 @@ import argparse
 import math
 import os
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -29,7 +30,7 @@ from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
 from damper_control.optim import delay_bound, front, limit, objective, sequence
 from damper_control.optim import vehicle_sequence
-from damper_control.tools import drive, plots
+from damper_control.tools import drive, inproc, plots
 from sim_plant import hardware, road as roads, simulate
 from sim_plant import scenario
 from sim_plant.models import invariant_frequencies, load_plant
@@ -84,8 +85,8 @@ def build_parser():
                    help="the law file's sample period (default the model's, 0.001 s)")
     p.add_argument('--headline', action='store_true',
                    help='print only the share of the gap of each law as shipped, for the '
-                   "ideal quarter car, its vehicle configuration and the truck (the README's "
-                   'table); no files')
+                   'ideal quarter car and the truck, each ideal and on its vehicle '
+                   "configuration (the README's table); no files")
     p.add_argument('--bound', nargs=2, type=float, metavar=('T', 'L'),
                    help='print the causal bound at travel RMS T (m), tyre RMS L (N); no files')
     p.add_argument('--weights', nargs=3, type=float, metavar=('W_AW', 'W_TRAVEL', 'W_TYRE'),
@@ -111,9 +112,25 @@ def _corner_weights(aug, plant):
     return limit.constrained_bound(aug, p.travel, p.tyre).r
 
 
+def _lq_document(aug, step, r_t, r_l, args):
+    # The clipped-LQ law file (gain at these weights, the Kalman filter at step) as a dict.
+    fig = limit.lq(aug, r_t, r_l, limit.RHO_SIM)
+    _, values = lq_law.model_values('quarter_car')
+    return limit.lq_law_document(aug, step, fig.gain, limit.kalman(aug, step), 'quarter_car',
+                                 values, grade=args.grade, speed_kmh=args.speed, r_travel=r_t,
+                                 r_tyre=r_l, rho=limit.RHO_SIM)
+
+
 def _fmt(mc, digits=4):
     m, h = mc
     return f'{m:.{digits}g} ± {h:.2g}'
+
+
+def _share_text(share):
+    """Return a share ``(mean, half-width)`` as ``'14 ± 2 %'``; one that rounds to 0 is 0."""
+    # '{:.0f}' prints -0.4 as '-0'; the int of round() has no sign at zero
+    m, h = (round(100 * x) if math.isfinite(x) else x for x in share)
+    return f'{m} ± {h} %'
 
 
 def _sequence_part(plant, dt, args):
@@ -161,6 +178,16 @@ def _sequence_part(plant, dt, args):
             'seconds': (t1 - t0, t2 - t1)}
 
 
+def _known_road(seq):
+    # The sequence part's figures as the conflict diagram draws them ((travel, a_w) pairs).
+    if seq is None:
+        return None
+    return {'label': f'one known road ({seq["road_s"]:g} s, seed {seq["seed"]})',
+            'limit': (seq['sequence'][1], seq['sequence'][0]),
+            'active': (seq['active'][1], seq['active'][0]),
+            'laws': [(t, a) for a, t in seq['laws'].values()]}
+
+
 def _table(title, rows, comfort='a_w'):
     lines = ['', f'| {title} | {comfort} (m/s^2) | travel RMS (m) | tyre RMS (N) | best passive '
              'at its travel | causal bound at its (T, L) | share of the gap |',
@@ -168,8 +195,7 @@ def _table(title, rows, comfort='a_w'):
     for r in rows:
         flag = " (travel below c_max's)" if r.below_passive_range else ''
         lines.append(f'| {r.name} | {_fmt(r.a_w)} | {_fmt(r.travel, 3)} | {_fmt(r.tyre)} | '
-                     f'{r.passive_a_w:.4f}{flag} | {r.bound:.4f} | '
-                     f'{100 * r.share[0]:.0f} ± {100 * r.share[1]:.0f} % |')
+                     f'{r.passive_a_w:.4f}{flag} | {r.bound:.4f} | {_share_text(r.share)} |')
     return lines
 
 
@@ -270,14 +296,52 @@ def _schedule_point(plant, dt, setup, path):
                        v[:, 2])
 
 
+# The clipped LQ law as the node runs it on a vehicle configuration: a line of its own,
+# the ideal car's three travel weights (x16 is the shipped law file).
+NODE_LQ = 'clipped LQ (node, map inverse at the estimated v_d)'
+TRAVEL_SCALES = (1.0, 4.0, 16.0)
+
+
+def _node_lq_line(plant, dt, setup, plant_config, aug, args):
+    # The node's own path on the diagram's roads (tools.inproc.run_inproc -> run_faulted):
+    # the Kalman filter on the 12-bit positions, the estimated v_d and the accelerometer,
+    # c = clip(F_LQ / v_d), that coefficient turned into a valve current by the map's
+    # inverse at the estimated v_d (as the passive law is); sensor draws from the road's
+    # seed, the same roads and figures as every other point (front.road_of, law_figures).
+    # The x1 and x4 laws are written as --write-lq-law writes them, to a scratch directory
+    # the node's loader reads (removed at the end; nothing under --out).
+    r_t, r_l = _corner_weights(aug, plant)
+    points = []
+    with tempfile.TemporaryDirectory(prefix='damper_limit_lq_') as scratch:
+        for k in TRAVEL_SCALES:
+            path = None
+            if k != 16.0:
+                path = os.path.join(scratch, f'lq_x{k:g}.yaml')
+                atomic_write_text(path, yaml.safe_dump(_lq_document(aug, dt, r_t * k, r_l,
+                                                                    args), sort_keys=False))
+            figs = []
+            for seed in range(setup.n_seeds):
+                scn = scenario.Scenario(model=plant.name, strategy='clipped_lq',
+                                        plant_config=plant_config, lq_file=path,
+                                        road_grade=setup.grade, speed_kmh=setup.speed_kmh,
+                                        duration=setup.duration, seed=setup.seed0 + seed,
+                                        dt=dt)
+                run = inproc.run_inproc(scn)
+                figs.append(tuple(f[0] for f in front.law_figures(run.result, dt,
+                                                                  setup.discard_s)))
+            v = np.array(figs)
+            points.append(front.Point(NODE_LQ, f'r_travel x{k:g}', v[:, 0], v[:, 1], v[:, 2]))
+    return points
+
+
 HEADLINE = (('quarter_car', None), ('quarter_car', 'quarter_car_vehicle.yaml'),
-            ('truck', None))
+            ('truck', None), ('truck', 'truck_vehicle.yaml'))
 HEADLINE_LAWS = (('skyhook', 'skyhook (SH)'), ('ADD', 'ADD'), ('SH-ADD', 'SH-ADD'),
                  ('groundhook', 'groundhook'), ('curve (shipped)', 'curve (shipped)'))
 
 
 def _headline(args):
-    # Each law as shipped on the three configurations: the rows of the full diagram's
+    # Each law as shipped on the four configurations: the rows of the full diagram's
     # "as shipped" table (the same roads, passive line and bounds), nothing else simulated.
     cols = []
     for model, cfg in HEADLINE:
@@ -294,10 +358,11 @@ def _headline(args):
     print(f'share of the gap closed, class {args.grade}, {args.speed:g} km/h, {args.seeds} '
           f'roads of {args.duration:g} s (seeds {args.seed0}-{args.seed0 + args.seeds - 1}), '
           'paired 95 %')
-    print(f'{"law (as shipped)":<18}{"quarter car":>14}{"qc vehicle":>14}{"truck":>14}')
+    print(f'{"law (as shipped)":<18}{"quarter car":>14}{"qc vehicle":>14}{"truck":>14}'
+          f'{"truck vehicle":>15}')
     for key, label in HEADLINE_LAWS:
-        cells = [f'{100 * c[key].share[0]:.0f} ± {100 * c[key].share[1]:.0f} %' for c in cols]
-        print(f'{label:<18}' + ''.join(f'{x:>14}' for x in cells))
+        cells = [_share_text(c[key].share) for c in cols]
+        print(f'{label:<18}' + ''.join(f'{x:>{w}}' for x, w in zip(cells, (14, 14, 14, 15))))
     return 0
 
 
@@ -330,14 +395,8 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             r_t, r_l = _check_weights(args.weights)
         else:
             r_t, r_l = _corner_weights(aug, plant)
-        r_t *= args.travel_scale
-        fig = limit.lq(aug, r_t, r_l, limit.RHO_SIM)
-        step = dt if args.dt is None else args.dt
-        _, values = lq_law.model_values('quarter_car')
-        doc = limit.lq_law_document(aug, step, fig.gain, limit.kalman(aug, step),
-                                    'quarter_car', values, grade=args.grade,
-                                    speed_kmh=args.speed, r_travel=r_t, r_tyre=r_l,
-                                    rho=limit.RHO_SIM)
+        doc = _lq_document(aug, dt if args.dt is None else args.dt, r_t * args.travel_scale,
+                           r_l, args)
         atomic_write_text(args.write_lq_law, yaml.safe_dump(doc, sort_keys=False))
         print(f'damper_limit: wrote {args.write_lq_law}')
         return 0
@@ -387,15 +446,21 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             [lab + ('' if f else ' (infeasible on training)') for lab, f in zip(labels, ok)],
             packed)
         times['curves under limits'] = time.monotonic() - t0
-    if not plant.hardware.ideal and plant.name == 'quarter_car':
-        vehicle_curve = str(config_path('curves/quarter_car_vehicle_D.yaml'))
+    if not plant.hardware.ideal:
+        # The curve optimize_curve found for this model's vehicle configuration, a point.
+        vehicle_curve = str(config_path(f'curves/{plant.name}_vehicle_D.yaml'))
         law, params, _ = scenario.strategy_law(scenario.Scenario(
-            strategy='curve', curve=vehicle_curve), plant)
+            model=plant.name, strategy='curve', curve=vehicle_curve), plant)
         extra['curve (re-optimised on the vehicle)'] = (law, params)
     t = time.monotonic()
     diagram = front.lines(plant, dt, setup, extra=extra, lq_gains=gains, curve_line=curve_line,
                           estimator=est, curve_lines=curve_lines)
     times['diagram'] = time.monotonic() - t
+    if vehicle_qc:
+        t = time.monotonic()
+        diagram[NODE_LQ] = _node_lq_line(plant, dt, setup,
+                                         _file(args.plant_config, '--plant-config'), aug, args)
+        times['clipped LQ (node)'] = time.monotonic() - t
     if args.schedule != '' and plant.hardware.ideal:
         t = time.monotonic()
         path = _file(args.schedule or f'curves/{plant.name}_set.yaml', '--schedule')
@@ -404,9 +469,9 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
     t = time.monotonic()
     rows = front.gap_table(diagram, bound)
     defaults = front.gap_table(diagram, bound, front.default_settings(plant))
-    more = front.gap_table(diagram, bound, [
-        (line, p.setting) for line in diagram if line.startswith(('curve (re-', 'road-'))
-        for p in diagram[line]])
+    more_names = [(line, p.setting) for line in diagram
+                  if line.startswith(('curve (re-', 'road-')) for p in diagram[line]]
+    more = front.gap_table(diagram, bound, more_names) if more_names else []
     times['bounds'] = time.monotonic() - t
     seq = None
     if seq_on:
@@ -435,7 +500,7 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
             front.summary(diagram), passive_line, line,
             [(r.travel[0], r.tyre[0], r.bound) for r in rows], title,
             'cabin overall VTV' if plant.name == 'truck' else
-            'Wk-weighted body acceleration a_w')
+            'Wk-weighted body acceleration a_w', _known_road(seq))
         if ideal_qc:
             freqs = np.geomspace(0.5, 30.0, 36)
             figs['transmissibility'] = plots.law_transmissibility(
@@ -463,19 +528,20 @@ def _body(argv):  # noqa: C901 (one tool, its parts in order)
 
 
 def _notes(plant, bound):
-    # What the bound column is, on this model.
+    # What the bound column is, on this model and configuration.
+    out = []
     if plant.name == 'truck':
-        return ['', "Comfort: the cabin's overall VTV (m/s^2); travel: the worst mount's, "
+        out += ['', "Comfort: the cabin's overall VTV (m/s^2); travel: the worst mount's, "
                 "tyre: the worst tyre's RMS. Bound: the causal LQ bound with each "
                 f'wheelbase delay as [{delay_bound.PADE_ORDER}/{delay_bound.PADE_ORDER}] Pade '
                 f'sections ({bound.sections} per model, {bound.n} states; largest error '
                 f'|H - e^(-j w tau)| = {bound.pade_error:.1e} up to {bound.f_top:g} Hz).']
     if not plant.hardware.ideal:
-        return ['', 'Every law through the damper map, valve, delay and sensors; passive = '
+        out += ['', 'Every law through the damper map, valve, delay and sensors; passive = '
                 "the passive law through the map. Bound: the linear model's causal LQ bound "
                 '(any causal force: it holds here too, but no law on this damper can reach '
                 'it).']
-    return []
+    return out
 
 
 def _plain(x):
