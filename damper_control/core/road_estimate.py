@@ -94,7 +94,6 @@ import math
 from typing import Optional
 
 import numpy as np
-from scipy import special
 
 from damper_control.core import curve_set as cs_mod
 from damper_control.core import laws
@@ -394,6 +393,59 @@ class ScheduleParams:
         return cls(**{k: params[k] for k in cls.__dataclass_fields__ if k in params})
 
 
+def gammainc(a, x):
+    """Return the regularized lower incomplete gamma function P(a, x), a > 0, x >= 0.
+
+    ``scipy.special.gammainc`` without scipy: the controller node imports no scipy (its
+    start-up and memory on the ECU, test_controller_node), and this runs in it at every
+    block end. The series for x < a + 1, the Lentz continued fraction of Q = 1 - P above
+    (Numerical Recipes 6.2), each to 1e-15 within 500 terms. ``-> float``.
+    """
+    if x <= 0.0:
+        return 0.0
+    front = math.exp(a * math.log(x) - x - math.lgamma(a))
+    if x < a + 1.0:
+        term = total = 1.0 / a
+        for n in range(1, 500):
+            term *= x / (a + n)
+            total += term
+            if abs(term) < abs(total) * 1e-15:
+                break
+        return min(1.0, front * total)
+    tiny = 1e-300
+    b = x + 1.0 - a
+    c, d = 1.0 / tiny, 1.0 / b
+    h = d
+    for n in range(1, 500):
+        an = -n * (n - a)
+        b += 2.0
+        d = an * d + b
+        d = tiny if abs(d) < tiny else d
+        c = b + an / c
+        c = tiny if abs(c) < tiny else c
+        d = 1.0 / d
+        h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            break
+    return max(0.0, 1.0 - front * h)
+
+
+def gamma_median(k):
+    """Return the median of a gamma variable of shape k >= 0.5 and scale 1 (``-> float``).
+
+    ``scipy.special.gammaincinv(k, 0.5)`` without scipy (see :func:`gammainc`): Newton on
+    P(k, x) = 1/2 from Choi's ``k - 1/3 + 8 / (405 k)``, at most 50 steps, to 1e-13.
+    """
+    x = max(k - 1.0 / 3.0 + 8.0 / (405.0 * k), 1e-3)
+    for _ in range(50):
+        pdf = math.exp((k - 1.0) * math.log(x) - x - math.lgamma(k))
+        step = (gammainc(k, x) - 0.5) / pdf
+        x = max(x - step, 0.5 * x)
+        if abs(step) < 1e-13 * x:
+            break
+    return x
+
+
 def clipped_mean_ratio(cv2, clip):
     """Return ``E[min(X, clip median X)] / E[X]`` for a gamma variable X of a given cv2.
 
@@ -403,8 +455,8 @@ def clipped_mean_ratio(cv2, clip):
     regularized lower incomplete gamma function). ``-> float`` in (0, 1].
     """
     k = 1.0 / cv2
-    t = clip * float(special.gammaincinv(k, 0.5)) / k
-    return float(special.gammainc(k + 1.0, k * t) + t * (1.0 - special.gammainc(k, k * t)))
+    t = clip * gamma_median(k) / k
+    return float(gammainc(k + 1.0, k * t) + t * (1.0 - gammainc(k, k * t)))
 
 
 def block_estimate(table, n, sum_defl2, sum_vd2, sum_cvd2, speed, k_defl, k_vd):

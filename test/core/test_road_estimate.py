@@ -170,6 +170,16 @@ def test_block_scatter_of_the_model_matches_the_simulated_blocks(c, kmh, grade):
     assert np.var(g) / np.mean(g) ** 2 == pytest.approx(table.lookup_cv2(c, u), rel=0.10)
 
 
+def test_the_incomplete_gamma_and_the_median_are_scipys():
+    # the node's own P(a, x) and gamma median (no scipy in the node) against scipy.special,
+    # on both branches (series below a + 1, continued fraction above) and at the ends
+    from scipy import special
+    for a in (0.5, 0.8, 1.0, 1.5, 2.0, 3.3, 5.0, 12.0, 40.0):
+        for x in (0.0, 1e-8, 0.01, 0.4, 1.0, a, a + 1.0, 2.5 * a + 3, 8 * a + 30):
+            assert re.gammainc(a, x) == pytest.approx(special.gammainc(a, x), abs=1e-13)
+        assert re.gamma_median(a) == pytest.approx(special.gammaincinv(a, 0.5), rel=1e-12)
+
+
 @pytest.mark.parametrize('cv2', [0.3, 0.6])
 def test_the_clipped_mean_ratio_is_that_of_gamma_samples(cv2):
     x = np.random.default_rng(5).gamma(1.0 / cv2, cv2, size=400_000)
