@@ -264,6 +264,10 @@ def main(argv=None):
     ap.add_argument('--table', action='store_true', help='with --report: print the goal '
                     "table of the files' figures instead (a column per model and plant)")
     args = ap.parse_args(argv)
+    for f in args.report or ():
+        if not os.path.isfile(f):
+            ap.error(f'--report {f}: no such file (the files --save wrote: docs/figures/'
+                     'road_goals_*.txt)')
     if args.table:
         if not args.report:
             ap.error('--table needs --report FILE...')
