@@ -92,11 +92,18 @@ def test_ros2_launch_car_brings_up_controller_then_bridge_and_commands_flow(tmp_
     gaps = sorted({b - a for a, b in zip(stamps, stamps[1:])})
     assert stamps == sorted(stamps) and stamps[1] - stamps[0] == 2_000_000, gaps[:10]
     # every command answers a sample the bridge published, but the controller's watchdog
-    # fail-safe (stamped on the sensor clock after the last sample) when the samples stop
+    # fail-safe (stamped on the sensor clock after the last sample) when the samples stop.
+    # The probe's ride-height subscription may match the bridge after its first samples
+    # (no durability on a sensor stream; 1.5 s on one CI run) while the commands' matched
+    # from the start: a command from before the probe's first sample answers a sample on
+    # the 2 ms grid of the sensor clock, one inside its span a sample it saw.
     known = set(stamps)
-    extra = [m for m in c if m.stamp_ns not in known]
-    seen = (f'{len(r)} samples {stamps[0]}..{stamps[-1]}, {len(c)} commands, extra '
+    early = [m for m in c if m.stamp_ns < stamps[0]]
+    extra = [m for m in c if m.stamp_ns >= stamps[0] and m.stamp_ns not in known]
+    seen = (f'{len(r)} samples {stamps[0]}..{stamps[-1]}, {len(c)} commands ({len(early)} '
+            f'before the first sample seen), extra '
             f'{[(m.stamp_ns, float(m.effort[0])) for m in extra[:10]]}\n{out[-3000:]}')
+    assert all(m.stamp_ns >= 0 and m.stamp_ns % 2_000_000 == 0 for m in early), seen
     assert len(extra) <= 0.01 * len(c), seen
     assert all(float(m.effort[0]) == 1.1 for m in extra), seen  # failsafe_current
     assert all(stamps[0] < m.stamp_ns < stamps[-1] + 10**9 for m in extra), seen
