@@ -8,8 +8,9 @@ controller_node:
     passive_c: 1250.0             # N s/m, the coefficient of mode passive
     failsafe_c: 1250.0            # N s/m, fixed medium-hard damping on a sensor fault
     # With a damper map (damper_map, a config/dampers file; '': none): the valve current of
-    # the failsafe stage, a medium-hard setting (1.1 A: about 1250 N s/m at 0.052 m/s on the
-    # shipped maps). A dead controller commands nothing: the valve's de-energized setting.
+    # the failsafe stage, a medium-hard setting (1.1 A: 1285 N s/m at 0.052 m/s on the quarter
+    # car map, 1812 on the truck's). A dead controller commands nothing: the valve's
+    # de-energized setting.
     damper_map: ''                # a config/dampers/*.yaml file: also publish valve currents
     failsafe_current: 1.1         # A
     sensor_timeout: 0.02          # s without a valid sample before failsafe
