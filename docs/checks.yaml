@@ -31,16 +31,18 @@
 # Typed figures (test/docs_check/test_docs_prose.py, in make test and make docs-check): a
 # number typed into prose is compared with nothing, so it says where it comes from. In
 # README.md's result sections (Quick start, Results, The real damper, Road-adaptive
-# control, The paper) and damper.md's (Does the curve survive reality, The valve time
-# constant) every number of a paragraph, list item or typed table, and every number of a
-# typed table of tuning.md, is under one of these (HTML comments, invisible on
+# control, The paper), damper.md's (Does the curve survive reality, The valve time
+# constant) and the whole of faults.md (the module's CHECKED) every number of a
+# paragraph, list item or typed table, and every number of a typed table of tuning.md, is
+# under one of these (HTML comments, invisible on
 # the rendered page; inside the block or on the line right after it):
 #   <!-- figures from SOURCE[#TEXT], ... -->  each number is among the numbers of a source,
 #       within half a unit of its last digit shown, sign ignored ("beats it by 11 %" is a
 #       table's -11.2 %). A page (README.md, docs/*.md) gives only its checked content: its
 #       generated tables and the code blocks an `output:` entry compares; another file (a
-#       saved result: docs/figures/*.txt, docs/paper/report.md of make docs-figures) all
-#       its text; #TEXT keeps only the lines holding TEXT.
+#       saved result: docs/figures/*.txt, docs/paper/report.md of make docs-figures; a
+#       default's own file: config/controller.yaml) all its text; #TEXT keeps only the
+#       lines holding TEXT.
 #   <!-- computed: 14 = 9431.6 / 668.7 -->  a figure derived from source figures: the
 #       operands with a decimal point are in the sources, the result rounds to the figure.
 #   <!-- inputs: 3, 6 -->  those numbers are what a run was given (settings, seeds,

@@ -1,9 +1,10 @@
 """Typed figures in prose: each number a page's result prose gives says where it comes from.
 
 The code blocks and the generated tables of the docs are compared with fresh runs
-(test_docs_run.py); a number typed into a sentence is not. In the result sections of
-README.md (``CHECKED``), every number of a paragraph, list item or typed table must be
-covered by one of the markers docs/checks.yaml describes (its head, "Typed figures"):
+(test_docs_run.py); a number typed into a sentence is not. In the sections ``CHECKED``
+lists (README.md's results, the pages a newcomer walks), every number of a paragraph, list
+item or typed table must be covered by one of the markers docs/checks.yaml describes (its
+head, "Typed figures"):
 
 * ``<!-- figures from SOURCE, ... -->``: each number is found among the numbers of a
   source, within one unit of its last digit shown, sign ignored ("11 % better" is the
@@ -49,7 +50,8 @@ TABLES = '|'
 CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
            'tuning.md': (TABLES,),
-           'damper.md': ('Does the curve survive', 'The valve time constant')}
+           'damper.md': ('Does the curve survive', 'The valve time constant'),
+           'faults.md': ('Faults and fail-safe behaviour',)}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
 ONCE = 'measured once on'
 # Numbers that are names, not figures: Table 1, Fig. 6, eq. 28, ISO 8608, 12-DOF, m/s^2,
