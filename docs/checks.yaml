@@ -32,10 +32,10 @@
 # number typed into prose is compared with nothing, so it says where it comes from. In
 # README.md's result sections (Quick start, Results, The real damper, Road-adaptive
 # control, The paper), damper.md's (Does the curve survive reality, The valve time
-# constant) and the whole of faults.md (the module's CHECKED) every number of a
-# paragraph, list item or typed table, and every number of a typed table of tuning.md, is
-# under one of these (HTML comments, invisible on
-# the rendered page; inside the block or on the line right after it):
+# constant) and the whole of faults.md and analysis.md (the module's CHECKED) every
+# number of a paragraph, list item or typed table, and every number of a typed table of
+# tuning.md, is under one of these (HTML comments, invisible on the rendered page; inside
+# the block or on the line right after it):
 #   <!-- figures from SOURCE[#TEXT], ... -->  each number is among the numbers of a source,
 #       within half a unit of its last digit shown, sign ignored ("beats it by 11 %" is a
 #       table's -11.2 %). A page (README.md, docs/*.md) gives only its checked content: its

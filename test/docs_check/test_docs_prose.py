@@ -45,19 +45,22 @@ make_tables = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(make_tables)
 
 # The pages' sections whose every number must be covered (a marker elsewhere is checked
-# too); TABLES: every typed table of the page.
+# too); TABLES: every typed table of the page; WHOLE: every section (a prefix of all).
 TABLES = '|'
+WHOLE = ''
 CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
            'tuning.md': (TABLES,),
            'damper.md': ('Does the curve survive', 'The valve time constant'),
-           'faults.md': ('Faults and fail-safe behaviour',)}
+           'faults.md': (WHOLE,), 'analysis.md': (WHOLE,)}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
 ONCE = 'measured once on'
-# Numbers that are names, not figures: Table 1, Fig. 6, eq. 28, ISO 8608, 12-DOF, m/s^2,
-# Python 3.10+, p99; inline code, link targets and comments are no prose either.
-NOT_FIGURES = re.compile(r'`[^`]*`|\]\([^)]*\)|<!--.*?-->|\b(?:Tables?|Fig\.|eq\.|ISO|Python)'
-                         r' \d[\d.+]*|\bROS 2\b|\d+-DOF|\^\d|\bp\d+\b|\b[A-Z]\d\b')
+# Numbers that are names, not figures: Table 1, Table 7/8, Fig. 6, 7, eq. 28, ISO 8608,
+# 12-DOF, m/s^2, Python 3.10+, p99; inline code, link targets and comments are no prose
+# either.
+NOT_FIGURES = re.compile(r'`[^`]*`|\]\([^)]*\)|<!--.*?-->|\b(?:Tables?|Figs?\.|eq\.|ISO|Python)'
+                         r' \d[\d.+]*(?:(?:/|, )\d+\b(?![.\d]))*|\bROS 2\b|\d+-DOF|\^\d'
+                         r'|\bp\d+\b|\b[A-Z]\d\b')
 
 
 def blocks(text):
@@ -277,3 +280,8 @@ def test_an_unmarked_figure_fails_and_each_marker_is_checked():
                                                     '2026-12-24, load 13-15)')) == []
     with pytest.raises(AssertionError, match='no checked line'):
         sources('README.md#no such line')
+
+
+def test_names_of_figures_and_tables_are_no_figures():
+    assert figures(['Fig. 9, 10 and Table 7/8 of eq. 28, ISO 8608']) == []
+    assert [f for *_, f in figures(['Fig. 9, 7.5 m and Table 1/2.5'])] == ['7.5', '2.5']
