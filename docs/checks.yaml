@@ -32,7 +32,7 @@
 # number typed into prose is compared with nothing, so it says where it comes from. In
 # README.md's result sections (Quick start, Results, The real damper, Road-adaptive
 # control, The paper), damper.md's (Does the curve survive reality, The valve time
-# constant) and the whole of faults.md and analysis.md (the module's CHECKED) every
+# constant) and the whole of faults.md, analysis.md and own_vehicle.md (CHECKED) every
 # number of a paragraph, list item or typed table, and every number of a typed table of
 # tuning.md, is under one of these (HTML comments, invisible on the rendered page; inside
 # the block or on the line right after it):
@@ -258,6 +258,11 @@
 - doc: own_vehicle.md
   command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --out runs/mine/first
   short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --duration 8 --out runs/mine/first
+- doc: own_vehicle.md
+  command: identify_damper --characteristic runs/mine/dyno/characteristic.csv --gas runs/mine/dyno/gas.csv --steps runs/mine/dyno/steps.csv --out runs/mine/damper.yaml --plant-out runs/mine/damper_vehicle.yaml --plot runs/mine/damper_figures
+  output: 'runs/mine/damper.yaml: 7 currents'
+  rel: 0.01
+  why: the dyno campaign is seeded (a few seconds); its fit to 1 % across machines
 - doc: own_vehicle.md
   command: optimize_curve --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --road-grade D --speed-kmh 50 --iterations 150 --seed 1 --out runs/mine/curve_D.yaml
   short: optimize_curve --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --road-grade D --speed-kmh 50 --iterations 2 --particles 4 --duration 8 --seed 1 --out runs/mine/curve_D.yaml

@@ -52,7 +52,8 @@ CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
            'tuning.md': (TABLES,),
            'damper.md': ('Does the curve survive', 'The valve time constant'),
-           'faults.md': (WHOLE,), 'analysis.md': (WHOLE,)}
+           'faults.md': (WHOLE,), 'analysis.md': (WHOLE,),
+           'own_vehicle.md': (WHOLE,)}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
 ONCE = 'measured once on'
 # Numbers that are names, not figures: Table 1, Table 7/8, Fig. 6, 7, eq. 28, ISO 8608,
