@@ -71,7 +71,8 @@ docs-check: $(STAMP)
 	DOCS_CHECK=1 $(PY) -m pytest -q -p no:cacheprovider test/docs_check
 
 # The docs' figures and the paper's report, regenerated (never typed): runs/ first, then
-# copied into docs/ (make paper ~10 min). The valve sweep's figure comes from the run that
+# copied into docs/ (make paper ~10 min; the identification loop of docs/damper.md, about a
+# minute). The valve sweep's figure comes from the run that
 # prints docs/damper.md's tables (bench_reality.py, 20-40 min), so this rewrites those tables
 # too: figure and tables of one run. VALVE_SHORT=1: a short form of the figure alone (3
 # roads of 20 s, quarter car; a check of the path, its intervals wider), written to
@@ -81,6 +82,11 @@ docs-figures: $(STAMP)
 	mkdir -p docs/paper/figures docs/figures
 	cp runs/paper/report.md docs/paper/report.md
 	cp runs/paper/figures/*.png docs/paper/figures/
+	mkdir -p runs/figures
+	$(PY) bench/bench_identify.py --seeds 10 --duration 50 > runs/figures/identify.txt
+	$(PY) bench/bench_identify.py --seeds 10 --duration 50 --kind softening \
+	    > runs/figures/identify_softening.txt
+	cp runs/figures/identify.txt runs/figures/identify_softening.txt docs/figures/
 ifdef VALVE_SHORT
 	$(PY) bench/bench_reality.py --models quarter_car --seeds 3 --duration 20 --no-table \
 	    --figure runs/figures/valve_sweep_short.png --overwrite

@@ -51,7 +51,13 @@ WHOLE = ''
 CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
            'tuning.md': (TABLES,),
-           'damper.md': ('Does the curve survive', 'The valve time constant'),
+           # damper.md: all but 'How to test a damper' (its run figures have no saved
+           # source yet: the 1.3 m/s share, the coil's folded lag)
+           'damper.md': ('The real damper', 'Damper maps', 'Stiffening', 'The inverse',
+                         'Valve dynamics', 'Sensors', 'The controller with a map',
+                         'Optimizing on the real damper', 'Does the curve survive',
+                         'The valve time constant', 'Bring your own damper',
+                         'The file template', 'The virtual dyno'),
            'faults.md': (WHOLE,), 'analysis.md': (WHOLE,),
            'own_vehicle.md': (WHOLE,)}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
@@ -133,7 +139,7 @@ def blocks(text):
 
 def figures(lines):
     """Return the figures of a block's prose: ``[(number, unit of its last digit, text)]``."""
-    text = NOT_FIGURES.sub(' ', ' '.join(lines))
+    text = NOT_FIGURES.sub(' ', re.sub(r'^\d+\. ', '', ' '.join(lines)))  # no item number
     return [(x, unit, f'{x:g}') for x, unit in make_tables.numbers(text)]
 
 
@@ -286,3 +292,4 @@ def test_an_unmarked_figure_fails_and_each_marker_is_checked():
 def test_names_of_figures_and_tables_are_no_figures():
     assert figures(['Fig. 9, 10 and Table 7/8 of eq. 28, ISO 8608']) == []
     assert [f for *_, f in figures(['Fig. 9, 7.5 m and Table 1/2.5'])] == ['7.5', '2.5']
+    assert [f for *_, f in figures(['2. **Slow strokes** at 5 mm/s'])] == ['5']
