@@ -10,7 +10,9 @@ figures and the comfort on both with the paired change (95 % interval over the r
 :func:`damper_control.tools.analysis.paired_change`). The load average is printed beside.
 ``--kind softening``: the true damper is the map mirrored in current (a softening valve,
 ``current_effect: softening``; the vehicle configuration with that map and its valve), and
-the identified map is written as a softening one.
+the identified map is written as a softening one. With the quarter car (``--kind map``) it
+also prints the test plan's figures of docs/damper.md: the share of a run's samples beyond
+the tested velocities, and what the plant's single lag makes of a valve behind a coil.
 
     python bench/bench_identify.py
     python bench/bench_identify.py --models quarter_car --seeds 3 --duration 20
@@ -26,6 +28,7 @@ import time
 import numpy as np
 import yaml
 
+from damper_control.core import damper_map
 from damper_control.core.damper_map import load_map, map_to_dict
 from damper_control.core.fileio import atomic_write_text
 from damper_control.core.paths import config_path
@@ -33,8 +36,10 @@ from damper_control.ident import damper_file
 from damper_control.ident.dynofile import data_from_record
 from damper_control.ident.identify import identify, Options
 from damper_control.tools.analysis import paired_change
+from damper_control.tools.inproc import run_inproc
 from sim_plant import dyno
 from sim_plant.models import read_plant_params
+from sim_plant.scenario import Scenario
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_reality import law_figures  # noqa: E402, I100 (a bench script beside this one)
@@ -99,8 +104,37 @@ def run_model(model, seeds, duration, out, workdir, kind='map'):
     out.write(f'shipped curve, class D, 50 km/h, {duration:g} s, roads {seeds[0]}..'
               f'{seeds[-1]}: comfort true damper {true[:, 0].mean():.4f}, identified '
               f'{idf[:, 0].mean():.4f}, change {mean:+.3f} % [{lo:+.3f}, {hi:+.3f}] (95 %)\n')
+    if model == 'quarter_car' and kind == 'map':
+        plan_figures(model, plant, path, curve, hw, out)
     out.flush()
     return mean, lo, hi
+
+
+def plan_figures(model, plant, ident_map, curve, hw, out):
+    """Print the test plan's figures (docs/damper.md, "How to test a damper").
+
+    The share of a seed-1 run's samples (the curve, class D, 50 km/h, 50 s, on the
+    identified damper) beyond 1.3 m/s and beyond the identified map's tested range; and a
+    60 Hz coil (damping 0.5) before the valve: the plant's single lag and delay it fits.
+    """
+    run = run_inproc(Scenario(model=model, strategy='curve', curve=curve, plant_config=plant,
+                              seed=1))
+    v = run.result.v_d
+    tested = damper_map.measured_range(ident_map)
+    out.write(f'test plan, seed 1, class D, 50 km/h, 50 s: '
+              f'{100 * damper_map.share_beyond(v, (-1.3, 1.3)):.1f} % of the samples beyond '
+              f'1.3 m/s, {100 * damper_map.share_beyond(v, tested):.1f} % beyond the tested '
+              f'{tested[1]:.2f} m/s\n')
+    char = dyno.Characteristic(load_map(config_path(hw['map'])))
+    coil = dyno.DynoDamper(char, coil_frequency=60.0, coil_damping=0.5)
+    recs = dyno.run_campaign(coil, dyno.Protocol(), np.random.default_rng(1))
+    valve = identify([data_from_record(recs['characteristic'])],
+                     data_from_record(recs['gas']), [data_from_record(recs['steps'])],
+                     Options()).valve
+    out.write(f'test plan, a 60 Hz coil (damping 0.5) before a {1e3 * coil.time_constant:g} ms '
+              f'valve: the plant lag {1e3 * valve["time_constant_s"]:.2f} ms, delay '
+              f'{valve["delay_ms"]:.2f} ms, the coil\'s own delay {valve["coil"]["delay_ms"]:.2f}'
+              f' ms\n')
 
 
 def main(argv=None):

@@ -134,6 +134,31 @@ def numbers(text):
     return out
 
 
+def shown_block(doc_text, first_line):
+    """Return the code block's lines from the one starting with ``first_line`` to its end.
+
+    What an ``output:`` entry of docs/checks.yaml compares (test_docs_run.py) and what a
+    typed figure may cite (test_docs_prose.py): a fenced block to its closing fence, blank
+    lines included; an indented block to its first line that is not indented.
+    """
+    raw = doc_text.splitlines()
+    fenced = False
+    for i, line in enumerate(raw):
+        if line.strip().startswith('```'):
+            fenced = not fenced
+            continue
+        if line.strip().startswith(first_line) and (fenced or line.startswith('    ')):
+            block = []
+            for rest in raw[i:]:
+                if fenced and rest.strip().startswith('```'):
+                    break
+                if not fenced and not (rest.startswith('    ') and rest.strip()):
+                    break
+                block.append(rest.strip())
+            return block
+    raise TableError(f'no code block line starting with {first_line!r}')
+
+
 def compare(shown, printed, rel, complete=False):
     """Return the mismatches of a page's table against a printed one: ``[text]``.
 

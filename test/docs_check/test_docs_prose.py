@@ -51,13 +51,7 @@ WHOLE = ''
 CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
            'tuning.md': (TABLES,),
-           # damper.md: all but 'How to test a damper' (its run figures have no saved
-           # source yet: the 1.3 m/s share, the coil's folded lag)
-           'damper.md': ('The real damper', 'Damper maps', 'Stiffening', 'The inverse',
-                         'Valve dynamics', 'Sensors', 'The controller with a map',
-                         'Optimizing on the real damper', 'Does the curve survive',
-                         'The valve time constant', 'Bring your own damper',
-                         'The file template', 'The virtual dyno'),
+           'damper.md': (WHOLE,),
            'faults.md': (WHOLE,), 'analysis.md': (WHOLE,),
            'own_vehicle.md': (WHOLE,)}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
@@ -156,15 +150,8 @@ def checked_text(path, narrow=None):
         lines = text.splitlines()
         parts = ['\n'.join(lines[b + 1:e])
                  for b, e, _, _ in make_tables.markers(text, path.name)]
-        raw = lines
         for first in _output_entries(path.name):
-            for i, line in enumerate(raw):
-                if line.strip().startswith(first):
-                    j = i
-                    while j < len(raw) and raw[j].strip() and not raw[j].startswith('```'):
-                        j += 1
-                    parts.append('\n'.join(raw[i:j]))
-                    break
+            parts.append('\n'.join(make_tables.shown_block(text, first)))
     if narrow is None:
         return '\n'.join(parts)
     hits = [line for part in parts for line in part.splitlines() if narrow in line]

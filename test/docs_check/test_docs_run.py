@@ -38,6 +38,7 @@ _SPEC = importlib.util.spec_from_file_location('make_tables', ROOT / 'docs' / 'm
 make_tables = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(make_tables)
 numbers = make_tables.numbers
+shown_block = make_tables.shown_block
 TIMEOUT_S = 850  # below pytest-timeout's 900 s per test (setup.cfg)
 
 pytestmark = pytest.mark.skipif(not os.environ.get('DOCS_CHECK'),
@@ -122,26 +123,6 @@ def test_no_entry_of_checks_yaml_is_stale():
     stale = [e['command'] for e in CHECKS if e.get('command')
              and (e['doc'], ' '.join(e['command'].split())) not in shown]
     assert not stale, f'docs/checks.yaml names commands no page shows: {stale}'
-
-
-def shown_block(doc_text, first_line):
-    """Return the code block's lines from the one starting with ``first_line`` to its end."""
-    raw = doc_text.splitlines()
-    fenced = False
-    for i, line in enumerate(raw):
-        if line.strip().startswith('```'):
-            fenced = not fenced
-            continue
-        if line.strip().startswith(first_line) and (fenced or line.startswith('    ')):
-            block = []
-            for rest in raw[i:]:
-                if fenced and rest.strip().startswith('```'):
-                    break
-                if not fenced and not (rest.startswith('    ') and rest.strip()):
-                    break
-                block.append(rest.strip())
-            return block
-    raise AssertionError(f'no code block line starting with {first_line!r}')
 
 
 def compare_numbers(shown, printed, rel):
