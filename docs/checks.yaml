@@ -31,10 +31,11 @@
 # Typed figures (test/docs_check/test_docs_prose.py, in make test and make docs-check): a
 # number typed into prose is compared with nothing, so it says where it comes from. In
 # README.md's result sections (Quick start, Results, The real damper, Road-adaptive
-# control, The paper) and the whole of faults.md, analysis.md, own_vehicle.md and
-# damper.md (the module's CHECKED) every number of a paragraph, list item or
-# typed table, and every number of a typed table of tuning.md, is under one of these (HTML
-# comments, invisible on the rendered page; inside the block or on the line right after it):
+# control, The paper), the whole of faults.md, analysis.md, own_vehicle.md and damper.md,
+# road_adaptive.md's mixed drives (the module's CHECKED) every number of a paragraph, list
+# item or typed table, and every number of a typed table of tuning.md, is under one of these
+# (HTML comments, invisible on the rendered page; inside the block or on the line right
+# after it):
 #   <!-- figures from SOURCE[#TEXT], ... -->  each number is among the numbers of a source,
 #       within half a unit of its last digit shown, sign ignored ("beats it by 11 %" is a
 #       table's -11.2 %). A page (README.md, docs/*.md) gives only its checked content: its

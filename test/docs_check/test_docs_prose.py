@@ -53,7 +53,8 @@ CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
            'tuning.md': (TABLES,),
            'damper.md': (WHOLE,),
            'faults.md': (WHOLE,), 'analysis.md': (WHOLE,),
-           'own_vehicle.md': (WHOLE,)}
+           'own_vehicle.md': (WHOLE,),
+           'road_adaptive.md': ('The mixed drive', 'The truck')}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
 ONCE = 'measured once on'
 # Numbers that are names, not figures: Table 1, Table 7/8, Fig. 6, 7, eq. 28, ISO 8608,
