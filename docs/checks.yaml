@@ -31,16 +31,18 @@
 # Typed figures (test/docs_check/test_docs_prose.py, in make test and make docs-check): a
 # number typed into prose is compared with nothing, so it says where it comes from. In
 # README.md's result sections (Quick start, Results, The real damper, Road-adaptive
-# control, The paper) and damper.md's (Does the curve survive reality, The valve time
-# constant) every number of a paragraph, list item or typed table, and every number of a
-# typed table of tuning.md, is under one of these (HTML comments, invisible on
-# the rendered page; inside the block or on the line right after it):
+# control, The paper), the whole of faults.md, analysis.md, own_vehicle.md and damper.md,
+# road_adaptive.md's mixed drives (the module's CHECKED) every number of a paragraph, list
+# item or typed table, and every number of a typed table of tuning.md, is under one of these
+# (HTML comments, invisible on the rendered page; inside the block or on the line right
+# after it):
 #   <!-- figures from SOURCE[#TEXT], ... -->  each number is among the numbers of a source,
 #       within half a unit of its last digit shown, sign ignored ("beats it by 11 %" is a
 #       table's -11.2 %). A page (README.md, docs/*.md) gives only its checked content: its
 #       generated tables and the code blocks an `output:` entry compares; another file (a
-#       saved result: docs/figures/*.txt, docs/paper/report.md of make docs-figures) all
-#       its text; #TEXT keeps only the lines holding TEXT.
+#       saved result: docs/figures/*.txt, docs/paper/report.md of make docs-figures; a
+#       default's own file: config/controller.yaml) all its text; #TEXT keeps only the
+#       lines holding TEXT.
 #   <!-- computed: 14 = 9431.6 / 668.7 -->  a figure derived from source figures: the
 #       operands with a decimal point are in the sources, the result rounds to the figure.
 #   <!-- inputs: 3, 6 -->  those numbers are what a run was given (settings, seeds,
@@ -260,6 +262,11 @@
 - doc: own_vehicle.md
   command: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --out runs/mine/first
   short: run_scenario --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --strategy passive_min --transport inproc --duration 8 --out runs/mine/first
+- doc: own_vehicle.md
+  command: identify_damper --characteristic runs/mine/dyno/characteristic.csv --gas runs/mine/dyno/gas.csv --steps runs/mine/dyno/steps.csv --out runs/mine/damper.yaml --plant-out runs/mine/damper_vehicle.yaml --plot runs/mine/damper_figures
+  output: 'runs/mine/damper.yaml: 7 currents'
+  rel: 0.01
+  why: the dyno campaign is seeded (a few seconds); its fit to 1 % across machines
 - doc: own_vehicle.md
   command: optimize_curve --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --road-grade D --speed-kmh 50 --iterations 150 --seed 1 --out runs/mine/curve_D.yaml
   short: optimize_curve --plant-config config/quarter_car_vehicle.yaml --set quarter_car.sprung_mass=450 --set quarter_car.spring_stiffness=24000 --road-grade D --speed-kmh 50 --iterations 2 --particles 4 --duration 8 --seed 1 --out runs/mine/curve_D.yaml

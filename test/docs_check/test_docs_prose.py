@@ -1,9 +1,10 @@
 """Typed figures in prose: each number a page's result prose gives says where it comes from.
 
 The code blocks and the generated tables of the docs are compared with fresh runs
-(test_docs_run.py); a number typed into a sentence is not. In the result sections of
-README.md (``CHECKED``), every number of a paragraph, list item or typed table must be
-covered by one of the markers docs/checks.yaml describes (its head, "Typed figures"):
+(test_docs_run.py); a number typed into a sentence is not. In the sections ``CHECKED``
+lists (README.md's results, the pages a newcomer walks), every number of a paragraph, list
+item or typed table must be covered by one of the markers docs/checks.yaml describes (its
+head, "Typed figures"):
 
 * ``<!-- figures from SOURCE, ... -->``: each number is found among the numbers of a
   source, within one unit of its last digit shown, sign ignored ("11 % better" is the
@@ -44,18 +45,24 @@ make_tables = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(make_tables)
 
 # The pages' sections whose every number must be covered (a marker elsewhere is checked
-# too); TABLES: every typed table of the page.
+# too); TABLES: every typed table of the page; WHOLE: every section (a prefix of all).
 TABLES = '|'
+WHOLE = ''
 CHECKED = {'README.md': ('Quick start', 'Results, honestly', 'The real damper',
                          'Road-adaptive control', 'The paper, reproduced'),
            'tuning.md': (TABLES,),
-           'damper.md': ('Does the curve survive', 'The valve time constant')}
+           'damper.md': (WHOLE,),
+           'faults.md': (WHOLE,), 'analysis.md': (WHOLE,),
+           'own_vehicle.md': (WHOLE,),
+           'road_adaptive.md': ('The mixed drive', 'The truck')}
 MARKER = re.compile(r'<!--\s*(figures from|computed:|inputs:?)\s*(.*?)\s*-->')
 ONCE = 'measured once on'
-# Numbers that are names, not figures: Table 1, Fig. 6, eq. 28, ISO 8608, 12-DOF, m/s^2,
-# Python 3.10+, p99; inline code, link targets and comments are no prose either.
-NOT_FIGURES = re.compile(r'`[^`]*`|\]\([^)]*\)|<!--.*?-->|\b(?:Tables?|Fig\.|eq\.|ISO|Python)'
-                         r' \d[\d.+]*|\bROS 2\b|\d+-DOF|\^\d|\bp\d+\b|\b[A-Z]\d\b')
+# Numbers that are names, not figures: Table 1, Table 7/8, Fig. 6, 7, eq. 28, ISO 8608,
+# 12-DOF, m/s^2, Python 3.10+, p99; inline code, link targets and comments are no prose
+# either.
+NOT_FIGURES = re.compile(r'`[^`]*`|\]\([^)]*\)|<!--.*?-->|\b(?:Tables?|Figs?\.|eq\.|ISO|Python)'
+                         r' \d[\d.+]*(?:(?:/|, )\d+\b(?![.\d]))*|\bROS 2\b|\d+-DOF|\^\d'
+                         r'|\bp\d+\b|\b[A-Z]\d\b')
 
 
 def blocks(text):
@@ -127,7 +134,7 @@ def blocks(text):
 
 def figures(lines):
     """Return the figures of a block's prose: ``[(number, unit of its last digit, text)]``."""
-    text = NOT_FIGURES.sub(' ', ' '.join(lines))
+    text = NOT_FIGURES.sub(' ', re.sub(r'^\d+\. ', '', ' '.join(lines)))  # no item number
     return [(x, unit, f'{x:g}') for x, unit in make_tables.numbers(text)]
 
 
@@ -144,15 +151,8 @@ def checked_text(path, narrow=None):
         lines = text.splitlines()
         parts = ['\n'.join(lines[b + 1:e])
                  for b, e, _, _ in make_tables.markers(text, path.name)]
-        raw = lines
         for first in _output_entries(path.name):
-            for i, line in enumerate(raw):
-                if line.strip().startswith(first):
-                    j = i
-                    while j < len(raw) and raw[j].strip() and not raw[j].startswith('```'):
-                        j += 1
-                    parts.append('\n'.join(raw[i:j]))
-                    break
+            parts.append('\n'.join(make_tables.shown_block(text, first)))
     if narrow is None:
         return '\n'.join(parts)
     hits = [line for part in parts for line in part.splitlines() if narrow in line]
@@ -275,3 +275,9 @@ def test_an_unmarked_figure_fails_and_each_marker_is_checked():
                                                     '2026-12-24, load 13-15)')) == []
     with pytest.raises(AssertionError, match='no checked line'):
         sources('README.md#no such line')
+
+
+def test_names_of_figures_and_tables_are_no_figures():
+    assert figures(['Fig. 9, 10 and Table 7/8 of eq. 28, ISO 8608']) == []
+    assert [f for *_, f in figures(['Fig. 9, 7.5 m and Table 1/2.5'])] == ['7.5', '2.5']
+    assert [f for *_, f in figures(['2. **Slow strokes** at 5 mm/s'])] == ['5']
