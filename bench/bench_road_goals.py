@@ -289,7 +289,7 @@ def _read(path):
 
 _NUM = r'[+-]?\d+(?:\.\d+)?'
 _HEAD = re.compile(r'^(?P<model>\w+), (?P<set>\S+), (?P<plant>ideal plant|\S+), seeds from '
-                   r'(?P<seed0>\d+), (?P<n>\d+) seeds x')
+                   r'(?P<seed0>\d+), (?P<n>\d+) seeds x (?P<dur>\d+(?:\.\d+)?) s')
 _CHANGE = rf'(?P<m>{_NUM}) % \[(?P<lo>{_NUM}), (?P<hi>{_NUM})\] \(n = (?P<n>\d+)\)'
 _TIMES = rf'median (?P<med>{_NUM}), max (?P<max>{_NUM}), per seed \[(?P<seeds>[^\]]*)\]'
 _STEP = ' at 14 s, 50 km/h: time to the new band: '
@@ -327,10 +327,11 @@ COLUMNS = (('quarter_car', False, 'quarter car'),
 
 
 def parse_saved(text):
-    """Return the figures of one saved measurement: ``(model, vehicle, seed0, {key: [match]})``.
+    """Return one saved measurement's figures: ``(model, vehicle, tag, {key: [match]})``.
 
-    ``vehicle``: run on a plant file (not the ideal plant). ValueError if the first line is
-    not a bench_road_goals header.
+    ``vehicle``: run on a plant file (not the ideal plant); ``tag``: its first seed and run
+    length, as the goal table names it. ValueError if the first line is not a
+    bench_road_goals header.
     """
     lines = text.splitlines()
     head = _HEAD.match(lines[0]) if lines else None
@@ -342,7 +343,8 @@ def parse_saved(text):
             m = pat.match(line)
             if m:
                 found.setdefault(key, []).append(m)
-    return head['model'], head['plant'] != 'ideal plant', int(head['seed0']), found
+    tag = f"seeds from {head['seed0']}, {float(head['dur']):g} s runs"
+    return head['model'], head['plant'] != 'ideal plant', tag, found
 
 
 def _seeds(m):
@@ -381,7 +383,8 @@ def goal_table(texts):
     """Return the markdown goal table of saved measurements (docs/road_adaptive.md).
 
     A column per model and plant (ideal, vehicle file); a cell holds every file's figure of
-    its goal, in the order given, tagged with the file's first seed where there are several.
+    its goal, in the order given, tagged with the file's first seed and run length where
+    there are several.
     """
     parsed = [parse_saved(t) for t in texts]
     lines = ['goal table of the saved measurements (bench_road_goals.py --table):', '',
@@ -390,11 +393,11 @@ def goal_table(texts):
     for label, target, key in ROWS:
         cells = []
         for model, vehicle, _ in COLUMNS:
-            got = [(seed0, _cell(key, found)) for m, v, seed0, found in parsed
+            got = [(tag, _cell(key, found)) for m, v, tag, found in parsed
                    if (m, v) == (model, vehicle)]
-            got = [(seed0, c) for seed0, c in got if c]
+            got = [(tag, c) for tag, c in got if c]
             if len(got) > 1:
-                cells.append('; '.join(f'{c} (seeds from {seed0})' for seed0, c in got))
+                cells.append('; '.join(f'{c} ({tag})' for tag, c in got))
             else:
                 cells.append(got[0][1] if got else '')
         lines.append(f'| {label} | {target} | ' + ' | '.join(cells) + ' |')

@@ -81,3 +81,9 @@ controller_node:
       # response table's cv2); an event too small to open one (the truck's pothole) moves
       # the estimate little. 0: the plain mean.
       block_clip: 2.0
+      # A longer robust window (a trial, off): its estimate is used, held within long_band
+      # class below and long_band_down above the window_s one; a burst of high blocks moves
+      # it about half as far (bench/bench_window_contamination.py).
+      long_window_s: 0.0          # s (0: off; else >= window_s)
+      long_band: 0.35             # class units
+      long_band_down: 0.15        # class units

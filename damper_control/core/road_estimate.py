@@ -41,6 +41,19 @@ window's mean lies half an event (``2^event_classes``, as a hold that ends high)
 median or more, the window is the plain mean (the truck's pothole: about 2 x; a class up
 for 1 s: 2.5-5 x). The rise estimate below takes the blocks unclipped.
 
+The long window (``long_window_s`` > 0, a trial, off as shipped)
+---------------------------------------------------------------
+A burst of c high blocks moves a clipped mean of n blocks about c / n: in a 4 s window
+the truck's pothole (5-6 blocks 0.6-1 class up) moves it 0.15-0.3 class whatever the
+clip (bench/bench_window_contamination.py), in an 8 s window half that. But the longer
+window would follow a drop late, so the estimate is the long window's clipped mean held
+within ``long_band`` class below and ``long_band_down`` above the ``window_s`` window's: a
+lasting change moves the short window first and drags the estimate within the band of it
+(a burst only raises the short window, so the band is narrower above it: a smoother road
+is followed nearly as soon as by the short window), a burst stays inside the band; a
+lasting rise (the short window's plain mean) is taken whole. Until the long window is
+full the short window's estimate stands.
+
 Classes and hysteresis
 ----------------------
 ``q = log4(Gq / 16e-6 m^3)`` is the class on a continuous scale (A = 0, B = 1, ..., H = 7;
@@ -336,6 +349,9 @@ class ScheduleParams:
     block_clip: a block enters the window mean at most this many times the window's median
     (0: off), the mean divided by its expected value on the model's road (the robust window
     of the module docstring; it needs the response table's ``cv2`` for ``block_s``).
+    long_window_s: s, a longer robust window whose estimate is used, held within
+    ``long_band`` class below and ``long_band_down`` class above the window_s estimate (0:
+    off; module docstring).
     """
 
     block_s: float
@@ -355,6 +371,9 @@ class ScheduleParams:
     valve_time_constant: float = 0.0
     valve_delay: float = 0.0
     block_clip: float = 0.0
+    long_window_s: float = 0.0
+    long_band: float = 0.35
+    long_band_down: float = 0.15
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -368,6 +387,8 @@ class ScheduleParams:
                 raise ValueError(f'road_schedule.{name}: must be > 0')
         if self.window_s < self.block_s:
             raise ValueError('road_schedule.window_s: must be >= block_s')
+        if self.long_window_s and self.long_window_s < self.window_s:
+            raise ValueError('road_schedule.long_window_s: must be >= window_s (or 0: off)')
         if self.rise_window_s > self.window_s:
             raise ValueError('road_schedule.rise_window_s: must be <= window_s')
         if self.hysteresis >= 0.5:
@@ -488,7 +509,15 @@ class RoadEstimator:
         self.n_block = max(1, int(round(params.block_s / dt)))
         self.n_window = max(1, int(round(params.window_s / params.block_s)))
         self.n_rise = min(self.n_window, int(round(params.rise_window_s / params.block_s)))
-        self._ring = np.full(self.n_window, math.nan)
+        # The ring holds the long window (long_window_s) when on, else the window.
+        self.n_long = max(self.n_window, int(round(params.long_window_s / params.block_s)))
+        self._band = 4.0 ** params.long_band if params.long_window_s else 0.0
+        self._band_down = 4.0 ** params.long_band_down
+        self._ring = np.full(self.n_long, math.nan)
+        self._short = np.empty(self.n_window)
+        self._short_in = np.zeros(self.n_window, dtype=bool)
+        self._sorted_long = np.empty(self.n_long)
+        self.gq_long = math.nan
         self._i = 0
         self._sd = np.zeros(n_dampers)
         self._sv = np.zeros(n_dampers)
@@ -512,7 +541,7 @@ class RoadEstimator:
         self._ratio = 1.0
         # Window slots holding a stand-in (a restart's level, a dropped event's estimate),
         # not a block estimate: neither clipped nor corrected (they do not scatter).
-        self._stand_in = np.zeros(self.n_window, dtype=bool)
+        self._stand_in = np.zeros(self.n_long, dtype=bool)
         # A lasting rise enters unclipped: the newest half window's mean half an event
         # (2^event_classes) times the median or more (never without event detection).
         self._n_half = max(1, self.n_window // 2)
@@ -669,36 +698,84 @@ class RoadEstimator:
 
     def _enter(self, g, stand_in=False):
         """Enter one block estimate (or a stand-in for one) and update :attr:`gq`."""
-        self._ring[self._i] = g
+        ring, big = self._ring, self.n_long
+        ring[self._i] = g
         self._stand_in[self._i] = stand_in
-        self._i = (self._i + 1) % self.n_window
-        # Mean of a full window of valid blocks (NaN propagates: any invalid block -> NaN).
+        self._i = (self._i + 1) % big
         n = self.n_window
-        self.gq = float(np.sum(self._ring)) / n
+        if big == n:
+            short, short_in = ring, self._stand_in
+        else:
+            short, short_in = self._short, self._short_in
+            for j in range(n):  # the newest window (order does not matter below)
+                k = (self._i - n + j) % big
+                short[j] = ring[k]
+                short_in[j] = self._stand_in[k]
+        # Mean of a full window of valid blocks (NaN propagates: any invalid block -> NaN).
+        self.gq = float(np.sum(short)) / n
+        lasting = False
         if self._clip and self.gq == self.gq:
             s = self._sorted
-            s[:] = self._ring
-            s.sort()
-            median = 0.5 * (s[(n - 1) // 2] + s[n // 2])
+            median = self._median(short, s)
             newest = 0.0
             for j in range(1, self._n_half + 1):
-                newest += self._ring[(self._i - j) % n]
-            if newest < self._lasting * median * self._n_half:
-                np.minimum(self._ring, self._clip * median, out=s)
-                s /= self._ratio
-                np.copyto(s, self._ring, where=self._stand_in)
-                self.gq = float(np.sum(s)) / n
+                newest += ring[(self._i - j) % big]
+            lasting = newest >= self._lasting * median * self._n_half
+            if not lasting:
+                self.gq = self._clipped_mean(short, short_in, median, s)
+        if self._band:
+            self._long_estimate(lasting)
         # The short (rise) mean of the last n_rise blocks; NaN while the window is not valid.
         total = 0.0
         for j in range(1, self.n_rise + 1):
-            total += self._ring[(self._i - j) % self.n_window]
+            total += ring[(self._i - j) % big]
         self.gq_rise = total / self.n_rise if self.n_rise and self.gq == self.gq else math.nan
+
+    @staticmethod
+    def _median(x, scratch):
+        """Return the median of x (n,) sorted into scratch (n,)."""
+        scratch[:] = x
+        scratch.sort()
+        n = x.shape[0]
+        return 0.5 * (scratch[(n - 1) // 2] + scratch[n // 2])
+
+    def _clipped_mean(self, x, x_in, median, scratch):
+        """Mean of x (n,) clipped at block_clip x median over the ratio; stand-ins whole."""
+        np.minimum(x, self._clip * median, out=scratch)
+        scratch /= self._ratio
+        np.copyto(scratch, x, where=x_in)
+        return float(np.sum(scratch)) / x.shape[0]
+
+    def _long_estimate(self, lasting):
+        """Replace :attr:`gq` by the long window's, held within long_band class of it.
+
+        A burst of high blocks (an event too small to open one) moves the long window's
+        clipped mean about half as far as the window's (bench_window_contamination.py);
+        a lasting change moves the window's first, and the band lets the estimate follow
+        it within long_band class (up) or long_band_down (down); a lasting rise (the plain
+        window) is taken whole.
+        Until the long window is full of valid blocks, the window's estimate stands.
+        """
+        ring = self._ring
+        total = float(np.sum(ring))
+        if not total == total or not self.gq == self.gq:
+            self.gq_long = math.nan
+            return
+        if self._clip:
+            median = self._median(ring, self._sorted_long)
+            total = self._clipped_mean(ring, self._stand_in, median, self._sorted_long)
+        else:
+            total /= self.n_long
+        self.gq_long = total
+        if not lasting:
+            self.gq = min(max(total, self.gq / self._band), self.gq * self._band_down)
 
     def reset(self):
         """Forget the window (e.g. after the speed was lost)."""
         self._n_held = self._n_high = self._quiet = 0
         self._ring[:] = math.nan
         self.gq = math.nan
+        self.gq_long = math.nan
         self.gq_rise = math.nan
 
 

@@ -242,6 +242,56 @@ def test_a_lasting_rise_enters_the_robust_window_whole():
         assert est.events == 0 and est.gq == pytest.approx(want * g, rel=1e-12)
 
 
+def test_the_long_window_halves_a_burst_and_follows_a_drop_within_its_band():
+    """long_window_s 8: the 8 s clipped mean, held within long_band (0.35) class of the 4 s.
+
+    Constant g: four blocks at 3 g (a burst, below an event and a lasting rise) move the
+    4 s window by log4(20 / 16) = 0.16 class and the 8 s one by log4(36 / 32) = 0.085:
+    within the band, the estimate is the long one. A drop to g / 16 for 4 s: the 4 s window
+    is g / 16, the 8 s mean (16 g + g) / 32, above the band: the estimate is g / 16 x 4^0.15
+    (long_band_down).
+    Both over the clipped mean's ratio (constant blocks are divided by it too).
+    """
+    c, u = np.array([300.0, 3000.0]), np.array([2.0, 40.0])
+    table = re.ResponseTable(c, u, np.ones((2, 2, 1)), np.ones((2, 2, 1)), block_s=0.25,
+                             cv2=np.full((2, 2), 0.5))
+    r = re.clipped_mean_ratio(0.5, 2.0)
+    g = 64e-6
+    p = params(block_clip=2.0, event_classes=1.5, long_window_s=8.0)
+    for blocks, want in (([g] * 32 + [3 * g] * 4, 36.0 / 32 * g / r),
+                         ([g] * 32 + [g / 16] * 16, g / 16 * 4.0 ** 0.15 / r)):
+        est = re.RoadEstimator(table, 1, 1e-3, p)
+        est.block_ratio(1000.0, 1.0, 10.0)
+        for x in blocks:
+            est.push_block(x)
+        assert est.events == 0 and est.gq == pytest.approx(want, rel=1e-12)
+    # Until the long window is full the 4 s window's estimate stands (the warm-up as before).
+    est = re.RoadEstimator(table, 1, 1e-3, p)
+    est.block_ratio(1000.0, 1.0, 10.0)
+    for x in [g] * 16 + [3 * g] * 4:
+        est.push_block(x)
+    assert math.isnan(est.gq_long) and est.gq == pytest.approx(20.0 / 16 * g / r, rel=1e-12)
+
+
+def test_a_lasting_rise_enters_the_long_window_estimate_whole():
+    """The 4 s window's lasting rise (its plain mean) is the estimate, not the long one."""
+    c, u = np.array([300.0, 3000.0]), np.array([2.0, 40.0])
+    table = re.ResponseTable(c, u, np.ones((2, 2, 1)), np.ones((2, 2, 1)), block_s=0.25,
+                             cv2=np.full((2, 2), 0.5))
+    g = 64e-6
+    est = re.RoadEstimator(table, 1, 1e-3, params(block_clip=2.0, event_classes=1.5,
+                                                  long_window_s=8.0))
+    est.block_ratio(1000.0, 1.0, 10.0)
+    for x in [g] * 32 + [6 * g] * 4:
+        est.push_block(x)
+    assert est.gq == pytest.approx(36.0 / 16 * g, rel=1e-12)
+
+
+def test_a_long_window_shorter_than_the_window_is_refused():
+    with pytest.raises(ValueError, match='long_window_s: must be >= window_s'):
+        params(long_window_s=2.0)
+
+
 # --- scheduler ----------------------------------------------------------------------------
 
 C_MIN, C_MAX = 500.0, 2000.0
