@@ -142,6 +142,30 @@
   output: "time moved > 0.25 class either way: median 0.00, max 1.00, per seed [0.0, 0.0, 0.0, 1.0"
   rel: 0.001
 - doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_long_window_9800.txt
+  output: "truck, config/curves/truck_set.yaml, ideal plant, seeds from 9800, 8 seeds x 16.0 s, schedule {'block_s': 0.25, 'window_s': 4.0, 'hysteresis': 0.15, 'dwell_s': 2.0, 'blend_s': 1.0, 'rise_window_s': 1.0, 'rise_margin': 0.35, 'speed_timeout_s': 0.5, 'min_speed_kmh': 5.0, 'q_rate': 2.0, 'event_classes': 1.5, 'event_hold_s': 1.5, 'event_max_s': 0.75, 'q_rate_up': 0.0, 'valve_time_constant': 0.01, 'valve_delay': 2, 'block_clip': 2.0, 'long_window_s': 8.0"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_long_window_11000.txt
+  output: "truck, config/curves/truck_set.yaml, ideal plant, seeds from 11000, 8 seeds x 16.0 s, schedule {'block_s': 0.25, 'window_s': 4.0, 'hysteresis': 0.15, 'dwell_s': 2.0, 'blend_s': 1.0, 'rise_window_s': 1.0, 'rise_margin': 0.35, 'speed_timeout_s': 0.5, 'min_speed_kmh': 5.0, 'q_rate': 2.0, 'event_classes': 1.5, 'event_hold_s': 1.5, 'event_max_s': 0.75, 'q_rate_up': 0.0, 'valve_time_constant': 0.01, 'valve_delay': 2, 'block_clip': 2.0, 'long_window_s': 8.0"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_bias.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 12000
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle_bias.txt
+  output: quarter_car, config/curves/quarter_car_set.yaml, config/quarter_car_vehicle.yaml, seeds from 12000
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_bias.txt
+  output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 12000
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_bias.txt
+  output: truck, config/curves/truck_set.yaml, config/truck_vehicle.yaml, seeds from 12000
+  rel: 0.001
+- doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_transients.txt
   output: truck, config/curves/truck_set.yaml, ideal plant, seeds from 9800
   rel: 0.001
