@@ -271,13 +271,41 @@ def main(argv=None):
     if args.table:
         if not args.report:
             ap.error('--table needs --report FILE...')
-        print(goal_table([_read(f) for f in args.report]))
+        try:
+            table = goal_table([_read(f) for f in args.report])
+        except ValueError as exc:
+            ap.error(f'--table: {exc}')
+        print(table)
         return
     if args.report:
         for f in args.report:
             saved_run(f, None, None)
         return
+    try:
+        args.params = schedule_of(args.schedule)
+    except ValueError as exc:
+        ap.error(f'--schedule: {exc}')
     saved_run(None, args.save, lambda: _run(args))
+
+
+def schedule_of(settings):
+    """Return config/controller.yaml's ScheduleParams with ``KEY=VALUE`` settings applied.
+
+    ValueError (one line) for a setting out of form, an unknown key or a value the
+    parameters refuse.
+    """
+    params = road_schedule.schedule_params()
+    changes = {}
+    for a in settings:
+        key, sep, value = a.partition('=')
+        if not sep or key not in params.__dataclass_fields__:
+            raise ValueError(f'{a!r}: expected KEY=VALUE with KEY one of '
+                             f'{", ".join(params.__dataclass_fields__)}')
+        try:
+            changes[key] = float(value)
+        except ValueError:
+            raise ValueError(f'{a!r}: {value!r} is not a number') from None
+    return dataclasses.replace(params, **changes)
 
 
 def _read(path):
@@ -439,11 +467,7 @@ def _run(args):
     """Measure the goals of ``--only`` (printing as it goes)."""
     args.set = args.set or str(config_path('curves', f'{args.model}_set.yaml'))
     cset = load_curve_set(args.set)
-    params = road_schedule.schedule_params()
-    if args.schedule:
-        params = dataclasses.replace(params, **{k: float(v) for k, v in
-                                                (a.split('=', 1) for a in args.schedule)})
-    args.params = params
+    params = args.params
     print(f'{args.model}, {os.path.relpath(args.set)}, '
           f'{args.plant_config or "ideal plant"}, seeds from {args.seed0}, {args.seeds} '
           f'seeds x {args.duration} s, schedule {dataclasses.asdict(params)}; load '
