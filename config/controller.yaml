@@ -72,6 +72,9 @@ controller_node:
       event_classes: 1.5          # class units (0: no event detection)
       event_hold_s: 1.5           # s
       event_max_s: 0.75           # s
+      # A trial, off: a dropped event's blocks stand in at the lower of the estimate before
+      # it and the hold's last 1 s (a road that got smoother under the hold shows it).
+      event_lower_end: 0          # 1: on
       # With a damper map (damper_map) the estimate takes the force of the map at the
       # current the valve gives: its lag and delay as the vehicle file's damper section.
       valve_time_constant: 0.010  # s

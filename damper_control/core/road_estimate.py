@@ -352,6 +352,9 @@ class ScheduleParams:
     long_window_s: s, a longer robust window whose estimate is used, held within
     ``long_band`` class below and ``long_band_down`` class above the window_s estimate (0:
     off; module docstring).
+    event_lower_end: 1 (a trial; 0 as shipped): a dropped event's blocks are replaced by the
+    lower of the estimate before it and the mean of the hold's last rise window, not by
+    the estimate before it alone.
     """
 
     block_s: float
@@ -374,6 +377,7 @@ class ScheduleParams:
     long_window_s: float = 0.0
     long_band: float = 0.35
     long_band_down: float = 0.15
+    event_lower_end: float = 0.0
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -551,6 +555,7 @@ class RoadEstimator:
         # The end of a hold still this far above the window is the road (push_block).
         self._half_event = 2.0 ** params.event_classes if self.n_rise else math.inf
         self.n_hold = max(1, int(round(params.event_hold_s / params.block_s)))
+        self._lower_end = bool(params.event_lower_end)
         self.n_max = max(1, int(round(params.event_max_s / params.block_s)))
         self._held = np.empty((self.n_max + 1) * (self.n_hold + 1))
         self._n_held = 0
@@ -642,9 +647,14 @@ class RoadEstimator:
                     # moves on in time (older blocks leave as they would), blind to it.
                     self.events += 1
                     self.excluded += self._n_held
+                    before = self.gq
+                    if self._lower_end:
+                        # A road that got smoother under the hold shows it at its end.
+                        end = self._hold_end()
+                        if end < before:
+                            before = end
                     n, self._n_held = self._n_held, 0
                     self._n_high = self._quiet = 0
-                    before = self.gq
                     for _ in range(n):
                         self._enter(before, stand_in=True)
                 return

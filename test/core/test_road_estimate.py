@@ -287,6 +287,27 @@ def test_a_lasting_rise_enters_the_long_window_estimate_whole():
     assert est.gq == pytest.approx(36.0 / 16 * g, rel=1e-12)
 
 
+def test_a_dropped_event_stands_in_at_the_lower_of_before_and_the_hold_end():
+    """event_lower_end 1: the stand-ins are min(estimate before, mean of the hold's last 1 s).
+
+    A window of g, an event (one block at 16 g, above 8 x), then 6 quiet blocks (1.5 s) at
+    g / 4 (the road got smoother under the hold): the 7 held blocks are dropped and stand
+    in at g / 4, so the plain window is (9 g + 7 g / 4) / 16; as shipped (0) they stand in
+    at g (the window stays g). Quiet blocks at 2 g (ringing above the road) stand in at g
+    either way.
+    """
+    table = re.ResponseTable(np.array([300.0, 3000.0]), np.array([2.0, 40.0]),
+                             np.ones((2, 2, 1)), np.ones((2, 2, 1)))
+    g = 64e-6
+    for lower, quiet, want in ((1.0, 0.25, (9 + 7 / 4) / 16), (0.0, 0.25, 1.0),
+                               (1.0, 2.0, 1.0)):
+        est = re.RoadEstimator(table, 1, 1e-3, params(event_classes=1.5, rise_window_s=1.0,
+                                                      event_lower_end=lower))
+        for x in [g] * 16 + [16 * g] + [quiet * g] * 6:
+            est.push_block(x)
+        assert est.events == 1 and est.gq == pytest.approx(want * g, rel=1e-12)
+
+
 def test_a_long_window_shorter_than_the_window_is_refused():
     with pytest.raises(ValueError, match='long_window_s: must be >= window_s'):
         params(long_window_s=2.0)
