@@ -11,9 +11,10 @@ model), on fresh roads (seeds 13000 + ..., never used to choose a setting):
 
 A road of any q is a class road scaled in height (the plants are linear in the road). Each
 road runs ``--duration`` s at 30, 50 or 90 km/h in turn; the window estimate of
-config/controller.yaml's ``road_schedule`` (:func:`~damper_control.core.road_estimate.
-estimate_series`, the node's arithmetic) is formed for each window length of ``--windows``
-and read at the ends of non-overlapping windows after a warm-up of two windows. Printed per
+config/controller.yaml's ``road_schedule``
+(:func:`~damper_control.core.road_estimate.estimate_series`, the node's arithmetic) is
+formed for each window length of ``--windows`` and read at the ends of non-overlapping
+windows after a warm-up of two windows. Printed per
 model and window length: the bias (mean of log4 Gq_hat / Gq over the windows, with the 95 %
 t interval over the roads' means), the scatter per window (standard deviation, class), and
 the share of windows whose band (no hysteresis) is the road's class.

@@ -142,6 +142,50 @@
   output: "time moved > 0.25 class either way: median 0.00, max 1.00, per seed [0.0, 0.0, 0.0, 1.0"
   rel: 0.001
 - doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_steps_24.txt
+  output: "B -> D at 14 s, 50 km/h: time to the new band: median 2.25, max 3.50, per seed [2.0, 2.25, 3.25, 2.0"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_events_24.txt
+  output: "time moved > 0.25 class either way: median 0.00, max 3.25, per seed [0.0, 3.25, 0.0, 0.0, 0.0, 0.0, "
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle_24.txt
+  output: "schedule vs oracle: -0.10 % [-0.32, +0.13] (n = 24)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_uniform_24.txt
+  output: "schedule vs oracle: -0.19 % [-0.55, +0.17] (n = 24)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_steps_24.txt
+  output: "B -> D at 14 s, 50 km/h: time to the new band: median 2.75, max 4.25, per seed [2.25, 2.25, 2.75, 3."
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_events_24.txt
+  output: "time moved > 0.25 class either way: median 0.38, max 3.00, per seed [0.0, 1.25, 0.0, 0.0, 0.75, 0.0,"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_uniform_24.txt
+  output: "schedule vs oracle: -0.02 % [-0.11, +0.06] (n = 24)"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_transients_24.txt
+  output: "B -> D at 14 s, 50 km/h: time to the new band: median 3.25, max 5.00, per seed [1.5, 2.5, 4.0, 3.75,"
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_lower_end.txt
+  output: "time moved > 0.25 class either way: median 0.00, max 1.25, per seed [0.0, 0.0, 0.0, 1.25, 0.0, 0.0, "
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_lower_end_24.txt
+  output: "time moved > 0.25 class either way: median 0.00, max 2.00, per seed [0.0, 0.75, 0.0, 0.0, 0.0, 0.0, "
+  rel: 0.001
+- doc: road_adaptive.md
+  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle_lower_end_24.txt
+  output: "time moved > 0.25 class either way: median 0.00, max 1.50, per seed [0.0, 0.5, 0.25, 0.0, 0.0, 0.0, "
+  rel: 0.001
+- doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_long_window_9800.txt
   output: "truck, config/curves/truck_set.yaml, ideal plant, seeds from 9800, 8 seeds x 16.0 s, schedule {'block_s': 0.25, 'window_s': 4.0, 'hysteresis': 0.15, 'dwell_s': 2.0, 'blend_s': 1.0, 'rise_window_s': 1.0, 'rise_margin': 0.35, 'speed_timeout_s': 0.5, 'min_speed_kmh': 5.0, 'q_rate': 2.0, 'event_classes': 1.5, 'event_hold_s': 1.5, 'event_max_s': 0.75, 'q_rate_up': 0.0, 'valve_time_constant': 0.01, 'valve_delay': 2, 'block_clip': 2.0, 'long_window_s': 8.0"
   rel: 0.001
@@ -175,7 +219,7 @@
   rel: 0.001
 - doc: road_adaptive.md
   prefix: [python bench/bench_road_estimate.py, python bench/bench_mixed_drive.py,
-           python bench/bench_road_goals.py]
+           python bench/bench_road_goals.py, python bench/bench_road_windows.py --save]
   skip: benchmarks of many minutes; their figures are the page's tables (test_road_estimate.py
     and test_drive.py test the code)
 
