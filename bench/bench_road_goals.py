@@ -285,6 +285,7 @@ def main(argv=None):
         args.params = schedule_of(args.schedule)
     except ValueError as exc:
         ap.error(f'--schedule: {exc}')
+    check_save(ap, args.save)
     saved_run(None, args.save, lambda: _run(args))
 
 
@@ -430,6 +431,12 @@ def goal_table(texts):
                 cells.append(got[0][1] if got else '')
         lines.append(f'| {label} | {target} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines)
+
+
+def check_save(ap, path):
+    """Refuse (``ap.error``, before any work) a ``--save`` path whose directory is missing."""
+    if path and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
+        ap.error(f'--save {path}: no such directory (checked before any work)')
 
 
 def saved_run(report, save, run):

@@ -37,11 +37,12 @@ from damper_control.core import road_estimate as re
 from damper_control.core.curve_set import load_curve_set
 from damper_control.core.paths import config_path
 from damper_control.core.road_schedule import schedule_params
+from sim_plant.models import MODELS
 from sim_plant.road import build_road
 from sim_plant.scenario import load_scenario_plant, Scenario
 from sim_plant.simulate import simulate_batch
 
-from bench_road_goals import saved_run  # noqa: I100 (bench/, next to this script)
+from bench_road_goals import check_save, saved_run  # noqa: I100 (bench/, next to this script)
 
 LETTERS = 'ABCDEFGH'
 SPEEDS = (30.0, 50.0, 90.0)
@@ -141,6 +142,10 @@ def main(argv=None):
         return
     if args.roads < 6:
         ap.error('--roads: at least 6 (one per boundary road)')
+    for model in args.models.split(','):
+        if model not in MODELS:
+            ap.error(f'--models {model!r}: expected one or more of {", ".join(MODELS)}')
+    check_save(ap, args.save)
     for length in args.windows:
         if not length >= 0.25 or length * 4 > args.duration:
             ap.error(f'--windows {length:g}: needs 0.25 s <= window <= duration / 4')

@@ -30,6 +30,8 @@ from damper_control.core import road_estimate as re
 from damper_control.core import road_schedule
 from damper_control.core.fileio import atomic_write_text
 
+from bench_road_goals import check_save  # noqa: I100 (bench/, next to this script)
+
 
 def table_of(cv2):
     """Return a response table of unit response and block scatter cv2 (0.25 s blocks)."""
@@ -70,6 +72,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.trials < 2:
         ap.error('--trials: at least 2')
+    check_save(ap, args.save)
     shipped = road_schedule.schedule_params()
     variants = (('plain', dataclasses.replace(shipped, block_clip=0.0, long_window_s=0.0)),
                 ('shipped', shipped),

@@ -391,6 +391,9 @@ class ScheduleParams:
                 raise ValueError(f'road_schedule.{name}: must be > 0')
         if self.window_s < self.block_s:
             raise ValueError('road_schedule.window_s: must be >= block_s')
+        if self.event_lower_end not in (0, 1):
+            raise ValueError(f'road_schedule.event_lower_end: expected 0 or 1, got '
+                             f'{self.event_lower_end!r}')
         if self.long_window_s and self.long_window_s < self.window_s:
             raise ValueError('road_schedule.long_window_s: must be >= window_s (or 0: off)')
         if self.rise_window_s > self.window_s:

@@ -313,6 +313,11 @@ def test_a_long_window_shorter_than_the_window_is_refused():
         params(long_window_s=2.0)
 
 
+def test_event_lower_end_is_zero_or_one():
+    with pytest.raises(ValueError, match='event_lower_end: expected 0 or 1, got 0.5'):
+        params(event_lower_end=0.5)
+
+
 # --- scheduler ----------------------------------------------------------------------------
 
 C_MIN, C_MAX = 500.0, 2000.0
