@@ -54,22 +54,28 @@ def boundary_coordinates():
     return [k + 0.5 + math.log(f, 4.0) for k in (1, 2, 3) for f in (0.8, 1.2)]
 
 
-def road_errors(model, q, speed, seed, duration, lengths, params):
+def model_context(model):
+    """Return ``(curve set, response table)`` of a model: built once, used for every road."""
+    plant, _ = load_scenario_plant(Scenario(model=model))
+    return (load_curve_set(str(config_path('curves', f'{model}_set.yaml'))),
+            re.response_table(plant))
+
+
+def road_errors(model, q, speed, seed, duration, lengths, params, context):
     """Window errors log4(Gq_hat / Gq) per window length: ``-> {length: (n_windows,)}``.
 
     The closed loop runs the model's curve set blended at q and this speed, on a class road
-    of the nearest class scaled to q.
+    of the nearest class scaled to q; context is :func:`model_context` of the model.
     """
+    cset, table = context
     k = min(max(int(math.floor(q + 0.5)), 0), 7)
     scn = Scenario(model=model, road_grade=LETTERS[k], speed_kmh=speed, duration=duration,
                    seed=seed)
     plant, filled = load_scenario_plant(scn)
-    cset = load_curve_set(str(config_path('curves', f'{model}_set.yaml')))
     packed = cset.blended_packed(cset.class_weights(q, speed))
     z = build_road(filled, plant) * 2.0 ** (q - k)
     res = simulate_batch(plant, filled.dt, z, laws.CURVE, packed[None, :])
     n = res.t.size
-    table = re.response_table(plant)
     gq = re.GQ_A * 4.0 ** q
     out = {}
     for length in lengths:
@@ -83,14 +89,14 @@ def road_errors(model, q, speed, seed, duration, lengths, params):
     return out
 
 
-def measure(model, kind, qs, args, params):
+def measure(model, kind, qs, args, params, context):
     """Print the table of one model and kind of road; qs the roads' class coordinates."""
     t0 = time.monotonic()
     errs = {length: [] for length in args.windows}
     classes = []
     for i, q in enumerate(qs):
         e = road_errors(model, q, SPEEDS[i % len(SPEEDS)], args.seed0 + 100 * (kind == 'boundary')
-                        + i, args.duration, args.windows, params)
+                        + i, args.duration, args.windows, params, context)
         for length in args.windows:
             errs[length].append(e[length])
         classes.append(int(math.floor(q + 0.5)))
@@ -118,9 +124,11 @@ def _run(args):
           f'road_schedule {dataclasses.asdict(params)}; load {os.getloadavg()[0]:.1f}')
     for model in args.models.split(','):
         rng = np.random.default_rng([args.seed0, len(model)])
-        measure(model, 'uniform', list(rng.uniform(0.5, 4.5, size=args.roads)), args, params)
+        context = model_context(model)
+        measure(model, 'uniform', list(rng.uniform(0.5, 4.5, size=args.roads)), args, params,
+                context)
         qs = [q for q in boundary_coordinates() for _ in range(max(1, args.roads // 6))]
-        measure(model, 'boundary', qs, args, params)
+        measure(model, 'boundary', qs, args, params, context)
 
 
 def main(argv=None):
