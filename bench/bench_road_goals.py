@@ -53,7 +53,7 @@ from scipy import stats
 
 from damper_control.core import metrics, road_schedule
 from damper_control.core.curve_set import load_curve_set
-from damper_control.core.fileio import atomic_write_text
+from damper_control.core.fileio import atomic_write_text, check_apart
 from damper_control.core.paths import config_path
 from damper_control.optim.objective import has_rotation
 from damper_control.tools import drive
@@ -285,7 +285,8 @@ def main(argv=None):
         args.params = schedule_of(args.schedule)
     except ValueError as exc:
         ap.error(f'--schedule: {exc}')
-    check_save(ap, args.save)
+    check_save(ap, args.save, [('--set', args.set),
+                               ('--plant-config', args.plant_config)])
     saved_run(None, args.save, lambda: _run(args))
 
 
@@ -433,10 +434,21 @@ def goal_table(texts):
     return '\n'.join(lines)
 
 
-def check_save(ap, path):
-    """Refuse (``ap.error``, before any work) a ``--save`` path whose directory is missing."""
+def check_save(ap, path, inputs=()):
+    """Refuse (``ap.error``, before any work) a ``--save`` path that cannot be written.
+
+    Its directory missing, the path a directory, or the path meeting an input
+    (``(option, path)`` pairs, as :func:`~damper_control.core.fileio.check_apart` takes
+    them).
+    """
     if path and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
         ap.error(f'--save {path}: no such directory (checked before any work)')
+    if path and os.path.isdir(path):
+        ap.error(f'--save {path}: is a directory (checked before any work)')
+    try:
+        check_apart([('--save', path)], inputs, error=ValueError)
+    except ValueError as exc:
+        ap.error(str(exc))
 
 
 def saved_run(report, save, run):
