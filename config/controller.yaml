@@ -72,9 +72,17 @@ controller_node:
       event_classes: 1.5          # class units (0: no event detection)
       event_hold_s: 1.5           # s
       event_max_s: 0.75           # s
-      # A trial, off: a dropped event's blocks stand in at the lower of the estimate before
-      # it and the hold's last 1 s (a road that got smoother under the hold shows it).
-      event_lower_end: 0          # 1: on
+      # A dropped event's blocks stand in at the lower of the estimate before it and the
+      # hold's last 1 s (a road that got smoother under the hold shows it).
+      event_lower_end: 1          # 0: the estimate before it
+      # Jolts: a block whose energy of v_d increments (the damper's relative acceleration,
+      # a high-pass) lies event_jolt times above the window's median begins one; it ends
+      # under event_jolt_end times. One that ends within event_jolt_max_s is an event (a
+      # pothole the cabin mounts see through the chassis): its blocks stand in at the
+      # estimate before it and the next event_hold_s are kept out; a longer one is the road.
+      event_jolt: 10.0            # x median (0: off)
+      event_jolt_end: 3.0         # x median
+      event_jolt_max_s: 0.75      # s
       # With a damper map (damper_map) the estimate takes the force of the map at the
       # current the valve gives: its lag and delay as the vehicle file's damper section.
       valve_time_constant: 0.010  # s

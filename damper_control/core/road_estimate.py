@@ -41,6 +41,24 @@ window's mean lies half an event (``2^event_classes``, as a hold that ends high)
 median or more, the window is the plain mean (the truck's pothole: about 2 x; a class up
 for 1 s: 2.5-5 x). The rise estimate below takes the blocks unclipped.
 
+Jolts (``event_jolt`` > 0)
+--------------------------
+The truck's pothole is no event by its blocks (the chassis and cabin smear it over about a
+second of blocks 0.6-1 class up, as the road's own scatter gives), but its v_d is: each
+axle's hit moves the chassis points under the mounts at once, a step in v_d. The energy of
+the v_d increments per block (``sum (v_d[k] - v_d[k-1])^2`` over the block and the dampers,
+the relative acceleration's) is high-frequency, so its blocks scatter little on a road
+(the truck's at most 2.8 x their window's median on 16 s roads, the quarter car's 7.7 x),
+and a 50 mm pothole lifts it 15-29 x on the truck (88-124 x on the quarter car). A block
+``event_jolt`` times above the median of the window's energies begins a jolt; it ends at a
+block under ``event_jolt_end`` times. A jolt that ends within ``event_jolt_max_s`` is an
+event: the blocks entered since it began are replaced by the estimate before it, and the
+next ``event_hold_s`` of blocks are held as after an event (a jolt among them, the next
+axle, restarts the hold's quiet time). A jolt that lasts longer is a rougher road: its
+blocks were never held (a rise is not delayed), and no jolt begins again until a block is
+under ``event_jolt_end``. A position-only v_d (differentiated samples with ADC noise) is
+high-frequency noise: its energies do not rise at a pothole, the rule never fires there.
+
 The long window (``long_window_s`` > 0, a trial, off as shipped)
 ---------------------------------------------------------------
 A burst of c high blocks moves a clipped mean of n blocks about c / n: in a 4 s window
@@ -352,9 +370,14 @@ class ScheduleParams:
     long_window_s: s, a longer robust window whose estimate is used, held within
     ``long_band`` class below and ``long_band_down`` class above the window_s estimate (0:
     off; module docstring).
-    event_lower_end: 1 (a trial; 0 as shipped): a dropped event's blocks are replaced by the
-    lower of the estimate before it and the mean of the hold's last rise window, not by
-    the estimate before it alone.
+    event_lower_end: 1: a dropped event's blocks are replaced by the lower of the estimate
+    before it and the mean of the hold's last rise window (0: by the estimate before it).
+    event_jolt: a block whose energy of the v_d increments (a high-pass: the damper's
+    relative acceleration) lies this many times above the median of the window's before it
+    begins a jolt (0: off); it ends at a block under ``event_jolt_end`` times the median.
+    A jolt that ends within ``event_jolt_max_s`` is an event: its blocks are replaced by
+    the estimate before it and the next ``event_hold_s`` held (the module docstring's
+    jolts); a longer one is the road.
     """
 
     block_s: float
@@ -378,6 +401,9 @@ class ScheduleParams:
     long_band: float = 0.35
     long_band_down: float = 0.15
     event_lower_end: float = 0.0
+    event_jolt: float = 0.0
+    event_jolt_end: float = 2.0
+    event_jolt_max_s: float = 0.75
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -394,6 +420,11 @@ class ScheduleParams:
         if self.event_lower_end not in (0, 1):
             raise ValueError(f'road_schedule.event_lower_end: expected 0 or 1, got '
                              f'{self.event_lower_end!r}')
+        if self.event_jolt and not (self.event_jolt > self.event_jolt_end >= 1.0
+                                    and self.event_classes
+                                    and self.event_jolt_max_s >= self.block_s):
+            raise ValueError('road_schedule.event_jolt: must be > event_jolt_end >= 1 with '
+                             'event_classes on and event_jolt_max_s >= block_s (or 0: off)')
         if self.long_window_s and self.long_window_s < self.window_s:
             raise ValueError('road_schedule.long_window_s: must be >= window_s (or 0: off)')
         if self.rise_window_s > self.window_s:
@@ -564,22 +595,47 @@ class RoadEstimator:
         self._n_held = 0
         self._n_high = 0
         self._quiet = 0
+        # Jolts (event_jolt): the window's blocks of v_d-increment energy, the block sums,
+        # the previous v_d, and the jolt in progress: blocks entered since it began, its
+        # high blocks and the estimate before it.
+        self._jolt = params.event_jolt
+        self._jolt_end = params.event_jolt_end
+        self.n_jolt_max = max(1, int(round(params.event_jolt_max_s / params.block_s)))
+        self._hf_ring = np.full(self.n_window, math.nan)
+        self._hf_sorted = np.empty(self.n_window)
+        self._hf_i = 0
+        self._sa = 0.0
+        self._v_prev = np.full(n_dampers, math.nan)
+        self._jolt_n = 0
+        self._jolt_len = 0
+        self._jolt_before = math.nan
+        self._jolt_road = False
+        self._jolt_last = math.nan
+        self._hold_jolts = 0
+        self._hold_jolt = False   # the hold began with a jolt
         self.events = 0       # events excluded
+        self.jolts = 0        # of them, jolts
         self.excluded = 0     # blocks excluded with them
         self.restarts = 0     # lasting rises that restarted the window
 
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
         # Plain loops: for a handful of dampers they beat numpy's per-call overhead.
-        sd, sv = self._sd, self._sv
-        scv = 0.0
+        sd, sv, vp = self._sd, self._sv, self._v_prev
+        scv = sa = 0.0
         for i in range(sd.shape[0]):
             d = defl[i]
-            v2 = v_d[i] * v_d[i]
+            v = v_d[i]
+            v2 = v * v
             sd[i] += d * d
             sv[i] += v2
             scv += c[i] * v2
+            a = v - vp[i]
+            if a == a:
+                sa += a * a
+            vp[i] = v
         self._scv += scv
+        self._sa += sa
         if speed > 0.0:
             self._su += speed
         else:
@@ -592,10 +648,10 @@ class RoadEstimator:
             g = block_estimate(self.table, self._n, self._sd, self._sv, self._scv,
                                self._su / self._n, self._kd, self._kv)
             self.block_ratio(self._scv, float(np.sum(self._sv)), self._su / self._n)
-        self.push_block(g)
+        self.push_block(g, self.jolt_ratio(self._sa if self._speed_ok else math.nan))
         self._sd[:] = 0.0
         self._sv[:] = 0.0
-        self._scv = self._su = 0.0
+        self._scv = self._su = self._sa = 0.0
         self._n = 0
         self._speed_ok = True
         return True
@@ -611,7 +667,30 @@ class RoadEstimator:
             cv2 = self.table.lookup_cv2(sum_cvd2 / sum_vd2, speed)
             self._ratio = clipped_mean_ratio(cv2, self._clip)
 
-    def push_block(self, g):
+    def jolt_ratio(self, energy):
+        """Return a block's v_d-increment energy over the median of the window's before it.
+
+        NaN for an invalid block (energy NaN), until half a window of valid blocks came, and
+        always with event_jolt 0. Every block enters the window of energies: a lasting rise
+        raises its median within half a window, a jolt of a few blocks hardly.
+        """
+        if not self._jolt:
+            return math.nan
+        ring = self._hf_ring
+        s = self._hf_sorted
+        s[:] = ring
+        s.sort()  # NaN last
+        k = 0
+        while k < s.shape[0] and s[k] == s[k]:
+            k += 1
+        ratio = math.nan
+        if k >= max(1, ring.shape[0] // 2):
+            ratio = energy / (0.5 * (s[(k - 1) // 2] + s[k // 2]))
+        ring[self._hf_i] = energy
+        self._hf_i = (self._hf_i + 1) % ring.shape[0]
+        return ratio
+
+    def push_block(self, g, jolt=math.nan):
         """Take one block estimate (NaN = invalid block): an event's, or into the window.
 
         With event detection on (``event_classes > 0``), a block above the window estimate
@@ -625,26 +704,54 @@ class RoadEstimator:
         the rise (a shorter window upward) and grows back to ``window_s`` as blocks come. A
         hold whose last ``rise_window_s`` of blocks still lies half ``event_classes`` above
         the window is the road as well (:meth:`_settle`).
+
+        ``jolt`` (:meth:`jolt_ratio`, NaN = none): above ``event_jolt`` a jolt begins. Its
+        blocks enter the window as they come; once it ends (a block under
+        ``event_jolt_end``) within ``event_jolt_max_s``, the blocks entered since it began
+        are replaced by the estimate before it and a hold begins (as an event's: a jolt
+        inside it restarts its quiet time, more of them than event_jolt_max_s end it as the
+        road); a jolt that lasts longer is the road, its blocks stay.
         """
         if self._factor:
             high = g > self.gq * self._factor  # False while the window is not valid
-            if self._n_held or high:
+            start = False
+            holding = self._n_held > 0
+            if self._jolt and not holding:
+                if high:  # an event of its own: the jolt's entered blocks stay
+                    self._jolt_n = self._jolt_len = 0
+                else:
+                    start = self._jolt_step(jolt)
+            # In a hold, a new jolt (the next axle): above event_jolt after a block under
+            # event_jolt_end (the second block of a decaying one is not a new one).
+            last, self._jolt_last = self._jolt_last, jolt
+            jolt = holding and jolt > self._jolt and last < self._jolt_end
+            if start:
+                self._hold_jolt = True
+            if self._n_held or high or start:
                 self._held[self._n_held] = g
                 self._n_held += 1
+                if jolt:
+                    self._hold_jolts += 1
                 if high:
                     self._n_high += 1
                     self._quiet = 0
+                elif jolt:
+                    self._quiet = 0
                 else:
                     self._quiet += 1
-                if self._n_high > self.n_max or self._n_held == self._held.size:
-                    n, self._n_held = self._n_held, 0
-                    if self._n_high > self.n_max:
-                        self._restart(n)
-                    self._n_high = self._quiet = 0
-                    for j in range(n):
-                        self._enter(self._held[j])
+                if self._hold_jolts > self.n_jolt_max:
+                    # Jolts for longer than a jolt lasts: a rougher road (its blocks enter).
+                    self._jolt_road = True
+                    self._release(False)
+                elif self._n_high > self.n_max or self._n_held == self._held.size:
+                    self._release(self._n_high > self.n_max)
                 elif self._quiet >= self.n_hold and self._settled_above():
-                    self._settle()
+                    if self._hold_jolt:
+                        # A jolt is no rise: the road under its hold enters as it came (a
+                        # restart at the hold's end would take a rough second for the road).
+                        self._release(False)
+                    else:
+                        self._settle()
                 elif self._quiet >= self.n_hold:
                     # The event's blocks are replaced by the estimate before it: the window
                     # moves on in time (older blocks leave as they would), blind to it.
@@ -657,11 +764,54 @@ class RoadEstimator:
                         if end < before:
                             before = end
                     n, self._n_held = self._n_held, 0
-                    self._n_high = self._quiet = 0
+                    self._n_high = self._quiet = self._hold_jolts = 0
+                    self._hold_jolt = False
                     for _ in range(n):
                         self._enter(before, stand_in=True)
                 return
         self._enter(g)
+
+    def _release(self, restart):
+        """End a hold as the road: the held blocks enter in order (after a restart)."""
+        n, self._n_held = self._n_held, 0
+        if restart:
+            self._restart(n)
+        self._n_high = self._quiet = self._hold_jolts = 0
+        self._hold_jolt = False
+        for j in range(n):
+            self._enter(self._held[j])
+
+    def _jolt_step(self, ratio):
+        """Follow a jolt outside a hold; return True if one just ended (a hold begins).
+
+        While a jolt lasts its blocks enter the window (a rougher road must not wait); when
+        it ends within n_jolt_max blocks, the blocks entered since it began are replaced by
+        the estimate before it (stand-ins, as a dropped event's). NaN ratios neither begin
+        nor end one.
+        """
+        if self._jolt_road:  # a jolt that lasted: the road, until a block ends it
+            self._jolt_road = not ratio < self._jolt_end
+            return False
+        if not self._jolt_len:
+            if ratio > self._jolt and self.gq == self.gq:
+                self._jolt_n, self._jolt_len, self._jolt_before = 0, 1, self.gq
+            return False
+        if not ratio < self._jolt_end:
+            self._jolt_len += 1
+            if self._jolt_len > self.n_jolt_max:
+                self._jolt_n = self._jolt_len = 0
+                self._jolt_road = True
+            return False
+        ring, big = self._ring, self.n_long
+        before = self._jolt_before
+        for j in range(1, min(self._jolt_n, big) + 1):
+            ring[(self._i - j) % big] = before
+            self._stand_in[(self._i - j) % big] = True
+        self._refresh()
+        self.jolts += 1  # the hold that begins counts the event
+        self.excluded += self._jolt_n
+        self._jolt_n = self._jolt_len = 0
+        return True
 
     def _hold_end(self):
         """Return the mean of the last rise window of held blocks (NaN if none)."""
@@ -688,10 +838,12 @@ class RoadEstimator:
         """
         level, limit = self._hold_end(), self.gq * self._factor
         n, self._n_held = self._n_held, 0
-        self._n_high = self._quiet = 0
+        self._n_high = self._quiet = self._hold_jolts = 0
+        self._hold_jolt = False
         self._ring[:] = level
         self._stand_in[:] = True
         self.restarts += 1
+        self._forget_energies()
         for j in range(n):
             g = self._held[j]
             self._enter(level if g > limit else g, stand_in=g > limit)
@@ -708,6 +860,14 @@ class RoadEstimator:
             self._ring[:] = total / k
             self._stand_in[:] = True
             self.restarts += 1
+            self._forget_energies()
+
+    def _forget_energies(self):
+        """Empty the window of v_d-increment energies (a restart: the old road's are stale)."""
+        # Else the rougher road's blocks look like jolts until its energies fill the window.
+        self._hf_ring[:] = math.nan
+        self._jolt_n = self._jolt_len = 0
+        self._jolt_road = False
 
     def _enter(self, g, stand_in=False):
         """Enter one block estimate (or a stand-in for one) and update :attr:`gq`."""
@@ -715,6 +875,13 @@ class RoadEstimator:
         ring[self._i] = g
         self._stand_in[self._i] = stand_in
         self._i = (self._i + 1) % big
+        if self._jolt_len:
+            self._jolt_n += 1
+        self._refresh()
+
+    def _refresh(self):
+        """Recompute :attr:`gq` and :attr:`gq_rise` from the ring."""
+        ring, big = self._ring, self.n_long
         n = self.n_window
         if big == n:
             short, short_in = ring, self._stand_in
@@ -785,7 +952,10 @@ class RoadEstimator:
 
     def reset(self):
         """Forget the window (e.g. after the speed was lost)."""
-        self._n_held = self._n_high = self._quiet = 0
+        self._n_held = self._n_high = self._quiet = self._hold_jolts = 0
+        self._hold_jolt = False
+        self._forget_energies()
+        self._v_prev[:] = math.nan
         self._ring[:] = math.nan
         self.gq = math.nan
         self.gq_long = math.nan
@@ -804,6 +974,9 @@ def estimate_series(table, dt, params, defl, v_d, c, speed, rise=False):
     n = (defl.shape[0] // nb) * nb
     shape = (n // nb, nb, defl.shape[1])
     sd = np.sum(defl[:n].reshape(shape) ** 2, axis=1)
+    # v_d increments (the first sample has none), as update() sums them.
+    inc = np.diff(v_d[:n], axis=0, prepend=np.full((1, v_d.shape[1]), math.nan))
+    sa = np.nansum((inc * inc).reshape(shape), axis=(1, 2))
     sv2 = v_d[:n].reshape(shape) ** 2
     sv = np.sum(sv2, axis=1)
     scv = np.sum(c[:n].reshape(shape) * sv2, axis=(1, 2))
@@ -819,7 +992,7 @@ def estimate_series(table, dt, params, defl, v_d, c, speed, rise=False):
         if ok[b]:
             g = block_estimate(table, nb, sd[b], sv[b], scv[b], um[b], kd, kv)
             est.block_ratio(scv[b], float(np.sum(sv[b])), um[b])
-        est.push_block(g)
+        est.push_block(g, est.jolt_ratio(sa[b] if ok[b] else math.nan))
         out[b] = est.gq
         out_rise[b] = est.gq_rise
     return (out, out_rise) if rise else out

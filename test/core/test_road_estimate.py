@@ -716,3 +716,147 @@ def test_an_isolated_event_stays_out_of_the_estimate_a_lasting_change_does_not()
     for _ in range(10):  # the restart's 10 stand-ins leave, the 6 held blocks stay
         est.push_block(g)
     assert est.gq == pytest.approx((88 + 10) * g / 16)
+
+
+def _unit_estimator(**kw):
+    table = re.ResponseTable(np.array([300.0, 3000.0]), np.array([2.0, 40.0]),
+                             np.ones((2, 2, 1)), np.ones((2, 2, 1)))
+    return re.RoadEstimator(table, 1, 1e-3, params(event_classes=1.5, rise_window_s=1.0,
+                                                   event_lower_end=1.0, **kw))
+
+
+def _feed(est, blocks):
+    """Push (g, energy) pairs, the jolt flag from the estimator's own energy window."""
+    for g, e in blocks:
+        est.push_block(g, est.jolt_ratio(e))
+
+
+def test_a_jolt_that_ends_soon_is_kept_out_with_its_ringing():
+    """event_jolt 6: two blocks 20 x the window's increment energy, then 1.5 s quiet.
+
+    A window of g (energy 1); a pothole's two blocks at 2.5 g (below an event: 8 x) with
+    energy 20 (a jolt), then 6 blocks (event_hold_s) of ringing at 1.5 g, energy 1. The
+    jolt's blocks are replaced by g and the ringing dropped: the window is g exactly. With
+    event_jolt 0 the plain window is (8 g + 2 x 2.5 g + 6 x 1.5 g) / 16 = 1.375 g.
+    """
+    g = 64e-6
+    blocks = [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] * 2 + [(1.5 * g, 1.0)] * 6
+    for jolt, want, events in ((6.0, 1.0, 1), (0.0, 1.375, 0)):
+        est = _unit_estimator(event_jolt=jolt)
+        _feed(est, blocks)
+        assert est.events == events and est.jolts == events
+        assert est.gq == pytest.approx(want * g, rel=1e-12)
+
+
+def test_a_third_axle_inside_the_hold_restarts_its_quiet_time():
+    """A jolt block 0.5 s into the hold (the truck's rear axle at 30 km/h): held 1.5 s more.
+
+    After the first jolt (1 block) 2 quiet blocks, a jolt block, then 5 quiet blocks: the
+    hold is still open (8 held, the jolt's block replaced by g); the sixth quiet block ends
+    it: 9 blocks dropped, the window g.
+    """
+    g = 64e-6
+    est = _unit_estimator(event_jolt=6.0)
+    _feed(est, [(g, 1.0)] * 16 + [(2 * g, 20.0)] + [(1.5 * g, 1.0)] * 2 + [(2 * g, 20.0)]
+          + [(1.5 * g, 1.0)] * 5)
+    assert (est.jolts, est.events, est.excluded) == (1, 0, 1)
+    assert est.gq == pytest.approx(g, rel=1e-12)
+    _feed(est, [(1.5 * g, 1.0)])
+    assert est.events == 1 and est.excluded == 1 + 9
+    assert est.gq == pytest.approx(g, rel=1e-12)
+
+
+def test_a_jolt_that_lasts_is_the_road():
+    """Jolt blocks for longer than event_jolt_max_s (0.75 s = 3 blocks): they all stay.
+
+    Four blocks at 2.5 g with energy 20, then the rougher road goes on at 2.5 g, energy
+    20: no block is dropped, the window is the plain mean (12 g + 10 x 2.5 g) / 16 after
+    10 such blocks, and once the energies' median has risen (half a window) no block is a
+    jolt any more.
+    """
+    g = 64e-6
+    est = _unit_estimator(event_jolt=6.0)
+    _feed(est, [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] * 10)
+    assert est.events == 0 and est.jolts == 0
+    assert est.gq == pytest.approx((6 + 10 * 2.5) / 16 * g, rel=1e-12)
+    assert est.jolt_ratio(20.0) < 6.0
+
+
+def test_jolts_through_the_samples_equal_the_series():
+    """update() and estimate_series find the same jolt in v_d (a velocity step per damper).
+
+    A quarter car on class C with a 50 mm pothole at 5 s: the per-sample estimator and the
+    series agree block for block, and the pothole is a jolt (the series counts one).
+    """
+    plant, dt = load_plant('quarter_car')
+    table = re.response_table(plant, block_s=0.25)
+    scn = Scenario(road_grade='C', speed_kmh=50.0, duration=10.0, seed=7004, dt=dt)
+    z = build_road(scn, plant)
+    u = 50.0 / 3.6
+    t = np.arange(z.shape[0]) * dt
+    x = (t - 5.0) * u
+    inside = (x >= 0) & (x <= 0.5)
+    z[inside, 0] -= 0.05 * 0.5 * (1 - np.cos(2 * np.pi * x[inside] / 0.5))
+    res = simulate_batch(plant, dt, z, laws.PASSIVE, np.array([[1200.0]]))
+    d, v, c = res.deflection[0], res.v_d[0], res.command[0]
+    sp = np.full(d.shape[0], u)
+    p = params(event_classes=3.0, event_jolt=6.0)  # no level event: the jolt alone
+    series = re.estimate_series(table, dt, p, d, v, c, sp)
+    est = re.RoadEstimator(table, 1, dt, p)
+    got = [est.gq for k in range(d.shape[0]) if est.update(d[k], v[k], c[k], sp[k])]
+    np.testing.assert_allclose(got, series, rtol=1e-12)
+    assert est.jolts == 1
+
+
+def test_event_jolt_needs_events_and_a_ratio_above_one():
+    with pytest.raises(ValueError, match='event_jolt: must be > event_jolt_end >= 1 with '
+                       'event_classes on'):
+        params(event_jolt=6.0)
+    with pytest.raises(ValueError, match='event_jolt: must be > event_jolt_end'):
+        params(event_classes=1.5, event_jolt=1.5)
+
+
+def test_a_decaying_jolt_does_not_prolong_an_events_hold():
+    """An event's block (16 g) with its jolt (energy 100), the next block still 15 x.
+
+    The second block is the same jolt decaying, not a new one (its block before was not
+    under event_jolt_end): the hold ends after 6 quiet blocks as without jolts.
+    """
+    g = 64e-6
+    for jolt in (0.0, 6.0):
+        est = _unit_estimator(event_jolt=jolt)
+        _feed(est, [(g, 1.0)] * 16 + [(16 * g, 100.0), (1.5 * g, 15.0)] + [(1.5 * g, 1.0)] * 5)
+        assert est.events == 1 and est.jolts == 0 and est.excluded == 7
+        assert est.gq == pytest.approx(g, rel=1e-12)
+
+
+def test_a_lasting_rise_forgets_the_old_roads_energies():
+    """After the window restarts on a rougher road its energies begin no jolt.
+
+    Five blocks at 16 g (events: then the road, the window restarts at 16 g), energies
+    20 x the old road's; then two more such and one at 1.5 x: against the old road's
+    energies that would be a jolt that ended (20, 20, 1.5), its blocks dropped; the
+    energies' window starts empty instead (no ratio until half a window came): no jolt,
+    the window 16 g.
+    """
+    g = 64e-6
+    est = _unit_estimator(event_jolt=6.0)
+    _feed(est, [(g, 1.0)] * 16 + [(16 * g, 20.0)] * 5)
+    assert est.restarts == 1
+    _feed(est, [(16 * g, 20.0)] * 2 + [(16 * g, 1.5)])
+    assert est.jolts == 0 and est.events == 0 and est.excluded == 0
+    assert est.gq == pytest.approx(16 * g, rel=1e-12)
+
+
+def test_a_road_that_gets_rougher_under_a_jolts_hold_enters_as_it_came():
+    """A jolt's hold that ends half an event above the window: its blocks enter, no restart.
+
+    Window of g, a jolt (one block, 20 x the energy), then 6 blocks at 4 g (the road got
+    rougher under the hold; 4 g > 2^1.5 g): the jolt's block stands in at g, the 6 enter:
+    (9 + 1 + 6 x 4) g / 16. An event's hold would restart the window at the hold's end.
+    """
+    g = 64e-6
+    est = _unit_estimator(event_jolt=6.0)
+    _feed(est, [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] + [(4 * g, 1.0)] * 6)
+    assert (est.jolts, est.events, est.restarts) == (1, 0, 0)
+    assert est.gq == pytest.approx(34 / 16 * g, rel=1e-12)
