@@ -76,10 +76,11 @@ controller_node:
       # hold's last 1 s (a road that got smoother under the hold shows it).
       event_lower_end: 1          # 0: the estimate before it
       # Jolts: a block whose energy of v_d increments (the damper's relative acceleration,
-      # a high-pass) lies event_jolt times above the window's median begins one; it ends
-      # under event_jolt_end times. One that ends within event_jolt_max_s is an event (a
-      # pothole the cabin mounts see through the chassis): its blocks stand in at the
-      # estimate before it and the next event_hold_s are kept out; a longer one is the road.
+      # a high-pass) lies event_jolt times above the window's median begins one; the
+      # second block in a row under event_jolt_end times ends it. One no longer than
+      # event_jolt_max_s is an event (a pothole the cabin mounts see through the chassis):
+      # its blocks stand in at the estimate before it and the next event_hold_s are kept
+      # out; a longer one is the road.
       event_jolt: 10.0            # x median (0: off)
       event_jolt_end: 3.0         # x median
       event_jolt_max_s: 0.75      # s

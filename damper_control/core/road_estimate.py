@@ -28,18 +28,19 @@ of them had a valid speed.
 The robust window (``block_clip`` > 0)
 --------------------------------------
 A short event too small to open an event of its own (the truck's pothole: the cabin mounts
-see it through the chassis, from three axles 0.26 and 0.35 s apart at 50 km/h, as about
-1 s of blocks 0.6-1 class up, as often as the road's own scatter gives such a second)
-would sit in the plain mean for a whole window. So every block enters the mean at most
-``block_clip`` times the window's median, and the clipped mean is divided by what clipping
-takes from the mean on the model's road: ``E[min(X, F med X)] / E[X]`` for a gamma X of the
-block estimate's squared coefficient of variation cv2 (:func:`clipped_mean_ratio`; the
-response table's ``cv2`` at the block's c_eq and speed, :func:`block_cv2` from the model's
-cross-covariances). On that road the estimate stays unbiased; a burst of 1 s counts with
-at most F times the median per block. A lasting rise enters whole: once the newest half
-window's mean lies half an event (``2^event_classes``, as a hold that ends high) times the
-median or more, the window is the plain mean (the truck's pothole: about 2 x; a class up
-for 1 s: 2.5-5 x). The rise estimate below takes the blocks unclipped.
+see it through the chassis, from three axles 0.26 and 0.35 s apart at 50 km/h, as about 1 s
+of blocks 0.6-1 class up, as often as the road's own scatter gives such a second; the jolts
+below tell it by its v_d) would sit in the plain mean for a whole window. So every block
+enters the mean at most ``block_clip`` times the window's median, and the clipped mean is
+divided by what clipping takes from the mean on the model's road: ``E[min(X, F med X)] /
+E[X]`` for a gamma X of the block estimate's squared coefficient of variation cv2
+(:func:`clipped_mean_ratio`; the response table's ``cv2`` at the block's c_eq and speed,
+:func:`block_cv2` from the model's cross-covariances). On that road the estimate stays
+unbiased; a burst of 1 s counts with at most F times the median per block. A lasting rise
+enters whole: once the newest half window's mean lies half an event (``2^event_classes``,
+as a hold that ends high) times the median or more, the window is the plain mean (the
+truck's pothole: about 2 x; a class up for 1 s: 2.5-5 x). The rise estimate below takes the
+blocks unclipped.
 
 Jolts (``event_jolt`` > 0)
 --------------------------
@@ -47,14 +48,15 @@ The truck's pothole is no event by its blocks (the chassis and cabin smear it ov
 second of blocks 0.6-1 class up, as the road's own scatter gives), but its v_d is: each
 axle's hit moves the chassis points under the mounts at once, a step in v_d. The energy of
 the v_d increments per block (``sum (v_d[k] - v_d[k-1])^2`` over the block and the dampers,
-the relative acceleration's) is high-frequency, so its blocks scatter little on a road
-(the truck's at most 2.8 x their window's median on 16 s roads, the quarter car's 7.7 x),
-and a 50 mm pothole lifts it 15-29 x on the truck (88-124 x on the quarter car). A block
-``event_jolt`` times above the median of the window's energies begins a jolt; it ends at a
-block under ``event_jolt_end`` times. A jolt that ends within ``event_jolt_max_s`` is an
-event: the blocks entered since it began are replaced by the estimate before it, and the
-next ``event_hold_s`` of blocks are held as after an event (a jolt among them, the next
-axle, restarts the hold's quiet time). A jolt that lasts longer is a rougher road: its
+the relative acceleration's) is high-frequency, so its blocks scatter little on a road (the
+truck's at most 2.8 x their window's median on 16 s roads, the quarter car's 7.7 x), and a
+50 mm pothole lifts it 15-29 x on the truck (88-124 x on the quarter car). A block
+``event_jolt`` times above the median of the window's energies begins a jolt; it ends at
+the second block in a row under ``event_jolt_end`` times (one such block is a rougher
+road's scatter as often). A jolt with no more than ``event_jolt_max_s`` of blocks above the
+end is an event: the blocks entered since it began are replaced by the estimate before it,
+and the next ``event_hold_s`` of blocks are held as after an event (a jolt among them, the
+next axle, restarts the hold's quiet time). A jolt that lasts longer is a rougher road: its
 blocks were never held (a rise is not delayed), and no jolt begins again until a block is
 under ``event_jolt_end``. A position-only v_d (differentiated samples with ADC noise) is
 high-frequency noise: its energies do not rise at a pothole, the rule never fires there.
@@ -374,7 +376,8 @@ class ScheduleParams:
     before it and the mean of the hold's last rise window (0: by the estimate before it).
     event_jolt: a block whose energy of the v_d increments (a high-pass: the damper's
     relative acceleration) lies this many times above the median of the window's before it
-    begins a jolt (0: off); it ends at a block under ``event_jolt_end`` times the median.
+    begins a jolt (0: off); it ends at the second block in a row under ``event_jolt_end``
+    times the median.
     A jolt that ends within ``event_jolt_max_s`` is an event: its blocks are replaced by
     the estimate before it and the next ``event_hold_s`` held (the module docstring's
     jolts); a longer one is the road.
@@ -610,32 +613,43 @@ class RoadEstimator:
         self._jolt_len = 0
         self._jolt_before = math.nan
         self._jolt_road = False
+        self._jolt_below = False  # the jolt's last block was under event_jolt_end
         self._jolt_last = math.nan
         self._hold_jolts = 0
         self._hold_jolt = False   # the hold began with a jolt
         self.events = 0       # events excluded
-        self.jolts = 0        # of them, jolts
+        self.jolts = 0        # jolts found (their blocks replaced, a hold begun)
         self.excluded = 0     # blocks excluded with them
         self.restarts = 0     # lasting rises that restarted the window
 
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
         # Plain loops: for a handful of dampers they beat numpy's per-call overhead.
+        # With jolts the same loop also sums the v_d increments' energy (one loop: a
+        # second one over the dampers costs more than the sums themselves).
         sd, sv, vp = self._sd, self._sv, self._v_prev
         scv = sa = 0.0
-        for i in range(sd.shape[0]):
-            d = defl[i]
-            v = v_d[i]
-            v2 = v * v
-            sd[i] += d * d
-            sv[i] += v2
-            scv += c[i] * v2
-            a = v - vp[i]
-            if a == a:
-                sa += a * a
-            vp[i] = v
+        if self._jolt:
+            for i in range(sd.shape[0]):
+                d = defl[i]
+                v = v_d[i]
+                v2 = v * v
+                sd[i] += d * d
+                sv[i] += v2
+                scv += c[i] * v2
+                a = v - vp[i]
+                if a == a:
+                    sa += a * a
+                vp[i] = v
+            self._sa += sa
+        else:
+            for i in range(sd.shape[0]):
+                d = defl[i]
+                v2 = v_d[i] * v_d[i]
+                sd[i] += d * d
+                sv[i] += v2
+                scv += c[i] * v2
         self._scv += scv
-        self._sa += sa
         if speed > 0.0:
             self._su += speed
         else:
@@ -784,10 +798,11 @@ class RoadEstimator:
     def _jolt_step(self, ratio):
         """Follow a jolt outside a hold; return True if one just ended (a hold begins).
 
-        While a jolt lasts its blocks enter the window (a rougher road must not wait); when
-        it ends within n_jolt_max blocks, the blocks entered since it began are replaced by
-        the estimate before it (stand-ins, as a dropped event's). NaN ratios neither begin
-        nor end one.
+        While a jolt lasts its blocks enter the window (a rougher road must not wait). It
+        ends at the second block in a row under event_jolt_end; if no more than n_jolt_max
+        of its blocks lay above, the blocks entered since it began (the first block under
+        included) are replaced by the estimate before it (stand-ins, as a dropped event's).
+        NaN ratios neither begin nor end one.
         """
         if self._jolt_road:  # a jolt that lasted: the road, until a block ends it
             self._jolt_road = not ratio < self._jolt_end
@@ -795,12 +810,19 @@ class RoadEstimator:
         if not self._jolt_len:
             if ratio > self._jolt and self.gq == self.gq:
                 self._jolt_n, self._jolt_len, self._jolt_before = 0, 1, self.gq
+                self._jolt_below = False
             return False
         if not ratio < self._jolt_end:
+            self._jolt_below = False
             self._jolt_len += 1
             if self._jolt_len > self.n_jolt_max:
                 self._jolt_n = self._jolt_len = 0
                 self._jolt_road = True
+            return False
+        if not self._jolt_below:
+            # One block under event_jolt_end does not end it: a rougher road's energies
+            # scatter (the quarter car's B -> D: 20, 6, 11, 2.7, 9.5 x), a jolt's decay stays.
+            self._jolt_below = True
             return False
         ring, big = self._ring, self.n_long
         before = self._jolt_before

@@ -244,7 +244,9 @@ class GuardSchedule:
 
         Also road_cell (the cell the blend aims at), curve_set (the file), road_q (the
         continuous scheduling variable, class units), road_events (events kept out of the
-        estimate) and ``road_fault.<cause>`` (bad speeds, counted).
+        estimate), road_jolts (jolts found by the v_d increments, each kept out with its
+        hold unless the hold ends as the road) and
+        ``road_fault.<cause>`` (bad speeds, counted).
         """
         road = self.scheduler
         out = {'road_class': road.grade, 'road_gq': f'{road.gq:.6g}',
@@ -253,5 +255,6 @@ class GuardSchedule:
         if road.continuous:
             out['road_q'] = f'{road.q:.4g}'
         out['road_events'] = str(road.estimator.events)
+        out['road_jolts'] = str(road.estimator.jolts)
         out.update((f'road_fault.{k}', str(n)) for k, n in road.faults.items())
         return out

@@ -732,16 +732,17 @@ def _feed(est, blocks):
 
 
 def test_a_jolt_that_ends_soon_is_kept_out_with_its_ringing():
-    """event_jolt 6: two blocks 20 x the window's increment energy, then 1.5 s quiet.
+    """event_jolt 6: two blocks 20 x the window's increment energy, then 1.75 s quiet.
 
     A window of g (energy 1); a pothole's two blocks at 2.5 g (below an event: 8 x) with
-    energy 20 (a jolt), then 6 blocks (event_hold_s) of ringing at 1.5 g, energy 1. The
-    jolt's blocks are replaced by g and the ringing dropped: the window is g exactly. With
-    event_jolt 0 the plain window is (8 g + 2 x 2.5 g + 6 x 1.5 g) / 16 = 1.375 g.
+    energy 20 (a jolt), then 7 blocks of ringing at 1.5 g, energy 1: the second ends the
+    jolt and begins the hold (event_hold_s, 6 blocks). The jolt's blocks and the first
+    quiet one are replaced by g and the ringing dropped: the window is g exactly. With
+    event_jolt 0 the plain window is (7 g + 2 x 2.5 g + 7 x 1.5 g) / 16 = 1.40625 g.
     """
     g = 64e-6
-    blocks = [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] * 2 + [(1.5 * g, 1.0)] * 6
-    for jolt, want, events in ((6.0, 1.0, 1), (0.0, 1.375, 0)):
+    blocks = [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] * 2 + [(1.5 * g, 1.0)] * 7
+    for jolt, want, events in ((6.0, 1.0, 1), (0.0, 1.40625, 0)):
         est = _unit_estimator(event_jolt=jolt)
         _feed(est, blocks)
         assert est.events == events and est.jolts == events
@@ -751,18 +752,18 @@ def test_a_jolt_that_ends_soon_is_kept_out_with_its_ringing():
 def test_a_third_axle_inside_the_hold_restarts_its_quiet_time():
     """A jolt block 0.5 s into the hold (the truck's rear axle at 30 km/h): held 1.5 s more.
 
-    After the first jolt (1 block) 2 quiet blocks, a jolt block, then 5 quiet blocks: the
-    hold is still open (8 held, the jolt's block replaced by g); the sixth quiet block ends
-    it: 9 blocks dropped, the window g.
+    After the first jolt (1 block) 2 quiet blocks (the second ends it), a jolt block, then 5
+    quiet blocks: the hold is still open (2 held, the jolt's block and the first quiet one
+    replaced by g); the sixth quiet block ends it: 8 held blocks dropped, the window g.
     """
     g = 64e-6
     est = _unit_estimator(event_jolt=6.0)
     _feed(est, [(g, 1.0)] * 16 + [(2 * g, 20.0)] + [(1.5 * g, 1.0)] * 2 + [(2 * g, 20.0)]
           + [(1.5 * g, 1.0)] * 5)
-    assert (est.jolts, est.events, est.excluded) == (1, 0, 1)
+    assert (est.jolts, est.events, est.excluded) == (1, 0, 2)
     assert est.gq == pytest.approx(g, rel=1e-12)
     _feed(est, [(1.5 * g, 1.0)])
-    assert est.events == 1 and est.excluded == 1 + 9
+    assert est.events == 1 and est.excluded == 2 + 8
     assert est.gq == pytest.approx(g, rel=1e-12)
 
 
@@ -834,8 +835,8 @@ def test_a_lasting_rise_forgets_the_old_roads_energies():
     """After the window restarts on a rougher road its energies begin no jolt.
 
     Five blocks at 16 g (events: then the road, the window restarts at 16 g), energies
-    20 x the old road's; then two more such and one at 1.5 x: against the old road's
-    energies that would be a jolt that ended (20, 20, 1.5), its blocks dropped; the
+    20 x the old road's; then two more such and two at 1.5 x: against the old road's
+    energies that would be a jolt that ended (20, 20, 1.5, 1.5), its blocks dropped; the
     energies' window starts empty instead (no ratio until half a window came): no jolt,
     the window 16 g.
     """
@@ -843,7 +844,7 @@ def test_a_lasting_rise_forgets_the_old_roads_energies():
     est = _unit_estimator(event_jolt=6.0)
     _feed(est, [(g, 1.0)] * 16 + [(16 * g, 20.0)] * 5)
     assert est.restarts == 1
-    _feed(est, [(16 * g, 20.0)] * 2 + [(16 * g, 1.5)])
+    _feed(est, [(16 * g, 20.0)] * 2 + [(16 * g, 1.5)] * 2)
     assert est.jolts == 0 and est.events == 0 and est.excluded == 0
     assert est.gq == pytest.approx(16 * g, rel=1e-12)
 
@@ -851,12 +852,27 @@ def test_a_lasting_rise_forgets_the_old_roads_energies():
 def test_a_road_that_gets_rougher_under_a_jolts_hold_enters_as_it_came():
     """A jolt's hold that ends half an event above the window: its blocks enter, no restart.
 
-    Window of g, a jolt (one block, 20 x the energy), then 6 blocks at 4 g (the road got
-    rougher under the hold; 4 g > 2^1.5 g): the jolt's block stands in at g, the 6 enter:
-    (9 + 1 + 6 x 4) g / 16. An event's hold would restart the window at the hold's end.
+    Window of g, a jolt (one block, 20 x the energy), then 7 blocks at 4 g (the road got
+    rougher under the hold; 4 g > 2^1.5 g): the jolt's block and the first 4 g block (the
+    jolt ends at the second) stand in at g, the 6 held enter: (8 + 2 + 6 x 4) g / 16. An
+    event's hold would restart the window at the hold's end.
     """
     g = 64e-6
     est = _unit_estimator(event_jolt=6.0)
-    _feed(est, [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] + [(4 * g, 1.0)] * 6)
+    _feed(est, [(g, 1.0)] * 16 + [(2.5 * g, 20.0)] + [(4 * g, 1.0)] * 7)
     assert (est.jolts, est.events, est.restarts) == (1, 0, 0)
     assert est.gq == pytest.approx(34 / 16 * g, rel=1e-12)
+
+
+def test_one_quiet_block_does_not_end_a_jolt():
+    """Energies 20, 6, 11, 2.7, 9.5 x (the quarter car's B -> D): a rougher road, not a jolt.
+
+    event_jolt 10, event_jolt_end 3, event_jolt_max_s 0.75 s (3 blocks): the block at 2.7 x
+    is one under the end, the next is above again, so the jolt has 4 blocks above the end:
+    the road. No block is dropped; the plain window is (11 g + 5 x 4 g) / 16.
+    """
+    g = 64e-6
+    est = _unit_estimator(event_jolt=10.0, event_jolt_end=3.0, event_jolt_max_s=0.75)
+    _feed(est, [(g, 1.0)] * 16 + [(4 * g, e) for e in (20.0, 6.0, 11.0, 2.7, 9.5)])
+    assert est.jolts == 0 and est.events == 0 and est.excluded == 0
+    assert est.gq == pytest.approx((11 + 5 * 4) / 16 * g, rel=1e-12)

@@ -79,7 +79,7 @@ def test_the_schedule_writes_its_live_blend_into_the_law(tmp_path):
     # Before the first sample the fallback says so (no_sample), whatever the speed.
     assert st == {'road_class': 'C', 'road_gq': 'nan', 'road_switches': '0',
                   'road_fallback': 'no_sample', 'road_cell': 'C 50 km/h', 'curve_set': str(path),
-                  'road_q': 'nan', 'road_events': '0',
+                  'road_q': 'nan', 'road_events': '0', 'road_jolts': '0',
                   'road_fault.speed_nonfinite': '0', 'road_fault.speed_negative': '0',
                   'road_fault.speed_above_set': '0'}
 
