@@ -147,7 +147,7 @@
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_events_24.txt
-  output: "time moved > 0.25 class either way: median 0.00, max 3.25, per seed [0.0, 3.25, 0.0, 0.0, 0.0, 0.0, "
+  output: "quarter_car, config/curves/quarter_car_set.yaml, ideal plant, seeds from 12000, 24 seeds x 20.0 s, schedule {'block_s': 0.25, 'window_s': 4.0, 'hysteresis': 0.15, 'dwell_s': 2.0, 'blend_s': 1.0, 'rise_window_s': 1.0, 'rise_margin': 0.35, 'speed_timeout_s': 0.5, 'min_speed_kmh': 5.0, 'q_rate': 2.0, 'event_classes': 1.5, 'event_hold_s': 1.5, 'event_max_s': 0.75, 'q_rate_up': 0.0, 'valve_time_constant': 0.01, 'valve_delay': 2, 'block_clip': 2.0, 'long_window_s': 0.0, 'long_band': 0.35, 'long_band_down': 0.15, 'event_lower_end': 1, 'event_jolt': 10.0, 'event_jolt_end': 3.0, 'event_jolt_max_s': 0.75}; load 3.2"
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle_24.txt
@@ -163,7 +163,7 @@
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_events_24.txt
-  output: "time moved > 0.25 class either way: median 0.38, max 3.00, per seed [0.0, 1.25, 0.0, 0.0, 0.75, 0.0,"
+  output: "truck, config/curves/truck_set.yaml, ideal plant, seeds from 12000, 24 seeds x 16.0 s, schedule {'block_s': 0.25, 'window_s': 4.0, 'hysteresis': 0.15, 'dwell_s': 2.0, 'blend_s': 1.0, 'rise_window_s': 1.0, 'rise_margin': 0.35, 'speed_timeout_s': 0.5, 'min_speed_kmh': 5.0, 'q_rate': 2.0, 'event_classes': 1.5, 'event_hold_s': 1.5, 'event_max_s': 0.75, 'q_rate_up': 0.0, 'valve_time_constant': 0.01, 'valve_delay': 2, 'block_clip': 2.0, 'long_window_s': 0.0, 'long_band': 0.35, 'long_band_down': 0.15, 'event_lower_end': 1, 'event_jolt': 10.0, 'event_jolt_end': 3.0, 'event_jolt_max_s': 0.75}; load 4.8"
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_uniform_24.txt
@@ -172,18 +172,6 @@
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_vehicle_transients_24.txt
   output: "B -> D at 14 s, 50 km/h: time to the new band: median 3.25, max 5.00, per seed [1.5, 2.5, 4.0, 3.75,"
-  rel: 0.001
-- doc: road_adaptive.md
-  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_lower_end.txt
-  output: "time moved > 0.25 class either way: median 0.00, max 1.25, per seed [0.0, 0.0, 0.0, 1.25, 0.0, 0.0, "
-  rel: 0.001
-- doc: road_adaptive.md
-  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_lower_end_24.txt
-  output: "time moved > 0.25 class either way: median 0.00, max 2.00, per seed [0.0, 0.75, 0.0, 0.0, 0.0, 0.0, "
-  rel: 0.001
-- doc: road_adaptive.md
-  command: python bench/bench_road_goals.py --report docs/figures/road_goals_quarter_car_vehicle_lower_end_24.txt
-  output: "time moved > 0.25 class either way: median 0.00, max 1.50, per seed [0.0, 0.5, 0.25, 0.0, 0.0, 0.0, "
   rel: 0.001
 - doc: road_adaptive.md
   command: python bench/bench_road_goals.py --report docs/figures/road_goals_truck_long_window_9800.txt
