@@ -625,8 +625,8 @@ class RoadEstimator:
     def update(self, defl, v_d, c, speed):
         """Add one sample: arrays (m,) m, m/s, N s/m; speed m/s (NaN = missing)."""
         # Plain loops: for a handful of dampers they beat numpy's per-call overhead.
-        # With jolts the same loop also sums the v_d increments' energy (one loop: a
-        # second one over the dampers costs more than the sums themselves).
+        # With jolts the same loop also sums the v_d increments' energy (one loop: a second
+        # pass over the dampers cost more, measured once); without, the loop of before.
         sd, sv, vp = self._sd, self._sv, self._v_prev
         scv = sa = 0.0
         if self._jolt:
@@ -720,11 +720,12 @@ class RoadEstimator:
         the window is the road as well (:meth:`_settle`).
 
         ``jolt`` (:meth:`jolt_ratio`, NaN = none): above ``event_jolt`` a jolt begins. Its
-        blocks enter the window as they come; once it ends (a block under
-        ``event_jolt_end``) within ``event_jolt_max_s``, the blocks entered since it began
-        are replaced by the estimate before it and a hold begins (as an event's: a jolt
-        inside it restarts its quiet time, more of them than event_jolt_max_s end it as the
-        road); a jolt that lasts longer is the road, its blocks stay.
+        blocks enter the window as they come; once it ends (the second block in a row under
+        ``event_jolt_end``) with no more than ``event_jolt_max_s`` of blocks above, the blocks
+        entered since it began are replaced by the estimate before it and a hold begins (as
+        an event's: a new jolt inside it restarts its quiet time, more of them than
+        event_jolt_max_s end it as the road); a jolt that lasts longer is the road, its
+        blocks stay (:meth:`_jolt_step`).
         """
         if self._factor:
             high = g > self.gq * self._factor  # False while the window is not valid
